@@ -1,0 +1,1 @@
+//! `danaus-aero`: under construction.

@@ -1,0 +1,1 @@
+//! `danaus-dynamics`: under construction.

@@ -1,0 +1,1 @@
+//! `danaus-kinematics`: under construction.

@@ -1,0 +1,1 @@
+//! `danaus-mocap`: under construction.

@@ -1,0 +1,1 @@
+//! `danaus-morphology`: under construction.

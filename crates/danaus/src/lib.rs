@@ -1,0 +1,1 @@
+//! `danaus`: under construction.
