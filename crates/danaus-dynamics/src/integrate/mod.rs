@@ -1,0 +1,1 @@
+//! Lie-group Runge-Kutta integrators (under construction).
