@@ -1,0 +1,350 @@
+//! Options, statistics, observers and the [`integrate`] driver.
+
+use serde::{Deserialize, Serialize};
+
+use super::fixed::{crouch_grossman3_step, rkmk4_step};
+use super::rk::check_state;
+use super::{IntegrationError, LieOde, State};
+
+/// The integration method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Adaptive Dormand-Prince 5(4) in Munthe-Kaas form, with dense output (the default).
+    #[default]
+    Dopri5,
+    /// Fixed-step RKMK4: classical RK4 in Munthe-Kaas form; needs `h`.
+    Rkmk4,
+    /// Fixed-step Dormand-Prince (the fifth-order solution, no error control); needs `h`.
+    /// Meant for convergence studies.
+    Dopri5Fixed,
+    /// Fixed-step third-order Crouch-Grossman method; needs `h`. For comparison.
+    CrouchGrossman3,
+}
+
+impl Method {
+    /// `true` for the methods that take a fixed step `h`.
+    pub fn is_fixed_step(self) -> bool {
+        !matches!(self, Method::Dopri5)
+    }
+
+    /// The global order of the method's (propagated) solution.
+    pub fn order(self) -> u32 {
+        match self {
+            Method::Dopri5 | Method::Dopri5Fixed => 5,
+            Method::Rkmk4 => 4,
+            Method::CrouchGrossman3 => 3,
+        }
+    }
+}
+
+/// Integration options. Serde (TOML/JSON) round-trips; unknown fields are rejected and
+/// missing ones take the [`Default`] values.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IntegratorOptions {
+    /// The method (default [`Method::Dopri5`]).
+    pub method: Method,
+    /// Relative tolerance of the adaptive method (default 1e-6).
+    pub rtol: f64,
+    /// Absolute tolerance of the adaptive method (default 1e-9).
+    pub atol: f64,
+    /// The step of a fixed-step method (required there), or the first trial step of the
+    /// adaptive method (`None`: chosen automatically).
+    pub h: Option<f64>,
+    /// The smallest step the adaptive method may take before it reports
+    /// [`IntegrationError::StepSizeUnderflow`] (default 0: only the round-off limit
+    /// `|t| * 1e-14` of the time variable applies).
+    pub h_min: f64,
+    /// The largest step of the adaptive method (`None`: unlimited).
+    pub h_max: Option<f64>,
+    /// The largest number of steps, accepted plus rejected, before
+    /// [`IntegrationError::MaxStepsExceeded`] (default 1 000 000).
+    pub max_steps: usize,
+}
+
+impl Default for IntegratorOptions {
+    fn default() -> Self {
+        Self {
+            method: Method::Dopri5,
+            rtol: 1e-6,
+            atol: 1e-9,
+            h: None,
+            h_min: 0.0,
+            h_max: None,
+            max_steps: 1_000_000,
+        }
+    }
+}
+
+impl IntegratorOptions {
+    /// Fixed-step options for `method` with step `h`.
+    pub fn fixed(method: Method, h: f64) -> Self {
+        Self {
+            method,
+            h: Some(h),
+            ..Self::default()
+        }
+    }
+
+    /// Adaptive Dormand-Prince options with the given tolerances.
+    pub fn adaptive(rtol: f64, atol: f64) -> Self {
+        Self {
+            method: Method::Dopri5,
+            rtol,
+            atol,
+            ..Self::default()
+        }
+    }
+
+    /// Checks every field, naming the first bad one.
+    pub fn validate(&self) -> Result<(), IntegrationError> {
+        let bad = |field: &str, reason: String| {
+            Err(IntegrationError::InvalidInput {
+                field: field.to_string(),
+                reason,
+            })
+        };
+        if self.method.is_fixed_step() {
+            match self.h {
+                None => {
+                    return bad(
+                        "h",
+                        format!("the fixed-step method {:?} needs a step size", self.method),
+                    );
+                }
+                Some(h) if !(h.is_finite() && h > 0.0) => {
+                    return bad("h", format!("step size {h} is not positive and finite"));
+                }
+                _ => {}
+            }
+        } else {
+            if !(self.rtol.is_finite() && self.rtol >= 0.0) {
+                return bad("rtol", format!("{} is not a non-negative number", self.rtol));
+            }
+            if !(self.atol.is_finite() && self.atol >= 0.0) {
+                return bad("atol", format!("{} is not a non-negative number", self.atol));
+            }
+            if self.rtol == 0.0 && self.atol == 0.0 {
+                return bad("rtol", "rtol and atol are both zero".to_string());
+            }
+            if self.rtol > 0.0 && self.rtol < 1e-14 {
+                return bad(
+                    "rtol",
+                    format!("{} is below the round-off limit 1e-14", self.rtol),
+                );
+            }
+            if let Some(h) = self.h
+                && !(h.is_finite() && h > 0.0)
+            {
+                return bad("h", format!("initial step {h} is not positive and finite"));
+            }
+        }
+        if !(self.h_min.is_finite() && self.h_min >= 0.0) {
+            return bad("h_min", format!("{} is not a non-negative number", self.h_min));
+        }
+        if let Some(h_max) = self.h_max
+            && !(h_max > 0.0 && h_max >= self.h_min)
+        {
+            return bad(
+                "h_max",
+                format!("{h_max} is not positive or is below h_min = {}", self.h_min),
+            );
+        }
+        if self.max_steps == 0 {
+            return bad("max_steps", "must be at least 1".to_string());
+        }
+        Ok(())
+    }
+}
+
+/// Work statistics of one integration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Stats {
+    /// Steps taken and kept.
+    pub accepted_steps: usize,
+    /// Steps rejected by the error control (adaptive method only).
+    pub rejected_steps: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: usize,
+}
+
+/// Receives the state at each requested output time, in order (e.g. to record derived
+/// quantities such as energies or loads without storing the states).
+pub trait Observer<const K: usize, const M: usize> {
+    /// Called once per output time `t` with the state there.
+    fn observe(&mut self, t: f64, y: &State<K, M>);
+}
+
+impl<const K: usize, const M: usize, F: FnMut(f64, &State<K, M>)> Observer<K, M> for F {
+    fn observe(&mut self, t: f64, y: &State<K, M>) {
+        self(t, y)
+    }
+}
+
+/// The states at the output times and the work statistics.
+#[derive(Debug, Clone)]
+pub struct Solution<const K: usize, const M: usize> {
+    /// The output times, as requested.
+    pub times: Vec<f64>,
+    /// The state at each output time.
+    pub states: Vec<State<K, M>>,
+    /// Work statistics.
+    pub stats: Stats,
+}
+
+impl<const K: usize, const M: usize> Solution<K, M> {
+    /// The state at the last output time, if any.
+    pub fn last(&self) -> Option<&State<K, M>> {
+        self.states.last()
+    }
+}
+
+/// Integrates `ode` from `(t0, y0)` and returns the states at `output_times`
+/// (non-decreasing, each `>= t0`; `t0` itself may appear and returns `y0`).
+///
+/// Example: a rotation at constant body rate.
+/// ```
+/// use danaus_dynamics::integrate::{integrate, IntegratorOptions, RhsError, State, Tangent};
+/// use danaus_lie::Vec3;
+/// let spin = |_t: f64, _y: &State<1, 0>| -> Result<Tangent<1, 0>, RhsError> {
+///     Ok(Tangent::new([Vec3::new(0.0, 0.0, 1.0)], Default::default()))
+/// };
+/// let sol = integrate(&spin, 0.0, &State::identity(), &[1.0], &IntegratorOptions::default())?;
+/// let r = sol.states[0].rotations[0];
+/// assert!((r[(1, 0)] - 1f64.sin()).abs() < 1e-12);
+/// # Ok::<(), danaus_dynamics::integrate::IntegrationError>(())
+/// ```
+pub fn integrate<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
+    ode: &O,
+    t0: f64,
+    y0: &State<K, M>,
+    output_times: &[f64],
+    options: &IntegratorOptions,
+) -> Result<Solution<K, M>, IntegrationError> {
+    let mut states = Vec::with_capacity(output_times.len());
+    let stats = integrate_observed(ode, t0, y0, output_times, options, &mut |_t, y: &State<K, M>| {
+        states.push(*y)
+    })?;
+    Ok(Solution {
+        times: output_times.to_vec(),
+        states,
+        stats,
+    })
+}
+
+/// Like [`integrate`], but hands each output state to `observer` instead of storing it,
+/// and returns only the statistics. On error the observer has seen every output time
+/// before the failure.
+pub fn integrate_observed<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
+    ode: &O,
+    t0: f64,
+    y0: &State<K, M>,
+    output_times: &[f64],
+    options: &IntegratorOptions,
+    observer: &mut dyn Observer<K, M>,
+) -> Result<Stats, IntegrationError> {
+    options.validate()?;
+    validate_times(t0, output_times)?;
+    check_state(t0, y0, "initial state")?;
+    match options.method {
+        Method::Dopri5 => {
+            super::dopri5::integrate_adaptive(ode, t0, y0, output_times, options, observer)
+        }
+        m => integrate_fixed(ode, t0, y0, output_times, options, m, observer),
+    }
+}
+
+/// Checks that the output times are finite, `>= t0` and non-decreasing.
+fn validate_times(t0: f64, output_times: &[f64]) -> Result<(), IntegrationError> {
+    if !t0.is_finite() {
+        return Err(IntegrationError::InvalidInput {
+            field: "t0".into(),
+            reason: format!("{t0} is not finite"),
+        });
+    }
+    let mut prev = t0;
+    for (i, &t) in output_times.iter().enumerate() {
+        if !t.is_finite() || t < prev {
+            return Err(IntegrationError::InvalidInput {
+                field: format!("output_times[{i}]"),
+                reason: format!(
+                    "{t} is not finite or is before the previous time {prev} \
+                     (output times must be non-decreasing and >= t0)"
+                ),
+            });
+        }
+        prev = t;
+    }
+    Ok(())
+}
+
+/// Fixed-step integration: between consecutive output times the interval is split into
+/// `ceil(dt / h)` equal steps, so every output time is hit exactly and the steps are
+/// uniform when the output spacing is a multiple of `h`.
+fn integrate_fixed<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
+    ode: &O,
+    t0: f64,
+    y0: &State<K, M>,
+    output_times: &[f64],
+    options: &IntegratorOptions,
+    method: Method,
+    observer: &mut dyn Observer<K, M>,
+) -> Result<Stats, IntegrationError> {
+    let h_nominal = options.h.unwrap_or(f64::NAN);
+    let mut stats = Stats::default();
+    let mut t = t0;
+    let mut y = *y0;
+    for &t_out in output_times {
+        let span = t_out - t;
+        if span > 0.0 {
+            // The 1e-9 guards against ceil(3.0000000000000004) = 4 from round-off.
+            let n = ((span / h_nominal) * (1.0 - 1e-9)).ceil().max(1.0);
+            if stats.accepted_steps as f64 + n > options.max_steps as f64 {
+                let done = options.max_steps - stats.accepted_steps;
+                let h = span / n;
+                // Take the steps that remain, then report where we stopped.
+                let mut ti = t;
+                for i in 0..done {
+                    y = fixed_step(ode, method, ti, &y, h, &mut stats)?;
+                    ti = t + (i + 1) as f64 * h;
+                }
+                return Err(IntegrationError::MaxStepsExceeded {
+                    t: ti,
+                    max_steps: options.max_steps,
+                });
+            }
+            let n = n as usize;
+            let h = span / n as f64;
+            for i in 0..n {
+                let ti = t + i as f64 * h;
+                let hi = if i + 1 == n { t_out - ti } else { h };
+                y = fixed_step(ode, method, ti, &y, hi, &mut stats)?;
+                check_state(ti + hi, &y, "state after step")?;
+            }
+            t = t_out;
+        }
+        observer.observe(t_out, &y);
+    }
+    Ok(stats)
+}
+
+/// One step of a fixed-step method.
+fn fixed_step<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
+    ode: &O,
+    method: Method,
+    t: f64,
+    y: &State<K, M>,
+    h: f64,
+    stats: &mut Stats,
+) -> Result<State<K, M>, IntegrationError> {
+    let out = match method {
+        Method::Rkmk4 => rkmk4_step(ode, t, y, h, stats),
+        Method::CrouchGrossman3 => crouch_grossman3_step(ode, t, y, h, stats),
+        Method::Dopri5Fixed | Method::Dopri5 => {
+            super::dopri5::dopri5_step(ode, t, y, h, stats).map(|s| s.state)
+        }
+    }?;
+    stats.accepted_steps += 1;
+    Ok(out)
+}

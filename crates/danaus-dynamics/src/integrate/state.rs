@@ -1,0 +1,219 @@
+//! The state space SO(3)^K x R^M and its left-trivialised tangent vectors.
+
+use core::ops::{Add, Mul, Neg, Sub};
+
+use danaus_lie::{Mat3, Vec3, so3};
+use nalgebra::SVector;
+
+/// A point of SO(3)^K x R^M: `K` attitudes (rotation matrices) and an `M`-vector.
+///
+/// For model (63) `K = 0, M = 6` (x, x_dot); for model (62) `K = 1, M = 9`
+/// (R; x, x_dot, Omega); for the full model (57) `K = 4, M = 21`
+/// (R, Q_R, Q_L, Q_A; x, x_dot, Omega, Omega_R, Omega_L, Omega_A).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State<const K: usize, const M: usize> {
+    /// The attitudes `R_1 .. R_K`, each in SO(3).
+    pub rotations: [Mat3; K],
+    /// The vector part in R^M.
+    pub vector: SVector<f64, M>,
+}
+
+/// A left-trivialised tangent vector at a [`State`]: a body angular velocity `w_k` per
+/// attitude (`R_k_dot = R_k hat(w_k)`, eq. 1) and a plain vector derivative.
+///
+/// The same type also carries Lie-algebra increments `u_k` (the Munthe-Kaas coordinates
+/// `R_k = R_k0 exp(u_k)`) inside the integrators, and supports the vector-space
+/// arithmetic those need (`+`, `-`, scalar `*`, [`Tangent::axpy`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tangent<const K: usize, const M: usize> {
+    /// Body angular velocities (or algebra increments) `w_1 .. w_K`, each in so(3) ~ R^3.
+    pub rotations: [Vec3; K],
+    /// The derivative (or increment) of the vector part.
+    pub vector: SVector<f64, M>,
+}
+
+impl<const K: usize, const M: usize> State<K, M> {
+    /// A state from its parts.
+    pub fn new(rotations: [Mat3; K], vector: SVector<f64, M>) -> Self {
+        Self { rotations, vector }
+    }
+
+    /// All attitudes the identity, the vector part zero.
+    pub fn identity() -> Self {
+        Self {
+            rotations: [Mat3::identity(); K],
+            vector: SVector::zeros(),
+        }
+    }
+
+    /// The retraction `(R_k exp(u_k), v + dv)`: moves along a tangent vector `u` by the
+    /// group exponential (right multiplication, the left-trivialised convention).
+    pub fn retract(&self, u: &Tangent<K, M>) -> Self {
+        let mut out = *self;
+        for (r, uk) in out.rotations.iter_mut().zip(u.rotations.iter()) {
+            *r *= so3::exp(uk);
+        }
+        out.vector += u.vector;
+        out
+    }
+
+    /// The inverse of [`State::retract`] near `self`: the `u` with
+    /// `other = self.retract(u)`, `u_k = log(R_k^T R'_k)`, `dv = v' - v`.
+    /// Useful to measure distances between states on the group.
+    pub fn local_difference(&self, other: &Self) -> Tangent<K, M> {
+        let mut u = Tangent::zero();
+        for k in 0..K {
+            u.rotations[k] = so3::log(&(self.rotations[k].transpose() * other.rotations[k]));
+        }
+        u.vector = other.vector - self.vector;
+        u
+    }
+
+    /// The largest orthogonality defect `|R_k^T R_k - I|` (Frobenius) over the attitudes;
+    /// 0 when `K = 0`.
+    pub fn orthogonality_error(&self) -> f64 {
+        self.rotations
+            .iter()
+            .map(so3::orthogonality_error)
+            .fold(0.0, f64::max)
+    }
+
+    /// Replaces every attitude by its nearest rotation (polar factor).
+    ///
+    /// The integrators never call this: each step multiplies by `exp(.)`, which keeps the
+    /// attitudes on SO(3) to round-off. It is an explicit opt-in for states that come from
+    /// outside (measured data, hand-written matrices).
+    pub fn orthonormalize(&mut self) {
+        for r in self.rotations.iter_mut() {
+            *r = so3::orthonormalize(r);
+        }
+    }
+
+    /// `true` when every entry of every attitude and of the vector is finite.
+    pub fn is_finite(&self) -> bool {
+        self.rotations
+            .iter()
+            .all(|r| r.iter().all(|x| x.is_finite()))
+            && self.vector.iter().all(|x| x.is_finite())
+    }
+}
+
+impl<const K: usize, const M: usize> Default for State<K, M> {
+    fn default() -> Self {
+        Self::identity()
+    }
+}
+
+impl<const K: usize, const M: usize> Tangent<K, M> {
+    /// A tangent vector from its parts.
+    pub fn new(rotations: [Vec3; K], vector: SVector<f64, M>) -> Self {
+        Self { rotations, vector }
+    }
+
+    /// The zero tangent vector.
+    pub fn zero() -> Self {
+        Self {
+            rotations: [Vec3::zeros(); K],
+            vector: SVector::zeros(),
+        }
+    }
+
+    /// `self += a * x`, in place (BLAS "axpy").
+    #[inline]
+    pub fn axpy(&mut self, a: f64, x: &Self) {
+        for (s, xk) in self.rotations.iter_mut().zip(x.rotations.iter()) {
+            *s += xk * a;
+        }
+        self.vector.axpy(a, &x.vector, 1.0);
+    }
+
+    /// `self *= a`, in place.
+    #[inline]
+    pub fn scale_mut(&mut self, a: f64) {
+        for s in self.rotations.iter_mut() {
+            *s *= a;
+        }
+        self.vector *= a;
+    }
+
+    /// The linear combination `sum_i c_i x_i` (the stages of a Runge-Kutta method).
+    #[inline]
+    pub fn linear_combination(coefficients: &[f64], xs: &[Self]) -> Self {
+        let mut out = Self::zero();
+        for (c, x) in coefficients.iter().zip(xs.iter()) {
+            if *c != 0.0 {
+                out.axpy(*c, x);
+            }
+        }
+        out
+    }
+
+    /// The largest absolute entry (infinity norm over all `3K + M` components).
+    pub fn max_abs(&self) -> f64 {
+        let r = self
+            .rotations
+            .iter()
+            .flat_map(|w| w.iter())
+            .fold(0.0_f64, |m, x| m.max(x.abs()));
+        self.vector.iter().fold(r, |m, x| m.max(x.abs()))
+    }
+
+    /// The largest rotation angle `|u_k|` over the attitude components; 0 when `K = 0`.
+    pub fn max_angle(&self) -> f64 {
+        self.rotations.iter().map(|w| w.norm()).fold(0.0, f64::max)
+    }
+
+    /// `true` when every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.rotations
+            .iter()
+            .all(|w| w.iter().all(|x| x.is_finite()))
+            && self.vector.iter().all(|x| x.is_finite())
+    }
+}
+
+impl<const K: usize, const M: usize> Default for Tangent<K, M> {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
+impl<const K: usize, const M: usize> Add for Tangent<K, M> {
+    type Output = Self;
+    fn add(mut self, rhs: Self) -> Self {
+        self.axpy(1.0, &rhs);
+        self
+    }
+}
+
+impl<const K: usize, const M: usize> Sub for Tangent<K, M> {
+    type Output = Self;
+    fn sub(mut self, rhs: Self) -> Self {
+        self.axpy(-1.0, &rhs);
+        self
+    }
+}
+
+impl<const K: usize, const M: usize> Neg for Tangent<K, M> {
+    type Output = Self;
+    fn neg(mut self) -> Self {
+        self.scale_mut(-1.0);
+        self
+    }
+}
+
+impl<const K: usize, const M: usize> Mul<f64> for Tangent<K, M> {
+    type Output = Self;
+    fn mul(mut self, a: f64) -> Self {
+        self.scale_mut(a);
+        self
+    }
+}
+
+impl<const K: usize, const M: usize> Mul<Tangent<K, M>> for f64 {
+    type Output = Tangent<K, M>;
+    fn mul(self, mut x: Tangent<K, M>) -> Tangent<K, M> {
+        x.scale_mut(self);
+        x
+    }
+}
