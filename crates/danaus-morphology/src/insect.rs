@@ -1,0 +1,283 @@
+//! The insect: body segments, wings, air and gravity; TOML load and save.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::positive;
+use crate::mass::{
+    MassModel, RigidLink, cylinder_inertia_about_centre, cylinder_inertia_about_end,
+};
+use crate::planform::{PlanformSpec, WingPlanform};
+use crate::{MorphologyError, Vec3};
+
+/// The Monarch's description (paper Table 1 and the chord table of the reference facts).
+const MONARCH_TOML: &str = include_str!("../monarch.toml");
+
+/// A body segment modelled as a solid circular cylinder (the head/thorax or the abdomen,
+/// section V.A).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Segment {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Length h along the body axis b_x (m).
+    pub length: f64,
+    /// Width (diameter) w (m).
+    pub width: f64,
+}
+
+/// One wing as stored in TOML: its mass and planform (the right wing; the left is its
+/// mirror).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WingSpec {
+    /// Mass of one wing m_R = m_L (kg), forewing and hindwing together.
+    pub mass: f64,
+    /// The planform.
+    pub planform: PlanformSpec,
+}
+
+/// The TOML form of an [`Insect`]; unknown keys are rejected.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InsectSpec {
+    /// A human-readable name.
+    pub name: String,
+    /// Air density rho (kg/m^3).
+    pub air_density: f64,
+    /// Gravitational acceleration g (m/s^2).
+    pub gravity: f64,
+    /// The head and thorax.
+    pub thorax: Segment,
+    /// The abdomen.
+    pub abdomen: Segment,
+    /// One wing (the right).
+    pub wing: WingSpec,
+}
+
+/// A flapping-wing insect: thorax, abdomen and a pair of mirror-image wings, the air it
+/// flies in and gravity. Build it with [`Insect::monarch`], from TOML, or from an
+/// [`InsectSpec`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "InsectSpec", into = "InsectSpec")]
+pub struct Insect {
+    /// A human-readable name.
+    pub name: String,
+    /// Air density rho (kg/m^3).
+    pub air_density: f64,
+    /// Gravitational acceleration g (m/s^2), along +e3 of the inertial (NED) frame.
+    pub gravity: f64,
+    thorax: Segment,
+    abdomen: Segment,
+    wing_mass: f64,
+    wing: WingPlanform,
+}
+
+impl TryFrom<InsectSpec> for Insect {
+    type Error = MorphologyError;
+    fn try_from(spec: InsectSpec) -> Result<Self, Self::Error> {
+        Insect::from_spec(&spec)
+    }
+}
+
+impl From<Insect> for InsectSpec {
+    fn from(insect: Insect) -> Self {
+        insect.to_spec()
+    }
+}
+
+fn check_segment(name: &str, s: &Segment) -> Result<(), MorphologyError> {
+    positive(&format!("{name}.mass"), s.mass)?;
+    positive(&format!("{name}.length"), s.length)?;
+    positive(&format!("{name}.width"), s.width)?;
+    Ok(())
+}
+
+impl Insect {
+    /// The Monarch butterfly of the paper's Table 1, from the embedded `data/monarch.toml`
+    /// (wing planform: sixth-order fits of the measured leading and trailing edges).
+    pub fn monarch() -> Insect {
+        // The embedded file is checked by the crate's tests; failing here is a build defect.
+        Insect::from_toml_str(MONARCH_TOML).expect("embedded data/monarch.toml is valid")
+    }
+
+    /// The embedded Monarch TOML text.
+    pub fn monarch_toml() -> &'static str {
+        MONARCH_TOML
+    }
+
+    /// Builds and validates an insect from its description: every mass, length, density
+    /// and g must be positive and finite, and the planform valid.
+    pub fn from_spec(spec: &InsectSpec) -> Result<Insect, MorphologyError> {
+        positive("air_density", spec.air_density)?;
+        positive("gravity", spec.gravity)?;
+        check_segment("thorax", &spec.thorax)?;
+        check_segment("abdomen", &spec.abdomen)?;
+        positive("wing.mass", spec.wing.mass)?;
+        let wing = WingPlanform::from_spec(&spec.wing.planform)
+            .map_err(|e| e.in_field("wing.planform"))?;
+        Ok(Insect {
+            name: spec.name.clone(),
+            air_density: spec.air_density,
+            gravity: spec.gravity,
+            thorax: spec.thorax,
+            abdomen: spec.abdomen,
+            wing_mass: spec.wing.mass,
+            wing,
+        })
+    }
+
+    /// The description this insect can be saved as and rebuilt from.
+    pub fn to_spec(&self) -> InsectSpec {
+        InsectSpec {
+            name: self.name.clone(),
+            air_density: self.air_density,
+            gravity: self.gravity,
+            thorax: self.thorax,
+            abdomen: self.abdomen,
+            wing: WingSpec {
+                mass: self.wing_mass,
+                planform: self.wing.spec().clone(),
+            },
+        }
+    }
+
+    /// Parses and validates a TOML description (unknown keys are errors).
+    pub fn from_toml_str(text: &str) -> Result<Insect, MorphologyError> {
+        let spec: InsectSpec = toml::from_str(text).map_err(|e| MorphologyError::Toml {
+            path: None,
+            message: e.to_string(),
+        })?;
+        Insect::from_spec(&spec)
+    }
+
+    /// The TOML description (round-trips exactly through [`from_toml_str`](Self::from_toml_str)).
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(&self.to_spec()).expect("an InsectSpec of plain numbers always serialises")
+    }
+
+    /// Loads a TOML file; errors name the file and the key or line.
+    pub fn load(path: &Path) -> Result<Insect, MorphologyError> {
+        let text = std::fs::read_to_string(path).map_err(|e| MorphologyError::Io {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let spec: InsectSpec = toml::from_str(&text).map_err(|e| MorphologyError::Toml {
+            path: Some(path.to_path_buf()),
+            message: e.to_string(),
+        })?;
+        Insect::from_spec(&spec)
+    }
+
+    /// Saves as TOML, writing a temporary file beside `path` and renaming it over `path`,
+    /// so that a failure never leaves a half-written file.
+    pub fn save(&self, path: &Path) -> Result<(), MorphologyError> {
+        let io = |e: std::io::Error| MorphologyError::Io {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        };
+        let file_name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let tmp = path.with_file_name(format!(".{file_name}.tmp-{}", std::process::id()));
+        std::fs::write(&tmp, self.to_toml_string()).map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            io(e)
+        })
+    }
+
+    /// The right wing's planform; the left wing is its mirror image.
+    pub fn wing(&self) -> &WingPlanform {
+        &self.wing
+    }
+
+    /// Mass of one wing m_R = m_L (kg).
+    pub fn wing_mass(&self) -> f64 {
+        self.wing_mass
+    }
+
+    /// Thorax (with head) mass m_B (kg).
+    pub fn thorax_mass(&self) -> f64 {
+        self.thorax.mass
+    }
+
+    /// Thorax length h_B (m).
+    pub fn thorax_length(&self) -> f64 {
+        self.thorax.length
+    }
+
+    /// Thorax width w_B (m).
+    pub fn thorax_width(&self) -> f64 {
+        self.thorax.width
+    }
+
+    /// Abdomen mass m_A (kg).
+    pub fn abdomen_mass(&self) -> f64 {
+        self.abdomen.mass
+    }
+
+    /// Abdomen length h_A (m).
+    pub fn abdomen_length(&self) -> f64 {
+        self.abdomen.length
+    }
+
+    /// Abdomen width w_A (m).
+    pub fn abdomen_width(&self) -> f64 {
+        self.abdomen.width
+    }
+
+    /// The right wing root mu_R = (0, w_B/2, 0) in F_B (section V.A).
+    pub fn right_wing_root(&self) -> Vec3 {
+        Vec3::new(0.0, 0.5 * self.thorax.width, 0.0)
+    }
+
+    /// The abdomen joint mu_A = (-h_B/2, 0, 0) in F_B (section V.A).
+    pub fn abdomen_joint(&self) -> Vec3 {
+        Vec3::new(-0.5 * self.thorax.length, 0.0, 0.0)
+    }
+
+    /// The right wing as a rigid link: mass, root mu_R, thin-plate mass centre nu_R and
+    /// inertia J_R about the root (section V.A).
+    pub fn right_wing(&self) -> RigidLink {
+        RigidLink {
+            mass: self.wing_mass,
+            joint: self.right_wing_root(),
+            centre_of_mass: self.wing.plate_mass_centre(),
+            inertia: self.wing.plate_inertia(self.wing_mass),
+        }
+    }
+
+    /// The left wing: the mirror of the right, mu_L = (0, -w_B/2, 0), nu_Ly = -nu_Ry,
+    /// J_Lxy = -J_Rxy (section V.A with erratum 2).
+    pub fn left_wing(&self) -> RigidLink {
+        self.right_wing().mirrored()
+    }
+
+    /// The abdomen as a rigid link: a cylinder hanging from the joint mu_A along -a_x, so
+    /// nu_A = (-h_A/2, 0, 0) and J_A about the joint (section V.A with erratum 3).
+    pub fn abdomen(&self) -> RigidLink {
+        let a = &self.abdomen;
+        RigidLink {
+            mass: a.mass,
+            joint: self.abdomen_joint(),
+            centre_of_mass: Vec3::new(-0.5 * a.length, 0.0, 0.0),
+            inertia: cylinder_inertia_about_end(a.mass, a.length, a.width),
+        }
+    }
+
+    /// The whole mass model for the equations of motion.
+    pub fn mass_model(&self) -> MassModel {
+        let t = &self.thorax;
+        MassModel {
+            thorax_mass: t.mass,
+            thorax_inertia: cylinder_inertia_about_centre(t.mass, t.length, t.width),
+            right_wing: self.right_wing(),
+            left_wing: self.left_wing(),
+            abdomen: self.abdomen(),
+            gravity: self.gravity,
+        }
+    }
+}

@@ -1,0 +1,140 @@
+//! Polynomials in a scaled variable `s = r / l in [0, 1]`, their least-squares fit to
+//! samples, and exact integration of products over the span.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::MorphologyError;
+
+/// A polynomial `p(s) = sum_j a_j s^j` in the non-dimensional span variable `s = r / l`.
+///
+/// Storing the coefficients in `s in [0, 1]` instead of in metres keeps the least-squares
+/// problem well conditioned (the monomials of `r` in metres span twelve orders of magnitude
+/// at order 6) and makes every spanwise integral an exact sum of `a_j / (j + k + 1)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polynomial {
+    /// Coefficients `a_0, a_1, ...` of increasing power of `s`.
+    coefficients: Vec<f64>,
+}
+
+impl Polynomial {
+    /// A polynomial from its coefficients in increasing power of `s`.
+    pub fn new(coefficients: Vec<f64>) -> Self {
+        let coefficients = if coefficients.is_empty() {
+            vec![0.0]
+        } else {
+            coefficients
+        };
+        Polynomial { coefficients }
+    }
+
+    /// The coefficients `a_0, a_1, ...` in increasing power of `s`.
+    pub fn coefficients(&self) -> &[f64] {
+        &self.coefficients
+    }
+
+    /// The degree (number of coefficients minus one).
+    pub fn degree(&self) -> usize {
+        self.coefficients.len() - 1
+    }
+
+    /// Evaluates `p(s)` by Horner's rule (no allocation).
+    pub fn eval(&self, s: f64) -> f64 {
+        self.coefficients
+            .iter()
+            .rev()
+            .fold(0.0, |acc, &a| acc * s + a)
+    }
+
+    /// Evaluates the derivative `dp/ds` (no allocation).
+    pub fn eval_derivative(&self, s: f64) -> f64 {
+        self.coefficients
+            .iter()
+            .enumerate()
+            .skip(1)
+            .rev()
+            .fold(0.0, |acc, (j, &a)| acc * s + j as f64 * a)
+    }
+
+    /// The product `p q`.
+    pub fn mul(&self, other: &Polynomial) -> Polynomial {
+        let mut c = vec![0.0; self.coefficients.len() + other.coefficients.len() - 1];
+        for (i, &a) in self.coefficients.iter().enumerate() {
+            for (j, &b) in other.coefficients.iter().enumerate() {
+                c[i + j] += a * b;
+            }
+        }
+        Polynomial::new(c)
+    }
+
+    /// The linear combination `alpha p + gamma q`.
+    pub fn combine(&self, alpha: f64, other: &Polynomial, gamma: f64) -> Polynomial {
+        let n = self.coefficients.len().max(other.coefficients.len());
+        let c = (0..n)
+            .map(|j| {
+                alpha * self.coefficients.get(j).copied().unwrap_or(0.0)
+                    + gamma * other.coefficients.get(j).copied().unwrap_or(0.0)
+            })
+            .collect();
+        Polynomial::new(c)
+    }
+
+    /// The power `p^n` (`p^0 = 1`).
+    pub fn pow(&self, n: u32) -> Polynomial {
+        let mut out = Polynomial::new(vec![1.0]);
+        for _ in 0..n {
+            out = out.mul(self);
+        }
+        out
+    }
+
+    /// The exact moment `int_0^1 s^k p(s) ds = sum_j a_j / (j + k + 1)`.
+    pub fn moment(&self, k: u32) -> f64 {
+        self.coefficients
+            .iter()
+            .enumerate()
+            .map(|(j, &a)| a / (j as f64 + k as f64 + 1.0))
+            .sum()
+    }
+
+    /// Least-squares fit of a polynomial of degree `order` to the points `(s_i, y_i)`,
+    /// solved by a Householder QR factorisation of the Vandermonde matrix in `s`
+    /// (never by the normal equations, which square its condition number).
+    ///
+    /// `field` names the data in the error if the problem is rank deficient.
+    pub fn fit(
+        s: &[f64],
+        y: &[f64],
+        order: usize,
+        field: &str,
+    ) -> Result<Polynomial, MorphologyError> {
+        let n = s.len();
+        let m = order + 1;
+        if n < m || y.len() != n {
+            return Err(MorphologyError::TooFewSamples {
+                field: field.to_string(),
+                samples: n.min(y.len()),
+                order,
+                needed: m,
+            });
+        }
+        let a = DMatrix::from_fn(n, m, |i, j| s[i].powi(j as i32));
+        let b = DVector::from_column_slice(y);
+        let qr = a.qr();
+        let r = qr.r();
+        let scale = (0..m).map(|j| r[(j, j)].abs()).fold(0.0, f64::max);
+        if (0..m).any(|j| r[(j, j)].abs() <= scale * 1e-13) {
+            return Err(MorphologyError::RankDeficient {
+                field: field.to_string(),
+                order,
+            });
+        }
+        let qtb = qr.q().transpose() * b;
+        let x = r
+            .solve_upper_triangular(&qtb)
+            .ok_or_else(|| MorphologyError::RankDeficient {
+                field: field.to_string(),
+                order,
+            })?;
+        Ok(Polynomial::new(x.iter().copied().collect()))
+    }
+}
