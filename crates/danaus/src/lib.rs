@@ -1,1 +1,24 @@
-//! `danaus`: under construction.
+//! # danaus
+//!
+//! The facade of the Danaus workspace: flight dynamics of flapping-wing flyers, the Monarch
+//! butterfly first. It ties the crates together and owns the `danaus` command line.
+//!
+//! - [`error`]: [`Error`], one-line typed errors naming the file, field or time.
+//! - [`report`]: text tables (the morphology beside the paper's Table 1).
+//! - [`output`]: atomic file writing.
+//!
+//! Re-exports: the workspace crates as [`lie`], [`morphology`], [`kinematics`], [`aero`],
+//! [`dynamics`], [`mocap_pipeline`].
+
+pub mod error;
+pub mod output;
+pub mod report;
+
+pub use error::{Error, Result};
+
+pub use danaus_aero as aero;
+pub use danaus_dynamics as dynamics;
+pub use danaus_kinematics as kinematics;
+pub use danaus_lie as lie;
+pub use danaus_mocap as mocap_pipeline;
+pub use danaus_morphology as morphology;

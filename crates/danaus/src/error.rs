@@ -1,0 +1,76 @@
+//! The facade's error type: every failure names the file, field or time and the cause.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in the facade: reading scenarios, simulating, writing
+/// outputs. The `Display` text of every variant is one line that names what failed and why,
+/// so the command line can print `error: <text>` and exit.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The operating-system error.
+        source: std::io::Error,
+    },
+    /// A file or directory could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The operating-system error.
+        source: std::io::Error,
+    },
+    /// A scenario file is malformed or inconsistent (unknown key, missing key, bad value).
+    #[error("scenario {origin}: {message}")]
+    Scenario {
+        /// The file, or `<embedded>` / `<string>`.
+        origin: String,
+        /// What is wrong, with the TOML line and key where the parser knows it.
+        message: String,
+    },
+    /// The morphology could not be loaded or is invalid.
+    #[error("morphology: {0}")]
+    Morphology(#[from] danaus_morphology::MorphologyError),
+    /// The kinematics could not be loaded or is invalid.
+    #[error("kinematics: {0}")]
+    Kinematics(#[from] danaus_kinematics::KinematicsError),
+    /// The motion-capture trial could not be read or processed.
+    #[error("motion capture: {0}")]
+    Mocap(#[from] danaus_mocap::MocapError),
+    /// The aerodynamic model could not be built.
+    #[error("aerodynamics: {0}")]
+    Aero(String),
+    /// The integration failed (non-finite state, step-size underflow, ...).
+    #[error("simulation failed at t = {t:.6} s: {message}")]
+    Simulation {
+        /// Simulated time of the failure (s).
+        t: f64,
+        /// The cause.
+        message: String,
+    },
+    /// An MCAP file could not be written or read.
+    #[error("MCAP {path}: {message}")]
+    Mcap {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        message: String,
+    },
+    /// A figure could not be drawn.
+    #[error("figure {path}: {message}")]
+    Figure {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        message: String,
+    },
+    /// An argument or an input value is invalid.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// The facade's result type.
+pub type Result<T> = std::result::Result<T, Error>;

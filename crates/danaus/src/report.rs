@@ -1,0 +1,196 @@
+//! Plain-text tables for the terminal: the morphology beside Table 1, run summaries.
+
+use std::fmt::Write as _;
+
+use danaus_morphology::{Insect, table1_comparison};
+
+/// Formats a number in engineering-friendly scientific notation (5 significant digits).
+pub fn sci(x: f64) -> String {
+    if x == 0.0 {
+        "0".to_string()
+    } else if (1e-2..1e4).contains(&x.abs()) {
+        format!("{x:.5}")
+    } else {
+        format!("{x:.4e}")
+    }
+}
+
+/// A simple left/right aligned text table.
+#[derive(Debug, Clone, Default)]
+pub struct TextTable {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl TextTable {
+    /// A table with the given column headings.
+    pub fn new<S: Into<String>>(header: impl IntoIterator<Item = S>) -> Self {
+        Self {
+            header: header.into_iter().map(Into::into).collect(),
+            rows: Vec::new(),
+        }
+    }
+
+    /// Appends a row (missing cells are left empty).
+    pub fn row<S: Into<String>>(&mut self, cells: impl IntoIterator<Item = S>) {
+        self.rows.push(cells.into_iter().map(Into::into).collect());
+    }
+
+    /// The table as aligned text; the first column is left-aligned, the rest right-aligned.
+    pub fn render(&self) -> String {
+        let n = self.header.len();
+        let mut width = vec![0usize; n];
+        for r in std::iter::once(&self.header).chain(&self.rows) {
+            for (i, c) in r.iter().enumerate().take(n) {
+                width[i] = width[i].max(c.chars().count());
+            }
+        }
+        let mut out = String::new();
+        let line = |out: &mut String, r: &[String]| {
+            for (i, w) in width.iter().enumerate() {
+                let c = r.get(i).map(String::as_str).unwrap_or("");
+                if i == 0 {
+                    let _ = write!(out, "{c:<w$}");
+                } else {
+                    let _ = write!(out, "  {c:>w$}");
+                }
+            }
+            out.push('\n');
+        };
+        line(&mut out, &self.header);
+        let total: usize = width.iter().sum::<usize>() + 2 * n.saturating_sub(1);
+        out.push_str(&"-".repeat(total));
+        out.push('\n');
+        for r in &self.rows {
+            line(&mut out, r);
+        }
+        out
+    }
+
+    /// The table as a GitHub-flavoured Markdown table.
+    pub fn markdown(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(out, "| {} |", self.header.join(" | "));
+        let _ = writeln!(
+            out,
+            "|{}|",
+            self.header
+                .iter()
+                .map(|_| "---")
+                .collect::<Vec<_>>()
+                .join("|")
+        );
+        for r in &self.rows {
+            let _ = writeln!(out, "| {} |", r.join(" | "));
+        }
+        out
+    }
+}
+
+/// The insect's derived parameters beside the paper's Table 1 (danaus-morphology's
+/// `table1_comparison`), followed by the mass model it feeds to the dynamics.
+pub fn morphology_table(insect: &Insect) -> String {
+    let mut out = String::new();
+    let rows = table1_comparison(insect);
+    if !rows.is_empty() {
+        let mut t = TextTable::new([
+            "quantity",
+            "symbol",
+            "unit",
+            "Danaus",
+            "Table 1",
+            "expected",
+            "rel. diff",
+            "note",
+        ]);
+        for r in &rows {
+            t.row([
+                r.name.to_string(),
+                r.symbol.to_string(),
+                r.unit.to_string(),
+                sci(r.danaus),
+                sci(r.table1),
+                sci(r.expected),
+                format!("{:+.2e}", r.relative_difference),
+                r.note.to_string(),
+            ]);
+        }
+        out.push_str("Derived parameters beside the paper's Table 1\n\n");
+        out.push_str(&t.render());
+        out.push('\n');
+    }
+    let w = insect.wing();
+    let mm = insect.mass_model();
+    let mut t = TextTable::new(["quantity", "symbol", "unit", "value"]);
+    let mut add = |name: &str, sym: &str, unit: &str, v: f64| {
+        t.row([name.to_string(), sym.to_string(), unit.to_string(), sci(v)]);
+    };
+    add("thorax mass", "m_B", "kg", mm.thorax_mass);
+    add("abdomen mass", "m_A", "kg", mm.abdomen.mass);
+    add("wing mass (each)", "m_R", "kg", mm.right_wing.mass);
+    add("total mass", "m", "kg", mm.total_mass());
+    add("thorax length", "h_B", "m", insect.thorax_length());
+    add("thorax width", "w_B", "m", insect.thorax_width());
+    add("abdomen length", "h_A", "m", insect.abdomen_length());
+    add("abdomen width", "w_A", "m", insect.abdomen_width());
+    add("wing span", "l", "m", w.span());
+    add("wing area", "S", "m^2", w.area());
+    add("aspect ratio", "AR", "", w.aspect_ratio());
+    add("mean chord", "c_bar", "m", w.mean_chord());
+    add("J_B xx", "J_Bxx", "kg m^2", mm.thorax_inertia[(0, 0)]);
+    add("J_B yy", "J_Byy", "kg m^2", mm.thorax_inertia[(1, 1)]);
+    add(
+        "J_A yy (about joint)",
+        "J_Ayy",
+        "kg m^2",
+        mm.abdomen.inertia[(1, 1)],
+    );
+    add(
+        "J_R xx (about root)",
+        "J_Rxx",
+        "kg m^2",
+        mm.right_wing.inertia[(0, 0)],
+    );
+    add("J_R xy", "J_Rxy", "kg m^2", mm.right_wing.inertia[(0, 1)]);
+    add("J_R yy", "J_Ryy", "kg m^2", mm.right_wing.inertia[(1, 1)]);
+    add("J_R zz", "J_Rzz", "kg m^2", mm.right_wing.inertia[(2, 2)]);
+    add(
+        "wing mass centre x",
+        "nu_Rx",
+        "m",
+        mm.right_wing.centre_of_mass.x,
+    );
+    add(
+        "wing mass centre y",
+        "nu_Ry",
+        "m",
+        mm.right_wing.centre_of_mass.y,
+    );
+    add("gravity", "g", "m/s^2", mm.gravity);
+    add("air density", "rho", "kg/m^3", insect.air_density);
+    out.push_str("Mass model used by the dynamics\n\n");
+    out.push_str(&t.render());
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_aligns_columns() {
+        let mut t = TextTable::new(["a", "bb"]);
+        t.row(["xxx", "1"]);
+        let s = t.render();
+        let lines: Vec<_> = s.lines().collect();
+        assert_eq!(lines.len(), 3);
+        assert_eq!(lines[0].len(), lines[2].len());
+    }
+
+    #[test]
+    fn morphology_table_names_the_monarch_mass() {
+        let s = morphology_table(&Insect::monarch());
+        assert!(s.contains("total mass"));
+        assert!(s.contains("m_B"));
+    }
+}
