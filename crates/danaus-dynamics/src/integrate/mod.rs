@@ -23,7 +23,9 @@ mod fixed;
 mod rk;
 mod state;
 
-pub use dopri5::{Dopri5Step, dopri5_step};
+pub use dopri5::{
+    DP5_A, DP5_B, DP5_B_HAT, DP5_C, DP5_DENSE_D, DP5_E, Dopri5Step, dopri5_step,
+};
 pub use driver::{
     IntegratorOptions, Method, Observer, Solution, Stats, integrate, integrate_observed,
 };

@@ -1,0 +1,234 @@
+//! Convergence orders of the fixed-step methods, measured against closed-form solutions,
+//! and the order of the dense output.
+
+mod integrator_problems;
+
+use danaus_dynamics::integrate::{
+    IntegratorOptions, LieOde, Method, State, Stats, dopri5_step, integrate, rkmk4_step,
+};
+use integrator_problems::{
+    Flapper, Oscillator, SymmetricTop, body_initial_state, distance, log_log_slope,
+};
+use nalgebra::Vector2;
+
+/// Final-time errors of `method` on the symmetric top over `t_end` for each step count.
+fn top_errors(method: Method, t_end: f64, steps: &[usize]) -> (Vec<f64>, Vec<f64>) {
+    let top = SymmetricTop::new(1.0, 2.5);
+    let y0 = body_initial_state();
+    let exact = top.exact(&y0, t_end);
+    let mut hs = Vec::new();
+    let mut errs = Vec::new();
+    for &n in steps {
+        let h = t_end / n as f64;
+        let sol = integrate(&top, 0.0, &y0, &[t_end], &IntegratorOptions::fixed(method, h))
+            .expect("integration succeeds");
+        assert_eq!(sol.stats.accepted_steps, n);
+        hs.push(h);
+        errs.push(distance(&sol.states[0], &exact));
+    }
+    (hs, errs)
+}
+
+#[test]
+fn closed_form_of_the_symmetric_top_solves_its_ode() {
+    // The reference solution itself: its time derivative by central differences must match
+    // the right-hand side (left-trivialised), else the order tests prove nothing.
+    let top = SymmetricTop::new(1.0, 2.5);
+    let y0 = body_initial_state();
+    for &t in &[0.0, 0.7, 3.1] {
+        let e = 1e-5;
+        let (a, b) = (top.exact(&y0, t - e), top.exact(&y0, t + e));
+        let y = top.exact(&y0, t);
+        let d = a.local_difference(&b);
+        let f = top.eval(t, &y).unwrap();
+        let w_fd = d.rotations[0] / (2.0 * e);
+        let v_fd = d.vector / (2.0 * e);
+        assert!((w_fd - f.rotations[0]).norm() < 1e-8, "{w_fd} vs {}", f.rotations[0]);
+        assert!((v_fd - f.vector).norm() < 1e-8);
+    }
+}
+
+#[test]
+fn rkmk4_is_fourth_order_on_the_symmetric_top() {
+    let (hs, errs) = top_errors(Method::Rkmk4, 4.0, &[40, 56, 80, 113, 160, 226, 320]);
+    let slope = log_log_slope(&hs, &errs);
+    eprintln!("RKMK4 errors {errs:?}, slope {slope:.3}");
+    assert!((slope - 4.0).abs() < 0.3, "RKMK4 slope {slope}");
+    assert!(errs.last().unwrap() < &1e-6);
+}
+
+#[test]
+fn dopri5_pair_is_fifth_order_on_the_symmetric_top() {
+    let (hs, errs) = top_errors(Method::Dopri5Fixed, 4.0, &[20, 28, 40, 56, 80, 113]);
+    let slope = log_log_slope(&hs, &errs);
+    eprintln!("DP5 errors {errs:?}, slope {slope:.3}");
+    assert!((slope - 5.0).abs() < 0.3, "DP5 slope {slope}");
+}
+
+#[test]
+fn embedded_fourth_order_solution_has_order_four() {
+    // y1 - error = the b_hat solution; its one-step (local) error is O(h^5).
+    let top = SymmetricTop::new(1.0, 2.5);
+    let y0 = body_initial_state();
+    let mut hs = Vec::new();
+    let mut local5 = Vec::new();
+    let mut local4 = Vec::new();
+    for &h in &[0.2, 0.1414, 0.1, 0.0707, 0.05] {
+        let mut stats = Stats::default();
+        let step = dopri5_step(&top, 0.0, &y0, h, &mut stats).unwrap();
+        let exact = top.exact(&y0, h);
+        hs.push(h);
+        local5.push(distance(&step.state, &exact));
+        // The error estimate approximates the local error of the fourth-order solution.
+        local4.push(step.error.max_abs());
+        assert_eq!(stats.rhs_evaluations, 7);
+    }
+    let s5 = log_log_slope(&hs, &local5);
+    let s4 = log_log_slope(&hs, &local4);
+    eprintln!("DP5 local error slope {s5:.3}, error-estimate slope {s4:.3}");
+    assert!((s5 - 6.0).abs() < 0.4, "local order of the 5th-order solution {s5}");
+    assert!((s4 - 5.0).abs() < 0.3, "local order of the error estimate {s4}");
+}
+
+#[test]
+fn crouch_grossman3_is_third_order() {
+    let (hs, errs) = top_errors(Method::CrouchGrossman3, 4.0, &[80, 113, 160, 226, 320, 453]);
+    let slope = log_log_slope(&hs, &errs);
+    eprintln!("CG3 errors {errs:?}, slope {slope:.3}");
+    assert!((slope - 3.0).abs() < 0.3, "CG3 slope {slope}");
+}
+
+#[test]
+fn rkmk4_on_a_prescribed_flapping_rotation() {
+    // Time-dependent body rate at 10 Hz: the attitude error must fall as h^4.
+    let flapper = Flapper {
+        frequency: 10.0,
+        amplitude: 0.8,
+    };
+    let y0 = State::new([flapper.attitude(0.0)], Default::default());
+    let t_end = 0.25;
+    let exact = flapper.attitude(t_end);
+    let mut hs = Vec::new();
+    let mut errs = Vec::new();
+    for &n in &[40usize, 56, 80, 113, 160] {
+        let h = t_end / n as f64;
+        let sol = integrate(&flapper, 0.0, &y0, &[t_end], &IntegratorOptions::fixed(Method::Rkmk4, h))
+            .unwrap();
+        let d = danaus_lie::so3::log(&(exact.transpose() * sol.states[0].rotations[0]));
+        hs.push(h);
+        errs.push(d.norm());
+    }
+    let slope = log_log_slope(&hs, &errs);
+    eprintln!("flapper RKMK4 errors {errs:?}, slope {slope:.3}");
+    assert!((slope - 4.0).abs() < 0.3, "slope {slope}");
+}
+
+#[test]
+fn vector_only_problem_converges_with_both_methods() {
+    let osc = Oscillator { omega: 3.0 };
+    let y0 = State::<0, 2>::new([], Vector2::new(1.0, 0.5));
+    let t_end = 5.0;
+    let exact = osc.exact(&y0, t_end);
+    for (method, order, steps) in [
+        (Method::Rkmk4, 4.0, [100usize, 141, 200, 283, 400]),
+        (Method::Dopri5Fixed, 5.0, [50usize, 71, 100, 141, 200]),
+    ] {
+        let mut hs = Vec::new();
+        let mut errs = Vec::new();
+        for &n in &steps {
+            let h = t_end / n as f64;
+            let sol = integrate(&osc, 0.0, &y0, &[t_end], &IntegratorOptions::fixed(method, h))
+                .unwrap();
+            hs.push(h);
+            errs.push(distance(&sol.states[0], &exact));
+        }
+        let slope = log_log_slope(&hs, &errs);
+        eprintln!("oscillator {method:?} errors {errs:?}, slope {slope:.3}");
+        assert!((slope - order).abs() < 0.3, "{method:?} slope {slope}");
+    }
+}
+
+/// One adaptive step of exactly `h` (tolerances so loose it is accepted), with output at
+/// `theta h` (dense) and at `h` (the step itself).
+fn one_dense_step(top: &SymmetricTop, y0: &State<1, 3>, h: f64, theta: f64) -> (State<1, 3>, State<1, 3>) {
+    let options = IntegratorOptions {
+        method: Method::Dopri5,
+        rtol: 1.0,
+        atol: 1.0,
+        h: Some(h),
+        h_max: Some(h),
+        ..IntegratorOptions::default()
+    };
+    let sol = integrate(top, 0.0, y0, &[theta * h, h], &options).unwrap();
+    assert_eq!(sol.stats.accepted_steps, 1, "exactly one step");
+    (sol.states[0], sol.states[1])
+}
+
+#[test]
+fn dense_output_is_fourth_order() {
+    // A continuous extension of order 4 has local error O(h^5) at interior points,
+    // against O(h^6) for the step itself.
+    let top = SymmetricTop::new(1.0, 2.5);
+    let y0 = body_initial_state();
+    for &theta in &[0.3, 0.5, 0.8] {
+        let mut hs = Vec::new();
+        let mut errs = Vec::new();
+        for &h in &[0.1, 0.0707, 0.05, 0.0354, 0.025] {
+            let (mid, end) = one_dense_step(&top, &y0, h, theta);
+            hs.push(h);
+            errs.push(distance(&mid, &top.exact(&y0, theta * h)));
+            // The dense output ends where the step does.
+            let mut stats = Stats::default();
+            let step = dopri5_step(&top, 0.0, &y0, h, &mut stats).unwrap();
+            assert!(distance(&end, &step.state) < 1e-15);
+        }
+        let slope = log_log_slope(&hs, &errs);
+        eprintln!("dense output theta {theta}: errors {errs:?}, local slope {slope:.3}");
+        assert!((slope - 5.0).abs() < 0.4, "dense local slope {slope} at theta {theta}");
+    }
+}
+
+#[test]
+fn dense_output_is_continuous_and_matches_the_solution() {
+    // Adaptive run with many output times: each interpolated state is within the
+    // tolerance-scale of the exact solution, and the interpolant at a step end reproduces
+    // the step.
+    let top = SymmetricTop::new(1.0, 2.5);
+    let y0 = body_initial_state();
+    let times: Vec<f64> = (1..=2000).map(|i| i as f64 * 0.002).collect();
+    let options = IntegratorOptions::adaptive(1e-9, 1e-12);
+    let sol = integrate(&top, 0.0, &y0, &times, &options).unwrap();
+    assert!(
+        sol.stats.accepted_steps < times.len() / 4,
+        "dense output, not one step per output: {:?}",
+        sol.stats
+    );
+    let worst = times
+        .iter()
+        .zip(&sol.states)
+        .map(|(&t, y)| distance(y, &top.exact(&y0, t)))
+        .fold(0.0, f64::max);
+    eprintln!("dense worst error {worst:e} over {} steps", sol.stats.accepted_steps);
+    assert!(worst < 1e-7, "dense output error {worst}");
+    // The same times hit as step ends by a fixed-step run agree to the same scale.
+    let fixed = integrate(&top, 0.0, &y0, &times, &IntegratorOptions::fixed(Method::Rkmk4, 0.002)).unwrap();
+    for (a, b) in sol.states.iter().zip(&fixed.states) {
+        assert!(distance(a, b) < 1e-7);
+    }
+}
+
+#[test]
+fn step_functions_agree_with_the_driver() {
+    let top = SymmetricTop::new(1.0, 2.5);
+    let y0 = body_initial_state();
+    let h = 0.01;
+    let mut stats = Stats::default();
+    let mut y = y0;
+    for i in 0..10 {
+        y = rkmk4_step(&top, i as f64 * h, &y, h, &mut stats).unwrap();
+    }
+    let sol = integrate(&top, 0.0, &y0, &[0.1], &IntegratorOptions::fixed(Method::Rkmk4, h)).unwrap();
+    assert!(distance(&y, &sol.states[0]) < 1e-14);
+    assert_eq!(stats.rhs_evaluations, 40);
+    assert_eq!(sol.stats.rhs_evaluations, 40);
+}
