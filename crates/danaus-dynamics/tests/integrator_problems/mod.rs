@@ -83,8 +83,8 @@ impl LieOde<1, 3> for SymmetricTop {
 }
 
 /// Heavy top: a rigid body with a fixed point, mass centre at `chi` (body frame),
-/// gravity `m g` along `-e3` of the spatial frame:
-/// `J Omega_dot = J Omega x Omega + m g chi x (R^T e3)`.
+/// gravity `m g` along `-e3` of the spatial frame (body-frame force `-m g R^T e3`):
+/// `J Omega_dot = J Omega x Omega - m g chi x (R^T e3)`.
 pub struct HeavyTop {
     pub body: FreeRigidBody,
     pub mgl: f64,
@@ -115,7 +115,7 @@ impl LieOde<1, 3> for HeavyTop {
     fn eval(&self, _t: f64, y: &State<1, 3>) -> Result<Tangent<1, 3>, RhsError> {
         let omega = y.vector;
         let gamma = y.rotations[0].transpose() * Vec3::z();
-        let torque = self.chi.cross(&gamma) * self.mgl;
+        let torque = -self.chi.cross(&gamma) * self.mgl;
         let omega_dot =
             self.body.inertia_inv * ((self.body.inertia * omega).cross(&omega) + torque);
         Ok(Tangent::new([omega], omega_dot))
