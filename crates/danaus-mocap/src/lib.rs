@@ -1,1 +1,29 @@
-//! `danaus-mocap`: under construction.
+//! # danaus-mocap
+//!
+//! Motion-capture processing for flapping flight (paper section V.B).
+//!
+//! - [`trial`]: the trial model (labels, rate, frames, positions with gaps as `None`).
+//! - [`vicon_csv`]: the VICON Nexus Trajectories CSV reader.
+//! - [`marker_set`]: marker roles as TOML, with the paper's 12-marker Monarch default.
+
+pub mod fourier;
+pub mod gaps;
+pub mod geometry;
+pub mod marker_set;
+pub mod pipeline;
+pub mod savitzky_golay;
+pub mod stroke_plane;
+pub mod trial;
+pub mod vicon_csv;
+
+mod error;
+
+pub use error::{MocapError, Result};
+pub use marker_set::{MarkerIndices, MarkerSet};
+pub use trial::{LengthUnit, Trial};
+pub use vicon_csv::{parse_vicon_csv, read_vicon_csv};
+
+/// A 3-vector of `f64` (positions in metres, axes).
+pub type Vec3 = danaus_lie::Vec3;
+/// A 3x3 matrix of `f64` (rotations).
+pub type Mat3 = danaus_lie::Mat3;

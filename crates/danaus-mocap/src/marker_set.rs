@@ -1,0 +1,186 @@
+//! Marker sets: which label plays which role (paper Fig. 10(a)), as TOML.
+//!
+//! ```toml
+//! thorax_front = "T1"          # toward the head
+//! thorax_back = "T2"
+//! abdomen = ["A1", "A2"]       # the abdomen axis runs from their midpoint toward T2
+//! right_wing = ["RW1", "RW2", "RW3"]
+//! left_wing = ["LW1", "LW2", "LW3"]
+//! right_hindwing = ["RHW1"]    # optional
+//! left_hindwing = ["LHW1"]     # optional
+//! hindwings_in_wing_plane = false
+//! ```
+//!
+//! The order of the wing markers fixes the sign of the wing normal: for the right wing the
+//! normal `r_z` has a non-negative dot product with the polygon normal
+//! `sum_i (m_i - root) x (m_(i+1) - root)`, for the left wing a non-positive one (its frame is
+//! the mirror image, paper section II.B). The default order makes `r_z`, `l_z` ventral at
+//! rest for the recorded Monarch.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{MocapError, Result, Trial};
+
+/// The roles of the markers of a trial.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarkerSet {
+    /// Thorax marker toward the head (`T1`); `b_x` runs along `T1 - T2`.
+    pub thorax_front: String,
+    /// Thorax marker toward the abdomen (`T2`).
+    pub thorax_back: String,
+    /// The two abdomen markers (`A1`, `A2`); their midpoint is the abdomen's far point.
+    pub abdomen: Vec<String>,
+    /// Right forewing markers, at least two; their order fixes the normal's sign.
+    pub right_wing: Vec<String>,
+    /// Left forewing markers, at least two; their order fixes the normal's sign.
+    pub left_wing: Vec<String>,
+    /// Optional right hindwing markers.
+    #[serde(default)]
+    pub right_hindwing: Vec<String>,
+    /// Optional left hindwing markers.
+    #[serde(default)]
+    pub left_hindwing: Vec<String>,
+    /// Fit the wing planes through the hindwing markers as well (the paper uses the three
+    /// forewing markers only; default `false`).
+    #[serde(default)]
+    pub hindwings_in_wing_plane: bool,
+}
+
+impl Default for MarkerSet {
+    fn default() -> Self {
+        Self::monarch()
+    }
+}
+
+/// Indices of the roles in a particular trial.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MarkerIndices {
+    /// `T1`.
+    pub thorax_front: usize,
+    /// `T2`.
+    pub thorax_back: usize,
+    /// `A1`, `A2`.
+    pub abdomen: Vec<usize>,
+    /// Markers of the right wing plane (forewing, then hindwing if used).
+    pub right_wing: Vec<usize>,
+    /// Markers of the left wing plane.
+    pub left_wing: Vec<usize>,
+}
+
+impl MarkerSet {
+    /// The paper's 12-marker Monarch set (section V.B, Fig. 10(a)).
+    pub fn monarch() -> Self {
+        let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+        Self {
+            thorax_front: "T1".into(),
+            thorax_back: "T2".into(),
+            abdomen: s(&["A1", "A2"]),
+            right_wing: s(&["RW1", "RW2", "RW3"]),
+            left_wing: s(&["LW1", "LW2", "LW3"]),
+            right_hindwing: s(&["RHW1"]),
+            left_hindwing: s(&["LHW1"]),
+            hindwings_in_wing_plane: false,
+        }
+    }
+
+    /// Parses and validates a marker-set TOML document.
+    pub fn from_toml_str(text: &str) -> Result<Self> {
+        let set: Self = toml::from_str(text).map_err(|e| MocapError::MarkerSet(e.to_string()))?;
+        set.validate()?;
+        Ok(set)
+    }
+
+    /// The marker set as TOML.
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("a marker set always serialises")
+    }
+
+    /// Checks counts and that no label has two roles.
+    pub fn validate(&self) -> Result<()> {
+        if self.abdomen.len() != 2 {
+            return Err(MocapError::MarkerSet(format!(
+                "abdomen needs exactly 2 markers, has {}",
+                self.abdomen.len()
+            )));
+        }
+        for (role, v) in [
+            ("right_wing", &self.right_wing),
+            ("left_wing", &self.left_wing),
+        ] {
+            if v.len() < 2 {
+                return Err(MocapError::MarkerSet(format!(
+                    "{role} needs at least 2 markers, has {}",
+                    v.len()
+                )));
+            }
+        }
+        let all = self.roles();
+        for (i, (name, role)) in all.iter().enumerate() {
+            if name.is_empty() {
+                return Err(MocapError::MarkerSet(format!("{role} has an empty label")));
+            }
+            if let Some((_, other)) = all[..i].iter().find(|(n, _)| n == name) {
+                return Err(MocapError::MarkerSet(format!(
+                    "label {name:?} is both {other} and {role}"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every label with its role name.
+    pub fn roles(&self) -> Vec<(String, String)> {
+        let mut out = vec![
+            (self.thorax_front.clone(), "thorax_front".to_string()),
+            (self.thorax_back.clone(), "thorax_back".to_string()),
+        ];
+        for (role, v) in [
+            ("abdomen", &self.abdomen),
+            ("right_wing", &self.right_wing),
+            ("left_wing", &self.left_wing),
+            ("right_hindwing", &self.right_hindwing),
+            ("left_hindwing", &self.left_hindwing),
+        ] {
+            out.extend(v.iter().map(|n| (n.clone(), role.to_string())));
+        }
+        out
+    }
+
+    /// The labels the pipeline needs (thorax, abdomen, wing-plane markers).
+    pub fn required(&self) -> Vec<(String, String)> {
+        self.roles()
+            .into_iter()
+            .filter(|(_, role)| self.hindwings_in_wing_plane || !role.ends_with("hindwing"))
+            .collect()
+    }
+
+    /// Looks the roles up in a trial; a required marker that is absent is
+    /// [`MocapError::MissingMarker`].
+    pub fn resolve(&self, trial: &Trial) -> Result<MarkerIndices> {
+        self.validate()?;
+        let find = |name: &String, role: &str| {
+            trial
+                .marker_index(name)
+                .ok_or_else(|| MocapError::MissingMarker {
+                    name: name.clone(),
+                    role: role.to_string(),
+                })
+        };
+        let list =
+            |v: &[String], role: &str| v.iter().map(|n| find(n, role)).collect::<Result<Vec<_>>>();
+        let mut right_wing = list(&self.right_wing, "right_wing")?;
+        let mut left_wing = list(&self.left_wing, "left_wing")?;
+        if self.hindwings_in_wing_plane {
+            right_wing.extend(list(&self.right_hindwing, "right_hindwing")?);
+            left_wing.extend(list(&self.left_hindwing, "left_hindwing")?);
+        }
+        Ok(MarkerIndices {
+            thorax_front: find(&self.thorax_front, "thorax_front")?,
+            thorax_back: find(&self.thorax_back, "thorax_back")?,
+            abdomen: list(&self.abdomen, "abdomen")?,
+            right_wing,
+            left_wing,
+        })
+    }
+}

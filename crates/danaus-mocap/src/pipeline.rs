@@ -1,0 +1,313 @@
+//! The whole of paper section V.B on one trial: gap filling, alignment, per-frame
+//! `(x, R, Q_R, Q_L, Q_A)`, stroke plane, wing angles, thorax and abdomen pitch, thorax
+//! velocity, acceleration and the measured force.
+
+use danaus_lie::{WingAngles, WingSide};
+
+use crate::gaps::{GapReport, fill_gaps};
+use crate::geometry::{
+    Alignment, LabVertical, abdomen_attitude, pitch_of, relative_pitch_of, thorax_pose,
+    wing_attitude,
+};
+use crate::savitzky_golay::SavitzkyGolay;
+use crate::stroke_plane::{StrokePlane, fit_stroke_plane};
+use crate::{MarkerSet, Mat3, MocapError, Result, Trial, Vec3};
+
+/// How the stroke plane is obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum StrokePlaneChoice {
+    /// Least-squares fit through the wing-span directions of all frames (section V.B).
+    #[default]
+    Fit,
+    /// A known plane (e.g. a previous trial's, or the paper's).
+    Given(StrokePlane),
+}
+
+/// Options of [`process_trial`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PipelineOptions {
+    /// Which way the lab's `z` points (VICON: up).
+    pub vertical: LabVertical,
+    /// Longest interior gap (frames) filled by the spline; default 10 (50 ms at 200 Hz,
+    /// half a wingbeat: longer gaps of a flapping wing are guesses).
+    pub max_gap: usize,
+    /// Stroke-plane fit or a given plane.
+    pub stroke_plane: StrokePlaneChoice,
+    /// The smoothing differentiator for the thorax velocity and acceleration.
+    pub smoothing: SavitzkyGolay,
+    /// Total mass (kg) for the measured force `m a - m g e3` (Fig. 12); `None` skips it.
+    pub total_mass: Option<f64>,
+    /// Gravitational acceleration (m/s^2), along `+e3` (down).
+    pub gravity: f64,
+}
+
+impl Default for PipelineOptions {
+    fn default() -> Self {
+        Self {
+            vertical: LabVertical::ZUp,
+            max_gap: 10,
+            stroke_plane: StrokePlaneChoice::Fit,
+            smoothing: SavitzkyGolay::default(),
+            total_mass: None,
+            gravity: 9.81,
+        }
+    }
+}
+
+/// Everything computed for one frame, in the aligned NED frame `F_I` (angles in radians).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameRecord {
+    /// VICON frame number.
+    pub frame: i64,
+    /// Time from the first frame (s).
+    pub time: f64,
+    /// Thorax centre `x` (m, `F_I`): the midpoint of `T1`, `T2`.
+    pub x: Vec3,
+    /// Thorax attitude `R` (`F_B -> F_I`).
+    pub r: Mat3,
+    /// Abdomen attitude relative to the thorax, `Q_A = R^T R_abdomen`.
+    pub q_a: Mat3,
+    /// Right wing attitude relative to the thorax as measured, before the yaw correction.
+    pub q_r_measured: Mat3,
+    /// Left wing attitude as measured.
+    pub q_l_measured: Mat3,
+    /// `exp(-delta e3^) Q_R`: the right wing after the yaw correction (used for the angles).
+    pub q_r: Mat3,
+    /// `exp(-delta e3^) Q_L`.
+    pub q_l: Mat3,
+    /// Right-wing angles by the inverse of eq. (3).
+    pub right: WingAngles,
+    /// Left-wing angles by the inverse of eq. (6).
+    pub left: WingAngles,
+    /// Their average, the symmetric kinematics the paper fits.
+    pub mean: WingAngles,
+    /// Thorax pitch `theta_B` about `+e2` (positive nose up).
+    pub theta_b: f64,
+    /// Abdomen pitch relative to the thorax, `theta_A`, about `+e2`.
+    pub theta_a: f64,
+    /// Thorax velocity `x_dot` (m/s, Savitzky-Golay).
+    pub velocity: Vec3,
+    /// Thorax acceleration `x_ddot` (m/s^2, Savitzky-Golay).
+    pub acceleration: Vec3,
+    /// Measured resultant force `m x_ddot - m g e3` (N), if a mass was given.
+    pub force: Option<Vec3>,
+}
+
+/// The processed trial.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProcessedTrial {
+    /// The input's source name.
+    pub source: String,
+    /// Sampling rate (Hz).
+    pub rate: f64,
+    /// The lab-to-`F_I` alignment.
+    pub alignment: Alignment,
+    /// The stroke plane used.
+    pub stroke_plane: StrokePlane,
+    /// Gaps met (filled and not).
+    pub gaps: GapReport,
+    /// One record per frame.
+    pub frames: Vec<FrameRecord>,
+}
+
+impl ProcessedTrial {
+    /// Sample times (s).
+    pub fn times(&self) -> Vec<f64> {
+        self.frames.iter().map(|f| f.time).collect()
+    }
+
+    /// A per-frame scalar series.
+    pub fn series(&self, get: impl Fn(&FrameRecord) -> f64) -> Vec<f64> {
+        self.frames.iter().map(get).collect()
+    }
+}
+
+/// Removes `2 pi` jumps from an angle history in place.
+fn unwrap(angles: &mut [f64]) {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    for k in 1..angles.len() {
+        let d = angles[k] - angles[k - 1];
+        angles[k] -= two_pi * (d / two_pi).round();
+    }
+}
+
+/// Runs the section V.B pipeline on `trial` with the marker roles of `set`.
+pub fn process_trial(
+    trial: &Trial,
+    set: &MarkerSet,
+    options: &PipelineOptions,
+) -> Result<ProcessedTrial> {
+    let idx = set.resolve(trial)?;
+    let mut filled = trial.clone();
+    let gaps = fill_gaps(&mut filled, options.max_gap)?;
+    let mut required = vec![idx.thorax_front, idx.thorax_back];
+    required.extend(&idx.abdomen);
+    required.extend(&idx.right_wing);
+    required.extend(&idx.left_wing);
+    for &m in &required {
+        if let Some(g) = gaps.unfilled().find(|g| g.marker == filled.markers[m]) {
+            return Err(MocapError::UnfilledGap {
+                marker: g.marker.clone(),
+                first_frame: g.first_frame,
+                last_frame: g.last_frame,
+            });
+        }
+    }
+    let n = filled.n_frames();
+    if n < 3 {
+        return Err(MocapError::InvalidArgument {
+            name: "trial".into(),
+            reason: format!("{n} frames; the pipeline needs at least 3"),
+        });
+    }
+    options.smoothing.validate()?;
+    let at = |m: usize, k: usize| filled.positions[m][k].expect("gaps checked above");
+    let centre = |k: usize| (at(idx.thorax_front, k) + at(idx.thorax_back, k)) / 2.0;
+    let alignment = Alignment::from_flight_line(&centre(0), &centre(n - 1), options.vertical);
+
+    struct Raw {
+        x: Vec3,
+        r: Mat3,
+        q_a: Mat3,
+        q_r: Mat3,
+        q_l: Mat3,
+    }
+    let mut raw = Vec::with_capacity(n);
+    for k in 0..n {
+        let frame = filled.frame_number(k);
+        let p = |m: usize| alignment.apply(&at(m, k));
+        let (t1, t2) = (p(idx.thorax_front), p(idx.thorax_back));
+        let (x, r) = thorax_pose(&t1, &t2, frame)?;
+        let abdomen = abdomen_attitude(&p(idx.abdomen[0]), &p(idx.abdomen[1]), &t2, frame)?;
+        let right: Vec<Vec3> = idx.right_wing.iter().map(|&m| p(m)).collect();
+        let left: Vec<Vec3> = idx.left_wing.iter().map(|&m| p(m)).collect();
+        let w_r = wing_attitude(WingSide::Right, &x, &right, frame)?;
+        let w_l = wing_attitude(WingSide::Left, &x, &left, frame)?;
+        raw.push(Raw {
+            x,
+            r,
+            q_a: r.transpose() * abdomen,
+            q_r: r.transpose() * w_r,
+            q_l: r.transpose() * w_l,
+        });
+    }
+
+    let stroke_plane = match options.stroke_plane {
+        StrokePlaneChoice::Given(plane) => plane,
+        StrokePlaneChoice::Fit => {
+            let dirs: Vec<Vec3> = raw
+                .iter()
+                .flat_map(|f| [f.q_r.column(1).into_owned(), f.q_l.column(1).into_owned()])
+                .collect();
+            fit_stroke_plane(&dirs)?
+        }
+    };
+    let correction = stroke_plane.correction();
+    let beta = stroke_plane.beta;
+
+    let mut right = Vec::with_capacity(n);
+    let mut left = Vec::with_capacity(n);
+    for (k, f) in raw.iter().enumerate() {
+        let frame = filled.frame_number(k);
+        let angle_err = |wing: &str| {
+            let wing = wing.to_string();
+            move |source| MocapError::Angles {
+                frame,
+                wing,
+                source,
+            }
+        };
+        right.push(
+            danaus_lie::wing::angles_from_attitude(WingSide::Right, beta, &(correction * f.q_r))
+                .map_err(angle_err("right"))?,
+        );
+        left.push(
+            danaus_lie::wing::angles_from_attitude(WingSide::Left, beta, &(correction * f.q_l))
+                .map_err(angle_err("left"))?,
+        );
+    }
+    for angles in [&mut right, &mut left] {
+        for get in [0usize, 1, 2] {
+            let mut v: Vec<f64> = angles.iter().map(|a| a.to_vector()[get]).collect();
+            unwrap(&mut v);
+            for (a, x) in angles.iter_mut().zip(v) {
+                match get {
+                    0 => a.phi = x,
+                    1 => a.theta = x,
+                    _ => a.psi = x,
+                }
+            }
+        }
+    }
+    let mut theta_b: Vec<f64> = raw.iter().map(|f| pitch_of(&f.r)).collect();
+    let mut theta_a: Vec<f64> = raw.iter().map(|f| relative_pitch_of(&f.q_a)).collect();
+    unwrap(&mut theta_b);
+    unwrap(&mut theta_a);
+
+    let dt = 1.0 / filled.rate;
+    let mut velocity = vec![Vec3::zeros(); n];
+    let mut acceleration = vec![Vec3::zeros(); n];
+    if n >= options.smoothing.window {
+        for a in 0..3 {
+            let xs: Vec<f64> = raw.iter().map(|f| f.x[a]).collect();
+            let v = options.smoothing.apply(&xs, dt, 1)?;
+            let acc = options.smoothing.apply(&xs, dt, 2)?;
+            for k in 0..n {
+                velocity[k][a] = v[k];
+                acceleration[k][a] = acc[k];
+            }
+        }
+    } else {
+        return Err(MocapError::InvalidArgument {
+            name: "smoothing.window".into(),
+            reason: format!(
+                "{} exceeds the {n} frames of the trial",
+                options.smoothing.window
+            ),
+        });
+    }
+    if let Some(m) = options.total_mass
+        && !(m.is_finite() && m > 0.0)
+    {
+        return Err(MocapError::InvalidArgument {
+            name: "total_mass".into(),
+            reason: format!("{m} kg is not positive"),
+        });
+    }
+
+    let frames = (0..n)
+        .map(|k| {
+            let f = &raw[k];
+            let (r_a, l_a) = (right[k], left[k]);
+            FrameRecord {
+                frame: filled.frame_number(k),
+                time: filled.time(k),
+                x: f.x,
+                r: f.r,
+                q_a: f.q_a,
+                q_r_measured: f.q_r,
+                q_l_measured: f.q_l,
+                q_r: correction * f.q_r,
+                q_l: correction * f.q_l,
+                right: r_a,
+                left: l_a,
+                mean: WingAngles::from_vector(&((r_a.to_vector() + l_a.to_vector()) / 2.0)),
+                theta_b: theta_b[k],
+                theta_a: theta_a[k],
+                velocity: velocity[k],
+                acceleration: acceleration[k],
+                force: options
+                    .total_mass
+                    .map(|m| m * acceleration[k] - m * options.gravity * Vec3::z()),
+            }
+        })
+        .collect();
+    Ok(ProcessedTrial {
+        source: trial.source.clone(),
+        rate: filled.rate,
+        alignment,
+        stroke_plane,
+        gaps,
+        frames,
+    })
+}

@@ -1,0 +1,368 @@
+//! Reader for the VICON Nexus "Trajectories" CSV export.
+//!
+//! Layout (one section; others such as `Devices`, `Model Outputs`, `Joints` may precede or
+//! follow it, separated by blank lines, and are skipped):
+//!
+//! ```text
+//! Trajectories
+//! 200,Hz                      (or "200" or "200 Hz")
+//! ,,LW1,,,LW2,,, ...          (names, optionally "Subject:LW1")
+//! Frame,Sub Frame,X,Y,Z,X,Y,Z ...
+//! ,,mm,mm,mm, ...             (mm, cm or m, per column)
+//! 48,0,568.051,587.943,285.321, ...
+//! ```
+//!
+//! Gaps are empty cells. The delimiter is `,` or `;` (detected from the first line; with `;`
+//! a decimal comma is accepted). A last line without a line terminator that is shorter than
+//! the header (a write cut short) is dropped with a warning in [`Trial::warnings`]; every other
+//! short or long row is a [`MocapError::ColumnCount`] error naming the line.
+
+use std::path::Path;
+
+use crate::{LengthUnit, MocapError, Result, Trial, Vec3};
+
+/// Reads a VICON Trajectories CSV file. Positions are converted to metres.
+pub fn read_vicon_csv(path: &Path) -> Result<Trial> {
+    let bytes = std::fs::read(path).map_err(|source| MocapError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_vicon_csv(
+        &String::from_utf8_lossy(&bytes),
+        &path.display().to_string(),
+    )
+}
+
+/// Parses the text of a VICON Trajectories CSV export; `source_name` appears in errors.
+pub fn parse_vicon_csv(text: &str, source_name: &str) -> Result<Trial> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let terminated = text.ends_with('\n');
+    let mut lines: Vec<&str> = text
+        .split('\n')
+        .map(|l| l.strip_suffix('\r').unwrap_or(l))
+        .collect();
+    if terminated {
+        lines.pop();
+    }
+    let first = lines
+        .iter()
+        .find(|l| !l.trim().is_empty())
+        .copied()
+        .unwrap_or("");
+    let delimiter = if first.matches(';').count() > first.matches(',').count() {
+        ';'
+    } else {
+        ','
+    };
+    let table = Table {
+        lines: &lines,
+        delimiter,
+        source_name,
+        terminated,
+    };
+    table.parse()
+}
+
+struct Table<'a> {
+    lines: &'a [&'a str],
+    delimiter: char,
+    source_name: &'a str,
+    terminated: bool,
+}
+
+impl Table<'_> {
+    fn cells(&self, i: usize) -> Vec<&str> {
+        self.lines[i].split(self.delimiter).map(str::trim).collect()
+    }
+
+    fn blank(&self, i: usize) -> bool {
+        self.lines[i]
+            .split(self.delimiter)
+            .all(|c| c.trim().is_empty())
+    }
+
+    fn truncated(&self, i: usize, expected: &str) -> MocapError {
+        MocapError::Truncated {
+            source_name: self.source_name.to_string(),
+            line: i + 1,
+            expected: expected.to_string(),
+        }
+    }
+
+    fn format(&self, i: usize, reason: String) -> MocapError {
+        MocapError::Format {
+            source_name: self.source_name.to_string(),
+            line: i + 1,
+            reason,
+        }
+    }
+
+    fn number(&self, text: &str) -> Option<f64> {
+        let value = if self.delimiter == ';' {
+            text.replace(',', ".").parse::<f64>().ok()
+        } else {
+            text.parse::<f64>().ok()
+        };
+        value.filter(|v| v.is_finite())
+    }
+
+    fn non_numeric(&self, i: usize, column: usize, field: String, text: &str) -> MocapError {
+        MocapError::NonNumeric {
+            source_name: self.source_name.to_string(),
+            line: i + 1,
+            column: column + 1,
+            field,
+            text: text.to_string(),
+        }
+    }
+
+    /// Index of the `Trajectories` title line.
+    fn find_section(&self) -> Result<usize> {
+        let mut at_section_start = true;
+        for i in 0..self.lines.len() {
+            if self.blank(i) {
+                at_section_start = true;
+                continue;
+            }
+            if at_section_start && self.cells(i)[0].eq_ignore_ascii_case("trajectories") {
+                return Ok(i);
+            }
+            at_section_start = false;
+        }
+        Err(self.format(
+            self.lines.len().saturating_sub(1),
+            "no `Trajectories` section".to_string(),
+        ))
+    }
+
+    fn parse(&self) -> Result<Trial> {
+        let title = self.find_section()?;
+        let n_lines = self.lines.len();
+        let need = |i: usize, what: &str| -> Result<Vec<&str>> {
+            if i >= n_lines || self.blank(i) {
+                Err(self.truncated(i.min(n_lines), what))
+            } else {
+                Ok(self.cells(i))
+            }
+        };
+        // Rate row: "200,Hz", "200" or "200 Hz".
+        let rate_line = title + 1;
+        let cells = need(rate_line, "the frame-rate row")?;
+        let rate_text = cells[0].trim_end_matches(|c: char| c.is_ascii_alphabetic() || c == ' ');
+        let rate = self
+            .number(rate_text)
+            .filter(|r| *r > 0.0)
+            .ok_or_else(|| self.non_numeric(rate_line, 0, "frame rate".into(), cells[0]))?;
+        // Marker names.
+        let names_line = title + 2;
+        let cells = need(names_line, "the marker-name row")?;
+        let (markers, subject) = self.marker_names(names_line, &cells)?;
+        let n = markers.len();
+        let width = 2 + 3 * n;
+        // Frame, Sub Frame, X, Y, Z ...
+        let header_line = title + 3;
+        let cells = need(header_line, "the `Frame,Sub Frame,X,Y,Z` row")?;
+        self.check_header(header_line, &cells, n)?;
+        // Units row (optional in hand-made files: if absent, millimetres).
+        let mut row = title + 4;
+        let mut warnings = Vec::new();
+        let mut units = vec![LengthUnit::Millimetre; 3 * n];
+        let cells = need(row, "the units row")?;
+        if cells[0].is_empty() && cells.len() > 2 {
+            self.check_width(row, &cells, width, false)?;
+            for (c, unit) in units.iter_mut().enumerate() {
+                let text = cells.get(2 + c).copied().unwrap_or("");
+                *unit = LengthUnit::parse(text).ok_or_else(|| {
+                    self.format(
+                        row,
+                        format!("column {}: unknown length unit {text:?}", 3 + c),
+                    )
+                })?;
+            }
+            row += 1;
+        } else {
+            warnings.push(format!(
+                "line {}: no units row, millimetres assumed",
+                row + 1
+            ));
+        }
+        // Data rows.
+        let mut positions: Vec<Vec<Option<Vec3>>> = vec![Vec::new(); n];
+        let mut first_frame: Option<i64> = None;
+        let mut last_frame = 0i64;
+        while row < n_lines && !self.blank(row) {
+            let cells = self.cells(row);
+            let last_line = row + 1 == n_lines;
+            if cells.len() < width && last_line && !self.terminated {
+                warnings.push(format!(
+                    "line {}: trailing partial line ({} of {width} columns) dropped",
+                    row + 1,
+                    cells.len()
+                ));
+                break;
+            }
+            self.check_width(row, &cells, width, true)?;
+            let frame = self.integer(row, 0, "Frame", cells[0])?;
+            let sub = self.integer(row, 1, "Sub Frame", cells[1])?;
+            if sub != 0 {
+                return Err(self.format(
+                    row,
+                    format!("sub frame {sub}: only sub frame 0 is supported"),
+                ));
+            }
+            match first_frame {
+                None => first_frame = Some(frame),
+                Some(_) if frame <= last_frame => {
+                    return Err(self.format(
+                        row,
+                        format!("frame {frame} does not follow frame {last_frame}"),
+                    ));
+                }
+                Some(_) if frame > last_frame + 1 => {
+                    warnings.push(format!(
+                        "line {}: frames {}..={} absent, recorded as gaps",
+                        row + 1,
+                        last_frame + 1,
+                        frame - 1
+                    ));
+                    for column in positions.iter_mut() {
+                        column.extend(std::iter::repeat_n(None, (frame - last_frame - 1) as usize));
+                    }
+                }
+                Some(_) => {}
+            }
+            last_frame = frame;
+            for (m, column) in positions.iter_mut().enumerate() {
+                let mut p = [0.0; 3];
+                let mut present = 0;
+                for (a, value) in p.iter_mut().enumerate() {
+                    let c = 2 + 3 * m + a;
+                    let text = cells[c];
+                    if text.is_empty() {
+                        continue;
+                    }
+                    let field = format!("{} {}", markers[m], ["X", "Y", "Z"][a]);
+                    *value = self
+                        .number(text)
+                        .ok_or_else(|| self.non_numeric(row, c, field, text))?
+                        * units[3 * m + a].to_metres();
+                    present += 1;
+                }
+                column.push(match present {
+                    3 => Some(Vec3::from(p)),
+                    0 => None,
+                    _ => {
+                        warnings.push(format!(
+                            "line {}: marker {} has only {present} of 3 coordinates, taken as a gap",
+                            row + 1,
+                            markers[m]
+                        ));
+                        None
+                    }
+                });
+            }
+            row += 1;
+        }
+        let first_frame =
+            first_frame.ok_or_else(|| self.truncated(row, "at least one data row"))?;
+        let mut trial = Trial::new(self.source_name, rate, first_frame, markers, positions)?;
+        trial.subject = subject;
+        trial.warnings = warnings;
+        Ok(trial)
+    }
+
+    fn integer(&self, row: usize, column: usize, field: &str, text: &str) -> Result<i64> {
+        text.parse::<i64>()
+            .map_err(|_| self.non_numeric(row, column, field.to_string(), text))
+    }
+
+    /// Rows may carry trailing empty cells; anything non-empty past the last marker is an error,
+    /// as is a short row (`allow_short = false` only for the units row, where it is the same).
+    fn check_width(&self, row: usize, cells: &[&str], width: usize, _data: bool) -> Result<()> {
+        let used = cells
+            .iter()
+            .rposition(|c| !c.is_empty())
+            .map_or(0, |p| p + 1);
+        if cells.len() < width || used > width {
+            return Err(MocapError::ColumnCount {
+                source_name: self.source_name.to_string(),
+                line: row + 1,
+                expected: width,
+                found: if used > width { used } else { cells.len() },
+            });
+        }
+        Ok(())
+    }
+
+    fn marker_names(&self, row: usize, cells: &[&str]) -> Result<(Vec<String>, Option<String>)> {
+        let mut markers: Vec<String> = Vec::new();
+        let mut subject = None;
+        let used = cells
+            .iter()
+            .rposition(|c| !c.is_empty())
+            .map_or(0, |p| p + 1);
+        if used <= 2 {
+            return Err(self.format(row, "the marker-name row names no marker".into()));
+        }
+        if cells[..2].iter().any(|c| !c.is_empty()) {
+            return Err(self.format(
+                row,
+                "the marker-name row must start with two empty cells".into(),
+            ));
+        }
+        for (j, chunk) in cells[2..used].chunks(3).enumerate() {
+            let label = chunk[0];
+            if label.is_empty() || chunk[1..].iter().any(|c| !c.is_empty()) {
+                return Err(self.format(
+                    row,
+                    format!(
+                        "marker names must sit every third column from column 3 (near column {})",
+                        3 + 3 * j
+                    ),
+                ));
+            }
+            let (sub, name) = match label.rsplit_once(':') {
+                Some((s, n)) => (Some(s.to_string()), n.trim().to_string()),
+                None => (None, label.to_string()),
+            };
+            if name.is_empty() {
+                return Err(self.format(row, format!("empty marker name in {label:?}")));
+            }
+            if markers.contains(&name) {
+                return Err(MocapError::DuplicateMarker {
+                    source_name: self.source_name.to_string(),
+                    line: row + 1,
+                    name,
+                });
+            }
+            if subject.is_none() {
+                subject = sub;
+            }
+            markers.push(name);
+        }
+        Ok((markers, subject))
+    }
+
+    fn check_header(&self, row: usize, cells: &[&str], n: usize) -> Result<()> {
+        let ok_start = cells[0].eq_ignore_ascii_case("frame")
+            && cells
+                .get(1)
+                .is_some_and(|c| c.eq_ignore_ascii_case("sub frame"));
+        if !ok_start {
+            return Err(self.format(row, "expected the row `Frame,Sub Frame,X,Y,Z,...`".into()));
+        }
+        self.check_width(row, cells, 2 + 3 * n, false)?;
+        for m in 0..n {
+            for (a, axis) in ["X", "Y", "Z"].iter().enumerate() {
+                let c = cells[2 + 3 * m + a];
+                if !c.eq_ignore_ascii_case(axis) {
+                    return Err(self.format(
+                        row,
+                        format!("column {}: expected {axis}, found {c:?}", 3 + 3 * m + a),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
