@@ -1,0 +1,358 @@
+//! Translational force coefficients `C_L(alpha)`, `C_D(alpha)` (paper section III.C).
+//!
+//! The angle of attack handed to a model is the paper's `alpha in [0, pi/2]` in radians,
+//! eqs. (19)-(22). Three models are provided behind [`ForceCoefficients`]:
+//! [`SaneDickinson`] (the paper's choice and the Monarch default), [`BermanWang`], and a
+//! [`Tabulated`] curve; [`CoefficientModel`] selects one in [`crate::AeroOptions`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::AeroError;
+
+/// A lift/drag coefficient model: `C_L(alpha)` and `C_D(alpha)`, alpha in radians.
+pub trait ForceCoefficients {
+    /// Lift coefficient `C_L(alpha)` of eq. (23).
+    fn lift(&self, alpha: f64) -> f64;
+    /// Drag coefficient `C_D(alpha)` of eq. (25).
+    fn drag(&self, alpha: f64) -> f64;
+}
+
+/// The Sane & Dickinson (2001) robotic-wing fit, with alpha in **degrees inside the
+/// formula** (reference-facts.md):
+/// `C_L = 0.225 + 1.58 sin(2.13 alpha - 7.2)`, `C_D = 1.92 - 1.55 cos(2.04 alpha - 9.82)`,
+/// i.e. `C_L = lift_mean + lift_amplitude sin(lift_slope alpha_deg + lift_offset_deg)` and
+/// `C_D = drag_mean - drag_amplitude cos(drag_slope alpha_deg + drag_offset_deg)`, the
+/// trigonometric arguments in degrees.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SaneDickinson {
+    /// Mean lift coefficient (0.225).
+    pub lift_mean: f64,
+    /// Lift amplitude (1.58).
+    pub lift_amplitude: f64,
+    /// Lift slope in degrees per degree (2.13).
+    pub lift_slope: f64,
+    /// Lift phase in degrees (-7.2).
+    pub lift_offset_deg: f64,
+    /// Mean drag coefficient (1.92).
+    pub drag_mean: f64,
+    /// Drag amplitude (1.55).
+    pub drag_amplitude: f64,
+    /// Drag slope in degrees per degree (2.04).
+    pub drag_slope: f64,
+    /// Drag phase in degrees (-9.82).
+    pub drag_offset_deg: f64,
+}
+
+impl Default for SaneDickinson {
+    fn default() -> Self {
+        Self {
+            lift_mean: 0.225,
+            lift_amplitude: 1.58,
+            lift_slope: 2.13,
+            lift_offset_deg: -7.2,
+            drag_mean: 1.92,
+            drag_amplitude: 1.55,
+            drag_slope: 2.04,
+            drag_offset_deg: -9.82,
+        }
+    }
+}
+
+impl ForceCoefficients for SaneDickinson {
+    #[inline]
+    fn lift(&self, alpha: f64) -> f64 {
+        let a = alpha.to_degrees();
+        self.lift_mean
+            + self.lift_amplitude
+                * (self.lift_slope * a + self.lift_offset_deg)
+                    .to_radians()
+                    .sin()
+    }
+    #[inline]
+    fn drag(&self, alpha: f64) -> f64 {
+        let a = alpha.to_degrees();
+        self.drag_mean
+            - self.drag_amplitude
+                * (self.drag_slope * a + self.drag_offset_deg)
+                    .to_radians()
+                    .cos()
+    }
+}
+
+/// The Berman & Wang (2007) form `C_L = C_T sin 2 alpha`,
+/// `C_D = C_D(0) cos^2 alpha + C_D(pi/2) sin^2 alpha` (the second coefficient is the drag
+/// coefficient *at* `alpha = pi/2`, not `C_D pi / 2`). The defaults are the fit of
+/// Wang, Birch & Dickinson (2004) to Dickinson's robotic-wing data, `C_L = 1.2 sin 2a`,
+/// `C_D = 1.4 - cos 2a`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BermanWang {
+    /// Lift amplitude `C_T` (1.2).
+    pub c_t: f64,
+    /// Drag at zero angle of attack `C_D(0)` (0.4).
+    pub c_d0: f64,
+    /// Drag at ninety degrees `C_D(pi/2)` (2.4).
+    pub c_d_pi2: f64,
+}
+
+impl Default for BermanWang {
+    fn default() -> Self {
+        Self {
+            c_t: 1.2,
+            c_d0: 0.4,
+            c_d_pi2: 2.4,
+        }
+    }
+}
+
+impl ForceCoefficients for BermanWang {
+    #[inline]
+    fn lift(&self, alpha: f64) -> f64 {
+        self.c_t * (2.0 * alpha).sin()
+    }
+    #[inline]
+    fn drag(&self, alpha: f64) -> f64 {
+        let (s, c) = alpha.sin_cos();
+        self.c_d0 * c * c + self.c_d_pi2 * s * s
+    }
+}
+
+/// A measured coefficient curve: rows `(alpha_deg[k], lift[k], drag[k])` with strictly
+/// increasing angles (degrees), interpolated linearly and held constant beyond the ends.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tabulated {
+    /// Angles of attack in degrees, strictly increasing.
+    pub alpha_deg: Vec<f64>,
+    /// `C_L` at each angle.
+    pub lift: Vec<f64>,
+    /// `C_D` at each angle.
+    pub drag: Vec<f64>,
+}
+
+impl Tabulated {
+    /// Check the table: at least two rows, equal column lengths, finite values, strictly
+    /// increasing angles.
+    ///
+    /// # Errors
+    /// [`AeroError::InvalidTable`] naming the first bad row.
+    pub fn validate(&self) -> Result<(), AeroError> {
+        let n = self.alpha_deg.len();
+        if n < 2 {
+            return Err(AeroError::InvalidTable {
+                row: n,
+                reason: "need at least two rows",
+            });
+        }
+        if self.lift.len() != n || self.drag.len() != n {
+            return Err(AeroError::InvalidTable {
+                row: n.min(self.lift.len()).min(self.drag.len()),
+                reason: "columns alpha_deg, lift, drag have different lengths",
+            });
+        }
+        for k in 0..n {
+            if !(self.alpha_deg[k].is_finite()
+                && self.lift[k].is_finite()
+                && self.drag[k].is_finite())
+            {
+                return Err(AeroError::InvalidTable {
+                    row: k,
+                    reason: "value is not finite",
+                });
+            }
+            if k > 0 && self.alpha_deg[k] <= self.alpha_deg[k - 1] {
+                return Err(AeroError::InvalidTable {
+                    row: k,
+                    reason: "alpha_deg must be strictly increasing",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Linear interpolation of column `y` at `a` degrees (binary search, no allocation).
+    fn interpolate(&self, y: &[f64], a: f64) -> f64 {
+        let x = &self.alpha_deg;
+        let n = x.len();
+        if a.is_nan() {
+            return f64::NAN;
+        }
+        if a <= x[0] {
+            return y[0];
+        }
+        if a >= x[n - 1] {
+            return y[n - 1];
+        }
+        // first index with x[k] > a, in 1..n
+        let k = x.partition_point(|&xi| xi <= a);
+        let t = (a - x[k - 1]) / (x[k] - x[k - 1]);
+        y[k - 1] + t * (y[k] - y[k - 1])
+    }
+}
+
+impl ForceCoefficients for Tabulated {
+    fn lift(&self, alpha: f64) -> f64 {
+        self.interpolate(&self.lift, alpha.to_degrees())
+    }
+    fn drag(&self, alpha: f64) -> f64 {
+        self.interpolate(&self.drag, alpha.to_degrees())
+    }
+}
+
+/// The coefficient model selected in [`crate::AeroOptions`]; in TOML an inline table with a
+/// `model` tag, e.g. `{ model = "berman-wang", c_t = 1.2 }`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "kebab-case")]
+pub enum CoefficientModel {
+    /// [`SaneDickinson`] (default).
+    SaneDickinson(SaneDickinson),
+    /// [`BermanWang`].
+    BermanWang(BermanWang),
+    /// [`Tabulated`].
+    Tabulated(Tabulated),
+}
+
+impl Default for CoefficientModel {
+    fn default() -> Self {
+        Self::SaneDickinson(SaneDickinson::default())
+    }
+}
+
+impl CoefficientModel {
+    /// Check the parameters: finite numbers, a well-formed table.
+    ///
+    /// # Errors
+    /// [`AeroError::InvalidOption`] or [`AeroError::InvalidTable`].
+    pub fn validate(&self) -> Result<(), AeroError> {
+        let check = |field: &'static str, v: f64| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(AeroError::InvalidOption {
+                    field,
+                    value: v,
+                    reason: "must be finite",
+                })
+            }
+        };
+        match self {
+            Self::SaneDickinson(m) => {
+                check("coefficients.lift_mean", m.lift_mean)?;
+                check("coefficients.lift_amplitude", m.lift_amplitude)?;
+                check("coefficients.lift_slope", m.lift_slope)?;
+                check("coefficients.lift_offset_deg", m.lift_offset_deg)?;
+                check("coefficients.drag_mean", m.drag_mean)?;
+                check("coefficients.drag_amplitude", m.drag_amplitude)?;
+                check("coefficients.drag_slope", m.drag_slope)?;
+                check("coefficients.drag_offset_deg", m.drag_offset_deg)
+            }
+            Self::BermanWang(m) => {
+                check("coefficients.c_t", m.c_t)?;
+                check("coefficients.c_d0", m.c_d0)?;
+                check("coefficients.c_d_pi2", m.c_d_pi2)
+            }
+            Self::Tabulated(t) => t.validate(),
+        }
+    }
+}
+
+impl ForceCoefficients for CoefficientModel {
+    #[inline]
+    fn lift(&self, alpha: f64) -> f64 {
+        match self {
+            Self::SaneDickinson(m) => m.lift(alpha),
+            Self::BermanWang(m) => m.lift(alpha),
+            Self::Tabulated(m) => m.lift(alpha),
+        }
+    }
+    #[inline]
+    fn drag(&self, alpha: f64) -> f64 {
+        match self {
+            Self::SaneDickinson(m) => m.drag(alpha),
+            Self::BermanWang(m) => m.drag(alpha),
+            Self::Tabulated(m) => m.drag(alpha),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    #[test]
+    fn sane_dickinson_uses_degrees() {
+        let m = SaneDickinson::default();
+        // At 45 deg: 2.13*45 - 7.2 = 88.65 deg, near the lift maximum.
+        let cl = 0.225 + 1.58 * 88.65f64.to_radians().sin();
+        assert!((m.lift(45f64.to_radians()) - cl).abs() < 1e-14);
+        assert!(m.lift(45f64.to_radians()) > 1.7);
+        // At 0: 1.92 - 1.55 cos(-9.82 deg) ~ 0.393; at 90 deg: ~3.46 (flat plate normal).
+        assert!((m.drag(0.0) - (1.92 - 1.55 * 9.82f64.to_radians().cos())).abs() < 1e-14);
+        assert!(m.drag(FRAC_PI_2) > 3.4 && m.drag(FRAC_PI_2) < 3.5);
+    }
+
+    #[test]
+    fn berman_wang_matches_double_angle_form() {
+        let m = BermanWang::default();
+        for k in 0..=20 {
+            let a = FRAC_PI_2 * k as f64 / 20.0;
+            assert!((m.lift(a) - 1.2 * (2.0 * a).sin()).abs() < 1e-15);
+            assert!((m.drag(a) - (1.4 - (2.0 * a).cos())).abs() < 1e-14);
+        }
+        assert!((m.drag(FRAC_PI_2) - m.c_d_pi2).abs() < 1e-15);
+        assert!((m.drag(0.0) - m.c_d0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn tabulated_interpolates_and_clamps() {
+        let t = Tabulated {
+            alpha_deg: vec![0.0, 30.0, 90.0],
+            lift: vec![0.0, 1.5, 0.0],
+            drag: vec![0.2, 1.0, 3.0],
+        };
+        t.validate().unwrap();
+        assert!((t.lift(15f64.to_radians()) - 0.75).abs() < 1e-12);
+        assert!((t.drag(60f64.to_radians()) - 2.0).abs() < 1e-12);
+        assert!((t.lift(30f64.to_radians()) - 1.5).abs() < 1e-12);
+        assert_eq!(t.drag(-1.0), 0.2);
+        assert_eq!(t.drag(10.0), 3.0);
+        // A table sampled from a linear function reproduces it exactly.
+        let lin = Tabulated {
+            alpha_deg: vec![0.0, 10.0, 50.0, 90.0],
+            lift: vec![0.0, 1.0, 5.0, 9.0],
+            drag: vec![1.0; 4],
+        };
+        for k in 0..=90 {
+            assert!((lin.lift((k as f64).to_radians()) - k as f64 / 10.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn bad_tables_are_rejected_with_row() {
+        let mut t = Tabulated {
+            alpha_deg: vec![0.0, 30.0, 20.0],
+            lift: vec![0.0; 3],
+            drag: vec![0.0; 3],
+        };
+        assert_eq!(
+            t.validate(),
+            Err(AeroError::InvalidTable {
+                row: 2,
+                reason: "alpha_deg must be strictly increasing"
+            })
+        );
+        t.alpha_deg = vec![0.0, 30.0];
+        assert!(t.validate().is_err());
+        t.alpha_deg = vec![0.0, 30.0, f64::NAN];
+        assert!(matches!(
+            t.validate(),
+            Err(AeroError::InvalidTable { row: 2, .. })
+        ));
+        t.alpha_deg = vec![0.0];
+        t.lift = vec![0.0];
+        t.drag = vec![0.0];
+        assert!(t.validate().is_err());
+    }
+}

@@ -1,0 +1,57 @@
+//! The crate's error type.
+
+use thiserror::Error;
+
+/// What can go wrong when a [`crate::QuasiSteadyModel`] or its parts are built. Evaluation
+/// itself never fails: it is a closed-form sum over precomputed blade elements.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum AeroError {
+    /// The wing span `l` is not a positive finite length.
+    #[error("wing span must be positive and finite, got {span} m")]
+    InvalidSpan {
+        /// The offending span (m).
+        span: f64,
+    },
+    /// The chord `c(r)` is negative or not finite at a quadrature node.
+    #[error("chord c(r) must be finite and non-negative, got c({r} m) = {chord} m")]
+    InvalidChord {
+        /// Spanwise position of the node (m).
+        r: f64,
+        /// The chord returned there (m).
+        chord: f64,
+    },
+    /// The number of quadrature nodes (or panels) is outside the supported range.
+    #[error("field `{field}`: {value} is outside 1..={max}")]
+    InvalidNodeCount {
+        /// Which option field (`nodes`, `panels`).
+        field: &'static str,
+        /// The requested count.
+        value: usize,
+        /// The largest supported count.
+        max: usize,
+    },
+    /// The air density is not a positive finite number.
+    #[error("air density must be positive and finite, got {density} kg/m^3")]
+    InvalidDensity {
+        /// The offending density (kg/m^3).
+        density: f64,
+    },
+    /// An option field holds a value that makes no physical sense.
+    #[error("aero option `{field}` = {value}: {reason}")]
+    InvalidOption {
+        /// The option field, dotted path as in the TOML (`coefficients.c_t`).
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// A tabulated coefficient curve is malformed.
+    #[error("tabulated coefficients, row {row}: {reason}")]
+    InvalidTable {
+        /// Zero-based row of the table where the problem was found.
+        row: usize,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+}

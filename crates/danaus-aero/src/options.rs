@@ -1,0 +1,181 @@
+//! Model options, embeddable in a scenario TOML (`[aero]` table).
+
+use serde::{Deserialize, Serialize};
+
+use crate::{AeroError, CoefficientModel, quadrature::MAX_NODES};
+
+/// Default number of spanwise Gauss-Legendre nodes; see `docs/equations/danaus-aero.md`
+/// for the convergence study behind it.
+pub const DEFAULT_NODES: usize = 16;
+
+/// Which chord velocity the blade elements see.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VelocityModel {
+    /// The paper's velocity relative to the wind, eqs. (18) and (21) with erratum 6:
+    /// thorax translation and rotation, wing rotation, and the wind (default).
+    #[default]
+    Full,
+    /// The classical fast-flapping approximation `U = +-r Omega_i x e2` (text after
+    /// eq. 18): only the wing's own rotation relative to the thorax.
+    FastFlapping,
+}
+
+/// Options of the quasi-steady model. Every field has a default (`AeroOptions::default()`
+/// is the paper's model for the Monarch); unknown TOML keys are rejected.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AeroOptions {
+    /// Spanwise Gauss-Legendre nodes per wing (default [`DEFAULT_NODES`]).
+    pub nodes: usize,
+    /// Translational coefficient model `C_L, C_D` (default Sane-Dickinson).
+    pub coefficients: CoefficientModel,
+    /// Chord velocity model (default [`VelocityModel::Full`]).
+    pub velocity: VelocityModel,
+    /// Non-dimensional position `x0` of the pitching axis aft of the leading edge, in
+    /// `[0, 1]` (0.5 for the Monarch). Sets `C_rot = pi (0.75 - x0)` and the lever arms of
+    /// the rotational drag.
+    pub pitch_axis: f64,
+    /// Include the rotational force of eqs. (33)-(38) (default `true`, as in the paper).
+    pub rotational_force: bool,
+    /// Include the added-mass force (Sane & Dickinson 2002), off by default.
+    pub added_mass: bool,
+    /// Include the rotational (pitch-damping) drag, off by default.
+    pub rotational_drag: bool,
+    /// Drag coefficient of the rotational drag; default 3.4, about the Sane-Dickinson
+    /// `C_D(90 deg)` of a plate normal to the flow.
+    pub rotational_drag_coefficient: f64,
+}
+
+impl Default for AeroOptions {
+    fn default() -> Self {
+        Self {
+            nodes: DEFAULT_NODES,
+            coefficients: CoefficientModel::default(),
+            velocity: VelocityModel::Full,
+            pitch_axis: 0.5,
+            rotational_force: true,
+            added_mass: false,
+            rotational_drag: false,
+            rotational_drag_coefficient: 3.4,
+        }
+    }
+}
+
+impl AeroOptions {
+    /// The rotational force coefficient `C_rot = pi (0.75 - x0)` (Sane & Dickinson 2002).
+    pub fn rotational_coefficient(&self) -> f64 {
+        std::f64::consts::PI * (0.75 - self.pitch_axis)
+    }
+
+    /// Check every field.
+    ///
+    /// # Errors
+    /// The first offending field as [`AeroError::InvalidNodeCount`],
+    /// [`AeroError::InvalidOption`] or [`AeroError::InvalidTable`].
+    pub fn validate(&self) -> Result<(), AeroError> {
+        if self.nodes == 0 || self.nodes > MAX_NODES {
+            return Err(AeroError::InvalidNodeCount {
+                field: "nodes",
+                value: self.nodes,
+                max: MAX_NODES,
+            });
+        }
+        if !(self.pitch_axis.is_finite() && (0.0..=1.0).contains(&self.pitch_axis)) {
+            return Err(AeroError::InvalidOption {
+                field: "pitch_axis",
+                value: self.pitch_axis,
+                reason: "must lie in [0, 1] (fraction of the chord aft of the leading edge)",
+            });
+        }
+        if !(self.rotational_drag_coefficient.is_finite()
+            && self.rotational_drag_coefficient >= 0.0)
+        {
+            return Err(AeroError::InvalidOption {
+                field: "rotational_drag_coefficient",
+                value: self.rotational_drag_coefficient,
+                reason: "must be finite and non-negative",
+            });
+        }
+        self.coefficients.validate()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{BermanWang, Tabulated};
+
+    #[test]
+    fn toml_round_trip_and_defaults() {
+        let o = AeroOptions {
+            nodes: 24,
+            coefficients: CoefficientModel::BermanWang(BermanWang {
+                c_t: 1.5,
+                ..Default::default()
+            }),
+            velocity: VelocityModel::FastFlapping,
+            added_mass: true,
+            ..Default::default()
+        };
+        let s = toml::to_string(&o).unwrap();
+        let back: AeroOptions = toml::from_str(&s).unwrap();
+        assert_eq!(back, o);
+        let t = AeroOptions {
+            coefficients: CoefficientModel::Tabulated(Tabulated {
+                alpha_deg: vec![0.0, 90.0],
+                lift: vec![0.0, 0.0],
+                drag: vec![0.1, 3.0],
+            }),
+            ..Default::default()
+        };
+        let back: AeroOptions = toml::from_str(&toml::to_string(&t).unwrap()).unwrap();
+        assert_eq!(back, t);
+        let empty: AeroOptions = toml::from_str("").unwrap();
+        assert_eq!(empty, AeroOptions::default());
+        let partial: AeroOptions =
+            toml::from_str("nodes = 8\n[coefficients]\nmodel = \"berman-wang\"\nc_t = 2.0\n")
+                .unwrap();
+        assert_eq!(partial.nodes, 8);
+        assert_eq!(
+            partial.coefficients,
+            CoefficientModel::BermanWang(BermanWang {
+                c_t: 2.0,
+                ..Default::default()
+            })
+        );
+        let sd: AeroOptions =
+            toml::from_str("[coefficients]\nmodel = \"sane-dickinson\"\n").unwrap();
+        assert_eq!(sd, AeroOptions::default());
+    }
+
+    #[test]
+    fn unknown_keys_and_bad_values_are_rejected() {
+        assert!(toml::from_str::<AeroOptions>("node = 8").is_err());
+        assert!(
+            toml::from_str::<AeroOptions>("[coefficients]\nmodel = \"berman-wang\"\nct = 2.0\n")
+                .is_err()
+        );
+        assert!(toml::from_str::<AeroOptions>("[coefficients]\nmodel = \"nope\"\n").is_err());
+        assert!(toml::from_str::<AeroOptions>("velocity = \"slow\"").is_err());
+        let bad = AeroOptions {
+            pitch_axis: 1.5,
+            ..Default::default()
+        };
+        assert!(matches!(
+            bad.validate(),
+            Err(AeroError::InvalidOption {
+                field: "pitch_axis",
+                ..
+            })
+        ));
+        let bad = AeroOptions {
+            nodes: 0,
+            ..Default::default()
+        };
+        assert!(bad.validate().is_err());
+        AeroOptions::default().validate().unwrap();
+        let c = AeroOptions::default().rotational_coefficient();
+        assert!((c - std::f64::consts::PI * 0.25).abs() < 1e-15);
+    }
+}
