@@ -5,16 +5,24 @@
 //!
 //! - [`error`]: [`Error`], one-line typed errors naming the file, field or time.
 //! - [`report`]: text tables (the morphology beside the paper's Table 1).
+//! - [`scenario`]: [`Scenario`], one run as a TOML file (unknown keys rejected).
+//! - [`simulate`]: [`simulate()`] a scenario into a [`Trajectory`] of [`Sample`]s.
+//! - [`mocap`]: motion-capture trial -> processed frames and fitted kinematics.
 //! - [`output`]: atomic file writing.
 //!
 //! Re-exports: the workspace crates as [`lie`], [`morphology`], [`kinematics`], [`aero`],
 //! [`dynamics`], [`mocap_pipeline`].
 
 pub mod error;
+pub mod mocap;
 pub mod output;
 pub mod report;
+pub mod scenario;
+pub mod simulate;
 
 pub use error::{Error, Result};
+pub use scenario::{Duration, KinematicsSource, Model, MorphologySource, Scenario};
+pub use simulate::{FlightSummary, Sample, Trajectory, simulate};
 
 pub use danaus_aero as aero;
 pub use danaus_dynamics as dynamics;

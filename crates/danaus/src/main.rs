@@ -2,11 +2,11 @@
 //! morphology. Errors print as one line `error: <cause>` on stderr with exit code 1.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use danaus::{Error, Result};
+use danaus::{Error, Result, Scenario};
 
 /// Flight dynamics of flapping-wing flyers (the Monarch butterfly).
 #[derive(Debug, Parser)]
@@ -21,6 +21,18 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Simulate a scenario (default: the embedded Monarch, paper Fig. 12) and write the
+    /// trajectory CSV, an MCAP file for Foxglove and figures into DIR.
+    Simulate {
+        /// A scenario TOML file (default: the embedded `monarch_paper_x.toml`).
+        scenario: Option<PathBuf>,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-out")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
     /// Print the insect's derived parameters beside the paper's Table 1.
     Morphology {
         /// A morphology TOML file (default: the embedded Monarch).
@@ -47,8 +59,12 @@ fn run(cli: Cli) -> Result<()> {
         quiet: cli.quiet,
         progress: !cli.quiet && std::io::stderr().is_terminal(),
     };
-    let _ = ui.progress;
     match cli.command {
+        Command::Simulate {
+            scenario,
+            out,
+            no_figures,
+        } => simulate(&ui, scenario.as_deref(), &out, !no_figures),
         Command::Morphology { file } => {
             let insect = match file {
                 Some(p) => danaus::morphology::Insect::load(&p)?,
@@ -58,6 +74,43 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// A progress bar over [0, 1] on stderr, or a no-op when progress is off.
+fn progress_bar(ui: &Ui, message: &str) -> indicatif::ProgressBar {
+    if !ui.progress {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(1000);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg:>12} [{bar:40}] {percent:>3}% {elapsed}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message(message.to_string());
+    bar
+}
+
+fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Result<()> {
+    let scenario = match scenario {
+        Some(p) => Scenario::load(p)?,
+        None => Scenario::monarch_default(),
+    };
+    let bar = progress_bar(ui, "simulating");
+    let trajectory = danaus::simulate::simulate_with_progress(&scenario, &mut |f| {
+        bar.set_position((f * 1000.0) as u64)
+    });
+    bar.finish_and_clear();
+    let trajectory = trajectory?;
+    let written = danaus::output::write_run(out, &scenario, &trajectory, figures, &mut |w| {
+        eprintln!("warning: {w}")
+    })?;
+    ui.say(&danaus::report::run_summary(&scenario, &trajectory));
+    ui.say(&format!("outputs in {}:", out.display()));
+    for p in written {
+        ui.say(&format!("  {}", p.display()));
+    }
+    Ok(())
 }
 
 /// One line: the error's text with any embedded newlines folded.

@@ -4,6 +4,9 @@ use std::fmt::Write as _;
 
 use danaus_morphology::{Insect, table1_comparison};
 
+use crate::scenario::Scenario;
+use crate::simulate::Trajectory;
+
 /// Formats a number in engineering-friendly scientific notation (5 significant digits).
 pub fn sci(x: f64) -> String {
     if x == 0.0 {
@@ -13,6 +16,11 @@ pub fn sci(x: f64) -> String {
     } else {
         format!("{x:.4e}")
     }
+}
+
+/// [`sci`] of an optional value, `-` when absent.
+pub fn opt(x: Option<f64>) -> String {
+    x.map(sci).unwrap_or_else(|| "-".into())
 }
 
 /// A simple left/right aligned text table.
@@ -108,10 +116,12 @@ pub fn morphology_table(insect: &Insect) -> String {
                 r.name.to_string(),
                 r.symbol.to_string(),
                 r.unit.to_string(),
-                sci(r.danaus),
-                sci(r.table1),
-                sci(r.expected),
-                format!("{:+.2e}", r.relative_difference),
+                opt(r.danaus),
+                opt(r.table1),
+                opt(r.expected),
+                r.relative_difference
+                    .map(|d| format!("{d:+.2e}"))
+                    .unwrap_or_else(|| "-".into()),
                 r.note.to_string(),
             ]);
         }
@@ -171,6 +181,50 @@ pub fn morphology_table(insect: &Insect) -> String {
     out.push_str("Mass model used by the dynamics\n\n");
     out.push_str(&t.render());
     out
+}
+
+/// The summary printed after a run: mean forward speed, climb rate, work and wall time.
+pub fn run_summary(scenario: &Scenario, trajectory: &Trajectory) -> String {
+    let s = trajectory.summary();
+    let mut t = TextTable::new(["quantity", "value"]);
+    t.row(["scenario".to_string(), scenario.display_name().to_string()]);
+    t.row([
+        "model".to_string(),
+        format!("{:?} {}", trajectory.model, trajectory.model.equation()),
+    ]);
+    t.row([
+        "simulated".to_string(),
+        format!(
+            "{:.4} s ({:.2} wingbeats at {:.4} Hz)",
+            s.duration,
+            s.duration * trajectory.frequency,
+            trajectory.frequency
+        ),
+    ]);
+    t.row([
+        "mean forward speed".to_string(),
+        format!("{:.4} m/s", s.forward_speed),
+    ]);
+    t.row([
+        "mean climb rate".to_string(),
+        format!("{:.4} m/s", s.climb_rate),
+    ]);
+    t.row([
+        "RHS evaluations".to_string(),
+        trajectory.stats.rhs_evaluations.to_string(),
+    ]);
+    t.row([
+        "steps (accepted/rejected)".to_string(),
+        format!(
+            "{}/{}",
+            trajectory.stats.accepted_steps, trajectory.stats.rejected_steps
+        ),
+    ]);
+    t.row([
+        "wall time".to_string(),
+        format!("{:.3} s", trajectory.wall_time),
+    ]);
+    t.render()
 }
 
 #[cfg(test)]

@@ -16,9 +16,10 @@
 //! [duration]
 //! wingbeats = 5                          # or seconds = 0.5
 //!
-//! [integrator]
-//! method = "rk4"
-//! steps_per_wingbeat = 400
+//! [integrator]                         # danaus-dynamics' IntegratorOptions
+//! method = "dopri5"                      # or "rkmk4" with a fixed step h = 2.5e-4 (s)
+//! rtol = 1e-8
+//! atol = 1e-10
 //!
 //! [output]
 //! samples_per_wingbeat = 100
@@ -28,6 +29,7 @@
 
 use std::path::{Path, PathBuf};
 
+use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_kinematics::{AbdomenMode, FlightKinematics, KinematicsSpec};
 use danaus_morphology::Insect;
 use serde::{Deserialize, Serialize};
@@ -35,8 +37,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 
 /// The embedded default scenario: the paper's Fig. 12 run (`data/scenarios/monarch_paper_x.toml`).
-pub const MONARCH_PAPER_X_TOML: &str =
-    include_str!("../../../data/scenarios/monarch_paper_x.toml");
+pub const MONARCH_PAPER_X_TOML: &str = include_str!("../../../data/scenarios/monarch_paper_x.toml");
 
 /// Where the insect's morphology (Table 1, planform, masses) comes from.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -150,57 +151,8 @@ impl Duration {
     }
 }
 
-/// The time integrator.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Method {
-    /// Classical 4th-order Runge-Kutta (Munthe-Kaas form on the rotations), fixed step.
-    #[default]
-    Rk4,
-    /// Dormand-Prince 5(4) with adaptive step (Munthe-Kaas form on the rotations).
-    Dopri5,
-}
-
-/// Integrator choice and tolerances.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct IntegratorOptions {
-    /// The method.
-    #[serde(default)]
-    pub method: Method,
-    /// Fixed steps per wingbeat (fixed-step methods; the initial step of adaptive ones).
-    #[serde(default = "default_steps_per_wingbeat")]
-    pub steps_per_wingbeat: u32,
-    /// Relative tolerance (adaptive methods).
-    #[serde(default = "default_rtol")]
-    pub rtol: f64,
-    /// Absolute tolerance (adaptive methods).
-    #[serde(default = "default_atol")]
-    pub atol: f64,
-}
-
-fn default_steps_per_wingbeat() -> u32 {
-    400
-}
-fn default_rtol() -> f64 {
-    1e-8
-}
-fn default_atol() -> f64 {
-    1e-10
-}
 fn default_samples_per_wingbeat() -> u32 {
     100
-}
-
-impl Default for IntegratorOptions {
-    fn default() -> Self {
-        Self {
-            method: Method::Rk4,
-            steps_per_wingbeat: default_steps_per_wingbeat(),
-            rtol: default_rtol(),
-            atol: default_atol(),
-        }
-    }
 }
 
 /// Output sampling of the trajectory.
@@ -254,7 +206,8 @@ pub struct Scenario {
     /// How long to simulate.
     #[serde(default)]
     pub duration: Duration,
-    /// The integrator.
+    /// The integrator: danaus-dynamics' options (`method = "dopri5"` with `rtol`/`atol`,
+    /// or a fixed-step `"rkmk4"` with step `h` in seconds).
     #[serde(default)]
     pub integrator: IntegratorOptions,
     /// The output sampling.
@@ -325,17 +278,14 @@ impl Scenario {
             Duration::Seconds(s) => ("duration.seconds", s),
         };
         if !(span.1.is_finite() && span.1 > 0.0) {
-            return Err(bad(format!("{} must be a positive number, got {}", span.0, span.1)));
-        }
-        if self.integrator.steps_per_wingbeat < 4 {
             return Err(bad(format!(
-                "integrator.steps_per_wingbeat must be at least 4, got {}",
-                self.integrator.steps_per_wingbeat
+                "{} must be a positive number, got {}",
+                span.0, span.1
             )));
         }
-        if !(self.integrator.rtol > 0.0 && self.integrator.atol > 0.0) {
-            return Err(bad("integrator.rtol and integrator.atol must be positive".into()));
-        }
+        self.integrator
+            .validate()
+            .map_err(|e| bad(format!("integrator: {e}")))?;
         if self.output.samples_per_wingbeat < 1 {
             return Err(bad("output.samples_per_wingbeat must be at least 1".into()));
         }
@@ -408,7 +358,9 @@ mod tests {
     #[test]
     fn unknown_keys_are_rejected_with_their_line() {
         let text = "model = \"prescribed-thorax\"\n[initial]\nvelocty = [1.0, 0.0, 0.0]\n";
-        let err = Scenario::from_toml_str(text, "t.toml").unwrap_err().to_string();
+        let err = Scenario::from_toml_str(text, "t.toml")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("velocty"), "{err}");
         assert!(err.contains("line 3"), "{err}");
         assert!(!err.contains('\n'), "{err}");

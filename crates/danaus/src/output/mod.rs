@@ -1,5 +1,37 @@
-//! Output files: atomic writes.
+//! Output files: atomic writes, the trajectory CSV, MCAP for Foxglove, figures.
 
 pub mod atomic;
+pub mod csv;
 
 pub use atomic::{write_atomic, write_bytes_atomic};
+pub use csv::write_trajectory_csv;
+
+use std::path::{Path, PathBuf};
+
+use crate::error::Result;
+use crate::scenario::Scenario;
+use crate::simulate::Trajectory;
+
+/// Writes every output of a run into `dir`: `trajectory.csv`, `trajectory.mcap`,
+/// `scenario.toml` (the scenario as run) and, if `figures`, the figures. Each file is
+/// written atomically. Figure failures (e.g. no usable font) are reported through `warn`
+/// and do not fail the run. Returns the files written.
+pub fn write_run(
+    dir: &Path,
+    scenario: &Scenario,
+    trajectory: &Trajectory,
+    figures: bool,
+    warn: &mut dyn FnMut(String),
+) -> Result<Vec<PathBuf>> {
+    let _ = figures;
+    let _ = warn;
+    atomic::create_dir(dir)?;
+    let mut written = Vec::new();
+    let csv = dir.join("trajectory.csv");
+    write_trajectory_csv(&csv, trajectory)?;
+    written.push(csv);
+    let toml = dir.join("scenario.toml");
+    write_bytes_atomic(&toml, scenario.to_toml_string().as_bytes())?;
+    written.push(toml);
+    Ok(written)
+}

@@ -1,0 +1,470 @@
+//! [`simulate`]: run a [`Scenario`] and record a [`Trajectory`] with the derived
+//! quantities (aerodynamic loads, inertial coupling, power) at every output time.
+//!
+//! The prescribed-thorax model (63) is assembled here from danaus-kinematics (the
+//! prescribed `R(t)`, `Q_i(t)`), danaus-morphology (the mass model) and danaus-aero (the
+//! wing loads), and integrated with danaus-dynamics' Lie-group integrators.
+
+use std::time::Instant;
+
+use danaus_aero::{QuasiSteadyModel, ThoraxState, WingLoad, WingState};
+use danaus_dynamics::integrate::{
+    IntegrationError, RhsError, State, Stats, Tangent, integrate_observed,
+};
+use danaus_kinematics::{Angle, AttitudeMotion, FlightKinematics};
+use danaus_lie::{Mat3, Vec3, WingAngles, WingSide, so3};
+use danaus_morphology::{Insect, MassModel, RigidLink};
+use nalgebra::SVector;
+
+use crate::error::{Error, Result};
+use crate::scenario::{Model, Scenario};
+
+/// Everything recorded at one output time. Vectors in F_I unless the name says otherwise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time (s).
+    pub t: f64,
+    /// Thorax mass-centre position `x` (m, NED).
+    pub position: Vec3,
+    /// Thorax velocity `x_dot` (m/s, NED).
+    pub velocity: Vec3,
+    /// Thorax acceleration `x_ddot` (m/s^2, NED), from eq. (63).
+    pub acceleration: Vec3,
+    /// Thorax attitude `R` (F_B -> F_I).
+    pub attitude: Mat3,
+    /// Thorax angular velocity `Omega` (rad/s, F_B).
+    pub angular_velocity: Vec3,
+    /// Right-wing Euler angles `(phi_R, theta_R, psi_R)` (rad), eq. (3).
+    pub right_wing: WingAngles,
+    /// Left-wing Euler angles (rad), eq. (6).
+    pub left_wing: WingAngles,
+    /// Right-wing flapping rate `phi_R_dot` (rad/s): positive on the downstroke.
+    pub flapping_rate: f64,
+    /// Abdomen pitch relative to the thorax `theta_A` (rad).
+    pub abdomen_pitch: f64,
+    /// Aerodynamic load on the right wing (F_R, moments about its root).
+    pub right_load: WingLoad,
+    /// Aerodynamic load on the left wing (F_L, moments about its root).
+    pub left_load: WingLoad,
+    /// Total aerodynamic force `R sum_i Q_i F_i` (N, F_I), the right side of eq. (63).
+    pub aero_force: Vec3,
+    /// Inertial coupling force of the wings and abdomen on the thorax,
+    /// `-sum_i (J_i12 Omega_dot + J_i13 Omega_i_dot + K_i12 Omega + K_i13 Omega_i)` of
+    /// eq. (63) (N, F_I).
+    pub coupling_force: Vec3,
+    /// Aerodynamic power the right wing spends against the air, `-M_R . Omega_R` (W).
+    pub right_aero_power: f64,
+    /// Aerodynamic power the left wing spends against the air (W).
+    pub left_aero_power: f64,
+}
+
+impl Sample {
+    /// `true` on a downstroke (the flapping angle increasing toward the ventral side).
+    pub fn is_downstroke(&self) -> bool {
+        self.flapping_rate > 0.0
+    }
+
+    /// Thorax Euler angles `(roll, pitch, yaw)` (rad) of `R` (3-2-1, aerospace).
+    pub fn euler_angles(&self) -> [f64; 3] {
+        euler_321(&self.attitude)
+    }
+}
+
+/// 3-2-1 Euler angles `(roll, pitch, yaw)` of `R = Rz(yaw) Ry(pitch) Rx(roll)` (rad).
+pub fn euler_321(r: &Mat3) -> [f64; 3] {
+    let pitch = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
+    let roll = r[(2, 1)].atan2(r[(2, 2)]);
+    let yaw = r[(1, 0)].atan2(r[(0, 0)]);
+    [roll, pitch, yaw]
+}
+
+/// A simulated trajectory: samples at the output times and the run's work statistics.
+#[derive(Debug, Clone)]
+pub struct Trajectory {
+    /// Scenario name.
+    pub name: String,
+    /// The model integrated.
+    pub model: Model,
+    /// Wingbeat frequency `f` (Hz).
+    pub frequency: f64,
+    /// The samples, at increasing times.
+    pub samples: Vec<Sample>,
+    /// Integrator statistics (RHS evaluations, steps).
+    pub stats: Stats,
+    /// Wall-clock time of the integration (s).
+    pub wall_time: f64,
+}
+
+/// Mean forward speed and climb rate of a run.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FlightSummary {
+    /// Mean horizontal speed along the initial heading (m/s).
+    pub forward_speed: f64,
+    /// Mean climb rate `-dz/dt` (m/s, positive up).
+    pub climb_rate: f64,
+    /// Simulated span (s).
+    pub duration: f64,
+}
+
+impl Trajectory {
+    /// Mean forward speed and climb rate over the samples with `t >= t_from`: the
+    /// displacement between the first and last such sample divided by the time between.
+    pub fn summary_from(&self, t_from: f64) -> FlightSummary {
+        let s: Vec<&Sample> = self
+            .samples
+            .iter()
+            .filter(|s| s.t >= t_from - 1e-12)
+            .collect();
+        let (a, b) = match (s.first(), s.last()) {
+            (Some(a), Some(b)) if b.t > a.t => (*a, *b),
+            _ => {
+                return FlightSummary {
+                    forward_speed: 0.0,
+                    climb_rate: 0.0,
+                    duration: 0.0,
+                };
+            }
+        };
+        let dt = b.t - a.t;
+        let heading = heading_of(&self.samples[0].attitude);
+        let d = b.position - a.position;
+        FlightSummary {
+            forward_speed: (d.x * heading.0 + d.y * heading.1) / dt,
+            climb_rate: -d.z / dt,
+            duration: dt,
+        }
+    }
+
+    /// [`Self::summary_from`] over the whole run.
+    pub fn summary(&self) -> FlightSummary {
+        self.summary_from(f64::NEG_INFINITY)
+    }
+
+    /// Final time (s).
+    pub fn end_time(&self) -> f64 {
+        self.samples.last().map(|s| s.t).unwrap_or(0.0)
+    }
+}
+
+/// The horizontal unit heading `(cos yaw, sin yaw)` of the body axis b_x.
+fn heading_of(r: &Mat3) -> (f64, f64) {
+    let bx = r.column(0);
+    let n = (bx.x * bx.x + bx.y * bx.y).sqrt();
+    if n < 1e-9 {
+        (1.0, 0.0)
+    } else {
+        (bx.x / n, bx.y / n)
+    }
+}
+
+/// The prescribed motion of every body at one instant (all given for model (63)).
+#[derive(Debug, Clone, Copy)]
+struct Prescribed {
+    thorax: AttitudeMotion,
+    right: AttitudeMotion,
+    left: AttitudeMotion,
+    abdomen: AttitudeMotion,
+}
+
+/// The prescribed-thorax position dynamics, eq. (63), as a [`danaus_dynamics::integrate::LieOde`]
+/// on R^6 (`x`, `x_dot`).
+///
+/// `m x_ddot + sum_i (J_i12 Omega_dot + J_i13 Omega_i_dot + K_i12 Omega + K_i13 Omega_i)
+///  = R sum_i Q_i F_i + m g e3`: the inertial coupling terms are the mass-weighted
+/// accelerations of the wing and abdomen mass centres relative to the thorax,
+/// `m_i d^2/dt^2 [R (mu_i + Q_i nu_i)]`, computed here in closed form.
+pub struct PrescribedThoraxModel {
+    kinematics: FlightKinematics,
+    mass: MassModel,
+    aero: QuasiSteadyModel,
+    wind: Vec3,
+    /// Fixed-point passes for the acceleration that enters the rotational force via
+    /// `U_dot` (an algebraic loop: `F_i` depends on `x_ddot`).
+    acceleration_passes: usize,
+}
+
+/// Derived quantities of one evaluation of eq. (63).
+#[derive(Debug, Clone, Copy)]
+pub struct Evaluation63 {
+    /// `x_ddot` (m/s^2, F_I).
+    pub acceleration: Vec3,
+    /// Right-wing load (F_R).
+    pub right_load: WingLoad,
+    /// Left-wing load (F_L).
+    pub left_load: WingLoad,
+    /// `R sum Q_i F_i` (N, F_I).
+    pub aero_force: Vec3,
+    /// `-sum_i m_i d^2/dt^2 [R (mu_i + Q_i nu_i)]` (N, F_I).
+    pub coupling_force: Vec3,
+}
+
+impl PrescribedThoraxModel {
+    /// The model of `insect` flying the prescribed `kinematics` in a uniform `wind` (F_I).
+    pub fn new(
+        insect: &Insect,
+        kinematics: FlightKinematics,
+        aero_options: danaus_aero::AeroOptions,
+        wind: Vec3,
+    ) -> Result<Self> {
+        let aero = QuasiSteadyModel::new(insect.wing(), insect.air_density, aero_options)
+            .map_err(|e| Error::Aero(e.to_string()))?;
+        Ok(Self {
+            kinematics,
+            mass: insect.mass_model(),
+            aero,
+            wind,
+            acceleration_passes: 2,
+        })
+    }
+
+    /// The kinematics.
+    pub fn kinematics(&self) -> &FlightKinematics {
+        &self.kinematics
+    }
+
+    /// The mass model.
+    pub fn mass(&self) -> &MassModel {
+        &self.mass
+    }
+
+    fn prescribed(&self, t: f64) -> Prescribed {
+        Prescribed {
+            thorax: self.kinematics.thorax(t),
+            right: self.kinematics.right_wing(t),
+            left: self.kinematics.left_wing(t),
+            abdomen: self.kinematics.abdomen(t),
+        }
+    }
+
+    /// Acceleration of the mass centre of `link` relative to the thorax mass centre,
+    /// `d^2/dt^2 [R (mu + Q nu)]` in F_I, for the prescribed motions.
+    fn relative_acceleration(
+        thorax: &AttitudeMotion,
+        q: &AttitudeMotion,
+        link: &RigidLink,
+    ) -> Vec3 {
+        let r = thorax.attitude;
+        let om = thorax.angular_velocity;
+        let om_dot = thorax.angular_acceleration;
+        // Joint: d^2/dt^2 (R mu) = R (Omega x (Omega x mu) + Omega_dot x mu).
+        let joint = om.cross(&om.cross(&link.joint)) + om_dot.cross(&link.joint);
+        // Mass centre about the joint: the link turns at w = Q^T Omega + Omega_i (F_i).
+        let qt = q.attitude.transpose();
+        let w = qt * om + q.angular_velocity;
+        let w_dot = qt * om_dot - q.angular_velocity.cross(&(qt * om)) + q.angular_acceleration;
+        let nu = link.centre_of_mass;
+        let arm = w.cross(&w.cross(&nu)) + w_dot.cross(&nu);
+        r * (joint + q.attitude * arm)
+    }
+
+    /// Evaluates eq. (63) at time `t` for position-independent state `velocity` (F_I).
+    pub fn evaluate(&self, t: f64, velocity: &Vec3) -> Evaluation63 {
+        let p = self.prescribed(t);
+        let m = self.mass.total_mass();
+        let mut coupling = Vec3::zeros();
+        for (q, link) in [
+            (&p.right, &self.mass.right_wing),
+            (&p.left, &self.mass.left_wing),
+            (&p.abdomen, &self.mass.abdomen),
+        ] {
+            coupling -= link.mass * Self::relative_acceleration(&p.thorax, q, link);
+        }
+        let gravity = Vec3::new(0.0, 0.0, m * self.mass.gravity);
+        let mut thorax = ThoraxState {
+            attitude: p.thorax.attitude,
+            velocity: *velocity,
+            angular_velocity: p.thorax.angular_velocity,
+            acceleration: Vec3::zeros(),
+            angular_acceleration: p.thorax.angular_acceleration,
+        };
+        let right_state = WingState {
+            side: WingSide::Right,
+            root: self.mass.right_wing.joint,
+            attitude: p.right.attitude,
+            angular_velocity: p.right.angular_velocity,
+            angular_acceleration: p.right.angular_acceleration,
+        };
+        let left_state = WingState {
+            side: WingSide::Left,
+            root: self.mass.left_wing.joint,
+            attitude: p.left.attitude,
+            angular_velocity: p.left.angular_velocity,
+            angular_acceleration: p.left.angular_acceleration,
+        };
+        let mut result = None;
+        for _ in 0..=self.acceleration_passes {
+            let rl = self.aero.wing_load(&thorax, &right_state, &self.wind);
+            let ll = self.aero.wing_load(&thorax, &left_state, &self.wind);
+            let aero_force =
+                p.thorax.attitude * (p.right.attitude * rl.force + p.left.attitude * ll.force);
+            let acceleration = (aero_force + gravity + coupling) / m;
+            thorax.acceleration = acceleration;
+            result = Some(Evaluation63 {
+                acceleration,
+                right_load: rl,
+                left_load: ll,
+                aero_force,
+                coupling_force: coupling,
+            });
+        }
+        result.expect("at least one pass")
+    }
+}
+
+impl danaus_dynamics::integrate::LieOde<0, 6> for PrescribedThoraxModel {
+    fn eval(&self, t: f64, y: &State<0, 6>) -> std::result::Result<Tangent<0, 6>, RhsError> {
+        let v = Vec3::new(y.vector[3], y.vector[4], y.vector[5]);
+        let e = self.evaluate(t, &v);
+        let d = SVector::<f64, 6>::from([
+            v.x,
+            v.y,
+            v.z,
+            e.acceleration.x,
+            e.acceleration.y,
+            e.acceleration.z,
+        ]);
+        if d.iter().any(|x| !x.is_finite()) {
+            return Err(RhsError::msg(format!(
+                "non-finite acceleration at t = {t} s"
+            )));
+        }
+        Ok(Tangent::new([], d))
+    }
+}
+
+/// Progress callback: called with the fraction of the simulated span completed, in [0, 1].
+pub type Progress<'a> = &'a mut dyn FnMut(f64);
+
+/// The dynamics crate's integrator options for a scenario.
+pub fn integrator_options(scenario: &Scenario) -> danaus_dynamics::integrate::IntegratorOptions {
+    scenario.integrator
+}
+
+/// The output times of a scenario for wingbeat frequency `f`: `samples_per_wingbeat` per
+/// wingbeat from `t0` to the end, both included.
+pub fn output_times(scenario: &Scenario, frequency: f64) -> Vec<f64> {
+    let t0 = scenario.initial.time;
+    let span = scenario.duration.seconds(frequency);
+    let n =
+        ((span * frequency * scenario.output.samples_per_wingbeat as f64).round() as usize).max(1);
+    (0..=n).map(|k| t0 + span * k as f64 / n as f64).collect()
+}
+
+fn integration_error(e: IntegrationError) -> Error {
+    let t = match &e {
+        IntegrationError::Rhs { t, .. } => *t,
+        _ => f64::NAN,
+    };
+    Error::Simulation {
+        t,
+        message: e.to_string(),
+    }
+}
+
+/// Runs `scenario` and records the trajectory.
+pub fn simulate(scenario: &Scenario) -> Result<Trajectory> {
+    simulate_with_progress(scenario, &mut |_| {})
+}
+
+/// [`simulate`] with a progress callback.
+pub fn simulate_with_progress(scenario: &Scenario, progress: Progress<'_>) -> Result<Trajectory> {
+    let insect = scenario.insect()?;
+    let kinematics = scenario.flight_kinematics()?;
+    simulate_with(scenario, &insect, kinematics, progress)
+}
+
+/// [`simulate`] with the insect and kinematics already loaded (the abdomen study and the
+/// validation reuse one fit for several runs).
+pub fn simulate_with(
+    scenario: &Scenario,
+    insect: &Insect,
+    kinematics: FlightKinematics,
+    progress: Progress<'_>,
+) -> Result<Trajectory> {
+    let frequency = kinematics.frequency();
+    let times = output_times(scenario, frequency);
+    let wind = Vec3::from(scenario.wind);
+    match scenario.model {
+        Model::PrescribedThorax => {
+            let model =
+                PrescribedThoraxModel::new(insect, kinematics, scenario.aero.clone(), wind)?;
+            let p0 = Vec3::from(scenario.initial.position);
+            let v0 = Vec3::from(scenario.initial.velocity);
+            let y0 = State::<0, 6>::new(
+                [],
+                SVector::<f64, 6>::from([p0.x, p0.y, p0.z, v0.x, v0.y, v0.z]),
+            );
+            let t0 = scenario.initial.time;
+            let t_end = *times.last().unwrap_or(&t0);
+            let mut states = Vec::with_capacity(times.len());
+            let start = Instant::now();
+            let stats = integrate_observed(
+                &model,
+                t0,
+                &y0,
+                &times,
+                &integrator_options(scenario),
+                &mut |t: f64, y: &State<0, 6>| {
+                    states.push((t, y.vector));
+                    if t_end > t0 {
+                        progress((t - t0) / (t_end - t0));
+                    }
+                },
+            )
+            .map_err(integration_error)?;
+            let wall_time = start.elapsed().as_secs_f64();
+            let samples = states
+                .iter()
+                .map(|(t, v)| sample_63(&model, *t, v))
+                .collect();
+            Ok(Trajectory {
+                name: scenario.display_name().to_string(),
+                model: scenario.model,
+                frequency,
+                samples,
+                stats,
+                wall_time,
+            })
+        }
+        other => Err(Error::Invalid(format!(
+            "model {} ({other:?}) is not available yet: danaus-dynamics has not published its \
+             (62)/(57) model API; use model = \"prescribed-thorax\"",
+            other.equation()
+        ))),
+    }
+}
+
+fn sample_63(model: &PrescribedThoraxModel, t: f64, y: &SVector<f64, 6>) -> Sample {
+    let position = Vec3::new(y[0], y[1], y[2]);
+    let velocity = Vec3::new(y[3], y[4], y[5]);
+    let e = model.evaluate(t, &velocity);
+    let k = model.kinematics();
+    let thorax = k.thorax(t);
+    let [ra, rr, _] = k.wing_angles(WingSide::Right, t);
+    let [la, _, _] = k.wing_angles(WingSide::Left, t);
+    let right = k.right_wing(t);
+    let left = k.left_wing(t);
+    Sample {
+        t,
+        position,
+        velocity,
+        acceleration: e.acceleration,
+        attitude: thorax.attitude,
+        angular_velocity: thorax.angular_velocity,
+        right_wing: ra,
+        left_wing: la,
+        flapping_rate: rr.phi,
+        abdomen_pitch: k.angle(Angle::AbdomenPitch, t).value,
+        right_load: e.right_load,
+        left_load: e.left_load,
+        aero_force: e.aero_force,
+        coupling_force: e.coupling_force,
+        right_aero_power: -e.right_load.moment.dot(&right.angular_velocity),
+        left_aero_power: -e.left_load.moment.dot(&left.angular_velocity),
+    }
+}
+
+/// `true` when `r` is a rotation to `tol` (used by tests of recorded attitudes).
+pub fn is_rotation(r: &Mat3, tol: f64) -> bool {
+    so3::check_rotation(r, tol).is_ok()
+}
