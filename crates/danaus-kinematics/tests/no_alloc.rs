@@ -1,0 +1,42 @@
+//! The hot path (`right_wing`, `left_wing`, `abdomen`, `thorax`) allocates nothing.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use danaus_kinematics::FlightKinematics;
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn evaluation_does_not_allocate() {
+    let k = FlightKinematics::monarch_paper();
+    let mut sum = 0.0;
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for i in 0..1000 {
+        let t = i as f64 * 1e-4;
+        sum += k.right_wing(t).angular_velocity[0]
+            + k.left_wing(t).angular_acceleration[1]
+            + k.abdomen(t).attitude[(0, 0)]
+            + k.thorax(t).angular_velocity[1];
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert!(sum.is_finite());
+    assert_eq!(after - before, 0, "allocations on the evaluation path");
+    // The counter does count.
+    let v: Vec<f64> = std::iter::repeat_n(1.0, 10).collect();
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > after && v.len() == 10);
+}
