@@ -10,10 +10,19 @@ pub enum LieError {
         /// The deviation angle that was met.
         psi: f64,
     },
-    /// A matrix that should be a rotation is not (NaN, infinite, or far from orthogonal).
+    /// A matrix that should be a rotation (section II.A, `R^T R = I`, `det R = 1`) is not:
+    /// NaN, infinite, far from orthogonal, or a reflection.
     #[error("not a rotation matrix: {reason}")]
     NotARotation {
         /// What is wrong with it.
         reason: String,
+    },
+    /// An input of eqs. (5)/(8) (an angle, rate or angular velocity) is NaN or infinite.
+    #[error("{quantity} is not finite: {value:?}")]
+    NonFinite {
+        /// Which input it was.
+        quantity: &'static str,
+        /// Its value.
+        value: [f64; 3],
     },
 }

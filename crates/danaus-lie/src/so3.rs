@@ -31,36 +31,68 @@ pub fn vee(m: &Mat3) -> Vec3 {
     )
 }
 
-/// `sin(t)/t`, `(1 - cos t)/t^2` and `(t - sin t)/t^3` for `t = |w|`, each accurate to
-/// round-off for every `t`, including `t -> 0`.
+/// `sin(t)/t`, `(1 - cos t)/t^2` and `(t - sin t)/t^3` for `t = |w|`, each to a few ulp
+/// at every `t >= 0`, including `t -> 0`.
+///
+/// The first two have no cancellation in closed form (the second is written with the
+/// half angle, `2 sin^2(t/2)/t^2`) and switch to their Taylor series only below 0.1, where
+/// the closed forms would divide 0 by 0 at `t = 0`. The third cancels in `t - sin t` with
+/// a relative error of about `6 eps / t^2`, so its series is used up to `t = 1`.
 #[inline]
 fn abc(theta: f64) -> (f64, f64, f64) {
     let t2 = theta * theta;
-    if theta < 0.1 {
-        // Taylor series; the first omitted term is below 1e-17 at t = 0.1.
+    let (a, b) = if theta < 0.1 {
+        // Taylor series; the first omitted terms are below 3e-18 at t = 0.1.
         let a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0)));
         let b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0))));
-        let c =
-            (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0 * (1.0 - t2 / 110.0)))) / 6.0;
-        (a, b, c)
+        (a, b)
     } else {
-        let s = theta.sin();
         let h = (0.5 * theta).sin();
-        let a = s / theta;
-        let b = 2.0 * h * h / t2;
-        let c = (theta - s) / (t2 * theta);
-        (a, b, c)
-    }
+        (theta.sin() / theta, 2.0 * h * h / t2)
+    };
+    let c = if theta < 1.0 {
+        // sum_n (-1)^n t^(2n) / (2n + 3)!, n = 0..8; the omitted term is below 1e-19.
+        let mut c = 0.0;
+        for n in (0..=8u32).rev() {
+            c = 1.0 / f64::from((2 * n + 2) * (2 * n + 3)) * (1.0 - t2 * c);
+        }
+        c
+    } else {
+        (theta - theta.sin()) / (t2 * theta)
+    };
+    (a, b, c)
 }
 
-/// The coefficient `d(t) = 1/t^2 - (1 + cos t) / (2 t sin t)` of the inverse Jacobians.
+/// The coefficient `d(t) = 1/t^2 - (1 + cos t) / (2 t sin t) = (1 - (t/2) cot(t/2)) / t^2`
+/// of the inverse Jacobians (`d(0) = 1/12`, singular at `t = 2 pi`).
+///
+/// The closed form is evaluated with the half angle, `1/t^2 - cot(t/2)/(2t)`: the
+/// full-angle form loses up to 1e-8 absolute near `t = pi`, where `1 + cos t` cancels.
+/// The closed form still cancels (relative error about `12 eps / t^2`), so below 1 the
+/// series `sum_n |B_2n| t^(2n-2) / (2n)!` (Bernoulli numbers, 12 terms) is used.
 #[inline]
 fn d_inv(theta: f64) -> f64 {
+    // |B_2n| / (2n)! for n = 1..12 (the n = 13 term is below 4e-21 at t = 1).
+    const COEF: [f64; 12] = [
+        8.333_333_333_333_333e-2,
+        1.388_888_888_888_889e-3,
+        3.306_878_306_878_307e-5,
+        8.267_195_767_195_768e-7,
+        2.087_675_698_786_81e-8,
+        5.284_190_138_687_493e-10,
+        1.338_253_653_068_467_9e-11,
+        3.389_680_296_322_582_7e-13,
+        8.586_062_056_277_845e-15,
+        2.174_868_698_558_062e-16,
+        5.509_002_828_360_229_5e-18,
+        1.395_446_468_581_252_2e-19,
+    ];
     let t2 = theta * theta;
-    if theta < 0.1 {
-        1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 + t2 * t2 * t2 / 1_209_600.0
+    if theta < 1.0 {
+        COEF.iter().rev().fold(0.0, |acc, &k| acc * t2 + k)
     } else {
-        1.0 / t2 - (1.0 + theta.cos()) / (2.0 * theta * theta.sin())
+        let h = 0.5 * theta;
+        1.0 / t2 - h.cos() / (2.0 * theta * h.sin())
     }
 }
 
@@ -87,18 +119,25 @@ pub fn exp_axis(k: usize, angle: f64) -> Mat3 {
     }
 }
 
-/// The logarithm SO(3) -> so(3), returning `w` with `|w| <= pi` and `exp(w) = r`.
+/// The logarithm SO(3) -> so(3), the inverse of [`exp`] (and so of eq. (1)'s
+/// `R = exp(hat(w))` parameterisation): returns `w` with `|w| <= pi` (to the last ulp of
+/// pi) and `exp(w) = r`.
 ///
-/// The angle comes from `atan2(|vee(r - r^T)|/2, (tr r - 1)/2)`, accurate at every angle;
-/// near a half turn the axis is read from the symmetric part of `r`, where the skew part
-/// vanishes. The input is assumed to be a rotation (see [`check_rotation`]).
+/// The angle comes from `atan2(|vee(r)|, (tr r - 1)/2)`, accurate at every angle. The axis
+/// is read from the skew part `vee(r) = sin(t) n` while `cos t > 0` (`t < pi/2`) and from
+/// the symmetric part `(r + r^T)/2 - cos t I = (1 - cos t) n n^T` beyond, with its sign
+/// from the skew part; each formula is used where it is best conditioned, so that
+/// `|log(exp(w)) - w| <= 2 eps |w|` over the whole ball (measured, see the crate docs).
+/// At an exact half turn both `+-pi n` are valid; the sign is then that of the round-off
+/// in the skew part. The input is assumed to be a rotation (see [`check_rotation`]);
+/// non-finite entries give a NaN result.
 pub fn log(r: &Mat3) -> Vec3 {
     let v = vee(r); // sin(t) n
     let s = v.norm();
     let c = 0.5 * (r.trace() - 1.0);
     let theta = s.atan2(c);
-    if c > -0.9 {
-        // theta / sin(theta), with its series near 0.
+    if c > 0.0 {
+        // theta / sin(theta), with its series near 0 (next term 7 t^4/360 < 2e-18).
         let k = if theta < 1e-4 {
             1.0 + theta * theta / 6.0
         } else {
@@ -106,13 +145,14 @@ pub fn log(r: &Mat3) -> Vec3 {
         };
         v * k
     } else {
-        // Near pi: sym(r) = cos t I + (1 - cos t) n n^T.
+        // sym(r) - cos t I = (1 - cos t) n n^T: the column with the largest diagonal
+        // entry (at least (1 - cos t)/3) gives n to round-off.
         let sym = (r + r.transpose()) * 0.5;
         let nn = (sym - Mat3::identity() * c) / (1.0 - c);
         let k = (0..3)
             .max_by(|&i, &j| nn[(i, i)].total_cmp(&nn[(j, j)]))
             .unwrap_or(0);
-        let mut n: Vec3 = nn.column(k).into_owned() / nn[(k, k)].max(0.0).sqrt();
+        let mut n: Vec3 = nn.column(k).into_owned();
         n /= n.norm();
         if n.dot(&v) < 0.0 {
             n = -n;
@@ -156,35 +196,88 @@ pub fn left_jacobian_inverse(w: &Vec3) -> Mat3 {
     Mat3::identity() - w_hat * 0.5 + w_hat * w_hat * d
 }
 
-/// The nearest rotation to `m` in the Frobenius norm (polar factor, by SVD), with the
-/// determinant forced to +1. Used to repair round-off, not to hide integration error.
+/// The rotation nearest to `m` in the Frobenius norm, the orthogonal polar factor with
+/// its determinant forced to +1 (`U diag(1, 1, det(U V^T)) V^T` from the SVD
+/// `m = U S V^T`, the smallest singular direction flipped when `det m < 0`). Used to
+/// repair round-off in the attitudes of eqs. (1), (4), (7), (9) and to project measured
+/// frames onto SO(3); not to hide integration error.
+///
+/// A non-finite input gives a matrix of NaN (use [`try_orthonormalize`] for a typed
+/// error). Computed as the dominant eigenvector of Horn's 4x4 quaternion matrix, which
+/// is well conditioned for any `m` near a rotation; allocation-free.
 pub fn orthonormalize(m: &Mat3) -> Mat3 {
-    let svd = m.svd(true, true);
-    // Both factors are requested above, so they are present.
-    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
-        return *m;
-    };
-    let mut r = u * v_t;
-    if r.determinant() < 0.0 {
-        let mut u = u;
-        u.column_mut(2).neg_mut();
-        r = u * v_t;
-    }
-    r
+    try_orthonormalize(m).unwrap_or_else(|_| Mat3::from_element(f64::NAN))
 }
 
-/// The orthogonality defect `|r^T r - I|` (Frobenius norm).
+/// [`orthonormalize`] with a typed error for an input with NaN or infinite entries.
+pub fn try_orthonormalize(m: &Mat3) -> Result<Mat3, LieError> {
+    if m.iter().any(|x| !x.is_finite()) {
+        return Err(LieError::NotARotation {
+            reason: "cannot orthonormalize: an entry is NaN or infinite".into(),
+        });
+    }
+    // tr(R(q)^T m) = q^T K q for the unit quaternion q = (w, x, y, z) of R, so the
+    // nearest rotation (maximiser of tr(R^T m)) is the eigenvector of K's largest
+    // eigenvalue. Scale first so the eigen-solver sees entries of order one.
+    let scale = m.amax();
+    if scale == 0.0 {
+        return Ok(Mat3::identity());
+    }
+    let a = m / scale;
+    let k = nalgebra::Matrix4::new(
+        a[(0, 0)] + a[(1, 1)] + a[(2, 2)],
+        a[(2, 1)] - a[(1, 2)],
+        a[(0, 2)] - a[(2, 0)],
+        a[(1, 0)] - a[(0, 1)],
+        a[(2, 1)] - a[(1, 2)],
+        a[(0, 0)] - a[(1, 1)] - a[(2, 2)],
+        a[(0, 1)] + a[(1, 0)],
+        a[(0, 2)] + a[(2, 0)],
+        a[(0, 2)] - a[(2, 0)],
+        a[(0, 1)] + a[(1, 0)],
+        -a[(0, 0)] + a[(1, 1)] - a[(2, 2)],
+        a[(1, 2)] + a[(2, 1)],
+        a[(1, 0)] - a[(0, 1)],
+        a[(0, 2)] + a[(2, 0)],
+        a[(1, 2)] + a[(2, 1)],
+        -a[(0, 0)] - a[(1, 1)] + a[(2, 2)],
+    );
+    let eig = k.symmetric_eigen();
+    let i = eig.eigenvalues.imax();
+    let q = eig.eigenvectors.column(i).normalize();
+    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
+    Ok(Mat3::new(
+        w * w + x * x - y * y - z * z,
+        2.0 * (x * y - w * z),
+        2.0 * (x * z + w * y),
+        2.0 * (x * y + w * z),
+        w * w - x * x + y * y - z * z,
+        2.0 * (y * z - w * x),
+        2.0 * (x * z - w * y),
+        2.0 * (y * z + w * x),
+        w * w - x * x - y * y + z * z,
+    ))
+}
+
+/// The orthogonality defect `|r^T r - I|` (Frobenius norm) of a would-be attitude
+/// (eqs. 1, 3, 6: `R^T R = I`).
 #[inline]
 pub fn orthogonality_error(r: &Mat3) -> f64 {
     (r.transpose() * r - Mat3::identity()).norm()
 }
 
-/// Checks that `r` is a finite rotation matrix to within `tol` in orthogonality and
-/// determinant.
+/// Checks that `r` is a finite rotation matrix (SO(3) of section II.A: `R^T R = I`,
+/// `det R = 1`) to within `tol` in [`orthogonality_error`] and in `|det r - 1|` (the
+/// latter at least 3e-12). A NaN or negative `tol` cannot be met and gives an error.
 pub fn check_rotation(r: &Mat3, tol: f64) -> Result<(), LieError> {
     if r.iter().any(|x| !x.is_finite()) {
         return Err(LieError::NotARotation {
             reason: "an entry is NaN or infinite".into(),
+        });
+    }
+    if tol.is_nan() || tol < 0.0 {
+        return Err(LieError::NotARotation {
+            reason: format!("the tolerance {tol} is not a non-negative number"),
         });
     }
     let e = orthogonality_error(r);

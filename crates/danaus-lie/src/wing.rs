@@ -51,44 +51,107 @@ impl WingAngles {
 /// The wing attitude `Q_R` of eq. (3) or `Q_L` of eq. (6) for stroke-plane angle `beta`.
 #[inline]
 pub fn attitude(side: WingSide, beta: f64, angles: &WingAngles) -> Mat3 {
-    let sign = match side {
-        WingSide::Right => 1.0,
-        WingSide::Left => -1.0,
-    };
+    let sign = side_sign(side);
     exp_axis(1, beta)
         * exp_axis(0, sign * angles.phi)
         * exp_axis(2, -sign * angles.psi)
         * exp_axis(1, angles.theta)
 }
 
-/// The inverse of [`attitude`]: the Euler angles of a wing attitude `q` for a known
-/// stroke-plane angle `beta` (used by motion capture, paper section V.B).
+/// Below this `|cos psi|` the Euler angles of eqs. (3)/(6) are treated as singular
+/// (`psi = +-pi/2`, where the map of eqs. (5)/(8) has determinant `-cos psi = 0`).
+pub const SINGULAR_COS_PSI: f64 = 1e-9;
+
+/// The orthogonality tolerance [`angles_from_attitude`] accepts in its input (see
+/// [`crate::so3::check_rotation`]); measured frames should be orthonormalised first.
+pub const ATTITUDE_TOLERANCE: f64 = 1e-6;
+
+/// The inverse of [`attitude`] (eqs. 3 and 6): the Euler angles of a wing attitude `q` for
+/// a known stroke-plane angle `beta` (used by motion capture, paper section V.B).
 ///
 /// With `M = exp(beta e2^)^T q`, the right wing has `M e2 = (sin psi, cos phi cos psi,
 /// sin phi cos psi)` and `e1^T M = (cos psi cos theta, sin psi, cos psi sin theta)`;
-/// the left wing the same with `phi, psi` negated. Returns
-/// [`LieError::SingularDeviation`] where `|cos psi| < 1e-9` (the map is singular there)
-/// and [`LieError::NotARotation`] for a non-finite input.
+/// the left wing the same with `phi, psi` negated. The result has `|psi| < pi/2` and
+/// `phi, theta` in `(-pi, pi]`; `phi` and `theta` lose accuracy like `eps / cos psi`.
+///
+/// # Errors
+/// [`LieError::SingularDeviation`] where `|cos psi| <` [`SINGULAR_COS_PSI`] (the map is
+/// singular there); [`LieError::NotARotation`] for a non-finite `beta` or `q`, or a `q`
+/// that is not a rotation to [`ATTITUDE_TOLERANCE`].
 pub fn angles_from_attitude(side: WingSide, beta: f64, q: &Mat3) -> Result<WingAngles, LieError> {
-    if q.iter().any(|x| !x.is_finite()) || !beta.is_finite() {
+    if !beta.is_finite() {
         return Err(LieError::NotARotation {
-            reason: "an entry of the wing attitude or beta is NaN or infinite".into(),
+            reason: format!("the stroke-plane angle beta = {beta} is not finite"),
         });
     }
+    crate::so3::check_rotation(q, ATTITUDE_TOLERANCE).map_err(|e| match e {
+        LieError::NotARotation { reason } => LieError::NotARotation {
+            reason: format!("wing attitude: {reason}"),
+        },
+        other => other,
+    })?;
     let m = exp_axis(1, beta).transpose() * q;
-    let sign = match side {
-        WingSide::Right => 1.0,
-        WingSide::Left => -1.0,
-    };
-    let s_psi = (sign * m[(0, 1)]).clamp(-1.0, 1.0);
+    let sign = side_sign(side);
+    let s_psi = sign * m[(0, 1)];
     let c_psi_abs = (m[(1, 1)].powi(2) + m[(2, 1)].powi(2)).sqrt();
     let psi = s_psi.atan2(c_psi_abs);
-    if c_psi_abs < 1e-9 {
+    if c_psi_abs < SINGULAR_COS_PSI {
         return Err(LieError::SingularDeviation { psi });
     }
     let phi = (sign * m[(2, 1)]).atan2(m[(1, 1)]);
     let theta = m[(0, 2)].atan2(m[(0, 0)]);
     Ok(WingAngles::new(phi, theta, psi))
+}
+
+/// `+1` for the right wing, `-1` for the left: the sign of `phi` and `psi` in eq. (6)
+/// relative to eq. (3).
+#[inline]
+fn side_sign(side: WingSide) -> f64 {
+    match side {
+        WingSide::Right => 1.0,
+        WingSide::Left => -1.0,
+    }
+}
+
+/// The inverse of eq. (5) (right) or eq. (8) (left): the Euler-angle rates
+/// `(phi_dot, theta_dot, psi_dot)` that give the wing angular velocity `omega` (relative
+/// to the thorax, resolved in the wing frame) at `angles`. In closed form, for the right
+/// wing, `phi_dot = (cos theta W1 + sin theta W3) / cos psi`, `psi_dot = sin theta W1 -
+/// cos theta W3`, `theta_dot = W2 - sin psi phi_dot`; the left wing first flips `omega`
+/// by `diag(-1, 1, -1)`.
+///
+/// # Errors
+/// [`LieError::SingularDeviation`] where `|cos psi| <` [`SINGULAR_COS_PSI`];
+/// [`LieError::NonFinite`] for a NaN or infinite angle or angular velocity.
+pub fn angle_rates(
+    side: WingSide,
+    angles: &WingAngles,
+    omega: &Vec3,
+) -> Result<WingAngles, LieError> {
+    let a = angles.to_vector();
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err(LieError::NonFinite {
+            quantity: "wing angles (phi, theta, psi)",
+            value: [a[0], a[1], a[2]],
+        });
+    }
+    if omega.iter().any(|x| !x.is_finite()) {
+        return Err(LieError::NonFinite {
+            quantity: "wing angular velocity",
+            value: [omega[0], omega[1], omega[2]],
+        });
+    }
+    let (s_th, c_th) = angles.theta.sin_cos();
+    let (s_ps, c_ps) = angles.psi.sin_cos();
+    if c_ps.abs() < SINGULAR_COS_PSI {
+        return Err(LieError::SingularDeviation { psi: angles.psi });
+    }
+    let sign = side_sign(side);
+    let (w1, w2, w3) = (sign * omega[0], omega[1], sign * omega[2]);
+    let phi_dot = (c_th * w1 + s_th * w3) / c_ps;
+    let psi_dot = s_th * w1 - c_th * w3;
+    let theta_dot = w2 - s_ps * phi_dot;
+    Ok(WingAngles::new(phi_dot, theta_dot, psi_dot))
 }
 
 /// The matrix of eq. (5) (right wing) or eq. (8) (left wing) that maps the Euler-angle
