@@ -1,13 +1,15 @@
 //! The quasi-steady blade-element model of paper section III.
 
+use std::sync::Arc;
+
 use danaus_lie::Vec3;
 
 use crate::velocity::{
     ChordVelocity, SPEED_FLOOR, angle_of_attack, norm_u_alpha_dot, rotational_sign, sgn, side_sign,
 };
 use crate::{
-    AeroError, AeroOptions, BladeElement, BladeElements, CoefficientModel, ElementLoad,
-    ForceCoefficients, SpanwiseDistribution, ThoraxState, WingLoad, WingState,
+    AeroError, AeroOptions, BladeElements, CoefficientModel, ElementLoad, ForceCoefficients,
+    SpanwiseDistribution, ThoraxState, WingLoad, WingState, gauss_legendre,
 };
 
 /// The per-unit-span terms of one element (N/m), wing frame.
@@ -27,15 +29,32 @@ fn e2_cross(f: &Vec3) -> Vec3 {
     Vec3::new(f.z, 0.0, -f.x)
 }
 
+/// A chord function `r -> c(r)` shared by clones of a model.
+type ChordFn = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
+
 /// The quasi-steady aerodynamic model of one wing planform (both wings: the left is the
 /// mirror of the right), eqs. (18)-(38), with optional added mass and rotational drag.
 ///
-/// Built once (quadrature nodes, chords and coefficients are fixed then); [`Self::wing_load`]
-/// evaluates without allocating. Generic over the coefficient model; the default
-/// [`CoefficientModel`] is the one selected by [`AeroOptions::coefficients`].
-#[derive(Debug, Clone)]
+/// Built once (quadrature rules, chords and coefficients are fixed then);
+/// [`Self::wing_load`] evaluates without allocating. Generic over the coefficient model;
+/// the default [`CoefficientModel`] is the one selected by [`AeroOptions::coefficients`].
+///
+/// With [`AeroOptions::split_span`] (default) and a chord function (models from
+/// [`Self::new`] or [`Self::from_chord`]), the span is cut where `e1.U(r)` or `e3.U(r)`
+/// changes sign. `U` is affine in `r`, so there are at most two such stations; there the
+/// integrands of eqs. (23), (25) and (37) have jumps or kinks (the sign factors and the
+/// folded angle of attack), which cap a single Gauss rule at algebraic convergence and make
+/// the load jump in time whenever a station crosses a node. On each piece the integrand is
+/// smooth, so the rule is again geometric and the load continuous in time. Each piece of
+/// length `L` gets `min(n, max(ceil(n / 2), ceil(n L / l)))` nodes (`n = options.nodes`;
+/// short pieces near a tip still need enough nodes for the chord's variation there);
+/// without a sign change the fixed `n`-node rule is used.
+#[derive(Clone)]
 pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     elements: BladeElements,
+    chord: Option<ChordFn>,
+    /// Gauss-Legendre rules on [-1, 1] with 1..=nodes points, for the split span.
+    rules: Vec<Vec<(f64, f64)>>,
     air_density: f64,
     options: AeroOptions,
     coefficients: C,
@@ -44,9 +63,21 @@ pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     rotational_drag_lever: f64,
 }
 
+impl<C: ForceCoefficients + std::fmt::Debug> std::fmt::Debug for QuasiSteadyModel<C> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("QuasiSteadyModel")
+            .field("elements", &self.elements)
+            .field("has_chord_function", &self.chord.is_some())
+            .field("air_density", &self.air_density)
+            .field("options", &self.options)
+            .field("coefficients", &self.coefficients)
+            .finish()
+    }
+}
+
 impl QuasiSteadyModel<CoefficientModel> {
     /// The model of a wing planform with `options.nodes` Gauss-Legendre nodes and the
-    /// coefficient model of `options.coefficients`.
+    /// coefficient model of `options.coefficients` (the planform is copied).
     ///
     /// # Errors
     /// Invalid options, density, span or chord.
@@ -55,14 +86,37 @@ impl QuasiSteadyModel<CoefficientModel> {
         air_density: f64,
         options: AeroOptions,
     ) -> Result<Self, AeroError> {
-        options.validate()?;
-        let elements =
-            BladeElements::from_chord(planform.span(), options.nodes, |r| planform.chord(r))?;
-        Self::from_elements(elements, air_density, options)
+        let planform = planform.clone();
+        let span = planform.span();
+        Self::from_chord(span, move |r| planform.chord(r), air_density, options)
     }
 
-    /// The model on given blade elements (any planform, any quadrature); `options.nodes` is
-    /// ignored in favour of the elements.
+    /// The model of any planform given by its span `l` (m) and chord `c(r)` (m) on `[0, l]`.
+    ///
+    /// # Errors
+    /// Invalid options, density, span, or a negative / non-finite chord at a node.
+    pub fn from_chord(
+        span: f64,
+        chord: impl Fn(f64) -> f64 + Send + Sync + 'static,
+        air_density: f64,
+        options: AeroOptions,
+    ) -> Result<Self, AeroError> {
+        options.validate()?;
+        let elements = BladeElements::from_chord(span, options.nodes, &chord)?;
+        let mut rules = Vec::with_capacity(options.nodes);
+        for m in 1..=options.nodes {
+            let (x, w) = gauss_legendre(m)?;
+            rules.push(x.into_iter().zip(w).collect());
+        }
+        let mut model = Self::from_elements(elements, air_density, options)?;
+        model.chord = Some(Arc::new(chord));
+        model.rules = rules;
+        Ok(model)
+    }
+
+    /// The model on given blade elements (any planform, any quadrature, e.g.
+    /// [`BladeElements::composite`]); `options.nodes` is ignored in favour of the elements
+    /// and the span is never split (there is no chord function to sample).
     ///
     /// # Errors
     /// Invalid options or density.
@@ -70,23 +124,6 @@ impl QuasiSteadyModel<CoefficientModel> {
         elements: BladeElements,
         air_density: f64,
         options: AeroOptions,
-    ) -> Result<Self, AeroError> {
-        let coefficients = options.coefficients.clone();
-        Self::with_coefficients(elements, air_density, options, coefficients)
-    }
-}
-
-impl<C: ForceCoefficients> QuasiSteadyModel<C> {
-    /// The model with a user-supplied coefficient model (`options.coefficients` is then
-    /// ignored but still validated).
-    ///
-    /// # Errors
-    /// Invalid options or density.
-    pub fn with_coefficients(
-        elements: BladeElements,
-        air_density: f64,
-        options: AeroOptions,
-        coefficients: C,
     ) -> Result<Self, AeroError> {
         options.validate()?;
         if !(air_density.is_finite() && air_density > 0.0) {
@@ -97,12 +134,73 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         let x0 = options.pitch_axis;
         Ok(Self {
             elements,
+            chord: None,
+            rules: Vec::new(),
             air_density,
             c_rot: options.rotational_coefficient(),
             rotational_drag_lever: (x0.powi(3) - (1.0 - x0).powi(3)) / 3.0,
+            coefficients: options.coefficients.clone(),
             options,
-            coefficients,
         })
+    }
+}
+
+impl<C: ForceCoefficients> QuasiSteadyModel<C> {
+    /// The same model with another coefficient model (`options.coefficients` then no longer
+    /// describes the coefficients in use).
+    pub fn with_coefficients<D: ForceCoefficients>(self, coefficients: D) -> QuasiSteadyModel<D> {
+        QuasiSteadyModel {
+            elements: self.elements,
+            chord: self.chord,
+            rules: self.rules,
+            air_density: self.air_density,
+            options: self.options,
+            coefficients,
+            c_rot: self.c_rot,
+            rotational_drag_lever: self.rotational_drag_lever,
+        }
+    }
+
+    /// Call `f(r, weight, chord)` for every quadrature node of this state's span
+    /// discretisation (split at the sign changes of `U1`, `U3` when enabled). No allocation.
+    #[inline]
+    fn for_each_node(&self, field: &ChordVelocity, mut f: impl FnMut(f64, f64, f64)) {
+        if let (true, Some(chord)) = (self.options.split_span, &self.chord) {
+            let l = self.elements.span();
+            let mut cuts = [0.0, l, l, l];
+            let mut count = 1;
+            for (a, b) in [(field.u0.x, field.u1.x), (field.u0.z, field.u1.z)] {
+                if b != 0.0 {
+                    let r = -a / b;
+                    if r > 0.0 && r < l {
+                        cuts[count] = r;
+                        count += 1;
+                    }
+                }
+            }
+            if count > 1 {
+                if count == 3 && cuts[1] > cuts[2] {
+                    cuts.swap(1, 2);
+                }
+                let n = self.rules.len();
+                for k in 0..count {
+                    let (a, b) = (cuts[k], cuts[k + 1]);
+                    let len = b - a;
+                    if len <= 0.0 {
+                        continue;
+                    }
+                    let m = ((n as f64 * len / l).ceil() as usize).clamp(n.div_ceil(2), n);
+                    for &(x, w) in &self.rules[m - 1] {
+                        let r = a + 0.5 * len * (x + 1.0);
+                        f(r, 0.5 * len * w, chord(r).max(0.0));
+                    }
+                }
+                return;
+            }
+        }
+        for e in self.elements.elements() {
+            f(e.r, e.weight, e.chord);
+        }
     }
 
     /// The blade elements (nodes, weights, chords).
@@ -132,9 +230,8 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
 
     /// The per-unit-span forces of one element seeing chord velocity `u` and rate `u_dot`.
     #[inline]
-    fn terms(&self, e: &BladeElement, u: &Vec3, u_dot: &Vec3, pitch_rate: f64) -> Terms {
+    fn terms(&self, c: f64, u: &Vec3, u_dot: &Vec3, pitch_rate: f64) -> Terms {
         let rho = self.air_density;
-        let c = e.chord;
         let speed = u.x.hypot(u.z);
         let zero = Vec3::zeros();
         let (alpha, nad, lift, drag, rotational) = if speed > SPEED_FLOOR {
@@ -197,13 +294,12 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
         let s = side_sign(wing.side);
         let mut out = WingLoad::zero();
-        for e in self.elements.elements() {
-            let u = field.velocity(e.r);
-            let u_dot = field.velocity_rate(e.r);
-            let t = self.terms(e, &u, &u_dot, field.pitch_rate);
-            let w = e.weight;
+        self.for_each_node(&field, |r, w, c| {
+            let u = field.velocity(r);
+            let u_dot = field.velocity_rate(r);
+            let t = self.terms(c, &u, &u_dot, field.pitch_rate);
             // Moments about the root: the chord sits at s r e2, eqs. (27), (32).
-            let arm = s * e.r * w;
+            let arm = s * r * w;
             out.lift += w * t.lift;
             out.drag += w * t.drag;
             out.rotational += w * t.rotational;
@@ -214,7 +310,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             out.rotational_moment += arm * e2_cross(&t.rotational);
             out.added_mass_moment += arm * e2_cross(&t.added_mass);
             out.rotational_drag_moment += arm * e2_cross(&t.rotational_drag);
-        }
+        });
         out.force = out.lift + out.drag + out.rotational + out.added_mass + out.rotational_drag;
         out.moment = out.lift_moment
             + out.drag_moment
@@ -234,30 +330,26 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         wind: &Vec3,
     ) -> SpanwiseDistribution {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
-        let elements = self
-            .elements
-            .elements()
-            .iter()
-            .map(|e| {
-                let u = field.velocity(e.r);
-                let u_dot = field.velocity_rate(e.r);
-                let t = self.terms(e, &u, &u_dot, field.pitch_rate);
-                ElementLoad {
-                    r: e.r,
-                    weight: e.weight,
-                    chord: e.chord,
-                    velocity: u,
-                    velocity_rate: u_dot,
-                    alpha: t.alpha,
-                    norm_u_alpha_dot: t.norm_u_alpha_dot,
-                    lift: t.lift,
-                    drag: t.drag,
-                    rotational: t.rotational,
-                    added_mass: t.added_mass,
-                    rotational_drag: t.rotational_drag,
-                }
-            })
-            .collect();
+        let mut elements = Vec::with_capacity(self.elements.len() + 4);
+        self.for_each_node(&field, |r, weight, chord| {
+            let u = field.velocity(r);
+            let u_dot = field.velocity_rate(r);
+            let t = self.terms(chord, &u, &u_dot, field.pitch_rate);
+            elements.push(ElementLoad {
+                r,
+                weight,
+                chord,
+                velocity: u,
+                velocity_rate: u_dot,
+                alpha: t.alpha,
+                norm_u_alpha_dot: t.norm_u_alpha_dot,
+                lift: t.lift,
+                drag: t.drag,
+                rotational: t.rotational,
+                added_mass: t.added_mass,
+                rotational_drag: t.rotational_drag,
+            });
+        });
         SpanwiseDistribution {
             side: wing.side,
             elements,

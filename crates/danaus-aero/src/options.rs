@@ -28,6 +28,10 @@ pub enum VelocityModel {
 pub struct AeroOptions {
     /// Spanwise Gauss-Legendre nodes per wing (default [`DEFAULT_NODES`]).
     pub nodes: usize,
+    /// Split the span where `e1.U` or `e3.U` changes sign and integrate each piece with its
+    /// own Gauss rule (default `true`; see [`crate::QuasiSteadyModel`]): geometric
+    /// convergence and a load continuous in time.
+    pub split_span: bool,
     /// Translational coefficient model `C_L, C_D` (default Sane-Dickinson).
     pub coefficients: CoefficientModel,
     /// Chord velocity model (default [`VelocityModel::Full`]).
@@ -51,6 +55,7 @@ impl Default for AeroOptions {
     fn default() -> Self {
         Self {
             nodes: DEFAULT_NODES,
+            split_span: true,
             coefficients: CoefficientModel::default(),
             velocity: VelocityModel::Full,
             pitch_axis: 0.5,

@@ -279,7 +279,7 @@ fn element_force_directions() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 200 * m.elements().len());
+    assert!(checked >= 200 * m.elements().len());
 }
 
 // Eq. (36): with U3 > 0 an increasing alpha gives a rotational force along -e3 (with the
@@ -663,7 +663,9 @@ fn spanwise_distribution_sums_to_load() {
         let (thorax, w) = trajectory(side, 0.031);
         let load = m.wing_load(&thorax, &w, &Vec3::zeros());
         let d = m.spanwise(&thorax, &w, &Vec3::zeros());
-        assert_eq!(d.elements.len(), m.options().nodes);
+        assert!(d.elements.len() >= m.options().nodes);
+        let span: f64 = d.elements.iter().map(|e| e.weight).sum();
+        assert!((span - monarch_wing().span()).abs() < 1e-15);
         let f: Vec3 = d.elements.iter().map(|e| e.weight * e.force()).sum();
         let mo: Vec3 = d
             .elements
@@ -710,4 +712,63 @@ fn construction_errors_are_typed() {
     assert_eq!(m.elements().len(), danaus_aero::DEFAULT_NODES);
     assert!((m.elements().area_moment(0) - p.area()).abs() < 1e-12 * p.area());
     let _: WingLoad = WingLoad::zero();
+}
+
+// With the span split at the sign changes of U1 and U3 the load is continuous when such a
+// station crosses a quadrature node; a fixed rule jumps there (C_L(0) != 0 and the sign
+// factor of eq. (23) flip the lift of that node), and converges only algebraically.
+#[test]
+fn split_span_is_continuous_and_converges_geometrically() {
+    let planform = monarch_wing();
+    let split = model(AeroOptions::default());
+    let fixed = model(AeroOptions {
+        split_span: false,
+        ..AeroOptions::default()
+    });
+    let omega = 40.0;
+    let r_k = fixed.elements().elements()[9].r;
+    let load = |m: &QuasiSteadyModel, r3: f64| {
+        // U(r) = (1, 0, omega (r - r3)): e3.U changes sign at r3.
+        let thorax = ThoraxState {
+            velocity: Vec3::new(1.0, 0.0, -omega * r3),
+            acceleration: Vec3::new(0.0, 0.0, 3.0),
+            ..ThoraxState::at_rest()
+        };
+        let w = WingState {
+            side: WingSide::Right,
+            root: Vec3::zeros(),
+            attitude: Mat3::identity(),
+            angular_velocity: Vec3::new(omega, 0.0, 0.0),
+            angular_acceleration: Vec3::new(200.0, 0.0, 0.0),
+        };
+        m.wing_load(&thorax, &w, &Vec3::zeros()).force
+    };
+    let eps = 1e-12;
+    let jump_fixed = (load(&fixed, r_k + eps) - load(&fixed, r_k - eps)).norm();
+    let jump_split = (load(&split, r_k + eps) - load(&split, r_k - eps)).norm();
+    assert!(jump_fixed > 1e-5 * load(&fixed, r_k).norm(), "{jump_fixed}");
+    assert!(
+        jump_split < 1e-6 * jump_fixed,
+        "{jump_split} vs {jump_fixed}"
+    );
+    // Convergence with the station mid-span.
+    let r3 = 0.37 * planform.span();
+    let reference = load(
+        &model(AeroOptions {
+            nodes: 128,
+            ..AeroOptions::default()
+        }),
+        r3,
+    );
+    let err = |split_span: bool, nodes: usize| {
+        let m = model(AeroOptions {
+            nodes,
+            split_span,
+            ..AeroOptions::default()
+        });
+        (load(&m, r3) - reference).norm() / reference.norm()
+    };
+    assert!(err(true, 16) < 1e-10, "{}", err(true, 16));
+    assert!(err(false, 16) > 1e-6, "test cannot fail");
+    assert!(err(true, 8) < 1e-3 * err(false, 8));
 }

@@ -1,0 +1,82 @@
+//! `wing_load` must not touch the heap: a counting global allocator proves it.
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use common::*;
+use danaus_aero::{AeroOptions, QuasiSteadyModel, VelocityModel};
+use danaus_lie::{Vec3, WingSide};
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
+
+#[test]
+fn wing_load_does_not_allocate() {
+    for options in [
+        AeroOptions::default(),
+        AeroOptions {
+            nodes: 50,
+            added_mass: true,
+            rotational_drag: true,
+            velocity: VelocityModel::FastFlapping,
+            coefficients: danaus_aero::CoefficientModel::Tabulated(danaus_aero::Tabulated {
+                alpha_deg: vec![0.0, 45.0, 90.0],
+                lift: vec![0.0, 1.5, 0.0],
+                drag: vec![0.2, 1.5, 3.0],
+            }),
+            ..AeroOptions::default()
+        },
+    ] {
+        let model = QuasiSteadyModel::new(&monarch_wing(), RHO, options).unwrap();
+        let states: Vec<_> = (0..20)
+            .map(|k| {
+                trajectory(
+                    if k % 2 == 0 {
+                        WingSide::Right
+                    } else {
+                        WingSide::Left
+                    },
+                    0.003 * k as f64,
+                )
+            })
+            .collect();
+        let wind = Vec3::new(0.2, 0.0, 0.0);
+        let before = allocations();
+        let mut sum = Vec3::zeros();
+        for (thorax, wing) in &states {
+            sum += model.wing_load(thorax, wing, &wind).force;
+        }
+        let after = allocations();
+        assert_eq!(after - before, 0, "wing_load allocated");
+        assert!(sum.norm() > 0.0);
+        // The counter works: the spanwise distribution allocates.
+        let d = model.spanwise(&states[0].0, &states[0].1, &wind);
+        assert!(allocations() > after && !d.elements.is_empty());
+    }
+}
