@@ -770,5 +770,13 @@ fn split_span_is_continuous_and_converges_geometrically() {
     };
     assert!(err(true, 16) < 1e-10, "{}", err(true, 16));
     assert!(err(false, 16) > 1e-6, "test cannot fail");
-    assert!(err(true, 8) < 1e-3 * err(false, 8));
+    let errors: Vec<_> = [4usize, 8, 12, 16]
+        .iter()
+        .map(|&n| (err(true, n), err(false, n)))
+        .collect();
+    eprintln!("(split, fixed) errors at 4, 8, 12, 16 nodes: {errors:?}");
+    for k in 1..errors.len() {
+        assert!(errors[k].0 < 0.02 * errors[k - 1].0, "{errors:?}");
+        assert!(errors[k].1 > 0.02 * errors[k - 1].1, "{errors:?}");
+    }
 }
