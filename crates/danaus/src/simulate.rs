@@ -34,6 +34,12 @@ pub struct Sample {
     pub attitude: Mat3,
     /// Thorax angular velocity `Omega` (rad/s, F_B).
     pub angular_velocity: Vec3,
+    /// Right-wing attitude relative to the thorax `Q_R` (F_R -> F_B), eq. (3).
+    pub right_wing_attitude: Mat3,
+    /// Left-wing attitude `Q_L` (F_L -> F_B), eq. (6).
+    pub left_wing_attitude: Mat3,
+    /// Abdomen attitude relative to the thorax `Q_A` (F_A -> F_B).
+    pub abdomen_attitude: Mat3,
     /// Right-wing Euler angles `(phi_R, theta_R, psi_R)` (rad), eq. (3).
     pub right_wing: WingAngles,
     /// Left-wing Euler angles (rad), eq. (6).
@@ -451,6 +457,9 @@ fn sample_63(model: &PrescribedThoraxModel, t: f64, y: &SVector<f64, 6>) -> Samp
         acceleration: e.acceleration,
         attitude: thorax.attitude,
         angular_velocity: thorax.angular_velocity,
+        right_wing_attitude: right.attitude,
+        left_wing_attitude: left.attitude,
+        abdomen_attitude: k.abdomen(t).attitude,
         right_wing: ra,
         left_wing: la,
         flapping_rate: rr.phi,

@@ -2,6 +2,7 @@
 
 pub mod atomic;
 pub mod csv;
+pub mod mcap;
 
 pub use atomic::{write_atomic, write_bytes_atomic};
 pub use csv::write_trajectory_csv;
@@ -30,6 +31,10 @@ pub fn write_run(
     let csv = dir.join("trajectory.csv");
     write_trajectory_csv(&csv, trajectory)?;
     written.push(csv);
+    let insect = scenario.insect()?;
+    let mcap_path = dir.join("trajectory.mcap");
+    mcap::write_mcap(&mcap_path, trajectory, &insect)?;
+    written.push(mcap_path);
     let toml = dir.join("scenario.toml");
     write_bytes_atomic(&toml, scenario.to_toml_string().as_bytes())?;
     written.push(toml);
