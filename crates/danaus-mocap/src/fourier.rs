@@ -244,7 +244,7 @@ pub fn fit_common_frequency(
     for _ in 0..100 {
         let jtj: f64 = j.iter().map(|v| v * v).sum();
         let jtr: f64 = j.iter().zip(&r).map(|(a, b)| a * b).sum();
-        if !(jtj > 0.0) {
+        if jtj.is_nan() || jtj <= 0.0 {
             return Err(fail(
                 "zero Jacobian: the data do not depend on the frequency".into(),
             ));

@@ -63,7 +63,7 @@ impl Alignment {
 /// abdomen frames. Fails where `axis` is (nearly) vertical or zero.
 pub fn no_roll_frame(axis: &Vec3, frame: i64, body: &str) -> Result<Mat3> {
     let n = axis.norm();
-    if !(n > 1e-9) {
+    if n.is_nan() || n <= 1e-9 {
         return Err(MocapError::DegenerateAxis {
             frame,
             body: body.to_string(),
@@ -145,7 +145,10 @@ pub fn wing_attitude(side: WingSide, root: &Vec3, markers: &[Vec3], frame: i64) 
         wing: wing.to_string(),
         eigenvalues,
     };
-    if markers.len() < 2 || !(eigenvalues[1] > DEGENERATE_PLANE_RATIO * eigenvalues[2]) {
+    if markers.len() < 2
+        || eigenvalues[1].is_nan()
+        || eigenvalues[1] <= DEGENERATE_PLANE_RATIO * eigenvalues[2]
+    {
         return Err(degenerate);
     }
     let mut normal: Vec3 = eig.eigenvectors.column(order[0]).into_owned();

@@ -9,10 +9,13 @@
 pub mod fourier;
 pub mod gaps;
 pub mod geometry;
+pub mod kinematics_fit;
 pub mod marker_set;
+pub mod output;
 pub mod pipeline;
 pub mod savitzky_golay;
 pub mod stroke_plane;
+pub mod synthetic;
 pub mod trial;
 pub mod vicon_csv;
 
@@ -20,6 +23,7 @@ mod error;
 
 pub use error::{MocapError, Result};
 pub use marker_set::{MarkerIndices, MarkerSet};
+pub use output::{frames_csv, summary_table, write_vicon_csv};
 pub use trial::{LengthUnit, Trial};
 pub use vicon_csv::{parse_vicon_csv, read_vicon_csv};
 

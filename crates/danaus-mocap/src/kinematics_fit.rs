@@ -1,0 +1,221 @@
+//! From a processed trial to a [`FlightKinematics`]: the Fourier fits of paper section V.B
+//! (orders 5, 5, 1 for `phi`, `theta`, `psi` at `2 f`; 1 for the thorax and abdomen
+//! pitch), written through `danaus-kinematics`' serde types.
+//!
+//! The wingbeat frequency is the periodogram peak of the flapping angle refined by variable
+//! projection on the flapping angle's fit (the authors' common `f` is their `phi` fit's);
+//! every series is then fitted linearly at that common frequency, as the authors evaluate
+//! them. Each series is also refitted with its own frequency, which is recorded in the TOML
+//! as the documentation-only `fitted_frequency_hz` (the authors' table lists the same).
+
+use danaus_kinematics::{AbdomenMode, AngleLaw, FlightKinematics, KinematicsSpec, WingKinematics};
+
+use crate::fourier::{
+    FourierFit, SeriesSpec, fit_common_frequency, fit_fixed_frequency, periodogram_peak,
+};
+use crate::pipeline::ProcessedTrial;
+use crate::{MocapError, Result};
+
+/// Fourier orders (numbers of harmonics) of the fitted series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FitOrders {
+    /// Flapping angle `phi` (paper: 5).
+    pub phi: usize,
+    /// Wing pitch `theta` (paper: 5).
+    pub theta: usize,
+    /// Deviation `psi` (paper: 1).
+    pub psi: usize,
+    /// Harmonic multiplier of `psi` (paper: 2, its harmonic is the wingbeat's second).
+    pub psi_harmonic: u32,
+    /// Thorax pitch `theta_B` (paper: 1).
+    pub thorax_pitch: usize,
+    /// Abdomen relative pitch `theta_A` (paper: 1).
+    pub abdomen_pitch: usize,
+}
+
+impl Default for FitOrders {
+    /// The paper's orders.
+    fn default() -> Self {
+        Self {
+            phi: 5,
+            theta: 5,
+            psi: 1,
+            psi_harmonic: 2,
+            thorax_pitch: 1,
+            abdomen_pitch: 1,
+        }
+    }
+}
+
+/// The fitted kinematics of a trial (angles in degrees, like the paper's table).
+#[derive(Debug, Clone, PartialEq)]
+pub struct KinematicsFit {
+    /// The periodogram estimate of `f` (Hz) that started the nonlinear fit.
+    pub periodogram_frequency: f64,
+    /// The common wingbeat frequency `f` (Hz).
+    pub frequency: f64,
+    /// Stroke-plane angle `beta` (deg).
+    pub beta_deg: f64,
+    /// Left/right-averaged flapping angle at `f`.
+    pub phi: FourierFit,
+    /// Averaged wing pitch at `f`.
+    pub theta: FourierFit,
+    /// Averaged deviation at `psi_harmonic f`.
+    pub psi: FourierFit,
+    /// Thorax pitch at `f`.
+    pub thorax_pitch: FourierFit,
+    /// Abdomen relative pitch at `f`.
+    pub abdomen_pitch: FourierFit,
+    /// Each series refitted with its own frequency (same order as above: phi, theta, psi,
+    /// thorax, abdomen); for `psi` the frequency is of its own harmonic base `h f`.
+    pub own_frequency: [f64; 5],
+    /// Source description.
+    pub source: String,
+}
+
+impl KinematicsFit {
+    /// The five fits in the order phi, theta, psi, thorax pitch, abdomen pitch.
+    pub fn fits(&self) -> [&FourierFit; 5] {
+        [
+            &self.phi,
+            &self.theta,
+            &self.psi,
+            &self.thorax_pitch,
+            &self.abdomen_pitch,
+        ]
+    }
+
+    fn law(fit: &FourierFit, own: f64) -> AngleLaw {
+        AngleLaw::Fourier {
+            a0_deg: fit.series.a0,
+            an_deg: fit.series.an.clone(),
+            bn_deg: fit.series.bn.clone(),
+            harmonic: fit.series.multiple.round() as u32,
+            fitted_frequency_hz: Some(own),
+        }
+    }
+
+    /// The fit as the `danaus-kinematics` file description (symmetric wings).
+    pub fn to_spec(&self) -> KinematicsSpec {
+        let own = self.own_frequency;
+        KinematicsSpec {
+            frequency_hz: self.frequency,
+            stroke_plane_angle_deg: self.beta_deg,
+            abdomen_mode: AbdomenMode::Measured,
+            description: Some(format!(
+                "danaus-mocap fit of {}: orders phi {}, theta {}, psi {} at {} f, thorax {}, abdomen {}; R^2 {:.4}, {:.4}, {:.4}, {:.4}, {:.4}",
+                self.source,
+                self.phi.series.order(),
+                self.theta.series.order(),
+                self.psi.series.order(),
+                self.psi.series.multiple,
+                self.thorax_pitch.series.order(),
+                self.abdomen_pitch.series.order(),
+                self.phi.r_squared,
+                self.theta.r_squared,
+                self.psi.r_squared,
+                self.thorax_pitch.r_squared,
+                self.abdomen_pitch.r_squared,
+            )),
+            right_wing: WingKinematics {
+                phi: Self::law(&self.phi, own[0]),
+                theta: Self::law(&self.theta, own[1]),
+                psi: Self::law(&self.psi, own[2]),
+            },
+            left_wing: None,
+            thorax_pitch: Self::law(&self.thorax_pitch, own[3]),
+            abdomen_pitch: Self::law(&self.abdomen_pitch, own[4]),
+        }
+    }
+
+    /// The fit as a [`FlightKinematics`] (validated by `danaus-kinematics`).
+    pub fn to_flight_kinematics(&self) -> Result<FlightKinematics> {
+        FlightKinematics::new(self.to_spec()).map_err(|e| MocapError::Output {
+            what: "kinematics".into(),
+            reason: e.to_string(),
+        })
+    }
+
+    /// The kinematics TOML that `FlightKinematics::from_toml_str` loads.
+    pub fn to_toml_string(&self) -> Result<String> {
+        Ok(self.to_flight_kinematics()?.to_toml_string())
+    }
+}
+
+/// Fits the Fourier series of section V.B to a processed trial.
+pub fn fit_kinematics(trial: &ProcessedTrial, orders: &FitOrders) -> Result<KinematicsFit> {
+    if orders.psi_harmonic == 0 {
+        return Err(MocapError::InvalidArgument {
+            name: "psi_harmonic".into(),
+            reason: "must be >= 1".into(),
+        });
+    }
+    let t = trial.times();
+    let deg = |get: fn(&crate::pipeline::FrameRecord) -> f64| -> Vec<f64> {
+        trial.series(get).into_iter().map(f64::to_degrees).collect()
+    };
+    let phi = deg(|f| f.mean.phi);
+    let theta = deg(|f| f.mean.theta);
+    let psi = deg(|f| f.mean.psi);
+    let theta_b = deg(|f| f.theta_b);
+    let theta_a = deg(|f| f.theta_a);
+    let duration = t.last().copied().unwrap_or(0.0);
+    if duration <= 0.0 {
+        return Err(MocapError::Fit {
+            series: "phi".into(),
+            reason: "the trial has no duration".into(),
+        });
+    }
+    // At least 1.5 periods in the record, at most a quarter of the sampling rate.
+    let f_min = 1.5 / duration;
+    let f_max = trial.rate / 4.0;
+    let f0 = periodogram_peak(&t, &phi, f_min, f_max)?;
+    let specs = [
+        spec("phi", &phi, orders.phi, 1.0),
+        spec("theta", &theta, orders.theta, 1.0),
+        spec("psi", &psi, orders.psi, orders.psi_harmonic as f64),
+        spec("thorax_pitch", &theta_b, orders.thorax_pitch, 1.0),
+        spec("abdomen_pitch", &theta_a, orders.abdomen_pitch, 1.0),
+    ];
+    let (f, _) = fit_common_frequency(&t, &specs[..1], f0)?;
+    let fits = specs
+        .iter()
+        .map(|s| fit_fixed_frequency(&t, s, f))
+        .collect::<Result<Vec<_>>>()?;
+    let mut own = [0.0; 5];
+    for (o, s) in own.iter_mut().zip(&specs) {
+        // A series with no harmonics has no frequency of its own.
+        *o = if s.order == 0 {
+            f * s.multiple
+        } else {
+            let single = SeriesSpec {
+                multiple: 1.0,
+                ..*s
+            };
+            fit_common_frequency(&t, &[single], f * s.multiple).map_or(f * s.multiple, |r| r.0)
+        };
+    }
+    let mut it = fits.into_iter();
+    let mut next = || it.next().expect("five fits");
+    Ok(KinematicsFit {
+        periodogram_frequency: f0,
+        frequency: f,
+        beta_deg: trial.stroke_plane.beta.to_degrees(),
+        phi: next(),
+        theta: next(),
+        psi: next(),
+        thorax_pitch: next(),
+        abdomen_pitch: next(),
+        own_frequency: own,
+        source: trial.source.clone(),
+    })
+}
+
+fn spec<'a>(name: &'a str, values: &'a [f64], order: usize, multiple: f64) -> SeriesSpec<'a> {
+    SeriesSpec {
+        name,
+        values,
+        order,
+        multiple,
+    }
+}
