@@ -3,9 +3,7 @@
 
 mod integrator_problems;
 
-use danaus_dynamics::integrate::{
-    IntegratorOptions, Method, State, integrate, integrate_observed,
-};
+use danaus_dynamics::integrate::{IntegratorOptions, Method, State, integrate, integrate_observed};
 use danaus_lie::{Mat3, Vec3, so3};
 use integrator_problems::{
     Flapper, FreeRigidBody, HeavyTop, SymmetricTop, body_initial_state, distance, log_log_slope,
@@ -24,15 +22,27 @@ fn free_rigid_body_conserves_energy_and_spatial_momentum() {
     let mut worst_e: f64 = 0.0;
     let mut worst_pi: f64 = 0.0;
     let mut worst_orth: f64 = 0.0;
-    let stats = integrate_observed(&body, 0.0, &y0, &times, &options, &mut |_t, y: &State<1, 3>| {
-        worst_e = worst_e.max(((body.energy(y) - e0) / e0).abs());
-        worst_pi = worst_pi.max((body.spatial_momentum(y) - pi0).norm() / pi0.norm());
-        worst_orth = worst_orth.max(y.orthogonality_error());
-    })
+    let stats = integrate_observed(
+        &body,
+        0.0,
+        &y0,
+        &times,
+        &options,
+        &mut |_t, y: &State<1, 3>| {
+            worst_e = worst_e.max(((body.energy(y) - e0) / e0).abs());
+            worst_pi = worst_pi.max((body.spatial_momentum(y) - pi0).norm() / pi0.norm());
+            worst_orth = worst_orth.max(y.orthogonality_error());
+        },
+    )
     .unwrap();
-    eprintln!("free body: energy {worst_e:e}, momentum {worst_pi:e}, orth {worst_orth:e}, {stats:?}");
+    eprintln!(
+        "free body: energy {worst_e:e}, momentum {worst_pi:e}, orth {worst_orth:e}, {stats:?}"
+    );
     assert!(worst_e < 1e-10, "relative energy drift {worst_e}");
-    assert!(worst_pi < 1e-10, "relative spatial momentum drift {worst_pi}");
+    assert!(
+        worst_pi < 1e-10,
+        "relative spatial momentum drift {worst_pi}"
+    );
     assert!(worst_orth < 1e-13);
     // The motion is not trivial: the body rate changes direction.
     let sol = integrate(&body, 0.0, &y0, &[100.0], &options).unwrap();
@@ -48,20 +58,32 @@ fn free_rigid_body_invariants_with_fixed_step_rkmk4() {
     let mut drifts = Vec::new();
     let hs = [0.02, 0.01];
     for &h in &hs {
-        let sol = integrate(&body, 0.0, &y0, &[50.0], &IntegratorOptions::fixed(Method::Rkmk4, h))
-            .unwrap();
+        let sol = integrate(
+            &body,
+            0.0,
+            &y0,
+            &[50.0],
+            &IntegratorOptions::fixed(Method::Rkmk4, h),
+        )
+        .unwrap();
         drifts.push(((body.energy(&sol.states[0]) - e0) / e0).abs());
     }
     eprintln!("RKMK4 energy drift {drifts:?}");
     assert!(drifts[1] < 1e-7);
     let ratio = drifts[0] / drifts[1];
-    assert!(ratio > 8.0, "drift should fall at least like h^3, ratio {ratio}");
+    assert!(
+        ratio > 8.0,
+        "drift should fall at least like h^3, ratio {ratio}"
+    );
 }
 
 #[test]
 fn heavy_top_conserves_energy_and_vertical_momentum() {
     let top = HeavyTop::new();
-    let y0 = State::new([so3::exp(&Vec3::new(0.5, 0.1, 0.0))], Vector3::new(0.2, -0.4, 8.0));
+    let y0 = State::new(
+        [so3::exp(&Vec3::new(0.5, 0.1, 0.0))],
+        Vector3::new(0.2, -0.4, 8.0),
+    );
     let e0 = top.energy(&y0);
     let m0 = top.vertical_momentum(&y0);
     let times: Vec<f64> = (1..=50).map(|i| i as f64 * 0.5).collect();
@@ -77,7 +99,10 @@ fn heavy_top_conserves_energy_and_vertical_momentum() {
         .iter()
         .map(|y| ((top.vertical_momentum(y) - m0) / m0).abs())
         .fold(0.0, f64::max);
-    eprintln!("heavy top: energy {worst_e:e}, vertical momentum {worst_m:e}, {:?}", sol.stats);
+    eprintln!(
+        "heavy top: energy {worst_e:e}, vertical momentum {worst_m:e}, {:?}",
+        sol.stats
+    );
     assert!(worst_e < 1e-10, "energy drift {worst_e}");
     assert!(worst_m < 1e-10, "vertical momentum drift {worst_m}");
     // Gravity does act: the spatial momentum is not conserved (it precesses).
@@ -135,18 +160,30 @@ fn attitudes_stay_orthogonal_over_1000_wingbeats_without_projection() {
         .fold(0.0, f64::max);
     let det = sol.last().unwrap().rotations[0].determinant();
     // The attitude still follows the flapping law (accuracy is not traded for it).
-    let err = so3::log(&(flapper.attitude(100.0).transpose() * sol.last().unwrap().rotations[0]))
-        .norm();
-    eprintln!("1000 wingbeats: |R^T R - I| = {orth:e}, det - 1 = {:e}, attitude error {err:e}", det - 1.0);
+    let err =
+        so3::log(&(flapper.attitude(100.0).transpose() * sol.last().unwrap().rotations[0])).norm();
+    eprintln!(
+        "1000 wingbeats: |R^T R - I| = {orth:e}, det - 1 = {:e}, attitude error {err:e}",
+        det - 1.0
+    );
     assert!(orth < 1e-12, "orthogonality defect {orth}");
     assert!((det - 1.0).abs() < 1e-12);
     assert!(err < 1e-3);
 
     // The adaptive method, likewise, over the same 1000 periods.
-    let sol = integrate(&flapper, 0.0, &y0, &[100.0], &IntegratorOptions::adaptive(1e-8, 1e-10))
-        .unwrap();
+    let sol = integrate(
+        &flapper,
+        0.0,
+        &y0,
+        &[100.0],
+        &IntegratorOptions::adaptive(1e-8, 1e-10),
+    )
+    .unwrap();
     let orth = sol.states[0].orthogonality_error();
-    eprintln!("adaptive, {} steps: |R^T R - I| = {orth:e}", sol.stats.accepted_steps);
+    eprintln!(
+        "adaptive, {} steps: |R^T R - I| = {orth:e}",
+        sol.stats.accepted_steps
+    );
     assert!(orth < 1e-12);
 }
 

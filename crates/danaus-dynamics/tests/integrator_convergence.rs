@@ -20,8 +20,14 @@ fn top_errors(method: Method, t_end: f64, steps: &[usize]) -> (Vec<f64>, Vec<f64
     let mut errs = Vec::new();
     for &n in steps {
         let h = t_end / n as f64;
-        let sol = integrate(&top, 0.0, &y0, &[t_end], &IntegratorOptions::fixed(method, h))
-            .expect("integration succeeds");
+        let sol = integrate(
+            &top,
+            0.0,
+            &y0,
+            &[t_end],
+            &IntegratorOptions::fixed(method, h),
+        )
+        .expect("integration succeeds");
         assert_eq!(sol.stats.accepted_steps, n);
         hs.push(h);
         errs.push(distance(&sol.states[0], &exact));
@@ -43,7 +49,11 @@ fn closed_form_of_the_symmetric_top_solves_its_ode() {
         let f = top.eval(t, &y).unwrap();
         let w_fd = d.rotations[0] / (2.0 * e);
         let v_fd = d.vector / (2.0 * e);
-        assert!((w_fd - f.rotations[0]).norm() < 1e-8, "{w_fd} vs {}", f.rotations[0]);
+        assert!(
+            (w_fd - f.rotations[0]).norm() < 1e-8,
+            "{w_fd} vs {}",
+            f.rotations[0]
+        );
         assert!((v_fd - f.vector).norm() < 1e-8);
     }
 }
@@ -86,8 +96,14 @@ fn embedded_fourth_order_solution_has_order_four() {
     let s5 = log_log_slope(&hs, &local5);
     let s4 = log_log_slope(&hs, &local4);
     eprintln!("DP5 local error slope {s5:.3}, error-estimate slope {s4:.3}");
-    assert!((s5 - 6.0).abs() < 0.4, "local order of the 5th-order solution {s5}");
-    assert!((s4 - 5.0).abs() < 0.3, "local order of the error estimate {s4}");
+    assert!(
+        (s5 - 6.0).abs() < 0.4,
+        "local order of the 5th-order solution {s5}"
+    );
+    assert!(
+        (s4 - 5.0).abs() < 0.3,
+        "local order of the error estimate {s4}"
+    );
 }
 
 #[test]
@@ -112,8 +128,14 @@ fn rkmk4_on_a_prescribed_flapping_rotation() {
     let mut errs = Vec::new();
     for &n in &[40usize, 56, 80, 113, 160] {
         let h = t_end / n as f64;
-        let sol = integrate(&flapper, 0.0, &y0, &[t_end], &IntegratorOptions::fixed(Method::Rkmk4, h))
-            .unwrap();
+        let sol = integrate(
+            &flapper,
+            0.0,
+            &y0,
+            &[t_end],
+            &IntegratorOptions::fixed(Method::Rkmk4, h),
+        )
+        .unwrap();
         let d = danaus_lie::so3::log(&(exact.transpose() * sol.states[0].rotations[0]));
         hs.push(h);
         errs.push(d.norm());
@@ -137,8 +159,14 @@ fn vector_only_problem_converges_with_both_methods() {
         let mut errs = Vec::new();
         for &n in &steps {
             let h = t_end / n as f64;
-            let sol = integrate(&osc, 0.0, &y0, &[t_end], &IntegratorOptions::fixed(method, h))
-                .unwrap();
+            let sol = integrate(
+                &osc,
+                0.0,
+                &y0,
+                &[t_end],
+                &IntegratorOptions::fixed(method, h),
+            )
+            .unwrap();
             hs.push(h);
             errs.push(distance(&sol.states[0], &exact));
         }
@@ -150,7 +178,12 @@ fn vector_only_problem_converges_with_both_methods() {
 
 /// One adaptive step of exactly `h` (tolerances so loose it is accepted), with output at
 /// `theta h` (dense) and at `h` (the step itself).
-fn one_dense_step(top: &SymmetricTop, y0: &State<1, 3>, h: f64, theta: f64) -> (State<1, 3>, State<1, 3>) {
+fn one_dense_step(
+    top: &SymmetricTop,
+    y0: &State<1, 3>,
+    h: f64,
+    theta: f64,
+) -> (State<1, 3>, State<1, 3>) {
     let options = IntegratorOptions {
         method: Method::Dopri5,
         rtol: 1.0,
@@ -184,7 +217,10 @@ fn dense_output_is_fourth_order() {
         }
         let slope = log_log_slope(&hs, &errs);
         eprintln!("dense output theta {theta}: errors {errs:?}, local slope {slope:.3}");
-        assert!((slope - 5.0).abs() < 0.4, "dense local slope {slope} at theta {theta}");
+        assert!(
+            (slope - 5.0).abs() < 0.4,
+            "dense local slope {slope} at theta {theta}"
+        );
     }
 }
 
@@ -208,10 +244,20 @@ fn dense_output_is_continuous_and_matches_the_solution() {
         .zip(&sol.states)
         .map(|(&t, y)| distance(y, &top.exact(&y0, t)))
         .fold(0.0, f64::max);
-    eprintln!("dense worst error {worst:e} over {} steps", sol.stats.accepted_steps);
+    eprintln!(
+        "dense worst error {worst:e} over {} steps",
+        sol.stats.accepted_steps
+    );
     assert!(worst < 1e-7, "dense output error {worst}");
     // The same times hit as step ends by a fixed-step run agree to the same scale.
-    let fixed = integrate(&top, 0.0, &y0, &times, &IntegratorOptions::fixed(Method::Rkmk4, 0.002)).unwrap();
+    let fixed = integrate(
+        &top,
+        0.0,
+        &y0,
+        &times,
+        &IntegratorOptions::fixed(Method::Rkmk4, 0.002),
+    )
+    .unwrap();
     for (a, b) in sol.states.iter().zip(&fixed.states) {
         assert!(distance(a, b) < 1e-7);
     }
@@ -227,8 +273,105 @@ fn step_functions_agree_with_the_driver() {
     for i in 0..10 {
         y = rkmk4_step(&top, i as f64 * h, &y, h, &mut stats).unwrap();
     }
-    let sol = integrate(&top, 0.0, &y0, &[0.1], &IntegratorOptions::fixed(Method::Rkmk4, h)).unwrap();
+    let sol = integrate(
+        &top,
+        0.0,
+        &y0,
+        &[0.1],
+        &IntegratorOptions::fixed(Method::Rkmk4, h),
+    )
+    .unwrap();
     assert!(distance(&y, &sol.states[0]) < 1e-14);
     assert_eq!(stats.rhs_evaluations, 40);
     assert_eq!(sol.stats.rhs_evaluations, 40);
+}
+
+/// `sum_i b_i prod(c_i^p)`-type order conditions of an explicit tableau up to order 5
+/// (all 17 rooted trees through order 5), returning the largest residual.
+fn order_residual<const S: usize>(
+    a: &[[f64; S]; S],
+    b: &[f64; S],
+    c: &[f64; S],
+    order: usize,
+) -> f64 {
+    let dot = |x: &[f64; S], y: &[f64; S]| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>();
+    let mul = |x: &[f64; S], y: &[f64; S]| {
+        let mut z = [0.0; S];
+        for i in 0..S {
+            z[i] = x[i] * y[i];
+        }
+        z
+    };
+    let av = |x: &[f64; S]| {
+        let mut z = [0.0; S];
+        for i in 0..S {
+            z[i] = (0..S).map(|j| a[i][j] * x[j]).sum();
+        }
+        z
+    };
+    let one = [1.0; S];
+    let c2 = mul(c, c);
+    let c3 = mul(&c2, c);
+    let ac = av(c);
+    let ac2 = av(&c2);
+    let aac = av(&ac);
+    let mut res: Vec<f64> = vec![dot(b, &one) - 1.0];
+    if order >= 2 {
+        res.push(dot(b, c) - 0.5);
+    }
+    if order >= 3 {
+        res.push(dot(b, &c2) - 1.0 / 3.0);
+        res.push(dot(b, &ac) - 1.0 / 6.0);
+    }
+    if order >= 4 {
+        res.push(dot(b, &c3) - 0.25);
+        res.push(dot(b, &mul(c, &ac)) - 1.0 / 8.0);
+        res.push(dot(b, &ac2) - 1.0 / 12.0);
+        res.push(dot(b, &aac) - 1.0 / 24.0);
+    }
+    if order >= 5 {
+        res.push(dot(b, &mul(&c3, c)) - 0.2);
+        res.push(dot(b, &mul(&c2, &ac)) - 0.1);
+        res.push(dot(b, &mul(&ac, &ac)) - 1.0 / 20.0);
+        res.push(dot(b, &mul(c, &ac2)) - 1.0 / 15.0);
+        res.push(dot(b, &mul(c, &aac)) - 1.0 / 30.0);
+        res.push(dot(b, &av(&c3)) - 1.0 / 20.0);
+        res.push(dot(b, &av(&mul(c, &ac))) - 1.0 / 40.0);
+        res.push(dot(b, &av(&ac2)) - 1.0 / 60.0);
+        res.push(dot(b, &av(&aac)) - 1.0 / 120.0);
+    }
+    res.iter().fold(0.0, |m, r| m.max(r.abs()))
+}
+
+#[test]
+fn tableaux_satisfy_their_order_conditions() {
+    use danaus_dynamics::integrate::{
+        DP5_A, DP5_B, DP5_B_HAT, DP5_C, DP5_DENSE_D, DP5_E, RK4_A, RK4_B, RK4_C,
+    };
+    // Row sums equal the nodes.
+    for i in 0..7 {
+        assert!((DP5_A[i].iter().sum::<f64>() - DP5_C[i]).abs() < 1e-15);
+    }
+    for i in 0..4 {
+        assert!((RK4_A[i].iter().sum::<f64>() - RK4_C[i]).abs() < 1e-15);
+    }
+    assert!(order_residual(&RK4_A, &RK4_B, &RK4_C, 4) < 1e-15);
+    assert!(
+        order_residual(&RK4_A, &RK4_B, &RK4_C, 5) > 1e-3,
+        "RK4 is not fifth order"
+    );
+    assert!(order_residual(&DP5_A, &DP5_B, &DP5_C, 5) < 1e-14);
+    assert!(order_residual(&DP5_A, &DP5_B_HAT, &DP5_C, 4) < 1e-14);
+    assert!(
+        order_residual(&DP5_A, &DP5_B_HAT, &DP5_C, 5) > 1e-5,
+        "b_hat is only fourth order"
+    );
+    // FSAL: the last row is the fifth-order weights; the error weights are b - b_hat.
+    for i in 0..7 {
+        assert_eq!(DP5_A[6][i], DP5_B[i]);
+        assert!((DP5_E[i] - (DP5_B[i] - DP5_B_HAT[i])).abs() < 1e-16);
+    }
+    // The dense-output bubble term integrates consistently: sum d_i = 0 (it must vanish
+    // on a constant vector field, where u(theta) = theta h f).
+    assert!(DP5_DENSE_D.iter().sum::<f64>().abs() < 1e-13);
 }

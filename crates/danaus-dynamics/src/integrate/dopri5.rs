@@ -301,7 +301,9 @@ pub(crate) fn integrate_adaptive<const K: usize, const M: usize, O: LieOde<K, M>
             h = remaining;
         }
         // The round-off floor: steps below a few ulps of t do not advance t.
-        let h_floor = options.h_min.max(16.0 * f64::EPSILON * t.abs().max(t_end.abs()));
+        let h_floor = options
+            .h_min
+            .max(16.0 * f64::EPSILON * t.abs().max(t_end.abs()));
         if h < h_floor && !(last && h > 0.0) {
             return Err(IntegrationError::StepSizeUnderflow { t, h });
         }

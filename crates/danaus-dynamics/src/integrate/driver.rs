@@ -120,10 +120,16 @@ impl IntegratorOptions {
             }
         } else {
             if !(self.rtol.is_finite() && self.rtol >= 0.0) {
-                return bad("rtol", format!("{} is not a non-negative number", self.rtol));
+                return bad(
+                    "rtol",
+                    format!("{} is not a non-negative number", self.rtol),
+                );
             }
             if !(self.atol.is_finite() && self.atol >= 0.0) {
-                return bad("atol", format!("{} is not a non-negative number", self.atol));
+                return bad(
+                    "atol",
+                    format!("{} is not a non-negative number", self.atol),
+                );
             }
             if self.rtol == 0.0 && self.atol == 0.0 {
                 return bad("rtol", "rtol and atol are both zero".to_string());
@@ -141,7 +147,10 @@ impl IntegratorOptions {
             }
         }
         if !(self.h_min.is_finite() && self.h_min >= 0.0) {
-            return bad("h_min", format!("{} is not a non-negative number", self.h_min));
+            return bad(
+                "h_min",
+                format!("{} is not a non-negative number", self.h_min),
+            );
         }
         if let Some(h_max) = self.h_max
             && !(h_max > 0.0 && h_max >= self.h_min)
@@ -223,7 +232,11 @@ pub fn integrate<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
     options: &IntegratorOptions,
 ) -> Result<Solution<K, M>, IntegrationError> {
     let mut states = Vec::with_capacity(output_times.len());
-    let stats = integrate_observed(ode, t0, y0, output_times, options, &mut |_t, y: &State<K, M>| {
+    let stats = integrate_observed(ode, t0, y0, output_times, options, &mut |_t,
+                                                                             y: &State<
+        K,
+        M,
+    >| {
         states.push(*y)
     })?;
     Ok(Solution {
