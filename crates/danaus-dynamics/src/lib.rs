@@ -1,10 +1,58 @@
 //! # danaus-dynamics
 //!
-//! Multibody dynamics of the butterfly on R^3 x SO(3)^4 (paper section IV) and the
-//! Lie-group integrators that advance it.
+//! Multibody dynamics of the butterfly on `R^3 x SO(3)^4` (paper section IV): a thorax with
+//! two wings and an abdomen on spherical joints, in the intrinsic Lagrangian form of
+//! eq. (57), and the Lie-group integrators that advance it.
+//!
+//! - [`config`]: configuration `g = (x, R, Q_R, Q_L, Q_A)` and velocity `xi` (eq. 39).
+//! - [`inertia`]: `J_i` (45), `K_i` (40, 46), `J_g` (54), `K_g` (55), `L_g` (57, 64),
+//!   `ad*` (56), energies and momenta.
+//! - [`forces`]: gravity `f_g` (49), aerodynamics `f_a` (52), joint torques `f_tau` (53).
+//! - [`multibody`]: [`Multibody`], the solves of (57), (62), (63) and the torques (61),
+//!   and the [`DerivedOutputs`].
+//! - [`models`]: the three right-hand sides [`FullModel`], [`ThoraxModel`],
+//!   [`PositionModel`] and their inputs ([`JointTorques`], [`JointMotion`],
+//!   [`ThoraxAttitude`], [`RecordedAttitude`]).
+//! - [`simulate`](mod@simulate): the driver [`simulate()`] returning sampled [`Trajectory`]s.
+//! - [`options`]: [`DynamicsOptions`] (serde, for scenario files).
+//! - [`integrate`]: Lie-group Runge-Kutta integrators (RKMK4, Dormand-Prince 5(4)).
+//! - [`mass`]: the mass model, re-exported from danaus-morphology.
+//!
+//! ```
+//! use danaus_dynamics::{Multibody, DynamicsOptions, PositionModel, simulate};
+//! use danaus_dynamics::integrate::IntegratorOptions;
+//! use danaus_kinematics::FlightKinematics;
+//! use danaus_lie::Vec3;
+//! use danaus_morphology::Insect;
+//!
+//! let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default())?;
+//! let k = FlightKinematics::monarch_paper();
+//! let period = k.period();
+//! let model = PositionModel::new(body, k.clone(), k);
+//! let y0 = PositionModel::<FlightKinematics, FlightKinematics>::state(
+//!     &Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
+//! let traj = simulate(&model, 0.0, &y0, &[period], &IntegratorOptions::adaptive(1e-6, 1e-9))?;
+//! assert!(traj.samples[0].configuration.x[0] > 0.0); // it flew forward
+//! # Ok::<(), danaus_dynamics::DynamicsError>(())
+//! ```
 
 pub mod config;
+pub mod error;
 pub mod forces;
 pub mod inertia;
 pub mod integrate;
 pub mod mass;
+pub mod models;
+pub mod multibody;
+pub mod options;
+pub mod simulate;
+
+pub use config::{Configuration, Link, Mat15, Vec15, Velocity};
+pub use error::DynamicsError;
+pub use models::{
+    ComputedTorque, FullModel, FullState, JointMotion, JointTorques, Model, PositionModel, PositionState,
+    RecordedAttitude, ThoraxAttitude, ThoraxModel, ThoraxState, ZeroTorques,
+};
+pub use multibody::{DerivedOutputs, Evaluation, Loads, Multibody};
+pub use options::DynamicsOptions;
+pub use simulate::{Sample, Trajectory, simulate};

@@ -1,0 +1,538 @@
+//! The articulated butterfly: mass model, aerodynamic model and options, and the solves of
+//! the Euler-Lagrange equations (57) shared by the three models: the full system for given
+//! joint torques, the first six rows (60)/(62) for prescribed joints, the first three rows
+//! (63) for a prescribed thorax attitude, and the joint torques of (61).
+
+use danaus_aero::{QuasiSteadyModel, ThoraxState, WingLoad, WingState};
+use danaus_lie::{Vec3, WingSide};
+use danaus_morphology::Insect;
+use nalgebra::{SMatrix, SVector};
+
+use crate::config::{Configuration, Link, Vec15, Velocity, block3};
+use crate::error::DynamicsError;
+use crate::forces::{BodyLoad, aerodynamic_force, gravity_force, torque_force};
+use crate::inertia::{InertiaTerms, kinetic_energy, momentum, potential_energy, rigid_link};
+use crate::mass::MassModel;
+use crate::options::{AccelerationCoupling, DynamicsOptions};
+
+/// The largest `|R^T R - I|` accepted for an attitude in a state.
+pub const ROTATION_TOLERANCE: f64 = 1e-6;
+
+/// The butterfly model: mass model (eqs. 42-45), quasi-steady aerodynamics (section III)
+/// and options. Cheap to clone; evaluation never allocates.
+#[derive(Debug, Clone)]
+pub struct Multibody {
+    mass: MassModel,
+    aero: Option<QuasiSteadyModel>,
+    options: DynamicsOptions,
+    gravity: f64,
+    wind: Vec3,
+}
+
+/// The aerodynamic loads at one instant: the two wing loads (F_i, about the roots) and the
+/// matching body loads `[R, L, A]` for eq. (52) (the abdomen carries none).
+#[derive(Debug, Clone, Copy)]
+pub struct Loads {
+    /// `[right, left]` wing loads from danaus-aero (zero when aerodynamics is off).
+    pub wings: [WingLoad; 2],
+    /// `[F_i, M_i]` per link for eq. (52).
+    pub bodies: [BodyLoad; 3],
+}
+
+impl Loads {
+    /// No load at all.
+    pub fn zero() -> Self {
+        Self {
+            wings: [WingLoad::zero(); 2],
+            bodies: [BodyLoad::default(); 3],
+        }
+    }
+}
+
+/// The full state of the vehicle at one instant, whatever model produced it.
+#[derive(Debug, Clone, Copy)]
+pub struct Evaluation {
+    /// Time (s).
+    pub t: f64,
+    /// `g = (x, R, Q_R, Q_L, Q_A)`.
+    pub configuration: Configuration,
+    /// `xi`.
+    pub velocity: Velocity,
+    /// `xi_dot` (prescribed parts exact, the unknown parts from the model).
+    pub acceleration: Vec15,
+}
+
+impl Multibody {
+    /// The model of an insect: its mass model and a quasi-steady model of its wing.
+    ///
+    /// # Errors
+    /// Invalid options or aerodynamic options.
+    pub fn new(insect: &Insect, options: DynamicsOptions) -> Result<Self, DynamicsError> {
+        let aero = if options.aerodynamics {
+            Some(QuasiSteadyModel::new(
+                insect.wing(),
+                insect.air_density,
+                options.aero.clone(),
+            )?)
+        } else {
+            None
+        };
+        Self::from_parts(insect.mass_model(), aero, options)
+    }
+
+    /// The model from a mass model and an optional aerodynamic model (used when
+    /// `options.aerodynamics` is true; with `None` there are no aerodynamic loads).
+    ///
+    /// # Errors
+    /// Invalid options.
+    pub fn from_parts(
+        mass: MassModel,
+        aero: Option<QuasiSteadyModel>,
+        options: DynamicsOptions,
+    ) -> Result<Self, DynamicsError> {
+        options.validate()?;
+        let gravity = if options.gravity { mass.gravity } else { 0.0 };
+        let wind = Vec3::from(options.wind);
+        let aero = if options.aerodynamics { aero } else { None };
+        Ok(Self {
+            mass,
+            aero,
+            options,
+            gravity,
+            wind,
+        })
+    }
+
+    /// The mass model.
+    pub fn mass_model(&self) -> &MassModel {
+        &self.mass
+    }
+
+    /// The options.
+    pub fn options(&self) -> &DynamicsOptions {
+        &self.options
+    }
+
+    /// The gravitational acceleration in use (0 when gravity is off).
+    pub fn gravity(&self) -> f64 {
+        self.gravity
+    }
+
+    /// `true` when aerodynamic loads are computed.
+    pub fn has_aerodynamics(&self) -> bool {
+        self.aero.is_some()
+    }
+
+    /// The aerodynamic loads at `(g, xi, xi_dot)`; `xi_dot` enters through `U_dot`.
+    #[inline]
+    pub fn loads(&self, g: &Configuration, xi: &Velocity, xi_dot: &Vec15) -> Loads {
+        let mut out = Loads::zero();
+        if let Some(aero) = &self.aero {
+            let thorax = thorax_state(g, xi, xi_dot);
+            for k in 0..2 {
+                let w = aero.wing_load(&thorax, &self.wing_state(k, g, xi, xi_dot), &self.wind);
+                out.bodies[k] = BodyLoad {
+                    force: w.force,
+                    moment: w.moment,
+                };
+                out.wings[k] = w;
+            }
+        }
+        out
+    }
+
+    /// The wing state of wing `k` (0 right, 1 left) for danaus-aero.
+    #[inline]
+    fn wing_state(&self, k: usize, g: &Configuration, xi: &Velocity, xi_dot: &Vec15) -> WingState {
+        let (link, side) = if k == 0 {
+            (Link::RightWing, WingSide::Right)
+        } else {
+            (Link::LeftWing, WingSide::Left)
+        };
+        WingState {
+            side,
+            root: rigid_link(&self.mass, link).joint,
+            attitude: *g.q(link),
+            angular_velocity: *xi.omega_link(link),
+            angular_acceleration: block3(xi_dot, 2 + k),
+        }
+    }
+
+    /// `(F_i, M_i)` of the wings whose flag is set (the others zero).
+    #[inline]
+    fn body_loads(
+        &self,
+        g: &Configuration,
+        xi: &Velocity,
+        xi_dot: &Vec15,
+        which: [bool; 2],
+    ) -> [BodyLoad; 3] {
+        let mut out = [BodyLoad::default(); 3];
+        if let Some(aero) = &self.aero {
+            let thorax = thorax_state(g, xi, xi_dot);
+            for k in 0..2 {
+                if which[k] {
+                    let w =
+                        aero.wing_load(&thorax, &self.wing_state(k, g, xi, xi_dot), &self.wind);
+                    out[k] = BodyLoad {
+                        force: w.force,
+                        moment: w.moment,
+                    };
+                }
+            }
+        }
+        out
+    }
+
+    /// `f_a + f_g` (eqs. 52, 49) for given loads.
+    #[inline]
+    fn external_force(&self, g: &Configuration, loads: &Loads) -> Vec15 {
+        let mut f = gravity_force(&self.mass, g, self.gravity);
+        if self.aero.is_some() {
+            f += aerodynamic_force(&self.mass, g, &loads.bodies);
+        }
+        f
+    }
+
+    /// Rejects NaN/infinite entries and attitudes off SO(3).
+    pub fn check(&self, t: f64, g: &Configuration, xi: &Velocity) -> Result<(), DynamicsError> {
+        if !t.is_finite() {
+            return Err(DynamicsError::NonFinite {
+                t,
+                what: "time".into(),
+            });
+        }
+        if !g.is_finite() {
+            return Err(DynamicsError::NonFinite {
+                t,
+                what: "configuration (x, R, Q_R, Q_L, Q_A)".into(),
+            });
+        }
+        if !xi.is_finite() {
+            return Err(DynamicsError::NonFinite {
+                t,
+                what: "velocity (x_dot, Omega, Omega_R, Omega_L, Omega_A)".into(),
+            });
+        }
+        let rot = |name: &str, r: &danaus_lie::Mat3| {
+            let e = danaus_lie::so3::orthogonality_error(r);
+            if e > ROTATION_TOLERANCE {
+                Err(DynamicsError::NotARotation {
+                    t,
+                    what: format!("{name} attitude: |R^T R - I| = {e:.3e}"),
+                })
+            } else {
+                Ok(())
+            }
+        };
+        rot("thorax", &g.r)?;
+        for link in Link::ALL {
+            rot(link.name(), g.q(link))?;
+        }
+        Ok(())
+    }
+
+    /// Solves the first `N` rows of (57) for the first `N` accelerations (`N` = 3: eq. 63,
+    /// 6: eq. 62, 15: eq. 57), the other `15 - N` given in `acc`, with the torques `tau`
+    /// (their force `f_tau` has no entry in the first six rows).
+    fn solve_prefix<const N: usize>(
+        &self,
+        t: f64,
+        g: &Configuration,
+        xi: &Velocity,
+        mut acc: Vec15,
+        tau: Option<&[Vec3; 3]>,
+    ) -> Result<Evaluation, DynamicsError> {
+        self.check(t, g, xi)?;
+        let terms = InertiaTerms::new(&self.mass, g, xi);
+        for k in 0..N {
+            acc[k] = 0.0;
+        }
+        let mut base = gravity_force(&self.mass, g, self.gravity) - terms.h - terms.j * acc;
+        if let Some(tau) = tau {
+            base += torque_force(g, tau);
+        }
+        let b: SVector<f64, N> = base.fixed_rows::<N>(0).into_owned();
+        let j: SMatrix<f64, N, N> = terms.j.fixed_view::<N, N>(0, 0).into_owned();
+        let singular = || DynamicsError::Singular {
+            t,
+            what: match N {
+                15 => "mass matrix J_g (eq. 54)".to_string(),
+                6 => "thorax block J_11 of the mass matrix (eq. 62)".to_string(),
+                _ => "translational block of the mass matrix (eq. 63)".to_string(),
+            },
+        };
+        let fa = |acc: &Vec15, which: [bool; 2]| -> SVector<f64, N> {
+            let loads = self.body_loads(g, xi, acc, which);
+            aerodynamic_force(&self.mass, g, &loads)
+                .fixed_rows::<N>(0)
+                .into_owned()
+        };
+        let solution: SVector<f64, N> = if self.aero.is_none() {
+            solve_dense(j, b).ok_or_else(singular)?
+        } else {
+            match self.options.acceleration_coupling {
+                AccelerationCoupling::Neglect => {
+                    solve_dense(j, b + fa(&acc, [true; 2])).ok_or_else(singular)?
+                }
+                AccelerationCoupling::FixedPoint => {
+                    let mut a = solve_dense(j, b + fa(&acc, [true; 2])).ok_or_else(singular)?;
+                    for _ in 0..self.options.fixed_point_iterations {
+                        let mut trial = acc;
+                        trial.fixed_rows_mut::<N>(0).copy_from(&a);
+                        a = solve_dense(j, b + fa(&trial, [true; 2])).ok_or_else(singular)?;
+                    }
+                    a
+                }
+                AccelerationCoupling::Implicit => {
+                    // f_a is affine in xi_dot: f_a(acc + e_c) - f_a(acc) is column c of A.
+                    // A wing's load depends on x_ddot, Omega_dot and its own Omega_i_dot.
+                    let f0_right = fa(&acc, [true, false]);
+                    let f0_left = fa(&acc, [false, true]);
+                    let f0 = f0_right + f0_left;
+                    let mut a_mat = SMatrix::<f64, N, N>::zeros();
+                    for c in 0..N.min(12) {
+                        let mut trial = acc;
+                        trial[c] = 1.0;
+                        let col = match c {
+                            0..=5 => fa(&trial, [true, true]) - f0,
+                            6..=8 => fa(&trial, [true, false]) - f0_right,
+                            _ => fa(&trial, [false, true]) - f0_left,
+                        };
+                        a_mat.set_column(c, &col);
+                    }
+                    solve_dense(j - a_mat, b + f0).ok_or_else(singular)?
+                }
+            }
+        };
+        acc.fixed_rows_mut::<N>(0).copy_from(&solution);
+        if !acc.iter().all(|x| x.is_finite()) {
+            return Err(DynamicsError::NonFinite {
+                t,
+                what: "acceleration xi_dot".into(),
+            });
+        }
+        Ok(Evaluation {
+            t,
+            configuration: *g,
+            velocity: *xi,
+            acceleration: acc,
+        })
+    }
+
+    /// The full equations of motion (57): `xi_dot` for joint torques `tau` (F_B).
+    ///
+    /// # Errors
+    /// Non-finite state, an attitude off SO(3) or a singular mass matrix.
+    pub fn full_acceleration(
+        &self,
+        t: f64,
+        g: &Configuration,
+        xi: &Velocity,
+        tau: &[Vec3; 3],
+    ) -> Result<Evaluation, DynamicsError> {
+        self.solve_prefix::<15>(t, g, xi, Vec15::zeros(), Some(tau))
+    }
+
+    /// Prescribed joints, eqs. (60)/(62): `(x_ddot, Omega_dot)` from the first six rows of
+    /// (57), given `xi_dot_2 = (Omega_R_dot, Omega_L_dot, Omega_A_dot)` (F_i). With the
+    /// joint torques internal (see [`crate::forces`]) those rows hold no torque, so no
+    /// elimination is needed (`C = 0` in eq. 62). Returns the whole `xi_dot`.
+    ///
+    /// # Errors
+    /// Non-finite state, an attitude off SO(3) or a singular `J_11`.
+    pub fn thorax_acceleration(
+        &self,
+        t: f64,
+        g: &Configuration,
+        xi: &Velocity,
+        joint_acceleration: &[Vec3; 3],
+    ) -> Result<Evaluation, DynamicsError> {
+        let mut acc = Vec15::zeros();
+        for link in Link::ALL {
+            acc.fixed_rows_mut::<3>(link.offset())
+                .copy_from(&joint_acceleration[link.index()]);
+        }
+        self.solve_prefix::<6>(t, g, xi, acc, None)
+    }
+
+    /// Prescribed joints and thorax attitude, eq. (63): `x_ddot` from the first three rows
+    /// of (57), given `Omega_dot` (F_B) and the joint accelerations (F_i).
+    ///
+    /// # Errors
+    /// Non-finite state or an attitude off SO(3).
+    pub fn position_acceleration(
+        &self,
+        t: f64,
+        g: &Configuration,
+        xi: &Velocity,
+        omega_dot: &Vec3,
+        joint_acceleration: &[Vec3; 3],
+    ) -> Result<Evaluation, DynamicsError> {
+        let mut acc = Vec15::zeros();
+        acc.fixed_rows_mut::<3>(3).copy_from(omega_dot);
+        for link in Link::ALL {
+            acc.fixed_rows_mut::<3>(link.offset())
+                .copy_from(&joint_acceleration[link.index()]);
+        }
+        self.solve_prefix::<3>(t, g, xi, acc, None)
+    }
+
+    /// The joint torques `[tau_R, tau_L, tau_A]` (F_B) of eq. (61): the last nine rows of
+    /// (57) solved for `f_tau_2 = Q_i^T tau_i` at a known `(g, xi, xi_dot)`, with the loads
+    /// evaluated at that `xi_dot`.
+    pub fn joint_torques(&self, e: &Evaluation) -> [Vec3; 3] {
+        let g = &e.configuration;
+        let terms = InertiaTerms::new(&self.mass, g, &e.velocity);
+        let loads = self.loads(g, &e.velocity, &e.acceleration);
+        let f = self.external_force(g, &loads);
+        let lhs = terms.j * e.acceleration + terms.h - f;
+        Link::ALL.map(|l| g.q(l) * block3(&lhs, 2 + l.index()))
+    }
+
+    /// The outputs of one instant (eq. 61 torques, powers, energies, momenta, loads).
+    pub fn outputs(&self, e: &Evaluation) -> DerivedOutputs {
+        let g = &e.configuration;
+        let xi = &e.velocity;
+        let tau = self.joint_torques(e);
+        let loads = self.loads(g, xi, &e.acceleration);
+        let mut out = DerivedOutputs {
+            wing_loads: loads.wings,
+            wing_force_body: [Vec3::zeros(); 2],
+            wing_force_inertial: [Vec3::zeros(); 2],
+            wing_moment_body: [Vec3::zeros(); 2],
+            wing_moment_inertial: [Vec3::zeros(); 2],
+            joint_torques: tau,
+            joint_power: [0.0; 3],
+            aerodynamic_power: 0.0,
+            kinetic_energy: kinetic_energy(&self.mass, g, xi),
+            potential_energy: potential_energy(&self.mass, g, self.gravity),
+            linear_momentum: Vec3::zeros(),
+            angular_momentum: Vec3::zeros(),
+        };
+        for (k, link) in [Link::RightWing, Link::LeftWing].into_iter().enumerate() {
+            let q = g.q(link);
+            let w = &loads.wings[k];
+            out.wing_force_body[k] = q * w.force;
+            out.wing_moment_body[k] = q * w.moment;
+            out.wing_force_inertial[k] = g.r * out.wing_force_body[k];
+            out.wing_moment_inertial[k] = g.r * out.wing_moment_body[k];
+        }
+        for link in Link::ALL {
+            out.joint_power[link.index()] =
+                tau[link.index()].dot(&(g.q(link) * xi.omega_link(link)));
+        }
+        if self.aero.is_some() {
+            out.aerodynamic_power = xi
+                .to_vector()
+                .dot(&aerodynamic_force(&self.mass, g, &loads.bodies));
+        }
+        let (p, h) = momentum(&self.mass, g, xi);
+        out.linear_momentum = p;
+        out.angular_momentum = h;
+        out
+    }
+}
+
+/// Quantities derived along a trajectory at one instant.
+#[derive(Debug, Clone, Copy)]
+pub struct DerivedOutputs {
+    /// `[right, left]` wing loads as danaus-aero returns them (F_i, moments about the root,
+    /// with the lift / drag / rotational breakdown).
+    pub wing_loads: [WingLoad; 2],
+    /// Aerodynamic force of each wing in F_B, `Q_i F_i`.
+    pub wing_force_body: [Vec3; 2],
+    /// Aerodynamic force of each wing in F_I, `R Q_i F_i`.
+    pub wing_force_inertial: [Vec3; 2],
+    /// Aerodynamic moment of each wing about its root in F_B, `Q_i M_i`.
+    pub wing_moment_body: [Vec3; 2],
+    /// Aerodynamic moment of each wing about its root in F_I, `R Q_i M_i`.
+    pub wing_moment_inertial: [Vec3; 2],
+    /// Joint torques `[tau_R, tau_L, tau_A]` in F_B, eq. (61) (for the full model: the
+    /// applied torques, recovered).
+    pub joint_torques: [Vec3; 3],
+    /// Power each joint delivers to its body, `tau_i . (Q_i Omega_i)` (W): both in F_B, the
+    /// relative angular velocity carried from F_i by `Q_i`.
+    pub joint_power: [f64; 3],
+    /// Power of the aerodynamic loads on the vehicle, `xi . f_a` (W; negative when the air
+    /// takes energy).
+    pub aerodynamic_power: f64,
+    /// Kinetic energy `1/2 xi^T J_g xi` (J).
+    pub kinetic_energy: f64,
+    /// Potential energy `U` of eq. (48) (J; 0 when gravity is off).
+    pub potential_energy: f64,
+    /// Total linear momentum in F_I (kg m/s).
+    pub linear_momentum: Vec3,
+    /// Total angular momentum about the inertial origin, in F_I (kg m^2/s).
+    pub angular_momentum: Vec3,
+}
+
+impl DerivedOutputs {
+    /// Kinetic plus potential energy (J).
+    pub fn total_energy(&self) -> f64 {
+        self.kinetic_energy + self.potential_energy
+    }
+
+    /// Total joint power (W).
+    pub fn total_joint_power(&self) -> f64 {
+        self.joint_power.iter().sum()
+    }
+}
+
+/// What the wings see of the thorax at `(g, xi, xi_dot)`.
+#[inline]
+fn thorax_state(g: &Configuration, xi: &Velocity, xi_dot: &Vec15) -> ThoraxState {
+    ThoraxState {
+        attitude: g.r,
+        velocity: xi.x_dot,
+        angular_velocity: xi.omega,
+        acceleration: block3(xi_dot, 0),
+        angular_acceleration: block3(xi_dot, 1),
+    }
+}
+
+/// Solves `a x = b` by Gaussian elimination with partial pivoting (fixed size, no heap).
+/// `None` when a pivot is zero or not finite, or when the pivot ratio shows `a` is
+/// numerically singular.
+fn solve_dense<const N: usize>(
+    mut a: SMatrix<f64, N, N>,
+    mut b: SVector<f64, N>,
+) -> Option<SVector<f64, N>> {
+    let scale = a.amax();
+    if !(scale.is_finite() && scale > 0.0) {
+        return None;
+    }
+    for k in 0..N {
+        let mut p = k;
+        for i in k + 1..N {
+            if a[(i, k)].abs() > a[(p, k)].abs() {
+                p = i;
+            }
+        }
+        let pivot = a[(p, k)];
+        if !(pivot.abs() > 1e-14 * scale) {
+            return None;
+        }
+        if p != k {
+            a.swap_rows(p, k);
+            b.swap_rows(p, k);
+        }
+        for i in k + 1..N {
+            let f = a[(i, k)] / pivot;
+            if f != 0.0 {
+                for j in k..N {
+                    a[(i, j)] -= f * a[(k, j)];
+                }
+                b[i] -= f * b[k];
+            }
+        }
+    }
+    for k in (0..N).rev() {
+        let mut s = b[k];
+        for j in k + 1..N {
+            s -= a[(k, j)] * b[j];
+        }
+        b[k] = s / a[(k, k)];
+    }
+    Some(b)
+}
