@@ -1,0 +1,242 @@
+//! The recorded Monarch flight (trial 196) against the paper and the authors' fits
+//! (reference-facts.md). Needs `<workspace>/../shared/data/vicon/monarch_trial_196.csv`.
+
+use std::path::PathBuf;
+
+use danaus_mocap::fourier::{FourierSeries, SeriesSpec, fit_fixed_frequency};
+use danaus_mocap::kinematics_fit::{FitOrders, fit_kinematics};
+use danaus_mocap::pipeline::{PipelineOptions, ProcessedTrial, StrokePlaneChoice, process_trial};
+use danaus_mocap::stroke_plane::StrokePlane;
+use danaus_mocap::{MarkerSet, Trial, Vec3, read_vicon_csv};
+
+fn recorded() -> Option<Trial> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/vicon/monarch_trial_196.csv");
+    if !path.exists() {
+        if std::env::var("DANAUS_REQUIRE_SHARED").as_deref() == Ok("1") {
+            panic!("{} not found and DANAUS_REQUIRE_SHARED=1", path.display());
+        }
+        eprintln!("SKIPPED: {} not found", path.display());
+        return None;
+    }
+    Some(read_vicon_csv(&path).expect("the recorded trial parses"))
+}
+
+fn processed(trial: &Trial) -> ProcessedTrial {
+    let options = PipelineOptions {
+        total_mass: Some(1.485e-4 + 1.092e-4 + 2.0 * 2.51e-5),
+        ..PipelineOptions::default()
+    };
+    process_trial(trial, &MarkerSet::monarch(), &options).expect("the recorded trial processes")
+}
+
+fn series(f: f64, a0: f64, an: &[f64], bn: &[f64]) -> FourierSeries {
+    FourierSeries {
+        frequency: f,
+        multiple: 1.0,
+        a0,
+        an: an.to_vec(),
+        bn: bn.to_vec(),
+    }
+}
+
+fn rms_between(a: &FourierSeries, b: &FourierSeries, t: &[f64]) -> f64 {
+    (t.iter()
+        .map(|&x| (a.eval(x, 0) - b.eval(x, 0)).powi(2))
+        .sum::<f64>()
+        / t.len() as f64)
+        .sqrt()
+}
+
+#[test]
+fn recorded_trial_reads_as_documented() {
+    let Some(trial) = recorded() else { return };
+    assert_eq!(trial.n_frames(), 99);
+    assert_eq!(trial.first_frame, 48);
+    assert_eq!(trial.rate, 200.0);
+    assert_eq!(trial.markers.len(), 12);
+    assert_eq!(trial.gap_count(), 0);
+    assert!(trial.warnings.is_empty(), "{:?}", trial.warnings);
+    // First cell of the data: LW1 X = 568.051 mm.
+    assert!((trial.marker("LW1").unwrap()[0].unwrap().x - 0.568051).abs() < 1e-12);
+}
+
+/// The paper prints the normal as [-0.8948, -0.1222, 0.4294] and says the plane is
+/// "rotated by -7.77 deg ... the right wing tip is ahead of the left wing tip" and is
+/// corrected by exp(+7.77 deg e3^). In F_B (y toward the right wing) the text's rotation
+/// needs n_y > 0; the printed y component has the other sign (a left-handed or y-left
+/// frame), so the comparison mirrors it. The estimate moves by up to 1 deg with the choice
+/// of frames (docs/equations/danaus-mocap.md), so the paper's 0.2 deg is not reached:
+/// we obtain 0.71 deg on the normal, 0.7 deg on the yaw and 0.31 deg on beta.
+#[test]
+fn stroke_plane_matches_the_paper() {
+    let Some(trial) = recorded() else { return };
+    let out = processed(&trial);
+    let sp = out.stroke_plane;
+    let paper = Vec3::new(-0.8948, 0.1222, 0.4294).normalize();
+    let angle = sp.normal.dot(&paper).clamp(-1.0, 1.0).acos().to_degrees();
+    eprintln!(
+        "normal {:?}, {angle:.3} deg from the paper's (y mirrored); yaw {:.3} deg; beta {:.3} deg",
+        sp.normal.as_slice(),
+        sp.yaw_offset.to_degrees(),
+        sp.beta.to_degrees()
+    );
+    assert!(sp.normal.x < 0.0 && sp.normal.y > 0.0 && sp.normal.z > 0.0);
+    assert!(angle < 1.0);
+    assert!((sp.yaw_offset.to_degrees() - -7.77).abs() < 1.0);
+    assert!((sp.beta.to_degrees() - 25.42).abs() < 0.5);
+    // The corrected normal lies in the b_x-b_z plane and beta is its angle there.
+    let c = sp.corrected_normal();
+    assert!(c.y.abs() < 1e-12);
+    assert!(((c.z).atan2(-c.x) - sp.beta).abs() < 1e-12);
+    // The yaw correction is what makes the wings symmetric: it equalises the mean
+    // deviation of the two wings (9.3 deg apart without it, at the same beta).
+    let asym = |p: &ProcessedTrial| {
+        (p.frames
+            .iter()
+            .map(|f| f.right.psi - f.left.psi)
+            .sum::<f64>()
+            / p.frames.len() as f64)
+            .abs()
+    };
+    let uncorrected = process_trial(
+        &trial,
+        &MarkerSet::monarch(),
+        &PipelineOptions {
+            stroke_plane: StrokePlaneChoice::Given(StrokePlane::from_angles(sp.beta, 0.0)),
+            ..PipelineOptions::default()
+        },
+    )
+    .unwrap();
+    eprintln!(
+        "mean psi_R - psi_L: {:.3} deg corrected, {:.3} deg uncorrected",
+        asym(&out).to_degrees(),
+        asym(&uncorrected).to_degrees()
+    );
+    assert!(asym(&out).to_degrees() < 0.1);
+    assert!(asym(&uncorrected).to_degrees() > 5.0);
+}
+
+#[test]
+fn frequency_and_coefficients_match_the_authors() {
+    let Some(trial) = recorded() else { return };
+    let out = processed(&trial);
+    let fit = fit_kinematics(&out, &FitOrders::default()).unwrap();
+    let t = out.times();
+    eprintln!("{}", danaus_mocap::summary_table(&out, Some(&fit)));
+    assert!((fit.frequency - 10.2).abs() < 0.1);
+    assert!(
+        (fit.frequency - 10.2247).abs() < 0.01,
+        "f = {}",
+        fit.frequency
+    );
+    // Every series' own frequency against the authors' table.
+    for (got, want) in fit
+        .own_frequency
+        .iter()
+        .zip([10.2247, 10.1838, 20.2767, 10.2213, 10.1756])
+    {
+        assert!((got - want).abs() < 0.01, "own frequency {got} vs {want}");
+    }
+    // The authors' phi at f = 10.2247 Hz; compare curves over the trial and coefficients.
+    let authors_phi = series(
+        10.2247,
+        -0.83724,
+        &[
+            59.7558745992612,
+            -0.137466978762473,
+            0.137978226025185,
+            0.433746159939459,
+            -0.074830919096204,
+        ],
+        &[
+            -6.55441083419535,
+            6.435543953825,
+            -2.05072909120033,
+            0.221239708063663,
+            0.0575790280561444,
+        ],
+    );
+    let d_phi = rms_between(&fit.phi.series, &authors_phi, &t);
+    eprintln!("phi curve difference {d_phi:.3} deg rms");
+    assert!(d_phi < 0.5);
+    for (g, w) in fit
+        .phi
+        .series
+        .an
+        .iter()
+        .zip(&authors_phi.an)
+        .chain(fit.phi.series.bn.iter().zip(&authors_phi.bn))
+    {
+        assert!((g - w).abs() < 0.6, "phi coefficient {g} vs {w}");
+    }
+    // The authors fitted theta at its own frequency 10.1838 Hz: refit ours there.
+    let authors_theta = series(
+        10.1838,
+        -5.9583,
+        &[
+            24.0863053541935,
+            -4.46860932682531,
+            8.04218451917262,
+            -0.601926108817941,
+            -0.642171907559121,
+        ],
+        &[
+            30.5848624271628,
+            4.64142325712464,
+            -3.83504323967398,
+            2.01570854870463,
+            -1.70930433046515,
+        ],
+    );
+    let theta: Vec<f64> = out.series(|f| f.mean.theta.to_degrees());
+    let spec = SeriesSpec {
+        name: "theta",
+        values: &theta,
+        order: 5,
+        multiple: 1.0,
+    };
+    let ours = fit_fixed_frequency(&t, &spec, 10.1838).unwrap();
+    let d_theta = rms_between(&ours.series, &authors_theta, &t);
+    eprintln!("theta curve difference at 10.1838 Hz {d_theta:.3} deg rms");
+    assert!(d_theta < 0.2);
+    assert!((ours.series.a0 - authors_theta.a0).abs() < 0.1);
+    for (g, w) in ours
+        .series
+        .an
+        .iter()
+        .zip(&authors_theta.an)
+        .chain(ours.series.bn.iter().zip(&authors_theta.bn))
+    {
+        assert!((g - w).abs() < 0.1, "theta coefficient {g} vs {w}");
+    }
+    // The fit is a loadable kinematics file.
+    let k =
+        danaus_kinematics::FlightKinematics::from_toml_str(&fit.to_toml_string().unwrap()).unwrap();
+    assert!((k.frequency() - fit.frequency).abs() < 1e-12);
+}
+
+#[test]
+fn measured_force_balances_weight_on_average() {
+    let Some(trial) = recorded() else { return };
+    let out = processed(&trial);
+    let m = 1.485e-4 + 1.092e-4 + 2.0 * 2.51e-5;
+    // Over whole wingbeats the mean acceleration is small next to g, so the mean measured
+    // force is close to the weight, pointing up (-e3).
+    let n = out.frames.len() as f64;
+    let mean: Vec3 = out.frames.iter().map(|f| f.force.unwrap()).sum::<Vec3>() / n;
+    eprintln!(
+        "mean measured force {:?} N, weight {} N",
+        mean.as_slice(),
+        m * 9.81
+    );
+    assert!(mean.z < 0.0);
+    assert!((mean.z + m * 9.81).abs() < 0.3 * m * 9.81);
+    // Mean velocity is the displacement over the duration (SG derivative of a path).
+    let v_mean: Vec3 = out.frames.iter().map(|f| f.velocity).sum::<Vec3>() / n;
+    let disp = (out.frames.last().unwrap().x - out.frames[0].x) / out.frames.last().unwrap().time;
+    assert!(
+        (v_mean - disp).norm() < 0.05 * disp.norm(),
+        "{v_mean:?} vs {disp:?}"
+    );
+}
