@@ -8,12 +8,14 @@
 //! - [`scenario`]: [`Scenario`], one run as a TOML file (unknown keys rejected).
 //! - [`simulate`]: [`simulate()`] a scenario into a [`Trajectory`] of [`Sample`]s.
 //! - [`mocap`]: motion-capture trial -> processed frames and fitted kinematics.
-//! - [`output`]: atomic file writing.
+//! - [`output`]: atomic file writing, the trajectory CSV, MCAP for Foxglove.
+//! - [`figures`]: plotters figures (PNG + SVG) like the paper's Figs. 11-13.
 //!
 //! Re-exports: the workspace crates as [`lie`], [`morphology`], [`kinematics`], [`aero`],
 //! [`dynamics`], [`mocap_pipeline`].
 
 pub mod error;
+pub mod figures;
 pub mod mocap;
 pub mod output;
 pub mod report;

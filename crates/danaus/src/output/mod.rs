@@ -24,8 +24,6 @@ pub fn write_run(
     figures: bool,
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
-    let _ = figures;
-    let _ = warn;
     atomic::create_dir(dir)?;
     let mut written = Vec::new();
     let csv = dir.join("trajectory.csv");
@@ -38,5 +36,32 @@ pub fn write_run(
     let toml = dir.join("scenario.toml");
     write_bytes_atomic(&toml, scenario.to_toml_string().as_bytes())?;
     written.push(toml);
+    if figures {
+        let figs = [
+            (
+                "wing_kinematics",
+                crate::figures::wing_kinematics_figure(trajectory, None),
+            ),
+            ("thorax", crate::figures::thorax_figure(trajectory, None)),
+        ];
+        written.extend(write_figures(dir, &figs, warn));
+    }
     Ok(written)
+}
+
+/// Writes figures, turning each failure into a warning (a missing font must not fail a
+/// run whose numbers are fine). Returns the files written.
+pub fn write_figures(
+    dir: &Path,
+    figures: &[(&str, crate::figures::Figure)],
+    warn: &mut dyn FnMut(String),
+) -> Vec<PathBuf> {
+    let mut written = Vec::new();
+    for (stem, fig) in figures {
+        match crate::figures::write_figure(dir, stem, fig) {
+            Ok(paths) => written.extend(paths),
+            Err(e) => warn(format!("figure {stem} not written: {e}")),
+        }
+    }
+    written
 }

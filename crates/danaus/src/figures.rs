@@ -1,0 +1,615 @@
+//! Figures with plotters, each as PNG and SVG: the wing kinematics (paper Fig. 11), the
+//! thorax position, velocity, force and angles with the downstrokes shaded (Fig. 12,
+//! simulated against measured when a trial is given), and the abdomen study (Fig. 13).
+//!
+//! Text uses the system's sans-serif font (plotters' `ttf` feature, fontconfig). When no
+//! font can be loaded the drawing fails; the callers turn that into a warning, never into a
+//! failed run.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::output::atomic::{commit_temporary, write_bytes_atomic};
+
+/// One curve of a panel.
+#[derive(Debug, Clone)]
+pub struct Curve {
+    /// Legend text.
+    pub label: String,
+    /// Abscissae (usually time, s).
+    pub x: Vec<f64>,
+    /// Ordinates.
+    pub y: Vec<f64>,
+    /// Colour index into [`PALETTE`].
+    pub color: usize,
+    /// Draw as markers (measured data) instead of a line.
+    pub markers: bool,
+}
+
+impl Curve {
+    /// A line curve.
+    pub fn line(label: &str, x: Vec<f64>, y: Vec<f64>, color: usize) -> Self {
+        Self {
+            label: label.to_string(),
+            x,
+            y,
+            color,
+            markers: false,
+        }
+    }
+
+    /// A marker curve (measured data).
+    pub fn markers(label: &str, x: Vec<f64>, y: Vec<f64>, color: usize) -> Self {
+        Self {
+            markers: true,
+            ..Self::line(label, x, y, color)
+        }
+    }
+}
+
+/// One subplot.
+#[derive(Debug, Clone, Default)]
+pub struct Panel {
+    /// Title above the panel.
+    pub title: String,
+    /// Abscissa label with unit.
+    pub x_label: String,
+    /// Ordinate label with unit.
+    pub y_label: String,
+    /// The curves.
+    pub curves: Vec<Curve>,
+    /// Shaded abscissa intervals (the downstrokes).
+    pub shaded: Vec<(f64, f64)>,
+}
+
+/// A figure: panels on a grid.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// Title across the top.
+    pub title: String,
+    /// Grid (rows, columns).
+    pub grid: (usize, usize),
+    /// Panels, row by row.
+    pub panels: Vec<Panel>,
+    /// Size in pixels of the PNG (the SVG uses the same units).
+    pub size: (u32, u32),
+}
+
+/// Blue (simulation), red (measured), green, purple, orange, grey.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 90, 200),
+    RGBColor(210, 40, 40),
+    RGBColor(30, 150, 60),
+    RGBColor(140, 60, 170),
+    RGBColor(230, 130, 20),
+    RGBColor(90, 90, 90),
+];
+
+fn range(curves: &[Curve], pick: impl Fn(&Curve) -> &Vec<f64>) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for c in curves {
+        for &v in pick(c).iter().filter(|v| v.is_finite()) {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if hi - lo < 1e-12 * (1.0 + lo.abs()) {
+        let pad = 0.5 * (1e-3 + lo.abs() * 0.1);
+        return (lo - pad, hi + pad);
+    }
+    (lo, hi)
+}
+
+fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> Error + '_ {
+    move |e| Error::Figure {
+        path: path.to_path_buf(),
+        message: format!("{e:?}").replace('\n', " "),
+    }
+}
+
+fn render<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+    path: &Path,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = draw_err(path);
+    root.fill(&WHITE).map_err(&err)?;
+    let root = root
+        .titled(&fig.title, ("sans-serif", 22).into_font())
+        .map_err(&err)?;
+    let areas = root.split_evenly(fig.grid);
+    for (panel, area) in fig.panels.iter().zip(areas.iter()) {
+        let (x0, x1) = range(&panel.curves, |c| &c.x);
+        let (y0, y1) = range(&panel.curves, |c| &c.y);
+        let pad = 0.06 * (y1 - y0);
+        let (y0, y1) = (y0 - pad, y1 + pad);
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.title, ("sans-serif", 16).into_font())
+            .margin(8)
+            .x_label_area_size(38)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(&err)?;
+        chart
+            .configure_mesh()
+            .x_desc(panel.x_label.as_str())
+            .y_desc(panel.y_label.as_str())
+            .label_style(("sans-serif", 12))
+            .axis_desc_style(("sans-serif", 13))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .map_err(&err)?;
+        chart
+            .draw_series(panel.shaded.iter().map(|&(a, b)| {
+                Rectangle::new(
+                    [(a.max(x0), y0), (b.min(x1), y1)],
+                    RGBAColor(120, 120, 120, 0.18).filled(),
+                )
+            }))
+            .map_err(&err)?;
+        let mut any_label = false;
+        for c in &panel.curves {
+            let color = PALETTE[c.color % PALETTE.len()];
+            let pts: Vec<(f64, f64)> =
+                c.x.iter()
+                    .zip(&c.y)
+                    .filter(|(x, y)| x.is_finite() && y.is_finite())
+                    .map(|(&x, &y)| (x, y))
+                    .collect();
+            if c.markers {
+                let s = chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 2, color.filled())))
+                    .map_err(&err)?;
+                if !c.label.is_empty() {
+                    s.label(c.label.as_str())
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
+                }
+            } else {
+                let s = chart
+                    .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                    .map_err(&err)?;
+                if !c.label.is_empty() {
+                    s.label(c.label.as_str()).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
+                }
+            }
+            any_label |= !c.label.is_empty();
+        }
+        if any_label {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.4))
+                .label_font(("sans-serif", 12))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(&err)?;
+        }
+    }
+    root.present().map_err(&err)?;
+    Ok(())
+}
+
+/// Writes `fig` as `<stem>.png` and `<stem>.svg` in `dir`, each atomically. Returns the
+/// two paths.
+pub fn write_figure(dir: &Path, stem: &str, fig: &Figure) -> Result<Vec<PathBuf>> {
+    let png = dir.join(format!("{stem}.png"));
+    let tmp = dir.join(format!(".{stem}.partial.png"));
+    let drawn = {
+        let root = BitMapBackend::new(&tmp, fig.size).into_drawing_area();
+        render(&root, fig, &png)
+    };
+    if let Err(e) = drawn {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    commit_temporary(&tmp, &png)?;
+    let svg = dir.join(format!("{stem}.svg"));
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, fig.size).into_drawing_area();
+        render(&root, fig, &svg)?;
+    }
+    write_bytes_atomic(&svg, text.as_bytes())?;
+    Ok(vec![png, svg])
+}
+
+/// The intervals of `t` where `flag` holds (for shading the downstrokes).
+pub fn intervals(t: &[f64], flag: &[bool]) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut start = None;
+    for (k, (&tk, &f)) in t.iter().zip(flag).enumerate() {
+        match (f, start) {
+            (true, None) => start = Some(tk),
+            (false, Some(s)) => {
+                out.push((s, t[k - 1].max(s)));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let (Some(s), Some(&last)) = (start, t.last()) {
+        out.push((s, last));
+    }
+    out
+}
+
+/// A panel helper.
+pub fn panel(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    curves: Vec<Curve>,
+    shaded: &[(f64, f64)],
+) -> Panel {
+    Panel {
+        title: title.to_string(),
+        x_label: x_label.to_string(),
+        y_label: y_label.to_string(),
+        curves,
+        shaded: shaded.to_vec(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn intervals_of_flags() {
+        let t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let f = [true, true, false, false, true, true];
+        assert_eq!(intervals(&t, &f), vec![(0.0, 1.0), (4.0, 5.0)]);
+        assert!(intervals(&t, &[false; 6]).is_empty());
+    }
+
+    #[test]
+    fn degenerate_ranges_are_widened() {
+        let c = Curve::line("", vec![0.0, 1.0], vec![2.0, 2.0], 0);
+        let (lo, hi) = range(&[c], |c| &c.y);
+        assert!(lo < 2.0 && hi > 2.0);
+    }
+}
+
+use crate::simulate::Trajectory;
+use danaus_mocap::pipeline::ProcessedTrial;
+
+fn col(tr: &Trajectory, f: impl Fn(&crate::simulate::Sample) -> f64) -> Vec<f64> {
+    tr.samples.iter().map(f).collect()
+}
+
+fn times(tr: &Trajectory) -> Vec<f64> {
+    col(tr, |s| s.t)
+}
+
+/// The downstroke intervals of a trajectory.
+pub fn downstrokes(tr: &Trajectory) -> Vec<(f64, f64)> {
+    let flags: Vec<bool> = tr.samples.iter().map(|s| s.is_downstroke()).collect();
+    intervals(&times(tr), &flags)
+}
+
+/// The downstroke intervals of a measured trial (the mean flapping angle increasing).
+pub fn measured_downstrokes(m: &ProcessedTrial) -> Vec<(f64, f64)> {
+    let t = m.times();
+    let phi = m.series(|f| f.mean.phi);
+    let flags: Vec<bool> = (0..phi.len())
+        .map(|k| {
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(phi.len() - 1));
+            phi[b] > phi[a]
+        })
+        .collect();
+    intervals(&t, &flags)
+}
+
+/// Paper Fig. 11: the wing angles `phi, theta, psi` of both wings, the thorax pitch and the
+/// abdomen pitch against time (deg), with the measured angles as markers when given.
+pub fn wing_kinematics_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>) -> Figure {
+    let t = times(tr);
+    let shade = downstrokes(tr);
+    let deg = f64::to_degrees;
+    let mut panels = Vec::new();
+    type Get = fn(&crate::simulate::Sample) -> f64;
+    type GetM = fn(&danaus_mocap::pipeline::FrameRecord) -> f64;
+    let rows: [(&str, Get, Get, GetM, GetM); 3] = [
+        (
+            "flapping angle phi",
+            |s| s.right_wing.phi,
+            |s| s.left_wing.phi,
+            |f| f.right.phi,
+            |f| f.left.phi,
+        ),
+        (
+            "pitch angle theta",
+            |s| s.right_wing.theta,
+            |s| s.left_wing.theta,
+            |f| f.right.theta,
+            |f| f.left.theta,
+        ),
+        (
+            "deviation angle psi",
+            |s| s.right_wing.psi,
+            |s| s.left_wing.psi,
+            |f| f.right.psi,
+            |f| f.left.psi,
+        ),
+    ];
+    for (name, right, left, mr, ml) in rows {
+        let mut curves = vec![
+            Curve::line("right (model)", col(tr, |s| deg(right(s))), vec![], 0),
+            Curve::line("left (model)", col(tr, |s| deg(left(s))), vec![], 2),
+        ];
+        for c in &mut curves {
+            std::mem::swap(&mut c.x, &mut c.y);
+            c.x = t.clone();
+        }
+        if let Some(m) = measured {
+            curves.push(Curve::markers(
+                "right (measured)",
+                m.times(),
+                m.series(|f| deg(mr(f))),
+                1,
+            ));
+            curves.push(Curve::markers(
+                "left (measured)",
+                m.times(),
+                m.series(|f| deg(ml(f))),
+                4,
+            ));
+        }
+        panels.push(panel(name, "t (s)", "angle (deg)", curves, &shade));
+    }
+    let mut thorax = vec![Curve::line(
+        "model",
+        t.clone(),
+        col(tr, |s| deg(s.euler_angles()[1])),
+        0,
+    )];
+    let mut abdomen = vec![Curve::line(
+        "model",
+        t.clone(),
+        col(tr, |s| deg(s.abdomen_pitch)),
+        0,
+    )];
+    if let Some(m) = measured {
+        thorax.push(Curve::markers(
+            "measured",
+            m.times(),
+            m.series(|f| deg(f.theta_b)),
+            1,
+        ));
+        abdomen.push(Curve::markers(
+            "measured",
+            m.times(),
+            m.series(|f| deg(f.theta_a)),
+            1,
+        ));
+    }
+    panels.push(panel(
+        "thorax pitch theta_B",
+        "t (s)",
+        "angle (deg)",
+        thorax,
+        &shade,
+    ));
+    panels.push(panel(
+        "abdomen pitch theta_A (relative)",
+        "t (s)",
+        "angle (deg)",
+        abdomen,
+        &shade,
+    ));
+    Figure {
+        title: format!("Wing kinematics: {} (cf. paper Fig. 11)", tr.name),
+        grid: (3, 2),
+        panels: reorder_columns(panels),
+        size: (1400, 1100),
+    }
+}
+
+/// Puts five panels `[phi, theta, psi, thorax, abdomen]` into a 3x2 grid row by row:
+/// `[phi, thorax; theta, abdomen; psi, -]`.
+fn reorder_columns(mut p: Vec<Panel>) -> Vec<Panel> {
+    if p.len() != 5 {
+        return p;
+    }
+    let abdomen = p.pop().unwrap_or_default();
+    let thorax = p.pop().unwrap_or_default();
+    let psi = p.pop().unwrap_or_default();
+    let theta = p.pop().unwrap_or_default();
+    let phi = p.pop().unwrap_or_default();
+    vec![phi, thorax, theta, abdomen, psi]
+}
+
+/// Paper Fig. 12: thorax position, velocity, resultant force (`m x_ddot - m g e3`) and
+/// the thorax/abdomen pitch, simulated (blue) against measured (red) when given; the
+/// downstrokes shaded.
+pub fn thorax_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>) -> Figure {
+    let t = times(tr);
+    let shade = downstrokes(tr);
+    let deg = f64::to_degrees;
+    let sim = |k: usize, f: fn(&crate::simulate::Sample) -> nalgebra::Vector3<f64>| {
+        Curve::line("model", t.clone(), col(tr, |s| f(s)[k]), 0)
+    };
+    let mut panels = Vec::new();
+    let names = ["x", "y", "z"];
+    let x0 = measured.and_then(|m| m.frames.first().map(|f| f.x));
+    for (quantity, unit, get, getm) in [
+        (
+            "position",
+            "m",
+            (|s| s.position) as fn(&crate::simulate::Sample) -> _,
+            0usize,
+        ),
+        ("velocity", "m/s", |s| s.velocity, 1),
+        (
+            "force m a - m g e3",
+            "N",
+            |s| s.aero_force + s.coupling_force,
+            2,
+        ),
+    ] {
+        for k in [0usize, 2] {
+            let mut curves = vec![sim(k, get)];
+            if let Some(m) = measured {
+                let y = match getm {
+                    0 => m.series(|f| f.x[k] - x0.map(|p| p[k]).unwrap_or(0.0)),
+                    1 => m.series(|f| f.velocity[k]),
+                    _ => m.series(|f| f.force.map(|v| v[k]).unwrap_or(f64::NAN)),
+                };
+                curves.push(Curve::markers("measured", m.times(), y, 1));
+            }
+            panels.push(panel(
+                &format!("{quantity} {}", names[k]),
+                "t (s)",
+                &format!("{} ({unit})", names[k]),
+                curves,
+                &shade,
+            ));
+        }
+    }
+    let mut th = vec![Curve::line(
+        "model",
+        t.clone(),
+        col(tr, |s| deg(s.euler_angles()[1])),
+        0,
+    )];
+    let mut ab = vec![Curve::line(
+        "model",
+        t.clone(),
+        col(tr, |s| deg(s.abdomen_pitch)),
+        0,
+    )];
+    if let Some(m) = measured {
+        th.push(Curve::markers(
+            "measured",
+            m.times(),
+            m.series(|f| deg(f.theta_b)),
+            1,
+        ));
+        ab.push(Curve::markers(
+            "measured",
+            m.times(),
+            m.series(|f| deg(f.theta_a)),
+            1,
+        ));
+    }
+    panels.push(panel(
+        "thorax pitch theta_B",
+        "t (s)",
+        "angle (deg)",
+        th,
+        &shade,
+    ));
+    panels.push(panel(
+        "abdomen pitch theta_A",
+        "t (s)",
+        "angle (deg)",
+        ab,
+        &shade,
+    ));
+    Figure {
+        title: format!(
+            "Thorax motion: {} {} (cf. paper Fig. 12; z is NED, down; shaded: downstroke)",
+            tr.name,
+            tr.model.equation()
+        ),
+        grid: (4, 2),
+        panels,
+        size: (1400, 1500),
+    }
+}
+
+/// Paper Fig. 13: runs with different abdomen motions (label, trajectory): position and
+/// velocity in x and z over the whole run, and the abdomen pitch over the first five
+/// wingbeats.
+pub fn abdomen_figure(runs: &[(&str, &Trajectory)]) -> Figure {
+    let colors = [0usize, 2, 3, 4, 5];
+    let mut panels = Vec::new();
+    let names = ["x", "y", "z"];
+    for (quantity, unit, vel) in [("position", "m", false), ("velocity", "m/s", true)] {
+        for k in [0usize, 2] {
+            let curves = runs
+                .iter()
+                .zip(colors)
+                .map(|((label, tr), c)| {
+                    let y = col(tr, |s| if vel { s.velocity[k] } else { s.position[k] });
+                    Curve::line(label, times(tr), y, c)
+                })
+                .collect();
+            panels.push(panel(
+                &format!("{quantity} {}", names[k]),
+                "t (s)",
+                &format!("{} ({unit})", names[k]),
+                curves,
+                &[],
+            ));
+        }
+    }
+    let five = runs
+        .first()
+        .map(|(_, tr)| 5.0 / tr.frequency)
+        .unwrap_or(0.5);
+    let t0 = runs
+        .first()
+        .and_then(|(_, tr)| tr.samples.first().map(|s| s.t))
+        .unwrap_or(0.0);
+    let first5 = |tr: &Trajectory, f: fn(&crate::simulate::Sample) -> f64| {
+        let s: Vec<_> = tr
+            .samples
+            .iter()
+            .filter(|s| s.t <= t0 + five + 1e-12)
+            .collect();
+        (
+            s.iter().map(|s| s.t).collect::<Vec<_>>(),
+            s.iter().map(|s| f(s)).collect::<Vec<_>>(),
+        )
+    };
+    let ab = runs
+        .iter()
+        .zip(colors)
+        .map(|((label, tr), c)| {
+            let (x, y) = first5(tr, |s| s.abdomen_pitch.to_degrees());
+            Curve::line(label, x, y, c)
+        })
+        .collect();
+    panels.push(panel(
+        "abdomen pitch theta_A, first 5 wingbeats",
+        "t (s)",
+        "angle (deg)",
+        ab,
+        &[],
+    ));
+    let vz = runs
+        .iter()
+        .zip(colors)
+        .map(|((label, tr), c)| {
+            let (x, y) = first5(tr, |s| s.velocity.z);
+            Curve::line(label, x, y, c)
+        })
+        .collect();
+    panels.push(panel(
+        "velocity z, first 5 wingbeats",
+        "t (s)",
+        "z (m/s)",
+        vz,
+        &[],
+    ));
+    Figure {
+        title: "Abdomen study (cf. paper Fig. 13): measured / fixed / opposite undulation"
+            .to_string(),
+        grid: (3, 2),
+        panels,
+        size: (1400, 1150),
+    }
+}
