@@ -56,6 +56,16 @@ pub enum KinematicsError {
         /// Number of sine coefficients.
         bn: usize,
     },
+    /// A name (of an angle, an abdomen mode) that is not known.
+    #[error("unknown {what} `{name}`; expected one of: {expected}")]
+    UnknownName {
+        /// What was being named.
+        what: &'static str,
+        /// The name given.
+        name: String,
+        /// The accepted names.
+        expected: &'static str,
+    },
     /// A validation error inside a named file.
     #[error("in kinematics file {path}: {source}")]
     InFile {
@@ -75,7 +85,7 @@ impl KinematicsError {
             | Self::OutOfRange { field, .. }
             | Self::LengthMismatch { field, .. } => Some(field),
             Self::InFile { source, .. } => source.field(),
-            Self::Io { .. } | Self::Parse { .. } => None,
+            Self::Io { .. } | Self::Parse { .. } | Self::UnknownName { .. } => None,
         }
     }
 }

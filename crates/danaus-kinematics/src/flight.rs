@@ -55,6 +55,63 @@ pub enum Angle {
     AbdomenPitch,
 }
 
+impl Angle {
+    /// Every selector, in declaration order.
+    pub const ALL: [Angle; 11] = [
+        Angle::Phi,
+        Angle::Theta,
+        Angle::Psi,
+        Angle::RightPhi,
+        Angle::RightTheta,
+        Angle::RightPsi,
+        Angle::LeftPhi,
+        Angle::LeftTheta,
+        Angle::LeftPsi,
+        Angle::ThoraxPitch,
+        Angle::AbdomenPitch,
+    ];
+
+    /// The selector's name as accepted by [`str::parse`]: `phi`, `theta`, `psi`,
+    /// `right.phi`, ..., `left.psi`, `thorax_pitch`, `abdomen_pitch`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Angle::Phi => "phi",
+            Angle::Theta => "theta",
+            Angle::Psi => "psi",
+            Angle::RightPhi => "right.phi",
+            Angle::RightTheta => "right.theta",
+            Angle::RightPsi => "right.psi",
+            Angle::LeftPhi => "left.phi",
+            Angle::LeftTheta => "left.theta",
+            Angle::LeftPsi => "left.psi",
+            Angle::ThoraxPitch => "thorax_pitch",
+            Angle::AbdomenPitch => "abdomen_pitch",
+        }
+    }
+}
+
+impl std::fmt::Display for Angle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Angle {
+    type Err = KinematicsError;
+    /// Parses the names of [`Angle::name`] (for command lines and sweep files).
+    fn from_str(s: &str) -> Result<Self, KinematicsError> {
+        Angle::ALL
+            .into_iter()
+            .find(|a| a.name() == s)
+            .ok_or_else(|| KinematicsError::UnknownName {
+                what: "angle",
+                name: s.to_string(),
+                expected: "phi, theta, psi, right.phi, right.theta, right.psi, left.phi, \
+                           left.theta, left.psi, thorax_pitch, abdomen_pitch",
+            })
+    }
+}
+
 /// All prescribed angle laws of a flight, compiled for evaluation.
 ///
 /// Built from a [`KinematicsSpec`] (the TOML description, see the [`crate::spec`] module

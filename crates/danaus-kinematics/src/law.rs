@@ -87,7 +87,7 @@ pub enum AngleLaw {
         #[serde(default = "one", skip_serializing_if = "is_one")]
         harmonic: u32,
     },
-    /// Berman & Wang (2007, paper ref. [36]) flapping angle
+    /// Berman & Wang (2007, paper ref. \[36\]) flapping angle
     /// `phi(t) = offset + phi_m asin(K sin(2 pi f t + phase)) / asin(K)`, `0 < K <= 1`:
     /// `K -> 0` is the sine, `K = 1` the triangle wave (constant rate, see
     /// [`CompiledLaw::evaluate`] for the reversal instants).

@@ -78,6 +78,23 @@ pub enum AbdomenMode {
     Opposite,
 }
 
+impl std::str::FromStr for AbdomenMode {
+    type Err = KinematicsError;
+    /// Parses `measured`, `fixed` or `opposite` (the TOML spelling).
+    fn from_str(s: &str) -> Result<Self, KinematicsError> {
+        match s {
+            "measured" => Ok(AbdomenMode::Measured),
+            "fixed" => Ok(AbdomenMode::Fixed),
+            "opposite" => Ok(AbdomenMode::Opposite),
+            _ => Err(KinematicsError::UnknownName {
+                what: "abdomen mode",
+                name: s.to_string(),
+                expected: "measured, fixed, opposite",
+            }),
+        }
+    }
+}
+
 /// The whole kinematics file: everything a [`crate::FlightKinematics`] is built from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -228,3 +228,20 @@ fn phase_shift_and_frequency_on_whole_flights() {
     assert!(k.scale_amplitude(Angle::Phi, f64::NAN).is_err());
     assert!(k.shift_phase(Angle::Phi, f64::INFINITY).is_err());
 }
+
+#[test]
+fn names_parse_back() {
+    for a in Angle::ALL {
+        assert_eq!(a.name().parse::<Angle>().unwrap(), a);
+        assert_eq!(a.to_string(), a.name());
+    }
+    assert!("wing.phi".parse::<Angle>().is_err());
+    for (s, m) in [
+        ("measured", AbdomenMode::Measured),
+        ("fixed", AbdomenMode::Fixed),
+        ("opposite", AbdomenMode::Opposite),
+    ] {
+        assert_eq!(s.parse::<AbdomenMode>().unwrap(), m);
+    }
+    assert!("still".parse::<AbdomenMode>().is_err());
+}

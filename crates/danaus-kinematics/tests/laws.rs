@@ -330,8 +330,51 @@ fn large_tanh_shape_approaches_the_square_wave() {
 #[test]
 fn fourier_at_zero_is_a0_plus_cosine_sum() {
     let (_, law) = &zoo()[1];
-    if let AngleLaw::Fourier { a0_deg, an_deg, .. } = law {
-        let want = (a0_deg + an_deg.iter().sum::<f64>()).to_radians();
-        assert!((law.compile(F).evaluate(0.0).value - want).abs() < 1e-14);
+    let AngleLaw::Fourier { a0_deg, an_deg, .. } = law else {
+        panic!("zoo()[1] should be the Fourier law, got {law:?}");
+    };
+    let want = (a0_deg + an_deg.iter().sum::<f64>()).to_radians();
+    assert!((law.compile(F).evaluate(0.0).value - want).abs() < 1e-14);
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+    /// Random Berman-Wang shapes, phases and instants: derivatives against central
+    /// differences (Richardson-extrapolated, so the tolerance can be tight).
+    #[test]
+    fn random_berman_wang_derivatives(
+        k in 1e-8_f64..0.98,
+        c in 0.0_f64..12.0,
+        phase in -360.0_f64..360.0,
+        n in 1_u32..4,
+        t in -1.0_f64..1.0,
+    ) {
+        let laws = [
+            AngleLaw::BermanWangFlapping { amplitude_deg: 50.0, shape_k: k, phase_deg: phase, offset_deg: 1.0 },
+            AngleLaw::BermanWangPitch { amplitude_deg: 30.0, shape_c: c, phase_deg: phase, offset_deg: -1.0 },
+            AngleLaw::BermanWangDeviation { amplitude_deg: 6.0, harmonic: n, phase_deg: phase, offset_deg: 0.5 },
+        ];
+        for law in laws {
+            let cl = law.compile(F);
+            let d = |h: f64, g: &dyn Fn(AngleSample) -> f64| {
+                (g(cl.evaluate(t + h)) - g(cl.evaluate(t - h))) / (2.0 * h)
+            };
+            let rich = |g: &dyn Fn(AngleSample) -> f64| {
+                let h = 2e-5 / F;
+                (4.0 * d(h / 2.0, g) - d(h, g)) / 3.0
+            };
+            let s = cl.evaluate(t);
+            // Scales: the rate is at most ~ A omega / sqrt(1 - K^2), the acceleration its square.
+            let w = 2.0 * PI * F * f64::from(n);
+            let amp = 1.0_f64 / (1.0 - k * k).sqrt();
+            let rate_scale = w * amp * (1.0 + c);
+            let acc_scale = rate_scale * w * amp * amp * (1.0 + c);
+            let fd_rate = rich(&|a| a.value);
+            let fd_acc = rich(&|a| a.rate);
+            proptest::prop_assert!((fd_rate - s.rate).abs() <= 1e-7 * rate_scale,
+                "{law:?} t={t}: rate {} vs {fd_rate}", s.rate);
+            proptest::prop_assert!((fd_acc - s.acceleration).abs() <= 1e-7 * acc_scale,
+                "{law:?} t={t}: acc {} vs {fd_acc}", s.acceleration);
+        }
     }
 }
