@@ -33,6 +33,25 @@ enum Command {
         #[arg(long)]
         no_figures: bool,
     },
+    /// Process a VICON motion-capture trial (paper section V.B): writes the per-frame
+    /// table, the fitted kinematics TOML and figures into DIR.
+    Mocap {
+        /// The trial: a VICON Nexus "Trajectories" CSV export.
+        trial: PathBuf,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-mocap-out")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Write the synthetic stand-in for trial 196 (danaus-mocap's marker generator driven by
+    /// the authors' kinematics) as a VICON CSV.
+    SyntheticTrial {
+        /// Output file.
+        #[arg(default_value = "data/trials/monarch_synthetic.csv")]
+        out: PathBuf,
+    },
     /// Print the insect's derived parameters beside the paper's Table 1.
     Morphology {
         /// A morphology TOML file (default: the embedded Monarch).
@@ -65,6 +84,16 @@ fn run(cli: Cli) -> Result<()> {
             out,
             no_figures,
         } => simulate(&ui, scenario.as_deref(), &out, !no_figures),
+        Command::Mocap {
+            trial,
+            out,
+            no_figures,
+        } => mocap(&ui, &trial, &out, !no_figures),
+        Command::SyntheticTrial { out } => {
+            let p = danaus::mocap::write_synthetic_trial(&out)?;
+            ui.say(&format!("synthetic trial written to {}", p.display()));
+            Ok(())
+        }
         Command::Morphology { file } => {
             let insect = match file {
                 Some(p) => danaus::morphology::Insect::load(&p)?,
@@ -111,6 +140,32 @@ fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Resu
         ui.say(&format!("  {}", p.display()));
     }
     Ok(())
+}
+
+fn mocap(ui: &Ui, trial: &Path, out: &Path, figures: bool) -> Result<()> {
+    let spinner = if ui.progress {
+        let s = indicatif::ProgressBar::new_spinner();
+        s.set_message(format!("processing {}", trial.display()));
+        s.enable_steady_tick(std::time::Duration::from_millis(100));
+        s
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let fit = danaus::mocap::fit_trial(trial);
+    spinner.finish_and_clear();
+    let fit = fit?;
+    let written =
+        danaus::mocap::write_outputs(out, &fit, figures, &mut |w| eprintln!("warning: {w}"))?;
+    ui.say(&danaus_mocap_summary(&fit));
+    ui.say(&format!("outputs in {}:", out.display()));
+    for p in written {
+        ui.say(&format!("  {}", p.display()));
+    }
+    Ok(())
+}
+
+fn danaus_mocap_summary(fit: &danaus::mocap::MocapFit) -> String {
+    danaus::mocap_pipeline::summary_table(&fit.processed, Some(&fit.fit))
 }
 
 /// One line: the error's text with any embedded newlines folded.

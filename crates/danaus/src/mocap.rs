@@ -68,3 +68,41 @@ pub fn write_synthetic_trial(path: &Path) -> Result<PathBuf> {
     write_bytes_atomic(path, synthetic_trial_csv()?.as_bytes())?;
     Ok(path.to_path_buf())
 }
+
+/// Writes the outputs of `danaus mocap` into `dir`: `frames.csv` (the per-frame table),
+/// `kinematics.toml` (the fit, loadable as a scenario's `kinematics = { file = .. }`),
+/// `summary.txt` and, if `figures`, the fitted-kinematics and measured-thorax figures.
+/// Every file is written atomically; figure failures become warnings.
+pub fn write_outputs(
+    dir: &Path,
+    fit: &MocapFit,
+    figures: bool,
+    warn: &mut dyn FnMut(String),
+) -> Result<Vec<PathBuf>> {
+    create_dir(dir)?;
+    let mut written = Vec::new();
+    let frames = dir.join("frames.csv");
+    write_bytes_atomic(&frames, danaus_mocap::frames_csv(&fit.processed).as_bytes())?;
+    written.push(frames);
+    let toml = dir.join("kinematics.toml");
+    write_bytes_atomic(&toml, fit.kinematics.to_toml_string().as_bytes())?;
+    written.push(toml);
+    let summary = dir.join("summary.txt");
+    let text = danaus_mocap::summary_table(&fit.processed, Some(&fit.fit));
+    write_bytes_atomic(&summary, text.as_bytes())?;
+    written.push(summary);
+    if figures {
+        let figs = [
+            (
+                "mocap_kinematics",
+                crate::figures::fitted_kinematics_figure(fit),
+            ),
+            (
+                "mocap_thorax",
+                crate::figures::measured_thorax_figure(&fit.processed),
+            ),
+        ];
+        written.extend(crate::output::write_figures(dir, &figs, warn));
+    }
+    Ok(written)
+}
