@@ -169,6 +169,9 @@ impl MarkerSet {
         };
         let list =
             |v: &[String], role: &str| v.iter().map(|n| find(n, role)).collect::<Result<Vec<_>>>();
+        let thorax_front = find(&self.thorax_front, "thorax_front")?;
+        let thorax_back = find(&self.thorax_back, "thorax_back")?;
+        let abdomen = list(&self.abdomen, "abdomen")?;
         let mut right_wing = list(&self.right_wing, "right_wing")?;
         let mut left_wing = list(&self.left_wing, "left_wing")?;
         if self.hindwings_in_wing_plane {
@@ -176,9 +179,9 @@ impl MarkerSet {
             left_wing.extend(list(&self.left_hindwing, "left_hindwing")?);
         }
         Ok(MarkerIndices {
-            thorax_front: find(&self.thorax_front, "thorax_front")?,
-            thorax_back: find(&self.thorax_back, "thorax_back")?,
-            abdomen: list(&self.abdomen, "abdomen")?,
+            thorax_front,
+            thorax_back,
+            abdomen,
             right_wing,
             left_wing,
         })

@@ -21,8 +21,9 @@ pub struct SavitzkyGolay {
 
 impl Default for SavitzkyGolay {
     /// Window 11 (55 ms at 200 Hz, a little over half a 10 Hz wingbeat), degree 4: keeps the
-    /// wingbeat-frequency oscillation of the acceleration (gain error about 1% at 10 Hz,
-    /// see the design notes) while averaging marker noise over 11 samples.
+    /// wingbeat-frequency oscillation (at 10 Hz the velocity gain is 0.986 and the
+    /// acceleration gain 0.991, see the design notes) while averaging marker noise over 11
+    /// samples.
     fn default() -> Self {
         Self {
             window: 11,
