@@ -39,3 +39,8 @@ pub use law::{AngleLaw, AngleSample, CompiledLaw};
 pub use spec::{AbdomenMode, KinematicsSpec, WingKinematics};
 
 pub use danaus_lie::{Mat3, Vec3, WingAngles, WingSide};
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
