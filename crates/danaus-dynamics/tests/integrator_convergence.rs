@@ -375,3 +375,57 @@ fn tableaux_satisfy_their_order_conditions() {
     // on a constant vector field, where u(theta) = theta h f).
     assert!(DP5_DENSE_D.iter().sum::<f64>().abs() < 1e-13);
 }
+
+mod properties {
+    use super::*;
+    use danaus_dynamics::integrate::{RhsError, Tangent};
+    use danaus_lie::{Vec3, so3};
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// A constant body rate has the exact solution `R0 exp(t w)`; in Munthe-Kaas
+        /// coordinates `u' = J_r(u)^{-1} w = w` along `u = t w`, which every Runge-Kutta
+        /// method integrates exactly. So all methods must agree with it to round-off.
+        #[test]
+        fn constant_body_rate_is_exact(
+            wx in -3.0..3.0f64, wy in -3.0..3.0f64, wz in -3.0..3.0f64,
+            rx in -2.0..2.0f64, ry in -2.0..2.0f64, rz in -2.0..2.0f64,
+        ) {
+            let w = Vec3::new(wx, wy, wz);
+            let rhs = move |_t: f64, _y: &State<1, 1>| -> Result<Tangent<1, 1>, RhsError> {
+                Ok(Tangent::new([w], nalgebra::Vector1::new(1.0)))
+            };
+            let r0 = so3::exp(&Vec3::new(rx, ry, rz));
+            let y0 = State::new([r0], nalgebra::Vector1::new(0.0));
+            let exact = r0 * so3::exp(&w);
+            for options in [
+                IntegratorOptions::fixed(Method::Rkmk4, 0.05),
+                IntegratorOptions::fixed(Method::Dopri5Fixed, 0.1),
+                IntegratorOptions::fixed(Method::CrouchGrossman3, 0.05),
+                IntegratorOptions::adaptive(1e-6, 1e-9),
+            ] {
+                let sol = integrate(&rhs, 0.0, &y0, &[1.0], &options).unwrap();
+                let y = sol.states[0];
+                prop_assert!((y.rotations[0] - exact).norm() < 1e-12,
+                    "{:?}: {}", options.method, (y.rotations[0] - exact).norm());
+                prop_assert!((y.vector[0] - 1.0).abs() < 1e-13);
+            }
+        }
+
+        /// `local_difference` inverts `retract` for rotations below half a turn.
+        #[test]
+        fn retract_and_local_difference_round_trip(
+            ux in -1.5..1.5f64, uy in -1.5..1.5f64, uz in -1.5..1.5f64, v in -10.0..10.0f64,
+            rx in -2.0..2.0f64, ry in -2.0..2.0f64, rz in -2.0..2.0f64,
+        ) {
+            let y = State::<1, 1>::new([so3::exp(&Vec3::new(rx, ry, rz))], nalgebra::Vector1::new(0.3));
+            let u = Tangent::new([Vec3::new(ux, uy, uz)], nalgebra::Vector1::new(v));
+            let back = y.local_difference(&y.retract(&u));
+            prop_assert!((back - u).max_abs() < 1e-12);
+            // And the retraction is the group exponential: R exp(u).
+            prop_assert!((y.retract(&u).rotations[0] - y.rotations[0] * so3::exp(&u.rotations[0])).norm() < 1e-14);
+        }
+    }
+}

@@ -101,7 +101,7 @@ pub enum IntegrationError {
     /// The options or the output times are invalid.
     #[error("invalid {field}: {reason}")]
     InvalidInput {
-        /// The offending option or argument, e.g. "rtol" or "output_times[3]".
+        /// The offending option or argument, e.g. `rtol` or `output_times[3]`.
         field: String,
         /// Why it is invalid.
         reason: String,
