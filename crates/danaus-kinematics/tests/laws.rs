@@ -337,6 +337,30 @@ fn fourier_at_zero_is_a0_plus_cosine_sum() {
     assert!((law.compile(F).evaluate(0.0).value - want).abs() < 1e-14);
 }
 
+#[test]
+fn sinusoid_equals_its_one_term_fourier_series() {
+    // A sin(h x + p) = (A sin p) cos(h x) + (A cos p) sin(h x).
+    let (a, p, h) = (13.8_f64, 253.5_f64.to_radians(), 2);
+    let sine = AngleLaw::Sinusoid {
+        amplitude_deg: a,
+        phase_deg: p.to_degrees(),
+        offset_deg: 17.3,
+        harmonic: h,
+    }
+    .compile(F);
+    let series = AngleLaw::Fourier {
+        a0_deg: 17.3,
+        an_deg: vec![a * p.sin()],
+        bn_deg: vec![a * p.cos()],
+        harmonic: h,
+        fitted_frequency_hz: None,
+    }
+    .compile(F);
+    for t in samples(50) {
+        assert!(close_samples(sine.evaluate(t), series.evaluate(t), 1e-12));
+    }
+}
+
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
     /// Random Berman-Wang shapes, phases and instants: derivatives against central

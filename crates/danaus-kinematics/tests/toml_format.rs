@@ -232,3 +232,20 @@ fn file_errors_carry_the_path() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn every_shipped_data_file_loads_and_the_embedded_one_matches_its_file() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/kinematics");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let k = FlightKinematics::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            assert!(k.right_wing(0.01).attitude.determinant() > 0.999);
+            n += 1;
+        }
+    }
+    assert!(n >= 2, "found {n} kinematics files in {}", dir.display());
+    let file = FlightKinematics::load(&dir.join("monarch_paper.toml")).unwrap();
+    assert_eq!(file, FlightKinematics::monarch_paper());
+}
