@@ -429,3 +429,69 @@ mod properties {
         }
     }
 }
+
+/// Four independent symmetric tops packed into one K = 4, M = 12 state (the full
+/// model's shape): each attitude must follow its own closed form, which catches any
+/// mixing of the per-attitude coordinates.
+struct FourTops {
+    top: SymmetricTop,
+}
+
+impl LieOde<4, 12> for FourTops {
+    fn eval(
+        &self,
+        t: f64,
+        y: &State<4, 12>,
+    ) -> Result<danaus_dynamics::integrate::Tangent<4, 12>, danaus_dynamics::integrate::RhsError>
+    {
+        let mut f = danaus_dynamics::integrate::Tangent::<4, 12>::zero();
+        for k in 0..4 {
+            let yk = State::<1, 3>::new(
+                [y.rotations[k]],
+                y.vector.fixed_rows::<3>(3 * k).into_owned(),
+            );
+            let fk = self.top.eval(t, &yk)?;
+            f.rotations[k] = fk.rotations[0];
+            f.vector.fixed_rows_mut::<3>(3 * k).copy_from(&fk.vector);
+        }
+        Ok(f)
+    }
+}
+
+#[test]
+fn several_attitudes_are_integrated_independently() {
+    use danaus_lie::{Vec3, so3};
+    let tops = FourTops {
+        top: SymmetricTop::new(1.0, 2.5),
+    };
+    let singles: Vec<State<1, 3>> = (0..4)
+        .map(|k| {
+            let s = k as f64;
+            State::new(
+                [so3::exp(&Vec3::new(0.3 * s, -0.2 + 0.1 * s, 1.0 - 0.4 * s))],
+                nalgebra::Vector3::new(1.0 - 0.5 * s, 0.3 * s, 2.0 - s),
+            )
+        })
+        .collect();
+    let mut y0 = State::<4, 12>::identity();
+    for (k, s) in singles.iter().enumerate() {
+        y0.rotations[k] = s.rotations[0];
+        y0.vector.fixed_rows_mut::<3>(3 * k).copy_from(&s.vector);
+    }
+    for options in [
+        IntegratorOptions::fixed(Method::Rkmk4, 0.005),
+        IntegratorOptions::adaptive(1e-10, 1e-12),
+    ] {
+        let sol = integrate(&tops, 0.0, &y0, &[3.0], &options).unwrap();
+        let y = sol.states[0];
+        for (k, s) in singles.iter().enumerate() {
+            let exact = tops.top.exact(s, 3.0);
+            let yk = State::<1, 3>::new(
+                [y.rotations[k]],
+                y.vector.fixed_rows::<3>(3 * k).into_owned(),
+            );
+            let d = distance(&yk, &exact);
+            assert!(d < 1e-7, "{:?}: body {k} error {d}", options.method);
+        }
+    }
+}
