@@ -18,6 +18,7 @@ pub mod stroke_plane;
 pub mod synthetic;
 pub mod trial;
 pub mod vicon_csv;
+pub mod xlsx;
 
 mod error;
 
@@ -26,6 +27,7 @@ pub use marker_set::{MarkerIndices, MarkerSet};
 pub use output::{frames_csv, summary_table, write_vicon_csv};
 pub use trial::{LengthUnit, Trial};
 pub use vicon_csv::{parse_vicon_csv, read_vicon_csv};
+pub use xlsx::{parse_vicon_xlsx, read_vicon_xlsx};
 
 /// A 3-vector of `f64` (positions in metres, axes).
 pub type Vec3 = danaus_lie::Vec3;

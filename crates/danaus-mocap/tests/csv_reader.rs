@@ -75,20 +75,36 @@ fn truncated_file_is_an_error_with_its_line() {
         other => panic!("{other:?}"),
     }
     let text: String = SMALL.lines().take(5).map(|l| format!("{l}\n")).collect();
-    assert!(matches!(parse_vicon_csv(&text, "t.csv"), Err(MocapError::Truncated { line: 6, .. })));
-    assert!(matches!(parse_vicon_csv("Trajectories\n", "t.csv"), Err(MocapError::Truncated { line: 2, .. })));
+    assert!(matches!(
+        parse_vicon_csv(&text, "t.csv"),
+        Err(MocapError::Truncated { line: 6, .. })
+    ));
+    assert!(matches!(
+        parse_vicon_csv("Trajectories\n", "t.csv"),
+        Err(MocapError::Truncated { line: 2, .. })
+    ));
 }
 
 #[test]
 fn wrong_column_count_is_an_error_with_its_line() {
     let text = SMALL.replace("2,0,1.25,2,3,,,", "2,0,1.25,2,3,,,,9");
     match parse_vicon_csv(&text, "wide.csv") {
-        Err(MocapError::ColumnCount { line, expected, found, .. }) => assert_eq!((line, expected, found), (7, 8, 9)),
+        Err(MocapError::ColumnCount {
+            line,
+            expected,
+            found,
+            ..
+        }) => assert_eq!((line, expected, found), (7, 8, 9)),
         other => panic!("{other:?}"),
     }
     let text = SMALL.replace("2,0,1.25,2,3,,,", "2,0,1.25,2");
     match parse_vicon_csv(&text, "short.csv") {
-        Err(MocapError::ColumnCount { line, expected, found, .. }) => assert_eq!((line, expected, found), (7, 8, 4)),
+        Err(MocapError::ColumnCount {
+            line,
+            expected,
+            found,
+            ..
+        }) => assert_eq!((line, expected, found), (7, 8, 4)),
         other => panic!("{other:?}"),
     }
 }
@@ -97,22 +113,43 @@ fn wrong_column_count_is_an_error_with_its_line() {
 fn non_numeric_cell_is_an_error_naming_line_column_and_field() {
     let text = SMALL.replace("3,0,1,2,3,4,5,6.5", "3,0,1,2,3,4,x5,6.5");
     match parse_vicon_csv(&text, "nan.csv") {
-        Err(MocapError::NonNumeric { line, column, field, text, .. }) => {
-            assert_eq!((line, column, field.as_str(), text.as_str()), (8, 7, "T2 Y", "x5"));
+        Err(MocapError::NonNumeric {
+            line,
+            column,
+            field,
+            text,
+            ..
+        }) => {
+            assert_eq!(
+                (line, column, field.as_str(), text.as_str()),
+                (8, 7, "T2 Y", "x5")
+            );
         }
         other => panic!("{other:?}"),
     }
     let text = SMALL.replace("3,0,1,2,3,4,5,6.5", "3,0,1,2,3,4,NaN,6.5");
-    assert!(matches!(parse_vicon_csv(&text, "nan.csv"), Err(MocapError::NonNumeric { line: 8, .. })));
+    assert!(matches!(
+        parse_vicon_csv(&text, "nan.csv"),
+        Err(MocapError::NonNumeric { line: 8, .. })
+    ));
     let text = SMALL.replace("3,0,1,2,3", "three,0,1,2,3");
-    assert!(matches!(parse_vicon_csv(&text, "f.csv"), Err(MocapError::NonNumeric { line: 8, column: 1, .. })));
+    assert!(matches!(
+        parse_vicon_csv(&text, "f.csv"),
+        Err(MocapError::NonNumeric {
+            line: 8,
+            column: 1,
+            ..
+        })
+    ));
 }
 
 #[test]
 fn duplicate_marker_names_are_an_error() {
     let text = SMALL.replace(",,T1,,,T2,,,", ",,T1,,,Monarch:T1,,,");
     match parse_vicon_csv(&text, "dup.csv") {
-        Err(MocapError::DuplicateMarker { line, name, .. }) => assert_eq!((line, name.as_str()), (3, "T1")),
+        Err(MocapError::DuplicateMarker { line, name, .. }) => {
+            assert_eq!((line, name.as_str()), (3, "T1"))
+        }
         other => panic!("{other:?}"),
     }
 }
@@ -121,7 +158,9 @@ fn duplicate_marker_names_are_an_error() {
 fn missing_required_marker_is_an_error() {
     let t = parse_vicon_csv(SMALL, "small.csv").unwrap();
     match process_trial(&t, &MarkerSet::monarch(), &PipelineOptions::default()) {
-        Err(MocapError::MissingMarker { name, role }) => assert_eq!((name.as_str(), role.as_str()), ("A1", "abdomen")),
+        Err(MocapError::MissingMarker { name, role }) => {
+            assert_eq!((name.as_str(), role.as_str()), ("A1", "abdomen"))
+        }
         other => panic!("{other:?}"),
     }
 }
@@ -138,7 +177,9 @@ fn collinear_wing_markers_are_a_degenerate_plane_in_their_frame() {
         trial.positions[m][k] = Some(root + s * (tip - root));
     }
     match process_trial(&trial, &MarkerSet::monarch(), &PipelineOptions::default()) {
-        Err(MocapError::DegeneratePlane { frame, wing, .. }) => assert_eq!((frame, wing.as_str()), (48 + 17, "right")),
+        Err(MocapError::DegeneratePlane { frame, wing, .. }) => {
+            assert_eq!((frame, wing.as_str()), (48 + 17, "right"))
+        }
         other => panic!("{other:?}"),
     }
 }
@@ -146,39 +187,67 @@ fn collinear_wing_markers_are_a_degenerate_plane_in_their_frame() {
 #[test]
 fn unknown_units_and_sub_frames_are_errors() {
     let text = SMALL.replace(",,mm,mm,mm,mm,mm,mm", ",,mm,mm,mm,in,mm,mm");
-    assert!(matches!(parse_vicon_csv(&text, "u.csv"), Err(MocapError::Format { line: 5, .. })));
+    assert!(matches!(
+        parse_vicon_csv(&text, "u.csv"),
+        Err(MocapError::Format { line: 5, .. })
+    ));
     let text = SMALL.replace("2,0,1.25", "2,1,1.25");
-    assert!(matches!(parse_vicon_csv(&text, "s.csv"), Err(MocapError::Format { line: 7, .. })));
+    assert!(matches!(
+        parse_vicon_csv(&text, "s.csv"),
+        Err(MocapError::Format { line: 7, .. })
+    ));
     let text = SMALL.replace("3,0,1,2,3", "1,0,1,2,3");
-    assert!(matches!(parse_vicon_csv(&text, "o.csv"), Err(MocapError::Format { line: 8, .. })));
-    assert!(matches!(parse_vicon_csv("Devices\n1,Hz\n", "d.csv"), Err(MocapError::Format { .. })));
+    assert!(matches!(
+        parse_vicon_csv(&text, "o.csv"),
+        Err(MocapError::Format { line: 8, .. })
+    ));
+    assert!(matches!(
+        parse_vicon_csv("Devices\n1,Hz\n", "d.csv"),
+        Err(MocapError::Format { .. })
+    ));
 }
 
 #[test]
 fn marker_set_toml_round_trips_and_rejects_bad_sets() {
     let set = MarkerSet::monarch();
-    assert_eq!(MarkerSet::from_toml_str(&set.to_toml_string()).unwrap(), set);
+    assert_eq!(
+        MarkerSet::from_toml_str(&set.to_toml_string()).unwrap(),
+        set
+    );
     let text = "thorax_front = \"T1\"\nthorax_back = \"T2\"\nabdomen = [\"A1\", \"A2\"]\nright_wing = [\"RW1\", \"RW2\"]\nleft_wing = [\"LW1\", \"LW2\"]\n";
     let s = MarkerSet::from_toml_str(text).unwrap();
     assert!(s.right_hindwing.is_empty());
     let bad = text.replace("[\"LW1\", \"LW2\"]", "[\"LW1\", \"RW2\"]");
-    assert!(matches!(MarkerSet::from_toml_str(&bad), Err(MocapError::MarkerSet(_))));
+    assert!(matches!(
+        MarkerSet::from_toml_str(&bad),
+        Err(MocapError::MarkerSet(_))
+    ));
     let bad = text.replace("[\"A1\", \"A2\"]", "[\"A1\"]");
-    assert!(matches!(MarkerSet::from_toml_str(&bad), Err(MocapError::MarkerSet(_))));
-    assert!(matches!(MarkerSet::from_toml_str("thorax = 1"), Err(MocapError::MarkerSet(_))));
+    assert!(matches!(
+        MarkerSet::from_toml_str(&bad),
+        Err(MocapError::MarkerSet(_))
+    ));
+    assert!(matches!(
+        MarkerSet::from_toml_str("thorax = 1"),
+        Err(MocapError::MarkerSet(_))
+    ));
 }
 
 fn trial_strategy() -> impl Strategy<Value = danaus_mocap::Trial> {
     (1usize..4, 1usize..12, any::<u64>()).prop_map(|(markers, frames, seed)| {
         let mut x = seed;
         let mut next = move || {
-            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (x >> 11) as f64 / (1u64 << 53) as f64
         };
         let positions = (0..markers)
             .map(|_| {
                 (0..frames)
-                    .map(|_| (next() > 0.2).then(|| Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5)))
+                    .map(|_| {
+                        (next() > 0.2).then(|| Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5))
+                    })
                     .collect()
             })
             .collect();

@@ -2,7 +2,9 @@
 //! geometry and the stroke-plane fit, each against closed forms.
 
 use danaus_lie::{WingAngles, WingSide, so3};
-use danaus_mocap::fourier::{FourierSeries, SeriesSpec, fit_common_frequency, fit_fixed_frequency, periodogram_peak};
+use danaus_mocap::fourier::{
+    FourierSeries, SeriesSpec, fit_common_frequency, fit_fixed_frequency, periodogram_peak,
+};
 use danaus_mocap::gaps::NaturalSpline;
 use danaus_mocap::geometry::{no_roll_frame, pitch_of, relative_pitch_of, wing_attitude};
 use danaus_mocap::savitzky_golay::SavitzkyGolay;
@@ -12,12 +14,17 @@ use std::f64::consts::PI;
 
 #[test]
 fn savitzky_golay_is_exact_for_polynomials_up_to_its_order_at_the_ends_too() {
-    let sg = SavitzkyGolay { window: 11, order: 4 };
+    let sg = SavitzkyGolay {
+        window: 11,
+        order: 4,
+    };
     let dt = 0.005;
     let c = [0.3, -1.2, 4.0, -7.5, 11.0];
     let p = |t: f64, d: usize| -> f64 {
         (d..5)
-            .map(|k| c[k] * (k - d + 1..=k).map(|j| j as f64).product::<f64>() * t.powi((k - d) as i32))
+            .map(|k| {
+                c[k] * (k - d + 1..=k).map(|j| j as f64).product::<f64>() * t.powi((k - d) as i32)
+            })
             .sum()
     };
     let t: Vec<f64> = (0..40).map(|i| i as f64 * dt).collect();
@@ -26,7 +33,10 @@ fn savitzky_golay_is_exact_for_polynomials_up_to_its_order_at_the_ends_too() {
         let got = sg.apply(&y, dt, d).unwrap();
         for (i, g) in got.iter().enumerate() {
             let want = p(t[i], d);
-            assert!((g - want).abs() < 1e-7 * (1.0 + want.abs()), "deriv {d} sample {i}: {g} vs {want}");
+            assert!(
+                (g - want).abs() < 1e-7 * (1.0 + want.abs()),
+                "deriv {d} sample {i}: {g} vs {want}"
+            );
         }
     }
 }
@@ -51,8 +61,22 @@ fn savitzky_golay_default_gain_at_the_wingbeat() {
     eprintln!("gain at 10 Hz: velocity {gain_v}, acceleration {gain_a}");
     assert!((gain_v - 1.0).abs() < 0.02);
     assert!((gain_a - 1.0).abs() < 0.015);
-    assert!(SavitzkyGolay { window: 10, order: 3 }.validate().is_err());
-    assert!(SavitzkyGolay { window: 5, order: 5 }.validate().is_err());
+    assert!(
+        SavitzkyGolay {
+            window: 10,
+            order: 3
+        }
+        .validate()
+        .is_err()
+    );
+    assert!(
+        SavitzkyGolay {
+            window: 5,
+            order: 5
+        }
+        .validate()
+        .is_err()
+    );
     assert!(sg.apply(&y[..5], dt, 1).is_err());
 }
 
@@ -68,7 +92,10 @@ fn natural_spline_interpolates_knots_reproduces_lines_and_fills_a_sine_gap() {
     // interval of length H is at most (5/384) H^4 max|y''''| (clamped-spline bound; the
     // natural ends are 40 samples away and their effect decays by ~0.27 per knot).
     let w = 2.0 * PI * 10.0 / 200.0;
-    let known: Vec<f64> = (0..100).filter(|k| !(40..45).contains(k)).map(|k| k as f64).collect();
+    let known: Vec<f64> = (0..100)
+        .filter(|k| !(40..45).contains(k))
+        .map(|k| k as f64)
+        .collect();
     let y: Vec<f64> = known.iter().map(|&k| (w * k).sin()).collect();
     let s = NaturalSpline::new(known, y);
     let h: f64 = 6.0;
@@ -93,7 +120,10 @@ fn fourier_eval_derivatives_match_finite_differences() {
         for d in 0..3 {
             let fd = (s.eval(t + h, d) - s.eval(t - h, d)) / (2.0 * h);
             let an = s.eval(t, d + 1);
-            assert!((fd - an).abs() < 1e-6 * (1.0 + an.abs()), "d {d} t {t}: {fd} vs {an}");
+            assert!(
+                (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
+                "d {d} t {t}: {fd} vs {an}"
+            );
         }
     }
 }
@@ -120,22 +150,46 @@ fn fourier_fits_recover_frequency_and_coefficients_of_an_exact_series() {
     let f0 = periodogram_peak(&t, &y, 3.0, 50.0).unwrap();
     assert!((f0 - 10.2247).abs() < 0.3, "periodogram {f0}");
     let specs = [
-        SeriesSpec { name: "phi", values: &y, order: 3, multiple: 1.0 },
-        SeriesSpec { name: "psi", values: &z, order: 1, multiple: 2.0 },
+        SeriesSpec {
+            name: "phi",
+            values: &y,
+            order: 3,
+            multiple: 1.0,
+        },
+        SeriesSpec {
+            name: "psi",
+            values: &z,
+            order: 1,
+            multiple: 2.0,
+        },
     ];
     for start in [f0, 9.9, 10.6] {
         let (f, fits) = fit_common_frequency(&t, &specs, start).unwrap();
         assert!((f - 10.2247).abs() < 1e-9, "from {start}: {f}");
         for (fit, want) in fits.iter().zip([&truth, &psi]) {
             assert!((fit.series.a0 - want.a0).abs() < 1e-7);
-            for (g, w) in fit.series.an.iter().zip(&want.an).chain(fit.series.bn.iter().zip(&want.bn)) {
+            for (g, w) in fit
+                .series
+                .an
+                .iter()
+                .zip(&want.an)
+                .chain(fit.series.bn.iter().zip(&want.bn))
+            {
                 assert!((g - w).abs() < 1e-7);
             }
             assert!(fit.r_squared > 1.0 - 1e-14 && fit.rms_residual < 1e-7);
         }
     }
-    let few = SeriesSpec { name: "phi", values: &y[..5], order: 3, multiple: 1.0 };
-    assert!(matches!(fit_fixed_frequency(&t[..5], &few, 10.0), Err(MocapError::Fit { .. })));
+    let few = SeriesSpec {
+        name: "phi",
+        values: &y[..5],
+        order: 3,
+        multiple: 1.0,
+    };
+    assert!(matches!(
+        fit_fixed_frequency(&t[..5], &few, 10.0),
+        Err(MocapError::Fit { .. })
+    ));
 }
 
 #[test]
@@ -149,19 +203,32 @@ fn no_roll_frames_are_rotations_with_horizontal_second_axis() {
     let q = so3::exp_axis(2, 0.4) * so3::exp_axis(1, 0.3);
     assert!((pitch_of(&q) - 0.3).abs() < 1e-15);
     assert!((relative_pitch_of(&so3::exp_axis(1, -0.7)) + 0.7).abs() < 1e-15);
-    assert!(matches!(no_roll_frame(&Vec3::z(), 5, "thorax"), Err(MocapError::DegenerateAxis { frame: 5, .. })));
-    assert!(matches!(no_roll_frame(&Vec3::zeros(), 6, "abdomen"), Err(MocapError::DegenerateAxis { frame: 6, .. })));
+    assert!(matches!(
+        no_roll_frame(&Vec3::z(), 5, "thorax"),
+        Err(MocapError::DegenerateAxis { frame: 5, .. })
+    ));
+    assert!(matches!(
+        no_roll_frame(&Vec3::zeros(), 6, "abdomen"),
+        Err(MocapError::DegenerateAxis { frame: 6, .. })
+    ));
 }
 
 #[test]
 fn wing_frames_invert_the_attitude_for_both_wings() {
-    let markers = [Vec3::new(0.01, 0.02, 0.0), Vec3::new(0.0, 0.05, 0.0), Vec3::new(-0.014, 0.03, 0.0)];
+    let markers = [
+        Vec3::new(0.01, 0.02, 0.0),
+        Vec3::new(0.0, 0.05, 0.0),
+        Vec3::new(-0.014, 0.03, 0.0),
+    ];
     let root = Vec3::new(0.1, -0.2, 0.05);
     let a = WingAngles::new(0.8, -0.5, 0.1);
     for side in [WingSide::Right, WingSide::Left] {
         let q = so3::exp_axis(2, 0.3) * danaus_lie::wing::attitude(side, 0.44, &a);
         let s = if side == WingSide::Right { 1.0 } else { -1.0 };
-        let pts: Vec<Vec3> = markers.iter().map(|m| root + q * Vec3::new(m.x, s * m.y, 0.0)).collect();
+        let pts: Vec<Vec3> = markers
+            .iter()
+            .map(|m| root + q * Vec3::new(m.x, s * m.y, 0.0))
+            .collect();
         let w = wing_attitude(side, &root, &pts, 0).unwrap();
         assert!((w - q).amax() < 1e-13, "{side:?}");
         // Reversing the marker order flips the normal: a different, still proper, frame.
@@ -178,7 +245,9 @@ fn stroke_plane_fit_recovers_a_known_plane() {
     let want = StrokePlane::from_angles(beta, yaw);
     // Directions in the plane normal to s_x, i.e. exp(yaw e3) exp(beta e2) (0, cos a, sin a).
     let rot = so3::exp_axis(2, yaw) * so3::exp_axis(1, beta);
-    let dirs: Vec<Vec3> = (0..50).map(|i| rot * Vec3::new(0.0, (i as f64 * 0.3).cos(), (i as f64 * 0.3).sin())).collect();
+    let dirs: Vec<Vec3> = (0..50)
+        .map(|i| rot * Vec3::new(0.0, (i as f64 * 0.3).cos(), (i as f64 * 0.3).sin()))
+        .collect();
     let got = fit_stroke_plane(&dirs).unwrap();
     assert!((got.beta - beta).abs() < 1e-12 && (got.yaw_offset - yaw).abs() < 1e-12);
     assert!((got.normal - want.normal).norm() < 1e-12);
