@@ -8,8 +8,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::{AbdomenMode, AngleLaw, AngleSample, CompiledLaw, KinematicsError, KinematicsSpec};
 
-/// The paper's Monarch kinematics (reference-facts.md), embedded at compile time.
-const MONARCH_PAPER_TOML: &str = include_str!("../../../data/kinematics/monarch_paper.toml");
+/// The paper's Monarch kinematics (reference-facts.md), embedded at compile time from
+/// `data/kinematics/monarch_paper.toml` through the crate-local symlink, so the crate
+/// packages on its own.
+const MONARCH_PAPER_TOML: &str = include_str!("../monarch_paper.toml");
 
 /// A prescribed rotation and its rates at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]

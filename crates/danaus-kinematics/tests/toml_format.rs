@@ -236,6 +236,14 @@ fn file_errors_carry_the_path() {
 #[test]
 fn every_shipped_data_file_loads_and_the_embedded_one_matches_its_file() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/kinematics");
+    if !dir.is_dir() {
+        // Only in a packaged crate, which ships the embedded file but not the workspace data.
+        eprintln!(
+            "SKIPPED: workspace data directory {} not found",
+            dir.display()
+        );
+        return;
+    }
     let mut n = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
