@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{finite, positive};
-use crate::polynomial::Polynomial;
+use crate::polynomial::{Polynomial, integrate_exact};
 use crate::special::ln_beta;
 use crate::{Mat3, MorphologyError, Vec3};
 
@@ -373,12 +373,17 @@ impl WingPlanform {
         }
     }
 
-    /// The spanwise integral `int_0^l r^k c(r)^n dr`, exact (polynomial algebra, or the
-    /// beta function for Ellington's planform).
+    /// The spanwise integral `int_0^l r^k c(r)^n dr`, exact: for a fitted planform by the
+    /// Gauss-Legendre rule that is exact for the integrand's degree, for Ellington's planform
+    /// by the beta function `l^(k+1) c_bar^n B(n(p-1)+k+1, n(q-1)+1) / B(p,q)^n`.
     pub fn chord_integral(&self, k: u32, n: u32) -> f64 {
         let l = self.span;
         match &self.shape {
-            Shape::Polynomial { chord, .. } => l.powi(k as i32 + 1) * chord.pow(n).moment(k),
+            Shape::Polynomial { chord, .. } => {
+                let degree = k as usize + n as usize * chord.degree();
+                let f = |s: f64| s.powi(k as i32) * chord.eval(s).powi(n as i32);
+                l.powi(k as i32 + 1) * integrate_exact(f, degree)
+            }
             Shape::Beta {
                 mean_chord,
                 p,
@@ -404,10 +409,14 @@ impl WingPlanform {
                 trailing_edge,
                 ..
             } => {
-                let f = leading_edge
-                    .pow(n)
-                    .combine(1.0, &trailing_edge.pow(n), -1.0);
-                self.span.powi(k as i32 + 1) * f.moment(k)
+                let degree =
+                    k as usize + n as usize * leading_edge.degree().max(trailing_edge.degree());
+                let f = |s: f64| {
+                    s.powi(k as i32)
+                        * (leading_edge.eval(s).powi(n as i32)
+                            - trailing_edge.eval(s).powi(n as i32))
+                };
+                self.span.powi(k as i32 + 1) * integrate_exact(f, degree)
             }
             Shape::Beta {
                 leading_edge_fraction: a,

@@ -138,3 +138,49 @@ impl Polynomial {
         Ok(Polynomial::new(x.iter().copied().collect()))
     }
 }
+
+/// The `i`-th node and weight (`i < n`) of the `n`-point Gauss-Legendre rule on [0, 1],
+/// which integrates every polynomial of degree `<= 2n - 1` exactly.
+///
+/// The node is the root of the Legendre polynomial P_n found by Newton's method from
+/// Tricomi's initial guess, P_n and P_n' by the three-term recurrence; the weight is
+/// `2 / ((1 - x^2) P_n'(x)^2)` mapped from [-1, 1]. No allocation.
+pub fn gauss_legendre_node(n: usize, i: usize) -> (f64, f64) {
+    debug_assert!(i < n);
+    let nf = n as f64;
+    let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (nf + 0.5)).cos();
+    let mut dp = 1.0;
+    for _ in 0..100 {
+        let (mut p0, mut p1) = (1.0, x);
+        for k in 2..=n {
+            let kf = k as f64;
+            let p2 = ((2.0 * kf - 1.0) * x * p1 - (kf - 1.0) * p0) / kf;
+            p0 = p1;
+            p1 = p2;
+        }
+        let p = if n == 0 { 1.0 } else { p1 };
+        let p_prev = if n <= 1 { 1.0 } else { p0 };
+        dp = nf * (x * p - p_prev) / (x * x - 1.0);
+        let dx = p / dp;
+        x -= dx;
+        if dx.abs() < 1e-16 {
+            break;
+        }
+    }
+    let w = 2.0 / ((1.0 - x * x) * dp * dp);
+    (0.5 * (1.0 - x), 0.5 * w)
+}
+
+/// `int_0^1 f(s) ds` for a polynomial `f` of degree `<= degree`, exactly (up to rounding)
+/// by the Gauss-Legendre rule of `degree / 2 + 1` points. Evaluating `f` at the nodes avoids
+/// expanding products and powers into monomial coefficients, whose cancellation would lose
+/// up to eight digits for the cube of the Monarch chord.
+pub fn integrate_exact<F: Fn(f64) -> f64>(f: F, degree: usize) -> f64 {
+    let n = degree / 2 + 1;
+    (0..n)
+        .map(|i| {
+            let (s, w) = gauss_legendre_node(n, i);
+            w * f(s)
+        })
+        .sum()
+}

@@ -1,0 +1,66 @@
+//! The derived Monarch against every figure of the paper's Table 1.
+
+use danaus_morphology::{Insect, table1_comparison};
+
+#[test]
+fn every_table1_figure_within_1e_3() {
+    let rows = table1_comparison(&Insect::monarch());
+    let mut compared = 0;
+    for r in &rows {
+        if let (Some(d), Some(e), Some(rd)) = (r.danaus, r.expected, r.relative_difference) {
+            assert!(d.is_finite());
+            assert!(
+                rd.abs() < 1e-3,
+                "{} ({}): Danaus {d:e}, expected {e:e}, rel {rd:e} [{}]",
+                r.name,
+                r.symbol,
+                r.note
+            );
+            assert!(((d - e) / e.abs() - rd).abs() < 1e-15);
+            compared += 1;
+        }
+    }
+    // 31 Table 1 entries minus r_tot (undefined), plus the corrected S3/S2 row.
+    assert_eq!(compared, 31, "rows compared");
+    // Every printed Table 1 entry appears.
+    assert_eq!(rows.iter().filter(|r| r.table1.is_some()).count(), 31);
+}
+
+/// Erratum 7: the paper's own formula gives nu_Ry = r1 l, twice what Table 1 prints.
+/// Erratum 1: Table 1's r_cp = l r3 / r2 lies beyond the tip; S3/S2 lies inside.
+#[test]
+fn errata_rows_are_what_the_reference_facts_say() {
+    let rows = table1_comparison(&Insect::monarch());
+    let get = |sym: &str| rows.iter().find(|r| r.symbol == sym).unwrap().clone();
+    let nu_y = get("nu_Ry");
+    let ratio = nu_y.danaus.unwrap() / nu_y.table1.unwrap();
+    assert!((ratio - 2.0).abs() < 2e-3, "nu_Ry / Table 1 = {ratio}");
+    let l = get("l").danaus.unwrap();
+    let r_cp = get("l r3/r2").danaus.unwrap();
+    assert!(
+        r_cp > l,
+        "Table 1's r_cp {r_cp} should lie beyond the tip {l}"
+    );
+    let cp = get("S3/S2").danaus.unwrap();
+    assert!(
+        cp > 0.0 && cp < l && (cp - 4.04e-2).abs() < 1e-4,
+        "S3/S2 = {cp}"
+    );
+    // The undefined r_tot is reported, not invented.
+    let r_tot = get("r_tot");
+    assert!(r_tot.danaus.is_none() && r_tot.table1.is_some());
+}
+
+/// The symmetric (non-errata) identities of Table 1 itself: J_Rzz = J_Rxx + J_Ryy,
+/// c_bar = S / l, AR = l^2 / S, J_Byy = J_Bzz.
+#[test]
+fn table1_internal_identities() {
+    let m = Insect::monarch();
+    let w = m.wing();
+    let j = m.mass_model().right_wing.inertia;
+    assert!((j[(2, 2)] - j[(0, 0)] - j[(1, 1)]).abs() < 1e-12 * j[(2, 2)]);
+    assert!((w.mean_chord() - w.area() / w.span()).abs() < 1e-15);
+    assert!((w.aspect_ratio() - w.span().powi(2) / w.area()).abs() < 1e-12);
+    let jb = m.mass_model().thorax_inertia;
+    assert_eq!(jb[(1, 1)], jb[(2, 2)]);
+}
