@@ -45,7 +45,8 @@ impl Method {
 pub struct IntegratorOptions {
     /// The method (default [`Method::Dopri5`]).
     pub method: Method,
-    /// Relative tolerance of the adaptive method (default 1e-6).
+    /// Relative tolerance of the adaptive method (default 1e-6; 0 or at least 1e-14, the
+    /// round-off limit).
     pub rtol: f64,
     /// Absolute tolerance of the adaptive method (default 1e-9).
     pub atol: f64,
