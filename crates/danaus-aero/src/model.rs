@@ -232,7 +232,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     #[inline]
     fn terms(&self, c: f64, u: &Vec3, u_dot: &Vec3, pitch_rate: f64) -> Terms {
         let rho = self.air_density;
-        let speed = u.x.hypot(u.z);
+        let speed = (u.x * u.x + u.z * u.z).sqrt();
         let zero = Vec3::zeros();
         let (alpha, nad, lift, drag, rotational) = if speed > SPEED_FLOOR {
             let alpha = angle_of_attack(u);

@@ -147,7 +147,7 @@ pub fn angle_of_attack(u: &Vec3) -> f64 {
 /// in time across `alpha = 0`. Zero below [`SPEED_FLOOR`].
 #[inline]
 pub fn norm_u_alpha_dot(u: &Vec3, u_dot: &Vec3) -> f64 {
-    let speed = u.x.hypot(u.z);
+    let speed = (u.x * u.x + u.z * u.z).sqrt();
     if speed.is_nan() || speed <= SPEED_FLOOR {
         return 0.0;
     }
@@ -157,10 +157,11 @@ pub fn norm_u_alpha_dot(u: &Vec3, u_dot: &Vec3) -> f64 {
     if u.x == 0.0 {
         return -u_dot.x.abs();
     }
-    let alpha = angle_of_attack(u);
-    let (sin_a, cos_a) = alpha.sin_cos();
+    // sin(alpha) = |U3| / ||U||, cos(alpha) = |U1| / ||U|| (eqs. 19-20): no trigonometry.
+    let (sin_a, cos_a) = (u.z.abs() / speed, u.x.abs() / speed);
     let along = (u.x * u_dot.x + u.z * u_dot.z) / speed;
-    if alpha < std::f64::consts::FRAC_PI_4 {
+    // alpha < pi/4  <=>  |U3| < |U1|
+    if u.z.abs() < u.x.abs() {
         (-sin_a * along + sgn(u.z) * u_dot.z) / cos_a
     } else {
         (cos_a * along - sgn(u.x) * u_dot.x) / sin_a
