@@ -25,12 +25,9 @@ fn non_positive_mass_and_length_name_the_field() {
     assert_eq!(e.field(), Some("abdomen.width"), "{e}");
     let e = monarch_with("mass = 2.5100e-5", "mass = -1e-5").unwrap_err();
     assert_eq!(e.field(), Some("wing.mass"), "{e}");
-    let e = monarch_with("air_density = 1.225", "air_density = 0").unwrap_err();
+    let e = monarch_with("air_density = 1.225", "air_density = 0.0").unwrap_err();
     assert!(
-        matches!(
-            e,
-            MorphologyError::Toml { .. } | MorphologyError::NonPositive { .. }
-        ),
+        matches!(e, MorphologyError::NonPositive { ref field, .. } if field == "air_density"),
         "{e}"
     );
     let e = monarch_with("gravity = 9.81", "gravity = 0.0").unwrap_err();

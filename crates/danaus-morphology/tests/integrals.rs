@@ -142,3 +142,20 @@ fn beta_fit_to_the_monarch_r1_r2_approximates_its_area_weighted_parameters() {
     // The third moment is not imposed but a smooth single-hump chord gets it close.
     assert!(rel(b.radius_of_moment(3), w.radius_of_moment(3)) < 0.02);
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+    /// Any admissible (r1, r2) gives a beta planform with exactly those radii.
+    #[test]
+    fn beta_planform_reproduces_random_r1_r2(r1 in 0.3f64..0.7, t in 0.05f64..0.6, l in 0.005f64..0.2) {
+        // r2 between r1 and the largest value that keeps p, q >= 1.
+        let nu_min = 1.0 / r1.min(1.0 - r1);
+        let r2_max = ((r1 + nu_min * r1 * r1) / (1.0 + nu_min)).sqrt();
+        let r2 = r1 + t * (r2_max - r1);
+        let s = 0.3 * l * l;
+        let w = WingPlanform::from_beta(l, s, r1, r2).unwrap();
+        proptest::prop_assert!(rel(w.area(), s) < 1e-12);
+        proptest::prop_assert!(rel(w.radius_of_moment(1), r1) < 1e-12);
+        proptest::prop_assert!(rel(w.radius_of_moment(2), r2) < 1e-12);
+    }
+}

@@ -22,6 +22,16 @@ fn every_table1_figure_within_1e_3() {
     }
     // 31 Table 1 entries minus r_tot (undefined), plus the corrected S3/S2 row.
     assert_eq!(compared, 31, "rows compared");
+    // Only the errata rows may test against anything but the printed figure.
+    for r in &rows {
+        if r.table1.is_some() && r.expected.is_some() && r.symbol != "nu_Ry" {
+            assert_eq!(
+                r.expected, r.table1,
+                "{} must be tested against Table 1 as printed",
+                r.symbol
+            );
+        }
+    }
     // Every printed Table 1 entry appears.
     assert_eq!(rows.iter().filter(|r| r.table1.is_some()).count(), 31);
 }
