@@ -6,6 +6,7 @@
 //! - [`vicon_csv`]: the VICON Nexus Trajectories CSV reader.
 //! - [`marker_set`]: marker roles as TOML, with the paper's 12-marker Monarch default.
 
+pub mod c3d;
 pub mod fourier;
 pub mod gaps;
 pub mod geometry;
@@ -22,6 +23,7 @@ pub mod xlsx;
 
 mod error;
 
+pub use c3d::{parse_c3d, read_c3d};
 pub use error::{MocapError, Result};
 pub use marker_set::{MarkerIndices, MarkerSet};
 pub use output::{frames_csv, summary_table, write_vicon_csv};
