@@ -581,7 +581,12 @@ fn negative_minimum(p: &Polynomial) -> Option<(f64, f64)> {
                 }
             }
             let s = 0.5 * (lo + hi);
-            consider(s, p.eval(s).min(b));
+            let (s, v) = if p.eval(s) <= b {
+                (s, p.eval(s))
+            } else {
+                (i as f64 / N as f64, b)
+            };
+            consider(s, v);
         }
     }
     worst

@@ -144,32 +144,57 @@ fn plate_inertia_obeys_the_perpendicular_axis_theorem() {
     assert!(mat_rel(&w.plate_inertia(3.0), &(3.0 * j)) < 1e-15);
 }
 
-/// A solid cylinder sampled in cylindrical shells and slices converges to the closed form.
-#[test]
-fn cylinder_inertia_from_mass_elements() {
-    let (m, h, d) = (1.3, 0.7, 0.2);
+/// Mass, first moment and inertia about the origin of a solid cylinder of diameter `d`
+/// along x over `[x0, x0 + h]`, sampled in shells, sectors and slices.
+fn sampled_cylinder(m: f64, h: f64, d: f64, x0: f64) -> (f64, Vec3, Mat3) {
     let (nr, nt, nx) = (60usize, 64usize, 60usize);
     let rad = d / 2.0;
     let vol = std::f64::consts::PI * rad * rad * h;
-    let mut j = Mat3::zeros();
-    let mut total = 0.0;
+    let (mut total, mut first, mut j) = (0.0, Vec3::zeros(), Mat3::zeros());
     for ir in 0..nr {
         let r = (ir as f64 + 0.5) * rad / nr as f64;
         for it in 0..nt {
             let t = it as f64 * std::f64::consts::TAU / nt as f64;
             for ix in 0..nx {
-                let x = -h / 2.0 + (ix as f64 + 0.5) * h / nx as f64;
+                let x = x0 + (ix as f64 + 0.5) * h / nx as f64;
                 let dv =
                     r * (rad / nr as f64) * (std::f64::consts::TAU / nt as f64) * (h / nx as f64);
                 let dm = m * dv / vol;
                 let p = Vec3::new(x, r * t.cos(), r * t.sin());
                 let hp = hat(&p);
                 j += dm * hp.transpose() * hp;
+                first += dm * p;
                 total += dm;
             }
         }
     }
-    assert!(rel(total, m) < 1e-3);
+    (total, first, j)
+}
+
+/// Cylinders sampled as mass elements converge to the closed forms: the thorax about its
+/// centre, and the abdomen about its joint with the body along -a_x (nu_A = (-h_A/2, 0, 0)).
+#[test]
+fn cylinder_inertia_from_mass_elements() {
+    let (m, h, d) = (1.3, 0.7, 0.2);
+    let (total, first, j) = sampled_cylinder(m, h, d, -h / 2.0);
+    assert!(rel(total, m) < 1e-12);
+    assert!(first.norm() < 1e-12);
     let closed = cylinder_inertia_about_centre(m, h, d);
     assert!(mat_rel(&j, &closed) < 1e-3, "{j} vs {closed}");
+
+    let insect = Insect::monarch();
+    let abdomen = insect.abdomen();
+    let (ma, ha, wa) = (
+        insect.abdomen_mass(),
+        insect.abdomen_length(),
+        insect.abdomen_width(),
+    );
+    let (total, first, j) = sampled_cylinder(ma, ha, wa, -ha);
+    assert!(rel(total, ma) < 1e-12);
+    assert!((first / total - abdomen.centre_of_mass).norm() < 1e-12 * ha);
+    assert!(
+        mat_rel(&j, &abdomen.inertia) < 1e-3,
+        "{j} vs {}",
+        abdomen.inertia
+    );
 }
