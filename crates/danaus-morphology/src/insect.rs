@@ -98,8 +98,14 @@ impl Insect {
     /// The Monarch butterfly of the paper's Table 1, from the embedded `data/monarch.toml`
     /// (wing planform: sixth-order fits of the measured leading and trailing edges).
     pub fn monarch() -> Insect {
-        // The embedded file is checked by the crate's tests; failing here is a build defect.
-        Insect::from_toml_str(MONARCH_TOML).expect("embedded data/monarch.toml is valid")
+        // Parsed and fitted once per process. The embedded file is checked by the crate's
+        // tests; failing here is a build defect, not a user-input error.
+        static MONARCH: std::sync::OnceLock<Insect> = std::sync::OnceLock::new();
+        MONARCH
+            .get_or_init(|| {
+                Insect::from_toml_str(MONARCH_TOML).expect("embedded data/monarch.toml is valid")
+            })
+            .clone()
     }
 
     /// The embedded Monarch TOML text.
