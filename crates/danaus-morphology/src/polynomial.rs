@@ -109,10 +109,17 @@ impl Polynomial {
     ) -> Result<Polynomial, MorphologyError> {
         let n = s.len();
         let m = order + 1;
-        if n < m || y.len() != n {
+        if y.len() != n {
+            return Err(MorphologyError::LengthMismatch {
+                field: field.to_string(),
+                expected: n,
+                found: y.len(),
+            });
+        }
+        if n < m {
             return Err(MorphologyError::TooFewSamples {
                 field: field.to_string(),
-                samples: n.min(y.len()),
+                samples: n,
                 order,
                 needed: m,
             });

@@ -159,3 +159,28 @@ fn gauss_legendre_rule_is_exact_to_its_degree() {
         assert!((sum - 1.0).abs() < 1e-14);
     }
 }
+
+#[test]
+fn fit_input_errors() {
+    use danaus_morphology::MorphologyError;
+    let e = Polynomial::fit(&[0.0, 0.5, 1.0], &[1.0, 2.0], 1, "y").unwrap_err();
+    assert!(
+        matches!(
+            e,
+            MorphologyError::LengthMismatch {
+                expected: 3,
+                found: 2,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = Polynomial::fit(&[0.0, 1.0], &[1.0, 2.0], 2, "y").unwrap_err();
+    assert!(
+        matches!(e, MorphologyError::TooFewSamples { needed: 3, .. }),
+        "{e}"
+    );
+    // Repeated abscissae leave too few distinct points.
+    let e = Polynomial::fit(&[0.5, 0.5, 0.5], &[1.0, 2.0, 3.0], 2, "y").unwrap_err();
+    assert!(matches!(e, MorphologyError::RankDeficient { .. }), "{e}");
+}
