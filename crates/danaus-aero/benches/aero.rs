@@ -1,4 +1,6 @@
-//! One wing evaluation of the quasi-steady model at 8, 16 and 50 spanwise nodes.
+//! One wing evaluation of the quasi-steady model at 8, 16 and 50 spanwise nodes, with the
+//! default split span (the state below has both sign changes inside the span, so three
+//! pieces) and with the fixed rule.
 
 use std::hint::black_box;
 
@@ -28,17 +30,32 @@ fn bench_wing_load(c: &mut Criterion) {
     };
     let wind = Vec3::zeros();
     let mut group = c.benchmark_group("wing_load");
-    for nodes in [8usize, 16, 50] {
+    for (nodes, split_span) in [
+        (8usize, true),
+        (16, true),
+        (50, true),
+        (8, false),
+        (16, false),
+        (50, false),
+    ] {
         let model = QuasiSteadyModel::new(
             insect.wing(),
             insect.air_density,
             AeroOptions {
                 nodes,
+                split_span,
                 ..AeroOptions::default()
             },
         )
         .expect("valid options");
-        group.bench_function(format!("{nodes}_nodes"), |b| {
+        let evaluated = model.spanwise(&thorax, &wing_state, &wind).elements.len();
+        let name = if split_span {
+            format!("{nodes}_nodes")
+        } else {
+            format!("{nodes}_nodes_fixed")
+        };
+        eprintln!("{name}: {evaluated} blade elements evaluated");
+        group.bench_function(name, |b| {
             b.iter(|| model.wing_load(black_box(&thorax), black_box(&wing_state), black_box(&wind)))
         });
     }

@@ -44,16 +44,17 @@ type ChordFn = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
 /// changes sign. `U` is affine in `r`, so there are at most two such stations; there the
 /// integrands of eqs. (23), (25) and (37) have jumps or kinks (the sign factors and the
 /// folded angle of attack), which cap a single Gauss rule at algebraic convergence and make
-/// the load jump in time whenever a station crosses a node. On each piece the integrand is
-/// smooth, so the rule is again geometric and the load continuous in time. Each piece of
-/// length `L` gets `min(n, max(ceil(n / 2), ceil(n L / l)))` nodes (`n = options.nodes`;
-/// short pieces near a tip still need enough nodes for the chord's variation there);
-/// without a sign change the fixed `n`-node rule is used.
+/// the load jump in time whenever a station crosses a node. Each smooth piece gets its own
+/// `n`-node rule (`n = options.nodes`), so the convergence is geometric again and the load
+/// is continuous in time (the pieces' end points move continuously and a piece of length
+/// zero contributes zero). Without a sign change inside the span the fixed `n`-node rule is
+/// used, so between one and three times `n` nodes are evaluated.
 #[derive(Clone)]
 pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     elements: BladeElements,
     chord: Option<ChordFn>,
-    /// Gauss-Legendre rules on [-1, 1] with 1..=nodes points, for the split span.
+    /// The `nodes`-point Gauss-Legendre rule on [-1, 1] (empty without a chord function),
+    /// applied to each piece of the split span.
     rules: Vec<Vec<(f64, f64)>>,
     air_density: f64,
     options: AeroOptions,
@@ -103,11 +104,8 @@ impl QuasiSteadyModel<CoefficientModel> {
     ) -> Result<Self, AeroError> {
         options.validate()?;
         let elements = BladeElements::from_chord(span, options.nodes, &chord)?;
-        let mut rules = Vec::with_capacity(options.nodes);
-        for m in 1..=options.nodes {
-            let (x, w) = gauss_legendre(m)?;
-            rules.push(x.into_iter().zip(w).collect());
-        }
+        let (x, w) = gauss_legendre(options.nodes)?;
+        let rules = vec![x.into_iter().zip(w).collect()];
         let mut model = Self::from_elements(elements, air_density, options)?;
         model.chord = Some(Arc::new(chord));
         model.rules = rules;
@@ -182,15 +180,14 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                 if count == 3 && cuts[1] > cuts[2] {
                     cuts.swap(1, 2);
                 }
-                let n = self.rules.len();
+                let rule = &self.rules[self.rules.len() - 1];
                 for k in 0..count {
                     let (a, b) = (cuts[k], cuts[k + 1]);
                     let len = b - a;
                     if len <= 0.0 {
                         continue;
                     }
-                    let m = ((n as f64 * len / l).ceil() as usize).clamp(n.div_ceil(2), n);
-                    for &(x, w) in &self.rules[m - 1] {
+                    for &(x, w) in rule {
                         let r = a + 0.5 * len * (x + 1.0);
                         f(r, 0.5 * len * w, chord(r).max(0.0));
                     }

@@ -6,7 +6,7 @@ use crate::{AeroError, CoefficientModel, quadrature::MAX_NODES};
 
 /// Default number of spanwise Gauss-Legendre nodes; see `docs/equations/danaus-aero.md`
 /// for the convergence study behind it.
-pub const DEFAULT_NODES: usize = 16;
+pub const DEFAULT_NODES: usize = 12;
 
 /// Which chord velocity the blade elements see.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

@@ -743,14 +743,20 @@ fn split_span_is_continuous_and_converges_geometrically() {
         };
         m.wing_load(&thorax, &w, &Vec3::zeros()).force
     };
-    let eps = 1e-12;
-    let jump_fixed = (load(&fixed, r_k + eps) - load(&fixed, r_k - eps)).norm();
-    let jump_split = (load(&split, r_k + eps) - load(&split, r_k - eps)).norm();
-    assert!(jump_fixed > 1e-5 * load(&fixed, r_k).norm(), "{jump_fixed}");
-    assert!(
-        jump_split < 1e-6 * jump_fixed,
-        "{jump_split} vs {jump_fixed}"
+    let jump = |m: &QuasiSteadyModel, eps: f64| (load(m, r_k + eps) - load(m, r_k - eps)).norm();
+    let scale = load(&fixed, r_k).norm();
+    let (fixed_1, fixed_2) = (jump(&fixed, 1e-11), jump(&fixed, 1e-13));
+    let (split_1, split_2) = (jump(&split, 1e-11), jump(&split, 1e-13));
+    eprintln!(
+        "change over +-1e-11, +-1e-13 when a sign change crosses a node: fixed {:.2e} {:.2e}, split {:.2e} {:.2e} (relative)",
+        fixed_1 / scale,
+        fixed_2 / scale,
+        split_1 / scale,
+        split_2 / scale
     );
+    // A jump does not shrink with the interval; a continuous load does, linearly.
+    assert!(fixed_1 > 1e-4 * scale && fixed_2 > 0.9 * fixed_1);
+    assert!(split_1 < 1e-5 * fixed_1 && split_2 < 0.05 * split_1);
     // Convergence with the station mid-span.
     let r3 = 0.37 * planform.span();
     let reference = load(
@@ -768,7 +774,7 @@ fn split_span_is_continuous_and_converges_geometrically() {
         });
         (load(&m, r3) - reference).norm() / reference.norm()
     };
-    assert!(err(true, 16) < 1e-10, "{}", err(true, 16));
+    assert!(err(true, 16) < 1e-12, "{}", err(true, 16));
     assert!(err(false, 16) > 1e-6, "test cannot fail");
     let errors: Vec<_> = [4usize, 8, 12, 16]
         .iter()
@@ -776,7 +782,10 @@ fn split_span_is_continuous_and_converges_geometrically() {
         .collect();
     eprintln!("(split, fixed) errors at 4, 8, 12, 16 nodes: {errors:?}");
     for k in 1..errors.len() {
-        assert!(errors[k].0 < 0.02 * errors[k - 1].0, "{errors:?}");
+        assert!(
+            errors[k].0 < 0.02 * errors[k - 1].0 || errors[k].0 < 1e-13,
+            "{errors:?}"
+        );
         assert!(errors[k].1 > 0.02 * errors[k - 1].1, "{errors:?}");
     }
 }
