@@ -10,25 +10,30 @@
 //! - [`coefficients`]: `C_L(alpha)`, `C_D(alpha)` behind [`ForceCoefficients`]:
 //!   Sane-Dickinson (default), Berman-Wang, tabulated.
 //! - [`quadrature`]: Gauss-Legendre nodes and weights, the spanwise [`BladeElements`].
-//! - [`options`]: [`AeroOptions`] (serde, for the scenario TOML).
-//! - [`state`]: inputs [`ThoraxState`], [`WingState`]; outputs [`WingLoad`],
-//!   [`SpanwiseDistribution`].
+//! - [`options`]: [`AeroOptions`] (serde, for the scenario TOML): node count, coefficient
+//!   model, velocity model, pitching axis, optional terms, span splitting.
+//! - [`state`]: inputs [`ThoraxState`], [`WingState`]; outputs [`WingLoad`] (resultant and
+//!   breakdown) and [`SpanwiseDistribution`] (per node, for plots).
 //! - [`model`]: [`QuasiSteadyModel`]: lift (23)-(24), drag (25)-(26), their moments (27),
-//!   (32), rotational force (33)-(38), optional added mass and rotational drag.
+//!   (32), rotational force (33)-(38), optional added mass and rotational drag, integrated
+//!   over the span with the span split where `U1` or `U3` changes sign.
+//!
+//! Design notes, the equation table and the quadrature convergence study are in
+//! `docs/equations/danaus-aero.md` of the workspace.
 //!
 //! ```
-//! use danaus_aero::{AeroOptions, BladeElements, QuasiSteadyModel, ThoraxState, WingState};
+//! use danaus_aero::{AeroOptions, QuasiSteadyModel, ThoraxState, WingState};
 //! use danaus_lie::{Mat3, Vec3, WingSide};
+//! use danaus_morphology::Insect;
 //!
-//! // An elliptic wing of span 6 cm and root chord 3 cm, 16 nodes.
-//! let (l, c0) = (0.06, 0.03);
-//! let elements = BladeElements::from_chord(l, 16, |r| c0 * (1.0 - (r / l).powi(2)).sqrt()).unwrap();
-//! let model = QuasiSteadyModel::from_elements(elements, 1.225, AeroOptions::default()).unwrap();
+//! let monarch = Insect::monarch();
+//! let model =
+//!     QuasiSteadyModel::new(monarch.wing(), monarch.air_density, AeroOptions::default()).unwrap();
 //! // Thorax flying forward at 1 m/s, right wing flat, flapping down at 20 rad/s.
 //! let thorax = ThoraxState { velocity: Vec3::new(1.0, 0.0, 0.0), ..ThoraxState::at_rest() };
 //! let wing = WingState {
 //!     side: WingSide::Right,
-//!     root: Vec3::new(0.0, 0.005, 0.0),
+//!     root: monarch.right_wing_root(),
 //!     attitude: Mat3::identity(),
 //!     angular_velocity: Vec3::new(20.0, 0.0, 0.0),
 //!     angular_acceleration: Vec3::zeros(),
@@ -36,6 +41,17 @@
 //! let load = model.wing_load(&thorax, &wing, &Vec3::zeros());
 //! assert!(load.force.z < 0.0); // lift points dorsally (-e3) on a downstroke
 //! assert!((load.force - (load.lift + load.drag + load.rotational)).norm() < 1e-15);
+//!
+//! // Any planform from a span and a chord function, here an elliptic wing.
+//! let (l, c0) = (0.06, 0.03);
+//! let ellipse = QuasiSteadyModel::from_chord(
+//!     l,
+//!     move |r| c0 * (1.0 - (r / l).powi(2)).max(0.0).sqrt(),
+//!     1.225,
+//!     AeroOptions::default(),
+//! )
+//! .unwrap();
+//! assert!(ellipse.wing_load(&thorax, &wing, &Vec3::zeros()).lift.norm() > 0.0);
 //! ```
 
 pub mod coefficients;
