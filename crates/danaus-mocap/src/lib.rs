@@ -1,10 +1,50 @@
 //! # danaus-mocap
 //!
-//! Motion-capture processing for flapping flight (paper section V.B).
+//! Motion-capture processing for flapping flight: what section V.B of the paper does by
+//! hand, as a library a lab can run on every trial. Markers from a VICON export go in;
+//! the thorax position and attitude `(x, R)`, the wing and abdomen attitudes
+//! `(Q_R, Q_L, Q_A)`, the stroke plane, the wing angles of eqs. (3) and (6), their Fourier
+//! fits (a `danaus-kinematics` TOML) and the measured force of Fig. 12 come out.
 //!
-//! - [`trial`]: the trial model (labels, rate, frames, positions with gaps as `None`).
-//! - [`vicon_csv`]: the VICON Nexus Trajectories CSV reader.
+//! Readers and data:
+//! - [`trial`]: the trial model (labels, rate, frames, positions in metres with gaps as
+//!   `None`, never NaN).
+//! - [`vicon_csv`]: the VICON Nexus Trajectories CSV reader (all export variants).
+//! - [`xlsx`]: the same table saved as an Excel workbook (calamine).
+//! - [`c3d`]: C3D point data (own reader and writer; negative residual = gap).
 //! - [`marker_set`]: marker roles as TOML, with the paper's 12-marker Monarch default.
+//! - [`gaps`]: natural-cubic-spline gap filling up to a limit, and the gap report.
+//!
+//! Pipeline (section V.B):
+//! - [`geometry`]: alignment to NED along the flight line, no-roll thorax and abdomen
+//!   frames, least-squares wing planes.
+//! - [`stroke_plane`]: the stroke plane through all wing-span directions, its yaw offset
+//!   and `beta`.
+//! - [`pipeline`]: [`process_trial`]: every frame's `x, R, Q_R, Q_L, Q_A`, wing angles,
+//!   pitch angles, velocity, acceleration and measured force.
+//! - [`savitzky_golay`]: the smoothing differentiator for the thorax path.
+//! - [`fourier`]: periodogram and variable-projection Fourier fits.
+//! - [`kinematics_fit`]: the section V.B fits as a `FlightKinematics` TOML.
+//!
+//! Output and tests:
+//! - [`output`]: per-frame CSV, a VICON-layout CSV writer, the summary table.
+//! - [`synthetic`]: the marker generator (known kinematics -> synthetic trial).
+//! - [`MocapError`]: typed errors naming file, line, field, marker or frame.
+//!
+//! ```
+//! use danaus_mocap::{MarkerSet, process_trial, PipelineOptions};
+//! use danaus_mocap::synthetic::{SyntheticSpec, generate_trial};
+//! use danaus_mocap::kinematics_fit::{fit_kinematics, FitOrders};
+//!
+//! // A synthetic Monarch trial from the authors' kinematics, then back again.
+//! let trial = generate_trial(&SyntheticSpec::monarch()).unwrap();
+//! let out = process_trial(&trial, &MarkerSet::monarch(), &PipelineOptions::default()).unwrap();
+//! assert_eq!(out.frames.len(), 99);
+//! let fit = fit_kinematics(&out, &FitOrders::default()).unwrap();
+//! assert!((fit.frequency - 10.2247).abs() < 0.05);
+//! let toml = fit.to_toml_string().unwrap(); // loads with FlightKinematics::from_toml_str
+//! assert!(toml.contains("frequency_hz"));
+//! ```
 
 pub mod c3d;
 pub mod fourier;
@@ -25,8 +65,13 @@ mod error;
 
 pub use c3d::{parse_c3d, read_c3d};
 pub use error::{MocapError, Result};
+pub use kinematics_fit::{FitOrders, KinematicsFit, fit_kinematics};
 pub use marker_set::{MarkerIndices, MarkerSet};
 pub use output::{frames_csv, summary_table, write_vicon_csv};
+pub use pipeline::{
+    FrameRecord, PipelineOptions, ProcessedTrial, StrokePlaneChoice, process_trial,
+};
+pub use stroke_plane::StrokePlane;
 pub use trial::{LengthUnit, Trial};
 pub use vicon_csv::{parse_vicon_csv, read_vicon_csv};
 pub use xlsx::{parse_vicon_xlsx, read_vicon_xlsx};
@@ -35,3 +80,25 @@ pub use xlsx::{parse_vicon_xlsx, read_vicon_xlsx};
 pub type Vec3 = danaus_lie::Vec3;
 /// A 3x3 matrix of `f64` (rotations).
 pub type Mat3 = danaus_lie::Mat3;
+
+/// Reads a trial by file extension: `.csv` (VICON Trajectories), `.xlsx` (first sheet)
+/// or `.c3d`.
+pub fn read_trial(path: &std::path::Path) -> Result<Trial> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("csv") => read_vicon_csv(path),
+        Some("xlsx") => read_vicon_xlsx(path, None),
+        Some("c3d") => read_c3d(path),
+        other => Err(MocapError::InvalidArgument {
+            name: "path".into(),
+            reason: format!(
+                "{}: unknown trial format {other:?} (csv, xlsx, c3d)",
+                path.display()
+            ),
+        }),
+    }
+}
