@@ -27,7 +27,7 @@ fn zip(entries: &[(&str, String)]) -> Vec<u8> {
         let body = body.as_bytes();
         let offset = out.len() as u32;
         let crc = crc32(body);
-        let mut header = |sig: u32, central_entry: bool| {
+        let header = |sig: u32, central_entry: bool| {
             let mut h = Vec::new();
             h.extend(sig.to_le_bytes());
             if central_entry {
