@@ -1,1 +1,117 @@
-fn main() {}
+//! Criterion benches: one right-hand-side evaluation of each model (16 aerodynamic nodes
+//! per wing), 5 wingbeats of model (63) at rtol 1e-6 and 50 wingbeats of model (62) at
+//! rtol 1e-8.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use danaus_dynamics::integrate::{IntegratorOptions, LieOde};
+use danaus_dynamics::options::AccelerationCoupling;
+use danaus_dynamics::{
+    ComputedTorque, Configuration, DynamicsOptions, FullModel, Multibody, PositionModel,
+    ThoraxModel, Velocity, integrate::integrate,
+};
+use danaus_kinematics::FlightKinematics;
+use danaus_lie::Vec3;
+use danaus_morphology::Insect;
+
+fn body(coupling: AccelerationCoupling) -> Multibody {
+    let o = DynamicsOptions {
+        acceleration_coupling: coupling,
+        ..DynamicsOptions::default()
+    };
+    Multibody::new(&Insect::monarch(), o).unwrap()
+}
+
+fn rhs(c: &mut Criterion) {
+    let k = FlightKinematics::monarch_paper();
+    let th = k.thorax(0.0);
+    let x_dot = Vec3::new(1.0, 0.0, -0.3);
+    for (name, coupling) in [
+        ("implicit", AccelerationCoupling::Implicit),
+        ("neglect", AccelerationCoupling::Neglect),
+    ] {
+        let b = body(coupling);
+        let m63 = PositionModel::new(b.clone(), k.clone(), k.clone());
+        let y63 =
+            PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &x_dot);
+        c.bench_function(&format!("rhs_63_{name}"), |bch| {
+            bch.iter(|| m63.eval(black_box(0.013), black_box(&y63)).unwrap())
+        });
+        let m62 = ThoraxModel::new(b.clone(), k.clone());
+        let y62 = ThoraxModel::<FlightKinematics>::state(
+            &Vec3::zeros(),
+            &th.attitude,
+            &x_dot,
+            &th.angular_velocity,
+        );
+        c.bench_function(&format!("rhs_62_{name}"), |bch| {
+            bch.iter(|| m62.eval(black_box(0.013), black_box(&y62)).unwrap())
+        });
+        let m = k.joint_motion_at(0.0);
+        let g = Configuration {
+            x: Vec3::zeros(),
+            r: th.attitude,
+            q: m.map(|a| a.attitude),
+        };
+        let xi = Velocity {
+            x_dot,
+            omega: th.angular_velocity,
+            omega_links: m.map(|a| a.angular_velocity),
+        };
+        let full = FullModel::new(b.clone(), danaus_dynamics::ZeroTorques);
+        let yf = FullModel::<danaus_dynamics::ZeroTorques>::state(&g, &xi);
+        c.bench_function(&format!("rhs_57_{name}"), |bch| {
+            bch.iter(|| full.eval(black_box(0.013), black_box(&yf)).unwrap())
+        });
+        let _ = ComputedTorque::new(b, k.clone());
+    }
+}
+
+fn trajectories(c: &mut Criterion) {
+    let k = FlightKinematics::monarch_paper();
+    let period = k.period();
+    let th = k.thorax(0.0);
+    let x_dot = Vec3::new(1.0, 0.0, -0.3);
+    let mut group = c.benchmark_group("trajectories");
+    group.sample_size(10);
+    let b = body(AccelerationCoupling::Implicit);
+    let m63 = PositionModel::new(b.clone(), k.clone(), k.clone());
+    let y63 = PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &x_dot);
+    let o6 = IntegratorOptions::adaptive(1e-6, 1e-9);
+    group.bench_function("model_63_5_wingbeats_rtol_1e-6", |bch| {
+        bch.iter(|| integrate(&m63, 0.0, &y63, &[5.0 * period], &o6).unwrap())
+    });
+    let y62 = ThoraxModel::<FlightKinematics>::state(
+        &Vec3::zeros(),
+        &th.attitude,
+        &x_dot,
+        &th.angular_velocity,
+    );
+    let o8 = IntegratorOptions::adaptive(1e-8, 1e-11);
+    for (name, coupling) in [
+        ("implicit", AccelerationCoupling::Implicit),
+        ("neglect", AccelerationCoupling::Neglect),
+    ] {
+        let m62 = ThoraxModel::new(body(coupling), k.clone());
+        group.bench_function(format!("model_62_50_wingbeats_rtol_1e-8_{name}"), |bch| {
+            bch.iter(|| integrate(&m62, 0.0, &y62, &[50.0 * period], &o8).unwrap())
+        });
+    }
+    group.finish();
+}
+
+/// The joint motions at `t` as an array (a local helper trait for brevity).
+trait JointsAt {
+    fn joint_motion_at(&self, t: f64) -> [danaus_kinematics::AttitudeMotion; 3];
+}
+
+impl JointsAt for FlightKinematics {
+    fn joint_motion_at(&self, t: f64) -> [danaus_kinematics::AttitudeMotion; 3] {
+        use danaus_dynamics::JointMotion;
+        self.joint_motion(t)
+    }
+}
+
+criterion_group!(benches, rhs, trajectories);
+criterion_main!(benches);

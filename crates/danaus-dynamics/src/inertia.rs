@@ -38,7 +38,7 @@
 use danaus_lie::so3::hat;
 use danaus_lie::{Mat3, Vec3};
 
-use crate::config::{Configuration, Link, Mat15, Mat9, Vec15, Velocity};
+use crate::config::{Configuration, Link, Mat9, Mat15, Vec15, Velocity};
 use crate::mass::{MassModel, RigidLink};
 
 /// The five distinct 3x3 blocks of one body's inertia `J_i` (eq. 45); the others follow by
@@ -147,9 +147,7 @@ impl LinkInertiaDerivative {
         let k12 = -(r * hat(&(omega.cross(&c) + q * omega_i.cross(nu)))) * m;
         let k13 = r * (-hat(omega) * q_nu_hat + q * hat(&nu_x_wi)) * m;
         let k22 = c_hat * y_hat * m;
-        let k23 = (y_hat * q_nu_hat
-            - mu_hat * hat(omega) * q_nu_hat
-            - hat(&mu_x_w) * q_nu_hat
+        let k23 = (y_hat * q_nu_hat - mu_hat * hat(omega) * q_nu_hat - hat(&mu_x_w) * q_nu_hat
             + mu_hat * q * hat(&nu_x_wi))
             * m
             - q * hat(&(jl * qt_omega))

@@ -50,8 +50,8 @@ pub mod simulate;
 pub use config::{Configuration, Link, Mat15, Vec15, Velocity};
 pub use error::DynamicsError;
 pub use models::{
-    ComputedTorque, FullModel, FullState, JointMotion, JointTorques, Model, PositionModel, PositionState,
-    RecordedAttitude, ThoraxAttitude, ThoraxModel, ThoraxState, ZeroTorques,
+    ComputedTorque, FullModel, FullState, JointMotion, JointTorques, Model, PositionModel,
+    PositionState, RecordedAttitude, ThoraxAttitude, ThoraxModel, ThoraxState, ZeroTorques,
 };
 pub use multibody::{DerivedOutputs, Evaluation, Loads, Multibody};
 pub use options::DynamicsOptions;

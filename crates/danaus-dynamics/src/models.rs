@@ -306,7 +306,12 @@ impl<T: JointTorques> LieOde<4, 18> for FullModel<T> {
         d.fixed_rows_mut::<3>(0).copy_from(&xi.x_dot);
         d.fixed_rows_mut::<15>(3).copy_from(&e.acceleration);
         Ok(Tangent::new(
-            [xi.omega, xi.omega_links[0], xi.omega_links[1], xi.omega_links[2]],
+            [
+                xi.omega,
+                xi.omega_links[0],
+                xi.omega_links[1],
+                xi.omega_links[2],
+            ],
             d,
         ))
     }
@@ -375,8 +380,7 @@ impl<P: JointMotion> LieOde<1, 9> for ThoraxModel<P> {
 
 /// Prescribed wings, abdomen and thorax attitude, eq. (63): only the position is free.
 #[derive(Debug, Clone)]
-pub struct PositionModel<P: JointMotion = FlightKinematics, A: ThoraxAttitude = FlightKinematics>
-{
+pub struct PositionModel<P: JointMotion = FlightKinematics, A: ThoraxAttitude = FlightKinematics> {
     body: Multibody,
     joints: P,
     attitude: A,
@@ -435,7 +439,8 @@ impl<P: JointMotion, A: ThoraxAttitude> LieOde<0, 6> for PositionModel<P, A> {
         let e = self.evaluate(t, y)?;
         let mut d = SVector::<f64, 6>::zeros();
         d.fixed_rows_mut::<3>(0).copy_from(&e.velocity.x_dot);
-        d.fixed_rows_mut::<3>(3).copy_from(&block3(&e.acceleration, 0));
+        d.fixed_rows_mut::<3>(3)
+            .copy_from(&block3(&e.acceleration, 0));
         Ok(Tangent::new([], d))
     }
 }

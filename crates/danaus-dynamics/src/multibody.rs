@@ -172,8 +172,7 @@ impl Multibody {
             let thorax = thorax_state(g, xi, xi_dot);
             for k in 0..2 {
                 if which[k] {
-                    let w =
-                        aero.wing_load(&thorax, &self.wing_state(k, g, xi, xi_dot), &self.wind);
+                    let w = aero.wing_load(&thorax, &self.wing_state(k, g, xi, xi_dot), &self.wind);
                     out[k] = BodyLoad {
                         force: w.force,
                         moment: w.moment,
@@ -423,9 +422,9 @@ impl Multibody {
                 tau[link.index()].dot(&(g.q(link) * xi.omega_link(link)));
         }
         if self.aero.is_some() {
-            out.aerodynamic_power = xi
-                .to_vector()
-                .dot(&aerodynamic_force(&self.mass, g, &loads.bodies));
+            out.aerodynamic_power =
+                xi.to_vector()
+                    .dot(&aerodynamic_force(&self.mass, g, &loads.bodies));
         }
         let (p, h) = momentum(&self.mass, g, xi);
         out.linear_momentum = p;
@@ -510,7 +509,7 @@ fn solve_dense<const N: usize>(
             }
         }
         let pivot = a[(p, k)];
-        if !(pivot.abs() > 1e-14 * scale) {
+        if pivot.is_nan() || pivot.abs() <= 1e-14 * scale {
             return None;
         }
         if p != k {

@@ -74,8 +74,14 @@ fn kinetic_energy_and_momentum_match_mass_elements() {
             "T = {t:e}, elements {t_pts:e}"
         );
         let (p, h) = momentum(&b.model, &g, &xi);
-        assert!((p - p_pts).norm() <= 1e-10 * p_pts.norm(), "P {p} vs {p_pts}");
-        assert!((h - h_pts).norm() <= 1e-10 * h_pts.norm(), "H {h} vs {h_pts}");
+        assert!(
+            (p - p_pts).norm() <= 1e-10 * p_pts.norm(),
+            "P {p} vs {p_pts}"
+        );
+        assert!(
+            (h - h_pts).norm() <= 1e-10 * h_pts.norm(),
+            "H {h} vs {h_pts}"
+        );
     }
 }
 
@@ -246,11 +252,16 @@ fn aerodynamic_force_is_the_power_of_point_forces() {
             let power: f64 = forces
                 .iter()
                 .map(|(l, nu, df)| {
-                    element_motion(&b, &g, &xi, *l, nu).1.dot(&(g.r * g.q(*l) * df))
+                    element_motion(&b, &g, &xi, *l, nu)
+                        .1
+                        .dot(&(g.r * g.q(*l) * df))
                 })
                 .sum();
             let p = xi.to_vector().dot(&f);
-            assert!((p - power).abs() <= 1e-12 * power.abs().max(1e-9), "{p} vs {power}");
+            assert!(
+                (p - power).abs() <= 1e-12 * power.abs().max(1e-9),
+                "{p} vs {power}"
+            );
         }
     }
 }

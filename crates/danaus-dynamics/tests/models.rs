@@ -7,9 +7,8 @@ mod common;
 use danaus_dynamics::integrate::{IntegrationError, IntegratorOptions, Method, State};
 use danaus_dynamics::simulate::linspace;
 use danaus_dynamics::{
-    ComputedTorque, Configuration, DynamicsError, DynamicsOptions, FullModel, JointMotion,
-    Model, Multibody, PositionModel, RecordedAttitude, ThoraxModel, Velocity, ZeroTorques,
-    simulate,
+    ComputedTorque, Configuration, DynamicsError, DynamicsOptions, FullModel, JointMotion, Model,
+    Multibody, PositionModel, RecordedAttitude, ThoraxModel, Velocity, ZeroTorques, simulate,
 };
 use danaus_kinematics::{AttitudeMotion, FlightKinematics};
 use danaus_lie::{Mat3, Vec3, so3};
@@ -59,8 +58,14 @@ fn free_system_conserves_energy_and_momenta_over_100_wingbeats() {
             s.t,
             rel(o.kinetic_energy, first.kinetic_energy)
         );
-        assert!((o.linear_momentum - first.linear_momentum).norm() < 1e-8 * first.linear_momentum.norm());
-        assert!((o.angular_momentum - first.angular_momentum).norm() < 1e-8 * first.angular_momentum.norm());
+        assert!(
+            (o.linear_momentum - first.linear_momentum).norm()
+                < 1e-8 * first.linear_momentum.norm()
+        );
+        assert!(
+            (o.angular_momentum - first.angular_momentum).norm()
+                < 1e-8 * first.angular_momentum.norm()
+        );
     }
     // The wings really moved relative to the thorax (the test is not of a rigid body).
     let last = traj.samples.last().unwrap();
@@ -77,14 +82,22 @@ fn gravity_alone_conserves_energy_and_horizontal_momenta() {
     let (g, xi) = random_state(12);
     let y0 = FullModel::<ZeroTorques>::state(&g, &xi);
     let times = linspace(0.0, 1.0, 10);
-    let traj = simulate(&model, 0.0, &y0, &times, &IntegratorOptions::adaptive(1e-12, 1e-15)).unwrap();
+    let traj = simulate(
+        &model,
+        0.0,
+        &y0,
+        &times,
+        &IntegratorOptions::adaptive(1e-12, 1e-15),
+    )
+    .unwrap();
     let f = traj.samples[0].outputs;
     let m = Insect::monarch().mass_model().total_mass();
     for s in &traj.samples {
         let o = &s.outputs;
         // Energy relative to the kinetic scale: U alone changes by m g dz.
         assert!(
-            (o.total_energy() - f.total_energy()).abs() < 1e-8 * f.kinetic_energy.max(o.kinetic_energy),
+            (o.total_energy() - f.total_energy()).abs()
+                < 1e-8 * f.kinetic_energy.max(o.kinetic_energy),
             "t = {}: E drift {:e}",
             s.t,
             o.total_energy() - f.total_energy()
@@ -93,7 +106,9 @@ fn gravity_alone_conserves_energy_and_horizontal_momenta() {
         let dp = o.linear_momentum - f.linear_momentum;
         assert!((dp.x.abs() + dp.y.abs()) < 1e-9 * f.linear_momentum.norm());
         assert!(rel(dp.z, m * 9.81 * s.t.max(1e-30)) < 1e-8 || s.t == 0.0);
-        assert!((o.angular_momentum.z - f.angular_momentum.z).abs() < 1e-8 * f.angular_momentum.norm());
+        assert!(
+            (o.angular_momentum.z - f.angular_momentum.z).abs() < 1e-8 * f.angular_momentum.norm()
+        );
     }
 }
 
@@ -119,26 +134,47 @@ fn joint_torques_are_internal_and_their_power_is_the_energy_rate() {
     let n = 2000;
     let t1 = 0.3;
     let times = linspace(0.0, t1, n);
-    let traj = simulate(&model, 0.0, &y0, &times, &IntegratorOptions::adaptive(1e-11, 1e-15)).unwrap();
+    let traj = simulate(
+        &model,
+        0.0,
+        &y0,
+        &times,
+        &IntegratorOptions::adaptive(1e-11, 1e-15),
+    )
+    .unwrap();
     let f = traj.samples[0].outputs;
     let mut work = 0.0;
     let h = t1 / n as f64;
     for (k, s) in traj.samples.iter().enumerate() {
         let o = &s.outputs;
         assert!((o.linear_momentum - f.linear_momentum).norm() < 1e-9 * f.linear_momentum.norm());
-        assert!((o.angular_momentum - f.angular_momentum).norm() < 1e-9 * f.angular_momentum.norm());
+        assert!(
+            (o.angular_momentum - f.angular_momentum).norm() < 1e-9 * f.angular_momentum.norm()
+        );
         // Simpson's rule.
-        let wgt = if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+        let wgt = if k == 0 || k == n {
+            1.0
+        } else if k % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
         work += wgt * o.total_joint_power() * h / 3.0;
         // The recovered torques (61) are the applied ones.
         let tau = wiggle(s.t, &s.configuration, &s.velocity);
-        for i in 0..3 {
-            assert!((o.joint_torques[i] - tau[i]).norm() < 1e-9 * 3e-7);
+        for (got, applied) in o.joint_torques.iter().zip(tau.iter()) {
+            assert!((got - applied).norm() < 1e-9 * 3e-7);
         }
     }
     let de = traj.samples[n].outputs.total_energy() - f.total_energy();
-    assert!(work.abs() > 1e-3 * f.kinetic_energy, "the torques did work {work:e}");
-    assert!((de - work).abs() < 1e-6 * work.abs(), "dE = {de:e}, work = {work:e}");
+    assert!(
+        work.abs() > 1e-3 * f.kinetic_energy,
+        "the torques did work {work:e}"
+    );
+    assert!(
+        (de - work).abs() < 1e-6 * work.abs(),
+        "dE = {de:e}, work = {work:e}"
+    );
 }
 
 /// Joints frozen at the kinematics' attitudes at t = 0.
@@ -159,9 +195,10 @@ fn frozen() -> Frozen {
 
 #[test]
 fn without_air_and_with_fixed_wings_the_thorax_falls_at_g() {
-    let mut o = DynamicsOptions::default();
-    o.aerodynamics = false;
-    let body = monarch(o);
+    let body = monarch(DynamicsOptions {
+        aerodynamics: false,
+        ..DynamicsOptions::default()
+    });
     let r0 = so3::exp(&Vec3::new(0.1, 0.3, -0.2));
     let x_dot0 = Vec3::new(1.0, 0.0, -0.3);
     let times = [0.1, 0.2, 0.5];
@@ -171,7 +208,11 @@ fn without_air_and_with_fixed_wings_the_thorax_falls_at_g() {
     let traj = simulate(&thorax, 0.0, &y0, &times, &opts).unwrap();
     for s in &traj.samples {
         let expect = x_dot0 * s.t + Vec3::new(0.0, 0.0, 0.5 * 9.81 * s.t * s.t);
-        assert!((s.configuration.x - expect).norm() < 1e-10, "x = {}", s.configuration.x);
+        assert!(
+            (s.configuration.x - expect).norm() < 1e-10,
+            "x = {}",
+            s.configuration.x
+        );
         assert!((s.acceleration.fixed_rows::<3>(0) - Vec3::new(0.0, 0.0, 9.81)).norm() < 1e-12);
         assert!(s.velocity.omega.norm() < 1e-12);
         assert!((s.configuration.r - r0).norm() < 1e-12);
@@ -180,10 +221,24 @@ fn without_air_and_with_fixed_wings_the_thorax_falls_at_g() {
     }
     // The free full model with the wings at rest does the same: no relative motion.
     let k0 = frozen().0;
-    let g0 = Configuration { x: Vec3::zeros(), r: r0, q: k0.map(|a| a.attitude) };
-    let xi0 = Velocity { x_dot: x_dot0, ..Velocity::default() };
+    let g0 = Configuration {
+        x: Vec3::zeros(),
+        r: r0,
+        q: k0.map(|a| a.attitude),
+    };
+    let xi0 = Velocity {
+        x_dot: x_dot0,
+        ..Velocity::default()
+    };
     let full = FullModel::new(body.clone(), ZeroTorques);
-    let traj = simulate(&full, 0.0, &FullModel::<ZeroTorques>::state(&g0, &xi0), &times, &opts).unwrap();
+    let traj = simulate(
+        &full,
+        0.0,
+        &FullModel::<ZeroTorques>::state(&g0, &xi0),
+        &times,
+        &opts,
+    )
+    .unwrap();
     for s in &traj.samples {
         let expect = x_dot0 * s.t + Vec3::new(0.0, 0.0, 0.5 * 9.81 * s.t * s.t);
         assert!((s.configuration.x - expect).norm() < 1e-10);
@@ -192,7 +247,14 @@ fn without_air_and_with_fixed_wings_the_thorax_falls_at_g() {
     // And the position model (63).
     let attitude = danaus_dynamics::RecordedAttitude::new(
         vec![0.0, 1.0],
-        vec![AttitudeMotion { attitude: r0, angular_velocity: Vec3::zeros(), angular_acceleration: Vec3::zeros() }; 2],
+        vec![
+            AttitudeMotion {
+                attitude: r0,
+                angular_velocity: Vec3::zeros(),
+                angular_acceleration: Vec3::zeros()
+            };
+            2
+        ],
     )
     .unwrap();
     let pos = PositionModel::new(body, frozen(), attitude);
@@ -232,13 +294,24 @@ fn full_model_driven_by_the_torques_of_61_reproduces_the_62_solution() {
     for (a, b) in tr.samples.iter().zip(tf.samples.iter()) {
         let ga = &a.configuration;
         let gb = &b.configuration;
-        assert!((ga.x - gb.x).norm() < 1e-8, "t = {}: x {} vs {}", a.t, ga.x, gb.x);
+        assert!(
+            (ga.x - gb.x).norm() < 1e-8,
+            "t = {}: x {} vs {}",
+            a.t,
+            ga.x,
+            gb.x
+        );
         assert!(so3::log(&(ga.r.transpose() * gb.r)).norm() < 1e-8);
         for i in 0..3 {
-            assert!(so3::log(&(ga.q[i].transpose() * gb.q[i])).norm() < 1e-8, "joint {i}");
+            assert!(
+                so3::log(&(ga.q[i].transpose() * gb.q[i])).norm() < 1e-8,
+                "joint {i}"
+            );
             assert!((a.velocity.omega_links[i] - b.velocity.omega_links[i]).norm() < 1e-6);
-            assert!((a.outputs.joint_torques[i] - b.outputs.joint_torques[i]).norm()
-                < 1e-6 * a.outputs.joint_torques[i].norm().max(1e-9));
+            assert!(
+                (a.outputs.joint_torques[i] - b.outputs.joint_torques[i]).norm()
+                    < 1e-6 * a.outputs.joint_torques[i].norm().max(1e-9)
+            );
         }
     }
     // The flight moved and turned: the comparison is not of a trivial trajectory.
@@ -277,10 +350,18 @@ fn position_model_fed_the_attitude_of_a_62_solution_gives_the_same_x() {
     for s in &tp.samples {
         let j = ((s.t / (2.0 * period)) * n as f64).round() as usize;
         let xr = tr.samples[j].configuration.x;
-        assert!((s.configuration.x - xr).norm() < 1e-7 * travelled.max(1e-3), "t = {}: {} vs {}", s.t, s.configuration.x, xr);
+        assert!(
+            (s.configuration.x - xr).norm() < 1e-7 * travelled.max(1e-3),
+            "t = {}: {} vs {}",
+            s.t,
+            s.configuration.x,
+            xr
+        );
     }
     // The thorax attitude really varied (pitch oscillation and drift).
-    let turn = so3::log(&(tr.samples[0].configuration.r.transpose() * tr.samples[n / 3].configuration.r)).norm();
+    let turn =
+        so3::log(&(tr.samples[0].configuration.r.transpose() * tr.samples[n / 3].configuration.r))
+            .norm();
     assert!(turn > 1e-3);
 }
 
@@ -294,19 +375,35 @@ fn energy_balance_with_air_along_62() {
     let n = 4000;
     let times = linspace(0.0, period, n);
     let reduced = ThoraxModel::new(body, k.clone());
-    let tr = simulate(&reduced, 0.0, &thorax_start(&k), &times, &IntegratorOptions::adaptive(1e-11, 1e-14)).unwrap();
+    let tr = simulate(
+        &reduced,
+        0.0,
+        &thorax_start(&k),
+        &times,
+        &IntegratorOptions::adaptive(1e-11, 1e-14),
+    )
+    .unwrap();
     let h = period / n as f64;
     let mut work = 0.0;
     let mut scale = 0.0;
     for (i, s) in tr.samples.iter().enumerate() {
         let o = &s.outputs;
-        let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+        let w = if i == 0 || i == n {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
         let p = o.aerodynamic_power + o.total_joint_power();
         work += w * p * h / 3.0;
         scale += w * (o.aerodynamic_power.abs() + o.total_joint_power().abs()) * h / 3.0;
     }
     let de = tr.samples[n].outputs.total_energy() - tr.samples[0].outputs.total_energy();
-    assert!((de - work).abs() < 1e-3 * scale, "dE = {de:e}, work = {work:e}, scale {scale:e}");
+    assert!(
+        (de - work).abs() < 1e-3 * scale,
+        "dE = {de:e}, work = {work:e}, scale {scale:e}"
+    );
 }
 
 #[test]
@@ -314,7 +411,14 @@ fn symmetric_flight_stays_in_the_symmetry_plane() {
     let body = monarch(DynamicsOptions::default());
     let k = FlightKinematics::monarch_paper();
     let reduced = ThoraxModel::new(body, k.clone());
-    let tr = simulate(&reduced, 0.0, &thorax_start(&k), &linspace(0.0, 2.0 * k.period(), 10), &IntegratorOptions::adaptive(1e-9, 1e-12)).unwrap();
+    let tr = simulate(
+        &reduced,
+        0.0,
+        &thorax_start(&k),
+        &linspace(0.0, 2.0 * k.period(), 10),
+        &IntegratorOptions::adaptive(1e-9, 1e-12),
+    )
+    .unwrap();
     for s in &tr.samples {
         assert!(s.configuration.x.y.abs() < 1e-9);
         assert!(s.velocity.omega.x.abs() < 1e-7 && s.velocity.omega.z.abs() < 1e-7);
@@ -335,11 +439,17 @@ fn nan_state_stops_with_an_error_naming_time_and_cause() {
     y0.vector[3] = f64::NAN;
     let err = simulate(&model, 0.0, &y0, &[0.1], &IntegratorOptions::default()).unwrap_err();
     let msg = err.to_string();
-    assert!(msg.contains("t = 0") && msg.to_lowercase().contains("non-finite"), "{msg}");
+    assert!(
+        msg.contains("t = 0") && msg.to_lowercase().contains("non-finite"),
+        "{msg}"
+    );
 
     // Direct evaluation names the quantity.
     let e = model.evaluate(0.25, &y0).unwrap_err();
-    assert!(matches!(e, DynamicsError::NonFinite { t, .. } if t == 0.25), "{e}");
+    assert!(
+        matches!(e, DynamicsError::NonFinite { t, .. } if t == 0.25),
+        "{e}"
+    );
     assert!(e.to_string().contains("velocity"), "{e}");
 
     // A non-rotation attitude.
@@ -360,18 +470,33 @@ fn singular_mass_matrix_stops_the_integration() {
     let body = Multibody::from_parts(mass, None, DynamicsOptions::vacuum()).unwrap();
     let model = FullModel::new(body, ZeroTorques);
     let y0 = FullModel::<ZeroTorques>::state(&Configuration::default(), &Velocity::default());
-    let err = simulate(&model, 0.0, &y0, &[0.1], &IntegratorOptions::fixed(Method::Rkmk4, 0.01)).unwrap_err();
+    let err = simulate(
+        &model,
+        0.0,
+        &y0,
+        &[0.1],
+        &IntegratorOptions::fixed(Method::Rkmk4, 0.01),
+    )
+    .unwrap_err();
     let msg = err.to_string();
-    assert!(msg.contains("singular") && msg.contains("J_g") && msg.contains("t = 0"), "{msg}");
-    assert!(matches!(err, DynamicsError::Integration(IntegrationError::Rhs { .. })));
+    assert!(
+        msg.contains("singular") && msg.contains("J_g") && msg.contains("t = 0"),
+        "{msg}"
+    );
+    assert!(matches!(
+        err,
+        DynamicsError::Integration(IntegrationError::Rhs { .. })
+    ));
 }
 
 #[test]
 fn options_round_trip_and_reject_unknown_fields() {
-    let mut o = DynamicsOptions::default();
-    o.wind = [0.5, -0.25, 0.0];
-    o.fixed_point_iterations = 5;
-    o.acceleration_coupling = danaus_dynamics::options::AccelerationCoupling::FixedPoint;
+    let o = DynamicsOptions {
+        wind: [0.5, -0.25, 0.0],
+        fixed_point_iterations: 5,
+        acceleration_coupling: danaus_dynamics::options::AccelerationCoupling::FixedPoint,
+        ..DynamicsOptions::default()
+    };
     let text = toml::to_string(&o).unwrap();
     let back: DynamicsOptions = toml::from_str(&text).unwrap();
     assert_eq!(o, back);

@@ -81,7 +81,10 @@ pub fn edges(r: f64) -> (f64, f64) {
         let (r1, le1, te1) = w[1];
         if rc <= r1 + 1e-12 {
             let s = ((rc - r0) / (r1 - r0)).clamp(0.0, 1.0);
-            return ((le0 + s * (le1 - le0)) / 100.0, (te0 + s * (te1 - te0)) / 100.0);
+            return (
+                (le0 + s * (le1 - le0)) / 100.0,
+                (te0 + s * (te1 - te0)) / 100.0,
+            );
         }
     }
     let (_, le, te) = PLANFORM[14];
@@ -113,7 +116,15 @@ pub fn plate_wing(mass: f64, n_span: usize, n_chord: usize) -> PointSet {
 
 /// A solid cylinder of length `h` and diameter `w` along the body x axis, from `x0` to
 /// `x0 + h` (or `x0 - h` when `h < 0`), sampled on a polar midpoint grid.
-pub fn cylinder(mass: f64, x0: f64, h: f64, w: f64, n_len: usize, n_rad: usize, n_ang: usize) -> PointSet {
+pub fn cylinder(
+    mass: f64,
+    x0: f64,
+    h: f64,
+    w: f64,
+    n_len: usize,
+    n_rad: usize,
+    n_ang: usize,
+) -> PointSet {
     let mut pts = Vec::new();
     let rmax = 0.5 * w;
     for i in 0..n_len {
