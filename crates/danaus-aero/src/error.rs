@@ -2,8 +2,9 @@
 
 use thiserror::Error;
 
-/// What can go wrong when a [`crate::QuasiSteadyModel`] or its parts are built. Evaluation
-/// itself never fails: it is a closed-form sum over precomputed blade elements.
+/// What can go wrong when a [`crate::QuasiSteadyModel`] or its parts are built, or when
+/// [`crate::QuasiSteadyModel::checked_wing_load`] is handed an unusable state. The plain
+/// `wing_load` never fails: it is a closed-form sum over blade elements.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum AeroError {
     /// The wing span `l` is not a positive finite length.
@@ -44,6 +45,14 @@ pub enum AeroError {
         /// The offending value.
         value: f64,
         /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// A state handed to [`crate::QuasiSteadyModel::checked_wing_load`] is unusable.
+    #[error("aero input `{field}`: {reason}")]
+    InvalidState {
+        /// The offending field (`thorax.velocity`, `wing.attitude`, ...).
+        field: &'static str,
+        /// What is wrong with it.
         reason: &'static str,
     },
     /// A tabulated coefficient curve is malformed.

@@ -55,7 +55,7 @@ pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     chord: Option<ChordFn>,
     /// The `nodes`-point Gauss-Legendre rule on [-1, 1] (empty without a chord function),
     /// applied to each piece of the split span.
-    rules: Vec<Vec<(f64, f64)>>,
+    rule: Vec<(f64, f64)>,
     air_density: f64,
     options: AeroOptions,
     coefficients: C,
@@ -105,10 +105,10 @@ impl QuasiSteadyModel<CoefficientModel> {
         options.validate()?;
         let elements = BladeElements::from_chord(span, options.nodes, &chord)?;
         let (x, w) = gauss_legendre(options.nodes)?;
-        let rules = vec![x.into_iter().zip(w).collect()];
+        let rule = x.into_iter().zip(w).collect();
         let mut model = Self::from_elements(elements, air_density, options)?;
         model.chord = Some(Arc::new(chord));
-        model.rules = rules;
+        model.rule = rule;
         Ok(model)
     }
 
@@ -133,7 +133,7 @@ impl QuasiSteadyModel<CoefficientModel> {
         Ok(Self {
             elements,
             chord: None,
-            rules: Vec::new(),
+            rule: Vec::new(),
             air_density,
             c_rot: options.rotational_coefficient(),
             rotational_drag_lever: (x0.powi(3) - (1.0 - x0).powi(3)) / 3.0,
@@ -150,7 +150,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         QuasiSteadyModel {
             elements: self.elements,
             chord: self.chord,
-            rules: self.rules,
+            rule: self.rule,
             air_density: self.air_density,
             options: self.options,
             coefficients,
@@ -180,14 +180,13 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                 if count == 3 && cuts[1] > cuts[2] {
                     cuts.swap(1, 2);
                 }
-                let rule = &self.rules[self.rules.len() - 1];
                 for k in 0..count {
                     let (a, b) = (cuts[k], cuts[k + 1]);
                     let len = b - a;
                     if len <= 0.0 {
                         continue;
                     }
-                    for &(x, w) in rule {
+                    for &(x, w) in &self.rule {
                         let r = a + 0.5 * len * (x + 1.0);
                         f(r, 0.5 * len * w, chord(r).max(0.0));
                     }
@@ -315,6 +314,68 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             + out.added_mass_moment
             + out.rotational_drag_moment;
         out
+    }
+
+    /// [`Self::wing_load`] with the inputs checked first: every component finite, `R` and
+    /// `Q_i` rotations (orthogonality error below `1e-6`), and the result finite.
+    ///
+    /// # Errors
+    /// [`AeroError::InvalidState`] naming the offending field.
+    pub fn checked_wing_load(
+        &self,
+        thorax: &ThoraxState,
+        wing: &WingState,
+        wind: &Vec3,
+    ) -> Result<WingLoad, AeroError> {
+        let finite = |field: &'static str, v: &[f64]| {
+            if v.iter().all(|x| x.is_finite()) {
+                Ok(())
+            } else {
+                Err(AeroError::InvalidState {
+                    field,
+                    reason: "not finite",
+                })
+            }
+        };
+        finite("thorax.attitude", thorax.attitude.as_slice())?;
+        finite("thorax.velocity", thorax.velocity.as_slice())?;
+        finite(
+            "thorax.angular_velocity",
+            thorax.angular_velocity.as_slice(),
+        )?;
+        finite("thorax.acceleration", thorax.acceleration.as_slice())?;
+        finite(
+            "thorax.angular_acceleration",
+            thorax.angular_acceleration.as_slice(),
+        )?;
+        finite("wing.root", wing.root.as_slice())?;
+        finite("wing.attitude", wing.attitude.as_slice())?;
+        finite("wing.angular_velocity", wing.angular_velocity.as_slice())?;
+        finite(
+            "wing.angular_acceleration",
+            wing.angular_acceleration.as_slice(),
+        )?;
+        finite("wind", wind.as_slice())?;
+        for (field, q) in [
+            ("thorax.attitude", &thorax.attitude),
+            ("wing.attitude", &wing.attitude),
+        ] {
+            if danaus_lie::so3::check_rotation(q, 1e-6).is_err() {
+                return Err(AeroError::InvalidState {
+                    field,
+                    reason: "not a rotation matrix",
+                });
+            }
+        }
+        let load = self.wing_load(thorax, wing, wind);
+        if load.is_finite() {
+            Ok(load)
+        } else {
+            Err(AeroError::InvalidState {
+                field: "load",
+                reason: "non-finite result",
+            })
+        }
     }
 
     /// The spanwise distribution of flow and force per unit span at every node, for plots.

@@ -789,3 +789,35 @@ fn split_span_is_continuous_and_converges_geometrically() {
         assert!(errors[k].1 > 0.02 * errors[k - 1].1, "{errors:?}");
     }
 }
+
+#[test]
+fn checked_wing_load_names_bad_inputs() {
+    let m = model(AeroOptions::default());
+    let (thorax, w) = trajectory(WingSide::Left, 0.02);
+    let ok = m.checked_wing_load(&thorax, &w, &Vec3::zeros()).unwrap();
+    assert_eq!(ok, m.wing_load(&thorax, &w, &Vec3::zeros()));
+    let bad = ThoraxState {
+        velocity: Vec3::new(f64::NAN, 0.0, 0.0),
+        ..thorax
+    };
+    let err = m.checked_wing_load(&bad, &w, &Vec3::zeros()).unwrap_err();
+    assert_eq!(
+        err,
+        AeroError::InvalidState {
+            field: "thorax.velocity",
+            reason: "not finite"
+        }
+    );
+    let skewed = WingState {
+        attitude: w.attitude * 1.01,
+        ..w
+    };
+    let err = m
+        .checked_wing_load(&thorax, &skewed, &Vec3::zeros())
+        .unwrap_err();
+    assert!(err.to_string().contains("wing.attitude"), "{err}");
+    let err = m
+        .checked_wing_load(&thorax, &w, &Vec3::new(0.0, f64::INFINITY, 0.0))
+        .unwrap_err();
+    assert!(err.to_string().contains("wind"));
+}
