@@ -210,6 +210,53 @@ fn frequency_and_coefficients_match_the_authors() {
     {
         assert!((g - w).abs() < 0.1, "theta coefficient {g} vs {w}");
     }
+    // Deviation, thorax and abdomen pitch refitted at the authors' own frequencies.
+    let cases: [(&str, Vec<f64>, f64, f64, f64, f64, f64); 3] = [
+        (
+            "psi",
+            out.series(|f| f.mean.psi.to_degrees()),
+            20.2767,
+            -1.9753,
+            -2.063160749463,
+            -2.60158935092774,
+            0.1,
+        ),
+        (
+            "theta_B",
+            out.series(|f| f.theta_b.to_degrees()),
+            10.2213,
+            18.6094,
+            1.1952126587572,
+            8.21314837914776,
+            0.2,
+        ),
+        (
+            "theta_A",
+            out.series(|f| f.theta_a.to_degrees()),
+            10.1756,
+            17.3417,
+            -13.2134053462198,
+            -3.91351009294982,
+            0.6,
+        ),
+    ];
+    for (name, values, f, a0, an, bn, tol) in cases {
+        let spec = SeriesSpec {
+            name,
+            values: &values,
+            order: 1,
+            multiple: 1.0,
+        };
+        let s = fit_fixed_frequency(&t, &spec, f).unwrap().series;
+        eprintln!(
+            "{name} at {f} Hz: {:.4} {:.4} {:.4} (authors {a0} {an:.4} {bn:.4})",
+            s.a0, s.an[0], s.bn[0]
+        );
+        assert!(
+            (s.a0 - a0).abs() < tol && (s.an[0] - an).abs() < tol && (s.bn[0] - bn).abs() < tol,
+            "{name}"
+        );
+    }
     // The fit is a loadable kinematics file.
     let k =
         danaus_kinematics::FlightKinematics::from_toml_str(&fit.to_toml_string().unwrap()).unwrap();
