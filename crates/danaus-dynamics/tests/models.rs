@@ -506,3 +506,100 @@ fn options_round_trip_and_reject_unknown_fields() {
     let e = Multibody::new(&Insect::monarch(), bad).unwrap_err();
     assert!(e.to_string().contains("wind[1]"), "{e}");
 }
+
+/// Torques sampled along a trajectory, interpolated in time (3-point Lagrange): an
+/// open-loop torque law that knows nothing of the state.
+struct SampledTorques {
+    t0: f64,
+    h: f64,
+    tau: Vec<[Vec3; 3]>,
+}
+
+impl danaus_dynamics::JointTorques for SampledTorques {
+    fn torques(&self, t: f64, _g: &Configuration, _xi: &Velocity) -> [Vec3; 3] {
+        let s = (t - self.t0) / self.h;
+        let k = (s.round() as usize).clamp(1, self.tau.len() - 2);
+        let u = s - k as f64;
+        let (wm, w0, wp) = (0.5 * u * (u - 1.0), 1.0 - u * u, 0.5 * u * (u + 1.0));
+        let mut out = [Vec3::zeros(); 3];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.tau[k - 1][i] * wm + self.tau[k][i] * w0 + self.tau[k + 1][i] * wp;
+        }
+        out
+    }
+}
+
+#[test]
+fn full_model_driven_open_loop_by_the_recorded_torques_of_61_follows_62() {
+    let body = monarch(DynamicsOptions::default());
+    let k = FlightKinematics::monarch_paper();
+    let period = k.period();
+    let n = 1500;
+    let t1 = 0.5 * period;
+    let times = linspace(0.0, t1, n);
+    let opts = IntegratorOptions::adaptive(1e-10, 1e-13);
+    let reduced = ThoraxModel::new(body.clone(), k.clone());
+    let tr = simulate(&reduced, 0.0, &thorax_start(&k), &times, &opts).unwrap();
+    let torques = SampledTorques {
+        t0: 0.0,
+        h: t1 / n as f64,
+        tau: tr.samples.iter().map(|s| s.outputs.joint_torques).collect(),
+    };
+    let full = FullModel::new(body, torques);
+    let s0 = &tr.samples[0];
+    let yf = FullModel::<ZeroTorques>::state(&s0.configuration, &s0.velocity);
+    let check = linspace(0.0, t1, 10);
+    let tf = simulate(&full, 0.0, &yf, &check, &opts).unwrap();
+    for s in &tf.samples {
+        let j = ((s.t / t1) * n as f64).round() as usize;
+        let r = &tr.samples[j];
+        assert!((s.configuration.x - r.configuration.x).norm() < 1e-7, "t = {}", s.t);
+        assert!(so3::log(&(s.configuration.r.transpose() * r.configuration.r)).norm() < 1e-6);
+        for i in 0..3 {
+            let kin = k.joint_motion(s.t)[i].attitude;
+            let err = so3::log(&(s.configuration.q[i].transpose() * kin)).norm();
+            assert!(err < 1e-5, "t = {}: joint {i} off the prescribed motion by {err:e} rad", s.t);
+        }
+    }
+}
+
+#[test]
+fn recorded_attitude_interpolation_is_fourth_order() {
+    // A rotation with closed-form rates: R(t) = exp(w(t)) with w = (0.3 sin 5t, t^2, -0.4 t);
+    // Omega = J_r(w) w_dot; Omega_dot by central differences of that closed form.
+    let w = |t: f64| Vec3::new(0.3 * (5.0 * t).sin(), t * t, -0.4 * t);
+    let wd = |t: f64| Vec3::new(1.5 * (5.0 * t).cos(), 2.0 * t, -0.4);
+    let omega = |t: f64| so3::right_jacobian(&w(t)) * wd(t);
+    let motion = |t: f64| {
+        let e = 1e-5;
+        AttitudeMotion {
+            attitude: so3::exp(&w(t)),
+            angular_velocity: omega(t),
+            angular_acceleration: (omega(t + e) - omega(t - e)) / (2.0 * e),
+        }
+    };
+    let mut errors = Vec::new();
+    for n in [8usize, 16, 32] {
+        let times = linspace(0.0, 1.0, n);
+        let rec = RecordedAttitude::new(times.clone(), times.iter().map(|&t| motion(t)).collect())
+            .unwrap();
+        let mut worst: f64 = 0.0;
+        for j in 0..200 {
+            let t = (j as f64 + 0.37) / 200.0;
+            let m = danaus_dynamics::ThoraxAttitude::thorax_attitude(&rec, t).unwrap();
+            let exact = motion(t);
+            worst = worst
+                .max(so3::log(&(m.attitude.transpose() * exact.attitude)).norm())
+                .max((m.angular_velocity - exact.angular_velocity).norm());
+        }
+        errors.push(worst);
+    }
+    for w in errors.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(order > 3.5, "observed order {order} ({errors:?})");
+    }
+    // Outside the recording: an error naming the time.
+    let rec = RecordedAttitude::new(vec![0.0, 1.0], vec![motion(0.0), motion(1.0)]).unwrap();
+    let e = danaus_dynamics::ThoraxAttitude::thorax_attitude(&rec, 1.5).unwrap_err();
+    assert!(e.to_string().contains("1.5"), "{e}");
+}
