@@ -5,7 +5,7 @@ use std::sync::Arc;
 use danaus_lie::Vec3;
 
 use crate::velocity::{
-    ChordVelocity, SPEED_FLOOR, angle_of_attack, norm_u_alpha_dot, rotational_sign, sgn, side_sign,
+    ChordVelocity, angle_of_attack, norm_u_alpha_dot, rotational_sign, sgn, side_sign,
 };
 use crate::{
     AeroError, AeroOptions, BladeElements, CoefficientModel, ElementLoad, ForceCoefficients,
@@ -226,11 +226,11 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
 
     /// The per-unit-span forces of one element seeing chord velocity `u` and rate `u_dot`.
     #[inline]
-    fn terms(&self, c: f64, u: &Vec3, u_dot: &Vec3, pitch_rate: f64) -> Terms {
+    fn terms(&self, c: f64, u: &Vec3, u_dot: &Vec3, pitch_rate: f64, floor: f64) -> Terms {
         let rho = self.air_density;
         let speed = (u.x * u.x + u.z * u.z).sqrt();
         let zero = Vec3::zeros();
-        let (alpha, nad, lift, drag, rotational) = if speed > SPEED_FLOOR {
+        let (alpha, nad, lift, drag, rotational) = if speed > floor {
             let alpha = angle_of_attack(u);
             let q = 0.5 * rho * c * speed;
             // eq. (23): direction sgn(U1 U3) e2 x U, with ||e2 x U|| = ||U||.
@@ -293,7 +293,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         self.for_each_node(&field, |r, w, c| {
             let u = field.velocity(r);
             let u_dot = field.velocity_rate(r);
-            let t = self.terms(c, &u, &u_dot, field.pitch_rate);
+            let t = self.terms(c, &u, &u_dot, field.pitch_rate, field.speed_floor(r));
             // Moments about the root: the chord sits at s r e2, eqs. (27), (32).
             let arm = s * r * w;
             out.lift += w * t.lift;
@@ -392,7 +392,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         self.for_each_node(&field, |r, weight, chord| {
             let u = field.velocity(r);
             let u_dot = field.velocity_rate(r);
-            let t = self.terms(chord, &u, &u_dot, field.pitch_rate);
+            let t = self.terms(chord, &u, &u_dot, field.pitch_rate, field.speed_floor(r));
             elements.push(ElementLoad {
                 r,
                 weight,

@@ -23,6 +23,14 @@ use crate::{ThoraxState, VelocityModel, WingState};
 /// drag or rotational force. Far below any physical speed, far above underflow.
 pub const SPEED_FLOOR: f64 = 1e-150;
 
+/// Relative round-off floor of the chord speed: a chord whose in-plane speed is below
+/// `ROUND_OFF_FLOOR` times the magnitude of the terms that cancel in `U(r)` (thorax, wind,
+/// root and rotation velocities) is treated as at rest. Without it a `U` that should vanish
+/// but is left at round-off level (~1e-16 of those terms) has a random direction, and the
+/// rotational force, whose `||U|| alpha_dot` stays of the order of `||U_dot||` as
+/// `U -> 0`, would be random too.
+pub const ROUND_OFF_FLOOR: f64 = 1e-12;
+
 /// `+1` for the right wing, `-1` for the left (chord at `s r e2` in the wing frame).
 #[inline]
 pub fn side_sign(side: WingSide) -> f64 {
@@ -71,6 +79,8 @@ pub struct ChordVelocity {
     /// The wing's total pitch rate about its span, `e2 . (Q^T Omega + Omega_i)` (rad/s)
     /// (only `Omega_i` in the fast-flapping model); drives the rotational drag.
     pub pitch_rate: f64,
+    /// Magnitudes of the velocity terms summed in `U_0` and `U_1`, for the round-off floor.
+    scale: [f64; 2],
 }
 
 impl ChordVelocity {
@@ -86,6 +96,7 @@ impl ChordVelocity {
                 u0_dot: Vec3::zeros(),
                 u1_dot: s * cross_e2(&omega_i_dot),
                 pitch_rate: omega_i.y,
+                scale: [0.0, omega_i.norm()],
             },
             VelocityModel::Full => {
                 let r_t = thorax.attitude.transpose();
@@ -111,6 +122,10 @@ impl ChordVelocity {
                     u0_dot: project(&a_root),
                     u1_dot: s * cross_e2(&w_dot),
                     pitch_rate: w.y,
+                    scale: [
+                        v_air_b.norm() + omega.norm() * mu.norm(),
+                        omega.norm() + omega_i.norm(),
+                    ],
                 }
             }
         }
@@ -126,6 +141,13 @@ impl ChordVelocity {
     #[inline]
     pub fn velocity_rate(&self, r: f64) -> Vec3 {
         self.u0_dot + r * self.u1_dot
+    }
+
+    /// The speed below which the chord at `r` is treated as at rest: [`SPEED_FLOOR`] or
+    /// [`ROUND_OFF_FLOOR`] times the magnitude of the terms that cancel in `U(r)`.
+    #[inline]
+    pub fn speed_floor(&self, r: f64) -> f64 {
+        (ROUND_OFF_FLOOR * (self.scale[0] + r.abs() * self.scale[1])).max(SPEED_FLOOR)
     }
 }
 

@@ -394,8 +394,13 @@ fn wind_at_root_velocity_with_non_rotating_wing_gives_zero_force() {
                 "{:?}",
                 load.force
             );
-            // Rotational and added-mass parts see only round-off rates (they depend on
-            // U_dot, which is not zero here because the root accelerates centripetally).
+            // U is zero up to round-off but U_dot is not (the root turns with the thorax):
+            // the rotational force must not pick up the random direction of round-off U.
+            assert_eq!(load.rotational, Vec3::zeros());
+            let paper = model(AeroOptions::default()).wing_load(&thorax, &wing_state, &wind);
+            assert_eq!(paper.force, Vec3::zeros());
+            assert_eq!(paper.moment, Vec3::zeros());
+            // (the added mass sees the real normal acceleration and is not zero)
             // Without wind the same wing is loaded:
             let loaded = m.wing_load(&thorax, &wing_state, &Vec3::zeros());
             assert!(loaded.lift.norm() > 1e-6);
