@@ -54,6 +54,8 @@
 //! assert!(ellipse.wing_load(&thorax, &wing, &Vec3::zeros()).lift.norm() > 0.0);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod coefficients;
 pub mod model;
 pub mod options;
