@@ -67,7 +67,9 @@ pub struct KinematicsFit {
     /// Abdomen relative pitch at `f`.
     pub abdomen_pitch: FourierFit,
     /// Each series refitted with its own frequency (same order as above: phi, theta, psi,
-    /// thorax, abdomen); for `psi` the frequency is of its own harmonic base `h f`.
+    /// thorax, abdomen); for `psi` the frequency is of its own harmonic base `h f`. This is
+    /// documentation (the TOML's `fitted_frequency_hz`): where a single-series fit fails
+    /// the entry is the common `h f`.
     pub own_frequency: [f64; 5],
     /// Source description.
     pub source: String,

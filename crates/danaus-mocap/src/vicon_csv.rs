@@ -169,7 +169,7 @@ impl Table<'_> {
         let mut units = vec![LengthUnit::Millimetre; 3 * n];
         let cells = need(row, "the units row")?;
         if cells[0].is_empty() && cells.len() > 2 {
-            self.check_width(row, &cells, width, false)?;
+            self.check_width(row, &cells, width)?;
             for (c, unit) in units.iter_mut().enumerate() {
                 let text = cells.get(2 + c).copied().unwrap_or("");
                 *unit = LengthUnit::parse(text).ok_or_else(|| {
@@ -201,7 +201,7 @@ impl Table<'_> {
                 ));
                 break;
             }
-            self.check_width(row, &cells, width, true)?;
+            self.check_width(row, &cells, width)?;
             let frame = self.integer(row, 0, "Frame", cells[0])?;
             let sub = self.integer(row, 1, "Sub Frame", cells[1])?;
             if sub != 0 {
@@ -276,9 +276,9 @@ impl Table<'_> {
             .map_err(|_| self.non_numeric(row, column, field.to_string(), text))
     }
 
-    /// Rows may carry trailing empty cells; anything non-empty past the last marker is an error,
-    /// as is a short row (`allow_short = false` only for the units row, where it is the same).
-    fn check_width(&self, row: usize, cells: &[&str], width: usize, _data: bool) -> Result<()> {
+    /// Rows may carry trailing empty cells; anything non-empty past the last marker is an
+    /// error, as is a short row.
+    fn check_width(&self, row: usize, cells: &[&str], width: usize) -> Result<()> {
         let used = cells
             .iter()
             .rposition(|c| !c.is_empty())
@@ -351,7 +351,7 @@ impl Table<'_> {
         if !ok_start {
             return Err(self.format(row, "expected the row `Frame,Sub Frame,X,Y,Z,...`".into()));
         }
-        self.check_width(row, cells, 2 + 3 * n, false)?;
+        self.check_width(row, cells, 2 + 3 * n)?;
         for m in 0..n {
             for (a, axis) in ["X", "Y", "Z"].iter().enumerate() {
                 let c = cells[2 + 3 * m + a];

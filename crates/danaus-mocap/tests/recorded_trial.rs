@@ -211,7 +211,9 @@ fn frequency_and_coefficients_match_the_authors() {
         assert!((g - w).abs() < 0.1, "theta coefficient {g} vs {w}");
     }
     // Deviation, thorax and abdomen pitch refitted at the authors' own frequencies.
-    let cases: [(&str, Vec<f64>, f64, f64, f64, f64, f64); 3] = [
+    // (name, samples, authors' f, A0, AN, BN, tolerance), degrees.
+    type Case = (&'static str, Vec<f64>, f64, f64, f64, f64, f64);
+    let cases: [Case; 3] = [
         (
             "psi",
             out.series(|f| f.mean.psi.to_degrees()),

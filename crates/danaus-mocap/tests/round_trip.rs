@@ -294,3 +294,42 @@ fn short_gaps_are_filled_and_long_gaps_of_required_markers_are_errors() {
         other => panic!("expected UnfilledGap, got {other:?}"),
     }
 }
+
+#[test]
+fn z_down_labs_and_hindwing_planes_give_the_same_kinematics() {
+    use danaus_mocap::geometry::LabVertical;
+    let spec = exact_spec();
+    let trial = generate_trial(&spec).unwrap();
+    let reference =
+        process_trial(&trial, &MarkerSet::monarch(), &PipelineOptions::default()).unwrap();
+    // The same markers in a z-down lab (a half turn about x).
+    let mut flipped = trial.clone();
+    for p in flipped.positions.iter_mut().flatten().flatten() {
+        p.y = -p.y;
+        p.z = -p.z;
+    }
+    let options = PipelineOptions {
+        vertical: LabVertical::ZDown,
+        ..PipelineOptions::default()
+    };
+    let out = process_trial(&flipped, &MarkerSet::monarch(), &options).unwrap();
+    // Hindwing markers lie in the wing plane of the generator: using them changes nothing.
+    let with_hind = MarkerSet {
+        hindwings_in_wing_plane: true,
+        ..MarkerSet::monarch()
+    };
+    let hind = process_trial(&trial, &with_hind, &PipelineOptions::default()).unwrap();
+    for other in [&out, &hind] {
+        assert!((other.stroke_plane.beta - reference.stroke_plane.beta).abs() < 1e-10);
+        for (a, b) in other.frames.iter().zip(&reference.frames) {
+            assert!((a.mean.to_vector() - b.mean.to_vector()).amax() < 1e-10);
+            assert!((a.x - b.x).amax() < 1e-12);
+        }
+    }
+    // Wrong vertical: the thorax now flies upside down and the angles differ.
+    let wrong = process_trial(&flipped, &MarkerSet::monarch(), &PipelineOptions::default());
+    if let Ok(w) = wrong {
+        let d = (w.frames[10].mean.to_vector() - reference.frames[10].mean.to_vector()).amax();
+        assert!(d > 1e-3);
+    }
+}
