@@ -32,7 +32,7 @@ pub struct WingAngles {
 }
 
 impl WingAngles {
-    /// New angle triple `(phi, theta, psi)`.
+    /// New angle triple `(phi, theta, psi)` of eqs. (3) and (6) (or their rates).
     pub const fn new(phi: f64, theta: f64, psi: f64) -> Self {
         Self { phi, theta, psi }
     }
@@ -42,7 +42,7 @@ impl WingAngles {
         Vec3::new(self.phi, self.theta, self.psi)
     }
 
-    /// The triple from the column vector `[phi, theta, psi]`.
+    /// The triple from the column vector `[phi, theta, psi]` of eqs. (5) and (8).
     pub fn from_vector(v: &Vec3) -> Self {
         Self::new(v[0], v[1], v[2])
     }
@@ -156,8 +156,8 @@ pub fn angle_rates(
 
 /// The matrix of eq. (5) (right wing) or eq. (8) (left wing) that maps the Euler-angle
 /// rates `[phi_dot, theta_dot, psi_dot]` to the wing angular velocity relative to the
-/// thorax, resolved in the wing frame. Its determinant is `-cos psi` (right) and
-/// `-cos psi` (left); the left map is `diag(-1, 1, -1)` times the right one.
+/// thorax, resolved in the wing frame. Its determinant is `-cos psi` for both wings
+/// (singular at `psi = +-pi/2`); the left map is `diag(-1, 1, -1)` times the right one.
 #[inline]
 pub fn angular_velocity_map(side: WingSide, angles: &WingAngles) -> Mat3 {
     let (s_th, c_th) = angles.theta.sin_cos();
@@ -179,7 +179,8 @@ pub fn angular_velocity_map(side: WingSide, angles: &WingAngles) -> Mat3 {
     }
 }
 
-/// The time derivative of [`angular_velocity_map`] along angle rates `rates`.
+/// The time derivative of the matrix of eq. (5) or (8) ([`angular_velocity_map`]) along
+/// the angle rates `rates` (only `theta_dot` and `psi_dot` enter).
 #[inline]
 pub fn angular_velocity_map_derivative(
     side: WingSide,
@@ -236,7 +237,8 @@ pub fn angular_acceleration(
 }
 
 /// The mirror image of an attitude in the body's `b_x`-`b_z` plane, `S q S` with
-/// `S = diag(1, -1, 1)`: it takes `Q_R(angles)` to `Q_L(angles)` and back.
+/// `S = diag(1, -1, 1)`: it takes `Q_R(angles)` of eq. (3) to `Q_L(angles)` of eq. (6)
+/// and back.
 #[inline]
 pub fn mirror(q: &Mat3) -> Mat3 {
     let mut m = *q;

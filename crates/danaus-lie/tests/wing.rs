@@ -25,15 +25,17 @@ struct Trajectory {
 
 impl Trajectory {
     fn eval(&self, t: f64) -> [WingAngles; 3] {
-        let mut out = [Vec3::zeros(); 3];
-        for i in 0..3 {
-            let arg = self.omega * t + self.phase[i];
-            let (s, c) = arg.sin_cos();
-            out[0][i] = self.mean[i] + self.amplitude[i] * s;
-            out[1][i] = self.amplitude[i] * self.omega * c;
-            out[2][i] = -self.amplitude[i] * self.omega * self.omega * s;
-        }
-        out.map(|v| WingAngles::from_vector(&v))
+        let (s, c) = (
+            Vec3::from_fn(|i, _| (self.omega * t + self.phase[i]).sin()),
+            Vec3::from_fn(|i, _| (self.omega * t + self.phase[i]).cos()),
+        );
+        let w = self.omega;
+        [
+            self.mean + self.amplitude.component_mul(&s),
+            self.amplitude.component_mul(&c) * w,
+            -self.amplitude.component_mul(&s) * (w * w),
+        ]
+        .map(|v| WingAngles::from_vector(&v))
     }
 }
 
