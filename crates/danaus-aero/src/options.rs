@@ -26,7 +26,8 @@ pub enum VelocityModel {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AeroOptions {
-    /// Spanwise Gauss-Legendre nodes per wing (default [`DEFAULT_NODES`]).
+    /// Spanwise Gauss-Legendre nodes per smooth piece of the span (the whole span unless
+    /// `split_span` cuts it; default [`DEFAULT_NODES`]).
     pub nodes: usize,
     /// Split the span where `e1.U` or `e3.U` changes sign and integrate each piece with its
     /// own Gauss rule (default `true`; see [`crate::QuasiSteadyModel`]): geometric
