@@ -4,6 +4,7 @@
 //! (63) for a prescribed thorax attitude, and the joint torques of (61).
 
 use danaus_aero::{QuasiSteadyModel, ThoraxState, WingLoad, WingState};
+use danaus_lie::so3::hat;
 use danaus_lie::{Vec3, WingSide};
 use danaus_morphology::Insect;
 use nalgebra::{SMatrix, SVector};
@@ -284,21 +285,72 @@ impl Multibody {
                     a
                 }
                 AccelerationCoupling::Implicit => {
-                    // f_a is affine in xi_dot: f_a(acc + e_c) - f_a(acc) is column c of A.
-                    // A wing's load depends on x_ddot, Omega_dot and its own Omega_i_dot.
-                    let f0_right = fa(&acc, [true, false]);
-                    let f0_left = fa(&acc, [false, true]);
-                    let f0 = f0_right + f0_left;
+                    // f_a is affine in xi_dot, and a wing's load sees the accelerations only
+                    // through U_dot(r) = P Q^T (R^T x_ddot + Omega_dot x mu) + ... +
+                    // r s (Q^T Omega_dot + Omega_i_dot) x e2 (eqs. 18, 21 differentiated):
+                    // four numbers per wing, alpha = (e1, e3) . Q^T (R^T x_ddot - hat(mu)
+                    // Omega_dot) and beta = (e1, e3) . (Q^T Omega_dot + Omega_i_dot). So A =
+                    // sum_k (d f_a / d(alpha, beta)_k) D_k, with the first factor from four
+                    // unit perturbations of the wing's load (two when only x_ddot is
+                    // unknown) and D_k the linear map from xi_dot to (alpha, beta)_k. The
+                    // tests check A against perturbing every acceleration component.
+                    let loads0 = self.body_loads(g, xi, &acc, [true, true]);
+                    let f0: SVector<f64, N> = aerodynamic_force(&self.mass, g, &loads0)
+                        .fixed_rows::<N>(0)
+                        .into_owned();
                     let mut a_mat = SMatrix::<f64, N, N>::zeros();
-                    for c in 0..N.min(12) {
-                        let mut trial = acc;
-                        trial[c] = 1.0;
-                        let col = match c {
-                            0..=5 => fa(&trial, [true, true]) - f0,
-                            6..=8 => fa(&trial, [true, false]) - f0_right,
-                            _ => fa(&trial, [false, true]) - f0_left,
+                    // The fast-flapping velocity model sees only Omega_i_dot (beta without
+                    // the thorax terms, no alpha).
+                    let fast = self.aero.as_ref().is_some_and(|a| {
+                        a.options().velocity == danaus_aero::VelocityModel::FastFlapping
+                    });
+                    let (first, directions) = match (fast, N <= 3) {
+                        (true, true) => (2, 2),
+                        (true, false) => (2, 4),
+                        (false, true) => (0, 2),
+                        (false, false) => (0, 4),
+                    };
+                    for k in 0..2 {
+                        let link = if k == 0 {
+                            Link::RightWing
+                        } else {
+                            Link::LeftWing
                         };
-                        a_mat.set_column(c, &col);
+                        let which = [k == 0, k == 1];
+                        let q = g.q(link);
+                        let mu_hat = hat(&rigid_link(&self.mass, link).joint);
+                        let o = link.offset();
+                        for d in first..directions {
+                            let e = if d % 2 == 0 { Vec3::x() } else { Vec3::z() };
+                            let mut trial = acc;
+                            let mut d_row = Vec15::zeros();
+                            if d < 2 {
+                                let rqe = g.r * (q * e);
+                                for c in 0..3 {
+                                    trial[c] += rqe[c];
+                                }
+                                d_row.fixed_rows_mut::<3>(0).copy_from(&rqe);
+                                d_row.fixed_rows_mut::<3>(3).copy_from(&(mu_hat * (q * e)));
+                            } else {
+                                trial[o + 2 * (d - 2)] += 1.0;
+                                if !fast {
+                                    d_row.fixed_rows_mut::<3>(3).copy_from(&(q * e));
+                                }
+                                d_row.fixed_rows_mut::<3>(o).copy_from(&e);
+                            }
+                            let lk = self.body_loads(g, xi, &trial, which);
+                            let mut delta = [BodyLoad::default(); 3];
+                            delta[k] = BodyLoad {
+                                force: lk[k].force - loads0[k].force,
+                                moment: lk[k].moment - loads0[k].moment,
+                            };
+                            let col = aerodynamic_force(&self.mass, g, &delta);
+                            for r in 0..N {
+                                for c in 0..N {
+                                    a_mat[(r, c)] += col[r] * d_row[c];
+                                }
+                            }
+                        }
                     }
                     solve_dense(j - a_mat, b + f0).ok_or_else(singular)?
                 }

@@ -553,12 +553,20 @@ fn full_model_driven_open_loop_by_the_recorded_torques_of_61_follows_62() {
     for s in &tf.samples {
         let j = ((s.t / t1) * n as f64).round() as usize;
         let r = &tr.samples[j];
-        assert!((s.configuration.x - r.configuration.x).norm() < 1e-7, "t = {}", s.t);
+        assert!(
+            (s.configuration.x - r.configuration.x).norm() < 1e-7,
+            "t = {}",
+            s.t
+        );
         assert!(so3::log(&(s.configuration.r.transpose() * r.configuration.r)).norm() < 1e-6);
         for i in 0..3 {
             let kin = k.joint_motion(s.t)[i].attitude;
             let err = so3::log(&(s.configuration.q[i].transpose() * kin)).norm();
-            assert!(err < 1e-5, "t = {}: joint {i} off the prescribed motion by {err:e} rad", s.t);
+            assert!(
+                err < 1e-5,
+                "t = {}: joint {i} off the prescribed motion by {err:e} rad",
+                s.t
+            );
         }
     }
 }
