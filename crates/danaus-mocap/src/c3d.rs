@@ -229,10 +229,18 @@ pub fn parse_c3d(data: &[u8], source_name: &str) -> Result<Trial> {
         PointFormat::Integer => 2,
     };
     let frame_bytes = n_points * 4 * word + analog_per_frame * word;
+    let base = (data_start - 1) * BLOCK;
+    let needed = base + n_frames * frame_bytes;
+    if data.len() < needed {
+        return Err(MocapError::Truncated {
+            source_name: source_name.to_string(),
+            line: data.len(),
+            expected: format!("{n_frames} frames of {n_points} points ({needed} bytes in all)"),
+        });
+    }
     let mut positions = vec![Vec::with_capacity(n_frames); n_points];
     let metres = unit.to_metres();
     let abs_scale = scale.abs() as f64;
-    let base = (data_start - 1) * BLOCK;
     for k in 0..n_frames {
         let frame0 = base + k * frame_bytes;
         for (m, column) in positions.iter_mut().enumerate() {
@@ -321,11 +329,12 @@ fn parse_parameters(
             let dims: Vec<usize> = (0..n_dims)
                 .map(|d| b.u8(body + 2 + d).map(|v| v as usize))
                 .collect::<Result<_>>()?;
-            let count: usize = dims
+            // A scalar has no dimensions (the empty product is 1).
+            let size = dims
                 .iter()
-                .product::<usize>()
-                .max(if n_dims == 0 { 1 } else { 0 });
-            let size = count * kind.unsigned_abs() as usize;
+                .try_fold(1usize, |a, &d| a.checked_mul(d))
+                .and_then(|c| c.checked_mul(kind.unsigned_abs() as usize))
+                .ok_or_else(|| b.err(body, format!("parameter {name}: dimensions overflow")))?;
             let data = b.slice(body + 2 + n_dims, size)?.to_vec();
             params.push((id, name, Parameter { kind, dims, data }));
         }

@@ -21,6 +21,10 @@ use std::path::Path;
 
 use crate::{LengthUnit, MocapError, Result, Trial, Vec3};
 
+/// The largest run of absent frame numbers recorded as gaps; a larger jump is an error
+/// (a corrupt frame number, not a recording).
+pub const MAX_FRAME_JUMP: i64 = 100_000;
+
 /// Reads a VICON Trajectories CSV file. Positions are converted to metres.
 pub fn read_vicon_csv(path: &Path) -> Result<Trial> {
     let bytes = std::fs::read(path).map_err(|source| MocapError::Io {
@@ -218,6 +222,12 @@ impl Table<'_> {
                         format!("frame {frame} does not follow frame {last_frame}"),
                     ));
                 }
+                Some(_) if frame - last_frame > MAX_FRAME_JUMP => {
+                    return Err(self.format(
+                        row,
+                        format!("frame {frame} jumps more than {MAX_FRAME_JUMP} frames past frame {last_frame}"),
+                    ));
+                }
                 Some(_) if frame > last_frame + 1 => {
                     warnings.push(format!(
                         "line {}: frames {}..={} absent, recorded as gaps",
@@ -273,7 +283,9 @@ impl Table<'_> {
 
     fn integer(&self, row: usize, column: usize, field: &str, text: &str) -> Result<i64> {
         text.parse::<i64>()
-            .map_err(|_| self.non_numeric(row, column, field.to_string(), text))
+            .ok()
+            .filter(|v| v.abs() < 1 << 53)
+            .ok_or_else(|| self.non_numeric(row, column, field.to_string(), text))
     }
 
     /// Rows may carry trailing empty cells; anything non-empty past the last marker is an

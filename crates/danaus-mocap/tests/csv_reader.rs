@@ -65,6 +65,24 @@ fn missing_frames_become_gaps() {
 }
 
 #[test]
+fn absurd_frame_numbers_are_errors_not_allocations() {
+    let text = SMALL.replace("3,0,1,2,3,4,5,6.5", "9000000000,0,1,2,3,4,5,6.5");
+    assert!(matches!(
+        parse_vicon_csv(&text, "jump.csv"),
+        Err(MocapError::Format { line: 8, .. })
+    ));
+    let text = SMALL.replace("3,0,1,2,3,4,5,6.5", "9223372036854775807,0,1,2,3,4,5,6.5");
+    assert!(matches!(
+        parse_vicon_csv(&text, "big.csv"),
+        Err(MocapError::NonNumeric {
+            line: 8,
+            column: 1,
+            ..
+        })
+    ));
+}
+
+#[test]
 fn truncated_file_is_an_error_with_its_line() {
     let text: String = SMALL.lines().take(4).map(|l| format!("{l}\n")).collect();
     match parse_vicon_csv(&text, "trunc.csv") {
