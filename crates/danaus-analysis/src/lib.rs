@@ -1,0 +1,1 @@
+//! # danaus-analysis
