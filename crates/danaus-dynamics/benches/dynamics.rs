@@ -8,8 +8,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use danaus_dynamics::integrate::{IntegratorOptions, LieOde};
 use danaus_dynamics::options::AccelerationCoupling;
 use danaus_dynamics::{
-    ComputedTorque, Configuration, DynamicsOptions, FullModel, Multibody, PositionModel,
-    ThoraxModel, Velocity, integrate::integrate,
+    DynamicsOptions, FullModel, Multibody, PositionModel, ThoraxModel, integrate::integrate,
 };
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
@@ -48,23 +47,19 @@ fn rhs(c: &mut Criterion) {
         c.bench_function(&format!("rhs_62_{name}"), |bch| {
             bch.iter(|| m62.eval(black_box(0.013), black_box(&y62)).unwrap())
         });
-        let m = k.joint_motion_at(0.0);
-        let g = Configuration {
-            x: Vec3::zeros(),
-            r: th.attitude,
-            q: m.map(|a| a.attitude),
-        };
-        let xi = Velocity {
-            x_dot,
-            omega: th.angular_velocity,
-            omega_links: m.map(|a| a.angular_velocity),
-        };
+        let (g, xi) = danaus_dynamics::configuration_on_motion(
+            &k,
+            0.0,
+            &Vec3::zeros(),
+            &th.attitude,
+            &x_dot,
+            &th.angular_velocity,
+        );
         let full = FullModel::new(b.clone(), danaus_dynamics::ZeroTorques);
         let yf = FullModel::<danaus_dynamics::ZeroTorques>::state(&g, &xi);
         c.bench_function(&format!("rhs_57_{name}"), |bch| {
             bch.iter(|| full.eval(black_box(0.013), black_box(&yf)).unwrap())
         });
-        let _ = ComputedTorque::new(b, k.clone());
     }
 }
 
@@ -99,18 +94,6 @@ fn trajectories(c: &mut Criterion) {
         });
     }
     group.finish();
-}
-
-/// The joint motions at `t` as an array (a local helper trait for brevity).
-trait JointsAt {
-    fn joint_motion_at(&self, t: f64) -> [danaus_kinematics::AttitudeMotion; 3];
-}
-
-impl JointsAt for FlightKinematics {
-    fn joint_motion_at(&self, t: f64) -> [danaus_kinematics::AttitudeMotion; 3] {
-        use danaus_dynamics::JointMotion;
-        self.joint_motion(t)
-    }
 }
 
 criterion_group!(benches, rhs, trajectories);

@@ -95,9 +95,8 @@ impl LinkInertia {
 }
 
 /// The six non-zero 3x3 blocks of one body's `K_i(R, Q_i, xi)` (eqs. 40, 46). Rows are the
-/// momentum components `(x, Omega, Omega_i)`, columns the group directions; the column of
-/// `x` is zero because `J_i` does not depend on `x`, and `K_i` has no `(3, 3)`-row entry
-/// along `Omega_i`'s row other than `K_32`, `K_33`.
+/// momentum components `(x, Omega, Omega_i)`, columns the group directions
+/// `(x, R, Q_i)`; the `x` column block is zero because `J_i` does not depend on `x`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinkInertiaDerivative {
     /// `K_12`: change of the linear momentum as `R` turns.

@@ -52,6 +52,7 @@ pub use error::DynamicsError;
 pub use models::{
     ComputedTorque, FullModel, FullState, JointMotion, JointTorques, Model, PositionModel,
     PositionState, RecordedAttitude, ThoraxAttitude, ThoraxModel, ThoraxState, ZeroTorques,
+    configuration_on_motion,
 };
 pub use multibody::{DerivedOutputs, Evaluation, Loads, Multibody};
 pub use options::DynamicsOptions;

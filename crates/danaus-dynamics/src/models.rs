@@ -98,6 +98,32 @@ impl<T: JointMotion + ?Sized> JointMotion for &T {
     }
 }
 
+/// The whole configuration and velocity at `t` of a vehicle whose joints follow `joints`,
+/// with the thorax at `(x, R)` moving with `(x_dot, Omega)`: e.g. to start the
+/// [`FullModel`] on the prescribed motion.
+pub fn configuration_on_motion<P: JointMotion + ?Sized>(
+    joints: &P,
+    t: f64,
+    x: &Vec3,
+    r: &Mat3,
+    x_dot: &Vec3,
+    omega: &Vec3,
+) -> (Configuration, Velocity) {
+    let m = joints.joint_motion(t);
+    (
+        Configuration {
+            x: *x,
+            r: *r,
+            q: m.map(|a| a.attitude),
+        },
+        Velocity {
+            x_dot: *x_dot,
+            omega: *omega,
+            omega_links: m.map(|a| a.angular_velocity),
+        },
+    )
+}
+
 /// A prescribed thorax attitude `R(t)` with `Omega` and `Omega_dot` (F_B), for model (63).
 pub trait ThoraxAttitude {
     /// The thorax attitude motion at `t`.
