@@ -12,6 +12,7 @@ use danaus_dynamics::inertia::{
     momentum, potential_energy,
 };
 use danaus_lie::Vec3;
+use danaus_morphology::Insect;
 
 /// Velocity (F_I) of the element at `nu` (F_i) of link `l`, and its position (F_I).
 fn element_motion(
@@ -293,4 +294,24 @@ fn joint_torques_do_work_only_through_the_relative_rotation() {
         assert!((p - power).abs() <= 1e-12 * power.abs(), "{p} vs {power}");
     }
     let _ = b;
+}
+
+#[test]
+fn sampled_plate_converges_to_the_morphology_wing() {
+    // The midpoint-rule point set of the plate converges (second order) to the analytic
+    // plate moments nu_R, J_R of danaus-morphology (section V.A with erratum 7): the same
+    // body the kinetic-energy test samples.
+    let insect = Insect::monarch();
+    let exact = insect.right_wing();
+    let mut errors = Vec::new();
+    for n in [25usize, 50, 100] {
+        let set = plate_wing(exact.mass, 2 * n, n / 5);
+        let link = set.link(exact.joint);
+        let e_nu =
+            (link.centre_of_mass - exact.centre_of_mass).norm() / exact.centre_of_mass.norm();
+        let e_j = (link.inertia - exact.inertia).norm() / exact.inertia.norm();
+        errors.push(e_nu.max(e_j));
+    }
+    assert!(errors[2] < 2e-4, "{errors:?}");
+    assert!(errors[1] / errors[2] > 3.0, "not converging: {errors:?}");
 }

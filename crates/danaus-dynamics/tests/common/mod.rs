@@ -54,53 +54,19 @@ impl PointSet {
     }
 }
 
-/// The reference-facts planform table (cm): r, c_LE, c_TE.
-const PLANFORM: [(f64, f64, f64); 15] = [
-    (0.0, 0.0329, -0.1391),
-    (0.4475, 0.2329, -0.4632),
-    (0.895, 0.3974, -0.9286),
-    (1.3425, 0.5329, -1.4394),
-    (1.79, 0.6595, -1.9591),
-    (2.2375, 0.765, -2.4669),
-    (2.685, 0.8822, -2.7806),
-    (3.1325, 0.9702, -2.5434),
-    (3.58, 1.0346, -2.1144),
-    (4.0275, 1.0727, -1.6122),
-    (4.475, 1.0815, -0.808),
-    (4.9225, 1.0845, -0.4569),
-    (5.37, 1.0933, -0.1829),
-    (5.8175, 0.9614, 0.2154),
-    (6.0997, 0.7621, 0.4302),
-];
-
-/// Leading and trailing edge (m) at span `r` (m), piecewise linear in the table.
-pub fn edges(r: f64) -> (f64, f64) {
-    let rc = r * 100.0;
-    for w in PLANFORM.windows(2) {
-        let (r0, le0, te0) = w[0];
-        let (r1, le1, te1) = w[1];
-        if rc <= r1 + 1e-12 {
-            let s = ((rc - r0) / (r1 - r0)).clamp(0.0, 1.0);
-            return (
-                (le0 + s * (le1 - le0)) / 100.0,
-                (te0 + s * (te1 - te0)) / 100.0,
-            );
-        }
-    }
-    let (_, le, te) = PLANFORM[14];
-    (le / 100.0, te / 100.0)
-}
-
-/// The right-wing plate sampled on an `n_span x n_chord` midpoint grid between the
-/// trailing and the leading edge, total mass `mass`: elements at `(x, y, 0)` in F_R.
+/// The Monarch right-wing plate sampled on an `n_span x n_chord` midpoint grid between the
+/// planform's trailing and leading edge (danaus-morphology), total mass `mass`: elements at
+/// `(x, y, 0)` in F_R.
 pub fn plate_wing(mass: f64, n_span: usize, n_chord: usize) -> PointSet {
-    let span = PLANFORM[14].0 / 100.0;
+    let insect = danaus_morphology::Insect::monarch();
+    let wing = insect.wing();
+    let span = wing.span();
     let dy = span / n_span as f64;
     let mut pts = Vec::new();
     let mut area = 0.0;
     for i in 0..n_span {
         let y = (i as f64 + 0.5) * dy;
-        let (le, te) = edges(y);
+        let (le, te) = (wing.leading_edge(y), wing.trailing_edge(y));
         let dx = (le - te) / n_chord as f64;
         for k in 0..n_chord {
             let x = te + (k as f64 + 0.5) * dx;
