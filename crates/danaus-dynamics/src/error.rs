@@ -62,7 +62,7 @@ impl From<DynamicsError> for RhsError {
             DynamicsError::NotARotation { t, what } => RhsError::InvalidState {
                 reason: format!("{what} (t = {t})"),
             },
-            other => RhsError::wrap("dynamics", other),
+            other => RhsError::wrap(other.to_string(), other),
         }
     }
 }

@@ -611,3 +611,24 @@ fn recorded_attitude_interpolation_is_fourth_order() {
     let e = danaus_dynamics::ThoraxAttitude::thorax_attitude(&rec, 1.5).unwrap_err();
     assert!(e.to_string().contains("1.5"), "{e}");
 }
+
+#[test]
+fn a_recording_too_short_for_the_integration_is_an_error_naming_the_time() {
+    let k = FlightKinematics::monarch_paper();
+    let rec = RecordedAttitude::new(vec![0.0, 0.05], vec![k.thorax(0.0), k.thorax(0.05)]).unwrap();
+    let pos = PositionModel::new(monarch(DynamicsOptions::default()), k.clone(), rec);
+    let y0 = PositionModel::<FlightKinematics, RecordedAttitude>::state(
+        &Vec3::zeros(),
+        &Vec3::new(1.0, 0.0, -0.3),
+    );
+    let err = simulate(&pos, 0.0, &y0, &[0.1], &IntegratorOptions::default()).unwrap_err();
+    let msg = err.to_string();
+    assert!(msg.contains("outside the recorded span"), "{msg}");
+    assert!(
+        matches!(
+            err,
+            DynamicsError::Integration(IntegrationError::Rhs { t, .. }) if t > 0.05 && t <= 0.1
+        ),
+        "{msg}"
+    );
+}
