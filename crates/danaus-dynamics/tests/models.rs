@@ -632,3 +632,47 @@ fn a_recording_too_short_for_the_integration_is_an_error_naming_the_time() {
         "{msg}"
     );
 }
+
+#[test]
+fn downstrokes_lift_and_upstrokes_push_forward_as_the_paper_reports() {
+    // Section V.C: "the downstrokes generate the lift upward, and the upstrokes generate
+    // thrust forward, while yielding a climbing trajectory". Model (63) from the paper's
+    // initial condition, five wingbeats.
+    let k = FlightKinematics::monarch_paper();
+    let period = k.period();
+    let body = monarch(DynamicsOptions::default());
+    let model = PositionModel::new(body, k.clone(), k.clone());
+    let y0 = PositionModel::<FlightKinematics, FlightKinematics>::state(
+        &Vec3::zeros(),
+        &Vec3::new(1.0, 0.0, -0.3),
+    );
+    let n = 1000;
+    let traj = simulate(
+        &model,
+        0.0,
+        &y0,
+        &linspace(0.0, 5.0 * period, n),
+        &IntegratorOptions::adaptive(1e-8, 1e-11),
+    )
+    .unwrap();
+    let (mut down, mut up) = (Vec3::zeros(), Vec3::zeros());
+    for s in &traj.samples {
+        let f = s.outputs.wing_force_inertial[0] + s.outputs.wing_force_inertial[1];
+        let phi_rate = k.wing_angles(danaus_lie::WingSide::Right, s.t)[1].phi;
+        if phi_rate > 0.0 {
+            down += f;
+        } else {
+            up += f;
+        }
+    }
+    assert!(
+        down.z < 0.0 && down.z.abs() > down.x.abs(),
+        "downstroke force {down}"
+    );
+    assert!(up.x > 0.0, "upstroke force {up}");
+    let last = traj.samples.last().unwrap();
+    assert!(
+        last.configuration.x.x > 0.0 && last.configuration.x.z < 0.0,
+        "climbs forward"
+    );
+}
