@@ -676,3 +676,56 @@ fn downstrokes_lift_and_upstrokes_push_forward_as_the_paper_reports() {
         "climbs forward"
     );
 }
+
+#[test]
+fn flapping_in_vacuum_the_mass_centre_falls_at_g_and_spin_about_it_is_conserved() {
+    // Model (62) with the paper's flapping and abdomen motion, no air: the joint torques are
+    // internal, so the whole vehicle's mass centre falls freely and its angular momentum
+    // about the mass centre is constant, however the wings drag the thorax around.
+    let body = monarch(DynamicsOptions {
+        aerodynamics: false,
+        ..DynamicsOptions::default()
+    });
+    let mass = *body.mass_model();
+    let k = FlightKinematics::monarch_paper();
+    let model = ThoraxModel::new(body, k.clone());
+    let traj = simulate(
+        &model,
+        0.0,
+        &thorax_start(&k),
+        &linspace(0.0, 3.0 * k.period(), 30),
+        &IntegratorOptions::adaptive(1e-11, 1e-14),
+    )
+    .unwrap();
+    let m = mass.total_mass();
+    let s0 = &traj.samples[0];
+    let c0 = danaus_dynamics::inertia::centre_of_mass(&mass, &s0.configuration);
+    let v0 = s0.outputs.linear_momentum / m;
+    let spin = |s: &danaus_dynamics::Sample| {
+        let c = danaus_dynamics::inertia::centre_of_mass(&mass, &s.configuration);
+        s.outputs.angular_momentum - c.cross(&s.outputs.linear_momentum)
+    };
+    let h0 = spin(s0);
+    let mut thorax_turned: f64 = 0.0;
+    for s in &traj.samples {
+        let c = danaus_dynamics::inertia::centre_of_mass(&mass, &s.configuration);
+        let expect = c0 + v0 * s.t + Vec3::new(0.0, 0.0, 0.5 * 9.81 * s.t * s.t);
+        assert!(
+            (c - expect).norm() < 1e-9,
+            "t = {}: mass centre off by {:e}",
+            s.t,
+            (c - expect).norm()
+        );
+        assert!(
+            (spin(s) - h0).norm() < 1e-9 * h0.norm().max(1e-12),
+            "t = {}",
+            s.t
+        );
+        thorax_turned = thorax_turned
+            .max(so3::log(&(s0.configuration.r.transpose() * s.configuration.r)).norm());
+    }
+    assert!(
+        thorax_turned > 0.05,
+        "the thorax should be rocked by the wings: {thorax_turned}"
+    );
+}
