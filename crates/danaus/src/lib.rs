@@ -3,6 +3,7 @@
 //! The facade of the Danaus workspace: flight dynamics of flapping-wing flyers, the Monarch
 //! butterfly first. It ties the crates together and owns the `danaus` command line.
 //!
+//! - [`cli`]: the `danaus` command line (simulate, mocap, morphology, synthetic-trial).
 //! - [`error`]: [`Error`], one-line typed errors naming the file, field or time.
 //! - [`report`]: text tables (the morphology beside the paper's Table 1).
 //! - [`scenario`]: [`Scenario`], one run as a TOML file (unknown keys rejected).
@@ -14,6 +15,7 @@
 //! Re-exports: the workspace crates as [`lie`], [`morphology`], [`kinematics`], [`aero`],
 //! [`dynamics`], [`mocap_pipeline`].
 
+pub mod cli;
 pub mod error;
 pub mod figures;
 pub mod mocap;

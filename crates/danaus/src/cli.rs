@@ -1,0 +1,212 @@
+//! The `danaus` command line, as a library module so that it can be tested and extended:
+//! simulate scenarios, process motion capture, inspect the morphology. Errors print as one
+//! line `error: <cause>` on stderr with exit code 1.
+//!
+//! To add a command: a variant in [`Command`] and an arm in [`run`].
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use crate::{Error, Result, Scenario};
+use clap::{Parser, Subcommand};
+
+/// Flight dynamics of flapping-wing flyers (the Monarch butterfly).
+#[derive(Debug, Parser)]
+#[command(name = "danaus", version, about, long_about = None)]
+pub struct Cli {
+    /// Print nothing but errors; no progress bars.
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Simulate a scenario (default: the embedded Monarch, paper Fig. 12) and write the
+    /// trajectory CSV, an MCAP file for Foxglove and figures into DIR.
+    Simulate {
+        /// A scenario TOML file (default: the embedded `monarch_paper_x.toml`).
+        scenario: Option<PathBuf>,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-out")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Process a VICON motion-capture trial (paper section V.B): writes the per-frame
+    /// table, the fitted kinematics TOML and figures into DIR.
+    Mocap {
+        /// The trial: a VICON Nexus "Trajectories" CSV export.
+        trial: PathBuf,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-mocap-out")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Write the synthetic stand-in for trial 196 (danaus-mocap's marker generator driven by
+    /// the authors' kinematics) as a VICON CSV.
+    SyntheticTrial {
+        /// Output file.
+        #[arg(default_value = "data/trials/monarch_synthetic.csv")]
+        out: PathBuf,
+    },
+    /// Print the insect's derived parameters beside the paper's Table 1.
+    Morphology {
+        /// A morphology TOML file (default: the embedded Monarch).
+        file: Option<PathBuf>,
+    },
+}
+
+/// What every command needs to know about the terminal.
+pub struct Ui {
+    /// `--quiet`: print nothing but errors.
+    pub quiet: bool,
+    /// Show progress bars (not quiet and stderr is a terminal).
+    pub progress: bool,
+}
+
+impl Ui {
+    /// Prints `text` on stdout unless quiet.
+    pub fn say(&self, text: &str) {
+        if !self.quiet {
+            println!("{text}");
+        }
+    }
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    let ui = Ui {
+        quiet: cli.quiet,
+        progress: !cli.quiet && std::io::stderr().is_terminal(),
+    };
+    match cli.command {
+        Command::Simulate {
+            scenario,
+            out,
+            no_figures,
+        } => simulate(&ui, scenario.as_deref(), &out, !no_figures),
+        Command::Mocap {
+            trial,
+            out,
+            no_figures,
+        } => mocap(&ui, &trial, &out, !no_figures),
+        Command::SyntheticTrial { out } => {
+            let p = crate::mocap::write_synthetic_trial(&out)?;
+            ui.say(&format!("synthetic trial written to {}", p.display()));
+            Ok(())
+        }
+        Command::Morphology { file } => {
+            let insect = match file {
+                Some(p) => crate::morphology::Insect::load(&p)?,
+                None => crate::morphology::Insect::monarch(),
+            };
+            ui.say(&crate::report::morphology_table(&insect));
+            Ok(())
+        }
+    }
+}
+
+/// A progress bar over [0, 1] on stderr, or a no-op when progress is off.
+pub fn progress_bar(ui: &Ui, message: &str) -> indicatif::ProgressBar {
+    if !ui.progress {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(1000);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg:>12} [{bar:40}] {percent:>3}% {elapsed}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message(message.to_string());
+    bar
+}
+
+fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Result<()> {
+    let scenario = match scenario {
+        Some(p) => Scenario::load(p)?,
+        None => Scenario::monarch_default(),
+    };
+    let bar = progress_bar(ui, "simulating");
+    let trajectory = crate::simulate::simulate_with_progress(&scenario, &mut |f| {
+        bar.set_position((f * 1000.0) as u64)
+    });
+    bar.finish_and_clear();
+    let trajectory = trajectory?;
+    let written = crate::output::write_run(out, &scenario, &trajectory, figures, &mut |w| {
+        eprintln!("warning: {w}")
+    })?;
+    ui.say(&crate::report::run_summary(&scenario, &trajectory));
+    ui.say(&format!("outputs in {}:", out.display()));
+    for p in written {
+        ui.say(&format!("  {}", p.display()));
+    }
+    Ok(())
+}
+
+fn mocap(ui: &Ui, trial: &Path, out: &Path, figures: bool) -> Result<()> {
+    let spinner = if ui.progress {
+        let s = indicatif::ProgressBar::new_spinner();
+        s.set_message(format!("processing {}", trial.display()));
+        s.enable_steady_tick(std::time::Duration::from_millis(100));
+        s
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let fit = crate::mocap::fit_trial(trial);
+    spinner.finish_and_clear();
+    let fit = fit?;
+    let written =
+        crate::mocap::write_outputs(out, &fit, figures, &mut |w| eprintln!("warning: {w}"))?;
+    ui.say(&danaus_mocap_summary(&fit));
+    ui.say(&format!("outputs in {}:", out.display()));
+    for p in written {
+        ui.say(&format!("  {}", p.display()));
+    }
+    Ok(())
+}
+
+fn danaus_mocap_summary(fit: &crate::mocap::MocapFit) -> String {
+    crate::mocap_pipeline::summary_table(&fit.processed, Some(&fit.fit))
+}
+
+/// One line: the error's text with any embedded newlines folded.
+pub fn one_line(e: &Error) -> String {
+    let text = e.to_string();
+    text.split('\n')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Parses `args` (the first is the program name) and runs them; `Err` carries the
+/// one-line message (`--help`/`--version` and usage errors too, as clap renders them).
+pub fn run_args<I, T>(args: I) -> std::result::Result<(), String>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = Cli::try_parse_from(args).map_err(|e| e.to_string())?;
+    run(cli).map_err(|e| one_line(&e))
+}
+
+/// The binary's `main`: parse the process arguments, run, map an error to
+/// `error: <one line>` on stderr and exit code 1.
+pub fn main_entry() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", one_line(&e));
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,138 @@
+//! End to end: a scenario file -> simulate -> trajectory.csv, checked against the
+//! physics the columns must satisfy.
+
+use std::path::PathBuf;
+
+use danaus::output::csv::COLUMNS;
+use danaus::{Duration, Scenario, simulate};
+
+fn workspace() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|c| c.parse::<f64>().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn shipped_scenario_writes_csv_with_the_required_header_and_physical_values() {
+    let path = workspace().join("data/scenarios/monarch_paper_x.toml");
+    let mut s = Scenario::load(&path).unwrap();
+    assert_eq!(s, {
+        let mut d = Scenario::monarch_default();
+        d.base_dir = s.base_dir.clone();
+        d
+    });
+    s.duration = Duration::Wingbeats(2.0);
+    let traj = simulate(&s).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    danaus::output::write_run(dir.path(), &s, &traj, false, &mut |_| {}).unwrap();
+    let (header, rows) = read_csv(&dir.path().join("trajectory.csv"));
+    assert_eq!(&header[..7], ["t", "x", "y", "z", "vx", "vy", "vz"]);
+    assert_eq!(header, COLUMNS);
+    assert_eq!(rows.len(), traj.samples.len());
+    assert_eq!(rows.len(), 2 * 100 + 1);
+    assert!(rows.iter().flatten().all(|v| v.is_finite()));
+    // Starts where the scenario says.
+    assert_eq!(&rows[0][1..7], &[0.0, 0.0, 0.0, 1.0, 0.0, -0.3]);
+    let col = |name: &str| COLUMNS.iter().position(|c| *c == name).unwrap();
+    let m = s.insect().unwrap().mass_model().total_mass();
+    let g = s.insect().unwrap().gravity;
+    for r in &rows {
+        // Eq. (63) row by row: m a = F_aero + F_coupling + m g e3.
+        for (k, a) in ["ax", "ay", "az"].iter().enumerate() {
+            let f = r[col(["f_aero_x", "f_aero_y", "f_aero_z"][k])]
+                + r[col(["f_coupling_x", "f_coupling_y", "f_coupling_z"][k])]
+                + if k == 2 { m * g } else { 0.0 };
+            assert!(
+                (m * r[col(a)] - f).abs() < 1e-9 * (1.0 + f.abs()),
+                "row t = {}",
+                r[0]
+            );
+        }
+        // Symmetric wings in a symmetric flight: no side force, no lateral motion.
+        assert!(r[col("y")].abs() < 1e-12 && r[col("vy")].abs() < 1e-12);
+    }
+    // The velocity column is the derivative of the position column (central differences
+    // of the dense output, O(dt^2) with dt = 1/(100 f)).
+    for k in 1..rows.len() - 1 {
+        let dt = rows[k + 1][0] - rows[k - 1][0];
+        for (p, v) in [(1, 4), (3, 6)] {
+            let fd = (rows[k + 1][p] - rows[k - 1][p]) / dt;
+            assert!(
+                (fd - rows[k][v]).abs() < 2e-2,
+                "t = {}: {fd} vs {}",
+                rows[k][0],
+                rows[k][v]
+            );
+        }
+    }
+}
+
+#[test]
+fn coupling_force_has_zero_mean_over_a_wingbeat() {
+    // The coupling force of eq. (63) is minus the second derivative of the mass-weighted
+    // relative position of the wings and abdomen, a periodic function: its mean over one
+    // wingbeat vanishes (the trapezoid rule on a periodic integrand is spectrally exact).
+    let mut s = Scenario::monarch_default();
+    s.duration = Duration::Wingbeats(1.0);
+    s.output.samples_per_wingbeat = 400;
+    let traj = simulate(&s).unwrap();
+    let n = traj.samples.len() - 1;
+    let mean: nalgebra::Vector3<f64> = traj.samples[..n]
+        .iter()
+        .map(|s| s.coupling_force)
+        .sum::<nalgebra::Vector3<f64>>()
+        / n as f64;
+    let peak = traj
+        .samples
+        .iter()
+        .map(|s| s.coupling_force.norm())
+        .fold(0.0, f64::max);
+    assert!(peak > 1e-4, "the coupling force is not negligible: {peak}");
+    assert!(
+        mean.norm() < 1e-9 * peak.max(1.0),
+        "mean {mean:?} vs peak {peak}"
+    );
+}
+
+#[test]
+fn scenario_with_kinematics_from_the_shipped_synthetic_trial_simulates() {
+    let trial = workspace().join("data/trials/monarch_synthetic.csv");
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("s.toml");
+    std::fs::write(
+        &scenario,
+        format!(
+            "name = \"from-trial\"\nkinematics = {{ trial = {:?} }}\n[duration]\nwingbeats = 1\n",
+            trial.display().to_string()
+        ),
+    )
+    .unwrap();
+    let s = Scenario::load(&scenario).unwrap();
+    let k = s.flight_kinematics().unwrap();
+    // The synthetic trial encodes the authors' kinematics at 10.2247 Hz, beta 25.43 deg.
+    assert!(
+        (k.frequency() - 10.2247).abs() < 0.05,
+        "f = {}",
+        k.frequency()
+    );
+    assert!((k.stroke_plane_angle().to_degrees() - 25.4292).abs() < 1.0);
+    let traj = simulate(&s).unwrap();
+    assert!(
+        traj.samples
+            .iter()
+            .all(|s| s.position.iter().all(|v| v.is_finite()))
+    );
+}

@@ -1,0 +1,50 @@
+//! The scenario format: unknown keys are errors that name the key and the line; every
+//! shipped scenario loads.
+
+use std::path::PathBuf;
+
+use danaus::Scenario;
+
+#[test]
+fn unknown_keys_are_rejected_with_key_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    for (text, key, line) in [
+        ("modle = \"full\"\n", "modle", 1),
+        (
+            "[initial]\nposition = [0.0, 0.0, 0.0]\nspeed = 1.0\n",
+            "speed",
+            3,
+        ),
+        ("[aero]\nnodes = 8\nturbulence = true\n", "turbulence", 3),
+        (
+            "[integrator]\nmethod = \"dopri5\"\ntolerance = 1e-6\n",
+            "tolerance",
+            3,
+        ),
+        ("[duration]\nstrokes = 5\n", "strokes", 2),
+    ] {
+        let p = dir.path().join("bad.toml");
+        std::fs::write(&p, text).unwrap();
+        let e = Scenario::load(&p).unwrap_err().to_string();
+        assert!(e.contains(key), "{e}");
+        assert!(e.contains(&format!("line {line}")), "{e}");
+        assert!(e.contains("bad.toml"), "{e}");
+        assert!(!e.contains('\n'), "one line: {e}");
+    }
+}
+
+#[test]
+fn every_shipped_scenario_loads() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/scenarios");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let s = Scenario::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            s.flight_kinematics().unwrap();
+            s.insect().unwrap();
+            n += 1;
+        }
+    }
+    assert!(n >= 1);
+}

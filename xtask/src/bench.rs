@@ -1,0 +1,159 @@
+//! `cargo xtask bench`: runs `cargo bench --workspace` and collects criterion's
+//! `target/criterion/**/new/estimates.json` into `target/bench/summary.md` and `.json`.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::{Value, json};
+
+use crate::workspace_root;
+
+/// One benchmark's estimates (nanoseconds).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct BenchEstimate {
+    /// Criterion's benchmark id (the directory path under `target/criterion`).
+    pub id: String,
+    /// Mean time per iteration (ns).
+    pub mean_ns: f64,
+    /// Median time per iteration (ns).
+    pub median_ns: f64,
+    /// Standard deviation (ns).
+    pub std_dev_ns: f64,
+}
+
+fn point(v: &Value, key: &str) -> f64 {
+    v[key]["point_estimate"].as_f64().unwrap_or(f64::NAN)
+}
+
+fn collect(dir: &Path, root: &Path, out: &mut Vec<BenchEstimate>) {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            if p.file_name().is_some_and(|n| n == "new") {
+                let est = p.join("estimates.json");
+                if let Ok(text) = fs::read_to_string(&est)
+                    && let Ok(v) = serde_json::from_str::<Value>(&text)
+                {
+                    let id = p
+                        .parent()
+                        .and_then(|q| q.strip_prefix(root).ok())
+                        .map(|q| q.display().to_string())
+                        .unwrap_or_default();
+                    out.push(BenchEstimate {
+                        id,
+                        mean_ns: point(&v, "mean"),
+                        median_ns: point(&v, "median"),
+                        std_dev_ns: point(&v, "std_dev"),
+                    });
+                }
+            } else if p.file_name().is_none_or(|n| n != "base" && n != "report") {
+                collect(&p, root, out);
+            }
+        }
+    }
+}
+
+/// Human-readable duration.
+fn human(ns: f64) -> String {
+    if ns < 1e3 {
+        format!("{ns:.1} ns")
+    } else if ns < 1e6 {
+        format!("{:.2} us", ns / 1e3)
+    } else if ns < 1e9 {
+        format!("{:.2} ms", ns / 1e6)
+    } else {
+        format!("{:.3} s", ns / 1e9)
+    }
+}
+
+/// Collects the estimates under `criterion` and writes the summaries into `out`.
+pub fn summarise(criterion: &Path, out: &Path) -> Result<Vec<BenchEstimate>, String> {
+    let mut all = Vec::new();
+    collect(criterion, criterion, &mut all);
+    all.sort_by(|a, b| a.id.cmp(&b.id));
+    fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut md = String::from(
+        "# Benchmark summary\n\nCollected from criterion's `new/estimates.json`.\n\n| benchmark | mean | median | std dev | per second |\n|---|---|---|---|---|\n",
+    );
+    for b in &all {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {:.3e} |\n",
+            b.id,
+            human(b.mean_ns),
+            human(b.median_ns),
+            human(b.std_dev_ns),
+            1e9 / b.mean_ns
+        ));
+    }
+    let json = json!({ "benchmarks": all });
+    write(&out.join("summary.md"), &md)?;
+    write(
+        &out.join("summary.json"),
+        &serde_json::to_string_pretty(&json).unwrap_or_default(),
+    )?;
+    print!("{md}");
+    Ok(all)
+}
+
+fn write(path: &PathBuf, text: &str) -> Result<(), String> {
+    let tmp = path.with_extension("partial");
+    fs::write(&tmp, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Runs the benches and summarises them.
+pub fn run(args: &[String]) -> Result<bool, String> {
+    let root = workspace_root();
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    cmd.current_dir(&root).args(["bench", "--workspace"]);
+    if !args.is_empty() {
+        cmd.arg("--").args(args);
+    }
+    let status = cmd
+        .status()
+        .map_err(|e| format!("cannot run cargo bench: {e}"))?;
+    if !status.success() {
+        return Err(format!("cargo bench failed: {status}"));
+    }
+    let all = summarise(
+        &target.join("criterion"),
+        &root.join("target").join("bench"),
+    )?;
+    println!(
+        "{} benchmarks summarised in target/bench/summary.md",
+        all.len()
+    );
+    Ok(true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn collects_estimates_from_a_criterion_tree() {
+        let dir = std::env::temp_dir().join(format!("xtask-bench-{}", std::process::id()));
+        let new = dir.join("group").join("case").join("new");
+        fs::create_dir_all(&new).unwrap();
+        fs::create_dir_all(dir.join("group").join("case").join("base")).unwrap();
+        let est = json!({"mean": {"point_estimate": 2000.0}, "median": {"point_estimate": 1900.0},
+                         "std_dev": {"point_estimate": 10.0}});
+        fs::write(new.join("estimates.json"), est.to_string()).unwrap();
+        fs::write(dir.join("group/case/base/estimates.json"), est.to_string()).unwrap();
+        let out = dir.join("out");
+        let all = summarise(&dir, &out).unwrap();
+        assert_eq!(all.len(), 1);
+        assert_eq!(all[0].id, "group/case");
+        assert_eq!(all[0].mean_ns, 2000.0);
+        let md = fs::read_to_string(out.join("summary.md")).unwrap();
+        assert!(md.contains("| group/case | 2.00 us |"));
+        fs::remove_dir_all(&dir).unwrap();
+    }
+}
