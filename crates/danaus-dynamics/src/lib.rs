@@ -14,7 +14,9 @@
 //!   [`PositionModel`] and their inputs ([`JointTorques`], [`JointMotion`],
 //!   [`ThoraxAttitude`], [`RecordedAttitude`]).
 //! - [`simulate`](mod@simulate): the driver [`simulate()`] returning sampled [`Trajectory`]s.
-//! - [`options`]: [`DynamicsOptions`] (serde, for scenario files).
+//! - [`options`]: [`DynamicsOptions`] (serde, for scenario files) and
+//!   [`AccelerationCoupling`].
+//! - [`error`]: [`DynamicsError`], naming the time and the cause.
 //! - [`integrate`]: Lie-group Runge-Kutta integrators (RKMK4, Dormand-Prince 5(4)).
 //! - [`mass`]: the mass model, re-exported from danaus-morphology.
 //!
@@ -51,9 +53,9 @@ pub use config::{Configuration, Link, Mat15, Vec15, Velocity};
 pub use error::DynamicsError;
 pub use models::{
     ComputedTorque, FullModel, FullState, JointMotion, JointTorques, Model, PositionModel,
-    PositionState, RecordedAttitude, ThoraxAttitude, ThoraxModel, ThoraxState, ZeroTorques,
+    PositionState, RecordedAttitude, ThoraxAttitude, ThoraxModel, ThoraxModelState, ZeroTorques,
     configuration_on_motion,
 };
 pub use multibody::{DerivedOutputs, Evaluation, Loads, Multibody};
-pub use options::DynamicsOptions;
+pub use options::{AccelerationCoupling, DynamicsOptions};
 pub use simulate::{Sample, Trajectory, simulate};

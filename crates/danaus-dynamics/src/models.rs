@@ -23,7 +23,7 @@ use crate::multibody::{Evaluation, Multibody};
 /// The state of the full model (57).
 pub type FullState = State<4, 18>;
 /// The state of the prescribed-joint model (62).
-pub type ThoraxState = State<1, 9>;
+pub type ThoraxModelState = State<1, 9>;
 /// The state of the prescribed-attitude model (63).
 pub type PositionState = State<0, 6>;
 
@@ -362,7 +362,7 @@ impl<P: JointMotion> ThoraxModel<P> {
     }
 
     /// The state `(R; x, x_dot, Omega)`.
-    pub fn state(x: &Vec3, r: &Mat3, x_dot: &Vec3, omega: &Vec3) -> ThoraxState {
+    pub fn state(x: &Vec3, r: &Mat3, x_dot: &Vec3, omega: &Vec3) -> ThoraxModelState {
         let mut v = SVector::<f64, 9>::zeros();
         v.fixed_rows_mut::<3>(0).copy_from(x);
         v.fixed_rows_mut::<3>(3).copy_from(x_dot);
@@ -372,7 +372,7 @@ impl<P: JointMotion> ThoraxModel<P> {
 }
 
 impl<P: JointMotion> Model<1, 9> for ThoraxModel<P> {
-    fn evaluate(&self, t: f64, y: &ThoraxState) -> Result<Evaluation, DynamicsError> {
+    fn evaluate(&self, t: f64, y: &ThoraxModelState) -> Result<Evaluation, DynamicsError> {
         let m = self.joints.joint_motion(t);
         let g = Configuration {
             x: v3(&y.vector, 0),
@@ -394,7 +394,7 @@ impl<P: JointMotion> Model<1, 9> for ThoraxModel<P> {
 }
 
 impl<P: JointMotion> LieOde<1, 9> for ThoraxModel<P> {
-    fn eval(&self, t: f64, y: &ThoraxState) -> Result<Tangent<1, 9>, RhsError> {
+    fn eval(&self, t: f64, y: &ThoraxModelState) -> Result<Tangent<1, 9>, RhsError> {
         let e = self.evaluate(t, y)?;
         let mut d = SVector::<f64, 9>::zeros();
         d.fixed_rows_mut::<3>(0).copy_from(&e.velocity.x_dot);

@@ -105,7 +105,7 @@ trait EvalForTest {
     fn evaluate_for_test(
         &self,
         t: f64,
-        y: &danaus_dynamics::ThoraxState,
+        y: &danaus_dynamics::ThoraxModelState,
     ) -> (danaus_dynamics::Configuration, danaus_dynamics::Velocity);
 }
 
@@ -113,7 +113,7 @@ impl EvalForTest for ThoraxModel<FlightKinematics> {
     fn evaluate_for_test(
         &self,
         t: f64,
-        y: &danaus_dynamics::ThoraxState,
+        y: &danaus_dynamics::ThoraxModelState,
     ) -> (danaus_dynamics::Configuration, danaus_dynamics::Velocity) {
         use danaus_dynamics::Model;
         let e = self.evaluate(t, y).unwrap();
