@@ -357,14 +357,38 @@ pub struct InertiaTerms {
 }
 
 impl InertiaTerms {
-    /// Computes `J_g` and the velocity terms without forming `K_g` densely more than once.
+    /// Computes `J_g` and the velocity terms from the per-body blocks, without forming
+    /// `K_g` (`K_g xi` and `K_g^T xi` are accumulated block by block).
     #[inline]
     pub fn new(mass: &MassModel, g: &Configuration, xi: &Velocity) -> Self {
-        let j = inertia_matrix(mass, g);
-        let k = inertia_derivative_matrix(mass, g, xi);
+        let blocks = link_inertias(mass, g);
+        let j = assemble_inertia(mass, &blocks);
+        let d = link_inertia_derivatives(mass, g, xi);
         let v = xi.to_vector();
         let p = j * v;
-        let h = k * v - k.tr_mul(&v) * 0.5 - coadjoint_apply(xi, &p);
+        // K xi (rows) and K^T xi (columns), block by block (eq. 55).
+        let mut k_xi = Vec15::zeros();
+        let mut kt_xi = Vec15::zeros();
+        let (xd, w) = (&xi.x_dot, &xi.omega);
+        let mut row_x = Vec3::zeros();
+        let mut row_w = Vec3::zeros();
+        let mut col_w = Vec3::zeros();
+        for (link, b) in Link::ALL.iter().zip(d.iter()) {
+            let wi = xi.omega_link(*link);
+            let o = link.offset();
+            row_x += b.k12 * w + b.k13 * wi;
+            row_w += b.k22 * w + b.k23 * wi;
+            k_xi.fixed_rows_mut::<3>(o)
+                .copy_from(&(b.k32 * w + b.k33 * wi));
+            col_w += b.k12.tr_mul(xd) + b.k22.tr_mul(w) + b.k32.tr_mul(wi);
+            kt_xi
+                .fixed_rows_mut::<3>(o)
+                .copy_from(&(b.k13.tr_mul(xd) + b.k23.tr_mul(w) + b.k33.tr_mul(wi)));
+        }
+        k_xi.fixed_rows_mut::<3>(0).copy_from(&row_x);
+        k_xi.fixed_rows_mut::<3>(3).copy_from(&row_w);
+        kt_xi.fixed_rows_mut::<3>(3).copy_from(&col_w);
+        let h = k_xi - kt_xi * 0.5 - coadjoint_apply(xi, &p);
         Self { j, h }
     }
 }

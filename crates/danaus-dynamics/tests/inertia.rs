@@ -315,3 +315,23 @@ fn sampled_plate_converges_to_the_morphology_wing() {
     assert!(errors[2] < 2e-4, "{errors:?}");
     assert!(errors[1] / errors[2] > 3.0, "not converging: {errors:?}");
 }
+
+#[test]
+fn velocity_terms_equal_the_dense_formula() {
+    // InertiaTerms accumulates L_g xi - ad* J_g xi block by block; compare with the dense
+    // matrices of eqs. (55)-(57).
+    let b = sampled_butterfly();
+    let mut rng = rng(12);
+    for _ in 0..10 {
+        let g = random_configuration(&mut rng);
+        let xi = random_velocity(&mut rng);
+        let v = xi.to_vector();
+        let t = danaus_dynamics::inertia::InertiaTerms::new(&b.model, &g, &xi);
+        let j = inertia_matrix(&b.model, &g);
+        let l = configuration_coupling_matrix(&b.model, &g, &xi);
+        let ad = danaus_dynamics::inertia::coadjoint_matrix(&xi);
+        let dense = l * v - ad * (j * v);
+        assert!((t.h - dense).norm() <= 1e-12 * dense.norm());
+        assert!((t.j - j).norm() == 0.0);
+    }
+}
