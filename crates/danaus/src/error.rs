@@ -43,6 +43,9 @@ pub enum Error {
     /// The aerodynamic model could not be built.
     #[error("aerodynamics: {0}")]
     Aero(String),
+    /// The equations of motion could not be built or evaluated.
+    #[error("dynamics: {0}")]
+    Dynamics(#[from] danaus_dynamics::DynamicsError),
     /// The integration failed (non-finite state, step-size underflow, ...).
     #[error("simulation failed at t = {t:.6} s: {message}")]
     Simulation {

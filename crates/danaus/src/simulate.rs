@@ -1,15 +1,23 @@
 //! [`simulate`]: run a [`Scenario`] and record a [`Trajectory`] with the derived
 //! quantities (aerodynamic loads, inertial coupling, power) at every output time.
 //!
-//! The prescribed-thorax model (63) is assembled here from danaus-kinematics (the
-//! prescribed `R(t)`, `Q_i(t)`), danaus-morphology (the mass model) and danaus-aero (the
-//! wing loads), and integrated with danaus-dynamics' Lie-group integrators.
+//! The three models of danaus-dynamics are integrated with its Lie-group integrators:
+//! (63) `PositionModel`, (62) `ThoraxModel`, and (57) `FullModel` driven by the computed
+//! joint torques of (61) that make the joints follow the prescribed kinematics.
+//!
+//! [`PrescribedThoraxModel`] is an independent, closed-form implementation of (63) kept
+//! as a cross-check of the dynamics crate (the tests compare the two).
 
 use std::time::Instant;
 
 use danaus_aero::{QuasiSteadyModel, ThoraxState, WingLoad, WingState};
 use danaus_dynamics::integrate::{
     IntegrationError, RhsError, State, Stats, Tangent, integrate_observed,
+};
+use danaus_dynamics::simulate::Sample as DynSample;
+use danaus_dynamics::{
+    ComputedTorque, DynamicsOptions, FullModel, Model as DynModel, Multibody, PositionModel,
+    ThoraxModel, configuration_on_motion,
 };
 use danaus_kinematics::{Angle, AttitudeMotion, FlightKinematics};
 use danaus_lie::{Mat3, Vec3, WingAngles, WingSide, so3};
@@ -58,6 +66,14 @@ pub struct Sample {
     /// `-sum_i (J_i12 Omega_dot + J_i13 Omega_i_dot + K_i12 Omega + K_i13 Omega_i)` of
     /// eq. (63) (N, F_I).
     pub coupling_force: Vec3,
+    /// Joint torques `[tau_R, tau_L, tau_A]` (N m, F_B), eq. (61), from danaus-dynamics
+    /// (zero for the embedded cross-check model).
+    pub joint_torques: [Vec3; 3],
+    /// Power each joint delivers, `tau_i . (Q_i Omega_i)` (W).
+    pub joint_power: [f64; 3],
+    /// Kinetic energy of the whole vehicle (J; 0 from the cross-check model, which does not
+    /// compute it).
+    pub kinetic_energy: f64,
     /// Aerodynamic power the right wing spends against the air, `-M_R . Omega_R` (W).
     pub right_aero_power: f64,
     /// Aerodynamic power the left wing spends against the air (W).
@@ -172,8 +188,9 @@ struct Prescribed {
     abdomen: AttitudeMotion,
 }
 
-/// The prescribed-thorax position dynamics, eq. (63), as a [`danaus_dynamics::integrate::LieOde`]
-/// on R^6 (`x`, `x_dot`).
+/// An independent implementation of the prescribed-thorax position dynamics, eq. (63), as
+/// a [`danaus_dynamics::integrate::LieOde`] on R^6 (`x`, `x_dot`), used to cross-check
+/// danaus-dynamics' `PositionModel`.
 ///
 /// `m x_ddot + sum_i (J_i12 Omega_dot + J_i13 Omega_i_dot + K_i12 Omega + K_i13 Omega_i)
 ///  = R sum_i Q_i F_i + m g e3`: the inertial coupling terms are the mass-weighted
@@ -221,6 +238,12 @@ impl PrescribedThoraxModel {
             wind,
             acceleration_passes: 2,
         })
+    }
+
+    /// Sets the number of fixed-point passes for the acceleration in `U_dot` (default 2).
+    pub fn with_acceleration_passes(mut self, passes: usize) -> Self {
+        self.acceleration_passes = passes;
+        self
     }
 
     /// The kinematics.
@@ -389,55 +412,206 @@ pub fn simulate_with(
 ) -> Result<Trajectory> {
     let frequency = kinematics.frequency();
     let times = output_times(scenario, frequency);
-    let wind = Vec3::from(scenario.wind);
-    match scenario.model {
+    let body = Multibody::new(insect, dynamics_options(scenario))?;
+    let t0 = scenario.initial.time;
+    let p0 = Vec3::from(scenario.initial.position);
+    let v0 = Vec3::from(scenario.initial.velocity);
+    let thorax0 = kinematics.thorax(t0);
+    let r0 = match scenario.initial.thorax_pitch_deg {
+        Some(deg) => so3::exp_axis(1, deg.to_radians()),
+        None => thorax0.attitude,
+    };
+    let omega0 = scenario
+        .initial
+        .angular_velocity
+        .map(Vec3::from)
+        .unwrap_or(thorax0.angular_velocity);
+    let options = integrator_options(scenario);
+    let (samples, stats, wall_time) = match scenario.model {
         Model::PrescribedThorax => {
-            let model =
-                PrescribedThoraxModel::new(insect, kinematics, scenario.aero.clone(), wind)?;
-            let p0 = Vec3::from(scenario.initial.position);
-            let v0 = Vec3::from(scenario.initial.velocity);
-            let y0 = State::<0, 6>::new(
-                [],
-                SVector::<f64, 6>::from([p0.x, p0.y, p0.z, v0.x, v0.y, v0.z]),
-            );
-            let t0 = scenario.initial.time;
-            let t_end = *times.last().unwrap_or(&t0);
-            let mut states = Vec::with_capacity(times.len());
-            let start = Instant::now();
-            let stats = integrate_observed(
+            let model = PositionModel::new(body, kinematics.clone(), kinematics.clone());
+            run(
                 &model,
                 t0,
-                &y0,
+                &PositionModel::<FlightKinematics, FlightKinematics>::state(&p0, &v0),
                 &times,
-                &integrator_options(scenario),
-                &mut |t: f64, y: &State<0, 6>| {
-                    states.push((t, y.vector));
-                    if t_end > t0 {
-                        progress((t - t0) / (t_end - t0));
-                    }
-                },
-            )
-            .map_err(integration_error)?;
-            let wall_time = start.elapsed().as_secs_f64();
-            let samples = states
-                .iter()
-                .map(|(t, v)| sample_63(&model, *t, v))
-                .collect();
-            Ok(Trajectory {
-                name: scenario.display_name().to_string(),
-                model: scenario.model,
-                frequency,
-                samples,
-                stats,
-                wall_time,
-            })
+                &options,
+                progress,
+            )?
         }
-        other => Err(Error::Invalid(format!(
-            "model {} ({other:?}) is not available yet: danaus-dynamics has not published its \
-             (62)/(57) model API; use model = \"prescribed-thorax\"",
-            other.equation()
-        ))),
+        Model::PrescribedWings => {
+            let model = ThoraxModel::new(body, kinematics.clone());
+            let y0 = ThoraxModel::<FlightKinematics>::state(&p0, &r0, &v0, &omega0);
+            run(&model, t0, &y0, &times, &options, progress)?
+        }
+        Model::Full => {
+            let torques = ComputedTorque::new(body.clone(), kinematics.clone());
+            let model = FullModel::new(body, torques);
+            let (g, xi) = configuration_on_motion(&kinematics, t0, &p0, &r0, &v0, &omega0);
+            let y0 = FullModel::<ComputedTorque>::state(&g, &xi);
+            run(&model, t0, &y0, &times, &options, progress)?
+        }
+    };
+    let mass = insect.mass_model();
+    let samples = samples
+        .iter()
+        .map(|d| convert_sample(d, &kinematics, &mass, scenario.model))
+        .collect();
+    Ok(Trajectory {
+        name: scenario.display_name().to_string(),
+        model: scenario.model,
+        frequency,
+        samples,
+        stats,
+        wall_time,
+    })
+}
+
+/// The dynamics options of a scenario: its aerodynamic options and wind, gravity and
+/// aerodynamics on, the exact (implicit) acceleration coupling.
+pub fn dynamics_options(scenario: &Scenario) -> DynamicsOptions {
+    DynamicsOptions {
+        wind: scenario.wind,
+        aero: scenario.aero.clone(),
+        ..DynamicsOptions::default()
     }
+}
+
+type Run = (Vec<DynSample>, Stats, f64);
+
+/// Integrates a danaus-dynamics model, reporting progress, and samples the whole vehicle
+/// with its derived outputs at the output times.
+fn run<const K: usize, const M: usize, O: DynModel<K, M>>(
+    model: &O,
+    t0: f64,
+    y0: &State<K, M>,
+    times: &[f64],
+    options: &danaus_dynamics::integrate::IntegratorOptions,
+    progress: Progress<'_>,
+) -> Result<Run> {
+    let t_end = *times.last().unwrap_or(&t0);
+    let mut states = Vec::with_capacity(times.len());
+    let start = Instant::now();
+    let stats = integrate_observed(
+        model,
+        t0,
+        y0,
+        times,
+        options,
+        &mut |t: f64, y: &State<K, M>| {
+            states.push((t, *y));
+            if t_end > t0 {
+                progress((t - t0) / (t_end - t0));
+            }
+        },
+    )
+    .map_err(integration_error)?;
+    let wall_time = start.elapsed().as_secs_f64();
+    let samples = states
+        .iter()
+        .map(|(t, y)| danaus_dynamics::simulate::sample(model, *t, y))
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    Ok((samples, stats, wall_time))
+}
+
+/// Relative pitch `theta` of a rotation `exp(theta e2^)` (its e2 component).
+fn pitch_about_e2(q: &Mat3) -> f64 {
+    q[(0, 2)].atan2(q[(0, 0)])
+}
+
+fn convert_sample(d: &DynSample, k: &FlightKinematics, mass: &MassModel, model: Model) -> Sample {
+    let g = &d.configuration;
+    let xi = &d.velocity;
+    let o = &d.outputs;
+    let t = d.t;
+    let acceleration = Vec3::new(d.acceleration[0], d.acceleration[1], d.acceleration[2]);
+    let [ra, rr, _] = k.wing_angles(WingSide::Right, t);
+    let [la, _, _] = k.wing_angles(WingSide::Left, t);
+    let beta = k.stroke_plane_angle();
+    // Free wings (57): the angles of the integrated attitudes; prescribed: the laws.
+    let (right_wing, left_wing) = if model == Model::Full {
+        (
+            danaus_lie::wing::angles_from_attitude(WingSide::Right, beta, &g.q[0]).unwrap_or(ra),
+            danaus_lie::wing::angles_from_attitude(WingSide::Left, beta, &g.q[1]).unwrap_or(la),
+        )
+    } else {
+        (ra, la)
+    };
+    let m = mass.total_mass();
+    let aero_force = o.wing_force_inertial[0] + o.wing_force_inertial[1];
+    let gravity = Vec3::new(0.0, 0.0, m * mass.gravity);
+    Sample {
+        t,
+        position: g.x,
+        velocity: xi.x_dot,
+        acceleration,
+        attitude: g.r,
+        angular_velocity: xi.omega,
+        right_wing_attitude: g.q[0],
+        left_wing_attitude: g.q[1],
+        abdomen_attitude: g.q[2],
+        right_wing,
+        left_wing,
+        flapping_rate: rr.phi,
+        abdomen_pitch: pitch_about_e2(&g.q[2]),
+        right_load: o.wing_loads[0],
+        left_load: o.wing_loads[1],
+        aero_force,
+        coupling_force: m * acceleration - aero_force - gravity,
+        joint_torques: o.joint_torques,
+        joint_power: o.joint_power,
+        kinetic_energy: o.kinetic_energy,
+        right_aero_power: -o.wing_loads[0].moment.dot(&xi.omega_links[0]),
+        left_aero_power: -o.wing_loads[1].moment.dot(&xi.omega_links[1]),
+    }
+}
+
+/// Runs a prescribed-thorax scenario with the independent [`PrescribedThoraxModel`]
+/// (closed-form inertial coupling, `passes` fixed-point passes for the acceleration in the
+/// loads) instead of danaus-dynamics' `PositionModel`: the cross-check of eq. (63).
+pub fn simulate_reference_63(
+    scenario: &Scenario,
+    insect: &Insect,
+    kinematics: FlightKinematics,
+    passes: usize,
+) -> Result<Trajectory> {
+    let frequency = kinematics.frequency();
+    let times = output_times(scenario, frequency);
+    let model = PrescribedThoraxModel::new(
+        insect,
+        kinematics,
+        scenario.aero.clone(),
+        Vec3::from(scenario.wind),
+    )?
+    .with_acceleration_passes(passes);
+    let p0 = Vec3::from(scenario.initial.position);
+    let v0 = Vec3::from(scenario.initial.velocity);
+    let y0 = State::<0, 6>::new(
+        [],
+        SVector::<f64, 6>::from([p0.x, p0.y, p0.z, v0.x, v0.y, v0.z]),
+    );
+    let start = Instant::now();
+    let mut states = Vec::with_capacity(times.len());
+    let stats = integrate_observed(
+        &model,
+        scenario.initial.time,
+        &y0,
+        &times,
+        &integrator_options(scenario),
+        &mut |t: f64, y: &State<0, 6>| states.push((t, y.vector)),
+    )
+    .map_err(integration_error)?;
+    Ok(Trajectory {
+        name: scenario.display_name().to_string(),
+        model: Model::PrescribedThorax,
+        frequency,
+        samples: states
+            .iter()
+            .map(|(t, v)| sample_63(&model, *t, v))
+            .collect(),
+        stats,
+        wall_time: start.elapsed().as_secs_f64(),
+    })
 }
 
 fn sample_63(model: &PrescribedThoraxModel, t: f64, y: &SVector<f64, 6>) -> Sample {
@@ -470,6 +644,9 @@ fn sample_63(model: &PrescribedThoraxModel, t: f64, y: &SVector<f64, 6>) -> Samp
         coupling_force: e.coupling_force,
         right_aero_power: -e.right_load.moment.dot(&right.angular_velocity),
         left_aero_power: -e.left_load.moment.dot(&left.angular_velocity),
+        joint_torques: [Vec3::zeros(); 3],
+        joint_power: [0.0; 3],
+        kinetic_energy: 0.0,
     }
 }
 

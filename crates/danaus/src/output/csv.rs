@@ -10,8 +10,9 @@ use crate::simulate::{Sample, Trajectory};
 /// The column names, in order: `t,x,y,z,vx,vy,vz` first (s, m, m/s; F_I, NED), then the
 /// acceleration, the thorax attitude (3-2-1 Euler angles, rad) and angular velocity
 /// (F_B, rad/s), the wing angles (rad), the abdomen pitch (rad), a downstroke flag, the
-/// forces (N), the aerodynamic moments about the wing roots (N m) and the aerodynamic
-/// power of each wing (W).
+/// forces (N), the aerodynamic moments about the wing roots (N m), the aerodynamic
+/// power of each wing (W), the joint torques of eq. (61) (N m, F_B), the joint powers (W)
+/// and the kinetic energy (J).
 pub const COLUMNS: &[&str] = &[
     "t",
     "x",
@@ -81,6 +82,11 @@ pub fn row(s: &Sample) -> Vec<f64> {
     v.extend(s.left_load.moment.iter());
     v.push(s.right_aero_power);
     v.push(s.left_aero_power);
+    for tau in &s.joint_torques {
+        v.extend(tau.iter());
+    }
+    v.extend(s.joint_power);
+    v.push(s.kinetic_energy);
     v
 }
 
