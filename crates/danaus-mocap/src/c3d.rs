@@ -305,12 +305,12 @@ fn parse_parameters(
     start: usize,
     end: usize,
 ) -> Result<Vec<(String, String, Parameter)>> {
-    let mut groups: Vec<(i8, String)> = Vec::new();
-    let mut params: Vec<(i8, String, Parameter)> = Vec::new();
+    let mut groups: Vec<(i16, String)> = Vec::new();
+    let mut params: Vec<(i16, String, Parameter)> = Vec::new();
     let mut at = start;
     while at + 2 <= end {
         let name_len = (b.u8(at)? as i8).unsigned_abs() as usize;
-        let id = b.u8(at + 1)? as i8;
+        let id = b.u8(at + 1)? as i8 as i16;
         if name_len == 0 || id == 0 {
             break;
         }

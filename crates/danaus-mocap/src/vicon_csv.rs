@@ -340,6 +340,12 @@ impl Table<'_> {
             if name.is_empty() {
                 return Err(self.format(row, format!("empty marker name in {label:?}")));
             }
+            if label.contains([',', ';']) {
+                return Err(self.format(
+                    row,
+                    format!("marker label {label:?} contains a delimiter (`,` or `;`)"),
+                ));
+            }
             if markers.contains(&name) {
                 return Err(MocapError::DuplicateMarker {
                     source_name: self.source_name.to_string(),
