@@ -63,9 +63,10 @@ fn matrix_cells(s: &mut String, m: &Mat3) {
     }
 }
 
-/// The per-frame table as CSV: frame, time, `x`, `R`, `Q_R`, `Q_L`, `Q_A` (row-major,
-/// `_ij` suffixes), the wing angles of each wing and their mean, `theta_B`, `theta_A`
-/// (degrees), velocity, acceleration and the measured force (empty without a mass).
+/// The per-frame table as CSV: frame, time, `x`, `R`, `Q_R`, `Q_L` (after the yaw
+/// correction, as the angles use them), `Q_A` (row-major, `_ij` suffixes), the wing angles
+/// of each wing and their mean, `theta_B`, `theta_A` (degrees), velocity, acceleration and
+/// the measured force (empty without a mass). SI units otherwise.
 pub fn frames_csv(trial: &ProcessedTrial) -> String {
     let mut s = String::from("frame,time_s,x1_m,x2_m,x3_m");
     for name in ["R", "Q_R", "Q_L", "Q_A"] {

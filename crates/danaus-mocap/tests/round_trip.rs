@@ -333,3 +333,57 @@ fn z_down_labs_and_hindwing_planes_give_the_same_kinematics() {
         assert!(d > 1e-3);
     }
 }
+
+const CASES: u32 = 24;
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(CASES))]
+
+    /// Any stroke plane, yaw offset, heading and wing motion within the model's range
+    /// comes back exactly (two wingbeats of 20 samples, the exact-plane kinematics).
+    #[test]
+    fn random_kinematics_round_trip_exactly(
+        beta in -40.0f64..40.0,
+        yaw in -15.0f64..15.0,
+        heading in -3.1f64..3.1,
+        phi1 in 20.0f64..70.0,
+        phi3 in -5.0f64..5.0,
+        th in proptest::array::uniform4(-30.0f64..30.0),
+        psi in proptest::array::uniform3(-5.0f64..5.0),
+        pitch in proptest::array::uniform3(-20.0f64..40.0),
+    ) {
+        let spec = KinematicsSpec {
+            frequency_hz: 10.0,
+            stroke_plane_angle_deg: beta,
+            abdomen_mode: Default::default(),
+            description: None,
+            right_wing: WingKinematics {
+                phi: fourier(0.0, &[phi1, 0.0, phi3], &[phi3, 0.0, -phi3], 1),
+                theta: fourier(th[0], &[th[1], th[2]], &[th[3], 0.5], 1),
+                psi: fourier(psi[0], &[psi[1]], &[psi[2]], 2),
+            },
+            left_wing: None,
+            // |theta_B + theta_A| stays below 62 deg: the no-roll frames need a non-vertical axis.
+            thorax_pitch: fourier(pitch[0] / 2.0, &[pitch[1] / 4.0], &[pitch[2] / 4.0], 1),
+            abdomen_pitch: fourier(pitch[1] / 2.0, &[pitch[2] / 4.0], &[5.0], 1),
+        };
+        let k = FlightKinematics::new(spec).unwrap();
+        let synth = SyntheticSpec {
+            kinematics: k.clone(),
+            n_frames: 40,
+            yaw_offset: yaw.to_radians(),
+            lab_heading: heading,
+            ..SyntheticSpec::monarch()
+        };
+        let trial = generate_trial(&synth).unwrap();
+        let out = process_trial(&trial, &MarkerSet::monarch(), &PipelineOptions::default()).unwrap();
+        proptest::prop_assert!((out.stroke_plane.beta - k.stroke_plane_angle()).abs() < 1e-9);
+        proptest::prop_assert!((out.stroke_plane.yaw_offset - synth.yaw_offset).abs() < 1e-9);
+        for f in &out.frames {
+            let truth = k.wing_angles(WingSide::Right, f.time)[0].to_vector();
+            proptest::prop_assert!((f.right.to_vector() - truth).amax() < 1e-9);
+            proptest::prop_assert!((f.left.to_vector() - truth).amax() < 1e-9);
+            proptest::prop_assert!((f.q_a - k.abdomen(f.time).attitude).amax() < 1e-9);
+        }
+    }
+}
