@@ -228,14 +228,14 @@ fn checks(metrics: &Metrics, synthetic: bool) -> Vec<Check> {
             metrics.forward_speed_ratio,
             0.8,
             2.0,
-            "simulated/measured mean forward speed: the paper's model over-predicts thrust (Fig. 12); Danaus measures 1.24 on trial 196 and 1.61 on the synthetic trial (whose markers move at a steady 1 m/s that no force balance produced), so up to 2x is accepted; below 0.8 the model has lost its thrust",
+            "simulated/measured mean forward speed: the paper's model over-predicts thrust (Fig. 12); Danaus measures 1.24 on trial 196 and about 1.6 on the synthetic trial (whose markers move at a steady 1 m/s that no force balance produced), so up to 2x is accepted; below 0.8 the model has lost its thrust",
         ),
         check(
             "climb_rate_ratio",
             metrics.climb_rate_ratio,
             0.6,
             3.0,
-            "simulated/measured mean climb rate: the paper's model over-predicts lift (Fig. 12); the climb is the small difference of lift and weight, so its ratio is more sensitive (Danaus: 1.56 on trial 196, 1.98 synthetic): 0.6 to 3 accepted, and it must climb",
+            "simulated/measured mean climb rate: the paper's model over-predicts lift (Fig. 12); the climb is the small difference of lift and weight, so its ratio is more sensitive (Danaus: 1.55 on trial 196, about 2.0 synthetic): 0.6 to 3 accepted, and it must climb",
         ),
         check(
             "position_rms_m",

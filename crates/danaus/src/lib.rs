@@ -12,6 +12,17 @@
 //! - [`output`]: atomic file writing, the trajectory CSV, MCAP for Foxglove.
 //! - [`figures`]: plotters figures (PNG + SVG) like the paper's Figs. 11-13.
 //!
+//! ```
+//! use danaus::{Duration, Scenario, simulate};
+//! let mut scenario = Scenario::monarch_default(); // paper Fig. 12: model (63)
+//! scenario.duration = Duration::Wingbeats(0.5);
+//! let trajectory = simulate(&scenario)?;
+//! let last = trajectory.samples.last().unwrap();
+//! assert!(last.position.x > 0.0); // it flies forward (+x, NED)
+//! assert!(trajectory.stats.rhs_evaluations > 0);
+//! # Ok::<(), danaus::Error>(())
+//! ```
+//!
 //! Re-exports: the workspace crates as [`lie`], [`morphology`], [`kinematics`], [`aero`],
 //! [`dynamics`], [`mocap_pipeline`].
 
@@ -28,9 +39,15 @@ pub use error::{Error, Result};
 pub use scenario::{Duration, KinematicsSource, Model, MorphologySource, Scenario};
 pub use simulate::{FlightSummary, Sample, Trajectory, simulate};
 
+/// Quasi-steady aerodynamics (paper section III).
 pub use danaus_aero as aero;
+/// Multibody models (57), (62), (63) and Lie-group integrators (section IV).
 pub use danaus_dynamics as dynamics;
+/// Prescribed kinematics (section II).
 pub use danaus_kinematics as kinematics;
+/// SO(3) and the wing attitude maps (section II).
 pub use danaus_lie as lie;
+/// Motion-capture processing (section V.B).
 pub use danaus_mocap as mocap_pipeline;
+/// Morphology: planform, masses, inertias (section V.A, Table 1).
 pub use danaus_morphology as morphology;
