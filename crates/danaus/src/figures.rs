@@ -13,6 +13,8 @@ use plotters::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::output::atomic::{commit_temporary, write_bytes_atomic};
+use crate::simulate::Trajectory;
+use danaus_mocap::pipeline::ProcessedTrial;
 
 /// One curve of a panel.
 #[derive(Debug, Clone)]
@@ -261,29 +263,6 @@ pub fn panel(
         shaded: shaded.to_vec(),
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn intervals_of_flags() {
-        let t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
-        let f = [true, true, false, false, true, true];
-        assert_eq!(intervals(&t, &f), vec![(0.0, 1.0), (4.0, 5.0)]);
-        assert!(intervals(&t, &[false; 6]).is_empty());
-    }
-
-    #[test]
-    fn degenerate_ranges_are_widened() {
-        let c = Curve::line("", vec![0.0, 1.0], vec![2.0, 2.0], 0);
-        let (lo, hi) = range(&[c], |c| &c.y);
-        assert!(lo < 2.0 && hi > 2.0);
-    }
-}
-
-use crate::simulate::Trajectory;
-use danaus_mocap::pipeline::ProcessedTrial;
 
 fn col(tr: &Trajectory, f: impl Fn(&crate::simulate::Sample) -> f64) -> Vec<f64> {
     tr.samples.iter().map(f).collect()
@@ -702,5 +681,25 @@ pub fn measured_thorax_figure(m: &ProcessedTrial) -> Figure {
         grid: (3, 2),
         panels,
         size: (1400, 1100),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn intervals_of_flags() {
+        let t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let f = [true, true, false, false, true, true];
+        assert_eq!(intervals(&t, &f), vec![(0.0, 1.0), (4.0, 5.0)]);
+        assert!(intervals(&t, &[false; 6]).is_empty());
+    }
+
+    #[test]
+    fn degenerate_ranges_are_widened() {
+        let c = Curve::line("", vec![0.0, 1.0], vec![2.0, 2.0], 0);
+        let (lo, hi) = range(&[c], |c| &c.y);
+        assert!(lo < 2.0 && hi > 2.0);
     }
 }

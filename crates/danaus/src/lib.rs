@@ -7,7 +7,7 @@
 //! - [`error`]: [`Error`], one-line typed errors naming the file, field or time.
 //! - [`report`]: text tables (the morphology beside the paper's Table 1).
 //! - [`scenario`]: [`Scenario`], one run as a TOML file (unknown keys rejected).
-//! - [`simulate`]: [`simulate()`] a scenario into a [`Trajectory`] of [`Sample`]s.
+//! - [`mod@simulate`]: [`simulate()`] a scenario into a [`Trajectory`] of [`Sample`]s.
 //! - [`mocap`]: motion-capture trial -> processed frames and fitted kinematics.
 //! - [`output`]: atomic file writing, the trajectory CSV, MCAP for Foxglove.
 //! - [`figures`]: plotters figures (PNG + SVG) like the paper's Figs. 11-13.
