@@ -654,3 +654,55 @@ fn sample_63(model: &PrescribedThoraxModel, t: f64, y: &SVector<f64, 6>) -> Samp
 pub fn is_rotation(r: &Mat3, tol: f64) -> bool {
     so3::check_rotation(r, tol).is_ok()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed-form relative acceleration of a link's mass centre equals the central
+    /// second difference of its position `R (mu + Q nu)` along the prescribed motion.
+    #[test]
+    fn relative_acceleration_matches_finite_differences() {
+        let k = FlightKinematics::monarch_paper();
+        let mass = Insect::monarch().mass_model();
+        let links = [
+            (0usize, &mass.right_wing),
+            (1, &mass.left_wing),
+            (2, &mass.abdomen),
+        ];
+        let q_of = |i: usize, t: f64| match i {
+            0 => k.right_wing(t),
+            1 => k.left_wing(t),
+            _ => k.abdomen(t),
+        };
+        let pos = |i: usize, link: &RigidLink, t: f64| {
+            k.thorax(t).attitude * (link.joint + q_of(i, t).attitude * link.centre_of_mass)
+        };
+        let h = 1e-5;
+        for t in [0.0, 0.013, 0.031, 0.047, 0.08] {
+            for (i, link) in links {
+                let fd =
+                    (pos(i, link, t + h) - 2.0 * pos(i, link, t) + pos(i, link, t - h)) / (h * h);
+                let exact =
+                    PrescribedThoraxModel::relative_acceleration(&k.thorax(t), &q_of(i, t), link);
+                let err = (fd - exact).norm();
+                assert!(
+                    err < 1e-4 * (1.0 + exact.norm()),
+                    "link {i}, t = {t}: {fd:?} vs {exact:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn euler_angles_invert_the_321_rotation() {
+        let (roll, pitch, yaw) = (0.3, -0.4, 1.1);
+        let r = so3::exp_axis(2, yaw) * so3::exp_axis(1, pitch) * so3::exp_axis(0, roll);
+        let e = euler_321(&r);
+        assert!(
+            (e[0] - roll).abs() < 1e-14
+                && (e[1] - pitch).abs() < 1e-14
+                && (e[2] - yaw).abs() < 1e-14
+        );
+    }
+}
