@@ -41,7 +41,18 @@ fn every_shipped_scenario_loads() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
             let s = Scenario::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            s.flight_kinematics().unwrap();
+            if let danaus::KinematicsSource::Trial(t) = &s.kinematics {
+                let t = s.resolve(t);
+                if !t.exists() {
+                    if std::env::var("DANAUS_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
+                        panic!("{}: trial {} not found", p.display(), t.display());
+                    }
+                    eprintln!("SKIPPED: {}: trial {} not found", p.display(), t.display());
+                    continue;
+                }
+            }
+            s.flight_kinematics()
+                .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             s.insect().unwrap();
             n += 1;
         }
