@@ -140,9 +140,16 @@ fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Resu
     });
     bar.finish_and_clear();
     let trajectory = trajectory?;
+    let spinner = spinner(ui, "writing CSV, MCAP and figures");
+    let mut warnings = Vec::new();
     let written = crate::output::write_run(out, &scenario, &trajectory, figures, &mut |w| {
-        eprintln!("warning: {w}")
-    })?;
+        warnings.push(w)
+    });
+    spinner.finish_and_clear();
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    let written = written?;
     ui.say(&crate::report::run_summary(&scenario, &trajectory));
     ui.say(&format!("outputs in {}:", out.display()));
     for p in written {
@@ -151,15 +158,19 @@ fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Resu
     Ok(())
 }
 
+/// A spinner on stderr with `message`, or a no-op when progress is off.
+pub fn spinner(ui: &Ui, message: &str) -> indicatif::ProgressBar {
+    if !ui.progress {
+        return indicatif::ProgressBar::hidden();
+    }
+    let s = indicatif::ProgressBar::new_spinner();
+    s.set_message(message.to_string());
+    s.enable_steady_tick(std::time::Duration::from_millis(100));
+    s
+}
+
 fn mocap(ui: &Ui, trial: &Path, out: &Path, figures: bool) -> Result<()> {
-    let spinner = if ui.progress {
-        let s = indicatif::ProgressBar::new_spinner();
-        s.set_message(format!("processing {}", trial.display()));
-        s.enable_steady_tick(std::time::Duration::from_millis(100));
-        s
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let spinner = spinner(ui, &format!("processing {}", trial.display()));
     let fit = crate::mocap::fit_trial(trial);
     spinner.finish_and_clear();
     let fit = fit?;
