@@ -13,10 +13,13 @@
 //! - [`options`]: [`AeroOptions`] (serde, for the scenario TOML): node count, coefficient
 //!   model, velocity model, pitching axis, optional terms, span splitting.
 //! - [`state`]: inputs [`ThoraxState`], [`WingState`]; outputs [`WingLoad`] (resultant and
-//!   breakdown) and [`SpanwiseDistribution`] (per node, for plots).
+//!   breakdown), [`AffineWingLoad`] (the load with its exact sensitivity to the
+//!   accelerations) and [`SpanwiseDistribution`] (per node, for plots).
 //! - [`model`]: [`QuasiSteadyModel`]: lift (23)-(24), drag (25)-(26), their moments (27),
 //!   (32), rotational force (33)-(38), optional added mass and rotational drag, integrated
-//!   over the span with the span split where `U1` or `U3` changes sign.
+//!   over the span with the span split where `U1` or `U3` changes sign;
+//!   [`QuasiSteadyModel::wing_load_affine`] adds the load's linear sensitivity to the
+//!   accelerations in the same pass.
 //!
 //! Design notes, the equation table and the quadrature convergence study are in
 //! `docs/equations/danaus-aero.md` of the workspace.
@@ -70,5 +73,7 @@ pub use error::AeroError;
 pub use model::QuasiSteadyModel;
 pub use options::{AeroOptions, DEFAULT_NODES, VelocityModel};
 pub use quadrature::{BladeElement, BladeElements, gauss_legendre};
-pub use state::{ElementLoad, SpanwiseDistribution, ThoraxState, WingLoad, WingState};
+pub use state::{
+    AffineWingLoad, ElementLoad, SpanwiseDistribution, ThoraxState, WingLoad, WingState,
+};
 pub use velocity::{ChordVelocity, angle_of_attack, norm_u_alpha_dot};

@@ -7,9 +7,11 @@ use danaus_lie::Vec3;
 use crate::velocity::{
     ChordVelocity, angle_of_attack, norm_u_alpha_dot, rotational_sign, sgn, side_sign,
 };
+use nalgebra::SMatrix;
+
 use crate::{
-    AeroError, AeroOptions, BladeElements, CoefficientModel, ElementLoad, ForceCoefficients,
-    SpanwiseDistribution, ThoraxState, WingLoad, WingState, gauss_legendre,
+    AeroError, AeroOptions, AffineWingLoad, BladeElements, CoefficientModel, ElementLoad,
+    ForceCoefficients, SpanwiseDistribution, ThoraxState, WingLoad, WingState, gauss_legendre,
 };
 
 /// The per-unit-span terms of one element (N/m), wing frame.
@@ -288,12 +290,77 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     /// in F_I (assumed constant in time). Never allocates; finite inputs give finite output.
     pub fn wing_load(&self, thorax: &ThoraxState, wing: &WingState, wind: &Vec3) -> WingLoad {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
+        self.accumulate::<false>(&field, side_sign(wing.side)).0
+    }
+
+    /// [`Self::wing_load`] together with its exact linear sensitivity to the accelerations
+    /// that enter `U_dot` (`x_ddot`, `Omega_dot`, `Omega_i_dot`), in the same single pass
+    /// over the span nodes (see [`AffineWingLoad`] for where the load is affine). For a
+    /// dynamics that solves for accelerations the loads depend on: one call instead of a
+    /// load per unit perturbation. Never allocates.
+    pub fn wing_load_affine(
+        &self,
+        thorax: &ThoraxState,
+        wing: &WingState,
+        wind: &Vec3,
+    ) -> AffineWingLoad {
+        let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
         let s = side_sign(wing.side);
+        let (load, m) = self.accumulate::<true>(&field, s);
+        // The sensitivity is a force along e3 per unit span; its moment s r e2 x e3 = s r e1.
+        let mut d_force_d_rate = SMatrix::<f64, 3, 4>::zeros();
+        let mut d_moment_d_rate = SMatrix::<f64, 3, 4>::zeros();
+        for k in 0..4 {
+            d_force_d_rate[(2, k)] = m[k];
+            d_moment_d_rate[(0, k)] = s * m[k + 2];
+        }
+        let map = ChordVelocity::rate_sensitivity(thorax, wing, self.options.velocity);
+        AffineWingLoad {
+            load,
+            d_force_d_accel: d_force_d_rate * map,
+            d_moment_d_accel: d_moment_d_rate * map,
+            d_force_d_rate,
+            d_moment_d_rate,
+        }
+    }
+
+    /// `d (e3 . dF) / d (e1.U_dot, e3.U_dot)` of one element's force per unit span: the
+    /// rotational force (closed form `-sgn(U1) rho C_rot c^2 (U1 U3_dot - U3 U1_dot)/||U||`,
+    /// `-rho C_rot c^2 U3_dot` at `U3 = 0`, the one-sided `rho C_rot c^2 |U1_dot| sgn(U3)`
+    /// at `U1 = 0`) plus the added mass. Lift, drag and rotational drag do not see `U_dot`.
+    #[inline(always)]
+    fn rate_gradient(&self, c: f64, u: &Vec3, u_dot: &Vec3, speed: f64, floor: f64) -> (f64, f64) {
+        let rho = self.air_density;
+        let (mut gx, mut gz) = (0.0, 0.0);
+        if self.options.rotational_force && speed > floor {
+            let k = rho * self.c_rot * c * c;
+            if u.x == 0.0 {
+                // alpha = pi/2 (u.z != 0 above the floor): F = k |U1_dot| sgn(U3).
+                gx = k * sgn(u.z) * if u_dot.x < 0.0 { -1.0 } else { 1.0 };
+            } else {
+                let f = -sgn(u.x) * k / speed;
+                gx = -f * u.z;
+                gz = f * u.x;
+            }
+        }
+        if self.options.added_mass {
+            gz -= 0.25 * std::f64::consts::PI * rho * c * c;
+        }
+        (gx, gz)
+    }
+
+    /// The load summed over the span nodes and, with `SENS`, the moments of the rate
+    /// gradient `(gx, gz)` of [`Self::rate_gradient`]: `[sum w gx, sum w gz, sum w r gx,
+    /// sum w r gz, sum w r^2 gx, sum w r^2 gz]`.
+    #[inline(always)]
+    fn accumulate<const SENS: bool>(&self, field: &ChordVelocity, s: f64) -> (WingLoad, [f64; 6]) {
         let mut out = WingLoad::zero();
-        self.for_each_node(&field, |r, w, c| {
+        let mut m = [0.0; 6];
+        self.for_each_node(field, |r, w, c| {
             let u = field.velocity(r);
             let u_dot = field.velocity_rate(r);
-            let t = self.terms(c, &u, &u_dot, field.pitch_rate, field.speed_floor(r));
+            let floor = field.speed_floor(r);
+            let t = self.terms(c, &u, &u_dot, field.pitch_rate, floor);
             // Moments about the root: the chord sits at s r e2, eqs. (27), (32).
             let arm = s * r * w;
             out.lift += w * t.lift;
@@ -306,6 +373,17 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             out.rotational_moment += arm * e2_cross(&t.rotational);
             out.added_mass_moment += arm * e2_cross(&t.added_mass);
             out.rotational_drag_moment += arm * e2_cross(&t.rotational_drag);
+            if SENS {
+                let speed = (u.x * u.x + u.z * u.z).sqrt();
+                let (gx, gz) = self.rate_gradient(c, &u, &u_dot, speed, floor);
+                let (wx, wz) = (w * gx, w * gz);
+                m[0] += wx;
+                m[1] += wz;
+                m[2] += r * wx;
+                m[3] += r * wz;
+                m[4] += r * r * wx;
+                m[5] += r * r * wz;
+            }
         });
         out.force = out.lift + out.drag + out.rotational + out.added_mass + out.rotational_drag;
         out.moment = out.lift_moment
@@ -313,7 +391,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             + out.rotational_moment
             + out.added_mass_moment
             + out.rotational_drag_moment;
-        out
+        (out, m)
     }
 
     /// [`Self::wing_load`] with the inputs checked first: every component finite, `R` and

@@ -1,6 +1,7 @@
 //! What the wing sees of the thorax and of itself, and what the air gives back.
 
 use danaus_lie::{Mat3, Vec3, WingSide};
+use nalgebra::SMatrix;
 
 /// The thorax state as the wing sees it (paper section II.A).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -116,6 +117,35 @@ impl WingLoad {
         .iter()
         .all(|v| v.iter().all(|x| x.is_finite()))
     }
+}
+
+/// A wing load together with its exact linear sensitivity to the accelerations that enter
+/// `U_dot` (eqs. 18, 21 differentiated): what [`crate::QuasiSteadyModel::wing_load_affine`]
+/// returns in one pass over the span.
+///
+/// Only the rotational force (eqs. 33-37) and the added mass depend on the accelerations,
+/// and both are linear in `U_dot(r) = U_0_dot + r U_1_dot` (the sign rule (35)-(36) makes
+/// `|alpha_dot| sig_rot` equal to `-sgn(U3) alpha_dot`, and `-U3_dot` at `alpha = 0`); the
+/// span split depends on `U` only. So for accelerations `a'` of the same state,
+/// `load(a') = load(a) + d_*_d_accel (a' - a)` exactly, except at a chord with `U1 = 0`
+/// exactly (`alpha = pi/2`, where eq. (34)'s one-sided value `-|U1_dot|` makes the force
+/// `|U1_dot|`-shaped): there the slope on the side of the given `U1_dot` is used
+/// (`U1_dot >= 0` counts as the positive side).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AffineWingLoad {
+    /// The load at the accelerations of the given states (equal to `wing_load`'s).
+    pub load: WingLoad,
+    /// `d force / d (e1.U_0_dot, e3.U_0_dot, e1.U_1_dot, e3.U_1_dot)` (wing frame): the
+    /// sensitivity to the affine coefficients of `U_dot(r)`.
+    pub d_force_d_rate: SMatrix<f64, 3, 4>,
+    /// `d moment / d (e1.U_0_dot, e3.U_0_dot, e1.U_1_dot, e3.U_1_dot)`.
+    pub d_moment_d_rate: SMatrix<f64, 3, 4>,
+    /// `d force / d (x_ddot, Omega_dot, Omega_i_dot)`: columns 0-2 the thorax acceleration
+    /// in F_I, 3-5 its angular acceleration in F_B, 6-8 the wing's angular acceleration
+    /// relative to the thorax in F_i; the force in F_i.
+    pub d_force_d_accel: SMatrix<f64, 3, 9>,
+    /// `d moment / d (x_ddot, Omega_dot, Omega_i_dot)`, columns as `d_force_d_accel`.
+    pub d_moment_d_accel: SMatrix<f64, 3, 9>,
 }
 
 /// One blade element of a [`SpanwiseDistribution`]: the flow it sees and the force per

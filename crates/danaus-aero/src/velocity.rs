@@ -16,6 +16,7 @@
 //! - `d/dt [Q^T Omega + Omega_i] = Q^T Omega_dot - Omega_i x Q^T Omega + Omega_i_dot`.
 
 use danaus_lie::{Vec3, WingSide};
+use nalgebra::SMatrix;
 
 use crate::{ThoraxState, VelocityModel, WingState};
 
@@ -129,6 +130,39 @@ impl ChordVelocity {
                 }
             }
         }
+    }
+
+    /// The linear map from the accelerations `(x_ddot [F_I], Omega_dot [F_B],
+    /// Omega_i_dot [F_i])` to `(e1.U_0_dot, e3.U_0_dot, e1.U_1_dot, e3.U_1_dot)`: the part
+    /// of [`Self::new`]'s rates that the accelerations contribute (the rest depends on the
+    /// velocities only). From the derivatives in the module documentation,
+    /// `U_0_dot = P Q^T (R^T x_ddot - hat(mu) Omega_dot) + ...` and
+    /// `U_1_dot = s (Q^T Omega_dot + Omega_i_dot) x e2 + ...`; the fast-flapping model
+    /// sees `Omega_i_dot` only.
+    pub fn rate_sensitivity(
+        thorax: &ThoraxState,
+        wing: &WingState,
+        model: VelocityModel,
+    ) -> SMatrix<f64, 4, 9> {
+        let s = side_sign(wing.side);
+        let mut d = SMatrix::<f64, 4, 9>::zeros();
+        // U_1_dot = s (-w_dot_3, 0, w_dot_1), w_dot = Q^T Omega_dot + Omega_i_dot + ...
+        d[(2, 8)] = -s;
+        d[(3, 6)] = s;
+        if model == VelocityModel::Full {
+            let q_t = wing.attitude.transpose();
+            let qr_t = q_t * thorax.attitude.transpose();
+            let q_mu = -(q_t * danaus_lie::so3::hat(&wing.root));
+            for c in 0..3 {
+                d[(0, c)] = qr_t[(0, c)];
+                d[(1, c)] = qr_t[(2, c)];
+                d[(0, 3 + c)] = q_mu[(0, c)];
+                d[(1, 3 + c)] = q_mu[(2, c)];
+                d[(2, 3 + c)] = -s * q_t[(2, c)];
+                d[(3, 3 + c)] = s * q_t[(0, c)];
+            }
+        }
+        d
     }
 
     /// `U(r)`.

@@ -71,9 +71,11 @@ fn wing_load_does_not_allocate() {
         let mut sum = Vec3::zeros();
         for (thorax, wing) in &states {
             sum += model.wing_load(thorax, wing, &wind).force;
+            let a = model.wing_load_affine(thorax, wing, &wind);
+            sum += a.load.force + a.d_force_d_accel.column(6);
         }
         let after = allocations();
-        assert_eq!(after - before, 0, "wing_load allocated");
+        assert_eq!(after - before, 0, "wing_load or wing_load_affine allocated");
         assert!(sum.norm() > 0.0);
         // The counter works: the spanwise distribution allocates.
         let d = model.spanwise(&states[0].0, &states[0].1, &wind);

@@ -285,73 +285,14 @@ impl Multibody {
                     a
                 }
                 AccelerationCoupling::Implicit => {
-                    // f_a is affine in xi_dot, and a wing's load sees the accelerations only
-                    // through U_dot(r) = P Q^T (R^T x_ddot + Omega_dot x mu) + ... +
-                    // r s (Q^T Omega_dot + Omega_i_dot) x e2 (eqs. 18, 21 differentiated):
-                    // four numbers per wing, alpha = (e1, e3) . Q^T (R^T x_ddot - hat(mu)
-                    // Omega_dot) and beta = (e1, e3) . (Q^T Omega_dot + Omega_i_dot). So A =
-                    // sum_k (d f_a / d(alpha, beta)_k) D_k, with the first factor from four
-                    // unit perturbations of the wing's load (two when only x_ddot is
-                    // unknown) and D_k the linear map from xi_dot to (alpha, beta)_k. The
-                    // tests check A against perturbing every acceleration component.
-                    let loads0 = self.body_loads(g, xi, &acc, [true, true]);
-                    let f0: SVector<f64, N> = aerodynamic_force(&self.mass, g, &loads0)
-                        .fixed_rows::<N>(0)
-                        .into_owned();
-                    let mut a_mat = SMatrix::<f64, N, N>::zeros();
-                    // The fast-flapping velocity model sees only Omega_i_dot (beta without
-                    // the thorax terms, no alpha).
-                    let fast = self.aero.as_ref().is_some_and(|a| {
-                        a.options().velocity == danaus_aero::VelocityModel::FastFlapping
-                    });
-                    let (first, directions) = match (fast, N <= 3) {
-                        (true, true) => (2, 2),
-                        (true, false) => (2, 4),
-                        (false, true) => (0, 2),
-                        (false, false) => (0, 4),
-                    };
-                    for k in 0..2 {
-                        let link = if k == 0 {
-                            Link::RightWing
-                        } else {
-                            Link::LeftWing
-                        };
-                        let which = [k == 0, k == 1];
-                        let q = g.q(link);
-                        let mu_hat = hat(&rigid_link(&self.mass, link).joint);
-                        let o = link.offset();
-                        for d in first..directions {
-                            let e = if d % 2 == 0 { Vec3::x() } else { Vec3::z() };
-                            let mut trial = acc;
-                            let mut d_row = Vec15::zeros();
-                            if d < 2 {
-                                let rqe = g.r * (q * e);
-                                for c in 0..3 {
-                                    trial[c] += rqe[c];
-                                }
-                                d_row.fixed_rows_mut::<3>(0).copy_from(&rqe);
-                                d_row.fixed_rows_mut::<3>(3).copy_from(&(mu_hat * (q * e)));
-                            } else {
-                                trial[o + 2 * (d - 2)] += 1.0;
-                                if !fast {
-                                    d_row.fixed_rows_mut::<3>(3).copy_from(&(q * e));
-                                }
-                                d_row.fixed_rows_mut::<3>(o).copy_from(&e);
-                            }
-                            let lk = self.body_loads(g, xi, &trial, which);
-                            let mut delta = [BodyLoad::default(); 3];
-                            delta[k] = BodyLoad {
-                                force: lk[k].force - loads0[k].force,
-                                moment: lk[k].moment - loads0[k].moment,
-                            };
-                            let col = aerodynamic_force(&self.mass, g, &delta);
-                            for r in 0..N {
-                                for c in 0..N {
-                                    a_mat[(r, c)] += col[r] * d_row[c];
-                                }
-                            }
-                        }
-                    }
+                    // f_a is affine in xi_dot: the quasi-steady loads see the accelerations
+                    // only through U_dot, linearly (rotational force, added mass). danaus-aero
+                    // returns each wing's load with its exact sensitivity to (x_ddot,
+                    // Omega_dot, Omega_i_dot) in one pass, so A = d f_a / d a (the first N
+                    // accelerations) is assembled from two wing evaluations, and
+                    // (J_NN - A) a = b + f_a(0) is solved in one step. The tests check A
+                    // against perturbing every acceleration component.
+                    let (f0, a_mat) = self.implicit_loads::<N>(g, xi, &acc);
                     solve_dense(j - a_mat, b + f0).ok_or_else(singular)?
                 }
             }
@@ -369,6 +310,69 @@ impl Multibody {
             velocity: *xi,
             acceleration: acc,
         })
+    }
+
+    /// The first `N` rows of `f_a` (eq. 52) at the accelerations `acc` and their Jacobian
+    /// with respect to the first `N` accelerations, from one affine evaluation per wing
+    /// (`QuasiSteadyModel::wing_load_affine`). Zero without aerodynamics.
+    #[inline]
+    fn implicit_loads<const N: usize>(
+        &self,
+        g: &Configuration,
+        xi: &Velocity,
+        acc: &Vec15,
+    ) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
+        let mut a_mat = SMatrix::<f64, N, N>::zeros();
+        let mut loads = [BodyLoad::default(); 3];
+        let Some(aero) = &self.aero else {
+            return (SVector::zeros(), a_mat);
+        };
+        let thorax = thorax_state(g, xi, acc);
+        for (k, load) in loads.iter_mut().take(2).enumerate() {
+            let link = if k == 0 {
+                Link::RightWing
+            } else {
+                Link::LeftWing
+            };
+            let w = aero.wing_load_affine(&thorax, &self.wing_state(k, g, xi, acc), &self.wind);
+            *load = BodyLoad {
+                force: w.load.force,
+                moment: w.load.moment,
+            };
+            // f_a of this wing (eq. 52 with the Omega-block completed): rows 0-2 R Q F,
+            // rows 3-5 hat(mu) Q F + Q M, rows o..o+3 M. Columns of xi_dot: 0-2 x_ddot,
+            // 3-5 Omega_dot, o..o+3 Omega_i_dot (the aero columns 0-2, 3-5, 6-8).
+            let q = g.q(link);
+            let rq = g.r * q;
+            let mu_q = hat(&rigid_link(&self.mass, link).joint) * q;
+            let o = link.offset();
+            for c in 0..N {
+                let ac = if c < 6 {
+                    c
+                } else if (o..o + 3).contains(&c) {
+                    6 + c - o
+                } else {
+                    continue;
+                };
+                let df = w.d_force_d_accel.column(ac).into_owned();
+                let dm = w.d_moment_d_accel.column(ac).into_owned();
+                let top = rq * df;
+                let mid = mu_q * df + q * dm;
+                for r in 0..N.min(3) {
+                    a_mat[(r, c)] += top[r];
+                }
+                for r in 3..N.min(6) {
+                    a_mat[(r, c)] += mid[r - 3];
+                }
+                for r in o..N.min(o + 3) {
+                    a_mat[(r, c)] += dm[r - o];
+                }
+            }
+        }
+        let f0 = aerodynamic_force(&self.mass, g, &loads)
+            .fixed_rows::<N>(0)
+            .into_owned();
+        (f0, a_mat)
     }
 
     /// The full equations of motion (57): `xi_dot` for joint torques `tau` (F_B).
