@@ -43,6 +43,10 @@ fn shipped_scenario_writes_csv_with_the_required_header_and_physical_values() {
     assert_eq!(header, COLUMNS);
     assert_eq!(rows.len(), traj.samples.len());
     assert_eq!(rows.len(), 2 * 100 + 1);
+    assert!(
+        rows.iter().all(|r| r.len() == header.len()),
+        "one value per column"
+    );
     assert!(rows.iter().flatten().all(|v| v.is_finite()));
     // Starts where the scenario says.
     assert_eq!(&rows[0][1..7], &[0.0, 0.0, 0.0, 1.0, 0.0, -0.3]);

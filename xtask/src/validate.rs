@@ -203,7 +203,9 @@ fn checks(metrics: &Metrics, synthetic: bool) -> Vec<Check> {
             metrics.beta_deg,
             beta_ref - 1.0,
             beta_ref + 1.0,
-            &format!("within 1 deg of {beta_ref} deg, {src}"),
+            &format!(
+                "within 1 deg of {beta_ref} deg, {src} (the synthetic trial with 0.2 mm noise recovers its 25.43 deg to 0.2 deg)"
+            ),
         ),
         check(
             "stroke_yaw_offset_deg",
@@ -250,6 +252,17 @@ fn checks(metrics: &Metrics, synthetic: bool) -> Vec<Check> {
             0.0,
             1.0,
             "RMS velocity error: the within-stroke velocity swing is ~+-0.5 m/s measured and ~+-0.4 m/s simulated, plus the mean-speed excess (Danaus: 0.43 m/s on trial 196, 0.79 synthetic); 1 m/s RMS is the paper's qualitative agreement",
+        ),
+        check(
+            "abdomen_ordering",
+            if metrics.abdomen_ordering_as_paper {
+                1.0
+            } else {
+                0.0
+            },
+            1.0,
+            1.0,
+            "the paper's section V.D finding: measured undulation > fixed abdomen > opposite phase, for both the forward speed and the climb rate (1 = holds); Danaus finds margins of ~0.02 m/s forward and ~0.03 m/s climb between neighbours",
         ),
     ]
 }

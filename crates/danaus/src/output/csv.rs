@@ -58,6 +58,19 @@ pub const COLUMNS: &[&str] = &[
     "m_left_z", // left-wing aero moment about the root, F_L
     "power_right",
     "power_left", // aerodynamic power of each wing
+    "tau_r_x",
+    "tau_r_y",
+    "tau_r_z", // joint torque of the right wing, eq. (61), F_B
+    "tau_l_x",
+    "tau_l_y",
+    "tau_l_z", // joint torque of the left wing, F_B
+    "tau_a_x",
+    "tau_a_y",
+    "tau_a_z", // joint torque of the abdomen, F_B
+    "joint_power_r",
+    "joint_power_l",
+    "joint_power_a",  // tau_i . (Q_i Omega_i)
+    "kinetic_energy", // whole vehicle
 ];
 
 /// The values of one row, in the order of [`COLUMNS`].
@@ -94,6 +107,7 @@ pub fn row(s: &Sample) -> Vec<f64> {
 /// column and time) rather than writing NaN.
 pub fn write_trajectory_csv(path: &Path, trajectory: &Trajectory) -> Result<()> {
     let rows: Vec<Vec<f64>> = trajectory.samples.iter().map(row).collect();
+    debug_assert!(rows.iter().all(|r| r.len() == COLUMNS.len()));
     for (s, r) in trajectory.samples.iter().zip(&rows) {
         if let Some(i) = r.iter().position(|x| !x.is_finite()) {
             return Err(Error::Simulation {
@@ -114,4 +128,23 @@ pub fn write_trajectory_csv(path: &Path, trajectory: &Trajectory) -> Result<()> 
         }
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_row_has_one_value_per_column_and_names_are_unique() {
+        let mut s = crate::Scenario::monarch_default();
+        s.duration = crate::Duration::Wingbeats(0.1);
+        let t = crate::simulate(&s).unwrap();
+        for smp in &t.samples {
+            assert_eq!(row(smp).len(), COLUMNS.len());
+        }
+        let mut names: Vec<&str> = COLUMNS.to_vec();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), COLUMNS.len());
+    }
 }
