@@ -209,6 +209,27 @@ pub fn run_summary(scenario: &Scenario, trajectory: &Trajectory) -> String {
         "mean climb rate".to_string(),
         format!("{:.4} m/s", s.climb_rate),
     ]);
+    let n = trajectory.samples.len().max(1) as f64;
+    let aero: f64 = trajectory
+        .samples
+        .iter()
+        .map(|s| s.right_aero_power + s.left_aero_power)
+        .sum::<f64>()
+        / n;
+    let joint: f64 = trajectory
+        .samples
+        .iter()
+        .map(|s| s.joint_power.iter().sum::<f64>())
+        .sum::<f64>()
+        / n;
+    t.row([
+        "mean aerodynamic power (both wings)".to_string(),
+        format!("{:.4e} W", aero),
+    ]);
+    t.row([
+        "mean joint power (eq. 61)".to_string(),
+        format!("{:.4e} W", joint),
+    ]);
     t.row([
         "RHS evaluations".to_string(),
         trajectory.stats.rhs_evaluations.to_string(),

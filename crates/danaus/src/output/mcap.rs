@@ -10,7 +10,7 @@
 //! | `/path` | `foxglove.SceneUpdate` | every [`SCENE_EVERY`]th | the flown path so far as a line strip in `ned` |
 //! | `/thorax` | `danaus.Thorax` (JSON) | 1 | position, velocity, acceleration, Euler angles |
 //! | `/wings` | `danaus.Wings` (JSON) | 1 | wing angles (deg), abdomen pitch, downstroke flag |
-//! | `/loads` | `danaus.Loads` (JSON) | 1 | aerodynamic and coupling forces, root moments, power |
+//! | `/loads` | `danaus.Loads` (JSON) | 1 | aerodynamic and coupling forces, root moments, aerodynamic power, joint torques (61) and joint power |
 //!
 //! `world` is z-up (north-west-up, as Foxglove's 3D panel expects); `ned` is the paper's
 //! F_I, turned half a turn about north.
@@ -345,6 +345,10 @@ pub fn encode(trajectory: &Trajectory, insect: &Insect, path: &Path) -> Result<V
                 ("left_moment", vector3_schema()),
                 ("power_right", number()),
                 ("power_left", number()),
+                ("joint_torque_right", vector3_schema()),
+                ("joint_torque_left", vector3_schema()),
+                ("joint_torque_abdomen", vector3_schema()),
+                ("joint_power", json!({"type": "array", "items": number()})),
             ],
         ),
         "/loads",
@@ -436,7 +440,9 @@ pub fn encode(trajectory: &Trajectory, insect: &Insect, path: &Path) -> Result<V
                      "coupling_force": vec3(&s.coupling_force), "right_force": vec3(&s.right_load.force),
                      "left_force": vec3(&s.left_load.force), "right_moment": vec3(&s.right_load.moment),
                      "left_moment": vec3(&s.left_load.moment), "power_right": s.right_aero_power,
-                     "power_left": s.left_aero_power }),
+                     "power_left": s.left_aero_power,
+                     "joint_torque_right": vec3(&s.joint_torques[0]), "joint_torque_left": vec3(&s.joint_torques[1]),
+                     "joint_torque_abdomen": vec3(&s.joint_torques[2]), "joint_power": s.joint_power.to_vec() }),
         )?;
     }
     writer.finish().map_err(err)?;
