@@ -684,6 +684,93 @@ pub fn measured_thorax_figure(m: &ProcessedTrial) -> Figure {
     }
 }
 
+/// Loads and power along a run: the total aerodynamic force (F_I), the right wing's
+/// aerodynamic moment about its root (F_R), the joint torques of eq. (61) (F_B), and the
+/// aerodynamic and joint powers; downstrokes shaded.
+pub fn loads_figure(tr: &Trajectory) -> Figure {
+    let t = times(tr);
+    let shade = downstrokes(tr);
+    let xyz = |label: &str, f: &dyn Fn(&crate::simulate::Sample) -> nalgebra::Vector3<f64>| {
+        (0..3)
+            .map(|k| {
+                Curve::line(
+                    &format!("{label}{}", ["x", "y", "z"][k]),
+                    t.clone(),
+                    col(tr, |s| f(s)[k]),
+                    [0, 2, 3][k],
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+    let panels = vec![
+        panel(
+            "aerodynamic force R sum Q_i F_i (F_I)",
+            "t (s)",
+            "force (N)",
+            xyz("F_", &|s| s.aero_force),
+            &shade,
+        ),
+        panel(
+            "inertial coupling force (F_I)",
+            "t (s)",
+            "force (N)",
+            xyz("F_", &|s| s.coupling_force),
+            &shade,
+        ),
+        panel(
+            "right-wing aerodynamic moment about the root (F_R)",
+            "t (s)",
+            "moment (N m)",
+            xyz("M_", &|s| s.right_load.moment),
+            &shade,
+        ),
+        panel(
+            "right-wing joint torque tau_R, eq. (61) (F_B)",
+            "t (s)",
+            "torque (N m)",
+            xyz("tau_", &|s| s.joint_torques[0]),
+            &shade,
+        ),
+        panel(
+            "abdomen joint torque tau_A (F_B)",
+            "t (s)",
+            "torque (N m)",
+            xyz("tau_", &|s| s.joint_torques[2]),
+            &shade,
+        ),
+        panel(
+            "power",
+            "t (s)",
+            "power (W)",
+            vec![
+                Curve::line(
+                    "aerodynamic, both wings",
+                    t.clone(),
+                    col(tr, |s| s.right_aero_power + s.left_aero_power),
+                    0,
+                ),
+                Curve::line(
+                    "joints, total",
+                    t.clone(),
+                    col(tr, |s| s.joint_power.iter().sum()),
+                    1,
+                ),
+            ],
+            &shade,
+        ),
+    ];
+    Figure {
+        title: format!(
+            "Loads, torques and power: {} {} (shaded: downstroke)",
+            tr.name,
+            tr.model.equation()
+        ),
+        grid: (3, 2),
+        panels,
+        size: (1400, 1100),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

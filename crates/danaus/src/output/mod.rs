@@ -43,6 +43,7 @@ pub fn write_run(
                 crate::figures::wing_kinematics_figure(trajectory, None),
             ),
             ("thorax", crate::figures::thorax_figure(trajectory, None)),
+            ("loads", crate::figures::loads_figure(trajectory)),
         ];
         written.extend(write_figures(dir, &figs, warn));
     }
