@@ -14,7 +14,8 @@ use crate::scenario::Scenario;
 use crate::simulate::Trajectory;
 
 /// Writes every output of a run into `dir`: `trajectory.csv`, `trajectory.mcap`,
-/// `scenario.toml` (the scenario as run) and, if `figures`, the figures. Each file is
+/// `scenario.toml` (the scenario as run) and, if `figures`, the figures (against the
+/// measured trial when the scenario's kinematics were fitted to one). Each file is
 /// written atomically. Figure failures (e.g. no usable font) are reported through `warn`
 /// and do not fail the run. Returns the files written.
 pub fn write_run(
@@ -37,12 +38,24 @@ pub fn write_run(
     write_bytes_atomic(&toml, scenario.to_toml_string().as_bytes())?;
     written.push(toml);
     if figures {
+        // A scenario whose kinematics come from a trial is drawn against that trial.
+        let measured = match &scenario.kinematics {
+            crate::scenario::KinematicsSource::Trial(p) => {
+                crate::mocap::fit_trial_for(&scenario.resolve(p), &insect)
+                    .ok()
+                    .map(|f| f.processed)
+            }
+            _ => None,
+        };
         let figs = [
             (
                 "wing_kinematics",
-                crate::figures::wing_kinematics_figure(trajectory, None),
+                crate::figures::wing_kinematics_figure(trajectory, measured.as_ref()),
             ),
-            ("thorax", crate::figures::thorax_figure(trajectory, None)),
+            (
+                "thorax",
+                crate::figures::thorax_figure(trajectory, measured.as_ref()),
+            ),
             ("loads", crate::figures::loads_figure(trajectory)),
         ];
         written.extend(write_figures(dir, &figs, warn));
