@@ -681,3 +681,50 @@ mod tests {
         assert!(!check("a", f64::NAN, 0.0, 2.0, "").pass);
     }
 }
+
+#[cfg(test)]
+mod run_tests {
+    use super::*;
+
+    /// The whole validation on the shipped synthetic trial: every check passes and every
+    /// documented output exists with the required metrics.
+    #[test]
+    fn validation_on_the_synthetic_trial_passes_and_writes_its_outputs() {
+        let out = std::env::temp_dir().join(format!("danaus-validate-{}", std::process::id()));
+        let trial = workspace_root().join(SYNTHETIC_TRIAL);
+        let pass = run(Some(trial), Some(out.clone())).unwrap();
+        assert!(pass);
+        let metrics: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap())
+                .unwrap();
+        for key in [
+            "beta_deg",
+            "stroke_yaw_offset_deg",
+            "flapping_hz",
+            "position_rms_m",
+            "velocity_rms_mps",
+            "forward_speed_ratio",
+            "climb_rate_ratio",
+            "abdomen_measured_forward_speed_mps",
+            "abdomen_fixed_forward_speed_mps",
+            "abdomen_opposite_forward_speed_mps",
+            "abdomen_measured_climb_rate_mps",
+        ] {
+            assert!(metrics[key].as_f64().is_some_and(f64::is_finite), "{key}");
+        }
+        // The synthetic trial encodes beta = 25.4292 deg and f = 10.2247 Hz.
+        assert!((metrics["beta_deg"].as_f64().unwrap() - 25.4292).abs() < 0.5);
+        assert!((metrics["flapping_hz"].as_f64().unwrap() - 10.2247).abs() < 0.05);
+        let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+        assert!(report.contains("## Checks") && report.contains("thorax.png"));
+        for f in [
+            "thorax.png",
+            "abdomen_study.png",
+            "trajectory.csv",
+            "fitted_kinematics.toml",
+        ] {
+            assert!(out.join(f).exists(), "{f}");
+        }
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+}

@@ -79,3 +79,24 @@ pub fn write_figures(
     }
     written
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_figure_that_cannot_be_written_is_a_warning_not_a_failure() {
+        let mut s = crate::Scenario::monarch_default();
+        s.duration = crate::Duration::Wingbeats(0.2);
+        let t = crate::simulate(&s).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("no").join("such").join("dir");
+        let mut warnings = Vec::new();
+        let figs = [("thorax", crate::figures::thorax_figure(&t, None))];
+        let written = write_figures(&missing, &figs, &mut |w| warnings.push(w));
+        assert!(written.is_empty());
+        assert_eq!(warnings.len(), 1);
+        assert!(warnings[0].contains("thorax"), "{}", warnings[0]);
+        assert!(!warnings[0].contains('\n'));
+    }
+}
