@@ -25,12 +25,6 @@ struct Terms {
     rotational_drag: Vec3,
 }
 
-/// `e2 x f = (f3, 0, -f1)`.
-#[inline]
-fn e2_cross(f: &Vec3) -> Vec3 {
-    Vec3::new(f.z, 0.0, -f.x)
-}
-
 /// A chord function `r -> c(r)` shared by clones of a model.
 type ChordFn = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
 
@@ -324,67 +318,113 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         }
     }
 
-    /// `d (e3 . dF) / d (e1.U_dot, e3.U_dot)` of one element's force per unit span: the
-    /// rotational force (closed form `-sgn(U1) rho C_rot c^2 (U1 U3_dot - U3 U1_dot)/||U||`,
-    /// `-rho C_rot c^2 U3_dot` at `U3 = 0`, the one-sided `rho C_rot c^2 |U1_dot| sgn(U3)`
-    /// at `U1 = 0`) plus the added mass. Lift, drag and rotational drag do not see `U_dot`.
-    #[inline(always)]
-    fn rate_gradient(&self, c: f64, u: &Vec3, u_dot: &Vec3, speed: f64, floor: f64) -> (f64, f64) {
-        let rho = self.air_density;
-        let (mut gx, mut gz) = (0.0, 0.0);
-        if self.options.rotational_force && speed > floor {
-            let k = rho * self.c_rot * c * c;
-            if u.x == 0.0 {
-                // alpha = pi/2 (u.z != 0 above the floor): F = k |U1_dot| sgn(U3).
-                gx = k * sgn(u.z) * if u_dot.x < 0.0 { -1.0 } else { 1.0 };
-            } else {
-                let f = -sgn(u.x) * k / speed;
-                gx = -f * u.z;
-                gz = f * u.x;
-            }
-        }
-        if self.options.added_mass {
-            gz -= 0.25 * std::f64::consts::PI * rho * c * c;
-        }
-        (gx, gz)
-    }
-
-    /// The load summed over the span nodes and, with `SENS`, the moments of the rate
-    /// gradient `(gx, gz)` of [`Self::rate_gradient`]: `[sum w gx, sum w gz, sum w r gx,
-    /// sum w r gz, sum w r^2 gx, sum w r^2 gz]`.
+    /// The load summed over the span nodes and, with `SENS`, the moments of the gradient
+    /// `(gx, gz) = d (e3 . dF) / d (e1.U_dot, e3.U_dot)` of each element's force per unit
+    /// span: `[sum w gx, sum w gz, sum w r gx, sum w r gz, sum w r^2 gx, sum w r^2 gz]`.
+    ///
+    /// The hot path of [`Self::wing_load`]: per node only the in-plane components
+    /// `(e1.U, e3.U)` and scalars are formed (every force density lies in the `e1, e3`
+    /// plane, and the moment of a force `f` at `s r e2` is `s r (f3, 0, -f1)`), one
+    /// `atan2` and the coefficient model. The rotational force of eqs. (33)-(37) is taken
+    /// in its closed form `-sgn(U1) rho C_rot c^2 (U1 U3_dot - U3 U1_dot) / ||U||`, which
+    /// is `-rho C_rot c^2 U3_dot` at `alpha = 0`; at `U1 = 0` (`alpha = pi/2`) eq. (34)'s
+    /// one-sided value gives `rho C_rot c^2 |U1_dot| sgn(U3)`, with the slope of the given
+    /// side. It equals the private per-element `terms` (used by [`Self::spanwise`]) to
+    /// round-off (tested to 1e-14).
     #[inline(always)]
     fn accumulate<const SENS: bool>(&self, field: &ChordVelocity, s: f64) -> (WingLoad, [f64; 6]) {
-        let mut out = WingLoad::zero();
+        let rho = self.air_density;
+        let rot_on = self.options.rotational_force;
+        let am_on = self.options.added_mass;
+        let rd_on = self.options.rotational_drag;
+        let k_rot = rho * self.c_rot;
+        let k_am = -0.25 * std::f64::consts::PI * rho;
+        let pr = field.pitch_rate;
+        let k_rd = 0.5
+            * rho
+            * self.options.rotational_drag_coefficient
+            * self.rotational_drag_lever
+            * (pr * pr.abs());
+        let (u0, u1, ud0, ud1) = (field.u0, field.u1, field.u0_dot, field.u1_dot);
+        // [w f, w r f] sums: lift x, lift z, drag x, drag z, rotational z, added-mass z,
+        // rotational-drag z.
+        let mut f = [[0.0f64; 2]; 7];
         let mut m = [0.0; 6];
         self.for_each_node(field, |r, w, c| {
-            let u = field.velocity(r);
-            let u_dot = field.velocity_rate(r);
-            let floor = field.speed_floor(r);
-            let t = self.terms(c, &u, &u_dot, field.pitch_rate, floor);
-            // Moments about the root: the chord sits at s r e2, eqs. (27), (32).
-            let arm = s * r * w;
-            out.lift += w * t.lift;
-            out.drag += w * t.drag;
-            out.rotational += w * t.rotational;
-            out.added_mass += w * t.added_mass;
-            out.rotational_drag += w * t.rotational_drag;
-            out.lift_moment += arm * e2_cross(&t.lift);
-            out.drag_moment += arm * e2_cross(&t.drag);
-            out.rotational_moment += arm * e2_cross(&t.rotational);
-            out.added_mass_moment += arm * e2_cross(&t.added_mass);
-            out.rotational_drag_moment += arm * e2_cross(&t.rotational_drag);
-            if SENS {
-                let speed = (u.x * u.x + u.z * u.z).sqrt();
-                let (gx, gz) = self.rate_gradient(c, &u, &u_dot, speed, floor);
-                let (wx, wz) = (w * gx, w * gz);
-                m[0] += wx;
-                m[1] += wz;
-                m[2] += r * wx;
-                m[3] += r * wz;
-                m[4] += r * r * wx;
-                m[5] += r * r * wz;
+            let ux = u0.x + r * u1.x;
+            let uz = u0.z + r * u1.z;
+            let udx = ud0.x + r * ud1.x;
+            let udz = ud0.z + r * ud1.z;
+            let wr = w * r;
+            let mut add = |k: usize, v: f64| {
+                f[k][0] += w * v;
+                f[k][1] += wr * v;
+            };
+            let speed = (ux * ux + uz * uz).sqrt();
+            if speed > field.speed_floor(r) {
+                let alpha = uz.abs().atan2(ux.abs());
+                let q = 0.5 * rho * c * speed;
+                // eq. (23): sgn(U1 U3) C_L q e2 x U, e2 x U = (U3, 0, -U1); eq. (25).
+                let cl = q * self.coefficients.lift(alpha) * sgn(ux * uz);
+                let cd = -q * self.coefficients.drag(alpha);
+                add(0, cl * uz);
+                add(1, -cl * ux);
+                add(2, cd * ux);
+                add(3, cd * uz);
+                if rot_on {
+                    let kc = k_rot * c * c;
+                    let (rot, gx, gz) = if ux == 0.0 {
+                        let side = if udx < 0.0 { -1.0 } else { 1.0 };
+                        (kc * udx.abs() * sgn(uz), kc * sgn(uz) * side, 0.0)
+                    } else {
+                        let g = -sgn(ux) * kc / speed;
+                        (g * (ux * udz - uz * udx), -g * uz, g * ux)
+                    };
+                    add(4, rot);
+                    if SENS {
+                        m[0] += w * gx;
+                        m[1] += w * gz;
+                        m[2] += wr * gx;
+                        m[3] += wr * gz;
+                        m[4] += wr * r * gx;
+                        m[5] += wr * r * gz;
+                    }
+                }
+            }
+            if am_on {
+                // Virtual mass of a plate section, rho pi c^2 / 4, times the normal rate.
+                let g = k_am * c * c;
+                add(5, g * udz);
+                if SENS {
+                    m[1] += w * g;
+                    m[3] += wr * g;
+                    m[5] += wr * r * g;
+                }
+            }
+            if rd_on {
+                add(6, k_rd * c * c * c);
             }
         });
+        let lift = Vec3::new(f[0][0], 0.0, f[1][0]);
+        let drag = Vec3::new(f[2][0], 0.0, f[3][0]);
+        let z = |k: usize| Vec3::new(0.0, 0.0, f[k][0]);
+        // moment of (fx, 0, fz) at s r e2: s r (fz, 0, -fx)
+        let moment_xz = |kx: usize, kz: usize| Vec3::new(s * f[kz][1], 0.0, -s * f[kx][1]);
+        let moment_z = |k: usize| Vec3::new(s * f[k][1], 0.0, 0.0);
+        let mut out = WingLoad {
+            force: Vec3::zeros(),
+            moment: Vec3::zeros(),
+            lift,
+            drag,
+            rotational: z(4),
+            added_mass: z(5),
+            rotational_drag: z(6),
+            lift_moment: moment_xz(0, 1),
+            drag_moment: moment_xz(2, 3),
+            rotational_moment: moment_z(4),
+            added_mass_moment: moment_z(5),
+            rotational_drag_moment: moment_z(6),
+        };
         out.force = out.lift + out.drag + out.rotational + out.added_mass + out.rotational_drag;
         out.moment = out.lift_moment
             + out.drag_moment

@@ -132,3 +132,74 @@ fn rate_sensitivity_matches_the_chord_velocity_rates() {
         }
     }
 }
+
+#[test]
+fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
+    // wing_load's scalar hot path against the per-element terms of `spanwise`.
+    for velocity in [VelocityModel::Full, VelocityModel::FastFlapping] {
+        let options = AeroOptions {
+            velocity,
+            added_mass: true,
+            rotational_drag: true,
+            pitch_axis: 0.3,
+            ..AeroOptions::default()
+        };
+        let model = QuasiSteadyModel::new(&monarch_wing(), RHO, options).unwrap();
+        for k in 0..40 {
+            let side = if k % 2 == 0 {
+                WingSide::Right
+            } else {
+                WingSide::Left
+            };
+            let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let (thorax, wing) = trajectory(side, 0.0017 * k as f64);
+            let wind = Vec3::new(0.1 * k as f64 / 40.0, 0.0, -0.2);
+            let load = model.wing_load(&thorax, &wing, &wind);
+            let d = model.spanwise(&thorax, &wing, &wind);
+            let sum = |f: &dyn Fn(&danaus_aero::ElementLoad) -> Vec3| -> (Vec3, Vec3) {
+                d.elements
+                    .iter()
+                    .fold((Vec3::zeros(), Vec3::zeros()), |acc, e| {
+                        let v = f(e);
+                        (
+                            acc.0 + e.weight * v,
+                            acc.1 + s * e.r * e.weight * Vec3::y().cross(&v),
+                        )
+                    })
+            };
+            let scale = load.force.norm() + 1e-30;
+            let mscale = load.moment.norm() + 1e-30;
+            for (name, part, moment, f) in [
+                ("lift", load.lift, load.lift_moment, sum(&|e| e.lift)),
+                ("drag", load.drag, load.drag_moment, sum(&|e| e.drag)),
+                (
+                    "rot",
+                    load.rotational,
+                    load.rotational_moment,
+                    sum(&|e| e.rotational),
+                ),
+                (
+                    "am",
+                    load.added_mass,
+                    load.added_mass_moment,
+                    sum(&|e| e.added_mass),
+                ),
+                (
+                    "rd",
+                    load.rotational_drag,
+                    load.rotational_drag_moment,
+                    sum(&|e| e.rotational_drag),
+                ),
+            ] {
+                assert!(
+                    close(&part, &f.0, 1e-14 * scale),
+                    "{name} k={k}: {part} vs {}",
+                    f.0
+                );
+                assert!(close(&moment, &f.1, 1e-14 * mscale), "{name} moment k={k}");
+            }
+            assert!(load.rotational.norm() > 0.0 && load.added_mass.norm() > 0.0);
+            assert!(load.rotational_drag.norm() > 0.0);
+        }
+    }
+}
