@@ -509,21 +509,58 @@ pub fn thorax_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>) -> Figu
     }
 }
 
+/// The velocity averaged over the preceding wingbeat, `(x(t) - x(t - T)) / T` for
+/// `t >= t0 + T` (component `k`): the within-stroke oscillation removed, so the approach to
+/// the periodic orbit and the differences between runs show.
+pub fn wingbeat_mean_velocity(tr: &Trajectory, k: usize) -> (Vec<f64>, Vec<f64>) {
+    let period = 1.0 / tr.frequency;
+    let t = times(tr);
+    let p = col(tr, |s| s.position[k]);
+    let mut xs = Vec::new();
+    let mut ys = Vec::new();
+    let mut j = 0;
+    for i in 0..t.len() {
+        let back = t[i] - period;
+        if back < t[0] - 1e-12 {
+            continue;
+        }
+        while j + 1 < t.len() && t[j + 1] <= back {
+            j += 1;
+        }
+        let w = if j + 1 < t.len() && t[j + 1] > t[j] {
+            (back - t[j]) / (t[j + 1] - t[j])
+        } else {
+            0.0
+        };
+        let p_back = p[j] * (1.0 - w) + p[(j + 1).min(t.len() - 1)] * w;
+        xs.push(t[i]);
+        ys.push((p[i] - p_back) / period);
+    }
+    (xs, ys)
+}
+
 /// Paper Fig. 13: runs with different abdomen motions (label, trajectory): position and
-/// velocity in x and z over the whole run, and the abdomen pitch over the first five
+/// wingbeat-mean velocity in x and z over the whole run, and the abdomen pitch over the first five
 /// wingbeats.
 pub fn abdomen_figure(runs: &[(&str, &Trajectory)]) -> Figure {
     let colors = [0usize, 2, 3, 4, 5];
     let mut panels = Vec::new();
     let names = ["x", "y", "z"];
-    for (quantity, unit, vel) in [("position", "m", false), ("velocity", "m/s", true)] {
+    for (quantity, unit, vel) in [
+        ("position", "m", false),
+        ("wingbeat-mean velocity", "m/s", true),
+    ] {
         for k in [0usize, 2] {
             let curves = runs
                 .iter()
                 .zip(colors)
                 .map(|((label, tr), c)| {
-                    let y = col(tr, |s| if vel { s.velocity[k] } else { s.position[k] });
-                    Curve::line(label, times(tr), y, c)
+                    if vel {
+                        let (x, y) = wingbeat_mean_velocity(tr, k);
+                        Curve::line(label, x, y, c)
+                    } else {
+                        Curve::line(label, times(tr), col(tr, |s| s.position[k]), c)
+                    }
                 })
                 .collect();
             panels.push(panel(
@@ -781,6 +818,30 @@ mod tests {
         let f = [true, true, false, false, true, true];
         assert_eq!(intervals(&t, &f), vec![(0.0, 1.0), (4.0, 5.0)]);
         assert!(intervals(&t, &[false; 6]).is_empty());
+    }
+
+    #[test]
+    fn wingbeat_mean_velocity_of_a_steady_climb_is_exact() {
+        let mut s = crate::Scenario::monarch_default();
+        s.duration = crate::Duration::Wingbeats(2.0);
+        let mut tr = crate::simulate(&s).unwrap();
+        // Replace the motion by x = (2 t, 0, -0.5 t + A sin(2 pi f t)): the mean over any
+        // wingbeat is (2, 0, -0.5) exactly.
+        let f = tr.frequency;
+        for smp in &mut tr.samples {
+            let t = smp.t;
+            smp.position = nalgebra::Vector3::new(
+                2.0 * t,
+                0.0,
+                -0.5 * t + 0.01 * (2.0 * std::f64::consts::PI * f * t).sin(),
+            );
+        }
+        let (x, vx) = wingbeat_mean_velocity(&tr, 0);
+        let (_, vz) = wingbeat_mean_velocity(&tr, 2);
+        assert!(!x.is_empty() && x[0] >= 1.0 / f - 1e-9);
+        assert!(vx.iter().all(|v| (v - 2.0).abs() < 1e-9));
+        // Linear interpolation of the sine between samples costs O((2 pi f dt)^2).
+        assert!(vz.iter().all(|v| (v + 0.5).abs() < 2e-4), "{vz:?}");
     }
 
     #[test]
