@@ -38,6 +38,8 @@
 use danaus_lie::so3::hat;
 use danaus_lie::{Mat3, Vec3};
 
+use nalgebra::{SMatrix, SVector};
+
 use crate::config::{Configuration, Link, Mat9, Mat15, Vec15, Velocity};
 use crate::mass::{MassModel, RigidLink};
 
@@ -125,26 +127,52 @@ impl LinkInertiaDerivative {
         omega: &Vec3,
         omega_i: &Vec3,
     ) -> Self {
+        Self::blocks(link, r, q, x_dot, omega, omega_i, 9)
+    }
+
+    /// The blocks whose rows lie in the first `rows` momentum components (3: `k12`,
+    /// `k13`; 6: also `k22`, `k23`; 9: all), the others left zero: what the reduced
+    /// models (63) and (62) need of eq. (46).
+    #[inline(always)]
+    fn blocks(
+        link: &RigidLink,
+        r: &Mat3,
+        q: &Mat3,
+        x_dot: &Vec3,
+        omega: &Vec3,
+        omega_i: &Vec3,
+        rows: usize,
+    ) -> Self {
         let m = link.mass;
         let mu = &link.joint;
         let nu = &link.centre_of_mass;
         let jl = &link.inertia;
-        let mu_hat = hat(mu);
         let nu_hat = hat(nu);
         let c = mu + q * nu;
+        let q_nu_hat = q * nu_hat;
+        let nu_x_wi = nu.cross(omega_i);
+        let z = Mat3::zeros();
+        let k12 = -(r * hat(&(omega.cross(&c) + q * omega_i.cross(nu)))) * m;
+        let k13 = r * (-hat(omega) * q_nu_hat + q * hat(&nu_x_wi)) * m;
+        if rows <= 3 {
+            return Self {
+                k12,
+                k13,
+                k22: z,
+                k23: z,
+                k32: z,
+                k33: z,
+            };
+        }
+        let mu_hat = hat(mu);
         let c_hat = hat(&c);
         let y = r.transpose() * x_dot;
         let y_hat = hat(&y);
         let qt = q.transpose();
-        let q_nu_hat = q * nu_hat;
         let qt_omega = qt * omega;
         let qt_omega_hat = hat(&qt_omega);
-        let nu_x_wi = nu.cross(omega_i);
         let mu_x_w = mu.cross(omega);
         let qj = q * jl;
-
-        let k12 = -(r * hat(&(omega.cross(&c) + q * omega_i.cross(nu)))) * m;
-        let k13 = r * (-hat(omega) * q_nu_hat + q * hat(&nu_x_wi)) * m;
         let k22 = c_hat * y_hat * m;
         let k23 = (y_hat * q_nu_hat - mu_hat * hat(omega) * q_nu_hat - hat(&mu_x_w) * q_nu_hat
             + mu_hat * q * hat(&nu_x_wi))
@@ -153,7 +181,11 @@ impl LinkInertiaDerivative {
             + qj * qt_omega_hat
             - q * hat(&(jl * omega_i));
         let k32 = nu_hat * qt * y_hat * m;
-        let k33 = (nu_hat * hat(&(qt * y)) - nu_hat * hat(&(qt * mu_x_w))) * m + jl * qt_omega_hat;
+        let k33 = if rows <= 6 {
+            z
+        } else {
+            (nu_hat * hat(&(qt * y)) - nu_hat * hat(&(qt * mu_x_w))) * m + jl * qt_omega_hat
+        };
         Self {
             k12,
             k13,
@@ -390,5 +422,63 @@ impl InertiaTerms {
         kt_xi.fixed_rows_mut::<3>(3).copy_from(&col_w);
         let h = k_xi - kt_xi * 0.5 - coadjoint_apply(xi, &p);
         Self { j, h }
+    }
+
+    /// The first `N` rows of `J_g` and of `h` (the other rows are not formed): for
+    /// `N = 3` (eq. 63) only the blocks `J_1*` and `K_12`, `K_13` are computed, for
+    /// `N = 6` (eq. 62) also `J_2*`, `K_22`, `K_23`, `K_32` (never `K_33`); any other `N`
+    /// takes the rows of [`InertiaTerms::new`].
+    #[inline]
+    pub fn leading_rows<const N: usize>(
+        mass: &MassModel,
+        g: &Configuration,
+        xi: &Velocity,
+    ) -> (SMatrix<f64, N, 15>, SVector<f64, N>) {
+        if N != 3 && N != 6 {
+            let t = Self::new(mass, g, xi);
+            return (
+                t.j.fixed_rows::<N>(0).into_owned(),
+                t.h.fixed_rows::<N>(0).into_owned(),
+            );
+        }
+        let mut j = SMatrix::<f64, N, 15>::zeros();
+        let mut h = SVector::<f64, N>::zeros();
+        let (xd, w) = (&xi.x_dot, &xi.omega);
+        let mut j12 = Mat3::zeros();
+        let mut j22 = mass.thorax_inertia;
+        let mut row_x = Vec3::zeros();
+        let mut row_w = Vec3::zeros();
+        let mut col_w = Vec3::zeros();
+        for link in Link::ALL {
+            let b = rigid_link(mass, link);
+            let q = g.q(link);
+            let wi = xi.omega_link(link);
+            let o = link.offset();
+            let ji = LinkInertia::new(b, &g.r, q);
+            let d = LinkInertiaDerivative::blocks(b, &g.r, q, xd, w, wi, N);
+            j12 += ji.j12;
+            j.fixed_view_mut::<3, 3>(0, o).copy_from(&ji.j13);
+            row_x += d.k12 * w + d.k13 * wi;
+            if N == 6 {
+                j22 += ji.j22;
+                j.fixed_view_mut::<3, 3>(3, o).copy_from(&ji.j23);
+                row_w += d.k22 * w + d.k23 * wi;
+                col_w += d.k12.tr_mul(xd) + d.k22.tr_mul(w) + d.k32.tr_mul(wi);
+            }
+        }
+        j.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Mat3::identity() * mass.total_mass()));
+        j.fixed_view_mut::<3, 3>(0, 3).copy_from(&j12);
+        // h = K xi - 1/2 K^T xi - ad*_xi J xi: rows 0-2 are K xi alone (the x column block
+        // of K and the x block of ad* vanish).
+        h.fixed_rows_mut::<3>(0).copy_from(&row_x);
+        if N == 6 {
+            j.fixed_view_mut::<3, 3>(3, 0).copy_from(&j12.transpose());
+            j.fixed_view_mut::<3, 3>(3, 3).copy_from(&j22);
+            let p_w = j.fixed_rows::<3>(3) * xi.to_vector();
+            h.fixed_rows_mut::<3>(3)
+                .copy_from(&(row_w - col_w * 0.5 + w.cross(&p_w)));
+        }
+        (j, h)
     }
 }

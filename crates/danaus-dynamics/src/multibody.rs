@@ -244,16 +244,17 @@ impl Multibody {
         tau: Option<&[Vec3; 3]>,
     ) -> Result<Evaluation, DynamicsError> {
         self.check(t, g, xi)?;
-        let terms = InertiaTerms::new(&self.mass, g, xi);
+        // Only the first N rows of J_g and h enter (eq. 63: 3, eq. 62: 6).
+        let (j_rows, h) = InertiaTerms::leading_rows::<N>(&self.mass, g, xi);
         for k in 0..N {
             acc[k] = 0.0;
         }
-        let mut base = gravity_force(&self.mass, g, self.gravity) - terms.h - terms.j * acc;
+        let mut base = gravity_force(&self.mass, g, self.gravity);
         if let Some(tau) = tau {
             base += torque_force(g, tau);
         }
-        let b: SVector<f64, N> = base.fixed_rows::<N>(0).into_owned();
-        let j: SMatrix<f64, N, N> = terms.j.fixed_view::<N, N>(0, 0).into_owned();
+        let b: SVector<f64, N> = base.fixed_rows::<N>(0) - h - j_rows * acc;
+        let j: SMatrix<f64, N, N> = j_rows.fixed_view::<N, N>(0, 0).into_owned();
         let singular = || DynamicsError::Singular {
             t,
             what: match N {

@@ -8,8 +8,8 @@ use common::*;
 use danaus_dynamics::config::{Configuration, Link, Vec15, Velocity};
 use danaus_dynamics::forces::{BodyLoad, aerodynamic_force, gravity_force, torque_force};
 use danaus_dynamics::inertia::{
-    configuration_coupling_matrix, inertia_derivative_matrix, inertia_matrix, kinetic_energy,
-    momentum, potential_energy,
+    InertiaTerms, configuration_coupling_matrix, inertia_derivative_matrix, inertia_matrix,
+    kinetic_energy, momentum, potential_energy,
 };
 use danaus_lie::Vec3;
 use danaus_morphology::Insect;
@@ -333,5 +333,37 @@ fn velocity_terms_equal_the_dense_formula() {
         let dense = l * v - ad * (j * v);
         assert!((t.h - dense).norm() <= 1e-12 * dense.norm());
         assert!((t.j - j).norm() == 0.0);
+    }
+}
+
+#[test]
+fn leading_rows_are_the_rows_of_the_dense_formula() {
+    // The reduced models form only the first 3 or 6 rows of J_g and of
+    // h = L_g xi - ad* J_g xi; they must be the rows of the dense eqs. (54)-(57).
+    let mut rng = rng(21);
+    for k in 0..10 {
+        let model = if k % 2 == 0 {
+            sampled_butterfly().model
+        } else {
+            random_mass_model(&mut rng)
+        };
+        let g = random_configuration(&mut rng);
+        let xi = random_velocity(&mut rng);
+        let v = xi.to_vector();
+        let j = inertia_matrix(&model, &g);
+        let l = configuration_coupling_matrix(&model, &g, &xi);
+        let ad = danaus_dynamics::inertia::coadjoint_matrix(&xi);
+        let dense = l * v - ad * (j * v);
+        let (j3, h3) = InertiaTerms::leading_rows::<3>(&model, &g, &xi);
+        let (j6, h6) = InertiaTerms::leading_rows::<6>(&model, &g, &xi);
+        let (j9, h9) = InertiaTerms::leading_rows::<9>(&model, &g, &xi);
+        let tol = 1e-12 * dense.norm();
+        assert!((h3 - dense.fixed_rows::<3>(0)).norm() <= tol, "{k}");
+        assert!((h6 - dense.fixed_rows::<6>(0)).norm() <= tol, "{k}");
+        assert!((h9 - dense.fixed_rows::<9>(0)).norm() <= tol, "{k}");
+        assert!((j3 - j.fixed_rows::<3>(0)).norm() <= 1e-15 * j.norm());
+        assert!((j6 - j.fixed_rows::<6>(0)).norm() <= 1e-15 * j.norm());
+        assert!((j9 - j.fixed_rows::<9>(0)).norm() == 0.0);
+        assert!(h6.fixed_rows::<3>(3).norm() > 0.0);
     }
 }
