@@ -362,7 +362,15 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             };
             let speed = (ux * ux + uz * uz).sqrt();
             if speed > field.speed_floor(r) {
-                let alpha = uz.abs().atan2(ux.abs());
+                // alpha = atan2(|U3|, |U1|) (eqs. 19-22) through one `atan` of a ratio in
+                // [0, 1] (cheaper than `atan2`'s special cases; both operands are finite
+                // and not both zero above the floor).
+                let (a1, a3) = (ux.abs(), uz.abs());
+                let alpha = if a3 <= a1 {
+                    (a3 / a1).atan()
+                } else {
+                    std::f64::consts::FRAC_PI_2 - (a1 / a3).atan()
+                };
                 let q = 0.5 * rho * c * speed;
                 // eq. (23): sgn(U1 U3) C_L q e2 x U, e2 x U = (U3, 0, -U1); eq. (25).
                 let cl = q * self.coefficients.lift(alpha) * sgn(ux * uz);
