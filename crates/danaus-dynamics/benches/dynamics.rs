@@ -1,6 +1,6 @@
-//! Criterion benches: one right-hand-side evaluation of each model (16 aerodynamic nodes
-//! per wing), 5 wingbeats of model (63) at rtol 1e-6 and 50 wingbeats of model (62) at
-//! rtol 1e-8.
+//! Criterion benches: one right-hand-side evaluation of each model (default aerodynamics:
+//! 12 Gauss nodes per piece of the split span, per wing), 5 wingbeats of model (63) at
+//! rtol 1e-6 and 50 wingbeats of model (62) at rtol 1e-8.
 
 use std::hint::black_box;
 

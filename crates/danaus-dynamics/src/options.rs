@@ -11,13 +11,12 @@ use crate::error::DynamicsError;
 #[serde(rename_all = "snake_case")]
 pub enum AccelerationCoupling {
     /// Exact: the quasi-steady loads are affine in the accelerations (the rotational force
-    /// of eqs. 33-37 and the added mass are linear in `U_dot`), and a wing sees them only
-    /// through four numbers (the chordwise and normal components of its root acceleration
-    /// and of its total angular acceleration in F_i). The Jacobian `A` of `f_a` with
-    /// respect to the `N` unknown accelerations is therefore assembled from four unit
-    /// perturbations of each wing's load (two when only `x_ddot` is unknown), and
-    /// `(J_NN - A) a = b` is solved in one step: 6 wing-load evaluations for (63), 10 for
-    /// (62) and (57). The default, because the loads' "added inertia" is of the order of
+    /// of eqs. 33-37 and the added mass are linear in `U_dot`). Each wing's load and its
+    /// exact sensitivity to the accelerations come from one
+    /// `QuasiSteadyModel::wing_load_affine` pass, the Jacobian `A` of `f_a` with respect
+    /// to the `N` unknown accelerations follows through eq. (52), and `(J_NN - A) a = b`
+    /// is solved in one step: 2 wing-load evaluations per right-hand side for (63), (62)
+    /// and (57). The default, because the loads' "added inertia" is of the order of
     /// the wings' own inertia, so iterating on it converges slowly or not at all.
     #[default]
     Implicit,
