@@ -105,22 +105,24 @@ fn write(path: &PathBuf, text: &str) -> Result<(), String> {
     fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// Runs the benches and summarises them.
-pub fn run(args: &[String]) -> Result<bool, String> {
+/// Runs the benches (unless `collect_only`) and summarises them.
+pub fn run(args: &[String], collect_only: bool) -> Result<bool, String> {
     let root = workspace_root();
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
-    let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-    cmd.current_dir(&root).args(["bench", "--workspace"]);
-    if !args.is_empty() {
-        cmd.arg("--").args(args);
-    }
-    let status = cmd
-        .status()
-        .map_err(|e| format!("cannot run cargo bench: {e}"))?;
-    if !status.success() {
-        return Err(format!("cargo bench failed: {status}"));
+    if !collect_only {
+        let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+        cmd.current_dir(&root).args(["bench", "--workspace"]);
+        if !args.is_empty() {
+            cmd.arg("--").args(args);
+        }
+        let status = cmd
+            .status()
+            .map_err(|e| format!("cannot run cargo bench: {e}"))?;
+        if !status.success() {
+            return Err(format!("cargo bench failed: {status}"));
+        }
     }
     let all = summarise(
         &target.join("criterion"),

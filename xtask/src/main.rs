@@ -37,6 +37,9 @@ enum Command {
     },
     /// Run the criterion benches of the workspace and summarise them in target/bench/.
     Bench {
+        /// Only collect the estimates already under target/criterion (no `cargo bench`).
+        #[arg(long)]
+        collect_only: bool,
         /// Extra arguments passed to the bench binaries after `--` (e.g. `--quick`).
         #[arg(last = true)]
         args: Vec<String>,
@@ -55,7 +58,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Validate { trial, out } => validate::run(trial, out),
-        Command::Bench { args } => bench::run(&args),
+        Command::Bench { collect_only, args } => bench::run(&args, collect_only),
         Command::SyntheticTrial => {
             let p = workspace_root().join(validate::SYNTHETIC_TRIAL);
             danaus::mocap::write_synthetic_trial(&p)
