@@ -1,1 +1,5 @@
 //! # danaus-analysis
+pub mod error;
+pub mod floquet;
+pub mod shooting;
+pub mod abdomen;

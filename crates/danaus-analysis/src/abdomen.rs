@@ -1,0 +1,340 @@
+//! The abdomen study (paper section V.D, Fig. 13; issue 7): the flight with the measured
+//! abdomen undulation, with the abdomen fixed at its mean pitch, and with the undulation in
+//! opposite phase (`2 mean - theta_A`), for the prescribed-thorax model (63) and the
+//! prescribed-wings model (62). Reports the mean forward speed (`+x`) and climb rate (`-z`,
+//! NED) over the last wingbeats, the mean power of each joint (eq. 61 torques times the
+//! joint rates) and whether the paper's ordering measured > fixed > opposite holds.
+
+use danaus_dynamics::integrate::IntegratorOptions;
+use danaus_dynamics::simulate::linspace;
+use danaus_dynamics::{DynamicsOptions, Multibody, PositionModel, Sample, ThoraxModel, simulate};
+use danaus_kinematics::{AbdomenMode, Angle, FlightKinematics};
+use danaus_lie::Vec3;
+use danaus_morphology::Insect;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{AnalysisError, Result};
+use crate::floquet::{InitialCondition, OrbitModel};
+
+/// The three abdomen modes in the order of the study.
+pub const MODES: [AbdomenMode; 3] = [AbdomenMode::Measured, AbdomenMode::Fixed, AbdomenMode::Opposite];
+
+/// The name of an abdomen mode (`measured`, `fixed`, `opposite`).
+pub fn mode_name(mode: AbdomenMode) -> &'static str {
+    match mode {
+        AbdomenMode::Measured => "measured",
+        AbdomenMode::Fixed => "fixed",
+        AbdomenMode::Opposite => "opposite",
+    }
+}
+
+/// What the study simulates.
+#[derive(Debug, Clone)]
+pub struct AbdomenStudyInput {
+    /// The insect.
+    pub insect: Insect,
+    /// The kinematics with the measured abdomen law (the mode is overridden per case).
+    pub kinematics: FlightKinematics,
+    /// Options of the equations of motion.
+    pub dynamics: DynamicsOptions,
+    /// The initial condition (the paper's by default).
+    pub initial: InitialCondition,
+    /// The models to run (default both, (63) then (62)).
+    pub models: Vec<OrbitModel>,
+    /// Wingbeats simulated (paper: 50).
+    pub wingbeats: usize,
+    /// The last wingbeats averaged over (default 10).
+    pub average_wingbeats: usize,
+    /// Output samples per wingbeat (default 32); the joint powers are averaged over them.
+    pub samples_per_wingbeat: usize,
+    /// Integrator options (default Dormand-Prince, `rtol = 1e-8`, `atol = 1e-10`).
+    pub integrator: IntegratorOptions,
+}
+
+impl AbdomenStudyInput {
+    /// The paper's study: the embedded Monarch and kinematics, 50 wingbeats, both models.
+    pub fn monarch() -> Self {
+        Self::new(Insect::monarch(), FlightKinematics::monarch_paper())
+    }
+
+    /// The study of `insect` with `kinematics` and the defaults.
+    pub fn new(insect: Insect, kinematics: FlightKinematics) -> Self {
+        Self {
+            insect,
+            kinematics,
+            dynamics: DynamicsOptions::default(),
+            initial: InitialCondition::default(),
+            models: OrbitModel::ALL.to_vec(),
+            wingbeats: 50,
+            average_wingbeats: 10,
+            samples_per_wingbeat: 32,
+            integrator: IntegratorOptions::adaptive(1e-8, 1e-10),
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        if self.wingbeats == 0 || self.average_wingbeats == 0 || self.average_wingbeats > self.wingbeats {
+            return Err(AnalysisError::invalid(
+                "average_wingbeats",
+                format!(
+                    "need 0 < average_wingbeats ({}) <= wingbeats ({})",
+                    self.average_wingbeats, self.wingbeats
+                ),
+            ));
+        }
+        if self.samples_per_wingbeat < 4 {
+            return Err(AnalysisError::invalid("samples_per_wingbeat", "must be at least 4"));
+        }
+        if self.models.is_empty() {
+            return Err(AnalysisError::invalid("models", "no model to run"));
+        }
+        Ok(())
+    }
+}
+
+/// One sample of a case's trajectory (for the Fig. 13 figure).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StudySample {
+    /// Time (s).
+    pub t: f64,
+    /// Thorax position in F_I (m, NED).
+    pub position: [f64; 3],
+    /// Thorax velocity in F_I (m/s, NED).
+    pub velocity: [f64; 3],
+    /// Thorax pitch (deg, nose up), `asin(-R_31)`.
+    pub thorax_pitch_deg: f64,
+    /// Abdomen pitch relative to the thorax (deg).
+    pub abdomen_pitch_deg: f64,
+    /// Joint powers `[right wing, left wing, abdomen]` (W).
+    pub joint_power: [f64; 3],
+}
+
+/// One case: a model and an abdomen mode.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct AbdomenCase {
+    /// The model.
+    pub model: OrbitModel,
+    /// The abdomen mode.
+    pub mode: AbdomenMode,
+    /// Mean forward speed `+x_dot` over the last wingbeats (m/s).
+    pub forward_speed: f64,
+    /// Mean climb rate `-z_dot` over the last wingbeats (m/s).
+    pub climb_rate: f64,
+    /// Mean power of each joint `[right wing, left wing, abdomen]` over the last
+    /// wingbeats (W).
+    pub joint_power: [f64; 3],
+    /// Their sum (W).
+    pub total_power: f64,
+    /// The trajectory at the output samples.
+    pub samples: Vec<StudySample>,
+}
+
+/// Whether measured > fixed > opposite holds for one model and one quantity, and by how
+/// much.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Ordering {
+    /// The model.
+    pub model: OrbitModel,
+    /// `"forward speed"` or `"climb rate"`.
+    pub quantity: String,
+    /// `[measured, fixed, opposite]` values (m/s).
+    pub values: [f64; 3],
+    /// `measured > fixed > opposite`.
+    pub holds: bool,
+    /// `100 (measured - fixed) / |fixed|` (%).
+    pub measured_over_fixed_percent: f64,
+    /// `100 (fixed - opposite) / |fixed|` (%).
+    pub fixed_over_opposite_percent: f64,
+}
+
+/// The study's result.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct AbdomenStudyReport {
+    /// Wingbeats simulated.
+    pub wingbeats: usize,
+    /// Wingbeats averaged over.
+    pub average_wingbeats: usize,
+    /// The cases, model by model in the input order, modes in [`MODES`] order.
+    pub cases: Vec<AbdomenCase>,
+    /// The orderings, per model: forward speed, then climb rate.
+    pub orderings: Vec<Ordering>,
+    /// Wall time (s).
+    pub seconds: f64,
+}
+
+impl AbdomenStudyReport {
+    /// The case of one model and mode.
+    pub fn case(&self, model: OrbitModel, mode: AbdomenMode) -> Option<&AbdomenCase> {
+        self.cases.iter().find(|c| c.model == model && c.mode == mode)
+    }
+
+    /// A plain-text table of the cases and the orderings.
+    pub fn render_table(&self) -> String {
+        use std::fmt::Write;
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "Abdomen study: {} wingbeats, means over the last {}",
+            self.wingbeats, self.average_wingbeats
+        );
+        let _ = writeln!(
+            s,
+            "{:<14} {:<9} {:>11} {:>11} {:>12} {:>12} {:>12} {:>12}",
+            "model", "abdomen", "fwd (m/s)", "climb (m/s)", "P_R (W)", "P_L (W)", "P_A (W)", "P total (W)"
+        );
+        for c in &self.cases {
+            let _ = writeln!(
+                s,
+                "{:<14} {:<9} {:>11.5} {:>11.5} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}",
+                c.model.to_string(),
+                mode_name(c.mode),
+                c.forward_speed,
+                c.climb_rate,
+                c.joint_power[0],
+                c.joint_power[1],
+                c.joint_power[2],
+                c.total_power
+            );
+        }
+        let _ = writeln!(s, "\nmeasured > fixed > opposite (paper, Fig. 13):");
+        for o in &self.orderings {
+            let _ = writeln!(
+                s,
+                "  {:<14} {:<13} {:<5} measured vs fixed {:+.3} %, fixed vs opposite {:+.3} %",
+                o.model.to_string(),
+                o.quantity,
+                if o.holds { "holds" } else { "FAILS" },
+                o.measured_over_fixed_percent,
+                o.fixed_over_opposite_percent
+            );
+        }
+        let _ = writeln!(s, "\nwall time {:.2} s", self.seconds);
+        s
+    }
+}
+
+/// Runs the study: every (model, mode) case in parallel (rayon).
+///
+/// # Errors
+/// Invalid input, a model that cannot be built, or a failing simulation (named by case).
+pub fn study(input: &AbdomenStudyInput) -> Result<AbdomenStudyReport> {
+    input.validate()?;
+    let start = std::time::Instant::now();
+    let jobs: Vec<(OrbitModel, AbdomenMode)> = input
+        .models
+        .iter()
+        .flat_map(|m| MODES.iter().map(move |a| (*m, *a)))
+        .collect();
+    let cases: Vec<AbdomenCase> = jobs
+        .par_iter()
+        .map(|&(model, mode)| run_case(input, model, mode))
+        .collect::<Result<_>>()?;
+    let mut orderings = Vec::new();
+    for model in &input.models {
+        let get = |mode| cases.iter().find(|c| c.model == *model && c.mode == mode);
+        let (Some(m), Some(f), Some(o)) = (
+            get(AbdomenMode::Measured),
+            get(AbdomenMode::Fixed),
+            get(AbdomenMode::Opposite),
+        ) else {
+            continue;
+        };
+        for (quantity, pick) in [
+            ("forward speed", (|c: &AbdomenCase| c.forward_speed) as fn(&AbdomenCase) -> f64),
+            ("climb rate", |c: &AbdomenCase| c.climb_rate),
+        ] {
+            let v = [pick(m), pick(f), pick(o)];
+            orderings.push(Ordering {
+                model: *model,
+                quantity: quantity.to_string(),
+                values: v,
+                holds: v[0] > v[1] && v[1] > v[2],
+                measured_over_fixed_percent: 100.0 * (v[0] - v[1]) / v[1].abs(),
+                fixed_over_opposite_percent: 100.0 * (v[1] - v[2]) / v[1].abs(),
+            });
+        }
+    }
+    Ok(AbdomenStudyReport {
+        wingbeats: input.wingbeats,
+        average_wingbeats: input.average_wingbeats,
+        cases,
+        orderings,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+fn study_sample(s: &Sample, k: &FlightKinematics) -> StudySample {
+    let r = s.configuration.r;
+    StudySample {
+        t: s.t,
+        position: s.configuration.x.into(),
+        velocity: s.velocity.x_dot.into(),
+        thorax_pitch_deg: (-r[(2, 0)]).clamp(-1.0, 1.0).asin().to_degrees(),
+        abdomen_pitch_deg: k.angle(Angle::AbdomenPitch, s.t).value.to_degrees(),
+        joint_power: s.outputs.joint_power,
+    }
+}
+
+fn run_case(input: &AbdomenStudyInput, model: OrbitModel, mode: AbdomenMode) -> Result<AbdomenCase> {
+    let ctx = || format!("abdomen study, {model}, abdomen {}", mode_name(mode));
+    let body = Multibody::new(&input.insect, input.dynamics.clone())
+        .map_err(|e| AnalysisError::dynamics(ctx(), e))?;
+    let k = input.kinematics.with_abdomen(mode);
+    let t0 = input.initial.time;
+    let period = k.period();
+    let n = input.wingbeats * input.samples_per_wingbeat;
+    let times = linspace(t0, t0 + input.wingbeats as f64 * period, n);
+    let v0 = Vec3::from(input.initial.velocity);
+    let samples: Vec<Sample> = match model {
+        OrbitModel::Position => {
+            let m = PositionModel::new(body, k.clone(), k.clone());
+            let y0 = PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &v0);
+            simulate(&m, t0, &y0, &times, &input.integrator)
+                .map_err(|e| AnalysisError::dynamics(ctx(), e))?
+                .samples
+        }
+        OrbitModel::Thorax => {
+            let m = ThoraxModel::new(body, k.clone());
+            let th = k.thorax(t0);
+            let r0 = input
+                .initial
+                .thorax_pitch
+                .map(|p| danaus_lie::so3::exp_axis(1, p))
+                .unwrap_or(th.attitude);
+            let w0 = input.initial.angular_velocity.map(Vec3::from).unwrap_or(th.angular_velocity);
+            let y0 = ThoraxModel::<FlightKinematics>::state(&Vec3::zeros(), &r0, &v0, &w0);
+            simulate(&m, t0, &y0, &times, &input.integrator)
+                .map_err(|e| AnalysisError::dynamics(ctx(), e))?
+                .samples
+        }
+    };
+    // The last `average_wingbeats` periods: samples first..=n (periodic; the end point is
+    // left out of the power mean so the rule is the periodic trapezoid).
+    let first = n - input.average_wingbeats * input.samples_per_wingbeat;
+    let (a, b) = (&samples[first], &samples[n]);
+    let span = b.t - a.t;
+    let dx = b.configuration.x - a.configuration.x;
+    let mut joint_power = [0.0; 3];
+    for s in &samples[first..n] {
+        for (p, q) in joint_power.iter_mut().zip(s.outputs.joint_power) {
+            *p += q;
+        }
+    }
+    let count = (n - first) as f64;
+    joint_power.iter_mut().for_each(|p| *p /= count);
+    let forward_speed = dx[0] / span;
+    let climb_rate = -dx[2] / span;
+    if !(forward_speed.is_finite() && climb_rate.is_finite() && joint_power.iter().all(|p| p.is_finite())) {
+        return Err(AnalysisError::NonFinite { what: ctx() });
+    }
+    Ok(AbdomenCase {
+        model,
+        mode,
+        forward_speed,
+        climb_rate,
+        joint_power,
+        total_power: joint_power.iter().sum(),
+        samples: samples.iter().map(|s| study_sample(s, &k)).collect(),
+    })
+}
