@@ -147,7 +147,10 @@ pub struct FloquetOptions {
     /// Also compute the other method's monodromy at the fixed point and report the
     /// difference (default `true`).
     pub cross_check: bool,
-    /// Step `h` of the central differences of `P` (default `1e-5`).
+    /// Step `h` of the central differences of `P` (default `1e-3`: the adaptive
+    /// integrator's step-size changes make `P` noisy at the level of `rtol`, amplified by
+    /// `1 / h`, while the truncation error `O(h^2)` stays below it; measured in
+    /// `docs/equations/danaus-analysis.md`).
     pub difference_step: f64,
     /// Step of the central differences of the right-hand side inside the variational
     /// equations (default `1e-6`).
@@ -166,7 +169,7 @@ impl Default for FloquetOptions {
             max_line_search: 30,
             method: MonodromyMethod::Variational,
             cross_check: true,
-            difference_step: 1e-5,
+            difference_step: 1e-3,
             rhs_step: 1e-6,
             convergence_wingbeats: 20,
         }

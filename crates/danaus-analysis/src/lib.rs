@@ -1,5 +1,35 @@
 //! # danaus-analysis
+//!
+//! Analyses on top of the Danaus flight dynamics (issue 7): the periodic orbit of the
+//! stroke-to-stroke Poincare map and its Floquet multipliers, the abdomen study of the
+//! paper's Fig. 13, and parameter sweeps that shard across machines.
+//!
+//! - [`shooting`]: [`PoincareMap`] on `SO(3)^K x R^M` (attitudes deviating as `R exp(eta)`),
+//!   its Jacobian by variational equations and by parallel central differences.
+//! - [`floquet`]: Newton shooting, monodromy, multipliers (faer), verdict, slowest mode,
+//!   convergence; [`floquet::analyse`] for models (62) and (63).
+//! - [`abdomen`]: [`abdomen::study`], measured / fixed / opposite abdomen for (63) and (62).
+//! - [`sweep`]: [`sweep::SweepSpec`] (TOML), grid and Latin hypercube,
+//!   [`sweep::run_sweep`] with shards, [`sweep::merge_shards`], [`sweep::BuiltinEvaluator`].
+//! - [`error`]: [`AnalysisError`].
+//!
+//! ```
+//! use danaus_analysis::floquet::{analyse, FloquetOptions, FloquetProblem, OrbitModel, Verdict};
+//! let mut options = FloquetOptions::default();
+//! options.cross_check = false;
+//! options.convergence_wingbeats = 0;
+//! let report = analyse(&FloquetProblem::monarch(OrbitModel::Position), &options)?;
+//! assert_eq!(report.verdict, Verdict::Stable); // the velocity of Fig. 13(c) converges
+//! # Ok::<(), danaus_analysis::AnalysisError>(())
+//! ```
+
+pub mod abdomen;
 pub mod error;
 pub mod floquet;
 pub mod shooting;
-pub mod abdomen;
+pub mod sweep;
+
+pub use error::{AnalysisError, Result};
+pub use floquet::{FloquetOptions, FloquetProblem, FloquetReport, OrbitModel, Verdict, analyse};
+pub use shooting::{Coordinate, PoincareMap};
+pub use sweep::{SweepEvaluator, SweepSpec, merge_shards, run_sweep};
