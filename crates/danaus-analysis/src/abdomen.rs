@@ -18,7 +18,11 @@ use crate::error::{AnalysisError, Result};
 use crate::floquet::{InitialCondition, OrbitModel};
 
 /// The three abdomen modes in the order of the study.
-pub const MODES: [AbdomenMode; 3] = [AbdomenMode::Measured, AbdomenMode::Fixed, AbdomenMode::Opposite];
+pub const MODES: [AbdomenMode; 3] = [
+    AbdomenMode::Measured,
+    AbdomenMode::Fixed,
+    AbdomenMode::Opposite,
+];
 
 /// The name of an abdomen mode (`measured`, `fixed`, `opposite`).
 pub fn mode_name(mode: AbdomenMode) -> &'static str {
@@ -74,7 +78,10 @@ impl AbdomenStudyInput {
     }
 
     fn validate(&self) -> Result<()> {
-        if self.wingbeats == 0 || self.average_wingbeats == 0 || self.average_wingbeats > self.wingbeats {
+        if self.wingbeats == 0
+            || self.average_wingbeats == 0
+            || self.average_wingbeats > self.wingbeats
+        {
             return Err(AnalysisError::invalid(
                 "average_wingbeats",
                 format!(
@@ -84,7 +91,10 @@ impl AbdomenStudyInput {
             ));
         }
         if self.samples_per_wingbeat < 4 {
-            return Err(AnalysisError::invalid("samples_per_wingbeat", "must be at least 4"));
+            return Err(AnalysisError::invalid(
+                "samples_per_wingbeat",
+                "must be at least 4",
+            ));
         }
         if self.models.is_empty() {
             return Err(AnalysisError::invalid("models", "no model to run"));
@@ -166,7 +176,9 @@ pub struct AbdomenStudyReport {
 impl AbdomenStudyReport {
     /// The case of one model and mode.
     pub fn case(&self, model: OrbitModel, mode: AbdomenMode) -> Option<&AbdomenCase> {
-        self.cases.iter().find(|c| c.model == model && c.mode == mode)
+        self.cases
+            .iter()
+            .find(|c| c.model == model && c.mode == mode)
     }
 
     /// A plain-text table of the cases and the orderings.
@@ -181,7 +193,14 @@ impl AbdomenStudyReport {
         let _ = writeln!(
             s,
             "{:<14} {:<9} {:>11} {:>11} {:>12} {:>12} {:>12} {:>12}",
-            "model", "abdomen", "fwd (m/s)", "climb (m/s)", "P_R (W)", "P_L (W)", "P_A (W)", "P total (W)"
+            "model",
+            "abdomen",
+            "fwd (m/s)",
+            "climb (m/s)",
+            "P_R (W)",
+            "P_L (W)",
+            "P_A (W)",
+            "P total (W)"
         );
         for c in &self.cases {
             let _ = writeln!(
@@ -241,7 +260,10 @@ pub fn study(input: &AbdomenStudyInput) -> Result<AbdomenStudyReport> {
             continue;
         };
         for (quantity, pick) in [
-            ("forward speed", (|c: &AbdomenCase| c.forward_speed) as fn(&AbdomenCase) -> f64),
+            (
+                "forward speed",
+                (|c: &AbdomenCase| c.forward_speed) as fn(&AbdomenCase) -> f64,
+            ),
             ("climb rate", |c: &AbdomenCase| c.climb_rate),
         ] {
             let v = [pick(m), pick(f), pick(o)];
@@ -276,7 +298,11 @@ fn study_sample(s: &Sample, k: &FlightKinematics) -> StudySample {
     }
 }
 
-fn run_case(input: &AbdomenStudyInput, model: OrbitModel, mode: AbdomenMode) -> Result<AbdomenCase> {
+fn run_case(
+    input: &AbdomenStudyInput,
+    model: OrbitModel,
+    mode: AbdomenMode,
+) -> Result<AbdomenCase> {
     let ctx = || format!("abdomen study, {model}, abdomen {}", mode_name(mode));
     let body = Multibody::new(&input.insect, input.dynamics.clone())
         .map_err(|e| AnalysisError::dynamics(ctx(), e))?;
@@ -289,7 +315,8 @@ fn run_case(input: &AbdomenStudyInput, model: OrbitModel, mode: AbdomenMode) -> 
     let samples: Vec<Sample> = match model {
         OrbitModel::Position => {
             let m = PositionModel::new(body, k.clone(), k.clone());
-            let y0 = PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &v0);
+            let y0 =
+                PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &v0);
             simulate(&m, t0, &y0, &times, &input.integrator)
                 .map_err(|e| AnalysisError::dynamics(ctx(), e))?
                 .samples
@@ -302,7 +329,11 @@ fn run_case(input: &AbdomenStudyInput, model: OrbitModel, mode: AbdomenMode) -> 
                 .thorax_pitch
                 .map(|p| danaus_lie::so3::exp_axis(1, p))
                 .unwrap_or(th.attitude);
-            let w0 = input.initial.angular_velocity.map(Vec3::from).unwrap_or(th.angular_velocity);
+            let w0 = input
+                .initial
+                .angular_velocity
+                .map(Vec3::from)
+                .unwrap_or(th.angular_velocity);
             let y0 = ThoraxModel::<FlightKinematics>::state(&Vec3::zeros(), &r0, &v0, &w0);
             simulate(&m, t0, &y0, &times, &input.integrator)
                 .map_err(|e| AnalysisError::dynamics(ctx(), e))?
@@ -325,7 +356,10 @@ fn run_case(input: &AbdomenStudyInput, model: OrbitModel, mode: AbdomenMode) -> 
     joint_power.iter_mut().for_each(|p| *p /= count);
     let forward_speed = dx[0] / span;
     let climb_rate = -dx[2] / span;
-    if !(forward_speed.is_finite() && climb_rate.is_finite() && joint_power.iter().all(|p| p.is_finite())) {
+    if !(forward_speed.is_finite()
+        && climb_rate.is_finite()
+        && joint_power.iter().all(|p| p.is_finite()))
+    {
         return Err(AnalysisError::NonFinite { what: ctx() });
     }
     Ok(AbdomenCase {

@@ -137,6 +137,10 @@ pub struct FloquetOptions {
     pub integrator: IntegratorOptions,
     /// Newton stops when `|P(p) - p|_2 <` this times `1 + |p|_2` (default `1e-9`).
     pub newton_tolerance: f64,
+    /// When the line search can no longer decrease the residual (noise floor), Newton
+    /// stops and accepts the point if `|P(p) - p|_2 <` this times `1 + |p|_2` (default
+    /// `1e-6`); the report gives the residual reached.
+    pub accept_residual: f64,
     /// The largest number of Newton iterations (default 25).
     pub max_newton_iterations: usize,
     /// The largest number of step halvings of the line search (default 30).
@@ -152,6 +156,10 @@ pub struct FloquetOptions {
     /// `1 / h`, while the truncation error `O(h^2)` stays below it; measured in
     /// `docs/equations/danaus-analysis.md`).
     pub difference_step: f64,
+    /// Step of the central differences of `P` that give Newton's Jacobian (default
+    /// `1e-5`: more noise than `difference_step` but less truncation error far from the
+    /// orbit, which is what Newton needs).
+    pub newton_difference_step: f64,
     /// Step of the central differences of the right-hand side inside the variational
     /// equations (default `1e-6`).
     pub rhs_step: f64,
@@ -165,11 +173,13 @@ impl Default for FloquetOptions {
         Self {
             integrator: IntegratorOptions::adaptive(1e-10, 1e-12),
             newton_tolerance: 1e-9,
+            accept_residual: 1e-6,
             max_newton_iterations: 25,
             max_line_search: 30,
             method: MonodromyMethod::Variational,
             cross_check: true,
             difference_step: 1e-3,
+            newton_difference_step: 1e-5,
             rhs_step: 1e-6,
             convergence_wingbeats: 20,
         }
@@ -183,14 +193,21 @@ impl FloquetOptions {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(AnalysisError::invalid(name, format!("{v} must be positive and finite")))
+                Err(AnalysisError::invalid(
+                    name,
+                    format!("{v} must be positive and finite"),
+                ))
             }
         };
         pos("newton_tolerance", self.newton_tolerance)?;
         pos("difference_step", self.difference_step)?;
+        pos("newton_difference_step", self.newton_difference_step)?;
         pos("rhs_step", self.rhs_step)?;
         if self.max_newton_iterations == 0 {
-            return Err(AnalysisError::invalid("max_newton_iterations", "must be at least 1"));
+            return Err(AnalysisError::invalid(
+                "max_newton_iterations",
+                "must be at least 1",
+            ));
         }
         self.integrator
             .validate()
@@ -339,7 +356,12 @@ impl FloquetReport {
         use std::fmt::Write;
         let mut s = String::new();
         let _ = writeln!(s, "Floquet analysis: {}", self.system);
-        let _ = writeln!(s, "period T = {:.6} s, dimension n = {}", self.period, self.labels.len());
+        let _ = writeln!(
+            s,
+            "period T = {:.6} s, dimension n = {}",
+            self.period,
+            self.labels.len()
+        );
         let _ = writeln!(s, "\nfixed point (Newton's start: {}):", self.start);
         for (i, l) in self.labels.iter().enumerate() {
             let _ = writeln!(
@@ -351,10 +373,18 @@ impl FloquetReport {
         let _ = writeln!(s, "\nNewton shooting:");
         let _ = writeln!(s, "  {:>4} {:>14} {:>8}", "iter", "|P(p) - p|", "step");
         for n in &self.newton {
-            let _ = writeln!(s, "  {:>4} {:>14.4e} {:>8.4}", n.iteration, n.residual, n.step_length);
+            let _ = writeln!(
+                s,
+                "  {:>4} {:>14.4e} {:>8.4}",
+                n.iteration, n.residual, n.step_length
+            );
         }
         let _ = writeln!(s, "\nFloquet multipliers ({:?} monodromy):", self.method);
-        let _ = writeln!(s, "  {:>3} {:>12} {:>12} {:>10} {:>10}", "#", "re", "im", "|mu|", "arg deg");
+        let _ = writeln!(
+            s,
+            "  {:>3} {:>12} {:>12} {:>10} {:>10}",
+            "#", "re", "im", "|mu|", "arg deg"
+        );
         for (i, m) in self.multipliers.iter().enumerate() {
             let _ = writeln!(
                 s,
@@ -367,7 +397,10 @@ impl FloquetReport {
             );
         }
         for m in &self.symmetry_multipliers {
-            let _ = writeln!(s, "  symmetry (heading) multiplier {m}: left out of the verdict");
+            let _ = writeln!(
+                s,
+                "  symmetry (heading) multiplier {m}: left out of the verdict"
+            );
         }
         if let Some(d) = self.cross_check_difference {
             let _ = writeln!(s, "  monodromy cross-check: max |difference| = {d:.3e}");
@@ -378,7 +411,11 @@ impl FloquetReport {
             self.verdict,
             self.max_modulus,
             self.decay_time_wingbeats.abs(),
-            if self.decay_time_wingbeats > 0.0 { " (decay)" } else { " (growth)" }
+            if self.decay_time_wingbeats > 0.0 {
+                " (decay)"
+            } else {
+                " (growth)"
+            }
         );
         let _ = writeln!(s, "slowest mode shape:");
         for (l, c) in &self.slowest_mode {
@@ -386,12 +423,24 @@ impl FloquetReport {
         }
         if !self.convergence.is_empty() {
             let _ = writeln!(s, "\nforward simulation from the initial condition:");
-            let _ = writeln!(s, "  {:>8} {:>14} {:>10}", "wingbeat", "|p_k - p*|", "ratio");
+            let _ = writeln!(
+                s,
+                "  {:>8} {:>14} {:>10}",
+                "wingbeat", "|p_k - p*|", "ratio"
+            );
             for c in &self.convergence {
-                let _ = writeln!(s, "  {:>8} {:>14.4e} {:>10.5}", c.wingbeat, c.distance, c.ratio);
+                let _ = writeln!(
+                    s,
+                    "  {:>8} {:>14.4e} {:>10.5}",
+                    c.wingbeat, c.distance, c.ratio
+                );
             }
             if let Some(r) = self.measured_rate {
-                let _ = writeln!(s, "  measured contraction per wingbeat: {r:.5} (max |mu| = {:.5})", self.max_modulus);
+                let _ = writeln!(
+                    s,
+                    "  measured contraction per wingbeat: {r:.5} (max |mu| = {:.5})",
+                    self.max_modulus
+                );
             }
         }
         let _ = writeln!(s, "\nwall time {:.2} s", self.seconds);
@@ -400,7 +449,9 @@ impl FloquetReport {
 }
 
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows()).map(|i| m.row(i).iter().copied().collect()).collect()
+    (0..m.nrows())
+        .map(|i| m.row(i).iter().copied().collect())
+        .collect()
 }
 
 /// The eigenvalues and eigenvectors of a real square matrix (faer), by decreasing modulus.
@@ -415,16 +466,20 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Vec<(Complex, Vec<Complex>)>> {
         });
     }
     let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
-    let e = faer::linalg::solvers::Eigen::new_from_real(m.as_ref()).map_err(|e| AnalysisError::Eigen {
-        n,
-        reason: format!("{e:?}"),
+    let e = faer::linalg::solvers::Eigen::new_from_real(m.as_ref()).map_err(|e| {
+        AnalysisError::Eigen {
+            n,
+            reason: format!("{e:?}"),
+        }
     })?;
     let s = e.S();
     let u = e.U();
     let mut out: Vec<(Complex, Vec<Complex>)> = (0..n)
         .map(|j| {
             let l = s.column_vector()[j];
-            let v = (0..n).map(|i| Complex::new(u[(i, j)].re, u[(i, j)].im)).collect();
+            let v = (0..n)
+                .map(|i| Complex::new(u[(i, j)].re, u[(i, j)].im))
+                .collect();
             (Complex::new(l.re, l.im), v)
         })
         .collect();
@@ -447,13 +502,28 @@ fn normalise_mode(v: &[Complex]) -> Vec<Complex> {
         return v.to_vec();
     }
     v.iter()
-        .map(|z| Complex::new((z.re * p.re + z.im * p.im) / d, (z.im * p.re - z.re * p.im) / d))
+        .map(|z| {
+            Complex::new(
+                (z.re * p.re + z.im * p.im) / d,
+                (z.im * p.re - z.re * p.im) / d,
+            )
+        })
         .collect()
 }
 
-/// Solves `a x = b` (LU with partial pivoting); `None` when singular.
+/// The minimum-norm least-squares solution of `a x = b` by the SVD, singular values below
+/// `1e-5` of the largest treated as zero: a symmetry (the heading of model 62) makes
+/// `I - DP` singular, and the step must not wander along it. `None` when `a` is zero or
+/// the result is not finite.
 fn solve(a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
-    a.lu().solve(b).filter(|x| x.iter().all(|v| v.is_finite()))
+    let svd = a.svd(true, true);
+    let smax = svd.singular_values.max();
+    if !(smax > 0.0 && smax.is_finite()) {
+        return None;
+    }
+    svd.solve(b, 1e-5 * smax)
+        .ok()
+        .filter(|x| x.iter().all(|v| v.is_finite()))
 }
 
 /// The whole analysis on a Poincare map: Newton shooting from `p0`, the monodromy matrix
@@ -505,13 +575,14 @@ where
         }
         iteration += 1;
         // Central differences here: parallel, and robust far from the orbit.
-        let (_, a) = jacobian(&p, MonodromyMethod::CentralDifferences)?;
-        let delta = solve(DMatrix::identity(n, n) - a, &e).ok_or_else(|| AnalysisError::NoConvergence {
-            iterations: iteration,
-            residual: e.norm(),
-            tolerance: options.newton_tolerance,
-            reason: "I - DP is singular (a multiplier equals 1)".into(),
-        })?;
+        let (_, a) = map.jacobian_central(&p, options.newton_difference_step)?;
+        let delta =
+            solve(DMatrix::identity(n, n) - a, &e).ok_or_else(|| AnalysisError::NoConvergence {
+                iterations: iteration,
+                residual: e.norm(),
+                tolerance: options.newton_tolerance,
+                reason: "I - DP is singular (a multiplier equals 1)".into(),
+            })?;
         let r0 = e.norm();
         let mut lambda = 1.0;
         let mut accepted = None;
@@ -528,6 +599,14 @@ where
             lambda *= 0.5;
         }
         let Some((trial, et)) = accepted else {
+            // At the noise floor of the integration (and the kinks of the quasi-steady
+            // loads) no step decreases the residual any more: accept when it is small.
+            if r0
+                < options.accept_residual
+                    * (1.0 + map.difference(&State::<K, M>::identity(), &p).norm())
+            {
+                break;
+            }
             return Err(AnalysisError::NoConvergence {
                 iterations: iteration,
                 residual: r0,
@@ -571,7 +650,11 @@ where
             .filter(|i| !trivial.contains(i))
             .map(|i| {
                 let v = &eig_all[i].1;
-                let vn = v.iter().map(|z| z.re * z.re + z.im * z.im).sum::<f64>().sqrt();
+                let vn = v
+                    .iter()
+                    .map(|z| z.re * z.re + z.im * z.im)
+                    .sum::<f64>()
+                    .sqrt();
                 let re: f64 = v.iter().zip(d.iter()).map(|(z, x)| z.re * x).sum();
                 let im: f64 = v.iter().zip(d.iter()).map(|(z, x)| z.im * x).sum();
                 (i, re.hypot(im) / (vn * dn))
@@ -592,7 +675,11 @@ where
         .map(|(_, x)| x.clone())
         .collect();
     let max_modulus = eig.first().map(|m| m.0.modulus()).unwrap_or(0.0);
-    let verdict = if max_modulus < 1.0 { Verdict::Stable } else { Verdict::Unstable };
+    let verdict = if max_modulus < 1.0 {
+        Verdict::Stable
+    } else {
+        Verdict::Unstable
+    };
     let decay_time_wingbeats = -1.0 / max_modulus.ln();
     let slowest_mode = eig
         .first()
@@ -634,7 +721,11 @@ where
         period: map.period(),
         labels: map.labels().to_vec(),
         fixed_point: map.difference(&origin, &p).iter().copied().collect(),
-        initial_point: map.difference(&origin, &map.normalise(p0)).iter().copied().collect(),
+        initial_point: map
+            .difference(&origin, &map.normalise(p0))
+            .iter()
+            .copied()
+            .collect(),
         start: "initial condition".to_string(),
         residual: e.norm(),
         newton: history,
@@ -665,7 +756,13 @@ pub fn measured_contraction(samples: &[ConvergenceSample], noise: f64) -> Option
     // Only the leading run of usable samples (stop at the first sample in the noise).
     let mut run = Vec::new();
     for (i, c) in usable.iter().enumerate() {
-        if i > 0 && c.wingbeat != run.last().map(|r: &&ConvergenceSample| r.wingbeat + 1).unwrap_or(0) {
+        if i > 0
+            && c.wingbeat
+                != run
+                    .last()
+                    .map(|r: &&ConvergenceSample| r.wingbeat + 1)
+                    .unwrap_or(0)
+        {
             break;
         }
         run.push(*c);
@@ -694,21 +791,38 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
     let t0 = problem.initial.time;
     let v0 = Vec3::from(problem.initial.velocity);
     if !(v0.iter().all(|v| v.is_finite()) && t0.is_finite()) {
-        return Err(AnalysisError::invalid("initial", "velocity and time must be finite"));
+        return Err(AnalysisError::invalid(
+            "initial",
+            "velocity and time must be finite",
+        ));
     }
-    let system = format!("{}, {} model {}", problem.insect.name, match problem.model {
-        OrbitModel::Position => "position",
-        OrbitModel::Thorax => "thorax",
-    }, problem.model.equation());
+    let system = format!(
+        "{}, {} model {}",
+        problem.insect.name,
+        match problem.model {
+            OrbitModel::Position => "position",
+            OrbitModel::Thorax => "thorax",
+        },
+        problem.model.equation()
+    );
     match problem.model {
         OrbitModel::Position => {
             let model = PositionModel::new(body, k.clone(), k.clone());
             let coords = (3..6).map(Coordinate::Vector).collect();
             let labels = VELOCITY_LABELS.iter().map(|s| s.to_string()).collect();
             let template = State::<0, 6>::identity();
-            let map = PoincareMap::new(&model, t0, k.period(), coords, labels, template, options.integrator)?
-                .with_rhs_step(options.rhs_step);
-            let y0 = PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &v0);
+            let map = PoincareMap::new(
+                &model,
+                t0,
+                k.period(),
+                coords,
+                labels,
+                template,
+                options.integrator,
+            )?
+            .with_rhs_step(options.rhs_step);
+            let y0 =
+                PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &v0);
             analyse_map::<_, 0, 6, 15>(&map, &y0, options, &system, &|_| Vec::new())
         }
         OrbitModel::Thorax => {
@@ -722,14 +836,26 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                 .map(|s| s.to_string())
                 .collect();
             let template = State::<1, 9>::identity();
-            let map = PoincareMap::new(&model, t0, k.period(), coords, labels, template, options.integrator)?
-                .with_rhs_step(options.rhs_step);
+            let map = PoincareMap::new(
+                &model,
+                t0,
+                k.period(),
+                coords,
+                labels,
+                template,
+                options.integrator,
+            )?
+            .with_rhs_step(options.rhs_step);
             let th = k.thorax(t0);
             let r0 = match problem.initial.thorax_pitch {
                 Some(pitch) => danaus_lie::so3::exp_axis(1, pitch),
                 None => th.attitude,
             };
-            let w0 = problem.initial.angular_velocity.map(Vec3::from).unwrap_or(th.angular_velocity);
+            let w0 = problem
+                .initial
+                .angular_velocity
+                .map(Vec3::from)
+                .unwrap_or(th.angular_velocity);
             let y0 = ThoraxModel::<FlightKinematics>::state(&Vec3::zeros(), &r0, &v0, &w0);
             // Heading: R -> exp(psi e3^) R, x_dot -> exp(psi e3^) x_dot, Omega unchanged;
             // in the coordinates (x_dot, eta, Omega): (e3 x x_dot, R^T e3, 0).
@@ -737,37 +863,69 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                 let v = Vec3::new(p.vector[3], p.vector[4], p.vector[5]);
                 let dv = Vec3::z().cross(&v);
                 let eta = p.rotations[0].transpose() * Vec3::z();
-                vec![DVector::from_vec(vec![dv.x, dv.y, dv.z, eta.x, eta.y, eta.z, 0.0, 0.0, 0.0])]
+                vec![DVector::from_vec(vec![
+                    dv.x, dv.y, dv.z, eta.x, eta.y, eta.z, 0.0, 0.0, 0.0,
+                ])]
             };
             let first = analyse_map::<_, 1, 9, 90>(&map, &y0, options, &system, &heading);
             match first {
-                Err(AnalysisError::NoConvergence { .. }) if problem.initial.thorax_pitch.is_none() => {
+                Err(AnalysisError::NoConvergence { .. })
+                    if problem.initial.thorax_pitch.is_none() =>
+                {
                     // Newton from the paper's initial condition can stall in a local minimum
                     // of the residual. Retry from the velocity of the (63) orbit (15
                     // wingbeats of (63) from the same start), first with the thorax law's
                     // attitude and rate, then level-ish attitudes at rest.
                     let m63 = PositionModel::new(model.multibody().clone(), k.clone(), k.clone());
-                    let y63 = PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &v0);
+                    let y63 = PositionModel::<FlightKinematics, FlightKinematics>::state(
+                        &Vec3::zeros(),
+                        &v0,
+                    );
                     let times: Vec<f64> = (1..=15).map(|i| t0 + i as f64 * k.period()).collect();
-                    let v63 = danaus_dynamics::integrate::integrate(&m63, t0, &y63, &times, &options.integrator)
-                        .ok()
-                        .and_then(|s| s.states.last().map(|y| Vec3::new(y.vector[3], y.vector[4], y.vector[5])))
-                        .unwrap_or(v0);
+                    let v63 = danaus_dynamics::integrate::integrate(
+                        &m63,
+                        t0,
+                        &y63,
+                        &times,
+                        &options.integrator,
+                    )
+                    .ok()
+                    .and_then(|s| {
+                        s.states
+                            .last()
+                            .map(|y| Vec3::new(y.vector[3], y.vector[4], y.vector[5]))
+                    })
+                    .unwrap_or(v0);
                     let mut last = first;
                     let starts = [
-                        (None, "the (63) orbit's velocity with the thorax law's attitude and rate".to_string()),
-                        (Some(0.0_f64), "the (63) orbit's velocity, pitch 0 deg, Omega = 0".to_string()),
-                        (Some(40.0), "the (63) orbit's velocity, pitch 40 deg, Omega = 0".to_string()),
+                        (
+                            None,
+                            "the (63) orbit's velocity with the thorax law's attitude and rate"
+                                .to_string(),
+                        ),
+                        (
+                            Some(0.0_f64),
+                            "the (63) orbit's velocity, pitch 0 deg, Omega = 0".to_string(),
+                        ),
+                        (
+                            Some(40.0),
+                            "the (63) orbit's velocity, pitch 40 deg, Omega = 0".to_string(),
+                        ),
                     ];
                     for (pitch_deg, note) in starts {
                         let (r, w) = match pitch_deg {
                             None => (th.attitude, th.angular_velocity),
-                            Some(p) => (danaus_lie::so3::exp_axis(1, p.to_radians()), Vec3::zeros()),
+                            Some(p) => {
+                                (danaus_lie::so3::exp_axis(1, p.to_radians()), Vec3::zeros())
+                            }
                         };
-                        let y = ThoraxModel::<FlightKinematics>::state(&Vec3::zeros(), &r, &v63, &w);
+                        let y =
+                            ThoraxModel::<FlightKinematics>::state(&Vec3::zeros(), &r, &v63, &w);
                         last = analyse_map::<_, 1, 9, 90>(&map, &y, options, &system, &heading);
                         if let Ok(rep) = last.as_mut() {
-                            rep.start = format!("retry from {note} (Newton from the initial condition stalled)");
+                            rep.start = format!(
+                                "retry from {note} (Newton from the initial condition stalled)"
+                            );
                             break;
                         }
                     }

@@ -11,9 +11,7 @@
 //! `A` is the Jacobian of the map; at a fixed point it is the monodromy matrix, whose
 //! eigenvalues are the Floquet multipliers.
 
-use danaus_dynamics::integrate::{
-    IntegratorOptions, LieOde, RhsError, State, Tangent, integrate, integrate_observed,
-};
+use danaus_dynamics::integrate::{IntegratorOptions, LieOde, RhsError, State, Tangent, integrate};
 use danaus_lie::so3;
 use nalgebra::{DMatrix, DVector, SVector};
 use rayon::prelude::*;
@@ -74,7 +72,11 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
         if labels.len() != coordinates.len() {
             return Err(AnalysisError::invalid(
                 "labels",
-                format!("{} labels for {} coordinates", labels.len(), coordinates.len()),
+                format!(
+                    "{} labels for {} coordinates",
+                    labels.len(),
+                    coordinates.len()
+                ),
             ));
         }
         let mut kept = [false; M];
@@ -205,29 +207,30 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
     /// The integration's error.
     pub fn apply(&self, p: &State<K, M>) -> Result<State<K, M>> {
         let y0 = self.normalise(p);
-        let sol = integrate(self.ode, self.t0, &y0, &[self.t0 + self.period], &self.integrator)
-            .map_err(|e| AnalysisError::dynamics("Poincare map", e.into()))?;
+        let sol = integrate(
+            self.ode,
+            self.t0,
+            &y0,
+            &[self.t0 + self.period],
+            &self.integrator,
+        )
+        .map_err(|e| AnalysisError::dynamics("Poincare map", e.into()))?;
         Ok(self.normalise(&sol.states[0]))
     }
 
-    /// The iterates `P^k(p)`, `k = 0..=n`, from one continuous integration.
+    /// The iterates `P^k(p)`, `k = 0..=n`, one period at a time (each sample is an end
+    /// point of the integration, not a dense-output value: the interpolant's error,
+    /// 1e-7 for model 62 at `rtol = 1e-10`, would be a noise floor).
     ///
     /// # Errors
     /// The integration's error.
     pub fn iterate(&self, p: &State<K, M>, n: usize) -> Result<Vec<State<K, M>>> {
-        let y0 = self.normalise(p);
-        let times: Vec<f64> = (1..=n).map(|k| self.t0 + k as f64 * self.period).collect();
         let mut out = Vec::with_capacity(n + 1);
-        out.push(y0);
-        integrate_observed(
-            self.ode,
-            self.t0,
-            &y0,
-            &times,
-            &self.integrator,
-            &mut |_t, y: &State<K, M>| out.push(self.normalise(y)),
-        )
-        .map_err(|e| AnalysisError::dynamics("Poincare iterates", e.into()))?;
+        out.push(self.normalise(p));
+        for _ in 0..n {
+            let next = self.apply(out.last().expect("not empty"))?;
+            out.push(next);
+        }
         Ok(out)
     }
 
@@ -246,7 +249,11 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
     ///
     /// # Errors
     /// Any integration's error.
-    pub fn jacobian_central(&self, p: &State<K, M>, step: f64) -> Result<(State<K, M>, DMatrix<f64>)> {
+    pub fn jacobian_central(
+        &self,
+        p: &State<K, M>,
+        step: f64,
+    ) -> Result<(State<K, M>, DMatrix<f64>)> {
         let n = self.dim();
         let p = self.normalise(p);
         let jobs: Vec<(usize, f64)> = std::iter::once((usize::MAX, 0.0))
@@ -293,7 +300,10 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
         if MA != M + n * n {
             return Err(AnalysisError::invalid(
                 "MA",
-                format!("the augmented dimension must be M + n^2 = {}, got {MA}", M + n * n),
+                format!(
+                    "the augmented dimension must be M + n^2 = {}, got {MA}",
+                    M + n * n
+                ),
             ));
         }
         let p = self.normalise(p);
@@ -320,7 +330,11 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
     ///
     /// # Errors
     /// The right-hand side's error.
-    pub fn linearise(&self, t: f64, y: &State<K, M>) -> Result<(Tangent<K, M>, DMatrix<f64>), RhsError> {
+    pub fn linearise(
+        &self,
+        t: f64,
+        y: &State<K, M>,
+    ) -> Result<(Tangent<K, M>, DMatrix<f64>), RhsError> {
         let n = self.dim();
         let f0 = self.ode.eval(t, y)?;
         let mut a = DMatrix::zeros(n, n);

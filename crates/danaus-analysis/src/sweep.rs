@@ -173,7 +173,10 @@ impl SweepSpec {
     /// The first problem.
     pub fn validate(&self) -> Result<()> {
         if self.parameters.is_empty() {
-            return Err(AnalysisError::invalid("parameters", "no parameter to sweep"));
+            return Err(AnalysisError::invalid(
+                "parameters",
+                "no parameter to sweep",
+            ));
         }
         if self.outputs.is_empty() {
             return Err(AnalysisError::invalid("outputs", "no output wanted"));
@@ -186,7 +189,10 @@ impl SweepSpec {
                 ));
             }
             if self.parameters[..i].iter().any(|q| q.name == p.name) {
-                return Err(AnalysisError::invalid(format!("parameters[{i}]"), format!("`{}` is listed twice", p.name)));
+                return Err(AnalysisError::invalid(
+                    format!("parameters[{i}]"),
+                    format!("`{}` is listed twice", p.name),
+                ));
             }
             if self.design == Design::Grid && !matches!(p.count, Some(c) if c >= 1) {
                 return Err(AnalysisError::invalid(
@@ -196,10 +202,16 @@ impl SweepSpec {
             }
         }
         if self.design == Design::LatinHypercube && !matches!(self.points, Some(n) if n >= 1) {
-            return Err(AnalysisError::invalid("points", "a Latin hypercube needs points >= 1"));
+            return Err(AnalysisError::invalid(
+                "points",
+                "a Latin hypercube needs points >= 1",
+            ));
         }
         if self.total_points() > 10_000_000 {
-            return Err(AnalysisError::invalid("parameters", "more than 10 million points"));
+            return Err(AnalysisError::invalid(
+                "parameters",
+                "more than 10 million points",
+            ));
         }
         Ok(())
     }
@@ -245,7 +257,8 @@ impl SweepSpec {
             }
             Design::LatinHypercube => {
                 let n = self.points.unwrap_or(0);
-                let ranges: Vec<(f64, f64)> = self.parameters.iter().map(|p| (p.min, p.max)).collect();
+                let ranges: Vec<(f64, f64)> =
+                    self.parameters.iter().map(|p| (p.min, p.max)).collect();
                 latin_hypercube(n, &ranges, self.seed)
             }
         };
@@ -409,8 +422,15 @@ impl SweepResult {
         let total_points: usize = first
             .strip_prefix("# danaus sweep, points = ")
             .and_then(|n| n.trim().parse().ok())
-            .ok_or_else(|| err(1, format!("expected `# danaus sweep, points = N`, got `{first}`")))?;
-        let header = lines.next().ok_or_else(|| err(2, "missing header".into()))?;
+            .ok_or_else(|| {
+                err(
+                    1,
+                    format!("expected `# danaus sweep, points = N`, got `{first}`"),
+                )
+            })?;
+        let header = lines
+            .next()
+            .ok_or_else(|| err(2, "missing header".into()))?;
         let cols: Vec<&str> = header.split(',').collect();
         if cols.first() != Some(&"index") {
             return Err(err(2, "the header must start with `index`".into()));
@@ -423,12 +443,20 @@ impl SweepResult {
             let line = i + 3;
             let f: Vec<&str> = l.split(',').collect();
             if f.len() != cols.len() {
-                return Err(err(line, format!("{} fields, the header has {}", f.len(), cols.len())));
+                return Err(err(
+                    line,
+                    format!("{} fields, the header has {}", f.len(), cols.len()),
+                ));
             }
-            let k: usize = f[0].parse().map_err(|_| err(line, format!("bad index `{}`", f[0])))?;
+            let k: usize = f[0]
+                .parse()
+                .map_err(|_| err(line, format!("bad index `{}`", f[0])))?;
             let vals: Vec<f64> = f[1..]
                 .iter()
-                .map(|v| v.parse::<f64>().map_err(|_| err(line, format!("bad number `{v}`"))))
+                .map(|v| {
+                    v.parse::<f64>()
+                        .map_err(|_| err(line, format!("bad number `{v}`")))
+                })
                 .collect::<Result<_>>()?;
             rows.push((k, vals[..np].to_vec(), vals[np..].to_vec()));
         }
@@ -454,7 +482,10 @@ pub fn run_sweep(
 ) -> Result<SweepResult> {
     let points = spec.points()?;
     if shard.count == 0 || shard.index >= shard.count {
-        return Err(AnalysisError::invalid("shard", format!("{}/{} is not a shard", shard.index, shard.count)));
+        return Err(AnalysisError::invalid(
+            "shard",
+            format!("{}/{} is not a shard", shard.index, shard.count),
+        ));
     }
     let mine: Vec<usize> = (0..points.len()).filter(|k| shard.contains(*k)).collect();
     let done = AtomicUsize::new(0);
@@ -470,11 +501,13 @@ pub fn run_sweep(
                     .collect::<Vec<_>>()
                     .join(", ")
             };
-            let out = evaluator.evaluate(params).map_err(|message| AnalysisError::SweepPoint {
-                index: k,
-                params: describe(),
-                message,
-            })?;
+            let out = evaluator
+                .evaluate(params)
+                .map_err(|message| AnalysisError::SweepPoint {
+                    index: k,
+                    params: describe(),
+                    message,
+                })?;
             let values = spec
                 .outputs
                 .iter()
@@ -530,11 +563,15 @@ pub fn merge_shards(shards: &[(String, String)]) -> Result<String> {
         let parsed = SweepResult::from_csv(text, name, None)?;
         total = parsed.total_points;
         for (i, l) in text.lines().skip(2).enumerate() {
-            let k: usize = l.split(',').next().and_then(|s| s.parse().ok()).ok_or_else(|| AnalysisError::Shard {
-                file: name.clone(),
-                line: i + 3,
-                message: "bad index".into(),
-            })?;
+            let k: usize = l
+                .split(',')
+                .next()
+                .and_then(|s| s.parse().ok())
+                .ok_or_else(|| AnalysisError::Shard {
+                    file: name.clone(),
+                    line: i + 3,
+                    message: "bad index".into(),
+                })?;
             rows.push((k, l.to_string()));
         }
     }
@@ -600,14 +637,21 @@ impl BuiltinEvaluator {
     ///
     /// # Errors
     /// An unknown parameter name or a value the kinematics or morphology reject.
-    pub fn configure(&self, params: &[(String, f64)]) -> Result<(Insect, FlightKinematics), String> {
+    pub fn configure(
+        &self,
+        params: &[(String, f64)],
+    ) -> Result<(Insect, FlightKinematics), String> {
         let mut insect = self.insect.clone();
         let mut k = self.kinematics.clone();
         for (name, v) in params {
             let kin = |e: danaus_kinematics::KinematicsError| format!("{name} = {v}: {e}");
             k = match name.as_str() {
-                "abdomen_amplitude_scale" => k.scale_amplitude(Angle::AbdomenPitch, *v).map_err(kin)?,
-                "abdomen_phase_deg" => k.shift_phase(Angle::AbdomenPitch, v.to_radians()).map_err(kin)?,
+                "abdomen_amplitude_scale" => {
+                    k.scale_amplitude(Angle::AbdomenPitch, *v).map_err(kin)?
+                }
+                "abdomen_phase_deg" => k
+                    .shift_phase(Angle::AbdomenPitch, v.to_radians())
+                    .map_err(kin)?,
                 "stroke_plane_deg" => k.with_stroke_plane_angle(v.to_radians()).map_err(kin)?,
                 "frequency_hz" => k.with_frequency(*v).map_err(kin)?,
                 "wing_mass_scale" => {
@@ -642,8 +686,14 @@ impl SweepEvaluator for BuiltinEvaluator {
     fn evaluate(&self, params: &[(String, f64)]) -> Result<Vec<(String, f64)>, String> {
         let (insect, k) = self.configure(params)?;
         let b = &self.base;
-        if b.wingbeats == 0 || b.average_wingbeats == 0 || b.average_wingbeats > b.wingbeats || b.samples_per_wingbeat == 0 {
-            return Err("base: need 0 < average_wingbeats <= wingbeats and samples_per_wingbeat > 0".into());
+        if b.wingbeats == 0
+            || b.average_wingbeats == 0
+            || b.average_wingbeats > b.wingbeats
+            || b.samples_per_wingbeat == 0
+        {
+            return Err(
+                "base: need 0 < average_wingbeats <= wingbeats and samples_per_wingbeat > 0".into(),
+            );
         }
         let body = Multibody::new(&insect, self.dynamics.clone()).map_err(|e| e.to_string())?;
         let t0 = b.initial.time;
@@ -654,16 +704,29 @@ impl SweepEvaluator for BuiltinEvaluator {
         let samples = match b.model {
             OrbitModel::Position => {
                 let m = PositionModel::new(body, k.clone(), k.clone());
-                let y0 = PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &v0);
-                simulate(&m, t0, &y0, &times, &b.integrator).map_err(|e| e.to_string())?.samples
+                let y0 =
+                    PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &v0);
+                simulate(&m, t0, &y0, &times, &b.integrator)
+                    .map_err(|e| e.to_string())?
+                    .samples
             }
             OrbitModel::Thorax => {
                 let m = ThoraxModel::new(body, k.clone());
                 let th = k.thorax(t0);
-                let r0 = b.initial.thorax_pitch.map(|p| danaus_lie::so3::exp_axis(1, p)).unwrap_or(th.attitude);
-                let w0 = b.initial.angular_velocity.map(Vec3::from).unwrap_or(th.angular_velocity);
+                let r0 = b
+                    .initial
+                    .thorax_pitch
+                    .map(|p| danaus_lie::so3::exp_axis(1, p))
+                    .unwrap_or(th.attitude);
+                let w0 = b
+                    .initial
+                    .angular_velocity
+                    .map(Vec3::from)
+                    .unwrap_or(th.angular_velocity);
                 let y0 = ThoraxModel::<FlightKinematics>::state(&Vec3::zeros(), &r0, &v0, &w0);
-                simulate(&m, t0, &y0, &times, &b.integrator).map_err(|e| e.to_string())?.samples
+                simulate(&m, t0, &y0, &times, &b.integrator)
+                    .map_err(|e| e.to_string())?
+                    .samples
             }
         };
         let first = n - b.average_wingbeats * b.samples_per_wingbeat;

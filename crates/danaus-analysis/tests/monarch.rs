@@ -1,0 +1,187 @@
+//! Floquet analysis of the Monarch: model (63) (stable, the paper's Fig. 13(c)) and model
+//! (62) (unstable), each checked against brute-force simulation; the abdomen study.
+
+use danaus_analysis::abdomen::{AbdomenStudyInput, study};
+use danaus_analysis::floquet::{
+    FloquetOptions, FloquetProblem, OrbitModel, Verdict, analyse, eigen,
+};
+use danaus_analysis::shooting::{Coordinate, PoincareMap};
+use danaus_dynamics::integrate::{IntegratorOptions, State};
+use danaus_dynamics::{DynamicsOptions, Multibody, ThoraxModel};
+use danaus_kinematics::{AbdomenMode, FlightKinematics};
+use danaus_lie::{Vec3, so3};
+use danaus_morphology::Insect;
+use nalgebra::DMatrix;
+
+/// (63): Newton converges to the orbit of the forward simulation; the multipliers are
+/// inside the unit circle; the variational and the central-difference monodromies agree;
+/// and the Poincare samples from the paper's initial condition converge at the rate of the
+/// largest *longitudinal* multiplier (the symmetric start never excites the lateral
+/// mode), while a start with a sideways velocity converges at max |mu|.
+#[test]
+fn position_model_orbit_is_stable_at_the_predicted_rate() {
+    let options = FloquetOptions {
+        convergence_wingbeats: 12,
+        ..FloquetOptions::default()
+    };
+    let r = analyse(&FloquetProblem::monarch(OrbitModel::Position), &options).unwrap();
+    assert_eq!(r.verdict, Verdict::Stable);
+    assert!(r.max_modulus < 1.0 && r.decay_time_wingbeats > 0.0);
+    // The two monodromies: central differences of P carry the integrator's noise
+    // rtol / h = 1e-7 and a truncation h^2 |P'''| ~ 1e-6 (h = 1e-3).
+    assert!(
+        r.cross_check_difference.unwrap() < 1e-5,
+        "{:?}",
+        r.cross_check_difference
+    );
+    // The forward velocity of Fig. 13(c) is forward and climbing.
+    assert!(
+        r.fixed_point[0] > 1.0 && r.fixed_point[2] < -0.5,
+        "{:?}",
+        r.fixed_point
+    );
+    // Longitudinal multipliers: eigenvectors without a y component.
+    let a = DMatrix::from_fn(3, 3, |i, j| r.monodromy[i][j]);
+    let longitudinal = eigen(&a)
+        .unwrap()
+        .into_iter()
+        .filter(|(_, v)| v[1].modulus() < 1e-6)
+        .map(|(m, _)| m.modulus())
+        .fold(0.0, f64::max);
+    // The ratio of successive distances tends to |mu_1| with an error of order
+    // (|mu_2| / |mu_1|)^k: over samples 5..10 (|mu_2/mu_1| ~ 0.6, 0.6^5 ~ 0.08 of the
+    // second mode's share) the geometric mean is within 3 %.
+    let rate = r.measured_rate.unwrap();
+    assert!(
+        (rate - longitudinal).abs() < 0.03 * longitudinal,
+        "rate {rate}, longitudinal |mu| {longitudinal}"
+    );
+    // A sideways start excites the slowest (lateral) mode as well: the distance is then a
+    // sum of two geometric decays, whose geometric-mean rate lies between the two rates
+    // and tends to the larger.
+    let mut p = FloquetProblem::monarch(OrbitModel::Position);
+    p.initial.velocity = [1.0, 0.3, -0.3];
+    let r2 = analyse(
+        &p,
+        &FloquetOptions {
+            cross_check: false,
+            convergence_wingbeats: 12,
+            ..FloquetOptions::default()
+        },
+    )
+    .unwrap();
+    let rate = r2.measured_rate.unwrap();
+    assert!(
+        r2.max_modulus > longitudinal,
+        "the lateral mode is the slowest"
+    );
+    assert!(
+        rate > longitudinal * 1.01 && rate < r2.max_modulus * 1.01,
+        "rate {rate} outside (longitudinal {longitudinal}, max |mu| {})",
+        r2.max_modulus
+    );
+    assert!(
+        (r2.fixed_point[0] - r.fixed_point[0]).abs() < 1e-7,
+        "the same orbit from another start"
+    );
+}
+
+/// (62): Newton shooting finds a periodic orbit; it is unstable; the heading multiplier is
+/// 1 (yaw symmetry); the two monodromies agree; and a start displaced from the orbit along
+/// the leading eigenvector moves away at the predicted rate |mu_1| per wingbeat.
+#[test]
+fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
+    let mut problem = FloquetProblem::monarch(OrbitModel::Thorax);
+    // Start where the retry of `analyse` succeeds (skips the stalling attempts).
+    problem.initial.velocity = [1.3434, 0.0, -1.1157];
+    problem.initial.thorax_pitch = Some(40f64.to_radians());
+    problem.initial.angular_velocity = Some([0.0; 3]);
+    let options = FloquetOptions {
+        convergence_wingbeats: 0,
+        ..FloquetOptions::default()
+    };
+    let r = analyse(&problem, &options).unwrap();
+    assert_eq!(r.verdict, Verdict::Unstable);
+    assert_eq!(r.symmetry_multipliers.len(), 1);
+    assert!((r.symmetry_multipliers[0].modulus() - 1.0).abs() < 1e-4);
+    let b = DMatrix::from_fn(9, 9, |i, j| r.cross_check_monodromy.as_ref().unwrap()[i][j]);
+    let other = eigen(&b).unwrap()[0].0.modulus();
+    assert!(
+        (other - r.max_modulus).abs() < 0.05 * r.max_modulus,
+        "variational {} vs central {other}",
+        r.max_modulus
+    );
+    // Rebuild p* and displace it along the leading (real) eigenvector.
+    let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default()).unwrap();
+    let k = FlightKinematics::monarch_paper();
+    let model = ThoraxModel::new(body, k.clone());
+    let mut coords: Vec<Coordinate> = (3..6).map(Coordinate::Vector).collect();
+    coords.extend((0..3).map(|axis| Coordinate::Rotation { k: 0, axis }));
+    coords.extend((6..9).map(Coordinate::Vector));
+    let labels = (0..9).map(|i| format!("c{i}")).collect();
+    let map = PoincareMap::new(
+        &model,
+        0.0,
+        k.period(),
+        coords,
+        labels,
+        State::identity(),
+        IntegratorOptions::adaptive(1e-10, 1e-12),
+    )
+    .unwrap();
+    let fp = &r.fixed_point;
+    let pstar = ThoraxModel::<FlightKinematics>::state(
+        &Vec3::zeros(),
+        &so3::exp(&Vec3::new(fp[3], fp[4], fp[5])),
+        &Vec3::new(fp[0], fp[1], fp[2]),
+        &Vec3::new(fp[6], fp[7], fp[8]),
+    );
+    assert!(map.residual(&pstar).unwrap().0.norm() < 1e-6);
+    assert!(r.multipliers[0].im == 0.0);
+    let v: Vec<f64> = r.slowest_mode.iter().map(|(_, z)| z.re * 1e-4).collect();
+    let iterates = map.iterate(&map.retract(&pstar, &v), 6).unwrap();
+    let d: Vec<f64> = iterates
+        .iter()
+        .map(|y| map.difference(&pstar, y).norm())
+        .collect();
+    let rate = (d[6] / d[1]).powf(1.0 / 5.0);
+    eprintln!("distances {d:?}");
+    assert!(
+        (rate - r.max_modulus).abs() < 0.03 * r.max_modulus,
+        "rate {rate}, max |mu| {} ({d:?})",
+        r.max_modulus
+    );
+}
+
+/// The abdomen study runs all six cases; for (63) the paper's ordering
+/// measured > fixed > opposite is *reported* (asserted only to be reported consistently),
+/// and the abdomen's mean joint power vanishes when it is fixed.
+#[test]
+fn abdomen_study_reports_all_cases() {
+    let mut input = AbdomenStudyInput::monarch();
+    input.wingbeats = 12;
+    input.average_wingbeats = 4;
+    input.samples_per_wingbeat = 16;
+    let r = study(&input).unwrap();
+    assert_eq!(r.cases.len(), 6);
+    assert_eq!(r.orderings.len(), 4);
+    for o in &r.orderings {
+        assert_eq!(
+            o.holds,
+            o.values[0] > o.values[1] && o.values[1] > o.values[2]
+        );
+    }
+    let fixed = r.case(OrbitModel::Position, AbdomenMode::Fixed).unwrap();
+    assert!(
+        fixed.joint_power[2].abs() < 1e-12,
+        "a fixed abdomen does no work: {}",
+        fixed.joint_power[2]
+    );
+    // The two wings of symmetric kinematics need the same power.
+    let m = r.case(OrbitModel::Position, AbdomenMode::Measured).unwrap();
+    assert!((m.joint_power[0] - m.joint_power[1]).abs() < 1e-9 * m.joint_power[0].abs());
+    assert_eq!(m.samples.len(), 12 * 16 + 1);
+    let table = r.render_table();
+    assert!(table.contains("measured") && table.contains("opposite"));
+    eprintln!("{table}");
+}
