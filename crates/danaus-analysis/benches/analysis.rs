@@ -3,7 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use danaus_analysis::floquet::{FloquetOptions, FloquetProblem, OrbitModel, analyse};
-use danaus_analysis::sweep::{BaseCase, BuiltinEvaluator, Shard, SweepSpec, run_sweep};
+use danaus_analysis::sweep::{BuiltinEvaluator, Shard, SweepSpec, run_sweep};
 
 fn floquet(c: &mut Criterion) {
     let problem = FloquetProblem::monarch(OrbitModel::Position);

@@ -11,7 +11,7 @@
 //! - [`abdomen`]: [`abdomen::study`], measured / fixed / opposite abdomen for (63) and (62).
 //! - [`sweep`]: [`sweep::SweepSpec`] (TOML), grid and Latin hypercube,
 //!   [`sweep::run_sweep`] with shards, [`sweep::merge_shards`], [`sweep::BuiltinEvaluator`].
-//! - [`error`]: [`AnalysisError`].
+//! - [`error`](mod@error): the error type [`AnalysisError`].
 //!
 //! ```
 //! use danaus_analysis::floquet::{analyse, FloquetOptions, FloquetProblem, OrbitModel, Verdict};

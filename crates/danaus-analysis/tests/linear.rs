@@ -39,9 +39,9 @@ fn constant_coefficients_give_exp_lambda_t() {
     .unwrap();
     let y0 = State::<0, 3>::new([], SVector::<f64, 3>::new(3.0, -2.0, 1.0));
     let expected = [
-        (-0.3 * period as f64).exp(),
-        (-0.3 * period as f64).exp(),
-        (-1.1 * period as f64).exp(),
+        (-0.3 * period).exp(),
+        (-0.3 * period).exp(),
+        (-1.1 * period).exp(),
     ];
     for method in [
         MonodromyMethod::Variational,
