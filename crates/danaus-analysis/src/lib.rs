@@ -33,3 +33,8 @@ pub use error::{AnalysisError, Result};
 pub use floquet::{FloquetOptions, FloquetProblem, FloquetReport, OrbitModel, Verdict, analyse};
 pub use shooting::{Coordinate, PoincareMap};
 pub use sweep::{SweepEvaluator, SweepSpec, merge_shards, run_sweep};
+
+/// The README's examples, compiled and run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
