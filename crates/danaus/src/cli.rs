@@ -1,5 +1,6 @@
 //! The `danaus` command line, as a library module so that it can be tested and extended:
-//! simulate scenarios, process motion capture, inspect the morphology. Errors print as one
+//! simulate scenarios, process motion capture, inspect the morphology, analyse periodic
+//! orbits (Floquet), run the abdomen study and parameter sweeps. Errors print as one
 //! line `error: <cause>` on stderr with exit code 1.
 //!
 //! To add a command: a variant in [`Command`] and an arm in [`run`].
@@ -62,6 +63,91 @@ pub enum Command {
         /// A morphology TOML file (default: the embedded Monarch).
         file: Option<PathBuf>,
     },
+    /// Floquet analysis of the periodic orbit of the stroke-to-stroke Poincare map: writes
+    /// floquet.md, floquet.json and figures of the multipliers and the convergence.
+    Floquet {
+        /// A scenario TOML file (default: the embedded Monarch); its insect, kinematics,
+        /// aerodynamics, wind and initial condition are used.
+        scenario: Option<PathBuf>,
+        /// The model: `position` = eq. (63) (3x3, fast) or `thorax` = eq. (62) (9x9, ~30 s).
+        #[arg(long, value_enum, default_value = "position")]
+        model: ModelArg,
+        /// Wingbeats of the forward simulation checking the convergence (0 skips it).
+        #[arg(long, default_value_t = 20)]
+        convergence_wingbeats: usize,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-floquet-out")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// The abdomen study of paper Fig. 13: measured / fixed / opposite abdomen undulation
+    /// for the models (63) and (62); writes abdomen_study.md, .csv and figures.
+    AbdomenStudy {
+        /// A scenario TOML file (default: the embedded Monarch).
+        scenario: Option<PathBuf>,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-abdomen-out")]
+        out: PathBuf,
+        /// Wingbeats simulated per case (the paper: 50).
+        #[arg(long, default_value_t = 50)]
+        wingbeats: usize,
+        /// Only this model (default: both).
+        #[arg(long, value_enum)]
+        model: Option<ModelArg>,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Run a parameter sweep (grid or Latin hypercube) from a sweep TOML file, or one
+    /// shard of it; writes sweep.csv (sweep-shard-I-of-N.csv) and, for a 2-D grid, a heat
+    /// map of the first output.
+    Sweep {
+        /// The sweep TOML file.
+        spec: PathBuf,
+        /// Run only the points k with k mod N == I.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// A scenario whose insect, kinematics and dynamics options the sweep modifies
+        /// (default: the embedded Monarch).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-sweep-out")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Merge shard CSVs of `danaus sweep --shard` into the CSV of the whole sweep (byte
+    /// for byte the unsharded run's).
+    SweepMerge {
+        /// The shard CSV files.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// The merged CSV file.
+        #[arg(short, long)]
+        out: PathBuf,
+    },
+}
+
+/// The `--model` of the analysis commands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelArg {
+    /// Prescribed thorax attitude, eq. (63).
+    Position,
+    /// Free thorax attitude, prescribed wings and abdomen, eq. (62).
+    Thorax,
+}
+
+impl From<ModelArg> for danaus_analysis::OrbitModel {
+    fn from(m: ModelArg) -> Self {
+        match m {
+            ModelArg::Position => danaus_analysis::OrbitModel::Position,
+            ModelArg::Thorax => danaus_analysis::OrbitModel::Thorax,
+        }
+    }
 }
 
 /// What every command needs to know about the terminal.
@@ -111,7 +197,180 @@ pub fn run(cli: Cli) -> Result<()> {
             ui.say(&crate::report::morphology_table(&insect));
             Ok(())
         }
+        Command::Floquet {
+            scenario,
+            model,
+            convergence_wingbeats,
+            out,
+            no_figures,
+        } => floquet(
+            &ui,
+            scenario.as_deref(),
+            model.into(),
+            convergence_wingbeats,
+            &out,
+            !no_figures,
+        ),
+        Command::AbdomenStudy {
+            scenario,
+            out,
+            wingbeats,
+            model,
+            no_figures,
+        } => abdomen_study(
+            &ui,
+            scenario.as_deref(),
+            model,
+            wingbeats,
+            &out,
+            !no_figures,
+        ),
+        Command::Sweep {
+            spec,
+            shard,
+            scenario,
+            out,
+            no_figures,
+        } => sweep(
+            &ui,
+            &spec,
+            shard.as_deref(),
+            scenario.as_deref(),
+            &out,
+            !no_figures,
+        ),
+        Command::SweepMerge { shards, out } => {
+            let merged = crate::analysis::merge_shard_files(&shards)?;
+            if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+                crate::output::atomic::create_dir(dir)?;
+            }
+            crate::output::atomic::write_bytes_atomic(&out, merged.as_bytes())?;
+            ui.say(&format!(
+                "{} shards merged into {}",
+                shards.len(),
+                out.display()
+            ));
+            Ok(())
+        }
     }
+}
+
+fn list_written(ui: &Ui, out: &Path, written: &[PathBuf]) {
+    ui.say(&format!("outputs in {}:", out.display()));
+    for p in written {
+        ui.say(&format!("  {}", p.display()));
+    }
+}
+
+fn floquet(
+    ui: &Ui,
+    scenario: Option<&Path>,
+    model: danaus_analysis::OrbitModel,
+    convergence_wingbeats: usize,
+    out: &Path,
+    figures: bool,
+) -> Result<()> {
+    let scenario = crate::analysis::load_scenario(scenario)?;
+    let s = spinner(ui, &format!("Floquet analysis, {model}"));
+    let report = crate::analysis::run_floquet(&scenario, model, convergence_wingbeats);
+    s.finish_and_clear();
+    let report = report?;
+    let mut warnings = Vec::new();
+    let written = crate::analysis::write_floquet(out, &report, figures, &mut |w| warnings.push(w))?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    ui.say(&report.render_table());
+    list_written(ui, out, &written);
+    Ok(())
+}
+
+fn abdomen_study(
+    ui: &Ui,
+    scenario: Option<&Path>,
+    model: Option<ModelArg>,
+    wingbeats: usize,
+    out: &Path,
+    figures: bool,
+) -> Result<()> {
+    let scenario = crate::analysis::load_scenario(scenario)?;
+    let models = match model {
+        Some(m) => vec![m.into()],
+        None => danaus_analysis::OrbitModel::ALL.to_vec(),
+    };
+    let s = spinner(ui, &format!("abdomen study, {wingbeats} wingbeats"));
+    let report = crate::analysis::run_abdomen_study(&scenario, models, wingbeats);
+    s.finish_and_clear();
+    let report = report?;
+    let mut warnings = Vec::new();
+    let written =
+        crate::analysis::write_abdomen_study(out, &report, figures, &mut |w| warnings.push(w))?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    ui.say(&report.render_table());
+    list_written(ui, out, &written);
+    Ok(())
+}
+
+fn sweep(
+    ui: &Ui,
+    spec_path: &Path,
+    shard: Option<&str>,
+    scenario: Option<&Path>,
+    out: &Path,
+    figures: bool,
+) -> Result<()> {
+    use danaus_analysis::sweep::{Shard, SweepSpec, run_sweep};
+    let spec = SweepSpec::load(spec_path)?;
+    let shard = match shard {
+        Some(s) => Shard::parse(s)?,
+        None => Shard::ALL,
+    };
+    let scenario = match scenario {
+        Some(p) => Some(Scenario::load(p)?),
+        None => None,
+    };
+    let evaluator = crate::analysis::sweep_evaluator(&spec, scenario.as_ref())?;
+    let bar = if ui.progress {
+        let total = (0..spec.total_points())
+            .filter(|k| shard.contains(*k))
+            .count();
+        let b = indicatif::ProgressBar::new(total as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{msg:>12} [{bar:40}] {pos}/{len} points {elapsed}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        b.set_message("sweeping");
+        b
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let result = run_sweep(&spec, shard, &evaluator, &|done, _total| {
+        bar.set_position(done as u64)
+    });
+    bar.finish_and_clear();
+    let result = result?;
+    let mut warnings = Vec::new();
+    let written = crate::analysis::write_sweep(out, &spec, shard, &result, figures, &mut |w| {
+        warnings.push(w)
+    })?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    ui.say(&format!(
+        "sweep {}: {} of {} points (shard {}/{})",
+        spec_path.display(),
+        result.rows.len(),
+        result.total_points,
+        shard.index,
+        shard.count
+    ));
+    list_written(ui, out, &written);
+    Ok(())
 }
 
 /// A progress bar over [0, 1] on stderr, or a no-op when progress is off.

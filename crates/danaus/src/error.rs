@@ -70,6 +70,9 @@ pub enum Error {
         /// The cause.
         message: String,
     },
+    /// An analysis (Floquet, abdomen study, sweep) failed.
+    #[error("analysis: {0}")]
+    Analysis(#[from] danaus_analysis::AnalysisError),
     /// An argument or an input value is invalid.
     #[error("{0}")]
     Invalid(String),

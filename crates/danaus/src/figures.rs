@@ -513,15 +513,21 @@ pub fn thorax_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>) -> Figu
 /// `t >= t0 + T` (component `k`): the within-stroke oscillation removed, so the approach to
 /// the periodic orbit and the differences between runs show.
 pub fn wingbeat_mean_velocity(tr: &Trajectory, k: usize) -> (Vec<f64>, Vec<f64>) {
-    let period = 1.0 / tr.frequency;
-    let t = times(tr);
-    let p = col(tr, |s| s.position[k]);
+    wingbeat_mean(&times(tr), &col(tr, |s| s.position[k]), 1.0 / tr.frequency)
+}
+
+/// [`wingbeat_mean_velocity`] of a sampled coordinate `p(t)` with period `period`:
+/// `(p(t) - p(t - T)) / T`, `p(t - T)` interpolated linearly.
+pub fn wingbeat_mean(t: &[f64], p: &[f64], period: f64) -> (Vec<f64>, Vec<f64>) {
     let mut xs = Vec::new();
     let mut ys = Vec::new();
+    let Some(&t_first) = t.first() else {
+        return (xs, ys);
+    };
     let mut j = 0;
     for i in 0..t.len() {
         let back = t[i] - period;
-        if back < t[0] - 1e-12 {
+        if back < t_first - 1e-12 {
             continue;
         }
         while j + 1 < t.len() && t[j + 1] <= back {
@@ -539,10 +545,80 @@ pub fn wingbeat_mean_velocity(tr: &Trajectory, k: usize) -> (Vec<f64>, Vec<f64>)
     (xs, ys)
 }
 
+/// One run of an abdomen comparison, as sampled series: what [`abdomen_series_figure`]
+/// draws (from a facade [`Trajectory`] or from a danaus-analysis abdomen-study case).
+#[derive(Debug, Clone)]
+pub struct AbdomenSeries {
+    /// Legend text.
+    pub label: String,
+    /// Wingbeat frequency `f` (Hz).
+    pub frequency: f64,
+    /// Sample times (s).
+    pub t: Vec<f64>,
+    /// Thorax position `x(t)` in F_I (m, NED).
+    pub position: Vec<[f64; 3]>,
+    /// Thorax velocity `x_dot(t)` in F_I (m/s, NED).
+    pub velocity: Vec<[f64; 3]>,
+    /// Abdomen pitch relative to the thorax (deg).
+    pub abdomen_pitch_deg: Vec<f64>,
+}
+
+impl AbdomenSeries {
+    /// The series of a simulated trajectory.
+    pub fn from_trajectory(label: &str, tr: &Trajectory) -> Self {
+        Self {
+            label: label.to_string(),
+            frequency: tr.frequency,
+            t: times(tr),
+            position: tr
+                .samples
+                .iter()
+                .map(|s| [s.position.x, s.position.y, s.position.z])
+                .collect(),
+            velocity: tr
+                .samples
+                .iter()
+                .map(|s| [s.velocity.x, s.velocity.y, s.velocity.z])
+                .collect(),
+            abdomen_pitch_deg: col(tr, |s| s.abdomen_pitch.to_degrees()),
+        }
+    }
+
+    /// The series of one case of the abdomen study (labelled by its abdomen mode); the
+    /// frequency is recovered from the study's samples per wingbeat.
+    pub fn from_study_case(
+        case: &danaus_analysis::abdomen::AbdomenCase,
+        report: &danaus_analysis::abdomen::AbdomenStudyReport,
+    ) -> Self {
+        let t: Vec<f64> = case.samples.iter().map(|s| s.t).collect();
+        let span = match (t.first(), t.last()) {
+            (Some(a), Some(b)) if b > a => b - a,
+            _ => 1.0,
+        };
+        Self {
+            label: danaus_analysis::abdomen::mode_name(case.mode).to_string(),
+            frequency: report.wingbeats.max(1) as f64 / span,
+            t,
+            position: case.samples.iter().map(|s| s.position).collect(),
+            velocity: case.samples.iter().map(|s| s.velocity).collect(),
+            abdomen_pitch_deg: case.samples.iter().map(|s| s.abdomen_pitch_deg).collect(),
+        }
+    }
+}
+
 /// Paper Fig. 13: runs with different abdomen motions (label, trajectory): position and
 /// wingbeat-mean velocity in x and z over the whole run, and the abdomen pitch over the first five
 /// wingbeats.
 pub fn abdomen_figure(runs: &[(&str, &Trajectory)]) -> Figure {
+    let series: Vec<AbdomenSeries> = runs
+        .iter()
+        .map(|(label, tr)| AbdomenSeries::from_trajectory(label, tr))
+        .collect();
+    abdomen_series_figure(&series)
+}
+
+/// [`abdomen_figure`] of sampled series (up to five runs are told apart by colour).
+pub fn abdomen_series_figure(runs: &[AbdomenSeries]) -> Figure {
     let colors = [0usize, 2, 3, 4, 5];
     let mut panels = Vec::new();
     let names = ["x", "y", "z"];
@@ -554,12 +630,13 @@ pub fn abdomen_figure(runs: &[(&str, &Trajectory)]) -> Figure {
             let curves = runs
                 .iter()
                 .zip(colors)
-                .map(|((label, tr), c)| {
+                .map(|(r, c)| {
+                    let p: Vec<f64> = r.position.iter().map(|x| x[k]).collect();
                     if vel {
-                        let (x, y) = wingbeat_mean_velocity(tr, k);
-                        Curve::line(label, x, y, c)
+                        let (x, y) = wingbeat_mean(&r.t, &p, 1.0 / r.frequency);
+                        Curve::line(&r.label, x, y, c)
                     } else {
-                        Curve::line(label, times(tr), col(tr, |s| s.position[k]), c)
+                        Curve::line(&r.label, r.t.clone(), p, c)
                     }
                 })
                 .collect();
@@ -572,31 +649,26 @@ pub fn abdomen_figure(runs: &[(&str, &Trajectory)]) -> Figure {
             ));
         }
     }
-    let five = runs
-        .first()
-        .map(|(_, tr)| 5.0 / tr.frequency)
-        .unwrap_or(0.5);
+    let five = runs.first().map(|r| 5.0 / r.frequency).unwrap_or(0.5);
     let t0 = runs
         .first()
-        .and_then(|(_, tr)| tr.samples.first().map(|s| s.t))
+        .and_then(|r| r.t.first().copied())
         .unwrap_or(0.0);
-    let first5 = |tr: &Trajectory, f: fn(&crate::simulate::Sample) -> f64| {
-        let s: Vec<_> = tr
-            .samples
-            .iter()
-            .filter(|s| s.t <= t0 + five + 1e-12)
+    let first5 = |r: &AbdomenSeries, y: &dyn Fn(usize) -> f64| {
+        let idx: Vec<usize> = (0..r.t.len())
+            .filter(|&i| r.t[i] <= t0 + five + 1e-12)
             .collect();
         (
-            s.iter().map(|s| s.t).collect::<Vec<_>>(),
-            s.iter().map(|s| f(s)).collect::<Vec<_>>(),
+            idx.iter().map(|&i| r.t[i]).collect::<Vec<_>>(),
+            idx.iter().map(|&i| y(i)).collect::<Vec<_>>(),
         )
     };
     let ab = runs
         .iter()
         .zip(colors)
-        .map(|((label, tr), c)| {
-            let (x, y) = first5(tr, |s| s.abdomen_pitch.to_degrees());
-            Curve::line(label, x, y, c)
+        .map(|(r, c)| {
+            let (x, y) = first5(r, &|i| r.abdomen_pitch_deg[i]);
+            Curve::line(&r.label, x, y, c)
         })
         .collect();
     panels.push(panel(
@@ -609,9 +681,9 @@ pub fn abdomen_figure(runs: &[(&str, &Trajectory)]) -> Figure {
     let vz = runs
         .iter()
         .zip(colors)
-        .map(|((label, tr), c)| {
-            let (x, y) = first5(tr, |s| s.velocity.z);
-            Curve::line(label, x, y, c)
+        .map(|(r, c)| {
+            let (x, y) = first5(r, &|i| r.velocity[i][2]);
+            Curve::line(&r.label, x, y, c)
         })
         .collect();
     panels.push(panel(
@@ -628,6 +700,238 @@ pub fn abdomen_figure(runs: &[(&str, &Trajectory)]) -> Figure {
         panels,
         size: (1400, 1150),
     }
+}
+
+/// The Floquet multipliers in the complex plane with the unit circle (markers: the
+/// multipliers that decide stability; grey: symmetry multipliers left out of the verdict).
+pub fn multipliers_figure(report: &danaus_analysis::FloquetReport) -> Figure {
+    let n = 256;
+    let (cx, cy): (Vec<f64>, Vec<f64>) = (0..=n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            (a.cos(), a.sin())
+        })
+        .unzip();
+    let is_symmetry = |m: &danaus_analysis::floquet::Complex| {
+        report
+            .symmetry_multipliers
+            .iter()
+            .any(|s| (s.re - m.re).abs() < 1e-12 && (s.im - m.im).abs() < 1e-12)
+    };
+    let (deciding, symmetry): (Vec<&danaus_analysis::floquet::Complex>, Vec<_>) =
+        report.multipliers.iter().partition(|m| !is_symmetry(m));
+    let mut curves = vec![
+        Curve::line("unit circle", cx, cy, 5),
+        Curve::markers(
+            &format!("multipliers (max |mu| = {:.4})", report.max_modulus),
+            deciding.iter().map(|m| m.re).collect(),
+            deciding.iter().map(|m| m.im).collect(),
+            1,
+        ),
+    ];
+    if !symmetry.is_empty() {
+        curves.push(Curve::markers(
+            "symmetry multipliers",
+            symmetry.iter().map(|m| m.re).collect(),
+            symmetry.iter().map(|m| m.im).collect(),
+            3,
+        ));
+    }
+    Figure {
+        title: format!(
+            "Floquet multipliers: {} ({})",
+            report.system, report.verdict
+        ),
+        grid: (1, 1),
+        panels: vec![panel(
+            "multipliers mu in the complex plane",
+            "Re mu",
+            "Im mu",
+            curves,
+            &[],
+        )],
+        size: (800, 800),
+    }
+}
+
+/// The convergence to the periodic orbit: `log10` of the distance of the Poincare samples
+/// of the forward simulation to the fixed point, per wingbeat, beside the slope
+/// `|mu_max|^k` the multipliers predict.
+pub fn convergence_figure(report: &danaus_analysis::FloquetReport) -> Figure {
+    let samples: Vec<_> = report
+        .convergence
+        .iter()
+        .filter(|s| s.distance.is_finite() && s.distance > 0.0)
+        .collect();
+    let k: Vec<f64> = samples.iter().map(|s| s.wingbeat as f64).collect();
+    let d: Vec<f64> = samples.iter().map(|s| s.distance.log10()).collect();
+    let mut curves = vec![Curve::line("|P^k(p0) - p*|", k.clone(), d.clone(), 0)];
+    if let (Some(&k0), Some(&d0)) = (k.first(), d.first())
+        && report.max_modulus > 0.0
+    {
+        let slope = report.max_modulus.log10();
+        curves.push(Curve::line(
+            "|mu_max|^k",
+            k.clone(),
+            k.iter().map(|kk| d0 + slope * (kk - k0)).collect(),
+            1,
+        ));
+    }
+    Figure {
+        title: format!("Convergence to the periodic orbit: {}", report.system),
+        grid: (1, 1),
+        panels: vec![panel(
+            "distance to the orbit per wingbeat (log scale)",
+            "wingbeat k",
+            "log10 distance",
+            curves,
+            &[],
+        )],
+        size: (1000, 700),
+    }
+}
+
+/// A 2-D grid of values for [`write_heat_map`]: `values[i * ny + j]` at
+/// `(x_i, y_j)`, `x` the first sweep parameter (slowest), `y` the second.
+#[derive(Debug, Clone)]
+pub struct HeatMap {
+    /// Title.
+    pub title: String,
+    /// Abscissa (first parameter) label.
+    pub x_label: String,
+    /// Ordinate (second parameter) label.
+    pub y_label: String,
+    /// `(min, max)` of the abscissa grid.
+    pub x_range: (f64, f64),
+    /// `(min, max)` of the ordinate grid.
+    pub y_range: (f64, f64),
+    /// Grid values along x.
+    pub nx: usize,
+    /// Grid values along y.
+    pub ny: usize,
+    /// `nx * ny` values, y fastest.
+    pub values: Vec<f64>,
+}
+
+fn heat_color(u: f64) -> RGBColor {
+    // Blue -> white -> red.
+    let u = if u.is_finite() {
+        u.clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
+    let lerp = |a: f64, b: f64, w: f64| (a + (b - a) * w).round() as u8;
+    if u < 0.5 {
+        let w = u / 0.5;
+        RGBColor(
+            lerp(40.0, 255.0, w),
+            lerp(70.0, 255.0, w),
+            lerp(200.0, 255.0, w),
+        )
+    } else {
+        let w = (u - 0.5) / 0.5;
+        RGBColor(
+            lerp(255.0, 210.0, w),
+            lerp(255.0, 40.0, w),
+            lerp(255.0, 40.0, w),
+        )
+    }
+}
+
+fn render_heat_map<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    map: &HeatMap,
+    path: &Path,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = draw_err(path);
+    if map.nx < 2 || map.ny < 2 || map.values.len() != map.nx * map.ny {
+        return Err(Error::Figure {
+            path: path.to_path_buf(),
+            message: format!(
+                "a heat map needs nx, ny >= 2 and nx * ny values, got {} x {} and {}",
+                map.nx,
+                map.ny,
+                map.values.len()
+            ),
+        });
+    }
+    let finite = map.values.iter().filter(|v| v.is_finite());
+    let lo = finite.clone().fold(f64::INFINITY, |a, &b| a.min(b));
+    let hi = finite.fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+    let span = if hi > lo { hi - lo } else { 1.0 };
+    let dx = (map.x_range.1 - map.x_range.0) / (map.nx - 1) as f64;
+    let dy = (map.y_range.1 - map.y_range.0) / (map.ny - 1) as f64;
+    let (dx, dy) = (
+        if dx > 0.0 { dx } else { 1.0 },
+        if dy > 0.0 { dy } else { 1.0 },
+    );
+    let x0 = map.x_range.0 - dx / 2.0;
+    let x1 = map.x_range.0 + dx * (map.nx as f64 - 0.5);
+    let y0 = map.y_range.0 - dy / 2.0;
+    let y1 = map.y_range.0 + dy * (map.ny as f64 - 0.5);
+    root.fill(&WHITE).map_err(&err)?;
+    let title = format!("{} (blue {lo:.4e} .. red {hi:.4e})", map.title);
+    let mut chart = ChartBuilder::on(root)
+        .caption(&title, ("sans-serif", 18).into_font())
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(&err)?;
+    chart
+        .configure_mesh()
+        .x_desc(map.x_label.as_str())
+        .y_desc(map.y_label.as_str())
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 14))
+        .disable_mesh()
+        .draw()
+        .map_err(&err)?;
+    chart
+        .draw_series((0..map.nx).flat_map(|i| {
+            (0..map.ny).map(move |j| {
+                let v = map.values[i * map.ny + j];
+                let cx = map.x_range.0 + dx * i as f64;
+                let cy = map.y_range.0 + dy * j as f64;
+                Rectangle::new(
+                    [
+                        (cx - dx / 2.0, cy - dy / 2.0),
+                        (cx + dx / 2.0, cy + dy / 2.0),
+                    ],
+                    heat_color((v - lo) / span).filled(),
+                )
+            })
+        }))
+        .map_err(&err)?;
+    root.present().map_err(&err)?;
+    Ok(())
+}
+
+/// Writes a heat map as `<stem>.png` and `<stem>.svg` in `dir`, each atomically.
+pub fn write_heat_map(dir: &Path, stem: &str, map: &HeatMap) -> Result<Vec<PathBuf>> {
+    let size = (900, 760);
+    let png = dir.join(format!("{stem}.png"));
+    let tmp = dir.join(format!(".{stem}.partial.png"));
+    let drawn = {
+        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+        render_heat_map(&root, map, &png)
+    };
+    if let Err(e) = drawn {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    commit_temporary(&tmp, &png)?;
+    let svg = dir.join(format!("{stem}.svg"));
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+        render_heat_map(&root, map, &svg)?;
+    }
+    write_bytes_atomic(&svg, text.as_bytes())?;
+    Ok(vec![png, svg])
 }
 
 /// The fitted kinematics against the measured angles of a trial (markers: measured mean

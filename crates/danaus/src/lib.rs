@@ -3,7 +3,9 @@
 //! The facade of the Danaus workspace: flight dynamics of flapping-wing flyers, the Monarch
 //! butterfly first. It ties the crates together and owns the `danaus` command line.
 //!
-//! - [`cli`]: the `danaus` command line (simulate, mocap, morphology, synthetic-trial).
+//! - [`cli`]: the `danaus` command line (simulate, mocap, morphology, synthetic-trial,
+//!   floquet, abdomen-study, sweep, sweep-merge).
+//! - [`analysis`]: the analysis commands (danaus-analysis on scenarios and files).
 //! - [`error`]: [`Error`], one-line typed errors naming the file, field or time.
 //! - [`report`]: text tables (the morphology beside the paper's Table 1).
 //! - [`scenario`]: [`Scenario`], one run as a TOML file (unknown keys rejected).
@@ -26,6 +28,7 @@
 //! Re-exports: the workspace crates as [`lie`], [`morphology`], [`kinematics`], [`aero`],
 //! [`dynamics`], [`mocap_pipeline`].
 
+pub mod analysis;
 pub mod cli;
 pub mod error;
 pub mod figures;
@@ -41,6 +44,8 @@ pub use simulate::{FlightSummary, Sample, Trajectory, simulate};
 
 /// Quasi-steady aerodynamics (paper section III).
 pub use danaus_aero as aero;
+/// Periodic orbits, Floquet multipliers, abdomen study, sweeps (issue 7).
+pub use danaus_analysis as analysis_core;
 /// Multibody models (57), (62), (63) and Lie-group integrators (section IV).
 pub use danaus_dynamics as dynamics;
 /// Prescribed kinematics (section II).
