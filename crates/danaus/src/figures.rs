@@ -766,9 +766,7 @@ pub fn convergence_figure(report: &danaus_analysis::FloquetReport) -> Figure {
     let k: Vec<f64> = samples.iter().map(|s| s.wingbeat as f64).collect();
     let d: Vec<f64> = samples.iter().map(|s| s.distance.log10()).collect();
     let mut curves = vec![Curve::line("|P^k(p0) - p*|", k.clone(), d.clone(), 0)];
-    if let (Some(&k0), Some(&d0)) = (k.first(), d.first())
-        && report.max_modulus > 0.0
-    {
+    if let (Some(&k0), Some(&d0), true) = (k.first(), d.first(), report.max_modulus > 0.0) {
         let slope = report.max_modulus.log10();
         curves.push(Curve::line(
             "|mu_max|^k",
