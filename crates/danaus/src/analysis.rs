@@ -269,3 +269,89 @@ pub fn merge_shard_files(shards: &[PathBuf]) -> Result<String> {
     }
     Ok(danaus_analysis::merge_shards(&texts)?)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn initial_condition_takes_the_scenario_values_in_radians() {
+        let mut s = Scenario::monarch_default();
+        s.initial.time = 0.01;
+        s.initial.velocity = [0.5, 0.1, -0.2];
+        s.initial.thorax_pitch_deg = Some(90.0);
+        let ic = initial_condition(&s);
+        assert_eq!(ic.time, 0.01);
+        assert_eq!(ic.velocity, [0.5, 0.1, -0.2]);
+        assert!((ic.thorax_pitch.unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert_eq!(ic.angular_velocity, None);
+    }
+
+    #[test]
+    fn shard_file_names() {
+        assert_eq!(sweep_file_name(Shard::ALL), "sweep.csv");
+        let s = Shard::parse("3/16").unwrap();
+        assert_eq!(sweep_file_name(s), "sweep-shard-3-of-16.csv");
+    }
+
+    /// The study's CSV has one row per case, and a fixed abdomen does no work: its mean
+    /// joint power is exactly zero while the undulating ones are not.
+    #[test]
+    fn abdomen_study_csv_and_the_fixed_abdomen_does_no_work() {
+        let s = Scenario::monarch_default();
+        let report = run_abdomen_study(&s, vec![OrbitModel::Position], 2).unwrap();
+        let csv = abdomen_csv(&report);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 1 + 3, "{csv}");
+        let power_abdomen = |mode: &str| -> f64 {
+            let row = lines
+                .iter()
+                .find(|l| l.starts_with(&format!("position,{mode},")))
+                .unwrap();
+            row.split(',').nth(6).unwrap().parse().unwrap()
+        };
+        assert_eq!(power_abdomen("fixed"), 0.0);
+        assert!(power_abdomen("measured").abs() > 0.0);
+        assert!(power_abdomen("opposite").abs() > 0.0);
+        assert!(run_abdomen_study(&s, vec![OrbitModel::Position], 0).is_err());
+    }
+
+    /// A figure that cannot be written (missing directory) is a warning; the heat map is
+    /// only drawn for a complete 2-D grid.
+    #[test]
+    fn heat_map_only_for_a_complete_two_dimensional_grid() {
+        let spec = SweepSpec::from_toml_str(
+            "outputs = [\"forward_speed\"]\n[base]\nwingbeats = 1\naverage_wingbeats = 1\n\
+             samples_per_wingbeat = 4\n[[parameters]]\nname = \"frequency_hz\"\nmin = 9.0\n\
+             max = 11.0\ncount = 2\n[[parameters]]\nname = \"stroke_plane_deg\"\nmin = 0.0\n\
+             max = 10.0\ncount = 2\n",
+            "<test>",
+        )
+        .unwrap();
+        let full = SweepResult {
+            total_points: 4,
+            parameters: vec!["frequency_hz".into(), "stroke_plane_deg".into()],
+            outputs: vec!["forward_speed".into()],
+            rows: (0..4)
+                .map(|k| (k, vec![0.0, 0.0], vec![k as f64]))
+                .collect(),
+        };
+        assert!(is_full_2d_grid(&spec, &full));
+        let mut half = full.clone();
+        half.rows.truncate(2);
+        assert!(!is_full_2d_grid(&spec, &half));
+        let dir = tempfile::tempdir().unwrap();
+        let mut warnings = Vec::new();
+        let written = write_sweep(dir.path(), &spec, Shard::ALL, &full, true, &mut |w| {
+            warnings.push(w)
+        })
+        .unwrap();
+        // Either the heat map is drawn (PNG + SVG) or the missing font is one warning.
+        assert_eq!(
+            written.len() + 2 * warnings.len(),
+            3,
+            "{written:?} {warnings:?}"
+        );
+        assert!(written[0].ends_with("sweep.csv"));
+    }
+}
