@@ -23,6 +23,8 @@
 //! # Ok::<(), danaus_analysis::AnalysisError>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod abdomen;
 pub mod error;
 pub mod floquet;

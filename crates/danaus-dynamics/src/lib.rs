@@ -38,6 +38,8 @@
 //! # Ok::<(), danaus_dynamics::DynamicsError>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod config;
 pub mod error;
 pub mod forces;

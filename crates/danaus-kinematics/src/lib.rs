@@ -27,6 +27,8 @@
 //! assert!((fixed.angle(Angle::AbdomenPitch, 0.0).value - k.mean(Angle::AbdomenPitch)).abs() < 1e-15);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod flight;
 pub mod law;
 pub mod spec;

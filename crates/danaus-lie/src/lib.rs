@@ -44,6 +44,8 @@
 //! assert!((q_l - wing::mirror(&q_r)).norm() < 1e-15);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod so3;
 pub mod wing;
 

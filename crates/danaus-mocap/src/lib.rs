@@ -46,6 +46,8 @@
 //! assert!(toml.contains("frequency_hz"));
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod c3d;
 pub mod fourier;
 pub mod gaps;

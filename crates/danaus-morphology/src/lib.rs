@@ -25,6 +25,8 @@
 //! assert!((m.total_mass() - (1.485e-4 + 1.092e-4 + 2.0 * 2.51e-5)).abs() < 1e-12);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod insect;
 pub mod mass;
 pub mod planform;

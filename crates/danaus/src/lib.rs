@@ -28,6 +28,8 @@
 //! Re-exports: the workspace crates as [`lie`], [`morphology`], [`kinematics`], [`aero`],
 //! [`dynamics`], [`mocap_pipeline`].
 
+#![warn(missing_docs)]
+
 pub mod analysis;
 pub mod cli;
 pub mod error;
