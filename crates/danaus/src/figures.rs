@@ -291,6 +291,59 @@ pub fn measured_downstrokes(m: &ProcessedTrial) -> Vec<(f64, f64)> {
     intervals(&t, &flags)
 }
 
+/// The thorax pitch and relative abdomen pitch panels shared by the Fig. 11 and Fig. 12
+/// figures: the model's angles, with the measured ones as markers when a trial is given.
+fn pitch_panels(
+    tr: &Trajectory,
+    measured: Option<&ProcessedTrial>,
+    t: &[f64],
+    shade: &[(f64, f64)],
+) -> [Panel; 2] {
+    let deg = f64::to_degrees;
+    let mut thorax = vec![Curve::line(
+        "model",
+        t.to_vec(),
+        col(tr, |s| deg(s.euler_angles()[1])),
+        0,
+    )];
+    let mut abdomen = vec![Curve::line(
+        "model",
+        t.to_vec(),
+        col(tr, |s| deg(s.abdomen_pitch)),
+        0,
+    )];
+    if let Some(m) = measured {
+        thorax.push(Curve::markers(
+            "measured",
+            m.times(),
+            m.series(|f| deg(f.theta_b)),
+            1,
+        ));
+        abdomen.push(Curve::markers(
+            "measured",
+            m.times(),
+            m.series(|f| deg(f.theta_a)),
+            1,
+        ));
+    }
+    [
+        panel(
+            "thorax pitch theta_B",
+            "t (s)",
+            "angle (deg)",
+            thorax,
+            shade,
+        ),
+        panel(
+            "abdomen pitch theta_A (relative)",
+            "t (s)",
+            "angle (deg)",
+            abdomen,
+            shade,
+        ),
+    ]
+}
+
 /// Paper Fig. 11: the wing angles `phi, theta, psi` of both wings, the thorax pitch and the
 /// abdomen pitch against time (deg), with the measured angles as markers when given.
 pub fn wing_kinematics_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>) -> Figure {
@@ -348,46 +401,7 @@ pub fn wing_kinematics_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>
         }
         panels.push(panel(name, "t (s)", "angle (deg)", curves, &shade));
     }
-    let mut thorax = vec![Curve::line(
-        "model",
-        t.clone(),
-        col(tr, |s| deg(s.euler_angles()[1])),
-        0,
-    )];
-    let mut abdomen = vec![Curve::line(
-        "model",
-        t.clone(),
-        col(tr, |s| deg(s.abdomen_pitch)),
-        0,
-    )];
-    if let Some(m) = measured {
-        thorax.push(Curve::markers(
-            "measured",
-            m.times(),
-            m.series(|f| deg(f.theta_b)),
-            1,
-        ));
-        abdomen.push(Curve::markers(
-            "measured",
-            m.times(),
-            m.series(|f| deg(f.theta_a)),
-            1,
-        ));
-    }
-    panels.push(panel(
-        "thorax pitch theta_B",
-        "t (s)",
-        "angle (deg)",
-        thorax,
-        &shade,
-    ));
-    panels.push(panel(
-        "abdomen pitch theta_A (relative)",
-        "t (s)",
-        "angle (deg)",
-        abdomen,
-        &shade,
-    ));
+    panels.extend(pitch_panels(tr, measured, &t, &shade));
     Figure {
         title: format!("Wing kinematics: {} (cf. paper Fig. 11)", tr.name),
         grid: (3, 2),
@@ -416,7 +430,6 @@ fn reorder_columns(mut p: Vec<Panel>) -> Vec<Panel> {
 pub fn thorax_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>) -> Figure {
     let t = times(tr);
     let shade = downstrokes(tr);
-    let deg = f64::to_degrees;
     let sim = |k: usize, f: fn(&crate::simulate::Sample) -> nalgebra::Vector3<f64>| {
         Curve::line("model", t.clone(), col(tr, |s| f(s)[k]), 0)
     };
@@ -457,46 +470,7 @@ pub fn thorax_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>) -> Figu
             ));
         }
     }
-    let mut th = vec![Curve::line(
-        "model",
-        t.clone(),
-        col(tr, |s| deg(s.euler_angles()[1])),
-        0,
-    )];
-    let mut ab = vec![Curve::line(
-        "model",
-        t.clone(),
-        col(tr, |s| deg(s.abdomen_pitch)),
-        0,
-    )];
-    if let Some(m) = measured {
-        th.push(Curve::markers(
-            "measured",
-            m.times(),
-            m.series(|f| deg(f.theta_b)),
-            1,
-        ));
-        ab.push(Curve::markers(
-            "measured",
-            m.times(),
-            m.series(|f| deg(f.theta_a)),
-            1,
-        ));
-    }
-    panels.push(panel(
-        "thorax pitch theta_B",
-        "t (s)",
-        "angle (deg)",
-        th,
-        &shade,
-    ));
-    panels.push(panel(
-        "abdomen pitch theta_A",
-        "t (s)",
-        "angle (deg)",
-        ab,
-        &shade,
-    ));
+    panels.extend(pitch_panels(tr, measured, &t, &shade));
     Figure {
         title: format!(
             "Thorax motion: {} {} (cf. paper Fig. 12; z is NED, down; shaded: downstroke)",
