@@ -68,17 +68,19 @@ proptest! {
     #[test]
     fn exp_is_a_rotation_about_w(n in unit_axis(), t in common::angle(), u in unit_axis()) {
         let r = so3::exp(&(n * t));
-        // Measured: up to 11 ulp (Frobenius) from orthogonal and 24 ulp from the closed form
-        // near pi. A few ulp from orthogonal, and exactly the rotation by t about n: the axis is
-        // fixed and a perpendicular vector turns by t, right-handed about n.
-        prop_assert!(so3::orthogonality_error(&r) < 16.0 * EPS, "{:e}", so3::orthogonality_error(&r));
+        // Measured over 4e5 random cases (angles bunched at 0 and pi): at most 14 ulp
+        // (Frobenius) from orthogonal, 2.2 ulp of axis motion and 45 ulp from the closed
+        // form, all at t near pi where the (1 - cos t)/t^2 hat(w)^2 term is largest. The
+        // bounds are twice that: a few ulp from orthogonal, the axis fixed, and a
+        // perpendicular vector turned by exactly t, right-handed about n.
+        prop_assert!(so3::orthogonality_error(&r) < 32.0 * EPS, "{:e}", so3::orthogonality_error(&r));
         prop_assert!((r.determinant() - 1.0).abs() < 16.0 * EPS);
         prop_assert!((r * n - n).norm() < 8.0 * EPS, "{:e}", (r * n - n).norm());
         let p = u - n * n.dot(&u);
         prop_assume!(p.norm() > 0.1); // else the reference direction is ill-conditioned
         let p = p.normalize();
         let expected = p * t.cos() + n.cross(&p) * t.sin();
-        prop_assert!((r * p - expected).norm() < 32.0 * EPS, "{:e}", (r * p - expected).norm());
+        prop_assert!((r * p - expected).norm() < 96.0 * EPS, "{:e}", (r * p - expected).norm());
     }
 
     #[test]

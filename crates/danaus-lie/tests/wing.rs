@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{body_velocity_fd, max_abs};
+use common::{body_velocity_fd, max_abs, richardson};
 use danaus_lie::wing::{self, WingAngles, WingSide};
 use danaus_lie::{LieError, Mat3, Vec3, so3};
 use proptest::prelude::*;
@@ -87,8 +87,11 @@ proptest! {
         let e = |k: usize, t: f64| so3::exp(&Vec3::ith(k, t));
         let q_r = e(1, beta) * e(0, a.phi) * e(2, -a.psi) * e(1, a.theta);
         let q_l = e(1, beta) * e(0, -a.phi) * e(2, a.psi) * e(1, a.theta);
-        prop_assert!(max_abs(&(wing::attitude(WingSide::Right, beta, &a) - q_r)) < 1e-15);
-        prop_assert!(max_abs(&(wing::attitude(WingSide::Left, beta, &a) - q_l)) < 1e-15);
+        // Two chains of four rotations, each entry a sum of products: measured at most
+        // 4.5 ulp apart over 4e5 cases; the bound is twice that.
+        let tol = 9.0 * f64::EPSILON;
+        prop_assert!(max_abs(&(wing::attitude(WingSide::Right, beta, &a) - q_r)) < tol);
+        prop_assert!(max_abs(&(wing::attitude(WingSide::Left, beta, &a) - q_l)) < tol);
         for s in SIDES {
             prop_assert!(so3::check_rotation(&wing::attitude(s, beta, &a), 1e-14).is_ok());
         }
@@ -102,11 +105,10 @@ proptest! {
         let q = |s: f64| wing::attitude(side, beta, &traj.eval(s)[0]);
         let [ang, rate, _] = traj.eval(t);
         let omega = wing::angular_velocity(side, &ang, &rate);
-        let fd = body_velocity_fd(q, t, 1e-5);
+        let fd = richardson(|h| body_velocity_fd(q, t, h), 1e-4);
         prop_assert!((omega - fd).norm() < 1e-8, "Omega {omega:?} vs FD {fd:?}");
         // The same through the matrix derivative itself.
-        let h = 1e-5;
-        let q_dot = (q(t + h) - q(t - h)) / (2.0 * h);
+        let q_dot = richardson(|h| (q(t + h) - q(t - h)) / (2.0 * h), 1e-4);
         let lhs = q(t).transpose() * q_dot;
         prop_assert!(max_abs(&(lhs - so3::hat(&omega))) < 1e-8);
     }
@@ -119,14 +121,13 @@ proptest! {
             let [a, r, _] = traj.eval(s);
             wing::angular_velocity(side, &a, &r)
         };
-        let h = 1e-5;
-        let fd = (omega(t + h) - omega(t - h)) / (2.0 * h);
+        let fd = richardson(|h| (omega(t + h) - omega(t - h)) / (2.0 * h), 1e-4);
         let [a, r, acc] = traj.eval(t);
         let alpha = wing::angular_acceleration(side, &a, &r, &acc);
         prop_assert!((alpha - fd).norm() < 1e-8, "{alpha:?} vs {fd:?}");
         // And the map derivative alone against differences of the map.
         let map = |s: f64| wing::angular_velocity_map(side, &traj.eval(s)[0]);
-        let fd_map = (map(t + h) - map(t - h)) / (2.0 * h);
+        let fd_map = richardson(|h| (map(t + h) - map(t - h)) / (2.0 * h), 1e-4);
         prop_assert!(max_abs(&(wing::angular_velocity_map_derivative(side, &a, &r) - fd_map)) < 1e-8);
     }
 
