@@ -280,12 +280,13 @@ impl Row {
 }
 
 fn header(first: &str) {
+    let columns = first.split('|').count() + 7;
     println!(
-        "| {first} | normal (F_B) | yaw | beta | d normal | d yaw | d beta | worst |\n|---|---|---|---|---|---|---|---|"
+        "| {first} | normal (F_B) | yaw | beta | d normal | d yaw | d beta | worst |\n|{}",
+        "---|".repeat(columns)
     );
 }
 
-/// Frames of `trial` in `F_B` (and `R`), markers optionally smoothed first.
 /// How the lab coordinates are mapped to the frame in which `R` is built.
 #[derive(Clone, Copy)]
 enum LabMap {
@@ -297,7 +298,18 @@ enum LabMap {
     ZOnly,
 }
 
-fn frames(trial: &Trial, smooth: Option<SavitzkyGolay>, lab: LabMap) -> Vec<Frame> {
+/// How the thorax attitude `R` is built.
+#[derive(Clone, Copy, PartialEq)]
+enum Thorax {
+    /// `b_x` along `T1 - T2` of the frame, no roll (the paper).
+    Raw,
+    /// The pitch of `T1 - T2`, the heading of the flight line.
+    FlightLineHeading,
+    /// `T1`, `T2` smoothed by Savitzky-Golay 11/2 first.
+    Smoothed,
+}
+
+fn frames(trial: &Trial, smooth: Option<SavitzkyGolay>, lab: LabMap, thorax: Thorax) -> Vec<Frame> {
     let n = trial.n_frames();
     let mut pos: Vec<Vec<Vec3>> = trial
         .positions
@@ -333,10 +345,35 @@ fn frames(trial: &Trial, smooth: Option<SavitzkyGolay>, lab: LabMap) -> Vec<Fram
             flight_heading: 0.0,
         },
     };
+    let mut thorax_pos = [pos[t1].clone(), pos[t2].clone()];
+    if thorax == Thorax::Smoothed {
+        let sg = SavitzkyGolay {
+            window: 11,
+            order: 2,
+        };
+        for m in thorax_pos.iter_mut() {
+            for a in 0..3 {
+                let y: Vec<f64> = m.iter().map(|p| p[a]).collect();
+                for (p, v) in m.iter_mut().zip(sg.apply(&y, 1.0 / trial.rate, 0).unwrap()) {
+                    p[a] = v;
+                }
+            }
+        }
+    }
     (0..n)
         .map(|k| {
             let p: Vec<Vec3> = pos.iter().map(|m| align.apply(&m[k])).collect();
-            let (x, r) = thorax_pose(&p[t1], &p[t2], k as i64).unwrap();
+            let (a, b) = (
+                align.apply(&thorax_pos[0][k]),
+                align.apply(&thorax_pos[1][k]),
+            );
+            let (_, mut r) = thorax_pose(&a, &b, k as i64).unwrap();
+            let x = (p[t1] + p[t2]) / 2.0;
+            if thorax == Thorax::FlightLineHeading {
+                let d = a - b;
+                let pitch = (-d.z).atan2(d.xy().norm());
+                r = danaus_lie::so3::exp_axis(1, pitch);
+            }
             Frame {
                 body: p.iter().map(|q| r.transpose() * (q - x)).collect(),
                 r,
@@ -547,7 +584,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             sign: -1.0,
         },
     ];
-    let raw = frames(&trial, None, LabMap::Aligned);
+    let raw = frames(&trial, None, LabMap::Aligned, Thorax::Raw);
     let sets = frame_sets(&raw, &wings[0], trial.rate);
     let sources = [
         Source::Span {
@@ -614,15 +651,47 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     header("markers, lab map");
     let sg = |window, order| Some(SavitzkyGolay { window, order });
-    for (label, sg, lab) in [
-        ("raw, NED + flight-line yaw", None, LabMap::Aligned),
-        ("raw, NED, no yaw", None, LabMap::NoYaw),
-        ("raw, z negated only (mirror image)", None, LabMap::ZOnly),
-        ("SG 7/2", sg(7, 2), LabMap::Aligned),
-        ("SG 11/4", sg(11, 4), LabMap::Aligned),
-        ("SG 11/2", sg(11, 2), LabMap::Aligned),
+    for (label, sg, lab, thorax) in [
+        (
+            "raw, NED + flight-line yaw",
+            None,
+            LabMap::Aligned,
+            Thorax::Raw,
+        ),
+        ("raw, NED, no yaw", None, LabMap::NoYaw, Thorax::Raw),
+        (
+            "raw, z negated only (mirror image)",
+            None,
+            LabMap::ZOnly,
+            Thorax::Raw,
+        ),
+        (
+            "raw, R with the flight line's heading",
+            None,
+            LabMap::Aligned,
+            Thorax::FlightLineHeading,
+        ),
+        (
+            "raw, R from T1, T2 smoothed (SG 11/2)",
+            None,
+            LabMap::Aligned,
+            Thorax::Smoothed,
+        ),
+        ("all markers SG 7/2", sg(7, 2), LabMap::Aligned, Thorax::Raw),
+        (
+            "all markers SG 11/4",
+            sg(11, 4),
+            LabMap::Aligned,
+            Thorax::Raw,
+        ),
+        (
+            "all markers SG 11/2",
+            sg(11, 2),
+            LabMap::Aligned,
+            Thorax::Raw,
+        ),
     ] {
-        let f = frames(&trial, sg, lab);
+        let f = frames(&trial, sg, lab, thorax);
         let all: Vec<usize> = (0..f.len()).collect();
         let n = evaluate(
             &f,

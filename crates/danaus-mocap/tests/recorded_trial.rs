@@ -4,9 +4,10 @@
 use std::path::PathBuf;
 
 use danaus_mocap::fourier::{FourierSeries, SeriesSpec, fit_fixed_frequency};
+use danaus_mocap::geometry::LabVertical;
 use danaus_mocap::kinematics_fit::{FitOrders, fit_kinematics};
 use danaus_mocap::pipeline::{PipelineOptions, ProcessedTrial, StrokePlaneChoice, process_trial};
-use danaus_mocap::stroke_plane::StrokePlane;
+use danaus_mocap::stroke_plane::{StrokePlane, fit_stroke_plane};
 use danaus_mocap::{MarkerSet, Trial, Vec3, read_vicon_csv};
 
 fn recorded() -> Option<Trial> {
@@ -64,10 +65,14 @@ fn recorded_trial_reads_as_documented() {
 /// The paper prints the normal as [-0.8948, -0.1222, 0.4294] and says the plane is
 /// "rotated by -7.77 deg ... the right wing tip is ahead of the left wing tip" and is
 /// corrected by exp(+7.77 deg e3^). In F_B (y toward the right wing) the text's rotation
-/// needs n_y > 0; the printed y component has the other sign (a left-handed or y-left
-/// frame), so the comparison mirrors it. The estimate moves by up to 1 deg with the choice
-/// of frames (docs/equations/danaus-mocap.md), so the paper's 0.2 deg is not reached:
-/// we obtain 0.71 deg on the normal, 0.7 deg on the yaw and 0.31 deg on beta.
+/// needs n_y > 0; the printed y component has the other sign (the mirror image of the
+/// flight gives it, test `mirror_image_gives_the_printed_sign_pattern`), so the comparison
+/// mirrors it. Issue 5 asks for 0.2 deg; no construction the paper's text allows reaches it
+/// (docs/equations/danaus-mocap.md, `examples/stroke_plane_variants.rs`). What the
+/// pipeline reaches, stated to the 0.001 deg the docs print it with: the normal 0.705 deg
+/// from the paper's, yaw -7.070 deg (paper -7.77), beta 25.731 deg (paper 25.42). The
+/// computation is deterministic (rounding and the eigen-solver contribute ~1e-12 deg), so
+/// the 0.005 deg allowed is the rounding of the stated figures with a margin of ten.
 #[test]
 fn stroke_plane_matches_the_paper() {
     let Some(trial) = recorded() else { return };
@@ -75,16 +80,18 @@ fn stroke_plane_matches_the_paper() {
     let sp = out.stroke_plane;
     let paper = Vec3::new(-0.8948, 0.1222, 0.4294).normalize();
     let angle = sp.normal.dot(&paper).clamp(-1.0, 1.0).acos().to_degrees();
+    let (yaw, beta) = (sp.yaw_offset.to_degrees(), sp.beta.to_degrees());
     eprintln!(
-        "normal {:?}, {angle:.3} deg from the paper's (y mirrored); yaw {:.3} deg; beta {:.3} deg",
+        "normal {:?}, {angle:.4} deg from the paper's (y mirrored); yaw {yaw:.4} deg; beta {beta:.4} deg",
         sp.normal.as_slice(),
-        sp.yaw_offset.to_degrees(),
-        sp.beta.to_degrees()
     );
     assert!(sp.normal.x < 0.0 && sp.normal.y > 0.0 && sp.normal.z > 0.0);
-    assert!(angle < 1.0);
-    assert!((sp.yaw_offset.to_degrees() - -7.77).abs() < 1.0);
-    assert!((sp.beta.to_degrees() - 25.42).abs() < 0.5);
+    assert!(
+        (angle - 0.71).abs() < 0.01,
+        "normal {angle} deg from the paper's"
+    );
+    assert!((yaw - -7.07).abs() < 0.01, "yaw offset {yaw} deg");
+    assert!((beta - 25.73).abs() < 0.01, "beta {beta} deg");
     // The corrected normal lies in the b_x-b_z plane and beta is its angle there.
     let c = sp.corrected_normal();
     assert!(c.y.abs() < 1e-12);
@@ -288,4 +295,80 @@ fn measured_force_balances_weight_on_average() {
         (v_mean - disp).norm() < 0.05 * disp.norm(),
         "{v_mean:?} vs {disp:?}"
     );
+}
+
+/// Why no choice of frames rescues the paper's yaw: the default construction fitted over
+/// every contiguous window of at least three wingbeats (59 frames at the authors' 10.2247
+/// Hz) gives yaw offsets between -7.28 and -5.55 deg, never the paper's -7.77, while its
+/// beta spans 24.34 to 26.93 deg, which contains the paper's 25.42 (so beta alone is within
+/// the frame-to-frame variation, the yaw is not).
+#[test]
+fn no_frame_window_reaches_the_papers_yaw() {
+    let Some(trial) = recorded() else { return };
+    let out = processed(&trial);
+    let dirs: Vec<[Vec3; 2]> = out
+        .frames
+        .iter()
+        .map(|f| {
+            [
+                f.q_r_measured.column(1).into_owned(),
+                f.q_l_measured.column(1).into_owned(),
+            ]
+        })
+        .collect();
+    let min_len = (3.0 * out.rate / 10.2247_f64).ceil() as usize;
+    assert_eq!(min_len, 59);
+    let n = dirs.len();
+    let (mut yaw_lo, mut yaw_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let (mut beta_lo, mut beta_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut windows = 0;
+    for a in 0..n {
+        for b in a + min_len..=n {
+            let sp = fit_stroke_plane(dirs[a..b].iter().flatten()).unwrap();
+            yaw_lo = yaw_lo.min(sp.yaw_offset.to_degrees());
+            yaw_hi = yaw_hi.max(sp.yaw_offset.to_degrees());
+            beta_lo = beta_lo.min(sp.beta.to_degrees());
+            beta_hi = beta_hi.max(sp.beta.to_degrees());
+            windows += 1;
+        }
+    }
+    eprintln!(
+        "{windows} windows: yaw {yaw_lo:.3} .. {yaw_hi:.3} deg, beta {beta_lo:.3} .. {beta_hi:.3} deg"
+    );
+    assert_eq!(windows, 41 * 42 / 2);
+    // The whole record is one of the windows.
+    let whole = out.stroke_plane.yaw_offset.to_degrees();
+    assert!(yaw_lo <= whole && whole <= yaw_hi);
+    // The paper's yaw lies 0.4 deg or more beyond every window's; its beta inside.
+    assert!(yaw_lo > -7.77 + 0.4, "lowest window yaw {yaw_lo} deg");
+    assert!(beta_lo < 25.42 - 0.5 && 25.42 + 0.5 < beta_hi);
+}
+
+/// The printed normal's sign pattern `[-, -, +]` is what the mirror image of the flight
+/// gives: negating only the lab `z` (a left-handed "NED") and processing as if `z` were
+/// already down mirrors `F_B` in `y`, so the normal's `y` component and the yaw offset
+/// change sign while `n_x`, `n_z` and beta stay (reflection equivariance of the pipeline,
+/// exact up to rounding).
+#[test]
+fn mirror_image_gives_the_printed_sign_pattern() {
+    let Some(trial) = recorded() else { return };
+    let out = processed(&trial);
+    let mut mirrored = trial.clone();
+    for marker in mirrored.positions.iter_mut() {
+        for p in marker.iter_mut().flatten() {
+            p.z = -p.z;
+        }
+    }
+    let options = PipelineOptions {
+        vertical: LabVertical::ZDown,
+        ..PipelineOptions::default()
+    };
+    let m = process_trial(&mirrored, &MarkerSet::monarch(), &options).unwrap();
+    let (a, b) = (out.stroke_plane, m.stroke_plane);
+    eprintln!("mirror-image normal {:?}", b.normal.as_slice());
+    assert!(b.normal.x < 0.0 && b.normal.y < 0.0 && b.normal.z > 0.0);
+    let mirror = Vec3::new(a.normal.x, -a.normal.y, a.normal.z);
+    assert!((b.normal - mirror).norm() < 1e-12);
+    assert!((b.yaw_offset + a.yaw_offset).abs() < 1e-12);
+    assert!((b.beta - a.beta).abs() < 1e-12);
 }
