@@ -15,6 +15,12 @@ pub trait ForceCoefficients {
     fn lift(&self, alpha: f64) -> f64;
     /// Drag coefficient `C_D(alpha)` of eq. (25).
     fn drag(&self, alpha: f64) -> f64;
+    /// Whether `C_L` and `C_D` are analytic in `alpha`, so that the model may evaluate them
+    /// through a [`crate::CoefficientTable`] (a piecewise polynomial, checked against this
+    /// model to `1e-14` when built). Default `false`: evaluated exactly at every element.
+    fn is_analytic(&self) -> bool {
+        false
+    }
 }
 
 /// The Sane & Dickinson (2001) robotic-wing fit, with alpha in **degrees inside the
@@ -78,6 +84,9 @@ impl ForceCoefficients for SaneDickinson {
                     .to_radians()
                     .cos()
     }
+    fn is_analytic(&self) -> bool {
+        true
+    }
 }
 
 /// The Berman & Wang (2007) form `C_L = C_T sin 2 alpha`,
@@ -115,6 +124,9 @@ impl ForceCoefficients for BermanWang {
     fn drag(&self, alpha: f64) -> f64 {
         let (s, c) = alpha.sin_cos();
         self.c_d0 * c * c + self.c_d_pi2 * s * s
+    }
+    fn is_analytic(&self) -> bool {
+        true
     }
 }
 
@@ -272,6 +284,13 @@ impl ForceCoefficients for CoefficientModel {
             Self::SaneDickinson(m) => m.drag(alpha),
             Self::BermanWang(m) => m.drag(alpha),
             Self::Tabulated(m) => m.drag(alpha),
+        }
+    }
+    fn is_analytic(&self) -> bool {
+        match self {
+            Self::SaneDickinson(m) => m.is_analytic(),
+            Self::BermanWang(m) => m.is_analytic(),
+            Self::Tabulated(m) => m.is_analytic(),
         }
     }
 }

@@ -9,6 +9,8 @@
 //!   eq. (34); the rotational-force sign, eq. (36).
 //! - [`coefficients`]: `C_L(alpha)`, `C_D(alpha)` behind [`ForceCoefficients`]:
 //!   Sane-Dickinson (default), Berman-Wang, tabulated.
+//! - [`coefficient_table`]: [`CoefficientTable`], the piecewise-polynomial `C_L`, `C_D`
+//!   that replaces the trigonometric calls of the smooth models on the hot path (to 1e-14).
 //! - [`quadrature`]: Gauss-Legendre nodes and weights, the spanwise [`BladeElements`].
 //! - [`options`]: [`AeroOptions`] (serde, for the scenario TOML): node count, coefficient
 //!   model, velocity model, pitching axis, optional terms, span splitting.
@@ -59,6 +61,7 @@
 
 #![warn(missing_docs)]
 
+pub mod coefficient_table;
 pub mod coefficients;
 pub mod model;
 pub mod options;
@@ -68,6 +71,7 @@ pub mod velocity;
 
 mod error;
 
+pub use coefficient_table::CoefficientTable;
 pub use coefficients::{BermanWang, CoefficientModel, ForceCoefficients, SaneDickinson, Tabulated};
 pub use error::AeroError;
 pub use model::QuasiSteadyModel;

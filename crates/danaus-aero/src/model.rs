@@ -10,8 +10,9 @@ use crate::velocity::{
 use nalgebra::SMatrix;
 
 use crate::{
-    AeroError, AeroOptions, AffineWingLoad, BladeElements, CoefficientModel, ElementLoad,
-    ForceCoefficients, SpanwiseDistribution, ThoraxState, WingLoad, WingState, gauss_legendre,
+    AeroError, AeroOptions, AffineWingLoad, BladeElements, CoefficientModel, CoefficientTable,
+    ElementLoad, ForceCoefficients, SpanwiseDistribution, ThoraxState, WingLoad, WingState,
+    gauss_legendre,
 };
 
 /// The per-unit-span terms of one element (N/m), wing frame.
@@ -55,6 +56,9 @@ pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     air_density: f64,
     options: AeroOptions,
     coefficients: C,
+    /// `C_L`, `C_D` as a piecewise polynomial when `coefficients` is analytic and the table
+    /// reproduces it to round-off ([`CoefficientTable::build`]); else `None` (exact).
+    table: Option<CoefficientTable>,
     c_rot: f64,
     /// `(x0^3 - (1 - x0)^3) / 3`: chordwise lever integral of the rotational drag.
     rotational_drag_lever: f64,
@@ -133,9 +137,19 @@ impl QuasiSteadyModel<CoefficientModel> {
             air_density,
             c_rot: options.rotational_coefficient(),
             rotational_drag_lever: (x0.powi(3) - (1.0 - x0).powi(3)) / 3.0,
+            table: table_for(&options.coefficients),
             coefficients: options.coefficients.clone(),
             options,
         })
+    }
+}
+
+/// The hot-path table of an analytic coefficient model, if it reproduces it to round-off.
+fn table_for<C: ForceCoefficients>(coefficients: &C) -> Option<CoefficientTable> {
+    if coefficients.is_analytic() {
+        CoefficientTable::build(coefficients)
+    } else {
+        None
     }
 }
 
@@ -149,6 +163,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             rule: self.rule,
             air_density: self.air_density,
             options: self.options,
+            table: table_for(&coefficients),
             coefficients,
             c_rot: self.c_rot,
             rotational_drag_lever: self.rotational_drag_lever,
@@ -324,8 +339,9 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     ///
     /// The hot path of [`Self::wing_load`]: per node only the in-plane components
     /// `(e1.U, e3.U)` and scalars are formed (every force density lies in the `e1, e3`
-    /// plane, and the moment of a force `f` at `s r e2` is `s r (f3, 0, -f1)`), one
-    /// `atan2` and the coefficient model. The rotational force of eqs. (33)-(37) is taken
+    /// plane, and the moment of a force `f` at `s r e2` is `s r (f3, 0, -f1)`), and the
+    /// coefficients, from the [`CoefficientTable`] of an analytic model (no library call)
+    /// or exactly through one `atan` otherwise. The rotational force of eqs. (33)-(37) is taken
     /// in its closed form `-sgn(U1) rho C_rot c^2 (U1 U3_dot - U3 U1_dot) / ||U||`, which
     /// is `-rho C_rot c^2 U3_dot` at `alpha = 0`; at `U1 = 0` (`alpha = pi/2`) eq. (34)'s
     /// one-sided value gives `rho C_rot c^2 |U1_dot| sgn(U3)`, with the slope of the given
@@ -362,19 +378,26 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             };
             let speed = (ux * ux + uz * uz).sqrt();
             if speed > field.speed_floor(r) {
-                // alpha = atan2(|U3|, |U1|) (eqs. 19-22) through one `atan` of a ratio in
-                // [0, 1] (cheaper than `atan2`'s special cases; both operands are finite
-                // and not both zero above the floor).
                 let (a1, a3) = (ux.abs(), uz.abs());
-                let alpha = if a3 <= a1 {
-                    (a3 / a1).atan()
-                } else {
-                    std::f64::consts::FRAC_PI_2 - (a1 / a3).atan()
-                };
                 let q = 0.5 * rho * c * speed;
+                let (c_l, c_d) = match &self.table {
+                    // C_L, C_D at alpha = atan2(|U3|, |U1|) without the arctangent.
+                    Some(t) => t.eval(a1, a3),
+                    None => {
+                        // alpha (eqs. 19-22) through one `atan` of a ratio in [0, 1]
+                        // (cheaper than `atan2`'s special cases; both operands are finite
+                        // and not both zero above the floor).
+                        let alpha = if a3 <= a1 {
+                            (a3 / a1).atan()
+                        } else {
+                            std::f64::consts::FRAC_PI_2 - (a1 / a3).atan()
+                        };
+                        (self.coefficients.lift(alpha), self.coefficients.drag(alpha))
+                    }
+                };
                 // eq. (23): sgn(U1 U3) C_L q e2 x U, e2 x U = (U3, 0, -U1); eq. (25).
-                let cl = q * self.coefficients.lift(alpha) * sgn(ux * uz);
-                let cd = -q * self.coefficients.drag(alpha);
+                let cl = q * c_l * sgn(ux * uz);
+                let cd = -q * c_d;
                 add(0, cl * uz);
                 add(1, -cl * ux);
                 add(2, cd * ux);

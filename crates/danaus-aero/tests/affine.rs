@@ -5,7 +5,10 @@
 mod common;
 
 use common::*;
-use danaus_aero::{AeroOptions, QuasiSteadyModel, ThoraxState, VelocityModel, WingState};
+use danaus_aero::{
+    AeroOptions, BermanWang, CoefficientModel, QuasiSteadyModel, Tabulated, ThoraxState,
+    VelocityModel, WingState,
+};
 use danaus_lie::{Vec3, WingSide};
 
 /// The state with the accelerations `a = (x_ddot, Omega_dot, Omega_i_dot)` replaced.
@@ -135,10 +138,27 @@ fn rate_sensitivity_matches_the_chord_velocity_rates() {
 
 #[test]
 fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
-    // wing_load's scalar hot path against the per-element terms of `spanwise`.
-    for velocity in [VelocityModel::Full, VelocityModel::FastFlapping] {
+    // wing_load's scalar hot path against the per-element terms of `spanwise` (exact
+    // coefficients): through the coefficient table of the analytic models, and through the
+    // exact fallback of a tabulated curve.
+    let tabulated = CoefficientModel::Tabulated(Tabulated {
+        alpha_deg: vec![0.0, 20.0, 45.0, 90.0],
+        lift: vec![0.1, 1.2, 1.6, 0.0],
+        drag: vec![0.3, 0.8, 2.0, 3.2],
+    });
+    let cases = [
+        (VelocityModel::Full, CoefficientModel::default()),
+        (VelocityModel::FastFlapping, CoefficientModel::default()),
+        (
+            VelocityModel::Full,
+            CoefficientModel::BermanWang(BermanWang::default()),
+        ),
+        (VelocityModel::Full, tabulated),
+    ];
+    for (velocity, coefficients) in cases {
         let options = AeroOptions {
             velocity,
+            coefficients,
             added_mass: true,
             rotational_drag: true,
             pitch_axis: 0.3,

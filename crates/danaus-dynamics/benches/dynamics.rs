@@ -1,10 +1,13 @@
-//! Criterion benches: one right-hand-side evaluation of each model (default aerodynamics:
-//! 12 Gauss nodes per piece of the split span, per wing), 5 wingbeats of model (63) at
-//! rtol 1e-6 and 50 wingbeats of model (62) at rtol 1e-8.
+//! Criterion benches: one right-hand-side evaluation of each model, with the default
+//! aerodynamics (12 Gauss nodes per piece of the span split at the sign changes of `e1.U`
+//! and `e3.U`: 36 blade elements per wing at the benchmarked state) and with one 16-node
+//! Gauss rule over the whole span (the "16 aerodynamic nodes"); 5 wingbeats of model
+//! (63) at rtol 1e-6 and 50 wingbeats of model (62) at rtol 1e-8.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use danaus_aero::AeroOptions;
 use danaus_dynamics::integrate::{IntegratorOptions, LieOde};
 use danaus_dynamics::options::AccelerationCoupling;
 use danaus_dynamics::{
@@ -15,22 +18,39 @@ use danaus_lie::Vec3;
 use danaus_morphology::Insect;
 
 fn body(coupling: AccelerationCoupling) -> Multibody {
+    body_with(coupling, AeroOptions::default())
+}
+
+fn body_with(coupling: AccelerationCoupling, aero: AeroOptions) -> Multibody {
     let o = DynamicsOptions {
         acceleration_coupling: coupling,
+        aero,
         ..DynamicsOptions::default()
     };
     Multibody::new(&Insect::monarch(), o).unwrap()
+}
+
+/// One 16-node Gauss-Legendre rule over the whole span, no splitting.
+fn sixteen_fixed_nodes() -> AeroOptions {
+    AeroOptions {
+        nodes: 16,
+        split_span: false,
+        ..AeroOptions::default()
+    }
 }
 
 fn rhs(c: &mut Criterion) {
     let k = FlightKinematics::monarch_paper();
     let th = k.thorax(0.0);
     let x_dot = Vec3::new(1.0, 0.0, -0.3);
-    for (name, coupling) in [
-        ("implicit", AccelerationCoupling::Implicit),
-        ("neglect", AccelerationCoupling::Neglect),
+    for (name, b) in [
+        ("implicit", body(AccelerationCoupling::Implicit)),
+        ("neglect", body(AccelerationCoupling::Neglect)),
+        (
+            "implicit_16_nodes",
+            body_with(AccelerationCoupling::Implicit, sixteen_fixed_nodes()),
+        ),
     ] {
-        let b = body(coupling);
         let m63 = PositionModel::new(b.clone(), k.clone(), k.clone());
         let y63 =
             PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &x_dot);
