@@ -44,8 +44,8 @@ enum Source {
     /// root): the pipeline's default. `paper_left`: the left wing gives `Q_L e2` (toward
     /// the right wing, as the paper writes), else the direction of the left tip.
     Span { rw3: bool, paper_left: bool },
-    /// As `Span`, but the wing plane through the centroid of root and markers.
-    SpanCentroidPlane { paper_left: bool },
+    /// As `Span` (farthest marker, `Q_L e2`), with another wing plane.
+    SpanPlane { plane: WingPlane },
     /// Unit root-to-tip direction, not projected on the wing plane.
     RawDirection { rw3: bool },
     /// Tip position relative to the thorax centre (not normalised).
@@ -65,14 +65,35 @@ impl Source {
                 tip(rw3),
                 if paper_left { ", Q_L e2" } else { ", L tip" }
             ),
-            Source::SpanCentroidPlane { paper_left } => format!(
-                "unit span, centroid wing plane{}",
-                if paper_left { ", Q_L e2" } else { ", L tip" }
-            ),
+            Source::SpanPlane { plane } => format!("unit span, wing plane {}", plane.label()),
             Source::RawDirection { rw3 } => format!("unit root->tip ({})", tip(rw3)),
             Source::TipPosition { rw3 } => format!("tip position ({})", tip(rw3)),
             Source::AllForewing => "all forewing markers".into(),
             Source::AllWithHindwing => "fore+hindwing markers".into(),
+        }
+    }
+}
+
+/// The per-frame wing plane whose normal the span axis is projected along.
+#[derive(Clone, Copy, Debug)]
+enum WingPlane {
+    /// Through the root, least squares over the three forewing markers (the paper).
+    Root,
+    /// Through the centroid of the root and the three markers.
+    RootCentroid,
+    /// Through the three forewing markers alone.
+    MarkersOnly,
+    /// Through the root, forewing markers and the hindwing marker.
+    WithHindwing,
+}
+
+impl WingPlane {
+    fn label(self) -> &'static str {
+        match self {
+            WingPlane::Root => "through the root",
+            WingPlane::RootCentroid => "through centroid of root+markers",
+            WingPlane::MarkersOnly => "through the 3 markers",
+            WingPlane::WithHindwing => "with the hindwing marker",
         }
     }
 }
@@ -121,15 +142,21 @@ fn smallest_eigenvector(m: &Matrix3<f64>) -> Vec3 {
 }
 
 /// The wing plane's normal through `centre` of the forewing markers (and `root`).
-fn wing_normal(frame: &Frame, wing: &Wing, centroid: bool) -> Vec3 {
-    let pts: Vec<Vec3> = wing.markers.iter().map(|&m| frame.body[m]).collect();
-    let c = if centroid {
-        pts.iter().sum::<Vec3>() / 4.0 // root (the origin) and three markers
-    } else {
-        Vec3::zeros()
+fn wing_normal(frame: &Frame, wing: &Wing, plane: WingPlane) -> Vec3 {
+    let mut pts: Vec<Vec3> = wing.markers.iter().map(|&m| frame.body[m]).collect();
+    match plane {
+        WingPlane::Root | WingPlane::MarkersOnly => {}
+        WingPlane::RootCentroid => pts.push(Vec3::zeros()),
+        WingPlane::WithHindwing => pts.push(frame.body[wing.hind]),
+    }
+    let c = match plane {
+        WingPlane::RootCentroid | WingPlane::MarkersOnly => {
+            pts.iter().sum::<Vec3>() / pts.len() as f64
+        }
+        _ => Vec3::zeros(),
     };
     let mut s = Matrix3::zeros();
-    for p in pts.iter().chain(std::iter::once(&Vec3::zeros())) {
+    for p in &pts {
         let d = p - c;
         s += d * d.transpose();
     }
@@ -150,15 +177,15 @@ fn tip(frame: &Frame, wing: &Wing, rw3: bool) -> Vec3 {
 
 /// The points one wing contributes in one frame, in `F_B`.
 fn points(frame: &Frame, wing: &Wing, source: Source) -> Vec<Vec3> {
-    let span = |centroid: bool, rw3: bool, paper_left: bool| {
-        let n = wing_normal(frame, wing, centroid);
+    let span = |plane: WingPlane, rw3: bool, paper_left: bool| {
+        let n = wing_normal(frame, wing, plane);
         let t = tip(frame, wing, rw3);
         let d = (t - n * n.dot(&t)).normalize();
         if paper_left && wing.sign < 0.0 { -d } else { d }
     };
     match source {
-        Source::Span { rw3, paper_left } => vec![span(false, rw3, paper_left)],
-        Source::SpanCentroidPlane { paper_left } => vec![span(true, false, paper_left)],
+        Source::Span { rw3, paper_left } => vec![span(WingPlane::Root, rw3, paper_left)],
+        Source::SpanPlane { plane } => vec![span(plane, false, true)],
         Source::RawDirection { rw3 } => vec![tip(frame, wing, rw3).normalize()],
         Source::TipPosition { rw3 } => vec![tip(frame, wing, rw3)],
         Source::AllForewing => wing.markers.iter().map(|&m| frame.body[m]).collect(),
@@ -282,7 +309,7 @@ impl Row {
 fn header(first: &str) {
     let columns = first.split('|').count() + 7;
     println!(
-        "| {first} | normal (F_B) | yaw | beta | d normal | d yaw | d beta | worst |\n|{}",
+        "| {first} | normal | yaw | beta | d normal | d yaw | d beta | worst |\n|{}",
         "---|".repeat(columns)
     );
 }
@@ -298,6 +325,17 @@ enum LabMap {
     ZOnly,
 }
 
+/// Where the wing roots (the origin of the body coordinates) are.
+#[derive(Clone, Copy, PartialEq)]
+enum Root {
+    /// The midpoint of `T1`, `T2` (the paper).
+    Centre,
+    /// At `T1`.
+    T1,
+    /// At `T2`.
+    T2,
+}
+
 /// How the thorax attitude `R` is built.
 #[derive(Clone, Copy, PartialEq)]
 enum Thorax {
@@ -309,7 +347,13 @@ enum Thorax {
     Smoothed,
 }
 
-fn frames(trial: &Trial, smooth: Option<SavitzkyGolay>, lab: LabMap, thorax: Thorax) -> Vec<Frame> {
+fn frames(
+    trial: &Trial,
+    smooth: Option<SavitzkyGolay>,
+    lab: LabMap,
+    thorax: Thorax,
+    root: Root,
+) -> Vec<Frame> {
     let n = trial.n_frames();
     let mut pos: Vec<Vec<Vec3>> = trial
         .positions
@@ -368,7 +412,11 @@ fn frames(trial: &Trial, smooth: Option<SavitzkyGolay>, lab: LabMap, thorax: Tho
                 align.apply(&thorax_pos[1][k]),
             );
             let (_, mut r) = thorax_pose(&a, &b, k as i64).unwrap();
-            let x = (p[t1] + p[t2]) / 2.0;
+            let x = match root {
+                Root::Centre => (p[t1] + p[t2]) / 2.0,
+                Root::T1 => p[t1],
+                Root::T2 => p[t2],
+            };
             if thorax == Thorax::FlightLineHeading {
                 let d = a - b;
                 let pitch = (-d.z).atan2(d.xy().norm());
@@ -443,7 +491,7 @@ fn evaluate(
 /// `Q` of one wing in `F_B` as `geometry::wing_attitude` builds it, but with the span
 /// marker chosen: the farthest marker, or the third (`W3`, the paper's text).
 fn wing_q(frame: &Frame, wing: &Wing, rw3: bool) -> Mat3 {
-    let mut n = wing_normal(frame, wing, false);
+    let mut n = wing_normal(frame, wing, WingPlane::Root);
     let m: Vec<Vec3> = wing.markers.iter().map(|&i| frame.body[i]).collect();
     let winding = m[0].cross(&m[1]) + m[1].cross(&m[2]);
     if wing.sign * n.dot(&winding) < 0.0 {
@@ -584,7 +632,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             sign: -1.0,
         },
     ];
-    let raw = frames(&trial, None, LabMap::Aligned, Thorax::Raw);
+    let raw = frames(&trial, None, LabMap::Aligned, Thorax::Raw, Root::Centre);
     let sets = frame_sets(&raw, &wings[0], trial.rate);
     let sources = [
         Source::Span {
@@ -599,7 +647,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             rw3: true,
             paper_left: true,
         },
-        Source::SpanCentroidPlane { paper_left: true },
+        Source::SpanPlane {
+            plane: WingPlane::RootCentroid,
+        },
+        Source::SpanPlane {
+            plane: WingPlane::MarkersOnly,
+        },
+        Source::SpanPlane {
+            plane: WingPlane::WithHindwing,
+        },
         Source::RawDirection { rw3: false },
         Source::RawDirection { rw3: true },
         Source::TipPosition { rw3: false },
@@ -640,6 +696,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
         "Paper: normal {PAPER_NORMAL:?} (y compared mirrored), yaw {PAPER_YAW_DEG} deg, beta {PAPER_BETA_DEG} deg; errors in deg.\n"
     );
+    println!(
+        "{} combinations, {} within 0.2 deg on all three.\n",
+        rows.len(),
+        rows.iter().filter(|r| r.worst() <= 0.2).count()
+    );
     header("source | method | wings | frame | frames");
     for r in &rows {
         r.print();
@@ -647,51 +708,83 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // The same plane on smoothed markers and in other lab maps.
     println!(
-        "\nDefault construction (unit span, TLS origin, pooled, F_B, all frames) on smoothed markers and other lab maps:\n"
+        "\nDefault construction (unit span, TLS origin, pooled, F_B, all frames) on smoothed markers, other lab maps, thorax frames and roots:\n"
     );
-    header("markers, lab map");
+    header("variant");
     let sg = |window, order| Some(SavitzkyGolay { window, order });
-    for (label, sg, lab, thorax) in [
+    for (label, sg, lab, thorax, root) in [
         (
             "raw, NED + flight-line yaw",
             None,
             LabMap::Aligned,
             Thorax::Raw,
+            Root::Centre,
         ),
-        ("raw, NED, no yaw", None, LabMap::NoYaw, Thorax::Raw),
+        (
+            "raw, NED, no yaw",
+            None,
+            LabMap::NoYaw,
+            Thorax::Raw,
+            Root::Centre,
+        ),
         (
             "raw, z negated only (mirror image)",
             None,
             LabMap::ZOnly,
             Thorax::Raw,
+            Root::Centre,
         ),
         (
             "raw, R with the flight line's heading",
             None,
             LabMap::Aligned,
             Thorax::FlightLineHeading,
+            Root::Centre,
         ),
         (
             "raw, R from T1, T2 smoothed (SG 11/2)",
             None,
             LabMap::Aligned,
             Thorax::Smoothed,
+            Root::Centre,
         ),
-        ("all markers SG 7/2", sg(7, 2), LabMap::Aligned, Thorax::Raw),
+        (
+            "all markers SG 7/2",
+            sg(7, 2),
+            LabMap::Aligned,
+            Thorax::Raw,
+            Root::Centre,
+        ),
         (
             "all markers SG 11/4",
             sg(11, 4),
             LabMap::Aligned,
             Thorax::Raw,
+            Root::Centre,
         ),
         (
             "all markers SG 11/2",
             sg(11, 2),
             LabMap::Aligned,
             Thorax::Raw,
+            Root::Centre,
+        ),
+        (
+            "raw, wing roots at T1",
+            None,
+            LabMap::Aligned,
+            Thorax::Raw,
+            Root::T1,
+        ),
+        (
+            "raw, wing roots at T2",
+            None,
+            LabMap::Aligned,
+            Thorax::Raw,
+            Root::T2,
         ),
     ] {
-        let f = frames(&trial, sg, lab, thorax);
+        let f = frames(&trial, sg, lab, thorax, root);
         let all: Vec<usize> = (0..f.len()).collect();
         let n = evaluate(
             &f,
