@@ -347,8 +347,11 @@ fn no_frame_window_reaches_the_papers_yaw() {
 /// The printed normal's sign pattern `[-, -, +]` is what the mirror image of the flight
 /// gives: negating only the lab `z` (a left-handed "NED") and processing as if `z` were
 /// already down mirrors `F_B` in `y`, so the normal's `y` component and the yaw offset
-/// change sign while `n_x`, `n_z` and beta stay (reflection equivariance of the pipeline,
-/// exact up to rounding).
+/// change sign while `n_x`, `n_z` and beta stay (reflection equivariance of the pipeline).
+/// The mirrored run only negates inputs, and IEEE arithmetic is sign-symmetric, so the
+/// results agree bit for bit here; 1e-12 leaves room for an eigen-solver whose pivoting
+/// depends on signs (the normal's rounding error is ~1e-16 times `|S|` over the gap of the
+/// two smallest eigenvalues of the scatter `S`, 113.6 / 81.1 on this trial: ~1e-15).
 #[test]
 fn mirror_image_gives_the_printed_sign_pattern() {
     let Some(trial) = recorded() else { return };
@@ -365,7 +368,14 @@ fn mirror_image_gives_the_printed_sign_pattern() {
     };
     let m = process_trial(&mirrored, &MarkerSet::monarch(), &options).unwrap();
     let (a, b) = (out.stroke_plane, m.stroke_plane);
-    eprintln!("mirror-image normal {:?}", b.normal.as_slice());
+    eprintln!(
+        "mirror-image normal {:?}; differences from the mirrored normal {:e}, yaw {:e}, beta {:e}; scatter eigenvalues {:?}",
+        b.normal.as_slice(),
+        (b.normal - Vec3::new(a.normal.x, -a.normal.y, a.normal.z)).norm(),
+        b.yaw_offset + a.yaw_offset,
+        b.beta - a.beta,
+        a.eigenvalues
+    );
     assert!(b.normal.x < 0.0 && b.normal.y < 0.0 && b.normal.z > 0.0);
     let mirror = Vec3::new(a.normal.x, -a.normal.y, a.normal.z);
     assert!((b.normal - mirror).norm() < 1e-12);
