@@ -10,7 +10,9 @@ use crate::{Mat3, MocapError, Result, Vec3};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StrokePlane {
     /// Unit normal in `F_B` before the yaw correction, with the sign the paper prints it
-    /// (`n . b_x <= 0`, i.e. `-s_x`); recorded Monarch: `[-0.8948, -0.1222, 0.4294]`.
+    /// (`n . b_x <= 0`, i.e. `-s_x`). Recorded Monarch: the paper prints `[-0.8948, -0.1222,
+    /// 0.4294]` (its `y` sign is the mirror image's), the fit gives `[-0.8940, 0.1109,
+    /// 0.4341]`, 0.705 deg away with `y` mirrored (docs/equations/danaus-mocap.md).
     pub normal: Vec3,
     /// Yaw offset `delta` (rad): the heading of the uncorrected `s_x` about `+b_z`,
     /// `atan2(s_y, s_x)`. The correction `exp(-delta e3^)`, left-multiplied onto `Q_R` and
