@@ -282,7 +282,12 @@ fn full_model_driven_by_the_torques_of_61_reproduces_the_62_solution() {
     let k = FlightKinematics::monarch_paper();
     let period = k.period();
     let times = linspace(0.0, period, 8);
-    let opts = IntegratorOptions::adaptive(1e-10, 1e-13);
+    // Both runs integrate the same motion through different equations and step sequences,
+    // and the (62) pitch dynamics is unstable, so their difference is integration error
+    // amplified along the orbit: at rtol 1e-10 it reached 3.7e-9 in R (a thin margin under
+    // 1e-8); at rtol 1e-12 it is at most 3.5e-11 in R, 2.5e-12 in x, 1.4e-12 in Q_i,
+    // 5.5e-11 in Omega_i and 5e-11 relative in the torques. Bounds are 30x or more above.
+    let opts = IntegratorOptions::adaptive(1e-12, 1e-15);
     let reduced = ThoraxModel::new(body.clone(), k.clone());
     let y0 = thorax_start(&k);
     let tr = simulate(&reduced, 0.0, &y0, &times, &opts).unwrap();
@@ -295,22 +300,22 @@ fn full_model_driven_by_the_torques_of_61_reproduces_the_62_solution() {
         let ga = &a.configuration;
         let gb = &b.configuration;
         assert!(
-            (ga.x - gb.x).norm() < 1e-8,
+            (ga.x - gb.x).norm() < 1e-10,
             "t = {}: x {} vs {}",
             a.t,
             ga.x,
             gb.x
         );
-        assert!(so3::log(&(ga.r.transpose() * gb.r)).norm() < 1e-8);
+        assert!(so3::log(&(ga.r.transpose() * gb.r)).norm() < 1e-9);
         for i in 0..3 {
             assert!(
-                so3::log(&(ga.q[i].transpose() * gb.q[i])).norm() < 1e-8,
+                so3::log(&(ga.q[i].transpose() * gb.q[i])).norm() < 1e-10,
                 "joint {i}"
             );
-            assert!((a.velocity.omega_links[i] - b.velocity.omega_links[i]).norm() < 1e-6);
+            assert!((a.velocity.omega_links[i] - b.velocity.omega_links[i]).norm() < 2e-9);
             assert!(
                 (a.outputs.joint_torques[i] - b.outputs.joint_torques[i]).norm()
-                    < 1e-6 * a.outputs.joint_torques[i].norm().max(1e-9)
+                    < 2e-9 * a.outputs.joint_torques[i].norm().max(1e-9)
             );
         }
     }
