@@ -212,7 +212,11 @@ mod tests {
         for (j, tj) in t.iter().enumerate() {
             for u in [0.1, 0.7, 2.0, 3.0] {
                 let z: f64 = f64::cos(u);
-                let v: f64 = tj.iter().enumerate().map(|(p, c)| c * z.powi(p as i32)).sum();
+                let v: f64 = tj
+                    .iter()
+                    .enumerate()
+                    .map(|(p, c)| c * z.powi(p as i32))
+                    .sum();
                 assert!((v - (j as f64 * u).cos()).abs() < 1e-13, "T_{j}");
             }
         }
