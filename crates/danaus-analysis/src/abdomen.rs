@@ -99,6 +99,13 @@ impl AbdomenStudyInput {
         if self.models.is_empty() {
             return Err(AnalysisError::invalid("models", "no model to run"));
         }
+        if self.models.contains(&OrbitModel::Full) {
+            return Err(AnalysisError::invalid(
+                "models",
+                "the full model (57) is driven by torques recovered along one (62) orbit, \
+                 which the abdomen modes change; the abdomen study runs (63) and (62)",
+            ));
+        }
         Ok(())
     }
 }
@@ -338,6 +345,12 @@ fn run_case(
             simulate(&m, t0, &y0, &times, &input.integrator)
                 .map_err(|e| AnalysisError::dynamics(ctx(), e))?
                 .samples
+        }
+        OrbitModel::Full => {
+            return Err(AnalysisError::invalid(
+                "models",
+                "the abdomen study runs (63) and (62), not the full model (57)",
+            ));
         }
     };
     // The last `average_wingbeats` periods: samples first..=n (periodic; the end point is

@@ -15,7 +15,10 @@
 //! initial condition.
 
 use danaus_dynamics::integrate::{IntegratorOptions, LieOde, State};
-use danaus_dynamics::{DynamicsOptions, Model, Multibody, PositionModel, ThoraxModel};
+use danaus_dynamics::{
+    DynamicsOptions, FullModel, FullState, Model, Multibody, PositionModel, ThoraxModel,
+    configuration_on_motion,
+};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 use danaus_morphology::Insect;
@@ -24,6 +27,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{AnalysisError, Result};
 use crate::shooting::{Coordinate, PoincareMap};
+use crate::torques::{FeedbackTorques, JointFeedback, PeriodicTorques};
 
 /// The reduced model whose periodic orbit is analysed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -35,6 +39,11 @@ pub enum OrbitModel {
     /// Prescribed wings and abdomen, eq. (62): the map acts on `(x_dot, R, Omega)` (9x9,
     /// the attitude deviating as `R exp(eta)`).
     Thorax,
+    /// The full model, eq. (57), driven by the periodic torques of eq. (61) recovered along
+    /// the (62) orbit ([`crate::torques::PeriodicTorques`]) plus optional joint feedback
+    /// ([`FloquetOptions::joint_feedback`]): the map acts on `(x_dot, R, Omega, Q_R,
+    /// Omega_R, Q_L, Omega_L, Q_A, Omega_A)` (27x27).
+    Full,
 }
 
 impl OrbitModel {
@@ -43,10 +52,12 @@ impl OrbitModel {
         match self {
             OrbitModel::Position => "(63)",
             OrbitModel::Thorax => "(62)",
+            OrbitModel::Full => "(57)",
         }
     }
 
-    /// Both models, (63) then (62).
+    /// The two prescribed-joint models, (63) then (62) (the default of the abdomen study
+    /// and of a Floquet run without a model; [`OrbitModel::Full`] builds on (62)).
     pub const ALL: [OrbitModel; 2] = [OrbitModel::Position, OrbitModel::Thorax];
 }
 
@@ -55,6 +66,7 @@ impl std::fmt::Display for OrbitModel {
         match self {
             OrbitModel::Position => f.write_str("position (63)"),
             OrbitModel::Thorax => f.write_str("thorax (62)"),
+            OrbitModel::Full => f.write_str("full (57)"),
         }
     }
 }
@@ -165,7 +177,15 @@ pub struct FloquetOptions {
     pub rhs_step: f64,
     /// Wingbeats of the forward (brute-force) simulation from the initial condition whose
     /// Poincare samples are compared with the fixed point (default 20; 0 skips it).
+    /// For the full model (57) the run starts on the (62) orbit lifted to the full state
+    /// and shows how the interpolation error of the torques grows or decays.
     pub convergence_wingbeats: usize,
+    /// Full model (57) only: joint feedback about the prescribed kinematics (default:
+    /// none, open-loop torques).
+    pub joint_feedback: JointFeedback,
+    /// Full model (57) only: the periodic spline of the (61) torques has `2 n` nodes per
+    /// period, `n` this (default 2048; the spline on `n` nodes gives the error estimate).
+    pub torque_nodes: usize,
 }
 
 impl Default for FloquetOptions {
@@ -182,6 +202,8 @@ impl Default for FloquetOptions {
             newton_difference_step: 1e-5,
             rhs_step: 1e-6,
             convergence_wingbeats: 20,
+            joint_feedback: JointFeedback::default(),
+            torque_nodes: 2048,
         }
     }
 }
@@ -203,6 +225,10 @@ impl FloquetOptions {
         pos("difference_step", self.difference_step)?;
         pos("newton_difference_step", self.newton_difference_step)?;
         pos("rhs_step", self.rhs_step)?;
+        self.joint_feedback.validate()?;
+        if self.torque_nodes < 4 {
+            return Err(AnalysisError::invalid("torque_nodes", "must be at least 4"));
+        }
         if self.max_newton_iterations == 0 {
             return Err(AnalysisError::invalid(
                 "max_newton_iterations",
@@ -802,10 +828,12 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
         match problem.model {
             OrbitModel::Position => "position",
             OrbitModel::Thorax => "thorax",
+            OrbitModel::Full => "full",
         },
         problem.model.equation()
     );
     match problem.model {
+        OrbitModel::Full => Ok(analyse_full(problem, options)?.full),
         OrbitModel::Position => {
             let model = PositionModel::new(body, k.clone(), k.clone());
             let coords = (3..6).map(Coordinate::Vector).collect();
@@ -935,4 +963,231 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
             }
         }
     }
+}
+
+/// The labels of the full model's reduced coordinates (27).
+const FULL_LABELS: [&str; 27] = [
+    "x_dot.x",
+    "x_dot.y",
+    "x_dot.z",
+    "eta.x",
+    "eta.y",
+    "eta.z",
+    "Omega.x",
+    "Omega.y",
+    "Omega.z",
+    "eta_R.x",
+    "eta_R.y",
+    "eta_R.z",
+    "Omega_R.x",
+    "Omega_R.y",
+    "Omega_R.z",
+    "eta_L.x",
+    "eta_L.y",
+    "eta_L.z",
+    "Omega_L.x",
+    "Omega_L.y",
+    "Omega_L.z",
+    "eta_A.x",
+    "eta_A.y",
+    "eta_A.z",
+    "Omega_A.x",
+    "Omega_A.y",
+    "Omega_A.z",
+];
+
+/// The full model (57) as the Floquet analysis drives it: the periodic (61) torques plus
+/// the joint feedback about the prescribed kinematics.
+pub type DrivenFullModel = FullModel<FeedbackTorques<PeriodicTorques, FlightKinematics>>;
+
+/// The reduced coordinates of the full model's Poincare map and their labels: `x_dot`,
+/// then for the thorax and each link (right wing, left wing, abdomen) its attitude
+/// deviation `eta` (`R exp(eta)`) and angular velocity (27 in all; the position is left
+/// out).
+pub fn full_coordinates() -> (Vec<Coordinate>, Vec<String>) {
+    let mut coords: Vec<Coordinate> = (3..6).map(Coordinate::Vector).collect();
+    for k in 0..4 {
+        coords.extend((0..3).map(|axis| Coordinate::Rotation { k, axis }));
+        coords.extend((6 + 3 * k..9 + 3 * k).map(Coordinate::Vector));
+    }
+    (coords, FULL_LABELS.iter().map(|s| s.to_string()).collect())
+}
+
+/// The (62) state `(R*, x_dot*, Omega*)` (position 0) of a (62) report's fixed point.
+///
+/// # Errors
+/// A report that is not of model (62) (not 9 coordinates) or has non-finite entries.
+pub fn thorax_fixed_point(report: &FloquetReport) -> Result<State<1, 9>> {
+    let fp = &report.fixed_point;
+    if fp.len() != 9 || fp.iter().any(|x| !x.is_finite()) {
+        return Err(AnalysisError::invalid(
+            "fixed_point",
+            format!(
+                "a finite model (62) fixed point has 9 coordinates, got {}",
+                fp.len()
+            ),
+        ));
+    }
+    Ok(ThoraxModel::<FlightKinematics>::state(
+        &Vec3::zeros(),
+        &danaus_lie::so3::exp(&Vec3::new(fp[3], fp[4], fp[5])),
+        &Vec3::new(fp[0], fp[1], fp[2]),
+        &Vec3::new(fp[6], fp[7], fp[8]),
+    ))
+}
+
+/// A (62) state at `t` lifted to the full model (57): the joints on their prescribed
+/// kinematics (attitudes and rates at `t`).
+pub fn lift_thorax_state(kinematics: &FlightKinematics, t: f64, y: &State<1, 9>) -> FullState {
+    let v = &y.vector;
+    let (g, xi) = configuration_on_motion(
+        kinematics,
+        t,
+        &Vec3::new(v[0], v[1], v[2]),
+        &y.rotations[0],
+        &Vec3::new(v[3], v[4], v[5]),
+        &Vec3::new(v[6], v[7], v[8]),
+    );
+    DrivenFullModel::state(&g, &xi)
+}
+
+/// The torques of eq. (61) along the (62) orbit of `thorax` (a model-62 report of the same
+/// problem), tabulated and splined over one period with `options.torque_nodes`.
+///
+/// # Errors
+/// A bad report, failing model construction or integration.
+pub fn orbit_torques(
+    problem: &FloquetProblem,
+    options: &FloquetOptions,
+    thorax: &FloquetReport,
+) -> Result<PeriodicTorques> {
+    options.validate()?;
+    let body = Multibody::new(&problem.insect, problem.dynamics.clone())
+        .map_err(|e| AnalysisError::dynamics("building the model", e))?;
+    let model = ThoraxModel::new(body, problem.kinematics.clone());
+    PeriodicTorques::tabulate(
+        &model,
+        &thorax_fixed_point(thorax)?,
+        problem.initial.time,
+        problem.kinematics.period(),
+        options.torque_nodes,
+        &options.integrator,
+    )
+}
+
+/// The full model (57) of `problem` driven by `torques` and `options.joint_feedback`.
+///
+/// # Errors
+/// A model that cannot be built, bad feedback gains.
+pub fn driven_full_model(
+    problem: &FloquetProblem,
+    options: &FloquetOptions,
+    torques: &PeriodicTorques,
+) -> Result<DrivenFullModel> {
+    options.joint_feedback.validate()?;
+    let body = Multibody::new(&problem.insect, problem.dynamics.clone())
+        .map_err(|e| AnalysisError::dynamics("building the model", e))?;
+    let drive = FeedbackTorques::new(
+        torques.clone(),
+        problem.kinematics.clone(),
+        &options.joint_feedback,
+        body.mass_model(),
+    );
+    Ok(FullModel::new(body, drive))
+}
+
+/// Both analyses behind [`OrbitModel::Full`]: the (62) orbit, the torques recovered along
+/// it, and the full model's report.
+#[derive(Debug, Clone)]
+pub struct FullAnalysis {
+    /// The model (62) analysis whose orbit the torques come from (its cross-check and
+    /// convergence run skipped).
+    pub thorax: FloquetReport,
+    /// The (61) torques along that orbit.
+    pub torques: PeriodicTorques,
+    /// The full model's analysis.
+    pub full: FloquetReport,
+}
+
+/// The Floquet analysis of the full model (57) (issue 7): analyses the (62) orbit of
+/// `problem` (as [`analyse`] does, with its retries), tabulates the (61) torques along it
+/// ([`orbit_torques`]) and analyses the full model driven by them (and the feedback of
+/// `options`) from the (62) fixed point lifted to the full state ([`analyse_full_with`]).
+///
+/// # Errors
+/// As [`analyse`], for either model.
+pub fn analyse_full(problem: &FloquetProblem, options: &FloquetOptions) -> Result<FullAnalysis> {
+    options.validate()?;
+    let mut p62 = problem.clone();
+    p62.model = OrbitModel::Thorax;
+    let o62 = FloquetOptions {
+        cross_check: false,
+        convergence_wingbeats: 0,
+        ..options.clone()
+    };
+    let thorax = analyse(&p62, &o62)?;
+    let torques = orbit_torques(problem, options, &thorax)?;
+    let full = analyse_full_with(problem, options, &thorax, &torques)?;
+    Ok(FullAnalysis {
+        thorax,
+        torques,
+        full,
+    })
+}
+
+/// The Floquet analysis of the full model (57) driven by `torques` (recovered along the
+/// orbit of the (62) report `thorax`) and `options.joint_feedback`, Newton starting from
+/// the (62) fixed point lifted to the full state. The heading symmetry (yawing the whole
+/// orbit; joint states are relative to the thorax and the torques are in F_B, so they do
+/// not change) is handled as for (62).
+///
+/// # Errors
+/// As [`analyse_map`].
+pub fn analyse_full_with(
+    problem: &FloquetProblem,
+    options: &FloquetOptions,
+    thorax: &FloquetReport,
+    torques: &PeriodicTorques,
+) -> Result<FloquetReport> {
+    let model = driven_full_model(problem, options, torques)?;
+    let k = &problem.kinematics;
+    let t0 = problem.initial.time;
+    let (coords, labels) = full_coordinates();
+    let map = PoincareMap::new(
+        &model,
+        t0,
+        k.period(),
+        coords,
+        labels,
+        State::<4, 18>::identity(),
+        options.integrator,
+    )?
+    .with_rhs_step(options.rhs_step);
+    let y0 = lift_thorax_state(k, t0, &thorax_fixed_point(thorax)?);
+    let fb = &options.joint_feedback;
+    let system = format!(
+        "{}, full model (57), (61) torques of the (62) orbit (periodic spline, {} nodes, \
+         estimated error {:.1e} of {:.1e} N m), {}",
+        problem.insect.name,
+        torques.nodes(),
+        torques.interpolation_error(),
+        torques.scale(),
+        if fb.is_open_loop() {
+            "no joint feedback".to_string()
+        } else {
+            format!(
+                "joint feedback {} Hz, damping ratio {}",
+                fb.frequency_hz, fb.damping_ratio
+            )
+        }
+    );
+    let heading = |p: &State<4, 18>| {
+        let v = Vec3::new(p.vector[3], p.vector[4], p.vector[5]);
+        let dv = Vec3::z().cross(&v);
+        let eta = p.rotations[0].transpose() * Vec3::z();
+        let mut d = DVector::zeros(27);
+        d.as_mut_slice()[..6].copy_from_slice(&[dv.x, dv.y, dv.z, eta.x, eta.y, eta.z]);
+        vec![d]
+    };
+    analyse_map::<_, 4, 18, 747>(&map, &y0, options, &system, &heading)
 }

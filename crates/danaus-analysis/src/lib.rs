@@ -30,6 +30,7 @@ pub mod error;
 pub mod floquet;
 pub mod shooting;
 pub mod sweep;
+pub mod torques;
 
 pub use error::{AnalysisError, Result};
 pub use floquet::{FloquetOptions, FloquetProblem, FloquetReport, OrbitModel, Verdict, analyse};

@@ -287,7 +287,8 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
     /// by central differences of the right-hand side along the `n` coordinate directions
     /// (`2n` extra evaluations per stage), plus `-hat(w_k)` on the attitude rows from
     /// `eta_dot = delta w - w x eta` (the linearised `R_dot = R hat(w)` for
-    /// `R = R* exp(eta)`). `MA` must be `M + n^2` (the augmented vector: the state's vector
+    /// `R = R* exp(eta)`). The absolute tolerance is raised to the relative one for this
+    /// integration (the entries of `Phi` are of order 1). `MA` must be `M + n^2` (the augmented vector: the state's vector
     /// part, then `Phi` column by column). Returns `(P(p), Phi(t0 + T))`.
     ///
     /// # Errors
@@ -316,6 +317,13 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
         let aug = Augmented { map: self, n };
         let mut options = self.integrator;
         options.max_steps = options.max_steps.min(200_000);
+        // The entries of Phi are O(1) (Phi(t0) = I) and carry the noise of the
+        // central-difference linearisation, ~ rounding / rhs_step: an absolute tolerance
+        // below the relative one (1e-12 against 1e-10 by default) is unattainable on them
+        // and made the step control shrink the steps (33 s instead of 0.5 s for one (62)
+        // monodromy, with the same result to 1e-6; measured in
+        // docs/equations/danaus-analysis.md).
+        options.atol = options.atol.max(options.rtol);
         let sol = integrate(&aug, self.t0, &y0, &[self.t0 + self.period], &options)
             .map_err(|e| AnalysisError::dynamics("variational equations", e.into()))?;
         let yt = sol.states[0];

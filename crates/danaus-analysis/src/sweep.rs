@@ -728,6 +728,13 @@ impl SweepEvaluator for BuiltinEvaluator {
                     .map_err(|e| e.to_string())?
                     .samples
             }
+            OrbitModel::Full => {
+                return Err(
+                    "base.model: sweeps run (63) or (62), not the full model (57) \
+                            (its torques come from one (62) orbit)"
+                        .into(),
+                );
+            }
         };
         let first = n - b.average_wingbeats * b.samples_per_wingbeat;
         let span = samples[n].t - samples[first].t;

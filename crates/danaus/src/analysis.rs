@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use danaus_analysis::OrbitModel;
 use danaus_analysis::abdomen::{self, AbdomenStudyInput, AbdomenStudyReport};
 use danaus_analysis::floquet::{self, FloquetOptions, FloquetProblem, InitialCondition};
+use danaus_analysis::torques::JointFeedback;
 use danaus_analysis::sweep::{BuiltinEvaluator, Design, Shard, SweepResult, SweepSpec};
 
 use crate::error::{Error, Result};
@@ -91,15 +92,24 @@ pub fn write_floquet(
     Ok(written)
 }
 
-/// Runs the Floquet analysis of a scenario.
+/// Runs the Floquet analysis of a scenario (`joint_feedback`: the full model's joint
+/// feedback, ignored by the other models; a non-default one with another model is an
+/// error rather than silently unused).
 pub fn run_floquet(
     scenario: &Scenario,
     model: OrbitModel,
     convergence_wingbeats: usize,
+    joint_feedback: JointFeedback,
 ) -> Result<floquet::FloquetReport> {
+    if model != OrbitModel::Full && !joint_feedback.is_open_loop() {
+        return Err(Error::Invalid(format!(
+            "--joint-frequency applies to --model full only (got --model {model})"
+        )));
+    }
     let problem = floquet_problem(scenario, model)?;
     let options = FloquetOptions {
         convergence_wingbeats,
+        joint_feedback,
         ..FloquetOptions::default()
     };
     Ok(floquet::analyse(&problem, &options)?)
@@ -132,6 +142,7 @@ pub fn abdomen_csv(report: &AbdomenStudyReport) -> String {
         let model = match c.model {
             OrbitModel::Position => "position",
             OrbitModel::Thorax => "thorax",
+            OrbitModel::Full => "full",
         };
         s.push_str(&format!(
             "{model},{},{:?},{:?},{:?},{:?},{:?},{:?}\n",
@@ -178,6 +189,7 @@ pub fn write_abdomen_study(
             let stem = match model {
                 OrbitModel::Position => "abdomen_study_position",
                 OrbitModel::Thorax => "abdomen_study_thorax",
+                OrbitModel::Full => "abdomen_study_full",
             };
             let mut fig = crate::figures::abdomen_series_figure(&series);
             fig.title = format!("{} — {model}", fig.title);

@@ -69,12 +69,23 @@ pub enum Command {
         /// A scenario TOML file (default: the embedded Monarch); its insect, kinematics,
         /// aerodynamics, wind and initial condition are used.
         scenario: Option<PathBuf>,
-        /// The model: `position` = eq. (63) (3x3, fast) or `thorax` = eq. (62) (9x9, ~30 s).
+        /// The model: `position` = eq. (63) (3x3, fast), `thorax` = eq. (62) (9x9, a few
+        /// seconds) or `full` = eq. (57) driven by the (61) torques of the (62) orbit (27x27,
+        /// about a minute with joint feedback; the scenario's model keys
+        /// `prescribed-thorax`, `prescribed-wings` are accepted too).
         #[arg(long, value_enum, default_value = "position")]
         model: ModelArg,
         /// Wingbeats of the forward simulation checking the convergence (0 skips it).
         #[arg(long, default_value_t = 20)]
         convergence_wingbeats: usize,
+        /// `--model full` only: the natural frequency (Hz) of a PD joint feedback about the
+        /// prescribed kinematics, gains `K_i = w^2 J_i`, `C_i = 2 zeta w J_i` (0: open-loop
+        /// torques).
+        #[arg(long, default_value_t = 0.0)]
+        joint_frequency: f64,
+        /// `--model full` only: the damping ratio `zeta` of the joint feedback.
+        #[arg(long, default_value_t = 0.7)]
+        joint_damping: f64,
         /// Output directory (created if missing).
         #[arg(short, long, default_value = "danaus-floquet-out")]
         out: PathBuf,
@@ -136,9 +147,14 @@ pub enum Command {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ModelArg {
     /// Prescribed thorax attitude, eq. (63).
+    #[value(alias = "prescribed-thorax")]
     Position,
     /// Free thorax attitude, prescribed wings and abdomen, eq. (62).
+    #[value(alias = "prescribed-wings")]
     Thorax,
+    /// The full model, eq. (57), driven by the (61) torques of the (62) orbit (Floquet
+    /// only; the abdomen study rejects it).
+    Full,
 }
 
 impl From<ModelArg> for danaus_analysis::OrbitModel {
@@ -146,6 +162,7 @@ impl From<ModelArg> for danaus_analysis::OrbitModel {
         match m {
             ModelArg::Position => danaus_analysis::OrbitModel::Position,
             ModelArg::Thorax => danaus_analysis::OrbitModel::Thorax,
+            ModelArg::Full => danaus_analysis::OrbitModel::Full,
         }
     }
 }
@@ -201,6 +218,8 @@ pub fn run(cli: Cli) -> Result<()> {
             scenario,
             model,
             convergence_wingbeats,
+            joint_frequency,
+            joint_damping,
             out,
             no_figures,
         } => floquet(
@@ -208,6 +227,10 @@ pub fn run(cli: Cli) -> Result<()> {
             scenario.as_deref(),
             model.into(),
             convergence_wingbeats,
+            danaus_analysis::torques::JointFeedback {
+                frequency_hz: joint_frequency,
+                damping_ratio: joint_damping,
+            },
             &out,
             !no_figures,
         ),
@@ -267,12 +290,14 @@ fn floquet(
     scenario: Option<&Path>,
     model: danaus_analysis::OrbitModel,
     convergence_wingbeats: usize,
+    joint_feedback: danaus_analysis::torques::JointFeedback,
     out: &Path,
     figures: bool,
 ) -> Result<()> {
     let scenario = crate::analysis::load_scenario(scenario)?;
     let s = spinner(ui, &format!("Floquet analysis, {model}"));
-    let report = crate::analysis::run_floquet(&scenario, model, convergence_wingbeats);
+    let report =
+        crate::analysis::run_floquet(&scenario, model, convergence_wingbeats, joint_feedback);
     s.finish_and_clear();
     let report = report?;
     let mut warnings = Vec::new();
