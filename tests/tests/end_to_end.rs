@@ -142,37 +142,6 @@ fn scenario_with_kinematics_from_the_shipped_synthetic_trial_simulates() {
 }
 
 #[test]
-fn dynamics_crate_position_model_agrees_with_the_closed_form_63() {
-    // Two independent implementations of eq. (63): danaus-dynamics' PositionModel (block
-    // inertia matrices, implicit acceleration coupling) and the facade's closed-form
-    // relative accelerations (fixed-point coupling, 12 passes: contraction ~0.2).
-    let mut s = Scenario::monarch_default();
-    s.duration = Duration::Wingbeats(2.0);
-    let a = simulate(&s).unwrap();
-    let b = danaus::simulate::simulate_reference_63(
-        &s,
-        &s.insect().unwrap(),
-        s.flight_kinematics().unwrap(),
-        12,
-    )
-    .unwrap();
-    assert_eq!(a.samples.len(), b.samples.len());
-    let mut worst_a = 0.0f64;
-    for (x, y) in a.samples.iter().zip(&b.samples) {
-        assert!((x.position - y.position).norm() < 1e-6, "t = {}", x.t);
-        assert!((x.velocity - y.velocity).norm() < 1e-5, "t = {}", x.t);
-        worst_a = worst_a.max((x.coupling_force - y.coupling_force).norm());
-        let f = (x.right_load.force - y.right_load.force).norm();
-        assert!(
-            f < 1e-7 + 1e-5 * x.right_load.force.norm(),
-            "t = {}: {f}",
-            x.t
-        );
-    }
-    assert!(worst_a < 1e-8, "coupling forces differ by {worst_a} N");
-}
-
-#[test]
 fn prescribed_wings_and_full_models_run_and_agree() {
     // (57) driven by the computed torques of (61) from a state on the prescribed motion
     // reproduces (62); the thorax then pitches freely, unlike (63).

@@ -5,24 +5,21 @@
 //! (63) `PositionModel`, (62) `ThoraxModel`, and (57) `FullModel` driven by the computed
 //! joint torques of (61) that make the joints follow the prescribed kinematics.
 //!
-//! [`PrescribedThoraxModel`] is an independent, closed-form implementation of (63) kept
-//! as a cross-check of the dynamics crate (the tests compare the two).
+//! An independent closed-form implementation of (63), the cross-check of the dynamics
+//! crate's `PositionModel`, lives in the integration tests (`tests/tests/reference_63.rs`).
 
 use std::time::Instant;
 
-use danaus_aero::{QuasiSteadyModel, ThoraxState, WingLoad, WingState};
-use danaus_dynamics::integrate::{
-    IntegrationError, RhsError, State, Stats, Tangent, integrate_observed,
-};
+use danaus_aero::WingLoad;
+use danaus_dynamics::integrate::{IntegrationError, State, Stats, integrate_observed};
 use danaus_dynamics::simulate::Sample as DynSample;
 use danaus_dynamics::{
     ComputedTorque, DynamicsOptions, FullModel, Model as DynModel, Multibody, PositionModel,
     ThoraxModel, configuration_on_motion,
 };
-use danaus_kinematics::{Angle, AttitudeMotion, FlightKinematics};
+use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Mat3, Vec3, WingAngles, WingSide, so3};
-use danaus_morphology::{Insect, MassModel, RigidLink};
-use nalgebra::SVector;
+use danaus_morphology::{Insect, MassModel};
 
 use crate::error::{Error, Result};
 use crate::scenario::{Model, Scenario};
@@ -176,188 +173,6 @@ fn heading_of(r: &Mat3) -> (f64, f64) {
         (1.0, 0.0)
     } else {
         (bx.x / n, bx.y / n)
-    }
-}
-
-/// The prescribed motion of every body at one instant (all given for model (63)).
-#[derive(Debug, Clone, Copy)]
-struct Prescribed {
-    thorax: AttitudeMotion,
-    right: AttitudeMotion,
-    left: AttitudeMotion,
-    abdomen: AttitudeMotion,
-}
-
-/// An independent implementation of the prescribed-thorax position dynamics, eq. (63), as
-/// a [`danaus_dynamics::integrate::LieOde`] on R^6 (`x`, `x_dot`), used to cross-check
-/// danaus-dynamics' `PositionModel`.
-///
-/// `m x_ddot + sum_i (J_i12 Omega_dot + J_i13 Omega_i_dot + K_i12 Omega + K_i13 Omega_i)
-///  = R sum_i Q_i F_i + m g e3`: the inertial coupling terms are the mass-weighted
-/// accelerations of the wing and abdomen mass centres relative to the thorax,
-/// `m_i d^2/dt^2 [R (mu_i + Q_i nu_i)]`, computed here in closed form.
-pub struct PrescribedThoraxModel {
-    kinematics: FlightKinematics,
-    mass: MassModel,
-    aero: QuasiSteadyModel,
-    wind: Vec3,
-    /// Fixed-point passes for the acceleration that enters the rotational force via
-    /// `U_dot` (an algebraic loop: `F_i` depends on `x_ddot`).
-    acceleration_passes: usize,
-}
-
-/// Derived quantities of one evaluation of eq. (63).
-#[derive(Debug, Clone, Copy)]
-pub struct Evaluation63 {
-    /// `x_ddot` (m/s^2, F_I).
-    pub acceleration: Vec3,
-    /// Right-wing load (F_R).
-    pub right_load: WingLoad,
-    /// Left-wing load (F_L).
-    pub left_load: WingLoad,
-    /// `R sum Q_i F_i` (N, F_I).
-    pub aero_force: Vec3,
-    /// `-sum_i m_i d^2/dt^2 [R (mu_i + Q_i nu_i)]` (N, F_I).
-    pub coupling_force: Vec3,
-}
-
-impl PrescribedThoraxModel {
-    /// The model of `insect` flying the prescribed `kinematics` in a uniform `wind` (F_I).
-    pub fn new(
-        insect: &Insect,
-        kinematics: FlightKinematics,
-        aero_options: danaus_aero::AeroOptions,
-        wind: Vec3,
-    ) -> Result<Self> {
-        let aero = QuasiSteadyModel::new(insect.wing(), insect.air_density, aero_options)
-            .map_err(|e| Error::Aero(e.to_string()))?;
-        Ok(Self {
-            kinematics,
-            mass: insect.mass_model(),
-            aero,
-            wind,
-            acceleration_passes: 2,
-        })
-    }
-
-    /// Sets the number of fixed-point passes for the acceleration in `U_dot` (default 2).
-    pub fn with_acceleration_passes(mut self, passes: usize) -> Self {
-        self.acceleration_passes = passes;
-        self
-    }
-
-    /// The kinematics.
-    pub fn kinematics(&self) -> &FlightKinematics {
-        &self.kinematics
-    }
-
-    /// The mass model.
-    pub fn mass(&self) -> &MassModel {
-        &self.mass
-    }
-
-    fn prescribed(&self, t: f64) -> Prescribed {
-        Prescribed {
-            thorax: self.kinematics.thorax(t),
-            right: self.kinematics.right_wing(t),
-            left: self.kinematics.left_wing(t),
-            abdomen: self.kinematics.abdomen(t),
-        }
-    }
-
-    /// Acceleration of the mass centre of `link` relative to the thorax mass centre,
-    /// `d^2/dt^2 [R (mu + Q nu)]` in F_I, for the prescribed motions.
-    fn relative_acceleration(
-        thorax: &AttitudeMotion,
-        q: &AttitudeMotion,
-        link: &RigidLink,
-    ) -> Vec3 {
-        let r = thorax.attitude;
-        let om = thorax.angular_velocity;
-        let om_dot = thorax.angular_acceleration;
-        // Joint: d^2/dt^2 (R mu) = R (Omega x (Omega x mu) + Omega_dot x mu).
-        let joint = om.cross(&om.cross(&link.joint)) + om_dot.cross(&link.joint);
-        // Mass centre about the joint: the link turns at w = Q^T Omega + Omega_i (F_i).
-        let qt = q.attitude.transpose();
-        let w = qt * om + q.angular_velocity;
-        let w_dot = qt * om_dot - q.angular_velocity.cross(&(qt * om)) + q.angular_acceleration;
-        let nu = link.centre_of_mass;
-        let arm = w.cross(&w.cross(&nu)) + w_dot.cross(&nu);
-        r * (joint + q.attitude * arm)
-    }
-
-    /// Evaluates eq. (63) at time `t` for position-independent state `velocity` (F_I).
-    pub fn evaluate(&self, t: f64, velocity: &Vec3) -> Evaluation63 {
-        let p = self.prescribed(t);
-        let m = self.mass.total_mass();
-        let mut coupling = Vec3::zeros();
-        for (q, link) in [
-            (&p.right, &self.mass.right_wing),
-            (&p.left, &self.mass.left_wing),
-            (&p.abdomen, &self.mass.abdomen),
-        ] {
-            coupling -= link.mass * Self::relative_acceleration(&p.thorax, q, link);
-        }
-        let gravity = Vec3::new(0.0, 0.0, m * self.mass.gravity);
-        let mut thorax = ThoraxState {
-            attitude: p.thorax.attitude,
-            velocity: *velocity,
-            angular_velocity: p.thorax.angular_velocity,
-            acceleration: Vec3::zeros(),
-            angular_acceleration: p.thorax.angular_acceleration,
-        };
-        let right_state = WingState {
-            side: WingSide::Right,
-            root: self.mass.right_wing.joint,
-            attitude: p.right.attitude,
-            angular_velocity: p.right.angular_velocity,
-            angular_acceleration: p.right.angular_acceleration,
-        };
-        let left_state = WingState {
-            side: WingSide::Left,
-            root: self.mass.left_wing.joint,
-            attitude: p.left.attitude,
-            angular_velocity: p.left.angular_velocity,
-            angular_acceleration: p.left.angular_acceleration,
-        };
-        let mut result = None;
-        for _ in 0..=self.acceleration_passes {
-            let rl = self.aero.wing_load(&thorax, &right_state, &self.wind);
-            let ll = self.aero.wing_load(&thorax, &left_state, &self.wind);
-            let aero_force =
-                p.thorax.attitude * (p.right.attitude * rl.force + p.left.attitude * ll.force);
-            let acceleration = (aero_force + gravity + coupling) / m;
-            thorax.acceleration = acceleration;
-            result = Some(Evaluation63 {
-                acceleration,
-                right_load: rl,
-                left_load: ll,
-                aero_force,
-                coupling_force: coupling,
-            });
-        }
-        result.expect("at least one pass")
-    }
-}
-
-impl danaus_dynamics::integrate::LieOde<0, 6> for PrescribedThoraxModel {
-    fn eval(&self, t: f64, y: &State<0, 6>) -> std::result::Result<Tangent<0, 6>, RhsError> {
-        let v = Vec3::new(y.vector[3], y.vector[4], y.vector[5]);
-        let e = self.evaluate(t, &v);
-        let d = SVector::<f64, 6>::from([
-            v.x,
-            v.y,
-            v.z,
-            e.acceleration.x,
-            e.acceleration.y,
-            e.acceleration.z,
-        ]);
-        if d.iter().any(|x| !x.is_finite()) {
-            return Err(RhsError::msg(format!(
-                "non-finite acceleration at t = {t} s"
-            )));
-        }
-        Ok(Tangent::new([], d))
     }
 }
 
@@ -566,90 +381,6 @@ fn convert_sample(d: &DynSample, k: &FlightKinematics, mass: &MassModel, model: 
     }
 }
 
-/// Runs a prescribed-thorax scenario with the independent [`PrescribedThoraxModel`]
-/// (closed-form inertial coupling, `passes` fixed-point passes for the acceleration in the
-/// loads) instead of danaus-dynamics' `PositionModel`: the cross-check of eq. (63).
-pub fn simulate_reference_63(
-    scenario: &Scenario,
-    insect: &Insect,
-    kinematics: FlightKinematics,
-    passes: usize,
-) -> Result<Trajectory> {
-    let frequency = kinematics.frequency();
-    let times = output_times(scenario, frequency);
-    let model = PrescribedThoraxModel::new(
-        insect,
-        kinematics,
-        scenario.aero.clone(),
-        Vec3::from(scenario.wind),
-    )?
-    .with_acceleration_passes(passes);
-    let p0 = Vec3::from(scenario.initial.position);
-    let v0 = Vec3::from(scenario.initial.velocity);
-    let y0 = State::<0, 6>::new(
-        [],
-        SVector::<f64, 6>::from([p0.x, p0.y, p0.z, v0.x, v0.y, v0.z]),
-    );
-    let start = Instant::now();
-    let mut states = Vec::with_capacity(times.len());
-    let stats = integrate_observed(
-        &model,
-        scenario.initial.time,
-        &y0,
-        &times,
-        &integrator_options(scenario),
-        &mut |t: f64, y: &State<0, 6>| states.push((t, y.vector)),
-    )
-    .map_err(integration_error)?;
-    Ok(Trajectory {
-        name: scenario.display_name().to_string(),
-        model: Model::PrescribedThorax,
-        frequency,
-        samples: states
-            .iter()
-            .map(|(t, v)| sample_63(&model, *t, v))
-            .collect(),
-        stats,
-        wall_time: start.elapsed().as_secs_f64(),
-    })
-}
-
-fn sample_63(model: &PrescribedThoraxModel, t: f64, y: &SVector<f64, 6>) -> Sample {
-    let position = Vec3::new(y[0], y[1], y[2]);
-    let velocity = Vec3::new(y[3], y[4], y[5]);
-    let e = model.evaluate(t, &velocity);
-    let k = model.kinematics();
-    let thorax = k.thorax(t);
-    let [ra, rr, _] = k.wing_angles(WingSide::Right, t);
-    let [la, _, _] = k.wing_angles(WingSide::Left, t);
-    let right = k.right_wing(t);
-    let left = k.left_wing(t);
-    Sample {
-        t,
-        position,
-        velocity,
-        acceleration: e.acceleration,
-        attitude: thorax.attitude,
-        angular_velocity: thorax.angular_velocity,
-        right_wing_attitude: right.attitude,
-        left_wing_attitude: left.attitude,
-        abdomen_attitude: k.abdomen(t).attitude,
-        right_wing: ra,
-        left_wing: la,
-        flapping_rate: rr.phi,
-        abdomen_pitch: k.angle(Angle::AbdomenPitch, t).value,
-        right_load: e.right_load,
-        left_load: e.left_load,
-        aero_force: e.aero_force,
-        coupling_force: e.coupling_force,
-        right_aero_power: -e.right_load.moment.dot(&right.angular_velocity),
-        left_aero_power: -e.left_load.moment.dot(&left.angular_velocity),
-        joint_torques: [Vec3::zeros(); 3],
-        joint_power: [0.0; 3],
-        kinetic_energy: 0.0,
-    }
-}
-
 /// `true` when `r` is a rotation to `tol` (used by tests of recorded attitudes).
 pub fn is_rotation(r: &Mat3, tol: f64) -> bool {
     so3::check_rotation(r, tol).is_ok()
@@ -658,41 +389,6 @@ pub fn is_rotation(r: &Mat3, tol: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The closed-form relative acceleration of a link's mass centre equals the central
-    /// second difference of its position `R (mu + Q nu)` along the prescribed motion.
-    #[test]
-    fn relative_acceleration_matches_finite_differences() {
-        let k = FlightKinematics::monarch_paper();
-        let mass = Insect::monarch().mass_model();
-        let links = [
-            (0usize, &mass.right_wing),
-            (1, &mass.left_wing),
-            (2, &mass.abdomen),
-        ];
-        let q_of = |i: usize, t: f64| match i {
-            0 => k.right_wing(t),
-            1 => k.left_wing(t),
-            _ => k.abdomen(t),
-        };
-        let pos = |i: usize, link: &RigidLink, t: f64| {
-            k.thorax(t).attitude * (link.joint + q_of(i, t).attitude * link.centre_of_mass)
-        };
-        let h = 1e-5;
-        for t in [0.0, 0.013, 0.031, 0.047, 0.08] {
-            for (i, link) in links {
-                let fd =
-                    (pos(i, link, t + h) - 2.0 * pos(i, link, t) + pos(i, link, t - h)) / (h * h);
-                let exact =
-                    PrescribedThoraxModel::relative_acceleration(&k.thorax(t), &q_of(i, t), link);
-                let err = (fd - exact).norm();
-                assert!(
-                    err < 1e-4 * (1.0 + exact.norm()),
-                    "link {i}, t = {t}: {fd:?} vs {exact:?}"
-                );
-            }
-        }
-    }
 
     #[test]
     fn euler_angles_invert_the_321_rotation() {
