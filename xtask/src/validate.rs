@@ -201,19 +201,19 @@ fn checks(metrics: &Metrics, synthetic: bool) -> Vec<Check> {
         check(
             "beta_deg",
             metrics.beta_deg,
-            beta_ref - 1.0,
-            beta_ref + 1.0,
+            beta_ref - 0.5,
+            beta_ref + 0.5,
             &format!(
-                "within 1 deg of {beta_ref} deg, {src} (the synthetic trial with 0.2 mm noise recovers its 25.43 deg to 0.2 deg)"
+                "within 0.5 deg of {beta_ref} deg, {src} (recorded trial: 0.31 deg off, the frame window alone moves it by 1 deg, docs/equations/danaus-mocap.md; the synthetic trial with 0.2 mm noise recovers its 25.43 deg to 0.2 deg)"
             ),
         ),
         check(
             "stroke_yaw_offset_deg",
             metrics.stroke_yaw_offset_deg,
-            yaw_ref - 1.5,
-            yaw_ref + 1.5,
+            yaw_ref - 1.0,
+            yaw_ref + 1.0,
             &format!(
-                "within 1.5 deg of {yaw_ref} deg, {src} (a 0.1-0.2 mm marker error moves it by ~0.5 deg)"
+                "within 1 deg of {yaw_ref} deg, {src} (recorded trial: 0.70 deg off, no window of 3+ wingbeats reaches the paper's value, docs/equations/danaus-mocap.md; a 0.1-0.2 mm marker error moves it by ~0.5 deg)"
             ),
         ),
         check(
@@ -613,7 +613,7 @@ fn report_markdown(
     ));
     s.push_str("## Stroke plane and fit (paper section V.B, Fig. 11)\n\n");
     s.push_str(&format!(
-        "| | Danaus | paper |\n|---|---|---|\n| stroke-plane normal (F_B) | [{:.4}, {:.4}, {:.4}] | [-0.8948, -0.1222, 0.4294] |\n| yaw offset (deg) | {:.3} | {} |\n| beta (deg) | {:.3} | {} |\n| flapping frequency (Hz) | {:.4} | {} |\n\n",
+        "| | Danaus | paper |\n|---|---|---|\n| stroke-plane normal (F_B) | [{:.4}, {:.4}, {:.4}] | [-0.8948, -0.1222, 0.4294] |\n| yaw offset (deg) | {:.3} | {} |\n| beta (deg) | {:.3} | {} |\n| flapping frequency (Hz) | {:.4} | {} |\n\nThe paper's printed normal has the y sign of the mirror image of its own text (right wing tip ahead); with the y sign flipped it is 0.705 deg from ours. See docs/equations/danaus-mocap.md.\n\n",
         m.stroke_plane_normal[0],
         m.stroke_plane_normal[1],
         m.stroke_plane_normal[2],
