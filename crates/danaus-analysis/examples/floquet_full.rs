@@ -62,7 +62,12 @@ fn main() {
         };
         let t = std::time::Instant::now();
         match analyse_full_with(&problem, &options, &thorax, &torques) {
-            Ok(r) => println!("{} Hz in {:.2} s\n{}", f, t.elapsed().as_secs_f64(), r.render_table()),
+            Ok(r) => println!(
+                "{} Hz in {:.2} s\n{}",
+                f,
+                t.elapsed().as_secs_f64(),
+                r.render_table()
+            ),
             Err(e) => println!("full, {f} Hz: {e}"),
         }
     }

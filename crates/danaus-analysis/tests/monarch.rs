@@ -136,7 +136,17 @@ fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
         &Vec3::new(fp[0], fp[1], fp[2]),
         &Vec3::new(fp[6], fp[7], fp[8]),
     );
-    assert!(map.residual(&pstar).unwrap().0.norm() < 1e-6);
+    // Newton accepts p* below `accept_residual (1 + |p*|)`; rebuilding p* from the report
+    // (exp of the logged attitude) moves it by rounding only, but the adaptive steps'
+    // accept/reject decisions make P noisy at ~1e-6 (docs/equations/danaus-analysis.md):
+    // the rebuilt point's residual is bounded by the acceptance threshold, not by
+    // Newton's last residual (measured: 6.1e-7 reported, 2.7e-6 rebuilt).
+    let norm_p = fp.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let residual = map.residual(&pstar).unwrap().0.norm();
+    assert!(
+        residual < options.accept_residual * (1.0 + norm_p),
+        "rebuilt p* residual {residual:e}"
+    );
     assert!(r.multipliers[0].im == 0.0);
     let v: Vec<f64> = r.slowest_mode.iter().map(|(_, z)| z.re * 1e-4).collect();
     let iterates = map.iterate(&map.retract(&pstar, &v), 6).unwrap();

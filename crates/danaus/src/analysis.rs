@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use danaus_analysis::OrbitModel;
 use danaus_analysis::abdomen::{self, AbdomenStudyInput, AbdomenStudyReport};
 use danaus_analysis::floquet::{self, FloquetOptions, FloquetProblem, InitialCondition};
-use danaus_analysis::torques::JointFeedback;
 use danaus_analysis::sweep::{BuiltinEvaluator, Design, Shard, SweepResult, SweepSpec};
+use danaus_analysis::torques::JointFeedback;
 
 use crate::error::{Error, Result};
 use crate::output::atomic::{create_dir, write_bytes_atomic};

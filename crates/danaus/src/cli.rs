@@ -79,10 +79,11 @@ pub enum Command {
         #[arg(long, default_value_t = 20)]
         convergence_wingbeats: usize,
         /// `--model full` only: the natural frequency (Hz) of a PD joint feedback about the
-        /// prescribed kinematics, gains `K_i = w^2 J_i`, `C_i = 2 zeta w J_i` (0: open-loop
-        /// torques).
-        #[arg(long, default_value_t = 0.0)]
-        joint_frequency: f64,
+        /// prescribed kinematics, gains `K_i = w^2 J_i`, `C_i = 2 zeta w J_i` (default 120;
+        /// 0: open-loop torques, whose orbit is violently unstable, |mu| ~ 2e5, and on which
+        /// Newton may not converge).
+        #[arg(long)]
+        joint_frequency: Option<f64>,
         /// `--model full` only: the damping ratio `zeta` of the joint feedback.
         #[arg(long, default_value_t = 0.7)]
         joint_damping: f64,
@@ -142,6 +143,10 @@ pub enum Command {
         out: PathBuf,
     },
 }
+
+/// The default joint-feedback frequency of `floquet --model full` (Hz): about 12 times the
+/// Monarch's wingbeat frequency, where the multipliers are within 3 % of those of (62).
+pub const DEFAULT_JOINT_FREQUENCY_HZ: f64 = 120.0;
 
 /// The `--model` of the analysis commands.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -228,7 +233,10 @@ pub fn run(cli: Cli) -> Result<()> {
             model.into(),
             convergence_wingbeats,
             danaus_analysis::torques::JointFeedback {
-                frequency_hz: joint_frequency,
+                frequency_hz: joint_frequency.unwrap_or(match model {
+                    ModelArg::Full => DEFAULT_JOINT_FREQUENCY_HZ,
+                    _ => 0.0,
+                }),
                 damping_ratio: joint_damping,
             },
             &out,
