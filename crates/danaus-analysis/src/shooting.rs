@@ -18,6 +18,10 @@ use rayon::prelude::*;
 
 use crate::error::{AnalysisError, Result};
 
+/// From this many reduced coordinates on, [`PoincareMap::linearise`] evaluates the
+/// columns of `A(t)` in parallel (rayon).
+pub const PARALLEL_COLUMNS: usize = 16;
+
 /// One coordinate of the reduced state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Coordinate {
@@ -346,19 +350,33 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
         let n = self.dim();
         let f0 = self.ode.eval(t, y)?;
         let mut a = DMatrix::zeros(n, n);
-        let mut d = vec![0.0; n];
-        for j in 0..n {
+        let column = |j: usize| -> Result<DVector<f64>, RhsError> {
             let h = match self.coordinates[j] {
                 Coordinate::Vector(i) => self.rhs_step * (1.0 + y.vector[i].abs()),
                 Coordinate::Rotation { .. } => self.rhs_step,
             };
+            let mut d = vec![0.0; n];
             d[j] = h;
             let fp = self.ode.eval(t, &self.retract(y, &d))?;
             d[j] = -h;
             let fm = self.ode.eval(t, &self.retract(y, &d))?;
-            d[j] = 0.0;
-            let col = self.reduce(&(fp - fm)) / (2.0 * h);
-            a.set_column(j, &col);
+            Ok(self.reduce(&(fp - fm)) / (2.0 * h))
+        };
+        // Large maps (the full model's 27 coordinates, 54 evaluations per stage) spread the
+        // columns over the cores; small ones stay serial (rayon's overhead per stage would
+        // exceed the work).
+        if n >= PARALLEL_COLUMNS {
+            let cols: Vec<DVector<f64>> = (0..n)
+                .into_par_iter()
+                .map(column)
+                .collect::<Result<_, RhsError>>()?;
+            for (j, c) in cols.iter().enumerate() {
+                a.set_column(j, c);
+            }
+        } else {
+            for j in 0..n {
+                a.set_column(j, &column(j)?);
+            }
         }
         // eta_dot = delta w - w x eta on the attitude rows.
         for (r, cr) in self.coordinates.iter().enumerate() {

@@ -299,6 +299,28 @@ mod tests {
         assert_eq!(ic.angular_velocity, None);
     }
 
+    /// The full model's joint feedback with another model is a typed error, not silently
+    /// unused; bad gains and the abdomen study of the full model are rejected with the
+    /// cause named, before any integration.
+    #[test]
+    fn full_model_options_are_checked() {
+        let s = Scenario::monarch_default();
+        let stiff = JointFeedback {
+            frequency_hz: 120.0,
+            damping_ratio: 0.7,
+        };
+        let e = run_floquet(&s, OrbitModel::Position, 0, stiff).unwrap_err();
+        assert!(e.to_string().contains("--model full"), "{e}");
+        let bad = JointFeedback {
+            frequency_hz: -1.0,
+            damping_ratio: 0.7,
+        };
+        let e = run_floquet(&s, OrbitModel::Full, 0, bad).unwrap_err();
+        assert!(e.to_string().contains("frequency_hz"), "{e}");
+        let e = run_abdomen_study(&s, vec![OrbitModel::Full], 2).unwrap_err();
+        assert!(e.to_string().contains("full model (57)"), "{e}");
+    }
+
     #[test]
     fn shard_file_names() {
         assert_eq!(sweep_file_name(Shard::ALL), "sweep.csv");

@@ -513,3 +513,59 @@ pub fn main_entry() -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `floquet --model full` parses with its feedback options, the scenario's model keys
+    /// are aliases, and the feedback frequency defaults to 120 Hz only for the full model
+    /// (checked through the error a non-full model with a frequency gives).
+    #[test]
+    fn floquet_model_full_and_aliases_parse() {
+        let parse = |args: &[&str]| Cli::try_parse_from(args).map(|c| c.command);
+        let full = parse(&[
+            "danaus",
+            "floquet",
+            "--model",
+            "full",
+            "--joint-frequency",
+            "90",
+        ]);
+        match full {
+            Ok(Command::Floquet {
+                model: ModelArg::Full,
+                joint_frequency: Some(f),
+                joint_damping,
+                ..
+            }) => {
+                assert_eq!(f, 90.0);
+                assert_eq!(joint_damping, 0.7);
+            }
+            other => panic!("{other:?}"),
+        }
+        for (alias, model) in [
+            ("prescribed-thorax", ModelArg::Position),
+            ("prescribed-wings", ModelArg::Thorax),
+        ] {
+            match parse(&["danaus", "floquet", "--model", alias]) {
+                Ok(Command::Floquet { model: m, .. }) => assert_eq!(m, model),
+                other => panic!("{alias}: {other:?}"),
+            }
+        }
+        assert!(parse(&["danaus", "floquet", "--model", "rigid"]).is_err());
+        let e = run_args([
+            "danaus",
+            "-q",
+            "floquet",
+            "--model",
+            "position",
+            "--joint-frequency",
+            "50",
+            "--no-figures",
+        ])
+        .unwrap_err();
+        assert!(e.contains("--model full"), "{e}");
+        assert_eq!(DEFAULT_JOINT_FREQUENCY_HZ, 120.0);
+    }
+}
