@@ -7,7 +7,10 @@
 //! - [`shooting`]: [`PoincareMap`] on `SO(3)^K x R^M` (attitudes deviating as `R exp(eta)`),
 //!   its Jacobian by variational equations and by parallel central differences.
 //! - [`floquet`]: Newton shooting, monodromy, multipliers (faer), verdict, slowest mode,
-//!   convergence; [`floquet::analyse`] for models (62) and (63).
+//!   convergence; [`floquet::analyse`] for models (62), (63) and the full model (57)
+//!   ([`floquet::analyse_full`]).
+//! - [`torques`]: the periodic (61) torques of a (62) orbit ([`torques::PeriodicTorques`])
+//!   and PD joint feedback ([`torques::JointFeedback`], [`torques::FeedbackTorques`]).
 //! - [`abdomen`]: [`abdomen::study`], measured / fixed / opposite abdomen for (63) and (62).
 //! - [`sweep`]: [`sweep::SweepSpec`] (TOML), grid and Latin hypercube,
 //!   [`sweep::run_sweep`] with shards, [`sweep::merge_shards`], [`sweep::BuiltinEvaluator`].
