@@ -901,9 +901,22 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                     if problem.initial.thorax_pitch.is_none() =>
                 {
                     // Newton from the paper's initial condition can stall in a local minimum
-                    // of the residual. Retry from the velocity of the (63) orbit (15
-                    // wingbeats of (63) from the same start), first with the thorax law's
-                    // attitude and rate, then level-ish attitudes at rest.
+                    // of the residual. Retry from the velocity of the (63) orbit (its
+                    // Newton fixed point; 15 wingbeats of (63) from the same start if that
+                    // fails), first with the thorax law's attitude and rate, then level-ish
+                    // attitudes at rest. (The 15-wingbeat velocity alone, 1e-9 from the
+                    // fixed point, sent Newton at pitch 0 astray after a change of the
+                    // aerodynamic coefficients; the fixed point converges.)
+                    let mut p63 = problem.clone();
+                    p63.model = OrbitModel::Position;
+                    let o63 = FloquetOptions {
+                        cross_check: false,
+                        convergence_wingbeats: 0,
+                        ..options.clone()
+                    };
+                    let fixed63 = analyse(&p63, &o63)
+                        .ok()
+                        .map(|r| Vec3::new(r.fixed_point[0], r.fixed_point[1], r.fixed_point[2]));
                     let m63 = PositionModel::new(model.multibody().clone(), k.clone(), k.clone());
                     let y63 = PositionModel::<FlightKinematics, FlightKinematics>::state(
                         &Vec3::zeros(),
@@ -924,6 +937,7 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                             .map(|y| Vec3::new(y.vector[3], y.vector[4], y.vector[5]))
                     })
                     .unwrap_or(v0);
+                    let v63 = fixed63.unwrap_or(v63);
                     let mut last = first;
                     let starts = [
                         (
