@@ -373,6 +373,10 @@ pub struct FloquetReport {
     pub measured_rate: Option<f64>,
     /// Wall time of the analysis (s).
     pub seconds: f64,
+    /// Notes on how the system was set up, printed under the title (for the full model
+    /// (57): the torque spline and its estimated error).
+    #[serde(default)]
+    pub notes: Vec<String>,
 }
 
 impl FloquetReport {
@@ -382,6 +386,9 @@ impl FloquetReport {
         use std::fmt::Write;
         let mut s = String::new();
         let _ = writeln!(s, "Floquet analysis: {}", self.system);
+        for n in &self.notes {
+            let _ = writeln!(s, "  {n}");
+        }
         let _ = writeln!(
             s,
             "period T = {:.6} s, dimension n = {}",
@@ -768,6 +775,7 @@ where
         convergence,
         measured_rate,
         seconds: start.elapsed().as_secs_f64(),
+        notes: Vec::new(),
     })
 }
 
@@ -1180,21 +1188,33 @@ pub fn analyse_full_with(
     let y0 = lift_thorax_state(k, t0, &thorax_fixed_point(thorax)?);
     let fb = &options.joint_feedback;
     let system = format!(
-        "{}, full model (57), (61) torques of the (62) orbit (periodic spline, {} nodes, \
-         estimated error {:.1e} of {:.1e} N m), {}",
+        "{}, full model (57), {}",
         problem.insect.name,
-        torques.nodes(),
-        torques.interpolation_error(),
-        torques.scale(),
+        if fb.is_open_loop() {
+            "open-loop joint torques".to_string()
+        } else {
+            format!("joints {} Hz, zeta {}", fb.frequency_hz, fb.damping_ratio)
+        }
+    );
+    let notes = vec![
+        format!(
+            "joint torques: eq. (61) along the (62) orbit with multipliers up to {:.4}, \
+             periodic cubic spline on {} nodes, estimated error {:.1e} of {:.1e} N m",
+            thorax.max_modulus,
+            torques.nodes(),
+            torques.interpolation_error(),
+            torques.scale()
+        ),
         if fb.is_open_loop() {
             "no joint feedback".to_string()
         } else {
             format!(
-                "joint feedback {} Hz, damping ratio {}",
+                "PD joint feedback about the kinematics: K_i = w^2 J_i, C_i = 2 zeta w J_i, \
+                 w = 2 pi {} Hz, zeta = {}",
                 fb.frequency_hz, fb.damping_ratio
             )
-        }
-    );
+        },
+    ];
     let heading = |p: &State<4, 18>| {
         let v = Vec3::new(p.vector[3], p.vector[4], p.vector[5]);
         let dv = Vec3::z().cross(&v);
@@ -1203,5 +1223,7 @@ pub fn analyse_full_with(
         d.as_mut_slice()[..6].copy_from_slice(&[dv.x, dv.y, dv.z, eta.x, eta.y, eta.z]);
         vec![d]
     };
-    analyse_map::<_, 4, 18, 747>(&map, &y0, options, &system, &heading)
+    let mut report = analyse_map::<_, 4, 18, 747>(&map, &y0, options, &system, &heading)?;
+    report.notes = notes;
+    Ok(report)
 }
