@@ -181,6 +181,13 @@ impl SweepSpec {
         if self.outputs.is_empty() {
             return Err(AnalysisError::invalid("outputs", "no output wanted"));
         }
+        if self.base.model == OrbitModel::Full {
+            return Err(AnalysisError::invalid(
+                "base.model",
+                "sweeps run (63) or (62), not the full model (57) (its torques come from one \
+                 (62) orbit)",
+            ));
+        }
         for (i, p) in self.parameters.iter().enumerate() {
             if !(p.min.is_finite() && p.max.is_finite() && p.max >= p.min) {
                 return Err(AnalysisError::invalid(

@@ -168,6 +168,12 @@ fn bad_specs_and_shards_are_typed_errors() {
     );
     let inverted = GRID.replace("max = 2.0", "max = -5.0");
     assert!(SweepSpec::from_toml_str(&inverted, "h").is_err());
+    // The full model (57) cannot be swept (its torques belong to one (62) orbit).
+    let full = format!("{GRID}[base]\nmodel = \"full\"\n");
+    let e = SweepSpec::from_toml_str(&full, "full.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("base.model") && e.contains("(57)"), "{e}");
     for s in ["3/3", "a/2", "1", "0/0", "-1/2"] {
         assert!(Shard::parse(s).is_err(), "{s}");
     }
