@@ -1,8 +1,9 @@
 //! Prints the Floquet analysis of the Monarch's full model (57) driven by the (61) torques
 //! of the (62) orbit, open loop and with joint feedback (the numbers in
 //! docs/equations/danaus-analysis.md):
-//! `cargo run --release -p danaus-analysis --example floquet_full [FREQUENCY_HZ ...]` (joint feedback
-//! frequencies, default 0: open loop)`.
+//! `cargo run --release -p danaus-analysis --example floquet_full [FREQUENCY_HZ ...]`
+//! (joint-feedback frequencies, default 120; 0 is open loop, where Newton's
+//! central-difference Jacobian leaves the linear regime, |mu| ~ 2e5, and may not converge).
 
 use danaus_analysis::floquet::{
     FloquetOptions, FloquetProblem, OrbitModel, analyse, analyse_full_with, orbit_torques,
@@ -48,7 +49,7 @@ fn main() {
         .filter_map(|a| a.parse().ok())
         .collect();
     if freqs.is_empty() {
-        freqs.push(0.0);
+        freqs.push(120.0);
     }
     for f in freqs {
         let options = FloquetOptions {
