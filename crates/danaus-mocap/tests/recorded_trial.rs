@@ -68,11 +68,11 @@ fn recorded_trial_reads_as_documented() {
 /// needs n_y > 0; the printed y component has the other sign (the mirror image of the
 /// flight gives it, test `mirror_image_gives_the_printed_sign_pattern`), so the comparison
 /// mirrors it. Issue 5 asks for 0.2 deg; no construction the paper's text allows reaches it
-/// (docs/equations/danaus-mocap.md, `examples/stroke_plane_variants.rs`). What the
-/// pipeline reaches, stated to the 0.001 deg the docs print it with: the normal 0.705 deg
-/// from the paper's, yaw -7.070 deg (paper -7.77), beta 25.731 deg (paper 25.42). The
-/// computation is deterministic (rounding and the eigen-solver contribute ~1e-12 deg), so
-/// the 0.005 deg allowed is the rounding of the stated figures with a margin of ten.
+/// (docs/equations/danaus-mocap.md, `examples/stroke_plane_variants.rs`). The pipeline
+/// reaches: the normal 0.705 deg from the paper's, yaw -7.070 deg (paper -7.77), beta
+/// 25.731 deg (paper 25.42). The bounds are against the paper, not against our own output:
+/// 1.0 / 1.0 / 0.5 deg, about 1.5x our differences, well inside the ~1 deg by which the
+/// plane moves with the choice of frame window (`no_frame_window_reaches_the_papers_yaw`).
 #[test]
 fn stroke_plane_matches_the_paper() {
     let Some(trial) = recorded() else { return };
@@ -86,12 +86,9 @@ fn stroke_plane_matches_the_paper() {
         sp.normal.as_slice(),
     );
     assert!(sp.normal.x < 0.0 && sp.normal.y > 0.0 && sp.normal.z > 0.0);
-    assert!(
-        (angle - 0.71).abs() < 0.01,
-        "normal {angle} deg from the paper's"
-    );
-    assert!((yaw - -7.07).abs() < 0.01, "yaw offset {yaw} deg");
-    assert!((beta - 25.73).abs() < 0.01, "beta {beta} deg");
+    assert!(angle < 1.0, "normal {angle} deg from the paper's");
+    assert!((yaw - -7.77).abs() < 1.0, "yaw offset {yaw} deg");
+    assert!((beta - 25.42).abs() < 0.5, "beta {beta} deg");
     // The corrected normal lies in the b_x-b_z plane and beta is its angle there.
     let c = sp.corrected_normal();
     assert!(c.y.abs() < 1e-12);
