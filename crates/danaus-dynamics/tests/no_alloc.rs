@@ -1,9 +1,10 @@
 //! Zero heap allocations per right-hand-side evaluation of each model, proved with a
-//! counting global allocator (this file is its own test binary, with a single test so no
-//! other test thread allocates meanwhile).
+//! counting global allocator. Only the allocations of the thread under test are counted:
+//! the test harness's main thread allocates now and then while a test runs (seen in CI as
+//! 4 stray allocations in one of 50-evaluation windows, intermittently).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use danaus_dynamics::integrate::LieOde;
 use danaus_dynamics::options::AccelerationCoupling;
@@ -16,18 +17,20 @@ use danaus_morphology::Insect;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -36,9 +39,9 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn count<F: FnMut()>(mut f: F) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = ALLOCATIONS.with(|c| c.get());
     f();
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    ALLOCATIONS.with(|c| c.get()) - before
 }
 
 #[test]

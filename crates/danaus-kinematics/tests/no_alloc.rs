@@ -1,16 +1,24 @@
-//! The hot path (`right_wing`, `left_wing`, `abdomen`, `thorax`) allocates nothing.
+//! The hot path (`right_wing`, `left_wing`, `abdomen`, `thorax`) allocates nothing. Only
+//! the allocations of the thread under test are counted (the test harness's own thread
+//! allocates now and then while a test runs).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use danaus_kinematics::FlightKinematics;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -25,7 +33,7 @@ static GLOBAL: Counting = Counting;
 fn evaluation_does_not_allocate() {
     let k = FlightKinematics::monarch_paper();
     let mut sum = 0.0;
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for i in 0..1000 {
         let t = i as f64 * 1e-4;
         sum += k.right_wing(t).angular_velocity[0]
@@ -33,10 +41,10 @@ fn evaluation_does_not_allocate() {
             + k.abdomen(t).attitude[(0, 0)]
             + k.thorax(t).angular_velocity[1];
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert!(sum.is_finite());
     assert_eq!(after - before, 0, "allocations on the evaluation path");
     // The counter does count.
     let v: Vec<f64> = std::iter::repeat_n(1.0, 10).collect();
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > after && v.len() == 10);
+    assert!(allocations() > after && v.len() == 10);
 }
