@@ -694,15 +694,25 @@ pub fn multipliers_figure(report: &danaus_analysis::FloquetReport) -> Figure {
     };
     let (deciding, symmetry): (Vec<&danaus_analysis::floquet::Complex>, Vec<_>) =
         report.multipliers.iter().partition(|m| !is_symmetry(m));
-    let mut curves = vec![
-        Curve::line("unit circle", cx, cy, 5),
-        Curve::markers(
-            &format!("multipliers (max |mu| = {:.4})", report.max_modulus),
-            deciding.iter().map(|m| m.re).collect(),
-            deciding.iter().map(|m| m.im).collect(),
-            1,
-        ),
-    ];
+    let mut curves = vec![Curve::line("unit circle", cx.clone(), cy.clone(), 5)];
+    // Outside the unit circle, the circle through the largest multiplier too: it shows how
+    // far out it lies, and its square bounds keep the figure's aspect ratio one (the unit
+    // circle stays a circle).
+    let r = report.max_modulus;
+    if r.is_finite() && r > 1.0 + 1e-9 {
+        curves.push(Curve::line(
+            &format!("|mu| = {r:.4}"),
+            cx.iter().map(|x| x * r).collect(),
+            cy.iter().map(|y| y * r).collect(),
+            6,
+        ));
+    }
+    curves.extend([Curve::markers(
+        &format!("multipliers (max |mu| = {:.4})", report.max_modulus),
+        deciding.iter().map(|m| m.re).collect(),
+        deciding.iter().map(|m| m.im).collect(),
+        1,
+    )]);
     if !symmetry.is_empty() {
         curves.push(Curve::markers(
             "symmetry multipliers",
@@ -742,12 +752,16 @@ pub fn convergence_figure(report: &danaus_analysis::FloquetReport) -> Figure {
     let mut curves = vec![Curve::line("|P^k(p0) - p*|", k.clone(), d.clone(), 0)];
     if let (Some(&k0), Some(&d0), true) = (k.first(), d.first(), report.max_modulus > 0.0) {
         let slope = report.max_modulus.log10();
-        curves.push(Curve::line(
-            "|mu_max|^k",
-            k.clone(),
-            k.iter().map(|kk| d0 + slope * (kk - k0)).collect(),
-            1,
-        ));
+        // For an unstable orbit the prediction grows without bound while the samples leave
+        // the linear regime; drawn only up to a decade above the largest sample so that it
+        // does not flatten them.
+        let top = d.iter().cloned().fold(f64::NEG_INFINITY, f64::max) + 1.0;
+        let (kp, dp): (Vec<f64>, Vec<f64>) = k
+            .iter()
+            .map(|&kk| (kk, d0 + slope * (kk - k0)))
+            .take_while(|&(_, v)| v <= top)
+            .unzip();
+        curves.push(Curve::line("|mu_max|^k", kp, dp, 1));
     }
     Figure {
         title: format!("Convergence to the periodic orbit: {}", report.system),
@@ -755,7 +769,7 @@ pub fn convergence_figure(report: &danaus_analysis::FloquetReport) -> Figure {
         panels: vec![panel(
             "distance to the orbit per wingbeat (log scale)",
             "wingbeat k",
-            "log10 distance",
+            "log10 distance (mixed units: m/s, rad, rad/s)",
             curves,
             &[],
         )],
