@@ -47,7 +47,16 @@ pub enum OrbitModel {
 }
 
 impl OrbitModel {
-    /// The paper's equation number, `"(63)"` or `"(62)"`.
+    /// The model's name as in TOML and file names: `"position"`, `"thorax"` or `"full"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            OrbitModel::Position => "position",
+            OrbitModel::Thorax => "thorax",
+            OrbitModel::Full => "full",
+        }
+    }
+
+    /// The paper's equation number, `"(63)"`, `"(62)"` or `"(57)"`.
     pub fn equation(self) -> &'static str {
         match self {
             OrbitModel::Position => "(63)",
@@ -98,6 +107,24 @@ pub struct InitialCondition {
     pub thorax_pitch: Option<f64>,
     /// The initial `Omega(t0)` in F_B (rad/s) overriding `theta_B_dot(t0) e2` (model 62).
     pub angular_velocity: Option<[f64; 3]>,
+}
+
+impl InitialCondition {
+    /// The model (62) start state at `t0` for the kinematics `k`: `x = 0`, `x_dot`, and
+    /// `R = exp(thorax_pitch e2^)`, `Omega` from the overrides, else from the thorax law.
+    pub fn thorax_state(&self, k: &FlightKinematics) -> State<1, 9> {
+        let th = k.thorax(self.time);
+        let r0 = self
+            .thorax_pitch
+            .map(|p| danaus_lie::so3::exp_axis(1, p))
+            .unwrap_or(th.attitude);
+        let w0 = self
+            .angular_velocity
+            .map(Vec3::from)
+            .unwrap_or(th.angular_velocity);
+        let v0 = Vec3::from(self.velocity);
+        ThoraxModel::<FlightKinematics>::state(&Vec3::zeros(), &r0, &v0, &w0)
+    }
 }
 
 impl Default for InitialCondition {
@@ -833,11 +860,7 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
     let system = format!(
         "{}, {} model {}",
         problem.insect.name,
-        match problem.model {
-            OrbitModel::Position => "position",
-            OrbitModel::Thorax => "thorax",
-            OrbitModel::Full => "full",
-        },
+        problem.model.name(),
         problem.model.equation()
     );
     match problem.model {
@@ -883,16 +906,7 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
             )?
             .with_rhs_step(options.rhs_step);
             let th = k.thorax(t0);
-            let r0 = match problem.initial.thorax_pitch {
-                Some(pitch) => danaus_lie::so3::exp_axis(1, pitch),
-                None => th.attitude,
-            };
-            let w0 = problem
-                .initial
-                .angular_velocity
-                .map(Vec3::from)
-                .unwrap_or(th.angular_velocity);
-            let y0 = ThoraxModel::<FlightKinematics>::state(&Vec3::zeros(), &r0, &v0, &w0);
+            let y0 = problem.initial.thorax_state(k);
             // Heading: R -> exp(psi e3^) R, x_dot -> exp(psi e3^) x_dot, Omega unchanged;
             // in the coordinates (x_dot, eta, Omega): (e3 x x_dot, R^T e3, 0).
             let heading = |p: &State<1, 9>| {

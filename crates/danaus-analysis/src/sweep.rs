@@ -719,18 +719,7 @@ impl SweepEvaluator for BuiltinEvaluator {
             }
             OrbitModel::Thorax => {
                 let m = ThoraxModel::new(body, k.clone());
-                let th = k.thorax(t0);
-                let r0 = b
-                    .initial
-                    .thorax_pitch
-                    .map(|p| danaus_lie::so3::exp_axis(1, p))
-                    .unwrap_or(th.attitude);
-                let w0 = b
-                    .initial
-                    .angular_velocity
-                    .map(Vec3::from)
-                    .unwrap_or(th.angular_velocity);
-                let y0 = ThoraxModel::<FlightKinematics>::state(&Vec3::zeros(), &r0, &v0, &w0);
+                let y0 = b.initial.thorax_state(&k);
                 simulate(&m, t0, &y0, &times, &b.integrator)
                     .map_err(|e| e.to_string())?
                     .samples

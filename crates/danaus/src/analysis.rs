@@ -139,13 +139,9 @@ pub fn abdomen_csv(report: &AbdomenStudyReport) -> String {
         "model,abdomen,forward_speed,climb_rate,power_right,power_left,power_abdomen,power_total\n",
     );
     for c in &report.cases {
-        let model = match c.model {
-            OrbitModel::Position => "position",
-            OrbitModel::Thorax => "thorax",
-            OrbitModel::Full => "full",
-        };
         s.push_str(&format!(
-            "{model},{},{:?},{:?},{:?},{:?},{:?},{:?}\n",
+            "{},{},{:?},{:?},{:?},{:?},{:?},{:?}\n",
+            c.model.name(),
             abdomen::mode_name(c.mode),
             c.forward_speed,
             c.climb_rate,
