@@ -1,8 +1,7 @@
 //! Thin-plate and cylinder inertias: mirror symmetry, parallel-axis consistency, and
 //! convergence of a sampled plate of mass elements to the polynomial formulas.
 
-mod common;
-use common::rel;
+use super::common::rel;
 use danaus_lie::so3::hat;
 use danaus_morphology::mass::{
     cylinder_inertia_about_centre, cylinder_inertia_about_end, parallel_axis,

@@ -1,8 +1,6 @@
 //! Re-orthonormalisation (nearest rotation) and the rotation checks.
 
-mod common;
-
-use common::{max_abs, rotation, rotation_vector};
+use super::common::{max_abs, rotation, rotation_vector};
 use danaus_lie::{LieError, Mat3, Vec3, so3};
 use proptest::prelude::*;
 

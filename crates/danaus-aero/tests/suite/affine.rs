@@ -2,9 +2,7 @@
 //! predicts the load at other accelerations exactly (the load is affine in them), checked
 //! against independent evaluations of `wing_load` with every acceleration component moved.
 
-mod common;
-
-use common::*;
+use super::common::*;
 use danaus_aero::{
     AeroOptions, BermanWang, CoefficientModel, QuasiSteadyModel, Tabulated, ThoraxState,
     VelocityModel, WingState,
@@ -64,7 +62,7 @@ fn affine_load_predicts_the_load_at_other_accelerations() {
                     let mut da = [0.0; 9];
                     for (j, d) in da.iter_mut().enumerate() {
                         if c == 9 || c == j {
-                            *d = scales[j] * rng.next();
+                            *d = scales[j] * rng.next_f64();
                             a[j] += *d;
                         }
                     }
@@ -117,7 +115,7 @@ fn rate_sensitivity_matches_the_chord_velocity_rates() {
             let mut a = accel(&thorax, &wing);
             let mut da = [0.0; 9];
             for (j, d) in da.iter_mut().enumerate() {
-                *d = 100.0 * rng.next();
+                *d = 100.0 * rng.next_f64();
                 a[j] += *d;
             }
             let (t1, w1) = with_accel(&thorax, &wing, &a);

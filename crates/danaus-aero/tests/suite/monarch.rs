@@ -1,9 +1,7 @@
 //! The model along the Monarch's fitted wingbeat (danaus-kinematics): the load is continuous
 //! in time with the split span and jumps with a fixed rule; the model is thread-safe.
 
-mod common;
-
-use common::*;
+use super::common::*;
 use danaus_aero::{AeroOptions, QuasiSteadyModel, ThoraxState, WingState};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Vec3, WingSide};

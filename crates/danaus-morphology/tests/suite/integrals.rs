@@ -1,8 +1,7 @@
 //! Exact spanwise integrals against independent numerical quadrature of the evaluated
 //! chord and edges.
 
-mod common;
-use common::{gauss5, rel, simpson};
+use super::common::{gauss5, rel, simpson};
 use danaus_morphology::{Insect, WingPlanform};
 
 fn check_planform(w: &WingPlanform, tol: f64, label: &str) {

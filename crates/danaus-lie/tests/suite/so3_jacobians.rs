@@ -1,9 +1,7 @@
 //! The left and right Jacobians of the exponential and their inverses, against central
 //! finite differences of exp and log, at ordinary, tiny and near-half-turn angles.
 
-mod common;
-
-use common::{body_velocity_fd, max_abs, rotation_vector, unit_axis};
+use super::common::{body_velocity_fd, max_abs, rotation_vector, unit_axis};
 use danaus_lie::{Mat3, Vec3, so3};
 use proptest::prelude::*;
 use std::f64::consts::PI;

@@ -3,9 +3,7 @@
 //! trajectories; the angle extraction round trip; left/right mirror symmetry; the sign
 //! conventions of section II.B; and the errors at the psi = +-pi/2 singularity.
 
-mod common;
-
-use common::{body_velocity_fd, max_abs, richardson};
+use super::common::{body_velocity_fd, max_abs, richardson};
 use danaus_lie::wing::{self, WingAngles, WingSide};
 use danaus_lie::{LieError, Mat3, Vec3, so3};
 use proptest::prelude::*;

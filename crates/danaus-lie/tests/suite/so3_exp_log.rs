@@ -2,9 +2,7 @@
 //! including tiny angles and angles a hair below a half turn, against an independent
 //! reference (the matrix power series) and the closed-form geometry of a rotation.
 
-mod common;
-
-use common::{max_abs, rotation, rotation_vector, unit_axis};
+use super::common::{max_abs, rotation, rotation_vector, unit_axis};
 use danaus_lie::{Mat3, Vec3, so3};
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -66,7 +64,7 @@ proptest! {
     }
 
     #[test]
-    fn exp_is_a_rotation_about_w(n in unit_axis(), t in common::angle(), u in unit_axis()) {
+    fn exp_is_a_rotation_about_w(n in unit_axis(), t in super::common::angle(), u in unit_axis()) {
         let r = so3::exp(&(n * t));
         // Measured over 4e5 random cases (angles bunched at 0 and pi): at most 14 ulp
         // (Frobenius) from orthogonal, 2.2 ulp of axis motion and 45 ulp from the closed

@@ -1,8 +1,6 @@
 //! Physics tests of the quasi-steady model: issue 3 items (a)-(f) and the derivatives.
 
-mod common;
-
-use common::*;
+use super::common::*;
 use danaus_aero::{
     AeroError, AeroOptions, BermanWang, BladeElements, ChordVelocity, CoefficientModel,
     ForceCoefficients, QuasiSteadyModel, SaneDickinson, Tabulated, ThoraxState, VelocityModel,
@@ -61,20 +59,20 @@ fn fast_flapping_closed_form_uses_s2_and_s3() {
                 // Even with the thorax moving: the fast-flapping model ignores it.
                 let mut rng = Rng::new(7);
                 let thorax = ThoraxState {
-                    attitude: rng.rotation(),
-                    velocity: rng.vec(2.0),
-                    angular_velocity: rng.vec(5.0),
-                    acceleration: rng.vec(3.0),
-                    angular_acceleration: rng.vec(9.0),
+                    attitude: random_rotation(&mut rng),
+                    velocity: rng.vec3(2.0),
+                    angular_velocity: rng.vec3(5.0),
+                    acceleration: rng.vec3(3.0),
+                    angular_acceleration: rng.vec3(9.0),
                 };
                 let wing_state = WingState {
                     side,
                     root: Vec3::new(0.0, sign(side) * 0.004, 0.0),
-                    attitude: rng.rotation(),
+                    attitude: random_rotation(&mut rng),
                     angular_velocity: omega_i,
                     angular_acceleration: Vec3::zeros(),
                 };
-                let load = m.wing_load(&thorax, &wing_state, &rng.vec(1.0));
+                let load = m.wing_load(&thorax, &wing_state, &rng.vec3(1.0));
                 // U(r) = r V with V = s Omega_i x e2: constant direction, constant alpha.
                 let v = sign(side) * omega_i.cross(&Vec3::y());
                 let alpha = angle_of_attack(&v);
@@ -239,26 +237,26 @@ fn element_force_directions() {
     let mut rng = Rng::new(42);
     let mut checked = 0;
     for _ in 0..200 {
-        let side = if rng.next() > 0.0 {
+        let side = if rng.next_f64() > 0.0 {
             WingSide::Right
         } else {
             WingSide::Left
         };
         let thorax = ThoraxState {
-            attitude: rng.rotation(),
-            velocity: rng.vec(2.0),
-            angular_velocity: rng.vec(10.0),
-            acceleration: rng.vec(10.0),
-            angular_acceleration: rng.vec(100.0),
+            attitude: random_rotation(&mut rng),
+            velocity: rng.vec3(2.0),
+            angular_velocity: rng.vec3(10.0),
+            acceleration: rng.vec3(10.0),
+            angular_acceleration: rng.vec3(100.0),
         };
         let w = WingState {
             side,
-            root: rng.vec(0.005),
-            attitude: rng.rotation(),
-            angular_velocity: rng.vec(60.0),
-            angular_acceleration: rng.vec(3000.0),
+            root: rng.vec3(0.005),
+            attitude: random_rotation(&mut rng),
+            angular_velocity: rng.vec3(60.0),
+            angular_acceleration: rng.vec3(3000.0),
         };
-        let d = m.spanwise(&thorax, &w, &rng.vec(1.0));
+        let d = m.spanwise(&thorax, &w, &rng.vec3(1.0));
         for e in &d.elements {
             let u = e.velocity;
             let un = u.norm();
@@ -329,20 +327,20 @@ fn rotational_force_sign_rule() {
 fn zero_relative_velocity_gives_zero_force() {
     let m = model(AeroOptions::default());
     let mut rng = Rng::new(3);
-    let wind = rng.vec(2.0);
+    let wind = rng.vec3(2.0);
     let thorax = ThoraxState {
-        attitude: rng.rotation(),
+        attitude: random_rotation(&mut rng),
         velocity: wind,
         angular_velocity: Vec3::zeros(),
-        acceleration: rng.vec(5.0),
-        angular_acceleration: rng.vec(50.0),
+        acceleration: rng.vec3(5.0),
+        angular_acceleration: rng.vec3(50.0),
     };
     let w = WingState {
         side: WingSide::Left,
         root: Vec3::zeros(),
-        attitude: rng.rotation(),
+        attitude: random_rotation(&mut rng),
         angular_velocity: Vec3::zeros(),
-        angular_acceleration: rng.vec(500.0),
+        angular_acceleration: rng.vec3(500.0),
     };
     let load = m.wing_load(&thorax, &w, &wind);
     assert!(load.is_finite());
@@ -370,14 +368,14 @@ fn wind_at_root_velocity_with_non_rotating_wing_gives_zero_force() {
     for side in [WingSide::Right, WingSide::Left] {
         for _ in 0..10 {
             let thorax = ThoraxState {
-                attitude: rng.rotation(),
-                velocity: rng.vec(2.0),
-                angular_velocity: rng.vec(10.0),
+                attitude: random_rotation(&mut rng),
+                velocity: rng.vec3(2.0),
+                angular_velocity: rng.vec3(10.0),
                 acceleration: Vec3::zeros(),
                 angular_acceleration: Vec3::zeros(),
             };
-            let q = rng.rotation();
-            let mu = rng.vec(0.005);
+            let q = random_rotation(&mut rng);
+            let mu = rng.vec3(0.005);
             let wing_state = WingState {
                 side,
                 root: mu,
@@ -552,8 +550,8 @@ fn norm_u_alpha_dot_matches_finite_differences() {
 fn norm_u_alpha_dot_branches_and_kinks() {
     let mut rng = Rng::new(5);
     for _ in 0..1000 {
-        let u = Vec3::new(rng.next(), 0.0, rng.next());
-        let ud = Vec3::new(rng.next(), 0.0, rng.next()) * 10.0;
+        let u = Vec3::new(rng.next_f64(), 0.0, rng.next_f64());
+        let ud = Vec3::new(rng.next_f64(), 0.0, rng.next_f64()) * 10.0;
         // closed form: -sgn(U1) sgn(U3) (U x U_dot).e2 / ||U|| ... i.e. d/dt atan2(|U3|,|U1|)
         let k = u.x * ud.z - u.z * ud.x;
         let expected = u.x.signum() * u.z.signum() * k / u.norm();

@@ -65,7 +65,4 @@ pub fn gauss5<F: Fn(f64) -> f64>(f: &F, a: f64, b: f64, panels: usize) -> f64 {
     sum * 0.5 * h
 }
 
-/// Relative difference `|a - b| / |b|`.
-pub fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
-}
+pub use danaus_test_support::rel;

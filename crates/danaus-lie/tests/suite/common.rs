@@ -47,19 +47,4 @@ pub fn body_velocity_fd(r: impl Fn(f64) -> Mat3, t: f64, h: f64) -> Vec3 {
     (plus - minus) / (2.0 * h)
 }
 
-/// Richardson extrapolation of a central difference `d(h)` (error `c2 h^2 + c4 h^4 + ...`):
-/// `(4 d(h/2) - d(h)) / 3` cancels the `h^2` term, so the truncation error is O(h^4) and a
-/// larger step (less round-off) reaches the same accuracy. With h = 1e-4 and derivatives of
-/// order 10, truncation is ~1e-14 and round-off ~1e-11, far inside a 1e-8 tolerance, so a
-/// test that fails by much less than its tolerance is a wrong derivative, not a bad step.
-pub fn richardson<T>(d: impl Fn(f64) -> T, h: f64) -> T
-where
-    T: std::ops::Sub<Output = T> + std::ops::Mul<f64, Output = T>,
-{
-    (d(0.5 * h) * 4.0 - d(h)) * (1.0 / 3.0)
-}
-
-/// The largest absolute entry of a matrix.
-pub fn max_abs(m: &Mat3) -> f64 {
-    m.iter().fold(0.0f64, |a, x| a.max(x.abs()))
-}
+pub use danaus_test_support::{max_abs, richardson};

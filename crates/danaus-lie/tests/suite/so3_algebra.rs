@@ -1,8 +1,6 @@
 //! The hat and vee maps of eq. (2) and the adjoint identity.
 
-mod common;
-
-use common::{max_abs, rotation};
+use super::common::{max_abs, rotation};
 use danaus_lie::{Mat3, Vec3, so3};
 use proptest::prelude::*;
 

@@ -16,24 +16,11 @@ pub fn smooth_chord(l: f64) -> impl Fn(f64) -> f64 {
     move |r: f64| 0.02 * (0.3 + (std::f64::consts::PI * r / l).sin()) * (0.5 * r / l).exp()
 }
 
-/// Deterministic xorshift generator in [-1, 1).
-pub struct Rng(u64);
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-    pub fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    pub fn vec(&mut self, scale: f64) -> Vec3 {
-        Vec3::new(self.next(), self.next(), self.next()) * scale
-    }
-    pub fn rotation(&mut self) -> Mat3 {
-        so3::exp(&self.vec(3.0))
-    }
+pub use danaus_test_support::Rng;
+
+/// A random rotation `exp(w)`, `w` uniform in the cube of half-side 3.
+pub fn random_rotation(rng: &mut Rng) -> Mat3 {
+    so3::exp(&rng.vec3(3.0))
 }
 
 /// Smooth Euler-angle laws (value, rate, acceleration) for a body or a wing.

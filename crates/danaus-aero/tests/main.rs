@@ -1,0 +1,9 @@
+//! The integration tests of `danaus-aero`, one test binary; the modules live in `suite/`.
+
+mod suite {
+    mod affine;
+    pub mod common;
+    mod monarch;
+    mod no_alloc;
+    mod physics;
+}

@@ -1,0 +1,8 @@
+//! The integration tests of `danaus-kinematics`, one test binary; the modules live in `suite/`.
+
+mod suite {
+    mod flight;
+    mod laws;
+    mod no_alloc;
+    mod toml_format;
+}

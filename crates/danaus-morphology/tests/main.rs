@@ -1,0 +1,11 @@
+//! The integration tests of `danaus-morphology`, one test binary; the modules live in `suite/`.
+
+mod suite {
+    pub mod common;
+    mod errors;
+    mod fit;
+    mod inertia;
+    mod integrals;
+    mod table1;
+    mod toml;
+}
