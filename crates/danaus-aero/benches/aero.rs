@@ -6,6 +6,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use danaus_aero::{AeroOptions, QuasiSteadyModel, ThoraxState, WingState};
+use danaus_lie::so3::Axis;
 use danaus_lie::{Vec3, WingAngles, WingSide, so3, wing};
 use danaus_morphology::Insect;
 
@@ -15,7 +16,7 @@ fn bench_wing_load(c: &mut Criterion) {
     let rates = WingAngles::new(-30.0, 20.0, 5.0);
     let accels = WingAngles::new(-2000.0, 500.0, 100.0);
     let thorax = ThoraxState {
-        attitude: so3::exp_axis(1, 0.3),
+        attitude: so3::exp_axis(Axis::Y, 0.3),
         velocity: Vec3::new(1.0, 0.0, -0.3),
         angular_velocity: Vec3::new(0.0, 4.0, 0.0),
         acceleration: Vec3::new(0.5, 0.0, 3.0),

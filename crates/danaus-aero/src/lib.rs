@@ -81,3 +81,7 @@ pub use state::{
     AffineWingLoad, ElementLoad, SpanwiseDistribution, ThoraxState, WingLoad, WingState,
 };
 pub use velocity::{ChordVelocity, angle_of_attack, norm_u_alpha_dot};
+
+// The types the public signatures name, reachable from this crate alone.
+pub use danaus_lie::{Mat3, Vec3, WingSide};
+pub use danaus_morphology::WingPlanform;

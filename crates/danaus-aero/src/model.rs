@@ -297,6 +297,27 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     /// The aerodynamic load on one wing, resolved in its frame, moments about its root:
     /// eqs. (18)-(38) summed over the blade elements. `wind` is the uniform wind velocity
     /// in F_I (assumed constant in time). Never allocates; finite inputs give finite output.
+    ///
+    /// ```
+    /// use danaus_aero::{AeroOptions, QuasiSteadyModel, ThoraxState, WingState, Vec3, Mat3, WingSide};
+    /// use danaus_morphology::Insect;
+    /// let monarch = Insect::monarch();
+    /// let model = QuasiSteadyModel::new(monarch.wing(), 1.225, AeroOptions::default())?;
+    /// let wing = |side, sign: f64| WingState {
+    ///     side,
+    ///     root: Vec3::zeros(),
+    ///     attitude: Mat3::identity(),
+    ///     angular_velocity: Vec3::new(sign * 20.0, 0.0, 0.0), // both wings flap down
+    ///     angular_acceleration: Vec3::zeros(),
+    /// };
+    /// let hover = ThoraxState::at_rest();
+    /// let right = model.wing_load(&hover, &wing(WingSide::Right, 1.0), &Vec3::zeros());
+    /// let left = model.wing_load(&hover, &wing(WingSide::Left, -1.0), &Vec3::zeros());
+    /// // Mirror symmetry: the same force, the moments mirrored (e2 component flips sign).
+    /// assert!((right.force - left.force).norm() < 1e-15 * right.force.norm());
+    /// assert!((right.moment.x + left.moment.x).abs() < 1e-15 * right.moment.norm());
+    /// # Ok::<(), danaus_aero::AeroError>(())
+    /// ```
     pub fn wing_load(&self, thorax: &ThoraxState, wing: &WingState, wind: &Vec3) -> WingLoad {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
         self.accumulate::<false>(&field, side_sign(wing.side)).0

@@ -2,10 +2,11 @@
 //!
 //! The blade-element integrals of eqs. (24), (26), (27), (38) are `int_0^l f(r) dr`. They
 //! are evaluated as `sum_k w_k f(r_k)` at Gauss-Legendre nodes mapped onto `[0, l]`
-//! (optionally on several equal panels). Nodes and weights are computed here by Newton's
-//! method on the Legendre polynomial `P_n` (three-term recurrence), once, when the model is
-//! built; the chord `c(r_k)` is sampled at the same time so evaluation never touches the
+//! (optionally on several equal panels). Nodes and weights come from danaus-morphology's
+//! Gauss-Legendre rule, once, when the model is built; the chord `c(r_k)` is sampled at the same time so evaluation never touches the
 //! planform again.
+
+use danaus_morphology::polynomial::gauss_legendre_node;
 
 use crate::AeroError;
 
@@ -15,26 +16,10 @@ pub const MAX_NODES: usize = 256;
 /// Largest number of panels accepted by [`BladeElements::composite`].
 pub const MAX_PANELS: usize = 4096;
 
-/// Evaluate the Legendre polynomial `P_n(x)` and its derivative by the recurrence
-/// `(k+1) P_{k+1} = (2k+1) x P_k - k P_{k-1}`.
-fn legendre(n: usize, x: f64) -> (f64, f64) {
-    let (mut p0, mut p1) = (1.0, x);
-    if n == 0 {
-        return (1.0, 0.0);
-    }
-    for k in 1..n {
-        let kf = k as f64;
-        let p2 = ((2.0 * kf + 1.0) * x * p1 - kf * p0) / (kf + 1.0);
-        p0 = p1;
-        p1 = p2;
-    }
-    // P_n'(x) = n (x P_n - P_{n-1}) / (x^2 - 1); the nodes are interior so x^2 < 1.
-    let dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-    (p1, dp)
-}
-
 /// The `n`-point Gauss-Legendre rule on `[-1, 1]`: nodes in increasing order and weights.
-/// Exact for polynomials of degree `2n - 1`.
+/// Exact for polynomials of degree `2n - 1`. The nodes and weights are those of
+/// [`danaus_morphology::polynomial::gauss_legendre_node`] (the one implementation in the
+/// workspace, on `[0, 1]`), mapped by `x = 2 s - 1`.
 ///
 /// # Errors
 /// [`AeroError::InvalidNodeCount`] unless `1 <= n <= MAX_NODES`.
@@ -46,31 +31,12 @@ pub fn gauss_legendre(n: usize) -> Result<(Vec<f64>, Vec<f64>), AeroError> {
             max: MAX_NODES,
         });
     }
-    let mut nodes = vec![0.0; n];
-    let mut weights = vec![0.0; n];
-    let nf = n as f64;
-    // Roots are symmetric: compute the positive half (Tricomi's initial guess) and mirror.
-    for i in 0..n.div_ceil(2) {
-        let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (nf + 0.5)).cos();
-        for _ in 0..100 {
-            let (p, dp) = legendre(n, x);
-            let dx = p / dp;
-            x -= dx;
-            if dx.abs() <= 1e-16 {
-                break;
-            }
-        }
-        let (_, dp) = legendre(n, x);
-        let w = 2.0 / ((1.0 - x * x) * dp * dp);
-        // Largest root first: i = 0 -> index n-1.
-        nodes[n - 1 - i] = x;
-        weights[n - 1 - i] = w;
-        nodes[i] = -x;
-        weights[i] = w;
-    }
-    if n % 2 == 1 {
-        nodes[n / 2] = 0.0;
-    }
+    let (nodes, weights) = (0..n)
+        .map(|i| {
+            let (s, w) = gauss_legendre_node(n, i);
+            (2.0 * s - 1.0, 2.0 * w)
+        })
+        .unzip();
     Ok((nodes, weights))
 }
 
@@ -221,7 +187,6 @@ mod tests {
             if k > 0 {
                 assert!(x[k] > x[k - 1]);
             }
-            assert!(legendre(n, x[k]).0.abs() < 1e-13);
         }
     }
 

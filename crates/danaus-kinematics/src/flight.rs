@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use danaus_lie::so3::Axis;
 use danaus_lie::{Mat3, Vec3, WingAngles, WingSide, so3, wing};
 use serde::{Deserialize, Serialize};
 
@@ -119,6 +120,21 @@ impl std::str::FromStr for Angle {
 /// Built from a [`KinematicsSpec`] (the TOML description, see the [`crate::spec`] module
 /// for the format), validated once; every evaluation afterwards is allocation-free.
 /// Serialises as its spec.
+///
+/// ```
+/// use danaus_kinematics::{Angle, FlightKinematics};
+/// let k = FlightKinematics::monarch_paper();
+/// let t = 0.25 * k.period();
+/// // The right wing attitude Q_R(t) of eq. (3), a rotation, and the angle phi whose exact
+/// // rate matches a central difference.
+/// let q_r = k.right_wing(t);
+/// assert!((q_r.attitude.transpose() * q_r.attitude - danaus_kinematics::Mat3::identity()).norm() < 1e-14);
+/// let phi = k.angle(Angle::RightPhi, t);
+/// let h = 1e-6;
+/// let fd = (k.angle(Angle::RightPhi, t + h).value - k.angle(Angle::RightPhi, t - h).value) / (2.0 * h);
+/// assert!((phi.rate - fd).abs() < 1e-5 * phi.rate.abs().max(1.0));
+/// # Ok::<(), danaus_kinematics::KinematicsError>(())
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "KinematicsSpec", into = "KinematicsSpec")]
 pub struct FlightKinematics {
@@ -169,6 +185,9 @@ fn check_finite(field: &str, value: f64) -> Result<(), KinematicsError> {
 
 impl FlightKinematics {
     /// Validates `spec` and compiles every law at its common frequency.
+    ///
+    /// # Errors
+    /// The first bad field of [`KinematicsSpec::validate`].
     pub fn new(spec: KinematicsSpec) -> Result<Self, KinematicsError> {
         spec.validate()?;
         let f = spec.frequency_hz;
@@ -192,6 +211,10 @@ impl FlightKinematics {
     }
 
     /// Parses and validates a kinematics TOML text (format: [`crate::spec`]).
+    ///
+    /// # Errors
+    /// [`KinematicsError::Parse`] for malformed TOML or an unknown, missing or mistyped key
+    /// (with line and column), then the errors of [`FlightKinematics::new`].
     pub fn from_toml_str(s: &str) -> Result<Self, KinematicsError> {
         Self::parse(s, "<string>")
     }
@@ -206,6 +229,10 @@ impl FlightKinematics {
     }
 
     /// Reads, parses and validates a kinematics TOML file.
+    ///
+    /// # Errors
+    /// [`KinematicsError::Io`] if the file cannot be read; [`KinematicsError::Parse`] with
+    /// the file as its origin; validation errors wrapped in [`KinematicsError::InFile`].
     pub fn load(path: &Path) -> Result<Self, KinematicsError> {
         let text = std::fs::read_to_string(path).map_err(|source| KinematicsError::Io {
             path: path.to_path_buf(),
@@ -227,6 +254,10 @@ impl FlightKinematics {
 
     /// Writes [`Self::to_toml_string`] to `path` (to a temporary file first, then renamed,
     /// so nothing is half-written).
+    ///
+    /// # Errors
+    /// [`KinematicsError::Io`] naming the file if it cannot be written or renamed (then
+    /// `path` is left as it was).
     pub fn save(&self, path: &Path) -> Result<(), KinematicsError> {
         let io = |source| KinematicsError::Io {
             path: path.to_path_buf(),
@@ -347,7 +378,7 @@ impl FlightKinematics {
     fn pitch(law: &CompiledLaw, t: f64) -> AttitudeMotion {
         let a = law.evaluate(t);
         AttitudeMotion {
-            attitude: so3::exp_axis(1, a.value),
+            attitude: so3::exp_axis(Axis::Y, a.value),
             angular_velocity: Vec3::new(0.0, a.rate, 0.0),
             angular_acceleration: Vec3::new(0.0, a.acceleration, 0.0),
         }
@@ -431,6 +462,10 @@ impl FlightKinematics {
 
     /// The same kinematics with the oscillation of `angle` about its mean scaled by
     /// `factor` (`mean + factor (a - mean)`); for parameter sweeps.
+    ///
+    /// # Errors
+    /// [`KinematicsError::NonFinite`] for a non-finite `factor`; the validation errors of
+    /// the modified law.
     pub fn scale_amplitude(&self, angle: Angle, factor: f64) -> Result<Self, KinematicsError> {
         check_finite("factor", factor)?;
         self.map_law(angle, |law| law.scaled(factor))
@@ -438,17 +473,28 @@ impl FlightKinematics {
 
     /// The same kinematics with `angle` shifted by `delta` radians of wingbeat phase,
     /// `a'(t) = a(t + delta / (2 pi f))` (positive leads).
+    ///
+    /// # Errors
+    /// [`KinematicsError::NonFinite`] for a non-finite `delta`; the validation errors of the
+    /// modified law.
     pub fn shift_phase(&self, angle: Angle, delta: f64) -> Result<Self, KinematicsError> {
         check_finite("delta", delta)?;
         self.map_law(angle, |law| law.phase_shifted(delta))
     }
 
     /// The same kinematics with `angle`'s law replaced by `law` (validated).
+    ///
+    /// # Errors
+    /// The errors of [`AngleLaw::validate`], naming the angle's field.
     pub fn with_law(&self, angle: Angle, law: AngleLaw) -> Result<Self, KinematicsError> {
         self.map_law(angle, |_| law.clone())
     }
 
     /// The same kinematics at another common wingbeat frequency (Hz, > 0).
+    ///
+    /// # Errors
+    /// [`KinematicsError::NonFinite`] or [`KinematicsError::OutOfRange`] unless
+    /// `frequency_hz` is finite and positive.
     pub fn with_frequency(&self, frequency_hz: f64) -> Result<Self, KinematicsError> {
         let mut spec = self.spec.clone();
         spec.frequency_hz = frequency_hz;
@@ -456,6 +502,9 @@ impl FlightKinematics {
     }
 
     /// The same kinematics with another stroke-plane angle `beta` (rad).
+    ///
+    /// # Errors
+    /// [`KinematicsError::NonFinite`] or [`KinematicsError::OutOfRange`] for a bad `beta`.
     pub fn with_stroke_plane_angle(&self, beta: f64) -> Result<Self, KinematicsError> {
         let mut spec = self.spec.clone();
         spec.stroke_plane_angle_deg = beta.to_degrees();

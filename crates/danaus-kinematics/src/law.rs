@@ -169,6 +169,10 @@ impl AngleLaw {
     /// Checks every value: finite numbers, harmonic multipliers `>= 1`, `0 < K <= 1`,
     /// `C >= 0`, matching Fourier coefficient lists, a positive fitted frequency.
     /// `field` is the law's dotted path, used in the error.
+    ///
+    /// # Errors
+    /// [`KinematicsError::NonFinite`], [`KinematicsError::OutOfRange`] or
+    /// [`KinematicsError::LengthMismatch`] naming the field under `field`.
     pub fn validate(&self, field: &str) -> Result<(), KinematicsError> {
         match self {
             AngleLaw::Constant { value_deg } => finite(field, "value_deg", *value_deg),

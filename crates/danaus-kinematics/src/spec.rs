@@ -58,6 +58,9 @@ pub struct WingKinematics {
 
 impl WingKinematics {
     /// Validates the three laws; `field` is the wing's path (`right_wing`, `left_wing`).
+    ///
+    /// # Errors
+    /// The first bad law's error, its field under `field` (e.g. `right_wing.phi`).
     pub fn validate(&self, field: &str) -> Result<(), KinematicsError> {
         self.phi.validate(&format!("{field}.phi"))?;
         self.theta.validate(&format!("{field}.theta"))?;
@@ -125,6 +128,11 @@ pub struct KinematicsSpec {
 
 impl KinematicsSpec {
     /// Checks every value, naming the first bad field.
+    ///
+    /// # Errors
+    /// [`KinematicsError::NonFinite`], [`KinematicsError::OutOfRange`],
+    /// [`KinematicsError::LengthMismatch`] or [`KinematicsError::UnknownName`] naming the
+    /// first bad field by its dotted TOML path.
     pub fn validate(&self) -> Result<(), KinematicsError> {
         if !self.frequency_hz.is_finite() {
             return Err(KinematicsError::NonFinite {

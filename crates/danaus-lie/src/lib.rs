@@ -52,6 +52,7 @@ pub mod wing;
 mod error;
 
 pub use error::LieError;
+pub use so3::Axis;
 pub use wing::{WingAngles, WingSide};
 
 /// A 3-vector of `f64` (angular velocities, positions, axes; `x` of eq. 2).

@@ -108,16 +108,47 @@ pub fn exp(w: &Vec3) -> Mat3 {
     Mat3::identity() + w_hat * a + w_hat * w_hat * b
 }
 
-/// Rotation by `angle` about the unit axis `e_k` (`k` = 0, 1, 2): `exp(angle hat(e_k))`,
-/// the elementary factors of eqs. (3) and (6).
+/// A coordinate axis `e1`, `e2`, `e3` of a frame (the `b_x`, `b_y`, `b_z` of section II):
+/// the axes of the elementary rotations of eqs. (3) and (6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Axis {
+    /// `e1`, the first axis (`b_x`, forward on the thorax).
+    X,
+    /// `e2`, the second axis (`b_y`, to the right wing; the pitch axis).
+    Y,
+    /// `e3`, the third axis (`b_z`, ventral).
+    Z,
+}
+
+impl Axis {
+    /// The unit vector `e_k` of this axis.
+    #[inline]
+    pub fn unit(self) -> Vec3 {
+        match self {
+            Axis::X => Vec3::x(),
+            Axis::Y => Vec3::y(),
+            Axis::Z => Vec3::z(),
+        }
+    }
+}
+
+/// Rotation by `angle` about a coordinate axis `e_k`: `exp(angle hat(e_k))`, the
+/// elementary factors of eqs. (3) and (6), in closed form (equal to
+/// `exp(&(angle * axis.unit()))` to an ulp).
+///
+/// ```
+/// use danaus_lie::so3::{self, Axis};
+/// let r = so3::exp_axis(Axis::Y, 0.3); // a pitch-up by 0.3 rad
+/// assert!((r - so3::exp(&(0.3 * Axis::Y.unit()))).norm() < 1e-15);
+/// assert!((so3::log(&r) - 0.3 * Axis::Y.unit()).norm() < 1e-15);
+/// ```
 #[inline]
-pub fn exp_axis(k: usize, angle: f64) -> Mat3 {
+pub fn exp_axis(axis: Axis, angle: f64) -> Mat3 {
     let (s, c) = angle.sin_cos();
-    match k {
-        0 => Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
-        1 => Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
-        2 => Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
-        _ => panic!("exp_axis: axis index {k} is not 0, 1 or 2"),
+    match axis {
+        Axis::X => Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
+        Axis::Y => Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+        Axis::Z => Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
     }
 }
 
@@ -167,6 +198,18 @@ pub fn log(r: &Mat3) -> Vec3 {
 /// `J_r = I - (1 - cos t)/t^2 hat(w) + (t - sin t)/t^3 hat(w)^2`. In the kinematics of
 /// eq. (1) (and eqs. 4, 7, 9), a curve `R = R0 exp(w(t))` has body angular velocity
 /// `Omega = J_r(w) w_dot`. Invertible for `|w| < 2 pi`.
+///
+/// ```
+/// use danaus_lie::{so3, Vec3};
+/// let (w, d) = (Vec3::new(0.4, -1.1, 0.7), Vec3::new(1.0, 2.0, -0.5) * 1e-6);
+/// // exp(w + d) = exp(w) exp(J_r(w) d) + O(|d|^2)
+/// let lhs = so3::exp(&(w + d));
+/// let rhs = so3::exp(&w) * so3::exp(&(so3::right_jacobian(&w) * d));
+/// assert!((lhs - rhs).norm() < 1e-11);
+/// // and its inverse undoes it
+/// let j = so3::right_jacobian(&w) * so3::right_jacobian_inverse(&w);
+/// assert!((j - danaus_lie::Mat3::identity()).norm() < 1e-14);
+/// ```
 #[inline]
 pub fn right_jacobian(w: &Vec3) -> Mat3 {
     let (_, b, c) = abc(w.norm());
@@ -218,6 +261,9 @@ pub fn orthonormalize(m: &Mat3) -> Mat3 {
 }
 
 /// [`orthonormalize`] with a typed error for an input with NaN or infinite entries.
+///
+/// # Errors
+/// [`LieError::NotARotation`] if an entry of `m` is NaN or infinite.
 pub fn try_orthonormalize(m: &Mat3) -> Result<Mat3, LieError> {
     if m.iter().any(|x| !x.is_finite()) {
         return Err(LieError::NotARotation {
@@ -277,6 +323,10 @@ pub fn orthogonality_error(r: &Mat3) -> f64 {
 /// Checks that `r` is a finite rotation matrix (SO(3) of section II.A: `R^T R = I`,
 /// `det R = 1`) to within `tol` in [`orthogonality_error`] and in `|det r - 1|` (the
 /// latter at least 3e-12). A NaN or negative `tol` cannot be met and gives an error.
+///
+/// # Errors
+/// [`LieError::NotARotation`] naming the defect (non-finite entries, orthogonality or
+/// determinant error above `tol`, a reflection).
 pub fn check_rotation(r: &Mat3, tol: f64) -> Result<(), LieError> {
     if r.iter().any(|x| !x.is_finite()) {
         return Err(LieError::NotARotation {
@@ -326,10 +376,12 @@ mod tests {
 
     #[test]
     fn exp_axis_matches_exp() {
-        for k in 0..3 {
-            let mut w = Vec3::zeros();
-            w[k] = 0.83;
-            assert_relative_eq!(exp_axis(k, 0.83), exp(&w), epsilon = 1e-15);
+        for axis in [Axis::X, Axis::Y, Axis::Z] {
+            assert_relative_eq!(
+                exp_axis(axis, 0.83),
+                exp(&(0.83 * axis.unit())),
+                epsilon = 1e-15
+            );
         }
     }
 

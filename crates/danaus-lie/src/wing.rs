@@ -7,7 +7,7 @@
 //! The two are mirror images in the `b_x`-`b_z` plane: with `S = diag(1, -1, 1)`,
 //! `Q_L(angles) = S Q_R(angles) S` (see [`mirror`]).
 
-use crate::so3::exp_axis;
+use crate::so3::{Axis, exp_axis};
 use crate::{LieError, Mat3, Vec3};
 
 /// Which wing an attitude or angle set belongs to.
@@ -52,10 +52,10 @@ impl WingAngles {
 #[inline]
 pub fn attitude(side: WingSide, beta: f64, angles: &WingAngles) -> Mat3 {
     let sign = side_sign(side);
-    exp_axis(1, beta)
-        * exp_axis(0, sign * angles.phi)
-        * exp_axis(2, -sign * angles.psi)
-        * exp_axis(1, angles.theta)
+    exp_axis(Axis::Y, beta)
+        * exp_axis(Axis::X, sign * angles.phi)
+        * exp_axis(Axis::Z, -sign * angles.psi)
+        * exp_axis(Axis::Y, angles.theta)
 }
 
 /// Below this `|cos psi|` the Euler angles of eqs. (3)/(6) are treated as singular
@@ -90,7 +90,7 @@ pub fn angles_from_attitude(side: WingSide, beta: f64, q: &Mat3) -> Result<WingA
         },
         other => other,
     })?;
-    let m = exp_axis(1, beta).transpose() * q;
+    let m = exp_axis(Axis::Y, beta).transpose() * q;
     let sign = side_sign(side);
     let s_psi = sign * m[(0, 1)];
     let c_psi_abs = (m[(1, 1)].powi(2) + m[(2, 1)].powi(2)).sqrt();

@@ -59,6 +59,17 @@ pub struct InsectSpec {
 /// A flapping-wing insect: thorax, abdomen and a pair of mirror-image wings, the air it
 /// flies in and gravity. Build it with [`Insect::monarch`], from TOML, or from an
 /// [`InsectSpec`].
+///
+/// ```
+/// use danaus_morphology::Insect;
+/// let monarch = Insect::monarch();
+/// // TOML round trip: the same insect back.
+/// let back = Insect::from_toml_str(&monarch.to_toml_string())?;
+/// assert_eq!(back, monarch);
+/// // The wing root sits on the thorax's side, half its width out along b_y.
+/// assert_eq!(monarch.right_wing_root().y, 0.5 * monarch.thorax_width());
+/// # Ok::<(), danaus_morphology::MorphologyError>(())
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "InsectSpec", into = "InsectSpec")]
 pub struct Insect {
@@ -115,6 +126,10 @@ impl Insect {
 
     /// Builds and validates an insect from its description: every mass, length, density
     /// and g must be positive and finite, and the planform valid.
+    ///
+    /// # Errors
+    /// [`MorphologyError::NonPositive`] or [`MorphologyError::NotFinite`] naming the field
+    /// (`thorax.mass`, `air_density`, ...), or the planform's error with its field prefixed.
     pub fn from_spec(spec: &InsectSpec) -> Result<Insect, MorphologyError> {
         positive("air_density", spec.air_density)?;
         positive("gravity", spec.gravity)?;
@@ -150,6 +165,10 @@ impl Insect {
     }
 
     /// Parses and validates a TOML description (unknown keys are errors).
+    ///
+    /// # Errors
+    /// [`MorphologyError::Toml`] for malformed TOML or an unknown or missing key (with line
+    /// and column), then the errors of [`Insect::from_spec`].
     pub fn from_toml_str(text: &str) -> Result<Insect, MorphologyError> {
         let spec: InsectSpec = toml::from_str(text).map_err(|e| MorphologyError::Toml {
             path: None,
@@ -164,6 +183,10 @@ impl Insect {
     }
 
     /// Loads a TOML file; errors name the file and the key or line.
+    ///
+    /// # Errors
+    /// [`MorphologyError::Io`] if the file cannot be read; the errors of
+    /// [`Insect::from_toml_str`] with the file named.
     pub fn load(path: &Path) -> Result<Insect, MorphologyError> {
         let text = std::fs::read_to_string(path).map_err(|e| MorphologyError::Io {
             path: path.to_path_buf(),
@@ -178,6 +201,10 @@ impl Insect {
 
     /// Saves as TOML, writing a temporary file beside `path` and renaming it over `path`,
     /// so that a failure never leaves a half-written file.
+    ///
+    /// # Errors
+    /// [`MorphologyError::Io`] naming the file if the temporary file cannot be written or
+    /// renamed (then `path` is left as it was).
     pub fn save(&self, path: &Path) -> Result<(), MorphologyError> {
         let io = |e: std::io::Error| MorphologyError::Io {
             path: path.to_path_buf(),

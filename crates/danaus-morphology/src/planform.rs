@@ -117,6 +117,10 @@ pub struct WingParameters {
 
 impl WingPlanform {
     /// A planform from its stored definition.
+    ///
+    /// # Errors
+    /// The errors of [`WingPlanform::from_samples`] or [`WingPlanform::from_beta_spec`],
+    /// whichever the description names.
     pub fn from_spec(spec: &PlanformSpec) -> Result<Self, MorphologyError> {
         match spec {
             PlanformSpec::Samples(s) => {
@@ -133,6 +137,12 @@ impl WingPlanform {
     /// Errors: NaN or infinity, `r[0] < 0`, positions not strictly increasing, columns of
     /// different lengths, fewer than `order + 1` samples, or a fitted chord that is negative
     /// anywhere in `[0, l]`.
+    ///
+    /// # Errors
+    /// [`MorphologyError::NotFinite`], [`MorphologyError::OutOfRange`] (`r[0] < 0`),
+    /// [`MorphologyError::NonMonotonic`], [`MorphologyError::LengthMismatch`],
+    /// [`MorphologyError::TooFewSamples`], [`MorphologyError::RankDeficient`] or
+    /// [`MorphologyError::NegativeChord`], each naming the column.
     pub fn from_samples(
         r: &[f64],
         leading_edge: &[f64],
@@ -227,6 +237,9 @@ impl WingPlanform {
 
     /// Ellington's beta-distribution planform from span l, area S and the radii r~_1, r~_2
     /// of the first two moments of area; the chord is split evenly about the span axis.
+    ///
+    /// # Errors
+    /// The errors of [`WingPlanform::from_beta_spec`].
     pub fn from_beta(span: f64, area: f64, r1: f64, r2: f64) -> Result<Self, MorphologyError> {
         Self::from_beta_spec(&BetaPlanform {
             span,
@@ -243,6 +256,10 @@ impl WingPlanform {
     /// `(r1, sqrt(r1))` (the bounds any non-negative chord obeys), shape parameters
     /// `p` or `q` below 1 (an infinite chord at the root or tip), or a leading-edge fraction
     /// outside [0, 1].
+    ///
+    /// # Errors
+    /// [`MorphologyError::NonPositive`], [`MorphologyError::NotFinite`] or
+    /// [`MorphologyError::OutOfRange`] naming the parameter, as listed above.
     pub fn from_beta_spec(b: &BetaPlanform) -> Result<Self, MorphologyError> {
         let span = positive("span", b.span)?;
         let area = positive("area", b.area)?;

@@ -101,6 +101,10 @@ impl Polynomial {
     /// (never by the normal equations, which square its condition number).
     ///
     /// `field` names the data in the error if the problem is rank deficient.
+    ///
+    /// # Errors
+    /// [`MorphologyError::TooFewSamples`] with fewer than `order + 1` points,
+    /// [`MorphologyError::RankDeficient`] if the abscissae do not determine the polynomial.
     pub fn fit(
         s: &[f64],
         y: &[f64],

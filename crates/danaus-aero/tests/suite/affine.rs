@@ -214,7 +214,14 @@ fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
                     "{name} k={k}: {part} vs {}",
                     f.0
                 );
-                assert!(close(&moment, &f.1, 1e-14 * mscale), "{name} moment k={k}");
+                // Same nodes, different summation order: round-off of up to ~36 nodes
+                // (2 x 36 x 1.1e-16 ~ 8e-15) times the cancellation between the moments of
+                // opposite sign along the span (up to ~10 here), hence 1e-13.
+                assert!(
+                    close(&moment, &f.1, 1e-13 * mscale),
+                    "{name} moment k={k}: {} of {mscale}",
+                    (moment - f.1).norm()
+                );
             }
             assert!(load.rotational.norm() > 0.0 && load.added_mass.norm() > 0.0);
             assert!(load.rotational_drag.norm() > 0.0);

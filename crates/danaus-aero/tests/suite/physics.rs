@@ -6,6 +6,7 @@ use danaus_aero::{
     ForceCoefficients, QuasiSteadyModel, SaneDickinson, Tabulated, ThoraxState, VelocityModel,
     WingLoad, WingState, angle_of_attack, norm_u_alpha_dot,
 };
+use danaus_lie::so3::Axis;
 use danaus_lie::{Mat3, Vec3, WingSide, so3, wing};
 
 fn model(options: AeroOptions) -> QuasiSteadyModel {
@@ -165,7 +166,7 @@ fn symmetric_kinematics_give_mirrored_loads_and_no_side_force() {
         // Thorax in its plane of symmetry: pitch only, velocity and wind in x-z.
         let theta_b = 0.3 + 0.1 * (64.0 * t).sin();
         let thorax = ThoraxState {
-            attitude: so3::exp_axis(1, theta_b),
+            attitude: so3::exp_axis(Axis::Y, theta_b),
             velocity: Vec3::new(1.0, 0.0, -0.3 + 0.2 * t),
             angular_velocity: Vec3::new(0.0, 6.4 * (64.0 * t).cos(), 0.0),
             acceleration: Vec3::new(0.3, 0.0, 2.0),

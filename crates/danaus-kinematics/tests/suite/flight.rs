@@ -4,6 +4,7 @@
 use danaus_kinematics::{
     AbdomenMode, Angle, AngleLaw, AttitudeMotion, FlightKinematics, Mat3, Vec3, WingSide,
 };
+use danaus_lie::so3::Axis;
 use danaus_lie::{so3, wing};
 
 type Motion<'a> = Box<dyn Fn(f64) -> AttitudeMotion + 'a>;
@@ -190,7 +191,7 @@ fn abdomen_modes() {
         let t = i as f64 * 0.002;
         let m = k.angle(Angle::AbdomenPitch, t);
         let f = fixed.abdomen(t);
-        assert!((f.attitude - so3::exp_axis(1, mean)).norm() < 1e-15);
+        assert!((f.attitude - so3::exp_axis(Axis::Y, mean)).norm() < 1e-15);
         assert_eq!(f.angular_velocity, Vec3::zeros());
         assert_eq!(f.angular_acceleration, Vec3::zeros());
         let o = opposite.angle(Angle::AbdomenPitch, t);

@@ -57,17 +57,10 @@ fn hat_matches_eq_2_entrywise() {
 
 #[test]
 fn exp_axis_matches_exp_of_the_unit_vector() {
-    for k in 0..3 {
+    for axis in [so3::Axis::X, so3::Axis::Y, so3::Axis::Z] {
         for t in [-3.0, -0.4, 0.0, 1e-9, 0.83, std::f64::consts::PI] {
-            let mut w = Vec3::zeros();
-            w[k] = t;
-            assert!(max_abs(&(so3::exp_axis(k, t) - so3::exp(&w))) <= 4e-16);
+            // 4e-16: two ulp of 1, the closed form against Rodrigues' sum of three terms.
+            assert!(max_abs(&(so3::exp_axis(axis, t) - so3::exp(&(t * axis.unit())))) <= 4e-16);
         }
     }
-}
-
-#[test]
-#[should_panic(expected = "axis index 3")]
-fn exp_axis_rejects_a_fourth_axis() {
-    let _ = so3::exp_axis(3, 0.1);
 }

@@ -4,6 +4,7 @@
 //! conventions of section II.B; and the errors at the psi = +-pi/2 singularity.
 
 use super::common::{body_velocity_fd, max_abs, richardson};
+use danaus_lie::so3::Axis;
 use danaus_lie::wing::{self, WingAngles, WingSide};
 use danaus_lie::{LieError, Mat3, Vec3, so3};
 use proptest::prelude::*;
@@ -223,7 +224,7 @@ fn sign_conventions_of_section_2b() {
         );
     }
     // beta > 0 when s_x . b_z < 0: the stroke-plane normal s_x = exp(beta e2^) e1.
-    let s_x = so3::exp_axis(1, 0.4) * Vec3::x();
+    let s_x = so3::exp_axis(Axis::Y, 0.4) * Vec3::x();
     assert!(s_x.z < 0.0);
     // With psi = 0 the right tip stays in the stroke plane (the y-z plane of F_S).
     let q = wing::attitude(WingSide::Right, 0.4, &WingAngles::new(0.9, -0.5, 0.0));
