@@ -75,7 +75,7 @@ pub use coefficient_table::CoefficientTable;
 pub use coefficients::{BermanWang, CoefficientModel, ForceCoefficients, SaneDickinson, Tabulated};
 pub use error::AeroError;
 pub use model::QuasiSteadyModel;
-pub use options::{AeroOptions, DEFAULT_NODES, VelocityModel};
+pub use options::{AddedMassForm, AeroOptions, DEFAULT_NODES, SpanQuadrature, VelocityModel};
 pub use quadrature::{BladeElement, BladeElements, gauss_legendre};
 pub use state::{
     AffineWingLoad, ElementLoad, SpanwiseDistribution, ThoraxState, WingLoad, WingState,

@@ -10,9 +10,9 @@ use crate::velocity::{
 use nalgebra::SMatrix;
 
 use crate::{
-    AeroError, AeroOptions, AffineWingLoad, BladeElements, CoefficientModel, CoefficientTable,
-    ElementLoad, ForceCoefficients, SpanwiseDistribution, ThoraxState, WingLoad, WingState,
-    gauss_legendre,
+    AddedMassForm, AeroError, AeroOptions, AffineWingLoad, BladeElements, CoefficientModel,
+    CoefficientTable, ElementLoad, ForceCoefficients, SpanQuadrature, SpanwiseDistribution,
+    ThoraxState, WingLoad, WingState, gauss_legendre,
 };
 
 /// The per-unit-span terms of one element (N/m), wing frame.
@@ -92,7 +92,8 @@ impl QuasiSteadyModel<CoefficientModel> {
         Self::from_chord(span, move |r| planform.chord(r), air_density, options)
     }
 
-    /// The model of any planform given by its span `l` (m) and chord `c(r)` (m) on `[0, l]`.
+    /// The model of any planform given by its span `l` (m) and chord `c(r)` (m) on `[0, l]`,
+    /// with the span quadrature of `options.span_quadrature`.
     ///
     /// # Errors
     /// Invalid options, density, span, or a negative / non-finite chord at a node.
@@ -103,6 +104,11 @@ impl QuasiSteadyModel<CoefficientModel> {
         options: AeroOptions,
     ) -> Result<Self, AeroError> {
         options.validate()?;
+        if options.span_quadrature == SpanQuadrature::EqualStations {
+            // A plain sum over fixed stations: never split, so no chord function kept.
+            let elements = BladeElements::equal_stations(span, options.nodes, &chord)?;
+            return Self::from_elements(elements, air_density, options);
+        }
         let elements = BladeElements::from_chord(span, options.nodes, &chord)?;
         let (x, w) = gauss_legendre(options.nodes)?;
         let rule = x.into_iter().zip(w).collect();
@@ -237,7 +243,8 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
 
     /// The per-unit-span forces of one element seeing chord velocity `u` and rate `u_dot`.
     #[inline]
-    fn terms(&self, c: f64, u: &Vec3, u_dot: &Vec3, pitch_rate: f64, floor: f64) -> Terms {
+    fn terms(&self, c: f64, u: &Vec3, u_dot: &Vec3, field: &ChordVelocity, floor: f64) -> Terms {
+        let pitch_rate = field.pitch_rate;
         let rho = self.air_density;
         let speed = (u.x * u.x + u.z * u.z).sqrt();
         let zero = Vec3::zeros();
@@ -263,11 +270,14 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         };
         let added_mass = if self.options.added_mass {
             // Virtual mass of a plate section, rho pi c^2 / 4, times the normal acceleration.
-            Vec3::new(
-                0.0,
-                0.0,
-                -0.25 * std::f64::consts::PI * rho * c * c * u_dot.z,
-            )
+            let m_a = 0.25 * std::f64::consts::PI * rho * c * c;
+            let mut f = Vec3::new(0.0, 0.0, -m_a * u_dot.z);
+            if self.options.added_mass_form == AddedMassForm::Impulse {
+                // -m_a U_n (W x e3), W x e3 = (W2, -W1, 0).
+                let w = field.frame_rate;
+                f += -m_a * u.z * Vec3::new(w.y, -w.x, 0.0);
+            }
+            f
         } else {
             zero
         };
@@ -373,6 +383,9 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         let rho = self.air_density;
         let rot_on = self.options.rotational_force;
         let am_on = self.options.added_mass;
+        let am_impulse = self.options.added_mass_form == AddedMassForm::Impulse;
+        // W x e3 = (W2, -W1, 0): the turning of the chord normal (impulse form only).
+        let w_e3 = (field.frame_rate.y, -field.frame_rate.x);
         let rd_on = self.options.rotational_drag;
         let k_rot = rho * self.c_rot;
         let k_am = -0.25 * std::f64::consts::PI * rho;
@@ -384,8 +397,8 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             * (pr * pr.abs());
         let (u0, u1, ud0, ud1) = (field.u0, field.u1, field.u0_dot, field.u1_dot);
         // [w f, w r f] sums: lift x, lift z, drag x, drag z, rotational z, added-mass z,
-        // rotational-drag z.
-        let mut f = [[0.0f64; 2]; 7];
+        // rotational-drag z, added-mass x, added-mass y.
+        let mut f = [[0.0f64; 2]; 9];
         let mut m = [0.0; 6];
         self.for_each_node(field, |r, w, c| {
             let ux = u0.x + r * u1.x;
@@ -447,6 +460,11 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                 // Virtual mass of a plate section, rho pi c^2 / 4, times the normal rate.
                 let g = k_am * c * c;
                 add(5, g * udz);
+                if am_impulse {
+                    // -m_a U_n (W x e3): velocities only, no acceleration sensitivity.
+                    add(7, g * uz * w_e3.0);
+                    add(8, g * uz * w_e3.1);
+                }
                 if SENS {
                     m[1] += w * g;
                     m[3] += wr * g;
@@ -469,12 +487,13 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             lift,
             drag,
             rotational: z(4),
-            added_mass: z(5),
+            added_mass: Vec3::new(f[7][0], f[8][0], f[5][0]),
             rotational_drag: z(6),
             lift_moment: moment_xz(0, 1),
             drag_moment: moment_xz(2, 3),
             rotational_moment: moment_z(4),
-            added_mass_moment: moment_z(5),
+            // The spanwise part (f[8]) has no moment about the root: it acts along e2.
+            added_mass_moment: moment_xz(7, 5),
             rotational_drag_moment: moment_z(6),
         };
         out.force = out.lift + out.drag + out.rotational + out.added_mass + out.rotational_drag;
@@ -562,7 +581,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         self.for_each_node(&field, |r, weight, chord| {
             let u = field.velocity(r);
             let u_dot = field.velocity_rate(r);
-            let t = self.terms(chord, &u, &u_dot, field.pitch_rate, field.speed_floor(r));
+            let t = self.terms(chord, &u, &u_dot, &field, field.speed_floor(r));
             elements.push(ElementLoad {
                 r,
                 weight,

@@ -19,6 +19,43 @@ pub enum VelocityModel {
     /// The classical fast-flapping approximation `U = +-r Omega_i x e2` (text after
     /// eq. 18): only the wing's own rotation relative to the thorax.
     FastFlapping,
+    /// Eq. (18) as printed and as the authors ran it: the thorax rotation enters the span
+    /// term as `Q Omega` instead of erratum 6's `Q^T Omega`,
+    /// `U_1 = s (Q Omega + Omega_i) x e2`, with the rate of that expression,
+    /// `d/dt (Q Omega) = Q (Omega_i x Omega + Omega_dot)`. The root term is as in
+    /// [`VelocityModel::Full`]. Identical to it whenever `Q Omega = Q^T Omega` (e.g.
+    /// `Q = I`, or `Omega` along the axis of `Q`).
+    FullAsPrinted,
+}
+
+/// How the span integrals of eqs. (24), (26), (27), (38) are evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpanQuadrature {
+    /// Gauss-Legendre with [`AeroOptions::nodes`] nodes per smooth piece of the span
+    /// (default; geometric convergence, see [`AeroOptions::split_span`]).
+    #[default]
+    GaussLegendre,
+    /// The authors' as-run sum: `nodes` equally spaced stations `r_k = k l / (n - 1)`,
+    /// `k = 0..n-1`, root and tip included, each weighted by the spacing `l / (n - 1)`
+    /// (not a trapezoid rule: the end stations get the full weight). First order: it
+    /// over-weights the tip by `f(l) l / (2 (n - 1))`. The span is never split.
+    EqualStations,
+}
+
+/// The form of the added-mass force of a chord with virtual mass `m_a = rho pi c^2 / 4`
+/// per unit span and normal `n = e3` of the wing frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AddedMassForm {
+    /// Sane & Dickinson (2002): `-m_a (dU_n/dt) n` with `U_n = e3 . U` (default). Its
+    /// mean over a wingbeat is not zero when `n` rotates.
+    #[default]
+    SaneDickinson,
+    /// The rate of the impulse `m_a U_n n`: `-d(m_a U_n n)/dt = -m_a (U_n_dot e3 +
+    /// U_n W x e3)` in the wing frame, `W` the wing's angular velocity (F_i). Being a time
+    /// derivative of a periodic quantity it averages to zero over any period.
+    Impulse,
 }
 
 /// Options of the quasi-steady model. Every field has a default (`AeroOptions::default()`
@@ -27,7 +64,8 @@ pub enum VelocityModel {
 #[serde(deny_unknown_fields, default)]
 pub struct AeroOptions {
     /// Spanwise Gauss-Legendre nodes per smooth piece of the span (the whole span unless
-    /// `split_span` cuts it; default [`DEFAULT_NODES`]).
+    /// `split_span` cuts it; default [`DEFAULT_NODES`]); with
+    /// [`SpanQuadrature::EqualStations`] the number of stations (at least 2).
     pub nodes: usize,
     /// Split the span where `e1.U` or `e3.U` changes sign and integrate each piece with its
     /// own Gauss rule (default `true`; see [`crate::QuasiSteadyModel`]): geometric
@@ -41,10 +79,16 @@ pub struct AeroOptions {
     /// `[0, 1]` (0.5 for the Monarch). Sets `C_rot = pi (0.75 - x0)` and the lever arms of
     /// the rotational drag.
     pub pitch_axis: f64,
-    /// Include the rotational force of eqs. (33)-(38) (default `true`, as in the paper).
+    /// Include the rotational force of eqs. (33)-(38) (default `true`, as in the paper's
+    /// text). `false` drops exactly that term (force, moment and its acceleration
+    /// sensitivity are zero; nothing else changes): the authors' as-run choice.
     pub rotational_force: bool,
     /// Include the added-mass force (Sane & Dickinson 2002), off by default.
     pub added_mass: bool,
+    /// The added-mass form (default [`AddedMassForm::SaneDickinson`]).
+    pub added_mass_form: AddedMassForm,
+    /// The span quadrature (default [`SpanQuadrature::GaussLegendre`]).
+    pub span_quadrature: SpanQuadrature,
     /// Include the rotational (pitch-damping) drag, off by default.
     pub rotational_drag: bool,
     /// Drag coefficient of the rotational drag; default 3.4, about the Sane-Dickinson
@@ -62,6 +106,8 @@ impl Default for AeroOptions {
             pitch_axis: 0.5,
             rotational_force: true,
             added_mass: false,
+            added_mass_form: AddedMassForm::SaneDickinson,
+            span_quadrature: SpanQuadrature::GaussLegendre,
             rotational_drag: false,
             rotational_drag_coefficient: 3.4,
         }
@@ -80,6 +126,13 @@ impl AeroOptions {
     /// The first offending field as [`AeroError::InvalidNodeCount`],
     /// [`AeroError::InvalidOption`] or [`AeroError::InvalidTable`].
     pub fn validate(&self) -> Result<(), AeroError> {
+        if self.span_quadrature == SpanQuadrature::EqualStations && self.nodes < 2 {
+            return Err(AeroError::InvalidOption {
+                field: "nodes",
+                value: self.nodes as f64,
+                reason: "span_quadrature = \"equal-stations\" needs at least 2 stations (root and tip)",
+            });
+        }
         if self.nodes == 0 || self.nodes > MAX_NODES {
             return Err(AeroError::InvalidNodeCount {
                 field: "nodes",

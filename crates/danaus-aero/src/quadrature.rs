@@ -114,6 +114,53 @@ impl BladeElements {
         Ok(Self { span, elements })
     }
 
+    /// The authors' as-run span sum ([`crate::SpanQuadrature::EqualStations`]): `stations`
+    /// equally spaced stations `r_k = k l / (n - 1)` from the root to the tip, both
+    /// included, each with the weight `l / (n - 1)`.
+    ///
+    /// # Errors
+    /// [`AeroError::InvalidSpan`]; [`AeroError::InvalidNodeCount`] unless
+    /// `2 <= stations <= MAX_NODES`; [`AeroError::InvalidChord`] for a negative or
+    /// non-finite chord at a station.
+    pub fn equal_stations(
+        span: f64,
+        stations: usize,
+        chord: impl Fn(f64) -> f64,
+    ) -> Result<Self, AeroError> {
+        if !(span.is_finite() && span > 0.0) {
+            return Err(AeroError::InvalidSpan { span });
+        }
+        if !(2..=MAX_NODES).contains(&stations) {
+            return Err(AeroError::InvalidNodeCount {
+                field: "stations",
+                value: stations,
+                max: MAX_NODES,
+            });
+        }
+        let h = span / (stations - 1) as f64;
+        let elements = (0..stations)
+            .map(|k| {
+                // The last station exactly at the tip, not at (n - 1) h with round-off.
+                let r = if k + 1 == stations {
+                    span
+                } else {
+                    k as f64 * h
+                };
+                let c = chord(r);
+                if c.is_finite() && c >= 0.0 {
+                    Ok(BladeElement {
+                        r,
+                        weight: h,
+                        chord: c,
+                    })
+                } else {
+                    Err(AeroError::InvalidChord { r, chord: c })
+                }
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self { span, elements })
+    }
+
     /// The wing span `l` (m).
     pub fn span(&self) -> f64 {
         self.span

@@ -78,8 +78,13 @@ pub struct ChordVelocity {
     /// `d U_dot / dr`.
     pub u1_dot: Vec3,
     /// The wing's total pitch rate about its span, `e2 . (Q^T Omega + Omega_i)` (rad/s)
-    /// (only `Omega_i` in the fast-flapping model); drives the rotational drag.
+    /// (only `Omega_i` in the fast-flapping model, `e2 . (Q Omega + Omega_i)` in the
+    /// as-printed one); drives the rotational drag.
     pub pitch_rate: f64,
+    /// The wing frame's angular velocity `W = Q^T Omega + Omega_i` in F_i (only `Omega_i`
+    /// in the fast-flapping model, whose thorax does not turn): the rate at which the
+    /// chord normal `e3` turns, for the impulse form of the added mass.
+    pub frame_rate: Vec3,
     /// Magnitudes of the velocity terms summed in `U_0` and `U_1`, for the round-off floor.
     scale: [f64; 2],
 }
@@ -97,9 +102,10 @@ impl ChordVelocity {
                 u0_dot: Vec3::zeros(),
                 u1_dot: s * cross_e2(&omega_i_dot),
                 pitch_rate: omega_i.y,
+                frame_rate: omega_i,
                 scale: [0.0, omega_i.norm()],
             },
-            VelocityModel::Full => {
+            VelocityModel::Full | VelocityModel::FullAsPrinted => {
                 let r_t = thorax.attitude.transpose();
                 let q_t = wing.attitude.transpose();
                 let omega = thorax.angular_velocity;
@@ -115,14 +121,28 @@ impl ChordVelocity {
                 let a_root = q_t * a_root_b - omega_i.cross(&v_root);
                 // Total wing angular velocity in F_i and its rate.
                 let q_omega = q_t * omega;
-                let w = q_omega + omega_i;
-                let w_dot = q_t * omega_dot - omega_i.cross(&q_omega) + omega_i_dot;
+                let frame_rate = q_omega + omega_i;
+                let (w, w_dot) = if model == VelocityModel::FullAsPrinted {
+                    // Eq. (18) as printed: Q Omega, d/dt (Q Omega) = Q (Omega_i x Omega
+                    // + Omega_dot) from Q_dot = Q hat(Omega_i).
+                    let q = wing.attitude;
+                    (
+                        q * omega + omega_i,
+                        q * (omega_i.cross(&omega) + omega_dot) + omega_i_dot,
+                    )
+                } else {
+                    (
+                        frame_rate,
+                        q_t * omega_dot - omega_i.cross(&q_omega) + omega_i_dot,
+                    )
+                };
                 Self {
                     u0: project(&v_root),
                     u1: s * cross_e2(&w),
                     u0_dot: project(&a_root),
                     u1_dot: s * cross_e2(&w_dot),
                     pitch_rate: w.y,
+                    frame_rate,
                     scale: [
                         v_air_b.norm() + omega.norm() * mu.norm(),
                         omega.norm() + omega_i.norm(),
@@ -149,8 +169,14 @@ impl ChordVelocity {
         // U_1_dot = s (-w_dot_3, 0, w_dot_1), w_dot = Q^T Omega_dot + Omega_i_dot + ...
         d[(2, 8)] = -s;
         d[(3, 6)] = s;
-        if model == VelocityModel::Full {
+        if model != VelocityModel::FastFlapping {
             let q_t = wing.attitude.transpose();
+            // The Omega_dot columns of U_1_dot: Q^T (erratum 6) or Q (as printed).
+            let q_span = if model == VelocityModel::FullAsPrinted {
+                wing.attitude
+            } else {
+                q_t
+            };
             let qr_t = q_t * thorax.attitude.transpose();
             let q_mu = -(q_t * danaus_lie::so3::hat(&wing.root));
             for c in 0..3 {
@@ -158,8 +184,8 @@ impl ChordVelocity {
                 d[(1, c)] = qr_t[(2, c)];
                 d[(0, 3 + c)] = q_mu[(0, c)];
                 d[(1, 3 + c)] = q_mu[(2, c)];
-                d[(2, 3 + c)] = -s * q_t[(2, c)];
-                d[(3, 3 + c)] = s * q_t[(0, c)];
+                d[(2, 3 + c)] = -s * q_span[(2, c)];
+                d[(3, 3 + c)] = s * q_span[(0, c)];
             }
         }
         d

@@ -1,7 +1,9 @@
 //! The integration tests of `danaus-aero`, one test binary; the modules live in `suite/`.
 
 mod suite {
+    mod added_mass;
     mod affine;
+    mod as_run;
     pub mod common;
     mod monarch;
     mod no_alloc;

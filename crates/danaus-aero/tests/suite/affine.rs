@@ -4,8 +4,8 @@
 
 use super::common::*;
 use danaus_aero::{
-    AeroOptions, BermanWang, CoefficientModel, QuasiSteadyModel, Tabulated, ThoraxState,
-    VelocityModel, WingState,
+    AddedMassForm, AeroOptions, BermanWang, CoefficientModel, QuasiSteadyModel, Tabulated,
+    ThoraxState, VelocityModel, WingState,
 };
 use danaus_lie::{Vec3, WingSide};
 
@@ -33,11 +33,21 @@ fn accel(thorax: &ThoraxState, wing: &WingState) -> [f64; 9] {
 fn affine_load_predicts_the_load_at_other_accelerations() {
     let mut rng = Rng::new(7);
     let mut moved = 0;
-    for velocity in [VelocityModel::Full, VelocityModel::FastFlapping] {
-        for (added_mass, split_span) in [(false, true), (true, true), (true, false)] {
+    for velocity in [
+        VelocityModel::Full,
+        VelocityModel::FastFlapping,
+        VelocityModel::FullAsPrinted,
+    ] {
+        for (added_mass, split_span, added_mass_form) in [
+            (false, true, AddedMassForm::SaneDickinson),
+            (true, true, AddedMassForm::SaneDickinson),
+            (true, false, AddedMassForm::SaneDickinson),
+            (true, true, AddedMassForm::Impulse),
+        ] {
             let options = AeroOptions {
                 velocity,
                 added_mass,
+                added_mass_form,
                 split_span,
                 rotational_drag: true,
                 ..AeroOptions::default()
@@ -75,7 +85,7 @@ fn affine_load_predicts_the_load_at_other_accelerations() {
                     let tol = 1e-10 * (want.force.norm() + df);
                     assert!(
                         close(&force, &want.force, tol),
-                        "{velocity:?} am={added_mass} k={k} c={c}: {force} vs {}",
+                        "{velocity:?} am={added_mass} {added_mass_form:?} k={k} c={c}: {force} vs {}",
                         want.force
                     );
                     let tolm = 1e-10 * (want.moment.norm() + (want.moment - plain.moment).norm());
@@ -101,7 +111,11 @@ fn affine_load_predicts_the_load_at_other_accelerations() {
 fn rate_sensitivity_matches_the_chord_velocity_rates() {
     // The map from accelerations to (U0_dot, U1_dot) against ChordVelocity::new itself.
     let mut rng = Rng::new(11);
-    for velocity in [VelocityModel::Full, VelocityModel::FastFlapping] {
+    for velocity in [
+        VelocityModel::Full,
+        VelocityModel::FastFlapping,
+        VelocityModel::FullAsPrinted,
+    ] {
         for k in 0..10 {
             let side = if k % 2 == 0 {
                 WingSide::Right
@@ -152,10 +166,17 @@ fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
             CoefficientModel::BermanWang(BermanWang::default()),
         ),
         (VelocityModel::Full, tabulated),
+        (VelocityModel::FullAsPrinted, CoefficientModel::default()),
     ];
     for (velocity, coefficients) in cases {
         let options = AeroOptions {
             velocity,
+            // The impulse form's in-plane and spanwise parts with the as-printed velocity.
+            added_mass_form: if velocity == VelocityModel::FullAsPrinted {
+                AddedMassForm::Impulse
+            } else {
+                AddedMassForm::SaneDickinson
+            },
             coefficients,
             added_mass: true,
             rotational_drag: true,
