@@ -9,10 +9,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::{AbdomenMode, AngleLaw, AngleSample, CompiledLaw, KinematicsError, KinematicsSpec};
 
-/// The paper's Monarch kinematics (reference-facts.md), embedded at compile time from
+/// The paper's Monarch kinematics (the authors' published fits), embedded at compile time from
 /// `data/kinematics/monarch_paper.toml` through the crate-local symlink, so the crate
 /// packages on its own.
 const MONARCH_PAPER_TOML: &str = include_str!("../monarch_paper.toml");
+/// The same with the thorax pitch the authors' simulations use (the paper as run),
+/// `data/kinematics/monarch_paper_asrun.toml`.
+const MONARCH_PAPER_AS_RUN_TOML: &str = include_str!("../monarch_paper_asrun.toml");
 
 /// A prescribed rotation and its rates at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -202,12 +205,21 @@ impl FlightKinematics {
         })
     }
 
-    /// The Monarch kinematics the paper's authors fit to trial 196 (reference-facts.md),
+    /// The Monarch kinematics the paper's authors fit to trial 196 (their published fits),
     /// from the embedded `data/kinematics/monarch_paper.toml`: Fourier series at the common
     /// `f = 10.2247` Hz, `beta = 25.4292` deg, symmetric wings.
     pub fn monarch_paper() -> Self {
         Self::from_toml_str(MONARCH_PAPER_TOML)
             .expect("the embedded data/kinematics/monarch_paper.toml is valid")
+    }
+
+    /// The Monarch kinematics as the paper's authors ran their simulations, from the
+    /// embedded `data/kinematics/monarch_paper_asrun.toml`: [`Self::monarch_paper`] with
+    /// the hand-tuned thorax pitch `theta_B'(t) = 1.3 theta_B(t) - 0.3 A0 - 3 deg`
+    /// (`A0` lowered by 3 deg, `AN` and `BN` multiplied by 1.3).
+    pub fn monarch_paper_as_run() -> Self {
+        Self::from_toml_str(MONARCH_PAPER_AS_RUN_TOML)
+            .expect("the embedded data/kinematics/monarch_paper_asrun.toml is valid")
     }
 
     /// Parses and validates a kinematics TOML text (format: [`crate::spec`]).

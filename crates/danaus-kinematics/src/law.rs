@@ -53,7 +53,7 @@ pub enum AngleLaw {
         value_deg: f64,
     },
     /// The Fourier series the paper's authors fit to the recorded angles
-    /// (reference-facts.md): `a(t) = A0 + sum_{q=1..n} AN_q cos(2 pi q h f t) +
+    /// (the authors' fits): `a(t) = A0 + sum_{q=1..n} AN_q cos(2 pi q h f t) +
     /// BN_q sin(2 pi q h f t)`, evaluated at the common wingbeat frequency `f`.
     Fourier {
         /// Mean `A0` (deg).
@@ -300,7 +300,7 @@ impl AngleLaw {
         law
     }
 
-    /// The law in opposite phase about its mean, `2 mean - a(t)` (reference-facts.md,
+    /// The law in opposite phase about its mean, `2 mean - a(t)` (the authors' definition,
     /// the abdomen study of paper section VI.D). Same as `scaled(-1.0)`.
     pub fn opposite(&self) -> AngleLaw {
         self.scaled(-1.0)

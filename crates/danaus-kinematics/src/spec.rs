@@ -77,7 +77,7 @@ pub enum AbdomenMode {
     Measured,
     /// Fixed at the law's exact mean over one wingbeat.
     Fixed,
-    /// Opposite phase: `2 mean(theta_A) - theta_A(t)` (reference-facts.md).
+    /// Opposite phase: `2 mean(theta_A) - theta_A(t)` (the authors' definition).
     Opposite,
 }
 

@@ -36,6 +36,30 @@ pub struct WingSpec {
     pub mass: f64,
     /// The planform.
     pub planform: PlanformSpec,
+    /// Which spanwise mass centre `nu_Ry` the wing link gets (TOML key
+    /// `wing.mass_centre`, default `"thin-plate"`; omitted from the TOML when default).
+    #[serde(default, skip_serializing_if = "WingMassCentre::is_thin_plate")]
+    pub mass_centre: WingMassCentre,
+}
+
+/// The spanwise coordinate `nu_Ry` of the wing's mass centre (section V.A).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WingMassCentre {
+    /// The uniform thin plate of section V.A's formula,
+    /// `nu_Ry = (1/S) int_0^l (c_LE - c_TE) y dy = r~_1 l` (default; erratum 7).
+    #[default]
+    ThinPlate,
+    /// Table 1's printed value, which the authors' simulations use: half the formula,
+    /// `nu_Ry = r~_1 l / 2` (1.5176e-2 m for the Monarch). `nu_Rx` and the inertia `J_R`
+    /// stay the thin plate's (Table 1's agree with the formulas).
+    Table1,
+}
+
+impl WingMassCentre {
+    fn is_thin_plate(&self) -> bool {
+        *self == WingMassCentre::ThinPlate
+    }
 }
 
 /// The TOML form of an [`Insect`]; unknown keys are rejected.
@@ -82,6 +106,7 @@ pub struct Insect {
     thorax: Segment,
     abdomen: Segment,
     wing_mass: f64,
+    wing_mass_centre: WingMassCentre,
     wing: WingPlanform,
 }
 
@@ -145,6 +170,7 @@ impl Insect {
             thorax: spec.thorax,
             abdomen: spec.abdomen,
             wing_mass: spec.wing.mass,
+            wing_mass_centre: spec.wing.mass_centre,
             wing,
         })
     }
@@ -160,6 +186,7 @@ impl Insect {
             wing: WingSpec {
                 mass: self.wing_mass,
                 planform: self.wing.spec().clone(),
+                mass_centre: self.wing_mass_centre,
             },
         }
     }
@@ -272,15 +299,32 @@ impl Insect {
         Vec3::new(-0.5 * self.thorax.length, 0.0, 0.0)
     }
 
-    /// The right wing as a rigid link: mass, root mu_R, thin-plate mass centre nu_R and
-    /// inertia J_R about the root (section V.A).
+    /// The right wing as a rigid link: mass, root mu_R, thin-plate mass centre nu_R (with
+    /// `nu_Ry` halved under [`WingMassCentre::Table1`]) and inertia J_R about the root
+    /// (section V.A).
     pub fn right_wing(&self) -> RigidLink {
+        let mut centre_of_mass = self.wing.plate_mass_centre();
+        if self.wing_mass_centre == WingMassCentre::Table1 {
+            centre_of_mass.y *= 0.5;
+        }
         RigidLink {
             mass: self.wing_mass,
             joint: self.right_wing_root(),
-            centre_of_mass: self.wing.plate_mass_centre(),
+            centre_of_mass,
             inertia: self.wing.plate_inertia(self.wing_mass),
         }
+    }
+
+    /// The wing mass-centre choice.
+    pub fn wing_mass_centre(&self) -> WingMassCentre {
+        self.wing_mass_centre
+    }
+
+    /// The same insect with another wing mass-centre choice (e.g.
+    /// [`WingMassCentre::Table1`], the paper as run).
+    pub fn with_wing_mass_centre(mut self, choice: WingMassCentre) -> Insect {
+        self.wing_mass_centre = choice;
+        self
     }
 
     /// The left wing: the mirror of the right, mu_L = (0, -w_B/2, 0), nu_Ly = -nu_Ry,

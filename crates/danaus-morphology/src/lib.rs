@@ -38,7 +38,7 @@ mod error;
 
 pub use danaus_lie::{Mat3, Vec3};
 pub use error::MorphologyError;
-pub use insect::{Insect, InsectSpec, Segment, WingSpec};
+pub use insect::{Insect, InsectSpec, Segment, WingMassCentre, WingSpec};
 pub use mass::{MassModel, RigidLink};
 pub use planform::{BetaPlanform, PlanformSamples, PlanformSpec, WingParameters, WingPlanform};
 pub use table1::{Table1Row, table1_comparison};

@@ -1,7 +1,7 @@
 //! The derived parameters of an insect beside the paper's Table 1 (the Monarch), for the
 //! `danaus morphology` report and for the tests.
 
-use crate::Insect;
+use crate::{Insect, WingMassCentre};
 
 /// One row of the comparison with Table 1.
 #[derive(Debug, Clone, PartialEq)]
@@ -291,8 +291,16 @@ pub fn table1_comparison(insect: &Insect) -> Vec<Table1Row> {
             "m",
             s(nu.y),
             s(NU_RY),
-            s(R1 * L),
-            "erratum 7: = r1 l; Table 1 prints half",
+            if insect.wing_mass_centre() == WingMassCentre::Table1 {
+                s(NU_RY)
+            } else {
+                s(R1 * L)
+            },
+            if insect.wing_mass_centre() == WingMassCentre::Table1 {
+                "as run: Table 1's value, half of erratum 7's r1 l"
+            } else {
+                "erratum 7: = r1 l; Table 1 prints half"
+            },
         ),
         row("wing area", "S", "m^2", s(p.area), s(S), s(S), "eq. (10)"),
         row(

@@ -246,3 +246,33 @@ fn names_parse_back() {
     }
     assert!("still".parse::<AbdomenMode>().is_err());
 }
+
+#[test]
+fn as_run_thorax_pitch_is_the_hand_tuned_fit() {
+    // theta_B'(t) = 1.3 theta_B(t) - 0.3 A0 - 3 deg (A0 - 3 deg, AN and BN x 1.3), the
+    // authors' simulation; every other angle exactly the fitted one.
+    let fit = FlightKinematics::monarch_paper();
+    let run = FlightKinematics::monarch_paper_as_run();
+    assert_eq!(fit.frequency(), run.frequency());
+    let a0 = 18.6094f64.to_radians();
+    assert!((fit.mean(Angle::ThoraxPitch) - a0).abs() < 1e-15);
+    assert!((run.mean(Angle::ThoraxPitch) - (a0 - 3f64.to_radians())).abs() < 1e-15);
+    for i in 0..40 {
+        let t = i as f64 * 0.0031;
+        let (f, r) = (
+            fit.angle(Angle::ThoraxPitch, t),
+            run.angle(Angle::ThoraxPitch, t),
+        );
+        let want = 1.3 * f.value - 0.3 * a0 - 3f64.to_radians();
+        assert!((r.value - want).abs() < 1e-14, "t={t}");
+        assert!((r.rate - 1.3 * f.rate).abs() < 1e-12 * f.rate.abs().max(1.0));
+        assert!(
+            (r.acceleration - 1.3 * f.acceleration).abs() < 1e-10 * f.acceleration.abs().max(1.0)
+        );
+        for angle in Angle::ALL {
+            if angle != Angle::ThoraxPitch {
+                assert_eq!(fit.angle(angle, t), run.angle(angle, t), "{angle:?}");
+            }
+        }
+    }
+}

@@ -74,3 +74,33 @@ fn table1_internal_identities() {
     let jb = m.mass_model().thorax_inertia;
     assert_eq!(jb[(1, 1)], jb[(2, 2)]);
 }
+
+#[test]
+fn table1_wing_mass_centre_is_half_the_thin_plate_value() {
+    use danaus_morphology::WingMassCentre;
+    let plate = Insect::monarch();
+    let as_run = Insect::monarch().with_wing_mass_centre(WingMassCentre::Table1);
+    let (p, a) = (plate.right_wing(), as_run.right_wing());
+    // Exactly half in y; x, mass, joint and inertia untouched.
+    assert_eq!(a.centre_of_mass.y, 0.5 * p.centre_of_mass.y);
+    assert_eq!(
+        (a.centre_of_mass.x, a.centre_of_mass.z),
+        (p.centre_of_mass.x, p.centre_of_mass.z)
+    );
+    assert_eq!((a.mass, a.joint, a.inertia), (p.mass, p.joint, p.inertia));
+    // The left wing is still the mirror image.
+    assert_eq!(as_run.left_wing().centre_of_mass.y, -a.centre_of_mass.y);
+    // Table 1 prints 1.5176e-2 m; the thin plate's r1 l of the fitted planform is twice that
+    // to the table's own 1e-3 agreement.
+    assert!((a.centre_of_mass.y - 1.5176e-2).abs() < 1e-3 * 1.5176e-2);
+    // The comparison table then checks the row against the printed value.
+    let rows = table1_comparison(&as_run);
+    let row = rows.iter().find(|r| r.symbol == "nu_Ry").unwrap();
+    assert!(row.relative_difference.unwrap().abs() < 1e-3);
+    // TOML: the key appears only when it is not the default, and round-trips.
+    assert!(!plate.to_toml_string().contains("mass_centre"));
+    let text = as_run.to_toml_string();
+    assert!(text.contains("mass_centre = \"table1\""));
+    assert_eq!(Insect::from_toml_str(&text).unwrap(), as_run);
+    assert!(Insect::from_toml_str(&text.replace("\"table1\"", "\"table-1\"")).is_err());
+}
