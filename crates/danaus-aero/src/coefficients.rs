@@ -89,29 +89,61 @@ impl ForceCoefficients for SaneDickinson {
     }
 }
 
-/// The Berman & Wang (2007) form `C_L = C_T sin 2 alpha`,
+/// The Berman & Wang (2007, J. Fluid Mech. 582) form `C_L = C_T sin 2 alpha`,
 /// `C_D = C_D(0) cos^2 alpha + C_D(pi/2) sin^2 alpha` (the second coefficient is the drag
-/// coefficient *at* `alpha = pi/2`, not `C_D pi / 2`). The defaults are the fit of
-/// Wang, Birch & Dickinson (2004) to Dickinson's robotic-wing data, `C_L = 1.2 sin 2a`,
-/// `C_D = 1.4 - cos 2a`.
+/// coefficient *at* `alpha = pi/2`, not `C_D pi / 2`), with the per-insect values of their
+/// table: [`BermanWang::FRUIT_FLY`] (the default), [`BermanWang::BUMBLEBEE`],
+/// [`BermanWang::HAWKMOTH`]. (Their rotational coefficient `C_R = pi` belongs to their
+/// rotational force, not to these translational coefficients; see the crate's equation
+/// notes.)
+///
+/// ```
+/// use danaus_aero::{BermanWang, ForceCoefficients};
+/// let fly = BermanWang::default();
+/// assert_eq!(fly, BermanWang::FRUIT_FLY);
+/// let a = 45f64.to_radians();
+/// assert!((fly.lift(a) - 1.833).abs() < 1e-15); // C_T sin 90 deg
+/// assert!((fly.drag(a) - 0.5 * (0.21 + 3.35)).abs() < 1e-15);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct BermanWang {
-    /// Lift amplitude `C_T` (1.2).
+    /// Lift amplitude `C_T` (fruit fly 1.833).
     pub c_t: f64,
-    /// Drag at zero angle of attack `C_D(0)` (0.4).
+    /// Drag at zero angle of attack `C_D(0)` (fruit fly 0.21).
     pub c_d0: f64,
-    /// Drag at ninety degrees `C_D(pi/2)` (2.4).
+    /// Drag at ninety degrees `C_D(pi/2)` (fruit fly 3.35).
     pub c_d_pi2: f64,
 }
 
+impl BermanWang {
+    /// Fruit fly (*Drosophila*): `C_T = 1.833`, `C_D(0) = 0.21`, `C_D(pi/2) = 3.35`
+    /// (Berman & Wang 2007, as transcribed; from Dickinson's robotic-wing data).
+    pub const FRUIT_FLY: BermanWang = BermanWang {
+        c_t: 1.833,
+        c_d0: 0.21,
+        c_d_pi2: 3.35,
+    };
+    /// Bumblebee: `C_T = 1.341`, `C_D(0) = 0`, `C_D(pi/2) = 2.93` (Berman & Wang 2007, as
+    /// transcribed).
+    pub const BUMBLEBEE: BermanWang = BermanWang {
+        c_t: 1.341,
+        c_d0: 0.0,
+        c_d_pi2: 2.93,
+    };
+    /// Hawkmoth: `C_T = 1.678`, `C_D(0) = 0.07`, `C_D(pi/2) = 3.06` (Berman & Wang 2007, as
+    /// transcribed).
+    pub const HAWKMOTH: BermanWang = BermanWang {
+        c_t: 1.678,
+        c_d0: 0.07,
+        c_d_pi2: 3.06,
+    };
+}
+
 impl Default for BermanWang {
+    /// [`BermanWang::FRUIT_FLY`].
     fn default() -> Self {
-        Self {
-            c_t: 1.2,
-            c_d0: 0.4,
-            c_d_pi2: 2.4,
-        }
+        Self::FRUIT_FLY
     }
 }
 
@@ -314,14 +346,29 @@ mod tests {
 
     #[test]
     fn berman_wang_matches_double_angle_form() {
-        let m = BermanWang::default();
-        for k in 0..=20 {
-            let a = FRAC_PI_2 * k as f64 / 20.0;
-            assert!((m.lift(a) - 1.2 * (2.0 * a).sin()).abs() < 1e-15);
-            assert!((m.drag(a) - (1.4 - (2.0 * a).cos())).abs() < 1e-14);
+        for m in [
+            BermanWang::FRUIT_FLY,
+            BermanWang::BUMBLEBEE,
+            BermanWang::HAWKMOTH,
+        ] {
+            // C_D = C_D(0) cos^2 a + C_D(pi/2) sin^2 a
+            //     = (C_D(0) + C_D(pi/2))/2 - (C_D(pi/2) - C_D(0))/2 cos 2a.
+            let (mean, half) = (0.5 * (m.c_d0 + m.c_d_pi2), 0.5 * (m.c_d_pi2 - m.c_d0));
+            for k in 0..=20 {
+                let a = FRAC_PI_2 * k as f64 / 20.0;
+                assert!((m.lift(a) - m.c_t * (2.0 * a).sin()).abs() < 1e-15);
+                assert!((m.drag(a) - (mean - half * (2.0 * a).cos())).abs() < 1e-14);
+            }
+            assert!((m.drag(FRAC_PI_2) - m.c_d_pi2).abs() < 1e-15);
+            assert!((m.drag(0.0) - m.c_d0).abs() < 1e-15);
+            // Lift peaks at 45 deg with C_T; drag grows monotonically to C_D(pi/2).
+            assert!((m.lift(FRAC_PI_2 / 2.0) - m.c_t).abs() < 1e-15);
         }
-        assert!((m.drag(FRAC_PI_2) - m.c_d_pi2).abs() < 1e-15);
-        assert!((m.drag(0.0) - m.c_d0).abs() < 1e-15);
+        assert_eq!(BermanWang::default(), BermanWang::FRUIT_FLY);
+        assert_eq!(
+            (BermanWang::BUMBLEBEE.c_t, BermanWang::HAWKMOTH.c_d0),
+            (1.341, 0.07)
+        );
     }
 
     #[test]

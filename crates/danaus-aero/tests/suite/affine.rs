@@ -206,8 +206,20 @@ fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
                         )
                     })
             };
-            let scale = load.force.norm() + 1e-30;
-            let mscale = load.moment.norm() + 1e-30;
+            // Round-off relative to the parts' own sizes (the total can cancel between them:
+            // lift against drag against the rotational force).
+            let scale = load.lift.norm()
+                + load.drag.norm()
+                + load.rotational.norm()
+                + load.added_mass.norm()
+                + load.rotational_drag.norm()
+                + 1e-30;
+            let mscale = load.lift_moment.norm()
+                + load.drag_moment.norm()
+                + load.rotational_moment.norm()
+                + load.added_mass_moment.norm()
+                + load.rotational_drag_moment.norm()
+                + 1e-30;
             for (name, part, moment, f) in [
                 ("lift", load.lift, load.lift_moment, sum(&|e| e.lift)),
                 ("drag", load.drag, load.drag_moment, sum(&|e| e.drag)),
@@ -235,11 +247,8 @@ fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
                     "{name} k={k}: {part} vs {}",
                     f.0
                 );
-                // Same nodes, different summation order: round-off of up to ~36 nodes
-                // (2 x 36 x 1.1e-16 ~ 8e-15) times the cancellation between the moments of
-                // opposite sign along the span (up to ~10 here), hence 1e-13.
                 assert!(
-                    close(&moment, &f.1, 1e-13 * mscale),
+                    close(&moment, &f.1, 1e-14 * mscale),
                     "{name} moment k={k}: {} of {mscale}",
                     (moment - f.1).norm()
                 );
