@@ -8,6 +8,8 @@
 //!   Ellington's beta distribution — and its parameters S, AR, c_bar, S_k, r~_k, v~, r~_k(v)
 //!   and centres of pressure (eqs. 10-17), with exact spanwise integrals; the thin-plate
 //!   mass centre and inertia of section V.A.
+//! - [`measured`]: [`MeasuredPlanform`], a planform through measured edge samples by
+//!   shape-preserving piecewise cubics, with exact spanwise integrals.
 //! - [`mass`]: [`RigidLink`] (a wing or the abdomen hinged to the thorax, eqs. 43-44),
 //!   [`MassModel`], cylinder inertias and the parallel-axis shift.
 //! - [`insect`]: [`Insect`], thorax, abdomen, wings, air density and gravity, with TOML
@@ -29,6 +31,7 @@
 
 pub mod insect;
 pub mod mass;
+pub mod measured;
 pub mod planform;
 pub mod polynomial;
 mod special;
@@ -40,5 +43,6 @@ pub use danaus_lie::{Mat3, Vec3};
 pub use error::MorphologyError;
 pub use insect::{Insect, InsectSpec, Segment, WingMassCentre, WingSpec};
 pub use mass::{MassModel, RigidLink};
+pub use measured::MeasuredPlanform;
 pub use planform::{BetaPlanform, PlanformSamples, PlanformSpec, WingParameters, WingPlanform};
 pub use table1::{Table1Row, table1_comparison};

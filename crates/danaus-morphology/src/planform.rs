@@ -4,7 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{finite, positive};
-use crate::polynomial::{Polynomial, integrate_exact};
+use crate::measured::{MeasuredPlanform, MonotoneCubic, check_samples, integrate_segments};
+use crate::polynomial::{Polynomial, integrate_exact, negative_minimum};
 use crate::special::ln_beta;
 use crate::{Mat3, MorphologyError, Vec3};
 
@@ -60,6 +61,8 @@ pub enum PlanformSpec {
     Samples(PlanformSamples),
     /// Ellington's beta distribution.
     Beta(BetaPlanform),
+    /// Measured samples interpolated by shape-preserving piecewise cubics.
+    Measured(MeasuredPlanform),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -69,6 +72,11 @@ enum Shape {
         leading_edge: Polynomial,
         trailing_edge: Polynomial,
         chord: Polynomial,
+    },
+    /// c_LE, c_TE as monotone piecewise cubics in r (m) through the measured samples.
+    Measured {
+        leading_edge: MonotoneCubic,
+        trailing_edge: MonotoneCubic,
     },
     /// c(r) = c_bar r~^(p-1) (1 - r~)^(q-1) / B(p, q).
     Beta {
@@ -127,7 +135,68 @@ impl WingPlanform {
                 Self::from_samples(&s.r, &s.leading_edge, &s.trailing_edge, s.order)
             }
             PlanformSpec::Beta(b) => Self::from_beta_spec(b),
+            PlanformSpec::Measured(m) => Self::from_measured(m),
         }
+    }
+
+    /// A planform through measured `(r, c_LE, c_TE)` samples (metres): each edge the
+    /// shape-preserving (monotone) piecewise-cubic Hermite interpolant of its samples, so
+    /// the edges pass through every sample without the overshoot of a global fit; every
+    /// spanwise integral is exact (per segment, Gauss-Legendre of the integrand's degree).
+    /// The span l is the last station.
+    ///
+    /// ```
+    /// use danaus_morphology::{MeasuredPlanform, WingPlanform};
+    /// // A rectangle 5 cm by 2 cm, sampled at uneven stations.
+    /// let w = WingPlanform::from_measured(&MeasuredPlanform {
+    ///     r: vec![0.0, 0.01, 0.035, 0.05],
+    ///     leading_edge: vec![0.005; 4],
+    ///     trailing_edge: vec![-0.015; 4],
+    /// })?;
+    /// assert!((w.area() - 0.05 * 0.02).abs() < 1e-17);
+    /// assert!((w.plate_mass_centre().y - 0.025).abs() < 1e-16);
+    /// # Ok::<(), danaus_morphology::MorphologyError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`MorphologyError::LengthMismatch`], [`MorphologyError::NotFinite`],
+    /// [`MorphologyError::OutOfRange`] (`r[0] < 0`), [`MorphologyError::NonMonotonic`],
+    /// [`MorphologyError::TooFewSamples`] (fewer than two stations),
+    /// [`MorphologyError::NegativeChord`] (at a sample or between samples),
+    /// [`MorphologyError::NonPositive`] (span or area).
+    pub fn from_measured(m: &MeasuredPlanform) -> Result<Self, MorphologyError> {
+        let (r, le, te) = (&m.r, &m.leading_edge, &m.trailing_edge);
+        check_samples(r, le, te)?;
+        if r.len() < 2 {
+            return Err(MorphologyError::TooFewSamples {
+                field: "r".to_string(),
+                samples: r.len(),
+                order: 1,
+                needed: 2,
+            });
+        }
+        let span = positive("r (last sample, the span)", r[r.len() - 1])?;
+        let (leading_edge, trailing_edge) = (MonotoneCubic::new(r, le), MonotoneCubic::new(r, te));
+        // Two monotone cubics can still cross between samples: check each segment's chord.
+        for ((x0, h, p), (_, _, q)) in leading_edge.segments().zip(trailing_edge.segments()) {
+            if let Some((t, c)) = negative_minimum(&p.combine(1.0, q, -1.0)) {
+                return Err(MorphologyError::NegativeChord {
+                    field: "leading_edge - trailing_edge (interpolated)".to_string(),
+                    r: x0 + t * h,
+                    chord: c,
+                });
+            }
+        }
+        let planform = WingPlanform {
+            span,
+            shape: Shape::Measured {
+                leading_edge,
+                trailing_edge,
+            },
+            spec: PlanformSpec::Measured(m.clone()),
+        };
+        positive("area (interpolated chord)", planform.area())?;
+        Ok(planform)
     }
 
     /// A planform from measured `(r, c_LE, c_TE)` samples (metres), each edge fitted by a
@@ -150,18 +219,7 @@ impl WingPlanform {
         order: usize,
     ) -> Result<Self, MorphologyError> {
         let n = r.len();
-        for (name, col) in [
-            ("leading_edge", leading_edge),
-            ("trailing_edge", trailing_edge),
-        ] {
-            if col.len() != n {
-                return Err(MorphologyError::LengthMismatch {
-                    field: name.to_string(),
-                    expected: n,
-                    found: col.len(),
-                });
-            }
-        }
+        check_samples(r, leading_edge, trailing_edge)?;
         if n < order + 1 {
             return Err(MorphologyError::TooFewSamples {
                 field: "r".to_string(),
@@ -169,41 +227,6 @@ impl WingPlanform {
                 order,
                 needed: order + 1,
             });
-        }
-        for (name, col) in [
-            ("r", r),
-            ("leading_edge", leading_edge),
-            ("trailing_edge", trailing_edge),
-        ] {
-            for (i, &v) in col.iter().enumerate() {
-                finite(&format!("{name}[{i}]"), v)?;
-            }
-        }
-        if r[0] < 0.0 {
-            return Err(MorphologyError::OutOfRange {
-                field: "r[0]".to_string(),
-                value: r[0],
-                reason: "span positions start at the root, r >= 0".to_string(),
-            });
-        }
-        for i in 1..n {
-            if r[i] <= r[i - 1] {
-                return Err(MorphologyError::NonMonotonic {
-                    field: "r".to_string(),
-                    index: i,
-                    previous: r[i - 1],
-                    value: r[i],
-                });
-            }
-        }
-        for i in 0..n {
-            if leading_edge[i] < trailing_edge[i] {
-                return Err(MorphologyError::NegativeChord {
-                    field: format!("leading_edge[{i}] - trailing_edge[{i}]"),
-                    r: r[i],
-                    chord: leading_edge[i] - trailing_edge[i],
-                });
-            }
         }
         let span = positive("r (last sample, the span)", r[n - 1])?;
         let s: Vec<f64> = r.iter().map(|&x| x / span).collect();
@@ -326,7 +349,7 @@ impl WingPlanform {
                 trailing_edge,
                 ..
             } => Some((leading_edge, trailing_edge)),
-            Shape::Beta { .. } => None,
+            Shape::Beta { .. } | Shape::Measured { .. } => None,
         }
     }
 
@@ -334,7 +357,7 @@ impl WingPlanform {
     pub fn beta_shape(&self) -> Option<(f64, f64)> {
         match self.shape {
             Shape::Beta { p, q, .. } => Some((p, q)),
-            Shape::Polynomial { .. } => None,
+            Shape::Polynomial { .. } | Shape::Measured { .. } => None,
         }
     }
 
@@ -351,6 +374,10 @@ impl WingPlanform {
         let s = r / self.span;
         match &self.shape {
             Shape::Polynomial { chord, .. } => chord.eval(s),
+            Shape::Measured {
+                leading_edge,
+                trailing_edge,
+            } => leading_edge.eval(r) - trailing_edge.eval(r),
             Shape::Beta {
                 mean_chord,
                 p,
@@ -368,6 +395,7 @@ impl WingPlanform {
         }
         match &self.shape {
             Shape::Polynomial { leading_edge, .. } => leading_edge.eval(r / self.span),
+            Shape::Measured { leading_edge, .. } => leading_edge.eval(r),
             Shape::Beta {
                 leading_edge_fraction,
                 ..
@@ -383,6 +411,7 @@ impl WingPlanform {
         }
         match &self.shape {
             Shape::Polynomial { trailing_edge, .. } => trailing_edge.eval(r / self.span),
+            Shape::Measured { trailing_edge, .. } => trailing_edge.eval(r),
             Shape::Beta {
                 leading_edge_fraction,
                 ..
@@ -401,6 +430,12 @@ impl WingPlanform {
                 let f = |s: f64| s.powi(k as i32) * chord.eval(s).powi(n as i32);
                 l.powi(k as i32 + 1) * integrate_exact(f, degree)
             }
+            Shape::Measured {
+                leading_edge,
+                trailing_edge,
+            } => integrate_segments(leading_edge, trailing_edge, k, n, |a, b| {
+                (a - b).powi(n as i32)
+            }),
             Shape::Beta {
                 mean_chord,
                 p,
@@ -435,6 +470,12 @@ impl WingPlanform {
                 };
                 self.span.powi(k as i32 + 1) * integrate_exact(f, degree)
             }
+            Shape::Measured {
+                leading_edge,
+                trailing_edge,
+            } => integrate_segments(leading_edge, trailing_edge, k, n, |a, b| {
+                a.powi(n as i32) - b.powi(n as i32)
+            }),
             Shape::Beta {
                 leading_edge_fraction: a,
                 ..
@@ -561,50 +602,4 @@ fn beta_density(s: f64, p: f64, q: f64, ln_b: f64) -> f64 {
         log += (q - 1.0) * (1.0 - s).ln();
     }
     log.exp()
-}
-
-/// The most negative value of `p` on [0, 1], if it is negative: a fine grid locates the
-/// local minima and a golden-section search refines each one.
-fn negative_minimum(p: &Polynomial) -> Option<(f64, f64)> {
-    const N: usize = 1024;
-    let scale = (0..=N)
-        .map(|i| p.eval(i as f64 / N as f64).abs())
-        .fold(0.0, f64::max);
-    let tolerance = 1e-12 * scale;
-    let mut worst: Option<(f64, f64)> = None;
-    let mut consider = |s: f64, v: f64| {
-        if v < -tolerance && worst.is_none_or(|(_, w)| v < w) {
-            worst = Some((s, v));
-        }
-    };
-    consider(0.0, p.eval(0.0));
-    consider(1.0, p.eval(1.0));
-    for i in 1..N {
-        let (a, b, c) = (
-            p.eval((i - 1) as f64 / N as f64),
-            p.eval(i as f64 / N as f64),
-            p.eval((i + 1) as f64 / N as f64),
-        );
-        if b <= a && b <= c {
-            let (mut lo, mut hi) = ((i - 1) as f64 / N as f64, (i + 1) as f64 / N as f64);
-            let g = 0.5 * (5f64.sqrt() - 1.0);
-            for _ in 0..60 {
-                let x1 = hi - g * (hi - lo);
-                let x2 = lo + g * (hi - lo);
-                if p.eval(x1) < p.eval(x2) {
-                    hi = x2;
-                } else {
-                    lo = x1;
-                }
-            }
-            let s = 0.5 * (lo + hi);
-            let (s, v) = if p.eval(s) <= b {
-                (s, p.eval(s))
-            } else {
-                (i as f64 / N as f64, b)
-            };
-            consider(s, v);
-        }
-    }
-    worst
 }

@@ -195,3 +195,49 @@ pub fn integrate_exact<F: Fn(f64) -> f64>(f: F, degree: usize) -> f64 {
         })
         .sum()
 }
+
+/// The most negative value of `p` on [0, 1], if it is negative: a fine grid locates the
+/// local minima and a golden-section search refines each one.
+pub(crate) fn negative_minimum(p: &Polynomial) -> Option<(f64, f64)> {
+    const N: usize = 1024;
+    let scale = (0..=N)
+        .map(|i| p.eval(i as f64 / N as f64).abs())
+        .fold(0.0, f64::max);
+    let tolerance = 1e-12 * scale;
+    let mut worst: Option<(f64, f64)> = None;
+    let mut consider = |s: f64, v: f64| {
+        if v < -tolerance && worst.is_none_or(|(_, w)| v < w) {
+            worst = Some((s, v));
+        }
+    };
+    consider(0.0, p.eval(0.0));
+    consider(1.0, p.eval(1.0));
+    for i in 1..N {
+        let (a, b, c) = (
+            p.eval((i - 1) as f64 / N as f64),
+            p.eval(i as f64 / N as f64),
+            p.eval((i + 1) as f64 / N as f64),
+        );
+        if b <= a && b <= c {
+            let (mut lo, mut hi) = ((i - 1) as f64 / N as f64, (i + 1) as f64 / N as f64);
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..60 {
+                let x1 = hi - g * (hi - lo);
+                let x2 = lo + g * (hi - lo);
+                if p.eval(x1) < p.eval(x2) {
+                    hi = x2;
+                } else {
+                    lo = x1;
+                }
+            }
+            let s = 0.5 * (lo + hi);
+            let (s, v) = if p.eval(s) <= b {
+                (s, p.eval(s))
+            } else {
+                (i as f64 / N as f64, b)
+            };
+            consider(s, v);
+        }
+    }
+    worst
+}

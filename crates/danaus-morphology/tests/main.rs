@@ -6,6 +6,7 @@ mod suite {
     mod fit;
     mod inertia;
     mod integrals;
+    mod measured;
     mod table1;
     mod toml;
 }
