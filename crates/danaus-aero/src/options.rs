@@ -209,6 +209,29 @@ mod tests {
     }
 
     #[test]
+    fn the_paper_as_run_reads_from_toml() {
+        let o: AeroOptions = toml::from_str(
+            "rotational_force = false\nvelocity = \"full-as-printed\"\n\
+             span_quadrature = \"equal-stations\"\nnodes = 50\n\
+             added_mass = true\nadded_mass_form = \"impulse\"\n",
+        )
+        .unwrap();
+        assert!(!o.rotational_force);
+        assert_eq!(o.velocity, VelocityModel::FullAsPrinted);
+        assert_eq!(o.span_quadrature, SpanQuadrature::EqualStations);
+        assert_eq!(o.added_mass_form, AddedMassForm::Impulse);
+        o.validate().unwrap();
+        let back: AeroOptions = toml::from_str(&toml::to_string(&o).unwrap()).unwrap();
+        assert_eq!(back, o);
+        // One station cannot span root and tip.
+        let one = AeroOptions { nodes: 1, ..o };
+        assert!(matches!(
+            one.validate(),
+            Err(AeroError::InvalidOption { field: "nodes", .. })
+        ));
+    }
+
+    #[test]
     fn unknown_keys_and_bad_values_are_rejected() {
         assert!(toml::from_str::<AeroOptions>("node = 8").is_err());
         assert!(

@@ -226,13 +226,17 @@ mod tests {
     }
 
     #[test]
-    fn nodes_sorted_interior_and_roots() {
-        let n = 50;
-        let (x, _) = gauss_legendre(n).unwrap();
-        for k in 0..n {
-            assert!(x[k] > -1.0 && x[k] < 1.0);
-            if k > 0 {
-                assert!(x[k] > x[k - 1]);
+    fn nodes_sorted_interior_and_symmetric() {
+        for n in [1usize, 2, 7, 50] {
+            let (x, w) = gauss_legendre(n).unwrap();
+            for k in 0..n {
+                assert!(x[k] > -1.0 && x[k] < 1.0);
+                if k > 0 {
+                    assert!(x[k] > x[k - 1]);
+                }
+                // The rule is symmetric about 0 (to the round-off of the [0, 1] mapping).
+                assert!((x[k] + x[n - 1 - k]).abs() < 1e-15, "n={n} k={k}");
+                assert!((w[k] - w[n - 1 - k]).abs() < 1e-15, "n={n} k={k}");
             }
         }
     }
