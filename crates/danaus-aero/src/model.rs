@@ -3,6 +3,7 @@
 use std::sync::Arc;
 
 use danaus_lie::Vec3;
+use danaus_lie::so3::{self, Axis};
 
 use crate::velocity::{
     ChordVelocity, angle_of_attack, norm_u_alpha_dot, rotational_sign, sgn, side_sign,
@@ -62,6 +63,8 @@ pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     c_rot: f64,
     /// `(x0^3 - (1 - x0)^3) / 3`: chordwise lever integral of the rotational drag.
     rotational_drag_lever: f64,
+    /// The spanwise twist at the tip (rad), [`AeroOptions::twist_deg`].
+    twist: f64,
 }
 
 impl<C: ForceCoefficients + std::fmt::Debug> std::fmt::Debug for QuasiSteadyModel<C> {
@@ -143,6 +146,7 @@ impl QuasiSteadyModel<CoefficientModel> {
             air_density,
             c_rot: options.rotational_coefficient(),
             rotational_drag_lever: (x0.powi(3) - (1.0 - x0).powi(3)) / 3.0,
+            twist: options.twist_deg.to_radians(),
             table: table_for(&options.coefficients),
             coefficients: options.coefficients.clone(),
             options,
@@ -173,6 +177,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             coefficients,
             c_rot: self.c_rot,
             rotational_drag_lever: self.rotational_drag_lever,
+            twist: self.twist,
         }
     }
 
@@ -180,7 +185,8 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     /// discretisation (split at the sign changes of `U1`, `U3` when enabled). No allocation.
     #[inline]
     fn for_each_node(&self, field: &ChordVelocity, mut f: impl FnMut(f64, f64, f64)) {
-        if let (true, Some(chord)) = (self.options.split_span, &self.chord) {
+        // With twist the sign changes of the element-frame U are not the affine roots below.
+        if let (true, 0.0, Some(chord)) = (self.options.split_span, self.twist, &self.chord) {
             let l = self.elements.span();
             let mut cuts = [0.0, l, l, l];
             let mut count = 1;
@@ -243,8 +249,14 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
 
     /// The per-unit-span forces of one element seeing chord velocity `u` and rate `u_dot`.
     #[inline]
-    fn terms(&self, c: f64, u: &Vec3, u_dot: &Vec3, field: &ChordVelocity, floor: f64) -> Terms {
-        let pitch_rate = field.pitch_rate;
+    fn terms(
+        &self,
+        c: f64,
+        u: &Vec3,
+        u_dot: &Vec3,
+        (frame_rate, pitch_rate): (&Vec3, f64),
+        floor: f64,
+    ) -> Terms {
         let rho = self.air_density;
         let speed = (u.x * u.x + u.z * u.z).sqrt();
         let zero = Vec3::zeros();
@@ -274,7 +286,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             let mut f = Vec3::new(0.0, 0.0, -m_a * u_dot.z);
             if self.options.added_mass_form == AddedMassForm::Impulse {
                 // -m_a U_n (W x e3), W x e3 = (W2, -W1, 0).
-                let w = field.frame_rate;
+                let w = frame_rate;
                 f += -m_a * u.z * Vec3::new(w.y, -w.x, 0.0);
             }
             f
@@ -330,7 +342,12 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     /// ```
     pub fn wing_load(&self, thorax: &ThoraxState, wing: &WingState, wind: &Vec3) -> WingLoad {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
-        self.accumulate::<false>(&field, side_sign(wing.side)).0
+        let s = side_sign(wing.side);
+        if self.twist == 0.0 {
+            self.accumulate::<false, false>(&field, s).0
+        } else {
+            self.accumulate::<false, true>(&field, s).0
+        }
     }
 
     /// [`Self::wing_load`] together with its exact linear sensitivity to the accelerations
@@ -346,13 +363,20 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     ) -> AffineWingLoad {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
         let s = side_sign(wing.side);
-        let (load, m) = self.accumulate::<true>(&field, s);
-        // The sensitivity is a force along e3 per unit span; its moment s r e2 x e3 = s r e1.
+        let (load, [mz, mx]) = if self.twist == 0.0 {
+            self.accumulate::<true, false>(&field, s)
+        } else {
+            self.accumulate::<true, true>(&field, s)
+        };
+        // The sensitivity is a force in the e1-e3 plane per unit span (along e3 without
+        // twist); the moment of (fx, 0, fz) at s r e2 is s r (fz, 0, -fx).
         let mut d_force_d_rate = SMatrix::<f64, 3, 4>::zeros();
         let mut d_moment_d_rate = SMatrix::<f64, 3, 4>::zeros();
         for k in 0..4 {
-            d_force_d_rate[(2, k)] = m[k];
-            d_moment_d_rate[(0, k)] = s * m[k + 2];
+            d_force_d_rate[(2, k)] = mz[k];
+            d_moment_d_rate[(0, k)] = s * mz[k + 2];
+            d_force_d_rate[(0, k)] = mx[k];
+            d_moment_d_rate[(2, k)] = -s * mx[k + 2];
         }
         let map = ChordVelocity::rate_sensitivity(thorax, wing, self.options.velocity);
         AffineWingLoad {
@@ -379,13 +403,15 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     /// side. It equals the private per-element `terms` (used by [`Self::spanwise`]) to
     /// round-off (tested to 1e-14).
     #[inline(always)]
-    fn accumulate<const SENS: bool>(&self, field: &ChordVelocity, s: f64) -> (WingLoad, [f64; 6]) {
+    fn accumulate<const SENS: bool, const TWIST: bool>(
+        &self,
+        field: &ChordVelocity,
+        s: f64,
+    ) -> (WingLoad, [[f64; 6]; 2]) {
         let rho = self.air_density;
         let rot_on = self.options.rotational_force;
         let am_on = self.options.added_mass;
         let am_impulse = self.options.added_mass_form == AddedMassForm::Impulse;
-        // W x e3 = (W2, -W1, 0): the turning of the chord normal (impulse form only).
-        let w_e3 = (field.frame_rate.y, -field.frame_rate.x);
         let rd_on = self.options.rotational_drag;
         let k_rot = rho * self.c_rot;
         let k_am = -0.25 * std::f64::consts::PI * rho;
@@ -396,19 +422,70 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             * self.rotational_drag_lever
             * (pr * pr.abs());
         let (u0, u1, ud0, ud1) = (field.u0, field.u1, field.u0_dot, field.u1_dot);
-        // [w f, w r f] sums: lift x, lift z, drag x, drag z, rotational z, added-mass z,
-        // rotational-drag z, added-mass x, added-mass y.
-        let mut f = [[0.0f64; 2]; 9];
-        let mut m = [0.0; 6];
-        self.for_each_node(field, |r, w, c| {
-            let ux = u0.x + r * u1.x;
-            let uz = u0.z + r * u1.z;
-            let udx = ud0.x + r * ud1.x;
-            let udz = ud0.z + r * ud1.z;
-            let wr = w * r;
-            let mut add = |k: usize, v: f64| {
-                f[k][0] += w * v;
-                f[k][1] += wr * v;
+        let w = field.frame_rate;
+        // twist angle per metre of span: tau(r) = twist r / l
+        let twist_rate = self.twist / self.elements.span();
+        // [w f, w r f] sums, wing frame: lift x, lift z, drag x, drag z, rotational z,
+        // added-mass z, rotational-drag z, added-mass x, (unused), rotational x,
+        // rotational-drag x.
+        let mut f = [[0.0f64; 2]; 11];
+        // Moments of the sensitivity of the e3 (mz) and e1 (mx) force densities.
+        let mut mz = [0.0; 6];
+        let mut mx = [0.0; 6];
+        // [w f, w r f] of the added mass along e2 (impulse form).
+        let mut am_y = [0.0f64; 2];
+        self.for_each_node(field, |r, wt, c| {
+            // The element frame is the wing frame turned by tau(r) about e2: components
+            // v' = Ry(tau)^T v, and back v = Ry(tau) v' (tau = 0 without twist).
+            let (sn, cs) = if TWIST {
+                (twist_rate * r).sin_cos()
+            } else {
+                (0.0, 1.0)
+            };
+            let (ux, uz) = (u0.x + r * u1.x, u0.z + r * u1.z);
+            let (udx, udz) = (ud0.x + r * ud1.x, ud0.z + r * ud1.z);
+            let (ux, uz, udx, udz) = if TWIST {
+                (
+                    cs * ux - sn * uz,
+                    sn * ux + cs * uz,
+                    cs * udx - sn * udz,
+                    sn * udx + cs * udz,
+                )
+            } else {
+                (ux, uz, udx, udz)
+            };
+            let wr = wt * r;
+            // Add an element-frame force (vx', vz') to the wing-frame sums kx, kz.
+            let mut add = |kx: usize, kz: usize, vx: f64, vz: f64| {
+                let (x, z) = if TWIST {
+                    (cs * vx + sn * vz, -sn * vx + cs * vz)
+                } else {
+                    (vx, vz)
+                };
+                f[kx][0] += wt * x;
+                f[kx][1] += wr * x;
+                f[kz][0] += wt * z;
+                f[kz][1] += wr * z;
+            };
+            // The sensitivity (gx', gz') of an element-frame e3' force to (udx', udz'):
+            // in wing-frame rates (Gx, Gz) = (c gx' + s gz', -s gx' + c gz'), the force
+            // along Ry e3 = (s, 0, c).
+            let mut sens = |gx: f64, gz: f64| {
+                let (gx, gz) = if TWIST {
+                    (cs * gx + sn * gz, -sn * gx + cs * gz)
+                } else {
+                    (gx, gz)
+                };
+                for (m, dir) in [(&mut mz, cs), (&mut mx, sn)] {
+                    if TWIST || dir != 0.0 {
+                        m[0] += wt * dir * gx;
+                        m[1] += wt * dir * gz;
+                        m[2] += wr * dir * gx;
+                        m[3] += wr * dir * gz;
+                        m[4] += wr * r * dir * gx;
+                        m[5] += wr * r * dir * gz;
+                    }
+                }
             };
             let speed = (ux * ux + uz * uz).sqrt();
             if speed > field.speed_floor(r) {
@@ -432,10 +509,8 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                 // eq. (23): sgn(U1 U3) C_L q e2 x U, e2 x U = (U3, 0, -U1); eq. (25).
                 let cl = q * c_l * sgn(ux * uz);
                 let cd = -q * c_d;
-                add(0, cl * uz);
-                add(1, -cl * ux);
-                add(2, cd * ux);
-                add(3, cd * uz);
+                add(0, 1, cl * uz, -cl * ux);
+                add(2, 3, cd * ux, cd * uz);
                 if rot_on {
                     let kc = k_rot * c * c;
                     let (rot, gx, gz) = if ux == 0.0 {
@@ -445,56 +520,51 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                         let g = -sgn(ux) * kc / speed;
                         (g * (ux * udz - uz * udx), -g * uz, g * ux)
                     };
-                    add(4, rot);
+                    add(9, 4, 0.0, rot);
                     if SENS {
-                        m[0] += w * gx;
-                        m[1] += w * gz;
-                        m[2] += wr * gx;
-                        m[3] += wr * gz;
-                        m[4] += wr * r * gx;
-                        m[5] += wr * r * gz;
+                        sens(gx, gz);
                     }
                 }
             }
             if am_on {
                 // Virtual mass of a plate section, rho pi c^2 / 4, times the normal rate.
                 let g = k_am * c * c;
-                add(5, g * udz);
+                add(7, 5, 0.0, g * udz);
                 if am_impulse {
-                    // -m_a U_n (W x e3): velocities only, no acceleration sensitivity.
-                    add(7, g * uz * w_e3.0);
-                    add(8, g * uz * w_e3.1);
+                    // -m_a U_n (W' x e3), W' x e3 = (W'2, -W'1, 0), W' = Ry^T W:
+                    // velocities only, no acceleration sensitivity.
+                    let w1 = if TWIST { cs * w.x - sn * w.z } else { w.x };
+                    add(7, 5, g * uz * w.y, 0.0);
+                    am_y[0] += wt * (-g * uz * w1);
+                    am_y[1] += wr * (-g * uz * w1);
                 }
                 if SENS {
-                    m[1] += w * g;
-                    m[3] += wr * g;
-                    m[5] += wr * r * g;
+                    sens(0.0, g);
                 }
             }
             if rd_on {
-                add(6, k_rd * c * c * c);
+                add(10, 6, 0.0, k_rd * c * c * c);
             }
         });
         let lift = Vec3::new(f[0][0], 0.0, f[1][0]);
         let drag = Vec3::new(f[2][0], 0.0, f[3][0]);
-        let z = |k: usize| Vec3::new(0.0, 0.0, f[k][0]);
+        let xz = |kx: usize, kz: usize| Vec3::new(f[kx][0], 0.0, f[kz][0]);
         // moment of (fx, 0, fz) at s r e2: s r (fz, 0, -fx)
         let moment_xz = |kx: usize, kz: usize| Vec3::new(s * f[kz][1], 0.0, -s * f[kx][1]);
-        let moment_z = |k: usize| Vec3::new(s * f[k][1], 0.0, 0.0);
         let mut out = WingLoad {
             force: Vec3::zeros(),
             moment: Vec3::zeros(),
             lift,
             drag,
-            rotational: z(4),
-            added_mass: Vec3::new(f[7][0], f[8][0], f[5][0]),
-            rotational_drag: z(6),
+            rotational: xz(9, 4),
+            added_mass: Vec3::new(f[7][0], am_y[0], f[5][0]),
+            rotational_drag: xz(10, 6),
             lift_moment: moment_xz(0, 1),
             drag_moment: moment_xz(2, 3),
-            rotational_moment: moment_z(4),
-            // The spanwise part (f[8]) has no moment about the root: it acts along e2.
+            rotational_moment: moment_xz(9, 4),
+            // The spanwise part (am_y) has no moment about the root: it acts along e2.
             added_mass_moment: moment_xz(7, 5),
-            rotational_drag_moment: moment_z(6),
+            rotational_drag_moment: moment_xz(10, 6),
         };
         out.force = out.lift + out.drag + out.rotational + out.added_mass + out.rotational_drag;
         out.moment = out.lift_moment
@@ -502,7 +572,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             + out.rotational_moment
             + out.added_mass_moment
             + out.rotational_drag_moment;
-        (out, m)
+        (out, [mz, mx])
     }
 
     /// [`Self::wing_load`] with the inputs checked first: every component finite, `R` and
@@ -581,7 +651,25 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         self.for_each_node(&field, |r, weight, chord| {
             let u = field.velocity(r);
             let u_dot = field.velocity_rate(r);
-            let t = self.terms(chord, &u, &u_dot, &field, field.speed_floor(r));
+            // The element frame: the wing frame turned by the twist tau(r) about e2.
+            let ry = so3::exp_axis(Axis::Y, self.twist * r / self.elements.span());
+            let back = ry.transpose();
+            let mut t = self.terms(
+                chord,
+                &(back * u),
+                &(back * u_dot),
+                (&(back * field.frame_rate), field.pitch_rate),
+                field.speed_floor(r),
+            );
+            for v in [
+                &mut t.lift,
+                &mut t.drag,
+                &mut t.rotational,
+                &mut t.added_mass,
+                &mut t.rotational_drag,
+            ] {
+                *v = ry * *v;
+            }
             elements.push(ElementLoad {
                 r,
                 weight,

@@ -89,6 +89,11 @@ pub struct AeroOptions {
     pub added_mass_form: AddedMassForm,
     /// The span quadrature (default [`SpanQuadrature::GaussLegendre`]).
     pub span_quadrature: SpanQuadrature,
+    /// Linear spanwise twist (deg): the chord at station `r` is pitched by
+    /// `twist_deg r / l` about `e2` relative to the wing frame (positive nose-up like
+    /// `theta`), zero at the root. Default 0. A twisted span is not split
+    /// ([`AeroOptions::split_span`] is then ignored).
+    pub twist_deg: f64,
     /// Include the rotational (pitch-damping) drag, off by default.
     pub rotational_drag: bool,
     /// Drag coefficient of the rotational drag; default 3.4, about the Sane-Dickinson
@@ -108,6 +113,7 @@ impl Default for AeroOptions {
             added_mass: false,
             added_mass_form: AddedMassForm::SaneDickinson,
             span_quadrature: SpanQuadrature::GaussLegendre,
+            twist_deg: 0.0,
             rotational_drag: false,
             rotational_drag_coefficient: 3.4,
         }
@@ -145,6 +151,13 @@ impl AeroOptions {
                 field: "pitch_axis",
                 value: self.pitch_axis,
                 reason: "must lie in [0, 1] (fraction of the chord aft of the leading edge)",
+            });
+        }
+        if !(self.twist_deg.is_finite() && self.twist_deg.abs() <= 90.0) {
+            return Err(AeroError::InvalidOption {
+                field: "twist_deg",
+                value: self.twist_deg,
+                reason: "must be finite and within [-90, 90] degrees",
             });
         }
         if !(self.rotational_drag_coefficient.is_finite()

@@ -8,4 +8,5 @@ mod suite {
     mod monarch;
     mod no_alloc;
     mod physics;
+    mod twist;
 }

@@ -38,17 +38,19 @@ fn affine_load_predicts_the_load_at_other_accelerations() {
         VelocityModel::FastFlapping,
         VelocityModel::FullAsPrinted,
     ] {
-        for (added_mass, split_span, added_mass_form) in [
-            (false, true, AddedMassForm::SaneDickinson),
-            (true, true, AddedMassForm::SaneDickinson),
-            (true, false, AddedMassForm::SaneDickinson),
-            (true, true, AddedMassForm::Impulse),
+        for (added_mass, split_span, added_mass_form, twist_deg) in [
+            (false, true, AddedMassForm::SaneDickinson, 0.0),
+            (true, true, AddedMassForm::SaneDickinson, 0.0),
+            (true, false, AddedMassForm::SaneDickinson, 0.0),
+            (true, true, AddedMassForm::Impulse, 0.0),
+            (true, true, AddedMassForm::Impulse, -30.0),
         ] {
             let options = AeroOptions {
                 velocity,
                 added_mass,
                 added_mass_form,
                 split_span,
+                twist_deg,
                 rotational_drag: true,
                 ..AeroOptions::default()
             };
@@ -95,7 +97,7 @@ fn affine_load_predicts_the_load_at_other_accelerations() {
                     }
                 }
                 // The fast-flapping chord sees only the wing's own angular acceleration.
-                if velocity == VelocityModel::FastFlapping {
+                if velocity == VelocityModel::FastFlapping && twist_deg == 0.0 {
                     assert!(affine.d_force_d_accel.columns(0, 6).norm() == 0.0);
                 }
             }
@@ -171,11 +173,17 @@ fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
     for (velocity, coefficients) in cases {
         let options = AeroOptions {
             velocity,
-            // The impulse form's in-plane and spanwise parts with the as-printed velocity.
+            // The impulse form's in-plane and spanwise parts, and a twisted span, with the
+            // as-printed velocity.
             added_mass_form: if velocity == VelocityModel::FullAsPrinted {
                 AddedMassForm::Impulse
             } else {
                 AddedMassForm::SaneDickinson
+            },
+            twist_deg: if velocity == VelocityModel::FullAsPrinted {
+                40.0
+            } else {
+                0.0
             },
             coefficients,
             added_mass: true,

@@ -18,6 +18,7 @@ fn wing_load_does_not_allocate() {
             added_mass: true,
             rotational_drag: true,
             velocity: VelocityModel::FastFlapping,
+            twist_deg: 15.0,
             coefficients: danaus_aero::CoefficientModel::Tabulated(danaus_aero::Tabulated {
                 alpha_deg: vec![0.0, 45.0, 90.0],
                 lift: vec![0.0, 1.5, 0.0],
