@@ -75,9 +75,13 @@ pub use coefficient_table::CoefficientTable;
 pub use coefficients::{BermanWang, CoefficientModel, ForceCoefficients, SaneDickinson, Tabulated};
 pub use error::AeroError;
 pub use model::QuasiSteadyModel;
-pub use options::{AeroOptions, DEFAULT_NODES, VelocityModel};
+pub use options::{AddedMassForm, AeroOptions, DEFAULT_NODES, SpanQuadrature, VelocityModel};
 pub use quadrature::{BladeElement, BladeElements, gauss_legendre};
 pub use state::{
     AffineWingLoad, ElementLoad, SpanwiseDistribution, ThoraxState, WingLoad, WingState,
 };
 pub use velocity::{ChordVelocity, angle_of_attack, norm_u_alpha_dot};
+
+// The types the public signatures name, reachable from this crate alone.
+pub use danaus_lie::{Mat3, Vec3, WingSide};
+pub use danaus_morphology::WingPlanform;

@@ -2,12 +2,10 @@
 //! predicts the load at other accelerations exactly (the load is affine in them), checked
 //! against independent evaluations of `wing_load` with every acceleration component moved.
 
-mod common;
-
-use common::*;
+use super::common::*;
 use danaus_aero::{
-    AeroOptions, BermanWang, CoefficientModel, QuasiSteadyModel, Tabulated, ThoraxState,
-    VelocityModel, WingState,
+    AddedMassForm, AeroOptions, BermanWang, CoefficientModel, QuasiSteadyModel, Tabulated,
+    ThoraxState, VelocityModel, WingState,
 };
 use danaus_lie::{Vec3, WingSide};
 
@@ -35,12 +33,24 @@ fn accel(thorax: &ThoraxState, wing: &WingState) -> [f64; 9] {
 fn affine_load_predicts_the_load_at_other_accelerations() {
     let mut rng = Rng::new(7);
     let mut moved = 0;
-    for velocity in [VelocityModel::Full, VelocityModel::FastFlapping] {
-        for (added_mass, split_span) in [(false, true), (true, true), (true, false)] {
+    for velocity in [
+        VelocityModel::Full,
+        VelocityModel::FastFlapping,
+        VelocityModel::FullAsPrinted,
+    ] {
+        for (added_mass, split_span, added_mass_form, twist_deg) in [
+            (false, true, AddedMassForm::SaneDickinson, 0.0),
+            (true, true, AddedMassForm::SaneDickinson, 0.0),
+            (true, false, AddedMassForm::SaneDickinson, 0.0),
+            (true, true, AddedMassForm::Impulse, 0.0),
+            (true, true, AddedMassForm::Impulse, -30.0),
+        ] {
             let options = AeroOptions {
                 velocity,
                 added_mass,
+                added_mass_form,
                 split_span,
+                twist_deg,
                 rotational_drag: true,
                 ..AeroOptions::default()
             };
@@ -64,7 +74,7 @@ fn affine_load_predicts_the_load_at_other_accelerations() {
                     let mut da = [0.0; 9];
                     for (j, d) in da.iter_mut().enumerate() {
                         if c == 9 || c == j {
-                            *d = scales[j] * rng.next();
+                            *d = scales[j] * rng.next_f64();
                             a[j] += *d;
                         }
                     }
@@ -77,7 +87,7 @@ fn affine_load_predicts_the_load_at_other_accelerations() {
                     let tol = 1e-10 * (want.force.norm() + df);
                     assert!(
                         close(&force, &want.force, tol),
-                        "{velocity:?} am={added_mass} k={k} c={c}: {force} vs {}",
+                        "{velocity:?} am={added_mass} {added_mass_form:?} k={k} c={c}: {force} vs {}",
                         want.force
                     );
                     let tolm = 1e-10 * (want.moment.norm() + (want.moment - plain.moment).norm());
@@ -87,7 +97,7 @@ fn affine_load_predicts_the_load_at_other_accelerations() {
                     }
                 }
                 // The fast-flapping chord sees only the wing's own angular acceleration.
-                if velocity == VelocityModel::FastFlapping {
+                if velocity == VelocityModel::FastFlapping && twist_deg == 0.0 {
                     assert!(affine.d_force_d_accel.columns(0, 6).norm() == 0.0);
                 }
             }
@@ -103,7 +113,11 @@ fn affine_load_predicts_the_load_at_other_accelerations() {
 fn rate_sensitivity_matches_the_chord_velocity_rates() {
     // The map from accelerations to (U0_dot, U1_dot) against ChordVelocity::new itself.
     let mut rng = Rng::new(11);
-    for velocity in [VelocityModel::Full, VelocityModel::FastFlapping] {
+    for velocity in [
+        VelocityModel::Full,
+        VelocityModel::FastFlapping,
+        VelocityModel::FullAsPrinted,
+    ] {
         for k in 0..10 {
             let side = if k % 2 == 0 {
                 WingSide::Right
@@ -117,7 +131,7 @@ fn rate_sensitivity_matches_the_chord_velocity_rates() {
             let mut a = accel(&thorax, &wing);
             let mut da = [0.0; 9];
             for (j, d) in da.iter_mut().enumerate() {
-                *d = 100.0 * rng.next();
+                *d = 100.0 * rng.next_f64();
                 a[j] += *d;
             }
             let (t1, w1) = with_accel(&thorax, &wing, &a);
@@ -154,10 +168,23 @@ fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
             CoefficientModel::BermanWang(BermanWang::default()),
         ),
         (VelocityModel::Full, tabulated),
+        (VelocityModel::FullAsPrinted, CoefficientModel::default()),
     ];
     for (velocity, coefficients) in cases {
         let options = AeroOptions {
             velocity,
+            // The impulse form's in-plane and spanwise parts, and a twisted span, with the
+            // as-printed velocity.
+            added_mass_form: if velocity == VelocityModel::FullAsPrinted {
+                AddedMassForm::Impulse
+            } else {
+                AddedMassForm::SaneDickinson
+            },
+            twist_deg: if velocity == VelocityModel::FullAsPrinted {
+                40.0
+            } else {
+                0.0
+            },
             coefficients,
             added_mass: true,
             rotational_drag: true,
@@ -187,8 +214,20 @@ fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
                         )
                     })
             };
-            let scale = load.force.norm() + 1e-30;
-            let mscale = load.moment.norm() + 1e-30;
+            // Round-off relative to the parts' own sizes (the total can cancel between them:
+            // lift against drag against the rotational force).
+            let scale = load.lift.norm()
+                + load.drag.norm()
+                + load.rotational.norm()
+                + load.added_mass.norm()
+                + load.rotational_drag.norm()
+                + 1e-30;
+            let mscale = load.lift_moment.norm()
+                + load.drag_moment.norm()
+                + load.rotational_moment.norm()
+                + load.added_mass_moment.norm()
+                + load.rotational_drag_moment.norm()
+                + 1e-30;
             for (name, part, moment, f) in [
                 ("lift", load.lift, load.lift_moment, sum(&|e| e.lift)),
                 ("drag", load.drag, load.drag_moment, sum(&|e| e.drag)),
@@ -216,7 +255,11 @@ fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
                     "{name} k={k}: {part} vs {}",
                     f.0
                 );
-                assert!(close(&moment, &f.1, 1e-14 * mscale), "{name} moment k={k}");
+                assert!(
+                    close(&moment, &f.1, 1e-14 * mscale),
+                    "{name} moment k={k}: {} of {mscale}",
+                    (moment - f.1).norm()
+                );
             }
             assert!(load.rotational.norm() > 0.0 && load.added_mass.norm() > 0.0);
             assert!(load.rotational_drag.norm() > 0.0);
