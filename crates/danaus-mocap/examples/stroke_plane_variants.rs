@@ -1,4 +1,4 @@
-//! The stroke-plane study of issue 5: which construction reproduces the paper's printed
+//! The stroke-plane study: which construction reproduces the paper's printed
 //! stroke plane of the recorded Monarch trial (normal `[-0.8948, -0.1222, 0.4294]` in
 //! `F_B`, yaw offset -7.77 deg, `beta` = 25.42 deg)?
 //!
@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use danaus_lie::WingSide;
 use danaus_lie::wing::angles_from_attitude;
 use danaus_mocap::fourier::{FourierSeries, SeriesSpec, fit_fixed_frequency};
-use danaus_mocap::geometry::{Alignment, LabVertical, thorax_pose};
+use danaus_mocap::geometry::{Alignment, LabVertical, ThoraxFrame, thorax_pose};
 use danaus_mocap::savitzky_golay::SavitzkyGolay;
 use danaus_mocap::{Mat3, Trial, Vec3, read_trial};
 use nalgebra::{Matrix3, SymmetricEigen};
@@ -411,7 +411,7 @@ fn frames(
                 align.apply(&thorax_pos[0][k]),
                 align.apply(&thorax_pos[1][k]),
             );
-            let (_, mut r) = thorax_pose(&a, &b, k as i64).unwrap();
+            let (_, mut r) = thorax_pose(ThoraxFrame::Orthonormal, &a, &b, k as i64).unwrap();
             let x = match root {
                 Root::Centre => (p[t1] + p[t2]) / 2.0,
                 Root::T1 => p[t1],

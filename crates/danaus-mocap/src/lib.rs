@@ -17,7 +17,7 @@
 //!
 //! Pipeline (section V.B):
 //! - [`geometry`]: alignment to NED along the flight line, no-roll thorax and abdomen
-//!   frames, least-squares wing planes.
+//!   frames (or the authors' non-orthogonal ones, [`ThoraxFrame`]), least-squares wing planes.
 //! - [`stroke_plane`]: the stroke plane through all wing-span directions, its yaw offset
 //!   and `beta`.
 //! - [`pipeline`]: [`process_trial`]: every frame's `x, R, Q_R, Q_L, Q_A`, wing angles,
@@ -67,6 +67,7 @@ mod error;
 
 pub use c3d::{parse_c3d, read_c3d};
 pub use error::{MocapError, Result};
+pub use geometry::ThoraxFrame;
 pub use kinematics_fit::{FitOrders, KinematicsFit, fit_kinematics};
 pub use marker_set::{MarkerIndices, MarkerSet};
 pub use output::{frames_csv, summary_table, write_vicon_csv};

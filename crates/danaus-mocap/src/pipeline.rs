@@ -6,8 +6,8 @@ use danaus_lie::{WingAngles, WingSide};
 
 use crate::gaps::{GapReport, fill_gaps};
 use crate::geometry::{
-    Alignment, LabVertical, abdomen_attitude, pitch_of, relative_pitch_of, thorax_pose,
-    wing_attitude,
+    Alignment, LabVertical, ThoraxFrame, abdomen_attitude, pitch_of, relative_pitch_of,
+    thorax_pose, wing_attitude,
 };
 use crate::savitzky_golay::SavitzkyGolay;
 use crate::stroke_plane::{StrokePlane, fit_stroke_plane};
@@ -39,6 +39,10 @@ pub struct PipelineOptions {
     pub total_mass: Option<f64>,
     /// Gravitational acceleration (m/s^2), along `+e3` (down).
     pub gravity: f64,
+    /// The thorax frame and with it the whole processing: orthonormal (default) or the
+    /// authors' (reproduces the paper's printed stroke plane; command line
+    /// `--thorax-frame authors|orthonormal`).
+    pub thorax_frame: ThoraxFrame,
 }
 
 impl Default for PipelineOptions {
@@ -50,6 +54,7 @@ impl Default for PipelineOptions {
             smoothing: SavitzkyGolay::default(),
             total_mass: None,
             gravity: 9.81,
+            thorax_frame: ThoraxFrame::Orthonormal,
         }
     }
 }
@@ -102,8 +107,12 @@ pub struct ProcessedTrial {
     pub rate: f64,
     /// The lab-to-`F_I` alignment.
     pub alignment: Alignment,
-    /// The stroke plane used.
+    /// The stroke plane: its yaw offset corrects `Q_R`, `Q_L`; its `beta` is the angle of
+    /// the yaw-corrected plane (the authors' second fit), the one simulations use.
     pub stroke_plane: StrokePlane,
+    /// The stroke-plane angle the wing angles were extracted with (rad): `stroke_plane.beta`
+    /// with the orthonormal frame, [`StrokePlane::first_fit_beta`] with the authors'.
+    pub angle_beta: f64,
     /// Gaps met (filled and not).
     pub gaps: GapReport,
     /// One record per frame.
@@ -177,12 +186,13 @@ pub fn process_trial(
         let frame = filled.frame_number(k);
         let p = |m: usize| alignment.apply(&at(m, k));
         let (t1, t2) = (p(idx.thorax_front), p(idx.thorax_back));
-        let (x, r) = thorax_pose(&t1, &t2, frame)?;
-        let abdomen = abdomen_attitude(&p(idx.abdomen[0]), &p(idx.abdomen[1]), &t2, frame)?;
+        let kind = options.thorax_frame;
+        let (x, r) = thorax_pose(kind, &t1, &t2, frame)?;
+        let abdomen = abdomen_attitude(kind, &p(idx.abdomen[0]), &p(idx.abdomen[1]), &t2, frame)?;
         let right: Vec<Vec3> = idx.right_wing.iter().map(|&m| p(m)).collect();
         let left: Vec<Vec3> = idx.left_wing.iter().map(|&m| p(m)).collect();
-        let w_r = wing_attitude(WingSide::Right, &x, &right, frame)?;
-        let w_l = wing_attitude(WingSide::Left, &x, &left, frame)?;
+        let w_r = wing_attitude(kind, WingSide::Right, &x, &right, frame)?;
+        let w_l = wing_attitude(kind, WingSide::Left, &x, &left, frame)?;
         raw.push(Raw {
             x,
             r,
@@ -203,7 +213,14 @@ pub fn process_trial(
         }
     };
     let correction = stroke_plane.correction();
-    let beta = stroke_plane.beta;
+    let angle_beta = match options.thorax_frame {
+        ThoraxFrame::Orthonormal => stroke_plane.beta,
+        ThoraxFrame::Authors => stroke_plane.first_fit_beta(),
+    };
+    let angles_of = |side: WingSide, q: &Mat3| match options.thorax_frame {
+        ThoraxFrame::Orthonormal => danaus_lie::wing::angles_from_attitude(side, angle_beta, q),
+        ThoraxFrame::Authors => Ok(authors_angles(side, angle_beta, q)),
+    };
 
     let mut right = Vec::with_capacity(n);
     let mut left = Vec::with_capacity(n);
@@ -217,14 +234,8 @@ pub fn process_trial(
                 source,
             }
         };
-        right.push(
-            danaus_lie::wing::angles_from_attitude(WingSide::Right, beta, &(correction * f.q_r))
-                .map_err(angle_err("right"))?,
-        );
-        left.push(
-            danaus_lie::wing::angles_from_attitude(WingSide::Left, beta, &(correction * f.q_l))
-                .map_err(angle_err("left"))?,
-        );
+        right.push(angles_of(WingSide::Right, &(correction * f.q_r)).map_err(angle_err("right"))?);
+        left.push(angles_of(WingSide::Left, &(correction * f.q_l)).map_err(angle_err("left"))?);
     }
     for angles in [&mut right, &mut left] {
         for get in [0usize, 1, 2] {
@@ -307,7 +318,23 @@ pub fn process_trial(
         rate: filled.rate,
         alignment,
         stroke_plane,
+        angle_beta,
         gaps,
         frames,
     })
+}
+
+/// The inverse of eqs. (3), (6) read off the entries of `m = exp(beta e2^)^T q` as
+/// [`danaus_lie::wing::angles_from_attitude`] does, without its rotation check: the
+/// authors' `Q_R = R^T W_R` is not a rotation, since their `R` is not.
+fn authors_angles(side: WingSide, beta: f64, q: &Mat3) -> WingAngles {
+    let m = danaus_lie::so3::exp_axis(1, beta).transpose() * q;
+    let sign = match side {
+        WingSide::Right => 1.0,
+        WingSide::Left => -1.0,
+    };
+    let psi = (sign * m[(0, 1)]).atan2(m[(1, 1)].hypot(m[(2, 1)]));
+    let phi = (sign * m[(2, 1)]).atan2(m[(1, 1)]);
+    let theta = m[(0, 2)].atan2(m[(0, 0)]);
+    WingAngles::new(phi, theta, psi)
 }

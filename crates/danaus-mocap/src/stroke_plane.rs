@@ -45,6 +45,16 @@ impl StrokePlane {
         danaus_lie::so3::exp_axis(2, -self.yaw_offset)
     }
 
+    /// The stroke-plane angle of the uncorrected normal, `atan2(-s_3, s_1)` with
+    /// `s = -normal`: what the authors' processing extracts its wing angles with (their
+    /// first fit; [`crate::geometry::ThoraxFrame::Authors`]). It ignores the yaw offset, so
+    /// `tan(first_fit_beta) = tan(beta) / cos(yaw_offset)`: on trial 196 25.635 deg
+    /// against `beta` = 25.429 deg (docs/equations/danaus-mocap.md).
+    pub fn first_fit_beta(&self) -> f64 {
+        let s = -self.normal;
+        (-s.z).atan2(s.x)
+    }
+
     /// The normal after the correction (`-s_x`, in the `b_x`-`b_z` plane).
     pub fn corrected_normal(&self) -> Vec3 {
         self.correction() * self.normal
@@ -52,7 +62,11 @@ impl StrokePlane {
 }
 
 /// Least-squares plane through the origin of the unit directions `directions` (the
-/// smallest eigenvector of `sum d d^T`), then its yaw offset and `beta`.
+/// smallest eigenvector of `sum d d^T`), then its yaw offset and `beta` (section V.B).
+///
+/// # Errors
+/// [`MocapError::Fit`] when fewer than three directions are given or they do not span a
+/// plane (middle eigenvalue below `1e-9` of the largest, or not finite).
 pub fn fit_stroke_plane<'a>(directions: impl IntoIterator<Item = &'a Vec3>) -> Result<StrokePlane> {
     let mut scatter = Mat3::zeros();
     let mut count = 0usize;

@@ -1,26 +1,20 @@
 //! The recorded Monarch flight (trial 196) against the paper and the authors' fits
-//! (reference-facts.md). Needs `<workspace>/../shared/data/vicon/monarch_trial_196.csv`.
+//! (reference-facts.md). Needs `<workspace>/../shared/data/vicon/monarch_trial_196.csv`
+//! (or `DANAUS_SHARED_DIR`); without it these tests are ignored (see `build.rs`).
 
 use std::path::PathBuf;
 
 use danaus_mocap::fourier::{FourierSeries, SeriesSpec, fit_fixed_frequency};
-use danaus_mocap::geometry::LabVertical;
+use danaus_mocap::geometry::{LabVertical, ThoraxFrame};
 use danaus_mocap::kinematics_fit::{FitOrders, fit_kinematics};
 use danaus_mocap::pipeline::{PipelineOptions, ProcessedTrial, StrokePlaneChoice, process_trial};
 use danaus_mocap::stroke_plane::{StrokePlane, fit_stroke_plane};
 use danaus_mocap::{MarkerSet, Trial, Vec3, read_vicon_csv};
 
-fn recorded() -> Option<Trial> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/vicon/monarch_trial_196.csv");
-    if !path.exists() {
-        if std::env::var("DANAUS_REQUIRE_SHARED").as_deref() == Ok("1") {
-            panic!("{} not found and DANAUS_REQUIRE_SHARED=1", path.display());
-        }
-        eprintln!("SKIPPED: {} not found", path.display());
-        return None;
-    }
-    Some(read_vicon_csv(&path).expect("the recorded trial parses"))
+/// The recorded trial at the path `build.rs` found (`DANAUS_TRIAL_196`).
+fn recorded() -> Trial {
+    let path = PathBuf::from(env!("DANAUS_TRIAL_196"));
+    read_vicon_csv(&path).unwrap_or_else(|e| panic!("the recorded trial: {e}"))
 }
 
 fn processed(trial: &Trial) -> ProcessedTrial {
@@ -50,8 +44,12 @@ fn rms_between(a: &FourierSeries, b: &FourierSeries, t: &[f64]) -> f64 {
 }
 
 #[test]
+#[cfg_attr(
+    not(danaus_shared),
+    ignore = "needs ../shared/data (the recorded trial)"
+)]
 fn recorded_trial_reads_as_documented() {
-    let Some(trial) = recorded() else { return };
+    let trial = recorded();
     assert_eq!(trial.n_frames(), 99);
     assert_eq!(trial.first_frame, 48);
     assert_eq!(trial.rate, 200.0);
@@ -67,15 +65,19 @@ fn recorded_trial_reads_as_documented() {
 /// corrected by exp(+7.77 deg e3^). In F_B (y toward the right wing) the text's rotation
 /// needs n_y > 0; the printed y component has the other sign (the mirror image of the
 /// flight gives it, test `mirror_image_gives_the_printed_sign_pattern`), so the comparison
-/// mirrors it. Issue 5 asks for 0.2 deg; no construction the paper's text allows reaches it
+/// mirrors it. With the orthonormal frame no construction the paper's text allows comes within 0.2 deg
 /// (docs/equations/danaus-mocap.md, `examples/stroke_plane_variants.rs`). The pipeline
 /// reaches: the normal 0.705 deg from the paper's, yaw -7.070 deg (paper -7.77), beta
 /// 25.731 deg (paper 25.42). The bounds are against the paper, not against our own output:
 /// 1.0 / 1.0 / 0.5 deg, about 1.5x our differences, well inside the ~1 deg by which the
 /// plane moves with the choice of frame window (`no_frame_window_reaches_the_papers_yaw`).
 #[test]
+#[cfg_attr(
+    not(danaus_shared),
+    ignore = "needs ../shared/data (the recorded trial)"
+)]
 fn stroke_plane_matches_the_paper() {
-    let Some(trial) = recorded() else { return };
+    let trial = recorded();
     let out = processed(&trial);
     let sp = out.stroke_plane;
     let paper = Vec3::new(-0.8948, 0.1222, 0.4294).normalize();
@@ -122,8 +124,12 @@ fn stroke_plane_matches_the_paper() {
 }
 
 #[test]
+#[cfg_attr(
+    not(danaus_shared),
+    ignore = "needs ../shared/data (the recorded trial)"
+)]
 fn frequency_and_coefficients_match_the_authors() {
-    let Some(trial) = recorded() else { return };
+    let trial = recorded();
     let out = processed(&trial);
     let fit = fit_kinematics(&out, &FitOrders::default()).unwrap();
     let t = out.times();
@@ -270,8 +276,12 @@ fn frequency_and_coefficients_match_the_authors() {
 }
 
 #[test]
+#[cfg_attr(
+    not(danaus_shared),
+    ignore = "needs ../shared/data (the recorded trial)"
+)]
 fn measured_force_balances_weight_on_average() {
-    let Some(trial) = recorded() else { return };
+    let trial = recorded();
     let out = processed(&trial);
     let m = 1.485e-4 + 1.092e-4 + 2.0 * 2.51e-5;
     // Over whole wingbeats the mean acceleration is small next to g, so the mean measured
@@ -300,8 +310,12 @@ fn measured_force_balances_weight_on_average() {
 /// beta spans 24.34 to 26.93 deg, which contains the paper's 25.42 (so beta alone is within
 /// the frame-to-frame variation, the yaw is not).
 #[test]
+#[cfg_attr(
+    not(danaus_shared),
+    ignore = "needs ../shared/data (the recorded trial)"
+)]
 fn no_frame_window_reaches_the_papers_yaw() {
-    let Some(trial) = recorded() else { return };
+    let trial = recorded();
     let out = processed(&trial);
     let dirs: Vec<[Vec3; 2]> = out
         .frames
@@ -350,8 +364,12 @@ fn no_frame_window_reaches_the_papers_yaw() {
 /// depends on signs (the normal's rounding error is ~1e-16 times `|S|` over the gap of the
 /// two smallest eigenvalues of the scatter `S`, 113.6 / 81.1 on this trial: ~1e-15).
 #[test]
+#[cfg_attr(
+    not(danaus_shared),
+    ignore = "needs ../shared/data (the recorded trial)"
+)]
 fn mirror_image_gives_the_printed_sign_pattern() {
-    let Some(trial) = recorded() else { return };
+    let trial = recorded();
     let out = processed(&trial);
     let mut mirrored = trial.clone();
     for marker in mirrored.positions.iter_mut() {
@@ -378,4 +396,82 @@ fn mirror_image_gives_the_printed_sign_pattern() {
     assert!((b.normal - mirror).norm() < 1e-12);
     assert!((b.yaw_offset + a.yaw_offset).abs() < 1e-12);
     assert!((b.beta - a.beta).abs() < 1e-12);
+}
+
+/// The authors' processing (`ThoraxFrame::Authors`, docs/equations/danaus-mocap.md, "The
+/// authors' processing") reproduces the paper's three stroke-plane numbers as the authors'
+/// code gives them: yaw -7.774 deg and beta 25.635 deg from the first fit, beta 25.429 deg
+/// from the second fit after the yaw correction (the paper prints -7.77 and 25.42; the
+/// authors' kinematics carry 25.4292). The bound 0.01 deg is a tenth of the printed
+/// values' last digit: it separates this construction from every other one tried (the
+/// closest orthonormal variant misses by 0.04 deg or more, docs/equations/danaus-mocap.md).
+#[test]
+#[cfg_attr(
+    not(danaus_shared),
+    ignore = "needs ../shared/data (the recorded trial)"
+)]
+fn authors_processing_reproduces_the_papers_stroke_plane() {
+    let trial = recorded();
+    let options = PipelineOptions {
+        thorax_frame: ThoraxFrame::Authors,
+        ..PipelineOptions::default()
+    };
+    let authors = process_trial(&trial, &MarkerSet::monarch(), &options).unwrap();
+    let sp = authors.stroke_plane;
+    let yaw = sp.yaw_offset.to_degrees();
+    let first_beta = sp.first_fit_beta().to_degrees();
+    // The second fit, literally: the yaw-corrected directions fitted again.
+    let corrected: Vec<Vec3> = authors
+        .frames
+        .iter()
+        .flat_map(|f| [f.q_r.column(1).into_owned(), -f.q_l.column(1).into_owned()])
+        .collect();
+    let second = fit_stroke_plane(&corrected).unwrap();
+    eprintln!(
+        "authors: yaw {yaw:.4} deg, first-fit beta {first_beta:.4} deg, second fit: yaw {:.2e} deg, beta {:.4} deg",
+        second.yaw_offset.to_degrees(),
+        second.beta.to_degrees()
+    );
+    assert!((yaw - -7.774).abs() < 0.01, "yaw {yaw} deg");
+    assert!(
+        (first_beta - 25.635).abs() < 0.01,
+        "first-fit beta {first_beta} deg"
+    );
+    assert!((second.beta.to_degrees() - 25.429).abs() < 0.01);
+    // The refit of rotated directions is the corrected plane: yaw 0 and the same beta, up
+    // to the eigen-solver's rounding (~1e-15, see the mirror-image test).
+    assert!(second.yaw_offset.abs() < 1e-12);
+    assert!((second.beta - sp.beta).abs() < 1e-12);
+    // The wing angles are extracted with the first fit's beta.
+    assert_eq!(authors.angle_beta, sp.first_fit_beta());
+
+    // The effect on the wing angles, against the orthonormal frame.
+    let ours = processed(&trial);
+    let max_abs = |get: &dyn Fn(usize) -> f64| {
+        (0..ours.frames.len())
+            .map(|k| get(k).to_degrees().abs())
+            .fold(0.0, f64::max)
+    };
+    let d_right = max_abs(&|k| authors.frames[k].right.phi - ours.frames[k].right.phi);
+    let d_left = max_abs(&|k| authors.frames[k].left.phi - ours.frames[k].left.phi);
+    let d_mean = max_abs(&|k| authors.frames[k].mean.phi - ours.frames[k].mean.phi);
+    let opposite = (0..ours.frames.len())
+        .filter(|&k| {
+            let r = authors.frames[k].right.phi - ours.frames[k].right.phi;
+            let l = authors.frames[k].left.phi - ours.frames[k].left.phi;
+            r * l < 0.0
+        })
+        .count();
+    eprintln!(
+        "phi, authors - orthonormal: right up to {d_right:.2} deg, left up to {d_left:.2} deg, mean up to {d_mean:.2} deg; opposite signs in {opposite} of {} frames",
+        ours.frames.len()
+    );
+    // The authors' b_y = e2 ignores the thorax's yaw relative to the flight line, which
+    // the orthonormal frame follows. A yaw of the body frame moves the two mirror-image
+    // wings' flapping angles in opposite senses, so the per-wing shifts (measured: up to
+    // 10.8 and 8.4 deg) largely cancel in the left/right mean (measured: under 2 deg).
+    // The test holds the structure, not the measured values: opposite signs in nearly
+    // every frame, and a mean shift well under half the per-wing one.
+    assert!(opposite >= 90, "{opposite} frames with opposite shifts");
+    assert!(d_mean < 0.5 * d_right.min(d_left));
 }

@@ -6,7 +6,9 @@ use danaus_mocap::fourier::{
     FourierSeries, SeriesSpec, fit_common_frequency, fit_fixed_frequency, periodogram_peak,
 };
 use danaus_mocap::gaps::NaturalSpline;
-use danaus_mocap::geometry::{no_roll_frame, pitch_of, relative_pitch_of, wing_attitude};
+use danaus_mocap::geometry::{
+    ThoraxFrame, no_roll_frame, pitch_of, relative_pitch_of, wing_attitude,
+};
 use danaus_mocap::savitzky_golay::SavitzkyGolay;
 use danaus_mocap::stroke_plane::{StrokePlane, fit_stroke_plane};
 use danaus_mocap::{MocapError, Vec3};
@@ -213,6 +215,44 @@ fn no_roll_frames_are_rotations_with_horizontal_second_axis() {
     ));
 }
 
+/// The authors' frame is `[b_x, e2, b_x x e2]`: for an axis in the `e1`-`e3` plane (no yaw
+/// relative to the flight line) it is the no-roll rotation exactly; a yawed axis leaves
+/// `b_x . e2 = sin(yaw)` off the identity in `R^T R`.
+#[test]
+fn authors_frame_is_the_no_roll_frame_without_yaw_and_not_a_rotation_with_it() {
+    let pitched = Vec3::new(0.9, 0.0, -0.4);
+    let a = ThoraxFrame::Authors
+        .body_frame(&pitched, 0, "thorax")
+        .unwrap();
+    let o = ThoraxFrame::Orthonormal
+        .body_frame(&pitched, 0, "thorax")
+        .unwrap();
+    assert!((a - o).norm() < 1e-15);
+    let yaw = 0.2_f64;
+    let yawed = so3::exp_axis(2, yaw) * pitched;
+    let a = ThoraxFrame::Authors
+        .body_frame(&yawed, 0, "thorax")
+        .unwrap();
+    assert_eq!(a.column(1), Vec3::y());
+    let b_x = yawed.normalize();
+    assert!((a.column(2) - b_x.cross(&Vec3::y())).norm() < 1e-15);
+    let gram = a.transpose() * a;
+    assert!((gram[(0, 1)] - b_x.y).abs() < 1e-15);
+    assert!(gram[(0, 1)].abs() > 0.1);
+    assert!(matches!(
+        ThoraxFrame::Authors.body_frame(&Vec3::y(), 7, "abdomen"),
+        Err(MocapError::DegenerateAxis { frame: 7, .. })
+    ));
+    assert!(matches!(
+        ThoraxFrame::Authors.body_frame(&Vec3::new(f64::INFINITY, 0.0, 0.0), 8, "thorax"),
+        Err(MocapError::DegenerateAxis { frame: 8, .. })
+    ));
+    for kind in [ThoraxFrame::Orthonormal, ThoraxFrame::Authors] {
+        assert_eq!(kind.name().parse::<ThoraxFrame>().unwrap(), kind);
+    }
+    assert!("Authors".parse::<ThoraxFrame>().is_err());
+}
+
 #[test]
 fn wing_frames_invert_the_attitude_for_both_wings() {
     let markers = [
@@ -229,11 +269,11 @@ fn wing_frames_invert_the_attitude_for_both_wings() {
             .iter()
             .map(|m| root + q * Vec3::new(m.x, s * m.y, 0.0))
             .collect();
-        let w = wing_attitude(side, &root, &pts, 0).unwrap();
+        let w = wing_attitude(ThoraxFrame::Orthonormal, side, &root, &pts, 0).unwrap();
         assert!((w - q).amax() < 1e-13, "{side:?}");
         // Reversing the marker order flips the normal: a different, still proper, frame.
         let rev: Vec<Vec3> = pts.iter().rev().copied().collect();
-        let w2 = wing_attitude(side, &root, &rev, 0).unwrap();
+        let w2 = wing_attitude(ThoraxFrame::Orthonormal, side, &root, &rev, 0).unwrap();
         assert!((w2.column(2) + q.column(2)).norm() < 1e-12);
         assert!((w2.determinant() - 1.0).abs() < 1e-12);
     }
