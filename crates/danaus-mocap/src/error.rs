@@ -59,6 +59,51 @@ pub enum MocapError {
         /// The offending text.
         text: String,
     },
+    /// A coordinate cell holds a number beyond the accepted range.
+    #[error(
+        "{source_name}: line {line}, column {column} ({field}): {text} is beyond {limit} m: not a position in a capture volume"
+    )]
+    OutOfRange {
+        /// File name or other description of the input.
+        source_name: String,
+        /// The 1-based line (or record).
+        line: usize,
+        /// The 1-based column.
+        column: usize,
+        /// The field, e.g. `RW1 X`.
+        field: String,
+        /// The offending text.
+        text: String,
+        /// The limit (m), [`crate::vicon_csv::MAX_COORDINATE`].
+        limit: f64,
+    },
+    /// The thorax markers are implausibly close or far apart for the marker set: the
+    /// declared length unit is probably wrong.
+    #[error(
+        "{source_name}: the median distance of {front} and {back} is {spacing:.3e} m, outside the marker set's {min:.0e}..{max:.0e} m: is the units row right?"
+    )]
+    ImplausibleScale {
+        /// File name or other description of the input.
+        source_name: String,
+        /// Front thorax marker.
+        front: String,
+        /// Back thorax marker.
+        back: String,
+        /// The median distance over the frames where both are present (m).
+        spacing: f64,
+        /// Smallest plausible distance (m).
+        min: f64,
+        /// Largest plausible distance (m).
+        max: f64,
+    },
+    /// A warning, turned into an error by a strict option.
+    #[error("{source_name}: {warning} (an error in strict mode)")]
+    Strict {
+        /// File name or other description of the input.
+        source_name: String,
+        /// The warning.
+        warning: String,
+    },
     /// Two markers carry the same label.
     #[error("{source_name}: line {line}: marker {name:?} appears twice")]
     DuplicateMarker {

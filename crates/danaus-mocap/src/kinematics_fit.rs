@@ -73,7 +73,22 @@ pub struct KinematicsFit {
     pub own_frequency: [f64; 5],
     /// Source description.
     pub source: String,
+    /// Fit-quality warnings (see [`MIN_PHI_R_SQUARED`], [`MIN_FLAPPING_AMPLITUDE_DEG`]);
+    /// errors instead when the trial was processed with `PipelineOptions::strict`.
+    pub warnings: Vec<String>,
 }
+
+/// Below this `R^2` the flapping-angle fit, which sets the wingbeat frequency, is flagged.
+/// Pure noise fitted with `2 N + 1` free coefficients on `n` samples has an expected `R^2`
+/// of about `(2 N + 1) / n` (0.11 for the paper's `N = 5` on 99 frames; 0.016 measured on
+/// a large noise trial); the recorded Monarch gives 0.994. 0.5 (half the variance
+/// explained by the wingbeat) separates the two with a wide margin on both sides.
+pub const MIN_PHI_R_SQUARED: f64 = 0.5;
+
+/// Below this first-harmonic amplitude of `phi` (deg) the wings are taken not to flap and
+/// the "wingbeat" frequency to be noise: a Monarch flaps with about 60 deg, a motionless
+/// trial gives 0.
+pub const MIN_FLAPPING_AMPLITUDE_DEG: f64 = 5.0;
 
 impl KinematicsFit {
     /// The five fits in the order phi, theta, psi, thorax pitch, abdomen pitch.
@@ -145,6 +160,22 @@ impl KinematicsFit {
 }
 
 /// Fits the Fourier series of section V.B to a processed trial.
+///
+/// ```
+/// use danaus_mocap::{FitOrders, MarkerSet, PipelineOptions, fit_kinematics, process_trial};
+/// use danaus_mocap::synthetic::{SyntheticSpec, generate_trial};
+///
+/// let trial = generate_trial(&SyntheticSpec::monarch()).unwrap();
+/// let out = process_trial(&trial, &MarkerSet::monarch(), &PipelineOptions::default()).unwrap();
+/// let fit = fit_kinematics(&out, &FitOrders::default()).unwrap();
+/// assert!(fit.phi.r_squared > 0.999 && fit.warnings.is_empty());
+/// ```
+///
+/// # Errors
+/// [`MocapError::InvalidArgument`] for `psi_harmonic` 0, [`MocapError::Fit`] for a trial
+/// without duration or a failed fit, and, when the trial was processed in strict mode,
+/// [`MocapError::Strict`] for a fit below [`MIN_PHI_R_SQUARED`] or
+/// [`MIN_FLAPPING_AMPLITUDE_DEG`].
 pub fn fit_kinematics(trial: &ProcessedTrial, orders: &FitOrders) -> Result<KinematicsFit> {
     if orders.psi_harmonic == 0 {
         return Err(MocapError::InvalidArgument {
@@ -197,6 +228,34 @@ pub fn fit_kinematics(trial: &ProcessedTrial, orders: &FitOrders) -> Result<Kine
             fit_common_frequency(&t, &[single], f * s.multiple).map_or(f * s.multiple, |r| r.0)
         };
     }
+    let mut warnings = Vec::new();
+    let phi_fit = &fits[0];
+    let amplitude = phi_fit
+        .series
+        .an
+        .first()
+        .zip(phi_fit.series.bn.first())
+        .map_or(0.0, |(a, b)| a.hypot(*b));
+    if amplitude < MIN_FLAPPING_AMPLITUDE_DEG {
+        crate::pipeline::warn(
+            &mut warnings,
+            trial.strict,
+            &trial.source,
+            format!(
+                "phi's wingbeat amplitude is {amplitude:.3} deg (< {MIN_FLAPPING_AMPLITUDE_DEG} deg): the wings hardly flap, f = {f:.3} Hz is not a wingbeat"
+            ),
+        )?;
+    } else if phi_fit.r_squared < MIN_PHI_R_SQUARED {
+        crate::pipeline::warn(
+            &mut warnings,
+            trial.strict,
+            &trial.source,
+            format!(
+                "the phi fit explains R^2 = {:.3} of its variance (< {MIN_PHI_R_SQUARED}): f = {f:.3} Hz is not a clear wingbeat",
+                phi_fit.r_squared
+            ),
+        )?;
+    }
     let mut it = fits.into_iter();
     let mut next = || it.next().expect("five fits");
     Ok(KinematicsFit {
@@ -210,6 +269,7 @@ pub fn fit_kinematics(trial: &ProcessedTrial, orders: &FitOrders) -> Result<Kine
         abdomen_pitch: next(),
         own_frequency: own,
         source: trial.source.clone(),
+        warnings,
     })
 }
 

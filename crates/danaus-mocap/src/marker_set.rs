@@ -9,6 +9,7 @@
 //! right_hindwing = ["RHW1"]    # optional
 //! left_hindwing = ["LHW1"]     # optional
 //! hindwings_in_wing_plane = false
+//! thorax_spacing = [0.001, 0.02]  # plausible T1-T2 distance (m); optional
 //! ```
 //!
 //! The order of the wing markers fixes the sign of the wing normal: for the right wing the
@@ -22,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use crate::{MocapError, Result, Trial};
 
 /// The roles of the markers of a trial.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MarkerSet {
     /// Thorax marker toward the head (`T1`); `b_x` runs along `T1 - T2`.
@@ -45,6 +46,21 @@ pub struct MarkerSet {
     /// forewing markers only; default `false`).
     #[serde(default)]
     pub hindwings_in_wing_plane: bool,
+    /// The plausible range `[min, max]` (m) of the median `thorax_front`-`thorax_back`
+    /// distance; outside it the trial's length unit is taken to be wrong
+    /// ([`MocapError::ImplausibleScale`]). Default [`MONARCH_THORAX_SPACING`].
+    #[serde(default = "monarch_thorax_spacing")]
+    pub thorax_spacing: [f64; 2],
+}
+
+/// The Monarch's plausible thorax-marker distance, 1 to 20 mm: the recorded trial has
+/// 3.6 mm, the synthetic Monarch 7.3 mm, the thorax is about a centimetre long. The range
+/// lies within a factor 10 of both, so a units row off by 10 (`cm` for `mm`) or 1000
+/// (`m` for `mm`) falls outside it.
+pub const MONARCH_THORAX_SPACING: [f64; 2] = [1e-3, 2e-2];
+
+fn monarch_thorax_spacing() -> [f64; 2] {
+    MONARCH_THORAX_SPACING
 }
 
 impl Default for MarkerSet {
@@ -81,10 +97,14 @@ impl MarkerSet {
             right_hindwing: s(&["RHW1"]),
             left_hindwing: s(&["LHW1"]),
             hindwings_in_wing_plane: false,
+            thorax_spacing: MONARCH_THORAX_SPACING,
         }
     }
 
     /// Parses and validates a marker-set TOML document.
+    ///
+    /// # Errors
+    /// [`MocapError::MarkerSet`] for bad TOML or as [`MarkerSet::validate`].
     pub fn from_toml_str(text: &str) -> Result<Self> {
         let set: Self = toml::from_str(text).map_err(|e| MocapError::MarkerSet(e.to_string()))?;
         set.validate()?;
@@ -96,8 +116,18 @@ impl MarkerSet {
         toml::to_string(self).expect("a marker set always serialises")
     }
 
-    /// Checks counts and that no label has two roles.
+    /// Checks counts, that no label has two roles and that the thorax spacing range is a
+    /// positive interval.
+    ///
+    /// # Errors
+    /// [`MocapError::MarkerSet`] naming the role or label.
     pub fn validate(&self) -> Result<()> {
+        let [min, max] = self.thorax_spacing;
+        if !(min > 0.0 && min < max && max.is_finite()) {
+            return Err(MocapError::MarkerSet(format!(
+                "thorax_spacing [{min}, {max}] is not a positive interval"
+            )));
+        }
         if self.abdomen.len() != 2 {
             return Err(MocapError::MarkerSet(format!(
                 "abdomen needs exactly 2 markers, has {}",
@@ -155,8 +185,11 @@ impl MarkerSet {
             .collect()
     }
 
-    /// Looks the roles up in a trial; a required marker that is absent is
-    /// [`MocapError::MissingMarker`].
+    /// Looks the roles up in a trial.
+    ///
+    /// # Errors
+    /// [`MocapError::MissingMarker`] for a required marker that is absent, or as
+    /// [`MarkerSet::validate`].
     pub fn resolve(&self, trial: &Trial) -> Result<MarkerIndices> {
         self.validate()?;
         let find = |name: &String, role: &str| {

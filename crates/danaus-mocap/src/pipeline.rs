@@ -43,6 +43,10 @@ pub struct PipelineOptions {
     /// authors' (reproduces the paper's printed stroke plane; command line
     /// `--thorax-frame authors|orthonormal`).
     pub thorax_frame: ThoraxFrame,
+    /// Turn every warning (the reader's, the pipeline's, and [`crate::fit_kinematics`]'s fit
+    /// quality checks) into a [`MocapError::Strict`] error; default `false`, the warnings are
+    /// then listed in [`ProcessedTrial::warnings`] and `KinematicsFit::warnings`.
+    pub strict: bool,
 }
 
 impl Default for PipelineOptions {
@@ -55,6 +59,7 @@ impl Default for PipelineOptions {
             total_mass: None,
             gravity: 9.81,
             thorax_frame: ThoraxFrame::Orthonormal,
+            strict: false,
         }
     }
 }
@@ -117,6 +122,11 @@ pub struct ProcessedTrial {
     pub gaps: GapReport,
     /// One record per frame.
     pub frames: Vec<FrameRecord>,
+    /// Every warning met, the reader's ([`Trial::warnings`]) first, each naming its line or
+    /// frame. Empty in strict mode (a warning is an error there).
+    pub warnings: Vec<String>,
+    /// [`PipelineOptions::strict`], honoured by [`crate::fit_kinematics`].
+    pub strict: bool,
 }
 
 impl ProcessedTrial {
@@ -140,13 +150,59 @@ fn unwrap(angles: &mut [f64]) {
     }
 }
 
+/// Records `warning` or, in strict mode, fails with it.
+pub(crate) fn warn(
+    warnings: &mut Vec<String>,
+    strict: bool,
+    source_name: &str,
+    warning: String,
+) -> Result<()> {
+    if strict {
+        return Err(MocapError::Strict {
+            source_name: source_name.to_string(),
+            warning,
+        });
+    }
+    warnings.push(warning);
+    Ok(())
+}
+
 /// Runs the section V.B pipeline on `trial` with the marker roles of `set`.
+///
+/// ```
+/// use danaus_mocap::{MarkerSet, PipelineOptions, ThoraxFrame, process_trial};
+/// use danaus_mocap::synthetic::{SyntheticSpec, generate_trial};
+///
+/// let trial = generate_trial(&SyntheticSpec::monarch()).unwrap();
+/// let set = MarkerSet::monarch();
+/// let ours = process_trial(&trial, &set, &PipelineOptions::default()).unwrap();
+/// assert!((ours.stroke_plane.yaw_offset.to_degrees() - -7.77).abs() < 1e-9);
+/// assert!(ours.warnings.is_empty());
+/// let options = PipelineOptions { thorax_frame: ThoraxFrame::Authors, ..Default::default() };
+/// let authors = process_trial(&trial, &set, &options).unwrap();
+/// // The synthetic thorax does not yaw against its flight line: the frames agree.
+/// assert!((authors.stroke_plane.beta - ours.stroke_plane.beta).abs() < 1e-12);
+/// ```
+///
+/// # Errors
+/// [`MocapError::MissingMarker`] for an absent role, [`MocapError::UnfilledGap`] for a
+/// required marker's gap longer than `max_gap`, [`MocapError::ImplausibleScale`] when the
+/// thorax markers' spacing does not fit the marker set (a wrong units row),
+/// [`MocapError::DegenerateAxis`] / [`MocapError::DegeneratePlane`] naming the frame,
+/// [`MocapError::Fit`] when the stroke plane is undefined, [`MocapError::Angles`],
+/// [`MocapError::InvalidArgument`] for bad options or fewer than 3 frames, and in strict
+/// mode [`MocapError::Strict`] for the first warning.
 pub fn process_trial(
     trial: &Trial,
     set: &MarkerSet,
     options: &PipelineOptions,
 ) -> Result<ProcessedTrial> {
     let idx = set.resolve(trial)?;
+    let mut warnings = Vec::new();
+    for w in &trial.warnings {
+        warn(&mut warnings, options.strict, &trial.source, w.clone())?;
+    }
+    check_thorax_spacing(trial, set, idx.thorax_front, idx.thorax_back)?;
     let mut filled = trial.clone();
     let gaps = fill_gaps(&mut filled, options.max_gap)?;
     let mut required = vec![idx.thorax_front, idx.thorax_back];
@@ -321,7 +377,37 @@ pub fn process_trial(
         angle_beta,
         gaps,
         frames,
+        warnings,
+        strict: options.strict,
     })
+}
+
+/// The median distance of the thorax markers over the frames where both are present must
+/// lie in the marker set's [`MarkerSet::thorax_spacing`]: a units row that says `m` over
+/// millimetres moves it 1000-fold, `cm` 10-fold.
+fn check_thorax_spacing(trial: &Trial, set: &MarkerSet, front: usize, back: usize) -> Result<()> {
+    let mut d: Vec<f64> = trial.positions[front]
+        .iter()
+        .zip(&trial.positions[back])
+        .filter_map(|(a, b)| Some((a.as_ref()? - b.as_ref()?).norm()))
+        .collect();
+    if d.is_empty() {
+        return Ok(());
+    }
+    let mid = d.len() / 2;
+    let (_, &mut spacing, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
+    let [min, max] = set.thorax_spacing;
+    if !(min..=max).contains(&spacing) {
+        return Err(MocapError::ImplausibleScale {
+            source_name: trial.source.clone(),
+            front: set.thorax_front.clone(),
+            back: set.thorax_back.clone(),
+            spacing,
+            min,
+            max,
+        });
+    }
+    Ok(())
 }
 
 /// The inverse of eqs. (3), (6) read off the entries of `m = exp(beta e2^)^T q` as

@@ -50,13 +50,20 @@ pub struct Trial {
     pub subject: Option<String>,
     /// Marker positions in metres in the lab (capture-volume) frame; `None` is a gap.
     pub positions: Vec<Vec<Option<Vec3>>>,
-    /// Non-fatal oddities met while reading (e.g. a dropped trailing partial line).
+    /// Non-fatal oddities met while reading (e.g. a dropped trailing partial line). They are
+    /// carried into [`crate::ProcessedTrial::warnings`]; `PipelineOptions::strict` turns
+    /// them into errors.
     pub warnings: Vec<String>,
 }
 
 impl Trial {
     /// Builds a trial and checks its invariants: a positive finite rate, unique non-empty
-    /// labels, one position column per marker of equal length, finite coordinates.
+    /// labels, one position column per marker of equal length, finite coordinates within
+    /// [`crate::vicon_csv::MAX_COORDINATE`].
+    ///
+    /// # Errors
+    /// [`MocapError::Format`] (line 0) naming the broken invariant, or
+    /// [`MocapError::DuplicateMarker`].
     pub fn new(
         source: impl Into<String>,
         rate: f64,
@@ -80,11 +87,12 @@ impl Trial {
                 positions.len()
             )));
         }
+        let mut seen = std::collections::HashSet::with_capacity(markers.len());
         for (i, name) in markers.iter().enumerate() {
             if name.is_empty() {
                 return Err(bad(format!("marker {} has an empty label", i + 1)));
             }
-            if markers[..i].contains(name) {
+            if !seen.insert(name.as_str()) {
                 return Err(MocapError::DuplicateMarker {
                     source_name: source.clone(),
                     line: 0,
@@ -100,13 +108,17 @@ impl Trial {
                     column.len()
                 )));
             }
-            if let Some(k) = column
-                .iter()
-                .position(|p| p.is_some_and(|v| !v.iter().all(|c| c.is_finite())))
-            {
+            if let Some(k) = column.iter().position(|p| {
+                p.is_some_and(|v| {
+                    !v.iter()
+                        .all(|c| c.abs() <= crate::vicon_csv::MAX_COORDINATE)
+                })
+            }) {
                 return Err(bad(format!(
-                    "marker {name} frame {}: non-finite coordinate",
-                    first_frame + k as i64
+                    "marker {name} frame {}: coordinate {:?} m is not finite or beyond {} m",
+                    first_frame + k as i64,
+                    column[k].map(|v| [v.x, v.y, v.z]),
+                    crate::vicon_csv::MAX_COORDINATE
                 )));
             }
         }

@@ -16,6 +16,15 @@
 //! a decimal comma is accepted). A last line without a line terminator that is shorter than
 //! the header (a write cut short) is dropped with a warning in [`Trial::warnings`]; every other
 //! short or long row is a [`MocapError::ColumnCount`] error naming the line.
+//!
+//! Never silently wrong (docs/reliability.md):
+//! - the table ends at a blank line only where a new section (or nothing) follows: a blank
+//!   line with data rows after it is a [`MocapError::Format`] naming it (VICON separates
+//!   sections by one blank line and never puts one inside a section);
+//! - a second `Trajectories` section, or markers of two subjects (`A:T1`, `B:T1`), is a
+//!   [`MocapError::Format`]: one trial of one subject per file;
+//! - a coordinate beyond [`MAX_COORDINATE`] (1 km) is a [`MocapError::OutOfRange`] naming
+//!   the cell, before it can overflow a wing-plane fit.
 
 use std::path::Path;
 
@@ -25,7 +34,15 @@ use crate::{LengthUnit, MocapError, Result, Trial, Vec3};
 /// (a corrupt frame number, not a recording).
 pub const MAX_FRAME_JUMP: i64 = 100_000;
 
+/// The largest coordinate magnitude accepted (m). Capture volumes are metres across; a
+/// kilometre leaves room for any lab origin while keeping every sum of squares in the
+/// pipeline (wing-plane scatter, stroke-plane fit) about 1e290 below `f64::MAX`.
+pub const MAX_COORDINATE: f64 = 1e3;
+
 /// Reads a VICON Trajectories CSV file. Positions are converted to metres.
+///
+/// # Errors
+/// [`MocapError::Io`] if the file cannot be read, otherwise as [`parse_vicon_csv`].
 pub fn read_vicon_csv(path: &Path) -> Result<Trial> {
     let bytes = std::fs::read(path).map_err(|source| MocapError::Io {
         path: path.to_path_buf(),
@@ -38,6 +55,19 @@ pub fn read_vicon_csv(path: &Path) -> Result<Trial> {
 }
 
 /// Parses the text of a VICON Trajectories CSV export; `source_name` appears in errors.
+///
+/// ```
+/// let text = "Trajectories\n200,Hz\n,,T1,,\nFrame,Sub Frame,X,Y,Z\n,,mm,mm,mm\n1,0,1,2,3\n";
+/// let trial = danaus_mocap::parse_vicon_csv(text, "t.csv").unwrap();
+/// assert_eq!(trial.markers, ["T1"]);
+/// assert_eq!(trial.positions[0][0].unwrap().z, 3e-3);
+/// ```
+///
+/// # Errors
+/// A [`MocapError`] naming `source_name` and the line: [`MocapError::Format`] (layout,
+/// blank line inside the data, second section, two subjects), [`MocapError::Truncated`],
+/// [`MocapError::ColumnCount`], [`MocapError::NonNumeric`], [`MocapError::OutOfRange`],
+/// [`MocapError::DuplicateMarker`].
 pub fn parse_vicon_csv(text: &str, source_name: &str) -> Result<Trial> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let terminated = text.ends_with('\n');
@@ -120,27 +150,29 @@ impl Table<'_> {
         }
     }
 
-    /// Index of the `Trajectories` title line.
-    fn find_section(&self) -> Result<usize> {
+    /// Index of the first `Trajectories` title line at or after `start`.
+    fn find_section(&self, start: usize) -> Option<usize> {
         let mut at_section_start = true;
-        for i in 0..self.lines.len() {
+        for i in start..self.lines.len() {
             if self.blank(i) {
                 at_section_start = true;
                 continue;
             }
             if at_section_start && self.cells(i)[0].eq_ignore_ascii_case("trajectories") {
-                return Ok(i);
+                return Some(i);
             }
             at_section_start = false;
         }
-        Err(self.format(
-            self.lines.len().saturating_sub(1),
-            "no `Trajectories` section".to_string(),
-        ))
+        None
     }
 
     fn parse(&self) -> Result<Trial> {
-        let title = self.find_section()?;
+        let title = self.find_section(0).ok_or_else(|| {
+            self.format(
+                self.lines.len().saturating_sub(1),
+                "no `Trajectories` section".to_string(),
+            )
+        })?;
         let n_lines = self.lines.len();
         let need = |i: usize, what: &str| -> Result<Vec<&str>> {
             if i >= n_lines || self.blank(i) {
@@ -194,7 +226,11 @@ impl Table<'_> {
         let mut positions: Vec<Vec<Option<Vec3>>> = vec![Vec::new(); n];
         let mut first_frame: Option<i64> = None;
         let mut last_frame = 0i64;
-        while row < n_lines && !self.blank(row) {
+        while row < n_lines {
+            if self.blank(row) {
+                self.check_table_end(row)?;
+                break;
+            }
             let cells = self.cells(row);
             let last_line = row + 1 == n_lines;
             if cells.len() < width && last_line && !self.terminated {
@@ -251,11 +287,21 @@ impl Table<'_> {
                     if text.is_empty() {
                         continue;
                     }
-                    let field = format!("{} {}", markers[m], ["X", "Y", "Z"][a]);
+                    let field = || format!("{} {}", markers[m], ["X", "Y", "Z"][a]);
                     *value = self
                         .number(text)
-                        .ok_or_else(|| self.non_numeric(row, c, field, text))?
+                        .ok_or_else(|| self.non_numeric(row, c, field(), text))?
                         * units[3 * m + a].to_metres();
+                    if value.abs() > MAX_COORDINATE {
+                        return Err(MocapError::OutOfRange {
+                            source_name: self.source_name.to_string(),
+                            line: row + 1,
+                            column: c + 1,
+                            field: field(),
+                            text: text.to_string(),
+                            limit: MAX_COORDINATE,
+                        });
+                    }
                     present += 1;
                 }
                 column.push(match present {
@@ -279,6 +325,30 @@ impl Table<'_> {
         trial.subject = subject;
         trial.warnings = warnings;
         Ok(trial)
+    }
+
+    /// A blank line at `row` ends the table only if what follows is another section or
+    /// nothing; a data row after it, or a second `Trajectories` section, is an error.
+    fn check_table_end(&self, row: usize) -> Result<()> {
+        let next = (row + 1..self.lines.len()).find(|&i| !self.blank(i));
+        if let Some(i) = next
+            && self.cells(i)[0].parse::<i64>().is_ok()
+        {
+            return Err(self.format(
+                row,
+                format!(
+                    "blank line inside the data rows (they continue at line {}); VICON exports have none",
+                    i + 1
+                ),
+            ));
+        }
+        if let Some(i) = self.find_section(row) {
+            return Err(self.format(
+                i,
+                "a second `Trajectories` section; export one trial per file".to_string(),
+            ));
+        }
+        Ok(())
     }
 
     fn integer(&self, row: usize, column: usize, field: &str, text: &str) -> Result<i64> {
@@ -308,7 +378,8 @@ impl Table<'_> {
 
     fn marker_names(&self, row: usize, cells: &[&str]) -> Result<(Vec<String>, Option<String>)> {
         let mut markers: Vec<String> = Vec::new();
-        let mut subject = None;
+        let mut seen = std::collections::HashSet::new();
+        let mut subject: Option<String> = None;
         let used = cells
             .iter()
             .rposition(|c| !c.is_empty())
@@ -346,15 +417,24 @@ impl Table<'_> {
                     format!("marker label {label:?} contains a delimiter (`,` or `;`)"),
                 ));
             }
-            if markers.contains(&name) {
+            if !seen.insert(name.clone()) {
                 return Err(MocapError::DuplicateMarker {
                     source_name: self.source_name.to_string(),
                     line: row + 1,
                     name,
                 });
             }
-            if subject.is_none() {
-                subject = sub;
+            match (&subject, sub) {
+                (Some(first), Some(other)) if *first != other => {
+                    return Err(self.format(
+                        row,
+                        format!(
+                            "markers of two subjects, {first:?} and {other:?} (at {label:?}); export one subject per file"
+                        ),
+                    ));
+                }
+                (None, Some(other)) => subject = Some(other),
+                _ => {}
             }
             markers.push(name);
         }

@@ -9,6 +9,7 @@ mod suite {
     mod numerics;
     mod output;
     mod recorded_trial;
+    mod reliability;
     mod round_trip;
     mod xlsx_reader;
 }
