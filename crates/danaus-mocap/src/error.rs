@@ -104,6 +104,16 @@ pub enum MocapError {
         /// The warning.
         warning: String,
     },
+    /// The input exceeds a reader's size limit (checked before allocating for it).
+    #[error("{source_name}: more {what} than the limit of {limit}")]
+    TooLarge {
+        /// File name or other description of the input.
+        source_name: String,
+        /// What is counted (`rows`, `columns`, ...).
+        what: String,
+        /// The limit.
+        limit: usize,
+    },
     /// Two markers carry the same label.
     #[error("{source_name}: line {line}: marker {name:?} appears twice")]
     DuplicateMarker {

@@ -69,6 +69,12 @@ pub fn read_vicon_csv(path: &Path) -> Result<Trial> {
 /// [`MocapError::ColumnCount`], [`MocapError::NonNumeric`], [`MocapError::OutOfRange`],
 /// [`MocapError::DuplicateMarker`].
 pub fn parse_vicon_csv(text: &str, source_name: &str) -> Result<Trial> {
+    parse_table(text, source_name, false)
+}
+
+/// The CSV reader; `sparse` (a spreadsheet, which stores no empty cells) lets rows end
+/// before their last empty cells.
+pub(crate) fn parse_table(text: &str, source_name: &str, sparse: bool) -> Result<Trial> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let terminated = text.ends_with('\n');
     let mut lines: Vec<&str> = text
@@ -93,6 +99,7 @@ pub fn parse_vicon_csv(text: &str, source_name: &str) -> Result<Trial> {
         delimiter,
         source_name,
         terminated,
+        sparse,
     };
     table.parse()
 }
@@ -102,11 +109,21 @@ struct Table<'a> {
     delimiter: char,
     source_name: &'a str,
     terminated: bool,
+    sparse: bool,
 }
 
 impl Table<'_> {
     fn cells(&self, i: usize) -> Vec<&str> {
         self.lines[i].split(self.delimiter).map(str::trim).collect()
+    }
+
+    /// The cells of row `i`, padded with empty cells to `width` if the table is sparse.
+    fn row_cells(&self, i: usize, width: usize) -> Vec<&str> {
+        let mut cells = self.cells(i);
+        if self.sparse && cells.len() < width {
+            cells.resize(width, "");
+        }
+        cells
     }
 
     fn blank(&self, i: usize) -> bool {
@@ -197,13 +214,15 @@ impl Table<'_> {
         let width = 2 + 3 * n;
         // Frame, Sub Frame, X, Y, Z ...
         let header_line = title + 3;
-        let cells = need(header_line, "the `Frame,Sub Frame,X,Y,Z` row")?;
+        need(header_line, "the `Frame,Sub Frame,X,Y,Z` row")?;
+        let cells = self.row_cells(header_line, width);
         self.check_header(header_line, &cells, n)?;
         // Units row (optional in hand-made files: if absent, millimetres).
         let mut row = title + 4;
         let mut warnings = Vec::new();
         let mut units = vec![LengthUnit::Millimetre; 3 * n];
-        let cells = need(row, "the units row")?;
+        need(row, "the units row")?;
+        let cells = self.row_cells(row, width);
         if cells[0].is_empty() && cells.len() > 2 {
             self.check_width(row, &cells, width)?;
             for (c, unit) in units.iter_mut().enumerate() {
@@ -231,7 +250,7 @@ impl Table<'_> {
                 self.check_table_end(row)?;
                 break;
             }
-            let cells = self.cells(row);
+            let cells = self.row_cells(row, width);
             let last_line = row + 1 == n_lines;
             if cells.len() < width && last_line && !self.terminated {
                 warnings.push(format!(

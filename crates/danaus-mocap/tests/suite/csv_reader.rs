@@ -161,6 +161,41 @@ fn non_numeric_cell_is_an_error_naming_line_column_and_field() {
     ));
 }
 
+/// A header of 100 000 markers (it took 9.4 s when duplicates were searched pairwise) is
+/// read in linear time: four times the markers must not take sixteen times as long. Timed
+/// as the best of three to keep a loaded machine's noise out; a quadratic reader gives a
+/// ratio near 16, a linear one near 4 (cache effects add a little), so the bound 8 (the
+/// geometric middle) separates them.
+#[test]
+fn a_large_header_is_read_in_linear_time() {
+    let table = |n: usize| {
+        let mut names = String::from(",");
+        let mut header = String::from("Frame,Sub Frame");
+        let mut row = String::from("1,0");
+        for m in 0..n {
+            names.push_str(&format!(",M{m},,"));
+            header.push_str(",X,Y,Z");
+            row.push_str(",1,2,3");
+        }
+        format!("Trajectories\n200,Hz\n{names}\n{header}\n{row}\n")
+    };
+    let best = |text: &str| {
+        (0..3)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                let t = parse_vicon_csv(text, "wide.csv").unwrap();
+                assert_eq!(t.n_frames(), 1);
+                start.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (small, large) = (table(25_000), table(100_000));
+    let (t_small, t_large) = (best(&small), best(&large));
+    let ratio = t_large / t_small;
+    eprintln!("100 000 markers in {t_large:.3} s, 25 000 in {t_small:.3} s: ratio {ratio:.2}");
+    assert!(ratio < 8.0, "time ratio {ratio}");
+}
+
 #[test]
 fn duplicate_marker_names_are_an_error() {
     let text = SMALL.replace(",,T1,,,T2,,,", ",,T1,,,Monarch:T1,,,");

@@ -2,6 +2,7 @@
 //! (a stored zip of the five SpreadsheetML parts, built here) reads to the same trial.
 
 use danaus_mocap::synthetic::{SyntheticSpec, generate_trial};
+use danaus_mocap::xlsx::{MAX_COLUMNS, MAX_ROWS};
 use danaus_mocap::{MocapError, parse_vicon_csv, parse_vicon_xlsx, write_vicon_csv};
 
 fn crc32(data: &[u8]) -> u32 {
@@ -80,6 +81,11 @@ fn column_name(mut c: usize) -> String {
 
 /// The CSV table as a one-sheet workbook: numeric cells as numbers, the rest as strings.
 fn xlsx_from_csv(csv: &str) -> Vec<u8> {
+    xlsx_with_extra(csv, &[])
+}
+
+/// [`xlsx_from_csv`] with `extra` cells `(row, column, value)` (0-based) in rows of their own.
+fn xlsx_with_extra(csv: &str, extra: &[(usize, usize, &str)]) -> Vec<u8> {
     let mut sheet = String::from(
         r#"<?xml version="1.0" encoding="UTF-8" standalone="yes"?><worksheet xmlns="http://schemas.openxmlformats.org/spreadsheetml/2006/main"><sheetData>"#,
     );
@@ -99,6 +105,13 @@ fn xlsx_from_csv(csv: &str) -> Vec<u8> {
             }
         }
         sheet.push_str("</row>");
+    }
+    for (r, c, v) in extra {
+        let at = format!("{}{}", column_name(*c), r + 1);
+        sheet.push_str(&format!(
+            r#"<row r="{}"><c r="{at}"><v>{v}</v></c></row>"#,
+            r + 1
+        ));
     }
     sheet.push_str("</sheetData></worksheet>");
     let ns_rel = "http://schemas.openxmlformats.org/package/2006/relationships";
@@ -160,6 +173,35 @@ fn xlsx_errors_name_the_sheet_row() {
     }
     assert!(matches!(
         parse_vicon_xlsx(b"not a zip", "x", None),
+        Err(MocapError::Format { .. })
+    ));
+}
+
+/// A cell far out (ALL99000, the 27 KB workbook that took 3.2 GB through a dense range)
+/// costs only its own row: the trial reads as without it. Cells beyond the row or column
+/// limit are errors naming the limit, before any allocation of that size. (Rows past
+/// Excel's 1 048 576, which [`MAX_ROWS`] also guards, calamine rejects itself.)
+#[test]
+fn far_cells_are_bounded_before_allocation() {
+    let mut spec = SyntheticSpec::monarch();
+    spec.n_frames = 10;
+    let csv = write_vicon_csv(&generate_trial(&spec).unwrap()).replace("\r\n", "\n");
+    let plain = parse_vicon_xlsx(&xlsx_from_csv(&csv), "t", None).unwrap();
+    let far = xlsx_with_extra(&csv, &[(98_999, 999, "1")]);
+    assert_eq!(parse_vicon_xlsx(&far, "t", None).unwrap(), plain);
+    let err = parse_vicon_xlsx(
+        &xlsx_with_extra(&csv, &[(20, MAX_COLUMNS as usize, "1")]),
+        "big.xlsx",
+        None,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, MocapError::TooLarge { ref what, limit, .. } if what == "columns" && limit == MAX_COLUMNS as usize),
+        "{err}"
+    );
+    let rows = xlsx_with_extra(&csv, &[(MAX_ROWS as usize, 3, "1")]);
+    assert!(matches!(
+        parse_vicon_xlsx(&rows, "big.xlsx", None),
         Err(MocapError::Format { .. })
     ));
 }
