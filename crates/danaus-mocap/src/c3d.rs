@@ -107,6 +107,9 @@ struct Parameter {
 }
 
 /// Reads a C3D file into a trial.
+///
+/// # Errors
+/// [`MocapError::Io`] if the file cannot be read, otherwise as [`parse_c3d`].
 pub fn read_c3d(path: &Path) -> Result<Trial> {
     let bytes = std::fs::read(path).map_err(|source| MocapError::Io {
         path: path.to_path_buf(),
@@ -116,6 +119,10 @@ pub fn read_c3d(path: &Path) -> Result<Trial> {
 }
 
 /// Parses the bytes of a C3D file; errors give the byte offset in the `line` field.
+///
+/// # Errors
+/// [`MocapError::Format`] naming the byte offset for a file that is not C3D, is
+/// truncated, or has parameters out of range; or as [`Trial::new`].
 pub fn parse_c3d(data: &[u8], source_name: &str) -> Result<Trial> {
     let mut b = Bytes {
         data,
@@ -355,6 +362,11 @@ fn parse_parameters(
 /// Writes a trial as an Intel C3D file with its point labels, rate and units (mm), gaps
 /// as residual -1. Integer format uses the scale `0.01` mm (so coordinates must stay
 /// within +-327 mm); float format stores the millimetres as `f32`.
+///
+/// # Errors
+/// [`MocapError::Output`] for a trial the format cannot hold (no or more than 255
+/// markers, frame numbers outside `1..=65535`, integer coordinates out of range, labels
+/// too long).
 pub fn write_c3d(trial: &Trial, format: PointFormat) -> Result<Vec<u8>> {
     let n = trial.markers.len();
     let frames = trial.n_frames();

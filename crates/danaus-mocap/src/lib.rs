@@ -7,6 +7,7 @@
 //! fits (a `danaus-kinematics` TOML) and the measured force of Fig. 12 come out.
 //!
 //! Readers and data:
+//! - [`format`]: [`read_trial`], any of the three formats, told apart by their content.
 //! - [`trial`]: the trial model (labels, rate, frames, positions in metres with gaps as
 //!   `None`, never NaN).
 //! - [`vicon_csv`]: the VICON Nexus Trajectories CSV reader (all export variants).
@@ -49,6 +50,7 @@
 #![warn(missing_docs)]
 
 pub mod c3d;
+pub mod format;
 pub mod fourier;
 pub mod gaps;
 pub mod geometry;
@@ -67,6 +69,7 @@ mod error;
 
 pub use c3d::{parse_c3d, read_c3d};
 pub use error::{MocapError, Result};
+pub use format::{TrialFormat, parse_trial, read_trial};
 pub use geometry::ThoraxFrame;
 pub use kinematics_fit::{FitOrders, KinematicsFit, fit_kinematics};
 pub use marker_set::{MarkerIndices, MarkerSet};
@@ -83,25 +86,3 @@ pub use xlsx::{parse_vicon_xlsx, read_vicon_xlsx};
 pub type Vec3 = danaus_lie::Vec3;
 /// A 3x3 matrix of `f64` (rotations).
 pub type Mat3 = danaus_lie::Mat3;
-
-/// Reads a trial by file extension: `.csv` (VICON Trajectories), `.xlsx` (first sheet)
-/// or `.c3d`.
-pub fn read_trial(path: &std::path::Path) -> Result<Trial> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("csv") => read_vicon_csv(path),
-        Some("xlsx") => read_vicon_xlsx(path, None),
-        Some("c3d") => read_c3d(path),
-        other => Err(MocapError::InvalidArgument {
-            name: "path".into(),
-            reason: format!(
-                "{}: unknown trial format {other:?} (csv, xlsx, c3d)",
-                path.display()
-            ),
-        }),
-    }
-}

@@ -5,6 +5,7 @@
 mod suite {
     mod c3d_reader;
     mod csv_reader;
+    mod formats;
     mod fuzz_corpus;
     mod numerics;
     mod output;

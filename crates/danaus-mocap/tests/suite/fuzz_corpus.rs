@@ -53,3 +53,17 @@ fn c3d_corpus_never_panics_and_seeds_parse() {
         }
     }
 }
+
+#[test]
+fn xlsx_corpus_never_panics_and_seeds_parse() {
+    for (path, bytes) in corpus("xlsx") {
+        let result = danaus_mocap::parse_vicon_xlsx(&bytes, "corpus", None);
+        let _ = danaus_mocap::parse_trial(&bytes, "corpus");
+        if path.extension().is_some_and(|e| e == "xlsx") {
+            let trial = result.unwrap_or_else(|e| panic!("seed {}: {e}", path.display()));
+            // The seed is vicon_csv/basic.csv as a workbook.
+            assert_eq!(trial.markers, ["T1", "T2"]);
+            assert_eq!(trial.n_frames(), 3);
+        }
+    }
+}
