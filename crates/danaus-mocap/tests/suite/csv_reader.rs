@@ -161,39 +161,30 @@ fn non_numeric_cell_is_an_error_naming_line_column_and_field() {
     ));
 }
 
-/// A header of 100 000 markers (it took 9.4 s when duplicates were searched pairwise) is
-/// read in linear time: four times the markers must not take sixteen times as long. Timed
-/// as the best of three to keep a loaded machine's noise out; a quadratic reader gives a
-/// ratio near 16, a linear one near 4 (cache effects add a little), so the bound 8 (the
-/// geometric middle) separates them.
+/// A header of 100 000 markers took 9.4 s when duplicates were searched pairwise; this
+/// reader is linear in every step (a profile shows only allocation, hashing and
+/// splitting). Ratios of timings proved too noisy on a shared machine, so the test reads
+/// 300 000 markers once with a bound that lies an order of magnitude from both sides: the
+/// pairwise reader would take about 9.4 s x 3^2 = 85 s, this one takes 0.6-1.5 s (0.2-0.4
+/// s for 100 000); the bound is 20 s.
 #[test]
 fn a_large_header_is_read_in_linear_time() {
-    let table = |n: usize| {
-        let mut names = String::from(",");
-        let mut header = String::from("Frame,Sub Frame");
-        let mut row = String::from("1,0");
-        for m in 0..n {
-            names.push_str(&format!(",M{m},,"));
-            header.push_str(",X,Y,Z");
-            row.push_str(",1,2,3");
-        }
-        format!("Trajectories\n200,Hz\n{names}\n{header}\n{row}\n")
-    };
-    let best = |text: &str| {
-        (0..3)
-            .map(|_| {
-                let start = std::time::Instant::now();
-                let t = parse_vicon_csv(text, "wide.csv").unwrap();
-                assert_eq!(t.n_frames(), 1);
-                start.elapsed().as_secs_f64()
-            })
-            .fold(f64::INFINITY, f64::min)
-    };
-    let (small, large) = (table(25_000), table(100_000));
-    let (t_small, t_large) = (best(&small), best(&large));
-    let ratio = t_large / t_small;
-    eprintln!("100 000 markers in {t_large:.3} s, 25 000 in {t_small:.3} s: ratio {ratio:.2}");
-    assert!(ratio < 8.0, "time ratio {ratio}");
+    let n = 300_000;
+    let mut names = String::from(",");
+    let mut header = String::from("Frame,Sub Frame");
+    let mut row = String::from("1,0");
+    for m in 0..n {
+        names.push_str(&format!(",M{m},,"));
+        header.push_str(",X,Y,Z");
+        row.push_str(",1,2,3");
+    }
+    let text = format!("Trajectories\n200,Hz\n{names}\n{header}\n{row}\n");
+    let start = std::time::Instant::now();
+    let t = parse_vicon_csv(&text, "wide.csv").unwrap();
+    let elapsed = start.elapsed().as_secs_f64();
+    assert_eq!((t.markers.len(), t.n_frames()), (n, 1));
+    eprintln!("{n} markers read in {elapsed:.3} s");
+    assert!(elapsed < 20.0, "{elapsed} s");
 }
 
 #[test]
