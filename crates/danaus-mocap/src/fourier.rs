@@ -146,6 +146,10 @@ fn check(t: &[f64], spec: &SeriesSpec) -> Result<()> {
 }
 
 /// Linear least-squares fit of one series at a fixed frequency `f` (harmonics of `m f`).
+///
+/// # Errors
+/// [`MocapError::Fit`] naming the series for non-finite samples, fewer samples than
+/// coefficients or a singular least-squares system.
 pub fn fit_fixed_frequency(t: &[f64], spec: &SeriesSpec, frequency: f64) -> Result<FourierFit> {
     check(t, spec)?;
     let a = design(t, spec.multiple * frequency, spec.order);
@@ -175,6 +179,10 @@ pub fn fit_fixed_frequency(t: &[f64], spec: &SeriesSpec, frequency: f64) -> Resu
 
 /// The frequency (Hz) in `[f_min, f_max]` that maximises the periodogram of `y`, on a grid
 /// of `f_min + k (f_max - f_min) / 2000`.
+///
+/// # Errors
+/// [`MocapError::InvalidArgument`] for too few samples, mismatched lengths or a frequency
+/// band that is not positive and increasing.
 pub fn periodogram_peak(t: &[f64], y: &[f64], f_min: f64, f_max: f64) -> Result<f64> {
     if t.len() != y.len() || t.len() < 4 || !(f_min > 0.0 && f_max > f_min) {
         return Err(MocapError::InvalidArgument {
@@ -224,6 +232,10 @@ fn projected(t: &[f64], specs: &[SeriesSpec], f: f64) -> Option<(f64, Vec<f64>, 
 /// Nonlinear least squares for one frequency `f` shared by all `specs` (series `s` uses
 /// harmonics of `m_s f`) jointly with every coefficient, started from `f0` (variable
 /// projection, Gauss-Newton with step halving). Returns `f` and the fits at `f`.
+///
+/// # Errors
+/// [`MocapError::Fit`] naming the series for bad samples, a singular system at `f0` or
+/// an iteration that leaves the admissible frequencies.
 pub fn fit_common_frequency(
     t: &[f64],
     specs: &[SeriesSpec],

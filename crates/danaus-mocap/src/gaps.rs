@@ -64,6 +64,10 @@ fn runs(column: &[Option<Vec3>]) -> Vec<(usize, usize)> {
 /// Fills interior gaps of at most `max_gap` frames of every marker (needs at least two
 /// present samples on each side overall, i.e. 4 samples for the spline) and returns the
 /// report. Leaves longer gaps and leading or trailing gaps untouched.
+///
+/// # Errors
+/// None for a trial that satisfies [`Trial::new`]'s invariants (the `Result` leaves room for
+/// gap-filling methods that can fail).
 pub fn fill_gaps(trial: &mut Trial, max_gap: usize) -> Result<GapReport> {
     let mut report = GapReport::default();
     let first_frame = trial.first_frame;

@@ -146,6 +146,9 @@ impl KinematicsFit {
     }
 
     /// The fit as a [`FlightKinematics`] (validated by `danaus-kinematics`).
+    ///
+    /// # Errors
+    /// [`MocapError::Output`] with `danaus-kinematics`' reason if it rejects the fit.
     pub fn to_flight_kinematics(&self) -> Result<FlightKinematics> {
         FlightKinematics::new(self.to_spec()).map_err(|e| MocapError::Output {
             what: "kinematics".into(),
@@ -154,6 +157,9 @@ impl KinematicsFit {
     }
 
     /// The kinematics TOML that `FlightKinematics::from_toml_str` loads.
+    ///
+    /// # Errors
+    /// As [`KinematicsFit::to_flight_kinematics`].
     pub fn to_toml_string(&self) -> Result<String> {
         Ok(self.to_flight_kinematics()?.to_toml_string())
     }

@@ -123,6 +123,10 @@ pub fn frames_csv(trial: &ProcessedTrial) -> String {
 }
 
 /// Writes `text` to `path` through a temporary sibling and a rename.
+///
+/// # Errors
+/// [`MocapError::Output`] naming the path when writing or renaming fails (the target
+/// is then untouched).
 pub fn write_atomically(path: &Path, text: &str) -> Result<()> {
     let err = |e: std::io::Error| MocapError::Output {
         what: path.display().to_string(),

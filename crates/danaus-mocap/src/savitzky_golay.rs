@@ -34,6 +34,9 @@ impl Default for SavitzkyGolay {
 
 impl SavitzkyGolay {
     /// Checks `window` odd, `order < window`.
+    ///
+    /// # Errors
+    /// [`MocapError::InvalidArgument`] naming `smoothing.window` or `smoothing.order`.
     pub fn validate(&self) -> Result<()> {
         if self.window % 2 == 0 || self.window < 3 || self.order >= self.window {
             return Err(MocapError::InvalidArgument {
@@ -66,6 +69,10 @@ impl SavitzkyGolay {
 
     /// The `deriv`-th derivative (0 = smoothed value) of uniformly sampled `y` with spacing
     /// `dt`. Needs at least `window` samples.
+    ///
+    /// # Errors
+    /// [`MocapError::InvalidArgument`] for invalid settings ([`SavitzkyGolay::validate`]) or
+    /// fewer than `window` samples.
     pub fn apply(&self, y: &[f64], dt: f64, deriv: usize) -> Result<Vec<f64>> {
         self.validate()?;
         let n = y.len();

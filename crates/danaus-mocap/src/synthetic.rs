@@ -129,6 +129,10 @@ fn gaussian(rng: &mut StdRng) -> f64 {
 
 /// Generates the synthetic trial (positions in metres in a z-up lab frame, markers in the
 /// marker set's role order: thorax, abdomen, right wing, left wing, hindwings).
+///
+/// # Errors
+/// [`MocapError::InvalidArgument`] naming the field of `spec` that is out of range, or as
+/// [`Trial::new`].
 pub fn generate_trial(spec: &SyntheticSpec) -> Result<Trial> {
     let bad = |name: &str, reason: String| MocapError::InvalidArgument {
         name: name.to_string(),
