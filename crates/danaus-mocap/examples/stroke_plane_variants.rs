@@ -1,28 +1,32 @@
-//! The stroke-plane study: which construction reproduces the paper's printed
-//! stroke plane of the recorded Monarch trial (normal `[-0.8948, -0.1222, 0.4294]` in
-//! `F_B`, yaw offset -7.77 deg, `beta` = 25.42 deg)?
+//! The stroke-plane study: which construction reproduces the paper's printed stroke plane
+//! of the recorded Monarch trial (normal `[-0.8948, -0.1222, 0.4294]` in `F_B`, yaw offset
+//! -7.77 deg, `beta` = 25.42 deg)?
 //!
 //! `cargo run -p danaus-mocap --example stroke_plane_variants [-- TRIAL]`
 //!
-//! Every variant combines what is fitted (span directions or marker positions, which
-//! marker is the tip, how the wing plane is fitted), the fitting method (plane through the
-//! origin, total least squares through the centroid, ordinary regression), whether both
-//! wings are pooled or fitted apart and averaged, the reference frame (`F_B` or the aligned
-//! inertial frame) and the frames used. Each is measured against all three printed numbers
-//! at once; the normal is compared with its `y` component mirrored (the printed `y` sign
-//! contradicts the paper's own text, docs/equations/danaus-mocap.md). The table is sorted
-//! by the worst of the three errors. A second table gives the spread of the estimate
-//! between single wingbeats, the resolution the data allow.
+//! The answer is the authors' processing (`ThoraxFrame::Authors`, last row of the second
+//! table); the first table is the search that preceded it: what is fitted (span
+//! directions or marker positions, the tip marker, the wing plane), how (plane through the
+//! origin, through the centroid, regressions), both wings pooled or averaged, in `F_B` or
+//! `F_I`, over which frames. Each is measured against all three printed numbers, the
+//! normal with its `y` mirrored (docs/equations/danaus-mocap.md). Wing planes through the
+//! root and planes through the origin are the library's fits (`geometry::wing_attitude`,
+//! `stroke_plane::fit_stroke_plane`); the alternatives are the study's.
 
 use std::path::PathBuf;
 
+use Source::*;
+use WingPlane::*;
 use danaus_lie::WingSide;
 use danaus_lie::wing::angles_from_attitude;
 use danaus_mocap::fourier::{FourierSeries, SeriesSpec, fit_fixed_frequency};
-use danaus_mocap::geometry::{Alignment, LabVertical, ThoraxFrame, thorax_pose};
+use danaus_mocap::geometry::{Alignment, LabVertical, ThoraxFrame, thorax_pose, wing_attitude};
 use danaus_mocap::savitzky_golay::SavitzkyGolay;
-use danaus_mocap::{Mat3, Trial, Vec3, read_trial};
-use nalgebra::{Matrix3, SymmetricEigen};
+use danaus_mocap::stroke_plane::fit_stroke_plane;
+use danaus_mocap::{MarkerSet, Mat3, PipelineOptions, Trial, Vec3, process_trial, read_trial};
+use nalgebra::SymmetricEigen;
+
+type Error = Box<dyn std::error::Error>;
 
 /// The paper's printed normal, yaw offset and beta (reference-facts.md).
 const PAPER_NORMAL: [f64; 3] = [-0.8948, -0.1222, 0.4294];
@@ -30,170 +34,180 @@ const PAPER_YAW_DEG: f64 = -7.77;
 const PAPER_BETA_DEG: f64 = 25.42;
 /// The authors' common frequency (reference-facts.md), for whole-wingbeat windows.
 const AUTHORS_F: f64 = 10.2247;
+/// The authors' phi, theta, psi series (reference-facts.md), each at its own frequency:
+/// `f a0 | an.. | bn..`.
+const AUTHORS_SERIES: [&str; 3] = [
+    "10.2247 -0.83724 | 59.7558745992612 -0.137466978762473 0.137978226025185 \
+     0.433746159939459 -0.074830919096204 | -6.55441083419535 6.435543953825 \
+     -2.05072909120033 0.221239708063663 0.0575790280561444",
+    "10.1838 -5.9583 | 24.0863053541935 -4.46860932682531 8.04218451917262 \
+     -0.601926108817941 -0.642171907559121 | 30.5848624271628 4.64142325712464 \
+     -3.83504323967398 2.01570854870463 -1.70930433046515",
+    "20.2767 -1.9753 | -2.063160749463 | -2.60158935092774",
+];
 
-/// One frame: marker positions relative to the thorax centre, in `F_B`, and `R`.
+/// One frame: marker positions relative to the wing root, in `F_B`, and `R`.
 struct Frame {
     body: Vec<Vec3>,
     r: Mat3,
 }
 
-/// What each wing contributes to the stroke-plane fit, per frame.
-#[derive(Clone, Copy, Debug)]
+/// The markers of one wing.
+struct Wing {
+    side: WingSide,
+    markers: [usize; 3],
+    hind: usize,
+}
+
+/// What each wing contributes to the stroke-plane fit, per frame. `rw3`: the tip is the
+/// third marker (the paper's text) instead of the farthest (the data's).
+#[derive(Clone, Copy)]
 enum Source {
-    /// Unit span axis `Q e2` (farthest marker projected on the wing plane through the
-    /// root): the pipeline's default. `paper_left`: the left wing gives `Q_L e2` (toward
-    /// the right wing, as the paper writes), else the direction of the left tip.
-    Span { rw3: bool, paper_left: bool },
-    /// As `Span` (farthest marker, `Q_L e2`), with another wing plane.
-    SpanPlane { plane: WingPlane },
+    /// Unit span axis `Q e2` on the wing plane through the root (the pipeline's), with the
+    /// tip `rw3` and `paper_left`: the left wing gives `Q_L e2`, else the left tip's direction.
+    Span(bool, bool),
+    /// As `Span` (farthest marker, `Q_L e2`) with another wing plane.
+    SpanPlane(WingPlane),
     /// Unit root-to-tip direction, not projected on the wing plane.
-    RawDirection { rw3: bool },
-    /// Tip position relative to the thorax centre (not normalised).
-    TipPosition { rw3: bool },
-    /// Every forewing marker's position (the surface the wing sweeps).
-    AllForewing,
-    /// Every forewing marker and the hindwing marker.
-    AllWithHindwing,
+    RawDirection(bool),
+    /// Tip position relative to the root (not normalised).
+    TipPosition(bool),
+    /// Every forewing marker's position, optionally with the hindwing marker.
+    AllMarkers(bool),
 }
 
-impl Source {
-    fn label(self) -> String {
-        let tip = |rw3: bool| if rw3 { "W3" } else { "far" };
-        match self {
-            Source::Span { rw3, paper_left } => format!(
-                "unit span Q e2 ({}){}",
-                tip(rw3),
-                if paper_left { ", Q_L e2" } else { ", L tip" }
-            ),
-            Source::SpanPlane { plane } => format!("unit span, wing plane {}", plane.label()),
-            Source::RawDirection { rw3 } => format!("unit root->tip ({})", tip(rw3)),
-            Source::TipPosition { rw3 } => format!("tip position ({})", tip(rw3)),
-            Source::AllForewing => "all forewing markers".into(),
-            Source::AllWithHindwing => "fore+hindwing markers".into(),
-        }
-    }
-}
+const SPAN: Source = Span(false, true);
+const W3: Source = Span(true, true);
 
-/// The per-frame wing plane whose normal the span axis is projected along.
-#[derive(Clone, Copy, Debug)]
+/// The constructions of the search, with their labels.
+const SOURCES: [(Source, &str); 12] = [
+    (SPAN, "unit span Q e2 (far), Q_L e2"),
+    (Span(false, false), "unit span Q e2 (far), L tip"),
+    (W3, "unit span Q e2 (W3), Q_L e2"),
+    (
+        SpanPlane(RootCentroid),
+        "unit span, wing plane through centroid of root+markers",
+    ),
+    (
+        SpanPlane(MarkersOnly),
+        "unit span, wing plane through the 3 markers",
+    ),
+    (
+        SpanPlane(WithHindwing),
+        "unit span, wing plane with the hindwing marker",
+    ),
+    (RawDirection(false), "unit root->tip (far)"),
+    (TipPosition(false), "tip position (far)"),
+    (RawDirection(true), "unit root->tip (W3)"),
+    (TipPosition(true), "tip position (W3)"),
+    (AllMarkers(false), "all forewing markers"),
+    (AllMarkers(true), "fore+hindwing markers"),
+];
+
+/// The per-frame wing plane along whose normal the span is projected.
+#[derive(Clone, Copy)]
 enum WingPlane {
-    /// Through the root, least squares over the three forewing markers (the paper).
+    /// Through the root, the three forewing markers (the paper; the library's).
     Root,
+    /// Through the root, with the hindwing marker (the library's, four markers).
+    WithHindwing,
     /// Through the centroid of the root and the three markers.
     RootCentroid,
     /// Through the three forewing markers alone.
     MarkersOnly,
-    /// Through the root, forewing markers and the hindwing marker.
-    WithHindwing,
 }
 
-impl WingPlane {
-    fn label(self) -> &'static str {
-        match self {
-            WingPlane::Root => "through the root",
-            WingPlane::RootCentroid => "through centroid of root+markers",
-            WingPlane::MarkersOnly => "through the 3 markers",
-            WingPlane::WithHindwing => "with the hindwing marker",
-        }
-    }
-}
-
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, PartialEq)]
 enum Method {
-    /// Smallest eigenvector of `sum p p^T`: plane through the origin (the default).
+    /// Plane through the origin: `stroke_plane::fit_stroke_plane` (the pipeline's).
     TlsOrigin,
-    /// Smallest eigenvector of `sum (p - c)(p - c)^T`.
+    /// Total least squares through the centroid.
     TlsCentroid,
-    /// Regression `x = a y + b z + c`.
+    /// Regression `x = a y + b z + c`, `x = a y + b z`, `z = a x + b y + c`.
     OlsX,
-    /// Regression `x = a y + b z` (through the origin).
     OlsXOrigin,
-    /// Regression `z = a x + b y + c`.
     OlsZ,
 }
 
-impl Method {
-    fn label(self) -> &'static str {
-        match self {
-            Method::TlsOrigin => "TLS origin",
-            Method::TlsCentroid => "TLS centroid",
-            Method::OlsX => "OLS x~y,z,1",
-            Method::OlsXOrigin => "OLS x~y,z",
-            Method::OlsZ => "OLS z~x,y,1",
-        }
-    }
-}
+const METHODS: [(Method, &str); 5] = [
+    (Method::TlsOrigin, "TLS origin"),
+    (Method::TlsCentroid, "TLS centroid"),
+    (Method::OlsX, "OLS x~y,z,1"),
+    (Method::OlsXOrigin, "OLS x~y,z"),
+    (Method::OlsZ, "OLS z~x,y,1"),
+];
 
-/// Marker indices of one wing.
-struct Wing {
-    markers: [usize; 3],
-    w3: usize,
-    hind: usize,
-    /// +1 right, -1 left.
-    sign: f64,
-}
-
-fn smallest_eigenvector(m: &Matrix3<f64>) -> Vec3 {
-    let eig = SymmetricEigen::new(*m);
-    let k = (0..3)
-        .min_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]))
-        .unwrap();
+/// Unit normal of the total-least-squares plane through the centroid of `points`.
+fn centroid_normal(points: &[Vec3]) -> Vec3 {
+    let c = points.iter().sum::<Vec3>() / points.len() as f64;
+    let s = points
+        .iter()
+        .map(|p| (p - c) * (p - c).transpose())
+        .sum::<Mat3>();
+    let eig = SymmetricEigen::new(s);
+    let k = eig.eigenvalues.imin();
     eig.eigenvectors.column(k).into_owned()
 }
 
-/// The wing plane's normal through `centre` of the forewing markers (and `root`).
-fn wing_normal(frame: &Frame, wing: &Wing, plane: WingPlane) -> Vec3 {
-    let mut pts: Vec<Vec3> = wing.markers.iter().map(|&m| frame.body[m]).collect();
-    match plane {
-        WingPlane::Root | WingPlane::MarkersOnly => {}
-        WingPlane::RootCentroid => pts.push(Vec3::zeros()),
-        WingPlane::WithHindwing => pts.push(frame.body[wing.hind]),
+/// The library's wing frame through the root (origin of `F_B` body coordinates): the
+/// farthest marker as the span (orthonormal rules), or with `rw3` the third marker (the
+/// authors' rules take the second marker of the list as the tip).
+fn wing_q(frame: &Frame, wing: &Wing, rw3: bool, hindwing: bool) -> Mat3 {
+    let [a, b, c] = wing.markers.map(|m| frame.body[m]);
+    let mut markers = if rw3 { vec![a, c, b] } else { vec![a, b, c] };
+    if hindwing {
+        markers.push(frame.body[wing.hind]);
     }
-    let c = match plane {
-        WingPlane::RootCentroid | WingPlane::MarkersOnly => {
-            pts.iter().sum::<Vec3>() / pts.len() as f64
-        }
-        _ => Vec3::zeros(),
+    let kind = if rw3 {
+        ThoraxFrame::Authors
+    } else {
+        ThoraxFrame::Orthonormal
     };
-    let mut s = Matrix3::zeros();
-    for p in &pts {
-        let d = p - c;
-        s += d * d.transpose();
-    }
-    smallest_eigenvector(&s)
+    wing_attitude(kind, wing.side, &Vec3::zeros(), &markers, 0).expect("a wing plane")
 }
 
 fn tip(frame: &Frame, wing: &Wing, rw3: bool) -> Vec3 {
+    let m = wing.markers.map(|m| frame.body[m]);
     if rw3 {
-        frame.body[wing.w3]
+        m[2]
     } else {
-        wing.markers
-            .iter()
-            .map(|&m| frame.body[m])
+        m.into_iter()
             .max_by(|a, b| a.norm_squared().total_cmp(&b.norm_squared()))
-            .unwrap()
+            .expect("three markers")
     }
 }
 
 /// The points one wing contributes in one frame, in `F_B`.
 fn points(frame: &Frame, wing: &Wing, source: Source) -> Vec<Vec3> {
+    let left = matches!(wing.side, WingSide::Left);
     let span = |plane: WingPlane, rw3: bool, paper_left: bool| {
-        let n = wing_normal(frame, wing, plane);
-        let t = tip(frame, wing, rw3);
-        let d = (t - n * n.dot(&t)).normalize();
-        if paper_left && wing.sign < 0.0 { -d } else { d }
+        let y = match plane {
+            Root | WithHindwing => {
+                let q = wing_q(frame, wing, rw3, matches!(plane, WithHindwing));
+                // Q_L e2 points toward the right wing; the left tip is -Q_L e2.
+                let y: Vec3 = q.column(1).into_owned();
+                if left { -y } else { y }
+            }
+            RootCentroid | MarkersOnly => {
+                let mut pts: Vec<Vec3> = wing.markers.iter().map(|&m| frame.body[m]).collect();
+                if matches!(plane, RootCentroid) {
+                    pts.push(Vec3::zeros());
+                }
+                let n = centroid_normal(&pts);
+                let t = tip(frame, wing, rw3);
+                (t - n * n.dot(&t)).normalize()
+            }
+        };
+        if paper_left && left { -y } else { y }
     };
+    let markers = wing.markers.iter().map(|&m| frame.body[m]);
     match source {
-        Source::Span { rw3, paper_left } => vec![span(WingPlane::Root, rw3, paper_left)],
-        Source::SpanPlane { plane } => vec![span(plane, false, true)],
-        Source::RawDirection { rw3 } => vec![tip(frame, wing, rw3).normalize()],
-        Source::TipPosition { rw3 } => vec![tip(frame, wing, rw3)],
-        Source::AllForewing => wing.markers.iter().map(|&m| frame.body[m]).collect(),
-        Source::AllWithHindwing => wing
-            .markers
-            .iter()
-            .chain(std::iter::once(&wing.hind))
-            .map(|&m| frame.body[m])
+        Span(rw3, paper_left) => vec![span(Root, rw3, paper_left)],
+        SpanPlane(plane) => vec![span(plane, false, true)],
+        RawDirection(rw3) => vec![tip(frame, wing, rw3).normalize()],
+        TipPosition(rw3) => vec![tip(frame, wing, rw3)],
+        AllMarkers(hindwing) => markers
+            .chain(hindwing.then(|| frame.body[wing.hind]))
             .collect(),
     }
 }
@@ -201,33 +215,18 @@ fn points(frame: &Frame, wing: &Wing, source: Source) -> Vec<Vec3> {
 /// Plane normal with `n_x < 0` (the paper's sign).
 fn fit(points: &[Vec3], method: Method) -> Vec3 {
     let n = match method {
-        Method::TlsOrigin | Method::TlsCentroid => {
-            let c = match method {
-                Method::TlsCentroid => points.iter().sum::<Vec3>() / points.len() as f64,
-                _ => Vec3::zeros(),
-            };
-            let mut s = Matrix3::zeros();
-            for p in points {
-                let d = p - c;
-                s += d * d.transpose();
-            }
-            smallest_eigenvector(&s)
-        }
+        Method::TlsOrigin => return fit_stroke_plane(points).expect("a plane").normal,
+        Method::TlsCentroid => centroid_normal(points),
         Method::OlsX | Method::OlsXOrigin | Method::OlsZ => {
             // Regress coordinate `k` on the other two (and 1 with an intercept).
-            let (k, others, intercept) = match method {
+            let (k, o, intercept) = match method {
                 Method::OlsZ => (2, [0, 1], true),
                 Method::OlsX => (0, [1, 2], true),
                 _ => (0, [1, 2], false),
             };
-            let mut a = Matrix3::zeros();
-            let mut b = Vec3::zeros();
+            let (mut a, mut b) = (Mat3::zeros(), Vec3::zeros());
             for p in points {
-                let row = Vec3::new(
-                    p[others[0]],
-                    p[others[1]],
-                    if intercept { 1.0 } else { 0.0 },
-                );
+                let row = Vec3::new(p[o[0]], p[o[1]], if intercept { 1.0 } else { 0.0 });
                 a += row * row.transpose();
                 b += row * p[k];
             }
@@ -236,13 +235,10 @@ fn fit(points: &[Vec3], method: Method) -> Vec3 {
             }
             let c = a.lu().solve(&b).expect("regression is well posed");
             let mut n = Vec3::zeros();
-            n[k] = 1.0;
-            n[others[0]] = -c[0];
-            n[others[1]] = -c[1];
-            n
+            (n[k], n[o[0]], n[o[1]]) = (1.0, -c[0], -c[1]);
+            n.normalize()
         }
-    }
-    .normalize();
+    };
     if n.x > 0.0 { -n } else { n }
 }
 
@@ -252,12 +248,6 @@ fn yaw_beta(n: &Vec3) -> (f64, f64) {
     let yaw = s.y.atan2(s.x);
     let c = danaus_lie::so3::exp_axis(2, -yaw) * s;
     (yaw.to_degrees(), (-c.z).atan2(c.x).to_degrees())
-}
-
-/// Angle (deg) between `n` and the paper's normal with its `y` component mirrored.
-fn normal_error(n: &Vec3) -> f64 {
-    let p = Vec3::new(PAPER_NORMAL[0], -PAPER_NORMAL[1], PAPER_NORMAL[2]).normalize();
-    n.dot(&p).clamp(-1.0, 1.0).acos().to_degrees()
 }
 
 struct Row {
@@ -271,8 +261,10 @@ struct Row {
 impl Row {
     fn new(label: String, normal: Vec3) -> Self {
         let (yaw, beta) = yaw_beta(&normal);
+        let [x, y, z] = PAPER_NORMAL;
+        let paper = Vec3::new(x, -y, z).normalize();
         let errors = [
-            normal_error(&normal),
+            normal.dot(&paper).clamp(-1.0, 1.0).acos().to_degrees(),
             (yaw - PAPER_YAW_DEG).abs(),
             (beta - PAPER_BETA_DEG).abs(),
         ];
@@ -290,19 +282,11 @@ impl Row {
     }
 
     fn print(&self) {
-        println!(
-            "| {} | [{:.4}, {:.4}, {:.4}] | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
-            self.label,
-            self.normal.x,
-            self.normal.y,
-            self.normal.z,
-            self.yaw,
-            self.beta,
-            self.errors[0],
-            self.errors[1],
-            self.errors[2],
-            self.worst()
-        );
+        let (n, e) = (self.normal, self.errors);
+        let numbers =
+            [self.yaw, self.beta, e[0], e[1], e[2], self.worst()].map(|v| format!("{v:.2}"));
+        let normal = format!("[{:.4}, {:.4}, {:.4}]", n.x, n.y, n.z);
+        println!("| {} | {normal} | {} |", self.label, numbers.join(" | "));
     }
 }
 
@@ -314,226 +298,145 @@ fn header(first: &str) {
     );
 }
 
-/// How the lab coordinates are mapped to the frame in which `R` is built.
-#[derive(Clone, Copy)]
-enum LabMap {
-    /// NED (`y`, `z` flipped) and the flight line along `x`: the pipeline's alignment.
-    Aligned,
+/// A variant of the per-frame geometry; `Paper`: NED with the flight line along `x`, `R`
+/// from `T1 - T2`, wing roots at their midpoint (the pipeline's).
+#[derive(Clone, Copy, PartialEq)]
+enum Variant {
+    Paper,
     /// NED without the flight-line yaw.
     NoYaw,
     /// Only `z` negated: a left-handed "NED", a mirror image of the flight.
     ZOnly,
+    /// `R` with the flight line's heading (only the pitch from `T1 - T2`).
+    FlightHeading,
+    /// `R` from `T1`, `T2` smoothed by Savitzky-Golay 11/2.
+    SmoothThorax,
+    /// Every marker smoothed by Savitzky-Golay (window, order) first.
+    Smooth(usize, usize),
+    /// Wing roots at this marker.
+    Root(&'static str),
 }
 
-/// Where the wing roots (the origin of the body coordinates) are.
-#[derive(Clone, Copy, PartialEq)]
-enum Root {
-    /// The midpoint of `T1`, `T2` (the paper).
-    Centre,
-    /// At `T1`.
-    T1,
-    /// At `T2`.
-    T2,
+fn smoothed(track: &mut [Vec3], window: usize, order: usize, dt: f64) {
+    let sg = SavitzkyGolay { window, order };
+    for a in 0..3 {
+        let y: Vec<f64> = track.iter().map(|p| p[a]).collect();
+        for (p, v) in track
+            .iter_mut()
+            .zip(sg.apply(&y, dt, 0).expect("long enough"))
+        {
+            p[a] = v;
+        }
+    }
 }
 
-/// How the thorax attitude `R` is built.
-#[derive(Clone, Copy, PartialEq)]
-enum Thorax {
-    /// `b_x` along `T1 - T2` of the frame, no roll (the paper).
-    Raw,
-    /// The pitch of `T1 - T2`, the heading of the flight line.
-    FlightLineHeading,
-    /// `T1`, `T2` smoothed by Savitzky-Golay 11/2 first.
-    Smoothed,
-}
-
-fn frames(
-    trial: &Trial,
-    smooth: Option<SavitzkyGolay>,
-    lab: LabMap,
-    thorax: Thorax,
-    root: Root,
-) -> Vec<Frame> {
+fn frames(trial: &Trial, v: Variant) -> Vec<Frame> {
     let n = trial.n_frames();
+    let dt = 1.0 / trial.rate;
     let mut pos: Vec<Vec<Vec3>> = trial
         .positions
         .iter()
         .map(|m| m.iter().map(|p| p.expect("a complete trial")).collect())
         .collect();
-    if let Some(sg) = smooth {
-        for m in pos.iter_mut() {
-            for a in 0..3 {
-                let y: Vec<f64> = m.iter().map(|p| p[a]).collect();
-                let s = sg.apply(&y, 1.0 / trial.rate, 0).unwrap();
-                for (p, v) in m.iter_mut().zip(s) {
-                    p[a] = v;
-                }
-            }
-        }
+    if let Variant::Smooth(window, order) = v {
+        pos.iter_mut().for_each(|m| smoothed(m, window, order, dt));
     }
     let idx = |name: &str| trial.marker_index(name).expect("marker present");
     let (t1, t2) = (idx("T1"), idx("T2"));
     let centre = |k: usize| (pos[t1][k] + pos[t2][k]) / 2.0;
-    let align = match lab {
-        LabMap::Aligned => {
-            Alignment::from_flight_line(&centre(0), &centre(n - 1), LabVertical::ZUp)
-        }
-        LabMap::NoYaw => Alignment {
-            origin: centre(0),
-            rotation: Mat3::from_diagonal(&Vec3::new(1.0, -1.0, -1.0)),
-            flight_heading: 0.0,
-        },
-        LabMap::ZOnly => Alignment {
-            origin: centre(0),
-            rotation: Mat3::from_diagonal(&Vec3::new(1.0, 1.0, -1.0)),
-            flight_heading: 0.0,
-        },
+    let fixed = |diagonal: [f64; 3]| Alignment {
+        origin: centre(0),
+        rotation: Mat3::from_diagonal(&Vec3::from(diagonal)),
+        flight_heading: 0.0,
     };
-    let mut thorax_pos = [pos[t1].clone(), pos[t2].clone()];
-    if thorax == Thorax::Smoothed {
-        let sg = SavitzkyGolay {
-            window: 11,
-            order: 2,
-        };
-        for m in thorax_pos.iter_mut() {
-            for a in 0..3 {
-                let y: Vec<f64> = m.iter().map(|p| p[a]).collect();
-                for (p, v) in m.iter_mut().zip(sg.apply(&y, 1.0 / trial.rate, 0).unwrap()) {
-                    p[a] = v;
-                }
-            }
-        }
+    let align = match v {
+        Variant::NoYaw => fixed([1.0, -1.0, -1.0]),
+        Variant::ZOnly => fixed([1.0, 1.0, -1.0]),
+        _ => Alignment::from_flight_line(&centre(0), &centre(n - 1), LabVertical::ZUp),
+    };
+    let mut thorax = [pos[t1].clone(), pos[t2].clone()];
+    if v == Variant::SmoothThorax {
+        thorax.iter_mut().for_each(|m| smoothed(m, 11, 2, dt));
     }
     (0..n)
         .map(|k| {
             let p: Vec<Vec3> = pos.iter().map(|m| align.apply(&m[k])).collect();
-            let (a, b) = (
-                align.apply(&thorax_pos[0][k]),
-                align.apply(&thorax_pos[1][k]),
-            );
+            let (a, b) = (align.apply(&thorax[0][k]), align.apply(&thorax[1][k]));
             let (_, mut r) = thorax_pose(ThoraxFrame::Orthonormal, &a, &b, k as i64).unwrap();
-            let x = match root {
-                Root::Centre => (p[t1] + p[t2]) / 2.0,
-                Root::T1 => p[t1],
-                Root::T2 => p[t2],
-            };
-            if thorax == Thorax::FlightLineHeading {
+            if v == Variant::FlightHeading {
                 let d = a - b;
-                let pitch = (-d.z).atan2(d.xy().norm());
-                r = danaus_lie::so3::exp_axis(1, pitch);
+                r = danaus_lie::so3::exp_axis(1, (-d.z).atan2(d.xy().norm()));
             }
-            Frame {
-                body: p.iter().map(|q| r.transpose() * (q - x)).collect(),
-                r,
-            }
+            let x = match v {
+                Variant::Root(m) => p[idx(m)],
+                _ => (p[t1] + p[t2]) / 2.0,
+            };
+            let body = p.iter().map(|q| r.transpose() * (q - x)).collect();
+            Frame { body, r }
         })
         .collect()
 }
 
-/// Frame index ranges: all, five whole wingbeats at the authors' f, and from the first to
-/// the last upper stroke reversal (maximum of the right tip's height above the plane
-/// `z = 0` of `F_B`, i.e. minimum of its `b_z` component).
-fn frame_sets(frames: &[Frame], right: &Wing, rate: f64) -> Vec<(String, Vec<usize>)> {
-    let n = frames.len();
-    let beats = (n as f64 * AUTHORS_F / rate).floor();
-    let whole = (beats * rate / AUTHORS_F).round() as usize;
+/// Indices of strict local minima of the right tip's `b_z` (upper stroke reversals).
+fn upper_reversals(frames: &[Frame], right: &Wing) -> Vec<usize> {
     let z: Vec<f64> = frames.iter().map(|f| tip(f, right, false).z).collect();
-    let reversals = upper_reversals(&z);
-    let mut sets = vec![
-        (format!("all {n}"), (0..n).collect()),
-        (
-            format!("{beats} beats ({whole})"),
-            (0..whole.min(n)).collect(),
-        ),
-    ];
-    if let (Some(&a), Some(&b)) = (reversals.first(), reversals.last()) {
-        sets.push((format!("rev {a}-{b}"), (a..=b).collect()));
-    }
-    sets
-}
-
-/// Indices of strict local minima of `z` (dorsal stroke reversals: `b_z` points down).
-fn upper_reversals(z: &[f64]) -> Vec<usize> {
     (1..z.len() - 1)
         .filter(|&k| z[k] < z[k - 1] && z[k] <= z[k + 1])
         .collect()
 }
 
+/// The stroke-plane normal of one construction over the frames `set`.
 fn evaluate(
     frames: &[Frame],
     set: &[usize],
     wings: &[Wing; 2],
-    source: Source,
-    method: Method,
+    (source, method): (Source, Method),
     pooled: bool,
     inertial: bool,
 ) -> Vec3 {
-    let to_frame = |f: &Frame, p: Vec3| if inertial { f.r * p } else { p };
     let gather = |w: &Wing| -> Vec<Vec3> {
         set.iter()
             .flat_map(|&k| {
                 let f = &frames[k];
                 points(f, w, source)
                     .into_iter()
-                    .map(move |p| to_frame(f, p))
+                    .map(move |p| if inertial { f.r * p } else { p })
             })
             .collect()
     };
+    let (r, l) = (gather(&wings[0]), gather(&wings[1]));
     if pooled {
-        let mut all = gather(&wings[0]);
-        all.extend(gather(&wings[1]));
-        fit(&all, method)
+        fit(&[r, l].concat(), method)
     } else {
-        (fit(&gather(&wings[0]), method) + fit(&gather(&wings[1]), method)).normalize()
+        (fit(&r, method) + fit(&l, method)).normalize()
     }
 }
 
-/// `Q` of one wing in `F_B` as `geometry::wing_attitude` builds it, but with the span
-/// marker chosen: the farthest marker, or the third (`W3`, the paper's text).
-fn wing_q(frame: &Frame, wing: &Wing, rw3: bool) -> Mat3 {
-    let mut n = wing_normal(frame, wing, WingPlane::Root);
-    let m: Vec<Vec3> = wing.markers.iter().map(|&i| frame.body[i]).collect();
-    let winding = m[0].cross(&m[1]) + m[1].cross(&m[2]);
-    if wing.sign * n.dot(&winding) < 0.0 {
-        n = -n;
-    }
-    let t = tip(frame, wing, rw3);
-    let y = wing.sign * (t - n * n.dot(&t)).normalize();
-    Mat3::from_columns(&[y.cross(&n), y, n])
-}
-
-/// Rms differences (deg) between the authors' phi, theta, psi curves and ours refitted
-/// at the authors' frequencies, for a span marker choice and a plane (yaw, beta in deg).
+/// Rms differences (deg) between the authors' phi, theta, psi curves and ours refitted at
+/// the authors' frequencies, for a span marker choice and a plane (yaw, beta in deg).
 fn authors_curve_differences(
     frames: &[Frame],
     wings: &[Wing; 2],
     rw3: bool,
-    yaw_deg: f64,
-    beta_deg: f64,
+    (yaw, beta): (f64, f64),
     t: &[f64],
-) -> Result<[f64; 3], Box<dyn std::error::Error>> {
-    let correction = danaus_lie::so3::exp_axis(2, -yaw_deg.to_radians());
-    let beta = beta_deg.to_radians();
+) -> Result<[f64; 3], Error> {
+    let correction = danaus_lie::so3::exp_axis(2, -yaw.to_radians());
     let mut mean = [Vec::new(), Vec::new(), Vec::new()];
     for f in frames {
-        let r = angles_from_attitude(
-            WingSide::Right,
-            beta,
-            &(correction * wing_q(f, &wings[0], rw3)),
-        )?;
-        let l = angles_from_attitude(
-            WingSide::Left,
-            beta,
-            &(correction * wing_q(f, &wings[1], rw3)),
-        )?;
-        mean[0].push(((r.phi + l.phi) / 2.0).to_degrees());
-        mean[1].push(((r.theta + l.theta) / 2.0).to_degrees());
-        mean[2].push(((r.psi + l.psi) / 2.0).to_degrees());
+        let angles = |w: &Wing| {
+            let q = correction * wing_q(f, w, rw3, false);
+            angles_from_attitude(w.side, beta.to_radians(), &q)
+        };
+        let (r, l) = (angles(&wings[0])?, angles(&wings[1])?);
+        let m = (r.to_vector() + l.to_vector()) / 2.0;
+        for (series, v) in mean.iter_mut().zip(m.iter()) {
+            series.push(v.to_degrees());
+        }
     }
-    let authors = authors_series();
     let mut out = [0.0; 3];
     for (k, (name, values)) in ["phi", "theta", "psi"].into_iter().zip(&mean).enumerate() {
-        let a = &authors[k];
+        let a = authors_series(AUTHORS_SERIES[k]);
         let spec = SeriesSpec {
             name,
             values,
@@ -541,67 +444,34 @@ fn authors_curve_differences(
             multiple: 1.0,
         };
         let ours = fit_fixed_frequency(t, &spec, a.frequency)?.series;
-        out[k] = (t
+        let ss: f64 = t
             .iter()
             .map(|&x| (ours.eval(x, 0) - a.eval(x, 0)).powi(2))
-            .sum::<f64>()
-            / t.len() as f64)
-            .sqrt();
+            .sum();
+        out[k] = (ss / t.len() as f64).sqrt();
     }
     Ok(out)
 }
 
-/// The authors' phi, theta and psi series (reference-facts.md), each at its own frequency.
-fn authors_series() -> [FourierSeries; 3] {
-    let s = |frequency: f64, a0: f64, an: &[f64], bn: &[f64]| FourierSeries {
-        frequency,
+fn authors_series(text: &str) -> FourierSeries {
+    let parts: Vec<Vec<f64>> = text
+        .split('|')
+        .map(|p| {
+            p.split_whitespace()
+                .map(|x| x.parse().expect("a number"))
+                .collect()
+        })
+        .collect();
+    FourierSeries {
+        frequency: parts[0][0],
         multiple: 1.0,
-        a0,
-        an: an.to_vec(),
-        bn: bn.to_vec(),
-    };
-    [
-        s(
-            10.2247,
-            -0.83724,
-            &[
-                59.7558745992612,
-                -0.137466978762473,
-                0.137978226025185,
-                0.433746159939459,
-                -0.074830919096204,
-            ],
-            &[
-                -6.55441083419535,
-                6.435543953825,
-                -2.05072909120033,
-                0.221239708063663,
-                0.0575790280561444,
-            ],
-        ),
-        s(
-            10.1838,
-            -5.9583,
-            &[
-                24.0863053541935,
-                -4.46860932682531,
-                8.04218451917262,
-                -0.601926108817941,
-                -0.642171907559121,
-            ],
-            &[
-                30.5848624271628,
-                4.64142325712464,
-                -3.83504323967398,
-                2.01570854870463,
-                -1.70930433046515,
-            ],
-        ),
-        s(20.2767, -1.9753, &[-2.063160749463], &[-2.60158935092774]),
-    ]
+        a0: parts[0][1],
+        an: parts[1].clone(),
+        bn: parts[2].clone(),
+    }
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> Result<(), Error> {
     let path = std::env::args()
         .nth(1)
         .map(PathBuf::from)
@@ -616,77 +486,44 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let idx = |name: &str| {
         trial
             .marker_index(name)
-            .ok_or_else(|| format!("marker {name} missing"))
+            .ok_or(format!("marker {name} missing"))
+    };
+    let wing = |side, [a, b, c, h]: [&str; 4]| -> Result<Wing, String> {
+        Ok(Wing {
+            side,
+            markers: [idx(a)?, idx(b)?, idx(c)?],
+            hind: idx(h)?,
+        })
     };
     let wings = [
-        Wing {
-            markers: [idx("RW1")?, idx("RW2")?, idx("RW3")?],
-            w3: idx("RW3")?,
-            hind: idx("RHW1")?,
-            sign: 1.0,
-        },
-        Wing {
-            markers: [idx("LW1")?, idx("LW2")?, idx("LW3")?],
-            w3: idx("LW3")?,
-            hind: idx("LHW1")?,
-            sign: -1.0,
-        },
+        wing(WingSide::Right, ["RW1", "RW2", "RW3", "RHW1"])?,
+        wing(WingSide::Left, ["LW1", "LW2", "LW3", "LHW1"])?,
     ];
-    let raw = frames(&trial, None, LabMap::Aligned, Thorax::Raw, Root::Centre);
-    let sets = frame_sets(&raw, &wings[0], trial.rate);
-    let sources = [
-        Source::Span {
-            rw3: false,
-            paper_left: true,
-        },
-        Source::Span {
-            rw3: false,
-            paper_left: false,
-        },
-        Source::Span {
-            rw3: true,
-            paper_left: true,
-        },
-        Source::SpanPlane {
-            plane: WingPlane::RootCentroid,
-        },
-        Source::SpanPlane {
-            plane: WingPlane::MarkersOnly,
-        },
-        Source::SpanPlane {
-            plane: WingPlane::WithHindwing,
-        },
-        Source::RawDirection { rw3: false },
-        Source::RawDirection { rw3: true },
-        Source::TipPosition { rw3: false },
-        Source::TipPosition { rw3: true },
-        Source::AllForewing,
-        Source::AllWithHindwing,
-    ];
-    let methods = [
-        Method::TlsOrigin,
-        Method::TlsCentroid,
-        Method::OlsX,
-        Method::OlsXOrigin,
-        Method::OlsZ,
-    ];
+    let raw = frames(&trial, Variant::Paper);
+    let n = raw.len();
+    let all: Vec<usize> = (0..n).collect();
+    let rev = upper_reversals(&raw, &wings[0]);
+    let beats = (n as f64 * AUTHORS_F / trial.rate).floor();
+    let whole = ((beats * trial.rate / AUTHORS_F).round() as usize).min(n);
+    let mut sets = vec![(format!("all {n}"), all.clone())];
+    sets.push((format!("{beats} beats ({whole})"), (0..whole).collect()));
+    if let (Some(&a), Some(&b)) = (rev.first(), rev.last()) {
+        sets.push((format!("rev {a}-{b}"), (a..=b).collect()));
+    }
+    // 1. The search: every construction on every frame set.
     let mut rows = Vec::new();
     for (set_label, set) in &sets {
-        for &source in &sources {
-            for &method in &methods {
+        for (source, source_label) in SOURCES {
+            for (method, method_label) in METHODS {
                 for pooled in [true, false] {
                     for inertial in [false, true] {
-                        let n = evaluate(&raw, set, &wings, source, method, pooled, inertial);
-                        rows.push(Row::new(
-                            format!(
-                                "{} | {} | {} | {} | {set_label}",
-                                source.label(),
-                                method.label(),
-                                if pooled { "pooled" } else { "R,L averaged" },
-                                if inertial { "F_I" } else { "F_B" }
-                            ),
-                            n,
-                        ));
+                        let n = evaluate(&raw, set, &wings, (source, method), pooled, inertial);
+                        let label = format!(
+                            "{source_label} | {method_label} | {} | {} | {set_label}",
+                            if pooled { "pooled" } else { "R,L averaged" },
+                            if inertial { "F_I" } else { "F_B" }
+                        );
+                        rows.push(Row::new(label, n));
                     }
                 }
             }
@@ -696,339 +533,93 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
         "Paper: normal {PAPER_NORMAL:?} (y compared mirrored), yaw {PAPER_YAW_DEG} deg, beta {PAPER_BETA_DEG} deg; errors in deg.\n"
     );
+    let hits = rows.iter().filter(|r| r.worst() <= 0.2).count();
     println!(
-        "{} combinations, {} within 0.2 deg on all three.\n",
-        rows.len(),
-        rows.iter().filter(|r| r.worst() <= 0.2).count()
+        "{} combinations, {hits} within 0.2 deg on all three.\n",
+        rows.len()
     );
     header("source | method | wings | frame | frames");
-    for r in &rows {
-        r.print();
-    }
+    rows.iter().for_each(Row::print);
 
-    // The same plane on smoothed markers and in other lab maps.
-    println!(
-        "\nDefault construction (unit span, TLS origin, pooled, F_B, all frames) on smoothed markers, other lab maps, thorax frames and roots:\n"
-    );
+    // 2. The pipeline's construction on other geometry, and the authors' processing.
+    println!("\nThe default construction (unit span, TLS origin, pooled, F_B, all frames):\n");
     header("variant");
-    let sg = |window, order| Some(SavitzkyGolay { window, order });
-    for (label, sg, lab, thorax, root) in [
-        (
-            "raw, NED + flight-line yaw",
-            None,
-            LabMap::Aligned,
-            Thorax::Raw,
-            Root::Centre,
-        ),
-        (
-            "raw, NED, no yaw",
-            None,
-            LabMap::NoYaw,
-            Thorax::Raw,
-            Root::Centre,
-        ),
-        (
-            "raw, z negated only (mirror image)",
-            None,
-            LabMap::ZOnly,
-            Thorax::Raw,
-            Root::Centre,
-        ),
+    for (label, variant) in [
+        ("raw, NED + flight-line yaw", Variant::Paper),
+        ("raw, NED, no yaw", Variant::NoYaw),
+        ("raw, z negated only (mirror image)", Variant::ZOnly),
         (
             "raw, R with the flight line's heading",
-            None,
-            LabMap::Aligned,
-            Thorax::FlightLineHeading,
-            Root::Centre,
+            Variant::FlightHeading,
         ),
         (
             "raw, R from T1, T2 smoothed (SG 11/2)",
-            None,
-            LabMap::Aligned,
-            Thorax::Smoothed,
-            Root::Centre,
+            Variant::SmoothThorax,
         ),
-        (
-            "all markers SG 7/2",
-            sg(7, 2),
-            LabMap::Aligned,
-            Thorax::Raw,
-            Root::Centre,
-        ),
-        (
-            "all markers SG 11/4",
-            sg(11, 4),
-            LabMap::Aligned,
-            Thorax::Raw,
-            Root::Centre,
-        ),
-        (
-            "all markers SG 11/2",
-            sg(11, 2),
-            LabMap::Aligned,
-            Thorax::Raw,
-            Root::Centre,
-        ),
-        (
-            "raw, wing roots at T1",
-            None,
-            LabMap::Aligned,
-            Thorax::Raw,
-            Root::T1,
-        ),
-        (
-            "raw, wing roots at T2",
-            None,
-            LabMap::Aligned,
-            Thorax::Raw,
-            Root::T2,
-        ),
+        ("all markers SG 7/2", Variant::Smooth(7, 2)),
+        ("all markers SG 11/4", Variant::Smooth(11, 4)),
+        ("all markers SG 11/2", Variant::Smooth(11, 2)),
+        ("raw, wing roots at T1", Variant::Root("T1")),
+        ("raw, wing roots at T2", Variant::Root("T2")),
     ] {
-        let f = frames(&trial, sg, lab, thorax, root);
-        let all: Vec<usize> = (0..f.len()).collect();
-        let n = evaluate(
-            &f,
-            &all,
-            &wings,
-            Source::Span {
-                rw3: false,
-                paper_left: true,
-            },
-            Method::TlsOrigin,
-            true,
-            false,
-        );
+        let f = frames(&trial, variant);
+        let n = evaluate(&f, &all, &wings, (SPAN, Method::TlsOrigin), true, false);
         Row::new(label.into(), n).print();
     }
-
-    // Look-elsewhere: the same constructions on every window of at least three wingbeats.
-    let min_len = (3.0 * trial.rate / AUTHORS_F).ceil() as usize;
+    let options = PipelineOptions {
+        thorax_frame: ThoraxFrame::Authors,
+        ..PipelineOptions::default()
+    };
+    let authors = process_trial(&trial, &MarkerSet::monarch(), &options)?.stroke_plane;
+    Row::new(
+        "the authors' processing (ThoraxFrame::Authors)".into(),
+        authors.normal,
+    )
+    .print();
     println!(
-        "\nEvery contiguous window of at least {min_len} frames (three wingbeats), pooled, F_B:\n"
+        "\n(its first fit's beta, with which the authors extract the wing angles: {:.3} deg)",
+        authors.first_fit_beta().to_degrees()
     );
-    println!(
-        "| construction | windows | within 0.2 deg on all three | yaw range | beta range | best window (worst error) |\n|---|---|---|---|---|---|"
-    );
-    let best_tip_w3 = rows.iter().find(|r| {
-        r.label
-            .starts_with("tip position (W3) | TLS origin | pooled | F_B")
-    });
-    for (source, method) in [
-        (
-            Source::Span {
-                rw3: false,
-                paper_left: true,
-            },
-            Method::TlsOrigin,
-        ),
-        (
-            Source::Span {
-                rw3: true,
-                paper_left: true,
-            },
-            Method::TlsOrigin,
-        ),
-        (Source::TipPosition { rw3: true }, Method::TlsOrigin),
-        (Source::TipPosition { rw3: true }, Method::TlsCentroid),
-    ] {
-        let n = raw.len();
-        let mut hits = 0;
-        let mut total = 0;
-        let (mut ylo, mut yhi, mut blo, mut bhi) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        let mut best = (f64::MAX, 0, 0);
-        for a in 0..n {
-            for b in a + min_len..=n {
-                let set: Vec<usize> = (a..b).collect();
-                let row = Row::new(
-                    String::new(),
-                    evaluate(&raw, &set, &wings, source, method, true, false),
-                );
-                total += 1;
-                if row.worst() <= 0.2 {
-                    hits += 1;
-                }
-                ylo = ylo.min(row.yaw);
-                yhi = yhi.max(row.yaw);
-                blo = blo.min(row.beta);
-                bhi = bhi.max(row.beta);
-                if row.worst() < best.0 {
-                    best = (row.worst(), a, b - 1);
-                }
-            }
-        }
-        println!(
-            "| {} {} | {total} | {hits} ({:.1} %) | {ylo:.2} .. {yhi:.2} | {blo:.2} .. {bhi:.2} | {}-{} ({:.2}) |",
-            source.label(),
-            method.label(),
-            100.0 * hits as f64 / total as f64,
-            best.1,
-            best.2,
-            best.0
-        );
-    }
-    if let Some(r) = best_tip_w3 {
-        println!(
-            "\nThe best row's window moved by up to 3 frames at each end ({}):\n",
-            r.label
-        );
-        let z: Vec<f64> = raw.iter().map(|f| tip(f, &wings[0], false).z).collect();
-        let rev = upper_reversals(&z);
-        let (a0, b0) = (rev[0] as i64, *rev.last().unwrap() as i64);
-        print!("| start \\ end |");
-        for db in -3..=3 {
-            print!(" {} |", b0 + db);
-        }
-        println!("\n|---|{}", "---|".repeat(7));
-        for da in -3..=3i64 {
-            print!("| {} |", a0 + da);
-            for db in -3..=3i64 {
-                let (a, b) = (
-                    (a0 + da).max(0) as usize,
-                    ((b0 + db) as usize).min(raw.len() - 1),
-                );
-                let set: Vec<usize> = (a..=b).collect();
-                let row = Row::new(
-                    String::new(),
-                    evaluate(
-                        &raw,
-                        &set,
-                        &wings,
-                        Source::TipPosition { rw3: true },
-                        Method::TlsOrigin,
-                        true,
-                        false,
-                    ),
-                );
-                print!(" {:.2} |", row.worst());
-            }
-            println!();
-        }
-    }
 
-    // The authors' angle fits depend on the span marker and on the plane: which
-    // construction reproduces them?
+    // 3. The authors' angle curves decide the span marker.
     println!(
         "\nThe authors' Fourier curves (reference-facts.md, each at its own f) against ours, rms over the trial (deg):\n"
     );
     println!(
         "| span marker | stroke plane (yaw, beta) | phi | theta | psi |\n|---|---|---|---|---|"
     );
-    let t: Vec<f64> = (0..raw.len()).map(|k| trial.time(k)).collect();
-    let all: Vec<usize> = (0..raw.len()).collect();
-    for rw3 in [false, true] {
-        let own = evaluate(
+    let t: Vec<f64> = (0..n).map(|k| trial.time(k)).collect();
+    for (rw3, source) in [(false, SPAN), (true, W3)] {
+        let own = yaw_beta(&evaluate(
             &raw,
             &all,
             &wings,
-            Source::Span {
-                rw3,
-                paper_left: true,
-            },
-            Method::TlsOrigin,
+            (source, Method::TlsOrigin),
             true,
             false,
-        );
-        let (own_yaw, own_beta) = yaw_beta(&own);
-        for (label, yaw, beta) in [
-            ("own fit", own_yaw, own_beta),
-            ("paper's", PAPER_YAW_DEG, PAPER_BETA_DEG),
+        ));
+        for (label, plane) in [
+            ("own fit", own),
+            ("paper's", (PAPER_YAW_DEG, PAPER_BETA_DEG)),
         ] {
-            let d = authors_curve_differences(&raw, &wings, rw3, yaw, beta, &t)?;
+            let d =
+                authors_curve_differences(&raw, &wings, rw3, plane, &t)?.map(|x| format!("{x:.3}"));
+            let marker = if rw3 { "W3" } else { "farthest" };
+            let (yaw, beta) = plane;
             println!(
-                "| {} | {label} ({yaw:.2}, {beta:.2}) | {:.3} | {:.3} | {:.3} |",
-                if rw3 { "W3" } else { "farthest" },
-                d[0],
-                d[1],
-                d[2]
+                "| {marker} | {label} ({yaw:.2}, {beta:.2}) | {} |",
+                d.join(" | ")
             );
         }
     }
 
-    // Which plane do the authors' curves point to? Grid over (yaw, beta), farthest marker.
-    println!(
-        "\nThe plane (yaw, beta) on a 0.1 deg grid whose angles best reproduce each of the authors' curves (farthest marker):\n"
-    );
-    println!(
-        "| curve | best yaw | best beta | rms there | rms at ours | rms at paper's |\n|---|---|---|---|---|---|"
-    );
-    let mut grid = Vec::new();
-    for i in 0..=50 {
-        for j in 0..=40 {
-            let (yaw, beta) = (-10.0 + 0.1 * i as f64, 24.0 + 0.1 * j as f64);
-            grid.push((
-                yaw,
-                beta,
-                authors_curve_differences(&raw, &wings, false, yaw, beta, &t)?,
-            ));
-        }
-    }
-    let own = yaw_beta(&evaluate(
-        &raw,
-        &all,
-        &wings,
-        Source::Span {
-            rw3: false,
-            paper_left: true,
-        },
-        Method::TlsOrigin,
-        true,
-        false,
-    ));
-    let at_own = authors_curve_differences(&raw, &wings, false, own.0, own.1, &t)?;
-    let at_paper =
-        authors_curve_differences(&raw, &wings, false, PAPER_YAW_DEG, PAPER_BETA_DEG, &t)?;
-    let combined = |d: &[f64; 3]| (d.iter().map(|x| x * x).sum::<f64>() / 3.0).sqrt();
-    for (k, name) in ["phi", "theta", "psi", "all three"].into_iter().enumerate() {
-        let score = |d: &[f64; 3]| if k < 3 { d[k] } else { combined(d) };
-        let best = grid
-            .iter()
-            .min_by(|a, b| score(&a.2).total_cmp(&score(&b.2)))
-            .unwrap();
-        println!(
-            "| {name} | {:.1} | {:.1} | {:.3} | {:.3} | {:.3} |",
-            best.0,
-            best.1,
-            score(&best.2),
-            score(&at_own),
-            score(&at_paper)
-        );
-    }
-
-    println!("\nAlong yaw: the beta that best reproduces each curve, and the rms there:\n");
-    println!("| yaw | phi: beta, rms | theta: beta, rms | psi: beta, rms |\n|---|---|---|---|");
-    for i in (0..=50).step_by(5) {
-        let yaw = -10.0 + 0.1 * i as f64;
-        let row: Vec<&(f64, f64, [f64; 3])> =
-            grid.iter().filter(|g| (g.0 - yaw).abs() < 1e-9).collect();
-        print!("| {yaw:.1} |");
-        for k in 0..3 {
-            let b = row.iter().min_by(|a, b| a.2[k].total_cmp(&b.2[k])).unwrap();
-            print!(" {:.1}, {:.3} |", b.1, b.2[k]);
-        }
-        println!();
-    }
-
-    // Resolution: the default construction on single wingbeats (reversal to reversal).
-    println!("\nDefault construction on single wingbeats (upper reversal to the next):\n");
+    // 4. Resolution: the default construction on single wingbeats.
+    println!("\nThe default construction on single wingbeats (upper reversal to the next):\n");
     header("frames");
-    let z: Vec<f64> = raw.iter().map(|f| tip(f, &wings[0], false).z).collect();
-    let rev = upper_reversals(&z);
-    let mut yaws = Vec::new();
-    let mut betas = Vec::new();
+    let (mut yaws, mut betas) = (Vec::new(), Vec::new());
     for pair in rev.windows(2) {
         let set: Vec<usize> = (pair[0]..pair[1]).collect();
-        let n = evaluate(
-            &raw,
-            &set,
-            &wings,
-            Source::Span {
-                rw3: false,
-                paper_left: true,
-            },
-            Method::TlsOrigin,
-            true,
-            false,
-        );
+        let n = evaluate(&raw, &set, &wings, (SPAN, Method::TlsOrigin), true, false);
         let row = Row::new(format!("{}-{}", pair[0], pair[1] - 1), n);
         yaws.push(row.yaw);
         betas.push(row.beta);
@@ -1039,8 +630,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() as f64 - 1.0)).sqrt();
         (m, sd, sd / (v.len() as f64).sqrt())
     };
-    let (ym, ysd, yse) = stats(&yaws);
-    let (bm, bsd, bse) = stats(&betas);
+    let ((ym, ysd, yse), (bm, bsd, bse)) = (stats(&yaws), stats(&betas));
     println!(
         "\n{} wingbeats: yaw {ym:.2} +- {ysd:.2} deg (sd; standard error of the mean {yse:.2}), beta {bm:.2} +- {bsd:.2} deg (se {bse:.2})",
         yaws.len()
