@@ -166,6 +166,20 @@ pub fn summary_table(trial: &ProcessedTrial, fit: Option<&KinematicsFit>) -> Str
         sp.yaw_offset.to_degrees()
     );
     let _ = writeln!(s, "stroke-plane angle     {:.3} deg", sp.beta.to_degrees());
+    if trial.angle_beta != sp.beta {
+        let _ = writeln!(
+            s,
+            "angles extracted at    {:.3} deg (the authors' first-fit beta)",
+            trial.angle_beta.to_degrees()
+        );
+    }
+    let warnings = trial
+        .warnings
+        .iter()
+        .chain(fit.iter().flat_map(|f| &f.warnings));
+    for w in warnings {
+        let _ = writeln!(s, "warning                {w}");
+    }
     let filled = trial.gaps.gaps.iter().filter(|g| g.filled).count();
     let _ = writeln!(
         s,

@@ -113,6 +113,12 @@ fn reader_warnings_reach_the_processed_trial_and_strict_makes_them_errors() {
     let out = process_trial(&trial, &MarkerSet::monarch(), &PipelineOptions::default()).unwrap();
     assert_eq!(out.warnings, trial.warnings);
     assert!(out.warnings[0].contains("line 104"), "{:?}", out.warnings);
+    // The summary (summary.txt of `danaus mocap`) lists them too.
+    let summary = danaus_mocap::summary_table(&out, None);
+    assert!(
+        summary.contains("warning") && summary.contains("line 104"),
+        "{summary}"
+    );
     let err = process_trial(&trial, &MarkerSet::monarch(), &strict()).unwrap_err();
     assert!(
         matches!(err, MocapError::Strict { ref warning, .. } if warning.contains("partial")),
