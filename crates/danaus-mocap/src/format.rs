@@ -72,9 +72,17 @@ pub fn parse_trial(bytes: &[u8], source_name: &str) -> Result<(TrialFormat, Tria
 /// Reads a trial file of any of the three formats, decided from its content; an extension
 /// that disagrees with the content is recorded in [`Trial::warnings`].
 ///
-/// ```no_run
-/// let trial = danaus_mocap::read_trial(std::path::Path::new("monarch_trial_196.csv"))?;
-/// println!("{} markers, {} frames at {} Hz", trial.markers.len(), trial.n_frames(), trial.rate);
+/// ```
+/// use danaus_mocap::c3d::{PointFormat, write_c3d};
+/// use danaus_mocap::synthetic::{SyntheticSpec, generate_trial};
+///
+/// let trial = generate_trial(&SyntheticSpec::monarch())?;
+/// let dir = tempfile::tempdir().unwrap();
+/// let path = dir.path().join("trial_196.c3d");
+/// std::fs::write(&path, write_c3d(&trial, PointFormat::Float)?).unwrap();
+/// let back = danaus_mocap::read_trial(&path)?; // a C3D file: found by its header
+/// assert_eq!((back.markers.len(), back.n_frames()), (12, 99));
+/// assert!(back.warnings.is_empty());
 /// # Ok::<(), danaus_mocap::MocapError>(())
 /// ```
 ///
