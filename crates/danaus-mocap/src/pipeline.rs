@@ -6,8 +6,8 @@ use danaus_lie::{WingAngles, WingSide};
 
 use crate::gaps::{GapReport, fill_gaps};
 use crate::geometry::{
-    Alignment, LabVertical, abdomen_attitude, pitch_of, relative_pitch_of, thorax_pose,
-    wing_attitude,
+    Alignment, LabVertical, ThoraxFrame, abdomen_attitude, pitch_of, relative_pitch_of,
+    thorax_pose, wing_attitude,
 };
 use crate::savitzky_golay::SavitzkyGolay;
 use crate::stroke_plane::{StrokePlane, fit_stroke_plane};
@@ -39,6 +39,14 @@ pub struct PipelineOptions {
     pub total_mass: Option<f64>,
     /// Gravitational acceleration (m/s^2), along `+e3` (down).
     pub gravity: f64,
+    /// The thorax frame and with it the whole processing: orthonormal (default) or the
+    /// authors' (reproduces the paper's printed stroke plane; command line
+    /// `--thorax-frame authors|orthonormal`).
+    pub thorax_frame: ThoraxFrame,
+    /// Turn every warning (the reader's, the pipeline's, and [`crate::fit_kinematics`]'s fit
+    /// quality checks) into a [`MocapError::Strict`] error; default `false`, the warnings are
+    /// then listed in [`ProcessedTrial::warnings`] and `KinematicsFit::warnings`.
+    pub strict: bool,
 }
 
 impl Default for PipelineOptions {
@@ -50,6 +58,8 @@ impl Default for PipelineOptions {
             smoothing: SavitzkyGolay::default(),
             total_mass: None,
             gravity: 9.81,
+            thorax_frame: ThoraxFrame::Orthonormal,
+            strict: false,
         }
     }
 }
@@ -102,12 +112,21 @@ pub struct ProcessedTrial {
     pub rate: f64,
     /// The lab-to-`F_I` alignment.
     pub alignment: Alignment,
-    /// The stroke plane used.
+    /// The stroke plane: its yaw offset corrects `Q_R`, `Q_L`; its `beta` is the angle of
+    /// the yaw-corrected plane (the authors' second fit), the one simulations use.
     pub stroke_plane: StrokePlane,
+    /// The stroke-plane angle the wing angles were extracted with (rad): `stroke_plane.beta`
+    /// with the orthonormal frame, [`StrokePlane::first_fit_beta`] with the authors'.
+    pub angle_beta: f64,
     /// Gaps met (filled and not).
     pub gaps: GapReport,
     /// One record per frame.
     pub frames: Vec<FrameRecord>,
+    /// Every warning met, the reader's ([`Trial::warnings`]) first, each naming its line or
+    /// frame. Empty in strict mode (a warning is an error there).
+    pub warnings: Vec<String>,
+    /// [`PipelineOptions::strict`], honoured by [`crate::fit_kinematics`].
+    pub strict: bool,
 }
 
 impl ProcessedTrial {
@@ -131,13 +150,59 @@ fn unwrap(angles: &mut [f64]) {
     }
 }
 
+/// Records `warning` or, in strict mode, fails with it.
+pub(crate) fn warn(
+    warnings: &mut Vec<String>,
+    strict: bool,
+    source_name: &str,
+    warning: String,
+) -> Result<()> {
+    if strict {
+        return Err(MocapError::Strict {
+            source_name: source_name.to_string(),
+            warning,
+        });
+    }
+    warnings.push(warning);
+    Ok(())
+}
+
 /// Runs the section V.B pipeline on `trial` with the marker roles of `set`.
+///
+/// ```
+/// use danaus_mocap::{MarkerSet, PipelineOptions, ThoraxFrame, process_trial};
+/// use danaus_mocap::synthetic::{SyntheticSpec, generate_trial};
+///
+/// let trial = generate_trial(&SyntheticSpec::monarch()).unwrap();
+/// let set = MarkerSet::monarch();
+/// let ours = process_trial(&trial, &set, &PipelineOptions::default()).unwrap();
+/// assert!((ours.stroke_plane.yaw_offset.to_degrees() - -7.77).abs() < 1e-9);
+/// assert!(ours.warnings.is_empty());
+/// let options = PipelineOptions { thorax_frame: ThoraxFrame::Authors, ..Default::default() };
+/// let authors = process_trial(&trial, &set, &options).unwrap();
+/// // The synthetic thorax does not yaw against its flight line: the frames agree.
+/// assert!((authors.stroke_plane.beta - ours.stroke_plane.beta).abs() < 1e-12);
+/// ```
+///
+/// # Errors
+/// [`MocapError::MissingMarker`] for an absent role, [`MocapError::UnfilledGap`] for a
+/// required marker's gap longer than `max_gap`, [`MocapError::ImplausibleScale`] when the
+/// thorax markers' spacing does not fit the marker set (a wrong units row),
+/// [`MocapError::DegenerateAxis`] / [`MocapError::DegeneratePlane`] naming the frame,
+/// [`MocapError::Fit`] when the stroke plane is undefined, [`MocapError::Angles`],
+/// [`MocapError::InvalidArgument`] for bad options or fewer than 3 frames, and in strict
+/// mode [`MocapError::Strict`] for the first warning.
 pub fn process_trial(
     trial: &Trial,
     set: &MarkerSet,
     options: &PipelineOptions,
 ) -> Result<ProcessedTrial> {
     let idx = set.resolve(trial)?;
+    let mut warnings = Vec::new();
+    for w in &trial.warnings {
+        warn(&mut warnings, options.strict, &trial.source, w.clone())?;
+    }
+    check_thorax_spacing(trial, set, idx.thorax_front, idx.thorax_back)?;
     let mut filled = trial.clone();
     let gaps = fill_gaps(&mut filled, options.max_gap)?;
     let mut required = vec![idx.thorax_front, idx.thorax_back];
@@ -177,12 +242,13 @@ pub fn process_trial(
         let frame = filled.frame_number(k);
         let p = |m: usize| alignment.apply(&at(m, k));
         let (t1, t2) = (p(idx.thorax_front), p(idx.thorax_back));
-        let (x, r) = thorax_pose(&t1, &t2, frame)?;
-        let abdomen = abdomen_attitude(&p(idx.abdomen[0]), &p(idx.abdomen[1]), &t2, frame)?;
+        let kind = options.thorax_frame;
+        let (x, r) = thorax_pose(kind, &t1, &t2, frame)?;
+        let abdomen = abdomen_attitude(kind, &p(idx.abdomen[0]), &p(idx.abdomen[1]), &t2, frame)?;
         let right: Vec<Vec3> = idx.right_wing.iter().map(|&m| p(m)).collect();
         let left: Vec<Vec3> = idx.left_wing.iter().map(|&m| p(m)).collect();
-        let w_r = wing_attitude(WingSide::Right, &x, &right, frame)?;
-        let w_l = wing_attitude(WingSide::Left, &x, &left, frame)?;
+        let w_r = wing_attitude(kind, WingSide::Right, &x, &right, frame)?;
+        let w_l = wing_attitude(kind, WingSide::Left, &x, &left, frame)?;
         raw.push(Raw {
             x,
             r,
@@ -203,7 +269,14 @@ pub fn process_trial(
         }
     };
     let correction = stroke_plane.correction();
-    let beta = stroke_plane.beta;
+    let angle_beta = match options.thorax_frame {
+        ThoraxFrame::Orthonormal => stroke_plane.beta,
+        ThoraxFrame::Authors => stroke_plane.first_fit_beta(),
+    };
+    let angles_of = |side: WingSide, q: &Mat3| match options.thorax_frame {
+        ThoraxFrame::Orthonormal => danaus_lie::wing::angles_from_attitude(side, angle_beta, q),
+        ThoraxFrame::Authors => Ok(authors_angles(side, angle_beta, q)),
+    };
 
     let mut right = Vec::with_capacity(n);
     let mut left = Vec::with_capacity(n);
@@ -217,14 +290,8 @@ pub fn process_trial(
                 source,
             }
         };
-        right.push(
-            danaus_lie::wing::angles_from_attitude(WingSide::Right, beta, &(correction * f.q_r))
-                .map_err(angle_err("right"))?,
-        );
-        left.push(
-            danaus_lie::wing::angles_from_attitude(WingSide::Left, beta, &(correction * f.q_l))
-                .map_err(angle_err("left"))?,
-        );
+        right.push(angles_of(WingSide::Right, &(correction * f.q_r)).map_err(angle_err("right"))?);
+        left.push(angles_of(WingSide::Left, &(correction * f.q_l)).map_err(angle_err("left"))?);
     }
     for angles in [&mut right, &mut left] {
         for get in [0usize, 1, 2] {
@@ -307,7 +374,53 @@ pub fn process_trial(
         rate: filled.rate,
         alignment,
         stroke_plane,
+        angle_beta,
         gaps,
         frames,
+        warnings,
+        strict: options.strict,
     })
+}
+
+/// The median distance of the thorax markers over the frames where both are present must
+/// lie in the marker set's [`MarkerSet::thorax_spacing`]: a units row that says `m` over
+/// millimetres moves it 1000-fold, `cm` 10-fold.
+fn check_thorax_spacing(trial: &Trial, set: &MarkerSet, front: usize, back: usize) -> Result<()> {
+    let mut d: Vec<f64> = trial.positions[front]
+        .iter()
+        .zip(&trial.positions[back])
+        .filter_map(|(a, b)| Some((a.as_ref()? - b.as_ref()?).norm()))
+        .collect();
+    if d.is_empty() {
+        return Ok(());
+    }
+    let mid = d.len() / 2;
+    let (_, &mut spacing, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
+    let [min, max] = set.thorax_spacing;
+    if !(min..=max).contains(&spacing) {
+        return Err(MocapError::ImplausibleScale {
+            source_name: trial.source.clone(),
+            front: set.thorax_front.clone(),
+            back: set.thorax_back.clone(),
+            spacing,
+            min,
+            max,
+        });
+    }
+    Ok(())
+}
+
+/// The inverse of eqs. (3), (6) read off the entries of `m = exp(beta e2^)^T q` as
+/// [`danaus_lie::wing::angles_from_attitude`] does, without its rotation check: the
+/// authors' `Q_R = R^T W_R` is not a rotation, since their `R` is not.
+fn authors_angles(side: WingSide, beta: f64, q: &Mat3) -> WingAngles {
+    let m = danaus_lie::so3::exp_axis(1, beta).transpose() * q;
+    let sign = match side {
+        WingSide::Right => 1.0,
+        WingSide::Left => -1.0,
+    };
+    let psi = (sign * m[(0, 1)]).atan2(m[(1, 1)].hypot(m[(2, 1)]));
+    let phi = (sign * m[(2, 1)]).atan2(m[(1, 1)]);
+    let theta = m[(0, 2)].atan2(m[(0, 0)]);
+    WingAngles::new(phi, theta, psi)
 }

@@ -161,6 +161,32 @@ fn non_numeric_cell_is_an_error_naming_line_column_and_field() {
     ));
 }
 
+/// A header of 100 000 markers took 9.4 s when duplicates were searched pairwise; this
+/// reader is linear in every step (a profile shows only allocation, hashing and
+/// splitting). Ratios of timings proved too noisy on a shared machine, so the test reads
+/// 300 000 markers once with a bound that lies an order of magnitude from both sides: the
+/// pairwise reader would take about 9.4 s x 3^2 = 85 s, this one takes 0.6-1.5 s (0.2-0.4
+/// s for 100 000); the bound is 20 s.
+#[test]
+fn a_large_header_is_read_in_linear_time() {
+    let n = 300_000;
+    let mut names = String::from(",");
+    let mut header = String::from("Frame,Sub Frame");
+    let mut row = String::from("1,0");
+    for m in 0..n {
+        names.push_str(&format!(",M{m},,"));
+        header.push_str(",X,Y,Z");
+        row.push_str(",1,2,3");
+    }
+    let text = format!("Trajectories\n200,Hz\n{names}\n{header}\n{row}\n");
+    let start = std::time::Instant::now();
+    let t = parse_vicon_csv(&text, "wide.csv").unwrap();
+    let elapsed = start.elapsed().as_secs_f64();
+    assert_eq!((t.markers.len(), t.n_frames()), (n, 1));
+    eprintln!("{n} markers read in {elapsed:.3} s");
+    assert!(elapsed < 20.0, "{elapsed} s");
+}
+
 #[test]
 fn duplicate_marker_names_are_an_error() {
     let text = SMALL.replace(",,T1,,,T2,,,", ",,T1,,,Monarch:T1,,,");
