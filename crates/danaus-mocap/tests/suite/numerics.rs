@@ -295,3 +295,17 @@ fn stroke_plane_fit_recovers_a_known_plane() {
     let line: Vec<Vec3> = (0..10).map(|_| Vec3::x()).collect();
     assert!(fit_stroke_plane(&line).is_err());
 }
+
+/// The authors' first-fit angle ignores the yaw: `tan(beta_1) = tan(beta) / cos(yaw)`
+/// (the uncorrected normal's elevation is `beta`, its horizontal part shrinks by
+/// `cos(yaw)`); without yaw it is `beta` itself.
+#[test]
+fn first_fit_beta_is_the_uncorrected_elevation() {
+    for (beta, yaw) in [(25.4292_f64, -7.7740_f64), (10.0, 30.0), (-5.0, 12.0)] {
+        let (b, y) = (beta.to_radians(), yaw.to_radians());
+        let plane = StrokePlane::from_angles(b, y);
+        let expected = (b.tan() / y.cos()).atan();
+        assert!((plane.first_fit_beta() - expected).abs() < 1e-14);
+        assert!((StrokePlane::from_angles(b, 0.0).first_fit_beta() - b).abs() < 1e-15);
+    }
+}
