@@ -246,7 +246,7 @@ fn fit(points: &[Vec3], method: Method) -> Vec3 {
 fn yaw_beta(n: &Vec3) -> (f64, f64) {
     let s = -n;
     let yaw = s.y.atan2(s.x);
-    let c = danaus_lie::so3::exp_axis(2, -yaw) * s;
+    let c = danaus_lie::so3::exp_axis(danaus_lie::Axis::Z, -yaw) * s;
     (yaw.to_degrees(), (-c.z).atan2(c.x).to_degrees())
 }
 
@@ -365,7 +365,7 @@ fn frames(trial: &Trial, v: Variant) -> Vec<Frame> {
             let (_, mut r) = thorax_pose(ThoraxFrame::Orthonormal, &a, &b, k as i64).unwrap();
             if v == Variant::FlightHeading {
                 let d = a - b;
-                r = danaus_lie::so3::exp_axis(1, (-d.z).atan2(d.xy().norm()));
+                r = danaus_lie::so3::exp_axis(danaus_lie::Axis::Y, (-d.z).atan2(d.xy().norm()));
             }
             let x = match v {
                 Variant::Root(m) => p[idx(m)],
@@ -421,7 +421,7 @@ fn authors_curve_differences(
     (yaw, beta): (f64, f64),
     t: &[f64],
 ) -> Result<[f64; 3], Error> {
-    let correction = danaus_lie::so3::exp_axis(2, -yaw.to_radians());
+    let correction = danaus_lie::so3::exp_axis(danaus_lie::Axis::Z, -yaw.to_radians());
     let mut mean = [Vec::new(), Vec::new(), Vec::new()];
     for f in frames {
         let angles = |w: &Wing| {

@@ -48,7 +48,7 @@ impl Alignment {
         };
         Self {
             origin: *start,
-            rotation: danaus_lie::so3::exp_axis(2, -flight_heading) * flip,
+            rotation: danaus_lie::so3::exp_axis(danaus_lie::Axis::Z, -flight_heading) * flip,
             flight_heading,
         }
     }

@@ -414,7 +414,7 @@ fn check_thorax_spacing(trial: &Trial, set: &MarkerSet, front: usize, back: usiz
 /// [`danaus_lie::wing::angles_from_attitude`] does, without its rotation check: the
 /// authors' `Q_R = R^T W_R` is not a rotation, since their `R` is not.
 fn authors_angles(side: WingSide, beta: f64, q: &Mat3) -> WingAngles {
-    let m = danaus_lie::so3::exp_axis(1, beta).transpose() * q;
+    let m = danaus_lie::so3::exp_axis(danaus_lie::Axis::Y, beta).transpose() * q;
     let sign = match side {
         WingSide::Right => 1.0,
         WingSide::Left => -1.0,

@@ -30,8 +30,8 @@ pub struct StrokePlane {
 impl StrokePlane {
     /// A stroke plane given by its angle and yaw offset (for trials whose plane is known).
     pub fn from_angles(beta: f64, yaw_offset: f64) -> Self {
-        let s_x =
-            danaus_lie::so3::exp_axis(2, yaw_offset) * Vec3::new(beta.cos(), 0.0, -beta.sin());
+        let s_x = danaus_lie::so3::exp_axis(danaus_lie::Axis::Z, yaw_offset)
+            * Vec3::new(beta.cos(), 0.0, -beta.sin());
         Self {
             normal: -s_x,
             yaw_offset,
@@ -42,7 +42,7 @@ impl StrokePlane {
 
     /// The correction `exp(-delta e3^)` that makes the wings symmetric.
     pub fn correction(&self) -> Mat3 {
-        danaus_lie::so3::exp_axis(2, -self.yaw_offset)
+        danaus_lie::so3::exp_axis(danaus_lie::Axis::Z, -self.yaw_offset)
     }
 
     /// The stroke-plane angle of the uncorrected normal, `atan2(-s_3, s_1)` with
@@ -89,7 +89,7 @@ pub fn fit_stroke_plane<'a>(directions: impl IntoIterator<Item = &'a Vec3>) -> R
         s_x = -s_x;
     }
     let yaw_offset = s_x.y.atan2(s_x.x);
-    let corrected = danaus_lie::so3::exp_axis(2, -yaw_offset) * s_x;
+    let corrected = danaus_lie::so3::exp_axis(danaus_lie::Axis::Z, -yaw_offset) * s_x;
     let beta = (-corrected.z).atan2(corrected.x);
     Ok(StrokePlane {
         normal: -s_x,

@@ -163,10 +163,10 @@ pub fn generate_trial(spec: &SyntheticSpec) -> Result<Trial> {
     let k = &spec.kinematics;
     let beta = k.stroke_plane_angle();
     let f = k.frequency();
-    let yaw = exp_axis(2, spec.yaw_offset);
+    let yaw = exp_axis(danaus_lie::Axis::Z, spec.yaw_offset);
     // Aligned NED frame -> z-up lab: inverse of Alignment::rotation = exp(-heading e3^) F.
     let flip = Mat3::from_diagonal(&Vec3::new(1.0, -1.0, -1.0));
-    let to_lab = flip * exp_axis(2, spec.lab_heading);
+    let to_lab = flip * exp_axis(danaus_lie::Axis::Z, spec.lab_heading);
     let mirror = |v: &Vec3| Vec3::new(v.x, -v.y, v.z);
 
     let roles = set.roles();

@@ -202,9 +202,9 @@ fn no_roll_frames_are_rotations_with_horizontal_second_axis() {
         assert!(r[(2, 1)].abs() < 1e-15);
         assert!((r.column(0) - axis.normalize()).norm() < 1e-15);
     }
-    let q = so3::exp_axis(2, 0.4) * so3::exp_axis(1, 0.3);
+    let q = so3::exp_axis(danaus_lie::Axis::Z, 0.4) * so3::exp_axis(danaus_lie::Axis::Y, 0.3);
     assert!((pitch_of(&q) - 0.3).abs() < 1e-15);
-    assert!((relative_pitch_of(&so3::exp_axis(1, -0.7)) + 0.7).abs() < 1e-15);
+    assert!((relative_pitch_of(&so3::exp_axis(danaus_lie::Axis::Y, -0.7)) + 0.7).abs() < 1e-15);
     assert!(matches!(
         no_roll_frame(&Vec3::z(), 5, "thorax"),
         Err(MocapError::DegenerateAxis { frame: 5, .. })
@@ -229,7 +229,7 @@ fn authors_frame_is_the_no_roll_frame_without_yaw_and_not_a_rotation_with_it() {
         .unwrap();
     assert!((a - o).norm() < 1e-15);
     let yaw = 0.2_f64;
-    let yawed = so3::exp_axis(2, yaw) * pitched;
+    let yawed = so3::exp_axis(danaus_lie::Axis::Z, yaw) * pitched;
     let a = ThoraxFrame::Authors
         .body_frame(&yawed, 0, "thorax")
         .unwrap();
@@ -263,7 +263,8 @@ fn wing_frames_invert_the_attitude_for_both_wings() {
     let root = Vec3::new(0.1, -0.2, 0.05);
     let a = WingAngles::new(0.8, -0.5, 0.1);
     for side in [WingSide::Right, WingSide::Left] {
-        let q = so3::exp_axis(2, 0.3) * danaus_lie::wing::attitude(side, 0.44, &a);
+        let q =
+            so3::exp_axis(danaus_lie::Axis::Z, 0.3) * danaus_lie::wing::attitude(side, 0.44, &a);
         let s = if side == WingSide::Right { 1.0 } else { -1.0 };
         let pts: Vec<Vec3> = markers
             .iter()
@@ -284,7 +285,7 @@ fn stroke_plane_fit_recovers_a_known_plane() {
     let (beta, yaw) = (0.44, -0.135);
     let want = StrokePlane::from_angles(beta, yaw);
     // Directions in the plane normal to s_x, i.e. exp(yaw e3) exp(beta e2) (0, cos a, sin a).
-    let rot = so3::exp_axis(2, yaw) * so3::exp_axis(1, beta);
+    let rot = so3::exp_axis(danaus_lie::Axis::Z, yaw) * so3::exp_axis(danaus_lie::Axis::Y, beta);
     let dirs: Vec<Vec3> = (0..50)
         .map(|i| rot * Vec3::new(0.0, (i as f64 * 0.3).cos(), (i as f64 * 0.3).sin()))
         .collect();
