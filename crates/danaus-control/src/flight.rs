@@ -1,0 +1,267 @@
+//! Closed-loop free flight of model (62): at each wingbeat start the LQR law
+//! `p = sat(p* - K e)` updates the kinematic parameters from the state error
+//! `e = z - z*` (left-trivialised: `log(R*^T R)` for the attitude), then one wingbeat is
+//! flown open loop. Wind (F_I) may change between wingbeats, through the dynamics' wind
+//! option; a Monte Carlo over perturbed starts runs in parallel (rayon).
+
+use danaus_dynamics::integrate::{IntegratorOptions, State};
+use danaus_dynamics::{DynamicsOptions, Multibody};
+use danaus_kinematics::FlightKinematics;
+use danaus_lie::Vec3;
+use danaus_morphology::Insect;
+use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::{ControlError, Result};
+use crate::params::{Bounds, Parameter, Params};
+use crate::plant::{Plant, PrescribedWings};
+use crate::sensitivity::{difference, flow};
+
+/// The wingbeat-start feedback law `p = sat(p* - K (z - z*))`.
+#[derive(Debug, Clone)]
+pub struct Controller<const K: usize, const M: usize> {
+    /// The trimmed start state `z*` (its position is ignored).
+    pub start: State<K, M>,
+    /// The trimmed parameters `p*`.
+    pub params: Params,
+    /// The control parameters (columns of `B`, rows of the gain).
+    pub controls: Vec<Parameter>,
+    /// The gain `K` (`m x n`).
+    pub gain: DMatrix<f64>,
+    /// The saturation bounds.
+    pub bounds: Bounds,
+}
+
+impl<const K: usize, const M: usize> Controller<K, M> {
+    /// The state error `e = z - z*` (without the position).
+    pub fn error(&self, y: &State<K, M>) -> DVector<f64> {
+        let d = difference(&self.start, y);
+        d.rows(3, d.len() - 3).into_owned()
+    }
+
+    /// The commanded parameters at the wingbeat start `y` and whether the bounds clipped
+    /// them.
+    pub fn command(&self, y: &State<K, M>) -> (Params, bool) {
+        let u = -(&self.gain * self.error(y));
+        let mut p = self.params;
+        for (c, v) in self.controls.iter().zip(u.iter()) {
+            p[c.index()] += v;
+        }
+        self.bounds.clamp(&p)
+    }
+
+    /// One wingbeat of the closed loop from `y` (position reset to zero): the
+    /// closed-loop Poincare map.
+    ///
+    /// # Errors
+    /// The integration's error.
+    pub fn closed_loop_map<P: Plant<K, M> + ?Sized>(
+        &self,
+        plant: &P,
+        y: &State<K, M>,
+        integrator: &IntegratorOptions,
+    ) -> Result<State<K, M>> {
+        let mut y0 = *y;
+        y0.vector[0] = 0.0;
+        y0.vector[1] = 0.0;
+        y0.vector[2] = 0.0;
+        let (p, _) = self.command(&y0);
+        let mut out = flow(plant, &y0, &p, integrator)?;
+        out.vector[0] = 0.0;
+        out.vector[1] = 0.0;
+        out.vector[2] = 0.0;
+        Ok(out)
+    }
+}
+
+/// One wingbeat of a closed-loop flight.
+#[derive(Debug, Clone, Serialize)]
+pub struct WingbeatLog {
+    /// `|x_dot - x_dot*|` at the wingbeat start (m/s).
+    pub velocity_error: f64,
+    /// The attitude error `|log(R*^T R)|` at the wingbeat start (deg).
+    pub attitude_error_deg: f64,
+    /// `|Omega - Omega*|` at the wingbeat start (rad/s).
+    pub angular_velocity_error: f64,
+    /// The parameters flown in this wingbeat.
+    pub params: Vec<f64>,
+    /// Whether the bounds clipped the command.
+    pub saturated: bool,
+    /// The wind (F_I, m/s) in this wingbeat.
+    pub wind: [f64; 3],
+}
+
+/// Flies `wingbeats` wingbeats of (62) under `controller` from `y0`, with the wind
+/// `wind(k)` (F_I, m/s) in wingbeat `k`; a new [`Multibody`] is built only when the wind
+/// changes.
+///
+/// # Errors
+/// A body that cannot be built or a failing integration (naming the wingbeat).
+#[allow(clippy::too_many_arguments)]
+pub fn fly(
+    insect: &Insect,
+    options: &DynamicsOptions,
+    kinematics: &FlightKinematics,
+    controller: &Controller<1, 9>,
+    y0: &State<1, 9>,
+    wingbeats: usize,
+    wind: &(dyn Fn(usize) -> Vec3 + Sync),
+    integrator: &IntegratorOptions,
+) -> Result<Vec<WingbeatLog>> {
+    let mut log = Vec::with_capacity(wingbeats);
+    let mut y = *y0;
+    let mut current: Option<(Vec3, Multibody)> = None;
+    for k in 0..wingbeats {
+        let w = wind(k);
+        if current.as_ref().is_none_or(|(cw, _)| *cw != w) {
+            let mut o = options.clone();
+            o.wind = [w.x, w.y, w.z];
+            let body = Multibody::new(insect, o)
+                .map_err(|e| ControlError::dynamics(format!("wingbeat {k}: wind {w:?}"), e))?;
+            current = Some((w, body));
+        }
+        let body = &current.as_ref().expect("built above").1;
+        let plant = PrescribedWings::new(body, kinematics);
+        let e = controller.error(&y);
+        let (p, saturated) = controller.command(&y);
+        log.push(WingbeatLog {
+            velocity_error: e.rows(0, 3).norm(),
+            attitude_error_deg: e.rows(6, 3).norm().to_degrees(),
+            angular_velocity_error: e.rows(3, 3).norm(),
+            params: p.as_slice().to_vec(),
+            saturated,
+            wind: [w.x, w.y, w.z],
+        });
+        let mut start = y;
+        // Each wingbeat starts at phase 0; the position is carried on.
+        let x = Vec3::new(y.vector[0], y.vector[1], y.vector[2]);
+        start.vector[0] = 0.0;
+        start.vector[1] = 0.0;
+        start.vector[2] = 0.0;
+        let mut end = flow(&plant, &start, &p, integrator).map_err(|e| match e {
+            ControlError::Dynamics { source, .. } => {
+                ControlError::dynamics(format!("closed-loop wingbeat {k}"), source)
+            }
+            other => other,
+        })?;
+        end.vector[0] += x.x;
+        end.vector[1] += x.y;
+        end.vector[2] += x.z;
+        y = end;
+    }
+    Ok(log)
+}
+
+/// The summary the facade writes as `closed_loop.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ClosedLoopReport {
+    /// Moduli of the eigenvalues of `A - B K`, decreasing.
+    pub closed_loop_multipliers: Vec<f64>,
+    /// The largest of them.
+    pub max_closed_loop_modulus: f64,
+    /// RMS velocity error over the last ten wingbeats (m/s).
+    pub velocity_error_rms_last10_mps: f64,
+    /// The largest attitude error over the flight (deg).
+    pub max_attitude_error_deg: f64,
+    /// Whether any command was clipped by the bounds.
+    pub parameters_saturated: bool,
+    /// Closed loop stable and the last ten wingbeats within `success_velocity_mps`.
+    pub success: bool,
+}
+
+impl ClosedLoopReport {
+    /// The summary of a flight `log` with the closed-loop multiplier moduli; success
+    /// means a stable closed loop and a final RMS velocity error below
+    /// `success_velocity_mps`.
+    pub fn new(moduli: Vec<f64>, log: &[WingbeatLog], success_velocity_mps: f64) -> Self {
+        let last = &log[log.len().saturating_sub(10)..];
+        let rms = if last.is_empty() {
+            0.0
+        } else {
+            (last.iter().map(|l| l.velocity_error.powi(2)).sum::<f64>() / last.len() as f64).sqrt()
+        };
+        let max_mod = moduli.iter().copied().fold(0.0, f64::max);
+        Self {
+            max_closed_loop_modulus: max_mod,
+            closed_loop_multipliers: moduli,
+            velocity_error_rms_last10_mps: rms,
+            max_attitude_error_deg: log.iter().map(|l| l.attitude_error_deg).fold(0.0, f64::max),
+            parameters_saturated: log.iter().any(|l| l.saturated),
+            success: max_mod < 1.0 && rms.is_finite() && rms < success_velocity_mps,
+        }
+    }
+}
+
+/// The outcome of a Monte Carlo over perturbed starts.
+#[derive(Debug, Clone, Serialize)]
+pub struct MonteCarlo {
+    /// Runs.
+    pub runs: usize,
+    /// Fraction of runs whose final velocity error is below the threshold.
+    pub success_rate: f64,
+    /// The largest final velocity error (m/s); failed integrations count as infinite.
+    pub worst_final_velocity_error: f64,
+}
+
+/// A deterministic uniform sample in `[-1, 1]` (SplitMix64 of `seed`).
+fn uniform(seed: u64) -> f64 {
+    let mut z = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+}
+
+/// `runs` closed-loop flights of `wingbeats` wingbeats (no wind) from the trim perturbed
+/// by uniform errors of up to `dv` (m/s, each velocity axis), `deta` (rad, each attitude
+/// axis) and `domega` (rad/s, each angular-velocity axis), in parallel; a run succeeds
+/// when its final velocity error is below `threshold`.
+#[allow(clippy::too_many_arguments)]
+pub fn monte_carlo(
+    insect: &Insect,
+    options: &DynamicsOptions,
+    kinematics: &FlightKinematics,
+    controller: &Controller<1, 9>,
+    runs: usize,
+    wingbeats: usize,
+    [dv, deta, domega]: [f64; 3],
+    threshold: f64,
+    integrator: &IntegratorOptions,
+) -> MonteCarlo {
+    let finals: Vec<f64> = (0..runs)
+        .into_par_iter()
+        .map(|r| {
+            let u = |i: u64| uniform(r as u64 * 16 + i);
+            let mut d = [0.0; 12];
+            for a in 0..3 {
+                d[3 + a] = dv * u(a as u64);
+                d[6 + a] = domega * u(3 + a as u64);
+                d[9 + a] = deta * u(6 + a as u64);
+            }
+            let y0 = crate::sensitivity::retract(&controller.start, &d);
+            fly(
+                insect,
+                options,
+                kinematics,
+                controller,
+                &y0,
+                wingbeats,
+                &|_| Vec3::zeros(),
+                integrator,
+            )
+            .map(|log| log.last().map_or(0.0, |l| l.velocity_error))
+            .unwrap_or(f64::INFINITY)
+        })
+        .collect();
+    let ok = finals.iter().filter(|e| **e < threshold).count();
+    MonteCarlo {
+        runs,
+        success_rate: if runs == 0 {
+            0.0
+        } else {
+            ok as f64 / runs as f64
+        },
+        worst_final_velocity_error: finals.iter().copied().fold(0.0, f64::max),
+    }
+}

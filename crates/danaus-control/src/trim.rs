@@ -1,0 +1,334 @@
+//! Trim: the start state and the free parameters for which one wingbeat returns to its
+//! start (a fixed point of the stroke-to-stroke map) with a commanded mean velocity and,
+//! for (62), a level attitude at the wingbeat start (no roll, no yaw).
+//!
+//! Unknowns `u = (z, p_free)` with `z` the start state without the position (which
+//! nothing depends on). Residual
+//!
+//! ```text
+//! r = [ y(T) - y(0)           (periodicity; log(R0^T R(T)) for the attitude)
+//!       x(T) / T - v_cmd      (mean velocity over the wingbeat, x(0) = 0)
+//!       roll(R0), yaw(R0) ]   (level start, model 62 only)
+//! ```
+//!
+//! The problem is underdetermined (more free parameters than needed), and (62) has a
+//! neutral heading: the steps are minimum-norm Levenberg-Marquardt steps
+//! `du = -V diag(s / (s^2 + lambda)) U^T r` from the SVD of the Jacobian (assembled from
+//! `Phi` and `Psi` of [`crate::sensitivity`]), so the trim stays close to the starting
+//! kinematics; the parameters are clamped into their bounds after each step.
+
+use std::time::Instant;
+
+use danaus_dynamics::integrate::{IntegratorOptions, State};
+use danaus_lie::{Mat3, Vec3, so3};
+use nalgebra::{DMatrix, DVector};
+
+use crate::error::{ControlError, Result};
+use crate::params::{Bounds, Parameter, Params};
+use crate::plant::Plant;
+use crate::sensitivity::{RHS_STEP, Sensitivity, difference, retract, sensitivities};
+
+/// What to trim for.
+#[derive(Debug, Clone)]
+pub struct TrimSpec {
+    /// The parameters the trim may change (the others stay at the starting values).
+    pub free: Vec<Parameter>,
+    /// The commanded mean velocity over a wingbeat, F_I (m/s, NED: `z` down). Hover: zero.
+    pub velocity: Vec3,
+    /// Bounds of the parameters.
+    pub bounds: Bounds,
+    /// Convergence when the residual norm is below this.
+    pub tolerance: f64,
+    /// Iteration limit (accepted plus rejected steps).
+    pub max_iterations: usize,
+    /// Integrator of the wingbeats and variational equations.
+    pub integrator: IntegratorOptions,
+    /// Step of the central differences of the right-hand side.
+    pub rhs_step: f64,
+}
+
+impl TrimSpec {
+    /// Trim for `velocity` with `free` parameters, default bounds, tolerance `1e-8`
+    /// (about a hundred times the integrator's `rtol = 1e-10`), 40 iterations.
+    pub fn new(free: Vec<Parameter>, velocity: Vec3) -> Self {
+        Self {
+            free,
+            velocity,
+            bounds: Bounds::default(),
+            tolerance: 1e-8,
+            max_iterations: 40,
+            integrator: IntegratorOptions::adaptive(1e-10, 1e-12),
+            rhs_step: RHS_STEP,
+        }
+    }
+
+    /// Checks the fields.
+    ///
+    /// # Errors
+    /// Names the first bad field.
+    pub fn validate(&self) -> Result<()> {
+        self.bounds.validate()?;
+        for (i, p) in self.free.iter().enumerate() {
+            if self.free[..i].contains(p) {
+                return Err(ControlError::invalid(
+                    format!("free[{i}]"),
+                    format!("{p} is listed twice"),
+                ));
+            }
+        }
+        if !self.velocity.iter().all(|v| v.is_finite()) {
+            return Err(ControlError::invalid("velocity", "must be finite"));
+        }
+        if !(self.tolerance > 0.0 && self.tolerance.is_finite()) {
+            return Err(ControlError::invalid(
+                "tolerance",
+                format!("{} must be positive", self.tolerance),
+            ));
+        }
+        self.integrator
+            .validate()
+            .map_err(|e| ControlError::invalid("integrator", e.to_string()))
+    }
+}
+
+/// A converged trim.
+#[derive(Debug, Clone)]
+pub struct Trim<const K: usize, const M: usize> {
+    /// The start state `y*(0)` (position zero).
+    pub start: State<K, M>,
+    /// The trimmed parameters `p*`.
+    pub params: Params,
+    /// The final residual norm.
+    pub residual: f64,
+    /// Iterations taken (accepted plus rejected).
+    pub iterations: usize,
+    /// Wall time (s).
+    pub wall_time_s: f64,
+    /// The mean velocity over the trimmed wingbeat, F_I (m/s).
+    pub mean_velocity: Vec3,
+    /// The sensitivities at the trim (for the linearisation).
+    pub sensitivity: Sensitivity<K, M>,
+}
+
+/// `(roll, yaw)` of `R = Rz(yaw) Ry(pitch) Rx(roll)`.
+fn roll_yaw(r: &Mat3) -> [f64; 2] {
+    [r[(2, 1)].atan2(r[(2, 2)]), r[(1, 0)].atan2(r[(0, 0)])]
+}
+
+struct Evaluated<const K: usize, const M: usize> {
+    residual: DVector<f64>,
+    jacobian: DMatrix<f64>,
+    sensitivity: Sensitivity<K, M>,
+}
+
+fn evaluate<
+    P: Plant<K, M> + ?Sized,
+    const K: usize,
+    const M: usize,
+    const N: usize,
+    const MA: usize,
+>(
+    plant: &P,
+    y0: &State<K, M>,
+    p: &Params,
+    spec: &TrimSpec,
+) -> Result<Evaluated<K, M>> {
+    let s = sensitivities::<P, K, M, N, MA>(plant, y0, p, &spec.integrator, spec.rhs_step)?;
+    let nz = N - 3;
+    let nf = spec.free.len();
+    let rows = nz + 3 + 2 * K.min(1);
+    let mut r = DVector::zeros(rows);
+    let mut j = DMatrix::zeros(rows, nz + nf);
+    let d = difference(y0, &s.end);
+    let t = s.period;
+    for i in 0..nz {
+        r[i] = d[3 + i];
+        for c in 0..nz {
+            j[(i, c)] = s.phi[(3 + i, 3 + c)] - if i == c { 1.0 } else { 0.0 };
+        }
+        for (c, f) in spec.free.iter().enumerate() {
+            j[(i, nz + c)] = s.psi[(3 + i, f.index())];
+        }
+    }
+    let x_end = Vec3::new(s.end.vector[0], s.end.vector[1], s.end.vector[2]);
+    let base_period = t * (1.0 + p[Parameter::Frequency.index()]);
+    for a in 0..3 {
+        r[nz + a] = (x_end[a] - y0.vector[a]) / t - spec.velocity[a];
+        for c in 0..nz {
+            j[(nz + a, c)] = s.phi[(a, 3 + c)] / t;
+        }
+        for (c, f) in spec.free.iter().enumerate() {
+            let mut v = s.psi[(a, f.index())] / t;
+            if *f == Parameter::Frequency {
+                // d(1/T)/dp_f = 1 / T0.
+                v += (x_end[a] - y0.vector[a]) / base_period;
+            }
+            j[(nz + a, nz + c)] = v;
+        }
+    }
+    if K > 0 {
+        let r0 = y0.rotations[0];
+        let ry = roll_yaw(&r0);
+        let h = 1e-6;
+        for (l, v) in ry.iter().enumerate() {
+            r[nz + 3 + l] = *v;
+        }
+        for axis in 0..3 {
+            let mut e = Vec3::zeros();
+            e[axis] = h;
+            let plus = roll_yaw(&(r0 * so3::exp(&e)));
+            let minus = roll_yaw(&(r0 * so3::exp(&(-e))));
+            for l in 0..2 {
+                // The attitude columns follow the vector part without x: M - 3 + axis.
+                j[(nz + 3 + l, M - 3 + axis)] = (plus[l] - minus[l]) / (2.0 * h);
+            }
+        }
+    }
+    Ok(Evaluated {
+        residual: r,
+        jacobian: j,
+        sensitivity: s,
+    })
+}
+
+/// The damped minimum-norm step `-V diag(s / (s^2 + lambda)) U^T r`.
+fn lm_step(j: &DMatrix<f64>, r: &DVector<f64>, lambda: f64) -> DVector<f64> {
+    let svd = j.clone().svd(true, true);
+    let (u, vt) = (
+        svd.u.as_ref().expect("computed"),
+        svd.v_t.as_ref().expect("computed"),
+    );
+    let mut out = DVector::zeros(j.ncols());
+    for (k, s) in svd.singular_values.iter().enumerate() {
+        if *s <= 0.0 {
+            continue;
+        }
+        let c = u.column(k).dot(r) * s / (s * s + lambda);
+        out -= vt.row(k).transpose() * c;
+    }
+    out
+}
+
+/// Trims `plant` from the start state `y_guess` (its position is set to zero) and the
+/// parameters `p_guess` (clamped into the bounds) for `spec`. `N = M + 3K` and
+/// `MA = M + N^2 + N NP` as for [`sensitivities`].
+///
+/// # Errors
+/// An invalid spec, failing integrations, or no convergence within the iteration limit
+/// ([`ControlError::NoConvergence`] with the last residual).
+pub fn trim<
+    P: Plant<K, M> + ?Sized,
+    const K: usize,
+    const M: usize,
+    const N: usize,
+    const MA: usize,
+>(
+    plant: &P,
+    y_guess: &State<K, M>,
+    p_guess: &Params,
+    spec: &TrimSpec,
+) -> Result<Trim<K, M>> {
+    spec.validate()?;
+    let clock = Instant::now();
+    let mut y = *y_guess;
+    y.vector[0] = 0.0;
+    y.vector[1] = 0.0;
+    y.vector[2] = 0.0;
+    let mut p = spec.bounds.clamp(p_guess).0;
+    let mut current = evaluate::<P, K, M, N, MA>(plant, &y, &p, spec)?;
+    let mut norm = current.residual.norm();
+    let mut lambda = 1e-8;
+    let mut iterations = 0;
+    let nz = N - 3;
+    while norm > spec.tolerance {
+        if iterations >= spec.max_iterations {
+            return Err(ControlError::NoConvergence {
+                iterations,
+                residual: norm,
+                tolerance: spec.tolerance,
+                reason: "iteration limit".into(),
+            });
+        }
+        iterations += 1;
+        let du = lm_step(&current.jacobian, &current.residual, lambda);
+        let mut delta = vec![0.0; N];
+        delta[3..].copy_from_slice(&du.as_slice()[..nz]);
+        let y_try = retract(&y, &delta);
+        let mut p_try = p;
+        for (c, f) in spec.free.iter().enumerate() {
+            p_try[f.index()] += du[nz + c];
+        }
+        let p_try = spec.bounds.clamp(&p_try).0;
+        let trial = evaluate::<P, K, M, N, MA>(plant, &y_try, &p_try, spec);
+        match trial {
+            Ok(t) if t.residual.norm() < norm => {
+                y = y_try;
+                p = p_try;
+                norm = t.residual.norm();
+                current = t;
+                lambda = (lambda * 0.1).max(1e-12);
+            }
+            // A worse point or a failing integration (a step too far): damp harder.
+            _ => {
+                lambda *= 10.0;
+                if lambda > 1e8 {
+                    return Err(ControlError::NoConvergence {
+                        iterations,
+                        residual: norm,
+                        tolerance: spec.tolerance,
+                        reason: "no descent step (bounds active or a local minimum)".into(),
+                    });
+                }
+            }
+        }
+    }
+    let s = current.sensitivity;
+    let x_end = Vec3::new(s.end.vector[0], s.end.vector[1], s.end.vector[2]);
+    Ok(Trim {
+        start: y,
+        params: p,
+        residual: norm,
+        iterations,
+        wall_time_s: clock.elapsed().as_secs_f64(),
+        mean_velocity: x_end / s.period,
+        sensitivity: s,
+    })
+}
+
+/// The summary the facade writes as `trim.json`.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct TrimReport {
+    /// The final residual norm.
+    pub residual: f64,
+    /// Iterations.
+    pub iterations: usize,
+    /// Wall time (s).
+    pub wall_time_s: f64,
+    /// Every parameter, name -> value (rad or relative, see [`Parameter`]).
+    pub parameters: std::collections::BTreeMap<String, f64>,
+    /// The mean velocity over the trimmed wingbeat, F_I (m/s, NED).
+    pub mean_velocity: [f64; 3],
+    /// Moduli of the open-loop multipliers, decreasing.
+    pub open_loop_multipliers: Vec<f64>,
+}
+
+impl<const K: usize, const M: usize> Trim<K, M> {
+    /// The report of this trim with the open-loop multipliers' moduli.
+    pub fn report(&self, open_loop_moduli: Vec<f64>) -> TrimReport {
+        TrimReport {
+            residual: self.residual,
+            iterations: self.iterations,
+            wall_time_s: self.wall_time_s,
+            parameters: Parameter::ALL
+                .iter()
+                .map(|p| (p.name().to_string(), self.params[p.index()]))
+                .collect(),
+            mean_velocity: [
+                self.mean_velocity.x,
+                self.mean_velocity.y,
+                self.mean_velocity.z,
+            ],
+            open_loop_multipliers: open_loop_moduli,
+        }
+    }
+}
