@@ -78,3 +78,69 @@ fn forward_trim_of_the_prescribed_wings_model() {
     );
     assert!(t.residual < spec.tolerance);
 }
+
+/// Hover of a Berman-Wang kinematics with (63): over a periodic wingbeat with zero mean
+/// velocity the total linear momentum returns to its start, so the mean aerodynamic
+/// force balances the weight (`mean F_z = -m g`, NED).
+#[test]
+fn berman_wang_hover_trim_balances_the_weight() {
+    let body = body();
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/kinematics/berman_wang_example.toml"
+    );
+    let k = FlightKinematics::load(std::path::Path::new(path)).unwrap();
+    let plant = PrescribedThorax::new(&body, &k);
+    let spec = TrimSpec::new(
+        vec![
+            Parameter::StrokeAmplitude,
+            Parameter::MeanStroke,
+            Parameter::PitchOffset,
+        ],
+        Vec3::zeros(),
+    );
+    let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::zeros());
+    let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &Params::zeros(), &spec).unwrap();
+    eprintln!(
+        "BW hover (63): residual {:.2e} it {} time {:.2}s p {:?}",
+        t.residual,
+        t.iterations,
+        t.wall_time_s,
+        t.params.as_slice()
+    );
+    assert!(t.residual < spec.tolerance);
+    // Sample the trimmed orbit densely: the trapezoid rule on a periodic integrand.
+    let n = 400;
+    let period = plant.period(&t.params);
+    let mut y = t.start;
+    let mut force = Vec3::zeros();
+    let ode = danaus_control::plant::AtParams {
+        plant: &plant,
+        p: t.params,
+    };
+    let times: Vec<f64> = (1..=n).map(|i| period * i as f64 / n as f64).collect();
+    let sol =
+        danaus_dynamics::integrate::integrate(&ode, 0.0, &y, &times, &spec.integrator).unwrap();
+    for i in 0..n {
+        let ti = if i == 0 { 0.0 } else { times[i - 1] };
+        if i > 0 {
+            y = sol.states[i - 1];
+        }
+        let e = danaus_control::Plant::evaluate(&plant, ti, &y, &t.params).unwrap();
+        let o = body.outputs(&e);
+        force += o.wing_force_inertial[0] + o.wing_force_inertial[1];
+    }
+    force /= n as f64;
+    let weight = body.mass_model().total_mass() * body.gravity();
+    eprintln!("mean aero force {force:?}, weight {weight}");
+    // Bound: the dense-output samples carry the interpolant error (~1e-7 relative at
+    // rtol 1e-10, see danaus_analysis::shooting) and the periodicity residual 1e-8 m/s
+    // changes the momentum by m 1e-8 / T; 1e-4 of the weight covers both tenfold.
+    assert!(
+        (force.z + weight).abs() < 1e-4 * weight,
+        "{} vs {}",
+        force.z,
+        -weight
+    );
+    assert!(force.x.abs() < 1e-4 * weight);
+}
