@@ -1,1 +1,100 @@
-fn main() {}
+//! Criterion benches: a (63) forward-flight trim, one closed-loop (62) wingbeat, and the
+//! Monte Carlo throughput (4 runs x 10 wingbeats).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use danaus_control::{
+    Bounds, Controller, NP, Parameter, Params, PrescribedThorax, PrescribedWings, TrimSpec, fly,
+    linearise, lqr, monte_carlo, trim,
+};
+use danaus_dynamics::integrate::IntegratorOptions;
+use danaus_dynamics::{DynamicsOptions, Multibody};
+use danaus_kinematics::FlightKinematics;
+use danaus_lie::Vec3;
+use danaus_morphology::Insect;
+use nalgebra::DMatrix;
+
+fn benches(c: &mut Criterion) {
+    let insect = Insect::monarch();
+    let options = DynamicsOptions::default();
+    let body = Multibody::new(&insect, options.clone()).unwrap();
+    let k = FlightKinematics::monarch_paper();
+    let free = vec![
+        Parameter::StrokeAmplitude,
+        Parameter::MeanStroke,
+        Parameter::PitchOffset,
+    ];
+    let v = Vec3::new(1.30, 0.0, -0.38);
+    let mut spec = TrimSpec::new(free, v);
+    spec.integrator = IntegratorOptions::adaptive(1e-9, 1e-11);
+    spec.tolerance = 1e-7;
+    let mut group = c.benchmark_group("control");
+    group.sample_size(10);
+    let thorax = PrescribedThorax::new(&body, &k);
+    let y63 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
+    group.bench_function("trim_63_forward", |b| {
+        b.iter(|| {
+            trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&thorax, &y63, &Params::zeros(), &spec).unwrap()
+        })
+    });
+    let wings = PrescribedWings::new(&body, &k);
+    let th = k.thorax(0.0);
+    let y62 = PrescribedWings::state(
+        &Vec3::zeros(),
+        &th.attitude,
+        &Vec3::new(1.0, 0.0, -0.3),
+        &th.angular_velocity,
+    );
+    let t =
+        trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&wings, &y62, &Params::zeros(), &spec).unwrap();
+    let controls = [
+        Parameter::StrokeAmplitude,
+        Parameter::MeanStroke,
+        Parameter::PitchOffset,
+        Parameter::StrokeAmplitudeDifference,
+        Parameter::MeanStrokeDifference,
+        Parameter::PitchOffsetDifference,
+    ];
+    let lin = linearise(&t.sensitivity, &controls).unwrap();
+    let design = lqr(&lin, &DMatrix::identity(9, 9), &DMatrix::identity(6, 6)).unwrap();
+    let ctrl = Controller {
+        start: t.start,
+        params: t.params,
+        controls: controls.to_vec(),
+        gain: design.gain,
+        bounds: Bounds::default(),
+    };
+    group.bench_function("closed_loop_wingbeat_62", |b| {
+        b.iter(|| {
+            fly(
+                &insect,
+                &options,
+                &k,
+                &ctrl,
+                &t.start,
+                1,
+                &|_| Vec3::zeros(),
+                &spec.integrator,
+            )
+            .unwrap()
+        })
+    });
+    group.bench_function("monte_carlo_4x10", |b| {
+        b.iter(|| {
+            monte_carlo(
+                &insect,
+                &options,
+                &k,
+                &ctrl,
+                4,
+                10,
+                [0.05, 0.02, 0.5],
+                1.0,
+                &spec.integrator,
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(control, benches);
+criterion_main!(control);

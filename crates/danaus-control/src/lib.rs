@@ -29,7 +29,7 @@ pub mod trim;
 pub use error::{ControlError, Result};
 pub use flight::{ClosedLoopReport, Controller, MonteCarlo, WingbeatLog, fly, monte_carlo};
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
-pub use params::{Bounds, Modulated, NP, Parameter, Params};
+pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
 pub use sensitivity::{Sensitivity, flow, sensitivities};
 pub use trim::{Trim, TrimReport, TrimSpec, trim};

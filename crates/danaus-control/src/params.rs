@@ -18,7 +18,7 @@
 //! half from the left.
 
 use danaus_dynamics::{DynamicsError, JointMotion, ThoraxAttitude};
-use danaus_kinematics::{Angle, AngleSample, AttitudeMotion, FlightKinematics};
+use danaus_kinematics::{Angle, AngleLaw, AngleSample, AttitudeMotion, FlightKinematics};
 use danaus_lie::{Vec3, WingAngles, WingSide, so3, wing};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -394,6 +394,74 @@ impl ThoraxAttitude for Modulated<'_> {
     }
 }
 
+/// `law + o` (rad): the law's mean moved by `o`.
+fn offset(law: &AngleLaw, o: f64) -> AngleLaw {
+    let mut l = law.clone();
+    let d = o.to_degrees();
+    match &mut l {
+        AngleLaw::Constant { value_deg } => *value_deg += d,
+        AngleLaw::Fourier { a0_deg, .. } => *a0_deg += d,
+        AngleLaw::Sinusoid { offset_deg, .. }
+        | AngleLaw::BermanWangFlapping { offset_deg, .. }
+        | AngleLaw::BermanWangPitch { offset_deg, .. }
+        | AngleLaw::BermanWangDeviation { offset_deg, .. } => *offset_deg += d,
+    }
+    l
+}
+
+/// The kinematics `p` produces, written back into the laws (for a `KinematicsSpec` /
+/// TOML file): amplitudes by [`AngleLaw::scaled`], offsets on the law's mean, the abdomen
+/// phase by [`AngleLaw::phase_shifted`], the frequency and the stroke-plane angle in the
+/// spec; asymmetric parameters give the spec its own `left_wing`. Exact: it evaluates as
+/// [`Modulated`] does, up to rounding.
+///
+/// # Errors
+/// A parameter that makes the spec invalid (e.g. a frequency change of `-1` or below).
+pub fn apply(base: &FlightKinematics, p: &Params) -> Result<FlightKinematics> {
+    let mut spec = base.spec().clone();
+    let asym = [
+        Parameter::StrokeAmplitudeDifference,
+        Parameter::MeanStrokeDifference,
+        Parameter::PitchOffsetDifference,
+    ]
+    .iter()
+    .any(|a| p[a.index()] != 0.0);
+    if asym && spec.left_wing.is_none() {
+        spec.left_wing = Some(spec.right_wing.clone());
+    }
+    let wing = |w: &mut danaus_kinematics::WingKinematics, sign: f64| {
+        let k_phi = p[Parameter::StrokeAmplitude.index()]
+            + sign * p[Parameter::StrokeAmplitudeDifference.index()];
+        let o_phi =
+            p[Parameter::MeanStroke.index()] + sign * p[Parameter::MeanStrokeDifference.index()];
+        let o_th =
+            p[Parameter::PitchOffset.index()] + sign * p[Parameter::PitchOffsetDifference.index()];
+        w.phi = offset(&w.phi.scaled(1.0 + k_phi), o_phi);
+        w.theta = offset(
+            &w.theta.scaled(1.0 + p[Parameter::PitchAmplitude.index()]),
+            o_th,
+        );
+        w.psi = offset(&w.psi, p[Parameter::DeviationOffset.index()]);
+    };
+    wing(&mut spec.right_wing, 0.5);
+    if let Some(left) = spec.left_wing.as_mut() {
+        wing(left, -0.5);
+    }
+    spec.abdomen_pitch = offset(
+        &spec
+            .abdomen_pitch
+            .scaled(1.0 + p[Parameter::AbdomenAmplitude.index()])
+            .phase_shifted(p[Parameter::AbdomenPhase.index()]),
+        p[Parameter::AbdomenMean.index()],
+    );
+    spec.stroke_plane_angle_deg += p[Parameter::StrokePlane.index()].to_degrees();
+    spec.frequency_hz *= 1.0 + p[Parameter::Frequency.index()];
+    FlightKinematics::new(spec).map_err(|source| ControlError::Kinematics {
+        context: "applying the parameters to the kinematics".into(),
+        source,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -406,6 +474,33 @@ mod tests {
             let t = 0.0123 * i as f64 - 0.1;
             assert_eq!(m.joint_motion(t), k.joint_motion(t), "t = {t}");
             assert_eq!(m.thorax(t), k.thorax(t), "t = {t}");
+        }
+    }
+
+    #[test]
+    fn applied_laws_evaluate_as_the_modulation() {
+        for k in [
+            FlightKinematics::monarch_paper(),
+            FlightKinematics::monarch_paper()
+                .with_abdomen(danaus_kinematics::AbdomenMode::Opposite),
+        ] {
+            let p = Params::from_fn(|i, _| {
+                0.1 * Parameter::ALL[i].default_bounds()[1] * if i % 2 == 0 { 1.0 } else { -1.0 }
+            });
+            let m = Modulated::new(&k, p);
+            let a = apply(&k, &p).unwrap();
+            for i in 0..20 {
+                let t = 0.0071 * i as f64;
+                let (x, y) = (m.joint_motion(t), a.joint_motion(t));
+                for l in 0..3 {
+                    // Rounding of degree/radian conversions and of the rotated Fourier
+                    // coefficients: 1e-12 rad relative to rates of ~1e3 rad/s^2 scale.
+                    assert!((x[l].attitude - y[l].attitude).norm() < 1e-12);
+                    assert!((x[l].angular_velocity - y[l].angular_velocity).norm() < 1e-10);
+                    assert!((x[l].angular_acceleration - y[l].angular_acceleration).norm() < 1e-7);
+                }
+                assert!((m.thorax(t).attitude - a.thorax(t).attitude).norm() < 1e-12);
+            }
         }
     }
 
