@@ -16,6 +16,30 @@
 //!   [`ClosedLoopReport`].
 //! - [`error`](mod@error): the error type [`ControlError`].
 
+//! ```
+//! use danaus_control::{NP, Parameter, Params, PrescribedThorax, TrimSpec, apply, trim};
+//! use danaus_dynamics::{DynamicsOptions, Multibody};
+//! use danaus_kinematics::FlightKinematics;
+//! use danaus_lie::Vec3;
+//! use danaus_morphology::Insect;
+//!
+//! let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default())?;
+//! let k = FlightKinematics::monarch_paper();
+//! let plant = PrescribedThorax::new(&body, &k);
+//! // Trim (63) for the recorded 1.30 m/s forward and 0.38 m/s climb (NED: z down).
+//! let spec = TrimSpec::new(
+//!     vec![Parameter::StrokeAmplitude, Parameter::MeanStroke, Parameter::PitchOffset],
+//!     Vec3::new(1.30, 0.0, -0.38),
+//! );
+//! let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
+//! let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &Params::zeros(), &spec)?;
+//! assert!(t.residual < spec.tolerance);
+//! assert!((t.mean_velocity - Vec3::new(1.30, 0.0, -0.38)).norm() < 1e-8);
+//! let trimmed = apply(&k, &t.params)?; // the trim as a kinematics file
+//! assert!(trimmed.to_toml_string().contains("frequency_hz"));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
 #![warn(missing_docs)]
 
 pub mod error;
