@@ -200,7 +200,6 @@ fn a_perturbed_monarch_returns_to_the_trim() {
 }
 
 #[test]
-#[ignore = "open problem: an unseen 0.01 m/s wind step makes the per-wingbeat LQR tumble (see docs/control.md)"]
 fn gusts_are_rejected() {
     let s = setup();
     // A 0.01 m/s head-wind step for wingbeats 20..60, a 0.01 m/s lateral sinusoid of 10
@@ -211,7 +210,7 @@ fn gusts_are_rejected() {
         } else if (80..120).contains(&k) {
             Vec3::new(
                 0.0,
-                0.2 * (2.0 * std::f64::consts::PI * k as f64 / 10.0).sin(),
+                0.01 * (2.0 * std::f64::consts::PI * k as f64 / 10.0).sin(),
                 0.0,
             )
         } else {
@@ -236,13 +235,14 @@ fn gusts_are_rejected() {
         log[219].velocity_error,
         log.iter().filter(|l| l.saturated).count()
     );
-    // Rejected: the flight stays near the trim during the gusts (an unseen wind acts
-    // like an airspeed error, which turns the open-loop (62) wingbeat by ~2.3 deg per
-    // 0.01 m/s before the next feedback update) and is back on the trim 100 wingbeats
-    // after the last gust.
+    // Rejected, as acceptance criteria (not measured values): during the gusts the
+    // ground-speed error stays below five times the gust and the attitude within 5 deg
+    // (an unseen wind acts like an airspeed error, which pitches the open-loop (62)
+    // wingbeat by ~2.3 deg per 0.01 m/s before the next update), and 100 wingbeats after
+    // the last gust the flight is back on the trim (the success threshold 1e-4 m/s).
     let worst_attitude = log.iter().map(|l| l.attitude_error_deg).fold(0.0, f64::max);
     assert!(
-        worst < 0.1 && worst_attitude < 20.0,
+        worst < 0.05 && worst_attitude < 5.0,
         "{worst} m/s, {worst_attitude} deg"
     );
     assert!(log[219].velocity_error < 1e-4);
