@@ -1,0 +1,59 @@
+//! # danaus-control
+//!
+//! Free flight of the Danaus butterfly: the prescribed kinematics become controls. A
+//! parameter vector `p` modulates the wingbeat ([`params`]); the stroke-to-stroke
+//! Poincare map of the free models (62) and (63) and its exact sensitivities to the state
+//! and to `p` come from variational equations ([`plant`], [`sensitivity`]).
+//!
+//! - [`params`]: [`Parameter`], [`Params`], [`Bounds`], [`Modulated`] (the kinematics at `p`).
+//! - [`plant`]: [`FreeModel`] and the parameterised right-hand sides of (62) and (63)
+//!   on a borrowed [`danaus_dynamics::Multibody`].
+//! - [`sensitivity`]: `dP/dx` and `dP/dp` by variational equations.
+//! - [`trim`]: [`trim()`] for a commanded mean velocity (hover or forward flight).
+//! - [`lqr`]: [`linearise`] (A, B, controllability, open-loop multipliers) and [`lqr()`]
+//!   (discrete Riccati by structured doubling).
+//! - [`flight`]: [`Controller`], [`fly`] (closed loop with wind), [`monte_carlo`], the
+//!   [`ClosedLoopReport`].
+//! - [`error`](mod@error): the error type [`ControlError`].
+
+//! ```
+//! use danaus_control::{NP, Parameter, Params, PrescribedThorax, TrimSpec, apply, trim};
+//! use danaus_dynamics::{DynamicsOptions, Multibody};
+//! use danaus_kinematics::FlightKinematics;
+//! use danaus_lie::Vec3;
+//! use danaus_morphology::Insect;
+//!
+//! let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default())?;
+//! let k = FlightKinematics::monarch_paper();
+//! let plant = PrescribedThorax::new(&body, &k);
+//! // Trim (63) for the recorded 1.30 m/s forward and 0.38 m/s climb (NED: z down).
+//! let spec = TrimSpec::new(
+//!     vec![Parameter::StrokeAmplitude, Parameter::MeanStroke, Parameter::PitchOffset],
+//!     Vec3::new(1.30, 0.0, -0.38),
+//! );
+//! let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
+//! let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &Params::zeros(), &spec)?;
+//! assert!(t.residual < spec.tolerance);
+//! assert!((t.mean_velocity - Vec3::new(1.30, 0.0, -0.38)).norm() < 1e-8);
+//! let trimmed = apply(&k, &t.params)?; // the trim as a kinematics file
+//! assert!(trimmed.to_toml_string().contains("frequency_hz"));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod flight;
+pub mod lqr;
+pub mod params;
+pub mod plant;
+pub mod sensitivity;
+pub mod trim;
+
+pub use error::{ControlError, Result};
+pub use flight::{ClosedLoopReport, Controller, MonteCarlo, WingbeatLog, fly, monte_carlo};
+pub use lqr::{Linearisation, Lqr, linearise, lqr};
+pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
+pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
+pub use sensitivity::{Sensitivity, flow, sensitivities};
+pub use trim::{Trim, TrimReport, TrimSpec, trim};
