@@ -1,23 +1,110 @@
-//! Output files: atomic writes, the trajectory CSV, MCAP for Foxglove, figures.
+//! Output files: the only module of the facade that writes files.
+//!
+//! - [`run_dir`]: [`RunDir`], a run's files published all together with a
+//!   `manifest.json`, or not at all.
+//! - [`csv`]: the CSV convention (units in every column name) and `trajectory.csv`.
+//! - [`mcap`]: `trajectory.mcap` for Foxglove, streamed sample by sample.
+//! - [`atomic`]: one file written atomically (for single-file outputs).
+//! - [`TrajectoryWriter`]: `trajectory.csv` and `trajectory.mcap` together, one
+//!   [`Sample`] at a time, in constant memory.
+//! - [`write_run`], [`finish_run`], [`add_figures`], [`write_figures`]: the outputs of a
+//!   `simulate` run and of figures.
+//!
+//! `docs/outputs.md` describes the files, the CSV convention and the cost per sample.
 
 pub mod atomic;
 pub mod csv;
 pub mod mcap;
+pub mod run_dir;
 
 pub use atomic::{write_atomic, write_bytes_atomic};
 pub use csv::write_trajectory_csv;
+pub use run_dir::{MANIFEST, Manifest, ManifestFile, RunDir, RunFile};
 
 use std::path::{Path, PathBuf};
 
-use crate::error::Result;
-use crate::scenario::Scenario;
-use crate::simulate::Trajectory;
+use danaus_morphology::Insect;
 
-/// Writes every output of a run into `dir`: `trajectory.csv`, `trajectory.mcap`,
-/// `scenario.toml` (the scenario as run) and, if `figures`, the figures (against the
-/// measured trial when the scenario's kinematics were fitted to one). Each file is
-/// written atomically. Figure failures (e.g. no usable font) are reported through `warn`
-/// and do not fail the run. Returns the files written.
+use crate::error::Result;
+use crate::figures::{Figure, HeatMap};
+use crate::scenario::Scenario;
+use crate::simulate::{Sample, Trajectory};
+
+/// `trajectory.csv` and `trajectory.mcap` of a [`RunDir`], written as the samples come
+/// (e.g. from the integrator's per-sample callback): memory does not grow with the run.
+///
+/// ```
+/// # use danaus::{Duration, Scenario, simulate};
+/// use danaus::output::{RunDir, TrajectoryWriter};
+/// let mut scenario = Scenario::monarch_default();
+/// scenario.duration = Duration::Wingbeats(0.2);
+/// let trajectory = simulate(&scenario)?;
+/// let parent = tempfile::tempdir().unwrap();
+/// let mut run = RunDir::create(&parent.path().join("run"), "simulate")?;
+/// let mut writer = TrajectoryWriter::create(&mut run, &scenario.insect()?)?;
+/// for s in &trajectory.samples {
+///     writer.push(s)?;
+/// }
+/// writer.finish()?;
+/// let files = run.commit()?;
+/// assert_eq!(files.len(), 3); // trajectory.csv, trajectory.mcap, manifest.json
+/// # Ok::<(), danaus::Error>(())
+/// ```
+#[derive(Debug)]
+pub struct TrajectoryWriter {
+    csv: csv::TrajectoryCsv<RunFile>,
+    mcap: mcap::McapStream<RunFile>,
+}
+
+impl TrajectoryWriter {
+    /// File name of the trajectory table.
+    pub const CSV: &'static str = "trajectory.csv";
+    /// File name of the MCAP recording.
+    pub const MCAP: &'static str = "trajectory.mcap";
+
+    /// Creates `trajectory.csv` and `trajectory.mcap` in `run` for `insect`.
+    ///
+    /// # Errors
+    /// [`crate::Error::Write`] / [`crate::Error::Mcap`] when a file cannot be created or
+    /// its header written.
+    pub fn create(run: &mut RunDir, insect: &Insect) -> Result<Self> {
+        let csv_file = run.create_file(Self::CSV)?;
+        let csv_path = csv_file.final_path().to_path_buf();
+        let mcap_file = run.create_file(Self::MCAP)?;
+        let mcap_path = mcap_file.final_path().to_path_buf();
+        Ok(Self {
+            csv: csv::TrajectoryCsv::new(csv_file, &csv_path)?,
+            mcap: mcap::McapStream::new(mcap_file, insect, &mcap_path)?,
+        })
+    }
+
+    /// Writes the next sample to both files.
+    ///
+    /// # Errors
+    /// As [`csv::TrajectoryCsv::push`] and [`mcap::McapStream::push`].
+    pub fn push(&mut self, s: &Sample) -> Result<()> {
+        self.csv.push(s)?;
+        self.mcap.push(s)
+    }
+
+    /// Finishes both files (the MCAP summary, flush, sync).
+    ///
+    /// # Errors
+    /// As [`csv::TrajectoryCsv::finish`] and [`mcap::McapStream::finish`].
+    pub fn finish(self) -> Result<()> {
+        self.csv.finish()?.finish()?;
+        self.mcap.finish()?.finish()
+    }
+}
+
+/// Writes every output of a `simulate` run and publishes them together at `dir`:
+/// `trajectory.csv`, `trajectory.mcap`, `scenario.toml` (the scenario as run), the
+/// figures if `figures` (against the measured trial when the scenario's kinematics were
+/// fitted to one) and `manifest.json`. Figure failures (e.g. no usable font) are
+/// reported through `warn` and do not fail the run. Returns the files published.
+///
+/// # Errors
+/// Any error of [`RunDir`] or [`TrajectoryWriter`]; nothing is published then.
 pub fn write_run(
     dir: &Path,
     scenario: &Scenario,
@@ -25,25 +112,43 @@ pub fn write_run(
     figures: bool,
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
-    atomic::create_dir(dir)?;
-    let mut written = Vec::new();
-    let csv = dir.join("trajectory.csv");
-    write_trajectory_csv(&csv, trajectory)?;
-    written.push(csv);
+    let mut run = RunDir::create(dir, "simulate")?;
     let insect = scenario.insect()?;
-    let mcap_path = dir.join("trajectory.mcap");
-    mcap::write_mcap(&mcap_path, trajectory, &insect)?;
-    written.push(mcap_path);
-    let toml = dir.join("scenario.toml");
-    write_bytes_atomic(&toml, scenario.to_toml_string().as_bytes())?;
-    written.push(toml);
+    let mut writer = TrajectoryWriter::create(&mut run, &insect)?;
+    for s in &trajectory.samples {
+        writer.push(s)?;
+    }
+    writer.finish()?;
+    finish_run(run, scenario, trajectory, figures, warn)
+}
+
+/// The rest of a `simulate` run once its samples went through a [`TrajectoryWriter`]:
+/// `scenario.toml`, the figures if `figures`, the manifest, and the commit.
+///
+/// # Errors
+/// Any error of [`RunDir`]; nothing is published then.
+pub fn finish_run(
+    mut run: RunDir,
+    scenario: &Scenario,
+    trajectory: &Trajectory,
+    figures: bool,
+    warn: &mut dyn FnMut(String),
+) -> Result<Vec<PathBuf>> {
+    run.note("scenario", &trajectory.name);
+    run.note("samples", &trajectory.samples.len().to_string());
+    run.write_bytes("scenario.toml", scenario.to_toml_string().as_bytes())?;
     if figures {
         // A scenario whose kinematics come from a trial is drawn against that trial.
         let measured = match &scenario.kinematics {
             crate::scenario::KinematicsSource::Trial(p) => {
-                crate::mocap::fit_trial_for(&scenario.resolve(p), &insect)
-                    .ok()
-                    .map(|f| f.processed)
+                let insect = scenario.insect()?;
+                match crate::mocap::fit_trial_for(&scenario.resolve(p), &insect) {
+                    Ok(f) => Some(f.processed),
+                    Err(e) => {
+                        warn(format!("measured trial not drawn in the figures: {e}"));
+                        None
+                    }
+                }
             }
             _ => None,
         };
@@ -58,21 +163,75 @@ pub fn write_run(
             ),
             ("loads", crate::figures::loads_figure(trajectory)),
         ];
-        written.extend(write_figures(dir, &figs, warn));
+        add_figures(&mut run, &figs, warn)?;
     }
-    Ok(written)
+    run.commit()
 }
 
-/// Writes figures, turning each failure into a warning (a missing font must not fail a
-/// run whose numbers are fine). Returns the files written.
+/// Renders each figure as `<stem>.png` and `<stem>.svg` into `run`. A figure that cannot
+/// be drawn (a missing font must not fail a run whose numbers are fine) is a warning.
+///
+/// # Errors
+/// [`crate::Error::Write`] when a drawn figure cannot be written into the run.
+pub fn add_figures(
+    run: &mut RunDir,
+    figures: &[(&str, Figure)],
+    warn: &mut dyn FnMut(String),
+) -> Result<()> {
+    for (stem, fig) in figures {
+        let png = format!("{stem}.png");
+        let svg = format!("{stem}.svg");
+        let drawn = crate::figures::render_png(fig, Path::new(&png))
+            .and_then(|p| crate::figures::render_svg(fig, Path::new(&svg)).map(|s| (p, s)));
+        match drawn {
+            Ok((p, s)) => {
+                run.write_bytes(&png, &p)?;
+                run.write_bytes(&svg, s.as_bytes())?;
+            }
+            Err(e) => warn(format!("figure {stem} not drawn: {e}")),
+        }
+    }
+    Ok(())
+}
+
+/// Renders a heat map as `<stem>.png` and `<stem>.svg` into `run`; a heat map that
+/// cannot be drawn is a warning.
+///
+/// # Errors
+/// [`crate::Error::Write`] when a drawn heat map cannot be written into the run.
+pub fn add_heat_map(
+    run: &mut RunDir,
+    stem: &str,
+    map: &HeatMap,
+    warn: &mut dyn FnMut(String),
+) -> Result<()> {
+    let png = format!("{stem}.png");
+    let svg = format!("{stem}.svg");
+    let drawn = crate::figures::render_heat_map_png(map, Path::new(&png))
+        .and_then(|p| crate::figures::render_heat_map_svg(map, Path::new(&svg)).map(|s| (p, s)));
+    match drawn {
+        Ok((p, s)) => {
+            run.write_bytes(&png, &p)?;
+            run.write_bytes(&svg, s.as_bytes())
+        }
+        Err(e) => {
+            warn(format!("heat map {stem} not drawn: {e}"));
+            Ok(())
+        }
+    }
+}
+
+/// Writes figures into an existing directory, each file atomically, turning each failure
+/// into a warning. Returns the files written. (For commands not yet on [`RunDir`]; a run
+/// uses [`add_figures`].)
 pub fn write_figures(
     dir: &Path,
-    figures: &[(&str, crate::figures::Figure)],
+    figures: &[(&str, Figure)],
     warn: &mut dyn FnMut(String),
 ) -> Vec<PathBuf> {
     let mut written = Vec::new();
     for (stem, fig) in figures {
-        match crate::figures::write_figure(dir, stem, fig) {
+        match write_figure(dir, stem, fig) {
             Ok(paths) => written.extend(paths),
             Err(e) => warn(format!("figure {stem} not written: {e}")),
         }
@@ -80,23 +239,34 @@ pub fn write_figures(
     written
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_figure_that_cannot_be_written_is_a_warning_not_a_failure() {
-        let mut s = crate::Scenario::monarch_default();
-        s.duration = crate::Duration::Wingbeats(0.2);
-        let t = crate::simulate(&s).unwrap();
-        let dir = tempfile::tempdir().unwrap();
-        let missing = dir.path().join("no").join("such").join("dir");
-        let mut warnings = Vec::new();
-        let figs = [("thorax", crate::figures::thorax_figure(&t, None))];
-        let written = write_figures(&missing, &figs, &mut |w| warnings.push(w));
-        assert!(written.is_empty());
-        assert_eq!(warnings.len(), 1);
-        assert!(warnings[0].contains("thorax"), "{}", warnings[0]);
-        assert!(!warnings[0].contains('\n'));
-    }
+/// Writes `fig` as `<stem>.png` and `<stem>.svg` in `dir`, each atomically. Returns the
+/// two paths.
+///
+/// # Errors
+/// [`Error::Figure`] when drawing fails, [`Error::Write`] when a file cannot be written.
+pub fn write_figure(dir: &Path, stem: &str, fig: &Figure) -> Result<Vec<PathBuf>> {
+    let png = dir.join(format!("{stem}.png"));
+    let svg = dir.join(format!("{stem}.svg"));
+    let png_bytes = crate::figures::render_png(fig, &png)?;
+    let svg_text = crate::figures::render_svg(fig, &svg)?;
+    write_bytes_atomic(&png, &png_bytes)?;
+    write_bytes_atomic(&svg, svg_text.as_bytes())?;
+    Ok(vec![png, svg])
 }
+
+/// Writes a heat map as `<stem>.png` and `<stem>.svg` in `dir`, each atomically.
+///
+/// # Errors
+/// As [`render_heat_map_png`], and [`Error::Write`] when a file cannot be written.
+pub fn write_heat_map(dir: &Path, stem: &str, map: &HeatMap) -> Result<Vec<PathBuf>> {
+    let png = dir.join(format!("{stem}.png"));
+    let svg = dir.join(format!("{stem}.svg"));
+    let png_bytes = crate::figures::render_heat_map_png(map, &png)?;
+    let svg_text = crate::figures::render_heat_map_svg(map, &svg)?;
+    write_bytes_atomic(&png, &png_bytes)?;
+    write_bytes_atomic(&svg, svg_text.as_bytes())?;
+    Ok(vec![png, svg])
+}
+
+#[cfg(test)]
+mod tests;
