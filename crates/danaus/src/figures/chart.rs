@@ -172,7 +172,7 @@ pub fn tick_label(v: f64, span: f64) -> String {
 }
 
 /// SI units that take a prefix in the ordinate label (`(N m)` -> `(mN m)`).
-const PREFIXABLE: [&str; 7] = ["N", "N m", "W", "J", "m", "m/s", "m/s^2"];
+pub const PREFIXABLE: [&str; 7] = ["N", "N m", "W", "J", "m", "m/s", "m/s^2"];
 
 /// The factor and label that show small quantities in scaled SI units: for a label ending
 /// in `(<unit>)` with `unit` in [`PREFIXABLE`] and data of magnitude `max_abs` below 0.1

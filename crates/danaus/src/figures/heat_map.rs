@@ -8,7 +8,7 @@ use plotters::prelude::*;
 use super::chart::{draw_err, encode_png, tick_label};
 use crate::error::{Error, Result};
 
-/// A 2-D grid of values for [`write_heat_map`]: `values[i * ny + j]` at
+/// A 2-D grid of values for [`render_heat_map_png`]: `values[i * ny + j]` at
 /// `(x_i, y_j)`, `x` the first sweep parameter (slowest), `y` the second.
 #[derive(Debug, Clone)]
 pub struct HeatMap {

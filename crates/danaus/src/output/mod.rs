@@ -243,7 +243,8 @@ pub fn write_figures(
 /// two paths.
 ///
 /// # Errors
-/// [`Error::Figure`] when drawing fails, [`Error::Write`] when a file cannot be written.
+/// [`crate::Error::Figure`] when drawing fails, [`crate::Error::Write`] when a file cannot
+/// be written.
 pub fn write_figure(dir: &Path, stem: &str, fig: &Figure) -> Result<Vec<PathBuf>> {
     let png = dir.join(format!("{stem}.png"));
     let svg = dir.join(format!("{stem}.svg"));
@@ -257,7 +258,8 @@ pub fn write_figure(dir: &Path, stem: &str, fig: &Figure) -> Result<Vec<PathBuf>
 /// Writes a heat map as `<stem>.png` and `<stem>.svg` in `dir`, each atomically.
 ///
 /// # Errors
-/// As [`render_heat_map_png`], and [`Error::Write`] when a file cannot be written.
+/// As [`crate::figures::render_heat_map_png`], and [`crate::Error::Write`] when a file
+/// cannot be written.
 pub fn write_heat_map(dir: &Path, stem: &str, map: &HeatMap) -> Result<Vec<PathBuf>> {
     let png = dir.join(format!("{stem}.png"));
     let svg = dir.join(format!("{stem}.svg"));
