@@ -278,3 +278,53 @@ pub fn loads_figure(tr: &Trajectory) -> Figure {
         size: (1400, 1100),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run_and_trial() -> (Trajectory, ProcessedTrial) {
+        let mut s = crate::Scenario::monarch_default();
+        s.duration = crate::Duration::Wingbeats(1.0);
+        let t = crate::simulate(&s).unwrap();
+        let trial = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../data/trials/monarch_synthetic.csv");
+        let fit = crate::mocap::fit_trial(&trial).unwrap();
+        (t, fit.processed)
+    }
+
+    #[test]
+    fn a_given_trial_is_overlaid_on_every_thorax_panel_and_none_is_drawn_without() {
+        let (t, m) = run_and_trial();
+        let with = thorax_figure(&t, Some(&m));
+        assert_eq!(with.panels.len(), 8);
+        for p in &with.panels {
+            assert!(
+                p.curves.iter().any(|c| c.markers && c.label == "measured"),
+                "{}",
+                p.title
+            );
+        }
+        let without = thorax_figure(&t, None);
+        assert!(
+            without
+                .panels
+                .iter()
+                .all(|p| p.curves.iter().all(|c| !c.markers))
+        );
+    }
+
+    #[test]
+    fn the_left_wing_is_dashed_over_the_solid_right_wing() {
+        let (t, _) = run_and_trial();
+        let fig = wing_kinematics_figure(&t, None);
+        let phi = &fig.panels[0];
+        let right = phi.curves.iter().position(|c| c.label.starts_with("right"));
+        let left = phi.curves.iter().position(|c| c.label.starts_with("left"));
+        let (right, left) = (right.unwrap(), left.unwrap());
+        assert!(left > right, "drawn after, so on top");
+        assert!(phi.curves[left].dashed && !phi.curves[right].dashed);
+        // Symmetric flight: the two coincide, which is why one is dashed.
+        assert_eq!(phi.curves[left].y, phi.curves[right].y);
+    }
+}
