@@ -107,7 +107,7 @@ fn wing_geometry(insect: &Insect, sign: f64) -> (Vec<V3>, Vec<V3>) {
 
 impl Geometry {
     fn new(insect: &Insect) -> Self {
-        let y90 = danaus_lie::so3::exp_axis(1, std::f64::consts::FRAC_PI_2);
+        let y90 = danaus_lie::so3::exp_axis(danaus_lie::Axis::Y, std::f64::consts::FRAC_PI_2);
         let cyl = |len: f64, dia: f64, centre: Vec3, color: Color| Cylinder {
             pose: Pose::new(&centre, &y90),
             size: V3 {
