@@ -63,4 +63,8 @@ pub enum AeroError {
         /// Why it is rejected.
         reason: &'static str,
     },
+    /// A species description's `[aero]` table does not read as [`crate::AeroOptions`]
+    /// (see [`crate::AeroOptions::for_insect`]).
+    #[error("insect description: {0}")]
+    Species(#[from] danaus_morphology::MorphologyError),
 }

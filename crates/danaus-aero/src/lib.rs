@@ -13,7 +13,8 @@
 //!   that replaces the trigonometric calls of the smooth models on the hot path (to 1e-14).
 //! - [`quadrature`]: Gauss-Legendre nodes and weights, the spanwise [`BladeElements`].
 //! - [`options`]: [`AeroOptions`] (serde, for the scenario TOML): node count, coefficient
-//!   model, velocity model, pitching axis, optional terms, span splitting.
+//!   model, velocity model, pitching axis, optional terms, span splitting;
+//!   [`AeroOptions::for_insect`] reads a species file's `[aero]` table.
 //! - [`state`]: inputs [`ThoraxState`], [`WingState`]; outputs [`WingLoad`] (resultant and
 //!   breakdown), [`AffineWingLoad`] (the load with its exact sensitivity to the
 //!   accelerations) and [`SpanwiseDistribution`] (per node, for plots).

@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use danaus_morphology::Insect;
+
 use crate::{AeroError, CoefficientModel, quadrature::MAX_NODES};
 
 /// Default number of spanwise Gauss-Legendre nodes; see `docs/equations/danaus-aero.md`
@@ -121,6 +123,33 @@ impl Default for AeroOptions {
 }
 
 impl AeroOptions {
+    /// The options an insect description asks for: its `[aero]` table read as
+    /// `AeroOptions` (keys it omits keep their defaults), or the defaults when it has none
+    /// (the Monarch). The species files of `data/species/` set their coefficient model and
+    /// pitching axis this way; a scenario's own `[aero]` table is a separate, complete
+    /// `AeroOptions` and is not merged with this one.
+    ///
+    /// ```
+    /// use danaus_aero::{AeroOptions, BermanWang, CoefficientModel};
+    /// use danaus_morphology::Insect;
+    /// assert_eq!(AeroOptions::for_insect(&Insect::monarch())?, AeroOptions::default());
+    /// let text = Insect::monarch_toml().to_owned()
+    ///     + "\n[aero]\npitch_axis = 0.25\n[aero.coefficients]\nmodel = \"berman-wang\"\n";
+    /// let o = AeroOptions::for_insect(&Insect::from_toml_str(&text)?)?;
+    /// assert_eq!(o.coefficients, CoefficientModel::BermanWang(BermanWang::FRUIT_FLY));
+    /// assert_eq!(o.rotational_coefficient(), std::f64::consts::FRAC_PI_2);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`AeroError::Species`] if the table has an unknown or mistyped key; then the errors
+    /// of [`AeroOptions::validate`] for a value out of range.
+    pub fn for_insect(insect: &Insect) -> Result<AeroOptions, AeroError> {
+        let options = insect.aero_section::<AeroOptions>()?.unwrap_or_default();
+        options.validate()?;
+        Ok(options)
+    }
+
     /// The rotational force coefficient `C_rot = pi (0.75 - x0)` (Sane & Dickinson 2002).
     pub fn rotational_coefficient(&self) -> f64 {
         std::f64::consts::PI * (0.75 - self.pitch_axis)

@@ -8,5 +8,6 @@ mod suite {
     mod monarch;
     mod no_alloc;
     mod physics;
+    mod species;
     mod twist;
 }

@@ -14,6 +14,15 @@ pub enum MorphologyError {
         /// The value found.
         value: f64,
     },
+    /// A table the morphology carries for another layer (`[aero]`) does not read as that
+    /// layer's type.
+    #[error("[{section}]: {message}")]
+    Section {
+        /// The table's key (`aero`).
+        section: String,
+        /// The deserializer's message (key and cause).
+        message: String,
+    },
     /// A value is NaN or infinite.
     #[error("{field}: must be finite, got {value}")]
     NotFinite {
@@ -176,7 +185,7 @@ impl MorphologyError {
                 r,
                 chord,
             },
-            other @ (Toml { .. } | Io { .. }) => other,
+            other @ (Toml { .. } | Io { .. } | Section { .. }) => other,
         }
     }
 
@@ -192,6 +201,7 @@ impl MorphologyError {
             | TooFewSamples { field, .. }
             | RankDeficient { field, .. }
             | NegativeChord { field, .. } => Some(field),
+            Section { section, .. } => Some(section),
             Toml { .. } | Io { .. } => None,
         }
     }

@@ -70,6 +70,10 @@ pub struct InsectSpec {
     pub name: String,
     /// Air density rho (kg/m^3).
     pub air_density: f64,
+    /// Dynamic viscosity of the air mu (Pa s), optional (TOML key `air_viscosity`; the
+    /// paper's model does not use it; Reynolds numbers do).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub air_viscosity: Option<f64>,
     /// Gravitational acceleration g (m/s^2).
     pub gravity: f64,
     /// The head and thorax.
@@ -78,6 +82,11 @@ pub struct InsectSpec {
     pub abdomen: Segment,
     /// One wing (the right).
     pub wing: WingSpec,
+    /// An optional `[aero]` table carried for the aerodynamics layer (a species' own
+    /// coefficient model, pitching axis, ...). Morphology does not read it (it does not
+    /// depend on the aerodynamics); [`Insect::aero_section`] hands it to whoever does.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aero: Option<toml::Table>,
 }
 
 /// A flapping-wing insect: thorax, abdomen and a pair of mirror-image wings, the air it
@@ -103,6 +112,8 @@ pub struct Insect {
     pub air_density: f64,
     /// Gravitational acceleration g (m/s^2), along +e3 of the inertial (NED) frame.
     pub gravity: f64,
+    air_viscosity: Option<f64>,
+    aero: Option<toml::Table>,
     thorax: Segment,
     abdomen: Segment,
     wing_mass: f64,
@@ -158,6 +169,9 @@ impl Insect {
     pub fn from_spec(spec: &InsectSpec) -> Result<Insect, MorphologyError> {
         positive("air_density", spec.air_density)?;
         positive("gravity", spec.gravity)?;
+        if let Some(mu) = spec.air_viscosity {
+            positive("air_viscosity", mu)?;
+        }
         check_segment("thorax", &spec.thorax)?;
         check_segment("abdomen", &spec.abdomen)?;
         positive("wing.mass", spec.wing.mass)?;
@@ -167,6 +181,8 @@ impl Insect {
             name: spec.name.clone(),
             air_density: spec.air_density,
             gravity: spec.gravity,
+            air_viscosity: spec.air_viscosity,
+            aero: spec.aero.clone(),
             thorax: spec.thorax,
             abdomen: spec.abdomen,
             wing_mass: spec.wing.mass,
@@ -180,6 +196,7 @@ impl Insect {
         InsectSpec {
             name: self.name.clone(),
             air_density: self.air_density,
+            air_viscosity: self.air_viscosity,
             gravity: self.gravity,
             thorax: self.thorax,
             abdomen: self.abdomen,
@@ -188,6 +205,7 @@ impl Insect {
                 planform: self.wing.spec().clone(),
                 mass_centre: self.wing_mass_centre,
             },
+            aero: self.aero.clone(),
         }
     }
 
@@ -247,6 +265,56 @@ impl Insect {
             let _ = std::fs::remove_file(&tmp);
             io(e)
         })
+    }
+
+    /// The dynamic viscosity of the air mu (Pa s), if the description gives one.
+    pub fn air_viscosity(&self) -> Option<f64> {
+        self.air_viscosity
+    }
+
+    /// The kinematic viscosity of the air nu = mu / rho (m^2/s), if the description gives
+    /// the dynamic viscosity.
+    pub fn kinematic_viscosity(&self) -> Option<f64> {
+        self.air_viscosity.map(|mu| mu / self.air_density)
+    }
+
+    /// The raw `[aero]` table of the description, if any.
+    pub fn aero_table(&self) -> Option<&toml::Table> {
+        self.aero.as_ref()
+    }
+
+    /// The `[aero]` table read as `T` (the aerodynamics layer's options type): `None` when
+    /// the description has no such table. Morphology does not know `T`; the aerodynamics
+    /// crate calls this with its own options type.
+    ///
+    /// ```
+    /// use danaus_morphology::Insect;
+    /// #[derive(serde::Deserialize)]
+    /// struct Pitch { pitch_axis: f64 }
+    /// let text = Insect::monarch_toml().to_owned() + "\n[aero]\npitch_axis = 0.25\n";
+    /// let insect = Insect::from_toml_str(&text)?;
+    /// let p: Pitch = insect.aero_section()?.unwrap();
+    /// assert_eq!(p.pitch_axis, 0.25);
+    /// assert!(Insect::monarch().aero_section::<Pitch>()?.is_none());
+    /// # Ok::<(), danaus_morphology::MorphologyError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`MorphologyError::Section`] naming `aero` and the cause (an unknown or mistyped key,
+    /// as `T`'s deserializer reports it).
+    pub fn aero_section<T: serde::de::DeserializeOwned>(
+        &self,
+    ) -> Result<Option<T>, MorphologyError> {
+        let Some(table) = &self.aero else {
+            return Ok(None);
+        };
+        toml::Value::Table(table.clone())
+            .try_into()
+            .map(Some)
+            .map_err(|e: toml::de::Error| MorphologyError::Section {
+                section: "aero".to_owned(),
+                message: e.to_string(),
+            })
     }
 
     /// The right wing's planform; the left wing is its mirror image.

@@ -12,8 +12,11 @@
 //!   shape-preserving piecewise cubics, with exact spanwise integrals.
 //! - [`mass`]: [`RigidLink`] (a wing or the abdomen hinged to the thorax, eqs. 43-44),
 //!   [`MassModel`], cylinder inertias and the parallel-axis shift.
-//! - [`insect`]: [`Insect`], thorax, abdomen, wings, air density and gravity, with TOML
-//!   load and save and the embedded Monarch [`Insect::monarch`].
+//! - [`insect`]: [`Insect`], thorax, abdomen, wings, air density (and optionally viscosity)
+//!   and gravity, with TOML load and save and the embedded Monarch [`Insect::monarch`]; an
+//!   optional `[aero]` table kept for the aerodynamics layer ([`Insect::aero_section`]).
+//!   The species files `data/species/*.toml` of the workspace (Monarch, fruit fly,
+//!   bumblebee, hawkmoth) are in this format.
 //! - [`polynomial`]: polynomials in the scaled span `r / l`, their QR least-squares fit and
 //!   exact moments.
 //! - [`table1`]: the derived Monarch parameters beside the paper's Table 1.

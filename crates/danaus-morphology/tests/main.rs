@@ -7,6 +7,7 @@ mod suite {
     mod inertia;
     mod integrals;
     mod measured;
+    mod species;
     mod table1;
     mod toml;
 }
