@@ -22,7 +22,9 @@
 //!   (32), rotational force (33)-(38), optional added mass and rotational drag, integrated
 //!   over the span with the span split where `U1` or `U3` changes sign;
 //!   [`QuasiSteadyModel::wing_load_affine`] adds the load's linear sensitivity to the
-//!   accelerations in the same pass.
+//!   accelerations in the same pass; [`QuasiSteadyModel::hinge_load`] puts each force at
+//!   its chordwise point ([`ChordwiseOptions`]) and gives the hinge power `-M . Omega_i`
+//!   and the vehicle power ([`HingeLoad`]).
 //!
 //! Design notes, the equation table and the quadrature convergence study are in
 //! `docs/equations/danaus-aero.md` of the workspace.
@@ -76,10 +78,12 @@ pub use coefficient_table::CoefficientTable;
 pub use coefficients::{BermanWang, CoefficientModel, ForceCoefficients, SaneDickinson, Tabulated};
 pub use error::AeroError;
 pub use model::QuasiSteadyModel;
-pub use options::{AddedMassForm, AeroOptions, DEFAULT_NODES, SpanQuadrature, VelocityModel};
+pub use options::{
+    AddedMassForm, AeroOptions, ChordwiseOptions, DEFAULT_NODES, SpanQuadrature, VelocityModel,
+};
 pub use quadrature::{BladeElement, BladeElements, gauss_legendre};
 pub use state::{
-    AffineWingLoad, ElementLoad, SpanwiseDistribution, ThoraxState, WingLoad, WingState,
+    AffineWingLoad, ElementLoad, HingeLoad, SpanwiseDistribution, ThoraxState, WingLoad, WingState,
 };
 pub use velocity::{ChordVelocity, angle_of_attack, norm_u_alpha_dot};
 

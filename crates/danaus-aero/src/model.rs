@@ -1,5 +1,7 @@
 //! The quasi-steady blade-element model of paper section III.
 
+mod chordwise;
+
 use std::sync::Arc;
 
 use danaus_lie::Vec3;
@@ -65,6 +67,9 @@ pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     rotational_drag_lever: f64,
     /// The spanwise twist at the tip (rad), [`AeroOptions::twist_deg`].
     twist: f64,
+    /// The leading edge `c_LE(r)` of the planform the model was built from (for
+    /// [`Self::hinge_load`]), `None` for a model built from a chord alone.
+    leading_edge: Option<ChordFn>,
 }
 
 impl<C: ForceCoefficients + std::fmt::Debug> std::fmt::Debug for QuasiSteadyModel<C> {
@@ -92,7 +97,10 @@ impl QuasiSteadyModel<CoefficientModel> {
     ) -> Result<Self, AeroError> {
         let planform = planform.clone();
         let span = planform.span();
-        Self::from_chord(span, move |r| planform.chord(r), air_density, options)
+        let edges = planform.clone();
+        let mut model = Self::from_chord(span, move |r| planform.chord(r), air_density, options)?;
+        model.leading_edge = Some(Arc::new(move |r| edges.leading_edge(r)));
+        Ok(model)
     }
 
     /// The model of any planform given by its span `l` (m) and chord `c(r)` (m) on `[0, l]`,
@@ -147,6 +155,7 @@ impl QuasiSteadyModel<CoefficientModel> {
             c_rot: options.rotational_coefficient(),
             rotational_drag_lever: (x0.powi(3) - (1.0 - x0).powi(3)) / 3.0,
             twist: options.twist_deg.to_radians(),
+            leading_edge: None,
             table: table_for(&options.coefficients),
             coefficients: options.coefficients.clone(),
             options,
@@ -178,6 +187,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             c_rot: self.c_rot,
             rotational_drag_lever: self.rotational_drag_lever,
             twist: self.twist,
+            leading_edge: self.leading_edge,
         }
     }
 

@@ -101,6 +101,40 @@ pub struct AeroOptions {
     /// Drag coefficient of the rotational drag; default 3.4, about the Sane-Dickinson
     /// `C_D(90 deg)` of a plate normal to the flow.
     pub rotational_drag_coefficient: f64,
+    /// Where on the chord the forces act, for [`crate::QuasiSteadyModel::hinge_load`]
+    /// (TOML table `[aero.chordwise]`); `None` (default, omitted from the TOML) puts every
+    /// force on the span axis as the paper does. `wing_load` is not affected.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub chordwise: Option<ChordwiseOptions>,
+}
+
+/// The chordwise points of application of the blade-element forces, each a fraction of the
+/// chord from the edge that meets the flow (not in the paper; see
+/// `docs/equations/danaus-aero.md`). The added-mass force acts at mid-chord (the
+/// non-circulatory pressure of a plate accelerating normal to itself is symmetric about
+/// it); the rotational drag stays on the span axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ChordwiseOptions {
+    /// The translational (lift and drag) centre of pressure
+    /// `x_cp / c = cp_offset + cp_slope |alpha| / pi`: Dickinson, Lehmann & Sane (1999,
+    /// Science 284), robotic-wing fit `0.05 + 0.82 |alpha| / pi` (default `0.05`).
+    pub cp_offset: f64,
+    /// The slope of that fit (default `0.82`).
+    pub cp_slope: f64,
+    /// The rotational force's point: the quarter chord (default `0.25`), where thin-airfoil
+    /// theory puts the circulatory force of a pitching plate.
+    pub rotational_point: f64,
+}
+
+impl Default for ChordwiseOptions {
+    fn default() -> Self {
+        Self {
+            cp_offset: 0.05,
+            cp_slope: 0.82,
+            rotational_point: 0.25,
+        }
+    }
 }
 
 impl Default for AeroOptions {
@@ -118,6 +152,7 @@ impl Default for AeroOptions {
             twist_deg: 0.0,
             rotational_drag: false,
             rotational_drag_coefficient: 3.4,
+            chordwise: None,
         }
     }
 }
@@ -197,6 +232,23 @@ impl AeroOptions {
                 value: self.rotational_drag_coefficient,
                 reason: "must be finite and non-negative",
             });
+        }
+        if let Some(c) = &self.chordwise {
+            let fraction = |field: &'static str, v: f64| {
+                if v.is_finite() && (0.0..=1.0).contains(&v) {
+                    Ok(())
+                } else {
+                    Err(AeroError::InvalidOption {
+                        field,
+                        value: v,
+                        reason: "must be a chord fraction in [0, 1]",
+                    })
+                }
+            };
+            fraction("chordwise.cp_offset", c.cp_offset)?;
+            // x_cp / c over alpha in [0, pi/2] runs from cp_offset to cp_offset + cp_slope / 2.
+            fraction("chordwise.cp_slope", c.cp_offset + 0.5 * c.cp_slope)?;
+            fraction("chordwise.rotational_point", c.rotational_point)?;
         }
         self.coefficients.validate()
     }

@@ -119,6 +119,25 @@ impl WingLoad {
     }
 }
 
+/// One wing's aerodynamic moment with every force at its chordwise point, and the powers,
+/// from [`crate::QuasiSteadyModel::hinge_load`]. Forces and moments in F_i, moments about
+/// the wing root.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HingeLoad {
+    /// Resultant force (N), `wing_load`'s to round-off.
+    pub force: Vec3,
+    /// Moment about the root of the forces at their points of application (N m); its
+    /// `e2` component is the aerodynamic moment about the span (pitching) axis.
+    pub moment: Vec3,
+    /// `-M . Omega_i` (W): the power the hinge supplies against the air through the wing's
+    /// rotation relative to the thorax (what CFD codes report as aerodynamic power).
+    pub hinge_power: f64,
+    /// `F . v_root + M . (Q^T Omega)` (W): the power of this wing's load on the thorax's
+    /// motion, its share of `xi . f_a` (v_root the joint's inertial velocity in F_i). The
+    /// rate of aerodynamic work on the wing is `vehicle_power - hinge_power`.
+    pub vehicle_power: f64,
+}
+
 /// A wing load together with its exact linear sensitivity to the accelerations that enter
 /// `U_dot` (eqs. 18, 21 differentiated): what [`crate::QuasiSteadyModel::wing_load_affine`]
 /// returns in one pass over the span.

@@ -4,6 +4,7 @@ mod suite {
     mod added_mass;
     mod affine;
     mod as_run;
+    mod chordwise;
     pub mod common;
     mod monarch;
     mod no_alloc;
