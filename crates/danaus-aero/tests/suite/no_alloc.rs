@@ -1,4 +1,4 @@
-//! `wing_load` must not touch the heap: a counting global allocator proves it.
+//! `wing_load` (and `wing_load_affine`, `hinge_load`) must not touch the heap: a counting global allocator proves it.
 
 use super::common::*;
 use danaus_aero::{AeroOptions, QuasiSteadyModel, VelocityModel};
@@ -19,6 +19,7 @@ fn wing_load_does_not_allocate() {
             rotational_drag: true,
             velocity: VelocityModel::FastFlapping,
             twist_deg: 15.0,
+            chordwise: Some(danaus_aero::ChordwiseOptions::default()),
             coefficients: danaus_aero::CoefficientModel::Tabulated(danaus_aero::Tabulated {
                 alpha_deg: vec![0.0, 45.0, 90.0],
                 lift: vec![0.0, 1.5, 0.0],
@@ -47,9 +48,14 @@ fn wing_load_does_not_allocate() {
             sum += model.wing_load(thorax, wing, &wind).force;
             let a = model.wing_load_affine(thorax, wing, &wind);
             sum += a.load.force + a.d_force_d_accel.column(6);
+            sum += model.hinge_load(thorax, wing, &wind).moment;
         }
         let after = allocations();
-        assert_eq!(after - before, 0, "wing_load or wing_load_affine allocated");
+        assert_eq!(
+            after - before,
+            0,
+            "wing_load, wing_load_affine or hinge_load allocated"
+        );
         assert!(sum.norm() > 0.0);
         // The counter works: the spanwise distribution allocates.
         let d = model.spanwise(&states[0].0, &states[0].1, &wind);
