@@ -1,9 +1,11 @@
 //! Translational force coefficients `C_L(alpha)`, `C_D(alpha)` (paper section III.C).
 //!
 //! The angle of attack handed to a model is the paper's `alpha in [0, pi/2]` in radians,
-//! eqs. (19)-(22). Three models are provided behind [`ForceCoefficients`]:
-//! [`SaneDickinson`] (the paper's choice and the Monarch default), [`BermanWang`], and a
-//! [`Tabulated`] curve; [`CoefficientModel`] selects one in [`crate::AeroOptions`].
+//! eqs. (19)-(22). Four models are provided behind [`ForceCoefficients`]:
+//! [`SaneDickinson`] (the paper's choice and the Monarch default), [`BermanWang`], a
+//! [`Tabulated`] curve, and [`SignedTabulated`], a curve over the signed angle for cambered
+//! wings (through [`ForceCoefficients::signed`]); [`CoefficientModel`] selects one in
+//! [`crate::AeroOptions`].
 
 use serde::{Deserialize, Serialize};
 
@@ -19,6 +21,32 @@ pub trait ForceCoefficients {
     /// through a [`crate::CoefficientTable`] (a piecewise polynomial, checked against this
     /// model to `1e-14` when built). Default `false`: evaluated exactly at every element.
     fn is_analytic(&self) -> bool {
+        false
+    }
+    /// The signed lift coefficient and the drag coefficient of a chord whose velocity
+    /// relative to the air has the in-plane components `(u1, u3) = (e1.U, e3.U)`, not both
+    /// zero: the lift acts along `C_L_signed (e2 x U)` (eq. 23 with its sign rule folded
+    /// in). The default folds the angle of attack into `[0, pi/2]` (eqs. 19-22) and applies
+    /// the paper's sign `sgn(U1 U3)`, so lift is odd in the signed angle: a flat plate. A
+    /// model over the signed angle (a cambered wing, [`SignedTabulated`]) overrides it.
+    #[inline]
+    fn signed(&self, u1: f64, u3: f64) -> (f64, f64) {
+        let (a1, a3) = (u1.abs(), u3.abs());
+        // alpha (eqs. 19-22) through one `atan` of a ratio in [0, 1] (cheaper than
+        // `atan2`'s special cases).
+        let alpha = if a3 <= a1 {
+            (a3 / a1).atan()
+        } else {
+            std::f64::consts::FRAC_PI_2 - (a1 / a3).atan()
+        };
+        (
+            self.lift(alpha) * crate::velocity::sgn(u1 * u3),
+            self.drag(alpha),
+        )
+    }
+    /// Whether [`Self::signed`] is the model's own (over the signed angle) rather than the
+    /// folded default. Default `false`.
+    fn is_signed(&self) -> bool {
         false
     }
 }
@@ -182,56 +210,12 @@ impl Tabulated {
     /// # Errors
     /// [`AeroError::InvalidTable`] naming the first bad row.
     pub fn validate(&self) -> Result<(), AeroError> {
-        let n = self.alpha_deg.len();
-        if n < 2 {
-            return Err(AeroError::InvalidTable {
-                row: n,
-                reason: "need at least two rows",
-            });
-        }
-        if self.lift.len() != n || self.drag.len() != n {
-            return Err(AeroError::InvalidTable {
-                row: n.min(self.lift.len()).min(self.drag.len()),
-                reason: "columns alpha_deg, lift, drag have different lengths",
-            });
-        }
-        for k in 0..n {
-            if !(self.alpha_deg[k].is_finite()
-                && self.lift[k].is_finite()
-                && self.drag[k].is_finite())
-            {
-                return Err(AeroError::InvalidTable {
-                    row: k,
-                    reason: "value is not finite",
-                });
-            }
-            if k > 0 && self.alpha_deg[k] <= self.alpha_deg[k - 1] {
-                return Err(AeroError::InvalidTable {
-                    row: k,
-                    reason: "alpha_deg must be strictly increasing",
-                });
-            }
-        }
-        Ok(())
+        validate_rows(&self.alpha_deg, &self.lift, &self.drag)
     }
 
     /// Linear interpolation of column `y` at `a` degrees (binary search, no allocation).
     fn interpolate(&self, y: &[f64], a: f64) -> f64 {
-        let x = &self.alpha_deg;
-        let n = x.len();
-        if a.is_nan() {
-            return f64::NAN;
-        }
-        if a <= x[0] {
-            return y[0];
-        }
-        if a >= x[n - 1] {
-            return y[n - 1];
-        }
-        // first index with x[k] > a, in 1..n
-        let k = x.partition_point(|&xi| xi <= a);
-        let t = (a - x[k - 1]) / (x[k] - x[k - 1]);
-        y[k - 1] + t * (y[k] - y[k - 1])
+        interpolate(&self.alpha_deg, y, a)
     }
 }
 
@@ -241,6 +225,139 @@ impl ForceCoefficients for Tabulated {
     }
     fn drag(&self, alpha: f64) -> f64 {
         self.interpolate(&self.drag, alpha.to_degrees())
+    }
+}
+
+fn validate_rows(alpha_deg: &[f64], lift: &[f64], drag: &[f64]) -> Result<(), AeroError> {
+    let n = alpha_deg.len();
+    if n < 2 {
+        return Err(AeroError::InvalidTable {
+            row: n,
+            reason: "need at least two rows",
+        });
+    }
+    if lift.len() != n || drag.len() != n {
+        return Err(AeroError::InvalidTable {
+            row: n.min(lift.len()).min(drag.len()),
+            reason: "columns alpha_deg, lift, drag have different lengths",
+        });
+    }
+    for k in 0..n {
+        if !(alpha_deg[k].is_finite() && lift[k].is_finite() && drag[k].is_finite()) {
+            return Err(AeroError::InvalidTable {
+                row: k,
+                reason: "value is not finite",
+            });
+        }
+        if k > 0 && alpha_deg[k] <= alpha_deg[k - 1] {
+            return Err(AeroError::InvalidTable {
+                row: k,
+                reason: "alpha_deg must be strictly increasing",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Linear interpolation of column `y` over the angles `x` (degrees) at `a` degrees, held
+/// constant beyond the ends (binary search, no allocation).
+fn interpolate(x: &[f64], y: &[f64], a: f64) -> f64 {
+    let n = x.len();
+    if a.is_nan() {
+        return f64::NAN;
+    }
+    if a <= x[0] {
+        return y[0];
+    }
+    if a >= x[n - 1] {
+        return y[n - 1];
+    }
+    // first index with x[k] > a, in 1..n
+    let k = x.partition_point(|&xi| xi <= a);
+    let t = (a - x[k - 1]) / (x[k] - x[k - 1]);
+    y[k - 1] + t * (y[k] - y[k - 1])
+}
+
+/// A measured coefficient curve over the **signed** angle of attack, for a cambered wing
+/// whose lift is not odd in the angle: rows `(alpha_deg[k], lift[k], drag[k])` over
+/// `[-180, 180]` degrees (strictly increasing, the first row at most -180 and the last at
+/// least 180), interpolated linearly.
+///
+/// The signed angle is `alpha_s = atan2(e3.U, e1.U)` in the wing (element) frame, `U` the
+/// chord's velocity relative to the air, and the lift is `C_L(alpha_s) q (e2 x U)` (eq. 23
+/// without its sign rule), the drag `-C_D(alpha_s) q U` (eq. 25). A flat plate's folded
+/// curve `C_L(alpha), alpha in [0, 90 deg]` is the signed curve with `C_L(-a) = -C_L(a)`
+/// and `C_L(180 - a) = -C_L(a)` (`C_D` even in both), and then this model gives the folded
+/// model's load.
+///
+/// ```
+/// use danaus_aero::{ForceCoefficients, SignedTabulated};
+/// // A cambered section: lift 0.3 at zero angle of attack.
+/// let t = SignedTabulated {
+///     alpha_deg: vec![-180.0, 0.0, 180.0],
+///     lift: vec![0.3, 0.3, 0.3],
+///     drag: vec![0.1, 0.1, 0.1],
+/// };
+/// t.validate()?;
+/// assert_eq!(t.signed(1.0, 0.0), (0.3, 0.1));
+/// # Ok::<(), danaus_aero::AeroError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SignedTabulated {
+    /// Signed angles of attack in degrees, strictly increasing, covering `[-180, 180]`.
+    pub alpha_deg: Vec<f64>,
+    /// `C_L` at each angle (along `e2 x U`).
+    pub lift: Vec<f64>,
+    /// `C_D` at each angle.
+    pub drag: Vec<f64>,
+}
+
+impl SignedTabulated {
+    /// Check the table: the rules of [`Tabulated::validate`] and the angles covering
+    /// `[-180, 180]` degrees.
+    ///
+    /// # Errors
+    /// [`AeroError::InvalidTable`] naming the first bad row.
+    pub fn validate(&self) -> Result<(), AeroError> {
+        validate_rows(&self.alpha_deg, &self.lift, &self.drag)?;
+        let n = self.alpha_deg.len();
+        if self.alpha_deg[0] > -180.0 {
+            return Err(AeroError::InvalidTable {
+                row: 0,
+                reason: "a signed table must start at or below -180 degrees",
+            });
+        }
+        if self.alpha_deg[n - 1] < 180.0 {
+            return Err(AeroError::InvalidTable {
+                row: n - 1,
+                reason: "a signed table must end at or above 180 degrees",
+            });
+        }
+        Ok(())
+    }
+}
+
+impl ForceCoefficients for SignedTabulated {
+    /// `C_L` at the signed angle `alpha` (radians; the folded angle of the other models is
+    /// its non-negative half).
+    fn lift(&self, alpha: f64) -> f64 {
+        interpolate(&self.alpha_deg, &self.lift, alpha.to_degrees())
+    }
+    /// `C_D` at the signed angle `alpha` (radians).
+    fn drag(&self, alpha: f64) -> f64 {
+        interpolate(&self.alpha_deg, &self.drag, alpha.to_degrees())
+    }
+    #[inline]
+    fn signed(&self, u1: f64, u3: f64) -> (f64, f64) {
+        let a = u3.atan2(u1).to_degrees();
+        (
+            interpolate(&self.alpha_deg, &self.lift, a),
+            interpolate(&self.alpha_deg, &self.drag, a),
+        )
+    }
+    fn is_signed(&self) -> bool {
+        true
     }
 }
 
@@ -255,6 +372,8 @@ pub enum CoefficientModel {
     BermanWang(BermanWang),
     /// [`Tabulated`].
     Tabulated(Tabulated),
+    /// [`SignedTabulated`] (over the signed angle, for cambered wings).
+    SignedTabulated(SignedTabulated),
 }
 
 impl Default for CoefficientModel {
@@ -297,6 +416,7 @@ impl CoefficientModel {
                 check("coefficients.c_d_pi2", m.c_d_pi2)
             }
             Self::Tabulated(t) => t.validate(),
+            Self::SignedTabulated(t) => t.validate(),
         }
     }
 }
@@ -308,6 +428,7 @@ impl ForceCoefficients for CoefficientModel {
             Self::SaneDickinson(m) => m.lift(alpha),
             Self::BermanWang(m) => m.lift(alpha),
             Self::Tabulated(m) => m.lift(alpha),
+            Self::SignedTabulated(m) => m.lift(alpha),
         }
     }
     #[inline]
@@ -316,6 +437,7 @@ impl ForceCoefficients for CoefficientModel {
             Self::SaneDickinson(m) => m.drag(alpha),
             Self::BermanWang(m) => m.drag(alpha),
             Self::Tabulated(m) => m.drag(alpha),
+            Self::SignedTabulated(m) => m.drag(alpha),
         }
     }
     fn is_analytic(&self) -> bool {
@@ -323,7 +445,20 @@ impl ForceCoefficients for CoefficientModel {
             Self::SaneDickinson(m) => m.is_analytic(),
             Self::BermanWang(m) => m.is_analytic(),
             Self::Tabulated(m) => m.is_analytic(),
+            Self::SignedTabulated(m) => m.is_analytic(),
         }
+    }
+    #[inline]
+    fn signed(&self, u1: f64, u3: f64) -> (f64, f64) {
+        match self {
+            Self::SaneDickinson(m) => m.signed(u1, u3),
+            Self::BermanWang(m) => m.signed(u1, u3),
+            Self::Tabulated(m) => m.signed(u1, u3),
+            Self::SignedTabulated(m) => m.signed(u1, u3),
+        }
+    }
+    fn is_signed(&self) -> bool {
+        matches!(self, Self::SignedTabulated(_))
     }
 }
 

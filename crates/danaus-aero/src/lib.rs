@@ -8,7 +8,8 @@
 //!   eqs. (18), (21) (erratum 6); angle of attack, eqs. (19)-(22); `||U|| alpha_dot`,
 //!   eq. (34); the rotational-force sign, eq. (36).
 //! - [`coefficients`]: `C_L(alpha)`, `C_D(alpha)` behind [`ForceCoefficients`]:
-//!   Sane-Dickinson (default), Berman-Wang, tabulated.
+//!   Sane-Dickinson (default), Berman-Wang, tabulated, tabulated over the signed angle
+//!   ([`SignedTabulated`], cambered wings).
 //! - [`coefficient_table`]: [`CoefficientTable`], the piecewise-polynomial `C_L`, `C_D`
 //!   that replaces the trigonometric calls of the smooth models on the hot path (to 1e-14).
 //! - [`quadrature`]: Gauss-Legendre nodes and weights, the spanwise [`BladeElements`].
@@ -75,7 +76,9 @@ pub mod velocity;
 mod error;
 
 pub use coefficient_table::CoefficientTable;
-pub use coefficients::{BermanWang, CoefficientModel, ForceCoefficients, SaneDickinson, Tabulated};
+pub use coefficients::{
+    BermanWang, CoefficientModel, ForceCoefficients, SaneDickinson, SignedTabulated, Tabulated,
+};
 pub use error::AeroError;
 pub use model::QuasiSteadyModel;
 pub use options::{

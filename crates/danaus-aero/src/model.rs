@@ -275,9 +275,17 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             let q = 0.5 * rho * c * speed;
             // eq. (23): direction sgn(U1 U3) e2 x U, with ||e2 x U|| = ||U||.
             let e2_u = Vec3::new(u.z, 0.0, -u.x);
-            let lift = (q * self.coefficients.lift(alpha) * sgn(u.x * u.z)) * e2_u;
+            let (c_l, c_d) = if self.coefficients.is_signed() {
+                self.coefficients.signed(u.x, u.z)
+            } else {
+                (
+                    self.coefficients.lift(alpha) * sgn(u.x * u.z),
+                    self.coefficients.drag(alpha),
+                )
+            };
+            let lift = (q * c_l) * e2_u;
             // eq. (25)
-            let drag = (-q * self.coefficients.drag(alpha)) * u;
+            let drag = (-q * c_d) * u;
             let nad = norm_u_alpha_dot(u, u_dot);
             let rotational = if self.options.rotational_force {
                 // eqs. (33), (35)-(37)
@@ -501,23 +509,18 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             if speed > field.speed_floor(r) {
                 let (a1, a3) = (ux.abs(), uz.abs());
                 let q = 0.5 * rho * c * speed;
+                // C_L with the sign rule of eq. (23) applied (times +-1 or 0, exact), C_D.
                 let (c_l, c_d) = match &self.table {
                     // C_L, C_D at alpha = atan2(|U3|, |U1|) without the arctangent.
-                    Some(t) => t.eval(a1, a3),
-                    None => {
-                        // alpha (eqs. 19-22) through one `atan` of a ratio in [0, 1]
-                        // (cheaper than `atan2`'s special cases; both operands are finite
-                        // and not both zero above the floor).
-                        let alpha = if a3 <= a1 {
-                            (a3 / a1).atan()
-                        } else {
-                            std::f64::consts::FRAC_PI_2 - (a1 / a3).atan()
-                        };
-                        (self.coefficients.lift(alpha), self.coefficients.drag(alpha))
+                    Some(t) => {
+                        let (l, d) = t.eval(a1, a3);
+                        (l * sgn(ux * uz), d)
                     }
+                    // The folded alpha through one `atan`, or a signed model's own angle.
+                    None => self.coefficients.signed(ux, uz),
                 };
-                // eq. (23): sgn(U1 U3) C_L q e2 x U, e2 x U = (U3, 0, -U1); eq. (25).
-                let cl = q * c_l * sgn(ux * uz);
+                // eq. (23): C_L q e2 x U, e2 x U = (U3, 0, -U1); eq. (25).
+                let cl = q * c_l;
                 let cd = -q * c_d;
                 add(0, 1, cl * uz, -cl * ux);
                 add(2, 3, cd * ux, cd * uz);

@@ -9,6 +9,7 @@ mod suite {
     mod monarch;
     mod no_alloc;
     mod physics;
+    mod signed;
     mod species;
     mod twist;
 }
