@@ -8,12 +8,14 @@
 //!   eqs. (18), (21) (erratum 6); angle of attack, eqs. (19)-(22); `||U|| alpha_dot`,
 //!   eq. (34); the rotational-force sign, eq. (36).
 //! - [`coefficients`]: `C_L(alpha)`, `C_D(alpha)` behind [`ForceCoefficients`]:
-//!   Sane-Dickinson (default), Berman-Wang, tabulated.
+//!   Sane-Dickinson (default), Berman-Wang, tabulated, tabulated over the signed angle
+//!   ([`SignedTabulated`], cambered wings).
 //! - [`coefficient_table`]: [`CoefficientTable`], the piecewise-polynomial `C_L`, `C_D`
 //!   that replaces the trigonometric calls of the smooth models on the hot path (to 1e-14).
 //! - [`quadrature`]: Gauss-Legendre nodes and weights, the spanwise [`BladeElements`].
 //! - [`options`]: [`AeroOptions`] (serde, for the scenario TOML): node count, coefficient
-//!   model, velocity model, pitching axis, optional terms, span splitting.
+//!   model, velocity model, pitching axis, optional terms, span splitting;
+//!   [`AeroOptions::for_insect`] reads a species file's `[aero]` table.
 //! - [`state`]: inputs [`ThoraxState`], [`WingState`]; outputs [`WingLoad`] (resultant and
 //!   breakdown), [`AffineWingLoad`] (the load with its exact sensitivity to the
 //!   accelerations) and [`SpanwiseDistribution`] (per node, for plots).
@@ -21,7 +23,9 @@
 //!   (32), rotational force (33)-(38), optional added mass and rotational drag, integrated
 //!   over the span with the span split where `U1` or `U3` changes sign;
 //!   [`QuasiSteadyModel::wing_load_affine`] adds the load's linear sensitivity to the
-//!   accelerations in the same pass.
+//!   accelerations in the same pass; [`QuasiSteadyModel::hinge_load`] puts each force at
+//!   its chordwise point ([`ChordwiseOptions`]) and gives the hinge power `-M . Omega_i`
+//!   and the vehicle power ([`HingeLoad`]).
 //!
 //! Design notes, the equation table and the quadrature convergence study are in
 //! `docs/equations/danaus-aero.md` of the workspace.
@@ -72,13 +76,17 @@ pub mod velocity;
 mod error;
 
 pub use coefficient_table::CoefficientTable;
-pub use coefficients::{BermanWang, CoefficientModel, ForceCoefficients, SaneDickinson, Tabulated};
+pub use coefficients::{
+    BermanWang, CoefficientModel, ForceCoefficients, SaneDickinson, SignedTabulated, Tabulated,
+};
 pub use error::AeroError;
 pub use model::QuasiSteadyModel;
-pub use options::{AddedMassForm, AeroOptions, DEFAULT_NODES, SpanQuadrature, VelocityModel};
+pub use options::{
+    AddedMassForm, AeroOptions, ChordwiseOptions, DEFAULT_NODES, SpanQuadrature, VelocityModel,
+};
 pub use quadrature::{BladeElement, BladeElements, gauss_legendre};
 pub use state::{
-    AffineWingLoad, ElementLoad, SpanwiseDistribution, ThoraxState, WingLoad, WingState,
+    AffineWingLoad, ElementLoad, HingeLoad, SpanwiseDistribution, ThoraxState, WingLoad, WingState,
 };
 pub use velocity::{ChordVelocity, angle_of_attack, norm_u_alpha_dot};
 

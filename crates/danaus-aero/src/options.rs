@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use danaus_morphology::Insect;
+
 use crate::{AeroError, CoefficientModel, quadrature::MAX_NODES};
 
 /// Default number of spanwise Gauss-Legendre nodes; see `docs/equations/danaus-aero.md`
@@ -99,6 +101,40 @@ pub struct AeroOptions {
     /// Drag coefficient of the rotational drag; default 3.4, about the Sane-Dickinson
     /// `C_D(90 deg)` of a plate normal to the flow.
     pub rotational_drag_coefficient: f64,
+    /// Where on the chord the forces act, for [`crate::QuasiSteadyModel::hinge_load`]
+    /// (TOML table `[aero.chordwise]`); `None` (default, omitted from the TOML) puts every
+    /// force on the span axis as the paper does. `wing_load` is not affected.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub chordwise: Option<ChordwiseOptions>,
+}
+
+/// The chordwise points of application of the blade-element forces, each a fraction of the
+/// chord from the edge that meets the flow (not in the paper; see
+/// `docs/equations/danaus-aero.md`). The added-mass force acts at mid-chord (the
+/// non-circulatory pressure of a plate accelerating normal to itself is symmetric about
+/// it); the rotational drag stays on the span axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ChordwiseOptions {
+    /// The translational (lift and drag) centre of pressure
+    /// `x_cp / c = cp_offset + cp_slope |alpha| / pi`: Dickinson, Lehmann & Sane (1999,
+    /// Science 284), robotic-wing fit `0.05 + 0.82 |alpha| / pi` (default `0.05`).
+    pub cp_offset: f64,
+    /// The slope of that fit (default `0.82`).
+    pub cp_slope: f64,
+    /// The rotational force's point: the quarter chord (default `0.25`), where thin-airfoil
+    /// theory puts the circulatory force of a pitching plate.
+    pub rotational_point: f64,
+}
+
+impl Default for ChordwiseOptions {
+    fn default() -> Self {
+        Self {
+            cp_offset: 0.05,
+            cp_slope: 0.82,
+            rotational_point: 0.25,
+        }
+    }
 }
 
 impl Default for AeroOptions {
@@ -116,11 +152,39 @@ impl Default for AeroOptions {
             twist_deg: 0.0,
             rotational_drag: false,
             rotational_drag_coefficient: 3.4,
+            chordwise: None,
         }
     }
 }
 
 impl AeroOptions {
+    /// The options an insect description asks for: its `[aero]` table read as
+    /// `AeroOptions` (keys it omits keep their defaults), or the defaults when it has none
+    /// (the Monarch). The species files of `data/species/` set their coefficient model and
+    /// pitching axis this way; a scenario's own `[aero]` table is a separate, complete
+    /// `AeroOptions` and is not merged with this one.
+    ///
+    /// ```
+    /// use danaus_aero::{AeroOptions, BermanWang, CoefficientModel};
+    /// use danaus_morphology::Insect;
+    /// assert_eq!(AeroOptions::for_insect(&Insect::monarch())?, AeroOptions::default());
+    /// let text = Insect::monarch_toml().to_owned()
+    ///     + "\n[aero]\npitch_axis = 0.25\n[aero.coefficients]\nmodel = \"berman-wang\"\n";
+    /// let o = AeroOptions::for_insect(&Insect::from_toml_str(&text)?)?;
+    /// assert_eq!(o.coefficients, CoefficientModel::BermanWang(BermanWang::FRUIT_FLY));
+    /// assert_eq!(o.rotational_coefficient(), std::f64::consts::FRAC_PI_2);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`AeroError::Species`] if the table has an unknown or mistyped key; then the errors
+    /// of [`AeroOptions::validate`] for a value out of range.
+    pub fn for_insect(insect: &Insect) -> Result<AeroOptions, AeroError> {
+        let options = insect.aero_section::<AeroOptions>()?.unwrap_or_default();
+        options.validate()?;
+        Ok(options)
+    }
+
     /// The rotational force coefficient `C_rot = pi (0.75 - x0)` (Sane & Dickinson 2002).
     pub fn rotational_coefficient(&self) -> f64 {
         std::f64::consts::PI * (0.75 - self.pitch_axis)
@@ -168,6 +232,23 @@ impl AeroOptions {
                 value: self.rotational_drag_coefficient,
                 reason: "must be finite and non-negative",
             });
+        }
+        if let Some(c) = &self.chordwise {
+            let fraction = |field: &'static str, v: f64| {
+                if v.is_finite() && (0.0..=1.0).contains(&v) {
+                    Ok(())
+                } else {
+                    Err(AeroError::InvalidOption {
+                        field,
+                        value: v,
+                        reason: "must be a chord fraction in [0, 1]",
+                    })
+                }
+            };
+            fraction("chordwise.cp_offset", c.cp_offset)?;
+            // x_cp / c over alpha in [0, pi/2] runs from cp_offset to cp_offset + cp_slope / 2.
+            fraction("chordwise.cp_slope", c.cp_offset + 0.5 * c.cp_slope)?;
+            fraction("chordwise.rotational_point", c.rotational_point)?;
         }
         self.coefficients.validate()
     }

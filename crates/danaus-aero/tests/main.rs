@@ -4,9 +4,12 @@ mod suite {
     mod added_mass;
     mod affine;
     mod as_run;
+    mod chordwise;
     pub mod common;
     mod monarch;
     mod no_alloc;
     mod physics;
+    mod signed;
+    mod species;
     mod twist;
 }
