@@ -37,7 +37,8 @@ fn shipped_scenario_writes_csv_with_the_required_header_and_physical_values() {
     s.duration = Duration::Wingbeats(2.0);
     let traj = simulate(&s).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    danaus::output::write_run(dir.path(), &s, &traj, false, &mut |_| {}).unwrap();
+    danaus::output::write_run(dir.path(), &s.resolve().unwrap(), &traj, false, &mut |_| {})
+        .unwrap();
     let (header, rows) = read_csv(&dir.path().join("trajectory.csv"));
     assert_eq!(&header[..7], ["t", "x", "y", "z", "vx", "vy", "vz"]);
     assert_eq!(header, COLUMNS);
@@ -51,20 +52,7 @@ fn shipped_scenario_writes_csv_with_the_required_header_and_physical_values() {
     // Starts where the scenario says.
     assert_eq!(&rows[0][1..7], &[0.0, 0.0, 0.0, 1.0, 0.0, -0.3]);
     let col = |name: &str| COLUMNS.iter().position(|c| *c == name).unwrap();
-    let m = s.insect().unwrap().mass_model().total_mass();
-    let g = s.insect().unwrap().gravity;
     for r in &rows {
-        // Eq. (63) row by row: m a = F_aero + F_coupling + m g e3.
-        for (k, a) in ["ax", "ay", "az"].iter().enumerate() {
-            let f = r[col(["f_aero_x", "f_aero_y", "f_aero_z"][k])]
-                + r[col(["f_coupling_x", "f_coupling_y", "f_coupling_z"][k])]
-                + if k == 2 { m * g } else { 0.0 };
-            assert!(
-                (m * r[col(a)] - f).abs() < 1e-9 * (1.0 + f.abs()),
-                "row t = {}",
-                r[0]
-            );
-        }
         // Symmetric wings in a symmetric flight: no side force, no lateral motion.
         assert!(r[col("y")].abs() < 1e-12 && r[col("vy")].abs() < 1e-12);
     }
@@ -82,6 +70,68 @@ fn shipped_scenario_writes_csv_with_the_required_header_and_physical_values() {
             );
         }
     }
+}
+
+/// The coupling force of eq. (63), `-sum_i (J_i12 Omega_dot + J_i13 Omega_i_dot + K_i12
+/// Omega + K_i13 Omega_i)`, is minus the second time derivative of the mass-weighted
+/// relative position of the links, `c(t) = sum_i m_i R (mu_i + Q_i nu_i)` (the closed form
+/// of `docs/equations/danaus.md`). Computed here from the sampled attitudes alone, by
+/// Richardson-extrapolated central differences, and compared with the simulated
+/// `coupling_force` (which the facade derives from the dynamics as
+/// `m x_ddot - F_aero - m g`): an independent check of (63)'s coupling terms.
+#[test]
+fn coupling_force_is_minus_the_second_derivative_of_the_link_mass_moment() {
+    let mut s = Scenario::monarch_default();
+    s.duration = Duration::Wingbeats(1.0);
+    s.output.samples_per_wingbeat = 800;
+    let traj = simulate(&s).unwrap();
+    let mass = s.resolve().unwrap().insect.mass_model();
+    let links = [mass.right_wing, mass.left_wing, mass.abdomen];
+    let c: Vec<nalgebra::Vector3<f64>> = traj
+        .samples
+        .iter()
+        .map(|x| {
+            let q = [
+                x.right_wing_attitude,
+                x.left_wing_attitude,
+                x.abdomen_attitude,
+            ];
+            links
+                .iter()
+                .zip(q)
+                .map(|(l, q)| l.mass * (x.attitude * (l.joint + q * l.centre_of_mass)))
+                .sum()
+        })
+        .collect();
+    let dt = traj.samples[1].t - traj.samples[0].t;
+    let d2 = |k: usize, m: usize| {
+        let h = m as f64 * dt;
+        (c[k + m] - 2.0 * c[k] + c[k - m]) / (h * h)
+    };
+    let peak = traj
+        .samples
+        .iter()
+        .map(|x| x.coupling_force.norm())
+        .fold(0.0, f64::max);
+    assert!(peak > 1e-4, "the coupling force is not negligible: {peak}");
+    let mut worst = 0.0f64;
+    for k in 2..c.len() - 2 {
+        // D(h) has error ~ h^2; (4 D(h) - D(2h)) / 3 removes it, and |D(h) - D(2h)| / 3
+        // estimates D(h)'s own error (Richardson), which bounds the O(h^4) remainder.
+        let (a, b) = (d2(k, 1), d2(k, 2));
+        let extrapolated = (4.0 * a - b) / 3.0;
+        let estimate = (a - b).norm() / 3.0;
+        let err = (extrapolated + traj.samples[k].coupling_force).norm();
+        worst = worst.max(err / peak);
+        // The simulated force itself is exact to the integrator's tolerance (1e-8
+        // relative), the differences to round-off |c| eps / h^2, far below the estimate.
+        assert!(
+            err <= estimate + 1e-6 * peak,
+            "t = {}: |D + F_coupling| = {err:e} above the Richardson estimate {estimate:e}",
+            traj.samples[k].t
+        );
+    }
+    assert!(worst < 1e-3, "worst relative error {worst:e}");
 }
 
 #[test]
@@ -125,7 +175,7 @@ fn scenario_with_kinematics_from_the_shipped_synthetic_trial_simulates() {
     )
     .unwrap();
     let s = Scenario::load(&scenario).unwrap();
-    let k = s.flight_kinematics().unwrap();
+    let k = s.resolve().unwrap().kinematics;
     // The synthetic trial encodes the authors' kinematics at 10.2247 Hz, beta 25.43 deg.
     assert!(
         (k.frequency() - 10.2247).abs() < 0.05,
@@ -147,9 +197,9 @@ fn prescribed_wings_and_full_models_run_and_agree() {
     // reproduces (62); the thorax then pitches freely, unlike (63).
     let mut s = Scenario::monarch_default();
     s.duration = Duration::Wingbeats(1.0);
-    s.model = danaus::Model::PrescribedWings;
+    s.model = danaus::ModelKind::PrescribedWings;
     let w = simulate(&s).unwrap();
-    s.model = danaus::Model::Full;
+    s.model = danaus::ModelKind::Full;
     let f = simulate(&s).unwrap();
     for (x, y) in w.samples.iter().zip(&f.samples) {
         assert!((x.position - y.position).norm() < 1e-5, "t = {}", x.t);
@@ -161,5 +211,5 @@ fn prescribed_wings_and_full_models_run_and_agree() {
         );
     }
     let dir = tempfile::tempdir().unwrap();
-    danaus::output::write_run(dir.path(), &s, &f, false, &mut |_| {}).unwrap();
+    danaus::output::write_run(dir.path(), &s.resolve().unwrap(), &f, false, &mut |_| {}).unwrap();
 }

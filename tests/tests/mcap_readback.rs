@@ -18,7 +18,9 @@ fn short_run() -> (Scenario, danaus::Trajectory) {
 fn mcap_has_foxglove_channels_schemas_and_counts() {
     let (s, traj) = short_run();
     let dir = tempfile::tempdir().unwrap();
-    let written = danaus::output::write_run(dir.path(), &s, &traj, false, &mut |_| {}).unwrap();
+    let written =
+        danaus::output::write_run(dir.path(), &s.resolve().unwrap(), &traj, false, &mut |_| {})
+            .unwrap();
     let path = dir.path().join("trajectory.mcap");
     assert!(written.contains(&path));
     let bytes = std::fs::read(&path).unwrap();
@@ -96,7 +98,7 @@ fn mcap_has_foxglove_channels_schemas_and_counts() {
 #[test]
 fn scene_has_cylinders_and_wing_meshes() {
     let (s, traj) = short_run();
-    let insect = s.insect().unwrap();
+    let insect = s.resolve().unwrap().insect;
     let bytes =
         danaus::output::mcap::encode(&traj, &insect, std::path::Path::new("x.mcap")).unwrap();
     let m = mcap::MessageStream::new(&bytes)

@@ -5,8 +5,24 @@
 
 use std::path::PathBuf;
 
+use danaus::Resolved;
 use danaus::kinematics::AbdomenMode;
-use danaus::simulate::simulate_with;
+use danaus::simulate::simulate_resolved;
+
+/// The scenario `s` run on `insect` and the kinematics `k` fitted once.
+fn simulate_with(
+    s: &Scenario,
+    insect: &danaus::morphology::Insect,
+    k: danaus::kinematics::FlightKinematics,
+) -> danaus::Trajectory {
+    let r = Resolved {
+        scenario: s.clone(),
+        insect: insect.clone(),
+        kinematics: k,
+        measured: None,
+    };
+    simulate_resolved(&r, &mut |_| {}).unwrap()
+}
 use danaus::{Duration, Scenario};
 
 fn trial() -> Option<PathBuf> {
@@ -40,7 +56,7 @@ fn trial_196_simulation_over_predicts_like_the_paper_and_abdomen_ordering_holds(
     let mut s = Scenario::monarch_default();
     s.initial.velocity = [a.velocity.x, a.velocity.y, a.velocity.z];
     s.duration = Duration::Seconds(dt);
-    let traj = simulate_with(&s, &insect, fit.kinematics.clone(), &mut |_| {}).unwrap();
+    let traj = simulate_with(&s, &insect, fit.kinematics.clone());
     let sim = traj.summary();
     let (rf, rc) = (
         sim.forward_speed / measured_forward,
@@ -58,13 +74,7 @@ fn trial_196_simulation_over_predicts_like_the_paper_and_abdomen_ordering_holds(
         let mut s50 = s.clone();
         s50.duration = Duration::Wingbeats(50.0);
         s50.output.samples_per_wingbeat = 20;
-        let t = simulate_with(
-            &s50,
-            &insect,
-            fit.kinematics.with_abdomen(mode),
-            &mut |_| {},
-        )
-        .unwrap();
+        let t = simulate_with(&s50, &insect, fit.kinematics.with_abdomen(mode));
         speeds.push(t.summary_from(t.end_time() - 10.0 / t.frequency));
     }
     assert!(speeds[0].forward_speed > speeds[1].forward_speed);

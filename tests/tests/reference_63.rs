@@ -1,5 +1,5 @@
 //! An independent, closed-form implementation of the prescribed-thorax dynamics, eq. (63),
-//! against the facade's run of danaus-dynamics' `PositionModel` (block inertia matrices,
+//! against the facade's run of danaus-dynamics' `PrescribedThoraxModel` (block inertia matrices,
 //! implicit acceleration coupling).
 //!
 //! Here the inertial coupling of (63), `sum_i (J_i12 Omega_dot + J_i13 Omega_i_dot +
@@ -156,12 +156,8 @@ fn dynamics_crate_position_model_agrees_with_the_closed_form_63() {
     let mut s = Scenario::monarch_default();
     s.duration = Duration::Wingbeats(2.0);
     let a = simulate(&s).unwrap();
-    let reference = ClosedForm63::new(
-        &s.insect().unwrap(),
-        s.flight_kinematics().unwrap(),
-        s.aero.clone(),
-        12,
-    );
+    let r = s.resolve().unwrap();
+    let reference = ClosedForm63::new(&r.insect, r.kinematics.clone(), s.dynamics.aero.clone(), 12);
     let p0 = Vec3::from(s.initial.position);
     let v0 = Vec3::from(s.initial.velocity);
     let y0 = State::<0, 6>::new(

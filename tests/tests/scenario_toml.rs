@@ -15,7 +15,12 @@ fn unknown_keys_are_rejected_with_key_and_line() {
             "speed",
             3,
         ),
-        ("[aero]\nnodes = 8\nturbulence = true\n", "turbulence", 3),
+        (
+            "[dynamics.aero]\nnodes = 8\nturbulence = true\n",
+            "turbulence",
+            3,
+        ),
+        ("wind = [1.0, 0.0, 0.0]\n", "wind", 1),
         (
             "[integrator]\nmethod = \"dopri5\"\ntolerance = 1e-6\n",
             "tolerance",
@@ -42,7 +47,7 @@ fn every_shipped_scenario_loads() {
         if p.extension().is_some_and(|x| x == "toml") {
             let s = Scenario::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             if let danaus::KinematicsSource::Trial(t) = &s.kinematics {
-                let t = s.resolve(t);
+                let t = s.resolve_path(t);
                 if !t.exists() {
                     if std::env::var("DANAUS_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
                         panic!("{}: trial {} not found", p.display(), t.display());
@@ -51,9 +56,8 @@ fn every_shipped_scenario_loads() {
                     continue;
                 }
             }
-            s.flight_kinematics()
+            s.resolve()
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            s.insect().unwrap();
             n += 1;
         }
     }

@@ -7,6 +7,7 @@ use std::process::Command;
 
 use serde_json::{Value, json};
 
+use crate::error::XtaskError;
 use crate::workspace_root;
 
 /// One benchmark's estimates (nanoseconds).
@@ -71,11 +72,17 @@ fn human(ns: f64) -> String {
 }
 
 /// Collects the estimates under `criterion` and writes the summaries into `out`.
-pub fn summarise(criterion: &Path, out: &Path) -> Result<Vec<BenchEstimate>, String> {
+///
+/// # Errors
+/// An output that cannot be written.
+pub fn summarise(criterion: &Path, out: &Path) -> Result<Vec<BenchEstimate>, XtaskError> {
     let mut all = Vec::new();
     collect(criterion, criterion, &mut all);
     all.sort_by(|a, b| a.id.cmp(&b.id));
-    fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    fs::create_dir_all(out).map_err(|source| XtaskError::Io {
+        path: out.to_path_buf(),
+        source,
+    })?;
     let mut md = String::from(
         "# Benchmark summary\n\nCollected from criterion's `new/estimates.json`.\n\n| benchmark | mean | median | std dev | per second |\n|---|---|---|---|---|\n",
     );
@@ -93,20 +100,27 @@ pub fn summarise(criterion: &Path, out: &Path) -> Result<Vec<BenchEstimate>, Str
     write(&out.join("summary.md"), &md)?;
     write(
         &out.join("summary.json"),
-        &serde_json::to_string_pretty(&json).unwrap_or_default(),
+        &serde_json::to_string_pretty(&json)?,
     )?;
     print!("{md}");
     Ok(all)
 }
 
-fn write(path: &PathBuf, text: &str) -> Result<(), String> {
+fn write(path: &PathBuf, text: &str) -> Result<(), XtaskError> {
+    let io = |source| XtaskError::Io {
+        path: path.clone(),
+        source,
+    };
     let tmp = path.with_extension("partial");
-    fs::write(&tmp, text).map_err(|e| format!("{}: {e}", path.display()))?;
-    fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+    fs::write(&tmp, text).map_err(io)?;
+    fs::rename(&tmp, path).map_err(io)
 }
 
 /// Runs the benches (unless `collect_only`) and summarises them.
-pub fn run(args: &[String], collect_only: bool) -> Result<bool, String> {
+///
+/// # Errors
+/// `cargo bench` cannot be run or fails; a summary cannot be written.
+pub fn run(args: &[String], collect_only: bool) -> Result<bool, XtaskError> {
     let root = workspace_root();
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
@@ -119,9 +133,9 @@ pub fn run(args: &[String], collect_only: bool) -> Result<bool, String> {
         }
         let status = cmd
             .status()
-            .map_err(|e| format!("cannot run cargo bench: {e}"))?;
+            .map_err(|e| XtaskError::Bench(format!("cannot run cargo bench: {e}")))?;
         if !status.success() {
-            return Err(format!("cargo bench failed: {status}"));
+            return Err(XtaskError::Bench(format!("cargo bench failed: {status}")));
         }
     }
     let all = summarise(

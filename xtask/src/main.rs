@@ -7,6 +7,7 @@
 //! - `cargo xtask synthetic-trial`: regenerates `data/trials/monarch_synthetic.csv`.
 
 mod bench;
+mod error;
 mod validate;
 
 use std::path::PathBuf;
@@ -66,14 +67,14 @@ fn main() -> ExitCode {
                     println!("wrote {}", p.display());
                     true
                 })
-                .map_err(|e| e.to_string())
+                .map_err(error::XtaskError::from)
         }
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::FAILURE,
         Err(e) => {
-            eprintln!("error: {}", e.replace('\n', "; "));
+            eprintln!("error: {}", e.to_string().replace('\n', "; "));
             ExitCode::FAILURE
         }
     }

@@ -2,11 +2,12 @@
 //! cheap case (4 wingbeats of (63) per point).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use danaus_analysis::floquet::{FloquetOptions, FloquetProblem, OrbitModel, analyse};
+use danaus_analysis::floquet::{FloquetOptions, FloquetProblem, analyse};
 use danaus_analysis::sweep::{BuiltinEvaluator, Shard, SweepSpec, run_sweep};
+use danaus_dynamics::ModelKind;
 
 fn floquet(c: &mut Criterion) {
-    let problem = FloquetProblem::monarch(OrbitModel::Position);
+    let problem = FloquetProblem::monarch(ModelKind::PrescribedThorax);
     let options = FloquetOptions {
         cross_check: false,
         convergence_wingbeats: 0,

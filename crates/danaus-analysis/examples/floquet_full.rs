@@ -6,12 +6,13 @@
 //! central-difference Jacobian leaves the linear regime, |mu| ~ 2e5, and may not converge).
 
 use danaus_analysis::floquet::{
-    FloquetOptions, FloquetProblem, OrbitModel, analyse, analyse_full_with, orbit_torques,
+    FloquetOptions, FloquetProblem, analyse, analyse_full_with, orbit_torques,
 };
 use danaus_analysis::torques::JointFeedback;
+use danaus_dynamics::ModelKind;
 
 fn main() {
-    let mut problem = FloquetProblem::monarch(OrbitModel::Thorax);
+    let mut problem = FloquetProblem::monarch(ModelKind::PrescribedWings);
     // The start where the (62) retry of `analyse` succeeds.
     problem.initial.velocity = [1.3434, 0.0, -1.1157];
     problem.initial.thorax_pitch = Some(40f64.to_radians());
@@ -31,7 +32,7 @@ fn main() {
         t.elapsed().as_secs_f64(),
         thorax.multipliers
     );
-    problem.model = OrbitModel::Full;
+    problem.model = ModelKind::Full;
     let t = std::time::Instant::now();
     let torques = match orbit_torques(&problem, &base, &thorax) {
         Ok(r) => r,

@@ -3,10 +3,10 @@
 //! `cargo run --release -p danaus-analysis --example floquet_monarch`.
 
 use danaus_analysis::abdomen::{AbdomenStudyInput, study};
-use danaus_analysis::floquet::{FloquetOptions, FloquetProblem, OrbitModel, analyse};
+use danaus_analysis::floquet::{FloquetOptions, FloquetProblem, analyse};
 
 fn main() {
-    for model in OrbitModel::ALL {
+    for model in danaus_analysis::abdomen::DEFAULT_MODELS {
         match analyse(&FloquetProblem::monarch(model), &FloquetOptions::default()) {
             Ok(r) => println!("{}", r.render_table()),
             Err(e) => println!("{model}: {e}"),

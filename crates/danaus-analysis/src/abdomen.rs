@@ -1,21 +1,25 @@
 //! The abdomen study (paper section V.D, Fig. 13; issue 7): the flight with the measured
 //! abdomen undulation, with the abdomen fixed at its mean pitch, and with the undulation in
 //! opposite phase (`2 mean - theta_A`), for the prescribed-thorax model (63) and the
-//! prescribed-wings model (62). Reports the mean forward speed (`+x`) and climb rate (`-z`,
-//! NED) over the last wingbeats, the mean power of each joint (eq. 61 torques times the
+//! prescribed-wings model (62). Reports danaus-dynamics' `WingbeatMeans` over the last
+//! wingbeats: the mean forward speed (`+x`) and climb rate (`-z`, NED), the mean power of each joint (eq. 61 torques times the
 //! joint rates) and whether the paper's ordering measured > fixed > opposite holds.
 
 use danaus_dynamics::integrate::IntegratorOptions;
-use danaus_dynamics::simulate::linspace;
-use danaus_dynamics::{DynamicsOptions, Multibody, PositionModel, Sample, ThoraxModel, simulate};
+use danaus_dynamics::{
+    DynamicsOptions, InitialCondition, ModelKind, Multibody, Run, Sample, WingbeatAverager, run,
+    wingbeat_times,
+};
 use danaus_kinematics::{AbdomenMode, Angle, FlightKinematics};
-use danaus_lie::Vec3;
 use danaus_morphology::Insect;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{AnalysisError, Result};
-use crate::floquet::{InitialCondition, OrbitModel};
+
+/// The models the study runs by default: (63), then (62).
+pub const DEFAULT_MODELS: [ModelKind; 2] =
+    [ModelKind::PrescribedThorax, ModelKind::PrescribedWings];
 
 /// The three abdomen modes in the order of the study.
 pub const MODES: [AbdomenMode; 3] = [
@@ -45,14 +49,14 @@ pub struct AbdomenStudyInput {
     /// The initial condition (the paper's by default).
     pub initial: InitialCondition,
     /// The models to run (default both, (63) then (62)).
-    pub models: Vec<OrbitModel>,
+    pub models: Vec<ModelKind>,
     /// Wingbeats simulated (paper: 50).
     pub wingbeats: usize,
     /// The last wingbeats averaged over (default 10).
     pub average_wingbeats: usize,
     /// Output samples per wingbeat (default 32); the joint powers are averaged over them.
     pub samples_per_wingbeat: usize,
-    /// Integrator options (default Dormand-Prince, `rtol = 1e-8`, `atol = 1e-10`).
+    /// Integrator options (default [`IntegratorOptions::default`]).
     pub integrator: IntegratorOptions,
 }
 
@@ -69,11 +73,11 @@ impl AbdomenStudyInput {
             kinematics,
             dynamics: DynamicsOptions::default(),
             initial: InitialCondition::default(),
-            models: OrbitModel::ALL.to_vec(),
+            models: DEFAULT_MODELS.to_vec(),
             wingbeats: 50,
             average_wingbeats: 10,
             samples_per_wingbeat: 32,
-            integrator: IntegratorOptions::adaptive(1e-8, 1e-10),
+            integrator: IntegratorOptions::default(),
         }
     }
 
@@ -99,7 +103,7 @@ impl AbdomenStudyInput {
         if self.models.is_empty() {
             return Err(AnalysisError::invalid("models", "no model to run"));
         }
-        if self.models.contains(&OrbitModel::Full) {
+        if self.models.contains(&ModelKind::Full) {
             return Err(AnalysisError::invalid(
                 "models",
                 "the full model (57) is driven by torques recovered along one (62) orbit, \
@@ -131,7 +135,7 @@ pub struct StudySample {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct AbdomenCase {
     /// The model.
-    pub model: OrbitModel,
+    pub model: ModelKind,
     /// The abdomen mode.
     pub mode: AbdomenMode,
     /// Mean forward speed `+x_dot` over the last wingbeats (m/s).
@@ -152,7 +156,7 @@ pub struct AbdomenCase {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Ordering {
     /// The model.
-    pub model: OrbitModel,
+    pub model: ModelKind,
     /// `"forward speed"` or `"climb rate"`.
     pub quantity: String,
     /// `[measured, fixed, opposite]` values (m/s).
@@ -182,7 +186,7 @@ pub struct AbdomenStudyReport {
 
 impl AbdomenStudyReport {
     /// The case of one model and mode.
-    pub fn case(&self, model: OrbitModel, mode: AbdomenMode) -> Option<&AbdomenCase> {
+    pub fn case(&self, model: ModelKind, mode: AbdomenMode) -> Option<&AbdomenCase> {
         self.cases
             .iter()
             .find(|c| c.model == model && c.mode == mode)
@@ -247,7 +251,7 @@ impl AbdomenStudyReport {
 pub fn study(input: &AbdomenStudyInput) -> Result<AbdomenStudyReport> {
     input.validate()?;
     let start = std::time::Instant::now();
-    let jobs: Vec<(OrbitModel, AbdomenMode)> = input
+    let jobs: Vec<(ModelKind, AbdomenMode)> = input
         .models
         .iter()
         .flat_map(|m| MODES.iter().map(move |a| (*m, *a)))
@@ -305,72 +309,51 @@ fn study_sample(s: &Sample, k: &FlightKinematics) -> StudySample {
     }
 }
 
-fn run_case(
-    input: &AbdomenStudyInput,
-    model: OrbitModel,
-    mode: AbdomenMode,
-) -> Result<AbdomenCase> {
+fn run_case(input: &AbdomenStudyInput, model: ModelKind, mode: AbdomenMode) -> Result<AbdomenCase> {
     let ctx = || format!("abdomen study, {model}, abdomen {}", mode_name(mode));
+    if model == ModelKind::Full {
+        return Err(AnalysisError::invalid(
+            "models",
+            "the abdomen study runs (63) and (62), not the full model (57)",
+        ));
+    }
     let body = Multibody::new(&input.insect, input.dynamics.clone())
         .map_err(|e| AnalysisError::dynamics(ctx(), e))?;
     let k = input.kinematics.with_abdomen(mode);
     let t0 = input.initial.time;
     let period = k.period();
-    let n = input.wingbeats * input.samples_per_wingbeat;
-    let times = linspace(t0, t0 + input.wingbeats as f64 * period, n);
-    let v0 = Vec3::from(input.initial.velocity);
-    let samples: Vec<Sample> = match model {
-        OrbitModel::Position => {
-            let m = PositionModel::new(body, k.clone(), k.clone());
-            let y0 =
-                PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &v0);
-            simulate(&m, t0, &y0, &times, &input.integrator)
-                .map_err(|e| AnalysisError::dynamics(ctx(), e))?
-                .samples
-        }
-        OrbitModel::Thorax => {
-            let m = ThoraxModel::new(body, k.clone());
-            let y0 = input.initial.thorax_state(&k);
-            simulate(&m, t0, &y0, &times, &input.integrator)
-                .map_err(|e| AnalysisError::dynamics(ctx(), e))?
-                .samples
-        }
-        OrbitModel::Full => {
-            return Err(AnalysisError::invalid(
-                "models",
-                "the abdomen study runs (63) and (62), not the full model (57)",
-            ));
-        }
+    let times = wingbeat_times(t0, period, input.wingbeats, input.samples_per_wingbeat);
+    let spec = Run {
+        kind: model,
+        body: &body,
+        kinematics: &k,
+        initial: &input.initial,
+        integrator: &input.integrator,
     };
-    // The last `average_wingbeats` periods: samples first..=n (periodic; the end point is
-    // left out of the power mean so the rule is the periodic trapezoid).
-    let first = n - input.average_wingbeats * input.samples_per_wingbeat;
-    let (a, b) = (&samples[first], &samples[n]);
-    let span = b.t - a.t;
-    let dx = b.configuration.x - a.configuration.x;
-    let mut joint_power = [0.0; 3];
-    for s in &samples[first..n] {
-        for (p, q) in joint_power.iter_mut().zip(s.outputs.joint_power) {
-            *p += q;
-        }
-    }
-    let count = (n - first) as f64;
-    joint_power.iter_mut().for_each(|p| *p /= count);
-    let forward_speed = dx[0] / span;
-    let climb_rate = -dx[2] / span;
-    if !(forward_speed.is_finite()
-        && climb_rate.is_finite()
-        && joint_power.iter().all(|p| p.is_finite()))
+    let mut averager =
+        WingbeatAverager::last_wingbeats(t0, period, input.wingbeats, input.average_wingbeats);
+    let mut samples = Vec::with_capacity(times.len());
+    run(&spec, &times, &mut |s| {
+        averager.observe(s);
+        samples.push(study_sample(s, &k));
+    })
+    .map_err(|e| AnalysisError::dynamics(ctx(), e))?;
+    let means = averager
+        .finish()
+        .ok_or_else(|| AnalysisError::NonFinite { what: ctx() })?;
+    if !(means.forward_speed.is_finite()
+        && means.climb_rate.is_finite()
+        && means.joint_power.iter().all(|p| p.is_finite()))
     {
         return Err(AnalysisError::NonFinite { what: ctx() });
     }
     Ok(AbdomenCase {
         model,
         mode,
-        forward_speed,
-        climb_rate,
-        joint_power,
-        total_power: joint_power.iter().sum(),
-        samples: samples.iter().map(|s| study_sample(s, &k)).collect(),
+        forward_speed: means.forward_speed,
+        climb_rate: means.climb_rate,
+        joint_power: means.joint_power,
+        total_power: means.total_joint_power(),
+        samples,
     })
 }

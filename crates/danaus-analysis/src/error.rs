@@ -79,14 +79,15 @@ pub enum AnalysisError {
         message: String,
     },
     /// A sweep evaluator failed at one point.
-    #[error("sweep point {index} ({params}): {message}")]
+    #[error("sweep point {index} ({params}): {source}")]
     SweepPoint {
         /// The point index.
         index: usize,
         /// `name=value` list of the point's parameters.
         params: String,
-        /// The evaluator's message.
-        message: String,
+        /// The evaluator's error.
+        #[source]
+        source: Box<AnalysisError>,
     },
     /// A shard CSV is malformed, or the shards are incomplete or overlap.
     #[error("shard {file}, line {line}: {message}")]

@@ -16,8 +16,8 @@
 
 use danaus_dynamics::integrate::{IntegratorOptions, LieOde, State};
 use danaus_dynamics::{
-    DynamicsOptions, FullModel, FullState, Model, Multibody, PositionModel, ThoraxModel,
-    configuration_on_motion,
+    DynamicsOptions, FullModel, FullState, InitialCondition, Model, ModelKind, Multibody,
+    PrescribedThoraxModel, PrescribedWingsModel, configuration_on_motion,
 };
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
@@ -28,57 +28,6 @@ use serde::{Deserialize, Serialize};
 use crate::error::{AnalysisError, Result};
 use crate::shooting::{Coordinate, PoincareMap};
 use crate::torques::{FeedbackTorques, JointFeedback, PeriodicTorques};
-
-/// The reduced model whose periodic orbit is analysed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum OrbitModel {
-    /// Prescribed wings, abdomen and thorax attitude, eq. (63): the map acts on `x_dot`
-    /// (3x3, the velocity of the paper's Fig. 13(c)).
-    Position,
-    /// Prescribed wings and abdomen, eq. (62): the map acts on `(x_dot, R, Omega)` (9x9,
-    /// the attitude deviating as `R exp(eta)`).
-    Thorax,
-    /// The full model, eq. (57), driven by the periodic torques of eq. (61) recovered along
-    /// the (62) orbit ([`crate::torques::PeriodicTorques`]) plus optional joint feedback
-    /// ([`FloquetOptions::joint_feedback`]): the map acts on `(x_dot, R, Omega, Q_R,
-    /// Omega_R, Q_L, Omega_L, Q_A, Omega_A)` (27x27).
-    Full,
-}
-
-impl OrbitModel {
-    /// The model's name as in TOML and file names: `"position"`, `"thorax"` or `"full"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            OrbitModel::Position => "position",
-            OrbitModel::Thorax => "thorax",
-            OrbitModel::Full => "full",
-        }
-    }
-
-    /// The paper's equation number, `"(63)"`, `"(62)"` or `"(57)"`.
-    pub fn equation(self) -> &'static str {
-        match self {
-            OrbitModel::Position => "(63)",
-            OrbitModel::Thorax => "(62)",
-            OrbitModel::Full => "(57)",
-        }
-    }
-
-    /// The two prescribed-joint models, (63) then (62) (the default of the abdomen study
-    /// and of a Floquet run without a model; [`OrbitModel::Full`] builds on (62)).
-    pub const ALL: [OrbitModel; 2] = [OrbitModel::Position, OrbitModel::Thorax];
-}
-
-impl std::fmt::Display for OrbitModel {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            OrbitModel::Position => f.write_str("position (63)"),
-            OrbitModel::Thorax => f.write_str("thorax (62)"),
-            OrbitModel::Full => f.write_str("full (57)"),
-        }
-    }
-}
 
 /// How the Jacobian of the Poincare map (the monodromy matrix at the fixed point) is
 /// computed.
@@ -92,52 +41,6 @@ pub enum MonodromyMethod {
     CentralDifferences,
 }
 
-/// The initial condition of the paper's simulations (section V.C, reference-facts.md):
-/// `x_dot(t0) = [1.0, 0, -0.3]` m/s (NED); for model (62) the attitude and angular velocity
-/// default to the prescribed thorax pitch law at `t0`, `R = exp(theta_B(t0) e2^)`,
-/// `Omega = theta_B_dot(t0) e2` (the same default as the facade's scenarios).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct InitialCondition {
-    /// The start time `t0` of each wingbeat (s).
-    pub time: f64,
-    /// `x_dot(t0)` in F_I (m/s, NED).
-    pub velocity: [f64; 3],
-    /// The initial thorax pitch (rad) overriding `theta_B(t0)` (model 62).
-    pub thorax_pitch: Option<f64>,
-    /// The initial `Omega(t0)` in F_B (rad/s) overriding `theta_B_dot(t0) e2` (model 62).
-    pub angular_velocity: Option<[f64; 3]>,
-}
-
-impl InitialCondition {
-    /// The model (62) start state at `t0` for the kinematics `k`: `x = 0`, `x_dot`, and
-    /// `R = exp(thorax_pitch e2^)`, `Omega` from the overrides, else from the thorax law.
-    pub fn thorax_state(&self, k: &FlightKinematics) -> State<1, 9> {
-        let th = k.thorax(self.time);
-        let r0 = self
-            .thorax_pitch
-            .map(|p| danaus_lie::so3::exp_axis(1, p))
-            .unwrap_or(th.attitude);
-        let w0 = self
-            .angular_velocity
-            .map(Vec3::from)
-            .unwrap_or(th.angular_velocity);
-        let v0 = Vec3::from(self.velocity);
-        ThoraxModel::<FlightKinematics>::state(&Vec3::zeros(), &r0, &v0, &w0)
-    }
-}
-
-impl Default for InitialCondition {
-    fn default() -> Self {
-        Self {
-            time: 0.0,
-            velocity: [1.0, 0.0, -0.3],
-            thorax_pitch: None,
-            angular_velocity: None,
-        }
-    }
-}
-
 /// What to analyse: an insect, its kinematics, the dynamics options, the model and the
 /// initial condition.
 #[derive(Debug, Clone)]
@@ -149,7 +52,7 @@ pub struct FloquetProblem {
     /// Options of the equations of motion.
     pub dynamics: DynamicsOptions,
     /// Model (62) or (63).
-    pub model: OrbitModel,
+    pub model: ModelKind,
     /// The starting point of Newton shooting and of the brute-force convergence run.
     pub initial: InitialCondition,
 }
@@ -157,7 +60,7 @@ pub struct FloquetProblem {
 impl FloquetProblem {
     /// The embedded Monarch with the paper's kinematics, default dynamics and the paper's
     /// initial condition.
-    pub fn monarch(model: OrbitModel) -> Self {
+    pub fn monarch(model: ModelKind) -> Self {
         Self {
             insect: Insect::monarch(),
             kinematics: FlightKinematics::monarch_paper(),
@@ -168,11 +71,32 @@ impl FloquetProblem {
     }
 }
 
+/// The tolerances the analysis needs: Newton's central differences of the Poincare map
+/// divide the integration noise (of the order of `rtol`) by the difference step, so the
+/// scenario default 1e-8 / 1e-10 would leave a residual floor near 1e-5.
+pub const FLOQUET_RTOL: f64 = 1e-10;
+/// See [`FLOQUET_RTOL`].
+pub const FLOQUET_ATOL: f64 = 1e-12;
+/// The largest `convergence_wingbeats` accepted (the forward run stores one Poincare
+/// sample per wingbeat; 1e4 wingbeats of (63) take some 20 s).
+pub const MAX_CONVERGENCE_WINGBEATS: usize = 10_000;
+
+/// `options` with `rtol` and `atol` tightened to at most [`FLOQUET_RTOL`],
+/// [`FLOQUET_ATOL`] (the method and step limits kept).
+pub fn tightened_integrator(options: &IntegratorOptions) -> IntegratorOptions {
+    IntegratorOptions {
+        rtol: options.rtol.min(FLOQUET_RTOL),
+        atol: options.atol.min(FLOQUET_ATOL),
+        ..*options
+    }
+}
+
 /// Options of the analysis. Serde with defaults; unknown keys are rejected.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FloquetOptions {
-    /// Integrator options (default Dormand-Prince, `rtol = 1e-10`, `atol = 1e-12`).
+    /// Integrator options (default [`IntegratorOptions::default`] tightened by
+    /// [`tightened_integrator`]: Dormand-Prince, `rtol = 1e-10`, `atol = 1e-12`).
     pub integrator: IntegratorOptions,
     /// Newton stops when `|P(p) - p|_2 <` this times `1 + |p|_2` (default `1e-9`).
     pub newton_tolerance: f64,
@@ -218,7 +142,7 @@ pub struct FloquetOptions {
 impl Default for FloquetOptions {
     fn default() -> Self {
         Self {
-            integrator: IntegratorOptions::adaptive(1e-10, 1e-12),
+            integrator: tightened_integrator(&IntegratorOptions::default()),
             newton_tolerance: 1e-9,
             accept_residual: 1e-6,
             max_newton_iterations: 25,
@@ -253,6 +177,15 @@ impl FloquetOptions {
         pos("newton_difference_step", self.newton_difference_step)?;
         pos("rhs_step", self.rhs_step)?;
         self.joint_feedback.validate()?;
+        if self.convergence_wingbeats > MAX_CONVERGENCE_WINGBEATS {
+            return Err(AnalysisError::invalid(
+                "convergence_wingbeats",
+                format!(
+                    "{} is above the limit {MAX_CONVERGENCE_WINGBEATS}",
+                    self.convergence_wingbeats
+                ),
+            ));
+        }
         if self.torque_nodes < 4 {
             return Err(AnalysisError::invalid("torque_nodes", "must be at least 4"));
         }
@@ -846,17 +779,16 @@ const VELOCITY_LABELS: [&str; 3] = ["x_dot.x", "x_dot.y", "x_dot.z"];
 /// # Errors
 /// A model that cannot be built, failing integrations, Newton not converging.
 pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<FloquetReport> {
+    options.validate()?;
     let body = Multibody::new(&problem.insect, problem.dynamics.clone())
         .map_err(|e| AnalysisError::dynamics("building the model", e))?;
     let k = &problem.kinematics;
     let t0 = problem.initial.time;
+    problem
+        .initial
+        .validate()
+        .map_err(|e| AnalysisError::dynamics("the initial condition", e))?;
     let v0 = Vec3::from(problem.initial.velocity);
-    if !(v0.iter().all(|v| v.is_finite()) && t0.is_finite()) {
-        return Err(AnalysisError::invalid(
-            "initial",
-            "velocity and time must be finite",
-        ));
-    }
     let system = format!(
         "{}, {} model {}",
         problem.insect.name,
@@ -864,9 +796,9 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
         problem.model.equation()
     );
     match problem.model {
-        OrbitModel::Full => Ok(analyse_full(problem, options)?.full),
-        OrbitModel::Position => {
-            let model = PositionModel::new(body, k.clone(), k.clone());
+        ModelKind::Full => Ok(analyse_full(problem, options)?.full),
+        ModelKind::PrescribedThorax => {
+            let model = PrescribedThoraxModel::new(body, k.clone(), k.clone());
             let coords = (3..6).map(Coordinate::Vector).collect();
             let labels = VELOCITY_LABELS.iter().map(|s| s.to_string()).collect();
             let template = State::<0, 6>::identity();
@@ -880,12 +812,11 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                 options.integrator,
             )?
             .with_rhs_step(options.rhs_step);
-            let y0 =
-                PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &v0);
+            let y0 = problem.initial.prescribed_thorax_state();
             analyse_map::<_, 0, 6, 15>(&map, &y0, options, &system, &|_| Vec::new())
         }
-        OrbitModel::Thorax => {
-            let model = ThoraxModel::new(body, k.clone());
+        ModelKind::PrescribedWings => {
+            let model = PrescribedWingsModel::new(body, k.clone());
             let mut coords: Vec<Coordinate> = (3..6).map(Coordinate::Vector).collect();
             coords.extend((0..3).map(|axis| Coordinate::Rotation { k: 0, axis }));
             coords.extend((6..9).map(Coordinate::Vector));
@@ -906,7 +837,10 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
             )?
             .with_rhs_step(options.rhs_step);
             let th = k.thorax(t0);
-            let y0 = problem.initial.thorax_state(k);
+            let y0 = problem
+                .initial
+                .prescribed_wings_state(k)
+                .map_err(|e| AnalysisError::dynamics("the initial condition", e))?;
             // Heading: R -> exp(psi e3^) R, x_dot -> exp(psi e3^) x_dot, Omega unchanged;
             // in the coordinates (x_dot, eta, Omega): (e3 x x_dot, R^T e3, 0).
             let heading = |p: &State<1, 9>| {
@@ -930,7 +864,7 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                     // fixed point, sent Newton at pitch 0 astray after a change of the
                     // aerodynamic coefficients; the fixed point converges.)
                     let mut p63 = problem.clone();
-                    p63.model = OrbitModel::Position;
+                    p63.model = ModelKind::PrescribedThorax;
                     let o63 = FloquetOptions {
                         cross_check: false,
                         convergence_wingbeats: 0,
@@ -939,8 +873,9 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                     let fixed63 = analyse(&p63, &o63)
                         .ok()
                         .map(|r| Vec3::new(r.fixed_point[0], r.fixed_point[1], r.fixed_point[2]));
-                    let m63 = PositionModel::new(model.multibody().clone(), k.clone(), k.clone());
-                    let y63 = PositionModel::<FlightKinematics, FlightKinematics>::state(
+                    let m63 =
+                        PrescribedThoraxModel::new(model.multibody().clone(), k.clone(), k.clone());
+                    let y63 = PrescribedThoraxModel::<FlightKinematics, FlightKinematics>::state(
                         &Vec3::zeros(),
                         &v0,
                     );
@@ -983,8 +918,12 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                                 (danaus_lie::so3::exp_axis(1, p.to_radians()), Vec3::zeros())
                             }
                         };
-                        let y =
-                            ThoraxModel::<FlightKinematics>::state(&Vec3::zeros(), &r, &v63, &w);
+                        let y = PrescribedWingsModel::<FlightKinematics>::state(
+                            &Vec3::zeros(),
+                            &r,
+                            &v63,
+                            &w,
+                        );
                         last = analyse_map::<_, 1, 9, 90>(&map, &y, options, &system, &heading);
                         if let Ok(rep) = last.as_mut() {
                             rep.start = format!(
@@ -1064,7 +1003,7 @@ pub fn thorax_fixed_point(report: &FloquetReport) -> Result<State<1, 9>> {
             ),
         ));
     }
-    Ok(ThoraxModel::<FlightKinematics>::state(
+    Ok(PrescribedWingsModel::<FlightKinematics>::state(
         &Vec3::zeros(),
         &danaus_lie::so3::exp(&Vec3::new(fp[3], fp[4], fp[5])),
         &Vec3::new(fp[0], fp[1], fp[2]),
@@ -1100,7 +1039,7 @@ pub fn orbit_torques(
     options.validate()?;
     let body = Multibody::new(&problem.insect, problem.dynamics.clone())
         .map_err(|e| AnalysisError::dynamics("building the model", e))?;
-    let model = ThoraxModel::new(body, problem.kinematics.clone());
+    let model = PrescribedWingsModel::new(body, problem.kinematics.clone());
     PeriodicTorques::tabulate(
         &model,
         &thorax_fixed_point(thorax)?,
@@ -1132,7 +1071,7 @@ pub fn driven_full_model(
     Ok(FullModel::new(body, drive))
 }
 
-/// Both analyses behind [`OrbitModel::Full`]: the (62) orbit, the torques recovered along
+/// Both analyses behind [`ModelKind::Full`]: the (62) orbit, the torques recovered along
 /// it, and the full model's report.
 #[derive(Debug, Clone)]
 pub struct FullAnalysis {
@@ -1155,7 +1094,7 @@ pub struct FullAnalysis {
 pub fn analyse_full(problem: &FloquetProblem, options: &FloquetOptions) -> Result<FullAnalysis> {
     options.validate()?;
     let mut p62 = problem.clone();
-    p62.model = OrbitModel::Thorax;
+    p62.model = ModelKind::PrescribedWings;
     let o62 = FloquetOptions {
         cross_check: false,
         convergence_wingbeats: 0,

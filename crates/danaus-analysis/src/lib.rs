@@ -1,6 +1,6 @@
 //! # danaus-analysis
 //!
-//! Analyses on top of the Danaus flight dynamics (issue 7): the periodic orbit of the
+//! Analyses on top of the Danaus flight dynamics : the periodic orbit of the
 //! stroke-to-stroke Poincare map and its Floquet multipliers, the abdomen study of the
 //! paper's Fig. 13, and parameter sweeps that shard across machines.
 //!
@@ -17,11 +17,12 @@
 //! - [`error`](mod@error): the error type [`AnalysisError`].
 //!
 //! ```
-//! use danaus_analysis::floquet::{analyse, FloquetOptions, FloquetProblem, OrbitModel, Verdict};
+//! use danaus_analysis::floquet::{analyse, FloquetOptions, FloquetProblem, Verdict};
+//! use danaus_dynamics::ModelKind;
 //! let mut options = FloquetOptions::default();
 //! options.cross_check = false;
 //! options.convergence_wingbeats = 0;
-//! let report = analyse(&FloquetProblem::monarch(OrbitModel::Position), &options)?;
+//! let report = analyse(&FloquetProblem::monarch(ModelKind::PrescribedThorax), &options)?;
 //! assert_eq!(report.verdict, Verdict::Stable); // the velocity of Fig. 13(c) converges
 //! # Ok::<(), danaus_analysis::AnalysisError>(())
 //! ```
@@ -36,7 +37,7 @@ pub mod sweep;
 pub mod torques;
 
 pub use error::{AnalysisError, Result};
-pub use floquet::{FloquetOptions, FloquetProblem, FloquetReport, OrbitModel, Verdict, analyse};
+pub use floquet::{FloquetOptions, FloquetProblem, FloquetReport, Verdict, analyse};
 pub use shooting::{Coordinate, PoincareMap};
 pub use sweep::{SweepEvaluator, SweepSpec, merge_shards, run_sweep};
 

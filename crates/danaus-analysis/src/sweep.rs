@@ -24,16 +24,17 @@
 //! ```
 
 use danaus_dynamics::integrate::IntegratorOptions;
-use danaus_dynamics::{DynamicsOptions, Multibody, PositionModel, ThoraxModel, simulate};
+use danaus_dynamics::{
+    DynamicsOptions, InitialCondition, ModelKind, Multibody, Run, WingbeatAverager, run,
+    wingbeat_times,
+};
 use danaus_kinematics::{Angle, FlightKinematics};
-use danaus_lie::Vec3;
 use danaus_morphology::Insect;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::error::{AnalysisError, Result};
-use crate::floquet::{InitialCondition, OrbitModel};
 
 /// How the points are placed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -69,7 +70,7 @@ pub struct Parameter {
 #[serde(deny_unknown_fields, default)]
 pub struct BaseCase {
     /// The model (default position (63)).
-    pub model: OrbitModel,
+    pub model: ModelKind,
     /// Wingbeats simulated (default 20).
     pub wingbeats: usize,
     /// The last wingbeats averaged over (default 5).
@@ -78,19 +79,20 @@ pub struct BaseCase {
     pub samples_per_wingbeat: usize,
     /// The initial condition (the paper's).
     pub initial: InitialCondition,
-    /// Integrator options (default Dormand-Prince `rtol = 1e-7`, `atol = 1e-9`).
-    pub integrator: IntegratorOptions,
+    /// Integrator options; absent, the evaluator's (the scenario's `[integrator]`, else
+    /// [`IntegratorOptions::default`]).
+    pub integrator: Option<IntegratorOptions>,
 }
 
 impl Default for BaseCase {
     fn default() -> Self {
         Self {
-            model: OrbitModel::Position,
+            model: ModelKind::PrescribedThorax,
             wingbeats: 20,
             average_wingbeats: 5,
             samples_per_wingbeat: 16,
             initial: InitialCondition::default(),
-            integrator: IntegratorOptions::adaptive(1e-7, 1e-9),
+            integrator: None,
         }
     }
 }
@@ -181,7 +183,7 @@ impl SweepSpec {
         if self.outputs.is_empty() {
             return Err(AnalysisError::invalid("outputs", "no output wanted"));
         }
-        if self.base.model == OrbitModel::Full {
+        if self.base.model == ModelKind::Full {
             return Err(AnalysisError::invalid(
                 "base.model",
                 "sweeps run (63) or (62), not the full model (57) (its torques come from one \
@@ -340,8 +342,8 @@ pub trait SweepEvaluator: Sync {
     /// including at least the spec's `outputs`.
     ///
     /// # Errors
-    /// A message naming the cause (unknown parameter, failed simulation).
-    fn evaluate(&self, params: &[(String, f64)]) -> Result<Vec<(String, f64)>, String>;
+    /// The cause (unknown parameter, failed simulation); [`run_sweep`] adds the point.
+    fn evaluate(&self, params: &[(String, f64)]) -> Result<Vec<(String, f64)>>;
 }
 
 /// Which slice of a sweep to run: the points `k` with `k mod count == index`.
@@ -510,10 +512,10 @@ pub fn run_sweep(
             };
             let out = evaluator
                 .evaluate(params)
-                .map_err(|message| AnalysisError::SweepPoint {
+                .map_err(|source| AnalysisError::SweepPoint {
                     index: k,
                     params: describe(),
-                    message,
+                    source: Box::new(source),
                 })?;
             let values = spec
                 .outputs
@@ -525,7 +527,10 @@ pub fn run_sweep(
                         .ok_or_else(|| AnalysisError::SweepPoint {
                             index: k,
                             params: describe(),
-                            message: format!("the evaluator gave no output `{name}`"),
+                            source: Box::new(AnalysisError::invalid(
+                                "outputs",
+                                format!("the evaluator gave no output `{name}`"),
+                            )),
                         })
                 })
                 .collect::<Result<Vec<f64>>>()?;
@@ -625,6 +630,8 @@ pub struct BuiltinEvaluator {
     pub kinematics: FlightKinematics,
     /// Options of the equations of motion.
     pub dynamics: DynamicsOptions,
+    /// The integrator when the base case names none.
+    pub integrator: IntegratorOptions,
     /// The base case.
     pub base: BaseCase,
 }
@@ -636,6 +643,7 @@ impl BuiltinEvaluator {
             insect: Insect::monarch(),
             kinematics: FlightKinematics::monarch_paper(),
             dynamics: DynamicsOptions::default(),
+            integrator: IntegratorOptions::default(),
             base,
         }
     }
@@ -644,14 +652,14 @@ impl BuiltinEvaluator {
     ///
     /// # Errors
     /// An unknown parameter name or a value the kinematics or morphology reject.
-    pub fn configure(
-        &self,
-        params: &[(String, f64)],
-    ) -> Result<(Insect, FlightKinematics), String> {
+    pub fn configure(&self, params: &[(String, f64)]) -> Result<(Insect, FlightKinematics)> {
         let mut insect = self.insect.clone();
         let mut k = self.kinematics.clone();
         for (name, v) in params {
-            let kin = |e: danaus_kinematics::KinematicsError| format!("{name} = {v}: {e}");
+            let kin = |source: danaus_kinematics::KinematicsError| AnalysisError::Kinematics {
+                context: format!("{name} = {v}"),
+                source,
+            };
             k = match name.as_str() {
                 "abdomen_amplitude_scale" => {
                     k.scale_amplitude(Angle::AbdomenPitch, *v).map_err(kin)?
@@ -664,7 +672,11 @@ impl BuiltinEvaluator {
                 "wing_mass_scale" => {
                     let mut spec = insect.to_spec();
                     spec.wing.mass *= v;
-                    insect = Insect::from_spec(&spec).map_err(|e| format!("{name} = {v}: {e}"))?;
+                    insect =
+                        Insect::from_spec(&spec).map_err(|source| AnalysisError::Morphology {
+                            context: format!("{name} = {v}"),
+                            source,
+                        })?;
                     k
                 }
                 other => {
@@ -682,15 +694,19 @@ impl BuiltinEvaluator {
     }
 }
 
-fn unknown(name: &str) -> String {
-    format!(
-        "unknown parameter `{name}` (expected one of {}, or <angle>.amplitude_scale / <angle>.phase_deg)",
-        PARAMETER_NAMES.join(", ")
+fn unknown(name: &str) -> AnalysisError {
+    AnalysisError::invalid(
+        "parameter",
+        format!(
+            "unknown parameter `{name}` (expected one of {}, or <angle>.amplitude_scale / \
+             <angle>.phase_deg)",
+            PARAMETER_NAMES.join(", ")
+        ),
     )
 }
 
 impl SweepEvaluator for BuiltinEvaluator {
-    fn evaluate(&self, params: &[(String, f64)]) -> Result<Vec<(String, f64)>, String> {
+    fn evaluate(&self, params: &[(String, f64)]) -> Result<Vec<(String, f64)>> {
         let (insect, k) = self.configure(params)?;
         let b = &self.base;
         if b.wingbeats == 0
@@ -698,57 +714,46 @@ impl SweepEvaluator for BuiltinEvaluator {
             || b.average_wingbeats > b.wingbeats
             || b.samples_per_wingbeat == 0
         {
-            return Err(
-                "base: need 0 < average_wingbeats <= wingbeats and samples_per_wingbeat > 0".into(),
-            );
+            return Err(AnalysisError::invalid(
+                "base",
+                "need 0 < average_wingbeats <= wingbeats and samples_per_wingbeat > 0",
+            ));
         }
-        let body = Multibody::new(&insect, self.dynamics.clone()).map_err(|e| e.to_string())?;
+        if b.model == ModelKind::Full {
+            return Err(AnalysisError::invalid(
+                "base.model",
+                "sweeps run (63) or (62), not the full model (57) (its torques come from one \
+                 (62) orbit)",
+            ));
+        }
+        let body = Multibody::new(&insect, self.dynamics.clone())
+            .map_err(|e| AnalysisError::dynamics("building the model", e))?;
         let t0 = b.initial.time;
         let period = k.period();
-        let n = b.wingbeats * b.samples_per_wingbeat;
-        let times = danaus_dynamics::simulate::linspace(t0, t0 + b.wingbeats as f64 * period, n);
-        let v0 = Vec3::from(b.initial.velocity);
-        let samples = match b.model {
-            OrbitModel::Position => {
-                let m = PositionModel::new(body, k.clone(), k.clone());
-                let y0 =
-                    PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &v0);
-                simulate(&m, t0, &y0, &times, &b.integrator)
-                    .map_err(|e| e.to_string())?
-                    .samples
-            }
-            OrbitModel::Thorax => {
-                let m = ThoraxModel::new(body, k.clone());
-                let y0 = b.initial.thorax_state(&k);
-                simulate(&m, t0, &y0, &times, &b.integrator)
-                    .map_err(|e| e.to_string())?
-                    .samples
-            }
-            OrbitModel::Full => {
-                return Err(
-                    "base.model: sweeps run (63) or (62), not the full model (57) \
-                            (its torques come from one (62) orbit)"
-                        .into(),
-                );
-            }
+        let times = wingbeat_times(t0, period, b.wingbeats, b.samples_per_wingbeat);
+        let integrator = b.integrator.unwrap_or(self.integrator);
+        let spec = Run {
+            kind: b.model,
+            body: &body,
+            kinematics: &k,
+            initial: &b.initial,
+            integrator: &integrator,
         };
-        let first = n - b.average_wingbeats * b.samples_per_wingbeat;
-        let span = samples[n].t - samples[first].t;
-        let dx = samples[n].configuration.x - samples[first].configuration.x;
-        let mut p = [0.0; 3];
-        for s in &samples[first..n] {
-            for (a, q) in p.iter_mut().zip(s.outputs.joint_power) {
-                *a += q;
-            }
-        }
-        let c = (n - first) as f64;
+        let mut averager =
+            WingbeatAverager::last_wingbeats(t0, period, b.wingbeats, b.average_wingbeats);
+        run(&spec, &times, &mut |s| averager.observe(s))
+            .map_err(|e| AnalysisError::dynamics("the simulation", e))?;
+        let m = averager.finish().ok_or_else(|| AnalysisError::NonFinite {
+            what: "the wingbeat means".into(),
+        })?;
+        let p = m.joint_power;
         Ok(vec![
-            ("forward_speed".into(), dx[0] / span),
-            ("climb_rate".into(), -dx[2] / span),
-            ("power_right".into(), p[0] / c),
-            ("power_left".into(), p[1] / c),
-            ("power_abdomen".into(), p[2] / c),
-            ("power_total".into(), (p[0] + p[1] + p[2]) / c),
+            ("forward_speed".into(), m.forward_speed),
+            ("climb_rate".into(), m.climb_rate),
+            ("power_right".into(), p[0]),
+            ("power_left".into(), p[1]),
+            ("power_abdomen".into(), p[2]),
+            ("power_total".into(), m.total_joint_power()),
         ])
     }
 }

@@ -11,7 +11,9 @@
 //! [`PeriodicTorques::tabulate`] measures.
 
 use danaus_dynamics::integrate::{IntegratorOptions, State, integrate};
-use danaus_dynamics::{Configuration, JointMotion, JointTorques, Model, ThoraxModel, Velocity};
+use danaus_dynamics::{
+    Configuration, JointMotion, JointTorques, Model, PrescribedWingsModel, Velocity,
+};
 use danaus_lie::{Mat3, Vec3, so3};
 use danaus_morphology::MassModel;
 use serde::{Deserialize, Serialize};
@@ -126,7 +128,7 @@ impl PeriodicTorques {
     /// # Errors
     /// `n < 4`, a failing integration or evaluation.
     pub fn tabulate<P: JointMotion>(
-        model: &ThoraxModel<P>,
+        model: &PrescribedWingsModel<P>,
         start: &State<1, 9>,
         t0: f64,
         period: f64,
@@ -275,7 +277,7 @@ impl JointFeedback {
 
 /// Joint torques `base(t, g, xi)` plus [`JointFeedback`] about the prescribed joint motion
 /// `reference`: what drives the full model (57) in the Floquet analysis of
-/// [`crate::floquet::OrbitModel::Full`]. Allocation-free.
+/// [`danaus_dynamics::ModelKind::Full`]. Allocation-free.
 #[derive(Debug, Clone)]
 pub struct FeedbackTorques<T: JointTorques, P: JointMotion> {
     base: T,

@@ -3,11 +3,12 @@
 //! against central differences, and the stiff-joint limit (62).
 
 use danaus_analysis::floquet::{
-    FloquetOptions, FloquetProblem, FloquetReport, OrbitModel, analyse, driven_full_model, eigen,
+    FloquetOptions, FloquetProblem, FloquetReport, analyse, driven_full_model, eigen,
     full_coordinates, lift_thorax_state, orbit_torques, thorax_fixed_point,
 };
 use danaus_analysis::shooting::PoincareMap;
 use danaus_analysis::torques::{FeedbackTorques, JointFeedback, PeriodicTorques};
+use danaus_dynamics::ModelKind;
 use danaus_dynamics::integrate::{IntegratorOptions, State};
 use danaus_dynamics::{
     ComputedTorque, DynamicsOptions, FullModel, JointTorques, Multibody, ZeroTorques,
@@ -116,7 +117,7 @@ fn joint_feedback_vanishes_on_the_kinematics_and_restores_off_them() {
 
 /// The (62) orbit of the Monarch from the start where `analyse`'s retry succeeds.
 fn thorax_orbit() -> (FloquetProblem, FloquetReport) {
-    let mut problem = FloquetProblem::monarch(OrbitModel::Thorax);
+    let mut problem = FloquetProblem::monarch(ModelKind::PrescribedWings);
     problem.initial.velocity = [1.3434, 0.0, -1.1157];
     problem.initial.thorax_pitch = Some(40f64.to_radians());
     problem.initial.angular_velocity = Some([0.0; 3]);
@@ -126,7 +127,7 @@ fn thorax_orbit() -> (FloquetProblem, FloquetReport) {
         ..FloquetOptions::default()
     };
     let r = analyse(&problem, &options).unwrap();
-    problem.model = OrbitModel::Full;
+    problem.model = ModelKind::Full;
     (problem, r)
 }
 

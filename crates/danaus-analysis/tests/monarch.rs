@@ -2,12 +2,11 @@
 //! (62) (unstable), each checked against brute-force simulation; the abdomen study.
 
 use danaus_analysis::abdomen::{AbdomenStudyInput, study};
-use danaus_analysis::floquet::{
-    FloquetOptions, FloquetProblem, OrbitModel, Verdict, analyse, eigen,
-};
+use danaus_analysis::floquet::{FloquetOptions, FloquetProblem, Verdict, analyse, eigen};
 use danaus_analysis::shooting::{Coordinate, PoincareMap};
+use danaus_dynamics::ModelKind;
 use danaus_dynamics::integrate::{IntegratorOptions, State};
-use danaus_dynamics::{DynamicsOptions, Multibody, ThoraxModel};
+use danaus_dynamics::{DynamicsOptions, Multibody, PrescribedWingsModel};
 use danaus_kinematics::{AbdomenMode, FlightKinematics};
 use danaus_lie::{Vec3, so3};
 use danaus_morphology::Insect;
@@ -24,7 +23,11 @@ fn position_model_orbit_is_stable_at_the_predicted_rate() {
         convergence_wingbeats: 12,
         ..FloquetOptions::default()
     };
-    let r = analyse(&FloquetProblem::monarch(OrbitModel::Position), &options).unwrap();
+    let r = analyse(
+        &FloquetProblem::monarch(ModelKind::PrescribedThorax),
+        &options,
+    )
+    .unwrap();
     assert_eq!(r.verdict, Verdict::Stable);
     assert!(r.max_modulus < 1.0 && r.decay_time_wingbeats > 0.0);
     // The two monodromies: central differences of P carry the integrator's noise
@@ -59,7 +62,7 @@ fn position_model_orbit_is_stable_at_the_predicted_rate() {
     // A sideways start excites the slowest (lateral) mode as well: the distance is then a
     // sum of two geometric decays, whose geometric-mean rate lies between the two rates
     // and tends to the larger.
-    let mut p = FloquetProblem::monarch(OrbitModel::Position);
+    let mut p = FloquetProblem::monarch(ModelKind::PrescribedThorax);
     p.initial.velocity = [1.0, 0.3, -0.3];
     let r2 = analyse(
         &p,
@@ -91,7 +94,7 @@ fn position_model_orbit_is_stable_at_the_predicted_rate() {
 /// the leading eigenvector moves away at the predicted rate |mu_1| per wingbeat.
 #[test]
 fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
-    let mut problem = FloquetProblem::monarch(OrbitModel::Thorax);
+    let mut problem = FloquetProblem::monarch(ModelKind::PrescribedWings);
     // Start where the retry of `analyse` succeeds (skips the stalling attempts).
     problem.initial.velocity = [1.3434, 0.0, -1.1157];
     problem.initial.thorax_pitch = Some(40f64.to_radians());
@@ -114,7 +117,7 @@ fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
     // Rebuild p* and displace it along the leading (real) eigenvector.
     let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default()).unwrap();
     let k = FlightKinematics::monarch_paper();
-    let model = ThoraxModel::new(body, k.clone());
+    let model = PrescribedWingsModel::new(body, k.clone());
     let mut coords: Vec<Coordinate> = (3..6).map(Coordinate::Vector).collect();
     coords.extend((0..3).map(|axis| Coordinate::Rotation { k: 0, axis }));
     coords.extend((6..9).map(Coordinate::Vector));
@@ -130,7 +133,7 @@ fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
     )
     .unwrap();
     let fp = &r.fixed_point;
-    let pstar = ThoraxModel::<FlightKinematics>::state(
+    let pstar = PrescribedWingsModel::<FlightKinematics>::state(
         &Vec3::zeros(),
         &so3::exp(&Vec3::new(fp[3], fp[4], fp[5])),
         &Vec3::new(fp[0], fp[1], fp[2]),
@@ -181,14 +184,18 @@ fn abdomen_study_reports_all_cases() {
             o.values[0] > o.values[1] && o.values[1] > o.values[2]
         );
     }
-    let fixed = r.case(OrbitModel::Position, AbdomenMode::Fixed).unwrap();
+    let fixed = r
+        .case(ModelKind::PrescribedThorax, AbdomenMode::Fixed)
+        .unwrap();
     assert!(
         fixed.joint_power[2].abs() < 1e-12,
         "a fixed abdomen does no work: {}",
         fixed.joint_power[2]
     );
     // The two wings of symmetric kinematics need the same power.
-    let m = r.case(OrbitModel::Position, AbdomenMode::Measured).unwrap();
+    let m = r
+        .case(ModelKind::PrescribedThorax, AbdomenMode::Measured)
+        .unwrap();
     assert!((m.joint_power[0] - m.joint_power[1]).abs() < 1e-9 * m.joint_power[0].abs());
     assert_eq!(m.samples.len(), 12 * 16 + 1);
     let table = r.render_table();

@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// A cheap analytic evaluator (the shard logic does not depend on the physics).
 struct Analytic;
 impl SweepEvaluator for Analytic {
-    fn evaluate(&self, p: &[(String, f64)]) -> Result<Vec<(String, f64)>, String> {
+    fn evaluate(&self, p: &[(String, f64)]) -> danaus_analysis::Result<Vec<(String, f64)>> {
         let x = p[0].1;
         let y = p.get(1).map(|q| q.1).unwrap_or(0.0);
         Ok(vec![

@@ -11,7 +11,8 @@ use danaus_aero::AeroOptions;
 use danaus_dynamics::integrate::{IntegratorOptions, LieOde};
 use danaus_dynamics::options::AccelerationCoupling;
 use danaus_dynamics::{
-    DynamicsOptions, FullModel, Multibody, PositionModel, ThoraxModel, integrate::integrate,
+    DynamicsOptions, FullModel, Multibody, PrescribedThoraxModel, PrescribedWingsModel,
+    integrate::integrate,
 };
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
@@ -51,14 +52,16 @@ fn rhs(c: &mut Criterion) {
             body_with(AccelerationCoupling::Implicit, sixteen_fixed_nodes()),
         ),
     ] {
-        let m63 = PositionModel::new(b.clone(), k.clone(), k.clone());
-        let y63 =
-            PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &x_dot);
+        let m63 = PrescribedThoraxModel::new(b.clone(), k.clone(), k.clone());
+        let y63 = PrescribedThoraxModel::<FlightKinematics, FlightKinematics>::state(
+            &Vec3::zeros(),
+            &x_dot,
+        );
         c.bench_function(&format!("rhs_63_{name}"), |bch| {
             bch.iter(|| m63.eval(black_box(0.013), black_box(&y63)).unwrap())
         });
-        let m62 = ThoraxModel::new(b.clone(), k.clone());
-        let y62 = ThoraxModel::<FlightKinematics>::state(
+        let m62 = PrescribedWingsModel::new(b.clone(), k.clone());
+        let y62 = PrescribedWingsModel::<FlightKinematics>::state(
             &Vec3::zeros(),
             &th.attitude,
             &x_dot,
@@ -91,13 +94,14 @@ fn trajectories(c: &mut Criterion) {
     let mut group = c.benchmark_group("trajectories");
     group.sample_size(10);
     let b = body(AccelerationCoupling::Implicit);
-    let m63 = PositionModel::new(b.clone(), k.clone(), k.clone());
-    let y63 = PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &x_dot);
+    let m63 = PrescribedThoraxModel::new(b.clone(), k.clone(), k.clone());
+    let y63 =
+        PrescribedThoraxModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &x_dot);
     let o6 = IntegratorOptions::adaptive(1e-6, 1e-9);
     group.bench_function("model_63_5_wingbeats_rtol_1e-6", |bch| {
         bch.iter(|| integrate(&m63, 0.0, &y63, &[5.0 * period], &o6).unwrap())
     });
-    let y62 = ThoraxModel::<FlightKinematics>::state(
+    let y62 = PrescribedWingsModel::<FlightKinematics>::state(
         &Vec3::zeros(),
         &th.attitude,
         &x_dot,
@@ -108,7 +112,7 @@ fn trajectories(c: &mut Criterion) {
         ("implicit", AccelerationCoupling::Implicit),
         ("neglect", AccelerationCoupling::Neglect),
     ] {
-        let m62 = ThoraxModel::new(body(coupling), k.clone());
+        let m62 = PrescribedWingsModel::new(body(coupling), k.clone());
         group.bench_function(format!("model_62_50_wingbeats_rtol_1e-8_{name}"), |bch| {
             bch.iter(|| integrate(&m62, 0.0, &y62, &[50.0 * period], &o8).unwrap())
         });

@@ -15,6 +15,14 @@ pub enum DynamicsError {
         /// Why it was rejected.
         reason: String,
     },
+    /// An initial condition has a value outside its limits.
+    #[error("initial condition `{field}`: {reason}")]
+    InvalidInitial {
+        /// The key, e.g. `initial.time`.
+        field: String,
+        /// The value and the limit it breaks.
+        reason: String,
+    },
     /// The aerodynamic model could not be built.
     #[error("aerodynamic model: {0}")]
     Aero(#[from] danaus_aero::AeroError),

@@ -10,9 +10,13 @@
 //! - [`forces`]: gravity `f_g` (49), aerodynamics `f_a` (52), joint torques `f_tau` (53).
 //! - [`multibody`]: [`Multibody`], the solves of (57), (62), (63) and the torques (61),
 //!   and the [`DerivedOutputs`].
-//! - [`models`]: the three right-hand sides [`FullModel`], [`ThoraxModel`],
-//!   [`PositionModel`] and their inputs ([`JointTorques`], [`JointMotion`],
+//! - [`kind`]: [`ModelKind`], which of (63), (62), (57) is integrated.
+//! - [`initial`]: [`InitialCondition`] and the start state of each model kind.
+//! - [`models`]: the three right-hand sides [`FullModel`], [`PrescribedWingsModel`],
+//!   [`PrescribedThoraxModel`] and their inputs ([`JointTorques`], [`JointMotion`],
 //!   [`ThoraxAttitude`], [`RecordedAttitude`]).
+//! - [`run`](mod@run): [`run()`], one run of a [`ModelKind`] from an [`InitialCondition`]
+//!   streaming samples to an observer, and [`WingbeatMeans`], the wingbeat averages.
 //! - [`simulate`](mod@simulate): the driver [`simulate()`] returning sampled [`Trajectory`]s.
 //! - [`options`]: [`DynamicsOptions`] (serde, for scenario files) and
 //!   [`AccelerationCoupling`].
@@ -21,7 +25,7 @@
 //! - [`mass`]: the mass model, re-exported from danaus-morphology.
 //!
 //! ```
-//! use danaus_dynamics::{Multibody, DynamicsOptions, PositionModel, simulate};
+//! use danaus_dynamics::{Multibody, DynamicsOptions, PrescribedThoraxModel, simulate};
 //! use danaus_dynamics::integrate::IntegratorOptions;
 //! use danaus_kinematics::FlightKinematics;
 //! use danaus_lie::Vec3;
@@ -30,8 +34,8 @@
 //! let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default())?;
 //! let k = FlightKinematics::monarch_paper();
 //! let period = k.period();
-//! let model = PositionModel::new(body, k.clone(), k);
-//! let y0 = PositionModel::<FlightKinematics, FlightKinematics>::state(
+//! let model = PrescribedThoraxModel::new(body, k.clone(), k);
+//! let y0 = PrescribedThoraxModel::<FlightKinematics, FlightKinematics>::state(
 //!     &Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
 //! let traj = simulate(&model, 0.0, &y0, &[period], &IntegratorOptions::adaptive(1e-6, 1e-9))?;
 //! assert!(traj.samples[0].configuration.x[0] > 0.0); // it flew forward
@@ -44,20 +48,26 @@ pub mod config;
 pub mod error;
 pub mod forces;
 pub mod inertia;
+pub mod initial;
 pub mod integrate;
+pub mod kind;
 pub mod mass;
 pub mod models;
 pub mod multibody;
 pub mod options;
+pub mod run;
 pub mod simulate;
 
 pub use config::{Configuration, Link, Mat15, Vec15, Velocity};
 pub use error::DynamicsError;
+pub use initial::{InitialCondition, StartState};
+pub use kind::ModelKind;
 pub use models::{
-    ComputedTorque, FullModel, FullState, JointMotion, JointTorques, Model, PositionModel,
-    PositionState, RecordedAttitude, ThoraxAttitude, ThoraxModel, ThoraxModelState, ZeroTorques,
-    configuration_on_motion,
+    ComputedTorque, FullModel, FullState, JointMotion, JointTorques, Model, PrescribedThoraxModel,
+    PrescribedThoraxState, PrescribedWingsModel, PrescribedWingsState, RecordedAttitude,
+    ThoraxAttitude, ZeroTorques, configuration_on_motion,
 };
 pub use multibody::{DerivedOutputs, Evaluation, Loads, Multibody};
 pub use options::{AccelerationCoupling, DynamicsOptions};
+pub use run::{Run, WingbeatAverager, WingbeatMeans, run, wingbeat_times};
 pub use simulate::{Sample, Trajectory, simulate};

@@ -3,8 +3,8 @@
 //! | model | equations | state `State<K, M>` | driven by |
 //! |---|---|---|---|
 //! | [`FullModel`] | (57) | `K = 4` (R, Q_R, Q_L, Q_A), `M = 18` (x, x_dot, Omega, Omega_R, Omega_L, Omega_A) | [`JointTorques`] |
-//! | [`ThoraxModel`] | (60)/(62), torques (61) | `K = 1` (R), `M = 9` (x, x_dot, Omega) | [`JointMotion`] |
-//! | [`PositionModel`] | (63), torques (61) | `K = 0`, `M = 6` (x, x_dot) | [`JointMotion`] + [`ThoraxAttitude`] |
+//! | [`PrescribedWingsModel`] | (60)/(62), torques (61) | `K = 1` (R), `M = 9` (x, x_dot, Omega) | [`JointMotion`] |
+//! | [`PrescribedThoraxModel`] | (63), torques (61) | `K = 0`, `M = 6` (x, x_dot) | [`JointMotion`] + [`ThoraxAttitude`] |
 //!
 //! (The brief's `M = 21` for the full model counts one block too many: the six 3-vectors
 //! make 18.) Every model also reconstructs the whole vehicle state at `(t, y)`
@@ -23,9 +23,9 @@ use crate::multibody::{Evaluation, Multibody};
 /// The state of the full model (57).
 pub type FullState = State<4, 18>;
 /// The state of the prescribed-joint model (62).
-pub type ThoraxModelState = State<1, 9>;
+pub type PrescribedWingsState = State<1, 9>;
 /// The state of the prescribed-attitude model (63).
-pub type PositionState = State<0, 6>;
+pub type PrescribedThoraxState = State<0, 6>;
 
 /// Joint torques `[tau_R, tau_L, tau_A]`, resolved in F_B, as functions of time and state:
 /// what drives the full model (57). Implement it to plug in a controller.
@@ -54,7 +54,7 @@ impl<F: Fn(f64, &Configuration, &Velocity) -> [Vec3; 3]> JointTorques for F {
 /// evaluated on the full model's own state: at `(t, g, xi)` the thorax acceleration is
 /// solved from (62) with the prescribed joint accelerations, and (61) gives the torques.
 /// Driving [`FullModel`] with it from a state on the prescribed motion reproduces the
-/// [`ThoraxModel`] solution (a computed-torque controller without feedback).
+/// [`PrescribedWingsModel`] solution (a computed-torque controller without feedback).
 #[derive(Debug, Clone)]
 pub struct ComputedTorque<P: JointMotion = FlightKinematics> {
     body: Multibody,
@@ -345,12 +345,12 @@ impl<T: JointTorques> LieOde<4, 18> for FullModel<T> {
 
 /// Prescribed wings and abdomen, eq. (62): the thorax position and attitude are free.
 #[derive(Debug, Clone)]
-pub struct ThoraxModel<P: JointMotion = FlightKinematics> {
+pub struct PrescribedWingsModel<P: JointMotion = FlightKinematics> {
     body: Multibody,
     joints: P,
 }
 
-impl<P: JointMotion> ThoraxModel<P> {
+impl<P: JointMotion> PrescribedWingsModel<P> {
     /// The model of `body` with the joints moving as `joints` prescribes.
     pub fn new(body: Multibody, joints: P) -> Self {
         Self { body, joints }
@@ -362,7 +362,7 @@ impl<P: JointMotion> ThoraxModel<P> {
     }
 
     /// The state `(R; x, x_dot, Omega)`.
-    pub fn state(x: &Vec3, r: &Mat3, x_dot: &Vec3, omega: &Vec3) -> ThoraxModelState {
+    pub fn state(x: &Vec3, r: &Mat3, x_dot: &Vec3, omega: &Vec3) -> PrescribedWingsState {
         let mut v = SVector::<f64, 9>::zeros();
         v.fixed_rows_mut::<3>(0).copy_from(x);
         v.fixed_rows_mut::<3>(3).copy_from(x_dot);
@@ -371,8 +371,8 @@ impl<P: JointMotion> ThoraxModel<P> {
     }
 }
 
-impl<P: JointMotion> Model<1, 9> for ThoraxModel<P> {
-    fn evaluate(&self, t: f64, y: &ThoraxModelState) -> Result<Evaluation, DynamicsError> {
+impl<P: JointMotion> Model<1, 9> for PrescribedWingsModel<P> {
+    fn evaluate(&self, t: f64, y: &PrescribedWingsState) -> Result<Evaluation, DynamicsError> {
         let m = self.joints.joint_motion(t);
         let g = Configuration {
             x: v3(&y.vector, 0),
@@ -393,8 +393,8 @@ impl<P: JointMotion> Model<1, 9> for ThoraxModel<P> {
     }
 }
 
-impl<P: JointMotion> LieOde<1, 9> for ThoraxModel<P> {
-    fn eval(&self, t: f64, y: &ThoraxModelState) -> Result<Tangent<1, 9>, RhsError> {
+impl<P: JointMotion> LieOde<1, 9> for PrescribedWingsModel<P> {
+    fn eval(&self, t: f64, y: &PrescribedWingsState) -> Result<Tangent<1, 9>, RhsError> {
         let e = self.evaluate(t, y)?;
         let mut d = SVector::<f64, 9>::zeros();
         d.fixed_rows_mut::<3>(0).copy_from(&e.velocity.x_dot);
@@ -406,13 +406,16 @@ impl<P: JointMotion> LieOde<1, 9> for ThoraxModel<P> {
 
 /// Prescribed wings, abdomen and thorax attitude, eq. (63): only the position is free.
 #[derive(Debug, Clone)]
-pub struct PositionModel<P: JointMotion = FlightKinematics, A: ThoraxAttitude = FlightKinematics> {
+pub struct PrescribedThoraxModel<
+    P: JointMotion = FlightKinematics,
+    A: ThoraxAttitude = FlightKinematics,
+> {
     body: Multibody,
     joints: P,
     attitude: A,
 }
 
-impl<P: JointMotion, A: ThoraxAttitude> PositionModel<P, A> {
+impl<P: JointMotion, A: ThoraxAttitude> PrescribedThoraxModel<P, A> {
     /// The model of `body` with the joints moving as `joints` and the thorax turning as
     /// `attitude` prescribe.
     pub fn new(body: Multibody, joints: P, attitude: A) -> Self {
@@ -424,7 +427,7 @@ impl<P: JointMotion, A: ThoraxAttitude> PositionModel<P, A> {
     }
 
     /// The state `(x, x_dot)`.
-    pub fn state(x: &Vec3, x_dot: &Vec3) -> PositionState {
+    pub fn state(x: &Vec3, x_dot: &Vec3) -> PrescribedThoraxState {
         let mut v = SVector::<f64, 6>::zeros();
         v.fixed_rows_mut::<3>(0).copy_from(x);
         v.fixed_rows_mut::<3>(3).copy_from(x_dot);
@@ -432,8 +435,8 @@ impl<P: JointMotion, A: ThoraxAttitude> PositionModel<P, A> {
     }
 }
 
-impl<P: JointMotion, A: ThoraxAttitude> Model<0, 6> for PositionModel<P, A> {
-    fn evaluate(&self, t: f64, y: &PositionState) -> Result<Evaluation, DynamicsError> {
+impl<P: JointMotion, A: ThoraxAttitude> Model<0, 6> for PrescribedThoraxModel<P, A> {
+    fn evaluate(&self, t: f64, y: &PrescribedThoraxState) -> Result<Evaluation, DynamicsError> {
         let m = self.joints.joint_motion(t);
         let th = self.attitude.thorax_attitude(t)?;
         let g = Configuration {
@@ -460,8 +463,8 @@ impl<P: JointMotion, A: ThoraxAttitude> Model<0, 6> for PositionModel<P, A> {
     }
 }
 
-impl<P: JointMotion, A: ThoraxAttitude> LieOde<0, 6> for PositionModel<P, A> {
-    fn eval(&self, t: f64, y: &PositionState) -> Result<Tangent<0, 6>, RhsError> {
+impl<P: JointMotion, A: ThoraxAttitude> LieOde<0, 6> for PrescribedThoraxModel<P, A> {
+    fn eval(&self, t: f64, y: &PrescribedThoraxState) -> Result<Tangent<0, 6>, RhsError> {
         let e = self.evaluate(t, y)?;
         let mut d = SVector::<f64, 6>::zeros();
         d.fixed_rows_mut::<3>(0).copy_from(&e.velocity.x_dot);

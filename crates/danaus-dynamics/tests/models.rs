@@ -8,7 +8,8 @@ use danaus_dynamics::integrate::{IntegrationError, IntegratorOptions, Method, St
 use danaus_dynamics::simulate::linspace;
 use danaus_dynamics::{
     ComputedTorque, Configuration, DynamicsError, DynamicsOptions, FullModel, JointMotion, Model,
-    Multibody, PositionModel, RecordedAttitude, ThoraxModel, Velocity, ZeroTorques, simulate,
+    Multibody, PrescribedThoraxModel, PrescribedWingsModel, RecordedAttitude, Velocity,
+    ZeroTorques, simulate,
 };
 use danaus_kinematics::{AttitudeMotion, FlightKinematics};
 use danaus_lie::{Mat3, Vec3, so3};
@@ -203,8 +204,8 @@ fn without_air_and_with_fixed_wings_the_thorax_falls_at_g() {
     let x_dot0 = Vec3::new(1.0, 0.0, -0.3);
     let times = [0.1, 0.2, 0.5];
     let opts = IntegratorOptions::adaptive(1e-10, 1e-13);
-    let thorax = ThoraxModel::new(body.clone(), frozen());
-    let y0 = ThoraxModel::<Frozen>::state(&Vec3::zeros(), &r0, &x_dot0, &Vec3::zeros());
+    let thorax = PrescribedWingsModel::new(body.clone(), frozen());
+    let y0 = PrescribedWingsModel::<Frozen>::state(&Vec3::zeros(), &r0, &x_dot0, &Vec3::zeros());
     let traj = simulate(&thorax, 0.0, &y0, &times, &opts).unwrap();
     for s in &traj.samples {
         let expect = x_dot0 * s.t + Vec3::new(0.0, 0.0, 0.5 * 9.81 * s.t * s.t);
@@ -257,8 +258,8 @@ fn without_air_and_with_fixed_wings_the_thorax_falls_at_g() {
         ],
     )
     .unwrap();
-    let pos = PositionModel::new(body, frozen(), attitude);
-    let y0 = PositionModel::<Frozen, RecordedAttitude>::state(&Vec3::zeros(), &x_dot0);
+    let pos = PrescribedThoraxModel::new(body, frozen(), attitude);
+    let y0 = PrescribedThoraxModel::<Frozen, RecordedAttitude>::state(&Vec3::zeros(), &x_dot0);
     let traj = simulate(&pos, 0.0, &y0, &times, &opts).unwrap();
     for s in &traj.samples {
         let expect = x_dot0 * s.t + Vec3::new(0.0, 0.0, 0.5 * 9.81 * s.t * s.t);
@@ -268,7 +269,7 @@ fn without_air_and_with_fixed_wings_the_thorax_falls_at_g() {
 
 fn thorax_start(k: &FlightKinematics) -> State<1, 9> {
     let th = k.thorax(0.0);
-    ThoraxModel::<FlightKinematics>::state(
+    PrescribedWingsModel::<FlightKinematics>::state(
         &Vec3::zeros(),
         &th.attitude,
         &Vec3::new(1.0, 0.0, -0.3),
@@ -288,7 +289,7 @@ fn full_model_driven_by_the_torques_of_61_reproduces_the_62_solution() {
     // 1e-8); at rtol 1e-12 it is at most 3.5e-11 in R, 2.5e-12 in x, 1.4e-12 in Q_i,
     // 5.5e-11 in Omega_i and 5e-11 relative in the torques. Bounds are 30x or more above.
     let opts = IntegratorOptions::adaptive(1e-12, 1e-15);
-    let reduced = ThoraxModel::new(body.clone(), k.clone());
+    let reduced = PrescribedWingsModel::new(body.clone(), k.clone());
     let y0 = thorax_start(&k);
     let tr = simulate(&reduced, 0.0, &y0, &times, &opts).unwrap();
 
@@ -332,7 +333,7 @@ fn position_model_fed_the_attitude_of_a_62_solution_gives_the_same_x() {
     let n = 2000;
     let times = linspace(0.0, 2.0 * period, n);
     let opts = IntegratorOptions::adaptive(1e-10, 1e-13);
-    let reduced = ThoraxModel::new(body.clone(), k.clone());
+    let reduced = PrescribedWingsModel::new(body.clone(), k.clone());
     let tr = simulate(&reduced, 0.0, &thorax_start(&k), &times, &opts).unwrap();
     let motions = tr
         .samples
@@ -344,8 +345,8 @@ fn position_model_fed_the_attitude_of_a_62_solution_gives_the_same_x() {
         })
         .collect();
     let rec = RecordedAttitude::new(times.clone(), motions).unwrap();
-    let pos = PositionModel::new(body, k.clone(), rec);
-    let y0 = PositionModel::<FlightKinematics, RecordedAttitude>::state(
+    let pos = PrescribedThoraxModel::new(body, k.clone(), rec);
+    let y0 = PrescribedThoraxModel::<FlightKinematics, RecordedAttitude>::state(
         &Vec3::zeros(),
         &Vec3::new(1.0, 0.0, -0.3),
     );
@@ -379,7 +380,7 @@ fn energy_balance_with_air_along_62() {
     let period = k.period();
     let n = 4000;
     let times = linspace(0.0, period, n);
-    let reduced = ThoraxModel::new(body, k.clone());
+    let reduced = PrescribedWingsModel::new(body, k.clone());
     let tr = simulate(
         &reduced,
         0.0,
@@ -415,7 +416,7 @@ fn energy_balance_with_air_along_62() {
 fn symmetric_flight_stays_in_the_symmetry_plane() {
     let body = monarch(DynamicsOptions::default());
     let k = FlightKinematics::monarch_paper();
-    let reduced = ThoraxModel::new(body, k.clone());
+    let reduced = PrescribedWingsModel::new(body, k.clone());
     let tr = simulate(
         &reduced,
         0.0,
@@ -439,7 +440,7 @@ fn symmetric_flight_stays_in_the_symmetry_plane() {
 fn nan_state_stops_with_an_error_naming_time_and_cause() {
     let body = monarch(DynamicsOptions::default());
     let k = FlightKinematics::monarch_paper();
-    let model = ThoraxModel::new(body.clone(), k.clone());
+    let model = PrescribedWingsModel::new(body.clone(), k.clone());
     let mut y0 = thorax_start(&k);
     y0.vector[3] = f64::NAN;
     let err = simulate(&model, 0.0, &y0, &[0.1], &IntegratorOptions::default()).unwrap_err();
@@ -543,7 +544,7 @@ fn full_model_driven_open_loop_by_the_recorded_torques_of_61_follows_62() {
     let t1 = 0.5 * period;
     let times = linspace(0.0, t1, n);
     let opts = IntegratorOptions::adaptive(1e-10, 1e-13);
-    let reduced = ThoraxModel::new(body.clone(), k.clone());
+    let reduced = PrescribedWingsModel::new(body.clone(), k.clone());
     let tr = simulate(&reduced, 0.0, &thorax_start(&k), &times, &opts).unwrap();
     let torques = SampledTorques {
         t0: 0.0,
@@ -621,8 +622,8 @@ fn recorded_attitude_interpolation_is_fourth_order() {
 fn a_recording_too_short_for_the_integration_is_an_error_naming_the_time() {
     let k = FlightKinematics::monarch_paper();
     let rec = RecordedAttitude::new(vec![0.0, 0.05], vec![k.thorax(0.0), k.thorax(0.05)]).unwrap();
-    let pos = PositionModel::new(monarch(DynamicsOptions::default()), k.clone(), rec);
-    let y0 = PositionModel::<FlightKinematics, RecordedAttitude>::state(
+    let pos = PrescribedThoraxModel::new(monarch(DynamicsOptions::default()), k.clone(), rec);
+    let y0 = PrescribedThoraxModel::<FlightKinematics, RecordedAttitude>::state(
         &Vec3::zeros(),
         &Vec3::new(1.0, 0.0, -0.3),
     );
@@ -646,8 +647,8 @@ fn downstrokes_lift_and_upstrokes_push_forward_as_the_paper_reports() {
     let k = FlightKinematics::monarch_paper();
     let period = k.period();
     let body = monarch(DynamicsOptions::default());
-    let model = PositionModel::new(body, k.clone(), k.clone());
-    let y0 = PositionModel::<FlightKinematics, FlightKinematics>::state(
+    let model = PrescribedThoraxModel::new(body, k.clone(), k.clone());
+    let y0 = PrescribedThoraxModel::<FlightKinematics, FlightKinematics>::state(
         &Vec3::zeros(),
         &Vec3::new(1.0, 0.0, -0.3),
     );
@@ -693,7 +694,7 @@ fn flapping_in_vacuum_the_mass_centre_falls_at_g_and_spin_about_it_is_conserved(
     });
     let mass = *body.mass_model();
     let k = FlightKinematics::monarch_paper();
-    let model = ThoraxModel::new(body, k.clone());
+    let model = PrescribedWingsModel::new(body, k.clone());
     let traj = simulate(
         &model,
         0.0,

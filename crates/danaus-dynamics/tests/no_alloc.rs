@@ -9,7 +9,8 @@ use std::cell::Cell;
 use danaus_dynamics::integrate::LieOde;
 use danaus_dynamics::options::AccelerationCoupling;
 use danaus_dynamics::{
-    ComputedTorque, DynamicsOptions, FullModel, Multibody, PositionModel, ThoraxModel,
+    ComputedTorque, DynamicsOptions, FullModel, Multibody, PrescribedThoraxModel,
+    PrescribedWingsModel,
 };
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
@@ -60,11 +61,13 @@ fn right_hand_sides_do_not_allocate() {
         };
         let body = Multibody::new(&Insect::monarch(), options).unwrap();
 
-        let m63 = PositionModel::new(body.clone(), k.clone(), k.clone());
-        let y63 =
-            PositionModel::<FlightKinematics, FlightKinematics>::state(&Vec3::zeros(), &x_dot);
-        let m62 = ThoraxModel::new(body.clone(), k.clone());
-        let y62 = ThoraxModel::<FlightKinematics>::state(
+        let m63 = PrescribedThoraxModel::new(body.clone(), k.clone(), k.clone());
+        let y63 = PrescribedThoraxModel::<FlightKinematics, FlightKinematics>::state(
+            &Vec3::zeros(),
+            &x_dot,
+        );
+        let m62 = PrescribedWingsModel::new(body.clone(), k.clone());
+        let y62 = PrescribedWingsModel::<FlightKinematics>::state(
             &Vec3::zeros(),
             &th.attitude,
             &x_dot,
@@ -108,15 +111,15 @@ trait EvalForTest {
     fn evaluate_for_test(
         &self,
         t: f64,
-        y: &danaus_dynamics::ThoraxModelState,
+        y: &danaus_dynamics::PrescribedWingsState,
     ) -> (danaus_dynamics::Configuration, danaus_dynamics::Velocity);
 }
 
-impl EvalForTest for ThoraxModel<FlightKinematics> {
+impl EvalForTest for PrescribedWingsModel<FlightKinematics> {
     fn evaluate_for_test(
         &self,
         t: f64,
-        y: &danaus_dynamics::ThoraxModelState,
+        y: &danaus_dynamics::PrescribedWingsState,
     ) -> (danaus_dynamics::Configuration, danaus_dynamics::Velocity) {
         use danaus_dynamics::Model;
         let e = self.evaluate(t, y).unwrap();

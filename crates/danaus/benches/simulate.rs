@@ -2,7 +2,7 @@
 //! (model 63) and 1 wingbeat of the prescribed-wings model (62), scenario to trajectory.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use danaus::{Duration, Model, Scenario, simulate};
+use danaus::{Duration, ModelKind, Scenario, simulate};
 
 fn benches(c: &mut Criterion) {
     let fig12 = Scenario::monarch_default();
@@ -10,7 +10,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| simulate(std::hint::black_box(&fig12)).expect("simulates"))
     });
     let mut wings = Scenario::monarch_default();
-    wings.model = Model::PrescribedWings;
+    wings.model = ModelKind::PrescribedWings;
     wings.duration = Duration::Wingbeats(1.0);
     c.bench_function("facade/simulate_62_1_wingbeat", |b| {
         b.iter(|| simulate(std::hint::black_box(&wings)).expect("simulates"))

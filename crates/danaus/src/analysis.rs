@@ -6,17 +6,22 @@
 
 use std::path::{Path, PathBuf};
 
-use danaus_analysis::OrbitModel;
 use danaus_analysis::abdomen::{self, AbdomenStudyInput, AbdomenStudyReport};
-use danaus_analysis::floquet::{self, FloquetOptions, FloquetProblem, InitialCondition};
+use danaus_analysis::floquet::{self, FloquetOptions, FloquetProblem};
 use danaus_analysis::sweep::{BuiltinEvaluator, Design, Shard, SweepResult, SweepSpec};
 use danaus_analysis::torques::JointFeedback;
+use danaus_dynamics::ModelKind;
+use danaus_dynamics::integrate::IntegratorOptions;
 
 use crate::error::{Error, Result};
 use crate::output::atomic::{create_dir, write_bytes_atomic};
-use crate::scenario::Scenario;
+use crate::resolve::Resolved;
+use crate::scenario::{MAX_WINGBEATS, Scenario};
 
 /// The scenario at `path`, or the embedded Monarch default.
+///
+/// # Errors
+/// A file that cannot be read or is not a valid scenario.
 pub fn load_scenario(path: Option<&Path>) -> Result<Scenario> {
     match path {
         Some(p) => Scenario::load(p),
@@ -24,27 +29,34 @@ pub fn load_scenario(path: Option<&Path>) -> Result<Scenario> {
     }
 }
 
-/// The analysis crate's initial condition from a scenario's `[initial]` table (the
-/// position is irrelevant: the dynamics do not depend on it).
-pub fn initial_condition(scenario: &Scenario) -> InitialCondition {
-    InitialCondition {
-        time: scenario.initial.time,
-        velocity: scenario.initial.velocity,
-        thorax_pitch: scenario.initial.thorax_pitch_deg.map(f64::to_radians),
-        angular_velocity: scenario.initial.angular_velocity,
+/// The Floquet problem of a resolved scenario: its insect, kinematics (with the abdomen
+/// override), `[dynamics]` options and `[initial]` condition, for `model`.
+pub fn floquet_problem(resolved: &Resolved, model: ModelKind) -> FloquetProblem {
+    FloquetProblem {
+        insect: resolved.insect.clone(),
+        kinematics: resolved.kinematics.clone(),
+        dynamics: resolved.dynamics().clone(),
+        model,
+        initial: resolved.scenario.initial.clone(),
     }
 }
 
-/// The Floquet problem of a scenario: its insect, kinematics (with the abdomen override),
-/// dynamics options (aerodynamics, wind) and initial condition, for `model`.
-pub fn floquet_problem(scenario: &Scenario, model: OrbitModel) -> Result<FloquetProblem> {
-    Ok(FloquetProblem {
-        insect: scenario.insect()?,
-        kinematics: scenario.flight_kinematics()?,
-        dynamics: crate::simulate::dynamics_options(scenario),
-        model,
-        initial: initial_condition(scenario),
-    })
+/// The integrator of the Floquet analysis: `tolerances` (`--rtol`, `--atol`) when given,
+/// else the scenario's `[integrator]` tightened to
+/// [`floquet::tightened_integrator`]'s limits (Newton's differences of the Poincare map
+/// amplify the integration noise, so it needs `rtol <= 1e-10`, `atol <= 1e-12`).
+pub fn floquet_integrator(
+    resolved: &Resolved,
+    tolerances: Option<(f64, f64)>,
+) -> IntegratorOptions {
+    match tolerances {
+        Some((rtol, atol)) => IntegratorOptions {
+            rtol,
+            atol,
+            ..*resolved.integrator()
+        },
+        None => floquet::tightened_integrator(resolved.integrator()),
+    }
 }
 
 /// The JSON summary written as `floquet.json`: the whole [`floquet::FloquetReport`]
@@ -92,22 +104,29 @@ pub fn write_floquet(
     Ok(written)
 }
 
-/// Runs the Floquet analysis of a scenario (`joint_feedback`: the full model's joint
-/// feedback, ignored by the other models; a non-default one with another model is an
-/// error rather than silently unused).
+/// Runs the Floquet analysis of a resolved scenario with `integrator` (see
+/// [`floquet_integrator`]; `joint_feedback`: the full model's joint feedback, ignored by
+/// the other models; a non-default one with another model is an error rather than
+/// silently unused).
+///
+/// # Errors
+/// Feedback with a model other than (57), invalid options (e.g. too many convergence
+/// wingbeats), a failing analysis.
 pub fn run_floquet(
-    scenario: &Scenario,
-    model: OrbitModel,
+    resolved: &Resolved,
+    model: ModelKind,
     convergence_wingbeats: usize,
     joint_feedback: JointFeedback,
+    integrator: IntegratorOptions,
 ) -> Result<floquet::FloquetReport> {
-    if model != OrbitModel::Full && !joint_feedback.is_open_loop() {
+    if model != ModelKind::Full && !joint_feedback.is_open_loop() {
         return Err(Error::Invalid(format!(
             "--joint-frequency applies to --model full only (got --model {model})"
         )));
     }
-    let problem = floquet_problem(scenario, model)?;
+    let problem = floquet_problem(resolved, model);
     let options = FloquetOptions {
+        integrator,
         convergence_wingbeats,
         joint_feedback,
         ..FloquetOptions::default()
@@ -115,18 +134,25 @@ pub fn run_floquet(
     Ok(floquet::analyse(&problem, &options)?)
 }
 
-/// The abdomen study of a scenario's insect, kinematics, dynamics and initial condition.
+/// The abdomen study of a resolved scenario's insect, kinematics, `[dynamics]`,
+/// `[integrator]` and `[initial]`.
+///
+/// # Errors
+/// `wingbeats` outside `[1, MAX_WINGBEATS]`, a failing simulation.
 pub fn run_abdomen_study(
-    scenario: &Scenario,
-    models: Vec<OrbitModel>,
+    resolved: &Resolved,
+    models: Vec<ModelKind>,
     wingbeats: usize,
 ) -> Result<AbdomenStudyReport> {
-    if wingbeats == 0 {
-        return Err(Error::Invalid("--wingbeats must be at least 1".into()));
+    if wingbeats == 0 || wingbeats as f64 > MAX_WINGBEATS {
+        return Err(Error::Invalid(format!(
+            "--wingbeats {wingbeats} is outside [1, {MAX_WINGBEATS:e}]"
+        )));
     }
-    let mut input = AbdomenStudyInput::new(scenario.insect()?, scenario.flight_kinematics()?);
-    input.dynamics = crate::simulate::dynamics_options(scenario);
-    input.initial = initial_condition(scenario);
+    let mut input = AbdomenStudyInput::new(resolved.insect.clone(), resolved.kinematics.clone());
+    input.dynamics = resolved.dynamics().clone();
+    input.integrator = *resolved.integrator();
+    input.initial = resolved.scenario.initial.clone();
     input.models = models;
     input.wingbeats = wingbeats;
     input.average_wingbeats = input.average_wingbeats.min(wingbeats.div_ceil(2)).max(1);
@@ -172,7 +198,7 @@ pub fn write_abdomen_study(
     let mut written = vec![md, csv];
     if figures {
         let mut figs = Vec::new();
-        for model in OrbitModel::ALL {
+        for model in abdomen::DEFAULT_MODELS {
             let series: Vec<crate::figures::AbdomenSeries> = report
                 .cases
                 .iter()
@@ -183,9 +209,9 @@ pub fn write_abdomen_study(
                 continue;
             }
             let stem = match model {
-                OrbitModel::Position => "abdomen_study_position",
-                OrbitModel::Thorax => "abdomen_study_thorax",
-                OrbitModel::Full => "abdomen_study_full",
+                ModelKind::PrescribedThorax => "abdomen_study_position",
+                ModelKind::PrescribedWings => "abdomen_study_thorax",
+                ModelKind::Full => "abdomen_study_full",
             };
             let mut fig = crate::figures::abdomen_series_figure(&series);
             fig.title = format!("{} — {model}", fig.title);
@@ -196,16 +222,18 @@ pub fn write_abdomen_study(
     Ok(written)
 }
 
-/// The evaluator of a sweep: the built-in one on the scenario's insect, kinematics and
-/// dynamics options (the embedded Monarch without a scenario), with the spec's base case.
-pub fn sweep_evaluator(spec: &SweepSpec, scenario: Option<&Scenario>) -> Result<BuiltinEvaluator> {
+/// The evaluator of a sweep: the built-in one on the scenario's insect, kinematics,
+/// `[dynamics]` and `[integrator]` (the embedded Monarch and the defaults without a
+/// scenario), with the spec's base case (whose own `integrator`, if given, wins).
+pub fn sweep_evaluator(spec: &SweepSpec, scenario: Option<&Resolved>) -> BuiltinEvaluator {
     let mut e = BuiltinEvaluator::monarch(spec.base.clone());
-    if let Some(s) = scenario {
-        e.insect = s.insect()?;
-        e.kinematics = s.flight_kinematics()?;
-        e.dynamics = crate::simulate::dynamics_options(s);
+    if let Some(r) = scenario {
+        e.insect = r.insect.clone();
+        e.kinematics = r.kinematics.clone();
+        e.dynamics = r.dynamics().clone();
+        e.integrator = *r.integrator();
     }
-    Ok(e)
+    e
 }
 
 /// The CSV file name of a sweep run: `sweep.csv`, or `sweep-shard-I-of-N.csv` for a shard.
@@ -283,16 +311,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn initial_condition_takes_the_scenario_values_in_radians() {
+    fn floquet_takes_the_scenario_initial_condition_and_tightens_its_tolerances() {
         let mut s = Scenario::monarch_default();
         s.initial.time = 0.01;
         s.initial.velocity = [0.5, 0.1, -0.2];
-        s.initial.thorax_pitch_deg = Some(90.0);
-        let ic = initial_condition(&s);
-        assert_eq!(ic.time, 0.01);
-        assert_eq!(ic.velocity, [0.5, 0.1, -0.2]);
-        assert!((ic.thorax_pitch.unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
-        assert_eq!(ic.angular_velocity, None);
+        s.initial.thorax_pitch = Some(std::f64::consts::FRAC_PI_2);
+        let r = s.resolve().unwrap();
+        let p = floquet_problem(&r, ModelKind::PrescribedWings);
+        assert_eq!(p.initial, s.initial);
+        let i = floquet_integrator(&r, None);
+        assert!(i.rtol <= 1e-10 && i.atol <= 1e-12, "{i:?}");
+        let i = floquet_integrator(&r, Some((1e-9, 1e-11)));
+        assert_eq!((i.rtol, i.atol), (1e-9, 1e-11));
     }
 
     /// The full model's joint feedback with another model is a typed error, not silently
@@ -300,20 +330,21 @@ mod tests {
     /// cause named, before any integration.
     #[test]
     fn full_model_options_are_checked() {
-        let s = Scenario::monarch_default();
+        let s = Scenario::monarch_default().resolve().unwrap();
+        let i = floquet_integrator(&s, None);
         let stiff = JointFeedback {
             frequency_hz: 120.0,
             damping_ratio: 0.7,
         };
-        let e = run_floquet(&s, OrbitModel::Position, 0, stiff).unwrap_err();
+        let e = run_floquet(&s, ModelKind::PrescribedThorax, 0, stiff, i).unwrap_err();
         assert!(e.to_string().contains("--model full"), "{e}");
         let bad = JointFeedback {
             frequency_hz: -1.0,
             damping_ratio: 0.7,
         };
-        let e = run_floquet(&s, OrbitModel::Full, 0, bad).unwrap_err();
+        let e = run_floquet(&s, ModelKind::Full, 0, bad, i).unwrap_err();
         assert!(e.to_string().contains("frequency_hz"), "{e}");
-        let e = run_abdomen_study(&s, vec![OrbitModel::Full], 2).unwrap_err();
+        let e = run_abdomen_study(&s, vec![ModelKind::Full], 2).unwrap_err();
         assert!(e.to_string().contains("full model (57)"), "{e}");
     }
 
@@ -328,22 +359,22 @@ mod tests {
     /// joint power is exactly zero while the undulating ones are not.
     #[test]
     fn abdomen_study_csv_and_the_fixed_abdomen_does_no_work() {
-        let s = Scenario::monarch_default();
-        let report = run_abdomen_study(&s, vec![OrbitModel::Position], 2).unwrap();
+        let s = Scenario::monarch_default().resolve().unwrap();
+        let report = run_abdomen_study(&s, vec![ModelKind::PrescribedThorax], 2).unwrap();
         let csv = abdomen_csv(&report);
         let lines: Vec<&str> = csv.lines().collect();
         assert_eq!(lines.len(), 1 + 3, "{csv}");
         let power_abdomen = |mode: &str| -> f64 {
             let row = lines
                 .iter()
-                .find(|l| l.starts_with(&format!("position,{mode},")))
+                .find(|l| l.starts_with(&format!("prescribed-thorax,{mode},")))
                 .unwrap();
             row.split(',').nth(6).unwrap().parse().unwrap()
         };
         assert_eq!(power_abdomen("fixed"), 0.0);
         assert!(power_abdomen("measured").abs() > 0.0);
         assert!(power_abdomen("opposite").abs() > 0.0);
-        assert!(run_abdomen_study(&s, vec![OrbitModel::Position], 0).is_err());
+        assert!(run_abdomen_study(&s, vec![ModelKind::PrescribedThorax], 0).is_err());
     }
 
     /// A figure that cannot be written (missing directory) is a warning; the heat map is

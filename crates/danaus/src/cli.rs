@@ -9,8 +9,14 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::{Error, Result, Scenario};
+use crate::{Error, ModelKind, Result, Scenario};
 use clap::{Parser, Subcommand};
+
+/// Parses `--model`: the kebab-case names of [`ModelKind`] and their aliases
+/// (`position`, `thorax`, `63`, `62`, `57`).
+fn parse_model(s: &str) -> std::result::Result<ModelKind, danaus_dynamics::kind::UnknownModelKind> {
+    s.parse()
+}
 
 /// Flight dynamics of flapping-wing flyers (the Monarch butterfly).
 #[derive(Debug, Parser)]
@@ -67,14 +73,21 @@ pub enum Command {
     /// floquet.md, floquet.json and figures of the multipliers and the convergence.
     Floquet {
         /// A scenario TOML file (default: the embedded Monarch); its insect, kinematics,
-        /// aerodynamics, wind and initial condition are used.
+        /// `[dynamics]`, `[integrator]` and `[initial]` are used.
         scenario: Option<PathBuf>,
-        /// The model: `position` = eq. (63) (3x3, fast), `thorax` = eq. (62) (9x9, a few
-        /// seconds) or `full` = eq. (57) driven by the (61) torques of the (62) orbit (27x27,
-        /// about a minute with joint feedback; the scenario's model keys
-        /// `prescribed-thorax`, `prescribed-wings` are accepted too).
-        #[arg(long, value_enum, default_value = "position")]
-        model: ModelArg,
+        /// The model: `prescribed-thorax` (alias `position`, `63`) = eq. (63) (3x3, fast),
+        /// `prescribed-wings` (`thorax`, `62`) = eq. (62) (9x9, a few seconds) or `full`
+        /// (`57`) = eq. (57) driven by the (61) torques of the (62) orbit (27x27, about a
+        /// minute with joint feedback).
+        #[arg(long, default_value = "prescribed-thorax", value_parser = parse_model)]
+        model: ModelKind,
+        /// Relative tolerance of the integrator, overriding the scenario's `[integrator]`
+        /// (default: the scenario's, tightened to at most 1e-10, which Newton needs).
+        #[arg(long, requires = "atol")]
+        rtol: Option<f64>,
+        /// Absolute tolerance, with `--rtol` (default: the scenario's, at most 1e-12).
+        #[arg(long, requires = "rtol")]
+        atol: Option<f64>,
         /// Wingbeats of the forward simulation checking the convergence (0 skips it).
         #[arg(long, default_value_t = 20)]
         convergence_wingbeats: usize,
@@ -105,9 +118,11 @@ pub enum Command {
         /// Wingbeats simulated per case (the paper: 50).
         #[arg(long, default_value_t = 50)]
         wingbeats: usize,
-        /// Only this model (default: both).
-        #[arg(long, value_enum)]
-        model: Option<ModelArg>,
+        /// Only this model (`prescribed-thorax`/`position`/`63` or
+        /// `prescribed-wings`/`thorax`/`62`; default: both). The scenario's `[dynamics]`,
+        /// `[integrator]` and `[initial]` are used.
+        #[arg(long, value_parser = parse_model)]
+        model: Option<ModelKind>,
         /// Skip the figures.
         #[arg(long)]
         no_figures: bool,
@@ -147,30 +162,6 @@ pub enum Command {
 /// The default joint-feedback frequency of `floquet --model full` (Hz): about 12 times the
 /// Monarch's wingbeat frequency, where the multipliers are within 3 % of those of (62).
 pub const DEFAULT_JOINT_FREQUENCY_HZ: f64 = 120.0;
-
-/// The `--model` of the analysis commands.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ModelArg {
-    /// Prescribed thorax attitude, eq. (63).
-    #[value(alias = "prescribed-thorax")]
-    Position,
-    /// Free thorax attitude, prescribed wings and abdomen, eq. (62).
-    #[value(alias = "prescribed-wings")]
-    Thorax,
-    /// The full model, eq. (57), driven by the (61) torques of the (62) orbit (Floquet
-    /// only; the abdomen study rejects it).
-    Full,
-}
-
-impl From<ModelArg> for danaus_analysis::OrbitModel {
-    fn from(m: ModelArg) -> Self {
-        match m {
-            ModelArg::Position => danaus_analysis::OrbitModel::Position,
-            ModelArg::Thorax => danaus_analysis::OrbitModel::Thorax,
-            ModelArg::Full => danaus_analysis::OrbitModel::Full,
-        }
-    }
-}
 
 /// What every command needs to know about the terminal.
 pub struct Ui {
@@ -222,6 +213,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Floquet {
             scenario,
             model,
+            rtol,
+            atol,
             convergence_wingbeats,
             joint_frequency,
             joint_damping,
@@ -230,11 +223,12 @@ pub fn run(cli: Cli) -> Result<()> {
         } => floquet(
             &ui,
             scenario.as_deref(),
-            model.into(),
+            model,
+            rtol.zip(atol),
             convergence_wingbeats,
             danaus_analysis::torques::JointFeedback {
                 frequency_hz: joint_frequency.unwrap_or(match model {
-                    ModelArg::Full => DEFAULT_JOINT_FREQUENCY_HZ,
+                    ModelKind::Full => DEFAULT_JOINT_FREQUENCY_HZ,
                     _ => 0.0,
                 }),
                 damping_ratio: joint_damping,
@@ -293,19 +287,38 @@ fn list_written(ui: &Ui, out: &Path, written: &[PathBuf]) {
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn floquet(
     ui: &Ui,
     scenario: Option<&Path>,
-    model: danaus_analysis::OrbitModel,
+    model: ModelKind,
+    tolerances: Option<(f64, f64)>,
     convergence_wingbeats: usize,
     joint_feedback: danaus_analysis::torques::JointFeedback,
     out: &Path,
     figures: bool,
 ) -> Result<()> {
-    let scenario = crate::analysis::load_scenario(scenario)?;
+    let resolved = crate::analysis::load_scenario(scenario)?.resolve()?;
+    let integrator = crate::analysis::floquet_integrator(&resolved, tolerances);
+    ui.say(&format!(
+        "integrator: {:?}, rtol {:e}, atol {:e} ({})",
+        integrator.method,
+        integrator.rtol,
+        integrator.atol,
+        if tolerances.is_some() {
+            "--rtol/--atol"
+        } else {
+            "the scenario's [integrator], tightened to at most 1e-10 / 1e-12"
+        }
+    ));
     let s = spinner(ui, &format!("Floquet analysis, {model}"));
-    let report =
-        crate::analysis::run_floquet(&scenario, model, convergence_wingbeats, joint_feedback);
+    let report = crate::analysis::run_floquet(
+        &resolved,
+        model,
+        convergence_wingbeats,
+        joint_feedback,
+        integrator,
+    );
     s.finish_and_clear();
     let report = report?;
     let mut warnings = Vec::new();
@@ -321,18 +334,18 @@ fn floquet(
 fn abdomen_study(
     ui: &Ui,
     scenario: Option<&Path>,
-    model: Option<ModelArg>,
+    model: Option<ModelKind>,
     wingbeats: usize,
     out: &Path,
     figures: bool,
 ) -> Result<()> {
-    let scenario = crate::analysis::load_scenario(scenario)?;
+    let resolved = crate::analysis::load_scenario(scenario)?.resolve()?;
     let models = match model {
-        Some(m) => vec![m.into()],
-        None => danaus_analysis::OrbitModel::ALL.to_vec(),
+        Some(m) => vec![m],
+        None => danaus_analysis::abdomen::DEFAULT_MODELS.to_vec(),
     };
     let s = spinner(ui, &format!("abdomen study, {wingbeats} wingbeats"));
-    let report = crate::analysis::run_abdomen_study(&scenario, models, wingbeats);
+    let report = crate::analysis::run_abdomen_study(&resolved, models, wingbeats);
     s.finish_and_clear();
     let report = report?;
     let mut warnings = Vec::new();
@@ -361,10 +374,10 @@ fn sweep(
         None => Shard::ALL,
     };
     let scenario = match scenario {
-        Some(p) => Some(Scenario::load(p)?),
+        Some(p) => Some(Scenario::load(p)?.resolve()?),
         None => None,
     };
-    let evaluator = crate::analysis::sweep_evaluator(&spec, scenario.as_ref())?;
+    let evaluator = crate::analysis::sweep_evaluator(&spec, scenario.as_ref());
     let bar = if ui.progress {
         let total = (0..spec.total_points())
             .filter(|k| shard.contains(*k))
@@ -426,15 +439,16 @@ fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Resu
         Some(p) => Scenario::load(p)?,
         None => Scenario::monarch_default(),
     };
+    let resolved = scenario.resolve()?;
     let bar = progress_bar(ui, "simulating");
-    let trajectory = crate::simulate::simulate_with_progress(&scenario, &mut |f| {
+    let trajectory = crate::simulate::simulate_resolved(&resolved, &mut |f| {
         bar.set_position((f * 1000.0) as u64)
     });
     bar.finish_and_clear();
     let trajectory = trajectory?;
     let spinner = spinner(ui, "writing CSV, MCAP and figures");
     let mut warnings = Vec::new();
-    let written = crate::output::write_run(out, &scenario, &trajectory, figures, &mut |w| {
+    let written = crate::output::write_run(out, &resolved, &trajectory, figures, &mut |w| {
         warnings.push(w)
     });
     spinner.finish_and_clear();
@@ -534,7 +548,7 @@ mod tests {
         ]);
         match full {
             Ok(Command::Floquet {
-                model: ModelArg::Full,
+                model: ModelKind::Full,
                 joint_frequency: Some(f),
                 joint_damping,
                 ..
@@ -545,8 +559,13 @@ mod tests {
             other => panic!("{other:?}"),
         }
         for (alias, model) in [
-            ("prescribed-thorax", ModelArg::Position),
-            ("prescribed-wings", ModelArg::Thorax),
+            ("prescribed-thorax", ModelKind::PrescribedThorax),
+            ("position", ModelKind::PrescribedThorax),
+            ("63", ModelKind::PrescribedThorax),
+            ("prescribed-wings", ModelKind::PrescribedWings),
+            ("thorax", ModelKind::PrescribedWings),
+            ("62", ModelKind::PrescribedWings),
+            ("57", ModelKind::Full),
         ] {
             match parse(&["danaus", "floquet", "--model", alias]) {
                 Ok(Command::Floquet { model: m, .. }) => assert_eq!(m, model),

@@ -40,9 +40,6 @@ pub enum Error {
     /// The motion-capture trial could not be read or processed.
     #[error("motion capture: {0}")]
     Mocap(#[from] danaus_mocap::MocapError),
-    /// The aerodynamic model could not be built.
-    #[error("aerodynamics: {0}")]
-    Aero(String),
     /// The equations of motion could not be built or evaluated.
     #[error("dynamics: {0}")]
     Dynamics(#[from] danaus_dynamics::DynamicsError),

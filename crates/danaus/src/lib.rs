@@ -3,12 +3,14 @@
 //! The facade of the Danaus workspace: flight dynamics of flapping-wing flyers, the Monarch
 //! butterfly first. It ties the crates together and owns the `danaus` command line.
 //!
-//! - [`cli`]: the `danaus` command line (simulate, mocap, morphology, synthetic-trial,
+//! - `cli` (feature `cli`, default on): the `danaus` command line (simulate, mocap, morphology, synthetic-trial,
 //!   floquet, abdomen-study, sweep, sweep-merge).
 //! - [`analysis`]: the analysis commands (danaus-analysis on scenarios and files).
 //! - [`error`]: [`Error`], one-line typed errors naming the file, field or time.
 //! - [`report`]: text tables (the morphology beside the paper's Table 1).
-//! - [`scenario`]: [`Scenario`], one run as a TOML file (unknown keys rejected).
+//! - [`scenario`]: [`Scenario`], one run as a TOML file (unknown keys rejected): data only.
+//! - [`resolve`]: [`Scenario::resolve`] loads its files once into a [`Resolved`] (insect,
+//!   kinematics, the measured trial, options) that every command runs on.
 //! - [`mod@simulate`]: [`simulate()`] a scenario into a [`Trajectory`] of [`Sample`]s.
 //! - [`mocap`]: motion-capture trial -> processed frames and fitted kinematics.
 //! - [`output`]: atomic file writing, the trajectory CSV, MCAP for Foxglove.
@@ -31,17 +33,21 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod error;
 pub mod figures;
 pub mod mocap;
 pub mod output;
 pub mod report;
+pub mod resolve;
 pub mod scenario;
 pub mod simulate;
 
+pub use danaus_dynamics::{InitialCondition, ModelKind};
 pub use error::{Error, Result};
-pub use scenario::{Duration, KinematicsSource, Model, MorphologySource, Scenario};
+pub use resolve::Resolved;
+pub use scenario::{Duration, KinematicsSource, MorphologySource, Scenario};
 pub use simulate::{FlightSummary, Sample, Trajectory, simulate};
 
 /// Quasi-steady aerodynamics (paper section III).

@@ -7,16 +7,22 @@
 //! kinematics = "monarch-paper"           # or { file = ".." } / { trial = "..csv" } / [kinematics.inline]
 //! abdomen = "measured"                   # or "fixed" / "opposite" (paper Fig. 13)
 //! model = "prescribed-thorax"            # eq. (63); "prescribed-wings" (62); "full" (57)
-//! wind = [0.0, 0.0, 0.0]                 # m/s, NED
 //!
-//! [initial]
+//! [initial]                              # danaus-dynamics' InitialCondition; each key optional
 //! position = [0.0, 0.0, 0.0]             # m, NED
 //! velocity = [1.0, 0.0, -0.3]            # m/s, NED
+//! # thorax_pitch_deg = 30.0              # models (62), (57); default: the thorax law at t0
+//!
+//! [dynamics]                             # danaus-dynamics' DynamicsOptions; each key optional
+//! gravity = true
+//! aerodynamics = true
+//! wind = [0.0, 0.0, 0.0]                 # m/s, NED
+//! # [dynamics.aero]                      # danaus-aero's AeroOptions
 //!
 //! [duration]
 //! wingbeats = 5                          # or seconds = 0.5
 //!
-//! [integrator]                         # danaus-dynamics' IntegratorOptions
+//! [integrator]                           # danaus-dynamics' IntegratorOptions (these are the defaults)
 //! method = "dopri5"                      # or "rkmk4" with a fixed step h = 2.5e-4 (s)
 //! rtol = 1e-8
 //! atol = 1e-10
@@ -30,8 +36,8 @@
 use std::path::{Path, PathBuf};
 
 use danaus_dynamics::integrate::IntegratorOptions;
-use danaus_kinematics::{AbdomenMode, FlightKinematics, KinematicsSpec};
-use danaus_morphology::Insect;
+use danaus_dynamics::{DynamicsOptions, InitialCondition, ModelKind};
+use danaus_kinematics::{AbdomenMode, KinematicsSpec};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -39,11 +45,23 @@ use crate::error::{Error, Result};
 /// The embedded default scenario: the paper's Fig. 12 run (`data/scenarios/monarch_paper_x.toml`).
 pub const MONARCH_PAPER_X_TOML: &str = include_str!("../../../data/scenarios/monarch_paper_x.toml");
 
+/// The largest `[duration] wingbeats`: 1e5 wingbeats are 2.8 hours of flight at 10 Hz and
+/// minutes of computation (about 2 ms per wingbeat of (63)); beyond that a typo, not a run.
+pub const MAX_WINGBEATS: f64 = 1e5;
+/// The largest `[duration] seconds` (1e5 wingbeats at 10 Hz).
+pub const MAX_SECONDS: f64 = 1e4;
+/// The largest `[output] samples_per_wingbeat` (a wingbeat takes some 200 adaptive steps,
+/// so more samples than this only interpolate).
+pub const MAX_SAMPLES_PER_WINGBEAT: u32 = 10_000;
+/// The largest number of output samples of one run (about 0.5 GB as a whole trajectory in
+/// memory).
+pub const MAX_OUTPUT_SAMPLES: usize = 1_000_000;
+
 /// Where the insect's morphology (Table 1, planform, masses) comes from.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum MorphologySource {
-    /// The embedded Monarch of the paper's Table 1 ([`Insect::monarch`]).
+    /// The embedded Monarch of the paper's Table 1 (`Insect::monarch`).
     #[default]
     Monarch,
     /// A morphology TOML file in danaus-morphology's format.
@@ -54,7 +72,7 @@ pub enum MorphologySource {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum KinematicsSource {
-    /// The authors' Fourier fits to trial 196 ([`FlightKinematics::monarch_paper`]).
+    /// The authors' Fourier fits to trial 196 (`FlightKinematics::monarch_paper`).
     #[default]
     MonarchPaper,
     /// A kinematics TOML file in danaus-kinematics' format.
@@ -63,66 +81,6 @@ pub enum KinematicsSource {
     Inline(Box<KinematicsSpec>),
     /// Fitted from a motion-capture trial (VICON CSV) with danaus-mocap's pipeline.
     Trial(PathBuf),
-}
-
-/// Which equations of motion are integrated (paper section IV).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Model {
-    /// The full multibody model, eq. (57): thorax, both wings and abdomen are free.
-    Full,
-    /// Prescribed wing and abdomen kinematics, free thorax position and attitude, eq. (62).
-    PrescribedWings,
-    /// Prescribed wings, abdomen and thorax attitude; free thorax position, eq. (63).
-    #[default]
-    PrescribedThorax,
-}
-
-impl Model {
-    /// The paper's equation number of the model.
-    pub fn equation(self) -> &'static str {
-        match self {
-            Model::Full => "(57)",
-            Model::PrescribedWings => "(62)",
-            Model::PrescribedThorax => "(63)",
-        }
-    }
-}
-
-/// The initial state of the thorax. Attitude and angular velocity matter only for the
-/// models (62) and (57); by default they are taken from the prescribed thorax pitch law at
-/// t = 0.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct InitialState {
-    /// Initial time `t0` (s); the kinematics laws are evaluated from there.
-    #[serde(default)]
-    pub time: f64,
-    /// Thorax mass-centre position `x(t0)` in F_I (m, NED).
-    #[serde(default)]
-    pub position: [f64; 3],
-    /// Thorax velocity `x_dot(t0)` in F_I (m/s, NED).
-    #[serde(default)]
-    pub velocity: [f64; 3],
-    /// Initial thorax pitch (deg), overriding the kinematics' `theta_B(t0)` (models 62, 57).
-    #[serde(default)]
-    pub thorax_pitch_deg: Option<f64>,
-    /// Initial thorax angular velocity `Omega(t0)` in F_B (rad/s), overriding the
-    /// kinematics' `theta_B_dot(t0) e2` (models 62, 57).
-    #[serde(default)]
-    pub angular_velocity: Option<[f64; 3]>,
-}
-
-impl Default for InitialState {
-    fn default() -> Self {
-        Self {
-            time: 0.0,
-            position: [0.0; 3],
-            velocity: [1.0, 0.0, -0.3],
-            thorax_pitch_deg: None,
-            angular_velocity: None,
-        }
-    }
 }
 
 /// How long to simulate.
@@ -193,21 +151,20 @@ pub struct Scenario {
     pub abdomen: Option<AbdomenMode>,
     /// The equations of motion.
     #[serde(default)]
-    pub model: Model,
-    /// The aerodynamic model's options (danaus-aero's `AeroOptions`).
+    pub model: ModelKind,
+    /// The initial condition (every key optional, each with its own default).
     #[serde(default)]
-    pub aero: danaus_aero::AeroOptions,
-    /// A uniform wind velocity in F_I (m/s, NED).
+    pub initial: InitialCondition,
+    /// The equations of motion's options: gravity, aerodynamics, wind, acceleration
+    /// coupling, and the aerodynamic model's options as `[dynamics.aero]`.
     #[serde(default)]
-    pub wind: [f64; 3],
-    /// The initial state.
-    #[serde(default)]
-    pub initial: InitialState,
+    pub dynamics: DynamicsOptions,
     /// How long to simulate.
     #[serde(default)]
     pub duration: Duration,
     /// The integrator: danaus-dynamics' options (`method = "dopri5"` with `rtol`/`atol`,
-    /// or a fixed-step `"rkmk4"` with step `h` in seconds).
+    /// or a fixed-step `"rkmk4"` with step `h` in seconds); omitted, the documented
+    /// default `IntegratorOptions::default()` (Dormand-Prince, 1e-8 / 1e-10).
     #[serde(default)]
     pub integrator: IntegratorOptions,
     /// The output sampling.
@@ -263,8 +220,15 @@ impl Scenario {
     }
 
     /// The scenario as TOML text.
-    pub fn to_toml_string(&self) -> String {
-        toml::to_string_pretty(self).unwrap_or_default()
+    ///
+    /// # Errors
+    /// [`Error::Scenario`] when a value has no TOML form (a non-finite number cannot be in a
+    /// validated scenario, so this names a programming error rather than bad input).
+    pub fn to_toml_string(&self) -> Result<String> {
+        toml::to_string_pretty(self).map_err(|e| Error::Scenario {
+            origin: self.display_name().to_string(),
+            message: format!("cannot be written as TOML: {e}"),
+        })
     }
 
     /// Checks the values serde cannot: positive duration and sampling, finite numbers.
@@ -283,56 +247,47 @@ impl Scenario {
                 span.0, span.1
             )));
         }
+        let limit = match self.duration {
+            Duration::Wingbeats(_) => MAX_WINGBEATS,
+            Duration::Seconds(_) => MAX_SECONDS,
+        };
+        if span.1 > limit {
+            return Err(bad(format!(
+                "{} = {} is above the limit {limit:e}",
+                span.0, span.1
+            )));
+        }
         self.integrator
             .validate()
             .map_err(|e| bad(format!("integrator: {e}")))?;
-        if self.output.samples_per_wingbeat < 1 {
-            return Err(bad("output.samples_per_wingbeat must be at least 1".into()));
+        let spw = self.output.samples_per_wingbeat;
+        if !(1..=MAX_SAMPLES_PER_WINGBEAT).contains(&spw) {
+            return Err(bad(format!(
+                "output.samples_per_wingbeat = {spw} is outside [1, {MAX_SAMPLES_PER_WINGBEAT}]"
+            )));
         }
-        let vectors = [
-            ("initial.position", self.initial.position),
-            ("initial.velocity", self.initial.velocity),
-            ("wind", self.wind),
-        ];
-        for (field, v) in vectors {
-            if v.iter().any(|x| !x.is_finite()) {
-                return Err(bad(format!("{field} must be finite, got {v:?}")));
-            }
+        if let Duration::Wingbeats(n) = self.duration
+            && n * f64::from(spw) > MAX_OUTPUT_SAMPLES as f64
+        {
+            return Err(bad(format!(
+                "duration.wingbeats x output.samples_per_wingbeat = {} samples is above the \
+                 limit {MAX_OUTPUT_SAMPLES}",
+                n * f64::from(spw)
+            )));
         }
-        if !self.initial.time.is_finite() {
-            return Err(bad("initial.time must be finite".into()));
-        }
+        self.initial.validate().map_err(|e| bad(e.to_string()))?;
+        self.dynamics
+            .validate()
+            .map_err(|e| bad(format!("dynamics: {e}")))?;
         Ok(())
     }
 
     /// Resolves a path from the scenario against its directory.
-    pub fn resolve(&self, path: &Path) -> PathBuf {
+    pub fn resolve_path(&self, path: &Path) -> PathBuf {
         match &self.base_dir {
             Some(dir) if path.is_relative() => dir.join(path),
             _ => path.to_path_buf(),
         }
-    }
-
-    /// Loads the insect the scenario names.
-    pub fn insect(&self) -> Result<Insect> {
-        match &self.morphology {
-            MorphologySource::Monarch => Ok(Insect::monarch()),
-            MorphologySource::File(p) => Ok(Insect::load(&self.resolve(p))?),
-        }
-    }
-
-    /// Loads the kinematics the scenario names, with the abdomen override applied.
-    pub fn flight_kinematics(&self) -> Result<FlightKinematics> {
-        let k = match &self.kinematics {
-            KinematicsSource::MonarchPaper => FlightKinematics::monarch_paper(),
-            KinematicsSource::File(p) => FlightKinematics::load(&self.resolve(p))?,
-            KinematicsSource::Inline(spec) => FlightKinematics::new((**spec).clone())?,
-            KinematicsSource::Trial(p) => crate::mocap::fit_trial(&self.resolve(p))?.kinematics,
-        };
-        Ok(match self.abdomen {
-            Some(mode) => k.with_abdomen(mode),
-            None => k,
-        })
     }
 
     /// A display name: the `name` field or `"scenario"`.
@@ -348,7 +303,9 @@ mod tests {
     #[test]
     fn embedded_default_is_the_fig12_run() {
         let s = Scenario::monarch_default();
-        assert_eq!(s.model, Model::PrescribedThorax);
+        assert_eq!(s.model, ModelKind::PrescribedThorax);
+        assert_eq!(s.integrator, IntegratorOptions::default());
+        assert_eq!(s.dynamics, DynamicsOptions::default());
         assert_eq!(s.kinematics, KinematicsSource::MonarchPaper);
         assert_eq!(s.initial.position, [0.0; 3]);
         assert_eq!(s.initial.velocity, [1.0, 0.0, -0.3]);
@@ -384,7 +341,11 @@ mod tests {
         s.abdomen = Some(AbdomenMode::Opposite);
         s.duration = Duration::Seconds(0.25);
         s.kinematics = KinematicsSource::File("k.toml".into());
-        let back = Scenario::from_toml_str(&s.to_toml_string(), "rt").unwrap();
+        s.initial.thorax_pitch = Some(0.5);
+        s.dynamics.gravity = false;
+        let back = Scenario::from_toml_str(&s.to_toml_string().unwrap(), "rt").unwrap();
+        assert!((back.initial.thorax_pitch.unwrap() - 0.5).abs() < 1e-15);
+        s.initial.thorax_pitch = back.initial.thorax_pitch;
         assert_eq!(back, s);
     }
 
@@ -392,7 +353,13 @@ mod tests {
     fn relative_paths_resolve_against_the_file() {
         let mut s = Scenario::monarch_default();
         s.base_dir = Some(PathBuf::from("/a/b"));
-        assert_eq!(s.resolve(Path::new("k.toml")), PathBuf::from("/a/b/k.toml"));
-        assert_eq!(s.resolve(Path::new("/k.toml")), PathBuf::from("/k.toml"));
+        assert_eq!(
+            s.resolve_path(Path::new("k.toml")),
+            PathBuf::from("/a/b/k.toml")
+        );
+        assert_eq!(
+            s.resolve_path(Path::new("/k.toml")),
+            PathBuf::from("/k.toml")
+        );
     }
 }

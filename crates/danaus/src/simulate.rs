@@ -2,27 +2,26 @@
 //! quantities (aerodynamic loads, inertial coupling, power) at every output time.
 //!
 //! The three models of danaus-dynamics are integrated with its Lie-group integrators:
-//! (63) `PositionModel`, (62) `ThoraxModel`, and (57) `FullModel` driven by the computed
-//! joint torques of (61) that make the joints follow the prescribed kinematics.
+//! (63) `PrescribedThoraxModel`, (62) `PrescribedWingsModel`, and (57) `FullModel` driven by
+//! the computed joint torques of (61) that make the joints follow the prescribed
+//! kinematics, through danaus-dynamics' one run loop `run`.
 //!
 //! An independent closed-form implementation of (63), the cross-check of the dynamics
-//! crate's `PositionModel`, lives in the integration tests (`tests/tests/reference_63.rs`).
+//! crate's `PrescribedThoraxModel`, lives in the integration tests (`tests/tests/reference_63.rs`).
 
 use std::time::Instant;
 
 use danaus_aero::WingLoad;
-use danaus_dynamics::integrate::{IntegrationError, State, Stats, integrate_observed};
+use danaus_dynamics::integrate::Stats;
 use danaus_dynamics::simulate::Sample as DynSample;
-use danaus_dynamics::{
-    ComputedTorque, DynamicsOptions, FullModel, Model as DynModel, Multibody, PositionModel,
-    ThoraxModel, configuration_on_motion,
-};
+use danaus_dynamics::{ModelKind, run};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Mat3, Vec3, WingAngles, WingSide, so3};
-use danaus_morphology::{Insect, MassModel};
+use danaus_morphology::MassModel;
 
-use crate::error::{Error, Result};
-use crate::scenario::{Model, Scenario};
+use crate::error::Result;
+use crate::resolve::Resolved;
+use crate::scenario::Scenario;
 
 /// Everything recorded at one output time. Vectors in F_I unless the name says otherwise.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,7 +102,7 @@ pub struct Trajectory {
     /// Scenario name.
     pub name: String,
     /// The model integrated.
-    pub model: Model,
+    pub model: ModelKind,
     /// Wingbeat frequency `f` (Hz).
     pub frequency: f64,
     /// The samples, at increasing times.
@@ -114,10 +113,13 @@ pub struct Trajectory {
     pub wall_time: f64,
 }
 
-/// Mean forward speed and climb rate of a run.
+/// Mean forward speed and climb rate of a run, as danaus-dynamics' `WingbeatMeans`
+/// defines them: the mean velocity is the displacement over the span divided by its
+/// duration, the forward speed its component along the flight line `F_I x`, the climb
+/// rate `-z` of it.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct FlightSummary {
-    /// Mean horizontal speed along the initial heading (m/s).
+    /// Mean speed along the flight line `F_I x` (m/s).
     pub forward_speed: f64,
     /// Mean climb rate `-dz/dt` (m/s, positive up).
     pub climb_rate: f64,
@@ -127,15 +129,13 @@ pub struct FlightSummary {
 
 impl Trajectory {
     /// Mean forward speed and climb rate over the samples with `t >= t_from`: the
-    /// displacement between the first and last such sample divided by the time between.
+    /// displacement between the first and last such sample divided by the time between
+    /// (zero when fewer than two samples remain). Over whole wingbeats this is
+    /// `WingbeatMeans`' definition.
     pub fn summary_from(&self, t_from: f64) -> FlightSummary {
-        let s: Vec<&Sample> = self
-            .samples
-            .iter()
-            .filter(|s| s.t >= t_from - 1e-12)
-            .collect();
-        let (a, b) = match (s.first(), s.last()) {
-            (Some(a), Some(b)) if b.t > a.t => (*a, *b),
+        let first = self.samples.iter().find(|s| s.t >= t_from - 1e-12);
+        let (a, b) = match (first, self.samples.last()) {
+            (Some(a), Some(b)) if b.t > a.t => (a, b),
             _ => {
                 return FlightSummary {
                     forward_speed: 0.0,
@@ -145,10 +145,9 @@ impl Trajectory {
             }
         };
         let dt = b.t - a.t;
-        let heading = heading_of(&self.samples[0].attitude);
         let d = b.position - a.position;
         FlightSummary {
-            forward_speed: (d.x * heading.0 + d.y * heading.1) / dt,
+            forward_speed: d.x / dt,
             climb_rate: -d.z / dt,
             duration: dt,
         }
@@ -165,168 +164,82 @@ impl Trajectory {
     }
 }
 
-/// The horizontal unit heading `(cos yaw, sin yaw)` of the body axis b_x.
-fn heading_of(r: &Mat3) -> (f64, f64) {
-    let bx = r.column(0);
-    let n = (bx.x * bx.x + bx.y * bx.y).sqrt();
-    if n < 1e-9 {
-        (1.0, 0.0)
-    } else {
-        (bx.x / n, bx.y / n)
-    }
-}
-
 /// Progress callback: called with the fraction of the simulated span completed, in [0, 1].
 pub type Progress<'a> = &'a mut dyn FnMut(f64);
 
-/// The dynamics crate's integrator options for a scenario.
-pub fn integrator_options(scenario: &Scenario) -> danaus_dynamics::integrate::IntegratorOptions {
-    scenario.integrator
-}
-
-/// The output times of a scenario for wingbeat frequency `f`: `samples_per_wingbeat` per
-/// wingbeat from `t0` to the end, both included.
-pub fn output_times(scenario: &Scenario, frequency: f64) -> Vec<f64> {
-    let t0 = scenario.initial.time;
-    let span = scenario.duration.seconds(frequency);
-    let n =
-        ((span * frequency * scenario.output.samples_per_wingbeat as f64).round() as usize).max(1);
-    (0..=n).map(|k| t0 + span * k as f64 / n as f64).collect()
-}
-
-fn integration_error(e: IntegrationError) -> Error {
-    let t = match &e {
-        IntegrationError::Rhs { t, .. } => *t,
-        _ => f64::NAN,
-    };
-    Error::Simulation {
-        t,
-        message: e.to_string(),
-    }
+/// What a streamed run reports besides its samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunStats {
+    /// Integrator statistics (RHS evaluations, steps).
+    pub stats: Stats,
+    /// Wall-clock time of the integration (s).
+    pub wall_time: f64,
 }
 
 /// Runs `scenario` and records the trajectory.
+///
+/// # Errors
+/// A scenario whose files cannot be loaded ([`Scenario::resolve`]), a model that cannot be
+/// built, or a failing integration (naming the time and the cause).
 pub fn simulate(scenario: &Scenario) -> Result<Trajectory> {
     simulate_with_progress(scenario, &mut |_| {})
 }
 
 /// [`simulate`] with a progress callback.
+///
+/// # Errors
+/// As [`simulate`].
 pub fn simulate_with_progress(scenario: &Scenario, progress: Progress<'_>) -> Result<Trajectory> {
-    let insect = scenario.insect()?;
-    let kinematics = scenario.flight_kinematics()?;
-    simulate_with(scenario, &insect, kinematics, progress)
+    simulate_resolved(&scenario.resolve()?, progress)
 }
 
-/// [`simulate`] with the insect and kinematics already loaded (the abdomen study and the
-/// validation reuse one fit for several runs).
-pub fn simulate_with(
-    scenario: &Scenario,
-    insect: &Insect,
-    kinematics: FlightKinematics,
-    progress: Progress<'_>,
-) -> Result<Trajectory> {
-    let frequency = kinematics.frequency();
-    let times = output_times(scenario, frequency);
-    let body = Multibody::new(insect, dynamics_options(scenario))?;
-    let t0 = scenario.initial.time;
-    let p0 = Vec3::from(scenario.initial.position);
-    let v0 = Vec3::from(scenario.initial.velocity);
-    let thorax0 = kinematics.thorax(t0);
-    let r0 = match scenario.initial.thorax_pitch_deg {
-        Some(deg) => so3::exp_axis(1, deg.to_radians()),
-        None => thorax0.attitude,
-    };
-    let omega0 = scenario
-        .initial
-        .angular_velocity
-        .map(Vec3::from)
-        .unwrap_or(thorax0.angular_velocity);
-    let options = integrator_options(scenario);
-    let (samples, stats, wall_time) = match scenario.model {
-        Model::PrescribedThorax => {
-            let model = PositionModel::new(body, kinematics.clone(), kinematics.clone());
-            run(
-                &model,
-                t0,
-                &PositionModel::<FlightKinematics, FlightKinematics>::state(&p0, &v0),
-                &times,
-                &options,
-                progress,
-            )?
-        }
-        Model::PrescribedWings => {
-            let model = ThoraxModel::new(body, kinematics.clone());
-            let y0 = ThoraxModel::<FlightKinematics>::state(&p0, &r0, &v0, &omega0);
-            run(&model, t0, &y0, &times, &options, progress)?
-        }
-        Model::Full => {
-            let torques = ComputedTorque::new(body.clone(), kinematics.clone());
-            let model = FullModel::new(body, torques);
-            let (g, xi) = configuration_on_motion(&kinematics, t0, &p0, &r0, &v0, &omega0);
-            let y0 = FullModel::<ComputedTorque>::state(&g, &xi);
-            run(&model, t0, &y0, &times, &options, progress)?
-        }
-    };
-    let mass = insect.mass_model();
-    let samples = samples
-        .iter()
-        .map(|d| convert_sample(d, &kinematics, &mass, scenario.model))
-        .collect();
+/// [`simulate`] of a resolved scenario (the validation reuses one fit for several runs),
+/// collecting the samples of [`simulate_streaming`] into a [`Trajectory`].
+///
+/// # Errors
+/// As [`simulate`].
+pub fn simulate_resolved(resolved: &Resolved, progress: Progress<'_>) -> Result<Trajectory> {
+    let mut samples = Vec::with_capacity(resolved.output_times().len());
+    let run = simulate_streaming(resolved, progress, &mut |s| samples.push(*s))?;
     Ok(Trajectory {
-        name: scenario.display_name().to_string(),
-        model: scenario.model,
-        frequency,
+        name: resolved.scenario.display_name().to_string(),
+        model: resolved.scenario.model,
+        frequency: resolved.frequency(),
         samples,
-        stats,
-        wall_time,
+        stats: run.stats,
+        wall_time: run.wall_time,
     })
 }
 
-/// The dynamics options of a scenario: its aerodynamic options and wind, gravity and
-/// aerodynamics on, the exact (implicit) acceleration coupling.
-pub fn dynamics_options(scenario: &Scenario) -> DynamicsOptions {
-    DynamicsOptions {
-        wind: scenario.wind,
-        aero: scenario.aero.clone(),
-        ..DynamicsOptions::default()
-    }
-}
-
-type Run = (Vec<DynSample>, Stats, f64);
-
-/// Integrates a danaus-dynamics model, reporting progress, and samples the whole vehicle
-/// with its derived outputs at the output times.
-fn run<const K: usize, const M: usize, O: DynModel<K, M>>(
-    model: &O,
-    t0: f64,
-    y0: &State<K, M>,
-    times: &[f64],
-    options: &danaus_dynamics::integrate::IntegratorOptions,
+/// The streaming hook: integrates a resolved scenario with danaus-dynamics' [`run`] and
+/// hands each [`Sample`] to `on_sample` as the integrator reaches its output time, in
+/// order, storing nothing (a writer can consume them one by one).
+///
+/// # Errors
+/// A model that cannot be built or a failing integration (naming the time and the cause).
+pub fn simulate_streaming(
+    resolved: &Resolved,
     progress: Progress<'_>,
-) -> Result<Run> {
+    on_sample: &mut dyn FnMut(&Sample),
+) -> Result<RunStats> {
+    let times = resolved.output_times();
+    let body = resolved.multibody()?;
+    let mass = resolved.insect.mass_model();
+    let k = &resolved.kinematics;
+    let kind = resolved.scenario.model;
+    let t0 = resolved.scenario.initial.time;
     let t_end = *times.last().unwrap_or(&t0);
-    let mut states = Vec::with_capacity(times.len());
     let start = Instant::now();
-    let stats = integrate_observed(
-        model,
-        t0,
-        y0,
-        times,
-        options,
-        &mut |t: f64, y: &State<K, M>| {
-            states.push((t, *y));
-            if t_end > t0 {
-                progress((t - t0) / (t_end - t0));
-            }
-        },
-    )
-    .map_err(integration_error)?;
-    let wall_time = start.elapsed().as_secs_f64();
-    let samples = states
-        .iter()
-        .map(|(t, y)| danaus_dynamics::simulate::sample(model, *t, y))
-        .collect::<std::result::Result<Vec<_>, _>>()?;
-    Ok((samples, stats, wall_time))
+    let stats = run(&resolved.run(&body), &times, &mut |d| {
+        on_sample(&convert_sample(d, k, &mass, kind));
+        if t_end > t0 {
+            progress((d.t - t0) / (t_end - t0));
+        }
+    })?;
+    Ok(RunStats {
+        stats,
+        wall_time: start.elapsed().as_secs_f64(),
+    })
 }
 
 /// Relative pitch `theta` of a rotation `exp(theta e2^)` (its e2 component).
@@ -334,7 +247,12 @@ fn pitch_about_e2(q: &Mat3) -> f64 {
     q[(0, 2)].atan2(q[(0, 0)])
 }
 
-fn convert_sample(d: &DynSample, k: &FlightKinematics, mass: &MassModel, model: Model) -> Sample {
+fn convert_sample(
+    d: &DynSample,
+    k: &FlightKinematics,
+    mass: &MassModel,
+    model: ModelKind,
+) -> Sample {
     let g = &d.configuration;
     let xi = &d.velocity;
     let o = &d.outputs;
@@ -344,7 +262,7 @@ fn convert_sample(d: &DynSample, k: &FlightKinematics, mass: &MassModel, model: 
     let [la, _, _] = k.wing_angles(WingSide::Left, t);
     let beta = k.stroke_plane_angle();
     // Free wings (57): the angles of the integrated attitudes; prescribed: the laws.
-    let (right_wing, left_wing) = if model == Model::Full {
+    let (right_wing, left_wing) = if model == ModelKind::Full {
         (
             danaus_lie::wing::angles_from_attitude(WingSide::Right, beta, &g.q[0]).unwrap_or(ra),
             danaus_lie::wing::angles_from_attitude(WingSide::Left, beta, &g.q[1]).unwrap_or(la),

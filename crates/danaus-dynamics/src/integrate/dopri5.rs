@@ -8,8 +8,8 @@
 //! fourth-order one of Shampine (1986) as given by Hairer, Norsett & Wanner (1993,
 //! sec. II.6), evaluated on `u(theta)` and mapped by `R_0 exp(u(theta))`.
 
-use super::driver::{IntegratorOptions, Observer, Stats};
 use super::fixed::finish;
+use super::options::{IntegratorOptions, Observer, Stats};
 use super::rk::{MAX_STAGE_ANGLE, check_state, combine, dexp_inv, eval_checked, stages};
 use super::{IntegrationError, LieOde, State, Tangent};
 

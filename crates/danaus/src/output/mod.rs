@@ -10,7 +10,7 @@ pub use csv::write_trajectory_csv;
 use std::path::{Path, PathBuf};
 
 use crate::error::Result;
-use crate::scenario::Scenario;
+use crate::resolve::Resolved;
 use crate::simulate::Trajectory;
 
 /// Writes every output of a run into `dir`: `trajectory.csv`, `trajectory.mcap`,
@@ -20,7 +20,7 @@ use crate::simulate::Trajectory;
 /// and do not fail the run. Returns the files written.
 pub fn write_run(
     dir: &Path,
-    scenario: &Scenario,
+    resolved: &Resolved,
     trajectory: &Trajectory,
     figures: bool,
     warn: &mut dyn FnMut(String),
@@ -30,31 +30,24 @@ pub fn write_run(
     let csv = dir.join("trajectory.csv");
     write_trajectory_csv(&csv, trajectory)?;
     written.push(csv);
-    let insect = scenario.insect()?;
+    let scenario = &resolved.scenario;
     let mcap_path = dir.join("trajectory.mcap");
-    mcap::write_mcap(&mcap_path, trajectory, &insect)?;
+    mcap::write_mcap(&mcap_path, trajectory, &resolved.insect)?;
     written.push(mcap_path);
     let toml = dir.join("scenario.toml");
-    write_bytes_atomic(&toml, scenario.to_toml_string().as_bytes())?;
+    write_bytes_atomic(&toml, scenario.to_toml_string()?.as_bytes())?;
     written.push(toml);
     if figures {
         // A scenario whose kinematics come from a trial is drawn against that trial.
-        let measured = match &scenario.kinematics {
-            crate::scenario::KinematicsSource::Trial(p) => {
-                crate::mocap::fit_trial_for(&scenario.resolve(p), &insect)
-                    .ok()
-                    .map(|f| f.processed)
-            }
-            _ => None,
-        };
+        let measured = resolved.measured.as_ref().map(|f| &f.processed);
         let figs = [
             (
                 "wing_kinematics",
-                crate::figures::wing_kinematics_figure(trajectory, measured.as_ref()),
+                crate::figures::wing_kinematics_figure(trajectory, measured),
             ),
             (
                 "thorax",
-                crate::figures::thorax_figure(trajectory, measured.as_ref()),
+                crate::figures::thorax_figure(trajectory, measured),
             ),
             ("loads", crate::figures::loads_figure(trajectory)),
         ];
