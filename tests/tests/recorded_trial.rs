@@ -9,6 +9,8 @@ use danaus::Resolved;
 use danaus::kinematics::AbdomenMode;
 use danaus::simulate::simulate_resolved;
 
+use danaus::{Duration, Scenario};
+
 /// The scenario `s` run on `insect` and the kinematics `k` fitted once.
 fn simulate_with(
     s: &Scenario,
@@ -23,24 +25,23 @@ fn simulate_with(
     };
     simulate_resolved(&r, &mut |_| {}).unwrap()
 }
-use danaus::{Duration, Scenario};
 
-fn trial() -> Option<PathBuf> {
+/// The recorded trial; compiled as a running test only with `cfg(danaus_shared)` (see
+/// `build.rs`), so its absence is an error there, not a silent pass.
+fn trial() -> PathBuf {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../shared/data/vicon/monarch_trial_196.csv");
-    if p.exists() {
-        return Some(p);
-    }
-    if std::env::var("DANAUS_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
-        panic!("{} not found and DANAUS_REQUIRE_SHARED=1", p.display());
-    }
-    eprintln!("SKIPPED: {} not found", p.display());
-    None
+    assert!(p.exists(), "{} not found", p.display());
+    p
 }
 
 #[test]
+#[cfg_attr(
+    not(danaus_shared),
+    ignore = "needs ../shared/data (the recorded trial)"
+)]
 fn trial_196_simulation_over_predicts_like_the_paper_and_abdomen_ordering_holds() {
-    let Some(path) = trial() else { return };
+    let path = trial();
     let insect = danaus::morphology::Insect::monarch();
     let fit = danaus::mocap::fit_trial_for(&path, &insect).unwrap();
     let f = &fit.processed.frames;

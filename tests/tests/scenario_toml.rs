@@ -46,15 +46,9 @@ fn every_shipped_scenario_loads() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
             let s = Scenario::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            if let danaus::KinematicsSource::Trial(t) = &s.kinematics {
-                let t = s.resolve_path(t);
-                if !t.exists() {
-                    if std::env::var("DANAUS_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
-                        panic!("{}: trial {} not found", p.display(), t.display());
-                    }
-                    eprintln!("SKIPPED: {}: trial {} not found", p.display(), t.display());
-                    continue;
-                }
+            if matches!(s.kinematics, danaus::KinematicsSource::Trial(_)) {
+                // Resolved by `shipped_trial_scenario_resolves` (needs the recorded trial).
+                continue;
             }
             s.resolve()
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
@@ -62,4 +56,19 @@ fn every_shipped_scenario_loads() {
         }
     }
     assert!(n >= 1);
+}
+
+/// The shipped scenario whose kinematics are fitted to the recorded trial resolves (the
+/// trial is read and fitted); ignored, with the reason shown, without `../shared`.
+#[test]
+#[cfg_attr(
+    not(danaus_shared),
+    ignore = "needs ../shared/data (the recorded trial)"
+)]
+fn shipped_trial_scenario_resolves() {
+    let p =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/scenarios/monarch_trial_196.toml");
+    let r = Scenario::load(&p).unwrap().resolve().unwrap();
+    assert!(r.measured.is_some(), "the fit is kept for the figures");
+    assert!((r.kinematics.frequency() - 10.2247).abs() < 0.15);
 }
