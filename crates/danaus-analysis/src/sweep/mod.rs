@@ -1,0 +1,353 @@
+//! Parameter sweeps (issue 7): a grid or a Latin hypercube over scenario parameters, run
+//! in parallel (rayon) with a progress callback, results as CSV; `--shard I/N` runs the
+//! points `k` with `k mod N == I`, and [`merge_shards`] joins the shard CSVs back into the
+//! single-run CSV, byte for byte.
+//!
+//! The spec is TOML (unknown keys rejected):
+//!
+//! ```
+//! let spec = danaus_analysis::sweep::SweepSpec::from_toml_str(r#"
+//! design = "grid"
+//! outputs = ["forward_speed", "climb_rate"]
+//! [base]
+//! model = "position"
+//! wingbeats = 4
+//! average_wingbeats = 2
+//! [[parameters]]
+//! name = "frequency_hz"
+//! min = 9.0
+//! max = 11.0
+//! count = 3
+//! "#, "<doc>")?;
+//! assert_eq!(spec.points()?.len(), 3);
+//! # Ok::<(), danaus_analysis::AnalysisError>(())
+//! ```
+
+use danaus_dynamics::integrate::IntegratorOptions;
+use danaus_dynamics::{
+    DynamicsOptions, InitialCondition, ModelKind, Multibody, Run, WingbeatAverager, run,
+    wingbeat_times,
+};
+use danaus_kinematics::{Angle, FlightKinematics};
+use danaus_morphology::Insect;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use crate::error::{AnalysisError, Result};
+
+/// How the points are placed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Design {
+    /// The tensor grid of every parameter's `count` equally spaced values (the last
+    /// parameter varies fastest).
+    #[default]
+    Grid,
+    /// A Latin hypercube of `points` points from `seed`: each parameter's range is cut
+    /// into `points` equal strata and every stratum holds exactly one point.
+    LatinHypercube,
+}
+
+/// One swept parameter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Parameter {
+    /// The name (see [`PARAMETER_NAMES`] and the `<angle>.amplitude_scale`,
+    /// `<angle>.phase_deg` forms).
+    pub name: String,
+    /// Lower end.
+    pub min: f64,
+    /// Upper end.
+    pub max: f64,
+    /// Grid values (grid design only; `min` alone when 1).
+    #[serde(default)]
+    pub count: Option<usize>,
+}
+
+/// The base case every point modifies (for the built-in evaluator).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BaseCase {
+    /// The model (default position (63)).
+    pub model: ModelKind,
+    /// Wingbeats simulated (default 20).
+    pub wingbeats: usize,
+    /// The last wingbeats averaged over (default 5).
+    pub average_wingbeats: usize,
+    /// Output samples per wingbeat for the power means (default 16).
+    pub samples_per_wingbeat: usize,
+    /// The initial condition (the paper's).
+    pub initial: InitialCondition,
+    /// Integrator options; absent, the evaluator's (the scenario's `[integrator]`, else
+    /// [`IntegratorOptions::default`]).
+    pub integrator: Option<IntegratorOptions>,
+}
+
+impl Default for BaseCase {
+    fn default() -> Self {
+        Self {
+            model: ModelKind::PrescribedThorax,
+            wingbeats: 20,
+            average_wingbeats: 5,
+            samples_per_wingbeat: 16,
+            initial: InitialCondition::default(),
+            integrator: None,
+        }
+    }
+}
+
+/// A sweep file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Grid or Latin hypercube (default grid).
+    #[serde(default)]
+    pub design: Design,
+    /// Latin hypercube: the number of points.
+    #[serde(default)]
+    pub points: Option<usize>,
+    /// Latin hypercube: the seed of the generator (default 0).
+    #[serde(default)]
+    pub seed: u64,
+    /// The base case.
+    #[serde(default)]
+    pub base: BaseCase,
+    /// The swept parameters.
+    pub parameters: Vec<Parameter>,
+    /// The output columns wanted, from [`OUTPUT_NAMES`] (or the evaluator's own).
+    pub outputs: Vec<String>,
+}
+
+/// The built-in parameter names (besides `<angle>.amplitude_scale` and
+/// `<angle>.phase_deg` for every kinematics angle name, e.g. `phi.amplitude_scale`).
+pub const PARAMETER_NAMES: [&str; 5] = [
+    "abdomen_amplitude_scale",
+    "abdomen_phase_deg",
+    "stroke_plane_deg",
+    "frequency_hz",
+    "wing_mass_scale",
+];
+
+/// The built-in evaluator's outputs: mean forward speed, climb rate (m/s) and joint
+/// powers (W) over the last wingbeats.
+pub const OUTPUT_NAMES: [&str; 6] = [
+    "forward_speed",
+    "climb_rate",
+    "power_right",
+    "power_left",
+    "power_abdomen",
+    "power_total",
+];
+
+impl SweepSpec {
+    /// Parses and validates a sweep TOML text; `origin` names it in errors.
+    ///
+    /// # Errors
+    /// TOML syntax, unknown keys, bad values.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
+        let spec: SweepSpec = toml::from_str(text).map_err(|e| AnalysisError::SweepSpec {
+            origin: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        spec.validate().map_err(|e| AnalysisError::SweepSpec {
+            origin: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        Ok(spec)
+    }
+
+    /// Reads [`Self::from_toml_str`] from a file.
+    ///
+    /// # Errors
+    /// I/O, then as `from_toml_str`.
+    pub fn load(path: &std::path::Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| AnalysisError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Self::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Checks the spec, naming the first bad field.
+    ///
+    /// # Errors
+    /// The first problem.
+    pub fn validate(&self) -> Result<()> {
+        if self.parameters.is_empty() {
+            return Err(AnalysisError::invalid(
+                "parameters",
+                "no parameter to sweep",
+            ));
+        }
+        if self.outputs.is_empty() {
+            return Err(AnalysisError::invalid("outputs", "no output wanted"));
+        }
+        if self.base.model == ModelKind::Full {
+            return Err(AnalysisError::invalid(
+                "base.model",
+                "sweeps run (63) or (62), not the full model (57) (its torques come from one \
+                 (62) orbit)",
+            ));
+        }
+        for (i, p) in self.parameters.iter().enumerate() {
+            if !(p.min.is_finite() && p.max.is_finite() && p.max >= p.min) {
+                return Err(AnalysisError::invalid(
+                    format!("parameters[{i}] ({})", p.name),
+                    format!("need finite min <= max, got [{}, {}]", p.min, p.max),
+                ));
+            }
+            if self.parameters[..i].iter().any(|q| q.name == p.name) {
+                return Err(AnalysisError::invalid(
+                    format!("parameters[{i}]"),
+                    format!("`{}` is listed twice", p.name),
+                ));
+            }
+            if self.design == Design::Grid && !matches!(p.count, Some(c) if c >= 1) {
+                return Err(AnalysisError::invalid(
+                    format!("parameters[{i}].count"),
+                    "a grid needs count >= 1 for every parameter",
+                ));
+            }
+        }
+        if self.design == Design::LatinHypercube && !matches!(self.points, Some(n) if n >= 1) {
+            return Err(AnalysisError::invalid(
+                "points",
+                "a Latin hypercube needs points >= 1",
+            ));
+        }
+        if self.total_points() > 10_000_000 {
+            return Err(AnalysisError::invalid(
+                "parameters",
+                "more than 10 million points",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The number of points.
+    pub fn total_points(&self) -> usize {
+        match self.design {
+            Design::Grid => self
+                .parameters
+                .iter()
+                .map(|p| p.count.unwrap_or(0))
+                .fold(1usize, |a, c| a.saturating_mul(c)),
+            Design::LatinHypercube => self.points.unwrap_or(0),
+        }
+    }
+
+    /// Every point, in order: `(name, value)` per parameter.
+    ///
+    /// # Errors
+    /// An invalid spec.
+    pub fn points(&self) -> Result<Vec<Vec<(String, f64)>>> {
+        self.validate()?;
+        let names: Vec<String> = self.parameters.iter().map(|p| p.name.clone()).collect();
+        let values: Vec<Vec<f64>> = match self.design {
+            Design::Grid => {
+                let n = self.total_points();
+                (0..n)
+                    .map(|mut k| {
+                        let mut v = vec![0.0; self.parameters.len()];
+                        for (j, p) in self.parameters.iter().enumerate().rev() {
+                            let c = p.count.unwrap_or(1);
+                            let i = k % c;
+                            k /= c;
+                            v[j] = if c == 1 {
+                                p.min
+                            } else {
+                                p.min + (p.max - p.min) * i as f64 / (c - 1) as f64
+                            };
+                        }
+                        v
+                    })
+                    .collect()
+            }
+            Design::LatinHypercube => {
+                let n = self.points.unwrap_or(0);
+                let ranges: Vec<(f64, f64)> =
+                    self.parameters.iter().map(|p| (p.min, p.max)).collect();
+                latin_hypercube(n, &ranges, self.seed)
+            }
+        };
+        Ok(values
+            .into_iter()
+            .map(|v| names.iter().cloned().zip(v).collect())
+            .collect())
+    }
+}
+
+/// The splitmix64 generator (Steele, Lea and Flood 2014): small, fast, deterministic.
+#[derive(Debug, Clone)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    /// A generator from a seed.
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A uniform number in `[0, 1)` (53 bits).
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// A uniform integer in `0..n` (`n > 0`), by rejection (no modulo bias).
+    pub fn below(&mut self, n: u64) -> u64 {
+        let zone = u64::MAX - u64::MAX % n;
+        loop {
+            let x = self.next_u64();
+            if x < zone {
+                return x % n;
+            }
+        }
+    }
+}
+
+/// A Latin hypercube of `n` points in the box `ranges`: in every dimension the range is
+/// cut into `n` equal strata and each holds exactly one point, placed uniformly inside it;
+/// the strata are matched across dimensions by independent random permutations
+/// (Fisher-Yates with [`SplitMix64`] from `seed`).
+pub fn latin_hypercube(n: usize, ranges: &[(f64, f64)], seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = SplitMix64::new(seed);
+    let mut out = vec![vec![0.0; ranges.len()]; n];
+    for (j, (lo, hi)) in ranges.iter().enumerate() {
+        let mut perm: Vec<usize> = (0..n).collect();
+        for i in (1..n).rev() {
+            let k = rng.below(i as u64 + 1) as usize;
+            perm.swap(i, k);
+        }
+        for (i, row) in out.iter_mut().enumerate() {
+            let u = rng.next_f64();
+            row[j] = lo + (hi - lo) * (perm[i] as f64 + u) / n as f64;
+        }
+    }
+    out
+}
+
+/// Evaluates one point of a sweep: the facade implements it for its scenarios; the crate
+/// has [`BuiltinEvaluator`].
+pub trait SweepEvaluator: Sync {
+    /// The outputs `(name, value)` at the parameter values `params` (in spec order),
+    /// including at least the spec's `outputs`.
+    ///
+    /// # Errors
+    /// The cause (unknown parameter, failed simulation); [`run_sweep`] adds the point.
+    fn evaluate(&self, params: &[(String, f64)]) -> Result<Vec<(String, f64)>>;
+}
+
+mod builtin;
+mod shard;
+
+pub use builtin::BuiltinEvaluator;
+pub use shard::{Shard, SweepResult, merge_shards, run_sweep};
