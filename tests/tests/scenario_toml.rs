@@ -15,7 +15,12 @@ fn unknown_keys_are_rejected_with_key_and_line() {
             "speed",
             3,
         ),
-        ("[aero]\nnodes = 8\nturbulence = true\n", "turbulence", 3),
+        (
+            "[dynamics.aero]\nnodes = 8\nturbulence = true\n",
+            "turbulence",
+            3,
+        ),
+        ("wind = [1.0, 0.0, 0.0]\n", "wind", 1),
         (
             "[integrator]\nmethod = \"dopri5\"\ntolerance = 1e-6\n",
             "tolerance",
@@ -41,21 +46,29 @@ fn every_shipped_scenario_loads() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
             let s = Scenario::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            if let danaus::KinematicsSource::Trial(t) = &s.kinematics {
-                let t = s.resolve(t);
-                if !t.exists() {
-                    if std::env::var("DANAUS_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
-                        panic!("{}: trial {} not found", p.display(), t.display());
-                    }
-                    eprintln!("SKIPPED: {}: trial {} not found", p.display(), t.display());
-                    continue;
-                }
+            if matches!(s.kinematics, danaus::KinematicsSource::Trial(_)) {
+                // Resolved by `shipped_trial_scenario_resolves` (needs the recorded trial).
+                continue;
             }
-            s.flight_kinematics()
+            s.resolve()
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            s.insect().unwrap();
             n += 1;
         }
     }
     assert!(n >= 1);
+}
+
+/// The shipped scenario whose kinematics are fitted to the recorded trial resolves (the
+/// trial is read and fitted); ignored, with the reason shown, without `../shared`.
+#[test]
+#[cfg_attr(
+    not(danaus_shared),
+    ignore = "needs ../shared/data (the recorded trial)"
+)]
+fn shipped_trial_scenario_resolves() {
+    let p =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/scenarios/monarch_trial_196.toml");
+    let r = Scenario::load(&p).unwrap().resolve().unwrap();
+    assert!(r.measured.is_some(), "the fit is kept for the figures");
+    assert!((r.kinematics.frequency() - 10.2247).abs() < 0.15);
 }

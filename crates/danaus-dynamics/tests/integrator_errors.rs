@@ -229,7 +229,7 @@ fn a_fixed_step_that_turns_half_a_turn_is_refused() {
         ..IntegratorOptions::default()
     };
     let sol = integrate(&spin, 0.0, &State::identity(), &[1.0], &options).unwrap();
-    let exact = danaus_lie::so3::exp_axis(2, 10.0);
+    let exact = danaus_lie::so3::exp_axis(danaus_lie::Axis::Z, 10.0);
     assert!((sol.states[0].rotations[0] - exact).norm() < 1e-9);
     assert!(sol.stats.rejected_steps >= 1);
 }

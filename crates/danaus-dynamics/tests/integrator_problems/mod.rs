@@ -159,7 +159,7 @@ pub struct Flapper {
 impl Flapper {
     pub fn attitude(&self, t: f64) -> Mat3 {
         let w = 2.0 * std::f64::consts::PI * self.frequency;
-        so3::exp_axis(2, w * t) * so3::exp_axis(0, self.amplitude * (w * t).sin())
+        so3::exp_axis(danaus_lie::Axis::Z, w * t) * so3::exp_axis(danaus_lie::Axis::X, self.amplitude * (w * t).sin())
     }
 }
 
@@ -168,7 +168,7 @@ impl LieOde<1, 3> for Flapper {
         let w = 2.0 * std::f64::consts::PI * self.frequency;
         let b = self.amplitude * (w * t).sin();
         let b_dot = self.amplitude * w * (w * t).cos();
-        let omega = so3::exp_axis(0, -b) * Vec3::z() * w + Vec3::x() * b_dot;
+        let omega = so3::exp_axis(danaus_lie::Axis::X, -b) * Vec3::z() * w + Vec3::x() * b_dot;
         Ok(Tangent::new([omega], y.rotations[0] * Vec3::x()))
     }
 }

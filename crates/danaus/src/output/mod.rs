@@ -27,7 +27,7 @@ use danaus_morphology::Insect;
 
 use crate::error::Result;
 use crate::figures::{Figure, HeatMap};
-use crate::scenario::Scenario;
+use crate::resolve::Resolved;
 use crate::simulate::{Sample, Trajectory};
 
 /// `trajectory.csv` and `trajectory.mcap` of a [`RunDir`], written as the samples come
@@ -41,7 +41,7 @@ use crate::simulate::{Sample, Trajectory};
 /// let trajectory = simulate(&scenario)?;
 /// let parent = tempfile::tempdir().unwrap();
 /// let mut run = RunDir::create(&parent.path().join("run"), "simulate")?;
-/// let mut writer = TrajectoryWriter::create(&mut run, &scenario.insect()?)?;
+/// let mut writer = TrajectoryWriter::create(&mut run, &scenario.resolve()?.insect)?;
 /// for s in &trajectory.samples {
 ///     writer.push(s)?;
 /// }
@@ -107,19 +107,18 @@ impl TrajectoryWriter {
 /// Any error of [`RunDir`] or [`TrajectoryWriter`]; nothing is published then.
 pub fn write_run(
     dir: &Path,
-    scenario: &Scenario,
+    resolved: &Resolved,
     trajectory: &Trajectory,
     figures: bool,
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
     let mut run = RunDir::create(dir, "simulate")?;
-    let insect = scenario.insect()?;
-    let mut writer = TrajectoryWriter::create(&mut run, &insect)?;
+    let mut writer = TrajectoryWriter::create(&mut run, &resolved.insect)?;
     for s in &trajectory.samples {
         writer.push(s)?;
     }
     writer.finish()?;
-    finish_run(run, scenario, trajectory, figures, warn)
+    finish_run(run, resolved, trajectory, figures, warn)
 }
 
 /// The rest of a `simulate` run once its samples went through a [`TrajectoryWriter`]:
@@ -129,37 +128,29 @@ pub fn write_run(
 /// Any error of [`RunDir`]; nothing is published then.
 pub fn finish_run(
     mut run: RunDir,
-    scenario: &Scenario,
+    resolved: &Resolved,
     trajectory: &Trajectory,
     figures: bool,
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
     run.note("scenario", &trajectory.name);
     run.note("samples", &trajectory.samples.len().to_string());
-    run.write_bytes("scenario.toml", scenario.to_toml_string().as_bytes())?;
+    run.write_bytes(
+        "scenario.toml",
+        resolved.scenario.to_toml_string()?.as_bytes(),
+    )?;
     if figures {
-        // A scenario whose kinematics come from a trial is drawn against that trial.
-        let measured = match &scenario.kinematics {
-            crate::scenario::KinematicsSource::Trial(p) => {
-                let insect = scenario.insect()?;
-                match crate::mocap::fit_trial_for(&scenario.resolve(p), &insect) {
-                    Ok(f) => Some(f.processed),
-                    Err(e) => {
-                        warn(format!("measured trial not drawn in the figures: {e}"));
-                        None
-                    }
-                }
-            }
-            _ => None,
-        };
+        // A scenario whose kinematics come from a trial is drawn against that trial
+        // (fitted once, when the scenario was resolved).
+        let measured = resolved.measured.as_ref().map(|f| &f.processed);
         let figs = [
             (
                 "wing_kinematics",
-                crate::figures::wing_kinematics_figure(trajectory, measured.as_ref()),
+                crate::figures::wing_kinematics_figure(trajectory, measured),
             ),
             (
                 "thorax",
-                crate::figures::thorax_figure(trajectory, measured.as_ref()),
+                crate::figures::thorax_figure(trajectory, measured),
             ),
             ("loads", crate::figures::loads_figure(trajectory)),
         ];
