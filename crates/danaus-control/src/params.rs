@@ -370,7 +370,7 @@ impl<'a> Modulated<'a> {
 #[inline]
 fn pitch_motion(a: AngleSample) -> AttitudeMotion {
     AttitudeMotion {
-        attitude: so3::exp_axis(1, a.value),
+        attitude: so3::exp_axis(danaus_lie::Axis::Y, a.value),
         angular_velocity: Vec3::new(0.0, a.rate, 0.0),
         angular_acceleration: Vec3::new(0.0, a.acceleration, 0.0),
     }

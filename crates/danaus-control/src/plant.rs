@@ -5,8 +5,8 @@
 
 use danaus_dynamics::integrate::{LieOde, RhsError, State, Tangent};
 use danaus_dynamics::{
-    Configuration, DynamicsError, Evaluation, JointMotion, Multibody, PositionModel,
-    ThoraxAttitude, ThoraxModel, Velocity,
+    Configuration, DynamicsError, Evaluation, JointMotion, Multibody, PrescribedThoraxModel,
+    ThoraxAttitude, PrescribedWingsModel, Velocity,
 };
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Mat3, Vec3};
@@ -101,7 +101,7 @@ impl<'a> PrescribedWings<'a> {
 
     /// The state `(R; x, x_dot, Omega)`.
     pub fn state(x: &Vec3, r: &Mat3, x_dot: &Vec3, omega: &Vec3) -> State<1, 9> {
-        ThoraxModel::<FlightKinematics>::state(x, r, x_dot, omega)
+        PrescribedWingsModel::<FlightKinematics>::state(x, r, x_dot, omega)
     }
 }
 
@@ -161,7 +161,7 @@ impl<'a> PrescribedThorax<'a> {
 
     /// The state `(x, x_dot)`.
     pub fn state(x: &Vec3, x_dot: &Vec3) -> State<0, 6> {
-        PositionModel::<FlightKinematics, FlightKinematics>::state(x, x_dot)
+        PrescribedThoraxModel::<FlightKinematics, FlightKinematics>::state(x, x_dot)
     }
 }
 
@@ -225,7 +225,7 @@ mod tests {
         let k = FlightKinematics::monarch_paper();
         let p = Params::zeros();
         let wings = PrescribedWings::new(&body, &k);
-        let reference = ThoraxModel::new(body.clone(), k.clone());
+        let reference = PrescribedWingsModel::new(body.clone(), k.clone());
         let y = PrescribedWings::state(
             &Vec3::new(0.1, 0.0, 0.2),
             &danaus_lie::so3::exp(&Vec3::new(0.1, 0.3, -0.2)),
@@ -239,7 +239,7 @@ mod tests {
             assert_eq!(a.rotations, b.rotations);
         }
         let thorax = PrescribedThorax::new(&body, &k);
-        let reference = PositionModel::new(body.clone(), k.clone(), k.clone());
+        let reference = PrescribedThoraxModel::new(body.clone(), k.clone(), k.clone());
         let y = PrescribedThorax::state(&Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
         for t in [0.0, 0.013, 0.05] {
             assert_eq!(

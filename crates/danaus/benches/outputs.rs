@@ -17,7 +17,7 @@ fn benches(c: &mut Criterion) {
     let mut scenario = Scenario::monarch_default();
     scenario.duration = Duration::Wingbeats(10.0);
     let trajectory = simulate(&scenario).expect("simulates");
-    let insect = scenario.insect().expect("the Monarch loads");
+    let insect = scenario.resolve().expect("the Monarch loads").insect;
     let samples = &trajectory.samples;
     let mut g = c.benchmark_group("outputs");
     g.throughput(Throughput::Elements(samples.len() as u64));

@@ -1,10 +1,10 @@
 use super::*;
 
-fn short() -> (Scenario, Trajectory) {
+fn short() -> (Resolved, Trajectory) {
     let mut s = crate::Scenario::monarch_default();
     s.duration = crate::Duration::Wingbeats(0.2);
     let t = crate::simulate(&s).unwrap();
-    (s, t)
+    (s.resolve().unwrap(), t)
 }
 
 fn names(dir: &Path) -> Vec<String> {

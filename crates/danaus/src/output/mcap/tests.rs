@@ -4,7 +4,7 @@ use serde_json::Value;
 fn scenario_and_insect() -> (crate::Scenario, Insect) {
     let mut s = crate::Scenario::monarch_default();
     s.duration = crate::Duration::Wingbeats(1.0);
-    let insect = s.insect().unwrap();
+    let insect = s.resolve().unwrap().insect;
     (s, insect)
 }
 
