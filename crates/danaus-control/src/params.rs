@@ -19,7 +19,7 @@
 
 use danaus_dynamics::{DynamicsError, JointMotion, ThoraxAttitude};
 use danaus_kinematics::{Angle, AngleLaw, AngleSample, AttitudeMotion, FlightKinematics};
-use danaus_lie::{Vec3, WingAngles, WingSide, so3, wing};
+use danaus_lie::{Axis, Vec3, WingAngles, WingSide, so3, wing};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
@@ -370,7 +370,7 @@ impl<'a> Modulated<'a> {
 #[inline]
 fn pitch_motion(a: AngleSample) -> AttitudeMotion {
     AttitudeMotion {
-        attitude: so3::exp_axis(1, a.value),
+        attitude: so3::exp_axis(Axis::Y, a.value),
         angular_velocity: Vec3::new(0.0, a.rate, 0.0),
         angular_acceleration: Vec3::new(0.0, a.acceleration, 0.0),
     }

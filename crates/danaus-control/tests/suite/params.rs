@@ -5,6 +5,7 @@ use danaus_control::{Modulated, NP, Parameter, Params};
 use danaus_dynamics::JointMotion;
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Vec3, so3};
+use danaus_test_support::{self as support, central_difference};
 
 fn berman_wang() -> FlightKinematics {
     let path = concat!(
@@ -23,14 +24,12 @@ fn busy_params() -> Params {
     })
 }
 
-/// Central difference of `f` at `t` with steps `h` and `h/2`: the Richardson value
-/// `(4 D(h/2) - D(h)) / 3` and the error estimate `|D(h) - D(h/2)|` (an upper bound of
-/// the O(h^2) error of `D(h/2)` times 3, hence of the extrapolated value's error for
-/// smooth `f`).
+/// The Richardson value `(4 D(h/2) - D(h)) / 3` of the central difference `D` of `f` at
+/// `t`, and the error estimate `|D(h) - D(h/2)|` (three times the O(h^2) error of
+/// `D(h/2)`, hence an upper bound of the extrapolated value's error for smooth `f`).
 fn richardson(f: &dyn Fn(f64) -> Vec3, t: f64, h: f64) -> (Vec3, f64) {
-    let d = |h: f64| (f(t + h) - f(t - h)) / (2.0 * h);
-    let (d1, d2) = (d(h), d(h / 2.0));
-    ((d2 * 4.0 - d1) / 3.0, (d1 - d2).norm())
+    let d = |h: f64| central_difference(f, t, h);
+    (support::richardson(d, h), (d(h) - d(h / 2.0)).norm())
 }
 
 fn check(k: &FlightKinematics) {

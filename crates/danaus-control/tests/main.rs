@@ -1,0 +1,8 @@
+//! The integration tests of `danaus-control`, one test binary; the modules live in `suite/`.
+
+mod suite {
+    mod closed_loop;
+    mod params;
+    mod sensitivity;
+    mod trim;
+}
