@@ -2,7 +2,7 @@
 //!
 //! `p` acts on any [`FlightKinematics`] (Fourier or Berman-Wang laws alike) as modifiers
 //! of each sampled angle about its law's exact mean, a time scaling for the frequency and
-//! a time shift for the abdomen phase; the attitudes then follow from the wing Euler
+//! time shifts for the abdomen and wing-pitch phases; the attitudes then follow from the wing Euler
 //! angles through [`danaus_lie::wing`] (eqs. 3-8) and from the pitch angles (eqs. 1, 9).
 //! For an angle `a(t)` with mean `a_m`, a relative amplitude change `k` and an offset `o`,
 //! evaluated at the scaled time `tau = s t` (`s = 1 + p_f`):
@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{ControlError, Result};
 
 /// The number of kinematic parameters.
-pub const NP: usize = 13;
+pub const NP: usize = 14;
 
 /// The parameter vector `p` (entries in the order of [`Parameter::ALL`]).
 pub type Params = SVector<f64, NP>;
@@ -56,6 +56,10 @@ pub enum Parameter {
     AbdomenAmplitude,
     /// Phase lead of the abdomen (rad of wingbeat phase; a time shift of its law).
     AbdomenPhase,
+    /// Phase lead of the wing pitch `theta` of both wings (rad of wingbeat phase; a time
+    /// shift of its law): the timing of the wing rotation relative to the stroke, which
+    /// sets the sign and size of the angle of attack at mid-stroke.
+    PitchPhase,
     /// Right-minus-left relative stroke amplitude (roll authority).
     StrokeAmplitudeDifference,
     /// Right-minus-left mean stroke angle (rad; yaw authority).
@@ -77,13 +81,14 @@ impl Parameter {
         Parameter::AbdomenMean,
         Parameter::AbdomenAmplitude,
         Parameter::AbdomenPhase,
+        Parameter::PitchPhase,
         Parameter::StrokeAmplitudeDifference,
         Parameter::MeanStrokeDifference,
         Parameter::PitchOffsetDifference,
     ];
 
     /// The parameters that keep left and right wings alike.
-    pub const SYMMETRIC: [Parameter; 10] = [
+    pub const SYMMETRIC: [Parameter; 11] = [
         Parameter::StrokeAmplitude,
         Parameter::MeanStroke,
         Parameter::StrokePlane,
@@ -94,6 +99,7 @@ impl Parameter {
         Parameter::AbdomenMean,
         Parameter::AbdomenAmplitude,
         Parameter::AbdomenPhase,
+        Parameter::PitchPhase,
     ];
 
     /// The index of the parameter in [`Params`].
@@ -114,6 +120,7 @@ impl Parameter {
             Parameter::AbdomenMean => "abdomen_mean",
             Parameter::AbdomenAmplitude => "abdomen_amplitude",
             Parameter::AbdomenPhase => "abdomen_phase",
+            Parameter::PitchPhase => "pitch_phase",
             Parameter::StrokeAmplitudeDifference => "stroke_amplitude_difference",
             Parameter::MeanStrokeDifference => "mean_stroke_difference",
             Parameter::PitchOffsetDifference => "pitch_offset_difference",
@@ -122,7 +129,7 @@ impl Parameter {
 
     /// The default bounds `[lo, hi]`: +-30 % for relative amplitudes and the frequency
     /// (+-20 %), +-20 deg for angle offsets, +-10 deg for differences, +-180 deg for the
-    /// abdomen phase. Physiological plausibility, not a measured envelope.
+    /// abdomen and wing-pitch phases. Physiological plausibility, not a measured envelope.
     pub fn default_bounds(self) -> [f64; 2] {
         let deg = std::f64::consts::PI / 180.0;
         match self {
@@ -134,7 +141,7 @@ impl Parameter {
             | Parameter::PitchOffset
             | Parameter::AbdomenMean => [-20.0 * deg, 20.0 * deg],
             Parameter::DeviationOffset => [-10.0 * deg, 10.0 * deg],
-            Parameter::AbdomenPhase => [-180.0 * deg, 180.0 * deg],
+            Parameter::AbdomenPhase | Parameter::PitchPhase => [-180.0 * deg, 180.0 * deg],
             Parameter::StrokeAmplitudeDifference => [-0.2, 0.2],
             Parameter::MeanStrokeDifference | Parameter::PitchOffsetDifference => {
                 [-10.0 * deg, 10.0 * deg]
@@ -232,6 +239,8 @@ pub struct Modulated<'a> {
     p: Params,
     /// Exact means of `phi_R, theta_R, psi_R, phi_L, theta_L, psi_L, theta_A`.
     means: [f64; 7],
+    /// `T / (2 pi)`: a phase lead (rad) as a time shift of the base laws (s).
+    phase_to_time: f64,
 }
 
 /// One angle modifier: `a + k (a - mean) + o`, rates scaled by `s (1 + k)`.
@@ -258,7 +267,13 @@ impl<'a> Modulated<'a> {
             Angle::AbdomenPitch,
         ]
         .map(|a| base.mean(a));
-        Self { base, p, means }
+        let phase_to_time = base.period() / (2.0 * std::f64::consts::PI);
+        Self {
+            base,
+            p,
+            means,
+            phase_to_time,
+        }
     }
 
     /// The parameters.
@@ -310,8 +325,9 @@ impl<'a> Modulated<'a> {
         let o_th =
             p[Parameter::PitchOffset.index()] + sign * p[Parameter::PitchOffsetDifference.index()];
         let o_psi = p[Parameter::DeviationOffset.index()];
+        let tau_th = tau + p[Parameter::PitchPhase.index()] * self.phase_to_time;
         let phi = modify(self.base.angle(angles[0], tau), m[0], k_phi, o_phi, s);
-        let th = modify(self.base.angle(angles[1], tau), m[1], k_th, o_th, s);
+        let th = modify(self.base.angle(angles[1], tau_th), m[1], k_th, o_th, s);
         let psi = modify(self.base.angle(angles[2], tau), m[2], 0.0, o_psi, s);
         [
             WingAngles::new(phi.value, th.value, psi.value),
@@ -342,9 +358,7 @@ impl<'a> Modulated<'a> {
     pub fn abdomen_pitch(&self, t: f64) -> AngleSample {
         let p = &self.p;
         let s = self.time_scale();
-        let shift =
-            p[Parameter::AbdomenPhase.index()] * self.base.period() / (2.0 * std::f64::consts::PI);
-        let tau = t * s + shift;
+        let tau = t * s + p[Parameter::AbdomenPhase.index()] * self.phase_to_time;
         modify(
             self.base.angle(Angle::AbdomenPitch, tau),
             self.means[6],
@@ -411,7 +425,7 @@ fn offset(law: &AngleLaw, o: f64) -> AngleLaw {
 
 /// The kinematics `p` produces, written back into the laws (for a `KinematicsSpec` /
 /// TOML file): amplitudes by [`AngleLaw::scaled`], offsets on the law's mean, the abdomen
-/// phase by [`AngleLaw::phase_shifted`], the frequency and the stroke-plane angle in the
+/// and wing-pitch phases by [`AngleLaw::phase_shifted`], the frequency and the stroke-plane angle in the
 /// spec; asymmetric parameters give the spec its own `left_wing`. Exact: it evaluates as
 /// [`Modulated`] does, up to rounding.
 ///
@@ -438,7 +452,9 @@ pub fn apply(base: &FlightKinematics, p: &Params) -> Result<FlightKinematics> {
             p[Parameter::PitchOffset.index()] + sign * p[Parameter::PitchOffsetDifference.index()];
         w.phi = offset(&w.phi.scaled(1.0 + k_phi), o_phi);
         w.theta = offset(
-            &w.theta.scaled(1.0 + p[Parameter::PitchAmplitude.index()]),
+            &w.theta
+                .scaled(1.0 + p[Parameter::PitchAmplitude.index()])
+                .phase_shifted(p[Parameter::PitchPhase.index()]),
             o_th,
         );
         w.psi = offset(&w.psi, p[Parameter::DeviationOffset.index()]);

@@ -209,6 +209,54 @@ fn lm_step(j: &DMatrix<f64>, r: &DVector<f64>, lambda: f64) -> DVector<f64> {
     out
 }
 
+/// The largest change of one free parameter in one step, as a fraction of its bound
+/// interval: a trust region on the parameters (the wingbeat map is strongly nonlinear in
+/// the pitch phase, the stroke plane and the amplitude, and a full Gauss-Newton step from
+/// a poor start overshoots by tens of degrees).
+pub const MAX_STEP_FRACTION: f64 = 0.25;
+
+/// The LM step with the bounds as an active set: a free parameter at a bound whose step
+/// points outward is held (its Jacobian column removed) and the step recomputed, so the
+/// iteration slides along the bound instead of stalling on the clamp; the parameter part
+/// is then scaled into the trust region [`MAX_STEP_FRACTION`].
+fn bounded_step(
+    j: &DMatrix<f64>,
+    r: &DVector<f64>,
+    lambda: f64,
+    nz: usize,
+    p: &Params,
+    spec: &TrimSpec,
+) -> DVector<f64> {
+    let mut held = vec![false; spec.free.len()];
+    let mut jj = j.clone();
+    loop {
+        let du = lm_step(&jj, r, lambda);
+        let mut changed = false;
+        for (c, f) in spec.free.iter().enumerate() {
+            let (i, d) = (f.index(), du[nz + c]);
+            let width = spec.bounds.upper[i] - spec.bounds.lower[i];
+            let at_upper = p[i] >= spec.bounds.upper[i] - 1e-12 * width;
+            let at_lower = p[i] <= spec.bounds.lower[i] + 1e-12 * width;
+            if !held[c] && ((at_upper && d > 0.0) || (at_lower && d < 0.0)) {
+                held[c] = true;
+                jj.column_mut(nz + c).fill(0.0);
+                changed = true;
+            }
+        }
+        if !changed {
+            let mut scale: f64 = 1.0;
+            for (c, f) in spec.free.iter().enumerate() {
+                let width = spec.bounds.upper[f.index()] - spec.bounds.lower[f.index()];
+                let d = du[nz + c].abs();
+                if d > MAX_STEP_FRACTION * width {
+                    scale = scale.min(MAX_STEP_FRACTION * width / d);
+                }
+            }
+            return du * scale;
+        }
+    }
+}
+
 /// Trims `plant` from the start state `y_guess` (its position is set to zero) and the
 /// parameters `p_guess` (clamped into the bounds) for `spec`. `N = M + 3K` and
 /// `MA = M + N^2 + N NP` as for [`sensitivities`].
@@ -250,7 +298,7 @@ pub fn trim<
             });
         }
         iterations += 1;
-        let du = lm_step(&current.jacobian, &current.residual, lambda);
+        let du = bounded_step(&current.jacobian, &current.residual, lambda, nz, &p, spec);
         let mut delta = vec![0.0; N];
         delta[3..].copy_from_slice(&du.as_slice()[..nz]);
         let y_try = retract(&y, &delta);

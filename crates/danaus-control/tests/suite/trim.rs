@@ -83,8 +83,13 @@ fn forward_trim_of_the_prescribed_wings_model() {
 /// Hover of a Berman-Wang kinematics with (63): over a periodic wingbeat with zero mean
 /// velocity the total linear momentum returns to its start, so the mean aerodynamic
 /// force balances the weight (`mean F_z = -m g`, NED).
+///
+/// The illustrative law rotates the wing a quarter period late for this model's angle
+/// convention (pitch phase 90 deg: about 8 % of the weight at p = 0, and more stroke makes
+/// it worse), so the free set is the pitch phase, the stroke amplitude and the stroke
+/// plane, from a quarter-period pitch lead; the hover orbit needs a stroke plane beyond
+/// the default 20 deg (docs/control.md).
 #[test]
-#[ignore = "open problem: the trim stalls at residual 0.3 (see docs/control.md)"]
 fn berman_wang_hover_trim_balances_the_weight() {
     let body = body();
     let path = concat!(
@@ -95,26 +100,24 @@ fn berman_wang_hover_trim_balances_the_weight() {
     let plant = PrescribedThorax::new(&body, &k);
     let mut spec = TrimSpec::new(
         vec![
+            Parameter::PitchPhase,
             Parameter::StrokeAmplitude,
-            Parameter::Frequency,
             Parameter::StrokePlane,
-            Parameter::MeanStroke,
-            Parameter::PitchOffset,
         ],
         Vec3::zeros(),
     );
-    // The illustrative law is too weak to hover within the default envelope: allow
-    // +50 % stroke amplitude and frequency, 40 deg of stroke plane.
     for (p, b) in [
-        (Parameter::StrokeAmplitude, 0.5),
-        (Parameter::Frequency, 0.5),
-        (Parameter::StrokePlane, 40f64.to_radians()),
+        (Parameter::StrokeAmplitude, 0.6),
+        (Parameter::StrokePlane, 46f64.to_radians()),
     ] {
         spec.bounds.lower[p.index()] = -b;
         spec.bounds.upper[p.index()] = b;
     }
+    let mut guess = Params::zeros();
+    guess[Parameter::PitchPhase.index()] = -90f64.to_radians();
+    guess[Parameter::StrokeAmplitude.index()] = -0.25;
     let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::zeros());
-    let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &Params::zeros(), &spec).unwrap();
+    let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &guess, &spec).unwrap();
     eprintln!(
         "BW hover (63): residual {:.2e} it {} time {:.2}s p {:?}",
         t.residual,
@@ -123,6 +126,7 @@ fn berman_wang_hover_trim_balances_the_weight() {
         t.params.as_slice()
     );
     assert!(t.residual < spec.tolerance);
+    assert!(t.mean_velocity.norm() < spec.tolerance);
     check_weight_balance(&body, &plant, &t, &spec);
 }
 
@@ -135,35 +139,44 @@ fn check_weight_balance(
     t: &danaus_control::Trim<0, 6>,
     spec: &TrimSpec,
 ) {
-    // Sample the trimmed orbit densely: the trapezoid rule on a periodic integrand.
-    let n = 400;
+    // Sample the trimmed orbit densely: the trapezoid rule on a periodic integrand,
+    // with n and 2n samples (it converges geometrically, so the difference bounds the
+    // quadrature error of the finer one; the Berman-Wang laws' near-triangle stroke and
+    // near-square pitch need many samples).
     let period = plant.period(&t.params);
     let ode = danaus_control::plant::AtParams { plant, p: t.params };
-    let times: Vec<f64> = (1..n).map(|i| period * i as f64 / n as f64).collect();
-    let sol = danaus_dynamics::integrate::integrate(&ode, 0.0, &t.start, &times, &spec.integrator)
-        .unwrap();
-    let mut force = Vec3::zeros();
-    for i in 0..n {
-        let (ti, y) = if i == 0 {
-            (0.0, t.start)
-        } else {
-            (times[i - 1], sol.states[i - 1])
-        };
-        let e = plant.evaluate(ti, &y, &t.params).unwrap();
-        let o = body.outputs(&e);
-        force += o.wing_force_inertial[0] + o.wing_force_inertial[1];
-    }
-    force /= n as f64;
+    let mean_force = |n: usize| {
+        let times: Vec<f64> = (1..n).map(|i| period * i as f64 / n as f64).collect();
+        let sol =
+            danaus_dynamics::integrate::integrate(&ode, 0.0, &t.start, &times, &spec.integrator)
+                .unwrap();
+        let mut force = Vec3::zeros();
+        for i in 0..n {
+            let (ti, y) = if i == 0 {
+                (0.0, t.start)
+            } else {
+                (times[i - 1], sol.states[i - 1])
+            };
+            let e = plant.evaluate(ti, &y, &t.params).unwrap();
+            let o = body.outputs(&e);
+            force += o.wing_force_inertial[0] + o.wing_force_inertial[1];
+        }
+        force / n as f64
+    };
+    let (coarse, force) = (mean_force(800), mean_force(1600));
+    let quadrature = (force - coarse).norm();
     let weight = body.mass_model().total_mass() * body.gravity();
-    eprintln!("mean aerodynamic force {force:?}, weight {weight}");
+    eprintln!("mean aerodynamic force {force:?} (quadrature {quadrature:.1e}), weight {weight}");
     // Bound: the dense-output samples carry the interpolant error (~1e-7 relative at
     // rtol 1e-10, see danaus_analysis::shooting) and the periodicity residual (1e-8 m/s)
-    // changes the momentum by m 1e-8 / T; 1e-4 of the weight covers both tenfold.
+    // changes the momentum by m 1e-8 / T; 1e-4 of the weight covers both tenfold; plus
+    // the quadrature estimate.
+    let bound = 1e-4 * weight + quadrature;
     assert!(
-        (force.z + weight).abs() < 1e-4 * weight,
+        (force.z + weight).abs() < bound,
         "{} vs {}",
         force.z,
         -weight
     );
-    assert!(force.x.abs() < 1e-4 * weight && force.y.abs() < 1e-4 * weight);
+    assert!(force.x.abs() < bound && force.y.abs() < bound);
 }
