@@ -62,6 +62,7 @@ fn benches(c: &mut Criterion) {
         controls: controls.to_vec(),
         gain: design.gain,
         bounds: Bounds::default(),
+        sensing: danaus_control::WindSensing::Ground,
     };
     group.bench_function("closed_loop_wingbeat_62", |b| {
         b.iter(|| {

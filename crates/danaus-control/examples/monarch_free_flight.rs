@@ -64,6 +64,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         controls: controls.to_vec(),
         gain: design.gain.clone(),
         bounds: Bounds::default(),
+        sensing: danaus_control::WindSensing::Ground,
     };
     // 0.1 m/s forward, 0.05 m/s vertical, 1 rad/s pitch rate, 1 deg roll, 2 deg pitch.
     let mut d = [0.0; 12];

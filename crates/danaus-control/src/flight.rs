@@ -18,6 +18,23 @@ use crate::params::{Bounds, Parameter, Params};
 use crate::plant::{Plant, PrescribedWings};
 use crate::sensitivity::{difference, flow};
 
+/// What the controller measures of the air.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WindSensing {
+    /// Nothing: the error uses the ground velocity, so an unseen wind acts as an airspeed
+    /// error until the next update.
+    #[default]
+    Ground,
+    /// The airspeed (as an insect's antennae sense the airflow): the velocity error is
+    /// `(x_dot - w) - x_dot*`. A uniform wind enters the dynamics only through
+    /// `x_dot - w` (the aerodynamic forces of eq. (17) use the velocity relative to the
+    /// air; gravity and inertia do not see it), so the trimmed orbit flown at airspeed
+    /// `x_dot*` is an exact orbit in a constant wind and the wind is fed forward exactly;
+    /// the ground velocity then drifts by `w`.
+    Airspeed,
+}
+
 /// The wingbeat-start feedback law `p = sat(p* - K (z - z*))`.
 #[derive(Debug, Clone)]
 pub struct Controller<const K: usize, const M: usize> {
@@ -31,6 +48,8 @@ pub struct Controller<const K: usize, const M: usize> {
     pub gain: DMatrix<f64>,
     /// The saturation bounds.
     pub bounds: Bounds,
+    /// What the law measures of the air.
+    pub sensing: WindSensing,
 }
 
 impl<const K: usize, const M: usize> Controller<K, M> {
@@ -43,7 +62,23 @@ impl<const K: usize, const M: usize> Controller<K, M> {
     /// The commanded parameters at the wingbeat start `y` and whether the bounds clipped
     /// them.
     pub fn command(&self, y: &State<K, M>) -> (Params, bool) {
-        let u = -(&self.gain * self.error(y));
+        self.command_from_error(&self.error(y))
+    }
+
+    /// The commanded parameters at the wingbeat start `y` in the wind `wind` (F_I, m/s):
+    /// with [`WindSensing::Airspeed`] the velocity error is taken relative to the air.
+    pub fn command_in_wind(&self, y: &State<K, M>, wind: &Vec3) -> (Params, bool) {
+        let mut e = self.error(y);
+        if self.sensing == WindSensing::Airspeed {
+            for a in 0..3 {
+                e[a] -= wind[a];
+            }
+        }
+        self.command_from_error(&e)
+    }
+
+    fn command_from_error(&self, e: &DVector<f64>) -> (Params, bool) {
+        let u = -(&self.gain * e);
         let mut p = self.params;
         for (c, v) in self.controls.iter().zip(u.iter()) {
             p[c.index()] += v;
@@ -78,8 +113,11 @@ impl<const K: usize, const M: usize> Controller<K, M> {
 /// One wingbeat of a closed-loop flight.
 #[derive(Debug, Clone, Serialize)]
 pub struct WingbeatLog {
-    /// `|x_dot - x_dot*|` at the wingbeat start (m/s).
+    /// `|x_dot - x_dot*|` at the wingbeat start (m/s): the ground-velocity error.
     pub velocity_error: f64,
+    /// `|x_dot - w - x_dot*|` at the wingbeat start with this wingbeat's wind `w` (m/s):
+    /// the airspeed error.
+    pub airspeed_error: f64,
     /// The attitude error `|log(R*^T R)|` at the wingbeat start (deg).
     pub attitude_error_deg: f64,
     /// `|Omega - Omega*|` at the wingbeat start (rad/s).
@@ -93,8 +131,8 @@ pub struct WingbeatLog {
 }
 
 /// Flies `wingbeats` wingbeats of (62) under `controller` from `y0`, with the wind
-/// `wind(k)` (F_I, m/s) in wingbeat `k`; a new [`Multibody`] is built only when the wind
-/// changes.
+/// `wind(k)` (F_I, m/s) in wingbeat `k` (seen by the law as its [`WindSensing`] says); a
+/// new [`Multibody`] is built only when the wind changes.
 ///
 /// # Errors
 /// A body that cannot be built or a failing integration (naming the wingbeat).
@@ -124,9 +162,10 @@ pub fn fly(
         let body = &current.as_ref().expect("built above").1;
         let plant = PrescribedWings::new(body, kinematics);
         let e = controller.error(&y);
-        let (p, saturated) = controller.command(&y);
+        let (p, saturated) = controller.command_in_wind(&y, &w);
         log.push(WingbeatLog {
             velocity_error: e.rows(0, 3).norm(),
+            airspeed_error: (e.fixed_rows::<3>(0) - w).norm(),
             attitude_error_deg: e.rows(6, 3).norm().to_degrees(),
             angular_velocity_error: e.rows(3, 3).norm(),
             params: p.as_slice().to_vec(),

@@ -12,7 +12,8 @@
 //! - [`trim`]: [`trim()`] for a commanded mean velocity (hover or forward flight).
 //! - [`lqr`]: [`linearise`] (A, B, controllability, open-loop multipliers) and [`lqr()`]
 //!   (discrete Riccati by structured doubling).
-//! - [`flight`]: [`Controller`], [`fly`] (closed loop with wind), [`monte_carlo`], the
+//! - [`flight`]: [`Controller`], [`WindSensing`], [`fly`] (closed loop with wind),
+//!   [`monte_carlo`], the
 //!   [`ClosedLoopReport`].
 //! - [`error`](mod@error): the error type [`ControlError`].
 
@@ -51,7 +52,9 @@ pub mod sensitivity;
 pub mod trim;
 
 pub use error::{ControlError, Result};
-pub use flight::{ClosedLoopReport, Controller, MonteCarlo, WingbeatLog, fly, monte_carlo};
+pub use flight::{
+    ClosedLoopReport, Controller, MonteCarlo, WindSensing, WingbeatLog, fly, monte_carlo,
+};
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};

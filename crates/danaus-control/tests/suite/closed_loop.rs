@@ -71,6 +71,7 @@ fn setup() -> &'static Setup {
             controls: CONTROLS.to_vec(),
             gain: lqr.gain.clone(),
             bounds: Bounds::default(),
+            sensing: danaus_control::WindSensing::Ground,
         };
         eprintln!(
             "trim: residual {:.2e}, {} iterations, {:.2} s; p = {:?}",
@@ -246,6 +247,60 @@ fn gusts_are_rejected() {
         "{worst} m/s, {worst_attitude} deg"
     );
     assert!(log[219].velocity_error < 1e-4);
+}
+
+/// A 0.05 m/s head-wind step and a 0.2 m/s lateral sinusoid, five and twenty times the
+/// unseen gusts above, rejected by sensing the airspeed.
+#[test]
+fn strong_gusts_are_rejected_with_airspeed_sensing() {
+    let s = setup();
+    let mut ctrl = s.ctrl.clone();
+    ctrl.sensing = danaus_control::WindSensing::Airspeed;
+    let gust = |k: usize| {
+        if (5..25).contains(&k) {
+            Vec3::new(-0.05, 0.0, 0.0)
+        } else if (30..50).contains(&k) {
+            Vec3::new(
+                0.0,
+                0.2 * (2.0 * std::f64::consts::PI * k as f64 / 10.0).sin(),
+                0.0,
+            )
+        } else {
+            Vec3::zeros()
+        }
+    };
+    let n = 120;
+    let log = fly(
+        &s.insect,
+        &s.options,
+        &s.k,
+        &ctrl,
+        &s.trim.start,
+        n,
+        &gust,
+        &s.spec.integrator,
+    )
+    .unwrap();
+    // A uniform wind enters (62) only through the airspeed x_dot - w. When the wind
+    // changes between wingbeats the ground velocity is continuous, so the airspeed jumps
+    // by the change of the wind (at most 0.05 m/s for the step, 2 x 0.2 sin(pi / 10) = 0.124
+    // m/s per wingbeat for the sinusoid); the law sees that jump at once and returns the
+    // airspeed to the trim. Acceptance criteria (not measured values): the airspeed error
+    // stays below twice the largest jump, the attitude within 10 deg, and 70 wingbeats
+    // after the last gust the airspeed error is back below 1e-4 m/s (0.87^70 of 0.124).
+    let worst = log.iter().map(|l| l.airspeed_error).fold(0.0, f64::max);
+    let worst_attitude = log.iter().map(|l| l.attitude_error_deg).fold(0.0, f64::max);
+    eprintln!(
+        "airspeed sensing: worst airspeed error {worst:.3} m/s, worst attitude {worst_attitude:.2} deg, final {:.2e} m/s, saturated {}",
+        log[n - 1].airspeed_error,
+        log.iter().filter(|l| l.saturated).count()
+    );
+    assert!(
+        worst < 2.0 * 0.124 && worst_attitude < 10.0,
+        "{worst} m/s, {worst_attitude} deg"
+    );
+    assert!(log[n - 1].airspeed_error < 1e-4);
+    assert!(log[n - 1].velocity_error < 1e-4);
 }
 
 #[test]

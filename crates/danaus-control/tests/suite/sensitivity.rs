@@ -58,7 +58,13 @@ fn check<P: Plant<K, M>, const K: usize, const M: usize, const N: usize, const M
     let opts = integrator();
     let s = sensitivities::<P, K, M, N, MA>(plant, y0, p, &opts, 1e-6).unwrap();
     let centre = flow(plant, y0, p, &opts).unwrap();
-    assert!(difference(&centre, &s.end).norm() < 1e-8);
+    // The augmented and the plain integration choose different steps: their ends differ
+    // by the two global errors, within the integration floor 100 rtol (1 + |y|).
+    let ends = difference(&centre, &s.end).norm();
+    assert!(
+        ends < 100.0 * RTOL * (1.0 + centre.vector.norm()),
+        "{ends:.2e}"
+    );
     let scale = s.end.vector.norm();
     let mut worst: f64 = 0.0;
     for j in 0..NP {
