@@ -9,12 +9,11 @@
 //! - [`plant`]: [`FreeModel`] and the parameterised right-hand sides of (62) and (63)
 //!   on a borrowed [`danaus_dynamics::Multibody`].
 //! - [`sensitivity`]: `dP/dx` and `dP/dp` by variational equations.
-//! - [`trim`]: [`trim()`] for a commanded mean velocity (hover or forward flight).
-//! - [`lqr`]: [`linearise`] (A, B, controllability, open-loop multipliers) and [`lqr()`]
+//! - [`trim`](mod@trim): [`trim()`] for a commanded mean velocity (hover or forward flight).
+//! - [`lqr`](mod@lqr): [`linearise`] (A, B, controllability, open-loop multipliers) and [`lqr()`]
 //!   (discrete Riccati by structured doubling).
 //! - [`flight`]: [`Controller`], [`WindSensing`], [`fly`] (closed loop with wind),
-//!   [`monte_carlo`], the
-//!   [`ClosedLoopReport`].
+//!   [`monte_carlo`], the [`ClosedLoopReport`].
 //! - [`error`](mod@error): the error type [`ControlError`].
 
 //! ```
