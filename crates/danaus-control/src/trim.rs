@@ -15,7 +15,10 @@
 //! neutral heading: the steps are minimum-norm Levenberg-Marquardt steps
 //! `du = -V diag(s / (s^2 + lambda)) U^T r` from the SVD of the Jacobian (assembled from
 //! `Phi` and `Psi` of [`crate::sensitivity`]), so the trim stays close to the starting
-//! kinematics; the parameters are clamped into their bounds after each step.
+//! kinematics. The bounds are an active set (a parameter at a bound whose step points
+//! outward is held and the step recomputed) and each step is scaled into a trust region
+//! of [`MAX_STEP_FRACTION`] of every bound interval; see `docs/control.md` for the free
+//! sets and bounds that make hover trimmable.
 
 use std::time::Instant;
 
@@ -378,5 +381,31 @@ impl<const K: usize, const M: usize> Trim<K, M> {
             ],
             open_loop_multipliers: open_loop_moduli,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A parameter at its upper bound whose Gauss-Newton step points outward is held; the
+    /// other takes the whole step, scaled into the trust region.
+    #[test]
+    fn the_step_holds_an_outward_parameter_at_its_bound_and_stays_in_the_trust_region() {
+        let spec = TrimSpec::new(
+            vec![Parameter::StrokeAmplitude, Parameter::MeanStroke],
+            Vec3::zeros(),
+        );
+        let j = DMatrix::identity(2, 2);
+        let r = DVector::from_vec(vec![-1.0, -1.0]);
+        let mut p = Params::zeros();
+        p[Parameter::StrokeAmplitude.index()] = spec.bounds.upper[0];
+        let du = bounded_step(&j, &r, 0.0, 0, &p, &spec);
+        assert_eq!(du[0], 0.0);
+        let width = spec.bounds.upper[1] - spec.bounds.lower[1];
+        assert!((du[1] - MAX_STEP_FRACTION * width).abs() < 1e-15);
+        // Away from the bound both move, by the same scale (the direction is kept).
+        let du = bounded_step(&j, &r, 0.0, 0, &Params::zeros(), &spec);
+        assert!((du[0] - du[1]).abs() < 1e-15 && du[0] > 0.0);
     }
 }
