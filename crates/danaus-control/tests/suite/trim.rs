@@ -130,6 +130,56 @@ fn berman_wang_hover_trim_balances_the_weight() {
     check_weight_balance(&body, &plant, &t, &spec);
 }
 
+/// Hover of (62) from the authors' kinematics: it needs a wing pitch offset beyond the
+/// default 20 deg (docs/control.md). Ignored for its wall time (40-60 s), not because it
+/// fails.
+#[test]
+#[ignore = "slow: about a minute (docs/control.md, hover of (62))"]
+fn hover_trim_of_the_prescribed_wings_model() {
+    let body = body();
+    let k = FlightKinematics::monarch_paper();
+    let plant = PrescribedWings::new(&body, &k);
+    let mut spec = TrimSpec::new(
+        vec![
+            Parameter::StrokeAmplitude,
+            Parameter::MeanStroke,
+            Parameter::PitchOffset,
+            Parameter::StrokePlane,
+            Parameter::PitchPhase,
+        ],
+        Vec3::zeros(),
+    );
+    spec.integrator = danaus_dynamics::integrate::IntegratorOptions::adaptive(1e-9, 1e-11);
+    spec.tolerance = 1e-7;
+    for p in [
+        Parameter::PitchOffset,
+        Parameter::StrokePlane,
+        Parameter::MeanStroke,
+    ] {
+        spec.bounds.lower[p.index()] = -45f64.to_radians();
+        spec.bounds.upper[p.index()] = 45f64.to_radians();
+    }
+    spec.bounds.lower[Parameter::StrokeAmplitude.index()] = -0.6;
+    let th = k.thorax(0.0);
+    let y0 = PrescribedWings::state(
+        &Vec3::zeros(),
+        &th.attitude,
+        &Vec3::zeros(),
+        &th.angular_velocity,
+    );
+    let t =
+        trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&plant, &y0, &Params::zeros(), &spec).unwrap();
+    eprintln!(
+        "62 hover: residual {:.2e} it {} time {:.2}s p {:?}",
+        t.residual,
+        t.iterations,
+        t.wall_time_s,
+        t.params.as_slice()
+    );
+    assert!(t.residual < spec.tolerance);
+    assert!(t.mean_velocity.norm() < spec.tolerance);
+}
+
 /// Over a periodic wingbeat the total linear momentum returns to its start, so the mean
 /// aerodynamic force balances the weight: `mean F_a = -m g e3` (NED), in hover and in
 /// steady forward flight alike.
