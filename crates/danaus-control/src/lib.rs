@@ -9,11 +9,11 @@
 //! - [`plant`]: [`FreeModel`] and the parameterised right-hand sides of (62) and (63)
 //!   on a borrowed [`danaus_dynamics::Multibody`].
 //! - [`sensitivity`]: `dP/dx` and `dP/dp` by variational equations.
-//! - [`trim`]: [`trim()`] for a commanded mean velocity (hover or forward flight).
-//! - [`lqr`]: [`linearise`] (A, B, controllability, open-loop multipliers) and [`lqr()`]
+//! - [`trim`](mod@trim): [`trim()`] for a commanded mean velocity (hover or forward flight).
+//! - [`lqr`](mod@lqr): [`linearise`] (A, B, controllability, open-loop multipliers) and [`lqr()`]
 //!   (discrete Riccati by structured doubling).
-//! - [`flight`]: [`Controller`], [`fly`] (closed loop with wind), [`monte_carlo`], the
-//!   [`ClosedLoopReport`].
+//! - [`flight`]: [`Controller`], [`WindSensing`], [`fly`] (closed loop with wind),
+//!   [`monte_carlo`], the [`ClosedLoopReport`].
 //! - [`error`](mod@error): the error type [`ControlError`].
 
 //! ```
@@ -51,7 +51,9 @@ pub mod sensitivity;
 pub mod trim;
 
 pub use error::{ControlError, Result};
-pub use flight::{ClosedLoopReport, Controller, MonteCarlo, WingbeatLog, fly, monte_carlo};
+pub use flight::{
+    ClosedLoopReport, Controller, MonteCarlo, WindSensing, WingbeatLog, fly, monte_carlo,
+};
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};

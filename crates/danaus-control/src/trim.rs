@@ -15,7 +15,10 @@
 //! neutral heading: the steps are minimum-norm Levenberg-Marquardt steps
 //! `du = -V diag(s / (s^2 + lambda)) U^T r` from the SVD of the Jacobian (assembled from
 //! `Phi` and `Psi` of [`crate::sensitivity`]), so the trim stays close to the starting
-//! kinematics; the parameters are clamped into their bounds after each step.
+//! kinematics. The bounds are an active set (a parameter at a bound whose step points
+//! outward is held and the step recomputed) and each step is scaled into a trust region
+//! of [`MAX_STEP_FRACTION`] of every bound interval; see `docs/control.md` for the free
+//! sets and bounds that make hover trimmable.
 
 use std::time::Instant;
 
@@ -209,6 +212,54 @@ fn lm_step(j: &DMatrix<f64>, r: &DVector<f64>, lambda: f64) -> DVector<f64> {
     out
 }
 
+/// The largest change of one free parameter in one step, as a fraction of its bound
+/// interval: a trust region on the parameters (the wingbeat map is strongly nonlinear in
+/// the pitch phase, the stroke plane and the amplitude, and a full Gauss-Newton step from
+/// a poor start overshoots by tens of degrees).
+pub const MAX_STEP_FRACTION: f64 = 0.25;
+
+/// The LM step with the bounds as an active set: a free parameter at a bound whose step
+/// points outward is held (its Jacobian column removed) and the step recomputed, so the
+/// iteration slides along the bound instead of stalling on the clamp; the parameter part
+/// is then scaled into the trust region [`MAX_STEP_FRACTION`].
+fn bounded_step(
+    j: &DMatrix<f64>,
+    r: &DVector<f64>,
+    lambda: f64,
+    nz: usize,
+    p: &Params,
+    spec: &TrimSpec,
+) -> DVector<f64> {
+    let mut held = vec![false; spec.free.len()];
+    let mut jj = j.clone();
+    loop {
+        let du = lm_step(&jj, r, lambda);
+        let mut changed = false;
+        for (c, f) in spec.free.iter().enumerate() {
+            let (i, d) = (f.index(), du[nz + c]);
+            let width = spec.bounds.upper[i] - spec.bounds.lower[i];
+            let at_upper = p[i] >= spec.bounds.upper[i] - 1e-12 * width;
+            let at_lower = p[i] <= spec.bounds.lower[i] + 1e-12 * width;
+            if !held[c] && ((at_upper && d > 0.0) || (at_lower && d < 0.0)) {
+                held[c] = true;
+                jj.column_mut(nz + c).fill(0.0);
+                changed = true;
+            }
+        }
+        if !changed {
+            let mut scale: f64 = 1.0;
+            for (c, f) in spec.free.iter().enumerate() {
+                let width = spec.bounds.upper[f.index()] - spec.bounds.lower[f.index()];
+                let d = du[nz + c].abs();
+                if d > MAX_STEP_FRACTION * width {
+                    scale = scale.min(MAX_STEP_FRACTION * width / d);
+                }
+            }
+            return du * scale;
+        }
+    }
+}
+
 /// Trims `plant` from the start state `y_guess` (its position is set to zero) and the
 /// parameters `p_guess` (clamped into the bounds) for `spec`. `N = M + 3K` and
 /// `MA = M + N^2 + N NP` as for [`sensitivities`].
@@ -250,7 +301,7 @@ pub fn trim<
             });
         }
         iterations += 1;
-        let du = lm_step(&current.jacobian, &current.residual, lambda);
+        let du = bounded_step(&current.jacobian, &current.residual, lambda, nz, &p, spec);
         let mut delta = vec![0.0; N];
         delta[3..].copy_from_slice(&du.as_slice()[..nz]);
         let y_try = retract(&y, &delta);
@@ -330,5 +381,31 @@ impl<const K: usize, const M: usize> Trim<K, M> {
             ],
             open_loop_multipliers: open_loop_moduli,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A parameter at its upper bound whose Gauss-Newton step points outward is held; the
+    /// other takes the whole step, scaled into the trust region.
+    #[test]
+    fn the_step_holds_an_outward_parameter_at_its_bound_and_stays_in_the_trust_region() {
+        let spec = TrimSpec::new(
+            vec![Parameter::StrokeAmplitude, Parameter::MeanStroke],
+            Vec3::zeros(),
+        );
+        let j = DMatrix::identity(2, 2);
+        let r = DVector::from_vec(vec![-1.0, -1.0]);
+        let mut p = Params::zeros();
+        p[Parameter::StrokeAmplitude.index()] = spec.bounds.upper[0];
+        let du = bounded_step(&j, &r, 0.0, 0, &p, &spec);
+        assert_eq!(du[0], 0.0);
+        let width = spec.bounds.upper[1] - spec.bounds.lower[1];
+        assert!((du[1] - MAX_STEP_FRACTION * width).abs() < 1e-15);
+        // Away from the bound both move, by the same scale (the direction is kept).
+        let du = bounded_step(&j, &r, 0.0, 0, &Params::zeros(), &spec);
+        assert!((du[0] - du[1]).abs() < 1e-15 && du[0] > 0.0);
     }
 }
