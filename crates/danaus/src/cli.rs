@@ -1,167 +1,26 @@
 //! The `danaus` command line, as a library module so that it can be tested and extended:
 //! simulate scenarios, process motion capture, inspect the morphology, analyse periodic
 //! orbits (Floquet), run the abdomen study and parameter sweeps. Errors print as one
-//! line `error: <cause>` on stderr with exit code 1.
+//! line `error: <cause>` on stderr with exit code 1, clap's usage errors included
+//! ([`parse_args`]); warnings as `warning: <text>`, errors under `--strict` ([`Ui::warn`]).
+//!
+//! - `args`: [`Cli`] and [`Command`], the arguments and their value parsers.
+//! - `entry`: [`parse_args`], [`run_args`], [`main_entry`]: the one error contract.
+//! - [`validity`]: the quasi-steady model's validity range (advance ratio, Reynolds).
 //!
 //! To add a command: a variant in [`Command`] and an arm in [`run`].
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
 use crate::{Error, ModelKind, Result, Scenario};
-use clap::{Parser, Subcommand};
 
-/// Parses `--model`: the kebab-case names of [`ModelKind`] and their aliases
-/// (`position`, `thorax`, `63`, `62`, `57`).
-fn parse_model(s: &str) -> std::result::Result<ModelKind, danaus_dynamics::kind::UnknownModelKind> {
-    s.parse()
-}
+mod args;
+mod entry;
+pub mod validity;
 
-/// Flight dynamics of flapping-wing flyers (the Monarch butterfly).
-#[derive(Debug, Parser)]
-#[command(name = "danaus", version, about, long_about = None)]
-pub struct Cli {
-    /// Print nothing but errors; no progress bars.
-    #[arg(short, long, global = true)]
-    pub quiet: bool,
-    /// The command.
-    #[command(subcommand)]
-    pub command: Command,
-}
-
-/// The commands.
-#[derive(Debug, Subcommand)]
-pub enum Command {
-    /// Simulate a scenario (default: the embedded Monarch, paper Fig. 12) and write the
-    /// trajectory CSV, an MCAP file for Foxglove and figures into DIR.
-    Simulate {
-        /// A scenario TOML file (default: the embedded `monarch_paper_x.toml`).
-        scenario: Option<PathBuf>,
-        /// Output directory (created if missing).
-        #[arg(short, long, default_value = "danaus-out")]
-        out: PathBuf,
-        /// Skip the figures.
-        #[arg(long)]
-        no_figures: bool,
-    },
-    /// Process a VICON motion-capture trial (paper section V.B): writes the per-frame
-    /// table, the fitted kinematics TOML and figures into DIR.
-    Mocap {
-        /// The trial: a VICON Nexus "Trajectories" CSV export.
-        trial: PathBuf,
-        /// Output directory (created if missing).
-        #[arg(short, long, default_value = "danaus-mocap-out")]
-        out: PathBuf,
-        /// Skip the figures.
-        #[arg(long)]
-        no_figures: bool,
-    },
-    /// Write the synthetic stand-in for trial 196 (danaus-mocap's marker generator driven by
-    /// the authors' kinematics) as a VICON CSV.
-    SyntheticTrial {
-        /// Output file.
-        #[arg(default_value = "data/trials/monarch_synthetic.csv")]
-        out: PathBuf,
-    },
-    /// Print the insect's derived parameters beside the paper's Table 1.
-    Morphology {
-        /// A morphology TOML file (default: the embedded Monarch).
-        file: Option<PathBuf>,
-    },
-    /// Floquet analysis of the periodic orbit of the stroke-to-stroke Poincare map: writes
-    /// floquet.md, floquet.json and figures of the multipliers and the convergence.
-    Floquet {
-        /// A scenario TOML file (default: the embedded Monarch); its insect, kinematics,
-        /// `[dynamics]`, `[integrator]` and `[initial]` are used.
-        scenario: Option<PathBuf>,
-        /// The model: `prescribed-thorax` (alias `position`, `63`) = eq. (63) (3x3, fast),
-        /// `prescribed-wings` (`thorax`, `62`) = eq. (62) (9x9, a few seconds) or `full`
-        /// (`57`) = eq. (57) driven by the (61) torques of the (62) orbit (27x27, about a
-        /// minute with joint feedback).
-        #[arg(long, default_value = "prescribed-thorax", value_parser = parse_model)]
-        model: ModelKind,
-        /// Relative tolerance of the integrator, overriding the scenario's `[integrator]`
-        /// (default: the scenario's, tightened to at most 1e-10, which Newton needs).
-        #[arg(long, requires = "atol")]
-        rtol: Option<f64>,
-        /// Absolute tolerance, with `--rtol` (default: the scenario's, at most 1e-12).
-        #[arg(long, requires = "rtol")]
-        atol: Option<f64>,
-        /// Wingbeats of the forward simulation checking the convergence (0 skips it).
-        #[arg(long, default_value_t = 20)]
-        convergence_wingbeats: usize,
-        /// `--model full` only: the natural frequency (Hz) of a PD joint feedback about the
-        /// prescribed kinematics, gains `K_i = w^2 J_i`, `C_i = 2 zeta w J_i` (default 120;
-        /// 0: open-loop torques, whose orbit is violently unstable, |mu| ~ 2e5, and on which
-        /// Newton may not converge).
-        #[arg(long)]
-        joint_frequency: Option<f64>,
-        /// `--model full` only: the damping ratio `zeta` of the joint feedback.
-        #[arg(long, default_value_t = 0.7)]
-        joint_damping: f64,
-        /// Output directory (created if missing).
-        #[arg(short, long, default_value = "danaus-floquet-out")]
-        out: PathBuf,
-        /// Skip the figures.
-        #[arg(long)]
-        no_figures: bool,
-    },
-    /// The abdomen study of paper Fig. 13: measured / fixed / opposite abdomen undulation
-    /// for the models (63) and (62); writes abdomen_study.md, .csv and figures.
-    AbdomenStudy {
-        /// A scenario TOML file (default: the embedded Monarch).
-        scenario: Option<PathBuf>,
-        /// Output directory (created if missing).
-        #[arg(short, long, default_value = "danaus-abdomen-out")]
-        out: PathBuf,
-        /// Wingbeats simulated per case (the paper: 50).
-        #[arg(long, default_value_t = 50)]
-        wingbeats: usize,
-        /// Only this model (`prescribed-thorax`/`position`/`63` or
-        /// `prescribed-wings`/`thorax`/`62`; default: both). The scenario's `[dynamics]`,
-        /// `[integrator]` and `[initial]` are used.
-        #[arg(long, value_parser = parse_model)]
-        model: Option<ModelKind>,
-        /// Skip the figures.
-        #[arg(long)]
-        no_figures: bool,
-    },
-    /// Run a parameter sweep (grid or Latin hypercube) from a sweep TOML file, or one
-    /// shard of it; writes sweep.csv (sweep-shard-I-of-N.csv) and, for a 2-D grid, a heat
-    /// map of the first output.
-    Sweep {
-        /// The sweep TOML file.
-        spec: PathBuf,
-        /// Run only the points k with k mod N == I.
-        #[arg(long, value_name = "I/N")]
-        shard: Option<String>,
-        /// A scenario whose insect, kinematics and dynamics options the sweep modifies
-        /// (default: the embedded Monarch).
-        #[arg(long)]
-        scenario: Option<PathBuf>,
-        /// Output directory (created if missing).
-        #[arg(short, long, default_value = "danaus-sweep-out")]
-        out: PathBuf,
-        /// Skip the figures.
-        #[arg(long)]
-        no_figures: bool,
-    },
-    /// Merge shard CSVs of `danaus sweep --shard` into the CSV of the whole sweep (byte
-    /// for byte the unsharded run's).
-    SweepMerge {
-        /// The shard CSV files.
-        #[arg(required = true)]
-        shards: Vec<PathBuf>,
-        /// The merged CSV file.
-        #[arg(short, long)]
-        out: PathBuf,
-    },
-}
-
-/// The default joint-feedback frequency of `floquet --model full` (Hz): about 12 times the
-/// Monarch's wingbeat frequency, where the multipliers are within 3 % of those of (62).
-pub const DEFAULT_JOINT_FREQUENCY_HZ: f64 = 120.0;
+pub use args::{Cli, Command, DEFAULT_JOINT_FREQUENCY_HZ};
+pub use entry::{Parsed, main_entry, one_line, parse_args, run_args};
 
 /// What every command needs to know about the terminal.
 pub struct Ui {
@@ -169,6 +28,8 @@ pub struct Ui {
     pub quiet: bool,
     /// Show progress bars (not quiet and stderr is a terminal).
     pub progress: bool,
+    /// `--strict`: warnings are errors.
+    pub strict: bool,
 }
 
 impl Ui {
@@ -178,6 +39,41 @@ impl Ui {
             println!("{text}");
         }
     }
+
+    /// A warning: `warning: <text>` on stderr (even when quiet: only stdout and progress
+    /// are silenced), or, under `--strict`, [`Error::Strict`].
+    ///
+    /// # Errors
+    /// [`Error::Strict`] under `--strict`.
+    pub fn warn(&self, text: &str) -> Result<()> {
+        let line = text.split_whitespace().collect::<Vec<_>>().join(" ");
+        if self.strict {
+            return Err(Error::Strict(line));
+        }
+        eprintln!("warning: {line}");
+        Ok(())
+    }
+
+    /// [`Self::warn`] for each of `warnings`, stopping at the first error.
+    ///
+    /// # Errors
+    /// [`Error::Strict`] under `--strict` if there is any warning.
+    pub fn warn_all<S: AsRef<str>>(&self, warnings: impl IntoIterator<Item = S>) -> Result<()> {
+        warnings.into_iter().try_for_each(|w| self.warn(w.as_ref()))
+    }
+
+    /// The warnings of a resolved scenario, before anything runs: those of its measured
+    /// trial and fit (if its kinematics come from one) and those of
+    /// [`validity::validity_warnings`].
+    ///
+    /// # Errors
+    /// [`Error::Strict`] under `--strict` if there is any warning.
+    pub fn warn_resolved(&self, resolved: &crate::Resolved) -> Result<()> {
+        if let Some(fit) = &resolved.measured {
+            self.warn_all(fit.warnings())?;
+        }
+        self.warn_all(validity::validity_warnings(resolved))
+    }
 }
 
 /// Runs a parsed command line.
@@ -185,6 +81,7 @@ pub fn run(cli: Cli) -> Result<()> {
     let ui = Ui {
         quiet: cli.quiet,
         progress: !cli.quiet && std::io::stderr().is_terminal(),
+        strict: cli.strict,
     };
     match cli.command {
         Command::Simulate {
@@ -196,7 +93,35 @@ pub fn run(cli: Cli) -> Result<()> {
             trial,
             out,
             no_figures,
-        } => mocap(&ui, &trial, &out, !no_figures),
+            marker_set,
+            thorax_frame,
+            frames,
+            phi_order,
+            theta_order,
+            psi_order,
+            psi_harmonic,
+            thorax_pitch_order,
+            abdomen_pitch_order,
+        } => {
+            let options = crate::mocap::MocapOptions {
+                marker_set: match marker_set {
+                    Some(p) => crate::mocap::load_marker_set(&p)?,
+                    None => danaus_mocap::MarkerSet::monarch(),
+                },
+                thorax_frame,
+                orders: danaus_mocap::FitOrders {
+                    phi: phi_order,
+                    theta: theta_order,
+                    psi: psi_order,
+                    psi_harmonic,
+                    thorax_pitch: thorax_pitch_order,
+                    abdomen_pitch: abdomen_pitch_order,
+                },
+                frames,
+                strict: ui.strict,
+            };
+            mocap(&ui, &trial, &options, &out, !no_figures)
+        }
         Command::SyntheticTrial { out } => {
             let p = crate::mocap::write_synthetic_trial(&out)?;
             ui.say(&format!("synthetic trial written to {}", p.display()));
@@ -204,7 +129,8 @@ pub fn run(cli: Cli) -> Result<()> {
         }
         Command::Morphology { file } => {
             let insect = match file {
-                Some(p) => crate::morphology::Insect::load(&p)?,
+                Some(p) => crate::morphology::Insect::load(&p)
+                    .map_err(|e| Error::morphology_file(&p, e))?,
                 None => crate::morphology::Insect::monarch(),
             };
             ui.say(&crate::report::morphology_table(&insect));
@@ -280,6 +206,22 @@ pub fn run(cli: Cli) -> Result<()> {
     }
 }
 
+/// [`Scenario::resolve`], with a morphology error from the scenario's morphology file
+/// naming that file ([`Error::morphology_file`]).
+///
+/// # Errors
+/// Those of [`Scenario::resolve`].
+pub fn resolve(scenario: &Scenario) -> Result<crate::Resolved> {
+    scenario
+        .resolve()
+        .map_err(|e| match (e, &scenario.morphology) {
+            (Error::Morphology(m), crate::MorphologySource::File(p)) => {
+                Error::morphology_file(&scenario.resolve_path(p), m)
+            }
+            (e, _) => e,
+        })
+}
+
 fn list_written(ui: &Ui, out: &Path, written: &[PathBuf]) {
     ui.say(&format!("outputs in {}:", out.display()));
     for p in written {
@@ -298,7 +240,8 @@ fn floquet(
     out: &Path,
     figures: bool,
 ) -> Result<()> {
-    let resolved = crate::analysis::load_scenario(scenario)?.resolve()?;
+    let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
+    ui.warn_resolved(&resolved)?;
     let integrator = crate::analysis::floquet_integrator(&resolved, tolerances);
     ui.say(&format!(
         "integrator: {:?}, rtol {:e}, atol {:e} ({})",
@@ -323,9 +266,7 @@ fn floquet(
     let report = report?;
     let mut warnings = Vec::new();
     let written = crate::analysis::write_floquet(out, &report, figures, &mut |w| warnings.push(w))?;
-    for w in warnings {
-        eprintln!("warning: {w}");
-    }
+    ui.warn_all(&warnings)?;
     ui.say(&report.render_table());
     list_written(ui, out, &written);
     Ok(())
@@ -339,7 +280,8 @@ fn abdomen_study(
     out: &Path,
     figures: bool,
 ) -> Result<()> {
-    let resolved = crate::analysis::load_scenario(scenario)?.resolve()?;
+    let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
+    ui.warn_resolved(&resolved)?;
     let models = match model {
         Some(m) => vec![m],
         None => danaus_analysis::abdomen::DEFAULT_MODELS.to_vec(),
@@ -351,9 +293,7 @@ fn abdomen_study(
     let mut warnings = Vec::new();
     let written =
         crate::analysis::write_abdomen_study(out, &report, figures, &mut |w| warnings.push(w))?;
-    for w in warnings {
-        eprintln!("warning: {w}");
-    }
+    ui.warn_all(&warnings)?;
     ui.say(&report.render_table());
     list_written(ui, out, &written);
     Ok(())
@@ -374,9 +314,12 @@ fn sweep(
         None => Shard::ALL,
     };
     let scenario = match scenario {
-        Some(p) => Some(Scenario::load(p)?.resolve()?),
+        Some(p) => Some(resolve(&Scenario::load(p)?)?),
         None => None,
     };
+    if let Some(resolved) = &scenario {
+        ui.warn_resolved(resolved)?;
+    }
     let evaluator = crate::analysis::sweep_evaluator(&spec, scenario.as_ref());
     let bar = if ui.progress {
         let total = (0..spec.total_points())
@@ -404,9 +347,7 @@ fn sweep(
     let written = crate::analysis::write_sweep(out, &spec, shard, &result, figures, &mut |w| {
         warnings.push(w)
     })?;
-    for w in warnings {
-        eprintln!("warning: {w}");
-    }
+    ui.warn_all(&warnings)?;
     ui.say(&format!(
         "sweep {}: {} of {} points (shard {}/{})",
         spec_path.display(),
@@ -439,7 +380,8 @@ fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Resu
         Some(p) => Scenario::load(p)?,
         None => Scenario::monarch_default(),
     };
-    let resolved = scenario.resolve()?;
+    let resolved = resolve(&scenario)?;
+    ui.warn_resolved(&resolved)?;
     let bar = progress_bar(ui, "simulating");
     let trajectory = crate::simulate::simulate_resolved(&resolved, &mut |f| {
         bar.set_position((f * 1000.0) as u64)
@@ -452,10 +394,8 @@ fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Resu
         warnings.push(w)
     });
     spinner.finish_and_clear();
-    for w in warnings {
-        eprintln!("warning: {w}");
-    }
     let written = written?;
+    ui.warn_all(&warnings)?;
     ui.say(&crate::report::run_summary(&scenario, &trajectory));
     ui.say(&format!("outputs in {}:", out.display()));
     for p in written {
@@ -475,62 +415,33 @@ pub fn spinner(ui: &Ui, message: &str) -> indicatif::ProgressBar {
     s
 }
 
-fn mocap(ui: &Ui, trial: &Path, out: &Path, figures: bool) -> Result<()> {
+fn mocap(
+    ui: &Ui,
+    trial: &Path,
+    options: &crate::mocap::MocapOptions,
+    out: &Path,
+    figures: bool,
+) -> Result<()> {
     let spinner = spinner(ui, &format!("processing {}", trial.display()));
-    let fit = crate::mocap::fit_trial(trial);
+    let fit = crate::mocap::fit_trial_with(trial, &crate::morphology::Insect::monarch(), options);
     spinner.finish_and_clear();
     let fit = fit?;
-    let written =
-        crate::mocap::write_outputs(out, &fit, figures, &mut |w| eprintln!("warning: {w}"))?;
-    ui.say(&danaus_mocap_summary(&fit));
-    ui.say(&format!("outputs in {}:", out.display()));
-    for p in written {
-        ui.say(&format!("  {}", p.display()));
-    }
+    ui.warn_all(fit.warnings())?;
+    let mut warnings = Vec::new();
+    let written = crate::mocap::write_outputs(out, &fit, figures, &mut |w| warnings.push(w))?;
+    ui.warn_all(&warnings)?;
+    ui.say(&crate::mocap_pipeline::summary_table(
+        &fit.processed,
+        Some(&fit.fit),
+    ));
+    list_written(ui, out, &written);
     Ok(())
-}
-
-fn danaus_mocap_summary(fit: &crate::mocap::MocapFit) -> String {
-    crate::mocap_pipeline::summary_table(&fit.processed, Some(&fit.fit))
-}
-
-/// One line: the error's text with any embedded newlines folded.
-pub fn one_line(e: &Error) -> String {
-    let text = e.to_string();
-    text.split('\n')
-        .map(str::trim)
-        .filter(|s| !s.is_empty())
-        .collect::<Vec<_>>()
-        .join("; ")
-}
-
-/// Parses `args` (the first is the program name) and runs them; `Err` carries the
-/// one-line message (`--help`/`--version` and usage errors too, as clap renders them).
-pub fn run_args<I, T>(args: I) -> std::result::Result<(), String>
-where
-    I: IntoIterator<Item = T>,
-    T: Into<std::ffi::OsString> + Clone,
-{
-    let cli = Cli::try_parse_from(args).map_err(|e| e.to_string())?;
-    run(cli).map_err(|e| one_line(&e))
-}
-
-/// The binary's `main`: parse the process arguments, run, map an error to
-/// `error: <one line>` on stderr and exit code 1.
-pub fn main_entry() -> ExitCode {
-    let cli = Cli::parse();
-    match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {}", one_line(&e));
-            ExitCode::FAILURE
-        }
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use clap::Parser;
 
     /// `floquet --model full` parses with its feedback options, the scenario's model keys
     /// are aliases, and the feedback frequency defaults to 120 Hz only for the full model

@@ -73,6 +73,52 @@ pub enum Error {
     /// An argument or an input value is invalid.
     #[error("{0}")]
     Invalid(String),
+    /// An error in the content of a file that the inner error does not name itself (a
+    /// morphology, aerodynamics or marker-set file): `<path>: <inner>`.
+    #[error("{path}: {source}")]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong in it.
+        source: Box<Error>,
+    },
+    /// A warning turned into an error by `--strict`.
+    #[error("{0} (--strict: warnings are errors)")]
+    Strict(String),
+    /// The command line does not parse (unknown subcommand or flag, bad value, missing
+    /// argument): clap's message folded to one line.
+    #[error("{0}")]
+    Usage(String),
+}
+
+impl Error {
+    /// `inner`, naming the file it came from (unless it is already a read error of it).
+    pub fn in_file(path: &std::path::Path, inner: Error) -> Error {
+        match inner {
+            Error::Read { .. } | Error::InFile { .. } => inner,
+            other => Error::InFile {
+                path: path.to_path_buf(),
+                source: Box::new(other),
+            },
+        }
+    }
+}
+
+impl Error {
+    /// A morphology error from the file at `path`, naming the file: danaus-morphology's
+    /// read and TOML errors name it already, its validation errors (`thorax.mass: must be
+    /// positive`) and `[aero]` section errors name only the key, so they become
+    /// `<path>: morphology: <key>: <cause>`.
+    pub fn morphology_file(
+        path: &std::path::Path,
+        error: danaus_morphology::MorphologyError,
+    ) -> Error {
+        use danaus_morphology::MorphologyError as M;
+        match error {
+            M::Io { .. } | M::Toml { path: Some(_), .. } => Error::Morphology(error),
+            other => Error::in_file(path, Error::Morphology(other)),
+        }
+    }
 }
 
 /// The facade's result type.

@@ -1,0 +1,224 @@
+//! The command line's arguments: [`Cli`] and its [`Command`]s (clap derive), with the
+//! value parsers that check numbers and names as they are read.
+
+use std::path::PathBuf;
+
+use crate::{ModelKind, Result};
+use clap::{Parser, Subcommand};
+
+/// Parses `--model`: the kebab-case names of [`ModelKind`] and their aliases
+/// (`position`, `thorax`, `63`, `62`, `57`).
+fn parse_model(s: &str) -> std::result::Result<ModelKind, danaus_dynamics::kind::UnknownModelKind> {
+    s.parse()
+}
+
+/// Parses a finite number `> 0` (tolerances).
+fn parse_positive(s: &str) -> std::result::Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("{v} is not a finite number > 0")),
+        Err(e) => Err(format!("not a number: {e}")),
+    }
+}
+
+/// Parses a finite number `>= 0` (a feedback frequency, a damping ratio).
+fn parse_non_negative(s: &str) -> std::result::Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        Ok(v) => Err(format!("{v} is not a finite number >= 0")),
+        Err(e) => Err(format!("not a number: {e}")),
+    }
+}
+
+/// Parses `--thorax-frame`: `authors` or `orthonormal`.
+fn parse_thorax_frame(
+    s: &str,
+) -> std::result::Result<danaus_mocap::ThoraxFrame, danaus_mocap::MocapError> {
+    s.parse()
+}
+
+/// Parses `--frames A..B` / `A..=B`.
+fn parse_frames(s: &str) -> Result<crate::mocap::FrameRange> {
+    s.parse()
+}
+
+/// Flight dynamics of flapping-wing flyers (the Monarch butterfly).
+#[derive(Debug, Parser)]
+#[command(name = "danaus", version, about, long_about = None)]
+pub struct Cli {
+    /// Print nothing but errors; no progress bars.
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+    /// Turn every warning (a trial's data quality, a fit's quality, a scenario outside the
+    /// quasi-steady model's validity range, a figure not drawn) into an error, exit code 1.
+    #[arg(long, global = true)]
+    pub strict: bool,
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Simulate a scenario (default: the embedded Monarch, paper Fig. 12) and write the
+    /// trajectory CSV, an MCAP file for Foxglove and figures into DIR.
+    Simulate {
+        /// A scenario TOML file (default: the embedded `monarch_paper_x.toml`).
+        scenario: Option<PathBuf>,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-out")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Process a VICON motion-capture trial (paper section V.B): writes the per-frame
+    /// table, the fitted kinematics TOML and figures into DIR.
+    Mocap {
+        /// The trial: a VICON Nexus "Trajectories" export as CSV or XLSX, or a C3D file
+        /// (the format is read from the content).
+        trial: PathBuf,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-mocap-out")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+        /// A marker-set TOML (danaus-mocap's format: which marker is which; default: the
+        /// Monarch's T1, T2, wing and abdomen markers).
+        #[arg(long, value_name = "FILE")]
+        marker_set: Option<PathBuf>,
+        /// The thorax frame: `orthonormal` (default; every per-frame attitude a rotation)
+        /// or `authors` (the paper's construction, which reproduces its printed stroke
+        /// plane; its per-frame thorax matrices are NOT rotations: neither orthogonal nor
+        /// of unit columns).
+        #[arg(long, default_value = "orthonormal", value_parser = parse_thorax_frame)]
+        thorax_frame: danaus_mocap::ThoraxFrame,
+        /// Only VICON frames A..B (B excluded) or A..=B, in the file's frame numbers.
+        #[arg(long, value_name = "A..B", value_parser = parse_frames)]
+        frames: Option<crate::mocap::FrameRange>,
+        /// Fourier harmonics of the flapping angle phi (the paper: 5).
+        #[arg(long, default_value_t = 5)]
+        phi_order: usize,
+        /// Fourier harmonics of the wing pitch theta (the paper: 5).
+        #[arg(long, default_value_t = 5)]
+        theta_order: usize,
+        /// Fourier harmonics of the deviation psi (the paper: 1).
+        #[arg(long, default_value_t = 1)]
+        psi_order: usize,
+        /// The wingbeat harmonic that psi's first harmonic is (the paper: 2).
+        #[arg(long, default_value_t = 2)]
+        psi_harmonic: u32,
+        /// Fourier harmonics of the thorax pitch theta_B (the paper: 1).
+        #[arg(long, default_value_t = 1)]
+        thorax_pitch_order: usize,
+        /// Fourier harmonics of the abdomen's relative pitch theta_A (the paper: 1).
+        #[arg(long, default_value_t = 1)]
+        abdomen_pitch_order: usize,
+    },
+    /// Write the synthetic stand-in for trial 196 (danaus-mocap's marker generator driven by
+    /// the authors' kinematics) as a VICON CSV.
+    SyntheticTrial {
+        /// Output file.
+        #[arg(default_value = "data/trials/monarch_synthetic.csv")]
+        out: PathBuf,
+    },
+    /// Print the insect's derived parameters beside the paper's Table 1.
+    Morphology {
+        /// A morphology TOML file (default: the embedded Monarch).
+        file: Option<PathBuf>,
+    },
+    /// Floquet analysis of the periodic orbit of the stroke-to-stroke Poincare map: writes
+    /// floquet.md, floquet.json and figures of the multipliers and the convergence.
+    Floquet {
+        /// A scenario TOML file (default: the embedded Monarch); its insect, kinematics,
+        /// `[dynamics]`, `[integrator]` and `[initial]` are used.
+        scenario: Option<PathBuf>,
+        /// The model: `prescribed-thorax` (alias `position`, `63`) = eq. (63) (3x3, fast),
+        /// `prescribed-wings` (`thorax`, `62`) = eq. (62) (9x9, a few seconds) or `full`
+        /// (`57`) = eq. (57) driven by the (61) torques of the (62) orbit (27x27, about a
+        /// minute with joint feedback).
+        #[arg(long, default_value = "prescribed-thorax", value_parser = parse_model)]
+        model: ModelKind,
+        /// Relative tolerance of the integrator, overriding the scenario's `[integrator]`
+        /// (default: the scenario's, tightened to at most 1e-10, which Newton needs).
+        #[arg(long, requires = "atol", allow_negative_numbers = true, value_parser = parse_positive)]
+        rtol: Option<f64>,
+        /// Absolute tolerance, with `--rtol` (default: the scenario's, at most 1e-12).
+        #[arg(long, requires = "rtol", allow_negative_numbers = true, value_parser = parse_positive)]
+        atol: Option<f64>,
+        /// Wingbeats of the forward simulation checking the convergence (0 skips it).
+        #[arg(long, default_value_t = 20)]
+        convergence_wingbeats: usize,
+        /// `--model full` only: the natural frequency (Hz) of a PD joint feedback about the
+        /// prescribed kinematics, gains `K_i = w^2 J_i`, `C_i = 2 zeta w J_i` (default 120;
+        /// 0: open-loop torques, whose orbit is violently unstable, |mu| ~ 2e5, and on which
+        /// Newton may not converge).
+        #[arg(long, allow_negative_numbers = true, value_parser = parse_non_negative)]
+        joint_frequency: Option<f64>,
+        /// `--model full` only: the damping ratio `zeta` of the joint feedback.
+        #[arg(long, default_value_t = 0.7, allow_negative_numbers = true, value_parser = parse_non_negative)]
+        joint_damping: f64,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-floquet-out")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// The abdomen study of paper Fig. 13: measured / fixed / opposite abdomen undulation
+    /// for the models (63) and (62); writes abdomen_study.md, .csv and figures.
+    AbdomenStudy {
+        /// A scenario TOML file (default: the embedded Monarch).
+        scenario: Option<PathBuf>,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-abdomen-out")]
+        out: PathBuf,
+        /// Wingbeats simulated per case (the paper: 50).
+        #[arg(long, default_value_t = 50)]
+        wingbeats: usize,
+        /// Only this model (`prescribed-thorax`/`position`/`63` or
+        /// `prescribed-wings`/`thorax`/`62`; default: both). The scenario's `[dynamics]`,
+        /// `[integrator]` and `[initial]` are used.
+        #[arg(long, value_parser = parse_model)]
+        model: Option<ModelKind>,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Run a parameter sweep (grid or Latin hypercube) from a sweep TOML file, or one
+    /// shard of it; writes sweep.csv (sweep-shard-I-of-N.csv) and, for a 2-D grid, a heat
+    /// map of the first output.
+    Sweep {
+        /// The sweep TOML file.
+        spec: PathBuf,
+        /// Run only the points k with k mod N == I.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// A scenario whose insect, kinematics and dynamics options the sweep modifies
+        /// (default: the embedded Monarch).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "danaus-sweep-out")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Merge shard CSVs of `danaus sweep --shard` into the CSV of the whole sweep (byte
+    /// for byte the unsharded run's).
+    SweepMerge {
+        /// The shard CSV files.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// The merged CSV file.
+        #[arg(short, long)]
+        out: PathBuf,
+    },
+}
+
+/// The default joint-feedback frequency of `floquet --model full` (Hz): about 12 times the
+/// Monarch's wingbeat frequency, where the multipliers are within 3 % of those of (62).
+pub const DEFAULT_JOINT_FREQUENCY_HZ: f64 = 120.0;

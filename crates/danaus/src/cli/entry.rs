@@ -1,0 +1,111 @@
+//! The error contract of the command line: parsing (clap's errors folded to one line),
+//! running and the binary's exit codes.
+
+use std::process::ExitCode;
+
+use super::{Cli, run};
+use crate::{Error, Result};
+use clap::Parser;
+
+/// One line: the error's text with any embedded newlines folded.
+pub fn one_line(e: &Error) -> String {
+    let text = e.to_string();
+    text.split('\n')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// What the command line asked for, once parsed.
+#[derive(Debug)]
+pub enum Parsed {
+    /// A command to run.
+    Run(Cli),
+    /// `--help` or `--version`: print this text on stdout and exit 0.
+    Print(String),
+}
+
+/// Parses `args` (the first is the program name) under the one error contract of the
+/// command line: `--help` / `--version` give [`Parsed::Print`] (clap's text, usage
+/// included); every other clap error (an unknown subcommand or flag, a bad value, a
+/// missing argument) becomes one line, clap's first line with its tips folded in, without
+/// the usage text.
+///
+/// # Errors
+/// [`Error::Usage`] with that line.
+pub fn parse_args<I, T>(args: I) -> Result<Parsed>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    use clap::error::ErrorKind;
+    match Cli::try_parse_from(args) {
+        Ok(cli) => Ok(Parsed::Run(cli)),
+        Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
+            Ok(Parsed::Print(e.render().to_string()))
+        }
+        Err(e) => Err(Error::Usage(clap_one_line(&e.render().to_string()))),
+    }
+}
+
+/// clap's rendered error as one line: the `error:` line and any `tip:` lines, joined by
+/// `; `, without the `Usage:` block and the `For more information` hint.
+fn clap_one_line(rendered: &str) -> String {
+    let mut parts = Vec::new();
+    for line in rendered.lines().map(str::trim) {
+        if line.starts_with("Usage:") || line.starts_with("For more information") {
+            break;
+        }
+        if line.is_empty() {
+            continue;
+        }
+        parts.push(line.strip_prefix("error: ").unwrap_or(line).to_string());
+    }
+    let text = parts.join("; ");
+    if text.is_empty() {
+        "invalid command line; see danaus --help".to_string()
+    } else {
+        format!("{text} (see --help)")
+    }
+}
+
+/// Parses `args` (the first is the program name) and runs them; `Err` carries the one
+/// line that `main_entry` prints after `error: ` (usage errors folded as in
+/// [`parse_args`]); `--help` and `--version` print their text and succeed.
+///
+/// The `String` error is for tests that match on the printed line; programs use
+/// [`parse_args`] and [`run`], whose errors are typed.
+pub fn run_args<I, T>(args: I) -> std::result::Result<(), String>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    match parse_args(args).map_err(|e| one_line(&e))? {
+        Parsed::Run(cli) => run(cli).map_err(|e| one_line(&e)),
+        Parsed::Print(text) => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}
+
+/// The binary's `main`: parse the process arguments, run, map every error (clap's
+/// included) to `error: <one line>` on stderr and exit code 1; `--help` / `--version`
+/// print on stdout with exit code 0.
+pub fn main_entry() -> ExitCode {
+    let result = parse_args(std::env::args_os()).and_then(|parsed| match parsed {
+        Parsed::Run(cli) => run(cli),
+        Parsed::Print(text) => {
+            print!("{text}");
+            Ok(())
+        }
+    });
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", one_line(&e));
+            ExitCode::FAILURE
+        }
+    }
+}
