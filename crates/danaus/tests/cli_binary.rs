@@ -150,8 +150,8 @@ fn help_and_version_print_on_stdout_with_exit_0() {
     }
 }
 
-/// A scenario far outside the quasi-steady model's range (1e6 m/s: advance ratio ~ 5e5,
-/// Reynolds ~ 2e9) runs with its warnings on stderr, one line each, before anything is
+/// A scenario far outside the quasi-steady model's range (1e6 m/s: advance ratio 3.7e5,
+/// Reynolds 1.4e9) runs with its warnings on stderr, one line each, before anything is
 /// written; `--strict` makes the first an error of one line and nothing is written.
 #[test]
 fn a_scenario_outside_the_validity_range_warns_and_strict_fails() {

@@ -11,7 +11,7 @@ use crate::Resolved;
 /// Above this advance ratio `J = U / (2 Phi f R)` the scenario is far outside flapping
 /// flight: forward-flying insects fly at `J` between 0 (hover) and about 1, butterflies
 /// (slow, large strokes) at the upper end (Ellington 1984; Dudley 2000); the
-/// Monarch's Fig. 12 run has `J` = 0.7. 5 is a factor 5 beyond the highest of them,
+/// Monarch's Fig. 12 run starts at `J` = 0.38. 5 is a factor 5 beyond the highest of them,
 /// where the wing is a glider in a fast stream and the quasi-steady flapping model's
 /// premises (the wing's own motion dominates the flow) fail.
 pub const MAX_ADVANCE_RATIO: f64 = 5.0;
