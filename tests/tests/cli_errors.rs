@@ -109,6 +109,31 @@ fn a_good_run_writes_every_output_and_no_temporary_files() {
     names.sort();
     assert_eq!(
         names,
-        ["scenario.toml", "trajectory.csv", "trajectory.mcap"]
+        [
+            "manifest.json",
+            "scenario.toml",
+            "trajectory.csv",
+            "trajectory.mcap"
+        ]
     );
+}
+
+/// clap's errors go through the same contract as every other error: one line, no usage
+/// block, and nothing written.
+#[test]
+fn usage_errors_are_one_line_without_usage() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    for args in [
+        &["danaus", "fly"][..],
+        &["danaus", "simulate", "--bogus", "--out", o],
+        &["danaus", "floquet", "--joint-damping", "-1", "--out", o],
+        &["danaus", "sweep-merge", "a.csv"],
+    ] {
+        let e = run_args(args.iter().copied()).unwrap_err();
+        assert!(!e.contains('\n') && !e.contains("Usage:"), "{args:?}: {e}");
+        assert!(e.ends_with("(see --help)"), "{args:?}: {e}");
+        assert!(!out.exists(), "{args:?}");
+    }
 }
