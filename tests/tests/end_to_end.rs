@@ -40,7 +40,10 @@ fn shipped_scenario_writes_csv_with_the_required_header_and_physical_values() {
     danaus::output::write_run(dir.path(), &s.resolve().unwrap(), &traj, false, &mut |_| {})
         .unwrap();
     let (header, rows) = read_csv(&dir.path().join("trajectory.csv"));
-    assert_eq!(&header[..7], ["t", "x", "y", "z", "vx", "vy", "vz"]);
+    assert_eq!(
+        &header[..7],
+        ["t_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"]
+    );
     assert_eq!(header, COLUMNS);
     assert_eq!(rows.len(), traj.samples.len());
     assert_eq!(rows.len(), 2 * 100 + 1);
@@ -54,7 +57,7 @@ fn shipped_scenario_writes_csv_with_the_required_header_and_physical_values() {
     let col = |name: &str| COLUMNS.iter().position(|c| *c == name).unwrap();
     for r in &rows {
         // Symmetric wings in a symmetric flight: no side force, no lateral motion.
-        assert!(r[col("y")].abs() < 1e-12 && r[col("vy")].abs() < 1e-12);
+        assert!(r[col("y_m")].abs() < 1e-12 && r[col("vy_mps")].abs() < 1e-12);
     }
     // The velocity column is the derivative of the position column (central differences
     // of the dense output, O(dt^2) with dt = 1/(100 f)).

@@ -6,7 +6,7 @@
 use danaus_dynamics::integrate::{LieOde, RhsError, State, Tangent};
 use danaus_dynamics::{
     Configuration, DynamicsError, Evaluation, JointMotion, Multibody, PrescribedThoraxModel,
-    ThoraxAttitude, PrescribedWingsModel, Velocity,
+    PrescribedWingsModel, ThoraxAttitude, Velocity,
 };
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Mat3, Vec3};

@@ -311,7 +311,9 @@ mod tests {
     #[test]
     fn euler_angles_invert_the_321_rotation() {
         let (roll, pitch, yaw) = (0.3, -0.4, 1.1);
-        let r = so3::exp_axis(danaus_lie::Axis::Z, yaw) * so3::exp_axis(danaus_lie::Axis::Y, pitch) * so3::exp_axis(danaus_lie::Axis::X, roll);
+        let r = so3::exp_axis(danaus_lie::Axis::Z, yaw)
+            * so3::exp_axis(danaus_lie::Axis::Y, pitch)
+            * so3::exp_axis(danaus_lie::Axis::X, roll);
         let e = euler_321(&r);
         assert!(
             (e[0] - roll).abs() < 1e-14

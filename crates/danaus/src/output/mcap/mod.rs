@@ -157,7 +157,7 @@ struct Channels {
 /// let mut scenario = Scenario::monarch_default();
 /// scenario.duration = Duration::Wingbeats(0.2);
 /// let trajectory = simulate(&scenario)?;
-/// let insect = scenario.insect()?;
+/// let insect = scenario.resolve()?.insect;
 /// let out = std::io::Cursor::new(Vec::new());
 /// let mut mcap = McapStream::new(out, &insect, "run.mcap".as_ref())?;
 /// for s in &trajectory.samples {
