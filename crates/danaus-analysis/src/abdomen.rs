@@ -147,8 +147,93 @@ pub struct AbdomenCase {
     pub joint_power: [f64; 3],
     /// Their sum (W).
     pub total_power: f64,
+    /// Whether the run settled on a steady flight its means describe (see [`Steadiness`]).
+    pub steadiness: Steadiness,
     /// The trajectory at the output samples.
     pub samples: Vec<StudySample>,
+}
+
+/// The thorax pitch may leave the pitch of the first wingbeat by at most this much (deg)
+/// before the run counts as tumbling. The recorded thorax pitch oscillates by about 9.4 deg
+/// around its mean (first harmonic 8.2 deg plus second 1.2 deg, the Fourier fit of the
+/// recorded trial, `docs/equations/danaus-analysis.md`); 45 deg is about five times that,
+/// so a flight that stays near the recorded one never reaches it.
+pub const PITCH_BAND_DEG: f64 = 45.0;
+
+/// The largest change of the mean velocity from one averaged wingbeat to the next,
+/// relative to the mean speed over the window (floored at [`DRIFT_SPEED_FLOOR`]), that
+/// still counts as steady. A periodic orbit repeats its wingbeat means exactly, up to the
+/// integrator's relative tolerance (1e-9 by default) and a decaying transient; a run whose
+/// means still change by 2 % per wingbeat at the end of the run has not settled, and its
+/// window means depend on where the window is put.
+pub const DRIFT_TOLERANCE: f64 = 0.02;
+
+/// The speed below which [`DRIFT_TOLERANCE`] is taken relative to this floor (m/s), so
+/// that a hovering flight is not judged on the noise of a near-zero mean.
+pub const DRIFT_SPEED_FLOOR: f64 = 0.1;
+
+/// Whether a free run is fit to be averaged: the wingbeat means of a tumbling or drifting
+/// insect are numbers of a transient, not of the flight the paper compares (section V.D).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Steadiness {
+    /// The largest `|theta_B(t) - theta_B,1|` over the run (deg), `theta_B,1` the mean
+    /// thorax pitch of the first wingbeat.
+    pub pitch_excursion_deg: f64,
+    /// The largest `|v_(k+1) - v_k| / max(|v|, DRIFT_SPEED_FLOOR)` over consecutive
+    /// averaged wingbeats, `v_k` the mean velocity (displacement over period) of wingbeat
+    /// `k` and `v` the window's mean velocity.
+    pub wingbeat_drift: f64,
+    /// `pitch_excursion_deg > PITCH_BAND_DEG` or `wingbeat_drift > DRIFT_TOLERANCE`.
+    pub diverged: bool,
+}
+
+impl Steadiness {
+    /// Judges the samples of a run of `wingbeats` wingbeats at `samples_per_wingbeat`
+    /// uniform samples each (plus the end point), averaged over the last
+    /// `average_wingbeats`.
+    pub fn assess(
+        samples: &[StudySample],
+        wingbeats: usize,
+        average_wingbeats: usize,
+        samples_per_wingbeat: usize,
+    ) -> Self {
+        let spw = samples_per_wingbeat.max(1);
+        let first = &samples[..samples.len().min(spw)];
+        let pitch_1 = first.iter().map(|s| s.thorax_pitch_deg).sum::<f64>() / first.len() as f64;
+        let pitch_excursion_deg = samples
+            .iter()
+            .map(|s| (s.thorax_pitch_deg - pitch_1).abs())
+            .fold(0.0, f64::max);
+        // Mean velocity of wingbeat k: its displacement over its duration.
+        let wingbeat_velocity = |k: usize| -> Option<[f64; 3]> {
+            let (a, b) = (samples.get(k * spw)?, samples.get((k + 1) * spw)?);
+            let dt = b.t - a.t;
+            Some(std::array::from_fn(|i| {
+                (b.position[i] - a.position[i]) / dt
+            }))
+        };
+        let from = wingbeats.saturating_sub(average_wingbeats);
+        let means: Vec<[f64; 3]> = (from..wingbeats).filter_map(wingbeat_velocity).collect();
+        let norm = |v: [f64; 3]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let mut window = [0.0; 3];
+        for v in &means {
+            for i in 0..3 {
+                window[i] += v[i] / means.len() as f64;
+            }
+        }
+        let scale = norm(window).max(DRIFT_SPEED_FLOOR);
+        let wingbeat_drift = means
+            .windows(2)
+            .map(|w| norm(std::array::from_fn(|i| w[1][i] - w[0][i])) / scale)
+            .fold(0.0, f64::max);
+        let diverged =
+            !(pitch_excursion_deg <= PITCH_BAND_DEG && wingbeat_drift <= DRIFT_TOLERANCE);
+        Self {
+            pitch_excursion_deg,
+            wingbeat_drift,
+            diverged,
+        }
+    }
 }
 
 /// Whether measured > fixed > opposite holds for one model and one quantity, and by how
@@ -163,6 +248,9 @@ pub struct Ordering {
     pub values: [f64; 3],
     /// `measured > fixed > opposite`.
     pub holds: bool,
+    /// One of the three runs diverged ([`Steadiness::diverged`]): `holds` compares
+    /// transients and says nothing about the paper's claim.
+    pub diverged: bool,
     /// `100 (measured - fixed) / |fixed|` (%).
     pub measured_over_fixed_percent: f64,
     /// `100 (fixed - opposite) / |fixed|` (%).
@@ -185,6 +273,29 @@ pub struct AbdomenStudyReport {
 }
 
 impl AbdomenStudyReport {
+    /// One warning per case whose run diverged ([`Steadiness::diverged`]): its means are
+    /// not those of a steady flight, and an ordering that uses them says nothing about the
+    /// paper's claim.
+    pub fn warnings(&self) -> Vec<String> {
+        self.cases
+            .iter()
+            .filter(|c| c.steadiness.diverged)
+            .map(|c| {
+                format!(
+                    "abdomen study, {}, abdomen {}: the run diverges (thorax pitch leaves \
+                     its first wingbeat by {:.1} deg, band {PITCH_BAND_DEG} deg; wingbeat \
+                     means change by {:.1} % per wingbeat, tolerance {:.0} %); its means \
+                     are those of a transient, not of a steady flight",
+                    c.model,
+                    mode_name(c.mode),
+                    c.steadiness.pitch_excursion_deg,
+                    100.0 * c.steadiness.wingbeat_drift,
+                    100.0 * DRIFT_TOLERANCE
+                )
+            })
+            .collect()
+    }
+
     /// The case of one model and mode.
     pub fn case(&self, model: ModelKind, mode: AbdomenMode) -> Option<&AbdomenCase> {
         self.cases
@@ -216,7 +327,7 @@ impl AbdomenStudyReport {
         for c in &self.cases {
             let _ = writeln!(
                 s,
-                "{:<14} {:<9} {:>11.5} {:>11.5} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}",
+                "{:<14} {:<9} {:>11.5} {:>11.5} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}{}",
                 c.model.to_string(),
                 mode_name(c.mode),
                 c.forward_speed,
@@ -224,7 +335,12 @@ impl AbdomenStudyReport {
                 c.joint_power[0],
                 c.joint_power[1],
                 c.joint_power[2],
-                c.total_power
+                c.total_power,
+                if c.steadiness.diverged {
+                    "  DIVERGED"
+                } else {
+                    ""
+                }
             );
         }
         let _ = writeln!(s, "\nmeasured > fixed > opposite (paper, Fig. 13):");
@@ -237,6 +353,23 @@ impl AbdomenStudyReport {
                 if o.holds { "holds" } else { "FAILS" },
                 o.measured_over_fixed_percent,
                 o.fixed_over_opposite_percent
+            );
+            if o.diverged {
+                let _ = writeln!(
+                    s,
+                    "  {:<14} {:<13} (a run diverged: its means are a transient's, not evidence)",
+                    "", ""
+                );
+            }
+        }
+        if self.cases.iter().any(|c| c.steadiness.diverged) {
+            let _ = writeln!(
+                s,
+                "\nDIVERGED: the free run left the thorax pitch band (+-{PITCH_BAND_DEG} deg \
+                 about its first wingbeat) or its wingbeat means drift by more than {:.0} % \
+                 per wingbeat; the model is open-loop unstable there and its means describe \
+                 no steady flight.",
+                100.0 * DRIFT_TOLERANCE
             );
         }
         let _ = writeln!(s, "\nwall time {:.2} s", self.seconds);
@@ -283,6 +416,7 @@ pub fn study(input: &AbdomenStudyInput) -> Result<AbdomenStudyReport> {
                 quantity: quantity.to_string(),
                 values: v,
                 holds: v[0] > v[1] && v[1] > v[2],
+                diverged: [m, f, o].iter().any(|c| c.steadiness.diverged),
                 measured_over_fixed_percent: 100.0 * (v[0] - v[1]) / v[1].abs(),
                 fixed_over_opposite_percent: 100.0 * (v[1] - v[2]) / v[1].abs(),
             });
@@ -347,9 +481,16 @@ fn run_case(input: &AbdomenStudyInput, model: ModelKind, mode: AbdomenMode) -> R
     {
         return Err(AnalysisError::NonFinite { what: ctx() });
     }
+    let steadiness = Steadiness::assess(
+        &samples,
+        input.wingbeats,
+        input.average_wingbeats,
+        input.samples_per_wingbeat,
+    );
     Ok(AbdomenCase {
         model,
         mode,
+        steadiness,
         forward_speed: means.forward_speed,
         climb_rate: means.climb_rate,
         joint_power: means.joint_power,

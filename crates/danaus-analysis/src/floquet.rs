@@ -914,9 +914,10 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                     for (pitch_deg, note) in starts {
                         let (r, w) = match pitch_deg {
                             None => (th.attitude, th.angular_velocity),
-                            Some(p) => {
-                                (danaus_lie::so3::exp_axis(danaus_lie::Axis::Y, p.to_radians()), Vec3::zeros())
-                            }
+                            Some(p) => (
+                                danaus_lie::so3::exp_axis(danaus_lie::Axis::Y, p.to_radians()),
+                                Vec3::zeros(),
+                            ),
                         };
                         let y = PrescribedWingsModel::<FlightKinematics>::state(
                             &Vec3::zeros(),

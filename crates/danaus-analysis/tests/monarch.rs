@@ -167,8 +167,8 @@ fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
 }
 
 /// The abdomen study runs all six cases; for (63) the paper's ordering
-/// measured > fixed > opposite is *reported* (asserted only to be reported consistently),
-/// and the abdomen's mean joint power vanishes when it is fixed.
+/// measured > fixed > opposite holds on the cases' means, and the abdomen's mean joint
+/// power vanishes when it is fixed.
 #[test]
 fn abdomen_study_reports_all_cases() {
     let mut input = AbdomenStudyInput::monarch();
@@ -178,12 +178,18 @@ fn abdomen_study_reports_all_cases() {
     let r = study(&input).unwrap();
     assert_eq!(r.cases.len(), 6);
     assert_eq!(r.orderings.len(), 4);
-    for o in &r.orderings {
-        assert_eq!(
-            o.holds,
-            o.values[0] > o.values[1] && o.values[1] > o.values[2]
-        );
-    }
+    // The paper's claim (section V.D, Fig. 13) for (63), from the cases' own means and
+    // not from the report's `holds`: the measured undulation flies faster and climbs more
+    // than a fixed abdomen, which beats the opposite phase.
+    let case = |mode| r.case(ModelKind::PrescribedThorax, mode).unwrap();
+    let (m, f, o) = (
+        case(AbdomenMode::Measured),
+        case(AbdomenMode::Fixed),
+        case(AbdomenMode::Opposite),
+    );
+    assert!(m.forward_speed > f.forward_speed && f.forward_speed > o.forward_speed);
+    assert!(m.climb_rate > f.climb_rate && f.climb_rate > o.climb_rate);
+    assert!(![m, f, o].iter().any(|c| c.steadiness.diverged));
     let fixed = r
         .case(ModelKind::PrescribedThorax, AbdomenMode::Fixed)
         .unwrap();
@@ -201,4 +207,28 @@ fn abdomen_study_reports_all_cases() {
     let table = r.render_table();
     assert!(table.contains("measured") && table.contains("opposite"));
     eprintln!("{table}");
+}
+
+/// The free model (62) is open-loop unstable (its orbit's largest |mu| is above 1, see the
+/// Floquet test above): over the paper's 50 wingbeats the insect tumbles, and the study must
+/// say so: every (62) case is flagged, its orderings are marked, the table carries the
+/// marker and the report returns one warning per flagged case. The prescribed-thorax model
+/// (63), whose velocity converges (Fig. 13(c)), is not flagged.
+#[test]
+fn abdomen_study_flags_the_diverging_free_model() {
+    let r = study(&AbdomenStudyInput::monarch()).unwrap();
+    let table = r.render_table();
+    eprintln!("{table}");
+    for c in &r.cases {
+        eprintln!("{} {:?} {:?}", c.model, c.mode, c.steadiness);
+        let free = c.model == ModelKind::PrescribedWings;
+        assert_eq!(c.steadiness.diverged, free, "{} {:?}", c.model, c.mode);
+    }
+    for o in &r.orderings {
+        assert_eq!(o.diverged, o.model == ModelKind::PrescribedWings);
+    }
+    assert!(table.contains("DIVERGED"));
+    let warnings = r.warnings();
+    assert_eq!(warnings.len(), 3, "{warnings:?}");
+    assert!(warnings.iter().all(|w| w.contains("diverges")));
 }

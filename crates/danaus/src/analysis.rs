@@ -162,11 +162,11 @@ pub fn run_abdomen_study(
 /// The abdomen study's cases as CSV: one row per (model, abdomen mode).
 pub fn abdomen_csv(report: &AbdomenStudyReport) -> String {
     let mut s = String::from(
-        "model,abdomen,forward_speed,climb_rate,power_right,power_left,power_abdomen,power_total\n",
+        "model,abdomen,forward_speed,climb_rate,power_right,power_left,power_abdomen,power_total,diverged\n",
     );
     for c in &report.cases {
         s.push_str(&format!(
-            "{},{},{:?},{:?},{:?},{:?},{:?},{:?}\n",
+            "{},{},{:?},{:?},{:?},{:?},{:?},{:?},{}\n",
             c.model.name(),
             abdomen::mode_name(c.mode),
             c.forward_speed,
@@ -174,19 +174,28 @@ pub fn abdomen_csv(report: &AbdomenStudyReport) -> String {
             c.joint_power[0],
             c.joint_power[1],
             c.joint_power[2],
-            c.total_power
+            c.total_power,
+            c.steadiness.diverged
         ));
     }
     s
 }
 
 /// Writes `abdomen_study.md`, `abdomen_study.csv` and a Fig. 13-like figure per model.
+/// Every case whose free run diverged is reported through `warn`
+/// ([`AbdomenStudyReport::warnings`]), as is a figure that cannot be drawn.
+///
+/// # Errors
+/// The output directory or a file cannot be written.
 pub fn write_abdomen_study(
     out: &Path,
     report: &AbdomenStudyReport,
     figures: bool,
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
+    for w in report.warnings() {
+        warn(w);
+    }
     create_dir(out)?;
     let md = out.join("abdomen_study.md");
     write_bytes_atomic(
