@@ -159,7 +159,8 @@ pub struct Flapper {
 impl Flapper {
     pub fn attitude(&self, t: f64) -> Mat3 {
         let w = 2.0 * std::f64::consts::PI * self.frequency;
-        so3::exp_axis(danaus_lie::Axis::Z, w * t) * so3::exp_axis(danaus_lie::Axis::X, self.amplitude * (w * t).sin())
+        so3::exp_axis(danaus_lie::Axis::Z, w * t)
+            * so3::exp_axis(danaus_lie::Axis::X, self.amplitude * (w * t).sin())
     }
 }
 
