@@ -115,12 +115,10 @@ fn joint_feedback_vanishes_on_the_kinematics_and_restores_off_them() {
     assert!(tau[1].amax() < 1e-12 * scale && tau[2].amax() < 1e-12 * scale);
 }
 
-/// The (62) orbit of the Monarch from the start where `analyse`'s retry succeeds.
+/// The (62) orbit of the Monarch from the paper's initial condition (found by `analyse`'s
+/// retry: Newton from the initial condition itself stalls).
 fn thorax_orbit() -> (FloquetProblem, FloquetReport) {
     let mut problem = FloquetProblem::monarch(ModelKind::PrescribedWings);
-    problem.initial.velocity = [1.3434, 0.0, -1.1157];
-    problem.initial.thorax_pitch = Some(40f64.to_radians());
-    problem.initial.angular_velocity = Some([0.0; 3]);
     let options = FloquetOptions {
         cross_check: false,
         convergence_wingbeats: 0,

@@ -94,16 +94,16 @@ fn position_model_orbit_is_stable_at_the_predicted_rate() {
 /// the leading eigenvector moves away at the predicted rate |mu_1| per wingbeat.
 #[test]
 fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
-    let mut problem = FloquetProblem::monarch(ModelKind::PrescribedWings);
-    // Start where the retry of `analyse` succeeds (skips the stalling attempts).
-    problem.initial.velocity = [1.3434, 0.0, -1.1157];
-    problem.initial.thorax_pitch = Some(40f64.to_radians());
-    problem.initial.angular_velocity = Some([0.0; 3]);
+    // The paper's initial condition: Newton from it stalls (the thorax tumbles within a
+    // wingbeat), which is the trigger of `analyse`'s retry from the (63) orbit's velocity;
+    // the report must say the retry ran.
+    let problem = FloquetProblem::monarch(ModelKind::PrescribedWings);
     let options = FloquetOptions {
         convergence_wingbeats: 0,
         ..FloquetOptions::default()
     };
     let r = analyse(&problem, &options).unwrap();
+    assert!(r.start.starts_with("retry from"), "{}", r.start);
     assert_eq!(r.verdict, Verdict::Unstable);
     assert_eq!(r.symmetry_multipliers.len(), 1);
     assert!((r.symmetry_multipliers[0].modulus() - 1.0).abs() < 1e-4);
