@@ -206,20 +206,13 @@ pub fn run(cli: Cli) -> Result<()> {
     }
 }
 
-/// [`Scenario::resolve`], with a morphology error from the scenario's morphology file
-/// naming that file ([`Error::morphology_file`]).
+/// [`Scenario::resolve`] (whose morphology errors name the scenario's morphology file,
+/// [`Error::morphology_file`]).
 ///
 /// # Errors
 /// Those of [`Scenario::resolve`].
 pub fn resolve(scenario: &Scenario) -> Result<crate::Resolved> {
-    scenario
-        .resolve()
-        .map_err(|e| match (e, &scenario.morphology) {
-            (Error::Morphology(m), crate::MorphologySource::File(p)) => {
-                Error::morphology_file(&scenario.resolve_path(p), m)
-            }
-            (e, _) => e,
-        })
+    scenario.resolve()
 }
 
 fn list_written(ui: &Ui, out: &Path, written: &[PathBuf]) {
@@ -375,6 +368,11 @@ pub fn progress_bar(ui: &Ui, message: &str) -> indicatif::ProgressBar {
     bar
 }
 
+/// At most this many evenly spaced samples of a `simulate` run are kept in memory, for the
+/// figures and the printed summary; `trajectory.csv` and `trajectory.mcap` receive every
+/// sample as the integrator reaches it, so a long run is limited by disk, not by memory.
+pub const KEPT_SAMPLES: usize = 20_000;
+
 fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Result<()> {
     let scenario = match scenario {
         Some(p) => Scenario::load(p)?,
@@ -382,15 +380,50 @@ fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Resu
     };
     let resolved = resolve(&scenario)?;
     ui.warn_resolved(&resolved)?;
+    let total = resolved.output_times().len();
+    let every = total.div_ceil(KEPT_SAMPLES).max(1);
+    let mut run = crate::output::RunDir::create(out, "simulate")?;
+    let mut writer = crate::output::TrajectoryWriter::create(&mut run, &resolved.insect)?;
+    let mut kept = Vec::with_capacity(total.min(KEPT_SAMPLES + 1));
+    let mut write_error = None;
+    let mut index = 0usize;
     let bar = progress_bar(ui, "simulating");
-    let trajectory = crate::simulate::simulate_resolved(&resolved, &mut |f| {
-        bar.set_position((f * 1000.0) as u64)
-    });
+    let stats = crate::simulate::simulate_streaming(
+        &resolved,
+        &mut |f| bar.set_position((f * 1000.0) as u64),
+        &mut |s| {
+            if write_error.is_none()
+                && let Err(e) = writer.push(s)
+            {
+                write_error = Some(e);
+            }
+            if index % every == 0 || index + 1 == total {
+                kept.push(*s);
+            }
+            index += 1;
+        },
+    );
     bar.finish_and_clear();
-    let trajectory = trajectory?;
-    let spinner = spinner(ui, "writing CSV, MCAP and figures");
+    let stats = stats?;
+    if let Some(e) = write_error {
+        return Err(e);
+    }
+    writer.finish()?;
+    let trajectory = crate::simulate::Trajectory {
+        name: scenario.display_name().to_string(),
+        model: scenario.model,
+        frequency: resolved.frequency(),
+        samples: kept,
+        stats: stats.stats,
+        wall_time: stats.wall_time,
+    };
+    run.note("samples", &total.to_string());
+    if every > 1 {
+        run.note("figure_samples_every", &every.to_string());
+    }
+    let spinner = spinner(ui, "writing figures");
     let mut warnings = Vec::new();
-    let written = crate::output::write_run(out, &resolved, &trajectory, figures, &mut |w| {
+    let written = crate::output::finish_run(run, &resolved, &trajectory, figures, &mut |w| {
         warnings.push(w)
     });
     spinner.finish_and_clear();

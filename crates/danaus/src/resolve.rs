@@ -35,7 +35,10 @@ impl Scenario {
     pub fn resolve(&self) -> Result<Resolved> {
         let insect = match &self.morphology {
             MorphologySource::Monarch => Insect::monarch(),
-            MorphologySource::File(p) => Insect::load(&self.resolve_path(p))?,
+            MorphologySource::File(p) => {
+                let path = self.resolve_path(p);
+                Insect::load(&path).map_err(|e| Error::morphology_file(&path, e))?
+            }
         };
         let mut measured = None;
         let k = match &self.kinematics {

@@ -241,3 +241,35 @@ fn a_bad_morphology_names_its_file_and_key() {
     }
     assert!(!out.exists());
 }
+
+/// A run longer than the samples kept in memory for the figures and the summary
+/// (`cli::KEPT_SAMPLES`): every sample still reaches `trajectory.csv` as the integrator
+/// produces it, and the manifest says how the kept samples were thinned.
+#[test]
+fn a_long_run_streams_every_sample_to_disk() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("long.toml");
+    // 25 wingbeats x 1000 samples = 25 001 samples, more than KEPT_SAMPLES = 20 000.
+    std::fs::write(
+        &scenario,
+        "[duration]\nwingbeats = 25\n[output]\nsamples_per_wingbeat = 1000\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = danaus()
+        .args(["--quiet", "simulate"])
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&out)
+        .arg("--no-figures")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 25 * 1000 + 1);
+    let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+    assert!(manifest.contains("\"samples\""), "{manifest}");
+    assert!(manifest.contains("25001"), "{manifest}");
+    assert!(manifest.contains("figure_samples_every"), "{manifest}");
+    assert_eq!(danaus::cli::KEPT_SAMPLES, 20_000);
+}

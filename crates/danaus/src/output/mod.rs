@@ -118,6 +118,7 @@ pub fn write_run(
         writer.push(s)?;
     }
     writer.finish()?;
+    run.note("samples", &trajectory.samples.len().to_string());
     finish_run(run, resolved, trajectory, figures, warn)
 }
 
@@ -134,7 +135,6 @@ pub fn finish_run(
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
     run.note("scenario", &trajectory.name);
-    run.note("samples", &trajectory.samples.len().to_string());
     run.write_bytes(
         "scenario.toml",
         resolved.scenario.to_toml_string()?.as_bytes(),
