@@ -8,7 +8,8 @@
 //! - [`richardson`] and [`central_difference`]: finite differences whose truncation error
 //!   is O(h^4), to check exact derivatives;
 //! - [`Rng`]: a tiny seeded xorshift generator for deterministic random cases;
-//! - [`rel`], [`max_abs`]: tolerance helpers.
+//! - [`rel`], [`max_abs`]: tolerance helpers;
+//! - [`xlsx`]: a minimal .xlsx writer (a CSV table as a one-sheet workbook).
 //!
 //! ```
 //! use danaus_test_support::{central_difference, richardson};
@@ -16,6 +17,8 @@
 //! let d = richardson(|h| central_difference(f64::sin, 0.3, h), 1e-3);
 //! assert!((d - 0.3f64.cos()).abs() < 1e-12);
 //! ```
+
+pub mod xlsx;
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

@@ -1,8 +1,7 @@
 //! `danaus mocap` through the binary: every trial format (the files written here with
 //! danaus-mocap's writers), every library warning on stderr, `--strict`, and each flag.
 
-#[path = "common/xlsx.rs"]
-mod xlsx;
+use danaus_test_support::xlsx;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -1,7 +1,9 @@
-//! A minimal .xlsx writer for the tests: the VICON CSV table as a one-sheet workbook (a
-//! stored zip of the five SpreadsheetML parts), as in danaus-mocap's own xlsx tests.
+//! A minimal .xlsx writer for tests: a VICON CSV table as a one-sheet workbook, a stored
+//! (uncompressed) zip of the five SpreadsheetML parts, so that the xlsx readers can be tested
+//! against the CSV readers without a spreadsheet library.
 
-fn crc32(data: &[u8]) -> u32 {
+/// The CRC-32 (IEEE) of `data`, as zip entries carry it.
+pub fn crc32(data: &[u8]) -> u32 {
     let mut crc = 0xFFFF_FFFFu32;
     for &b in data {
         crc ^= b as u32;
@@ -76,7 +78,14 @@ fn column_name(mut c: usize) -> String {
 }
 
 /// The CSV table as a one-sheet workbook: numeric cells as numbers, the rest as strings.
+/// The CSV table `csv` (comma-separated, one row a line) as a one-sheet workbook named
+/// `Trajectories`; numbers become numeric cells, other text inline strings.
 pub fn xlsx_from_csv(csv: &str) -> Vec<u8> {
+    xlsx_with_extra(csv, &[])
+}
+
+/// [`xlsx_from_csv`] with `extra` cells `(row, column, value)` (0-based) in rows of their own.
+pub fn xlsx_with_extra(csv: &str, extra: &[(usize, usize, &str)]) -> Vec<u8> {
     let mut sheet = String::from(
         r#"<?xml version="1.0" encoding="UTF-8" standalone="yes"?><worksheet xmlns="http://schemas.openxmlformats.org/spreadsheetml/2006/main"><sheetData>"#,
     );
@@ -96,6 +105,13 @@ pub fn xlsx_from_csv(csv: &str) -> Vec<u8> {
             }
         }
         sheet.push_str("</row>");
+    }
+    for (r, c, v) in extra {
+        let at = format!("{}{}", column_name(*c), r + 1);
+        sheet.push_str(&format!(
+            r#"<row r="{}"><c r="{at}"><v>{v}</v></c></row>"#,
+            r + 1
+        ));
     }
     sheet.push_str("</sheetData></worksheet>");
     let ns_rel = "http://schemas.openxmlformats.org/package/2006/relationships";
