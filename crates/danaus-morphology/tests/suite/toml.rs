@@ -44,11 +44,22 @@ fn save_and_load_a_beta_winged_insect() {
 }
 
 #[test]
-fn embedded_monarch_is_the_workspace_data_file() {
-    // The crate embeds `monarch.toml`, a link to the workspace's data/monarch.toml.
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/monarch.toml");
-    if let Ok(text) = std::fs::read_to_string(&path) {
-        assert_eq!(text, Insect::monarch_toml());
+fn embedded_monarch_is_the_crate_file_and_the_species_copy_is_byte_identical() {
+    // The one Monarch file is the crate's own `monarch.toml` (packaged with the crate);
+    // the workspace's `data/species/monarch.toml` sits beside the other species for the
+    // command line and must be the same bytes.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let own = std::fs::read_to_string(dir.join("monarch.toml")).unwrap();
+    assert_eq!(own, Insect::monarch_toml());
+    let copy = dir.join("../../data/species/monarch.toml");
+    match std::fs::read(&copy) {
+        Ok(bytes) => assert_eq!(bytes, own.as_bytes(), "{} differs", copy.display()),
+        // Only outside the workspace (the crate packaged alone) is there no copy.
+        Err(_) => assert!(
+            !dir.join("../../Cargo.toml").exists(),
+            "{} missing",
+            copy.display()
+        ),
     }
     let m = Insect::monarch();
     assert_eq!(m.air_density, 1.225);
