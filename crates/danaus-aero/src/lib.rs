@@ -25,7 +25,8 @@
 //!   [`QuasiSteadyModel::wing_load_affine`] adds the load's linear sensitivity to the
 //!   accelerations in the same pass; [`QuasiSteadyModel::hinge_load`] puts each force at
 //!   its chordwise point ([`ChordwiseOptions`]) and gives the hinge power `-M . Omega_i`
-//!   and the vehicle power ([`HingeLoad`]).
+//!   and the vehicle power ([`HingeLoad`]); [`QuasiSteadyModel::for_wing_pairs`] builds one
+//!   model per mirror pair of an insect's wings (fore and hind wings).
 //!
 //! Design notes, the equation table and the quadrature convergence study are in
 //! `docs/equations/danaus-aero.md` of the workspace.

@@ -11,6 +11,11 @@ use crate::mass::{
 use crate::planform::{PlanformSpec, WingPlanform};
 use crate::{MorphologyError, Vec3};
 
+mod pairs;
+
+use pairs::{ExtraPair, check_root};
+pub use pairs::{WingPair, WingPairSpec};
+
 /// The Monarch's description (paper Table 1 and the chord table of the reference facts).
 const MONARCH_TOML: &str = include_str!("../monarch.toml");
 
@@ -40,6 +45,10 @@ pub struct WingSpec {
     /// `wing.mass_centre`, default `"thin-plate"`; omitted from the TOML when default).
     #[serde(default, skip_serializing_if = "WingMassCentre::is_thin_plate")]
     pub mass_centre: WingMassCentre,
+    /// The right wing's hinge `mu_R` in F_B (m), TOML key `wing.root`; default (omitted)
+    /// `(0, w_B/2, 0)`, the thorax's side (section V.A). The left hinge is its mirror.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub root: Option<[f64; 3]>,
 }
 
 /// The spanwise coordinate `nu_Ry` of the wing's mass centre (section V.A).
@@ -80,8 +89,12 @@ pub struct InsectSpec {
     pub thorax: Segment,
     /// The abdomen.
     pub abdomen: Segment,
-    /// One wing (the right).
+    /// One wing (the right) of the first (fore) pair, the one the paper's models use.
     pub wing: WingSpec,
+    /// Further mirror pairs of wings (hind wings, ...), TOML `[[wing_pairs]]`; empty (the
+    /// default, omitted) for a two-winged insect such as the Monarch.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wing_pairs: Vec<WingPairSpec>,
     /// An optional `[aero]` table carried for the aerodynamics layer (a species' own
     /// coefficient model, pitching axis, ...). Morphology does not read it (it does not
     /// depend on the aerodynamics); [`Insect::aero_section`] hands it to whoever does.
@@ -89,8 +102,8 @@ pub struct InsectSpec {
     pub aero: Option<toml::Table>,
 }
 
-/// A flapping-wing insect: thorax, abdomen and a pair of mirror-image wings, the air it
-/// flies in and gravity. Build it with [`Insect::monarch`], from TOML, or from an
+/// A flapping-wing insect: thorax, abdomen and a pair of mirror-image wings (and any
+/// further pairs, [`Insect::wing_pairs`]), the air it flies in and gravity. Build it with [`Insect::monarch`], from TOML, or from an
 /// [`InsectSpec`].
 ///
 /// ```
@@ -119,6 +132,8 @@ pub struct Insect {
     wing_mass: f64,
     wing_mass_centre: WingMassCentre,
     wing: WingPlanform,
+    wing_root: Option<Vec3>,
+    pairs: Vec<ExtraPair>,
 }
 
 impl TryFrom<InsectSpec> for Insect {
@@ -142,7 +157,7 @@ fn check_segment(name: &str, s: &Segment) -> Result<(), MorphologyError> {
 }
 
 impl Insect {
-    /// The Monarch butterfly of the paper's Table 1, from the embedded `data/monarch.toml`
+    /// The Monarch butterfly of the paper's Table 1, from the embedded `monarch.toml` of this crate
     /// (wing planform: sixth-order fits of the measured leading and trailing edges).
     pub fn monarch() -> Insect {
         // Parsed and fitted once per process. The embedded file is checked by the crate's
@@ -150,7 +165,7 @@ impl Insect {
         static MONARCH: std::sync::OnceLock<Insect> = std::sync::OnceLock::new();
         MONARCH
             .get_or_init(|| {
-                Insect::from_toml_str(MONARCH_TOML).expect("embedded data/monarch.toml is valid")
+                Insect::from_toml_str(MONARCH_TOML).expect("the embedded monarch.toml is valid")
             })
             .clone()
     }
@@ -177,6 +192,12 @@ impl Insect {
         positive("wing.mass", spec.wing.mass)?;
         let wing = WingPlanform::from_spec(&spec.wing.planform)
             .map_err(|e| e.in_field("wing.planform"))?;
+        let wing_root = spec
+            .wing
+            .root
+            .map(|r| check_root("wing.root", r))
+            .transpose()?;
+        let pairs = pairs::extra_pairs(&spec.wing_pairs)?;
         Ok(Insect {
             name: spec.name.clone(),
             air_density: spec.air_density,
@@ -188,6 +209,8 @@ impl Insect {
             wing_mass: spec.wing.mass,
             wing_mass_centre: spec.wing.mass_centre,
             wing,
+            wing_root,
+            pairs,
         })
     }
 
@@ -204,7 +227,9 @@ impl Insect {
                 mass: self.wing_mass,
                 planform: self.wing.spec().clone(),
                 mass_centre: self.wing_mass_centre,
+                root: self.wing_root.map(Into::into),
             },
+            wing_pairs: self.pairs.iter().map(ExtraPair::to_spec).collect(),
             aero: self.aero.clone(),
         }
     }
@@ -357,9 +382,11 @@ impl Insect {
         self.abdomen.width
     }
 
-    /// The right wing root mu_R = (0, w_B/2, 0) in F_B (section V.A).
+    /// The right wing root mu_R in F_B: `(0, w_B/2, 0)` (section V.A) unless the file
+    /// gives `wing.root`.
     pub fn right_wing_root(&self) -> Vec3 {
-        Vec3::new(0.0, 0.5 * self.thorax.width, 0.0)
+        self.wing_root
+            .unwrap_or_else(|| Vec3::new(0.0, 0.5 * self.thorax.width, 0.0))
     }
 
     /// The abdomen joint mu_A = (-h_B/2, 0, 0) in F_B (section V.A).
@@ -371,16 +398,12 @@ impl Insect {
     /// `nu_Ry` halved under [`WingMassCentre::Table1`]) and inertia J_R about the root
     /// (section V.A).
     pub fn right_wing(&self) -> RigidLink {
-        let mut centre_of_mass = self.wing.plate_mass_centre();
-        if self.wing_mass_centre == WingMassCentre::Table1 {
-            centre_of_mass.y *= 0.5;
-        }
-        RigidLink {
-            mass: self.wing_mass,
-            joint: self.right_wing_root(),
-            centre_of_mass,
-            inertia: self.wing.plate_inertia(self.wing_mass),
-        }
+        pairs::plate_link(
+            &self.wing,
+            self.wing_mass,
+            self.right_wing_root(),
+            self.wing_mass_centre,
+        )
     }
 
     /// The wing mass-centre choice.

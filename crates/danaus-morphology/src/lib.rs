@@ -14,7 +14,9 @@
 //!   [`MassModel`], cylinder inertias and the parallel-axis shift.
 //! - [`insect`]: [`Insect`], thorax, abdomen, wings, air density (and optionally viscosity)
 //!   and gravity, with TOML load and save and the embedded Monarch [`Insect::monarch`]; an
-//!   optional `[aero]` table kept for the aerodynamics layer ([`Insect::aero_section`]).
+//!   optional `[aero]` table kept for the aerodynamics layer ([`Insect::aero_section`]);
+//!   further mirror pairs of wings (`[[wing_pairs]]`, hind wings) with their own planform,
+//!   mass and hinge ([`Insect::wing_pairs`], [`WingPair`]).
 //!   The species files `data/species/*.toml` of the workspace (Monarch, fruit fly,
 //!   bumblebee, hawkmoth) are in this format.
 //! - [`polynomial`]: polynomials in the scaled span `r / l`, their QR least-squares fit and
@@ -44,7 +46,7 @@ mod error;
 
 pub use danaus_lie::{Mat3, Vec3};
 pub use error::MorphologyError;
-pub use insect::{Insect, InsectSpec, Segment, WingMassCentre, WingSpec};
+pub use insect::{Insect, InsectSpec, Segment, WingMassCentre, WingPair, WingPairSpec, WingSpec};
 pub use mass::{MassModel, RigidLink};
 pub use measured::MeasuredPlanform;
 pub use planform::{BetaPlanform, PlanformSamples, PlanformSpec, WingParameters, WingPlanform};

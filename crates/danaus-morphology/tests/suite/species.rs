@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
-use danaus_morphology::Insect;
+use danaus_morphology::{Insect, Vec3};
 
 fn species(file: &str) -> Insect {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -127,4 +127,144 @@ fn elliptic_planform_moments_equal_their_closed_forms() {
         );
         close(wing.radius_of_moment(2), 5f64.sqrt() / 4.0, "r~_2");
     }
+}
+
+/// The kinetic energy of one wing from its mass elements (a uniform plate of density
+/// `m / S` over the planform, `x in [c_TE(r), c_LE(r)]` at span `s r e2`) against the rigid-body
+/// formula of the link, `T = m |V_j|^2 / 2 + m V_j . Q (W x nu) + W . J W / 2` with `V_j` the
+/// hinge velocity and `W = Q^T Omega + Omega_i` the wing's angular velocity (F_i). Composite
+/// 5-point Gauss in r (8 panels) and in x (exact for the quadratic integrand): the planform
+/// polynomials are cubic, the integrand of degree 11 in r, so 1e-12 is round-off plus a
+/// quadrature error far below it.
+fn kinetic_energy_check(
+    pair: &danaus_morphology::WingPair,
+    left: bool,
+    v: Vec3,
+    omega: Vec3,
+    q: danaus_morphology::Mat3,
+    omega_i: Vec3,
+) {
+    use crate::suite::common::gauss5;
+    let link = if left { pair.left } else { pair.right };
+    let s = if left { -1.0 } else { 1.0 };
+    let w = &pair.planform;
+    let density = link.mass / w.area();
+    let v_joint = v + omega.cross(&link.joint);
+    let speed2 = |x: f64, r: f64| {
+        let p = Vec3::new(x, s * r, 0.0);
+        (v + omega.cross(&(link.joint + q * p)) + q * omega_i.cross(&p)).norm_squared()
+    };
+    let elements = 0.5
+        * density
+        * gauss5(
+            &|r| gauss5(&|x| speed2(x, r), w.trailing_edge(r), w.leading_edge(r), 1),
+            0.0,
+            w.span(),
+            8,
+        );
+    let big_w = q.transpose() * omega + omega_i;
+    let formula = 0.5 * link.mass * v_joint.norm_squared()
+        + link.mass * v_joint.dot(&(q * big_w.cross(&link.centre_of_mass)))
+        + 0.5 * big_w.dot(&(link.inertia * big_w));
+    assert!(
+        (elements - formula).abs() < 1e-12 * formula,
+        "{} {}: elements {elements} vs formula {formula}",
+        pair.name,
+        if left { "left" } else { "right" }
+    );
+}
+
+#[test]
+fn four_wings_kinetic_energy_from_mass_elements_equals_the_inertia_formulas() {
+    let insect = species("dragonfly_like.toml");
+    let pairs = insect.wing_pairs();
+    assert_eq!(pairs.len(), 2);
+    assert_eq!(pairs[1].name, "hind");
+    assert_eq!(pairs[0].right.joint, Vec3::new(2.0e-3, 3.5e-3, 0.0));
+    assert_eq!(pairs[1].left.joint, Vec3::new(-3.0e-3, -3.5e-3, 0.0));
+    let q = danaus_lie::so3::exp(&Vec3::new(0.3, -0.7, 0.4));
+    for pair in &pairs {
+        for left in [false, true] {
+            kinetic_energy_check(
+                pair,
+                left,
+                Vec3::new(1.2, -0.3, 0.5),
+                Vec3::new(4.0, -2.0, 7.0),
+                q,
+                Vec3::new(60.0, 25.0, -40.0),
+            );
+        }
+    }
+    // The total mass counts all four wings; the dynamics' mass model the first pair.
+    let wings: f64 = pairs.iter().map(|p| p.right.mass + p.left.mass).sum();
+    let body = insect.thorax_mass() + insect.abdomen_mass();
+    assert!((insect.total_mass() - (body + wings)).abs() < 1e-18);
+    assert!((insect.mass_model().total_mass() - (body + 2.0 * 2.5e-6)).abs() < 1e-18);
+    // TOML round trip with the extra pair and the explicit root.
+    assert_eq!(
+        Insect::from_toml_str(&insect.to_toml_string()).unwrap(),
+        insect
+    );
+}
+
+/// The wing set's mass centre and inertia about the thorax mass centre (all wings flat,
+/// `Q_i = I`): left/right mirror symmetry puts the centre on `y = 0` and zeroes the
+/// products `I_xy`, `I_yz`; fore and hind pairs alike at `x = +-d` put the x-centre where
+/// the two pairs at `x = 0` put it, leave `I_xx` unchanged and add `4 m d^2` (two wings on
+/// each side) to `I_yy` and `I_zz`, the parallel-axis theorem. Bounds: round-off of sums of
+/// a few terms (1e-12 of the scale).
+#[test]
+fn wing_pairs_mirror_left_right_and_fore_hind() {
+    let base = species("dragonfly_like.toml");
+    let set = |insect: &Insect| {
+        let (mut m, mut first, mut inertia) =
+            (0.0, Vec3::zeros(), danaus_morphology::Mat3::zeros());
+        for p in insect.wing_pairs() {
+            for l in [p.right, p.left] {
+                let c = l.joint + l.centre_of_mass;
+                m += l.mass;
+                first += l.mass * c;
+                inertia += l.inertia_about_mass_centre()
+                    + danaus_morphology::mass::parallel_axis(l.mass, &c);
+            }
+        }
+        (m, first / m, inertia)
+    };
+    let (_, c, j) = set(&base);
+    assert!(c.y.abs() < 1e-15, "{c}");
+    assert!(
+        j[(0, 1)].abs() < 1e-12 * j.norm() && j[(1, 2)].abs() < 1e-12 * j.norm(),
+        "{j}"
+    );
+    // Hind pair made identical to the fore pair at x = -d, fore at x = +d.
+    let with_d = |d: f64| {
+        let mut spec = base.to_spec();
+        spec.wing.root = Some([d, 3.5e-3, 0.0]);
+        spec.wing_pairs[0].planform = spec.wing.planform.clone();
+        spec.wing_pairs[0].mass = spec.wing.mass;
+        spec.wing_pairs[0].root = [-d, 3.5e-3, 0.0];
+        Insect::from_spec(&spec).unwrap()
+    };
+    let d = 4.0e-3;
+    let ((m, c0, j0), (_, cd, jd)) = (set(&with_d(0.0)), set(&with_d(d)));
+    assert!((cd - c0).norm() < 1e-15, "{cd} vs {c0}");
+    let scale = j0.norm();
+    assert!((jd[(0, 0)] - j0[(0, 0)]).abs() < 1e-12 * scale);
+    for k in [1, 2] {
+        assert!(
+            (jd[(k, k)] - j0[(k, k)] - m * d * d).abs() < 1e-12 * scale,
+            "axis {k}"
+        );
+    }
+    // m d^2 with m the four wings' mass is 4 m_wing d^2.
+    assert!((m - 4.0 * base.wing_mass()).abs() < 1e-18);
+    // Names must be unique and not the first pair's.
+    let mut bad = base.to_spec();
+    bad.wing_pairs[0].name = "wing".into();
+    let e = Insect::from_spec(&bad).unwrap_err().to_string();
+    assert!(e.contains("wing_pairs[0].name"), "{e}");
+    let mut bad = base.to_spec();
+    bad.wing_pairs[0].root[1] = -1e-3;
+    let e = Insect::from_spec(&bad).unwrap_err().to_string();
+    assert!(e.contains("wing_pairs[0].root[1]"), "{e}");
 }
