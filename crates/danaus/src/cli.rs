@@ -17,6 +17,7 @@ use crate::{Error, ModelKind, Result, Scenario};
 
 mod args;
 mod entry;
+mod loads;
 pub mod validity;
 
 pub use args::{Cli, Command, DEFAULT_JOINT_FREQUENCY_HZ};
@@ -187,6 +188,25 @@ pub fn run(cli: Cli) -> Result<()> {
             &spec,
             shard.as_deref(),
             scenario.as_deref(),
+            &out,
+            !no_figures,
+        ),
+        Command::Loads {
+            scenario,
+            json,
+            wingbeats,
+            nondimensional,
+            out,
+            no_figures,
+        } => loads::run_loads(
+            &ui,
+            scenario.as_deref(),
+            &crate::loads::LoadsOptions {
+                wingbeats,
+                nondimensional,
+                ..Default::default()
+            },
+            json,
             &out,
             !no_figures,
         ),

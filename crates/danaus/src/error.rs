@@ -40,6 +40,9 @@ pub enum Error {
     /// The motion-capture trial could not be read or processed.
     #[error("motion capture: {0}")]
     Mocap(#[from] danaus_mocap::MocapError),
+    /// The aerodynamic model could not be built, or a species' `[aero]` table is invalid.
+    #[error("aerodynamics: {0}")]
+    Aero(#[from] danaus_aero::AeroError),
     /// The equations of motion could not be built or evaluated.
     #[error("dynamics: {0}")]
     Dynamics(#[from] danaus_dynamics::DynamicsError),

@@ -11,7 +11,9 @@
 //! - [`scenario`]: [`Scenario`], one run as a TOML file (unknown keys rejected): data only.
 //! - [`resolve`]: [`Scenario::resolve`] loads its files once into a [`Resolved`] (insect,
 //!   kinematics, the measured trial, options) that every command runs on.
+//! - [`species`]: a species file's `[aero]` table merged with a scenario's `[dynamics.aero]`.
 //! - [`mod@simulate`]: [`simulate()`] a scenario into a [`Trajectory`] of [`Sample`]s.
+//! - [`loads`]: [`loads::tethered_loads`], the cycle-mean loads of a held body.
 //! - [`mocap`]: motion-capture trial -> processed frames and fitted kinematics.
 //! - [`output`]: atomic file writing, the trajectory CSV, MCAP for Foxglove.
 //! - [`figures`]: plotters figures (PNG + SVG) like the paper's Figs. 11-13.
@@ -37,12 +39,14 @@ pub mod analysis;
 pub mod cli;
 pub mod error;
 pub mod figures;
+pub mod loads;
 pub mod mocap;
 pub mod output;
 pub mod report;
 pub mod resolve;
 pub mod scenario;
 pub mod simulate;
+pub mod species;
 
 pub use danaus_dynamics::{InitialCondition, ModelKind};
 pub use error::{Error, Result};

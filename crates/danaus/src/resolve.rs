@@ -27,37 +27,35 @@ pub struct Resolved {
 
 impl Scenario {
     /// Loads the morphology and kinematics the scenario names (fitting a motion-capture
-    /// trial once) and checks the output size against [`MAX_OUTPUT_SAMPLES`].
+    /// trial once) and checks the output size against [`MAX_OUTPUT_SAMPLES`]. A morphology
+    /// file with an `[aero]` table (a species file) sets the aerodynamic options, the
+    /// scenario's `[dynamics.aero]` keys overriding it key by key; the resolved scenario's
+    /// `dynamics.aero` holds the options as run (see [`crate::species::species_aero`]).
     ///
     /// # Errors
-    /// A file that cannot be read or parsed, a trial the pipeline rejects, too many output
-    /// samples for the kinematics' frequency.
+    /// A file that cannot be read or parsed, a species `[aero]` table with an unknown,
+    /// mistyped or out-of-range key (naming the file and key), a trial the pipeline
+    /// rejects, too many output samples for the kinematics' frequency.
     pub fn resolve(&self) -> Result<Resolved> {
+        let mut scenario = self.clone();
         let insect = match &self.morphology {
             MorphologySource::Monarch => Insect::monarch(),
             MorphologySource::File(p) => {
                 let path = self.resolve_path(p);
-                Insect::load(&path).map_err(|e| Error::morphology_file(&path, e))?
+                let insect = Insect::load(&path).map_err(|e| Error::morphology_file(&path, e))?;
+                if let Some(aero) = crate::species::species_aero(self, &insect, &path)? {
+                    scenario.dynamics.aero = aero;
+                }
+                insect
             }
         };
-        let mut measured = None;
-        let k = match &self.kinematics {
-            KinematicsSource::MonarchPaper => FlightKinematics::monarch_paper(),
-            KinematicsSource::File(p) => FlightKinematics::load(&self.resolve_path(p))?,
-            KinematicsSource::Inline(spec) => FlightKinematics::new((**spec).clone())?,
-            KinematicsSource::Trial(p) => {
-                let fit = crate::mocap::fit_trial_for(&self.resolve_path(p), &insect)?;
-                let k = fit.kinematics.clone();
-                measured = Some(fit);
-                k
-            }
-        };
+        let (k, measured) = self.load_kinematics(&self.kinematics, &insect)?;
         let kinematics = match self.abdomen {
             Some(mode) => k.with_abdomen(mode),
             None => k,
         };
         let resolved = Resolved {
-            scenario: self.clone(),
+            scenario,
             insect,
             kinematics,
             measured,
@@ -76,7 +74,64 @@ impl Scenario {
     }
 }
 
+impl Scenario {
+    /// The kinematics a source names (a trial fitted with the pipeline, its fit returned).
+    fn load_kinematics(
+        &self,
+        source: &KinematicsSource,
+        insect: &Insect,
+    ) -> Result<(FlightKinematics, Option<MocapFit>)> {
+        Ok(match source {
+            KinematicsSource::MonarchPaper => (FlightKinematics::monarch_paper(), None),
+            KinematicsSource::File(p) => (FlightKinematics::load(&self.resolve_path(p))?, None),
+            KinematicsSource::Inline(spec) => (FlightKinematics::new((**spec).clone())?, None),
+            KinematicsSource::Trial(p) => {
+                let fit = crate::mocap::fit_trial_for(&self.resolve_path(p), insect)?;
+                (fit.kinematics.clone(), Some(fit))
+            }
+        })
+    }
+}
+
 impl Resolved {
+    /// The kinematics of every wing pair of the insect, the first pair's (the scenario's
+    /// `kinematics`, with its abdomen override) first, then each further pair's from
+    /// `[pair_kinematics]` or, when not named there, the first pair's.
+    ///
+    /// # Errors
+    /// A `[pair_kinematics]` name that is not a further pair of the insect; the errors of
+    /// loading the named kinematics.
+    pub fn pair_kinematics(&self) -> Result<Vec<FlightKinematics>> {
+        let pairs = self.insect.wing_pairs();
+        if let Some(name) = self
+            .scenario
+            .pair_kinematics
+            .keys()
+            .find(|n| !pairs.iter().skip(1).any(|p| &p.name == *n))
+        {
+            return Err(Error::Scenario {
+                origin: self.scenario.display_name().to_string(),
+                message: format!(
+                    "pair_kinematics.{name}: the insect has no further wing pair `{name}` \
+                     (its pairs: {})",
+                    pairs
+                        .iter()
+                        .map(|p| p.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            });
+        }
+        let mut out = vec![self.kinematics.clone()];
+        for p in pairs.iter().skip(1) {
+            out.push(match self.scenario.pair_kinematics.get(&p.name) {
+                Some(source) => self.scenario.load_kinematics(source, &self.insect)?.0,
+                None => self.kinematics.clone(),
+            });
+        }
+        Ok(out)
+    }
+
     /// Wingbeat frequency `f` of the kinematics (Hz).
     pub fn frequency(&self) -> f64 {
         self.kinematics.frequency()

@@ -17,7 +17,8 @@
 //! gravity = true
 //! aerodynamics = true
 //! wind = [0.0, 0.0, 0.0]                 # m/s, NED
-//! # [dynamics.aero]                      # danaus-aero's AeroOptions
+//! # [dynamics.aero]                      # danaus-aero's AeroOptions; over a species
+//! #                                      # file's [aero] table key by key
 //!
 //! [duration]
 //! wingbeats = 5                          # or seconds = 0.5
@@ -32,6 +33,11 @@
 //! ```
 //!
 //! Relative paths inside a scenario file are relative to the directory of that file.
+//!
+//! A morphology file with an `[aero]` table (the species files) sets the aerodynamic
+//! options of every scenario that uses it; the scenario's `[dynamics.aero]` keys override
+//! it key by key (`[dynamics.aero.coefficients]` as a whole, since its keys belong to its
+//! `model`), see [`Scenario::resolve`].
 
 use std::path::{Path, PathBuf};
 
@@ -146,6 +152,12 @@ pub struct Scenario {
     /// The prescribed kinematics.
     #[serde(default)]
     pub kinematics: KinematicsSource,
+    /// The kinematics of the insect's further wing pairs (`[[wing_pairs]]` of its
+    /// morphology file), by pair name (`[pair_kinematics] hind = { file = ".." }`); a pair
+    /// not named here flaps with `kinematics`. Used by the tethered loads (the models (57),
+    /// (62), (63) carry the first pair only).
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub pair_kinematics: std::collections::BTreeMap<String, KinematicsSource>,
     /// Override of the kinematics' abdomen mode (the abdomen study of Fig. 13).
     #[serde(default)]
     pub abdomen: Option<AbdomenMode>,
@@ -174,6 +186,13 @@ pub struct Scenario {
     /// not part of the file.
     #[serde(skip)]
     pub base_dir: Option<PathBuf>,
+    /// The `[dynamics.aero]` table exactly as the file writes it (set by
+    /// [`Scenario::from_toml_str`]): the keys that override a species file's `[aero]`
+    /// table when the scenario is resolved. `None` for a scenario built in code, whose
+    /// overrides are then the keys of `dynamics.aero` that differ from danaus-aero's
+    /// defaults. Not part of the file.
+    #[serde(skip)]
+    pub aero_keys: Option<toml::Table>,
 }
 
 /// Turns a TOML parse error into one line naming the line and column.
@@ -190,6 +209,15 @@ pub(crate) fn toml_error_line(text: &str, err: &toml::de::Error) -> String {
     }
 }
 
+/// The `[dynamics.aero]` table of a scenario text that parsed (`None` without one).
+fn written_aero_table(text: &str) -> Option<toml::Table> {
+    let table: toml::Table = toml::from_str(text).ok()?;
+    match table.get("dynamics")?.get("aero")? {
+        toml::Value::Table(t) => Some(t.clone()),
+        _ => None,
+    }
+}
+
 impl Scenario {
     /// Parses a scenario from TOML text; `origin` names it in errors.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
@@ -198,6 +226,8 @@ impl Scenario {
             message: toml_error_line(text, &e),
         })?;
         scenario.validate(origin)?;
+        let mut scenario = scenario;
+        scenario.aero_keys = written_aero_table(text);
         Ok(scenario)
     }
 
@@ -346,6 +376,14 @@ mod tests {
         let back = Scenario::from_toml_str(&s.to_toml_string().unwrap(), "rt").unwrap();
         assert!((back.initial.thorax_pitch.unwrap() - 0.5).abs() < 1e-15);
         s.initial.thorax_pitch = back.initial.thorax_pitch;
+        // The written file names every aero key; the embedded one none.
+        assert!(s.aero_keys.is_none());
+        assert!(
+            back.aero_keys
+                .as_ref()
+                .is_some_and(|t| t.contains_key("pitch_axis"))
+        );
+        s.aero_keys = back.aero_keys.clone();
         assert_eq!(back, s);
     }
 

@@ -207,6 +207,28 @@ pub enum Command {
         #[arg(long)]
         no_figures: bool,
     },
+    /// Tethered loads: hold the body at the scenario's `[initial]` velocity and attitude,
+    /// run the prescribed wingbeat and write the cycle means of the aerodynamic force,
+    /// moment and power (loads.json), the time series (loads.csv) and figures into DIR.
+    Loads {
+        /// A scenario TOML file (default: the embedded Monarch).
+        scenario: Option<PathBuf>,
+        /// Print the JSON summary on stdout (instead of the text summary).
+        #[arg(long)]
+        json: bool,
+        /// Wingbeats run; the means are over the last.
+        #[arg(long, default_value_t = 3)]
+        wingbeats: usize,
+        /// Report in the units R = f = rho = 1 (wing length, wingbeat frequency, air density).
+        #[arg(long)]
+        nondimensional: bool,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "out/loads")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
     /// Merge shard CSVs of `danaus sweep --shard` into the CSV of the whole sweep (byte
     /// for byte the unsharded run's).
     SweepMerge {

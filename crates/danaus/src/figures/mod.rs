@@ -7,12 +7,14 @@
 //! - [`abdomen`]: the abdomen study (Fig. 13).
 //! - [`floquet`]: Floquet multipliers and the convergence to the periodic orbit.
 //! - [`heat_map`]: the sweep heat map.
+//! - [`loads`]: a tethered run: force components over the wingbeat, per wing.
 //! - [`mocap`]: a motion-capture trial: fitted kinematics, measured thorax motion.
 
 pub mod abdomen;
 pub mod chart;
 pub mod floquet;
 pub mod heat_map;
+pub mod loads;
 pub mod mocap;
 pub mod trajectory;
 

@@ -1,0 +1,120 @@
+//! `danaus loads`: the tethered loads of a scenario ([`crate::loads`]) written as
+//! `loads.json`, `loads.csv` and figures into one run directory (atomic, manifest last).
+
+use std::path::{Path, PathBuf};
+
+use super::Ui;
+use crate::Result;
+use crate::loads::{LoadsOptions, TetheredRun, tethered_loads};
+use crate::output::RunDir;
+use crate::output::csv::{Cell, CsvTable};
+
+/// Runs `danaus loads`.
+pub(super) fn run_loads(
+    ui: &Ui,
+    scenario: Option<&Path>,
+    options: &LoadsOptions,
+    json: bool,
+    out: &Path,
+    figures: bool,
+) -> Result<()> {
+    let scenario = crate::analysis::load_scenario(scenario)?;
+    let resolved = super::resolve(&scenario)?;
+    ui.warn_resolved(&resolved)?;
+    let run = tethered_loads(&resolved, options)?;
+    let mut warnings = Vec::new();
+    let written = write_loads(out, &resolved, &run, figures, &mut |w| warnings.push(w))?;
+    ui.warn_all(&warnings)?;
+    let text = summary_json(&run)?;
+    if json {
+        // The JSON goes to stdout even under --quiet: it is the command's output.
+        println!("{text}");
+    } else {
+        ui.say(&summary_text(&run));
+        super::list_written(ui, out, &written);
+    }
+    Ok(())
+}
+
+/// `loads.json`: the summary, pretty-printed.
+///
+/// # Errors
+/// [`crate::Error::Invalid`] if a value cannot be written as JSON (a non-finite mean).
+pub(crate) fn summary_json(run: &TetheredRun) -> Result<String> {
+    if !run.series.iter().all(|s| {
+        s.wings.iter().all(|w| {
+            w.force_body
+                .iter()
+                .chain(w.moment_body.iter())
+                .all(|v| v.is_finite())
+                && w.power.is_finite()
+        })
+    }) {
+        return Err(crate::Error::Invalid(format!(
+            "scenario {}: the tethered loads are not finite",
+            run.summary.scenario
+        )));
+    }
+    serde_json::to_string_pretty(&run.summary)
+        .map_err(|e| crate::Error::Invalid(format!("loads.json: {e}")))
+}
+
+fn summary_text(run: &TetheredRun) -> String {
+    let s = &run.summary;
+    let v = |a: &[f64; 3]| format!("[{:+.4e}, {:+.4e}, {:+.4e}]", a[0], a[1], a[2]);
+    let mut t = format!(
+        "tethered loads of {} over the last of {} wingbeats ({}):\n  mean force body     {}\n  \
+         mean force inertial {}\n  mean moment body    {}\n  mean power          {:+.4e} ({:?})\n  \
+         weight ratio        {:.4}\n",
+        s.scenario,
+        s.wingbeats,
+        s.units,
+        v(&s.mean_force_body_N),
+        v(&s.mean_force_inertial_N),
+        v(&s.mean_moment_body_Nm),
+        s.mean_power_W,
+        s.power_source,
+        s.weight_ratio
+    );
+    for w in &s.per_wing {
+        t.push_str(&format!(
+            "  {:<12} force body {}  power {:+.4e}\n",
+            w.name,
+            v(&w.mean_force_body_N),
+            w.mean_power_W
+        ));
+    }
+    t
+}
+
+/// Writes `loads.json`, `loads.csv`, `scenario.toml`, the figure (a warning if it cannot
+/// be drawn) and the manifest into `out`, all published together.
+fn write_loads(
+    out: &Path,
+    resolved: &crate::Resolved,
+    run: &TetheredRun,
+    figures: bool,
+    warn: &mut dyn FnMut(String),
+) -> Result<Vec<PathBuf>> {
+    let mut dir = RunDir::create(out, "loads")?;
+    dir.note("scenario", &run.summary.scenario);
+    dir.write_bytes("loads.json", summary_json(run)?.as_bytes())?;
+    let header = run.csv_header();
+    let names: Vec<&str> = header.iter().map(String::as_str).collect();
+    let csv_path = out.join("loads.csv");
+    let mut table = CsvTable::new(Vec::new(), &csv_path, &names)?;
+    for s in &run.series {
+        let cells: Vec<Cell<'_>> = run.csv_row(s).into_iter().map(Cell::Real).collect();
+        table.write_row(&cells)?;
+    }
+    dir.write_bytes("loads.csv", &table.finish()?)?;
+    dir.write_bytes(
+        "scenario.toml",
+        resolved.scenario.to_toml_string()?.as_bytes(),
+    )?;
+    if figures {
+        let fig = crate::figures::loads::tethered_loads_figure(run);
+        crate::output::add_figures(&mut dir, &[("loads", fig)], warn)?;
+    }
+    dir.commit()
+}
