@@ -157,6 +157,34 @@ impl Default for AeroOptions {
     }
 }
 
+/// The error of an insect's `[aero.coefficients]` table read as its `model`'s own type,
+/// which names the offending key (the tagged [`CoefficientModel`] reads the table as a
+/// whole and loses the key); `None` when that table reads (the error is elsewhere).
+fn coefficients_error(insect: &Insect) -> Option<AeroError> {
+    let table = insect.aero_table()?.get("coefficients")?.as_table()?;
+    let mut fields = table.clone();
+    let model = fields.remove("model")?;
+    let value = toml::Value::Table(fields);
+    let result = match model.as_str()? {
+        "sane-dickinson" => value.try_into::<crate::SaneDickinson>().map(|_| ()),
+        "berman-wang" => value.try_into::<crate::BermanWang>().map(|_| ()),
+        "tabulated" => value.try_into::<crate::Tabulated>().map(|_| ()),
+        "signed-tabulated" => value.try_into::<crate::SignedTabulated>().map(|_| ()),
+        _ => return None,
+    };
+    let e = result.err()?;
+    Some(AeroError::Species(
+        danaus_morphology::MorphologyError::Section {
+            section: "aero.coefficients".to_owned(),
+            message: e
+                .to_string()
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" "),
+        },
+    ))
+}
+
 impl AeroOptions {
     /// The options an insect description asks for: its `[aero]` table read as
     /// `AeroOptions` (keys it omits keep their defaults), or the defaults when it has none
@@ -180,7 +208,10 @@ impl AeroOptions {
     /// [`AeroError::Species`] if the table has an unknown or mistyped key; then the errors
     /// of [`AeroOptions::validate`] for a value out of range.
     pub fn for_insect(insect: &Insect) -> Result<AeroOptions, AeroError> {
-        let options = insect.aero_section::<AeroOptions>()?.unwrap_or_default();
+        let options = match insect.aero_section::<AeroOptions>() {
+            Ok(o) => o.unwrap_or_default(),
+            Err(e) => return Err(coefficients_error(insect).unwrap_or(AeroError::Species(e))),
+        };
         options.validate()?;
         Ok(options)
     }

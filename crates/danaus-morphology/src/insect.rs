@@ -338,7 +338,12 @@ impl Insect {
             .map(Some)
             .map_err(|e: toml::de::Error| MorphologyError::Section {
                 section: "aero".to_owned(),
-                message: e.to_string(),
+                // One line: the deserializer puts the key on a line of its own.
+                message: e
+                    .to_string()
+                    .split_whitespace()
+                    .collect::<Vec<_>>()
+                    .join(" "),
             })
     }
 

@@ -449,9 +449,15 @@ fn fore_and_hind_mirror_pairs_differ_only_by_the_moment_transfer() {
 
 /// A scenario in a temporary directory beside a copy of a species file (with `edit`
 /// applied to the species text), its `[dynamics.aero]` given as `aero`.
-fn species_scenario(species: &str, edit: &dyn Fn(String) -> String, aero: &str) -> (tempfile::TempDir, std::path::PathBuf) {
+fn species_scenario(
+    species: &str,
+    edit: &dyn Fn(String) -> String,
+    aero: &str,
+) -> (tempfile::TempDir, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
-    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/species").join(species);
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/species")
+        .join(species);
     let text = edit(std::fs::read_to_string(src).unwrap());
     std::fs::write(dir.path().join(species), text).unwrap();
     let scenario = format!("morphology = {{ file = \"{species}\" }}\n{aero}");
@@ -465,20 +471,37 @@ fn a_species_aero_table_reaches_the_scenario_and_is_overridden_key_by_key() {
     use danaus::aero::{BermanWang, CoefficientModel};
     let hover = scenario("fruit_fly_hover.toml");
     let aero = &hover.scenario.dynamics.aero;
-    assert_eq!(aero.coefficients, CoefficientModel::BermanWang(BermanWang::FRUIT_FLY));
+    assert_eq!(
+        aero.coefficients,
+        CoefficientModel::BermanWang(BermanWang::FRUIT_FLY)
+    );
     assert_eq!(aero.pitch_axis, 0.25);
     assert_eq!(aero.rotational_coefficient(), std::f64::consts::FRAC_PI_2);
     // Keys the scenario writes win, also when they are danaus-aero's defaults (0.5); the
     // others stay the species'.
-    let (_d, p) = species_scenario("fruit_fly.toml", &|t| t, "[dynamics.aero]\nnodes = 20\npitch_axis = 0.5\n");
+    let (_d, p) = species_scenario(
+        "fruit_fly.toml",
+        &|t| t,
+        "[dynamics.aero]\nnodes = 20\npitch_axis = 0.5\n",
+    );
     let r = Scenario::load(&p).unwrap().resolve().unwrap();
     let a = &r.scenario.dynamics.aero;
     assert_eq!((a.nodes, a.pitch_axis), (20, 0.5));
-    assert_eq!(a.coefficients, CoefficientModel::BermanWang(BermanWang::FRUIT_FLY));
+    assert_eq!(
+        a.coefficients,
+        CoefficientModel::BermanWang(BermanWang::FRUIT_FLY)
+    );
     // The coefficient model is replaced as a whole.
-    let (_d, p) = species_scenario("hawkmoth.toml", &|t| t, "[dynamics.aero.coefficients]\nmodel = \"sane-dickinson\"\n");
+    let (_d, p) = species_scenario(
+        "hawkmoth.toml",
+        &|t| t,
+        "[dynamics.aero.coefficients]\nmodel = \"sane-dickinson\"\n",
+    );
     let r = Scenario::load(&p).unwrap().resolve().unwrap();
-    assert_eq!(r.scenario.dynamics.aero.coefficients, CoefficientModel::default());
+    assert_eq!(
+        r.scenario.dynamics.aero.coefficients,
+        CoefficientModel::default()
+    );
     assert_eq!(r.scenario.dynamics.aero.pitch_axis, 0.25);
     // A scenario built in code overrides what differs from the defaults.
     let mut s = Scenario::load(&p).unwrap();
@@ -486,24 +509,63 @@ fn a_species_aero_table_reaches_the_scenario_and_is_overridden_key_by_key() {
     s.dynamics.aero.nodes = 9;
     let r = s.resolve().unwrap();
     assert_eq!(r.scenario.dynamics.aero.nodes, 9);
-    assert_eq!(r.scenario.dynamics.aero.coefficients, CoefficientModel::BermanWang(BermanWang::HAWKMOTH));
+    assert_eq!(
+        r.scenario.dynamics.aero.coefficients,
+        CoefficientModel::BermanWang(BermanWang::HAWKMOTH)
+    );
     // The Monarch has no [aero]: the scenario's options as they are.
     assert_eq!(monarch().scenario.dynamics.aero, AeroOptions::default());
 }
 
 #[test]
 fn errors_in_a_species_aero_table_name_the_file_and_the_key() {
-    let (_d, p) = species_scenario("bumblebee.toml", &|t| t.replace("pitch_axis = 0.25", "pitch_axs = 0.25"), "");
-    let e = Scenario::load(&p).unwrap().resolve().unwrap_err().to_string();
-    assert!(e.contains("bumblebee.toml") && e.contains("pitch_axs"), "{e}");
-    let (_d, p) = species_scenario("bumblebee.toml", &|t| t.replace("pitch_axis = 0.25", "pitch_axis = 1.5"), "");
-    let e = Scenario::load(&p).unwrap().resolve().unwrap_err().to_string();
-    assert!(e.contains("bumblebee.toml") && e.contains("pitch_axis"), "{e}");
-    let (_d, p) = species_scenario("bumblebee.toml", &|t| t.replace("c_t = 1.341", "c_t = \"big\""), "");
-    let e = Scenario::load(&p).unwrap().resolve().unwrap_err().to_string();
+    let (_d, p) = species_scenario(
+        "bumblebee.toml",
+        &|t| t.replace("pitch_axis = 0.25", "pitch_axs = 0.25"),
+        "",
+    );
+    let e = Scenario::load(&p)
+        .unwrap()
+        .resolve()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bumblebee.toml") && e.contains("pitch_axs"),
+        "{e}"
+    );
+    let (_d, p) = species_scenario(
+        "bumblebee.toml",
+        &|t| t.replace("pitch_axis = 0.25", "pitch_axis = 1.5"),
+        "",
+    );
+    let e = Scenario::load(&p)
+        .unwrap()
+        .resolve()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bumblebee.toml") && e.contains("pitch_axis"),
+        "{e}"
+    );
+    // A mistyped coefficient names its key (read as the model's own type) on one line.
+    let (_d, p) = species_scenario(
+        "bumblebee.toml",
+        &|t| t.replace("c_t = 1.341", "c_t = \"big\""),
+        "",
+    );
+    let e = Scenario::load(&p)
+        .unwrap()
+        .resolve()
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("bumblebee.toml") && e.contains("c_t"), "{e}");
+    assert!(!e.contains('\n'), "{e}");
     // A scenario key out of range over a valid species table names both.
-    let (_d, p) = species_scenario("bumblebee.toml", &|t| t, "[dynamics.aero]\npitch_axis = 2.0\n");
+    let (_d, p) = species_scenario(
+        "bumblebee.toml",
+        &|t| t,
+        "[dynamics.aero]\npitch_axis = 2.0\n",
+    );
     let e = Scenario::load(&p).map(|s| s.resolve());
     let e = match e {
         Err(e) | Ok(Err(e)) => e.to_string(),
@@ -517,15 +579,112 @@ fn errors_in_a_species_aero_table_name_the_file_and_the_key() {
 /// ones) a ratio between 0.3 and 3 is all that can be asked.
 #[test]
 fn hover_scenarios_lift_their_weight_roughly() {
-    for file in ["fruit_fly_hover.toml", "bumblebee_hover.toml", "hawkmoth_hover.toml"] {
+    for file in [
+        "fruit_fly_hover.toml",
+        "bumblebee_hover.toml",
+        "hawkmoth_hover.toml",
+    ] {
         let r = scenario(file);
-        let s = tethered_loads(&r, &LoadsOptions::default()).unwrap().summary;
+        let s = tethered_loads(&r, &LoadsOptions::default())
+            .unwrap()
+            .summary;
         eprintln!(
             "{file}: weight ratio {:.4}, mean force inertial {:?} N, power {:.4e} W",
             s.weight_ratio, s.mean_force_inertial_N, s.mean_power_W
         );
-        assert!(s.weight_ratio > 0.3 && s.weight_ratio < 3.0, "{file}: {}", s.weight_ratio);
+        assert!(
+            s.weight_ratio > 0.3 && s.weight_ratio < 3.0,
+            "{file}: {}",
+            s.weight_ratio
+        );
         // A horizontal stroke plane and a symmetric stroke: no mean horizontal force.
-        assert!(s.mean_force_inertial_N[0].abs() < 1e-9 * s.weight_N, "{file}: {:?}", s.mean_force_inertial_N);
+        assert!(
+            s.mean_force_inertial_N[0].abs() < 1e-9 * s.weight_N,
+            "{file}: {:?}",
+            s.mean_force_inertial_N
+        );
     }
+}
+
+/// `danaus loads` end to end (through the library's command line): one run directory with
+/// loads.json (the interface keys), loads.csv (units in the header, one row per instant of
+/// every wingbeat run) and the manifest; `--nondimensional` says so; bad arguments fail.
+#[test]
+fn the_loads_command_writes_json_csv_and_manifest() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("loads");
+    let hover = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/scenarios/fruit_fly_hover.toml");
+    danaus::cli::run_args([
+        "danaus".as_ref(),
+        "-q".as_ref(),
+        "loads".as_ref(),
+        hover.as_os_str(),
+        "--wingbeats".as_ref(),
+        "2".as_ref(),
+        "--no-figures".as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ])
+    .unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("loads.json")).unwrap()).unwrap();
+    for key in [
+        "mean_force_body_N",
+        "mean_force_inertial_N",
+        "mean_moment_body_Nm",
+        "mean_power_W",
+        "per_wing",
+        "weight_ratio",
+        "power_source",
+        "units",
+    ] {
+        assert!(json.get(key).is_some(), "loads.json lacks {key}");
+    }
+    assert_eq!(json["units"], "SI");
+    assert_eq!(json["per_wing"].as_array().unwrap().len(), 2);
+    let csv = std::fs::read_to_string(out.join("loads.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with("t_s,f_right_body_x_N,"), "{header}");
+    assert!(header.ends_with(",power_W"), "{header}");
+    // 2 wingbeats x 200 instants (the scenario's samples_per_wingbeat) + the end.
+    assert_eq!(csv.lines().count(), 1 + 2 * 200 + 1);
+    let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+    assert!(
+        manifest.contains("loads.json") && manifest.contains("loads.csv"),
+        "{manifest}"
+    );
+    danaus::cli::run_args([
+        "danaus".as_ref(),
+        "-q".as_ref(),
+        "loads".as_ref(),
+        hover.as_os_str(),
+        "--nondimensional".as_ref(),
+        "--no-figures".as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ])
+    .unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("loads.json")).unwrap()).unwrap();
+    assert!(
+        json["units"]
+            .as_str()
+            .unwrap()
+            .starts_with("nondimensional")
+    );
+    let csv = std::fs::read_to_string(out.join("loads.csv")).unwrap();
+    assert!(csv.starts_with("t_nd,f_right_body_x_nd,"));
+    let e = danaus::cli::run_args([
+        "danaus",
+        "-q",
+        "loads",
+        "--wingbeats",
+        "0",
+        "--no-figures",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .unwrap_err();
+    assert!(e.contains("--wingbeats 0"), "{e}");
 }

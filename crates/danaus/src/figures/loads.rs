@@ -38,7 +38,7 @@ pub fn tethered_loads_figure(run: &TetheredRun) -> Figure {
             .collect();
         let total = last
             .iter()
-            .map(|i| i.wings.iter().map(|w| pick(w)).sum())
+            .map(|i| i.wings.iter().map(pick).sum())
             .collect();
         c.push(Curve::line("total", t.clone(), total, 0));
         c
