@@ -1,5 +1,7 @@
-//! Criterion benches: a (63) forward-flight trim, one closed-loop (62) wingbeat, and the
-//! Monte Carlo throughput (4 runs x 10 wingbeats).
+//! Criterion benches: a (63) forward-flight trim, the (62) forward and hover trims, one
+//! and 200 closed-loop (62) wingbeats, and the Monte Carlo throughput (4 runs x 10
+//! wingbeats). The targets (docs/control.md): (62) hover and forward trims under 10 s,
+//! 200 closed-loop wingbeats under 1 s, on one core.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use danaus_control::{
@@ -46,6 +48,25 @@ fn benches(c: &mut Criterion) {
     );
     let t =
         trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&wings, &y62, &Params::zeros(), &spec).unwrap();
+    group.bench_function("trim_62_forward", |b| {
+        b.iter(|| {
+            trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&wings, &y62, &Params::zeros(), &spec)
+                .unwrap()
+        })
+    });
+    let hover = hover_spec();
+    let y62_rest = PrescribedWings::state(
+        &Vec3::zeros(),
+        &th.attitude,
+        &Vec3::zeros(),
+        &th.angular_velocity,
+    );
+    group.bench_function("trim_62_hover", |b| {
+        b.iter(|| {
+            trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&wings, &y62_rest, &Params::zeros(), &hover)
+                .unwrap()
+        })
+    });
     let controls = [
         Parameter::StrokeAmplitude,
         Parameter::MeanStroke,
@@ -79,6 +100,21 @@ fn benches(c: &mut Criterion) {
             .unwrap()
         })
     });
+    group.bench_function("closed_loop_200_wingbeats_62", |b| {
+        b.iter(|| {
+            fly(
+                &insect,
+                &options,
+                &k,
+                &ctrl,
+                &t.start,
+                200,
+                &|_| Vec3::zeros(),
+                &spec.integrator,
+            )
+            .unwrap()
+        })
+    });
     group.bench_function("monte_carlo_4x10", |b| {
         b.iter(|| {
             monte_carlo(
@@ -95,6 +131,33 @@ fn benches(c: &mut Criterion) {
         })
     });
     group.finish();
+}
+
+/// The (62) hover trim of `docs/control.md`: five free parameters, the offsets in
+/// +-45 deg and the stroke amplitude down to -0.6.
+fn hover_spec() -> TrimSpec {
+    let mut spec = TrimSpec::new(
+        vec![
+            Parameter::StrokeAmplitude,
+            Parameter::MeanStroke,
+            Parameter::PitchOffset,
+            Parameter::StrokePlane,
+            Parameter::PitchPhase,
+        ],
+        Vec3::zeros(),
+    );
+    spec.integrator = IntegratorOptions::adaptive(1e-9, 1e-11);
+    spec.tolerance = 1e-7;
+    for p in [
+        Parameter::PitchOffset,
+        Parameter::StrokePlane,
+        Parameter::MeanStroke,
+    ] {
+        spec.bounds.lower[p.index()] = -45f64.to_radians();
+        spec.bounds.upper[p.index()] = 45f64.to_radians();
+    }
+    spec.bounds.lower[Parameter::StrokeAmplitude.index()] = -0.6;
+    spec
 }
 
 criterion_group!(control, benches);

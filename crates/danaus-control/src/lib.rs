@@ -57,5 +57,5 @@ pub use flight::{
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
-pub use sensitivity::{Sensitivity, flow, sensitivities};
+pub use sensitivity::{Sensitivity, Variational, flow, sensitivities, sensitivities_with};
 pub use trim::{Trim, TrimReport, TrimSpec, trim};

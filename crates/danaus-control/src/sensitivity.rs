@@ -101,11 +101,65 @@ pub struct Sensitivity<const K: usize, const M: usize> {
     pub psi: DMatrix<f64>,
 }
 
+/// How the variational right-hand side `(A, B)` is formed: which columns of `Psi` are
+/// integrated and which difference quotient linearises the right-hand side.
+///
+/// The default ([`Variational::FULL`]) is what [`sensitivities`] uses: every parameter
+/// column, central differences (error `O(h^2)`, about 1e-10 relative at `h = 1e-6`).
+/// The trim iterates with [`Variational::forward`] on its free parameters only: a Newton
+/// step needs the Jacobian to a few digits (an error `e` of the Jacobian makes the
+/// convergence linear with ratio about `e`), and forward differences (`O(h)`, about 1e-6
+/// relative at `h = 1e-6`) halve the right-hand-side evaluations of `A`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variational {
+    /// `columns[i]`: whether the column of parameter `i` of `Psi` is integrated; the
+    /// others stay zero.
+    pub columns: [bool; NP],
+    /// Forward (`true`) or central (`false`) differences.
+    pub forward: bool,
+}
+
+impl Variational {
+    /// Every parameter column, central differences.
+    pub const FULL: Variational = Variational {
+        columns: [true; NP],
+        forward: false,
+    };
+
+    /// The columns of `free` only, forward differences.
+    pub fn forward(free: &[Parameter]) -> Self {
+        let mut columns = [false; NP];
+        for f in free {
+            columns[f.index()] = true;
+        }
+        Self {
+            columns,
+            forward: true,
+        }
+    }
+
+    /// The number of right-hand-side evaluations per evaluation of the augmented
+    /// right-hand side for a state of `M` vector components (the first three, the
+    /// position, need none: nothing depends on it) and `K` attitudes.
+    pub fn evaluations(&self, k: usize, m: usize) -> usize {
+        let per = if self.forward { 1 } else { 2 };
+        let params = self.columns.iter().filter(|c| **c).count();
+        1 + per * (m - 3 + 3 * k) + per * params
+    }
+}
+
+impl Default for Variational {
+    fn default() -> Self {
+        Self::FULL
+    }
+}
+
 /// The state augmented with `Phi` (column by column) and `Psi`.
 struct Augmented<'a, P: ?Sized, const K: usize, const M: usize, const N: usize> {
     plant: &'a P,
     p: Params,
     step: f64,
+    how: Variational,
 }
 
 impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize, const N: usize>
@@ -145,16 +199,22 @@ impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize, const N: usize>
         y: &State<K, M>,
     ) -> Result<(Tangent<K, M>, SMatrix<f64, N, N>, SMatrix<f64, N, NP>), RhsError> {
         let f0 = self.plant.rhs(t, y, &self.p)?;
+        let flat0 = Self::flat(&f0);
         let mut a = SMatrix::<f64, N, N>::zeros();
-        for j in 0..N {
+        // Columns 0..3 (the position) stay zero: nothing depends on it (see `Plant`).
+        for j in 3..N {
             let h = if j < M {
                 self.step * (1.0 + y.vector[j].abs())
             } else {
                 self.step
             };
-            let fp = self.plant.rhs(t, &Self::shifted(y, j, h), &self.p)?;
-            let fm = self.plant.rhs(t, &Self::shifted(y, j, -h), &self.p)?;
-            a.set_column(j, &((Self::flat(&fp) - Self::flat(&fm)) / (2.0 * h)));
+            let fp = Self::flat(&self.plant.rhs(t, &Self::shifted(y, j, h), &self.p)?);
+            if self.how.forward {
+                a.set_column(j, &((fp - flat0) / h));
+            } else {
+                let fm = self.plant.rhs(t, &Self::shifted(y, j, -h), &self.p)?;
+                a.set_column(j, &((fp - Self::flat(&fm)) / (2.0 * h)));
+            }
         }
         for k in 0..K {
             let w_hat = so3::hat(&f0.rotations[k]);
@@ -165,16 +225,17 @@ impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize, const N: usize>
             }
         }
         let mut b = SMatrix::<f64, N, NP>::zeros();
-        for j in 0..NP {
+        for j in (0..NP).filter(|j| self.how.columns[*j]) {
             let mut pp = self.p;
             pp[j] += self.step;
-            let fp = self.plant.rhs(t, y, &pp)?;
-            pp[j] = self.p[j] - self.step;
-            let fm = self.plant.rhs(t, y, &pp)?;
-            b.set_column(
-                j,
-                &((Self::flat(&fp) - Self::flat(&fm)) / (2.0 * self.step)),
-            );
+            let fp = Self::flat(&self.plant.rhs(t, y, &pp)?);
+            if self.how.forward {
+                b.set_column(j, &((fp - flat0) / self.step));
+            } else {
+                pp[j] = self.p[j] - self.step;
+                let fm = self.plant.rhs(t, y, &pp)?;
+                b.set_column(j, &((fp - Self::flat(&fm)) / (2.0 * self.step)));
+            }
         }
         Ok((f0, a, b))
     }
@@ -222,6 +283,28 @@ pub fn sensitivities<
     integrator: &IntegratorOptions,
     rhs_step: f64,
 ) -> Result<Sensitivity<K, M>> {
+    sensitivities_with::<P, K, M, N, MA>(plant, y0, p, integrator, rhs_step, &Variational::FULL)
+}
+
+/// [`sensitivities`] with the columns and difference quotient of `how`: the columns of
+/// `Psi` not in `how.columns` are zero.
+///
+/// # Errors
+/// As [`sensitivities`].
+pub fn sensitivities_with<
+    P: Plant<K, M> + ?Sized,
+    const K: usize,
+    const M: usize,
+    const N: usize,
+    const MA: usize,
+>(
+    plant: &P,
+    y0: &State<K, M>,
+    p: &Params,
+    integrator: &IntegratorOptions,
+    rhs_step: f64,
+    how: &Variational,
+) -> Result<Sensitivity<K, M>> {
     if N != M + 3 * K || MA != M + N * N + N * NP {
         return Err(ControlError::invalid(
             "N, MA",
@@ -248,6 +331,7 @@ pub fn sensitivities<
         plant,
         p: *p,
         step: rhs_step,
+        how: *how,
     };
     let mut options = *integrator;
     options.atol = options.atol.max(options.rtol);
@@ -267,9 +351,11 @@ pub fn sensitivities<
     })?;
     let s = 1.0 + p[Parameter::Frequency.index()];
     let col = Parameter::Frequency.index();
-    let shift = flatten(&f_end) * (-period / s);
-    for i in 0..N {
-        psi[(i, col)] += shift[i];
+    if how.columns[col] {
+        let shift = flatten(&f_end) * (-period / s);
+        for i in 0..N {
+            psi[(i, col)] += shift[i];
+        }
     }
     if phi.iter().chain(psi.iter()).any(|x| !x.is_finite()) {
         return Err(ControlError::NonFinite {

@@ -29,7 +29,9 @@ use nalgebra::{DMatrix, DVector};
 use crate::error::{ControlError, Result};
 use crate::params::{Bounds, Parameter, Params};
 use crate::plant::Plant;
-use crate::sensitivity::{RHS_STEP, Sensitivity, difference, retract, sensitivities};
+use crate::sensitivity::{
+    RHS_STEP, Sensitivity, Variational, difference, retract, sensitivities, sensitivities_with,
+};
 
 /// What to trim for.
 #[derive(Debug, Clone)]
@@ -118,10 +120,9 @@ fn roll_yaw(r: &Mat3) -> [f64; 2] {
     [r[(2, 1)].atan2(r[(2, 2)]), r[(1, 0)].atan2(r[(0, 0)])]
 }
 
-struct Evaluated<const K: usize, const M: usize> {
+struct Evaluated {
     residual: DVector<f64>,
     jacobian: DMatrix<f64>,
-    sensitivity: Sensitivity<K, M>,
 }
 
 fn evaluate<
@@ -135,8 +136,10 @@ fn evaluate<
     y0: &State<K, M>,
     p: &Params,
     spec: &TrimSpec,
-) -> Result<Evaluated<K, M>> {
-    let s = sensitivities::<P, K, M, N, MA>(plant, y0, p, &spec.integrator, spec.rhs_step)?;
+    integrator: &IntegratorOptions,
+    how: &Variational,
+) -> Result<Evaluated> {
+    let s = sensitivities_with::<P, K, M, N, MA>(plant, y0, p, integrator, spec.rhs_step, how)?;
     let nz = N - 3;
     let nf = spec.free.len();
     let rows = nz + 3 + 2 * K.min(1);
@@ -190,7 +193,6 @@ fn evaluate<
     Ok(Evaluated {
         residual: r,
         jacobian: j,
-        sensitivity: s,
     })
 }
 
@@ -260,6 +262,30 @@ fn bounded_step(
     }
 }
 
+/// The loosest relative tolerance of the early trim iterations.
+pub const LOOSEST_STAGE_RTOL: f64 = 1e-6;
+
+/// The integrator of a trim iteration at residual norm `norm`: the relative tolerance
+/// `1e-4 norm` rounded down to a power of ten, within `[target.rtol, 1e-6]` (the
+/// absolute tolerance scaled alike), and the target itself once `norm` is within the
+/// trim tolerance. The integration error of the residual (a few hundred `rtol` at most,
+/// see `docs/control.md`) then stays well below the residual being reduced, and an early
+/// wingbeat takes `(1e-6 / rtol)^(1/5)` times fewer Dormand-Prince steps.
+fn stage_integrator(target: &IntegratorOptions, norm: f64, tolerance: f64) -> IntegratorOptions {
+    if norm <= tolerance || target.rtol >= LOOSEST_STAGE_RTOL || target.method.is_fixed_step() {
+        return *target;
+    }
+    let wanted = (1e-4 * norm).min(LOOSEST_STAGE_RTOL);
+    let decade = 10f64.powf(wanted.log10().floor());
+    if decade <= target.rtol {
+        return *target;
+    }
+    let mut out = *target;
+    out.rtol = decade;
+    out.atol = target.atol * decade / target.rtol;
+    out
+}
+
 /// Trims `plant` from the start state `y_guess` (its position is set to zero) and the
 /// parameters `p_guess` (clamped into the bounds) for `spec`. `N = M + 3K` and
 /// `MA = M + N^2 + N NP` as for [`sensitivities`].
@@ -286,12 +312,27 @@ pub fn trim<
     y.vector[1] = 0.0;
     y.vector[2] = 0.0;
     let mut p = spec.bounds.clamp(p_guess).0;
-    let mut current = evaluate::<P, K, M, N, MA>(plant, &y, &p, spec)?;
+    let how = Variational::forward(&spec.free);
+    let mut stage = stage_integrator(&spec.integrator, f64::INFINITY, spec.tolerance);
+    let mut current = evaluate::<P, K, M, N, MA>(plant, &y, &p, spec, &stage, &how)?;
     let mut norm = current.residual.norm();
     let mut lambda = 1e-8;
     let mut iterations = 0;
     let nz = N - 3;
-    while norm > spec.tolerance {
+    loop {
+        // Tighten the integrator as the residual falls (re-evaluating the current point,
+        // so that accepted and trial residuals are compared at one tolerance); the
+        // convergence test is made at the spec's integrator only.
+        let wanted = stage_integrator(&spec.integrator, norm, spec.tolerance);
+        if wanted.rtol < stage.rtol {
+            stage = wanted;
+            current = evaluate::<P, K, M, N, MA>(plant, &y, &p, spec, &stage, &how)?;
+            norm = current.residual.norm();
+            continue;
+        }
+        if norm <= spec.tolerance && stage == spec.integrator {
+            break;
+        }
         if iterations >= spec.max_iterations {
             return Err(ControlError::NoConvergence {
                 iterations,
@@ -310,7 +351,7 @@ pub fn trim<
             p_try[f.index()] += du[nz + c];
         }
         let p_try = spec.bounds.clamp(&p_try).0;
-        let trial = evaluate::<P, K, M, N, MA>(plant, &y_try, &p_try, spec);
+        let trial = evaluate::<P, K, M, N, MA>(plant, &y_try, &p_try, spec, &stage, &how);
         match trial {
             Ok(t) if t.residual.norm() < norm => {
                 y = y_try;
@@ -333,7 +374,9 @@ pub fn trim<
             }
         }
     }
-    let s = current.sensitivity;
+    // The iterations integrate only the free parameters' columns, by forward differences;
+    // the linearisation at the trim gets every column, by central differences.
+    let s = sensitivities::<P, K, M, N, MA>(plant, &y, &p, &spec.integrator, spec.rhs_step)?;
     let x_end = Vec3::new(s.end.vector[0], s.end.vector[1], s.end.vector[2]);
     Ok(Trim {
         start: y,

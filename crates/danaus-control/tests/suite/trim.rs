@@ -131,10 +131,10 @@ fn berman_wang_hover_trim_balances_the_weight() {
 }
 
 /// Hover of (62) from the authors' kinematics: it needs a wing pitch offset beyond the
-/// default 20 deg (docs/control.md). Ignored for its wall time (40-60 s), not because it
-/// fails.
+/// default 20 deg (docs/control.md). About 5 s in the test profile with the machine
+/// loaded (the trim iterates on the free parameters' columns only, by forward
+/// differences, at staged tolerances).
 #[test]
-#[ignore = "slow: about a minute (docs/control.md, hover of (62))"]
 fn hover_trim_of_the_prescribed_wings_model() {
     let body = body();
     let k = FlightKinematics::monarch_paper();
