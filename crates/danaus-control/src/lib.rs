@@ -14,6 +14,8 @@
 //!   (discrete Riccati by structured doubling).
 //! - [`flight`]: [`Controller`], [`WindSensing`], [`fly`] (closed loop with wind),
 //!   [`monte_carlo`], the [`ClosedLoopReport`].
+//! - [`abdomen`]: [`AbdomenFeedbackWings`] ((62) with abdomen-on-thorax pitch feedback)
+//!   and [`abdomen_feedback_comparison`] against the LQR.
 //! - [`error`](mod@error): the error type [`ControlError`].
 
 //! ```
@@ -42,6 +44,7 @@
 
 #![warn(missing_docs)]
 
+pub mod abdomen;
 pub mod error;
 pub mod flight;
 pub mod lqr;
@@ -50,6 +53,9 @@ pub mod plant;
 pub mod sensitivity;
 pub mod trim;
 
+pub use abdomen::{
+    AbdomenFeedback, AbdomenFeedbackReport, AbdomenFeedbackWings, abdomen_feedback_comparison,
+};
 pub use error::{ControlError, Result};
 pub use flight::{
     ClosedLoopReport, Controller, MonteCarlo, WindSensing, WingbeatLog, fly, monte_carlo,

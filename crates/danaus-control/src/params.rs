@@ -382,7 +382,7 @@ impl<'a> Modulated<'a> {
 }
 
 #[inline]
-fn pitch_motion(a: AngleSample) -> AttitudeMotion {
+pub(crate) fn pitch_motion(a: AngleSample) -> AttitudeMotion {
     AttitudeMotion {
         attitude: so3::exp_axis(Axis::Y, a.value),
         angular_velocity: Vec3::new(0.0, a.rate, 0.0),

@@ -1,6 +1,7 @@
 //! The integration tests of `danaus-control`, one test binary; the modules live in `suite/`.
 
 mod suite {
+    mod abdomen;
     mod closed_loop;
     mod params;
     mod sensitivity;
