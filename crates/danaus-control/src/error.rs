@@ -62,6 +62,15 @@ pub enum ControlError {
         /// Why.
         reason: String,
     },
+    /// A failure inside one case of a study or one step of a flight.
+    #[error("{context}: {source}")]
+    Within {
+        /// Which case or step, e.g. "abdomen mode fixed".
+        context: String,
+        /// The error.
+        #[source]
+        source: Box<ControlError>,
+    },
     /// A value became NaN or infinite.
     #[error("non-finite value in {what}")]
     NonFinite {
@@ -76,6 +85,14 @@ impl ControlError {
         Self::Dynamics {
             context: context.into(),
             source,
+        }
+    }
+
+    /// This error inside `context` ([`ControlError::Within`]).
+    pub fn within(self, context: impl Into<String>) -> Self {
+        Self::Within {
+            context: context.into(),
+            source: Box::new(self),
         }
     }
 

@@ -16,6 +16,8 @@
 //!   [`monte_carlo`], the [`ClosedLoopReport`].
 //! - [`abdomen`]: [`AbdomenFeedbackWings`] ((62) with abdomen-on-thorax pitch feedback)
 //!   and [`abdomen_feedback_comparison`] against the LQR.
+//! - [`study`]: [`closed_loop_abdomen_study`] (the paper's Fig. 13 cases for (62) under the
+//!   LQR) and [`wingbeat_mean`] (mean aerodynamic force and power of an orbit).
 //! - [`error`](mod@error): the error type [`ControlError`].
 
 //! ```
@@ -51,6 +53,7 @@ pub mod lqr;
 pub mod params;
 pub mod plant;
 pub mod sensitivity;
+pub mod study;
 pub mod trim;
 
 pub use abdomen::{
@@ -64,4 +67,7 @@ pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
 pub use sensitivity::{Sensitivity, Variational, flow, sensitivities, sensitivities_with};
+pub use study::{
+    AbdomenCase, AbdomenStudy, WingbeatMean, closed_loop_abdomen_study, wingbeat_mean,
+};
 pub use trim::{Trim, TrimReport, TrimSpec, trim};

@@ -5,5 +5,6 @@ mod suite {
     mod closed_loop;
     mod params;
     mod sensitivity;
+    mod study;
     mod trim;
 }
