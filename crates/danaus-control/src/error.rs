@@ -24,6 +24,15 @@ pub enum ControlError {
         #[source]
         source: danaus_analysis::AnalysisError,
     },
+    /// A species' aerodynamic options could not be read.
+    #[error("{context}: {source}")]
+    Aero {
+        /// Where.
+        context: String,
+        /// The aerodynamics error.
+        #[source]
+        source: danaus_aero::AeroError,
+    },
     /// The kinematics could not be built or modified.
     #[error("{context}: {source}")]
     Kinematics {

@@ -18,6 +18,8 @@
 //!   and [`abdomen_feedback_comparison`] against the LQR.
 //! - [`study`]: [`closed_loop_abdomen_study`] (the paper's Fig. 13 cases for (62) under the
 //!   LQR) and [`wingbeat_mean`] (mean aerodynamic force and power of an orbit).
+//! - [`steady`]: [`hover`] trims of each species and the Monarch's [`power_curve`] P(U)
+//!   with model (63).
 //! - [`error`](mod@error): the error type [`ControlError`].
 
 //! ```
@@ -53,6 +55,7 @@ pub mod lqr;
 pub mod params;
 pub mod plant;
 pub mod sensitivity;
+pub mod steady;
 pub mod study;
 pub mod trim;
 
@@ -67,6 +70,7 @@ pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
 pub use sensitivity::{Sensitivity, Variational, flow, sensitivities, sensitivities_with};
+pub use steady::{PowerPoint, SPECIES_FREQUENCIES_HZ, SteadyFlight, hover, power_curve};
 pub use study::{
     AbdomenCase, AbdomenStudy, WingbeatMean, closed_loop_abdomen_study, wingbeat_mean,
 };

@@ -5,6 +5,7 @@ mod suite {
     mod closed_loop;
     mod params;
     mod sensitivity;
+    mod steady;
     mod study;
     mod trim;
 }

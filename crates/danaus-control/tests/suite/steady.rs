@@ -1,0 +1,81 @@
+//! Steady flight of (63) across species and speeds: hover trims of the shipped species and
+//! the Monarch's forward trims; on every periodic orbit the mean aerodynamic force
+//! balances the weight.
+
+use danaus_control::steady::{
+    at_frequency, berman_wang_hover_guess, monarch_hover_spec, power_curve_spec, species_hover_spec,
+};
+use danaus_control::{Params, SPECIES_FREQUENCIES_HZ, SteadyFlight, hover, power_curve};
+use danaus_kinematics::FlightKinematics;
+use danaus_lie::Vec3;
+use danaus_morphology::Insect;
+
+fn data(path: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data")
+        .join(path)
+}
+
+/// A periodic orbit has zero mean acceleration: the mean aerodynamic force is `-m g e3`
+/// (NED) plus the commanded mean velocity's zero mean acceleration. Bound: 1e-4 of the
+/// weight (dense-output interpolant ~1e-7 relative and the periodicity residual, each
+/// far below it) plus the quadrature estimate of the trapezoid rule.
+fn check_balance(f: &SteadyFlight) {
+    let force = Vec3::from(f.means.aerodynamic_force);
+    let bound = 1e-4 * f.weight + f.means.quadrature_error;
+    eprintln!(
+        "{}: residual {:.1e} in {} iterations, F = {force:?}, W = {:.4e}, P_aero = {:.3e} W; p = {:?}",
+        f.name, f.residual, f.iterations, f.weight, f.means.aerodynamic_power, f.parameters
+    );
+    assert!((force.z + f.weight).abs() < bound, "{}: {force:?}", f.name);
+    assert!(force.x.abs() < bound && force.y.abs() < bound, "{}", f.name);
+}
+
+#[test]
+fn each_species_hover_trim_balances_the_weight() {
+    let bw = FlightKinematics::load(&data("kinematics/berman_wang_example.toml")).unwrap();
+    for (name, hz) in SPECIES_FREQUENCIES_HZ {
+        let insect = Insect::load(&data(&format!("species/{name}.toml"))).unwrap();
+        let k = at_frequency(&bw, hz).unwrap();
+        let f = hover(
+            name,
+            &insect,
+            &k,
+            &species_hover_spec(),
+            &berman_wang_hover_guess(),
+        )
+        .unwrap();
+        check_balance(&f);
+    }
+    // The Monarch flies the authors' Fourier kinematics.
+    let monarch = Insect::load(&data("species/monarch.toml")).unwrap();
+    let k = FlightKinematics::monarch_paper();
+    let f = hover(
+        "monarch",
+        &monarch,
+        &k,
+        &monarch_hover_spec(),
+        &Params::zeros(),
+    )
+    .unwrap();
+    check_balance(&f);
+}
+
+#[test]
+fn monarch_forward_trims_balance_the_weight() {
+    let spec = power_curve_spec();
+    let curve = power_curve(
+        &Insect::monarch(),
+        &FlightKinematics::monarch_paper(),
+        &spec,
+        &[1.0, 1.5],
+    )
+    .unwrap();
+    for p in &curve {
+        assert_eq!(p.failure, None);
+        let f = p.flight.as_ref().unwrap();
+        check_balance(f);
+        // The wings work on the air in steady flight.
+        assert!(f.means.aerodynamic_power > 0.0);
+    }
+}
