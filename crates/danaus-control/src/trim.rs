@@ -431,6 +431,25 @@ impl<const K: usize, const M: usize> Trim<K, M> {
 mod tests {
     use super::*;
 
+    /// The staged tolerance is `1e-4 |r|` rounded down to a decade within
+    /// `[rtol_spec, 1e-6]`, the spec's own once the residual is within the tolerance, and
+    /// never looser than the spec's; the absolute tolerance scales alike.
+    #[test]
+    fn the_stage_tolerance_follows_the_residual_by_decades() {
+        let target = IntegratorOptions::adaptive(1e-9, 1e-11);
+        let rtol = |norm: f64| stage_integrator(&target, norm, 1e-7).rtol;
+        assert_eq!(rtol(f64::INFINITY), LOOSEST_STAGE_RTOL);
+        assert_eq!(rtol(1.0), 1e-6);
+        assert!((rtol(5e-3) - 1e-7).abs() < 1e-22);
+        assert!((rtol(2e-5) - 1e-9).abs() < 1e-24);
+        assert_eq!(rtol(1e-6), 1e-9);
+        assert_eq!(stage_integrator(&target, 5e-8, 1e-7), target);
+        let s = stage_integrator(&target, 1.0, 1e-7);
+        assert!((s.atol / s.rtol - target.atol / target.rtol).abs() < 1e-15);
+        let loose = IntegratorOptions::adaptive(1e-5, 1e-7);
+        assert_eq!(stage_integrator(&loose, 1.0, 1e-7), loose);
+    }
+
     /// A parameter at its upper bound whose Gauss-Newton step points outward is held; the
     /// other takes the whole step, scaled into the trust region.
     #[test]
