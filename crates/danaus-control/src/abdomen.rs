@@ -1,7 +1,7 @@
 //! Abdomen feedback inside the wingbeat: the abdomen pitch `theta_A` of model (62) is no
 //! longer purely prescribed but steered by the thorax pitch, the hypothesis of the paper's
-//! ref. [34] that the abdomen stabilises the body's pitch. The comparison
-//! [`abdomen_feedback_comparison`] sets it against the per-wingbeat LQR of [`crate::lqr`]:
+//! ref. \[34\] that the abdomen stabilises the body's pitch. The comparison
+//! [`abdomen_feedback_comparison`] sets it against the per-wingbeat LQR of [`crate::lqr()`]:
 //! multipliers of (62) open loop, with the feedback alone, with the LQR alone, and both.
 //!
 //! The law. The abdomen angle is the (modulated) prescribed law plus a deviation `delta`
