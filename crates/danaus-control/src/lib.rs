@@ -14,6 +14,12 @@
 //!   (discrete Riccati by structured doubling).
 //! - [`flight`]: [`Controller`], [`WindSensing`], [`fly`] (closed loop with wind),
 //!   [`monte_carlo`], the [`ClosedLoopReport`].
+//! - [`abdomen`]: [`AbdomenFeedbackWings`] ((62) with abdomen-on-thorax pitch feedback)
+//!   and [`abdomen_feedback_comparison`] against the LQR.
+//! - [`study`]: [`closed_loop_abdomen_study`] (the paper's Fig. 13 cases for (62) under the
+//!   LQR) and [`wingbeat_mean`] (mean aerodynamic force and power of an orbit).
+//! - [`steady`]: [`hover`] trims of each species and the Monarch's [`power_curve`] P(U)
+//!   with model (63).
 //! - [`error`](mod@error): the error type [`ControlError`].
 
 //! ```
@@ -42,14 +48,20 @@
 
 #![warn(missing_docs)]
 
+pub mod abdomen;
 pub mod error;
 pub mod flight;
 pub mod lqr;
 pub mod params;
 pub mod plant;
 pub mod sensitivity;
+pub mod steady;
+pub mod study;
 pub mod trim;
 
+pub use abdomen::{
+    AbdomenFeedback, AbdomenFeedbackReport, AbdomenFeedbackWings, abdomen_feedback_comparison,
+};
 pub use error::{ControlError, Result};
 pub use flight::{
     ClosedLoopReport, Controller, MonteCarlo, WindSensing, WingbeatLog, fly, monte_carlo,
@@ -57,5 +69,9 @@ pub use flight::{
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
-pub use sensitivity::{Sensitivity, flow, sensitivities};
+pub use sensitivity::{Sensitivity, Variational, flow, sensitivities, sensitivities_with};
+pub use steady::{PowerPoint, SPECIES_FREQUENCIES_HZ, SteadyFlight, hover, power_curve};
+pub use study::{
+    AbdomenCase, AbdomenStudy, WingbeatMean, closed_loop_abdomen_study, wingbeat_mean,
+};
 pub use trim::{Trim, TrimReport, TrimSpec, trim};
