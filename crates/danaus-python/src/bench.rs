@@ -1,0 +1,73 @@
+//! The pure-Rust timings the benchmark (`bench/bench.py`) compares the Python calls
+//! against: the same work, timed inside Rust without crossing into Python.
+
+use std::time::Instant;
+
+use pyo3::prelude::*;
+
+use crate::aero::{Arr, PyQuasiSteady};
+use crate::errors::IntoPyResult;
+use crate::scenario::PyScenario;
+
+/// The best of `repeats` wall times (s) of the facade's `simulate(&scenario)` in Rust
+/// (resolve, integrate, record the samples), with the GIL released.
+#[pyfunction]
+#[pyo3(signature = (scenario, repeats = 5))]
+pub fn simulate_seconds(
+    py: Python<'_>,
+    scenario: PyRef<'_, PyScenario>,
+    repeats: usize,
+) -> PyResult<f64> {
+    let s = scenario.inner.clone();
+    py.detach(|| {
+        let mut best = f64::INFINITY;
+        for _ in 0..repeats.max(1) {
+            let start = Instant::now();
+            let t = danaus::simulate(&s)?;
+            best = best.min(start.elapsed().as_secs_f64());
+            std::hint::black_box(t);
+        }
+        Ok(best)
+    })
+    .py()
+}
+
+/// The best of `repeats` wall times (s) of the pure-Rust loop of
+/// `QuasiSteady.wing_load(side, attitude, angular_velocity)`: the states are read from
+/// the arrays once, untimed; the timed part evaluates every load into a flat buffer
+/// (what the Python call returns before it splits it into arrays).
+#[pyfunction]
+#[pyo3(signature = (aero, side, attitude, angular_velocity, repeats = 5))]
+pub fn wing_load_seconds(
+    py: Python<'_>,
+    aero: PyRef<'_, PyQuasiSteady>,
+    side: &str,
+    attitude: Arr<'_>,
+    angular_velocity: Arr<'_>,
+    repeats: usize,
+) -> PyResult<f64> {
+    let states = aero.states(
+        side,
+        &attitude,
+        &angular_velocity,
+        None,
+        None,
+        None,
+        None,
+        None,
+        None,
+        None,
+    )?;
+    let model: &PyQuasiSteady = &aero;
+    Ok(py.detach(|| {
+        let mut best = f64::INFINITY;
+        let mut out = Vec::new();
+        for _ in 0..repeats.max(1) {
+            let start = Instant::now();
+            model.evaluate(&states, &mut out);
+            best = best.min(start.elapsed().as_secs_f64());
+            std::hint::black_box(&out);
+        }
+        best
+    }))
+}

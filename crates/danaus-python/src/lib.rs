@@ -1,0 +1,109 @@
+//! # danaus-python
+//!
+//! The `danaus` Python package's native module `danaus._danaus` (pyo3, stable ABI for
+//! Python >= 3.9): the facade's scenarios, simulations, motion capture, morphology,
+//! aerodynamics and analyses, with numpy arrays in and out. The Python package
+//! (`python/danaus/`) re-exports it and adds type stubs; `README.md` is its manual.
+//!
+//! - [`errors`]: the `danaus.DanausError` hierarchy (one class per kind of
+//!   [`danaus::Error`], the command line's one-line messages).
+//! - [`scenario`]: `danaus.Scenario` (TOML data, attribute access, pickling).
+//! - [`trajectory`]: `danaus.Trajectory` (the `trajectory.csv` columns as arrays).
+//! - [`mocap`]: `danaus.mocap.process` (a trial -> per-frame columns, stroke plane, fit).
+//! - [`morphology`]: `danaus.Morphology` (Table 1, the mass model).
+//! - [`aero`]: `danaus.aero.QuasiSteady` (one wing's load at arrays of states).
+//! - [`analysis`]: `danaus.floquet`, `danaus.abdomen_study`, the pieces of
+//!   `danaus.sweep` (`SweepSpec`, `SweepPoint`, `SweepResult`).
+//! - [`bench`]: the pure-Rust timings of `bench/bench.py`.
+//!
+//! Every long call releases the GIL (`Python::detach`), so threads and Dask workers run
+//! in parallel.
+
+pub mod aero;
+pub mod analysis;
+pub mod bench;
+pub mod errors;
+pub mod mocap;
+pub mod morphology;
+pub mod scenario;
+pub mod trajectory;
+
+use pyo3::prelude::*;
+
+/// Issues every warning of `warnings` as a Python `UserWarning`.
+pub(crate) fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    for w in warnings {
+        let message = std::ffi::CString::new(w.replace('\0', " "))?;
+        PyErr::warn(py, &category, &message, 1)?;
+    }
+    Ok(())
+}
+
+/// The native module `danaus._danaus`.
+#[pymodule]
+fn _danaus(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::register(m)?;
+    m.add_class::<scenario::PyScenario>()?;
+    m.add_class::<trajectory::PyTrajectory>()?;
+    m.add_class::<morphology::PyMorphology>()?;
+    m.add_class::<aero::PyQuasiSteady>()?;
+    m.add_class::<mocap::PyMocapResult>()?;
+    m.add_function(wrap_pyfunction!(mocap::process, m)?)?;
+    m.add_function(wrap_pyfunction!(mocap::write_synthetic_trial, m)?)?;
+    m.add_function(wrap_pyfunction!(mocap::convert, m)?)?;
+    m.add_class::<analysis::PyFloquetResult>()?;
+    m.add_class::<analysis::PyAbdomenStudy>()?;
+    m.add_class::<analysis::PySweepSpec>()?;
+    m.add_class::<analysis::PySweepPoint>()?;
+    m.add_class::<analysis::PySweepResult>()?;
+    m.add_function(wrap_pyfunction!(analysis::floquet, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::abdomen_study, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::run_sweep_parallel, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::simulate_seconds, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::wing_load_seconds, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use pyo3::prelude::*;
+
+    #[pyfunction]
+    fn panics() -> usize {
+        let empty: Vec<usize> = Vec::new();
+        empty[1]
+    }
+
+    /// A Rust panic inside a function called from Python is a Python exception
+    /// (`pyo3_runtime.PanicException`), not an abort of the interpreter.
+    #[test]
+    fn a_panic_becomes_a_python_exception() {
+        Python::initialize();
+        Python::attach(|py| {
+            let f = wrap_pyfunction!(panics, py).unwrap();
+            let err = f.call0().unwrap_err();
+            let name = err.get_type(py).name().unwrap().to_string();
+            assert_eq!(name, "PanicException", "{err}");
+            assert!(err.to_string().contains("index out of bounds"), "{err}");
+        });
+    }
+
+    /// Each kind of facade error is raised as its class, which is a DanausError, with
+    /// the command line's one-line message.
+    #[test]
+    fn errors_become_their_classes() {
+        Python::initialize();
+        Python::attach(|py| {
+            let e = danaus::Error::Scenario {
+                origin: "s.toml".into(),
+                message: "line 3, column 1: unknown field `velocty`".into(),
+            };
+            let py_err = crate::errors::to_py(&e);
+            assert!(py_err.is_instance_of::<crate::errors::ScenarioError>(py));
+            assert!(py_err.is_instance_of::<crate::errors::DanausError>(py));
+            assert_eq!(py_err.value(py).to_string(), e.to_string());
+        });
+    }
+}
