@@ -30,7 +30,7 @@ fn rows_to_array<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py,
     let n = rows.len();
     let m = rows.first().map_or(0, Vec::len);
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
-    Ok(PyArray1::from_vec(py, flat).reshape([n, m])?)
+    PyArray1::from_vec(py, flat).reshape([n, m])
 }
 
 /// The Floquet analysis of a periodic flight: the fixed point of the stroke-to-stroke

@@ -28,7 +28,7 @@ fn mat3<'py>(py: Python<'py>, m: &danaus::lie::Mat3) -> PyResult<Bound<'py, PyAr
     let flat: Vec<f64> = (0..3)
         .flat_map(|i| (0..3).map(move |j| m[(i, j)]))
         .collect();
-    Ok(PyArray1::from_vec(py, flat).reshape([3, 3])?)
+    PyArray1::from_vec(py, flat).reshape([3, 3])
 }
 
 fn link<'py>(

@@ -87,7 +87,7 @@ impl PyTrajectory {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = self.trajectory.samples.len();
         let flat: Vec<f64> = self.trajectory.samples.iter().flat_map(get).collect();
-        Ok(PyArray1::from_vec(py, flat).reshape([n, 3])?)
+        PyArray1::from_vec(py, flat).reshape([n, 3])
     }
 
     fn matrices<'py>(
@@ -105,7 +105,7 @@ impl PyTrajectory {
                 }
             }
         }
-        Ok(PyArray1::from_vec(py, flat).reshape([n, 3, 3])?)
+        PyArray1::from_vec(py, flat).reshape([n, 3, 3])
     }
 }
 
@@ -171,7 +171,7 @@ impl PyTrajectory {
     /// 1.0).
     fn to_numpy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = self.trajectory.samples.len();
-        Ok(PyArray1::from_vec(py, self.table.clone()).reshape([n, NCOLUMNS])?)
+        PyArray1::from_vec(py, self.table.clone()).reshape([n, NCOLUMNS])
     }
 
     /// Sample times `t` (s), shape `(n,)`.

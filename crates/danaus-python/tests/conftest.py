@@ -46,7 +46,8 @@ def cli() -> pathlib.Path:
     return WORKSPACE / "target" / "debug" / "danaus"
 
 
-def run_cli(cli: pathlib.Path, *args: str) -> subprocess.CompletedProcess:
+def run_cli(cli: pathlib.Path, *args: str, quiet: bool = True) -> subprocess.CompletedProcess:
+    flags = ["--quiet"] if quiet else []
     return subprocess.run(
-        [str(cli), "--quiet", *args], cwd=WORKSPACE, capture_output=True, text=True
+        [str(cli), *flags, *args], cwd=WORKSPACE, capture_output=True, text=True
     )

@@ -106,7 +106,7 @@ def test_morphology_is_consistent(cli):
     p = m.wing_parameters()
     assert p["aspect_ratio"] == pytest.approx(m.span**2 / m.area, rel=1e-12)
     # The table is the command line's.
-    out = run_cli(cli, "morphology")
+    out = run_cli(cli, "morphology", quiet=False)
     assert out.returncode == 0 and m.table().strip() == out.stdout.strip()
     back = pickle.loads(pickle.dumps(m))
     assert back.to_toml() == m.to_toml() and back.total_mass == m.total_mass

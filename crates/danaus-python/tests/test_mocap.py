@@ -80,9 +80,9 @@ def test_c3d_copy_gives_the_same_result(synthetic, cli, tmp_path):
     c3d = danaus.mocap.convert(SYNTHETIC_TRIAL, tmp_path / "t.c3d", "c3d")
     r = danaus.mocap.process(c3d)
     check_against_cli(r, cli_mocap(cli, c3d, tmp_path / "out"))
-    # C3D stores float32 millimetres: positions agree to float32 rounding of ~100 mm
-    # coordinates (6e-6 mm = 6e-9 m), far below the 0.2 mm marker noise.
-    np.testing.assert_allclose(r["x1_m"], synthetic["x1_m"], atol=1e-8)
+    # C3D stores float32 millimetres: positions agree to float32 rounding (relative 6e-8)
+    # of lab coordinates up to ~1 m, 1e-7 m, far below the 0.2 mm marker noise.
+    np.testing.assert_allclose(r["x1_m"], synthetic["x1_m"], rtol=0, atol=1e-7)
 
 
 def test_frames_and_options(cli, tmp_path):

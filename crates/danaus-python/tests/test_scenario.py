@@ -83,5 +83,5 @@ def test_load_resolves_relative_paths(tmp_path):
     s = danaus.Scenario.load(f)
     assert s.kinematics == "file:k.toml" and str(s.base_dir) == str(tmp_path)
     # The missing kinematics file is named with its resolved path.
-    with pytest.raises(danaus.KinematicsError, match="k.toml"):
+    with pytest.raises(danaus.ReadError, match=str(tmp_path / "k.toml")):
         s.simulate()

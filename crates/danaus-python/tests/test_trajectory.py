@@ -53,9 +53,11 @@ def test_write_produces_the_cli_files(run, cli, tmp_path):
     cli_out = tmp_path / "cli"
     assert run_cli(cli, "simulate", str(scenario_file), "-o", str(cli_out), "--no-figures").returncode == 0
     assert (out / "trajectory.csv").read_bytes() == (cli_out / "trajectory.csv").read_bytes()
-    # The target exists now: writing there again is an error naming it, not an overwrite.
-    with pytest.raises(danaus.WriteError, match=str(out.name)):
-        traj.write(out)
+    # A directory under a regular file cannot be created: an error naming it.
+    blocker = tmp_path / "file.txt"
+    blocker.write_text("x")
+    with pytest.raises(danaus.WriteError, match="file.txt"):
+        traj.write(blocker / "run")
 
 
 def test_dtypes_shapes_and_units(run):
