@@ -37,7 +37,11 @@ fn input(name: &str, array: &Arr<'_>, tail: &[usize]) -> PyResult<Input> {
                 .join(", ")
         )));
     };
-    let values: Vec<f64> = array.as_array().iter().copied().collect();
+    // C-contiguous arrays are copied as one slice; others element by element.
+    let values: Vec<f64> = match array.as_slice() {
+        Ok(slice) => slice.to_vec(),
+        Err(_) => array.as_array().iter().copied().collect(),
+    };
     if let Some(k) = values.iter().position(|v| !v.is_finite()) {
         return Err(PyValueError::new_err(format!(
             "{name}: value {} (flat index {k}) is not finite",
@@ -305,14 +309,21 @@ impl PyQuasiSteady {
         )?;
         let n = states.states.len();
         let mut flat = Vec::new();
-        py.detach(|| self.evaluate(&states, &mut flat));
-        // Part p of state k is at flat[36 k + 3 p ..][..3]: one array per part.
-        let d = PyDict::new(py);
-        for (p, name) in PARTS.iter().enumerate() {
-            let mut part = Vec::with_capacity(3 * n);
-            for k in 0..n {
-                part.extend_from_slice(&flat[36 * k + 3 * p..36 * k + 3 * p + 3]);
+        let parts = py.detach(|| {
+            self.evaluate(&states, &mut flat);
+            // Part p of state k is at flat[36 k + 3 p ..][..3]: one array per part.
+            let mut parts: Vec<Vec<f64>> = (0..PARTS.len())
+                .map(|_| Vec::with_capacity(3 * n))
+                .collect();
+            for row in flat.chunks_exact(36) {
+                for (part, xyz) in parts.iter_mut().zip(row.chunks_exact(3)) {
+                    part.extend_from_slice(xyz);
+                }
             }
+            parts
+        });
+        let d = PyDict::new(py);
+        for (name, part) in PARTS.iter().zip(parts) {
             d.set_item(name, PyArray1::from_vec(py, part).reshape([n, 3])?)?;
         }
         Ok(d)
