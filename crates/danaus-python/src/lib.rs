@@ -77,16 +77,27 @@ mod tests {
     }
 
     /// A Rust panic inside a function called from Python is a Python exception
-    /// (`pyo3_runtime.PanicException`), not an abort of the interpreter.
+    /// (`pyo3_runtime.PanicException`), not an abort of the interpreter: Python code
+    /// catches it and goes on. (Caught in Python: pyo3 resumes the panic when Rust
+    /// fetches a PanicException itself.)
     #[test]
     fn a_panic_becomes_a_python_exception() {
         Python::initialize();
         Python::attach(|py| {
-            let f = wrap_pyfunction!(panics, py).unwrap();
-            let err = f.call0().unwrap_err();
-            let name = err.get_type(py).name().unwrap().to_string();
-            assert_eq!(name, "PanicException", "{err}");
-            assert!(err.to_string().contains("index out of bounds"), "{err}");
+            let locals = pyo3::types::PyDict::new(py);
+            locals
+                .set_item("f", wrap_pyfunction!(panics, py).unwrap())
+                .unwrap();
+            py.run(
+                c"try:\n    f()\nexcept BaseException as e:\n    name, msg = type(e).__name__, str(e)\n",
+                None,
+                Some(&locals),
+            )
+            .unwrap();
+            let name: String = locals.get_item("name").unwrap().unwrap().extract().unwrap();
+            let msg: String = locals.get_item("msg").unwrap().unwrap().extract().unwrap();
+            assert_eq!(name, "PanicException");
+            assert!(msg.contains("index out of bounds"), "{msg}");
         });
     }
 
