@@ -81,12 +81,47 @@ impl Input {
 const IDENTITY: [f64; 9] = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
 const ZERO: [f64; 3] = [0.0; 3];
 
-/// The states of one call, ready for the pure-Rust loop.
+/// The inputs of one call, read from the arrays (each holds `n` states or one, broadcast).
 pub struct States {
-    /// Per state: the thorax and the wing.
-    pub states: Vec<(ThoraxState, WingState)>,
-    /// The uniform wind (m/s, F_I).
-    pub wind: Vec3,
+    n: usize,
+    side: WingSide,
+    root: Vec3,
+    /// `Q_i`, `Omega_i`, `Omega_i_dot`, `R`, `x_dot`, `Omega`, `x_ddot`, `Omega_dot`.
+    inputs: [Input; 8],
+    wind: Vec3,
+}
+
+impl States {
+    /// Number of states.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// `true` when there are no states.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// The thorax and wing states of state `k`.
+    fn state(&self, k: usize) -> (ThoraxState, WingState) {
+        let [q, w, w_dot, r, v, o, a, o_dot] = &self.inputs;
+        (
+            ThoraxState {
+                attitude: r.mat3(k),
+                velocity: v.vec3(k),
+                angular_velocity: o.vec3(k),
+                acceleration: a.vec3(k),
+                angular_acceleration: o_dot.vec3(k),
+            },
+            WingState {
+                side: self.side,
+                root: self.root,
+                attitude: q.mat3(k),
+                angular_velocity: w.vec3(k),
+                angular_acceleration: w_dot.vec3(k),
+            },
+        )
+    }
 }
 
 /// The names of the parts of a [`WingLoad`], in the order of [`load_parts`].
@@ -182,8 +217,12 @@ impl PyQuasiSteady {
         if wind.count != 1 {
             return Err(PyValueError::new_err("wind: one uniform wind, shape (3,)"));
         }
-        let inputs = [&q, &w, &w_dot, &r, &v, &o, &a, &o_dot];
-        let n = inputs.iter().map(|i| i.count).max().unwrap_or(1);
+        let n = [&q, &w, &w_dot, &r, &v, &o, &a, &o_dot]
+            .iter()
+            .map(|i| i.count)
+            .max()
+            .unwrap_or(1);
+        let inputs = [q, w, w_dot, r, v, o, a, o_dot];
         if let Some(bad) = inputs.iter().find(|i| i.count != 1 && i.count != n) {
             return Err(PyValueError::new_err(format!(
                 "the inputs hold {} and {n} states: every array must hold n states or one",
@@ -194,43 +233,30 @@ impl PyQuasiSteady {
             WingSide::Right => self.right_root,
             WingSide::Left => Vec3::new(self.right_root.x, -self.right_root.y, self.right_root.z),
         };
-        let states = (0..n)
-            .map(|k| {
-                (
-                    ThoraxState {
-                        attitude: r.mat3(k),
-                        velocity: v.vec3(k),
-                        angular_velocity: o.vec3(k),
-                        acceleration: a.vec3(k),
-                        angular_acceleration: o_dot.vec3(k),
-                    },
-                    WingState {
-                        side,
-                        root,
-                        attitude: q.mat3(k),
-                        angular_velocity: w.vec3(k),
-                        angular_acceleration: w_dot.vec3(k),
-                    },
-                )
-            })
-            .collect();
         Ok(States {
-            states,
+            n,
+            side,
+            root,
+            inputs,
             wind: wind.vec3(0),
         })
     }
 
-    /// The pure-Rust loop: the load at every state, written into `out` (`12 x 3` values
-    /// per state, the parts of [`PARTS`]).
-    pub fn evaluate(&self, states: &States, out: &mut Vec<f64>) {
-        out.clear();
-        out.reserve(states.states.len() * 36);
-        for (thorax, wing) in &states.states {
-            let load = self.model.wing_load(thorax, wing, &states.wind);
-            for p in load_parts(&load) {
-                out.extend_from_slice(p.as_slice());
+    /// The pure-Rust loop: the load at every state, each part of [`PARTS`] into its own
+    /// row-major `n x 3` buffer (allocated here, as a caller keeping the results would).
+    pub fn evaluate(&self, states: &States) -> Vec<Vec<f64>> {
+        let n = states.len();
+        let mut parts: Vec<Vec<f64>> = (0..PARTS.len())
+            .map(|_| Vec::with_capacity(3 * n))
+            .collect();
+        for k in 0..n {
+            let (thorax, wing) = states.state(k);
+            let load = self.model.wing_load(&thorax, &wing, &states.wind);
+            for (part, v) in parts.iter_mut().zip(load_parts(&load)) {
+                part.extend_from_slice(v.as_slice());
             }
         }
+        parts
     }
 }
 
@@ -307,21 +333,8 @@ impl PyQuasiSteady {
             thorax_angular_acceleration.as_ref(),
             wind.as_ref(),
         )?;
-        let n = states.states.len();
-        let mut flat = Vec::new();
-        let parts = py.detach(|| {
-            self.evaluate(&states, &mut flat);
-            // Part p of state k is at flat[36 k + 3 p ..][..3]: one array per part.
-            let mut parts: Vec<Vec<f64>> = (0..PARTS.len())
-                .map(|_| Vec::with_capacity(3 * n))
-                .collect();
-            for row in flat.chunks_exact(36) {
-                for (part, xyz) in parts.iter_mut().zip(row.chunks_exact(3)) {
-                    part.extend_from_slice(xyz);
-                }
-            }
-            parts
-        });
+        let n = states.len();
+        let parts = py.detach(|| self.evaluate(&states));
         let d = PyDict::new(py);
         for (name, part) in PARTS.iter().zip(parts) {
             d.set_item(name, PyArray1::from_vec(py, part).reshape([n, 3])?)?;

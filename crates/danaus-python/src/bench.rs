@@ -34,8 +34,8 @@ pub fn simulate_seconds(
 
 /// The best of `repeats` wall times (s) of the pure-Rust loop of
 /// `QuasiSteady.wing_load(side, attitude, angular_velocity)`: the states are read from
-/// the arrays once, untimed; the timed part evaluates every load into a flat buffer
-/// (what the Python call returns before it splits it into arrays).
+/// the arrays once, untimed; the timed part evaluates every load into the per-part
+/// buffers the Python call hands to numpy without copying.
 #[pyfunction]
 #[pyo3(signature = (aero, side, attitude, angular_velocity, repeats = 5))]
 pub fn wing_load_seconds(
@@ -61,12 +61,11 @@ pub fn wing_load_seconds(
     let model: &PyQuasiSteady = &aero;
     Ok(py.detach(|| {
         let mut best = f64::INFINITY;
-        let mut out = Vec::new();
         for _ in 0..repeats.max(1) {
             let start = Instant::now();
-            model.evaluate(&states, &mut out);
+            let parts = model.evaluate(&states);
             best = best.min(start.elapsed().as_secs_f64());
-            std::hint::black_box(&out);
+            std::hint::black_box(parts);
         }
         best
     }))
