@@ -12,8 +12,8 @@
 //! - [`mocap`]: `danaus.mocap.process` (a trial -> per-frame columns, stroke plane, fit).
 //! - [`morphology`]: `danaus.Morphology` (Table 1, the mass model).
 //! - [`aero`]: `danaus.aero.QuasiSteady` (one wing's load at arrays of states).
-//! - [`analysis`]: `danaus.floquet`, `danaus.abdomen_study`, the pieces of
-//!   `danaus.sweep` (`SweepSpec`, `SweepPoint`, `SweepResult`).
+//! - [`analysis`]: `danaus.floquet`, `danaus.abdomen_study`.
+//! - [`sweep`]: the pieces of `danaus.sweep` (`SweepSpec`, `SweepPoint`, `SweepResult`).
 //! - [`bench`]: the pure-Rust timings of `bench/bench.py`.
 //!
 //! Every long call releases the GIL (`Python::detach`), so threads and Dask workers run
@@ -26,6 +26,7 @@ pub mod errors;
 pub mod mocap;
 pub mod morphology;
 pub mod scenario;
+pub mod sweep;
 pub mod trajectory;
 
 use pyo3::prelude::*;
@@ -54,12 +55,12 @@ fn _danaus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(mocap::convert, m)?)?;
     m.add_class::<analysis::PyFloquetResult>()?;
     m.add_class::<analysis::PyAbdomenStudy>()?;
-    m.add_class::<analysis::PySweepSpec>()?;
-    m.add_class::<analysis::PySweepPoint>()?;
-    m.add_class::<analysis::PySweepResult>()?;
+    m.add_class::<sweep::PySweepSpec>()?;
+    m.add_class::<sweep::PySweepPoint>()?;
+    m.add_class::<sweep::PySweepResult>()?;
     m.add_function(wrap_pyfunction!(analysis::floquet, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::abdomen_study, m)?)?;
-    m.add_function(wrap_pyfunction!(analysis::run_sweep_parallel, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::run_sweep_parallel, m)?)?;
     m.add_function(wrap_pyfunction!(bench::simulate_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(bench::wing_load_seconds, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
