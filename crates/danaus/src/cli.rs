@@ -17,9 +17,11 @@ use crate::{Error, ModelKind, Result, Scenario};
 
 mod args;
 mod entry;
+mod fly;
+mod trim;
 pub mod validity;
 
-pub use args::{Cli, Command, DEFAULT_JOINT_FREQUENCY_HZ};
+pub use args::{Cli, Command, DEFAULT_JOINT_FREQUENCY_HZ, FlyArgs, FreeList, TrimArgs};
 pub use entry::{Parsed, main_entry, one_line, parse_args, run_args};
 
 /// What every command needs to know about the terminal.
@@ -190,6 +192,33 @@ pub fn run(cli: Cli) -> Result<()> {
             &out,
             !no_figures,
         ),
+        Command::Trim {
+            scenario,
+            trim: t,
+            out,
+        } => trim::trim(&ui, scenario.as_deref(), &t, &out),
+        Command::Fly(f) => fly::fly(
+            &ui,
+            f.scenario.as_deref(),
+            &f.trim,
+            &crate::control::FlyRequest {
+                controller: f.controller,
+                wingbeats: f.wingbeats,
+                perturbation: f.perturb,
+                gust: f.gust,
+                sensing: f.wind_sensing,
+                success_velocity_mps: f.success_velocity,
+                samples_per_wingbeat: 0,
+            },
+            f.monte_carlo.map(|n| (n, f.shard.clone())),
+            &f.out,
+            !f.no_figures,
+        ),
+        Command::FlyMerge {
+            shards,
+            out,
+            no_figures,
+        } => fly::fly_merge(&ui, &shards, &out, !no_figures),
         Command::SweepMerge { shards, out } => {
             let merged = crate::analysis::merge_shard_files(&shards)?;
             if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {

@@ -70,6 +70,9 @@ pub enum Error {
     /// An analysis (Floquet, abdomen study, sweep) failed.
     #[error("analysis: {0}")]
     Analysis(#[from] danaus_analysis::AnalysisError),
+    /// Trim, linearisation, LQR design or closed-loop flight failed (danaus-control).
+    #[error("control: {0}")]
+    Control(#[from] danaus_control::ControlError),
     /// An argument or an input value is invalid.
     #[error("{0}")]
     Invalid(String),

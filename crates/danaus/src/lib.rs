@@ -6,6 +6,8 @@
 //! - `cli` (feature `cli`, default on): the `danaus` command line (simulate, mocap, morphology, synthetic-trial,
 //!   floquet, abdomen-study, sweep, sweep-merge).
 //! - [`analysis`]: the analysis commands (danaus-analysis on scenarios and files).
+//! - [`control`]: free flight on scenarios: trim, closed-loop flight, Monte Carlo
+//!   (danaus-control).
 //! - [`error`]: [`Error`], one-line typed errors naming the file, field or time.
 //! - [`report`]: text tables (the morphology beside the paper's Table 1).
 //! - [`scenario`]: [`Scenario`], one run as a TOML file (unknown keys rejected): data only.
@@ -35,6 +37,7 @@
 pub mod analysis;
 #[cfg(feature = "cli")]
 pub mod cli;
+pub mod control;
 pub mod error;
 pub mod figures;
 pub mod mocap;
@@ -54,6 +57,8 @@ pub use simulate::{FlightSummary, Sample, Trajectory, simulate};
 pub use danaus_aero as aero;
 /// Periodic orbits, Floquet multipliers, abdomen study, sweeps (issue 7).
 pub use danaus_analysis as analysis_core;
+/// Trim, linearisation, LQR and closed-loop free flight.
+pub use danaus_control as control_core;
 /// Multibody models (57), (62), (63) and Lie-group integrators (section IV).
 pub use danaus_dynamics as dynamics;
 /// Prescribed kinematics (section II).

@@ -42,6 +42,163 @@ fn parse_frames(s: &str) -> Result<crate::mocap::FrameRange> {
     s.parse()
 }
 
+/// Parses `--target`: `hover` or `forward`.
+fn parse_target(s: &str) -> std::result::Result<crate::control::Target, String> {
+    match s {
+        "hover" => Ok(crate::control::Target::Hover),
+        "forward" => Ok(crate::control::Target::Forward),
+        other => Err(format!("`{other}` is not hover or forward")),
+    }
+}
+
+/// Parses `--cost`: `change` or `power`.
+fn parse_cost(s: &str) -> std::result::Result<crate::control::Cost, String> {
+    match s {
+        "change" => Ok(crate::control::Cost::Change),
+        "power" => Ok(crate::control::Cost::Power),
+        other => Err(format!("`{other}` is not change or power")),
+    }
+}
+
+/// Parses `--velocity VX,VY,VZ` (m/s, NED), each finite and within +-10 m/s.
+fn parse_velocity(s: &str) -> std::result::Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != 3 {
+        return Err(format!("`{s}` is not VX,VY,VZ (three numbers in m/s)"));
+    }
+    let mut v = [0.0; 3];
+    for (k, p) in parts.iter().enumerate() {
+        v[k] = match p.trim().parse::<f64>() {
+            Ok(x) if x.is_finite() && x.abs() <= 10.0 => x,
+            _ => return Err(format!("`{p}` is not a number within +-10 m/s")),
+        };
+    }
+    Ok(v)
+}
+
+/// `--free NAMES`: danaus-control's parameter names, comma-separated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeList(pub Vec<danaus_control::Parameter>);
+
+/// Parses `--free stroke_amplitude,mean_stroke`.
+fn parse_free(s: &str) -> std::result::Result<FreeList, danaus_control::ControlError> {
+    s.split(',')
+        .map(|n| n.trim().parse())
+        .collect::<std::result::Result<Vec<_>, _>>()
+        .map(FreeList)
+}
+
+/// Parses `--controller`: `lqr` or `none`.
+fn parse_controller(s: &str) -> std::result::Result<crate::control::ControllerKind, String> {
+    match s {
+        "lqr" => Ok(crate::control::ControllerKind::Lqr),
+        "none" => Ok(crate::control::ControllerKind::None),
+        other => Err(format!("`{other}` is not lqr or none")),
+    }
+}
+
+/// Parses `--wind-sensing`: `ground` or `airspeed`.
+fn parse_sensing(s: &str) -> std::result::Result<danaus_control::WindSensing, String> {
+    match s {
+        "ground" => Ok(danaus_control::WindSensing::Ground),
+        "airspeed" => Ok(danaus_control::WindSensing::Airspeed),
+        other => Err(format!("`{other}` is not ground or airspeed")),
+    }
+}
+
+/// Parses a count in `[1, 100000]` (wingbeats, Monte Carlo runs).
+fn parse_count(s: &str) -> std::result::Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if (1..=100_000).contains(&n) => Ok(n),
+        _ => Err(format!("`{s}` is not a whole number in [1, 100000]")),
+    }
+}
+
+/// The trim's options, shared by `danaus trim` and `danaus fly`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct TrimArgs {
+    /// The free model: `position` (`prescribed-thorax`, `63`), `thorax`
+    /// (`prescribed-wings`, `62`) or `full` (`57`; not supported by danaus-control yet).
+    /// Default: `trim` the scenario's model, `fly` thorax (62).
+    #[arg(long, value_parser = parse_model)]
+    pub model: Option<ModelKind>,
+    /// `hover` (zero mean velocity) or `forward` (the mean velocity of --velocity).
+    #[arg(long, default_value = "forward", value_parser = parse_target)]
+    pub target: crate::control::Target,
+    /// The commanded mean velocity of `--target forward`, VX,VY,VZ in m/s, F_I NED (z
+    /// down). Default: the recorded flight's 1.30 m/s forward and 0.38 m/s climb,
+    /// i.e. 1.30,0,-0.38.
+    #[arg(long, value_name = "VX,VY,VZ", allow_hyphen_values = true, value_parser = parse_velocity)]
+    pub velocity: Option<[f64; 3]>,
+    /// The free parameters, comma-separated (danaus-control's names, e.g.
+    /// stroke_amplitude,mean_stroke,pitch_offset, the forward default; hover adds
+    /// stroke_plane,pitch_phase).
+    #[arg(long, value_name = "NAMES", value_parser = parse_free)]
+    pub free: Option<FreeList>,
+    /// What the underdetermined trim minimises: `change` (the parameter change from the
+    /// scenario's kinematics) or `power` (not supported by danaus-control yet).
+    #[arg(long, default_value = "change", value_parser = parse_cost)]
+    pub cost: crate::control::Cost,
+}
+
+impl TrimArgs {
+    /// The request for `model` (the `--model` given wins).
+    pub fn request(&self, model: ModelKind) -> crate::control::TrimRequest {
+        crate::control::TrimRequest {
+            model: self.model.unwrap_or(model),
+            target: self.target,
+            velocity: self.velocity,
+            free: self.free.as_ref().map(|f| f.0.clone()),
+            cost: self.cost,
+        }
+    }
+}
+
+/// The options of `danaus fly` (boxed in [`Command::Fly`]: the largest command).
+#[derive(Debug, Clone, clap::Args)]
+pub struct FlyArgs {
+    /// A scenario TOML file (default: the embedded Monarch).
+    pub scenario: Option<PathBuf>,
+    /// The trim flown about.
+    #[command(flatten)]
+    pub trim: TrimArgs,
+    /// `lqr` (per-wingbeat LQR on six kinematic parameters) or `none` (the trimmed
+    /// parameters every wingbeat).
+    #[arg(long, default_value = "lqr", value_parser = parse_controller)]
+    pub controller: crate::control::ControllerKind,
+    /// Wingbeats to fly.
+    #[arg(long, default_value_t = 200, value_parser = parse_count)]
+    pub wingbeats: usize,
+    /// The start perturbation from the trim, KEY=VALUE,...: vx, vy, vz (m/s, F_I),
+    /// p, q, r (deg/s, body rates), roll, pitch, yaw (deg, R = R* exp(eta) about the
+    /// body axes); `none`. With --monte-carlo: the amplitude of each key.
+    #[arg(long, default_value = crate::control::perturb::DEFAULT_PERTURBATION, allow_hyphen_values = true)]
+    pub perturb: crate::control::Perturbation,
+    /// A gust: step:AXIS:SPEED@T (SPEED m/s along x, y or z from T s on) or
+    /// sine:AXIS:AMP:FREQ (m/s, Hz); held constant over each wingbeat.
+    #[arg(long, allow_hyphen_values = true)]
+    pub gust: Option<crate::control::Gust>,
+    /// What the law measures of the air: `ground` (nothing) or `airspeed`.
+    #[arg(long, default_value = "ground", value_parser = parse_sensing)]
+    pub wind_sensing: danaus_control::WindSensing,
+    /// Success: RMS velocity error over the last ten wingbeats below this (m/s).
+    #[arg(long, default_value_t = 1e-4, value_parser = parse_positive)]
+    pub success_velocity: f64,
+    /// Fly this many runs from random starts within the --perturb amplitudes and write
+    /// monte_carlo.csv / .json instead of one flight.
+    #[arg(long, value_name = "N", value_parser = parse_count)]
+    pub monte_carlo: Option<usize>,
+    /// With --monte-carlo: only the runs r with r mod N == I (merge with fly-merge).
+    #[arg(long, value_name = "I/N", requires = "monte_carlo")]
+    pub shard: Option<String>,
+    /// Output directory (created if missing).
+    #[arg(short, long, default_value = "out/fly")]
+    pub out: PathBuf,
+    /// Skip the figures.
+    #[arg(long)]
+    pub no_figures: bool,
+}
+
 /// Flight dynamics of flapping-wing flyers (the Monarch butterfly).
 #[derive(Debug, Parser)]
 #[command(name = "danaus", version, about, long_about = None)]
@@ -204,6 +361,38 @@ pub enum Command {
         #[arg(short, long, default_value = "danaus-sweep-out")]
         out: PathBuf,
         /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Trim a free model (63) or (62) for hover or forward flight (danaus-control): writes
+    /// trim.json, the trimmed kinematics.toml and trimmed.toml, a scenario that flies the
+    /// trim open loop for one wingbeat (`danaus simulate trimmed.toml`).
+    Trim {
+        /// A scenario TOML file (default: the embedded Monarch); its insect, kinematics,
+        /// `[dynamics]` and `[initial]` velocity (the first guess) are used.
+        scenario: Option<PathBuf>,
+        /// The trim.
+        #[command(flatten)]
+        trim: TrimArgs,
+        /// Output directory (created if missing).
+        #[arg(short, long, default_value = "out/trim")]
+        out: PathBuf,
+    },
+    /// Fly model (62) closed loop: trim, linearise, design the LQR, fly from a perturbed
+    /// start; writes trajectory.csv, trajectory.mcap, wingbeats.csv, closed_loop.json,
+    /// trim.json and figures. Exit status 1 (outputs written) when the flight fails.
+    Fly(Box<FlyArgs>),
+    /// Merge the Monte Carlo shards of `danaus fly --monte-carlo N --shard I/N` (their
+    /// output directories) into the result of the whole Monte Carlo (monte_carlo.csv and
+    /// .json byte for byte the unsharded run's, and its figure).
+    FlyMerge {
+        /// The shards' output directories.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output directory.
+        #[arg(short, long, default_value = "out/fly-merged")]
+        out: PathBuf,
+        /// Skip the figure.
         #[arg(long)]
         no_figures: bool,
     },

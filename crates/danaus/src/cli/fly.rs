@@ -1,0 +1,283 @@
+//! `danaus fly` and `danaus fly-merge`: a closed-loop flight (or a Monte Carlo of them,
+//! possibly one shard) written as one run directory, and the merge of shards.
+
+use std::path::{Path, PathBuf};
+
+use danaus_analysis::sweep::Shard;
+use danaus_dynamics::ModelKind;
+
+use super::trim::{add_trim_files, run_trim};
+use super::{TrimArgs, Ui, list_written, progress_bar, resolve};
+use crate::control::monte_carlo::{file_stem, monte_carlo_shard};
+use crate::control::{Flight, FlyRequest, MonteCarloTable, merge_monte_carlo};
+use crate::error::{Error, Result};
+use crate::output::csv::{Cell, CsvTable, Unit, column_name};
+use crate::output::{RunDir, TrajectoryWriter, add_figures};
+
+/// `danaus fly`: one flight, or with `monte_carlo = Some((runs, shard))` a Monte Carlo.
+pub(super) fn fly(
+    ui: &Ui,
+    scenario: Option<&Path>,
+    trim: &TrimArgs,
+    request: &FlyRequest,
+    monte_carlo: Option<(usize, Option<String>)>,
+    out: &Path,
+    figures: bool,
+) -> Result<()> {
+    let mut resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
+    ui.warn_resolved(&resolved)?;
+    let model = trim.model.unwrap_or(ModelKind::PrescribedWings);
+    if model != ModelKind::PrescribedWings {
+        return Err(Error::Invalid(format!(
+            "fly --model {model}: danaus-control flies the closed loop of model (62) only \
+             (--model thorax)"
+        )));
+    }
+    resolved.scenario.model = model;
+    let trimmed = run_trim(ui, &resolved, trim)?;
+    if let Some((runs, shard)) = monte_carlo {
+        let shard = match shard {
+            Some(s) => Shard::parse(&s)?,
+            None => Shard::ALL,
+        };
+        let mine = (0..runs).filter(|r| shard.contains(*r)).count();
+        let bar = progress_bar(ui, "Monte Carlo");
+        bar.set_length(mine as u64);
+        let table = monte_carlo_shard(&resolved, &trimmed, request, runs, shard, &|| bar.inc(1));
+        bar.finish_and_clear();
+        let table = table?;
+        let mut run = RunDir::create(out, "fly")?;
+        run.note("scenario", resolved.scenario.display_name());
+        run.note("shard", &format!("{}/{}", shard.index, shard.count));
+        add_trim_files(&mut run, &trimmed)?;
+        let written = write_monte_carlo(ui, run, &file_stem(shard), &table, figures)?;
+        list_written(ui, out, &written);
+        return Ok(());
+    }
+    let request = FlyRequest {
+        samples_per_wingbeat: resolved.scenario.output.samples_per_wingbeat as usize,
+        ..request.clone()
+    };
+    let mut run = RunDir::create(out, "fly")?;
+    run.note("scenario", resolved.scenario.display_name());
+    let mut writer = TrajectoryWriter::create(&mut run, &resolved.insect)?;
+    let mut write_error = None;
+    let bar = progress_bar(ui, "flying");
+    let flight = crate::control::fly_trimmed(
+        &resolved,
+        &trimmed,
+        &request,
+        &mut |s| {
+            if write_error.is_none()
+                && let Err(e) = writer.push(s)
+            {
+                write_error = Some(e);
+            }
+        },
+        &mut |f| bar.set_position((f * 1000.0) as u64),
+    );
+    bar.finish_and_clear();
+    let flight = flight?;
+    if let Some(e) = write_error {
+        return Err(e);
+    }
+    writer.finish()?;
+    add_trim_files(&mut run, &trimmed)?;
+    run.write_bytes("wingbeats.csv", wingbeats_csv(&flight)?.as_bytes())?;
+    let json = serde_json::to_string_pretty(&flight.report)
+        .map_err(|e| Error::Invalid(format!("closed_loop.json: {e}")))?;
+    run.write_bytes("closed_loop.json", (json + "\n").as_bytes())?;
+    let mut warnings = Vec::new();
+    if figures {
+        let title = format!(
+            "closed loop ({:?}) of {} at its (62) trim",
+            flight.report.controller,
+            resolved.scenario.display_name()
+        );
+        let fig = crate::figures::flight_figure(&flight, &title);
+        add_figures(&mut run, &[("closed_loop", fig)], &mut |w| warnings.push(w))?;
+    }
+    if flight.report.closed_loop.parameters_saturated {
+        warnings.push("fly: the bounds clipped the commanded parameters".into());
+    }
+    let written = run.commit()?;
+    ui.warn_all(&warnings)?;
+    let r = &flight.report;
+    ui.say(&format!(
+        "{} wingbeats flown ({:?}): max closed-loop |mu| {:.4}, RMS velocity error over the \
+         last 10 {:.3e} m/s, max attitude error {:.3} deg, success {}",
+        r.wingbeats_flown,
+        r.controller,
+        r.closed_loop.max_closed_loop_modulus,
+        r.closed_loop.velocity_error_rms_last10_mps,
+        r.closed_loop.max_attitude_error_deg,
+        r.closed_loop.success
+    ));
+    list_written(ui, out, &written);
+    if !r.closed_loop.success {
+        let t = flight.records.last().map_or(0.0, |w| w.t);
+        let why = r.diverged.clone().unwrap_or_else(|| {
+            format!(
+                "RMS velocity error {:.3e} m/s over the last 10 wingbeats is not below {:.1e} \
+                 m/s or the closed loop is unstable (max |mu| {:.4})",
+                r.closed_loop.velocity_error_rms_last10_mps,
+                r.success_velocity_mps,
+                r.closed_loop.max_closed_loop_modulus
+            )
+        });
+        return Err(Error::Simulation {
+            t,
+            message: format!(
+                "the flight failed: {why}; outputs written to {}",
+                out.display()
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// `wingbeats.csv`: the state at each wingbeat start, danaus-control's errors, the wind
+/// and every parameter flown (`_rad` angles, `_nd` relative changes).
+fn wingbeats_csv(flight: &Flight) -> Result<String> {
+    let mut header: Vec<String> = [
+        "wingbeat_count",
+        "t_s",
+        "vx_mps",
+        "vy_mps",
+        "vz_mps",
+        "roll_deg",
+        "pitch_deg",
+        "yaw_deg",
+        "p_radps",
+        "q_radps",
+        "r_radps",
+        "velocity_error_mps",
+        "airspeed_error_mps",
+        "attitude_error_deg",
+        "angular_velocity_error_radps",
+        "saturated_flag",
+        "wind_x_mps",
+        "wind_y_mps",
+        "wind_z_mps",
+    ]
+    .map(String::from)
+    .to_vec();
+    header.extend(
+        danaus_control::Parameter::ALL
+            .iter()
+            .map(|p| column_name(p.name(), parameter_unit(*p))),
+    );
+    let names: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut t = CsvTable::new(Vec::new(), Path::new("wingbeats.csv"), &names)?;
+    for r in &flight.records {
+        let mut cells = vec![Cell::Int(r.wingbeat as i64), Cell::Real(r.t)];
+        cells.extend(r.velocity.iter().map(|v| Cell::Real(*v)));
+        cells.extend(r.euler.iter().map(|v| Cell::Real(v.to_degrees())));
+        cells.extend(r.angular_velocity.iter().map(|v| Cell::Real(*v)));
+        cells.extend([
+            Cell::Real(r.log.velocity_error),
+            Cell::Real(r.log.airspeed_error),
+            Cell::Real(r.log.attitude_error_deg),
+            Cell::Real(r.log.angular_velocity_error),
+            Cell::Flag(r.log.saturated),
+        ]);
+        cells.extend(r.log.wind.iter().map(|v| Cell::Real(*v)));
+        cells.extend(r.log.params.iter().map(|v| Cell::Real(*v)));
+        t.write_row(&cells)?;
+    }
+    String::from_utf8(t.finish()?).map_err(|e| Error::Invalid(format!("wingbeats.csv: {e}")))
+}
+
+/// The unit of a parameter's value: relative changes are dimensionless, the rest radians.
+fn parameter_unit(p: danaus_control::Parameter) -> Unit {
+    use danaus_control::Parameter as P;
+    match p {
+        P::StrokeAmplitude
+        | P::PitchAmplitude
+        | P::Frequency
+        | P::AbdomenAmplitude
+        | P::StrokeAmplitudeDifference => Unit::Dimensionless,
+        _ => Unit::Radian,
+    }
+}
+
+/// Writes `<stem>.csv`, `<stem>.json` and the figure `<stem>` of a Monte Carlo into `run`
+/// and commits it.
+fn write_monte_carlo(
+    ui: &Ui,
+    mut run: RunDir,
+    stem: &str,
+    table: &MonteCarloTable,
+    figures: bool,
+) -> Result<Vec<PathBuf>> {
+    let csv_name = format!("{stem}.csv");
+    run.write_bytes(&csv_name, table.to_csv(&csv_name)?.as_bytes())?;
+    run.write_bytes(&format!("{stem}.json"), table.summary_json()?.as_bytes())?;
+    let mut warnings = Vec::new();
+    if figures {
+        let fig = crate::figures::monte_carlo_figure(table);
+        add_figures(&mut run, &[(stem, fig)], &mut |w| warnings.push(w))?;
+    }
+    let written = run.commit()?;
+    ui.warn_all(&warnings)?;
+    let s = table.summary();
+    ui.say(&format!(
+        "Monte Carlo: {} of {} runs here, success rate {:.3}, worst final velocity error \
+         {:.3e} m/s, worst attitude error {:.3} deg",
+        s.rows,
+        s.settings.runs,
+        s.success_rate,
+        s.worst_final_velocity_error_mps,
+        s.worst_max_attitude_error_deg
+    ));
+    Ok(written)
+}
+
+/// The shard CSV and JSON of a shard's output directory (`monte_carlo-shard-I-of-N.*`,
+/// or `monte_carlo.*`); exactly one pair.
+fn shard_files(dir: &Path) -> Result<(PathBuf, PathBuf)> {
+    let read_err = |source| Error::Read {
+        path: dir.to_path_buf(),
+        source,
+    };
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(dir).map_err(read_err)? {
+        let name = entry.map_err(read_err)?.file_name();
+        let name = name.to_string_lossy();
+        if name.starts_with("monte_carlo") && name.ends_with(".csv") {
+            found.push(dir.join(name.as_ref()));
+        }
+    }
+    match found.as_slice() {
+        [csv] => Ok((csv.clone(), csv.with_extension("json"))),
+        _ => Err(Error::Invalid(format!(
+            "fly-merge: {} holds {} Monte Carlo CSV files, not one (give the output \
+             directories of danaus fly --monte-carlo N --shard I/N)",
+            dir.display(),
+            found.len()
+        ))),
+    }
+}
+
+/// `danaus fly-merge`.
+pub(super) fn fly_merge(ui: &Ui, dirs: &[PathBuf], out: &Path, figures: bool) -> Result<()> {
+    let mut tables = Vec::new();
+    for dir in dirs {
+        let (csv, json) = shard_files(dir)?;
+        let read = |p: &Path| {
+            std::fs::read_to_string(p).map_err(|source| Error::Read {
+                path: p.to_path_buf(),
+                source,
+            })
+        };
+        let name = csv.display().to_string();
+        let table = MonteCarloTable::parse(&name, &read(&csv)?, &read(&json)?)?;
+        tables.push((name, table));
+    }
+    let merged = merge_monte_carlo(&tables)?;
+    let mut run = RunDir::create(out, "fly-merge")?;
+    run.note("shards", &dirs.len().to_string());
+    let written = write_monte_carlo(ui, run, &file_stem(Shard::ALL), &merged, figures)?;
+    list_written(ui, out, &written);
+    Ok(())
+}

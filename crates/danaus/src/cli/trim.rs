@@ -1,0 +1,85 @@
+//! `danaus trim`: trim a scenario's free model and write `trim.json`, `kinematics.toml`
+//! and `trimmed.toml` (a scenario flying the trim open loop) as one run directory.
+
+use std::path::Path;
+
+use super::{TrimArgs, Ui, list_written, resolve, spinner};
+use crate::control::{Trimmed, trim_scenario};
+use crate::error::{Error, Result};
+use crate::output::RunDir;
+use crate::resolve::Resolved;
+
+/// The trim's warnings: a start time the trim ignores, free parameters on their bounds.
+pub(super) fn trim_warnings(resolved: &Resolved, trimmed: &Trimmed) -> Vec<String> {
+    let mut w = Vec::new();
+    if resolved.scenario.initial.time != 0.0 {
+        w.push(format!(
+            "trim: [initial] time = {} s is ignored, a trimmed wingbeat starts at phase 0",
+            resolved.scenario.initial.time
+        ));
+    }
+    let p = trimmed.params();
+    for f in &trimmed.spec.free {
+        let i = f.index();
+        let (lo, hi) = (trimmed.spec.bounds.lower[i], trimmed.spec.bounds.upper[i]);
+        if p[i] <= lo + 1e-9 * (hi - lo) || p[i] >= hi - 1e-9 * (hi - lo) {
+            w.push(format!(
+                "trim: {f} = {:.6} is on its bound [{lo:.4}, {hi:.4}]",
+                p[i]
+            ));
+        }
+    }
+    w
+}
+
+/// Trims and says so (a spinner on stderr while the trim runs), with its warnings.
+pub(super) fn run_trim(ui: &Ui, resolved: &Resolved, args: &TrimArgs) -> Result<Trimmed> {
+    let request = args.request(resolved.scenario.model);
+    let s = spinner(ui, &format!("trimming model {}", request.model));
+    let trimmed = trim_scenario(resolved, &request);
+    s.finish_and_clear();
+    let trimmed = trimmed?;
+    ui.warn_all(trim_warnings(resolved, &trimmed))?;
+    let r = &trimmed.report;
+    ui.say(&format!(
+        "trim of {} ({}): residual {:.2e} after {} iterations, {:.1} s; mean velocity \
+         [{:.4}, {:.4}, {:.4}] m/s; max open-loop |mu| {:.4}",
+        resolved.scenario.display_name(),
+        trimmed.model,
+        r.residual,
+        r.iterations,
+        r.wall_time_s,
+        r.mean_velocity[0],
+        r.mean_velocity[1],
+        r.mean_velocity[2],
+        r.open_loop_multipliers.first().copied().unwrap_or(0.0)
+    ));
+    Ok(trimmed)
+}
+
+/// Writes `trim.json` and `kinematics.toml` of `trimmed` into `run`.
+pub(super) fn add_trim_files(run: &mut RunDir, trimmed: &Trimmed) -> Result<()> {
+    let json = serde_json::to_string_pretty(&trimmed.report)
+        .map_err(|e| Error::Invalid(format!("trim.json: {e}")))?;
+    run.write_bytes("trim.json", (json + "\n").as_bytes())?;
+    run.write_bytes(
+        "kinematics.toml",
+        trimmed.kinematics.to_toml_string().as_bytes(),
+    )
+}
+
+/// `danaus trim`.
+pub(super) fn trim(ui: &Ui, scenario: Option<&Path>, args: &TrimArgs, out: &Path) -> Result<()> {
+    let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
+    ui.warn_resolved(&resolved)?;
+    let trimmed = run_trim(ui, &resolved, args)?;
+    let mut run = RunDir::create(out, "trim")?;
+    run.note("scenario", resolved.scenario.display_name());
+    run.note("model", &trimmed.model.to_string());
+    add_trim_files(&mut run, &trimmed)?;
+    let scenario = trimmed.scenario(&resolved, "kinematics.toml")?;
+    run.write_bytes("trimmed.toml", scenario.to_toml_string()?.as_bytes())?;
+    let written = run.commit()?;
+    list_written(ui, out, &written);
+    Ok(())
+}

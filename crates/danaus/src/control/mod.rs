@@ -1,0 +1,30 @@
+//! Free flight on scenarios (crate danaus-control): a scenario resolves to the insect and
+//! the kinematics, which become the plant of the free model (63) or (62); it is trimmed,
+//! linearised, given an LQR and flown closed loop. Library functions return data; the
+//! command line (`danaus trim`, `danaus fly`, `danaus fly-merge`) writes the files.
+//!
+//! - [`trim`](mod@trim): [`TrimRequest`], [`trim_scenario`] -> [`Trimmed`] (the trim, its
+//!   `trim.json` report, the trimmed kinematics and a scenario that flies it open loop).
+//! - [`perturb`]: [`Perturbation`] (`--perturb vx=0.1,pitch=2`) and [`Gust`]
+//!   (`--gust step:x:0.05@0.5`), parsed with typed errors naming the key.
+//! - [`fly`](mod@fly): [`FlyRequest`], [`fly_trimmed`] -> [`Flight`] (per-wingbeat log,
+//!   samples for `trajectory.csv` / `trajectory.mcap`, the `closed_loop.json` report).
+//! - [`monte_carlo`](mod@monte_carlo): [`monte_carlo_shard`] over perturbed starts, one
+//!   shard `I/N` at a time, [`MonteCarloTable`] as CSV, its summary, and the merge of
+//!   shards byte for byte into the unsharded result.
+
+pub mod fly;
+pub mod monte_carlo;
+pub mod perturb;
+pub mod trim;
+
+pub use fly::{
+    Controller as ControllerKind, FLY_CONTROLS, Flight, FlyRequest, WingbeatRecord, fly_trimmed,
+};
+pub use monte_carlo::{
+    MonteCarloRow, MonteCarloSummary, MonteCarloTable, merge_monte_carlo, monte_carlo_shard,
+};
+pub use perturb::{Gust, Perturbation};
+pub use trim::{
+    Cost, RECORDED_FORWARD_VELOCITY, Target, TrimRequest, Trimmed, TrimmedState, trim_scenario,
+};

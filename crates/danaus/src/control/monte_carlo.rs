@@ -1,0 +1,341 @@
+//! `danaus fly --monte-carlo N [--shard I/N]`: closed-loop flights from `N` perturbed
+//! starts, run `r` perturbed by the `--perturb` amplitudes times deterministic uniform
+//! samples in `[-1, 1]` (SplitMix64 of `r`), so a run's result does not depend on the
+//! shard that flies it; and the merge of shards into the unsharded table, byte for byte.
+
+use danaus_analysis::sweep::Shard;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::control::fly::{FlyRequest, fly_trimmed};
+use crate::control::trim::Trimmed;
+use crate::error::{Error, Result};
+use crate::output::csv::{Cell, CsvTable};
+use crate::resolve::Resolved;
+
+/// The columns of `monte_carlo.csv`: the run, its perturbation (the `--perturb` keys;
+/// rates in rad/s), the outcome.
+pub const COLUMNS: [&str; 14] = [
+    "run_count",
+    "vx_mps",
+    "vy_mps",
+    "vz_mps",
+    "p_radps",
+    "q_radps",
+    "r_radps",
+    "roll_deg",
+    "pitch_deg",
+    "yaw_deg",
+    "final_velocity_error_mps",
+    "max_attitude_error_deg",
+    "wingbeats_flown_count",
+    "success_flag",
+];
+
+/// One Monte Carlo run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MonteCarloRow {
+    /// The run index `r`.
+    pub run: usize,
+    /// Its start perturbation: `vx, vy, vz` (m/s), `p, q, r` (rad/s), `roll, pitch, yaw`
+    /// (deg).
+    pub perturbation: [f64; 9],
+    /// `|x_dot - x_dot*|` after the flight (m/s; for a diverged flight the last wingbeat
+    /// start's).
+    pub final_velocity_error: f64,
+    /// The largest attitude error at a wingbeat start (deg).
+    pub max_attitude_error_deg: f64,
+    /// Wingbeats flown.
+    pub wingbeats_flown: usize,
+    /// `success` of its `closed_loop.json`.
+    pub success: bool,
+}
+
+/// The settings every shard of one Monte Carlo shares (checked by the merge).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MonteCarloSettings {
+    /// Runs of the whole Monte Carlo.
+    pub runs: usize,
+    /// Wingbeats per run.
+    pub wingbeats: usize,
+    /// The success threshold (m/s).
+    pub success_velocity_mps: f64,
+    /// The perturbation amplitudes, the `--perturb` keys in their units (m/s, deg/s, deg).
+    pub perturbation_amplitudes: [f64; 9],
+    /// `lqr` or `none`.
+    pub controller: String,
+}
+
+/// `monte_carlo.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MonteCarloSummary {
+    /// The settings.
+    #[serde(flatten)]
+    pub settings: MonteCarloSettings,
+    /// Runs in this file (all of them unless a shard).
+    pub rows: usize,
+    /// Successful runs among them.
+    pub successes: usize,
+    /// `successes / rows`.
+    pub success_rate: f64,
+    /// The largest final velocity error (m/s).
+    pub worst_final_velocity_error_mps: f64,
+    /// The largest attitude error of any run (deg).
+    pub worst_max_attitude_error_deg: f64,
+}
+
+/// The rows of a Monte Carlo (or of one shard), by run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MonteCarloTable {
+    /// The settings.
+    pub settings: MonteCarloSettings,
+    /// The rows, by increasing run index.
+    pub rows: Vec<MonteCarloRow>,
+}
+
+/// A deterministic uniform sample in `[-1, 1]` (SplitMix64 of `seed`).
+fn uniform(seed: u64) -> f64 {
+    let mut z = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+}
+
+/// The runs `r < runs` of `shard` ([`Shard::contains`]), flown in parallel: each from the
+/// trim perturbed by `request.perturbation` scaled entry by entry by uniform samples of
+/// `16 r + i`, without samples.
+///
+/// # Errors
+/// [`Error::Invalid`] for zero runs; the errors of [`fly_trimmed`] other than divergence.
+pub fn monte_carlo_shard(
+    resolved: &Resolved,
+    trimmed: &Trimmed,
+    request: &FlyRequest,
+    runs: usize,
+    shard: Shard,
+    progress: &(dyn Fn() + Sync),
+) -> Result<MonteCarloTable> {
+    if runs == 0 {
+        return Err(Error::Invalid("--monte-carlo: at least one run".into()));
+    }
+    let mine: Vec<usize> = (0..runs).filter(|r| shard.contains(*r)).collect();
+    let rows = mine
+        .par_iter()
+        .map(|&r| {
+            let u: [f64; 9] = std::array::from_fn(|i| uniform(r as u64 * 16 + i as u64));
+            let perturbation = request.perturbation.scaled(&u);
+            let one = FlyRequest {
+                perturbation,
+                samples_per_wingbeat: 0,
+                ..request.clone()
+            };
+            let flight = fly_trimmed(resolved, trimmed, &one, &mut |_| {}, &mut |_| {})?;
+            progress();
+            let mut p = perturbation.in_key_units();
+            for v in &mut p[3..6] {
+                *v = v.to_radians();
+            }
+            Ok(MonteCarloRow {
+                run: r,
+                perturbation: p,
+                final_velocity_error: flight.report.final_velocity_error_mps,
+                max_attitude_error_deg: flight.report.closed_loop.max_attitude_error_deg,
+                wingbeats_flown: flight.report.wingbeats_flown,
+                success: flight.report.closed_loop.success,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(MonteCarloTable {
+        settings: settings(request, runs),
+        rows,
+    })
+}
+
+/// The settings of a Monte Carlo of `runs` runs of `request`.
+pub fn settings(request: &FlyRequest, runs: usize) -> MonteCarloSettings {
+    MonteCarloSettings {
+        runs,
+        wingbeats: request.wingbeats,
+        success_velocity_mps: request.success_velocity_mps,
+        perturbation_amplitudes: request.perturbation.in_key_units(),
+        controller: match request.controller {
+            crate::control::fly::Controller::Lqr => "lqr".into(),
+            crate::control::fly::Controller::None => "none".into(),
+        },
+    }
+}
+
+impl MonteCarloTable {
+    /// The summary of the rows.
+    pub fn summary(&self) -> MonteCarloSummary {
+        let successes = self.rows.iter().filter(|r| r.success).count();
+        MonteCarloSummary {
+            settings: self.settings.clone(),
+            rows: self.rows.len(),
+            successes,
+            success_rate: if self.rows.is_empty() {
+                0.0
+            } else {
+                successes as f64 / self.rows.len() as f64
+            },
+            worst_final_velocity_error_mps: self
+                .rows
+                .iter()
+                .map(|r| r.final_velocity_error)
+                .fold(0.0, f64::max),
+            worst_max_attitude_error_deg: self
+                .rows
+                .iter()
+                .map(|r| r.max_attitude_error_deg)
+                .fold(0.0, f64::max),
+        }
+    }
+
+    /// The CSV text ([`COLUMNS`]; numbers in shortest round-trip form, so a merge that
+    /// parses and rewrites them reproduces the text).
+    ///
+    /// # Errors
+    /// A non-finite value (named by line and column).
+    pub fn to_csv(&self, name: &str) -> Result<String> {
+        let mut t = CsvTable::new(Vec::new(), name.as_ref(), &COLUMNS)?;
+        for r in &self.rows {
+            let mut cells = vec![Cell::Int(r.run as i64)];
+            cells.extend(r.perturbation.iter().map(|v| Cell::Real(*v)));
+            cells.extend([
+                Cell::Real(r.final_velocity_error),
+                Cell::Real(r.max_attitude_error_deg),
+                Cell::Int(r.wingbeats_flown as i64),
+                Cell::Flag(r.success),
+            ]);
+            t.write_row(&cells)?;
+        }
+        let bytes = t.finish()?;
+        String::from_utf8(bytes).map_err(|e| Error::Invalid(format!("{name}: {e}")))
+    }
+
+    /// The summary as pretty JSON text.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] if the summary cannot be serialised (a non-finite number).
+    pub fn summary_json(&self) -> Result<String> {
+        serde_json::to_string_pretty(&self.summary())
+            .map(|s| s + "\n")
+            .map_err(|e| Error::Invalid(format!("monte_carlo.json: {e}")))
+    }
+
+    /// Reads a table from its CSV text and its JSON summary's settings; `name` names the
+    /// file in errors.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming the file and line: another header, a malformed cell.
+    pub fn parse(name: &str, csv: &str, json: &str) -> Result<Self> {
+        let bad = |m: String| Error::Invalid(format!("{name}: {m}"));
+        let summary: MonteCarloSummary =
+            serde_json::from_str(json).map_err(|e| bad(format!("summary: {e}")))?;
+        let mut lines = csv.lines();
+        if lines.next() != Some(COLUMNS.join(",").as_str()) {
+            return Err(bad("line 1: not the header of monte_carlo.csv".into()));
+        }
+        let mut rows = Vec::new();
+        for (i, line) in lines.enumerate() {
+            let cells: Vec<&str> = line.split(',').collect();
+            let lineno = i + 2;
+            if cells.len() != COLUMNS.len() {
+                return Err(bad(format!("line {lineno}: {} cells", cells.len())));
+            }
+            let real = |c: usize| -> Result<f64> {
+                cells[c]
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| {
+                        bad(format!(
+                            "line {lineno} column {}: `{}`",
+                            COLUMNS[c], cells[c]
+                        ))
+                    })
+            };
+            let int = |c: usize| -> Result<usize> {
+                cells[c].parse::<usize>().map_err(|_| {
+                    bad(format!(
+                        "line {lineno} column {}: `{}`",
+                        COLUMNS[c], cells[c]
+                    ))
+                })
+            };
+            let mut perturbation = [0.0; 9];
+            for (k, v) in perturbation.iter_mut().enumerate() {
+                *v = real(1 + k)?;
+            }
+            rows.push(MonteCarloRow {
+                run: int(0)?,
+                perturbation,
+                final_velocity_error: real(10)?,
+                max_attitude_error_deg: real(11)?,
+                wingbeats_flown: int(12)?,
+                success: match cells[13] {
+                    "0" => false,
+                    "1" => true,
+                    other => {
+                        return Err(bad(format!("line {lineno} column success_flag: `{other}`")));
+                    }
+                },
+            });
+        }
+        Ok(Self {
+            settings: summary.settings,
+            rows,
+        })
+    }
+}
+
+/// The file stem of a Monte Carlo run: `monte_carlo`, or `monte_carlo-shard-I-of-N`.
+pub fn file_stem(shard: Shard) -> String {
+    if shard.count == 1 {
+        "monte_carlo".into()
+    } else {
+        format!("monte_carlo-shard-{}-of-{}", shard.index, shard.count)
+    }
+}
+
+/// Merges shard tables into the table of the whole Monte Carlo: the same settings, every
+/// run `0..runs` exactly once.
+///
+/// # Errors
+/// [`Error::Invalid`] naming the shard whose settings differ, a run given twice, or the
+/// first missing run.
+pub fn merge_monte_carlo(shards: &[(String, MonteCarloTable)]) -> Result<MonteCarloTable> {
+    let Some((_, first)) = shards.first() else {
+        return Err(Error::Invalid("fly-merge: no shards".into()));
+    };
+    let settings = first.settings.clone();
+    let mut rows: Vec<Option<MonteCarloRow>> = vec![None; settings.runs];
+    for (name, t) in shards {
+        if t.settings != settings {
+            return Err(Error::Invalid(format!(
+                "fly-merge: {name} is another Monte Carlo (settings differ from the first shard's)"
+            )));
+        }
+        for r in &t.rows {
+            let slot = rows.get_mut(r.run).ok_or_else(|| {
+                Error::Invalid(format!(
+                    "fly-merge: {name}: run {} of {}",
+                    r.run, settings.runs
+                ))
+            })?;
+            if slot.replace(*r).is_some() {
+                return Err(Error::Invalid(format!(
+                    "fly-merge: {name}: run {} is in two shards",
+                    r.run
+                )));
+            }
+        }
+    }
+    let rows = rows
+        .into_iter()
+        .enumerate()
+        .map(|(k, r)| r.ok_or_else(|| Error::Invalid(format!("fly-merge: run {k} is in no shard"))))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(MonteCarloTable { settings, rows })
+}

@@ -1,0 +1,339 @@
+//! `danaus trim` as a library: a scenario's kinematics trimmed for hover or forward flight
+//! on the free model (63) or (62) ([`danaus_control::trim()`]), with the report of
+//! `trim.json`, the trimmed kinematics and a scenario that flies the trim open loop.
+
+use danaus_control::{
+    Bounds, NP, Parameter, Params, PrescribedThorax, PrescribedWings, Trim, TrimReport, TrimSpec,
+    apply, linearise, trim,
+};
+use danaus_dynamics::integrate::IntegratorOptions;
+use danaus_dynamics::{InitialCondition, ModelKind, Multibody};
+use danaus_kinematics::FlightKinematics;
+use danaus_lie::Vec3;
+
+use crate::error::{Error, Result};
+use crate::resolve::Resolved;
+use crate::scenario::{Duration, KinematicsSource, MorphologySource, Scenario};
+
+/// The mean velocity of the recorded flight (trial 196, as the paper reports it): 1.30 m/s
+/// forward and 0.38 m/s climb, F_I NED (`z` down): `[1.30, 0, -0.38]` m/s.
+pub const RECORDED_FORWARD_VELOCITY: [f64; 3] = [1.30, 0.0, -0.38];
+
+/// What the trim is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    /// Zero mean velocity.
+    Hover,
+    /// A commanded mean velocity (default [`RECORDED_FORWARD_VELOCITY`]).
+    Forward,
+}
+
+/// What the underdetermined trim minimises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cost {
+    /// The change of the parameters from the scenario's kinematics (minimum-norm steps,
+    /// what danaus-control does).
+    Change,
+    /// The mechanical power over a wingbeat: not supported by danaus-control yet.
+    Power,
+}
+
+/// A trim as the command line asks for it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrimRequest {
+    /// `PrescribedThorax` (63) or `PrescribedWings` (62); `Full` (57) is rejected.
+    pub model: ModelKind,
+    /// Hover or forward flight.
+    pub target: Target,
+    /// The commanded mean velocity for [`Target::Forward`] (F_I, m/s, NED); `None`: the
+    /// recorded flight's.
+    pub velocity: Option<[f64; 3]>,
+    /// The free parameters; `None`: the defaults of [`TrimRequest::free_parameters`].
+    pub free: Option<Vec<Parameter>>,
+    /// The cost.
+    pub cost: Cost,
+}
+
+impl TrimRequest {
+    /// A forward-flight trim of `model` at the recorded velocity with the default free set.
+    pub fn forward(model: ModelKind) -> Self {
+        Self {
+            model,
+            target: Target::Forward,
+            velocity: None,
+            free: None,
+            cost: Cost::Change,
+        }
+    }
+
+    /// The commanded mean velocity (F_I, m/s, NED).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for a `velocity` with [`Target::Hover`].
+    pub fn commanded_velocity(&self) -> Result<Vec3> {
+        match (self.target, self.velocity) {
+            (Target::Hover, None) => Ok(Vec3::zeros()),
+            (Target::Hover, Some(_)) => Err(Error::Invalid(
+                "--velocity is for --target forward (hover is zero mean velocity)".into(),
+            )),
+            (Target::Forward, v) => Ok(Vec3::from(v.unwrap_or(RECORDED_FORWARD_VELOCITY))),
+        }
+    }
+
+    /// The free parameters: those given, else for forward flight `stroke_amplitude`,
+    /// `mean_stroke`, `pitch_offset` and for hover also `stroke_plane` and `pitch_phase`
+    /// (the sets `docs/control.md` trims the Monarch with).
+    pub fn free_parameters(&self) -> Vec<Parameter> {
+        if let Some(f) = &self.free {
+            return f.clone();
+        }
+        let mut f = vec![
+            Parameter::StrokeAmplitude,
+            Parameter::MeanStroke,
+            Parameter::PitchOffset,
+        ];
+        if self.target == Target::Hover {
+            f.extend([Parameter::StrokePlane, Parameter::PitchPhase]);
+        }
+        f
+    }
+
+    /// The danaus-control spec: the free set, the velocity, and per model the integrator
+    /// and tolerance of `docs/control.md` ((63): rtol 1e-10, residual 1e-8; (62): rtol
+    /// 1e-9, residual 1e-7); for hover the bounds widened as there (mean stroke, pitch
+    /// offset and stroke plane +-45 deg, stroke amplitude down to -0.6).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for the full model or the power cost, as
+    /// [`Self::commanded_velocity`], and danaus-control's check of the spec.
+    pub fn spec(&self) -> Result<TrimSpec> {
+        match self.model {
+            ModelKind::Full => {
+                return Err(Error::Invalid(
+                    "--model full: danaus-control trims only the free models position (63) \
+                     and thorax (62) so far"
+                        .into(),
+                ));
+            }
+            ModelKind::PrescribedThorax | ModelKind::PrescribedWings => {}
+        }
+        if self.cost == Cost::Power {
+            return Err(Error::Invalid(
+                "--cost power: danaus-control has no power-optimal trim yet (only the \
+                 minimum parameter change, --cost change)"
+                    .into(),
+            ));
+        }
+        let mut spec = TrimSpec::new(self.free_parameters(), self.commanded_velocity()?);
+        if self.model == ModelKind::PrescribedWings {
+            spec.integrator = IntegratorOptions::adaptive(1e-9, 1e-11);
+            spec.tolerance = 1e-7;
+        }
+        if self.target == Target::Hover {
+            spec.bounds = hover_bounds();
+        }
+        spec.validate()?;
+        Ok(spec)
+    }
+}
+
+/// The default bounds widened for hover (`docs/control.md`, "Hover").
+fn hover_bounds() -> Bounds {
+    let mut b = Bounds::default();
+    let wide = 45f64.to_radians();
+    for p in [
+        Parameter::MeanStroke,
+        Parameter::PitchOffset,
+        Parameter::StrokePlane,
+    ] {
+        b.lower[p.index()] = -wide;
+        b.upper[p.index()] = wide;
+    }
+    b.lower[Parameter::StrokeAmplitude.index()] = -0.6;
+    b
+}
+
+/// The converged trim of one of the two free models.
+#[derive(Debug, Clone)]
+pub enum TrimmedState {
+    /// (63): state `(x, x_dot)`.
+    Position(Box<Trim<0, 6>>),
+    /// (62): state `(R; x, x_dot, Omega)`.
+    Thorax(Box<Trim<1, 9>>),
+}
+
+/// A trimmed scenario.
+#[derive(Debug, Clone)]
+pub struct Trimmed {
+    /// The model trimmed.
+    pub model: ModelKind,
+    /// The trim (start state, parameters, sensitivities).
+    pub state: TrimmedState,
+    /// The spec it was trimmed for.
+    pub spec: TrimSpec,
+    /// `trim.json`.
+    pub report: TrimReport,
+    /// The scenario's kinematics with the trimmed parameters written into the laws
+    /// ([`danaus_control::apply`]): `kinematics.toml`.
+    pub kinematics: FlightKinematics,
+}
+
+impl Trimmed {
+    /// The trimmed parameters `p*`.
+    pub fn params(&self) -> &Params {
+        match &self.state {
+            TrimmedState::Position(t) => &t.params,
+            TrimmedState::Thorax(t) => &t.params,
+        }
+    }
+
+    /// The scenario that flies the trim open loop for one wingbeat from the trimmed start
+    /// (`x(0) = 0`, the trimmed velocity and, for (62), the trimmed thorax pitch and
+    /// angular velocity; the trim of (62) starts level, roll and yaw zero), with the
+    /// kinematics in `kinematics_file` (relative to the scenario file) and the trim's
+    /// integrator. A morphology file of `resolved` is named by its absolute path.
+    ///
+    /// # Errors
+    /// [`Error::Write`] when the current directory is needed for an absolute path and
+    /// cannot be read.
+    pub fn scenario(&self, resolved: &Resolved, kinematics_file: &str) -> Result<Scenario> {
+        let base = &resolved.scenario;
+        let mut s = base.clone();
+        s.name = Some(format!("{}_trimmed", base.display_name()));
+        let v = self.report.mean_velocity;
+        s.description = Some(format!(
+            "danaus trim of {} on model {}: mean velocity [{:.4}, {:.4}, {:.4}] m/s (NED), \
+             residual {:.2e}; one wingbeat of the trim, open loop",
+            base.display_name(),
+            self.model,
+            v[0],
+            v[1],
+            v[2],
+            self.report.residual
+        ));
+        if let MorphologySource::File(p) = &base.morphology {
+            let path = base.resolve_path(p);
+            let absolute = std::path::absolute(&path).map_err(|source| Error::Read {
+                path: path.clone(),
+                source,
+            })?;
+            s.morphology = MorphologySource::File(absolute);
+        }
+        s.kinematics = KinematicsSource::File(kinematics_file.into());
+        s.abdomen = None;
+        s.model = self.model;
+        s.initial = match &self.state {
+            TrimmedState::Position(t) => InitialCondition {
+                time: 0.0,
+                position: [0.0; 3],
+                velocity: [t.start.vector[3], t.start.vector[4], t.start.vector[5]],
+                thorax_pitch: None,
+                angular_velocity: None,
+            },
+            TrimmedState::Thorax(t) => {
+                let r = t.start.rotations[0];
+                InitialCondition {
+                    time: 0.0,
+                    position: [0.0; 3],
+                    velocity: [t.start.vector[3], t.start.vector[4], t.start.vector[5]],
+                    thorax_pitch: Some(r[(0, 2)].atan2(r[(0, 0)])),
+                    angular_velocity: Some([
+                        t.start.vector[6],
+                        t.start.vector[7],
+                        t.start.vector[8],
+                    ]),
+                }
+            }
+        };
+        s.duration = Duration::Wingbeats(1.0);
+        s.integrator = self.spec.integrator;
+        s.base_dir = None;
+        Ok(s)
+    }
+}
+
+/// Trims the resolved scenario as `request` asks, from its initial velocity (and, for
+/// (62), its thorax attitude and rate at phase 0) and `p = 0` (its own kinematics).
+///
+/// # Errors
+/// As [`TrimRequest::spec`]; a body that cannot be built; danaus-control's errors (no
+/// convergence names the iterations and the last residual).
+pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimmed> {
+    let spec = request.spec()?;
+    let body = Multibody::new(&resolved.insect, resolved.dynamics().clone())?;
+    let k = &resolved.kinematics;
+    let initial = InitialCondition {
+        time: 0.0,
+        ..resolved.scenario.initial.clone()
+    };
+    let (state, moduli) = match request.model {
+        ModelKind::PrescribedThorax => {
+            let plant = PrescribedThorax::new(&body, k);
+            let y0 = initial.prescribed_thorax_state();
+            let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &Params::zeros(), &spec)?;
+            let moduli = open_loop_moduli(&t.sensitivity)?;
+            (TrimmedState::Position(Box::new(t)), moduli)
+        }
+        _ => {
+            let plant = PrescribedWings::new(&body, k);
+            let y0 = initial.prescribed_wings_state(k)?;
+            let t =
+                trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&plant, &y0, &Params::zeros(), &spec)?;
+            let moduli = open_loop_moduli(&t.sensitivity)?;
+            (TrimmedState::Thorax(Box::new(t)), moduli)
+        }
+    };
+    let report = match &state {
+        TrimmedState::Position(t) => t.report(moduli),
+        TrimmedState::Thorax(t) => t.report(moduli),
+    };
+    let params = match &state {
+        TrimmedState::Position(t) => t.params,
+        TrimmedState::Thorax(t) => t.params,
+    };
+    Ok(Trimmed {
+        model: request.model,
+        kinematics: apply(k, &params)?,
+        state,
+        spec,
+        report,
+    })
+}
+
+/// The moduli of the open-loop multipliers (the eigenvalues of `A`, which do not depend
+/// on the controls: all of them are passed).
+fn open_loop_moduli<const K: usize, const M: usize>(
+    s: &danaus_control::Sensitivity<K, M>,
+) -> Result<Vec<f64>> {
+    let lin = linearise(s, &Parameter::ALL)?;
+    Ok(lin
+        .open_loop_multipliers
+        .iter()
+        .map(|m| m.modulus())
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The unsupported requests are typed errors naming the option, before any work.
+    #[test]
+    fn full_model_power_cost_and_hover_velocity_are_rejected() {
+        let mut r = TrimRequest::forward(ModelKind::Full);
+        assert!(r.spec().unwrap_err().to_string().contains("--model full"));
+        r.model = ModelKind::PrescribedThorax;
+        r.cost = Cost::Power;
+        assert!(r.spec().unwrap_err().to_string().contains("--cost power"));
+        r.cost = Cost::Change;
+        r.target = Target::Hover;
+        r.velocity = Some([1.0, 0.0, 0.0]);
+        assert!(r.spec().unwrap_err().to_string().contains("--velocity"));
+        r.velocity = None;
+        let spec = r.spec().unwrap();
+        assert_eq!(spec.velocity, Vec3::zeros());
+        assert_eq!(spec.free.len(), 5);
+        r.free = Some(vec![Parameter::MeanStroke, Parameter::MeanStroke]);
+        assert!(r.spec().unwrap_err().to_string().contains("twice"));
+    }
+}
