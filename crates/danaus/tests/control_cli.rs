@@ -164,6 +164,31 @@ fn lqr_converges_and_no_control_diverges_on_model_62() {
     );
 }
 
+/// The (62) trim's open-loop scenario (`Trimmed::scenario`, the kinematics inline here)
+/// returns to its start after one wingbeat: velocity, attitude and angular velocity.
+#[test]
+fn trimmed_scenario_of_model_62_returns_after_one_wingbeat() {
+    let (resolved, trimmed) = trim_62();
+    let mut s = trimmed.scenario(resolved, "kinematics.toml").unwrap();
+    s.kinematics = danaus::KinematicsSource::Inline(Box::new(trimmed.kinematics.spec().clone()));
+    let text = s.to_toml_string().unwrap();
+    let s = Scenario::from_toml_str(&text, "trimmed").unwrap();
+    let run = danaus::simulate(&s).unwrap();
+    let (a, b) = (run.samples[0], *run.samples.last().unwrap());
+    // Bound: the trim's residual (< its tolerance 1e-7) plus the integration error of one
+    // wingbeat at rtol 1e-9 over some 200 adaptive steps, relative to |y| ~ 1 + |Omega|
+    // (Omega ~ 10 rad/s): 1e-7 + 200 * 1e-9 * 11.
+    let rtol = trimmed.spec.integrator.rtol;
+    let bound = trimmed.spec.tolerance + 200.0 * rtol * 11.0;
+    let dv = (b.velocity - a.velocity).norm();
+    let dw = (b.angular_velocity - a.angular_velocity).norm();
+    let deta = danaus::lie::so3::log(&(a.attitude.transpose() * b.attitude)).norm();
+    assert!(
+        dv < bound && dw < bound && deta < bound,
+        "{dv:e} {dw:e} {deta:e} vs {bound:e}"
+    );
+}
+
 /// Two shards merged (through their CSV and JSON texts) equal the unsharded Monte Carlo
 /// byte for byte.
 #[test]

@@ -90,8 +90,8 @@ pub(super) fn fly(
     let mut warnings = Vec::new();
     if figures {
         let title = format!(
-            "closed loop ({:?}) of {} at its (62) trim",
-            flight.report.controller,
+            "closed loop ({}) of {} at its (62) trim",
+            flight.report.controller.name(),
             resolved.scenario.display_name()
         );
         let fig = crate::figures::flight_figure(&flight, &title);
@@ -104,10 +104,10 @@ pub(super) fn fly(
     ui.warn_all(&warnings)?;
     let r = &flight.report;
     ui.say(&format!(
-        "{} wingbeats flown ({:?}): max closed-loop |mu| {:.4}, RMS velocity error over the \
+        "{} wingbeats flown ({}): max closed-loop |mu| {:.4}, RMS velocity error over the \
          last 10 {:.3e} m/s, max attitude error {:.3} deg, success {}",
         r.wingbeats_flown,
-        r.controller,
+        r.controller.name(),
         r.closed_loop.max_closed_loop_modulus,
         r.closed_loop.velocity_error_rms_last10_mps,
         r.closed_loop.max_attitude_error_deg,

@@ -53,6 +53,16 @@ pub enum Controller {
     None,
 }
 
+impl Controller {
+    /// The command-line name: `lqr` or `none`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Controller::Lqr => "lqr",
+            Controller::None => "none",
+        }
+    }
+}
+
 /// A closed-loop flight as the command line asks for it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlyRequest {

@@ -47,7 +47,8 @@ pub struct MonteCarloRow {
     pub max_attitude_error_deg: f64,
     /// Wingbeats flown.
     pub wingbeats_flown: usize,
-    /// `success` of its `closed_loop.json`.
+    /// Not diverged and the final velocity error below the success threshold (as
+    /// danaus-control's `monte_carlo` counts a success).
     pub success: bool,
 }
 
@@ -142,7 +143,8 @@ pub fn monte_carlo_shard(
                 final_velocity_error: flight.report.final_velocity_error_mps,
                 max_attitude_error_deg: flight.report.closed_loop.max_attitude_error_deg,
                 wingbeats_flown: flight.report.wingbeats_flown,
-                success: flight.report.closed_loop.success,
+                success: flight.report.diverged.is_none()
+                    && flight.report.final_velocity_error_mps < request.success_velocity_mps,
             })
         })
         .collect::<Result<Vec<_>>>()?;
@@ -159,10 +161,7 @@ pub fn settings(request: &FlyRequest, runs: usize) -> MonteCarloSettings {
         wingbeats: request.wingbeats,
         success_velocity_mps: request.success_velocity_mps,
         perturbation_amplitudes: request.perturbation.in_key_units(),
-        controller: match request.controller {
-            crate::control::fly::Controller::Lqr => "lqr".into(),
-            crate::control::fly::Controller::None => "none".into(),
-        },
+        controller: request.controller.name().into(),
     }
 }
 

@@ -1,5 +1,5 @@
 //! Figures of the free-flight commands: a closed-loop flight (velocity and attitude at the
-//! wingbeat starts against the trimmed target, the control parameters flown) and a Monte
+//! wingbeat starts against the trimmed target, their errors, the control parameters flown) and a Monte
 //! Carlo (final velocity error per run against the success threshold).
 
 use super::chart::{Curve, Figure, panel};
@@ -7,7 +7,8 @@ use crate::control::fly::{FLY_CONTROLS, Flight};
 use crate::control::monte_carlo::{MonteCarloRow, MonteCarloTable};
 
 /// The flight at its wingbeat starts: velocity (F_I) and 3-2-1 Euler angles against the
-/// trim (dashed), and the control parameters flown minus the trimmed ones.
+/// trim (dashed), the velocity and attitude errors (log10) against the success threshold,
+/// and the control parameters flown minus the trimmed ones.
 pub fn flight_figure(flight: &Flight, title: &str) -> Figure {
     let k: Vec<f64> = flight.records.iter().map(|r| r.wingbeat as f64).collect();
     let flat = |v: f64| vec![v; k.len()];
@@ -62,9 +63,38 @@ pub fn flight_figure(flight: &Flight, title: &str) -> Figure {
             )
         })
         .collect();
+    let log = |v: f64| v.max(1e-300).log10();
+    let errors = vec![
+        Curve::line(
+            "|v - v*| (m/s)",
+            k.clone(),
+            flight
+                .records
+                .iter()
+                .map(|r| log(r.log.velocity_error))
+                .collect(),
+            0,
+        ),
+        Curve::line(
+            "|log(R*^T R)| (deg)",
+            k.clone(),
+            flight
+                .records
+                .iter()
+                .map(|r| log(r.log.attitude_error_deg))
+                .collect(),
+            1,
+        ),
+        Curve::dashed(
+            "success threshold (m/s)",
+            k.clone(),
+            flat(log(flight.report.success_velocity_mps)),
+            5,
+        ),
+    ];
     Figure {
         title: title.to_string(),
-        grid: (3, 1),
+        grid: (4, 1),
         panels: vec![
             panel(
                 "thorax velocity at the wingbeat starts (F_I, NED)",
@@ -81,6 +111,13 @@ pub fn flight_figure(flight: &Flight, title: &str) -> Figure {
                 &[],
             ),
             panel(
+                "errors at the wingbeat starts",
+                "wingbeat",
+                "log10 error",
+                errors,
+                &[],
+            ),
+            panel(
                 "control parameters flown minus the trim",
                 "wingbeat",
                 "p - p* (rad or relative)",
@@ -88,7 +125,7 @@ pub fn flight_figure(flight: &Flight, title: &str) -> Figure {
                 &[],
             ),
         ],
-        size: (1000, 1100),
+        size: (1000, 1400),
     }
 }
 
