@@ -300,6 +300,20 @@ fn bad_options_exit_1_with_one_line() {
         );
         assert!(!out.exists(), "{args:?}");
     }
+    // A warning (the start time the trim ignores) is an error under --strict, met before
+    // the trim runs: nothing written.
+    let sc = dir.path().join("late.toml");
+    std::fs::write(&sc, "[initial]\ntime = 0.01\n").unwrap();
+    let out = dir.path().join("strict");
+    let o = danaus(&["--strict", "trim", sc.to_str().unwrap()], Some(&out));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("initial] time") && err.contains("--strict"),
+        "{err}"
+    );
+    assert!(!out.exists());
     let o = danaus(&["fly-merge", dir.path().to_str().unwrap()], None);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");

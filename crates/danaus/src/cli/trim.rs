@@ -1,5 +1,7 @@
 //! `danaus trim`: trim a scenario's free model and write `trim.json`, `kinematics.toml`
 //! and `trimmed.toml` (a scenario flying the trim open loop) as one run directory.
+//! Warnings (`--strict`: errors): a scenario start time, met before the trim runs, and
+//! free parameters that end on their bounds.
 
 use std::path::Path;
 
@@ -9,15 +11,17 @@ use crate::error::{Error, Result};
 use crate::output::RunDir;
 use crate::resolve::Resolved;
 
-/// The trim's warnings: a start time the trim ignores, free parameters on their bounds.
-pub(super) fn trim_warnings(resolved: &Resolved, trimmed: &Trimmed) -> Vec<String> {
+/// The warning of a scenario start time, which the trim ignores (before it runs).
+fn start_time_warning(resolved: &Resolved) -> Option<String> {
+    let t = resolved.scenario.initial.time;
+    (t != 0.0).then(|| {
+        format!("trim: [initial] time = {t} s is ignored, a trimmed wingbeat starts at phase 0")
+    })
+}
+
+/// The trim's warnings: free parameters on their bounds.
+pub(super) fn trim_warnings(trimmed: &Trimmed) -> Vec<String> {
     let mut w = Vec::new();
-    if resolved.scenario.initial.time != 0.0 {
-        w.push(format!(
-            "trim: [initial] time = {} s is ignored, a trimmed wingbeat starts at phase 0",
-            resolved.scenario.initial.time
-        ));
-    }
     let p = trimmed.params();
     for f in &trimmed.spec.free {
         let i = f.index();
@@ -34,12 +38,13 @@ pub(super) fn trim_warnings(resolved: &Resolved, trimmed: &Trimmed) -> Vec<Strin
 
 /// Trims and says so (a spinner on stderr while the trim runs), with its warnings.
 pub(super) fn run_trim(ui: &Ui, resolved: &Resolved, args: &TrimArgs) -> Result<Trimmed> {
+    ui.warn_all(start_time_warning(resolved))?;
     let request = args.request(resolved.scenario.model);
     let s = spinner(ui, &format!("trimming model {}", request.model));
     let trimmed = trim_scenario(resolved, &request);
     s.finish_and_clear();
     let trimmed = trimmed?;
-    ui.warn_all(trim_warnings(resolved, &trimmed))?;
+    ui.warn_all(trim_warnings(&trimmed))?;
     let r = &trimmed.report;
     ui.say(&format!(
         "trim of {} ({}): residual {:.2e} after {} iterations, {:.1} s; mean velocity \
