@@ -151,6 +151,23 @@ fn lqr_converges_and_no_control_diverges_on_model_62() {
         "{} vs {predicted:e}",
         r.final_velocity_error_mps
     );
+    // A sensed 0.05 m/s head-wind step: a uniform wind enters only through the airspeed,
+    // so the law brings the airspeed back to the trim's and the ground velocity then
+    // differs from it by exactly the wind (to the same 1e-4 m/s).
+    let gusty = FlyRequest {
+        gust: Some("step:x:-0.05@0.5".parse().unwrap()),
+        sensing: danaus::control_core::WindSensing::Airspeed,
+        ..request.clone()
+    };
+    let g = fly_trimmed(resolved, trimmed, &gusty, &mut |_| {}, &mut |_| {}).unwrap();
+    assert!(g.report.closed_loop.success, "{:?}", g.report);
+    let last = g.records.last().unwrap();
+    assert!(
+        (last.log.velocity_error - 0.05).abs() < 1e-4,
+        "{:?}",
+        last.log
+    );
+    assert_eq!(last.log.wind, [-0.05, 0.0, 0.0]);
     request.controller = ControllerKind::None;
     request.wingbeats = 30;
     let none = fly_trimmed(resolved, trimmed, &request, &mut |_| {}, &mut |_| {}).unwrap();

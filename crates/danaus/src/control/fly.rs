@@ -122,13 +122,17 @@ pub struct FlightReport {
     pub closed_loop: ClosedLoopReport,
     /// The feedback flown.
     pub controller: Controller,
+    /// What the law measured of the air; with `airspeed` the velocity errors of this
+    /// report are the airspeed's `|x_dot - w - x_dot*|`.
+    pub wind_sensing: WindSensing,
     /// Wingbeats asked for.
     pub wingbeats: usize,
     /// Wingbeats flown (fewer when the flight diverged).
     pub wingbeats_flown: usize,
     /// Why the flight stopped early, if it did.
     pub diverged: Option<String>,
-    /// `|x_dot - x_dot*|` after the last wingbeat flown (m/s).
+    /// `|x_dot - x_dot*|` (airspeed sensing: `|x_dot - w - x_dot*|`) after the last
+    /// wingbeat flown (m/s).
     pub final_velocity_error_mps: f64,
     /// The success threshold (m/s).
     pub success_velocity_mps: f64,
@@ -315,13 +319,31 @@ pub fn fly_trimmed(
         t0 += period;
         progress((k + 1) as f64 / request.wingbeats as f64);
     }
-    let e_end = law.error(&y);
-    let final_velocity_error = if diverged.is_some() {
-        records.last().map_or(f64::NAN, |r| r.log.velocity_error)
-    } else {
-        e_end.rows(0, 3).norm()
+    // The velocity error the law regulates: the ground velocity's, or with airspeed
+    // sensing the airspeed's (the ground velocity then drifts with the wind).
+    let airspeed = request.sensing == WindSensing::Airspeed;
+    let regulated = |l: &WingbeatLog| {
+        if airspeed {
+            l.airspeed_error
+        } else {
+            l.velocity_error
+        }
     };
-    let logs: Vec<WingbeatLog> = records.iter().map(|r| r.log.clone()).collect();
+    let final_velocity_error = match (&diverged, records.last()) {
+        (Some(_), last) => last.map_or(f64::NAN, |r| regulated(&r.log)),
+        (None, last) => {
+            let e = law.error(&y).fixed_rows::<3>(0).into_owned();
+            let w = last.map_or(Vec3::zeros(), |r| Vec3::from(r.log.wind));
+            if airspeed { (e - w).norm() } else { e.norm() }
+        }
+    };
+    let logs: Vec<WingbeatLog> = records
+        .iter()
+        .map(|r| WingbeatLog {
+            velocity_error: regulated(&r.log),
+            ..r.log.clone()
+        })
+        .collect();
     let mut closed_loop = ClosedLoopReport::new(moduli, &logs, request.success_velocity_mps);
     closed_loop.success &= diverged.is_none() && final_velocity_error.is_finite();
     let target_velocity = Vec3::new(t.start.vector[3], t.start.vector[4], t.start.vector[5]);
@@ -330,6 +352,7 @@ pub fn fly_trimmed(
         report: FlightReport {
             closed_loop,
             controller: request.controller,
+            wind_sensing: request.sensing,
             wingbeats: request.wingbeats,
             wingbeats_flown: records.len(),
             diverged,
