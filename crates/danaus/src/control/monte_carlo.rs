@@ -32,6 +32,9 @@ pub const COLUMNS: [&str; 14] = [
     "success_flag",
 ];
 
+/// The largest Monte Carlo (runs), as `--monte-carlo` accepts it.
+pub const MAX_RUNS: usize = 100_000;
+
 /// One Monte Carlo run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MonteCarloRow {
@@ -108,7 +111,7 @@ fn uniform(seed: u64) -> f64 {
 /// `16 r + i`, without samples.
 ///
 /// # Errors
-/// [`Error::Invalid`] for zero runs; the errors of [`fly_trimmed`] other than divergence.
+/// [`Error::Invalid`] for zero runs or more than [`MAX_RUNS`]; the errors of [`fly_trimmed`] other than divergence.
 pub fn monte_carlo_shard(
     resolved: &Resolved,
     trimmed: &Trimmed,
@@ -117,8 +120,10 @@ pub fn monte_carlo_shard(
     shard: Shard,
     progress: &(dyn Fn() + Sync),
 ) -> Result<MonteCarloTable> {
-    if runs == 0 {
-        return Err(Error::Invalid("--monte-carlo: at least one run".into()));
+    if !(1..=MAX_RUNS).contains(&runs) {
+        return Err(Error::Invalid(format!(
+            "--monte-carlo {runs}: between 1 and {MAX_RUNS} runs"
+        )));
     }
     let mine: Vec<usize> = (0..runs).filter(|r| shard.contains(*r)).collect();
     let rows = mine
@@ -302,13 +307,19 @@ pub fn file_stem(shard: Shard) -> String {
 /// run `0..runs` exactly once.
 ///
 /// # Errors
-/// [`Error::Invalid`] naming the shard whose settings differ, a run given twice, or the
-/// first missing run.
+/// [`Error::Invalid`] naming the shard whose settings differ, more than [`MAX_RUNS`] runs,
+/// a run given twice, or the first missing run.
 pub fn merge_monte_carlo(shards: &[(String, MonteCarloTable)]) -> Result<MonteCarloTable> {
     let Some((_, first)) = shards.first() else {
         return Err(Error::Invalid("fly-merge: no shards".into()));
     };
     let settings = first.settings.clone();
+    if settings.runs > MAX_RUNS {
+        return Err(Error::Invalid(format!(
+            "fly-merge: {}: runs = {} is above the limit {MAX_RUNS}",
+            shards[0].0, settings.runs
+        )));
+    }
     let mut rows: Vec<Option<MonteCarloRow>> = vec![None; settings.runs];
     for (name, t) in shards {
         if t.settings != settings {
