@@ -255,6 +255,21 @@ impl Trimmed {
 /// Trims the resolved scenario as `request` asks, from its initial velocity (and, for
 /// (62), its thorax attitude and rate at phase 0) and `p = 0` (its own kinematics).
 ///
+/// ```
+/// use danaus::Scenario;
+/// use danaus::control::{TrimRequest, trim_scenario};
+/// use danaus::dynamics::ModelKind;
+/// let resolved = Scenario::monarch_default().resolve()?;
+/// // (63) for the recorded 1.30 m/s forward and 0.38 m/s climb.
+/// let t = trim_scenario(&resolved, &TrimRequest::forward(ModelKind::PrescribedThorax))?;
+/// assert!(t.report.residual < t.spec.tolerance);
+/// assert!((t.report.mean_velocity[0] - 1.30).abs() < t.spec.tolerance);
+/// // The scenario that flies the trim open loop for one wingbeat.
+/// let open_loop = t.scenario(&resolved, "kinematics.toml")?;
+/// assert_eq!(open_loop.duration, danaus::Duration::Wingbeats(1.0));
+/// # Ok::<(), danaus::Error>(())
+/// ```
+///
 /// # Errors
 /// As [`TrimRequest::spec`]; a body that cannot be built; danaus-control's errors (no
 /// convergence names the iterations and the last residual).
