@@ -25,6 +25,7 @@ use crate::error::XtaskError;
 use crate::workspace_root;
 
 mod checks;
+pub mod errata;
 mod report;
 
 use checks::checks;
@@ -219,6 +220,15 @@ pub fn run(trial: Option<PathBuf>, out: Option<PathBuf>) -> Result<bool, XtaskEr
     let uncertainty = measured_uncertainty(&fit);
     let simulated = traj.summary();
 
+    // The errata-impact table: the paper as its authors ran it, choice by choice.
+    let base = Resolved {
+        scenario: scenario.clone(),
+        insect: insect.clone(),
+        kinematics: fit.kinematics.clone(),
+        measured: None,
+    };
+    let errata_impact = errata::errata_impact(&base, &measured)?;
+
     // The abdomen study (Fig. 13): danaus-analysis' study on the fitted kinematics from
     // the trial's initial condition, model (63), 50 wingbeats, the last 10 averaged.
     let mut input = AbdomenStudyInput::new(insect.clone(), fit.kinematics.clone());
@@ -308,13 +318,26 @@ pub fn run(trial: Option<PathBuf>, out: Option<PathBuf>) -> Result<bool, XtaskEr
     metrics.wall_time_s = start.elapsed().as_secs_f64();
     let table = metrics_table(&metrics, &checks);
     let abdomen = abdomen_table(&metrics);
-    let report = report_markdown(&metrics, &checks, &figure_files, &out, &fit, &warnings);
-    let json =
-        json!({ "metrics": metrics, "checks": checks, "all_pass": checks.iter().all(|c| c.pass) });
+    let report = report_markdown(
+        &metrics,
+        &checks,
+        &figure_files,
+        &out,
+        &fit,
+        &warnings,
+        &errata_impact,
+    );
+    let json = json!({
+        "metrics": metrics,
+        "checks": checks,
+        "all_pass": checks.iter().all(|c| c.pass),
+        "errata_impact": errata_impact,
+    });
     let mut flat = serde_json::to_value(&metrics)?;
     if let (Some(obj), Some(extra)) = (flat.as_object_mut(), json.as_object()) {
-        obj.insert("checks".into(), extra["checks"].clone());
-        obj.insert("all_pass".into(), extra["all_pass"].clone());
+        for key in ["checks", "all_pass", "errata_impact"] {
+            obj.insert(key.into(), extra[key].clone());
+        }
     }
     danaus::output::write_bytes_atomic(
         &out.join("metrics.json"),
@@ -336,6 +359,12 @@ pub fn run(trial: Option<PathBuf>, out: Option<PathBuf>) -> Result<bool, XtaskEr
     println!();
     print!("{}", abdomen.render());
     println!();
+    println!("Errata impact on the trial run (the paper as its authors ran it, choice by choice):");
+    print!("{}", errata::errata_table(&errata_impact.trial).render());
+    println!();
+    println!("The paper's Fig. 12 start, as written and as run:");
+    print!("{}", errata::errata_table(&errata_impact.fig12).render());
+    println!();
     println!("report: {}", out.join("report.md").display());
     println!("metrics: {}", out.join("metrics.json").display());
     let failed: Vec<&Check> = checks.iter().filter(|c| !c.pass).collect();
@@ -349,7 +378,7 @@ pub fn run(trial: Option<PathBuf>, out: Option<PathBuf>) -> Result<bool, XtaskEr
     } else {
         for c in &failed {
             eprintln!(
-                "FAILED: {} = {:.4} outside [{}, {}]: {}",
+                "FAILED: {} = {} outside [{}, {}]: {}",
                 c.metric, c.value, c.lo, c.hi, c.rationale
             );
         }

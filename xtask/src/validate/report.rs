@@ -6,6 +6,7 @@ use danaus::mocap::MocapFit;
 use danaus::report::TextTable;
 
 use super::checks::{Check, Metrics};
+use super::errata::{ErrataImpact, errata_table};
 use super::paper;
 
 pub(super) fn metrics_table(m: &Metrics, checks: &[Check]) -> TextTable {
@@ -101,6 +102,7 @@ pub(super) fn report_markdown(
     out: &Path,
     fit: &MocapFit,
     warnings: &[String],
+    errata: &ErrataImpact,
 ) -> String {
     let mut s = String::new();
     s.push_str("# Danaus validation report\n\n");
@@ -144,6 +146,12 @@ pub(super) fn report_markdown(
         "RMS errors over the trial: position {:.4} m, velocity {:.4} m/s; {} right-hand-side evaluations.\n\n",
         m.position_rms_m, m.velocity_rms_mps, m.rhs_evaluations
     ));
+    s.push_str("## Errata impact: the paper as its authors ran it\n\n");
+    s.push_str("The authors' simulations differ from the paper as written (with its errata corrected, which is Danaus's default) in five choices: the hand-tuned thorax pitch, no rotational force, eq. (18) as printed, a 50-station span sum, Table 1's wing mass centre. Each alone and all five together on the trial run above (x(T) relative to the start, NED; the ratios are simulated / measured mean speeds; 'explained' is the share `(r0 - r) / (r0 - 1)` of the first row's excess over the measurement that the case removes; the shares need not add up, the choices interact):\n\n");
+    s.push_str(&errata_table(&errata.trial).markdown());
+    s.push_str("\nThe paper's Fig. 12 start (the authors' fits, x_dot(0) = [1.0, 0, -0.3] m/s, five wingbeats), compared with the same measured means:\n\n");
+    s.push_str(&errata_table(&errata.fig12).markdown());
+    s.push('\n');
     s.push_str("## Stroke plane and fit (paper section V.B, Fig. 11)\n\n");
     s.push_str(&format!(
         "| | Danaus | paper |\n|---|---|---|\n| stroke-plane normal (F_B) | [{:.4}, {:.4}, {:.4}] | [-0.8948, -0.1222, 0.4294] |\n| yaw offset (deg) | {:.3} | {} |\n| beta (deg) | {:.3} | {} |\n| flapping frequency (Hz) | {:.4} | {} |\n\nThe paper's printed normal has the y sign of the mirror image of its own text (right wing tip ahead); with the y sign flipped it is 0.705 deg from ours. See docs/equations/danaus-mocap.md.\n\n",
