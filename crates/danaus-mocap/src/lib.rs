@@ -82,6 +82,10 @@ pub use trial::{LengthUnit, Trial};
 pub use vicon_csv::{parse_vicon_csv, read_vicon_csv};
 pub use xlsx::{parse_vicon_xlsx, read_vicon_xlsx};
 
+/// Types of the layers below that this crate's public items take or return.
+pub use danaus_kinematics::{FlightKinematics, KinematicsSpec};
+pub use danaus_lie::{WingAngles, WingSide};
+
 /// A 3-vector of `f64` (positions in metres, axes).
 pub type Vec3 = danaus_lie::Vec3;
 /// A 3x3 matrix of `f64` (rotations).

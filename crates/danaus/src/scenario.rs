@@ -42,8 +42,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
-/// The embedded default scenario: the paper's Fig. 12 run (`data/scenarios/monarch_paper_x.toml`).
-pub const MONARCH_PAPER_X_TOML: &str = include_str!("../../../data/scenarios/monarch_paper_x.toml");
+/// The embedded default scenario: the paper's Fig. 12 run (`monarch_paper_x.toml` of this crate,
+/// byte-identical to the workspace's `data/scenarios/monarch_paper_x.toml`).
+pub const MONARCH_PAPER_X_TOML: &str = include_str!("../monarch_paper_x.toml");
 
 /// The largest `[duration] wingbeats`: 1e5 wingbeats are 2.8 hours of flight at 10 Hz and
 /// minutes of computation (about 2 ms per wingbeat of (63)); beyond that a typo, not a run.
