@@ -54,6 +54,17 @@ impl Ui {
         Ok(())
     }
 
+    /// The terminal for a command run with `--json` (`json` true): stdout carries only
+    /// the JSON document, so every other line ([`Self::say`]) is silenced; warnings and
+    /// progress stay on stderr.
+    pub fn for_json(&self, json: bool) -> Ui {
+        Ui {
+            quiet: self.quiet || json,
+            progress: self.progress,
+            strict: self.strict,
+        }
+    }
+
     /// [`Self::warn`] for each of `warnings`, stopping at the first error.
     ///
     /// # Errors
@@ -88,7 +99,14 @@ pub fn run(cli: Cli) -> Result<()> {
             scenario,
             out,
             no_figures,
-        } => simulate(&ui, scenario.as_deref(), &out, !no_figures),
+            json,
+        } => simulate(
+            &ui.for_json(json),
+            scenario.as_deref(),
+            &out,
+            !no_figures,
+            json,
+        ),
         Command::Mocap {
             trial,
             out,
@@ -102,6 +120,7 @@ pub fn run(cli: Cli) -> Result<()> {
             psi_harmonic,
             thorax_pitch_order,
             abdomen_pitch_order,
+            json,
         } => {
             let options = crate::mocap::MocapOptions {
                 marker_set: match marker_set {
@@ -120,9 +139,22 @@ pub fn run(cli: Cli) -> Result<()> {
                 frames,
                 strict: ui.strict,
             };
-            mocap(&ui, &trial, &options, &out, !no_figures)
+            mocap(
+                &ui.for_json(json),
+                &trial,
+                &options,
+                &out,
+                !no_figures,
+                json,
+            )
         }
-        Command::SyntheticTrial { out } => {
+        Command::SyntheticTrial { out, force } => {
+            if out.exists() && !force {
+                return Err(Error::Invalid(format!(
+                    "{} exists; pass --force to overwrite it",
+                    out.display()
+                )));
+            }
             let p = crate::mocap::write_synthetic_trial(&out)?;
             ui.say(&format!("synthetic trial written to {}", p.display()));
             Ok(())
@@ -146,8 +178,9 @@ pub fn run(cli: Cli) -> Result<()> {
             joint_damping,
             out,
             no_figures,
+            json,
         } => floquet(
-            &ui,
+            &ui.for_json(json),
             scenario.as_deref(),
             model,
             rtol.zip(atol),
@@ -161,6 +194,7 @@ pub fn run(cli: Cli) -> Result<()> {
             },
             &out,
             !no_figures,
+            json,
         ),
         Command::AbdomenStudy {
             scenario,
@@ -168,13 +202,15 @@ pub fn run(cli: Cli) -> Result<()> {
             wingbeats,
             model,
             no_figures,
+            json,
         } => abdomen_study(
-            &ui,
+            &ui.for_json(json),
             scenario.as_deref(),
             model,
             wingbeats,
             &out,
             !no_figures,
+            json,
         ),
         Command::Sweep {
             spec,
@@ -190,6 +226,11 @@ pub fn run(cli: Cli) -> Result<()> {
             &out,
             !no_figures,
         ),
+        Command::Completions { shell } => {
+            use clap::CommandFactory;
+            clap_complete::generate(shell, &mut Cli::command(), "danaus", &mut std::io::stdout());
+            Ok(())
+        }
         Command::SweepMerge { shards, out } => {
             let merged = crate::analysis::merge_shard_files(&shards)?;
             if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -215,6 +256,24 @@ pub fn resolve(scenario: &Scenario) -> Result<crate::Resolved> {
     scenario.resolve()
 }
 
+/// Prints `value` as pretty JSON on stdout (`--json`), with `outputs`, the files written,
+/// added to an object.
+///
+/// # Errors
+/// [`Error::Invalid`] when the value has no JSON form.
+fn print_json(value: impl serde::Serialize, outputs: &[PathBuf]) -> Result<()> {
+    let mut value =
+        serde_json::to_value(value).map_err(|e| Error::Invalid(format!("summary to JSON: {e}")))?;
+    if let Some(obj) = value.as_object_mut() {
+        let files: Vec<String> = outputs.iter().map(|p| p.display().to_string()).collect();
+        obj.insert("outputs".into(), serde_json::json!(files));
+    }
+    let text = serde_json::to_string_pretty(&value)
+        .map_err(|e| Error::Invalid(format!("summary to JSON: {e}")))?;
+    println!("{text}");
+    Ok(())
+}
+
 fn list_written(ui: &Ui, out: &Path, written: &[PathBuf]) {
     ui.say(&format!("outputs in {}:", out.display()));
     for p in written {
@@ -232,6 +291,7 @@ fn floquet(
     joint_feedback: danaus_analysis::torques::JointFeedback,
     out: &Path,
     figures: bool,
+    json: bool,
 ) -> Result<()> {
     let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
     ui.warn_resolved(&resolved)?;
@@ -260,6 +320,12 @@ fn floquet(
     let mut warnings = Vec::new();
     let written = crate::analysis::write_floquet(out, &report, figures, &mut |w| warnings.push(w))?;
     ui.warn_all(&warnings)?;
+    if json {
+        let value: serde_json::Value =
+            serde_json::from_str(&crate::analysis::floquet_json(&report)?)
+                .map_err(|e| Error::Invalid(format!("floquet report to JSON: {e}")))?;
+        return print_json(value, &written);
+    }
     ui.say(&report.render_table());
     list_written(ui, out, &written);
     Ok(())
@@ -272,6 +338,7 @@ fn abdomen_study(
     wingbeats: usize,
     out: &Path,
     figures: bool,
+    json: bool,
 ) -> Result<()> {
     let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
     ui.warn_resolved(&resolved)?;
@@ -287,6 +354,9 @@ fn abdomen_study(
     let written =
         crate::analysis::write_abdomen_study(out, &report, figures, &mut |w| warnings.push(w))?;
     ui.warn_all(&warnings)?;
+    if json {
+        return print_json(&report, &written);
+    }
     ui.say(&report.render_table());
     list_written(ui, out, &written);
     Ok(())
@@ -373,7 +443,7 @@ pub fn progress_bar(ui: &Ui, message: &str) -> indicatif::ProgressBar {
 /// sample as the integrator reaches it, so a long run is limited by disk, not by memory.
 pub const KEPT_SAMPLES: usize = 20_000;
 
-fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Result<()> {
+fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool, json: bool) -> Result<()> {
     let scenario = match scenario {
         Some(p) => Scenario::load(p)?,
         None => Scenario::monarch_default(),
@@ -429,11 +499,12 @@ fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool) -> Resu
     spinner.finish_and_clear();
     let written = written?;
     ui.warn_all(&warnings)?;
-    ui.say(&crate::report::run_summary(&scenario, &trajectory));
-    ui.say(&format!("outputs in {}:", out.display()));
-    for p in written {
-        ui.say(&format!("  {}", p.display()));
+    let summary = crate::report::RunSummary::new(&scenario, &trajectory);
+    if json {
+        return print_json(&summary, &written);
     }
+    ui.say(&summary.render());
+    list_written(ui, out, &written);
     Ok(())
 }
 
@@ -454,6 +525,7 @@ fn mocap(
     options: &crate::mocap::MocapOptions,
     out: &Path,
     figures: bool,
+    json: bool,
 ) -> Result<()> {
     let spinner = spinner(ui, &format!("processing {}", trial.display()));
     let fit = crate::mocap::fit_trial_with(trial, &crate::morphology::Insect::monarch(), options);
@@ -463,6 +535,9 @@ fn mocap(
     let mut warnings = Vec::new();
     let written = crate::mocap::write_outputs(out, &fit, figures, &mut |w| warnings.push(w))?;
     ui.warn_all(&warnings)?;
+    if json {
+        return print_json(crate::mocap::MocapSummary::new(trial, &fit), &written);
+    }
     ui.say(&crate::mocap_pipeline::summary_table(
         &fit.processed,
         Some(&fit.fit),

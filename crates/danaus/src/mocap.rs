@@ -190,6 +190,77 @@ impl MocapFit {
     }
 }
 
+/// The summary of a processed trial that `danaus mocap --json` prints: the stroke plane,
+/// the fitted frequency and the goodness of each Fourier fit (section V.B).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MocapSummary {
+    /// The trial file.
+    pub trial: String,
+    /// Frames processed.
+    pub frames: usize,
+    /// Frame rate (Hz).
+    pub rate_hz: f64,
+    /// Duration from the first to the last frame (s).
+    pub duration_s: f64,
+    /// Stroke-plane angle `beta` after the yaw correction (deg).
+    pub beta_deg: f64,
+    /// Yaw offset of the stroke-plane normal (deg).
+    pub stroke_yaw_offset_deg: f64,
+    /// Fitted wingbeat frequency `f` (Hz).
+    pub frequency_hz: f64,
+    /// Per fitted angle (`phi`, `theta`, `psi`, `thorax_pitch`, `abdomen_pitch`): RMS
+    /// residual (deg) and `R^2`.
+    pub fits: Vec<FitQuality>,
+    /// Every warning of the reader, the pipeline and the fit.
+    pub warnings: Vec<String>,
+}
+
+/// The quality of one Fourier fit.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FitQuality {
+    /// The angle.
+    pub angle: String,
+    /// RMS residual (deg).
+    pub rms_residual_deg: f64,
+    /// Coefficient of determination.
+    pub r_squared: f64,
+}
+
+impl MocapSummary {
+    /// The summary of `fit`, read from `trial`.
+    pub fn new(trial: &Path, fit: &MocapFit) -> Self {
+        let f = &fit.processed.frames;
+        let k = &fit.fit;
+        MocapSummary {
+            trial: trial.display().to_string(),
+            frames: f.len(),
+            rate_hz: fit.processed.rate,
+            duration_s: match (f.first(), f.last()) {
+                (Some(a), Some(b)) => b.time - a.time,
+                _ => 0.0,
+            },
+            beta_deg: fit.processed.stroke_plane.beta.to_degrees(),
+            stroke_yaw_offset_deg: fit.processed.stroke_plane.yaw_offset.to_degrees(),
+            frequency_hz: k.frequency,
+            fits: [
+                ("phi", &k.phi),
+                ("theta", &k.theta),
+                ("psi", &k.psi),
+                ("thorax_pitch", &k.thorax_pitch),
+                ("abdomen_pitch", &k.abdomen_pitch),
+            ]
+            .into_iter()
+            .map(|(angle, q)| FitQuality {
+                angle: angle.to_string(),
+                rms_residual_deg: q.rms_residual,
+                r_squared: q.r_squared,
+            })
+            .collect(),
+            warnings: fit.warnings().map(str::to_string).collect(),
+        }
+    }
+}
+
 /// The synthetic stand-in for trial 196 that the project ships in `data/trials/`: the
 /// authors' kinematics through danaus-mocap's marker generator (200 Hz, 99 frames, yaw
 /// offset -7.77 deg, 1 m/s forward, 0.3 m/s climb), with 0.2 mm marker noise.

@@ -183,69 +183,115 @@ pub fn morphology_table(insect: &Insect) -> String {
     out
 }
 
-/// The summary printed after a run: mean forward speed, climb rate, work and wall time.
+/// The summary of a run: what `danaus simulate` prints, as text ([`run_summary`]) or,
+/// with `--json`, as this struct serialised.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RunSummary {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The model, kebab-case (`prescribed-thorax`, ...).
+    pub model: String,
+    /// Its equation in the paper, e.g. `(63)`.
+    pub equation: String,
+    /// Simulated span (s).
+    pub duration_s: f64,
+    /// Wingbeat frequency `f` (Hz).
+    pub frequency_hz: f64,
+    /// Mean forward speed (m/s), [`crate::FlightSummary`].
+    pub forward_speed_mps: f64,
+    /// Mean climb rate (m/s).
+    pub climb_rate_mps: f64,
+    /// Mean aerodynamic power of both wings over the samples (W).
+    pub mean_aero_power_w: f64,
+    /// Mean joint power of eq. (61) over the samples (W).
+    pub mean_joint_power_w: f64,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: usize,
+    /// Accepted integrator steps.
+    pub accepted_steps: usize,
+    /// Rejected integrator steps.
+    pub rejected_steps: usize,
+    /// Wall time of the integration (s).
+    pub wall_time_s: f64,
+}
+
+impl RunSummary {
+    /// The summary of `trajectory`, a run of `scenario`.
+    pub fn new(scenario: &Scenario, trajectory: &Trajectory) -> Self {
+        let s = trajectory.summary();
+        let n = trajectory.samples.len().max(1) as f64;
+        let mean =
+            |f: &dyn Fn(&crate::Sample) -> f64| trajectory.samples.iter().map(f).sum::<f64>() / n;
+        RunSummary {
+            scenario: scenario.display_name().to_string(),
+            model: trajectory.model.name().to_string(),
+            equation: trajectory.model.equation().to_string(),
+            duration_s: s.duration,
+            frequency_hz: trajectory.frequency,
+            forward_speed_mps: s.forward_speed,
+            climb_rate_mps: s.climb_rate,
+            mean_aero_power_w: mean(&|s| s.right_aero_power + s.left_aero_power),
+            mean_joint_power_w: mean(&|s| s.joint_power.iter().sum::<f64>()),
+            rhs_evaluations: trajectory.stats.rhs_evaluations,
+            accepted_steps: trajectory.stats.accepted_steps,
+            rejected_steps: trajectory.stats.rejected_steps,
+            wall_time_s: trajectory.wall_time,
+        }
+    }
+
+    /// The summary as an aligned text table.
+    pub fn render(&self) -> String {
+        let mut t = TextTable::new(["quantity", "value"]);
+        t.row(["scenario".to_string(), self.scenario.clone()]);
+        t.row([
+            "model".to_string(),
+            format!("{} {}", self.model, self.equation),
+        ]);
+        t.row([
+            "simulated".to_string(),
+            format!(
+                "{:.4} s ({:.2} wingbeats at {:.4} Hz)",
+                self.duration_s,
+                self.duration_s * self.frequency_hz,
+                self.frequency_hz
+            ),
+        ]);
+        t.row([
+            "mean forward speed".to_string(),
+            format!("{:.4} m/s", self.forward_speed_mps),
+        ]);
+        t.row([
+            "mean climb rate".to_string(),
+            format!("{:.4} m/s", self.climb_rate_mps),
+        ]);
+        t.row([
+            "mean aerodynamic power (both wings)".to_string(),
+            format!("{:.4e} W", self.mean_aero_power_w),
+        ]);
+        t.row([
+            "mean joint power (eq. 61)".to_string(),
+            format!("{:.4e} W", self.mean_joint_power_w),
+        ]);
+        t.row([
+            "RHS evaluations".to_string(),
+            self.rhs_evaluations.to_string(),
+        ]);
+        t.row([
+            "steps (accepted/rejected)".to_string(),
+            format!("{}/{}", self.accepted_steps, self.rejected_steps),
+        ]);
+        t.row([
+            "wall time".to_string(),
+            format!("{:.3} s", self.wall_time_s),
+        ]);
+        t.render()
+    }
+}
+
+/// The summary printed after a run: mean forward speed, climb rate, work and wall time
+/// ([`RunSummary::render`]).
 pub fn run_summary(scenario: &Scenario, trajectory: &Trajectory) -> String {
-    let s = trajectory.summary();
-    let mut t = TextTable::new(["quantity", "value"]);
-    t.row(["scenario".to_string(), scenario.display_name().to_string()]);
-    t.row([
-        "model".to_string(),
-        format!("{:?} {}", trajectory.model, trajectory.model.equation()),
-    ]);
-    t.row([
-        "simulated".to_string(),
-        format!(
-            "{:.4} s ({:.2} wingbeats at {:.4} Hz)",
-            s.duration,
-            s.duration * trajectory.frequency,
-            trajectory.frequency
-        ),
-    ]);
-    t.row([
-        "mean forward speed".to_string(),
-        format!("{:.4} m/s", s.forward_speed),
-    ]);
-    t.row([
-        "mean climb rate".to_string(),
-        format!("{:.4} m/s", s.climb_rate),
-    ]);
-    let n = trajectory.samples.len().max(1) as f64;
-    let aero: f64 = trajectory
-        .samples
-        .iter()
-        .map(|s| s.right_aero_power + s.left_aero_power)
-        .sum::<f64>()
-        / n;
-    let joint: f64 = trajectory
-        .samples
-        .iter()
-        .map(|s| s.joint_power.iter().sum::<f64>())
-        .sum::<f64>()
-        / n;
-    t.row([
-        "mean aerodynamic power (both wings)".to_string(),
-        format!("{:.4e} W", aero),
-    ]);
-    t.row([
-        "mean joint power (eq. 61)".to_string(),
-        format!("{:.4e} W", joint),
-    ]);
-    t.row([
-        "RHS evaluations".to_string(),
-        trajectory.stats.rhs_evaluations.to_string(),
-    ]);
-    t.row([
-        "steps (accepted/rejected)".to_string(),
-        format!(
-            "{}/{}",
-            trajectory.stats.accepted_steps, trajectory.stats.rejected_steps
-        ),
-    ]);
-    t.row([
-        "wall time".to_string(),
-        format!("{:.3} s", trajectory.wall_time),
-    ]);
-    t.render()
+    RunSummary::new(scenario, trajectory).render()
 }
 
 #[cfg(test)]

@@ -12,6 +12,19 @@ fn parse_model(s: &str) -> std::result::Result<ModelKind, danaus_dynamics::kind:
     s.parse()
 }
 
+/// Parses `abdomen-study --model`: the models the abdomen study runs, (63) and (62), by
+/// any of their names; the full model (57) is rejected here, so `--help` offers only what
+/// runs.
+fn parse_abdomen_model(s: &str) -> std::result::Result<ModelKind, String> {
+    match parse_model(s) {
+        Ok(m) if danaus_analysis::abdomen::DEFAULT_MODELS.contains(&m) => Ok(m),
+        Ok(m) => Err(format!(
+            "the abdomen study runs prescribed-thorax (63) and prescribed-wings (62), not {m}"
+        )),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
 /// Parses a finite number `> 0` (tolerances).
 fn parse_positive(s: &str) -> std::result::Result<f64, String> {
     match s.parse::<f64>() {
@@ -67,11 +80,14 @@ pub enum Command {
         /// A scenario TOML file (default: the embedded `monarch_paper_x.toml`).
         scenario: Option<PathBuf>,
         /// Output directory (created if missing).
-        #[arg(short, long, default_value = "danaus-out")]
+        #[arg(short, long, default_value = "out/simulate")]
         out: PathBuf,
         /// Skip the figures.
         #[arg(long)]
         no_figures: bool,
+        /// Print the run's summary as JSON on stdout (nothing else goes to stdout).
+        #[arg(long)]
+        json: bool,
     },
     /// Process a VICON motion-capture trial (paper section V.B): writes the per-frame
     /// table, the fitted kinematics TOML and figures into DIR.
@@ -80,7 +96,7 @@ pub enum Command {
         /// (the format is read from the content).
         trial: PathBuf,
         /// Output directory (created if missing).
-        #[arg(short, long, default_value = "danaus-mocap-out")]
+        #[arg(short, long, default_value = "out/mocap")]
         out: PathBuf,
         /// Skip the figures.
         #[arg(long)]
@@ -116,13 +132,19 @@ pub enum Command {
         /// Fourier harmonics of the abdomen's relative pitch theta_A (the paper: 1).
         #[arg(long, default_value_t = 1)]
         abdomen_pitch_order: usize,
+        /// Print the trial's summary as JSON on stdout (nothing else goes to stdout).
+        #[arg(long)]
+        json: bool,
     },
     /// Write the synthetic stand-in for trial 196 (danaus-mocap's marker generator driven by
     /// the authors' kinematics) as a VICON CSV.
     SyntheticTrial {
-        /// Output file.
-        #[arg(default_value = "data/trials/monarch_synthetic.csv")]
+        /// Output file (an existing file is kept unless `--force`).
+        #[arg(default_value = "out/synthetic-trial/monarch_synthetic.csv")]
         out: PathBuf,
+        /// Overwrite an existing output file.
+        #[arg(long)]
+        force: bool,
     },
     /// Print the insect's derived parameters beside the paper's Table 1.
     Morphology {
@@ -161,11 +183,14 @@ pub enum Command {
         #[arg(long, default_value_t = 0.7, allow_negative_numbers = true, value_parser = parse_non_negative)]
         joint_damping: f64,
         /// Output directory (created if missing).
-        #[arg(short, long, default_value = "danaus-floquet-out")]
+        #[arg(short, long, default_value = "out/floquet")]
         out: PathBuf,
         /// Skip the figures.
         #[arg(long)]
         no_figures: bool,
+        /// Print the Floquet report (floquet.json) on stdout (nothing else goes to stdout).
+        #[arg(long)]
+        json: bool,
     },
     /// The abdomen study of paper Fig. 13: measured / fixed / opposite abdomen undulation
     /// for the models (63) and (62); writes abdomen_study.md, .csv and figures.
@@ -173,19 +198,22 @@ pub enum Command {
         /// A scenario TOML file (default: the embedded Monarch).
         scenario: Option<PathBuf>,
         /// Output directory (created if missing).
-        #[arg(short, long, default_value = "danaus-abdomen-out")]
+        #[arg(short, long, default_value = "out/abdomen-study")]
         out: PathBuf,
         /// Wingbeats simulated per case (the paper: 50).
         #[arg(long, default_value_t = 50)]
         wingbeats: usize,
         /// Only this model (`prescribed-thorax`/`position`/`63` or
-        /// `prescribed-wings`/`thorax`/`62`; default: both). The scenario's `[dynamics]`,
-        /// `[integrator]` and `[initial]` are used.
-        #[arg(long, value_parser = parse_model)]
+        /// `prescribed-wings`/`thorax`/`62`; default: both; the full model (57) is not
+        /// studied). The scenario's `[dynamics]`, `[integrator]` and `[initial]` are used.
+        #[arg(long, value_parser = parse_abdomen_model)]
         model: Option<ModelKind>,
         /// Skip the figures.
         #[arg(long)]
         no_figures: bool,
+        /// Print the study's report as JSON on stdout (nothing else goes to stdout).
+        #[arg(long)]
+        json: bool,
     },
     /// Run a parameter sweep (grid or Latin hypercube) from a sweep TOML file, or one
     /// shard of it; writes sweep.csv (sweep-shard-I-of-N.csv) and, for a 2-D grid, a heat
@@ -201,11 +229,17 @@ pub enum Command {
         #[arg(long)]
         scenario: Option<PathBuf>,
         /// Output directory (created if missing).
-        #[arg(short, long, default_value = "danaus-sweep-out")]
+        #[arg(short, long, default_value = "out/sweep")]
         out: PathBuf,
         /// Skip the figures.
         #[arg(long)]
         no_figures: bool,
+    },
+    /// Print a shell completion script for danaus on stdout (e.g.
+    /// `danaus completions bash > ~/.local/share/bash-completion/completions/danaus`).
+    Completions {
+        /// The shell: bash, zsh, fish, elvish or powershell.
+        shell: clap_complete::Shell,
     },
     /// Merge shard CSVs of `danaus sweep --shard` into the CSV of the whole sweep (byte
     /// for byte the unsharded run's).

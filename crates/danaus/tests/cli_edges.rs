@@ -1,0 +1,248 @@
+//! The command line at its edges: shell completions, `--json` summaries that are the only
+//! thing on stdout, default output folders under `out/`, `synthetic-trial` that keeps an
+//! existing file, `abdomen-study --model` that offers only the models it runs.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use clap::Parser;
+use danaus::cli::{Cli, Command as Sub};
+
+fn danaus() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_danaus"))
+}
+
+fn ok(o: &Output) -> String {
+    assert!(
+        o.status.success(),
+        "exit {:?}, stderr: {}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+/// The whole of stdout is one JSON object (parsing the full text fails on any extra line).
+fn json(o: &Output) -> serde_json::Value {
+    let text = ok(o);
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .unwrap_or_else(|e| panic!("not one JSON document: {e}\n{text}"));
+    assert!(v.is_object(), "{text}");
+    v
+}
+
+/// A short run of the embedded Fig. 12 scenario (half a wingbeat keeps the test fast).
+fn short_scenario(dir: &Path) -> std::path::PathBuf {
+    let p = dir.join("short.toml");
+    std::fs::write(
+        &p,
+        "model = \"prescribed-thorax\"\n[initial]\nvelocity = [1.0, 0.0, -0.3]\n\
+         [duration]\nwingbeats = 0.5\n[output]\nsamples_per_wingbeat = 20\n",
+    )
+    .unwrap();
+    p
+}
+
+#[test]
+fn completions_are_scripts_naming_every_command() {
+    for shell in ["bash", "zsh", "fish"] {
+        let text = ok(&danaus().args(["completions", shell]).output().unwrap());
+        for sub in [
+            "simulate",
+            "mocap",
+            "floquet",
+            "abdomen-study",
+            "completions",
+        ] {
+            assert!(text.contains(sub), "{shell}: no {sub}");
+        }
+    }
+    let bad = danaus().args(["completions", "cmd-exe"]).output().unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+}
+
+#[test]
+fn simulate_json_is_the_whole_stdout_and_matches_the_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = danaus()
+        .arg("simulate")
+        .arg(short_scenario(dir.path()))
+        .args(["--no-figures", "--json", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let v = json(&o);
+    assert_eq!(v["model"], "prescribed-thorax");
+    // The mean forward speed is the CSV's end-to-end displacement over its span.
+    let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').take(2).map(|c| c.parse().unwrap()).collect())
+        .collect();
+    let (a, b) = (&rows[0], &rows[rows.len() - 1]);
+    let from_csv = (b[1] - a[1]) / (b[0] - a[0]);
+    let reported = v["forward_speed_mps"].as_f64().unwrap();
+    // Both are the same f64 arithmetic on the same samples, up to the CSV's shortest
+    // round-trip text of each number (exact) and the summary's own evaluation order.
+    assert!(
+        (reported - from_csv).abs() < 1e-12,
+        "{reported} vs {from_csv}"
+    );
+    assert!(v["outputs"].as_array().is_some_and(|a| !a.is_empty()));
+}
+
+#[test]
+fn mocap_floquet_and_abdomen_study_json_are_the_whole_stdout() {
+    let dir = tempfile::tempdir().unwrap();
+    let trial =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/trials/monarch_synthetic.csv");
+    let m = json(
+        &danaus()
+            .arg("mocap")
+            .arg(&trial)
+            .args(["--no-figures", "--json", "--out"])
+            .arg(dir.path().join("mocap"))
+            .output()
+            .unwrap(),
+    );
+    // The synthetic trial is generated at f = 10.2247 Hz and beta = 25.4292 deg; the
+    // validation accepts 0.15 Hz and 0.5 deg (xtask validate's bands).
+    assert!((m["frequency_hz"].as_f64().unwrap() - 10.2247).abs() < 0.15);
+    assert!((m["beta_deg"].as_f64().unwrap() - 25.4292).abs() < 0.5);
+    assert_eq!(m["fits"].as_array().unwrap().len(), 5);
+
+    let f = json(
+        &danaus()
+            .args([
+                "floquet",
+                "--convergence-wingbeats",
+                "0",
+                "--no-figures",
+                "--json",
+                "--out",
+            ])
+            .arg(dir.path().join("floquet"))
+            .output()
+            .unwrap(),
+    );
+    assert_eq!(
+        f["moduli"].as_array().unwrap().len(),
+        3,
+        "(63): 3 multipliers"
+    );
+
+    let a = json(
+        &danaus()
+            .args([
+                "abdomen-study",
+                "--model",
+                "63",
+                "--wingbeats",
+                "2",
+                "--no-figures",
+                "--json",
+                "--out",
+            ])
+            .arg(dir.path().join("abdomen"))
+            .output()
+            .unwrap(),
+    );
+    assert_eq!(
+        a["cases"].as_array().unwrap().len(),
+        3,
+        "measured, fixed, opposite"
+    );
+}
+
+#[test]
+fn default_output_folders_are_under_out() {
+    let parse = |args: &[&str]| Cli::try_parse_from(args).unwrap().command;
+    let outs = [
+        match parse(&["danaus", "simulate"]) {
+            Sub::Simulate { out, .. } => out,
+            c => panic!("{c:?}"),
+        },
+        match parse(&["danaus", "mocap", "t.csv"]) {
+            Sub::Mocap { out, .. } => out,
+            c => panic!("{c:?}"),
+        },
+        match parse(&["danaus", "floquet"]) {
+            Sub::Floquet { out, .. } => out,
+            c => panic!("{c:?}"),
+        },
+        match parse(&["danaus", "abdomen-study"]) {
+            Sub::AbdomenStudy { out, .. } => out,
+            c => panic!("{c:?}"),
+        },
+        match parse(&["danaus", "sweep", "s.toml"]) {
+            Sub::Sweep { out, .. } => out,
+            c => panic!("{c:?}"),
+        },
+        match parse(&["danaus", "synthetic-trial"]) {
+            Sub::SyntheticTrial { out, .. } => out,
+            c => panic!("{c:?}"),
+        },
+    ];
+    for out in outs {
+        assert!(out.starts_with("out"), "{}", out.display());
+    }
+    // out/ is ignored by git.
+    let gitignore =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../.gitignore"))
+            .unwrap();
+    assert!(gitignore.lines().any(|l| l.trim() == "/out"), "{gitignore}");
+}
+
+#[test]
+fn synthetic_trial_keeps_an_existing_file_unless_forced() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("trial.csv");
+    std::fs::write(&p, "keep me").unwrap();
+    let o = danaus().arg("synthetic-trial").arg(&p).output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        err.contains("--force") && err.contains("trial.csv"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&p).unwrap(), "keep me");
+    ok(&danaus()
+        .args(["-q", "synthetic-trial", "--force"])
+        .arg(&p)
+        .output()
+        .unwrap());
+    // The shipped stand-in, byte for byte.
+    let shipped =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/trials/monarch_synthetic.csv");
+    assert_eq!(std::fs::read(&p).unwrap(), std::fs::read(shipped).unwrap());
+}
+
+#[test]
+fn abdomen_study_model_offers_only_what_it_runs() {
+    for m in [
+        "prescribed-thorax",
+        "63",
+        "position",
+        "prescribed-wings",
+        "62",
+        "thorax",
+    ] {
+        assert!(
+            Cli::try_parse_from(["danaus", "abdomen-study", "--model", m]).is_ok(),
+            "{m}"
+        );
+    }
+    for m in ["full", "57"] {
+        let o = danaus()
+            .args(["abdomen-study", "--model", m])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1), "{m}");
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert!(err.contains("not full"), "{m}: {err}");
+    }
+    let help = ok(&danaus().args(["abdomen-study", "--help"]).output().unwrap());
+    assert!(help.contains("not studied"), "{help}");
+}
