@@ -68,21 +68,23 @@ fn matrix_cells(s: &mut String, m: &Mat3) {
 /// of each wing and their mean, `theta_B`, `theta_A` (degrees), velocity, acceleration and
 /// the measured force (empty without a mass). SI units otherwise.
 pub fn frames_csv(trial: &ProcessedTrial) -> String {
-    let mut s = String::from("frame,time_s,x1_m,x2_m,x3_m");
-    for name in ["R", "Q_R", "Q_L", "Q_A"] {
+    // Column names follow the facade's CSV convention `<quantity>_<unit>` (unit the last
+    // `_` token: count, s, m, nd, deg, mps, mps2, N), documented in docs/outputs.md.
+    let mut s = String::from("frame_count,t_s,x_m,y_m,z_m");
+    for name in ["r", "q_r", "q_l", "q_a"] {
         for i in 1..=3 {
             for j in 1..=3 {
-                let _ = write!(s, ",{name}_{i}{j}");
+                let _ = write!(s, ",{name}_{i}{j}_nd");
             }
         }
     }
-    for wing in ["right", "left", "mean"] {
+    for wing in ["r", "l", "mean"] {
         for a in ["phi", "theta", "psi"] {
             let _ = write!(s, ",{a}_{wing}_deg");
         }
     }
     s.push_str(
-        ",theta_B_deg,theta_A_deg,v1_m_s,v2_m_s,v3_m_s,a1_m_s2,a2_m_s2,a3_m_s2,F1_N,F2_N,F3_N\n",
+        ",theta_b_deg,theta_a_deg,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,fx_N,fy_N,fz_N\n",
     );
     for f in &trial.frames {
         let _ = write!(

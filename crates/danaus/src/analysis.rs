@@ -159,26 +159,44 @@ pub fn run_abdomen_study(
     Ok(abdomen::study(&input)?)
 }
 
-/// The abdomen study's cases as CSV: one row per (model, abdomen mode).
-pub fn abdomen_csv(report: &AbdomenStudyReport) -> String {
-    let mut s = String::from(
-        "model,abdomen,forward_speed,climb_rate,power_right,power_left,power_abdomen,power_total,diverged\n",
-    );
+/// The columns of `abdomen_study.csv` (`docs/outputs.md`), under the CSV convention of
+/// [`crate::output::csv`].
+pub const ABDOMEN_COLUMNS: [&str; 9] = [
+    "model_name",
+    "abdomen_name",
+    "forward_speed_mps",
+    "climb_rate_mps",
+    "power_right_W",
+    "power_left_W",
+    "power_abdomen_W",
+    "power_total_W",
+    "diverged_flag",
+];
+
+/// The abdomen study's cases as CSV: one row per (model, abdomen mode), columns
+/// [`ABDOMEN_COLUMNS`].
+///
+/// # Errors
+/// A non-finite mean (a diverged case's) is refused by [`crate::output::csv::CsvTable`],
+/// naming the line and column.
+pub fn abdomen_csv(report: &AbdomenStudyReport) -> Result<String> {
+    use crate::output::csv::{Cell, CsvTable};
+    let mut t = CsvTable::new(Vec::new(), Path::new("abdomen_study.csv"), &ABDOMEN_COLUMNS)?;
     for c in &report.cases {
-        s.push_str(&format!(
-            "{},{},{:?},{:?},{:?},{:?},{:?},{:?},{}\n",
-            c.model.name(),
-            abdomen::mode_name(c.mode),
-            c.forward_speed,
-            c.climb_rate,
-            c.joint_power[0],
-            c.joint_power[1],
-            c.joint_power[2],
-            c.total_power,
-            c.steadiness.diverged
-        ));
+        t.write_row(&[
+            Cell::Text(c.model.name()),
+            Cell::Text(abdomen::mode_name(c.mode)),
+            Cell::Real(c.forward_speed),
+            Cell::Real(c.climb_rate),
+            Cell::Real(c.joint_power[0]),
+            Cell::Real(c.joint_power[1]),
+            Cell::Real(c.joint_power[2]),
+            Cell::Real(c.total_power),
+            Cell::Flag(c.steadiness.diverged),
+        ])?;
     }
-    s
+    String::from_utf8(t.finish()?)
+        .map_err(|e| Error::Invalid(format!("abdomen_study.csv is not UTF-8: {e}")))
 }
 
 /// Writes `abdomen_study.md`, `abdomen_study.csv` and a Fig. 13-like figure per model.
@@ -203,7 +221,7 @@ pub fn write_abdomen_study(
         format!("```text\n{}```\n", report.render_table()).as_bytes(),
     )?;
     let csv = out.join("abdomen_study.csv");
-    write_bytes_atomic(&csv, abdomen_csv(report).as_bytes())?;
+    write_bytes_atomic(&csv, abdomen_csv(report)?.as_bytes())?;
     let mut written = vec![md, csv];
     if figures {
         let mut figs = Vec::new();
@@ -370,7 +388,7 @@ mod tests {
     fn abdomen_study_csv_and_the_fixed_abdomen_does_no_work() {
         let s = Scenario::monarch_default().resolve().unwrap();
         let report = run_abdomen_study(&s, vec![ModelKind::PrescribedThorax], 2).unwrap();
-        let csv = abdomen_csv(&report);
+        let csv = abdomen_csv(&report).unwrap();
         let lines: Vec<&str> = csv.lines().collect();
         assert_eq!(lines.len(), 1 + 3, "{csv}");
         let power_abdomen = |mode: &str| -> f64 {

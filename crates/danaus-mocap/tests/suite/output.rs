@@ -19,16 +19,27 @@ fn frames_csv_round_trips_the_records() {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header.len(), 61);
+    // Every column is `<quantity>_<unit>` with one of the units of docs/outputs.md.
+    for h in &header {
+        let unit = h.rsplit_once('_').map(|(_, u)| u);
+        assert!(
+            matches!(
+                unit,
+                Some("count" | "s" | "m" | "nd" | "deg" | "mps" | "mps2" | "N")
+            ),
+            "{h}"
+        );
+    }
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     for (line, f) in lines.zip(&out.frames) {
         let cells: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
         assert_eq!(cells.len(), header.len());
         assert_eq!(cells[0] as i64, f.frame);
-        assert!((cells[col("Q_R_23")] - f.q_r[(1, 2)]).abs() < 1e-12);
+        assert!((cells[col("q_r_23_nd")] - f.q_r[(1, 2)]).abs() < 1e-12);
         assert!((cells[col("phi_mean_deg")] - f.mean.phi.to_degrees()).abs() < 1e-8);
-        assert!((cells[col("theta_A_deg")] - f.theta_a.to_degrees()).abs() < 1e-8);
+        assert!((cells[col("theta_a_deg")] - f.theta_a.to_degrees()).abs() < 1e-8);
         let force = f.force.unwrap();
-        assert!((cells[col("F3_N")] - force.z).abs() < 1e-12 * (1.0 + force.z.abs()));
+        assert!((cells[col("fz_N")] - force.z).abs() < 1e-12 * (1.0 + force.z.abs()));
         // m a - m g e3.
         assert!((force.z - 3.079e-4 * (f.acceleration.z - 9.81)).abs() < 1e-15);
     }

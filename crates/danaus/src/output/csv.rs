@@ -53,11 +53,13 @@ pub enum Unit {
     Flag,
     /// A count or index written as an integer, `count`.
     Count,
+    /// A name (text, e.g. a model or a case), `name`.
+    Name,
 }
 
 impl Unit {
     /// Every unit, for parsing.
-    pub const ALL: [Unit; 16] = [
+    pub const ALL: [Unit; 17] = [
         Unit::Second,
         Unit::Hertz,
         Unit::Metre,
@@ -74,6 +76,7 @@ impl Unit {
         Unit::Dimensionless,
         Unit::Flag,
         Unit::Count,
+        Unit::Name,
     ];
 
     /// The suffix token in column names.
@@ -95,6 +98,7 @@ impl Unit {
             Unit::Dimensionless => "nd",
             Unit::Flag => "flag",
             Unit::Count => "count",
+            Unit::Name => "name",
         }
     }
 
