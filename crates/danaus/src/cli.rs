@@ -5,7 +5,8 @@
 //! ([`parse_args`]); warnings as `warning: <text>`, errors under `--strict` ([`Ui::warn`]).
 //!
 //! - `args`: [`Cli`] and [`Command`], the arguments and their value parsers.
-//! - `entry`: [`parse_args`], [`run_args`], [`main_entry`]: the one error contract.
+//! - `entry`: [`parse_args`], [`run_args`] (failing with a [`CliFailure`]: the one line and
+//!   the exit code), [`main_entry`]: the one error contract.
 //! - [`validity`]: the quasi-steady model's validity range (advance ratio, Reynolds).
 //!
 //! To add a command: a variant in [`Command`] and an arm in [`run`].
@@ -20,7 +21,7 @@ mod entry;
 pub mod validity;
 
 pub use args::{Cli, Command, DEFAULT_JOINT_FREQUENCY_HZ};
-pub use entry::{Parsed, main_entry, one_line, parse_args, run_args};
+pub use entry::{CliFailure, Parsed, main_entry, one_line, parse_args, run_args};
 
 /// What every command needs to know about the terminal.
 pub struct Ui {

@@ -70,19 +70,59 @@ fn clap_one_line(rendered: &str) -> String {
     }
 }
 
-/// Parses `args` (the first is the program name) and runs them; `Err` carries the one
-/// line that `main_entry` prints after `error: ` (usage errors folded as in
-/// [`parse_args`]); `--help` and `--version` print their text and succeed.
+/// A failed command line run: the one line `main_entry` prints after `error: ` and the
+/// process exit code (1 for every failure, clap's usage errors included; 2 is never used).
 ///
-/// The `String` error is for tests that match on the printed line; programs use
-/// [`parse_args`] and [`run`], whose errors are typed.
-pub fn run_args<I, T>(args: I) -> std::result::Result<(), String>
+/// It dereferences to the line, so `failure.contains("...")` reads like a match on what
+/// the user sees.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{line}")]
+pub struct CliFailure {
+    /// The error as one line ([`one_line`]), without the `error: ` prefix.
+    pub line: String,
+    /// The exit code of the binary.
+    pub exit_code: u8,
+}
+
+impl CliFailure {
+    /// The exit code of every failure.
+    pub const EXIT_CODE: u8 = 1;
+
+    /// The failure of `error`: [`one_line`] of it and [`Self::EXIT_CODE`].
+    pub fn new(error: &Error) -> Self {
+        CliFailure {
+            line: one_line(error),
+            exit_code: Self::EXIT_CODE,
+        }
+    }
+}
+
+impl std::ops::Deref for CliFailure {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.line
+    }
+}
+
+impl From<Error> for CliFailure {
+    fn from(error: Error) -> Self {
+        CliFailure::new(&error)
+    }
+}
+
+/// Parses `args` (the first is the program name) and runs them, as the binary does:
+/// `--help` and `--version` print their text and succeed; every error becomes a
+/// [`CliFailure`] (usage errors folded to one line as in [`parse_args`]).
+///
+/// # Errors
+/// [`CliFailure`]: the one line the binary prints and its exit code.
+pub fn run_args<I, T>(args: I) -> std::result::Result<(), CliFailure>
 where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
-    match parse_args(args).map_err(|e| one_line(&e))? {
-        Parsed::Run(cli) => run(cli).map_err(|e| one_line(&e)),
+    match parse_args(args)? {
+        Parsed::Run(cli) => Ok(run(cli)?),
         Parsed::Print(text) => {
             print!("{text}");
             Ok(())
@@ -90,22 +130,15 @@ where
     }
 }
 
-/// The binary's `main`: parse the process arguments, run, map every error (clap's
-/// included) to `error: <one line>` on stderr and exit code 1; `--help` / `--version`
+/// The binary's `main`: [`run_args`] on the process arguments; a failure prints
+/// `error: <one line>` on stderr and exits with its code (1); `--help` / `--version`
 /// print on stdout with exit code 0.
 pub fn main_entry() -> ExitCode {
-    let result = parse_args(std::env::args_os()).and_then(|parsed| match parsed {
-        Parsed::Run(cli) => run(cli),
-        Parsed::Print(text) => {
-            print!("{text}");
-            Ok(())
-        }
-    });
-    match result {
+    match run_args(std::env::args_os()) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {}", one_line(&e));
-            ExitCode::FAILURE
+        Err(f) => {
+            eprintln!("error: {}", f.line);
+            ExitCode::from(f.exit_code)
         }
     }
 }
