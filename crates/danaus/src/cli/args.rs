@@ -159,8 +159,8 @@ pub enum Command {
         scenario: Option<PathBuf>,
         /// The model: `prescribed-thorax` (alias `position`, `63`) = eq. (63) (3x3, fast),
         /// `prescribed-wings` (`thorax`, `62`) = eq. (62) (9x9, a few seconds) or `full`
-        /// (`57`) = eq. (57) driven by the (61) torques of the (62) orbit (27x27, about a
-        /// minute with joint feedback).
+        /// (`57`) = eq. (57) driven by the (61) torques of the (62) orbit (27x27, about
+        /// 1.5 minutes of CPU with the default joint feedback and convergence run).
         #[arg(long, default_value = "prescribed-thorax", value_parser = parse_model)]
         model: ModelKind,
         /// Relative tolerance of the integrator, overriding the scenario's `[integrator]`
