@@ -3,9 +3,6 @@
 //! the test harness's main thread allocates now and then while a test runs (seen in CI as
 //! 4 stray allocations in one of 50-evaluation windows, intermittently).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use danaus_dynamics::integrate::LieOde;
 use danaus_dynamics::options::AccelerationCoupling;
 use danaus_dynamics::{
@@ -15,34 +12,14 @@ use danaus_dynamics::{
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 use danaus_morphology::Insect;
+use danaus_test_support::allocations;
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
+/// The allocations the calling thread makes while running `f` (the counting allocator is
+/// the test binary's global allocator, see `tests/main.rs`).
 fn count<F: FnMut()>(mut f: F) -> usize {
-    let before = ALLOCATIONS.with(|c| c.get());
+    let before = allocations();
     f();
-    ALLOCATIONS.with(|c| c.get()) - before
+    allocations() - before
 }
 
 #[test]

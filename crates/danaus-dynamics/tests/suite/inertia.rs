@@ -2,9 +2,7 @@
 //! (eqs. 40, 55) against finite differences of `J_g` along the group, and the generalised
 //! forces (eqs. 49, 52, 53) against virtual work / power summed over points.
 
-mod common;
-
-use common::*;
+use super::common::*;
 use danaus_dynamics::config::{Configuration, Link, Vec15, Velocity};
 use danaus_dynamics::forces::{BodyLoad, aerodynamic_force, gravity_force, torque_force};
 use danaus_dynamics::inertia::{

@@ -1,11 +1,9 @@
 //! Error paths: bad right-hand sides, step-size underflow, step limits, bad options.
 
-mod integrator_problems;
-
+use super::integrator_problems::{SymmetricTop, body_initial_state};
 use danaus_dynamics::integrate::{
     IntegrationError, IntegratorOptions, Method, RhsError, State, Tangent, integrate,
 };
-use integrator_problems::{SymmetricTop, body_initial_state};
 use nalgebra::{Vector1, Vector2};
 use serde::Deserialize;
 use serde::de::IntoDeserializer;
@@ -293,7 +291,7 @@ fn bad_options_and_output_times_are_named() {
 
 #[test]
 fn outputs_at_t0_and_repeated_times_are_served() {
-    let osc = integrator_problems::Oscillator { omega: 2.0 };
+    let osc = super::integrator_problems::Oscillator { omega: 2.0 };
     let y0 = State::<0, 2>::new([], Vector2::new(1.0, 0.0));
     for options in [
         IntegratorOptions::default(),

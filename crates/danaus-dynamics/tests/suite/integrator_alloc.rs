@@ -1,51 +1,20 @@
 //! The integrators allocate nothing on the heap while stepping: a counting global
 //! allocator sees zero allocations during whole integrations that store no outputs.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use danaus_dynamics::integrate::{
     IntegratorOptions, LieOde, Method, RhsError, State, Tangent, integrate_observed,
 };
 use danaus_lie::{Mat3, Vec3, so3};
+use danaus_test_support::allocations;
 use nalgebra::SVector;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Only allocations made by the thread under test are counted (the test harness
-    /// allocates on its own threads meanwhile).
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-/// The number of allocations made by this thread while running `f`.
+/// The number of allocations made by this thread while running `f` (the counting
+/// allocator is the test binary's global allocator, see `tests/main.rs`).
 fn count_allocations<T>(f: impl FnOnce() -> T) -> (T, usize) {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
+    let before = allocations();
     let out = f();
-    COUNTING.with(|c| c.set(false));
-    (out, ALLOCATIONS.load(Ordering::SeqCst) - before)
+    (out, allocations() - before)
 }
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.with(Cell::get) {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 /// A coupled problem of the full model's shape, K = 4, M = 21: four bodies spinning with
 /// rates that are part of the vector state and a weak coupling through the attitudes.

@@ -1,13 +1,11 @@
 //! Invariants: energy and momentum of rigid bodies, tolerance proportionality of the
 //! adaptive method, and orthogonality of the attitudes over long runs.
 
-mod integrator_problems;
-
-use danaus_dynamics::integrate::{IntegratorOptions, Method, State, integrate, integrate_observed};
-use danaus_lie::{Mat3, Vec3, so3};
-use integrator_problems::{
+use super::integrator_problems::{
     Flapper, FreeRigidBody, HeavyTop, SymmetricTop, body_initial_state, distance, log_log_slope,
 };
+use danaus_dynamics::integrate::{IntegratorOptions, Method, State, integrate, integrate_observed};
+use danaus_lie::{Mat3, Vec3, so3};
 use nalgebra::Vector3;
 
 #[test]

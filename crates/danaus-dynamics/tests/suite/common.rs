@@ -6,8 +6,7 @@ use danaus_dynamics::config::{Configuration, Velocity};
 use danaus_dynamics::mass::{MassModel, RigidLink};
 use danaus_lie::so3::{exp, hat};
 use danaus_lie::{Mat3, Vec3};
-use rand::rngs::StdRng;
-use rand::{Rng, SeedableRng};
+use danaus_test_support::Rng;
 
 /// A rigid body as a finite set of point masses `(position in the body frame, mass)`.
 #[derive(Clone, Debug)]
@@ -147,23 +146,19 @@ pub fn sampled_butterfly() -> SampledButterfly {
     }
 }
 
-pub fn rng(seed: u64) -> StdRng {
-    StdRng::seed_from_u64(seed)
+pub fn rng(seed: u64) -> Rng {
+    Rng::new(seed)
 }
 
-pub fn random_vec(rng: &mut StdRng, scale: f64) -> Vec3 {
-    Vec3::new(
-        rng.random_range(-1.0..1.0),
-        rng.random_range(-1.0..1.0),
-        rng.random_range(-1.0..1.0),
-    ) * scale
+pub fn random_vec(rng: &mut Rng, scale: f64) -> Vec3 {
+    rng.vec3(scale)
 }
 
-pub fn random_rotation(rng: &mut StdRng) -> Mat3 {
+pub fn random_rotation(rng: &mut Rng) -> Mat3 {
     exp(&random_vec(rng, 2.0))
 }
 
-pub fn random_configuration(rng: &mut StdRng) -> Configuration {
+pub fn random_configuration(rng: &mut Rng) -> Configuration {
     Configuration {
         x: random_vec(rng, 0.1),
         r: random_rotation(rng),
@@ -175,7 +170,7 @@ pub fn random_configuration(rng: &mut StdRng) -> Configuration {
     }
 }
 
-pub fn random_velocity(rng: &mut StdRng) -> Velocity {
+pub fn random_velocity(rng: &mut Rng) -> Velocity {
     Velocity {
         x_dot: random_vec(rng, 1.0),
         omega: random_vec(rng, 10.0),
@@ -188,10 +183,10 @@ pub fn random_velocity(rng: &mut StdRng) -> Velocity {
 }
 
 /// A random O(1) mass model (random point clouds) for derivative checks.
-pub fn random_mass_model(rng: &mut StdRng) -> MassModel {
+pub fn random_mass_model(rng: &mut Rng) -> MassModel {
     let mut cloud = |n: usize| PointSet {
         points: (0..n)
-            .map(|_| (random_vec(rng, 1.0), rng.random_range(0.1..1.0)))
+            .map(|_| (random_vec(rng, 1.0), rng.uniform(0.1, 1.0)))
             .collect(),
     };
     let thorax = cloud(6);

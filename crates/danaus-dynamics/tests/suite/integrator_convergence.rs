@@ -1,13 +1,11 @@
 //! Convergence orders of the fixed-step methods, measured against closed-form solutions,
 //! and the order of the dense output.
 
-mod integrator_problems;
-
+use super::integrator_problems::{
+    Flapper, Oscillator, SymmetricTop, body_initial_state, distance, log_log_slope,
+};
 use danaus_dynamics::integrate::{
     IntegratorOptions, LieOde, Method, State, Stats, dopri5_step, integrate, rkmk4_step,
-};
-use integrator_problems::{
-    Flapper, Oscillator, SymmetricTop, body_initial_state, distance, log_log_slope,
 };
 use nalgebra::Vector2;
 

@@ -1,0 +1,9 @@
+//! The integration tests of `danaus-analysis`, one test binary; the modules live in
+//! `suite/`.
+
+mod suite {
+    mod full;
+    mod linear;
+    mod monarch;
+    mod sweep;
+}
