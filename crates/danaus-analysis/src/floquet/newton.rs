@@ -193,6 +193,7 @@ where
     // Brute force: the Poincare samples of a forward run from the initial condition.
     let mut convergence = Vec::new();
     let mut measured_rate = None;
+    let mut notes = Vec::new();
     if options.convergence_wingbeats > 0 {
         match map.iterate(p0, options.convergence_wingbeats) {
             Ok(samples) => {
@@ -208,8 +209,13 @@ where
                 }
                 measured_rate = measured_contraction(&convergence, options.newton_tolerance);
             }
-            Err(_) if verdict == Verdict::Unstable => {
-                // A diverging forward run may leave the model's domain: keep what we have.
+            Err(err) if verdict == Verdict::Unstable => {
+                // A diverging forward run may leave the model's domain: the verdict stands,
+                // and the report says why there is no measured convergence.
+                notes.push(format!(
+                    "the forward run of {} wingbeats stopped (the orbit is unstable): {err}",
+                    options.convergence_wingbeats
+                ));
             }
             Err(err) => return Err(err),
         }
@@ -241,7 +247,7 @@ where
         convergence,
         measured_rate,
         seconds: start.elapsed().as_secs_f64(),
-        notes: Vec::new(),
+        notes,
     })
 }
 

@@ -150,6 +150,9 @@ impl Default for FloquetOptions {
 
 impl FloquetOptions {
     /// Checks the fields, naming the first bad one.
+    ///
+    /// # Errors
+    /// [`AnalysisError::InvalidInput`] naming the field and why it is bad.
     pub fn validate(&self) -> Result<()> {
         let pos = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
@@ -192,10 +195,28 @@ impl FloquetOptions {
 
 const VELOCITY_LABELS: [&str; 3] = ["x_dot.x", "x_dot.y", "x_dot.z"];
 
-/// Analyses the periodic orbit of a [`FloquetProblem`].
+/// Analyses the periodic orbit of a [`FloquetProblem`]: Newton shooting for the fixed
+/// point of the stroke-to-stroke map, the monodromy and its multipliers, the verdict.
+/// For (62), when Newton from the initial condition stalls, it retries from the velocity
+/// of the (63) orbit (its fixed point, or 15 wingbeats of (63) through
+/// [`danaus_dynamics::run`] when Newton on (63) does not converge either).
+///
+/// ```
+/// use danaus_analysis::floquet::{FloquetOptions, FloquetProblem, analyse};
+/// use danaus_dynamics::ModelKind;
+/// let options = FloquetOptions { cross_check: false, convergence_wingbeats: 0, ..Default::default() };
+/// let r = analyse(&FloquetProblem::monarch(ModelKind::PrescribedThorax), &options)?;
+/// // The orbit flies forward and climbs (Fig. 13(c)), and it is stable: every multiplier
+/// // of the velocity's monodromy lies inside the unit circle.
+/// assert!(r.fixed_point[0] > 1.0 && r.fixed_point[2] < 0.0); // x_dot (m/s), NED: z down
+/// assert!(r.multipliers.iter().all(|m| m.modulus() < 1.0));
+/// # Ok::<(), danaus_analysis::AnalysisError>(())
+/// ```
 ///
 /// # Errors
-/// A model that cannot be built, failing integrations, Newton not converging.
+/// Invalid options or initial condition, a model that cannot be built, failing
+/// integrations (those of the (63) pre-run of a (62) retry included), Newton not
+/// converging, the eigen-decomposition failing.
 pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<FloquetReport> {
     options.validate()?;
     let body = Multibody::new(&problem.insect, problem.dynamics.clone())
@@ -206,7 +227,6 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
         .initial
         .validate()
         .map_err(|e| AnalysisError::dynamics("the initial condition", e))?;
-    let v0 = Vec3::from(problem.initial.velocity);
     let system = format!(
         "{}, {} model {}",
         problem.insect.name,
@@ -276,9 +296,9 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                 {
                     // Newton from the paper's initial condition can stall in a local minimum
                     // of the residual. Retry from the velocity of the (63) orbit (its
-                    // Newton fixed point; 15 wingbeats of (63) from the same start if that
-                    // fails), first with the thorax law's attitude and rate, then level-ish
-                    // attitudes at rest. (The 15-wingbeat velocity alone, 1e-9 from the
+                    // Newton fixed point; 15 wingbeats of (63) from the same start if Newton
+                    // on (63) does not converge), first with the thorax law's attitude and
+                    // rate, then level-ish attitudes at rest. (The 15-wingbeat velocity alone, 1e-9 from the
                     // fixed point, sent Newton at pitch 0 astray after a change of the
                     // aerodynamic coefficients; the fixed point converges.)
                     let mut p63 = problem.clone();
@@ -288,31 +308,16 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                         convergence_wingbeats: 0,
                         ..options.clone()
                     };
-                    let fixed63 = analyse(&p63, &o63)
-                        .ok()
-                        .map(|r| Vec3::new(r.fixed_point[0], r.fixed_point[1], r.fixed_point[2]));
-                    let m63 =
-                        PrescribedThoraxModel::new(model.multibody().clone(), k.clone(), k.clone());
-                    let y63 = PrescribedThoraxModel::<FlightKinematics, FlightKinematics>::state(
-                        &Vec3::zeros(),
-                        &v0,
-                    );
-                    let times: Vec<f64> = (1..=15).map(|i| t0 + i as f64 * k.period()).collect();
-                    let v63 = danaus_dynamics::integrate::integrate(
-                        &m63,
-                        t0,
-                        &y63,
-                        &times,
-                        &options.integrator,
-                    )
-                    .ok()
-                    .and_then(|s| {
-                        s.states
-                            .last()
-                            .map(|y| Vec3::new(y.vector[3], y.vector[4], y.vector[5]))
-                    })
-                    .unwrap_or(v0);
-                    let v63 = fixed63.unwrap_or(v63);
+                    let v63 = match analyse(&p63, &o63) {
+                        Ok(r) => Vec3::new(r.fixed_point[0], r.fixed_point[1], r.fixed_point[2]),
+                        // Newton on (63) stalling too is no failure of the retry: start from
+                        // the velocity after 15 wingbeats of (63) instead. Any other error
+                        // (a failing integration, bad options) is the caller's.
+                        Err(AnalysisError::NoConvergence { .. }) => {
+                            forward_63_velocity(model.multibody(), problem, options, 15)?
+                        }
+                        Err(e) => return Err(e),
+                    };
                     let mut last = first;
                     let starts = [
                         (
@@ -357,4 +362,39 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
             }
         }
     }
+}
+
+/// The thorax velocity `x_dot` after `wingbeats` wingbeats of model (63) from the problem's
+/// initial condition, through the one run loop [`danaus_dynamics::run`].
+///
+/// # Errors
+/// The run's error (it names the time and the cause), as [`AnalysisError::Dynamics`].
+fn forward_63_velocity(
+    body: &Multibody,
+    problem: &FloquetProblem,
+    options: &FloquetOptions,
+    wingbeats: usize,
+) -> Result<Vec3> {
+    let k = &problem.kinematics;
+    let spec = danaus_dynamics::Run {
+        kind: ModelKind::PrescribedThorax,
+        body,
+        kinematics: k,
+        initial: &problem.initial,
+        integrator: &options.integrator,
+    };
+    let end = problem.initial.time + wingbeats as f64 * k.period();
+    let mut x_dot = None;
+    danaus_dynamics::run(&spec, &[end], &mut |s| x_dot = Some(s.velocity.x_dot)).map_err(|e| {
+        AnalysisError::dynamics(
+            format!("{wingbeats} wingbeats of (63) for the retry start"),
+            e,
+        )
+    })?;
+    x_dot.ok_or_else(|| {
+        AnalysisError::invalid(
+            "the (63) run for the retry start",
+            format!("no sample reached at t = {end} s"),
+        )
+    })
 }

@@ -107,13 +107,6 @@ fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
     assert_eq!(r.verdict, Verdict::Unstable);
     assert_eq!(r.symmetry_multipliers.len(), 1);
     assert!((r.symmetry_multipliers[0].modulus() - 1.0).abs() < 1e-4);
-    let b = DMatrix::from_fn(9, 9, |i, j| r.cross_check_monodromy.as_ref().unwrap()[i][j]);
-    let other = eigen(&b).unwrap()[0].0.modulus();
-    assert!(
-        (other - r.max_modulus).abs() < 0.05 * r.max_modulus,
-        "variational {} vs central {other}",
-        r.max_modulus
-    );
     // Rebuild p* and displace it along the leading (real) eigenvector.
     let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default()).unwrap();
     let k = FlightKinematics::monarch_paper();
@@ -121,13 +114,13 @@ fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
     let mut coords: Vec<Coordinate> = (3..6).map(Coordinate::Vector).collect();
     coords.extend((0..3).map(|axis| Coordinate::Rotation { k: 0, axis }));
     coords.extend((6..9).map(Coordinate::Vector));
-    let labels = (0..9).map(|i| format!("c{i}")).collect();
+    let labels: Vec<String> = (0..9).map(|i| format!("c{i}")).collect();
     let map = PoincareMap::new(
         &model,
         0.0,
         k.period(),
-        coords,
-        labels,
+        coords.clone(),
+        labels.clone(),
         State::identity(),
         IntegratorOptions::adaptive(1e-10, 1e-12),
     )
@@ -151,6 +144,94 @@ fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
         "rebuilt p* residual {residual:e}"
     );
     assert!(r.multipliers[0].im == 0.0);
+    // The two monodromies of the report against the errors of each, estimated at p*
+    // (instead of a blanket 5 %):
+    // - central differences, step h: truncation by Richardson, |A(h) - A(2h)| / 3, plus
+    //   the integrator's noise rtol |P| / h;
+    // - variational: the integration error by halving the tolerances (an error
+    //   proportional to the tolerance halves with it: e ~ 2 |A(tol) - A(tol / 2)|), plus
+    //   the truncation of the right-hand side's central differences inside the
+    //   variational equations, by Richardson on `rhs_step`.
+    // To first order the leading multiplier moves by at most kappa |dA|_2 <= kappa |dA|_F
+    // (kappa = |y| |v| / |y^T v|, y and v its left and right eigenvectors); allowed: 10
+    // times that, as the error estimates are themselves estimates.
+    let var = DMatrix::from_fn(9, 9, |i, j| r.monodromy[i][j]);
+    let cd = DMatrix::from_fn(9, 9, |i, j| r.cross_check_monodromy.as_ref().unwrap()[i][j]);
+    let (tol, h, rhs_step) = (
+        options.integrator,
+        options.difference_step,
+        options.rhs_step,
+    );
+    let map_with = |integrator: IntegratorOptions, rhs_step: f64| {
+        PoincareMap::new(
+            &model,
+            0.0,
+            k.period(),
+            coords.clone(),
+            labels.clone(),
+            State::identity(),
+            integrator,
+        )
+        .unwrap()
+        .with_rhs_step(rhs_step)
+    };
+    let halved = IntegratorOptions {
+        rtol: tol.rtol / 2.0,
+        atol: tol.atol / 2.0,
+        ..tol
+    };
+    let base = map_with(tol, rhs_step);
+    let (end, cd_h) = base.jacobian_central(&pstar, h).unwrap();
+    let (_, cd_2h) = base.jacobian_central(&pstar, 2.0 * h).unwrap();
+    let (_, var_p) = base.jacobian_variational::<90>(&pstar).unwrap();
+    let (_, var_half) = map_with(halved, rhs_step)
+        .jacobian_variational::<90>(&pstar)
+        .unwrap();
+    let (_, var_2rhs) = map_with(tol, 2.0 * rhs_step)
+        .jacobian_variational::<90>(&pstar)
+        .unwrap();
+    let noise = tol.rtol * end.vector.amax().max(1.0) / h;
+    let error = (&cd_h - &cd_2h).abs() / 3.0
+        + DMatrix::from_element(9, 9, noise)
+        + (&var_p - &var_half).abs() * 2.0
+        + (&var_p - &var_2rhs).abs() / 3.0;
+    let right = eigen(&var).unwrap();
+    let (mu, v) = &right[0];
+    let left = eigen(&var.transpose()).unwrap();
+    let (_, y) = left
+        .iter()
+        .min_by(|a, b| {
+            let d = |z: &danaus_analysis::floquet::Complex| (z.re - mu.re).hypot(z.im - mu.im);
+            d(&a.0).total_cmp(&d(&b.0))
+        })
+        .unwrap();
+    let norm = |u: &[danaus_analysis::floquet::Complex]| {
+        u.iter()
+            .map(|z| z.re * z.re + z.im * z.im)
+            .sum::<f64>()
+            .sqrt()
+    };
+    let (yv_re, yv_im) = y.iter().zip(v).fold((0.0, 0.0), |(re, im), (a, b)| {
+        (
+            re + a.re * b.re - a.im * b.im,
+            im + a.re * b.im + a.im * b.re,
+        )
+    });
+    let kappa = norm(y) * norm(v) / yv_re.hypot(yv_im);
+    let allowed = 10.0 * kappa * error.norm();
+    let other = eigen(&cd).unwrap()[0].0.modulus();
+    let diff = (other - r.max_modulus).abs();
+    eprintln!(
+        "leading multiplier: variational {} vs central {other}: {diff:.3e}, allowed {allowed:.3e} (kappa {kappa:.2}, |dA|_F {:.3e}, |A_var - A_cd|_F {:.3e})",
+        r.max_modulus,
+        error.norm(),
+        (&var - &cd).norm()
+    );
+    assert!(
+        diff < allowed,
+        "variational {} vs central {other}: {diff:e} >= {allowed:e}",
+        r.max_modulus
+    );
     let v: Vec<f64> = r.slowest_mode.iter().map(|(_, z)| z.re * 1e-4).collect();
     let iterates = map.iterate(&map.retract(&pstar, &v), 6).unwrap();
     let d: Vec<f64> = iterates
