@@ -379,6 +379,21 @@ impl AbdomenStudyReport {
 
 /// Runs the study: every (model, mode) case in parallel (rayon).
 ///
+/// ```
+/// use danaus_analysis::abdomen::{AbdomenStudyInput, study};
+/// use danaus_dynamics::ModelKind;
+/// use danaus_kinematics::AbdomenMode;
+/// let mut input = AbdomenStudyInput::monarch();
+/// input.models = vec![ModelKind::PrescribedThorax]; // (63) only, 4 wingbeats: a quick look
+/// (input.wingbeats, input.average_wingbeats, input.samples_per_wingbeat) = (4, 2, 16);
+/// let report = study(&input)?;
+/// assert_eq!(report.cases.len(), 3); // measured, fixed, opposite abdomen
+/// // A fixed abdomen joint does no work (the joint does not move).
+/// let fixed = report.case(ModelKind::PrescribedThorax, AbdomenMode::Fixed).unwrap();
+/// assert!(fixed.joint_power[2].abs() < 1e-12);
+/// # Ok::<(), danaus_analysis::AnalysisError>(())
+/// ```
+///
 /// # Errors
 /// Invalid input, a model that cannot be built, or a failing simulation (named by case).
 pub fn study(input: &AbdomenStudyInput) -> Result<AbdomenStudyReport> {

@@ -344,6 +344,26 @@ impl<T: JointTorques> LieOde<4, 18> for FullModel<T> {
 }
 
 /// Prescribed wings and abdomen, eq. (62): the thorax position and attitude are free.
+///
+/// ```
+/// use danaus_dynamics::integrate::IntegratorOptions;
+/// use danaus_dynamics::{DynamicsOptions, Multibody, PrescribedWingsModel, simulate};
+/// use danaus_kinematics::FlightKinematics;
+/// use danaus_lie::Vec3;
+/// use danaus_morphology::Insect;
+///
+/// let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default())?;
+/// let k = FlightKinematics::monarch_paper();
+/// let (th, period) = (k.thorax(0.0), k.period());
+/// let y0 = PrescribedWingsModel::<FlightKinematics>::state(
+///     &Vec3::zeros(), &th.attitude, &Vec3::new(1.0, 0.0, -0.3), &th.angular_velocity);
+/// let model = PrescribedWingsModel::new(body, k);
+/// let opts = IntegratorOptions::adaptive(1e-9, 1e-12);
+/// let traj = simulate(&model, 0.0, &y0, &[0.5 * period, period], &opts)?;
+/// // Mirror-symmetric wings: the thorax stays in its plane of symmetry, y = 0.
+/// assert!(traj.samples.iter().all(|s| s.configuration.x.y.abs() < 1e-9));
+/// # Ok::<(), danaus_dynamics::DynamicsError>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct PrescribedWingsModel<P: JointMotion = FlightKinematics> {
     body: Multibody,

@@ -195,6 +195,10 @@ impl Multibody {
     }
 
     /// Rejects NaN/infinite entries and attitudes off SO(3).
+    ///
+    /// # Errors
+    /// [`DynamicsError::NonFinite`] naming the time and the quantity, or
+    /// [`DynamicsError::NotARotation`] naming the body.
     pub fn check(&self, t: f64, g: &Configuration, xi: &Velocity) -> Result<(), DynamicsError> {
         if !t.is_finite() {
             return Err(DynamicsError::NonFinite {

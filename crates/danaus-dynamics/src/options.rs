@@ -81,6 +81,9 @@ impl DynamicsOptions {
     }
 
     /// Checks the fields, naming the first bad one.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidOption`] naming the field and why it is bad.
     pub fn validate(&self) -> Result<(), DynamicsError> {
         if let Some(k) = self.wind.iter().position(|w| !w.is_finite()) {
             return Err(DynamicsError::InvalidOption {

@@ -49,6 +49,19 @@ impl WingAngles {
 }
 
 /// The wing attitude `Q_R` of eq. (3) or `Q_L` of eq. (6) for stroke-plane angle `beta`.
+///
+/// ```
+/// use danaus_lie::wing::{angles_from_attitude, attitude, mirror};
+/// use danaus_lie::{WingAngles, WingSide};
+/// let (beta, angles) = (0.3, WingAngles::new(0.8, -0.2, 0.1)); // phi, theta, psi (rad)
+/// let q_r = attitude(WingSide::Right, beta, &angles);
+/// let q_l = attitude(WingSide::Left, beta, &angles);
+/// // The wings are mirror images in the b_x-b_z plane, and the inverse map round-trips.
+/// assert!((mirror(&q_r) - q_l).norm() < 1e-15);
+/// let back = angles_from_attitude(WingSide::Right, beta, &q_r)?;
+/// assert!((back.to_vector() - angles.to_vector()).norm() < 1e-14);
+/// # Ok::<(), danaus_lie::LieError>(())
+/// ```
 #[inline]
 pub fn attitude(side: WingSide, beta: f64, angles: &WingAngles) -> Mat3 {
     let sign = side_sign(side);
@@ -218,6 +231,22 @@ fn flip_xz(a: &Mat3) -> Mat3 {
 
 /// The wing angular velocity `Omega_R` (eq. 5) or `Omega_L` (eq. 8), relative to the
 /// thorax and resolved in the wing frame, from the Euler angles and their rates.
+///
+/// ```
+/// use danaus_lie::wing::{angular_velocity, attitude};
+/// use danaus_lie::{WingAngles, WingSide, so3};
+/// // Angles moving at constant rates: Q(t)^T Q(t + h) = exp(h Omega^) + O(h^2), so the
+/// // central difference vee(Q(t-h)^T Q(t+h)) / 2h = Omega + O(h^2).
+/// let (a, w) = (WingAngles::new(0.8, -0.2, 0.1), WingAngles::new(30.0, -12.0, 5.0));
+/// let q = |t: f64| {
+///     let angles = WingAngles::from_vector(&(a.to_vector() + w.to_vector() * t));
+///     attitude(WingSide::Left, 0.3, &angles)
+/// };
+/// let h = 1e-5;
+/// let fd = so3::log(&(q(-h).transpose() * q(h))) / (2.0 * h);
+/// let omega = angular_velocity(WingSide::Left, &a, &w);
+/// assert!((fd - omega).norm() < 1e-6 * omega.norm());
+/// ```
 #[inline]
 pub fn angular_velocity(side: WingSide, angles: &WingAngles, rates: &WingAngles) -> Vec3 {
     angular_velocity_map(side, angles) * rates.to_vector()

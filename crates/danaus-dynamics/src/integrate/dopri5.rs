@@ -102,8 +102,12 @@ pub struct Dopri5Step<const K: usize, const M: usize> {
 }
 
 /// One step of Dormand-Prince 5(4) in Munthe-Kaas form with a given `h` (no error
-/// control): seven right-hand-side evaluations. Fails with
-/// [`IntegrationError::StepTooLarge`] if a stage turns an attitude by `pi` or more.
+/// control): seven right-hand-side evaluations.
+///
+/// # Errors
+/// [`IntegrationError::StepTooLarge`] if a stage turns an attitude by `pi` or more; the
+/// right-hand side's error ([`IntegrationError::Rhs`]) or [`IntegrationError::NonFinite`]
+/// otherwise.
 pub fn dopri5_step<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
     ode: &O,
     t: f64,

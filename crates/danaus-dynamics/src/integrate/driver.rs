@@ -38,6 +38,9 @@ impl<const K: usize, const M: usize> Solution<K, M> {
 /// assert!((r[(1, 0)] - 1f64.sin()).abs() < 1e-12);
 /// # Ok::<(), danaus_dynamics::integrate::IntegrationError>(())
 /// ```
+///
+/// # Errors
+/// As [`integrate_observed`].
 pub fn integrate<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
     ode: &O,
     t0: f64,
@@ -63,6 +66,13 @@ pub fn integrate<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
 /// Like [`integrate`], but hands each output state to `observer` instead of storing it,
 /// and returns only the statistics. On error the observer has seen every output time
 /// before the failure.
+///
+/// # Errors
+/// [`IntegrationError::InvalidInput`] for bad options or output times;
+/// [`IntegrationError::Rhs`] when the right-hand side fails, [`IntegrationError::NonFinite`]
+/// when the state stops being finite, [`IntegrationError::StepSizeUnderflow`],
+/// [`IntegrationError::MaxStepsExceeded`] or [`IntegrationError::StepTooLarge`] when the
+/// step control gives up; each names the time.
 pub fn integrate_observed<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
     ode: &O,
     t0: f64,

@@ -20,8 +20,10 @@ pub const RK4_B: [f64; 4] = [1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0];
 /// `u_k` (`R_k = R_k0 exp(u_k)`, `u_k' = J_r(u_k)^{-1} w_k`), exact `dexp^{-1}`, then
 /// `R_k1 = R_k0 exp(u_k(h))`. Global order 4; four right-hand-side evaluations.
 ///
-/// Fails with [`IntegrationError::StepTooLarge`] if a stage would turn an attitude by
-/// `pi` or more, and with the right-hand side's error or a non-finite value otherwise.
+/// # Errors
+/// [`IntegrationError::StepTooLarge`] if a stage would turn an attitude by `pi` or more;
+/// the right-hand side's error ([`IntegrationError::Rhs`]) or
+/// [`IntegrationError::NonFinite`] otherwise.
 pub fn rkmk4_step<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
     ode: &O,
     t: f64,
@@ -66,6 +68,10 @@ pub const CG3_B: [f64; 3] = [13.0 / 51.0, -2.0 / 3.0, 24.0 / 17.0];
 /// `R_i = R_0 exp(h a_i1 w_1) ... exp(h a_i,i-1 w_i-1)`, and
 /// `R_1 = R_0 exp(h b_1 w_1) ... exp(h b_s w_s)`; the vector part is plain Runge-Kutta.
 /// No `dexp^{-1}` is needed. Three right-hand-side evaluations per step.
+///
+/// # Errors
+/// The right-hand side's error ([`IntegrationError::Rhs`]) or
+/// [`IntegrationError::NonFinite`].
 pub fn crouch_grossman3_step<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
     ode: &O,
     t: f64,

@@ -101,6 +101,9 @@ impl IntegratorOptions {
     }
 
     /// Checks every field, naming the first bad one.
+    ///
+    /// # Errors
+    /// [`IntegrationError::InvalidInput`] naming the field and why it is bad.
     pub fn validate(&self) -> Result<(), IntegrationError> {
         let bad = |field: &str, reason: String| {
             Err(IntegrationError::InvalidInput {
