@@ -5,6 +5,7 @@ mod suite {
     mod analysis_cli;
     mod cli_errors;
     mod end_to_end;
+    mod features;
     mod mcap_readback;
     mod mocap_outputs;
     mod recorded_trial;

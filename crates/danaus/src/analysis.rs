@@ -75,6 +75,7 @@ pub fn floquet_json(report: &floquet::FloquetReport) -> Result<String> {
 
 /// Writes `floquet.md`, `floquet.json` and the two figures into `out`; figure failures go
 /// to `warn`. Returns the files written.
+#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
 pub fn write_floquet(
     out: &Path,
     report: &floquet::FloquetReport,
@@ -88,6 +89,7 @@ pub fn write_floquet(
     let json = out.join("floquet.json");
     write_bytes_atomic(&json, floquet_json(report)?.as_bytes())?;
     let mut written = vec![md, json];
+    #[cfg(feature = "figures")]
     if figures {
         let figs = [
             (
@@ -187,6 +189,7 @@ pub fn abdomen_csv(report: &AbdomenStudyReport) -> String {
 ///
 /// # Errors
 /// The output directory or a file cannot be written.
+#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
 pub fn write_abdomen_study(
     out: &Path,
     report: &AbdomenStudyReport,
@@ -205,6 +208,7 @@ pub fn write_abdomen_study(
     let csv = out.join("abdomen_study.csv");
     write_bytes_atomic(&csv, abdomen_csv(report).as_bytes())?;
     let mut written = vec![md, csv];
+    #[cfg(feature = "figures")]
     if figures {
         let mut figs = Vec::new();
         for model in abdomen::DEFAULT_MODELS {
@@ -265,6 +269,7 @@ pub fn is_full_2d_grid(spec: &SweepSpec, result: &SweepResult) -> bool {
 }
 
 /// Writes the sweep CSV (and, for a complete 2-D grid, a heat map of the first output).
+#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
 pub fn write_sweep(
     out: &Path,
     spec: &SweepSpec,
@@ -277,6 +282,7 @@ pub fn write_sweep(
     let csv = out.join(sweep_file_name(shard));
     write_bytes_atomic(&csv, result.to_csv().as_bytes())?;
     let mut written = vec![csv];
+    #[cfg(feature = "figures")]
     if figures && is_full_2d_grid(spec, result) {
         let nx = spec.parameters[0].count.unwrap_or(0);
         let ny = spec.parameters[1].count.unwrap_or(0);

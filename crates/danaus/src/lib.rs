@@ -36,6 +36,7 @@ pub mod analysis;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod error;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod mocap;
 pub mod output;

@@ -215,6 +215,7 @@ pub fn write_synthetic_trial(path: &Path) -> Result<PathBuf> {
 /// `kinematics.toml` (the fit, loadable as a scenario's `kinematics = { file = .. }`),
 /// `summary.txt` and, if `figures`, the fitted-kinematics and measured-thorax figures.
 /// Every file is written atomically; figure failures become warnings.
+#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
 pub fn write_outputs(
     dir: &Path,
     fit: &MocapFit,
@@ -233,6 +234,7 @@ pub fn write_outputs(
     let text = danaus_mocap::summary_table(&fit.processed, Some(&fit.fit));
     write_bytes_atomic(&summary, text.as_bytes())?;
     written.push(summary);
+    #[cfg(feature = "figures")]
     if figures {
         // Figure titles name the trial by its file stem, not by the path it was given as.
         let mut titled = fit.clone();

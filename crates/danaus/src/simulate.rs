@@ -7,7 +7,7 @@
 //! kinematics, through danaus-dynamics' one run loop `run`.
 //!
 //! An independent closed-form implementation of (63), the cross-check of the dynamics
-//! crate's `PrescribedThoraxModel`, lives in the integration tests (`tests/tests/reference_63.rs`).
+//! crate's `PrescribedThoraxModel`, lives in the integration tests (`tests/tests/suite/reference_63.rs`).
 
 use std::time::Instant;
 

@@ -3,17 +3,18 @@
 //! - [`run_dir`]: [`RunDir`], a run's files published all together with a
 //!   `manifest.json`, or not at all.
 //! - [`csv`]: the CSV convention (units in every column name) and `trajectory.csv`.
-//! - [`mcap`]: `trajectory.mcap` for Foxglove, streamed sample by sample.
+//! - [`mcap`]: `trajectory.mcap` for Foxglove, streamed sample by sample (feature `mcap`).
 //! - [`atomic`]: one file written atomically (for single-file outputs).
-//! - [`TrajectoryWriter`]: `trajectory.csv` and `trajectory.mcap` together, one
-//!   [`Sample`] at a time, in constant memory.
-//! - [`write_run`], [`finish_run`], [`add_figures`], [`write_figures`]: the outputs of a
-//!   `simulate` run and of figures.
+//! - [`TrajectoryWriter`]: `trajectory.csv` and `trajectory.mcap` (feature `mcap`)
+//!   together, one [`Sample`] at a time, in constant memory.
+//! - [`write_run`], [`finish_run`]: the outputs of a `simulate` run; `add_figures`,
+//!   `write_figures` and the other figure writers (feature `figures`).
 //!
 //! `docs/outputs.md` describes the files, the CSV convention and the cost per sample.
 
 pub mod atomic;
 pub mod csv;
+#[cfg(feature = "mcap")]
 pub mod mcap;
 pub mod run_dir;
 
@@ -26,12 +27,14 @@ use std::path::{Path, PathBuf};
 use danaus_morphology::Insect;
 
 use crate::error::Result;
+#[cfg(feature = "figures")]
 use crate::figures::{Figure, HeatMap};
 use crate::resolve::Resolved;
 use crate::simulate::{Sample, Trajectory};
 
 /// `trajectory.csv` and `trajectory.mcap` of a [`RunDir`], written as the samples come
 /// (e.g. from the integrator's per-sample callback): memory does not grow with the run.
+/// Without the feature `mcap` only `trajectory.csv` is written.
 ///
 /// ```
 /// # use danaus::{Duration, Scenario, simulate};
@@ -47,22 +50,25 @@ use crate::simulate::{Sample, Trajectory};
 /// }
 /// writer.finish()?;
 /// let files = run.commit()?;
-/// assert_eq!(files.len(), 3); // trajectory.csv, trajectory.mcap, manifest.json
+/// // trajectory.csv, trajectory.mcap (feature `mcap`), manifest.json
+/// assert_eq!(files.len(), if cfg!(feature = "mcap") { 3 } else { 2 });
 /// # Ok::<(), danaus::Error>(())
 /// ```
 #[derive(Debug)]
 pub struct TrajectoryWriter {
     csv: csv::TrajectoryCsv<RunFile>,
+    #[cfg(feature = "mcap")]
     mcap: mcap::McapStream<RunFile>,
 }
 
 impl TrajectoryWriter {
     /// File name of the trajectory table.
     pub const CSV: &'static str = "trajectory.csv";
-    /// File name of the MCAP recording.
+    /// File name of the MCAP recording (written with the feature `mcap`).
     pub const MCAP: &'static str = "trajectory.mcap";
 
-    /// Creates `trajectory.csv` and `trajectory.mcap` in `run` for `insect`.
+    /// Creates `trajectory.csv` and (feature `mcap`) `trajectory.mcap` in `run` for
+    /// `insect`.
     ///
     /// # Errors
     /// [`crate::Error::Write`] / [`crate::Error::Mcap`] when a file cannot be created or
@@ -70,11 +76,18 @@ impl TrajectoryWriter {
     pub fn create(run: &mut RunDir, insect: &Insect) -> Result<Self> {
         let csv_file = run.create_file(Self::CSV)?;
         let csv_path = csv_file.final_path().to_path_buf();
-        let mcap_file = run.create_file(Self::MCAP)?;
-        let mcap_path = mcap_file.final_path().to_path_buf();
+        #[cfg(feature = "mcap")]
+        let mcap = {
+            let mcap_file = run.create_file(Self::MCAP)?;
+            let mcap_path = mcap_file.final_path().to_path_buf();
+            mcap::McapStream::new(mcap_file, insect, &mcap_path)?
+        };
+        #[cfg(not(feature = "mcap"))]
+        let _ = insect;
         Ok(Self {
             csv: csv::TrajectoryCsv::new(csv_file, &csv_path)?,
-            mcap: mcap::McapStream::new(mcap_file, insect, &mcap_path)?,
+            #[cfg(feature = "mcap")]
+            mcap,
         })
     }
 
@@ -84,7 +97,9 @@ impl TrajectoryWriter {
     /// As [`csv::TrajectoryCsv::push`] and [`mcap::McapStream::push`].
     pub fn push(&mut self, s: &Sample) -> Result<()> {
         self.csv.push(s)?;
-        self.mcap.push(s)
+        #[cfg(feature = "mcap")]
+        self.mcap.push(s)?;
+        Ok(())
     }
 
     /// Finishes both files (the MCAP summary, flush, sync).
@@ -93,15 +108,18 @@ impl TrajectoryWriter {
     /// As [`csv::TrajectoryCsv::finish`] and [`mcap::McapStream::finish`].
     pub fn finish(self) -> Result<()> {
         self.csv.finish()?.finish()?;
-        self.mcap.finish()?.finish()
+        #[cfg(feature = "mcap")]
+        self.mcap.finish()?.finish()?;
+        Ok(())
     }
 }
 
 /// Writes every output of a `simulate` run and publishes them together at `dir`:
 /// `trajectory.csv`, `trajectory.mcap`, `scenario.toml` (the scenario as run), the
 /// figures if `figures` (against the measured trial when the scenario's kinematics were
-/// fitted to one) and `manifest.json`. Figure failures (e.g. no usable font) are
-/// reported through `warn` and do not fail the run. Returns the files published.
+/// fitted to one) and `manifest.json`. Figure failures (e.g. no usable font, or a build
+/// without the feature `figures`) are reported through `warn` and do not fail the run.
+/// Returns the files published.
 ///
 /// # Errors
 /// Any error of [`RunDir`] or [`TrajectoryWriter`]; nothing is published then.
@@ -139,6 +157,11 @@ pub fn finish_run(
         "scenario.toml",
         resolved.scenario.to_toml_string()?.as_bytes(),
     )?;
+    #[cfg(not(feature = "figures"))]
+    if figures {
+        warn("figures not drawn: danaus was built without the feature `figures`".to_string());
+    }
+    #[cfg(feature = "figures")]
     if figures {
         // A scenario whose kinematics come from a trial is drawn against that trial
         // (fitted once, when the scenario was resolved).
@@ -159,6 +182,7 @@ pub fn finish_run(
     run.commit()
 }
 
+#[cfg(feature = "figures")]
 /// Renders each figure as `<stem>.png` and `<stem>.svg` into `run`. A figure that cannot
 /// be drawn (a missing font must not fail a run whose numbers are fine) is a warning.
 ///
@@ -185,6 +209,7 @@ pub fn add_figures(
     Ok(())
 }
 
+#[cfg(feature = "figures")]
 /// Renders a heat map as `<stem>.png` and `<stem>.svg` into `run`; a heat map that
 /// cannot be drawn is a warning.
 ///
@@ -212,6 +237,7 @@ pub fn add_heat_map(
     }
 }
 
+#[cfg(feature = "figures")]
 /// Writes figures into an existing directory, each file atomically, turning each failure
 /// into a warning. Returns the files written. (For commands not yet on [`RunDir`]; a run
 /// uses [`add_figures`].)
@@ -230,6 +256,7 @@ pub fn write_figures(
     written
 }
 
+#[cfg(feature = "figures")]
 /// Writes `fig` as `<stem>.png` and `<stem>.svg` in `dir`, each atomically. Returns the
 /// two paths.
 ///
@@ -246,6 +273,7 @@ pub fn write_figure(dir: &Path, stem: &str, fig: &Figure) -> Result<Vec<PathBuf>
     Ok(vec![png, svg])
 }
 
+#[cfg(feature = "figures")]
 /// Writes a heat map as `<stem>.png` and `<stem>.svg` in `dir`, each atomically.
 ///
 /// # Errors

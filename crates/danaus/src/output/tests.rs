@@ -22,19 +22,15 @@ fn a_run_publishes_its_files_with_a_manifest_that_matches_them() {
     let parent = tempfile::tempdir().unwrap();
     let out = parent.path().join("out");
     let written = write_run(&out, &s, &t, false, &mut |w| panic!("{w}")).unwrap();
-    assert_eq!(
-        names(&out),
-        [
-            "manifest.json",
-            "scenario.toml",
-            "trajectory.csv",
-            "trajectory.mcap"
-        ]
-    );
+    let mut expected = vec!["manifest.json", "scenario.toml", "trajectory.csv"];
+    if cfg!(feature = "mcap") {
+        expected.push("trajectory.mcap");
+    }
+    assert_eq!(names(&out), expected);
     assert_eq!(written.last().unwrap(), &out.join(MANIFEST));
     let m: Manifest = serde_json::from_slice(&std::fs::read(out.join(MANIFEST)).unwrap()).unwrap();
     assert_eq!(m.command, "simulate");
-    assert_eq!(m.files.len(), 3);
+    assert_eq!(m.files.len(), expected.len() - 1); // the manifest does not list itself
     for f in &m.files {
         let len = std::fs::metadata(out.join(&f.name)).unwrap().len();
         assert_eq!(len, f.bytes, "{}", f.name);
@@ -60,6 +56,7 @@ fn a_run_that_fails_part_way_leaves_the_previous_run_untouched() {
     assert_eq!(names(parent.path()), ["out"], "no temporary directory left");
 }
 
+#[cfg(feature = "figures")]
 #[test]
 fn a_figure_that_cannot_be_written_is_a_warning_not_a_failure() {
     let (_, t) = short();
