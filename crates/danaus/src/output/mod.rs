@@ -193,11 +193,24 @@ pub fn add_figures(
     figures: &[(&str, Figure)],
     warn: &mut dyn FnMut(String),
 ) -> Result<()> {
-    for (stem, fig) in figures {
-        let png = format!("{stem}.png");
-        let svg = format!("{stem}.svg");
-        let drawn = crate::figures::render_png(fig, Path::new(&png))
-            .and_then(|p| crate::figures::render_svg(fig, Path::new(&svg)).map(|s| (p, s)));
+    // Drawing is the cost (plotters rasterises and lays out text); every PNG and SVG is
+    // drawn on its own rayon task, then the files are written in order.
+    use rayon::prelude::*;
+    /// The PNG and SVG names of a figure and its drawn bytes and text.
+    type Drawn = (String, String, Result<(Vec<u8>, String)>);
+    let drawn: Vec<Drawn> = figures
+        .par_iter()
+        .map(|(stem, fig)| {
+            let png = format!("{stem}.png");
+            let svg = format!("{stem}.svg");
+            let (p, s) = rayon::join(
+                || crate::figures::render_png(fig, Path::new(&png)),
+                || crate::figures::render_svg(fig, Path::new(&svg)),
+            );
+            (png, svg, p.and_then(|p| s.map(|s| (p, s))))
+        })
+        .collect();
+    for ((stem, _), (png, svg, drawn)) in figures.iter().zip(drawn) {
         match drawn {
             Ok((p, s)) => {
                 run.write_bytes(&png, &p)?;
