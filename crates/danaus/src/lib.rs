@@ -41,6 +41,7 @@ pub mod analysis;
 pub mod cli;
 pub mod control;
 pub mod error;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod loads;
 pub mod mocap;

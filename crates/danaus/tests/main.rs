@@ -1,0 +1,12 @@
+//! The integration tests of the `danaus` facade, one test binary; the modules live in
+//! `suite/`.
+
+mod suite {
+    mod cli_binary;
+    mod cli_edges;
+    mod control_cli;
+    mod embedded_data;
+    mod fuzz_corpus;
+    mod loads;
+    mod mocap_cli;
+}
