@@ -3,8 +3,9 @@
 //! The facade of the Danaus workspace: flight dynamics of flapping-wing flyers, the Monarch
 //! butterfly first. It ties the crates together and owns the `danaus` command line.
 //!
-//! - `cli` (feature `cli`, default on): the `danaus` command line (simulate, mocap, morphology, synthetic-trial,
-//!   floquet, abdomen-study, sweep, sweep-merge).
+//! - `cli` (feature `cli`, default on, implies `figures` and `mcap`): the `danaus` command
+//!   line (simulate, mocap, morphology, synthetic-trial, floquet, abdomen-study, sweep,
+//!   sweep-merge, loads, trim, fly, fly-merge, completions).
 //! - [`analysis`]: the analysis commands (danaus-analysis on scenarios and files).
 //! - [`control`]: free flight on scenarios: trim, closed-loop flight, Monte Carlo
 //!   (danaus-control).
@@ -17,8 +18,8 @@
 //! - [`mod@simulate`]: [`simulate()`] a scenario into a [`Trajectory`] of [`Sample`]s.
 //! - [`loads`]: [`loads::tethered_loads`], the cycle-mean loads of a held body.
 //! - [`mocap`]: motion-capture trial -> processed frames and fitted kinematics.
-//! - [`output`]: atomic file writing, the trajectory CSV, MCAP for Foxglove.
-//! - [`figures`]: plotters figures (PNG + SVG) like the paper's Figs. 11-13.
+//! - [`output`]: atomic file writing, the trajectory CSV, MCAP for Foxglove (feature `mcap`).
+//! - [`figures`] (feature `figures`): plotters figures (PNG + SVG) like the paper's Figs. 11-13.
 //!
 //! ```
 //! use danaus::{Duration, Scenario, simulate};

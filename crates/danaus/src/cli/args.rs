@@ -365,6 +365,13 @@ pub enum Command {
         /// studied). The scenario's `[dynamics]`, `[integrator]` and `[initial]` are used.
         #[arg(long, value_parser = parse_abdomen_model)]
         model: Option<ModelKind>,
+        /// Run the free-thorax model (62) open loop, as the paper does. Its orbit is
+        /// unstable (it tumbles within a few wingbeats), so by default (62) is flown closed
+        /// loop instead: each abdomen mode trimmed for the recorded forward flight and held
+        /// by the per-wingbeat LQR (danaus-control), written to
+        /// abdomen_study_closed_loop.json and .md. (63) always runs open loop.
+        #[arg(long)]
+        open_loop: bool,
         /// Skip the figures.
         #[arg(long)]
         no_figures: bool,

@@ -9,15 +9,19 @@
 //!   (`--gust step:x:0.05@0.5`), parsed with typed errors naming the key.
 //! - [`fly`](mod@fly): [`FlyRequest`], [`fly_trimmed`] -> [`Flight`] (per-wingbeat log,
 //!   samples for `trajectory.csv` / `trajectory.mcap`, the `closed_loop.json` report).
+//! - [`abdomen`]: [`closed_loop_abdomen`], Fig. 13 for the free thorax (62) in closed
+//!   loop, the default of `danaus abdomen-study` for (62).
 //! - [`monte_carlo`](mod@monte_carlo): [`monte_carlo_shard`] over perturbed starts, one
 //!   shard `I/N` at a time, [`MonteCarloTable`] as CSV, its summary, and the merge of
 //!   shards byte for byte into the unsharded result.
 
+pub mod abdomen;
 pub mod fly;
 pub mod monte_carlo;
 pub mod perturb;
 pub mod trim;
 
+pub use abdomen::closed_loop_abdomen;
 pub use fly::{
     Controller as ControllerKind, FLY_CONTROLS, Flight, FlyRequest, WingbeatRecord, fly_trimmed,
 };

@@ -314,6 +314,9 @@ pub(super) fn encode_png(rgb: &[u8], size: (u32, u32), name: &Path) -> Result<Ve
     let mut encoder = png::Encoder::new(&mut bytes, size.0, size.1);
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
+    // Fast deflate: at the default level the encoding was about a tenth of the main job's
+    // process time (profiled); the files get larger, the pixels stay the same.
+    encoder.set_compression(png::Compression::Fast);
     let mut writer = encoder.write_header().map_err(&err)?;
     writer.write_image_data(rgb).map_err(&err)?;
     writer.finish().map_err(&err)?;
