@@ -270,8 +270,10 @@ impl PyAbdomenStudy {
     }
 
     /// The command line's `abdomen_study.csv` text.
-    fn to_csv(&self) -> String {
-        abdomen_csv(&self.report)
+    ///
+    /// Raises `AnalysisError` when a mean is not finite (the CSV refuses it).
+    fn to_csv(&self) -> PyResult<String> {
+        abdomen_csv(&self.report).py()
     }
 
     /// The command line's table (`abdomen_study.md`).

@@ -74,7 +74,8 @@ pyo3::create_exception!(
     danaus,
     AnalysisError,
     DanausError,
-    "An analysis (Floquet, abdomen study, sweep) failed or was given invalid options."
+    "An analysis (Floquet, abdomen study, sweep, a trim or closed-loop flight) failed or was \
+     given invalid options."
 );
 pyo3::create_exception!(
     danaus,
@@ -94,6 +95,7 @@ pub fn to_py(e: &Error) -> PyErr {
         Kind::Write => WriteError::new_err(message),
         Kind::Morphology => MorphologyError::new_err(message),
         Kind::Kinematics => KinematicsError::new_err(message),
+        Kind::Aero => AeroError::new_err(message),
         Kind::Mocap => MocapError::new_err(message),
         Kind::Dynamics => DynamicsError::new_err(message),
         Kind::Integration => IntegrationError::new_err(message),
@@ -115,6 +117,8 @@ pub enum Kind {
     Morphology,
     /// [`KinematicsError`].
     Kinematics,
+    /// [`AeroError`].
+    Aero,
     /// [`MocapError`].
     Mocap,
     /// [`DynamicsError`].
@@ -147,7 +151,8 @@ pub fn kind(e: &Error) -> Kind {
         ) => Kind::Integration,
         Error::Dynamics(_) => Kind::Dynamics,
         Error::Simulation { .. } => Kind::Integration,
-        Error::Analysis(_) => Kind::Analysis,
+        Error::Aero(_) => Kind::Aero,
+        Error::Analysis(_) | Error::Control(_) => Kind::Analysis,
         Error::InFile { source, .. } => kind(source),
         Error::Invalid(_) | Error::Strict(_) | Error::Usage(_) => Kind::Invalid,
     }

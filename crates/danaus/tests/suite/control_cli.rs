@@ -336,3 +336,58 @@ fn bad_options_exit_1_with_one_line() {
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("Monte Carlo CSV"), "{err}");
 }
+
+/// `abdomen-study --model 62` flies the free thorax closed loop by default: every abdomen
+/// mode is trimmed to the commanded velocity (within the (62) trim tolerance, 1e-7),
+/// stabilised (closed-loop multipliers inside the unit circle while the open loop has one
+/// outside), and, held over 50 wingbeats from the perturbed start, steady; `--open-loop`
+/// runs the paper's open-loop study instead, without the closed-loop file.
+#[test]
+fn abdomen_study_of_model_62_is_closed_loop_by_default() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ab");
+    let o = danaus(
+        &[
+            "-q",
+            "abdomen-study",
+            "--model",
+            "62",
+            "--wingbeats",
+            "50",
+            "--no-figures",
+        ],
+        Some(&out),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = json(&out.join("abdomen_study_closed_loop.json"));
+    let cases = s["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 3, "measured, fixed, opposite");
+    for c in cases {
+        assert!(c["trim_residual"].as_f64().unwrap() < 1e-7, "{c}");
+        assert!(c["open_loop_max_modulus"].as_f64().unwrap() > 1.0, "{c}");
+        assert!(c["closed_loop_max_modulus"].as_f64().unwrap() < 1.0, "{c}");
+        assert_eq!(c["steady"], serde_json::Value::Bool(true), "{c}");
+    }
+    assert!(
+        !out.join("abdomen_study.csv").exists(),
+        "(62) alone: no open-loop table"
+    );
+
+    let open = dir.path().join("open");
+    let o = danaus(
+        &[
+            "-q",
+            "abdomen-study",
+            "--model",
+            "62",
+            "--open-loop",
+            "--wingbeats",
+            "2",
+            "--no-figures",
+        ],
+        Some(&open),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(open.join("abdomen_study.csv").exists());
+    assert!(!open.join("abdomen_study_closed_loop.json").exists());
+}
