@@ -95,41 +95,138 @@ impl TextTable {
     }
 }
 
-/// The insect's derived parameters beside the paper's Table 1 (danaus-morphology's
-/// `table1_comparison`), followed by the mass model it feeds to the dynamics.
+/// Whether `insect` is the paper's Monarch: the embedded one, or one whose values equal it
+/// (any name, either wing mass-centre choice), so that the comparison with Table 1 means
+/// something.
+pub fn is_monarch(insect: &Insect) -> bool {
+    let mut spec = insect.to_spec();
+    let monarch = Insect::monarch().to_spec();
+    spec.name.clone_from(&monarch.name);
+    spec.wing.mass_centre = monarch.wing.mass_centre;
+    spec == monarch
+}
+
+/// The section III.A parameters (eqs. 10-17, `WingPlanform::parameters`), the mass, hinge
+/// and thin-plate mass centre (section V.A) of every wing pair (`Insect::wing_pairs`), one
+/// column per pair named as the pair.
+pub fn wing_pairs_table(insect: &Insect) -> String {
+    let pairs = insect.wing_pairs();
+    let params: Vec<_> = pairs.iter().map(|p| p.planform.parameters()).collect();
+    let mut header = vec!["quantity".to_string(), "symbol".into(), "unit".into()];
+    header.extend(pairs.iter().map(|p| p.name.clone()));
+    let mut t = TextTable::new(header);
+    let mut add = |name: &str, sym: &str, unit: &str, v: &dyn Fn(usize) -> f64| {
+        let mut r = vec![name.to_string(), sym.to_string(), unit.to_string()];
+        r.extend((0..pairs.len()).map(|k| sci(v(k))));
+        t.row(r);
+    };
+    add("wing mass (each)", "m_R", "kg", &|k| pairs[k].right.mass);
+    add("hinge x", "mu_Rx", "m", &|k| pairs[k].right.joint.x);
+    add("hinge y", "mu_Ry", "m", &|k| pairs[k].right.joint.y);
+    add("hinge z", "mu_Rz", "m", &|k| pairs[k].right.joint.z);
+    add("span (10)", "l", "m", &|k| params[k].span);
+    add("area (10)", "S", "m^2", &|k| params[k].area);
+    add("aspect ratio (11)", "AR", "", &|k| params[k].aspect_ratio);
+    add("mean chord (12)", "c_bar", "m", &|k| params[k].mean_chord);
+    add("area moment 1 (14)", "S_1", "m^3", &|k| {
+        params[k].area_moments[0]
+    });
+    add("area moment 2 (14)", "S_2", "m^4", &|k| {
+        params[k].area_moments[1]
+    });
+    add("area moment 3 (14)", "S_3", "m^5", &|k| {
+        params[k].area_moments[2]
+    });
+    add("radius 1 (15)", "r~_1", "", &|k| params[k].r[0]);
+    add("radius 2 (15)", "r~_2", "", &|k| params[k].r[1]);
+    add("radius 3 (15)", "r~_3", "", &|k| params[k].r[2]);
+    add("virtual mass (16)", "v~", "", &|k| params[k].virtual_mass);
+    add("virtual radius 1 (17)", "r~_1(v)", "", &|k| {
+        params[k].r_virtual[0]
+    });
+    add("virtual radius 2 (17)", "r~_2(v)", "", &|k| {
+        params[k].r_virtual[1]
+    });
+    add("centre of pressure S_3/S_2", "r_cp", "m", &|k| {
+        params[k].centre_of_pressure
+    });
+    add("Table 1's r_cp, l r~_3/r~_2", "r_cp,T1", "m", &|k| {
+        params[k].paper_centre_of_pressure
+    });
+    add("wing mass centre x (43)", "nu_Rx", "m", &|k| {
+        pairs[k].right.centre_of_mass.x
+    });
+    add("wing mass centre y (43)", "nu_Ry", "m", &|k| {
+        pairs[k].right.centre_of_mass.y
+    });
+    t.render()
+}
+
+/// The `danaus morphology` report: for the Monarch ([`is_monarch`]) its derived parameters
+/// beside the paper's Table 1 (danaus-morphology's `table1_comparison`), for any other
+/// species a line saying it is not compared; then every wing pair ([`wing_pairs_table`]),
+/// the mass model the dynamics uses (the first pair) and the total mass of the insect
+/// (`Insect::total_mass`, every wing).
 pub fn morphology_table(insect: &Insect) -> String {
     let mut out = String::new();
-    let rows = table1_comparison(insect);
-    if !rows.is_empty() {
-        let mut t = TextTable::new([
-            "quantity",
-            "symbol",
-            "unit",
-            "Danaus",
-            "Table 1",
-            "expected",
-            "rel. diff",
-            "note",
-        ]);
-        for r in &rows {
-            t.row([
-                r.name.to_string(),
-                r.symbol.to_string(),
-                r.unit.to_string(),
-                opt(r.danaus),
-                opt(r.table1),
-                opt(r.expected),
-                r.relative_difference
-                    .map(|d| format!("{d:+.2e}"))
-                    .unwrap_or_else(|| "-".into()),
-                r.note.to_string(),
-            ]);
-        }
-        out.push_str("Derived parameters beside the paper's Table 1\n\n");
-        out.push_str(&t.render());
-        out.push('\n');
+    let _ = writeln!(out, "Morphology of {}\n", insect.name);
+    if is_monarch(insect) {
+        out.push_str(&table1_table(insect));
+    } else {
+        out.push_str(
+            "Not compared with the paper's Table 1: it describes the Monarch, and this \
+             species is not the Monarch.\n\n",
+        );
     }
-    let w = insect.wing();
+    let _ = writeln!(
+        out,
+        "Wing pairs ({}; the dynamics uses the first)\n",
+        insect.wing_pair_count()
+    );
+    out.push_str(&wing_pairs_table(insect));
+    out.push('\n');
+    out.push_str(&mass_model_table(insect));
+    out
+}
+
+/// Table 1's rows beside Danaus's values (`table1_comparison`), as text.
+fn table1_table(insect: &Insect) -> String {
+    let mut out = String::new();
+    let rows = table1_comparison(insect);
+    let mut t = TextTable::new([
+        "quantity",
+        "symbol",
+        "unit",
+        "Danaus",
+        "Table 1",
+        "expected",
+        "rel. diff",
+        "note",
+    ]);
+    for r in &rows {
+        t.row([
+            r.name.to_string(),
+            r.symbol.to_string(),
+            r.unit.to_string(),
+            opt(r.danaus),
+            opt(r.table1),
+            opt(r.expected),
+            r.relative_difference
+                .map(|d| format!("{d:+.2e}"))
+                .unwrap_or_else(|| "-".into()),
+            r.note.to_string(),
+        ]);
+    }
+    out.push_str("Derived parameters beside the paper's Table 1\n\n");
+    out.push_str(&t.render());
+    out.push('\n');
+    out
+}
+
+/// The mass model of the equations of motion (section V.A, first wing pair) and the
+/// insect's total mass.
+fn mass_model_table(insect: &Insect) -> String {
+    let mut out = String::new();
     let mm = insect.mass_model();
     let mut t = TextTable::new(["quantity", "symbol", "unit", "value"]);
     let mut add = |name: &str, sym: &str, unit: &str, v: f64| {
@@ -137,16 +234,12 @@ pub fn morphology_table(insect: &Insect) -> String {
     };
     add("thorax mass", "m_B", "kg", mm.thorax_mass);
     add("abdomen mass", "m_A", "kg", mm.abdomen.mass);
-    add("wing mass (each)", "m_R", "kg", mm.right_wing.mass);
-    add("total mass", "m", "kg", mm.total_mass());
+    add("mass of the model (eq. 50)", "m", "kg", mm.total_mass());
+    add("total mass, every wing", "m_tot", "kg", insect.total_mass());
     add("thorax length", "h_B", "m", insect.thorax_length());
     add("thorax width", "w_B", "m", insect.thorax_width());
     add("abdomen length", "h_A", "m", insect.abdomen_length());
     add("abdomen width", "w_A", "m", insect.abdomen_width());
-    add("wing span", "l", "m", w.span());
-    add("wing area", "S", "m^2", w.area());
-    add("aspect ratio", "AR", "", w.aspect_ratio());
-    add("mean chord", "c_bar", "m", w.mean_chord());
     add("J_B xx", "J_Bxx", "kg m^2", mm.thorax_inertia[(0, 0)]);
     add("J_B yy", "J_Byy", "kg m^2", mm.thorax_inertia[(1, 1)]);
     add(
@@ -164,21 +257,11 @@ pub fn morphology_table(insect: &Insect) -> String {
     add("J_R xy", "J_Rxy", "kg m^2", mm.right_wing.inertia[(0, 1)]);
     add("J_R yy", "J_Ryy", "kg m^2", mm.right_wing.inertia[(1, 1)]);
     add("J_R zz", "J_Rzz", "kg m^2", mm.right_wing.inertia[(2, 2)]);
-    add(
-        "wing mass centre x",
-        "nu_Rx",
-        "m",
-        mm.right_wing.centre_of_mass.x,
-    );
-    add(
-        "wing mass centre y",
-        "nu_Ry",
-        "m",
-        mm.right_wing.centre_of_mass.y,
-    );
     add("gravity", "g", "m/s^2", mm.gravity);
     add("air density", "rho", "kg/m^3", insect.air_density);
-    out.push_str("Mass model used by the dynamics\n\n");
+    out.push_str(
+        "Mass model used by the dynamics (the first wing pair; its J_R about the hinge)\n\n",
+    );
     out.push_str(&t.render());
     out
 }

@@ -6,6 +6,7 @@ mod suite {
     mod cli_edges;
     mod control_cli;
     mod embedded_data;
+    mod fixes;
     mod fuzz_corpus;
     mod loads;
     mod mocap_cli;
