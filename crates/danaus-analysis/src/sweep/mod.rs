@@ -1,7 +1,9 @@
-//! Parameter sweeps (issue 7): a grid or a Latin hypercube over scenario parameters, run
+//! Parameter sweeps: a grid or a Latin hypercube over scenario parameters, run
 //! in parallel (rayon) with a progress callback, results as CSV; `--shard I/N` runs the
 //! points `k` with `k mod N == I`, and [`merge_shards`] joins the shard CSVs back into the
-//! single-run CSV, byte for byte.
+//! single-run CSV, byte for byte. The CSV's columns follow the `<quantity>_<unit>`
+//! convention ([`column_of`]: `frequency_hz` -> `frequency_Hz`, `forward_speed` ->
+//! `forward_speed_mps`).
 //!
 //! The spec is TOML (unknown keys rejected):
 //!
@@ -347,7 +349,9 @@ pub trait SweepEvaluator: Sync {
 }
 
 mod builtin;
+mod columns;
 mod shard;
 
 pub use builtin::BuiltinEvaluator;
+pub use columns::{INDEX_COLUMN, column_of, name_of};
 pub use shard::{Shard, SweepResult, merge_shards, run_sweep};

@@ -42,9 +42,9 @@ impl Shard {
 pub struct SweepResult {
     /// The number of points of the whole sweep.
     pub total_points: usize,
-    /// Parameter column names.
+    /// Parameter names, as in the spec (`frequency_hz`; their columns: [`column_of`]).
     pub parameters: Vec<String>,
-    /// Output column names.
+    /// Output names, as in the spec (`forward_speed`; their columns: [`column_of`]).
     pub outputs: Vec<String>,
     /// `(point index, parameter values, output values)`, by increasing index.
     pub rows: Vec<(usize, Vec<f64>, Vec<f64>)>,
@@ -52,14 +52,20 @@ pub struct SweepResult {
 
 impl SweepResult {
     /// The CSV text: a `# danaus sweep, points = N` line, the header
-    /// `index,<parameters>,<outputs>`, one row per point in point order. Numbers are
-    /// written in Rust's shortest round-trip form, so the text is deterministic and reads
-    /// back exactly.
+    /// `point_count,<parameter columns>,<output columns>` (names under the
+    /// `<quantity>_<unit>` convention, [`column_of`]: `frequency_Hz`,
+    /// `abdomen_amplitude_scale_nd`, `forward_speed_mps`, `power_total_W`), one row per
+    /// point in point order, the point index `k` as an integer. Numbers are written in
+    /// Rust's shortest round-trip form, so the text is deterministic and reads back
+    /// exactly.
     pub fn to_csv(&self) -> String {
-        let mut s = format!("# danaus sweep, points = {}\nindex", self.total_points);
+        let mut s = format!(
+            "# danaus sweep, points = {}\n{INDEX_COLUMN}",
+            self.total_points
+        );
         for c in self.parameters.iter().chain(self.outputs.iter()) {
             s.push(',');
-            s.push_str(c);
+            s.push_str(&column_of(c));
         }
         s.push('\n');
         for (k, p, o) in &self.rows {
@@ -73,7 +79,8 @@ impl SweepResult {
         s
     }
 
-    /// Parses [`Self::to_csv`]; `name` identifies the file in errors.
+    /// Parses [`Self::to_csv`] (column names back to the spec's, [`name_of`]); `name`
+    /// identifies the file in errors.
     ///
     /// # Errors
     /// A malformed line (named by number).
@@ -98,12 +105,15 @@ impl SweepResult {
             .next()
             .ok_or_else(|| err(2, "missing header".into()))?;
         let cols: Vec<&str> = header.split(',').collect();
-        if cols.first() != Some(&"index") {
-            return Err(err(2, "the header must start with `index`".into()));
+        if cols.first() != Some(&INDEX_COLUMN) {
+            return Err(err(
+                2,
+                format!("the header must start with `{INDEX_COLUMN}`"),
+            ));
         }
         let np = parameter_count.unwrap_or(0).min(cols.len() - 1);
-        let parameters = cols[1..1 + np].iter().map(|s| s.to_string()).collect();
-        let outputs = cols[1 + np..].iter().map(|s| s.to_string()).collect();
+        let parameters = cols[1..1 + np].iter().map(|c| name_of(c)).collect();
+        let outputs = cols[1 + np..].iter().map(|c| name_of(c)).collect();
         let mut rows = Vec::new();
         for (i, l) in lines.enumerate() {
             let line = i + 3;
@@ -116,7 +126,7 @@ impl SweepResult {
             }
             let k: usize = f[0]
                 .parse()
-                .map_err(|_| err(line, format!("bad index `{}`", f[0])))?;
+                .map_err(|_| err(line, format!("bad {INDEX_COLUMN} `{}`", f[0])))?;
             let vals: Vec<f64> = f[1..]
                 .iter()
                 .map(|v| {

@@ -2,8 +2,8 @@
 //! stratification, grid order, spec and shard errors.
 
 use danaus_analysis::sweep::{
-    BaseCase, BuiltinEvaluator, Shard, SplitMix64, SweepEvaluator, SweepSpec, latin_hypercube,
-    merge_shards, run_sweep,
+    BaseCase, BuiltinEvaluator, Shard, SplitMix64, SweepEvaluator, SweepResult, SweepSpec,
+    latin_hypercube, merge_shards, run_sweep,
 };
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -79,7 +79,7 @@ fn merged_shards_equal_the_single_run_byte_for_byte() {
     // Rows in point order, last parameter fastest.
     let lines: Vec<&str> = single.lines().collect();
     assert_eq!(lines[0], "# danaus sweep, points = 35");
-    assert_eq!(lines[1], "index,a,b,f,g");
+    assert_eq!(lines[1], "point_count,a,b,f,g");
     assert!(lines[2].starts_with("0,-1.0,0.0,"));
     assert!(lines[3].starts_with("1,-1.0,0.125,"));
     assert!(lines[36].starts_with("34,2.0,0.5,"));
@@ -238,4 +238,36 @@ fn builtin_evaluator_applies_its_parameters() {
     assert!((a - 0.5 * a0).abs() < 1e-12);
     let [opp, fixed, measured] = [-1.0, 0.0, 1.0].map(|s| get(&[("abdomen_amplitude_scale", s)]));
     assert!(opp < fixed && fixed < measured, "{opp} {fixed} {measured}");
+}
+
+/// `sweep.csv` names its columns `<quantity>_<unit>` (the facade's CSV convention), the
+/// point index is an integer, and the file reads back to the spec's names exactly.
+#[test]
+fn sweep_csv_columns_carry_their_units_and_read_back() {
+    let result = SweepResult {
+        total_points: 2,
+        parameters: vec!["frequency_hz".into(), "right.phi.phase_deg".into()],
+        outputs: vec!["forward_speed".into(), "power_total".into()],
+        rows: vec![
+            (0, vec![9.0, -30.0], vec![1.25, 2.5e-4]),
+            (1, vec![11.0, 30.0], vec![1.5, -1e-300]),
+        ],
+    };
+    let csv = result.to_csv();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(
+        lines[1],
+        "point_count,frequency_Hz,right_phi_phase_deg,forward_speed_mps,power_total_W"
+    );
+    assert_eq!(lines[2], "0,9.0,-30.0,1.25,0.00025");
+    assert_eq!(lines[3].split(',').next(), Some("1"));
+    assert_eq!(
+        SweepResult::from_csv(&csv, "sweep.csv", Some(2)).unwrap(),
+        result
+    );
+    let old = csv.replace("point_count,", "index,");
+    let e = SweepResult::from_csv(&old, "old.csv", Some(2))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("old.csv") && e.contains("point_count"), "{e}");
 }
