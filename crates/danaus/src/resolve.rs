@@ -26,8 +26,8 @@ pub struct Resolved {
 }
 
 impl Scenario {
-    /// Loads the morphology and kinematics the scenario names (fitting a motion-capture
-    /// trial once) and checks the output size against [`MAX_OUTPUT_SAMPLES`]. A morphology
+    /// Loads the morphology (the embedded Monarch with the scenario's `wing_mass_centre`,
+    /// or a file) and kinematics the scenario names (fitting a motion-capture trial once) and checks the output size against [`MAX_OUTPUT_SAMPLES`]. A morphology
     /// file with an `[aero]` table (a species file) sets the aerodynamic options, the
     /// scenario's `[dynamics.aero]` keys overriding it key by key; the resolved scenario's
     /// `dynamics.aero` holds the options as run (see [`crate::species::species_aero`]).
@@ -39,7 +39,10 @@ impl Scenario {
     pub fn resolve(&self) -> Result<Resolved> {
         let mut scenario = self.clone();
         let insect = match &self.morphology {
-            MorphologySource::Monarch => Insect::monarch(),
+            MorphologySource::Monarch => match self.wing_mass_centre {
+                Some(choice) => Insect::monarch().with_wing_mass_centre(choice),
+                None => Insect::monarch(),
+            },
             MorphologySource::File(p) => {
                 let path = self.resolve_path(p);
                 let insect = Insect::load(&path).map_err(|e| Error::morphology_file(&path, e))?;

@@ -4,6 +4,8 @@
 //! ```toml
 //! name = "monarch_paper_x"
 //! morphology = "monarch"                 # or { file = "my_insect.toml" }
+//! # wing_mass_centre = "table1"          # the Monarch's nu_Ry as Table 1 prints it (as run);
+//! #                                      # default "thin-plate" (erratum 7)
 //! kinematics = "monarch-paper"           # or { file = ".." } / { trial = "..csv" } / [kinematics.inline]
 //! abdomen = "measured"                   # or "fixed" / "opposite" (paper Fig. 13)
 //! model = "prescribed-thorax"            # eq. (63); "prescribed-wings" (62); "full" (57)
@@ -44,6 +46,7 @@ use std::path::{Path, PathBuf};
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_dynamics::{DynamicsOptions, InitialCondition, ModelKind};
 use danaus_kinematics::{AbdomenMode, KinematicsSpec};
+use danaus_morphology::WingMassCentre;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -150,6 +153,13 @@ pub struct Scenario {
     /// The morphology.
     #[serde(default)]
     pub morphology: MorphologySource,
+    /// The embedded Monarch's spanwise wing mass centre `nu_Ry` (TOML key
+    /// `wing_mass_centre`, `"thin-plate"` or `"table1"`; omitted, the thin plate of section
+    /// V.A, erratum 7): `"table1"` is Table 1's printed value, half the plate's, as the
+    /// authors ran it (danaus-morphology's `WingMassCentre`). Only with `morphology =
+    /// "monarch"`: a morphology file chooses with its own `[wing] mass_centre` key.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wing_mass_centre: Option<WingMassCentre>,
     /// The prescribed kinematics.
     #[serde(default)]
     pub kinematics: KinematicsSource,
@@ -268,6 +278,13 @@ impl Scenario {
             origin: origin.to_string(),
             message,
         };
+        if let (Some(_), MorphologySource::File(p)) = (self.wing_mass_centre, &self.morphology) {
+            return Err(bad(format!(
+                "wing_mass_centre applies to the embedded Monarch only; the morphology file \
+                 {} chooses with its own `[wing] mass_centre` key",
+                p.display()
+            )));
+        }
         let span = match self.duration {
             Duration::Wingbeats(n) => ("duration.wingbeats", n),
             Duration::Seconds(s) => ("duration.seconds", s),

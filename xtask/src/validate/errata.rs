@@ -212,17 +212,13 @@ pub fn errata_impact(
 
     let root = workspace_root();
     let written = Scenario::load(&root.join(AS_WRITTEN_SCENARIO))?.resolve()?;
-    let mut as_run = Scenario::load(&root.join(AS_RUN_SCENARIO))?.resolve()?;
-    // The scenario sets four of the five; the fifth is a morphology choice.
-    AsRunChoice::Table1MassCentre.apply(&mut as_run)?;
+    // The scenario sets all five choices, Table 1's nu_Ry by its `wing_mass_centre` key.
+    let as_run = Scenario::load(&root.join(AS_RUN_SCENARIO))?.resolve()?;
     cases.push((
         format!("Fig. 12 start, as written ({AS_WRITTEN_SCENARIO})"),
         written,
     ));
-    cases.push((
-        format!("Fig. 12 start, as run ({AS_RUN_SCENARIO} + Table 1 nu_Ry)"),
-        as_run,
-    ));
+    cases.push((format!("Fig. 12 start, as run ({AS_RUN_SCENARIO})"), as_run));
 
     let trajectories: Vec<Trajectory> = cases
         .par_iter()

@@ -1,8 +1,10 @@
-//! Follow-ups: the `danaus morphology` report for any species file.
+//! Follow-ups: the `danaus morphology` report for any species file; a scenario choosing
+//! the embedded Monarch's wing mass centre.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use danaus::Scenario;
 use danaus::morphology::Insect;
 
 fn species(file: &str) -> PathBuf {
@@ -94,4 +96,57 @@ fn morphology_compares_only_the_monarch_with_table_1() {
             "{other}"
         );
     }
+}
+
+fn scenario_file(file: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/scenarios")
+        .join(file)
+}
+
+/// The as-run scenario selects Table 1's wing mass centre itself: `nu_Ry` is half the thin
+/// plate's `r~_1 l` (section V.A, erratum 7), and the as-written scenario keeps the plate.
+#[test]
+fn the_as_run_scenario_resolves_with_table_1_wing_mass_centre() {
+    use danaus::morphology::WingMassCentre;
+    let as_run = Scenario::load(&scenario_file("monarch_paper_asrun.toml"))
+        .unwrap()
+        .resolve()
+        .unwrap();
+    assert_eq!(
+        as_run.scenario.wing_mass_centre,
+        Some(WingMassCentre::Table1)
+    );
+    assert_eq!(as_run.insect.wing_mass_centre(), WingMassCentre::Table1);
+    let written = Scenario::load(&scenario_file("monarch_paper_x.toml"))
+        .unwrap()
+        .resolve()
+        .unwrap();
+    assert_eq!(written.insect.wing_mass_centre(), WingMassCentre::ThinPlate);
+    let plate = written.insect.right_wing().centre_of_mass;
+    let table1 = as_run.insect.right_wing().centre_of_mass;
+    assert_eq!(table1.y, 0.5 * plate.y);
+    assert_eq!(table1.x, plate.x);
+    let w = written.insect.wing();
+    assert!((plate.y - w.parameters().r[0] * w.span()).abs() < 1e-12 * w.span());
+    // The key survives the scenario's TOML round trip.
+    let text = as_run.scenario.to_toml_string().unwrap();
+    let back = Scenario::from_toml_str(&text, "round trip").unwrap();
+    assert_eq!(back.wing_mass_centre, Some(WingMassCentre::Table1));
+}
+
+#[test]
+fn wing_mass_centre_with_a_morphology_file_is_an_error_naming_the_key() {
+    let text = "morphology = { file = \"insect.toml\" }\nwing_mass_centre = \"table1\"\n";
+    let e = Scenario::from_toml_str(text, "s.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("s.toml") && e.contains("wing_mass_centre"),
+        "{e}"
+    );
+    let e = Scenario::from_toml_str("wing_mass_centre = \"half\"\n", "t.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("t.toml") && e.contains("half"), "{e}");
 }
