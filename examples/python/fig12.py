@@ -54,16 +54,16 @@ def main() -> None:
     scenario = danaus.Scenario.default()
     scenario.kinematics = f"trial:{trial}"
     # Start from the measured thorax velocity at the first frame, over the measured span.
-    v0 = (measured["v1_m_s"][0], measured["v2_m_s"][0], measured["v3_m_s"][0])
+    v0 = (measured["vx_mps"][0], measured["vy_mps"][0], measured["vz_mps"][0])
     scenario.initial_velocity = v0
-    scenario.seconds = float(measured["time_s"][-1])
+    scenario.seconds = float(measured["t_s"][-1])
     sim = scenario.simulate()
 
-    t_m = measured["time_s"]
-    x_m = np.stack([measured[f"x{i}_m"] for i in (1, 2, 3)], axis=1)
+    t_m = measured["t_s"]
+    x_m = np.stack([measured[f"{c}_m"] for c in "xyz"], axis=1)
     x_m -= x_m[0]
-    v_m = np.stack([measured[f"v{i}_m_s"] for i in (1, 2, 3)], axis=1)
-    f_m = np.stack([measured[f"F{i}_N"] for i in (1, 2, 3)], axis=1)
+    v_m = np.stack([measured[f"v{c}_mps"] for c in "xyz"], axis=1)
+    f_m = np.stack([measured[f"f{c}_N"] for c in "xyz"], axis=1)
     f_s = np.stack([sim[f"f_aero_{c}_N"] + sim[f"f_coupling_{c}_N"] for c in "xyz"], axis=1)
 
     fig, axes = plt.subplots(3, 2, figsize=(10, 8), sharex=True)

@@ -73,7 +73,7 @@ pub use format::{TrialFormat, parse_trial, read_trial};
 pub use geometry::ThoraxFrame;
 pub use kinematics_fit::{FitOrders, KinematicsFit, fit_kinematics};
 pub use marker_set::{MarkerIndices, MarkerSet};
-pub use output::{frames_csv, summary_table, write_vicon_csv};
+pub use output::{frame_columns, frames_csv, summary_table, write_vicon_csv};
 pub use pipeline::{
     FrameRecord, PipelineOptions, ProcessedTrial, StrokePlaneChoice, process_trial,
 };

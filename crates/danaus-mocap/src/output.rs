@@ -63,29 +63,51 @@ fn matrix_cells(s: &mut String, m: &Mat3) {
     }
 }
 
-/// The per-frame table as CSV: frame, time, `x`, `R`, `Q_R`, `Q_L` (after the yaw
-/// correction, as the angles use them), `Q_A` (row-major, `_ij` suffixes), the wing angles
-/// of each wing and their mean, `theta_B`, `theta_A` (degrees), velocity, acceleration and
-/// the measured force (empty without a mass). SI units otherwise.
-pub fn frames_csv(trial: &ProcessedTrial) -> String {
-    // Column names follow the facade's CSV convention `<quantity>_<unit>` (unit the last
-    // `_` token: count, s, m, nd, deg, mps, mps2, N), documented in docs/outputs.md.
-    let mut s = String::from("frame_count,t_s,x_m,y_m,z_m");
+/// The columns of [`frames_csv`], in order (61 names). They follow the facade's CSV
+/// convention `<quantity>_<unit>` (the unit is the last `_` token: count, s, m, nd, deg,
+/// mps, mps2, N), documented in `docs/outputs.md`.
+pub fn frame_columns() -> Vec<String> {
+    let mut c: Vec<String> = ["frame_count", "t_s", "x_m", "y_m", "z_m"]
+        .map(String::from)
+        .to_vec();
     for name in ["r", "q_r", "q_l", "q_a"] {
         for i in 1..=3 {
             for j in 1..=3 {
-                let _ = write!(s, ",{name}_{i}{j}_nd");
+                c.push(format!("{name}_{i}{j}_nd"));
             }
         }
     }
     for wing in ["r", "l", "mean"] {
         for a in ["phi", "theta", "psi"] {
-            let _ = write!(s, ",{a}_{wing}_deg");
+            c.push(format!("{a}_{wing}_deg"));
         }
     }
-    s.push_str(
-        ",theta_b_deg,theta_a_deg,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,fx_N,fy_N,fz_N\n",
+    c.extend(
+        [
+            "theta_b_deg",
+            "theta_a_deg",
+            "vx_mps",
+            "vy_mps",
+            "vz_mps",
+            "ax_mps2",
+            "ay_mps2",
+            "az_mps2",
+            "fx_N",
+            "fy_N",
+            "fz_N",
+        ]
+        .map(String::from),
     );
+    c
+}
+
+/// The per-frame table as CSV: frame, time, `x`, `R`, `Q_R`, `Q_L` (after the yaw
+/// correction, as the angles use them), `Q_A` (row-major, `_ij` suffixes), the wing angles
+/// of each wing and their mean, `theta_B`, `theta_A` (degrees), velocity, acceleration and
+/// the measured force (empty without a mass). SI units otherwise.
+pub fn frames_csv(trial: &ProcessedTrial) -> String {
+    let mut s = frame_columns().join(",");
+    s.push('\n');
     for f in &trial.frames {
         let _ = write!(
             s,

@@ -18,41 +18,10 @@ use pyo3::types::PyDict;
 use crate::errors::{IntoPyResult, InvalidInputError};
 use crate::morphology::PyMorphology;
 
-/// The columns of the per-frame table, as in the command line's `frames.csv` (same names,
-/// same units: metres, degrees where the name ends in `_deg`, SI otherwise).
+/// The columns of the per-frame table: the command line's `frames.csv` header (same
+/// names, same units: `_m` metres, `_deg` degrees, `_nd` dimensionless, SI otherwise).
 pub fn frame_columns() -> Vec<String> {
-    let mut c: Vec<String> = ["frame", "time_s", "x1_m", "x2_m", "x3_m"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    for name in ["R", "Q_R", "Q_L", "Q_A"] {
-        for i in 1..=3 {
-            for j in 1..=3 {
-                c.push(format!("{name}_{i}{j}"));
-            }
-        }
-    }
-    for wing in ["right", "left", "mean"] {
-        for a in ["phi", "theta", "psi"] {
-            c.push(format!("{a}_{wing}_deg"));
-        }
-    }
-    for s in [
-        "theta_B_deg",
-        "theta_A_deg",
-        "v1_m_s",
-        "v2_m_s",
-        "v3_m_s",
-        "a1_m_s2",
-        "a2_m_s2",
-        "a3_m_s2",
-        "F1_N",
-        "F2_N",
-        "F3_N",
-    ] {
-        c.push(s.to_string());
-    }
-    c
+    danaus::mocap_pipeline::frame_columns()
 }
 
 /// The row of one frame, in the order of [`frame_columns`] (the frame number as f64; a
@@ -131,7 +100,7 @@ impl PyMocapResult {
         )
     }
 
-    /// The per-frame column `name` (see `columns`): int64 for `frame`, float64 otherwise
+    /// The per-frame column `name` (see `columns`): int64 for `frame_count`, float64 otherwise
     /// (NaN forces when no mass was given). Raises `KeyError` for an unknown name.
     fn __getitem__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
         match self.columns.iter().position(|c| c == name) {

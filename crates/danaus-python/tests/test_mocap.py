@@ -27,7 +27,7 @@ def check_against_cli(result, out):
     for name in result.columns:
         a = np.asarray(result[name], dtype=float)
         b = table[name]
-        if name == "time_s":
+        if name == "t_s":
             tol = 5.1e-7
         elif name.endswith("_deg"):
             tol = 5.1e-10
@@ -50,10 +50,10 @@ def test_arrays_dtypes_and_the_fit(synthetic):
     r = synthetic
     n = len(r)
     assert n == 99 and r.rate == 200.0
-    assert r["frame"].dtype == np.int64 and r["time_s"].dtype == np.float64
-    assert r["x1_m"].shape == (n,)
+    assert r["frame_count"].dtype == np.int64 and r["t_s"].dtype == np.float64
+    assert r["x_m"].shape == (n,)
     # Frames are 1/rate apart (s).
-    np.testing.assert_allclose(np.diff(r["time_s"]), 1.0 / r.rate, atol=1e-12)
+    np.testing.assert_allclose(np.diff(r["t_s"]), 1.0 / r.rate, atol=1e-12)
     # The synthetic trial is the authors' kinematics: its fitted frequency is the one the
     # default scenario flies with (the fit of ~5 noisy wingbeats; 1 % is generous).
     f_paper = danaus.Scenario.default().simulate().frequency
@@ -82,12 +82,12 @@ def test_c3d_copy_gives_the_same_result(synthetic, cli, tmp_path):
     check_against_cli(r, cli_mocap(cli, c3d, tmp_path / "out"))
     # C3D stores float32 millimetres: positions agree to float32 rounding (relative 6e-8)
     # of lab coordinates up to ~1 m, 1e-7 m, far below the 0.2 mm marker noise.
-    np.testing.assert_allclose(r["x1_m"], synthetic["x1_m"], rtol=0, atol=1e-7)
+    np.testing.assert_allclose(r["x_m"], synthetic["x_m"], rtol=0, atol=1e-7)
 
 
 def test_frames_and_options(cli, tmp_path):
     r = danaus.mocap.process(SYNTHETIC_TRIAL, frames="60..=120", thorax_frame="authors")
-    assert r["frame"][0] == 60 and r["frame"][-1] == 120
+    assert r["frame_count"][0] == 60 and r["frame_count"][-1] == 120
     out = cli_mocap(
         cli, SYNTHETIC_TRIAL, tmp_path / "out", "--frames", "60..=120", "--thorax-frame", "authors"
     )

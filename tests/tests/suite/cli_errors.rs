@@ -126,7 +126,7 @@ fn usage_errors_are_one_line_without_usage() {
     let out = dir.path().join("out");
     let o = out.to_str().unwrap();
     for args in [
-        &["danaus", "fly"][..],
+        &["danaus", "takeoff"][..],
         &["danaus", "simulate", "--bogus", "--out", o],
         &["danaus", "floquet", "--joint-damping", "-1", "--out", o],
         &["danaus", "sweep-merge", "a.csv"],

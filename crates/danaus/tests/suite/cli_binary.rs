@@ -101,7 +101,7 @@ fn usage_errors_exit_1_with_one_line_and_write_nothing() {
     let cases: [(&[&str], &str); 7] = [
         (&["floquet", "--joint-damping", "-1"], ">= 0"),
         (&["floquet", "--rtol", "0", "--atol", "1e-12"], "> 0"),
-        (&["fly"], "fly"),
+        (&["takeoff"], "takeoff"),
         (&["simulate", "--no-such-flag"], "--no-such-flag"),
         (&["floquet", "--joint-damping", "abc"], "--joint-damping"),
         (&["sweep-merge", "a.csv"], "--out"),
