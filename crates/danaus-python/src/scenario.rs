@@ -108,10 +108,18 @@ impl PyScenario {
         )
     }
 
+    /// Two scenarios are equal when they write the same TOML and resolve relative paths
+    /// against the same directory: what a pickle carries. (A scenario read from text also
+    /// remembers which `[dynamics.aero]` keys its text wrote, which is not part of it.)
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<Self>()
-            .is_ok_and(|o| o.borrow().inner == self.inner)
+        other.cast::<Self>().is_ok_and(|o| {
+            let o = &o.borrow().inner;
+            o.base_dir == self.inner.base_dir
+                && match (o.to_toml_string(), self.inner.to_toml_string()) {
+                    (Ok(a), Ok(b)) => a == b,
+                    _ => false,
+                }
+        })
     }
 
     fn __repr__(&self) -> String {
