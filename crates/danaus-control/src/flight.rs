@@ -243,8 +243,10 @@ pub struct MonteCarlo {
     pub worst_final_velocity_error: f64,
 }
 
-/// A deterministic uniform sample in `[-1, 1]` (SplitMix64 of `seed`).
-fn uniform(seed: u64) -> f64 {
+/// A deterministic uniform sample in `[-1, 1]` (SplitMix64 of `seed`): the Monte Carlo
+/// perturbations, here and in the facade's sharded Monte Carlo, so that a run's draw
+/// depends only on its index (not part of the paper).
+pub fn uniform(seed: u64) -> f64 {
     let mut z = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);

@@ -4,6 +4,7 @@
 //! shard that flies it; and the merge of shards into the unsharded table, byte for byte.
 
 use danaus_analysis::sweep::Shard;
+use danaus_control::flight::uniform;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -95,15 +96,6 @@ pub struct MonteCarloTable {
     pub settings: MonteCarloSettings,
     /// The rows, by increasing run index.
     pub rows: Vec<MonteCarloRow>,
-}
-
-/// A deterministic uniform sample in `[-1, 1]` (SplitMix64 of `seed`).
-fn uniform(seed: u64) -> f64 {
-    let mut z = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
 }
 
 /// The runs `r < runs` of `shard` ([`Shard::contains`]), flown in parallel: each from the
