@@ -23,6 +23,9 @@
 //! - [`error`]: [`DynamicsError`], naming the time and the cause.
 //! - [`integrate`]: Lie-group Runge-Kutta integrators (RKMK4, Dormand-Prince 5(4)).
 //! - [`mass`]: the mass model, re-exported from danaus-morphology.
+//! - [`prescribed_links`]: (62) and (63) for a thorax carrying any number of prescribed
+//!   links (every wing pair and the abdomen): [`LinkedBody`], [`LinkedWingsModel`],
+//!   [`LinkedThoraxModel`], [`LinkedOutputs`].
 //!
 //! ```
 //! use danaus_dynamics::{Multibody, DynamicsOptions, PrescribedThoraxModel, simulate};
@@ -55,6 +58,7 @@ pub mod mass;
 pub mod models;
 pub mod multibody;
 pub mod options;
+pub mod prescribed_links;
 pub mod run;
 pub mod simulate;
 
@@ -69,5 +73,9 @@ pub use models::{
 };
 pub use multibody::{DerivedOutputs, Evaluation, Loads, Multibody};
 pub use options::{AccelerationCoupling, DynamicsOptions};
+pub use prescribed_links::{
+    LinkedBody, LinkedEvaluation, LinkedOutputs, LinkedThoraxModel, LinkedWingsModel,
+    PrescribedLink, ThoraxMotion,
+};
 pub use run::{Run, WingbeatAverager, WingbeatMeans, run, wingbeat_times};
 pub use simulate::{Sample, Trajectory, simulate};

@@ -17,4 +17,5 @@ mod suite {
     mod models;
     mod models_consistency;
     mod no_alloc;
+    mod wing_pairs;
 }
