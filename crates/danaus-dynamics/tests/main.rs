@@ -18,4 +18,5 @@ mod suite {
     mod models_consistency;
     mod no_alloc;
     mod wing_pairs;
+    mod wing_pairs_physics;
 }
