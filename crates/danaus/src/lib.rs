@@ -17,6 +17,7 @@
 //! - [`species`]: a species file's `[aero]` table merged with a scenario's `[dynamics.aero]`.
 //! - [`mod@simulate`]: [`simulate()`] a scenario into a [`Trajectory`] of [`Sample`]s.
 //! - [`loads`]: [`loads::tethered_loads`], the cycle-mean loads of a held body.
+//! - [`pairs`]: models (62) and (63) on every wing pair of an insect with several.
 //! - [`mocap`]: motion-capture trial -> processed frames and fitted kinematics.
 //! - [`output`]: atomic file writing, the trajectory CSV, MCAP for Foxglove (feature `mcap`).
 //! - [`figures`] (feature `figures`): plotters figures (PNG + SVG) like the paper's Figs. 11-13.
@@ -47,6 +48,7 @@ pub mod figures;
 pub mod loads;
 pub mod mocap;
 pub mod output;
+pub mod pairs;
 pub mod report;
 pub mod resolve;
 pub mod scenario;

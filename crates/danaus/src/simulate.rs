@@ -222,6 +222,9 @@ pub fn simulate_streaming(
     progress: Progress<'_>,
     on_sample: &mut dyn FnMut(&Sample),
 ) -> Result<RunStats> {
+    if resolved.insect.wing_pair_count() > 1 {
+        return crate::pairs::simulate_pairs_streaming(resolved, progress, on_sample);
+    }
     let times = resolved.output_times();
     let body = resolved.multibody()?;
     let mass = resolved.insect.mass_model();

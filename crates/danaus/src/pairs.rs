@@ -1,0 +1,216 @@
+//! Simulating an insect with several wing pairs: models (62) and (63) on every wing
+//! ([`danaus_dynamics::LinkedBody`]: the thorax carrying each pair's two wings and the
+//! abdomen as prescribed links), each pair on its own kinematics
+//! ([`Resolved::pair_kinematics`]).
+//!
+//! [`crate::simulate::simulate_streaming`] hands a scenario whose insect has more than one
+//! pair to [`simulate_pairs_streaming`]. Model (57) is an error for such an insect
+//! ([`full_model_error`]): its state is `R^3 x SO(3)^4` with the fixed 15x15 mass matrix of
+//! one pair and the abdomen.
+//!
+//! What a [`Sample`] of a multi-pair run holds (the trajectory writers take it as it is):
+//! the thorax (`position`, `velocity`, `acceleration`, `attitude`, `angular_velocity`) of
+//! the whole insect; the vehicle totals `aero_force` (every wing), `coupling_force`
+//! (`m x_ddot - aero - m g e3` with `m` the total mass) and `kinetic_energy` (every body);
+//! the first pair's wings and the abdomen in the per-body fields (`right_*`, `left_*`,
+//! `joint_torques` and `joint_power` `[right, left, abdomen]`, `abdomen_*`). The further
+//! pairs' wing angles are their kinematics' laws ([`Resolved::pair_kinematics`]); their
+//! loads, torques and powers come with every sample of [`simulate_linked`]
+//! ([`LinkedOutputs`], per link in the order of [`LinkedBody::links`]).
+
+use std::time::Instant;
+
+use danaus_dynamics::integrate::{State, integrate_observed};
+use danaus_dynamics::{
+    LinkedBody, LinkedEvaluation, LinkedOutputs, LinkedThoraxModel, LinkedWingsModel, ModelKind,
+    StartState,
+};
+use danaus_kinematics::FlightKinematics;
+use danaus_lie::{Mat3, Vec3, WingSide};
+
+use crate::error::{Error, Result};
+use crate::resolve::Resolved;
+use crate::simulate::{Progress, RunStats, Sample};
+
+/// The typed error of model (57) on an insect with `pairs` wing pairs, naming why.
+pub fn full_model_error(resolved: &Resolved) -> Error {
+    let pairs = resolved.insect.wing_pairs();
+    Error::Scenario {
+        origin: resolved.scenario.display_name().to_string(),
+        message: format!(
+            "model full (57) carries one wing pair, but the insect has {} ({}): the state of \
+             (57) is R^3 x SO(3)^4 (thorax, two wings, abdomen) with a fixed 15x15 mass \
+             matrix; run model prescribed-wings (62) or prescribed-thorax (63), which carry \
+             every pair",
+            pairs.len(),
+            pairs
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// The linked body of a resolved scenario: every pair on its kinematics, the abdomen on
+/// the first pair's, the scenario's dynamics options.
+///
+/// # Errors
+/// A bad `[pair_kinematics]` entry, options or a morphology the dynamics reject.
+pub fn linked_body(resolved: &Resolved) -> Result<LinkedBody> {
+    Ok(LinkedBody::from_insect(
+        &resolved.insect,
+        resolved.pair_kinematics()?,
+        resolved.scenario.dynamics.clone(),
+    )?)
+}
+
+/// Integrates a resolved scenario on every wing pair with model (62) or (63) and hands each
+/// output time's [`Sample`] and the [`LinkedOutputs`] of every link to `on_sample`, in
+/// order, as the integrator reaches it.
+///
+/// ```
+/// use danaus::{Duration, ModelKind, Scenario};
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/scenarios/dragonfly_like_hover.toml");
+/// let mut scenario = Scenario::load(std::path::Path::new(path))?;
+/// scenario.duration = Duration::Wingbeats(0.25);
+/// let resolved = scenario.resolve()?;
+/// let mut wings = 0;
+/// danaus::pairs::simulate_linked(&resolved, &mut |_| {}, &mut |_, o| wings = o.link_loads.len())?;
+/// assert_eq!(wings, 5); // four wings and the abdomen
+/// # Ok::<(), danaus::Error>(())
+/// ```
+///
+/// # Errors
+/// Model (57) ([`full_model_error`]), the errors of [`linked_body`], a bad initial
+/// condition, or a failing integration or evaluation (naming the time and the cause).
+pub fn simulate_linked(
+    resolved: &Resolved,
+    progress: Progress<'_>,
+    on_sample: &mut dyn FnMut(&Sample, &LinkedOutputs),
+) -> Result<RunStats> {
+    let kind = resolved.scenario.model;
+    if kind == ModelKind::Full {
+        return Err(full_model_error(resolved));
+    }
+    let body = linked_body(resolved)?;
+    let initial = &resolved.scenario.initial;
+    initial.validate()?;
+    let k = &resolved.kinematics;
+    let times = resolved.output_times();
+    let t0 = initial.time;
+    let t_end = *times.last().unwrap_or(&t0);
+    let options = resolved.integrator();
+    let start = Instant::now();
+    let mut failed: Option<Error> = None;
+    let mut emit = |e: std::result::Result<LinkedEvaluation, danaus_dynamics::DynamicsError>| {
+        if failed.is_some() {
+            return;
+        }
+        match e {
+            Ok(e) => {
+                let o = body.outputs(&e);
+                on_sample(&sample(&e, &o, k, &body), &o);
+                if t_end > t0 {
+                    progress((e.t - t0) / (t_end - t0));
+                }
+            }
+            Err(err) => failed = Some(err.into()),
+        }
+    };
+    let stats = match initial.start_state(kind, k)? {
+        StartState::PrescribedThorax(y0) => {
+            let model = LinkedThoraxModel::new(body.clone(), k);
+            integrate_observed(
+                &model,
+                t0,
+                &y0,
+                &times,
+                options,
+                &mut |t, y: &State<0, 6>| emit(model.evaluate(t, y)),
+            )
+        }
+        StartState::PrescribedWings(y0) => {
+            let model = LinkedWingsModel::new(body.clone());
+            integrate_observed(
+                &model,
+                t0,
+                &y0,
+                &times,
+                options,
+                &mut |t, y: &State<1, 9>| emit(model.evaluate(t, y)),
+            )
+        }
+        StartState::Full(_) => return Err(full_model_error(resolved)),
+    }
+    .map_err(danaus_dynamics::DynamicsError::from)?;
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    Ok(RunStats {
+        stats,
+        wall_time: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// [`simulate_linked`] streaming the [`Sample`]s alone: what
+/// [`crate::simulate::simulate_streaming`] runs for an insect with several wing pairs.
+///
+/// # Errors
+/// As [`simulate_linked`].
+pub fn simulate_pairs_streaming(
+    resolved: &Resolved,
+    progress: Progress<'_>,
+    on_sample: &mut dyn FnMut(&Sample),
+) -> Result<RunStats> {
+    simulate_linked(resolved, progress, &mut |s, _| on_sample(s))
+}
+
+/// The [`Sample`] of a linked evaluation (the subset of the module documentation): links
+/// 0 and 1 are the first pair's right and left wing, the last the abdomen.
+fn sample(
+    e: &LinkedEvaluation,
+    o: &LinkedOutputs,
+    k: &FlightKinematics,
+    body: &LinkedBody,
+) -> Sample {
+    let t = e.t;
+    let s = &e.thorax;
+    let abdomen = body.links().len() - 1;
+    let q = |i: usize| body.link_motion(i, t);
+    let (right, left, abd) = (q(0), q(1), q(abdomen));
+    let [ra, rr, _] = k.wing_angles(WingSide::Right, t);
+    let [la, _, _] = k.wing_angles(WingSide::Left, t);
+    let m = body.total_mass();
+    let gravity = Vec3::new(0.0, 0.0, m * body.gravity());
+    let qa: Mat3 = abd.attitude;
+    Sample {
+        t,
+        position: s.x,
+        velocity: s.x_dot,
+        acceleration: e.x_ddot,
+        attitude: s.r,
+        angular_velocity: s.omega,
+        right_wing_attitude: right.attitude,
+        left_wing_attitude: left.attitude,
+        abdomen_attitude: qa,
+        right_wing: ra,
+        left_wing: la,
+        flapping_rate: rr.phi,
+        // The relative pitch of Q_A = exp(theta_A e2^).
+        abdomen_pitch: qa[(0, 2)].atan2(qa[(0, 0)]),
+        right_load: o.link_loads[0],
+        left_load: o.link_loads[1],
+        aero_force: o.aero_force_inertial,
+        coupling_force: m * e.x_ddot - o.aero_force_inertial - gravity,
+        joint_torques: [
+            o.joint_torques[0],
+            o.joint_torques[1],
+            o.joint_torques[abdomen],
+        ],
+        joint_power: [o.joint_power[0], o.joint_power[1], o.joint_power[abdomen]],
+        kinetic_energy: o.kinetic_energy,
+        right_aero_power: -o.link_loads[0].moment.dot(&right.angular_velocity),
+        left_aero_power: -o.link_loads[1].moment.dot(&left.angular_velocity),
+    }
+}
