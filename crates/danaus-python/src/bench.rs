@@ -70,3 +70,46 @@ pub fn wing_load_seconds(
         best
     }))
 }
+
+/// The best of `repeats` wall times (s) of the facade's `fly_trimmed` in Rust for
+/// `wingbeats` wingbeats about `trim` with the command line's default options (LQR, the
+/// default perturbation, the scenario's samples per wingbeat, kept in a `Vec` as
+/// `danaus.control.fly` keeps them), with the GIL released.
+#[pyfunction]
+#[pyo3(signature = (trim, wingbeats, repeats = 5))]
+pub fn fly_seconds(
+    py: Python<'_>,
+    trim: PyRef<'_, crate::trim::PyTrimResult>,
+    wingbeats: usize,
+    repeats: usize,
+) -> PyResult<f64> {
+    let options = crate::fly::FlyOptions {
+        controller: "lqr",
+        wingbeats,
+        perturbation: crate::fly::perturbation_arg(None)?,
+        gust: None,
+        wind_sensing: "ground",
+        success_velocity: 1e-4,
+    };
+    let samples = trim.resolved.scenario.output.samples_per_wingbeat as usize;
+    let request = crate::fly::fly_request(&options, samples)?;
+    let t: &crate::trim::PyTrimResult = &trim;
+    py.detach(|| {
+        let mut best = f64::INFINITY;
+        for _ in 0..repeats.max(1) {
+            let start = Instant::now();
+            let mut kept = Vec::new();
+            let flight = danaus::control::fly_trimmed(
+                &t.resolved,
+                &t.trimmed,
+                &request,
+                &mut |s| kept.push(s.clone()),
+                &mut |_| {},
+            )?;
+            best = best.min(start.elapsed().as_secs_f64());
+            std::hint::black_box((flight, kept));
+        }
+        Ok(best)
+    })
+    .py()
+}

@@ -14,6 +14,13 @@
 //! - [`aero`]: `danaus.aero.QuasiSteady` (one wing's load at arrays of states).
 //! - [`analysis`]: `danaus.floquet`, `danaus.abdomen_study`.
 //! - [`sweep`]: the pieces of `danaus.sweep` (`SweepSpec`, `SweepPoint`, `SweepResult`).
+//! - [`trim`]: `danaus.control.trim` (`TrimResult`: `trim.json`, the trimmed kinematics
+//!   and scenario, `write` as `danaus trim`).
+//! - [`fly`]: `danaus.control.fly` (`Flight`: the per-wingbeat log of `wingbeats.csv`,
+//!   the trajectory, `closed_loop.json`).
+//! - [`monte_carlo`]: the pieces of `danaus.control.monte_carlo` (`MonteCarloRun`,
+//!   `MonteCarloResult`: `monte_carlo.csv`).
+//! - [`json`]: the facade's JSON reports as dicts with numpy arrays.
 //! - [`bench`]: the pure-Rust timings of `bench/bench.py`.
 //!
 //! Every long call releases the GIL (`Python::detach`), so threads and Dask workers run
@@ -23,11 +30,15 @@ pub mod aero;
 pub mod analysis;
 pub mod bench;
 pub mod errors;
+pub mod fly;
+pub mod json;
 pub mod mocap;
+pub mod monte_carlo;
 pub mod morphology;
 pub mod scenario;
 pub mod sweep;
 pub mod trajectory;
+pub mod trim;
 
 use pyo3::prelude::*;
 
@@ -61,8 +72,15 @@ fn _danaus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::floquet, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::abdomen_study, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_sweep_parallel, m)?)?;
+    m.add_class::<trim::PyTrimResult>()?;
+    m.add_class::<fly::PyFlight>()?;
+    m.add_function(wrap_pyfunction!(trim::trim, m)?)?;
+    m.add_function(wrap_pyfunction!(fly::fly, m)?)?;
+    m.add_class::<monte_carlo::PyMonteCarloRun>()?;
+    m.add_class::<monte_carlo::PyMonteCarloResult>()?;
     m.add_function(wrap_pyfunction!(bench::simulate_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(bench::wing_load_seconds, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::fly_seconds, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -20,6 +20,8 @@ Contents:
   and the aerodynamic load of one wing at arrays of states.
 - :func:`floquet`, :func:`abdomen_study`: the analyses of the paper's sections V.D-V.E.
 - :func:`sweep`, :class:`SweepSpec`: parameter sweeps with any ``map`` (Dask, pools).
+- :mod:`danaus.control`: :func:`danaus.control.trim`, :func:`danaus.control.fly` (free
+  flight: trims, the closed loop of (62), Monte Carlo).
 - :class:`DanausError` and its subclasses: the typed errors, with the command line's
   one-line messages.
 """
@@ -56,7 +58,7 @@ from ._danaus import (
     abdomen_study,
     floquet,
 )
-from . import aero, mocap
+from . import aero, control, mocap
 
 __all__ = [
     "AbdomenStudy",
@@ -82,6 +84,7 @@ __all__ = [
     "__version__",
     "abdomen_study",
     "aero",
+    "control",
     "floquet",
     "mocap",
     "sweep",

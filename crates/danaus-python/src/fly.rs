@@ -1,0 +1,518 @@
+//! `danaus.control.fly`: the closed-loop flight of model (62) at a trim (the facade's
+//! [`danaus::control::fly_trimmed`], `danaus fly`), with the per-wingbeat log of
+//! `wingbeats.csv`, the trajectory of `trajectory.csv` and the fields of
+//! `closed_loop.json`.
+
+use std::path::Path;
+
+use danaus::control::fly::FlightReport;
+use danaus::control::{ControllerKind, Flight, FlyRequest, Gust, Perturbation};
+use danaus::control_core::{Parameter, WindSensing};
+use danaus::output::csv::{Cell, CsvTable, Unit, column_name};
+use danaus::simulate::{Sample, Trajectory};
+use danaus::{ModelKind, Scenario};
+use numpy::PyArray1;
+use pyo3::exceptions::{PyImportError, PyKeyError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+
+use crate::errors::IntoPyResult;
+use crate::scenario::scenario_arg;
+use crate::trajectory::PyTrajectory;
+use crate::trim::{OwnedTrimOptions, PyTrimResult, TrimOptions};
+
+/// The columns of `wingbeats.csv` before the parameters: the state at the wingbeat
+/// start, danaus-control's errors, the saturation flag and the wind.
+const LOG_COLUMNS: [&str; 19] = [
+    "wingbeat_count",
+    "t_s",
+    "vx_mps",
+    "vy_mps",
+    "vz_mps",
+    "roll_deg",
+    "pitch_deg",
+    "yaw_deg",
+    "p_radps",
+    "q_radps",
+    "r_radps",
+    "velocity_error_mps",
+    "airspeed_error_mps",
+    "attitude_error_deg",
+    "angular_velocity_error_radps",
+    "saturated_flag",
+    "wind_x_mps",
+    "wind_y_mps",
+    "wind_z_mps",
+];
+
+/// The unit of a parameter's value: relative changes are dimensionless, the rest radians
+/// (`docs/control.md`).
+fn parameter_unit(p: Parameter) -> Unit {
+    use Parameter as P;
+    match p {
+        P::StrokeAmplitude
+        | P::PitchAmplitude
+        | P::Frequency
+        | P::AbdomenAmplitude
+        | P::StrokeAmplitudeDifference => Unit::Dimensionless,
+        _ => Unit::Radian,
+    }
+}
+
+/// The header of `wingbeats.csv`: [`LOG_COLUMNS`], then every parameter flown.
+pub fn log_header() -> Vec<String> {
+    let mut h: Vec<String> = LOG_COLUMNS.map(String::from).to_vec();
+    h.extend(
+        Parameter::ALL
+            .iter()
+            .map(|p| column_name(p.name(), parameter_unit(*p))),
+    );
+    h
+}
+
+/// One row of `wingbeats.csv` per wingbeat start flown, in [`log_header`] order.
+fn log_rows(flight: &Flight) -> Vec<Vec<Cell<'static>>> {
+    flight
+        .records
+        .iter()
+        .map(|r| {
+            let mut cells = vec![Cell::Int(r.wingbeat as i64), Cell::Real(r.t)];
+            cells.extend(r.velocity.iter().map(|v| Cell::Real(*v)));
+            cells.extend(r.euler.iter().map(|v| Cell::Real(v.to_degrees())));
+            cells.extend(r.angular_velocity.iter().map(|v| Cell::Real(*v)));
+            cells.extend([
+                Cell::Real(r.log.velocity_error),
+                Cell::Real(r.log.airspeed_error),
+                Cell::Real(r.log.attitude_error_deg),
+                Cell::Real(r.log.angular_velocity_error),
+                Cell::Flag(r.log.saturated),
+            ]);
+            cells.extend(r.log.wind.iter().map(|v| Cell::Real(*v)));
+            cells.extend(r.log.params.iter().map(|v| Cell::Real(*v)));
+            cells
+        })
+        .collect()
+}
+
+/// The command line's `wingbeats.csv` text of `flight`.
+///
+/// # Errors
+/// A non-finite value (named by line and column).
+pub fn wingbeats_csv(flight: &Flight) -> danaus::Result<String> {
+    let header = log_header();
+    let names: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut t = CsvTable::new(Vec::new(), Path::new("wingbeats.csv"), &names)?;
+    for row in log_rows(flight) {
+        t.write_row(&row)?;
+    }
+    String::from_utf8(t.finish()?)
+        .map_err(|e| danaus::Error::Invalid(format!("wingbeats.csv: {e}")))
+}
+
+/// `perturb` as the facade's perturbation: None is the command line's default
+/// (`vx=0.1,vz=0.05,q=57.3,roll=1,pitch=2`), a str its `--perturb` text, a dict
+/// `{key: value}` in the keys' units (`vx`, `vy`, `vz` m/s; `p`, `q`, `r` deg/s; `roll`,
+/// `pitch`, `yaw` deg).
+///
+/// # Errors
+/// `InvalidInputError` from the facade's parser (unknown key, a value beyond its limit),
+/// `TypeError` for another type.
+pub fn perturbation_arg(perturb: Option<&Bound<'_, PyAny>>) -> PyResult<Perturbation> {
+    let text = match perturb {
+        None => danaus::control::perturb::DEFAULT_PERTURBATION.to_string(),
+        Some(p) if p.is_none() => danaus::control::perturb::DEFAULT_PERTURBATION.to_string(),
+        Some(p) if p.is_instance_of::<PyString>() => p.extract::<String>()?,
+        Some(p) => {
+            let d = p.cast::<PyDict>().map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err(
+                    "perturb: expected a dict {key: value}, a str KEY=VALUE,... or None",
+                )
+            })?;
+            if d.is_empty() {
+                return Ok(Perturbation::default());
+            }
+            let mut items = Vec::with_capacity(d.len());
+            for (k, v) in d.iter() {
+                // `{}` of an f64 is its shortest round-trip text: the value parsed back.
+                items.push(format!(
+                    "{}={}",
+                    k.extract::<String>()?,
+                    v.extract::<f64>()?
+                ));
+            }
+            items.join(",")
+        }
+    };
+    text.parse::<Perturbation>().py()
+}
+
+/// The fly options as Python passes them.
+#[derive(Debug, Clone)]
+pub struct FlyOptions<'a> {
+    /// `lqr` or `none`.
+    pub controller: &'a str,
+    /// Wingbeats to fly.
+    pub wingbeats: usize,
+    /// The start perturbation.
+    pub perturbation: Perturbation,
+    /// The gust text (`step:x:0.05@0.5`).
+    pub gust: Option<&'a str>,
+    /// `ground` or `airspeed`.
+    pub wind_sensing: &'a str,
+    /// The success threshold (m/s).
+    pub success_velocity: f64,
+}
+
+/// The facade's fly request of `options` with `samples` samples per wingbeat.
+///
+/// # Errors
+/// `ValueError` for an unknown controller or sensing, a wingbeat count or threshold out
+/// of range; the facade's `InvalidInputError` for a malformed gust.
+pub fn fly_request(options: &FlyOptions<'_>, samples: usize) -> PyResult<FlyRequest> {
+    let controller = match options.controller {
+        "lqr" => ControllerKind::Lqr,
+        "none" => ControllerKind::None,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "controller: `{other}` is not lqr or none"
+            )));
+        }
+    };
+    let sensing = match options.wind_sensing {
+        "ground" => WindSensing::Ground,
+        "airspeed" => WindSensing::Airspeed,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "wind_sensing: `{other}` is not ground or airspeed"
+            )));
+        }
+    };
+    // The command line's limits (`--wingbeats`, `--success-velocity`).
+    if !(1..=100_000).contains(&options.wingbeats) {
+        return Err(PyValueError::new_err(format!(
+            "wingbeats: {} is not in [1, 100000]",
+            options.wingbeats
+        )));
+    }
+    if !(options.success_velocity.is_finite() && options.success_velocity > 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "success_velocity: {} is not a finite number > 0",
+            options.success_velocity
+        )));
+    }
+    let gust = options.gust.map(|g| g.parse::<Gust>()).transpose().py()?;
+    Ok(FlyRequest {
+        controller,
+        wingbeats: options.wingbeats,
+        perturbation: options.perturbation,
+        gust,
+        sensing,
+        success_velocity_mps: options.success_velocity,
+        samples_per_wingbeat: samples,
+    })
+}
+
+/// A flown closed loop: the per-wingbeat log (`wingbeats.csv`'s columns), the trajectory
+/// (`trajectory.csv`'s) and the report (`closed_loop.json`'s fields).
+#[pyclass(name = "Flight", module = "danaus.control", frozen)]
+pub struct PyFlight {
+    flight: Flight,
+    header: Vec<String>,
+    /// Column-major log, `header.len()` columns.
+    columns: Vec<Vec<f64>>,
+    trajectory: Py<PyTrajectory>,
+}
+
+impl PyFlight {
+    fn new(
+        py: Python<'_>,
+        trim: &PyTrimResult,
+        flight: Flight,
+        samples: Vec<Sample>,
+    ) -> PyResult<Self> {
+        let header = log_header();
+        let mut columns = vec![Vec::with_capacity(flight.records.len()); header.len()];
+        for row in log_rows(&flight) {
+            for (j, c) in row.iter().enumerate() {
+                columns[j].push(match c {
+                    Cell::Real(v) => *v,
+                    Cell::Flag(b) => f64::from(u8::from(*b)),
+                    Cell::Int(i) => *i as f64,
+                    Cell::Text(_) => f64::NAN,
+                });
+            }
+        }
+        let resolved = &trim.resolved;
+        let trajectory = Trajectory {
+            name: resolved.scenario.display_name().to_string(),
+            model: ModelKind::PrescribedWings,
+            frequency: resolved.kinematics.frequency(),
+            samples,
+            stats: Default::default(),
+            wall_time: flight.report.wall_time_s,
+        };
+        let trajectory = Py::new(py, PyTrajectory::new(resolved.clone(), trajectory))?;
+        Ok(Self {
+            flight,
+            header,
+            columns,
+            trajectory,
+        })
+    }
+
+    fn report(&self) -> &FlightReport {
+        &self.flight.report
+    }
+
+    fn column<'py>(&self, py: Python<'py>, j: usize) -> Bound<'py, PyAny> {
+        let name = &self.header[j];
+        let values = &self.columns[j];
+        if name.ends_with("_flag") {
+            PyArray1::from_vec(py, values.iter().map(|v| *v != 0.0).collect()).into_any()
+        } else if name.ends_with("_count") {
+            PyArray1::from_vec(py, values.iter().map(|v| *v as i64).collect()).into_any()
+        } else {
+            PyArray1::from_slice(py, values).into_any()
+        }
+    }
+}
+
+#[pymethods]
+impl PyFlight {
+    fn __repr__(&self) -> String {
+        let r = self.report();
+        format!(
+            "Flight(controller={:?}, wingbeats_flown={}, success={}, final_velocity_error_mps={:.3e})",
+            r.controller.name(),
+            r.wingbeats_flown,
+            r.closed_loop.success,
+            r.final_velocity_error_mps
+        )
+    }
+
+    /// Number of wingbeat starts flown (rows of the log).
+    fn __len__(&self) -> usize {
+        self.flight.records.len()
+    }
+
+    /// The log column `name` (a `wingbeats.csv` column), `(wingbeats_flown,)`: float64,
+    /// `wingbeat_count` int64, `saturated_flag` bool.
+    ///
+    /// Raises `KeyError` for an unknown column.
+    fn __getitem__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        let j = self
+            .header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| PyKeyError::new_err(format!("no log column {name:?}")))?;
+        Ok(self.column(py, j))
+    }
+
+    fn __contains__(&self, name: &str) -> bool {
+        self.header.iter().any(|h| h == name)
+    }
+
+    /// The log's column names: those of `wingbeats.csv`.
+    #[getter]
+    fn columns(&self) -> Vec<String> {
+        self.header.clone()
+    }
+
+    /// The per-wingbeat log, `{column: array}` (see `__getitem__`).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (j, name) in self.header.iter().enumerate() {
+            d.set_item(name, self.column(py, j))?;
+        }
+        Ok(d)
+    }
+
+    /// The per-wingbeat log as a `pandas.DataFrame` (requires pandas).
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let pandas = py
+            .import("pandas")
+            .map_err(|e| PyImportError::new_err(format!("Flight.to_pandas needs pandas: {e}")))?;
+        pandas.call_method1("DataFrame", (self.to_dict(py)?,))
+    }
+
+    /// The command line's `wingbeats.csv` text.
+    ///
+    /// Raises `InvalidInputError` for a non-finite value.
+    fn wingbeats_csv(&self) -> PyResult<String> {
+        wingbeats_csv(&self.flight).py()
+    }
+
+    /// The trajectory flown, sampled `samples_per_wingbeat` times a wingbeat (the columns
+    /// of `trajectory.csv`); empty with `samples_per_wingbeat=0`.
+    #[getter]
+    fn trajectory(&self, py: Python<'_>) -> Py<PyTrajectory> {
+        self.trajectory.clone_ref(py)
+    }
+
+    /// `closed_loop.json`'s fields as a dict (vectors as numpy arrays; a non-finite
+    /// number as None).
+    ///
+    /// Raises `InvalidInputError` for a report with no JSON form.
+    #[getter(report)]
+    fn report_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::json::to_dict(py, self.report(), "closed_loop.json")
+    }
+
+    /// The command line's `closed_loop.json` text.
+    ///
+    /// Raises `InvalidInputError` for a report with no JSON form.
+    fn to_json(&self) -> PyResult<String> {
+        crate::json::pretty(self.report(), "closed_loop.json")
+    }
+
+    /// Closed loop stable, not diverged, and the RMS velocity error of the last ten
+    /// wingbeats below `success_velocity`.
+    #[getter]
+    fn success(&self) -> bool {
+        self.report().closed_loop.success
+    }
+
+    /// Why the flight stopped early (velocity or attitude error beyond the divergence
+    /// limits, a failing integration), or None.
+    #[getter]
+    fn diverged(&self) -> Option<String> {
+        self.report().diverged.clone()
+    }
+
+    /// Wingbeats flown (fewer than asked when the flight diverged).
+    #[getter]
+    fn wingbeats_flown(&self) -> usize {
+        self.report().wingbeats_flown
+    }
+
+    /// `|x_dot - x_dot*|` after the last wingbeat flown (m/s; NaN if none was).
+    #[getter]
+    fn final_velocity_error_mps(&self) -> f64 {
+        self.report().final_velocity_error_mps
+    }
+
+    /// The moduli of the closed-loop multipliers (`controller="none"`: the open-loop
+    /// ones), decreasing.
+    #[getter]
+    fn closed_loop_multipliers<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.report().closed_loop.closed_loop_multipliers)
+    }
+
+    /// Wall time of the flight (s).
+    #[getter]
+    fn wall_time_s(&self) -> f64 {
+        self.report().wall_time_s
+    }
+
+    /// The trimmed parameters `p*` flown about, every parameter in danaus-control's order.
+    #[getter]
+    fn trim_params<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.flight.trim_params)
+    }
+}
+
+/// Flies the closed loop of model (62) at a trim (`danaus fly`), releasing the GIL: the
+/// per-wingbeat LQR on six kinematic parameters, or none, from a perturbed start,
+/// optionally in a gust. A diverging flight is a result (`success` False,
+/// `diverged` saying why), not an error.
+///
+/// - `scenario`: a `Scenario`, a path or None (the embedded Monarch); trimmed first with
+///   `model`, `target`, `velocity`, `free`, `cost` as in `trim`. Or give `trim`, a
+///   `TrimResult` of model (62), to fly about it (then no `scenario`).
+/// - `controller`: `"lqr"` or `"none"` (the trimmed parameters every wingbeat).
+/// - `wingbeats`: wingbeats to fly (1 to 100 000).
+/// - `perturb`: the start perturbation, a dict in the keys' units (`vx`, `vy`, `vz` m/s;
+///   `p`, `q`, `r` deg/s; `roll`, `pitch`, `yaw` deg), a `--perturb` string, or None for
+///   the command line's default `vx=0.1,vz=0.05,q=57.3,roll=1,pitch=2`; `{}` for none.
+/// - `gust`: `"step:AXIS:SPEED@T"` or `"sine:AXIS:AMP:FREQ"`, or None.
+/// - `wind_sensing`: `"ground"` or `"airspeed"`.
+/// - `success_velocity`: the success threshold (m/s).
+/// - `samples_per_wingbeat`: trajectory samples per wingbeat (default the scenario's).
+///
+/// Raises `InvalidInputError` (a perturbation or gust the facade rejects, a trim of
+/// model (63), an unsupported trim option), `AnalysisError` (the trim or the LQR design
+/// failed), `ValueError` (an unknown name, a count out of range, both `scenario` and
+/// `trim`), and the scenario's errors.
+#[pyfunction]
+#[pyo3(signature = (
+    scenario = None, *, trim = None, controller = "lqr", wingbeats = 200, perturb = None,
+    gust = None, wind_sensing = "ground", success_velocity = 1e-4,
+    samples_per_wingbeat = None, model = "thorax", target = "forward", velocity = None,
+    free = None, cost = "change"
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn fly(
+    py: Python<'_>,
+    scenario: Option<&Bound<'_, PyAny>>,
+    trim: Option<Py<PyTrimResult>>,
+    controller: &str,
+    wingbeats: usize,
+    perturb: Option<&Bound<'_, PyAny>>,
+    gust: Option<&str>,
+    wind_sensing: &str,
+    success_velocity: f64,
+    samples_per_wingbeat: Option<usize>,
+    model: &str,
+    target: &str,
+    velocity: Option<[f64; 3]>,
+    free: Option<Vec<String>>,
+    cost: &str,
+) -> PyResult<PyFlight> {
+    let options = FlyOptions {
+        controller,
+        wingbeats,
+        perturbation: perturbation_arg(perturb)?,
+        gust,
+        wind_sensing,
+        success_velocity,
+    };
+    let trim = match trim {
+        Some(t) => {
+            if scenario.is_some_and(|s| !s.is_none()) {
+                return Err(PyValueError::new_err(
+                    "give a scenario or a trim to fly about, not both",
+                ));
+            }
+            t
+        }
+        None => {
+            let mut s: Scenario = scenario_arg(scenario)?;
+            let options = OwnedTrimOptions::new(
+                TrimOptions {
+                    model,
+                    target,
+                    velocity,
+                    cost,
+                },
+                free,
+            );
+            // As `danaus fly`: the scenario's model is the one trimmed and flown.
+            s.model = options.request()?.model;
+            Py::new(py, PyTrimResult::run(py, &s, options)?)?
+        }
+    };
+    let t = trim.get();
+    let samples =
+        samples_per_wingbeat.unwrap_or(t.resolved.scenario.output.samples_per_wingbeat as usize);
+    if samples > danaus::scenario::MAX_SAMPLES_PER_WINGBEAT as usize {
+        return Err(PyValueError::new_err(format!(
+            "samples_per_wingbeat: {samples} is above {}",
+            danaus::scenario::MAX_SAMPLES_PER_WINGBEAT
+        )));
+    }
+    let request = fly_request(&options, samples)?;
+    let (flight, collected) = py
+        .detach(|| -> danaus::Result<_> {
+            let mut collected = Vec::new();
+            let flight = danaus::control::fly_trimmed(
+                &t.resolved,
+                &t.trimmed,
+                &request,
+                &mut |s| collected.push(s.clone()),
+                &mut |_| {},
+            )?;
+            Ok((flight, collected))
+        })
+        .py()?;
+    PyFlight::new(py, t, flight, collected)
+}
