@@ -20,6 +20,7 @@
 //!   the trajectory, `closed_loop.json`).
 //! - [`monte_carlo`]: the pieces of `danaus.control.monte_carlo` (`MonteCarloRun`,
 //!   `MonteCarloResult`: `monte_carlo.csv`).
+//! - [`loads`]: `danaus.loads` (`TetheredLoads`: `loads.json`, the series of `loads.csv`).
 //! - [`json`]: the facade's JSON reports as dicts with numpy arrays.
 //! - [`bench`]: the pure-Rust timings of `bench/bench.py`.
 //!
@@ -32,6 +33,7 @@ pub mod bench;
 pub mod errors;
 pub mod fly;
 pub mod json;
+pub mod loads;
 pub mod mocap;
 pub mod monte_carlo;
 pub mod morphology;
@@ -78,6 +80,8 @@ fn _danaus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fly::fly, m)?)?;
     m.add_class::<monte_carlo::PyMonteCarloRun>()?;
     m.add_class::<monte_carlo::PyMonteCarloResult>()?;
+    m.add_class::<loads::PyTetheredLoads>()?;
+    m.add_function(wrap_pyfunction!(loads::loads, m)?)?;
     m.add_function(wrap_pyfunction!(bench::simulate_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(bench::wing_load_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(bench::fly_seconds, m)?)?;

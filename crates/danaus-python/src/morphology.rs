@@ -43,6 +43,24 @@ fn link<'py>(
     Ok(d)
 }
 
+/// A planform's derived parameters (section V.A, eqs. (10)-(17)) as a dict.
+fn parameters_dict<'py>(
+    py: Python<'py>,
+    p: &danaus::morphology::WingParameters,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("span", p.span)?;
+    d.set_item("area", p.area)?;
+    d.set_item("aspect_ratio", p.aspect_ratio)?;
+    d.set_item("mean_chord", p.mean_chord)?;
+    d.set_item("r", PyArray1::from_slice(py, &p.r))?;
+    d.set_item("area_moments", PyArray1::from_slice(py, &p.area_moments))?;
+    d.set_item("virtual_mass", p.virtual_mass)?;
+    d.set_item("r_virtual", PyArray1::from_slice(py, &p.r_virtual))?;
+    d.set_item("centre_of_pressure", p.centre_of_pressure)?;
+    Ok(d)
+}
+
 #[pymethods]
 impl PyMorphology {
     /// The paper's Monarch (Table 1, the embedded `monarch.toml`).
@@ -174,18 +192,57 @@ impl PyMorphology {
     /// three moments of area), `area_moments` (m^3, m^4, m^5), `virtual_mass`,
     /// `r_virtual`, `centre_of_pressure` (m).
     fn wing_parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let p = self.insect.wing().parameters();
-        let d = PyDict::new(py);
-        d.set_item("span", p.span)?;
-        d.set_item("area", p.area)?;
-        d.set_item("aspect_ratio", p.aspect_ratio)?;
-        d.set_item("mean_chord", p.mean_chord)?;
-        d.set_item("r", PyArray1::from_slice(py, &p.r))?;
-        d.set_item("area_moments", PyArray1::from_slice(py, &p.area_moments))?;
-        d.set_item("virtual_mass", p.virtual_mass)?;
-        d.set_item("r_virtual", PyArray1::from_slice(py, &p.r_virtual))?;
-        d.set_item("centre_of_pressure", p.centre_of_pressure)?;
-        Ok(d)
+        parameters_dict(py, &self.insect.wing().parameters())
+    }
+
+    /// The insect's name (the file's `name`).
+    #[getter]
+    fn name(&self) -> String {
+        self.insect.name.clone()
+    }
+
+    /// The number of mirror pairs of wings (1 for the Monarch; `[wing]` and every
+    /// `[[wing_pairs]]` table).
+    #[getter]
+    fn wing_pair_count(&self) -> usize {
+        self.insect.wing_pair_count()
+    }
+
+    /// Every mirror pair of wings, the first (`"wing"`, the paper's) first: one dict per
+    /// pair, `{"name", "parameters"` (its planform's derived parameters and area moments,
+    /// as `wing_parameters()`), `"right", "left"` (`{"mass", "joint" (mu_i, F_B),
+    /// "centre_of_mass" (nu_i, F_i), "inertia" (J_i about the hinge, F_i)}`, section V.A,
+    /// eqs. (43)-(44) applied to each wing; the left the mirror of the right)`}`.
+    fn wing_pairs<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.insect
+            .wing_pairs()
+            .iter()
+            .map(|p| {
+                let d = PyDict::new(py);
+                d.set_item("name", &p.name)?;
+                d.set_item("parameters", parameters_dict(py, &p.planform.parameters())?)?;
+                d.set_item("right", link(py, &p.right)?)?;
+                d.set_item("left", link(py, &p.left)?)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
+    /// The species file's `[aero]` table (its aerodynamic options, which a scenario's
+    /// `[dynamics.aero]` overrides key by key), as a dict, or None when it has none.
+    ///
+    /// Raises `InvalidInputError` when the table has no JSON form.
+    #[getter]
+    fn aero<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.insect
+            .aero_table()
+            .map(|t| {
+                let v = serde_json::to_value(t)
+                    .map_err(|e| danaus::Error::Invalid(format!("[aero]: {e}")))
+                    .py()?;
+                crate::json::to_py(py, &v)
+            })
+            .transpose()
     }
 
     /// The mass model the dynamics uses (eqs. (42)-(44)): `thorax_mass`,

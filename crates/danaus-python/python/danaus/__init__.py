@@ -22,6 +22,8 @@ Contents:
 - :func:`sweep`, :class:`SweepSpec`: parameter sweeps with any ``map`` (Dask, pools).
 - :mod:`danaus.control`: :func:`danaus.control.trim`, :func:`danaus.control.fly` (free
   flight: trims, the closed loop of (62), Monte Carlo).
+- :func:`loads` (:class:`TetheredLoads`): the tethered loads of every wing on a held body.
+- :mod:`danaus.species`: :func:`danaus.species.load` a species file (wing pairs, ``[aero]``).
 - :class:`DanausError` and its subclasses: the typed errors, with the command line's
   one-line messages.
 """
@@ -52,13 +54,15 @@ from ._danaus import (
     SweepPoint,
     SweepResult,
     SweepSpec,
+    TetheredLoads,
     Trajectory,
     WriteError,
     __version__,
     abdomen_study,
     floquet,
+    loads,
 )
-from . import aero, control, mocap
+from . import aero, control, mocap, species
 
 __all__ = [
     "AbdomenStudy",
@@ -79,6 +83,7 @@ __all__ = [
     "SweepPoint",
     "SweepResult",
     "SweepSpec",
+    "TetheredLoads",
     "Trajectory",
     "WriteError",
     "__version__",
@@ -86,7 +91,9 @@ __all__ = [
     "aero",
     "control",
     "floquet",
+    "loads",
     "mocap",
+    "species",
     "sweep",
 ]
 
