@@ -103,7 +103,7 @@ pub fn fly_seconds(
                 &t.resolved,
                 &t.trimmed,
                 &request,
-                &mut |s| kept.push(s.clone()),
+                &mut |s| kept.push(*s),
                 &mut |_| {},
             )?;
             best = best.min(start.elapsed().as_secs_f64());

@@ -508,7 +508,7 @@ pub fn fly(
                 &t.resolved,
                 &t.trimmed,
                 &request,
-                &mut |s| collected.push(s.clone()),
+                &mut |s| collected.push(*s),
                 &mut |_| {},
             )?;
             Ok((flight, collected))
