@@ -1,11 +1,13 @@
 """How much a Python call costs over the same Rust call.
 
 For the main job (simulating the default scenario, the paper's Fig. 12 run: 5 wingbeats
-of model (63), 501 samples) and for one vectorised aerodynamic evaluation of 1e5 wing
-states, it times the Python call (arguments in, numpy arrays out) and the pure-Rust work
-timed inside Rust (``danaus._danaus.simulate_seconds``, ``wing_load_seconds``), each the
-best of ``--repeats`` runs, and prints the ratio. ``--check`` fails when a ratio is above
-1.10 (the interface's promise). Build in release for meaningful numbers::
+of model (63), 501 samples), for one vectorised aerodynamic evaluation of 1e5 wing
+states and for 50 closed-loop wingbeats of (62) about its trim (``danaus.control.fly``),
+it times the Python call (arguments in, numpy arrays out) and the pure-Rust work timed
+inside Rust (``danaus._danaus.simulate_seconds``, ``wing_load_seconds``,
+``fly_seconds``), each the best of ``--repeats`` runs, and prints the ratio. ``--check``
+fails when a ratio is above 1.10 (the interface's promise). Build in release for
+meaningful numbers::
 
     maturin develop --release && python bench/bench.py --check
 """
@@ -49,6 +51,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--states", type=int, default=100_000)
+    parser.add_argument("--wingbeats", type=int, default=50, help="wingbeats of the fly bench")
     parser.add_argument("--check", action="store_true", help="fail above a ratio of 1.10")
     args = parser.parse_args()
 
@@ -63,6 +66,12 @@ def main() -> int:
     rust = _danaus.wing_load_seconds(aero, "right", q, omega, args.repeats)
     python = best_of(lambda: aero.wing_load("right", q, omega), args.repeats)
     rows.append((f"wing_load ({args.states} states)", python, rust))
+
+    trim = danaus.control.trim()  # (62) forward flight, once (untimed)
+    wb = args.wingbeats
+    rust = _danaus.fly_seconds(trim, wb, args.repeats)
+    python = best_of(lambda: danaus.control.fly(trim=trim, wingbeats=wb), args.repeats)
+    rows.append((f"control.fly ({wb} wingbeats, LQR)", python, rust))
 
     ok = True
     print(f"{'call':34} {'python (ms)':>12} {'rust (ms)':>10} {'ratio':>7}")
