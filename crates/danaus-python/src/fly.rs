@@ -488,7 +488,9 @@ pub fn fly(
             );
             // As `danaus fly`: the scenario's model is the one trimmed and flown.
             s.model = options.request()?.model;
-            Py::new(py, PyTrimResult::run(py, &s, options)?)?
+            let t = PyTrimResult::run(py, &s, options)?;
+            crate::warn_all(py, &t.warnings)?;
+            Py::new(py, t)?
         }
     };
     let t = trim.get();

@@ -98,6 +98,33 @@ pub struct PyTrimResult {
     pub trimmed: Trimmed,
     /// The options as given (what a pickle carries, with [`Self::scenario`]).
     pub options: OwnedTrimOptions,
+    /// The command line's warnings of this trim ([`trim_warnings`]).
+    pub warnings: Vec<String>,
+}
+
+/// The warnings `danaus trim` prints for a trim of `resolved`: a scenario start time,
+/// which the trim ignores (a trimmed wingbeat starts at phase 0), and free parameters
+/// that end on their bounds (within 1e-9 of the bound interval).
+pub fn trim_warnings(resolved: &Resolved, trimmed: &Trimmed) -> Vec<String> {
+    let mut w = Vec::new();
+    let t = resolved.scenario.initial.time;
+    if t != 0.0 {
+        w.push(format!(
+            "trim: [initial] time = {t} s is ignored, a trimmed wingbeat starts at phase 0"
+        ));
+    }
+    let p = trimmed.params();
+    for f in &trimmed.spec.free {
+        let i = f.index();
+        let (lo, hi) = (trimmed.spec.bounds.lower[i], trimmed.spec.bounds.upper[i]);
+        if p[i] <= lo + 1e-9 * (hi - lo) || p[i] >= hi - 1e-9 * (hi - lo) {
+            w.push(format!(
+                "trim: {f} = {:.6} is on its bound [{lo:.4}, {hi:.4}]",
+                p[i]
+            ));
+        }
+    }
+    w
 }
 
 /// [`TrimOptions`] and the free parameters' names, owned.
@@ -158,11 +185,13 @@ impl PyTrimResult {
                 Ok((resolved, trimmed))
             })
             .py()?;
+        let warnings = trim_warnings(&resolved, &trimmed);
         Ok(Self {
             scenario: scenario.clone(),
             resolved,
             trimmed,
             options,
+            warnings,
         })
     }
 
@@ -293,6 +322,13 @@ impl PyTrimResult {
         Ok(d)
     }
 
+    /// The command line's warnings of this trim (issued as `UserWarning`s by `trim` and
+    /// `fly`): an ignored scenario start time, free parameters on their bounds.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
+    }
+
     /// The free parameters' names, as trimmed.
     #[getter]
     fn free(&self) -> Vec<&'static str> {
@@ -397,8 +433,11 @@ pub fn add_trim_files(run: &mut RunDir, trimmed: &Trimmed) -> danaus::Result<()>
 /// - `cost`: what the underdetermined trim minimises, `"change"` (default) or any cost
 ///   the facade knows (`"power"`); an unsupported one is its `InvalidInputError`.
 ///
+/// Warns (`UserWarning`) as `danaus trim` does: a scenario start time is ignored, a free
+/// parameter ended on its bound.
+///
 /// Raises `InvalidInputError` (a model or cost the facade cannot trim, a velocity for
-/// hover, a parameter given twice), `AnalysisError` (no convergence: the iterations and
+/// hover), `AnalysisError` (a parameter given twice, no convergence: the iterations and
 /// the last residual), `ValueError` (an unknown name), and the scenario's errors.
 #[pyfunction]
 #[pyo3(signature = (
@@ -424,5 +463,7 @@ pub fn trim(
         },
         free,
     );
-    PyTrimResult::run(py, &scenario, options)
+    let t = PyTrimResult::run(py, &scenario, options)?;
+    crate::warn_all(py, &t.warnings)?;
+    Ok(t)
 }

@@ -176,6 +176,19 @@ def test_flight_log_tables(lqr):
     assert isinstance(df, pd.DataFrame) and len(df) > WINGBEATS
 
 
+def test_fly_trims_the_scenario_first(trimmed):
+    s = danaus.Scenario.default()
+    s.initial_time = 0.1
+    # As danaus trim: the start time is ignored (a trimmed wingbeat starts at phase 0),
+    # with a warning, so the trim and the flight are those of the default scenario.
+    with pytest.warns(UserWarning, match="ignored"):
+        f = danaus.control.fly(s, wingbeats=3, samples_per_wingbeat=0)
+    g = danaus.control.fly(trim=trimmed, wingbeats=3, samples_per_wingbeat=0)
+    assert f.wingbeats_csv() == g.wingbeats_csv()
+    assert len(f.trajectory) == 0
+    assert trimmed.warnings == []
+
+
 def test_fly_bad_options(trimmed):
     with pytest.raises(danaus.InvalidInputError, match="vw"):
         danaus.control.fly(trim=trimmed, wingbeats=1, perturb={"vw": 1.0})
