@@ -8,7 +8,7 @@ per worker). Run ``r``'s perturbation is drawn from ``r`` alone, so the result e
 serial run value for value (checked here) and its CSV is byte for byte the command line's
 ``danaus fly --monte-carlo RUNS --wingbeats WINGBEATS``.
 
-    python examples/python/dask_monte_carlo.py [--runs 8] [--wingbeats 60] \\
+    python examples/python/dask_monte_carlo.py [--runs 8] [--wingbeats 100] \\
         [--scheduler tcp://host:8786] [--out monte_carlo.csv]
 
 Needs ``dask[distributed]``.
@@ -26,7 +26,7 @@ import danaus
 def main() -> None:
     parser = argparse.ArgumentParser(description="a danaus Monte Carlo on Dask")
     parser.add_argument("--runs", type=int, default=8)
-    parser.add_argument("--wingbeats", type=int, default=60)
+    parser.add_argument("--wingbeats", type=int, default=100)
     parser.add_argument("--scheduler", help="a running Dask scheduler (default: a local cluster)")
     parser.add_argument("--out", default="monte_carlo.csv")
     args = parser.parse_args()
