@@ -4,7 +4,10 @@ trajectory.csv), the trim is a periodic orbit at the commanded velocity, the LQR
 stabilises the (62) Monarch while the open loop does not, and the options the facade
 cannot serve are its typed errors."""
 
+import collections
 import json
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -187,6 +190,31 @@ def test_fly_trims_the_scenario_first(trimmed):
     assert f.wingbeats_csv() == g.wingbeats_csv()
     assert len(f.trajectory) == 0
     assert trimmed.warnings == []
+
+
+def test_fly_releases_the_gil(trimmed):
+    # While a flight runs in another thread, this thread keeps running Python. Were the
+    # GIL held for the call, no bytecode of this thread could run inside the call's
+    # window (20 ms margins cover the interpreter's 5 ms switch interval at both ends),
+    # so the count of loop iterations stamped inside it would be exactly zero.
+    window = []
+    done = threading.Event()
+
+    def fly():
+        t0 = time.perf_counter()
+        danaus.control.fly(trim=trimmed, wingbeats=50, samples_per_wingbeat=0)
+        window.extend([t0, time.perf_counter()])
+        done.set()
+
+    worker = threading.Thread(target=fly)
+    bins = collections.Counter()
+    worker.start()
+    while not done.is_set():
+        bins[int(time.perf_counter() * 100)] += 1  # 10 ms bins
+    worker.join()
+    t0, t1 = window
+    inside = sum(n for b, n in bins.items() if t0 + 0.02 <= b / 100 and (b + 1) / 100 <= t1 - 0.02)
+    assert t1 - t0 > 0.1 and inside > 0, (t1 - t0, inside)
 
 
 def test_fly_bad_options(trimmed):
