@@ -20,6 +20,10 @@ Contents:
   and the aerodynamic load of one wing at arrays of states.
 - :func:`floquet`, :func:`abdomen_study`: the analyses of the paper's sections V.D-V.E.
 - :func:`sweep`, :class:`SweepSpec`: parameter sweeps with any ``map`` (Dask, pools).
+- :mod:`danaus.control`: :func:`danaus.control.trim`, :func:`danaus.control.fly` (free
+  flight: trims, the closed loop of (62), Monte Carlo).
+- :func:`loads` (:class:`TetheredLoads`): the tethered loads of every wing on a held body.
+- :mod:`danaus.species`: :func:`danaus.species.load` a species file (wing pairs, ``[aero]``).
 - :class:`DanausError` and its subclasses: the typed errors, with the command line's
   one-line messages.
 """
@@ -50,13 +54,15 @@ from ._danaus import (
     SweepPoint,
     SweepResult,
     SweepSpec,
+    TetheredLoads,
     Trajectory,
     WriteError,
     __version__,
     abdomen_study,
     floquet,
+    loads,
 )
-from . import aero, mocap
+from . import aero, control, mocap, species
 
 __all__ = [
     "AbdomenStudy",
@@ -77,13 +83,17 @@ __all__ = [
     "SweepPoint",
     "SweepResult",
     "SweepSpec",
+    "TetheredLoads",
     "Trajectory",
     "WriteError",
     "__version__",
     "abdomen_study",
     "aero",
+    "control",
     "floquet",
+    "loads",
     "mocap",
+    "species",
     "sweep",
 ]
 
