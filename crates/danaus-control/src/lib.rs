@@ -69,6 +69,9 @@ pub use flight::{
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
+pub use sensitivity::{
+    PowerSensitivity, aerodynamic_power, power_augmented_len, power_sensitivities,
+};
 pub use sensitivity::{Sensitivity, Variational, flow, sensitivities, sensitivities_with};
 pub use steady::{PowerPoint, SPECIES_FREQUENCIES_HZ, SteadyFlight, hover, power_curve};
 pub use study::{

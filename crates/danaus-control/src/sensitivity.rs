@@ -16,13 +16,27 @@
 //! `B = df/dp` by central differences of the right-hand side in each parameter. The
 //! wingbeat ends at `T(p) = T / (1 + p_f)`, so the frequency column of `Psi` also gets
 //! `f(T, y(T)) dT/dp_f`.
+//!
+//! The mean aerodynamic power `Pbar = (1/T) int_0^T P dt` of [`aerodynamic_power`] rides
+//! along as a quadrature ([`power_sensitivities`]):
+//!
+//! ```text
+//! q' = P / T,            q(0) = 0          (q(T) = Pbar)
+//! g_y' = (dP/dy) Phi / T, g_y(0) = 0        (dPbar/dy(0))
+//! g_p' = ((dP/dy) Psi + dP/dp) / T, g_p(0) = 0   (dPbar/dp)
+//! ```
+//!
+//! with `dP/dy`, `dP/dp` by the same difference quotients as `A` and `B`; the frequency
+//! entry gets `-(P(T) - Pbar) / s` for the moving end time and the `1/T` factor.
 
 // Coordinates are addressed by index arithmetic (vector part, then attitude blocks).
 #![allow(clippy::needless_range_loop)]
 
+use danaus_dynamics::forces::aerodynamic_force;
 use danaus_dynamics::integrate::{
     IntegrationError, IntegratorOptions, LieOde, RhsError, State, Tangent, integrate,
 };
+use danaus_dynamics::{DynamicsError, Evaluation, Multibody};
 use danaus_lie::so3;
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
@@ -67,6 +81,36 @@ pub fn difference<const K: usize, const M: usize>(
     q: &State<K, M>,
 ) -> DVector<f64> {
     flatten(&p.local_difference(q))
+}
+
+/// The power the wings deliver to the air at one instant, `P = -xi . f_a` (W): `f_a` the
+/// aerodynamic generalised force of eq. (52) at the evaluated `(g, xi, xi_dot)`, `xi` the
+/// velocity of eq. (40). Positive when the wings work on the air; it is danaus-dynamics'
+/// `DerivedOutputs::aerodynamic_power` with its sign flipped (the wings' aerodynamic
+/// moments about their roots times their angular velocities, plus the thorax's share
+/// through `x_dot` and `Omega`). Zero without aerodynamics.
+pub fn power_of(body: &Multibody, e: &Evaluation) -> f64 {
+    if !body.has_aerodynamics() {
+        return 0.0;
+    }
+    let g = &e.configuration;
+    let loads = body.loads(g, &e.velocity, &e.acceleration);
+    -e.velocity
+        .to_vector()
+        .dot(&aerodynamic_force(body.mass_model(), g, &loads.bodies))
+}
+
+/// [`power_of`] the plant's evaluation at `(t, y, p)`.
+///
+/// # Errors
+/// The evaluation's error.
+pub fn aerodynamic_power<P: Plant<K, M> + ?Sized, const K: usize, const M: usize>(
+    plant: &P,
+    t: f64,
+    y: &State<K, M>,
+    p: &Params,
+) -> Result<f64, DynamicsError> {
+    Ok(power_of(plant.multibody(), &plant.evaluate(t, y, p)?))
 }
 
 /// One wingbeat `y(0) -> y(T(p))` of `plant` at `p`.
@@ -155,12 +199,17 @@ impl Default for Variational {
 }
 
 /// The state augmented with `Phi` (column by column) and `Psi`.
+/// With `power`, the quadrature of the mean power and its gradient follows `Psi`.
 struct Augmented<'a, P: ?Sized, const K: usize, const M: usize, const N: usize> {
     plant: &'a P,
     p: Params,
     step: f64,
     how: Variational,
+    power: bool,
 }
+
+/// `(P, dP/dy, dP/dp)` at one instant.
+type PowerGradient<const N: usize> = (f64, SVector<f64, N>, SVector<f64, NP>);
 
 impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize, const N: usize>
     Augmented<'_, P, K, M, N>
@@ -191,15 +240,35 @@ impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize, const N: usize>
         out
     }
 
-    /// `(f, A, B)` at `(t, y)`.
+    /// The power at `(t, y, pp)` when the quadrature is on, else 0.
+    fn power(&self, t: f64, y: &State<K, M>, pp: &Params) -> Result<f64, RhsError> {
+        if self.power {
+            Ok(aerodynamic_power(self.plant, t, y, pp)?)
+        } else {
+            Ok(0.0)
+        }
+    }
+
+    /// `(f, A, B)` at `(t, y)`, and `(P, dP/dy, dP/dp)` (zeros without the quadrature).
     #[allow(clippy::type_complexity)]
     fn linearise(
         &self,
         t: f64,
         y: &State<K, M>,
-    ) -> Result<(Tangent<K, M>, SMatrix<f64, N, N>, SMatrix<f64, N, NP>), RhsError> {
+    ) -> Result<
+        (
+            Tangent<K, M>,
+            SMatrix<f64, N, N>,
+            SMatrix<f64, N, NP>,
+            PowerGradient<N>,
+        ),
+        RhsError,
+    > {
         let f0 = self.plant.rhs(t, y, &self.p)?;
         let flat0 = Self::flat(&f0);
+        let q0 = self.power(t, y, &self.p)?;
+        let mut dq_dy = SVector::<f64, N>::zeros();
+        let mut dq_dp = SVector::<f64, NP>::zeros();
         let mut a = SMatrix::<f64, N, N>::zeros();
         // Columns 0..3 (the position) stay zero: nothing depends on it (see `Plant`).
         for j in 3..N {
@@ -208,12 +277,17 @@ impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize, const N: usize>
             } else {
                 self.step
             };
-            let fp = Self::flat(&self.plant.rhs(t, &Self::shifted(y, j, h), &self.p)?);
+            let yp = Self::shifted(y, j, h);
+            let fp = Self::flat(&self.plant.rhs(t, &yp, &self.p)?);
+            let qp = self.power(t, &yp, &self.p)?;
             if self.how.forward {
                 a.set_column(j, &((fp - flat0) / h));
+                dq_dy[j] = (qp - q0) / h;
             } else {
-                let fm = self.plant.rhs(t, &Self::shifted(y, j, -h), &self.p)?;
+                let ym = Self::shifted(y, j, -h);
+                let fm = self.plant.rhs(t, &ym, &self.p)?;
                 a.set_column(j, &((fp - Self::flat(&fm)) / (2.0 * h)));
+                dq_dy[j] = (qp - self.power(t, &ym, &self.p)?) / (2.0 * h);
             }
         }
         for k in 0..K {
@@ -229,15 +303,18 @@ impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize, const N: usize>
             let mut pp = self.p;
             pp[j] += self.step;
             let fp = Self::flat(&self.plant.rhs(t, y, &pp)?);
+            let qp = self.power(t, y, &pp)?;
             if self.how.forward {
                 b.set_column(j, &((fp - flat0) / self.step));
+                dq_dp[j] = (qp - q0) / self.step;
             } else {
                 pp[j] = self.p[j] - self.step;
                 let fm = self.plant.rhs(t, y, &pp)?;
                 b.set_column(j, &((fp - Self::flat(&fm)) / (2.0 * self.step)));
+                dq_dp[j] = (qp - self.power(t, y, &pp)?) / (2.0 * self.step);
             }
         }
-        Ok((f0, a, b))
+        Ok((f0, a, b, (q0, dq_dy, dq_dp)))
     }
 }
 
@@ -246,7 +323,7 @@ impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize, const N: usize, co
 {
     fn eval(&self, t: f64, y: &State<K, MA>) -> Result<Tangent<K, MA>, RhsError> {
         let base = State::<K, M>::new(y.rotations, y.vector.fixed_rows::<M>(0).into_owned());
-        let (f0, a, b) = self.linearise(t, &base)?;
+        let (f0, a, b, (q, dq_dy, dq_dp)) = self.linearise(t, &base)?;
         let mut out = Tangent::<K, MA>::zero();
         out.rotations = f0.rotations;
         out.vector.fixed_rows_mut::<M>(0).copy_from(&f0.vector);
@@ -256,8 +333,19 @@ impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize, const N: usize, co
         );
         let dphi = a * phi;
         let dpsi = a * psi + b;
+        let end = M + N * N + N * NP;
         out.vector.as_mut_slice()[M..M + N * N].copy_from_slice(dphi.as_slice());
-        out.vector.as_mut_slice()[M + N * N..].copy_from_slice(dpsi.as_slice());
+        out.vector.as_mut_slice()[M + N * N..end].copy_from_slice(dpsi.as_slice());
+        if self.power {
+            // The quadrature of the mean: the integrands over the fixed wingbeat length.
+            let inv_t = 1.0 / self.plant.period(&self.p);
+            let v = out.vector.as_mut_slice();
+            v[end] = q * inv_t;
+            let g_y = dq_dy.transpose() * phi * inv_t;
+            let g_p = (dq_dy.transpose() * psi + dq_dp.transpose()) * inv_t;
+            v[end + 1..end + 1 + N].copy_from_slice(g_y.as_slice());
+            v[end + 1 + N..end + 1 + N + NP].copy_from_slice(g_p.as_slice());
+        }
         Ok(out)
     }
 }
@@ -305,33 +393,145 @@ pub fn sensitivities_with<
     rhs_step: f64,
     how: &Variational,
 ) -> Result<Sensitivity<K, M>> {
-    if N != M + 3 * K || MA != M + N * N + N * NP {
+    check_sizes::<K, M, N, MA>(MA == M + N * N + N * NP, "MA = M + N^2 + N NP", 0)?;
+    Ok(integrate_augmented::<P, K, M, N, MA>(plant, y0, p, integrator, rhs_step, how, false)?.0)
+}
+
+/// The length of the state augmented with `Phi`, `Psi` and the power quadrature, for `M`
+/// vector components and `N = M + 3K` tangent coordinates: `M + N^2 + N NP + 1 + N + NP`
+/// (the `MQ` of [`power_sensitivities`]).
+pub const fn power_augmented_len(m: usize, n: usize) -> usize {
+    m + n * n + n * NP + 1 + n + NP
+}
+
+/// One wingbeat with its sensitivities and the mean aerodynamic power with its gradient.
+#[derive(Debug, Clone)]
+pub struct PowerSensitivity<const K: usize, const M: usize> {
+    /// The wingbeat and `Phi`, `Psi`.
+    pub sensitivity: Sensitivity<K, M>,
+    /// `Pbar = (1/T) int_0^T P dt` (W), `P` of [`aerodynamic_power`].
+    pub mean_power: f64,
+    /// `dPbar/dy(0)`, `N` entries in the full coordinates (position entries zero).
+    pub d_power_d_start: DVector<f64>,
+    /// `dPbar/dp`, `NP` entries (zero outside `how.columns`).
+    pub d_power_d_params: DVector<f64>,
+}
+
+/// [`sensitivities_with`] plus the mean aerodynamic power over the wingbeat and its exact
+/// gradient with respect to `y(0)` and `p`, integrated as a quadrature alongside the
+/// variational equations (module documentation). `MQ` must be
+/// [`power_augmented_len`]`(M, N)`. Every right-hand-side evaluation of the augmented
+/// system also evaluates the power at the same points (about twice the work of
+/// [`sensitivities_with`]).
+///
+/// # Errors
+/// Wrong `N` or `MQ`, or the integration's error.
+pub fn power_sensitivities<
+    P: Plant<K, M> + ?Sized,
+    const K: usize,
+    const M: usize,
+    const N: usize,
+    const MQ: usize,
+>(
+    plant: &P,
+    y0: &State<K, M>,
+    p: &Params,
+    integrator: &IntegratorOptions,
+    rhs_step: f64,
+    how: &Variational,
+) -> Result<PowerSensitivity<K, M>> {
+    check_sizes::<K, M, N, MQ>(
+        MQ == power_augmented_len(M, N),
+        "MQ = M + N^2 + N NP + 1 + N + NP",
+        1 + N + NP,
+    )?;
+    let (sensitivity, v) =
+        integrate_augmented::<P, K, M, N, MQ>(plant, y0, p, integrator, rhs_step, how, true)?;
+    let base = M + N * N + N * NP;
+    let mean_power = v[base];
+    let d_power_d_start = DVector::from_column_slice(&v.as_slice()[base + 1..base + 1 + N]);
+    let mut d_power_d_params =
+        DVector::from_column_slice(&v.as_slice()[base + 1 + N..base + 1 + N + NP]);
+    let col = Parameter::Frequency.index();
+    if how.columns[col] {
+        // Pbar = (1/T) int_0^T P: the end moves by dT/dp_f = -T / s and 1/T with it.
+        let s = 1.0 + p[col];
+        let t = sensitivity.period;
+        let p_end = aerodynamic_power(plant, t, &sensitivity.end, p)
+            .map_err(|e| ControlError::dynamics("aerodynamic power at the wingbeat end", e))?;
+        d_power_d_params[col] -= (p_end - mean_power) / s;
+    }
+    if !mean_power.is_finite()
+        || d_power_d_start
+            .iter()
+            .chain(d_power_d_params.iter())
+            .any(|x| !x.is_finite())
+    {
+        return Err(ControlError::NonFinite {
+            what: "mean power gradient".into(),
+        });
+    }
+    Ok(PowerSensitivity {
+        sensitivity,
+        mean_power,
+        d_power_d_start,
+        d_power_d_params,
+    })
+}
+
+fn check_sizes<const K: usize, const M: usize, const N: usize, const A: usize>(
+    ok: bool,
+    what: &str,
+    extra: usize,
+) -> Result<()> {
+    if N != M + 3 * K || !ok {
+        let n = M + 3 * K;
         return Err(ControlError::invalid(
             "N, MA",
             format!(
-                "need N = M + 3K = {} and MA = M + N^2 + N NP = {}, got {N} and {MA}",
-                M + 3 * K,
-                M + (M + 3 * K) * (M + 3 * K + NP)
+                "need N = M + 3K = {n} and {what} = {}, got {N} and {A}",
+                M + n * (n + NP) + extra
             ),
         ));
     }
+    Ok(())
+}
+
+/// Integrates the augmented system of length `A` (with the power quadrature when
+/// `power`) over one wingbeat: the sensitivities and the augmented end vector.
+fn integrate_augmented<
+    P: Plant<K, M> + ?Sized,
+    const K: usize,
+    const M: usize,
+    const N: usize,
+    const A: usize,
+>(
+    plant: &P,
+    y0: &State<K, M>,
+    p: &Params,
+    integrator: &IntegratorOptions,
+    rhs_step: f64,
+    how: &Variational,
+    power: bool,
+) -> Result<(Sensitivity<K, M>, SVector<f64, A>)> {
     if !(rhs_step > 0.0 && rhs_step.is_finite()) {
         return Err(ControlError::invalid(
             "rhs_step",
             format!("{rhs_step} must be positive"),
         ));
     }
-    let mut v0 = SVector::<f64, MA>::zeros();
+    let mut v0 = SVector::<f64, A>::zeros();
     v0.fixed_rows_mut::<M>(0).copy_from(&y0.vector);
     for j in 0..N {
         v0[M + j * N + j] = 1.0;
     }
-    let ya = State::<K, MA>::new(y0.rotations, v0);
+    let ya = State::<K, A>::new(y0.rotations, v0);
     let aug = Augmented::<P, K, M, N> {
         plant,
         p: *p,
         step: rhs_step,
         how: *how,
+        power,
     };
     let mut options = *integrator;
     options.atol = options.atol.max(options.rtol);
@@ -362,11 +562,14 @@ pub fn sensitivities_with<
             what: "variational matrices".into(),
         });
     }
-    Ok(Sensitivity {
-        start: *y0,
-        end,
-        period,
-        phi,
-        psi,
-    })
+    Ok((
+        Sensitivity {
+            start: *y0,
+            end,
+            period,
+            phi,
+            psi,
+        },
+        yt.vector,
+    ))
 }

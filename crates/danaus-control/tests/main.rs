@@ -3,7 +3,9 @@
 mod suite {
     mod abdomen;
     mod closed_loop;
+    mod fixture;
     mod params;
+    mod power;
     mod sensitivity;
     mod steady;
     mod study;
