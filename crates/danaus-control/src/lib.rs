@@ -9,7 +9,9 @@
 //! - [`plant`]: [`FreeModel`] and the parameterised right-hand sides of (62) and (63)
 //!   on a borrowed [`danaus_dynamics::Multibody`].
 //! - [`sensitivity`]: `dP/dx` and `dP/dp` by variational equations.
-//! - [`trim`](mod@trim): [`trim()`] for a commanded mean velocity (hover or forward flight).
+//!   [`power_sensitivities`]: the mean aerodynamic power and its exact gradient.
+//! - [`trim`](mod@trim): [`trim()`] for a commanded mean velocity (hover or forward flight);
+//!   [`trim_with_cost`] with the [`Cost`]: minimum change or minimum mean aerodynamic power.
 //! - [`lqr`](mod@lqr): [`linearise`] (A, B, controllability, open-loop multipliers) and [`lqr()`]
 //!   (discrete Riccati by structured doubling).
 //! - [`flight`]: [`Controller`], [`WindSensing`], [`fly`] (closed loop with wind),
@@ -77,4 +79,5 @@ pub use steady::{PowerPoint, SPECIES_FREQUENCIES_HZ, SteadyFlight, hover, power_
 pub use study::{
     AbdomenCase, AbdomenStudy, WingbeatMean, closed_loop_abdomen_study, wingbeat_mean,
 };
+pub use trim::{Cost, KKT_TOLERANCE, Optimality, trim_with_cost};
 pub use trim::{Trim, TrimReport, TrimSpec, trim};

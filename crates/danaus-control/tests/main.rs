@@ -6,6 +6,7 @@ mod suite {
     mod fixture;
     mod params;
     mod power;
+    mod power_trim;
     mod sensitivity;
     mod steady;
     mod study;

@@ -1,8 +1,20 @@
-//! The shared setup of the trim tests: the Monarch body and kinematics.
+//! The shared setup of the trim tests (`trim`, `power`, `power_trim`, `steady`): the
+//! Monarch body and kinematics, the start states of (63) and (62) at a velocity, the
+//! forward free set, the hover bounds and the (62) integrator.
 
+use danaus_control::{Bounds, Parameter, PrescribedThorax, PrescribedWings, TrimSpec};
+use danaus_dynamics::integrate::{IntegratorOptions, State};
 use danaus_dynamics::{DynamicsOptions, Multibody};
 use danaus_kinematics::FlightKinematics;
+use danaus_lie::Vec3;
 use danaus_morphology::Insect;
+
+/// The recorded flight's mean velocity (trial 196 as the paper reports it): 1.30 m/s
+/// forward, 0.38 m/s climb (NED, `z` down).
+pub const RECORDED: Vec3 = Vec3::new(1.30, 0.0, -0.38);
+
+/// The start velocity of the forward trims: near the recorded one.
+pub const START_VELOCITY: Vec3 = Vec3::new(1.0, 0.0, -0.3);
 
 /// The Monarch of Table 1 with the default dynamics options, and the authors' kinematics.
 pub fn monarch() -> (Multibody, FlightKinematics) {
@@ -12,4 +24,56 @@ pub fn monarch() -> (Multibody, FlightKinematics) {
 /// The Monarch of Table 1 with the default dynamics options.
 pub fn body() -> Multibody {
     Multibody::new(&Insect::monarch(), DynamicsOptions::default()).unwrap()
+}
+
+/// The (63) start `(x = 0, x_dot = v)`.
+pub fn thorax_start(v: &Vec3) -> State<0, 6> {
+    PrescribedThorax::state(&Vec3::zeros(), v)
+}
+
+/// The (62) start `(x = 0, R = R(0), x_dot = v, Omega = Omega(0))` on the kinematics'
+/// thorax law at phase 0.
+pub fn wings_start(k: &FlightKinematics, v: &Vec3) -> State<1, 9> {
+    let th = k.thorax(0.0);
+    PrescribedWings::state(&Vec3::zeros(), &th.attitude, v, &th.angular_velocity)
+}
+
+/// The free set of the forward trims: stroke amplitude, mean stroke, pitch offset.
+pub fn forward_free() -> Vec<Parameter> {
+    vec![
+        Parameter::StrokeAmplitude,
+        Parameter::MeanStroke,
+        Parameter::PitchOffset,
+    ]
+}
+
+/// The (62) trim integrator and tolerance of `docs/control.md` (rtol 1e-9, residual
+/// 1e-7) on `spec`.
+pub fn for_wings(mut spec: TrimSpec) -> TrimSpec {
+    spec.integrator = IntegratorOptions::adaptive(1e-9, 1e-11);
+    spec.tolerance = 1e-7;
+    spec
+}
+
+/// The default bounds widened for the Monarch's hover (`docs/control.md`, hover): mean
+/// stroke, pitch offset and stroke plane +-45 deg, the stroke amplitude down to -0.6.
+pub fn hover_bounds() -> Bounds {
+    let mut b = Bounds::default();
+    for p in [
+        Parameter::PitchOffset,
+        Parameter::StrokePlane,
+        Parameter::MeanStroke,
+    ] {
+        b.lower[p.index()] = -45f64.to_radians();
+        b.upper[p.index()] = 45f64.to_radians();
+    }
+    b.lower[Parameter::StrokeAmplitude.index()] = -0.6;
+    b
+}
+
+/// A path under the repository's `data/`.
+pub fn data(path: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data")
+        .join(path)
 }

@@ -10,11 +10,7 @@ use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 use danaus_morphology::Insect;
 
-fn data(path: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(path)
-}
+use super::fixture::data;
 
 /// A periodic orbit has zero mean acceleration: the mean aerodynamic force is `-m g e3`
 /// (NED) plus the commanded mean velocity's zero mean acceleration. Bound: 1e-4 of the

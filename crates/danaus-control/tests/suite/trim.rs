@@ -4,30 +4,21 @@ use danaus_control::sensitivity::difference;
 use danaus_control::{
     NP, Parameter, Params, Plant, PrescribedThorax, PrescribedWings, TrimSpec, flow, trim,
 };
-use danaus_dynamics::{DynamicsOptions, Multibody};
-use danaus_kinematics::FlightKinematics;
+use danaus_dynamics::Multibody;
 use danaus_lie::Vec3;
-use danaus_morphology::Insect;
 
-fn body() -> Multibody {
-    Multibody::new(&Insect::monarch(), DynamicsOptions::default()).unwrap()
-}
+use super::fixture::{
+    RECORDED, START_VELOCITY, for_wings, forward_free, hover_bounds, monarch, thorax_start,
+    wings_start,
+};
 
 #[test]
 fn forward_flight_trim_of_the_prescribed_thorax_model() {
-    let body = body();
-    let k = FlightKinematics::monarch_paper();
+    let (body, k) = monarch();
     let plant = PrescribedThorax::new(&body, &k);
-    let v = Vec3::new(1.30, 0.0, -0.38);
-    let spec = TrimSpec::new(
-        vec![
-            Parameter::StrokeAmplitude,
-            Parameter::MeanStroke,
-            Parameter::PitchOffset,
-        ],
-        v,
-    );
-    let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
+    let v = RECORDED;
+    let spec = TrimSpec::new(forward_free(), v);
+    let y0 = thorax_start(&START_VELOCITY);
     let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &Params::zeros(), &spec).unwrap();
     eprintln!(
         "63 fwd: residual {:.2e} it {} time {:.2}s p {:?} v {:?}",
@@ -47,26 +38,10 @@ fn forward_flight_trim_of_the_prescribed_thorax_model() {
 
 #[test]
 fn forward_trim_of_the_prescribed_wings_model() {
-    let body = body();
-    let k = FlightKinematics::monarch_paper();
+    let (body, k) = monarch();
     let plant = PrescribedWings::new(&body, &k);
-    let mut spec = TrimSpec::new(
-        vec![
-            Parameter::StrokeAmplitude,
-            Parameter::MeanStroke,
-            Parameter::PitchOffset,
-        ],
-        Vec3::new(1.30, 0.0, -0.38),
-    );
-    spec.integrator = danaus_dynamics::integrate::IntegratorOptions::adaptive(1e-9, 1e-11);
-    spec.tolerance = 1e-7;
-    let th = k.thorax(0.0);
-    let y0 = PrescribedWings::state(
-        &Vec3::zeros(),
-        &th.attitude,
-        &Vec3::new(1.0, 0.0, -0.3),
-        &th.angular_velocity,
-    );
+    let spec = for_wings(TrimSpec::new(forward_free(), RECORDED));
+    let y0 = wings_start(&k, &START_VELOCITY);
     let t =
         trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&plant, &y0, &Params::zeros(), &spec).unwrap();
     eprintln!(
@@ -91,12 +66,12 @@ fn forward_trim_of_the_prescribed_wings_model() {
 /// the default 20 deg (docs/control.md).
 #[test]
 fn berman_wang_hover_trim_balances_the_weight() {
-    let body = body();
+    let (body, _) = monarch();
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../data/kinematics/berman_wang_example.toml"
     );
-    let k = FlightKinematics::load(std::path::Path::new(path)).unwrap();
+    let k = danaus_kinematics::FlightKinematics::load(std::path::Path::new(path)).unwrap();
     let plant = PrescribedThorax::new(&body, &k);
     let mut spec = TrimSpec::new(
         vec![
@@ -116,7 +91,7 @@ fn berman_wang_hover_trim_balances_the_weight() {
     let mut guess = Params::zeros();
     guess[Parameter::PitchPhase.index()] = -90f64.to_radians();
     guess[Parameter::StrokeAmplitude.index()] = -0.25;
-    let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::zeros());
+    let y0 = thorax_start(&Vec3::zeros());
     let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &guess, &spec).unwrap();
     eprintln!(
         "BW hover (63): residual {:.2e} it {} time {:.2}s p {:?}",
@@ -136,37 +111,13 @@ fn berman_wang_hover_trim_balances_the_weight() {
 /// differences, at staged tolerances).
 #[test]
 fn hover_trim_of_the_prescribed_wings_model() {
-    let body = body();
-    let k = FlightKinematics::monarch_paper();
+    let (body, k) = monarch();
     let plant = PrescribedWings::new(&body, &k);
-    let mut spec = TrimSpec::new(
-        vec![
-            Parameter::StrokeAmplitude,
-            Parameter::MeanStroke,
-            Parameter::PitchOffset,
-            Parameter::StrokePlane,
-            Parameter::PitchPhase,
-        ],
-        Vec3::zeros(),
-    );
-    spec.integrator = danaus_dynamics::integrate::IntegratorOptions::adaptive(1e-9, 1e-11);
-    spec.tolerance = 1e-7;
-    for p in [
-        Parameter::PitchOffset,
-        Parameter::StrokePlane,
-        Parameter::MeanStroke,
-    ] {
-        spec.bounds.lower[p.index()] = -45f64.to_radians();
-        spec.bounds.upper[p.index()] = 45f64.to_radians();
-    }
-    spec.bounds.lower[Parameter::StrokeAmplitude.index()] = -0.6;
-    let th = k.thorax(0.0);
-    let y0 = PrescribedWings::state(
-        &Vec3::zeros(),
-        &th.attitude,
-        &Vec3::zeros(),
-        &th.angular_velocity,
-    );
+    let mut free = forward_free();
+    free.extend([Parameter::StrokePlane, Parameter::PitchPhase]);
+    let mut spec = for_wings(TrimSpec::new(free, Vec3::zeros()));
+    spec.bounds = hover_bounds();
+    let y0 = wings_start(&k, &Vec3::zeros());
     let t =
         trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&plant, &y0, &Params::zeros(), &spec).unwrap();
     eprintln!(

@@ -19,6 +19,12 @@
 //! outward is held and the step recomputed) and each step is scaled into a trust region
 //! of [`MAX_STEP_FRACTION`] of every bound interval; see `docs/control.md` for the free
 //! sets and bounds that make hover trimmable.
+//!
+//! That is the cost [`Cost::Change`]. With [`Cost::Power`], [`trim_with_cost`] goes on
+//! from the minimum-change trim to the feasible point of least mean aerodynamic power
+//! ([`power`](mod@power)).
+
+mod power;
 
 use std::time::Instant;
 
@@ -30,8 +36,38 @@ use crate::error::{ControlError, Result};
 use crate::params::{Bounds, Parameter, Params};
 use crate::plant::Plant;
 use crate::sensitivity::{
-    RHS_STEP, Sensitivity, Variational, difference, retract, sensitivities, sensitivities_with,
+    RHS_STEP, Sensitivity, Variational, difference, power_sensitivities, retract, sensitivities,
+    sensitivities_with,
 };
+
+pub use power::{Optimality, project_gradient};
+
+/// What the underdetermined trim minimises among the trims of a spec.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Cost {
+    /// The change from the starting kinematics and state: minimum-norm steps.
+    #[default]
+    Change,
+    /// The mean aerodynamic power over the wingbeat
+    /// ([`crate::sensitivity::aerodynamic_power`]), from the minimum-change trim on.
+    Power,
+}
+
+impl Cost {
+    /// `change` or `power`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Cost::Change => "change",
+            Cost::Power => "power",
+        }
+    }
+}
+
+/// The default [`TrimSpec::kkt_tolerance`]: the projected power gradient relative to the
+/// gradient. The gradient is exact to the integration error (about 1e-9 relative at
+/// `rtol = 1e-10`), so 1e-6 leaves three decades of margin.
+pub const KKT_TOLERANCE: f64 = 1e-6;
 
 /// What to trim for.
 #[derive(Debug, Clone)]
@@ -50,6 +86,11 @@ pub struct TrimSpec {
     pub integrator: IntegratorOptions,
     /// Step of the central differences of the right-hand side.
     pub rhs_step: f64,
+    /// What the trim minimises (default [`Cost::Change`]).
+    pub cost: Cost,
+    /// For [`Cost::Power`]: convergence when the projected power gradient
+    /// ([`project_gradient`]) relative to the gradient is below this.
+    pub kkt_tolerance: f64,
 }
 
 impl TrimSpec {
@@ -64,6 +105,8 @@ impl TrimSpec {
             max_iterations: 40,
             integrator: IntegratorOptions::adaptive(1e-10, 1e-12),
             rhs_step: RHS_STEP,
+            cost: Cost::Change,
+            kkt_tolerance: KKT_TOLERANCE,
         }
     }
 
@@ -83,6 +126,12 @@ impl TrimSpec {
         }
         if !self.velocity.iter().all(|v| v.is_finite()) {
             return Err(ControlError::invalid("velocity", "must be finite"));
+        }
+        if !(self.kkt_tolerance > 0.0 && self.kkt_tolerance.is_finite()) {
+            return Err(ControlError::invalid(
+                "kkt_tolerance",
+                format!("{} must be positive", self.kkt_tolerance),
+            ));
         }
         if !(self.tolerance > 0.0 && self.tolerance.is_finite()) {
             return Err(ControlError::invalid(
@@ -113,6 +162,11 @@ pub struct Trim<const K: usize, const M: usize> {
     pub mean_velocity: Vec3,
     /// The sensitivities at the trim (for the linearisation).
     pub sensitivity: Sensitivity<K, M>,
+    /// The cost the trim minimised.
+    pub cost: Cost,
+    /// The mean aerodynamic power and its projected gradient at the trim
+    /// ([`trim_with_cost`], for either cost); `None` from [`trim()`].
+    pub optimality: Option<Optimality>,
 }
 
 /// `(roll, yaw)` of `R = Rz(yaw) Ry(pitch) Rx(roll)`.
@@ -140,6 +194,16 @@ fn evaluate<
     how: &Variational,
 ) -> Result<Evaluated> {
     let s = sensitivities_with::<P, K, M, N, MA>(plant, y0, p, integrator, spec.rhs_step, how)?;
+    Ok(assemble::<K, M, N>(&s, y0, p, spec))
+}
+
+/// The residual and its Jacobian in `u = (z, p_free)` from one wingbeat's sensitivities.
+fn assemble<const K: usize, const M: usize, const N: usize>(
+    s: &Sensitivity<K, M>,
+    y0: &State<K, M>,
+    p: &Params,
+    spec: &TrimSpec,
+) -> Evaluated {
     let nz = N - 3;
     let nf = spec.free.len();
     let rows = nz + 3 + 2 * K.min(1);
@@ -190,10 +254,10 @@ fn evaluate<
             }
         }
     }
-    Ok(Evaluated {
+    Evaluated {
         residual: r,
         jacobian: j,
-    })
+    }
 }
 
 /// The damped minimum-norm step `-V diag(s / (s^2 + lambda)) U^T r`.
@@ -287,12 +351,14 @@ fn stage_integrator(target: &IntegratorOptions, norm: f64, tolerance: f64) -> In
 }
 
 /// Trims `plant` from the start state `y_guess` (its position is set to zero) and the
-/// parameters `p_guess` (clamped into the bounds) for `spec`. `N = M + 3K` and
-/// `MA = M + N^2 + N NP` as for [`sensitivities`].
+/// parameters `p_guess` (clamped into the bounds) for `spec` with [`Cost::Change`].
+/// `N = M + 3K` and `MA = M + N^2 + N NP` as for [`sensitivities`]. [`trim_with_cost`]
+/// also takes [`Cost::Power`] and reports the mean power.
 ///
 /// # Errors
-/// An invalid spec, failing integrations, or no convergence within the iteration limit
-/// ([`ControlError::NoConvergence`] with the last residual).
+/// An invalid spec or [`Cost::Power`] (which needs the quadrature size of
+/// [`trim_with_cost`]), failing integrations, or no convergence within the iteration
+/// limit ([`ControlError::NoConvergence`] with the last residual).
 pub fn trim<
     P: Plant<K, M> + ?Sized,
     const K: usize,
@@ -306,12 +372,158 @@ pub fn trim<
     spec: &TrimSpec,
 ) -> Result<Trim<K, M>> {
     spec.validate()?;
+    if spec.cost != Cost::Change {
+        return Err(ControlError::invalid(
+            "cost",
+            "trim() minimises the change only; the power cost is trim_with_cost()",
+        ));
+    }
     let clock = Instant::now();
+    let (y, p) = start(y_guess, p_guess, spec);
+    let (y, p, norm, iterations) = restore::<P, K, M, N, MA>(plant, &y, &p, spec)?;
+    // The iterations integrate only the free parameters' columns, by forward differences;
+    // the linearisation at the trim gets every column, by central differences.
+    let s = sensitivities::<P, K, M, N, MA>(plant, &y, &p, &spec.integrator, spec.rhs_step)?;
+    let x_end = Vec3::new(s.end.vector[0], s.end.vector[1], s.end.vector[2]);
+    Ok(Trim {
+        start: y,
+        params: p,
+        residual: norm,
+        iterations,
+        wall_time_s: clock.elapsed().as_secs_f64(),
+        mean_velocity: x_end / s.period,
+        sensitivity: s,
+        cost: Cost::Change,
+        optimality: None,
+    })
+}
+
+/// Trims `plant` for `spec` with its cost: [`Cost::Change`] as [`trim()`]; [`Cost::Power`]
+/// from that trim on to a local minimum of the mean aerodynamic power over the trims of
+/// the spec ([`power`](mod@power)). Either way the result carries the mean power and its
+/// projected gradient ([`Trim::optimality`]). `MA` as for [`trim()`], `MQ` =
+/// [`crate::sensitivity::power_augmented_len`]`(M, N)`.
+///
+/// ```
+/// use danaus_control::{Cost, NP, Parameter, Params, PrescribedThorax, TrimSpec, trim_with_cost};
+/// use danaus_control::sensitivity::power_augmented_len;
+/// use danaus_dynamics::{DynamicsOptions, Multibody};
+/// use danaus_kinematics::FlightKinematics;
+/// use danaus_lie::Vec3;
+/// use danaus_morphology::Insect;
+///
+/// let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default())?;
+/// let k = FlightKinematics::monarch_paper();
+/// let plant = PrescribedThorax::new(&body, &k);
+/// let mut spec = TrimSpec::new(
+///     vec![
+///         Parameter::StrokeAmplitude,
+///         Parameter::MeanStroke,
+///         Parameter::PitchOffset,
+///         Parameter::Frequency,
+///     ],
+///     Vec3::new(1.30, 0.0, -0.38),
+/// );
+/// let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
+/// // (63): K = 0, M = N = 6.
+/// const MA: usize = 6 + 36 + 6 * NP;
+/// const MQ: usize = power_augmented_len(6, 6);
+/// let change = trim_with_cost::<_, 0, 6, 6, MA, MQ>(&plant, &y0, &Params::zeros(), &spec)?;
+/// spec.cost = Cost::Power;
+/// let power = trim_with_cost::<_, 0, 6, 6, MA, MQ>(&plant, &y0, &Params::zeros(), &spec)?;
+/// let (pc, pp) = (change.optimality.unwrap(), power.optimality.unwrap());
+/// assert!(power.residual < spec.tolerance && pp.projected_gradient < spec.kkt_tolerance);
+/// assert!(pp.mean_power <= pc.mean_power);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// As [`trim()`]; for [`Cost::Power`] also [`ControlError::NoConvergence`] when the
+/// projected gradient does not fall below [`TrimSpec::kkt_tolerance`] within
+/// [`TrimSpec::max_iterations`] outer iterations, or a restoration fails.
+pub fn trim_with_cost<
+    P: Plant<K, M> + ?Sized,
+    const K: usize,
+    const M: usize,
+    const N: usize,
+    const MA: usize,
+    const MQ: usize,
+>(
+    plant: &P,
+    y_guess: &State<K, M>,
+    p_guess: &Params,
+    spec: &TrimSpec,
+) -> Result<Trim<K, M>> {
+    spec.validate()?;
+    let clock = Instant::now();
+    let (y, p) = start(y_guess, p_guess, spec);
+    let (mut y, mut p, mut norm, mut iterations) = restore::<P, K, M, N, MA>(plant, &y, &p, spec)?;
+    let mut outer = 0;
+    if spec.cost == Cost::Power {
+        let m = power::minimise::<P, K, M, N, MA, MQ>(plant, &y, &p, norm, spec)?;
+        (y, p, norm) = (m.start, m.params, m.residual);
+        iterations += m.iterations;
+        outer = m.outer_iterations;
+    }
+    let ps = power_sensitivities::<P, K, M, N, MQ>(
+        plant,
+        &y,
+        &p,
+        &spec.integrator,
+        spec.rhs_step,
+        &Variational::FULL,
+    )?;
+    let e = assemble::<K, M, N>(&ps.sensitivity, &y, &p, spec);
+    let gradient = power::free_gradient::<K, M, N>(&ps, spec);
+    let optimality = Optimality {
+        mean_power: ps.mean_power,
+        projected_gradient: project_gradient(&e.jacobian, &gradient, &p, spec).norm,
+        outer_iterations: outer,
+    };
+    let s = ps.sensitivity;
+    let x_end = Vec3::new(s.end.vector[0], s.end.vector[1], s.end.vector[2]);
+    Ok(Trim {
+        start: y,
+        params: p,
+        residual: norm,
+        iterations,
+        wall_time_s: clock.elapsed().as_secs_f64(),
+        mean_velocity: x_end / s.period,
+        sensitivity: s,
+        cost: spec.cost,
+        optimality: Some(optimality),
+    })
+}
+
+/// The start of a trim: the guess with its position zero and its parameters clamped.
+fn start<const K: usize, const M: usize>(
+    y_guess: &State<K, M>,
+    p_guess: &Params,
+    spec: &TrimSpec,
+) -> (State<K, M>, Params) {
     let mut y = *y_guess;
     y.vector[0] = 0.0;
     y.vector[1] = 0.0;
     y.vector[2] = 0.0;
-    let mut p = spec.bounds.clamp(p_guess).0;
+    (y, spec.bounds.clamp(p_guess).0)
+}
+
+/// The minimum-change iteration from `(y, p)` to a residual within the tolerance at the
+/// spec's integrator: `(y, p, |r|, iterations)`. The power trim restores feasibility
+/// with it after each step along the constraint manifold.
+fn restore<
+    P: Plant<K, M> + ?Sized,
+    const K: usize,
+    const M: usize,
+    const N: usize,
+    const MA: usize,
+>(
+    plant: &P,
+    y: &State<K, M>,
+    p: &Params,
+    spec: &TrimSpec,
+) -> Result<(State<K, M>, Params, f64, usize)> {
+    let (mut y, mut p) = (*y, *p);
     let how = Variational::forward(&spec.free);
     let mut stage = stage_integrator(&spec.integrator, f64::INFINITY, spec.tolerance);
     let mut current = evaluate::<P, K, M, N, MA>(plant, &y, &p, spec, &stage, &how)?;
@@ -331,7 +543,7 @@ pub fn trim<
             continue;
         }
         if norm <= spec.tolerance && stage == spec.integrator {
-            break;
+            return Ok((y, p, norm, iterations));
         }
         if iterations >= spec.max_iterations {
             return Err(ControlError::NoConvergence {
@@ -343,14 +555,7 @@ pub fn trim<
         }
         iterations += 1;
         let du = bounded_step(&current.jacobian, &current.residual, lambda, nz, &p, spec);
-        let mut delta = vec![0.0; N];
-        delta[3..].copy_from_slice(&du.as_slice()[..nz]);
-        let y_try = retract(&y, &delta);
-        let mut p_try = p;
-        for (c, f) in spec.free.iter().enumerate() {
-            p_try[f.index()] += du[nz + c];
-        }
-        let p_try = spec.bounds.clamp(&p_try).0;
+        let (y_try, p_try) = step(&y, &p, &du, nz, spec);
         let trial = evaluate::<P, K, M, N, MA>(plant, &y_try, &p_try, spec, &stage, &how);
         match trial {
             Ok(t) if t.residual.norm() < norm => {
@@ -374,19 +579,23 @@ pub fn trim<
             }
         }
     }
-    // The iterations integrate only the free parameters' columns, by forward differences;
-    // the linearisation at the trim gets every column, by central differences.
-    let s = sensitivities::<P, K, M, N, MA>(plant, &y, &p, &spec.integrator, spec.rhs_step)?;
-    let x_end = Vec3::new(s.end.vector[0], s.end.vector[1], s.end.vector[2]);
-    Ok(Trim {
-        start: y,
-        params: p,
-        residual: norm,
-        iterations,
-        wall_time_s: clock.elapsed().as_secs_f64(),
-        mean_velocity: x_end / s.period,
-        sensitivity: s,
-    })
+}
+
+/// `(y, p)` moved by `du = (dz, dp_free)` (the parameters clamped into the bounds).
+fn step<const K: usize, const M: usize>(
+    y: &State<K, M>,
+    p: &Params,
+    du: &DVector<f64>,
+    nz: usize,
+    spec: &TrimSpec,
+) -> (State<K, M>, Params) {
+    let mut delta = vec![0.0; M + 3 * K];
+    delta[3..].copy_from_slice(&du.as_slice()[..nz]);
+    let mut p_try = *p;
+    for (c, f) in spec.free.iter().enumerate() {
+        p_try[f.index()] += du[nz + c];
+    }
+    (retract(y, &delta), spec.bounds.clamp(&p_try).0)
 }
 
 /// The summary the facade writes as `trim.json`.
@@ -404,6 +613,16 @@ pub struct TrimReport {
     pub mean_velocity: [f64; 3],
     /// Moduli of the open-loop multipliers, decreasing.
     pub open_loop_multipliers: Vec<f64>,
+    /// What the trim minimised: `change` or `power`.
+    pub cost: Cost,
+    /// The mean aerodynamic power over the trimmed wingbeat (W, the wings' work on the
+    /// air); `null` from [`trim()`].
+    #[serde(rename = "mean_power_W")]
+    pub mean_power_w: Option<f64>,
+    /// The projected power gradient relative to the gradient ([`Optimality`]).
+    pub projected_power_gradient: Option<f64>,
+    /// Outer iterations of the power minimisation.
+    pub power_iterations: Option<usize>,
 }
 
 impl<const K: usize, const M: usize> Trim<K, M> {
@@ -423,6 +642,10 @@ impl<const K: usize, const M: usize> Trim<K, M> {
                 self.mean_velocity.z,
             ],
             open_loop_multipliers: open_loop_moduli,
+            cost: self.cost,
+            mean_power_w: self.optimality.map(|o| o.mean_power),
+            projected_power_gradient: self.optimality.map(|o| o.projected_gradient),
+            power_iterations: self.optimality.map(|o| o.outer_iterations),
         }
     }
 }
