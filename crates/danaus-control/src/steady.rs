@@ -1,6 +1,7 @@
 //! Steady flight across species and speeds with model (63): a hover trim of each shipped
 //! species, and the Monarch's forward-flight trims across speeds with the mean
-//! aerodynamic power `P(U)` (the power curve).
+//! aerodynamic power `P(U)` (the power curve), with either trim cost
+//! ([`crate::trim::Cost`]: the minimum change or the minimum power).
 //!
 //! The species' kinematics are the illustrative Berman-Wang laws of
 //! `data/kinematics/berman_wang_example.toml` at each species' wingbeat frequency from
@@ -20,8 +21,9 @@ use serde::Serialize;
 use crate::error::{ControlError, Result};
 use crate::params::{NP, Parameter, Params};
 use crate::plant::PrescribedThorax;
+use crate::sensitivity::power_augmented_len;
 use crate::study::{WingbeatMean, wingbeat_mean};
-use crate::trim::{Trim, TrimSpec, trim};
+use crate::trim::{Cost, Trim, TrimSpec, trim_with_cost};
 
 /// The wingbeat frequencies of Berman & Wang (2007, J. Fluid Mech. 582, Table 1) for the
 /// shipped species files (`data/species/<name>.toml`): `(name, Hz)`.
@@ -30,6 +32,18 @@ pub const SPECIES_FREQUENCIES_HZ: [(&str, f64); 3] = [
     ("bumblebee", 116.0),
     ("hawkmoth", 26.3),
 ];
+
+/// The trim of (63) with the cost of `spec` ([`trim_with_cost`]).
+fn trim_63(
+    plant: &PrescribedThorax<'_>,
+    y0: &danaus_dynamics::integrate::State<0, 6>,
+    guess: &Params,
+    spec: &TrimSpec,
+) -> Result<Trim<0, 6>> {
+    trim_with_cost::<_, 0, 6, 6, { 6 + 36 + 6 * NP }, { power_augmented_len(6, 6) }>(
+        plant, y0, guess, spec,
+    )
+}
 
 /// One trimmed steady flight of (63).
 #[derive(Debug, Clone, Serialize)]
@@ -46,6 +60,10 @@ pub struct SteadyFlight {
     pub residual: f64,
     /// Trim iterations.
     pub iterations: usize,
+    /// What the trim minimised.
+    pub cost: Cost,
+    /// The projected power gradient at the trim ([`crate::trim::Optimality`]).
+    pub projected_power_gradient: Option<f64>,
     /// The trimmed parameters (name -> value).
     pub parameters: std::collections::BTreeMap<String, f64>,
     /// The means over the trimmed wingbeat.
@@ -71,6 +89,8 @@ fn steady(
         weight: body.mass_model().total_mass() * body.gravity(),
         residual: t.residual,
         iterations: t.iterations,
+        cost: t.cost,
+        projected_power_gradient: t.optimality.map(|o| o.projected_gradient),
         parameters: Parameter::ALL
             .iter()
             .map(|q| (q.name().to_string(), t.params[q.index()]))
@@ -192,7 +212,7 @@ pub fn berman_wang_hover_guess() -> Params {
 }
 
 /// The hover trim of (63) for `insect` flying `kinematics` with `spec` (its velocity is
-/// set to zero) from `guess`, at rest.
+/// set to zero; its cost is used) from `guess`, at rest.
 ///
 /// # Errors
 /// Invalid options, a trim that does not converge, a failing integration.
@@ -209,7 +229,7 @@ pub fn hover(
     spec.velocity = Vec3::zeros();
     let plant = PrescribedThorax::new(&body, kinematics);
     let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::zeros());
-    let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, guess, &spec)
+    let t = trim_63(&plant, &y0, guess, &spec)
         .map_err(|e| e.within(format!("hover trim of `{name}`")))?;
     steady(name, &body, kinematics, &t, &spec)
 }
@@ -227,9 +247,10 @@ pub struct PowerPoint {
 
 /// The Monarch's (63) forward-flight trims at the level speeds `speeds` (m/s, in order),
 /// each warm-started from the last converged one (the first from `p = 0` at the speed),
-/// with the free set of `spec` (its velocity replaced), and the mean aerodynamic power of
-/// each trimmed wingbeat. A speed whose trim fails is reported in its point and the
-/// curve goes on.
+/// with the free set and the cost of `spec` (its velocity replaced; [`Cost::Power`]: the
+/// minimum-power trims, the curve of least power for the free set), and the mean
+/// aerodynamic power of each trimmed wingbeat. A speed whose trim fails is reported in
+/// its point and the curve goes on.
 ///
 /// # Errors
 /// An empty or non-finite speed list, or a bad species `[aero]` table.
@@ -260,12 +281,11 @@ pub fn power_curve(
         // Warm start: the last trim's start, its forward velocity moved by the step.
         let mut y0 = guess.0;
         y0.vector[3] += u - previous;
-        let flight =
-            trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &guess.1, &s).and_then(|t| {
-                guess = (t.start, t.params);
-                previous = u;
-                steady(&format!("monarch {u} m/s"), &body, kinematics, &t, &s)
-            });
+        let flight = trim_63(&plant, &y0, &guess.1, &s).and_then(|t| {
+            guess = (t.start, t.params);
+            previous = u;
+            steady(&format!("monarch {u} m/s"), &body, kinematics, &t, &s)
+        });
         out.push(match flight {
             Ok(f) => PowerPoint {
                 speed_mps: u,

@@ -424,6 +424,10 @@ pub fn trim<
 ///     ],
 ///     Vec3::new(1.30, 0.0, -0.38),
 /// );
+/// // A quick spec for the example (the tests use the defaults: rtol 1e-10, 1e-8, 1e-6).
+/// spec.integrator = danaus_dynamics::integrate::IntegratorOptions::adaptive(1e-8, 1e-10);
+/// spec.tolerance = 1e-6;
+/// spec.kkt_tolerance = 1e-4;
 /// let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
 /// // (63): K = 0, M = N = 6.
 /// const MA: usize = 6 + 36 + 6 * NP;

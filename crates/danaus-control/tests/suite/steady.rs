@@ -75,3 +75,29 @@ fn monarch_forward_trims_balance_the_weight() {
         assert!(f.means.aerodynamic_power > 0.0);
     }
 }
+
+/// The power curve with minimum-power trims (`spec.cost = Cost::Power`): at 2 m/s the
+/// trim is first-order optimal, balances the weight and needs no more power than the
+/// minimum-change trim of the same free set.
+#[test]
+fn minimum_power_point_of_the_power_curve_needs_no_more_power() {
+    let mut spec = power_curve_spec();
+    let at = |spec: &danaus_control::TrimSpec| {
+        let curve = power_curve(
+            &Insect::monarch(),
+            &FlightKinematics::monarch_paper(),
+            spec,
+            &[2.0],
+        )
+        .unwrap();
+        assert_eq!(curve[0].failure, None);
+        curve[0].flight.clone().unwrap()
+    };
+    let change = at(&spec);
+    spec.cost = danaus_control::Cost::Power;
+    let power = at(&spec);
+    check_balance(&power);
+    assert!(power.projected_power_gradient.unwrap() <= spec.kkt_tolerance);
+    // The same quadrature (trapezoid, `MEAN_SAMPLES`) on both periodic orbits.
+    assert!(power.means.aerodynamic_power <= change.means.aerodynamic_power);
+}
