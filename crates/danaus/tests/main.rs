@@ -10,4 +10,5 @@ mod suite {
     mod fuzz_corpus;
     mod loads;
     mod mocap_cli;
+    mod power_trim;
 }

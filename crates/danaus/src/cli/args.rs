@@ -149,7 +149,7 @@ pub struct TrimArgs {
     #[arg(long, value_name = "NAMES", value_parser = parse_free)]
     pub free: Option<FreeList>,
     /// What the underdetermined trim minimises: `change` (the parameter change from the
-    /// scenario's kinematics) or `power` (not supported by danaus-control yet).
+    /// scenario's kinematics) or `power` (the mean aerodynamic power over the wingbeat).
     #[arg(long, default_value = "change", value_parser = parse_cost)]
     pub cost: crate::control::Cost,
 }

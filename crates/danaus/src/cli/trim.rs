@@ -47,13 +47,16 @@ pub(super) fn run_trim(ui: &Ui, resolved: &Resolved, args: &TrimArgs) -> Result<
     ui.warn_all(trim_warnings(&trimmed))?;
     let r = &trimmed.report;
     ui.say(&format!(
-        "trim of {} ({}): residual {:.2e} after {} iterations, {:.1} s; mean velocity \
-         [{:.4}, {:.4}, {:.4}] m/s; max open-loop |mu| {:.4}",
+        "trim of {} ({}, cost {}): residual {:.2e} after {} iterations, {:.1} s; mean power \
+         {}; mean velocity [{:.4}, {:.4}, {:.4}] m/s; max open-loop |mu| {:.4}",
         resolved.scenario.display_name(),
         trimmed.model,
+        r.cost.name(),
         r.residual,
         r.iterations,
         r.wall_time_s,
+        r.mean_power_w
+            .map_or("not computed".to_string(), |p| format!("{:.4} mW", 1e3 * p)),
         r.mean_velocity[0],
         r.mean_velocity[1],
         r.mean_velocity[2],

@@ -1,10 +1,13 @@
 //! `danaus trim` as a library: a scenario's kinematics trimmed for hover or forward flight
-//! on the free model (63) or (62) ([`danaus_control::trim()`]), with the report of
+//! on the free model (63) or (62) with the minimum change or the minimum mean
+//! aerodynamic power ([`danaus_control::trim_with_cost`]), with the report of
 //! `trim.json`, the trimmed kinematics and a scenario that flies the trim open loop.
 
+pub use danaus_control::Cost;
+use danaus_control::sensitivity::power_augmented_len;
 use danaus_control::{
     Bounds, NP, Parameter, Params, PrescribedThorax, PrescribedWings, Trim, TrimReport, TrimSpec,
-    apply, linearise, trim,
+    apply, linearise, trim_with_cost,
 };
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_dynamics::{InitialCondition, ModelKind, Multibody};
@@ -28,16 +31,6 @@ pub enum Target {
     Forward,
 }
 
-/// What the underdetermined trim minimises.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Cost {
-    /// The change of the parameters from the scenario's kinematics (minimum-norm steps,
-    /// what danaus-control does).
-    Change,
-    /// The mechanical power over a wingbeat: not supported by danaus-control yet.
-    Power,
-}
-
 /// A trim as the command line asks for it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrimRequest {
@@ -50,7 +43,8 @@ pub struct TrimRequest {
     pub velocity: Option<[f64; 3]>,
     /// The free parameters; `None`: the defaults of [`TrimRequest::free_parameters`].
     pub free: Option<Vec<Parameter>>,
-    /// The cost.
+    /// What the underdetermined trim minimises: the change from the scenario's
+    /// kinematics or the mean aerodynamic power ([`Cost`]).
     pub cost: Cost,
 }
 
@@ -103,9 +97,14 @@ impl TrimRequest {
     /// 1e-9, residual 1e-7); for hover the bounds widened as there (mean stroke, pitch
     /// offset and stroke plane +-45 deg, stroke amplitude down to -0.6).
     ///
+    /// With [`Cost::Power`] the spec's cost is the mean aerodynamic power (a free set with
+    /// more parameters than the forward default, e.g. with the frequency, leaves the
+    /// power something to choose; with exactly as many unknowns as conditions both costs
+    /// give the one trim).
+    ///
     /// # Errors
-    /// [`Error::Invalid`] for the full model or the power cost, as
-    /// [`Self::commanded_velocity`], and danaus-control's check of the spec.
+    /// [`Error::Invalid`] for the full model, as [`Self::commanded_velocity`], and
+    /// danaus-control's check of the spec.
     pub fn spec(&self) -> Result<TrimSpec> {
         match self.model {
             ModelKind::Full => {
@@ -117,14 +116,8 @@ impl TrimRequest {
             }
             ModelKind::PrescribedThorax | ModelKind::PrescribedWings => {}
         }
-        if self.cost == Cost::Power {
-            return Err(Error::Invalid(
-                "--cost power: danaus-control has no power-optimal trim yet (only the \
-                 minimum parameter change, --cost change)"
-                    .into(),
-            ));
-        }
         let mut spec = TrimSpec::new(self.free_parameters(), self.commanded_velocity()?);
+        spec.cost = self.cost;
         if self.model == ModelKind::PrescribedWings {
             spec.integrator = IntegratorOptions::adaptive(1e-9, 1e-11);
             spec.tolerance = 1e-7;
@@ -285,15 +278,26 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
         ModelKind::PrescribedThorax => {
             let plant = PrescribedThorax::new(&body, k);
             let y0 = initial.prescribed_thorax_state();
-            let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &Params::zeros(), &spec)?;
+            let t = trim_with_cost::<_, 0, 6, 6, { 6 + 36 + 6 * NP }, { power_augmented_len(6, 6) }>(
+                &plant,
+                &y0,
+                &Params::zeros(),
+                &spec,
+            )?;
             let moduli = open_loop_moduli(&t.sensitivity)?;
             (TrimmedState::Position(Box::new(t)), moduli)
         }
         _ => {
             let plant = PrescribedWings::new(&body, k);
             let y0 = initial.prescribed_wings_state(k)?;
-            let t =
-                trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&plant, &y0, &Params::zeros(), &spec)?;
+            let t = trim_with_cost::<
+                _,
+                1,
+                9,
+                12,
+                { 9 + 144 + 12 * NP },
+                { power_augmented_len(9, 12) },
+            >(&plant, &y0, &Params::zeros(), &spec)?;
             let moduli = open_loop_moduli(&t.sensitivity)?;
             (TrimmedState::Thorax(Box::new(t)), moduli)
         }
@@ -332,14 +336,15 @@ fn open_loop_moduli<const K: usize, const M: usize>(
 mod tests {
     use super::*;
 
-    /// The unsupported requests are typed errors naming the option, before any work.
+    /// The unsupported requests are typed errors naming the option, before any work; the
+    /// power cost reaches the spec.
     #[test]
     fn full_model_power_cost_and_hover_velocity_are_rejected() {
         let mut r = TrimRequest::forward(ModelKind::Full);
         assert!(r.spec().unwrap_err().to_string().contains("--model full"));
         r.model = ModelKind::PrescribedThorax;
         r.cost = Cost::Power;
-        assert!(r.spec().unwrap_err().to_string().contains("--cost power"));
+        assert_eq!(r.spec().unwrap().cost, Cost::Power);
         r.cost = Cost::Change;
         r.target = Target::Hover;
         r.velocity = Some([1.0, 0.0, 0.0]);
