@@ -25,7 +25,8 @@ use danaus_dynamics::integrate::State;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
-use super::{TrimSpec, assemble, restore, step};
+use super::TrimSpec;
+use super::change::{assemble, restore, step};
 use crate::error::{ControlError, Result};
 use crate::params::Params;
 use crate::plant::Plant;
