@@ -77,3 +77,26 @@ pub fn data(path: &str) -> std::path::PathBuf {
         .join("../../data")
         .join(path)
 }
+
+/// A periodic orbit has zero mean acceleration, so its mean aerodynamic force `force`
+/// (F_I, NED) is `-m g e3` with `weight = m g`, whatever the commanded mean velocity.
+/// Bound: 1e-4 of the weight (the dense-output samples carry the interpolant error, ~1e-7
+/// relative at rtol 1e-10, see danaus_analysis::shooting, and a periodicity residual of
+/// 1e-8 m/s changes the momentum by m 1e-8 / T: 1e-4 covers both tenfold) plus the
+/// trapezoid rule's quadrature estimate `quadrature`.
+pub fn assert_balances_weight(name: &str, force: &Vec3, weight: f64, quadrature: f64) {
+    eprintln!(
+        "{name}: mean aerodynamic force {force:?} (quadrature {quadrature:.1e}), weight {weight}"
+    );
+    let bound = 1e-4 * weight + quadrature;
+    assert!(
+        (force.z + weight).abs() < bound,
+        "{name}: {} vs {}",
+        force.z,
+        -weight
+    );
+    assert!(
+        force.x.abs() < bound && force.y.abs() < bound,
+        "{name}: {force:?}"
+    );
+}

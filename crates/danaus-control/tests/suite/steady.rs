@@ -10,21 +10,16 @@ use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 use danaus_morphology::Insect;
 
-use super::fixture::data;
+use super::fixture::{assert_balances_weight, data};
 
-/// A periodic orbit has zero mean acceleration: the mean aerodynamic force is `-m g e3`
-/// (NED) plus the commanded mean velocity's zero mean acceleration. Bound: 1e-4 of the
-/// weight (dense-output interpolant ~1e-7 relative and the periodicity residual, each
-/// far below it) plus the quadrature estimate of the trapezoid rule.
+/// The trimmed orbit's mean aerodynamic force balances the weight.
 fn check_balance(f: &SteadyFlight) {
-    let force = Vec3::from(f.means.aerodynamic_force);
-    let bound = 1e-4 * f.weight + f.means.quadrature_error;
     eprintln!(
-        "{}: residual {:.1e} in {} iterations, F = {force:?}, W = {:.4e}, P_aero = {:.3e} W; p = {:?}",
+        "{}: residual {:.1e} in {} iterations, W = {:.4e}, P_aero = {:.3e} W; p = {:?}",
         f.name, f.residual, f.iterations, f.weight, f.means.aerodynamic_power, f.parameters
     );
-    assert!((force.z + f.weight).abs() < bound, "{}: {force:?}", f.name);
-    assert!(force.x.abs() < bound && force.y.abs() < bound, "{}", f.name);
+    let force = Vec3::from(f.means.aerodynamic_force);
+    assert_balances_weight(&f.name, &force, f.weight, f.means.quadrature_error);
 }
 
 #[test]

@@ -2,14 +2,14 @@
 
 use danaus_control::sensitivity::difference;
 use danaus_control::{
-    NP, Parameter, Params, Plant, PrescribedThorax, PrescribedWings, TrimSpec, flow, trim,
+    NP, Parameter, Params, PrescribedThorax, PrescribedWings, TrimSpec, flow, trim, wingbeat_mean,
 };
 use danaus_dynamics::Multibody;
 use danaus_lie::Vec3;
 
 use super::fixture::{
-    RECORDED, START_VELOCITY, for_wings, forward_free, hover_bounds, monarch, thorax_start,
-    wings_start,
+    RECORDED, START_VELOCITY, assert_balances_weight, for_wings, forward_free, hover_bounds,
+    monarch, thorax_start, wings_start,
 };
 
 #[test]
@@ -132,52 +132,21 @@ fn hover_trim_of_the_prescribed_wings_model() {
 }
 
 /// Over a periodic wingbeat the total linear momentum returns to its start, so the mean
-/// aerodynamic force balances the weight: `mean F_a = -m g e3` (NED), in hover and in
-/// steady forward flight alike.
+/// aerodynamic force balances the weight, in hover and in steady forward flight alike.
+/// The orbit is sampled densely (1600 samples against 800: the Berman-Wang laws'
+/// near-triangle stroke and near-square pitch need many).
 fn check_weight_balance(
     body: &Multibody,
     plant: &PrescribedThorax<'_>,
     t: &danaus_control::Trim<0, 6>,
     spec: &TrimSpec,
 ) {
-    // Sample the trimmed orbit densely: the trapezoid rule on a periodic integrand,
-    // with n and 2n samples (it converges geometrically, so the difference bounds the
-    // quadrature error of the finer one; the Berman-Wang laws' near-triangle stroke and
-    // near-square pitch need many samples).
-    let period = plant.period(&t.params);
-    let ode = danaus_control::plant::AtParams { plant, p: t.params };
-    let mean_force = |n: usize| {
-        let times: Vec<f64> = (1..n).map(|i| period * i as f64 / n as f64).collect();
-        let sol =
-            danaus_dynamics::integrate::integrate(&ode, 0.0, &t.start, &times, &spec.integrator)
-                .unwrap();
-        let mut force = Vec3::zeros();
-        for i in 0..n {
-            let (ti, y) = if i == 0 {
-                (0.0, t.start)
-            } else {
-                (times[i - 1], sol.states[i - 1])
-            };
-            let e = plant.evaluate(ti, &y, &t.params).unwrap();
-            let o = body.outputs(&e);
-            force += o.wing_force_inertial[0] + o.wing_force_inertial[1];
-        }
-        force / n as f64
-    };
-    let (coarse, force) = (mean_force(800), mean_force(1600));
-    let quadrature = (force - coarse).norm();
+    let means = wingbeat_mean(plant, &t.start, &t.params, &spec.integrator, 1600).unwrap();
     let weight = body.mass_model().total_mass() * body.gravity();
-    eprintln!("mean aerodynamic force {force:?} (quadrature {quadrature:.1e}), weight {weight}");
-    // Bound: the dense-output samples carry the interpolant error (~1e-7 relative at
-    // rtol 1e-10, see danaus_analysis::shooting) and the periodicity residual (1e-8 m/s)
-    // changes the momentum by m 1e-8 / T; 1e-4 of the weight covers both tenfold; plus
-    // the quadrature estimate.
-    let bound = 1e-4 * weight + quadrature;
-    assert!(
-        (force.z + weight).abs() < bound,
-        "{} vs {}",
-        force.z,
-        -weight
+    assert_balances_weight(
+        "trim",
+        &Vec3::from(means.aerodynamic_force),
+        weight,
+        means.quadrature_error,
     );
-    assert!(force.x.abs() < bound && force.y.abs() < bound);
 }
