@@ -9,7 +9,9 @@
 //! - [`plant`]: [`FreeModel`] and the parameterised right-hand sides of (62) and (63)
 //!   on a borrowed [`danaus_dynamics::Multibody`].
 //! - [`sensitivity`]: `dP/dx` and `dP/dp` by variational equations.
-//! - [`trim`](mod@trim): [`trim()`] for a commanded mean velocity (hover or forward flight).
+//!   [`power_sensitivities`]: the mean aerodynamic power and its exact gradient.
+//! - [`trim`](mod@trim): [`trim()`] for a commanded mean velocity (hover or forward flight);
+//!   [`trim_with_cost`] with the [`Cost`]: minimum change or minimum mean aerodynamic power.
 //! - [`lqr`](mod@lqr): [`linearise`] (A, B, controllability, open-loop multipliers) and [`lqr()`]
 //!   (discrete Riccati by structured doubling).
 //! - [`flight`]: [`Controller`], [`WindSensing`], [`fly`] (closed loop with wind),
@@ -69,9 +71,13 @@ pub use flight::{
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
+pub use sensitivity::{
+    PowerSensitivity, aerodynamic_power, power_augmented_len, power_sensitivities,
+};
 pub use sensitivity::{Sensitivity, Variational, flow, sensitivities, sensitivities_with};
 pub use steady::{PowerPoint, SPECIES_FREQUENCIES_HZ, SteadyFlight, hover, power_curve};
 pub use study::{
     AbdomenCase, AbdomenStudy, WingbeatMean, closed_loop_abdomen_study, wingbeat_mean,
 };
+pub use trim::{Cost, KKT_TOLERANCE, Optimality, trim_with_cost};
 pub use trim::{Trim, TrimReport, TrimSpec, trim};

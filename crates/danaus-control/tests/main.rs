@@ -3,7 +3,10 @@
 mod suite {
     mod abdomen;
     mod closed_loop;
+    mod fixture;
     mod params;
+    mod power;
+    mod power_trim;
     mod sensitivity;
     mod steady;
     mod study;

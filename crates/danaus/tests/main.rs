@@ -11,4 +11,5 @@ mod suite {
     mod loads;
     mod mocap_cli;
     mod wing_pairs_sim;
+    mod power_trim;
 }

@@ -10,25 +10,16 @@ use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 use danaus_morphology::Insect;
 
-fn data(path: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(path)
-}
+use super::fixture::{assert_balances_weight, data};
 
-/// A periodic orbit has zero mean acceleration: the mean aerodynamic force is `-m g e3`
-/// (NED) plus the commanded mean velocity's zero mean acceleration. Bound: 1e-4 of the
-/// weight (dense-output interpolant ~1e-7 relative and the periodicity residual, each
-/// far below it) plus the quadrature estimate of the trapezoid rule.
+/// The trimmed orbit's mean aerodynamic force balances the weight.
 fn check_balance(f: &SteadyFlight) {
-    let force = Vec3::from(f.means.aerodynamic_force);
-    let bound = 1e-4 * f.weight + f.means.quadrature_error;
     eprintln!(
-        "{}: residual {:.1e} in {} iterations, F = {force:?}, W = {:.4e}, P_aero = {:.3e} W; p = {:?}",
+        "{}: residual {:.1e} in {} iterations, W = {:.4e}, P_aero = {:.3e} W; p = {:?}",
         f.name, f.residual, f.iterations, f.weight, f.means.aerodynamic_power, f.parameters
     );
-    assert!((force.z + f.weight).abs() < bound, "{}: {force:?}", f.name);
-    assert!(force.x.abs() < bound && force.y.abs() < bound, "{}", f.name);
+    let force = Vec3::from(f.means.aerodynamic_force);
+    assert_balances_weight(&f.name, &force, f.weight, f.means.quadrature_error);
 }
 
 #[test]
@@ -78,4 +69,30 @@ fn monarch_forward_trims_balance_the_weight() {
         // The wings work on the air in steady flight.
         assert!(f.means.aerodynamic_power > 0.0);
     }
+}
+
+/// The power curve with minimum-power trims (`spec.cost = Cost::Power`): at 2 m/s the
+/// trim is first-order optimal, balances the weight and needs no more power than the
+/// minimum-change trim of the same free set.
+#[test]
+fn minimum_power_point_of_the_power_curve_needs_no_more_power() {
+    let mut spec = power_curve_spec();
+    let at = |spec: &danaus_control::TrimSpec| {
+        let curve = power_curve(
+            &Insect::monarch(),
+            &FlightKinematics::monarch_paper(),
+            spec,
+            &[2.0],
+        )
+        .unwrap();
+        assert_eq!(curve[0].failure, None);
+        curve[0].flight.clone().unwrap()
+    };
+    let change = at(&spec);
+    spec.cost = danaus_control::Cost::Power;
+    let power = at(&spec);
+    check_balance(&power);
+    assert!(power.projected_power_gradient.unwrap() <= spec.kkt_tolerance);
+    // The same quadrature (trapezoid, `MEAN_SAMPLES`) on both periodic orbits.
+    assert!(power.means.aerodynamic_power <= change.means.aerodynamic_power);
 }

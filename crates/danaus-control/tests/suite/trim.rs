@@ -2,32 +2,23 @@
 
 use danaus_control::sensitivity::difference;
 use danaus_control::{
-    NP, Parameter, Params, Plant, PrescribedThorax, PrescribedWings, TrimSpec, flow, trim,
+    NP, Parameter, Params, PrescribedThorax, PrescribedWings, TrimSpec, flow, trim, wingbeat_mean,
 };
-use danaus_dynamics::{DynamicsOptions, Multibody};
-use danaus_kinematics::FlightKinematics;
+use danaus_dynamics::Multibody;
 use danaus_lie::Vec3;
-use danaus_morphology::Insect;
 
-fn body() -> Multibody {
-    Multibody::new(&Insect::monarch(), DynamicsOptions::default()).unwrap()
-}
+use super::fixture::{
+    RECORDED, START_VELOCITY, assert_balances_weight, for_wings, forward_free, hover_bounds,
+    monarch, thorax_start, wings_start,
+};
 
 #[test]
 fn forward_flight_trim_of_the_prescribed_thorax_model() {
-    let body = body();
-    let k = FlightKinematics::monarch_paper();
+    let (body, k) = monarch();
     let plant = PrescribedThorax::new(&body, &k);
-    let v = Vec3::new(1.30, 0.0, -0.38);
-    let spec = TrimSpec::new(
-        vec![
-            Parameter::StrokeAmplitude,
-            Parameter::MeanStroke,
-            Parameter::PitchOffset,
-        ],
-        v,
-    );
-    let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
+    let v = RECORDED;
+    let spec = TrimSpec::new(forward_free(), v);
+    let y0 = thorax_start(&START_VELOCITY);
     let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &Params::zeros(), &spec).unwrap();
     eprintln!(
         "63 fwd: residual {:.2e} it {} time {:.2}s p {:?} v {:?}",
@@ -47,26 +38,10 @@ fn forward_flight_trim_of_the_prescribed_thorax_model() {
 
 #[test]
 fn forward_trim_of_the_prescribed_wings_model() {
-    let body = body();
-    let k = FlightKinematics::monarch_paper();
+    let (body, k) = monarch();
     let plant = PrescribedWings::new(&body, &k);
-    let mut spec = TrimSpec::new(
-        vec![
-            Parameter::StrokeAmplitude,
-            Parameter::MeanStroke,
-            Parameter::PitchOffset,
-        ],
-        Vec3::new(1.30, 0.0, -0.38),
-    );
-    spec.integrator = danaus_dynamics::integrate::IntegratorOptions::adaptive(1e-9, 1e-11);
-    spec.tolerance = 1e-7;
-    let th = k.thorax(0.0);
-    let y0 = PrescribedWings::state(
-        &Vec3::zeros(),
-        &th.attitude,
-        &Vec3::new(1.0, 0.0, -0.3),
-        &th.angular_velocity,
-    );
+    let spec = for_wings(TrimSpec::new(forward_free(), RECORDED));
+    let y0 = wings_start(&k, &START_VELOCITY);
     let t =
         trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&plant, &y0, &Params::zeros(), &spec).unwrap();
     eprintln!(
@@ -91,12 +66,12 @@ fn forward_trim_of_the_prescribed_wings_model() {
 /// the default 20 deg (docs/control.md).
 #[test]
 fn berman_wang_hover_trim_balances_the_weight() {
-    let body = body();
+    let (body, _) = monarch();
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../data/kinematics/berman_wang_example.toml"
     );
-    let k = FlightKinematics::load(std::path::Path::new(path)).unwrap();
+    let k = danaus_kinematics::FlightKinematics::load(std::path::Path::new(path)).unwrap();
     let plant = PrescribedThorax::new(&body, &k);
     let mut spec = TrimSpec::new(
         vec![
@@ -116,7 +91,7 @@ fn berman_wang_hover_trim_balances_the_weight() {
     let mut guess = Params::zeros();
     guess[Parameter::PitchPhase.index()] = -90f64.to_radians();
     guess[Parameter::StrokeAmplitude.index()] = -0.25;
-    let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::zeros());
+    let y0 = thorax_start(&Vec3::zeros());
     let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &guess, &spec).unwrap();
     eprintln!(
         "BW hover (63): residual {:.2e} it {} time {:.2}s p {:?}",
@@ -136,37 +111,13 @@ fn berman_wang_hover_trim_balances_the_weight() {
 /// differences, at staged tolerances).
 #[test]
 fn hover_trim_of_the_prescribed_wings_model() {
-    let body = body();
-    let k = FlightKinematics::monarch_paper();
+    let (body, k) = monarch();
     let plant = PrescribedWings::new(&body, &k);
-    let mut spec = TrimSpec::new(
-        vec![
-            Parameter::StrokeAmplitude,
-            Parameter::MeanStroke,
-            Parameter::PitchOffset,
-            Parameter::StrokePlane,
-            Parameter::PitchPhase,
-        ],
-        Vec3::zeros(),
-    );
-    spec.integrator = danaus_dynamics::integrate::IntegratorOptions::adaptive(1e-9, 1e-11);
-    spec.tolerance = 1e-7;
-    for p in [
-        Parameter::PitchOffset,
-        Parameter::StrokePlane,
-        Parameter::MeanStroke,
-    ] {
-        spec.bounds.lower[p.index()] = -45f64.to_radians();
-        spec.bounds.upper[p.index()] = 45f64.to_radians();
-    }
-    spec.bounds.lower[Parameter::StrokeAmplitude.index()] = -0.6;
-    let th = k.thorax(0.0);
-    let y0 = PrescribedWings::state(
-        &Vec3::zeros(),
-        &th.attitude,
-        &Vec3::zeros(),
-        &th.angular_velocity,
-    );
+    let mut free = forward_free();
+    free.extend([Parameter::StrokePlane, Parameter::PitchPhase]);
+    let mut spec = for_wings(TrimSpec::new(free, Vec3::zeros()));
+    spec.bounds = hover_bounds();
+    let y0 = wings_start(&k, &Vec3::zeros());
     let t =
         trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&plant, &y0, &Params::zeros(), &spec).unwrap();
     eprintln!(
@@ -181,52 +132,21 @@ fn hover_trim_of_the_prescribed_wings_model() {
 }
 
 /// Over a periodic wingbeat the total linear momentum returns to its start, so the mean
-/// aerodynamic force balances the weight: `mean F_a = -m g e3` (NED), in hover and in
-/// steady forward flight alike.
+/// aerodynamic force balances the weight, in hover and in steady forward flight alike.
+/// The orbit is sampled densely (1600 samples against 800: the Berman-Wang laws'
+/// near-triangle stroke and near-square pitch need many).
 fn check_weight_balance(
     body: &Multibody,
     plant: &PrescribedThorax<'_>,
     t: &danaus_control::Trim<0, 6>,
     spec: &TrimSpec,
 ) {
-    // Sample the trimmed orbit densely: the trapezoid rule on a periodic integrand,
-    // with n and 2n samples (it converges geometrically, so the difference bounds the
-    // quadrature error of the finer one; the Berman-Wang laws' near-triangle stroke and
-    // near-square pitch need many samples).
-    let period = plant.period(&t.params);
-    let ode = danaus_control::plant::AtParams { plant, p: t.params };
-    let mean_force = |n: usize| {
-        let times: Vec<f64> = (1..n).map(|i| period * i as f64 / n as f64).collect();
-        let sol =
-            danaus_dynamics::integrate::integrate(&ode, 0.0, &t.start, &times, &spec.integrator)
-                .unwrap();
-        let mut force = Vec3::zeros();
-        for i in 0..n {
-            let (ti, y) = if i == 0 {
-                (0.0, t.start)
-            } else {
-                (times[i - 1], sol.states[i - 1])
-            };
-            let e = plant.evaluate(ti, &y, &t.params).unwrap();
-            let o = body.outputs(&e);
-            force += o.wing_force_inertial[0] + o.wing_force_inertial[1];
-        }
-        force / n as f64
-    };
-    let (coarse, force) = (mean_force(800), mean_force(1600));
-    let quadrature = (force - coarse).norm();
+    let means = wingbeat_mean(plant, &t.start, &t.params, &spec.integrator, 1600).unwrap();
     let weight = body.mass_model().total_mass() * body.gravity();
-    eprintln!("mean aerodynamic force {force:?} (quadrature {quadrature:.1e}), weight {weight}");
-    // Bound: the dense-output samples carry the interpolant error (~1e-7 relative at
-    // rtol 1e-10, see danaus_analysis::shooting) and the periodicity residual (1e-8 m/s)
-    // changes the momentum by m 1e-8 / T; 1e-4 of the weight covers both tenfold; plus
-    // the quadrature estimate.
-    let bound = 1e-4 * weight + quadrature;
-    assert!(
-        (force.z + weight).abs() < bound,
-        "{} vs {}",
-        force.z,
-        -weight
+    assert_balances_weight(
+        "trim",
+        &Vec3::from(means.aerodynamic_force),
+        weight,
+        means.quadrature_error,
     );
-    assert!(force.x.abs() < bound && force.y.abs() < bound);
 }

@@ -1,128 +1,27 @@
-//! Trim: the start state and the free parameters for which one wingbeat returns to its
-//! start (a fixed point of the stroke-to-stroke map) with a commanded mean velocity and,
-//! for (62), a level attitude at the wingbeat start (no roll, no yaw).
-//!
-//! Unknowns `u = (z, p_free)` with `z` the start state without the position (which
-//! nothing depends on). Residual
-//!
-//! ```text
-//! r = [ y(T) - y(0)           (periodicity; log(R0^T R(T)) for the attitude)
-//!       x(T) / T - v_cmd      (mean velocity over the wingbeat, x(0) = 0)
-//!       roll(R0), yaw(R0) ]   (level start, model 62 only)
-//! ```
-//!
-//! The problem is underdetermined (more free parameters than needed), and (62) has a
-//! neutral heading: the steps are minimum-norm Levenberg-Marquardt steps
-//! `du = -V diag(s / (s^2 + lambda)) U^T r` from the SVD of the Jacobian (assembled from
-//! `Phi` and `Psi` of [`crate::sensitivity`]), so the trim stays close to the starting
-//! kinematics. The bounds are an active set (a parameter at a bound whose step points
-//! outward is held and the step recomputed) and each step is scaled into a trust region
-//! of [`MAX_STEP_FRACTION`] of every bound interval; see `docs/control.md` for the free
-//! sets and bounds that make hover trimmable.
-
-use std::time::Instant;
+//! The minimum-change trim iteration ([`super::Cost::Change`]): the residual and its
+//! Jacobian from one wingbeat's sensitivities, minimum-norm Levenberg-Marquardt steps with
+//! the bounds as an active set inside a trust region, and the integrator tolerance staged
+//! with the residual (module documentation of [`super`]). The power trim restores
+//! feasibility with the same iteration.
 
 use danaus_dynamics::integrate::{IntegratorOptions, State};
 use danaus_lie::{Mat3, Vec3, so3};
 use nalgebra::{DMatrix, DVector};
 
+use super::TrimSpec;
 use crate::error::{ControlError, Result};
-use crate::params::{Bounds, Parameter, Params};
+use crate::params::{Parameter, Params};
 use crate::plant::Plant;
-use crate::sensitivity::{
-    RHS_STEP, Sensitivity, Variational, difference, retract, sensitivities, sensitivities_with,
-};
-
-/// What to trim for.
-#[derive(Debug, Clone)]
-pub struct TrimSpec {
-    /// The parameters the trim may change (the others stay at the starting values).
-    pub free: Vec<Parameter>,
-    /// The commanded mean velocity over a wingbeat, F_I (m/s, NED: `z` down). Hover: zero.
-    pub velocity: Vec3,
-    /// Bounds of the parameters.
-    pub bounds: Bounds,
-    /// Convergence when the residual norm is below this.
-    pub tolerance: f64,
-    /// Iteration limit (accepted plus rejected steps).
-    pub max_iterations: usize,
-    /// Integrator of the wingbeats and variational equations.
-    pub integrator: IntegratorOptions,
-    /// Step of the central differences of the right-hand side.
-    pub rhs_step: f64,
-}
-
-impl TrimSpec {
-    /// Trim for `velocity` with `free` parameters, default bounds, tolerance `1e-8`
-    /// (about a hundred times the integrator's `rtol = 1e-10`), 40 iterations.
-    pub fn new(free: Vec<Parameter>, velocity: Vec3) -> Self {
-        Self {
-            free,
-            velocity,
-            bounds: Bounds::default(),
-            tolerance: 1e-8,
-            max_iterations: 40,
-            integrator: IntegratorOptions::adaptive(1e-10, 1e-12),
-            rhs_step: RHS_STEP,
-        }
-    }
-
-    /// Checks the fields.
-    ///
-    /// # Errors
-    /// Names the first bad field.
-    pub fn validate(&self) -> Result<()> {
-        self.bounds.validate()?;
-        for (i, p) in self.free.iter().enumerate() {
-            if self.free[..i].contains(p) {
-                return Err(ControlError::invalid(
-                    format!("free[{i}]"),
-                    format!("{p} is listed twice"),
-                ));
-            }
-        }
-        if !self.velocity.iter().all(|v| v.is_finite()) {
-            return Err(ControlError::invalid("velocity", "must be finite"));
-        }
-        if !(self.tolerance > 0.0 && self.tolerance.is_finite()) {
-            return Err(ControlError::invalid(
-                "tolerance",
-                format!("{} must be positive", self.tolerance),
-            ));
-        }
-        self.integrator
-            .validate()
-            .map_err(|e| ControlError::invalid("integrator", e.to_string()))
-    }
-}
-
-/// A converged trim.
-#[derive(Debug, Clone)]
-pub struct Trim<const K: usize, const M: usize> {
-    /// The start state `y*(0)` (position zero).
-    pub start: State<K, M>,
-    /// The trimmed parameters `p*`.
-    pub params: Params,
-    /// The final residual norm.
-    pub residual: f64,
-    /// Iterations taken (accepted plus rejected).
-    pub iterations: usize,
-    /// Wall time (s).
-    pub wall_time_s: f64,
-    /// The mean velocity over the trimmed wingbeat, F_I (m/s).
-    pub mean_velocity: Vec3,
-    /// The sensitivities at the trim (for the linearisation).
-    pub sensitivity: Sensitivity<K, M>,
-}
+use crate::sensitivity::{Sensitivity, Variational, difference, retract, sensitivities_with};
 
 /// `(roll, yaw)` of `R = Rz(yaw) Ry(pitch) Rx(roll)`.
 fn roll_yaw(r: &Mat3) -> [f64; 2] {
     [r[(2, 1)].atan2(r[(2, 2)]), r[(1, 0)].atan2(r[(0, 0)])]
 }
 
-struct Evaluated {
-    residual: DVector<f64>,
-    jacobian: DMatrix<f64>,
+pub(super) struct Evaluated {
+    pub residual: DVector<f64>,
+    pub jacobian: DMatrix<f64>,
 }
 
 fn evaluate<
@@ -140,6 +39,16 @@ fn evaluate<
     how: &Variational,
 ) -> Result<Evaluated> {
     let s = sensitivities_with::<P, K, M, N, MA>(plant, y0, p, integrator, spec.rhs_step, how)?;
+    Ok(assemble::<K, M, N>(&s, y0, p, spec))
+}
+
+/// The residual and its Jacobian in `u = (z, p_free)` from one wingbeat's sensitivities.
+pub(super) fn assemble<const K: usize, const M: usize, const N: usize>(
+    s: &Sensitivity<K, M>,
+    y0: &State<K, M>,
+    p: &Params,
+    spec: &TrimSpec,
+) -> Evaluated {
     let nz = N - 3;
     let nf = spec.free.len();
     let rows = nz + 3 + 2 * K.min(1);
@@ -190,10 +99,10 @@ fn evaluate<
             }
         }
     }
-    Ok(Evaluated {
+    Evaluated {
         residual: r,
         jacobian: j,
-    })
+    }
 }
 
 /// The damped minimum-norm step `-V diag(s / (s^2 + lambda)) U^T r`.
@@ -286,14 +195,10 @@ fn stage_integrator(target: &IntegratorOptions, norm: f64, tolerance: f64) -> In
     out
 }
 
-/// Trims `plant` from the start state `y_guess` (its position is set to zero) and the
-/// parameters `p_guess` (clamped into the bounds) for `spec`. `N = M + 3K` and
-/// `MA = M + N^2 + N NP` as for [`sensitivities`].
-///
-/// # Errors
-/// An invalid spec, failing integrations, or no convergence within the iteration limit
-/// ([`ControlError::NoConvergence`] with the last residual).
-pub fn trim<
+/// The minimum-change iteration from `(y, p)` to a residual within the tolerance at the
+/// spec's integrator: `(y, p, |r|, iterations)`. The power trim restores feasibility
+/// with it after each step along the constraint manifold.
+pub(super) fn restore<
     P: Plant<K, M> + ?Sized,
     const K: usize,
     const M: usize,
@@ -301,17 +206,11 @@ pub fn trim<
     const MA: usize,
 >(
     plant: &P,
-    y_guess: &State<K, M>,
-    p_guess: &Params,
+    y: &State<K, M>,
+    p: &Params,
     spec: &TrimSpec,
-) -> Result<Trim<K, M>> {
-    spec.validate()?;
-    let clock = Instant::now();
-    let mut y = *y_guess;
-    y.vector[0] = 0.0;
-    y.vector[1] = 0.0;
-    y.vector[2] = 0.0;
-    let mut p = spec.bounds.clamp(p_guess).0;
+) -> Result<(State<K, M>, Params, f64, usize)> {
+    let (mut y, mut p) = (*y, *p);
     let how = Variational::forward(&spec.free);
     let mut stage = stage_integrator(&spec.integrator, f64::INFINITY, spec.tolerance);
     let mut current = evaluate::<P, K, M, N, MA>(plant, &y, &p, spec, &stage, &how)?;
@@ -331,7 +230,7 @@ pub fn trim<
             continue;
         }
         if norm <= spec.tolerance && stage == spec.integrator {
-            break;
+            return Ok((y, p, norm, iterations));
         }
         if iterations >= spec.max_iterations {
             return Err(ControlError::NoConvergence {
@@ -343,14 +242,7 @@ pub fn trim<
         }
         iterations += 1;
         let du = bounded_step(&current.jacobian, &current.residual, lambda, nz, &p, spec);
-        let mut delta = vec![0.0; N];
-        delta[3..].copy_from_slice(&du.as_slice()[..nz]);
-        let y_try = retract(&y, &delta);
-        let mut p_try = p;
-        for (c, f) in spec.free.iter().enumerate() {
-            p_try[f.index()] += du[nz + c];
-        }
-        let p_try = spec.bounds.clamp(&p_try).0;
+        let (y_try, p_try) = step(&y, &p, &du, nz, spec);
         let trial = evaluate::<P, K, M, N, MA>(plant, &y_try, &p_try, spec, &stage, &how);
         match trial {
             Ok(t) if t.residual.norm() < norm => {
@@ -374,57 +266,23 @@ pub fn trim<
             }
         }
     }
-    // The iterations integrate only the free parameters' columns, by forward differences;
-    // the linearisation at the trim gets every column, by central differences.
-    let s = sensitivities::<P, K, M, N, MA>(plant, &y, &p, &spec.integrator, spec.rhs_step)?;
-    let x_end = Vec3::new(s.end.vector[0], s.end.vector[1], s.end.vector[2]);
-    Ok(Trim {
-        start: y,
-        params: p,
-        residual: norm,
-        iterations,
-        wall_time_s: clock.elapsed().as_secs_f64(),
-        mean_velocity: x_end / s.period,
-        sensitivity: s,
-    })
 }
 
-/// The summary the facade writes as `trim.json`.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct TrimReport {
-    /// The final residual norm.
-    pub residual: f64,
-    /// Iterations.
-    pub iterations: usize,
-    /// Wall time (s).
-    pub wall_time_s: f64,
-    /// Every parameter, name -> value (rad or relative, see [`Parameter`]).
-    pub parameters: std::collections::BTreeMap<String, f64>,
-    /// The mean velocity over the trimmed wingbeat, F_I (m/s, NED).
-    pub mean_velocity: [f64; 3],
-    /// Moduli of the open-loop multipliers, decreasing.
-    pub open_loop_multipliers: Vec<f64>,
-}
-
-impl<const K: usize, const M: usize> Trim<K, M> {
-    /// The report of this trim with the open-loop multipliers' moduli.
-    pub fn report(&self, open_loop_moduli: Vec<f64>) -> TrimReport {
-        TrimReport {
-            residual: self.residual,
-            iterations: self.iterations,
-            wall_time_s: self.wall_time_s,
-            parameters: Parameter::ALL
-                .iter()
-                .map(|p| (p.name().to_string(), self.params[p.index()]))
-                .collect(),
-            mean_velocity: [
-                self.mean_velocity.x,
-                self.mean_velocity.y,
-                self.mean_velocity.z,
-            ],
-            open_loop_multipliers: open_loop_moduli,
-        }
+/// `(y, p)` moved by `du = (dz, dp_free)` (the parameters clamped into the bounds).
+pub(super) fn step<const K: usize, const M: usize>(
+    y: &State<K, M>,
+    p: &Params,
+    du: &DVector<f64>,
+    nz: usize,
+    spec: &TrimSpec,
+) -> (State<K, M>, Params) {
+    let mut delta = vec![0.0; M + 3 * K];
+    delta[3..].copy_from_slice(&du.as_slice()[..nz]);
+    let mut p_try = *p;
+    for (c, f) in spec.free.iter().enumerate() {
+        p_try[f.index()] += du[nz + c];
     }
+    (retract(y, &delta), spec.bounds.clamp(&p_try).0)
 }
 
 #[cfg(test)]
