@@ -97,6 +97,58 @@ pub enum MorphologyError {
         /// Chord there (m).
         chord: f64,
     },
+    /// A closed contour has fewer points than a polygon needs or more than the
+    /// self-intersection check accepts.
+    #[error("{field}: a closed contour needs {min} to {max} points, got {points}")]
+    PointCount {
+        /// The field (`points`).
+        field: String,
+        /// Points given.
+        points: usize,
+        /// The fewest points accepted (3).
+        min: usize,
+        /// The most points accepted.
+        max: usize,
+    },
+    /// A point of a closed contour repeats its predecessor (an edge of zero length; the
+    /// contour is closed implicitly, so the first point is not repeated at the end).
+    #[error(
+        "{field}: points[{index}] repeats points[{previous}] (an edge of zero length; the contour closes itself, do not repeat the first point)"
+    )]
+    RepeatedPoint {
+        /// The field (`points`).
+        field: String,
+        /// Index of the repeated point.
+        index: usize,
+        /// Index of the point it repeats.
+        previous: usize,
+    },
+    /// Two edges of a closed contour cross, touch or overlap (edge `i` runs from
+    /// `points[i]` to `points[i + 1]`, the last back to `points[0]`).
+    #[error(
+        "{field}: the contour intersects itself: edge {edge} (from points[{edge}]) meets edge {other} (from points[{other}])"
+    )]
+    SelfIntersection {
+        /// The field (`points`).
+        field: String,
+        /// The first edge.
+        edge: usize,
+        /// The edge it meets.
+        other: usize,
+    },
+    /// A line of constant span position meets the contour in more than one interval, so
+    /// the chord c(r) of the blade-element strips is not defined.
+    #[error(
+        "{field}: the contour is not span-monotone: at points[{index}] (r = {r} m) the span position turns back a second time, so a line r = const crosses the wing more than once"
+    )]
+    NotSpanMonotone {
+        /// The field (`points`).
+        field: String,
+        /// The vertex where the span direction reverses a second time.
+        index: usize,
+        /// Its span position (m).
+        r: f64,
+    },
     /// A TOML document could not be parsed (syntax, type, missing or unknown key).
     #[error("{}: {message}", path.as_ref().map(|p| p.display().to_string()).unwrap_or_else(|| "<toml>".to_string()))]
     Toml {
@@ -185,6 +237,36 @@ impl MorphologyError {
                 r,
                 chord,
             },
+            PointCount {
+                field,
+                points,
+                min,
+                max,
+            } => PointCount {
+                field: join(field),
+                points,
+                min,
+                max,
+            },
+            RepeatedPoint {
+                field,
+                index,
+                previous,
+            } => RepeatedPoint {
+                field: join(field),
+                index,
+                previous,
+            },
+            SelfIntersection { field, edge, other } => SelfIntersection {
+                field: join(field),
+                edge,
+                other,
+            },
+            NotSpanMonotone { field, index, r } => NotSpanMonotone {
+                field: join(field),
+                index,
+                r,
+            },
             other @ (Toml { .. } | Io { .. } | Section { .. }) => other,
         }
     }
@@ -200,7 +282,11 @@ impl MorphologyError {
             | LengthMismatch { field, .. }
             | TooFewSamples { field, .. }
             | RankDeficient { field, .. }
-            | NegativeChord { field, .. } => Some(field),
+            | NegativeChord { field, .. }
+            | PointCount { field, .. }
+            | RepeatedPoint { field, .. }
+            | SelfIntersection { field, .. }
+            | NotSpanMonotone { field, .. } => Some(field),
             Section { section, .. } => Some(section),
             Toml { .. } | Io { .. } => None,
         }

@@ -10,6 +10,8 @@
 //!   mass centre and inertia of section V.A.
 //! - [`measured`]: [`MeasuredPlanform`], a planform through measured edge samples by
 //!   shape-preserving piecewise cubics, with exact spanwise integrals.
+//! - [`contour`]: [`ContourPlanform`], a planform from a closed contour of points, a
+//!   polygon integrated exactly (Green's theorem per edge), with piecewise-linear edges.
 //! - [`mass`]: [`RigidLink`] (a wing or the abdomen hinged to the thorax, eqs. 43-44),
 //!   [`MassModel`], cylinder inertias and the parallel-axis shift.
 //! - [`insect`]: [`Insect`], thorax, abdomen, wings, air density (and optionally viscosity)
@@ -34,6 +36,7 @@
 
 #![warn(missing_docs)]
 
+pub mod contour;
 pub mod insect;
 pub mod mass;
 pub mod measured;
@@ -44,6 +47,7 @@ pub mod table1;
 
 mod error;
 
+pub use contour::ContourPlanform;
 pub use danaus_lie::{Mat3, Vec3};
 pub use error::MorphologyError;
 pub use insect::{Insect, InsectSpec, Segment, WingMassCentre, WingPair, WingPairSpec, WingSpec};

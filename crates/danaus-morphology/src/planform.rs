@@ -13,6 +13,7 @@ pub use moments::WingParameters;
 use serde::{Deserialize, Serialize};
 
 use crate::MorphologyError;
+use crate::contour::{Contour, ContourPlanform};
 use crate::error::{finite, positive};
 use crate::measured::{MeasuredPlanform, MonotoneCubic, check_samples};
 use crate::polynomial::{Polynomial, negative_minimum};
@@ -62,7 +63,8 @@ fn default_leading_edge_fraction() -> f64 {
     0.5
 }
 
-/// How a planform is defined, as stored in TOML (`kind = "samples"` or `kind = "beta"`).
+/// How a planform is defined, as stored in TOML (`kind = "samples"`, `"beta"`,
+/// `"measured"` or `"contour"`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum PlanformSpec {
@@ -72,6 +74,8 @@ pub enum PlanformSpec {
     Beta(BetaPlanform),
     /// Measured samples interpolated by shape-preserving piecewise cubics.
     Measured(MeasuredPlanform),
+    /// A closed contour of points: a polygon, integrated exactly.
+    Contour(ContourPlanform),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -95,6 +99,8 @@ enum Shape {
         ln_b: f64,
         leading_edge_fraction: f64,
     },
+    /// A span-monotone polygon: piecewise-linear edges, exact polygon integrals.
+    Contour(Contour),
 }
 
 /// The right wing's planform in F_R (lengths in metres): the chord between the trailing edge
@@ -120,7 +126,47 @@ impl WingPlanform {
             }
             PlanformSpec::Beta(b) => Self::from_beta_spec(b),
             PlanformSpec::Measured(m) => Self::from_measured(m),
+            PlanformSpec::Contour(c) => Self::from_contour(c),
         }
+    }
+
+    /// A planform from a closed contour of points `[r, x]` in F_R (metres; r along the
+    /// span from the hinge, x along +r_x, the leading edge positive): a simple polygon,
+    /// either orientation, closed implicitly. Every moment is an exact polygon integral
+    /// (Green's theorem per edge: `int int r^p x^q dA` in closed form); the contour must be
+    /// span-monotone (each line r = const meets it in one interval), and then c_LE(r) and
+    /// c_TE(r) are the piecewise-linear upper and lower boundary, `int r^k c^n dr` exact per
+    /// linear piece. The span l is the largest r; the chord is zero between the hinge and
+    /// the smallest r (a root offset).
+    ///
+    /// ```
+    /// use danaus_morphology::{ContourPlanform, WingPlanform};
+    /// // A right triangle: root chord 2 cm at the hinge, tip at r = 5 cm on the span axis.
+    /// let w = WingPlanform::from_contour(&ContourPlanform {
+    ///     points: vec![[0.0, 0.005], [0.0, -0.015], [0.05, 0.0]],
+    /// })?;
+    /// assert!((w.area() - 0.5 * 0.05 * 0.02).abs() < 1e-18);
+    /// // The centroid sits a third of the way out: S_1 / S = l / 3.
+    /// assert!((w.plate_mass_centre().y - 0.05 / 3.0).abs() < 1e-16);
+    /// assert!((w.chord(0.025) - 0.01).abs() < 1e-17);
+    /// # Ok::<(), danaus_morphology::MorphologyError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`MorphologyError::PointCount`] (fewer than 3 or more than
+    /// [`MAX_CONTOUR_POINTS`](crate::contour::MAX_CONTOUR_POINTS) points),
+    /// [`MorphologyError::NotFinite`] (`points[i][j]`), [`MorphologyError::OutOfRange`]
+    /// (`points[i][0] < 0`), [`MorphologyError::RepeatedPoint`],
+    /// [`MorphologyError::NonPositive`] (no enclosed area),
+    /// [`MorphologyError::SelfIntersection`] (naming the two edges) or
+    /// [`MorphologyError::NotSpanMonotone`] (naming the vertex).
+    pub fn from_contour(c: &ContourPlanform) -> Result<Self, MorphologyError> {
+        let contour = Contour::new(&c.points)?;
+        Ok(WingPlanform {
+            span: contour.span(),
+            shape: Shape::Contour(contour),
+            spec: PlanformSpec::Contour(c.clone()),
+        })
     }
 
     /// A planform through measured `(r, c_LE, c_TE)` samples (metres): each edge the
@@ -333,7 +379,7 @@ impl WingPlanform {
                 trailing_edge,
                 ..
             } => Some((leading_edge, trailing_edge)),
-            Shape::Beta { .. } | Shape::Measured { .. } => None,
+            Shape::Beta { .. } | Shape::Measured { .. } | Shape::Contour(_) => None,
         }
     }
 
@@ -341,7 +387,7 @@ impl WingPlanform {
     pub fn beta_shape(&self) -> Option<(f64, f64)> {
         match self.shape {
             Shape::Beta { p, q, .. } => Some((p, q)),
-            Shape::Polynomial { .. } | Shape::Measured { .. } => None,
+            Shape::Polynomial { .. } | Shape::Measured { .. } | Shape::Contour(_) => None,
         }
     }
 
@@ -369,6 +415,8 @@ impl WingPlanform {
                 ln_b,
                 ..
             } => mean_chord * beta_density(s, *p, *q, *ln_b),
+            Shape::Contour(c) if r < c.root() => 0.0,
+            Shape::Contour(c) => c.leading_edge(r) - c.trailing_edge(r),
         }
     }
 
@@ -384,6 +432,8 @@ impl WingPlanform {
                 leading_edge_fraction,
                 ..
             } => leading_edge_fraction * self.chord(r),
+            Shape::Contour(c) if r < c.root() => 0.0,
+            Shape::Contour(c) => c.leading_edge(r),
         }
     }
 
@@ -400,6 +450,8 @@ impl WingPlanform {
                 leading_edge_fraction,
                 ..
             } => -(1.0 - leading_edge_fraction) * self.chord(r),
+            Shape::Contour(c) if r < c.root() => 0.0,
+            Shape::Contour(c) => c.trailing_edge(r),
         }
     }
 }

@@ -2,6 +2,8 @@
 
 mod suite {
     pub mod common;
+    mod contour;
+    mod contour_errors;
     mod errors;
     mod fit;
     mod inertia;

@@ -36,7 +36,9 @@ pub struct WingParameters {
 impl WingPlanform {
     /// The spanwise integral `int_0^l r^k c(r)^n dr`, exact: for a fitted planform by the
     /// Gauss-Legendre rule that is exact for the integrand's degree, for Ellington's planform
-    /// by the beta function `l^(k+1) c_bar^n B(n(p-1)+k+1, n(q-1)+1) / B(p,q)^n`.
+    /// by the beta function `l^(k+1) c_bar^n B(n(p-1)+k+1, n(q-1)+1) / B(p,q)^n`, for a
+    /// contour by Green's theorem (`n = 1`: the region moment `int int r^k dA`) or the
+    /// closed form per linear piece of the chord (`n != 1`), over the wing's extent.
     pub fn chord_integral(&self, k: u32, n: u32) -> f64 {
         let l = self.span;
         match &self.shape {
@@ -63,12 +65,15 @@ impl WingPlanform {
                 let b = nf * (q - 1.0) + 1.0;
                 l.powi(k as i32 + 1) * mean_chord.powi(n as i32) * (ln_beta(a, b) - nf * ln_b).exp()
             }
+            Shape::Contour(c) if n == 1 => c.region_moment(k, 0),
+            Shape::Contour(c) => c.chord_power_integral(k, n),
         }
     }
 
     /// The spanwise integral `int_0^l r^k (c_LE(r)^n - c_TE(r)^n) dr`, exact. With `n = 1`
     /// it is [`chord_integral`](Self::chord_integral)`(k, 1)`; `n = 2, 3` enter the plate's
-    /// mass centre and inertia (section V.A).
+    /// mass centre and inertia (section V.A). For a contour it is the region moment
+    /// `n int int r^k x^(n-1) dA` by Green's theorem (exact for any simple polygon).
     pub fn edge_integral(&self, k: u32, n: u32) -> f64 {
         match &self.shape {
             Shape::Polynomial {
@@ -98,6 +103,8 @@ impl WingPlanform {
                 let factor = a.powi(n as i32) - (-(1.0 - a)).powi(n as i32);
                 factor * self.chord_integral(k, n)
             }
+            Shape::Contour(_) if n == 0 => 0.0,
+            Shape::Contour(c) => f64::from(n) * c.region_moment(k, n - 1),
         }
     }
 
