@@ -351,3 +351,67 @@ impl Contour {
             .sum()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An irregular span-monotone heptagon with a root offset, a vertical step in its
+    /// trailing edge and a vertical tip edge.
+    fn heptagon() -> Contour {
+        Contour::new(&[
+            [0.004, -0.003],
+            [0.02, -0.012],
+            [0.02, -0.016],
+            [0.05, -0.004],
+            [0.05, 0.006],
+            [0.031, 0.011],
+            [0.004, 0.002],
+        ])
+        .unwrap()
+    }
+
+    #[test]
+    fn green_and_the_chord_pieces_give_the_same_moments() {
+        // Two independent closed forms of int r^k c dr: the region moment by Green's
+        // theorem over the edges, and the Bernstein form over the chord's linear pieces.
+        let c = heptagon();
+        for k in 0..6 {
+            let (green, pieces) = (c.region_moment(k, 0), c.chord_power_integral(k, 1));
+            assert!(
+                (green - pieces).abs() <= 1e-14 * green,
+                "k {k}: {green} {pieces}"
+            );
+        }
+        // int r^k (c_LE^2 - c_TE^2) / 2 dr = int int r^k x dA, from the edges directly.
+        let (le, te) = (&c.leading_edge, &c.trailing_edge);
+        let mut breaks: Vec<f64> = le.r.iter().chain(&te.r).copied().collect();
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup();
+        let half_squares: f64 = breaks
+            .windows(2)
+            .map(|w| {
+                let m = 0.5 * (w[0] + w[1]);
+                // Simpson is exact for the quadratic (c_LE^2 - c_TE^2) on a piece.
+                let f = |r: f64| 0.5 * (le.line(m, r).powi(2) - te.line(m, r).powi(2));
+                (w[1] - w[0]) / 6.0 * (f(w[0]) + 4.0 * f(m) + f(w[1]))
+            })
+            .sum();
+        let green = c.region_moment(0, 1);
+        assert!(
+            (green - half_squares).abs() <= 1e-14 * green.abs(),
+            "{green} {half_squares}"
+        );
+    }
+
+    #[test]
+    fn the_edges_follow_the_boundary() {
+        let c = heptagon();
+        assert_eq!((c.root(), c.span()), (0.004, 0.05));
+        assert_eq!(c.leading_edge(0.031), 0.011);
+        assert!((c.trailing_edge(0.012) - (-0.0075)).abs() < 1e-17);
+        // The step at r = 0.02: the trailing edge jumps from -0.012 to -0.016.
+        assert_eq!(c.trailing_edge(0.02), -0.016);
+        assert!(c.trailing_edge(0.02 - 1e-12) > -0.0121);
+    }
+}

@@ -117,8 +117,9 @@ impl WingPlanform {
     /// A planform from its stored definition.
     ///
     /// # Errors
-    /// The errors of [`WingPlanform::from_samples`] or [`WingPlanform::from_beta_spec`],
-    /// whichever the description names.
+    /// The errors of [`WingPlanform::from_samples`], [`WingPlanform::from_beta_spec`],
+    /// [`WingPlanform::from_measured`] or [`WingPlanform::from_contour`], whichever the
+    /// description names.
     pub fn from_spec(spec: &PlanformSpec) -> Result<Self, MorphologyError> {
         match spec {
             PlanformSpec::Samples(s) => {

@@ -2,8 +2,9 @@
 
 mod suite {
     pub mod common;
-    mod contour;
+    pub mod contour;
     mod contour_errors;
+    mod contour_species;
     mod errors;
     mod fit;
     mod inertia;

@@ -183,9 +183,8 @@ fn monarch_contour(stations: usize) -> (WingPlanform, Vec<[f64; 2]>) {
     (wing, points)
 }
 
-#[test]
-fn the_monarch_sampled_as_a_contour_reproduces_its_moments_within_the_interpolation_bound() {
-    let wing = Insect::monarch().wing().clone();
+/// A rigorous upper bound of max |c''(r)| on [0, l] for a wing fitted by polynomials.
+pub fn max_chord_curvature(wing: &WingPlanform) -> f64 {
     let l = wing.span();
     let (le, te) = wing.edge_polynomials().unwrap();
     let chord = le.combine(1.0, te, -1.0);
@@ -204,10 +203,17 @@ fn the_monarch_sampled_as_a_contour_reproduces_its_moments_within_the_interpolat
         .sum::<f64>()
         / l.powi(3);
     let grid = 4000;
-    let c2_max = (0..=grid)
+    (0..=grid)
         .map(|i| c2(i as f64 / grid as f64).abs())
         .fold(0.0, f64::max)
-        + 0.5 * l / grid as f64 * c3_crude;
+        + 0.5 * l / grid as f64 * c3_crude
+}
+
+#[test]
+fn the_monarch_sampled_as_a_contour_reproduces_its_moments_within_the_interpolation_bound() {
+    let wing = Insect::monarch().wing().clone();
+    let l = wing.span();
+    let c2_max = max_chord_curvature(&wing);
     let mut previous: Option<[f64; 4]> = None;
     for stations in [40, 80, 160] {
         let (_, points) = monarch_contour(stations);
