@@ -7,6 +7,7 @@
 //! - `args`: [`Cli`] and [`Command`], the arguments and their value parsers.
 //! - `entry`: [`parse_args`], [`run_args`] (failing with a [`CliFailure`]: the one line and
 //!   the exit code), [`main_entry`]: the one error contract.
+//! - `abdomen`: `danaus abdomen-study`, open and closed loop.
 //! - [`validity`]: the quasi-steady model's validity range (advance ratio, Reynolds).
 //!
 //! To add a command: a variant in [`Command`] and an arm in [`run`].
@@ -16,12 +17,15 @@ use std::path::{Path, PathBuf};
 
 use crate::{Error, ModelKind, Result, Scenario};
 
+mod abdomen;
 mod args;
 mod entry;
 mod fly;
 mod loads;
 mod trim;
 pub mod validity;
+
+use abdomen::abdomen_study;
 
 pub use args::{Cli, Command, DEFAULT_JOINT_FREQUENCY_HZ, FlyArgs, FreeList, TrimArgs};
 pub use entry::{CliFailure, Parsed, main_entry, one_line, parse_args, run_args};
@@ -379,97 +383,6 @@ fn floquet(
         return print_json(value, &written);
     }
     ui.say(&report.render_table());
-    list_written(ui, out, &written);
-    Ok(())
-}
-
-#[allow(clippy::too_many_arguments)]
-fn abdomen_study(
-    ui: &Ui,
-    scenario: Option<&Path>,
-    model: Option<ModelKind>,
-    open_loop: bool,
-    wingbeats: usize,
-    out: &Path,
-    figures: bool,
-    json: bool,
-) -> Result<()> {
-    let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
-    ui.warn_resolved(&resolved)?;
-    let mut models = match model {
-        Some(m) => vec![m],
-        None => danaus_analysis::abdomen::DEFAULT_MODELS.to_vec(),
-    };
-    // (62) open loop tumbles: unless asked for, it is flown closed loop (danaus-control).
-    let closed_loop = !open_loop && models.contains(&ModelKind::PrescribedWings);
-    if closed_loop {
-        models.retain(|m| *m != ModelKind::PrescribedWings);
-    }
-    let mut written = Vec::new();
-    let mut value = serde_json::Map::new();
-    if !models.is_empty() {
-        let s = spinner(ui, &format!("abdomen study, {wingbeats} wingbeats"));
-        let report = crate::analysis::run_abdomen_study(&resolved, models, wingbeats);
-        s.finish_and_clear();
-        let report = report?;
-        let mut warnings = Vec::new();
-        written.extend(crate::analysis::write_abdomen_study(
-            out,
-            &report,
-            figures,
-            &mut |w| warnings.push(w),
-        )?);
-        ui.warn_all(&warnings)?;
-        if !json {
-            ui.say(&report.render_table());
-        }
-        if let serde_json::Value::Object(m) = serde_json::to_value(&report)
-            .map_err(|e| Error::Invalid(format!("abdomen study to JSON: {e}")))?
-        {
-            value = m;
-        }
-    }
-    if closed_loop {
-        let s = spinner(
-            ui,
-            &format!("closed-loop abdomen study (62), {wingbeats} wingbeats"),
-        );
-        let study = crate::control::closed_loop_abdomen(&resolved, wingbeats);
-        s.finish_and_clear();
-        let study = study?;
-        let table = crate::control::abdomen::render_table(&study);
-        let text = serde_json::to_string_pretty(&study)
-            .map_err(|e| Error::Invalid(format!("closed-loop abdomen study to JSON: {e}")))?;
-        crate::output::atomic::create_dir(out)?;
-        let md = out.join("abdomen_study_closed_loop.md");
-        crate::output::atomic::write_bytes_atomic(&md, table.as_bytes())?;
-        let js = out.join("abdomen_study_closed_loop.json");
-        crate::output::atomic::write_bytes_atomic(&js, format!("{text}\n").as_bytes())?;
-        written.extend([md, js]);
-        let unsteady: Vec<&str> = study
-            .cases
-            .iter()
-            .filter(|c| !c.steady)
-            .map(|c| c.mode.as_str())
-            .collect();
-        if !unsteady.is_empty() {
-            ui.warn_all(&[format!(
-                "closed-loop abdomen study (62): not steady for {}",
-                unsteady.join(", ")
-            )])?;
-        }
-        if !json {
-            ui.say(&table);
-        }
-        value.insert(
-            "closed_loop_prescribed_wings".into(),
-            serde_json::to_value(&study)
-                .map_err(|e| Error::Invalid(format!("abdomen study to JSON: {e}")))?,
-        );
-    }
-    if json {
-        return print_json(serde_json::Value::Object(value), &written);
-    }
     list_written(ui, out, &written);
     Ok(())
 }
