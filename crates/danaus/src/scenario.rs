@@ -198,10 +198,11 @@ pub struct Scenario {
     #[serde(skip)]
     pub base_dir: Option<PathBuf>,
     /// The `[dynamics.aero]` table exactly as the file writes it (set by
-    /// [`Scenario::from_toml_str`]): the keys that override a species file's `[aero]`
-    /// table when the scenario is resolved. `None` for a scenario built in code, whose
-    /// overrides are then the keys of `dynamics.aero` that differ from danaus-aero's
-    /// defaults. Not part of the file.
+    /// [`Scenario::from_toml_str`]): with the keys of `dynamics.aero` that differ from
+    /// danaus-aero's defaults, the keys that override a species file's `[aero]` table when
+    /// the scenario is resolved ([`crate::species::aero_overrides`]). `None` for a scenario
+    /// built in code. Not part of the file: [`Scenario::to_toml_string`] writes those
+    /// overrides as the file's `[dynamics.aero]`.
     #[serde(skip)]
     pub aero_keys: Option<toml::Table>,
 }
@@ -227,6 +228,37 @@ fn written_aero_table(text: &str) -> Option<toml::Table> {
         toml::Value::Table(t) => Some(t.clone()),
         _ => None,
     }
+}
+
+/// `text` (a pretty-printed TOML document) with its `[dynamics.aero]` and
+/// `[dynamics.aero.*]` sections replaced by `aero` at the place of the first.
+fn splice_aero_sections(text: &str, aero: &str) -> String {
+    let header = |line: &str| line.starts_with('[');
+    let is_aero = |line: &str| {
+        let name = line.trim_start_matches('[');
+        name.starts_with("dynamics.aero]") || name.starts_with("dynamics.aero.")
+    };
+    let (mut out, mut in_aero, mut inserted) = (String::new(), false, false);
+    for line in text.lines() {
+        if header(line) {
+            in_aero = is_aero(line);
+            if in_aero && !inserted {
+                out.push_str(aero);
+                if !aero.is_empty() && !aero.ends_with("\n\n") {
+                    out.push('\n');
+                }
+                inserted = true;
+            }
+        }
+        if !in_aero {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    if !inserted {
+        out.push_str(aero);
+    }
+    out
 }
 
 impl Scenario {
@@ -260,16 +292,48 @@ impl Scenario {
             .expect("the embedded scenario is valid")
     }
 
-    /// The scenario as TOML text.
+    /// The scenario as TOML text. Its `[dynamics.aero]` holds only the keys that override
+    /// a species file's `[aero]` ([`crate::species::aero_overrides`]: the keys the scenario's
+    /// own file wrote and those that differ from danaus-aero's defaults), so that reading
+    /// the text back resolves to the same aerodynamic options; the other keys are the
+    /// defaults a reader fills in.
     ///
     /// # Errors
     /// [`Error::Scenario`] when a value has no TOML form (a non-finite number cannot be in a
     /// validated scenario, so this names a programming error rather than bad input).
     pub fn to_toml_string(&self) -> Result<String> {
-        toml::to_string_pretty(self).map_err(|e| Error::Scenario {
+        let bad = |e: &dyn std::fmt::Display| Error::Scenario {
             origin: self.display_name().to_string(),
             message: format!("cannot be written as TOML: {e}"),
-        })
+        };
+        let overrides = crate::species::aero_overrides(self)?;
+        // The expected document: the scenario with [dynamics.aero] cut to the overrides.
+        let mut expected = toml::Table::try_from(self).map_err(|e| bad(&e))?;
+        if let Some(toml::Value::Table(dynamics)) = expected.get_mut("dynamics") {
+            if overrides.is_empty() {
+                dynamics.remove("aero");
+            } else {
+                dynamics.insert("aero".into(), toml::Value::Table(overrides.clone()));
+            }
+        }
+        // Written in the struct's field order: the full text with its [dynamics.aero]
+        // sections replaced; checked against the expected document (a table written in
+        // key order if the splice did not reproduce it).
+        let full = toml::to_string_pretty(self).map_err(|e| bad(&e))?;
+        let aero = if overrides.is_empty() {
+            String::new()
+        } else {
+            let wrap = |key: &str, t: toml::Table| {
+                toml::Table::from_iter([(key.to_string(), toml::Value::Table(t))])
+            };
+            toml::to_string_pretty(&wrap("dynamics", wrap("aero", overrides)))
+                .map_err(|e| bad(&e))?
+        };
+        let text = splice_aero_sections(&full, aero.trim_start_matches("[dynamics]\n"));
+        match toml::from_str::<toml::Table>(&text) {
+            Ok(parsed) if parsed == expected => Ok(text),
+            _ => toml::to_string_pretty(&expected).map_err(|e| bad(&e)),
+        }
     }
 
     /// Checks the values serde cannot: positive duration and sampling, finite numbers.
@@ -394,15 +458,20 @@ mod tests {
         let back = Scenario::from_toml_str(&s.to_toml_string().unwrap(), "rt").unwrap();
         assert!((back.initial.thorax_pitch.unwrap() - 0.5).abs() < 1e-15);
         s.initial.thorax_pitch = back.initial.thorax_pitch;
-        // The written file names every aero key; the embedded one none.
-        assert!(s.aero_keys.is_none());
-        assert!(
-            back.aero_keys
-                .as_ref()
-                .is_some_and(|t| t.contains_key("pitch_axis"))
-        );
-        s.aero_keys = back.aero_keys.clone();
+        // Default aerodynamics: the written file has no [dynamics.aero], as the embedded.
+        assert!(s.aero_keys.is_none() && back.aero_keys.is_none());
         assert_eq!(back, s);
+        // A changed key is written, and only it.
+        s.dynamics.aero.nodes = 17;
+        let text = s.to_toml_string().unwrap();
+        let back = Scenario::from_toml_str(&text, "rt").unwrap();
+        let written = back.aero_keys.clone().unwrap();
+        assert_eq!(written.keys().collect::<Vec<_>>(), ["nodes"], "{text}");
+        assert_eq!(back.dynamics, s.dynamics);
+        // The file keeps the struct's order: the name first, as written.
+        assert!(text.starts_with("name = "), "{text}");
+        // And a second round trip writes the same text.
+        assert_eq!(back.to_toml_string().unwrap(), text);
     }
 
     #[test]

@@ -7,9 +7,11 @@
 //! The merge: every key of the scenario's `[dynamics.aero]` replaces the species' value;
 //! a sub-table is merged key by key (`[dynamics.aero.chordwise]`), except the coefficient
 //! model `[dynamics.aero.coefficients]`, which replaces the species' as a whole (its keys
-//! belong to its `model`). A scenario read from a file overrides exactly the keys it
-//! writes; a scenario built in code, the keys of its `dynamics.aero` that differ from
-//! `AeroOptions::default()`.
+//! belong to its `model`). The overrides ([`aero_overrides`]) are the keys the scenario's
+//! file wrote (none for a scenario built in code) and every key of its `dynamics.aero` that
+//! differs from `AeroOptions::default()`, with their current values; a scenario writes
+//! exactly these as its `[dynamics.aero]` ([`Scenario::to_toml_string`]), so that build ->
+//! write -> read -> resolve gives the same options.
 
 use std::path::Path;
 
@@ -47,10 +49,7 @@ pub fn species_aero(
     };
     // The species table on its own first, so that its errors name its file.
     AeroOptions::for_insect(insect).map_err(|e| Error::in_file(path, Error::Aero(e)))?;
-    let overrides = match &scenario.aero_keys {
-        Some(written) => written.clone(),
-        None => changed_keys(&scenario.dynamics.aero)?,
-    };
+    let overrides = aero_overrides(scenario)?;
     let merged = merge_aero(species, &overrides);
     let bad = |message: String| Error::Scenario {
         origin: scenario.display_name().to_string(),
@@ -83,14 +82,60 @@ pub fn merge_aero(species: &toml::Table, overrides: &toml::Table) -> toml::Table
     out
 }
 
-/// The keys of `options` (as TOML) whose values differ from `AeroOptions::default()`'s.
-fn changed_keys(options: &AeroOptions) -> Result<toml::Table> {
+/// The `[dynamics.aero]` keys of `scenario` that override a species' `[aero]` table, with
+/// their current values: every key its file wrote ([`Scenario::aero_keys`]; inside a
+/// written sub-table other than `coefficients`, the sub-keys written) and every key whose
+/// value differs from `AeroOptions::default()`'s (a sub-table that differs, whole). It is
+/// also what [`Scenario::to_toml_string`] writes as `[dynamics.aero]`, so a written and
+/// re-read scenario overrides the same keys with the same values.
+///
+/// # Errors
+/// [`Error::Invalid`] if the options have no TOML form (a programming error: validated
+/// options are plain numbers and names).
+pub fn aero_overrides(scenario: &Scenario) -> Result<toml::Table> {
     let table = |o: &AeroOptions| {
         toml::Table::try_from(o).map_err(|e| Error::Invalid(format!("dynamics.aero: {e}")))
     };
-    let (given, default) = (table(options)?, table(&AeroOptions::default())?);
-    Ok(given
-        .into_iter()
-        .filter(|(k, v)| default.get(k) != Some(v))
-        .collect())
+    let (given, default) = (
+        table(&scenario.dynamics.aero)?,
+        table(&AeroOptions::default())?,
+    );
+    Ok(select_overrides(
+        &given,
+        scenario.aero_keys.as_ref(),
+        &default,
+    ))
+}
+
+/// The keys of `given` that `written` names or whose values differ from `default`'s;
+/// written sub-tables (but `coefficients`) recursively, so that only their written or
+/// changed sub-keys override. Written keys `given` lacks are kept as written.
+fn select_overrides(
+    given: &toml::Table,
+    written: Option<&toml::Table>,
+    default: &toml::Table,
+) -> toml::Table {
+    let mut out = toml::Table::new();
+    for (key, value) in given {
+        let w = written.and_then(|w| w.get(key));
+        let d = default.get(key);
+        if w.is_none() && d == Some(value) {
+            continue;
+        }
+        let value = match (value, w, d) {
+            (toml::Value::Table(v), Some(toml::Value::Table(w)), Some(toml::Value::Table(d)))
+                if key != "coefficients" =>
+            {
+                toml::Value::Table(select_overrides(v, Some(w), d))
+            }
+            _ => value.clone(),
+        };
+        out.insert(key.clone(), value);
+    }
+    for (key, value) in written.into_iter().flatten() {
+        if !given.contains_key(key) {
+            out.insert(key.clone(), value.clone());
+        }
+    }
+    out
 }

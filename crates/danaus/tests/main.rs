@@ -2,6 +2,7 @@
 //! `suite/`.
 
 mod suite {
+    mod aero_round_trip;
     mod cli_binary;
     mod cli_edges;
     mod control_cli;
