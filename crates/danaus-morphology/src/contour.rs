@@ -17,8 +17,9 @@ use crate::MorphologyError;
 use crate::error::finite;
 
 /// The most points a contour may have: the self-intersection check compares every pair of
-/// edges, `n (n - 3) / 2` segment tests (8.4 million at this limit, well under a second),
-/// so a larger input is rejected rather than allowed to take quadratic time.
+/// edges, `n (n - 3) / 2` segment tests (8.4 million at this limit, a few floating-point
+/// operations each), so a larger input is rejected rather than allowed to take quadratic
+/// time.
 pub const MAX_CONTOUR_POINTS: usize = 4096;
 
 /// A planform given by the closed contour of the right wing in F_R (TOML
