@@ -2,6 +2,9 @@
 
 mod suite {
     pub mod common;
+    pub mod contour;
+    mod contour_errors;
+    mod contour_species;
     mod errors;
     mod fit;
     mod inertia;
