@@ -7,6 +7,7 @@
 //! - `chordwise`: the chordwise points of application and the hinge load.
 
 mod accumulate;
+mod chord;
 mod chordwise;
 mod element;
 
@@ -16,6 +17,7 @@ use danaus_lie::Vec3;
 use danaus_morphology::Insect;
 
 use crate::velocity::{ChordVelocity, side_sign};
+use chord::Chord;
 use nalgebra::SMatrix;
 
 use crate::{
@@ -46,9 +48,11 @@ type ChordFn = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
 #[derive(Clone)]
 pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     elements: BladeElements,
-    chord: Option<ChordFn>,
-    /// The `nodes`-point Gauss-Legendre rule on [-1, 1] (empty without a chord function),
-    /// applied to each piece of the split span.
+    /// The chord at the state-dependent nodes of a split span (`None` without a chord
+    /// function).
+    chord: Option<Chord>,
+    /// The `nodes`-point Gauss-Legendre rule on [-1, 1] as `(x + 1, w)` (empty without a
+    /// chord function), applied to each piece of the split span.
     rule: Vec<(f64, f64)>,
     air_density: f64,
     options: AeroOptions,
@@ -92,7 +96,14 @@ impl QuasiSteadyModel<CoefficientModel> {
         let planform = planform.clone();
         let span = planform.span();
         let edges = planform.clone();
+        let chord = Chord::of_planform(&planform);
         let mut model = Self::from_chord(span, move |r| planform.chord(r), air_density, options)?;
+        if model.chord.is_some()
+            && let Some(chord) = chord
+        {
+            // The same values, evaluated inline instead of through the boxed closure.
+            model.chord = Some(chord);
+        }
         model.leading_edge = Some(Arc::new(move |r| edges.leading_edge(r)));
         Ok(model)
     }
@@ -139,9 +150,9 @@ impl QuasiSteadyModel<CoefficientModel> {
         }
         let elements = BladeElements::from_chord(span, options.nodes, &chord)?;
         let (x, w) = gauss_legendre(options.nodes)?;
-        let rule = x.into_iter().zip(w).collect();
+        let rule = x.into_iter().map(|x| x + 1.0).zip(w).collect();
         let mut model = Self::from_elements(elements, air_density, options)?;
-        model.chord = Some(Arc::new(chord));
+        model.chord = Some(Chord::Function(Arc::new(chord)));
         model.rule = rule;
         Ok(model)
     }
@@ -236,9 +247,10 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                     if len <= 0.0 {
                         continue;
                     }
-                    for &(x, w) in &self.rule {
-                        let r = a + 0.5 * len * (x + 1.0);
-                        f(r, 0.5 * len * w, chord(r).max(0.0));
+                    let half = 0.5 * len;
+                    for &(x1, w) in &self.rule {
+                        let r = a + half * x1;
+                        f(r, half * w, chord.at(r).max(0.0));
                     }
                 }
                 return;

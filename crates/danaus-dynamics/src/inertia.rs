@@ -66,18 +66,13 @@ impl LinkInertia {
     #[inline]
     pub fn new(link: &RigidLink, r: &Mat3, q: &Mat3) -> Self {
         let m = link.mass;
-        let mu_hat = hat(&link.joint);
-        let nu_hat = hat(&link.centre_of_mass);
-        let a_hat = hat(&(q * link.centre_of_mass));
-        let c_hat = mu_hat + a_hat;
-        let q_nu_hat = q * nu_hat;
-        let qj = q * link.inertia;
+        let f = LinkFrame::new(link, q);
         Self {
             mass: m,
-            j12: -(r * c_hat) * m,
-            j13: -(r * q_nu_hat) * m,
-            j22: -(mu_hat * mu_hat + mu_hat * a_hat + a_hat * mu_hat) * m + qj * q.transpose(),
-            j23: qj - mu_hat * q_nu_hat * m,
+            j12: f.j12(r, m),
+            j13: f.j13(r, m),
+            j22: f.j22(link),
+            j23: f.j23(link),
             j33: link.inertia,
         }
     }
@@ -93,6 +88,60 @@ impl LinkInertia {
         put_sym(&mut j, 3, 6, &self.j23);
         j.fixed_view_mut::<3, 3>(6, 6).copy_from(&self.j33);
         j
+    }
+}
+
+/// What the blocks of one body's `J_i` (eq. 45) are built from at `Q_i`: formed once per
+/// evaluation and shared by [`LinkInertia::new`] and the products `K_i xi` of
+/// [`InertiaTerms::leading_rows`].
+struct LinkFrame<'a> {
+    /// `Q_i`.
+    q: &'a Mat3,
+    /// `a = Q_i nu_i`, the mass centre from the joint in F_B.
+    a: Vec3,
+    /// `c = mu_i + Q_i nu_i`, the mass centre from the thorax mass centre in F_B.
+    c: Vec3,
+    /// `Q_i hat(nu_i)`.
+    q_nu_hat: Mat3,
+}
+
+impl<'a> LinkFrame<'a> {
+    #[inline(always)]
+    fn new(link: &RigidLink, q: &'a Mat3) -> Self {
+        let a = q * link.centre_of_mass;
+        Self {
+            q,
+            a,
+            c: link.joint + a,
+            q_nu_hat: q * hat(&link.centre_of_mass),
+        }
+    }
+
+    /// `J_12 = -m R hat(c)`.
+    #[inline(always)]
+    fn j12(&self, r: &Mat3, m: f64) -> Mat3 {
+        -(r * hat(&self.c)) * m
+    }
+
+    /// `J_13 = -m R Q hat(nu)`.
+    #[inline(always)]
+    fn j13(&self, r: &Mat3, m: f64) -> Mat3 {
+        -(r * self.q_nu_hat) * m
+    }
+
+    /// `J_22 = -m (hat(mu)^2 + hat(mu) hat(a) + hat(a) hat(mu)) + Q J Q^T`.
+    #[inline(always)]
+    fn j22(&self, link: &RigidLink) -> Mat3 {
+        let mu_hat = hat(&link.joint);
+        let a_hat = hat(&self.a);
+        -(mu_hat * mu_hat + mu_hat * a_hat + a_hat * mu_hat) * link.mass
+            + self.q * link.inertia * self.q.transpose()
+    }
+
+    /// `J_23 = Q J - m hat(mu) Q hat(nu)`.
+    #[inline(always)]
+    fn j23(&self, link: &RigidLink) -> Mat3 {
+        self.q * link.inertia - hat(&link.joint) * self.q_nu_hat * link.mass
     }
 }
 
@@ -127,22 +176,6 @@ impl LinkInertiaDerivative {
         omega: &Vec3,
         omega_i: &Vec3,
     ) -> Self {
-        Self::blocks(link, r, q, x_dot, omega, omega_i, 9)
-    }
-
-    /// The blocks whose rows lie in the first `rows` momentum components (3: `k12`,
-    /// `k13`; 6: also `k22`, `k23`; 9: all), the others left zero: what the reduced
-    /// models (63) and (62) need of eq. (46).
-    #[inline(always)]
-    fn blocks(
-        link: &RigidLink,
-        r: &Mat3,
-        q: &Mat3,
-        x_dot: &Vec3,
-        omega: &Vec3,
-        omega_i: &Vec3,
-        rows: usize,
-    ) -> Self {
         let m = link.mass;
         let mu = &link.joint;
         let nu = &link.centre_of_mass;
@@ -151,19 +184,8 @@ impl LinkInertiaDerivative {
         let c = mu + q * nu;
         let q_nu_hat = q * nu_hat;
         let nu_x_wi = nu.cross(omega_i);
-        let z = Mat3::zeros();
         let k12 = -(r * hat(&(omega.cross(&c) + q * omega_i.cross(nu)))) * m;
         let k13 = r * (-hat(omega) * q_nu_hat + q * hat(&nu_x_wi)) * m;
-        if rows <= 3 {
-            return Self {
-                k12,
-                k13,
-                k22: z,
-                k23: z,
-                k32: z,
-                k33: z,
-            };
-        }
         let mu_hat = hat(mu);
         let c_hat = hat(&c);
         let y = r.transpose() * x_dot;
@@ -181,11 +203,7 @@ impl LinkInertiaDerivative {
             + qj * qt_omega_hat
             - q * hat(&(jl * omega_i));
         let k32 = nu_hat * qt * y_hat * m;
-        let k33 = if rows <= 6 {
-            z
-        } else {
-            (nu_hat * hat(&(qt * y)) - nu_hat * hat(&(qt * mu_x_w))) * m + jl * qt_omega_hat
-        };
+        let k33 = (nu_hat * hat(&(qt * y)) - nu_hat * hat(&(qt * mu_x_w))) * m + jl * qt_omega_hat;
         Self {
             k12,
             k13,
@@ -425,9 +443,16 @@ impl InertiaTerms {
     }
 
     /// The first `N` rows of `J_g` and of `h` (the other rows are not formed): for
-    /// `N = 3` (eq. 63) only the blocks `J_1*` and `K_12`, `K_13` are computed, for
-    /// `N = 6` (eq. 62) also `J_2*`, `K_22`, `K_23`, `K_32` (never `K_33`); any other `N`
+    /// `N = 3` (eq. 63) only the blocks `J_1*` and `K_1* xi` are computed, for `N = 6`
+    /// (eq. 62) also `J_2*`, `K_2* xi` and the `Omega` rows of `K^T xi`; any other `N`
     /// takes the rows of [`InertiaTerms::new`].
+    ///
+    /// The hot path of (62) and (63): each body's `J_i` intermediates (`Q_i nu_i`,
+    /// `mu_i + Q_i nu_i`, `Q_i hat(nu_i)`) are formed once and serve both `J_g` and the
+    /// products `K_g xi`, `K_g^T xi` of eq. (55). Of the blocks of eq. (46) only `K_12`
+    /// and `K_13` are formed (the rows of (63), unchanged to the bit); `K_22`, `K_23` and
+    /// `K_32` enter only through their products with the velocities, taken as cross
+    /// products. The tests check the rows against the dense `L_g xi - ad* J_g xi`.
     #[inline]
     pub fn leading_rows<const N: usize>(
         mass: &MassModel,
@@ -443,27 +468,46 @@ impl InertiaTerms {
         }
         let mut j = SMatrix::<f64, N, 15>::zeros();
         let mut h = SVector::<f64, N>::zeros();
-        let (xd, w) = (&xi.x_dot, &xi.omega);
+        let r = &g.r;
+        let w = &xi.omega;
+        // y = R^T x_dot, the thorax velocity in F_B.
+        let y = r.tr_mul(&xi.x_dot);
         let mut j12 = Mat3::zeros();
         let mut j22 = mass.thorax_inertia;
+        // K_1* xi, K_2* xi, and the Omega rows of K^T xi (eq. 55).
         let mut row_x = Vec3::zeros();
         let mut row_w = Vec3::zeros();
         let mut col_w = Vec3::zeros();
         for link in Link::ALL {
             let b = rigid_link(mass, link);
+            let (m, mu, nu, jl) = (b.mass, &b.joint, &b.centre_of_mass, &b.inertia);
             let q = g.q(link);
             let wi = xi.omega_link(link);
             let o = link.offset();
-            let ji = LinkInertia::new(b, &g.r, q);
-            let d = LinkInertiaDerivative::blocks(b, &g.r, q, xd, w, wi, N);
-            j12 += ji.j12;
-            j.fixed_view_mut::<3, 3>(0, o).copy_from(&ji.j13);
-            row_x += d.k12 * w + d.k13 * wi;
+            let f = LinkFrame::new(b, q);
+            j12 += f.j12(r, m);
+            j.fixed_view_mut::<3, 3>(0, o).copy_from(&f.j13(r, m));
+            // K_12, K_13 (eq. 46): the linear-momentum rows of K xi and K_12^T x_dot.
+            let nu_x_wi = nu.cross(wi);
+            let k12 = -(r * hat(&(w.cross(&f.c) + q * wi.cross(nu)))) * m;
+            let k13 = r * (-hat(w) * f.q_nu_hat + q * hat(&nu_x_wi)) * m;
+            row_x += k12 * w + k13 * wi;
             if N == 6 {
-                j22 += ji.j22;
-                j.fixed_view_mut::<3, 3>(3, o).copy_from(&ji.j23);
-                row_w += d.k22 * w + d.k23 * wi;
-                col_w += d.k12.tr_mul(xd) + d.k22.tr_mul(w) + d.k32.tr_mul(wi);
+                j22 += f.j22(b);
+                j.fixed_view_mut::<3, 3>(3, o).copy_from(&f.j23(b));
+                // K_22 Omega + K_23 Omega_i and K_22^T Omega + K_32^T Omega_i, the blocks
+                // of eq. (46) applied to the velocities as cross products, with
+                // n = Q hat(nu) Omega_i and t = Q hat(nu x Omega_i) Omega_i.
+                let n = q * nu_x_wi;
+                let t = q * nu_x_wi.cross(wi);
+                let qtw = q.tr_mul(w);
+                row_w += (f.c.cross(&y.cross(w)) + y.cross(&n)
+                    - mu.cross(&w.cross(&n))
+                    - mu.cross(w).cross(&n)
+                    + mu.cross(&t))
+                    * m
+                    + q * (jl * qtw.cross(wi) - (jl * qtw).cross(wi) - (jl * wi).cross(wi));
+                col_w += k12.tr_mul(&xi.x_dot) + (y.cross(&f.c.cross(w)) + y.cross(&n)) * m;
             }
         }
         j.fixed_view_mut::<3, 3>(0, 0)
