@@ -1,5 +1,6 @@
 //! `cargo xtask bench`: runs `cargo bench --workspace` and collects criterion's
-//! `target/criterion/**/new/estimates.json` into `target/bench/summary.md` and `.json`.
+//! `target/criterion/**/new/estimates.json` into `target/bench/summary.md` and `.json`,
+//! with the measured means set against the project's speed targets ([`TARGETS`]).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -21,6 +22,36 @@ pub struct BenchEstimate {
     pub median_ns: f64,
     /// Standard deviation (ns).
     pub std_dev_ns: f64,
+}
+
+/// The speed targets (`docs/control.md`, on one core): the criterion id of the bench and
+/// the time its mean must stay under (s).
+pub const TARGETS: [(&str, f64); 3] = [
+    ("control/trim_62_hover", 10.0),
+    ("control/trim_62_forward", 10.0),
+    ("control/closed_loop_200_wingbeats_62", 1.0),
+];
+
+/// One line per speed target: `name: mean = ratio x the target`, or that it was not
+/// measured. A ratio below 1 meets the target.
+pub fn target_lines(all: &[BenchEstimate]) -> Vec<String> {
+    TARGETS
+        .iter()
+        .map(|&(id, target_s)| {
+            let name = id.rsplit('/').next().unwrap_or(id);
+            match all.iter().find(|b| b.id == id) {
+                Some(b) => {
+                    let mean_s = b.mean_ns / 1e9;
+                    let ratio = mean_s / target_s;
+                    let verdict = if ratio <= 1.0 { "met" } else { "missed" };
+                    format!(
+                        "{name}: {mean_s:.3} s = {ratio:.2}x the {target_s} s target ({verdict})"
+                    )
+                }
+                None => format!("{name}: not measured (target {target_s} s)"),
+            }
+        })
+        .collect()
 }
 
 fn point(v: &Value, key: &str) -> f64 {
@@ -96,7 +127,24 @@ pub fn summarise(criterion: &Path, out: &Path) -> Result<Vec<BenchEstimate>, Xta
             1e9 / b.mean_ns
         ));
     }
-    let json = json!({ "benchmarks": all });
+    let targets = target_lines(&all);
+    md.push_str("\n## Speed targets\n\nOne core; a ratio below 1 meets the target.\n\n");
+    for line in &targets {
+        md.push_str(&format!("- {line}\n"));
+    }
+    let target_json: Vec<Value> = TARGETS
+        .iter()
+        .map(|&(id, target_s)| {
+            let mean_s = all.iter().find(|b| b.id == id).map(|b| b.mean_ns / 1e9);
+            json!({
+                "id": id,
+                "target_s": target_s,
+                "mean_s": mean_s,
+                "ratio": mean_s.map(|m| m / target_s),
+            })
+        })
+        .collect();
+    let json = json!({ "benchmarks": all, "targets": target_json });
     write(&out.join("summary.md"), &md)?;
     write(
         &out.join("summary.json"),
@@ -170,6 +218,30 @@ mod tests {
         assert_eq!(all[0].mean_ns, 2000.0);
         let md = fs::read_to_string(out.join("summary.md")).unwrap();
         assert!(md.contains("| group/case | 2.00 us |"));
+        assert!(md.contains("closed_loop_200_wingbeats_62: not measured (target 1 s)"));
         fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn target_ratios_are_mean_over_target() {
+        let est = |id: &str, mean_ns: f64| BenchEstimate {
+            id: id.to_string(),
+            mean_ns,
+            median_ns: mean_ns,
+            std_dev_ns: 0.0,
+        };
+        let all = [
+            est("control/closed_loop_200_wingbeats_62", 0.83e9),
+            est("control/trim_62_hover", 12.5e9),
+        ];
+        let lines = target_lines(&all);
+        assert_eq!(lines.len(), TARGETS.len());
+        assert!(lines.contains(
+            &"closed_loop_200_wingbeats_62: 0.830 s = 0.83x the 1 s target (met)".to_string()
+        ));
+        assert!(
+            lines.contains(&"trim_62_hover: 12.500 s = 1.25x the 10 s target (missed)".to_string())
+        );
+        assert!(lines.contains(&"trim_62_forward: not measured (target 10 s)".to_string()));
     }
 }
