@@ -11,6 +11,8 @@
 //! ([`Model::evaluate`]), from which [`Multibody::outputs`] derives torques, powers,
 //! energies and momenta.
 
+use std::borrow::Borrow;
+
 use danaus_kinematics::{AttitudeMotion, FlightKinematics};
 use danaus_lie::{Mat3, Vec3, so3};
 use nalgebra::SVector;
@@ -55,24 +57,26 @@ impl<F: Fn(f64, &Configuration, &Velocity) -> [Vec3; 3]> JointTorques for F {
 /// solved from (62) with the prescribed joint accelerations, and (61) gives the torques.
 /// Driving [`FullModel`] with it from a state on the prescribed motion reproduces the
 /// [`PrescribedWingsModel`] solution (a computed-torque controller without feedback).
+/// The body is owned (`B = Multibody`) or borrowed (`B = &Multibody`, no clone).
 #[derive(Debug, Clone)]
-pub struct ComputedTorque<P: JointMotion = FlightKinematics> {
-    body: Multibody,
+pub struct ComputedTorque<P: JointMotion = FlightKinematics, B: Borrow<Multibody> = Multibody> {
+    body: B,
     joints: P,
 }
 
-impl<P: JointMotion> ComputedTorque<P> {
+impl<P: JointMotion, B: Borrow<Multibody>> ComputedTorque<P, B> {
     /// The torque law for `body` tracking `joints`.
-    pub fn new(body: Multibody, joints: P) -> Self {
+    pub fn new(body: B, joints: P) -> Self {
         Self { body, joints }
     }
 }
 
-impl<P: JointMotion> JointTorques for ComputedTorque<P> {
+impl<P: JointMotion, B: Borrow<Multibody>> JointTorques for ComputedTorque<P, B> {
     fn torques(&self, t: f64, g: &Configuration, xi: &Velocity) -> [Vec3; 3] {
         let acc = self.joints.joint_motion(t).map(|a| a.angular_acceleration);
-        match self.body.thorax_acceleration(t, g, xi, &acc) {
-            Ok(e) => self.body.joint_torques(&e),
+        let body = self.body.borrow();
+        match body.thorax_acceleration(t, g, xi, &acc) {
+            Ok(e) => body.joint_torques(&e),
             // An invalid state: NaN torques make the full model report it.
             Err(_) => [Vec3::repeat(f64::NAN); 3],
         }
@@ -258,15 +262,16 @@ fn v3<const M: usize>(v: &SVector<f64, M>, k: usize) -> Vec3 {
 }
 
 /// The full model, eq. (57): thorax, wings and abdomen all free, driven by joint torques.
+/// The body is owned (`B = Multibody`) or borrowed (`B = &Multibody`, no clone).
 #[derive(Debug, Clone)]
-pub struct FullModel<T: JointTorques = ZeroTorques> {
-    body: Multibody,
+pub struct FullModel<T: JointTorques = ZeroTorques, B: Borrow<Multibody> = Multibody> {
+    body: B,
     torques: T,
 }
 
-impl<T: JointTorques> FullModel<T> {
+impl<T: JointTorques, B: Borrow<Multibody>> FullModel<T, B> {
     /// The full model of `body` driven by `torques`.
-    pub fn new(body: Multibody, torques: T) -> Self {
+    pub fn new(body: B, torques: T) -> Self {
         Self { body, torques }
     }
 
@@ -306,7 +311,7 @@ impl<T: JointTorques> FullModel<T> {
     }
 }
 
-impl<T: JointTorques> Model<4, 18> for FullModel<T> {
+impl<T: JointTorques, B: Borrow<Multibody>> Model<4, 18> for FullModel<T, B> {
     fn evaluate(&self, t: f64, y: &FullState) -> Result<Evaluation, DynamicsError> {
         let (g, xi) = Self::unpack(y);
         let tau = self.torques.torques(t, &g, &xi);
@@ -316,15 +321,15 @@ impl<T: JointTorques> Model<4, 18> for FullModel<T> {
                 what: "joint torques".into(),
             });
         }
-        self.body.full_acceleration(t, &g, &xi, &tau)
+        self.body.borrow().full_acceleration(t, &g, &xi, &tau)
     }
 
     fn multibody(&self) -> &Multibody {
-        &self.body
+        self.body.borrow()
     }
 }
 
-impl<T: JointTorques> LieOde<4, 18> for FullModel<T> {
+impl<T: JointTorques, B: Borrow<Multibody>> LieOde<4, 18> for FullModel<T, B> {
     fn eval(&self, t: f64, y: &FullState) -> Result<Tangent<4, 18>, RhsError> {
         let e = self.evaluate(t, y)?;
         let xi = &e.velocity;
@@ -364,15 +369,19 @@ impl<T: JointTorques> LieOde<4, 18> for FullModel<T> {
 /// assert!(traj.samples.iter().all(|s| s.configuration.x.y.abs() < 1e-9));
 /// # Ok::<(), danaus_dynamics::DynamicsError>(())
 /// ```
+///
+/// The body is owned (`B = Multibody`) or borrowed (`B = &Multibody`): a borrowed body
+/// lets a caller build the model per parameter vector without cloning the body.
 #[derive(Debug, Clone)]
-pub struct PrescribedWingsModel<P: JointMotion = FlightKinematics> {
-    body: Multibody,
+pub struct PrescribedWingsModel<P: JointMotion = FlightKinematics, B: Borrow<Multibody> = Multibody>
+{
+    body: B,
     joints: P,
 }
 
-impl<P: JointMotion> PrescribedWingsModel<P> {
+impl<P: JointMotion, B: Borrow<Multibody>> PrescribedWingsModel<P, B> {
     /// The model of `body` with the joints moving as `joints` prescribes.
-    pub fn new(body: Multibody, joints: P) -> Self {
+    pub fn new(body: B, joints: P) -> Self {
         Self { body, joints }
     }
 
@@ -391,7 +400,7 @@ impl<P: JointMotion> PrescribedWingsModel<P> {
     }
 }
 
-impl<P: JointMotion> Model<1, 9> for PrescribedWingsModel<P> {
+impl<P: JointMotion, B: Borrow<Multibody>> Model<1, 9> for PrescribedWingsModel<P, B> {
     fn evaluate(&self, t: f64, y: &PrescribedWingsState) -> Result<Evaluation, DynamicsError> {
         let m = self.joints.joint_motion(t);
         let g = Configuration {
@@ -405,15 +414,16 @@ impl<P: JointMotion> Model<1, 9> for PrescribedWingsModel<P> {
             omega_links: m.map(|a| a.angular_velocity),
         };
         self.body
+            .borrow()
             .thorax_acceleration(t, &g, &xi, &m.map(|a| a.angular_acceleration))
     }
 
     fn multibody(&self) -> &Multibody {
-        &self.body
+        self.body.borrow()
     }
 }
 
-impl<P: JointMotion> LieOde<1, 9> for PrescribedWingsModel<P> {
+impl<P: JointMotion, B: Borrow<Multibody>> LieOde<1, 9> for PrescribedWingsModel<P, B> {
     fn eval(&self, t: f64, y: &PrescribedWingsState) -> Result<Tangent<1, 9>, RhsError> {
         let e = self.evaluate(t, y)?;
         let mut d = SVector::<f64, 9>::zeros();
@@ -425,20 +435,22 @@ impl<P: JointMotion> LieOde<1, 9> for PrescribedWingsModel<P> {
 }
 
 /// Prescribed wings, abdomen and thorax attitude, eq. (63): only the position is free.
+/// The body is owned (`B = Multibody`) or borrowed (`B = &Multibody`, no clone).
 #[derive(Debug, Clone)]
 pub struct PrescribedThoraxModel<
     P: JointMotion = FlightKinematics,
     A: ThoraxAttitude = FlightKinematics,
+    B: Borrow<Multibody> = Multibody,
 > {
-    body: Multibody,
+    body: B,
     joints: P,
     attitude: A,
 }
 
-impl<P: JointMotion, A: ThoraxAttitude> PrescribedThoraxModel<P, A> {
+impl<P: JointMotion, A: ThoraxAttitude, B: Borrow<Multibody>> PrescribedThoraxModel<P, A, B> {
     /// The model of `body` with the joints moving as `joints` and the thorax turning as
     /// `attitude` prescribe.
-    pub fn new(body: Multibody, joints: P, attitude: A) -> Self {
+    pub fn new(body: B, joints: P, attitude: A) -> Self {
         Self {
             body,
             joints,
@@ -455,7 +467,9 @@ impl<P: JointMotion, A: ThoraxAttitude> PrescribedThoraxModel<P, A> {
     }
 }
 
-impl<P: JointMotion, A: ThoraxAttitude> Model<0, 6> for PrescribedThoraxModel<P, A> {
+impl<P: JointMotion, A: ThoraxAttitude, B: Borrow<Multibody>> Model<0, 6>
+    for PrescribedThoraxModel<P, A, B>
+{
     fn evaluate(&self, t: f64, y: &PrescribedThoraxState) -> Result<Evaluation, DynamicsError> {
         let m = self.joints.joint_motion(t);
         let th = self.attitude.thorax_attitude(t)?;
@@ -469,7 +483,7 @@ impl<P: JointMotion, A: ThoraxAttitude> Model<0, 6> for PrescribedThoraxModel<P,
             omega: th.angular_velocity,
             omega_links: m.map(|a| a.angular_velocity),
         };
-        self.body.position_acceleration(
+        self.body.borrow().position_acceleration(
             t,
             &g,
             &xi,
@@ -479,11 +493,13 @@ impl<P: JointMotion, A: ThoraxAttitude> Model<0, 6> for PrescribedThoraxModel<P,
     }
 
     fn multibody(&self) -> &Multibody {
-        &self.body
+        self.body.borrow()
     }
 }
 
-impl<P: JointMotion, A: ThoraxAttitude> LieOde<0, 6> for PrescribedThoraxModel<P, A> {
+impl<P: JointMotion, A: ThoraxAttitude, B: Borrow<Multibody>> LieOde<0, 6>
+    for PrescribedThoraxModel<P, A, B>
+{
     fn eval(&self, t: f64, y: &PrescribedThoraxState) -> Result<Tangent<0, 6>, RhsError> {
         let e = self.evaluate(t, y)?;
         let mut d = SVector::<f64, 6>::zeros();
