@@ -1,10 +1,12 @@
-//! Closed-loop free flight of model (62): at each wingbeat start the LQR law
+//! Closed-loop free flight of any plant ((62), (57), ...; the one loop [`fly_plant`]): at each wingbeat start the LQR law
 //! `p = sat(p* - K e)` updates the kinematic parameters from the state error
 //! `e = z - z*` (left-trivialised: `log(R*^T R)` for the attitude), then one wingbeat is
 //! flown open loop. Wind (F_I) may change between wingbeats, through the dynamics' wind
 //! option; a Monte Carlo over perturbed starts runs in parallel (rayon).
 
-use danaus_dynamics::integrate::{IntegratorOptions, State};
+use std::ops::ControlFlow;
+
+use danaus_dynamics::integrate::{IntegratorOptions, State, integrate_observed};
 use danaus_dynamics::{DynamicsOptions, Multibody};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
@@ -15,7 +17,7 @@ use serde::Serialize;
 
 use crate::error::{ControlError, Result};
 use crate::params::{Bounds, Parameter, Params};
-use crate::plant::{Plant, PrescribedWings};
+use crate::plant::{AtParams, Plant, PrescribedWings};
 use crate::sensitivity::{difference, flow};
 
 /// What the controller measures of the air.
@@ -130,9 +132,212 @@ pub struct WingbeatLog {
     pub wind: [f64; 3],
 }
 
+/// A sample inside a closed-loop wingbeat, handed to [`FlightObserver::sample`].
+pub struct FlightSample<'a, const K: usize, const M: usize> {
+    /// The plant flown in this wingbeat (in this wingbeat's wind).
+    pub plant: &'a dyn Plant<K, M>,
+    /// The parameters flown in this wingbeat.
+    pub params: &'a Params,
+    /// The wingbeat index.
+    pub wingbeat: usize,
+    /// The wingbeat's start time (s).
+    pub t0: f64,
+    /// The local time within the wingbeat (s, from 0 to `T(p)`).
+    pub local_time: f64,
+    /// The state at the local time, its position relative to `x0`.
+    pub state: &'a State<K, M>,
+    /// The position at the wingbeat start (m, F_I).
+    pub x0: Vec3,
+}
+
+/// What a closed-loop flight tells its observer. Every method has a default that does
+/// nothing; `()` observes nothing.
+pub trait FlightObserver<const K: usize, const M: usize> {
+    /// Samples per wingbeat for [`FlightObserver::sample`] (0: none): local times
+    /// `T(p) i / n`, `i = 0..n`; the end time only in the last wingbeat (it is the next
+    /// wingbeat's start).
+    fn samples_per_wingbeat(&self) -> usize {
+        0
+    }
+
+    /// The start of wingbeat `k` at time `t0` in state `y` (position carried on), with
+    /// the law's log, before it is flown; `Break` stops the flight there.
+    fn wingbeat(
+        &mut self,
+        _k: usize,
+        _t0: f64,
+        _y: &State<K, M>,
+        _log: &WingbeatLog,
+    ) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+
+    /// A sample inside a wingbeat; `Break` stops the flight after this wingbeat.
+    fn sample(&mut self, _s: &FlightSample<'_, K, M>) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+}
+
+impl<const K: usize, const M: usize> FlightObserver<K, M> for () {}
+
+/// A flown closed loop ([`fly_plant`]).
+#[derive(Debug, Clone)]
+pub struct Flown<const K: usize, const M: usize> {
+    /// One log per wingbeat flown.
+    pub log: Vec<WingbeatLog>,
+    /// The state after the last wingbeat flown (position carried on).
+    pub end: State<K, M>,
+    /// Its time (s).
+    pub time: f64,
+    /// The wingbeat at which the observer stopped the flight, if it did.
+    pub stopped_at: Option<usize>,
+}
+
+/// The plant of a flight on the body of one wind and the kinematics: e.g.
+/// `&|b, k| Box::new(PrescribedWings::new(b, k))` or `&|b, k| Box::new(FullPlant::new(b, k))`.
+pub type PlantOn<const K: usize, const M: usize> =
+    dyn for<'b> Fn(&'b Multibody, &'b FlightKinematics) -> Box<dyn Plant<K, M> + 'b> + Sync;
+
+/// The log of the wingbeat start `y` under `controller` in the wind `w`: the errors of
+/// the thorax velocity, attitude and angular velocity (for a model that has them) and the
+/// command.
+fn wingbeat_log<const K: usize, const M: usize>(
+    controller: &Controller<K, M>,
+    y: &State<K, M>,
+    w: &Vec3,
+) -> (Params, WingbeatLog) {
+    let e = controller.error(y);
+    let (p, saturated) = controller.command_in_wind(y, w);
+    // Error layout (see `sensitivity`): the vector part without x, then the attitudes.
+    let v = e.fixed_rows::<3>(0).into_owned();
+    let log = WingbeatLog {
+        velocity_error: v.norm(),
+        airspeed_error: (v - w).norm(),
+        attitude_error_deg: if K > 0 {
+            e.rows(M - 3, 3).norm().to_degrees()
+        } else {
+            0.0
+        },
+        angular_velocity_error: if K > 0 { e.rows(3, 3).norm() } else { 0.0 },
+        params: p.as_slice().to_vec(),
+        saturated,
+        wind: [w.x, w.y, w.z],
+    };
+    (p, log)
+}
+
+/// The one closed-loop flight loop: flies `wingbeats` wingbeats of the plant that `plant`
+/// builds from `kinematics` on the body in the wind `wind(k, t0)` (F_I, m/s, wingbeat `k` starting at
+/// `t0`), under `controller` from `y0`. At each wingbeat start the law `p = sat(p* - K e)`
+/// is evaluated (seen in the wind as its [`WindSensing`] says), the observer is told, and
+/// the wingbeat is integrated with `p` held, its samples streamed to the observer. A new
+/// [`Multibody`] is built only when the wind changes. Works for any [`Plant`]: (62),
+/// (57) ([`crate::FullPlant`]), or (63).
+///
+/// # Errors
+/// A body that cannot be built or a failing integration, naming the wingbeat.
+#[allow(clippy::too_many_arguments)]
+pub fn fly_plant<const K: usize, const M: usize>(
+    insect: &Insect,
+    options: &DynamicsOptions,
+    kinematics: &FlightKinematics,
+    plant: &PlantOn<K, M>,
+    controller: &Controller<K, M>,
+    y0: &State<K, M>,
+    wingbeats: usize,
+    wind: &(dyn Fn(usize, f64) -> Vec3 + Sync),
+    integrator: &IntegratorOptions,
+    observer: &mut dyn FlightObserver<K, M>,
+) -> Result<Flown<K, M>> {
+    let mut log = Vec::with_capacity(wingbeats);
+    let mut y = *y0;
+    let mut t0 = 0.0;
+    let mut current: Option<(Vec3, Multibody)> = None;
+    let n = observer.samples_per_wingbeat();
+    let mut stopped_at = None;
+    for k in 0..wingbeats {
+        let w = wind(k, t0);
+        if current.as_ref().is_none_or(|(cw, _)| *cw != w) {
+            let mut o = options.clone();
+            o.wind = [w.x, w.y, w.z];
+            let body = Multibody::new(insect, o)
+                .map_err(|e| ControlError::dynamics(format!("wingbeat {k}: wind {w:?}"), e))?;
+            current = Some((w, body));
+        }
+        let body = &current.as_ref().expect("built above").1;
+        let plant = plant(body, kinematics);
+        let (p, entry) = wingbeat_log(controller, &y, &w);
+        if observer.wingbeat(k, t0, &y, &entry).is_break() {
+            stopped_at = Some(k);
+            break;
+        }
+        log.push(entry);
+        // Each wingbeat starts at phase 0; the position is carried on.
+        let x0 = Vec3::new(y.vector[0], y.vector[1], y.vector[2]);
+        let mut start = y;
+        start.vector.fixed_rows_mut::<3>(0).fill(0.0);
+        let period = plant.period(&p);
+        let times: Vec<f64> = if n == 0 {
+            vec![period]
+        } else {
+            (0..=n).map(|i| period * i as f64 / n as f64).collect()
+        };
+        let last_wingbeat = k + 1 == wingbeats;
+        let ode = AtParams {
+            plant: plant.as_ref(),
+            p,
+        };
+        let mut end = None;
+        let mut index = 0usize;
+        let mut stop = false;
+        integrate_observed(&ode, 0.0, &start, &times, integrator, &mut |tl: f64,
+                                                                        ys: &State<
+            K,
+            M,
+        >| {
+            let is_end = index + 1 == times.len();
+            if n > 0 && (!is_end || last_wingbeat) && !stop {
+                let s = FlightSample {
+                    plant: plant.as_ref(),
+                    params: &p,
+                    wingbeat: k,
+                    t0,
+                    local_time: tl,
+                    state: ys,
+                    x0,
+                };
+                stop = observer.sample(&s).is_break();
+            }
+            if is_end {
+                end = Some(*ys);
+            }
+            index += 1;
+        })
+        .map_err(|e| ControlError::dynamics(format!("closed-loop wingbeat {k}"), e.into()))?;
+        let mut end = end.ok_or_else(|| ControlError::NonFinite {
+            what: format!("closed-loop wingbeat {k}: no end state observed"),
+        })?;
+        end.vector[0] += x0.x;
+        end.vector[1] += x0.y;
+        end.vector[2] += x0.z;
+        y = end;
+        t0 += period;
+        if stop {
+            stopped_at = Some(k + 1);
+            break;
+        }
+    }
+    Ok(Flown {
+        log,
+        end: y,
+        time: t0,
+        stopped_at,
+    })
+}
+
 /// Flies `wingbeats` wingbeats of (62) under `controller` from `y0`, with the wind
-/// `wind(k)` (F_I, m/s) in wingbeat `k` (seen by the law as its [`WindSensing`] says); a
-/// new [`Multibody`] is built only when the wind changes.
+/// `wind(k)` (F_I, m/s) in wingbeat `k` (seen by the law as its [`WindSensing`] says):
+/// [`fly_plant`] with [`PrescribedWings`] and no observer.
 ///
 /// # Errors
 /// A body that cannot be built or a failing integration (naming the wingbeat).
@@ -147,49 +352,19 @@ pub fn fly(
     wind: &(dyn Fn(usize) -> Vec3 + Sync),
     integrator: &IntegratorOptions,
 ) -> Result<Vec<WingbeatLog>> {
-    let mut log = Vec::with_capacity(wingbeats);
-    let mut y = *y0;
-    let mut current: Option<(Vec3, Multibody)> = None;
-    for k in 0..wingbeats {
-        let w = wind(k);
-        if current.as_ref().is_none_or(|(cw, _)| *cw != w) {
-            let mut o = options.clone();
-            o.wind = [w.x, w.y, w.z];
-            let body = Multibody::new(insect, o)
-                .map_err(|e| ControlError::dynamics(format!("wingbeat {k}: wind {w:?}"), e))?;
-            current = Some((w, body));
-        }
-        let body = &current.as_ref().expect("built above").1;
-        let plant = PrescribedWings::new(body, kinematics);
-        let e = controller.error(&y);
-        let (p, saturated) = controller.command_in_wind(&y, &w);
-        log.push(WingbeatLog {
-            velocity_error: e.rows(0, 3).norm(),
-            airspeed_error: (e.fixed_rows::<3>(0) - w).norm(),
-            attitude_error_deg: e.rows(6, 3).norm().to_degrees(),
-            angular_velocity_error: e.rows(3, 3).norm(),
-            params: p.as_slice().to_vec(),
-            saturated,
-            wind: [w.x, w.y, w.z],
-        });
-        let mut start = y;
-        // Each wingbeat starts at phase 0; the position is carried on.
-        let x = Vec3::new(y.vector[0], y.vector[1], y.vector[2]);
-        start.vector[0] = 0.0;
-        start.vector[1] = 0.0;
-        start.vector[2] = 0.0;
-        let mut end = flow(&plant, &start, &p, integrator).map_err(|e| match e {
-            ControlError::Dynamics { source, .. } => {
-                ControlError::dynamics(format!("closed-loop wingbeat {k}"), source)
-            }
-            other => other,
-        })?;
-        end.vector[0] += x.x;
-        end.vector[1] += x.y;
-        end.vector[2] += x.z;
-        y = end;
-    }
-    Ok(log)
+    let flown = fly_plant(
+        insect,
+        options,
+        kinematics,
+        &|b, k| Box::new(PrescribedWings::new(b, k)),
+        controller,
+        y0,
+        wingbeats,
+        &|k, _| wind(k),
+        integrator,
+        &mut (),
+    )?;
+    Ok(flown.log)
 }
 
 /// The summary the facade writes as `closed_loop.json`.

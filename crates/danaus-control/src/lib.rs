@@ -7,12 +7,14 @@
 //!
 //! - [`params`]: [`Parameter`], [`Params`], [`Bounds`], [`Modulated`] (the kinematics at `p`).
 //! - [`plant`]: [`FreeModel`] and the parameterised right-hand sides of (62) and (63)
-//!   on a borrowed [`danaus_dynamics::Multibody`].
+//!   on a borrowed [`danaus_dynamics::Multibody`]; [`FullPlant`], the full model (57)
+//!   with the joints under computed torques ([`TrackingTorque`]).
 //! - [`sensitivity`]: `dP/dx` and `dP/dp` by variational equations.
 //! - [`trim`](mod@trim): [`trim()`] for a commanded mean velocity (hover or forward flight).
 //! - [`lqr`](mod@lqr): [`linearise`] (A, B, controllability, open-loop multipliers) and [`lqr()`]
 //!   (discrete Riccati by structured doubling).
-//! - [`flight`]: [`Controller`], [`WindSensing`], [`fly`] (closed loop with wind),
+//! - [`flight`]: [`Controller`], [`WindSensing`], [`fly_plant`] (the one closed-loop
+//!   flight loop, any plant, with a [`FlightObserver`]), [`fly`] (closed loop of (62) with wind),
 //!   [`monte_carlo`], the [`ClosedLoopReport`].
 //! - [`abdomen`]: [`AbdomenFeedbackWings`] ((62) with abdomen-on-thorax pitch feedback)
 //!   and [`abdomen_feedback_comparison`] against the LQR.
@@ -66,9 +68,11 @@ pub use error::{ControlError, Result};
 pub use flight::{
     ClosedLoopReport, Controller, MonteCarlo, WindSensing, WingbeatLog, fly, monte_carlo,
 };
+pub use flight::{FlightObserver, FlightSample, Flown, PlantOn, fly_plant};
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
+pub use plant::{FullPlant, JointGains, JointMeans, TrackingTorque};
 pub use sensitivity::{Sensitivity, Variational, flow, sensitivities, sensitivities_with};
 pub use steady::{PowerPoint, SPECIES_FREQUENCIES_HZ, SteadyFlight, hover, power_curve};
 pub use study::{

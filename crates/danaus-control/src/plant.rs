@@ -1,19 +1,23 @@
 //! The free models as functions of the state AND the parameters: the right-hand sides of
 //! (62) (prescribed wings and abdomen, free thorax) and (63) (prescribed thorax attitude
 //! too, free position) at any `p`, on a borrowed [`Multibody`], so that no evaluation
-//! clones the body. This is the one module that names the dynamics' model types.
+//! clones the body: thin wrappers over the dynamics' models ([`PrescribedWingsModel`],
+//! [`PrescribedThoraxModel`]) built per `p` on the borrowed body. This is the one module
+//! that names the dynamics' model types.
 
 use danaus_dynamics::integrate::{LieOde, RhsError, State, Tangent};
 use danaus_dynamics::{
-    Configuration, DynamicsError, Evaluation, JointMotion, Multibody, PrescribedThoraxModel,
-    PrescribedWingsModel, ThoraxAttitude, Velocity,
+    DynamicsError, Evaluation, Model, Multibody, PrescribedThoraxModel, PrescribedWingsModel,
 };
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Mat3, Vec3};
-use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use crate::params::{Modulated, Params};
+
+pub mod full;
+
+pub use full::{FullModelAt, FullPlant, JointGains, JointMeans, TrackingTorque};
 
 /// Which free model the controller flies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -23,6 +27,9 @@ pub enum FreeModel {
     PrescribedThorax,
     /// Eq. (62): wings and abdomen prescribed, thorax position and attitude free.
     PrescribedWings,
+    /// Eq. (57): thorax, wings and abdomen free, the joints under computed torques
+    /// tracking the kinematics ([`FullPlant`]).
+    Full,
 }
 
 impl FreeModel {
@@ -31,6 +38,7 @@ impl FreeModel {
         match self {
             FreeModel::PrescribedThorax => "(63)",
             FreeModel::PrescribedWings => "(62)",
+            FreeModel::Full => "(57)",
         }
     }
 }
@@ -81,12 +89,9 @@ impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize> LieOde<K, M> for A
     }
 }
 
-#[inline]
-fn v3<const M: usize>(v: &SVector<f64, M>, k: usize) -> Vec3 {
-    Vec3::new(v[k], v[k + 1], v[k + 2])
-}
-
-/// Model (62) on a borrowed body: state `(R; x, x_dot, Omega)`, `K = 1`, `M = 9`.
+/// Model (62) on a borrowed body: state `(R; x, x_dot, Omega)`, `K = 1`, `M = 9`. A thin
+/// wrapper: at each `p` it is the dynamics' [`PrescribedWingsModel`] of the borrowed body
+/// with the joints following [`Modulated`] (both cheap to build, nothing cloned).
 #[derive(Debug, Clone, Copy)]
 pub struct PrescribedWings<'a> {
     body: &'a Multibody,
@@ -103,33 +108,21 @@ impl<'a> PrescribedWings<'a> {
     pub fn state(x: &Vec3, r: &Mat3, x_dot: &Vec3, omega: &Vec3) -> State<1, 9> {
         PrescribedWingsModel::<FlightKinematics>::state(x, r, x_dot, omega)
     }
+
+    /// The dynamics' model (62) at `p`.
+    pub fn at(&self, p: &Params) -> PrescribedWingsModel<Modulated<'a>, &'a Multibody> {
+        PrescribedWingsModel::new(self.body, Modulated::new(self.base, *p))
+    }
 }
 
 impl Plant<1, 9> for PrescribedWings<'_> {
     fn evaluate(&self, t: f64, y: &State<1, 9>, p: &Params) -> Result<Evaluation, DynamicsError> {
-        let m = Modulated::new(self.base, *p).joint_motion(t);
-        let g = Configuration {
-            x: v3(&y.vector, 0),
-            r: y.rotations[0],
-            q: m.map(|a| a.attitude),
-        };
-        let xi = Velocity {
-            x_dot: v3(&y.vector, 3),
-            omega: v3(&y.vector, 6),
-            omega_links: m.map(|a| a.angular_velocity),
-        };
-        self.body
-            .thorax_acceleration(t, &g, &xi, &m.map(|a| a.angular_acceleration))
+        self.at(p).evaluate(t, y)
     }
 
     #[inline]
     fn rhs(&self, t: f64, y: &State<1, 9>, p: &Params) -> Result<Tangent<1, 9>, RhsError> {
-        let e = self.evaluate(t, y, p)?;
-        let mut d = SVector::<f64, 9>::zeros();
-        d.fixed_rows_mut::<3>(0).copy_from(&e.velocity.x_dot);
-        d.fixed_rows_mut::<6>(3)
-            .copy_from(&e.acceleration.fixed_rows::<6>(0));
-        Ok(Tangent::new([e.velocity.omega], d))
+        self.at(p).eval(t, y)
     }
 
     fn kinematics(&self) -> &FlightKinematics {
@@ -146,7 +139,9 @@ impl Plant<1, 9> for PrescribedWings<'_> {
 }
 
 /// Model (63) on a borrowed body: state `(x, x_dot)`, `K = 0`, `M = 6`; the thorax
-/// attitude follows the (time-scaled) thorax pitch law.
+/// attitude follows the (time-scaled) thorax pitch law. A thin wrapper over the dynamics'
+/// [`PrescribedThoraxModel`] of the borrowed body with joints and thorax following
+/// [`Modulated`].
 #[derive(Debug, Clone, Copy)]
 pub struct PrescribedThorax<'a> {
     body: &'a Multibody,
@@ -163,40 +158,25 @@ impl<'a> PrescribedThorax<'a> {
     pub fn state(x: &Vec3, x_dot: &Vec3) -> State<0, 6> {
         PrescribedThoraxModel::<FlightKinematics, FlightKinematics>::state(x, x_dot)
     }
+
+    /// The dynamics' model (63) at `p`.
+    pub fn at(
+        &self,
+        p: &Params,
+    ) -> PrescribedThoraxModel<Modulated<'a>, Modulated<'a>, &'a Multibody> {
+        let k = Modulated::new(self.base, *p);
+        PrescribedThoraxModel::new(self.body, k, k)
+    }
 }
 
 impl Plant<0, 6> for PrescribedThorax<'_> {
     fn evaluate(&self, t: f64, y: &State<0, 6>, p: &Params) -> Result<Evaluation, DynamicsError> {
-        let k = Modulated::new(self.base, *p);
-        let m = k.joint_motion(t);
-        let th = k.thorax_attitude(t)?;
-        let g = Configuration {
-            x: v3(&y.vector, 0),
-            r: th.attitude,
-            q: m.map(|a| a.attitude),
-        };
-        let xi = Velocity {
-            x_dot: v3(&y.vector, 3),
-            omega: th.angular_velocity,
-            omega_links: m.map(|a| a.angular_velocity),
-        };
-        self.body.position_acceleration(
-            t,
-            &g,
-            &xi,
-            &th.angular_acceleration,
-            &m.map(|a| a.angular_acceleration),
-        )
+        self.at(p).evaluate(t, y)
     }
 
     #[inline]
     fn rhs(&self, t: f64, y: &State<0, 6>, p: &Params) -> Result<Tangent<0, 6>, RhsError> {
-        let e = self.evaluate(t, y, p)?;
-        let mut d = SVector::<f64, 6>::zeros();
-        d.fixed_rows_mut::<3>(0).copy_from(&e.velocity.x_dot);
-        d.fixed_rows_mut::<3>(3)
-            .copy_from(&e.acceleration.fixed_rows::<3>(0));
-        Ok(Tangent::new([], d))
+        self.at(p).eval(t, y)
     }
 
     fn kinematics(&self) -> &FlightKinematics {

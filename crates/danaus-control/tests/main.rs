@@ -3,6 +3,7 @@
 mod suite {
     mod abdomen;
     mod closed_loop;
+    mod full;
     mod params;
     mod sensitivity;
     mod steady;
