@@ -14,12 +14,12 @@ use std::time::Instant;
 use danaus_aero::WingLoad;
 use danaus_dynamics::integrate::Stats;
 use danaus_dynamics::simulate::Sample as DynSample;
-use danaus_dynamics::{ModelKind, run};
+use danaus_dynamics::{Configuration, DerivedOutputs, ModelKind, Vec15, Velocity, run};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Mat3, Vec3, WingAngles, WingSide, so3};
 use danaus_morphology::MassModel;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::resolve::Resolved;
 use crate::scenario::Scenario;
 
@@ -216,7 +216,9 @@ pub fn simulate_resolved(resolved: &Resolved, progress: Progress<'_>) -> Result<
 /// order, storing nothing (a writer can consume them one by one).
 ///
 /// # Errors
-/// A model that cannot be built or a failing integration (naming the time and the cause).
+/// A model that cannot be built or a failing integration (naming the time and the cause);
+/// for (57) a wing attitude without Euler angles ([`Error::Simulation`] at its time; the
+/// samples before it were streamed, none after it).
 pub fn simulate_streaming(
     resolved: &Resolved,
     progress: Progress<'_>,
@@ -230,12 +232,22 @@ pub fn simulate_streaming(
     let t0 = resolved.scenario.initial.time;
     let t_end = *times.last().unwrap_or(&t0);
     let start = Instant::now();
+    let mut failed = None;
     let stats = run(&resolved.run(&body), &times, &mut |d| {
-        on_sample(&convert_sample(d, k, &mass, kind));
+        if failed.is_some() {
+            return;
+        }
+        match convert_sample(d, k, &mass, kind) {
+            Ok(s) => on_sample(&s),
+            Err(e) => failed = Some(e),
+        }
         if t_end > t0 {
             progress((d.t - t0) / (t_end - t0));
         }
     })?;
+    if let Some(e) = failed {
+        return Err(e);
+    }
     Ok(RunStats {
         stats,
         wall_time: start.elapsed().as_secs_f64(),
@@ -247,35 +259,59 @@ fn pitch_about_e2(q: &Mat3) -> f64 {
     q[(0, 2)].atan2(q[(0, 0)])
 }
 
-fn convert_sample(
-    d: &DynSample,
-    k: &FlightKinematics,
-    mass: &MassModel,
+/// The wing Euler angles `[right, left]` of a state: for the free wings of (57) the
+/// angles of the integrated attitudes (the inverse of eqs. (3), (6) with the stroke-plane
+/// angle `beta`), for the prescribed models the laws' `prescribed`.
+///
+/// # Errors
+/// [`Error::Simulation`] at `t` when an integrated wing attitude has no Euler angles (it
+/// left the chart of eqs. (3), (6)).
+pub(crate) fn wing_angles(
     model: ModelKind,
-) -> Sample {
-    let g = &d.configuration;
-    let xi = &d.velocity;
-    let o = &d.outputs;
-    let t = d.t;
-    let acceleration = Vec3::new(d.acceleration[0], d.acceleration[1], d.acceleration[2]);
-    let [ra, rr, _] = k.wing_angles(WingSide::Right, t);
-    let [la, _, _] = k.wing_angles(WingSide::Left, t);
-    let beta = k.stroke_plane_angle();
-    // Free wings (57): the angles of the integrated attitudes; prescribed: the laws.
-    let (right_wing, left_wing) = if model == ModelKind::Full {
-        (
-            danaus_lie::wing::angles_from_attitude(WingSide::Right, beta, &g.q[0]).unwrap_or(ra),
-            danaus_lie::wing::angles_from_attitude(WingSide::Left, beta, &g.q[1]).unwrap_or(la),
-        )
-    } else {
-        (ra, la)
+    t: f64,
+    beta: f64,
+    g: &Configuration,
+    prescribed: [WingAngles; 2],
+) -> Result<[WingAngles; 2]> {
+    if model != ModelKind::Full {
+        return Ok(prescribed);
+    }
+    let angles = |side: WingSide, q: &Mat3| {
+        danaus_lie::wing::angles_from_attitude(side, beta, q).map_err(|e| Error::Simulation {
+            t,
+            message: format!("{side:?} wing angles of the integrated attitude (57): {e}"),
+        })
     };
+    Ok([
+        angles(WingSide::Right, &g.q[0])?,
+        angles(WingSide::Left, &g.q[1])?,
+    ])
+}
+
+/// The facade's [`Sample`] at time `t` of the vehicle state `(g, xi)` with its
+/// acceleration and derived outputs, the position offset by `x0` (a closed-loop wingbeat
+/// integrates from `x = 0`), the wing angles `[right, left]` and the right wing's
+/// flapping rate: the one conversion of [`simulate_streaming`] and the closed-loop
+/// flights of `control::fly`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn sample_of(
+    t: f64,
+    g: &Configuration,
+    xi: &Velocity,
+    acceleration: &Vec15,
+    o: &DerivedOutputs,
+    [right_wing, left_wing]: [WingAngles; 2],
+    flapping_rate: f64,
+    mass: &MassModel,
+    x0: &Vec3,
+) -> Sample {
+    let acceleration = Vec3::new(acceleration[0], acceleration[1], acceleration[2]);
     let m = mass.total_mass();
     let aero_force = o.wing_force_inertial[0] + o.wing_force_inertial[1];
     let gravity = Vec3::new(0.0, 0.0, m * mass.gravity);
     Sample {
         t,
-        position: g.x,
+        position: g.x + x0,
         velocity: xi.x_dot,
         acceleration,
         attitude: g.r,
@@ -285,7 +321,7 @@ fn convert_sample(
         abdomen_attitude: g.q[2],
         right_wing,
         left_wing,
-        flapping_rate: rr.phi,
+        flapping_rate,
         abdomen_pitch: pitch_about_e2(&g.q[2]),
         right_load: o.wing_loads[0],
         left_load: o.wing_loads[1],
@@ -297,6 +333,29 @@ fn convert_sample(
         right_aero_power: -o.wing_loads[0].moment.dot(&xi.omega_links[0]),
         left_aero_power: -o.wing_loads[1].moment.dot(&xi.omega_links[1]),
     }
+}
+
+fn convert_sample(
+    d: &DynSample,
+    k: &FlightKinematics,
+    mass: &MassModel,
+    model: ModelKind,
+) -> Result<Sample> {
+    let t = d.t;
+    let [ra, rr, _] = k.wing_angles(WingSide::Right, t);
+    let [la, _, _] = k.wing_angles(WingSide::Left, t);
+    let wings = wing_angles(model, t, k.stroke_plane_angle(), &d.configuration, [ra, la])?;
+    Ok(sample_of(
+        t,
+        &d.configuration,
+        &d.velocity,
+        &d.acceleration,
+        &d.outputs,
+        wings,
+        rr.phi,
+        mass,
+        &Vec3::zeros(),
+    ))
 }
 
 /// `true` when `r` is a rotation to `tol` (used by tests of recorded attitudes).

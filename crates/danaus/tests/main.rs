@@ -7,6 +7,7 @@ mod suite {
     mod control_cli;
     mod embedded_data;
     mod fixes;
+    mod full_control;
     mod fuzz_corpus;
     mod loads;
     mod mocap_cli;

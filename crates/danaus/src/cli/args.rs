@@ -131,7 +131,7 @@ fn parse_count(s: &str) -> std::result::Result<usize, String> {
 #[derive(Debug, Clone, clap::Args)]
 pub struct TrimArgs {
     /// The free model: `position` (`prescribed-thorax`, `63`), `thorax`
-    /// (`prescribed-wings`, `62`) or `full` (`57`; not supported by danaus-control yet).
+    /// (`prescribed-wings`, `62`) or `full` (`57`, joints under computed torques).
     /// Default: `trim` the scenario's model, `fly` thorax (62).
     #[arg(long, value_parser = parse_model)]
     pub model: Option<ModelKind>,
@@ -421,7 +421,7 @@ pub enum Command {
         #[arg(long)]
         no_figures: bool,
     },
-    /// Trim a free model (63) or (62) for hover or forward flight (danaus-control): writes
+    /// Trim a free model (63), (62) or (57) for hover or forward flight (danaus-control): writes
     /// trim.json, the trimmed kinematics.toml and trimmed.toml, a scenario that flies the
     /// trim open loop for one wingbeat (`danaus simulate trimmed.toml`).
     Trim {
@@ -435,7 +435,7 @@ pub enum Command {
         #[arg(short, long, default_value = "out/trim")]
         out: PathBuf,
     },
-    /// Fly model (62) closed loop: trim, linearise, design the LQR, fly from a perturbed
+    /// Fly model (62) or (57) closed loop: trim, linearise, design the LQR, fly from a perturbed
     /// start; writes trajectory.csv, trajectory.mcap, wingbeats.csv, closed_loop.json,
     /// trim.json and figures. Exit status 1 (outputs written) when the flight fails.
     Fly(Box<FlyArgs>),

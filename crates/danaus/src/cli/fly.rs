@@ -27,10 +27,10 @@ pub(super) fn fly(
     let mut resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
     ui.warn_resolved(&resolved)?;
     let model = trim.model.unwrap_or(ModelKind::PrescribedWings);
-    if model != ModelKind::PrescribedWings {
+    if !matches!(model, ModelKind::PrescribedWings | ModelKind::Full) {
         return Err(Error::Invalid(format!(
-            "fly --model {model}: danaus-control flies the closed loop of model (62) only \
-             (--model thorax)"
+            "fly --model {model}: danaus-control flies the closed loop of the models (62) \
+             and (57) only (--model thorax or --model full)"
         )));
     }
     resolved.scenario.model = model;

@@ -1,4 +1,4 @@
-//! `danaus fly` as a library: the closed-loop flight of model (62) at a trim, with the
+//! `danaus fly` as a library: the closed-loop flight of model (62) or (57) at a trim, with the
 //! LQR of danaus-control (`p = sat(p* - K e)` at each wingbeat start) or without control
 //! (`p = p*`), from a perturbed start, optionally in a gust. Each wingbeat is integrated
 //! with the law's parameters held; the samples inside it go to a callback (the
@@ -6,14 +6,15 @@
 //! starts into [`WingbeatRecord`]s, the summary into danaus-control's
 //! [`ClosedLoopReport`] (`closed_loop.json`).
 
-use danaus_control::plant::AtParams;
+use std::ops::ControlFlow;
+
 use danaus_control::sensitivity::retract;
 use danaus_control::{
-    ClosedLoopReport, Controller as Law, Parameter, Plant, PrescribedWings, WindSensing,
-    WingbeatLog, linearise, lqr,
+    ClosedLoopReport, Controller as Law, FlightObserver, FlightSample, FullPlant, Parameter,
+    PlantOn, PrescribedWings, Trim, WindSensing, WingbeatLog, fly_plant, linearise, lqr,
 };
-use danaus_dynamics::integrate::{State, integrate_observed};
-use danaus_dynamics::{DynamicsOptions, Multibody};
+use danaus_dynamics::ModelKind;
+use danaus_dynamics::integrate::State;
 use danaus_lie::{Vec3, WingSide};
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -22,7 +23,7 @@ use crate::control::perturb::{Gust, Perturbation};
 use crate::control::trim::{Trimmed, TrimmedState};
 use crate::error::{Error, Result};
 use crate::resolve::Resolved;
-use crate::simulate::{Sample, euler_321};
+use crate::simulate::{Sample, euler_321, sample_of, wing_angles};
 
 /// The control parameters of the LQR: the symmetric stroke amplitude, mean stroke and
 /// pitch offset and their three left-right differences (`docs/control.md`: controllable,
@@ -144,31 +145,24 @@ pub struct FlightReport {
     pub wall_time_s: f64,
 }
 
-/// The (62) trim of `trimmed`, or an error naming the model.
-fn thorax_trim(trimmed: &Trimmed) -> Result<&danaus_control::Trim<1, 9>> {
-    match &trimmed.state {
-        TrimmedState::Thorax(t) => Ok(t),
-        TrimmedState::Position(_) => Err(Error::Invalid(
-            "fly: danaus-control flies the closed loop of model (62) only; use --model thorax \
-             (the scenario's model (63) has no attitude to stabilise)"
-                .into(),
-        )),
-    }
-}
-
-/// The feedback law at the trim and the moduli of its closed-loop multipliers (for
-/// [`Controller::None`], the open-loop ones).
+/// The LQR on [`FLY_CONTROLS`] with `Q = I`, `R = I_6` at the trim `t` (any free model
+/// with an attitude), or for [`Controller::None`] the zero gain, and the moduli of the
+/// closed-loop (or open-loop) multipliers.
 ///
 /// # Errors
-/// A trim of (63); danaus-control's linearisation and Riccati errors.
-pub fn design(trimmed: &Trimmed, controller: Controller) -> Result<(Law<1, 9>, Vec<f64>)> {
-    let t = thorax_trim(trimmed)?;
+/// danaus-control's linearisation and Riccati errors.
+pub fn design_at<const K: usize, const M: usize>(
+    t: &Trim<K, M>,
+    bounds: &danaus_control::Bounds,
+    controller: Controller,
+) -> Result<(Law<K, M>, Vec<f64>)> {
     let lin = linearise(&t.sensitivity, &FLY_CONTROLS)?;
+    let n = lin.a.nrows();
     let (gain, moduli) = match controller {
         Controller::Lqr => {
             let d = lqr(
                 &lin,
-                &DMatrix::identity(9, 9),
+                &DMatrix::identity(n, n),
                 &DMatrix::identity(FLY_CONTROLS.len(), FLY_CONTROLS.len()),
             )?;
             let m = d
@@ -179,7 +173,7 @@ pub fn design(trimmed: &Trimmed, controller: Controller) -> Result<(Law<1, 9>, V
             (d.gain, m)
         }
         Controller::None => (
-            DMatrix::zeros(FLY_CONTROLS.len(), 9),
+            DMatrix::zeros(FLY_CONTROLS.len(), n),
             lin.open_loop_multipliers
                 .iter()
                 .map(|m| m.modulus())
@@ -191,15 +185,41 @@ pub fn design(trimmed: &Trimmed, controller: Controller) -> Result<(Law<1, 9>, V
         params: t.params,
         controls: FLY_CONTROLS.to_vec(),
         gain,
-        bounds: trimmed.spec.bounds,
+        bounds: *bounds,
         sensing: WindSensing::Ground,
     };
     Ok((law, moduli))
 }
 
-/// Flies `request` at the trim `trimmed` of the resolved scenario: the law of [`design`],
-/// `request.samples_per_wingbeat` samples per wingbeat to `on_sample` (the last wingbeat
-/// also its end), `progress` with the fraction of wingbeats done. A flight that diverges
+/// The error of a trim of (63), which has no attitude to stabilise.
+fn position_trim_error() -> Error {
+    Error::Invalid(
+        "fly: danaus-control flies the closed loop of the models (62) and (57) only; use \
+         --model thorax or --model full (the scenario's model (63) has no attitude to \
+         stabilise)"
+            .into(),
+    )
+}
+
+/// The feedback law at a (62) trim and the moduli of its closed-loop multipliers (for
+/// [`Controller::None`], the open-loop ones): [`design_at`].
+///
+/// # Errors
+/// A trim of (63) or (57); danaus-control's linearisation and Riccati errors.
+pub fn design(trimmed: &Trimmed, controller: Controller) -> Result<(Law<1, 9>, Vec<f64>)> {
+    match &trimmed.state {
+        TrimmedState::Thorax(t) => design_at(t, &trimmed.spec.bounds, controller),
+        TrimmedState::Full(_) => Err(Error::Invalid(
+            "fly: design of a (62) law asked of a (57) trim (use design_at)".into(),
+        )),
+        TrimmedState::Position(_) => Err(position_trim_error()),
+    }
+}
+
+/// Flies `request` at the trim `trimmed` of the resolved scenario ((62) or (57)): the law
+/// of [`design_at`], `request.samples_per_wingbeat` samples per wingbeat to `on_sample`
+/// (the last wingbeat also its end), `progress` with the fraction of wingbeats done; the
+/// loop is danaus-control's [`fly_plant`]. A flight that diverges
 /// ([`DIVERGED_VELOCITY_MPS`], [`DIVERGED_ATTITUDE_DEG`], a failing integration) stops
 /// there and is reported, not an error.
 ///
@@ -213,112 +233,161 @@ pub fn fly_trimmed(
     on_sample: &mut dyn FnMut(&Sample),
     progress: &mut dyn FnMut(f64),
 ) -> Result<Flight> {
-    let clock = std::time::Instant::now();
-    let t = thorax_trim(trimmed)?;
-    let (mut law, moduli) = design(trimmed, request.controller)?;
-    law.sensing = request.sensing;
-    let integrator = trimmed.spec.integrator;
-    let base_wind = Vec3::from(resolved.dynamics().wind);
-    let mass = resolved.insect.mass_model();
-    let mut y = retract(&t.start, &request.perturbation.tangent());
-    let mut current: Option<(Vec3, Multibody)> = None;
-    let mut records = Vec::with_capacity(request.wingbeats);
-    let mut diverged = None;
-    let mut t0 = 0.0;
-    let mut sample_error = None;
-    for k in 0..request.wingbeats {
-        let gust = request.gust.map_or(Vec3::zeros(), |g| g.wind(t0));
-        let w = base_wind + gust;
-        if current.as_ref().is_none_or(|(cw, _)| *cw != w) {
-            let options = DynamicsOptions {
-                wind: [w.x, w.y, w.z],
-                ..resolved.dynamics().clone()
-            };
-            current = Some((w, Multibody::new(&resolved.insect, options)?));
+    match &trimmed.state {
+        TrimmedState::Thorax(t) => fly_at(
+            resolved,
+            t,
+            trimmed,
+            &|b, k| Box::new(PrescribedWings::new(b, k)),
+            request,
+            on_sample,
+            progress,
+        ),
+        TrimmedState::Full(t) => fly_at(
+            resolved,
+            t,
+            trimmed,
+            &|b, k| Box::new(FullPlant::new(b, k)),
+            request,
+            on_sample,
+            progress,
+        ),
+        TrimmedState::Position(_) => Err(position_trim_error()),
+    }
+}
+
+/// The facade's observer of [`fly_plant`]: the wingbeat records, the divergence test,
+/// the samples converted for `trajectory.csv` and the progress.
+struct Recorder<'a> {
+    model: ModelKind,
+    wingbeats: usize,
+    samples_per_wingbeat: usize,
+    mass: danaus_morphology::MassModel,
+    records: Vec<WingbeatRecord>,
+    diverged: Option<String>,
+    sample_error: Option<Error>,
+    on_sample: &'a mut dyn FnMut(&Sample),
+    progress: &'a mut dyn FnMut(f64),
+}
+
+impl<const K: usize, const M: usize> FlightObserver<K, M> for Recorder<'_> {
+    fn samples_per_wingbeat(&self) -> usize {
+        self.samples_per_wingbeat
+    }
+
+    fn wingbeat(
+        &mut self,
+        k: usize,
+        t0: f64,
+        y: &State<K, M>,
+        log: &WingbeatLog,
+    ) -> ControlFlow<()> {
+        if k > 0 {
+            (self.progress)(k as f64 / self.wingbeats as f64);
         }
-        let Some((_, body)) = current.as_ref() else {
-            unreachable!("built above")
-        };
-        let plant = PrescribedWings::new(body, &resolved.kinematics);
-        let e = law.error(&y);
-        let (p, saturated) = law.command_in_wind(&y, &w);
-        let log = WingbeatLog {
-            velocity_error: e.rows(0, 3).norm(),
-            airspeed_error: (e.fixed_rows::<3>(0) - w).norm(),
-            attitude_error_deg: e.rows(6, 3).norm().to_degrees(),
-            angular_velocity_error: e.rows(3, 3).norm(),
-            params: p.as_slice().to_vec(),
-            saturated,
-            wind: [w.x, w.y, w.z],
-        };
         if !(log.velocity_error <= DIVERGED_VELOCITY_MPS
             && log.attitude_error_deg <= DIVERGED_ATTITUDE_DEG)
         {
-            diverged = Some(format!(
+            self.diverged = Some(format!(
                 "wingbeat {k}: velocity error {:.3e} m/s, attitude error {:.1} deg",
                 log.velocity_error, log.attitude_error_deg
             ));
-            break;
+            return ControlFlow::Break(());
         }
-        records.push(WingbeatRecord {
+        let v = &y.vector;
+        self.records.push(WingbeatRecord {
             wingbeat: k,
             t: t0,
-            velocity: Vec3::new(y.vector[3], y.vector[4], y.vector[5]),
+            velocity: Vec3::new(v[3], v[4], v[5]),
             euler: euler_321(&y.rotations[0]),
-            angular_velocity: Vec3::new(y.vector[6], y.vector[7], y.vector[8]),
-            log,
+            angular_velocity: Vec3::new(v[6], v[7], v[8]),
+            log: log.clone(),
         });
-        let x = Vec3::new(y.vector[0], y.vector[1], y.vector[2]);
-        let mut start = y;
-        start.vector.fixed_rows_mut::<3>(0).fill(0.0);
-        let period = plant.period(&p);
-        let n = request.samples_per_wingbeat;
-        let times: Vec<f64> = if n == 0 {
-            vec![period]
-        } else {
-            (0..=n).map(|i| period * i as f64 / n as f64).collect()
-        };
-        let last_wingbeat = k + 1 == request.wingbeats;
-        let mut end = None;
-        let mut index = 0usize;
-        let ode = AtParams { plant: &plant, p };
-        let flown =
-            integrate_observed(&ode, 0.0, &start, &times, &integrator, &mut |tl: f64,
-                                                                             ys: &State<
-                1,
-                9,
-            >| {
-                let is_end = index + 1 == times.len();
-                if n > 0 && (!is_end || last_wingbeat) && sample_error.is_none() {
-                    match sample_at(&plant, &mass, tl, ys, &p, t0, &x) {
-                        Ok(s) => on_sample(&s),
-                        Err(e) => sample_error = Some(e),
-                    }
-                }
-                if is_end {
-                    end = Some(*ys);
-                }
-                index += 1;
-            });
-        if let Some(e) = sample_error.take() {
-            return Err(e);
-        }
-        match (flown, end) {
-            (Ok(_), Some(mut end)) => {
-                end.vector[0] += x.x;
-                end.vector[1] += x.y;
-                end.vector[2] += x.z;
-                y = end;
-            }
-            (Err(e), _) => {
-                diverged = Some(format!("wingbeat {k}: {e}"));
-                break;
-            }
-            (Ok(_), None) => unreachable!("the integrator observes every output time"),
-        }
-        t0 += period;
-        progress((k + 1) as f64 / request.wingbeats as f64);
+        ControlFlow::Continue(())
     }
+
+    fn sample(&mut self, s: &FlightSample<'_, K, M>) -> ControlFlow<()> {
+        match sample_at(self.model, &self.mass, s) {
+            Ok(sample) => {
+                (self.on_sample)(&sample);
+                ControlFlow::Continue(())
+            }
+            Err(e) => {
+                self.sample_error = Some(e);
+                ControlFlow::Break(())
+            }
+        }
+    }
+}
+
+/// [`fly_trimmed`] at the trim `t` of a model with state `State<K, M>` (`K >= 1`: the
+/// thorax attitude first, then `x, x_dot, Omega` in the vector part).
+#[allow(clippy::too_many_arguments)]
+fn fly_at<const K: usize, const M: usize>(
+    resolved: &Resolved,
+    t: &Trim<K, M>,
+    trimmed: &Trimmed,
+    plant: &PlantOn<K, M>,
+    request: &FlyRequest,
+    on_sample: &mut dyn FnMut(&Sample),
+    progress: &mut dyn FnMut(f64),
+) -> Result<Flight> {
+    let clock = std::time::Instant::now();
+    let (mut law, moduli) = design_at(t, &trimmed.spec.bounds, request.controller)?;
+    law.sensing = request.sensing;
+    let integrator = trimmed.spec.integrator;
+    let base_wind = Vec3::from(resolved.dynamics().wind);
+    let y0 = retract(
+        &t.start,
+        &perturbation_tangent::<K, M>(&request.perturbation),
+    );
+    let mut recorder = Recorder {
+        model: trimmed.model,
+        wingbeats: request.wingbeats,
+        samples_per_wingbeat: request.samples_per_wingbeat,
+        mass: resolved.insect.mass_model(),
+        records: Vec::with_capacity(request.wingbeats),
+        diverged: None,
+        sample_error: None,
+        on_sample,
+        progress,
+    };
+    let gust = request.gust;
+    let flown = fly_plant(
+        &resolved.insect,
+        resolved.dynamics(),
+        &resolved.kinematics,
+        plant,
+        &law,
+        &y0,
+        request.wingbeats,
+        &|_, t0| base_wind + gust.map_or(Vec3::zeros(), |g| g.wind(t0)),
+        &integrator,
+        &mut recorder,
+    );
+    if let Some(e) = recorder.sample_error.take() {
+        return Err(e);
+    }
+    let end = match flown {
+        Ok(f) => {
+            if recorder.diverged.is_none() {
+                (recorder.progress)(1.0);
+            }
+            Some(f.end)
+        }
+        // A failing integration is a diverged flight; anything else is an error.
+        Err(danaus_control::ControlError::Dynamics {
+            context,
+            source: source @ danaus_dynamics::DynamicsError::Integration(_),
+        }) => {
+            recorder.diverged = Some(format!("{context}: {source}"));
+            None
+        }
+        Err(e) => return Err(e.into()),
+    };
+    let Recorder {
+        records, diverged, ..
+    } = recorder;
     // The velocity error the law regulates: the ground velocity's, or with airspeed
     // sensing the airspeed's (the ground velocity then drifts with the wind).
     let airspeed = request.sensing == WindSensing::Airspeed;
@@ -329,13 +398,13 @@ pub fn fly_trimmed(
             l.velocity_error
         }
     };
-    let final_velocity_error = match (&diverged, records.last()) {
-        (Some(_), last) => last.map_or(f64::NAN, |r| regulated(&r.log)),
-        (None, last) => {
+    let final_velocity_error = match (&diverged, end, records.last()) {
+        (None, Some(y), last) => {
             let e = law.error(&y).fixed_rows::<3>(0).into_owned();
             let w = last.map_or(Vec3::zeros(), |r| Vec3::from(r.log.wind));
             if airspeed { (e - w).norm() } else { e.norm() }
         }
+        (_, _, last) => last.map_or(f64::NAN, |r| regulated(&r.log)),
     };
     let logs: Vec<WingbeatLog> = records
         .iter()
@@ -369,52 +438,43 @@ pub fn fly_trimmed(
     })
 }
 
-/// The facade's [`Sample`] of the (62) plant at local time `tl` of a wingbeat flown at
-/// `p` that started at `t0` from the position `x0` (the same quantities as
-/// `danaus::simulate`, with the wing angles of the modulated kinematics).
-fn sample_at(
-    plant: &PrescribedWings<'_>,
+/// The perturbation as a tangent of `State<K, M>`: the thorax velocity and angular
+/// velocity (vector components 3..9) and attitude (the first attitude block at `M`); the
+/// joints of (57) start on the trimmed reference.
+fn perturbation_tangent<const K: usize, const M: usize>(p: &Perturbation) -> Vec<f64> {
+    let d = p.tangent();
+    let mut out = vec![0.0; M + 3 * K];
+    out[3..9].copy_from_slice(&d[3..9]);
+    out[M..M + 3].copy_from_slice(&d[9..12]);
+    out
+}
+
+/// The facade's [`Sample`] of a closed-loop sample (the same quantities as
+/// `danaus::simulate`, one conversion [`sample_of`]): the wing angles of the modulated
+/// kinematics, for (57) those of the integrated wing attitudes.
+fn sample_at<const K: usize, const M: usize>(
+    model: ModelKind,
     mass: &danaus_morphology::MassModel,
-    tl: f64,
-    y: &State<1, 9>,
-    p: &danaus_control::Params,
-    t0: f64,
-    x0: &Vec3,
+    s: &FlightSample<'_, K, M>,
 ) -> Result<Sample> {
-    let e = plant.evaluate(tl, y, p)?;
-    let o = plant.multibody().outputs(&e);
-    let g = &e.configuration;
-    let xi = &e.velocity;
-    let k = danaus_control::Modulated::new(plant.kinematics(), *p);
+    let (tl, p) = (s.local_time, s.params);
+    let e = s.plant.evaluate(tl, s.state, p)?;
+    let o = s.plant.multibody().outputs(&e);
+    let k = danaus_control::Modulated::new(s.plant.kinematics(), *p);
     let [ra, rr, _] = k.wing_angles(WingSide::Right, tl);
     let [la, _, _] = k.wing_angles(WingSide::Left, tl);
-    let acceleration = Vec3::new(e.acceleration[0], e.acceleration[1], e.acceleration[2]);
-    let m = mass.total_mass();
-    let aero_force = o.wing_force_inertial[0] + o.wing_force_inertial[1];
-    let gravity = Vec3::new(0.0, 0.0, m * mass.gravity);
-    let qa = g.q[2];
-    Ok(Sample {
-        t: t0 + tl,
-        position: g.x + x0,
-        velocity: xi.x_dot,
-        acceleration,
-        attitude: g.r,
-        angular_velocity: xi.omega,
-        right_wing_attitude: g.q[0],
-        left_wing_attitude: g.q[1],
-        abdomen_attitude: qa,
-        right_wing: ra,
-        left_wing: la,
-        flapping_rate: rr.phi,
-        abdomen_pitch: qa[(0, 2)].atan2(qa[(0, 0)]),
-        right_load: o.wing_loads[0],
-        left_load: o.wing_loads[1],
-        aero_force,
-        coupling_force: m * acceleration - aero_force - gravity,
-        joint_torques: o.joint_torques,
-        joint_power: o.joint_power,
-        kinetic_energy: o.kinetic_energy,
-        right_aero_power: -o.wing_loads[0].moment.dot(&xi.omega_links[0]),
-        left_aero_power: -o.wing_loads[1].moment.dot(&xi.omega_links[1]),
-    })
+    let g = &e.configuration;
+    let t = s.t0 + tl;
+    let wings = wing_angles(model, t, k.stroke_plane_angle(), g, [ra, la])?;
+    Ok(sample_of(
+        t,
+        g,
+        &e.velocity,
+        &e.acceleration,
+        &o,
+        wings,
+        rr.phi,
+        mass,
+        &s.x0,
+    ))
 }

@@ -32,3 +32,4 @@ pub use perturb::{Gust, Perturbation};
 pub use trim::{
     Cost, RECORDED_FORWARD_VELOCITY, Target, TrimRequest, Trimmed, TrimmedState, trim_scenario,
 };
+pub use trim::{JOINT_MEAN_SAMPLES, TrimmedReport};

@@ -1,10 +1,10 @@
 //! `danaus trim` as a library: a scenario's kinematics trimmed for hover or forward flight
-//! on the free model (63) or (62) ([`danaus_control::trim()`]), with the report of
+//! on the free model (63), (62) or (57) ([`danaus_control::trim()`]), with the report of
 //! `trim.json`, the trimmed kinematics and a scenario that flies the trim open loop.
 
 use danaus_control::{
-    Bounds, NP, Parameter, Params, PrescribedThorax, PrescribedWings, Trim, TrimReport, TrimSpec,
-    apply, linearise, trim,
+    Bounds, FullPlant, JointMeans, NP, Parameter, Params, PrescribedThorax, PrescribedWings, Trim,
+    TrimReport, TrimSpec, apply, linearise, trim,
 };
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_dynamics::{InitialCondition, ModelKind, Multibody};
@@ -41,7 +41,8 @@ pub enum Cost {
 /// A trim as the command line asks for it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrimRequest {
-    /// `PrescribedThorax` (63) or `PrescribedWings` (62); `Full` (57) is rejected.
+    /// `PrescribedThorax` (63), `PrescribedWings` (62) or `Full` (57, computed torques
+    /// tracking the kinematics: [`danaus_control::FullPlant`]).
     pub model: ModelKind,
     /// Hover or forward flight.
     pub target: Target,
@@ -99,24 +100,14 @@ impl TrimRequest {
     }
 
     /// The danaus-control spec: the free set, the velocity, and per model the integrator
-    /// and tolerance of `docs/control.md` ((63): rtol 1e-10, residual 1e-8; (62): rtol
-    /// 1e-9, residual 1e-7); for hover the bounds widened as there (mean stroke, pitch
+    /// and tolerance of `docs/control.md` ((63): rtol 1e-10, residual 1e-8; (62) and (57):
+    /// rtol 1e-9, residual 1e-7); for hover the bounds widened as there (mean stroke, pitch
     /// offset and stroke plane +-45 deg, stroke amplitude down to -0.6).
     ///
     /// # Errors
-    /// [`Error::Invalid`] for the full model or the power cost, as
+    /// [`Error::Invalid`] for the power cost, as
     /// [`Self::commanded_velocity`], and danaus-control's check of the spec.
     pub fn spec(&self) -> Result<TrimSpec> {
-        match self.model {
-            ModelKind::Full => {
-                return Err(Error::Invalid(
-                    "--model full: danaus-control trims only the free models position (63) \
-                     and thorax (62) so far"
-                        .into(),
-                ));
-            }
-            ModelKind::PrescribedThorax | ModelKind::PrescribedWings => {}
-        }
         if self.cost == Cost::Power {
             return Err(Error::Invalid(
                 "--cost power: danaus-control has no power-optimal trim yet (only the \
@@ -125,7 +116,7 @@ impl TrimRequest {
             ));
         }
         let mut spec = TrimSpec::new(self.free_parameters(), self.commanded_velocity()?);
-        if self.model == ModelKind::PrescribedWings {
+        if matches!(self.model, ModelKind::PrescribedWings | ModelKind::Full) {
             spec.integrator = IntegratorOptions::adaptive(1e-9, 1e-11);
             spec.tolerance = 1e-7;
         }
@@ -160,7 +151,33 @@ pub enum TrimmedState {
     Position(Box<Trim<0, 6>>),
     /// (62): state `(R; x, x_dot, Omega)`.
     Thorax(Box<Trim<1, 9>>),
+    /// (57) with computed torques ([`danaus_control::FullPlant`]): state `(R, Q_R, Q_L,
+    /// Q_A; x, x_dot, Omega, Omega_R, Omega_L, Omega_A)`.
+    Full(Box<Trim<4, 18>>),
 }
+
+/// `trim.json`: danaus-control's [`TrimReport`] and, for (57), the means of the joint
+/// torques and powers over the trimmed wingbeat. Dereferences to the [`TrimReport`].
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct TrimmedReport {
+    /// danaus-control's report.
+    #[serde(flatten)]
+    pub trim: TrimReport,
+    /// (57) only: the joint torques and powers of eq. (61) over the trimmed wingbeat.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joints: Option<JointMeans>,
+}
+
+impl std::ops::Deref for TrimmedReport {
+    type Target = TrimReport;
+    fn deref(&self) -> &TrimReport {
+        &self.trim
+    }
+}
+
+/// Samples of the trapezoid rule of the (57) joint means in `trim.json` (the wingbeat
+/// is periodic, so the rule converges fast; 400 as `danaus_control::wingbeat_mean` uses).
+pub const JOINT_MEAN_SAMPLES: usize = 400;
 
 /// A trimmed scenario.
 #[derive(Debug, Clone)]
@@ -172,7 +189,7 @@ pub struct Trimmed {
     /// The spec it was trimmed for.
     pub spec: TrimSpec,
     /// `trim.json`.
-    pub report: TrimReport,
+    pub report: TrimmedReport,
     /// The scenario's kinematics with the trimmed parameters written into the laws
     /// ([`danaus_control::apply`]): `kinematics.toml`.
     pub kinematics: FlightKinematics,
@@ -184,6 +201,7 @@ impl Trimmed {
         match &self.state {
             TrimmedState::Position(t) => &t.params,
             TrimmedState::Thorax(t) => &t.params,
+            TrimmedState::Full(t) => &t.params,
         }
     }
 
@@ -230,25 +248,27 @@ impl Trimmed {
                 thorax_pitch: None,
                 angular_velocity: None,
             },
-            TrimmedState::Thorax(t) => {
-                let r = t.start.rotations[0];
-                InitialCondition {
-                    time: 0.0,
-                    position: [0.0; 3],
-                    velocity: [t.start.vector[3], t.start.vector[4], t.start.vector[5]],
-                    thorax_pitch: Some(r[(0, 2)].atan2(r[(0, 0)])),
-                    angular_velocity: Some([
-                        t.start.vector[6],
-                        t.start.vector[7],
-                        t.start.vector[8],
-                    ]),
-                }
-            }
+            TrimmedState::Full(t) => thorax_initial(&FullPlant::thorax(&t.start)),
+            TrimmedState::Thorax(t) => thorax_initial(&t.start),
         };
         s.duration = Duration::Wingbeats(1.0);
         s.integrator = self.spec.integrator;
         s.base_dir = None;
         Ok(s)
+    }
+}
+
+/// The scenario start of a (62) (or (57): its thorax part) trimmed start: `x(0) = 0`, the
+/// velocity, the thorax pitch and angular velocity (the trim starts level, roll and yaw
+/// zero; the joints of (57) start on the kinematics).
+fn thorax_initial(start: &danaus_dynamics::integrate::State<1, 9>) -> InitialCondition {
+    let r = start.rotations[0];
+    InitialCondition {
+        time: 0.0,
+        position: [0.0; 3],
+        velocity: [start.vector[3], start.vector[4], start.vector[5]],
+        thorax_pitch: Some(r[(0, 2)].atan2(r[(0, 0)])),
+        angular_velocity: Some([start.vector[6], start.vector[7], start.vector[8]]),
     }
 }
 
@@ -289,6 +309,15 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
             let moduli = open_loop_moduli(&t.sensitivity)?;
             (TrimmedState::Position(Box::new(t)), moduli)
         }
+        ModelKind::Full => {
+            // The joints start on the kinematics at p = 0; the trim moves them with p.
+            let plant = FullPlant::new(&body, k);
+            let y0 = plant.from_thorax(&Params::zeros(), &initial.prescribed_wings_state(k)?);
+            let t =
+                trim::<_, 4, 18, 30, { 18 + 900 + 30 * NP }>(&plant, &y0, &Params::zeros(), &spec)?;
+            let moduli = open_loop_moduli(&t.sensitivity)?;
+            (TrimmedState::Full(Box::new(t)), moduli)
+        }
         _ => {
             let plant = PrescribedWings::new(&body, k);
             let y0 = initial.prescribed_wings_state(k)?;
@@ -301,17 +330,31 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
     let report = match &state {
         TrimmedState::Position(t) => t.report(moduli),
         TrimmedState::Thorax(t) => t.report(moduli),
+        TrimmedState::Full(t) => t.report(moduli),
     };
-    let params = match &state {
-        TrimmedState::Position(t) => t.params,
-        TrimmedState::Thorax(t) => t.params,
+    let joints = match &state {
+        TrimmedState::Full(t) => Some(FullPlant::new(&body, k).joint_means(
+            &t.start,
+            &t.params,
+            &spec.integrator,
+            JOINT_MEAN_SAMPLES,
+        )?),
+        _ => None,
+    };
+    let params = *match &state {
+        TrimmedState::Position(t) => &t.params,
+        TrimmedState::Thorax(t) => &t.params,
+        TrimmedState::Full(t) => &t.params,
     };
     Ok(Trimmed {
         model: request.model,
         kinematics: apply(k, &params)?,
         state,
         spec,
-        report,
+        report: TrimmedReport {
+            trim: report,
+            joints,
+        },
     })
 }
 
@@ -334,9 +377,9 @@ mod tests {
 
     /// The unsupported requests are typed errors naming the option, before any work.
     #[test]
-    fn full_model_power_cost_and_hover_velocity_are_rejected() {
+    fn power_cost_and_hover_velocity_are_rejected() {
         let mut r = TrimRequest::forward(ModelKind::Full);
-        assert!(r.spec().unwrap_err().to_string().contains("--model full"));
+        assert_eq!(r.spec().unwrap().integrator.rtol, 1e-9);
         r.model = ModelKind::PrescribedThorax;
         r.cost = Cost::Power;
         assert!(r.spec().unwrap_err().to_string().contains("--cost power"));
