@@ -1,6 +1,6 @@
 //! Criterion benches: a (63) forward-flight trim, the (62) forward and hover trims, one
 //! and 200 closed-loop (62) wingbeats, and the Monte Carlo throughput (4 runs x 10
-//! wingbeats). The targets (docs/control.md): (62) hover and forward trims under 10 s,
+//! wingbeats), and the wingbeat map of the full model (57) against (62). The targets (docs/control.md): (62) hover and forward trims under 10 s,
 //! 200 closed-loop wingbeats under 1 s, on one core.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -160,5 +160,34 @@ fn hover_spec() -> TrimSpec {
     spec
 }
 
-criterion_group!(control, benches);
+/// The wingbeat map of the full model (57) with computed torques (`FullPlant`) against
+/// that of (62), one wingbeat each from the same thorax start at `p = 0`, rtol 1e-9: the
+/// cost of flying or trimming (57) instead of (62).
+fn full_model_benches(c: &mut Criterion) {
+    let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default()).unwrap();
+    let k = FlightKinematics::monarch_paper();
+    let th = k.thorax(0.0);
+    let y62 = PrescribedWings::state(
+        &Vec3::zeros(),
+        &th.attitude,
+        &Vec3::new(1.0, 0.0, -0.3),
+        &th.angular_velocity,
+    );
+    let full = danaus_control::FullPlant::new(&body, &k);
+    let p = Params::zeros();
+    let y57 = full.from_thorax(&p, &y62);
+    let wings = PrescribedWings::new(&body, &k);
+    let opts = IntegratorOptions::adaptive(1e-9, 1e-11);
+    let mut group = c.benchmark_group("control");
+    group.sample_size(10);
+    group.bench_function("wingbeat_map_57", |b| {
+        b.iter(|| danaus_control::flow(&full, &y57, &p, &opts).unwrap())
+    });
+    group.bench_function("wingbeat_map_62", |b| {
+        b.iter(|| danaus_control::flow(&wings, &y62, &p, &opts).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(control, benches, full_model_benches);
 criterion_main!(control);

@@ -17,14 +17,13 @@ fn danaus(args: &[&str], out: Option<&Path>) -> Output {
 /// A cheap spec: the (62) trim of the recorded forward flight (`trim --model thorax`,
 /// seconds), whose `trimmed.toml` is the start of `trim --model full` (the (62) orbit is a
 /// (57) orbit: no iteration, only the variational system of (57) at the start and at the
-/// end), at the facade's (57) integrator (rtol 1e-9) and tolerance 1e-7. The trimmed
+/// end; about 30 s in the test profile), at the facade's (57) integrator (rtol 1e-9) and tolerance 1e-7. The trimmed
 /// scenario flies one wingbeat of (57) with the dynamics'
 /// computed torques: its end velocity, attitude and angular velocity return to the start
 /// within the trim tolerance plus the integration error of one wingbeat at rtol 1e-9 over
 /// some 200 adaptive steps (the simulation steps to its output times, the trim did not):
 /// `tol + 200 rtol (1 + |y|)` with `|y|` the O(10 rad/s) thorax rate.
 #[test]
-#[ignore = "slow in the debug profile (about 100 s on a loaded core): the (57) variational system"]
 fn trim_of_the_full_model_and_its_trimmed_scenario_return_after_one_wingbeat() {
     let dir = tempfile::tempdir().unwrap();
     let first = dir.path().join("trim62");
