@@ -4,6 +4,7 @@ mod suite {
     mod abdomen;
     mod closed_loop;
     mod fixture;
+    mod full;
     mod params;
     mod power;
     mod power_trim;

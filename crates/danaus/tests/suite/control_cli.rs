@@ -295,15 +295,13 @@ fn fly_writes_its_outputs_and_a_failed_flight_exits_1() {
 #[test]
 fn bad_options_exit_1_with_one_line() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&[&str], &str); 8] = [
+    let cases: [(&[&str], &str); 6] = [
         (&["fly", "--perturb", "vw=1"], "vw"),
         (&["fly", "--perturb", "roll=1e9"], "roll"),
         (&["fly", "--gust", "gale:x:1"], "gust"),
         (&["fly", "--gust", "step:q:1@0"], "axis"),
         (&["trim", "--velocity", "1,2"], "VX,VY,VZ"),
         (&["trim", "--velocity", "1,nan,0"], "nan"),
-        (&["trim", "--model", "full"], "--model full"),
-        (&["trim", "--cost", "power"], "--cost power"),
     ];
     for (k, (args, named)) in cases.iter().enumerate() {
         let out = dir.path().join(format!("o{k}"));
