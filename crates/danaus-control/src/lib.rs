@@ -74,10 +74,10 @@ pub use flight::{FlightObserver, FlightSample, Flown, PlantOn, fly_plant};
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
+pub use plant::{FullPlant, JointGains, JointMeans, TrackingTorque};
 pub use sensitivity::{
     PowerSensitivity, aerodynamic_power, power_augmented_len, power_sensitivities,
 };
-pub use plant::{FullPlant, JointGains, JointMeans, TrackingTorque};
 pub use sensitivity::{Sensitivity, Variational, flow, sensitivities, sensitivities_with};
 pub use steady::{PowerPoint, SPECIES_FREQUENCIES_HZ, SteadyFlight, hover, power_curve};
 pub use study::{

@@ -12,6 +12,6 @@ mod suite {
     mod fuzz_corpus;
     mod loads;
     mod mocap_cli;
-    mod wing_pairs_sim;
     mod power_trim;
+    mod wing_pairs_sim;
 }
