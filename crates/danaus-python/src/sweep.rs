@@ -194,7 +194,7 @@ impl PySweepPoint {
                     None => None,
                 };
                 let points = spec.spec.points()?;
-                Ok((points, sweep_evaluator(&spec.spec, resolved.as_ref())))
+                Ok((points, sweep_evaluator(&spec.spec, resolved.as_ref())?))
             })
             .py()?;
         Ok(Self {
@@ -374,7 +374,7 @@ pub fn run_sweep_parallel(
                 Some(s) => Some(s.inner.resolve()?),
                 None => None,
             };
-            let evaluator = sweep_evaluator(&spec.spec, resolved.as_ref());
+            let evaluator = sweep_evaluator(&spec.spec, resolved.as_ref())?;
             Ok(danaus::analysis_core::sweep::run_sweep(
                 &spec.spec,
                 danaus::analysis_core::sweep::Shard::ALL,

@@ -126,6 +126,7 @@ pub fn run_floquet(
             "--joint-frequency applies to --model full only (got --model {model})"
         )));
     }
+    crate::pairs::require_one_pair(resolved, "the Floquet analysis")?;
     let problem = floquet_problem(resolved, model);
     let options = FloquetOptions {
         integrator,
@@ -151,6 +152,7 @@ pub fn run_abdomen_study(
             "--wingbeats {wingbeats} is outside [1, {MAX_WINGBEATS:e}]"
         )));
     }
+    crate::pairs::require_one_pair(resolved, "the abdomen study")?;
     let mut input = AbdomenStudyInput::new(resolved.insect.clone(), resolved.kinematics.clone());
     input.dynamics = resolved.dynamics().clone();
     input.integrator = *resolved.integrator();
@@ -256,15 +258,20 @@ pub fn write_abdomen_study(
 /// The evaluator of a sweep: the built-in one on the scenario's insect, kinematics,
 /// `[dynamics]` and `[integrator]` (the embedded Monarch and the defaults without a
 /// scenario), with the spec's base case (whose own `integrator`, if given, wins).
-pub fn sweep_evaluator(spec: &SweepSpec, scenario: Option<&Resolved>) -> BuiltinEvaluator {
+///
+/// # Errors
+/// A scenario whose insect has more than one wing pair
+/// ([`crate::pairs::require_one_pair`]).
+pub fn sweep_evaluator(spec: &SweepSpec, scenario: Option<&Resolved>) -> Result<BuiltinEvaluator> {
     let mut e = BuiltinEvaluator::monarch(spec.base.clone());
     if let Some(r) = scenario {
+        crate::pairs::require_one_pair(r, "a sweep")?;
         e.insect = r.insect.clone();
         e.kinematics = r.kinematics.clone();
         e.dynamics = r.dynamics().clone();
         e.integrator = *r.integrator();
     }
-    e
+    Ok(e)
 }
 
 /// The CSV file name of a sweep run: `sweep.csv`, or `sweep-shard-I-of-N.csv` for a shard.

@@ -408,7 +408,7 @@ fn sweep(
     if let Some(resolved) = &scenario {
         ui.warn_resolved(resolved)?;
     }
-    let evaluator = crate::analysis::sweep_evaluator(&spec, scenario.as_ref());
+    let evaluator = crate::analysis::sweep_evaluator(&spec, scenario.as_ref())?;
     let bar = if ui.progress {
         let total = (0..spec.total_points())
             .filter(|k| shard.contains(*k))

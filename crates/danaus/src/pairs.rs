@@ -52,6 +52,33 @@ pub fn full_model_error(resolved: &Resolved) -> Error {
     }
 }
 
+/// Checks that the insect of `resolved` has one wing pair, for `what`: the analyses built
+/// on the one-pair [`danaus_dynamics::Multibody`] (Floquet, the abdomen study, sweeps, trim
+/// and free flight) would otherwise carry the first pair only, silently.
+///
+/// # Errors
+/// [`Error::Scenario`] naming the pairs and what carries them all (`simulate` and `loads`
+/// with the models (62) and (63)).
+pub fn require_one_pair(resolved: &Resolved, what: &str) -> Result<()> {
+    let pairs = resolved.insect.wing_pairs();
+    if pairs.len() <= 1 {
+        return Ok(());
+    }
+    Err(Error::Scenario {
+        origin: resolved.scenario.display_name().to_string(),
+        message: format!(
+            "{what} carries one wing pair, but the insect has {} ({}); `simulate` (models \
+             prescribed-wings (62) and prescribed-thorax (63)) and `loads` carry every pair",
+            pairs.len(),
+            pairs
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    })
+}
+
 /// The linked body of a resolved scenario: every pair on its kinematics, the abdomen on
 /// the first pair's, the scenario's dynamics options.
 ///

@@ -173,8 +173,10 @@ impl Resolved {
     /// The multibody model of the insect with the scenario's dynamics options.
     ///
     /// # Errors
-    /// Options or a morphology the dynamics reject.
+    /// Options or a morphology the dynamics reject; an insect with several wing pairs
+    /// ([`crate::pairs::require_one_pair`]: [`crate::pairs`] runs those).
     pub fn multibody(&self) -> Result<Multibody> {
+        crate::pairs::require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
         Ok(Multibody::new(
             &self.insect,
             self.scenario.dynamics.clone(),

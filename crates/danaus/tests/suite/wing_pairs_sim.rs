@@ -134,3 +134,36 @@ fn danaus_simulate_writes_the_four_wing_trajectory() {
     assert_eq!(csv.lines().count(), resolved.output_times().len() + 1);
     assert!(out.join("trajectory.mcap").exists());
 }
+
+/// The commands built on the one-pair multibody model refuse a four-winged insect with
+/// exit 1 and one line naming the pairs, instead of analysing its fore pair alone.
+#[test]
+fn one_pair_commands_refuse_the_four_wing_insect() {
+    let dir = tempfile::tempdir().unwrap();
+    for (k, command) in [
+        &["floquet", "--model", "thorax"][..],
+        &["trim", "--model", "position"][..],
+        &["abdomen-study", "--wingbeats", "2"][..],
+    ]
+    .iter()
+    .enumerate()
+    {
+        let out = dir.path().join(format!("o{k}"));
+        let o = Command::new(env!("CARGO_BIN_EXE_danaus"))
+            .arg("--quiet")
+            .arg(command[0])
+            .arg(scenario_path())
+            .args(&command[1..])
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{command:?}: {err}");
+        assert!(
+            err.contains("one wing pair") && err.contains("hind"),
+            "{command:?}: {err}"
+        );
+        assert!(!out.exists(), "{command:?}");
+    }
+}
