@@ -3,12 +3,10 @@
 //! `wingbeats.csv`, the trajectory of `trajectory.csv` and the fields of
 //! `closed_loop.json`.
 
-use std::path::Path;
-
 use danaus::control::fly::FlightReport;
 use danaus::control::{ControllerKind, Flight, FlyRequest, Gust, Perturbation};
-use danaus::control_core::{Parameter, WindSensing};
-use danaus::output::csv::{Cell, CsvTable, Unit, column_name};
+use danaus::control_core::WindSensing;
+use danaus::output::csv::Cell;
 use danaus::simulate::{Sample, Trajectory};
 use danaus::{ModelKind, Scenario};
 use numpy::PyArray1;
@@ -20,94 +18,7 @@ use crate::errors::IntoPyResult;
 use crate::scenario::scenario_arg;
 use crate::trajectory::PyTrajectory;
 use crate::trim::{OwnedTrimOptions, PyTrimResult, TrimOptions};
-
-/// The columns of `wingbeats.csv` before the parameters: the state at the wingbeat
-/// start, danaus-control's errors, the saturation flag and the wind.
-const LOG_COLUMNS: [&str; 19] = [
-    "wingbeat_count",
-    "t_s",
-    "vx_mps",
-    "vy_mps",
-    "vz_mps",
-    "roll_deg",
-    "pitch_deg",
-    "yaw_deg",
-    "p_radps",
-    "q_radps",
-    "r_radps",
-    "velocity_error_mps",
-    "airspeed_error_mps",
-    "attitude_error_deg",
-    "angular_velocity_error_radps",
-    "saturated_flag",
-    "wind_x_mps",
-    "wind_y_mps",
-    "wind_z_mps",
-];
-
-/// The unit of a parameter's value: relative changes are dimensionless, the rest radians
-/// (`docs/control.md`).
-fn parameter_unit(p: Parameter) -> Unit {
-    use Parameter as P;
-    match p {
-        P::StrokeAmplitude
-        | P::PitchAmplitude
-        | P::Frequency
-        | P::AbdomenAmplitude
-        | P::StrokeAmplitudeDifference => Unit::Dimensionless,
-        _ => Unit::Radian,
-    }
-}
-
-/// The header of `wingbeats.csv`: [`LOG_COLUMNS`], then every parameter flown.
-pub fn log_header() -> Vec<String> {
-    let mut h: Vec<String> = LOG_COLUMNS.map(String::from).to_vec();
-    h.extend(
-        Parameter::ALL
-            .iter()
-            .map(|p| column_name(p.name(), parameter_unit(*p))),
-    );
-    h
-}
-
-/// One row of `wingbeats.csv` per wingbeat start flown, in [`log_header`] order.
-fn log_rows(flight: &Flight) -> Vec<Vec<Cell<'static>>> {
-    flight
-        .records
-        .iter()
-        .map(|r| {
-            let mut cells = vec![Cell::Int(r.wingbeat as i64), Cell::Real(r.t)];
-            cells.extend(r.velocity.iter().map(|v| Cell::Real(*v)));
-            cells.extend(r.euler.iter().map(|v| Cell::Real(v.to_degrees())));
-            cells.extend(r.angular_velocity.iter().map(|v| Cell::Real(*v)));
-            cells.extend([
-                Cell::Real(r.log.velocity_error),
-                Cell::Real(r.log.airspeed_error),
-                Cell::Real(r.log.attitude_error_deg),
-                Cell::Real(r.log.angular_velocity_error),
-                Cell::Flag(r.log.saturated),
-            ]);
-            cells.extend(r.log.wind.iter().map(|v| Cell::Real(*v)));
-            cells.extend(r.log.params.iter().map(|v| Cell::Real(*v)));
-            cells
-        })
-        .collect()
-}
-
-/// The command line's `wingbeats.csv` text of `flight`.
-///
-/// # Errors
-/// A non-finite value (named by line and column).
-pub fn wingbeats_csv(flight: &Flight) -> danaus::Result<String> {
-    let header = log_header();
-    let names: Vec<&str> = header.iter().map(String::as_str).collect();
-    let mut t = CsvTable::new(Vec::new(), Path::new("wingbeats.csv"), &names)?;
-    for row in log_rows(flight) {
-        t.write_row(&row)?;
-    }
-    String::from_utf8(t.finish()?)
-        .map_err(|e| danaus::Error::Invalid(format!("wingbeats.csv: {e}")))
-}
+use danaus::control::wingbeats::{log_header, log_rows, wingbeats_csv};
 
 /// `perturb` as the facade's perturbation: None is the command line's default
 /// (`vx=0.1,vz=0.05,q=57.3,roll=1,pitch=2`), a str its `--perturb` text, a dict

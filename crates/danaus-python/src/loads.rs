@@ -65,10 +65,7 @@ impl PyTetheredLoads {
     ///
     /// Raises `InvalidInputError` for a summary with no JSON form.
     fn to_json(&self) -> PyResult<String> {
-        let mut text = crate::json::pretty(&self.run.summary, "loads.json")?;
-        // `danaus loads` writes it without a final newline.
-        text.pop();
-        Ok(text)
+        danaus::loads::summary_json(&self.run).py()
     }
 
     /// Mean upward force over the weight `m g` of the whole insect.
@@ -174,13 +171,7 @@ pub fn loads(
     for s in &run.series {
         table.extend(run.csv_row(s));
     }
-    if !table.iter().all(|v| v.is_finite()) {
-        // As `danaus loads`: no NaN is handed on.
-        return Err(danaus::Error::Invalid(format!(
-            "scenario {}: the tethered loads are not finite",
-            run.summary.scenario
-        )))
-        .py();
-    }
+    // As `danaus loads`: no NaN is handed on (the facade's check of `loads.json`).
+    danaus::loads::summary_json(&run).py()?;
     Ok(PyTetheredLoads { run, header, table })
 }

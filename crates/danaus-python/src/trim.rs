@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 use std::sync::{Mutex, PoisonError};
 
+use danaus::control::trim::{add_trim_files, bound_warnings, start_time_warning};
 use danaus::control::{Cost, Target, TrimRequest, Trimmed, trim_scenario};
 use danaus::control_core::Parameter;
 use danaus::kinematics::KinematicsSpec;
@@ -103,28 +104,13 @@ pub struct PyTrimResult {
 }
 
 /// The warnings `danaus trim` prints for a trim of `resolved`: a scenario start time,
-/// which the trim ignores (a trimmed wingbeat starts at phase 0), and free parameters
-/// that end on their bounds (within 1e-9 of the bound interval).
+/// which the trim ignores, and free parameters that end on their bounds (the facade's
+/// [`start_time_warning`] and [`bound_warnings`]).
 pub fn trim_warnings(resolved: &Resolved, trimmed: &Trimmed) -> Vec<String> {
-    let mut w = Vec::new();
-    let t = resolved.scenario.initial.time;
-    if t != 0.0 {
-        w.push(format!(
-            "trim: [initial] time = {t} s is ignored, a trimmed wingbeat starts at phase 0"
-        ));
-    }
-    let p = trimmed.params();
-    for f in &trimmed.spec.free {
-        let i = f.index();
-        let (lo, hi) = (trimmed.spec.bounds.lower[i], trimmed.spec.bounds.upper[i]);
-        if p[i] <= lo + 1e-9 * (hi - lo) || p[i] >= hi - 1e-9 * (hi - lo) {
-            w.push(format!(
-                "trim: {f} = {:.6} is on its bound [{lo:.4}, {hi:.4}]",
-                p[i]
-            ));
-        }
-    }
-    w
+    start_time_warning(resolved)
+        .into_iter()
+        .chain(bound_warnings(trimmed))
+        .collect()
 }
 
 /// [`TrimOptions`] and the free parameters' names, owned.
@@ -400,21 +386,6 @@ impl PyTrimResult {
         })
         .py()
     }
-}
-
-/// `trim.json` and `kinematics.toml` of `trimmed` into `run`, as the command line writes
-/// them (`danaus trim`, `danaus fly`).
-///
-/// # Errors
-/// The run directory's write errors; a report with no JSON form.
-pub fn add_trim_files(run: &mut RunDir, trimmed: &Trimmed) -> danaus::Result<()> {
-    let json = serde_json::to_string_pretty(&trimmed.report)
-        .map_err(|e| danaus::Error::Invalid(format!("trim.json: {e}")))?;
-    run.write_bytes("trim.json", (json + "\n").as_bytes())?;
-    run.write_bytes(
-        KINEMATICS_FILE,
-        trimmed.kinematics.to_toml_string().as_bytes(),
-    )
 }
 
 /// Trims a scenario's free model (`danaus trim`), releasing the GIL: Newton on the

@@ -570,3 +570,26 @@ impl TetheredRun {
         row
     }
 }
+
+/// `loads.json`: the summary, pretty-printed (`danaus loads` and the Python package).
+///
+/// # Errors
+/// [`crate::Error::Invalid`] if a value cannot be written as JSON (a non-finite mean).
+pub fn summary_json(run: &TetheredRun) -> Result<String> {
+    if !run.series.iter().all(|s| {
+        s.wings.iter().all(|w| {
+            w.force_body
+                .iter()
+                .chain(w.moment_body.iter())
+                .all(|v| v.is_finite())
+                && w.power.is_finite()
+        })
+    }) {
+        return Err(crate::Error::Invalid(format!(
+            "scenario {}: the tethered loads are not finite",
+            run.summary.scenario
+        )));
+    }
+    serde_json::to_string_pretty(&run.summary)
+        .map_err(|e| crate::Error::Invalid(format!("loads.json: {e}")))
+}

@@ -9,9 +9,9 @@ use danaus_dynamics::ModelKind;
 use super::trim::{add_trim_files, run_trim};
 use super::{TrimArgs, Ui, list_written, progress_bar, resolve};
 use crate::control::monte_carlo::{file_stem, monte_carlo_shard};
-use crate::control::{Flight, FlyRequest, MonteCarloTable, merge_monte_carlo};
+use crate::control::wingbeats::wingbeats_csv;
+use crate::control::{FlyRequest, MonteCarloTable, merge_monte_carlo};
 use crate::error::{Error, Result};
-use crate::output::csv::{Cell, CsvTable, Unit, column_name};
 use crate::output::{RunDir, TrajectoryWriter, add_figures};
 
 /// `danaus fly`: one flight, or with `monte_carlo = Some((runs, shard))` a Monte Carlo.
@@ -134,71 +134,6 @@ pub(super) fn fly(
         });
     }
     Ok(())
-}
-
-/// `wingbeats.csv`: the state at each wingbeat start, danaus-control's errors, the wind
-/// and every parameter flown (`_rad` angles, `_nd` relative changes).
-fn wingbeats_csv(flight: &Flight) -> Result<String> {
-    let mut header: Vec<String> = [
-        "wingbeat_count",
-        "t_s",
-        "vx_mps",
-        "vy_mps",
-        "vz_mps",
-        "roll_deg",
-        "pitch_deg",
-        "yaw_deg",
-        "p_radps",
-        "q_radps",
-        "r_radps",
-        "velocity_error_mps",
-        "airspeed_error_mps",
-        "attitude_error_deg",
-        "angular_velocity_error_radps",
-        "saturated_flag",
-        "wind_x_mps",
-        "wind_y_mps",
-        "wind_z_mps",
-    ]
-    .map(String::from)
-    .to_vec();
-    header.extend(
-        danaus_control::Parameter::ALL
-            .iter()
-            .map(|p| column_name(p.name(), parameter_unit(*p))),
-    );
-    let names: Vec<&str> = header.iter().map(String::as_str).collect();
-    let mut t = CsvTable::new(Vec::new(), Path::new("wingbeats.csv"), &names)?;
-    for r in &flight.records {
-        let mut cells = vec![Cell::Int(r.wingbeat as i64), Cell::Real(r.t)];
-        cells.extend(r.velocity.iter().map(|v| Cell::Real(*v)));
-        cells.extend(r.euler.iter().map(|v| Cell::Real(v.to_degrees())));
-        cells.extend(r.angular_velocity.iter().map(|v| Cell::Real(*v)));
-        cells.extend([
-            Cell::Real(r.log.velocity_error),
-            Cell::Real(r.log.airspeed_error),
-            Cell::Real(r.log.attitude_error_deg),
-            Cell::Real(r.log.angular_velocity_error),
-            Cell::Flag(r.log.saturated),
-        ]);
-        cells.extend(r.log.wind.iter().map(|v| Cell::Real(*v)));
-        cells.extend(r.log.params.iter().map(|v| Cell::Real(*v)));
-        t.write_row(&cells)?;
-    }
-    String::from_utf8(t.finish()?).map_err(|e| Error::Invalid(format!("wingbeats.csv: {e}")))
-}
-
-/// The unit of a parameter's value: relative changes are dimensionless, the rest radians.
-fn parameter_unit(p: danaus_control::Parameter) -> Unit {
-    use danaus_control::Parameter as P;
-    match p {
-        P::StrokeAmplitude
-        | P::PitchAmplitude
-        | P::Frequency
-        | P::AbdomenAmplitude
-        | P::StrokeAmplitudeDifference => Unit::Dimensionless,
-        _ => Unit::Radian,
-    }
 }
 
 /// Writes `<stem>.csv`, `<stem>.json` and the figure `<stem>` of a Monte Carlo into `run`

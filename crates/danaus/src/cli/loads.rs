@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::Ui;
 use crate::Result;
-use crate::loads::{LoadsOptions, TetheredRun, tethered_loads};
+use crate::loads::{LoadsOptions, TetheredRun, summary_json, tethered_loads};
 use crate::output::RunDir;
 use crate::output::csv::{Cell, CsvTable};
 
@@ -34,29 +34,6 @@ pub(super) fn run_loads(
         super::list_written(ui, out, &written);
     }
     Ok(())
-}
-
-/// `loads.json`: the summary, pretty-printed.
-///
-/// # Errors
-/// [`crate::Error::Invalid`] if a value cannot be written as JSON (a non-finite mean).
-pub(crate) fn summary_json(run: &TetheredRun) -> Result<String> {
-    if !run.series.iter().all(|s| {
-        s.wings.iter().all(|w| {
-            w.force_body
-                .iter()
-                .chain(w.moment_body.iter())
-                .all(|v| v.is_finite())
-                && w.power.is_finite()
-        })
-    }) {
-        return Err(crate::Error::Invalid(format!(
-            "scenario {}: the tethered loads are not finite",
-            run.summary.scenario
-        )));
-    }
-    serde_json::to_string_pretty(&run.summary)
-        .map_err(|e| crate::Error::Invalid(format!("loads.json: {e}")))
 }
 
 fn summary_text(run: &TetheredRun) -> String {

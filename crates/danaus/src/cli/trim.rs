@@ -6,35 +6,12 @@
 use std::path::Path;
 
 use super::{TrimArgs, Ui, list_written, resolve, spinner};
+pub(super) use crate::control::trim::add_trim_files;
+use crate::control::trim::{bound_warnings, start_time_warning};
 use crate::control::{Trimmed, trim_scenario};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::output::RunDir;
 use crate::resolve::Resolved;
-
-/// The warning of a scenario start time, which the trim ignores (before it runs).
-fn start_time_warning(resolved: &Resolved) -> Option<String> {
-    let t = resolved.scenario.initial.time;
-    (t != 0.0).then(|| {
-        format!("trim: [initial] time = {t} s is ignored, a trimmed wingbeat starts at phase 0")
-    })
-}
-
-/// The trim's warnings: free parameters on their bounds.
-pub(super) fn trim_warnings(trimmed: &Trimmed) -> Vec<String> {
-    let mut w = Vec::new();
-    let p = trimmed.params();
-    for f in &trimmed.spec.free {
-        let i = f.index();
-        let (lo, hi) = (trimmed.spec.bounds.lower[i], trimmed.spec.bounds.upper[i]);
-        if p[i] <= lo + 1e-9 * (hi - lo) || p[i] >= hi - 1e-9 * (hi - lo) {
-            w.push(format!(
-                "trim: {f} = {:.6} is on its bound [{lo:.4}, {hi:.4}]",
-                p[i]
-            ));
-        }
-    }
-    w
-}
 
 /// Trims and says so (a spinner on stderr while the trim runs), with its warnings.
 pub(super) fn run_trim(ui: &Ui, resolved: &Resolved, args: &TrimArgs) -> Result<Trimmed> {
@@ -44,7 +21,7 @@ pub(super) fn run_trim(ui: &Ui, resolved: &Resolved, args: &TrimArgs) -> Result<
     let trimmed = trim_scenario(resolved, &request);
     s.finish_and_clear();
     let trimmed = trimmed?;
-    ui.warn_all(trim_warnings(&trimmed))?;
+    ui.warn_all(bound_warnings(&trimmed))?;
     let r = &trimmed.report;
     ui.say(&format!(
         "trim of {} ({}, cost {}): residual {:.2e} after {} iterations, {:.1} s; mean power \
@@ -63,17 +40,6 @@ pub(super) fn run_trim(ui: &Ui, resolved: &Resolved, args: &TrimArgs) -> Result<
         r.open_loop_multipliers.first().copied().unwrap_or(0.0)
     ));
     Ok(trimmed)
-}
-
-/// Writes `trim.json` and `kinematics.toml` of `trimmed` into `run`.
-pub(super) fn add_trim_files(run: &mut RunDir, trimmed: &Trimmed) -> Result<()> {
-    let json = serde_json::to_string_pretty(&trimmed.report)
-        .map_err(|e| Error::Invalid(format!("trim.json: {e}")))?;
-    run.write_bytes("trim.json", (json + "\n").as_bytes())?;
-    run.write_bytes(
-        "kinematics.toml",
-        trimmed.kinematics.to_toml_string().as_bytes(),
-    )
 }
 
 /// `danaus trim`.

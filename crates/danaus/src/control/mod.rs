@@ -20,6 +20,7 @@ pub mod fly;
 pub mod monte_carlo;
 pub mod perturb;
 pub mod trim;
+pub mod wingbeats;
 
 pub use abdomen::closed_loop_abdomen;
 pub use fly::{

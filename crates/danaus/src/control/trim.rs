@@ -15,6 +15,7 @@ use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 
 use crate::error::{Error, Result};
+use crate::output::RunDir;
 use crate::resolve::Resolved;
 use crate::scenario::{Duration, KinematicsSource, MorphologySource, Scenario};
 
@@ -366,6 +367,48 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
             joints,
         },
     })
+}
+
+/// The warning of a scenario start time, which the trim ignores (a trimmed wingbeat
+/// starts at phase 0); `danaus trim` meets it before the trim runs.
+pub fn start_time_warning(resolved: &Resolved) -> Option<String> {
+    let t = resolved.scenario.initial.time;
+    (t != 0.0).then(|| {
+        format!("trim: [initial] time = {t} s is ignored, a trimmed wingbeat starts at phase 0")
+    })
+}
+
+/// The trim's warnings: free parameters that end on their bounds (within 1e-9 of the
+/// bound interval).
+pub fn bound_warnings(trimmed: &Trimmed) -> Vec<String> {
+    let mut w = Vec::new();
+    let p = trimmed.params();
+    for f in &trimmed.spec.free {
+        let i = f.index();
+        let (lo, hi) = (trimmed.spec.bounds.lower[i], trimmed.spec.bounds.upper[i]);
+        if p[i] <= lo + 1e-9 * (hi - lo) || p[i] >= hi - 1e-9 * (hi - lo) {
+            w.push(format!(
+                "trim: {f} = {:.6} is on its bound [{lo:.4}, {hi:.4}]",
+                p[i]
+            ));
+        }
+    }
+    w
+}
+
+/// Writes `trim.json` and `kinematics.toml` of `trimmed` into `run` (`danaus trim`,
+/// `danaus fly` and the Python package write them through this one function).
+///
+/// # Errors
+/// The run directory's write errors; a report with no JSON form.
+pub fn add_trim_files(run: &mut RunDir, trimmed: &Trimmed) -> Result<()> {
+    let json = serde_json::to_string_pretty(&trimmed.report)
+        .map_err(|e| Error::Invalid(format!("trim.json: {e}")))?;
+    run.write_bytes("trim.json", (json + "\n").as_bytes())?;
+    run.write_bytes(
+        "kinematics.toml",
+        trimmed.kinematics.to_toml_string().as_bytes(),
+    )
 }
 
 /// The moduli of the open-loop multipliers (the eigenvalues of `A`, which do not depend
