@@ -3,9 +3,8 @@
 //! `wingbeats.csv`, the trajectory of `trajectory.csv` and the fields of
 //! `closed_loop.json`.
 
-use danaus::control::fly::FlightReport;
-use danaus::control::{ControllerKind, Flight, FlyRequest, Gust, Perturbation};
-use danaus::control_core::WindSensing;
+use danaus::control::fly::{FlightReport, parse_controller, parse_wind_sensing};
+use danaus::control::{Flight, FlyRequest, Gust, Perturbation};
 use danaus::output::csv::Cell;
 use danaus::simulate::{Sample, Trajectory};
 use danaus::{ModelKind, Scenario};
@@ -80,24 +79,10 @@ pub struct FlyOptions<'a> {
 /// `ValueError` for an unknown controller or sensing, a wingbeat count or threshold out
 /// of range; the facade's `InvalidInputError` for a malformed gust.
 pub fn fly_request(options: &FlyOptions<'_>, samples: usize) -> PyResult<FlyRequest> {
-    let controller = match options.controller {
-        "lqr" => ControllerKind::Lqr,
-        "none" => ControllerKind::None,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "controller: `{other}` is not lqr or none"
-            )));
-        }
-    };
-    let sensing = match options.wind_sensing {
-        "ground" => WindSensing::Ground,
-        "airspeed" => WindSensing::Airspeed,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "wind_sensing: `{other}` is not ground or airspeed"
-            )));
-        }
-    };
+    let controller = parse_controller(options.controller)
+        .map_err(|e| PyValueError::new_err(format!("controller: {e}")))?;
+    let sensing = parse_wind_sensing(options.wind_sensing)
+        .map_err(|e| PyValueError::new_err(format!("wind_sensing: {e}")))?;
     // The command line's limits (`--wingbeats`, `--success-velocity`).
     if !(1..=100_000).contains(&options.wingbeats) {
         return Err(PyValueError::new_err(format!(

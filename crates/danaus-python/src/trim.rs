@@ -5,8 +5,10 @@
 use std::path::PathBuf;
 use std::sync::{Mutex, PoisonError};
 
-use danaus::control::trim::{add_trim_files, bound_warnings, start_time_warning};
-use danaus::control::{Cost, Target, TrimRequest, Trimmed, trim_scenario};
+use danaus::control::trim::{
+    add_trim_files, bound_warnings, parse_cost, parse_target, start_time_warning,
+};
+use danaus::control::{TrimRequest, Trimmed, trim_scenario};
 use danaus::control_core::Parameter;
 use danaus::kinematics::KinematicsSpec;
 use danaus::output::RunDir;
@@ -49,24 +51,9 @@ pub struct TrimOptions<'a> {
 /// `InvalidInputError`, raised by the trim).
 pub fn request(options: TrimOptions<'_>, free: Option<Vec<String>>) -> PyResult<TrimRequest> {
     let model: ModelKind = model_arg(options.model)?;
-    let target = match options.target {
-        "hover" => Target::Hover,
-        "forward" => Target::Forward,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "target: `{other}` is not hover or forward"
-            )));
-        }
-    };
-    let cost = match options.cost {
-        "change" => Cost::Change,
-        "power" => Cost::Power,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "cost: `{other}` is not change or power"
-            )));
-        }
-    };
+    let target =
+        parse_target(options.target).map_err(|e| PyValueError::new_err(format!("target: {e}")))?;
+    let cost = parse_cost(options.cost).map_err(|e| PyValueError::new_err(format!("cost: {e}")))?;
     let free = free
         .map(|names| {
             names

@@ -55,24 +55,6 @@ fn parse_frames(s: &str) -> Result<crate::mocap::FrameRange> {
     s.parse()
 }
 
-/// Parses `--target`: `hover` or `forward`.
-fn parse_target(s: &str) -> std::result::Result<crate::control::Target, String> {
-    match s {
-        "hover" => Ok(crate::control::Target::Hover),
-        "forward" => Ok(crate::control::Target::Forward),
-        other => Err(format!("`{other}` is not hover or forward")),
-    }
-}
-
-/// Parses `--cost`: `change` or `power`.
-fn parse_cost(s: &str) -> std::result::Result<crate::control::Cost, String> {
-    match s {
-        "change" => Ok(crate::control::Cost::Change),
-        "power" => Ok(crate::control::Cost::Power),
-        other => Err(format!("`{other}` is not change or power")),
-    }
-}
-
 /// Parses `--velocity VX,VY,VZ` (m/s, NED), each finite and within +-10 m/s.
 fn parse_velocity(s: &str) -> std::result::Result<[f64; 3], String> {
     let parts: Vec<&str> = s.split(',').collect();
@@ -101,24 +83,6 @@ fn parse_free(s: &str) -> std::result::Result<FreeList, danaus_control::ControlE
         .map(FreeList)
 }
 
-/// Parses `--controller`: `lqr` or `none`.
-fn parse_controller(s: &str) -> std::result::Result<crate::control::ControllerKind, String> {
-    match s {
-        "lqr" => Ok(crate::control::ControllerKind::Lqr),
-        "none" => Ok(crate::control::ControllerKind::None),
-        other => Err(format!("`{other}` is not lqr or none")),
-    }
-}
-
-/// Parses `--wind-sensing`: `ground` or `airspeed`.
-fn parse_sensing(s: &str) -> std::result::Result<danaus_control::WindSensing, String> {
-    match s {
-        "ground" => Ok(danaus_control::WindSensing::Ground),
-        "airspeed" => Ok(danaus_control::WindSensing::Airspeed),
-        other => Err(format!("`{other}` is not ground or airspeed")),
-    }
-}
-
 /// Parses a count in `[1, 100000]` (wingbeats, Monte Carlo runs).
 fn parse_count(s: &str) -> std::result::Result<usize, String> {
     match s.parse::<usize>() {
@@ -136,7 +100,7 @@ pub struct TrimArgs {
     #[arg(long, value_parser = parse_model)]
     pub model: Option<ModelKind>,
     /// `hover` (zero mean velocity) or `forward` (the mean velocity of --velocity).
-    #[arg(long, default_value = "forward", value_parser = parse_target)]
+    #[arg(long, default_value = "forward", value_parser = crate::control::trim::parse_target)]
     pub target: crate::control::Target,
     /// The commanded mean velocity of `--target forward`, VX,VY,VZ in m/s, F_I NED (z
     /// down). Default: the recorded flight's 1.30 m/s forward and 0.38 m/s climb,
@@ -150,7 +114,7 @@ pub struct TrimArgs {
     pub free: Option<FreeList>,
     /// What the underdetermined trim minimises: `change` (the parameter change from the
     /// scenario's kinematics) or `power` (the mean aerodynamic power over the wingbeat).
-    #[arg(long, default_value = "change", value_parser = parse_cost)]
+    #[arg(long, default_value = "change", value_parser = crate::control::trim::parse_cost)]
     pub cost: crate::control::Cost,
 }
 
@@ -177,7 +141,7 @@ pub struct FlyArgs {
     pub trim: TrimArgs,
     /// `lqr` (per-wingbeat LQR on six kinematic parameters) or `none` (the trimmed
     /// parameters every wingbeat).
-    #[arg(long, default_value = "lqr", value_parser = parse_controller)]
+    #[arg(long, default_value = "lqr", value_parser = crate::control::fly::parse_controller)]
     pub controller: crate::control::ControllerKind,
     /// Wingbeats to fly.
     #[arg(long, default_value_t = 200, value_parser = parse_count)]
@@ -192,7 +156,7 @@ pub struct FlyArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub gust: Option<crate::control::Gust>,
     /// What the law measures of the air: `ground` (nothing) or `airspeed`.
-    #[arg(long, default_value = "ground", value_parser = parse_sensing)]
+    #[arg(long, default_value = "ground", value_parser = crate::control::fly::parse_wind_sensing)]
     pub wind_sensing: danaus_control::WindSensing,
     /// Success: RMS velocity error over the last ten wingbeats below this (m/s).
     #[arg(long, default_value_t = 1e-4, value_parser = parse_positive)]

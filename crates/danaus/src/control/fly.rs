@@ -64,6 +64,34 @@ impl Controller {
     }
 }
 
+/// `lqr` or `none` as a [`Controller`] (`danaus fly --controller`, the Python
+/// `controller=`).
+///
+/// # Errors
+/// [`Error::Invalid`] naming the value.
+pub fn parse_controller(s: &str) -> Result<Controller> {
+    match s {
+        "lqr" => Ok(Controller::Lqr),
+        "none" => Ok(Controller::None),
+        other => Err(Error::Invalid(format!("`{other}` is not lqr or none"))),
+    }
+}
+
+/// `ground` or `airspeed` as a [`WindSensing`] (`danaus fly --wind-sensing`, the Python
+/// `wind_sensing=`).
+///
+/// # Errors
+/// [`Error::Invalid`] naming the value.
+pub fn parse_wind_sensing(s: &str) -> Result<WindSensing> {
+    match s {
+        "ground" => Ok(WindSensing::Ground),
+        "airspeed" => Ok(WindSensing::Airspeed),
+        other => Err(Error::Invalid(format!(
+            "`{other}` is not ground or airspeed"
+        ))),
+    }
+}
+
 /// A closed-loop flight as the command line asks for it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlyRequest {

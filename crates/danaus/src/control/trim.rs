@@ -369,6 +369,30 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
     })
 }
 
+/// `hover` or `forward` as a [`Target`] (`danaus trim --target`, the Python `target=`).
+///
+/// # Errors
+/// [`Error::Invalid`] naming the value.
+pub fn parse_target(s: &str) -> Result<Target> {
+    match s {
+        "hover" => Ok(Target::Hover),
+        "forward" => Ok(Target::Forward),
+        other => Err(Error::Invalid(format!("`{other}` is not hover or forward"))),
+    }
+}
+
+/// `change` or `power` as a [`Cost`] (`danaus trim --cost`, the Python `cost=`).
+///
+/// # Errors
+/// [`Error::Invalid`] naming the value.
+pub fn parse_cost(s: &str) -> Result<Cost> {
+    match s {
+        "change" => Ok(Cost::Change),
+        "power" => Ok(Cost::Power),
+        other => Err(Error::Invalid(format!("`{other}` is not change or power"))),
+    }
+}
+
 /// The warning of a scenario start time, which the trim ignores (a trimmed wingbeat
 /// starts at phase 0); `danaus trim` meets it before the trim runs.
 pub fn start_time_warning(resolved: &Resolved) -> Option<String> {
