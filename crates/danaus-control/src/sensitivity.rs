@@ -145,6 +145,14 @@ pub struct Sensitivity<const K: usize, const M: usize> {
     pub psi: DMatrix<f64>,
 }
 
+impl<const K: usize, const M: usize> Sensitivity<K, M> {
+    /// The mean velocity over the wingbeat, `(x(T) - x(0)) / T` (m/s, F_I).
+    pub fn mean_velocity(&self) -> danaus_lie::Vec3 {
+        let dx = |a: usize| self.end.vector[a] - self.start.vector[a];
+        danaus_lie::Vec3::new(dx(0), dx(1), dx(2)) / self.period
+    }
+}
+
 /// How the variational right-hand side `(A, B)` is formed: which columns of `Psi` are
 /// integrated and which difference quotient linearises the right-hand side.
 ///

@@ -203,14 +203,13 @@ pub fn trim<
     // The iterations integrate only the free parameters' columns, by forward differences;
     // the linearisation at the trim gets every column, by central differences.
     let s = sensitivities::<P, K, M, N, MA>(plant, &y, &p, &spec.integrator, spec.rhs_step)?;
-    let x_end = Vec3::new(s.end.vector[0], s.end.vector[1], s.end.vector[2]);
     Ok(Trim {
         start: y,
         params: p,
         residual: norm,
         iterations,
         wall_time_s: clock.elapsed().as_secs_f64(),
-        mean_velocity: x_end / s.period,
+        mean_velocity: s.mean_velocity(),
         sensitivity: s,
         cost: Cost::Change,
         optimality: None,
@@ -304,14 +303,13 @@ pub fn trim_with_cost<
         outer_iterations: outer,
     };
     let s = ps.sensitivity;
-    let x_end = Vec3::new(s.end.vector[0], s.end.vector[1], s.end.vector[2]);
     Ok(Trim {
         start: y,
         params: p,
         residual: norm,
         iterations,
         wall_time_s: clock.elapsed().as_secs_f64(),
-        mean_velocity: x_end / s.period,
+        mean_velocity: s.mean_velocity(),
         sensitivity: s,
         cost: spec.cost,
         optimality: Some(optimality),
