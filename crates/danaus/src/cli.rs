@@ -8,6 +8,8 @@
 //! - `entry`: [`parse_args`], [`run_args`] (failing with a [`CliFailure`]: the one line and
 //!   the exit code), [`main_entry`]: the one error contract.
 //! - `abdomen`: `danaus abdomen-study`, open and closed loop.
+//! - `floquet`, `sweep`: `danaus floquet` and `danaus sweep` (and its shards).
+//! - `trim`, `fly`, `loads`: `danaus trim`, `danaus fly` / `fly-merge`, `danaus loads`.
 //! - [`validity`]: the quasi-steady model's validity range (advance ratio, Reynolds).
 //!
 //! To add a command: a variant in [`Command`] and an arm in [`run`].
@@ -20,12 +22,16 @@ use crate::{Error, ModelKind, Result, Scenario};
 mod abdomen;
 mod args;
 mod entry;
+mod floquet;
 mod fly;
 mod loads;
+mod sweep;
 mod trim;
 pub mod validity;
 
 use abdomen::abdomen_study;
+use floquet::floquet;
+use sweep::sweep;
 
 pub use args::{Cli, Command, DEFAULT_JOINT_FREQUENCY_HZ, FlyArgs, FreeList, TrimArgs};
 pub use entry::{CliFailure, Parsed, main_entry, one_line, parse_args, run_args};
@@ -335,117 +341,6 @@ fn list_written(ui: &Ui, out: &Path, written: &[PathBuf]) {
     for p in written {
         ui.say(&format!("  {}", p.display()));
     }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn floquet(
-    ui: &Ui,
-    scenario: Option<&Path>,
-    model: ModelKind,
-    tolerances: Option<(f64, f64)>,
-    convergence_wingbeats: usize,
-    joint_feedback: danaus_analysis::torques::JointFeedback,
-    out: &Path,
-    figures: bool,
-    json: bool,
-) -> Result<()> {
-    let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
-    ui.warn_resolved(&resolved)?;
-    let integrator = crate::analysis::floquet_integrator(&resolved, tolerances);
-    ui.say(&format!(
-        "integrator: {:?}, rtol {:e}, atol {:e} ({})",
-        integrator.method,
-        integrator.rtol,
-        integrator.atol,
-        if tolerances.is_some() {
-            "--rtol/--atol"
-        } else {
-            "the scenario's [integrator], tightened to at most 1e-10 / 1e-12"
-        }
-    ));
-    let s = spinner(ui, &format!("Floquet analysis, {model}"));
-    let report = crate::analysis::run_floquet(
-        &resolved,
-        model,
-        convergence_wingbeats,
-        joint_feedback,
-        integrator,
-    );
-    s.finish_and_clear();
-    let report = report?;
-    let mut warnings = Vec::new();
-    let written = crate::analysis::write_floquet(out, &report, figures, &mut |w| warnings.push(w))?;
-    ui.warn_all(&warnings)?;
-    if json {
-        let value: serde_json::Value =
-            serde_json::from_str(&crate::analysis::floquet_json(&report)?)
-                .map_err(|e| Error::Invalid(format!("floquet report to JSON: {e}")))?;
-        return print_json(value, &written);
-    }
-    ui.say(&report.render_table());
-    list_written(ui, out, &written);
-    Ok(())
-}
-
-fn sweep(
-    ui: &Ui,
-    spec_path: &Path,
-    shard: Option<&str>,
-    scenario: Option<&Path>,
-    out: &Path,
-    figures: bool,
-) -> Result<()> {
-    use danaus_analysis::sweep::{Shard, SweepSpec, run_sweep};
-    let spec = SweepSpec::load(spec_path)?;
-    let shard = match shard {
-        Some(s) => Shard::parse(s)?,
-        None => Shard::ALL,
-    };
-    let scenario = match scenario {
-        Some(p) => Some(resolve(&Scenario::load(p)?)?),
-        None => None,
-    };
-    if let Some(resolved) = &scenario {
-        ui.warn_resolved(resolved)?;
-    }
-    let evaluator = crate::analysis::sweep_evaluator(&spec, scenario.as_ref())?;
-    let bar = if ui.progress {
-        let total = (0..spec.total_points())
-            .filter(|k| shard.contains(*k))
-            .count();
-        let b = indicatif::ProgressBar::new(total as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{msg:>12} [{bar:40}] {pos}/{len} points {elapsed}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        b.set_message("sweeping");
-        b
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    let result = run_sweep(&spec, shard, &evaluator, &|done, _total| {
-        bar.set_position(done as u64)
-    });
-    bar.finish_and_clear();
-    let result = result?;
-    let mut warnings = Vec::new();
-    let written = crate::analysis::write_sweep(out, &spec, shard, &result, figures, &mut |w| {
-        warnings.push(w)
-    })?;
-    ui.warn_all(&warnings)?;
-    ui.say(&format!(
-        "sweep {}: {} of {} points (shard {}/{})",
-        spec_path.display(),
-        result.rows.len(),
-        result.total_points,
-        shard.index,
-        shard.count
-    ));
-    list_written(ui, out, &written);
-    Ok(())
 }
 
 /// A progress bar over [0, 1] on stderr, or a no-op when progress is off.

@@ -211,9 +211,10 @@ pub fn simulate_resolved(resolved: &Resolved, progress: Progress<'_>) -> Result<
     })
 }
 
-/// The streaming hook: integrates a resolved scenario with danaus-dynamics' [`run`] and
-/// hands each [`Sample`] to `on_sample` as the integrator reaches its output time, in
-/// order, storing nothing (a writer can consume them one by one).
+/// The streaming hook: integrates a resolved scenario with danaus-dynamics'
+/// [`run()`](danaus_dynamics::run()) and hands each [`Sample`] to `on_sample` as the
+/// integrator reaches its output time, in order, storing nothing (a writer can consume
+/// them one by one).
 ///
 /// # Errors
 /// A model that cannot be built or a failing integration (naming the time and the cause);

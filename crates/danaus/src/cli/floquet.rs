@@ -1,0 +1,58 @@
+//! `danaus floquet`: the periodic orbit of a model and its Floquet multipliers, with the
+//! integrator it used; the table on stdout, files in the run directory, or one JSON
+//! document.
+
+use std::path::Path;
+
+use super::{Ui, list_written, print_json, resolve, spinner};
+use crate::{Error, ModelKind, Result};
+
+#[allow(clippy::too_many_arguments)]
+pub(super) fn floquet(
+    ui: &Ui,
+    scenario: Option<&Path>,
+    model: ModelKind,
+    tolerances: Option<(f64, f64)>,
+    convergence_wingbeats: usize,
+    joint_feedback: danaus_analysis::torques::JointFeedback,
+    out: &Path,
+    figures: bool,
+    json: bool,
+) -> Result<()> {
+    let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
+    ui.warn_resolved(&resolved)?;
+    let integrator = crate::analysis::floquet_integrator(&resolved, tolerances);
+    ui.say(&format!(
+        "integrator: {:?}, rtol {:e}, atol {:e} ({})",
+        integrator.method,
+        integrator.rtol,
+        integrator.atol,
+        if tolerances.is_some() {
+            "--rtol/--atol"
+        } else {
+            "the scenario's [integrator], tightened to at most 1e-10 / 1e-12"
+        }
+    ));
+    let s = spinner(ui, &format!("Floquet analysis, {model}"));
+    let report = crate::analysis::run_floquet(
+        &resolved,
+        model,
+        convergence_wingbeats,
+        joint_feedback,
+        integrator,
+    );
+    s.finish_and_clear();
+    let report = report?;
+    let mut warnings = Vec::new();
+    let written = crate::analysis::write_floquet(out, &report, figures, &mut |w| warnings.push(w))?;
+    ui.warn_all(&warnings)?;
+    if json {
+        let value: serde_json::Value =
+            serde_json::from_str(&crate::analysis::floquet_json(&report)?)
+                .map_err(|e| Error::Invalid(format!("floquet report to JSON: {e}")))?;
+        return print_json(value, &written);
+    }
+    ui.say(&report.render_table());
+    list_written(ui, out, &written);
+    Ok(())
+}
