@@ -24,7 +24,8 @@ fn trim_62() -> &'static (danaus::Resolved, danaus::control::Trimmed) {
     })
 }
 
-fn danaus(args: &[&str], out: Option<&Path>) -> Output {
+/// Runs the binary with `args` (and `--out out` when given).
+pub(super) fn danaus(args: &[&str], out: Option<&Path>) -> Output {
     let mut c = Command::new(env!("CARGO_BIN_EXE_danaus"));
     c.args(args);
     if let Some(o) = out {
@@ -33,12 +34,13 @@ fn danaus(args: &[&str], out: Option<&Path>) -> Output {
     c.output().unwrap()
 }
 
-fn json(path: &Path) -> serde_json::Value {
+/// The JSON document in `path`.
+pub(super) fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 /// The first and last rows of a CSV as maps column -> value.
-fn first_last(path: &Path) -> (Vec<String>, Vec<f64>, Vec<f64>) {
+pub(super) fn first_last(path: &Path) -> (Vec<String>, Vec<f64>, Vec<f64>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
     let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();

@@ -2,17 +2,7 @@
 //! command line; `trim.json` carries the joint means, and the trimmed scenario (model (57)
 //! on the trimmed kinematics) returns to its start after one wingbeat.
 
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn danaus(args: &[&str], out: Option<&Path>) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_danaus"));
-    c.args(args);
-    if let Some(o) = out {
-        c.arg("--out").arg(o);
-    }
-    c.output().unwrap()
-}
+use super::control_cli::{danaus, first_last, json};
 
 /// A cheap spec: the (62) trim of the recorded forward flight (`trim --model thorax`,
 /// seconds), whose `trimmed.toml` is the start of `trim --model full` (the (62) orbit is a
@@ -41,8 +31,7 @@ fn trim_of_the_full_model_and_its_trimmed_scenario_return_after_one_wingbeat() {
         Some(&out),
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let t: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("trim.json")).unwrap()).unwrap();
+    let t = json(&out.join("trim.json"));
     let tolerance = 1e-7;
     let residual = t["residual"].as_f64().unwrap();
     assert!(residual < tolerance, "{residual}");
@@ -72,13 +61,7 @@ fn trim_of_the_full_model_and_its_trimmed_scenario_return_after_one_wingbeat() {
         Some(&sim),
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let text = std::fs::read_to_string(sim.join("trajectory.csv")).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
-        .collect();
-    let (first, last) = (&rows[0], &rows[rows.len() - 1]);
+    let (header, first, last) = first_last(&sim.join("trajectory.csv"));
     let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
     let bound = tolerance + 200.0 * 1e-9 * 10.0;
     for c in [
