@@ -109,12 +109,9 @@ struct Parameter {
 /// Reads a C3D file into a trial.
 ///
 /// # Errors
-/// [`MocapError::Io`] if the file cannot be read, otherwise as [`parse_c3d`].
+/// As [`crate::input::read_file`], otherwise as [`parse_c3d`].
 pub fn read_c3d(path: &Path) -> Result<Trial> {
-    let bytes = std::fs::read(path).map_err(|source| MocapError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = crate::input::read_file(path, crate::input::MAX_FILE_BYTES)?;
     parse_c3d(&bytes, &path.display().to_string())
 }
 
@@ -207,13 +204,29 @@ pub fn parse_c3d(data: &[u8], source_name: &str) -> Result<Trial> {
         ));
     }
     labels.truncate(n_points);
-    let labels: Vec<String> = labels
-        .into_iter()
-        .map(|l| match l.rsplit_once(':') {
-            Some((_, n)) => n.to_string(),
-            None => l,
-        })
-        .collect();
+    // `Subject:Marker` labels: one subject per trial, as the CSV reader requires.
+    let mut subject: Option<String> = None;
+    let mut names = Vec::with_capacity(labels.len());
+    for label in labels {
+        let (sub, name) = match label.rsplit_once(':') {
+            Some((s, n)) => (Some(s.trim().to_string()), n.trim().to_string()),
+            None => (None, label),
+        };
+        match (&subject, sub) {
+            (Some(first), Some(other)) if *first != other => {
+                return Err(b.err(
+                    p0,
+                    format!(
+                        "POINT:LABELS has markers of two subjects, {first:?} and {other:?} (at {other}:{name}); export one subject per file"
+                    ),
+                ));
+            }
+            (None, Some(other)) => subject = Some(other),
+            _ => {}
+        }
+        names.push(name);
+    }
+    let labels = names;
     let unit = match get("POINT", "UNITS").map(strings) {
         Some(u) if !u.is_empty() => LengthUnit::parse(&u[0])
             .ok_or_else(|| b.err(p0, format!("POINT:UNITS {:?} is not mm, cm or m", u[0])))?,
@@ -224,8 +237,15 @@ pub fn parse_c3d(data: &[u8], source_name: &str) -> Result<Trial> {
     } else {
         PointFormat::Integer
     };
-    if !(rate.is_finite() && rate > 0.0) {
-        return Err(b.err(20, format!("point rate {rate} is not positive")));
+    if !(crate::trial::MIN_RATE..=crate::trial::MAX_RATE).contains(&(rate as f64)) {
+        return Err(b.err(
+            20,
+            format!(
+                "point rate {rate} Hz is outside {}..={} Hz (trial::MIN_RATE, MAX_RATE)",
+                crate::trial::MIN_RATE,
+                crate::trial::MAX_RATE
+            ),
+        ));
     }
     if data_start == 0 {
         return Err(b.err(16, "data section block number is 0"));
@@ -245,6 +265,7 @@ pub fn parse_c3d(data: &[u8], source_name: &str) -> Result<Trial> {
             expected: format!("{n_frames} frames of {n_points} points ({needed} bytes in all)"),
         });
     }
+    crate::trial::check_size(source_name, n_frames as u64, n_points as u64)?;
     let mut positions = vec![Vec::with_capacity(n_frames); n_points];
     let metres = unit.to_metres();
     let abs_scale = scale.abs() as f64;
@@ -286,7 +307,9 @@ pub fn parse_c3d(data: &[u8], source_name: &str) -> Result<Trial> {
             }
         }
     }
-    Trial::new(source_name, rate as f64, first_frame, labels, positions)
+    let mut trial = Trial::new(source_name, rate as f64, first_frame, labels, positions)?;
+    trial.subject = subject;
+    Ok(trial)
 }
 
 /// Character-array parameter as strings (one per column of the first dimension).

@@ -104,6 +104,26 @@ pub enum MocapError {
         /// The warning.
         warning: String,
     },
+    /// The path is not a regular file (a directory, device, FIFO or socket): such a file
+    /// may never end (`/dev/zero`) or block, so the readers refuse it before reading.
+    #[error("{path}: not a regular file ({kind}); give the path of a trial file")]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+        /// What it is instead (`directory`, `character device`, `FIFO`, ...).
+        kind: String,
+    },
+    /// The markers do not sit where their roles in the marker set put them on the body
+    /// (swapped roles, or a marker whose coordinates are in another unit).
+    #[error("{source_name}: {role}: {reason}")]
+    Anatomy {
+        /// File name or other description of the input.
+        source_name: String,
+        /// The role (or roles) concerned, e.g. `left_wing/right_wing` or `marker A2`.
+        role: String,
+        /// What is wrong, with the measured numbers.
+        reason: String,
+    },
     /// The input exceeds a reader's size limit (checked before allocating for it).
     #[error("{source_name}: more {what} than the limit of {limit}")]
     TooLarge {
@@ -125,8 +145,10 @@ pub enum MocapError {
         name: String,
     },
     /// A marker the marker set needs is not in the trial at all.
-    #[error("required marker {name:?} ({role}) is not in the trial")]
+    #[error("{source_name}: required marker {name:?} ({role}) is not in the trial")]
     MissingMarker {
+        /// The trial (file name or other description).
+        source_name: String,
         /// The label.
         name: String,
         /// Its role in the marker set.
@@ -179,8 +201,11 @@ pub enum MocapError {
         reason: String,
     },
     /// A fit or estimate failed (too few samples, singular system, no convergence).
-    #[error("fit of {series}: {reason}")]
+    #[error("{}fit of {series}: {reason}", prefix(source_name))]
     Fit {
+        /// The trial the series comes from; empty where the fit was given bare samples
+        /// ([`crate::fourier`]), filled in by [`crate::fit_kinematics`].
+        source_name: String,
         /// The series (e.g. `phi`).
         series: String,
         /// Why.
@@ -204,6 +229,34 @@ pub enum MocapError {
         /// Why.
         reason: String,
     },
+}
+
+/// `"name: "` for a non-empty source name, nothing otherwise.
+fn prefix(source_name: &str) -> String {
+    if source_name.is_empty() {
+        String::new()
+    } else {
+        format!("{source_name}: ")
+    }
+}
+
+impl MocapError {
+    /// The error with `source_name` filled in where it names no trial yet (a
+    /// [`MocapError::Fit`] from the Fourier routines, which see bare samples).
+    pub fn in_source(self, source_name: &str) -> Self {
+        match self {
+            Self::Fit {
+                source_name: s,
+                series,
+                reason,
+            } if s.is_empty() => Self::Fit {
+                source_name: source_name.to_string(),
+                series,
+                reason,
+            },
+            other => other,
+        }
+    }
 }
 
 /// Shorthand for results of this crate.

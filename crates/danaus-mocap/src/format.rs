@@ -87,12 +87,11 @@ pub fn parse_trial(bytes: &[u8], source_name: &str) -> Result<(TrialFormat, Tria
 /// ```
 ///
 /// # Errors
-/// [`MocapError::Io`] if the file cannot be read, otherwise as [`parse_trial`].
+/// As [`crate::input::read_file`] ([`MocapError::Io`], [`MocapError::NotAFile`] for a
+/// directory, device or FIFO, [`MocapError::TooLarge`] past
+/// [`crate::input::MAX_FILE_BYTES`]), otherwise as [`parse_trial`].
 pub fn read_trial(path: &Path) -> Result<Trial> {
-    let bytes = std::fs::read(path).map_err(|source| MocapError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = crate::input::read_file(path, crate::input::MAX_FILE_BYTES)?;
     let (format, mut trial) = parse_trial(&bytes, &path.display().to_string())?;
     let extension = path
         .extension()

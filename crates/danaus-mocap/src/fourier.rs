@@ -122,6 +122,7 @@ fn lstsq(a: &DMatrix<f64>, y: &DVector<f64>) -> Option<DVector<f64>> {
 
 fn check(t: &[f64], spec: &SeriesSpec) -> Result<()> {
     let fail = |reason: String| MocapError::Fit {
+        source_name: String::new(),
         series: spec.name.to_string(),
         reason,
     };
@@ -155,6 +156,7 @@ pub fn fit_fixed_frequency(t: &[f64], spec: &SeriesSpec, frequency: f64) -> Resu
     let a = design(t, spec.multiple * frequency, spec.order);
     let y = DVector::from_column_slice(spec.values);
     let c = lstsq(&a, &y).ok_or_else(|| MocapError::Fit {
+        source_name: String::new(),
         series: spec.name.to_string(),
         reason: format!("the design matrix is singular at f = {frequency} Hz"),
     })?;
@@ -246,6 +248,7 @@ pub fn fit_common_frequency(
     }
     let name = specs.iter().map(|s| s.name).collect::<Vec<_>>().join("+");
     let fail = |reason: String| MocapError::Fit {
+        source_name: String::new(),
         series: name.clone(),
         reason,
     };

@@ -178,17 +178,77 @@ impl KinematicsFit {
 /// ```
 ///
 /// # Errors
-/// [`MocapError::InvalidArgument`] for `psi_harmonic` 0, [`MocapError::Fit`] for a trial
-/// without duration or a failed fit, and, when the trial was processed in strict mode,
+/// [`MocapError::InvalidArgument`] for `psi_harmonic` 0 or a harmonic at or above the
+/// Nyquist frequency ([`FitOrders::check_nyquist`], before the fit at the lowest admissible
+/// frequency and after it at the fitted one), [`MocapError::Fit`] naming the trial for a
+/// trial without duration or a failed fit, and, when the trial was processed in strict mode,
 /// [`MocapError::Strict`] for a fit below [`MIN_PHI_R_SQUARED`] or
 /// [`MIN_FLAPPING_AMPLITUDE_DEG`].
 pub fn fit_kinematics(trial: &ProcessedTrial, orders: &FitOrders) -> Result<KinematicsFit> {
-    if orders.psi_harmonic == 0 {
-        return Err(MocapError::InvalidArgument {
-            name: "psi_harmonic".into(),
-            reason: "must be >= 1".into(),
-        });
+    let duration = trial.frames.last().map_or(0.0, |f| f.time);
+    orders.validate(trial.rate, duration)?;
+    fit_checked(trial, orders).map_err(|e| e.in_source(&trial.source))
+}
+
+impl FitOrders {
+    /// Each fitted series with its number of harmonics and harmonic multiple `m`: its top
+    /// harmonic oscillates at `N m f`.
+    fn series(&self) -> [(&'static str, usize, f64); 5] {
+        [
+            ("phi", self.phi, 1.0),
+            ("theta", self.theta, 1.0),
+            ("psi_harmonic", self.psi, self.psi_harmonic as f64),
+            ("thorax_pitch", self.thorax_pitch, 1.0),
+            ("abdomen_pitch", self.abdomen_pitch, 1.0),
+        ]
     }
+
+    /// Checks that every harmonic the fit puts in a series lies below the Nyquist
+    /// frequency `rate / 2` at the wingbeat frequency `f` (Hz): `N m f < rate / 2`. Above
+    /// it the samples cannot tell the harmonic from a lower one (aliasing), and the fitted
+    /// coefficients mean nothing.
+    ///
+    /// # Errors
+    /// [`MocapError::InvalidArgument`] naming the series' option (`phi`, ...,
+    /// `psi_harmonic`) with the harmonic's frequency and the Nyquist frequency.
+    pub fn check_nyquist(&self, rate: f64, f: f64) -> Result<()> {
+        let nyquist = rate / 2.0;
+        for (name, order, multiple) in self.series() {
+            let top = order as f64 * multiple * f;
+            if top >= nyquist {
+                return Err(MocapError::InvalidArgument {
+                    name: name.into(),
+                    reason: format!(
+                        "harmonic {order} x {multiple} of f = {f:.4} Hz is {top:.4e} Hz, at or above the Nyquist frequency {nyquist} Hz of {rate} Hz data"
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks the orders for a trial sampled at `rate` (Hz) lasting `duration` (s) before
+    /// any fit: `psi_harmonic >= 1`, and [`FitOrders::check_nyquist`] at the lowest
+    /// wingbeat frequency the fit searches, `1.5 / duration` (1.5 periods in the record):
+    /// an order that fails there fails at every admissible `f`.
+    ///
+    /// # Errors
+    /// [`MocapError::InvalidArgument`] naming the option.
+    pub fn validate(&self, rate: f64, duration: f64) -> Result<()> {
+        if self.psi_harmonic == 0 {
+            return Err(MocapError::InvalidArgument {
+                name: "psi_harmonic".into(),
+                reason: "must be >= 1".into(),
+            });
+        }
+        if duration > 0.0 {
+            self.check_nyquist(rate, 1.5 / duration)?;
+        }
+        Ok(())
+    }
+}
+
+fn fit_checked(trial: &ProcessedTrial, orders: &FitOrders) -> Result<KinematicsFit> {
     let t = trial.times();
     let deg = |get: fn(&crate::pipeline::FrameRecord) -> f64| -> Vec<f64> {
         trial.series(get).into_iter().map(f64::to_degrees).collect()
@@ -201,6 +261,7 @@ pub fn fit_kinematics(trial: &ProcessedTrial, orders: &FitOrders) -> Result<Kine
     let duration = t.last().copied().unwrap_or(0.0);
     if duration <= 0.0 {
         return Err(MocapError::Fit {
+            source_name: String::new(),
             series: "phi".into(),
             reason: "the trial has no duration".into(),
         });
@@ -217,6 +278,7 @@ pub fn fit_kinematics(trial: &ProcessedTrial, orders: &FitOrders) -> Result<Kine
         spec("abdomen_pitch", &theta_a, orders.abdomen_pitch, 1.0),
     ];
     let (f, _) = fit_common_frequency(&t, &specs[..1], f0)?;
+    orders.check_nyquist(trial.rate, f)?;
     let fits = specs
         .iter()
         .map(|s| fit_fixed_frequency(&t, s, f))

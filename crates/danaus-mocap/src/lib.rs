@@ -8,6 +8,8 @@
 //!
 //! Readers and data:
 //! - [`format`]: [`read_trial`], any of the three formats, told apart by their content.
+//! - [`input`]: the bounded file read every reader uses (regular files only, at most
+//!   [`input::MAX_FILE_BYTES`]).
 //! - [`trial`]: the trial model (labels, rate, frames, positions in metres with gaps as
 //!   `None`, never NaN).
 //! - [`vicon_csv`]: the VICON Nexus Trajectories CSV reader (all export variants).
@@ -54,6 +56,7 @@ pub mod format;
 pub mod fourier;
 pub mod gaps;
 pub mod geometry;
+pub mod input;
 pub mod kinematics_fit;
 pub mod marker_set;
 pub mod output;
@@ -65,7 +68,9 @@ pub mod trial;
 pub mod vicon_csv;
 pub mod xlsx;
 
+mod checks;
 mod error;
+mod xlsx_limits;
 
 pub use c3d::{parse_c3d, read_c3d};
 pub use error::{MocapError, Result};

@@ -10,7 +10,14 @@
 //! left_hindwing = ["LHW1"]     # optional
 //! hindwings_in_wing_plane = false
 //! thorax_spacing = [0.001, 0.02]  # plausible T1-T2 distance (m); optional
+//! marker_reach = 0.1           # farthest plausible marker from the thorax centre (m); optional
 //! ```
+//!
+//! The roles are checked against the body they imply (`crate::process_trial`): the
+//! abdomen must lie behind the thorax (`thorax_front` ahead of `thorax_back`), the right
+//! wing's markers on the body's right and the left wing's on its left, and every marker
+//! within `marker_reach` of the thorax; otherwise a [`MocapError::Anatomy`] names the
+//! roles.
 //!
 //! The order of the wing markers fixes the sign of the wing normal: for the right wing the
 //! normal `r_z` has a non-negative dot product with the polygon normal
@@ -51,6 +58,12 @@ pub struct MarkerSet {
     /// ([`MocapError::ImplausibleScale`]). Default [`MONARCH_THORAX_SPACING`].
     #[serde(default = "monarch_thorax_spacing")]
     pub thorax_spacing: [f64; 2],
+    /// The largest plausible median distance (m) of any marker of the set from the thorax
+    /// centre (the midpoint of `thorax_front` and `thorax_back`); a marker beyond it is
+    /// taken to be in another length unit than the rest ([`MocapError::Anatomy`]).
+    /// Default [`MONARCH_MARKER_REACH`].
+    #[serde(default = "monarch_marker_reach")]
+    pub marker_reach: f64,
 }
 
 /// The Monarch's plausible thorax-marker distance, 1 to 20 mm: the recorded trial has
@@ -61,6 +74,18 @@ pub const MONARCH_THORAX_SPACING: [f64; 2] = [1e-3, 2e-2];
 
 fn monarch_thorax_spacing() -> [f64; 2] {
     MONARCH_THORAX_SPACING
+}
+
+/// The Monarch's marker reach, 0.1 m: a marker on the body lies within a wing length
+/// plus half a thorax of the thorax centre (61 mm + 7 mm, paper Table 1: span `l` =
+/// 61 mm, `h_B` = 14.6 mm), and 0.1 m leaves half as much again for where the markers
+/// sit. A marker whose coordinates are in metres or centimetres under a millimetre row
+/// lands at a thousandth or tenth of its lab position, near the lab origin, as far from
+/// the body as the flight is from that origin (metres in a capture volume).
+pub const MONARCH_MARKER_REACH: f64 = 0.1;
+
+fn monarch_marker_reach() -> f64 {
+    MONARCH_MARKER_REACH
 }
 
 impl Default for MarkerSet {
@@ -98,6 +123,7 @@ impl MarkerSet {
             left_hindwing: s(&["LHW1"]),
             hindwings_in_wing_plane: false,
             thorax_spacing: MONARCH_THORAX_SPACING,
+            marker_reach: MONARCH_MARKER_REACH,
         }
     }
 
@@ -126,6 +152,12 @@ impl MarkerSet {
         if !(min > 0.0 && min < max && max.is_finite()) {
             return Err(MocapError::MarkerSet(format!(
                 "thorax_spacing [{min}, {max}] is not a positive interval"
+            )));
+        }
+        if !(self.marker_reach > max && self.marker_reach.is_finite()) {
+            return Err(MocapError::MarkerSet(format!(
+                "marker_reach {} m is not finite and above the largest thorax spacing {max} m",
+                self.marker_reach
             )));
         }
         if self.abdomen.len() != 2 {
@@ -196,6 +228,7 @@ impl MarkerSet {
             trial
                 .marker_index(name)
                 .ok_or_else(|| MocapError::MissingMarker {
+                    source_name: trial.source.clone(),
                     name: name.clone(),
                     role: role.to_string(),
                 })

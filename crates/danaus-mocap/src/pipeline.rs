@@ -4,6 +4,7 @@
 
 use danaus_lie::{WingAngles, WingSide};
 
+use crate::checks::{BodyOffsets, check_marker_reach, check_thorax_spacing};
 use crate::gaps::{GapReport, fill_gaps};
 use crate::geometry::{
     Alignment, LabVertical, ThoraxFrame, abdomen_attitude, pitch_of, relative_pitch_of,
@@ -47,6 +48,11 @@ pub struct PipelineOptions {
     /// quality checks) into a [`MocapError::Strict`] error; default `false`, the warnings are
     /// then listed in [`ProcessedTrial::warnings`] and `KinematicsFit::warnings`.
     pub strict: bool,
+    /// Check that the marker roles fit the body they imply ([`MocapError::Anatomy`]: the
+    /// abdomen behind the thorax, the right wing on the body's right, the left on its
+    /// left); default `true`. `false` only to process a deliberately mirrored trial (a
+    /// mirror image puts the right wing on the left).
+    pub check_roles: bool,
 }
 
 impl Default for PipelineOptions {
@@ -60,6 +66,7 @@ impl Default for PipelineOptions {
             gravity: 9.81,
             thorax_frame: ThoraxFrame::Orthonormal,
             strict: false,
+            check_roles: true,
         }
     }
 }
@@ -188,6 +195,9 @@ pub(crate) fn warn(
 /// [`MocapError::MissingMarker`] for an absent role, [`MocapError::UnfilledGap`] for a
 /// required marker's gap longer than `max_gap`, [`MocapError::ImplausibleScale`] when the
 /// thorax markers' spacing does not fit the marker set (a wrong units row),
+/// [`MocapError::Anatomy`] for a marker beyond [`MarkerSet::marker_reach`] (one marker in
+/// another unit) or roles the body contradicts (abdomen ahead of the thorax: thorax
+/// markers swapped; right wing on the left: wings swapped),
 /// [`MocapError::DegenerateAxis`] / [`MocapError::DegeneratePlane`] naming the frame,
 /// [`MocapError::Fit`] when the stroke plane is undefined, [`MocapError::Angles`],
 /// [`MocapError::InvalidArgument`] for bad options or fewer than 3 frames, and in strict
@@ -203,6 +213,7 @@ pub fn process_trial(
         warn(&mut warnings, options.strict, &trial.source, w.clone())?;
     }
     check_thorax_spacing(trial, set, idx.thorax_front, idx.thorax_back)?;
+    check_marker_reach(trial, set, idx.thorax_front, idx.thorax_back)?;
     let mut filled = trial.clone();
     let gaps = fill_gaps(&mut filled, options.max_gap)?;
     let mut required = vec![idx.thorax_front, idx.thorax_back];
@@ -217,6 +228,28 @@ pub fn process_trial(
                 last_frame: g.last_frame,
             });
         }
+    }
+    for g in &gaps.gaps {
+        let what = if g.filled {
+            "filled by the cubic spline".to_string()
+        } else {
+            format!(
+                "left unfilled (longer than {} frames, or at an end; the marker is not required)",
+                options.max_gap
+            )
+        };
+        warn(
+            &mut warnings,
+            options.strict,
+            &trial.source,
+            format!(
+                "marker {}: frames {}..={} ({} frames) missing, {what}",
+                g.marker,
+                g.first_frame,
+                g.last_frame,
+                g.len()
+            ),
+        )?;
     }
     let n = filled.n_frames();
     if n < 3 {
@@ -238,6 +271,7 @@ pub fn process_trial(
         q_l: Mat3,
     }
     let mut raw = Vec::with_capacity(n);
+    let mut offsets = BodyOffsets::default();
     for k in 0..n {
         let frame = filled.frame_number(k);
         let p = |m: usize| alignment.apply(&at(m, k));
@@ -247,6 +281,14 @@ pub fn process_trial(
         let abdomen = abdomen_attitude(kind, &p(idx.abdomen[0]), &p(idx.abdomen[1]), &t2, frame)?;
         let right: Vec<Vec3> = idx.right_wing.iter().map(|&m| p(m)).collect();
         let left: Vec<Vec3> = idx.left_wing.iter().map(|&m| p(m)).collect();
+        offsets.push(
+            &x,
+            &r.column(0).into_owned(),
+            &r.column(1).into_owned(),
+            [&p(idx.abdomen[0]), &p(idx.abdomen[1])],
+            &right,
+            &left,
+        );
         let w_r = wing_attitude(kind, WingSide::Right, &x, &right, frame)?;
         let w_l = wing_attitude(kind, WingSide::Left, &x, &left, frame)?;
         raw.push(Raw {
@@ -258,6 +300,9 @@ pub fn process_trial(
         });
     }
 
+    if options.check_roles {
+        offsets.check(&trial.source, set)?;
+    }
     let stroke_plane = match options.stroke_plane {
         StrokePlaneChoice::Given(plane) => plane,
         StrokePlaneChoice::Fit => {
@@ -265,7 +310,7 @@ pub fn process_trial(
                 .iter()
                 .flat_map(|f| [f.q_r.column(1).into_owned(), f.q_l.column(1).into_owned()])
                 .collect();
-            fit_stroke_plane(&dirs)?
+            fit_stroke_plane(&dirs).map_err(|e| e.in_source(&trial.source))?
         }
     };
     let correction = stroke_plane.correction();
@@ -380,34 +425,6 @@ pub fn process_trial(
         warnings,
         strict: options.strict,
     })
-}
-
-/// The median distance of the thorax markers over the frames where both are present must
-/// lie in the marker set's [`MarkerSet::thorax_spacing`]: a units row that says `m` over
-/// millimetres moves it 1000-fold, `cm` 10-fold.
-fn check_thorax_spacing(trial: &Trial, set: &MarkerSet, front: usize, back: usize) -> Result<()> {
-    let mut d: Vec<f64> = trial.positions[front]
-        .iter()
-        .zip(&trial.positions[back])
-        .filter_map(|(a, b)| Some((a.as_ref()? - b.as_ref()?).norm()))
-        .collect();
-    if d.is_empty() {
-        return Ok(());
-    }
-    let mid = d.len() / 2;
-    let (_, &mut spacing, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
-    let [min, max] = set.thorax_spacing;
-    if !(min..=max).contains(&spacing) {
-        return Err(MocapError::ImplausibleScale {
-            source_name: trial.source.clone(),
-            front: set.thorax_front.clone(),
-            back: set.thorax_back.clone(),
-            spacing,
-            min,
-            max,
-        });
-    }
-    Ok(())
 }
 
 /// The inverse of eqs. (3), (6) read off the entries of `m = exp(beta e2^)^T q` as

@@ -80,6 +80,7 @@ pub fn fit_stroke_plane<'a>(directions: impl IntoIterator<Item = &'a Vec3>) -> R
     let eigenvalues = order.map(|i| eig.eigenvalues[i]);
     if count < 3 || eigenvalues[1].is_nan() || eigenvalues[1] <= 1e-9 * eigenvalues[2] {
         return Err(MocapError::Fit {
+            source_name: String::new(),
             series: "stroke plane".into(),
             reason: format!("the wing directions of {count} samples do not span a plane"),
         });

@@ -3,6 +3,69 @@
 
 use crate::{MocapError, Result, Vec3};
 
+/// The lowest sampling rate accepted (Hz). A trial samples a wingbeat of about 10 Hz
+/// (Monarch) many times per period; 1 Hz leaves room for any slow recording of a body's
+/// path while refusing a rate such as `1e-300` Hz, which is a misread.
+pub const MIN_RATE: f64 = 1.0;
+
+/// The highest sampling rate accepted (Hz). Motion-capture cameras record at up to a few
+/// kHz (and high-speed video at tens of kHz); 100 kHz refuses a rate such as `1e30` Hz.
+pub const MAX_RATE: f64 = 1e5;
+
+/// The most frames a trial may span, from its first to its last frame number (gaps
+/// included): 500 000, 41 minutes at 200 Hz, where one wingbeat trial lasts seconds.
+/// With [`MAX_SAMPLES`] it bounds the memory of reading and processing a trial (the
+/// pipeline keeps about 1 KB per frame, 0.5 GB at this limit).
+pub const MAX_FRAMES: usize = 500_000;
+
+/// The most marker samples (markers times frames, gaps included) a trial may hold:
+/// 6 million, 12 markers for [`MAX_FRAMES`] frames (each sample takes 32 bytes, and the
+/// pipeline holds two copies: 0.4 GB).
+pub const MAX_SAMPLES: usize = 6_000_000;
+
+/// Checks a trial's size against [`MAX_FRAMES`] and [`MAX_SAMPLES`] before anything of
+/// that size is allocated.
+///
+/// # Errors
+/// [`MocapError::TooLarge`] naming `source_name` and the limit.
+pub fn check_size(source_name: &str, frames: u64, markers: u64) -> Result<()> {
+    let too_large = |what: &str, limit: usize| MocapError::TooLarge {
+        source_name: source_name.to_string(),
+        what: what.to_string(),
+        limit,
+    };
+    if frames > MAX_FRAMES as u64 {
+        return Err(too_large(
+            &format!("frames ({frames} from the first to the last frame number)"),
+            MAX_FRAMES,
+        ));
+    }
+    if frames.saturating_mul(markers) > MAX_SAMPLES as u64 {
+        return Err(too_large(
+            &format!("marker samples ({markers} markers x {frames} frames)"),
+            MAX_SAMPLES,
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a sampling rate (Hz) against [`MIN_RATE`]..=[`MAX_RATE`].
+///
+/// # Errors
+/// [`MocapError::Format`] (line 0) naming `source_name`, the rate and the range.
+pub fn check_rate(source_name: &str, rate: f64) -> Result<()> {
+    if !(MIN_RATE..=MAX_RATE).contains(&rate) {
+        return Err(MocapError::Format {
+            source_name: source_name.to_string(),
+            line: 0,
+            reason: format!(
+                "sampling rate {rate} Hz is outside {MIN_RATE}..={MAX_RATE} Hz (trial::MIN_RATE, MAX_RATE)"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Length unit of a coordinate column, as the file's units row names it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LengthUnit {
@@ -57,13 +120,14 @@ pub struct Trial {
 }
 
 impl Trial {
-    /// Builds a trial and checks its invariants: a positive finite rate, unique non-empty
-    /// labels, one position column per marker of equal length, finite coordinates within
+    /// Builds a trial and checks its invariants: a rate within [`MIN_RATE`]..=[`MAX_RATE`],
+    /// unique non-empty labels, one position column per marker of equal length, at most
+    /// [`MAX_FRAMES`] frames and [`MAX_SAMPLES`] samples, finite coordinates within
     /// [`crate::vicon_csv::MAX_COORDINATE`].
     ///
     /// # Errors
-    /// [`MocapError::Format`] (line 0) naming the broken invariant, or
-    /// [`MocapError::DuplicateMarker`].
+    /// [`MocapError::Format`] (line 0) naming the broken invariant,
+    /// [`MocapError::TooLarge`], or [`MocapError::DuplicateMarker`].
     pub fn new(
         source: impl Into<String>,
         rate: f64,
@@ -77,9 +141,7 @@ impl Trial {
             line: 0,
             reason,
         };
-        if !(rate.is_finite() && rate > 0.0) {
-            return Err(bad(format!("sampling rate {rate} is not positive")));
-        }
+        check_rate(&source, rate)?;
         if markers.len() != positions.len() {
             return Err(bad(format!(
                 "{} marker labels but {} position columns",
@@ -101,6 +163,7 @@ impl Trial {
             }
         }
         let n = positions.first().map_or(0, Vec::len);
+        check_size(&source, n as u64, markers.len() as u64)?;
         for (name, column) in markers.iter().zip(&positions) {
             if column.len() != n {
                 return Err(bad(format!(

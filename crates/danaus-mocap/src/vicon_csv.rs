@@ -42,12 +42,10 @@ pub const MAX_COORDINATE: f64 = 1e3;
 /// Reads a VICON Trajectories CSV file. Positions are converted to metres.
 ///
 /// # Errors
-/// [`MocapError::Io`] if the file cannot be read, otherwise as [`parse_vicon_csv`].
+/// As [`crate::input::read_file`] (not a regular file, more than
+/// [`crate::input::MAX_FILE_BYTES`]), otherwise as [`parse_vicon_csv`].
 pub fn read_vicon_csv(path: &Path) -> Result<Trial> {
-    let bytes = std::fs::read(path).map_err(|source| MocapError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = crate::input::read_file(path, crate::input::MAX_FILE_BYTES)?;
     parse_vicon_csv(
         &String::from_utf8_lossy(&bytes),
         &path.display().to_string(),
@@ -198,14 +196,10 @@ impl Table<'_> {
                 Ok(self.cells(i))
             }
         };
-        // Rate row: "200,Hz", "200" or "200 Hz".
+        // Rate row: "200,Hz", "200" or "200 Hz" (or kHz).
         let rate_line = title + 1;
         let cells = need(rate_line, "the frame-rate row")?;
-        let rate_text = cells[0].trim_end_matches(|c: char| c.is_ascii_alphabetic() || c == ' ');
-        let rate = self
-            .number(rate_text)
-            .filter(|r| *r > 0.0)
-            .ok_or_else(|| self.non_numeric(rate_line, 0, "frame rate".into(), cells[0]))?;
+        let rate = self.rate(rate_line, &cells)?;
         // Marker names.
         let names_line = title + 2;
         let cells = need(names_line, "the marker-name row")?;
@@ -269,6 +263,15 @@ impl Table<'_> {
                     format!("sub frame {sub}: only sub frame 0 is supported"),
                 ));
             }
+            // The span this row makes (gaps included), checked before any of it is
+            // allocated; going back and jumping too far are the errors below.
+            if let Some(first) = first_frame
+                && frame > last_frame
+                && frame - last_frame <= MAX_FRAME_JUMP
+            {
+                crate::trial::check_size(self.source_name, (frame - first + 1) as u64, n as u64)
+                    .map_err(|e| self.at_line(row, e))?;
+            }
             match first_frame {
                 None => first_frame = Some(frame),
                 Some(_) if frame <= last_frame => {
@@ -291,7 +294,7 @@ impl Table<'_> {
                         frame - 1
                     ));
                     for column in positions.iter_mut() {
-                        column.extend(std::iter::repeat_n(None, (frame - last_frame - 1) as usize));
+                        column.resize(column.len() + (frame - last_frame - 1) as usize, None);
                     }
                 }
                 Some(_) => {}
@@ -346,20 +349,32 @@ impl Table<'_> {
         Ok(trial)
     }
 
-    /// A blank line at `row` ends the table only if what follows is another section or
-    /// nothing; a data row after it, or a second `Trajectories` section, is an error.
+    /// A blank line at `row` ends the table only if what follows is nothing or the title
+    /// line of another section (a non-numeric first cell and nothing else, as `Devices`);
+    /// anything else after it (a data row, a frame number like `98.0`, an empty frame
+    /// cell, a repeated header block) is an error, as is a second `Trajectories` section.
     fn check_table_end(&self, row: usize) -> Result<()> {
         let next = (row + 1..self.lines.len()).find(|&i| !self.blank(i));
-        if let Some(i) = next
-            && self.cells(i)[0].parse::<i64>().is_ok()
-        {
-            return Err(self.format(
-                row,
-                format!(
-                    "blank line inside the data rows (they continue at line {}); VICON exports have none",
-                    i + 1
-                ),
-            ));
+        if let Some(i) = next {
+            let cells = self.cells(i);
+            let title = !cells[0].is_empty()
+                && self.number(cells[0]).is_none()
+                && cells[1..].iter().all(|c| c.is_empty());
+            if !title {
+                let what = if cells[0].parse::<i64>().is_ok() {
+                    "a data row"
+                } else {
+                    "not a section title"
+                };
+                return Err(self.format(
+                    row,
+                    format!(
+                        "blank line inside the data rows (they continue at line {}, {what}: {:?}); VICON exports have none",
+                        i + 1,
+                        abbreviate(self.lines[i])
+                    ),
+                ));
+            }
         }
         if let Some(i) = self.find_section(row) {
             return Err(self.format(
@@ -368,6 +383,84 @@ impl Table<'_> {
             ));
         }
         Ok(())
+    }
+
+    /// The sampling rate of the rate row `cells` (Hz): a number, then a unit `Hz` or
+    /// `kHz` (any case) in the same cell (`200 Hz`) or the next (`200,Hz`), or no unit
+    /// (Hz); nothing else on the row. Within [`crate::trial::MIN_RATE`]..=[`MAX_RATE`].
+    ///
+    /// [`MAX_RATE`]: crate::trial::MAX_RATE
+    fn rate(&self, row: usize, cells: &[&str]) -> Result<f64> {
+        let first = cells[0];
+        let unit_cell = cells.get(1).copied().unwrap_or("");
+        // The unit in the first cell is its trailing letters, unless the next cell has it
+        // (then the first must be a number alone: `2e,Hz` is no rate).
+        let (number, unit) = if unit_cell.is_empty() {
+            let letters = first.len()
+                - first
+                    .trim_end_matches(|c: char| c.is_ascii_alphabetic())
+                    .len();
+            let (number, unit) = first.split_at(first.len() - letters);
+            (number.trim(), unit)
+        } else if first.ends_with(|c: char| c.is_ascii_alphabetic())
+            && self.number(first).is_none()
+            && self
+                .number(
+                    first
+                        .trim_end_matches(|c: char| c.is_ascii_alphabetic())
+                        .trim(),
+                )
+                .is_some()
+            && first
+                .trim_end_matches(|c: char| c.is_ascii_alphabetic())
+                .ends_with(' ')
+        {
+            return Err(self.format(
+                row,
+                format!("two units for the frame rate, in {first:?} and {unit_cell:?}"),
+            ));
+        } else {
+            (first, unit_cell)
+        };
+        if let Some(c) = cells.iter().skip(2).position(|c| !c.is_empty()) {
+            return Err(self.format(
+                row,
+                format!(
+                    "column {}: unexpected {:?} on the frame-rate row",
+                    c + 3,
+                    cells[c + 2]
+                ),
+            ));
+        }
+        let scale = match unit.to_ascii_lowercase().as_str() {
+            "" | "hz" => 1.0,
+            "khz" => 1e3,
+            _ => {
+                return Err(self.format(
+                    row,
+                    format!("unknown frame-rate unit {unit:?} (expected Hz or kHz)"),
+                ));
+            }
+        };
+        let value = self
+            .number(number)
+            .ok_or_else(|| self.non_numeric(row, 0, "frame rate".into(), first))?;
+        let rate = value * scale;
+        crate::trial::check_rate(self.source_name, rate).map_err(|e| self.at_line(row, e))?;
+        Ok(rate)
+    }
+
+    /// A line-0 error of a trial-level check, placed at `row`.
+    fn at_line(&self, row: usize, e: MocapError) -> MocapError {
+        match e {
+            MocapError::Format { reason, .. } => self.format(row, reason),
+            MocapError::TooLarge { what, limit, .. } => MocapError::TooLarge {
+                source_name: format!("{}: line {}", self.source_name, row + 1),
+                what,
+                limit,
+            },
+            other => other,
+        }
     }
 
     fn integer(&self, row: usize, column: usize, field: &str, text: &str) -> Result<i64> {
@@ -481,5 +574,13 @@ impl Table<'_> {
             }
         }
         Ok(())
+    }
+}
+
+/// The first 80 characters of a line, for an error message.
+fn abbreviate(line: &str) -> String {
+    match line.char_indices().nth(80) {
+        Some((at, _)) => format!("{}...", &line[..at]),
+        None => line.to_string(),
     }
 }

@@ -18,30 +18,91 @@ pub const MAX_COLUMNS: u32 = 2 + 3 * 1000;
 /// Most non-empty cells read (a 12-marker trial at 200 Hz for 20 minutes).
 pub const MAX_CELLS: usize = 10_000_000;
 
+/// The resource limits of the .xlsx reader, checked while the archive is inflated (a zip
+/// declares its sizes, but nothing makes them true, so every limit counts the bytes that
+/// really come out). [`XlsxLimits::default`] holds the documented values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct XlsxLimits {
+    /// Most bytes all parts of the workbook may inflate to (default 1 GiB: a sheet of
+    /// [`MAX_CELLS`] cells of about 40 bytes of XML each takes 0.4 GB).
+    pub unzipped_bytes: u64,
+    /// Most bytes the shared-string table (`xl/sharedStrings.xml`) may inflate to; it is
+    /// held in memory whole (default 64 MiB).
+    pub shared_strings_bytes: u64,
+    /// Most entries of the shared-string table (default 1 000 000: a VICON table's texts
+    /// are its titles, labels and units, a few per marker).
+    pub shared_strings: usize,
+    /// Most bytes of text between two tags of any part (default 64 KiB), which bounds every
+    /// single cell value, an inline string as well as a shared one; a VICON cell holds a
+    /// number or a label of a few bytes.
+    pub text_run: usize,
+    /// Most non-empty cells (default [`MAX_CELLS`]).
+    pub cells: usize,
+    /// Most bytes of the table as CSV text, empty cells' delimiters included (default
+    /// [`crate::input::MAX_FILE_BYTES`], the CSV reader's own file limit).
+    pub table_bytes: usize,
+}
+
+impl Default for XlsxLimits {
+    fn default() -> Self {
+        Self {
+            unzipped_bytes: 1 << 30,
+            shared_strings_bytes: 64 << 20,
+            shared_strings: 1_000_000,
+            text_run: 64 << 10,
+            cells: MAX_CELLS,
+            table_bytes: crate::input::MAX_FILE_BYTES as usize,
+        }
+    }
+}
+
 /// Reads a trial from an .xlsx file: `sheet` by name, or the first worksheet.
 ///
 /// # Errors
-/// [`MocapError::Io`] if the file cannot be read, otherwise as [`parse_vicon_xlsx`].
+/// As [`crate::input::read_file`] (not a regular file, more than
+/// [`crate::input::MAX_FILE_BYTES`]), otherwise as [`parse_vicon_xlsx`].
 pub fn read_vicon_xlsx(path: &Path, sheet: Option<&str>) -> Result<Trial> {
-    let bytes = std::fs::read(path).map_err(|source| MocapError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = crate::input::read_file(path, crate::input::MAX_FILE_BYTES)?;
     parse_vicon_xlsx(&bytes, &path.display().to_string(), sheet)
 }
 
-/// Parses the bytes of an .xlsx workbook; `source_name` appears in errors.
+/// Parses the bytes of an .xlsx workbook with the default [`XlsxLimits`]; `source_name`
+/// appears in errors.
 ///
-/// The cells are streamed, and a cell beyond [`MAX_ROWS`] or [`MAX_COLUMNS`], or more than
+/// The archive is inflated once, counting, before calamine reads it ([`XlsxLimits`]); then
+/// the cells are streamed, and a cell beyond [`MAX_ROWS`] or [`MAX_COLUMNS`], or more than
 /// [`MAX_CELLS`] cells, is an error before anything of that size is allocated: a text row
-/// costs only as many bytes as its own last cell's column.
+/// costs only as many bytes as its own last cell's column. Two cells at the same
+/// reference are an error naming it (their texts would run together, `568` and `1` as
+/// `5681`).
 ///
 /// # Errors
 /// [`MocapError::Format`] (line 0) for a workbook calamine cannot read or a missing sheet,
-/// [`MocapError::TooLarge`] past a limit, otherwise as [`crate::parse_vicon_csv`] with the sheet's
-/// row numbers as lines (the CSV rules, except that a row may omit its trailing empty
-/// cells, which a spreadsheet does not store).
+/// (the sheet's row) for a repeated cell reference, [`MocapError::TooLarge`] past a limit,
+/// otherwise as [`crate::parse_vicon_csv`] with the sheet's row numbers as lines (the CSV
+/// rules, except that a row may omit its trailing empty cells, which a spreadsheet does
+/// not store).
 pub fn parse_vicon_xlsx(bytes: &[u8], source_name: &str, sheet: Option<&str>) -> Result<Trial> {
+    parse_vicon_xlsx_with(bytes, source_name, sheet, &XlsxLimits::default())
+}
+
+/// [`parse_vicon_xlsx`] with the given limits.
+///
+/// ```
+/// use danaus_mocap::xlsx::{XlsxLimits, parse_vicon_xlsx_with};
+/// let tight = XlsxLimits { unzipped_bytes: 10, ..XlsxLimits::default() };
+/// let not_zip = parse_vicon_xlsx_with(b"PK\x03\x04", "t.xlsx", None, &tight);
+/// assert!(not_zip.is_err());
+/// ```
+///
+/// # Errors
+/// As [`parse_vicon_xlsx`].
+pub fn parse_vicon_xlsx_with(
+    bytes: &[u8],
+    source_name: &str,
+    sheet: Option<&str>,
+    limits: &XlsxLimits,
+) -> Result<Trial> {
     let format = |reason: String| MocapError::Format {
         source_name: source_name.to_string(),
         line: 0,
@@ -52,6 +113,7 @@ pub fn parse_vicon_xlsx(bytes: &[u8], source_name: &str, sheet: Option<&str>) ->
         what: what.to_string(),
         limit,
     };
+    crate::xlsx_limits::check_archive(bytes, source_name, limits)?;
     let mut book: Xlsx<_> = Xlsx::new(Cursor::new(bytes))
         .map_err(|e| format(format!("not a readable .xlsx workbook: {e}")))?;
     let name = match sheet {
@@ -65,7 +127,9 @@ pub fn parse_vicon_xlsx(bytes: &[u8], source_name: &str, sheet: Option<&str>) ->
     let mut reader = book
         .worksheet_cells_reader(&name)
         .map_err(|e| format(format!("worksheet {name:?}: {e}")))?;
-    let mut cells: Vec<(u32, u32, String)> = Vec::new();
+    // Cell texts in one arena, cells as (row, column, start, end) into it.
+    let mut arena = String::new();
+    let mut cells: Vec<(u32, u32, usize, usize)> = Vec::new();
     while let Some(cell) = reader
         .next_cell()
         .map_err(|e| format(format!("worksheet {name:?}: {e}")))?
@@ -81,27 +145,74 @@ pub fn parse_vicon_xlsx(bytes: &[u8], source_name: &str, sheet: Option<&str>) ->
         if text.is_empty() {
             continue;
         }
-        if cells.len() == MAX_CELLS {
-            return Err(too_large("non-empty cells", MAX_CELLS));
+        if cells.len() == limits.cells {
+            return Err(too_large("non-empty cells", limits.cells));
         }
-        cells.push((row, col, text));
+        if arena.len() + text.len() > limits.table_bytes {
+            return Err(too_large("bytes of cell text", limits.table_bytes));
+        }
+        let start = arena.len();
+        arena.push_str(&text);
+        cells.push((row, col, start, arena.len()));
     }
-    cells.sort_by_key(|&(row, col, _)| (row, col));
+    cells.sort_by_key(|&(row, col, _, _)| (row, col));
+    if let Some(w) = cells
+        .windows(2)
+        .find(|w| (w[0].0, w[0].1) == (w[1].0, w[1].1))
+    {
+        let (row, col) = (w[0].0, w[0].1);
+        return Err(MocapError::Format {
+            source_name: source_name.to_string(),
+            line: row as usize + 1,
+            reason: format!(
+                "cell {}{} appears twice (holding {:?} and {:?}); a cell reference may occur once",
+                column_name(col),
+                row + 1,
+                &arena[w[0].2..w[0].3],
+                &arena[w[1].2..w[1].3]
+            ),
+        });
+    }
     let mut text = String::new();
     let mut at = (0u32, 0u32);
-    for (row, col, cell) in &cells {
-        while at.0 < *row {
+    for &(row, col, start, end) in &cells {
+        // Rows and columns skipped become delimiters: bounded before they are written.
+        let gap = if at.0 < row {
+            (row - at.0) as usize + col as usize
+        } else {
+            (col - at.1) as usize
+        };
+        if text.len() + gap + (end - start) + 1 > limits.table_bytes {
+            return Err(too_large(
+                "bytes of the table as CSV text",
+                limits.table_bytes,
+            ));
+        }
+        while at.0 < row {
             text.push('\n');
             at = (at.0 + 1, 0);
         }
-        while at.1 < *col {
+        while at.1 < col {
             text.push(',');
             at.1 += 1;
         }
-        text.push_str(cell);
+        text.push_str(&arena[start..end]);
     }
+    drop(arena);
     text.push('\n');
     crate::vicon_csv::parse_table(&text, source_name, true)
+}
+
+/// The spreadsheet name of 0-based column `col` (`A`, ..., `Z`, `AA`, ...).
+fn column_name(col: u32) -> String {
+    let mut name = Vec::new();
+    let mut c = col as u64 + 1;
+    while c > 0 {
+        name.push(b'A' + ((c - 1) % 26) as u8);
+        c = (c - 1) / 26;
+    }
+    name.reverse();
+    String::from_utf8(name).expect("ASCII letters")
 }
 
 /// A cell as the CSV export would have written it (delimiters inside text are blanked so

@@ -7,6 +7,7 @@ mod suite {
     mod csv_reader;
     mod formats;
     mod fuzz_corpus;
+    mod hostile;
     mod numerics;
     mod output;
     mod recorded_trial;

@@ -202,7 +202,7 @@ fn duplicate_marker_names_are_an_error() {
 fn missing_required_marker_is_an_error() {
     let t = parse_vicon_csv(SMALL, "small.csv").unwrap();
     match process_trial(&t, &MarkerSet::monarch(), &PipelineOptions::default()) {
-        Err(MocapError::MissingMarker { name, role }) => {
+        Err(MocapError::MissingMarker { name, role, .. }) => {
             assert_eq!((name.as_str(), role.as_str()), ("A1", "abdomen"))
         }
         other => panic!("{other:?}"),

@@ -377,8 +377,11 @@ fn mirror_image_gives_the_printed_sign_pattern() {
             p.z = -p.z;
         }
     }
+    // A mirror image puts the right wing on the body's left: the role check would
+    // (rightly) refuse it.
     let options = PipelineOptions {
         vertical: LabVertical::ZDown,
+        check_roles: false,
         ..PipelineOptions::default()
     };
     let m = process_trial(&mirrored, &MarkerSet::monarch(), &options).unwrap();

@@ -47,7 +47,9 @@ fn xlsx_errors_name_the_sheet_row() {
 }
 
 /// A cell far out (ALL99000, the 27 KB workbook that took 3.2 GB through a dense range)
-/// costs only its own row: the trial reads as without it. Cells beyond the row or column
+/// costs only its own row: the reader reaches it (and, as it follows blank rows without
+/// being a section title, refuses it naming its row, rather than dropping it unseen as
+/// it once did). Cells beyond the row or column
 /// limit are errors naming the limit, before any allocation of that size. (Rows past
 /// Excel's 1 048 576, which [`MAX_ROWS`] also guards, calamine rejects itself.)
 #[test]
@@ -56,8 +58,13 @@ fn far_cells_are_bounded_before_allocation() {
     spec.n_frames = 10;
     let csv = write_vicon_csv(&generate_trial(&spec).unwrap()).replace("\r\n", "\n");
     let plain = parse_vicon_xlsx(&xlsx_from_csv(&csv), "t", None).unwrap();
+    assert_eq!(plain.n_frames(), 10);
     let far = xlsx_with_extra(&csv, &[(98_999, 999, "1")]);
-    assert_eq!(parse_vicon_xlsx(&far, "t", None).unwrap(), plain);
+    let err = parse_vicon_xlsx(&far, "t", None).unwrap_err();
+    assert!(
+        matches!(err, MocapError::Format { ref reason, .. } if reason.contains("line 99000")),
+        "{err}"
+    );
     let err = parse_vicon_xlsx(
         &xlsx_with_extra(&csv, &[(20, MAX_COLUMNS as usize, "1")]),
         "big.xlsx",
