@@ -24,7 +24,18 @@
 //! - a second `Trajectories` section, or markers of two subjects (`A:T1`, `B:T1`), is a
 //!   [`MocapError::Format`]: one trial of one subject per file;
 //! - a coordinate beyond [`MAX_COORDINATE`] (1 km) is a [`MocapError::OutOfRange`] naming
-//!   the cell, before it can overflow a wing-plane fit.
+//!   the cell, before it can overflow a wing-plane fit;
+//! - after a blank line only the end of the file or a section title (a non-numeric first
+//!   cell alone on its line) may follow: a row such as `98.0,0,...`, `,0,...` or a repeated
+//!   header row is a [`MocapError::Format`] naming both lines;
+//! - the rate row's unit is `Hz` or `kHz` (or absent: Hz), anything else an error, and the
+//!   rate lies within [`crate::trial::MIN_RATE`]..=[`crate::trial::MAX_RATE`];
+//! - the frame span (gaps included) is checked against [`crate::trial::MAX_FRAMES`] and
+//!   [`crate::trial::MAX_SAMPLES`] before a gap is allocated ([`MocapError::TooLarge`]
+//!   naming the line).
+//!
+//! Reading is one pass over the lines (time and memory linear in the file);
+//! [`read_vicon_csv`] reads at most [`crate::input::MAX_FILE_BYTES`] of a regular file.
 
 use std::path::Path;
 

@@ -487,3 +487,76 @@ fn xlsx_inflated_bytes_strings_and_shared_strings_are_bounded() {
     };
     assert!(parse_vicon_xlsx_with(&book, "over.xlsx", None, &tiny).is_err());
 }
+
+/// The recorded trial's text with the coordinates of `marker` divided by `factor` (the
+/// marker written in another unit than its units row says), written into `dir`.
+#[cfg(danaus_shared)]
+fn recorded_with(
+    dir: &std::path::Path,
+    name: &str,
+    edit: impl Fn(&str) -> String,
+) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(env!("DANAUS_TRIAL_196")).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, edit(&text)).unwrap();
+    path
+}
+
+/// The issue's cases on a copy of the recorded trial (trial 196): LW1 in metres and A2 in
+/// centimetres under the "mm" row, the wings swapped, and a blank line with `98.0` after
+/// it; each an error naming the file, where they once gave a 31.3 deg flapping amplitude,
+/// a 108.3 deg abdomen pitch, a 180.7 deg mean stroke and 50 of the 99 frames.
+#[test]
+#[cfg_attr(
+    not(danaus_shared),
+    ignore = "needs ../shared/data (the recorded trial)"
+)]
+fn the_recorded_trial_with_the_issues_edits_is_refused() {
+    #[cfg(danaus_shared)]
+    {
+        let dir = tempfile::tempdir().unwrap();
+        let scaled = |marker: &'static str, factor: f64| {
+            move |text: &str| {
+                let lines: Vec<&str> = text.lines().collect();
+                let names: Vec<&str> = lines[2].split(',').collect();
+                let col = names.iter().position(|c| *c == marker).unwrap();
+                let mut out: Vec<String> = lines[..5].iter().map(|l| l.to_string()).collect();
+                for line in &lines[5..] {
+                    let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
+                    for c in &mut cells[col..col + 3] {
+                        *c = format!("{}", c.parse::<f64>().unwrap() / factor);
+                    }
+                    out.push(cells.join(","));
+                }
+                out.join("\n") + "\n"
+            }
+        };
+        let options = PipelineOptions::default();
+        for (marker, factor) in [("LW1", 1000.0), ("A2", 10.0)] {
+            let path = recorded_with(dir.path(), "units.csv", scaled(marker, factor));
+            let trial = read_trial(&path).unwrap();
+            let err = process_trial(&trial, &MarkerSet::monarch(), &options).unwrap_err();
+            assert!(
+                matches!(err, MocapError::Anatomy { ref role, .. } if role.contains(marker)),
+                "{err}"
+            );
+            assert!(err.to_string().contains("units.csv"), "{err}");
+        }
+        let trial = read_trial(&recorded_with(dir.path(), "plain.csv", str::to_string)).unwrap();
+        let mut wings = MarkerSet::monarch();
+        std::mem::swap(&mut wings.right_wing, &mut wings.left_wing);
+        assert!(matches!(
+            process_trial(&trial, &wings, &options),
+            Err(MocapError::Anatomy { .. })
+        ));
+        assert!(process_trial(&trial, &MarkerSet::monarch(), &options).is_ok());
+        let path = recorded_with(dir.path(), "blank.csv", |text| {
+            let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+            lines[5 + 50] = lines[5 + 50].replacen("98,", "98.0,", 1);
+            lines.insert(5 + 50, String::new());
+            lines.join("\n") + "\n"
+        });
+        let err = read_trial(&path).unwrap_err();
+        assert!(matches!(err, MocapError::Format { line: 56, .. }), "{err}");
+    }
+}
