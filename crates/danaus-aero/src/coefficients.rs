@@ -11,6 +11,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::AeroError;
 
+pub mod lifting_line;
+
+pub use lifting_line::{
+    FittedRange, LiftingLineSuction, helmbold_lift_slope, mean_tip_speed, wing_reynolds_number,
+};
+
 /// A lift/drag coefficient model: `C_L(alpha)` and `C_D(alpha)`, alpha in radians.
 pub trait ForceCoefficients {
     /// Lift coefficient `C_L(alpha)` of eq. (23).
@@ -374,6 +380,9 @@ pub enum CoefficientModel {
     Tabulated(Tabulated),
     /// [`SignedTabulated`] (over the signed angle, for cambered wings).
     SignedTabulated(SignedTabulated),
+    /// [`LiftingLineSuction`] (from first principles for the wing's aspect ratio; TOML
+    /// `model = "lifting-line"`).
+    LiftingLine(LiftingLineSuction),
 }
 
 impl Default for CoefficientModel {
@@ -417,6 +426,22 @@ impl CoefficientModel {
             }
             Self::Tabulated(t) => t.validate(),
             Self::SignedTabulated(t) => t.validate(),
+            Self::LiftingLine(m) => m.validate(),
+        }
+    }
+
+    /// The ranges a fitted model was measured in, for a warning when a scenario runs it
+    /// elsewhere: the Sane-Dickinson fit, and the Berman-Wang fruit-fly values taken from
+    /// the same robotic-wing data, give [`FittedRange::ROBOTIC_FRUIT_FLY`]; the other
+    /// Berman-Wang species and the tables carry no recorded range (`None`), and the
+    /// first-principles [`LiftingLineSuction`] is not a fit (`None`).
+    pub fn fitted_range(&self) -> Option<FittedRange> {
+        match self {
+            Self::SaneDickinson(_) => Some(FittedRange::ROBOTIC_FRUIT_FLY),
+            Self::BermanWang(m) if *m == BermanWang::FRUIT_FLY => {
+                Some(FittedRange::ROBOTIC_FRUIT_FLY)
+            }
+            _ => None,
         }
     }
 }
@@ -429,6 +454,7 @@ impl ForceCoefficients for CoefficientModel {
             Self::BermanWang(m) => m.lift(alpha),
             Self::Tabulated(m) => m.lift(alpha),
             Self::SignedTabulated(m) => m.lift(alpha),
+            Self::LiftingLine(m) => m.lift(alpha),
         }
     }
     #[inline]
@@ -438,6 +464,7 @@ impl ForceCoefficients for CoefficientModel {
             Self::BermanWang(m) => m.drag(alpha),
             Self::Tabulated(m) => m.drag(alpha),
             Self::SignedTabulated(m) => m.drag(alpha),
+            Self::LiftingLine(m) => m.drag(alpha),
         }
     }
     fn is_analytic(&self) -> bool {
@@ -446,6 +473,7 @@ impl ForceCoefficients for CoefficientModel {
             Self::BermanWang(m) => m.is_analytic(),
             Self::Tabulated(m) => m.is_analytic(),
             Self::SignedTabulated(m) => m.is_analytic(),
+            Self::LiftingLine(m) => m.is_analytic(),
         }
     }
     #[inline]
@@ -455,6 +483,7 @@ impl ForceCoefficients for CoefficientModel {
             Self::BermanWang(m) => m.signed(u1, u3),
             Self::Tabulated(m) => m.signed(u1, u3),
             Self::SignedTabulated(m) => m.signed(u1, u3),
+            Self::LiftingLine(m) => m.signed(u1, u3),
         }
     }
     fn is_signed(&self) -> bool {

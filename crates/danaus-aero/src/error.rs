@@ -67,4 +67,55 @@ pub enum AeroError {
     /// (see [`crate::AeroOptions::for_insect`]).
     #[error("insect description: {0}")]
     Species(#[from] danaus_morphology::MorphologyError),
+    /// An actuator disc ([`crate::induced::ActuatorDisc`]) or its inflow input is unusable.
+    #[error("induced flow `{field}` = {value}: {reason}")]
+    InvalidDisc {
+        /// The offending quantity (`disc.area`, `disc.normal`, `force`, ...).
+        field: &'static str,
+        /// The offending value (a norm for a vector).
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// The momentum balance of [`crate::induced::momentum_inflow`] did not converge within
+    /// `induced.max_iterations`.
+    #[error(
+        "induced flow: the momentum balance did not converge in {iterations} iterations \
+         (relative residual {residual:e}, `induced.tolerance` = {tolerance:e})"
+    )]
+    InflowNotConverged {
+        /// Iterations taken.
+        iterations: usize,
+        /// The last relative residual `|2 rho A |V + v_i| v_i - T| / T`.
+        residual: f64,
+        /// The requested tolerance.
+        tolerance: f64,
+    },
+    /// A slender body ([`crate::body::SlenderBody`]) or its flow input is unusable.
+    #[error("body aerodynamics `{field}` = {value}: {reason}")]
+    InvalidBody {
+        /// The offending quantity (`body.length`, `body.diameter`, `nu`, ...).
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// An option that must be resolved against the wing before a model is built is still
+    /// unset (see [`crate::AeroOptions::resolved_for_wing`]).
+    #[error("aero option `{field}` is not resolved: {reason}")]
+    Unresolved {
+        /// The option field, dotted path as in the TOML.
+        field: &'static str,
+        /// What to do about it.
+        reason: &'static str,
+    },
+    /// The `profile` key names no known profile ([`crate::AeroProfile`]).
+    #[error(
+        "aero option `profile` = {name:?}: unknown profile, expected one of \"paper\", \"as-run\", \"extended\""
+    )]
+    UnknownProfile {
+        /// The name given.
+        name: String,
+    },
 }

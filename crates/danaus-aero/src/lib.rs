@@ -66,8 +66,10 @@
 
 #![warn(missing_docs)]
 
+pub mod body;
 pub mod coefficient_table;
 pub mod coefficients;
+pub mod induced;
 pub mod model;
 pub mod options;
 pub mod quadrature;
@@ -76,14 +78,21 @@ pub mod velocity;
 
 mod error;
 
+pub use body::{BodyAeroOptions, BodyLoad, SlenderBody, body_load};
 pub use coefficient_table::CoefficientTable;
 pub use coefficients::{
-    BermanWang, CoefficientModel, ForceCoefficients, SaneDickinson, SignedTabulated, Tabulated,
+    BermanWang, CoefficientModel, FittedRange, ForceCoefficients, LiftingLineSuction,
+    SaneDickinson, SignedTabulated, Tabulated,
 };
 pub use error::AeroError;
+pub use induced::{
+    ActuatorDisc, DynamicInflow, InducedFlowOptions, InflowSolution, induced_power,
+    momentum_inflow, tandem_wake,
+};
 pub use model::QuasiSteadyModel;
 pub use options::{
-    AddedMassForm, AeroOptions, ChordwiseOptions, DEFAULT_NODES, SpanQuadrature, VelocityModel,
+    AddedMassForm, AeroOptions, AeroProfile, ChordwiseOptions, DEFAULT_NODES, SpanQuadrature,
+    VelocityModel,
 };
 pub use quadrature::{BladeElement, BladeElements, gauss_legendre};
 pub use state::{

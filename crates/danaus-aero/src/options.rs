@@ -1,10 +1,13 @@
 //! Model options, embeddable in a scenario TOML (`[aero]` table).
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use danaus_morphology::Insect;
+use danaus_morphology::{Insect, WingPlanform};
 
-use crate::{AeroError, CoefficientModel, quadrature::MAX_NODES};
+use crate::{
+    AeroError, BodyAeroOptions, CoefficientModel, InducedFlowOptions, LiftingLineSuction,
+    quadrature::MAX_NODES,
+};
 
 /// Default number of spanwise Gauss-Legendre nodes; see `docs/equations/danaus-aero.md`
 /// for the convergence study behind it.
@@ -62,9 +65,29 @@ pub enum AddedMassForm {
 
 /// Options of the quasi-steady model. Every field has a default (`AeroOptions::default()`
 /// is the paper's model for the Monarch); unknown TOML keys are rejected.
+///
+/// Read from TOML, the table starts from its `profile`'s options ([`AeroProfile`],
+/// default `"paper"`) and every key it gives overrides the profile's value (a sub-table
+/// key by key, except `coefficients`, which replaces the profile's whole):
+///
+/// ```
+/// use danaus_aero::{AeroOptions, AeroProfile, VelocityModel};
+/// let o: AeroOptions = toml::from_str("profile = \"as-run\"\nnodes = 30\n")?;
+/// assert_eq!(o.profile, AeroProfile::AsRun);
+/// assert!(!o.rotational_force); // from the profile
+/// assert_eq!(o.velocity, VelocityModel::FullAsPrinted);
+/// assert_eq!(o.nodes, 30); // the explicit key wins
+/// let e: AeroOptions = toml::from_str("profile = \"extended\"\n[induced]\ntolerance = 1e-10\n")?;
+/// assert!(e.induced.enabled && e.body.enabled && e.induced.tolerance == 1e-10);
+/// assert!(toml::from_str::<AeroOptions>("profile = \"fast\"").is_err());
+/// # Ok::<(), toml::de::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(remote = "Self", deny_unknown_fields, default)]
 pub struct AeroOptions {
+    /// The profile the other fields started from (default [`AeroProfile::Paper`]); a
+    /// record of what ran, written to the outputs.
+    pub profile: AeroProfile,
     /// Spanwise Gauss-Legendre nodes per smooth piece of the span (the whole span unless
     /// `split_span` cuts it; default [`DEFAULT_NODES`]); with
     /// [`SpanQuadrature::EqualStations`] the number of stations (at least 2).
@@ -106,6 +129,168 @@ pub struct AeroOptions {
     /// force on the span axis as the paper does. `wing_load` is not affected.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub chordwise: Option<ChordwiseOptions>,
+    /// The momentum-theory induced flow of each wing pair (TOML table `[aero.induced]`;
+    /// off by default).
+    pub induced: InducedFlowOptions,
+    /// The thorax's and abdomen's own aerodynamics (TOML table `[aero.body]`; off by
+    /// default).
+    pub body: BodyAeroOptions,
+}
+
+/// A named starting point of [`AeroOptions`] (TOML `profile`, kebab-case).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AeroProfile {
+    /// The model as the paper prints it, errata applied: `AeroOptions::default()`
+    /// (default).
+    #[default]
+    Paper,
+    /// The paper's model as its authors ran it: no rotational force, eq. (18) as printed,
+    /// the plain sum over 50 equal span stations (the aerodynamic choices of
+    /// `data/scenarios/monarch_paper_asrun.toml`; its hand-tuned kinematics and Table 1
+    /// wing mass centre belong to the kinematics and morphology).
+    AsRun,
+    /// Everything beyond the paper this crate has: the momentum induced flow, the body
+    /// aerodynamics and the first-principles coefficients [`LiftingLineSuction`] (whose
+    /// aspect ratio and Reynolds number are resolved against each wing,
+    /// [`AeroOptions::resolved_for_wing`]).
+    Extended,
+}
+
+impl AeroProfile {
+    /// The TOML name (`"paper"`, `"as-run"`, `"extended"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Paper => "paper",
+            Self::AsRun => "as-run",
+            Self::Extended => "extended",
+        }
+    }
+
+    /// The profile of a TOML name.
+    ///
+    /// # Errors
+    /// [`AeroError::UnknownProfile`].
+    pub fn from_name(name: &str) -> Result<Self, AeroError> {
+        match name {
+            "paper" => Ok(Self::Paper),
+            "as-run" => Ok(Self::AsRun),
+            "extended" => Ok(Self::Extended),
+            _ => Err(AeroError::UnknownProfile {
+                name: name.to_owned(),
+            }),
+        }
+    }
+
+    /// The options of the profile, before any explicit key.
+    pub fn options(self) -> AeroOptions {
+        let paper = AeroOptions::default();
+        match self {
+            Self::Paper => paper,
+            Self::AsRun => AeroOptions {
+                profile: self,
+                rotational_force: false,
+                velocity: VelocityModel::FullAsPrinted,
+                span_quadrature: SpanQuadrature::EqualStations,
+                nodes: 50,
+                ..paper
+            },
+            Self::Extended => AeroOptions {
+                profile: self,
+                coefficients: CoefficientModel::LiftingLine(LiftingLineSuction::default()),
+                induced: InducedFlowOptions {
+                    enabled: true,
+                    ..InducedFlowOptions::default()
+                },
+                body: BodyAeroOptions {
+                    enabled: true,
+                    ..BodyAeroOptions::default()
+                },
+                ..paper
+            },
+        }
+    }
+}
+
+impl Serialize for AeroOptions {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        AeroOptions::serialize(self, serializer)
+    }
+}
+
+impl<'de> Deserialize<'de> for AeroOptions {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let given = toml::Table::deserialize(deserializer)?;
+        AeroOptions::from_table(given).map_err(serde::de::Error::custom)
+    }
+}
+
+/// `base` with every key of `over` put over it: sub-tables key by key, except
+/// `coefficients`, which is replaced whole (its keys belong to its `model`).
+fn overlay(base: &mut toml::Table, over: toml::Table) {
+    for (key, value) in over {
+        match (base.get_mut(&key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) if key != "coefficients" => {
+                overlay(b, o)
+            }
+            (_, value) => {
+                base.insert(key, value);
+            }
+        }
+    }
+}
+
+impl AeroOptions {
+    /// The options of a TOML table: its `profile`'s ([`AeroProfile::options`]) with every
+    /// given key over them. The error is one line naming the key.
+    fn from_table(mut given: toml::Table) -> Result<AeroOptions, String> {
+        let one_line = |e: &dyn std::fmt::Display| {
+            e.to_string()
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let profile = match given.remove("profile") {
+            None => AeroProfile::Paper,
+            Some(toml::Value::String(name)) => {
+                AeroProfile::from_name(&name).map_err(|e| one_line(&e))?
+            }
+            Some(other) => {
+                return Err(format!(
+                    "aero option `profile`: expected a string (\"paper\", \"as-run\", \"extended\"), got {other}"
+                ));
+            }
+        };
+        let mut table = toml::Table::try_from(profile.options()).map_err(|e| one_line(&e))?;
+        table.remove("profile");
+        overlay(&mut table, given);
+        let mut options =
+            AeroOptions::deserialize(toml::Value::Table(table)).map_err(|e| one_line(&e))?;
+        options.profile = profile;
+        Ok(options)
+    }
+
+    /// The options with what depends on the wing filled in: the first-principles
+    /// coefficients' unset aspect ratio (the planform's `l^2 / S`, eq. 11) and Reynolds
+    /// number (`reynolds`, e.g. [`crate::coefficients::wing_reynolds_number`] at the mean
+    /// wingtip speed). Other options are returned unchanged. One call per wing pair.
+    pub fn resolved_for_wing(&self, planform: &WingPlanform, reynolds: f64) -> AeroOptions {
+        let mut out = self.clone();
+        if let CoefficientModel::LiftingLine(m) = &self.coefficients {
+            out.coefficients =
+                CoefficientModel::LiftingLine(m.resolved(planform.aspect_ratio(), reynolds));
+        }
+        out
+    }
+
+    /// A one-line warning when the coefficient model is a fit
+    /// ([`CoefficientModel::fitted_range`]) and the wing (`planform`, at `reynolds`) lies
+    /// outside the ranges it was fitted in; `None` otherwise.
+    pub fn fitted_range_warning(&self, planform: &WingPlanform, reynolds: f64) -> Option<String> {
+        self.coefficients
+            .fitted_range()?
+            .warning(reynolds, planform.aspect_ratio())
+    }
 }
 
 /// The chordwise points of application of the blade-element forces, each a fraction of the
@@ -140,6 +325,7 @@ impl Default for ChordwiseOptions {
 impl Default for AeroOptions {
     fn default() -> Self {
         Self {
+            profile: AeroProfile::Paper,
             nodes: DEFAULT_NODES,
             split_span: true,
             coefficients: CoefficientModel::default(),
@@ -153,6 +339,8 @@ impl Default for AeroOptions {
             rotational_drag: false,
             rotational_drag_coefficient: 3.4,
             chordwise: None,
+            induced: InducedFlowOptions::default(),
+            body: BodyAeroOptions::default(),
         }
     }
 }
@@ -170,6 +358,7 @@ fn coefficients_error(insect: &Insect) -> Option<AeroError> {
         "berman-wang" => value.try_into::<crate::BermanWang>().map(|_| ()),
         "tabulated" => value.try_into::<crate::Tabulated>().map(|_| ()),
         "signed-tabulated" => value.try_into::<crate::SignedTabulated>().map(|_| ()),
+        "lifting-line" => value.try_into::<crate::LiftingLineSuction>().map(|_| ()),
         _ => return None,
     };
     let e = result.err()?;
@@ -281,6 +470,8 @@ impl AeroOptions {
             fraction("chordwise.cp_slope", c.cp_offset + 0.5 * c.cp_slope)?;
             fraction("chordwise.rotational_point", c.rotational_point)?;
         }
+        self.induced.validate()?;
+        self.body.validate()?;
         self.coefficients.validate()
     }
 }
