@@ -25,8 +25,9 @@
 //! The forces act along the air's relative velocity, so they take energy from the motion
 //! relative to the air and never give it (the tests check it). A body rotating with
 //! angular velocity `omega` sees `V(s) = V - omega x (s e1)` along its axis; the
-//! cross-flow load is then integrated over the length by an 8-point Gauss rule, which gives
-//! its moment about the centre.
+//! cross-flow load is then integrated over the length by 8-point Gauss rules on the two
+//! pieces either side of the station where the cross-flow is smallest, which gives its
+//! moment about the centre.
 
 use danaus_lie::Vec3;
 use danaus_morphology::Insect;
@@ -240,7 +241,8 @@ impl SlenderBody {
     /// [`Self::load`] for a body also rotating at `angular_velocity` (rad/s, body frame):
     /// the air's velocity relative to the axis point `s e1` is
     /// `air_velocity - angular_velocity x (s e1)`, the cross-flow drag is integrated over
-    /// the length (8-point Gauss rule), and the moment about the centre is that of the
+    /// the length (8-point Gauss rules either side of the station of least cross-flow),
+    /// and the moment about the centre is that of the
     /// slices. Never allocates.
     pub fn load_rotating(
         &self,
@@ -280,11 +282,23 @@ impl SlenderBody {
             // Uniform cross-flow: the closed form, acting at the centre.
             cross = slice(0.0) * l;
         } else {
-            for &(x, w) in &GAUSS8 {
-                for s in [-half * x, half * x] {
-                    let f = slice(s) * (half * w);
-                    cross += f;
-                    moment += Vec3::new(s, 0.0, 0.0).cross(&f);
+            // V_c(s) = V_c(0) + s b is affine in s; |V_c| has its minimum (a kink where it
+            // reaches zero) at s*, so the length is cut there and each piece gets its own
+            // rule (smooth inside, an integrable end-point kink at most).
+            let b = Vec3::new(0.0, -angular_velocity.z, angular_velocity.y);
+            let b2 = b.norm_squared();
+            let star = (-(air_velocity.y * b.y + air_velocity.z * b.z) / b2).clamp(-half, half);
+            for (lo, hi) in [(-half, star), (star, half)] {
+                let (mid, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+                if h <= 0.0 {
+                    continue;
+                }
+                for &(x, w) in &GAUSS8 {
+                    for s in [mid - h * x, mid + h * x] {
+                        let f = slice(s) * (h * w);
+                        cross += f;
+                        moment += Vec3::new(s, 0.0, 0.0).cross(&f);
+                    }
                 }
             }
         }

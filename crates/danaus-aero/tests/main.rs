@@ -4,11 +4,15 @@ mod suite {
     mod added_mass;
     mod affine;
     mod as_run;
+    mod body_aero;
     mod chordwise;
     pub mod common;
+    mod induced;
+    mod lifting_line;
     mod monarch;
     mod no_alloc;
     mod physics;
+    mod profiles;
     mod signed;
     mod species;
     mod twist;

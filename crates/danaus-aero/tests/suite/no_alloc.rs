@@ -62,3 +62,45 @@ fn wing_load_does_not_allocate() {
         assert!(allocations() > after && !d.elements.is_empty());
     }
 }
+
+#[test]
+fn induced_flow_body_loads_and_the_lifting_line_model_do_not_allocate() {
+    use danaus_aero::body::{AIR_KINEMATIC_VISCOSITY, SlenderBody};
+    use danaus_aero::induced::{ActuatorDisc, DynamicInflow, InducedFlowOptions, momentum_inflow};
+    use danaus_aero::{CoefficientModel, LiftingLineSuction};
+    let disc = ActuatorDisc::swept(0.061, 2.0, Vec3::new(0.3, 0.0, -1.0)).unwrap();
+    let dynamic = DynamicInflow::new(disc);
+    let insect = danaus_morphology::Insect::monarch();
+    let bodies = [
+        SlenderBody::thorax(&insect).unwrap(),
+        SlenderBody::abdomen(&insect).unwrap(),
+    ];
+    let options = AeroOptions {
+        coefficients: CoefficientModel::LiftingLine(LiftingLineSuction::default()),
+        ..AeroOptions::default()
+    }
+    .resolved_for_wing(&monarch_wing(), 3000.0);
+    let model = QuasiSteadyModel::new(&monarch_wing(), RHO, options).unwrap();
+    let (thorax, wing) = trajectory(WingSide::Right, 0.01);
+    let o = InducedFlowOptions::default();
+    let before = allocations();
+    let mut sum = 0.0;
+    for k in 0..50 {
+        let air = Vec3::new(-0.05 * k as f64, 0.0, 0.1);
+        let force = Vec3::new(1e-4, 0.0, -2e-3);
+        let s = momentum_inflow(&disc, &force, &air, RHO, &o).unwrap();
+        sum += s.velocity.norm() + dynamic.rate(&s.velocity, &force, &air, RHO).norm();
+        for b in &bodies {
+            let l = b.load_rotating(
+                &air,
+                &Vec3::new(0.0, 10.0, 1.0),
+                RHO,
+                AIR_KINEMATIC_VISCOSITY,
+            );
+            sum += l.force.norm() + l.moment.norm();
+        }
+        sum += model.wing_load(&thorax, &wing, &air).force.norm();
+    }
+    assert_eq!(allocations() - before, 0, "the new terms allocated");
+    assert!(sum > 0.0);
+}
