@@ -1,6 +1,8 @@
 //! One wing evaluation of the quasi-steady model at 8, 16 and 50 spanwise nodes, with the
 //! default split span (the state below has both sign changes inside the span, so three
-//! pieces) and with the fixed rule.
+//! pieces) and with the fixed rule; the new terms of issue 20: the momentum inflow, the
+//! slender-body load and the lifting-line coefficients (alone and in a wing load, beside
+//! the Sane-Dickinson fit).
 
 use std::hint::black_box;
 
@@ -63,5 +65,80 @@ fn bench_wing_load(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_wing_load);
+fn bench_new_terms(c: &mut Criterion) {
+    use danaus_aero::body::{AIR_KINEMATIC_VISCOSITY, SlenderBody};
+    use danaus_aero::induced::{ActuatorDisc, InducedFlowOptions, momentum_inflow};
+    use danaus_aero::{CoefficientModel, ForceCoefficients, LiftingLineSuction};
+    let insect = Insect::monarch();
+    let disc = ActuatorDisc::swept(0.061, 2.0, Vec3::new(0.4, 0.0, -1.0)).expect("valid disc");
+    let force = Vec3::new(2e-4, 0.0, -2.5e-3);
+    let air = Vec3::new(-1.0, 0.0, 0.3);
+    let options = InducedFlowOptions::default();
+    let mut group = c.benchmark_group("issue20");
+    group.bench_function("momentum_inflow", |b| {
+        b.iter(|| {
+            momentum_inflow(
+                black_box(&disc),
+                black_box(&force),
+                black_box(&air),
+                1.225,
+                &options,
+            )
+        })
+    });
+    let abdomen = SlenderBody::abdomen(&insect).expect("valid body");
+    group.bench_function("body_load", |b| {
+        b.iter(|| abdomen.load(black_box(&air), 1.225, AIR_KINEMATIC_VISCOSITY))
+    });
+    group.bench_function("body_load_rotating", |b| {
+        b.iter(|| {
+            abdomen.load_rotating(
+                black_box(&air),
+                black_box(&Vec3::new(0.0, 12.0, 0.0)),
+                1.225,
+                AIR_KINEMATIC_VISCOSITY,
+            )
+        })
+    });
+    let ll = LiftingLineSuction::default().resolved(insect.wing().aspect_ratio(), 3000.0);
+    group.bench_function("lifting_line_coefficients", |b| {
+        b.iter(|| {
+            let a = black_box(0.7);
+            ll.lift(a) + ll.drag(a)
+        })
+    });
+    let angles = WingAngles::new(0.6, 0.4, -0.05);
+    let rates = WingAngles::new(-30.0, 20.0, 5.0);
+    let thorax = ThoraxState {
+        velocity: Vec3::new(1.0, 0.0, -0.3),
+        ..ThoraxState::at_rest()
+    };
+    let wing_state = WingState {
+        side: WingSide::Right,
+        root: insect.right_wing_root(),
+        attitude: wing::attitude(WingSide::Right, 0.44, &angles),
+        angular_velocity: wing::angular_velocity(WingSide::Right, &angles, &rates),
+        angular_acceleration: Vec3::zeros(),
+    };
+    for (name, coefficients) in [
+        ("wing_load_sane_dickinson", CoefficientModel::default()),
+        ("wing_load_lifting_line", CoefficientModel::LiftingLine(ll)),
+    ] {
+        let model = QuasiSteadyModel::new(
+            insect.wing(),
+            insect.air_density,
+            AeroOptions {
+                coefficients,
+                ..AeroOptions::default()
+            },
+        )
+        .expect("valid options");
+        group.bench_function(name, |b| {
+            b.iter(|| model.wing_load(black_box(&thorax), black_box(&wing_state), &Vec3::zeros()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_wing_load, bench_new_terms);
 criterion_main!(benches);

@@ -27,6 +27,15 @@
 //!   its chordwise point ([`ChordwiseOptions`]) and gives the hinge power `-M . Omega_i`
 //!   and the vehicle power ([`HingeLoad`]); [`QuasiSteadyModel::for_wing_pairs`] builds one
 //!   model per mirror pair of an insect's wings (fore and hind wings).
+//! - [`induced`] (not in the paper): the momentum induced flow of a wing pair,
+//!   [`momentum_inflow`] (Glauert), [`induced_power`], [`tandem_wake`] and the dynamic
+//!   inflow [`DynamicInflow`] (Pitt-Peters), with [`InducedFlowOptions`].
+//! - [`body`] (not in the paper): thorax and abdomen as slender bodies of revolution,
+//!   [`SlenderBody`], [`body_load`] (Allen-Perkins cross-flow drag, laminar axial drag),
+//!   with [`BodyAeroOptions`].
+//! - [`AeroProfile`]: `paper`, `as-run`, `extended`, the starting points of
+//!   [`AeroOptions`]; [`LiftingLineSuction`], the first-principles coefficients, and
+//!   [`CoefficientModel::fitted_range`] for the fitted ones. See `docs/aerodynamics.md`.
 //!
 //! Design notes, the equation table and the quadrature convergence study are in
 //! `docs/equations/danaus-aero.md` of the workspace.
