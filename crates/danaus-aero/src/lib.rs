@@ -27,6 +27,15 @@
 //!   its chordwise point ([`ChordwiseOptions`]) and gives the hinge power `-M . Omega_i`
 //!   and the vehicle power ([`HingeLoad`]); [`QuasiSteadyModel::for_wing_pairs`] builds one
 //!   model per mirror pair of an insect's wings (fore and hind wings).
+//! - [`induced`] (not in the paper): the momentum induced flow of a wing pair,
+//!   [`momentum_inflow`] (Glauert), [`induced_power`], [`tandem_wake`] and the dynamic
+//!   inflow [`DynamicInflow`] (Pitt-Peters), with [`InducedFlowOptions`].
+//! - [`body`] (not in the paper): thorax and abdomen as slender bodies of revolution,
+//!   [`SlenderBody`], [`body_load`] (Allen-Perkins cross-flow drag, laminar axial drag),
+//!   with [`BodyAeroOptions`].
+//! - [`AeroProfile`]: `paper`, `as-run`, `extended`, the starting points of
+//!   [`AeroOptions`]; [`LiftingLineSuction`], the first-principles coefficients, and
+//!   [`CoefficientModel::fitted_range`] for the fitted ones. See `docs/aerodynamics.md`.
 //!
 //! Design notes, the equation table and the quadrature convergence study are in
 //! `docs/equations/danaus-aero.md` of the workspace.
@@ -66,8 +75,10 @@
 
 #![warn(missing_docs)]
 
+pub mod body;
 pub mod coefficient_table;
 pub mod coefficients;
+pub mod induced;
 pub mod model;
 pub mod options;
 pub mod quadrature;
@@ -76,14 +87,21 @@ pub mod velocity;
 
 mod error;
 
+pub use body::{BodyAeroOptions, BodyLoad, SlenderBody, body_load};
 pub use coefficient_table::CoefficientTable;
 pub use coefficients::{
-    BermanWang, CoefficientModel, ForceCoefficients, SaneDickinson, SignedTabulated, Tabulated,
+    BermanWang, CoefficientModel, FittedRange, ForceCoefficients, LiftingLineSuction,
+    SaneDickinson, SignedTabulated, Tabulated,
 };
 pub use error::AeroError;
+pub use induced::{
+    ActuatorDisc, DynamicInflow, InducedFlowOptions, InflowSolution, induced_power,
+    momentum_inflow, tandem_wake,
+};
 pub use model::QuasiSteadyModel;
 pub use options::{
-    AddedMassForm, AeroOptions, ChordwiseOptions, DEFAULT_NODES, SpanQuadrature, VelocityModel,
+    AddedMassForm, AeroOptions, AeroProfile, ChordwiseOptions, DEFAULT_NODES, SpanQuadrature,
+    VelocityModel,
 };
 pub use quadrature::{BladeElement, BladeElements, gauss_legendre};
 pub use state::{
