@@ -82,6 +82,7 @@ pub use coefficients::{
 };
 pub use error::AeroError;
 pub use model::QuasiSteadyModel;
+pub use options::PitchAxisSource;
 pub use options::{
     AddedMassForm, AeroOptions, ChordwiseOptions, DEFAULT_NODES, SpanQuadrature, VelocityModel,
 };

@@ -4,12 +4,14 @@
 //! - this file: the model, its constructors, the span discretisation and the loads;
 //! - `accumulate`: the hot path summing the load over the span nodes;
 //! - `element`: the per-element forces and the spanwise distribution;
-//! - `chordwise`: the chordwise points of application and the hinge load.
+//! - `chordwise`: the chordwise points of application and the hinge load;
+//! - `span`: the span's pieces (planform breakpoints, root offset) and the node loop.
 
 mod accumulate;
 mod chord;
 mod chordwise;
 mod element;
+mod span;
 
 use std::sync::Arc;
 
@@ -19,10 +21,11 @@ use danaus_morphology::Insect;
 use crate::velocity::{ChordVelocity, side_sign};
 use chord::Chord;
 use nalgebra::SMatrix;
+use span::Piece;
 
 use crate::{
-    AeroError, AeroOptions, AffineWingLoad, BladeElements, CoefficientModel, CoefficientTable,
-    ForceCoefficients, SpanQuadrature, ThoraxState, WingLoad, WingState, gauss_legendre,
+    AddedMassForm, AeroError, AeroOptions, AffineWingLoad, BladeElements, CoefficientModel,
+    CoefficientTable, ForceCoefficients, PitchAxisSource, ThoraxState, WingLoad, WingState,
 };
 
 /// A chord function `r -> c(r)` shared by clones of a model.
@@ -51,9 +54,20 @@ pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     /// The chord at the state-dependent nodes of a split span (`None` without a chord
     /// function).
     chord: Option<Chord>,
-    /// The `nodes`-point Gauss-Legendre rule on [-1, 1] as `(x + 1, w)` (empty without a
-    /// chord function), applied to each piece of the split span.
-    rule: Vec<(f64, f64)>,
+    /// The Gauss-Legendre rules on [-1, 1] as `(x + 1, w)` of the span's pieces (empty
+    /// without a chord function), applied to each sub-piece of a split span.
+    rules: Vec<Vec<(f64, f64)>>,
+    /// The static pieces of the span (between the root offset, the planform's breakpoints
+    /// and the tip; one piece `[0, l]` for a smooth planform), each with its rule and its
+    /// range of `elements`; empty when the elements are not built from pieces.
+    pieces: Vec<Piece>,
+    /// The leading edge `c_LE` at each element (m): the planform's, or `x0 c`.
+    leading: Vec<f64>,
+    /// The leading edge at the state-dependent nodes of a split span (`None`: `x0 c`).
+    edge: Option<Chord>,
+    /// Whether a term needs the chordwise geometry (the chordwise points, the planform's
+    /// pitching axis, the impulse-form added mass): the hot path's extended variant.
+    extended: bool,
     air_density: f64,
     options: AeroOptions,
     coefficients: C,
@@ -65,9 +79,6 @@ pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     rotational_drag_lever: f64,
     /// The spanwise twist at the tip (rad), [`AeroOptions::twist_deg`].
     twist: f64,
-    /// The leading edge `c_LE(r)` of the planform the model was built from (for
-    /// [`Self::hinge_load`]), `None` for a model built from a chord alone.
-    leading_edge: Option<ChordFn>,
 }
 
 impl<C: ForceCoefficients + std::fmt::Debug> std::fmt::Debug for QuasiSteadyModel<C> {
@@ -95,16 +106,24 @@ impl QuasiSteadyModel<CoefficientModel> {
     ) -> Result<Self, AeroError> {
         let planform = planform.clone();
         let span = planform.span();
+        let breaks = if options.split_planform {
+            planform.breakpoints()
+        } else {
+            vec![planform.root_offset(), span]
+        };
         let edges = planform.clone();
-        let chord = Chord::of_planform(&planform);
-        let mut model = Self::from_chord(span, move |r| planform.chord(r), air_density, options)?;
+        let leading: ChordFn = Arc::new(move |r| edges.leading_edge(r));
+        let inline = Chord::of_planform(&planform);
+        let inline_edge = Chord::leading_edge_of(&planform);
+        let chord: ChordFn = Arc::new(move |r| planform.chord(r));
+        let mut model = Self::build(span, &breaks, chord, air_density, options)?;
         if model.chord.is_some()
-            && let Some(chord) = chord
+            && let Some(chord) = inline
         {
             // The same values, evaluated inline instead of through the boxed closure.
             model.chord = Some(chord);
         }
-        model.leading_edge = Some(Arc::new(move |r| edges.leading_edge(r)));
+        model.set_leading_edge(inline_edge.unwrap_or(Chord::Function(leading)));
         Ok(model)
     }
 
@@ -142,19 +161,7 @@ impl QuasiSteadyModel<CoefficientModel> {
         air_density: f64,
         options: AeroOptions,
     ) -> Result<Self, AeroError> {
-        options.validate()?;
-        if options.span_quadrature == SpanQuadrature::EqualStations {
-            // A plain sum over fixed stations: never split, so no chord function kept.
-            let elements = BladeElements::equal_stations(span, options.nodes, &chord)?;
-            return Self::from_elements(elements, air_density, options);
-        }
-        let elements = BladeElements::from_chord(span, options.nodes, &chord)?;
-        let (x, w) = gauss_legendre(options.nodes)?;
-        let rule = x.into_iter().map(|x| x + 1.0).zip(w).collect();
-        let mut model = Self::from_elements(elements, air_density, options)?;
-        model.chord = Some(Chord::Function(Arc::new(chord)));
-        model.rule = rule;
-        Ok(model)
+        Self::build(span, &[0.0, span], Arc::new(chord), air_density, options)
     }
 
     /// The model on given blade elements (any planform, any quadrature, e.g.
@@ -175,15 +182,22 @@ impl QuasiSteadyModel<CoefficientModel> {
             });
         }
         let x0 = options.pitch_axis;
+        let leading = elements.elements().iter().map(|e| x0 * e.chord).collect();
+        let extended = options.chordwise.is_some()
+            || options.pitch_axis_source == PitchAxisSource::Planform
+            || (options.added_mass && options.added_mass_form == AddedMassForm::Impulse);
         Ok(Self {
             elements,
             chord: None,
-            rule: Vec::new(),
+            rules: Vec::new(),
+            pieces: Vec::new(),
+            leading,
+            edge: None,
+            extended,
             air_density,
             c_rot: options.rotational_coefficient(),
             rotational_drag_lever: (x0.powi(3) - (1.0 - x0).powi(3)) / 3.0,
             twist: options.twist_deg.to_radians(),
-            leading_edge: None,
             table: table_for(&options.coefficients),
             coefficients: options.coefficients.clone(),
             options,
@@ -207,7 +221,11 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         QuasiSteadyModel {
             elements: self.elements,
             chord: self.chord,
-            rule: self.rule,
+            rules: self.rules,
+            pieces: self.pieces,
+            leading: self.leading,
+            edge: self.edge,
+            extended: self.extended,
             air_density: self.air_density,
             options: self.options,
             table: table_for(&coefficients),
@@ -215,49 +233,6 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             c_rot: self.c_rot,
             rotational_drag_lever: self.rotational_drag_lever,
             twist: self.twist,
-            leading_edge: self.leading_edge,
-        }
-    }
-
-    /// Call `f(r, weight, chord)` for every quadrature node of this state's span
-    /// discretisation (split at the sign changes of `U1`, `U3` when enabled). No allocation.
-    #[inline]
-    fn for_each_node(&self, field: &ChordVelocity, mut f: impl FnMut(f64, f64, f64)) {
-        // With twist the sign changes of the element-frame U are not the affine roots below.
-        if let (true, 0.0, Some(chord)) = (self.options.split_span, self.twist, &self.chord) {
-            let l = self.elements.span();
-            let mut cuts = [0.0, l, l, l];
-            let mut count = 1;
-            for (a, b) in [(field.u0.x, field.u1.x), (field.u0.z, field.u1.z)] {
-                if b != 0.0 {
-                    let r = -a / b;
-                    if r > 0.0 && r < l {
-                        cuts[count] = r;
-                        count += 1;
-                    }
-                }
-            }
-            if count > 1 {
-                if count == 3 && cuts[1] > cuts[2] {
-                    cuts.swap(1, 2);
-                }
-                for k in 0..count {
-                    let (a, b) = (cuts[k], cuts[k + 1]);
-                    let len = b - a;
-                    if len <= 0.0 {
-                        continue;
-                    }
-                    let half = 0.5 * len;
-                    for &(x1, w) in &self.rule {
-                        let r = a + half * x1;
-                        f(r, half * w, chord.at(r).max(0.0));
-                    }
-                }
-                return;
-            }
-        }
-        for e in self.elements.elements() {
-            f(e.r, e.weight, e.chord);
         }
     }
 
@@ -313,10 +288,11 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     pub fn wing_load(&self, thorax: &ThoraxState, wing: &WingState, wind: &Vec3) -> WingLoad {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
         let s = side_sign(wing.side);
-        if self.twist == 0.0 {
-            self.accumulate::<false, false>(&field, s).0
-        } else {
-            self.accumulate::<false, true>(&field, s).0
+        match (self.twist == 0.0, self.extended) {
+            (true, false) => self.accumulate::<false, false, false>(&field, s).0,
+            (false, false) => self.accumulate::<false, true, false>(&field, s).0,
+            (true, true) => self.accumulate::<false, false, true>(&field, s).0,
+            (false, true) => self.accumulate::<false, true, true>(&field, s).0,
         }
     }
 
@@ -333,13 +309,16 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     ) -> AffineWingLoad {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
         let s = side_sign(wing.side);
-        let (load, [mz, mx]) = if self.twist == 0.0 {
-            self.accumulate::<true, false>(&field, s)
-        } else {
-            self.accumulate::<true, true>(&field, s)
+        let (load, sens) = match (self.twist == 0.0, self.extended) {
+            (true, false) => self.accumulate::<true, false, false>(&field, s),
+            (false, false) => self.accumulate::<true, true, false>(&field, s),
+            (true, true) => self.accumulate::<true, false, true>(&field, s),
+            (false, true) => self.accumulate::<true, true, true>(&field, s),
         };
+        let (mz, mx, my) = (sens.mz, sens.mx, sens.my);
         // The sensitivity is a force in the e1-e3 plane per unit span (along e3 without
-        // twist); the moment of (fx, 0, fz) at s r e2 is s r (fz, 0, -fx).
+        // twist); the moment of (fx, 0, fz) at s r e2 is s r (fz, 0, -fx); the chordwise
+        // lever arms add the e2 part `my`.
         let mut d_force_d_rate = SMatrix::<f64, 3, 4>::zeros();
         let mut d_moment_d_rate = SMatrix::<f64, 3, 4>::zeros();
         for k in 0..4 {
@@ -347,14 +326,25 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             d_moment_d_rate[(0, k)] = s * mz[k + 2];
             d_force_d_rate[(0, k)] = mx[k];
             d_moment_d_rate[(2, k)] = -s * mx[k + 2];
+            d_moment_d_rate[(1, k)] = my[k];
         }
         let map = ChordVelocity::rate_sensitivity(thorax, wing, self.options.velocity);
+        let mut d_force_d_accel = d_force_d_rate * map;
+        let mut d_moment_d_accel = d_moment_d_rate * map;
+        if self.extended {
+            // The impulse form's rotational added mass sees the pitch acceleration e2.W_dot.
+            let pitch = ChordVelocity::pitch_acceleration_sensitivity(wing, self.options.velocity);
+            d_force_d_accel += sens.force_pitch * pitch;
+            d_moment_d_accel += sens.moment_pitch * pitch;
+        }
         AffineWingLoad {
             load,
-            d_force_d_accel: d_force_d_rate * map,
-            d_moment_d_accel: d_moment_d_rate * map,
+            d_force_d_accel,
+            d_moment_d_accel,
             d_force_d_rate,
             d_moment_d_rate,
+            d_force_d_pitch_acceleration: sens.force_pitch,
+            d_moment_d_pitch_acceleration: sens.moment_pitch,
         }
     }
 

@@ -54,10 +54,36 @@ pub enum AddedMassForm {
     /// mean over a wingbeat is not zero when `n` rotates.
     #[default]
     SaneDickinson,
-    /// The rate of the impulse `m_a U_n n`: `-d(m_a U_n n)/dt = -m_a (U_n_dot e3 +
-    /// U_n W x e3)` in the wing frame, `W` the wing's angular velocity (F_i). Being a time
-    /// derivative of a periodic quantity it averages to zero over any period.
+    /// Kirchhoff's equations for each chord as a flat plate in potential flow (Newman,
+    /// *Marine Hydrodynamics*, 1977, sections 4.13-4.17; Sedov, *Two-dimensional problems in
+    /// hydrodynamics and aerodynamics*, 1965): the impulse `P = m_a V_m n`, `V_m` the
+    /// normal velocity at mid-chord (`U_n` minus the pitch rate times the mid-chord's
+    /// offset from the span axis: the rotational added mass), and the angular impulse
+    /// `m_66 W_2 e2` about mid-chord, `m_66 = rho pi c^4 / 128`. Force
+    /// `-d(m_a V_m n)/dt = -m_a (V_m_dot e3 + V_m W x e3)` at mid-chord, moment about it
+    /// `-v_m x P - d(m_66 W_2 e2)/dt` (the first the Munk moment). The force and, for a
+    /// fixed root, the moment are time derivatives of periodic quantities, and the power
+    /// is `-dT/dt` of the fluid's kinetic energy: all three average to zero over any period.
+    /// The mid-chord is the planform's (`c_LE - c / 2`), or `(x0 - 1/2) c` for a model built
+    /// from a chord alone.
     Impulse,
+}
+
+/// Where the rotational force and the rotational drag take the pitching axis (the span
+/// axis `e2`) on each chord.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PitchAxisSource {
+    /// The scalar [`AeroOptions::pitch_axis`] `x0` at every station (default, the paper's
+    /// `C_rot = pi (0.75 - x0)`): an explicit override of the planform.
+    #[default]
+    Scalar,
+    /// Each station's own axis position from the planform, `x0(r) = c_LE(r) / c(r)`:
+    /// `C_rot(r) c^2 = pi (0.75 c - c_LE) c` and the rotational drag's lever integral
+    /// `int_{c_TE}^{c_LE} x |x| dx = (c_LE^2 |c_LE| - c_TE^2 |c_TE|) / 3` (see
+    /// `docs/aerodynamics-chordwise.md`). A model built from a chord alone has no planform
+    /// and keeps the scalar.
+    Planform,
 }
 
 /// Options of the quasi-steady model. Every field has a default (`AeroOptions::default()`
@@ -81,6 +107,9 @@ pub struct AeroOptions {
     /// `[0, 1]` (0.5 for the Monarch). Sets `C_rot = pi (0.75 - x0)` and the lever arms of
     /// the rotational drag.
     pub pitch_axis: f64,
+    /// Where the rotational force and drag take the pitching axis (default
+    /// [`PitchAxisSource::Scalar`]: `pitch_axis` everywhere).
+    pub pitch_axis_source: PitchAxisSource,
     /// Include the rotational force of eqs. (33)-(38) (default `true`, as in the paper's
     /// text). `false` drops exactly that term (force, moment and its acceleration
     /// sensitivity are zero; nothing else changes): the authors' as-run choice.
@@ -91,6 +120,13 @@ pub struct AeroOptions {
     pub added_mass_form: AddedMassForm,
     /// The span quadrature (default [`SpanQuadrature::GaussLegendre`]).
     pub span_quadrature: SpanQuadrature,
+    /// Split the Gauss-Legendre span quadrature at the planform's breakpoints
+    /// ([`danaus_morphology::WingPlanform::breakpoints`]: contour vertices, measured
+    /// stations), where the edges have kinks (default `true`; no effect on a fitted or beta
+    /// planform, which has none). Piece `k` of length `h_k` gets
+    /// `max(2, ceil(nodes h_k / (l - r_0)))` nodes, `r_0` the root offset; each piece is
+    /// smooth, so the quadrature converges geometrically instead of algebraically.
+    pub split_planform: bool,
     /// Linear spanwise twist (deg): the chord at station `r` is pitched by
     /// `twist_deg r / l` about `e2` relative to the wing frame (positive nose-up like
     /// `theta`), zero at the root. Default 0. A twisted span is not split
@@ -101,9 +137,12 @@ pub struct AeroOptions {
     /// Drag coefficient of the rotational drag; default 3.4, about the Sane-Dickinson
     /// `C_D(90 deg)` of a plate normal to the flow.
     pub rotational_drag_coefficient: f64,
-    /// Where on the chord the forces act, for [`crate::QuasiSteadyModel::hinge_load`]
-    /// (TOML table `[aero.chordwise]`); `None` (default, omitted from the TOML) puts every
-    /// force on the span axis as the paper does. `wing_load` is not affected.
+    /// Where on the chord the forces act (TOML table `[aero.chordwise]`); `None` (default,
+    /// omitted from the TOML) puts every force on the span axis as the paper does. When
+    /// set, the moment of [`crate::QuasiSteadyModel::wing_load`] and
+    /// [`crate::QuasiSteadyModel::wing_load_affine`] (and so the dynamics' generalised
+    /// force, joint torques and power) includes the forces' chordwise lever arms, the
+    /// feathering moment about the span axis, as [`crate::QuasiSteadyModel::hinge_load`]'s.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub chordwise: Option<ChordwiseOptions>,
 }
@@ -145,10 +184,12 @@ impl Default for AeroOptions {
             coefficients: CoefficientModel::default(),
             velocity: VelocityModel::Full,
             pitch_axis: 0.5,
+            pitch_axis_source: PitchAxisSource::Scalar,
             rotational_force: true,
             added_mass: false,
             added_mass_form: AddedMassForm::SaneDickinson,
             span_quadrature: SpanQuadrature::GaussLegendre,
+            split_planform: true,
             twist_deg: 0.0,
             rotational_drag: false,
             rotational_drag_coefficient: 3.4,

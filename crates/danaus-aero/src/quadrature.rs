@@ -114,6 +114,55 @@ impl BladeElements {
         Ok(Self { span, elements })
     }
 
+    /// A Gauss-Legendre rule per piece: `pieces` are `(a, b, n)`, the interval `[a, b]` of
+    /// the span (`0 <= a < b <= span`, consecutive) with its own `n`-node rule, the chord
+    /// sampled from `chord`. For a planform with kinks (contour vertices, measured
+    /// stations) or a root offset: each piece is smooth, so each rule converges
+    /// geometrically. One piece `(0, span, n)` is [`Self::from_chord`] bit for bit.
+    ///
+    /// # Errors
+    /// Invalid span, an empty or out-of-order piece list, an invalid node count, or a
+    /// negative / non-finite chord at a node.
+    pub fn piecewise(
+        span: f64,
+        pieces: &[(f64, f64, usize)],
+        chord: impl Fn(f64) -> f64,
+    ) -> Result<Self, AeroError> {
+        if !(span.is_finite() && span > 0.0) {
+            return Err(AeroError::InvalidSpan { span });
+        }
+        if pieces.is_empty() || pieces.len() > MAX_PANELS {
+            return Err(AeroError::InvalidNodeCount {
+                field: "panels",
+                value: pieces.len(),
+                max: MAX_PANELS,
+            });
+        }
+        let mut elements = Vec::new();
+        let mut previous = 0.0;
+        for &(a, b, n) in pieces {
+            if !(a >= previous && b > a && b <= span) {
+                return Err(AeroError::InvalidSpan { span: b - a });
+            }
+            previous = b;
+            let (x, w) = gauss_legendre(n)?;
+            let h = b - a;
+            for (xi, wi) in x.iter().zip(&w) {
+                let r = a + 0.5 * h * (xi + 1.0);
+                let c = chord(r);
+                if !(c.is_finite() && c >= 0.0) {
+                    return Err(AeroError::InvalidChord { r, chord: c });
+                }
+                elements.push(BladeElement {
+                    r,
+                    weight: 0.5 * h * wi,
+                    chord: c,
+                });
+            }
+        }
+        Ok(Self { span, elements })
+    }
+
     /// The authors' as-run span sum ([`crate::SpanQuadrature::EqualStations`]): `stations`
     /// equally spaced stations `r_k = k l / (n - 1)` from the root to the tip, both
     /// included, each with the weight `l / (n - 1)`.
@@ -127,8 +176,23 @@ impl BladeElements {
         stations: usize,
         chord: impl Fn(f64) -> f64,
     ) -> Result<Self, AeroError> {
-        if !(span.is_finite() && span > 0.0) {
-            return Err(AeroError::InvalidSpan { span });
+        Self::equal_stations_from(0.0, span, stations, chord)
+    }
+
+    /// [`Self::equal_stations`] on `[root, span]` (a planform with a root offset): the
+    /// stations `r_k = root + k (l - root) / (n - 1)`, each with that spacing as weight.
+    ///
+    /// # Errors
+    /// As [`Self::equal_stations`]; [`AeroError::InvalidSpan`] also unless
+    /// `0 <= root < span`.
+    pub fn equal_stations_from(
+        root: f64,
+        span: f64,
+        stations: usize,
+        chord: impl Fn(f64) -> f64,
+    ) -> Result<Self, AeroError> {
+        if !(span.is_finite() && span > 0.0 && root >= 0.0 && root < span) {
+            return Err(AeroError::InvalidSpan { span: span - root });
         }
         if !(2..=MAX_NODES).contains(&stations) {
             return Err(AeroError::InvalidNodeCount {
@@ -137,14 +201,14 @@ impl BladeElements {
                 max: MAX_NODES,
             });
         }
-        let h = span / (stations - 1) as f64;
+        let h = (span - root) / (stations - 1) as f64;
         let elements = (0..stations)
             .map(|k| {
                 // The last station exactly at the tip, not at (n - 1) h with round-off.
                 let r = if k + 1 == stations {
                     span
                 } else {
-                    k as f64 * h
+                    root + k as f64 * h
                 };
                 let c = chord(r);
                 if c.is_finite() && c >= 0.0 {

@@ -143,7 +143,8 @@ pub struct HingeLoad {
 /// returns in one pass over the span.
 ///
 /// Only the rotational force (eqs. 33-37) and the added mass depend on the accelerations,
-/// and both are linear in `U_dot(r) = U_0_dot + r U_1_dot` (the sign rule (35)-(36) makes
+/// and both are linear in `U_dot(r) = U_0_dot + r U_1_dot` (and, for the impulse-form
+/// added mass, the pitch acceleration `e2 . W_dot`) (the sign rule (35)-(36) makes
 /// `|alpha_dot| sig_rot` equal to `-sgn(U3) alpha_dot`, and `-U3_dot` at `alpha = 0`); the
 /// span split depends on `U` only. So for accelerations `a'` of the same state,
 /// `load(a') = load(a) + d_*_d_accel (a' - a)` exactly, except at a chord with `U1 = 0`
@@ -165,6 +166,12 @@ pub struct AffineWingLoad {
     pub d_force_d_accel: SMatrix<f64, 3, 9>,
     /// `d moment / d (x_ddot, Omega_dot, Omega_i_dot)`, columns as `d_force_d_accel`.
     pub d_moment_d_accel: SMatrix<f64, 3, 9>,
+    /// `d force / d (e2 . W_dot)`, the sensitivity to the wing's pitch acceleration
+    /// ([`crate::ChordVelocity::frame_acceleration`]) that the impulse-form added mass's
+    /// rotational term adds (zero otherwise); included in `d_force_d_accel`.
+    pub d_force_d_pitch_acceleration: Vec3,
+    /// `d moment / d (e2 . W_dot)`; included in `d_moment_d_accel`.
+    pub d_moment_d_pitch_acceleration: Vec3,
 }
 
 /// One blade element of a [`SpanwiseDistribution`]: the flow it sees and the force per
@@ -195,6 +202,12 @@ pub struct ElementLoad {
     pub added_mass: Vec3,
     /// Rotational drag per unit span.
     pub rotational_drag: Vec3,
+    /// The impulse-form added mass's moment per unit span about the element's span-axis
+    /// point `s r e2` beyond that of its force there (the mid-chord lever arm, the Munk
+    /// moment and the angular impulse's rate; [`crate::AddedMassForm::Impulse`]); zero
+    /// otherwise. `sum_k weight_k (s r_k e2 x added_mass_k + added_mass_moment_k)` is
+    /// `wing_load`'s `added_mass_moment`.
+    pub added_mass_moment: Vec3,
 }
 
 impl ElementLoad {

@@ -85,6 +85,15 @@ pub struct ChordVelocity {
     /// in the fast-flapping model, whose thorax does not turn): the rate at which the
     /// chord normal `e3` turns, for the impulse form of the added mass.
     pub frame_rate: Vec3,
+    /// The rate of [`Self::frame_rate`]'s components in F_i,
+    /// `W_dot = Q^T Omega_dot - Omega_i x Q^T Omega + Omega_i_dot` (only `Omega_i_dot` in
+    /// the fast-flapping model): its `e2` part, the wing's pitch acceleration, drives the
+    /// rotational added mass of the impulse form.
+    pub frame_acceleration: Vec3,
+    /// The spanwise component `e2 . v_root` of the root's velocity relative to the wind
+    /// (F_i), which [`Self::u0`] drops (zero in the fast-flapping model): the Munk moment
+    /// of the impulse-form added mass needs the whole velocity of the chord.
+    pub span_velocity: f64,
     /// Magnitudes of the velocity terms summed in `U_0` and `U_1`, for the round-off floor.
     scale: [f64; 2],
 }
@@ -103,6 +112,8 @@ impl ChordVelocity {
                 u1_dot: s * cross_e2(&omega_i_dot),
                 pitch_rate: omega_i.y,
                 frame_rate: omega_i,
+                frame_acceleration: omega_i_dot,
+                span_velocity: 0.0,
                 scale: [0.0, omega_i.norm()],
             },
             VelocityModel::Full | VelocityModel::FullAsPrinted => {
@@ -122,6 +133,7 @@ impl ChordVelocity {
                 // Total wing angular velocity in F_i and its rate.
                 let q_omega = q_t * omega;
                 let frame_rate = q_omega + omega_i;
+                let frame_acceleration = q_t * omega_dot - omega_i.cross(&q_omega) + omega_i_dot;
                 let (w, w_dot) = if model == VelocityModel::FullAsPrinted {
                     // Eq. (18) as printed: Q Omega, d/dt (Q Omega) = Q (Omega_i x Omega
                     // + Omega_dot) from Q_dot = Q hat(Omega_i).
@@ -131,10 +143,7 @@ impl ChordVelocity {
                         q * (omega_i.cross(&omega) + omega_dot) + omega_i_dot,
                     )
                 } else {
-                    (
-                        frame_rate,
-                        q_t * omega_dot - omega_i.cross(&q_omega) + omega_i_dot,
-                    )
+                    (frame_rate, frame_acceleration)
                 };
                 Self {
                     u0: project(&v_root),
@@ -143,6 +152,8 @@ impl ChordVelocity {
                     u1_dot: s * cross_e2(&w_dot),
                     pitch_rate: w.y,
                     frame_rate,
+                    frame_acceleration,
+                    span_velocity: v_root.y,
                     scale: [
                         v_air_b.norm() + omega.norm() * mu.norm(),
                         omega.norm() + omega_i.norm(),
@@ -186,6 +197,25 @@ impl ChordVelocity {
                 d[(1, 3 + c)] = q_mu[(2, c)];
                 d[(2, 3 + c)] = -s * q_span[(2, c)];
                 d[(3, 3 + c)] = s * q_span[(0, c)];
+            }
+        }
+        d
+    }
+
+    /// The linear map from the accelerations `(x_ddot, Omega_dot, Omega_i_dot)` (columns as
+    /// [`Self::rate_sensitivity`]) to the pitch acceleration `e2 . W_dot` of
+    /// [`Self::frame_acceleration`]: `e2 . (Q^T Omega_dot + Omega_i_dot)` (only
+    /// `Omega_i_dot` in the fast-flapping model).
+    pub fn pitch_acceleration_sensitivity(
+        wing: &WingState,
+        model: VelocityModel,
+    ) -> SMatrix<f64, 1, 9> {
+        let mut d = SMatrix::<f64, 1, 9>::zeros();
+        d[(0, 7)] = 1.0;
+        if model != VelocityModel::FastFlapping {
+            for c in 0..3 {
+                // e2 . Q^T Omega_dot = (Q^T)_{1c} Omega_dot_c = Q_{c1} Omega_dot_c.
+                d[(0, 3 + c)] = wing.attitude[(c, 1)];
             }
         }
         d

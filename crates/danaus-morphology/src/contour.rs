@@ -327,6 +327,13 @@ impl Contour {
         self.leading_edge.r[0]
     }
 
+    /// The breakpoints of the chord, root to tip: every vertex's `r`, merged.
+    pub(crate) fn breakpoints(&self) -> Vec<f64> {
+        let mut out: Vec<f64> = self.chord.iter().map(|p| p[0]).collect();
+        out.push(self.span());
+        out
+    }
+
     /// The leading edge c_LE(r) for `r` in `[root, l]`.
     pub(crate) fn leading_edge(&self, r: f64) -> f64 {
         self.leading_edge.eval(r)

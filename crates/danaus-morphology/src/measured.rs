@@ -160,6 +160,16 @@ impl MonotoneCubic {
         self.pieces[i].eval(t)
     }
 
+    /// The first station.
+    pub(crate) fn start(&self) -> f64 {
+        self.x[0]
+    }
+
+    /// The stations.
+    pub(crate) fn stations(&self) -> &[f64] {
+        &self.x
+    }
+
     /// The segments: start `x_i`, length `h_i`, the cubic in `t`.
     pub(crate) fn segments(&self) -> impl Iterator<Item = (f64, f64, &Polynomial)> {
         self.x

@@ -6,7 +6,11 @@
 //! - `moments`: the exact spanwise integrals, the parameters of eqs. (10)-(17)
 //!   ([`WingParameters`]) and the thin-plate mass centre and inertia of section V.A.
 
+mod limits;
 mod moments;
+
+pub use limits::{CHORD_ROUND_OFF, MAX_LENGTH, MIN_LENGTH};
+use limits::{check_length, largest};
 
 pub use moments::WingParameters;
 
@@ -111,6 +115,9 @@ pub struct WingPlanform {
     span: f64,
     shape: Shape,
     spec: PlanformSpec,
+    /// The round-off allowance of `c = c_LE - c_TE` for the piecewise shapes (m): a chord
+    /// in `[-chord_round_off, 0)` is returned as 0 ([`CHORD_ROUND_OFF`]).
+    chord_round_off: f64,
 }
 
 impl WingPlanform {
@@ -163,10 +170,17 @@ impl WingPlanform {
     /// [`MorphologyError::NotSpanMonotone`] (naming the vertex).
     pub fn from_contour(c: &ContourPlanform) -> Result<Self, MorphologyError> {
         let contour = Contour::new(&c.points)?;
+        let extent = c
+            .points
+            .iter()
+            .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+        check_length("points (largest coordinate)", extent, 0.0)?;
+        check_length("points (the span, largest r)", contour.span(), MIN_LENGTH)?;
         Ok(WingPlanform {
             span: contour.span(),
             shape: Shape::Contour(contour),
             spec: PlanformSpec::Contour(c.clone()),
+            chord_round_off: CHORD_ROUND_OFF * extent,
         })
     }
 
@@ -207,6 +221,13 @@ impl WingPlanform {
             });
         }
         let span = positive("r (last sample, the span)", r[r.len() - 1])?;
+        check_length("r (last sample, the span)", span, MIN_LENGTH)?;
+        let extent = largest(&[le, te]);
+        check_length(
+            "leading_edge, trailing_edge (largest magnitude)",
+            extent,
+            0.0,
+        )?;
         let (leading_edge, trailing_edge) = (MonotoneCubic::new(r, le), MonotoneCubic::new(r, te));
         // Two monotone cubics can still cross between samples: check each segment's chord.
         for ((x0, h, p), (_, _, q)) in leading_edge.segments().zip(trailing_edge.segments()) {
@@ -225,6 +246,7 @@ impl WingPlanform {
                 trailing_edge,
             },
             spec: PlanformSpec::Measured(m.clone()),
+            chord_round_off: CHORD_ROUND_OFF * extent,
         };
         positive("area (interpolated chord)", planform.area())?;
         Ok(planform)
@@ -260,6 +282,12 @@ impl WingPlanform {
             });
         }
         let span = positive("r (last sample, the span)", r[n - 1])?;
+        check_length("r (last sample, the span)", span, MIN_LENGTH)?;
+        check_length(
+            "leading_edge, trailing_edge (largest magnitude)",
+            largest(&[leading_edge, trailing_edge]),
+            0.0,
+        )?;
         let s: Vec<f64> = r.iter().map(|&x| x / span).collect();
         let le = Polynomial::fit(&s, leading_edge, order, "leading_edge")?;
         let te = Polynomial::fit(&s, trailing_edge, order, "trailing_edge")?;
@@ -284,6 +312,7 @@ impl WingPlanform {
                 leading_edge: leading_edge.to_vec(),
                 trailing_edge: trailing_edge.to_vec(),
             }),
+            chord_round_off: 0.0,
         };
         positive("area (fitted chord)", planform.area())?;
         Ok(planform)
@@ -317,6 +346,12 @@ impl WingPlanform {
     pub fn from_beta_spec(b: &BetaPlanform) -> Result<Self, MorphologyError> {
         let span = positive("span", b.span)?;
         let area = positive("area", b.area)?;
+        check_length("span", span, MIN_LENGTH)?;
+        check_length(
+            "area (its square root, the chord scale)",
+            area.sqrt(),
+            MIN_LENGTH,
+        )?;
         let r1 = finite("r1", b.r1)?;
         let r2 = finite("r2", b.r2)?;
         let f = finite("leading_edge_fraction", b.leading_edge_fraction)?;
@@ -363,6 +398,7 @@ impl WingPlanform {
                 leading_edge_fraction: f,
             },
             spec: PlanformSpec::Beta(b.clone()),
+            chord_round_off: 0.0,
         })
     }
 
@@ -408,7 +444,11 @@ impl WingPlanform {
             Shape::Measured {
                 leading_edge,
                 trailing_edge,
-            } => leading_edge.eval(r) - trailing_edge.eval(r),
+            } if r < leading_edge.start() => 0.0,
+            Shape::Measured {
+                leading_edge,
+                trailing_edge,
+            } => self.clamp_round_off(leading_edge.eval(r) - trailing_edge.eval(r)),
             Shape::Beta {
                 mean_chord,
                 p,
@@ -417,7 +457,44 @@ impl WingPlanform {
                 ..
             } => mean_chord * beta_density(s, *p, *q, *ln_b),
             Shape::Contour(c) if r < c.root() => 0.0,
-            Shape::Contour(c) => c.leading_edge(r) - c.trailing_edge(r),
+            Shape::Contour(c) => self.clamp_round_off(c.leading_edge(r) - c.trailing_edge(r)),
+        }
+    }
+
+    /// A piecewise planform's chord with its round-off below zero removed
+    /// ([`CHORD_ROUND_OFF`]).
+    fn clamp_round_off(&self, c: f64) -> f64 {
+        if c < 0.0 && c >= -self.chord_round_off {
+            0.0
+        } else {
+            c
+        }
+    }
+
+    /// Where the planform starts: the smallest span position of a measured planform or a
+    /// contour (a root offset, the chord zero between the hinge and it), else 0 (a fitted
+    /// or beta planform spans `[0, l]`). The aerodynamics integrate over
+    /// `[root_offset, l]` only.
+    pub fn root_offset(&self) -> f64 {
+        match &self.shape {
+            Shape::Measured { leading_edge, .. } => leading_edge.start(),
+            Shape::Contour(c) => c.root(),
+            Shape::Polynomial { .. } | Shape::Beta { .. } => 0.0,
+        }
+    }
+
+    /// The span positions where the planform's edges are not smooth, root to tip, ends
+    /// included: a contour's vertices (both edges' breakpoints, merged), a measured
+    /// planform's stations (its piecewise cubics are only once continuously
+    /// differentiable there), `[0, l]` for a fitted or beta planform. Between two
+    /// consecutive positions the edges are polynomials (or, for the beta planform, smooth
+    /// inside the span), so a span quadrature split there converges geometrically on
+    /// each piece.
+    pub fn breakpoints(&self) -> Vec<f64> {
+        match &self.shape {
+            Shape::Measured { leading_edge, .. } => leading_edge.stations().to_vec(),
+            Shape::Contour(c) => c.breakpoints(),
+            Shape::Polynomial { .. } | Shape::Beta { .. } => vec![0.0, self.span],
         }
     }
 
@@ -428,6 +505,7 @@ impl WingPlanform {
         }
         match &self.shape {
             Shape::Polynomial { leading_edge, .. } => leading_edge.eval(r / self.span),
+            Shape::Measured { leading_edge, .. } if r < leading_edge.start() => 0.0,
             Shape::Measured { leading_edge, .. } => leading_edge.eval(r),
             Shape::Beta {
                 leading_edge_fraction,
@@ -446,6 +524,7 @@ impl WingPlanform {
         }
         match &self.shape {
             Shape::Polynomial { trailing_edge, .. } => trailing_edge.eval(r / self.span),
+            Shape::Measured { trailing_edge, .. } if r < trailing_edge.start() => 0.0,
             Shape::Measured { trailing_edge, .. } => trailing_edge.eval(r),
             Shape::Beta {
                 leading_edge_fraction,

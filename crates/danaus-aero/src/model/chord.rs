@@ -46,7 +46,23 @@ impl Chord {
         let (le, te) = planform.edge_polynomials()?;
         // The chord polynomial exactly as danaus-morphology forms it from the edges.
         let chord = le.combine(1.0, te, -1.0);
-        let a = chord.coefficients();
+        Self::inline(&chord, planform, |r| planform.chord(r))
+    }
+
+    /// The inline leading edge `c_LE(r)` of a polynomial planform, `None` as
+    /// [`Self::of_planform`].
+    pub(super) fn leading_edge_of(planform: &WingPlanform) -> Option<Self> {
+        let (le, _) = planform.edge_polynomials()?;
+        Self::inline(le, planform, |r| planform.leading_edge(r))
+    }
+
+    /// The polynomial `p(r / l)` inline, if it reproduces `reference` bit for bit.
+    fn inline(
+        polynomial: &danaus_morphology::polynomial::Polynomial,
+        planform: &WingPlanform,
+        reference: impl Fn(f64) -> f64,
+    ) -> Option<Self> {
+        let a = polynomial.coefficients();
         if a.len() > MAX_DEGREE + 1 {
             return None;
         }
@@ -60,7 +76,7 @@ impl Chord {
         };
         let exact = (0..=PROBES).all(|k| {
             let r = span * k as f64 / PROBES as f64;
-            inline.at(r).to_bits() == planform.chord(r).to_bits()
+            inline.at(r).to_bits() == reference(r).to_bits()
         });
         exact.then_some(inline)
     }

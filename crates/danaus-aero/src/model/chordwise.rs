@@ -9,7 +9,9 @@ use danaus_lie::so3::{self, Axis};
 
 use super::QuasiSteadyModel;
 use crate::velocity::{ChordVelocity, side_sign};
-use crate::{ChordwiseOptions, ForceCoefficients, HingeLoad, ThoraxState, WingState};
+use crate::{
+    AddedMassForm, ChordwiseOptions, ForceCoefficients, HingeLoad, ThoraxState, WingState,
+};
 
 impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     /// The aerodynamic moment about the wing root with every force at its own point of the
@@ -22,8 +24,10 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     /// are the planform's `c_LE(r)`, `c_TE(r)` for a model built by [`Self::new`]; for a
     /// model built from a chord alone the span axis sits at the chord fraction
     /// [`crate::AeroOptions::pitch_axis`] of every station. The planform's `r = 0` is the
-    /// joint (no root offset). With `chordwise = None` every force acts on the span axis, as
-    /// in the paper, and `moment` equals `wing_load`'s to round-off. Never allocates.
+    /// joint. With `chordwise = None` every force acts on the span axis, as in the paper
+    /// (except the impulse-form added mass, at mid-chord with its Kirchhoff moment); in
+    /// every case `moment` equals `wing_load`'s to round-off (this is the per-element
+    /// reference of the hot path). Never allocates.
     ///
     /// ```
     /// use danaus_aero::{AeroOptions, ChordwiseOptions, QuasiSteadyModel, ThoraxState, WingState};
@@ -47,40 +51,37 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
         let s = side_sign(wing.side);
         let l = self.elements.span();
-        let x0 = self.options.pitch_axis;
         let chordwise: Option<ChordwiseOptions> = self.options.chordwise;
+        let impulse =
+            self.options.added_mass && self.options.added_mass_form == AddedMassForm::Impulse;
         let mut force = Vec3::zeros();
         let mut moment = Vec3::zeros();
-        self.for_each_node(&field, |r, wt, c| {
+        self.for_each_node::<true>(&field, |r, wt, c, le| {
             let ry = so3::exp_axis(Axis::Y, self.twist * r / l);
-            let back = ry.transpose();
-            let u = back * field.velocity(r);
-            let t = self.terms(
-                c,
-                &u,
-                &(back * field.velocity_rate(r)),
-                (&(back * field.frame_rate), field.pitch_rate),
-                field.speed_floor(r),
-            );
-            let (x_tr, x_rot, x_am) = match &chordwise {
-                None => (0.0, 0.0, 0.0),
-                Some(o) => {
-                    let le = self.leading_edge.as_ref().map_or(x0 * c, |f| f(r));
-                    // Fractions are measured from the edge that meets the flow: the
-                    // leading edge when the chord moves towards +e1 (U1 >= 0).
-                    let at = |d: f64| {
-                        if u.x >= 0.0 {
-                            le - d * c
-                        } else {
-                            le - c + d * c
-                        }
-                    };
-                    (
-                        at(o.cp_offset + o.cp_slope * t.alpha / PI),
-                        at(o.rotational_point),
-                        le - 0.5 * c,
-                    )
+            let flow = field.element_flow(r, &ry);
+            let t = self.terms(c, le, &flow, field.speed_floor(r));
+            // Fractions are measured from the edge that meets the flow: the leading edge
+            // when the chord moves towards +e1 (U1 >= 0).
+            let at = |d: f64| {
+                if flow.u.x >= 0.0 {
+                    le - d * c
+                } else {
+                    le - c + d * c
                 }
+            };
+            let (x_tr, x_rot) = match &chordwise {
+                None => (0.0, 0.0),
+                Some(o) => (
+                    at(o.cp_offset + o.cp_slope * t.alpha / PI),
+                    at(o.rotational_point),
+                ),
+            };
+            // The added mass at mid-chord: always in the impulse form (its Kirchhoff moment
+            // is about mid-chord), with the chordwise points otherwise.
+            let x_am = if impulse || chordwise.is_some() {
+                le - 0.5 * c
+            } else {
+                0.0
             };
             let e1 = ry * Vec3::x();
             let y = Vec3::new(0.0, s * r, 0.0);
@@ -94,6 +95,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                 force += wt * f;
                 moment += wt * (y + x * e1).cross(&f);
             }
+            moment += wt * (ry * t.added_mass_moment);
         });
         // The joint's inertial velocity and the thorax's angular velocity, in F_i.
         let q_t = wing.attitude.transpose();

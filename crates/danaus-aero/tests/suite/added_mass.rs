@@ -192,17 +192,23 @@ fn sane_dickinson_form_has_a_mean_where_the_normal_turns() {
         "{} of {peak_sd}",
         mean_sd.norm()
     );
-    // The difference, element by element, is -m_a U_n (W x e3) in the wing frame.
+    // The difference, element by element, is the rotational term and -m_a V_m (W x e3) in
+    // the wing frame, V_m = U_n - x_m W_2 the normal velocity at mid-chord x_m e1.
     let (thorax, wing_state) = m.state(WingSide::Right, w, 0.013);
     let (a, b) = (
         sd.spanwise(&thorax, &wing_state, &Vec3::zeros()),
         im.spanwise(&thorax, &wing_state, &Vec3::zeros()),
     );
-    let frame =
-        wing_state.attitude.transpose() * thorax.angular_velocity + wing_state.angular_velocity;
+    let field =
+        danaus_aero::ChordVelocity::new(&thorax, &wing_state, &Vec3::zeros(), VelocityModel::Full);
+    let frame = field.frame_rate;
+    let planform = monarch_wing();
     for (ea, eb) in a.elements.iter().zip(&b.elements) {
         let m_a = 0.25 * std::f64::consts::PI * RHO * ea.chord * ea.chord;
-        let want = -m_a * ea.velocity.z * frame.cross(&Vec3::z());
+        let x_m = planform.leading_edge(ea.r) - 0.5 * ea.chord;
+        let v_m = ea.velocity.z - x_m * frame.y;
+        let want = -m_a * v_m * frame.cross(&Vec3::z())
+            + m_a * x_m * field.frame_acceleration.y * Vec3::z();
         assert!(close(
             &(eb.added_mass - ea.added_mass),
             &want,

@@ -214,6 +214,12 @@ fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
                         )
                     })
             };
+            // The impulse form's moment beyond its force's at s r e2 (zero otherwise).
+            let am_own: Vec3 = d
+                .elements
+                .iter()
+                .map(|e| e.weight * e.added_mass_moment)
+                .sum();
             // Round-off relative to the parts' own sizes (the total can cancel between them:
             // lift against drag against the rotational force).
             let scale = load.lift.norm()
@@ -240,7 +246,7 @@ fn wing_load_equals_the_sum_of_the_spanwise_elements_part_by_part() {
                 (
                     "am",
                     load.added_mass,
-                    load.added_mass_moment,
+                    load.added_mass_moment - am_own,
                     sum(&|e| e.added_mass),
                 ),
                 (

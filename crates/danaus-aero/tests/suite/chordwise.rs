@@ -122,8 +122,29 @@ fn with_the_model_off_the_load_is_the_papers() {
     let on = model(12, Some(ChordwiseOptions::default()));
     let (thorax, wing) = states(WingSide::Right);
     let paper = off.wing_load(&thorax, &wing, &Vec3::zeros());
-    // wing_load does not read the chordwise options: bitwise the same.
-    assert_eq!(on.wing_load(&thorax, &wing, &Vec3::zeros()), paper);
+    // The chordwise points move the forces along e1 only: the forces bitwise the same, the
+    // moments the same but for their e2 (feathering) parts.
+    let with = on.wing_load(&thorax, &wing, &Vec3::zeros());
+    for (a, b) in [
+        (with.force, paper.force),
+        (with.lift, paper.lift),
+        (with.drag, paper.drag),
+        (with.rotational, paper.rotational),
+        (with.added_mass, paper.added_mass),
+        (with.rotational_drag, paper.rotational_drag),
+    ] {
+        assert_eq!(a, b);
+    }
+    for (a, b) in [
+        (with.moment, paper.moment),
+        (with.lift_moment, paper.lift_moment),
+        (with.drag_moment, paper.drag_moment),
+        (with.rotational_moment, paper.rotational_moment),
+        (with.added_mass_moment, paper.added_mass_moment),
+    ] {
+        assert_eq!((a.x, a.z), (b.x, b.z));
+    }
+    assert!(with.moment.y != 0.0 && paper.moment.y == 0.0);
     let h = off.hinge_load(&thorax, &wing, &Vec3::zeros());
     // The same sums in another order: round-off, 1e-13 of the moment's size.
     assert!((h.moment - paper.moment).norm() < 1e-13 * paper.moment.norm());
