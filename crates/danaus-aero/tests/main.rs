@@ -4,11 +4,13 @@ mod suite {
     mod added_mass;
     mod affine;
     mod as_run;
+    mod chord_physics;
     mod chordwise;
     pub mod common;
     mod monarch;
     mod no_alloc;
     mod physics;
+    mod planform_span;
     mod signed;
     mod species;
     mod twist;

@@ -6,6 +6,7 @@
 static GLOBAL: danaus_test_support::CountingAllocator = danaus_test_support::CountingAllocator;
 
 mod suite {
+    mod chordwise;
     pub mod common;
     mod coupling;
     mod inertia;

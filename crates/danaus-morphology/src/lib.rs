@@ -53,5 +53,8 @@ pub use error::MorphologyError;
 pub use insect::{Insect, InsectSpec, Segment, WingMassCentre, WingPair, WingPairSpec, WingSpec};
 pub use mass::{MassModel, RigidLink};
 pub use measured::MeasuredPlanform;
-pub use planform::{BetaPlanform, PlanformSamples, PlanformSpec, WingParameters, WingPlanform};
+pub use planform::{
+    BetaPlanform, CHORD_ROUND_OFF, MAX_LENGTH, MIN_LENGTH, PlanformSamples, PlanformSpec,
+    WingParameters, WingPlanform,
+};
 pub use table1::{Table1Row, table1_comparison};

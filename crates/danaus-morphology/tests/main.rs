@@ -10,6 +10,7 @@ mod suite {
     mod inertia;
     mod integrals;
     mod measured;
+    mod scale;
     mod species;
     mod table1;
     mod toml;
