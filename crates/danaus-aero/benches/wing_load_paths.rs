@@ -6,7 +6,10 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use danaus_aero::{AeroOptions, QuasiSteadyModel, ThoraxState, WingState};
+use danaus_aero::{
+    AddedMassForm, AeroOptions, ChordwiseOptions, PitchAxisSource, QuasiSteadyModel, ThoraxState,
+    WingState,
+};
 use danaus_lie::so3::Axis;
 use danaus_lie::{Vec3, WingAngles, WingSide, so3, wing};
 use danaus_morphology::Insect;
@@ -54,6 +57,29 @@ fn bench_rhs62_loads(c: &mut Criterion) {
             (r, l)
         })
     });
+    // The extended variant: the feathering moment, the planform's pitching axis and the
+    // impulse-form added mass (absent from the baseline of the old code).
+    let extended = QuasiSteadyModel::new(
+        insect.wing(),
+        insect.air_density,
+        AeroOptions {
+            pitch_axis_source: PitchAxisSource::Planform,
+            added_mass: true,
+            added_mass_form: AddedMassForm::Impulse,
+            chordwise: Some(ChordwiseOptions::default()),
+            ..AeroOptions::default()
+        },
+    )
+    .expect("valid options");
+    {
+        group.bench_function("chordwise_extended", |b| {
+            b.iter(|| {
+                let r = extended.wing_load_affine(black_box(&thorax), black_box(&wings[0]), &wind);
+                let l = extended.wing_load_affine(black_box(&thorax), black_box(&wings[1]), &wind);
+                (r, l)
+            })
+        });
+    }
     group.finish();
 }
 

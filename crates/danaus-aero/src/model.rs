@@ -129,7 +129,9 @@ impl QuasiSteadyModel<CoefficientModel> {
 
     /// One model per mirror pair of `insect`'s wings ([`Insect::wing_pairs`]: the first
     /// pair, then its `[[wing_pairs]]`), each of its own planform with the insect's air
-    /// density and `options`. The loads of a many-winged insect are the sums of the loads
+    /// density and `options`, overlaid, for a further pair with its own
+    /// `[wing_pairs.aero]` table, by that table key by key (`chordwise` merged key by key,
+    /// `coefficients` replaced whole): a pair's own pitch axis, coefficients, nodes, twist. The loads of a many-winged insect are the sums of the loads
     /// of its wings, each from its pair's model.
     ///
     /// ```
@@ -146,7 +148,12 @@ impl QuasiSteadyModel<CoefficientModel> {
         insect
             .wing_pairs()
             .iter()
-            .map(|p| Self::new(&p.planform, insect.air_density, options.clone()))
+            .enumerate()
+            .map(|(k, p)| {
+                let section = format!("wing_pairs[{}].aero", k.saturating_sub(1));
+                let options = pair_options(options, p.aero.as_ref(), &section)?;
+                Self::new(&p.planform, insect.air_density, options)
+            })
             .collect()
     }
 
@@ -203,6 +210,50 @@ impl QuasiSteadyModel<CoefficientModel> {
             options,
         })
     }
+}
+
+/// `options` overlaid by a wing pair's own `aero` table (see
+/// [`QuasiSteadyModel::for_wing_pairs`]).
+///
+/// # Errors
+/// [`AeroError::Species`] naming `section` for an unknown or mistyped key; the errors of
+/// [`AeroOptions::validate`].
+fn pair_options(
+    options: &AeroOptions,
+    table: Option<&toml::Table>,
+    section: &str,
+) -> Result<AeroOptions, AeroError> {
+    let Some(table) = table else {
+        return Ok(options.clone());
+    };
+    let error = |message: String| {
+        AeroError::Species(danaus_morphology::MorphologyError::Section {
+            section: section.to_owned(),
+            message: message.split_whitespace().collect::<Vec<_>>().join(" "),
+        })
+    };
+    let mut merged = match toml::Value::try_from(options) {
+        Ok(toml::Value::Table(t)) => t,
+        Ok(_) => return Err(error("the options do not serialise as a table".into())),
+        Err(e) => return Err(error(e.to_string())),
+    };
+    for (key, value) in table {
+        match (key.as_str(), merged.get_mut(key), value) {
+            ("chordwise", Some(toml::Value::Table(base)), toml::Value::Table(over)) => {
+                for (k, v) in over {
+                    base.insert(k.clone(), v.clone());
+                }
+            }
+            _ => {
+                merged.insert(key.clone(), value.clone());
+            }
+        }
+    }
+    let out: AeroOptions = toml::Value::Table(merged)
+        .try_into()
+        .map_err(|e: toml::de::Error| error(e.to_string()))?;
+    out.validate()?;
+    Ok(out)
 }
 
 /// The hot-path table of an analytic coefficient model, if it reproduces it to round-off.

@@ -9,6 +9,7 @@ mod suite {
     pub mod common;
     mod monarch;
     mod no_alloc;
+    mod pair_options;
     mod physics;
     mod planform_span;
     mod signed;

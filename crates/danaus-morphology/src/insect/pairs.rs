@@ -28,6 +28,11 @@ pub struct WingPairSpec {
     pub mass_centre: WingMassCentre,
     /// The planform.
     pub planform: PlanformSpec,
+    /// This pair's own aerodynamic options (TOML `[wing_pairs.aero]`), read by the
+    /// aerodynamics layer over the insect's (`danaus_aero::AeroOptions::for_pair`): pitch
+    /// axis, coefficients, nodes, twist, ... of this pair only. Omitted: the insect's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aero: Option<toml::Table>,
 }
 
 /// A validated further pair.
@@ -38,6 +43,7 @@ pub(super) struct ExtraPair {
     root: Vec3,
     mass_centre: WingMassCentre,
     planform: WingPlanform,
+    aero: Option<toml::Table>,
 }
 
 impl ExtraPair {
@@ -48,6 +54,7 @@ impl ExtraPair {
             root: self.root.into(),
             mass_centre: self.mass_centre,
             planform: self.planform.spec().clone(),
+            aero: self.aero.clone(),
         }
     }
 }
@@ -64,6 +71,9 @@ pub struct WingPair {
     pub right: RigidLink,
     /// The left wing, the mirror of the right (section V.A with erratum 2).
     pub left: RigidLink,
+    /// The pair's own `aero` table (`[[wing_pairs]]` entries only; `None` for the first
+    /// pair, whose options are the insect's `[aero]`).
+    pub aero: Option<toml::Table>,
 }
 
 /// The hinge of a right wing: finite and on the right side (`y >= 0`).
@@ -110,6 +120,7 @@ pub(super) fn extra_pairs(specs: &[WingPairSpec]) -> Result<Vec<ExtraPair>, Morp
             root,
             mass_centre: p.mass_centre,
             planform,
+            aero: p.aero.clone(),
         });
     }
     Ok(out)
@@ -144,6 +155,7 @@ impl Insect {
             planform: self.wing.clone(),
             right: first,
             left: first.mirrored(),
+            aero: None,
         }];
         for p in &self.pairs {
             let right = plate_link(&p.planform, p.mass, p.root, p.mass_centre);
@@ -152,6 +164,7 @@ impl Insect {
                 planform: p.planform.clone(),
                 right,
                 left: right.mirrored(),
+                aero: p.aero.clone(),
             });
         }
         out
