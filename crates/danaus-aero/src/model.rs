@@ -48,6 +48,12 @@ type ChordFn = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
 /// is continuous in time (the pieces' end points move continuously and a piece of length
 /// zero contributes zero). Without a sign change inside the span the fixed `n`-node rule is
 /// used, so between one and three times `n` nodes are evaluated.
+///
+/// The span is `[r_0, l]`, `r_0` the planform's root offset
+/// ([`danaus_morphology::WingPlanform::root_offset`]); with [`AeroOptions::split_planform`]
+/// (default) it is first cut at the planform's breakpoints (contour vertices, measured
+/// stations), each piece with its own rule, and the sign changes then cut each piece
+/// again. A smooth planform has one piece `[0, l]` and the rules above exactly.
 #[derive(Clone)]
 pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     elements: BladeElements,
