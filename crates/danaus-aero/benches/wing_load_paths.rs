@@ -57,6 +57,24 @@ fn bench_rhs62_loads(c: &mut Criterion) {
             (r, l)
         })
     });
+    // The paper's model with the (Sane-Dickinson) added mass: the same terms as the
+    // extended variant below without the chord geometry.
+    let added_mass = QuasiSteadyModel::new(
+        insect.wing(),
+        insect.air_density,
+        AeroOptions {
+            added_mass: true,
+            ..AeroOptions::default()
+        },
+    )
+    .expect("valid options");
+    group.bench_function("added_mass", |b| {
+        b.iter(|| {
+            let r = added_mass.wing_load_affine(black_box(&thorax), black_box(&wings[0]), &wind);
+            let l = added_mass.wing_load_affine(black_box(&thorax), black_box(&wings[1]), &wind);
+            (r, l)
+        })
+    });
     // The extended variant: the feathering moment, the planform's pitching axis and the
     // impulse-form added mass (absent from the baseline of the old code).
     let extended = QuasiSteadyModel::new(
