@@ -99,6 +99,7 @@ pub use induced::{
     momentum_inflow, tandem_wake,
 };
 pub use model::QuasiSteadyModel;
+pub use options::PitchAxisSource;
 pub use options::{
     AddedMassForm, AeroOptions, AeroProfile, ChordwiseOptions, DEFAULT_NODES, SpanQuadrature,
     VelocityModel,

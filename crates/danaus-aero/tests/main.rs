@@ -5,14 +5,17 @@ mod suite {
     mod affine;
     mod as_run;
     mod body_aero;
+    mod chord_physics;
     mod chordwise;
     pub mod common;
     mod induced;
     mod lifting_line;
     mod monarch;
     mod no_alloc;
+    mod pair_options;
     mod physics;
     mod profiles;
+    mod planform_span;
     mod signed;
     mod species;
     mod twist;
