@@ -271,6 +271,7 @@ impl PySweepResult {
                     .collect(),
                 outputs: spec.spec.outputs.clone(),
                 rows: out,
+                spec_hash: Some(spec.spec.spec_hash()),
             },
         })
     }

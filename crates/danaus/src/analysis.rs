@@ -2,7 +2,8 @@
 //! files): the Floquet multipliers of the periodic orbit, the abdomen study of Fig. 13 and
 //! parameter sweeps that shard across machines.
 //!
-//! Every writer is atomic ([`crate::output::atomic`]); figures that fail are warnings.
+//! Every writer publishes a run directory ([`crate::output::RunDir`]: all files or none,
+//! a manifest, the target's lock); figures that fail are warnings.
 
 use std::path::{Path, PathBuf};
 
@@ -14,7 +15,7 @@ use danaus_dynamics::ModelKind;
 use danaus_dynamics::integrate::IntegratorOptions;
 
 use crate::error::{Error, Result};
-use crate::output::atomic::{create_dir, write_bytes_atomic};
+use crate::output::RunDir;
 use crate::resolve::Resolved;
 use crate::scenario::{MAX_WINGBEATS, Scenario};
 
@@ -73,22 +74,39 @@ pub fn floquet_json(report: &floquet::FloquetReport) -> Result<String> {
         .map_err(|e| Error::Invalid(format!("floquet report to JSON: {e}")))
 }
 
-/// Writes `floquet.md`, `floquet.json` and the two figures into `out`; figure failures go
-/// to `warn`. Returns the files written.
-#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
+/// Writes `floquet.md`, `floquet.json` and the two figures as the run directory `out`
+/// ([`add_floquet`]); figure failures go to `warn`. Returns the files published, the
+/// manifest last.
+///
+/// # Errors
+/// As [`RunDir::create`] (e.g. `out` holds files that are not a `floquet` run's) and
+/// [`RunDir::commit`].
 pub fn write_floquet(
     out: &Path,
     report: &floquet::FloquetReport,
     figures: bool,
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
-    create_dir(out)?;
-    let md = out.join("floquet.md");
+    let mut run = RunDir::create(out, "floquet")?;
+    add_floquet(&mut run, report, figures, warn)?;
+    run.commit()
+}
+
+/// Adds `floquet.md`, `floquet.json` and (if `figures`) the multipliers and convergence
+/// figures to `run`; figure failures go to `warn`.
+///
+/// # Errors
+/// A file that cannot be written into the run.
+#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
+pub fn add_floquet(
+    run: &mut RunDir,
+    report: &floquet::FloquetReport,
+    figures: bool,
+    warn: &mut dyn FnMut(String),
+) -> Result<()> {
     let table = format!("```text\n{}```\n", report.render_table());
-    write_bytes_atomic(&md, table.as_bytes())?;
-    let json = out.join("floquet.json");
-    write_bytes_atomic(&json, floquet_json(report)?.as_bytes())?;
-    let mut written = vec![md, json];
+    run.write_bytes("floquet.md", table.as_bytes())?;
+    run.write_bytes("floquet.json", floquet_json(report)?.as_bytes())?;
     #[cfg(feature = "figures")]
     if figures {
         let figs = [
@@ -101,9 +119,9 @@ pub fn write_floquet(
                 crate::figures::convergence_figure(report),
             ),
         ];
-        written.extend(crate::output::write_figures(out, &figs, warn));
+        crate::output::add_figures(run, &figs, warn)?;
     }
-    Ok(written)
+    Ok(())
 }
 
 /// Runs the Floquet analysis of a resolved scenario with `integrator` (see
@@ -203,31 +221,44 @@ pub fn abdomen_csv(report: &AbdomenStudyReport) -> Result<String> {
         .map_err(|e| Error::Invalid(format!("abdomen_study.csv is not UTF-8: {e}")))
 }
 
-/// Writes `abdomen_study.md`, `abdomen_study.csv` and a Fig. 13-like figure per model.
-/// Every case whose free run diverged is reported through `warn`
-/// ([`AbdomenStudyReport::warnings`]), as is a figure that cannot be drawn.
+/// Writes `abdomen_study.md`, `abdomen_study.csv` and the figures as the run directory
+/// `out` ([`add_abdomen_study`]). Returns the files published, the manifest last.
 ///
 /// # Errors
-/// The output directory or a file cannot be written.
-#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
+/// As [`RunDir::create`] and [`RunDir::commit`].
 pub fn write_abdomen_study(
     out: &Path,
     report: &AbdomenStudyReport,
     figures: bool,
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
+    let mut run = RunDir::create(out, "abdomen-study")?;
+    add_abdomen_study(&mut run, report, figures, warn)?;
+    run.commit()
+}
+
+/// Adds `abdomen_study.md`, `abdomen_study.csv` and a Fig. 13-like figure per model the
+/// report holds (`abdomen_study_position` for (63), `abdomen_study_thorax` for (62) when
+/// it ran open loop) to `run`. Every case whose free run diverged is reported through
+/// `warn` ([`AbdomenStudyReport::warnings`]), as is a figure that cannot be drawn.
+///
+/// # Errors
+/// A file that cannot be written into the run.
+#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
+pub fn add_abdomen_study(
+    run: &mut RunDir,
+    report: &AbdomenStudyReport,
+    figures: bool,
+    warn: &mut dyn FnMut(String),
+) -> Result<()> {
     for w in report.warnings() {
         warn(w);
     }
-    create_dir(out)?;
-    let md = out.join("abdomen_study.md");
-    write_bytes_atomic(
-        &md,
+    run.write_bytes(
+        "abdomen_study.md",
         format!("```text\n{}```\n", report.render_table()).as_bytes(),
     )?;
-    let csv = out.join("abdomen_study.csv");
-    write_bytes_atomic(&csv, abdomen_csv(report)?.as_bytes())?;
-    let mut written = vec![md, csv];
+    run.write_bytes("abdomen_study.csv", abdomen_csv(report)?.as_bytes())?;
     #[cfg(feature = "figures")]
     if figures {
         let mut figs = Vec::new();
@@ -250,9 +281,9 @@ pub fn write_abdomen_study(
             fig.title = format!("{} — {model}", fig.title);
             figs.push((stem, fig));
         }
-        written.extend(crate::output::write_figures(out, &figs, warn));
+        crate::output::add_figures(run, &figs, warn)?;
     }
-    Ok(written)
+    Ok(())
 }
 
 /// The evaluator of a sweep: the built-in one on the scenario's insect, kinematics,
@@ -293,8 +324,12 @@ pub fn is_full_2d_grid(spec: &SweepSpec, result: &SweepResult) -> bool {
         && !result.outputs.is_empty()
 }
 
-/// Writes the sweep CSV (and, for a complete 2-D grid, a heat map of the first output).
-#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
+/// Writes the sweep CSV (and, for a complete 2-D grid, a heat map of the first output)
+/// as the run directory `out` ([`add_sweep`]). Returns the files published, the manifest
+/// last.
+///
+/// # Errors
+/// As [`RunDir::create`] and [`RunDir::commit`].
 pub fn write_sweep(
     out: &Path,
     spec: &SweepSpec,
@@ -303,10 +338,27 @@ pub fn write_sweep(
     figures: bool,
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
-    create_dir(out)?;
-    let csv = out.join(sweep_file_name(shard));
-    write_bytes_atomic(&csv, result.to_csv().as_bytes())?;
-    let mut written = vec![csv];
+    let mut run = RunDir::create(out, "sweep")?;
+    add_sweep(&mut run, spec, shard, result, figures, warn)?;
+    run.commit()
+}
+
+/// Adds the sweep CSV ([`sweep_file_name`]) and, for a complete 2-D grid, a heat map of
+/// the first output to `run`.
+///
+/// # Errors
+/// A file that cannot be written into the run.
+#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
+pub fn add_sweep(
+    run: &mut RunDir,
+    spec: &SweepSpec,
+    shard: Shard,
+    result: &SweepResult,
+    figures: bool,
+    warn: &mut dyn FnMut(String),
+) -> Result<()> {
+    run.note("shard", &format!("{}/{}", shard.index, shard.count));
+    run.write_bytes(&sweep_file_name(shard), result.to_csv().as_bytes())?;
     #[cfg(feature = "figures")]
     if figures && is_full_2d_grid(spec, result) {
         let nx = spec.parameters[0].count.unwrap_or(0);
@@ -324,12 +376,9 @@ pub fn write_sweep(
             values,
         };
         let stem = format!("sweep_{}", result.outputs[0]);
-        match crate::figures::write_heat_map(out, &stem, &map) {
-            Ok(p) => written.extend(p),
-            Err(e) => warn(format!("figure {stem} not written: {e}")),
-        }
+        crate::output::add_heat_map(run, &stem, &map, warn)?;
     }
-    Ok(written)
+    Ok(())
 }
 
 /// Reads the shard CSVs and merges them ([`danaus_analysis::merge_shards`]) into the
@@ -436,6 +485,7 @@ mod tests {
             rows: (0..4)
                 .map(|k| (k, vec![0.0, 0.0], vec![k as f64]))
                 .collect(),
+            spec_hash: Some(spec.spec_hash()),
         };
         assert!(is_full_2d_grid(&spec, &full));
         let mut half = full.clone();
@@ -447,10 +497,11 @@ mod tests {
             warnings.push(w)
         })
         .unwrap();
-        // Either the heat map is drawn (PNG + SVG) or the missing font is one warning.
+        // Either the heat map is drawn (PNG + SVG) or the missing font is one warning;
+        // the manifest comes last.
         assert_eq!(
             written.len() + 2 * warnings.len(),
-            3,
+            4,
             "{written:?} {warnings:?}"
         );
         assert!(written[0].ends_with("sweep.csv"));

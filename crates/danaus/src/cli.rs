@@ -11,6 +11,12 @@
 //! - `floquet`, `sweep`: `danaus floquet` and `danaus sweep` (and its shards).
 //! - `trim`, `fly`, `loads`: `danaus trim`, `danaus fly` / `fly-merge`, `danaus loads`.
 //! - [`validity`]: the quasi-steady model's validity range (advance ratio, Reynolds).
+//! - [`stdio`]: stdout and stderr that never panic (a closed pipe, a full device).
+//!
+//! Every command writes its outputs as a run directory ([`crate::output::RunDir`]) or,
+//! `sweep-merge` and `synthetic-trial`, as one file ([`crate::output::publish_file`]):
+//! an existing target that is not exactly the previous run of the same command is refused
+//! unless the global `--force` (`docs/outputs.md`).
 //!
 //! To add a command: a variant in [`Command`] and an arm in [`run`].
 
@@ -25,6 +31,7 @@ mod entry;
 mod floquet;
 mod fly;
 mod loads;
+pub mod stdio;
 mod sweep;
 mod trim;
 pub mod validity;
@@ -44,13 +51,18 @@ pub struct Ui {
     pub progress: bool,
     /// `--strict`: warnings are errors.
     pub strict: bool,
+    /// `--force`: write into an output target that holds other content (keeping every
+    /// file no Danaus manifest there lists), or replace an existing output file.
+    pub force: bool,
 }
 
 impl Ui {
-    /// Prints `text` on stdout unless quiet.
+    /// Prints `text` on stdout unless quiet. A failed write (a closed pipe, a full
+    /// device) is not a panic: it is remembered, later lines are dropped, and the command
+    /// ends with it ([`stdio`]).
     pub fn say(&self, text: &str) {
         if !self.quiet {
-            println!("{text}");
+            stdio::out_or_remember(text);
         }
     }
 
@@ -64,7 +76,7 @@ impl Ui {
         if self.strict {
             return Err(Error::Strict(line));
         }
-        eprintln!("warning: {line}");
+        stdio::err(&format!("warning: {line}"));
         Ok(())
     }
 
@@ -76,6 +88,7 @@ impl Ui {
             quiet: self.quiet || json,
             progress: self.progress,
             strict: self.strict,
+            force: self.force,
         }
     }
 
@@ -101,12 +114,25 @@ impl Ui {
     }
 }
 
-/// Runs a parsed command line.
+/// Runs a parsed command line. A write to stdout or stderr that failed on the way (and
+/// could not fail the command where it happened) fails the command at the end.
+///
+/// # Errors
+/// The command's error, else the first failed write to stdout or stderr.
 pub fn run(cli: Cli) -> Result<()> {
+    let result = dispatch(cli);
+    match (result, stdio::take_failure()) {
+        (Err(e), _) | (Ok(()), Some(e)) => Err(e),
+        (Ok(()), None) => Ok(()),
+    }
+}
+
+fn dispatch(cli: Cli) -> Result<()> {
     let ui = Ui {
         quiet: cli.quiet,
         progress: !cli.quiet && std::io::stderr().is_terminal(),
         strict: cli.strict,
+        force: cli.force,
     };
     match cli.command {
         Command::Simulate {
@@ -162,15 +188,10 @@ pub fn run(cli: Cli) -> Result<()> {
                 json,
             )
         }
-        Command::SyntheticTrial { out, force } => {
-            if out.exists() && !force {
-                return Err(Error::Invalid(format!(
-                    "{} exists; pass --force to overwrite it",
-                    out.display()
-                )));
-            }
-            let p = crate::mocap::write_synthetic_trial(&out)?;
-            ui.say(&format!("synthetic trial written to {}", p.display()));
+        Command::SyntheticTrial { out } => {
+            let csv = crate::mocap::synthetic_trial_csv()?;
+            crate::output::publish_file(&out, csv.as_bytes(), ui.force)?;
+            ui.say(&format!("synthetic trial written to {}", out.display()));
             Ok(())
         }
         Command::Morphology { file } => {
@@ -290,15 +311,13 @@ pub fn run(cli: Cli) -> Result<()> {
         } => fly::fly_merge(&ui, &shards, &out, !no_figures),
         Command::Completions { shell } => {
             use clap::CommandFactory;
-            clap_complete::generate(shell, &mut Cli::command(), "danaus", &mut std::io::stdout());
-            Ok(())
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "danaus", &mut script);
+            stdio::out_raw(&String::from_utf8_lossy(&script))
         }
         Command::SweepMerge { shards, out } => {
             let merged = crate::analysis::merge_shard_files(&shards)?;
-            if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-                crate::output::atomic::create_dir(dir)?;
-            }
-            crate::output::atomic::write_bytes_atomic(&out, merged.as_bytes())?;
+            crate::output::publish_file(&out, merged.as_bytes(), ui.force)?;
             ui.say(&format!(
                 "{} shards merged into {}",
                 shards.len(),
@@ -332,8 +351,7 @@ fn print_json(value: impl serde::Serialize, outputs: &[PathBuf]) -> Result<()> {
     }
     let text = serde_json::to_string_pretty(&value)
         .map_err(|e| Error::Invalid(format!("summary to JSON: {e}")))?;
-    println!("{text}");
-    Ok(())
+    stdio::out(&text)
 }
 
 fn list_written(ui: &Ui, out: &Path, written: &[PathBuf]) {
@@ -372,7 +390,7 @@ fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool, json: b
     ui.warn_resolved(&resolved)?;
     let total = resolved.output_times().len();
     let every = total.div_ceil(KEPT_SAMPLES).max(1);
-    let mut run = crate::output::RunDir::create(out, "simulate")?;
+    let mut run = crate::output::RunDir::create_with(out, "simulate", ui.force)?;
     let mut writer = crate::output::TrajectoryWriter::create(&mut run, &resolved.insect)?;
     let mut kept = Vec::with_capacity(total.min(KEPT_SAMPLES + 1));
     let mut write_error = None;
@@ -447,13 +465,17 @@ fn mocap(
     figures: bool,
     json: bool,
 ) -> Result<()> {
+    // The target is checked and locked before the trial is read: a refused or busy
+    // output directory fails at once.
+    let mut run = crate::output::RunDir::create_with(out, "mocap", ui.force)?;
     let spinner = spinner(ui, &format!("processing {}", trial.display()));
     let fit = crate::mocap::fit_trial_with(trial, &crate::morphology::Insect::monarch(), options);
     spinner.finish_and_clear();
     let fit = fit?;
     ui.warn_all(fit.warnings())?;
     let mut warnings = Vec::new();
-    let written = crate::mocap::write_outputs(out, &fit, figures, &mut |w| warnings.push(w))?;
+    crate::mocap::add_outputs(&mut run, &fit, figures, &mut |w| warnings.push(w))?;
+    let written = run.commit()?;
     ui.warn_all(&warnings)?;
     if json {
         return print_json(crate::mocap::MocapSummary::new(trial, &fit), &written);

@@ -11,6 +11,7 @@ use danaus_mocap::{MarkerSet, ThoraxFrame, Trial, read_trial};
 use danaus_morphology::Insect;
 
 use crate::error::{Error, Result};
+use crate::output::RunDir;
 use crate::output::atomic::{create_dir, write_bytes_atomic};
 
 /// A processed trial and the kinematics fitted to it.
@@ -282,29 +283,49 @@ pub fn write_synthetic_trial(path: &Path) -> Result<PathBuf> {
     Ok(path.to_path_buf())
 }
 
-/// Writes the outputs of `danaus mocap` into `dir`: `frames.csv` (the per-frame table),
-/// `kinematics.toml` (the fit, loadable as a scenario's `kinematics = { file = .. }`),
-/// `summary.txt` and, if `figures`, the fitted-kinematics and measured-thorax figures.
-/// Every file is written atomically; figure failures become warnings.
-#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
+/// Writes the outputs of `danaus mocap` as the run directory `dir` ([`add_outputs`]):
+/// all files or none, with a manifest, under the target's lock. Returns the files
+/// published, the manifest last.
+///
+/// # Errors
+/// As [`crate::output::RunDir::create`] (e.g. `dir` holds files that are not a `mocap`
+/// run's) and [`crate::output::RunDir::commit`].
 pub fn write_outputs(
     dir: &Path,
     fit: &MocapFit,
     figures: bool,
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
-    create_dir(dir)?;
-    let mut written = Vec::new();
-    let frames = dir.join("frames.csv");
-    write_bytes_atomic(&frames, danaus_mocap::frames_csv(&fit.processed).as_bytes())?;
-    written.push(frames);
-    let toml = dir.join("kinematics.toml");
-    write_bytes_atomic(&toml, fit.kinematics.to_toml_string().as_bytes())?;
-    written.push(toml);
-    let summary = dir.join("summary.txt");
+    let mut run = RunDir::create(dir, "mocap")?;
+    add_outputs(&mut run, fit, figures, warn)?;
+    run.commit()
+}
+
+/// Adds the outputs of `danaus mocap` to `run`: `frames.csv` (the per-frame table),
+/// `kinematics.toml` (the fit, loadable as a scenario's `kinematics = { file = .. }`),
+/// `summary.txt` and, if `figures`, the fitted-kinematics and measured-thorax figures;
+/// figure failures become warnings.
+///
+/// # Errors
+/// A file that cannot be written into the run.
+#[cfg_attr(not(feature = "figures"), allow(unused_variables, unused_mut))]
+pub fn add_outputs(
+    run: &mut RunDir,
+    fit: &MocapFit,
+    figures: bool,
+    warn: &mut dyn FnMut(String),
+) -> Result<()> {
+    run.note("trial", &trial_name(&fit.processed.source));
+    run.write_bytes(
+        "frames.csv",
+        danaus_mocap::frames_csv(&fit.processed).as_bytes(),
+    )?;
+    run.write_bytes(
+        "kinematics.toml",
+        fit.kinematics.to_toml_string().as_bytes(),
+    )?;
     let text = danaus_mocap::summary_table(&fit.processed, Some(&fit.fit));
-    write_bytes_atomic(&summary, text.as_bytes())?;
-    written.push(summary);
+    run.write_bytes("summary.txt", text.as_bytes())?;
     #[cfg(feature = "figures")]
     if figures {
         // Figure titles name the trial by its file stem, not by the path it was given as.
@@ -321,9 +342,9 @@ pub fn write_outputs(
                 crate::figures::measured_thorax_figure(&fit.processed),
             ),
         ];
-        written.extend(crate::output::write_figures(dir, &figs, warn));
+        crate::output::add_figures(run, &figs, warn)?;
     }
-    Ok(written)
+    Ok(())
 }
 
 /// The name of a trial for titles: the file stem of `source` (`monarch_trial_196` for

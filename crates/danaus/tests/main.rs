@@ -5,6 +5,7 @@ mod suite {
     mod aero_round_trip;
     mod cli_binary;
     mod cli_edges;
+    mod cli_rundir;
     mod control_cli;
     mod embedded_data;
     mod fixes;

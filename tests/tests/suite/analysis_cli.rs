@@ -130,7 +130,10 @@ fn sharded_sweep_merges_to_the_unsharded_run() {
     assert_eq!(std::fs::read(&merged).unwrap(), whole);
     let text = String::from_utf8(whole).unwrap();
     assert_eq!(text.lines().count(), 2 + 6, "{text}");
-    assert!(text.starts_with("# danaus sweep, points = 6\n"), "{text}");
+    assert!(
+        text.starts_with("# danaus sweep, points = 6, spec = "),
+        "{text}"
+    );
     // Every output is a finite number.
     for line in text.lines().skip(2) {
         for field in line.split(',') {

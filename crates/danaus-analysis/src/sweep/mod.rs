@@ -244,39 +244,72 @@ impl SweepSpec {
     /// # Errors
     /// An invalid spec.
     pub fn points(&self) -> Result<Vec<Vec<(String, f64)>>> {
-        self.validate()?;
         let names: Vec<String> = self.parameters.iter().map(|p| p.name.clone()).collect();
-        let values: Vec<Vec<f64>> = match self.design {
-            Design::Grid => {
-                let n = self.total_points();
-                (0..n)
-                    .map(|mut k| {
-                        let mut v = vec![0.0; self.parameters.len()];
-                        for (j, p) in self.parameters.iter().enumerate().rev() {
-                            let c = p.count.unwrap_or(1);
-                            let i = k % c;
-                            k /= c;
-                            v[j] = if c == 1 {
-                                p.min
-                            } else {
-                                p.min + (p.max - p.min) * i as f64 / (c - 1) as f64
-                            };
-                        }
-                        v
-                    })
-                    .collect()
-            }
+        Ok(self
+            .shard_points(shard::Shard::ALL)?
+            .into_iter()
+            .map(|(_, v)| names.iter().cloned().zip(v).collect())
+            .collect())
+    }
+
+    /// The points `k` of `shard` (`k mod N == I`), in order: `(k, values in spec order)`.
+    /// Only the shard's points are built: a grid point is computed from its index, a Latin
+    /// hypercube keeps one permutation of `u32` per parameter at a time (4 bytes per point
+    /// of the whole sweep) and the shard's rows, so one point of a 10-million-point sweep
+    /// costs about 40 MB, not the whole design. The values are those of [`Self::points`].
+    ///
+    /// # Errors
+    /// An invalid spec or shard.
+    pub fn shard_points(&self, shard: shard::Shard) -> Result<Vec<(usize, Vec<f64>)>> {
+        self.validate()?;
+        if shard.count == 0 || shard.index >= shard.count {
+            return Err(AnalysisError::invalid(
+                "shard",
+                format!("{}/{} is not a shard", shard.index, shard.count),
+            ));
+        }
+        let n = self.total_points();
+        let mine = (shard.index..n).step_by(shard.count);
+        Ok(match self.design {
+            Design::Grid => mine.map(|k| (k, self.grid_point(k))).collect(),
             Design::LatinHypercube => {
-                let n = self.points.unwrap_or(0);
                 let ranges: Vec<(f64, f64)> =
                     self.parameters.iter().map(|p| (p.min, p.max)).collect();
-                latin_hypercube(n, &ranges, self.seed)
+                let kept: Vec<usize> = mine.collect();
+                let rows = latin_hypercube_rows(n, &ranges, self.seed, &kept);
+                kept.into_iter().zip(rows).collect()
             }
-        };
-        Ok(values
-            .into_iter()
-            .map(|v| names.iter().cloned().zip(v).collect())
-            .collect())
+        })
+    }
+
+    /// The grid point `k` (the last parameter varies fastest).
+    fn grid_point(&self, mut k: usize) -> Vec<f64> {
+        let mut v = vec![0.0; self.parameters.len()];
+        for (j, p) in self.parameters.iter().enumerate().rev() {
+            let c = p.count.unwrap_or(1).max(1);
+            let i = k % c;
+            k /= c;
+            v[j] = if c == 1 {
+                p.min
+            } else {
+                p.min + (p.max - p.min) * i as f64 / (c - 1) as f64
+            };
+        }
+        v
+    }
+
+    /// A 64-bit FNV-1a hash (Fowler, Noll and Vo) of the parsed spec (every field, the
+    /// defaults filled in; the file's layout and comments do not count), as 16 hex digits.
+    /// Every shard file carries it and [`merge_shards`] joins only shards of one spec. It
+    /// tells sweeps apart; it is not a cryptographic signature.
+    pub fn spec_hash(&self) -> String {
+        let text = format!("{self:?}");
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        format!("{h:016x}")
     }
 }
 
@@ -321,17 +354,37 @@ impl SplitMix64 {
 /// the strata are matched across dimensions by independent random permutations
 /// (Fisher-Yates with [`SplitMix64`] from `seed`).
 pub fn latin_hypercube(n: usize, ranges: &[(f64, f64)], seed: u64) -> Vec<Vec<f64>> {
+    let all: Vec<usize> = (0..n).collect();
+    latin_hypercube_rows(n, ranges, seed, &all)
+}
+
+/// The rows `kept` (increasing indices below `n`) of [`latin_hypercube`]`(n, ranges,
+/// seed)`, drawing the same random sequence but storing only those rows: memory is one
+/// `u32` permutation of `n` plus the kept rows.
+fn latin_hypercube_rows(
+    n: usize,
+    ranges: &[(f64, f64)],
+    seed: u64,
+    kept: &[usize],
+) -> Vec<Vec<f64>> {
     let mut rng = SplitMix64::new(seed);
-    let mut out = vec![vec![0.0; ranges.len()]; n];
+    let mut out = vec![vec![0.0; ranges.len()]; kept.len()];
+    // `validate` caps n at 10 million, far below u32::MAX.
+    let mut perm: Vec<u32> = Vec::with_capacity(n);
     for (j, (lo, hi)) in ranges.iter().enumerate() {
-        let mut perm: Vec<usize> = (0..n).collect();
+        perm.clear();
+        perm.extend((0..n).map(|i| i as u32));
         for i in (1..n).rev() {
             let k = rng.below(i as u64 + 1) as usize;
             perm.swap(i, k);
         }
-        for (i, row) in out.iter_mut().enumerate() {
+        let mut next = 0;
+        for (i, p) in perm.iter().enumerate() {
             let u = rng.next_f64();
-            row[j] = lo + (hi - lo) * (perm[i] as f64 + u) / n as f64;
+            if kept.get(next) == Some(&i) {
+                out[next][j] = lo + (hi - lo) * (f64::from(*p) + u) / n as f64;
+                next += 1;
+            }
         }
     }
     out
@@ -355,3 +408,6 @@ mod shard;
 pub use builtin::BuiltinEvaluator;
 pub use columns::{INDEX_COLUMN, column_of, name_of};
 pub use shard::{Shard, SweepResult, merge_shards, run_sweep};
+
+#[cfg(test)]
+mod tests;

@@ -48,10 +48,19 @@ pub struct SweepResult {
     pub outputs: Vec<String>,
     /// `(point index, parameter values, output values)`, by increasing index.
     pub rows: Vec<(usize, Vec<f64>, Vec<f64>)>,
+    /// [`SweepSpec::spec_hash`] of the sweep the rows belong to (`None`: unknown, e.g. a
+    /// file written before the hash was carried; [`merge_shards`] refuses such a shard).
+    pub spec_hash: Option<String>,
 }
 
+/// The first line of a sweep file: `# danaus sweep, points = N, spec = HASH`.
+const FIRST_LINE: &str = "# danaus sweep, points = ";
+/// The spec hash's part of the first line.
+const SPEC_PART: &str = ", spec = ";
+
 impl SweepResult {
-    /// The CSV text: a `# danaus sweep, points = N` line, the header
+    /// The CSV text: a `# danaus sweep, points = N, spec = HASH` line ([`SweepSpec::spec_hash`],
+    /// omitted when unknown), the header
     /// `point_count,<parameter columns>,<output columns>` (names under the
     /// `<quantity>_<unit>` convention, [`column_of`]: `frequency_Hz`,
     /// `abdomen_amplitude_scale_nd`, `forward_speed_mps`, `power_total_W`), one row per
@@ -59,10 +68,13 @@ impl SweepResult {
     /// Rust's shortest round-trip form, so the text is deterministic and reads back
     /// exactly.
     pub fn to_csv(&self) -> String {
-        let mut s = format!(
-            "# danaus sweep, points = {}\n{INDEX_COLUMN}",
-            self.total_points
-        );
+        let mut s = format!("{FIRST_LINE}{}", self.total_points);
+        if let Some(h) = &self.spec_hash {
+            s.push_str(SPEC_PART);
+            s.push_str(h);
+        }
+        s.push('\n');
+        s.push_str(INDEX_COLUMN);
         for c in self.parameters.iter().chain(self.outputs.iter()) {
             s.push(',');
             s.push_str(&column_of(c));
@@ -83,7 +95,8 @@ impl SweepResult {
     /// identifies the file in errors.
     ///
     /// # Errors
-    /// A malformed line (named by number).
+    /// A malformed line (named by number), a non-finite cell (`NaN`, `inf`: the writer
+    /// never writes one, so the file was edited or is not a sweep's).
     pub fn from_csv(text: &str, name: &str, parameter_count: Option<usize>) -> Result<Self> {
         let err = |line: usize, message: String| AnalysisError::Shard {
             file: name.to_string(),
@@ -92,15 +105,24 @@ impl SweepResult {
         };
         let mut lines = text.lines();
         let first = lines.next().ok_or_else(|| err(0, "empty file".into()))?;
-        let total_points: usize = first
-            .strip_prefix("# danaus sweep, points = ")
-            .and_then(|n| n.trim().parse().ok())
-            .ok_or_else(|| {
-                err(
-                    1,
-                    format!("expected `# danaus sweep, points = N`, got `{first}`"),
-                )
-            })?;
+        let bad_first = || {
+            err(
+                1,
+                format!("expected `{FIRST_LINE}N{SPEC_PART}HASH`, got `{first}`"),
+            )
+        };
+        let rest = first.strip_prefix(FIRST_LINE).ok_or_else(bad_first)?;
+        let (count, spec_hash) = match rest.split_once(SPEC_PART) {
+            Some((n, h)) => {
+                let h = h.trim();
+                if h.len() != 16 || !h.bytes().all(|b| b.is_ascii_hexdigit()) {
+                    return Err(bad_first());
+                }
+                (n, Some(h.to_string()))
+            }
+            None => (rest, None),
+        };
+        let total_points: usize = count.trim().parse().map_err(|_| bad_first())?;
         let header = lines
             .next()
             .ok_or_else(|| err(2, "missing header".into()))?;
@@ -129,9 +151,14 @@ impl SweepResult {
                 .map_err(|_| err(line, format!("bad {INDEX_COLUMN} `{}`", f[0])))?;
             let vals: Vec<f64> = f[1..]
                 .iter()
-                .map(|v| {
-                    v.parse::<f64>()
-                        .map_err(|_| err(line, format!("bad number `{v}`")))
+                .enumerate()
+                .map(|(c, v)| match v.parse::<f64>() {
+                    Ok(x) if x.is_finite() => Ok(x),
+                    Ok(_) => Err(err(
+                        line,
+                        format!("column {}: `{v}` is not a finite number", cols[1 + c]),
+                    )),
+                    Err(_) => Err(err(line, format!("bad number `{v}`"))),
                 })
                 .collect::<Result<_>>()?;
             rows.push((k, vals[..np].to_vec(), vals[np..].to_vec()));
@@ -141,6 +168,7 @@ impl SweepResult {
             parameters,
             outputs,
             rows,
+            spec_hash,
         })
     }
 }
@@ -148,28 +176,30 @@ impl SweepResult {
 /// Runs the points of `spec` that belong to `shard` with `evaluator`, in parallel
 /// (rayon); `progress(done, total)` is called after each point (from worker threads).
 ///
+/// Only the shard's points are built ([`SweepSpec::shard_points`]).
+///
 /// # Errors
-/// An invalid spec, a failing point (named with its parameters), a missing output.
+/// An invalid spec, a failing point (named with its parameters), a missing or non-finite
+/// output (a sweep file never holds a non-finite cell).
 pub fn run_sweep(
     spec: &SweepSpec,
     shard: Shard,
     evaluator: &dyn SweepEvaluator,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<SweepResult> {
-    let points = spec.points()?;
-    if shard.count == 0 || shard.index >= shard.count {
-        return Err(AnalysisError::invalid(
-            "shard",
-            format!("{}/{} is not a shard", shard.index, shard.count),
-        ));
-    }
-    let mine: Vec<usize> = (0..points.len()).filter(|k| shard.contains(*k)).collect();
+    let mine = spec.shard_points(shard)?;
+    let names: Vec<&str> = spec.parameters.iter().map(|p| p.name.as_str()).collect();
     let done = AtomicUsize::new(0);
     let total = mine.len();
     let rows: Vec<(usize, Vec<f64>, Vec<f64>)> = mine
-        .par_iter()
-        .map(|&k| {
-            let params = &points[k];
+        .into_par_iter()
+        .map(|(k, values)| {
+            let params: Vec<(String, f64)> = names
+                .iter()
+                .map(|n| n.to_string())
+                .zip(values.iter().copied())
+                .collect();
+            let params = &params;
             let describe = || {
                 params
                     .iter()
@@ -188,17 +218,16 @@ pub fn run_sweep(
                 .outputs
                 .iter()
                 .map(|name| {
-                    out.iter()
-                        .find(|(n, _)| n == name)
-                        .map(|(_, v)| *v)
-                        .ok_or_else(|| AnalysisError::SweepPoint {
-                            index: k,
-                            params: describe(),
-                            source: Box::new(AnalysisError::invalid(
-                                "outputs",
-                                format!("the evaluator gave no output `{name}`"),
-                            )),
-                        })
+                    let why = match out.iter().find(|(n, _)| n == name) {
+                        Some((_, v)) if v.is_finite() => return Ok(*v),
+                        Some((_, v)) => format!("the evaluator gave `{name}` = {v}, not finite"),
+                        None => format!("the evaluator gave no output `{name}`"),
+                    };
+                    Err(AnalysisError::SweepPoint {
+                        index: k,
+                        params: describe(),
+                        source: Box::new(AnalysisError::invalid("outputs", why)),
+                    })
                 })
                 .collect::<Result<Vec<f64>>>()?;
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
@@ -206,19 +235,23 @@ pub fn run_sweep(
         })
         .collect::<Result<_>>()?;
     Ok(SweepResult {
-        total_points: points.len(),
+        total_points: spec.total_points(),
         parameters: spec.parameters.iter().map(|p| p.name.clone()).collect(),
         outputs: spec.outputs.clone(),
         rows,
+        spec_hash: Some(spec.spec_hash()),
     })
 }
 
-/// Joins shard CSVs `(name, text)` into the CSV of the whole sweep: same header and point
-/// count in all, no index twice, every index `0..N` present; rows in point order. The
-/// result equals the single run's [`SweepResult::to_csv`] byte for byte.
+/// Joins shard CSVs `(name, text)` into the CSV of the whole sweep: the same spec hash
+/// ([`SweepSpec::spec_hash`]), header and point count in all, no index twice, every index
+/// `0..N` present, every cell finite; rows in point order. The result equals the single
+/// run's [`SweepResult::to_csv`] byte for byte.
 ///
 /// # Errors
-/// Malformed shards, different headers or counts, duplicates, missing points.
+/// [`AnalysisError::Shard`] naming the file and line: a malformed shard, a shard without
+/// a spec hash or of another spec, a different header or count, a non-finite cell,
+/// duplicates, missing points.
 pub fn merge_shards(shards: &[(String, String)]) -> Result<String> {
     let Some((first_name, first_text)) = shards.first() else {
         return Err(AnalysisError::Shard {
@@ -231,7 +264,28 @@ pub fn merge_shards(shards: &[(String, String)]) -> Result<String> {
     let reference = head(first_text);
     let mut rows: Vec<(usize, String)> = Vec::new();
     let mut total = 0;
+    let mut first_hash = None;
     for (name, text) in shards {
+        let parsed = SweepResult::from_csv(text, name, None)?;
+        let Some(hash) = parsed.spec_hash else {
+            return Err(AnalysisError::Shard {
+                file: name.clone(),
+                line: 1,
+                message: "no spec hash on the first line (a shard written before shards \
+                          carried one): rerun it"
+                    .into(),
+            });
+        };
+        let first = first_hash.get_or_insert_with(|| hash.clone());
+        if *first != hash {
+            return Err(AnalysisError::Shard {
+                file: name.clone(),
+                line: 1,
+                message: format!(
+                    "a shard of another sweep (spec hash {hash}, {first_name} has {first})"
+                ),
+            });
+        }
         if head(text) != reference {
             return Err(AnalysisError::Shard {
                 file: name.clone(),
@@ -239,7 +293,6 @@ pub fn merge_shards(shards: &[(String, String)]) -> Result<String> {
                 message: format!("header differs from {first_name}"),
             });
         }
-        let parsed = SweepResult::from_csv(text, name, None)?;
         total = parsed.total_points;
         for (i, l) in text.lines().skip(2).enumerate() {
             let k: usize = l

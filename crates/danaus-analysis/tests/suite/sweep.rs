@@ -78,7 +78,7 @@ fn merged_shards_equal_the_single_run_byte_for_byte() {
     }
     // Rows in point order, last parameter fastest.
     let lines: Vec<&str> = single.lines().collect();
-    assert_eq!(lines[0], "# danaus sweep, points = 35");
+    assert!(lines[0].starts_with("# danaus sweep, points = 35, spec = "));
     assert_eq!(lines[1], "point_count,a,b,f,g");
     assert!(lines[2].starts_with("0,-1.0,0.0,"));
     assert!(lines[3].starts_with("1,-1.0,0.125,"));
@@ -252,6 +252,7 @@ fn sweep_csv_columns_carry_their_units_and_read_back() {
             (0, vec![9.0, -30.0], vec![1.25, 2.5e-4]),
             (1, vec![11.0, 30.0], vec![1.5, -1e-300]),
         ],
+        spec_hash: None,
     };
     let csv = result.to_csv();
     let lines: Vec<&str> = csv.lines().collect();

@@ -29,7 +29,9 @@ pub(super) fn abdomen_study(
     if closed_loop {
         models.retain(|m| *m != ModelKind::PrescribedWings);
     }
-    let mut written = Vec::new();
+    // One run directory for both halves, checked and locked before anything runs.
+    let mut run = crate::output::RunDir::create_with(out, "abdomen-study", ui.force)?;
+    run.note("scenario", resolved.scenario.display_name());
     let mut value = serde_json::Map::new();
     if !models.is_empty() {
         let s = spinner(ui, &format!("abdomen study, {wingbeats} wingbeats"));
@@ -37,12 +39,7 @@ pub(super) fn abdomen_study(
         s.finish_and_clear();
         let report = report?;
         let mut warnings = Vec::new();
-        written.extend(crate::analysis::write_abdomen_study(
-            out,
-            &report,
-            figures,
-            &mut |w| warnings.push(w),
-        )?);
+        crate::analysis::add_abdomen_study(&mut run, &report, figures, &mut |w| warnings.push(w))?;
         ui.warn_all(&warnings)?;
         if !json {
             ui.say(&report.render_table());
@@ -64,12 +61,11 @@ pub(super) fn abdomen_study(
         let table = crate::control::abdomen::render_table(&study);
         let text = serde_json::to_string_pretty(&study)
             .map_err(|e| Error::Invalid(format!("closed-loop abdomen study to JSON: {e}")))?;
-        crate::output::atomic::create_dir(out)?;
-        let md = out.join("abdomen_study_closed_loop.md");
-        crate::output::atomic::write_bytes_atomic(&md, table.as_bytes())?;
-        let js = out.join("abdomen_study_closed_loop.json");
-        crate::output::atomic::write_bytes_atomic(&js, format!("{text}\n").as_bytes())?;
-        written.extend([md, js]);
+        run.write_bytes("abdomen_study_closed_loop.md", table.as_bytes())?;
+        run.write_bytes(
+            "abdomen_study_closed_loop.json",
+            format!("{text}\n").as_bytes(),
+        )?;
         let unsteady: Vec<&str> = study
             .cases
             .iter()
@@ -91,6 +87,7 @@ pub(super) fn abdomen_study(
                 .map_err(|e| Error::Invalid(format!("abdomen study to JSON: {e}")))?,
         );
     }
+    let written = run.commit()?;
     if json {
         return print_json(serde_json::Value::Object(value), &written);
     }

@@ -187,6 +187,13 @@ pub struct Cli {
     /// quasi-steady model's validity range, a figure not drawn) into an error, exit code 1.
     #[arg(long, global = true)]
     pub strict: bool,
+    /// Write into an output directory that holds other content (a run of another command,
+    /// files a user added, a directory that is not a Danaus run): the run's files replace
+    /// theirs of the same name, files an earlier Danaus manifest there listed are removed,
+    /// nothing else is touched. For the single-file outputs (`sweep-merge --out`,
+    /// `synthetic-trial`): replace an existing file. A symbolic link is never followed.
+    #[arg(long, global = true)]
+    pub force: bool,
     /// The command.
     #[command(subcommand)]
     pub command: Command,
@@ -260,12 +267,9 @@ pub enum Command {
     /// Write the synthetic stand-in for trial 196 (danaus-mocap's marker generator driven by
     /// the authors' kinematics) as a VICON CSV.
     SyntheticTrial {
-        /// Output file (an existing file is kept unless `--force`).
+        /// Output file (an existing file is kept unless the global `--force`).
         #[arg(default_value = "out/synthetic-trial/monarch_synthetic.csv")]
         out: PathBuf,
-        /// Overwrite an existing output file.
-        #[arg(long)]
-        force: bool,
     },
     /// Print the insect's derived parameters beside the paper's Table 1.
     Morphology {
@@ -429,7 +433,7 @@ pub enum Command {
         /// The shard CSV files.
         #[arg(required = true)]
         shards: Vec<PathBuf>,
-        /// The merged CSV file.
+        /// The merged CSV file (an existing file is kept unless the global `--force`).
         #[arg(short, long)]
         out: PathBuf,
     },

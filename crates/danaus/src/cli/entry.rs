@@ -123,21 +123,29 @@ where
 {
     match parse_args(args)? {
         Parsed::Run(cli) => Ok(run(cli)?),
-        Parsed::Print(text) => {
-            print!("{text}");
-            Ok(())
-        }
+        Parsed::Print(text) => Ok(super::stdio::out_raw(&text)?),
     }
 }
 
 /// The binary's `main`: [`run_args`] on the process arguments; a failure prints
 /// `error: <one line>` on stderr and exits with its code (1); `--help` / `--version`
-/// print on stdout with exit code 0.
+/// print on stdout with exit code 0. A closed stdout or stderr (a broken pipe) ends
+/// quietly with exit code 141, as a Unix tool ended by `SIGPIPE`
+/// ([`super::stdio::BROKEN_PIPE_EXIT`]); nothing panics on a failed write.
 pub fn main_entry() -> ExitCode {
-    match run_args(std::env::args_os()) {
+    let result = match parse_args(std::env::args_os()) {
+        Ok(Parsed::Run(cli)) => run(cli),
+        Ok(Parsed::Print(text)) => super::stdio::out_raw(&text),
+        Err(e) => Err(e),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
-            eprintln!("error: {}", f.line);
+        Err(e) if super::stdio::is_broken_pipe(&e) => {
+            ExitCode::from(super::stdio::BROKEN_PIPE_EXIT)
+        }
+        Err(e) => {
+            let f = CliFailure::new(&e);
+            super::stdio::err(&format!("error: {}", f.line));
             ExitCode::from(f.exit_code)
         }
     }

@@ -21,6 +21,10 @@ pub(super) fn floquet(
 ) -> Result<()> {
     let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
     ui.warn_resolved(&resolved)?;
+    // The target is checked and locked before the analysis runs.
+    let mut run = crate::output::RunDir::create_with(out, "floquet", ui.force)?;
+    run.note("scenario", resolved.scenario.display_name());
+    run.note("model", &model.to_string());
     let integrator = crate::analysis::floquet_integrator(&resolved, tolerances);
     ui.say(&format!(
         "integrator: {:?}, rtol {:e}, atol {:e} ({})",
@@ -44,7 +48,8 @@ pub(super) fn floquet(
     s.finish_and_clear();
     let report = report?;
     let mut warnings = Vec::new();
-    let written = crate::analysis::write_floquet(out, &report, figures, &mut |w| warnings.push(w))?;
+    crate::analysis::add_floquet(&mut run, &report, figures, &mut |w| warnings.push(w))?;
+    let written = run.commit()?;
     ui.warn_all(&warnings)?;
     if json {
         let value: serde_json::Value =

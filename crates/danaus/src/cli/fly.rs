@@ -43,10 +43,10 @@ pub(super) fn fly(
         let mine = (0..runs).filter(|r| shard.contains(*r)).count();
         let bar = progress_bar(ui, "Monte Carlo");
         bar.set_length(mine as u64);
+        let mut run = RunDir::create_with(out, "fly", ui.force)?;
         let table = monte_carlo_shard(&resolved, &trimmed, request, runs, shard, &|| bar.inc(1));
         bar.finish_and_clear();
         let table = table?;
-        let mut run = RunDir::create(out, "fly")?;
         run.note("scenario", resolved.scenario.display_name());
         run.note("shard", &format!("{}/{}", shard.index, shard.count));
         add_trim_files(&mut run, &trimmed)?;
@@ -58,7 +58,7 @@ pub(super) fn fly(
         samples_per_wingbeat: resolved.scenario.output.samples_per_wingbeat as usize,
         ..request.clone()
     };
-    let mut run = RunDir::create(out, "fly")?;
+    let mut run = RunDir::create_with(out, "fly", ui.force)?;
     run.note("scenario", resolved.scenario.display_name());
     let mut writer = TrajectoryWriter::create(&mut run, &resolved.insect)?;
     let mut write_error = None;
@@ -210,7 +210,7 @@ pub(super) fn fly_merge(ui: &Ui, dirs: &[PathBuf], out: &Path, figures: bool) ->
         tables.push((name, table));
     }
     let merged = merge_monte_carlo(&tables)?;
-    let mut run = RunDir::create(out, "fly-merge")?;
+    let mut run = RunDir::create_with(out, "fly-merge", ui.force)?;
     run.note("shards", &dirs.len().to_string());
     let written = write_monte_carlo(ui, run, &file_stem(Shard::ALL), &merged, figures)?;
     list_written(ui, out, &written);

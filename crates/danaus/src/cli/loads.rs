@@ -23,12 +23,14 @@ pub(super) fn run_loads(
     ui.warn_resolved(&resolved)?;
     let run = tethered_loads(&resolved, options)?;
     let mut warnings = Vec::new();
-    let written = write_loads(out, &resolved, &run, figures, &mut |w| warnings.push(w))?;
+    let written = write_loads(out, ui.force, &resolved, &run, figures, &mut |w| {
+        warnings.push(w)
+    })?;
     ui.warn_all(&warnings)?;
     let text = summary_json(&run)?;
     if json {
         // The JSON goes to stdout even under --quiet: it is the command's output.
-        println!("{text}");
+        super::stdio::out(&text)?;
     } else {
         ui.say(&summary_text(&run));
         super::list_written(ui, out, &written);
@@ -68,12 +70,13 @@ fn summary_text(run: &TetheredRun) -> String {
 /// be drawn) and the manifest into `out`, all published together.
 fn write_loads(
     out: &Path,
+    force: bool,
     resolved: &crate::Resolved,
     run: &TetheredRun,
     figures: bool,
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
-    let mut dir = RunDir::create(out, "loads")?;
+    let mut dir = RunDir::create_with(out, "loads", force)?;
     dir.note("scenario", &run.summary.scenario);
     dir.write_bytes("loads.json", summary_json(run)?.as_bytes())?;
     let header = run.csv_header();

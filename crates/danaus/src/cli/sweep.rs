@@ -28,6 +28,12 @@ pub(super) fn sweep(
         ui.warn_resolved(resolved)?;
     }
     let evaluator = crate::analysis::sweep_evaluator(&spec, scenario.as_ref())?;
+    // The target is checked and locked before the points run.
+    let mut run = crate::output::RunDir::create_with(out, "sweep", ui.force)?;
+    run.note("spec", &spec_path.display().to_string());
+    // The whole sweep and each of its shards are slices of one run directory: shards run
+    // one after the other into one --out keep each other's files.
+    run.slice(&format!("{}/{}", shard.index, shard.count));
     let bar = if ui.progress {
         let total = (0..spec.total_points())
             .filter(|k| shard.contains(*k))
@@ -51,9 +57,10 @@ pub(super) fn sweep(
     bar.finish_and_clear();
     let result = result?;
     let mut warnings = Vec::new();
-    let written = crate::analysis::write_sweep(out, &spec, shard, &result, figures, &mut |w| {
+    crate::analysis::add_sweep(&mut run, &spec, shard, &result, figures, &mut |w| {
         warnings.push(w)
     })?;
+    let written = run.commit()?;
     ui.warn_all(&warnings)?;
     ui.say(&format!(
         "sweep {}: {} of {} points (shard {}/{})",

@@ -46,8 +46,8 @@ pub(super) fn run_trim(ui: &Ui, resolved: &Resolved, args: &TrimArgs) -> Result<
 pub(super) fn trim(ui: &Ui, scenario: Option<&Path>, args: &TrimArgs, out: &Path) -> Result<()> {
     let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
     ui.warn_resolved(&resolved)?;
+    let mut run = RunDir::create_with(out, "trim", ui.force)?;
     let trimmed = run_trim(ui, &resolved, args)?;
-    let mut run = RunDir::create(out, "trim")?;
     run.note("scenario", resolved.scenario.display_name());
     run.note("model", &trimmed.model.to_string());
     add_trim_files(&mut run, &trimmed)?;

@@ -221,10 +221,14 @@ impl MonteCarloTable {
     }
 
     /// Reads a table from its CSV text and its JSON summary's settings; `name` names the
-    /// file in errors.
+    /// file in errors. Every row must be consistent with the settings and with itself (a
+    /// success ends below the success threshold), runs increase, and the summary must be the
+    /// summary of the rows (counts, successes, worst errors): a row edited by hand is
+    /// refused rather than merged.
     ///
     /// # Errors
-    /// [`Error::Invalid`] naming the file and line: another header, a malformed cell.
+    /// [`Error::Invalid`] naming the file and line: another header, a malformed or
+    /// non-finite cell, an inconsistent row, a summary that is not the rows'.
     pub fn parse(name: &str, csv: &str, json: &str) -> Result<Self> {
         let bad = |m: String| Error::Invalid(format!("{name}: {m}"));
         let summary: MonteCarloSummary =
@@ -278,12 +282,64 @@ impl MonteCarloTable {
                     }
                 },
             });
+            let r = rows[rows.len() - 1];
+            check_row(&r, &summary.settings).map_err(|m| bad(format!("line {lineno}: {m}")))?;
+            if rows.len() > 1 && rows[rows.len() - 2].run >= r.run {
+                return Err(bad(format!(
+                    "line {lineno}: run {} does not follow run {}",
+                    r.run,
+                    rows[rows.len() - 2].run
+                )));
+            }
         }
-        Ok(Self {
-            settings: summary.settings,
+        let table = Self {
+            settings: summary.settings.clone(),
             rows,
-        })
+        };
+        let own = table.summary();
+        if own != summary {
+            return Err(bad(format!(
+                "the summary (rows {}, successes {}, worst final velocity error {:e} m/s, \
+                 worst attitude error {:e} deg) is not that of the rows ({}, {}, {:e}, {:e}): \
+                 the files were edited or come from two runs",
+                summary.rows,
+                summary.successes,
+                summary.worst_final_velocity_error_mps,
+                summary.worst_max_attitude_error_deg,
+                own.rows,
+                own.successes,
+                own.worst_final_velocity_error_mps,
+                own.worst_max_attitude_error_deg
+            )));
+        }
+        Ok(table)
     }
+}
+
+/// Whether a row can be what [`monte_carlo_shard`] wrote under `settings`: its run below
+/// `settings.runs`, at most `settings.wingbeats` flown, and a success only with a final
+/// velocity error below the threshold (the definition of a success).
+fn check_row(r: &MonteCarloRow, settings: &MonteCarloSettings) -> std::result::Result<(), String> {
+    if r.run >= settings.runs {
+        return Err(format!(
+            "run {} of a Monte Carlo of {}",
+            r.run, settings.runs
+        ));
+    }
+    if r.wingbeats_flown > settings.wingbeats {
+        return Err(format!(
+            "{} wingbeats flown of {}",
+            r.wingbeats_flown, settings.wingbeats
+        ));
+    }
+    if r.success && r.final_velocity_error >= settings.success_velocity_mps {
+        return Err(format!(
+            "success_flag 1 contradicts the final velocity error {:e} m/s, not below the \
+             success threshold {:e} m/s",
+            r.final_velocity_error, settings.success_velocity_mps
+        ));
+    }
+    Ok(())
 }
 
 /// The file stem of a Monte Carlo run: `monte_carlo`, or `monte_carlo-shard-I-of-N`.
@@ -340,4 +396,71 @@ pub fn merge_monte_carlo(shards: &[(String, MonteCarloTable)]) -> Result<MonteCa
         .map(|(k, r)| r.ok_or_else(|| Error::Invalid(format!("fly-merge: run {k} is in no shard"))))
         .collect::<Result<Vec<_>>>()?;
     Ok(MonteCarloTable { settings, rows })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A shard of two runs under threshold 1e-4 m/s: run 0 succeeded, run 1 did not.
+    fn table() -> MonteCarloTable {
+        let row = |run, error: f64, success| MonteCarloRow {
+            run,
+            perturbation: [0.01; 9],
+            final_velocity_error: error,
+            max_attitude_error_deg: 0.5,
+            wingbeats_flown: 20,
+            success,
+        };
+        MonteCarloTable {
+            settings: MonteCarloSettings {
+                runs: 2,
+                wingbeats: 20,
+                success_velocity_mps: 1e-4,
+                perturbation_amplitudes: [0.1; 9],
+                controller: "lqr".into(),
+            },
+            rows: vec![row(0, 1e-6, true), row(1, 0.3, false)],
+        }
+    }
+
+    /// The files read back; a row edited to success, a NaN cell, or a summary of other
+    /// rows are refused naming the file and line.
+    #[test]
+    fn edited_shards_are_refused_naming_the_file_and_line() {
+        let t = table();
+        let csv = t.to_csv("mc.csv").unwrap();
+        let json = t.summary_json().unwrap();
+        assert_eq!(MonteCarloTable::parse("mc.csv", &csv, &json).unwrap(), t);
+        // Run 1's success flag edited from 0 to 1 (the last cell of line 3).
+        let mut lines: Vec<String> = csv.lines().map(str::to_string).collect();
+        lines[2] = format!("{}1", &lines[2][..lines[2].len() - 1]);
+        let edited = lines.join("\n") + "\n";
+        let e = MonteCarloTable::parse("mc.csv", &edited, &json)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("mc.csv") && e.contains("line 3") && e.contains("success_flag"),
+            "{e}"
+        );
+        // The flag edited in both files: the row still contradicts its own error.
+        let mut both = t.clone();
+        both.rows[1].success = true;
+        let e = MonteCarloTable::parse("mc.csv", &edited, &both.summary_json().unwrap())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 3"), "{e}");
+        // A non-finite cell.
+        let nan = csv.replace("0.3,", "NaN,");
+        let e = MonteCarloTable::parse("mc.csv", &nan, &json)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 3") && e.contains("NaN"), "{e}");
+        // A row edited to a smaller error without touching the summary.
+        let smaller = csv.replace("0.3,", "0.2,");
+        let e = MonteCarloTable::parse("mc.csv", &smaller, &json)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("summary"), "{e}");
+    }
 }

@@ -5,7 +5,9 @@
 //! nothing, or the complete new file. The temporary file has an unpredictable name and is
 //! created exclusively (`O_EXCL`, by the `tempfile` crate), so a symbolic link planted
 //! beside the target is never followed. A command that writes several files publishes
-//! them together through [`super::RunDir`] instead.
+//! them together through [`super::RunDir`] instead. The file gets the mode of an ordinary
+//! new file (0o666 less the umask, 0644 under the usual 022), as the target would have had
+//! if written in place.
 
 use std::fs;
 use std::io::{BufWriter, Write};
@@ -41,11 +43,16 @@ where
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(".partial")
-        .tempfile_in(dir)
-        .map_err(&err)?;
+    let prefix = format!(".{name}.");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".partial");
+    #[cfg(unix)]
+    {
+        // The mode of an ordinary new file (0o666 less the umask), not tempfile's 0600.
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(fs::Permissions::from_mode(0o666));
+    }
+    let tmp = builder.tempfile_in(dir).map_err(&err)?;
     let (file, tmp_path) = tmp.into_parts();
     // `tmp_path` removes the temporary file when dropped, unless it is persisted.
     let mut writer = BufWriter::with_capacity(1 << 16, file);

@@ -5,6 +5,8 @@
 //! - [`csv`]: the CSV convention (units in every column name) and `trajectory.csv`.
 //! - [`mcap`]: `trajectory.mcap` for Foxglove, streamed sample by sample (feature `mcap`).
 //! - [`atomic`]: one file written atomically (for single-file outputs).
+//! - [`target`]: what a run may replace, the lock of a target, stale temporaries, and
+//!   [`publish_file`] (a single output file under the same rules).
 //! - [`TrajectoryWriter`]: `trajectory.csv` and `trajectory.mcap` (feature `mcap`)
 //!   together, one [`Sample`] at a time, in constant memory.
 //! - [`write_run`], [`finish_run`]: the outputs of a `simulate` run; `add_figures`,
@@ -17,10 +19,12 @@ pub mod csv;
 #[cfg(feature = "mcap")]
 pub mod mcap;
 pub mod run_dir;
+pub mod target;
 
 pub use atomic::{write_atomic, write_bytes_atomic};
 pub use csv::write_trajectory_csv;
 pub use run_dir::{MANIFEST, Manifest, ManifestFile, RunDir, RunFile};
+pub use target::publish_file;
 
 use std::path::{Path, PathBuf};
 

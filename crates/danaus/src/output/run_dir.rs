@@ -1,28 +1,35 @@
 //! [`RunDir`]: a run's outputs are published all together or not at all.
 //!
 //! Every file of a run is written into a fresh temporary directory beside the target
-//! (`.<name>.XXXXXX`, an unpredictable name created exclusively, mode 0700 while it is
-//! being written), files inside it are created with `O_EXCL` (no symbolic link is ever
+//! (`.<name>.XXXXXX.partial`, an unpredictable name created exclusively, mode 0700 while it
+//! is being written), files inside it are created with `O_EXCL` (no symbolic link is ever
 //! followed), and [`RunDir::commit`] writes `manifest.json` last, then renames the
-//! directory onto the target. An existing target is moved aside first and removed after,
+//! directory onto the target. A previous run there is moved aside first and removed after,
 //! so a reader sees the old run, or nothing, or the complete new run, never a mix. A
 //! `RunDir` dropped without `commit` (an error part-way, a panic) removes its temporary
 //! directory and publishes nothing.
 //!
 //! The manifest names every file with its size in bytes, the program and command that
-//! produced the run and optional notes (e.g. the scenario); a directory without
-//! `manifest.json` is not a complete Danaus run. An existing target is replaced only if it
-//! is an empty directory or a Danaus run (it has a `manifest.json`), so `--out .` cannot
-//! wipe a directory of other files.
+//! produced the run and optional notes (e.g. the scenario). What an existing target may
+//! be ([`super::target`]): nothing, an empty directory, or a Danaus run of the same
+//! command (a manifest of [`MANIFEST_FORMAT`] from a `danaus` producer) holding exactly the
+//! files it lists; anything else is refused with one line unless `force`
+//! ([`RunDir::create_with`]), and no file that a Danaus manifest does not list is ever
+//! removed. The target's lock ([`super::target::TargetLock`]) is held from `create` to the
+//! end, and the temporaries of killed runs of the same target are removed at `create`.
 
 use std::fs;
 use std::io::{self, BufWriter, Seek, SeekFrom, Write};
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use serde::Serialize;
 
-use crate::error::{Error, Result};
+use super::target::{
+    Existing, TargetLock, check_other, classify, clean_stale, is_plain_name, refuse, split_target,
+    write_err,
+};
+use crate::error::Result;
 
 /// The manifest's file name, written last into every run directory.
 pub const MANIFEST: &str = "manifest.json";
@@ -37,6 +44,10 @@ pub struct ManifestFile {
     pub name: String,
     /// Size in bytes.
     pub bytes: u64,
+    /// The slice of the run that wrote it ([`RunDir::slice`], e.g. a sweep's shard `1/4`),
+    /// absent for a run that is not sliced.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slice: Option<String>,
 }
 
 /// The content of `manifest.json`.
@@ -80,80 +91,77 @@ pub struct RunDir {
     command: String,
     notes: Vec<(String, String)>,
     ledger: Ledger,
-}
-
-fn write_err(path: &Path) -> impl Fn(io::Error) -> Error + '_ {
-    move |source| Error::Write {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
-fn refuse(path: &Path, why: &str) -> Error {
-    Error::Write {
-        path: path.to_path_buf(),
-        source: io::Error::other(why.to_string()),
-    }
-}
-
-/// Checks that an existing `target` may be replaced by a run: a real directory (not a
-/// symbolic link) that is empty or holds a manifest.
-fn check_replaceable(target: &Path) -> Result<()> {
-    let meta = match fs::symlink_metadata(target) {
-        Ok(m) => m,
-        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return Err(write_err(target)(e)),
-    };
-    if meta.file_type().is_symlink() {
-        return Err(refuse(
-            target,
-            "is a symbolic link; give the directory it points to",
-        ));
-    }
-    if !meta.is_dir() {
-        return Err(refuse(target, "exists and is not a directory"));
-    }
-    let mut entries = fs::read_dir(target).map_err(write_err(target))?;
-    if entries.next().is_none() || target.join(MANIFEST).is_file() {
-        return Ok(());
-    }
-    Err(refuse(
-        target,
-        "exists, is not empty and is not a Danaus run (no manifest.json); refusing to replace it",
-    ))
+    force: bool,
+    slice: Option<String>,
+    /// The mode the temporary directory had when created (the umask's), restored when
+    /// published; `None` off Unix.
+    publish_mode: Option<u32>,
+    /// Declared last: dropped after `tmp` is removed.
+    lock: TargetLock,
 }
 
 impl RunDir {
     /// Starts a run that will be published at `target` by `command` (named in the
-    /// manifest). Creates the parent directories and the temporary directory beside
-    /// `target`; nothing appears at `target` before [`commit`](Self::commit).
+    /// manifest), refusing a target that is not replaceable whole: as
+    /// [`create_with`](Self::create_with) without `force`.
     ///
     /// # Errors
-    /// [`Error::Write`] naming `target` when it exists and is not replaceable (a file, a
-    /// symbolic link, a non-empty directory without a manifest), or when the parent or
-    /// the temporary directory cannot be created.
+    /// As [`create_with`](Self::create_with).
     pub fn create(target: &Path, command: &str) -> Result<Self> {
-        let name = match target.components().next_back() {
-            Some(Component::Normal(n)) => n.to_string_lossy().into_owned(),
-            _ => return Err(refuse(target, "is not a directory name")),
-        };
-        check_replaceable(target)?;
-        let parent = match target.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
+        Self::create_with(target, command, false)
+    }
+
+    /// Starts a run that will be published at `target` by `command`: creates the parent
+    /// directories, takes the target's lock, removes the temporaries that killed runs of
+    /// this target left beside it, and creates the temporary directory; nothing appears at
+    /// `target` before [`commit`](Self::commit). With `force` (`--force`) a target that
+    /// is a directory of other content is accepted: the run's files are then published
+    /// into it one by one, keeping every entry a Danaus manifest there does not list.
+    ///
+    /// # Errors
+    /// [`Error::Write`](crate::Error::Write) naming `target` when it is a file or a
+    /// symbolic link, when it holds anything but exactly the files of a Danaus run of
+    /// `command` (without `force`), when another run holds its lock, or when the parent
+    /// or the temporary directory cannot be created.
+    pub fn create_with(target: &Path, command: &str, force: bool) -> Result<Self> {
+        let (parent, name) = split_target(target)?;
+        // A link or a file at the target is refused before anything is created.
+        classify(target, command)?;
         fs::create_dir_all(&parent).map_err(write_err(&parent))?;
+        let lock = TargetLock::acquire(&parent, &name, target)?;
+        clean_stale(&parent, &name);
+        check_other(target, &classify(target, command)?, force)?;
         let tmp = tempfile::Builder::new()
             .prefix(&format!(".{name}."))
             .suffix(".partial")
             .tempdir_in(&parent)
             .map_err(write_err(target))?;
+        #[cfg(unix)]
+        let publish_mode = {
+            use std::os::unix::fs::PermissionsExt;
+            // Created with the umask's mode (0755 under umask 022), kept to publish with;
+            // private while it is written.
+            let mode = fs::metadata(tmp.path())
+                .map_err(write_err(target))?
+                .permissions()
+                .mode()
+                & 0o7777;
+            fs::set_permissions(tmp.path(), fs::Permissions::from_mode(0o700))
+                .map_err(write_err(target))?;
+            Some(mode)
+        };
+        #[cfg(not(unix))]
+        let publish_mode = None;
         Ok(Self {
             target: target.to_path_buf(),
             tmp,
             command: command.to_string(),
             notes: Vec::new(),
             ledger: Arc::default(),
+            force,
+            slice: None,
+            publish_mode,
+            lock,
         })
     }
 
@@ -162,15 +170,22 @@ impl RunDir {
         &self.target
     }
 
+    /// Makes this run one slice (`key`, e.g. a sweep's shard `1/4`) of a run directory
+    /// that several runs of the command share: publishing it replaces only the files the
+    /// previous run of the same slice wrote there (the manifest records each file's
+    /// slice) and keeps the other slices' files, hard-linked (or copied) into the new
+    /// directory so that the replacement stays one rename.
+    pub fn slice(&mut self, key: &str) {
+        self.slice = Some(key.to_string());
+    }
+
     /// Adds a note to the manifest (e.g. `("scenario", name)`).
     pub fn note(&mut self, key: &str, value: &str) {
         self.notes.push((key.to_string(), value.to_string()));
     }
 
     fn checked_name(&self, name: &str) -> Result<()> {
-        let mut parts = Path::new(name).components();
-        let plain = matches!(parts.next(), Some(Component::Normal(_))) && parts.next().is_none();
-        if !plain || name == MANIFEST || name.starts_with('.') {
+        if !is_plain_name(name) {
             return Err(refuse(
                 &self.target.join(name),
                 "is not a plain output file name",
@@ -244,10 +259,14 @@ impl RunDir {
                 files.push(ManifestFile {
                     name: name.clone(),
                     bytes: *bytes,
+                    slice: self.slice.clone(),
                 });
             }
             files
         };
+        let carried = self.carry_other_slices(&files)?;
+        let mut files = files;
+        files.extend(carried);
         let manifest = Manifest {
             format: MANIFEST_FORMAT.to_string(),
             producer: concat!("danaus ", env!("CARGO_PKG_VERSION")).to_string(),
@@ -282,16 +301,102 @@ impl RunDir {
         Ok(published)
     }
 
-    /// Renames the finished temporary directory onto the target.
+    /// The files that other slices of this command wrote at the target (none for a run
+    /// that is not a slice), which this run keeps: the previous manifest's files of
+    /// another slice that this run does not write. When the target will be replaced
+    /// whole they are hard-linked (or copied) into the temporary directory first.
+    fn carry_other_slices(&self, new: &[ManifestFile]) -> Result<Vec<ManifestFile>> {
+        if self.slice.is_none() {
+            return Ok(Vec::new());
+        }
+        let (previous, whole) = match classify(&self.target, &self.command)? {
+            Existing::SameRun(m) => (m, true),
+            Existing::Other {
+                previous: Some(m), ..
+            } if self.force && m.command == self.command => (m, false),
+            _ => return Ok(Vec::new()),
+        };
+        let mut carried = Vec::new();
+        for f in previous.files {
+            if f.slice == self.slice || new.iter().any(|n| n.name == f.name) {
+                continue;
+            }
+            let from = self.target.join(&f.name);
+            if !fs::symlink_metadata(&from).is_ok_and(|m| m.is_file()) {
+                continue;
+            }
+            if whole {
+                let to = self.tmp.path().join(&f.name);
+                if fs::hard_link(&from, &to).is_err() {
+                    fs::copy(&from, &to).map_err(write_err(&from))?;
+                }
+            }
+            carried.push(f);
+        }
+        Ok(carried)
+    }
+
+    /// Publishes the finished temporary directory at the target: renamed onto it when it
+    /// is absent, empty or the previous run of this command; with `force`, into a
+    /// directory of other content file by file.
     fn publish(self) -> Result<()> {
+        let existing = classify(&self.target, &self.command)?;
+        check_other(&self.target, &existing, self.force)?;
+        let listed: Vec<String> = match existing {
+            Existing::Other { previous, .. } => {
+                // Of the earlier manifest's files, those of this slice (all of them for
+                // a run that is not a slice) are this run's to replace or remove.
+                previous
+                    .map(|m| {
+                        m.files
+                            .into_iter()
+                            .filter(|f| self.slice.is_none() || f.slice == self.slice)
+                            .map(|f| f.name)
+                            .collect()
+                    })
+                    .unwrap_or_default()
+            }
+            _ => return self.publish_whole(),
+        };
+        self.publish_into(&listed)
+    }
+
+    /// `--force` into a directory of other content: every file of the run is renamed
+    /// onto its name there (each atomically), then the files an earlier Danaus manifest
+    /// listed that this run did not write are removed, then the manifest is renamed last.
+    /// No other entry is touched.
+    fn publish_into(self, listed: &[String]) -> Result<()> {
+        let names: Vec<String> = {
+            let ledger = self.ledger.lock().unwrap_or_else(|p| p.into_inner());
+            ledger.iter().map(|(n, _)| n.clone()).collect()
+        };
+        for name in &names {
+            let to = self.target.join(name);
+            fs::rename(self.tmp.path().join(name), &to).map_err(write_err(&to))?;
+        }
+        for old in listed.iter().filter(|n| !names.contains(n)) {
+            let path = self.target.join(old);
+            if fs::symlink_metadata(&path).is_ok_and(|m| m.is_file()) {
+                fs::remove_file(&path).map_err(write_err(&path))?;
+            }
+        }
+        let manifest = self.target.join(MANIFEST);
+        fs::rename(self.tmp.path().join(MANIFEST), &manifest).map_err(write_err(&manifest))?;
+        sync_dir(&self.target);
+        Ok(())
+    }
+
+    /// Renames the finished temporary directory onto the target (absent, empty, or the
+    /// previous run of this command, which is moved aside first and removed after).
+    fn publish_whole(self) -> Result<()> {
         let target = self.target;
         #[cfg(unix)]
         {
             use std::os::unix::fs::PermissionsExt;
-            fs::set_permissions(self.tmp.path(), fs::Permissions::from_mode(0o755))
+            let mode = self.publish_mode.unwrap_or(0o755);
+            fs::set_permissions(self.tmp.path(), fs::Permissions::from_mode(mode))
                 .map_err(write_err(&target))?;
         }
-        check_replaceable(&target)?;
         let parent = self
             .tmp
             .path()
@@ -299,7 +404,7 @@ impl RunDir {
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
         // The previous run, if any, goes into a fresh directory of its own first.
-        let aside = if target.exists() {
+        let aside = if fs::symlink_metadata(&target).is_ok() {
             let name = target
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
@@ -325,13 +430,18 @@ impl RunDir {
         }
         // Published: the temporary directory is now the target and must not be removed.
         let _ = self.tmp.keep();
-        if let Ok(d) = fs::File::open(&parent) {
-            // Make the renames durable where the platform can sync a directory.
-            let _ = d.sync_all();
-        }
-        // `aside` (the previous run) is removed when dropped here.
+        sync_dir(&parent);
+        // `aside` (the previous run) is removed when dropped here, then the lock.
         drop(aside);
+        drop(self.lock);
         Ok(())
+    }
+}
+
+/// Makes the renames in `dir` durable where the platform can sync a directory.
+fn sync_dir(dir: &Path) {
+    if let Ok(d) = fs::File::open(dir) {
+        let _ = d.sync_all();
     }
 }
 

@@ -70,3 +70,52 @@ fn a_figure_that_cannot_be_written_is_a_warning_not_a_failure() {
     assert!(warnings[0].contains("thorax"), "{}", warnings[0]);
     assert!(!warnings[0].contains('\n'));
 }
+
+/// A sink that accepts `room` bytes, then fails as a full disk does.
+struct FullDisk {
+    room: usize,
+    pos: u64,
+}
+
+impl std::io::Write for FullDisk {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.room == 0 {
+            return Err(std::io::Error::from_raw_os_error(28));
+        }
+        let n = buf.len().min(self.room);
+        self.room -= n;
+        self.pos += n as u64;
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl std::io::Seek for FullDisk {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        if let std::io::SeekFrom::Start(p) = pos {
+            self.pos = p;
+        }
+        Ok(self.pos)
+    }
+}
+
+/// The MCAP writer's I/O error reads "I/O error from writing ..."; the operating system's
+/// cause (ENOSPC) is its source and must be in the message.
+#[cfg(feature = "mcap")]
+#[test]
+fn an_mcap_write_error_keeps_its_cause() {
+    let (resolved, t) = short();
+    let sink = FullDisk { room: 64, pos: 0 };
+    let path = Path::new("trajectory.mcap");
+    let result = mcap::McapStream::new(sink, &resolved.insect, path).and_then(|mut m| {
+        for s in &t.samples {
+            m.push(s)?;
+        }
+        m.finish().map(|_| ())
+    });
+    let e = result.unwrap_err().to_string();
+    let enospc = std::io::Error::from_raw_os_error(28).to_string();
+    assert!(e.contains(&enospc) && e.contains("trajectory.mcap"), "{e}");
+}

@@ -43,6 +43,23 @@ use messages::{
 
 pub use schemas::{frame_transform_schema, scene_update_schema};
 
+/// `e` and its chain of causes, `: `-separated: the mcap crate's I/O error reads "I/O error
+/// from writing, or reading a compression stream" and keeps the operating system's cause
+/// (e.g. "No space left on device") only as its source, which must not be dropped.
+pub fn with_causes(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        let more = s.to_string();
+        if !text.contains(&more) {
+            text.push_str(": ");
+            text.push_str(&more);
+        }
+        source = s.source();
+    }
+    text
+}
+
 /// A `/path` segment is written every this many samples (and at the first and last).
 pub const SCENE_EVERY: usize = 10;
 
@@ -208,7 +225,7 @@ impl<W: Write + Seek> McapStream<W> {
     pub fn new(out: W, insect: &Insect, path: &Path) -> Result<Self> {
         let err = |e: mcap::McapError| Error::Mcap {
             path: path.to_path_buf(),
-            message: e.to_string(),
+            message: with_causes(&e),
         };
         // LZ4 chunks: a quarter of zstd's time per byte here for 1.3x the size, and no
         // compression threads on a shared machine (docs/outputs.md has the measurements).
@@ -285,7 +302,7 @@ impl<W: Write + Seek> McapStream<W> {
             .write_to_known_channel(&header, &self.buf)
             .map_err(|e| Error::Mcap {
                 path: self.path.clone(),
-                message: e.to_string(),
+                message: with_causes(&e),
             })
     }
 
@@ -408,7 +425,7 @@ impl<W: Write + Seek> McapStream<W> {
         };
         self.writer
             .write_to_known_channel(&header, data)
-            .map_err(|e| self.mcap_err(e))
+            .map_err(|e| self.mcap_err(with_causes(&e)))
     }
 
     /// Writes the messages of the next sample. Samples must come in time order.
@@ -520,7 +537,9 @@ impl<W: Write + Seek> McapStream<W> {
         if self.count > 0 && (self.count - 1) % SCENE_EVERY != 0 {
             self.write_path(self.last_t_ns, self.count - 1)?;
         }
-        self.writer.finish().map_err(|e| self.mcap_err(e))?;
+        self.writer
+            .finish()
+            .map_err(|e| self.mcap_err(with_causes(&e)))?;
         Ok(self.writer.into_inner())
     }
 }
