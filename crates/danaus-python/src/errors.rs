@@ -137,7 +137,8 @@ pub fn kind(e: &Error) -> Kind {
         Error::Read { .. }
         | Error::Morphology(danaus::morphology::MorphologyError::Io { .. })
         | Error::Kinematics(danaus::kinematics::KinematicsError::Io { .. })
-        | Error::Mocap(danaus::mocap_pipeline::MocapError::Io { .. }) => Kind::Read,
+        | Error::Mocap(danaus::mocap_pipeline::MocapError::Io { .. })
+        | Error::Mocap(danaus::mocap_pipeline::MocapError::NotAFile { .. }) => Kind::Read,
         Error::Write { .. } | Error::Mcap { .. } | Error::Figure { .. } => Kind::Write,
         Error::Scenario { .. } => Kind::Scenario,
         Error::Morphology(_) => Kind::Morphology,
