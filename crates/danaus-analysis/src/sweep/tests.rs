@@ -37,9 +37,8 @@ fn a_shard_builds_only_its_own_points() {
     assert_eq!(*i, k);
     let digits = [k / 56usize.pow(3), k / 3136 % 56, k / 56 % 56, k % 56];
     let ranges = [(9.0, 11.0), (0.0, 30.0), (-90.0, 90.0), (0.5, 2.0)];
-    for j in 0..4 {
-        let (lo, hi) = ranges[j];
-        assert_eq!(v[j], lo + (hi - lo) * digits[j] as f64 / 55.0, "{j}");
+    for (j, ((x, d), (lo, hi))) in v.iter().zip(digits).zip(ranges).enumerate() {
+        assert_eq!(*x, lo + (hi - lo) * d as f64 / 55.0, "{j}");
     }
 }
 
