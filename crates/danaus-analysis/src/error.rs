@@ -130,3 +130,19 @@ impl AnalysisError {
         }
     }
 }
+
+/// A dynamics option rejected by its own check (e.g. [`danaus_dynamics::JointGains`])
+/// keeps its field name; any other dynamics error is wrapped with its context.
+impl From<danaus_dynamics::DynamicsError> for AnalysisError {
+    fn from(e: danaus_dynamics::DynamicsError) -> Self {
+        match e {
+            danaus_dynamics::DynamicsError::InvalidOption { field, reason } => {
+                AnalysisError::InvalidInput { field, reason }
+            }
+            source => AnalysisError::Dynamics {
+                context: "dynamics".into(),
+                source,
+            },
+        }
+    }
+}

@@ -12,11 +12,10 @@
 
 use danaus_dynamics::integrate::{IntegratorOptions, State, integrate};
 use danaus_dynamics::{
-    Configuration, JointMotion, JointTorques, Model, PrescribedWingsModel, Velocity,
+    Configuration, JointGains, JointMotion, JointTorques, Model, PrescribedWingsModel, Velocity,
 };
 use danaus_lie::{Mat3, Vec3, so3};
 use danaus_morphology::MassModel;
-use serde::{Deserialize, Serialize};
 
 use crate::error::{AnalysisError, Result};
 
@@ -211,69 +210,17 @@ impl JointTorques for PeriodicTorques {
 }
 
 /// Proportional-derivative joint feedback ("muscle stiffness") about the prescribed joint
-/// kinematics, for the full model (57). With `Q_i = Q_i* exp(e_i)` (the prescribed
+/// kinematics, for the full model (57): the dynamics' [`JointGains`], the one gain type
+/// (and default) of every (57) joint driver. With `Q_i = Q_i* exp(e_i)` (the prescribed
 /// `Q_i*`, `Omega_i*` of eqs. 3-9) the torque on link `i` adds, in F_i,
 /// `u_i = -K_i e_i - C_i (Omega_i - exp(-e_i^) Omega_i*)`, i.e. `tau_i += Q_i u_i` in F_B
-/// (the generalised force of eq. 53 on link `i` is `Q_i^T tau_i`). The gains are
-/// proportional to the link's inertia about its joint `J_i` (eq. 44):
-/// `K_i = w^2 J_i`, `C_i = 2 zeta w J_i`, `w = 2 pi frequency_hz`, so that an isolated
-/// link on a fixed thorax would oscillate about its kinematics at `frequency_hz` with
-/// damping ratio `zeta` about every axis. `frequency_hz = 0` (the default) is no feedback.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct JointFeedback {
-    /// The natural frequency of the joints (Hz); 0: open loop.
-    pub frequency_hz: f64,
-    /// The damping ratio `zeta` (default 0.7).
-    pub damping_ratio: f64,
-}
-
-impl Default for JointFeedback {
-    fn default() -> Self {
-        Self {
-            frequency_hz: 0.0,
-            damping_ratio: 0.7,
-        }
-    }
-}
-
-impl JointFeedback {
-    /// Checks the gains (non-negative and finite).
-    ///
-    /// # Errors
-    /// A negative or non-finite field, named.
-    pub fn validate(&self) -> Result<()> {
-        for (name, v) in [
-            ("joint_feedback.frequency_hz", self.frequency_hz),
-            ("joint_feedback.damping_ratio", self.damping_ratio),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(AnalysisError::invalid(
-                    name,
-                    format!("{v} must be non-negative and finite"),
-                ));
-            }
-        }
-        Ok(())
-    }
-
-    /// Whether the feedback is off (`frequency_hz = 0`).
-    pub fn is_open_loop(&self) -> bool {
-        self.frequency_hz == 0.0
-    }
-
-    /// The stiffness and damping matrices `(K_i, C_i)` (F_i; N m/rad, N m s/rad) of the
-    /// right wing, left wing and abdomen of `mass`.
-    pub fn gains(&self, mass: &MassModel) -> [(Mat3, Mat3); 3] {
-        let w = 2.0 * std::f64::consts::PI * self.frequency_hz;
-        [&mass.right_wing, &mass.left_wing, &mass.abdomen].map(|l| {
-            (
-                l.inertia * (w * w),
-                l.inertia * (2.0 * self.damping_ratio * w),
-            )
-        })
-    }
-}
+/// (the generalised force of eq. 53 on link `i` is `Q_i^T tau_i`), with
+/// `K_i = w^2 J_i`, `C_i = 2 zeta w J_i` ([`JointGains::torque_gains`]), so that an
+/// isolated link on a fixed thorax would oscillate about its kinematics at `frequency_hz`
+/// with damping ratio `zeta` about every axis. The default is
+/// [`JointGains::DEFAULT_FREQUENCY_HZ`] (120 Hz) and zeta 0.7; [`JointGains::NONE`]
+/// (`frequency_hz = 0`) is no feedback.
+pub type JointFeedback = JointGains;
 
 /// Joint torques `base(t, g, xi)` plus [`JointFeedback`] about the prescribed joint motion
 /// `reference`: what drives the full model (57) in the Floquet analysis of
@@ -292,7 +239,7 @@ impl<T: JointTorques, P: JointMotion> FeedbackTorques<T, P> {
         Self {
             base,
             reference,
-            gains: feedback.gains(mass),
+            gains: feedback.torque_gains(mass),
             active: !feedback.is_open_loop(),
         }
     }

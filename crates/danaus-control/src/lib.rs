@@ -8,7 +8,7 @@
 //! - [`params`]: [`Parameter`], [`Params`], [`Bounds`], [`Modulated`] (the kinematics at `p`).
 //! - [`plant`]: [`FreeModel`] and the parameterised right-hand sides of (62) and (63)
 //!   on a borrowed [`danaus_dynamics::Multibody`]; [`FullPlant`], the full model (57)
-//!   with the joints under computed torques ([`TrackingTorque`]).
+//!   with the joints under computed torques ([`ComputedTorque`], gains [`JointGains`]).
 //! - [`sensitivity`]: `dP/dx` and `dP/dp` by variational equations.
 //!   [`power_sensitivities`]: the mean aerodynamic power and its exact gradient.
 //! - [`trim`](mod@trim): [`trim()`] for a commanded mean velocity (hover or forward flight);
@@ -66,6 +66,7 @@ pub mod trim;
 pub use abdomen::{
     AbdomenFeedback, AbdomenFeedbackReport, AbdomenFeedbackWings, abdomen_feedback_comparison,
 };
+pub use danaus_dynamics::{ComputedTorque, JointGains};
 pub use error::{ControlError, Result};
 pub use flight::{
     ClosedLoopReport, Controller, MonteCarlo, WindSensing, WingbeatLog, fly, monte_carlo,
@@ -74,7 +75,7 @@ pub use flight::{FlightObserver, FlightSample, Flown, PlantOn, fly_plant};
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
-pub use plant::{FullPlant, JointGains, JointMeans, TrackingTorque};
+pub use plant::{FullPlant, JointMeans};
 pub use sensitivity::{
     PowerSensitivity, aerodynamic_power, power_augmented_len, power_sensitivities,
 };

@@ -17,7 +17,7 @@ use crate::params::{Modulated, Params};
 
 pub mod full;
 
-pub use full::{FullModelAt, FullPlant, JointGains, JointMeans, TrackingTorque};
+pub use full::{FullModelAt, FullPlant, JointMeans};
 
 /// Which free model the controller flies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]

@@ -83,6 +83,14 @@ fn rhs(c: &mut Criterion) {
         c.bench_function(&format!("rhs_57_{name}"), |bch| {
             bch.iter(|| full.eval(black_box(0.013), black_box(&yf)).unwrap())
         });
+        // (57) under the computed-torque driver (the product's (57)): one pass.
+        let driven = FullModel::new(
+            b.clone(),
+            danaus_dynamics::ComputedTorque::new(b.clone(), k.clone()),
+        );
+        c.bench_function(&format!("rhs_57_computed_torque_{name}"), |bch| {
+            bch.iter(|| driven.eval(black_box(0.013), black_box(&yf)).unwrap())
+        });
     }
 }
 

@@ -5,11 +5,11 @@ use danaus_lie::{Mat3, Vec3, so3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::DynamicsError;
+use crate::joints::ZeroTorques;
 use crate::kind::ModelKind;
 use crate::models::{
     FullModel, FullState, JointMotion, PrescribedThoraxModel, PrescribedThoraxState,
-    PrescribedWingsModel, PrescribedWingsState, ThoraxAttitude, ZeroTorques,
-    configuration_on_motion,
+    PrescribedWingsModel, PrescribedWingsState, ThoraxAttitude, configuration_on_motion,
 };
 
 /// The largest `|t0|` accepted (s). Beyond it the spacing of `f64` around `t0`

@@ -10,10 +10,12 @@
 //! - [`forces`]: gravity `f_g` (49), aerodynamics `f_a` (52), joint torques `f_tau` (53).
 //! - [`multibody`]: [`Multibody`], the solves of (57), (62), (63) and the torques (61),
 //!   and the [`DerivedOutputs`].
+//! - [`joints`]: what drives the joints of (57): [`JointTorques`], the one gain type
+//!   [`JointGains`] of every joint driver and the computed-torque law [`ComputedTorque`].
 //! - [`kind`]: [`ModelKind`], which of (63), (62), (57) is integrated.
 //! - [`initial`]: [`InitialCondition`] and the start state of each model kind.
 //! - [`models`]: the three right-hand sides [`FullModel`], [`PrescribedWingsModel`],
-//!   [`PrescribedThoraxModel`] and their inputs ([`JointTorques`], [`JointMotion`],
+//!   [`PrescribedThoraxModel`] and their inputs ([`JointMotion`],
 //!   [`ThoraxAttitude`], [`RecordedAttitude`]).
 //! - [`run`](mod@run): [`run()`], one run of a [`ModelKind`] from an [`InitialCondition`]
 //!   streaming samples to an observer, and [`WingbeatMeans`], the wingbeat averages.
@@ -53,6 +55,7 @@ pub mod forces;
 pub mod inertia;
 pub mod initial;
 pub mod integrate;
+pub mod joints;
 pub mod kind;
 pub mod mass;
 pub mod models;
@@ -65,11 +68,12 @@ pub mod simulate;
 pub use config::{Configuration, Link, Mat15, Vec15, Velocity};
 pub use error::DynamicsError;
 pub use initial::{InitialCondition, StartState};
+pub use joints::{ComputedTorque, JointGains, JointTorques, ZeroTorques};
 pub use kind::ModelKind;
 pub use models::{
-    ComputedTorque, FullModel, FullState, JointMotion, JointTorques, Model, PrescribedThoraxModel,
-    PrescribedThoraxState, PrescribedWingsModel, PrescribedWingsState, RecordedAttitude,
-    ThoraxAttitude, ZeroTorques, configuration_on_motion,
+    FullModel, FullState, JointMotion, Model, PrescribedThoraxModel, PrescribedThoraxState,
+    PrescribedWingsModel, PrescribedWingsState, RecordedAttitude, ThoraxAttitude,
+    configuration_on_motion,
 };
 pub use multibody::{DerivedOutputs, Evaluation, Loads, Multibody};
 pub use options::{AccelerationCoupling, DynamicsOptions};

@@ -20,6 +20,7 @@ use nalgebra::SVector;
 use crate::config::{Configuration, Link, Velocity, block3};
 use crate::error::DynamicsError;
 use crate::integrate::{LieOde, RhsError, State, Tangent};
+use crate::joints::{JointTorques, ZeroTorques};
 use crate::multibody::{Evaluation, Multibody};
 
 /// The state of the full model (57).
@@ -28,60 +29,6 @@ pub type FullState = State<4, 18>;
 pub type PrescribedWingsState = State<1, 9>;
 /// The state of the prescribed-attitude model (63).
 pub type PrescribedThoraxState = State<0, 6>;
-
-/// Joint torques `[tau_R, tau_L, tau_A]`, resolved in F_B, as functions of time and state:
-/// what drives the full model (57). Implement it to plug in a controller.
-pub trait JointTorques {
-    /// The torques at `(t, g, xi)`.
-    fn torques(&self, t: f64, g: &Configuration, xi: &Velocity) -> [Vec3; 3];
-}
-
-/// No joint torque: the joints are free spherical hinges.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct ZeroTorques;
-
-impl JointTorques for ZeroTorques {
-    fn torques(&self, _t: f64, _g: &Configuration, _xi: &Velocity) -> [Vec3; 3] {
-        [Vec3::zeros(); 3]
-    }
-}
-
-impl<F: Fn(f64, &Configuration, &Velocity) -> [Vec3; 3]> JointTorques for F {
-    fn torques(&self, t: f64, g: &Configuration, xi: &Velocity) -> [Vec3; 3] {
-        self(t, g, xi)
-    }
-}
-
-/// The joint torques of eq. (61) that make the joints follow a prescribed motion `P`,
-/// evaluated on the full model's own state: at `(t, g, xi)` the thorax acceleration is
-/// solved from (62) with the prescribed joint accelerations, and (61) gives the torques.
-/// Driving [`FullModel`] with it from a state on the prescribed motion reproduces the
-/// [`PrescribedWingsModel`] solution (a computed-torque controller without feedback).
-/// The body is owned (`B = Multibody`) or borrowed (`B = &Multibody`, no clone).
-#[derive(Debug, Clone)]
-pub struct ComputedTorque<P: JointMotion = FlightKinematics, B: Borrow<Multibody> = Multibody> {
-    body: B,
-    joints: P,
-}
-
-impl<P: JointMotion, B: Borrow<Multibody>> ComputedTorque<P, B> {
-    /// The torque law for `body` tracking `joints`.
-    pub fn new(body: B, joints: P) -> Self {
-        Self { body, joints }
-    }
-}
-
-impl<P: JointMotion, B: Borrow<Multibody>> JointTorques for ComputedTorque<P, B> {
-    fn torques(&self, t: f64, g: &Configuration, xi: &Velocity) -> [Vec3; 3] {
-        let acc = self.joints.joint_motion(t).map(|a| a.angular_acceleration);
-        let body = self.body.borrow();
-        match body.thorax_acceleration(t, g, xi, &acc) {
-            Ok(e) => body.joint_torques(&e),
-            // An invalid state: NaN torques make the full model report it.
-            Err(_) => [Vec3::repeat(f64::NAN); 3],
-        }
-    }
-}
 
 /// Prescribed motion of the joints: `[Q_R, Q_L, Q_A]` with rates and accelerations
 /// (eqs. 3-9), for models (62) and (63).
@@ -314,6 +261,12 @@ impl<T: JointTorques, B: Borrow<Multibody>> FullModel<T, B> {
 impl<T: JointTorques, B: Borrow<Multibody>> Model<4, 18> for FullModel<T, B> {
     fn evaluate(&self, t: f64, y: &FullState) -> Result<Evaluation, DynamicsError> {
         let (g, xi) = Self::unpack(y);
+        let body = self.body.borrow();
+        // A computed-torque law: (57) with the torques of (61) that realise the commanded
+        // joint accelerations, in one pass.
+        if let Some(acc) = self.torques.commanded_accelerations(t, &g, &xi) {
+            return body.commanded_acceleration(t, &g, &xi, &acc);
+        }
         let tau = self.torques.torques(t, &g, &xi);
         if tau.iter().any(|v| !v.iter().all(|x| x.is_finite())) {
             return Err(DynamicsError::NonFinite {
@@ -321,7 +274,7 @@ impl<T: JointTorques, B: Borrow<Multibody>> Model<4, 18> for FullModel<T, B> {
                 what: "joint torques".into(),
             });
         }
-        self.body.borrow().full_acceleration(t, &g, &xi, &tau)
+        body.full_acceleration(t, &g, &xi, &tau)
     }
 
     fn multibody(&self) -> &Multibody {

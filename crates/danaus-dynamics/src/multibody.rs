@@ -12,9 +12,13 @@ use nalgebra::{SMatrix, SVector};
 use crate::config::{Configuration, Link, Vec15, Velocity, block3};
 use crate::error::DynamicsError;
 use crate::forces::{BodyLoad, aerodynamic_force, gravity_force, torque_force};
-use crate::inertia::{InertiaTerms, kinetic_energy, momentum, potential_energy, rigid_link};
+use crate::inertia::{InertiaTerms, rigid_link};
 use crate::mass::MassModel;
 use crate::options::{AccelerationCoupling, DynamicsOptions};
+
+mod outputs;
+
+pub use outputs::DerivedOutputs;
 
 /// The largest `|R^T R - I|` accepted for an attitude in a state.
 pub const ROTATION_TOLERANCE: f64 = 1e-6;
@@ -416,6 +420,59 @@ impl Multibody {
         self.solve_prefix::<6>(t, g, xi, acc, None)
     }
 
+    /// The full equations of motion (57) for joints under a computed-torque law: `xi_dot`
+    /// when the joint accelerations are `joint_acceleration` (F_i), the joint torques
+    /// being those of eq. (61) that realise them. Those torques enter only the last nine
+    /// rows of (57), which they satisfy by construction, so the first six rows are solved
+    /// for `(x_ddot, Omega_dot)` with the joint accelerations given: the solve of (62),
+    /// with one evaluation of the aerodynamics and of the inertia terms (instead of (62),
+    /// (61) and the 15 x 15 solve of (57), three of each). Exact with
+    /// [`AccelerationCoupling::Implicit`] (the default) or without aerodynamics; with the
+    /// approximate couplings the loads of each solve see different accelerations, so
+    /// there the torques of (61) are computed and (57) is solved with them as before.
+    ///
+    /// # Errors
+    /// Non-finite state, an attitude off SO(3) or a singular mass matrix.
+    pub fn commanded_acceleration(
+        &self,
+        t: f64,
+        g: &Configuration,
+        xi: &Velocity,
+        joint_acceleration: &[Vec3; 3],
+    ) -> Result<Evaluation, DynamicsError> {
+        if self.aero.is_none()
+            || self.options.acceleration_coupling == AccelerationCoupling::Implicit
+        {
+            return self.thorax_acceleration(t, g, xi, joint_acceleration);
+        }
+        let (_, tau) = self.computed_torque(t, g, xi, joint_acceleration)?;
+        if tau.iter().any(|v| !v.iter().all(|x| x.is_finite())) {
+            return Err(DynamicsError::NonFinite {
+                t,
+                what: "joint torques".into(),
+            });
+        }
+        self.full_acceleration(t, g, xi, &tau)
+    }
+
+    /// The computed torque: the thorax acceleration of (62) for the joint accelerations
+    /// `joint_acceleration` (F_i) and the joint torques `[tau_R, tau_L, tau_A]` (F_B) of
+    /// eq. (61) that realise them, together.
+    ///
+    /// # Errors
+    /// Non-finite state, an attitude off SO(3) or a singular `J_11`.
+    pub fn computed_torque(
+        &self,
+        t: f64,
+        g: &Configuration,
+        xi: &Velocity,
+        joint_acceleration: &[Vec3; 3],
+    ) -> Result<(Evaluation, [Vec3; 3]), DynamicsError> {
+        let e = self.thorax_acceleration(t, g, xi, joint_acceleration)?;
+        let tau = self.joint_torques(&e);
+        Ok((e, tau))
+    }
+
     /// Prescribed joints and thorax attitude, eq. (63): `x_ddot` from the first three rows
     /// of (57), given `Omega_dot` (F_B) and the joint accelerations (F_i).
     ///
@@ -436,106 +493,6 @@ impl Multibody {
                 .copy_from(&joint_acceleration[link.index()]);
         }
         self.solve_prefix::<3>(t, g, xi, acc, None)
-    }
-
-    /// The joint torques `[tau_R, tau_L, tau_A]` (F_B) of eq. (61): the last nine rows of
-    /// (57) solved for `f_tau_2 = Q_i^T tau_i` at a known `(g, xi, xi_dot)`, with the loads
-    /// evaluated at that `xi_dot`.
-    pub fn joint_torques(&self, e: &Evaluation) -> [Vec3; 3] {
-        let g = &e.configuration;
-        let terms = InertiaTerms::new(&self.mass, g, &e.velocity);
-        let loads = self.loads(g, &e.velocity, &e.acceleration);
-        let f = self.external_force(g, &loads);
-        let lhs = terms.j * e.acceleration + terms.h - f;
-        Link::ALL.map(|l| g.q(l) * block3(&lhs, 2 + l.index()))
-    }
-
-    /// The outputs of one instant (eq. 61 torques, powers, energies, momenta, loads).
-    pub fn outputs(&self, e: &Evaluation) -> DerivedOutputs {
-        let g = &e.configuration;
-        let xi = &e.velocity;
-        let tau = self.joint_torques(e);
-        let loads = self.loads(g, xi, &e.acceleration);
-        let mut out = DerivedOutputs {
-            wing_loads: loads.wings,
-            wing_force_body: [Vec3::zeros(); 2],
-            wing_force_inertial: [Vec3::zeros(); 2],
-            wing_moment_body: [Vec3::zeros(); 2],
-            wing_moment_inertial: [Vec3::zeros(); 2],
-            joint_torques: tau,
-            joint_power: [0.0; 3],
-            aerodynamic_power: 0.0,
-            kinetic_energy: kinetic_energy(&self.mass, g, xi),
-            potential_energy: potential_energy(&self.mass, g, self.gravity),
-            linear_momentum: Vec3::zeros(),
-            angular_momentum: Vec3::zeros(),
-        };
-        for (k, link) in [Link::RightWing, Link::LeftWing].into_iter().enumerate() {
-            let q = g.q(link);
-            let w = &loads.wings[k];
-            out.wing_force_body[k] = q * w.force;
-            out.wing_moment_body[k] = q * w.moment;
-            out.wing_force_inertial[k] = g.r * out.wing_force_body[k];
-            out.wing_moment_inertial[k] = g.r * out.wing_moment_body[k];
-        }
-        for link in Link::ALL {
-            out.joint_power[link.index()] =
-                tau[link.index()].dot(&(g.q(link) * xi.omega_link(link)));
-        }
-        if self.aero.is_some() {
-            out.aerodynamic_power =
-                xi.to_vector()
-                    .dot(&aerodynamic_force(&self.mass, g, &loads.bodies));
-        }
-        let (p, h) = momentum(&self.mass, g, xi);
-        out.linear_momentum = p;
-        out.angular_momentum = h;
-        out
-    }
-}
-
-/// Quantities derived along a trajectory at one instant.
-#[derive(Debug, Clone, Copy)]
-pub struct DerivedOutputs {
-    /// `[right, left]` wing loads as danaus-aero returns them (F_i, moments about the root,
-    /// with the lift / drag / rotational breakdown).
-    pub wing_loads: [WingLoad; 2],
-    /// Aerodynamic force of each wing in F_B, `Q_i F_i`.
-    pub wing_force_body: [Vec3; 2],
-    /// Aerodynamic force of each wing in F_I, `R Q_i F_i`.
-    pub wing_force_inertial: [Vec3; 2],
-    /// Aerodynamic moment of each wing about its root in F_B, `Q_i M_i`.
-    pub wing_moment_body: [Vec3; 2],
-    /// Aerodynamic moment of each wing about its root in F_I, `R Q_i M_i`.
-    pub wing_moment_inertial: [Vec3; 2],
-    /// Joint torques `[tau_R, tau_L, tau_A]` in F_B, eq. (61) (for the full model: the
-    /// applied torques, recovered).
-    pub joint_torques: [Vec3; 3],
-    /// Power each joint delivers to its body, `tau_i . (Q_i Omega_i)` (W): both in F_B, the
-    /// relative angular velocity carried from F_i by `Q_i`.
-    pub joint_power: [f64; 3],
-    /// Power of the aerodynamic loads on the vehicle, `xi . f_a` (W; negative when the air
-    /// takes energy).
-    pub aerodynamic_power: f64,
-    /// Kinetic energy `1/2 xi^T J_g xi` (J).
-    pub kinetic_energy: f64,
-    /// Potential energy `U` of eq. (48) (J; 0 when gravity is off).
-    pub potential_energy: f64,
-    /// Total linear momentum in F_I (kg m/s).
-    pub linear_momentum: Vec3,
-    /// Total angular momentum about the inertial origin, in F_I (kg m^2/s).
-    pub angular_momentum: Vec3,
-}
-
-impl DerivedOutputs {
-    /// Kinetic plus potential energy (J).
-    pub fn total_energy(&self) -> f64 {
-        self.kinetic_energy + self.potential_energy
-    }
-
-    /// Total joint power (W).
-    pub fn total_joint_power(&self) -> f64 {
-        self.joint_power.iter().sum()
     }
 }
 

@@ -9,10 +9,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::DynamicsError;
 use crate::initial::{InitialCondition, StartState};
 use crate::integrate::{IntegratorOptions, State, Stats, integrate_observed};
+use crate::joints::ComputedTorque;
 use crate::kind::ModelKind;
-use crate::models::{
-    ComputedTorque, FullModel, Model, PrescribedThoraxModel, PrescribedWingsModel,
-};
+use crate::models::{FullModel, Model, PrescribedThoraxModel, PrescribedWingsModel};
 use crate::multibody::Multibody;
 use crate::simulate::{Sample, sample};
 

@@ -11,7 +11,7 @@ use danaus_analysis::torques::{FeedbackTorques, JointFeedback, PeriodicTorques};
 use danaus_dynamics::ModelKind;
 use danaus_dynamics::integrate::{IntegratorOptions, State};
 use danaus_dynamics::{
-    ComputedTorque, DynamicsOptions, FullModel, JointTorques, Multibody, ZeroTorques,
+    ComputedTorque, DynamicsOptions, FullModel, JointGains, JointTorques, Multibody, ZeroTorques,
     configuration_on_motion,
 };
 use danaus_kinematics::FlightKinematics;
@@ -176,7 +176,9 @@ fn full_model_on_the_thorax_orbit() {
     let exact = FullModel::new(
         body.clone(),
         FeedbackTorques::new(
-            ComputedTorque::new(body.clone(), k.clone()),
+            // The exact (61) torques of the state, without the computed torque's own
+            // joint-error feedback (the PD feedback is the one under test).
+            ComputedTorque::with_gains(body.clone(), k.clone(), JointGains::NONE),
             k.clone(),
             &with_feedback(stiff, 4).joint_feedback,
             body.mass_model(),

@@ -3,33 +3,26 @@
 //! the parameterised joint motion [`Modulated`]. The torques of eq. (61) are part of the
 //! right-hand side: the joint states are integrated, not prescribed.
 //!
-//! The torque law ([`TrackingTorque`]) is the computed-torque controller of robotics: at
-//! `(t, g, xi)` it commands the joint accelerations
-//!
-//! ```text
-//! Omega_i_dot = E_i^T Omega_ri_dot - hat(w_i) E_i^T Omega_ri - k_p log(E_i) - k_d w_i,
-//! E_i = Q_ri^T Q_i,   w_i = Omega_i - E_i^T Omega_ri
-//! ```
-//!
-//! (`Q_ri, Omega_ri, Omega_ri_dot` the reference of joint `i` at `t`), solves (62) for the
-//! thorax acceleration with them and returns the torques (61) that realise them in (57).
-//! Since `E_i_dot = E_i hat(w_i)` and `w_i_dot = -k_p log(E_i) - k_d w_i`, the joint
-//! errors obey `e'' + k_d e' + k_p e = 0` (`e = log E_i`, to first order), independent of
-//! the thorax: on the reference (`E = I`, `w = 0`) they stay zero, the torques are those
-//! of (61) and the thorax moves as in (62). With `k_p = k_d = 0` this is the dynamics'
-//! [`danaus_dynamics::ComputedTorque`] (up to the frame of the rate error), and the joint
-//! rows of `dP/dx` are neutral (multipliers 1, a Jordan pair per axis); with the gains
-//! they are `exp(A_e T)` of the error dynamics, contracting, so the periodic joint start
-//! of a wingbeat is unique and the trim over the whole state is well posed
-//! (`docs/control.md`, "The full model (57)").
+//! The torque law is the dynamics' computed-torque driver [`ComputedTorque`] (its module
+//! documentation derives it): it commands the joint accelerations that track the
+//! reference with joint-error feedback of [`JointGains`] (the one gain type and default of
+//! every (57) joint driver), and the full model solves (57) with them in one pass
+//! ([`Multibody::commanded_acceleration`]). The joint errors obey
+//! `e'' + k_d e' + k_p e = 0` (`e = log E_i`, to first order), independent of the thorax:
+//! on the reference (`E = I`, `w = 0`) they stay zero, the torques are those of (61) and
+//! the thorax moves as in (62). With [`JointGains::NONE`] the joint rows of `dP/dx` are
+//! neutral (multipliers 1, a Jordan pair per axis); with the gains they are `exp(A_e T)`
+//! of the error dynamics, contracting, so the periodic joint start of a wingbeat is
+//! unique and the trim over the whole state is well posed (`docs/control.md`, "The full
+//! model (57)").
 
 use danaus_dynamics::integrate::{IntegratorOptions, LieOde, RhsError, State, Tangent, integrate};
 use danaus_dynamics::{
-    Configuration, DynamicsError, Evaluation, FullModel, JointMotion, JointTorques, Model,
-    Multibody, PrescribedWingsModel, Velocity, configuration_on_motion,
+    ComputedTorque, DynamicsError, Evaluation, FullModel, JointGains, Model, Multibody,
+    PrescribedWingsModel, configuration_on_motion,
 };
 use danaus_kinematics::FlightKinematics;
-use danaus_lie::{Mat3, Vec3, so3};
+use danaus_lie::{Mat3, Vec3};
 
 use serde::Serialize;
 
@@ -37,96 +30,7 @@ use crate::error::ControlError;
 use crate::params::{Modulated, Params};
 use crate::plant::{AtParams, FreeModel, Plant};
 
-/// The gains of the joint-error feedback of [`TrackingTorque`]: `k_p = omega_n^2`,
-/// `k_d = 2 zeta omega_n` (per joint and axis).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JointGains {
-    /// Natural frequency `omega_n` of the joint-error dynamics (rad/s).
-    pub omega_n: f64,
-    /// Damping ratio `zeta`.
-    pub zeta: f64,
-}
-
-impl JointGains {
-    /// No feedback: the pure computed torque (neutral joint errors).
-    pub const NONE: JointGains = JointGains {
-        omega_n: 0.0,
-        zeta: 0.0,
-    };
-
-    /// The default for a wingbeat of period `period`: `omega_n = 4 pi / T` (twice the
-    /// wingbeat frequency) and `zeta = 0.7`, so a joint error contracts by
-    /// `exp(-zeta omega_n T) = exp(-2.8 pi) = 1.5e-4` per wingbeat, while the
-    /// Dormand-Prince steps (about `T / 170` on the Monarch's wingbeat) stay far inside
-    /// the stability region (`omega_n h` about 0.07): no stiffness. Chosen here, not
-    /// measured.
-    pub fn for_period(period: f64) -> Self {
-        Self {
-            omega_n: 4.0 * std::f64::consts::PI / period,
-            zeta: 0.7,
-        }
-    }
-
-    /// `k_p = omega_n^2` (1/s^2).
-    pub fn kp(&self) -> f64 {
-        self.omega_n * self.omega_n
-    }
-
-    /// `k_d = 2 zeta omega_n` (1/s).
-    pub fn kd(&self) -> f64 {
-        2.0 * self.zeta * self.omega_n
-    }
-}
-
-/// The computed-torque law with joint-error feedback (module documentation): the joint
-/// torques of eq. (61) that give the joints the commanded accelerations.
-#[derive(Debug, Clone, Copy)]
-pub struct TrackingTorque<'a, P: JointMotion> {
-    body: &'a Multibody,
-    joints: P,
-    gains: JointGains,
-}
-
-impl<'a, P: JointMotion> TrackingTorque<'a, P> {
-    /// The law for `body` tracking `joints` with `gains`.
-    pub fn new(body: &'a Multibody, joints: P, gains: JointGains) -> Self {
-        Self {
-            body,
-            joints,
-            gains,
-        }
-    }
-
-    /// The commanded joint accelerations `Omega_i_dot` (link frames) at `(t, g, xi)`.
-    pub fn accelerations(&self, t: f64, g: &Configuration, xi: &Velocity) -> [Vec3; 3] {
-        let reference = self.joints.joint_motion(t);
-        let (kp, kd) = (self.gains.kp(), self.gains.kd());
-        std::array::from_fn(|i| {
-            let r = &reference[i];
-            let e = r.attitude.transpose() * g.q[i];
-            let et = e.transpose();
-            let w = xi.omega_links[i] - et * r.angular_velocity;
-            let mut a = et * r.angular_acceleration - w.cross(&(et * r.angular_velocity));
-            if kp != 0.0 || kd != 0.0 {
-                a -= so3::log(&e) * kp + w * kd;
-            }
-            a
-        })
-    }
-}
-
-impl<P: JointMotion> JointTorques for TrackingTorque<'_, P> {
-    fn torques(&self, t: f64, g: &Configuration, xi: &Velocity) -> [Vec3; 3] {
-        let acc = self.accelerations(t, g, xi);
-        match self.body.thorax_acceleration(t, g, xi, &acc) {
-            Ok(e) => self.body.joint_torques(&e),
-            // An invalid state: NaN torques make the full model report it.
-            Err(_) => [Vec3::repeat(f64::NAN); 3],
-        }
-    }
-}
-
-/// Model (57) on a borrowed body with the joints under [`TrackingTorque`] of the
+/// Model (57) on a borrowed body with the joints under [`ComputedTorque`] of the
 /// kinematics at `p`: state `(R, Q_R, Q_L, Q_A; x, x_dot, Omega, Omega_R, Omega_L,
 /// Omega_A)`, `K = 4`, `M = 18`. At each `p` it is the dynamics' [`FullModel`] of the
 /// borrowed body (nothing cloned).
@@ -138,13 +42,13 @@ pub struct FullPlant<'a> {
 }
 
 /// The (57) model at fixed `p` that a [`FullPlant`] evaluates.
-pub type FullModelAt<'a> = FullModel<TrackingTorque<'a, Modulated<'a>>, &'a Multibody>;
+pub type FullModelAt<'a> = FullModel<ComputedTorque<Modulated<'a>, &'a Multibody>, &'a Multibody>;
 
 impl<'a> FullPlant<'a> {
     /// The model of `body` flying `base` modulated by the parameters, with the default
-    /// joint gains [`JointGains::for_period`] of the base wingbeat.
+    /// joint gains [`JointGains::default`].
     pub fn new(body: &'a Multibody, base: &'a FlightKinematics) -> Self {
-        Self::with_gains(body, base, JointGains::for_period(base.period()))
+        Self::with_gains(body, base, JointGains::default())
     }
 
     /// As [`FullPlant::new`] with the joint-error gains `gains`.
@@ -162,7 +66,7 @@ impl<'a> FullPlant<'a> {
         let joints = Modulated::new(self.base, *p);
         FullModel::new(
             self.body,
-            TrackingTorque::new(self.body, joints, self.gains),
+            ComputedTorque::with_gains(self.body, joints, self.gains),
         )
     }
 
@@ -306,15 +210,19 @@ impl Plant<4, 18> for FullPlant<'_> {
 mod tests {
     use super::*;
     use crate::plant::PrescribedWings;
-    use danaus_dynamics::{ComputedTorque, DynamicsOptions};
+    use danaus_dynamics::{DynamicsOptions, JointMotion, JointTorques};
+    use danaus_lie::so3;
     use danaus_morphology::Insect;
 
-    /// On the reference the tracking torques are the dynamics' computed torques and the
-    /// thorax rows of (57) are the right-hand side of (62): two implementations (the
-    /// 15 x 15 solve of (57) with the torques of (61), and the solve of (62)) agree to
-    /// rounding (1e-9 relative: two linear solves of condition ~1e4 each).
+    /// Two implementations of (57) under the computed torque agree: the one-pass solve
+    /// of the plant (the thorax rows with the commanded joint accelerations) and the
+    /// 15 x 15 solve of (57) with the torques of (61) that the law returns, on the
+    /// reference and off it (joints turned by 0.1 rad and spun by 5 rad/s off the
+    /// reference, where the feedback acts); on the reference the thorax rows are the
+    /// right-hand side of (62) and the joint accelerations the reference's. Bound: 1e-9
+    /// relative, two linear solves of condition ~1e4 each in double precision.
     #[test]
-    fn on_the_reference_the_full_plant_is_the_prescribed_wings_plant() {
+    fn the_one_pass_solve_is_the_full_solve_with_the_computed_torques() {
         let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default()).unwrap();
         let k = FlightKinematics::monarch_paper();
         let mut p = Params::zeros();
@@ -329,6 +237,7 @@ mod tests {
             &Vec3::new(0.5, -2.0, 1.0),
         );
         let m = Modulated::new(&k, p);
+        let law = ComputedTorque::with_gains(&body, m, full.gains());
         for t in [0.0, 0.013, 0.05] {
             let w = wings.rhs(t, &y, &p).unwrap();
             // The full state on the reference at time t.
@@ -345,15 +254,32 @@ mod tests {
             let scale = 1.0 + w.vector.norm();
             assert!((f.vector.fixed_rows::<9>(0) - w.vector).norm() < 1e-9 * scale);
             assert!((f.rotations[0] - w.rotations[0]).norm() < 1e-12);
-            let computed = ComputedTorque::new(&body, m).torques(t, &g, &xi);
-            let tracking = TrackingTorque::new(&body, m, full.gains()).torques(t, &g, &xi);
-            for i in 0..3 {
-                assert!((computed[i] - tracking[i]).norm() <= 1e-10 * computed[i].norm());
-            }
             // The joint accelerations are the reference's.
             for (i, r) in m.joint_motion(t).iter().enumerate() {
                 let a = f.vector.fixed_rows::<3>(9 + 3 * i);
                 assert!((a - r.angular_acceleration).norm() < 1e-8 * (1.0 + a.norm()));
+            }
+            // Off the reference: the 15 x 15 solve with the law's torques.
+            let (mut g2, mut xi2) = (g, xi);
+            for i in 0..3 {
+                g2.q[i] *= so3::exp(&Vec3::new(0.1, -0.05 * i as f64, 0.07));
+                xi2.omega_links[i] += Vec3::new(5.0, -3.0, 2.0 * i as f64);
+            }
+            let one_pass = full
+                .at(&p)
+                .evaluate(
+                    t,
+                    &FullModel::<danaus_dynamics::ZeroTorques>::state(&g2, &xi2),
+                )
+                .unwrap();
+            let tau = law.torques(t, &g2, &xi2);
+            let solved = body.full_acceleration(t, &g2, &xi2, &tau).unwrap();
+            let d = (one_pass.acceleration - solved.acceleration).norm();
+            assert!(d < 1e-9 * (1.0 + solved.acceleration.norm()), "{d:.3e}");
+            let commanded = law.accelerations(t, &g2, &xi2);
+            for i in 0..3 {
+                let a = solved.acceleration.fixed_rows::<3>(6 + 3 * i);
+                assert!((a - commanded[i]).norm() < 1e-9 * (1.0 + a.norm()));
             }
         }
     }

@@ -45,10 +45,10 @@ fn thorax_guess(k: &FlightKinematics) -> State<1, 9> {
 /// `exp(A_e T)` of the joint-error dynamics `e'' + k_d e' + k_p e = 0` on `(e, e')`, in
 /// closed form (under-damped, or the double integrator at zero gains).
 fn error_flow(g: JointGains, t: f64) -> Matrix2<f64> {
-    if g.omega_n == 0.0 {
+    if g.is_open_loop() {
         return Matrix2::new(1.0, t, 0.0, 1.0);
     }
-    let (w, z) = (g.omega_n, g.zeta);
+    let (w, z) = (g.omega_n(), g.damping_ratio);
     let wd = w * (1.0 - z * z).sqrt();
     let (s, c, d) = ((wd * t).sin(), (wd * t).cos(), (-z * w * t).exp());
     d * Matrix2::new(
@@ -64,8 +64,8 @@ fn error_flow(g: JointGains, t: f64) -> Matrix2<f64> {
 /// coordinates `(e_i, w_i) = (eta_i, dOmega_i - hat(Omega_ri(0)) eta_i)` (the same shear at
 /// both ends of a wingbeat of the periodic reference), in which the flow is `exp(A_e T)`
 /// per axis; and they do not depend on the thorax (the computed torque cancels it).
-/// Checked with the default gains (contracting: multipliers `exp(-zeta omega_n T) =
-/// 1.5e-4`) and without feedback (the double integrator `[[1, T], [0, 1]]`, neutral).
+/// Checked with the default gains (contracting: multipliers `exp(-zeta omega_n T)`, about
+/// 1e-22 at 120 Hz) and without feedback (the double integrator `[[1, T], [0, 1]]`, neutral).
 /// Bound per entry: `1e-4 (1 + |expected|)`, a thousand times the variational
 /// integration's rtol 1e-7 (its global error, with the atol raised to the rtol; the
 /// shear makes entries up to `T |Omega_r|^2 ~ 1e3` without feedback); the central
@@ -77,7 +77,7 @@ fn joint_rows_of_the_monodromy_are_the_closed_form_error_dynamics() {
     p[Parameter::StrokeAmplitude.index()] = -0.1;
     p[Parameter::Frequency.index()] = 0.05;
     let opts = IntegratorOptions::adaptive(1e-7, 1e-9);
-    for gains in [JointGains::for_period(k.period()), JointGains::NONE] {
+    for gains in [JointGains::default(), JointGains::NONE] {
         let plant = FullPlant::with_gains(&body, &k, gains);
         let y0 = plant.from_thorax(&p, &thorax_guess(&k));
         // Central differences, no parameter columns (not needed here).
@@ -132,9 +132,9 @@ fn joint_rows_of_the_monodromy_are_the_closed_form_error_dynamics() {
 /// parameters including the frequency with its moving end time) keeps the test to ~40
 /// wingbeats.
 #[test]
-#[ignore = "slow in the debug profile: 40 wingbeats of (57) at rtol 1e-10 and its variational system; run with --release --ignored"]
 fn sensitivities_of_the_full_model_match_central_differences() {
     const RTOL: f64 = 1e-10;
+    let clock = Instant::now();
     let (body, k) = monarch();
     let plant = FullPlant::new(&body, &k);
     let p = Params::from_fn(|i, _| {
@@ -197,7 +197,10 @@ fn sensitivities_of_the_full_model_match_central_differences() {
             &central,
         ));
     }
-    eprintln!("(57) worst relative difference variational vs central: {worst:.2e}");
+    eprintln!(
+        "(57) worst relative difference variational vs central: {worst:.2e} ({:.1} s)",
+        clock.elapsed().as_secs_f64()
+    );
 }
 
 /// The forward-flight spec of both trims: the recorded 1.30 m/s forward and 0.38 m/s climb,
@@ -291,11 +294,8 @@ fn the_prescribed_wings_trim_is_an_orbit_of_the_full_model() {
 
 /// (a) through the trim itself: started at the (62) trim, the (57) trim converges without
 /// a step (its whole-state residual is below the tolerance at once) and is the (62) trim;
-/// both directions of the cross-check hold. Ignored for its debug wall time (two
-/// evaluations of the 1338-component variational system of (57) and the final one with
-/// every column); it also feeds the closed-loop test.
+/// both directions of the cross-check hold. It also feeds the closed-loop test.
 #[test]
-#[ignore = "slow in the debug profile: the (57) variational system; run with --release --ignored"]
 fn the_prescribed_wings_trim_is_a_trim_of_the_full_model() {
     let t = trims();
     let spec = spec();
@@ -346,11 +346,9 @@ fn cross_check(t: &Trims, full: &Trim<4, 18>, spec: &TrimSpec) {
 /// mean velocity (and the (62) trim one of (57)). The trim is underdetermined (three free
 /// parameters against a one-parameter family of solutions) and the (57) steps also move
 /// the joint start, so the two iterations take different minimum-norm paths: the points
-/// need not coincide, only lie on the common solution set. Ignored for its debug wall
-/// time (every iteration integrates the 1338-component variational system of (57)); see
-/// `docs/control.md` for its release time.
+/// need not coincide, only lie on the common solution set (every iteration integrates
+/// the 1338-component variational system of (57); wall time in `docs/control.md`).
 #[test]
-#[ignore = "slow in the debug profile: a cold trim of (57); run with --release --ignored"]
 fn cold_full_model_trim_lands_on_the_prescribed_wings_solution_set() {
     let t = trims();
     let spec = spec();
@@ -413,14 +411,17 @@ fn mean_joint_power_balances_the_energy_of_the_orbit() {
 }
 
 /// The LQR on the six stroke controls (`Q = I_27`, `R = I_6`) designed at the (57) trim
-/// flies (57) closed loop for 200 wingbeats from the start perturbed as in the (62) test
+/// flies (57) closed loop for 60 wingbeats from the start perturbed as in the (62) test
 /// (0.1 m/s forward, 0.05 m/s vertical, 1 rad/s pitch rate, 1 deg roll, 2 deg pitch; the
 /// joints on the trimmed reference) back to the trim, and so does (62) under its own
 /// LQR: both at rtol 1e-7 (the fixed point moves by the difference of the global
 /// errors of the trim's 1e-9 and the flight's 1e-7, ~1e-6 per wingbeat), success below
-/// 1e-4 m/s over the last ten wingbeats. The wall times are printed as a ratio.
+/// 1e-4 m/s over the last ten wingbeats. Sixty wingbeats suffice for the same claim as
+/// two hundred: with the largest closed-loop multiplier below 0.9 (asserted) an error of
+/// the perturbation's 0.1 m/s is below `0.1 x 0.9^50 = 5e-4` m/s after fifty wingbeats
+/// on the slowest mode alone, and the measured modulus (0.82) makes it `2e-5`, five
+/// times below the success threshold. The wall times are printed as a ratio.
 #[test]
-#[ignore = "slow in the debug profile: the (57) trim and 200 wingbeats of (57); run with --release --ignored"]
 fn lqr_flies_the_full_model_back_to_the_trim() {
     use danaus_control::{
         Bounds, ClosedLoopReport, Controller, WindSensing, fly_plant, linearise, lqr,
@@ -434,6 +435,7 @@ fn lqr_flies_the_full_model_back_to_the_trim() {
         Parameter::MeanStrokeDifference,
         Parameter::PitchOffsetDifference,
     ];
+    const WINGBEATS: usize = 60;
     let t = trims();
     let full = warm_full_trim();
     let insect = Insect::monarch();
@@ -480,7 +482,7 @@ fn lqr_flies_the_full_model_back_to_the_trim() {
         &|b, k| Box::new(FullPlant::new(b, k)),
         &law,
         &y0,
-        200,
+        WINGBEATS,
         &|_, _| Vec3::zeros(),
         &flight,
         &mut (),
@@ -512,17 +514,17 @@ fn lqr_flies_the_full_model_back_to_the_trim() {
         &|b, k| Box::new(PrescribedWings::new(b, k)),
         &law62,
         &retract(&t.wings.start, &d),
-        200,
+        WINGBEATS,
         &|_, _| Vec3::zeros(),
         &flight,
         &mut (),
     )
     .unwrap();
     let wall62 = clock.elapsed().as_secs_f64();
-    let report62 = ClosedLoopReport::new(moduli62, &flown62.log, 1e-4);
-    let last = &flown.log[199];
+    let report62 = ClosedLoopReport::new(moduli62.clone(), &flown62.log, 1e-4);
+    let last = &flown.log[WINGBEATS - 1];
     eprintln!(
-        "(57) 200 wingbeats in {wall57:.2} s, (62) in {wall62:.2} s: ratio {:.2}; (57) first \
+        "(57) {WINGBEATS} wingbeats in {wall57:.2} s, (62) in {wall62:.2} s: ratio {:.2}; (57) first \
          {:.3e} m/s {:.2} deg, last {:.3e} m/s {:.2e} deg; {}; (62) {}",
         wall57 / wall62,
         flown.log[0].velocity_error,
@@ -532,6 +534,9 @@ fn lqr_flies_the_full_model_back_to_the_trim() {
         serde_json::to_string(&report57).unwrap(),
         serde_json::to_string(&report62).unwrap()
     );
+    let largest = |m: &[f64]| m.iter().copied().fold(0.0, f64::max);
+    let (r57, r62) = (largest(&moduli), largest(&moduli62));
+    assert!(r57 < 0.9 && r62 < 0.9, "{r57:.3} {r62:.3}");
     assert!(report57.success && report62.success);
     assert!(last.attitude_error_deg < 1e-2);
     // The joints stay on the reference: the joint part of the final error (rates, rad/s,
