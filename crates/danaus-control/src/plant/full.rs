@@ -277,9 +277,9 @@ mod tests {
             let d = (one_pass.acceleration - solved.acceleration).norm();
             assert!(d < 1e-9 * (1.0 + solved.acceleration.norm()), "{d:.3e}");
             let commanded = law.accelerations(t, &g2, &xi2);
-            for i in 0..3 {
+            for (i, c) in commanded.iter().enumerate() {
                 let a = solved.acceleration.fixed_rows::<3>(6 + 3 * i);
-                assert!((a - commanded[i]).norm() < 1e-9 * (1.0 + a.norm()));
+                assert!((a - c).norm() < 1e-9 * (1.0 + a.norm()));
             }
         }
     }
