@@ -85,6 +85,11 @@ pub struct InsectSpec {
     pub air_viscosity: Option<f64>,
     /// Gravitational acceleration g (m/s^2).
     pub gravity: f64,
+    /// The reference length `R` of non-dimensional results (m), TOML key
+    /// `reference_length`; default (omitted) the span of the first pair's wing
+    /// ([`Insect::reference_length`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_length: Option<f64>,
     /// The head and thorax.
     pub thorax: Segment,
     /// The abdomen.
@@ -126,6 +131,7 @@ pub struct Insect {
     /// Gravitational acceleration g (m/s^2), along +e3 of the inertial (NED) frame.
     pub gravity: f64,
     air_viscosity: Option<f64>,
+    reference_length: Option<f64>,
     aero: Option<toml::Table>,
     thorax: Segment,
     abdomen: Segment,
@@ -187,6 +193,9 @@ impl Insect {
         if let Some(mu) = spec.air_viscosity {
             positive("air_viscosity", mu)?;
         }
+        if let Some(l) = spec.reference_length {
+            positive("reference_length", l)?;
+        }
         check_segment("thorax", &spec.thorax)?;
         check_segment("abdomen", &spec.abdomen)?;
         positive("wing.mass", spec.wing.mass)?;
@@ -203,6 +212,7 @@ impl Insect {
             air_density: spec.air_density,
             gravity: spec.gravity,
             air_viscosity: spec.air_viscosity,
+            reference_length: spec.reference_length,
             aero: spec.aero.clone(),
             thorax: spec.thorax,
             abdomen: spec.abdomen,
@@ -221,6 +231,7 @@ impl Insect {
             air_density: self.air_density,
             air_viscosity: self.air_viscosity,
             gravity: self.gravity,
+            reference_length: self.reference_length,
             thorax: self.thorax,
             abdomen: self.abdomen,
             wing: WingSpec {
@@ -301,6 +312,12 @@ impl Insect {
     /// the dynamic viscosity.
     pub fn kinematic_viscosity(&self) -> Option<f64> {
         self.air_viscosity.map(|mu| mu / self.air_density)
+    }
+
+    /// The reference length `R` of non-dimensional results (m): the file's
+    /// `reference_length`, else the span of the first pair's wing.
+    pub fn reference_length(&self) -> f64 {
+        self.reference_length.unwrap_or_else(|| self.wing.span())
     }
 
     /// The raw `[aero]` table of the description, if any.

@@ -252,11 +252,8 @@ pub fn run(cli: Cli) -> Result<()> {
         } => loads::run_loads(
             &ui,
             scenario.as_deref(),
-            &crate::loads::LoadsOptions {
-                wingbeats,
-                nondimensional,
-                ..Default::default()
-            },
+            wingbeats,
+            nondimensional,
             json,
             &out,
             !no_figures,

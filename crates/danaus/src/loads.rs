@@ -26,8 +26,10 @@
 //!   of eq. (52)'s generalised force. [`PowerSource`] says which.
 //! - `weight_ratio` is the mean vertical (upward, `-e3` of `F_I`) force over the weight
 //!   `m g` of the whole insect.
-//! - Non-dimensional units ([`LoadsOptions::nondimensional`]): wing length `R`, wingbeat
-//!   frequency `f` and air density `rho` are 1, so forces are divided by `rho f^2 R^4`,
+//! - Non-dimensional units ([`LoadsOptions::nondimensional`]): the reference length `R`
+//!   (the species file's `reference_length`, else the first pair's span:
+//!   [`danaus_morphology::Insect::reference_length`]), wingbeat frequency `f` and air
+//!   density `rho` are 1, so forces are divided by `rho f^2 R^4`,
 //!   moments by `rho f^2 R^5`, powers by `rho f^3 R^5` and times multiplied by `f`.
 
 use danaus_aero::{AeroOptions, QuasiSteadyModel, ThoraxState, WingState};
@@ -37,6 +39,13 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::resolve::Resolved;
+
+mod output;
+mod terms;
+
+pub use output::summary_json;
+use terms::term_instants;
+pub use terms::{TERM_COUNT, TermInstant, TermMeans, Terms};
 
 /// The largest `--wingbeats` of a tethered run (every wingbeat is evaluated; the loads of
 /// a held body are periodic after the first, so more only costs time).
@@ -52,6 +61,46 @@ pub struct LoadsOptions {
     pub samples_per_wingbeat: usize,
     /// Report in the units `R = f = rho = 1`.
     pub nondimensional: bool,
+}
+
+impl LoadsOptions {
+    /// The options of a tethered run of `scenario`: its `[output] samples_per_wingbeat`
+    /// instants per wingbeat (what `danaus loads` uses), `wingbeats` and the units.
+    ///
+    /// ```
+    /// use danaus::Scenario;
+    /// use danaus::loads::LoadsOptions;
+    /// let mut scenario = Scenario::monarch_default();
+    /// scenario.output.samples_per_wingbeat = 48;
+    /// let o = LoadsOptions::for_scenario(&scenario, 2, false)?;
+    /// assert_eq!(o.samples_per_wingbeat, 48);
+    /// # Ok::<(), danaus::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::Scenario`] naming `[output] samples_per_wingbeat` when it is below 2 (the
+    /// periodic trapezoid rule needs two instants).
+    pub fn for_scenario(
+        scenario: &crate::Scenario,
+        wingbeats: usize,
+        nondimensional: bool,
+    ) -> Result<Self> {
+        let n = scenario.output.samples_per_wingbeat;
+        if n < 2 {
+            return Err(Error::Scenario {
+                origin: scenario.display_name().to_string(),
+                message: format!(
+                    "[output] samples_per_wingbeat = {n}: tethered loads need at least 2 \
+                     instants per wingbeat"
+                ),
+            });
+        }
+        Ok(Self {
+            wingbeats,
+            samples_per_wingbeat: n as usize,
+            nondimensional,
+        })
+    }
 }
 
 impl Default for LoadsOptions {
@@ -78,7 +127,8 @@ pub enum PowerSource {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[allow(non_snake_case)]
 pub struct Scales {
-    /// Wing length `R` (m): the span of the first pair's wing.
+    /// Reference length `R` (m): the species file's `reference_length`, else the span of
+    /// the first pair's wing.
     pub length_m: f64,
     /// Wingbeat frequency `f` (Hz).
     pub frequency_Hz: f64,
@@ -121,6 +171,9 @@ pub struct WingMeans {
     pub mean_moment_body_Nm: [f64; 3],
     /// Mean power supplied to the air by this wing ([`PowerSource`]).
     pub mean_power_W: f64,
+    /// The means term by term ([`Terms`]; their forces and moments sum to this wing's,
+    /// their powers to its vehicle power).
+    pub terms: Terms,
 }
 
 /// The summary of a tethered run: what `loads.json` holds (its keys are the interface).
@@ -168,6 +221,8 @@ pub struct TetheredLoads {
     /// `|mean force (N samples) - mean force (N/2 samples)|` in `F_B`: an estimate of the
     /// averaging error of the force (0 when N is odd).
     pub quadrature_error_estimate_N: f64,
+    /// The means term by term, summed over the wings.
+    pub terms: Terms,
     /// Every wing's means.
     pub per_wing: Vec<WingMeans>,
 }
@@ -181,6 +236,8 @@ pub struct WingInstant {
     pub moment_body: Vec3,
     /// Power supplied to the air.
     pub power: f64,
+    /// The load term by term ([`Terms::NAMES`]).
+    pub terms: [TermInstant; TERM_COUNT],
 }
 
 /// The loads at one instant of the run.
@@ -334,7 +391,7 @@ pub fn tethered_loads(resolved: &Resolved, options: &LoadsOptions) -> Result<Tet
         frequency: kinematics.frequency(),
         weight: insect.total_mass() * insect.gravity,
         scales: Scales::new(
-            insect.wing().span(),
+            insect.reference_length(),
             kinematics.frequency(),
             insect.air_density,
         ),
@@ -351,6 +408,31 @@ pub fn tethered_loads_of(
     body: &HeldBody,
     options: &LoadsOptions,
 ) -> Result<TetheredRun> {
+    tethered_loads_in_air(wings, body, options, None)
+}
+
+/// [`tethered_loads_of`] with, per wing, an air velocity (`F_I`) added to the wind its
+/// blade elements see (the induced flow of its pair, [`induced`]); `None` is the wind
+/// alone.
+///
+/// # Errors
+/// [`Error::Invalid`] for options out of range, no wings, or an `air` of another length
+/// than `wings`.
+pub fn tethered_loads_in_air(
+    wings: &[TetheredWing<'_>],
+    body: &HeldBody,
+    options: &LoadsOptions,
+    air: Option<&[Vec3]>,
+) -> Result<TetheredRun> {
+    if air.is_some_and(|a| a.len() != wings.len()) {
+        return Err(Error::Invalid(
+            "one induced air velocity per wing is needed".into(),
+        ));
+    }
+    let winds: Vec<Vec3> = match air {
+        Some(a) => a.iter().map(|v| body.wind + v).collect(),
+        None => vec![body.wind; wings.len()],
+    };
     if !(1..=MAX_LOAD_WINGBEATS).contains(&options.wingbeats) {
         return Err(Error::Invalid(format!(
             "--wingbeats {} is outside [1, {MAX_LOAD_WINGBEATS}]",
@@ -386,12 +468,14 @@ pub fn tethered_loads_of(
         let t = body.t0 + period * k as f64 / n as f64;
         let loads = wings
             .iter()
-            .map(|w| {
-                let i = wing_instant(w, &thorax, &body.wind, (w.motion)(t), chordwise);
+            .zip(&winds)
+            .map(|(w, wind)| {
+                let i = wing_instant(w, &thorax, wind, (w.motion)(t), chordwise);
                 WingInstant {
                     force_body: i.force_body / fs,
                     moment_body: i.moment_body / ms,
                     power: i.power / ps,
+                    terms: i.terms.map(|k| k.scaled(fs, ms, ps)),
                 }
             })
             .collect();
@@ -412,12 +496,16 @@ pub fn tethered_loads_of(
         let f = mean(&|s| s.wings[i].force_body, 1);
         let m = mean(&|s| s.wings[i].moment_body, 1);
         let p = last.iter().map(|s| s.wings[i].power).sum::<f64>() / n as f64;
+        let terms = Terms::from_array(std::array::from_fn(|k| {
+            TermMeans::mean_of(last.iter().map(|s| s.wings[i].terms[k]))
+        }));
         per_wing.push(WingMeans {
             name: w.name.clone(),
             mean_force_body_N: f.into(),
             mean_force_inertial_N: (r * f).into(),
             mean_moment_body_Nm: m.into(),
             mean_power_W: p,
+            terms,
         });
     }
     let force_of = |s: &LoadInstant| s.wings.iter().map(|w| w.force_body).sum::<Vec3>();
@@ -429,6 +517,9 @@ pub fn tethered_loads_of(
     };
     let m = mean(&|s| s.wings.iter().map(|w| w.moment_body).sum::<Vec3>(), 1);
     let power = per_wing.iter().map(|w| w.mean_power_W).sum();
+    let terms = per_wing
+        .iter()
+        .fold(Terms::default(), |a, w| a.plus(&w.terms));
     let f_inertial = r * f;
     let weight = body.weight / fs;
     let (power_source, power_definition) = if chordwise {
@@ -471,6 +562,7 @@ pub fn tethered_loads_of(
         weight_N: weight,
         weight_ratio: -f_inertial.z / weight,
         quadrature_error_estimate_N: quadrature_error,
+        terms,
         per_wing,
     };
     Ok(TetheredRun {
@@ -478,6 +570,31 @@ pub fn tethered_loads_of(
         series,
         attitude: body.attitude,
     })
+}
+
+/// One wing's force in `F_B` (N) at `t` on a body held at `attitude` and `velocity`, its
+/// blade elements seeing the air velocity `air` (`F_I`).
+fn wing_instant_si(
+    wing: &TetheredWing<'_>,
+    attitude: &Mat3,
+    velocity: &Vec3,
+    air: &Vec3,
+    t: f64,
+) -> Vec3 {
+    let thorax = ThoraxState {
+        attitude: *attitude,
+        velocity: *velocity,
+        ..ThoraxState::at_rest()
+    };
+    let motion = (wing.motion)(t);
+    let state = WingState {
+        side: wing.side,
+        root: wing.root,
+        attitude: motion.attitude,
+        angular_velocity: motion.angular_velocity,
+        angular_acceleration: motion.angular_acceleration,
+    };
+    motion.attitude * wing.model.wing_load(&thorax, &state, air).force
 }
 
 /// One wing's load at one instant in SI units: the model's wing-frame load turned into the
@@ -497,16 +614,17 @@ fn wing_instant(
         angular_acceleration: motion.angular_acceleration,
     };
     let q = motion.attitude;
+    // -xi . f_a of this wing: F . v_root + M . (Q^T Omega + Omega_i), Omega = 0 here.
+    let v_root = q.transpose()
+        * (thorax.attitude.transpose() * thorax.velocity
+            + thorax.angular_velocity.cross(&wing.root));
+    let omega = q.transpose() * thorax.angular_velocity + motion.angular_velocity;
+    let l = wing.model.wing_load(thorax, &state, wind);
+    let terms = term_instants(&l, &q, &wing.root, &v_root, &omega);
     let (force, moment, power) = if chordwise {
         let h = wing.model.hinge_load(thorax, &state, wind);
         (h.force, h.moment, h.hinge_power)
     } else {
-        let l = wing.model.wing_load(thorax, &state, wind);
-        // -xi . f_a of this wing: F . v_root + M . (Q^T Omega + Omega_i), Omega = 0 here.
-        let v_root = q.transpose()
-            * (thorax.attitude.transpose() * thorax.velocity
-                + thorax.angular_velocity.cross(&wing.root));
-        let omega = q.transpose() * thorax.angular_velocity + motion.angular_velocity;
         (
             l.force,
             l.moment,
@@ -518,78 +636,6 @@ fn wing_instant(
         force_body,
         moment_body: wing.root.cross(&force_body) + q * moment,
         power,
+        terms,
     }
-}
-
-impl TetheredRun {
-    /// The CSV columns of [`Self::series`]: time, then per wing its body-frame force,
-    /// moment and power, then the totals in `F_B` and `F_I` (units in the names; `nd` when
-    /// non-dimensional).
-    pub fn csv_header(&self) -> Vec<String> {
-        let nd = self.summary.units != "SI";
-        let u = |si: &str| if nd { "nd".to_string() } else { si.to_string() };
-        let mut h = vec![format!("t_{}", u("s"))];
-        let xyz = ["x", "y", "z"];
-        for w in &self.summary.per_wing {
-            for a in xyz {
-                h.push(format!("f_{}_body_{a}_{}", w.name, u("N")));
-            }
-            for a in xyz {
-                h.push(format!("m_{}_body_{a}_{}", w.name, u("Nm")));
-            }
-            h.push(format!("power_{}_{}", w.name, u("W")));
-        }
-        for frame in ["body", "inertial"] {
-            for a in xyz {
-                h.push(format!("f_{frame}_{a}_{}", u("N")));
-            }
-        }
-        for a in xyz {
-            h.push(format!("m_body_{a}_{}", u("Nm")));
-        }
-        h.push(format!("power_{}", u("W")));
-        h
-    }
-
-    /// One CSV row of `s`, in the order of [`Self::csv_header`].
-    pub fn csv_row(&self, s: &LoadInstant) -> Vec<f64> {
-        let mut row = vec![s.t];
-        let (mut f, mut m, mut p) = (Vec3::zeros(), Vec3::zeros(), 0.0);
-        for w in &s.wings {
-            row.extend(w.force_body.iter());
-            row.extend(w.moment_body.iter());
-            row.push(w.power);
-            f += w.force_body;
-            m += w.moment_body;
-            p += w.power;
-        }
-        row.extend(f.iter());
-        row.extend((self.attitude * f).iter());
-        row.extend(m.iter());
-        row.push(p);
-        row
-    }
-}
-
-/// `loads.json`: the summary, pretty-printed (`danaus loads` and the Python package).
-///
-/// # Errors
-/// [`crate::Error::Invalid`] if a value cannot be written as JSON (a non-finite mean).
-pub fn summary_json(run: &TetheredRun) -> Result<String> {
-    if !run.series.iter().all(|s| {
-        s.wings.iter().all(|w| {
-            w.force_body
-                .iter()
-                .chain(w.moment_body.iter())
-                .all(|v| v.is_finite())
-                && w.power.is_finite()
-        })
-    }) {
-        return Err(crate::Error::Invalid(format!(
-            "scenario {}: the tethered loads are not finite",
-            run.summary.scenario
-        )));
-    }
-    serde_json::to_string_pretty(&run.summary)
-        .map_err(|e| crate::Error::Invalid(format!("loads.json: {e}")))
 }

@@ -13,7 +13,8 @@ use crate::output::csv::{Cell, CsvTable};
 pub(super) fn run_loads(
     ui: &Ui,
     scenario: Option<&Path>,
-    options: &LoadsOptions,
+    wingbeats: usize,
+    nondimensional: bool,
     json: bool,
     out: &Path,
     figures: bool,
@@ -21,7 +22,8 @@ pub(super) fn run_loads(
     let scenario = crate::analysis::load_scenario(scenario)?;
     let resolved = super::resolve(&scenario)?;
     ui.warn_resolved(&resolved)?;
-    let run = tethered_loads(&resolved, options)?;
+    let options = LoadsOptions::for_scenario(&resolved.scenario, wingbeats, nondimensional)?;
+    let run = tethered_loads(&resolved, &options)?;
     let mut warnings = Vec::new();
     let written = write_loads(out, &resolved, &run, figures, &mut |w| warnings.push(w))?;
     ui.warn_all(&warnings)?;
@@ -59,6 +61,15 @@ fn summary_text(run: &TetheredRun) -> String {
             w.name,
             v(&w.mean_force_body_N),
             w.mean_power_W
+        ));
+    }
+    t.push_str("  term by term (all wings; power: share of -xi . f_a):\n");
+    for (name, term) in crate::loads::Terms::NAMES.iter().zip(s.terms.as_array()) {
+        t.push_str(&format!(
+            "    {:<20} force body {}  power {:+.4e}\n",
+            name,
+            v(&term.force_body_N),
+            term.power_W
         ));
     }
     t
