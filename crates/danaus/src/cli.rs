@@ -247,11 +247,13 @@ pub fn run(cli: Cli) -> Result<()> {
             json,
             wingbeats,
             nondimensional,
+            profile,
             out,
             no_figures,
         } => loads::run_loads(
             &ui,
             scenario.as_deref(),
+            profile.as_deref(),
             wingbeats,
             nondimensional,
             json,

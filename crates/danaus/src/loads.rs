@@ -40,9 +40,12 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::resolve::Resolved;
 
+mod body;
+pub mod induced;
 mod output;
 mod terms;
 
+pub use body::{BODY_NAMES, HeldBodies};
 pub use output::summary_json;
 use terms::term_instants;
 pub use terms::{TERM_COUNT, TermInstant, TermMeans, Terms};
@@ -174,6 +177,10 @@ pub struct WingMeans {
     /// The means term by term ([`Terms`]; their forces and moments sum to this wing's,
     /// their powers to its vehicle power).
     pub terms: Terms,
+    /// The wake's share of this wing's terms (with minus without the induced velocity),
+    /// when the induced flow is on.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wake_share: Option<Terms>,
 }
 
 /// The summary of a tethered run: what `loads.json` holds (its keys are the interface).
@@ -184,6 +191,9 @@ pub struct WingMeans {
 pub struct TetheredLoads {
     /// The scenario's name.
     pub scenario: String,
+    /// The aerodynamic profile that ran (`paper`, `as-run`, `extended`;
+    /// [`danaus_aero::AeroProfile`]).
+    pub profile: String,
     /// `"SI"` or the non-dimensional units used.
     pub units: String,
     /// The scales of the non-dimensional units (always given).
@@ -225,6 +235,43 @@ pub struct TetheredLoads {
     pub terms: Terms,
     /// Every wing's means.
     pub per_wing: Vec<WingMeans>,
+    /// The thorax's and abdomen's own loads (`[dynamics.aero.body] enabled`), each
+    /// separately; they are included in the totals above. Empty (omitted) otherwise.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<BodyMeans>,
+    /// The induced flow (`[dynamics.aero.induced] enabled`): per pair the fixed point, and
+    /// the wake's share of the means. Omitted otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub induced: Option<InducedReport>,
+    /// Validity warnings of the run (a fitted coefficient model outside its ranges).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
+}
+
+/// One body's cycle means ([`body`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BodyMeans {
+    /// `thorax` or `abdomen`.
+    pub name: String,
+    /// The means: force in `F_B`, moment about the thorax mass centre, power to the air.
+    #[serde(flatten)]
+    pub means: TermMeans,
+}
+
+/// The induced flow of a tethered run ([`induced`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct InducedReport {
+    /// Per wing pair: disc, fixed point, induced power.
+    pub pairs: Vec<induced::PairInflow>,
+    /// The wake's share of the wings' means, term by term: the means with the induced
+    /// velocity minus the means of the same wingbeat without it (all wings).
+    pub wake_share: Terms,
+    /// The wings' mean power without the induced velocity (`mean_power_W`'s source).
+    pub mean_power_without_wake_W: f64,
+    /// The sum over the pairs of `k T |v_i|` (in the run's units; the pairs' own values
+    /// are SI).
+    pub induced_power_W: f64,
 }
 
 /// One wing's load at one instant, body frame, moment about the thorax mass centre.
@@ -247,6 +294,8 @@ pub struct LoadInstant {
     pub t: f64,
     /// Per wing, in the order of [`TetheredLoads::per_wing`].
     pub wings: Vec<WingInstant>,
+    /// Per body ([`BODY_NAMES`]) when the body aerodynamics is on, else empty.
+    pub bodies: Vec<TermInstant>,
 }
 
 /// A tethered run: the summary and the time series of every wingbeat run (the last
@@ -366,21 +415,55 @@ pub fn tethered_loads(resolved: &Resolved, options: &LoadsOptions) -> Result<Tet
     let kinematics = &resolved.kinematics;
     let (attitude, _) = scenario.initial.thorax_start(kinematics)?;
     let pair_kinematics = resolved.pair_kinematics()?;
+    let aero = &scenario.dynamics.aero;
+    let nu = aero.body.kinematic_viscosity_for(insect);
+    let n = options.samples_per_wingbeat.max(2);
+    let period = kinematics.period();
+    let times: Vec<f64> = (0..n)
+        .map(|k| scenario.initial.time + period * k as f64 / n as f64)
+        .collect();
     let mut wings = Vec::with_capacity(2 * pair_kinematics.len());
+    let mut geometry = Vec::with_capacity(pair_kinematics.len());
+    let mut warnings = Vec::new();
     for (k, (pair, motion)) in insect.wing_pairs().iter().zip(&pair_kinematics).enumerate() {
         let prefix = if k == 0 {
             String::new()
         } else {
             format!("{}_", pair.name)
         };
+        let phi = move |t: f64| motion.wing_angles(WingSide::Right, t)[0].phi;
+        let (lo, hi) = times
+            .iter()
+            .map(|&t| phi(t))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p), b.max(p))
+            });
+        let span = pair.planform.span();
+        // The wing's Reynolds number at the mean wingtip speed 2 Phi f R (Ellington 1984).
+        let reynolds = danaus_aero::coefficients::wing_reynolds_number(
+            &pair.planform,
+            danaus_aero::coefficients::mean_tip_speed(span, hi - lo, motion.frequency()),
+            nu,
+        );
+        if let Some(w) = aero.fitted_range_warning(&pair.planform, reynolds) {
+            warnings.push(format!("{} pair: {w}", pair.name));
+        }
+        let pair_options = aero.resolved_for_wing(&pair.planform, reynolds);
         wings.extend(wing_pair(
             &prefix,
             &pair.planform,
             pair.right.joint,
             insect.air_density,
-            &scenario.dynamics.aero,
+            &pair_options,
             motion,
         )?);
+        geometry.push(induced::PairGeometry {
+            name: pair.name.clone(),
+            wings: [2 * k, 2 * k + 1],
+            span,
+            beta: motion.stroke_plane_angle(),
+            phi: Box::new(phi),
+        });
     }
     let body = HeldBody {
         name: scenario.display_name().to_string(),
@@ -396,7 +479,49 @@ pub fn tethered_loads(resolved: &Resolved, options: &LoadsOptions) -> Result<Tet
             insect.air_density,
         ),
     };
-    tethered_loads_of(&wings, &body, options)
+    let bodies = if aero.body.enabled {
+        Some(HeldBodies::new(insect, kinematics, insect.air_density, nu)?)
+    } else {
+        None
+    };
+    if !aero.induced.enabled {
+        let mut run = run_held(&wings, &body, options, None, bodies.as_ref())?;
+        run.summary.warnings = warnings;
+        return Ok(run);
+    }
+    let setting = induced::InflowSetting {
+        attitude: &body.attitude,
+        velocity: &body.velocity,
+        wind: &body.wind,
+        air_density: insect.air_density,
+        times: &times,
+    };
+    let (air, pairs) = induced::solve_inflow(
+        scenario.display_name(),
+        &wings,
+        &geometry,
+        &setting,
+        &aero.induced,
+    )?;
+    let mut run = run_held(&wings, &body, options, Some(&air), bodies.as_ref())?;
+    let dry = run_held(&wings, &body, options, None, None)?.summary;
+    let s = &mut run.summary;
+    for (w, d) in s.per_wing.iter_mut().zip(&dry.per_wing) {
+        w.wake_share = Some(w.terms.minus(&d.terms));
+    }
+    s.induced = Some(InducedReport {
+        wake_share: s.terms.minus(&dry.terms),
+        mean_power_without_wake_W: dry.per_wing.iter().map(|w| w.mean_power_W).sum(),
+        induced_power_W: pairs.iter().map(|p| p.induced_power_W).sum::<f64>()
+            / if options.nondimensional {
+                body.scales.power_W
+            } else {
+                1.0
+            },
+        pairs,
+    });
+    s.warnings = warnings;
+    Ok(run)
 }
 
 /// The tethered loads of any set of wings on a held body.
@@ -423,6 +548,17 @@ pub fn tethered_loads_in_air(
     body: &HeldBody,
     options: &LoadsOptions,
     air: Option<&[Vec3]>,
+) -> Result<TetheredRun> {
+    run_held(wings, body, options, air, None)
+}
+
+/// The run of [`tethered_loads_in_air`] with the bodies' own loads when `bodies` is given.
+fn run_held(
+    wings: &[TetheredWing<'_>],
+    body: &HeldBody,
+    options: &LoadsOptions,
+    air: Option<&[Vec3]>,
+    bodies: Option<&HeldBodies<'_>>,
 ) -> Result<TetheredRun> {
     if air.is_some_and(|a| a.len() != wings.len()) {
         return Err(Error::Invalid(
@@ -479,9 +615,17 @@ pub fn tethered_loads_in_air(
                 }
             })
             .collect();
+        let bodies = bodies
+            .map(|b| {
+                b.instant(&body.attitude, &body.velocity, &body.wind, t)
+                    .map(|i| i.scaled(fs, ms, ps))
+                    .to_vec()
+            })
+            .unwrap_or_default();
         series.push(LoadInstant {
             t: t * ts,
             wings: loads,
+            bodies,
         });
     }
     // The last wingbeat: instants total-n .. total-1 (the periodic trapezoid rule).
@@ -506,17 +650,50 @@ pub fn tethered_loads_in_air(
             mean_moment_body_Nm: m.into(),
             mean_power_W: p,
             terms,
+            wake_share: None,
         });
     }
-    let force_of = |s: &LoadInstant| s.wings.iter().map(|w| w.force_body).sum::<Vec3>();
+    // The bodies' loads join the totals only when there are any (so that the wings-only
+    // sums keep their exact arithmetic).
+    let with_bodies = |wings: Vec3, s: &LoadInstant, pick: fn(&TermInstant) -> Vec3| {
+        if s.bodies.is_empty() {
+            wings
+        } else {
+            wings + s.bodies.iter().map(pick).sum::<Vec3>()
+        }
+    };
+    let force_of = |s: &LoadInstant| {
+        with_bodies(s.wings.iter().map(|w| w.force_body).sum::<Vec3>(), s, |b| {
+            b.force_body
+        })
+    };
     let f = mean(&force_of, 1);
     let quadrature_error = if n % 2 == 0 {
         (f - mean(&force_of, 2)).norm()
     } else {
         0.0
     };
-    let m = mean(&|s| s.wings.iter().map(|w| w.moment_body).sum::<Vec3>(), 1);
-    let power = per_wing.iter().map(|w| w.mean_power_W).sum();
+    let m = mean(
+        &|s| {
+            with_bodies(
+                s.wings.iter().map(|w| w.moment_body).sum::<Vec3>(),
+                s,
+                |b| b.moment_body,
+            )
+        },
+        1,
+    );
+    let body_count = last[0].bodies.len();
+    let bodies: Vec<BodyMeans> = (0..body_count)
+        .map(|k| BodyMeans {
+            name: BODY_NAMES[k].to_string(),
+            means: TermMeans::mean_of(last.iter().map(|s| s.bodies[k])),
+        })
+        .collect();
+    let mut power: f64 = per_wing.iter().map(|w| w.mean_power_W).sum();
+    if !bodies.is_empty() {
+        power += bodies.iter().map(|b| b.means.power_W).sum::<f64>();
+    }
     let terms = per_wing
         .iter()
         .fold(Terms::default(), |a, w| a.plus(&w.terms));
@@ -536,6 +713,7 @@ pub fn tethered_loads_in_air(
     };
     let summary = TetheredLoads {
         scenario: body.name.clone(),
+        profile: wings[0].model.options().profile.name().to_string(),
         units: if options.nondimensional {
             "nondimensional: R = f = rho = 1 (force / (rho f^2 R^4), moment / (rho f^2 R^5), \
              power / (rho f^3 R^5), time * f)"
@@ -564,6 +742,9 @@ pub fn tethered_loads_in_air(
         quadrature_error_estimate_N: quadrature_error,
         terms,
         per_wing,
+        bodies,
+        induced: None,
+        warnings: Vec::new(),
     };
     Ok(TetheredRun {
         summary,

@@ -272,6 +272,8 @@ fn mass_model_table(insect: &Insect) -> String {
 pub struct RunSummary {
     /// The scenario's name.
     pub scenario: String,
+    /// The aerodynamic profile (`paper`, `as-run`, `extended`).
+    pub aero_profile: String,
     /// The model, kebab-case (`prescribed-thorax`, ...).
     pub model: String,
     /// Its equation in the paper, e.g. `(63)`.
@@ -307,6 +309,7 @@ impl RunSummary {
             |f: &dyn Fn(&crate::Sample) -> f64| trajectory.samples.iter().map(f).sum::<f64>() / n;
         RunSummary {
             scenario: scenario.display_name().to_string(),
+            aero_profile: scenario.dynamics.aero.profile.name().to_string(),
             model: trajectory.model.name().to_string(),
             equation: trajectory.model.equation().to_string(),
             duration_s: s.duration,
@@ -326,6 +329,7 @@ impl RunSummary {
     pub fn render(&self) -> String {
         let mut t = TextTable::new(["quantity", "value"]);
         t.row(["scenario".to_string(), self.scenario.clone()]);
+        t.row(["aero profile".to_string(), self.aero_profile.clone()]);
         t.row([
             "model".to_string(),
             format!("{} {}", self.model, self.equation),

@@ -61,7 +61,12 @@ pub fn species_aero(
     let options: AeroOptions = toml::Value::Table(merged)
         .try_into()
         .map_err(|e: toml::de::Error| bad(e.message().trim().replace('\n', " ")))?;
-    options.validate().map_err(|e| bad(e.to_string()))?;
+    match options.validate() {
+        // Resolved against each wing when its model is built (the extended profile's
+        // aspect ratio and Reynolds number).
+        Ok(()) | Err(danaus_aero::AeroError::Unresolved { .. }) => {}
+        Err(e) => return Err(bad(e.to_string())),
+    }
     Ok(Some(options))
 }
 
@@ -96,15 +101,16 @@ pub fn aero_overrides(scenario: &Scenario) -> Result<toml::Table> {
     let table = |o: &AeroOptions| {
         toml::Table::try_from(o).map_err(|e| Error::Invalid(format!("dynamics.aero: {e}")))
     };
-    let (given, default) = (
-        table(&scenario.dynamics.aero)?,
-        table(&AeroOptions::default())?,
-    );
-    Ok(select_overrides(
-        &given,
-        scenario.aero_keys.as_ref(),
-        &default,
-    ))
+    // Against the options of the scenario's own profile: the profile is the starting point
+    // of the merged table (its `profile` key first), and only what the scenario changed
+    // from the profile overrides the species' values.
+    let profile = scenario.dynamics.aero.profile;
+    let (given, default) = (table(&scenario.dynamics.aero)?, table(&profile.options())?);
+    let mut out = select_overrides(&given, scenario.aero_keys.as_ref(), &default);
+    if profile != danaus_aero::AeroProfile::Paper {
+        out.insert("profile".into(), profile.name().into());
+    }
+    Ok(out)
 }
 
 /// The keys of `given` that `written` names or whose values differ from `default`'s;
@@ -138,4 +144,33 @@ fn select_overrides(
         }
     }
     out
+}
+
+/// The aerodynamic options of `scenario` started from the profile `name` (`paper`,
+/// `as-run`, `extended`) instead of its own: its overrides ([`aero_overrides`]) put over
+/// that profile's options (`danaus loads --profile`).
+///
+/// ```
+/// use danaus::Scenario;
+/// use danaus::aero::AeroProfile;
+/// let o = danaus::species::with_profile(&Scenario::monarch_default(), "extended")?;
+/// assert_eq!(o.profile, AeroProfile::Extended);
+/// assert!(o.induced.enabled && o.body.enabled);
+/// assert!(danaus::species::with_profile(&Scenario::monarch_default(), "fast").is_err());
+/// # Ok::<(), danaus::Error>(())
+/// ```
+///
+/// # Errors
+/// [`Error::Invalid`] naming `--profile` for an unknown profile or options it refuses.
+pub fn with_profile(scenario: &Scenario, name: &str) -> Result<AeroOptions> {
+    let mut table = aero_overrides(scenario)?;
+    table.insert("profile".into(), name.into());
+    toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| {
+            Error::Invalid(format!(
+                "--profile {name}: {}",
+                e.message().split_whitespace().collect::<Vec<_>>().join(" ")
+            ))
+        })
 }

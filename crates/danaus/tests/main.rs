@@ -11,6 +11,7 @@ mod suite {
     mod full_control;
     mod fuzz_corpus;
     mod loads;
+    mod loads_extended;
     mod loads_fixes;
     mod mocap_cli;
     mod power_trim;

@@ -375,9 +375,14 @@ pub enum Command {
         /// Wingbeats run; the means are over the last.
         #[arg(long, default_value_t = 3)]
         wingbeats: usize,
-        /// Report in the units R = f = rho = 1 (wing length, wingbeat frequency, air density).
+        /// Report in the units R = f = rho = 1 (reference length, wingbeat frequency, air
+        /// density).
         #[arg(long)]
         nondimensional: bool,
+        /// Run this aerodynamic profile (paper, as-run, extended) instead of the scenario's;
+        /// the scenario's explicit [dynamics.aero] keys still apply over it.
+        #[arg(long)]
+        profile: Option<String>,
         /// Output directory (created if missing).
         #[arg(short, long, default_value = "out/loads")]
         out: PathBuf,

@@ -48,6 +48,10 @@ pub(super) fn fly(
         let table = table?;
         let mut run = RunDir::create(out, "fly")?;
         run.note("scenario", resolved.scenario.display_name());
+        run.note(
+            "aero_profile",
+            resolved.scenario.dynamics.aero.profile.name(),
+        );
         run.note("shard", &format!("{}/{}", shard.index, shard.count));
         add_trim_files(&mut run, &trimmed)?;
         let written = write_monte_carlo(ui, run, &file_stem(shard), &table, figures)?;
@@ -60,6 +64,10 @@ pub(super) fn fly(
     };
     let mut run = RunDir::create(out, "fly")?;
     run.note("scenario", resolved.scenario.display_name());
+    run.note(
+        "aero_profile",
+        resolved.scenario.dynamics.aero.profile.name(),
+    );
     let mut writer = TrajectoryWriter::create(&mut run, &resolved.insect)?;
     let mut write_error = None;
     let bar = progress_bar(ui, "flying");

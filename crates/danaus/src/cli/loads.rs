@@ -13,18 +13,22 @@ use crate::output::csv::{Cell, CsvTable};
 pub(super) fn run_loads(
     ui: &Ui,
     scenario: Option<&Path>,
+    profile: Option<&str>,
     wingbeats: usize,
     nondimensional: bool,
     json: bool,
     out: &Path,
     figures: bool,
 ) -> Result<()> {
-    let scenario = crate::analysis::load_scenario(scenario)?;
+    let mut scenario = crate::analysis::load_scenario(scenario)?;
+    if let Some(name) = profile {
+        scenario.dynamics.aero = crate::species::with_profile(&scenario, name)?;
+    }
     let resolved = super::resolve(&scenario)?;
     ui.warn_resolved(&resolved)?;
     let options = LoadsOptions::for_scenario(&resolved.scenario, wingbeats, nondimensional)?;
     let run = tethered_loads(&resolved, &options)?;
-    let mut warnings = Vec::new();
+    let mut warnings = run.summary.warnings.clone();
     let written = write_loads(out, &resolved, &run, figures, &mut |w| warnings.push(w))?;
     ui.warn_all(&warnings)?;
     let text = summary_json(&run)?;
@@ -86,6 +90,7 @@ fn write_loads(
 ) -> Result<Vec<PathBuf>> {
     let mut dir = RunDir::create(out, "loads")?;
     dir.note("scenario", &run.summary.scenario);
+    dir.note("aero_profile", &run.summary.profile);
     dir.write_bytes("loads.json", summary_json(run)?.as_bytes())?;
     let header = run.csv_header();
     let names: Vec<&str> = header.iter().map(String::as_str).collect();

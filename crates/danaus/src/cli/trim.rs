@@ -49,6 +49,10 @@ pub(super) fn trim(ui: &Ui, scenario: Option<&Path>, args: &TrimArgs, out: &Path
     let trimmed = run_trim(ui, &resolved, args)?;
     let mut run = RunDir::create(out, "trim")?;
     run.note("scenario", resolved.scenario.display_name());
+    run.note(
+        "aero_profile",
+        resolved.scenario.dynamics.aero.profile.name(),
+    );
     run.note("model", &trimmed.model.to_string());
     add_trim_files(&mut run, &trimmed)?;
     let scenario = trimmed.scenario(&resolved, "kinematics.toml")?;

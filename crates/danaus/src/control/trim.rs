@@ -156,6 +156,8 @@ pub struct TrimmedReport {
     /// danaus-control's report.
     #[serde(flatten)]
     pub trim: TrimReport,
+    /// The aerodynamic profile the trim ran (`paper`, `as-run`, `extended`).
+    pub aero_profile: String,
     /// (57) only: the joint torques and powers of eq. (61) over the trimmed wingbeat.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub joints: Option<JointMeans>,
@@ -364,6 +366,7 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
         spec,
         report: TrimmedReport {
             trim: report,
+            aero_profile: resolved.scenario.dynamics.aero.profile.name().to_string(),
             joints,
         },
     })

@@ -17,9 +17,12 @@
 //!    induced velocity is the air's velocity at the disc, uniform over it), take the pair's
 //!    cycle-mean force `F` in `F_I` and solve the momentum balance for the disc with the
 //!    free stream `wind + wake - x_dot`;
-//! 3. repeat until `|v_i(k+1) - v_i(k)| <= tolerance max(|v_i(k+1)|, 1e-9 m/s)`
-//!    (`[dynamics.aero.induced] tolerance`), at most `max_iterations` times; a fixed point
-//!    that does not converge is [`Error::Scenario`] naming those keys.
+//! 3. repeat (Anderson mixing of depth one, i.e. the secant method along the residual)
+//!    until the momentum solution `G(v_i)` differs from `v_i` by at most
+//!    `tol max(|G(v_i)|, 1e-9 m/s)`, `tol` the `[dynamics.aero.induced] tolerance` but at
+//!    least [`FIXED_POINT_FLOOR`] ([`fixed_point_tolerance`]), at most
+//!    `max_iterations` wingbeats; `v_i` is reported and run. A fixed point that does not
+//!    converge is [`Error::Scenario`] naming those keys.
 //!
 //! Tandem pairs (`tandem_interaction`): the hind disc sees the fore pair's converged wake
 //! [`danaus_aero::induced::tandem_wake`], the overlap and separation from
@@ -67,10 +70,31 @@ pub struct PairInflow {
     pub wake_work_W: f64,
     /// Fixed-point iterations (blade-element wingbeats) taken.
     pub iterations: usize,
-    /// The last change `|v_i(k+1) - v_i(k)|` (m/s).
+    /// The fixed point's residual `|G(v_i) - v_i|` at the reported `v_i` (m/s).
     pub residual_mps: f64,
     /// The momentum balance's own relative residual at the last solve.
     pub momentum_residual: f64,
+}
+
+impl PairInflow {
+    /// The report of a pair at rest in still air: no disc, no induced flow.
+    fn at_rest(pair: &str) -> Self {
+        Self {
+            pair: pair.to_string(),
+            disc_area_m2: 0.0,
+            stroke_amplitude_deg: 0.0,
+            disc_normal_inertial: [0.0; 3],
+            induced_velocity_mps: [0.0; 3],
+            fore_wake_mps: [0.0; 3],
+            overlap: 0.0,
+            thrust_N: 0.0,
+            induced_power_W: 0.0,
+            wake_work_W: 0.0,
+            iterations: 0,
+            residual_mps: 0.0,
+            momentum_residual: 0.0,
+        }
+    }
 }
 
 /// A wing pair's geometry for its disc: the indices of its two wings in the wing list,
@@ -130,6 +154,17 @@ pub fn solve_inflow(
             });
         let amplitude = hi - lo;
         let normal = r * (so3::exp_axis(Axis::Y, pair.beta) * Vec3::x());
+        if amplitude == 0.0 {
+            // A pair that does not flap sweeps no disc. At rest in still air it has no
+            // force and induces nothing; with a force the disc is undefined and
+            // `ActuatorDisc::swept` refuses it (naming `disc.stroke_amplitude`).
+            let still = setting.wind - setting.velocity;
+            let force = pair_mean_force(wings, &pair.wings, setting, setting.wind);
+            if force == Vec3::zeros() && still == Vec3::zeros() {
+                reports.push(PairInflow::at_rest(&pair.name));
+                continue;
+            }
+        }
         let disc = ActuatorDisc::swept(pair.span, amplitude, normal)?;
         let root = wings[pair.wings[0]].root;
         let centre = r * Vec3::new(root.x, 0.0, root.z);
@@ -152,34 +187,55 @@ pub fn solve_inflow(
             _ => (Vec3::zeros(), 0.0),
         };
         let free_stream = setting.wind + wake - setting.velocity;
+        // The fixed point v = G(v), G the momentum solution of the pair's mean force at
+        // v, by Anderson mixing of depth one (the secant method along the residual; plain
+        // iteration contracts only by about 0.6 per wingbeat here). It stops when the
+        // plain step's change |G(v) - v| is within the tolerance; v (whose force was
+        // computed) is the one reported and run.
         let mut v = Vec3::zeros();
-        let mut converged = None;
-        let (mut force, mut change, mut solution) =
-            (Vec3::zeros(), f64::INFINITY, InflowSolution::ZERO);
+        let mut previous: Option<(Vec3, Vec3)> = None; // (G(v_prev), residual_prev)
+        let mut outcome = None;
+        let (mut change, mut solution) = (f64::INFINITY, InflowSolution::ZERO);
         for iteration in 1..=options.max_iterations {
             let air = setting.wind + wake + v;
-            force = pair_mean_force(wings, &pair.wings, setting, &air);
+            let force = pair_mean_force(wings, &pair.wings, setting, &air);
             solution = momentum_inflow(&disc, &force, &free_stream, setting.air_density, options)?;
-            change = (solution.velocity - v).norm();
-            v = solution.velocity;
-            if change <= options.tolerance * v.norm().max(1e-9) {
-                converged = Some(iteration);
+            let g = solution.velocity;
+            let residual = g - v;
+            change = residual.norm();
+            if change <= fixed_point_tolerance(options) * g.norm().max(1e-9) {
+                outcome = Some((iteration, force));
                 break;
             }
+            let next = match previous {
+                Some((g_prev, r_prev)) => {
+                    let dr = residual - r_prev;
+                    let d2 = dr.norm_squared();
+                    if d2 > 0.0 {
+                        let theta = residual.dot(&dr) / d2;
+                        g - theta * (g - g_prev)
+                    } else {
+                        g
+                    }
+                }
+                None => g,
+            };
+            previous = Some((g, residual));
+            v = next;
         }
-        let Some(iterations) = converged else {
+        let Some((iterations, force)) = outcome else {
             return Err(Error::Scenario {
                 origin: origin.to_string(),
                 message: format!(
                     "the induced flow of the {} pair did not converge in [dynamics.aero.induced] \
                      max_iterations = {} wingbeats (last change {change:.3e} m/s, \
                      tolerance = {:e} relative)",
-                    pair.name, options.max_iterations, options.tolerance
+                    pair.name,
+                    options.max_iterations,
+                    fixed_point_tolerance(options)
                 ),
             });
         };
-        // The force of the converged v (the last run used the previous iterate).
-        force = pair_mean_force(wings, &pair.wings, setting, &(setting.wind + wake + v));
         let thrust = force.norm();
         for &w in &pair.wings {
             extra[w] = wake + v;
@@ -204,6 +260,18 @@ pub fn solve_inflow(
         }
     }
     Ok((extra, reports))
+}
+
+/// The lowest relative change the wingbeat fixed point is asked for: the momentum solve
+/// stops at its own relative residual (`tolerance`, 1e-12 by default), so `G` is known
+/// only to about that, and the secant step divides differences of `G`; below 1e-9 the
+/// iteration would chase that noise.
+pub const FIXED_POINT_FLOOR: f64 = 1e-9;
+
+/// The fixed point's relative tolerance: `[dynamics.aero.induced] tolerance`, at least
+/// [`FIXED_POINT_FLOOR`].
+pub fn fixed_point_tolerance(options: &InducedFlowOptions) -> f64 {
+    options.tolerance.max(FIXED_POINT_FLOOR)
 }
 
 /// The cycle-mean force (N, `F_I`) of the wings `pair` over the instants of `setting`, the

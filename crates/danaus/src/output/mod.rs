@@ -153,6 +153,10 @@ pub fn finish_run(
     warn: &mut dyn FnMut(String),
 ) -> Result<Vec<PathBuf>> {
     run.note("scenario", &trajectory.name);
+    run.note(
+        "aero_profile",
+        resolved.scenario.dynamics.aero.profile.name(),
+    );
     run.write_bytes(
         "scenario.toml",
         resolved.scenario.to_toml_string()?.as_bytes(),

@@ -9,7 +9,8 @@ use danaus::morphology::Insect;
 
 /// `danaus loads` on a scenario with `[output] samples_per_wingbeat = 16` averages on 16
 /// instants: `loads.json` says so, `loads.csv` has `2 * 16 + 1` rows for two wingbeats,
-/// and the means are bit for bit the library's with 16 instants (the same arithmetic).
+/// and the means are the library's with 16 instants (the same arithmetic; the JSON
+/// reading costs up to 2 ulp).
 /// A scenario with one instant is refused naming the key.
 #[test]
 fn the_loads_command_uses_the_scenarios_samples_per_wingbeat() {
@@ -48,8 +49,14 @@ fn the_loads_command_uses_the_scenarios_samples_per_wingbeat() {
         },
     )
     .unwrap();
+    // serde_json's default float parser may round the last digit differently (it is not
+    // correctly rounded without its float_roundtrip feature): 2 ulp.
     for (k, v) in run.summary.mean_force_body_N.iter().enumerate() {
-        assert_eq!(json["mean_force_body_N"][k].as_f64().unwrap(), *v);
+        let read = json["mean_force_body_N"][k].as_f64().unwrap();
+        assert!(
+            (read - v).abs() <= 2.0 * f64::EPSILON * v.abs(),
+            "{read} vs {v}"
+        );
     }
 
     scenario.output.samples_per_wingbeat = 1;
