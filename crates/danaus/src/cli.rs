@@ -268,16 +268,14 @@ fn dispatch(cli: Cli) -> Result<()> {
             json,
             wingbeats,
             nondimensional,
+            profile,
             out,
             no_figures,
         } => loads::run_loads(
             &ui,
             scenario.as_deref(),
-            &crate::loads::LoadsOptions {
-                wingbeats,
-                nondimensional,
-                ..Default::default()
-            },
+            profile.as_deref(),
+            (wingbeats, nondimensional),
             json,
             &out,
             !no_figures,

@@ -12,6 +12,8 @@ mod suite {
     mod full_control;
     mod fuzz_corpus;
     mod loads;
+    mod loads_extended;
+    mod loads_fixes;
     mod mocap_cli;
     mod power_trim;
     mod wing_pairs_sim;

@@ -13,16 +13,21 @@ use crate::output::csv::{Cell, CsvTable};
 pub(super) fn run_loads(
     ui: &Ui,
     scenario: Option<&Path>,
-    options: &LoadsOptions,
+    profile: Option<&str>,
+    (wingbeats, nondimensional): (usize, bool),
     json: bool,
     out: &Path,
     figures: bool,
 ) -> Result<()> {
-    let scenario = crate::analysis::load_scenario(scenario)?;
+    let mut scenario = crate::analysis::load_scenario(scenario)?;
+    if let Some(name) = profile {
+        scenario.dynamics.aero = crate::species::with_profile(&scenario, name)?;
+    }
     let resolved = super::resolve(&scenario)?;
     ui.warn_resolved(&resolved)?;
-    let run = tethered_loads(&resolved, options)?;
-    let mut warnings = Vec::new();
+    let options = LoadsOptions::for_scenario(&resolved.scenario, wingbeats, nondimensional)?;
+    let run = tethered_loads(&resolved, &options)?;
+    let mut warnings = run.summary.warnings.clone();
     let written = write_loads(out, ui.force, &resolved, &run, figures, &mut |w| {
         warnings.push(w)
     })?;
@@ -63,6 +68,15 @@ fn summary_text(run: &TetheredRun) -> String {
             w.mean_power_W
         ));
     }
+    t.push_str("  term by term (all wings; power: share of -xi . f_a):\n");
+    for (name, term) in crate::loads::Terms::NAMES.iter().zip(s.terms.as_array()) {
+        t.push_str(&format!(
+            "    {:<20} force body {}  power {:+.4e}\n",
+            name,
+            v(&term.force_body_N),
+            term.power_W
+        ));
+    }
     t
 }
 
@@ -78,6 +92,7 @@ fn write_loads(
 ) -> Result<Vec<PathBuf>> {
     let mut dir = RunDir::create_with(out, "loads", force)?;
     dir.note("scenario", &run.summary.scenario);
+    dir.note("aero_profile", &run.summary.profile);
     dir.write_bytes("loads.json", summary_json(run)?.as_bytes())?;
     let header = run.csv_header();
     let names: Vec<&str> = header.iter().map(String::as_str).collect();
