@@ -13,6 +13,8 @@
 //!   angles ([`wing::angles_from_attitude`]), the angular velocity maps of eqs. (5) and
 //!   (8) ([`wing::angular_velocity`]) with their inverse ([`wing::angle_rates`]) and time
 //!   derivative ([`wing::angular_acceleration`]).
+//! - [`euler`]: the 3-2-1 Euler angles of a thorax attitude ([`euler::euler_321`]) and
+//!   the angle of a rotation about `e2` ([`euler::pitch_about_e2`]).
 //! - [`LieError`]: the typed errors (the `psi = +-pi/2` singularity, non-rotations,
 //!   non-finite inputs).
 //!
@@ -46,6 +48,7 @@
 
 #![warn(missing_docs)]
 
+pub mod euler;
 pub mod so3;
 pub mod wing;
 

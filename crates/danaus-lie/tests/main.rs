@@ -2,6 +2,7 @@
 
 mod suite {
     pub mod common;
+    mod euler;
     mod so3_algebra;
     mod so3_exp_log;
     mod so3_jacobians;
