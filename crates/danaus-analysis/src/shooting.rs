@@ -11,16 +11,16 @@
 //! `A` is the Jacobian of the map; at a fixed point it is the monodromy matrix, whose
 //! eigenvalues are the Floquet multipliers.
 
-use danaus_dynamics::integrate::{IntegratorOptions, LieOde, RhsError, State, Tangent, integrate};
-use danaus_lie::so3;
+use danaus_dynamics::integrate::{IntegratorOptions, LieOde, State, Tangent, integrate};
+use danaus_dynamics::variational::{Spec, Unparameterised, integrate_variational_parallel};
 use nalgebra::{DMatrix, DVector, SVector};
 use rayon::prelude::*;
 
 use crate::error::{AnalysisError, Result};
 
-/// From this many reduced coordinates on, [`PoincareMap::linearise`] evaluates the
-/// columns of `A(t)` in parallel (rayon).
-pub const PARALLEL_COLUMNS: usize = 16;
+/// From this many reduced coordinates on, [`PoincareMap::jacobian_variational`] evaluates
+/// the columns of `A(t)` in parallel (rayon).
+pub use danaus_dynamics::variational::PARALLEL_COLUMNS;
 
 /// One coordinate of the reduced state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -171,7 +171,8 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
         out
     }
 
-    /// `p exp(delta)`: the point displaced by a reduced tangent vector.
+    /// `p exp(delta)`: the point displaced by a reduced tangent vector ([`State::retract`]
+    /// of the tangent vector whose listed coordinates are `delta`, the others zero).
     pub fn retract(&self, p: &State<K, M>, delta: &[f64]) -> State<K, M> {
         let mut u = Tangent::<K, M>::zero();
         for (c, d) in self.coordinates.iter().zip(delta) {
@@ -180,18 +181,13 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
                 Coordinate::Rotation { k, axis } => u.rotations[k][axis] = *d,
             }
         }
-        let mut out = *p;
-        for k in 0..K {
-            out.rotations[k] = p.rotations[k] * so3::exp(&u.rotations[k]);
-        }
-        out.vector += u.vector;
-        out
+        p.retract(&u)
     }
 
     /// `q - p` in reduced coordinates: `log(R_p^T R_q)` for attitudes, plain differences
     /// for vector components (the inverse of [`Self::retract`]).
     pub fn difference(&self, p: &State<K, M>, q: &State<K, M>) -> DVector<f64> {
-        let u = p.local_difference(q);
+        let u = p.difference(q);
         self.reduce(&u)
     }
 
@@ -289,36 +285,49 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
     /// with it: `Phi_dot = A(t) Phi`, `Phi(t0) = I`, with `A(t)` the linearisation of the
     /// right-hand side in the reduced left-trivialised coordinates, formed at each stage
     /// by central differences of the right-hand side along the `n` coordinate directions
-    /// (`2n` extra evaluations per stage), plus `-hat(w_k)` on the attitude rows from
-    /// `eta_dot = delta w - w x eta` (the linearised `R_dot = R hat(w)` for
-    /// `R = R* exp(eta)`). The absolute tolerance is raised to the relative one for this
-    /// integration (the entries of `Phi` are of order 1). `MA` must be `M + n^2` (the augmented vector: the state's vector
-    /// part, then `Phi` column by column). Returns `(P(p), Phi(t0 + T))`.
+    /// (`2n` extra evaluations per stage, in parallel from [`PARALLEL_COLUMNS`] on), plus
+    /// `-hat(w_k)` on the attitude rows from `eta_dot = delta w - w x eta` (the linearised
+    /// `R_dot = R hat(w)` for `R = R* exp(eta)`): the variational engine
+    /// [`danaus_dynamics::variational`] without parameters. The absolute tolerance is
+    /// raised to the relative one for this integration (the entries of `Phi` are of order
+    /// 1). `N` must be the map's dimension `n` and `MA` must be `M + n^2` (the augmented
+    /// vector: the state's vector part, then `Phi` column by column). Returns
+    /// `(P(p), Phi(t0 + T))`.
     ///
     /// # Errors
-    /// A wrong `MA`, or the integration's error.
-    pub fn jacobian_variational<const MA: usize>(
+    /// A wrong `N` or `MA`, or the integration's error.
+    pub fn jacobian_variational<const N: usize, const MA: usize>(
         &self,
         p: &State<K, M>,
     ) -> Result<(State<K, M>, DMatrix<f64>)> {
         let n = self.dim();
-        if MA != M + n * n {
+        if N != n || MA != M + n * n {
             return Err(AnalysisError::invalid(
                 "MA",
                 format!(
-                    "the augmented dimension must be M + n^2 = {}, got {MA}",
+                    "the map has n = {n} coordinates and the augmented dimension must be \
+                     M + n^2 = {}, got N = {N} and MA = {MA}",
                     M + n * n
                 ),
             ));
         }
         let p = self.normalise(p);
-        let mut v0 = SVector::<f64, MA>::zeros();
-        v0.fixed_rows_mut::<M>(0).copy_from(&p.vector);
-        for j in 0..n {
-            v0[M + j * n + j] = 1.0;
+        let mut coordinates = [0; N];
+        for (c, coordinate) in coordinates.iter_mut().zip(&self.coordinates) {
+            *c = match *coordinate {
+                Coordinate::Vector(i) => i,
+                Coordinate::Rotation { k, axis } => M + 3 * k + axis,
+            };
         }
-        let y0 = State::<K, MA>::new(p.rotations, v0);
-        let aug = Augmented { map: self, n };
+        let spec = Spec::<N, 0> {
+            coordinates,
+            frozen: 0,
+            parameters: [],
+            forward: false,
+            step: self.rhs_step,
+            quadrature: None,
+            parallel: true,
+        };
         let mut options = self.integrator;
         options.max_steps = options.max_steps.min(200_000);
         // The entries of Phi are O(1) (Phi(t0) = I) and carry the noise of the
@@ -326,100 +335,17 @@ impl<'a, O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize> Poinca
         // below the relative one (1e-12 against 1e-10 by default) is unattainable on them
         // and made the step control shrink the steps (33 s instead of 0.5 s for one (62)
         // monodromy, with the same result to 1e-6; measured in
-        // docs/equations/danaus-analysis.md).
-        options.atol = options.atol.max(options.rtol);
-        let sol = integrate(&aug, self.t0, &y0, &[self.t0 + self.period], &options)
-            .map_err(|e| AnalysisError::dynamics("variational equations", e.into()))?;
-        let yt = sol.states[0];
-        let mut end = State::<K, M>::new(yt.rotations, yt.vector.fixed_rows::<M>(0).into_owned());
-        end = self.normalise(&end);
-        let phi = DMatrix::from_fn(n, n, |i, j| yt.vector[M + j * n + i]);
-        Ok((end, phi))
-    }
-
-    /// The linearisation `A(t)` of the right-hand side at `(t, y)` in reduced coordinates
-    /// (see [`Self::jacobian_variational`]) and the right-hand side itself.
-    ///
-    /// # Errors
-    /// The right-hand side's error.
-    pub fn linearise(
-        &self,
-        t: f64,
-        y: &State<K, M>,
-    ) -> Result<(Tangent<K, M>, DMatrix<f64>), RhsError> {
-        let n = self.dim();
-        let f0 = self.ode.eval(t, y)?;
-        let mut a = DMatrix::zeros(n, n);
-        let column = |j: usize| -> Result<DVector<f64>, RhsError> {
-            let h = match self.coordinates[j] {
-                Coordinate::Vector(i) => self.rhs_step * (1.0 + y.vector[i].abs()),
-                Coordinate::Rotation { .. } => self.rhs_step,
-            };
-            let mut d = vec![0.0; n];
-            d[j] = h;
-            let fp = self.ode.eval(t, &self.retract(y, &d))?;
-            d[j] = -h;
-            let fm = self.ode.eval(t, &self.retract(y, &d))?;
-            Ok(self.reduce(&(fp - fm)) / (2.0 * h))
-        };
-        // Large maps (the full model's 27 coordinates, 54 evaluations per stage) spread the
-        // columns over the cores; small ones stay serial (rayon's overhead per stage would
-        // exceed the work).
-        if n >= PARALLEL_COLUMNS {
-            let cols: Vec<DVector<f64>> = (0..n)
-                .into_par_iter()
-                .map(column)
-                .collect::<Result<_, RhsError>>()?;
-            for (j, c) in cols.iter().enumerate() {
-                a.set_column(j, c);
-            }
-        } else {
-            for j in 0..n {
-                a.set_column(j, &column(j)?);
-            }
-        }
-        // eta_dot = delta w - w x eta on the attitude rows.
-        for (r, cr) in self.coordinates.iter().enumerate() {
-            if let Coordinate::Rotation { k, axis: ar } = *cr {
-                let w_hat = so3::hat(&f0.rotations[k]);
-                for (c, cc) in self.coordinates.iter().enumerate() {
-                    if let Coordinate::Rotation { k: kc, axis: ac } = *cc
-                        && kc == k
-                    {
-                        a[(r, c)] -= w_hat[(ar, ac)];
-                    }
-                }
-            }
-        }
-        Ok((f0, a))
-    }
-}
-
-/// The state augmented with the variational matrix `Phi`.
-struct Augmented<'m, 'a, O: ?Sized, const K: usize, const M: usize> {
-    map: &'m PoincareMap<'a, O, K, M>,
-    n: usize,
-}
-
-impl<O: LieOde<K, M> + Sync + ?Sized, const K: usize, const M: usize, const MA: usize> LieOde<K, MA>
-    for Augmented<'_, '_, O, K, M>
-{
-    fn eval(&self, t: f64, y: &State<K, MA>) -> Result<Tangent<K, MA>, RhsError> {
-        let n = self.n;
-        let base = State::<K, M>::new(y.rotations, y.vector.fixed_rows::<M>(0).into_owned());
-        let (f0, a) = self.map.linearise(t, &base)?;
-        let mut out = Tangent::<K, MA>::zero();
-        out.rotations = f0.rotations;
-        out.vector.fixed_rows_mut::<M>(0).copy_from(&f0.vector);
-        for j in 0..n {
-            for i in 0..n {
-                let mut s = 0.0;
-                for l in 0..n {
-                    s += a[(i, l)] * y.vector[M + j * n + l];
-                }
-                out.vector[M + j * n + i] = s;
-            }
-        }
-        Ok(out)
+        // docs/equations/danaus-analysis.md); the engine raises it.
+        let v = integrate_variational_parallel::<_, K, M, N, 0, MA>(
+            &Unparameterised(self.ode),
+            self.t0,
+            self.t0 + self.period,
+            &p,
+            &SVector::zeros(),
+            &spec,
+            &options,
+        )
+        .map_err(|e| AnalysisError::dynamics("variational equations", e.into()))?;
+        Ok((self.normalise(&v.end), v.phi))
     }
 }

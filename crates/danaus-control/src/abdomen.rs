@@ -78,7 +78,7 @@ impl AbdomenFeedback {
 
 /// The thorax pitch `theta_B` of `R = Rz(yaw) Ry(pitch) Rx(roll)`.
 pub fn thorax_pitch(r: &Mat3) -> f64 {
-    (-r[(2, 0)]).atan2(r[(0, 0)].hypot(r[(1, 0)]))
+    danaus_lie::euler::euler_321(r)[1]
 }
 
 /// Model (62) with the abdomen feedback: state `(R; x, x_dot, Omega, delta, delta_dot)`.

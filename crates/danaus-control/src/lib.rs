@@ -2,15 +2,16 @@
 //!
 //! Free flight of the Danaus butterfly: the prescribed kinematics become controls. A
 //! parameter vector `p` modulates the wingbeat ([`params`]); the stroke-to-stroke
-//! Poincare map of the free models (62) and (63) and its exact sensitivities to the state
-//! and to `p` come from variational equations ([`plant`], [`sensitivity`]).
+//! Poincare map of the free models (62) and (63) and its sensitivities to the state and
+//! to `p` come from variational equations with central-difference Jacobians of the
+//! right-hand side ([`plant`], [`sensitivity`], `danaus_dynamics::variational`).
 //!
 //! - [`params`]: [`Parameter`], [`Params`], [`Bounds`], [`Modulated`] (the kinematics at `p`).
 //! - [`plant`]: [`FreeModel`] and the parameterised right-hand sides of (62) and (63)
 //!   on a borrowed [`danaus_dynamics::Multibody`]; [`FullPlant`], the full model (57)
 //!   with the joints under computed torques ([`TrackingTorque`]).
 //! - [`sensitivity`]: `dP/dx` and `dP/dp` by variational equations.
-//!   [`power_sensitivities`]: the mean aerodynamic power and its exact gradient.
+//!   [`power_sensitivities`]: the mean aerodynamic power and its gradient.
 //! - [`trim`](mod@trim): [`trim()`] for a commanded mean velocity (hover or forward flight);
 //!   [`trim_with_cost`] with the [`Cost`]: minimum change or minimum mean aerodynamic power.
 //! - [`lqr`](mod@lqr): [`linearise`] (A, B, controllability, open-loop multipliers) and [`lqr()`]

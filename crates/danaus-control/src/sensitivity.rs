@@ -1,9 +1,14 @@
 //! One wingbeat of a free model at parameters `p`, and its sensitivities to the start
 //! state and to `p` by variational equations.
 //!
+//! The equations are integrated by the one variational engine of the workspace,
+//! [`danaus_dynamics::variational`] (also behind the Floquet monodromy); this module
+//! adds the plant's parameters, the moving end time and the power quadrature.
+//!
 //! Coordinates. The full left-trivialised tangent of `State<K, M>` is ordered as the
 //! vector part (`x`, `x_dot`, ... : indices `0..M`) then the attitude deviations `eta_k`
-//! of `R_k exp(eta_k)` (indices `M + 3k + axis`); `N = M + 3K`. Along the orbit
+//! of `R_k exp(eta_k)` (indices `M + 3k + axis`; [`Tangent::to_flat`]); `N = M + 3K`.
+//! Along the orbit
 //!
 //! ```text
 //! Phi' = A(t) Phi,        Phi(0) = I       (dy(T)/dy(0))
@@ -12,8 +17,9 @@
 //!
 //! with `A = df/dy` formed by central differences of the right-hand side along the `N`
 //! coordinate directions plus `-hat(Omega_k)` on the attitude rows (from
-//! `eta_dot = delta Omega - Omega x eta`, as in `danaus_analysis::shooting`), and
-//! `B = df/dp` by central differences of the right-hand side in each parameter. The
+//! `eta_dot = delta Omega - Omega x eta`), and `B = df/dp` by central differences of the
+//! right-hand side in each parameter: difference quotients, not exact derivatives
+//! (measured 9e-9 relative for (62); `docs/equations/danaus-dynamics-integrators.md`). The
 //! wingbeat ends at `T(p) = T / (1 + p_f)`, so the frequency column of `Psi` also gets
 //! `f(T, y(T)) dT/dp_f`.
 //!
@@ -34,11 +40,14 @@
 
 use danaus_dynamics::forces::aerodynamic_force;
 use danaus_dynamics::integrate::{
-    IntegrationError, IntegratorOptions, LieOde, RhsError, State, Tangent, integrate,
+    IntegrationError, IntegratorOptions, RhsError, State, Tangent, integrate,
 };
+use danaus_dynamics::variational::{ParametricOde, Spec, integrate_variational};
 use danaus_dynamics::{DynamicsError, Evaluation, Multibody};
-use danaus_lie::so3;
-use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+use nalgebra::{DMatrix, DVector};
+
+/// `(Pbar, dPbar/dy(0), dPbar/dp)` of the power quadrature.
+type Quadrature = (f64, DVector<f64>, DVector<f64>);
 
 use crate::error::{ControlError, Result};
 use crate::params::{NP, Parameter, Params};
@@ -49,38 +58,28 @@ use crate::plant::{AtParams, Plant};
 /// right-hand side that is itself accurate to ~1e-13 relative.
 pub const RHS_STEP: f64 = 1e-6;
 
-/// The full tangent vector (vector part, then attitude deviations) of `u`.
+/// The full tangent vector (vector part, then attitude deviations) of `u`:
+/// [`Tangent::to_flat`].
 pub fn flatten<const K: usize, const M: usize>(u: &Tangent<K, M>) -> DVector<f64> {
-    DVector::from_iterator(
-        M + 3 * K,
-        u.vector
-            .iter()
-            .copied()
-            .chain(u.rotations.iter().flat_map(|r| r.iter().copied())),
-    )
+    u.to_flat()
 }
 
-/// `y exp(delta)` for a full tangent vector `delta` (see [`flatten`]).
+/// `y exp(delta)` for a full tangent vector `delta` (see [`flatten`]):
+/// [`State::retract`] of [`Tangent::from_flat`]`(delta)`.
+///
+/// # Panics
+/// When `delta` does not have `M + 3K` entries.
 pub fn retract<const K: usize, const M: usize>(y: &State<K, M>, delta: &[f64]) -> State<K, M> {
-    let mut out = *y;
-    for i in 0..M {
-        out.vector[i] += delta[i];
-    }
-    for k in 0..K {
-        let eta =
-            danaus_lie::Vec3::new(delta[M + 3 * k], delta[M + 3 * k + 1], delta[M + 3 * k + 2]);
-        out.rotations[k] = y.rotations[k] * so3::exp(&eta);
-    }
-    out
+    y.retract(&Tangent::from_flat(delta))
 }
 
 /// `q - p` as a full tangent vector: `log(R_p^T R_q)` for attitudes, differences for the
-/// vector part (the inverse of [`retract`]).
+/// vector part (the inverse of [`retract`]): [`State::difference`], flattened.
 pub fn difference<const K: usize, const M: usize>(
     p: &State<K, M>,
     q: &State<K, M>,
 ) -> DVector<f64> {
-    flatten(&p.local_difference(q))
+    p.difference(q).to_flat()
 }
 
 /// The power the wings deliver to the air at one instant, `P = -xi . f_a` (W): `f_a` the
@@ -157,7 +156,8 @@ impl<const K: usize, const M: usize> Sensitivity<K, M> {
 /// integrated and which difference quotient linearises the right-hand side.
 ///
 /// The default ([`Variational::FULL`]) is what [`sensitivities`] uses: every parameter
-/// column, central differences (error `O(h^2)`, about 1e-10 relative at `h = 1e-6`).
+/// column, central differences (error `O(h^2)` plus rounding, measured 9e-9 relative for (62)
+/// at `h = 1e-6`).
 /// The trim iterates with [`Variational::forward`] on its free parameters only: a Newton
 /// step needs the Jacobian to a few digits (an error `e` of the Jacobian makes the
 /// convergence linear with ratio about `e`), and forward differences (`O(h)`, about 1e-6
@@ -206,155 +206,21 @@ impl Default for Variational {
     }
 }
 
-/// The state augmented with `Phi` (column by column) and `Psi`.
-/// With `power`, the quadrature of the mean power and its gradient follows `Psi`.
-struct Augmented<'a, P: ?Sized, const K: usize, const M: usize, const N: usize> {
+/// The plant at `p` as the variational engine's [`ParametricOde`], with the
+/// aerodynamic power as the quadrature's integrand.
+struct PlantOde<'a, P: ?Sized> {
     plant: &'a P,
-    p: Params,
-    step: f64,
-    how: Variational,
-    power: bool,
 }
 
-/// `(P, dP/dy, dP/dp)` at one instant.
-type PowerGradient<const N: usize> = (f64, SVector<f64, N>, SVector<f64, NP>);
-
-impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize, const N: usize>
-    Augmented<'_, P, K, M, N>
+impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize> ParametricOde<K, M, NP>
+    for PlantOde<'_, P>
 {
-    fn flat(u: &Tangent<K, M>) -> SVector<f64, N> {
-        let mut out = SVector::<f64, N>::zeros();
-        for i in 0..M {
-            out[i] = u.vector[i];
-        }
-        for k in 0..K {
-            for a in 0..3 {
-                out[M + 3 * k + a] = u.rotations[k][a];
-            }
-        }
-        out
+    fn eval(&self, t: f64, y: &State<K, M>, p: &Params) -> Result<Tangent<K, M>, RhsError> {
+        self.plant.rhs(t, y, p)
     }
 
-    fn shifted(y: &State<K, M>, j: usize, h: f64) -> State<K, M> {
-        let mut out = *y;
-        if j < M {
-            out.vector[j] += h;
-        } else {
-            let (k, a) = ((j - M) / 3, (j - M) % 3);
-            let mut eta = danaus_lie::Vec3::zeros();
-            eta[a] = h;
-            out.rotations[k] = y.rotations[k] * so3::exp(&eta);
-        }
-        out
-    }
-
-    /// The power at `(t, y, pp)` when the quadrature is on, else 0.
-    fn power(&self, t: f64, y: &State<K, M>, pp: &Params) -> Result<f64, RhsError> {
-        if self.power {
-            Ok(aerodynamic_power(self.plant, t, y, pp)?)
-        } else {
-            Ok(0.0)
-        }
-    }
-
-    /// `(f, A, B)` at `(t, y)`, and `(P, dP/dy, dP/dp)` (zeros without the quadrature).
-    #[allow(clippy::type_complexity)]
-    fn linearise(
-        &self,
-        t: f64,
-        y: &State<K, M>,
-    ) -> Result<
-        (
-            Tangent<K, M>,
-            SMatrix<f64, N, N>,
-            SMatrix<f64, N, NP>,
-            PowerGradient<N>,
-        ),
-        RhsError,
-    > {
-        let f0 = self.plant.rhs(t, y, &self.p)?;
-        let flat0 = Self::flat(&f0);
-        let q0 = self.power(t, y, &self.p)?;
-        let mut dq_dy = SVector::<f64, N>::zeros();
-        let mut dq_dp = SVector::<f64, NP>::zeros();
-        let mut a = SMatrix::<f64, N, N>::zeros();
-        // Columns 0..3 (the position) stay zero: nothing depends on it (see `Plant`).
-        for j in 3..N {
-            let h = if j < M {
-                self.step * (1.0 + y.vector[j].abs())
-            } else {
-                self.step
-            };
-            let yp = Self::shifted(y, j, h);
-            let fp = Self::flat(&self.plant.rhs(t, &yp, &self.p)?);
-            let qp = self.power(t, &yp, &self.p)?;
-            if self.how.forward {
-                a.set_column(j, &((fp - flat0) / h));
-                dq_dy[j] = (qp - q0) / h;
-            } else {
-                let ym = Self::shifted(y, j, -h);
-                let fm = self.plant.rhs(t, &ym, &self.p)?;
-                a.set_column(j, &((fp - Self::flat(&fm)) / (2.0 * h)));
-                dq_dy[j] = (qp - self.power(t, &ym, &self.p)?) / (2.0 * h);
-            }
-        }
-        for k in 0..K {
-            let w_hat = so3::hat(&f0.rotations[k]);
-            for r in 0..3 {
-                for c in 0..3 {
-                    a[(M + 3 * k + r, M + 3 * k + c)] -= w_hat[(r, c)];
-                }
-            }
-        }
-        let mut b = SMatrix::<f64, N, NP>::zeros();
-        for j in (0..NP).filter(|j| self.how.columns[*j]) {
-            let mut pp = self.p;
-            pp[j] += self.step;
-            let fp = Self::flat(&self.plant.rhs(t, y, &pp)?);
-            let qp = self.power(t, y, &pp)?;
-            if self.how.forward {
-                b.set_column(j, &((fp - flat0) / self.step));
-                dq_dp[j] = (qp - q0) / self.step;
-            } else {
-                pp[j] = self.p[j] - self.step;
-                let fm = self.plant.rhs(t, y, &pp)?;
-                b.set_column(j, &((fp - Self::flat(&fm)) / (2.0 * self.step)));
-                dq_dp[j] = (qp - self.power(t, y, &pp)?) / (2.0 * self.step);
-            }
-        }
-        Ok((f0, a, b, (q0, dq_dy, dq_dp)))
-    }
-}
-
-impl<P: Plant<K, M> + ?Sized, const K: usize, const M: usize, const N: usize, const MA: usize>
-    LieOde<K, MA> for Augmented<'_, P, K, M, N>
-{
-    fn eval(&self, t: f64, y: &State<K, MA>) -> Result<Tangent<K, MA>, RhsError> {
-        let base = State::<K, M>::new(y.rotations, y.vector.fixed_rows::<M>(0).into_owned());
-        let (f0, a, b, (q, dq_dy, dq_dp)) = self.linearise(t, &base)?;
-        let mut out = Tangent::<K, MA>::zero();
-        out.rotations = f0.rotations;
-        out.vector.fixed_rows_mut::<M>(0).copy_from(&f0.vector);
-        let phi = SMatrix::<f64, N, N>::from_column_slice(&y.vector.as_slice()[M..M + N * N]);
-        let psi = SMatrix::<f64, N, NP>::from_column_slice(
-            &y.vector.as_slice()[M + N * N..M + N * N + N * NP],
-        );
-        let dphi = a * phi;
-        let dpsi = a * psi + b;
-        let end = M + N * N + N * NP;
-        out.vector.as_mut_slice()[M..M + N * N].copy_from_slice(dphi.as_slice());
-        out.vector.as_mut_slice()[M + N * N..end].copy_from_slice(dpsi.as_slice());
-        if self.power {
-            // The quadrature of the mean: the integrands over the fixed wingbeat length.
-            let inv_t = 1.0 / self.plant.period(&self.p);
-            let v = out.vector.as_mut_slice();
-            v[end] = q * inv_t;
-            let g_y = dq_dy.transpose() * phi * inv_t;
-            let g_p = (dq_dy.transpose() * psi + dq_dp.transpose()) * inv_t;
-            v[end + 1..end + 1 + N].copy_from_slice(g_y.as_slice());
-            v[end + 1 + N..end + 1 + N + NP].copy_from_slice(g_p.as_slice());
-        }
-        Ok(out)
+    fn integrand(&self, t: f64, y: &State<K, M>, p: &Params) -> Result<f64, RhsError> {
+        Ok(aerodynamic_power(self.plant, t, y, p)?)
     }
 }
 
@@ -425,7 +291,7 @@ pub struct PowerSensitivity<const K: usize, const M: usize> {
     pub d_power_d_params: DVector<f64>,
 }
 
-/// [`sensitivities_with`] plus the mean aerodynamic power over the wingbeat and its exact
+/// [`sensitivities_with`] plus the mean aerodynamic power over the wingbeat and its
 /// gradient with respect to `y(0)` and `p`, integrated as a quadrature alongside the
 /// variational equations (module documentation). `MQ` must be
 /// [`power_augmented_len`]`(M, N)`. Every right-hand-side evaluation of the augmented
@@ -453,13 +319,10 @@ pub fn power_sensitivities<
         "MQ = M + N^2 + N NP + 1 + N + NP",
         1 + N + NP,
     )?;
-    let (sensitivity, v) =
+    let (sensitivity, quadrature) =
         integrate_augmented::<P, K, M, N, MQ>(plant, y0, p, integrator, rhs_step, how, true)?;
-    let base = M + N * N + N * NP;
-    let mean_power = v[base];
-    let d_power_d_start = DVector::from_column_slice(&v.as_slice()[base + 1..base + 1 + N]);
-    let mut d_power_d_params =
-        DVector::from_column_slice(&v.as_slice()[base + 1 + N..base + 1 + N + NP]);
+    let (mean_power, d_power_d_start, mut d_power_d_params) =
+        quadrature.expect("the power quadrature was integrated");
     let col = Parameter::Frequency.index();
     if how.columns[col] {
         // Pbar = (1/T) int_0^T P: the end moves by dT/dp_f = -T / s and 1/T with it.
@@ -506,7 +369,9 @@ fn check_sizes<const K: usize, const M: usize, const N: usize, const A: usize>(
 }
 
 /// Integrates the augmented system of length `A` (with the power quadrature when
-/// `power`) over one wingbeat: the sensitivities and the augmented end vector.
+/// `power`) over one wingbeat by the variational engine
+/// ([`danaus_dynamics::variational`]): the sensitivities and the quadrature
+/// `(Pbar, dPbar/dy(0), dPbar/dp)` before the end-time correction.
 fn integrate_augmented<
     P: Plant<K, M> + ?Sized,
     const K: usize,
@@ -521,35 +386,42 @@ fn integrate_augmented<
     rhs_step: f64,
     how: &Variational,
     power: bool,
-) -> Result<(Sensitivity<K, M>, SVector<f64, A>)> {
+) -> Result<(Sensitivity<K, M>, Option<Quadrature>)> {
     if !(rhs_step > 0.0 && rhs_step.is_finite()) {
         return Err(ControlError::invalid(
             "rhs_step",
             format!("{rhs_step} must be positive"),
         ));
     }
-    let mut v0 = SVector::<f64, A>::zeros();
-    v0.fixed_rows_mut::<M>(0).copy_from(&y0.vector);
-    for j in 0..N {
-        v0[M + j * N + j] = 1.0;
+    let mut coordinates = [0; N];
+    for (j, c) in coordinates.iter_mut().enumerate() {
+        *c = j;
     }
-    let ya = State::<K, A>::new(y0.rotations, v0);
-    let aug = Augmented::<P, K, M, N> {
-        plant,
-        p: *p,
-        step: rhs_step,
-        how: *how,
-        power,
-    };
-    let mut options = *integrator;
-    options.atol = options.atol.max(options.rtol);
     let period = plant.period(p);
-    let sol = integrate(&aug, 0.0, &ya, &[period], &options)
-        .map_err(|e| ControlError::dynamics("variational equations", e.into()))?;
-    let yt = sol.states[0];
-    let end = State::<K, M>::new(yt.rotations, yt.vector.fixed_rows::<M>(0).into_owned());
-    let phi = DMatrix::from_fn(N, N, |i, j| yt.vector[M + j * N + i]);
-    let mut psi = DMatrix::from_fn(N, NP, |i, j| yt.vector[M + N * N + j * N + i]);
+    let spec = Spec::<N, NP> {
+        coordinates,
+        // Columns 0..3 (the position) stay zero: nothing depends on it (see `Plant`).
+        frozen: 3,
+        parameters: how.columns,
+        forward: how.forward,
+        step: rhs_step,
+        // The quadrature of the mean: the integrands over the fixed wingbeat length.
+        quadrature: power.then(|| 1.0 / period),
+        parallel: false,
+    };
+    let v = integrate_variational::<_, K, M, N, NP, A>(
+        &PlantOde { plant },
+        0.0,
+        period,
+        y0,
+        p,
+        &spec,
+        integrator,
+    )
+    .map_err(|e| ControlError::dynamics("variational equations", e.into()))?;
+    let end = v.end;
+    let phi = v.phi;
+    let mut psi = v.psi;
     // The end time T(p) = T0 / s moves with the frequency: dT/dp_f = -T / s.
     let f_end = plant.rhs(period, &end, p).map_err(|source| {
         ControlError::dynamics(
@@ -578,6 +450,6 @@ fn integrate_augmented<
             phi,
             psi,
         },
-        yt.vector,
+        v.quadrature,
     ))
 }

@@ -61,6 +61,7 @@ pub mod options;
 pub mod prescribed_links;
 pub mod run;
 pub mod simulate;
+pub mod variational;
 
 pub use config::{Configuration, Link, Mat15, Vec15, Velocity};
 pub use error::DynamicsError;

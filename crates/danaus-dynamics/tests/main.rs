@@ -17,6 +17,8 @@ mod suite {
     mod models;
     mod models_consistency;
     mod no_alloc;
+    mod state_manifold;
+    mod variational;
     mod wing_pairs;
     mod wing_pairs_physics;
 }

@@ -251,7 +251,7 @@ pub fn analyse_full_with(
         d.as_mut_slice()[..6].copy_from_slice(&[dv.x, dv.y, dv.z, eta.x, eta.y, eta.z]);
         vec![d]
     };
-    let mut report = analyse_map::<_, 4, 18, 747>(&map, &y0, options, &system, &heading)?;
+    let mut report = analyse_map::<_, 4, 18, 27, 747>(&map, &y0, options, &system, &heading)?;
     report.notes = notes;
     Ok(report)
 }

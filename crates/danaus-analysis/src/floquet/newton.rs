@@ -26,14 +26,15 @@ fn solve(a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
 }
 
 /// The whole analysis on a Poincare map: Newton shooting from `p0`, the monodromy matrix
-/// (and its cross-check), multipliers, verdict, slowest mode and convergence. `MA` is the
-/// augmented dimension `M + n^2` of the variational equations. `symmetries(p*)` lists the
+/// (and its cross-check), multipliers, verdict, slowest mode and convergence. `N` is the
+/// map's dimension `n` and `MA` the augmented dimension `M + n^2` of the variational
+/// equations. `symmetries(p*)` lists the
 /// tangent directions of continuous symmetries at the fixed point (their multiplier is 1
 /// and is left out of the verdict); pass `&|_| Vec::new()` when there are none.
 ///
 /// # Errors
 /// Invalid options, failing integrations, Newton not converging, eigen failure.
-pub fn analyse_map<O, const K: usize, const M: usize, const MA: usize>(
+pub fn analyse_map<O, const K: usize, const M: usize, const N: usize, const MA: usize>(
     map: &PoincareMap<'_, O, K, M>,
     p0: &State<K, M>,
     options: &FloquetOptions,
@@ -47,7 +48,7 @@ where
     let start = std::time::Instant::now();
     let n = map.dim();
     let jacobian = |p: &State<K, M>, method: MonodromyMethod| match method {
-        MonodromyMethod::Variational => map.jacobian_variational::<MA>(p),
+        MonodromyMethod::Variational => map.jacobian_variational::<N, MA>(p),
         MonodromyMethod::CentralDifferences => map.jacobian_central(p, options.difference_step),
     };
     // Newton shooting with backtracking on |P(p) - p|.

@@ -251,7 +251,7 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
             )?
             .with_rhs_step(options.rhs_step);
             let y0 = problem.initial.prescribed_thorax_state();
-            analyse_map::<_, 0, 6, 15>(&map, &y0, options, &system, &|_| Vec::new())
+            analyse_map::<_, 0, 6, 3, 15>(&map, &y0, options, &system, &|_| Vec::new())
         }
         ModelKind::PrescribedWings => {
             let model = PrescribedWingsModel::new(body, k.clone());
@@ -289,7 +289,7 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                     dv.x, dv.y, dv.z, eta.x, eta.y, eta.z, 0.0, 0.0, 0.0,
                 ])]
             };
-            let first = analyse_map::<_, 1, 9, 90>(&map, &y0, options, &system, &heading);
+            let first = analyse_map::<_, 1, 9, 9, 90>(&map, &y0, options, &system, &heading);
             match first {
                 Err(AnalysisError::NoConvergence { .. })
                     if problem.initial.thorax_pitch.is_none() =>
@@ -348,7 +348,7 @@ pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<Flo
                             &v63,
                             &w,
                         );
-                        last = analyse_map::<_, 1, 9, 90>(&map, &y, options, &system, &heading);
+                        last = analyse_map::<_, 1, 9, 9, 90>(&map, &y, options, &system, &heading);
                         if let Ok(rep) = last.as_mut() {
                             rep.start = format!(
                                 "retry from {note} (Newton from the initial condition stalled)"

@@ -247,7 +247,7 @@ fn full_model_on_the_thorax_orbit() {
         integrator,
     )
     .unwrap();
-    let (end, var) = short.jacobian_variational::<747>(&start).unwrap();
+    let (end, var) = short.jacobian_variational::<27, 747>(&start).unwrap();
     let h = 1e-3;
     let (_, cd) = short.jacobian_central(&start, h).unwrap();
     let (_, cd2) = short.jacobian_central(&start, 2.0 * h).unwrap();

@@ -47,8 +47,9 @@ fn constant_coefficients_give_exp_lambda_t() {
         MonodromyMethod::Variational,
         MonodromyMethod::CentralDifferences,
     ] {
-        let r = analyse_map::<_, 0, 3, 12>(&map, &y0, &options(method), "linear", &|_| Vec::new())
-            .unwrap();
+        let r =
+            analyse_map::<_, 0, 3, 3, 12>(&map, &y0, &options(method), "linear", &|_| Vec::new())
+                .unwrap();
         // exp(AT) by the eigen-decomposition of A: moduli exp(Re(lambda) T), arguments
         // +-2T (mod 2 pi) for the complex pair.
         let mut moduli: Vec<f64> = r.multipliers.iter().map(|m| m.modulus()).collect();
@@ -119,7 +120,7 @@ fn damped_mathieu_obeys_liouville_and_the_tongue() {
         )
         .unwrap();
         let y0 = State::<0, 2>::new([], SVector::<f64, 2>::new(0.3, 0.0));
-        let r = analyse_map::<_, 0, 2, 6>(
+        let r = analyse_map::<_, 0, 2, 2, 6>(
             &map,
             &y0,
             &options(MonodromyMethod::Variational),
@@ -201,7 +202,7 @@ fn attitude_rows_of_the_variational_equations_match_central_differences() {
         ))],
         SVector::<f64, 3>::new(0.1, 0.4, -0.2),
     );
-    let (q1, a) = map.jacobian_variational::<39>(&p).unwrap();
+    let (q1, a) = map.jacobian_variational::<6, 39>(&p).unwrap();
     let (q2, b) = map.jacobian_central(&p, 1e-4).unwrap();
     assert!(map.difference(&q1, &q2).norm() < 1e-9);
     let d = (&a - &b).amax();
@@ -210,7 +211,7 @@ fn attitude_rows_of_the_variational_equations_match_central_differences() {
         "variational vs central: {d}\n{a}\n{b}"
     );
     // A wrong augmented size is an error, not a panic.
-    assert!(map.jacobian_variational::<40>(&p).is_err());
+    assert!(map.jacobian_variational::<6, 40>(&p).is_err());
     // The eigen solver returns A's own eigenpairs: A v = mu v.
     for (mu, v) in eigen(&a).unwrap() {
         for i in 0..6 {

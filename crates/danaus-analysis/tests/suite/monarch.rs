@@ -183,12 +183,12 @@ fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
     let base = map_with(tol, rhs_step);
     let (end, cd_h) = base.jacobian_central(&pstar, h).unwrap();
     let (_, cd_2h) = base.jacobian_central(&pstar, 2.0 * h).unwrap();
-    let (_, var_p) = base.jacobian_variational::<90>(&pstar).unwrap();
+    let (_, var_p) = base.jacobian_variational::<9, 90>(&pstar).unwrap();
     let (_, var_half) = map_with(halved, rhs_step)
-        .jacobian_variational::<90>(&pstar)
+        .jacobian_variational::<9, 90>(&pstar)
         .unwrap();
     let (_, var_2rhs) = map_with(tol, 2.0 * rhs_step)
-        .jacobian_variational::<90>(&pstar)
+        .jacobian_variational::<9, 90>(&pstar)
         .unwrap();
     let noise = tol.rtol * end.vector.amax().max(1.0) / h;
     let error = (&cd_h - &cd_2h).abs() / 3.0

@@ -16,7 +16,8 @@ use crate::sensitivity::{Sensitivity, Variational, difference, retract, sensitiv
 
 /// `(roll, yaw)` of `R = Rz(yaw) Ry(pitch) Rx(roll)`.
 fn roll_yaw(r: &Mat3) -> [f64; 2] {
-    [r[(2, 1)].atan2(r[(2, 2)]), r[(1, 0)].atan2(r[(0, 0)])]
+    let [roll, _, yaw] = danaus_lie::euler::euler_321(r);
+    [roll, yaw]
 }
 
 pub(super) struct Evaluated {

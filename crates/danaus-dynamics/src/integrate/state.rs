@@ -3,13 +3,19 @@
 use core::ops::{Add, Mul, Neg, Sub};
 
 use danaus_lie::{Mat3, Vec3, so3};
-use nalgebra::SVector;
+use nalgebra::{DVector, SVector};
 
 /// A point of SO(3)^K x R^M: `K` attitudes (rotation matrices) and an `M`-vector.
 ///
 /// For model (63) `K = 0, M = 6` (x, x_dot); for model (62) `K = 1, M = 9`
-/// (R; x, x_dot, Omega); for the full model (57) `K = 4, M = 21`
+/// (R; x, x_dot, Omega); for the full model (57) `K = 4, M = 18`
 /// (R, Q_R, Q_L, Q_A; x, x_dot, Omega, Omega_R, Omega_L, Omega_A).
+///
+/// This is the one state manifold of the workspace: [`State::retract`] and
+/// [`State::difference`] are its retraction and its inverse, [`Tangent::to_flat`] and
+/// [`Tangent::from_flat`] its one flat ordering (vector part, then attitude axes); the
+/// integrators, the variational equations, the Poincare maps, the trims and the
+/// controllers all move and measure on it through them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State<const K: usize, const M: usize> {
     /// The attitudes `R_1 .. R_K`, each in SO(3).
@@ -64,9 +70,10 @@ impl<const K: usize, const M: usize> State<K, M> {
     }
 
     /// The inverse of [`State::retract`] near `self`: the `u` with
-    /// `other = self.retract(u)`, `u_k = log(R_k^T R'_k)`, `dv = v' - v`.
-    /// Useful to measure distances between states on the group.
-    pub fn local_difference(&self, other: &Self) -> Tangent<K, M> {
+    /// `other = self.retract(u)`, `u_k = log(R_k^T R'_k)`, `dv = v' - v` (for attitudes
+    /// less than half a turn apart). Useful to measure distances between states on the
+    /// group; [`Tangent::to_flat`] gives it as one vector.
+    pub fn difference(&self, other: &Self) -> Tangent<K, M> {
         let mut u = Tangent::zero();
         for k in 0..K {
             u.rotations[k] = so3::log(&(self.rotations[k].transpose() * other.rotations[k]));
@@ -131,6 +138,66 @@ impl<const K: usize, const M: usize> Default for State<K, M> {
 }
 
 impl<const K: usize, const M: usize> Tangent<K, M> {
+    /// The number of flat coordinates, `M + 3K` (see [`Tangent::to_flat`]).
+    pub const DIM: usize = M + 3 * K;
+
+    /// Flat coordinate `j` (the one ordering of the tangent space used by the variational
+    /// equations, the trims and the controllers): the vector part at `0..M`, then axis `a`
+    /// of attitude `k` at `M + 3k + a`.
+    ///
+    /// # Panics
+    /// When `j >= M + 3K`.
+    #[inline]
+    pub fn flat(&self, j: usize) -> f64 {
+        if j < M {
+            self.vector[j]
+        } else {
+            self.rotations[(j - M) / 3][(j - M) % 3]
+        }
+    }
+
+    /// A mutable reference to flat coordinate `j` (see [`Tangent::flat`]).
+    ///
+    /// # Panics
+    /// When `j >= M + 3K`.
+    #[inline]
+    pub fn flat_mut(&mut self, j: usize) -> &mut f64 {
+        if j < M {
+            &mut self.vector[j]
+        } else {
+            &mut self.rotations[(j - M) / 3][(j - M) % 3]
+        }
+    }
+
+    /// All `M + 3K` flat coordinates (see [`Tangent::flat`]).
+    pub fn to_flat(&self) -> DVector<f64> {
+        DVector::from_iterator(
+            Self::DIM,
+            self.vector
+                .iter()
+                .copied()
+                .chain(self.rotations.iter().flat_map(|r| r.iter().copied())),
+        )
+    }
+
+    /// The tangent vector of flat coordinates `delta` (the inverse of
+    /// [`Tangent::to_flat`]).
+    ///
+    /// # Panics
+    /// When `delta` does not have `M + 3K` entries.
+    pub fn from_flat(delta: &[f64]) -> Self {
+        assert_eq!(
+            delta.len(),
+            Self::DIM,
+            "a flat tangent vector of State<{K}, {M}> has M + 3K entries"
+        );
+        let mut u = Self::zero();
+        for (j, d) in delta.iter().enumerate() {
+            *u.flat_mut(j) = *d;
+        }
+        u
+    }
+
     /// A tangent vector from its parts.
     pub fn new(rotations: [Vec3; K], vector: SVector<f64, M>) -> Self {
         Self { rotations, vector }

@@ -43,7 +43,7 @@ fn closed_form_of_the_symmetric_top_solves_its_ode() {
         let e = 1e-5;
         let (a, b) = (top.exact(&y0, t - e), top.exact(&y0, t + e));
         let y = top.exact(&y0, t);
-        let d = a.local_difference(&b);
+        let d = a.difference(&b);
         let f = top.eval(t, &y).unwrap();
         let w_fd = d.rotations[0] / (2.0 * e);
         let v_fd = d.vector / (2.0 * e);
@@ -412,15 +412,15 @@ mod properties {
             }
         }
 
-        /// `local_difference` inverts `retract` for rotations below half a turn.
+        /// `difference` inverts `retract` for rotations below half a turn.
         #[test]
-        fn retract_and_local_difference_round_trip(
+        fn retract_and_difference_round_trip(
             ux in -1.5..1.5f64, uy in -1.5..1.5f64, uz in -1.5..1.5f64, v in -10.0..10.0f64,
             rx in -2.0..2.0f64, ry in -2.0..2.0f64, rz in -2.0..2.0f64,
         ) {
             let y = State::<1, 1>::new([so3::exp(&Vec3::new(rx, ry, rz))], nalgebra::Vector1::new(0.3));
             let u = Tangent::new([Vec3::new(ux, uy, uz)], nalgebra::Vector1::new(v));
-            let back = y.local_difference(&y.retract(&u));
+            let back = y.difference(&y.retract(&u));
             prop_assert!((back - u).max_abs() < 1e-12);
             // And the retraction is the group exponential: R exp(u).
             prop_assert!((y.retract(&u).rotations[0] - y.rotations[0] * so3::exp(&u.rotations[0])).norm() < 1e-14);

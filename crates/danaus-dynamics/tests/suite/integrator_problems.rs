@@ -177,7 +177,7 @@ impl LieOde<1, 3> for Flapper {
 /// A group distance between two states: `|log(R_a^T R_b)|` summed over the attitudes
 /// plus the Euclidean norm of the vector difference.
 pub fn distance<const K: usize, const M: usize>(a: &State<K, M>, b: &State<K, M>) -> f64 {
-    let d = a.local_difference(b);
+    let d = a.difference(b);
     d.rotations.iter().map(|w| w.norm()).sum::<f64>() + d.vector.norm()
 }
 
