@@ -215,8 +215,7 @@ pub fn abdomen_attitude(
 /// Pitch of a rotation's first axis about `+e2`: `atan2(-x_3, |(x_1, x_2)|)`. For
 /// `exp(theta e2^)` it returns `theta` (positive nose up in NED).
 pub fn pitch_of(q: &Mat3) -> f64 {
-    let x = q.column(0);
-    (-x[2]).atan2(x[0].hypot(x[1]))
+    danaus_lie::euler::euler_321(q)[1]
 }
 
 /// Pitch about `+e2` of a relative attitude's first axis in its parent's `x`-`z` plane:

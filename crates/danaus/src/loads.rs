@@ -456,9 +456,7 @@ pub fn tethered_loads_of(
         wingbeats: options.wingbeats,
         samples_per_wingbeat: n,
         window: [series[total - n].t, series[total].t],
-        thorax_pitch_deg: body.attitude[(0, 2)]
-            .atan2(body.attitude[(0, 0)])
-            .to_degrees(),
+        thorax_pitch_deg: danaus_lie::euler::pitch_about_e2(&body.attitude).to_degrees(),
         velocity_mps: body.velocity.into(),
         wind_mps: body.wind.into(),
         mean_force_body_N: f.into(),

@@ -225,7 +225,7 @@ fn sample(
         left_wing: la,
         flapping_rate: rr.phi,
         // The relative pitch of Q_A = exp(theta_A e2^).
-        abdomen_pitch: qa[(0, 2)].atan2(qa[(0, 0)]),
+        abdomen_pitch: danaus_lie::euler::pitch_about_e2(&qa),
         right_load: o.link_loads[0],
         left_load: o.link_loads[1],
         aero_force: o.aero_force_inertial,

@@ -16,6 +16,7 @@ use danaus_dynamics::integrate::Stats;
 use danaus_dynamics::simulate::Sample as DynSample;
 use danaus_dynamics::{Configuration, DerivedOutputs, ModelKind, Vec15, Velocity, run};
 use danaus_kinematics::FlightKinematics;
+use danaus_lie::euler::pitch_about_e2;
 use danaus_lie::{Mat3, Vec3, WingAngles, WingSide, so3};
 use danaus_morphology::MassModel;
 
@@ -88,13 +89,7 @@ impl Sample {
     }
 }
 
-/// 3-2-1 Euler angles `(roll, pitch, yaw)` of `R = Rz(yaw) Ry(pitch) Rx(roll)` (rad).
-pub fn euler_321(r: &Mat3) -> [f64; 3] {
-    let pitch = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
-    let roll = r[(2, 1)].atan2(r[(2, 2)]);
-    let yaw = r[(1, 0)].atan2(r[(0, 0)]);
-    [roll, pitch, yaw]
-}
+pub use danaus_lie::euler::euler_321;
 
 /// A simulated trajectory: samples at the output times and the run's work statistics.
 #[derive(Debug, Clone)]
@@ -256,11 +251,6 @@ pub fn simulate_streaming(
         stats,
         wall_time: start.elapsed().as_secs_f64(),
     })
-}
-
-/// Relative pitch `theta` of a rotation `exp(theta e2^)` (its e2 component).
-fn pitch_about_e2(q: &Mat3) -> f64 {
-    q[(0, 2)].atan2(q[(0, 0)])
 }
 
 /// The wing Euler angles `[right, left]` of a state: for the free wings of (57) the

@@ -260,7 +260,7 @@ fn thorax_initial(start: &danaus_dynamics::integrate::State<1, 9>) -> InitialCon
         time: 0.0,
         position: [0.0; 3],
         velocity: [start.vector[3], start.vector[4], start.vector[5]],
-        thorax_pitch: Some(r[(0, 2)].atan2(r[(0, 0)])),
+        thorax_pitch: Some(danaus_lie::euler::pitch_about_e2(&r)),
         angular_velocity: Some([start.vector[6], start.vector[7], start.vector[8]]),
     }
 }
