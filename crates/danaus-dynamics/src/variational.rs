@@ -58,6 +58,9 @@
 //! # Ok::<(), danaus_dynamics::integrate::IntegrationError>(())
 //! ```
 
+// Coordinates are addressed by index arithmetic (flat indices, columns of `A`).
+#![allow(clippy::needless_range_loop)]
+
 use danaus_lie::so3;
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use rayon::prelude::*;

@@ -12,6 +12,9 @@
 //! vector part, `(v + d) - v` with `|v|, |d| <= 10`, rounds at `eps * 20 = 4.4e-15`. The
 //! suites use `3e-14`.
 
+// The checks address attitudes and flat coordinates by index.
+#![allow(clippy::needless_range_loop)]
+
 use danaus_dynamics::integrate::{State, Tangent};
 use danaus_lie::{Vec3, so3};
 use nalgebra::SVector;
@@ -49,12 +52,12 @@ fn check_identities<const K: usize, const M: usize>(
     let flat = u.to_flat();
     prop_assert_eq!(flat.len(), Tangent::<K, M>::DIM);
     prop_assert_eq!(Tangent::<K, M>::from_flat(flat.as_slice()), u);
-    for j in 0..M {
-        prop_assert_eq!(flat[j], u.vector[j]);
+    for (j, v) in u.vector.iter().enumerate() {
+        prop_assert_eq!(flat[j], *v);
     }
-    for k in 0..K {
-        for a in 0..3 {
-            prop_assert_eq!(flat[M + 3 * k + a], u.rotations[k][a]);
+    for (k, w) in u.rotations.iter().enumerate() {
+        for (a, x) in w.iter().enumerate() {
+            prop_assert_eq!(flat[M + 3 * k + a], *x);
         }
     }
     // difference(x, x) = 0 to the rotations' own orthogonality (4 eps per entry).
@@ -121,10 +124,10 @@ fn check_derivative<const K: usize, const M: usize>(xs: &[f64]) -> Result<(), Te
             prop_assert!((d - want).amax() < 1e-10, "j = {}, k = {}", j, k);
         }
         let dv = (plus.vector - minus.vector) / (2.0 * h);
-        for i in 0..M {
+        for (i, d) in dv.iter().enumerate() {
             let want = if i == j { 1.0 } else { 0.0 };
             // The vector part's quotient rounds at eps (1 + |v|) / h <= 2.4e-10.
-            prop_assert!((dv[i] - want).abs() < 3e-10, "j = {}, i = {}", j, i);
+            prop_assert!((d - want).abs() < 3e-10, "j = {}, i = {}", j, i);
         }
     }
     Ok(())
