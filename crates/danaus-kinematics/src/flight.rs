@@ -235,20 +235,25 @@ impl FlightKinematics {
         // Parse into the spec first, so validation errors keep their typed variant.
         let spec: KinematicsSpec = toml::from_str(s).map_err(|e| KinematicsError::Parse {
             origin: origin.to_string(),
-            message: e.to_string(),
+            message: crate::file::toml_error_line(s, &e),
         })?;
         Self::new(spec)
     }
 
-    /// Reads, parses and validates a kinematics TOML file.
+    /// Reads, parses and validates a kinematics TOML file (a regular file of at most
+    /// [`crate::file::MAX_FILE_BYTES`]).
     ///
     /// # Errors
-    /// [`KinematicsError::Io`] if the file cannot be read; [`KinematicsError::Parse`] with
-    /// the file as its origin; validation errors wrapped in [`KinematicsError::InFile`].
+    /// [`KinematicsError::Io`] if the file cannot be read, is not a regular file or is
+    /// larger than the limit; [`KinematicsError::Parse`] with the file as its origin (line
+    /// and column, no quoted text); validation errors wrapped in
+    /// [`KinematicsError::InFile`].
     pub fn load(path: &Path) -> Result<Self, KinematicsError> {
-        let text = std::fs::read_to_string(path).map_err(|source| KinematicsError::Io {
-            path: path.to_path_buf(),
-            source,
+        let text = crate::file::read_text(path, crate::file::MAX_FILE_BYTES).map_err(|source| {
+            KinematicsError::Io {
+                path: path.to_path_buf(),
+                source,
+            }
         })?;
         Self::parse(&text, &path.display().to_string()).map_err(|e| match e {
             e @ KinematicsError::Parse { .. } => e,

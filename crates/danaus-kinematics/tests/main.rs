@@ -2,6 +2,7 @@
 
 mod suite {
     mod berman_wang;
+    mod files;
     mod flight;
     mod laws;
     mod no_alloc;
