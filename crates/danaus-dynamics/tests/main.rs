@@ -17,6 +17,7 @@ mod suite {
     mod models;
     mod models_consistency;
     mod no_alloc;
+    mod step_limits;
     mod wing_pairs;
     mod wing_pairs_physics;
 }

@@ -252,22 +252,67 @@ impl Insect {
         toml::to_string(&self.to_spec()).expect("an InsectSpec of plain numbers always serialises")
     }
 
-    /// Loads a TOML file; errors name the file and the key or line.
+    /// Loads a TOML file; errors name the file and the key or line. Only a regular file
+    /// of at most [`Insect::MAX_FILE_BYTES`] is read (a device such as `/dev/zero` never
+    /// ends); a parse error gives the line and column without quoting the file, which may
+    /// be any file a path pointed at.
     ///
     /// # Errors
-    /// [`MorphologyError::Io`] if the file cannot be read; the errors of
-    /// [`Insect::from_toml_str`] with the file named.
+    /// [`MorphologyError::Io`] if the file cannot be read, is not a regular file or is too
+    /// large; the errors of [`Insect::from_toml_str`] with the file named.
     pub fn load(path: &Path) -> Result<Insect, MorphologyError> {
-        let text = std::fs::read_to_string(path).map_err(|e| MorphologyError::Io {
+        use std::io::Read;
+        let io = |message: String| MorphologyError::Io {
             path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        let spec: InsectSpec = toml::from_str(&text).map_err(|e| MorphologyError::Toml {
-            path: Some(path.to_path_buf()),
-            message: e.to_string(),
+            message,
+        };
+        let regular = |m: &std::fs::Metadata| {
+            if !m.is_file() {
+                return Err(io(
+                    "not a regular file (a device, FIFO or directory is never read)".into(),
+                ));
+            }
+            if m.len() > Self::MAX_FILE_BYTES {
+                return Err(io(format!(
+                    "larger than the limit of {} bytes",
+                    Self::MAX_FILE_BYTES
+                )));
+            }
+            Ok(())
+        };
+        regular(&std::fs::metadata(path).map_err(|e| io(e.to_string()))?)?;
+        let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+        regular(&file.metadata().map_err(|e| io(e.to_string()))?)?;
+        let mut text = String::new();
+        file.take(Self::MAX_FILE_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(|e| io(e.to_string()))?;
+        if text.len() as u64 > Self::MAX_FILE_BYTES {
+            return Err(io(format!(
+                "larger than the limit of {} bytes",
+                Self::MAX_FILE_BYTES
+            )));
+        }
+        let spec: InsectSpec = toml::from_str(&text).map_err(|e| {
+            let at = e.span().map_or(String::new(), |s| {
+                let before = &text[..s.start.min(text.len())];
+                let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+                format!(
+                    "line {}, column {column}: ",
+                    before.matches('\n').count() + 1
+                )
+            });
+            MorphologyError::Toml {
+                path: Some(path.to_path_buf()),
+                message: format!("{at}{}", e.message().trim().replace('\n', " ")),
+            }
         })?;
         Insect::from_spec(&spec)
     }
+
+    /// The largest morphology file [`Insect::load`] reads (bytes): 4 MiB. The Monarch's
+    /// file is 3 KB; a measured edge table of 10 000 points per edge is about 0.5 MB.
+    pub const MAX_FILE_BYTES: u64 = 4 << 20;
 
     /// Saves as TOML, writing a temporary file beside `path` and renaming it over `path`,
     /// so that a failure never leaves a half-written file.

@@ -3,13 +3,11 @@
 
 use std::path::PathBuf;
 
-use danaus::ModelKind;
 use danaus::analysis::{
     abdomen_csv, floquet_integrator, floquet_json, run_abdomen_study, run_floquet,
 };
 use danaus::analysis_core::abdomen::{AbdomenStudyReport, DEFAULT_MODELS, mode_name};
 use danaus::analysis_core::floquet::FloquetReport;
-use danaus::analysis_core::torques::JointFeedback;
 use numpy::{Complex64, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyImportError, PyValueError};
 use pyo3::prelude::*;
@@ -17,11 +15,6 @@ use pyo3::types::PyDict;
 
 use crate::errors::IntoPyResult;
 use crate::scenario::{model_arg, scenario_arg};
-
-/// The joint-feedback frequency `floquet(model="full")` uses by default (Hz), as the
-/// command line: about 12 wingbeat frequencies, where the multipliers are within 3 % of
-/// those of (62).
-const DEFAULT_JOINT_FREQUENCY_HZ: f64 = 120.0;
 
 pub(crate) fn rows_to_array<'py>(
     py: Python<'py>,
@@ -166,7 +159,7 @@ impl PyFloquetResult {
 #[pyfunction]
 #[pyo3(signature = (
     scenario = None, *, model = "prescribed-thorax", rtol = None, atol = None,
-    convergence_wingbeats = 20, joint_frequency = None, joint_damping = 0.7
+    convergence_wingbeats = 20, joint_frequency = None, joint_damping = None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn floquet(
@@ -177,7 +170,7 @@ pub fn floquet(
     atol: Option<f64>,
     convergence_wingbeats: usize,
     joint_frequency: Option<f64>,
-    joint_damping: f64,
+    joint_damping: Option<f64>,
 ) -> PyResult<PyFloquetResult> {
     let scenario = scenario_arg(scenario)?;
     let model = model_arg(model)?;
@@ -186,13 +179,8 @@ pub fn floquet(
         (None, None) => None,
         _ => return Err(PyValueError::new_err("give both rtol and atol, or neither")),
     };
-    let feedback = JointFeedback {
-        frequency_hz: joint_frequency.unwrap_or(match model {
-            ModelKind::Full => DEFAULT_JOINT_FREQUENCY_HZ,
-            _ => 0.0,
-        }),
-        damping_ratio: joint_damping,
-    };
+    let feedback =
+        danaus::analysis::floquet_joint_feedback(model, joint_frequency, joint_damping).py()?;
     let report = py
         .detach(|| {
             let resolved = scenario.resolve()?;

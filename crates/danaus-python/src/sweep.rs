@@ -53,12 +53,7 @@ impl PySweepSpec {
     /// Raises `ReadError`, `AnalysisError`.
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
-        let text = std::fs::read_to_string(&path)
-            .map_err(|source| danaus::Error::Read {
-                path: path.clone(),
-                source,
-            })
-            .py()?;
+        let text = danaus::files::read_text(&path, danaus::files::MAX_TOML_BYTES).py()?;
         Self::from_toml(&text, &path.display().to_string())
     }
 

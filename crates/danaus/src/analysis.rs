@@ -106,6 +106,74 @@ pub fn write_floquet(
     Ok(written)
 }
 
+/// The default natural frequency of the full model's joint feedback (Hz): about 12 times
+/// the Monarch's wingbeat frequency, where the multipliers are within 3 % of those of (62).
+pub const DEFAULT_JOINT_FREQUENCY_HZ: f64 = 120.0;
+
+/// The default damping ratio `zeta` of the full model's joint feedback.
+pub const DEFAULT_JOINT_DAMPING: f64 = 0.7;
+
+/// The joint feedback of the Floquet analysis of `model` from the options given
+/// (`--joint-frequency`, `--joint-damping`; `None`: not given): for the full model (57)
+/// each defaults to [`DEFAULT_JOINT_FREQUENCY_HZ`], [`DEFAULT_JOINT_DAMPING`]; the other
+/// models have no joints to feed back, so either option given with them is an error
+/// rather than silently unused.
+///
+/// ```
+/// use danaus::ModelKind;
+/// use danaus::analysis::floquet_joint_feedback;
+/// let f = floquet_joint_feedback(ModelKind::Full, None, Some(0.5))?;
+/// assert_eq!((f.frequency_hz, f.damping_ratio), (120.0, 0.5));
+/// assert!(floquet_joint_feedback(ModelKind::PrescribedThorax, None, Some(0.5)).is_err());
+/// assert!(floquet_joint_feedback(ModelKind::PrescribedThorax, None, None)?.is_open_loop());
+/// # Ok::<(), danaus::Error>(())
+/// ```
+///
+/// # Errors
+/// [`Error::Invalid`] naming the option for a model other than `full`.
+pub fn floquet_joint_feedback(
+    model: ModelKind,
+    frequency_hz: Option<f64>,
+    damping_ratio: Option<f64>,
+) -> Result<JointFeedback> {
+    if model != ModelKind::Full {
+        let given = [
+            ("--joint-frequency", frequency_hz.is_some()),
+            ("--joint-damping", damping_ratio.is_some()),
+        ];
+        if let Some((name, _)) = given.iter().find(|(_, g)| *g) {
+            return Err(Error::Invalid(format!(
+                "{name} applies to --model full only (got --model {model}, which has no \
+                 joint feedback)"
+            )));
+        }
+        return Ok(JointFeedback {
+            frequency_hz: 0.0,
+            damping_ratio: DEFAULT_JOINT_DAMPING,
+        });
+    }
+    Ok(JointFeedback {
+        frequency_hz: frequency_hz.unwrap_or(DEFAULT_JOINT_FREQUENCY_HZ),
+        damping_ratio: damping_ratio.unwrap_or(DEFAULT_JOINT_DAMPING),
+    })
+}
+
+/// Checks the options of the abdomen study: `open_loop` (`--open-loop`) chooses how the
+/// free-thorax model (62) is flown, so with only the prescribed-thorax model (63), which
+/// always runs open loop, it is an error rather than silently unused.
+///
+/// # Errors
+/// [`Error::Invalid`] naming `--open-loop` and the model.
+pub fn check_abdomen_options(model: Option<ModelKind>, open_loop: bool) -> Result<()> {
+    match model {
+        Some(m) if open_loop && m != ModelKind::PrescribedWings => Err(Error::Invalid(format!(
+            "--open-loop applies to the prescribed-wings model (62) only (got --model {m}, \
+             which always runs open loop)"
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Runs the Floquet analysis of a resolved scenario with `integrator` (see
 /// [`floquet_integrator`]; `joint_feedback`: the full model's joint feedback, ignored by
 /// the other models; a non-default one with another model is an error rather than
@@ -129,7 +197,7 @@ pub fn run_floquet(
     crate::pairs::require_one_pair(resolved, "the Floquet analysis")?;
     let problem = floquet_problem(resolved, model);
     let options = FloquetOptions {
-        integrator,
+        integrator: crate::resolve::integrator_for(&integrator, convergence_wingbeats as f64),
         convergence_wingbeats,
         joint_feedback,
         ..FloquetOptions::default()
@@ -155,7 +223,7 @@ pub fn run_abdomen_study(
     crate::pairs::require_one_pair(resolved, "the abdomen study")?;
     let mut input = AbdomenStudyInput::new(resolved.insect.clone(), resolved.kinematics.clone());
     input.dynamics = resolved.dynamics().clone();
-    input.integrator = *resolved.integrator();
+    input.integrator = crate::resolve::integrator_for(resolved.integrator(), wingbeats as f64);
     input.initial = resolved.scenario.initial.clone();
     input.models = models;
     input.wingbeats = wingbeats;
@@ -271,6 +339,12 @@ pub fn sweep_evaluator(spec: &SweepSpec, scenario: Option<&Resolved>) -> Result<
         e.dynamics = r.dynamics().clone();
         e.integrator = *r.integrator();
     }
+    // The step limit follows the base case's duration, as a scenario's does.
+    let wingbeats = spec.base.wingbeats as f64;
+    e.integrator = crate::resolve::integrator_for(&e.integrator, wingbeats);
+    if let Some(i) = &mut e.base.integrator {
+        *i = crate::resolve::integrator_for(i, wingbeats);
+    }
     Ok(e)
 }
 
@@ -332,15 +406,31 @@ pub fn write_sweep(
     Ok(written)
 }
 
-/// Reads the shard CSVs and merges them ([`danaus_analysis::merge_shards`]) into the
-/// single-run CSV text.
+/// Reads the shard CSVs (regular files of at most [`crate::files::MAX_SHARD_BYTES`] each,
+/// [`crate::files::MAX_MERGE_BYTES`] together) and merges them
+/// ([`danaus_analysis::merge_shards`]) into the single-run CSV text.
+///
+/// # Errors
+/// A file that cannot be read or is beyond the limits (naming it); the merge's errors.
 pub fn merge_shard_files(shards: &[PathBuf]) -> Result<String> {
     let mut texts = Vec::new();
+    let mut total = 0u64;
     for p in shards {
-        let text = std::fs::read_to_string(p).map_err(|source| Error::Read {
-            path: p.clone(),
-            source,
+        let budget = crate::files::MAX_SHARD_BYTES.min(crate::files::MAX_MERGE_BYTES - total);
+        let text = crate::files::read_text(p, budget).map_err(|e| match e {
+            Error::Read { source, .. }
+                if budget < crate::files::MAX_SHARD_BYTES
+                    && source.kind() == std::io::ErrorKind::FileTooLarge =>
+            {
+                Error::Invalid(format!(
+                    "{}: the shards together are larger than the limit of {} bytes",
+                    p.display(),
+                    crate::files::MAX_MERGE_BYTES
+                ))
+            }
+            other => other,
         })?;
+        total += text.len() as u64;
         texts.push((p.display().to_string(), text));
     }
     Ok(danaus_analysis::merge_shards(&texts)?)

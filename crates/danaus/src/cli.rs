@@ -17,7 +17,7 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use crate::{Error, ModelKind, Result, Scenario};
+use crate::{Error, Result, Scenario};
 
 mod abdomen;
 mod args;
@@ -199,13 +199,7 @@ pub fn run(cli: Cli) -> Result<()> {
             model,
             rtol.zip(atol),
             convergence_wingbeats,
-            danaus_analysis::torques::JointFeedback {
-                frequency_hz: joint_frequency.unwrap_or(match model {
-                    ModelKind::Full => DEFAULT_JOINT_FREQUENCY_HZ,
-                    _ => 0.0,
-                }),
-                damping_ratio: joint_damping,
-            },
+            crate::analysis::floquet_joint_feedback(model, joint_frequency, joint_damping)?,
             &out,
             !no_figures,
             json,
@@ -469,6 +463,7 @@ fn mocap(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ModelKind;
     use clap::Parser;
 
     /// `floquet --model full` parses with its feedback options, the scenario's model keys
@@ -493,7 +488,7 @@ mod tests {
                 ..
             }) => {
                 assert_eq!(f, 90.0);
-                assert_eq!(joint_damping, 0.7);
+                assert_eq!(joint_damping, None);
             }
             other => panic!("{other:?}"),
         }

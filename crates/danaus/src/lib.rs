@@ -10,6 +10,7 @@
 //! - [`control`]: free flight on scenarios: trim, closed-loop flight, Monte Carlo
 //!   (danaus-control).
 //! - [`error`]: [`Error`], one-line typed errors naming the file, field or time.
+//! - [`files`]: bounded reading of input files (regular files within a documented size).
 //! - [`report`]: text tables (the morphology beside the paper's Table 1).
 //! - [`scenario`]: [`Scenario`], one run as a TOML file (unknown keys rejected): data only.
 //! - [`resolve`]: [`Scenario::resolve`] loads its files once into a [`Resolved`] (insect,
@@ -45,6 +46,7 @@ pub mod control;
 pub mod error;
 #[cfg(feature = "figures")]
 pub mod figures;
+pub mod files;
 pub mod loads;
 pub mod mocap;
 pub mod output;

@@ -125,10 +125,7 @@ pub fn cut_trial(trial: &Trial, range: FrameRange) -> Result<Trial> {
 /// [`Error::Read`] if it cannot be read, [`Error::InFile`] naming it when danaus-mocap
 /// rejects its content.
 pub fn load_marker_set(path: &Path) -> Result<MarkerSet> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::files::read_text(path, crate::files::MAX_TOML_BYTES)?;
     MarkerSet::from_toml_str(&text).map_err(|e| Error::in_file(path, e.into()))
 }
 

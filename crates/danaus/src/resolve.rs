@@ -11,6 +11,35 @@ use crate::error::{Error, Result};
 use crate::mocap::MocapFit;
 use crate::scenario::{KinematicsSource, MAX_OUTPUT_SAMPLES, MorphologySource, Scenario};
 
+/// The steps per wingbeat a long run's default step limit allows: 1000, five times what
+/// Dormand-Prince takes per Monarch wingbeat at the default tolerances (about 200) and 2.5
+/// times RKMK4's at its usual `h = 2.5e-4` s (391 at 10.2 Hz).
+pub const STEPS_PER_WINGBEAT: f64 = 1000.0;
+
+/// The integrator of a run of `wingbeats` wingbeats: `options` as given, except that the
+/// default `max_steps` (1e6, [`IntegratorOptions::default`], which allows some 5000
+/// wingbeats) is raised to [`STEPS_PER_WINGBEAT`] per wingbeat for longer runs, up to
+/// [`danaus_dynamics::integrate::MAX_STEPS_LIMIT`] (1e8, reached at the longest scenario,
+/// 1e5 wingbeats). Any other `max_steps` is the user's choice and kept.
+///
+/// ```
+/// use danaus::dynamics::integrate::IntegratorOptions;
+/// let o = danaus::resolve::integrator_for(&IntegratorOptions::default(), 1e5);
+/// assert_eq!(o.max_steps, 100_000_000);
+/// let mine = IntegratorOptions { max_steps: 5000, ..Default::default() };
+/// assert_eq!(danaus::resolve::integrator_for(&mine, 1e5).max_steps, 5000);
+/// ```
+pub fn integrator_for(options: &IntegratorOptions, wingbeats: f64) -> IntegratorOptions {
+    let default = IntegratorOptions::default().max_steps;
+    let mut o = *options;
+    if o.max_steps == default && wingbeats.is_finite() {
+        let budget = (STEPS_PER_WINGBEAT * wingbeats.max(0.0)).ceil();
+        let limit = danaus_dynamics::integrate::MAX_STEPS_LIMIT as f64;
+        o.max_steps = budget.clamp(default as f64, limit) as usize;
+    }
+    o
+}
+
 /// A scenario with its files loaded.
 #[derive(Debug, Clone)]
 pub struct Resolved {
@@ -27,7 +56,9 @@ pub struct Resolved {
 
 impl Scenario {
     /// Loads the morphology (the embedded Monarch with the scenario's `wing_mass_centre`,
-    /// or a file) and kinematics the scenario names (fitting a motion-capture trial once) and checks the output size against [`MAX_OUTPUT_SAMPLES`]. A morphology
+    /// or a file) and kinematics the scenario names (fitting a motion-capture trial once) and checks the output size against [`MAX_OUTPUT_SAMPLES`]. The integrator's
+    /// `max_steps` follows the duration ([`integrator_for`]), and a fixed step `h` (or
+    /// `h_max`) that needs more steps than that is refused. A morphology
     /// file with an `[aero]` table (a species file) sets the aerodynamic options, the
     /// scenario's `[dynamics.aero]` keys overriding it key by key; the resolved scenario's
     /// `dynamics.aero` holds the options as run (see [`crate::species::species_aero`]).
@@ -35,7 +66,8 @@ impl Scenario {
     /// # Errors
     /// A file that cannot be read or parsed, a species `[aero]` table with an unknown,
     /// mistyped or out-of-range key (naming the file and key), a trial the pipeline
-    /// rejects, too many output samples for the kinematics' frequency.
+    /// rejects, too many output samples for the kinematics' frequency, a step size that
+    /// needs more than `integrator.max_steps` steps (naming `integrator.h` or `h_max`).
     pub fn resolve(&self) -> Result<Resolved> {
         let mut scenario = self.clone();
         let insect = match &self.morphology {
@@ -57,12 +89,23 @@ impl Scenario {
             Some(mode) => k.with_abdomen(mode),
             None => k,
         };
-        let resolved = Resolved {
+        let mut resolved = Resolved {
             scenario,
             insect,
             kinematics,
             measured,
         };
+        // The step limit follows the duration, and a step size that cannot reach the end
+        // within it is refused now rather than after max_steps steps.
+        let wingbeats = resolved.span() * resolved.frequency();
+        let integrator = integrator_for(resolved.integrator(), wingbeats);
+        integrator
+            .check_span(resolved.span())
+            .map_err(|e| Error::Scenario {
+                origin: self.display_name().to_string(),
+                message: format!("integrator: {e}"),
+            })?;
+        resolved.scenario.integrator = integrator;
         let n = resolved.output_sample_count();
         if n > MAX_OUTPUT_SAMPLES as f64 {
             return Err(Error::Scenario {

@@ -67,6 +67,12 @@ pub const MAX_SAMPLES_PER_WINGBEAT: u32 = 10_000;
 /// memory).
 pub const MAX_OUTPUT_SAMPLES: usize = 1_000_000;
 
+/// The largest `|[initial] position|` component (m): 1e6 (1000 km, beyond any flight a
+/// scenario models). The mean forward speed and climb rate are differences of positions
+/// over a wingbeat (about 0.1 m for the Monarch); the spacing of `f64` at 1e6 is 1.2e-10
+/// m, nine orders below it, while at 1e20 it is 1.6e4 m and the speed rounds to 0.
+pub const MAX_POSITION: f64 = 1e6;
+
 /// Where the insect's morphology (Table 1, planform, masses) comes from.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
@@ -221,6 +227,38 @@ pub(crate) fn toml_error_line(text: &str, err: &toml::de::Error) -> String {
     }
 }
 
+/// The first array of `raw` (the text as written) whose length differs from the array at
+/// the same key of `read` (the parsed scenario written back): serde reads a fixed-size
+/// `[f64; 3]` from the first three elements of a longer array, so `velocity = [9, 8, 7,
+/// 6, 5]` would run as `[9, 8, 7]`. The message names the key.
+fn array_length_mismatch(raw: &toml::Table, read: &toml::Table, prefix: &str) -> Option<String> {
+    raw.iter().find_map(|(key, value)| {
+        let path = format!("{prefix}{key}");
+        match (value, read.get(key)?) {
+            (toml::Value::Table(a), toml::Value::Table(b)) => {
+                array_length_mismatch(a, b, &format!("{path}."))
+            }
+            (toml::Value::Array(a), toml::Value::Array(b)) if a.len() != b.len() => Some(format!(
+                "{path} has {} elements, expected exactly {}",
+                a.len(),
+                b.len()
+            )),
+            (toml::Value::Array(a), toml::Value::Array(b)) => {
+                a.iter()
+                    .zip(b)
+                    .enumerate()
+                    .find_map(|(i, pair)| match pair {
+                        (toml::Value::Table(x), toml::Value::Table(y)) => {
+                            array_length_mismatch(x, y, &format!("{path}[{i}]."))
+                        }
+                        _ => None,
+                    })
+            }
+            _ => None,
+        }
+    })
+}
+
 /// The `[dynamics.aero]` table of a scenario text that parsed (`None` without one).
 fn written_aero_table(text: &str) -> Option<toml::Table> {
     let table: toml::Table = toml::from_str(text).ok()?;
@@ -268,18 +306,30 @@ impl Scenario {
             origin: origin.to_string(),
             message: toml_error_line(text, &e),
         })?;
+        if let (Ok(raw), Ok(read)) = (
+            toml::from_str::<toml::Table>(text),
+            toml::Table::try_from(&scenario),
+        ) && let Some(message) = array_length_mismatch(&raw, &read, "")
+        {
+            return Err(Error::Scenario {
+                origin: origin.to_string(),
+                message,
+            });
+        }
         scenario.validate(origin)?;
         let mut scenario = scenario;
         scenario.aero_keys = written_aero_table(text);
         Ok(scenario)
     }
 
-    /// Reads a scenario file; relative paths in it resolve against its directory.
+    /// Reads a scenario file (a regular file of at most [`crate::files::MAX_TOML_BYTES`]);
+    /// relative paths in it resolve against its directory.
+    ///
+    /// # Errors
+    /// [`Error::Read`] naming the file (missing, not a regular file, too large, not
+    /// UTF-8); the errors of [`Self::from_toml_str`].
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::files::read_text(path, crate::files::MAX_TOML_BYTES)?;
         let mut s = Self::from_toml_str(&text, &path.display().to_string())?;
         s.base_dir = path.parent().map(Path::to_path_buf);
         Ok(s)
@@ -387,7 +437,29 @@ impl Scenario {
                 n * f64::from(spw)
             )));
         }
+        if self.integrator.method == danaus_dynamics::integrate::Method::Dopri5
+            && self.integrator.atol == 0.0
+        {
+            return Err(bad(
+                "integrator.atol = 0 leaves only the relative tolerance, which vanishes where \
+                 a state component is zero (the lateral velocity of a symmetric flight is \
+                 exactly 0, the vertical velocity changes sign every half-stroke), so the \
+                 step size underflows; give atol > 0 (default 1e-10)"
+                    .to_string(),
+            ));
+        }
         self.initial.validate().map_err(|e| bad(e.to_string()))?;
+        if let Some(x) = self
+            .initial
+            .position
+            .iter()
+            .find(|x| x.abs() > MAX_POSITION)
+        {
+            return Err(bad(format!(
+                "initial.position component {x} m is outside [-{MAX_POSITION:e}, \
+                 {MAX_POSITION:e}] m (beyond it round-off swamps a wingbeat's displacement)"
+            )));
+        }
         self.dynamics
             .validate()
             .map_err(|e| bad(format!("dynamics: {e}")))?;

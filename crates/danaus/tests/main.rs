@@ -10,6 +10,8 @@ mod suite {
     mod fixes;
     mod full_control;
     mod fuzz_corpus;
+    mod limits_files;
+    mod limits_inputs;
     mod loads;
     mod mocap_cli;
     mod power_trim;

@@ -92,16 +92,7 @@ impl SweepEvaluator for BuiltinEvaluator {
     fn evaluate(&self, params: &[(String, f64)]) -> Result<Vec<(String, f64)>> {
         let (insect, k) = self.configure(params)?;
         let b = &self.base;
-        if b.wingbeats == 0
-            || b.average_wingbeats == 0
-            || b.average_wingbeats > b.wingbeats
-            || b.samples_per_wingbeat == 0
-        {
-            return Err(AnalysisError::invalid(
-                "base",
-                "need 0 < average_wingbeats <= wingbeats and samples_per_wingbeat > 0",
-            ));
-        }
+        b.validate()?;
         if b.model == ModelKind::Full {
             return Err(AnalysisError::invalid(
                 "base.model",

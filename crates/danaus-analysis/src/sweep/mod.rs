@@ -99,6 +99,82 @@ impl Default for BaseCase {
     }
 }
 
+/// The largest `[base] wingbeats`: 1e5, the limit of a scenario's `[duration]
+/// wingbeats` (the facade's `scenario::MAX_WINGBEATS`).
+pub const MAX_BASE_WINGBEATS: usize = 100_000;
+/// The largest `[base] samples_per_wingbeat`: 10 000, a scenario's limit.
+pub const MAX_BASE_SAMPLES_PER_WINGBEAT: usize = 10_000;
+/// The largest `wingbeats x samples_per_wingbeat` of the base case: 1e6 output samples,
+/// a scenario's limit (the output times of one point are allocated at once).
+pub const MAX_BASE_OUTPUT_SAMPLES: usize = 1_000_000;
+/// The largest `|[base] initial.position|` component (m): 1e6, a scenario's limit (the
+/// facade's `scenario::MAX_POSITION`: beyond it the round-off of `x` swamps a wingbeat's
+/// displacement in the mean speeds).
+pub const MAX_BASE_POSITION: f64 = 1e6;
+/// The largest sweep file [`SweepSpec::load`] reads (bytes): 4 MiB.
+pub const MAX_SPEC_BYTES: u64 = 4 << 20;
+
+impl BaseCase {
+    /// Checks the base case against the limits of a scenario: `1 <= average_wingbeats <=
+    /// wingbeats <=` [`MAX_BASE_WINGBEATS`], `1 <= samples_per_wingbeat <=`
+    /// [`MAX_BASE_SAMPLES_PER_WINGBEAT`], their product at most
+    /// [`MAX_BASE_OUTPUT_SAMPLES`], the initial condition (finite, `|time|` bounded,
+    /// position within [`MAX_BASE_POSITION`]) and the integrator options.
+    ///
+    /// # Errors
+    /// [`AnalysisError::InvalidInput`] naming the first bad key (`base.wingbeats`, ...).
+    pub fn validate(&self) -> Result<()> {
+        let (n, spw) = (self.wingbeats, self.samples_per_wingbeat);
+        if !(1..=MAX_BASE_WINGBEATS).contains(&n) {
+            return Err(AnalysisError::invalid(
+                "base.wingbeats",
+                format!("{n} is outside [1, {MAX_BASE_WINGBEATS}]"),
+            ));
+        }
+        if !(1..=n).contains(&self.average_wingbeats) {
+            return Err(AnalysisError::invalid(
+                "base.average_wingbeats",
+                format!("{} is outside [1, wingbeats = {n}]", self.average_wingbeats),
+            ));
+        }
+        if !(1..=MAX_BASE_SAMPLES_PER_WINGBEAT).contains(&spw) {
+            return Err(AnalysisError::invalid(
+                "base.samples_per_wingbeat",
+                format!("{spw} is outside [1, {MAX_BASE_SAMPLES_PER_WINGBEAT}]"),
+            ));
+        }
+        if n.saturating_mul(spw) > MAX_BASE_OUTPUT_SAMPLES {
+            return Err(AnalysisError::invalid(
+                "base.wingbeats",
+                format!(
+                    "wingbeats x samples_per_wingbeat = {} output samples is above the limit \
+                     {MAX_BASE_OUTPUT_SAMPLES}",
+                    n.saturating_mul(spw)
+                ),
+            ));
+        }
+        self.initial
+            .validate()
+            .map_err(|e| AnalysisError::invalid("base", e.to_string()))?;
+        if let Some(x) = self
+            .initial
+            .position
+            .iter()
+            .find(|x| x.abs() > MAX_BASE_POSITION)
+        {
+            return Err(AnalysisError::invalid(
+                "base.initial.position",
+                format!("{x} m is outside [-{MAX_BASE_POSITION:e}, {MAX_BASE_POSITION:e}] m"),
+            ));
+        }
+        if let Some(i) = &self.integrator {
+            i.validate()
+                .map_err(|e| AnalysisError::invalid("base.integrator", e.to_string()))?;
+        }
+        Ok(())
+    }
+}
+
 /// A sweep file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -148,10 +224,32 @@ impl SweepSpec {
     /// # Errors
     /// TOML syntax, unknown keys, bad values.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
-        let spec: SweepSpec = toml::from_str(text).map_err(|e| AnalysisError::SweepSpec {
+        let bad = |message: String| AnalysisError::SweepSpec {
             origin: origin.to_string(),
-            message: e.to_string(),
+            message,
+        };
+        // The parser's position and reason only: its `Display` quotes the source line,
+        // and the text may be any file a path pointed at.
+        let spec: SweepSpec = toml::from_str(text).map_err(|e| {
+            let at = e.span().map_or(String::new(), |s| {
+                let before = &text[..s.start.min(text.len())];
+                let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+                format!(
+                    "line {}, column {column}: ",
+                    before.matches('\n').count() + 1
+                )
+            });
+            bad(format!("{at}{}", e.message().trim().replace('\n', " ")))
         })?;
+        // serde reads a fixed-size array `[f64; 3]` from the first three elements of a
+        // longer one: every array written must have the length it is read as.
+        if let (Ok(raw), Ok(read)) = (
+            toml::from_str::<toml::Table>(text),
+            toml::Table::try_from(&spec),
+        ) && let Some(m) = array_length_mismatch(&raw, &read, "")
+        {
+            return Err(bad(m));
+        }
         spec.validate().map_err(|e| AnalysisError::SweepSpec {
             origin: origin.to_string(),
             message: e.to_string(),
@@ -159,15 +257,41 @@ impl SweepSpec {
         Ok(spec)
     }
 
-    /// Reads [`Self::from_toml_str`] from a file.
+    /// Reads [`Self::from_toml_str`] from a file: only a regular file of at most
+    /// [`MAX_SPEC_BYTES`] (a device such as `/dev/zero` never ends, a FIFO blocks).
     ///
     /// # Errors
-    /// I/O, then as `from_toml_str`.
+    /// I/O (not a regular file, too large, not UTF-8), then as `from_toml_str`.
     pub fn load(path: &std::path::Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| AnalysisError::Io {
+        use std::io::{Error, ErrorKind, Read};
+        let io = |source| AnalysisError::Io {
             path: path.display().to_string(),
             source,
-        })?;
+        };
+        let check = |m: std::fs::Metadata| match (m.is_file(), m.len() > MAX_SPEC_BYTES) {
+            (false, _) => Err(io(Error::new(
+                ErrorKind::InvalidInput,
+                "not a regular file",
+            ))),
+            (true, true) => Err(io(Error::new(
+                ErrorKind::FileTooLarge,
+                format!("larger than the limit of {MAX_SPEC_BYTES} bytes"),
+            ))),
+            _ => Ok(()),
+        };
+        check(std::fs::metadata(path).map_err(io)?)?;
+        let file = std::fs::File::open(path).map_err(io)?;
+        check(file.metadata().map_err(io)?)?;
+        let mut text = String::new();
+        file.take(MAX_SPEC_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(io)?;
+        if text.len() as u64 > MAX_SPEC_BYTES {
+            return Err(io(Error::new(
+                ErrorKind::FileTooLarge,
+                format!("larger than the limit of {MAX_SPEC_BYTES} bytes"),
+            )));
+        }
         Self::from_toml_str(&text, &path.display().to_string())
     }
 
@@ -185,6 +309,7 @@ impl SweepSpec {
         if self.outputs.is_empty() {
             return Err(AnalysisError::invalid("outputs", "no output wanted"));
         }
+        self.base.validate()?;
         if self.base.model == ModelKind::Full {
             return Err(AnalysisError::invalid(
                 "base.model",
@@ -278,6 +403,36 @@ impl SweepSpec {
             .map(|v| names.iter().cloned().zip(v).collect())
             .collect())
     }
+}
+
+/// The first array of `raw` (the text as written) whose length differs from the array at
+/// the same key of `read` (the parsed value written back), as a message naming the key.
+fn array_length_mismatch(raw: &toml::Table, read: &toml::Table, prefix: &str) -> Option<String> {
+    raw.iter().find_map(|(key, value)| {
+        let path = format!("{prefix}{key}");
+        match (value, read.get(key)?) {
+            (toml::Value::Table(a), toml::Value::Table(b)) => {
+                array_length_mismatch(a, b, &format!("{path}."))
+            }
+            (toml::Value::Array(a), toml::Value::Array(b)) if a.len() != b.len() => Some(format!(
+                "{path} has {} elements, expected exactly {}",
+                a.len(),
+                b.len()
+            )),
+            (toml::Value::Array(a), toml::Value::Array(b)) => {
+                a.iter()
+                    .zip(b)
+                    .enumerate()
+                    .find_map(|(i, pair)| match pair {
+                        (toml::Value::Table(x), toml::Value::Table(y)) => {
+                            array_length_mismatch(x, y, &format!("{path}[{i}]."))
+                        }
+                        _ => None,
+                    })
+            }
+            _ => None,
+        }
+    })
 }
 
 /// The splitmix64 generator (Steele, Lea and Flood 2014): small, fast, deterministic.

@@ -68,7 +68,9 @@ pub fn integrate<const K: usize, const M: usize, O: LieOde<K, M> + ?Sized>(
 /// before the failure.
 ///
 /// # Errors
-/// [`IntegrationError::InvalidInput`] for bad options or output times;
+/// [`IntegrationError::InvalidInput`] for bad options or output times, or a fixed step
+/// `h` (adaptive: `h_max`) that needs more than `max_steps` steps to the last output
+/// time ([`IntegratorOptions::check_span`], before any step is taken);
 /// [`IntegrationError::Rhs`] when the right-hand side fails, [`IntegrationError::NonFinite`]
 /// when the state stops being finite, [`IntegrationError::StepSizeUnderflow`],
 /// [`IntegrationError::MaxStepsExceeded`] or [`IntegrationError::StepTooLarge`] when the
@@ -83,6 +85,9 @@ pub fn integrate_observed<const K: usize, const M: usize, O: LieOde<K, M> + ?Siz
 ) -> Result<Stats, IntegrationError> {
     options.validate()?;
     validate_times(t0, output_times)?;
+    if let Some(&t_end) = output_times.last() {
+        options.check_span(t_end - t0)?;
+    }
     check_state(t0, y0, "initial state")?;
     match options.method {
         Method::Dopri5 => {

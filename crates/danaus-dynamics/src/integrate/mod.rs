@@ -28,7 +28,7 @@ pub use dopri5::{DP5_A, DP5_B, DP5_B_HAT, DP5_C, DP5_DENSE_D, DP5_E, Dopri5Step,
 pub use driver::{Solution, integrate, integrate_observed};
 pub use error::{IntegrationError, RhsError};
 pub use fixed::{CG3_A, CG3_B, CG3_C, RK4_A, RK4_B, RK4_C, crouch_grossman3_step, rkmk4_step};
-pub use options::{IntegratorOptions, Method, Observer, Stats};
+pub use options::{IntegratorOptions, MAX_STEPS_LIMIT, Method, Observer, Stats};
 pub use state::{State, Tangent};
 
 /// A right-hand side on SO(3)^K x R^M in left-trivialised form.

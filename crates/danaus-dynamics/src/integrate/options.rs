@@ -38,6 +38,13 @@ impl Method {
     }
 }
 
+/// The largest `max_steps` accepted: 1e8 steps, a run of 1e5 wingbeats (the facade's
+/// longest scenario) at 1000 steps per wingbeat, five times what Dormand-Prince takes
+/// at the default tolerances on the Monarch. At 10 to 30 us per step of the cheapest
+/// model that is already 0.3 to 0.8 hours of computation for one integration; a larger
+/// limit only delays the report of a run that cannot finish.
+pub const MAX_STEPS_LIMIT: usize = 100_000_000;
+
 /// Integration options. Serde (TOML/JSON) round-trips; unknown fields are rejected and
 /// missing ones take the [`Default`] values: Dormand-Prince 5(4) with `rtol = 1e-8`,
 /// `atol = 1e-10`, the one default of every Danaus command (a scenario without
@@ -62,7 +69,9 @@ pub struct IntegratorOptions {
     /// The largest step of the adaptive method (`None`: unlimited).
     pub h_max: Option<f64>,
     /// The largest number of steps, accepted plus rejected, before
-    /// [`IntegrationError::MaxStepsExceeded`] (default 1 000 000).
+    /// [`IntegrationError::MaxStepsExceeded`] (default 1 000 000, at most
+    /// [`MAX_STEPS_LIMIT`]). A fixed step `h` (or the adaptive method's `h_max`) that needs
+    /// more steps than this over the output span is refused before the first step.
     pub max_steps: usize,
 }
 
@@ -169,7 +178,57 @@ impl IntegratorOptions {
         if self.max_steps == 0 {
             return bad("max_steps", "must be at least 1".to_string());
         }
+        if self.max_steps > MAX_STEPS_LIMIT {
+            return bad(
+                "max_steps",
+                format!("{} is above the limit {MAX_STEPS_LIMIT}", self.max_steps),
+            );
+        }
         Ok(())
+    }
+
+    /// The fewest steps the options take over `span` seconds: `span / h` for a
+    /// fixed-step method, `span / h_max` for the adaptive one with a largest step
+    /// (`None` without one: its step count is found only by running it).
+    pub fn min_steps(&self, span: f64) -> Option<f64> {
+        let h = if self.method.is_fixed_step() {
+            self.h
+        } else {
+            self.h_max
+        }?;
+        // The driver's own rounding: 1e-9 keeps ceil(3.0000000000000004) at 3.
+        Some(((span / h) * (1.0 - 1e-9)).ceil())
+    }
+
+    /// Checks that [`Self::min_steps`] over `span` is within `max_steps`, so that a run
+    /// that must exceed the limit is refused before its first step rather than after
+    /// `max_steps` of them.
+    ///
+    /// # Errors
+    /// [`IntegrationError::InvalidInput`] naming `h` (fixed step) or `h_max`.
+    pub fn check_span(&self, span: f64) -> Result<(), IntegrationError> {
+        match self.min_steps(span) {
+            Some(n) if n > self.max_steps as f64 => Err(IntegrationError::InvalidInput {
+                field: if self.method.is_fixed_step() {
+                    "h"
+                } else {
+                    "h_max"
+                }
+                .to_string(),
+                reason: format!(
+                    "a step of at most {:e} s needs {n:e} steps over the {span:e} s span, \
+                     above max_steps = {}",
+                    if self.method.is_fixed_step() {
+                        self.h
+                    } else {
+                        self.h_max
+                    }
+                    .unwrap_or(f64::NAN),
+                    self.max_steps
+                ),
+            }),
+            _ => Ok(()),
+        }
     }
 }
 

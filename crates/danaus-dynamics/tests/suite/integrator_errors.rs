@@ -188,16 +188,15 @@ fn max_steps_is_an_error() {
         max_steps: 50,
         ..IntegratorOptions::fixed(Method::Rkmk4, 0.01)
     };
+    // 100 fixed steps of 0.01 to t = 1 are more than 50: refused before the first step,
+    // naming the step (the count is known beforehand).
     let err = integrate(&top, 0.0, &y0, &[0.25, 1.0], &options).unwrap_err();
     match err {
-        IntegrationError::MaxStepsExceeded { t, max_steps } => {
-            assert_eq!(max_steps, 50);
-            assert!(
-                (t - 0.5).abs() < 1e-12,
-                "stopped after 50 steps of 0.01: {t}"
-            );
+        IntegrationError::InvalidInput { field, reason } => {
+            assert_eq!(field, "h");
+            assert!(reason.contains("max_steps = 50"), "{reason}");
         }
-        e => panic!("expected MaxStepsExceeded, got {e:?}"),
+        e => panic!("expected InvalidInput for h, got {e:?}"),
     }
 }
 

@@ -18,6 +18,7 @@ pub(super) fn abdomen_study(
     figures: bool,
     json: bool,
 ) -> Result<()> {
+    crate::analysis::check_abdomen_options(model, open_loop)?;
     let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
     ui.warn_resolved(&resolved)?;
     let mut models = match model {

@@ -300,9 +300,9 @@ pub enum Command {
         /// Newton may not converge).
         #[arg(long, allow_negative_numbers = true, value_parser = parse_non_negative)]
         joint_frequency: Option<f64>,
-        /// `--model full` only: the damping ratio `zeta` of the joint feedback.
-        #[arg(long, default_value_t = 0.7, allow_negative_numbers = true, value_parser = parse_non_negative)]
-        joint_damping: f64,
+        /// `--model full` only: the damping ratio `zeta` of the joint feedback (default 0.7).
+        #[arg(long, allow_negative_numbers = true, value_parser = parse_non_negative)]
+        joint_damping: Option<f64>,
         /// Output directory (created if missing).
         #[arg(short, long, default_value = "out/floquet")]
         out: PathBuf,
@@ -437,4 +437,4 @@ pub enum Command {
 
 /// The default joint-feedback frequency of `floquet --model full` (Hz): about 12 times the
 /// Monarch's wingbeat frequency, where the multipliers are within 3 % of those of (62).
-pub const DEFAULT_JOINT_FREQUENCY_HZ: f64 = 120.0;
+pub const DEFAULT_JOINT_FREQUENCY_HZ: f64 = crate::analysis::DEFAULT_JOINT_FREQUENCY_HZ;

@@ -199,12 +199,7 @@ pub(super) fn fly_merge(ui: &Ui, dirs: &[PathBuf], out: &Path, figures: bool) ->
     let mut tables = Vec::new();
     for dir in dirs {
         let (csv, json) = shard_files(dir)?;
-        let read = |p: &Path| {
-            std::fs::read_to_string(p).map_err(|source| Error::Read {
-                path: p.to_path_buf(),
-                source,
-            })
-        };
+        let read = |p: &Path| crate::files::read_text(p, crate::files::MAX_SHARD_BYTES);
         let name = csv.display().to_string();
         let table = MonteCarloTable::parse(&name, &read(&csv)?, &read(&json)?)?;
         tables.push((name, table));
