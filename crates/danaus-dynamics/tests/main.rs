@@ -20,6 +20,7 @@ mod suite {
     mod no_alloc;
     mod state_manifold;
     mod variational;
+    mod step_limits;
     mod wing_pairs;
     mod wing_pairs_physics;
 }

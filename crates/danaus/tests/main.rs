@@ -11,6 +11,8 @@ mod suite {
     mod fixes;
     mod full_control;
     mod fuzz_corpus;
+    mod limits_files;
+    mod limits_inputs;
     mod loads;
     mod loads_extended;
     mod loads_fixes;
