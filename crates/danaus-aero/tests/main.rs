@@ -14,8 +14,8 @@ mod suite {
     mod no_alloc;
     mod pair_options;
     mod physics;
-    mod profiles;
     mod planform_span;
+    mod profiles;
     mod signed;
     mod species;
     mod twist;

@@ -19,8 +19,8 @@ mod suite {
     mod models_consistency;
     mod no_alloc;
     mod state_manifold;
-    mod variational;
     mod step_limits;
+    mod variational;
     mod wing_pairs;
     mod wing_pairs_physics;
 }
