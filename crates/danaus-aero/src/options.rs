@@ -84,7 +84,7 @@ pub enum PitchAxisSource {
     /// Each station's own axis position from the planform, `x0(r) = c_LE(r) / c(r)`:
     /// `C_rot(r) c^2 = pi (0.75 c - c_LE) c` and the rotational drag's lever integral
     /// `int_{c_TE}^{c_LE} x |x| dx = (c_LE^2 |c_LE| - c_TE^2 |c_TE|) / 3` (see
-    /// `docs/aerodynamics-chordwise.md`). A model built from a chord alone has no planform
+    /// `docs/aerodynamics.md`, section 4). A model built from a chord alone has no planform
     /// and keeps the scalar.
     Planform,
 }

@@ -10,6 +10,7 @@ mod suite {
     mod embedded_data;
     mod fixes;
     mod full_control;
+    mod full_fly;
     mod fuzz_corpus;
     mod limits_files;
     mod limits_inputs;
