@@ -4,6 +4,8 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use danaus_morphology::{Insect, WingPlanform};
 
+mod given;
+
 use crate::{
     AeroError, BodyAeroOptions, CoefficientModel, InducedFlowOptions, LiftingLineSuction,
     quadrature::MAX_NODES,
@@ -259,7 +261,7 @@ impl Serialize for AeroOptions {
 
 impl<'de> Deserialize<'de> for AeroOptions {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let given = toml::Table::deserialize(deserializer)?;
+        let given = deserializer.deserialize_map(given::GivenKeys)?;
         AeroOptions::from_table(given).map_err(serde::de::Error::custom)
     }
 }

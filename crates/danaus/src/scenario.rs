@@ -530,15 +530,21 @@ mod tests {
         let back = Scenario::from_toml_str(&s.to_toml_string().unwrap(), "rt").unwrap();
         assert!((back.initial.thorax_pitch.unwrap() - 0.5).abs() < 1e-15);
         s.initial.thorax_pitch = back.initial.thorax_pitch;
-        // Default aerodynamics: the written file has no [dynamics.aero], as the embedded.
-        assert!(s.aero_keys.is_none() && back.aero_keys.is_none());
+        // Default aerodynamics: the embedded scenario names only its profile in
+        // [dynamics.aero], and so does the written file.
+        let keys = |t: &Option<toml::Table>| {
+            let mut k: Vec<String> = t.iter().flat_map(|t| t.keys().cloned()).collect();
+            k.sort();
+            k
+        };
+        assert_eq!(keys(&s.aero_keys), ["profile"]);
+        assert_eq!(keys(&back.aero_keys), ["profile"]);
         assert_eq!(back, s);
         // A changed key is written, and only it.
         s.dynamics.aero.nodes = 17;
         let text = s.to_toml_string().unwrap();
         let back = Scenario::from_toml_str(&text, "rt").unwrap();
-        let written = back.aero_keys.clone().unwrap();
-        assert_eq!(written.keys().collect::<Vec<_>>(), ["nodes"], "{text}");
+        assert_eq!(keys(&back.aero_keys), ["nodes", "profile"], "{text}");
         assert_eq!(back.dynamics, s.dynamics);
         // The file keeps the struct's order: the name first, as written.
         assert!(text.starts_with("name = "), "{text}");

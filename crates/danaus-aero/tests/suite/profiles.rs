@@ -36,9 +36,14 @@ fn as_run_is_the_shipped_as_run_scenario() {
     ))
     .unwrap();
     let scenario: toml::Table = toml::from_str(&text).unwrap();
-    let aero = scenario["dynamics"]["aero"].as_table().unwrap().clone();
-    let from_file: AeroOptions = toml::Value::Table(aero).try_into().unwrap();
+    let mut aero = scenario["dynamics"]["aero"].as_table().unwrap().clone();
     let profile = AeroProfile::AsRun.options();
+    // The file names its profile, and its other keys are the record of what that profile
+    // sets: the file is the profile, and the keys alone over `paper` give the same options.
+    let named_in_file: AeroOptions = toml::Value::Table(aero.clone()).try_into().unwrap();
+    assert_eq!(named_in_file, profile);
+    assert_eq!(aero.remove("profile").unwrap().as_str(), Some("as-run"));
+    let from_file: AeroOptions = toml::Value::Table(aero).try_into().unwrap();
     assert_eq!(
         AeroOptions {
             profile: AeroProfile::Paper,

@@ -188,11 +188,11 @@ fn default_output_folders_are_under_out() {
     for out in outs {
         assert!(out.starts_with("out"), "{}", out.display());
     }
-    // out/ is ignored by git.
+    // Every out/ directory is ignored by git.
     let gitignore =
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../.gitignore"))
             .unwrap();
-    assert!(gitignore.lines().any(|l| l.trim() == "/out"), "{gitignore}");
+    assert!(gitignore.lines().any(|l| l.trim() == "out/"), "{gitignore}");
 }
 
 #[test]
