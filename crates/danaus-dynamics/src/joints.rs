@@ -24,14 +24,13 @@
 
 use std::borrow::Borrow;
 
-use danaus_kinematics::FlightKinematics;
+use danaus_kinematics::{AttitudeMotion, FlightKinematics};
 use danaus_lie::{Mat3, Vec3, so3};
 use danaus_morphology::MassModel;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{Configuration, Velocity};
 use crate::error::DynamicsError;
-use crate::models::JointMotion;
 use crate::multibody::Multibody;
 
 /// Joint torques `[tau_R, tau_L, tau_A]`, resolved in F_B, as functions of time and state:
@@ -270,5 +269,24 @@ impl<P: JointMotion, B: Borrow<Multibody>> JointTorques for ComputedTorque<P, B>
         xi: &Velocity,
     ) -> Option<[Vec3; 3]> {
         Some(self.accelerations(t, g, xi))
+    }
+}
+
+/// Prescribed motion of the joints: `[Q_R, Q_L, Q_A]` with rates and accelerations
+/// (eqs. 3-9), for models (62) and (63).
+pub trait JointMotion {
+    /// The right wing, left wing and abdomen motions relative to the thorax at `t`.
+    fn joint_motion(&self, t: f64) -> [AttitudeMotion; 3];
+}
+
+impl JointMotion for FlightKinematics {
+    fn joint_motion(&self, t: f64) -> [AttitudeMotion; 3] {
+        [self.right_wing(t), self.left_wing(t), self.abdomen(t)]
+    }
+}
+
+impl<T: JointMotion + ?Sized> JointMotion for &T {
+    fn joint_motion(&self, t: f64) -> [AttitudeMotion; 3] {
+        (**self).joint_motion(t)
     }
 }

@@ -30,24 +30,7 @@ pub type PrescribedWingsState = State<1, 9>;
 /// The state of the prescribed-attitude model (63).
 pub type PrescribedThoraxState = State<0, 6>;
 
-/// Prescribed motion of the joints: `[Q_R, Q_L, Q_A]` with rates and accelerations
-/// (eqs. 3-9), for models (62) and (63).
-pub trait JointMotion {
-    /// The right wing, left wing and abdomen motions relative to the thorax at `t`.
-    fn joint_motion(&self, t: f64) -> [AttitudeMotion; 3];
-}
-
-impl JointMotion for FlightKinematics {
-    fn joint_motion(&self, t: f64) -> [AttitudeMotion; 3] {
-        [self.right_wing(t), self.left_wing(t), self.abdomen(t)]
-    }
-}
-
-impl<T: JointMotion + ?Sized> JointMotion for &T {
-    fn joint_motion(&self, t: f64) -> [AttitudeMotion; 3] {
-        (**self).joint_motion(t)
-    }
-}
+pub use crate::joints::JointMotion;
 
 /// The whole configuration and velocity at `t` of a vehicle whose joints follow `joints`,
 /// with the thorax at `(x, R)` moving with `(x_dot, Omega)`: e.g. to start the

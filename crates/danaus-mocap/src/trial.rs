@@ -3,6 +3,11 @@
 
 use crate::{MocapError, Result, Vec3};
 
+/// The largest coordinate magnitude accepted (m). Capture volumes are metres across; a
+/// kilometre leaves room for any lab origin while keeping every sum of squares in the
+/// pipeline (wing-plane scatter, stroke-plane fit) about 1e290 below `f64::MAX`.
+pub const MAX_COORDINATE: f64 = 1e3;
+
 /// The lowest sampling rate accepted (Hz). A trial samples a wingbeat of about 10 Hz
 /// (Monarch) many times per period; 1 Hz leaves room for any slow recording of a body's
 /// path while refusing a rate such as `1e-300` Hz, which is a misread.
@@ -123,7 +128,7 @@ impl Trial {
     /// Builds a trial and checks its invariants: a rate within [`MIN_RATE`]..=[`MAX_RATE`],
     /// unique non-empty labels, one position column per marker of equal length, at most
     /// [`MAX_FRAMES`] frames and [`MAX_SAMPLES`] samples, finite coordinates within
-    /// [`crate::vicon_csv::MAX_COORDINATE`].
+    /// [`MAX_COORDINATE`].
     ///
     /// # Errors
     /// [`MocapError::Format`] (line 0) naming the broken invariant,
@@ -171,17 +176,15 @@ impl Trial {
                     column.len()
                 )));
             }
-            if let Some(k) = column.iter().position(|p| {
-                p.is_some_and(|v| {
-                    !v.iter()
-                        .all(|c| c.abs() <= crate::vicon_csv::MAX_COORDINATE)
-                })
-            }) {
+            if let Some(k) = column
+                .iter()
+                .position(|p| p.is_some_and(|v| !v.iter().all(|c| c.abs() <= MAX_COORDINATE)))
+            {
                 return Err(bad(format!(
                     "marker {name} frame {}: coordinate {:?} m is not finite or beyond {} m",
                     first_frame + k as i64,
                     column[k].map(|v| [v.x, v.y, v.z]),
-                    crate::vicon_csv::MAX_COORDINATE
+                    MAX_COORDINATE
                 )));
             }
         }

@@ -45,10 +45,7 @@ use crate::{LengthUnit, MocapError, Result, Trial, Vec3};
 /// (a corrupt frame number, not a recording).
 pub const MAX_FRAME_JUMP: i64 = 100_000;
 
-/// The largest coordinate magnitude accepted (m). Capture volumes are metres across; a
-/// kilometre leaves room for any lab origin while keeping every sum of squares in the
-/// pipeline (wing-plane scatter, stroke-plane fit) about 1e290 below `f64::MAX`.
-pub const MAX_COORDINATE: f64 = 1e3;
+pub use crate::trial::MAX_COORDINATE;
 
 /// Reads a VICON Trajectories CSV file. Positions are converted to metres.
 ///

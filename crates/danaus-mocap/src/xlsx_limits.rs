@@ -5,8 +5,52 @@
 
 use std::io::{Cursor, Read};
 
-use crate::xlsx::XlsxLimits;
 use crate::{MocapError, Result};
+
+/// Most rows read from a sheet (Excel's own limit, 1 048 576).
+pub const MAX_ROWS: u32 = 1 << 20;
+/// Most columns read: `Frame`, `Sub Frame` and 1000 markers.
+pub const MAX_COLUMNS: u32 = 2 + 3 * 1000;
+/// Most non-empty cells read (a 12-marker trial at 200 Hz for 20 minutes).
+pub const MAX_CELLS: usize = 10_000_000;
+
+/// The resource limits of the .xlsx reader, checked while the archive is inflated (a zip
+/// declares its sizes, but nothing makes them true, so every limit counts the bytes that
+/// really come out). [`XlsxLimits::default`] holds the documented values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct XlsxLimits {
+    /// Most bytes all parts of the workbook may inflate to (default 1 GiB: a sheet of
+    /// [`MAX_CELLS`] cells of about 40 bytes of XML each takes 0.4 GB).
+    pub unzipped_bytes: u64,
+    /// Most bytes the shared-string table (`xl/sharedStrings.xml`) may inflate to; it is
+    /// held in memory whole (default 64 MiB).
+    pub shared_strings_bytes: u64,
+    /// Most entries of the shared-string table (default 1 000 000: a VICON table's texts
+    /// are its titles, labels and units, a few per marker).
+    pub shared_strings: usize,
+    /// Most bytes of text between two tags of any part (default 64 KiB), which bounds every
+    /// single cell value, an inline string as well as a shared one; a VICON cell holds a
+    /// number or a label of a few bytes.
+    pub text_run: usize,
+    /// Most non-empty cells (default [`MAX_CELLS`]).
+    pub cells: usize,
+    /// Most bytes of the table as CSV text, empty cells' delimiters included (default
+    /// [`crate::input::MAX_FILE_BYTES`], the CSV reader's own file limit).
+    pub table_bytes: usize,
+}
+
+impl Default for XlsxLimits {
+    fn default() -> Self {
+        Self {
+            unzipped_bytes: 1 << 30,
+            shared_strings_bytes: 64 << 20,
+            shared_strings: 1_000_000,
+            text_run: 64 << 10,
+            cells: MAX_CELLS,
+            table_bytes: crate::input::MAX_FILE_BYTES as usize,
+        }
+    }
+}
 
 /// The counters of one part's bytes as they stream past.
 struct Scan {
