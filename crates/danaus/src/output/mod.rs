@@ -16,6 +16,7 @@
 
 pub mod atomic;
 pub mod csv;
+mod manifest;
 #[cfg(feature = "mcap")]
 pub mod mcap;
 pub mod run_dir;

@@ -20,7 +20,7 @@ use std::fs;
 use std::io::{self, Read};
 use std::path::{Component, Path, PathBuf};
 
-use super::run_dir::{MANIFEST, MANIFEST_FORMAT, Manifest};
+use super::manifest::{MANIFEST, MANIFEST_FORMAT, Manifest};
 use crate::error::{Error, Result};
 
 /// The largest `manifest.json` read back when a target is classified (bytes): a run's
