@@ -20,7 +20,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect::<Result<_, _>>()?;
     let gains: Vec<[f64; 2]> = if args.is_empty() {
         vec![[-1.0, 0.0], [-0.3, 0.0], [0.3, 0.0], [1.0, 0.0]]
-    } else if args.len() % 2 == 0 {
+    } else if args.len().is_multiple_of(2) {
         args.chunks(2).map(|c| [c[0], c[1]]).collect()
     } else {
         return Err("give gains in pairs K_THETA K_OMEGA".into());

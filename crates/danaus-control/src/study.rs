@@ -56,7 +56,7 @@ pub fn wingbeat_mean<P: Plant<K, M> + ?Sized, const K: usize, const M: usize>(
     integrator: &IntegratorOptions,
     n: usize,
 ) -> Result<WingbeatMean> {
-    if n < 8 || n % 2 != 0 {
+    if n < 8 || !n.is_multiple_of(2) {
         return Err(ControlError::invalid(
             "samples",
             format!("{n} must be even and at least 8"),

@@ -38,7 +38,7 @@ impl SavitzkyGolay {
     /// # Errors
     /// [`MocapError::InvalidArgument`] naming `smoothing.window` or `smoothing.order`.
     pub fn validate(&self) -> Result<()> {
-        if self.window % 2 == 0 || self.window < 3 || self.order >= self.window {
+        if self.window.is_multiple_of(2) || self.window < 3 || self.order >= self.window {
             return Err(MocapError::InvalidArgument {
                 name: "savitzky_golay".into(),
                 reason: format!(

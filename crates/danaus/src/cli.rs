@@ -397,7 +397,7 @@ fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool, json: b
             {
                 write_error = Some(e);
             }
-            if index % every == 0 || index + 1 == total {
+            if index.is_multiple_of(every) || index + 1 == total {
                 kept.push(*s);
             }
             index += 1;

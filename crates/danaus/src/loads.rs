@@ -433,7 +433,7 @@ fn run_held(
         })
     };
     let f = mean(&force_of, 1);
-    let quadrature_error = if n % 2 == 0 {
+    let quadrature_error = if n.is_multiple_of(2) {
         (f - mean(&force_of, 2)).norm()
     } else {
         0.0

@@ -102,16 +102,17 @@ pub fn convergence_figure(report: &danaus_analysis::FloquetReport) -> Figure {
     }
     // The noise floor: the fixed point p* is known only to the Newton residual, so
     // distances below it are not resolved.
-    if report.residual.is_finite() && report.residual > 0.0 {
-        if let (Some(&ka), Some(&kb)) = (k.first(), k.last()) {
-            let floor = report.residual.log10();
-            curves.push(Curve::dashed(
-                &format!("noise floor: Newton residual {:.1e}", report.residual),
-                vec![ka, kb],
-                vec![floor, floor],
-                5,
-            ));
-        }
+    if report.residual.is_finite()
+        && report.residual > 0.0
+        && let (Some(&ka), Some(&kb)) = (k.first(), k.last())
+    {
+        let floor = report.residual.log10();
+        curves.push(Curve::dashed(
+            &format!("noise floor: Newton residual {:.1e}", report.residual),
+            vec![ka, kb],
+            vec![floor, floor],
+            5,
+        ));
     }
     Figure {
         title: format!("Convergence to the periodic orbit: {}", report.system),

@@ -73,7 +73,7 @@ fn every_and_last(n: usize, every: usize) -> usize {
     if n == 0 {
         0
     } else {
-        (n - 1) / every + 1 + usize::from((n - 1) % every != 0)
+        (n - 1) / every + 1 + usize::from(!(n - 1).is_multiple_of(every))
     }
 }
 
@@ -465,10 +465,10 @@ impl<W: Write + Seek> McapStream<W> {
             self.write(self.channels.tf, t_ns, &m)?;
         }
         self.segment.push((&s.position).into());
-        if self.count % BUTTERFLY_EVERY == 0 {
+        if self.count.is_multiple_of(BUTTERFLY_EVERY) {
             self.write_butterfly(t_ns)?;
         }
-        if self.count % SCENE_EVERY == 0 {
+        if self.count.is_multiple_of(SCENE_EVERY) {
             self.write_path(t_ns, self.count)?;
         }
         let [roll, pitch, yaw] = s.euler_angles();
@@ -531,10 +531,10 @@ impl<W: Write + Seek> McapStream<W> {
     /// # Errors
     /// [`Error::Mcap`] naming the file when writing fails.
     pub fn finish(mut self) -> Result<W> {
-        if self.count > 0 && (self.count - 1) % BUTTERFLY_EVERY != 0 {
+        if self.count > 0 && !(self.count - 1).is_multiple_of(BUTTERFLY_EVERY) {
             self.write_butterfly(self.last_t_ns)?;
         }
-        if self.count > 0 && (self.count - 1) % SCENE_EVERY != 0 {
+        if self.count > 0 && !(self.count - 1).is_multiple_of(SCENE_EVERY) {
             self.write_path(self.last_t_ns, self.count - 1)?;
         }
         self.writer
