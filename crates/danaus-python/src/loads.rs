@@ -143,25 +143,30 @@ impl PyTetheredLoads {
 /// elements, paper eqs. (18)-(38), summed as in eq. (52)).
 ///
 /// - `scenario`: a `Scenario`, a path, or None (the embedded Monarch).
-/// - `wingbeats`: 1 to 1000; `samples_per_wingbeat`: 2 to 10 000.
+/// - `wingbeats`: 1 to 1000; `samples_per_wingbeat`: 2 to 10 000, default the scenario's
+///   `[output] samples_per_wingbeat` (as `danaus loads`).
 /// - `nondimensional`: report in the units `R = f = rho = 1`.
 ///
 /// Raises `InvalidInputError` (options out of range, a scenario without aerodynamics,
 /// loads that are not finite), `AeroError`, and the scenario's errors.
 #[pyfunction]
-#[pyo3(signature = (scenario = None, *, wingbeats = 3, samples_per_wingbeat = 200, nondimensional = false))]
+#[pyo3(signature = (scenario = None, *, wingbeats = 3, samples_per_wingbeat = None, nondimensional = false))]
 pub fn loads(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
     wingbeats: usize,
-    samples_per_wingbeat: usize,
+    samples_per_wingbeat: Option<usize>,
     nondimensional: bool,
 ) -> PyResult<PyTetheredLoads> {
     let scenario = scenario_arg(scenario)?;
-    let options = LoadsOptions {
-        wingbeats,
-        samples_per_wingbeat,
-        nondimensional,
+    // As `danaus loads`: the scenario's `[output] samples_per_wingbeat` unless given.
+    let options = match samples_per_wingbeat {
+        Some(samples_per_wingbeat) => LoadsOptions {
+            wingbeats,
+            samples_per_wingbeat,
+            nondimensional,
+        },
+        None => LoadsOptions::for_scenario(&scenario, wingbeats, nondimensional).py()?,
     };
     let run = py
         .detach(|| tethered_loads(&scenario.resolve()?, &options))

@@ -363,6 +363,10 @@ impl PyTrimResult {
         py.detach(|| -> danaus::Result<Vec<PathBuf>> {
             let mut run = RunDir::create(&dir, "trim")?;
             run.note("scenario", self.resolved.scenario.display_name());
+            run.note(
+                "aero_profile",
+                self.resolved.scenario.dynamics.aero.profile.name(),
+            );
             run.note("model", &self.trimmed.model.to_string());
             add_trim_files(&mut run, &self.trimmed)?;
             run.write_bytes(

@@ -449,6 +449,6 @@ def loads(
     scenario: Union[Scenario, _Path, None] = None,
     *,
     wingbeats: int = 3,
-    samples_per_wingbeat: int = 200,
+    samples_per_wingbeat: Optional[int] = None,
     nondimensional: bool = False,
 ) -> TetheredLoads: ...
