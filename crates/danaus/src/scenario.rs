@@ -227,38 +227,6 @@ pub(crate) fn toml_error_line(text: &str, err: &toml::de::Error) -> String {
     }
 }
 
-/// The first array of `raw` (the text as written) whose length differs from the array at
-/// the same key of `read` (the parsed scenario written back): serde reads a fixed-size
-/// `[f64; 3]` from the first three elements of a longer array, so `velocity = [9, 8, 7,
-/// 6, 5]` would run as `[9, 8, 7]`. The message names the key.
-fn array_length_mismatch(raw: &toml::Table, read: &toml::Table, prefix: &str) -> Option<String> {
-    raw.iter().find_map(|(key, value)| {
-        let path = format!("{prefix}{key}");
-        match (value, read.get(key)?) {
-            (toml::Value::Table(a), toml::Value::Table(b)) => {
-                array_length_mismatch(a, b, &format!("{path}."))
-            }
-            (toml::Value::Array(a), toml::Value::Array(b)) if a.len() != b.len() => Some(format!(
-                "{path} has {} elements, expected exactly {}",
-                a.len(),
-                b.len()
-            )),
-            (toml::Value::Array(a), toml::Value::Array(b)) => {
-                a.iter()
-                    .zip(b)
-                    .enumerate()
-                    .find_map(|(i, pair)| match pair {
-                        (toml::Value::Table(x), toml::Value::Table(y)) => {
-                            array_length_mismatch(x, y, &format!("{path}[{i}]."))
-                        }
-                        _ => None,
-                    })
-            }
-            _ => None,
-        }
-    })
-}
-
 /// The `[dynamics.aero]` table of a scenario text that parsed (`None` without one).
 fn written_aero_table(text: &str) -> Option<toml::Table> {
     let table: toml::Table = toml::from_str(text).ok()?;
@@ -309,7 +277,7 @@ impl Scenario {
         if let (Ok(raw), Ok(read)) = (
             toml::from_str::<toml::Table>(text),
             toml::Table::try_from(&scenario),
-        ) && let Some(message) = array_length_mismatch(&raw, &read, "")
+        ) && let Some(message) = danaus_analysis::sweep::array_length_mismatch(&raw, &read, "")
         {
             return Err(Error::Scenario {
                 origin: origin.to_string(),

@@ -439,8 +439,15 @@ impl SweepSpec {
 }
 
 /// The first array of `raw` (the text as written) whose length differs from the array at
-/// the same key of `read` (the parsed value written back), as a message naming the key.
-fn array_length_mismatch(raw: &toml::Table, read: &toml::Table, prefix: &str) -> Option<String> {
+/// the same key of `read` (the parsed value written back), as a message naming the key:
+/// serde reads a fixed-size `[f64; 3]` from the first three elements of a longer array, so
+/// `velocity = [9, 8, 7, 6, 5]` would run as `[9, 8, 7]`. Used for sweep specs and, by the
+/// facade, for scenarios.
+pub fn array_length_mismatch(
+    raw: &toml::Table,
+    read: &toml::Table,
+    prefix: &str,
+) -> Option<String> {
     raw.iter().find_map(|(key, value)| {
         let path = format!("{prefix}{key}");
         match (value, read.get(key)?) {
