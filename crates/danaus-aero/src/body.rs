@@ -35,6 +35,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::AeroError;
 
+mod insect;
+
+pub use insect::{BodyMotion, BodyPartLoad, InsectBodies, InsectBodyLoads};
+
 /// Kinematic viscosity of sea-level standard air, `nu = mu / rho = 1.7894e-5 / 1.225`
 /// (m^2/s): ISO 2533 International Standard Atmosphere at 15 degC. The default when
 /// neither the options nor the insect give one.

@@ -27,7 +27,9 @@
 //! - [`mass`]: the mass model, re-exported from danaus-morphology.
 //! - [`prescribed_links`]: (62) and (63) for a thorax carrying any number of prescribed
 //!   links (every wing pair and the abdomen): [`LinkedBody`], [`LinkedWingsModel`],
-//!   [`LinkedThoraxModel`], [`LinkedOutputs`].
+//!   [`LinkedThoraxModel`], [`LinkedOutputs`]; beyond the paper, the thorax's and
+//!   abdomen's own loads ([`LinkedBody::with_body_aerodynamics`]) and the wings' induced
+//!   flow ([`LinkedBody::with_induced_flow`]).
 //!
 //! ```
 //! use danaus_dynamics::{Multibody, DynamicsOptions, PrescribedThoraxModel, simulate};
@@ -80,7 +82,7 @@ pub use multibody::{DerivedOutputs, Evaluation, Loads, Multibody};
 pub use options::{AccelerationCoupling, DynamicsOptions};
 pub use prescribed_links::{
     LinkedBody, LinkedEvaluation, LinkedOutputs, LinkedThoraxModel, LinkedWingsModel,
-    PrescribedLink, ThoraxMotion,
+    PrescribedLink, ThoraxMotion, pair_reynolds_numbers,
 };
 pub use run::{Run, WingbeatAverager, WingbeatMeans, run, wingbeat_times};
 pub use simulate::{Sample, Trajectory, simulate};

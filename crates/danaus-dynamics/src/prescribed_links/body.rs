@@ -1,6 +1,7 @@
 //! [`LinkedBody`]: the thorax with its prescribed links, and the solves of the thorax rows
 //! of (57) for (62) and (63) (module documentation of [`super`]).
 
+use danaus_aero::body::InsectBodies;
 use danaus_aero::{QuasiSteadyModel, ThoraxState, WingLoad, WingState};
 use danaus_kinematics::{AttitudeMotion, FlightKinematics};
 use danaus_lie::so3::{self, hat};
@@ -13,7 +14,10 @@ use crate::error::DynamicsError;
 use crate::multibody::ROTATION_TOLERANCE;
 use crate::options::{AccelerationCoupling, DynamicsOptions};
 
+mod air;
 mod build;
+
+pub use air::pair_reynolds_numbers;
 
 /// A 6-vector `(x_ddot, Omega_dot)`: the thorax accelerations (F_I, F_B).
 pub(super) type Vec6 = SVector<f64, 6>;
@@ -94,6 +98,13 @@ pub struct LinkedBody {
     gravity: f64,
     wind: Vec3,
     total_mass: f64,
+    /// The thorax's and abdomen's own aerodynamics (not in the paper; [`air`]).
+    bodies: Option<InsectBodies>,
+    /// The link that carries the abdomen's load.
+    abdomen_link: Option<usize>,
+    /// Per wing model, the induced velocity its blade elements add to the wind, in F_B
+    /// (not in the paper; [`air`]).
+    induced: Option<Vec<Vec3>>,
 }
 
 impl LinkedBody {
@@ -179,17 +190,21 @@ impl LinkedBody {
         acc: &Vec6,
         motion: &AttitudeMotion,
     ) -> Option<WingLoad> {
-        let (model, wing) = self.wing_input(i, motion)?;
-        Some(model.wing_load(&aero_thorax(s, acc), &wing, &self.wind))
+        let (model, wing, wind) = self.wing_input(i, &s.r, motion)?;
+        Some(model.wing_load(&aero_thorax(s, acc), &wing, &wind))
     }
 
+    /// Link `i`'s wing model, wing state and the air velocity its blade elements see (the
+    /// wind, plus the induced flow of its model when set), at thorax attitude `r`.
     fn wing_input(
         &self,
         i: usize,
+        r: &Mat3,
         motion: &AttitudeMotion,
-    ) -> Option<(&QuasiSteadyModel, WingState)> {
+    ) -> Option<(&QuasiSteadyModel, WingState, Vec3)> {
         let l = &self.links[i];
-        let model = self.aero.get(l.aero?)?;
+        let index = l.aero?;
+        let model = self.aero.get(index)?;
         let side = match l.part {
             Link::RightWing => WingSide::Right,
             _ => WingSide::Left,
@@ -203,6 +218,7 @@ impl LinkedBody {
                 angular_velocity: motion.angular_velocity,
                 angular_acceleration: motion.angular_acceleration,
             },
+            self.wing_wind(index, r),
         ))
     }
 
@@ -273,11 +289,17 @@ impl LinkedBody {
                     + q * (jc * (wid - wi.cross(&qt_w)) + omega_i.cross(&(jc * omega_i)));
                 moment_b += li.c.cross(&down_b) * m;
             }
-            let Some((model, wing)) = self.wing_input(i, &li.motion) else {
+            if let Some(b) = self.abdomen_body_load(i, s, &li.motion) {
+                force_b += b.force_body;
+                if N == 6 {
+                    moment_b += b.moment_body;
+                }
+            }
+            let Some((model, wing, wind)) = self.wing_input(i, r, &li.motion) else {
                 continue;
             };
             let load = if jacobian {
-                let a = model.wing_load_affine(&thorax, &wing, &self.wind);
+                let a = model.wing_load_affine(&thorax, &wing, &wind);
                 let rq = r * q;
                 let mu_q = hat(&body.joint) * q;
                 for c in 0..6 {
@@ -295,12 +317,18 @@ impl LinkedBody {
                 }
                 a.load
             } else {
-                model.wing_load(&thorax, &wing, &self.wind)
+                model.wing_load(&thorax, &wing, &wind)
             };
             let fq = q * load.force;
             force_b += fq;
             if N == 6 {
                 moment_b += body.joint.cross(&fq) + q * load.moment;
+            }
+        }
+        if let Some(thorax) = self.thorax_body_load(s) {
+            force_b += thorax.force_body;
+            if N == 6 {
+                moment_b += thorax.moment_body;
             }
         }
         let mut m_rows = SMatrix::<f64, N, 6>::zeros();

@@ -42,6 +42,6 @@ mod body;
 mod models;
 mod outputs;
 
-pub use body::{LinkedBody, LinkedEvaluation, PrescribedLink, ThoraxMotion};
+pub use body::{LinkedBody, LinkedEvaluation, PrescribedLink, ThoraxMotion, pair_reynolds_numbers};
 pub use models::{LinkedThoraxModel, LinkedWingsModel};
 pub use outputs::LinkedOutputs;

@@ -2,6 +2,7 @@
 //! powers, energies (42, 47, 48) and momenta, link by link.
 
 use danaus_aero::WingLoad;
+use danaus_aero::body::BodyPartLoad;
 use danaus_lie::Vec3;
 
 use super::body::{LinkedBody, LinkedEvaluation, ThoraxMotion, Vec6};
@@ -15,10 +16,17 @@ pub struct LinkedOutputs {
     pub link_loads: Vec<WingLoad>,
     /// Each link's aerodynamic force in F_B, `Q_i F_i`.
     pub link_force_body: Vec<Vec3>,
-    /// Total aerodynamic force in F_I, `R sum Q_i F_i` (the right side of eq. 63).
+    /// The thorax's own load ([`LinkedBody::with_body_aerodynamics`]; zero without).
+    pub thorax_load: BodyPartLoad,
+    /// The abdomen's own load (zero without body aerodynamics), carried by the abdomen
+    /// link: its torque and power below include it.
+    pub abdomen_load: BodyPartLoad,
+    /// Total aerodynamic force in F_I, `R sum Q_i F_i` (the right side of eq. 63), the
+    /// bodies' loads included.
     pub aero_force_inertial: Vec3,
     /// Total aerodynamic moment about the thorax mass centre in F_B,
-    /// `sum (mu_i x Q_i F_i + Q_i M_i)` (the `Omega`-block of eq. 52).
+    /// `sum (mu_i x Q_i F_i + Q_i M_i)` (the `Omega`-block of eq. 52), the bodies' loads
+    /// included.
     pub aero_moment_body: Vec3,
     /// Joint torques `tau_i` (F_B) of eq. (61): what the thorax applies to link `i` for it
     /// to follow its prescribed motion.
@@ -116,6 +124,8 @@ impl LinkedBody {
         let mut out = LinkedOutputs {
             link_loads: Vec::with_capacity(n),
             link_force_body: Vec::with_capacity(n),
+            thorax_load: BodyPartLoad::ZERO,
+            abdomen_load: BodyPartLoad::ZERO,
             aero_force_inertial: Vec3::zeros(),
             aero_moment_body: Vec3::zeros(),
             joint_torques: Vec::with_capacity(n),
@@ -135,10 +145,19 @@ impl LinkedBody {
             let load = self
                 .wing_load(i, s, &acc, &li.motion)
                 .unwrap_or_else(WingLoad::zero);
-            let fq = q * load.force;
-            let qm = q * load.moment;
+            let mut fq = q * load.force;
+            let mut qm = q * load.moment;
+            let v_root = r.tr_mul(&s.x_dot) + w.cross(&body.joint);
             let qt_w = q.tr_mul(w);
             let omega_i = qt_w + wi;
+            if let Some(b) = self.abdomen_body_load(i, s, &li.motion) {
+                // The abdomen's own load, about its hinge: a rigid body's power is the
+                // same about any of its points.
+                fq += b.force_body;
+                qm += q * b.moment_hinge;
+                out.aerodynamic_power += b.force_body.dot(&v_root) + b.moment_hinge.dot(&omega_i);
+                out.abdomen_load = b;
+            }
             let omega_i_dot = q.tr_mul(wd) - wi.cross(&qt_w) + wid;
             let a_b = x_ddot_b
                 + wd.cross(&li.c)
@@ -149,14 +168,19 @@ impl LinkedBody {
             let tau = (q * body.centre_of_mass).cross(&((a_b - down_b) * body.mass))
                 + q * (jc * omega_i_dot + omega_i.cross(&(jc * omega_i)))
                 - qm;
-            let v_root = r.tr_mul(&s.x_dot) + w.cross(&body.joint);
-            out.aerodynamic_power += fq.dot(&v_root) + load.moment.dot(&omega_i);
+            out.aerodynamic_power += (q * load.force).dot(&v_root) + load.moment.dot(&omega_i);
             out.aero_force_inertial += r * fq;
             out.aero_moment_body += body.joint.cross(&fq) + qm;
             out.joint_power.push(tau.dot(&(q * wi)));
             out.joint_torques.push(tau);
             out.link_force_body.push(fq);
             out.link_loads.push(load);
+        }
+        if let Some(b) = self.thorax_body_load(s) {
+            out.aero_force_inertial += r * b.force_body;
+            out.aero_moment_body += b.moment_body;
+            out.aerodynamic_power += b.force_body.dot(&r.tr_mul(&s.x_dot)) + b.moment_body.dot(w);
+            out.thorax_load = b;
         }
         out
     }

@@ -5,7 +5,8 @@
 //! exact moments are the links' `m_i`, `nu_i`, `J_i`, so the kinetic energy and momenta
 //! can be summed over mass elements.
 
-use danaus_aero::QuasiSteadyModel;
+use danaus_aero::body::InsectBodies;
+use danaus_aero::{BodyAeroOptions, QuasiSteadyModel};
 use danaus_dynamics::integrate::{IntegratorOptions, LieOde, State, integrate};
 use danaus_dynamics::{
     DynamicsOptions, Link, LinkedBody, LinkedThoraxModel, LinkedWingsModel, PrescribedLink,
@@ -117,6 +118,22 @@ fn four_wing(options: DynamicsOptions) -> FourWing {
     }
 }
 
+/// The induced velocities (F_B, m/s) [`with_air`] gives the fore and the hind pair: of the
+/// size of the Monarch's momentum downwash, mostly along the body's +e3 (down).
+const INDUCED: [Vec3; 2] = [Vec3::new(0.2, 0.0, 0.8), Vec3::new(0.1, 0.0, 0.9)];
+
+/// The test insect with the air beyond the paper: the Monarch's thorax and abdomen as
+/// slender bodies and the frozen induced flow [`INDUCED`] on each pair.
+fn with_air(mut fw: FourWing) -> FourWing {
+    let bodies = InsectBodies::new(&Insect::monarch(), &BodyAeroOptions::default()).unwrap();
+    fw.body = fw
+        .body
+        .with_body_aerodynamics(bodies)
+        .with_induced_flow(INDUCED.to_vec())
+        .unwrap();
+    fw
+}
+
 /// Kinetic energy, linear and angular momentum (about the origin), mass centre and
 /// `sum m |v|` (the scale of the momenta) summed over the mass elements at `(t, s)`.
 fn element_sums(fw: &FourWing, t: f64, s: &ThoraxMotion) -> (f64, Vec3, Vec3, Vec3, f64) {
@@ -203,9 +220,24 @@ fn along<F: Fn(f64, &ThoraxMotion) -> T, T>(
 fn energy_balance_and_momentum_rates_by_richardson() {
     // The exact (implicit) coupling only: with `Neglect` the loads of the solve see zero
     // thorax accelerations, those of the outputs the solved ones, so no balance is exact.
-    for options in [DynamicsOptions::vacuum(), DynamicsOptions::default()] {
+    // Third: with the bodies' own loads and the induced flow, which must enter the
+    // right-hand side and the outputs alike.
+    for (options, air) in [
+        (DynamicsOptions::vacuum(), false),
+        (DynamicsOptions::default(), false),
+        (DynamicsOptions::default(), true),
+    ] {
         let aero = options.aerodynamics;
-        let fw = four_wing(options);
+        let fw = if air {
+            with_air(four_wing(options))
+        } else {
+            four_wing(options)
+        };
+        if air {
+            let s = LinkedWingsModel::thorax(&states(&fw.body.kinematics()[0], 5, 1)[0].1);
+            let b = fw.body.body_loads(0.0, &s);
+            assert!(b.thorax.force_body.norm() > 0.0 && b.abdomen.force_body.norm() > 0.0);
+        }
         let m = LinkedWingsModel::new(fw.body.clone());
         let k = fw.body.kinematics()[0].clone();
         // h = 2e-5 T: truncation (h^4 f^(5)) and round-off (eps E / h) both below 1e-9 of
@@ -248,7 +280,7 @@ fn energy_balance_and_momentum_rates_by_richardson() {
             worst_h = worst_h.max((dh - moment).norm() / (f_scale * (s.x.norm() + 0.05)));
         }
         eprintln!(
-            "aero {aero}: |dE/dt - P| / P {worst_e:.2e}, |dP/dt - F| / F {worst_p:.2e}, |dH/dt - M| / M {worst_h:.2e}"
+            "aero {aero}, bodies and induced flow {air}: |dE/dt - P| / P {worst_e:.2e}, |dP/dt - F| / F {worst_p:.2e}, |dH/dt - M| / M {worst_h:.2e}"
         );
         // Richardson's O(h^4) truncation and the round-off of the differences: 1e-7
         // relative is two orders above what h = 2e-5 T leaves.
@@ -308,7 +340,8 @@ fn free_62_conserves_momentum_in_vacuum() {
 
 #[test]
 fn symmetric_four_wing_flight_keeps_its_plane_of_symmetry() {
-    let fw = four_wing(DynamicsOptions::default());
+    // The bodies' loads and an induced flow in the plane of symmetry keep it.
+    let fw = with_air(four_wing(DynamicsOptions::default()));
     let m = LinkedWingsModel::new(fw.body.clone());
     let k = fw.body.kinematics()[0].clone();
     let th = k.thorax(0.0);
@@ -354,7 +387,7 @@ fn symmetric_four_wing_flight_keeps_its_plane_of_symmetry() {
 
 #[test]
 fn right_hand_sides_do_not_allocate() {
-    let fw = four_wing(DynamicsOptions::default());
+    let fw = with_air(four_wing(DynamicsOptions::default()));
     let k = fw.body.kinematics()[0].clone();
     let m62 = LinkedWingsModel::new(fw.body.clone());
     let m63 = LinkedThoraxModel::new(fw.body.clone(), k.clone());
@@ -370,4 +403,32 @@ fn right_hand_sides_do_not_allocate() {
         std::hint::black_box(m63.eval(t, &y63).unwrap());
     }
     assert_eq!(allocations(), before, "a right-hand side allocated");
+}
+
+#[test]
+fn the_induced_flow_is_air_moving_with_the_thorax() {
+    // A wing in the induced flow v (F_B) sees what it would in a wind R v: at any state the
+    // two bodies solve the same (62) to the bit, and a different v changes the result.
+    let fw = four_wing(DynamicsOptions::default());
+    let k = fw.body.kinematics()[0].clone();
+    for (t, y) in states(&k, 17, 4) {
+        let s = LinkedWingsModel::thorax(&y);
+        let v = Vec3::new(0.3, -0.1, 0.7);
+        let induced = fw.body.clone().with_induced_flow(vec![v, v]).unwrap();
+        let windy = four_wing(DynamicsOptions {
+            wind: (s.r * v).into(),
+            ..DynamicsOptions::default()
+        });
+        let a = induced.thorax_acceleration(t, &s).unwrap();
+        let b = windy.body.thorax_acceleration(t, &s).unwrap();
+        assert_eq!((a.x_ddot, a.omega_dot), (b.x_ddot, b.omega_dot), "t = {t}");
+        let still = fw.body.thorax_acceleration(t, &s).unwrap();
+        assert!((still.x_ddot - a.x_ddot).norm() > 1e-3, "t = {t}");
+    }
+    let e = fw
+        .body
+        .clone()
+        .with_induced_flow(vec![Vec3::zeros()])
+        .unwrap_err();
+    assert!(e.to_string().contains("induced_flow"), "{e}");
 }

@@ -1,6 +1,8 @@
 //! The construction of a [`LinkedBody`]: from its parts, validated link by link, or from
 //! an insect's wing pairs and abdomen.
 
+use danaus_aero::AeroOptions;
+
 use super::*;
 
 impl LinkedBody {
@@ -77,6 +79,7 @@ impl LinkedBody {
             }
         }
         let total_mass = thorax_mass + links.iter().map(|l| l.body.mass).sum::<f64>();
+        let abdomen_link = links.iter().position(|l| l.part == Link::Abdomen);
         Ok(Self {
             thorax_mass,
             thorax_inertia,
@@ -93,6 +96,9 @@ impl LinkedBody {
             },
             gravity: if options.gravity { gravity } else { 0.0 },
             wind: Vec3::from(options.wind),
+            bodies: None,
+            abdomen_link,
+            induced: None,
             options,
             total_mass,
         })
@@ -134,9 +140,14 @@ impl LinkedBody {
             });
         }
         let aero = if options.aerodynamics {
-            QuasiSteadyModel::for_wing_pairs(insect, &options.aero)?
+            pair_models(insect, &pair_kinematics, &options.aero)?
         } else {
             Vec::new()
+        };
+        let bodies = if options.aerodynamics && options.aero.body.enabled {
+            Some(InsectBodies::new(insect, &options.aero.body)?)
+        } else {
+            None
         };
         let has_aero = options.aerodynamics;
         let mut links = Vec::with_capacity(2 * pairs.len() + 1);
@@ -167,7 +178,7 @@ impl LinkedBody {
             part: Link::Abdomen,
             aero: None,
         });
-        Self::new(
+        let body = Self::new(
             mass.thorax_mass,
             mass.thorax_inertia,
             mass.gravity,
@@ -175,6 +186,39 @@ impl LinkedBody {
             pair_kinematics,
             aero,
             options,
-        )
+        )?;
+        Ok(match bodies {
+            Some(b) => body.with_body_aerodynamics(b),
+            None => body,
+        })
     }
+}
+
+/// The wing models of every pair ([`QuasiSteadyModel::for_wing_pairs`]), each with the
+/// options resolved against its own wing ([`AeroOptions::resolved_for_wing`], at the
+/// pair's Reynolds number on its kinematics, [`pair_reynolds_numbers`]) when they hold
+/// something to resolve.
+fn pair_models(
+    insect: &Insect,
+    pair_kinematics: &[FlightKinematics],
+    options: &AeroOptions,
+) -> Result<Vec<QuasiSteadyModel>, DynamicsError> {
+    let nu = options.body.kinematic_viscosity_for(insect);
+    let reynolds = pair_reynolds_numbers(insect, pair_kinematics, nu);
+    let pairs = insect.wing_pairs();
+    let resolved: Vec<AeroOptions> = pairs
+        .iter()
+        .zip(&reynolds)
+        .map(|(p, &re)| options.resolved_for_wing(&p.planform, re))
+        .collect();
+    if resolved.iter().all(|o| o == options) {
+        return Ok(QuasiSteadyModel::for_wing_pairs(insect, options)?);
+    }
+    // Pair k's model from its own resolved options (the per-pair `[wing_pairs.aero]`
+    // tables apply over them as always).
+    let mut models = Vec::with_capacity(pairs.len());
+    for (k, o) in resolved.iter().enumerate() {
+        models.push(QuasiSteadyModel::for_wing_pairs(insect, o)?.swap_remove(k));
+    }
+    Ok(models)
 }
