@@ -134,7 +134,17 @@ pub fn wing_pair<'a>(
     kinematics: &'a FlightKinematics,
 ) -> Result<[TetheredWing<'a>; 2]> {
     let model = QuasiSteadyModel::new(planform, air_density, options.clone())?;
-    Ok([
+    Ok(wing_pair_of(prefix, model, right_root, kinematics))
+}
+
+/// [`wing_pair`] with the pair's wing model given.
+fn wing_pair_of<'a>(
+    prefix: &str,
+    model: QuasiSteadyModel,
+    right_root: Vec3,
+    kinematics: &'a FlightKinematics,
+) -> [TetheredWing<'a>; 2] {
+    [
         TetheredWing {
             name: format!("{prefix}right"),
             side: WingSide::Right,
@@ -149,7 +159,7 @@ pub fn wing_pair<'a>(
             model,
             motion: Box::new(move |t| kinematics.left_wing(t)),
         },
-    ])
+    ]
 }
 
 /// The tethered loads of a resolved scenario (see the [module documentation](self)).
@@ -187,6 +197,10 @@ pub fn tethered_loads(resolved: &Resolved, options: &LoadsOptions) -> Result<Tet
     let times: Vec<f64> = (0..n)
         .map(|k| scenario.initial.time + period * k as f64 / n as f64)
         .collect();
+    // The wing models and Reynolds numbers of the free flight's (62)/(63), so that a
+    // tethered and a free run of a scenario fly the same wings.
+    let models = danaus_dynamics::pair_models(insect, &pair_kinematics, aero)?;
+    let reynolds = danaus_dynamics::pair_reynolds_numbers(insect, &pair_kinematics, nu);
     let mut wings = Vec::with_capacity(2 * pair_kinematics.len());
     let mut geometry = Vec::with_capacity(pair_kinematics.len());
     let mut warnings = Vec::new();
@@ -197,31 +211,16 @@ pub fn tethered_loads(resolved: &Resolved, options: &LoadsOptions) -> Result<Tet
             format!("{}_", pair.name)
         };
         let phi = move |t: f64| motion.wing_angles(WingSide::Right, t)[0].phi;
-        let (lo, hi) = times
-            .iter()
-            .map(|&t| phi(t))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-                (a.min(p), b.max(p))
-            });
         let span = pair.planform.span();
-        // The wing's Reynolds number at the mean wingtip speed 2 Phi f R (Ellington 1984).
-        let reynolds = danaus_aero::coefficients::wing_reynolds_number(
-            &pair.planform,
-            danaus_aero::coefficients::mean_tip_speed(span, hi - lo, motion.frequency()),
-            nu,
-        );
-        if let Some(w) = aero.fitted_range_warning(&pair.planform, reynolds) {
+        if let Some(w) = aero.fitted_range_warning(&pair.planform, reynolds[k]) {
             warnings.push(format!("{} pair: {w}", pair.name));
         }
-        let pair_options = aero.resolved_for_wing(&pair.planform, reynolds);
-        wings.extend(wing_pair(
+        wings.extend(wing_pair_of(
             &prefix,
-            &pair.planform,
+            models[k].clone(),
             pair.right.joint,
-            insect.air_density,
-            &pair_options,
             motion,
-        )?);
+        ));
         geometry.push(induced::PairGeometry {
             name: pair.name.clone(),
             wings: [2 * k, 2 * k + 1],
@@ -245,7 +244,7 @@ pub fn tethered_loads(resolved: &Resolved, options: &LoadsOptions) -> Result<Tet
         ),
     };
     let bodies = if aero.body.enabled {
-        Some(HeldBodies::new(insect, kinematics, insect.air_density, nu)?)
+        Some(HeldBodies::new(insect, kinematics, &aero.body)?)
     } else {
         None
     };

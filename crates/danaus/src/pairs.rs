@@ -80,16 +80,49 @@ pub fn require_one_pair(resolved: &Resolved, what: &str) -> Result<()> {
 }
 
 /// The linked body of a resolved scenario: every pair on its kinematics, the abdomen on
-/// the first pair's, the scenario's dynamics options.
+/// the first pair's, the scenario's dynamics options (the bodies' own loads with
+/// `[dynamics.aero.body] enabled`). With `[dynamics.aero.induced] enabled` every pair
+/// flies in the frozen wake of [`frozen_inflow`].
 ///
 /// # Errors
-/// A bad `[pair_kinematics]` entry, options or a morphology the dynamics reject.
+/// A bad `[pair_kinematics]` entry, options or a morphology the dynamics reject, or an
+/// induced flow that does not converge.
 pub fn linked_body(resolved: &Resolved) -> Result<LinkedBody> {
-    Ok(LinkedBody::from_insect(
+    let body = LinkedBody::from_insect(
         &resolved.insect,
         resolved.pair_kinematics()?,
         resolved.scenario.dynamics.clone(),
-    )?)
+    )?;
+    let d = &resolved.scenario.dynamics;
+    if !(d.aerodynamics && d.aero.induced.enabled) {
+        return Ok(body);
+    }
+    Ok(body.with_induced_flow(frozen_inflow(resolved)?)?)
+}
+
+/// The induced flow a free flight holds (`docs/aerodynamics.md`, "The wake in free
+/// flight"): per wing pair, the momentum solution of the tethered wingbeat at the
+/// scenario's start ([`crate::loads::tethered_loads`] at the `[initial]` velocity and
+/// attitude, the fore wake included for a hind pair), turned into `F_B` with the start
+/// attitude `R_0`, `v_b = R_0^T (v_i + v_wake)`: a frozen wake that turns with the
+/// thorax.
+///
+/// # Errors
+/// As [`crate::loads::tethered_loads`].
+pub fn frozen_inflow(resolved: &Resolved) -> Result<Vec<Vec3>> {
+    let scenario = &resolved.scenario;
+    let (attitude, _) = scenario.initial.thorax_start(&resolved.kinematics)?;
+    let options = crate::loads::LoadsOptions::for_scenario(scenario, 1, false)?;
+    let run = crate::loads::tethered_loads(resolved, &options)?;
+    let pairs = run.summary.induced.map(|i| i.pairs).unwrap_or_default();
+    Ok(pairs
+        .iter()
+        .map(|p| {
+            attitude.tr_mul(
+                &(Vec3::from(p.induced_velocity_mps) + Vec3::from(p.fore_wake_mps)),
+            )
+        })
+        .collect())
 }
 
 /// Integrates a resolved scenario on every wing pair with model (62) or (63) and hands each

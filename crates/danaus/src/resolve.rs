@@ -218,12 +218,57 @@ impl Resolved {
     /// # Errors
     /// Options or a morphology the dynamics reject; an insect with several wing pairs
     /// ([`crate::pairs::require_one_pair`]: [`crate::pairs`] runs those).
+    ///
+    /// The wing model's options are resolved against the wing
+    /// ([`danaus_dynamics::pair_models`]). The bodies' own loads and the induced flow of
+    /// the `extended` profile are carried by the linked (62)/(63) of [`crate::pairs`]
+    /// only: with either on this is [`Error::Scenario`] naming the keys.
     pub fn multibody(&self) -> Result<Multibody> {
         crate::pairs::require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
-        Ok(Multibody::new(
-            &self.insect,
-            self.scenario.dynamics.clone(),
+        let dynamics = &self.scenario.dynamics;
+        if let Some(keys) = self.linked_only_terms() {
+            return Err(Error::Scenario {
+                origin: self.scenario.display_name().to_string(),
+                message: format!(
+                    "{keys} (the `extended` profile's) are carried by `simulate` with models \
+                     prescribed-wings (62) and prescribed-thorax (63), and by `loads`; the \
+                     full model (57) and the analyses built on it (trim, floquet, fly, \
+                     sweeps, the abdomen study) do not have them yet: set them to false to \
+                     run those with the rest of the profile"
+                ),
+            });
+        }
+        let aero = if dynamics.aerodynamics {
+            let mut models = danaus_dynamics::pair_models(
+                &self.insect,
+                &self.pair_kinematics()?,
+                &dynamics.aero,
+            )?;
+            Some(models.swap_remove(0))
+        } else {
+            None
+        };
+        Ok(Multibody::from_parts(
+            self.insect.mass_model(),
+            aero,
+            dynamics.clone(),
         )?)
+    }
+
+    /// The keys of the aerodynamic terms that only the linked (62)/(63) carry
+    /// ([`crate::pairs`]), when any is on: `[dynamics.aero.body] enabled`,
+    /// `[dynamics.aero.induced] enabled`.
+    pub fn linked_only_terms(&self) -> Option<String> {
+        let d = &self.scenario.dynamics;
+        let keys: Vec<&str> = [
+            (d.aero.body.enabled, "[dynamics.aero.body] enabled"),
+            (d.aero.induced.enabled, "[dynamics.aero.induced] enabled"),
+        ]
+        .into_iter()
+        .filter(|(on, _)| d.aerodynamics && *on)
+        .map(|(_, k)| k)
+        .collect();
+        (!keys.is_empty()).then(|| keys.join(" and "))
     }
 
     /// The run of danaus-dynamics for `body` (from [`Self::multibody`]).

@@ -220,7 +220,9 @@ pub fn simulate_streaming(
     progress: Progress<'_>,
     on_sample: &mut dyn FnMut(&Sample),
 ) -> Result<RunStats> {
-    if resolved.insect.wing_pair_count() > 1 {
+    if resolved.insect.wing_pair_count() > 1
+        || (resolved.linked_only_terms().is_some() && resolved.scenario.model != ModelKind::Full)
+    {
         return crate::pairs::simulate_pairs_streaming(resolved, progress, on_sample);
     }
     let times = resolved.output_times();

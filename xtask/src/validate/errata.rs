@@ -160,7 +160,7 @@ pub struct ErrataImpact {
     pub fig12: Vec<ErrataRow>,
 }
 
-fn row(
+pub(super) fn row(
     case: &str,
     traj: &Trajectory,
     measured: &FlightSummary,

@@ -26,6 +26,7 @@ use crate::workspace_root;
 
 mod checks;
 pub mod errata;
+pub mod profiles;
 mod report;
 
 use checks::checks;
@@ -228,6 +229,8 @@ pub fn run(trial: Option<PathBuf>, out: Option<PathBuf>) -> Result<bool, XtaskEr
         measured: None,
     };
     let errata_impact = errata::errata_impact(&base, &measured)?;
+    // What each term of the `extended` aerodynamics does to the same run.
+    let profile_impact = profiles::profile_impact(&base, &measured)?;
 
     // The abdomen study (Fig. 13): danaus-analysis' study on the fitted kinematics from
     // the trial's initial condition, model (63), 50 wingbeats, the last 10 averaged.
@@ -332,10 +335,11 @@ pub fn run(trial: Option<PathBuf>, out: Option<PathBuf>) -> Result<bool, XtaskEr
         "checks": checks,
         "all_pass": checks.iter().all(|c| c.pass),
         "errata_impact": errata_impact,
+        "profile_impact": profile_impact,
     });
     let mut flat = serde_json::to_value(&metrics)?;
     if let (Some(obj), Some(extra)) = (flat.as_object_mut(), json.as_object()) {
-        for key in ["checks", "all_pass", "errata_impact"] {
+        for key in ["checks", "all_pass", "errata_impact", "profile_impact"] {
             obj.insert(key.into(), extra[key].clone());
         }
     }
@@ -364,6 +368,9 @@ pub fn run(trial: Option<PathBuf>, out: Option<PathBuf>) -> Result<bool, XtaskEr
     println!();
     println!("The paper's Fig. 12 start, as written and as run:");
     print!("{}", errata::errata_table(&errata_impact.fig12).render());
+    println!();
+    println!("The aerodynamic profiles on the trial run (each extended term alone and removed):");
+    print!("{}", errata::errata_table(&profile_impact).render());
     println!();
     println!("report: {}", out.join("report.md").display());
     println!("metrics: {}", out.join("metrics.json").display());

@@ -42,6 +42,8 @@ mod body;
 mod models;
 mod outputs;
 
-pub use body::{LinkedBody, LinkedEvaluation, PrescribedLink, ThoraxMotion, pair_reynolds_numbers};
+pub use body::{
+    LinkedBody, LinkedEvaluation, PrescribedLink, ThoraxMotion, pair_models, pair_reynolds_numbers,
+};
 pub use models::{LinkedThoraxModel, LinkedWingsModel};
 pub use outputs::LinkedOutputs;

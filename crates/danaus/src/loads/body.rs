@@ -17,7 +17,8 @@
 //! bodies see the free stream only: the wings' induced flow is not added to them (the
 //! wake's path past the body is outside momentum theory).
 
-use danaus_aero::body::SlenderBody;
+use danaus_aero::body::{BodyMotion, InsectBodies};
+use danaus_aero::BodyAeroOptions;
 use danaus_kinematics::{AttitudeMotion, FlightKinematics};
 use danaus_lie::{Mat3, Vec3};
 use danaus_morphology::Insect;
@@ -28,45 +29,34 @@ use crate::error::Result;
 /// The body names in the outputs, in the order of [`HeldBodies::instant`].
 pub const BODY_NAMES: [&str; 2] = ["thorax", "abdomen"];
 
-/// The two bodies of a held insect and what their loads need.
+/// The two bodies of a held insect ([`InsectBodies`], the same as in free flight) and the
+/// abdomen's joint motion.
 pub struct HeldBodies<'a> {
-    thorax: SlenderBody,
-    abdomen: SlenderBody,
-    joint: Vec3,
-    half_abdomen: f64,
-    rho: f64,
-    nu: f64,
+    bodies: InsectBodies,
     abdomen_motion: Box<dyn Fn(f64) -> AttitudeMotion + Send + Sync + 'a>,
 }
 
 impl std::fmt::Debug for HeldBodies<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("HeldBodies")
-            .field("thorax", &self.thorax)
-            .field("abdomen", &self.abdomen)
+            .field("bodies", &self.bodies)
             .finish_non_exhaustive()
     }
 }
 
 impl<'a> HeldBodies<'a> {
-    /// The thorax and abdomen of `insect` on `kinematics`' abdomen law, in air of density
-    /// `rho` and kinematic viscosity `nu`.
+    /// The thorax and abdomen of `insect` on `kinematics`' abdomen law, in the insect's
+    /// air with the viscosity of `options`.
     ///
     /// # Errors
-    /// [`crate::Error::Aero`] for a body the aerodynamics refuses.
+    /// [`crate::Error::Aero`] for a body or viscosity the aerodynamics refuses.
     pub fn new(
         insect: &Insect,
         kinematics: &'a FlightKinematics,
-        rho: f64,
-        nu: f64,
+        options: &BodyAeroOptions,
     ) -> Result<Self> {
         Ok(Self {
-            thorax: SlenderBody::thorax(insect)?,
-            abdomen: SlenderBody::abdomen(insect)?,
-            joint: insect.abdomen_joint(),
-            half_abdomen: 0.5 * insect.abdomen_length(),
-            rho,
-            nu,
+            bodies: InsectBodies::new(insect, options)?,
             abdomen_motion: Box::new(move |t| kinematics.abdomen(t)),
         })
     }
@@ -74,30 +64,19 @@ impl<'a> HeldBodies<'a> {
     /// The loads of the thorax and the abdomen at `t` for the held attitude `r`, velocity
     /// `velocity` and wind `wind` (`F_I`), in SI units (see the module documentation).
     pub fn instant(&self, r: &Mat3, velocity: &Vec3, wind: &Vec3, t: f64) -> [TermInstant; 2] {
-        let air_b = r.transpose() * (wind - velocity);
-        let v_b = r.transpose() * velocity;
-        let thorax = self.thorax.load(&air_b, self.rho, self.nu);
-        let thorax = TermInstant {
-            force_body: thorax.force,
-            moment_body: thorax.moment,
-            power: -thorax.force.dot(&v_b),
-        };
         let a = (self.abdomen_motion)(t);
-        let q = a.attitude;
-        let local = Vec3::new(-self.half_abdomen, 0.0, 0.0);
-        let spin = a.angular_velocity.cross(&local);
-        let air_a = q.transpose() * air_b - spin;
-        let load = self
-            .abdomen
-            .load_rotating(&air_a, &a.angular_velocity, self.rho, self.nu);
-        let centre = self.joint + q * local;
-        let force_body = q * load.force;
-        let v_centre = q.transpose() * v_b + spin;
-        let abdomen = TermInstant {
-            force_body,
-            moment_body: centre.cross(&force_body) + q * load.moment,
-            power: -(load.force.dot(&v_centre) + load.moment.dot(&a.angular_velocity)),
+        let motion = BodyMotion {
+            attitude: *r,
+            velocity: *velocity,
+            angular_velocity: Vec3::zeros(),
+            abdomen_attitude: a.attitude,
+            abdomen_angular_velocity: a.angular_velocity,
         };
-        [thorax, abdomen]
+        let loads = self.bodies.loads(&motion, wind);
+        [loads.thorax, loads.abdomen].map(|b| TermInstant {
+            force_body: b.force_body,
+            moment_body: b.moment_body,
+            power: b.power_to_air,
+        })
     }
 }

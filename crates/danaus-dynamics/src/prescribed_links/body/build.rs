@@ -197,8 +197,12 @@ impl LinkedBody {
 /// The wing models of every pair ([`QuasiSteadyModel::for_wing_pairs`]), each with the
 /// options resolved against its own wing ([`AeroOptions::resolved_for_wing`], at the
 /// pair's Reynolds number on its kinematics, [`pair_reynolds_numbers`]) when they hold
-/// something to resolve.
-fn pair_models(
+/// something to resolve: the models of [`LinkedBody::from_insect`], and of a
+/// [`crate::Multibody`] built with [`crate::Multibody::from_parts`].
+///
+/// # Errors
+/// The wing models' errors.
+pub fn pair_models(
     insect: &Insect,
     pair_kinematics: &[FlightKinematics],
     options: &AeroOptions,

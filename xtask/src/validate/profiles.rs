@@ -1,0 +1,97 @@
+//! The aerodynamic-profile table: what each term of the `extended` profile does to the
+//! trial run, alone over the paper's model and removed from the whole profile
+//! (`docs/aerodynamics.md`, "Effect on the recorded flight").
+//!
+//! The terms: the momentum induced flow (a frozen wake, `danaus::pairs::frozen_inflow`),
+//! the thorax's and abdomen's own loads, and the first-principles (lifting-line and
+//! leading-edge suction) coefficients in place of the Sane-Dickinson fit.
+
+use danaus::aero::{AeroOptions, AeroProfile, CoefficientModel};
+use danaus::simulate::{FlightSummary, Trajectory};
+use danaus::Resolved;
+use rayon::prelude::*;
+
+use super::errata::{ErrataRow, row};
+use crate::error::XtaskError;
+
+/// One term of the `extended` profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Term {
+    /// `[aero.induced]`.
+    Induced,
+    /// `[aero.body]`.
+    Bodies,
+    /// `coefficients = lifting-line`.
+    Coefficients,
+}
+
+impl Term {
+    /// The three, in the order of the table.
+    pub const ALL: [Term; 3] = [Term::Induced, Term::Bodies, Term::Coefficients];
+
+    /// The row label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Term::Induced => "the induced flow (frozen momentum wake)",
+            Term::Bodies => "the thorax's and abdomen's own loads",
+            Term::Coefficients => "lifting-line coefficients (for Sane-Dickinson)",
+        }
+    }
+
+    /// Sets the term in `to` to its value in `from`.
+    fn copy(self, from: &AeroOptions, to: &mut AeroOptions) {
+        match self {
+            Term::Induced => to.induced = from.induced,
+            Term::Bodies => to.body = from.body,
+            Term::Coefficients => to.coefficients = from.coefficients.clone(),
+        }
+    }
+}
+
+/// Runs the table on the validation's trial run `base` (paper profile) against the
+/// measured means: the paper, `extended`, each term alone over the paper, the profile
+/// without each term. The excess explained is relative to the paper's row.
+///
+/// # Errors
+/// A failing simulation (or induced-flow fixed point).
+pub fn profile_impact(
+    base: &Resolved,
+    measured: &FlightSummary,
+) -> Result<Vec<ErrataRow>, XtaskError> {
+    let paper = AeroProfile::Paper.options();
+    let extended = AeroProfile::Extended.options();
+    let with = |aero: AeroOptions| {
+        let mut r = base.clone();
+        r.scenario.dynamics.aero = aero;
+        r
+    };
+    let mut cases = vec![
+        ("paper".to_string(), with(paper.clone())),
+        ("extended".to_string(), with(extended.clone())),
+    ];
+    for t in Term::ALL {
+        let mut o = paper.clone();
+        t.copy(&extended, &mut o);
+        cases.push((format!("paper + {}", t.label()), with(o)));
+    }
+    for t in Term::ALL {
+        let mut o = extended.clone();
+        t.copy(&paper, &mut o);
+        cases.push((format!("extended - {}", t.label()), with(o)));
+    }
+    debug_assert!(matches!(
+        extended.coefficients,
+        CoefficientModel::LiftingLine(_)
+    ));
+    let trajectories: Vec<Trajectory> = cases
+        .par_iter()
+        .map(|(_, r)| danaus::simulate::simulate_resolved(r, &mut |_| {}))
+        .collect::<danaus::Result<_>>()?;
+    let first = row(&cases[0].0, &trajectories[0], measured, None);
+    let base_ratios = Some((first.forward_speed_ratio, first.climb_rate_ratio));
+    let mut rows = vec![first];
+    for (c, t) in cases.iter().zip(&trajectories).skip(1) {
+        rows.push(row(&c.0, t, measured, base_ratios));
+    }
+    Ok(rows)
+}
