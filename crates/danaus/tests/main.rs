@@ -8,6 +8,7 @@ mod suite {
     mod cli_rundir;
     mod control_cli;
     mod embedded_data;
+    mod extended_flight;
     mod fixes;
     mod full_control;
     mod full_fly;

@@ -1,0 +1,95 @@
+//! Free flight with the `extended` aerodynamics (issue 20): the bodies' loads and the
+//! frozen induced flow ride on the linked (62)/(63); the coefficients alone fly the same
+//! on both implementations of (62)/(63); the analyses on the one-pair multibody refuse
+//! the terms they do not carry, naming the keys.
+
+use danaus::lie::Vec3;
+use danaus::loads::{LoadsOptions, tethered_loads};
+use danaus::species::with_profile;
+use danaus::{Duration, ModelKind, Scenario};
+
+fn extended(model: ModelKind, wingbeats: f64) -> Scenario {
+    let mut s = Scenario::monarch_default();
+    s.dynamics.aero = with_profile(&s, "extended").unwrap();
+    s.model = model;
+    s.duration = Duration::Wingbeats(wingbeats);
+    s.output.samples_per_wingbeat = 40;
+    s
+}
+
+/// The frozen wake is the air pushed opposite to each pair's mean force (momentum
+/// theory), held in the body frame: in `F_I` at the start it is antiparallel to the
+/// tethered mean force of the wings at the start, and the run flies in it.
+#[test]
+fn the_frozen_wake_opposes_the_start_force_and_the_run_flies_in_it() {
+    let s = extended(ModelKind::PrescribedThorax, 1.0);
+    let resolved = s.resolve().unwrap();
+    let v_b = danaus::pairs::frozen_inflow(&resolved).unwrap();
+    assert_eq!(v_b.len(), 1);
+    let (r0, _) = s.initial.thorax_start(&resolved.kinematics).unwrap();
+    let o = LoadsOptions::for_scenario(&s, 1, false).unwrap();
+    let tethered = tethered_loads(&resolved, &o).unwrap().summary;
+    // The wings' force (the bodies' own drag is not the disc's).
+    let f: Vec3 = tethered
+        .per_wing
+        .iter()
+        .map(|w| Vec3::from(w.mean_force_inertial_N))
+        .sum();
+    let v = r0 * v_b[0];
+    let cos = -v.dot(&f) / (v.norm() * f.norm());
+    assert!(v.norm() > 0.05, "|v_i| = {}", v.norm());
+    // The momentum balance's direction, to its solver tolerance.
+    assert!((1.0 - cos).abs() < 1e-9, "cos = {cos}");
+    let with = danaus::simulate::simulate(&s).unwrap();
+    let mut dry = s.clone();
+    dry.dynamics.aero.induced.enabled = false;
+    let without = danaus::simulate::simulate(&dry).unwrap();
+    let (a, b) = (with.samples.last().unwrap(), without.samples.last().unwrap());
+    assert!((a.position - b.position).norm() > 1e-4, "the wake changed nothing");
+}
+
+/// With the bodies and the wake off, `extended` is the lifting-line coefficients alone,
+/// which the one-pair multibody carries too: its (63) and (62) and the linked body's fly
+/// the same path, to the integrators' tolerance (two implementations of the same rows of
+/// (57), and the one resolution of the coefficients per pair).
+#[test]
+fn the_coefficients_alone_fly_the_same_on_both_implementations() {
+    for model in [ModelKind::PrescribedThorax, ModelKind::PrescribedWings] {
+        let mut s = extended(model, 0.5);
+        s.dynamics.aero.body.enabled = false;
+        s.dynamics.aero.induced.enabled = false;
+        let resolved = s.resolve().unwrap();
+        let multibody = danaus::simulate::simulate_resolved(&resolved, &mut |_| {}).unwrap();
+        let mut linked = Vec::new();
+        danaus::pairs::simulate_linked(&resolved, &mut |_| {}, &mut |x, _| linked.push(*x))
+            .unwrap();
+        assert_eq!(linked.len(), multibody.samples.len());
+        let mut paper = s.clone();
+        paper.dynamics.aero = danaus::aero::AeroOptions::default();
+        let p = danaus::simulate::simulate(&paper).unwrap();
+        let (mut gap, mut moved) = (0.0f64, 0.0f64);
+        for ((a, b), c) in multibody.samples.iter().zip(&linked).zip(&p.samples) {
+            gap = gap.max((a.position - b.position).norm());
+            moved = moved.max((a.position - c.position).norm());
+        }
+        // rtol 1e-8 over half a wingbeat of ~0.1 m: the two agree far below the
+        // coefficients' own effect on the path.
+        assert!(gap < 1e-7, "{model:?}: {gap:e}");
+        assert!(moved > 1e3 * gap, "{model:?}: the coefficients changed nothing");
+    }
+}
+
+#[test]
+fn the_multibody_analyses_refuse_the_terms_they_do_not_carry() {
+    let s = extended(ModelKind::Full, 0.25);
+    let e = danaus::simulate::simulate(&s).unwrap_err().to_string();
+    assert!(
+        e.contains("[dynamics.aero.body] enabled") && e.contains("[dynamics.aero.induced] enabled"),
+        "{e}"
+    );
+    assert!(!e.contains('\n'), "one line: {e}");
+    let mut only_body = extended(ModelKind::PrescribedThorax, 0.25);
+    only_body.dynamics.aero.induced.enabled = false;
+    let e = only_body.resolve().unwrap().multibody().unwrap_err().to_string();
+    assert!(e.contains("[dynamics.aero.body] enabled") && !e.contains("induced"), "{e}");
+}
