@@ -3,7 +3,9 @@
 //! abdomen (`PrescribedWingsModel` / `PrescribedThoraxModel` against `LinkedWingsModel` /
 //! `LinkedThoraxModel` on the same links), and the linked models on the four-winged test
 //! insect (`data/species/dragonfly_like.toml`, both pairs on the paper's kinematics), with
-//! the default aerodynamics and implicit acceleration coupling.
+//! the default aerodynamics and implicit acceleration coupling; and the Monarch's linked
+//! (62) with the `extended` aerodynamics (lifting-line coefficients, the bodies' loads and
+//! an induced flow), the 1.5x budget over `paper`.
 
 use std::hint::black_box;
 
@@ -13,6 +15,7 @@ use danaus_dynamics::{
     DynamicsOptions, LinkedBody, LinkedThoraxModel, LinkedWingsModel, Multibody,
     PrescribedThoraxModel, PrescribedWingsModel,
 };
+use danaus_aero::AeroProfile;
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 use danaus_morphology::Insect;
@@ -46,6 +49,19 @@ fn rhs_pairs(c: &mut Criterion) {
     });
     let m = LinkedWingsModel::new(linked.clone());
     c.bench_function("rhs_62_monarch_linked", |b| {
+        b.iter(|| m.eval(black_box(0.013), black_box(&y62)).unwrap())
+    });
+    let extended = DynamicsOptions {
+        aero: AeroProfile::Extended.options(),
+        ..DynamicsOptions::default()
+    };
+    let linked_extended = LinkedBody::from_insect(&monarch, vec![k.clone()], extended.clone())
+        .unwrap()
+        .with_induced_flow(vec![Vec3::new(-0.1, 0.0, 0.25)])
+        .unwrap();
+    assert!(linked_extended.has_body_aerodynamics());
+    let m = LinkedWingsModel::new(linked_extended);
+    c.bench_function("rhs_62_monarch_linked_extended", |b| {
         b.iter(|| m.eval(black_box(0.013), black_box(&y62)).unwrap())
     });
     let m = LinkedWingsModel::new(four_wing.clone());

@@ -124,12 +124,13 @@ pub fn add_floquet(
     Ok(())
 }
 
-/// The default natural frequency of the full model's joint feedback (Hz): about 12 times
-/// the Monarch's wingbeat frequency, where the multipliers are within 3 % of those of (62).
-pub const DEFAULT_JOINT_FREQUENCY_HZ: f64 = 120.0;
+/// The default natural frequency of the full model's joint feedback (Hz): the one joint
+/// driver's default, [`danaus_dynamics::JointGains::DEFAULT_FREQUENCY_HZ`].
+pub const DEFAULT_JOINT_FREQUENCY_HZ: f64 = danaus_dynamics::JointGains::DEFAULT_FREQUENCY_HZ;
 
-/// The default damping ratio `zeta` of the full model's joint feedback.
-pub const DEFAULT_JOINT_DAMPING: f64 = 0.7;
+/// The default damping ratio `zeta` of the full model's joint feedback,
+/// [`danaus_dynamics::JointGains::DEFAULT_DAMPING_RATIO`].
+pub const DEFAULT_JOINT_DAMPING: f64 = danaus_dynamics::JointGains::DEFAULT_DAMPING_RATIO;
 
 /// The joint feedback of the Floquet analysis of `model` from the options given
 /// (`--joint-frequency`, `--joint-damping`; `None`: not given): for the full model (57)

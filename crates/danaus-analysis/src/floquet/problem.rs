@@ -121,7 +121,8 @@ pub struct FloquetOptions {
     /// and shows how the interpolation error of the torques grows or decays.
     pub convergence_wingbeats: usize,
     /// Full model (57) only: joint feedback about the prescribed kinematics (default:
-    /// none, open-loop torques).
+    /// [`JointFeedback::default`], the one joint driver's 120 Hz and `zeta = 0.7`; a zero
+    /// frequency is the open-loop torques).
     pub joint_feedback: JointFeedback,
     /// Full model (57) only: the periodic spline of the (61) torques has `2 n` nodes per
     /// period, `n` this (default 2048; the spline on `n` nodes gives the error estimate).

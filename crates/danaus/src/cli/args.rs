@@ -444,6 +444,6 @@ pub enum Command {
     },
 }
 
-/// The default joint-feedback frequency of `floquet --model full` (Hz): about 12 times the
-/// Monarch's wingbeat frequency, where the multipliers are within 3 % of those of (62).
+/// The default joint-feedback frequency of `floquet --model full` (Hz), the joint driver's
+/// ([`danaus_dynamics::JointGains::DEFAULT_FREQUENCY_HZ`]).
 pub const DEFAULT_JOINT_FREQUENCY_HZ: f64 = crate::analysis::DEFAULT_JOINT_FREQUENCY_HZ;
