@@ -95,7 +95,7 @@ pub use coefficients::{
 };
 pub use error::AeroError;
 pub use induced::{
-    ActuatorDisc, DynamicInflow, InducedFlowOptions, InflowSolution, induced_power,
+    ActuatorDisc, DynamicInflow, FreeFlightWake, InducedFlowOptions, InflowSolution, induced_power,
     momentum_inflow, tandem_wake,
 };
 pub use model::QuasiSteadyModel;

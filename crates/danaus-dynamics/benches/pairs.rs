@@ -10,12 +10,12 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use danaus_aero::AeroProfile;
 use danaus_dynamics::integrate::LieOde;
 use danaus_dynamics::{
     DynamicsOptions, LinkedBody, LinkedThoraxModel, LinkedWingsModel, Multibody,
     PrescribedThoraxModel, PrescribedWingsModel,
 };
-use danaus_aero::AeroProfile;
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 use danaus_morphology::Insect;

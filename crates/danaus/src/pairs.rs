@@ -20,10 +20,10 @@
 
 use std::time::Instant;
 
-use danaus_dynamics::integrate::{State, integrate_observed};
+use danaus_dynamics::integrate::{LieOde, State, Stats, integrate_observed};
 use danaus_dynamics::{
-    LinkedBody, LinkedEvaluation, LinkedOutputs, LinkedThoraxModel, LinkedWingsModel, ModelKind,
-    StartState,
+    DynamicsError, LinkedBody, LinkedEvaluation, LinkedOutputs, LinkedThoraxModel,
+    LinkedWingsModel, ModelKind, StartState,
 };
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Mat3, Vec3, WingSide};
@@ -31,6 +31,10 @@ use danaus_lie::{Mat3, Vec3, WingSide};
 use crate::error::{Error, Result};
 use crate::resolve::Resolved;
 use crate::simulate::{Progress, RunStats, Sample};
+
+mod wake;
+
+pub use wake::{INFLOW_STEPS_PER_WINGBEAT, WAKE_AVERAGING_INSTANTS, Wake};
 
 /// The typed error of model (57) on an insect with `pairs` wing pairs, naming why.
 pub fn full_model_error(resolved: &Resolved) -> Error {
@@ -93,36 +97,35 @@ pub fn linked_body(resolved: &Resolved) -> Result<LinkedBody> {
         resolved.pair_kinematics()?,
         resolved.scenario.dynamics.clone(),
     )?;
-    let d = &resolved.scenario.dynamics;
-    if !(d.aerodynamics && d.aero.induced.enabled) {
-        return Ok(body);
+    match start_wake(resolved)? {
+        Some(wake) => Ok(body.with_induced_flow(wake.induced())?),
+        None => Ok(body),
     }
-    Ok(body.with_induced_flow(frozen_inflow(resolved)?)?)
 }
 
-/// The induced flow a free flight holds (`docs/aerodynamics.md`, "The wake in free
+/// The wake a free flight starts in ([`Wake::start`]) when the scenario's aerodynamics
+/// have the induced flow on; `None` otherwise.
+///
+/// # Errors
+/// As [`Wake::start`].
+pub fn start_wake(resolved: &Resolved) -> Result<Option<Wake>> {
+    let d = &resolved.scenario.dynamics;
+    if !(d.aerodynamics && d.aero.induced.enabled) {
+        return Ok(None);
+    }
+    Ok(Some(Wake::start(resolved)?))
+}
+
+/// The induced flow a free flight starts in (`docs/aerodynamics.md`, "The wake in free
 /// flight"): per wing pair, the momentum solution of the tethered wingbeat at the
 /// scenario's start ([`crate::loads::tethered_loads`] at the `[initial]` velocity and
 /// attitude, the fore wake included for a hind pair), turned into `F_B` with the start
-/// attitude `R_0`, `v_b = R_0^T (v_i + v_wake)`: a frozen wake that turns with the
-/// thorax.
+/// attitude `R_0`, `v_b = R_0^T (v_i + v_wake)` ([`Wake::induced`] of [`Wake::start`]).
 ///
 /// # Errors
 /// As [`crate::loads::tethered_loads`].
 pub fn frozen_inflow(resolved: &Resolved) -> Result<Vec<Vec3>> {
-    let scenario = &resolved.scenario;
-    let (attitude, _) = scenario.initial.thorax_start(&resolved.kinematics)?;
-    let options = crate::loads::LoadsOptions::for_scenario(scenario, 1, false)?;
-    let run = crate::loads::tethered_loads(resolved, &options)?;
-    let pairs = run.summary.induced.map(|i| i.pairs).unwrap_or_default();
-    Ok(pairs
-        .iter()
-        .map(|p| {
-            attitude.tr_mul(
-                &(Vec3::from(p.induced_velocity_mps) + Vec3::from(p.fore_wake_mps)),
-            )
-        })
-        .collect())
+    Ok(Wake::start(resolved)?.induced())
 }
 
 /// Integrates a resolved scenario on every wing pair with model (62) or (63) and hands each
@@ -153,57 +156,48 @@ pub fn simulate_linked(
     if kind == ModelKind::Full {
         return Err(full_model_error(resolved));
     }
-    let body = linked_body(resolved)?;
+    let body = LinkedBody::from_insect(
+        &resolved.insect,
+        resolved.pair_kinematics()?,
+        resolved.scenario.dynamics.clone(),
+    )?;
+    let wake = start_wake(resolved)?;
     let initial = &resolved.scenario.initial;
     initial.validate()?;
     let k = &resolved.kinematics;
     let times = resolved.output_times();
     let t0 = initial.time;
     let t_end = *times.last().unwrap_or(&t0);
-    let options = resolved.integrator();
     let start = Instant::now();
     let mut failed: Option<Error> = None;
-    let mut emit = |e: std::result::Result<LinkedEvaluation, danaus_dynamics::DynamicsError>| {
-        if failed.is_some() {
-            return;
-        }
-        match e {
-            Ok(e) => {
-                let o = body.outputs(&e);
-                on_sample(&sample(&e, &o, k, &body), &o);
-                if t_end > t0 {
-                    progress((e.t - t0) / (t_end - t0));
-                }
-            }
-            Err(err) => failed = Some(err.into()),
+    let mut emit = |body: &LinkedBody, e: LinkedEvaluation| {
+        let o = body.outputs(&e);
+        on_sample(&sample(&e, &o, k, body), &o);
+        if t_end > t0 {
+            progress((e.t - t0) / (t_end - t0));
         }
     };
+    let flight = Flight {
+        body,
+        wake,
+        wind: Vec3::from(resolved.scenario.dynamics.wind),
+        period: k.period(),
+        t0,
+        times: &times,
+        options: resolved.integrator(),
+    };
     let stats = match initial.start_state(kind, k)? {
-        StartState::PrescribedThorax(y0) => {
-            let model = LinkedThoraxModel::new(body.clone(), k);
-            integrate_observed(
-                &model,
-                t0,
-                &y0,
-                &times,
-                options,
-                &mut |t, y: &State<0, 6>| emit(model.evaluate(t, y)),
-            )
-        }
+        StartState::PrescribedThorax(y0) => flight.fly(
+            &|b| LinkedThoraxModel::new(b, k),
+            &y0,
+            &mut emit,
+            &mut failed,
+        ),
         StartState::PrescribedWings(y0) => {
-            let model = LinkedWingsModel::new(body.clone());
-            integrate_observed(
-                &model,
-                t0,
-                &y0,
-                &times,
-                options,
-                &mut |t, y: &State<1, 9>| emit(model.evaluate(t, y)),
-            )
+            flight.fly(&LinkedWingsModel::new, &y0, &mut emit, &mut failed)
         }
         StartState::Full(_) => return Err(full_model_error(resolved)),
-    }
-    .map_err(danaus_dynamics::DynamicsError::from)?;
+    }?;
     if let Some(e) = failed {
         return Err(e);
     }
@@ -211,6 +205,174 @@ pub fn simulate_linked(
         stats,
         wall_time: start.elapsed().as_secs_f64(),
     })
+}
+
+/// A linked right-hand side (62) or (63) and its evaluation at a state.
+trait LinkedRhs<const K: usize, const M: usize>: LieOde<K, M> {
+    fn evaluate_at(
+        &self,
+        t: f64,
+        y: &State<K, M>,
+    ) -> std::result::Result<LinkedEvaluation, DynamicsError>;
+}
+
+impl LinkedRhs<0, 6> for LinkedThoraxModel<&FlightKinematics> {
+    fn evaluate_at(
+        &self,
+        t: f64,
+        y: &State<0, 6>,
+    ) -> std::result::Result<LinkedEvaluation, DynamicsError> {
+        self.evaluate(t, y)
+    }
+}
+
+impl LinkedRhs<1, 9> for LinkedWingsModel {
+    fn evaluate_at(
+        &self,
+        t: f64,
+        y: &State<1, 9>,
+    ) -> std::result::Result<LinkedEvaluation, DynamicsError> {
+        self.evaluate(t, y)
+    }
+}
+
+/// The evaluation at `(t, y)`, or `None` with the first error kept in `failed` (the
+/// integration's observer cannot return one).
+fn evaluated<const K: usize, const M: usize, O: LinkedRhs<K, M>>(
+    model: &O,
+    t: f64,
+    y: &State<K, M>,
+    failed: &mut Option<Error>,
+) -> Option<LinkedEvaluation> {
+    if failed.is_some() {
+        return None;
+    }
+    match model.evaluate_at(t, y) {
+        Ok(e) => Some(e),
+        Err(err) => {
+            *failed = Some(err.into());
+            None
+        }
+    }
+}
+
+/// What is emitted or gathered at an instant of a wingbeat segment.
+#[derive(Clone, Copy, PartialEq)]
+enum Gathered {
+    Output,
+    Average,
+    End,
+}
+
+/// A free flight of the linked body, in one integration, or wingbeat by wingbeat when the
+/// wake follows the flight ([`Wake::updates`]).
+struct Flight<'a> {
+    body: LinkedBody,
+    wake: Option<Wake>,
+    wind: Vec3,
+    period: f64,
+    t0: f64,
+    times: &'a [f64],
+    options: &'a danaus_dynamics::integrate::IntegratorOptions,
+}
+
+impl Flight<'_> {
+    fn fly<const K: usize, const M: usize, O: LinkedRhs<K, M>>(
+        mut self,
+        model_of: &dyn Fn(LinkedBody) -> O,
+        y0: &State<K, M>,
+        emit: &mut dyn FnMut(&LinkedBody, LinkedEvaluation),
+        failed: &mut Option<Error>,
+    ) -> Result<Stats> {
+        let Some(mut wake) = self.wake.take_if(|w| w.updates()) else {
+            let body = match &self.wake {
+                Some(w) => self.body.clone().with_induced_flow(w.induced())?,
+                None => self.body.clone(),
+            };
+            let model = model_of(body.clone());
+            let stats = integrate_observed(
+                &model,
+                self.t0,
+                y0,
+                self.times,
+                self.options,
+                &mut |t, y: &State<K, M>| {
+                    if let Some(e) = evaluated(&model, t, y, failed) {
+                        emit(&body, e);
+                    }
+                },
+            )
+            .map_err(DynamicsError::from)?;
+            return Ok(stats);
+        };
+        let t_end = *self.times.last().unwrap_or(&self.t0);
+        let pairs = wake.own().len();
+        let mut stats = Stats::default();
+        let (mut t_k, mut y, mut next) = (self.t0, *y0, 0);
+        while next < self.times.len() {
+            let body = self.body.clone().with_induced_flow(wake.induced())?;
+            let model = model_of(body.clone());
+            let t_next = (t_k + self.period).min(t_end);
+            let whole = t_k + self.period <= t_end;
+            let mut instants: Vec<(f64, Gathered)> = Vec::new();
+            while next < self.times.len() && self.times[next] <= t_next {
+                instants.push((self.times[next], Gathered::Output));
+                next += 1;
+            }
+            if whole {
+                let n = WAKE_AVERAGING_INSTANTS;
+                instants.extend(
+                    (1..=n).map(|j| (t_k + self.period * j as f64 / n as f64, Gathered::Average)),
+                );
+            }
+            instants.push((t_next, Gathered::End));
+            instants.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let at: Vec<f64> = instants.iter().map(|i| i.0).collect();
+            let (mut force, mut free_stream) = (vec![Vec3::zeros(); pairs], Vec3::zeros());
+            let mut y_end = y;
+            let mut i = 0;
+            let s = integrate_observed(&model, t_k, &y, &at, self.options, &mut |t,
+                                                                                 state: &State<
+                K,
+                M,
+            >| {
+                let what = instants[i].1;
+                i += 1;
+                if what == Gathered::End {
+                    y_end = *state;
+                    return;
+                }
+                let Some(e) = evaluated(&model, t, state, failed) else {
+                    return;
+                };
+                match what {
+                    Gathered::Output => emit(&body, e),
+                    _ => {
+                        let o = body.outputs(&e);
+                        for (p, f) in force.iter_mut().enumerate() {
+                            *f += o.link_force_body[2 * p] + o.link_force_body[2 * p + 1];
+                        }
+                        free_stream += e.thorax.r.tr_mul(&(self.wind - e.thorax.x_dot));
+                    }
+                }
+            })
+            .map_err(DynamicsError::from)?;
+            stats.accepted_steps += s.accepted_steps;
+            stats.rejected_steps += s.rejected_steps;
+            stats.rhs_evaluations += s.rhs_evaluations;
+            if failed.is_some() {
+                break;
+            }
+            if whole {
+                let n = WAKE_AVERAGING_INSTANTS as f64;
+                let mean: Vec<Vec3> = force.iter().map(|f| f / n).collect();
+                wake.end_wingbeat(&mean, &(free_stream / n));
+            }
+            t_k = t_next;
+            y = y_end;
+        }
+        Ok(stats)
+    }
 }
 
 /// [`simulate_linked`] streaming the [`Sample`]s alone: what

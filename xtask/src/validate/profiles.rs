@@ -2,13 +2,15 @@
 //! trial run, alone over the paper's model and removed from the whole profile
 //! (`docs/aerodynamics.md`, "Effect on the recorded flight").
 //!
-//! The terms: the momentum induced flow (a frozen wake, `danaus::pairs::frozen_inflow`),
+//! The terms: the momentum induced flow (`danaus::pairs::Wake`, updated every wingbeat;
+//! one more row holds it frozen at the start),
 //! the thorax's and abdomen's own loads, and the first-principles (lifting-line and
 //! leading-edge suction) coefficients in place of the Sane-Dickinson fit.
 
+use danaus::Resolved;
+use danaus::aero::induced::FreeFlightWake;
 use danaus::aero::{AeroOptions, AeroProfile, CoefficientModel};
 use danaus::simulate::{FlightSummary, Trajectory};
-use danaus::Resolved;
 use rayon::prelude::*;
 
 use super::errata::{ErrataRow, row};
@@ -32,7 +34,7 @@ impl Term {
     /// The row label.
     pub fn label(self) -> &'static str {
         match self {
-            Term::Induced => "the induced flow (frozen momentum wake)",
+            Term::Induced => "the induced flow (momentum wake, per wingbeat)",
             Term::Bodies => "the thorax's and abdomen's own loads",
             Term::Coefficients => "lifting-line coefficients (for Sane-Dickinson)",
         }
@@ -50,7 +52,7 @@ impl Term {
 
 /// Runs the table on the validation's trial run `base` (paper profile) against the
 /// measured means: the paper, `extended`, each term alone over the paper, the profile
-/// without each term. The excess explained is relative to the paper's row.
+/// without each term, the profile with the wake frozen at the start. The excess explained is relative to the paper's row.
 ///
 /// # Errors
 /// A failing simulation (or induced-flow fixed point).
@@ -79,6 +81,12 @@ pub fn profile_impact(
         t.copy(&paper, &mut o);
         cases.push((format!("extended - {}", t.label()), with(o)));
     }
+    let mut frozen = extended.clone();
+    frozen.induced.free_flight = FreeFlightWake::Frozen;
+    cases.push((
+        "extended, the wake frozen at the start".into(),
+        with(frozen),
+    ));
     debug_assert!(matches!(
         extended.coefficients,
         CoefficientModel::LiftingLine(_)

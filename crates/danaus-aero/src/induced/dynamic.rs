@@ -73,4 +73,32 @@ impl DynamicInflow {
             f64::INFINITY
         }
     }
+
+    /// The inflow `duration` seconds after `v_i` with the force `force` and the free
+    /// stream `air_velocity` held (e.g. at their means over a wingbeat): the state
+    /// equation [`Self::rate`] integrated by the classical Runge-Kutta method in `steps`
+    /// equal steps (at least 1). With `duration` many time constants it is the momentum
+    /// solution of that force. Allocation free.
+    pub fn advance(
+        &self,
+        v_i: &Vec3,
+        force: &Vec3,
+        air_velocity: &Vec3,
+        rho: f64,
+        duration: f64,
+        steps: usize,
+    ) -> Vec3 {
+        let n = steps.max(1);
+        let h = duration / n as f64;
+        let f = |w: &Vec3| self.rate(w, force, air_velocity, rho);
+        let mut w = *v_i;
+        for _ in 0..n {
+            let k1 = f(&w);
+            let k2 = f(&(w + 0.5 * h * k1));
+            let k3 = f(&(w + 0.5 * h * k2));
+            let k4 = f(&(w + h * k3));
+            w += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        w
+    }
 }

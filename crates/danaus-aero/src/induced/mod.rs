@@ -163,6 +163,23 @@ pub struct InducedFlowOptions {
     /// Relative residual at which the momentum balance stops (default
     /// [`DEFAULT_TOLERANCE`]), in `(0, 1e-3]`.
     pub tolerance: f64,
+    /// How a free flight's wake follows the insect (default [`FreeFlightWake::Wingbeat`]).
+    pub free_flight: FreeFlightWake,
+}
+
+/// How the induced flow evolves in a free flight (TOML `free_flight`, kebab-case); both
+/// start from the momentum fixed point of the tethered start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FreeFlightWake {
+    /// Held at the start's solution, fixed in the body frame.
+    Frozen,
+    /// Updated at every wingbeat end: the [`DynamicInflow`] state advanced over the
+    /// wingbeat with the pair's mean force and the mean free stream of that wingbeat, so
+    /// that in a periodic flight it relaxes to the momentum solution of the wingbeat
+    /// (default).
+    #[default]
+    Wingbeat,
 }
 
 impl Default for InducedFlowOptions {
@@ -173,6 +190,7 @@ impl Default for InducedFlowOptions {
             tandem_interaction: true,
             max_iterations: DEFAULT_MAX_ITERATIONS,
             tolerance: DEFAULT_TOLERANCE,
+            free_flight: FreeFlightWake::default(),
         }
     }
 }

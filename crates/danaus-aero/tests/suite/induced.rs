@@ -167,19 +167,9 @@ fn induced_power_is_the_wake_energy_flux_beyond_the_free_stream_work() {
     }
 }
 
-/// Classical RK4 of the dynamic inflow at fixed force and free stream.
+/// The dynamic inflow at fixed force and free stream ([`DynamicInflow::advance`], RK4).
 fn relax(model: &DynamicInflow, w0: Vec3, force: &Vec3, air: &Vec3, t: f64, n: usize) -> Vec3 {
-    let h = t / n as f64;
-    let f = |w: &Vec3| model.rate(w, force, air, RHO);
-    let mut w = w0;
-    for _ in 0..n {
-        let k1 = f(&w);
-        let k2 = f(&(w + 0.5 * h * k1));
-        let k3 = f(&(w + 0.5 * h * k2));
-        let k4 = f(&(w + h * k3));
-        w += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    }
-    w
+    model.advance(&w0, force, air, RHO, t, n)
 }
 
 #[test]

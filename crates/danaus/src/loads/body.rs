@@ -17,8 +17,8 @@
 //! bodies see the free stream only: the wings' induced flow is not added to them (the
 //! wake's path past the body is outside momentum theory).
 
-use danaus_aero::body::{BodyMotion, InsectBodies};
 use danaus_aero::BodyAeroOptions;
+use danaus_aero::body::{BodyMotion, InsectBodies};
 use danaus_kinematics::{AttitudeMotion, FlightKinematics};
 use danaus_lie::{Mat3, Vec3};
 use danaus_morphology::Insect;

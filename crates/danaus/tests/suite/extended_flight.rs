@@ -44,8 +44,14 @@ fn the_frozen_wake_opposes_the_start_force_and_the_run_flies_in_it() {
     let mut dry = s.clone();
     dry.dynamics.aero.induced.enabled = false;
     let without = danaus::simulate::simulate(&dry).unwrap();
-    let (a, b) = (with.samples.last().unwrap(), without.samples.last().unwrap());
-    assert!((a.position - b.position).norm() > 1e-4, "the wake changed nothing");
+    let (a, b) = (
+        with.samples.last().unwrap(),
+        without.samples.last().unwrap(),
+    );
+    assert!(
+        (a.position - b.position).norm() > 1e-4,
+        "the wake changed nothing"
+    );
 }
 
 /// With the bodies and the wake off, `extended` is the lifting-line coefficients alone,
@@ -75,7 +81,10 @@ fn the_coefficients_alone_fly_the_same_on_both_implementations() {
         // rtol 1e-8 over half a wingbeat of ~0.1 m: the two agree far below the
         // coefficients' own effect on the path.
         assert!(gap < 1e-7, "{model:?}: {gap:e}");
-        assert!(moved > 1e3 * gap, "{model:?}: the coefficients changed nothing");
+        assert!(
+            moved > 1e3 * gap,
+            "{model:?}: the coefficients changed nothing"
+        );
     }
 }
 
@@ -90,6 +99,97 @@ fn the_multibody_analyses_refuse_the_terms_they_do_not_carry() {
     assert!(!e.contains('\n'), "one line: {e}");
     let mut only_body = extended(ModelKind::PrescribedThorax, 0.25);
     only_body.dynamics.aero.induced.enabled = false;
-    let e = only_body.resolve().unwrap().multibody().unwrap_err().to_string();
-    assert!(e.contains("[dynamics.aero.body] enabled") && !e.contains("induced"), "{e}");
+    let e = only_body
+        .resolve()
+        .unwrap()
+        .multibody()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("[dynamics.aero.body] enabled") && !e.contains("induced"),
+        "{e}"
+    );
+}
+
+/// The wake of a free flight is the dynamic inflow state advanced wingbeat by wingbeat:
+/// held at one wingbeat's mean force and free stream it relaxes to their momentum
+/// solution (Glauert's balance), each wingbeat shrinking the gap by about
+/// `exp(-T / tau)`.
+#[test]
+fn the_wingbeat_wake_relaxes_to_the_momentum_solution_of_its_wingbeat() {
+    use danaus::aero::induced::{ActuatorDisc, InducedFlowOptions, momentum_inflow};
+    let s = extended(ModelKind::PrescribedThorax, 1.0);
+    let resolved = s.resolve().unwrap();
+    let mut wake = danaus::pairs::Wake::start(&resolved).unwrap();
+    assert!(wake.updates());
+    let start = wake.own()[0];
+    // A wingbeat at a higher speed and a larger force than the start's (F_B).
+    let force = Vec3::new(0.004, 0.0, -0.006);
+    let free_stream = Vec3::new(-1.5, 0.0, 0.4);
+    let o = LoadsOptions::for_scenario(&s, 1, false).unwrap();
+    let report = tethered_loads(&resolved, &o)
+        .unwrap()
+        .summary
+        .induced
+        .unwrap();
+    let k = &resolved.kinematics;
+    let normal =
+        danaus::lie::so3::exp_axis(danaus::lie::so3::Axis::Y, k.stroke_plane_angle()) * Vec3::x();
+    let disc = ActuatorDisc::new(report.pairs[0].disc_area_m2, normal).unwrap();
+    let rho = resolved.insect.air_density;
+    let target = momentum_inflow(
+        &disc,
+        &force,
+        &free_stream,
+        rho,
+        &InducedFlowOptions::default(),
+    )
+    .unwrap()
+    .velocity;
+    let mut gaps = vec![(start - target).norm()];
+    for _ in 0..12 {
+        wake.end_wingbeat(&[force], &free_stream);
+        gaps.push((wake.own()[0] - target).norm());
+    }
+    assert!(gaps[0] > 0.05 * target.norm(), "{gaps:?}");
+    // Twelve wingbeats of about five time constants each: at the solution to round-off.
+    assert!(gaps[12] <= 1e-12 * target.norm(), "{gaps:?}");
+    // Linear convergence: every late step shrinks the gap by the same factor, below 1.
+    let ratio = gaps[3] / gaps[2];
+    assert!(
+        ratio < 0.1 && (gaps[4] / gaps[3] - ratio).abs() < 0.1 * ratio,
+        "{gaps:?}"
+    );
+}
+
+/// Splitting the flight into wingbeats changes nothing but the wake: over the first
+/// wingbeat the per-wingbeat and the frozen wake fly the same path (to the integrator's
+/// tolerance), after it the updated wake flies another.
+#[test]
+fn the_wingbeat_wake_flies_the_frozen_path_until_it_updates() {
+    let mut frozen = extended(ModelKind::PrescribedWings, 2.0);
+    frozen.dynamics.aero.induced.free_flight = danaus::aero::induced::FreeFlightWake::Frozen;
+    let wingbeat = extended(ModelKind::PrescribedWings, 2.0);
+    let (a, b) = (
+        danaus::simulate::simulate(&frozen).unwrap(),
+        danaus::simulate::simulate(&wingbeat).unwrap(),
+    );
+    assert_eq!(a.samples.len(), b.samples.len());
+    let t1 = frozen.initial.time + frozen.resolve().unwrap().kinematics.period();
+    let (mut first, mut second) = (0.0f64, 0.0f64);
+    for (x, y) in a.samples.iter().zip(&b.samples) {
+        let d = (x.position - y.position).norm() + (x.velocity - y.velocity).norm();
+        if x.t <= t1 + 1e-12 {
+            first = first.max(d);
+        } else {
+            second = second.max(d);
+        }
+    }
+    // The runs take different steps (the wingbeat run also stops at the averaging
+    // instants), so they agree to the integrator's tolerance on the unit scales of
+    // position and velocity (the scenario's rtol, 1e-8), with a factor 10 for the
+    // accumulation over a wingbeat's steps; the update moves the path far more.
+    let rtol = frozen.integrator.rtol;
+    assert!(first < 10.0 * rtol, "first wingbeat: {first:e}");
+    assert!(second > 1e3 * rtol, "second wingbeat: {second:e}");
 }
