@@ -192,9 +192,12 @@ pub enum AeroProfile {
     /// wing mass centre belong to the kinematics and morphology).
     AsRun,
     /// Everything beyond the paper this crate has: the momentum induced flow, the body
-    /// aerodynamics and the first-principles coefficients [`LiftingLineSuction`] (whose
+    /// aerodynamics, the first-principles coefficients [`LiftingLineSuction`] (whose
     /// aspect ratio and Reynolds number are resolved against each wing,
-    /// [`AeroOptions::resolved_for_wing`]).
+    /// [`AeroOptions::resolved_for_wing`]) and the chordwise physics: the impulse-form
+    /// added mass with its Munk moment, each station's own pitching axis from the
+    /// planform ([`PitchAxisSource::Planform`]) and the forces at their chordwise points
+    /// ([`ChordwiseOptions`], the feathering moment).
     Extended,
 }
 
@@ -239,6 +242,10 @@ impl AeroProfile {
             Self::Extended => AeroOptions {
                 profile: self,
                 coefficients: CoefficientModel::LiftingLine(LiftingLineSuction::default()),
+                added_mass: true,
+                added_mass_form: AddedMassForm::Impulse,
+                pitch_axis_source: PitchAxisSource::Planform,
+                chordwise: Some(ChordwiseOptions::default()),
                 induced: InducedFlowOptions {
                     enabled: true,
                     ..InducedFlowOptions::default()

@@ -5,7 +5,9 @@
 //! The terms: the momentum induced flow (`danaus::pairs::Wake`, updated every wingbeat;
 //! one more row holds it frozen at the start),
 //! the thorax's and abdomen's own loads, and the first-principles (lifting-line and
-//! leading-edge suction) coefficients in place of the Sane-Dickinson fit.
+//! leading-edge suction) coefficients in place of the Sane-Dickinson fit, and the chordwise
+//! physics (the impulse-form added mass with its Munk moment, each station's own pitching
+//! axis from the planform, the forces at their chordwise points).
 
 use danaus::Resolved;
 use danaus::aero::induced::FreeFlightWake;
@@ -25,11 +27,19 @@ pub enum Term {
     Bodies,
     /// `coefficients = lifting-line`.
     Coefficients,
+    /// The chordwise physics: the impulse-form added mass, the planform's pitching axis,
+    /// the forces at their chordwise points.
+    Chordwise,
 }
 
 impl Term {
     /// The three, in the order of the table.
-    pub const ALL: [Term; 3] = [Term::Induced, Term::Bodies, Term::Coefficients];
+    pub const ALL: [Term; 4] = [
+        Term::Induced,
+        Term::Bodies,
+        Term::Coefficients,
+        Term::Chordwise,
+    ];
 
     /// The row label.
     pub fn label(self) -> &'static str {
@@ -37,6 +47,7 @@ impl Term {
             Term::Induced => "the induced flow (momentum wake, per wingbeat)",
             Term::Bodies => "the thorax's and abdomen's own loads",
             Term::Coefficients => "lifting-line coefficients (for Sane-Dickinson)",
+            Term::Chordwise => "the chordwise physics (impulse added mass, planform axis)",
         }
     }
 
@@ -46,6 +57,12 @@ impl Term {
             Term::Induced => to.induced = from.induced,
             Term::Bodies => to.body = from.body,
             Term::Coefficients => to.coefficients = from.coefficients.clone(),
+            Term::Chordwise => {
+                to.added_mass = from.added_mass;
+                to.added_mass_form = from.added_mass_form;
+                to.pitch_axis_source = from.pitch_axis_source;
+                to.chordwise = from.chordwise;
+            }
         }
     }
 }

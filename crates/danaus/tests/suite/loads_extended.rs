@@ -147,7 +147,12 @@ fn the_hover_fixed_point_satisfies_the_momentum_balance() {
 /// alignment bound of the previous test. The induced power `k T |v_i|` is that times `k`.
 #[test]
 fn the_wake_adds_exactly_its_work_to_the_blade_element_power() {
-    let resolved = extended(fruit_fly());
+    // The vehicle power of forces on the span axis: `extended` without its chordwise
+    // points and its added mass (whose Kirchhoff moment and lever arms do work that
+    // `f_e . U_e` does not see; the hinge power of the chordwise model includes it).
+    let mut resolved = extended(fruit_fly());
+    resolved.scenario.dynamics.aero.chordwise = None;
+    resolved.scenario.dynamics.aero.added_mass = false;
     let aero = resolved.scenario.dynamics.aero.clone();
     let tol = danaus::loads::induced::fixed_point_tolerance(&aero.induced);
     let n = 64;
