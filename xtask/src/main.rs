@@ -62,7 +62,7 @@ fn main() -> ExitCode {
         Command::Bench { collect_only, args } => bench::run(&args, collect_only),
         Command::SyntheticTrial => {
             let p = workspace_root().join(validate::SYNTHETIC_TRIAL);
-            danaus::mocap::write_synthetic_trial(&p)
+            danaus::output::mocap_run::write_synthetic_trial(&p)
                 .map(|p| {
                     println!("wrote {}", p.display());
                     true

@@ -3,7 +3,7 @@
 
 use danaus::aero::{AeroOptions, QuasiSteadyModel, ThoraxState, WingLoad, WingState};
 use danaus::lie::{Mat3, Vec3, WingSide};
-use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -11,8 +11,7 @@ use pyo3::types::PyDict;
 use crate::errors::AeroError;
 use crate::morphology::PyMorphology;
 
-/// An array argument: anything numpy can turn into float64 (lists, ints, any layout).
-pub type Arr<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+pub use crate::arrays::Arr;
 
 /// One input: its values in logical (C) order and how many states it holds (1 when it is
 /// a single vector or matrix broadcast to every state).

@@ -29,6 +29,7 @@
 
 pub mod aero;
 pub mod analysis;
+pub mod arrays;
 pub mod bench;
 pub mod errors;
 pub mod fly;

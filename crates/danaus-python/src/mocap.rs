@@ -213,7 +213,9 @@ impl PyMocapResult {
         let mut warnings = Vec::new();
         let written = py
             .detach(|| {
-                danaus::mocap::write_outputs(&dir, &self.fit, figures, &mut |w| warnings.push(w))
+                danaus::output::mocap_run::write_outputs(&dir, &self.fit, figures, &mut |w| {
+                    warnings.push(w)
+                })
             })
             .py()?;
         crate::warn_all(py, &warnings)?;
@@ -319,7 +321,7 @@ fn frame_range(obj: &Bound<'_, PyAny>) -> PyResult<FrameRange> {
 /// Raises `WriteError`.
 #[pyfunction]
 pub fn write_synthetic_trial(path: PathBuf) -> PyResult<PathBuf> {
-    danaus::mocap::write_synthetic_trial(&path).py()
+    danaus::output::mocap_run::write_synthetic_trial(&path).py()
 }
 
 /// Reads the trial at `src` (VICON CSV, XLSX or C3D) and writes it to `dst` as

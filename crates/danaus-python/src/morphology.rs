@@ -264,7 +264,11 @@ impl PyMorphology {
 
     /// The chord `c(r)` (m) at span positions `r` (m, from the root), any shape; zero
     /// outside `[0, span]`.
-    fn chord<'py>(&self, py: Python<'py>, r: crate::aero::Arr<'py>) -> PyResult<Bound<'py, PyAny>> {
+    fn chord<'py>(
+        &self,
+        py: Python<'py>,
+        r: crate::arrays::Arr<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let w = self.insect.wing();
         let out = r.as_array().mapv(|x| w.chord(x));
         Ok(numpy::PyArray::from_owned_array(py, out).into_any())

@@ -111,3 +111,35 @@ def test_integration_error_names_the_time():
     msg = str(e.value)
     assert "integration failed" in msg and "t =" in msg and "\n" not in msg
     assert isinstance(e.value, danaus.DanausError)
+
+
+EXTENDED = """
+name = "short_extended"
+model = "prescribed-thorax"
+[duration]
+wingbeats = 1.5
+[output]
+samples_per_wingbeat = 40
+[dynamics.aero]
+profile = "extended"
+"""
+
+
+def test_extended_flight_equals_the_cli(cli, tmp_path):
+    """The extended aerodynamics (bodies, the wingbeat-updated wake) in free flight: the
+    Python run and the command line's trajectory.csv are the same flight, and it is not
+    the paper's."""
+    f = tmp_path / "extended.toml"
+    f.write_text(EXTENDED)
+    traj = danaus.Scenario.load(f).simulate()
+    out = tmp_path / "cli"
+    r = run_cli(cli, "simulate", str(f), "-o", str(out), "--no-figures")
+    assert r.returncode == 0, r.stderr
+    table = read_csv(out / "trajectory.csv")
+    for name in ["x_m", "z_m", "vx_mps", "vz_mps"]:
+        np.testing.assert_allclose(np.asarray(traj[name], float), table[name], rtol=1e-12,
+                                   atol=1e-15, err_msg=name)
+    paper = tmp_path / "paper.toml"
+    paper.write_text(EXTENDED.replace('profile = "extended"', 'profile = "paper"'))
+    p = danaus.Scenario.load(paper).simulate()
+    assert abs(np.asarray(p["z_m"], float)[-1] - table["z_m"][-1]) > 1e-4

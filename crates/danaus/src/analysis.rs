@@ -213,7 +213,7 @@ pub fn run_floquet(
             "--joint-frequency applies to --model full only (got --model {model})"
         )));
     }
-    crate::pairs::require_one_pair(resolved, "the Floquet analysis")?;
+    crate::resolve::require_one_pair(resolved, "the Floquet analysis")?;
     let problem = floquet_problem(resolved, model);
     let options = FloquetOptions {
         integrator: crate::resolve::integrator_for(&integrator, convergence_wingbeats as f64),
@@ -239,7 +239,7 @@ pub fn run_abdomen_study(
             "--wingbeats {wingbeats} is outside [1, {MAX_WINGBEATS:e}]"
         )));
     }
-    crate::pairs::require_one_pair(resolved, "the abdomen study")?;
+    crate::resolve::require_one_pair(resolved, "the abdomen study")?;
     let mut input = AbdomenStudyInput::new(resolved.insect.clone(), resolved.kinematics.clone());
     input.dynamics = resolved.dynamics().clone();
     input.integrator = crate::resolve::integrator_for(resolved.integrator(), wingbeats as f64);
@@ -361,11 +361,11 @@ pub fn add_abdomen_study(
 ///
 /// # Errors
 /// A scenario whose insect has more than one wing pair
-/// ([`crate::pairs::require_one_pair`]).
+/// ([`crate::resolve::require_one_pair`]).
 pub fn sweep_evaluator(spec: &SweepSpec, scenario: Option<&Resolved>) -> Result<BuiltinEvaluator> {
     let mut e = BuiltinEvaluator::monarch(spec.base.clone());
     if let Some(r) = scenario {
-        crate::pairs::require_one_pair(r, "a sweep")?;
+        crate::resolve::require_one_pair(r, "a sweep")?;
         e.insect = r.insect.clone();
         e.kinematics = r.kinematics.clone();
         e.dynamics = r.dynamics().clone();

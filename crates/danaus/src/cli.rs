@@ -409,7 +409,7 @@ fn simulate(ui: &Ui, scenario: Option<&Path>, out: &Path, figures: bool, json: b
         return Err(e);
     }
     writer.finish()?;
-    let trajectory = crate::simulate::Trajectory {
+    let trajectory = crate::trajectory::Trajectory {
         name: scenario.display_name().to_string(),
         model: scenario.model,
         frequency: resolved.frequency(),
@@ -466,7 +466,7 @@ fn mocap(
     let fit = fit?;
     ui.warn_all(fit.warnings())?;
     let mut warnings = Vec::new();
-    crate::mocap::add_outputs(&mut run, &fit, figures, &mut |w| warnings.push(w))?;
+    crate::output::mocap_run::add_outputs(&mut run, &fit, figures, &mut |w| warnings.push(w))?;
     let written = run.commit()?;
     ui.warn_all(&warnings)?;
     if json {

@@ -17,6 +17,8 @@
 //!   kinematics, the measured trial, options) that every command runs on.
 //! - [`species`]: a species file's `[aero]` table merged with a scenario's `[dynamics.aero]`.
 //! - [`mod@simulate`]: [`simulate()`] a scenario into a [`Trajectory`] of [`Sample`]s.
+//! - [`trajectory`]: [`Sample`], [`Trajectory`], [`simulate::FlightSummary`] and what a
+//!   streamed run reports: the plain data below the runs and the writers.
 //! - [`loads`]: [`loads::tethered_loads`], the cycle-mean loads of a held body.
 //! - [`pairs`]: models (62) and (63) on every wing pair of an insect with several.
 //! - [`mocap`]: motion-capture trial -> processed frames and fitted kinematics.
@@ -56,6 +58,7 @@ pub mod resolve;
 pub mod scenario;
 pub mod simulate;
 pub mod species;
+pub mod trajectory;
 
 pub use danaus_dynamics::{InitialCondition, ModelKind};
 pub use error::{Error, Result};

@@ -30,58 +30,13 @@ use danaus_lie::{Mat3, Vec3, WingSide};
 
 use crate::error::{Error, Result};
 use crate::resolve::Resolved;
-use crate::simulate::{Progress, RunStats, Sample};
+use crate::trajectory::{Progress, RunStats, Sample};
 
 mod wake;
 
 pub use wake::{INFLOW_STEPS_PER_WINGBEAT, WAKE_AVERAGING_INSTANTS, Wake};
 
-/// The typed error of model (57) on an insect with `pairs` wing pairs, naming why.
-pub fn full_model_error(resolved: &Resolved) -> Error {
-    let pairs = resolved.insect.wing_pairs();
-    Error::Scenario {
-        origin: resolved.scenario.display_name().to_string(),
-        message: format!(
-            "model full (57) carries one wing pair, but the insect has {} ({}): the state of \
-             (57) is R^3 x SO(3)^4 (thorax, two wings, abdomen) with a fixed 15x15 mass \
-             matrix; run model prescribed-wings (62) or prescribed-thorax (63), which carry \
-             every pair",
-            pairs.len(),
-            pairs
-                .iter()
-                .map(|p| p.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-    }
-}
-
-/// Checks that the insect of `resolved` has one wing pair, for `what`: the analyses built
-/// on the one-pair [`danaus_dynamics::Multibody`] (Floquet, the abdomen study, sweeps, trim
-/// and free flight) would otherwise carry the first pair only, silently.
-///
-/// # Errors
-/// [`Error::Scenario`] naming the pairs and what carries them all (`simulate` and `loads`
-/// with the models (62) and (63)).
-pub fn require_one_pair(resolved: &Resolved, what: &str) -> Result<()> {
-    let pairs = resolved.insect.wing_pairs();
-    if pairs.len() <= 1 {
-        return Ok(());
-    }
-    Err(Error::Scenario {
-        origin: resolved.scenario.display_name().to_string(),
-        message: format!(
-            "{what} carries one wing pair, but the insect has {} ({}); `simulate` (models \
-             prescribed-wings (62) and prescribed-thorax (63)) and `loads` carry every pair",
-            pairs.len(),
-            pairs
-                .iter()
-                .map(|p| p.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-    })
-}
+pub use crate::resolve::{full_model_error, require_one_pair};
 
 /// The linked body of a resolved scenario: every pair on its kinematics, the abdomen on
 /// the first pair's, the scenario's dynamics options (the bodies' own loads with

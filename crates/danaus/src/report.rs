@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use danaus_morphology::{Insect, table1_comparison};
 
 use crate::scenario::Scenario;
-use crate::simulate::Trajectory;
+use crate::trajectory::Trajectory;
 
 /// Formats a number in engineering-friendly scientific notation (5 significant digits).
 pub fn sci(x: f64) -> String {

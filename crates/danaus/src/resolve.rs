@@ -217,14 +217,14 @@ impl Resolved {
     ///
     /// # Errors
     /// Options or a morphology the dynamics reject; an insect with several wing pairs
-    /// ([`crate::pairs::require_one_pair`]: [`crate::pairs`] runs those).
+    /// ([`crate::resolve::require_one_pair`]: [`crate::pairs`] runs those).
     ///
     /// The wing model's options are resolved against the wing
     /// ([`danaus_dynamics::pair_models`]). The bodies' own loads and the induced flow of
     /// the `extended` profile are carried by the linked (62)/(63) of [`crate::pairs`]
     /// only: with either on this is [`Error::Scenario`] naming the keys.
     pub fn multibody(&self) -> Result<Multibody> {
-        crate::pairs::require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
+        require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
         let dynamics = &self.scenario.dynamics;
         if let Some(keys) = self.linked_only_terms() {
             return Err(Error::Scenario {
@@ -281,4 +281,51 @@ impl Resolved {
             integrator: &self.scenario.integrator,
         }
     }
+}
+
+/// The typed error of model (57) on an insect with `pairs` wing pairs, naming why.
+pub fn full_model_error(resolved: &Resolved) -> Error {
+    let pairs = resolved.insect.wing_pairs();
+    Error::Scenario {
+        origin: resolved.scenario.display_name().to_string(),
+        message: format!(
+            "model full (57) carries one wing pair, but the insect has {} ({}): the state of \
+             (57) is R^3 x SO(3)^4 (thorax, two wings, abdomen) with a fixed 15x15 mass \
+             matrix; run model prescribed-wings (62) or prescribed-thorax (63), which carry \
+             every pair",
+            pairs.len(),
+            pairs
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// Checks that the insect of `resolved` has one wing pair, for `what`: the analyses built
+/// on the one-pair [`danaus_dynamics::Multibody`] (Floquet, the abdomen study, sweeps, trim
+/// and free flight) would otherwise carry the first pair only, silently.
+///
+/// # Errors
+/// [`Error::Scenario`] naming the pairs and what carries them all (`simulate` and `loads`
+/// with the models (62) and (63)).
+pub fn require_one_pair(resolved: &Resolved, what: &str) -> Result<()> {
+    let pairs = resolved.insect.wing_pairs();
+    if pairs.len() <= 1 {
+        return Ok(());
+    }
+    Err(Error::Scenario {
+        origin: resolved.scenario.display_name().to_string(),
+        message: format!(
+            "{what} carries one wing pair, but the insect has {} ({}); `simulate` (models \
+             prescribed-wings (62) and prescribed-thorax (63)) and `loads` carry every pair",
+            pairs.len(),
+            pairs
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    })
 }

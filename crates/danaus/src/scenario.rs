@@ -51,6 +51,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
+pub mod overrides;
+
 /// The embedded default scenario: the paper's Fig. 12 run (`monarch_paper_x.toml` of this crate,
 /// byte-identical to the workspace's `data/scenarios/monarch_paper_x.toml`).
 pub const MONARCH_PAPER_X_TOML: &str = include_str!("../monarch_paper_x.toml");
@@ -206,7 +208,7 @@ pub struct Scenario {
     /// The `[dynamics.aero]` table exactly as the file writes it (set by
     /// [`Scenario::from_toml_str`]): with the keys of `dynamics.aero` that differ from
     /// danaus-aero's defaults, the keys that override a species file's `[aero]` table when
-    /// the scenario is resolved ([`crate::species::aero_overrides`]). `None` for a scenario
+    /// the scenario is resolved ([`overrides::aero_overrides`]). `None` for a scenario
     /// built in code. Not part of the file: [`Scenario::to_toml_string`] writes those
     /// overrides as the file's `[dynamics.aero]`.
     #[serde(skip)]
@@ -311,7 +313,7 @@ impl Scenario {
     }
 
     /// The scenario as TOML text. Its `[dynamics.aero]` holds only the keys that override
-    /// a species file's `[aero]` ([`crate::species::aero_overrides`]: the keys the scenario's
+    /// a species file's `[aero]` ([`overrides::aero_overrides`]: the keys the scenario's
     /// own file wrote and those that differ from danaus-aero's defaults), so that reading
     /// the text back resolves to the same aerodynamic options; the other keys are the
     /// defaults a reader fills in.
@@ -324,7 +326,7 @@ impl Scenario {
             origin: self.display_name().to_string(),
             message: format!("cannot be written as TOML: {e}"),
         };
-        let overrides = crate::species::aero_overrides(self)?;
+        let overrides = overrides::aero_overrides(&self.dynamics.aero, self.aero_keys.as_ref())?;
         // The expected document: the scenario with [dynamics.aero] cut to the overrides.
         let mut expected = toml::Table::try_from(self).map_err(|e| bad(&e))?;
         if let Some(toml::Value::Table(dynamics)) = expected.get_mut("dynamics") {

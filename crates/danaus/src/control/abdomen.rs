@@ -30,7 +30,7 @@ pub const STEADY_THRESHOLD_MPS: f64 = 1e-4;
 /// Fewer than 10 wingbeats; a trim that does not converge, a failing design or flight,
 /// named by the abdomen mode ([`crate::Error::Control`]).
 pub fn closed_loop_abdomen(resolved: &Resolved, wingbeats: usize) -> Result<AbdomenStudy> {
-    crate::pairs::require_one_pair(resolved, "the closed-loop abdomen study")?;
+    crate::resolve::require_one_pair(resolved, "the closed-loop abdomen study")?;
     let spec = TrimRequest::forward(ModelKind::PrescribedWings).spec()?;
     let perturbation: Perturbation = DEFAULT_PERTURBATION.parse()?;
     Ok(closed_loop_abdomen_study(

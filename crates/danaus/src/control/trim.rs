@@ -290,7 +290,7 @@ fn thorax_initial(start: &danaus_dynamics::integrate::State<1, 9>) -> InitialCon
 /// convergence names the iterations and the last residual).
 pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimmed> {
     let spec = request.spec()?;
-    crate::pairs::require_one_pair(resolved, "the trim")?;
+    crate::resolve::require_one_pair(resolved, "the trim")?;
     let body = Multibody::new(&resolved.insect, resolved.dynamics().clone())?;
     let k = &resolved.kinematics;
     let initial = InitialCondition {

@@ -2,7 +2,7 @@
 
 use super::chart::{Curve, Figure, TIME, axis_label, panel};
 use super::trajectory::{col, times};
-use crate::simulate::Trajectory;
+use crate::trajectory::Trajectory;
 
 /// The velocity averaged over the preceding wingbeat, `(x(t) - x(t - T)) / T` for
 /// `t >= t0 + T` (component `k`): the within-stroke oscillation removed, so the approach to

@@ -4,9 +4,9 @@
 use danaus_mocap::pipeline::ProcessedTrial;
 
 use super::chart::{Curve, Figure, Panel, TIME, axis_label, intervals, panel, reorder_columns};
-use crate::simulate::Trajectory;
+use crate::trajectory::Trajectory;
 
-pub(super) fn col(tr: &Trajectory, f: impl Fn(&crate::simulate::Sample) -> f64) -> Vec<f64> {
+pub(super) fn col(tr: &Trajectory, f: impl Fn(&crate::trajectory::Sample) -> f64) -> Vec<f64> {
     tr.samples.iter().map(f).collect()
 }
 
@@ -74,7 +74,7 @@ pub fn wing_kinematics_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>
     let shade = downstrokes(tr);
     let deg = f64::to_degrees;
     let mut panels = Vec::new();
-    type Get = fn(&crate::simulate::Sample) -> f64;
+    type Get = fn(&crate::trajectory::Sample) -> f64;
     type GetM = fn(&danaus_mocap::pipeline::FrameRecord) -> f64;
     let rows: [(&str, Get, Get, GetM, GetM); 3] = [
         (
@@ -139,7 +139,7 @@ pub fn wing_kinematics_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>
 pub fn thorax_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>) -> Figure {
     let t = times(tr);
     let shade = downstrokes(tr);
-    let sim = |k: usize, f: fn(&crate::simulate::Sample) -> nalgebra::Vector3<f64>| {
+    let sim = |k: usize, f: fn(&crate::trajectory::Sample) -> nalgebra::Vector3<f64>| {
         Curve::line("model", t.clone(), col(tr, |s| f(s)[k]), 0)
     };
     let mut panels = Vec::new();
@@ -149,7 +149,7 @@ pub fn thorax_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>) -> Figu
         (
             "position",
             "m",
-            (|s| s.position) as fn(&crate::simulate::Sample) -> _,
+            (|s| s.position) as fn(&crate::trajectory::Sample) -> _,
             0usize,
         ),
         ("velocity", "m/s", |s| s.velocity, 1),
@@ -198,7 +198,7 @@ pub fn thorax_figure(tr: &Trajectory, measured: Option<&ProcessedTrial>) -> Figu
 pub fn loads_figure(tr: &Trajectory) -> Figure {
     let t = times(tr);
     let shade = downstrokes(tr);
-    let xyz = |label: &str, f: &dyn Fn(&crate::simulate::Sample) -> nalgebra::Vector3<f64>| {
+    let xyz = |label: &str, f: &dyn Fn(&crate::trajectory::Sample) -> nalgebra::Vector3<f64>| {
         (0..3)
             .map(|k| {
                 Curve::line(

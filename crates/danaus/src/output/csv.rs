@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::output::atomic::write_atomic;
-use crate::simulate::{Sample, Trajectory};
+use crate::trajectory::{Sample, Trajectory};
 
 /// The unit of a column, written as the last `_`-separated token of its name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -5,6 +5,7 @@
 //! - [`csv`]: the CSV convention (units in every column name) and `trajectory.csv`.
 //! - [`mcap`]: `trajectory.mcap` for Foxglove, streamed sample by sample (feature `mcap`).
 //! - [`atomic`]: one file written atomically (for single-file outputs).
+//! - [`mocap_run`]: the run directory of `danaus mocap` and the synthetic trial file.
 //! - [`target`]: what a run may replace, the lock of a target, stale temporaries, and
 //!   [`publish_file`] (a single output file under the same rules).
 //! - [`TrajectoryWriter`]: `trajectory.csv` and `trajectory.mcap` (feature `mcap`)
@@ -19,6 +20,7 @@ pub mod csv;
 mod manifest;
 #[cfg(feature = "mcap")]
 pub mod mcap;
+pub mod mocap_run;
 pub mod run_dir;
 pub mod target;
 
@@ -35,7 +37,7 @@ use crate::error::Result;
 #[cfg(feature = "figures")]
 use crate::figures::{Figure, HeatMap};
 use crate::resolve::Resolved;
-use crate::simulate::{Sample, Trajectory};
+use crate::trajectory::{Sample, Trajectory};
 
 /// `trajectory.csv` and `trajectory.mcap` of a [`RunDir`], written as the samples come
 /// (e.g. from the integrator's per-sample callback): memory does not grow with the run.

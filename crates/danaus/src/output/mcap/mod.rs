@@ -35,7 +35,7 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::output::atomic::write_atomic;
-use crate::simulate::{Sample, Trajectory};
+use crate::trajectory::{Sample, Trajectory};
 use messages::{
     AnglesDeg, Color, Cylinder, FrameTransform, Line, Loads, Pose, SceneEntity, SceneUpdate,
     Thorax, Time, Triangles, V3, Wings,
