@@ -206,11 +206,22 @@ fn wingbeat_log<const K: usize, const M: usize>(
     y: &State<K, M>,
     w: &Vec3,
 ) -> (Params, WingbeatLog) {
-    let e = controller.error(y);
     let (p, saturated) = controller.command_in_wind(y, w);
+    (p, log_entry(controller, y, w, &p, saturated))
+}
+
+/// The log of the wingbeat start `y` (true state) in the wind `w` with the command `p`.
+pub(crate) fn log_entry<const K: usize, const M: usize>(
+    controller: &Controller<K, M>,
+    y: &State<K, M>,
+    w: &Vec3,
+    p: &Params,
+    saturated: bool,
+) -> WingbeatLog {
+    let e = controller.error(y);
     // Error layout (see `sensitivity`): the vector part without x, then the attitudes.
     let v = e.fixed_rows::<3>(0).into_owned();
-    let log = WingbeatLog {
+    WingbeatLog {
         velocity_error: v.norm(),
         airspeed_error: (v - w).norm(),
         attitude_error_deg: if K > 0 {
@@ -222,8 +233,7 @@ fn wingbeat_log<const K: usize, const M: usize>(
         params: p.as_slice().to_vec(),
         saturated,
         wind: [w.x, w.y, w.z],
-    };
-    (p, log)
+    }
 }
 
 /// The one closed-loop flight loop: flies `wingbeats` wingbeats of the plant that `plant`

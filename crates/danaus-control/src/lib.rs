@@ -19,6 +19,13 @@
 //! - [`flight`]: [`Controller`], [`WindSensing`], [`fly_plant`] (the one closed-loop
 //!   flight loop, any plant, with a [`FlightObserver`]), [`fly`] (closed loop of (62) with wind),
 //!   [`monte_carlo`], the [`ClosedLoopReport`].
+//! - [`update`]: smooth control updates: [`UpdateOptions`] ([`UpdateMode::Blend`] or
+//!   [`UpdateMode::Jump`]), the [`Blended`] kinematics of a [`Schedule`], the
+//!   [`BlendedPlant`]s, [`blended_sensitivities`], [`linearise_blended`] and
+//!   [`lqr_blended`] (the LQR on the map with the blend), the [`SmoothController`].
+//! - [`estimation`]: sensors ([`SensorOptions`]), delay and the per-wingbeat Kalman
+//!   filter ([`EstimationOptions`], [`EstimatorDesign`]), [`fly_smooth`] (the loop with
+//!   smooth updates on the true state or on estimates), [`delayed_closed_loop`].
 //! - [`abdomen`]: [`AbdomenFeedbackWings`] ((62) with abdomen-on-thorax pitch feedback)
 //!   and [`abdomen_feedback_comparison`] against the LQR.
 //! - [`study`]: [`closed_loop_abdomen_study`] (the paper's Fig. 13 cases for (62) under the
@@ -55,6 +62,7 @@
 
 pub mod abdomen;
 pub mod error;
+pub mod estimation;
 pub mod flight;
 pub mod lqr;
 pub mod params;
@@ -63,12 +71,17 @@ pub mod sensitivity;
 pub mod steady;
 pub mod study;
 pub mod trim;
+pub mod update;
 
 pub use abdomen::{
     AbdomenFeedback, AbdomenFeedbackReport, AbdomenFeedbackWings, abdomen_feedback_comparison,
 };
 pub use danaus_dynamics::{ComputedTorque, JointGains};
 pub use error::{ControlError, Result};
+pub use estimation::{
+    EstimationOptions, EstimatorDesign, Feedback, FilterOptions, SensorOptions, SmoothFlight,
+    delayed_closed_loop, fly_smooth,
+};
 pub use flight::{
     ClosedLoopReport, Controller, MonteCarlo, WindSensing, WingbeatLog, fly, monte_carlo,
 };
@@ -87,3 +100,7 @@ pub use study::{
 };
 pub use trim::{Cost, KKT_TOLERANCE, Optimality, trim_with_cost};
 pub use trim::{Trim, TrimReport, TrimSpec, trim};
+pub use update::{
+    BlendSensitivity, Blended, BlendedLinearisation, BlendedPlant, Schedule, SmoothController,
+    UpdateMode, UpdateOptions, blended_flow, blended_sensitivities, linearise_blended, lqr_blended,
+};

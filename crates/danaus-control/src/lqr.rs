@@ -44,14 +44,8 @@ pub struct Linearisation {
     pub gramian_condition: f64,
 }
 
-/// Linearises at a trim's sensitivities for the `controls`.
-///
-/// # Errors
-/// An empty or repeated control list, or the eigenvalue solver's failure.
-pub fn linearise<const K: usize, const M: usize>(
-    s: &Sensitivity<K, M>,
-    controls: &[Parameter],
-) -> Result<Linearisation> {
+/// A control list that is not empty and lists no parameter twice.
+pub(crate) fn check_controls(controls: &[Parameter]) -> Result<()> {
     if controls.is_empty() {
         return Err(ControlError::invalid("controls", "at least one is needed"));
     }
@@ -63,43 +57,89 @@ pub fn linearise<const K: usize, const M: usize>(
             ));
         }
     }
+    Ok(())
+}
+
+/// Linearises at a trim's sensitivities for the `controls`.
+///
+/// # Errors
+/// An empty or repeated control list, or the eigenvalue solver's failure.
+pub fn linearise<const K: usize, const M: usize>(
+    s: &Sensitivity<K, M>,
+    controls: &[Parameter],
+) -> Result<Linearisation> {
+    check_controls(controls)?;
     let n = s.phi.nrows() - 3;
     let a = s.phi.view((3, 3), (n, n)).into_owned();
     let b = DMatrix::from_fn(n, controls.len(), |i, j| {
         s.psi[(3 + i, controls[j].index())]
     });
-    let open = eigen(&a).map_err(|source| ControlError::Analysis {
-        context: "open-loop multipliers".into(),
-        source,
-    })?;
-    let mut blocks = Vec::with_capacity(n);
-    let mut ak_b = b.clone();
-    let mut gramian = DMatrix::zeros(n, n);
-    for _ in 0..n {
-        gramian += &ak_b * ak_b.transpose();
-        blocks.push(ak_b.clone());
-        ak_b = &a * ak_b;
+    Linearisation::from_matrices(a, b, controls)
+}
+
+impl Linearisation {
+    /// The linearisation `e_{k+1} = A e_k + B u_k` of given matrices (e.g. a map
+    /// augmented with a memory, [`crate::update::linearise_blended`]): the open-loop
+    /// multipliers, the controllability rank and the Gramian's condition.
+    ///
+    /// # Errors
+    /// `A` not square, `B` with other rows or not one column per control, non-finite
+    /// entries, or the eigenvalue solver's failure.
+    pub fn from_matrices(
+        a: DMatrix<f64>,
+        b: DMatrix<f64>,
+        controls: &[Parameter],
+    ) -> Result<Linearisation> {
+        let n = a.nrows();
+        if a.ncols() != n || b.nrows() != n || b.ncols() != controls.len() {
+            return Err(ControlError::invalid(
+                "a, b",
+                format!(
+                    "need A n x n and B n x {}, got {:?} and {:?}",
+                    controls.len(),
+                    a.shape(),
+                    b.shape()
+                ),
+            ));
+        }
+        if a.iter().chain(b.iter()).any(|x| !x.is_finite()) {
+            return Err(ControlError::NonFinite {
+                what: "linearisation matrices".into(),
+            });
+        }
+        let open = eigen(&a).map_err(|source| ControlError::Analysis {
+            context: "open-loop multipliers".into(),
+            source,
+        })?;
+        let mut blocks = Vec::with_capacity(n);
+        let mut ak_b = b.clone();
+        let mut gramian = DMatrix::zeros(n, n);
+        for _ in 0..n {
+            gramian += &ak_b * ak_b.transpose();
+            blocks.push(ak_b.clone());
+            ak_b = &a * ak_b;
+        }
+        let ctrb = DMatrix::from_columns(
+            &blocks
+                .iter()
+                .flat_map(|m| m.column_iter().map(|c| c.into_owned()))
+                .collect::<Vec<_>>(),
+        );
+        let sv = ctrb.singular_values();
+        let smax = sv.max();
+        let rank = sv.iter().filter(|s| **s > 1e-9 * smax).count();
+        let ev = gramian.symmetric_eigenvalues();
+        let (lo, hi) = (ev.min(), ev.max());
+        let gramian_condition = if lo > 0.0 { hi / lo } else { f64::INFINITY };
+        Ok(Linearisation {
+            a,
+            b,
+            controls: controls.to_vec(),
+            open_loop_multipliers: open.into_iter().map(|(l, _)| l).collect(),
+            controllability_rank: rank,
+            gramian_condition,
+        })
     }
-    let ctrb = DMatrix::from_columns(
-        &blocks
-            .iter()
-            .flat_map(|m| m.column_iter().map(|c| c.into_owned()))
-            .collect::<Vec<_>>(),
-    );
-    let sv = ctrb.singular_values();
-    let smax = sv.max();
-    let rank = sv.iter().filter(|s| **s > 1e-9 * smax).count();
-    let ev = gramian.symmetric_eigenvalues();
-    let (lo, hi) = (ev.min(), ev.max());
-    let gramian_condition = if lo > 0.0 { hi / lo } else { f64::INFINITY };
-    Ok(Linearisation {
-        a,
-        b,
-        controls: controls.to_vec(),
-        open_loop_multipliers: open.into_iter().map(|(l, _)| l).collect(),
-        controllability_rank: rank,
-        gramian_condition,
-    })
 }
 
 /// An LQR design.

@@ -3,6 +3,7 @@
 mod suite {
     mod abdomen;
     mod closed_loop;
+    mod estimation;
     mod fixture;
     mod full;
     mod params;
@@ -12,4 +13,5 @@ mod suite {
     mod steady;
     mod study;
     mod trim;
+    mod update;
 }

@@ -16,7 +16,8 @@ use danaus_lie::Vec3;
 use danaus_morphology::Insect;
 use nalgebra::DMatrix;
 
-const CONTROLS: [Parameter; 6] = [
+/// The six controls of the (62) LQR (shared with `update` and `estimation`).
+pub const CONTROLS: [Parameter; 6] = [
     Parameter::StrokeAmplitude,
     Parameter::MeanStroke,
     Parameter::PitchOffset,
@@ -25,19 +26,22 @@ const CONTROLS: [Parameter; 6] = [
     Parameter::PitchOffsetDifference,
 ];
 
-struct Setup {
-    insect: Insect,
-    options: DynamicsOptions,
-    body: Multibody,
-    k: FlightKinematics,
-    spec: TrimSpec,
-    trim: Trim<1, 9>,
-    lin: Linearisation,
-    lqr: Lqr,
-    ctrl: Controller<1, 9>,
+/// The (62) Monarch trimmed for the recorded flight, its linearisation and LQR (built
+/// once per test binary; shared with `update` and `estimation`).
+pub struct Setup {
+    pub insect: Insect,
+    pub options: DynamicsOptions,
+    pub body: Multibody,
+    pub k: FlightKinematics,
+    pub spec: TrimSpec,
+    pub trim: Trim<1, 9>,
+    pub lin: Linearisation,
+    pub lqr: Lqr,
+    pub ctrl: Controller<1, 9>,
 }
 
-fn setup() -> &'static Setup {
+/// The shared setup.
+pub fn setup() -> &'static Setup {
     static S: OnceLock<Setup> = OnceLock::new();
     S.get_or_init(|| {
         let insect = Insect::monarch();
