@@ -70,9 +70,52 @@ enum Event {
 /// design (the start, or the fraction `1 - delta` of the wingbeat), their noise drawn from
 /// the seed of the design's sensor options, and delivered `L` wingbeats later.
 ///
+/// ```
+/// use danaus_control::update::NP2;
+/// use danaus_control::{
+///     Bounds, EstimationOptions, EstimatorDesign, Feedback, Parameter, Params,
+///     PrescribedWings, SmoothController, UpdateOptions, blended_sensitivities, fly_smooth,
+///     linearise_blended, lqr_blended,
+/// };
+/// use danaus_dynamics::integrate::IntegratorOptions;
+/// use danaus_dynamics::{DynamicsOptions, Multibody};
+/// use danaus_kinematics::FlightKinematics;
+/// use danaus_lie::Vec3;
+/// use danaus_morphology::Insect;
+/// use nalgebra::DMatrix;
+///
+/// let insect = Insect::monarch();
+/// let body = Multibody::new(&insect, DynamicsOptions::default())?;
+/// let k = FlightKinematics::monarch_paper();
+/// let plant = PrescribedWings::new(&body, &k);
+/// // A start and parameters to design on (a trim in practice, `crate::trim`).
+/// let th = k.thorax(0.0);
+/// let y0 = PrescribedWings::state(&Vec3::zeros(), &th.attitude, &Vec3::new(1.3, 0.0, -0.4),
+///                                 &th.angular_velocity);
+/// let p = Params::zeros();
+/// let controls = [Parameter::StrokeAmplitude, Parameter::MeanStroke, Parameter::PitchOffset];
+/// let update = UpdateOptions::default();
+/// let opts = IntegratorOptions::adaptive(1e-6, 1e-8);
+/// let s = blended_sensitivities::<_, 1, 9, 12, { 9 + 144 + 12 * NP2 }>(
+///     &plant, &y0, &p, &p, &update, &controls, 1.0, &opts, 1e-6)?;
+/// let lin = linearise_blended(&s, &controls)?;
+/// let lqr = lqr_blended(&lin, &DMatrix::identity(9, 9), &DMatrix::identity(3, 3))?;
+/// let law = SmoothController::new(y0, p, controls.to_vec(), &lqr.gain, Bounds::default(), update)?;
+/// // Default sensors and filter, one wingbeat of delay.
+/// let options = EstimationOptions { delay_wingbeats: 1.0, ..EstimationOptions::default() };
+/// let filter = EstimatorDesign::new::<_, 12, { 9 + 144 + 12 * NP2 }>(
+///     &plant, &y0, &p, &lin, &update, &options, &opts, 1e-6)?;
+/// let flight = fly_smooth(&insect, &DynamicsOptions::default(), &k,
+///     &|b, k| Box::new(PrescribedWings::new(b, k)), &law, Feedback::Estimate(&filter),
+///     &y0, 2, &|_, _| Vec3::zeros(), &opts)?;
+/// assert_eq!(flight.estimates.len(), 2);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
 /// # Errors
-/// A body that cannot be built, an invalid schedule, a failing integration or filter
-/// (naming the wingbeat).
+/// A delay whose lag is not shorter than the flight (`delay_wingbeats`), a body that
+/// cannot be built, an invalid schedule, a failing integration or filter (naming the
+/// wingbeat).
 #[allow(clippy::too_many_arguments)]
 pub fn fly_smooth<const K: usize, const M: usize>(
     insect: &Insect,
@@ -93,6 +136,18 @@ pub fn fly_smooth<const K: usize, const M: usize>(
         Feedback::State => None,
         Feedback::Estimate(d) => Some(d),
     };
+    if let Some(d) = design
+        && wingbeats > 0
+        && d.lag >= wingbeats
+    {
+        return Err(ControlError::invalid(
+            "delay_wingbeats",
+            format!(
+                "a delay of {} wingbeats is no shorter than the flight of {wingbeats}: no measurement would arrive",
+                d.options.delay_wingbeats
+            ),
+        ));
+    }
     let mut estimator = design.map(Estimator::new);
     let sensors = design.map(|d| d.options.sensors).unwrap_or_default();
     let mut noise = Noise::new(sensors.seed);
@@ -148,13 +203,13 @@ pub fn fly_smooth<const K: usize, const M: usize>(
         let mut start = y;
         start.vector.fixed_rows_mut::<3>(0).fill(0.0);
         // A measurement at the wingbeat start (delivered now when there is no delay).
-        if let Some(d) = design {
-            if d.measure_fraction == 0.0 {
-                let meas = d
-                    .layout
-                    .measure(&sensors, &start, &d.reference, &w, &bias, &mut noise);
-                pending.push_back((k + d.lag, meas));
-            }
+        if let Some(d) = design
+            && d.measure_fraction == 0.0
+        {
+            let meas = d
+                .layout
+                .measure(&sensors, &start, &d.reference, &w, &bias, &mut noise);
+            pending.push_back((k + d.lag, meas));
         }
         let u_prev = controller.deviation(&previous);
         let (estimate, covariance) = match estimator.as_mut() {
@@ -182,10 +237,10 @@ pub fn fly_smooth<const K: usize, const M: usize>(
         let t_end = schedule.end_time();
         // The output times: the measurement, the motion-capture frames, the end.
         let mut events: Vec<(f64, Event)> = Vec::new();
-        if let Some(d) = design {
-            if d.measure_fraction > 0.0 {
-                events.push((d.measure_fraction * t_end, Event::Measure));
-            }
+        if let Some(d) = design
+            && d.measure_fraction > 0.0
+        {
+            events.push((d.measure_fraction * t_end, Event::Measure));
         }
         if sensors.motion_capture.enabled {
             let f = sensors.motion_capture.frame_rate_hz;

@@ -31,6 +31,27 @@
 //! is designed on the map augmented with the previous command ([`linearise_blended`],
 //! [`lqr_blended`]). With [`UpdateMode::Jump`] the kinematics are [`crate::Modulated`] at
 //! `p_k` bit for bit, `B_from = 0`, and the design is the one of [`crate::lqr()`].
+//!
+//! ```
+//! use danaus_control::{Blended, Parameter, Params, Schedule, UpdateOptions};
+//! use danaus_dynamics::JointMotion;
+//! use danaus_kinematics::FlightKinematics;
+//!
+//! let k = FlightKinematics::monarch_paper();
+//! let (mut a, mut b, c) = (Params::zeros(), Params::zeros(), Params::zeros());
+//! a[Parameter::StrokeAmplitude.index()] = 0.1;
+//! b[Parameter::Frequency.index()] = 0.05;
+//! let blend = UpdateOptions::default(); // a quarter of the wingbeat
+//! let first = Blended::new(&k, Schedule::new(k.period(), &a, &b, &blend)?);
+//! let next = Blended::new(&k, Schedule::new(k.period(), &b, &c, &blend)?);
+//! // The wings end one wingbeat as they start the next: angle, rate, acceleration.
+//! let (end, start) = (first.joint_motion(first.schedule().end_time()), next.joint_motion(0.0));
+//! for (x, y) in end.iter().zip(&start) {
+//!     assert!((x.attitude - y.attitude).norm() < 1e-12);
+//!     assert!((x.angular_velocity - y.angular_velocity).norm() < 1e-10);
+//! }
+//! # Ok::<(), danaus_control::ControlError>(())
+//! ```
 
 use serde::{Deserialize, Serialize};
 

@@ -3,7 +3,7 @@
 //! (a chi-square test); the loop with a delay is linearised by the delay-augmented map,
 //! whose eigenvalues are the delay-free multipliers and zeros.
 
-use danaus_control::estimation::{Estimator, Noise};
+use danaus_control::estimation::Noise;
 use danaus_control::sensitivity::retract;
 use danaus_control::update::NP2;
 use danaus_control::{
@@ -311,9 +311,32 @@ fn options_are_checked_and_flights_reproducible() {
         other => panic!("{field}: {other:?}"),
     };
     named(&o, "sensors.rate_gyro.noise_std");
-    let mut o = EstimationOptions::default();
-    o.delay_wingbeats = 100.0;
+    let o = EstimationOptions {
+        delay_wingbeats: 100.0,
+        ..EstimationOptions::default()
+    };
     named(&o, "delay_wingbeats");
+    // A delay no shorter than the flight: no measurement would ever arrive.
+    let late = design(&EstimationOptions {
+        delay_wingbeats: 3.0,
+        ..EstimationOptions::default()
+    });
+    let s = setup();
+    match fly_smooth(
+        &s.insect,
+        &s.options,
+        &s.k,
+        &|body, k| Box::new(PrescribedWings::new(body, k)),
+        &blend().ctrl,
+        Feedback::Estimate(&late),
+        &s.trim.start,
+        3,
+        &|_, _| Vec3::zeros(),
+        &s.spec.integrator,
+    ) {
+        Err(ControlError::InvalidInput { field, .. }) => assert_eq!(field, "delay_wingbeats"),
+        other => panic!("{:?}", other.map(|f| f.time)),
+    }
     let mut o = EstimationOptions::default();
     o.filter.process_std[1] = f64::NAN;
     named(&o, "filter.process_std[1]");
@@ -351,5 +374,4 @@ fn options_are_checked_and_flights_reproducible() {
     for (i, f) in a.mocap.iter().enumerate() {
         assert!((f.t - i as f64 / rate).abs() <= 1e-15);
     }
-    let _ = Estimator::new(&d);
 }
