@@ -39,7 +39,8 @@ pub struct SmoothFlight<const K: usize, const M: usize> {
     /// One log per wingbeat (the errors of the true state).
     pub log: Vec<WingbeatLog>,
     /// The true `(e_k, b)` at each wingbeat start (`b`: the gyro bias, zero without
-    /// estimation).
+    /// estimation; the velocity relative to the air when the law senses the airspeed, as
+    /// the filter's is when its velocity sensor is `air`).
     pub errors: Vec<DVector<f64>>,
     /// The estimates of `(e_k, b)` the law used (the true ones with [`Feedback::State`]).
     pub estimates: Vec<DVector<f64>>,

@@ -192,8 +192,8 @@ pub(crate) fn non_negative(field: &str, x: f64) -> Result<()> {
 }
 
 impl SensorOptions {
-    /// Every sensor off but the noise-free ones of the state the map needs: velocity,
-    /// rates and attitude, exact (zero noise and bias).
+    /// The sensors of the whole map state of (62), velocity, rates and attitude, without
+    /// noise or bias (motion capture off, as by default).
     pub fn exact() -> Self {
         let mut s = Self::default();
         s.rate_gyro.noise_std = 0.0;

@@ -464,3 +464,46 @@ fn the_blended_loop_holds_the_trim() {
     assert!(last <= bound);
     assert!(f.log[n - 1].velocity_error < 1e-4);
 }
+
+/// Every blended plant ((62), (63), (57)) is its plant when nothing changes: bit for bit
+/// with the jump, and with a blend from `p` to `p` to the rounding of the chain rule
+/// (the rates are formed as `(1 + k) a' s` instead of `a' (s (1 + k))`: a few ulps,
+/// bound 1e-12 relative to the right-hand side).
+#[test]
+fn blended_plants_are_the_plants_without_a_change() {
+    use danaus_control::{FullPlant, Plant, PrescribedThorax};
+    let s = setup();
+    let t0 = s.k.period();
+    let p = s.trim.params + varied(0.2, false);
+    let jump = Schedule::new(t0, &Params::zeros(), &p, &UpdateOptions::JUMP).unwrap();
+    let same = Schedule::new(t0, &p, &p, &UpdateOptions::default()).unwrap();
+    let close = |a: &nalgebra::DVector<f64>, b: &nalgebra::DVector<f64>| {
+        (a - b).norm() <= 1e-12 * (1.0 + b.norm())
+    };
+    let wings = PrescribedWings::new(&s.body, &s.k);
+    let thorax = PrescribedThorax::new(&s.body, &s.k);
+    let full = FullPlant::new(&s.body, &s.k);
+    let yw = s.trim.start;
+    let yt = PrescribedThorax::state(&Vec3::zeros(), &Vec3::new(1.3, 0.0, -0.38));
+    let yf = full.from_thorax(&p, &yw);
+    for t in [0.0, 0.1 * same.duration, 0.6 * same.duration, 0.5 * t0] {
+        let w = wings.rhs(t, &yw, &p).unwrap().to_flat();
+        assert_eq!(wings.rhs_blended(t, &yw, &jump).unwrap().to_flat(), w);
+        assert!(
+            close(&wings.rhs_blended(t, &yw, &same).unwrap().to_flat(), &w),
+            "(62) at {t}"
+        );
+        let th = thorax.rhs(t, &yt, &p).unwrap().to_flat();
+        assert_eq!(thorax.rhs_blended(t, &yt, &jump).unwrap().to_flat(), th);
+        assert!(
+            close(&thorax.rhs_blended(t, &yt, &same).unwrap().to_flat(), &th),
+            "(63) at {t}"
+        );
+        let f = full.rhs(t, &yf, &p).unwrap().to_flat();
+        assert_eq!(full.rhs_blended(t, &yf, &jump).unwrap().to_flat(), f);
+        assert!(
+            close(&full.rhs_blended(t, &yf, &same).unwrap().to_flat(), &f),
+            "(57) at {t}"
+        );
+    }
+}
