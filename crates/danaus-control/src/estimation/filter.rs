@@ -1,7 +1,7 @@
 //! The per-wingbeat Kalman filter on the wingbeat map, with a measurement delay.
 //!
 //! The filter state is `x = (e, b)`: the map's state error `e` (`n` entries, the
-//! coordinates of [`crate::lqr`]) and the gyro bias `b` (constant). Between wingbeat
+//! coordinates of [`crate::lqr`](mod@crate::lqr)) and the gyro bias `b` (constant). Between wingbeat
 //! starts, with the commands `u` known,
 //!
 //! ```text
