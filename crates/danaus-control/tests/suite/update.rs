@@ -422,8 +422,9 @@ fn the_jump_option_is_the_jump_design() {
 /// The blended loop holds the trim: from 0.05 m/s, 1 deg and 0.5 rad/s off the trim the
 /// errors contract like the largest closed-loop multiplier of the blended design: after
 /// `n` wingbeats within `|mu|^n` of the start tenfold (the transient of a non-normal map)
-/// plus the fixed-point shift of the coarser flight integrator (1e-6), and below the
-/// success threshold 1e-4 m/s of the jump loop.
+/// plus 1e-6 (the flown map's fixed point is the trim to the trim's tolerance 1e-7, times
+/// the closed loop's gain `|(I - A_cl)^-1|` of a few: tenfold), and below the success
+/// threshold 1e-4 m/s of the jump loop.
 #[test]
 fn the_blended_loop_holds_the_trim() {
     let s = setup();
