@@ -262,19 +262,12 @@ pub fn fly_plant<const K: usize, const M: usize>(
     let mut log = Vec::with_capacity(wingbeats);
     let mut y = *y0;
     let mut t0 = 0.0;
-    let mut current: Option<(Vec3, Multibody)> = None;
+    let mut bodies = WindBodies::new(insect, options);
     let n = observer.samples_per_wingbeat();
     let mut stopped_at = None;
     for k in 0..wingbeats {
         let w = wind(k, t0);
-        if current.as_ref().is_none_or(|(cw, _)| *cw != w) {
-            let mut o = options.clone();
-            o.wind = [w.x, w.y, w.z];
-            let body = Multibody::new(insect, o)
-                .map_err(|e| ControlError::dynamics(format!("wingbeat {k}: wind {w:?}"), e))?;
-            current = Some((w, body));
-        }
-        let body = &current.as_ref().expect("built above").1;
+        let body = bodies.at(k, w)?;
         let plant = plant(body, kinematics);
         let (p, entry) = wingbeat_log(controller, &y, &w);
         if observer.wingbeat(k, t0, &y, &entry).is_break() {
@@ -489,5 +482,39 @@ pub fn monte_carlo(
             ok as f64 / runs as f64
         },
         worst_final_velocity_error: finals.iter().copied().fold(0.0, f64::max),
+    }
+}
+
+/// The body of a wingbeat's wind: built once per wind and kept while the wind stays the
+/// same (the flight loops' one cache).
+pub(crate) struct WindBodies<'a> {
+    insect: &'a Insect,
+    options: &'a DynamicsOptions,
+    current: Option<(Vec3, Multibody)>,
+}
+
+impl<'a> WindBodies<'a> {
+    /// No body built yet.
+    pub(crate) fn new(insect: &'a Insect, options: &'a DynamicsOptions) -> Self {
+        Self {
+            insect,
+            options,
+            current: None,
+        }
+    }
+
+    /// The body in the wind `w` for wingbeat `k` (rebuilt when `w` changed).
+    ///
+    /// # Errors
+    /// The dynamics' error naming the wingbeat and the wind.
+    pub(crate) fn at(&mut self, k: usize, w: Vec3) -> Result<&Multibody> {
+        if self.current.as_ref().is_none_or(|(cw, _)| *cw != w) {
+            let mut o = self.options.clone();
+            o.wind = [w.x, w.y, w.z];
+            let body = Multibody::new(self.insect, o)
+                .map_err(|e| ControlError::dynamics(format!("wingbeat {k}: wind {w:?}"), e))?;
+            self.current = Some((w, body));
+        }
+        Ok(&self.current.as_ref().expect("built above").1)
     }
 }

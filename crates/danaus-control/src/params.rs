@@ -303,20 +303,8 @@ impl<'a> Modulated<'a> {
         let p = &self.p;
         let s = self.time_scale();
         let tau = t * s;
-        let sign = match side {
-            WingSide::Right => 0.5,
-            WingSide::Left => -0.5,
-        };
-        let (angles, m) = match side {
-            WingSide::Right => (
-                [Angle::RightPhi, Angle::RightTheta, Angle::RightPsi],
-                &self.means[0..3],
-            ),
-            WingSide::Left => (
-                [Angle::LeftPhi, Angle::LeftTheta, Angle::LeftPsi],
-                &self.means[3..6],
-            ),
-        };
+        let (sign, angles, range) = wing_angle_set(side);
+        let m = &self.means[range];
         let k_phi = p[Parameter::StrokeAmplitude.index()]
             + sign * p[Parameter::StrokeAmplitudeDifference.index()];
         let o_phi =
@@ -476,6 +464,24 @@ pub fn apply(base: &FlightKinematics, p: &Params) -> Result<FlightKinematics> {
         context: "applying the parameters to the kinematics".into(),
         source,
     })
+}
+
+/// One wing's parameter set: the sign of the differential parameters (`+1/2` right,
+/// `-1/2` left), its three angles and the range of their means in `[phi, theta, psi]`
+/// right then left.
+pub(crate) fn wing_angle_set(side: WingSide) -> (f64, [Angle; 3], std::ops::Range<usize>) {
+    match side {
+        WingSide::Right => (
+            0.5,
+            [Angle::RightPhi, Angle::RightTheta, Angle::RightPsi],
+            0..3,
+        ),
+        WingSide::Left => (
+            -0.5,
+            [Angle::LeftPhi, Angle::LeftTheta, Angle::LeftPsi],
+            3..6,
+        ),
+    }
 }
 
 #[cfg(test)]

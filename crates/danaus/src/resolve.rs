@@ -283,6 +283,13 @@ impl Resolved {
     }
 }
 
+/// The names of the insect's wing pairs, `fore, hind`.
+fn pair_names(resolved: &Resolved) -> String {
+    let pairs = resolved.insect.wing_pairs();
+    let names: Vec<&str> = pairs.iter().map(|p| p.name.as_str()).collect();
+    names.join(", ")
+}
+
 /// The typed error of model (57) on an insect with `pairs` wing pairs, naming why.
 pub fn full_model_error(resolved: &Resolved) -> Error {
     let pairs = resolved.insect.wing_pairs();
@@ -294,11 +301,7 @@ pub fn full_model_error(resolved: &Resolved) -> Error {
              matrix; run model prescribed-wings (62) or prescribed-thorax (63), which carry \
              every pair",
             pairs.len(),
-            pairs
-                .iter()
-                .map(|p| p.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
+            pair_names(resolved)
         ),
     }
 }
@@ -321,11 +324,7 @@ pub fn require_one_pair(resolved: &Resolved, what: &str) -> Result<()> {
             "{what} carries one wing pair, but the insect has {} ({}); `simulate` (models \
              prescribed-wings (62) and prescribed-thorax (63)) and `loads` carry every pair",
             pairs.len(),
-            pairs
-                .iter()
-                .map(|p| p.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
+            pair_names(resolved)
         ),
     })
 }

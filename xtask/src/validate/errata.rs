@@ -160,7 +160,7 @@ pub struct ErrataImpact {
     pub fig12: Vec<ErrataRow>,
 }
 
-pub(super) fn row(
+fn row(
     case: &str,
     traj: &Trajectory,
     measured: &FlightSummary,
@@ -220,29 +220,33 @@ pub fn errata_impact(
     ));
     cases.push((format!("Fig. 12 start, as run ({AS_RUN_SCENARIO})"), as_run));
 
+    let n_trial = AsRunChoice::ALL.len() + 2;
+    let trial = relative_rows(&cases[..n_trial], measured)?;
+    let fig12 = relative_rows(&cases[n_trial..], measured)?;
+    Ok(ErrataImpact { trial, fig12 })
+}
+
+/// Runs the cases in parallel (rayon) and gives their rows, the excess explained relative
+/// to the first case's.
+///
+/// # Errors
+/// A failing simulation.
+pub(super) fn relative_rows(
+    cases: &[(String, Resolved)],
+    measured: &FlightSummary,
+) -> Result<Vec<ErrataRow>, XtaskError> {
     let trajectories: Vec<Trajectory> = cases
         .par_iter()
         .map(|(_, r)| danaus::simulate::simulate_resolved(r, &mut |_| {}))
         .collect::<danaus::Result<_>>()?;
-    let first = row(&cases[0].0, &trajectories[0], measured, None);
-    let base_ratios = Some((first.forward_speed_ratio, first.climb_rate_ratio));
-    let n_trial = AsRunChoice::ALL.len() + 2;
-    let mut trial = vec![first];
-    for (c, t) in cases.iter().zip(&trajectories).take(n_trial).skip(1) {
-        trial.push(row(&c.0, t, measured, base_ratios));
+    let mut rows: Vec<ErrataRow> = Vec::with_capacity(cases.len());
+    for ((case, _), t) in cases.iter().zip(&trajectories) {
+        let base = rows
+            .first()
+            .map(|f| (f.forward_speed_ratio, f.climb_rate_ratio));
+        rows.push(row(case, t, measured, base));
     }
-    let fig_first = row(&cases[n_trial].0, &trajectories[n_trial], measured, None);
-    let fig_base = Some((fig_first.forward_speed_ratio, fig_first.climb_rate_ratio));
-    let fig12 = vec![
-        fig_first,
-        row(
-            &cases[n_trial + 1].0,
-            &trajectories[n_trial + 1],
-            measured,
-            fig_base,
-        ),
-    ];
-    Ok(ErrataImpact { trial, fig12 })
+    Ok(rows)
 }
 
 /// The table as printed and in the report.

@@ -12,10 +12,9 @@
 use danaus::Resolved;
 use danaus::aero::induced::FreeFlightWake;
 use danaus::aero::{AeroOptions, AeroProfile, CoefficientModel};
-use danaus::simulate::{FlightSummary, Trajectory};
-use rayon::prelude::*;
+use danaus::simulate::FlightSummary;
 
-use super::errata::{ErrataRow, row};
+use super::errata::{ErrataRow, relative_rows};
 use crate::error::XtaskError;
 
 /// One term of the `extended` profile.
@@ -108,15 +107,5 @@ pub fn profile_impact(
         extended.coefficients,
         CoefficientModel::LiftingLine(_)
     ));
-    let trajectories: Vec<Trajectory> = cases
-        .par_iter()
-        .map(|(_, r)| danaus::simulate::simulate_resolved(r, &mut |_| {}))
-        .collect::<danaus::Result<_>>()?;
-    let first = row(&cases[0].0, &trajectories[0], measured, None);
-    let base_ratios = Some((first.forward_speed_ratio, first.climb_rate_ratio));
-    let mut rows = vec![first];
-    for (c, t) in cases.iter().zip(&trajectories).skip(1) {
-        rows.push(row(&c.0, t, measured, base_ratios));
-    }
-    Ok(rows)
+    relative_rows(&cases, measured)
 }

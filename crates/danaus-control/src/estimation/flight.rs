@@ -13,7 +13,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::error::{ControlError, Result};
 use crate::estimation::filter::{Estimator, EstimatorDesign};
 use crate::estimation::sensors::{MocapFrame, Noise};
-use crate::flight::{WindSensing, WingbeatLog, log_entry};
+use crate::flight::{WindBodies, WindSensing, WingbeatLog, log_entry};
 use crate::params::Params;
 use crate::update::plant::AtSchedule;
 use crate::update::{BlendedPlant, Schedule, SmoothController};
@@ -175,20 +175,13 @@ pub fn fly_smooth<const K: usize, const M: usize>(
     let mut y = *y0;
     let mut t0 = 0.0;
     let mut previous: Params = law.params;
-    let mut current: Option<(Vec3, Multibody)> = None;
+    let mut bodies = WindBodies::new(insect, options);
     let base_period = kinematics.period();
     let mut next_frame = 0u64;
     for k in 0..wingbeats {
         let within = |e: ControlError| e.within(format!("wingbeat {k}"));
         let w = wind(k, t0);
-        if current.as_ref().is_none_or(|(cw, _)| *cw != w) {
-            let mut o = options.clone();
-            o.wind = [w.x, w.y, w.z];
-            let body = Multibody::new(insect, o)
-                .map_err(|e| ControlError::dynamics(format!("wingbeat {k}: wind {w:?}"), e))?;
-            current = Some((w, body));
-        }
-        let body = &current.as_ref().expect("built above").1;
+        let body = bodies.at(k, w)?;
         let plant = plant(body, kinematics);
         // The true error, as the law would see it in the wind.
         let mut e_true = law.error(&y);

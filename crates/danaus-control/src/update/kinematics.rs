@@ -17,7 +17,7 @@ use danaus_dynamics::{DynamicsError, JointMotion, ThoraxAttitude};
 use danaus_kinematics::{Angle, AngleSample, AttitudeMotion, FlightKinematics};
 use danaus_lie::{Vec3, WingAngles, WingSide, wing};
 
-use crate::params::{Modulated, Parameter, Params, pitch_motion};
+use crate::params::{Modulated, Parameter, Params, pitch_motion, wing_angle_set};
 use crate::update::Schedule;
 
 /// The kinematics of `base` along a [`Schedule`]: implements the dynamics'
@@ -109,20 +109,8 @@ impl<'a> Blended<'a> {
         let p = self.schedule.params(t);
         let tau = self.schedule.phase(t);
         let base = self.target.base();
-        let sign = match side {
-            WingSide::Right => 0.5,
-            WingSide::Left => -0.5,
-        };
-        let (angles, m) = match side {
-            WingSide::Right => (
-                [Angle::RightPhi, Angle::RightTheta, Angle::RightPsi],
-                &self.means[0..3],
-            ),
-            WingSide::Left => (
-                [Angle::LeftPhi, Angle::LeftTheta, Angle::LeftPsi],
-                &self.means[3..6],
-            ),
-        };
+        let (sign, angles, range) = wing_angle_set(side);
+        let m = &self.means[range];
         let k_phi = jet(
             &p,
             Parameter::StrokeAmplitude,
