@@ -5,13 +5,18 @@
 //! - `accumulate`: the hot path summing the load over the span nodes;
 //! - `element`: the per-element forces and the spanwise distribution;
 //! - `chordwise`: the chordwise points of application and the hinge load;
+//! - `scales`: [`CoefficientScales`], the multipliers of `C_L`, `C_D`, `C_rot` applied by
+//!   [`QuasiSteadyModel::wing_load_scaled`] (for calibrations);
 //! - `span`: the span's pieces (planform breakpoints, root offset) and the node loop.
 
 mod accumulate;
 mod chord;
 mod chordwise;
 mod element;
+mod scales;
 mod span;
+
+pub use scales::CoefficientScales;
 
 use std::sync::Arc;
 
@@ -343,13 +348,26 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     /// # Ok::<(), danaus_aero::AeroError>(())
     /// ```
     pub fn wing_load(&self, thorax: &ThoraxState, wing: &WingState, wind: &Vec3) -> WingLoad {
+        self.wing_load_scaled(thorax, wing, wind, &CoefficientScales::UNIT)
+    }
+
+    /// [`Self::wing_load`] with the lift, drag and rotational coefficients multiplied by
+    /// `scales` ([`CoefficientScales::UNIT`] gives [`Self::wing_load`] bit for bit). Never
+    /// allocates.
+    pub fn wing_load_scaled(
+        &self,
+        thorax: &ThoraxState,
+        wing: &WingState,
+        wind: &Vec3,
+        scales: &CoefficientScales,
+    ) -> WingLoad {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
         let s = side_sign(wing.side);
         match (self.twist == 0.0, self.extended) {
-            (true, false) => self.accumulate::<false, false, false>(&field, s).0,
-            (false, false) => self.accumulate::<false, true, false>(&field, s).0,
-            (true, true) => self.accumulate::<false, false, true>(&field, s).0,
-            (false, true) => self.accumulate::<false, true, true>(&field, s).0,
+            (true, false) => self.accumulate::<false, false, false>(&field, s, scales).0,
+            (false, false) => self.accumulate::<false, true, false>(&field, s, scales).0,
+            (true, true) => self.accumulate::<false, false, true>(&field, s, scales).0,
+            (false, true) => self.accumulate::<false, true, true>(&field, s, scales).0,
         }
     }
 
@@ -364,13 +382,27 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         wing: &WingState,
         wind: &Vec3,
     ) -> AffineWingLoad {
+        self.wing_load_affine_scaled(thorax, wing, wind, &CoefficientScales::UNIT)
+    }
+
+    /// [`Self::wing_load_affine`] with the lift, drag and rotational coefficients
+    /// multiplied by `scales` (the rotational part of the sensitivity scales with it;
+    /// [`CoefficientScales::UNIT`] gives [`Self::wing_load_affine`] bit for bit). Never
+    /// allocates.
+    pub fn wing_load_affine_scaled(
+        &self,
+        thorax: &ThoraxState,
+        wing: &WingState,
+        wind: &Vec3,
+        scales: &CoefficientScales,
+    ) -> AffineWingLoad {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
         let s = side_sign(wing.side);
         let (load, sens) = match (self.twist == 0.0, self.extended) {
-            (true, false) => self.accumulate::<true, false, false>(&field, s),
-            (false, false) => self.accumulate::<true, true, false>(&field, s),
-            (true, true) => self.accumulate::<true, false, true>(&field, s),
-            (false, true) => self.accumulate::<true, true, true>(&field, s),
+            (true, false) => self.accumulate::<true, false, false>(&field, s, scales),
+            (false, false) => self.accumulate::<true, true, false>(&field, s, scales),
+            (true, true) => self.accumulate::<true, false, true>(&field, s, scales),
+            (false, true) => self.accumulate::<true, true, true>(&field, s, scales),
         };
         let (mz, mx, my) = (sens.mz, sens.mx, sens.my);
         // The sensitivity is a force in the e1-e3 plane per unit span (along e3 without

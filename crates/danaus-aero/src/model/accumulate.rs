@@ -4,7 +4,7 @@
 
 use std::f64::consts::PI;
 
-use super::QuasiSteadyModel;
+use super::{CoefficientScales, QuasiSteadyModel};
 use crate::velocity::{ChordVelocity, sgn};
 use crate::{AddedMassForm, ForceCoefficients, PitchAxisSource, WingLoad};
 use danaus_lie::Vec3;
@@ -46,11 +46,15 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     /// pitching axis ([`PitchAxisSource::Planform`]) and the impulse-form added mass with
     /// its rotational term, Munk moment and rotational inertia. Without `EXT` the code is
     /// the paper's model as before, bit for bit.
+    ///
+    /// `scales` multiply the lift, drag and rotational forces where they are formed
+    /// ([`CoefficientScales::UNIT`]: the unscaled model, bit for bit).
     #[inline(always)]
     pub(super) fn accumulate<const SENS: bool, const TWIST: bool, const EXT: bool>(
         &self,
         field: &ChordVelocity,
         s: f64,
+        scales: &CoefficientScales,
     ) -> (WingLoad, Sensitivity) {
         let rho = self.air_density;
         let rot_on = self.options.rotational_force;
@@ -59,7 +63,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         let rd_on = self.options.rotational_drag;
         let chordwise = self.options.chordwise;
         let station_axis = self.options.pitch_axis_source == PitchAxisSource::Planform;
-        let k_rot = rho * self.c_rot;
+        let k_rot = rho * self.c_rot * scales.rotational;
         let k_am = -0.25 * std::f64::consts::PI * rho;
         let pr = field.pitch_rate;
         let k_rd = 0.5
@@ -174,8 +178,8 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                     None => self.coefficients.signed(ux, uz),
                 };
                 // eq. (23): C_L q e2 x U, e2 x U = (U3, 0, -U1); eq. (25).
-                let cl = q * c_l;
-                let cd = -q * c_d;
+                let cl = q * c_l * scales.lift;
+                let cd = -q * c_d * scales.drag;
                 add(0, 1, cl * uz, -cl * ux);
                 add(2, 3, cd * ux, cd * uz);
                 let x_rot = if EXT && let Some(o) = &chordwise {
@@ -190,7 +194,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                 if rot_on {
                     // C_rot c^2, the planform's axis x0(r) = c_LE / c: pi (0.75 c - c_LE) c.
                     let kc = if EXT && station_axis {
-                        rho * PI * (0.75 * c - le) * c
+                        rho * PI * (0.75 * c - le) * c * scales.rotational
                     } else {
                         k_rot * c * c
                     };
