@@ -3,6 +3,7 @@
 //! joint torques, the first six rows (60)/(62) for prescribed joints, the first three rows
 //! (63) for a prescribed thorax attitude, and the joint torques of (61).
 
+use danaus_aero::model::CoefficientScales;
 use danaus_aero::{QuasiSteadyModel, ThoraxState, WingLoad, WingState};
 use danaus_lie::so3::hat;
 use danaus_lie::{Vec3, WingSide};
@@ -17,6 +18,10 @@ use crate::mass::MassModel;
 use crate::options::{AccelerationCoupling, DynamicsOptions};
 
 mod outputs;
+mod scaled;
+mod solve;
+
+use solve::solve_dense;
 
 pub use outputs::DerivedOutputs;
 
@@ -171,13 +176,15 @@ impl Multibody {
         xi: &Velocity,
         xi_dot: &Vec15,
         which: [bool; 2],
+        scales: &CoefficientScales,
     ) -> [BodyLoad; 3] {
         let mut out = [BodyLoad::default(); 3];
         if let Some(aero) = &self.aero {
             let thorax = thorax_state(g, xi, xi_dot);
             for k in 0..2 {
                 if which[k] {
-                    let w = aero.wing_load(&thorax, &self.wing_state(k, g, xi, xi_dot), &self.wind);
+                    let wing = self.wing_state(k, g, xi, xi_dot);
+                    let w = aero.wing_load_scaled(&thorax, &wing, &self.wind, scales);
                     out[k] = BodyLoad {
                         force: w.force,
                         moment: w.moment,
@@ -250,6 +257,7 @@ impl Multibody {
         xi: &Velocity,
         mut acc: Vec15,
         tau: Option<&[Vec3; 3]>,
+        scales: &CoefficientScales,
     ) -> Result<Evaluation, DynamicsError> {
         self.check(t, g, xi)?;
         // Only the first N rows of J_g and h enter (eq. 63: 3, eq. 62: 6).
@@ -272,7 +280,7 @@ impl Multibody {
             },
         };
         let fa = |acc: &Vec15, which: [bool; 2]| -> SVector<f64, N> {
-            let loads = self.body_loads(g, xi, acc, which);
+            let loads = self.body_loads(g, xi, acc, which, scales);
             aerodynamic_force(&self.mass, g, &loads)
                 .fixed_rows::<N>(0)
                 .into_owned()
@@ -301,7 +309,7 @@ impl Multibody {
                     // accelerations) is assembled from two wing evaluations, and
                     // (J_NN - A) a = b + f_a(0) is solved in one step. The tests check A
                     // against perturbing every acceleration component.
-                    let (f0, a_mat) = self.implicit_loads::<N>(g, xi, &acc);
+                    let (f0, a_mat) = self.implicit_loads::<N>(g, xi, &acc, scales);
                     solve_dense(j - a_mat, b + f0).ok_or_else(singular)?
                 }
             }
@@ -330,6 +338,7 @@ impl Multibody {
         g: &Configuration,
         xi: &Velocity,
         acc: &Vec15,
+        scales: &CoefficientScales,
     ) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
         let mut a_mat = SMatrix::<f64, N, N>::zeros();
         let mut loads = [BodyLoad::default(); 3];
@@ -343,7 +352,8 @@ impl Multibody {
             } else {
                 Link::LeftWing
             };
-            let w = aero.wing_load_affine(&thorax, &self.wing_state(k, g, xi, acc), &self.wind);
+            let wing = self.wing_state(k, g, xi, acc);
+            let w = aero.wing_load_affine_scaled(&thorax, &wing, &self.wind, scales);
             *load = BodyLoad {
                 force: w.load.force,
                 moment: w.load.moment,
@@ -395,7 +405,14 @@ impl Multibody {
         xi: &Velocity,
         tau: &[Vec3; 3],
     ) -> Result<Evaluation, DynamicsError> {
-        self.solve_prefix::<15>(t, g, xi, Vec15::zeros(), Some(tau))
+        self.solve_prefix::<15>(
+            t,
+            g,
+            xi,
+            Vec15::zeros(),
+            Some(tau),
+            &CoefficientScales::UNIT,
+        )
     }
 
     /// Prescribed joints, eqs. (60)/(62): `(x_ddot, Omega_dot)` from the first six rows of
@@ -417,7 +434,7 @@ impl Multibody {
             acc.fixed_rows_mut::<3>(link.offset())
                 .copy_from(&joint_acceleration[link.index()]);
         }
-        self.solve_prefix::<6>(t, g, xi, acc, None)
+        self.solve_prefix::<6>(t, g, xi, acc, None, &CoefficientScales::UNIT)
     }
 
     /// The full equations of motion (57) for joints under a computed-torque law: `xi_dot`
@@ -492,7 +509,14 @@ impl Multibody {
             acc.fixed_rows_mut::<3>(link.offset())
                 .copy_from(&joint_acceleration[link.index()]);
         }
-        self.solve_prefix::<3>(t, g, xi, acc, None)
+        self.position_acceleration_scaled(
+            t,
+            g,
+            xi,
+            omega_dot,
+            joint_acceleration,
+            &CoefficientScales::UNIT,
+        )
     }
 }
 
@@ -506,50 +530,4 @@ fn thorax_state(g: &Configuration, xi: &Velocity, xi_dot: &Vec15) -> ThoraxState
         acceleration: block3(xi_dot, 0),
         angular_acceleration: block3(xi_dot, 1),
     }
-}
-
-/// Solves `a x = b` by Gaussian elimination with partial pivoting (fixed size, no heap).
-/// `None` when a pivot is zero or not finite, or when the pivot ratio shows `a` is
-/// numerically singular.
-fn solve_dense<const N: usize>(
-    mut a: SMatrix<f64, N, N>,
-    mut b: SVector<f64, N>,
-) -> Option<SVector<f64, N>> {
-    let scale = a.amax();
-    if !(scale.is_finite() && scale > 0.0) {
-        return None;
-    }
-    for k in 0..N {
-        let mut p = k;
-        for i in k + 1..N {
-            if a[(i, k)].abs() > a[(p, k)].abs() {
-                p = i;
-            }
-        }
-        let pivot = a[(p, k)];
-        if pivot.is_nan() || pivot.abs() <= 1e-14 * scale {
-            return None;
-        }
-        if p != k {
-            a.swap_rows(p, k);
-            b.swap_rows(p, k);
-        }
-        for i in k + 1..N {
-            let f = a[(i, k)] / pivot;
-            if f != 0.0 {
-                for j in k..N {
-                    a[(i, j)] -= f * a[(k, j)];
-                }
-                b[i] -= f * b[k];
-            }
-        }
-    }
-    for k in (0..N).rev() {
-        let mut s = b[k];
-        for j in k + 1..N {
-            s -= a[(k, j)] * b[j];
-        }
-        b[k] = s / a[(k, k)];
-    }
-    Some(b)
 }
