@@ -33,6 +33,9 @@ pub enum AnalysisError {
         #[source]
         source: danaus_morphology::MorphologyError,
     },
+    /// An identification could not run ([`crate::identify::IdentifyError`]).
+    #[error("identify: {0}")]
+    Identify(#[from] crate::identify::IdentifyError),
     /// An option or input value makes no sense.
     #[error("invalid {field}: {reason}")]
     InvalidInput {

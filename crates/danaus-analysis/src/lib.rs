@@ -12,6 +12,10 @@
 //! - [`torques`]: the periodic (61) torques of a (62) orbit ([`torques::PeriodicTorques`])
 //!   and PD joint feedback ([`torques::JointFeedback`], [`torques::FeedbackTorques`]).
 //! - [`abdomen`]: [`abdomen::study`], measured / fixed / opposite abdomen for (63) and (62).
+//! - [`identify`](mod@identify): [`identify::identify`], the parameters of model (63)
+//!   (coefficient scales, start state) that fit a recorded flight, by Levenberg-Marquardt
+//!   on the variational sensitivities, with standard errors, correlations and the
+//!   parameters the data cannot see.
 //! - [`sweep`]: [`sweep::SweepSpec`] (TOML), grid and Latin hypercube,
 //!   [`sweep::run_sweep`] with shards, [`sweep::merge_shards`], [`sweep::BuiltinEvaluator`].
 //! - [`error`](mod@error): the error type [`AnalysisError`].
@@ -32,6 +36,7 @@
 pub mod abdomen;
 pub mod error;
 pub mod floquet;
+pub mod identify;
 pub mod shooting;
 pub mod sweep;
 pub mod torques;

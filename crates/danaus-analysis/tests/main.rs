@@ -3,6 +3,7 @@
 
 mod suite {
     mod full;
+    mod identify;
     mod linear;
     mod monarch;
     mod sweep;

@@ -1,0 +1,211 @@
+//! The named free parameters and the training window.
+
+use serde::Serialize;
+
+use super::error::IdentifyError;
+
+/// A parameter an identification can free, by name.
+///
+/// | name | meaning | default bounds |
+/// |---|---|---|
+/// | `x0_x`, `x0_y`, `x0_z` | start position (m, `F_I`), nuisance | unbounded |
+/// | `v0_x`, `v0_y`, `v0_z` | start velocity (m/s, `F_I`), nuisance | `[-20, 20]` |
+/// | `lift` | scale of the translational lift coefficient `C_L` | `[0, 10]` |
+/// | `drag` | scale of the translational drag coefficient `C_D` | `[0, 10]` |
+/// | `rotational` | scale of the rotational coefficient `C_rot` | `[0, 10]` |
+///
+/// `x0` and `v0` name the three components at once.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+pub enum Parameter {
+    /// Component `0..3` of the start position.
+    Position(usize),
+    /// Component `0..3` of the start velocity.
+    Velocity(usize),
+    /// The lift-coefficient scale.
+    Lift,
+    /// The drag-coefficient scale.
+    Drag,
+    /// The rotational-coefficient scale.
+    Rotational,
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+impl Parameter {
+    /// Every parameter, in the order of the full parameter vector.
+    pub const ALL: [Self; 9] = [
+        Self::Position(0),
+        Self::Position(1),
+        Self::Position(2),
+        Self::Velocity(0),
+        Self::Velocity(1),
+        Self::Velocity(2),
+        Self::Lift,
+        Self::Drag,
+        Self::Rotational,
+    ];
+
+    /// The default free set: the start state (nuisance) and the three scales.
+    pub const DEFAULT_FREE: &'static str = "x0,v0,lift,drag,rotational";
+
+    /// The parameter's name (`v0_x`, `lift`, ...).
+    pub fn name(self) -> String {
+        match self {
+            Self::Position(a) => format!("x0_{}", AXES[a]),
+            Self::Velocity(a) => format!("v0_{}", AXES[a]),
+            Self::Lift => "lift".into(),
+            Self::Drag => "drag".into(),
+            Self::Rotational => "rotational".into(),
+        }
+    }
+
+    /// The index in the full parameter vector ([`Self::ALL`]).
+    pub fn index(self) -> usize {
+        match self {
+            Self::Position(a) => a,
+            Self::Velocity(a) => 3 + a,
+            Self::Lift => 6,
+            Self::Drag => 7,
+            Self::Rotational => 8,
+        }
+    }
+
+    /// `true` for the start state (a nuisance parameter).
+    pub fn is_nuisance(self) -> bool {
+        matches!(self, Self::Position(_) | Self::Velocity(_))
+    }
+
+    /// The default bounds `(lower, upper)` (table above).
+    pub fn default_bounds(self) -> (f64, f64) {
+        match self {
+            Self::Position(_) => (f64::NEG_INFINITY, f64::INFINITY),
+            Self::Velocity(_) => (-20.0, 20.0),
+            Self::Lift | Self::Drag | Self::Rotational => (0.0, 10.0),
+        }
+    }
+
+    /// The parameters of a comma-separated list of names (groups `x0`, `v0` expand to
+    /// their three components), in the order given.
+    ///
+    /// ```
+    /// use danaus_analysis::identify::Parameter;
+    /// let p = Parameter::parse_list("v0, lift")?;
+    /// assert_eq!(p.len(), 4);
+    /// let e = Parameter::parse_list("lift,camber").unwrap_err();
+    /// assert!(e.to_string().starts_with("unknown parameter `camber`"));
+    /// # Ok::<(), danaus_analysis::identify::IdentifyError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`IdentifyError::UnknownParameter`] naming the first unknown name,
+    /// [`IdentifyError::DuplicateParameter`] for a parameter named twice.
+    pub fn parse_list(list: &str) -> Result<Vec<Self>, IdentifyError> {
+        let mut out: Vec<Self> = Vec::new();
+        for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            let group: Vec<Self> = match name {
+                "x0" => (0..3).map(Self::Position).collect(),
+                "v0" => (0..3).map(Self::Velocity).collect(),
+                _ => match Self::ALL.iter().find(|p| p.name() == name) {
+                    Some(p) => vec![*p],
+                    None => {
+                        return Err(IdentifyError::UnknownParameter {
+                            name: name.to_string(),
+                            known: Self::known_names(),
+                        });
+                    }
+                },
+            };
+            for p in group {
+                if out.contains(&p) {
+                    return Err(IdentifyError::DuplicateParameter { name: p.name() });
+                }
+                out.push(p);
+            }
+        }
+        Ok(out)
+    }
+
+    /// Every accepted name, comma-separated.
+    pub fn known_names() -> String {
+        let mut names = vec!["x0".to_string(), "v0".to_string()];
+        names.extend(Self::ALL.iter().map(|p| p.name()));
+        names.join(", ")
+    }
+}
+
+/// A range of whole wingbeats, `first..=last`, counted from 1 at the recording's first
+/// sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct WingbeatRange {
+    /// The first wingbeat (from 1).
+    pub first: usize,
+    /// The last wingbeat (inclusive).
+    pub last: usize,
+}
+
+impl WingbeatRange {
+    /// `first-last` or a single `n`.
+    ///
+    /// ```
+    /// use danaus_analysis::identify::WingbeatRange;
+    /// assert_eq!(WingbeatRange::parse("1-3")?, WingbeatRange { first: 1, last: 3 });
+    /// assert_eq!(WingbeatRange::parse("2")?, WingbeatRange { first: 2, last: 2 });
+    /// assert!(WingbeatRange::parse("3-1").is_err());
+    /// # Ok::<(), danaus_analysis::identify::IdentifyError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`IdentifyError::TrainingWindow`] naming the text.
+    pub fn parse(text: &str) -> Result<Self, IdentifyError> {
+        let bad = |reason: &str| IdentifyError::TrainingWindow {
+            window: text.to_string(),
+            reason: reason.to_string(),
+        };
+        let number = |s: &str| {
+            s.trim()
+                .parse::<usize>()
+                .map_err(|_| bad("expected `FIRST-LAST` or `N`, wingbeats counted from 1"))
+        };
+        let (first, last) = match text.split_once('-') {
+            Some((a, b)) => (number(a)?, number(b)?),
+            None => {
+                let n = number(text)?;
+                (n, n)
+            }
+        };
+        if first == 0 || last < first {
+            return Err(bad(
+                "wingbeats count from 1 and the last may not precede the first",
+            ));
+        }
+        Ok(Self { first, last })
+    }
+
+    /// Checks the range against the `available` complete wingbeats of a recording.
+    ///
+    /// # Errors
+    /// [`IdentifyError::TrainingWindow`] when `last > available`.
+    pub fn check(&self, available: usize) -> Result<(), IdentifyError> {
+        if self.last > available {
+            return Err(IdentifyError::TrainingWindow {
+                window: self.to_string(),
+                reason: format!(
+                    "the recording holds only {available} complete wingbeat{}",
+                    if available == 1 { "" } else { "s" }
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// `true` when wingbeat `k` (from 1) is in the range.
+    pub fn contains(&self, k: usize) -> bool {
+        (self.first..=self.last).contains(&k)
+    }
+}
+
+impl std::fmt::Display for WingbeatRange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}-{}", self.first, self.last)
+    }
+}
