@@ -30,6 +30,7 @@ mod args;
 mod entry;
 mod floquet;
 mod fly;
+mod identify;
 mod loads;
 pub mod stdio;
 mod sweep;
@@ -279,6 +280,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             trim: t,
             out,
         } => trim::trim(&ui, scenario.as_deref(), &t, &out),
+        Command::Identify(args) => identify::identify(&ui, &args),
         Command::Fly(f) => fly::fly(
             &ui,
             f.scenario.as_deref(),

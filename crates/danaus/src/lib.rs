@@ -18,6 +18,8 @@
 //! - [`species`]: a species file's `[aero]` table merged with a scenario's `[dynamics.aero]`.
 //! - [`mod@simulate`]: [`simulate()`] a scenario into a [`Trajectory`] of [`Sample`]s.
 //! - [`loads`]: [`loads::tethered_loads`], the cycle-mean loads of a held body.
+//! - [`identify`](mod@identify): `danaus identify`, the coefficient scales of model (63)
+//!   fitted to a recorded trial ([`identify::identify_resolved`]).
 //! - [`pairs`]: models (62) and (63) on every wing pair of an insect with several.
 //! - [`mocap`]: motion-capture trial -> processed frames and fitted kinematics.
 //! - [`output`]: atomic file writing, the trajectory CSV, MCAP for Foxglove (feature `mcap`).
@@ -47,6 +49,7 @@ pub mod error;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod files;
+pub mod identify;
 pub mod loads;
 pub mod mocap;
 pub mod output;

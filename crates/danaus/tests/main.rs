@@ -12,6 +12,7 @@ mod suite {
     mod full_control;
     mod full_fly;
     mod fuzz_corpus;
+    mod identify_cli;
     mod limits_files;
     mod limits_inputs;
     mod loads;

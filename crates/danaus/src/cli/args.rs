@@ -408,6 +408,10 @@ pub enum Command {
         #[arg(short, long, default_value = "out/trim")]
         out: PathBuf,
     },
+    /// Identify the coefficient scales (and start state) of model (63) from a recorded
+    /// trial: writes identify.json and identified.toml, a scenario flying the calibrated
+    /// model. Exit status 1 (outputs written) when the fit does not converge.
+    Identify(super::identify::IdentifyArgs),
     /// Fly model (62) or (57) closed loop: trim, linearise, design the LQR, fly from a perturbed
     /// start; writes trajectory.csv, trajectory.mcap, wingbeats.csv, closed_loop.json,
     /// trim.json and figures. Exit status 1 (outputs written) when the flight fails.

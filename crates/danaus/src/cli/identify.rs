@@ -1,0 +1,120 @@
+//! `danaus identify`: fit the coefficient scales and start state of model (63) to a
+//! recorded trial and write `identify.json` and `identified.toml` as one run directory.
+//! A fit that does not converge still writes its outputs (`converged: false`) and then
+//! fails with a one-line error.
+
+use std::path::PathBuf;
+
+use super::{Ui, list_written, spinner};
+use crate::error::{Error, Result};
+use crate::identify::{IdentifyRequest, add_identify_files, identify_resolved, identify_scenario};
+use crate::output::RunDir;
+
+/// The options of `danaus identify`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct IdentifyArgs {
+    /// The trial: a VICON CSV or XLSX export or a C3D file (as `danaus mocap` reads).
+    pub trial: PathBuf,
+    /// The scenario whose insect, aerodynamics and integrator fly the trial (default: the
+    /// embedded Fig. 12 scenario); its kinematics are replaced by the trial's fit.
+    #[arg(long, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// The free parameters, comma-separated: x0, v0 (start state, nuisance), x0_x .. v0_z,
+    /// lift, drag, rotational (coefficient scales).
+    #[arg(
+        long,
+        value_name = "NAMES",
+        default_value = "x0,v0,lift,drag,rotational"
+    )]
+    pub free: String,
+    /// Fit on these wingbeats only (`1-3`, counted from 1 at the first frame) and report
+    /// the prediction error on the others.
+    #[arg(long, value_name = "WINGBEATS")]
+    pub train: Option<String>,
+    /// Output directory (created if missing).
+    #[arg(short, long, default_value = "out/identify")]
+    pub out: PathBuf,
+}
+
+/// `danaus identify`.
+pub(super) fn identify(ui: &Ui, args: &IdentifyArgs) -> Result<()> {
+    let base = args
+        .scenario
+        .as_deref()
+        .map(crate::scenario::Scenario::load)
+        .transpose()?;
+    let resolved = identify_scenario(base, &args.trial)?.resolve()?;
+    ui.warn_resolved(&resolved)?;
+    let mut run = RunDir::create_with(&args.out, "identify", ui.force)?;
+    let request = IdentifyRequest {
+        trial: args.trial.clone(),
+        free: args.free.clone(),
+        train: args.train.clone(),
+    };
+    let s = spinner(ui, "identifying model (63)");
+    let id = identify_resolved(&resolved, &request);
+    s.finish_and_clear();
+    let id = id?;
+    run.note("scenario", resolved.scenario.display_name());
+    run.note(
+        "aero_profile",
+        resolved.scenario.dynamics.aero.profile.name(),
+    );
+    run.note("trial", &args.trial.display().to_string());
+    add_identify_files(&mut run, &resolved, &id)?;
+    let r = &id.result;
+    let t = &r.training;
+    ui.say(&format!(
+        "identify {} on wingbeats {} of {}: {} after {} iterations, {:.1} s; weighted RMS \
+         {:.3} -> {:.3}; forward speed ratio {:.3} -> {:.3}, climb {:.3} -> {:.3}",
+        args.trial.display(),
+        r.train,
+        r.wingbeats_available,
+        if r.converged {
+            "converged"
+        } else {
+            "NOT converged"
+        },
+        r.iterations,
+        id.wall_time_s,
+        t.before.weighted_rms,
+        t.after.weighted_rms,
+        t.before.forward_speed_ratio,
+        t.after.forward_speed_ratio,
+        t.before.climb_speed_ratio,
+        t.after.climb_speed_ratio,
+    ));
+    for e in &r.parameters {
+        ui.say(&match (e.value, e.standard_error) {
+            (Some(v), Some(se)) => format!(
+                "  {:<11} {v:.6} +- {se:.2e}{}",
+                e.name,
+                if e.at_bound { " (on its bound)" } else { "" }
+            ),
+            (Some(v), None) => format!("  {:<11} {v:.6}", e.name),
+            _ => format!("  {:<11} not identifiable from this trial", e.name),
+        });
+    }
+    if let Some(p) = &r.prediction {
+        ui.say(&format!(
+            "prediction on the other wingbeats: weighted RMS {:.3} -> {:.3}; forward speed \
+             ratio {:.3} -> {:.3}, climb {:.3} -> {:.3}",
+            p.before.weighted_rms,
+            p.after.weighted_rms,
+            p.before.forward_speed_ratio,
+            p.after.forward_speed_ratio,
+            p.before.climb_speed_ratio,
+            p.after.climb_speed_ratio,
+        ));
+    }
+    let converged = r.converged;
+    let (iterations, reason) = (r.iterations, r.stop_reason.clone());
+    let written = run.commit()?;
+    list_written(ui, &args.out, &written);
+    if !converged {
+        return Err(Error::Analysis(
+            danaus_analysis::identify::IdentifyError::NotConverged { iterations, reason }.into(),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,270 @@
+//! Identification of a recorded trial: the scenario's model (63) flying the trial's own
+//! fitted kinematics from the trial's first recorded state, its coefficient scales and
+//! start state fitted to the recorded thorax position and velocity
+//! ([`danaus_analysis::identify`]), and the run directory of `danaus identify`
+//! (`identify.json`, `identified.toml`).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use danaus_aero::CoefficientModel;
+use danaus_analysis::identify::{
+    Identification, IdentifyError, IdentifyOptions, NoiseModel, Parameter, Recording, ScaledThorax,
+    WingbeatRange, difference_sigma, identify,
+};
+use danaus_dynamics::ModelKind;
+use danaus_mocap::savitzky_golay::SavitzkyGolay;
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::mocap::MocapFit;
+use crate::output::RunDir;
+use crate::resolve::Resolved;
+use crate::scenario::{Duration, KinematicsSource, Scenario};
+
+/// What `danaus identify` is asked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdentifyRequest {
+    /// The trial (any format `danaus mocap` reads).
+    pub trial: PathBuf,
+    /// The free parameters, comma-separated names ([`Parameter::parse_list`]).
+    pub free: String,
+    /// The training wingbeats (`1-3`), all complete ones when `None`.
+    pub train: Option<String>,
+}
+
+impl IdentifyRequest {
+    /// The request for `trial` with the default free parameters and every wingbeat.
+    pub fn new(trial: &Path) -> Self {
+        Self {
+            trial: trial.to_path_buf(),
+            free: Parameter::DEFAULT_FREE.to_string(),
+            train: None,
+        }
+    }
+}
+
+/// An identification of a trial and where it came from.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrialIdentification {
+    /// The trial as given.
+    pub trial: String,
+    /// The scenario's name.
+    pub scenario: String,
+    /// The aerodynamic profile.
+    pub aero_profile: String,
+    /// Wall time of the identification (s).
+    pub wall_time_s: f64,
+    /// The result.
+    #[serde(flatten)]
+    pub result: Identification,
+}
+
+/// The scenario of an identification: `base` (the embedded Fig. 12 scenario when `None`)
+/// with its kinematics fitted to `trial` and model (63).
+///
+/// # Errors
+/// A scenario whose model is not (63): identification flies the prescribed thorax.
+pub fn identify_scenario(base: Option<Scenario>, trial: &Path) -> Result<Scenario> {
+    let mut s = base.unwrap_or_else(Scenario::monarch_default);
+    if s.model != ModelKind::PrescribedThorax {
+        return Err(Error::Scenario {
+            origin: s.display_name().to_string(),
+            message: format!(
+                "model: identify flies the prescribed-thorax model (63), not {}",
+                s.model
+            ),
+        });
+    }
+    let trial = std::path::absolute(trial).map_err(|source| Error::Read {
+        path: trial.to_path_buf(),
+        source,
+    })?;
+    s.kinematics = KinematicsSource::Trial(trial);
+    Ok(s)
+}
+
+/// The standard deviation of the noise the Savitzky-Golay derivative `smoothing` passes
+/// from white position noise of unit standard deviation, at spacing `dt`: the 2-norm of
+/// its centred first-derivative weights over `dt` (the response to a unit impulse).
+///
+/// # Errors
+/// Invalid smoothing settings.
+pub fn velocity_noise_gain(smoothing: &SavitzkyGolay, dt: f64) -> Result<f64> {
+    let n = 4 * smoothing.window + 1;
+    let mut impulse = vec![0.0; n];
+    impulse[n / 2] = 1.0;
+    let v = smoothing.apply(&impulse, dt, 1)?;
+    Ok(v.iter().map(|x| x * x).sum::<f64>().sqrt())
+}
+
+/// The recording of a fitted trial and its noise: the position noise per axis from the
+/// sixth differences of the recorded thorax centre, the velocity noise that position
+/// noise through the pipeline's Savitzky-Golay derivative ([`velocity_noise_gain`]).
+///
+/// # Errors
+/// A trial too short to estimate its noise (naming the trial).
+pub fn recording_of(fit: &MocapFit, trial: &Path) -> Result<(Recording, NoiseModel)> {
+    let frames = &fit.processed.frames;
+    let recording = Recording {
+        times: frames.iter().map(|f| f.time).collect(),
+        position: frames.iter().map(|f| f.x).collect(),
+        velocity: frames.iter().map(|f| f.velocity).collect(),
+    };
+    let short = || {
+        Error::Analysis(
+            IdentifyError::Recording {
+                field: "times",
+                index: frames.len(),
+                reason: format!(
+                    "{}: too few frames to estimate the measurement noise",
+                    trial.display()
+                ),
+            }
+            .into(),
+        )
+    };
+    let mut position = [0.0; 3];
+    for (a, p) in position.iter_mut().enumerate() {
+        let series: Vec<f64> = recording.position.iter().map(|x| x[a]).collect();
+        *p = difference_sigma(&series).ok_or_else(short)?;
+    }
+    let gain = velocity_noise_gain(
+        &danaus_mocap::pipeline::PipelineOptions::default().smoothing,
+        1.0 / fit.processed.rate,
+    )?;
+    let noise = NoiseModel {
+        position,
+        velocity: position.map(|s| s * gain),
+        source: "position: sixth differences of the recorded thorax centre; velocity: that \
+                 noise through the Savitzky-Golay derivative of the pipeline",
+    };
+    Ok((recording, noise))
+}
+
+/// Identifies the trial of a resolved scenario (its kinematics a trial, [`identify_scenario`]).
+///
+/// ```
+/// use danaus::identify::{IdentifyRequest, identify_resolved, identify_scenario};
+/// let trial = std::path::Path::new("../../data/trials/monarch_synthetic.csv");
+/// let resolved = identify_scenario(None, trial)?.resolve()?;
+/// let request = IdentifyRequest { free: "v0,lift".into(), ..IdentifyRequest::new(trial) };
+/// let id = identify_resolved(&resolved, &request)?;
+/// assert!(id.result.converged);
+/// let fit = &id.result.training;
+/// assert!(fit.after.weighted_rms <= fit.before.weighted_rms);
+/// # Ok::<(), danaus::Error>(())
+/// ```
+///
+/// # Errors
+/// A scenario without a measured trial; unknown parameter names; a training window
+/// beyond the trial; the identification's errors.
+pub fn identify_resolved(
+    resolved: &Resolved,
+    request: &IdentifyRequest,
+) -> Result<TrialIdentification> {
+    let fit = resolved.measured.as_ref().ok_or_else(|| Error::Scenario {
+        origin: resolved.scenario.display_name().to_string(),
+        message: "kinematics: identify needs a trial (`kinematics = { trial = .. }`)".into(),
+    })?;
+    let free = Parameter::parse_list(&request.free).map_err(analysis)?;
+    let train = request
+        .train
+        .as_deref()
+        .map(WingbeatRange::parse)
+        .transpose()
+        .map_err(analysis)?;
+    let (recording, noise) = recording_of(fit, &request.trial)?;
+    let body = resolved.multibody()?;
+    let k = &resolved.kinematics;
+    let flight = ScaledThorax {
+        body: &body,
+        joints: k,
+        attitude: k,
+    };
+    let options = IdentifyOptions {
+        free,
+        train,
+        noise: Some(noise),
+        ..IdentifyOptions::default()
+    };
+    let clock = Instant::now();
+    let result = identify(&flight, k.period(), &recording, &options).map_err(analysis)?;
+    Ok(TrialIdentification {
+        trial: request.trial.display().to_string(),
+        scenario: resolved.scenario.display_name().to_string(),
+        aero_profile: resolved.scenario.dynamics.aero.profile.name().to_string(),
+        wall_time_s: clock.elapsed().as_secs_f64(),
+        result,
+    })
+}
+
+fn analysis(e: IdentifyError) -> Error {
+    Error::Analysis(e.into())
+}
+
+/// The scenario that flies the calibrated model over the whole trial: the resolved
+/// scenario from the fitted start state at the first frame, the lift and drag scales
+/// folded into the Sane-Dickinson coefficients (`lift_mean`, `lift_amplitude`,
+/// `drag_mean`, `drag_amplitude` multiplied: `C_L`, `C_D` scale exactly), the
+/// rotational scale into the pitch axis (`C_rot = pi (0.75 - x0)`, so
+/// `x0' = 0.75 - s (0.75 - x0)`).
+///
+/// # Errors
+/// A coefficient model other than Sane-Dickinson with a lift or drag scale other than 1
+/// (no scenario key carries the scale), naming the key.
+pub fn identified_scenario(resolved: &Resolved, id: &Identification) -> Result<Scenario> {
+    let v = &id.final_values;
+    let mut s = resolved.scenario.clone();
+    s.initial.time = resolved
+        .measured
+        .as_ref()
+        .and_then(|m| m.processed.frames.first())
+        .map_or(0.0, |f| f.time);
+    s.initial.position = [v[0], v[1], v[2]];
+    s.initial.velocity = [v[3], v[4], v[5]];
+    let aero = &mut s.dynamics.aero;
+    let (lift, drag, rotational) = (v[6], v[7], v[8]);
+    match &mut aero.coefficients {
+        CoefficientModel::SaneDickinson(c) => {
+            c.lift_mean *= lift;
+            c.lift_amplitude *= lift;
+            c.drag_mean *= drag;
+            c.drag_amplitude *= drag;
+        }
+        _ if lift != 1.0 || drag != 1.0 => {
+            return Err(Error::Scenario {
+                origin: s.display_name().to_string(),
+                message: "dynamics.aero.coefficients: only the Sane-Dickinson model can carry \
+                          the identified lift and drag scales"
+                    .into(),
+            });
+        }
+        _ => {}
+    }
+    aero.pitch_axis = 0.75 - rotational * (0.75 - aero.pitch_axis);
+    let span = id.wingbeats_available as f64 * id.period;
+    s.duration = Duration::Seconds(span);
+    s.name = Some(format!("{}_identified", s.display_name()));
+    s.description = Some(format!(
+        "Model (63) calibrated by danaus identify (lift x{lift:.6}, drag x{drag:.6}, \
+         rotational x{rotational:.6})"
+    ));
+    Ok(s)
+}
+
+/// Writes `identify.json` and `identified.toml` into `run`.
+///
+/// # Errors
+/// The run directory's write errors; the errors of [`identified_scenario`].
+pub fn add_identify_files(
+    run: &mut RunDir,
+    resolved: &Resolved,
+    id: &TrialIdentification,
+) -> Result<()> {
+    let json = serde_json::to_string_pretty(id)
+        .map_err(|e| Error::Invalid(format!("identify.json: {e}")))?;
+    run.write_bytes("identify.json", (json + "\n").as_bytes())?;
+    let scenario = identified_scenario(resolved, &id.result)?;
+    run.write_bytes("identified.toml", scenario.to_toml_string()?.as_bytes())
+}

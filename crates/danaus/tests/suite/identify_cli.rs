@@ -1,0 +1,188 @@
+//! `danaus identify` through the binary: the run directory on the repository's synthetic
+//! trial, the scenario it writes flying the calibrated model, the one-line errors, and
+//! (when it is beside the workspace) the recorded trial.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use danaus::Scenario;
+use danaus::aero::model::CoefficientScales;
+use danaus::dynamics::{Model, PrescribedThoraxModel};
+use danaus::lie::Vec3;
+
+fn danaus() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_danaus"))
+}
+
+fn synthetic_trial() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/trials/monarch_synthetic.csv")
+}
+
+fn identify(trial: &Path, out: &Path, extra: &[&str]) -> Output {
+    danaus()
+        .arg("identify")
+        .arg(trial)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+fn json(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("identify.json")).unwrap()).unwrap()
+}
+
+/// On the synthetic trial: `identify.json` with every free parameter, the training and
+/// prediction agreement and per-wingbeat errors; `identified.toml` a scenario whose model
+/// (63) is the calibrated one: its accelerations equal those of the original model with
+/// the identified scales applied in the hot path, to round-off (the Sane-Dickinson
+/// coefficients scaled and the pitch axis moved are the same forces).
+#[test]
+fn identify_writes_the_report_and_a_scenario_flying_the_calibrated_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = identify(
+        &synthetic_trial(),
+        &out,
+        &["--free", "v0,lift,drag,rotational", "--train", "1-3"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let j = json(&out);
+    assert_eq!(j["converged"], true);
+    assert_eq!(j["parameters"].as_array().unwrap().len(), 6);
+    assert_eq!(j["train"]["last"], 3);
+    let available = j["wingbeats_available"].as_u64().unwrap() as usize;
+    assert!(available > 3);
+    assert_eq!(j["per_wingbeat"].as_array().unwrap().len(), available);
+    assert!(j["prediction"]["after"]["forward_speed_ratio"].is_f64());
+    let before = j["training"]["before"]["weighted_rms"].as_f64().unwrap();
+    let after = j["training"]["after"]["weighted_rms"].as_f64().unwrap();
+    assert!(after <= before, "{after} > {before}");
+
+    let v: Vec<f64> = j["final_values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let calibrated = Scenario::load(&out.join("identified.toml"))
+        .unwrap()
+        .resolve()
+        .unwrap();
+    assert_eq!(calibrated.scenario.initial.velocity, [v[3], v[4], v[5]]);
+    let original = danaus::identify::identify_scenario(None, &synthetic_trial())
+        .unwrap()
+        .resolve()
+        .unwrap();
+    let scales = CoefficientScales {
+        lift: v[6],
+        drag: v[7],
+        rotational: v[8],
+    };
+    let (b0, b1) = (
+        original.multibody().unwrap(),
+        calibrated.multibody().unwrap(),
+    );
+    let k = &original.kinematics;
+    let model = PrescribedThoraxModel::new(b1, k.clone(), k.clone());
+    for t in [0.013, 0.041, 0.077] {
+        let y = PrescribedThoraxModel::<danaus::kinematics::FlightKinematics>::state(
+            &Vec3::zeros(),
+            &Vec3::new(v[3], v[4], v[5]),
+        );
+        let e = model.evaluate(t, &y).unwrap();
+        let omega_dot: Vec3 = e.acceleration.fixed_rows::<3>(3).into_owned();
+        let joints = [6, 9, 12].map(|o| e.acceleration.fixed_rows::<3>(o).into_owned());
+        let s = b0
+            .position_acceleration_scaled(
+                t,
+                &e.configuration,
+                &e.velocity,
+                &omega_dot,
+                &joints,
+                &scales,
+            )
+            .unwrap();
+        let (a1, a0) = (
+            e.acceleration.fixed_rows::<3>(0),
+            s.acceleration.fixed_rows::<3>(0),
+        );
+        // A few roundings of the force sums (|a| ~ g): 1e-12 relative.
+        assert!(
+            (a1 - a0).norm() < 1e-12 * (a0.norm() + 9.81),
+            "t = {t}: {a1} vs {a0}"
+        );
+    }
+}
+
+/// Bad input: an unknown parameter name and a training window beyond the trial, each a
+/// one-line error naming the item, before any output is published.
+#[test]
+fn bad_names_and_windows_are_one_line_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = identify(
+        &synthetic_trial(),
+        &dir.path().join("a"),
+        &["--free", "lift,camber"],
+    );
+    assert_ne!(o.status.code(), Some(0));
+    let e = stderr(&o);
+    assert!(e.contains("unknown parameter `camber`"), "{e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    let o = identify(
+        &synthetic_trial(),
+        &dir.path().join("b"),
+        &["--train", "2-9"],
+    );
+    assert_ne!(o.status.code(), Some(0));
+    let e = stderr(&o);
+    assert!(
+        e.contains("training window `2-9`") && e.contains("complete wingbeats"),
+        "{e}"
+    );
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    assert!(!dir.path().join("b/identify.json").exists());
+}
+
+/// The recorded trial beside the workspace (`DANAUS_SHARED_DIR` or `<workspace>/../shared`):
+/// identified on wingbeats 1-3 and predicted on the rest. Absent, the test says so and
+/// passes, unless `DANAUS_REQUIRE_SHARED=1`.
+#[test]
+fn recorded_trial_is_identified_and_cross_validated() {
+    let shared = std::env::var_os("DANAUS_SHARED_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared"));
+    let trial = shared.join("data/vicon/monarch_trial_196.csv");
+    if !trial.exists() {
+        assert!(
+            std::env::var("DANAUS_REQUIRE_SHARED").as_deref() != Ok("1"),
+            "DANAUS_REQUIRE_SHARED=1 but the recorded trial {} is absent",
+            trial.display()
+        );
+        eprintln!("skipped: the recorded trial {} is absent", trial.display());
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = identify(&trial, &out, &["--train", "1-3"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let j = json(&out);
+    eprintln!("{}", String::from_utf8_lossy(&o.stdout));
+    assert_eq!(j["converged"], true);
+    let t = &j["training"];
+    let before = t["before"]["weighted_rms"].as_f64().unwrap();
+    let after = t["after"]["weighted_rms"].as_f64().unwrap();
+    assert!(after < before, "{after} >= {before}");
+    // The target: forward and climb speed within 5 % of the recording on the
+    // fitted wingbeats (the paper's model alone over-predicts both).
+    for key in ["forward_speed_ratio", "climb_speed_ratio"] {
+        let r = t["after"][key].as_f64().unwrap();
+        assert!((r - 1.0).abs() < 0.05, "{key} = {r}");
+    }
+    assert!(j["prediction"]["after"]["velocity_rms"].is_f64());
+}
