@@ -115,3 +115,36 @@ impl NoiseModel {
         self.sigmas().iter().all(|s| s.is_finite() && *s > 0.0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::difference_sigma;
+
+    /// White noise of known sigma on a wingbeat signal: a first and a second harmonic of
+    /// 10 sigma each at the Monarch's 200 Hz sampling (`w h = 0.31, 0.63`). A harmonic of
+    /// amplitude `A` leaks `A (2 sin(w h / 2))^6 / sqrt(924)` into the sixth differences,
+    /// here 0.02 sigma, added in quadrature to the noise (a 0.02 % bias). The MAD of 4000
+    /// independent samples has a relative standard error near `1.17 / sqrt(4000) = 1.9 %`;
+    /// the sixth differences are correlated, so the tolerance is five times that, 10 %.
+    #[test]
+    fn recovers_the_sigma_of_white_noise_on_a_wingbeat_signal() {
+        let sigma = 1e-4;
+        let mut state = 7u64;
+        let mut uniform = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let y: Vec<f64> = (0..4000)
+            .map(|k| {
+                let (u, v) = (uniform(), uniform());
+                let e = (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos();
+                let t = k as f64;
+                10.0 * sigma * ((0.31 * t).sin() + (0.63 * t + 0.4).sin()) + sigma * e
+            })
+            .collect();
+        let s = difference_sigma(&y).unwrap();
+        assert!((s / sigma - 1.0).abs() < 0.1, "{s:e}");
+    }
+}
