@@ -31,6 +31,8 @@ pub struct IdentifyRequest {
     pub free: String,
     /// The training wingbeats (`1-3`), all complete ones when `None`.
     pub train: Option<String>,
+    /// Levenberg-Marquardt iterations at most (`None`: the library's default).
+    pub max_iterations: Option<usize>,
 }
 
 impl IdentifyRequest {
@@ -40,6 +42,7 @@ impl IdentifyRequest {
             trial: trial.to_path_buf(),
             free: Parameter::DEFAULT_FREE.to_string(),
             train: None,
+            max_iterations: None,
         }
     }
 }
@@ -182,11 +185,13 @@ pub fn identify_resolved(
         joints: k,
         attitude: k,
     };
+    let defaults = IdentifyOptions::default();
     let options = IdentifyOptions {
         free,
         train,
         noise: Some(noise),
-        ..IdentifyOptions::default()
+        max_iterations: request.max_iterations.unwrap_or(defaults.max_iterations),
+        ..defaults
     };
     let clock = Instant::now();
     let result = identify(&flight, k.period(), &recording, &options).map_err(analysis)?;

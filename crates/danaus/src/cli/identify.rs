@@ -31,6 +31,10 @@ pub struct IdentifyArgs {
     /// the prediction error on the others.
     #[arg(long, value_name = "WINGBEATS")]
     pub train: Option<String>,
+    /// Levenberg-Marquardt iterations at most (default 40); a fit that stops there writes
+    /// its outputs with `converged: false` and fails.
+    #[arg(long, value_name = "N")]
+    pub max_iterations: Option<usize>,
     /// Output directory (created if missing).
     #[arg(short, long, default_value = "out/identify")]
     pub out: PathBuf,
@@ -50,6 +54,7 @@ pub(super) fn identify(ui: &Ui, args: &IdentifyArgs) -> Result<()> {
         trial: args.trial.clone(),
         free: args.free.clone(),
         train: args.train.clone(),
+        max_iterations: args.max_iterations,
     };
     let s = spinner(ui, "identifying model (63)");
     let id = identify_resolved(&resolved, &request);

@@ -149,6 +149,23 @@ fn bad_names_and_windows_are_one_line_errors() {
     assert!(!dir.path().join("b/identify.json").exists());
 }
 
+/// A fit stopped before its tolerance (one iteration allowed) still publishes its
+/// outputs, with `converged: false`, and then fails with a one-line error.
+#[test]
+fn an_unconverged_fit_writes_its_outputs_and_fails() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = identify(&synthetic_trial(), &out, &["--max-iterations", "1"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("did not converge after 1 iterations"), "{e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    let j = json(&out);
+    assert_eq!(j["converged"], false);
+    assert_eq!(j["iterations"], 1);
+    assert!(out.join("identified.toml").exists());
+}
+
 /// The recorded trial beside the workspace (`DANAUS_SHARED_DIR` or `<workspace>/../shared`):
 /// identified on wingbeats 1-3 and predicted on the rest. Absent, the test says so and
 /// passes, unless `DANAUS_REQUIRE_SHARED=1`.
