@@ -20,6 +20,8 @@
 //! - [`trajectory`]: [`Sample`], [`Trajectory`], [`simulate::FlightSummary`] and what a
 //!   streamed run reports: the plain data below the runs and the writers.
 //! - [`loads`]: [`loads::tethered_loads`], the cycle-mean loads of a held body.
+//! - [`identify`](mod@identify): `danaus identify`, the coefficient scales of model (63)
+//!   fitted to a recorded trial ([`identify::identify_resolved`]).
 //! - [`pairs`]: models (62) and (63) on every wing pair of an insect with several.
 //! - [`mocap`]: motion-capture trial -> processed frames and fitted kinematics.
 //! - [`output`]: atomic file writing, the trajectory CSV, MCAP for Foxglove (feature `mcap`).
@@ -49,6 +51,7 @@ pub mod error;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod files;
+pub mod identify;
 pub mod loads;
 pub mod mocap;
 pub mod output;
