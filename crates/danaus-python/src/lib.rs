@@ -21,6 +21,7 @@
 //! - [`monte_carlo`]: the pieces of `danaus.control.monte_carlo` (`MonteCarloRun`,
 //!   `MonteCarloResult`: `monte_carlo.csv`).
 //! - [`loads`]: `danaus.loads` (`TetheredLoads`: `loads.json`, the series of `loads.csv`).
+//! - [`identify`]: `danaus.identify` (`identify.json` as a dict; `danaus identify`).
 //! - [`json`]: the facade's JSON reports as dicts with numpy arrays.
 //! - [`bench`]: the pure-Rust timings of `bench/bench.py`.
 //!
@@ -33,6 +34,7 @@ pub mod arrays;
 pub mod bench;
 pub mod errors;
 pub mod fly;
+pub mod identify;
 pub mod json;
 pub mod loads;
 pub mod mocap;
@@ -83,6 +85,7 @@ fn _danaus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<monte_carlo::PyMonteCarloResult>()?;
     m.add_class::<loads::PyTetheredLoads>()?;
     m.add_function(wrap_pyfunction!(loads::loads, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_function(wrap_pyfunction!(bench::simulate_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(bench::wing_load_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(bench::fly_seconds, m)?)?;

@@ -23,6 +23,8 @@ Contents:
 - :mod:`danaus.control`: :func:`danaus.control.trim`, :func:`danaus.control.fly` (free
   flight: trims, the closed loop of (62), Monte Carlo).
 - :func:`loads` (:class:`TetheredLoads`): the tethered loads of every wing on a held body.
+- :func:`identify`: the model's coefficient scales and start state fitted to a recorded
+  trial, with standard errors (``danaus identify``).
 - :mod:`danaus.species`: :func:`danaus.species.load` a species file (wing pairs, ``[aero]``).
 - :class:`DanausError` and its subclasses: the typed errors, with the command line's
   one-line messages.
@@ -60,6 +62,7 @@ from ._danaus import (
     __version__,
     abdomen_study,
     floquet,
+    identify,
     loads,
 )
 from . import aero, control, mocap, species
@@ -91,6 +94,7 @@ __all__ = [
     "aero",
     "control",
     "floquet",
+    "identify",
     "loads",
     "mocap",
     "species",

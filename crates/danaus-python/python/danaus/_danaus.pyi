@@ -452,3 +452,13 @@ def loads(
     samples_per_wingbeat: Optional[int] = None,
     nondimensional: bool = False,
 ) -> TetheredLoads: ...
+
+def identify(
+    trial: _Path,
+    scenario: Union[Scenario, _Path, None] = None,
+    *,
+    free: Optional[str] = None,
+    train: Optional[str] = None,
+    max_iterations: Optional[int] = None,
+    out: Optional[_Path] = None,
+) -> Dict[str, Any]: ...

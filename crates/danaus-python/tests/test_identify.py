@@ -1,0 +1,37 @@
+"""danaus.identify: the same identification as `danaus identify` (identify.json), the
+run directory it writes, and one-line errors naming the bad item."""
+
+import json
+import pathlib
+
+import pytest
+
+import danaus
+from conftest import run_cli
+
+TRIAL = pathlib.Path(__file__).resolve().parents[3] / "data" / "trials" / "monarch_synthetic.csv"
+
+
+def test_identify_equals_the_cli(cli, tmp_path):
+    out = tmp_path / "cli"
+    r = run_cli(cli, "identify", str(TRIAL), "--train", "1-2", "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    cli_id = json.loads((out / "identify.json").read_text())
+    py_out = tmp_path / "py"
+    py_id = danaus.identify(TRIAL, train="1-2", out=py_out)
+    assert py_id["converged"] == cli_id["converged"]
+    assert [p["name"] for p in py_id["parameters"]] == [p["name"] for p in cli_id["parameters"]]
+    for a, b in zip(py_id["parameters"], cli_id["parameters"]):
+        if b["value"] is None:
+            assert a["value"] is None
+        else:
+            assert a["value"] == pytest.approx(b["value"], rel=1e-12, abs=1e-15), a["name"]
+    assert (py_out / "identify.json").exists() and (py_out / "identified.toml").exists()
+    # The calibrated scenario loads and flies.
+    danaus.Scenario.load(py_out / "identified.toml")
+
+
+def test_identify_bad_names_are_one_line_errors():
+    with pytest.raises(danaus.DanausError, match="wingspan") as e:
+        danaus.identify(TRIAL, free="lift,wingspan")
+    assert "\n" not in str(e.value)
