@@ -429,12 +429,7 @@ impl Multibody {
         xi: &Velocity,
         joint_acceleration: &[Vec3; 3],
     ) -> Result<Evaluation, DynamicsError> {
-        let mut acc = Vec15::zeros();
-        for link in Link::ALL {
-            acc.fixed_rows_mut::<3>(link.offset())
-                .copy_from(&joint_acceleration[link.index()]);
-        }
-        self.solve_prefix::<6>(t, g, xi, acc, None, &CoefficientScales::UNIT)
+        self.thorax_acceleration_scaled(t, g, xi, joint_acceleration, &CoefficientScales::UNIT)
     }
 
     /// The full equations of motion (57) for joints under a computed-torque law: `xi_dot`
@@ -503,12 +498,6 @@ impl Multibody {
         omega_dot: &Vec3,
         joint_acceleration: &[Vec3; 3],
     ) -> Result<Evaluation, DynamicsError> {
-        let mut acc = Vec15::zeros();
-        acc.fixed_rows_mut::<3>(3).copy_from(omega_dot);
-        for link in Link::ALL {
-            acc.fixed_rows_mut::<3>(link.offset())
-                .copy_from(&joint_acceleration[link.index()]);
-        }
         self.position_acceleration_scaled(
             t,
             g,
