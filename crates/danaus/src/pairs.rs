@@ -41,21 +41,27 @@ pub use crate::resolve::{full_model_error, require_one_pair};
 /// The linked body of a resolved scenario: every pair on its kinematics, the abdomen on
 /// the first pair's, the scenario's dynamics options (the bodies' own loads with
 /// `[dynamics.aero.body] enabled`). With `[dynamics.aero.induced] enabled` every pair
-/// flies in the frozen wake of [`frozen_inflow`].
+/// flies in the start's wake ([`frozen_inflow`]).
 ///
 /// # Errors
 /// A bad `[pair_kinematics]` entry, options or a morphology the dynamics reject, or an
 /// induced flow that does not converge.
 pub fn linked_body(resolved: &Resolved) -> Result<LinkedBody> {
-    let body = LinkedBody::from_insect(
-        &resolved.insect,
-        resolved.pair_kinematics()?,
-        resolved.scenario.dynamics.clone(),
-    )?;
+    let body = body_without_wake(resolved)?;
     match start_wake(resolved)? {
         Some(wake) => Ok(body.with_induced_flow(wake.induced())?),
         None => Ok(body),
     }
+}
+
+/// The linked body of `resolved` before any induced flow is set: every pair on its
+/// kinematics, the scenario's dynamics options.
+fn body_without_wake(resolved: &Resolved) -> Result<LinkedBody> {
+    Ok(LinkedBody::from_insect(
+        &resolved.insect,
+        resolved.pair_kinematics()?,
+        resolved.scenario.dynamics.clone(),
+    )?)
 }
 
 /// The wake a free flight starts in ([`Wake::start`]) when the scenario's aerodynamics
@@ -111,11 +117,7 @@ pub fn simulate_linked(
     if kind == ModelKind::Full {
         return Err(full_model_error(resolved));
     }
-    let body = LinkedBody::from_insect(
-        &resolved.insect,
-        resolved.pair_kinematics()?,
-        resolved.scenario.dynamics.clone(),
-    )?;
+    let body = body_without_wake(resolved)?;
     let wake = start_wake(resolved)?;
     let initial = &resolved.scenario.initial;
     initial.validate()?;
