@@ -156,16 +156,32 @@ impl QuasiSteadyModel<CoefficientModel> {
     /// # Errors
     /// As [`Self::new`].
     pub fn for_wing_pairs(insect: &Insect, options: &AeroOptions) -> Result<Vec<Self>, AeroError> {
-        insect
-            .wing_pairs()
-            .iter()
-            .enumerate()
-            .map(|(k, p)| {
-                let section = format!("wing_pairs[{}].aero", k.saturating_sub(1));
-                let options = pair_options(options, p.aero.as_ref(), &section)?;
-                Self::new(&p.planform, insect.air_density, options)
-            })
+        (0..insect.wing_pair_count())
+            .map(|k| Self::for_wing_pair(insect, k, options))
             .collect()
+    }
+
+    /// The model of pair `k` alone of [`Self::for_wing_pairs`] (its planform, the
+    /// insect's air density, `options` with the pair's own `[wing_pairs.aero]` over
+    /// them).
+    ///
+    /// # Errors
+    /// As [`Self::new`]; [`AeroError::InvalidOption`] naming `wing_pair` for a `k` beyond
+    /// the insect's pairs.
+    pub fn for_wing_pair(
+        insect: &Insect,
+        k: usize,
+        options: &AeroOptions,
+    ) -> Result<Self, AeroError> {
+        let pairs = insect.wing_pairs();
+        let p = pairs.get(k).ok_or(AeroError::InvalidOption {
+            field: "wing_pair",
+            value: k as f64,
+            reason: "beyond the insect's wing pairs",
+        })?;
+        let section = format!("wing_pairs[{}].aero", k.saturating_sub(1));
+        let options = pair_options(options, p.aero.as_ref(), &section)?;
+        Self::new(&p.planform, insect.air_density, options)
     }
 
     /// The model of any planform given by its span `l` (m) and chord `c(r)` (m) on `[0, l]`,

@@ -220,9 +220,9 @@ pub fn pair_models(
     }
     // Pair k's model from its own resolved options (the per-pair `[wing_pairs.aero]`
     // tables apply over them as always).
-    let mut models = Vec::with_capacity(pairs.len());
-    for (k, o) in resolved.iter().enumerate() {
-        models.push(QuasiSteadyModel::for_wing_pairs(insect, o)?.swap_remove(k));
-    }
-    Ok(models)
+    resolved
+        .iter()
+        .enumerate()
+        .map(|(k, o)| Ok(QuasiSteadyModel::for_wing_pair(insect, k, o)?))
+        .collect()
 }
