@@ -6,5 +6,6 @@ mod suite {
     mod identify;
     mod linear;
     mod monarch;
+    mod orbits;
     mod sweep;
 }

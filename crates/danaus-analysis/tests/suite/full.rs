@@ -3,8 +3,8 @@
 //! against central differences, and the stiff-joint limit (62).
 
 use danaus_analysis::floquet::{
-    FloquetOptions, FloquetProblem, FloquetReport, analyse, driven_full_model, eigen,
-    full_coordinates, lift_thorax_state, orbit_torques, thorax_fixed_point,
+    FloquetOptions, FloquetProblem, FloquetReport, driven_full_model, eigen, full_coordinates,
+    lift_thorax_state, orbit_torques, thorax_fixed_point,
 };
 use danaus_analysis::shooting::PoincareMap;
 use danaus_analysis::torques::{FeedbackTorques, JointFeedback, PeriodicTorques};
@@ -119,12 +119,7 @@ fn joint_feedback_vanishes_on_the_kinematics_and_restores_off_them() {
 /// retry: Newton from the initial condition itself stalls).
 fn thorax_orbit() -> (FloquetProblem, FloquetReport) {
     let mut problem = FloquetProblem::monarch(ModelKind::PrescribedWings);
-    let options = FloquetOptions {
-        cross_check: false,
-        convergence_wingbeats: 0,
-        ..FloquetOptions::default()
-    };
-    let r = analyse(&problem, &options).unwrap();
+    let r = super::orbits::monarch_62().clone();
     problem.model = ModelKind::Full;
     (problem, r)
 }
@@ -262,7 +257,12 @@ fn full_model_on_the_thorax_orbit() {
         started.elapsed().as_secs_f64()
     );
     assert!(diff < tol, "variational vs central: {diff:e} >= {tol:e}");
-    // 3. Stiff joints: the multipliers of (62) plus fast joint modes.
+    // 3. Stiff joints: the multipliers of (62) plus fast joint modes. The monodromy's
+    // central differences at step h carry an integration error ~ rtol |P| / h; at
+    // rtol = 1e-8 that is ~1e-5, far inside the 5 % of the largest multiplier compared
+    // below, so parts 3 and 4 integrate at 1e-8 (part 1 needs the tight tolerance: its
+    // closure is ~1e-8).
+    let monodromy_integrator = IntegratorOptions::adaptive(1e-8, 1e-10);
     let map = PoincareMap::new(
         &model,
         t0,
@@ -270,7 +270,7 @@ fn full_model_on_the_thorax_orbit() {
         coords.clone(),
         labels.clone(),
         State::identity(),
-        integrator,
+        monodromy_integrator,
     )
     .unwrap();
     let (_, mono) = map.jacobian_central(&start, h).unwrap();
@@ -312,7 +312,7 @@ fn full_model_on_the_thorax_orbit() {
         coords,
         labels,
         State::identity(),
-        integrator,
+        monodromy_integrator,
     )
     .unwrap();
     let (_, mono) = map.jacobian_central(&start, 1e-7).unwrap();

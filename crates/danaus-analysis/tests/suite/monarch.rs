@@ -97,12 +97,8 @@ fn thorax_model_orbit_is_unstable_at_the_predicted_rate() {
     // The paper's initial condition: Newton from it stalls (the thorax tumbles within a
     // wingbeat), which is the trigger of `analyse`'s retry from the (63) orbit's velocity;
     // the report must say the retry ran.
-    let problem = FloquetProblem::monarch(ModelKind::PrescribedWings);
-    let options = FloquetOptions {
-        convergence_wingbeats: 0,
-        ..FloquetOptions::default()
-    };
-    let r = analyse(&problem, &options).unwrap();
+    let options = super::orbits::monarch_62_options();
+    let r = super::orbits::monarch_62();
     assert!(r.start.starts_with("retry from"), "{}", r.start);
     assert_eq!(r.verdict, Verdict::Unstable);
     assert_eq!(r.symmetry_multipliers.len(), 1);
