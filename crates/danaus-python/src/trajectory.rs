@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::IntoPyResult;
-use crate::scenario::PyScenario;
+use crate::scenario::value::PyScenario;
 
 /// The index of the `downstroke_flag` column (a boolean column; the others are float64).
 fn flag_column() -> usize {
