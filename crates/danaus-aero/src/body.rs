@@ -266,7 +266,7 @@ impl SlenderBody {
             let re_l = u.abs() * l / nu;
             let c_f = 1.328 / re_l.sqrt();
             let ratio = d / l;
-            let form = 1.0 + 1.5 * ratio.powf(1.5) + 7.0 * ratio.powi(3);
+            let form = 1.0 + 1.5 * ratio * ratio.sqrt() + 7.0 * ratio.powi(3);
             axial.x = 0.5 * rho * c_f * form * std::f64::consts::PI * d * l * u.abs() * u;
         }
         let half = 0.5 * l;

@@ -32,13 +32,18 @@ pub const TOLERANCE: f64 = 1e-14;
 
 const N: usize = DEGREE + 1;
 
-/// `C_L` and `C_D` as functions of the velocity ratio on the shallow and the steep branch,
-/// degree-[`DEGREE`] polynomials on [`PIECES`] pieces, each in the local variable
-/// `z in [-1, 1]` of its piece (monomial coefficients, evaluated by Estrin's scheme).
+/// `C_L`, `C_D` and the angle of attack itself as functions of the velocity ratio on the
+/// shallow and the steep branch, degree-[`DEGREE`] polynomials on [`PIECES`] pieces, each
+/// in the local variable `z in [-1, 1]` of its piece (monomial coefficients, evaluated by
+/// Estrin's scheme). The angle `alpha(rho)` is `atan` of the ratio (analytic, its
+/// singularities at `rho = +-i`): its interpolation error is about `2 (h / 4)^8`, below
+/// `1e-16`, so the chordwise centre of pressure, which needs `alpha` itself, has it without
+/// an `atan2` per element ([`CoefficientTable::eval_with_angle`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoefficientTable {
-    /// Per branch (shallow, steep) and piece: 8 lift then 8 drag monomial coefficients.
-    pieces: [Vec<[f64; 2 * N]>; 2],
+    /// Per branch (shallow, steep) and piece: 8 lift, 8 drag and 8 angle monomial
+    /// coefficients.
+    pieces: [Vec<[f64; 3 * N]>; 2],
     /// The measured largest error of either coefficient on the check grid.
     max_error: f64,
 }
@@ -62,8 +67,9 @@ impl CoefficientTable {
                 };
                 let lift: [f64; N] = std::array::from_fn(|k| coefficients.lift(alpha(nodes[k])));
                 let drag: [f64; N] = std::array::from_fn(|k| coefficients.drag(alpha(nodes[k])));
-                let mut piece = [0.0; 2 * N];
-                for (values, offset) in [(lift, 0), (drag, N)] {
+                let angle: [f64; N] = std::array::from_fn(|k| alpha(nodes[k]));
+                let mut piece = [0.0; 3 * N];
+                for (values, offset) in [(lift, 0), (drag, N), (angle, 2 * N)] {
                     // Chebyshev coefficients c_j = (2/N) sum_k f(x_k) T_j(x_k), c_0 halved.
                     let mut c = [0.0; N];
                     for (j, cj) in c.iter_mut().enumerate() {
@@ -96,14 +102,17 @@ impl CoefficientTable {
         for s in 0..=samples {
             let rho = s as f64 / samples as f64;
             for (a1, a3) in [(1.0, rho), (rho, 1.0)] {
-                let (cl, cd) = table.eval(a1, a3);
+                let (cl, cd, a) = table.eval_with_angle(a1, a3);
                 let alpha = f64::atan2(a3, a1);
                 let (el, ed) = (coefficients.lift(alpha), coefficients.drag(alpha));
                 if !(el.is_finite() && ed.is_finite() && cl.is_finite() && cd.is_finite()) {
                     return None;
                 }
                 scale = scale.max(el.abs()).max(ed.abs());
-                error = error.max((cl - el).abs()).max((cd - ed).abs());
+                error = error
+                    .max((cl - el).abs())
+                    .max((cd - ed).abs())
+                    .max((a - alpha).abs());
             }
         }
         table.max_error = error;
@@ -114,25 +123,46 @@ impl CoefficientTable {
     /// not both zero (eqs. 19-22 without the arctangent).
     #[inline(always)]
     pub fn eval(&self, a1: f64, a3: f64) -> (f64, f64) {
+        let (p, z) = self.piece(a1, a3);
+        (estrin(&p[..N], z), estrin(&p[N..2 * N], z))
+    }
+
+    /// `(C_L, C_D, alpha)` at `alpha = atan2(a3, a1)`, as [`Self::eval`] with the angle of
+    /// attack itself (eqs. 19-22) from the same piece, to round-off (checked by
+    /// [`Self::build`] with the coefficients).
+    #[inline(always)]
+    pub fn eval_with_angle(&self, a1: f64, a3: f64) -> (f64, f64, f64) {
+        let (p, z) = self.piece(a1, a3);
+        (
+            estrin(&p[..N], z),
+            estrin(&p[N..2 * N], z),
+            estrin(&p[2 * N..], z),
+        )
+    }
+
+    /// The piece of `(a1, a3)` and the local variable `z` on it.
+    #[inline(always)]
+    fn piece(&self, a1: f64, a3: f64) -> (&[f64; 3 * N], f64) {
         let (steep, rho) = if a3 <= a1 { (0, a3 / a1) } else { (1, a1 / a3) };
         let t = (rho * PIECES as f64).clamp(0.0, PIECES as f64);
         let i = (t as usize).min(PIECES - 1);
-        let z = 2.0 * (t - i as f64) - 1.0;
-        let p = &self.pieces[steep][i];
-        let z2 = z * z;
-        let z4 = z2 * z2;
-        let estrin = |c: &[f64]| {
-            let q0 = c[0] + c[1] * z + (c[2] + c[3] * z) * z2;
-            let q1 = c[4] + c[5] * z + (c[6] + c[7] * z) * z2;
-            q0 + q1 * z4
-        };
-        (estrin(&p[..N]), estrin(&p[N..]))
+        (&self.pieces[steep][i], 2.0 * (t - i as f64) - 1.0)
     }
 
     /// The largest error against the exact model measured by [`Self::build`].
     pub fn max_error(&self) -> f64 {
         self.max_error
     }
+}
+
+/// The degree-[`DEGREE`] polynomial with monomial coefficients `c` at `z`, by Estrin's
+/// scheme.
+#[inline(always)]
+fn estrin(c: &[f64], z: f64) -> f64 {
+    let z2 = z * z;
+    let q0 = c[0] + c[1] * z + (c[2] + c[3] * z) * z2;
+    let q1 = c[4] + c[5] * z + (c[6] + c[7] * z) * z2;
+    q0 + q1 * (z2 * z2)
 }
 
 /// Monomial coefficients of the Chebyshev polynomials `T_0 .. T_DEGREE`
@@ -179,6 +209,14 @@ mod tests {
                     "alpha {a}"
                 );
             }
+        }
+        // The angle itself: atan2 to a few ulp of pi/2 (interpolation ~1e-17, the rest
+        // the monomial form's round-off), on and off the check grid, both branches.
+        for k in 0..=10_007 {
+            let a = FRAC_PI_2 * k as f64 / 10_007.0;
+            let (a1, a3) = (a.cos(), a.sin());
+            let (_, _, alpha) = t.eval_with_angle(a1, a3);
+            assert!((alpha - f64::atan2(a3, a1)).abs() < 2e-15, "alpha {a}");
         }
         // The ends of the range and the branch boundary alpha = 45 deg.
         for (a1, a3) in [(1.0, 0.0), (0.0, 1.0), (2.0, 2.0), (1.0, 1.0 - 1e-16)] {

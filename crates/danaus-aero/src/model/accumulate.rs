@@ -167,15 +167,25 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             if speed > field.speed_floor(r) {
                 let (a1, a3) = (ux.abs(), uz.abs());
                 let q = 0.5 * rho * c * speed;
-                // C_L with the sign rule of eq. (23) applied (times +-1 or 0, exact), C_D.
-                let (c_l, c_d) = match &self.table {
-                    // C_L, C_D at alpha = atan2(|U3|, |U1|) without the arctangent.
+                // C_L with the sign rule of eq. (23) applied (times +-1 or 0, exact), C_D,
+                // and (for the chordwise centre of pressure only) alpha itself.
+                let with_angle = EXT && chordwise.is_some();
+                let (c_l, c_d, alpha) = match &self.table {
+                    // C_L, C_D (and alpha) at alpha = atan2(|U3|, |U1|) without the
+                    // arctangent.
+                    Some(t) if with_angle => {
+                        let (l, d, alpha) = t.eval_with_angle(a1, a3);
+                        (l * sgn(ux * uz), d, alpha)
+                    }
                     Some(t) => {
                         let (l, d) = t.eval(a1, a3);
-                        (l * sgn(ux * uz), d)
+                        (l * sgn(ux * uz), d, 0.0)
                     }
                     // The folded alpha through one `atan`, or a signed model's own angle.
-                    None => self.coefficients.signed(ux, uz),
+                    None => {
+                        let (l, d) = self.coefficients.signed(ux, uz);
+                        (l, d, if with_angle { a3.atan2(a1) } else { 0.0 })
+                    }
                 };
                 // eq. (23): C_L q e2 x U, e2 x U = (U3, 0, -U1); eq. (25).
                 let cl = q * c_l * scales.lift;
@@ -183,7 +193,6 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                 add(0, 1, cl * uz, -cl * ux);
                 add(2, 3, cd * ux, cd * uz);
                 let x_rot = if EXT && let Some(o) = &chordwise {
-                    let alpha = a3.atan2(a1);
                     let x_tr = at(o.cp_offset + o.cp_slope * alpha / PI);
                     pitch[0] += wt * x_tr * cl * ux;
                     pitch[1] -= wt * x_tr * cd * uz;
