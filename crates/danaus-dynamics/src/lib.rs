@@ -82,7 +82,7 @@ pub use multibody::{DerivedOutputs, Evaluation, Loads, Multibody};
 pub use options::{AccelerationCoupling, DynamicsOptions};
 pub use prescribed_links::{
     LinkedBody, LinkedEvaluation, LinkedOutputs, LinkedThoraxModel, LinkedWingsModel,
-    PrescribedLink, ThoraxMotion, pair_models, pair_reynolds_numbers,
+    PrescribedLink, ThoraxMotion, pair_models, pair_models_at, pair_reynolds_numbers,
 };
 pub use run::{Run, WingbeatAverager, WingbeatMeans, run, wingbeat_times};
 pub use simulate::{Sample, Trajectory, simulate};

@@ -199,8 +199,8 @@ pub fn tethered_loads(resolved: &Resolved, options: &LoadsOptions) -> Result<Tet
         .collect();
     // The wing models and Reynolds numbers of the free flight's (62)/(63), so that a
     // tethered and a free run of a scenario fly the same wings.
-    let models = danaus_dynamics::pair_models(insect, &pair_kinematics, aero)?;
     let reynolds = danaus_dynamics::pair_reynolds_numbers(insect, &pair_kinematics, nu);
+    let models = danaus_dynamics::pair_models_at(insect, &reynolds, aero)?;
     let mut wings = Vec::with_capacity(2 * pair_kinematics.len());
     let mut geometry = Vec::with_capacity(pair_kinematics.len());
     let mut warnings = Vec::new();

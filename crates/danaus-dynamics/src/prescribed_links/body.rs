@@ -18,7 +18,7 @@ mod air;
 mod build;
 
 pub use air::pair_reynolds_numbers;
-pub use build::pair_models;
+pub use build::{pair_models, pair_models_at};
 
 /// A 6-vector `(x_ddot, Omega_dot)`: the thorax accelerations (F_I, F_B).
 pub(super) type Vec6 = SVector<f64, 6>;

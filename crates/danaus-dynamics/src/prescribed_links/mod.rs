@@ -43,7 +43,8 @@ mod models;
 mod outputs;
 
 pub use body::{
-    LinkedBody, LinkedEvaluation, PrescribedLink, ThoraxMotion, pair_models, pair_reynolds_numbers,
+    LinkedBody, LinkedEvaluation, PrescribedLink, ThoraxMotion, pair_models, pair_models_at,
+    pair_reynolds_numbers,
 };
 pub use models::{LinkedThoraxModel, LinkedWingsModel};
 pub use outputs::LinkedOutputs;

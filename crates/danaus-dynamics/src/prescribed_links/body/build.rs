@@ -209,10 +209,23 @@ pub fn pair_models(
 ) -> Result<Vec<QuasiSteadyModel>, DynamicsError> {
     let nu = options.body.kinematic_viscosity_for(insect);
     let reynolds = pair_reynolds_numbers(insect, pair_kinematics, nu);
+    pair_models_at(insect, &reynolds, options)
+}
+
+/// [`pair_models`] at given pair Reynolds numbers (those of [`pair_reynolds_numbers`], for
+/// a caller that reports them too and so computes them once).
+///
+/// # Errors
+/// The wing models' errors.
+pub fn pair_models_at(
+    insect: &Insect,
+    reynolds: &[f64],
+    options: &AeroOptions,
+) -> Result<Vec<QuasiSteadyModel>, DynamicsError> {
     let pairs = insect.wing_pairs();
     let resolved: Vec<AeroOptions> = pairs
         .iter()
-        .zip(&reynolds)
+        .zip(reynolds)
         .map(|(p, &re)| options.resolved_for_wing(&p.planform, re))
         .collect();
     if resolved.iter().all(|o| o == options) {
