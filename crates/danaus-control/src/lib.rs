@@ -13,7 +13,9 @@
 //! - [`sensitivity`]: `dP/dx` and `dP/dp` by variational equations.
 //!   [`power_sensitivities`]: the mean aerodynamic power and its gradient.
 //! - [`trim`](mod@trim): [`trim()`] for a commanded mean velocity (hover or forward flight);
-//!   [`trim_with_cost`] with the [`Cost`]: minimum change or minimum mean aerodynamic power.
+//!   [`trim_with_cost`] with the [`Cost`]: minimum change or minimum mean aerodynamic power;
+//!   at each model's own sizes [`trim_prescribed_thorax`] (63), [`trim_prescribed_wings`]
+//!   (62) and [`trim_full`] (57, by way of (62)).
 //! - [`lqr`](mod@lqr): [`linearise`] (A, B, controllability, open-loop multipliers) and [`lqr()`]
 //!   (discrete Riccati by structured doubling).
 //! - [`flight`]: [`Controller`], [`WindSensing`], [`fly_plant`] (the one closed-loop
@@ -35,7 +37,7 @@
 //! - [`error`](mod@error): the error type [`ControlError`].
 
 //! ```
-//! use danaus_control::{NP, Parameter, Params, PrescribedThorax, TrimSpec, apply, trim};
+//! use danaus_control::{Parameter, Params, PrescribedThorax, TrimSpec, apply, trim_prescribed_thorax};
 //! use danaus_dynamics::{DynamicsOptions, Multibody};
 //! use danaus_kinematics::FlightKinematics;
 //! use danaus_lie::Vec3;
@@ -50,7 +52,7 @@
 //!     Vec3::new(1.30, 0.0, -0.38),
 //! );
 //! let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
-//! let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &Params::zeros(), &spec)?;
+//! let t = trim_prescribed_thorax(&plant, &y0, &Params::zeros(), &spec)?;
 //! assert!(t.residual < spec.tolerance);
 //! assert!((t.mean_velocity - Vec3::new(1.30, 0.0, -0.38)).norm() < 1e-8);
 //! let trimmed = apply(&k, &t.params)?; // the trim as a kinematics file
@@ -98,7 +100,10 @@ pub use steady::{PowerPoint, SPECIES_FREQUENCIES_HZ, SteadyFlight, hover, power_
 pub use study::{
     AbdomenCase, AbdomenStudy, WingbeatMean, closed_loop_abdomen_study, wingbeat_mean,
 };
-pub use trim::{Cost, KKT_TOLERANCE, Optimality, trim_with_cost};
+pub use trim::{
+    Cost, KKT_TOLERANCE, Optimality, trim_full, trim_prescribed_thorax, trim_prescribed_wings,
+    trim_with_cost,
+};
 pub use trim::{Trim, TrimReport, TrimSpec, trim};
 pub use update::{
     BlendSensitivity, Blended, BlendedLinearisation, BlendedPlant, Schedule, SmoothController,

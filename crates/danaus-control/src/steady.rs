@@ -19,11 +19,10 @@ use danaus_morphology::Insect;
 use serde::Serialize;
 
 use crate::error::{ControlError, Result};
-use crate::params::{NP, Parameter, Params};
+use crate::params::{Parameter, Params};
 use crate::plant::PrescribedThorax;
-use crate::sensitivity::power_augmented_len;
 use crate::study::{WingbeatMean, wingbeat_mean};
-use crate::trim::{Cost, Trim, TrimSpec, trim_with_cost};
+use crate::trim::{Cost, Trim, TrimSpec, trim_prescribed_thorax};
 
 /// The wingbeat frequencies of Berman & Wang (2007, J. Fluid Mech. 582, Table 1) for the
 /// shipped species files (`data/species/<name>.toml`): `(name, Hz)`.
@@ -32,18 +31,6 @@ pub const SPECIES_FREQUENCIES_HZ: [(&str, f64); 3] = [
     ("bumblebee", 116.0),
     ("hawkmoth", 26.3),
 ];
-
-/// The trim of (63) with the cost of `spec` ([`trim_with_cost`]).
-fn trim_63(
-    plant: &PrescribedThorax<'_>,
-    y0: &danaus_dynamics::integrate::State<0, 6>,
-    guess: &Params,
-    spec: &TrimSpec,
-) -> Result<Trim<0, 6>> {
-    trim_with_cost::<_, 0, 6, 6, { 6 + 36 + 6 * NP }, { power_augmented_len(6, 6) }>(
-        plant, y0, guess, spec,
-    )
-}
 
 /// One trimmed steady flight of (63).
 #[derive(Debug, Clone, Serialize)]
@@ -229,7 +216,7 @@ pub fn hover(
     spec.velocity = Vec3::zeros();
     let plant = PrescribedThorax::new(&body, kinematics);
     let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::zeros());
-    let t = trim_63(&plant, &y0, guess, &spec)
+    let t = trim_prescribed_thorax(&plant, &y0, guess, &spec)
         .map_err(|e| e.within(format!("hover trim of `{name}`")))?;
     steady(name, &body, kinematics, &t, &spec)
 }
@@ -281,7 +268,7 @@ pub fn power_curve(
         // Warm start: the last trim's start, its forward velocity moved by the step.
         let mut y0 = guess.0;
         y0.vector[3] += u - previous;
-        let flight = trim_63(&plant, &y0, &guess.1, &s).and_then(|t| {
+        let flight = trim_prescribed_thorax(&plant, &y0, &guess.1, &s).and_then(|t| {
             guess = (t.start, t.params);
             previous = u;
             steady(&format!("monarch {u} m/s"), &body, kinematics, &t, &s)

@@ -61,6 +61,13 @@ impl<'a> FullPlant<'a> {
         self.gains
     }
 
+    /// The (62) plant of the same body and kinematics: the joints prescribed on the
+    /// kinematics at `p`, which the computed torque makes (57) follow exactly from a
+    /// start on them ([`crate::trim::trim_full`] trims it first).
+    pub fn prescribed_wings(&self) -> crate::plant::PrescribedWings<'a> {
+        crate::plant::PrescribedWings::new(self.body, self.base)
+    }
+
     /// The dynamics' model (57) at `p`.
     pub fn at(&self, p: &Params) -> FullModelAt<'a> {
         let joints = Modulated::new(self.base, *p);

@@ -9,7 +9,7 @@ use std::time::Instant;
 use danaus_control::sensitivity::{difference, retract};
 use danaus_control::{
     FullPlant, JointGains, NP, Parameter, Params, Plant, PrescribedWings, Trim, TrimSpec,
-    Variational, flow, sensitivities_with, trim, wingbeat_mean,
+    Variational, flow, sensitivities_with, trim, trim_full, wingbeat_mean,
 };
 use danaus_dynamics::integrate::{IntegratorOptions, State};
 use danaus_dynamics::{DynamicsOptions, JointMotion, Multibody};
@@ -339,6 +339,28 @@ fn cross_check(t: &Trims, full: &Trim<4, 18>, spec: &TrimSpec) {
         free(&t.wings.params),
         free(&full.params)
     );
+}
+
+/// `trim_full` (the product's (57) trim: (62) first, then (57) from its lift) is the
+/// (62) trim followed by the warm (57) trim, the same deterministic stages: its start and
+/// parameters are the warm trim's to the last bit, and it passes the warm trim's
+/// independent cross-check (an orbit of (62) with the commanded mean velocity, the joints
+/// on the reference), with its iterations counting both stages.
+#[test]
+fn the_full_trim_is_the_62_trim_then_the_warm_57_trim() {
+    let t = trims();
+    let spec = spec();
+    let plant = FullPlant::new(&t.body, &t.k);
+    let full = trim_full(&plant, &thorax_guess(&t.k), &Params::zeros(), &spec).unwrap();
+    let warm = warm_full_trim();
+    eprintln!(
+        "trim_full: {} iterations, {:.2} s; the warm (57) stage alone {} iterations",
+        full.iterations, full.wall_time_s, warm.iterations
+    );
+    assert_eq!(full.params, warm.params);
+    assert_eq!(full.start.vector, warm.start.vector);
+    assert_eq!(full.iterations, t.wings.iterations + warm.iterations);
+    cross_check(t, &full, &spec);
 }
 
 /// (a) from a cold start: the (57) trim from the (62) trim's first guess (joints on the
