@@ -312,18 +312,14 @@ pub fn integrate_variational<
     integrator: &IntegratorOptions,
 ) -> Result<VariationalEnd<K, M, MA>, IntegrationError> {
     check::<K, M, N, P, MA>(spec)?;
-    let aug = Augmented::new(ode, *p, *spec);
-    let sol = integrate(
-        &aug,
+    run::<_, K, M, N, P, MA>(
+        &Augmented::new(ode, *p, *spec),
         t0,
-        &start::<K, M, N, MA>(y0),
-        &[t1],
-        &augmented_options(integrator),
-    )?;
-    Ok(finish::<K, M, N, P, MA>(
-        sol.states[0],
-        spec.quadrature.is_some(),
-    ))
+        t1,
+        y0,
+        spec,
+        integrator,
+    )
 }
 
 /// [`integrate_variational`] with the columns of `A` formed in parallel when `spec.parallel`
@@ -353,8 +349,27 @@ pub fn integrate_variational_parallel<
     }
     check::<K, M, N, P, MA>(spec)?;
     let aug = ParallelAugmented(Augmented::new(ode, *p, *spec));
+    run::<_, K, M, N, P, MA>(&aug, t0, t1, y0, spec, integrator)
+}
+
+/// Integrates the augmented system `aug` (serial or parallel) from `(t0, y0)` to `t1`.
+fn run<
+    A: LieOde<K, MA>,
+    const K: usize,
+    const M: usize,
+    const N: usize,
+    const P: usize,
+    const MA: usize,
+>(
+    aug: &A,
+    t0: f64,
+    t1: f64,
+    y0: &State<K, M>,
+    spec: &Spec<N, P>,
+    integrator: &IntegratorOptions,
+) -> Result<VariationalEnd<K, M, MA>, IntegrationError> {
     let sol = integrate(
-        &aug,
+        aug,
         t0,
         &start::<K, M, N, MA>(y0),
         &[t1],
