@@ -3,6 +3,7 @@
 //! joint torques, the first six rows (60)/(62) for prescribed joints, the first three rows
 //! (63) for a prescribed thorax attitude, and the joint torques of (61).
 
+use danaus_aero::body::InsectBodies;
 use danaus_aero::model::CoefficientScales;
 use danaus_aero::{QuasiSteadyModel, ThoraxState, WingLoad, WingState};
 use danaus_lie::so3::hat;
@@ -17,6 +18,7 @@ use crate::inertia::{InertiaTerms, rigid_link};
 use crate::mass::MassModel;
 use crate::options::{AccelerationCoupling, DynamicsOptions};
 
+mod air;
 mod outputs;
 mod scaled;
 mod solve;
@@ -37,16 +39,24 @@ pub struct Multibody {
     options: DynamicsOptions,
     gravity: f64,
     wind: Vec3,
+    /// The thorax's and abdomen's own loads ([`Multibody::with_body_aerodynamics`]).
+    bodies: Option<InsectBodies>,
+    /// The wing pair's induced velocity in `F_B` ([`Multibody::with_induced_flow`]).
+    induced: Option<Vec3>,
 }
 
 /// The aerodynamic loads at one instant: the two wing loads (F_i, about the roots) and the
-/// matching body loads `[R, L, A]` for eq. (52) (the abdomen carries none).
+/// matching body loads `[R, L, A]` for eq. (52) (the abdomen's own load with body
+/// aerodynamics, zero otherwise, as in the paper), and the thorax's own load.
 #[derive(Debug, Clone, Copy)]
 pub struct Loads {
     /// `[right, left]` wing loads from danaus-aero (zero when aerodynamics is off).
     pub wings: [WingLoad; 2],
     /// `[F_i, M_i]` per link for eq. (52).
     pub bodies: [BodyLoad; 3],
+    /// The thorax's own load (`F_B`, moment about the thorax mass centre; zero without body
+    /// aerodynamics).
+    pub thorax: BodyLoad,
 }
 
 impl Loads {
@@ -55,6 +65,7 @@ impl Loads {
         Self {
             wings: [WingLoad::zero(); 2],
             bodies: [BodyLoad::default(); 3],
+            thorax: BodyLoad::default(),
         }
     }
 }
@@ -110,6 +121,8 @@ impl Multibody {
             options,
             gravity,
             wind,
+            bodies: None,
+            induced: None,
         })
     }
 
@@ -133,14 +146,16 @@ impl Multibody {
         self.aero.is_some()
     }
 
-    /// The aerodynamic loads at `(g, xi, xi_dot)`; `xi_dot` enters through `U_dot`.
+    /// The aerodynamic loads at `(g, xi, xi_dot)`; `xi_dot` enters through `U_dot`. With
+    /// body aerodynamics the bodies' own loads too ([`Loads::thorax`], the abdomen's slot).
     #[inline]
     pub fn loads(&self, g: &Configuration, xi: &Velocity, xi_dot: &Vec15) -> Loads {
         let mut out = Loads::zero();
         if let Some(aero) = &self.aero {
             let thorax = thorax_state(g, xi, xi_dot);
+            let wind = self.wing_wind(g);
             for k in 0..2 {
-                let w = aero.wing_load(&thorax, &self.wing_state(k, g, xi, xi_dot), &self.wind);
+                let w = aero.wing_load(&thorax, &self.wing_state(k, g, xi, xi_dot), &wind);
                 out.bodies[k] = BodyLoad {
                     force: w.force,
                     moment: w.moment,
@@ -148,6 +163,7 @@ impl Multibody {
                 out.wings[k] = w;
             }
         }
+        self.add_body_loads(g, xi, &mut out);
         out
     }
 
@@ -181,10 +197,11 @@ impl Multibody {
         let mut out = [BodyLoad::default(); 3];
         if let Some(aero) = &self.aero {
             let thorax = thorax_state(g, xi, xi_dot);
+            let wind = self.wing_wind(g);
             for k in 0..2 {
                 if which[k] {
                     let wing = self.wing_state(k, g, xi, xi_dot);
-                    let w = aero.wing_load_scaled(&thorax, &wing, &self.wind, scales);
+                    let w = aero.wing_load_scaled(&thorax, &wing, &wind, scales);
                     out[k] = BodyLoad {
                         force: w.force,
                         moment: w.moment,
@@ -200,7 +217,7 @@ impl Multibody {
     fn external_force(&self, g: &Configuration, loads: &Loads) -> Vec15 {
         let mut f = gravity_force(&self.mass, g, self.gravity);
         if self.aero.is_some() {
-            f += aerodynamic_force(&self.mass, g, &loads.bodies);
+            f += self.loads_force(g, loads);
         }
         f
     }
@@ -266,6 +283,11 @@ impl Multibody {
             acc[k] = 0.0;
         }
         let mut base = gravity_force(&self.mass, g, self.gravity);
+        if self.bodies.is_some() {
+            // The bodies' loads do not depend on the accelerations: they join the known
+            // side, whatever the coupling of the wings' loads.
+            base += self.body_force(g, xi);
+        }
         if let Some(tau) = tau {
             base += torque_force(g, tau);
         }
@@ -346,6 +368,7 @@ impl Multibody {
             return (SVector::zeros(), a_mat);
         };
         let thorax = thorax_state(g, xi, acc);
+        let wind = self.wing_wind(g);
         for (k, load) in loads.iter_mut().take(2).enumerate() {
             let link = if k == 0 {
                 Link::RightWing
@@ -353,7 +376,7 @@ impl Multibody {
                 Link::LeftWing
             };
             let wing = self.wing_state(k, g, xi, acc);
-            let w = aero.wing_load_affine_scaled(&thorax, &wing, &self.wind, scales);
+            let w = aero.wing_load_affine_scaled(&thorax, &wing, &wind, scales);
             *load = BodyLoad {
                 force: w.load.force,
                 moment: w.load.moment,

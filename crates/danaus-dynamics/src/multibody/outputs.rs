@@ -6,7 +6,6 @@ use danaus_lie::Vec3;
 
 use super::{Evaluation, Multibody};
 use crate::config::{Link, block3};
-use crate::forces::aerodynamic_force;
 use crate::inertia::{InertiaTerms, kinetic_energy, momentum, potential_energy};
 
 impl Multibody {
@@ -55,9 +54,7 @@ impl Multibody {
                 tau[link.index()].dot(&(g.q(link) * xi.omega_link(link)));
         }
         if self.aero.is_some() {
-            out.aerodynamic_power =
-                xi.to_vector()
-                    .dot(&aerodynamic_force(&self.mass, g, &loads.bodies));
+            out.aerodynamic_power = xi.to_vector().dot(&self.loads_force(g, &loads));
         }
         let (p, h) = momentum(&self.mass, g, xi);
         out.linear_momentum = p;

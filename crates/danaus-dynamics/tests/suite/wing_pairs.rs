@@ -223,3 +223,77 @@ fn bad_links_are_typed_errors_naming_the_link() {
     y.rotations[0] *= 1.1;
     assert!(m.eval(0.0, &y).is_err());
 }
+
+/// The extended air on both implementations: with the thorax's and abdomen's own loads and
+/// an induced velocity (`F_B`) added to the wings' wind, `Multibody`'s (62) and (63) equal
+/// the linked body's to [`AGREEMENT`] over a wingbeat of states, and so do the joint
+/// torques of (61) (the abdomen's carries its own load) and the aerodynamic power. The
+/// loads are zero in neither: the states move at ~1 m/s through still air.
+#[test]
+fn body_aerodynamics_and_induced_flow_agree_between_the_implementations() {
+    use danaus_aero::AeroProfile;
+    use danaus_aero::body::InsectBodies;
+    use danaus_dynamics::Model;
+    let k = FlightKinematics::monarch_paper();
+    let insect = Insect::monarch();
+    let o = DynamicsOptions {
+        aero: AeroProfile::Extended.options(),
+        ..DynamicsOptions::default()
+    };
+    let bodies = InsectBodies::new(&insect, &o.aero.body).unwrap();
+    let induced = Vec3::new(-0.1, 0.02, 0.25);
+    let models = danaus_dynamics::pair_models(&insect, std::slice::from_ref(&k), &o.aero).unwrap();
+    let lagrange = Multibody::from_parts(insect.mass_model(), models.into_iter().next(), o.clone())
+        .unwrap()
+        .with_body_aerodynamics(bodies)
+        .with_induced_flow(induced)
+        .unwrap();
+    let linked = LinkedBody::from_insect(&insect, vec![k.clone()], o)
+        .unwrap()
+        .with_body_aerodynamics(bodies)
+        .with_induced_flow(vec![induced])
+        .unwrap();
+    let wings = PrescribedWingsModel::new(&lagrange, k.clone());
+    let newton = LinkedWingsModel::new(linked.clone());
+    let (mut worst, mut body_force) = ([0.0f64; 4], 0.0f64);
+    for (t, y) in states(&k, 57) {
+        let a = wings.eval(t, &y).unwrap();
+        let b = newton.eval(t, &y).unwrap();
+        worst[0] = worst[0].max(rel_block(&b.vector, &a.vector, 3));
+        worst[1] = worst[1].max(rel_block(&b.vector, &a.vector, 6));
+        let oa = lagrange.outputs(&wings.evaluate(t, &y).unwrap());
+        let ob = linked.outputs(&newton.evaluate(t, &y).unwrap());
+        let abdomen = ob.joint_torques.len() - 1;
+        worst[2] = worst[2].max(
+            (oa.joint_torques[2] - ob.joint_torques[abdomen]).norm()
+                / ob.joint_torques[abdomen].norm(),
+        );
+        worst[3] = worst[3]
+            .max((oa.aerodynamic_power - ob.aerodynamic_power).abs() / ob.aerodynamic_power.abs());
+        body_force =
+            body_force.max(ob.abdomen_load.force_body.norm() + ob.thorax_load.force_body.norm());
+    }
+    eprintln!(
+        "extended (62): worst relative difference x_ddot {:.2e}, Omega_dot {:.2e}, tau_A {:.2e}, \
+         power {:.2e}; largest bodies' force {body_force:.2e} N",
+        worst[0], worst[1], worst[2], worst[3]
+    );
+    assert!(
+        body_force > 1e-6,
+        "the bodies carry no load: {body_force:e}"
+    );
+    assert!(worst.iter().all(|w| *w < AGREEMENT), "{worst:?}");
+    // (63) alike.
+    let thorax = PrescribedThoraxModel::new(&lagrange, k.clone(), k.clone());
+    let newton = LinkedThoraxModel::new(linked, k.clone());
+    for (t, y) in states(&k, 63) {
+        let y63 = PrescribedThoraxModel::<FlightKinematics, FlightKinematics>::state(
+            &y.vector.fixed_rows::<3>(0).into_owned(),
+            &y.vector.fixed_rows::<3>(3).into_owned(),
+        );
+        let a = thorax.eval(t, &y63).unwrap();
+        let b = newton.eval(t, &y63).unwrap();
+        let w = rel_block(&b.vector, &a.vector, 3);
+        assert!(w < AGREEMENT, "(63) at t = {t}: {w:e}");
+    }
+}

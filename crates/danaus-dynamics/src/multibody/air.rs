@@ -1,0 +1,123 @@
+//! The air beyond the paper's wing loads on the one-pair [`Multibody`]: the thorax's and
+//! abdomen's own loads (`danaus_aero::body`, the same kinematics of the loads as the linked
+//! body's) and the wing pair's induced velocity, which the blade elements see added to
+//! the wind.
+//!
+//! - The abdomen's load enters eq. (52) as the abdomen's `[F_A, M_A]` (force in `F_A`,
+//!   moment about its joint): the slot the paper leaves empty. It reaches the thorax rows,
+//!   the abdomen's rows and so the joint torque of (61), and the aerodynamic power.
+//! - The thorax's load enters the thorax rows: `R F` and the moment about the thorax mass
+//!   centre.
+//! - The induced velocity `v_i` is fixed in `F_B`: the wings see `wind + R v_i`; the bodies
+//!   see the free stream only ([`InsectBodies::loads`]).
+//!
+//! Neither depends on the accelerations, so they join the known side of every solve.
+
+use danaus_aero::body::{BodyMotion, InsectBodies, InsectBodyLoads};
+use danaus_lie::Vec3;
+
+use super::{Loads, Multibody};
+use crate::config::{Configuration, Link, Vec15, Velocity};
+use crate::error::DynamicsError;
+use crate::forces::{BodyLoad, aerodynamic_force};
+
+impl Multibody {
+    /// The model with the thorax's and abdomen's own aerodynamic loads (module
+    /// documentation); no effect with aerodynamics off.
+    pub fn with_body_aerodynamics(mut self, bodies: InsectBodies) -> Self {
+        if self.aero.is_some() {
+            self.bodies = Some(bodies);
+        }
+        self
+    }
+
+    /// The model whose wings see the induced velocity `induced` (`F_B`, m/s) added to the
+    /// wind (module documentation).
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidOption`] naming `induced_flow` for a non-finite velocity.
+    pub fn with_induced_flow(mut self, induced: Vec3) -> Result<Self, DynamicsError> {
+        if !induced.iter().all(|x| x.is_finite()) {
+            return Err(DynamicsError::InvalidOption {
+                field: "induced_flow".into(),
+                reason: "not finite".into(),
+            });
+        }
+        self.induced = Some(induced);
+        Ok(self)
+    }
+
+    /// The induced velocity (`F_B`), when set.
+    pub fn induced_flow(&self) -> Option<Vec3> {
+        self.induced
+    }
+
+    /// `true` when the thorax and abdomen carry their own loads.
+    pub fn has_body_aerodynamics(&self) -> bool {
+        self.bodies.is_some()
+    }
+
+    /// The air velocity (`F_I`) the blade elements see at the configuration `g`.
+    #[inline]
+    pub(super) fn wing_wind(&self, g: &Configuration) -> Vec3 {
+        match &self.induced {
+            Some(v) => self.wind + g.r * v,
+            None => self.wind,
+        }
+    }
+
+    /// Both bodies' own loads at `(g, xi)` ([`InsectBodyLoads::ZERO`] without body
+    /// aerodynamics).
+    pub fn body_part_loads(&self, g: &Configuration, xi: &Velocity) -> InsectBodyLoads {
+        let Some(bodies) = &self.bodies else {
+            return InsectBodyLoads::ZERO;
+        };
+        let m = BodyMotion {
+            attitude: g.r,
+            velocity: xi.x_dot,
+            angular_velocity: xi.omega,
+            abdomen_attitude: *g.q(Link::Abdomen),
+            abdomen_angular_velocity: *xi.omega_link(Link::Abdomen),
+        };
+        bodies.loads(&m, &self.wind)
+    }
+
+    /// `loads` with the bodies' own loads put in (the abdomen's slot and the thorax's).
+    #[inline]
+    pub(super) fn add_body_loads(&self, g: &Configuration, xi: &Velocity, loads: &mut Loads) {
+        if self.bodies.is_none() {
+            return;
+        }
+        let b = self.body_part_loads(g, xi);
+        loads.bodies[Link::Abdomen.index()] = BodyLoad {
+            force: b.abdomen.own.force,
+            moment: b.abdomen.moment_hinge,
+        };
+        loads.thorax = BodyLoad {
+            force: b.thorax.force_body,
+            moment: b.thorax.moment_body,
+        };
+    }
+
+    /// The generalised force of the bodies' own loads alone (zero without them).
+    #[inline]
+    pub(super) fn body_force(&self, g: &Configuration, xi: &Velocity) -> Vec15 {
+        let mut loads = Loads::zero();
+        self.add_body_loads(g, xi, &mut loads);
+        self.loads_force(g, &loads)
+    }
+
+    /// `f_a` of eq. (52) for `loads`, with the thorax's own load on the thorax rows.
+    #[inline]
+    pub(super) fn loads_force(&self, g: &Configuration, loads: &Loads) -> Vec15 {
+        let mut f = aerodynamic_force(&self.mass, g, &loads.bodies);
+        if self.bodies.is_some() {
+            let force = g.r * loads.thorax.force;
+            for k in 0..3 {
+                f[k] += force[k];
+                f[3 + k] += loads.thorax.moment[k];
+            }
+        }
+        f
+    }
+}
