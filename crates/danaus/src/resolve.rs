@@ -2,6 +2,7 @@
 //! the insect, the kinematics (a motion-capture trial fitted once, and kept), and the
 //! options. Scenarios stay data; loading and fitting happen here.
 
+use danaus_aero::body::InsectBodies;
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_dynamics::{DynamicsOptions, Multibody, Run};
 use danaus_kinematics::FlightKinematics;
@@ -220,22 +221,25 @@ impl Resolved {
     /// ([`crate::resolve::require_one_pair`]: [`crate::pairs`] runs those).
     ///
     /// The wing model's options are resolved against the wing
-    /// ([`danaus_dynamics::pair_models`]). The bodies' own loads and the induced flow of
-    /// the `extended` profile are carried by the linked (62)/(63) of [`crate::pairs`]
-    /// only: with either on this is [`Error::Scenario`] naming the keys.
+    /// ([`danaus_dynamics::pair_models`]), and with `[dynamics.aero.body] enabled` the
+    /// thorax and abdomen carry their own loads ([`Multibody::with_body_aerodynamics`]), in
+    /// (57) and in every analysis built on this model. The induced flow of the `extended`
+    /// profile is carried by the linked (62)/(63) of [`crate::pairs`] only (its wake is a
+    /// state of the flight, [`crate::pairs::Wake`]): with it on this is [`Error::Scenario`]
+    /// naming the key.
     pub fn multibody(&self) -> Result<Multibody> {
         require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
         let dynamics = &self.scenario.dynamics;
-        if let Some(keys) = self.linked_only_terms() {
+        if dynamics.aerodynamics && dynamics.aero.induced.enabled {
             return Err(Error::Scenario {
                 origin: self.scenario.display_name().to_string(),
-                message: format!(
-                    "{keys} (the `extended` profile's) are carried by `simulate` with models \
-                     prescribed-wings (62) and prescribed-thorax (63), and by `loads`; the \
-                     full model (57) and the analyses built on it (trim, floquet, fly, \
-                     sweeps, the abdomen study) do not have them yet: set them to false to \
-                     run those with the rest of the profile"
-                ),
+                message: "[dynamics.aero.induced] enabled (the `extended` profile's) is \
+                          carried by `simulate` with models prescribed-wings (62) and \
+                          prescribed-thorax (63), and by `loads`; the full model (57) and the \
+                          analyses built on it (trim, floquet, fly, sweeps, the abdomen \
+                          study, identify) do not have the wake yet: set it to false to run \
+                          those with the rest of the profile"
+                    .to_string(),
             });
         }
         let aero = if dynamics.aerodynamics {
@@ -248,16 +252,17 @@ impl Resolved {
         } else {
             None
         };
-        Ok(Multibody::from_parts(
-            self.insect.mass_model(),
-            aero,
-            dynamics.clone(),
-        )?)
+        let body = Multibody::from_parts(self.insect.mass_model(), aero, dynamics.clone())?;
+        Ok(if dynamics.aerodynamics && dynamics.aero.body.enabled {
+            body.with_body_aerodynamics(InsectBodies::new(&self.insect, &dynamics.aero.body)?)
+        } else {
+            body
+        })
     }
 
-    /// The keys of the aerodynamic terms that only the linked (62)/(63) carry
-    /// ([`crate::pairs`]), when any is on: `[dynamics.aero.body] enabled`,
-    /// `[dynamics.aero.induced] enabled`.
+    /// The keys of the aerodynamic terms beyond the paper's that `simulate` flies on the
+    /// linked (62)/(63) of [`crate::pairs`] (which reports each body's load), when any is
+    /// on: `[dynamics.aero.body] enabled`, `[dynamics.aero.induced] enabled`.
     pub fn linked_only_terms(&self) -> Option<String> {
         let d = &self.scenario.dynamics;
         let keys: Vec<&str> = [

@@ -88,27 +88,24 @@ fn the_coefficients_alone_fly_the_same_on_both_implementations() {
     }
 }
 
+/// The one-pair multibody model (57) and the analyses on it carry the bodies' own loads
+/// (the same loads as the linked body's: `danaus-dynamics`' cross-check) and refuse the
+/// wake, whose state they do not integrate, in one line naming its key.
 #[test]
-fn the_multibody_analyses_refuse_the_terms_they_do_not_carry() {
+fn the_multibody_analyses_carry_the_bodies_and_refuse_the_wake() {
     let s = extended(ModelKind::Full, 0.25);
     let e = danaus::simulate::simulate(&s).unwrap_err().to_string();
     assert!(
-        e.contains("[dynamics.aero.body] enabled") && e.contains("[dynamics.aero.induced] enabled"),
+        e.contains("[dynamics.aero.induced] enabled") && !e.contains("aero.body"),
         "{e}"
     );
     assert!(!e.contains('\n'), "one line: {e}");
-    let mut only_body = extended(ModelKind::PrescribedThorax, 0.25);
-    only_body.dynamics.aero.induced.enabled = false;
-    let e = only_body
-        .resolve()
-        .unwrap()
-        .multibody()
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("[dynamics.aero.body] enabled") && !e.contains("induced"),
-        "{e}"
-    );
+    let mut no_wake = extended(ModelKind::Full, 0.25);
+    no_wake.dynamics.aero.induced.enabled = false;
+    let body = no_wake.resolve().unwrap().multibody().unwrap();
+    assert!(body.has_body_aerodynamics());
+    let flight = danaus::simulate::simulate(&no_wake).unwrap();
+    assert!(flight.samples.len() > 1);
 }
 
 /// The wake of a free flight is the dynamic inflow state advanced wingbeat by wingbeat:
