@@ -466,7 +466,7 @@ fn run_case(input: &AbdomenStudyInput, model: ModelKind, mode: AbdomenMode) -> R
             "the abdomen study runs (63) and (62), not the full model (57)",
         ));
     }
-    let body = Multibody::new(&input.insect, input.dynamics.clone())
+    let body = Multibody::for_flight(&input.insect, &input.kinematics, input.dynamics.clone())
         .map_err(|e| AnalysisError::dynamics(ctx(), e))?;
     let k = input.kinematics.with_abdomen(mode);
     let t0 = input.initial.time;

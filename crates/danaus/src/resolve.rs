@@ -2,7 +2,6 @@
 //! the insect, the kinematics (a motion-capture trial fitted once, and kept), and the
 //! options. Scenarios stay data; loading and fitting happen here.
 
-use danaus_aero::body::InsectBodies;
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_dynamics::{DynamicsOptions, Multibody, Run};
 use danaus_kinematics::FlightKinematics;
@@ -220,7 +219,7 @@ impl Resolved {
     /// Options or a morphology the dynamics reject; an insect with several wing pairs
     /// ([`crate::resolve::require_one_pair`]: [`crate::pairs`] runs those).
     ///
-    /// The wing model's options are resolved against the wing
+    /// [`Multibody::for_flight`]: the wing model's options are resolved against the wing
     /// ([`danaus_dynamics::pair_models`]), and with `[dynamics.aero.body] enabled` the
     /// thorax and abdomen carry their own loads ([`Multibody::with_body_aerodynamics`]), in
     /// (57) and in every analysis built on this model. The induced flow of the `extended`
@@ -242,22 +241,11 @@ impl Resolved {
                     .to_string(),
             });
         }
-        let aero = if dynamics.aerodynamics {
-            let mut models = danaus_dynamics::pair_models(
-                &self.insect,
-                &self.pair_kinematics()?,
-                &dynamics.aero,
-            )?;
-            Some(models.swap_remove(0))
-        } else {
-            None
-        };
-        let body = Multibody::from_parts(self.insect.mass_model(), aero, dynamics.clone())?;
-        Ok(if dynamics.aerodynamics && dynamics.aero.body.enabled {
-            body.with_body_aerodynamics(InsectBodies::new(&self.insect, &dynamics.aero.body)?)
-        } else {
-            body
-        })
+        Ok(Multibody::for_flight(
+            &self.insect,
+            &self.kinematics,
+            dynamics.clone(),
+        )?)
     }
 
     /// The keys of the aerodynamic terms beyond the paper's that `simulate` flies on the

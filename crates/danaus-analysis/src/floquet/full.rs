@@ -112,8 +112,12 @@ pub fn orbit_torques(
     thorax: &FloquetReport,
 ) -> Result<PeriodicTorques> {
     options.validate()?;
-    let body = Multibody::new(&problem.insect, problem.dynamics.clone())
-        .map_err(|e| AnalysisError::dynamics("building the model", e))?;
+    let body = Multibody::for_flight(
+        &problem.insect,
+        &problem.kinematics,
+        problem.dynamics.clone(),
+    )
+    .map_err(|e| AnalysisError::dynamics("building the model", e))?;
     let model = PrescribedWingsModel::new(body, problem.kinematics.clone());
     PeriodicTorques::tabulate(
         &model,
@@ -135,8 +139,12 @@ pub fn driven_full_model(
     torques: &PeriodicTorques,
 ) -> Result<DrivenFullModel> {
     options.joint_feedback.validate()?;
-    let body = Multibody::new(&problem.insect, problem.dynamics.clone())
-        .map_err(|e| AnalysisError::dynamics("building the model", e))?;
+    let body = Multibody::for_flight(
+        &problem.insect,
+        &problem.kinematics,
+        problem.dynamics.clone(),
+    )
+    .map_err(|e| AnalysisError::dynamics("building the model", e))?;
     let drive = FeedbackTorques::new(
         torques.clone(),
         problem.kinematics.clone(),

@@ -220,8 +220,12 @@ const VELOCITY_LABELS: [&str; 3] = ["x_dot.x", "x_dot.y", "x_dot.z"];
 /// converging, the eigen-decomposition failing.
 pub fn analyse(problem: &FloquetProblem, options: &FloquetOptions) -> Result<FloquetReport> {
     options.validate()?;
-    let body = Multibody::new(&problem.insect, problem.dynamics.clone())
-        .map_err(|e| AnalysisError::dynamics("building the model", e))?;
+    let body = Multibody::for_flight(
+        &problem.insect,
+        &problem.kinematics,
+        problem.dynamics.clone(),
+    )
+    .map_err(|e| AnalysisError::dynamics("building the model", e))?;
     let k = &problem.kinematics;
     let t0 = problem.initial.time;
     problem

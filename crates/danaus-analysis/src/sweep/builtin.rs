@@ -100,7 +100,7 @@ impl SweepEvaluator for BuiltinEvaluator {
                  (62) orbit)",
             ));
         }
-        let body = Multibody::new(&insect, self.dynamics.clone())
+        let body = Multibody::for_flight(&insect, &k, self.dynamics.clone())
             .map_err(|e| AnalysisError::dynamics("building the model", e))?;
         let t0 = b.initial.time;
         let period = k.period();

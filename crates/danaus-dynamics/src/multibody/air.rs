@@ -14,14 +14,54 @@
 //! Neither depends on the accelerations, so they join the known side of every solve.
 
 use danaus_aero::body::{BodyMotion, InsectBodies, InsectBodyLoads};
+use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
+use danaus_morphology::Insect;
 
 use super::{Loads, Multibody};
 use crate::config::{Configuration, Link, Vec15, Velocity};
 use crate::error::DynamicsError;
 use crate::forces::{BodyLoad, aerodynamic_force};
+use crate::options::DynamicsOptions;
 
 impl Multibody {
+    /// The model of `insect` flying `kinematics` with `options`, everything the options
+    /// ask for that a one-pair model carries: the wing model's options resolved against
+    /// the first pair's wing at its Reynolds number on `kinematics`
+    /// ([`crate::pair_models`]; [`Multibody::new`] takes the options as given) and, with
+    /// `aero.body.enabled`, the bodies' own loads. What the analyses build their model
+    /// with.
+    ///
+    /// # Errors
+    /// As [`Multibody::new`]; [`DynamicsError::InvalidOption`] naming `aero.induced.enabled`
+    /// with the induced flow on (the wake is a state of the flight that this model does
+    /// not integrate; [`Multibody::with_induced_flow`] holds a given one).
+    pub fn for_flight(
+        insect: &Insect,
+        kinematics: &FlightKinematics,
+        options: DynamicsOptions,
+    ) -> Result<Self, DynamicsError> {
+        if !options.aerodynamics {
+            return Self::new(insect, options);
+        }
+        if options.aero.induced.enabled {
+            return Err(DynamicsError::InvalidOption {
+                field: "aero.induced.enabled".into(),
+                reason: "the multibody model does not integrate the wake (a state of the \
+                         flight); the linked body's free flight carries it"
+                    .into(),
+            });
+        }
+        let mut models =
+            crate::pair_models(insect, std::slice::from_ref(kinematics), &options.aero)?;
+        let body = Self::from_parts(insect.mass_model(), Some(models.swap_remove(0)), options)?;
+        if !body.options.aero.body.enabled {
+            return Ok(body);
+        }
+        let bodies = InsectBodies::new(insect, &body.options.aero.body)?;
+        Ok(body.with_body_aerodynamics(bodies))
+    }
+
     /// The model with the thorax's and abdomen's own aerodynamic loads (module
     /// documentation); no effect with aerodynamics off.
     pub fn with_body_aerodynamics(mut self, bodies: InsectBodies) -> Self {
