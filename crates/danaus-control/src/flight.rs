@@ -1,24 +1,28 @@
-//! Closed-loop free flight of any plant ((62), (57), ...; the one loop [`fly_plant`]): at each wingbeat start the LQR law
-//! `p = sat(p* - K e)` updates the kinematic parameters from the state error
+//! Closed-loop free flight of any plant ((62), (57), ...): at each wingbeat start the LQR
+//! law `p = sat(p* - K e)` updates the kinematic parameters from the state error
 //! `e = z - z*` (left-trivialised: `log(R*^T R)` for the attitude), then one wingbeat is
-//! flown open loop. Wind (F_I) may change between wingbeats, through the dynamics' wind
-//! option; a Monte Carlo over perturbed starts runs in parallel (rayon).
+//! flown open loop ([`fly_plant`], the jump law on the true state, a thin call of the one
+//! loop [`crate::estimation::fly_loop`]). Wind (F_I) may change between wingbeats,
+//! through the dynamics' wind option; a Monte Carlo over perturbed starts runs in
+//! parallel (rayon).
 
 use std::ops::ControlFlow;
 
-use danaus_dynamics::integrate::{IntegratorOptions, State, integrate_observed};
-use danaus_dynamics::{DynamicsOptions, Multibody};
+use danaus_dynamics::integrate::{IntegratorOptions, State};
+use danaus_dynamics::{DynamicsError, DynamicsOptions, Evaluation, Multibody};
 use danaus_kinematics::FlightKinematics;
-use danaus_lie::Vec3;
+use danaus_lie::{Vec3, WingAngles, WingSide};
 use danaus_morphology::Insect;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::{ControlError, Result};
-use crate::params::{Bounds, Parameter, Params};
-use crate::plant::{AtParams, Plant, PrescribedWings};
+use crate::estimation::{Feedback, PlantSource, fly_loop};
+use crate::params::{Bounds, Modulated, Parameter, Params};
+use crate::plant::{Plant, PrescribedWings};
 use crate::sensitivity::{difference, flow};
+use crate::update::{Blended, BlendedPlant, Schedule, SmoothController, UpdateOptions};
 
 /// What the controller measures of the air.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
@@ -79,7 +83,8 @@ impl<const K: usize, const M: usize> Controller<K, M> {
         self.command_from_error(&e)
     }
 
-    fn command_from_error(&self, e: &DVector<f64>) -> (Params, bool) {
+    /// The command `sat(p* - K e)` for the error `e`.
+    pub(crate) fn command_from_error(&self, e: &DVector<f64>) -> (Params, bool) {
         let u = -(&self.gain * e);
         let mut p = self.params;
         for (c, v) in self.controls.iter().zip(u.iter()) {
@@ -136,8 +141,14 @@ pub struct WingbeatLog {
 pub struct FlightSample<'a, const K: usize, const M: usize> {
     /// The plant flown in this wingbeat (in this wingbeat's wind).
     pub plant: &'a dyn Plant<K, M>,
-    /// The parameters flown in this wingbeat.
+    /// The same plant along a schedule, when the loop was given one
+    /// ([`crate::estimation::PlantSource::Blended`]).
+    pub blended: Option<&'a dyn BlendedPlant<K, M>>,
+    /// The parameters flown in this wingbeat (`p_k`; during a blend the parameters at the
+    /// local time are `schedule.params(local_time).0`).
     pub params: &'a Params,
+    /// The wingbeat's schedule from `p_{k-1}` to `p_k` (a jump: `p_k` from the start).
+    pub schedule: &'a Schedule,
     /// The wingbeat index.
     pub wingbeat: usize,
     /// The wingbeat's start time (s).
@@ -148,6 +159,38 @@ pub struct FlightSample<'a, const K: usize, const M: usize> {
     pub state: &'a State<K, M>,
     /// The position at the wingbeat start (m, F_I).
     pub x0: Vec3,
+}
+
+impl<const K: usize, const M: usize> FlightSample<'_, K, M> {
+    /// The whole vehicle state at the sample: [`Plant::evaluate`] at `p_k` for a jump,
+    /// [`BlendedPlant::evaluate_blended`] along the schedule otherwise.
+    ///
+    /// # Errors
+    /// The dynamics' error; a blend observed without a blended plant.
+    pub fn evaluate(&self) -> Result<Evaluation, DynamicsError> {
+        match self.blended {
+            Some(b) if !self.schedule.is_jump() => {
+                b.evaluate_blended(self.local_time, self.state, self.schedule)
+            }
+            _ => self
+                .plant
+                .evaluate(self.local_time, self.state, self.params),
+        }
+    }
+
+    /// One wing's Euler angles with their rates and accelerations and the stroke-plane
+    /// angle (rad) at the sample: [`Modulated`] at `p_k` for a jump, [`Blended`] along the
+    /// schedule otherwise (the kinematics the wingbeat flies).
+    pub fn wing_angles(&self, side: WingSide) -> ([WingAngles; 3], f64) {
+        let k = self.plant.kinematics();
+        if self.schedule.is_jump() {
+            let m = Modulated::new(k, *self.params);
+            (m.wing_angles(side, self.local_time), m.stroke_plane_angle())
+        } else {
+            let (a, beta) = Blended::new(k, *self.schedule).wing_angles(side, self.local_time);
+            (a, beta[0])
+        }
+    }
 }
 
 /// What a closed-loop flight tells its observer. Every method has a default that does
@@ -172,6 +215,18 @@ pub trait FlightObserver<const K: usize, const M: usize> {
         ControlFlow::Continue(())
     }
 
+    /// What the law of wingbeat `k` is fed, before [`FlightObserver::wingbeat`]: the
+    /// true `(e_k, b)` (`b` the gyro bias), the estimate the law uses and the filter's
+    /// covariance of it (with [`crate::Feedback::State`]: the truth and zero).
+    fn feedback(
+        &mut self,
+        _k: usize,
+        _truth: &DVector<f64>,
+        _estimate: &DVector<f64>,
+        _covariance: &DMatrix<f64>,
+    ) {
+    }
+
     /// A sample inside a wingbeat; `Break` stops the flight after this wingbeat.
     fn sample(&mut self, _s: &FlightSample<'_, K, M>) -> ControlFlow<()> {
         ControlFlow::Continue(())
@@ -180,11 +235,20 @@ pub trait FlightObserver<const K: usize, const M: usize> {
 
 impl<const K: usize, const M: usize> FlightObserver<K, M> for () {}
 
-/// A flown closed loop ([`fly_plant`]).
+/// A flown closed loop ([`fly_loop`], [`fly_plant`]).
 #[derive(Debug, Clone)]
 pub struct Flown<const K: usize, const M: usize> {
     /// One log per wingbeat flown.
     pub log: Vec<WingbeatLog>,
+    /// The true `(e_k, b)` at each wingbeat start flown (`b`: the gyro bias, zero without
+    /// estimation; the velocity relative to the air when the law senses the airspeed).
+    pub errors: Vec<DVector<f64>>,
+    /// The estimates of `(e_k, b)` the law used (the true ones with [`Feedback::State`]).
+    pub estimates: Vec<DVector<f64>>,
+    /// The filter's covariances of the estimates (zero with [`Feedback::State`]).
+    pub covariances: Vec<DMatrix<f64>>,
+    /// The motion-capture frames, if it records.
+    pub mocap: Vec<crate::estimation::MocapFrame>,
     /// The state after the last wingbeat flown (position carried on).
     pub end: State<K, M>,
     /// Its time (s).
@@ -197,18 +261,6 @@ pub struct Flown<const K: usize, const M: usize> {
 /// `&|b, k| Box::new(PrescribedWings::new(b, k))` or `&|b, k| Box::new(FullPlant::new(b, k))`.
 pub type PlantOn<const K: usize, const M: usize> =
     dyn for<'b> Fn(&'b Multibody, &'b FlightKinematics) -> Box<dyn Plant<K, M> + 'b> + Sync;
-
-/// The log of the wingbeat start `y` under `controller` in the wind `w`: the errors of
-/// the thorax velocity, attitude and angular velocity (for a model that has them) and the
-/// command.
-fn wingbeat_log<const K: usize, const M: usize>(
-    controller: &Controller<K, M>,
-    y: &State<K, M>,
-    w: &Vec3,
-) -> (Params, WingbeatLog) {
-    let (p, saturated) = controller.command_in_wind(y, w);
-    (p, log_entry(controller, y, w, &p, saturated))
-}
 
 /// The log of the wingbeat start `y` (true state) in the wind `w` with the command `p`.
 pub(crate) fn log_entry<const K: usize, const M: usize>(
@@ -236,13 +288,16 @@ pub(crate) fn log_entry<const K: usize, const M: usize>(
     }
 }
 
-/// The one closed-loop flight loop: flies `wingbeats` wingbeats of the plant that `plant`
-/// builds from `kinematics` on the body in the wind `wind(k, t0)` (F_I, m/s, wingbeat `k` starting at
-/// `t0`), under `controller` from `y0`. At each wingbeat start the law `p = sat(p* - K e)`
-/// is evaluated (seen in the wind as its [`WindSensing`] says), the observer is told, and
-/// the wingbeat is integrated with `p` held, its samples streamed to the observer. A new
-/// [`Multibody`] is built only when the wind changes. Works for any [`Plant`]: (62),
-/// (57) ([`crate::FullPlant`]), or (63).
+/// The closed loop of the jump law on the true state: flies `wingbeats` wingbeats of the
+/// plant that `plant` builds from `kinematics` on the body in the wind `wind(k, t0)` (F_I,
+/// m/s, wingbeat `k` starting at `t0`), under `controller` from `y0`. At each wingbeat
+/// start the law `p = sat(p* - K e)` is evaluated (seen in the wind as its
+/// [`WindSensing`] says), the observer is told, and the wingbeat is integrated with `p`
+/// held, its samples streamed to the observer. Works for any [`Plant`]: (62), (57)
+/// ([`crate::FullPlant`]), or (63).
+///
+/// This is [`fly_loop`], the one closed-loop loop, with [`UpdateOptions::JUMP`], no
+/// memory of the previous command (`K_u = 0`) and [`Feedback::State`].
 ///
 /// # Errors
 /// A body that cannot be built or a failing integration, naming the wingbeat.
@@ -259,83 +314,25 @@ pub fn fly_plant<const K: usize, const M: usize>(
     integrator: &IntegratorOptions,
     observer: &mut dyn FlightObserver<K, M>,
 ) -> Result<Flown<K, M>> {
-    let mut log = Vec::with_capacity(wingbeats);
-    let mut y = *y0;
-    let mut t0 = 0.0;
-    let mut bodies = WindBodies::new(insect, options);
-    let n = observer.samples_per_wingbeat();
-    let mut stopped_at = None;
-    for k in 0..wingbeats {
-        let w = wind(k, t0);
-        let body = bodies.at(k, w)?;
-        let plant = plant(body, kinematics);
-        let (p, entry) = wingbeat_log(controller, &y, &w);
-        if observer.wingbeat(k, t0, &y, &entry).is_break() {
-            stopped_at = Some(k);
-            break;
-        }
-        log.push(entry);
-        // Each wingbeat starts at phase 0; the position is carried on.
-        let x0 = Vec3::new(y.vector[0], y.vector[1], y.vector[2]);
-        let mut start = y;
-        start.vector.fixed_rows_mut::<3>(0).fill(0.0);
-        let period = plant.period(&p);
-        let times: Vec<f64> = if n == 0 {
-            vec![period]
-        } else {
-            (0..=n).map(|i| period * i as f64 / n as f64).collect()
-        };
-        let last_wingbeat = k + 1 == wingbeats;
-        let ode = AtParams {
-            plant: plant.as_ref(),
-            p,
-        };
-        let mut end = None;
-        let mut index = 0usize;
-        let mut stop = false;
-        integrate_observed(&ode, 0.0, &start, &times, integrator, &mut |tl: f64,
-                                                                        ys: &State<
-            K,
-            M,
-        >| {
-            let is_end = index + 1 == times.len();
-            if n > 0 && (!is_end || last_wingbeat) && !stop {
-                let s = FlightSample {
-                    plant: plant.as_ref(),
-                    params: &p,
-                    wingbeat: k,
-                    t0,
-                    local_time: tl,
-                    state: ys,
-                    x0,
-                };
-                stop = observer.sample(&s).is_break();
-            }
-            if is_end {
-                end = Some(*ys);
-            }
-            index += 1;
-        })
-        .map_err(|e| ControlError::dynamics(format!("closed-loop wingbeat {k}"), e.into()))?;
-        let mut end = end.ok_or_else(|| ControlError::NonFinite {
-            what: format!("closed-loop wingbeat {k}: no end state observed"),
-        })?;
-        end.vector[0] += x0.x;
-        end.vector[1] += x0.y;
-        end.vector[2] += x0.z;
-        y = end;
-        t0 += period;
-        if stop {
-            stopped_at = Some(k + 1);
-            break;
-        }
-    }
-    Ok(Flown {
-        log,
-        end: y,
-        time: t0,
-        stopped_at,
-    })
+    let m = controller.controls.len();
+    let law = SmoothController {
+        law: controller.clone(),
+        previous_gain: DMatrix::zeros(m, m),
+        update: UpdateOptions::JUMP,
+    };
+    fly_loop(
+        insect,
+        options,
+        kinematics,
+        PlantSource::Fixed(plant),
+        &law,
+        Feedback::State,
+        y0,
+        wingbeats,
+        wind,
+        integrator,
+        observer,
+    )
 }
 
 /// Flies `wingbeats` wingbeats of (62) under `controller` from `y0`, with the wind

@@ -79,8 +79,8 @@ pub use abdomen::{
 pub use danaus_dynamics::{ComputedTorque, JointGains};
 pub use error::{ControlError, Result};
 pub use estimation::{
-    EstimationOptions, EstimatorDesign, Feedback, FilterOptions, SensorOptions, SmoothFlight,
-    delayed_closed_loop, fly_smooth,
+    BlendedPlantOn, EstimationOptions, EstimatorDesign, Feedback, FilterOptions, PlantSource,
+    SensorOptions, SmoothFlight, delayed_closed_loop, fly_loop, fly_smooth,
 };
 pub use flight::{
     ClosedLoopReport, Controller, MonteCarlo, WindSensing, WingbeatLog, fly, monte_carlo,

@@ -1,9 +1,12 @@
-//! The closed loop with smooth updates, flown on the true state or on the filter's
-//! estimates from delayed, noisy sensors: [`fly_smooth`].
+//! The one closed-loop flight loop, [`fly_loop`]: the jump or the smooth update
+//! ([`crate::UpdateOptions`]), fed the true state or the filter's estimates from delayed,
+//! noisy sensors ([`Feedback`]), its samples and wingbeat starts streamed to a
+//! [`FlightObserver`]. [`crate::fly_plant`] (jump, true state) and [`fly_smooth`] (any
+//! plant along a schedule, no observer) are thin calls of it.
 
 use std::collections::VecDeque;
 
-use danaus_dynamics::integrate::{IntegratorOptions, State, integrate};
+use danaus_dynamics::integrate::{IntegratorOptions, State, integrate_observed};
 use danaus_dynamics::{DynamicsOptions, Multibody};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
@@ -13,15 +16,51 @@ use nalgebra::{DMatrix, DVector};
 use crate::error::{ControlError, Result};
 use crate::estimation::filter::{Estimator, EstimatorDesign};
 use crate::estimation::sensors::{MocapFrame, Noise};
-use crate::flight::{WindBodies, WindSensing, WingbeatLog, log_entry};
+use crate::flight::{
+    FlightObserver, FlightSample, Flown, PlantOn, WindBodies, WindSensing, WingbeatLog, log_entry,
+};
 use crate::params::Params;
+use crate::plant::{AtParams, Plant};
 use crate::update::plant::AtSchedule;
-use crate::update::{BlendedPlant, Schedule, SmoothController};
+use crate::update::{BlendedPlant, Schedule, SmoothController, UpdateMode};
 
 /// The plant of a flight on the body of one wind and the kinematics, as a
 /// [`BlendedPlant`]: e.g. `&|b, k| Box::new(PrescribedWings::new(b, k))`.
 pub type BlendedPlantOn<const K: usize, const M: usize> =
     dyn for<'b> Fn(&'b Multibody, &'b FlightKinematics) -> Box<dyn BlendedPlant<K, M> + 'b> + Sync;
+
+/// The plants a flight flies, built per wind.
+#[derive(Clone, Copy)]
+pub enum PlantSource<'a, const K: usize, const M: usize> {
+    /// Plants at fixed parameters per wingbeat: the jump update only.
+    Fixed(&'a PlantOn<K, M>),
+    /// Plants that follow a parameter schedule: the jump or the blend. A jump is flown
+    /// as the plant at `p_k` ([`Plant::rhs`]), bit for bit the [`PlantSource::Fixed`]
+    /// flight.
+    Blended(&'a BlendedPlantOn<K, M>),
+}
+
+/// A plant built by a [`PlantSource`].
+enum Built<'b, const K: usize, const M: usize> {
+    Fixed(Box<dyn Plant<K, M> + 'b>),
+    Blended(Box<dyn BlendedPlant<K, M> + 'b>),
+}
+
+impl<const K: usize, const M: usize> Built<'_, K, M> {
+    fn plant(&self) -> &dyn Plant<K, M> {
+        match self {
+            Built::Fixed(p) => p.as_ref(),
+            Built::Blended(p) => p.as_ref(),
+        }
+    }
+
+    fn blended(&self) -> Option<&dyn BlendedPlant<K, M>> {
+        match self {
+            Built::Fixed(_) => None,
+            Built::Blended(p) => Some(p.as_ref()),
+        }
+    }
+}
 
 /// What the law is fed.
 #[derive(Debug, Clone, Copy)]
@@ -54,11 +93,16 @@ pub struct SmoothFlight<const K: usize, const M: usize> {
     pub time: f64,
 }
 
-/// What happens at an output time inside a wingbeat.
+/// What an output time inside a wingbeat is for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Event {
+    /// A sample for the observer.
+    Sample,
+    /// The sensors' reading of a fractional delay.
     Measure,
+    /// A motion-capture frame at its time (s).
     Frame(f64),
+    /// The wingbeat's end (the observer's last sample in the last wingbeat).
     End,
 }
 
@@ -130,7 +174,71 @@ pub fn fly_smooth<const K: usize, const M: usize>(
     wind: &(dyn Fn(usize, f64) -> Vec3 + Sync),
     integrator: &IntegratorOptions,
 ) -> Result<SmoothFlight<K, M>> {
+    let f = fly_loop(
+        insect,
+        options,
+        kinematics,
+        PlantSource::Blended(plant),
+        controller,
+        feedback,
+        y0,
+        wingbeats,
+        wind,
+        integrator,
+        &mut (),
+    )?;
+    Ok(SmoothFlight {
+        log: f.log,
+        errors: f.errors,
+        estimates: f.estimates,
+        covariances: f.covariances,
+        mocap: f.mocap,
+        end: f.end,
+        time: f.time,
+    })
+}
+
+/// The one closed-loop flight loop. Flies `wingbeats` wingbeats of the plants `plant`
+/// builds (in the wind `wind(k, t0)`, F_I, m/s, wingbeat `k` starting at `t0`) under
+/// `controller` from `y0`: at each wingbeat start the law
+/// `p_k = sat(p* - K_e e_k - K_u u_{k-1})` is evaluated on the true error (seen in the
+/// wind as the law's [`WindSensing`] says) or on the filter's estimate (`feedback`), the
+/// observer is told ([`FlightObserver::wingbeat`], which may stop the flight), and the
+/// wingbeat is flown with the parameters scheduled from `p_{k-1}` to `p_k` as the
+/// controller's [`crate::UpdateOptions`] say (`p_{-1} = p*`), its samples streamed to
+/// the observer. With `K_u = 0` the law is [`crate::Controller`]'s `sat(p* - K e)` bit
+/// for bit, and a jump is integrated as the plant at `p_k`. With estimation the sensors
+/// are read at the measurement time of the design (the start, or the fraction
+/// `1 - delta` of the wingbeat), their noise drawn from the seed of the design's sensor
+/// options, and delivered `L` wingbeats later. A new [`Multibody`] is built only when
+/// the wind changes.
+///
+/// # Errors
+/// A blend asked of [`PlantSource::Fixed`] plants (`update.mode`), a delay whose lag is
+/// not shorter than the flight (`delay_wingbeats`), a body that cannot be built, an
+/// invalid schedule, a failing integration (`closed-loop wingbeat k`), a non-finite state
+/// or a failing filter on estimates (naming the wingbeat).
+#[allow(clippy::too_many_arguments)]
+pub fn fly_loop<const K: usize, const M: usize>(
+    insect: &Insect,
+    options: &DynamicsOptions,
+    kinematics: &FlightKinematics,
+    plant: PlantSource<'_, K, M>,
+    controller: &SmoothController<K, M>,
+    feedback: Feedback<'_, K, M>,
+    y0: &State<K, M>,
+    wingbeats: usize,
+    wind: &(dyn Fn(usize, f64) -> Vec3 + Sync),
+    integrator: &IntegratorOptions,
+    observer: &mut dyn FlightObserver<K, M>,
+) -> Result<Flown<K, M>> {
     controller.update.validate()?;
+    if controller.update.mode == UpdateMode::Blend && matches!(plant, PlantSource::Fixed(_)) {
+        return Err(ControlError::invalid(
+            "update.mode",
+            "a blend needs plants that follow a schedule (PlantSource::Blended)",
+        ));
+    }
     let law = &controller.law;
     let n = M + 3 * K - 3;
     let design = match feedback {
@@ -162,8 +270,9 @@ pub fn fly_smooth<const K: usize, const M: usize>(
         }
         _ => Vec3::zeros(),
     };
+    let mocap_on = design.is_some() && sensors.motion_capture.enabled;
     let mut pending: VecDeque<(usize, DVector<f64>)> = VecDeque::new();
-    let mut out = SmoothFlight {
+    let mut out = Flown {
         log: Vec::with_capacity(wingbeats),
         errors: Vec::with_capacity(wingbeats),
         estimates: Vec::with_capacity(wingbeats),
@@ -171,18 +280,28 @@ pub fn fly_smooth<const K: usize, const M: usize>(
         mocap: Vec::new(),
         end: *y0,
         time: 0.0,
+        stopped_at: None,
     };
     let mut y = *y0;
     let mut t0 = 0.0;
     let mut previous: Params = law.params;
     let mut bodies = WindBodies::new(insect, options);
     let base_period = kinematics.period();
+    let samples = observer.samples_per_wingbeat();
     let mut next_frame = 0u64;
     for k in 0..wingbeats {
         let within = |e: ControlError| e.within(format!("wingbeat {k}"));
+        if design.is_some() && y.vector.iter().any(|v| !v.is_finite()) {
+            return Err(ControlError::NonFinite {
+                what: format!("the state at the start of wingbeat {k}"),
+            });
+        }
         let w = wind(k, t0);
         let body = bodies.at(k, w)?;
-        let plant = plant(body, kinematics);
+        let built = match plant {
+            PlantSource::Fixed(f) => Built::Fixed(f(body, kinematics)),
+            PlantSource::Blended(f) => Built::Blended(f(body, kinematics)),
+        };
         // The true error, as the law would see it in the wind.
         let mut e_true = law.error(&y);
         if law.sensing == WindSensing::Airspeed {
@@ -206,8 +325,11 @@ pub fn fly_smooth<const K: usize, const M: usize>(
             pending.push_back((k + d.lag, meas));
         }
         let u_prev = controller.deviation(&previous);
-        let (estimate, covariance) = match estimator.as_mut() {
-            None => (truth.clone(), DMatrix::zeros(n + 3, n + 3)),
+        let (p, saturated, estimate, covariance) = match estimator.as_mut() {
+            None => {
+                let (p, saturated) = controller.command(&e_true, &u_prev);
+                (p, saturated, truth.clone(), DMatrix::zeros(n + 3, n + 3))
+            }
             Some(f) => {
                 let due = pending.front().is_some_and(|(at, _)| *at == k);
                 let y_meas = if due {
@@ -215,53 +337,113 @@ pub fn fly_smooth<const K: usize, const M: usize>(
                 } else {
                     None
                 };
-                f.estimate(y_meas.as_ref()).map_err(within)?
+                let (x, cov) = f.estimate(y_meas.as_ref()).map_err(within)?;
+                let (p, saturated) = controller.command(&x.rows(0, n).into_owned(), &u_prev);
+                f.record(controller.deviation(&p));
+                (p, saturated, x, cov)
             }
         };
-        let (p, saturated) = controller.command(&estimate.rows(0, n).into_owned(), &u_prev);
-        if let Some(f) = estimator.as_mut() {
-            f.record(controller.deviation(&p));
+        let entry = log_entry(law, &y, &w, &p, saturated);
+        observer.feedback(k, &truth, &estimate, &covariance);
+        if observer.wingbeat(k, t0, &y, &entry).is_break() {
+            out.stopped_at = Some(k);
+            break;
         }
-        out.log.push(log_entry(law, &y, &w, &p, saturated));
+        out.log.push(entry);
         out.errors.push(truth);
         out.estimates.push(estimate);
         out.covariances.push(covariance);
         let schedule =
             Schedule::new(base_period, &previous, &p, &controller.update).map_err(within)?;
         let t_end = schedule.end_time();
-        // The output times: the measurement, the motion-capture frames, the end.
-        let mut events: Vec<(f64, Event)> = Vec::new();
+        // The output times: the samples (the end the last), the measurement, the
+        // motion-capture frames; the end always last.
+        let mut events: Vec<(f64, Event)> = if samples == 0 {
+            Vec::new()
+        } else {
+            (0..samples)
+                .map(|i| (t_end * i as f64 / samples as f64, Event::Sample))
+                .collect()
+        };
+        let end_time = if samples == 0 {
+            t_end
+        } else {
+            t_end * samples as f64 / samples as f64
+        };
         if let Some(d) = design
             && d.measure_fraction > 0.0
         {
-            events.push((d.measure_fraction * t_end, Event::Measure));
+            events.push(((d.measure_fraction * t_end).min(end_time), Event::Measure));
         }
-        if sensors.motion_capture.enabled {
+        if mocap_on {
             let f = sensors.motion_capture.frame_rate_hz;
             loop {
                 let tf = next_frame as f64 / f;
                 if tf >= t0 + t_end {
                     break;
                 }
-                events.push(((tf - t0).max(0.0), Event::Frame(tf)));
+                events.push((((tf - t0).max(0.0)).min(end_time), Event::Frame(tf)));
                 next_frame += 1;
             }
         }
-        events.push((t_end, Event::End));
         events.sort_by(|a, b| a.0.total_cmp(&b.0));
+        events.push((end_time, Event::End));
         let times: Vec<f64> = events.iter().map(|e| e.0).collect();
-        let sol = integrate(
-            &AtSchedule {
-                plant: plant.as_ref(),
-                schedule,
-            },
-            0.0,
-            &start,
-            &times,
-            integrator,
-        )
-        .map_err(|e| ControlError::dynamics(format!("wingbeat {k}"), e.into()))?;
-        for ((_, ev), ys) in events.iter().zip(sol.states.iter()) {
+        let last_wingbeat = k + 1 == wingbeats;
+        let plant_k = built.plant();
+        let mut readings: Vec<(Event, State<K, M>)> = Vec::new();
+        let mut end = None;
+        let mut index = 0usize;
+        let mut stop = false;
+        let mut on_output = |tl: f64, ys: &State<K, M>| {
+            let ev = events[index].1;
+            index += 1;
+            let sample = match ev {
+                Event::Sample => true,
+                Event::End => samples > 0 && last_wingbeat,
+                Event::Measure | Event::Frame(_) => {
+                    readings.push((ev, *ys));
+                    false
+                }
+            };
+            if sample && !stop {
+                let s = FlightSample {
+                    plant: plant_k,
+                    blended: built.blended(),
+                    params: &p,
+                    schedule: &schedule,
+                    wingbeat: k,
+                    t0,
+                    local_time: tl,
+                    state: ys,
+                    x0,
+                };
+                stop = observer.sample(&s).is_break();
+            }
+            if ev == Event::End {
+                end = Some(*ys);
+            }
+        };
+        let flown = match (schedule.is_jump(), built.blended()) {
+            (false, Some(b)) => integrate_observed(
+                &AtSchedule { plant: b, schedule },
+                0.0,
+                &start,
+                &times,
+                integrator,
+                &mut on_output,
+            ),
+            _ => integrate_observed(
+                &AtParams { plant: plant_k, p },
+                0.0,
+                &start,
+                &times,
+                integrator,
+                &mut on_output,
+            ),
+        };
+        flown.map_err(|e| ControlError::dynamics(format!("closed-loop wingbeat {k}"), e.into()))?;
+        for (ev, ys) in &readings {
             match ev {
                 Event::Measure => {
                     let d = design.expect("measurements only with a design");
@@ -279,22 +461,22 @@ pub fn fly_smooth<const K: usize, const M: usize>(
                         position: [x.x, x.y, x.z],
                     });
                 }
-                Event::End => {
-                    let mut end = *ys;
-                    end.vector[0] += x0.x;
-                    end.vector[1] += x0.y;
-                    end.vector[2] += x0.z;
-                    y = end;
-                }
+                Event::Sample | Event::End => {}
             }
         }
-        if y.vector.iter().any(|v| !v.is_finite()) {
-            return Err(ControlError::NonFinite {
-                what: format!("the state after wingbeat {k}"),
-            });
-        }
+        let mut end = end.ok_or_else(|| ControlError::NonFinite {
+            what: format!("closed-loop wingbeat {k}: no end state observed"),
+        })?;
+        end.vector[0] += x0.x;
+        end.vector[1] += x0.y;
+        end.vector[2] += x0.z;
+        y = end;
         previous = p;
         t0 += t_end;
+        if stop {
+            out.stopped_at = Some(k + 1);
+            break;
+        }
     }
     out.end = y;
     out.time = t0;

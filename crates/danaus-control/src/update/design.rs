@@ -164,7 +164,11 @@ impl<const K: usize, const M: usize> SmoothController<K, M> {
 
     /// The command `sat(p* - K_e e - K_u u_prev)` for the state error `e` (without the
     /// position) and the previous command `u_prev`, and whether the bounds clipped it.
+    /// Without memory (`K_u = 0`) it is [`Controller::command`]'s law, bit for bit.
     pub fn command(&self, e: &DVector<f64>, u_prev: &DVector<f64>) -> (Params, bool) {
+        if self.previous_gain.iter().all(|g| *g == 0.0) {
+            return self.law.command_from_error(e);
+        }
         let u = -(&self.law.gain * e) - &self.previous_gain * u_prev;
         let mut p = self.law.params;
         for (c, v) in self.law.controls.iter().zip(u.iter()) {
