@@ -295,6 +295,7 @@ fn dispatch(cli: Cli) -> Result<()> {
                 samples_per_wingbeat: 0,
             },
             f.monte_carlo.map(|n| (n, f.shard.clone())),
+            (f.update, f.delay, f.estimate),
             &f.out,
             !f.no_figures,
         ),

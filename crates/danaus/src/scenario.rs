@@ -32,6 +32,9 @@
 //!
 //! [output]
 //! samples_per_wingbeat = 100
+//!
+//! # [control.update]                   # danaus fly: mode = "jump" (default) or "blend"
+//! # [control.estimation]               # danaus fly on a Kalman estimate ([`control`])
 //! ```
 //!
 //! Relative paths inside a scenario file are relative to the directory of that file.
@@ -51,7 +54,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
+pub mod control;
 pub mod overrides;
+
+pub use control::ControlOptions;
 
 /// The embedded default scenario: the paper's Fig. 12 run (`monarch_paper_x.toml` of this crate,
 /// byte-identical to the workspace's `data/scenarios/monarch_paper_x.toml`).
@@ -201,6 +207,11 @@ pub struct Scenario {
     /// The output sampling.
     #[serde(default)]
     pub output: OutputOptions,
+    /// `[control]`: how `danaus fly` updates the parameters (`[control.update]`) and
+    /// whether it flies on a filter's estimates (`[control.estimation]`); omitted, the
+    /// jump on the true state ([`control`]).
+    #[serde(default, skip_serializing_if = "ControlOptions::is_default")]
+    pub control: ControlOptions,
     /// Directory that relative paths are resolved against (the scenario file's directory);
     /// not part of the file.
     #[serde(skip)]
@@ -433,6 +444,7 @@ impl Scenario {
         self.dynamics
             .validate()
             .map_err(|e| bad(format!("dynamics: {e}")))?;
+        self.control.validate().map_err(bad)?;
         Ok(())
     }
 

@@ -10,6 +10,7 @@ mod suite {
     mod embedded_data;
     mod extended_flight;
     mod fixes;
+    mod fly_smooth_cli;
     mod full_control;
     mod full_fly;
     mod fuzz_corpus;

@@ -161,6 +161,20 @@ pub struct FlyArgs {
     /// Success: RMS velocity error over the last ten wingbeats below this (m/s).
     #[arg(long, default_value_t = 1e-4, value_parser = parse_positive)]
     pub success_velocity: f64,
+    /// How the parameters change at each wingbeat start: `jump` (at once, the default)
+    /// or `blend` (a quintic blend over the scenario's [control.update] fraction of the
+    /// wingbeat, default 0.25: wing angles and rates continuous; the LQR is designed on
+    /// the blended map). Default: the scenario's [control.update] mode.
+    #[arg(long, value_name = "MODE", value_parser = crate::scenario::control::parse_update_mode)]
+    pub update: Option<danaus_control::UpdateMode>,
+    /// Fly on the estimate of a Kalman filter fed by the scenario's [control.estimation]
+    /// sensors (noise, bias, seed) instead of the true state.
+    #[arg(long)]
+    pub estimate: bool,
+    /// The sensors' delay in wingbeats, fractional allowed, in [0, 64] (needs
+    /// --estimate). Default: the scenario's [control.estimation] delay_wingbeats (0).
+    #[arg(long, value_name = "WINGBEATS", allow_hyphen_values = true, value_parser = crate::scenario::control::parse_delay)]
+    pub delay: Option<f64>,
     /// Fly this many runs from random starts within the --perturb amplitudes and write
     /// monte_carlo.csv / .json instead of one flight.
     #[arg(long, value_name = "N", value_parser = parse_count)]

@@ -10,22 +10,43 @@ use super::trim::{add_trim_files, run_trim};
 use super::{TrimArgs, Ui, list_written, progress_bar, resolve};
 use crate::control::monte_carlo::{file_stem, monte_carlo_shard};
 use crate::control::wingbeats::wingbeats_csv;
-use crate::control::{FlyRequest, MonteCarloTable, merge_monte_carlo};
+use crate::control::{FlyControl, FlyRequest, MonteCarloTable, estimation_csv, merge_monte_carlo};
 use crate::error::{Error, Result};
 use crate::output::{RunDir, TrajectoryWriter, add_figures};
+use crate::scenario::control::with_flags;
+use danaus_control::UpdateMode;
 
-/// `danaus fly`: one flight, or with `monte_carlo = Some((runs, shard))` a Monte Carlo.
+/// The flags `--update`, `--delay`, `--estimate` of `danaus fly`.
+pub(super) type ControlFlags = (Option<UpdateMode>, Option<f64>, bool);
+
+/// `danaus fly`: one flight, or with `monte_carlo = Some((runs, shard))` a Monte Carlo;
+/// the update and the feedback from the scenario's `[control]` and `flags`.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn fly(
     ui: &Ui,
     scenario: Option<&Path>,
     trim: &TrimArgs,
     request: &FlyRequest,
     monte_carlo: Option<(usize, Option<String>)>,
+    (update, delay, estimate): ControlFlags,
     out: &Path,
     figures: bool,
 ) -> Result<()> {
     let mut resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
     ui.warn_resolved(&resolved)?;
+    let control = FlyControl::of(&with_flags(
+        &resolved.scenario.control,
+        update,
+        delay,
+        estimate,
+    )?);
+    if monte_carlo.is_some() && !control.is_jump_on_state() {
+        return Err(Error::Invalid(
+            "fly --monte-carlo flies the jump on the true state: --update blend, --estimate \
+             and the scenario's [control] blend or estimate are single flights"
+                .into(),
+        ));
+    }
     let model = trim.model.unwrap_or(ModelKind::PrescribedWings);
     if !matches!(model, ModelKind::PrescribedWings | ModelKind::Full) {
         return Err(Error::Invalid(format!(
@@ -71,10 +92,11 @@ pub(super) fn fly(
     let mut writer = TrajectoryWriter::create(&mut run, &resolved.insect)?;
     let mut write_error = None;
     let bar = progress_bar(ui, "flying");
-    let flight = crate::control::fly_trimmed(
+    let flight = crate::control::fly_trimmed_with(
         &resolved,
         &trimmed,
         &request,
+        &control,
         &mut |s| {
             if write_error.is_none()
                 && let Err(e) = writer.push(s)
@@ -92,6 +114,9 @@ pub(super) fn fly(
     writer.finish()?;
     add_trim_files(&mut run, &trimmed)?;
     run.write_bytes("wingbeats.csv", wingbeats_csv(&flight)?.as_bytes())?;
+    if !flight.estimation.is_empty() {
+        run.write_bytes("estimation.csv", estimation_csv(&flight)?.as_bytes())?;
+    }
     let json = serde_json::to_string_pretty(&flight.report)
         .map_err(|e| Error::Invalid(format!("closed_loop.json: {e}")))?;
     run.write_bytes("closed_loop.json", (json + "\n").as_bytes())?;

@@ -1,25 +1,32 @@
 //! `danaus fly` as a library: the closed-loop flight of model (62) or (57) at a trim, with the
 //! LQR of danaus-control (`p = sat(p* - K e)` at each wingbeat start) or without control
-//! (`p = p*`), from a perturbed start, optionally in a gust. Each wingbeat is integrated
-//! with the law's parameters held; the samples inside it go to a callback (the
-//! command line streams them into `trajectory.csv` and `trajectory.mcap`), the wingbeat
-//! starts into [`WingbeatRecord`]s, the summary into danaus-control's
-//! [`ClosedLoopReport`] (`closed_loop.json`).
+//! (`p = p*`), from a perturbed start, optionally in a gust. By default each wingbeat is
+//! integrated with the law's parameters held (the jump) and the law reads the true state;
+//! [`fly_trimmed_with`] blends the parameters in and feeds the law a Kalman filter's
+//! estimates ([`crate::control::smooth`]). The loop is danaus-control's one loop
+//! [`fly_loop`]; the samples inside a wingbeat go to a callback (the command line streams
+//! them into `trajectory.csv` and `trajectory.mcap`), the wingbeat starts into
+//! [`WingbeatRecord`]s, the summary into danaus-control's [`ClosedLoopReport`]
+//! (`closed_loop.json`).
 
 use std::ops::ControlFlow;
 
 use danaus_control::sensitivity::retract;
 use danaus_control::{
-    ClosedLoopReport, Controller as Law, FlightObserver, FlightSample, FullPlant, Parameter,
-    PlantOn, PrescribedWings, Trim, WindSensing, WingbeatLog, fly_plant, linearise, lqr,
+    BlendedPlantOn, ClosedLoopReport, Controller as Law, Feedback, FlightObserver, FlightSample,
+    FullPlant, Parameter, PlantSource, PrescribedWings, Trim, UpdateOptions, WindSensing,
+    WingbeatLog, fly_loop, linearise, lqr,
 };
 use danaus_dynamics::ModelKind;
 use danaus_dynamics::integrate::State;
 use danaus_lie::{Vec3, WingSide};
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use crate::control::perturb::{Gust, Perturbation};
+use crate::control::smooth::{
+    EstimationRecord, EstimationReport, FlyControl, MA57, MA62, N57, N62, estimation_report,
+};
 use crate::control::trim::{Trimmed, TrimmedState};
 use crate::error::{Error, Result};
 use crate::resolve::Resolved;
@@ -141,6 +148,9 @@ pub struct Flight {
     pub target_euler: [f64; 3],
     /// The trimmed parameters `p*` ([`danaus_control::Parameter::ALL`] order).
     pub trim_params: Vec<f64>,
+    /// Per wingbeat start flown, the true state error, the estimate and its covariance's
+    /// trace (`estimation.csv`); empty when the law is fed the true state.
+    pub estimation: Vec<EstimationRecord>,
 }
 
 /// `closed_loop.json`: danaus-control's [`ClosedLoopReport`] and the flight's settings.
@@ -169,6 +179,12 @@ pub struct FlightReport {
     pub target_velocity_mps: [f64; 3],
     /// The target's 3-2-1 Euler angles `(roll, pitch, yaw)` (deg).
     pub target_attitude_deg: [f64; 3],
+    /// How the parameters changed at the wingbeat starts (`mode` jump or blend, the
+    /// blend `fraction` of the wingbeat).
+    pub update: UpdateOptions,
+    /// The sensors, delay and filter the law was fed through, with the filter's summary;
+    /// `null` when it was fed the true state.
+    pub estimation: Option<EstimationReport>,
     /// Wall time of the flight (s).
     pub wall_time_s: f64,
 }
@@ -247,7 +263,8 @@ pub fn design(trimmed: &Trimmed, controller: Controller) -> Result<(Law<1, 9>, V
 /// Flies `request` at the trim `trimmed` of the resolved scenario ((62) or (57)): the law
 /// of [`design_at`], `request.samples_per_wingbeat` samples per wingbeat to `on_sample`
 /// (the last wingbeat also its end), `progress` with the fraction of wingbeats done; the
-/// loop is danaus-control's [`fly_plant`]. A flight that diverges
+/// loop is danaus-control's [`fly_loop`] with the jump on the true state
+/// ([`fly_trimmed_with`] and [`FlyControl::default`]). A flight that diverges
 /// ([`DIVERGED_VELOCITY_MPS`], [`DIVERGED_ATTITUDE_DEG`], a failing integration) stops
 /// there and is reported, not an error.
 ///
@@ -261,22 +278,50 @@ pub fn fly_trimmed(
     on_sample: &mut dyn FnMut(&Sample),
     progress: &mut dyn FnMut(f64),
 ) -> Result<Flight> {
+    fly_trimmed_with(
+        resolved,
+        trimmed,
+        request,
+        &FlyControl::default(),
+        on_sample,
+        progress,
+    )
+}
+
+/// [`fly_trimmed`] with the update and the feedback of `control`: the parameters jump or
+/// are blended in at each wingbeat start, and the law is fed the true state or the
+/// estimates of a Kalman filter from the sensors and delay of `control.estimation` (the
+/// design chain of [`crate::control::smooth`]); a flight on estimates records
+/// [`Flight::estimation`].
+///
+/// # Errors
+/// As [`fly_trimmed`]; the smooth design's errors.
+pub fn fly_trimmed_with(
+    resolved: &Resolved,
+    trimmed: &Trimmed,
+    request: &FlyRequest,
+    control: &FlyControl,
+    on_sample: &mut dyn FnMut(&Sample),
+    progress: &mut dyn FnMut(f64),
+) -> Result<Flight> {
     match &trimmed.state {
-        TrimmedState::Thorax(t) => fly_at(
+        TrimmedState::Thorax(t) => fly_at::<1, 9, N62, MA62>(
             resolved,
             t,
             trimmed,
             &|b, k| Box::new(PrescribedWings::new(b, k)),
             request,
+            control,
             on_sample,
             progress,
         ),
-        TrimmedState::Full(t) => fly_at(
+        TrimmedState::Full(t) => fly_at::<4, 18, N57, MA57>(
             resolved,
             t,
             trimmed,
             &|b, k| Box::new(FullPlant::new(b, k)),
             request,
+            control,
             on_sample,
             progress,
         ),
@@ -284,14 +329,18 @@ pub fn fly_trimmed(
     }
 }
 
-/// The facade's observer of [`fly_plant`]: the wingbeat records, the divergence test,
-/// the samples converted for `trajectory.csv` and the progress.
+/// The facade's observer of [`fly_loop`]: the wingbeat records, the divergence test,
+/// the samples converted for `trajectory.csv`, the estimates (when the law is fed them)
+/// and the progress.
 struct Recorder<'a> {
     model: ModelKind,
     wingbeats: usize,
     samples_per_wingbeat: usize,
     mass: danaus_morphology::MassModel,
     records: Vec<WingbeatRecord>,
+    estimating: bool,
+    pending_estimate: Option<(DVector<f64>, DVector<f64>, DMatrix<f64>)>,
+    estimation: Vec<EstimationRecord>,
     diverged: Option<String>,
     sample_error: Option<Error>,
     on_sample: &'a mut dyn FnMut(&Sample),
@@ -301,6 +350,18 @@ struct Recorder<'a> {
 impl<const K: usize, const M: usize> FlightObserver<K, M> for Recorder<'_> {
     fn samples_per_wingbeat(&self) -> usize {
         self.samples_per_wingbeat
+    }
+
+    fn feedback(
+        &mut self,
+        _k: usize,
+        truth: &DVector<f64>,
+        estimate: &DVector<f64>,
+        covariance: &DMatrix<f64>,
+    ) {
+        if self.estimating {
+            self.pending_estimate = Some((truth.clone(), estimate.clone(), covariance.clone()));
+        }
     }
 
     fn wingbeat(
@@ -321,6 +382,10 @@ impl<const K: usize, const M: usize> FlightObserver<K, M> for Recorder<'_> {
                 log.velocity_error, log.attitude_error_deg
             ));
             return ControlFlow::Break(());
+        }
+        if let Some((truth, estimate, cov)) = self.pending_estimate.take() {
+            self.estimation
+                .push(EstimationRecord::new(k, t0, &truth, &estimate, &cov));
         }
         let v = &y.vector;
         self.records.push(WingbeatRecord {
@@ -348,21 +413,35 @@ impl<const K: usize, const M: usize> FlightObserver<K, M> for Recorder<'_> {
     }
 }
 
-/// [`fly_trimmed`] at the trim `t` of a model with state `State<K, M>` (`K >= 1`: the
-/// thorax attitude first, then `x, x_dot, Omega` in the vector part).
+/// [`fly_trimmed_with`] at the trim `t` of a model with state `State<K, M>` (`K >= 1`:
+/// the thorax attitude first, then `x, x_dot, Omega` in the vector part; `N = M + 3K`,
+/// `MA = M + N^2 + N NP2` for the blended design).
 #[allow(clippy::too_many_arguments)]
-fn fly_at<const K: usize, const M: usize>(
+fn fly_at<const K: usize, const M: usize, const N: usize, const MA: usize>(
     resolved: &Resolved,
     t: &Trim<K, M>,
     trimmed: &Trimmed,
-    plant: &PlantOn<K, M>,
+    plant: &BlendedPlantOn<K, M>,
     request: &FlyRequest,
+    control: &FlyControl,
     on_sample: &mut dyn FnMut(&Sample),
     progress: &mut dyn FnMut(f64),
 ) -> Result<Flight> {
     let clock = std::time::Instant::now();
-    let (mut law, moduli) = design_at(t, &trimmed.spec.bounds, request.controller)?;
-    law.sensing = request.sensing;
+    let design = crate::control::smooth::design::<K, M, N, MA>(
+        resolved,
+        t,
+        trimmed,
+        plant,
+        request.controller,
+        control,
+    )?;
+    let (mut smooth, moduli) = (design.law, design.moduli);
+    smooth.law.sensing = request.sensing;
+    let feedback = match &design.filter {
+        Some(f) => Feedback::Estimate(f),
+        None => Feedback::State,
+    };
     let integrator = trimmed.spec.integrator;
     let base_wind = Vec3::from(resolved.dynamics().wind);
     let y0 = retract(
@@ -375,18 +454,22 @@ fn fly_at<const K: usize, const M: usize>(
         samples_per_wingbeat: request.samples_per_wingbeat,
         mass: resolved.insect.mass_model(),
         records: Vec::with_capacity(request.wingbeats),
+        estimating: design.filter.is_some(),
+        pending_estimate: None,
+        estimation: Vec::new(),
         diverged: None,
         sample_error: None,
         on_sample,
         progress,
     };
     let gust = request.gust;
-    let flown = fly_plant(
+    let flown = fly_loop(
         &resolved.insect,
         resolved.dynamics(),
         &resolved.kinematics,
-        plant,
-        &law,
+        PlantSource::Blended(plant),
+        &smooth,
+        feedback,
         &y0,
         request.wingbeats,
         &|_, t0| base_wind + gust.map_or(Vec3::zeros(), |g| g.wind(t0)),
@@ -403,7 +486,8 @@ fn fly_at<const K: usize, const M: usize>(
             }
             Some(f.end)
         }
-        // A failing integration is a diverged flight; anything else is an error.
+        // A failing integration (or a non-finite state on estimates) is a diverged
+        // flight; anything else is an error.
         Err(danaus_control::ControlError::Dynamics {
             context,
             source: source @ danaus_dynamics::DynamicsError::Integration(_),
@@ -411,11 +495,19 @@ fn fly_at<const K: usize, const M: usize>(
             recorder.diverged = Some(format!("{context}: {source}"));
             None
         }
+        Err(e @ danaus_control::ControlError::NonFinite { .. }) if design.filter.is_some() => {
+            recorder.diverged = Some(e.to_string());
+            None
+        }
         Err(e) => return Err(e.into()),
     };
     let Recorder {
-        records, diverged, ..
+        records,
+        diverged,
+        estimation,
+        ..
     } = recorder;
+    let law = &smooth.law;
     // The velocity error the law regulates: the ground velocity's, or with airspeed
     // sensing the airspeed's (the ground velocity then drifts with the wind).
     let airspeed = request.sensing == WindSensing::Airspeed;
@@ -457,9 +549,15 @@ fn fly_at<const K: usize, const M: usize>(
             success_velocity_mps: request.success_velocity_mps,
             target_velocity_mps: [target_velocity.x, target_velocity.y, target_velocity.z],
             target_attitude_deg: target_euler.map(f64::to_degrees),
+            update: smooth.update,
+            estimation: control
+                .estimation
+                .as_ref()
+                .map(|o| estimation_report(o, &estimation)),
             wall_time_s: clock.elapsed().as_secs_f64(),
         },
         records,
+        estimation,
         target_velocity,
         target_euler,
         trim_params: t.params.as_slice().to_vec(),
@@ -485,15 +583,14 @@ fn sample_at<const K: usize, const M: usize>(
     mass: &danaus_morphology::MassModel,
     s: &FlightSample<'_, K, M>,
 ) -> Result<Sample> {
-    let (tl, p) = (s.local_time, s.params);
-    let e = s.plant.evaluate(tl, s.state, p)?;
+    let tl = s.local_time;
+    let e = s.evaluate()?;
     let o = s.plant.multibody().outputs(&e);
-    let k = danaus_control::Modulated::new(s.plant.kinematics(), *p);
-    let [ra, rr, _] = k.wing_angles(WingSide::Right, tl);
-    let [la, _, _] = k.wing_angles(WingSide::Left, tl);
+    let ([ra, rr, _], beta) = s.wing_angles(WingSide::Right);
+    let ([la, _, _], _) = s.wing_angles(WingSide::Left);
     let g = &e.configuration;
     let t = s.t0 + tl;
-    let wings = wing_angles(model, t, k.stroke_plane_angle(), g, [ra, la])?;
+    let wings = wing_angles(model, t, beta, g, [ra, la])?;
     Ok(sample_of(
         t,
         g,

@@ -8,7 +8,10 @@
 //! - [`perturb`]: [`Perturbation`] (`--perturb vx=0.1,pitch=2`) and [`Gust`]
 //!   (`--gust step:x:0.05@0.5`), parsed with typed errors naming the key.
 //! - [`fly`](mod@fly): [`FlyRequest`], [`fly_trimmed`] -> [`Flight`] (per-wingbeat log,
-//!   samples for `trajectory.csv` / `trajectory.mcap`, the `closed_loop.json` report).
+//!   samples for `trajectory.csv` / `trajectory.mcap`, the `closed_loop.json` report);
+//!   [`fly_trimmed_with`] with a smooth update and a Kalman filter's estimates.
+//! - [`smooth`]: [`FlyControl`] (the scenario's `[control]`, `--update`, `--delay`,
+//!   `--estimate`), the blended design chain and `estimation.csv`.
 //! - [`abdomen`]: [`closed_loop_abdomen`], Fig. 13 for the free thorax (62) in closed
 //!   loop, the default of `danaus abdomen-study` for (62).
 //! - [`monte_carlo`](mod@monte_carlo): [`monte_carlo_shard`] over perturbed starts, one
@@ -19,17 +22,20 @@ pub mod abdomen;
 pub mod fly;
 pub mod monte_carlo;
 pub mod perturb;
+pub mod smooth;
 pub mod trim;
 pub mod wingbeats;
 
 pub use abdomen::closed_loop_abdomen;
 pub use fly::{
     Controller as ControllerKind, FLY_CONTROLS, Flight, FlyRequest, WingbeatRecord, fly_trimmed,
+    fly_trimmed_with,
 };
 pub use monte_carlo::{
     MonteCarloRow, MonteCarloSummary, MonteCarloTable, merge_monte_carlo, monte_carlo_shard,
 };
 pub use perturb::{Gust, Perturbation};
+pub use smooth::{EstimationRecord, EstimationReport, FlyControl, estimation_csv};
 pub use trim::{
     Cost, RECORDED_FORWARD_VELOCITY, Target, TrimRequest, Trimmed, TrimmedState, trim_scenario,
 };
