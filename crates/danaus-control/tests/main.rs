@@ -6,6 +6,7 @@ mod suite {
     mod estimation;
     mod fixture;
     mod full;
+    mod one_loop;
     mod params;
     mod power;
     mod power_trim;

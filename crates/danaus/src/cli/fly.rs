@@ -136,9 +136,20 @@ pub(super) fn fly(
     let written = run.commit()?;
     ui.warn_all(&warnings)?;
     let r = &flight.report;
+    let update = match r.update.mode {
+        UpdateMode::Jump => "jump",
+        UpdateMode::Blend => "blend",
+    };
+    let feedback = match &r.estimation {
+        None => "true state".to_string(),
+        Some(e) => format!(
+            "Kalman estimate, delay {} wingbeats",
+            e.settings.delay_wingbeats
+        ),
+    };
     ui.say(&format!(
-        "{} wingbeats flown ({}): max closed-loop |mu| {:.4}, RMS velocity error over the \
-         last 10 {:.3e} m/s, max attitude error {:.3} deg, success {}",
+        "{} wingbeats flown ({}, {update} update, {feedback}): max closed-loop |mu| {:.4}, RMS \
+         velocity error over the last 10 {:.3e} m/s, max attitude error {:.3} deg, success {}",
         r.wingbeats_flown,
         r.controller.name(),
         r.closed_loop.max_closed_loop_modulus,
