@@ -58,7 +58,7 @@ fn fly(
         trimmed,
         &request(wingbeats, samples),
         control,
-        &mut |s| written.push(s.clone()),
+        &mut |s| written.push(*s),
         &mut |_| {},
     )
     .unwrap();
