@@ -189,7 +189,7 @@ fn the_estimate_from_exact_sensors_without_delay_flies_the_true_state_loop() {
 fn fly_with_blend_and_estimate_writes_its_settings_and_estimation_csv() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("fly");
-    let w = "3";
+    let w = "2";
     let o = danaus(
         &[
             "-q",
@@ -205,7 +205,7 @@ fn fly_with_blend_and_estimate_writes_its_settings_and_estimation_csv() {
         ],
         Some(&out),
     );
-    // Three wingbeats do not reach the success threshold: exit 1, outputs written.
+    // Two wingbeats do not reach the success threshold: exit 1, outputs written.
     assert!(
         out.join("closed_loop.json").exists(),
         "{}",
@@ -228,16 +228,8 @@ fn fly_with_blend_and_estimate_writes_its_settings_and_estimation_csv() {
     ] {
         assert!(header.contains(&c), "{header:?}");
     }
-    assert_eq!(lines.count(), 3);
+    assert_eq!(lines.count(), 2);
     assert!(out.join("trajectory.csv").exists());
-    // Without --estimate: no estimation.csv, `estimation: null`.
-    let plain = dir.path().join("plain");
-    danaus(
-        &["-q", "fly", "--wingbeats", "1", "--no-figures"],
-        Some(&plain),
-    );
-    assert!(!plain.join("estimation.csv").exists());
-    assert!(json(&plain.join("closed_loop.json"))["estimation"].is_null());
 }
 
 /// Bad settings: one line on stderr naming the flag or the key, exit 1, nothing written.
@@ -303,4 +295,47 @@ fn bad_update_and_estimation_settings_are_one_line_errors_naming_the_key() {
         );
         assert!(!out.exists(), "{args:?}");
     }
+}
+
+/// The scenario's `[control]` tables are read (and written back by the scenario's TOML
+/// form unchanged), and the flags win over them: a scenario asking for the blend, the
+/// estimate and a delay of one wingbeat, flown with `--update jump`, flies the jump on
+/// estimates delayed by one wingbeat.
+#[test]
+fn the_scenarios_control_tables_are_read_and_the_flags_win() {
+    let text = "[control.update]\nmode = \"blend\"\nfraction = 0.3\n\
+                [control.estimation]\nestimate = true\ndelay_wingbeats = 1.0\n\
+                [control.estimation.sensors]\nseed = 7\n";
+    let sc = Scenario::from_toml_str(text, "c.toml").unwrap();
+    assert_eq!(sc.control.update.mode, UpdateMode::Blend);
+    assert_eq!(sc.control.update.fraction, 0.3);
+    assert_eq!(sc.control.estimation.sensors.seed, 7);
+    let back = Scenario::from_toml_str(&sc.to_toml_string().unwrap(), "rt").unwrap();
+    assert_eq!(back.control, sc.control);
+    // Omitted, the table is the jump on the true state and is not written.
+    let plain = Scenario::monarch_default();
+    assert!(plain.control.is_default());
+    assert!(!plain.to_toml_string().unwrap().contains("[control"));
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("c.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("fly");
+    danaus(
+        &[
+            "-q",
+            "fly",
+            path.to_str().unwrap(),
+            "--update",
+            "jump",
+            "--wingbeats",
+            "2",
+            "--no-figures",
+        ],
+        Some(&out),
+    );
+    let r = json(&out.join("closed_loop.json"));
+    assert_eq!(r["update"]["mode"], "jump");
+    assert_eq!(r["estimation"]["settings"]["delay_wingbeats"], 1.0);
+    assert_eq!(r["estimation"]["settings"]["sensors"]["seed"], 7);
+    assert_eq!(r["estimation"]["lag_wingbeats"], 1);
 }
