@@ -486,15 +486,21 @@ pub fn monte_carlo(
 /// same (the flight loops' one cache).
 pub(crate) struct WindBodies<'a> {
     insect: &'a Insect,
+    kinematics: &'a FlightKinematics,
     options: &'a DynamicsOptions,
     current: Option<(Vec3, Multibody)>,
 }
 
 impl<'a> WindBodies<'a> {
-    /// No body built yet.
-    pub(crate) fn new(insect: &'a Insect, options: &'a DynamicsOptions) -> Self {
+    /// No body built yet; each is [`Multibody::for_flight`] of `insect` on `kinematics`.
+    pub(crate) fn new(
+        insect: &'a Insect,
+        kinematics: &'a FlightKinematics,
+        options: &'a DynamicsOptions,
+    ) -> Self {
         Self {
             insect,
+            kinematics,
             options,
             current: None,
         }
@@ -508,7 +514,7 @@ impl<'a> WindBodies<'a> {
         if self.current.as_ref().is_none_or(|(cw, _)| *cw != w) {
             let mut o = self.options.clone();
             o.wind = [w.x, w.y, w.z];
-            let body = Multibody::new(self.insect, o)
+            let body = Multibody::for_flight(self.insect, self.kinematics, o)
                 .map_err(|e| ControlError::dynamics(format!("wingbeat {k}: wind {w:?}"), e))?;
             self.current = Some((w, body));
         }

@@ -285,7 +285,7 @@ pub fn fly_loop<const K: usize, const M: usize>(
     let mut y = *y0;
     let mut t0 = 0.0;
     let mut previous: Params = law.params;
-    let mut bodies = WindBodies::new(insect, options);
+    let mut bodies = WindBodies::new(insect, kinematics, options);
     let base_period = kinematics.period();
     let samples = observer.samples_per_wingbeat();
     let mut next_frame = 0u64;

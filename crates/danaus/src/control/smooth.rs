@@ -15,7 +15,6 @@ use danaus_control::{
     BlendedPlantOn, EstimationOptions, EstimatorDesign, SmoothController, Trim, UpdateMode,
     UpdateOptions, blended_sensitivities, linearise_blended, lqr_blended,
 };
-use danaus_dynamics::Multibody;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
@@ -197,7 +196,7 @@ pub(crate) fn design<const K: usize, const M: usize, const N: usize, const MA: u
             filter: None,
         });
     }
-    let body = Multibody::new(&resolved.insect, resolved.dynamics().clone())?;
+    let body = resolved.multibody()?;
     let p = plant(&body, &resolved.kinematics);
     let (integrator, step) = (trimmed.spec.integrator, trimmed.spec.rhs_step);
     let s = blended_sensitivities::<_, K, M, N, MA>(

@@ -4,13 +4,13 @@
 //! `trim.json`, the trimmed kinematics and a scenario that flies the trim open loop.
 
 pub use danaus_control::Cost;
-use danaus_control::sensitivity::power_augmented_len;
 use danaus_control::{
-    Bounds, FullPlant, JointMeans, NP, Parameter, Params, PrescribedThorax, PrescribedWings, Trim,
-    TrimReport, TrimSpec, apply, linearise, trim_with_cost,
+    Bounds, FullPlant, JointMeans, Parameter, Params, PrescribedThorax, PrescribedWings, Trim,
+    TrimReport, TrimSpec, apply, linearise, trim_full, trim_prescribed_thorax,
+    trim_prescribed_wings,
 };
 use danaus_dynamics::integrate::IntegratorOptions;
-use danaus_dynamics::{InitialCondition, ModelKind, Multibody};
+use danaus_dynamics::{InitialCondition, ModelKind};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 
@@ -291,7 +291,7 @@ fn thorax_initial(start: &danaus_dynamics::integrate::State<1, 9>) -> InitialCon
 pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimmed> {
     let spec = request.spec()?;
     crate::resolve::require_one_pair(resolved, "the trim")?;
-    let body = Multibody::new(&resolved.insect, resolved.dynamics().clone())?;
+    let body = resolved.multibody()?;
     let k = &resolved.kinematics;
     let initial = InitialCondition {
         time: 0.0,
@@ -301,41 +301,23 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
         ModelKind::PrescribedThorax => {
             let plant = PrescribedThorax::new(&body, k);
             let y0 = initial.prescribed_thorax_state();
-            let t = trim_with_cost::<_, 0, 6, 6, { 6 + 36 + 6 * NP }, { power_augmented_len(6, 6) }>(
-                &plant,
-                &y0,
-                &Params::zeros(),
-                &spec,
-            )?;
+            let t = trim_prescribed_thorax(&plant, &y0, &Params::zeros(), &spec)?;
             let moduli = open_loop_moduli(&t.sensitivity)?;
             (TrimmedState::Position(Box::new(t)), moduli)
         }
         ModelKind::Full => {
-            // The joints start on the kinematics at p = 0; the trim moves them with p.
+            // (62) first, then (57) from its lift, the joints on the kinematics at the
+            // trimmed p (danaus_control::trim_full).
             let plant = FullPlant::new(&body, k);
-            let y0 = plant.from_thorax(&Params::zeros(), &initial.prescribed_wings_state(k)?);
-            let t = trim_with_cost::<
-                _,
-                4,
-                18,
-                30,
-                { 18 + 900 + 30 * NP },
-                { power_augmented_len(18, 30) },
-            >(&plant, &y0, &Params::zeros(), &spec)?;
+            let y0 = initial.prescribed_wings_state(k)?;
+            let t = trim_full(&plant, &y0, &Params::zeros(), &spec)?;
             let moduli = open_loop_moduli(&t.sensitivity)?;
             (TrimmedState::Full(Box::new(t)), moduli)
         }
         _ => {
             let plant = PrescribedWings::new(&body, k);
             let y0 = initial.prescribed_wings_state(k)?;
-            let t = trim_with_cost::<
-                _,
-                1,
-                9,
-                12,
-                { 9 + 144 + 12 * NP },
-                { power_augmented_len(9, 12) },
-            >(&plant, &y0, &Params::zeros(), &spec)?;
+            let t = trim_prescribed_wings(&plant, &y0, &Params::zeros(), &spec)?;
             let moduli = open_loop_moduli(&t.sensitivity)?;
             (TrimmedState::Thorax(Box::new(t)), moduli)
         }
