@@ -4,6 +4,7 @@
 mod suite {
     mod full;
     mod identify;
+    mod identify_fit;
     mod linear;
     mod monarch;
     mod sweep;

@@ -15,6 +15,14 @@ pub enum IdentifyError {
         /// The names that exist, comma-separated.
         known: String,
     },
+    /// A fit target (`--fit`) that does not exist.
+    #[error("fit target `{name}` does not exist (known: {known})")]
+    UnknownFit {
+        /// The name as given.
+        name: String,
+        /// The targets that exist.
+        known: &'static str,
+    },
     /// A parameter named twice in the free list.
     #[error("parameter `{name}` is listed twice")]
     DuplicateParameter {

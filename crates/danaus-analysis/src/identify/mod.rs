@@ -4,16 +4,20 @@
 //! The simulation starts from the recording's first sample and flies the prescribed
 //! kinematics (a fit of the trial's own) under [`ScaledThorax`]: model (63) with the
 //! translational lift and drag coefficients and the rotational coefficient multiplied
-//! by free scales ([`danaus_aero::model::CoefficientScales`]). The free parameters are
-//! named ([`Parameter`]); the start position and velocity are nuisance parameters.
+//! by free scales ([`danaus_aero::model::CoefficientScales`]) and the wing kinematics
+//! offset ([`offset_joint_motion`]). The free parameters are named ([`Parameter`]); the
+//! start position and velocity and the kinematic offsets are nuisance parameters.
 //!
 //! - The residual stacks, at every recorded sample of the training wingbeats, the six
-//!   components of `(x_rec - x_sim, v_rec - v_sim)`, each divided by the noise standard
-//!   deviation of its axis ([`NoiseModel`]; by default estimated from the recording's
-//!   own sixth differences, [`difference_sigma`]).
+//!   components of `(x_rec - x_sim, v_rec - v_sim)` ([`FitTarget::Trajectory`]), the three
+//!   of the measured force `m (a_rec - a_sim)` ([`FitTarget::Force`]) or all nine, each
+//!   divided by the noise standard deviation of its axis ([`NoiseModel`]; by default
+//!   estimated from the recording's own sixth differences, [`difference_sigma`]).
 //! - Its Jacobian comes from the variational equations of
 //!   [`danaus_dynamics::variational`] integrated with the trajectory: `Phi = dy/dy0` for
-//!   the start state, `Psi = dy/dp` for the scales. No whole run is differenced.
+//!   the start state, `Psi = dy/dp` for the parameters, and for the force rows the chain
+//!   rule through the same linearisation, `A_v Phi` and `A_v Psi + B_v`
+//!   ([`ScaledThorax::acceleration_sensitivities`]). No whole run is differenced.
 //! - Levenberg-Marquardt with bounds minimises the cost `|r|^2`; at the end the
 //!   Gauss-Newton covariance `s^2 (J^T J)^-1`, `s^2 = |r|^2 / (n - q)`, gives the standard
 //!   errors and the correlations. A parameter whose Jacobian column is zero, or that
@@ -21,34 +25,39 @@
 //!   [`IdentifyOptions::identifiability_threshold`] of the largest, is reported as not
 //!   identifiable and gets no number.
 //!
-//! The files: `parameters` (names, training window), `flight` (the ODE and its
-//! sensitivities), `noise` (the weights), `solver` (Levenberg-Marquardt, statistics),
-//! `report` (agreement per sample set and wingbeat), `error`.
+//! The files: `parameters` (names, training window, fit target), `flight` (the ODE and
+//! its sensitivities), `noise` (the weights), `problem` (the residual and its Jacobian),
+//! `solver` (Levenberg-Marquardt, statistics), `report` (agreement per sample set and
+//! wingbeat), `error`.
 
 mod error;
 mod flight;
 mod noise;
 mod parameters;
+mod problem;
 mod report;
 mod run;
 mod solver;
 
 pub use error::IdentifyError;
-pub use flight::{ODE_PARAMETERS, ScaledThorax, SensitiveSample};
+pub use flight::{
+    AccelerationSample, ODE_NEUTRAL, ODE_PARAMETERS, ScaledThorax, SensitiveSample, WingKinematics,
+    offset_joint_motion,
+};
 pub use noise::{DIFFERENCE_ORDER, NoiseModel, difference_sigma};
-pub use parameters::{Parameter, WingbeatRange};
+pub use parameters::{FULL_PARAMETERS, FitTarget, OFFSET_BOUND, Parameter, WingbeatRange};
 pub use report::{Agreement, BeforeAfter, WingbeatError};
 pub use run::identify;
 
 use danaus_dynamics::integrate::IntegratorOptions;
-use danaus_dynamics::{JointMotion, ThoraxAttitude};
 use danaus_lie::Vec3;
-use nalgebra::{DMatrix, DVector, SVector};
+use nalgebra::SVector;
 use serde::Serialize;
 
-use solver::LeastSquares;
+use problem::Problem;
 
-/// A recorded flight: thorax position and velocity at increasing times.
+/// A recorded flight: thorax position and velocity (and acceleration, for a force fit) at
+/// increasing times.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recording {
     /// Sample times (s), strictly increasing; the simulation starts at the first.
@@ -57,6 +66,10 @@ pub struct Recording {
     pub position: Vec<Vec3>,
     /// Thorax velocity (m/s, `F_I`).
     pub velocity: Vec<Vec3>,
+    /// Thorax acceleration (m/s^2, `F_I`), the smoothed second derivative of a trial:
+    /// times the total mass, minus the weight, the measured force of Fig. 12. Needed by
+    /// [`FitTarget::Force`] and [`FitTarget::Both`].
+    pub acceleration: Option<Vec<Vec3>>,
 }
 
 impl Recording {
@@ -79,6 +92,10 @@ impl Recording {
         for (field, len) in [
             ("position", self.position.len()),
             ("velocity", self.velocity.len()),
+            (
+                "acceleration",
+                self.acceleration.as_ref().map_or(n, Vec::len),
+            ),
         ] {
             if len != n {
                 return bad(field, len.min(n), format!("{len} samples for {n} times"));
@@ -93,6 +110,11 @@ impl Recording {
             }
             if !self.velocity[i].iter().all(|x| x.is_finite()) {
                 return bad("velocity", i, "not finite".into());
+            }
+            if let Some(a) = &self.acceleration
+                && !a[i].iter().all(|x| x.is_finite())
+            {
+                return bad("acceleration", i, "not finite".into());
             }
         }
         Ok(())
@@ -126,8 +148,11 @@ pub struct IdentifyOptions {
     pub free: Vec<Parameter>,
     /// The training wingbeats (`None`: every complete wingbeat).
     pub train: Option<WingbeatRange>,
-    /// The scales the fit starts from (and keeps for the scales not freed).
-    pub initial_scales: [f64; 3],
+    /// What the residual compares (default [`FitTarget::Trajectory`]).
+    pub fit: FitTarget,
+    /// The ODE parameters the fit starts from (and keeps for those not freed), default
+    /// [`ODE_NEUTRAL`].
+    pub initial: [f64; ODE_PARAMETERS],
     /// Bounds overriding [`Parameter::default_bounds`].
     pub bounds: Vec<(Parameter, f64, f64)>,
     /// The residual weights (`None`: [`NoiseModel::from_differences`] of the recording).
@@ -155,7 +180,8 @@ impl Default for IdentifyOptions {
         Self {
             free: Parameter::parse_list(Parameter::DEFAULT_FREE).expect("known names"),
             train: None,
-            initial_scales: [1.0; 3],
+            fit: FitTarget::Trajectory,
+            initial: ODE_NEUTRAL,
             bounds: Vec::new(),
             noise: None,
             max_iterations: 40,
@@ -225,132 +251,24 @@ pub struct Identification {
     pub prediction: Option<BeforeAfter>,
     /// The agreement per wingbeat.
     pub per_wingbeat: Vec<WingbeatError>,
+    /// What the residual compared.
+    pub fit: FitTarget,
     /// The full parameter vector at the end ([`Parameter::ALL`] order: start position,
-    /// start velocity, lift, drag, rotational), the parameters not freed or not
-    /// identifiable at their initial values: what flies the calibrated model.
-    pub final_values: [f64; 9],
+    /// start velocity, lift, drag, rotational, stroke, pitch, stroke_plane), the
+    /// parameters not freed or not identifiable at their initial values: what flies the
+    /// calibrated model.
+    pub final_values: [f64; FULL_PARAMETERS],
     /// The simulated `(x, v)` at every recorded sample, before and after.
     #[serde(skip)]
     pub simulated: [Vec<SVector<f64, 6>>; 2],
+    /// The simulated thorax acceleration at every recorded sample, before and after.
+    #[serde(skip)]
+    pub simulated_acceleration: [Vec<Vec3>; 2],
 }
 
 impl Identification {
     /// The estimate of a parameter by name.
     pub fn estimate(&self, name: &str) -> Option<&Estimate> {
         self.parameters.iter().find(|e| e.name == name)
-    }
-}
-
-/// The weighted least-squares problem over the training samples.
-struct Problem<'p, 'a, P: JointMotion, A: ThoraxAttitude> {
-    flight: &'p ScaledThorax<'a, P, A>,
-    recording: &'p Recording,
-    training: Vec<usize>,
-    times: Vec<f64>,
-    sigmas: [f64; 6],
-    free: Vec<Parameter>,
-    base: [f64; 9],
-    options: &'p IdentifyOptions,
-}
-
-impl<P: JointMotion, A: ThoraxAttitude> Problem<'_, '_, P, A> {
-    fn full(&self, theta: &DVector<f64>) -> [f64; 9] {
-        let mut all = self.base;
-        for (k, p) in self.free.iter().enumerate() {
-            all[p.index()] = theta[k];
-        }
-        all
-    }
-
-    fn at(&self, all: &[f64; 9]) -> String {
-        Parameter::ALL
-            .iter()
-            .map(|p| format!("{} = {:.6}", p.name(), all[p.index()]))
-            .collect::<Vec<_>>()
-            .join(", ")
-    }
-
-    fn split(all: &[f64; 9]) -> (SVector<f64, 6>, SVector<f64, 3>) {
-        (
-            SVector::<f64, 6>::from_column_slice(&all[..6]),
-            SVector::<f64, 3>::from_column_slice(&all[6..]),
-        )
-    }
-
-    fn residual_of(&self, states: &[SVector<f64, 6>]) -> DVector<f64> {
-        let mut r = DVector::zeros(6 * self.training.len());
-        for (k, &i) in self.training.iter().enumerate() {
-            for a in 0..3 {
-                r[6 * k + a] = (self.recording.position[i][a] - states[k][a]) / self.sigmas[a];
-                r[6 * k + 3 + a] =
-                    (self.recording.velocity[i][a] - states[k][3 + a]) / self.sigmas[3 + a];
-            }
-        }
-        r
-    }
-}
-
-impl<P: JointMotion, A: ThoraxAttitude> LeastSquares for Problem<'_, '_, P, A> {
-    type Error = IdentifyError;
-
-    fn residual(&mut self, theta: &DVector<f64>) -> Result<DVector<f64>, IdentifyError> {
-        let all = self.full(theta);
-        let (y0, p) = Self::split(&all);
-        let t0 = self.recording.times[0];
-        let states = self
-            .flight
-            .states(t0, &y0, &p, &self.times, &self.options.integrator)
-            .map_err(|source| IdentifyError::Integration {
-                at: self.at(&all),
-                source,
-            })?;
-        Ok(self.residual_of(&states))
-    }
-
-    fn jacobian(
-        &mut self,
-        theta: &DVector<f64>,
-    ) -> Result<(DVector<f64>, DMatrix<f64>), IdentifyError> {
-        let all = self.full(theta);
-        let (y0, p) = Self::split(&all);
-        let t0 = self.recording.times[0];
-        let mut flags = [false; ODE_PARAMETERS];
-        for f in &self.free {
-            if f.index() >= 6 {
-                flags[f.index() - 6] = true;
-            }
-        }
-        let samples = self
-            .flight
-            .sensitivities(
-                t0,
-                &y0,
-                &p,
-                flags,
-                self.options.step,
-                &self.times,
-                &self.options.integrator,
-            )
-            .map_err(|source| IdentifyError::Integration {
-                at: self.at(&all),
-                source,
-            })?;
-        let states: Vec<SVector<f64, 6>> = samples.iter().map(|s| s.state).collect();
-        let r = self.residual_of(&states);
-        let mut j = DMatrix::zeros(r.len(), self.free.len());
-        for (k, s) in samples.iter().enumerate() {
-            for (c, f) in self.free.iter().enumerate() {
-                let column = if f.index() < 6 {
-                    s.phi.column(f.index()).into_owned()
-                } else {
-                    s.psi.column(f.index() - 6).into_owned()
-                };
-                for row in 0..6 {
-                    // r = (rec - sim) / sigma
-                    j[(6 * k + row, c)] = -column[row] / self.sigmas[row];
-                }
-            }
-        }
-        Ok((r, j))
     }
 }

@@ -66,20 +66,32 @@ pub struct NoiseModel {
     pub position: [f64; 3],
     /// Velocity noise (m/s).
     pub velocity: [f64; 3],
+    /// Acceleration noise (m/s^2), for the force rows (`None` without them); the force's
+    /// is the total mass times it.
+    pub acceleration: Option<[f64; 3]>,
     /// Where the numbers come from (e.g. `sixth differences` or `given`).
     pub source: &'static str,
 }
 
 impl NoiseModel {
-    /// Both from [`difference_sigma`] of each recorded component (white noise on the
-    /// position and on the velocity, as in a synthetic trial). For a velocity obtained by
-    /// smoothing the positions, the noise it carries is the position noise through the
-    /// smoothing filter instead (see `danaus identify`).
+    /// Each from [`difference_sigma`] of each recorded component (white noise on the
+    /// position, the velocity and the acceleration, as in a synthetic trial). For a
+    /// velocity or an acceleration obtained by smoothing the positions, the noise it
+    /// carries is the position noise through the smoothing filter instead (see
+    /// `danaus identify`).
     ///
     /// `None` when a series is too short.
-    pub fn from_differences(position: &[Vec3], velocity: &[Vec3]) -> Option<Self> {
+    pub fn from_differences(
+        position: &[Vec3],
+        velocity: &[Vec3],
+        acceleration: Option<&[Vec3]>,
+    ) -> Option<Self> {
         let sigma =
             |s: &[Vec3], a: usize| difference_sigma(&s.iter().map(|v| v[a]).collect::<Vec<_>>());
+        let acceleration = match acceleration {
+            Some(s) => Some([sigma(s, 0)?, sigma(s, 1)?, sigma(s, 2)?]),
+            None => None,
+        };
         Some(Self {
             position: [
                 sigma(position, 0)?,
@@ -91,7 +103,8 @@ impl NoiseModel {
                 sigma(velocity, 1)?,
                 sigma(velocity, 2)?,
             ],
-            source: "sixth differences of the recorded position and velocity",
+            acceleration,
+            source: "sixth differences of the recorded position, velocity and acceleration",
         })
     }
 
@@ -102,18 +115,27 @@ impl NoiseModel {
 
     /// The six sigmas `(position, velocity)` with [`Self::FLOOR`] applied.
     pub fn sigmas(&self) -> [f64; 6] {
-        let floor = |s: [f64; 3]| {
-            let top = s.iter().cloned().fold(0.0, f64::max);
-            s.map(|x| x.max(Self::FLOOR * top))
-        };
         let (p, v) = (floor(self.position), floor(self.velocity));
         [p[0], p[1], p[2], v[0], v[1], v[2]]
     }
 
+    /// The sigmas of the measured force `m x_ddot - m g e3` (N) for the total mass `mass`:
+    /// `mass` times the acceleration sigmas, with [`Self::FLOOR`] applied.
+    pub fn force_sigmas(&self, mass: f64) -> Option<[f64; 3]> {
+        self.acceleration.map(|a| floor(a).map(|s| mass * s))
+    }
+
     /// `true` when every sigma (after the floor) is positive and finite.
     pub fn is_usable(&self) -> bool {
-        self.sigmas().iter().all(|s| s.is_finite() && *s > 0.0)
+        let ok = |s: &f64| s.is_finite() && *s > 0.0;
+        self.sigmas().iter().all(ok) && self.acceleration.is_none_or(|a| floor(a).iter().all(ok))
     }
+}
+
+/// Each sigma raised to [`NoiseModel::FLOOR`] of the largest.
+fn floor(s: [f64; 3]) -> [f64; 3] {
+    let top = s.iter().cloned().fold(0.0, f64::max);
+    s.map(|x| x.max(NoiseModel::FLOOR * top))
 }
 
 #[cfg(test)]

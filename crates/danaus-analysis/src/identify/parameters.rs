@@ -13,8 +13,15 @@ use super::error::IdentifyError;
 /// | `lift` | scale of the translational lift coefficient `C_L` | `[0, 10]` |
 /// | `drag` | scale of the translational drag coefficient `C_D` | `[0, 10]` |
 /// | `rotational` | scale of the rotational coefficient `C_rot` | `[0, 10]` |
+/// | `stroke` | offset of the flapping angle `phi` of both wings (rad), nuisance | `[-0.35, 0.35]` |
+/// | `pitch` | offset of the wing pitch angle `theta` of both wings (rad), nuisance | `[-0.35, 0.35]` |
+/// | `stroke_plane` | offset of the stroke-plane angle `beta` (rad), nuisance | `[-0.35, 0.35]` |
 ///
-/// `x0` and `v0` name the three components at once.
+/// `x0` and `v0` name the three components at once. The kinematic offsets act on the
+/// fitted kinematics through eqs. (3)-(8) ([`super::offset_joint_motion`]); their bound,
+/// 0.35 rad (20 deg), is several times the few degrees by which a marker-based fit of the
+/// wing angles can be off (a marker a millimetre from its place on a 5 cm wing), and
+/// small enough that the offset wing stays the recorded one and not another flight.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum Parameter {
     /// Component `0..3` of the start position.
@@ -27,13 +34,26 @@ pub enum Parameter {
     Drag,
     /// The rotational-coefficient scale.
     Rotational,
+    /// The offset of the mean stroke (flapping) angle `phi` (rad).
+    Stroke,
+    /// The offset of the wing pitch angle `theta` (rad).
+    Pitch,
+    /// The offset of the stroke-plane angle `beta` (rad).
+    StrokePlane,
 }
+
+/// The number of parameters of the full vector: the start state and the
+/// [`super::ODE_PARAMETERS`].
+pub const FULL_PARAMETERS: usize = 6 + super::ODE_PARAMETERS;
+
+/// The bound of the kinematic offsets (rad, 20 deg; see [`Parameter`]).
+pub const OFFSET_BOUND: f64 = 0.35;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
 impl Parameter {
     /// Every parameter, in the order of the full parameter vector.
-    pub const ALL: [Self; 9] = [
+    pub const ALL: [Self; FULL_PARAMETERS] = [
         Self::Position(0),
         Self::Position(1),
         Self::Position(2),
@@ -43,6 +63,9 @@ impl Parameter {
         Self::Lift,
         Self::Drag,
         Self::Rotational,
+        Self::Stroke,
+        Self::Pitch,
+        Self::StrokePlane,
     ];
 
     /// The default free set: the start state (nuisance) and the three scales.
@@ -56,6 +79,9 @@ impl Parameter {
             Self::Lift => "lift".into(),
             Self::Drag => "drag".into(),
             Self::Rotational => "rotational".into(),
+            Self::Stroke => "stroke".into(),
+            Self::Pitch => "pitch".into(),
+            Self::StrokePlane => "stroke_plane".into(),
         }
     }
 
@@ -67,12 +93,18 @@ impl Parameter {
             Self::Lift => 6,
             Self::Drag => 7,
             Self::Rotational => 8,
+            Self::Stroke => 9,
+            Self::Pitch => 10,
+            Self::StrokePlane => 11,
         }
     }
 
-    /// `true` for the start state (a nuisance parameter).
+    /// `true` for the start state and the kinematic offsets (nuisance parameters).
     pub fn is_nuisance(self) -> bool {
-        matches!(self, Self::Position(_) | Self::Velocity(_))
+        matches!(
+            self,
+            Self::Position(_) | Self::Velocity(_) | Self::Stroke | Self::Pitch | Self::StrokePlane
+        )
     }
 
     /// The default bounds `(lower, upper)` (table above).
@@ -81,6 +113,7 @@ impl Parameter {
             Self::Position(_) => (f64::NEG_INFINITY, f64::INFINITY),
             Self::Velocity(_) => (-20.0, 20.0),
             Self::Lift | Self::Drag | Self::Rotational => (0.0, 10.0),
+            Self::Stroke | Self::Pitch | Self::StrokePlane => (-OFFSET_BOUND, OFFSET_BOUND),
         }
     }
 
@@ -207,5 +240,66 @@ impl WingbeatRange {
 impl std::fmt::Display for WingbeatRange {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{}-{}", self.first, self.last)
+    }
+}
+
+/// What the residual of an identification compares with the recording.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FitTarget {
+    /// The thorax position and velocity (the default).
+    #[default]
+    Trajectory,
+    /// The measured force `m x_ddot - m g e3` (Fig. 12) from the recorded acceleration.
+    Force,
+    /// Both, stacked.
+    Both,
+}
+
+impl FitTarget {
+    /// Every target's name, as [`Self::parse`] accepts them.
+    pub const NAMES: &'static str = "trajectory, force, both";
+
+    /// `trajectory`, `force` or `both`.
+    ///
+    /// ```
+    /// use danaus_analysis::identify::FitTarget;
+    /// assert_eq!(FitTarget::parse("both")?, FitTarget::Both);
+    /// let e = FitTarget::parse("energy").unwrap_err().to_string();
+    /// assert_eq!(e, "fit target `energy` does not exist (known: trajectory, force, both)");
+    /// # Ok::<(), danaus_analysis::identify::IdentifyError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`IdentifyError::UnknownFit`] naming the text.
+    pub fn parse(text: &str) -> Result<Self, IdentifyError> {
+        match text.trim() {
+            "trajectory" => Ok(Self::Trajectory),
+            "force" => Ok(Self::Force),
+            "both" => Ok(Self::Both),
+            other => Err(IdentifyError::UnknownFit {
+                name: other.to_string(),
+                known: Self::NAMES,
+            }),
+        }
+    }
+
+    /// The target's name (`trajectory`, `force`, `both`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Trajectory => "trajectory",
+            Self::Force => "force",
+            Self::Both => "both",
+        }
+    }
+
+    /// Whether the residual holds the position and velocity rows.
+    pub fn trajectory(self) -> bool {
+        matches!(self, Self::Trajectory | Self::Both)
+    }
+
+    /// Whether the residual holds the force rows.
+    pub fn force(self) -> bool {
+        matches!(self, Self::Force | Self::Both)
     }
 }

@@ -1,6 +1,7 @@
 //! The summaries of a simulated trajectory against the recording: RMS errors and the
 //! forward and climb speed ratios, over sample sets and per wingbeat.
 
+use danaus_lie::Vec3;
 use nalgebra::SVector;
 use serde::Serialize;
 
@@ -21,16 +22,22 @@ pub struct Agreement {
     pub forward_speed_ratio: f64,
     /// Mean simulated climb velocity over the mean recorded one (`-e3` of `F_I`, NED).
     pub climb_speed_ratio: f64,
+    /// RMS of the error of the measured force `|F_rec - F_sim|`,
+    /// `F = m x_ddot - m g e3` (N), when the recording has the acceleration.
+    pub force_rms: Option<f64>,
 }
 
 impl Agreement {
     /// The agreement of `simulated` (states at every recorded sample) with `recording`
-    /// over the samples `indices`, weighted by `sigmas`; `None` without samples.
+    /// over the samples `indices`, weighted by `sigmas`; with `force` (the simulated
+    /// accelerations at every sample and the total mass) and a recorded acceleration, the
+    /// force error too. `None` without samples.
     pub fn over(
         recording: &Recording,
         simulated: &[SVector<f64, 6>],
         indices: &[usize],
         sigmas: &[f64; 6],
+        force: Option<(&[Vec3], f64)>,
     ) -> Option<Self> {
         if indices.is_empty() {
             return None;
@@ -52,6 +59,17 @@ impl Agreement {
             rec_climb -= recording.velocity[i][2];
         }
         let n = indices.len() as f64;
+        let force_rms = match (force, &recording.acceleration) {
+            (Some((sim, mass)), Some(rec)) => Some(
+                (indices
+                    .iter()
+                    .map(|&i| (mass * (rec[i] - sim[i])).norm_squared())
+                    .sum::<f64>()
+                    / n)
+                    .sqrt(),
+            ),
+            _ => None,
+        };
         Some(Self {
             samples: indices.len(),
             weighted_rms: (w / (6.0 * n)).sqrt(),
@@ -59,6 +77,7 @@ impl Agreement {
             velocity_rms: (v / n).sqrt(),
             forward_speed_ratio: sim_fwd / rec_fwd,
             climb_speed_ratio: sim_climb / rec_climb,
+            force_rms,
         })
     }
 }

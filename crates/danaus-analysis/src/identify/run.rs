@@ -1,8 +1,10 @@
 //! [`identify`]: the fit and its report.
 
-use danaus_dynamics::{JointMotion, ThoraxAttitude};
+use danaus_dynamics::ThoraxAttitude;
 use nalgebra::{DVector, SVector};
 
+use super::flight::{ODE_PARAMETERS, WingKinematics};
+use super::parameters::FULL_PARAMETERS;
 use super::report::{Agreement, BeforeAfter, WingbeatError};
 use super::solver::{Settings, levenberg_marquardt, statistics};
 use super::{
@@ -17,13 +19,13 @@ use super::{
 ///
 /// ```
 /// use danaus_analysis::identify::{
-///     IdentifyOptions, NoiseModel, Parameter, Recording, ScaledThorax, identify,
+///     IdentifyOptions, NoiseModel, ODE_NEUTRAL, Parameter, Recording, ScaledThorax, identify,
 /// };
 /// use danaus_dynamics::{DynamicsOptions, Multibody};
 /// use danaus_kinematics::FlightKinematics;
 /// use danaus_lie::Vec3;
 /// use danaus_morphology::Insect;
-/// use nalgebra::{SVector, Vector3};
+/// use nalgebra::SVector;
 ///
 /// let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default())?;
 /// let k = FlightKinematics::monarch_paper();
@@ -33,14 +35,22 @@ use super::{
 /// let y0 = SVector::<f64, 6>::from_column_slice(&[0.0, 0.0, 0.0, 1.0, 0.0, -0.3]);
 /// let opts = IdentifyOptions {
 ///     free: Parameter::parse_list("lift")?,
-///     noise: Some(NoiseModel { position: [1e-4; 3], velocity: [1e-2; 3], source: "given" }),
+///     noise: Some(NoiseModel {
+///         position: [1e-4; 3],
+///         velocity: [1e-2; 3],
+///         acceleration: None,
+///         source: "given",
+///     }),
 ///     ..IdentifyOptions::default()
 /// };
-/// let states = flight.states(0.0, &y0, &Vector3::new(0.9, 1.0, 1.0), &times, &opts.integrator)?;
+/// let mut p = SVector::<f64, 6>::from(ODE_NEUTRAL);
+/// p[0] = 0.9;
+/// let states = flight.states(0.0, &y0, &p, &times, &opts.integrator)?;
 /// let recording = Recording {
 ///     times,
 ///     position: states.iter().map(|s| Vec3::new(s[0], s[1], s[2])).collect(),
 ///     velocity: states.iter().map(|s| Vec3::new(s[3], s[4], s[5])).collect(),
+///     acceleration: None,
 /// };
 /// let id = identify(&flight, k.period(), &recording, &opts)?;
 /// assert!(id.converged);
@@ -53,7 +63,7 @@ use super::{
 /// An invalid recording, an empty free list, a training window beyond the recording, a
 /// noise model that cannot be estimated or is not positive, a simulation that fails
 /// ([`IdentifyError`], each naming the item).
-pub fn identify<P: JointMotion, A: ThoraxAttitude>(
+pub fn identify<P: WingKinematics, A: ThoraxAttitude>(
     flight: &ScaledThorax<'_, P, A>,
     period: f64,
     recording: &Recording,
@@ -89,13 +99,16 @@ pub fn identify<P: JointMotion, A: ThoraxAttitude>(
     train.check(available)?;
     let noise = match options.noise {
         Some(n) => n,
-        None => NoiseModel::from_differences(&recording.position, &recording.velocity).ok_or(
-            IdentifyError::Recording {
-                field: "times",
-                index: recording.times.len(),
-                reason: "too few samples to estimate the noise from differences".into(),
-            },
-        )?,
+        None => NoiseModel::from_differences(
+            &recording.position,
+            &recording.velocity,
+            recording.acceleration.as_deref(),
+        )
+        .ok_or(IdentifyError::Recording {
+            field: "times",
+            index: recording.times.len(),
+            reason: "too few samples to estimate the noise from differences".into(),
+        })?,
     };
     if !noise.is_usable() {
         return Err(IdentifyError::Option {
@@ -104,6 +117,17 @@ pub fn identify<P: JointMotion, A: ThoraxAttitude>(
         });
     }
     let sigmas = noise.sigmas();
+    let mass = flight.body.mass_model().total_mass();
+    let force_sigmas = noise.force_sigmas(mass);
+    if options.fit.force() && (recording.acceleration.is_none() || force_sigmas.is_none()) {
+        return Err(IdentifyError::Option {
+            field: "fit",
+            reason: format!(
+                "`{}` needs the recorded acceleration and its noise",
+                options.fit.name()
+            ),
+        });
+    }
     let n = recording.times.len();
     let wingbeat: Vec<Option<usize>> = (0..n)
         .map(|i| recording.wingbeat_of(i, period, available))
@@ -114,12 +138,12 @@ pub fn identify<P: JointMotion, A: ThoraxAttitude>(
     let prediction: Vec<usize> = (0..n)
         .filter(|&i| wingbeat[i].is_some_and(|k| !train.contains(k)))
         .collect();
-    let mut base = [0.0; 9];
+    let mut base = [0.0; FULL_PARAMETERS];
     for a in 0..3 {
         base[a] = recording.position[0][a];
         base[3 + a] = recording.velocity[0][a];
     }
-    base[6..].copy_from_slice(&options.initial_scales);
+    base[6..].copy_from_slice(&options.initial);
     let bounds: Vec<(f64, f64)> = options
         .free
         .iter()
@@ -149,6 +173,9 @@ pub fn identify<P: JointMotion, A: ThoraxAttitude>(
         times: training.iter().map(|&i| recording.times[i]).collect(),
         training,
         sigmas,
+        force_sigmas: options.fit.force().then_some(force_sigmas).flatten(),
+        mass,
+        fit: options.fit,
         free: options.free.clone(),
         base,
         options,
@@ -178,24 +205,41 @@ pub fn identify<P: JointMotion, A: ThoraxAttitude>(
     }
     // The whole recording simulated before and after.
     let t0 = recording.times[0];
-    let simulate = |all: &[f64; 9]| {
+    let simulate = |all: &[f64; FULL_PARAMETERS]| {
         let (y0, p) = (
             SVector::<f64, 6>::from_column_slice(&all[..6]),
-            SVector::<f64, 3>::from_column_slice(&all[6..]),
+            SVector::<f64, ODE_PARAMETERS>::from_column_slice(&all[6..]),
         );
-        flight
+        let fail = |source| IdentifyError::Integration {
+            at: problem.at(all),
+            source,
+        };
+        let states = flight
             .states(t0, &y0, &p, &recording.times, &options.integrator)
-            .map_err(|source| IdentifyError::Integration {
-                at: problem.at(all),
-                source,
-            })
+            .map_err(fail)?;
+        let accelerations = flight
+            .accelerations(&recording.times, &states, &p)
+            .map_err(fail)?;
+        Ok::<_, IdentifyError>((states, accelerations))
     };
-    let before = simulate(&base)?;
-    let after = simulate(&final_values)?;
+    let (before, before_acc) = simulate(&base)?;
+    let (after, after_acc) = simulate(&final_values)?;
     let agreement = |indices: &[usize]| {
         Some(BeforeAfter {
-            before: Agreement::over(recording, &before, indices, &sigmas)?,
-            after: Agreement::over(recording, &after, indices, &sigmas)?,
+            before: Agreement::over(
+                recording,
+                &before,
+                indices,
+                &sigmas,
+                Some((&before_acc, mass)),
+            )?,
+            after: Agreement::over(
+                recording,
+                &after,
+                indices,
+                &sigmas,
+                Some((&after_acc, mass)),
+            )?,
         })
     };
     let training_fit = agreement(&problem.training).ok_or(IdentifyError::TrainingWindow {
@@ -269,7 +313,9 @@ pub fn identify<P: JointMotion, A: ThoraxAttitude>(
         training: training_fit,
         prediction: agreement(&prediction),
         per_wingbeat,
+        fit: options.fit,
         final_values,
         simulated: [before, after],
+        simulated_acceleration: [before_acc, after_acc],
     })
 }

@@ -1,0 +1,210 @@
+//! Identification of the kinematic offsets and from the measured force on synthetic
+//! flights of model (63), and the coverage of the reported standard errors as a binomial
+//! test.
+
+use danaus_aero::AeroOptions;
+use danaus_analysis::identify::{
+    FitTarget, IdentifyOptions, ODE_NEUTRAL, ODE_PARAMETERS, Parameter, ScaledThorax,
+    WingKinematics, identify, offset_joint_motion,
+};
+use danaus_dynamics::JointMotion;
+use danaus_dynamics::integrate::IntegratorOptions;
+use danaus_kinematics::FlightKinematics;
+
+use super::identify::{TRUE, given_noise, monarch, synthetic, synthetic_with};
+
+/// With every offset zero the offset joint motion is the kinematics' own, bit for bit.
+#[test]
+fn zero_offsets_are_the_kinematics_itself() {
+    let k = FlightKinematics::monarch_paper();
+    for t in [0.0, 0.013, 0.041, 0.077] {
+        assert_eq!(offset_joint_motion(&k, t, [0.0; 3]), k.joint_motion(t));
+    }
+    // And an offset moves the wing by exactly that angle: the stroke-plane offset is a
+    // rotation about e2 of F_B applied to both wings (eqs. 3, 6: Q = exp(beta e2^) ...).
+    let d = 0.1;
+    let moved = offset_joint_motion(&k, 0.02, [0.0, 0.0, d]);
+    let base = k.joint_motion(0.02);
+    let turn = danaus_lie::so3::exp_axis(danaus_lie::so3::Axis::Y, d);
+    for w in 0..2 {
+        assert!((moved[w].attitude - turn * base[w].attitude).norm() < 1e-14);
+        assert_eq!(moved[w].angular_velocity, base[w].angular_velocity);
+    }
+    assert_eq!(
+        k.stroke_plane_angle(),
+        WingKinematics::stroke_plane_angle(&k)
+    );
+}
+
+/// From a noiseless flight with known scales and offsets, the fit of the start velocity,
+/// the lift and drag scales and the three offsets recovers them to the fit's tolerance.
+#[test]
+fn kinematic_offsets_are_recovered_from_a_noiseless_flight() {
+    let body = monarch(AeroOptions::default());
+    let k = FlightKinematics::monarch_paper();
+    let flight = ScaledThorax {
+        body: &body,
+        joints: &k,
+        attitude: &k,
+    };
+    let rec = synthetic(&flight, k.period(), 2.0, TRUE, None);
+    let mut initial = ODE_NEUTRAL;
+    initial[2] = TRUE[2]; // the rotational scale is not freed: at its truth
+    let options = IdentifyOptions {
+        free: Parameter::parse_list("v0,lift,drag,stroke,pitch,stroke_plane").unwrap(),
+        initial,
+        noise: Some(given_noise()),
+        ..IdentifyOptions::default()
+    };
+    let id = identify(&flight, k.period(), &rec, &options).unwrap();
+    assert!(id.converged, "{}", id.stop_reason);
+    assert!(id.not_identifiable.is_empty(), "{:?}", id.not_identifiable);
+    for (name, truth) in [
+        ("lift", TRUE[0]),
+        ("drag", TRUE[1]),
+        ("stroke", TRUE[3]),
+        ("pitch", TRUE[4]),
+        ("stroke_plane", TRUE[5]),
+    ] {
+        let v = id.estimate(name).unwrap().value.unwrap();
+        assert!((v - truth).abs() < 1e-5, "{name} = {v}, truth {truth}");
+    }
+    // The calibrated vector carries the estimates (offsets at indices 9..12).
+    for (i, name) in [(9, "stroke"), (10, "pitch"), (11, "stroke_plane")] {
+        assert_eq!(Some(id.final_values[i]), id.estimate(name).unwrap().value);
+    }
+}
+
+/// A fit on the measured force alone: the acceleration of (63) does not depend on the
+/// position, so the start position is reported not identifiable (its force columns are
+/// exactly zero), while the scales are recovered from a noiseless flight. With both
+/// targets the start position is seen again.
+#[test]
+fn a_force_fit_recovers_the_scales_and_cannot_see_the_start_position() {
+    let body = monarch(AeroOptions::default());
+    let k = FlightKinematics::monarch_paper();
+    let flight = ScaledThorax {
+        body: &body,
+        joints: &k,
+        attitude: &k,
+    };
+    let truth = [0.9, 1.15, 1.0, 0.0, 0.0, 0.0];
+    let rec = synthetic(&flight, k.period(), 1.5, truth, None);
+    let options = IdentifyOptions {
+        free: Parameter::parse_list("x0,v0,lift,drag").unwrap(),
+        fit: FitTarget::Force,
+        noise: Some(given_noise()),
+        ..IdentifyOptions::default()
+    };
+    let id = identify(&flight, k.period(), &rec, &options).unwrap();
+    assert!(id.converged, "{}", id.stop_reason);
+    assert_eq!(id.not_identifiable, ["x0_x", "x0_y", "x0_z"]);
+    for (name, t) in [("lift", truth[0]), ("drag", truth[1])] {
+        let v = id.estimate(name).unwrap().value.unwrap();
+        assert!((v - t).abs() < 1e-5, "{name} = {v}");
+    }
+    let after = id.training.after.force_rms.unwrap();
+    let before = id.training.before.force_rms.unwrap();
+    assert!(after < 1e-4 * before, "{after} vs {before}");
+    let both = identify(
+        &flight,
+        k.period(),
+        &rec,
+        &IdentifyOptions {
+            fit: FitTarget::Both,
+            ..options
+        },
+    )
+    .unwrap();
+    assert!(
+        both.not_identifiable.is_empty(),
+        "{:?}",
+        both.not_identifiable
+    );
+    assert_eq!(both.fit, FitTarget::Both);
+}
+
+/// `P(X <= k)` for `X ~ Binomial(n, p)`.
+fn binomial_cdf(k: usize, n: usize, p: f64) -> f64 {
+    let mut term = (1.0 - p).powi(n as i32); // P(X = 0)
+    let mut sum = term;
+    for i in 1..=k {
+        term *= (n - i + 1) as f64 / i as f64 * p / (1.0 - p);
+        sum += term;
+    }
+    sum
+}
+
+/// The reported standard errors cover the truth as often as a normal law says, as a
+/// binomial test. Each of `N` independent noise draws of a short synthetic flight (one
+/// wingbeat at 100 Hz, `rtol` 1e-6, the start velocity and the three scales free,
+/// weighted by the documented noise) gives one `z = (estimate - truth) / se`, of the
+/// lift, drag and rotational scales in turn (one per draw, so that the draws are
+/// independent; the estimates of one draw are correlated). With standard normal `z`, the
+/// number within one standard error is Binomial(N, 0.6827) and within two
+/// Binomial(N, 0.9545) (`se` carries `s` of 119 degrees of freedom: Student's t moves
+/// those rates by 0.002, far inside the tolerance). The test
+/// accepts the counts between the quantiles that leave at most 0.25 % in each tail of
+/// each law (computed here exactly): a correct implementation fails with probability
+/// below 1 %. A standard error off by 20 % (coverage 0.576 or 0.789 within one) moves the
+/// count by about three of its standard deviations at `N = 90`.
+#[test]
+fn the_standard_errors_cover_the_truth_at_the_nominal_rates() {
+    const N: usize = 90;
+    let body = monarch(AeroOptions::default());
+    let k = FlightKinematics::monarch_paper();
+    let flight = ScaledThorax {
+        body: &body,
+        joints: &k,
+        attitude: &k,
+    };
+    let integrator = IntegratorOptions::adaptive(1e-6, 1e-8);
+    let truth = [0.85, 1.2, 0.7, 0.0, 0.0, 0.0];
+    let mut initial = ODE_NEUTRAL;
+    initial[..3].copy_from_slice(&truth[..3]);
+    let options = IdentifyOptions {
+        free: Parameter::parse_list("v0,lift,drag,rotational").unwrap(),
+        initial,
+        integrator,
+        noise: Some(given_noise()),
+        ..IdentifyOptions::default()
+    };
+    let names = ["lift", "drag", "rotational"];
+    let (mut one, mut two) = (0, 0);
+    let mut z = Vec::new();
+    for draw in 0..N {
+        let rec = synthetic_with(
+            &flight,
+            k.period(),
+            1.05,
+            truth,
+            Some(1000 + draw as u64),
+            100.0,
+            &integrator,
+        );
+        let id = identify(&flight, k.period(), &rec, &options).unwrap();
+        assert!(id.converged, "draw {draw}: {}", id.stop_reason);
+        let which = draw % 3;
+        let e = id.estimate(names[which]).unwrap();
+        let zi = (e.value.unwrap() - truth[which]) / e.standard_error.unwrap();
+        one += usize::from(zi.abs() < 1.0);
+        two += usize::from(zi.abs() < 2.0);
+        z.push(zi);
+    }
+    let accepted = |p: f64| {
+        let lo = (0..=N).find(|&c| binomial_cdf(c, N, p) > 0.0025).unwrap();
+        let hi = (0..=N).find(|&c| binomial_cdf(c, N, p) >= 0.9975).unwrap();
+        lo..=hi
+    };
+    let (r1, r2) = (accepted(0.6827), accepted(0.9545));
+    eprintln!("{one} of {N} within 1 se (accepted {r1:?}), {two} within 2 se (accepted {r2:?})");
+    assert!(
+        r1.contains(&one),
+        "{one} of {N} within 1 se, accepted {r1:?}: {z:?}"
+    );
+    assert!(
+        r2.contains(&two),
+        "{two} of {N} within 2 se, accepted {r2:?}: {z:?}"
+    );
+    assert_eq!(ODE_PARAMETERS, 6);
+}
