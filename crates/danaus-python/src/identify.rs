@@ -1,9 +1,11 @@
-//! `danaus.identify`: the coefficient scales and start state of model (63) fitted to a
-//! recorded trial (the facade's [`danaus::identify`], `danaus identify`).
+//! `danaus.identify`: the coefficient scales, kinematic offsets and start state of model
+//! (63) fitted to a recorded trial (the facade's [`danaus::identify`], `danaus identify`).
 
 use std::path::PathBuf;
 
-use danaus::identify::{IdentifyRequest, add_identify_files, identify_resolved, identify_scenario};
+use danaus::identify::{
+    IdentifyRequest, add_identify_figures, add_identify_files, identify_resolved, identify_scenario,
+};
 use danaus::output::RunDir;
 use pyo3::prelude::*;
 
@@ -13,7 +15,8 @@ use crate::scenario::scenario_arg;
 /// Identifies a recorded trial (`danaus identify`), releasing the GIL: the scenario's
 /// model (63) flies the trial's fitted kinematics from the trial's first frame, and the
 /// free parameters (start state `x0`, `v0`; coefficient scales `lift`, `drag`,
-/// `rotational`) are fitted to the recorded thorax position and velocity by
+/// `rotational`; kinematic offsets `stroke`, `pitch`, `stroke_plane`) are fitted to the
+/// recorded thorax position and velocity and/or the measured force by
 /// Levenberg-Marquardt on the variational sensitivities, weighted by the trial's own
 /// noise (`docs/identification.md`).
 ///
@@ -22,21 +25,24 @@ use crate::scenario::scenario_arg;
 ///   kinematics are replaced by the trial's fit.
 /// - `free`: comma-separated parameter names (default `"x0,v0,lift,drag,rotational"`).
 /// - `train`: fit on these wingbeats only (`"1-3"`) and predict the others.
+/// - `fit`: `"trajectory"` (default), `"force"` or `"both"`.
 /// - `max_iterations`: the iteration cap (default the library's).
-/// - `out`: a directory to write `identify.json` and `identified.toml` into, as
-///   `danaus identify` does (also when the fit does not converge).
+/// - `out`: a directory to write `identify.json`, `identified.toml` and the figures
+///   into, as `danaus identify` does (also when the fit does not converge).
 ///
 /// Returns `identify.json`'s object as a dict (`converged`, `parameters`, `correlation`,
 /// `training`, `prediction`, ...). Raises `InvalidInputError` (unknown names, a training
 /// window beyond the trial), `MocapError` and the scenario's errors.
 #[pyfunction]
-#[pyo3(signature = (trial, scenario = None, *, free = None, train = None, max_iterations = None, out = None))]
+#[pyo3(signature = (trial, scenario = None, *, free = None, train = None, fit = None, max_iterations = None, out = None))]
+#[allow(clippy::too_many_arguments)]
 pub fn identify<'py>(
     py: Python<'py>,
     trial: PathBuf,
     scenario: Option<&Bound<'py, PyAny>>,
     free: Option<String>,
     train: Option<String>,
+    fit: Option<String>,
     max_iterations: Option<usize>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -49,6 +55,9 @@ pub fn identify<'py>(
         request.free = f;
     }
     request.train = train;
+    if let Some(f) = fit {
+        request.fit = f;
+    }
     request.max_iterations = max_iterations;
     let id = py
         .detach(|| -> danaus::Result<_> {
@@ -59,6 +68,8 @@ pub fn identify<'py>(
                 run.note("scenario", resolved.scenario.display_name());
                 run.note("trial", &trial.display().to_string());
                 add_identify_files(&mut run, &resolved, &id)?;
+                // A figure that cannot be drawn (no font) does not fail the run.
+                add_identify_figures(&mut run, &id, &mut |_| {})?;
                 run.commit()?;
             }
             Ok(id)

@@ -1,18 +1,19 @@
 //! Identification of a recorded trial: the scenario's model (63) flying the trial's own
-//! fitted kinematics from the trial's first recorded state, its coefficient scales and
-//! start state fitted to the recorded thorax position and velocity
-//! ([`danaus_analysis::identify`]), and the run directory of `danaus identify`
-//! (`identify.json`, `identified.toml`).
+//! fitted kinematics from the trial's first recorded state, its coefficient scales,
+//! kinematic offsets and start state fitted to the recorded thorax position and velocity
+//! and/or the measured force ([`danaus_analysis::identify`]), and the run directory of
+//! `danaus identify` (`identify.json`, `identified.toml`, the figures).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use danaus_aero::CoefficientModel;
 use danaus_analysis::identify::{
-    Identification, IdentifyError, IdentifyOptions, NoiseModel, Parameter, Recording, ScaledThorax,
-    WingbeatRange, difference_sigma, identify,
+    FitTarget, Identification, IdentifyError, IdentifyOptions, NoiseModel, Parameter, Recording,
+    ScaledThorax, WingbeatRange, difference_sigma, identify,
 };
 use danaus_dynamics::ModelKind;
+use danaus_kinematics::AngleLaw;
 use danaus_mocap::savitzky_golay::SavitzkyGolay;
 use serde::Serialize;
 
@@ -31,6 +32,8 @@ pub struct IdentifyRequest {
     pub free: String,
     /// The training wingbeats (`1-3`), all complete ones when `None`.
     pub train: Option<String>,
+    /// What the residual compares: `trajectory`, `force` or `both` ([`FitTarget::parse`]).
+    pub fit: String,
     /// Levenberg-Marquardt iterations at most (`None`: the library's default).
     pub max_iterations: Option<usize>,
 }
@@ -42,6 +45,7 @@ impl IdentifyRequest {
             trial: trial.to_path_buf(),
             free: Parameter::DEFAULT_FREE.to_string(),
             train: None,
+            fit: FitTarget::Trajectory.name().to_string(),
             max_iterations: None,
         }
     }
@@ -61,6 +65,9 @@ pub struct TrialIdentification {
     /// The result.
     #[serde(flatten)]
     pub result: Identification,
+    /// The recording fitted (the trial's thorax position, velocity and acceleration).
+    #[serde(skip)]
+    pub recording: Recording,
 }
 
 /// The scenario of an identification: `base` (the embedded Fig. 12 scenario when `None`)
@@ -94,16 +101,26 @@ pub fn identify_scenario(base: Option<Scenario>, trial: &Path) -> Result<Scenari
 /// # Errors
 /// Invalid smoothing settings.
 pub fn velocity_noise_gain(smoothing: &SavitzkyGolay, dt: f64) -> Result<f64> {
+    derivative_noise_gain(smoothing, dt, 1)
+}
+
+/// As [`velocity_noise_gain`] for the derivative of order `order` (2: the acceleration,
+/// its centred second-derivative weights over `dt^2`).
+///
+/// # Errors
+/// Invalid smoothing settings.
+pub fn derivative_noise_gain(smoothing: &SavitzkyGolay, dt: f64, order: usize) -> Result<f64> {
     let n = 4 * smoothing.window + 1;
     let mut impulse = vec![0.0; n];
     impulse[n / 2] = 1.0;
-    let v = smoothing.apply(&impulse, dt, 1)?;
+    let v = smoothing.apply(&impulse, dt, order)?;
     Ok(v.iter().map(|x| x * x).sum::<f64>().sqrt())
 }
 
 /// The recording of a fitted trial and its noise: the position noise per axis from the
-/// sixth differences of the recorded thorax centre, the velocity noise that position
-/// noise through the pipeline's Savitzky-Golay derivative ([`velocity_noise_gain`]).
+/// sixth differences of the recorded thorax centre, the velocity and acceleration noise
+/// that position noise through the pipeline's Savitzky-Golay first and second
+/// derivatives ([`derivative_noise_gain`]).
 ///
 /// # Errors
 /// A trial too short to estimate its noise (naming the trial).
@@ -113,6 +130,7 @@ pub fn recording_of(fit: &MocapFit, trial: &Path) -> Result<(Recording, NoiseMod
         times: frames.iter().map(|f| f.time).collect(),
         position: frames.iter().map(|f| f.x).collect(),
         velocity: frames.iter().map(|f| f.velocity).collect(),
+        acceleration: Some(frames.iter().map(|f| f.acceleration).collect()),
     };
     let short = || {
         Error::Analysis(
@@ -132,15 +150,19 @@ pub fn recording_of(fit: &MocapFit, trial: &Path) -> Result<(Recording, NoiseMod
         let series: Vec<f64> = recording.position.iter().map(|x| x[a]).collect();
         *p = difference_sigma(&series).ok_or_else(short)?;
     }
-    let gain = velocity_noise_gain(
-        &danaus_mocap::pipeline::PipelineOptions::default().smoothing,
-        1.0 / fit.processed.rate,
-    )?;
+    let smoothing = danaus_mocap::pipeline::PipelineOptions::default().smoothing;
+    let dt = 1.0 / fit.processed.rate;
+    let (gain_v, gain_a) = (
+        derivative_noise_gain(&smoothing, dt, 1)?,
+        derivative_noise_gain(&smoothing, dt, 2)?,
+    );
     let noise = NoiseModel {
         position,
-        velocity: position.map(|s| s * gain),
-        source: "position: sixth differences of the recorded thorax centre; velocity: that \
-                 noise through the Savitzky-Golay derivative of the pipeline",
+        velocity: position.map(|s| s * gain_v),
+        acceleration: Some(position.map(|s| s * gain_a)),
+        source: "position: sixth differences of the recorded thorax centre; velocity and \
+                 acceleration: that noise through the Savitzky-Golay derivatives of the \
+                 pipeline",
     };
     Ok((recording, noise))
 }
@@ -177,6 +199,7 @@ pub fn identify_resolved(
         .map(WingbeatRange::parse)
         .transpose()
         .map_err(analysis)?;
+    let fit_target = FitTarget::parse(&request.fit).map_err(analysis)?;
     let (recording, noise) = recording_of(fit, &request.trial)?;
     let body = resolved.multibody()?;
     let k = &resolved.kinematics;
@@ -189,6 +212,7 @@ pub fn identify_resolved(
     let options = IdentifyOptions {
         free,
         train,
+        fit: fit_target,
         noise: Some(noise),
         max_iterations: request.max_iterations.unwrap_or(defaults.max_iterations),
         ..defaults
@@ -201,6 +225,7 @@ pub fn identify_resolved(
         aero_profile: resolved.scenario.dynamics.aero.profile.name().to_string(),
         wall_time_s: clock.elapsed().as_secs_f64(),
         result,
+        recording,
     })
 }
 
@@ -213,7 +238,8 @@ fn analysis(e: IdentifyError) -> Error {
 /// folded into the Sane-Dickinson coefficients (`lift_mean`, `lift_amplitude`,
 /// `drag_mean`, `drag_amplitude` multiplied: `C_L`, `C_D` scale exactly), the
 /// rotational scale into the pitch axis (`C_rot = pi (0.75 - x0)`, so
-/// `x0' = 0.75 - s (0.75 - x0)`).
+/// `x0' = 0.75 - s (0.75 - x0)`), and kinematic offsets other than 0 into the fitted
+/// kinematics written inline ([`offset_kinematics`]).
 ///
 /// # Errors
 /// A coefficient model other than Sane-Dickinson with a lift or drag scale other than 1
@@ -248,14 +274,52 @@ pub fn identified_scenario(resolved: &Resolved, id: &Identification) -> Result<S
         _ => {}
     }
     aero.pitch_axis = 0.75 - rotational * (0.75 - aero.pitch_axis);
+    let offsets = [v[9], v[10], v[11]];
+    if offsets != [0.0; 3] {
+        let spec = offset_kinematics(resolved.kinematics.spec(), offsets);
+        s.kinematics = KinematicsSource::Inline(Box::new(spec));
+    }
     let span = id.wingbeats_available as f64 * id.period;
     s.duration = Duration::Seconds(span);
     s.name = Some(format!("{}_identified", s.display_name()));
     s.description = Some(format!(
         "Model (63) calibrated by danaus identify (lift x{lift:.6}, drag x{drag:.6}, \
-         rotational x{rotational:.6})"
+         rotational x{rotational:.6}; offsets stroke {:+.4}, pitch {:+.4}, stroke plane \
+         {:+.4} deg)",
+        offsets[0].to_degrees(),
+        offsets[1].to_degrees(),
+        offsets[2].to_degrees(),
     ));
     Ok(s)
+}
+
+/// The kinematics `spec` with the offsets `(d_phi, d_theta, d_beta)` (rad) of an
+/// identification folded in: the mean of the flapping and pitch laws of both wings and
+/// the stroke-plane angle moved by them (every law's mean is a key of its own: `a0_deg`,
+/// `value_deg` or `offset_deg`), which is what
+/// [`danaus_analysis::identify::offset_joint_motion`] flies.
+pub fn offset_kinematics(
+    spec: &danaus_kinematics::KinematicsSpec,
+    offsets: [f64; 3],
+) -> danaus_kinematics::KinematicsSpec {
+    fn shift(law: &mut AngleLaw, by_deg: f64) {
+        match law {
+            AngleLaw::Constant { value_deg } => *value_deg += by_deg,
+            AngleLaw::Fourier { a0_deg, .. } => *a0_deg += by_deg,
+            AngleLaw::Sinusoid { offset_deg, .. }
+            | AngleLaw::BermanWangFlapping { offset_deg, .. }
+            | AngleLaw::BermanWangPitch { offset_deg, .. }
+            | AngleLaw::BermanWangDeviation { offset_deg, .. } => *offset_deg += by_deg,
+        }
+    }
+    let mut spec = spec.clone();
+    let (phi, theta) = (offsets[0].to_degrees(), offsets[1].to_degrees());
+    for wing in std::iter::once(&mut spec.right_wing).chain(spec.left_wing.as_mut()) {
+        shift(&mut wing.phi, phi);
+        shift(&mut wing.theta, theta);
+    }
+    spec.stroke_plane_angle_deg += offsets[2].to_degrees();
+    spec
 }
 
 /// Writes `identify.json` and `identified.toml` into `run`.
@@ -272,4 +336,51 @@ pub fn add_identify_files(
     run.write_bytes("identify.json", (json + "\n").as_bytes())?;
     let scenario = identified_scenario(resolved, &id.result)?;
     run.write_bytes("identified.toml", scenario.to_toml_string()?.as_bytes())
+}
+
+#[cfg(feature = "figures")]
+/// Draws the figures of an identification into `run`: `identify_trajectory` (the
+/// recorded thorax position and velocity against the simulation before and after the
+/// fit, the training wingbeats shaded) and `identify_correlation` (the correlation
+/// matrix of the estimates, with at least two free parameters). A figure that cannot be
+/// drawn is a warning.
+///
+/// # Errors
+/// The run directory's write errors.
+pub fn add_identify_figures(
+    run: &mut RunDir,
+    id: &TrialIdentification,
+    warn: &mut dyn FnMut(String),
+) -> Result<()> {
+    let (r, recording) = (&id.result, &id.recording);
+    let rows = |s: &[nalgebra::SVector<f64, 6>]| -> Vec<[f64; 6]> {
+        s.iter()
+            .map(|v| [v[0], v[1], v[2], v[3], v[4], v[5]])
+            .collect()
+    };
+    let recorded: Vec<[f64; 6]> = recording
+        .position
+        .iter()
+        .zip(&recording.velocity)
+        .map(|(x, v)| [x[0], x[1], x[2], v[0], v[1], v[2]])
+        .collect();
+    let t0 = recording.times[0];
+    let train = (
+        t0 + (r.train.first - 1) as f64 * r.period,
+        t0 + r.train.last as f64 * r.period,
+    );
+    let figure = crate::figures::identify_trajectory_figure(
+        &format!("Identification of {}", id.trial),
+        &recording.times,
+        &recorded,
+        &rows(&r.simulated[0]),
+        &rows(&r.simulated[1]),
+        train,
+    );
+    crate::output::add_figures(run, &[("identify_trajectory", figure)], warn)?;
+    let names: Vec<String> = r.parameters.iter().map(|e| e.name.clone()).collect();
+    if let Some(map) = crate::figures::correlation_heat_map(&names, &r.correlation) {
+        crate::output::add_heat_map(run, "identify_correlation", &map, warn)?;
+    }
+    Ok(())
 }

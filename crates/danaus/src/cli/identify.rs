@@ -1,5 +1,6 @@
-//! `danaus identify`: fit the coefficient scales and start state of model (63) to a
-//! recorded trial and write `identify.json` and `identified.toml` as one run directory.
+//! `danaus identify`: fit the coefficient scales, kinematic offsets and start state of
+//! model (63) to a recorded trial and write `identify.json`, `identified.toml` and the
+//! figures as one run directory.
 //! A fit that does not converge still writes its outputs (`converged: false`) and then
 //! fails with a one-line error.
 
@@ -7,7 +8,9 @@ use std::path::PathBuf;
 
 use super::{Ui, list_written, spinner};
 use crate::error::{Error, Result};
-use crate::identify::{IdentifyRequest, add_identify_files, identify_resolved, identify_scenario};
+use crate::identify::{
+    IdentifyRequest, add_identify_figures, add_identify_files, identify_resolved, identify_scenario,
+};
 use crate::output::RunDir;
 
 /// The options of `danaus identify`.
@@ -20,7 +23,9 @@ pub struct IdentifyArgs {
     #[arg(long, value_name = "FILE")]
     pub scenario: Option<PathBuf>,
     /// The free parameters, comma-separated: x0, v0 (start state, nuisance), x0_x .. v0_z,
-    /// lift, drag, rotational (coefficient scales).
+    /// lift, drag, rotational (coefficient scales), stroke, pitch, stroke_plane (offsets
+    /// of the mean flapping angle, the wing pitch and the stroke-plane angle, rad,
+    /// nuisance).
     #[arg(
         long,
         value_name = "NAMES",
@@ -31,6 +36,10 @@ pub struct IdentifyArgs {
     /// the prediction error on the others.
     #[arg(long, value_name = "WINGBEATS")]
     pub train: Option<String>,
+    /// What the residual compares: trajectory (position and velocity), force (the
+    /// measured force m a - m g e3 from the trial's smoothed acceleration) or both.
+    #[arg(long, value_name = "TARGET", default_value = "trajectory")]
+    pub fit: String,
     /// Levenberg-Marquardt iterations at most (default 40); a fit that stops there writes
     /// its outputs with `converged: false` and fails.
     #[arg(long, value_name = "N")]
@@ -54,6 +63,7 @@ pub(super) fn identify(ui: &Ui, args: &IdentifyArgs) -> Result<()> {
         trial: args.trial.clone(),
         free: args.free.clone(),
         train: args.train.clone(),
+        fit: args.fit.clone(),
         max_iterations: args.max_iterations,
     };
     let s = spinner(ui, "identifying model (63)");
@@ -67,6 +77,9 @@ pub(super) fn identify(ui: &Ui, args: &IdentifyArgs) -> Result<()> {
     );
     run.note("trial", &args.trial.display().to_string());
     add_identify_files(&mut run, &resolved, &id)?;
+    let mut warnings = Vec::new();
+    add_identify_figures(&mut run, &id, &mut |w| warnings.push(w))?;
+    ui.warn_all(&warnings)?;
     let r = &id.result;
     let t = &r.training;
     ui.say(&format!(

@@ -8,6 +8,7 @@
 //! - [`control`]: a closed-loop flight and a Monte Carlo of them (`danaus fly`).
 //! - [`floquet`]: Floquet multipliers and the convergence to the periodic orbit.
 //! - [`heat_map`]: the sweep heat map.
+//! - [`identify`]: an identification: recorded vs simulated, the correlation matrix.
 //! - [`loads`]: a tethered run: force components over the wingbeat, per wing.
 //! - [`mocap`]: a motion-capture trial: fitted kinematics, measured thorax motion.
 
@@ -16,6 +17,7 @@ pub mod chart;
 pub mod control;
 pub mod floquet;
 pub mod heat_map;
+pub mod identify;
 pub mod loads;
 pub mod mocap;
 pub mod trajectory;
@@ -27,6 +29,7 @@ pub use chart::{Curve, Figure, PALETTE, Panel, intervals, panel, render_png, ren
 pub use control::{flight_figure, monte_carlo_figure};
 pub use floquet::{convergence_figure, multipliers_figure};
 pub use heat_map::{HEAT_MAP_SIZE, HeatMap, render_heat_map_png, render_heat_map_svg};
+pub use identify::{correlation_heat_map, identify_trajectory_figure};
 pub use mocap::{fitted_kinematics_figure, measured_downstrokes, measured_thorax_figure};
 pub use trajectory::{downstrokes, loads_figure, thorax_figure, wing_kinematics_figure};
 

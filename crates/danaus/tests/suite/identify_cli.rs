@@ -149,6 +149,78 @@ fn bad_names_and_windows_are_one_line_errors() {
     assert!(!dir.path().join("b/identify.json").exists());
 }
 
+/// `--fit both` with the kinematic offsets free on the synthetic trial: converged, the
+/// figures written beside the report (or a warning naming them, without a font), and
+/// `identified.toml` carrying the offsets in its inline kinematics: the flapping and
+/// pitch means and the stroke-plane angle moved by exactly the estimates.
+#[test]
+fn offsets_and_the_force_fit_reach_the_scenario_and_the_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = identify(
+        &synthetic_trial(),
+        &out,
+        &[
+            "--free",
+            "v0,lift,drag,stroke,pitch,stroke_plane",
+            "--fit",
+            "both",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let j = json(&out);
+    assert_eq!(j["converged"], true);
+    assert_eq!(j["fit"], "both");
+    assert!(j["training"]["after"]["force_rms"].is_f64());
+    for stem in ["identify_trajectory", "identify_correlation"] {
+        assert!(
+            out.join(format!("{stem}.png")).exists() || stderr(&o).contains(stem),
+            "{stem}: {}",
+            stderr(&o)
+        );
+    }
+    let v: Vec<f64> = j["final_values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(v.len(), 12);
+    let calibrated = Scenario::load(&out.join("identified.toml"))
+        .unwrap()
+        .resolve()
+        .unwrap();
+    let original = danaus::identify::identify_scenario(None, &synthetic_trial())
+        .unwrap()
+        .resolve()
+        .unwrap();
+    use danaus::kinematics::Angle;
+    let (k0, k1) = (&original.kinematics, &calibrated.kinematics);
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+    assert!(close(k1.mean(Angle::Phi), k0.mean(Angle::Phi) + v[9]));
+    assert!(close(k1.mean(Angle::Theta), k0.mean(Angle::Theta) + v[10]));
+    assert!(close(
+        k1.stroke_plane_angle(),
+        k0.stroke_plane_angle() + v[11]
+    ));
+}
+
+/// An unknown `--fit` target is a one-line error naming it, before any output.
+#[test]
+fn an_unknown_fit_target_is_a_one_line_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = identify(&synthetic_trial(), &out, &["--fit", "energy"]);
+    assert_ne!(o.status.code(), Some(0));
+    let e = stderr(&o);
+    assert!(
+        e.contains("fit target `energy`") && e.contains("trajectory, force, both"),
+        "{e}"
+    );
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    assert!(!out.join("identify.json").exists());
+}
+
 /// A fit stopped before its tolerance (one iteration allowed) still publishes its
 /// outputs, with `converged: false`, and then fails with a one-line error.
 #[test]
