@@ -35,3 +35,19 @@ def test_identify_bad_names_are_one_line_errors():
     with pytest.raises(danaus.DanausError, match="wingspan") as e:
         danaus.identify(TRIAL, free="lift,wingspan")
     assert "\n" not in str(e.value)
+
+
+def test_identify_fit_target_and_offsets_equal_the_cli(cli, tmp_path):
+    out = tmp_path / "cli"
+    args = ["--free", "v0,lift,drag,stroke_plane", "--fit", "both", "--train", "1-2"]
+    r = run_cli(cli, "identify", str(TRIAL), *args, "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    cli_id = json.loads((out / "identify.json").read_text())
+    py_id = danaus.identify(TRIAL, free="v0,lift,drag,stroke_plane", fit="both", train="1-2")
+    assert py_id["fit"] == cli_id["fit"] == "both"
+    for a, b in zip(py_id["parameters"], cli_id["parameters"]):
+        if b["value"] is not None:
+            assert a["value"] == pytest.approx(b["value"], rel=1e-12, abs=1e-15), a["name"]
+    with pytest.raises(danaus.DanausError, match="energy") as e:
+        danaus.identify(TRIAL, fit="energy")
+    assert "\n" not in str(e.value)
