@@ -8,17 +8,101 @@ use danaus_dynamics::integrate::{
     IntegratorOptions, LieOde, RhsError, State, Stats, Tangent, integrate,
 };
 use danaus_dynamics::variational::{Augmented, ParametricOde, Spec, augmented_options};
-use danaus_dynamics::{Configuration, Multibody, PrescribedThoraxState, ThoraxAttitude, Velocity};
+use std::sync::{Arc, Mutex};
+
+use danaus_aero::QuasiSteadyModel;
+use danaus_dynamics::{
+    Configuration, DynamicsError, DynamicsOptions, Multibody, PrescribedThoraxState,
+    ThoraxAttitude, Velocity,
+};
 use danaus_kinematics::{AttitudeMotion, FlightKinematics};
 use danaus_lie::{Vec3, WingAngles, WingSide, wing};
+use danaus_morphology::{Insect, MassModel, mass::parallel_axis};
 use nalgebra::{SMatrix, SVector};
 
 /// The number of ODE parameters `p`: the lift, drag and rotational scales, then the
 /// offsets of the mean stroke angle, of the wing pitch angle and of the stroke-plane
-/// angle (rad), in that order.
-pub const ODE_PARAMETERS: usize = 6;
+/// angle (rad), then the offset of the wings' mass centre along their span (m), in that
+/// order.
+pub const ODE_PARAMETERS: usize = 7;
 /// `p` with every scale 1 and every offset 0: the model as built.
-pub const ODE_NEUTRAL: [f64; ODE_PARAMETERS] = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
+pub const ODE_NEUTRAL: [f64; ODE_PARAMETERS] = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+
+/// The bodies of model (63) with the wings' mass centre moved along their span: what the
+/// parameter `wing_mass_centre` of [`ScaledThorax`] flies. The mass matrix of (63) holds
+/// `nu_i` (eq. 43) in its coupling of the thorax translation to the wings, so each value
+/// needs its own [`Multibody`]; the last few built are kept (the variational equations
+/// visit three values per iterate, `p` and `p +- h`).
+#[derive(Debug)]
+pub struct WingMassCentres {
+    mass: MassModel,
+    aero: Option<QuasiSteadyModel>,
+    options: DynamicsOptions,
+    cache: Mutex<Vec<(u64, Arc<Multibody>)>>,
+}
+
+impl WingMassCentres {
+    /// The bodies like `body` (its mass model and options) of `insect` (its wing and air
+    /// density for the aerodynamics).
+    ///
+    /// # Errors
+    /// The aerodynamic options' errors.
+    pub fn new(body: &Multibody, insect: &Insect) -> Result<Self, DynamicsError> {
+        let options = body.options().clone();
+        let aero = if options.aerodynamics {
+            Some(QuasiSteadyModel::new(
+                insect.wing(),
+                insect.air_density,
+                options.aero.clone(),
+            )?)
+        } else {
+            None
+        };
+        Ok(Self {
+            mass: *body.mass_model(),
+            aero,
+            options,
+            cache: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// The mass model with the right wing's mass centre `nu_R` moved by `delta` along
+    /// `e2` of `F_R` (the span) and the left wing's by `-delta e2` of `F_L` (its mirror),
+    /// each wing's inertia about its own mass centre kept (eq. 44 by the parallel-axis
+    /// theorem).
+    pub fn mass_model(&self, delta: f64) -> MassModel {
+        let mut m = self.mass;
+        for (link, sign) in [(&mut m.right_wing, 1.0), (&mut m.left_wing, -1.0)] {
+            let about_centre = link.inertia_about_mass_centre();
+            link.centre_of_mass.y += sign * delta;
+            link.inertia = about_centre + parallel_axis(link.mass, &link.centre_of_mass);
+        }
+        m
+    }
+
+    /// The body at `delta` (built once, then from the cache).
+    fn body(&self, delta: f64) -> Result<Arc<Multibody>, RhsError> {
+        let key = delta.to_bits();
+        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, b)) = cache.iter().find(|(k, _)| *k == key) {
+            return Ok(b.clone());
+        }
+        let body = Multibody::from_parts(
+            self.mass_model(delta),
+            self.aero.clone(),
+            self.options.clone(),
+        )
+        .map_err(|e| RhsError::InvalidState {
+            reason: format!("wing mass-centre offset {delta} m: {e}"),
+        })?;
+        let body = Arc::new(body);
+        if cache.len() >= 6 {
+            cache.remove(0);
+        }
+        cache.push((key, body.clone()));
+        Ok(body)
+    }
+}
 /// The state `(x, x_dot)` of (63).
 const M: usize = 6;
 /// The augmented length `M + M^2 + M P` of the variational system.
@@ -91,8 +175,10 @@ pub fn offset_joint_motion<K: WingKinematics + ?Sized>(
 
 /// Model (63) of `body` with its joints following `joints` and its thorax turning as
 /// `attitude` prescribe, as a [`ParametricOde`] in
-/// `p = (lift, drag, rotational, stroke, pitch, stroke_plane)`: the coefficient scales
-/// ([`CoefficientScales`]) and the kinematic offsets of [`offset_joint_motion`].
+/// `p = (lift, drag, rotational, stroke, pitch, stroke_plane, wing_mass_centre)`: the
+/// coefficient scales ([`CoefficientScales`]), the kinematic offsets of
+/// [`offset_joint_motion`] and the wings' mass-centre offset of [`WingMassCentres`]
+/// (without `wing_mass`, the body is `body` whatever that offset: its column is zero).
 #[derive(Debug, Clone)]
 pub struct ScaledThorax<'a, P: WingKinematics, A: ThoraxAttitude> {
     /// The multibody model (its aerodynamics are the ones scaled).
@@ -101,6 +187,8 @@ pub struct ScaledThorax<'a, P: WingKinematics, A: ThoraxAttitude> {
     pub joints: P,
     /// The prescribed thorax attitude.
     pub attitude: A,
+    /// The bodies at other wing mass centres (`None`: the offset is not modelled).
+    pub wing_mass: Option<&'a WingMassCentres>,
 }
 
 impl<P: WingKinematics, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
@@ -130,7 +218,15 @@ impl<P: WingKinematics, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
             drag: p[1],
             rotational: p[2],
         };
-        let e = self.body.position_acceleration_scaled(
+        let moved;
+        let body = match self.wing_mass {
+            Some(w) if p[6] != 0.0 => {
+                moved = w.body(p[6])?;
+                &*moved
+            }
+            _ => self.body,
+        };
+        let e = body.position_acceleration_scaled(
             t,
             &g,
             &xi,

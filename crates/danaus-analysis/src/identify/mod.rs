@@ -42,10 +42,12 @@ mod solver;
 pub use error::IdentifyError;
 pub use flight::{
     AccelerationSample, ODE_NEUTRAL, ODE_PARAMETERS, ScaledThorax, SensitiveSample, WingKinematics,
-    offset_joint_motion,
+    WingMassCentres, offset_joint_motion,
 };
 pub use noise::{DIFFERENCE_ORDER, NoiseModel, difference_sigma};
-pub use parameters::{FULL_PARAMETERS, FitTarget, OFFSET_BOUND, Parameter, WingbeatRange};
+pub use parameters::{
+    FULL_PARAMETERS, FitTarget, MASS_CENTRE_BOUND, OFFSET_BOUND, Parameter, WingbeatRange,
+};
 pub use report::{Agreement, BeforeAfter, WingbeatError};
 pub use run::identify;
 
@@ -254,7 +256,8 @@ pub struct Identification {
     /// What the residual compared.
     pub fit: FitTarget,
     /// The full parameter vector at the end ([`Parameter::ALL`] order: start position,
-    /// start velocity, lift, drag, rotational, stroke, pitch, stroke_plane), the
+    /// start velocity, lift, drag, rotational, stroke, pitch, stroke_plane,
+    /// wing_mass_centre), the
     /// parameters not freed or not identifiable at their initial values: what flies the
     /// calibrated model.
     pub final_values: [f64; FULL_PARAMETERS],

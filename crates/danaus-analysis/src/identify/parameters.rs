@@ -16,12 +16,15 @@ use super::error::IdentifyError;
 /// | `stroke` | offset of the flapping angle `phi` of both wings (rad), nuisance | `[-0.35, 0.35]` |
 /// | `pitch` | offset of the wing pitch angle `theta` of both wings (rad), nuisance | `[-0.35, 0.35]` |
 /// | `stroke_plane` | offset of the stroke-plane angle `beta` (rad), nuisance | `[-0.35, 0.35]` |
+/// | `wing_mass_centre` | offset of the wings' mass centre along their span (m) | `[-0.01, 0.01]` |
 ///
 /// `x0` and `v0` name the three components at once. The kinematic offsets act on the
 /// fitted kinematics through eqs. (3)-(8) ([`super::offset_joint_motion`]); their bound,
 /// 0.35 rad (20 deg), is several times the few degrees by which a marker-based fit of the
 /// wing angles can be off (a marker a millimetre from its place on a 5 cm wing), and
-/// small enough that the offset wing stays the recorded one and not another flight.
+/// small enough that the offset wing stays the recorded one and not another flight. The
+/// mass-centre offset ([`super::WingMassCentres`]) is bounded by 1 cm, a fifth of the
+/// Monarch's wing length, keeping the centre on the wing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum Parameter {
     /// Component `0..3` of the start position.
@@ -40,6 +43,8 @@ pub enum Parameter {
     Pitch,
     /// The offset of the stroke-plane angle `beta` (rad).
     StrokePlane,
+    /// The offset of the wings' mass centre along their span (m).
+    WingMassCentre,
 }
 
 /// The number of parameters of the full vector: the start state and the
@@ -48,6 +53,8 @@ pub const FULL_PARAMETERS: usize = 6 + super::ODE_PARAMETERS;
 
 /// The bound of the kinematic offsets (rad, 20 deg; see [`Parameter`]).
 pub const OFFSET_BOUND: f64 = 0.35;
+/// The bound of the wing mass-centre offset (m; see [`Parameter`]).
+pub const MASS_CENTRE_BOUND: f64 = 0.01;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
@@ -66,6 +73,7 @@ impl Parameter {
         Self::Stroke,
         Self::Pitch,
         Self::StrokePlane,
+        Self::WingMassCentre,
     ];
 
     /// The default free set: the start state (nuisance) and the three scales.
@@ -82,6 +90,7 @@ impl Parameter {
             Self::Stroke => "stroke".into(),
             Self::Pitch => "pitch".into(),
             Self::StrokePlane => "stroke_plane".into(),
+            Self::WingMassCentre => "wing_mass_centre".into(),
         }
     }
 
@@ -96,6 +105,7 @@ impl Parameter {
             Self::Stroke => 9,
             Self::Pitch => 10,
             Self::StrokePlane => 11,
+            Self::WingMassCentre => 12,
         }
     }
 
@@ -114,6 +124,7 @@ impl Parameter {
             Self::Velocity(_) => (-20.0, 20.0),
             Self::Lift | Self::Drag | Self::Rotational => (0.0, 10.0),
             Self::Stroke | Self::Pitch | Self::StrokePlane => (-OFFSET_BOUND, OFFSET_BOUND),
+            Self::WingMassCentre => (-MASS_CENTRE_BOUND, MASS_CENTRE_BOUND),
         }
     }
 

@@ -29,7 +29,7 @@ use super::{
 ///
 /// let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default())?;
 /// let k = FlightKinematics::monarch_paper();
-/// let flight = ScaledThorax { body: &body, joints: &k, attitude: &k };
+/// let flight = ScaledThorax { body: &body, joints: &k, attitude: &k, wing_mass: None };
 /// // A "recording" simulated with the lift coefficient at 0.9 of the model's.
 /// let times: Vec<f64> = (0..=20).map(|i| i as f64 * k.period() / 20.0).collect();
 /// let y0 = SVector::<f64, 6>::from_column_slice(&[0.0, 0.0, 0.0, 1.0, 0.0, -0.3]);

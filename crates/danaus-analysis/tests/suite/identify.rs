@@ -6,7 +6,7 @@
 use danaus_aero::AeroOptions;
 use danaus_analysis::identify::{
     FitTarget, Identification, IdentifyError, IdentifyOptions, NoiseModel, ODE_PARAMETERS,
-    Parameter, Recording, ScaledThorax, WingbeatRange, identify,
+    Parameter, Recording, ScaledThorax, WingMassCentres, WingbeatRange, identify,
 };
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_dynamics::{DynamicsOptions, Multibody};
@@ -19,9 +19,9 @@ use nalgebra::SVector;
 pub(super) const RATE: f64 = 200.0;
 /// The true parameters of the synthetic flights: the scales (lift, drag, rotational) and
 /// the kinematic offsets (stroke, pitch, stroke plane; rad).
-pub(super) const TRUE: [f64; ODE_PARAMETERS] = [0.85, 1.2, 0.7, 0.03, -0.02, 0.04];
+pub(super) const TRUE: [f64; ODE_PARAMETERS] = [0.85, 1.2, 0.7, 0.03, -0.02, 0.04, 0.002];
 /// The true scales with the offsets at zero.
-pub(super) const TRUE_SCALES: [f64; ODE_PARAMETERS] = [0.85, 1.2, 0.7, 0.0, 0.0, 0.0];
+pub(super) const TRUE_SCALES: [f64; ODE_PARAMETERS] = [0.85, 1.2, 0.7, 0.0, 0.0, 0.0, 0.0];
 /// The documented measurement noise of the synthetic trials: white, Gaussian, independent
 /// on every component, 0.2 mm on the position, 2 cm/s on the velocity, 0.5 m/s^2 on the
 /// acceleration.
@@ -137,8 +137,8 @@ pub(super) fn monarch(aero: AeroOptions) -> Multibody {
 }
 
 /// The sensitivities of the trajectory from the variational equations agree with central
-/// differences of whole runs, for every parameter column (the three scales and the
-/// three kinematic offsets) and the start-velocity columns, within the sum of the
+/// differences of whole runs, for every parameter column (the three scales, the three
+/// kinematic offsets and the wing mass-centre offset) and the start-velocity columns, within the sum of the
 /// a-priori error terms:
 /// - Richardson's `R = (4 D(h/2) - D(h)) / 3` of the central quotients `D(h)` removes
 ///   their `h^2` term; its truncation is bounded by the estimate `|D(h) - D(h/2)| / 3` of
@@ -154,10 +154,12 @@ pub(super) fn monarch(aero: AeroOptions) -> Multibody {
 fn sensitivities_match_richardson_central_differences() {
     let body = monarch(AeroOptions::default());
     let k = FlightKinematics::monarch_paper();
+    let masses = WingMassCentres::new(&body, &Insect::monarch()).unwrap();
     let flight = ScaledThorax {
         body: &body,
         joints: &k,
         attitude: &k,
+        wing_mass: Some(&masses),
     };
     let times = [0.5 * k.period(), 1.5 * k.period()];
     let p = SVector::from(TRUE);
@@ -176,11 +178,12 @@ fn sensitivities_match_richardson_central_differences() {
         .unwrap();
     let eps_run = 1e-12;
     let run = IntegratorOptions::adaptive(eps_run, eps_run);
-    let h = 1e-3;
     let mut run_steps = 0;
     // The parameter columns (scales, offsets) and the start-velocity columns.
     const P: usize = ODE_PARAMETERS;
     for column in 0..P + 3 {
+        // The mass-centre offset (m) is a hundredth of the scales; its step likewise.
+        let h = if column == 6 { 1e-4 } else { 1e-3 };
         let mut shifted = |d: f64| {
             let (mut y0, mut q) = (start(), p);
             if column < P {
@@ -245,12 +248,13 @@ fn a_parameter_the_data_cannot_see_is_reported_unidentifiable() {
         body: &body,
         joints: &k,
         attitude: &k,
+        wing_mass: None,
     };
     let rec = synthetic(
         &flight,
         k.period(),
         1.05,
-        [0.9, 1.1, 1.0, 0.0, 0.0, 0.0],
+        [0.9, 1.1, 1.0, 0.0, 0.0, 0.0, 0.0],
         None,
     );
     let options = IdentifyOptions {
@@ -290,6 +294,7 @@ fn bad_input_gives_one_line_errors_naming_the_item() {
         body: &body,
         joints: &k,
         attitude: &k,
+        wing_mass: None,
     };
     let rec = synthetic(&flight, k.period(), 2.2, TRUE_SCALES, None);
     let options = IdentifyOptions {

@@ -5,11 +5,12 @@
 use danaus_aero::AeroOptions;
 use danaus_analysis::identify::{
     FitTarget, IdentifyOptions, ODE_NEUTRAL, ODE_PARAMETERS, Parameter, ScaledThorax,
-    WingKinematics, identify, offset_joint_motion,
+    WingKinematics, WingMassCentres, identify, offset_joint_motion,
 };
 use danaus_dynamics::JointMotion;
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_kinematics::FlightKinematics;
+use danaus_morphology::Insect;
 
 use nalgebra::SVector;
 
@@ -48,6 +49,7 @@ fn kinematic_offsets_are_recovered_from_a_noiseless_flight() {
         body: &body,
         joints: &k,
         attitude: &k,
+        wing_mass: None,
     };
     let rec = synthetic(&flight, k.period(), 2.0, TRUE, None);
     let mut initial = ODE_NEUTRAL;
@@ -89,8 +91,9 @@ fn a_force_fit_recovers_the_scales_and_cannot_see_the_start_position() {
         body: &body,
         joints: &k,
         attitude: &k,
+        wing_mass: None,
     };
-    let truth = [0.9, 1.15, 1.0, 0.0, 0.0, 0.0];
+    let truth = [0.9, 1.15, 1.0, 0.0, 0.0, 0.0, 0.0];
     let rec = synthetic(&flight, k.period(), 1.5, truth, None);
     let options = IdentifyOptions {
         free: Parameter::parse_list("x0,v0,lift,drag").unwrap(),
@@ -140,10 +143,12 @@ fn acceleration_sensitivities_match_richardson_central_differences() {
     const P: usize = ODE_PARAMETERS;
     let body = monarch(AeroOptions::default());
     let k = FlightKinematics::monarch_paper();
+    let masses = WingMassCentres::new(&body, &Insect::monarch()).unwrap();
     let flight = ScaledThorax {
         body: &body,
         joints: &k,
         attitude: &k,
+        wing_mass: Some(&masses),
     };
     let times = [0.5 * k.period(), 1.5 * k.period()];
     let p = SVector::from(TRUE);
@@ -158,9 +163,10 @@ fn acceleration_sensitivities_match_richardson_central_differences() {
     let n_var = (var_stats.accepted_steps + var_stats.rejected_steps) as f64;
     let eps_run = 1e-12;
     let run = IntegratorOptions::adaptive(eps_run, eps_run);
-    let h = 1e-3;
     let mut run_steps = 0;
     for column in 0..P + 3 {
+        // The mass-centre offset (m) is a hundredth of the scales; its step likewise.
+        let h = if column == 6 { 1e-4 } else { 1e-3 };
         let mut shifted = |d: f64| {
             let (mut y0, mut q) = (start(), p);
             if column < P {
@@ -249,9 +255,10 @@ fn the_standard_errors_cover_the_truth_at_the_nominal_rates() {
         body: &body,
         joints: &k,
         attitude: &k,
+        wing_mass: None,
     };
     let integrator = IntegratorOptions::adaptive(1e-6, 1e-8);
-    let truth = [0.85, 1.2, 0.7, 0.0, 0.0, 0.0];
+    let truth = [0.85, 1.2, 0.7, 0.0, 0.0, 0.0, 0.0];
     let mut initial = ODE_NEUTRAL;
     initial[..3].copy_from_slice(&truth[..3]);
     let options = IdentifyOptions {
@@ -298,5 +305,37 @@ fn the_standard_errors_cover_the_truth_at_the_nominal_rates() {
         r2.contains(&two),
         "{two} of {N} within 2 se, accepted {r2:?}: {z:?}"
     );
-    assert_eq!(ODE_PARAMETERS, 6);
+}
+
+/// The wings' mass-centre offset: recovered from a noiseless flight generated with it
+/// (with the lift scale and the start velocity), and reported not identifiable by a
+/// flight that does not model it (`wing_mass: None`, its column exactly zero).
+#[test]
+fn the_wing_mass_centre_is_recovered_or_reported_unmodelled() {
+    let body = monarch(AeroOptions::default());
+    let masses = WingMassCentres::new(&body, &Insect::monarch()).unwrap();
+    let k = FlightKinematics::monarch_paper();
+    let flight = ScaledThorax {
+        body: &body,
+        joints: &k,
+        attitude: &k,
+        wing_mass: Some(&masses),
+    };
+    let truth = [0.9, 1.0, 1.0, 0.0, 0.0, 0.0, 0.004];
+    let rec = synthetic(&flight, k.period(), 1.5, truth, None);
+    let options = IdentifyOptions {
+        free: Parameter::parse_list("v0,lift,wing_mass_centre").unwrap(),
+        noise: Some(given_noise()),
+        ..IdentifyOptions::default()
+    };
+    let id = identify(&flight, k.period(), &rec, &options).unwrap();
+    assert!(id.converged, "{}", id.stop_reason);
+    let v = id.estimate("wing_mass_centre").unwrap().value.unwrap();
+    assert!((v - truth[6]).abs() < 1e-6, "wing_mass_centre = {v}");
+    let unmodelled = ScaledThorax {
+        wing_mass: None,
+        ..flight
+    };
+    let id = identify(&unmodelled, k.period(), &rec, &options).unwrap();
+    assert_eq!(id.not_identifiable, ["wing_mass_centre"]);
 }
