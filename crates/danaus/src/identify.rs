@@ -203,10 +203,13 @@ pub fn identify_resolved(
     let (recording, noise) = recording_of(fit, &request.trial)?;
     let body = resolved.multibody()?;
     let k = &resolved.kinematics;
+    let masses = danaus_analysis::identify::WingMassCentres::new(&body, &resolved.insect)
+        .map_err(|e| Error::Invalid(format!("identify: the wing mass-centre bodies: {e}")))?;
     let flight = ScaledThorax {
         body: &body,
         joints: k,
         attitude: k,
+        wing_mass: Some(&masses),
     };
     let defaults = IdentifyOptions::default();
     let options = IdentifyOptions {
@@ -239,7 +242,8 @@ fn analysis(e: IdentifyError) -> Error {
 /// `drag_mean`, `drag_amplitude` multiplied: `C_L`, `C_D` scale exactly), the
 /// rotational scale into the pitch axis (`C_rot = pi (0.75 - x0)`, so
 /// `x0' = 0.75 - s (0.75 - x0)`), and kinematic offsets other than 0 into the fitted
-/// kinematics written inline ([`offset_kinematics`]).
+/// kinematics written inline ([`offset_kinematics`]). No scenario key carries a wing
+/// mass-centre offset: one other than 0 is named in the description as not carried.
 ///
 /// # Errors
 /// A coefficient model other than Sane-Dickinson with a lift or drag scale other than 1
@@ -290,6 +294,15 @@ pub fn identified_scenario(resolved: &Resolved, id: &Identification) -> Result<S
         offsets[1].to_degrees(),
         offsets[2].to_degrees(),
     ));
+    if v[12] != 0.0 {
+        s.description = s.description.map(|d| {
+            format!(
+                "{d}; NOT carried: the wing mass-centre offset {:+.6} m (no scenario key holds \
+                 it, so this scenario flies the model without it)",
+                v[12]
+            )
+        });
+    }
     Ok(s)
 }
 

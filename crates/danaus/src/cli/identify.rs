@@ -25,7 +25,7 @@ pub struct IdentifyArgs {
     /// The free parameters, comma-separated: x0, v0 (start state, nuisance), x0_x .. v0_z,
     /// lift, drag, rotational (coefficient scales), stroke, pitch, stroke_plane (offsets
     /// of the mean flapping angle, the wing pitch and the stroke-plane angle, rad,
-    /// nuisance).
+    /// nuisance), wing_mass_centre (offset of the wings' mass centre along the span, m).
     #[arg(
         long,
         value_name = "NAMES",

@@ -185,7 +185,7 @@ fn offsets_and_the_force_fit_reach_the_scenario_and_the_figures() {
         .iter()
         .map(|x| x.as_f64().unwrap())
         .collect();
-    assert_eq!(v.len(), 12);
+    assert_eq!(v.len(), 13);
     let calibrated = Scenario::load(&out.join("identified.toml"))
         .unwrap()
         .resolve()
