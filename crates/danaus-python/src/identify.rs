@@ -15,10 +15,10 @@ use crate::scenario::scenario_arg;
 /// Identifies a recorded trial (`danaus identify`), releasing the GIL: the scenario's
 /// model (63) flies the trial's fitted kinematics from the trial's first frame, and the
 /// free parameters (start state `x0`, `v0`; coefficient scales `lift`, `drag`,
-/// `rotational`; kinematic offsets `stroke`, `pitch`, `stroke_plane`) are fitted to the
-/// recorded thorax position and velocity and/or the measured force by
-/// Levenberg-Marquardt on the variational sensitivities, weighted by the trial's own
-/// noise (`docs/identification.md`).
+/// `rotational`; kinematic offsets `stroke`, `pitch`, `stroke_plane`; the wing
+/// mass-centre offset `wing_mass_centre`) are fitted to the recorded thorax position and
+/// velocity and/or the measured force by Levenberg-Marquardt on the variational
+/// sensitivities, weighted by the trial's own noise (`docs/identification.md`).
 ///
 /// - `trial`: a VICON CSV or XLSX export or a C3D file.
 /// - `scenario`: a `Scenario`, a path, or None (the embedded Fig. 12 scenario); its
