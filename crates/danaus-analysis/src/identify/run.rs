@@ -19,7 +19,8 @@ use super::{
 ///
 /// ```
 /// use danaus_analysis::identify::{
-///     IdentifyOptions, NoiseModel, ODE_NEUTRAL, Parameter, Recording, ScaledThorax, identify,
+///     IdentifyOptions, NoiseModel, ODE_NEUTRAL, ODE_PARAMETERS, Parameter, Recording,
+///     ScaledThorax, identify,
 /// };
 /// use danaus_dynamics::{DynamicsOptions, Multibody};
 /// use danaus_kinematics::FlightKinematics;
@@ -43,7 +44,7 @@ use super::{
 ///     }),
 ///     ..IdentifyOptions::default()
 /// };
-/// let mut p = SVector::<f64, 6>::from(ODE_NEUTRAL);
+/// let mut p = SVector::<f64, { ODE_PARAMETERS }>::from(ODE_NEUTRAL);
 /// p[0] = 0.9;
 /// let states = flight.states(0.0, &y0, &p, &times, &opts.integrator)?;
 /// let recording = Recording {
