@@ -1,47 +1,205 @@
 //! The simulated flight of an identification: model (63) with the aerodynamic
-//! coefficients scaled by the parameters, and its trajectory with the sensitivities from
-//! the variational equations ([`danaus_dynamics::variational`]).
+//! coefficients scaled and the wing kinematics offset by the parameters, and its
+//! trajectory with the sensitivities from the variational equations
+//! ([`danaus_dynamics::variational`]).
 
 use danaus_aero::model::CoefficientScales;
 use danaus_dynamics::integrate::{
     IntegratorOptions, LieOde, RhsError, State, Stats, Tangent, integrate,
 };
 use danaus_dynamics::variational::{Augmented, ParametricOde, Spec, augmented_options};
+use std::sync::{Arc, Mutex};
+
+use danaus_aero::QuasiSteadyModel;
 use danaus_dynamics::{
-    Configuration, JointMotion, Multibody, PrescribedThoraxState, ThoraxAttitude, Velocity,
+    Configuration, DynamicsError, DynamicsOptions, Multibody, PrescribedThoraxState,
+    ThoraxAttitude, Velocity,
 };
-use danaus_lie::Vec3;
+use danaus_kinematics::{AttitudeMotion, FlightKinematics};
+use danaus_lie::{Vec3, WingAngles, WingSide, wing};
+use danaus_morphology::{Insect, MassModel, mass::parallel_axis};
 use nalgebra::{SMatrix, SVector};
 
-/// The number of ODE parameters: the lift, drag and rotational scales.
-pub const ODE_PARAMETERS: usize = 3;
+/// The number of ODE parameters `p`: the lift, drag and rotational scales, then the
+/// offsets of the mean stroke angle, of the wing pitch angle and of the stroke-plane
+/// angle (rad), then the offset of the wings' mass centre along their span (m), in that
+/// order.
+pub const ODE_PARAMETERS: usize = 7;
+/// `p` with every scale 1 and every offset 0: the model as built.
+pub const ODE_NEUTRAL: [f64; ODE_PARAMETERS] = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+
+/// The bodies of model (63) with the wings' mass centre moved along their span: what the
+/// parameter `wing_mass_centre` of [`ScaledThorax`] flies. The mass matrix of (63) holds
+/// `nu_i` (eq. 43) in its coupling of the thorax translation to the wings, so each value
+/// needs its own [`Multibody`]; the last few built are kept (the variational equations
+/// visit three values per iterate, `p` and `p +- h`).
+#[derive(Debug)]
+pub struct WingMassCentres {
+    mass: MassModel,
+    aero: Option<QuasiSteadyModel>,
+    options: DynamicsOptions,
+    cache: Mutex<Vec<(u64, Arc<Multibody>)>>,
+}
+
+impl WingMassCentres {
+    /// The bodies like `body` (its mass model and options) of `insect` (its wing and air
+    /// density for the aerodynamics).
+    ///
+    /// # Errors
+    /// The aerodynamic options' errors.
+    pub fn new(body: &Multibody, insect: &Insect) -> Result<Self, DynamicsError> {
+        let options = body.options().clone();
+        let aero = if options.aerodynamics {
+            Some(QuasiSteadyModel::new(
+                insect.wing(),
+                insect.air_density,
+                options.aero.clone(),
+            )?)
+        } else {
+            None
+        };
+        Ok(Self {
+            mass: *body.mass_model(),
+            aero,
+            options,
+            cache: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// The mass model with the right wing's mass centre `nu_R` moved by `delta` along
+    /// `e2` of `F_R` (the span) and the left wing's by `-delta e2` of `F_L` (its mirror),
+    /// each wing's inertia about its own mass centre kept (eq. 44 by the parallel-axis
+    /// theorem).
+    pub fn mass_model(&self, delta: f64) -> MassModel {
+        let mut m = self.mass;
+        for (link, sign) in [(&mut m.right_wing, 1.0), (&mut m.left_wing, -1.0)] {
+            let about_centre = link.inertia_about_mass_centre();
+            link.centre_of_mass.y += sign * delta;
+            link.inertia = about_centre + parallel_axis(link.mass, &link.centre_of_mass);
+        }
+        m
+    }
+
+    /// The body at `delta` (built once, then from the cache).
+    fn body(&self, delta: f64) -> Result<Arc<Multibody>, RhsError> {
+        let key = delta.to_bits();
+        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, b)) = cache.iter().find(|(k, _)| *k == key) {
+            return Ok(b.clone());
+        }
+        let body = Multibody::from_parts(
+            self.mass_model(delta),
+            self.aero.clone(),
+            self.options.clone(),
+        )
+        .map_err(|e| RhsError::InvalidState {
+            reason: format!("wing mass-centre offset {delta} m: {e}"),
+        })?;
+        let body = Arc::new(body);
+        if cache.len() >= 6 {
+            cache.remove(0);
+        }
+        cache.push((key, body.clone()));
+        Ok(body)
+    }
+}
 /// The state `(x, x_dot)` of (63).
 const M: usize = 6;
 /// The augmented length `M + M^2 + M P` of the variational system.
 const MA: usize = M + M * M + M * ODE_PARAMETERS;
 
+/// Prescribed wing kinematics in the angles of eqs. (3)-(8), which an identification can
+/// offset: the wing angles with their rates, the stroke-plane angle, the abdomen.
+pub trait WingKinematics {
+    /// `[angles, rates, accelerations]` of one wing at `t`
+    /// ([`FlightKinematics::wing_angles`]).
+    fn wing_angles(&self, side: WingSide, t: f64) -> [WingAngles; 3];
+    /// The stroke-plane angle `beta` (rad) of eqs. (3) and (6).
+    fn stroke_plane_angle(&self) -> f64;
+    /// The abdomen relative to the thorax (eq. 9).
+    fn abdomen(&self, t: f64) -> AttitudeMotion;
+}
+
+impl WingKinematics for FlightKinematics {
+    fn wing_angles(&self, side: WingSide, t: f64) -> [WingAngles; 3] {
+        FlightKinematics::wing_angles(self, side, t)
+    }
+    fn stroke_plane_angle(&self) -> f64 {
+        FlightKinematics::stroke_plane_angle(self)
+    }
+    fn abdomen(&self, t: f64) -> AttitudeMotion {
+        FlightKinematics::abdomen(self, t)
+    }
+}
+
+impl<T: WingKinematics + ?Sized> WingKinematics for &T {
+    fn wing_angles(&self, side: WingSide, t: f64) -> [WingAngles; 3] {
+        (**self).wing_angles(side, t)
+    }
+    fn stroke_plane_angle(&self) -> f64 {
+        (**self).stroke_plane_angle()
+    }
+    fn abdomen(&self, t: f64) -> AttitudeMotion {
+        (**self).abdomen(t)
+    }
+}
+
+/// The joint motions `[Q_R, Q_L, Q_A]` of `k` at `t` with the offsets
+/// `(d_phi, d_theta, d_beta)` (rad) added to the flapping angle and the pitch angle of
+/// both wings and to the stroke-plane angle: eqs. (3)-(8) at `phi + d_phi`,
+/// `theta + d_theta`, `beta + d_beta`, the rates unchanged (a constant offset). With every
+/// offset zero this is [`FlightKinematics`]'s own joint motion bit for bit (a sum with
+/// `0.0` is exact).
+pub fn offset_joint_motion<K: WingKinematics + ?Sized>(
+    k: &K,
+    t: f64,
+    offsets: [f64; 3],
+) -> [AttitudeMotion; 3] {
+    let beta = k.stroke_plane_angle() + offsets[2];
+    let wing_motion = |side| {
+        let [mut a, r, acc] = k.wing_angles(side, t);
+        a.phi += offsets[0];
+        a.theta += offsets[1];
+        AttitudeMotion {
+            attitude: wing::attitude(side, beta, &a),
+            angular_velocity: wing::angular_velocity(side, &a, &r),
+            angular_acceleration: wing::angular_acceleration(side, &a, &r, &acc),
+        }
+    };
+    [
+        wing_motion(WingSide::Right),
+        wing_motion(WingSide::Left),
+        k.abdomen(t),
+    ]
+}
+
 /// Model (63) of `body` with its joints following `joints` and its thorax turning as
-/// `attitude` prescribe, as a [`ParametricOde`] in the coefficient scales
-/// `p = (lift, drag, rotational)` ([`CoefficientScales`]).
+/// `attitude` prescribe, as a [`ParametricOde`] in
+/// `p = (lift, drag, rotational, stroke, pitch, stroke_plane, wing_mass_centre)`: the
+/// coefficient scales ([`CoefficientScales`]), the kinematic offsets of
+/// [`offset_joint_motion`] and the wings' mass-centre offset of [`WingMassCentres`]
+/// (without `wing_mass`, the body is `body` whatever that offset: its column is zero).
 #[derive(Debug, Clone)]
-pub struct ScaledThorax<'a, P: JointMotion, A: ThoraxAttitude> {
+pub struct ScaledThorax<'a, P: WingKinematics, A: ThoraxAttitude> {
     /// The multibody model (its aerodynamics are the ones scaled).
     pub body: &'a Multibody,
     /// The prescribed joint motion (wings, abdomen).
     pub joints: P,
     /// The prescribed thorax attitude.
     pub attitude: A,
+    /// The bodies at other wing mass centres (`None`: the offset is not modelled).
+    pub wing_mass: Option<&'a WingMassCentres>,
 }
 
-impl<P: JointMotion, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
-    /// `(x_dot, x_ddot)` at `(t, y)` with the scales `p`.
-    fn derivative(
+impl<P: WingKinematics, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
+    /// `(x_dot, x_ddot)` at `(t, y)` with the parameters `p`.
+    pub(super) fn derivative(
         &self,
         t: f64,
         y: &PrescribedThoraxState,
         p: &SVector<f64, ODE_PARAMETERS>,
     ) -> Result<Tangent<0, M>, RhsError> {
-        let m = self.joints.joint_motion(t);
+        let m = offset_joint_motion(&self.joints, t, [p[3], p[4], p[5]]);
         let th = self.attitude.thorax_attitude(t)?;
         let v = &y.vector;
         let x_dot = Vec3::new(v[3], v[4], v[5]);
@@ -60,7 +218,15 @@ impl<P: JointMotion, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
             drag: p[1],
             rotational: p[2],
         };
-        let e = self.body.position_acceleration_scaled(
+        let moved;
+        let body = match self.wing_mass {
+            Some(w) if p[6] != 0.0 => {
+                moved = w.body(p[6])?;
+                &*moved
+            }
+            _ => self.body,
+        };
+        let e = body.position_acceleration_scaled(
             t,
             &g,
             &xi,
@@ -76,7 +242,7 @@ impl<P: JointMotion, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
     }
 }
 
-impl<P: JointMotion, A: ThoraxAttitude> ParametricOde<0, M, ODE_PARAMETERS>
+impl<P: WingKinematics, A: ThoraxAttitude> ParametricOde<0, M, ODE_PARAMETERS>
     for ScaledThorax<'_, P, A>
 {
     fn eval(
@@ -90,12 +256,12 @@ impl<P: JointMotion, A: ThoraxAttitude> ParametricOde<0, M, ODE_PARAMETERS>
 }
 
 /// [`ScaledThorax`] at fixed scales, as a plain [`LieOde`].
-struct AtScales<'s, 'a, P: JointMotion, A: ThoraxAttitude> {
+struct AtScales<'s, 'a, P: WingKinematics, A: ThoraxAttitude> {
     flight: &'s ScaledThorax<'a, P, A>,
     p: SVector<f64, ODE_PARAMETERS>,
 }
 
-impl<P: JointMotion, A: ThoraxAttitude> LieOde<0, M> for AtScales<'_, '_, P, A> {
+impl<P: WingKinematics, A: ThoraxAttitude> LieOde<0, M> for AtScales<'_, '_, P, A> {
     fn eval(&self, t: f64, y: &PrescribedThoraxState) -> Result<Tangent<0, M>, RhsError> {
         self.flight.derivative(t, y, &self.p)
     }
@@ -108,11 +274,11 @@ pub struct SensitiveSample {
     pub state: SVector<f64, M>,
     /// `dy(t)/dy(t0)` (`Phi`).
     pub phi: SMatrix<f64, M, M>,
-    /// `dy(t)/dp` (`Psi`), `p` the three scales.
+    /// `dy(t)/dp` (`Psi`), `p` the [`ODE_PARAMETERS`] parameters.
     pub psi: SMatrix<f64, M, ODE_PARAMETERS>,
 }
 
-impl<P: JointMotion, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
+impl<P: WingKinematics, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
     /// The states `(x, x_dot)` at `times` (non-decreasing, from `t0`) of the flight from
     /// `y0` at `t0` with the scales `p`.
     ///
@@ -154,7 +320,7 @@ impl<P: JointMotion, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
     }
 
     /// The states at `times` with their sensitivities to the start state (`Phi`) and to
-    /// the scales whose flag is set in `free` (`Psi`; the other columns zero), from the
+    /// the parameters whose flag is set in `free` (`Psi`; the other columns zero), from the
     /// variational equations of [`danaus_dynamics::variational`] with difference step
     /// `step` (the position rows of `A = df/dy` are frozen: (63) does not depend on `x`).
     ///
@@ -221,4 +387,82 @@ impl<P: JointMotion, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
             .collect();
         Ok((samples, sol.stats))
     }
+}
+
+/// The thorax acceleration at one sample with its sensitivities.
+#[derive(Debug, Clone, Copy)]
+pub struct AccelerationSample {
+    /// `x_ddot(t)` (m/s^2, `F_I`).
+    pub acceleration: Vec3,
+    /// `d x_ddot(t) / d y(t0)`.
+    pub d_start: SMatrix<f64, 3, M>,
+    /// `d x_ddot(t) / dp`.
+    pub d_parameters: SMatrix<f64, 3, ODE_PARAMETERS>,
+}
+
+impl<P: WingKinematics, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
+    /// The thorax acceleration `x_ddot = f_v(t, y, p)` of (63) at each sample `(t_k, y_k)`.
+    ///
+    /// # Errors
+    /// The right-hand side's error, with its time.
+    pub fn accelerations(
+        &self,
+        times: &[f64],
+        states: &[SVector<f64, M>],
+        p: &SVector<f64, ODE_PARAMETERS>,
+    ) -> Result<Vec<Vec3>, danaus_dynamics::integrate::IntegrationError> {
+        times
+            .iter()
+            .zip(states)
+            .map(|(&t, y)| {
+                let d = self
+                    .derivative(t, &State::new([], *y), p)
+                    .map_err(|source| rhs(t, source))?;
+                Ok(d.vector.fixed_rows::<3>(3).into_owned())
+            })
+            .collect()
+    }
+
+    /// The accelerations at the samples of [`Self::sensitivities`] with their
+    /// sensitivities, by the chain rule through the same linearisation the variational
+    /// equations integrate: `x_ddot(t) = f_v(t, y(t), p)`, so
+    /// `d x_ddot / d y0 = A_v Phi` and `d x_ddot / dp = A_v Psi + B_v`, `A_v`, `B_v` the
+    /// acceleration rows of `A = df/dy` and `B = df/dp` (central quotients of step `step`,
+    /// only the columns of the parameters flagged in `free`).
+    ///
+    /// # Errors
+    /// The right-hand side's error, with its time.
+    pub fn acceleration_sensitivities(
+        &self,
+        times: &[f64],
+        samples: &[SensitiveSample],
+        p: &SVector<f64, ODE_PARAMETERS>,
+        free: [bool; ODE_PARAMETERS],
+        step: f64,
+    ) -> Result<Vec<AccelerationSample>, danaus_dynamics::integrate::IntegrationError> {
+        let mut spec = Spec::<M, ODE_PARAMETERS>::all_coordinates(step);
+        spec.frozen = 3;
+        spec.parameters = free;
+        let aug = Augmented::new(self, *p, spec);
+        times
+            .iter()
+            .zip(samples)
+            .map(|(&t, s)| {
+                let lin = aug
+                    .linearise(t, &State::new([], s.state))
+                    .map_err(|source| rhs(t, source))?;
+                let a_v = lin.a.fixed_rows::<3>(3).into_owned();
+                let b_v = lin.b.fixed_rows::<3>(3).into_owned();
+                Ok(AccelerationSample {
+                    acceleration: lin.f.vector.fixed_rows::<3>(3).into_owned(),
+                    d_start: a_v * s.phi,
+                    d_parameters: a_v * s.psi + b_v,
+                })
+            })
+            .collect()
+    }
+}
+
+fn rhs(t: f64, source: RhsError) -> danaus_dynamics::integrate::IntegrationError {
+    danaus_dynamics::integrate::IntegrationError::Rhs { t, source }
 }
