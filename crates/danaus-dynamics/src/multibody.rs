@@ -126,6 +126,18 @@ impl Multibody {
         })
     }
 
+    /// The same model (aerodynamics, bodies' loads, induced flow, options) with another
+    /// mass model, e.g. a wing's mass centre moved (the gravity from `mass` when on).
+    pub fn with_mass_model(mut self, mass: MassModel) -> Self {
+        self.gravity = if self.options.gravity {
+            mass.gravity
+        } else {
+            0.0
+        };
+        self.mass = mass;
+        self
+    }
+
     /// The mass model.
     pub fn mass_model(&self) -> &MassModel {
         &self.mass

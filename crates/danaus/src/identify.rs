@@ -203,8 +203,7 @@ pub fn identify_resolved(
     let (recording, noise) = recording_of(fit, &request.trial)?;
     let body = resolved.multibody()?;
     let k = &resolved.kinematics;
-    let masses = danaus_analysis::identify::WingMassCentres::new(&body, &resolved.insect)
-        .map_err(|e| Error::Invalid(format!("identify: the wing mass-centre bodies: {e}")))?;
+    let masses = danaus_analysis::identify::WingMassCentres::new(&body);
     let flight = ScaledThorax {
         body: &body,
         joints: k,

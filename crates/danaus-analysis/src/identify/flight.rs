@@ -10,14 +10,10 @@ use danaus_dynamics::integrate::{
 use danaus_dynamics::variational::{Augmented, ParametricOde, Spec, augmented_options};
 use std::sync::{Arc, Mutex};
 
-use danaus_aero::QuasiSteadyModel;
-use danaus_dynamics::{
-    Configuration, DynamicsError, DynamicsOptions, Multibody, PrescribedThoraxState,
-    ThoraxAttitude, Velocity,
-};
+use danaus_dynamics::{Configuration, Multibody, PrescribedThoraxState, ThoraxAttitude, Velocity};
 use danaus_kinematics::{AttitudeMotion, FlightKinematics};
 use danaus_lie::{Vec3, WingAngles, WingSide, wing};
-use danaus_morphology::{Insect, MassModel, mass::parallel_axis};
+use danaus_morphology::{MassModel, mass::parallel_axis};
 use nalgebra::{SMatrix, SVector};
 
 /// The number of ODE parameters `p`: the lift, drag and rotational scales, then the
@@ -36,34 +32,19 @@ pub const ODE_NEUTRAL: [f64; ODE_PARAMETERS] = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.
 #[derive(Debug)]
 pub struct WingMassCentres {
     mass: MassModel,
-    aero: Option<QuasiSteadyModel>,
-    options: DynamicsOptions,
+    base: Multibody,
     cache: Mutex<Vec<(u64, Arc<Multibody>)>>,
 }
 
 impl WingMassCentres {
-    /// The bodies like `body` (its mass model and options) of `insect` (its wing and air
-    /// density for the aerodynamics).
-    ///
-    /// # Errors
-    /// The aerodynamic options' errors.
-    pub fn new(body: &Multibody, insect: &Insect) -> Result<Self, DynamicsError> {
-        let options = body.options().clone();
-        let aero = if options.aerodynamics {
-            Some(QuasiSteadyModel::new(
-                insect.wing(),
-                insect.air_density,
-                options.aero.clone(),
-            )?)
-        } else {
-            None
-        };
-        Ok(Self {
+    /// The bodies like `body` (everything but the wings' mass centres:
+    /// [`Multibody::with_mass_model`]).
+    pub fn new(body: &Multibody) -> Self {
+        Self {
             mass: *body.mass_model(),
-            aero,
-            options,
+            base: body.clone(),
             cache: Mutex::new(Vec::new()),
-        })
+        }
     }
 
     /// The mass model with the right wing's mass centre `nu_R` moved by `delta` along
@@ -87,15 +68,7 @@ impl WingMassCentres {
         if let Some((_, b)) = cache.iter().find(|(k, _)| *k == key) {
             return Ok(b.clone());
         }
-        let body = Multibody::from_parts(
-            self.mass_model(delta),
-            self.aero.clone(),
-            self.options.clone(),
-        )
-        .map_err(|e| RhsError::InvalidState {
-            reason: format!("wing mass-centre offset {delta} m: {e}"),
-        })?;
-        let body = Arc::new(body);
+        let body = Arc::new(self.base.clone().with_mass_model(self.mass_model(delta)));
         if cache.len() >= 6 {
             cache.remove(0);
         }

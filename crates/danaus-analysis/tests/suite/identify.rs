@@ -154,7 +154,7 @@ pub(super) fn monarch(aero: AeroOptions) -> Multibody {
 fn sensitivities_match_richardson_central_differences() {
     let body = monarch(AeroOptions::default());
     let k = FlightKinematics::monarch_paper();
-    let masses = WingMassCentres::new(&body, &Insect::monarch()).unwrap();
+    let masses = WingMassCentres::new(&body);
     let flight = ScaledThorax {
         body: &body,
         joints: &k,

@@ -10,7 +10,6 @@ use danaus_analysis::identify::{
 use danaus_dynamics::JointMotion;
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_kinematics::FlightKinematics;
-use danaus_morphology::Insect;
 
 use nalgebra::SVector;
 
@@ -143,7 +142,7 @@ fn acceleration_sensitivities_match_richardson_central_differences() {
     const P: usize = ODE_PARAMETERS;
     let body = monarch(AeroOptions::default());
     let k = FlightKinematics::monarch_paper();
-    let masses = WingMassCentres::new(&body, &Insect::monarch()).unwrap();
+    let masses = WingMassCentres::new(&body);
     let flight = ScaledThorax {
         body: &body,
         joints: &k,
@@ -313,7 +312,7 @@ fn the_standard_errors_cover_the_truth_at_the_nominal_rates() {
 #[test]
 fn the_wing_mass_centre_is_recovered_or_reported_unmodelled() {
     let body = monarch(AeroOptions::default());
-    let masses = WingMassCentres::new(&body, &Insect::monarch()).unwrap();
+    let masses = WingMassCentres::new(&body);
     let k = FlightKinematics::monarch_paper();
     let flight = ScaledThorax {
         body: &body,
