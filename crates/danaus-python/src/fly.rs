@@ -3,7 +3,8 @@
 //! `wingbeats.csv`, the trajectory of `trajectory.csv` and the fields of
 //! `closed_loop.json`.
 
-use danaus::control::fly::{FlightReport, parse_controller, parse_wind_sensing};
+use danaus::control::design::parse_controller;
+use danaus::control::fly::{FlightReport, parse_wind_sensing};
 use danaus::control::{Flight, FlyRequest, Gust, Perturbation};
 use danaus::output::csv::Cell;
 use danaus::simulate::{Sample, Trajectory};

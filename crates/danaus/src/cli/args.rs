@@ -141,7 +141,7 @@ pub struct FlyArgs {
     pub trim: TrimArgs,
     /// `lqr` (per-wingbeat LQR on six kinematic parameters) or `none` (the trimmed
     /// parameters every wingbeat).
-    #[arg(long, default_value = "lqr", value_parser = crate::control::fly::parse_controller)]
+    #[arg(long, default_value = "lqr", value_parser = crate::control::design::parse_controller)]
     pub controller: crate::control::ControllerKind,
     /// Wingbeats to fly.
     #[arg(long, default_value_t = 200, value_parser = parse_count)]

@@ -115,7 +115,10 @@ pub(super) fn fly(
     add_trim_files(&mut run, &trimmed)?;
     run.write_bytes("wingbeats.csv", wingbeats_csv(&flight)?.as_bytes())?;
     if !flight.estimation.is_empty() {
-        run.write_bytes("estimation.csv", estimation_csv(&flight)?.as_bytes())?;
+        run.write_bytes(
+            "estimation.csv",
+            estimation_csv(&flight.estimation)?.as_bytes(),
+        )?;
     }
     let json = serde_json::to_string_pretty(&flight.report)
         .map_err(|e| Error::Invalid(format!("closed_loop.json: {e}")))?;

@@ -10,7 +10,7 @@
 use danaus_control::{AbdomenStudy, closed_loop_abdomen_study};
 use danaus_dynamics::ModelKind;
 
-use crate::control::fly::FLY_CONTROLS;
+use crate::control::design::FLY_CONTROLS;
 use crate::control::perturb::{DEFAULT_PERTURBATION, Perturbation};
 use crate::control::trim::TrimRequest;
 use crate::report::TextTable;

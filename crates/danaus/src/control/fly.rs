@@ -14,8 +14,8 @@ use std::ops::ControlFlow;
 use danaus_control::sensitivity::retract;
 use danaus_control::{
     BlendedPlantOn, ClosedLoopReport, Controller as Law, Feedback, FlightObserver, FlightSample,
-    FullPlant, Parameter, PlantSource, PrescribedWings, Trim, UpdateOptions, WindSensing,
-    WingbeatLog, fly_loop, linearise, lqr,
+    FullPlant, PlantSource, PrescribedWings, Trim, UpdateOptions, WindSensing, WingbeatLog,
+    fly_loop,
 };
 use danaus_dynamics::ModelKind;
 use danaus_dynamics::integrate::State;
@@ -23,6 +23,7 @@ use danaus_lie::{Vec3, WingSide};
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
+use crate::control::design::{Controller, design_at};
 use crate::control::perturb::{Gust, Perturbation};
 use crate::control::smooth::{
     EstimationRecord, EstimationReport, FlyControl, MA57, MA62, N57, N62, estimation_report,
@@ -32,57 +33,12 @@ use crate::error::{Error, Result};
 use crate::resolve::Resolved;
 use crate::simulate::{Sample, euler_321, sample_of, wing_angles};
 
-/// The control parameters of the LQR: the symmetric stroke amplitude, mean stroke and
-/// pitch offset and their three left-right differences (`docs/control.md`: controllable,
-/// rank 9 of 9, at the (62) forward-flight trim).
-pub const FLY_CONTROLS: [Parameter; 6] = [
-    Parameter::StrokeAmplitude,
-    Parameter::MeanStroke,
-    Parameter::PitchOffset,
-    Parameter::StrokeAmplitudeDifference,
-    Parameter::MeanStrokeDifference,
-    Parameter::PitchOffsetDifference,
-];
-
 /// A flight whose wingbeat-start velocity error exceeds this (m/s, several times the
 /// flight speed) or whose attitude error exceeds [`DIVERGED_ATTITUDE_DEG`] has diverged
 /// (tumbled): it is stopped there.
 pub const DIVERGED_VELOCITY_MPS: f64 = 5.0;
 /// See [`DIVERGED_VELOCITY_MPS`] (deg).
 pub const DIVERGED_ATTITUDE_DEG: f64 = 90.0;
-
-/// The feedback of `--controller`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Controller {
-    /// The discrete LQR on [`FLY_CONTROLS`] with `Q = I_9`, `R = I_6`.
-    Lqr,
-    /// None: every wingbeat flies the trimmed parameters `p*` (open loop).
-    None,
-}
-
-impl Controller {
-    /// The command-line name: `lqr` or `none`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Controller::Lqr => "lqr",
-            Controller::None => "none",
-        }
-    }
-}
-
-/// `lqr` or `none` as a [`Controller`] (`danaus fly --controller`, the Python
-/// `controller=`).
-///
-/// # Errors
-/// [`Error::Invalid`] naming the value.
-pub fn parse_controller(s: &str) -> Result<Controller> {
-    match s {
-        "lqr" => Ok(Controller::Lqr),
-        "none" => Ok(Controller::None),
-        other => Err(Error::Invalid(format!("`{other}` is not lqr or none"))),
-    }
-}
 
 /// `ground` or `airspeed` as a [`WindSensing`] (`danaus fly --wind-sensing`, the Python
 /// `wind_sensing=`).
@@ -187,52 +143,6 @@ pub struct FlightReport {
     pub estimation: Option<EstimationReport>,
     /// Wall time of the flight (s).
     pub wall_time_s: f64,
-}
-
-/// The LQR on [`FLY_CONTROLS`] with `Q = I`, `R = I_6` at the trim `t` (any free model
-/// with an attitude), or for [`Controller::None`] the zero gain, and the moduli of the
-/// closed-loop (or open-loop) multipliers.
-///
-/// # Errors
-/// danaus-control's linearisation and Riccati errors.
-pub fn design_at<const K: usize, const M: usize>(
-    t: &Trim<K, M>,
-    bounds: &danaus_control::Bounds,
-    controller: Controller,
-) -> Result<(Law<K, M>, Vec<f64>)> {
-    let lin = linearise(&t.sensitivity, &FLY_CONTROLS)?;
-    let n = lin.a.nrows();
-    let (gain, moduli) = match controller {
-        Controller::Lqr => {
-            let d = lqr(
-                &lin,
-                &DMatrix::identity(n, n),
-                &DMatrix::identity(FLY_CONTROLS.len(), FLY_CONTROLS.len()),
-            )?;
-            let m = d
-                .closed_loop_multipliers
-                .iter()
-                .map(|m| m.modulus())
-                .collect();
-            (d.gain, m)
-        }
-        Controller::None => (
-            DMatrix::zeros(FLY_CONTROLS.len(), n),
-            lin.open_loop_multipliers
-                .iter()
-                .map(|m| m.modulus())
-                .collect(),
-        ),
-    };
-    let law = Law {
-        start: t.start,
-        params: t.params,
-        controls: FLY_CONTROLS.to_vec(),
-        gain,
-        bounds: *bounds,
-        sensing: WindSensing::Ground,
-    };
-    Ok((law, moduli))
 }
 
 /// The error of a trim of (63), which has no attitude to stabilise.

@@ -19,6 +19,7 @@
 //!   shards byte for byte into the unsharded result.
 
 pub mod abdomen;
+pub mod design;
 pub mod fly;
 pub mod monte_carlo;
 pub mod perturb;
@@ -27,10 +28,8 @@ pub mod trim;
 pub mod wingbeats;
 
 pub use abdomen::closed_loop_abdomen;
-pub use fly::{
-    Controller as ControllerKind, FLY_CONTROLS, Flight, FlyRequest, WingbeatRecord, fly_trimmed,
-    fly_trimmed_with,
-};
+pub use design::{Controller as ControllerKind, FLY_CONTROLS};
+pub use fly::{Flight, FlyRequest, WingbeatRecord, fly_trimmed, fly_trimmed_with};
 pub use monte_carlo::{
     MonteCarloRow, MonteCarloSummary, MonteCarloTable, merge_monte_carlo, monte_carlo_shard,
 };

@@ -5,7 +5,7 @@
 //! `--estimate` give, their report in `closed_loop.json` and `estimation.csv`.
 //!
 //! With the default settings (the jump on the true state) the law is the one of
-//! [`crate::control::fly::design_at`] and no blended map is computed: the flight of the
+//! [`crate::control::design::design_at`] and no blended map is computed: the flight of the
 //! command line before these settings, bit for bit.
 
 use std::path::Path;
@@ -18,7 +18,7 @@ use danaus_control::{
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
-use crate::control::fly::{Controller, FLY_CONTROLS, Flight, design_at};
+use crate::control::design::{Controller, FLY_CONTROLS, design_at};
 use crate::control::trim::Trimmed;
 use crate::error::{Error, Result};
 use crate::output::csv::{Cell, CsvTable};
@@ -291,14 +291,14 @@ fn state_names(n: usize, k: usize) -> Vec<String> {
     out
 }
 
-/// `estimation.csv` of `flight`: per wingbeat the true `(e, b)`, the estimate, the norm
+/// `estimation.csv` of a flight's estimation `records` ([`crate::control::Flight::estimation`]): per wingbeat the true `(e, b)`, the estimate, the norm
 /// of their difference and the trace of the filter's covariance (`true_*`, `estimate_*`,
 /// `estimation_error_nd`, `covariance_trace_nd`).
 ///
 /// # Errors
 /// A non-finite value (named by line and column).
-pub fn estimation_csv(flight: &Flight) -> Result<String> {
-    let Some(first) = flight.estimation.first() else {
+pub fn estimation_csv(records: &[EstimationRecord]) -> Result<String> {
+    let Some(first) = records.first() else {
         return Err(Error::Invalid(
             "estimation.csv: the flight was not flown on estimates".into(),
         ));
@@ -314,7 +314,7 @@ pub fn estimation_csv(flight: &Flight) -> Result<String> {
     header.push("covariance_trace_nd".into());
     let cols: Vec<&str> = header.iter().map(String::as_str).collect();
     let mut t = CsvTable::new(Vec::new(), Path::new("estimation.csv"), &cols)?;
-    for r in &flight.estimation {
+    for r in records {
         let mut cells = vec![Cell::Int(r.wingbeat as i64), Cell::Real(r.t)];
         cells.extend(r.truth.iter().map(|v| Cell::Real(*v)));
         cells.extend(r.estimate.iter().map(|v| Cell::Real(*v)));

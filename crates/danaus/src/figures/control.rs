@@ -3,7 +3,8 @@
 //! Carlo (final velocity error per run against the success threshold).
 
 use super::chart::{Curve, Figure, panel};
-use crate::control::fly::{FLY_CONTROLS, Flight};
+use crate::control::design::FLY_CONTROLS;
+use crate::control::fly::Flight;
 use crate::control::monte_carlo::{MonteCarloRow, MonteCarloTable};
 
 /// The flight at its wingbeat starts: velocity (F_I) and 3-2-1 Euler angles against the
