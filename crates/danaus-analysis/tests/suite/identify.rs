@@ -4,9 +4,11 @@
 //! input (the helpers here serve `identify_fit` too).
 
 use danaus_aero::AeroOptions;
+use std::sync::OnceLock;
+
 use danaus_analysis::identify::{
     FitTarget, Identification, IdentifyError, IdentifyOptions, NoiseModel, ODE_PARAMETERS,
-    Parameter, Recording, ScaledThorax, WingMassCentres, WingbeatRange, identify,
+    Parameter, Recording, ScaledThorax, SensitiveSample, WingMassCentres, WingbeatRange, identify,
 };
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_dynamics::{DynamicsOptions, Multibody};
@@ -136,6 +138,114 @@ pub(super) fn monarch(aero: AeroOptions) -> Multibody {
     Multibody::new(&Insect::monarch(), options).unwrap()
 }
 
+/// The integrator tolerance of the whole runs of the Richardson checks.
+pub(super) const EPS_RUN: f64 = 1e-12;
+/// The integrator tolerance of their variational integration.
+pub(super) const EPS_VAR: f64 = 1e-10;
+
+/// One column of the Richardson checks: its step `h` and the central quotients of whole
+/// runs at `h` and `h / 2`, of the states and of the accelerations at the sample times,
+/// with the most steps any run took up to this column.
+pub(super) struct ColumnQuotients {
+    pub(super) h: f64,
+    pub(super) states: [Vec<SVector<f64, 6>>; 2],
+    pub(super) accelerations: [Vec<Vec3>; 2],
+    pub(super) run_steps: usize,
+}
+
+/// What the trajectory's and the force rows' Richardson checks share: the Monarch flight
+/// with the wing mass-centre bodies at [`TRUE`], the variational samples at the two
+/// sample times, and the whole runs of every column (the parameters, then the start
+/// velocity), computed once for both tests.
+pub(super) struct Richardson {
+    body: Multibody,
+    k: FlightKinematics,
+    masses: WingMassCentres,
+    pub(super) times: [f64; 2],
+    pub(super) samples: Vec<SensitiveSample>,
+    pub(super) var_steps: f64,
+    pub(super) columns: Vec<ColumnQuotients>,
+}
+
+impl Richardson {
+    pub(super) fn flight(&self) -> ScaledThorax<'_, &FlightKinematics, &FlightKinematics> {
+        ScaledThorax {
+            body: &self.body,
+            joints: &self.k,
+            attitude: &self.k,
+            wing_mass: Some(&self.masses),
+        }
+    }
+}
+
+/// The shared runs of the Richardson checks (see [`Richardson`]).
+pub(super) fn richardson() -> &'static Richardson {
+    static R: OnceLock<Richardson> = OnceLock::new();
+    R.get_or_init(|| {
+        const P: usize = ODE_PARAMETERS;
+        let body = monarch(AeroOptions::default());
+        let masses = WingMassCentres::new(&body);
+        let mut r = Richardson {
+            body,
+            k: FlightKinematics::monarch_paper(),
+            masses,
+            times: [0.0; 2],
+            samples: Vec::new(),
+            var_steps: 0.0,
+            columns: Vec::new(),
+        };
+        let flight = r.flight();
+        let times = [0.5 * r.k.period(), 1.5 * r.k.period()];
+        let p = SVector::from(TRUE);
+        let var = IntegratorOptions::adaptive(EPS_VAR, 1e-12);
+        let (samples, var_stats) = flight
+            .sensitivities_with_stats(0.0, &start(), &p, [true; P], 1e-6, &times, &var)
+            .unwrap();
+        let run = IntegratorOptions::adaptive(EPS_RUN, EPS_RUN);
+        let mut run_steps = 0;
+        let mut columns = Vec::with_capacity(P + 3);
+        for column in 0..P + 3 {
+            // The mass-centre offset (m) is a hundredth of the scales; its step likewise.
+            let h = if column == 6 { 1e-4 } else { 1e-3 };
+            let mut shifted = |d: f64| {
+                let (mut y0, mut q) = (start(), p);
+                if column < P {
+                    q[column] += d;
+                } else {
+                    y0[column - P + 3] += d;
+                }
+                let (s, stats) = flight
+                    .states_with_stats(0.0, &y0, &q, &times, &run)
+                    .unwrap();
+                run_steps = run_steps.max(stats.accepted_steps + stats.rejected_steps);
+                let a = flight.accelerations(&times, &s, &q).unwrap();
+                (s, a)
+            };
+            let mut quotient = |d: f64| {
+                let ((sa, aa), (sb, ab)) = (shifted(d), shifted(-d));
+                let states = sa.iter().zip(&sb).map(|(a, b)| (a - b) / (2.0 * d));
+                let accelerations = aa.iter().zip(&ab).map(|(a, b)| (a - b) / (2.0 * d));
+                (
+                    states.collect::<Vec<_>>(),
+                    accelerations.collect::<Vec<_>>(),
+                )
+            };
+            let ((s1, a1), (s2, a2)) = (quotient(h), quotient(h / 2.0));
+            columns.push(ColumnQuotients {
+                h,
+                states: [s1, s2],
+                accelerations: [a1, a2],
+                run_steps,
+            });
+        }
+        r.times = times;
+        r.samples = samples;
+        r.var_steps = (var_stats.accepted_steps + var_stats.rejected_steps) as f64;
+        r.columns = columns;
+        r
+    })
+}
+
 /// The sensitivities of the trajectory from the variational equations agree with central
 /// differences of whole runs, for every parameter column (the three scales, the three
 /// kinematic offsets and the wing mass-centre offset) and the start-velocity columns, within the sum of the
@@ -152,77 +262,27 @@ pub(super) fn monarch(aero: AeroOptions) -> Multibody {
 ///   `|Psi|`.
 #[test]
 fn sensitivities_match_richardson_central_differences() {
-    let body = monarch(AeroOptions::default());
-    let k = FlightKinematics::monarch_paper();
-    let masses = WingMassCentres::new(&body);
-    let flight = ScaledThorax {
-        body: &body,
-        joints: &k,
-        attitude: &k,
-        wing_mass: Some(&masses),
-    };
-    let times = [0.5 * k.period(), 1.5 * k.period()];
-    let p = SVector::from(TRUE);
-    let eps_var = 1e-10;
-    let var = IntegratorOptions::adaptive(eps_var, 1e-12);
-    let (samples, var_stats) = flight
-        .sensitivities_with_stats(
-            0.0,
-            &start(),
-            &p,
-            [true; ODE_PARAMETERS],
-            1e-6,
-            &times,
-            &var,
-        )
-        .unwrap();
-    let eps_run = 1e-12;
-    let run = IntegratorOptions::adaptive(eps_run, eps_run);
-    let mut run_steps = 0;
-    // The parameter columns (scales, offsets) and the start-velocity columns.
     const P: usize = ODE_PARAMETERS;
-    for column in 0..P + 3 {
-        // The mass-centre offset (m) is a hundredth of the scales; its step likewise.
-        let h = if column == 6 { 1e-4 } else { 1e-3 };
-        let mut shifted = |d: f64| {
-            let (mut y0, mut q) = (start(), p);
-            if column < P {
-                q[column] += d;
-            } else {
-                y0[column - P + 3] += d;
-            }
-            let (s, stats) = flight
-                .states_with_stats(0.0, &y0, &q, &times, &run)
-                .unwrap();
-            run_steps = run_steps.max(stats.accepted_steps + stats.rejected_steps);
-            s
-        };
-        let mut quotient = |d: f64| {
-            let (a, b) = (shifted(d), shifted(-d));
-            a.iter()
-                .zip(&b)
-                .map(|(a, b)| (a - b) / (2.0 * d))
-                .collect::<Vec<_>>()
-        };
-        let (d1, d2) = (quotient(h), quotient(h / 2.0));
-        for (s, sample) in samples.iter().enumerate() {
+    let r = richardson();
+    for (column, c) in r.columns.iter().enumerate() {
+        let (h, [d1, d2]) = (c.h, &c.states);
+        for (s, sample) in r.samples.iter().enumerate() {
             let analytic = if column < P {
                 sample.psi.column(column).into_owned()
             } else {
                 sample.phi.column(column - P + 3).into_owned()
             };
             let richardson = (d2[s] * 4.0 - d1[s]) / 3.0;
-            let e_run = run_steps as f64 * eps_run * (1.0 + sample.state.norm());
-            let n_var = (var_stats.accepted_steps + var_stats.rejected_steps) as f64;
+            let e_run = c.run_steps as f64 * EPS_RUN * (1.0 + sample.state.norm());
             let bound = (d1[s] - d2[s]).norm() / 3.0
                 + 3.0 * e_run / h
-                + n_var * eps_var * analytic.norm().max(1.0)
+                + r.var_steps * EPS_VAR * analytic.norm().max(1.0)
                 + 1e-8 * analytic.norm();
             let err = (analytic - richardson).norm();
             assert!(
                 err < bound,
                 "column {column}, t = {}: |variational - Richardson| = {err:.3e} > {bound:.3e}",
-                times[s]
+                r.times[s]
             );
             // The comparison is not vacuous: the bound is far below the sensitivity.
             assert!(

@@ -13,7 +13,9 @@ use danaus_kinematics::FlightKinematics;
 
 use nalgebra::SVector;
 
-use super::identify::{TRUE, given_noise, monarch, start, synthetic, synthetic_with};
+use super::identify::{
+    EPS_RUN, EPS_VAR, TRUE, given_noise, monarch, richardson, synthetic, synthetic_with,
+};
 
 /// With every offset zero the offset joint motion is the kinematics' own, bit for bit.
 #[test]
@@ -140,54 +142,15 @@ fn a_force_fit_recovers_the_scales_and_cannot_see_the_start_position() {
 #[test]
 fn acceleration_sensitivities_match_richardson_central_differences() {
     const P: usize = ODE_PARAMETERS;
-    let body = monarch(AeroOptions::default());
-    let k = FlightKinematics::monarch_paper();
-    let masses = WingMassCentres::new(&body);
-    let flight = ScaledThorax {
-        body: &body,
-        joints: &k,
-        attitude: &k,
-        wing_mass: Some(&masses),
-    };
-    let times = [0.5 * k.period(), 1.5 * k.period()];
+    let r = richardson();
     let p = SVector::from(TRUE);
-    let eps_var = 1e-10;
-    let var = IntegratorOptions::adaptive(eps_var, 1e-12);
-    let (samples, var_stats) = flight
-        .sensitivities_with_stats(0.0, &start(), &p, [true; P], 1e-6, &times, &var)
+    let acc = r
+        .flight()
+        .acceleration_sensitivities(&r.times, &r.samples, &p, [true; P], 1e-6)
         .unwrap();
-    let acc = flight
-        .acceleration_sensitivities(&times, &samples, &p, [true; P], 1e-6)
-        .unwrap();
-    let n_var = (var_stats.accepted_steps + var_stats.rejected_steps) as f64;
-    let eps_run = 1e-12;
-    let run = IntegratorOptions::adaptive(eps_run, eps_run);
-    let mut run_steps = 0;
-    for column in 0..P + 3 {
-        // The mass-centre offset (m) is a hundredth of the scales; its step likewise.
-        let h = if column == 6 { 1e-4 } else { 1e-3 };
-        let mut shifted = |d: f64| {
-            let (mut y0, mut q) = (start(), p);
-            if column < P {
-                q[column] += d;
-            } else {
-                y0[column - P + 3] += d;
-            }
-            let (s, stats) = flight
-                .states_with_stats(0.0, &y0, &q, &times, &run)
-                .unwrap();
-            run_steps = run_steps.max(stats.accepted_steps + stats.rejected_steps);
-            flight.accelerations(&times, &s, &q).unwrap()
-        };
-        let mut quotient = |d: f64| {
-            let (a, b) = (shifted(d), shifted(-d));
-            a.iter()
-                .zip(&b)
-                .map(|(a, b)| (a - b) / (2.0 * d))
-                .collect::<Vec<_>>()
-        };
-        let (d1, d2) = (quotient(h), quotient(h / 2.0));
-        for (s, (sample, a)) in samples.iter().zip(&acc).enumerate() {
+    for (column, c) in r.columns.iter().enumerate() {
+        let (h, [d1, d2]) = (c.h, &c.accelerations);
+        for (s, (sample, a)) in r.samples.iter().zip(&acc).enumerate() {
             let (analytic, sens) = if column < P {
                 (
                     a.d_parameters.column(column).into_owned(),
@@ -201,16 +164,16 @@ fn acceleration_sensitivities_match_richardson_central_differences() {
             };
             let a_norm = a.d_start.norm() * sample.phi.try_inverse().unwrap().norm();
             let richardson = (d2[s] * 4.0 - d1[s]) / 3.0;
-            let e_run = a_norm * run_steps as f64 * eps_run * (1.0 + sample.state.norm());
+            let e_run = a_norm * c.run_steps as f64 * EPS_RUN * (1.0 + sample.state.norm());
             let bound = (d1[s] - d2[s]).norm() / 3.0
                 + 3.0 * e_run / h
-                + a_norm * (n_var * eps_var * sens.max(1.0) + 2e-8 * sens)
+                + a_norm * (r.var_steps * EPS_VAR * sens.max(1.0) + 2e-8 * sens)
                 + 1e-8 * analytic.norm();
             let err = (analytic - richardson).norm();
             assert!(
                 err < bound,
                 "column {column}, t = {}: |variational - Richardson| = {err:.3e} > {bound:.3e}",
-                times[s]
+                r.times[s]
             );
             assert!(
                 bound < 1e-3 * analytic.norm(),
