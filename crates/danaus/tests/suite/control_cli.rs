@@ -12,8 +12,9 @@ use danaus::control::{
 };
 use danaus::dynamics::ModelKind;
 
-/// The (62) forward trim of the embedded Monarch, shared by the tests that fly it.
-fn trim_62() -> &'static (danaus::Resolved, danaus::control::Trimmed) {
+/// The (62) forward trim of the embedded Monarch, shared by the tests that fly it (here
+/// and in `fly_smooth_cli`).
+pub(super) fn trim_62() -> &'static (danaus::Resolved, danaus::control::Trimmed) {
     static TRIM: std::sync::OnceLock<(danaus::Resolved, danaus::control::Trimmed)> =
         std::sync::OnceLock::new();
     TRIM.get_or_init(|| {

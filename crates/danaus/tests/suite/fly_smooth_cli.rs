@@ -7,27 +7,11 @@
 use std::path::Path;
 
 use danaus::Scenario;
-use danaus::control::{
-    ControllerKind, FlyControl, FlyRequest, Perturbation, TrimRequest, fly_trimmed_with,
-    trim_scenario,
-};
-use danaus::dynamics::ModelKind;
+use danaus::control::{ControllerKind, FlyControl, FlyRequest, Perturbation, fly_trimmed_with};
 use danaus::trajectory::Sample;
 use danaus_control::{EstimationOptions, SensorOptions, UpdateMode, UpdateOptions};
 
-use super::control_cli::{danaus, json};
-
-/// The (62) forward trim of the embedded Monarch (once per test binary).
-fn trim_62() -> &'static (danaus::Resolved, danaus::control::Trimmed) {
-    static TRIM: std::sync::OnceLock<(danaus::Resolved, danaus::control::Trimmed)> =
-        std::sync::OnceLock::new();
-    TRIM.get_or_init(|| {
-        let resolved = Scenario::monarch_default().resolve().unwrap();
-        let trimmed =
-            trim_scenario(&resolved, &TrimRequest::forward(ModelKind::PrescribedWings)).unwrap();
-        (resolved, trimmed)
-    })
-}
+use super::control_cli::{danaus, json, trim_62};
 
 /// The command line's default flight of `wingbeats` from its default perturbation, with
 /// `samples` samples per wingbeat.
