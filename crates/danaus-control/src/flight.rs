@@ -299,6 +299,41 @@ pub(crate) fn log_entry<const K: usize, const M: usize>(
 /// This is [`fly_loop`], the one closed-loop loop, with [`UpdateOptions::JUMP`], no
 /// memory of the previous command (`K_u = 0`) and [`Feedback::State`].
 ///
+/// ```
+/// use danaus_control::{Bounds, Controller, Parameter, Params, PrescribedThorax, WindSensing};
+/// use danaus_control::{flow, fly_plant};
+/// use danaus_dynamics::integrate::IntegratorOptions;
+/// use danaus_dynamics::{DynamicsOptions, Multibody};
+/// use danaus_kinematics::FlightKinematics;
+/// use danaus_lie::Vec3;
+/// use danaus_morphology::Insect;
+/// use nalgebra::DMatrix;
+///
+/// let (insect, options) = (Insect::monarch(), DynamicsOptions::default());
+/// let k = FlightKinematics::monarch_paper();
+/// let y0 = PrescribedThorax::state(&Vec3::zeros(), &Vec3::new(1.0, 0.0, -0.3));
+/// // The law p = p* - K (z - z*) on the stroke amplitude, with K = 0: the open loop.
+/// // (63) has the error z - z* = x_dot - x_dot* (3 rows).
+/// let law = Controller {
+///     start: y0,
+///     params: Params::zeros(),
+///     controls: vec![Parameter::StrokeAmplitude],
+///     gain: DMatrix::zeros(1, 3),
+///     bounds: Bounds::default(),
+///     sensing: WindSensing::Ground,
+/// };
+/// let opts = IntegratorOptions::adaptive(1e-8, 1e-10);
+/// let plant: &danaus_control::PlantOn<0, 6> = &|b, k| Box::new(PrescribedThorax::new(b, k));
+/// let flown = fly_plant(&insect, &options, &k, plant, &law, &y0, 1, &|_, _| Vec3::zeros(),
+///                       &opts, &mut ())?;
+/// // One wingbeat at the nominal parameters: the flow of the plant itself.
+/// let body = Multibody::new(&insect, options)?;
+/// let end = flow(&PrescribedThorax::new(&body, &k), &y0, &Params::zeros(), &opts)?;
+/// assert_eq!(flown.log.len(), 1);
+/// assert!((flown.end.vector - end.vector).norm() < 1e-12);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
 /// # Errors
 /// A body that cannot be built or a failing integration, naming the wingbeat.
 #[allow(clippy::too_many_arguments)]

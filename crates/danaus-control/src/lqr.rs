@@ -173,6 +173,31 @@ fn solve(w: &Mat<f64>, m: &Mat<f64>) -> Mat<f64> {
 /// The discrete LQR of `lin` with weights `q` (`n x n`, symmetric positive
 /// semi-definite) and `r` (`m x m`, symmetric positive definite).
 ///
+/// The scalar map `e' = 2 e + u` with `Q = R = 1` has the Riccati solution in closed form,
+/// `X^2 - 4 X - 1 = 0`, so `X = 2 + sqrt 5`, `K = 2 X / (1 + X)` and the closed-loop
+/// multiplier `2 - K = 2 / (1 + X)`:
+///
+/// ```
+/// use danaus_control::{Linearisation, Parameter, lqr};
+/// use nalgebra::DMatrix;
+///
+/// let lin = Linearisation {
+///     a: DMatrix::from_element(1, 1, 2.0),
+///     b: DMatrix::from_element(1, 1, 1.0),
+///     controls: vec![Parameter::StrokeAmplitude],
+///     open_loop_multipliers: Vec::new(),
+///     controllability_rank: 1,
+///     gramian_condition: 1.0,
+/// };
+/// let one = DMatrix::identity(1, 1);
+/// let design = lqr(&lin, &one, &one)?;
+/// let x = 2.0 + 5f64.sqrt();
+/// assert!((design.riccati[(0, 0)] - x).abs() < 1e-12 * x);
+/// assert!((design.gain[(0, 0)] - 2.0 * x / (1.0 + x)).abs() < 1e-12);
+/// assert!((design.closed_loop_multipliers[0].modulus() - 2.0 / (1.0 + x)).abs() < 1e-12);
+/// # Ok::<(), danaus_control::ControlError>(())
+/// ```
+///
 /// # Errors
 /// Wrong shapes, non-finite weights, a singular `R`, or a doubling iteration that does not
 /// converge in 60 steps (`(A, B)` not stabilisable).

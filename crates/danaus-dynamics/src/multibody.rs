@@ -86,6 +86,20 @@ pub struct Evaluation {
 impl Multibody {
     /// The model of an insect: its mass model and a quasi-steady model of its wing.
     ///
+    /// ```
+    /// use danaus_dynamics::{DynamicsOptions, Multibody};
+    /// use danaus_morphology::Insect;
+    ///
+    /// let insect = Insect::monarch();
+    /// let body = Multibody::new(&insect, DynamicsOptions::default())?;
+    /// assert_eq!(body.mass_model().total_mass(), insect.mass_model().total_mass());
+    /// assert!(body.has_aerodynamics());
+    /// // Without aerodynamics: the inertial and gravitational terms of eq. (52) alone.
+    /// let options = DynamicsOptions { aerodynamics: false, ..Default::default() };
+    /// assert!(!Multibody::new(&insect, options)?.has_aerodynamics());
+    /// # Ok::<(), danaus_dynamics::DynamicsError>(())
+    /// ```
+    ///
     /// # Errors
     /// Invalid options or aerodynamic options.
     pub fn new(insect: &Insect, options: DynamicsOptions) -> Result<Self, DynamicsError> {

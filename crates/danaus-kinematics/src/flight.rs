@@ -248,6 +248,17 @@ impl FlightKinematics {
     /// larger than the limit; [`KinematicsError::Parse`] with the file as its origin (line
     /// and column, no quoted text); validation errors wrapped in
     /// [`KinematicsError::InFile`].
+    ///
+    /// ```
+    /// use danaus_kinematics::FlightKinematics;
+    /// let k = FlightKinematics::load("../../data/kinematics/monarch_paper.toml".as_ref())?;
+    /// // The file is the authors' fits the embedded default carries.
+    /// assert_eq!(k.frequency(), FlightKinematics::monarch_paper().frequency());
+    /// // A missing file is an error naming it.
+    /// let e = FlightKinematics::load("no/such/file.toml".as_ref()).unwrap_err();
+    /// assert!(e.to_string().contains("no/such/file.toml"));
+    /// # Ok::<(), danaus_kinematics::KinematicsError>(())
+    /// ```
     pub fn load(path: &Path) -> Result<Self, KinematicsError> {
         let text = crate::file::read_text(path, crate::file::MAX_FILE_BYTES).map_err(|source| {
             KinematicsError::Io {

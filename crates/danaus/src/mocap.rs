@@ -139,6 +139,16 @@ pub fn fit_trial(path: &Path) -> Result<MocapFit> {
 
 /// [`fit_trial`] with the measured force `m x_ddot - m g e3` computed for `insect`.
 ///
+/// ```
+/// use danaus::mocap::fit_trial_for;
+/// use danaus::morphology::Insect;
+/// // The synthetic trial the project ships: the authors' kinematics through the marker
+/// // generator at 10.2247 Hz, with 0.2 mm marker noise.
+/// let fit = fit_trial_for("../../data/trials/monarch_synthetic.csv".as_ref(), &Insect::monarch())?;
+/// assert!((fit.kinematics.frequency() - 10.2247).abs() < 0.05);
+/// # Ok::<(), danaus::Error>(())
+/// ```
+///
 /// # Errors
 /// As [`fit_trial_with`].
 pub fn fit_trial_for(path: &Path, insect: &Insect) -> Result<MocapFit> {

@@ -281,7 +281,23 @@ fn splice_aero_sections(text: &str, aero: &str) -> String {
 }
 
 impl Scenario {
-    /// Parses a scenario from TOML text; `origin` names it in errors.
+    /// Parses a scenario from TOML text; `origin` names it in errors. Omitted tables take
+    /// their defaults (the embedded Monarch, the paper's model (63) and fits).
+    ///
+    /// ```
+    /// use danaus::Scenario;
+    /// let s = Scenario::from_toml_str("[initial]\nvelocity = [1.2, 0.0, -0.3]\n", "inline")?;
+    /// assert_eq!(s.initial.velocity, [1.2, 0.0, -0.3]);
+    /// // A misspelt key is refused, naming the origin and the line.
+    /// let e = Scenario::from_toml_str("[initial]\nvelocty = [1.2, 0.0, -0.3]\n", "inline");
+    /// assert!(e.unwrap_err().to_string().contains("inline"));
+    /// # Ok::<(), danaus::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::Scenario`] naming `origin`: TOML that does not parse or names an unknown
+    /// key (with its line), parallel arrays of different lengths, and the errors of
+    /// [`Self::validate`].
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
         let scenario: Scenario = toml::from_str(text).map_err(|e| Error::Scenario {
             origin: origin.to_string(),
@@ -305,6 +321,13 @@ impl Scenario {
 
     /// Reads a scenario file (a regular file of at most [`crate::files::MAX_TOML_BYTES`]);
     /// relative paths in it resolve against its directory.
+    ///
+    /// ```
+    /// use danaus::Scenario;
+    /// let s = Scenario::load("../../data/scenarios/monarch_paper_x.toml".as_ref())?;
+    /// assert_eq!(s.duration, danaus::Duration::Wingbeats(5.0));
+    /// # Ok::<(), danaus::Error>(())
+    /// ```
     ///
     /// # Errors
     /// [`Error::Read`] naming the file (missing, not a regular file, too large, not
@@ -368,6 +391,9 @@ impl Scenario {
     }
 
     /// Checks the values serde cannot: positive duration and sampling, finite numbers.
+    ///
+    /// # Errors
+    /// [`Error::Scenario`] naming `origin` and the key whose value is out of range.
     pub fn validate(&self, origin: &str) -> Result<()> {
         let bad = |message: String| Error::Scenario {
             origin: origin.to_string(),

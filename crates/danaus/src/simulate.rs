@@ -26,6 +26,17 @@ pub use crate::trajectory::{FlightSummary, Progress, RunStats, Sample, Trajector
 
 /// Runs `scenario` and records the trajectory.
 ///
+/// ```
+/// use danaus::{Duration, Scenario, simulate};
+/// // The paper's Fig. 12 run (model (63)), shortened to one wingbeat.
+/// let mut s = Scenario::monarch_default();
+/// s.duration = Duration::Wingbeats(1.0);
+/// let run = simulate(&s)?;
+/// let mean = run.summary();
+/// assert!(mean.forward_speed > 0.5 && mean.climb_rate > 0.0, "{mean:?}");
+/// # Ok::<(), danaus::Error>(())
+/// ```
+///
 /// # Errors
 /// A scenario whose files cannot be loaded ([`Scenario::resolve`]), a model that cannot be
 /// built, or a failing integration (naming the time and the cause).

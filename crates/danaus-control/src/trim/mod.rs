@@ -176,6 +176,33 @@ pub struct Trim<const K: usize, const M: usize> {
 /// `N = M + 3K` and `MA = M + N^2 + N NP` as for [`sensitivities`]. [`trim_with_cost`]
 /// also takes [`Cost::Power`] and reports the mean power.
 ///
+/// ```
+/// use danaus_control::{NP, Parameter, Params, PrescribedThorax, TrimSpec, flow, trim};
+/// use danaus_dynamics::integrate::IntegratorOptions;
+/// use danaus_dynamics::{DynamicsOptions, Multibody};
+/// use danaus_kinematics::FlightKinematics;
+/// use danaus_lie::Vec3;
+/// use danaus_morphology::Insect;
+///
+/// let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default())?;
+/// let k = FlightKinematics::monarch_paper();
+/// let plant = PrescribedThorax::new(&body, &k);
+/// let target = Vec3::new(1.2, 0.0, -0.3);
+/// let free = vec![Parameter::StrokeAmplitude, Parameter::MeanStroke, Parameter::PitchOffset];
+/// let mut spec = TrimSpec::new(free, target);
+/// spec.integrator = IntegratorOptions::adaptive(1e-8, 1e-10); // quick, for the example
+/// spec.tolerance = 1e-6;
+/// let y0 = PrescribedThorax::state(&Vec3::zeros(), &target);
+/// // (63): K = 0, M = N = 6.
+/// let t = trim::<_, 0, 6, 6, { 6 + 36 + 6 * NP }>(&plant, &y0, &Params::zeros(), &spec)?;
+/// // Flown again with a tighter integrator, the trimmed wingbeat ends at the velocity it
+/// // starts with, and its mean velocity is the target.
+/// let end = flow(&plant, &t.start, &t.params, &IntegratorOptions::adaptive(1e-11, 1e-13))?;
+/// let dv = (end.vector.fixed_rows::<3>(3) - t.start.vector.fixed_rows::<3>(3)).norm();
+/// assert!(dv < 1e-4 && (t.mean_velocity - target).norm() < 1e-4, "{dv}");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
 /// # Errors
 /// An invalid spec or [`Cost::Power`] (which needs the quadrature size of
 /// [`trim_with_cost`]), failing integrations, or no convergence within the iteration

@@ -178,6 +178,29 @@ pub fn design(trimmed: &Trimmed, controller: Controller) -> Result<(Law<1, 9>, V
 /// ([`DIVERGED_VELOCITY_MPS`], [`DIVERGED_ATTITUDE_DEG`], a failing integration) stops
 /// there and is reported, not an error.
 ///
+/// ```
+/// use danaus::control::{ControllerKind, FlyRequest, TrimRequest, fly_trimmed, trim_scenario};
+/// use danaus::control_core::WindSensing;
+/// use danaus::{ModelKind, Scenario};
+///
+/// let resolved = Scenario::monarch_default().resolve()?;
+/// let trimmed = trim_scenario(&resolved, &TrimRequest::forward(ModelKind::PrescribedWings))?;
+/// let request = FlyRequest {
+///     controller: ControllerKind::Lqr,
+///     wingbeats: 3,
+///     perturbation: "vx=0.05".parse()?,
+///     gust: None,
+///     sensing: WindSensing::Ground,
+///     success_velocity_mps: 1e-4,
+///     samples_per_wingbeat: 0,
+/// };
+/// let flight = fly_trimmed(&resolved, &trimmed, &request, &mut |_| {}, &mut |_| {})?;
+/// // The law shrinks the 0.05 m/s start error wingbeat by wingbeat.
+/// let e: Vec<f64> = flight.records.iter().map(|r| r.log.velocity_error).collect();
+/// assert!(e[2] < e[1] && e[1] < e[0], "{e:?}");
+/// # Ok::<(), danaus::Error>(())
+/// ```
+///
 /// # Errors
 /// A trim of (63), the design's errors, a body that cannot be built in the wind, a
 /// sample that cannot be evaluated.
