@@ -100,3 +100,34 @@ pub fn assert_balances_weight(name: &str, force: &Vec3, weight: f64, quadrature:
         "{name}: {force:?}"
     );
 }
+
+/// A trim checked independently of the residual its iteration stopped on: the trimmed
+/// wingbeat flown again with an integrator a hundred times tighter than the trim's ends
+/// where it starts (everything but the position) and moves at the commanded mean
+/// velocity. Bound: the trim's tolerance plus the trim integrator's own error over one
+/// wingbeat, a few hundred `rtol` at most (`docs/control.md`, the staged integrator), so
+/// `1e3 rtol`.
+pub fn assert_reflown_periodic<P: danaus_control::Plant<K, M>, const K: usize, const M: usize>(
+    name: &str,
+    plant: &P,
+    t: &danaus_control::Trim<K, M>,
+    spec: &TrimSpec,
+) {
+    let tight =
+        IntegratorOptions::adaptive(spec.integrator.rtol / 100.0, spec.integrator.atol / 100.0);
+    let end = danaus_control::flow(plant, &t.start, &t.params, &tight).unwrap();
+    let d = danaus_control::sensitivity::difference(&t.start, &end);
+    let periodic = d.rows(3, d.len() - 3).norm();
+    let period = plant.period(&t.params);
+    let x = |y: &State<K, M>| Vec3::new(y.vector[0], y.vector[1], y.vector[2]);
+    let mean = (x(&end) - x(&t.start)) / period;
+    let bound = spec.tolerance + 1e3 * spec.integrator.rtol;
+    eprintln!(
+        "{name}: reflown periodicity {periodic:.2e}, mean velocity {mean:?}, bound {bound:.1e}"
+    );
+    assert!(periodic < bound, "{name}: periodicity {periodic:.3e}");
+    assert!(
+        (mean - spec.velocity).norm() < bound,
+        "{name}: mean velocity {mean:?}"
+    );
+}

@@ -2,9 +2,9 @@
 //! vanishes), no more power than the minimum-change trim of the same spec, and a local
 //! minimum along the constraint manifold (perturbed feasible trims need more power).
 
-use danaus_control::sensitivity::{difference, power_augmented_len};
+use danaus_control::sensitivity::power_augmented_len;
 use danaus_control::{
-    Cost, NP, Parameter, Params, PrescribedThorax, Trim, TrimSpec, flow, trim_with_cost,
+    Cost, NP, Parameter, Params, PrescribedThorax, Trim, TrimSpec, trim_with_cost,
 };
 
 use super::fixture::{RECORDED, START_VELOCITY, forward_free, monarch, thorax_start};
@@ -58,11 +58,8 @@ fn minimum_power_trim_of_the_prescribed_thorax_model_is_a_constrained_local_mini
         power.wall_time_s,
         power.params.as_slice()
     );
-    // Feasible: a whole wingbeat of the plain integrator returns to the start.
-    assert!(power.residual < spec.tolerance);
-    let end = flow(&plant, &power.start, &power.params, &spec.integrator).unwrap();
-    assert!(difference(&power.start, &end).rows(3, 3).norm() < spec.tolerance);
-    assert!((power.mean_velocity - RECORDED).norm() < spec.tolerance);
+    // Feasible: a whole wingbeat flown again returns to the start.
+    super::fixture::assert_reflown_periodic("power trim", &plant, &power, &spec);
     // First-order optimal, and no worse than the minimum-change trim.
     assert!(op.projected_gradient <= spec.kkt_tolerance);
     assert!(op.mean_power <= oc.mean_power);

@@ -1,15 +1,14 @@
 //! Trim of (63) and (62).
 
-use danaus_control::sensitivity::difference;
 use danaus_control::{
-    NP, Parameter, Params, PrescribedThorax, PrescribedWings, TrimSpec, flow, trim, wingbeat_mean,
+    NP, Parameter, Params, PrescribedThorax, PrescribedWings, TrimSpec, trim, wingbeat_mean,
 };
 use danaus_dynamics::Multibody;
 use danaus_lie::Vec3;
 
 use super::fixture::{
-    RECORDED, START_VELOCITY, assert_balances_weight, for_wings, forward_free, hover_bounds,
-    monarch, thorax_start, wings_start,
+    RECORDED, START_VELOCITY, assert_balances_weight, assert_reflown_periodic, for_wings,
+    forward_free, hover_bounds, monarch, thorax_start, wings_start,
 };
 
 #[test]
@@ -28,11 +27,7 @@ fn forward_flight_trim_of_the_prescribed_thorax_model() {
         t.params.as_slice(),
         t.mean_velocity
     );
-    assert!(t.residual < spec.tolerance);
-    let end = flow(&plant, &t.start, &t.params, &spec.integrator).unwrap();
-    let d = difference(&t.start, &end);
-    assert!(d.rows(3, 3).norm() < spec.tolerance);
-    assert!((t.mean_velocity - v).norm() < spec.tolerance);
+    assert_reflown_periodic("63 fwd", &plant, &t, &spec);
     check_weight_balance(&body, &plant, &t, &spec);
 }
 
@@ -52,7 +47,7 @@ fn forward_trim_of_the_prescribed_wings_model() {
         t.params.as_slice(),
         t.mean_velocity
     );
-    assert!(t.residual < spec.tolerance);
+    assert_reflown_periodic("62 fwd", &plant, &t, &spec);
 }
 
 /// Hover of a Berman-Wang kinematics with (63): over a periodic wingbeat with zero mean
@@ -100,8 +95,7 @@ fn berman_wang_hover_trim_balances_the_weight() {
         t.wall_time_s,
         t.params.as_slice()
     );
-    assert!(t.residual < spec.tolerance);
-    assert!(t.mean_velocity.norm() < spec.tolerance);
+    assert_reflown_periodic("hover", &plant, &t, &spec);
     check_weight_balance(&body, &plant, &t, &spec);
 }
 
@@ -127,8 +121,7 @@ fn hover_trim_of_the_prescribed_wings_model() {
         t.wall_time_s,
         t.params.as_slice()
     );
-    assert!(t.residual < spec.tolerance);
-    assert!(t.mean_velocity.norm() < spec.tolerance);
+    assert_reflown_periodic("hover", &plant, &t, &spec);
 }
 
 /// Over a periodic wingbeat the total linear momentum returns to its start, so the mean
