@@ -89,7 +89,7 @@ pub fn fly_seconds(
         perturbation: crate::fly::perturbation_arg(None)?,
         gust: None,
         wind_sensing: "ground",
-        success_velocity: 1e-4,
+        success_velocity: danaus::control::FlyRequest::DEFAULT_SUCCESS_VELOCITY_MPS,
     };
     let samples = trim.resolved.scenario.output.samples_per_wingbeat as usize;
     let request = crate::fly::fly_request(&options, samples)?;

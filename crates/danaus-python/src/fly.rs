@@ -84,21 +84,8 @@ pub fn fly_request(options: &FlyOptions<'_>, samples: usize) -> PyResult<FlyRequ
         .map_err(|e| PyValueError::new_err(format!("controller: {e}")))?;
     let sensing = parse_wind_sensing(options.wind_sensing)
         .map_err(|e| PyValueError::new_err(format!("wind_sensing: {e}")))?;
-    // The command line's limits (`--wingbeats`, `--success-velocity`).
-    if !(1..=100_000).contains(&options.wingbeats) {
-        return Err(PyValueError::new_err(format!(
-            "wingbeats: {} is not in [1, 100000]",
-            options.wingbeats
-        )));
-    }
-    if !(options.success_velocity.is_finite() && options.success_velocity > 0.0) {
-        return Err(PyValueError::new_err(format!(
-            "success_velocity: {} is not a finite number > 0",
-            options.success_velocity
-        )));
-    }
     let gust = options.gust.map(|g| g.parse::<Gust>()).transpose().py()?;
-    Ok(FlyRequest {
+    let request = FlyRequest {
         controller,
         wingbeats: options.wingbeats,
         perturbation: options.perturbation,
@@ -106,7 +93,12 @@ pub fn fly_request(options: &FlyOptions<'_>, samples: usize) -> PyResult<FlyRequ
         sensing,
         success_velocity_mps: options.success_velocity,
         samples_per_wingbeat: samples,
-    })
+    };
+    // The command line's limits, from the request itself.
+    request
+        .validate()
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(request)
 }
 
 /// A flown closed loop: the per-wingbeat log (`wingbeats.csv`'s columns), the trajectory
@@ -332,8 +324,9 @@ impl PyFlight {
 /// `trim`), and the scenario's errors.
 #[pyfunction]
 #[pyo3(signature = (
-    scenario = None, *, trim = None, controller = "lqr", wingbeats = 200, perturb = None,
-    gust = None, wind_sensing = "ground", success_velocity = 1e-4,
+    scenario = None, *, trim = None, controller = "lqr",
+    wingbeats = FlyRequest::DEFAULT_WINGBEATS, perturb = None, gust = None,
+    wind_sensing = "ground", success_velocity = FlyRequest::DEFAULT_SUCCESS_VELOCITY_MPS,
     samples_per_wingbeat = None, model = "thorax", target = "forward", velocity = None,
     free = None, cost = "change"
 ))]

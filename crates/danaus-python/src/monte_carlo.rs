@@ -91,8 +91,10 @@ impl PyMonteCarloRun {
     /// `InvalidInputError` (a perturbation or gust the facade rejects).
     #[new]
     #[pyo3(signature = (
-        trim, runs, *, controller = "lqr", wingbeats = 200, perturb = None, gust = None,
-        wind_sensing = "ground", success_velocity = 1e-4
+        trim, runs, *, controller = "lqr",
+        wingbeats = danaus::control::FlyRequest::DEFAULT_WINGBEATS, perturb = None,
+        gust = None, wind_sensing = "ground",
+        success_velocity = danaus::control::FlyRequest::DEFAULT_SUCCESS_VELOCITY_MPS
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(

@@ -144,7 +144,7 @@ pub struct FlyArgs {
     #[arg(long, default_value = "lqr", value_parser = crate::control::design::parse_controller)]
     pub controller: crate::control::ControllerKind,
     /// Wingbeats to fly.
-    #[arg(long, default_value_t = 200, value_parser = parse_count)]
+    #[arg(long, default_value_t = crate::control::FlyRequest::DEFAULT_WINGBEATS, value_parser = parse_count)]
     pub wingbeats: usize,
     /// The start perturbation from the trim, KEY=VALUE,...: vx, vy, vz (m/s, F_I),
     /// p, q, r (deg/s, body rates), roll, pitch, yaw (deg, R = R* exp(eta) about the
@@ -159,7 +159,7 @@ pub struct FlyArgs {
     #[arg(long, default_value = "ground", value_parser = crate::control::fly::parse_wind_sensing)]
     pub wind_sensing: danaus_control::WindSensing,
     /// Success: RMS velocity error over the last ten wingbeats below this (m/s).
-    #[arg(long, default_value_t = 1e-4, value_parser = parse_positive)]
+    #[arg(long, default_value_t = crate::control::FlyRequest::DEFAULT_SUCCESS_VELOCITY_MPS, value_parser = parse_positive)]
     pub success_velocity: f64,
     /// How the parameters change at each wingbeat start: `jump` (at once, the default)
     /// or `blend` (a quintic blend over the scenario's [control.update] fraction of the

@@ -55,23 +55,78 @@ pub fn parse_wind_sensing(s: &str) -> Result<WindSensing> {
     }
 }
 
-/// A closed-loop flight as the command line asks for it.
+/// A closed-loop flight as the command line and Python ask for it. [`Default`] holds
+/// every field's default, which `danaus fly` and `danaus.fly()` read; [`Self::validate`]
+/// holds the limits both check.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlyRequest {
-    /// The feedback.
+    /// The feedback. Default [`Controller::Lqr`].
     pub controller: Controller,
-    /// Wingbeats to fly.
+    /// Wingbeats to fly, in `1..=`[`Self::MAX_WINGBEATS`]. Default
+    /// [`Self::DEFAULT_WINGBEATS`].
     pub wingbeats: usize,
-    /// The start: the trimmed wingbeat start perturbed by this.
+    /// The start: the trimmed wingbeat start perturbed by this. Default
+    /// [`DEFAULT_PERTURBATION`](crate::control::perturb::DEFAULT_PERTURBATION).
     pub perturbation: Perturbation,
-    /// A gust on top of the scenario's `[dynamics] wind`.
+    /// A gust on top of the scenario's `[dynamics] wind`. Default none.
     pub gust: Option<Gust>,
-    /// What the law measures of the air.
+    /// What the law measures of the air. Default [`WindSensing::Ground`].
     pub sensing: WindSensing,
-    /// Success: the RMS velocity error over the last ten wingbeats below this (m/s).
+    /// Success: the RMS velocity error over the last ten wingbeats below this (m/s),
+    /// finite and positive. Default [`Self::DEFAULT_SUCCESS_VELOCITY_MPS`].
     pub success_velocity_mps: f64,
-    /// Samples per wingbeat handed to the sample callback (0: none).
+    /// Samples per wingbeat handed to the sample callback (0: none). Default 0 (the
+    /// command line and Python take the scenario's `[output] samples_per_wingbeat`).
     pub samples_per_wingbeat: usize,
+}
+
+impl FlyRequest {
+    /// The default flight length: 200 wingbeats, long enough for the slowest closed-loop
+    /// mode of the Monarch's LQR to decay below the success threshold.
+    pub const DEFAULT_WINGBEATS: usize = 200;
+    /// The longest flight accepted (beyond it a typo: 100 000 wingbeats are over two
+    /// hours of the Monarch's flight).
+    pub const MAX_WINGBEATS: usize = 100_000;
+    /// The default success threshold on the RMS velocity error (m/s).
+    pub const DEFAULT_SUCCESS_VELOCITY_MPS: f64 = 1e-4;
+
+    /// Checks the limits of the fields the types do not hold.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming the field: `wingbeats` outside `1..=MAX_WINGBEATS`, a
+    /// `success_velocity_mps` that is not a finite number above zero.
+    pub fn validate(&self) -> Result<()> {
+        if !(1..=Self::MAX_WINGBEATS).contains(&self.wingbeats) {
+            return Err(Error::Invalid(format!(
+                "fly: wingbeats {} is not in [1, {}]",
+                self.wingbeats,
+                Self::MAX_WINGBEATS
+            )));
+        }
+        if !(self.success_velocity_mps.is_finite() && self.success_velocity_mps > 0.0) {
+            return Err(Error::Invalid(format!(
+                "fly: success_velocity {} is not a finite number > 0",
+                self.success_velocity_mps
+            )));
+        }
+        Ok(())
+    }
+}
+
+impl Default for FlyRequest {
+    fn default() -> Self {
+        Self {
+            controller: Controller::Lqr,
+            wingbeats: Self::DEFAULT_WINGBEATS,
+            perturbation: crate::control::perturb::DEFAULT_PERTURBATION
+                .parse()
+                .expect("the default perturbation parses"),
+            gust: None,
+            sensing: WindSensing::Ground,
+            success_velocity_mps: Self::DEFAULT_SUCCESS_VELOCITY_MPS,
+            samples_per_wingbeat: 0,
+        }
+    }
 }
 
 /// One wingbeat start of the flight.
@@ -179,20 +234,15 @@ pub fn design(trimmed: &Trimmed, controller: Controller) -> Result<(Law<1, 9>, V
 /// there and is reported, not an error.
 ///
 /// ```
-/// use danaus::control::{ControllerKind, FlyRequest, TrimRequest, fly_trimmed, trim_scenario};
-/// use danaus::control_core::WindSensing;
+/// use danaus::control::{FlyRequest, TrimRequest, fly_trimmed, trim_scenario};
 /// use danaus::{ModelKind, Scenario};
 ///
 /// let resolved = Scenario::monarch_default().resolve()?;
 /// let trimmed = trim_scenario(&resolved, &TrimRequest::forward(ModelKind::PrescribedWings))?;
 /// let request = FlyRequest {
-///     controller: ControllerKind::Lqr,
 ///     wingbeats: 3,
 ///     perturbation: "vx=0.05".parse()?,
-///     gust: None,
-///     sensing: WindSensing::Ground,
-///     success_velocity_mps: 1e-4,
-///     samples_per_wingbeat: 0,
+///     ..FlyRequest::default()
 /// };
 /// let flight = fly_trimmed(&resolved, &trimmed, &request, &mut |_| {}, &mut |_| {})?;
 /// // The law shrinks the 0.05 m/s start error wingbeat by wingbeat.
@@ -202,8 +252,8 @@ pub fn design(trimmed: &Trimmed, controller: Controller) -> Result<(Law<1, 9>, V
 /// ```
 ///
 /// # Errors
-/// A trim of (63), the design's errors, a body that cannot be built in the wind, a
-/// sample that cannot be evaluated.
+/// A request that fails [`FlyRequest::validate`], a trim of (63), the design's errors, a
+/// body that cannot be built in the wind, a sample that cannot be evaluated.
 pub fn fly_trimmed(
     resolved: &Resolved,
     trimmed: &Trimmed,
@@ -237,6 +287,7 @@ pub fn fly_trimmed_with(
     on_sample: &mut dyn FnMut(&Sample),
     progress: &mut dyn FnMut(f64),
 ) -> Result<Flight> {
+    request.validate()?;
     match &trimmed.state {
         TrimmedState::Thorax(t) => fly_at::<1, 9, N62, MA62>(
             resolved,

@@ -246,3 +246,64 @@ fn abdomen_study_model_offers_only_what_it_runs() {
     let help = ok(&danaus().args(["abdomen-study", "--help"]).output().unwrap());
     assert!(help.contains("not studied"), "{help}");
 }
+
+/// The defaults of `danaus fly` are `FlyRequest::default()`'s, read from one place, and
+/// the request's own limits refuse what the command line refuses.
+#[test]
+fn fly_defaults_and_limits_live_on_the_request() {
+    use danaus::control::FlyRequest;
+    let f = match Cli::try_parse_from(["danaus", "fly"]).unwrap().command {
+        Sub::Fly(f) => f,
+        c => panic!("{c:?}"),
+    };
+    let d = FlyRequest::default();
+    assert_eq!(f.controller, d.controller);
+    assert_eq!(f.wingbeats, d.wingbeats);
+    assert_eq!(f.perturb, d.perturbation);
+    assert_eq!(f.gust, d.gust);
+    assert_eq!(f.wind_sensing, d.sensing);
+    assert_eq!(f.success_velocity, d.success_velocity_mps);
+    d.validate().unwrap();
+    for (bad, key) in [
+        (
+            FlyRequest {
+                wingbeats: 0,
+                ..d.clone()
+            },
+            "wingbeats",
+        ),
+        (
+            FlyRequest {
+                wingbeats: FlyRequest::MAX_WINGBEATS + 1,
+                ..d.clone()
+            },
+            "wingbeats",
+        ),
+        (
+            FlyRequest {
+                success_velocity_mps: f64::NAN,
+                ..d.clone()
+            },
+            "success_velocity",
+        ),
+        (
+            FlyRequest {
+                success_velocity_mps: 0.0,
+                ..d.clone()
+            },
+            "success_velocity",
+        ),
+    ] {
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains(key), "{e}");
+        // The command line refuses the same values before any request is built.
+        let arg = match key {
+            "wingbeats" => format!("--wingbeats={}", bad.wingbeats),
+            _ => format!("--success-velocity={}", bad.success_velocity_mps),
+        };
+        assert!(
+            Cli::try_parse_from(["danaus", "fly", arg.as_str()]).is_err(),
+            "{arg}"
+        );
+    }
+}
