@@ -32,8 +32,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::{ControlError, Result};
 use crate::lqr::{linearise, lqr};
 use crate::params::{Modulated, NP, Parameter, Params, pitch_motion};
-use crate::plant::{FreeModel, Plant, PrescribedWings};
+use crate::plant::{Plant, PrescribedWings};
 use crate::trim::{TrimSpec, trim};
+use danaus_dynamics::ModelKind;
 
 /// The gains and actuator of the abdomen-on-thorax pitch feedback (module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -186,8 +187,8 @@ impl Plant<1, 11> for AbdomenFeedbackWings<'_> {
         self.body
     }
 
-    fn model(&self) -> FreeModel {
-        FreeModel::PrescribedWings
+    fn model(&self) -> ModelKind {
+        ModelKind::PrescribedWings
     }
 }
 

@@ -7,7 +7,7 @@
 //! right-hand side ([`plant`], [`sensitivity`], `danaus_dynamics::variational`).
 //!
 //! - [`params`]: [`Parameter`], [`Params`], [`Bounds`], [`Modulated`] (the kinematics at `p`).
-//! - [`plant`]: [`FreeModel`] and the parameterised right-hand sides of (62) and (63)
+//! - [`plant`]: the [`Plant`] trait and the parameterised right-hand sides of (62) and (63)
 //!   on a borrowed [`danaus_dynamics::Multibody`]; [`FullPlant`], the full model (57)
 //!   with the joints under computed torques ([`ComputedTorque`], gains [`JointGains`]).
 //! - [`sensitivity`]: `dP/dx` and `dP/dp` by variational equations.
@@ -90,8 +90,8 @@ pub use flight::{
 pub use flight::{FlightObserver, FlightSample, Flown, PlantOn, fly_plant};
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
-pub use plant::{FreeModel, Plant, PrescribedThorax, PrescribedWings};
 pub use plant::{FullPlant, JointMeans};
+pub use plant::{Plant, PrescribedThorax, PrescribedWings};
 pub use sensitivity::{
     PowerSensitivity, aerodynamic_power, power_augmented_len, power_sensitivities,
 };

@@ -7,41 +7,17 @@
 
 use danaus_dynamics::integrate::{LieOde, RhsError, State, Tangent};
 use danaus_dynamics::{
-    DynamicsError, Evaluation, Model, Multibody, PrescribedThoraxModel, PrescribedWingsModel,
+    DynamicsError, Evaluation, Model, ModelKind, Multibody, PrescribedThoraxModel,
+    PrescribedWingsModel,
 };
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Mat3, Vec3};
-use serde::{Deserialize, Serialize};
 
 use crate::params::{Modulated, Params};
 
 pub mod full;
 
 pub use full::{FullModelAt, FullPlant, JointMeans};
-
-/// Which free model the controller flies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FreeModel {
-    /// Eq. (63): wings, abdomen and thorax attitude prescribed, the position free.
-    PrescribedThorax,
-    /// Eq. (62): wings and abdomen prescribed, thorax position and attitude free.
-    PrescribedWings,
-    /// Eq. (57): thorax, wings and abdomen free, the joints under computed torques
-    /// tracking the kinematics ([`FullPlant`]).
-    Full,
-}
-
-impl FreeModel {
-    /// The paper's equation number, e.g. `(62)`.
-    pub fn equation(self) -> &'static str {
-        match self {
-            FreeModel::PrescribedThorax => "(63)",
-            FreeModel::PrescribedWings => "(62)",
-            FreeModel::Full => "(57)",
-        }
-    }
-}
 
 /// A free model whose right-hand side depends on the state and on the parameters.
 /// The state's vector part starts with the position `x` (components 0..3), on which
@@ -66,7 +42,7 @@ pub trait Plant<const K: usize, const M: usize>: Sync {
     fn multibody(&self) -> &Multibody;
 
     /// Which model this is.
-    fn model(&self) -> FreeModel;
+    fn model(&self) -> ModelKind;
 
     /// The wingbeat period at `p`.
     fn period(&self, p: &Params) -> f64 {
@@ -133,8 +109,8 @@ impl Plant<1, 9> for PrescribedWings<'_> {
         self.body
     }
 
-    fn model(&self) -> FreeModel {
-        FreeModel::PrescribedWings
+    fn model(&self) -> ModelKind {
+        ModelKind::PrescribedWings
     }
 }
 
@@ -187,8 +163,8 @@ impl Plant<0, 6> for PrescribedThorax<'_> {
         self.body
     }
 
-    fn model(&self) -> FreeModel {
-        FreeModel::PrescribedThorax
+    fn model(&self) -> ModelKind {
+        ModelKind::PrescribedThorax
     }
 }
 

@@ -28,7 +28,8 @@ use serde::Serialize;
 
 use crate::error::ControlError;
 use crate::params::{Modulated, Params};
-use crate::plant::{AtParams, FreeModel, Plant};
+use crate::plant::{AtParams, Plant};
+use danaus_dynamics::ModelKind;
 
 /// Model (57) on a borrowed body with the joints under [`ComputedTorque`] of the
 /// kinematics at `p`: state `(R, Q_R, Q_L, Q_A; x, x_dot, Omega, Omega_R, Omega_L,
@@ -208,8 +209,8 @@ impl Plant<4, 18> for FullPlant<'_> {
         self.body
     }
 
-    fn model(&self) -> FreeModel {
-        FreeModel::Full
+    fn model(&self) -> ModelKind {
+        ModelKind::Full
     }
 }
 
