@@ -101,8 +101,8 @@ pub use study::{
     AbdomenCase, AbdomenStudy, WingbeatMean, closed_loop_abdomen_study, wingbeat_mean,
 };
 pub use trim::{
-    Cost, KKT_TOLERANCE, Optimality, trim_full, trim_prescribed_thorax, trim_prescribed_wings,
-    trim_with_cost,
+    AnyTrim, Cost, KKT_TOLERANCE, Optimality, trim_full, trim_prescribed_thorax,
+    trim_prescribed_wings, trim_with_cost,
 };
 pub use trim::{Trim, TrimReport, TrimSpec, trim};
 pub use update::{

@@ -39,7 +39,7 @@ use crate::plant::Plant;
 use crate::sensitivity::{RHS_STEP, Sensitivity, Variational, power_sensitivities, sensitivities};
 
 pub use change::{LOOSEST_STAGE_RTOL, MAX_STEP_FRACTION};
-pub use models::{trim_full, trim_prescribed_thorax, trim_prescribed_wings};
+pub use models::{AnyTrim, trim_full, trim_prescribed_thorax, trim_prescribed_wings};
 pub use power::{AT_BOUND, Optimality, Projection, project_gradient};
 
 use change::{assemble, restore};

@@ -84,3 +84,81 @@ pub fn trim_full(
     full.wall_time_s += thorax.wall_time_s;
     Ok(full)
 }
+
+/// A converged trim of any of the three free models, each at its own state size: what a
+/// caller that chooses the model at run time holds ([`Self::model`] says which).
+#[derive(Debug, Clone)]
+pub enum AnyTrim {
+    /// (63): state `(x, x_dot)`.
+    Position(Box<Trim<0, 6>>),
+    /// (62): state `(R; x, x_dot, Omega)`.
+    Thorax(Box<Trim<1, 9>>),
+    /// (57) with computed torques ([`FullPlant`]): state `(R, Q_R, Q_L, Q_A; x, x_dot,
+    /// Omega, Omega_R, Omega_L, Omega_A)`.
+    Full(Box<Trim<4, 18>>),
+}
+
+impl AnyTrim {
+    /// The model trimmed.
+    pub fn model(&self) -> danaus_dynamics::ModelKind {
+        use danaus_dynamics::ModelKind;
+        match self {
+            AnyTrim::Position(_) => ModelKind::PrescribedThorax,
+            AnyTrim::Thorax(_) => ModelKind::PrescribedWings,
+            AnyTrim::Full(_) => ModelKind::Full,
+        }
+    }
+
+    /// The trimmed parameters `p*`.
+    pub fn params(&self) -> &Params {
+        match self {
+            AnyTrim::Position(t) => &t.params,
+            AnyTrim::Thorax(t) => &t.params,
+            AnyTrim::Full(t) => &t.params,
+        }
+    }
+
+    /// The thorax's start velocity `x_dot(0)` (F_I, m/s).
+    pub fn start_velocity(&self) -> danaus_lie::Vec3 {
+        let v = |y: &[f64]| danaus_lie::Vec3::new(y[3], y[4], y[5]);
+        match self {
+            AnyTrim::Position(t) => v(t.start.vector.as_slice()),
+            AnyTrim::Thorax(t) => v(t.start.vector.as_slice()),
+            AnyTrim::Full(t) => v(t.start.vector.as_slice()),
+        }
+    }
+
+    /// The moduli of the open-loop multipliers: the eigenvalues of the linearised
+    /// wingbeat map on every parameter ([`crate::linearise`]), by decreasing modulus.
+    ///
+    /// # Errors
+    /// The eigenvalue solver's failure.
+    pub fn open_loop_moduli(&self) -> Result<Vec<f64>> {
+        fn moduli<const K: usize, const M: usize>(t: &Trim<K, M>) -> Result<Vec<f64>> {
+            let lin = crate::lqr::linearise(&t.sensitivity, &crate::params::Parameter::ALL)?;
+            Ok(lin
+                .open_loop_multipliers
+                .iter()
+                .map(|m| m.modulus())
+                .collect())
+        }
+        match self {
+            AnyTrim::Position(t) => moduli(t),
+            AnyTrim::Thorax(t) => moduli(t),
+            AnyTrim::Full(t) => moduli(t),
+        }
+    }
+
+    /// The trim's report ([`Trim::report`]) with its open-loop moduli.
+    ///
+    /// # Errors
+    /// As [`Self::open_loop_moduli`].
+    pub fn report(&self) -> Result<crate::trim::TrimReport> {
+        let moduli = self.open_loop_moduli()?;
+        Ok(match self {
+            AnyTrim::Position(t) => t.report(moduli),
+            AnyTrim::Thorax(t) => t.report(moduli),
+            AnyTrim::Full(t) => t.report(moduli),
+        })
+    }
+}

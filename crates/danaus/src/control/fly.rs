@@ -28,10 +28,11 @@ use crate::control::perturb::{Gust, Perturbation};
 use crate::control::smooth::{
     EstimationRecord, EstimationReport, FlyControl, MA57, MA62, N57, N62, estimation_report,
 };
-use crate::control::trim::{Trimmed, TrimmedState};
+use crate::control::trim::Trimmed;
 use crate::error::{Error, Result};
 use crate::resolve::Resolved;
 use crate::simulate::{Sample, euler_321, sample_of, wing_angles};
+use danaus_control::AnyTrim;
 
 /// A flight whose wingbeat-start velocity error exceeds this (m/s, several times the
 /// flight speed) or whose attitude error exceeds [`DIVERGED_ATTITUDE_DEG`] has diverged
@@ -217,11 +218,11 @@ fn position_trim_error() -> Error {
 /// A trim of (63) or (57); danaus-control's linearisation and Riccati errors.
 pub fn design(trimmed: &Trimmed, controller: Controller) -> Result<(Law<1, 9>, Vec<f64>)> {
     match &trimmed.state {
-        TrimmedState::Thorax(t) => design_at(t, &trimmed.spec.bounds, controller),
-        TrimmedState::Full(_) => Err(Error::Invalid(
+        AnyTrim::Thorax(t) => design_at(t, &trimmed.spec.bounds, controller),
+        AnyTrim::Full(_) => Err(Error::Invalid(
             "fly: design of a (62) law asked of a (57) trim (use design_at)".into(),
         )),
-        TrimmedState::Position(_) => Err(position_trim_error()),
+        AnyTrim::Position(_) => Err(position_trim_error()),
     }
 }
 
@@ -289,7 +290,7 @@ pub fn fly_trimmed_with(
 ) -> Result<Flight> {
     request.validate()?;
     match &trimmed.state {
-        TrimmedState::Thorax(t) => fly_at::<1, 9, N62, MA62>(
+        AnyTrim::Thorax(t) => fly_at::<1, 9, N62, MA62>(
             resolved,
             t,
             trimmed,
@@ -299,7 +300,7 @@ pub fn fly_trimmed_with(
             on_sample,
             progress,
         ),
-        TrimmedState::Full(t) => fly_at::<4, 18, N57, MA57>(
+        AnyTrim::Full(t) => fly_at::<4, 18, N57, MA57>(
             resolved,
             t,
             trimmed,
@@ -309,7 +310,7 @@ pub fn fly_trimmed_with(
             on_sample,
             progress,
         ),
-        TrimmedState::Position(_) => Err(position_trim_error()),
+        AnyTrim::Position(_) => Err(position_trim_error()),
     }
 }
 

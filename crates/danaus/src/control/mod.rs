@@ -35,7 +35,5 @@ pub use monte_carlo::{
 };
 pub use perturb::{Gust, Perturbation};
 pub use smooth::{EstimationRecord, EstimationReport, FlyControl, estimation_csv};
-pub use trim::{
-    Cost, RECORDED_FORWARD_VELOCITY, Target, TrimRequest, Trimmed, TrimmedState, trim_scenario,
-};
+pub use trim::{Cost, RECORDED_FORWARD_VELOCITY, Target, TrimRequest, Trimmed, trim_scenario};
 pub use trim::{JOINT_MEAN_SAMPLES, TrimmedReport};

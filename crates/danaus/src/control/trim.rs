@@ -5,9 +5,8 @@
 
 pub use danaus_control::Cost;
 use danaus_control::{
-    Bounds, FullPlant, JointMeans, Parameter, Params, PrescribedThorax, PrescribedWings, Trim,
-    TrimReport, TrimSpec, apply, linearise, trim_full, trim_prescribed_thorax,
-    trim_prescribed_wings,
+    AnyTrim, Bounds, FullPlant, JointMeans, Parameter, Params, PrescribedThorax, PrescribedWings,
+    TrimReport, TrimSpec, apply, trim_full, trim_prescribed_thorax, trim_prescribed_wings,
 };
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_dynamics::{InitialCondition, ModelKind};
@@ -137,18 +136,6 @@ fn hover_bounds() -> Bounds {
     b
 }
 
-/// The converged trim of one of the two free models.
-#[derive(Debug, Clone)]
-pub enum TrimmedState {
-    /// (63): state `(x, x_dot)`.
-    Position(Box<Trim<0, 6>>),
-    /// (62): state `(R; x, x_dot, Omega)`.
-    Thorax(Box<Trim<1, 9>>),
-    /// (57) with computed torques ([`danaus_control::FullPlant`]): state `(R, Q_R, Q_L,
-    /// Q_A; x, x_dot, Omega, Omega_R, Omega_L, Omega_A)`.
-    Full(Box<Trim<4, 18>>),
-}
-
 /// `trim.json`: danaus-control's [`TrimReport`] and, for (57), the means of the joint
 /// torques and powers over the trimmed wingbeat. Dereferences to the [`TrimReport`].
 #[derive(Debug, Clone, serde::Serialize)]
@@ -180,7 +167,7 @@ pub struct Trimmed {
     /// The model trimmed.
     pub model: ModelKind,
     /// The trim (start state, parameters, sensitivities).
-    pub state: TrimmedState,
+    pub state: AnyTrim,
     /// The spec it was trimmed for.
     pub spec: TrimSpec,
     /// `trim.json`.
@@ -193,11 +180,7 @@ pub struct Trimmed {
 impl Trimmed {
     /// The trimmed parameters `p*`.
     pub fn params(&self) -> &Params {
-        match &self.state {
-            TrimmedState::Position(t) => &t.params,
-            TrimmedState::Thorax(t) => &t.params,
-            TrimmedState::Full(t) => &t.params,
-        }
+        self.state.params()
     }
 
     /// The scenario that flies the trim open loop for one wingbeat from the trimmed start
@@ -236,15 +219,15 @@ impl Trimmed {
         s.abdomen = None;
         s.model = self.model;
         s.initial = match &self.state {
-            TrimmedState::Position(t) => InitialCondition {
+            AnyTrim::Position(t) => InitialCondition {
                 time: 0.0,
                 position: [0.0; 3],
                 velocity: [t.start.vector[3], t.start.vector[4], t.start.vector[5]],
                 thorax_pitch: None,
                 angular_velocity: None,
             },
-            TrimmedState::Full(t) => thorax_initial(&FullPlant::thorax(&t.start)),
-            TrimmedState::Thorax(t) => thorax_initial(&t.start),
+            AnyTrim::Full(t) => thorax_initial(&FullPlant::thorax(&t.start)),
+            AnyTrim::Thorax(t) => thorax_initial(&t.start),
         };
         s.duration = Duration::Wingbeats(1.0);
         s.integrator = self.spec.integrator;
@@ -297,38 +280,38 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
         time: 0.0,
         ..resolved.scenario.initial.clone()
     };
-    let (state, moduli) = match request.model {
+    let state = match request.model {
         ModelKind::PrescribedThorax => {
             let plant = PrescribedThorax::new(&body, k);
             let y0 = initial.prescribed_thorax_state();
-            let t = trim_prescribed_thorax(&plant, &y0, &Params::zeros(), &spec)?;
-            let moduli = open_loop_moduli(&t.sensitivity)?;
-            (TrimmedState::Position(Box::new(t)), moduli)
+            AnyTrim::Position(Box::new(trim_prescribed_thorax(
+                &plant,
+                &y0,
+                &Params::zeros(),
+                &spec,
+            )?))
         }
         ModelKind::Full => {
             // (62) first, then (57) from its lift, the joints on the kinematics at the
             // trimmed p (danaus_control::trim_full).
             let plant = FullPlant::new(&body, k);
             let y0 = initial.prescribed_wings_state(k)?;
-            let t = trim_full(&plant, &y0, &Params::zeros(), &spec)?;
-            let moduli = open_loop_moduli(&t.sensitivity)?;
-            (TrimmedState::Full(Box::new(t)), moduli)
+            AnyTrim::Full(Box::new(trim_full(&plant, &y0, &Params::zeros(), &spec)?))
         }
         _ => {
             let plant = PrescribedWings::new(&body, k);
             let y0 = initial.prescribed_wings_state(k)?;
-            let t = trim_prescribed_wings(&plant, &y0, &Params::zeros(), &spec)?;
-            let moduli = open_loop_moduli(&t.sensitivity)?;
-            (TrimmedState::Thorax(Box::new(t)), moduli)
+            AnyTrim::Thorax(Box::new(trim_prescribed_wings(
+                &plant,
+                &y0,
+                &Params::zeros(),
+                &spec,
+            )?))
         }
     };
-    let report = match &state {
-        TrimmedState::Position(t) => t.report(moduli),
-        TrimmedState::Thorax(t) => t.report(moduli),
-        TrimmedState::Full(t) => t.report(moduli),
-    };
+    let report = state.report()?;
     let joints = match &state {
-        TrimmedState::Full(t) => Some(FullPlant::new(&body, k).joint_means(
+        AnyTrim::Full(t) => Some(FullPlant::new(&body, k).joint_means(
             &t.start,
             &t.params,
             &spec.integrator,
@@ -336,11 +319,7 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
         )?),
         _ => None,
     };
-    let params = *match &state {
-        TrimmedState::Position(t) => &t.params,
-        TrimmedState::Thorax(t) => &t.params,
-        TrimmedState::Full(t) => &t.params,
-    };
+    let params = *state.params();
     Ok(Trimmed {
         model: request.model,
         kinematics: apply(k, &params)?,
@@ -418,19 +397,6 @@ pub fn add_trim_files(run: &mut RunDir, trimmed: &Trimmed) -> Result<()> {
         "kinematics.toml",
         trimmed.kinematics.to_toml_string().as_bytes(),
     )
-}
-
-/// The moduli of the open-loop multipliers (the eigenvalues of `A`, which do not depend
-/// on the controls: all of them are passed).
-fn open_loop_moduli<const K: usize, const M: usize>(
-    s: &danaus_control::Sensitivity<K, M>,
-) -> Result<Vec<f64>> {
-    let lin = linearise(s, &Parameter::ALL)?;
-    Ok(lin
-        .open_loop_multipliers
-        .iter()
-        .map(|m| m.modulus())
-        .collect())
 }
 
 #[cfg(test)]
