@@ -8,7 +8,7 @@
 use danaus_analysis::floquet::{
     FloquetOptions, FloquetProblem, analyse, analyse_full_with, orbit_torques,
 };
-use danaus_analysis::torques::JointFeedback;
+use danaus_dynamics::JointGains;
 use danaus_dynamics::ModelKind;
 
 fn main() {
@@ -56,9 +56,9 @@ fn main() {
         let options = FloquetOptions {
             cross_check: true,
             convergence_wingbeats: 0,
-            joint_feedback: JointFeedback {
+            joint_feedback: JointGains {
                 frequency_hz: f,
-                ..JointFeedback::default()
+                ..JointGains::default()
             },
             ..FloquetOptions::default()
         };

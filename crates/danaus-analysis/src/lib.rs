@@ -10,7 +10,7 @@
 //!   convergence; [`floquet::analyse`] for models (62), (63) and the full model (57)
 //!   ([`floquet::analyse_full`]).
 //! - [`torques`]: the periodic (61) torques of a (62) orbit ([`torques::PeriodicTorques`])
-//!   and PD joint feedback ([`torques::JointFeedback`], [`torques::FeedbackTorques`]).
+//!   and PD joint feedback ([`danaus_dynamics::JointGains`], [`torques::FeedbackTorques`]).
 //! - [`abdomen`]: [`abdomen::study`], measured / fixed / opposite abdomen for (63) and (62).
 //! - [`identify`](mod@identify): [`identify::identify`], the parameters of model (63)
 //!   (coefficient scales, start state) that fit a recorded flight, by Levenberg-Marquardt

@@ -2,7 +2,7 @@
 //! recovered along a periodic orbit of model (62), tabulated over one period and
 //! interpolated periodically ([`PeriodicTorques`], a function of time only), and an optional
 //! proportional-derivative joint feedback about the prescribed kinematics
-//! ([`JointFeedback`], [`FeedbackTorques`]): the "muscle stiffness" that the orbit may need
+//! ([`JointGains`], [`FeedbackTorques`]): the "muscle stiffness" that the orbit may need
 //! to be stable.
 //!
 //! Driving [`danaus_dynamics::FullModel`] with the exact (61) torques from a state on the
@@ -209,22 +209,18 @@ impl JointTorques for PeriodicTorques {
     }
 }
 
-/// Proportional-derivative joint feedback ("muscle stiffness") about the prescribed joint
-/// kinematics, for the full model (57): the dynamics' [`JointGains`], the one gain type
-/// (and default) of every (57) joint driver. With `Q_i = Q_i* exp(e_i)` (the prescribed
-/// `Q_i*`, `Omega_i*` of eqs. 3-9) the torque on link `i` adds, in F_i,
-/// `u_i = -K_i e_i - C_i (Omega_i - exp(-e_i^) Omega_i*)`, i.e. `tau_i += Q_i u_i` in F_B
-/// (the generalised force of eq. 53 on link `i` is `Q_i^T tau_i`), with
-/// `K_i = w^2 J_i`, `C_i = 2 zeta w J_i` ([`JointGains::torque_gains`]), so that an
-/// isolated link on a fixed thorax would oscillate about its kinematics at `frequency_hz`
-/// with damping ratio `zeta` about every axis. The default is
-/// [`JointGains::DEFAULT_FREQUENCY_HZ`] (120 Hz) and zeta 0.7; [`JointGains::NONE`]
-/// (`frequency_hz = 0`) is no feedback.
-pub type JointFeedback = JointGains;
-
-/// Joint torques `base(t, g, xi)` plus [`JointFeedback`] about the prescribed joint motion
-/// `reference`: what drives the full model (57) in the Floquet analysis of
-/// [`danaus_dynamics::ModelKind::Full`]. Allocation-free.
+/// Joint torques `base(t, g, xi)` plus proportional-derivative joint feedback ("muscle
+/// stiffness") about the prescribed joint motion `reference`: what drives the full model
+/// (57) in the Floquet analysis of [`danaus_dynamics::ModelKind::Full`]. The gains are the
+/// dynamics' [`JointGains`], the one gain type (and default) of every (57) joint driver.
+/// With `Q_i = Q_i* exp(e_i)` (the prescribed `Q_i*`, `Omega_i*` of eqs. 3-9) the torque
+/// on link `i` adds, in F_i, `u_i = -K_i e_i - C_i (Omega_i - exp(-e_i^) Omega_i*)`, i.e.
+/// `tau_i += Q_i u_i` in F_B (the generalised force of eq. 53 on link `i` is
+/// `Q_i^T tau_i`), with `K_i = w^2 J_i`, `C_i = 2 zeta w J_i`
+/// ([`JointGains::torque_gains`]), so that an isolated link on a fixed thorax would
+/// oscillate about its kinematics at `frequency_hz` with damping ratio `zeta` about every
+/// axis. The default is [`JointGains::DEFAULT_FREQUENCY_HZ`] (120 Hz) and zeta 0.7;
+/// [`JointGains::NONE`] (`frequency_hz = 0`) is no feedback. Allocation-free.
 #[derive(Debug, Clone)]
 pub struct FeedbackTorques<T: JointTorques, P: JointMotion> {
     base: T,
@@ -235,7 +231,7 @@ pub struct FeedbackTorques<T: JointTorques, P: JointMotion> {
 
 impl<T: JointTorques, P: JointMotion> FeedbackTorques<T, P> {
     /// `base` plus the feedback of `feedback` (gains from `mass`) about `reference`.
-    pub fn new(base: T, reference: P, feedback: &JointFeedback, mass: &MassModel) -> Self {
+    pub fn new(base: T, reference: P, feedback: &JointGains, mass: &MassModel) -> Self {
         Self {
             base,
             reference,

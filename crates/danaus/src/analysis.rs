@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use danaus_analysis::abdomen::{self, AbdomenStudyInput, AbdomenStudyReport};
 use danaus_analysis::floquet::{self, FloquetOptions, FloquetProblem};
 use danaus_analysis::sweep::{BuiltinEvaluator, Design, Shard, SweepResult, SweepSpec};
-use danaus_analysis::torques::JointFeedback;
+use danaus_dynamics::JointGains;
 use danaus_dynamics::ModelKind;
 use danaus_dynamics::integrate::IntegratorOptions;
 
@@ -154,7 +154,7 @@ pub fn floquet_joint_feedback(
     model: ModelKind,
     frequency_hz: Option<f64>,
     damping_ratio: Option<f64>,
-) -> Result<JointFeedback> {
+) -> Result<JointGains> {
     if model != ModelKind::Full {
         let given = [
             ("--joint-frequency", frequency_hz.is_some()),
@@ -166,12 +166,12 @@ pub fn floquet_joint_feedback(
                  joint feedback)"
             )));
         }
-        return Ok(JointFeedback {
+        return Ok(JointGains {
             frequency_hz: 0.0,
             damping_ratio: DEFAULT_JOINT_DAMPING,
         });
     }
-    Ok(JointFeedback {
+    Ok(JointGains {
         frequency_hz: frequency_hz.unwrap_or(DEFAULT_JOINT_FREQUENCY_HZ),
         damping_ratio: damping_ratio.unwrap_or(DEFAULT_JOINT_DAMPING),
     })
@@ -205,7 +205,7 @@ pub fn run_floquet(
     resolved: &Resolved,
     model: ModelKind,
     convergence_wingbeats: usize,
-    joint_feedback: JointFeedback,
+    joint_feedback: JointGains,
     integrator: IntegratorOptions,
 ) -> Result<floquet::FloquetReport> {
     if model != ModelKind::Full && !joint_feedback.is_open_loop() {
@@ -512,13 +512,13 @@ mod tests {
     fn full_model_options_are_checked() {
         let s = Scenario::monarch_default().resolve().unwrap();
         let i = floquet_integrator(&s, None);
-        let stiff = JointFeedback {
+        let stiff = JointGains {
             frequency_hz: 120.0,
             damping_ratio: 0.7,
         };
         let e = run_floquet(&s, ModelKind::PrescribedThorax, 0, stiff, i).unwrap_err();
         assert!(e.to_string().contains("--model full"), "{e}");
-        let bad = JointFeedback {
+        let bad = JointGains {
             frequency_hz: -1.0,
             damping_ratio: 0.7,
         };

@@ -5,7 +5,7 @@
 //! - [`analyse`]: the whole analysis of a [`FloquetProblem`] (the Monarch or any insect and
 //!   kinematics, model (62) or (63)) with [`FloquetOptions`], returning a
 //!   [`FloquetReport`].
-//! - [`analyse_map`]: the same on any [`PoincareMap`] (used by `analyse`, and by the tests
+//! - [`analyse_map`]: the same on any [`PoincareMap`](crate::shooting::PoincareMap) (used by `analyse`, and by the tests
 //!   on linear periodic systems with known monodromy).
 //!
 //! Method: Newton shooting on `P(p) = p` with a damped step (backtracking line search on

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{AnalysisError, Result};
 use crate::shooting::{Coordinate, PoincareMap};
-use crate::torques::JointFeedback;
+use danaus_dynamics::JointGains;
 
 use super::*;
 
@@ -121,9 +121,9 @@ pub struct FloquetOptions {
     /// and shows how the interpolation error of the torques grows or decays.
     pub convergence_wingbeats: usize,
     /// Full model (57) only: joint feedback about the prescribed kinematics (default:
-    /// [`JointFeedback::default`], the one joint driver's 120 Hz and `zeta = 0.7`; a zero
+    /// [`JointGains::default`], the one joint driver's 120 Hz and `zeta = 0.7`; a zero
     /// frequency is the open-loop torques).
-    pub joint_feedback: JointFeedback,
+    pub joint_feedback: JointGains,
     /// Full model (57) only: the periodic spline of the (61) torques has `2 n` nodes per
     /// period, `n` this (default 2048; the spline on `n` nodes gives the error estimate).
     pub torque_nodes: usize,
@@ -143,7 +143,7 @@ impl Default for FloquetOptions {
             newton_difference_step: 1e-5,
             rhs_step: 1e-6,
             convergence_wingbeats: 20,
-            joint_feedback: JointFeedback::default(),
+            joint_feedback: JointGains::default(),
             torque_nodes: 2048,
         }
     }
@@ -200,7 +200,7 @@ const VELOCITY_LABELS: [&str; 3] = ["x_dot.x", "x_dot.y", "x_dot.z"];
 /// point of the stroke-to-stroke map, the monodromy and its multipliers, the verdict.
 /// For (62), when Newton from the initial condition stalls, it retries from the velocity
 /// of the (63) orbit (its fixed point, or 15 wingbeats of (63) through
-/// [`danaus_dynamics::run`] when Newton on (63) does not converge either).
+/// [`danaus_dynamics::run()`] when Newton on (63) does not converge either).
 ///
 /// ```
 /// use danaus_analysis::floquet::{FloquetOptions, FloquetProblem, analyse};

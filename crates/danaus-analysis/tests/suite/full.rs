@@ -7,7 +7,7 @@ use danaus_analysis::floquet::{
     lift_thorax_state, orbit_torques, thorax_fixed_point,
 };
 use danaus_analysis::shooting::PoincareMap;
-use danaus_analysis::torques::{FeedbackTorques, JointFeedback, PeriodicTorques};
+use danaus_analysis::torques::{FeedbackTorques, PeriodicTorques};
 use danaus_dynamics::ModelKind;
 use danaus_dynamics::integrate::{IntegratorOptions, State};
 use danaus_dynamics::{
@@ -75,7 +75,7 @@ fn periodic_spline_is_fourth_order_within_its_bound() {
 fn joint_feedback_vanishes_on_the_kinematics_and_restores_off_them() {
     let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default()).unwrap();
     let k = FlightKinematics::monarch_paper();
-    let fb = JointFeedback {
+    let fb = JointGains {
         frequency_hz: 100.0,
         damping_ratio: 0.7,
     };
@@ -126,7 +126,7 @@ fn thorax_orbit() -> (FloquetProblem, FloquetReport) {
 
 fn with_feedback(frequency_hz: f64, torque_nodes: usize) -> FloquetOptions {
     FloquetOptions {
-        joint_feedback: JointFeedback {
+        joint_feedback: JointGains {
             frequency_hz,
             damping_ratio: 0.7,
         },

@@ -14,7 +14,7 @@ pub(super) fn floquet(
     model: ModelKind,
     tolerances: Option<(f64, f64)>,
     convergence_wingbeats: usize,
-    joint_feedback: danaus_analysis::torques::JointFeedback,
+    joint_feedback: danaus_dynamics::JointGains,
     out: &Path,
     figures: bool,
     json: bool,
