@@ -464,6 +464,33 @@ pub fn uniform(seed: u64) -> f64 {
     (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
 }
 
+/// The draw of Monte Carlo run `r`: nine uniform samples in `[-1, 1]`,
+/// [`uniform`]`(16 r + i)`, in the order of the velocity (F_I), the angular velocity (F_B)
+/// and the attitude tangent `eta` (F_B), three axes each. A run's draw depends on its
+/// index alone, so the runs can be split into shards and merged.
+pub fn monte_carlo_draw(r: usize) -> [f64; 9] {
+    std::array::from_fn(|i| uniform(r as u64 * 16 + i as u64))
+}
+
+/// The Monte Carlo loop: `fly_one(r, draw)` for each run index of `runs`, with
+/// [`monte_carlo_draw`]`(r)`, in parallel (rayon), the results in the order of `runs`;
+/// the first error stops it. [`monte_carlo`] and the facade's sharded Monte Carlo both fly
+/// their runs through it.
+///
+/// # Errors
+/// The first error of `fly_one`.
+pub fn monte_carlo_runs<T: Send, E: Send, F>(
+    runs: &[usize],
+    fly_one: &F,
+) -> std::result::Result<Vec<T>, E>
+where
+    F: Fn(usize, &[f64; 9]) -> std::result::Result<T, E> + Sync,
+{
+    runs.par_iter()
+        .map(|&r| fly_one(r, &monte_carlo_draw(r)))
+        .collect()
+}
+
 /// `runs` closed-loop flights of `wingbeats` wingbeats (no wind) from the trim perturbed
 /// by uniform errors of up to `dv` (m/s, each velocity axis), `deta` (rad, each attitude
 /// axis) and `domega` (rad/s, each angular-velocity axis), in parallel; a run succeeds
@@ -480,17 +507,16 @@ pub fn monte_carlo(
     threshold: f64,
     integrator: &IntegratorOptions,
 ) -> MonteCarlo {
-    let finals: Vec<f64> = (0..runs)
-        .into_par_iter()
-        .map(|r| {
-            let u = |i: u64| uniform(r as u64 * 16 + i);
-            let mut d = [0.0; 12];
-            for a in 0..3 {
-                d[3 + a] = dv * u(a as u64);
-                d[6 + a] = domega * u(3 + a as u64);
-                d[9 + a] = deta * u(6 + a as u64);
-            }
-            let y0 = crate::sensitivity::retract(&controller.start, &d);
+    let all: Vec<usize> = (0..runs).collect();
+    let finals = monte_carlo_runs(&all, &|_, u| {
+        let mut d = [0.0; 12];
+        for a in 0..3 {
+            d[3 + a] = dv * u[a];
+            d[6 + a] = domega * u[3 + a];
+            d[9 + a] = deta * u[6 + a];
+        }
+        let y0 = crate::sensitivity::retract(&controller.start, &d);
+        Ok::<f64, std::convert::Infallible>(
             fly(
                 insect,
                 options,
@@ -502,9 +528,13 @@ pub fn monte_carlo(
                 integrator,
             )
             .map(|log| log.last().map_or(0.0, |l| l.velocity_error))
-            .unwrap_or(f64::INFINITY)
-        })
-        .collect();
+            .unwrap_or(f64::INFINITY),
+        )
+    });
+    let finals = match finals {
+        Ok(f) => f,
+        Err(never) => match never {},
+    };
     let ok = finals.iter().filter(|e| **e < threshold).count();
     MonteCarlo {
         runs,

@@ -4,8 +4,7 @@
 //! shard that flies it; and the merge of shards into the unsharded table, byte for byte.
 
 use danaus_analysis::sweep::Shard;
-use danaus_control::flight::uniform;
-use rayon::prelude::*;
+use danaus_control::flight::monte_carlo_runs;
 use serde::{Deserialize, Serialize};
 
 use crate::control::fly::{FlyRequest, fly_trimmed};
@@ -118,33 +117,29 @@ pub fn monte_carlo_shard(
         )));
     }
     let mine: Vec<usize> = (0..runs).filter(|r| shard.contains(*r)).collect();
-    let rows = mine
-        .par_iter()
-        .map(|&r| {
-            let u: [f64; 9] = std::array::from_fn(|i| uniform(r as u64 * 16 + i as u64));
-            let perturbation = request.perturbation.scaled(&u);
-            let one = FlyRequest {
-                perturbation,
-                samples_per_wingbeat: 0,
-                ..request.clone()
-            };
-            let flight = fly_trimmed(resolved, trimmed, &one, &mut |_| {}, &mut |_| {})?;
-            progress();
-            let mut p = perturbation.in_key_units();
-            for v in &mut p[3..6] {
-                *v = v.to_radians();
-            }
-            Ok(MonteCarloRow {
-                run: r,
-                perturbation: p,
-                final_velocity_error: flight.report.final_velocity_error_mps,
-                max_attitude_error_deg: flight.report.closed_loop.max_attitude_error_deg,
-                wingbeats_flown: flight.report.wingbeats_flown,
-                success: flight.report.diverged.is_none()
-                    && flight.report.final_velocity_error_mps < request.success_velocity_mps,
-            })
+    let rows = monte_carlo_runs(&mine, &|r, u| {
+        let perturbation = request.perturbation.scaled(u);
+        let one = FlyRequest {
+            perturbation,
+            samples_per_wingbeat: 0,
+            ..request.clone()
+        };
+        let flight = fly_trimmed(resolved, trimmed, &one, &mut |_| {}, &mut |_| {})?;
+        progress();
+        let mut p = perturbation.in_key_units();
+        for v in &mut p[3..6] {
+            *v = v.to_radians();
+        }
+        Ok::<_, Error>(MonteCarloRow {
+            run: r,
+            perturbation: p,
+            final_velocity_error: flight.report.final_velocity_error_mps,
+            max_attitude_error_deg: flight.report.closed_loop.max_attitude_error_deg,
+            wingbeats_flown: flight.report.wingbeats_flown,
+            success: flight.report.diverged.is_none()
+                && flight.report.final_velocity_error_mps < request.success_velocity_mps,
         })
-        .collect::<Result<Vec<_>>>()?;
+    })?;
     Ok(MonteCarloTable {
         settings: settings(request, runs),
         rows,
