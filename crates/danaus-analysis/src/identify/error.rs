@@ -23,6 +23,23 @@ pub enum IdentifyError {
         /// The targets that exist.
         known: &'static str,
     },
+    /// A parameter that the flight cannot free: not in its aerodynamics (naming the key that
+    /// turns it on), or not a parameter of the motion at all.
+    #[error("parameter `{name}`: {reason}")]
+    Unavailable {
+        /// The parameter's name.
+        name: String,
+        /// Why, and what turns it on.
+        reason: String,
+    },
+    /// A model (`--model`) that does not exist or is not identified.
+    #[error("model `{name}`: {reason}")]
+    Model {
+        /// The name as given.
+        name: String,
+        /// Why it was refused.
+        reason: String,
+    },
     /// A parameter named twice in the free list.
     #[error("parameter `{name}` is listed twice")]
     DuplicateParameter {

@@ -8,74 +8,22 @@ use danaus_dynamics::integrate::{
     IntegratorOptions, LieOde, RhsError, State, Stats, Tangent, integrate,
 };
 use danaus_dynamics::variational::{Augmented, ParametricOde, Spec, augmented_options};
-use std::sync::{Arc, Mutex};
 
 use danaus_dynamics::{Configuration, Multibody, PrescribedThoraxState, ThoraxAttitude, Velocity};
+
+use super::bodies::ModelVariants;
 use danaus_kinematics::{AttitudeMotion, FlightKinematics};
 use danaus_lie::{Vec3, WingAngles, WingSide, wing};
-use danaus_morphology::{MassModel, mass::parallel_axis};
 use nalgebra::{SMatrix, SVector};
 
 /// The number of ODE parameters `p`: the lift, drag and rotational scales, then the
 /// offsets of the mean stroke angle, of the wing pitch angle and of the stroke-plane
-/// angle (rad), then the offset of the wings' mass centre along their span (m), in that
-/// order.
-pub const ODE_PARAMETERS: usize = 7;
+/// angle (rad), then the offset of the wings' mass centre along their span (m), then the
+/// added-mass scale and the body drag scale, in that order.
+pub const ODE_PARAMETERS: usize = 9;
 /// `p` with every scale 1 and every offset 0: the model as built.
-pub const ODE_NEUTRAL: [f64; ODE_PARAMETERS] = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+pub const ODE_NEUTRAL: [f64; ODE_PARAMETERS] = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0];
 
-/// The bodies of model (63) with the wings' mass centre moved along their span: what the
-/// parameter `wing_mass_centre` of [`ScaledThorax`] flies. The mass matrix of (63) holds
-/// `nu_i` (eq. 43) in its coupling of the thorax translation to the wings, so each value
-/// needs its own [`Multibody`]; the last few built are kept (the variational equations
-/// visit three values per iterate, `p` and `p +- h`).
-#[derive(Debug)]
-pub struct WingMassCentres {
-    mass: MassModel,
-    base: Multibody,
-    cache: Mutex<Vec<(u64, Arc<Multibody>)>>,
-}
-
-impl WingMassCentres {
-    /// The bodies like `body` (everything but the wings' mass centres:
-    /// [`Multibody::with_mass_model`]).
-    pub fn new(body: &Multibody) -> Self {
-        Self {
-            mass: *body.mass_model(),
-            base: body.clone(),
-            cache: Mutex::new(Vec::new()),
-        }
-    }
-
-    /// The mass model with the right wing's mass centre `nu_R` moved by `delta` along
-    /// `e2` of `F_R` (the span) and the left wing's by `-delta e2` of `F_L` (its mirror),
-    /// each wing's inertia about its own mass centre kept (eq. 44 by the parallel-axis
-    /// theorem).
-    pub fn mass_model(&self, delta: f64) -> MassModel {
-        let mut m = self.mass;
-        for (link, sign) in [(&mut m.right_wing, 1.0), (&mut m.left_wing, -1.0)] {
-            let about_centre = link.inertia_about_mass_centre();
-            link.centre_of_mass.y += sign * delta;
-            link.inertia = about_centre + parallel_axis(link.mass, &link.centre_of_mass);
-        }
-        m
-    }
-
-    /// The body at `delta` (built once, then from the cache).
-    fn body(&self, delta: f64) -> Result<Arc<Multibody>, RhsError> {
-        let key = delta.to_bits();
-        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((_, b)) = cache.iter().find(|(k, _)| *k == key) {
-            return Ok(b.clone());
-        }
-        let body = Arc::new(self.base.clone().with_mass_model(self.mass_model(delta)));
-        if cache.len() >= 6 {
-            cache.remove(0);
-        }
-        cache.push((key, body.clone()));
-        Ok(body)
-    }
-}
 /// The state `(x, x_dot)` of (63).
 const M: usize = 6;
 /// The augmented length `M + M^2 + M P` of the variational system.
@@ -148,10 +96,12 @@ pub fn offset_joint_motion<K: WingKinematics + ?Sized>(
 
 /// Model (63) of `body` with its joints following `joints` and its thorax turning as
 /// `attitude` prescribe, as a [`ParametricOde`] in
-/// `p = (lift, drag, rotational, stroke, pitch, stroke_plane, wing_mass_centre)`: the
-/// coefficient scales ([`CoefficientScales`]), the kinematic offsets of
-/// [`offset_joint_motion`] and the wings' mass-centre offset of [`WingMassCentres`]
-/// (without `wing_mass`, the body is `body` whatever that offset: its column is zero).
+/// `p = (lift, drag, rotational, stroke, pitch, stroke_plane, wing_mass_centre,
+/// added_mass, body_drag)`: the coefficient scales ([`CoefficientScales`]), the kinematic
+/// offsets of [`offset_joint_motion`], and the wings' mass-centre offset, the added-mass
+/// scale and the body drag scale of [`ModelVariants`]. Without `variants` the body is
+/// `body` whatever the mass-centre offset (its column is zero), and an added-mass or body
+/// drag scale other than 1 is an error of the right-hand side.
 #[derive(Debug, Clone)]
 pub struct ScaledThorax<'a, P: WingKinematics, A: ThoraxAttitude> {
     /// The multibody model (its aerodynamics are the ones scaled).
@@ -160,8 +110,9 @@ pub struct ScaledThorax<'a, P: WingKinematics, A: ThoraxAttitude> {
     pub joints: P,
     /// The prescribed thorax attitude.
     pub attitude: A,
-    /// The bodies at other wing mass centres (`None`: the offset is not modelled).
-    pub wing_mass: Option<&'a WingMassCentres>,
+    /// The bodies at other parameter values (`None`: only the scales and the kinematic
+    /// offsets are modelled).
+    pub variants: Option<&'a ModelVariants>,
 }
 
 impl<P: WingKinematics, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
@@ -186,31 +137,47 @@ impl<P: WingKinematics, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
             omega: th.angular_velocity,
             omega_links: m.map(|a| a.angular_velocity),
         };
+        let (delta, added_mass, body_drag) = (p[6], p[7], p[8]);
+        // The lift, drag and rotational scales over the added-mass scale: the wing model
+        // at the density `added_mass rho` ([`ModelVariants`]); exact at 1.
         let scales = CoefficientScales {
-            lift: p[0],
-            drag: p[1],
-            rotational: p[2],
+            lift: p[0] / added_mass,
+            drag: p[1] / added_mass,
+            rotational: p[2] / added_mass,
         };
-        let moved;
-        let body = match self.wing_mass {
-            Some(w) if p[6] != 0.0 => {
-                moved = w.body(p[6])?;
-                &*moved
+        let solve = |b: &Multibody| {
+            b.position_acceleration_scaled(
+                t,
+                &g,
+                &xi,
+                &th.angular_acceleration,
+                &m.map(|a| a.angular_acceleration),
+                &scales,
+            )
+            .map(|e| e.acceleration.fixed_rows::<3>(0).into_owned())
+        };
+        let bodies = self.body.has_body_aerodynamics();
+        let acceleration = match self.variants {
+            Some(v) if delta != 0.0 || added_mass != 1.0 || (bodies && body_drag != 1.0) => {
+                let with = solve(&*v.body(delta, added_mass, true)?)?;
+                if bodies && body_drag != 1.0 {
+                    // Affine in the bodies' loads (they join the known side of the solve).
+                    let without = solve(&*v.body(delta, added_mass, false)?)?;
+                    without + (with - without) * body_drag
+                } else {
+                    with
+                }
             }
-            _ => self.body,
+            None if added_mass != 1.0 || (bodies && body_drag != 1.0) => {
+                return Err(RhsError::msg(
+                    "the added-mass and body drag scales need ScaledThorax::variants",
+                ));
+            }
+            _ => solve(self.body)?,
         };
-        let e = body.position_acceleration_scaled(
-            t,
-            &g,
-            &xi,
-            &th.angular_acceleration,
-            &m.map(|a| a.angular_acceleration),
-            &scales,
-        )?;
         let mut d = SVector::<f64, M>::zeros();
         d.fixed_rows_mut::<3>(0).copy_from(&x_dot);
-        d.fixed_rows_mut::<3>(3)
-            .copy_from(&e.acceleration.fixed_rows::<3>(0));
+        d.fixed_rows_mut::<3>(3).copy_from(&acceleration);
         Ok(Tangent::new([], d))
     }
 }

@@ -4,8 +4,9 @@
 //! The simulation starts from the recording's first sample and flies the prescribed
 //! kinematics (a fit of the trial's own) under [`ScaledThorax`]: model (63) with the
 //! translational lift and drag coefficients and the rotational coefficient multiplied
-//! by free scales ([`danaus_aero::model::CoefficientScales`]) and the wing kinematics
-//! offset ([`offset_joint_motion`]). The free parameters are named ([`Parameter`]); the
+//! by free scales ([`danaus_aero::model::CoefficientScales`]), the wing kinematics
+//! offset ([`offset_joint_motion`]), and the wings' mass centre, the added mass and the
+//! bodies' drag varied through bodies of their own ([`ModelVariants`]). The free parameters are named ([`Parameter`]); the
 //! start position and velocity and the kinematic offsets are nuisance parameters.
 //!
 //! - The residual stacks, at every recorded sample of the training wingbeats, the six
@@ -26,10 +27,11 @@
 //!   identifiable and gets no number.
 //!
 //! The files: `parameters` (names, training window, fit target), `flight` (the ODE and
-//! its sensitivities), `noise` (the weights), `problem` (the residual and its Jacobian),
+//! its sensitivities), `bodies` (the bodies at other parameter values), `noise` (the weights), `problem` (the residual and its Jacobian),
 //! `solver` (Levenberg-Marquardt, statistics), `report` (agreement per sample set and
 //! wingbeat), `error`.
 
+mod bodies;
 mod error;
 mod flight;
 mod noise;
@@ -39,14 +41,16 @@ mod report;
 mod run;
 mod solver;
 
+pub use bodies::{ADDED_MASS_LOWER_BOUND, ModelVariants, moved_wing_mass_centres};
 pub use error::IdentifyError;
 pub use flight::{
     AccelerationSample, ODE_NEUTRAL, ODE_PARAMETERS, ScaledThorax, SensitiveSample, WingKinematics,
-    WingMassCentres, offset_joint_motion,
+    offset_joint_motion,
 };
 pub use noise::{DIFFERENCE_ORDER, NoiseModel, difference_sigma};
 pub use parameters::{
-    FULL_PARAMETERS, FitTarget, MASS_CENTRE_BOUND, OFFSET_BOUND, Parameter, WingbeatRange,
+    FULL_PARAMETERS, FitTarget, IdentifyModel, MASS_CENTRE_BOUND, OFFSET_BOUND, Parameter,
+    WingbeatRange,
 };
 pub use report::{Agreement, BeforeAfter, WingbeatError};
 pub use run::identify;
@@ -257,7 +261,7 @@ pub struct Identification {
     pub fit: FitTarget,
     /// The full parameter vector at the end ([`Parameter::ALL`] order: start position,
     /// start velocity, lift, drag, rotational, stroke, pitch, stroke_plane,
-    /// wing_mass_centre), the
+    /// wing_mass_centre, added_mass, body_drag), the
     /// parameters not freed or not identifiable at their initial values: what flies the
     /// calibrated model.
     pub final_values: [f64; FULL_PARAMETERS],

@@ -17,14 +17,26 @@ use super::error::IdentifyError;
 /// | `pitch` | offset of the wing pitch angle `theta` of both wings (rad), nuisance | `[-0.35, 0.35]` |
 /// | `stroke_plane` | offset of the stroke-plane angle `beta` (rad), nuisance | `[-0.35, 0.35]` |
 /// | `wing_mass_centre` | offset of the wings' mass centre along their span (m) | `[-0.01, 0.01]` |
+/// | `added_mass` | scale of the added-mass force (Sane-Dickinson `-m_a U_n_dot n`, not in the paper) | `[0.1, 10]` |
+/// | `body_drag` | scale of the thorax's and abdomen's drag coefficients | `[0, 10]` |
 ///
 /// `x0` and `v0` name the three components at once. The kinematic offsets act on the
 /// fitted kinematics through eqs. (3)-(8) ([`super::offset_joint_motion`]); their bound,
 /// 0.35 rad (20 deg), is several times the few degrees by which a marker-based fit of the
 /// wing angles can be off (a marker a millimetre from its place on a 5 cm wing), and
 /// small enough that the offset wing stays the recorded one and not another flight. The
-/// mass-centre offset ([`super::WingMassCentres`]) is bounded by 1 cm, a fifth of the
-/// Monarch's wing length, keeping the centre on the wing.
+/// mass-centre offset ([`super::ModelVariants`]) is bounded by 1 cm, a fifth of the
+/// Monarch's wing length, keeping the centre on the wing. The added-mass scale
+/// ([`super::ModelVariants`]) is realised through the air density of the wing model, so
+/// its lower bound is positive, [`super::ADDED_MASS_LOWER_BOUND`]; its upper bound, like
+/// the other scales', 10, an order of magnitude beyond the flat-plate coefficient
+/// `pi / 4` of the added mass. The body drag scale multiplies the cross-flow drag and the
+/// skin friction of the bodies (`danaus_aero::body`), whose correlations are the
+/// cylinder's and the flat plate's: `[0, 10]` as the wing coefficients.
+///
+/// The induced-power factor `k` is not a parameter: in Danaus it enters only the induced
+/// power `P_i = k T |v_i|` (a diagnostic of `danaus loads`), never the loads or the motion,
+/// so no recording can see it ([`Parameter::parse_list`] refuses it naming why).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum Parameter {
     /// Component `0..3` of the start position.
@@ -45,6 +57,10 @@ pub enum Parameter {
     StrokePlane,
     /// The offset of the wings' mass centre along their span (m).
     WingMassCentre,
+    /// The scale of the added-mass force.
+    AddedMass,
+    /// The scale of the thorax's and abdomen's drag coefficients.
+    BodyDrag,
 }
 
 /// The number of parameters of the full vector: the start state and the
@@ -57,6 +73,12 @@ pub const OFFSET_BOUND: f64 = 0.35;
 pub const MASS_CENTRE_BOUND: f64 = 0.01;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
+
+/// Why `induced_power_factor` is not a free parameter.
+const INDUCED_POWER_FACTOR: &str = "the induced-power factor k enters only the induced \
+    power P_i = k T |v_i| (`[dynamics.aero.induced] induced_power_factor`), not the blade \
+    elements' velocity (the momentum solution v_i) nor any load, so no recorded motion or \
+    force depends on it";
 
 impl Parameter {
     /// Every parameter, in the order of the full parameter vector.
@@ -74,6 +96,8 @@ impl Parameter {
         Self::Pitch,
         Self::StrokePlane,
         Self::WingMassCentre,
+        Self::AddedMass,
+        Self::BodyDrag,
     ];
 
     /// The default free set: the start state (nuisance) and the three scales.
@@ -91,6 +115,8 @@ impl Parameter {
             Self::Pitch => "pitch".into(),
             Self::StrokePlane => "stroke_plane".into(),
             Self::WingMassCentre => "wing_mass_centre".into(),
+            Self::AddedMass => "added_mass".into(),
+            Self::BodyDrag => "body_drag".into(),
         }
     }
 
@@ -106,6 +132,8 @@ impl Parameter {
             Self::Pitch => 10,
             Self::StrokePlane => 11,
             Self::WingMassCentre => 12,
+            Self::AddedMass => 13,
+            Self::BodyDrag => 14,
         }
     }
 
@@ -122,7 +150,8 @@ impl Parameter {
         match self {
             Self::Position(_) => (f64::NEG_INFINITY, f64::INFINITY),
             Self::Velocity(_) => (-20.0, 20.0),
-            Self::Lift | Self::Drag | Self::Rotational => (0.0, 10.0),
+            Self::Lift | Self::Drag | Self::Rotational | Self::BodyDrag => (0.0, 10.0),
+            Self::AddedMass => (super::ADDED_MASS_LOWER_BOUND, 10.0),
             Self::Stroke | Self::Pitch | Self::StrokePlane => (-OFFSET_BOUND, OFFSET_BOUND),
             Self::WingMassCentre => (-MASS_CENTRE_BOUND, MASS_CENTRE_BOUND),
         }
@@ -142,13 +171,20 @@ impl Parameter {
     ///
     /// # Errors
     /// [`IdentifyError::UnknownParameter`] naming the first unknown name,
-    /// [`IdentifyError::DuplicateParameter`] for a parameter named twice.
+    /// [`IdentifyError::DuplicateParameter`] for a parameter named twice,
+    /// [`IdentifyError::Unavailable`] for `induced_power_factor` (see [`Parameter`]).
     pub fn parse_list(list: &str) -> Result<Vec<Self>, IdentifyError> {
         let mut out: Vec<Self> = Vec::new();
         for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
             let group: Vec<Self> = match name {
                 "x0" => (0..3).map(Self::Position).collect(),
                 "v0" => (0..3).map(Self::Velocity).collect(),
+                "induced_power_factor" => {
+                    return Err(IdentifyError::Unavailable {
+                        name: name.to_string(),
+                        reason: INDUCED_POWER_FACTOR.to_string(),
+                    });
+                }
                 _ => match Self::ALL.iter().find(|p| p.name() == name) {
                     Some(p) => vec![*p],
                     None => {
@@ -312,5 +348,59 @@ impl FitTarget {
     /// Whether the residual holds the force rows.
     pub fn force(self) -> bool {
         matches!(self, Self::Force | Self::Both)
+    }
+}
+
+/// The equations of motion an identification flies (`--model`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IdentifyModel {
+    /// The prescribed thorax, model (63): the thorax attitude from the fitted kinematics,
+    /// its position free.
+    #[default]
+    Position,
+}
+
+/// Why the free thorax (62) is not identified (see `docs/identification.md`).
+const THORAX_REASON: &str = "the free thorax (62) flies open loop and tumbles within a few \
+    wingbeats, so a fit needs a residual restarted every wingbeat from the recorded attitude \
+    and an attitude residual on SO(3), which identify does not have yet; use `position` \
+    (model (63))";
+
+impl IdentifyModel {
+    /// Every model's name, as [`Self::parse`] accepts them.
+    pub const NAMES: &'static str = "position, thorax";
+
+    /// `position`; `thorax` (the free thorax (62)) is refused naming why.
+    ///
+    /// ```
+    /// use danaus_analysis::identify::IdentifyModel;
+    /// assert_eq!(IdentifyModel::parse("position")?, IdentifyModel::Position);
+    /// assert!(IdentifyModel::parse("thorax").unwrap_err().to_string().contains("(62)"));
+    /// assert!(IdentifyModel::parse("wings").is_err());
+    /// # Ok::<(), danaus_analysis::identify::IdentifyError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`IdentifyError::Model`] naming the text and the cause.
+    pub fn parse(text: &str) -> Result<Self, IdentifyError> {
+        match text.trim() {
+            "position" => Ok(Self::Position),
+            "thorax" => Err(IdentifyError::Model {
+                name: "thorax".into(),
+                reason: THORAX_REASON.into(),
+            }),
+            other => Err(IdentifyError::Model {
+                name: other.to_string(),
+                reason: format!("does not exist (known: {})", Self::NAMES),
+            }),
+        }
+    }
+
+    /// The model's name (`position`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Position => "position",
+        }
     }
 }

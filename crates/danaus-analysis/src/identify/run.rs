@@ -30,7 +30,7 @@ use super::{
 ///
 /// let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default())?;
 /// let k = FlightKinematics::monarch_paper();
-/// let flight = ScaledThorax { body: &body, joints: &k, attitude: &k, wing_mass: None };
+/// let flight = ScaledThorax { body: &body, joints: &k, attitude: &k, variants: None };
 /// // A "recording" simulated with the lift coefficient at 0.9 of the model's.
 /// let times: Vec<f64> = (0..=20).map(|i| i as f64 * k.period() / 20.0).collect();
 /// let y0 = SVector::<f64, 6>::from_column_slice(&[0.0, 0.0, 0.0, 1.0, 0.0, -0.3]);
@@ -83,6 +83,7 @@ pub fn identify<P: WingKinematics, A: ThoraxAttitude>(
             reason: format!("no free parameter (known: {})", Parameter::known_names()),
         });
     }
+    check_available(flight, &options.free)?;
     let available = recording.wingbeats(period);
     if available == 0 {
         return Err(IdentifyError::TrainingWindow {
@@ -319,4 +320,44 @@ pub fn identify<P: WingKinematics, A: ThoraxAttitude>(
         simulated: [before, after],
         simulated_acceleration: [before_acc, after_acc],
     })
+}
+
+/// Refuses a free parameter that `flight` does not model: the added-mass scale without
+/// the added mass in the aerodynamics, the body drag scale without the bodies' own loads
+/// (each naming the key that turns it on), either without the insect to rebuild the body
+/// from ([`super::ModelVariants::with_source`]).
+fn check_available<P: WingKinematics, A: ThoraxAttitude>(
+    flight: &ScaledThorax<'_, P, A>,
+    free: &[Parameter],
+) -> Result<(), IdentifyError> {
+    let options = flight.body.options();
+    let aero = options.aerodynamics;
+    for p in free {
+        let missing = match p {
+            Parameter::AddedMass if !(aero && options.aero.added_mass) => Some(
+                "the aerodynamics has no added-mass force; `[dynamics.aero] added_mass = true` \
+                 turns it on",
+            ),
+            Parameter::BodyDrag if !flight.body.has_body_aerodynamics() => Some(
+                "the aerodynamics has no body drag; `[dynamics.aero.body] enabled = true` \
+                 turns it on",
+            ),
+            Parameter::AddedMass | Parameter::BodyDrag
+                if !flight.variants.is_some_and(|v| v.has_source()) =>
+            {
+                Some(
+                    "the flight cannot rebuild its body (ScaledThorax::variants needs \
+                     ModelVariants::with_source)",
+                )
+            }
+            _ => None,
+        };
+        if let Some(reason) = missing {
+            return Err(IdentifyError::Unavailable {
+                name: p.name(),
+                reason: reason.to_string(),
+            });
+        }
+    }
+    Ok(())
 }

@@ -7,8 +7,8 @@ use danaus_aero::AeroOptions;
 use std::sync::OnceLock;
 
 use danaus_analysis::identify::{
-    FitTarget, Identification, IdentifyError, IdentifyOptions, NoiseModel, ODE_PARAMETERS,
-    Parameter, Recording, ScaledThorax, SensitiveSample, WingMassCentres, WingbeatRange, identify,
+    FitTarget, Identification, IdentifyError, IdentifyOptions, ModelVariants, NoiseModel,
+    ODE_PARAMETERS, Parameter, Recording, ScaledThorax, SensitiveSample, WingbeatRange, identify,
 };
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_dynamics::{DynamicsOptions, Multibody};
@@ -21,9 +21,14 @@ use nalgebra::SVector;
 pub(super) const RATE: f64 = 200.0;
 /// The true parameters of the synthetic flights: the scales (lift, drag, rotational) and
 /// the kinematic offsets (stroke, pitch, stroke plane; rad).
-pub(super) const TRUE: [f64; ODE_PARAMETERS] = [0.85, 1.2, 0.7, 0.03, -0.02, 0.04, 0.002];
+pub(super) const TRUE: [f64; ODE_PARAMETERS] = [0.85, 1.2, 0.7, 0.03, -0.02, 0.04, 0.002, 1.0, 1.0];
+/// The true parameters of the Richardson checks: [`TRUE`] with the added mass at 0.8 and
+/// the bodies' drag at 1.5 of the model's (its flight has both, [`Richardson`]).
+pub(super) const TRUE_EXTENDED: [f64; ODE_PARAMETERS] =
+    [0.85, 1.2, 0.7, 0.03, -0.02, 0.04, 0.002, 0.8, 1.5];
 /// The true scales with the offsets at zero.
-pub(super) const TRUE_SCALES: [f64; ODE_PARAMETERS] = [0.85, 1.2, 0.7, 0.0, 0.0, 0.0, 0.0];
+pub(super) const TRUE_SCALES: [f64; ODE_PARAMETERS] =
+    [0.85, 1.2, 0.7, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0];
 /// The documented measurement noise of the synthetic trials: white, Gaussian, independent
 /// on every component, 0.2 mm on the position, 2 cm/s on the velocity, 0.5 m/s^2 on the
 /// acceleration.
@@ -138,6 +143,25 @@ pub(super) fn monarch(aero: AeroOptions) -> Multibody {
     Multibody::new(&Insect::monarch(), options).unwrap()
 }
 
+/// The Monarch with the added mass (Sane-Dickinson form) and the bodies' own loads on
+/// ([`Multibody::for_flight`]), under the paper's kinematics, with its variants able to
+/// fly every parameter.
+pub(super) fn extended() -> (Multibody, FlightKinematics, ModelVariants) {
+    let mut aero = AeroOptions {
+        added_mass: true,
+        ..AeroOptions::default()
+    };
+    aero.body.enabled = true;
+    let options = DynamicsOptions {
+        aero,
+        ..DynamicsOptions::default()
+    };
+    let (insect, k) = (Insect::monarch(), FlightKinematics::monarch_paper());
+    let body = Multibody::for_flight(&insect, &k, options).unwrap();
+    let variants = ModelVariants::new(&body).with_source(&insect, &k);
+    (body, k, variants)
+}
+
 /// The integrator tolerance of the whole runs of the Richardson checks.
 pub(super) const EPS_RUN: f64 = 1e-12;
 /// The integrator tolerance of their variational integration.
@@ -154,13 +178,13 @@ pub(super) struct ColumnQuotients {
 }
 
 /// What the trajectory's and the force rows' Richardson checks share: the Monarch flight
-/// with the wing mass-centre bodies at [`TRUE`], the variational samples at the two
+/// with the added mass and the bodies' own loads on, its variants at [`TRUE_EXTENDED`], the variational samples at the two
 /// sample times, and the whole runs of every column (the parameters, then the start
 /// velocity), computed once for both tests.
 pub(super) struct Richardson {
     body: Multibody,
     k: FlightKinematics,
-    masses: WingMassCentres,
+    masses: ModelVariants,
     pub(super) times: [f64; 2],
     pub(super) samples: Vec<SensitiveSample>,
     pub(super) var_steps: f64,
@@ -173,7 +197,7 @@ impl Richardson {
             body: &self.body,
             joints: &self.k,
             attitude: &self.k,
-            wing_mass: Some(&self.masses),
+            variants: Some(&self.masses),
         }
     }
 }
@@ -183,11 +207,10 @@ pub(super) fn richardson() -> &'static Richardson {
     static R: OnceLock<Richardson> = OnceLock::new();
     R.get_or_init(|| {
         const P: usize = ODE_PARAMETERS;
-        let body = monarch(AeroOptions::default());
-        let masses = WingMassCentres::new(&body);
+        let (body, k, masses) = extended();
         let mut r = Richardson {
             body,
-            k: FlightKinematics::monarch_paper(),
+            k,
             masses,
             times: [0.0; 2],
             samples: Vec::new(),
@@ -196,7 +219,7 @@ pub(super) fn richardson() -> &'static Richardson {
         };
         let flight = r.flight();
         let times = [0.5 * r.k.period(), 1.5 * r.k.period()];
-        let p = SVector::from(TRUE);
+        let p = SVector::from(TRUE_EXTENDED);
         let var = IntegratorOptions::adaptive(EPS_VAR, 1e-12);
         let (samples, var_stats) = flight
             .sensitivities_with_stats(0.0, &start(), &p, [true; P], 1e-6, &times, &var)
@@ -206,7 +229,14 @@ pub(super) fn richardson() -> &'static Richardson {
         let mut columns = Vec::with_capacity(P + 3);
         for column in 0..P + 3 {
             // The mass-centre offset (m) is a hundredth of the scales; its step likewise.
-            let h = if column == 6 { 1e-4 } else { 1e-3 };
+            // The bodies' drag moves the flight little (its column is a few hundredths of
+            // the lift's) and the acceleration is affine in it: a longer step keeps the
+            // runs' error, amplified 1 / h, far below its column.
+            let h = match column {
+                6 => 1e-4,
+                8 => 5e-2,
+                _ => 1e-3,
+            };
             let mut shifted = |d: f64| {
                 let (mut y0, mut q) = (start(), p);
                 if column < P {
@@ -248,8 +278,9 @@ pub(super) fn richardson() -> &'static Richardson {
 
 /// The sensitivities of the trajectory from the variational equations agree with central
 /// differences of whole runs, for every parameter column (the three scales, the three
-/// kinematic offsets and the wing mass-centre offset) and the start-velocity columns, within the sum of the
-/// a-priori error terms:
+/// kinematic offsets, the wing mass-centre offset, the added-mass and the body drag
+/// scales, on a flight with the added mass and the bodies' loads) and the start-velocity
+/// columns, within the sum of the a-priori error terms:
 /// - Richardson's `R = (4 D(h/2) - D(h)) / 3` of the central quotients `D(h)` removes
 ///   their `h^2` term; its truncation is bounded by the estimate `|D(h) - D(h/2)| / 3` of
 ///   `D(h/2)`'s own;
@@ -308,13 +339,13 @@ fn a_parameter_the_data_cannot_see_is_reported_unidentifiable() {
         body: &body,
         joints: &k,
         attitude: &k,
-        wing_mass: None,
+        variants: None,
     };
     let rec = synthetic(
         &flight,
         k.period(),
         1.05,
-        [0.9, 1.1, 1.0, 0.0, 0.0, 0.0, 0.0],
+        [0.9, 1.1, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0],
         None,
     );
     let options = IdentifyOptions {
@@ -354,7 +385,7 @@ fn bad_input_gives_one_line_errors_naming_the_item() {
         body: &body,
         joints: &k,
         attitude: &k,
-        wing_mass: None,
+        variants: None,
     };
     let rec = synthetic(&flight, k.period(), 2.2, TRUE_SCALES, None);
     let options = IdentifyOptions {

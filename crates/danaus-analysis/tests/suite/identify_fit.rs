@@ -1,20 +1,22 @@
-//! Identification of the kinematic offsets and from the measured force on synthetic
-//! flights of model (63), and the coverage of the reported standard errors as a binomial
-//! test.
+//! Identification of the kinematic offsets, of the wing mass centre, of the added-mass and
+//! body drag scales and from the measured force on synthetic flights of model (63), and
+//! the coverage of the reported standard errors as a binomial test.
 
 use danaus_aero::AeroOptions;
 use danaus_analysis::identify::{
-    FitTarget, IdentifyOptions, ODE_NEUTRAL, ODE_PARAMETERS, Parameter, ScaledThorax,
-    WingKinematics, WingMassCentres, identify, offset_joint_motion,
+    FitTarget, IdentifyError, IdentifyOptions, ModelVariants, ODE_NEUTRAL, ODE_PARAMETERS,
+    Parameter, ScaledThorax, WingKinematics, identify, offset_joint_motion,
 };
-use danaus_dynamics::JointMotion;
 use danaus_dynamics::integrate::IntegratorOptions;
+use danaus_dynamics::{AccelerationCoupling, DynamicsOptions, JointMotion, Multibody};
 use danaus_kinematics::FlightKinematics;
+use danaus_morphology::Insect;
 
 use nalgebra::SVector;
 
 use super::identify::{
-    EPS_RUN, EPS_VAR, TRUE, given_noise, monarch, richardson, synthetic, synthetic_with,
+    EPS_RUN, EPS_VAR, TRUE, TRUE_EXTENDED, extended, given_noise, monarch, richardson, synthetic,
+    synthetic_with,
 };
 
 /// With every offset zero the offset joint motion is the kinematics' own, bit for bit.
@@ -50,7 +52,7 @@ fn kinematic_offsets_are_recovered_from_a_noiseless_flight() {
         body: &body,
         joints: &k,
         attitude: &k,
-        wing_mass: None,
+        variants: None,
     };
     let rec = synthetic(&flight, k.period(), 2.0, TRUE, None);
     let mut initial = ODE_NEUTRAL;
@@ -92,9 +94,9 @@ fn a_force_fit_recovers_the_scales_and_cannot_see_the_start_position() {
         body: &body,
         joints: &k,
         attitude: &k,
-        wing_mass: None,
+        variants: None,
     };
-    let truth = [0.9, 1.15, 1.0, 0.0, 0.0, 0.0, 0.0];
+    let truth = [0.9, 1.15, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0];
     let rec = synthetic(&flight, k.period(), 1.5, truth, None);
     let options = IdentifyOptions {
         free: Parameter::parse_list("x0,v0,lift,drag").unwrap(),
@@ -143,7 +145,7 @@ fn a_force_fit_recovers_the_scales_and_cannot_see_the_start_position() {
 fn acceleration_sensitivities_match_richardson_central_differences() {
     const P: usize = ODE_PARAMETERS;
     let r = richardson();
-    let p = SVector::from(TRUE);
+    let p = SVector::from(TRUE_EXTENDED);
     let acc = r
         .flight()
         .acceleration_sensitivities(&r.times, &r.samples, &p, [true; P], 1e-6)
@@ -217,10 +219,10 @@ fn the_standard_errors_cover_the_truth_at_the_nominal_rates() {
         body: &body,
         joints: &k,
         attitude: &k,
-        wing_mass: None,
+        variants: None,
     };
     let integrator = IntegratorOptions::adaptive(1e-6, 1e-8);
-    let truth = [0.85, 1.2, 0.7, 0.0, 0.0, 0.0, 0.0];
+    let truth = [0.85, 1.2, 0.7, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0];
     let mut initial = ODE_NEUTRAL;
     initial[..3].copy_from_slice(&truth[..3]);
     let options = IdentifyOptions {
@@ -271,19 +273,19 @@ fn the_standard_errors_cover_the_truth_at_the_nominal_rates() {
 
 /// The wings' mass-centre offset: recovered from a noiseless flight generated with it
 /// (with the lift scale and the start velocity), and reported not identifiable by a
-/// flight that does not model it (`wing_mass: None`, its column exactly zero).
+/// flight that does not model it (`variants: None`, its column exactly zero).
 #[test]
 fn the_wing_mass_centre_is_recovered_or_reported_unmodelled() {
     let body = monarch(AeroOptions::default());
-    let masses = WingMassCentres::new(&body);
+    let masses = ModelVariants::new(&body);
     let k = FlightKinematics::monarch_paper();
     let flight = ScaledThorax {
         body: &body,
         joints: &k,
         attitude: &k,
-        wing_mass: Some(&masses),
+        variants: Some(&masses),
     };
-    let truth = [0.9, 1.0, 1.0, 0.0, 0.0, 0.0, 0.004];
+    let truth = [0.9, 1.0, 1.0, 0.0, 0.0, 0.0, 0.004, 1.0, 1.0];
     let rec = synthetic(&flight, k.period(), 1.5, truth, None);
     let options = IdentifyOptions {
         free: Parameter::parse_list("v0,lift,wing_mass_centre").unwrap(),
@@ -295,9 +297,150 @@ fn the_wing_mass_centre_is_recovered_or_reported_unmodelled() {
     let v = id.estimate("wing_mass_centre").unwrap().value.unwrap();
     assert!((v - truth[6]).abs() < 1e-6, "wing_mass_centre = {v}");
     let unmodelled = ScaledThorax {
-        wing_mass: None,
+        variants: None,
         ..flight
     };
     let id = identify(&unmodelled, k.period(), &rec, &options).unwrap();
     assert_eq!(id.not_identifiable, ["wing_mass_centre"]);
+}
+
+/// The added-mass scale of [`ModelVariants`] (the wing model at the density `s rho`, the
+/// other coefficients divided by `s`) is the added-mass force times `s` and nothing else:
+/// with the acceleration coupling neglected (the loads then see the prescribed
+/// accelerations only, so the acceleration of (63) is affine in every load), the
+/// acceleration at `s` equals `a_0 + s (a_1 - a_0)`, `a_1` the model as built and `a_0` a
+/// body built separately with `added_mass = false`, to round-off. The body drag scale
+/// likewise against a body built without the bodies' loads. At 1 both are the model bit
+/// for bit.
+#[test]
+fn the_added_mass_and_body_drag_scales_scale_those_forces_only() {
+    let (insect, k) = (Insect::monarch(), FlightKinematics::monarch_paper());
+    let build = |added_mass: bool, bodies: bool| {
+        let mut aero = AeroOptions {
+            added_mass,
+            ..AeroOptions::default()
+        };
+        aero.body.enabled = bodies;
+        let options = DynamicsOptions {
+            aero,
+            acceleration_coupling: AccelerationCoupling::Neglect,
+            ..DynamicsOptions::default()
+        };
+        Multibody::for_flight(&insect, &k, options).unwrap()
+    };
+    let (on, no_added_mass, no_bodies) =
+        (build(true, true), build(false, true), build(true, false));
+    let variants = ModelVariants::new(&on).with_source(&insect, &k);
+    let flight = |body| ScaledThorax {
+        body,
+        joints: &k,
+        attitude: &k,
+        variants: Some(&variants),
+    };
+    let times: Vec<f64> = (0..8)
+        .map(|i| (i as f64 + 0.3) * k.period() / 8.0)
+        .collect();
+    let y = SVector::<f64, 6>::from_column_slice(&[0.0, 0.0, 0.0, 1.1, 0.1, -0.4]);
+    let states = vec![y; times.len()];
+    let at = |body, p: [f64; ODE_PARAMETERS]| {
+        flight(body)
+            .accelerations(&times, &states, &SVector::from(p))
+            .unwrap()
+    };
+    let mut p = ODE_NEUTRAL;
+    p[..3].copy_from_slice(&[0.9, 1.1, 0.8]);
+    let a1 = at(&on, p);
+    let a0 = at(&no_added_mass, p);
+    let b0 = at(&no_bodies, p);
+    let (mut scaled, mut drag) = (p, p);
+    scaled[7] = 0.6;
+    drag[8] = 1.7;
+    let (a_s, a_b) = (at(&on, scaled), at(&on, drag));
+    for i in 0..times.len() {
+        let added = a1[i] - a0[i];
+        let body = a1[i] - b0[i];
+        assert!(added.norm() > 1e-3 * a1[i].norm() && body.norm() > 1e-6 * a1[i].norm());
+        let e = (a_s[i] - (a0[i] + added * 0.6)).norm();
+        assert!(
+            e < 1e-12 * a1[i].norm(),
+            "added mass, t = {}: {e:.3e}",
+            times[i]
+        );
+        let e = (a_b[i] - (b0[i] + body * 1.7)).norm();
+        assert!(
+            e < 1e-12 * a1[i].norm(),
+            "body drag, t = {}: {e:.3e}",
+            times[i]
+        );
+    }
+    // At 1 the variants are the body itself, bit for bit.
+    let plain = ScaledThorax {
+        body: &on,
+        joints: &k,
+        attitude: &k,
+        variants: None,
+    };
+    assert_eq!(
+        plain
+            .accelerations(&times, &states, &SVector::from(p))
+            .unwrap(),
+        a1
+    );
+}
+
+/// On a flight with the added mass and the bodies' loads, known added-mass and body drag
+/// scales are recovered from a noiseless flight generated with them; on the paper's
+/// aerodynamics, which have neither, freeing them is a one-line error naming the key that
+/// turns them on, and the induced-power factor is refused naming why.
+#[test]
+fn added_mass_and_body_drag_are_recovered_or_refused() {
+    let (body, k, variants) = extended();
+    let flight = ScaledThorax {
+        body: &body,
+        joints: &k,
+        attitude: &k,
+        variants: Some(&variants),
+    };
+    let mut truth = ODE_NEUTRAL;
+    truth[0] = 0.9;
+    truth[7] = 0.8;
+    truth[8] = 1.5;
+    let rec = synthetic(&flight, k.period(), 1.5, truth, None);
+    let options = IdentifyOptions {
+        free: Parameter::parse_list("v0,lift,added_mass,body_drag").unwrap(),
+        noise: Some(given_noise()),
+        ..IdentifyOptions::default()
+    };
+    let id = identify(&flight, k.period(), &rec, &options).unwrap();
+    assert!(id.converged, "{}", id.stop_reason);
+    for (name, t) in [("lift", 0.9), ("added_mass", 0.8), ("body_drag", 1.5)] {
+        let e = id.estimate(name).unwrap();
+        let v = e.value.unwrap();
+        assert!((v - t).abs() < 1e-5 * t, "{name} = {v}");
+        assert!(e.bounds[0] > 0.0 || name != "added_mass");
+    }
+
+    let paper = monarch(AeroOptions::default());
+    let plain = ScaledThorax {
+        body: &paper,
+        joints: &k,
+        attitude: &k,
+        variants: None,
+    };
+    for (name, key) in [
+        ("added_mass", "`[dynamics.aero] added_mass = true`"),
+        ("body_drag", "`[dynamics.aero.body] enabled = true`"),
+    ] {
+        let o = IdentifyOptions {
+            free: Parameter::parse_list(&format!("v0,{name}")).unwrap(),
+            ..options.clone()
+        };
+        let e = identify(&plain, k.period(), &rec, &o).unwrap_err();
+        assert!(matches!(e, IdentifyError::Unavailable { name: ref n, .. } if n == name));
+        let text = e.to_string();
+        assert!(text.contains(key) && !text.contains('\n'), "{text}");
+    }
+    let e = Parameter::parse_list("lift,induced_power_factor").unwrap_err();
+    assert!(matches!(e, IdentifyError::Unavailable { .. }));
+    assert!(e.to_string().contains("P_i = k T |v_i|"), "{e}");
 }
