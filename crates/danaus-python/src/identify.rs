@@ -16,7 +16,8 @@ use crate::scenario::scenario_arg;
 /// model (63) flies the trial's fitted kinematics from the trial's first frame, and the
 /// free parameters (start state `x0`, `v0`; coefficient scales `lift`, `drag`,
 /// `rotational`; kinematic offsets `stroke`, `pitch`, `stroke_plane`; the wing
-/// mass-centre offset `wing_mass_centre`) are fitted to the recorded thorax position and
+/// mass-centre offset `wing_mass_centre`; with the scenario's added mass or bodies' loads
+/// on, the scales `added_mass`, `body_drag`) are fitted to the recorded thorax position and
 /// velocity and/or the measured force by Levenberg-Marquardt on the variational
 /// sensitivities, weighted by the trial's own noise (`docs/identification.md`).
 ///
@@ -26,6 +27,8 @@ use crate::scenario::scenario_arg;
 /// - `free`: comma-separated parameter names (default `"x0,v0,lift,drag,rotational"`).
 /// - `train`: fit on these wingbeats only (`"1-3"`) and predict the others.
 /// - `fit`: `"trajectory"` (default), `"force"` or `"both"`.
+/// - `model`: `"position"` (default, model (63)); `"thorax"` (the free thorax (62)) raises
+///   `InvalidInputError` naming why it is not identified.
 /// - `max_iterations`: the iteration cap (default the library's).
 /// - `out`: a directory to write `identify.json`, `identified.toml` and the figures
 ///   into, as `danaus identify` does (also when the fit does not converge).
@@ -34,7 +37,7 @@ use crate::scenario::scenario_arg;
 /// `training`, `prediction`, ...). Raises `InvalidInputError` (unknown names, a training
 /// window beyond the trial), `MocapError` and the scenario's errors.
 #[pyfunction]
-#[pyo3(signature = (trial, scenario = None, *, free = None, train = None, fit = None, max_iterations = None, out = None))]
+#[pyo3(signature = (trial, scenario = None, *, free = None, train = None, fit = None, model = None, max_iterations = None, out = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn identify<'py>(
     py: Python<'py>,
@@ -43,6 +46,7 @@ pub fn identify<'py>(
     free: Option<String>,
     train: Option<String>,
     fit: Option<String>,
+    model: Option<String>,
     max_iterations: Option<usize>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -57,6 +61,9 @@ pub fn identify<'py>(
     request.train = train;
     if let Some(f) = fit {
         request.fit = f;
+    }
+    if let Some(m) = model {
+        request.model = m;
     }
     request.max_iterations = max_iterations;
     let id = py

@@ -51,3 +51,12 @@ def test_identify_fit_target_and_offsets_equal_the_cli(cli, tmp_path):
     with pytest.raises(danaus.DanausError, match="energy") as e:
         danaus.identify(TRIAL, fit="energy")
     assert "\n" not in str(e.value)
+
+
+def test_identify_model_thorax_and_the_induced_power_factor_are_refused_naming_why():
+    with pytest.raises(danaus.DanausError, match=r"model `thorax`.*\(62\)") as e:
+        danaus.identify(TRIAL, model="thorax")
+    assert "\n" not in str(e.value)
+    with pytest.raises(danaus.DanausError, match="induced_power_factor") as e:
+        danaus.identify(TRIAL, free="lift,induced_power_factor")
+    assert "\n" not in str(e.value)

@@ -1,6 +1,7 @@
 //! Identification of a recorded trial: the scenario's model (63) flying the trial's own
 //! fitted kinematics from the trial's first recorded state, its coefficient scales,
-//! kinematic offsets and start state fitted to the recorded thorax position and velocity
+//! kinematic offsets, wing mass centre, added-mass and body drag scales and start state
+//! fitted to the recorded thorax position and velocity
 //! and/or the measured force ([`danaus_analysis::identify`]), and the run directory of
 //! `danaus identify` (`identify.json`, `identified.toml`, the figures).
 
@@ -9,8 +10,8 @@ use std::time::Instant;
 
 use danaus_aero::CoefficientModel;
 use danaus_analysis::identify::{
-    FitTarget, Identification, IdentifyError, IdentifyOptions, NoiseModel, Parameter, Recording,
-    ScaledThorax, WingbeatRange, difference_sigma, identify,
+    FitTarget, Identification, IdentifyError, IdentifyModel, IdentifyOptions, ModelVariants,
+    NoiseModel, Parameter, Recording, ScaledThorax, WingbeatRange, difference_sigma, identify,
 };
 use danaus_dynamics::ModelKind;
 use danaus_kinematics::AngleLaw;
@@ -34,6 +35,9 @@ pub struct IdentifyRequest {
     pub train: Option<String>,
     /// What the residual compares: `trajectory`, `force` or `both` ([`FitTarget::parse`]).
     pub fit: String,
+    /// The equations of motion: `position` (model (63)); `thorax` is refused naming why
+    /// ([`IdentifyModel::parse`]).
+    pub model: String,
     /// Levenberg-Marquardt iterations at most (`None`: the library's default).
     pub max_iterations: Option<usize>,
 }
@@ -46,6 +50,7 @@ impl IdentifyRequest {
             free: Parameter::DEFAULT_FREE.to_string(),
             train: None,
             fit: FitTarget::Trajectory.name().to_string(),
+            model: IdentifyModel::Position.name().to_string(),
             max_iterations: None,
         }
     }
@@ -188,6 +193,7 @@ pub fn identify_resolved(
     resolved: &Resolved,
     request: &IdentifyRequest,
 ) -> Result<TrialIdentification> {
+    IdentifyModel::parse(&request.model).map_err(analysis)?;
     let fit = resolved.measured.as_ref().ok_or_else(|| Error::Scenario {
         origin: resolved.scenario.display_name().to_string(),
         message: "kinematics: identify needs a trial (`kinematics = { trial = .. }`)".into(),
@@ -203,12 +209,12 @@ pub fn identify_resolved(
     let (recording, noise) = recording_of(fit, &request.trial)?;
     let body = resolved.multibody()?;
     let k = &resolved.kinematics;
-    let masses = danaus_analysis::identify::WingMassCentres::new(&body);
+    let variants = ModelVariants::new(&body).with_source(&resolved.insect, k);
     let flight = ScaledThorax {
         body: &body,
         joints: k,
         attitude: k,
-        wing_mass: Some(&masses),
+        variants: Some(&variants),
     };
     let defaults = IdentifyOptions::default();
     let options = IdentifyOptions {
@@ -240,9 +246,12 @@ fn analysis(e: IdentifyError) -> Error {
 /// folded into the Sane-Dickinson coefficients (`lift_mean`, `lift_amplitude`,
 /// `drag_mean`, `drag_amplitude` multiplied: `C_L`, `C_D` scale exactly), the
 /// rotational scale into the pitch axis (`C_rot = pi (0.75 - x0)`, so
-/// `x0' = 0.75 - s (0.75 - x0)`), and kinematic offsets other than 0 into the fitted
-/// kinematics written inline ([`offset_kinematics`]). No scenario key carries a wing
-/// mass-centre offset: one other than 0 is named in the description as not carried.
+/// `x0' = 0.75 - s (0.75 - x0)`), kinematic offsets other than 0 into the fitted
+/// kinematics written inline ([`offset_kinematics`]), and the wing mass-centre offset
+/// added to `wing_mass_centre_offset_m`. What no scenario key carries is named in the
+/// description as not carried: an added-mass or body drag scale other than 1, and the
+/// mass-centre offset of a scenario that `simulate` flies on the linked body (bodies'
+/// loads or induced flow on), which does not carry it.
 ///
 /// # Errors
 /// A coefficient model other than Sane-Dickinson with a lift or drag scale other than 1
@@ -285,23 +294,43 @@ pub fn identified_scenario(resolved: &Resolved, id: &Identification) -> Result<S
     let span = id.wingbeats_available as f64 * id.period;
     s.duration = Duration::Seconds(span);
     s.name = Some(format!("{}_identified", s.display_name()));
-    s.description = Some(format!(
+    let mut description = format!(
         "Model (63) calibrated by danaus identify (lift x{lift:.6}, drag x{drag:.6}, \
          rotational x{rotational:.6}; offsets stroke {:+.4}, pitch {:+.4}, stroke plane \
-         {:+.4} deg)",
+         {:+.4} deg",
         offsets[0].to_degrees(),
         offsets[1].to_degrees(),
         offsets[2].to_degrees(),
-    ));
+    );
+    let mut not_carried = Vec::new();
     if v[12] != 0.0 {
-        s.description = s.description.map(|d| {
-            format!(
-                "{d}; NOT carried: the wing mass-centre offset {:+.6} m (no scenario key holds \
-                 it, so this scenario flies the model without it)",
+        description += &format!("; wing mass centre {:+.6} m", v[12]);
+        if resolved.linked_only_terms().is_some() {
+            not_carried.push(format!(
+                "the wing mass-centre offset {:+.6} m (simulate flies this scenario on the \
+                 linked body, which does not carry wing_mass_centre_offset_m)",
                 v[12]
-            )
-        });
+            ));
+        } else {
+            s.wing_mass_centre_offset_m =
+                Some(resolved.scenario.wing_mass_centre_offset_m.unwrap_or(0.0) + v[12]);
+        }
     }
+    if v[13] != 1.0 {
+        not_carried.push(format!("the added-mass scale x{:.6}", v[13]));
+    }
+    if v[14] != 1.0 {
+        not_carried.push(format!("the body drag scale x{:.6}", v[14]));
+    }
+    description.push(')');
+    if !not_carried.is_empty() {
+        description += &format!(
+            "; NOT carried (no scenario key holds it, so this scenario flies the model \
+             without it): {}",
+            not_carried.join(", ")
+        );
+    }
+    s.description = Some(description);
     Ok(s)
 }
 

@@ -116,6 +116,7 @@ impl Scenario {
                 ),
             });
         }
+        resolved.check_wing_mass_centre_offset()?;
         Ok(resolved)
     }
 }
@@ -241,11 +242,58 @@ impl Resolved {
                     .to_string(),
             });
         }
-        Ok(Multibody::for_flight(
-            &self.insect,
-            &self.kinematics,
-            dynamics.clone(),
-        )?)
+        let body = Multibody::for_flight(&self.insect, &self.kinematics, dynamics.clone())?;
+        Ok(match self.scenario.wing_mass_centre_offset_m {
+            Some(delta) if delta != 0.0 => {
+                let moved =
+                    danaus_analysis::identify::moved_wing_mass_centres(body.mass_model(), delta);
+                body.with_mass_model(moved)
+            }
+            _ => body,
+        })
+    }
+
+    /// Checks `wing_mass_centre_offset_m`: the moved mass centre stays on the wing
+    /// (`0 < nu_Ry + delta < l`, `l` the wing length), and the scenario flies the multibody
+    /// model that carries it (one wing pair; neither the bodies' loads nor the induced flow,
+    /// which `simulate` flies on the linked body of [`crate::pairs`]).
+    ///
+    /// # Errors
+    /// [`Error::Scenario`] naming `wing_mass_centre_offset_m` and the cause.
+    fn check_wing_mass_centre_offset(&self) -> Result<()> {
+        let Some(delta) = self
+            .scenario
+            .wing_mass_centre_offset_m
+            .filter(|d| *d != 0.0)
+        else {
+            return Ok(());
+        };
+        let bad = |message: String| Error::Scenario {
+            origin: self.scenario.display_name().to_string(),
+            message: format!("wing_mass_centre_offset_m = {delta}: {message}"),
+        };
+        let pairs = self.insect.wing_pairs().len();
+        if pairs > 1 {
+            return Err(bad(format!(
+                "the offset is flown by the one-pair multibody model, but the insect has \
+                 {pairs} wing pairs"
+            )));
+        }
+        if let Some(keys) = self.linked_only_terms() {
+            return Err(bad(format!(
+                "with {keys} `simulate` flies the linked body, which does not carry the \
+                 offset; remove the key or turn those terms off"
+            )));
+        }
+        let centre = self.insect.right_wing().centre_of_mass.y + delta;
+        let length = self.insect.wing().span();
+        if !(centre > 0.0 && centre < length) {
+            return Err(bad(format!(
+                "the wing mass centre would lie at {centre:.6} m along the span, off the wing \
+                 (0, {length:.6}) m"
+            )));
+        }
+        Ok(())
     }
 
     /// The keys of the aerodynamic terms beyond the paper's that `simulate` flies on the

@@ -6,6 +6,7 @@
 //! morphology = "monarch"                 # or { file = "my_insect.toml" }
 //! # wing_mass_centre = "table1"          # the Monarch's nu_Ry as Table 1 prints it (as run);
 //! #                                      # default "thin-plate" (erratum 7)
+//! # wing_mass_centre_offset_m = 0.002    # the wings' mass centre moved along the span (m)
 //! kinematics = "monarch-paper"           # or { file = ".." } / { trial = "..csv" } / [kinematics.inline]
 //! abdomen = "measured"                   # or "fixed" / "opposite" (paper Fig. 13)
 //! model = "prescribed-thorax"            # eq. (63); "prescribed-wings" (62); "full" (57)
@@ -174,6 +175,16 @@ pub struct Scenario {
     /// "monarch"`: a morphology file chooses with its own `[wing] mass_centre` key.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wing_mass_centre: Option<WingMassCentre>,
+    /// The wings' mass centre moved along their span (m, TOML key
+    /// `wing_mass_centre_offset_m`; omitted, 0): the right wing's `nu_R` (eq. 43) by this
+    /// much along `e2` of `F_R`, the left wing's by its mirror, each wing's inertia about
+    /// its own mass centre kept (eq. 44 by the parallel-axis theorem), over the morphology's
+    /// mass centre. What `danaus identify`'s `wing_mass_centre` estimates and its
+    /// `identified.toml` writes. Flown by the multibody models (57), (62), (63) of one wing
+    /// pair ([`crate::resolve::Resolved::multibody`]); the centre must stay on the wing
+    /// ([`Scenario::resolve`] checks it against the wing length).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wing_mass_centre_offset_m: Option<f64>,
     /// The prescribed kinematics.
     #[serde(default)]
     pub kinematics: KinematicsSource,
@@ -378,6 +389,13 @@ impl Scenario {
                 "wing_mass_centre applies to the embedded Monarch only; the morphology file \
                  {} chooses with its own `[wing] mass_centre` key",
                 p.display()
+            )));
+        }
+        if let Some(d) = self.wing_mass_centre_offset_m
+            && !d.is_finite()
+        {
+            return Err(bad(format!(
+                "wing_mass_centre_offset_m must be a finite number of metres, got {d}"
             )));
         }
         let span = match self.duration {

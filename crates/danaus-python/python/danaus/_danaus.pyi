@@ -460,6 +460,7 @@ def identify(
     free: Optional[str] = None,
     train: Optional[str] = None,
     fit: Optional[str] = None,
+    model: Optional[str] = None,
     max_iterations: Optional[int] = None,
     out: Optional[_Path] = None,
 ) -> Dict[str, Any]: ...

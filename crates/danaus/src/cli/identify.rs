@@ -1,5 +1,5 @@
-//! `danaus identify`: fit the coefficient scales, kinematic offsets and start state of
-//! model (63) to a recorded trial and write `identify.json`, `identified.toml` and the
+//! `danaus identify`: fit the coefficient scales, kinematic offsets, wing mass centre and
+//! start state of model (63) to a recorded trial and write `identify.json`, `identified.toml` and the
 //! figures as one run directory.
 //! A fit that does not converge still writes its outputs (`converged: false`) and then
 //! fails with a one-line error.
@@ -25,7 +25,9 @@ pub struct IdentifyArgs {
     /// The free parameters, comma-separated: x0, v0 (start state, nuisance), x0_x .. v0_z,
     /// lift, drag, rotational (coefficient scales), stroke, pitch, stroke_plane (offsets
     /// of the mean flapping angle, the wing pitch and the stroke-plane angle, rad,
-    /// nuisance), wing_mass_centre (offset of the wings' mass centre along the span, m).
+    /// nuisance), wing_mass_centre (offset of the wings' mass centre along the span, m),
+    /// added_mass (scale of the added-mass force, with `[dynamics.aero] added_mass`),
+    /// body_drag (scale of the bodies' drag, with `[dynamics.aero.body] enabled`).
     #[arg(
         long,
         value_name = "NAMES",
@@ -40,6 +42,10 @@ pub struct IdentifyArgs {
     /// measured force m a - m g e3 from the trial's smoothed acceleration) or both.
     #[arg(long, value_name = "TARGET", default_value = "trajectory")]
     pub fit: String,
+    /// The equations of motion: position (the prescribed thorax, model (63)); thorax (the
+    /// free thorax (62)) is refused with the reason.
+    #[arg(long, value_name = "MODEL", default_value = "position")]
+    pub model: String,
     /// Levenberg-Marquardt iterations at most (default 40); a fit that stops there writes
     /// its outputs with `converged: false` and fails.
     #[arg(long, value_name = "N")]
@@ -51,6 +57,8 @@ pub struct IdentifyArgs {
 
 /// `danaus identify`.
 pub(super) fn identify(ui: &Ui, args: &IdentifyArgs) -> Result<()> {
+    danaus_analysis::identify::IdentifyModel::parse(&args.model)
+        .map_err(|e| Error::Analysis(e.into()))?;
     let base = args
         .scenario
         .as_deref()
@@ -64,6 +72,7 @@ pub(super) fn identify(ui: &Ui, args: &IdentifyArgs) -> Result<()> {
         free: args.free.clone(),
         train: args.train.clone(),
         fit: args.fit.clone(),
+        model: args.model.clone(),
         max_iterations: args.max_iterations,
     };
     let s = spinner(ui, "identifying model (63)");

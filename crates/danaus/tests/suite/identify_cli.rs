@@ -185,7 +185,7 @@ fn offsets_and_the_force_fit_reach_the_scenario_and_the_figures() {
         .iter()
         .map(|x| x.as_f64().unwrap())
         .collect();
-    assert_eq!(v.len(), 13);
+    assert_eq!(v.len(), 15);
     let calibrated = Scenario::load(&out.join("identified.toml"))
         .unwrap()
         .resolve()
@@ -274,4 +274,124 @@ fn recorded_trial_is_identified_and_cross_validated() {
         assert!((r - 1.0).abs() < 0.05, "{key} = {r}");
     }
     assert!(j["prediction"]["after"]["velocity_rms"].is_f64());
+}
+
+/// The round trip of the wing mass-centre offset: identify frees it on the synthetic trial,
+/// `identified.toml` (as text, read back) carries it in `wing_mass_centre_offset_m`, and
+/// model (63) of that scenario, flown from the fitted start state at the recorded frames
+/// with no parameter applied, is identify's own simulated trajectory after the fit (to
+/// the integrator's tolerance: the two runs differ only by the round-off of the folded
+/// pitch axis). The same scenario without the key flies measurably elsewhere.
+#[test]
+fn identified_toml_flies_the_wing_mass_centre_offset() {
+    use danaus::analysis_core::identify::{IdentifyOptions, ODE_NEUTRAL, ScaledThorax};
+    use danaus::identify::{IdentifyRequest, identified_scenario, identify_resolved};
+    let trial = synthetic_trial();
+    let resolved = danaus::identify::identify_scenario(None, &trial)
+        .unwrap()
+        .resolve()
+        .unwrap();
+    let request = IdentifyRequest {
+        free: "v0,lift,wing_mass_centre".into(),
+        train: Some("1-2".into()),
+        ..IdentifyRequest::new(&trial)
+    };
+    let id = identify_resolved(&resolved, &request).unwrap().result;
+    assert!(id.converged, "{}", id.stop_reason);
+    let delta = id.final_values[12];
+    let text = identified_scenario(&resolved, &id)
+        .unwrap()
+        .to_toml_string()
+        .unwrap();
+    let scenario = Scenario::from_toml_str(&text, "identified.toml").unwrap();
+    assert_eq!(scenario.wing_mass_centre_offset_m, Some(delta));
+    let times = &id_times(&resolved);
+    let y0 = nalgebra::SVector::<f64, 6>::from_column_slice(&id.final_values[..6]);
+    let integrator = IdentifyOptions::default().integrator;
+    let fly = |s: &Scenario| {
+        let r = s.resolve().unwrap();
+        let body = r.multibody().unwrap();
+        let flight = ScaledThorax {
+            body: &body,
+            joints: &r.kinematics,
+            attitude: &r.kinematics,
+            variants: None,
+        };
+        let p = nalgebra::SVector::from(ODE_NEUTRAL);
+        flight
+            .states(times[0], &y0, &p, times, &integrator)
+            .unwrap()
+    };
+    let gap = |a: &[nalgebra::SVector<f64, 6>]| {
+        a.iter()
+            .zip(&id.simulated[1])
+            .map(|(a, b)| (a.fixed_rows::<3>(0) - b.fixed_rows::<3>(0)).norm())
+            .fold(0.0, f64::max)
+    };
+    let with = gap(&fly(&scenario));
+    let without = gap(&fly(&Scenario {
+        wing_mass_centre_offset_m: None,
+        ..scenario.clone()
+    }));
+    eprintln!("delta = {delta:.3e} m: gap {with:.3e} m with the key, {without:.3e} m without");
+    // rtol 1e-8 over the trial's metre-scale positions.
+    assert!(
+        with < 1e-6,
+        "with the key: {with:.3e} m (delta = {delta:.3e} m)"
+    );
+    assert!(without > 100.0 * 1e-6, "without the key: {without:.3e} m");
+}
+
+/// The recorded frame times of a resolved trial.
+fn id_times(resolved: &danaus::Resolved) -> Vec<f64> {
+    let fit = resolved.measured.as_ref().unwrap();
+    fit.processed.frames.iter().map(|f| f.time).collect()
+}
+
+/// `wing_mass_centre_offset_m` is checked: not finite, moving the centre off the wing, or
+/// on a scenario that `simulate` flies on the linked body (the bodies' loads on), each a
+/// one-line error naming the key.
+#[test]
+fn the_wing_mass_centre_offset_key_is_checked() {
+    let base = Scenario::monarch_default();
+    let with = |delta: f64, bodies: bool| {
+        let mut s = base.clone();
+        s.wing_mass_centre_offset_m = Some(delta);
+        s.dynamics.aero.body.enabled = bodies;
+        s
+    };
+    assert!(with(0.003, false).resolve().is_ok());
+    for (s, cause) in [
+        (with(f64::NAN, false), "finite"),
+        (with(0.2, false), "off the wing"),
+        (with(-0.2, false), "off the wing"),
+        (with(0.003, true), "linked body"),
+    ] {
+        let e = s
+            .validate("test")
+            .and_then(|_| s.resolve().map(|_| ()))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("wing_mass_centre_offset_m") && e.contains(cause) && !e.contains('\n'),
+            "{e}"
+        );
+    }
+}
+
+/// `--model thorax` (the free thorax (62)) is refused with a one-line error giving the
+/// reason, before any output; `--model position` is the default.
+#[test]
+fn model_thorax_is_a_one_line_error_naming_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = identify(&synthetic_trial(), &out, &["--model", "thorax"]);
+    assert_ne!(o.status.code(), Some(0));
+    let e = stderr(&o);
+    assert!(
+        e.contains("model `thorax`") && e.contains("(62)") && e.contains("tumbles"),
+        "{e}"
+    );
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    assert!(!out.join("identify.json").exists());
 }
