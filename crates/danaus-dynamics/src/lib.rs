@@ -30,6 +30,9 @@
 //!   [`LinkedThoraxModel`], [`LinkedOutputs`]; beyond the paper, the thorax's and
 //!   abdomen's own loads ([`LinkedBody::with_body_aerodynamics`]) and the wings' induced
 //!   flow ([`LinkedBody::with_induced_flow`]).
+//! - [`tethered`] (not in the paper): the loads of the prescribed wingbeat on a held body
+//!   (a force balance), term by term, per body, with the momentum induced flow as a fixed
+//!   point: [`tethered::tethered_loads`].
 //!
 //! ```
 //! use danaus_dynamics::{Multibody, DynamicsOptions, PrescribedThoraxModel, simulate};
@@ -66,6 +69,7 @@ pub mod options;
 pub mod prescribed_links;
 pub mod run;
 pub mod simulate;
+pub mod tethered;
 pub mod variational;
 
 pub use config::{Configuration, Link, Mat15, Vec15, Velocity};

@@ -20,6 +20,7 @@ mod suite {
     mod no_alloc;
     mod state_manifold;
     mod step_limits;
+    mod tethered;
     mod variational;
     mod wing_pairs;
     mod wing_pairs_physics;

@@ -2,7 +2,7 @@
 //! [`danaus::loads::tethered_loads`], `danaus loads`): the cycle-mean force, moment and
 //! power of every wing on a held body, the weight ratio, and the time series.
 
-use danaus::loads::{LoadsOptions, TetheredRun, tethered_loads};
+use danaus::loads::{LoadsOptions, LoadsTable, TetheredRun, tethered_loads};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyImportError, PyKeyError};
 use pyo3::prelude::*;

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::Ui;
 use crate::Result;
-use crate::loads::{LoadsOptions, TetheredRun, summary_json, tethered_loads};
+use crate::loads::{LoadsOptions, LoadsTable, TetheredRun, summary_json, tethered_loads};
 use crate::output::RunDir;
 use crate::output::csv::{Cell, CsvTable};
 

@@ -5,11 +5,19 @@ use danaus_lie::Vec3;
 use super::{LoadInstant, TetheredRun};
 use crate::error::Result;
 
-impl TetheredRun {
-    /// The CSV columns of [`Self::series`]: time, then per wing its body-frame force,
-    /// moment and power, then the totals in `F_B` and `F_I` (units in the names; `nd` when
-    /// non-dimensional).
-    pub fn csv_header(&self) -> Vec<String> {
+/// The table of a tethered run's series, as `loads.csv` and the Python package write it.
+pub trait LoadsTable {
+    /// The CSV columns of [`TetheredRun::series`]: time, then per wing its body-frame
+    /// force, moment and power, then the totals in `F_B` and `F_I` (units in the names;
+    /// `nd` when non-dimensional).
+    fn csv_header(&self) -> Vec<String>;
+
+    /// One CSV row of `s`, in the order of [`Self::csv_header`].
+    fn csv_row(&self, s: &LoadInstant) -> Vec<f64>;
+}
+
+impl LoadsTable for TetheredRun {
+    fn csv_header(&self) -> Vec<String> {
         let nd = self.summary.units != "SI";
         let u = |si: &str| if nd { "nd".to_string() } else { si.to_string() };
         let mut h = vec![format!("t_{}", u("s"))];
@@ -35,8 +43,7 @@ impl TetheredRun {
         h
     }
 
-    /// One CSV row of `s`, in the order of [`Self::csv_header`].
-    pub fn csv_row(&self, s: &LoadInstant) -> Vec<f64> {
+    fn csv_row(&self, s: &LoadInstant) -> Vec<f64> {
         let mut row = vec![s.t];
         let (mut f, mut m, mut p) = (Vec3::zeros(), Vec3::zeros(), 0.0);
         for w in &s.wings {

@@ -1,5 +1,6 @@
 //! The data of a tethered run: the cycle means ([`TetheredLoads`], per wing and per
-//! body), the instants, the held body and its wings (moved out of `loads.rs`, unchanged).
+//! body), the instants, the held body and its wings (moved out of the facade's `loads`,
+//! unchanged).
 
 #![allow(non_snake_case)]
 
@@ -143,7 +144,7 @@ pub struct TetheredLoads {
     pub warnings: Vec<String>,
 }
 
-/// One body's cycle means ([`body`]).
+/// One body's cycle means ([`super::body`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BodyMeans {
     /// `thorax` or `abdomen`.
@@ -189,7 +190,7 @@ pub struct LoadInstant {
     pub t: f64,
     /// Per wing, in the order of [`TetheredLoads::per_wing`].
     pub wings: Vec<WingInstant>,
-    /// Per body ([`BODY_NAMES`]) when the body aerodynamics is on, else empty.
+    /// Per body ([`super::BODY_NAMES`]) when the body aerodynamics is on, else empty.
     pub bodies: Vec<TermInstant>,
 }
 

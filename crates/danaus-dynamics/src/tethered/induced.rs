@@ -22,7 +22,7 @@
 //!    `tol max(|G(v_i)|, 1e-9 m/s)`, `tol` the `[dynamics.aero.induced] tolerance` but at
 //!    least [`FIXED_POINT_FLOOR`] ([`fixed_point_tolerance`]), at most
 //!    `max_iterations` wingbeats; `v_i` is reported and run. A fixed point that does not
-//!    converge is [`Error::Scenario`] naming those keys.
+//!    converge is [`TetheredError::InducedFlow`] naming those keys.
 //!
 //! Tandem pairs (`tandem_interaction`): the hind disc sees the fore pair's converged wake
 //! [`danaus_aero::induced::tandem_wake`], the overlap and separation from
@@ -38,8 +38,8 @@ use danaus_lie::so3::{self, Axis};
 use danaus_lie::{Mat3, Vec3};
 use serde::Serialize;
 
-use super::{TetheredWing, wing_instant_si};
-use crate::error::{Error, Result};
+use super::held::wing_instant_si;
+use super::{TetheredError, TetheredWing};
 
 /// The converged induced flow of one wing pair, as `loads.json` reports it (SI units and
 /// `F_I` always: the induced velocity has no non-dimensional form here).
@@ -130,16 +130,16 @@ pub struct InflowSetting<'a> {
 /// per wing the air velocity to add to the wind (`F_I`) and per pair its report.
 ///
 /// # Errors
-/// [`Error::Scenario`] naming `[dynamics.aero.induced]` `max_iterations` / `tolerance`
-/// when a fixed point does not converge; [`Error::Aero`] for a disc the aerodynamics
-/// refuses (a zero stroke amplitude: `disc.stroke_amplitude`) or a failed momentum solve.
+/// [`TetheredError::InducedFlow`] naming `[dynamics.aero.induced]` `max_iterations` /
+/// `tolerance` when a fixed point does not converge; [`TetheredError::Aero`] for a disc
+/// the aerodynamics refuses (a zero stroke amplitude: `disc.stroke_amplitude`) or a failed
+/// momentum solve.
 pub fn solve_inflow(
-    origin: &str,
     wings: &[TetheredWing<'_>],
     pairs: &[PairGeometry<'_>],
     setting: &InflowSetting<'_>,
     options: &InducedFlowOptions,
-) -> Result<(Vec<Vec3>, Vec<PairInflow>)> {
+) -> Result<(Vec<Vec3>, Vec<PairInflow>), TetheredError> {
     let mut extra = vec![Vec3::zeros(); wings.len()];
     let mut reports = Vec::with_capacity(pairs.len());
     let mut fore: Option<(ActuatorDisc, Vec3, InflowSolution)> = None;
@@ -224,16 +224,11 @@ pub fn solve_inflow(
             v = next;
         }
         let Some((iterations, force)) = outcome else {
-            return Err(Error::Scenario {
-                origin: origin.to_string(),
-                message: format!(
-                    "the induced flow of the {} pair did not converge in [dynamics.aero.induced] \
-                     max_iterations = {} wingbeats (last change {change:.3e} m/s, \
-                     tolerance = {:e} relative)",
-                    pair.name,
-                    options.max_iterations,
-                    fixed_point_tolerance(options)
-                ),
+            return Err(TetheredError::InducedFlow {
+                pair: pair.name.clone(),
+                max_iterations: options.max_iterations,
+                change,
+                tolerance: fixed_point_tolerance(options),
             });
         };
         let thrust = force.norm();

@@ -17,14 +17,13 @@
 //! bodies see the free stream only: the wings' induced flow is not added to them (the
 //! wake's path past the body is outside momentum theory).
 
-use danaus_aero::BodyAeroOptions;
 use danaus_aero::body::{BodyMotion, InsectBodies};
+use danaus_aero::{AeroError, BodyAeroOptions};
 use danaus_kinematics::{AttitudeMotion, FlightKinematics};
 use danaus_lie::{Mat3, Vec3};
 use danaus_morphology::Insect;
 
 use super::TermInstant;
-use crate::error::Result;
 
 /// The body names in the outputs, in the order of [`HeldBodies::instant`].
 pub const BODY_NAMES: [&str; 2] = ["thorax", "abdomen"];
@@ -49,12 +48,12 @@ impl<'a> HeldBodies<'a> {
     /// air with the viscosity of `options`.
     ///
     /// # Errors
-    /// [`crate::Error::Aero`] for a body or viscosity the aerodynamics refuses.
+    /// [`AeroError`] for a body or viscosity the aerodynamics refuses.
     pub fn new(
         insect: &Insect,
         kinematics: &'a FlightKinematics,
         options: &BodyAeroOptions,
-    ) -> Result<Self> {
+    ) -> Result<Self, AeroError> {
         Ok(Self {
             bodies: InsectBodies::new(insect, options)?,
             abdomen_motion: Box::new(move |t| kinematics.abdomen(t)),
