@@ -33,6 +33,9 @@
 //! - [`body`] (not in the paper): thorax and abdomen as slender bodies of revolution,
 //!   [`SlenderBody`], [`body_load`] (Allen-Perkins cross-flow drag, laminar axial drag),
 //!   with [`BodyAeroOptions`].
+//! - [`validity`]: the advance ratio and Reynolds number of a flight condition against
+//!   the ranges of insect flight, [`validity::check`] returning typed
+//!   [`validity::ValidityWarning`]s.
 //! - [`AeroProfile`]: `paper`, `as-run`, `extended`, the starting points of
 //!   [`AeroOptions`]; [`LiftingLineSuction`], the first-principles coefficients, and
 //!   [`CoefficientModel::fitted_range`] for the fitted ones. See `docs/aerodynamics.md`.
@@ -83,6 +86,7 @@ pub mod model;
 pub mod options;
 pub mod quadrature;
 pub mod state;
+pub mod validity;
 pub mod velocity;
 
 mod error;

@@ -10,7 +10,6 @@
 //! - `abdomen`: `danaus abdomen-study`, open and closed loop.
 //! - `floquet`, `sweep`: `danaus floquet` and `danaus sweep` (and its shards).
 //! - `trim`, `fly`, `loads`: `danaus trim`, `danaus fly` / `fly-merge`, `danaus loads`.
-//! - [`validity`]: the quasi-steady model's validity range (advance ratio, Reynolds).
 //! - [`stdio`]: stdout and stderr that never panic (a closed pipe, a full device).
 //!
 //! Every command writes its outputs as a run directory ([`crate::output::RunDir`]) or,
@@ -35,7 +34,6 @@ mod loads;
 pub mod stdio;
 mod sweep;
 mod trim;
-pub mod validity;
 
 use abdomen::abdomen_study;
 use floquet::floquet;
@@ -103,7 +101,7 @@ impl Ui {
 
     /// The warnings of a resolved scenario, before anything runs: those of its measured
     /// trial and fit (if its kinematics come from one) and those of
-    /// [`validity::validity_warnings`].
+    /// [`crate::validity::validity_warnings`].
     ///
     /// # Errors
     /// [`Error::Strict`] under `--strict` if there is any warning.
@@ -111,7 +109,7 @@ impl Ui {
         if let Some(fit) = &resolved.measured {
             self.warn_all(fit.warnings())?;
         }
-        self.warn_all(validity::validity_warnings(resolved))
+        self.warn_all(crate::validity::validity_warnings(resolved))
     }
 }
 

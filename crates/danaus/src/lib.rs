@@ -23,6 +23,8 @@
 //! - [`identify`](mod@identify): `danaus identify`, the coefficient scales of model (63)
 //!   fitted to a recorded trial ([`identify::identify_resolved`]).
 //! - [`pairs`]: models (62) and (63) on every wing pair of an insect with several.
+//! - [`validity`]: a scenario's start against the quasi-steady model's validity range
+//!   ([`danaus_aero::validity`]), the warnings the command line and Python issue.
 //! - [`mocap`]: motion-capture trial -> processed frames and fitted kinematics.
 //! - [`output`]: atomic file writing, the trajectory CSV, MCAP for Foxglove (feature `mcap`).
 //! - [`figures`] (feature `figures`): plotters figures (PNG + SVG) like the paper's Figs. 11-13.
@@ -62,6 +64,7 @@ pub mod scenario;
 pub mod simulate;
 pub mod species;
 pub mod trajectory;
+pub mod validity;
 
 pub use danaus_dynamics::{InitialCondition, ModelKind};
 pub use error::{Error, Result};
