@@ -147,6 +147,9 @@ impl PyTetheredLoads {
 ///   `[output] samples_per_wingbeat` (as `danaus loads`).
 /// - `nondimensional`: report in the units `R = f = rho = 1`.
 ///
+/// A held state outside the quasi-steady model's validity range (advance ratio, Reynolds
+/// number: `danaus::validity`, what `danaus loads` prints) is a `UserWarning`.
+///
 /// Raises `InvalidInputError` (options out of range, a scenario without aerodynamics,
 /// loads that are not finite), `AeroError`, and the scenario's errors.
 #[pyfunction]
@@ -168,9 +171,14 @@ pub fn loads(
         },
         None => LoadsOptions::for_scenario(&scenario, wingbeats, nondimensional).py()?,
     };
-    let run = py
-        .detach(|| tethered_loads(&scenario.resolve()?, &options))
+    let (run, warnings) = py
+        .detach(|| -> danaus::Result<_> {
+            let resolved = scenario.resolve()?;
+            let run = tethered_loads(&resolved, &options)?;
+            Ok((run, danaus::validity::validity_warnings(&resolved)))
+        })
         .py()?;
+    crate::warn_all(py, &warnings)?;
     let header = run.csv_header();
     let mut table = Vec::with_capacity(run.series.len() * header.len());
     for s in &run.series {

@@ -171,3 +171,21 @@ def test_species_aero_table_and_errors(tmp_path):
     bad.write_text((SPECIES / "fruit_fly.toml").read_text().replace("[thorax]", "[thorax]\nmas = 1\n", 1))
     with pytest.raises(danaus.MorphologyError, match="bad.toml"):
         danaus.species.load(bad)
+
+
+def test_a_start_outside_the_validity_range_warns_as_the_cli():
+    """A start far above flapping flight (20 m/s: advance ratio about 7 > 5) runs with
+    the command line's validity warning as a UserWarning, from simulate and from loads;
+    the Fig. 12 start (J = 0.38) gives none."""
+    import warnings
+
+    s = danaus.Scenario.default()
+    s.wingbeats = 0.05
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s.simulate()
+    s.initial_velocity = (20.0, 0.0, 0.0)
+    with pytest.warns(UserWarning, match="advance ratio J = U / \\(2 Phi f R\\)"):
+        s.simulate()
+    with pytest.warns(UserWarning, match="scenario monarch_paper_x: advance ratio"):
+        danaus.loads(s, wingbeats=1, samples_per_wingbeat=8)

@@ -116,6 +116,9 @@ impl PyScenario {
 
     /// Simulates the scenario (releasing the GIL) and returns its `Trajectory`.
     ///
+    /// A start outside the quasi-steady model's validity range (advance ratio, Reynolds
+    /// number: `danaus::validity`, what `danaus simulate` prints) is a `UserWarning`.
+    ///
     /// Raises `ReadError`, `MorphologyError`, `KinematicsError`, `MocapError` (files the
     /// scenario names), `DynamicsError`, `IntegrationError` (naming the time).
     fn simulate(&self, py: Python<'_>) -> PyResult<PyTrajectory> {
@@ -127,6 +130,7 @@ impl PyScenario {
                 Ok((resolved, t))
             })
             .py()?;
+        crate::warn_all(py, &danaus::validity::validity_warnings(&resolved))?;
         Ok(PyTrajectory::new(resolved, trajectory))
     }
 
