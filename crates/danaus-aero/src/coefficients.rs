@@ -58,7 +58,7 @@ pub trait ForceCoefficients {
 }
 
 /// The Sane & Dickinson (2001) robotic-wing fit, with alpha in **degrees inside the
-/// formula** (reference-facts.md):
+/// formula** (the fit as its authors published it; `docs/equations/danaus-aero.md`):
 /// `C_L = 0.225 + 1.58 sin(2.13 alpha - 7.2)`, `C_D = 1.92 - 1.55 cos(2.04 alpha - 9.82)`,
 /// i.e. `C_L = lift_mean + lift_amplitude sin(lift_slope alpha_deg + lift_offset_deg)` and
 /// `C_D = drag_mean - drag_amplitude cos(drag_slope alpha_deg + drag_offset_deg)`, the

@@ -28,13 +28,14 @@ use nalgebra::SymmetricEigen;
 
 type Error = Box<dyn std::error::Error>;
 
-/// The paper's printed normal, yaw offset and beta (reference-facts.md).
+/// The paper's printed normal, yaw offset and beta (`docs/equations/danaus-mocap.md`).
 const PAPER_NORMAL: [f64; 3] = [-0.8948, -0.1222, 0.4294];
 const PAPER_YAW_DEG: f64 = -7.77;
 const PAPER_BETA_DEG: f64 = 25.42;
-/// The authors' common frequency (reference-facts.md), for whole-wingbeat windows.
+/// The authors' common frequency (`docs/equations/danaus-mocap.md`), for whole-wingbeat
+/// windows.
 const AUTHORS_F: f64 = 10.2247;
-/// The authors' phi, theta, psi series (reference-facts.md), each at its own frequency:
+/// The authors' phi, theta, psi series as they published them, each at its own frequency:
 /// `f a0 | an.. | bn..`.
 const AUTHORS_SERIES: [&str; 3] = [
     "10.2247 -0.83724 | 59.7558745992612 -0.137466978762473 0.137978226025185 \
@@ -583,7 +584,7 @@ fn main() -> Result<(), Error> {
 
     // 3. The authors' angle curves decide the span marker.
     println!(
-        "\nThe authors' Fourier curves (reference-facts.md, each at its own f) against ours, rms over the trial (deg):\n"
+        "\nThe authors' Fourier curves (the authors' published series, each at its own f) against ours, rms over the trial (deg):\n"
     );
     println!(
         "| span marker | stroke plane (yaw, beta) | phi | theta | psi |\n|---|---|---|---|---|"

@@ -38,7 +38,7 @@ pub const RECORDED_TRIAL: &str = "../shared/data/vicon/monarch_trial_196.csv";
 /// The synthetic stand-in shipped with the project, relative to the workspace root.
 pub const SYNTHETIC_TRIAL: &str = "data/trials/monarch_synthetic.csv";
 
-/// Values the paper reports for trial 196 (reference-facts.md).
+/// Values the paper and its authors report for trial 196 (`docs/equations/danaus-mocap.md`).
 pub mod paper {
     /// Stroke-plane angle after the yaw correction (deg).
     pub const BETA_DEG: f64 = 25.42;

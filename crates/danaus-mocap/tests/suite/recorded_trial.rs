@@ -1,6 +1,7 @@
 //! The recorded Monarch flight (trial 196) against the paper and the authors' fits
-//! (reference-facts.md). Needs `<workspace>/../shared/data/vicon/monarch_trial_196.csv`
-//! (or `DANAUS_SHARED_DIR`); without it these tests are ignored (see `build.rs`).
+//! (`docs/equations/danaus-mocap.md`). Needs the recorded trial
+//! `<workspace>/../shared/data/vicon/monarch_trial_196.csv` (or `DANAUS_SHARED_DIR`);
+//! without it these tests are ignored (see `build.rs`).
 
 use std::path::PathBuf;
 
