@@ -225,14 +225,19 @@ pub(super) fn wing_instant_si(
         ..ThoraxState::at_rest()
     };
     let motion = (wing.motion)(t);
-    let state = WingState {
+    let state = wing_state(wing, &motion);
+    motion.attitude * wing.model.wing_load(&thorax, &state, air).force
+}
+
+/// The aerodynamic state of `wing` in its prescribed `motion`.
+fn wing_state(wing: &TetheredWing<'_>, motion: &AttitudeMotion) -> WingState {
+    WingState {
         side: wing.side,
         root: wing.root,
         attitude: motion.attitude,
         angular_velocity: motion.angular_velocity,
         angular_acceleration: motion.angular_acceleration,
-    };
-    motion.attitude * wing.model.wing_load(&thorax, &state, air).force
+    }
 }
 
 /// One wing's load at one instant in SI units: the model's wing-frame load turned into the
@@ -244,13 +249,7 @@ fn wing_instant(
     motion: AttitudeMotion,
     chordwise: bool,
 ) -> WingInstant {
-    let state = WingState {
-        side: wing.side,
-        root: wing.root,
-        attitude: motion.attitude,
-        angular_velocity: motion.angular_velocity,
-        angular_acceleration: motion.angular_acceleration,
-    };
+    let state = wing_state(wing, &motion);
     let q = motion.attitude;
     // -xi . f_a of this wing: F . v_root + M . (Q^T Omega + Omega_i), Omega = 0 here.
     let v_root = q.transpose()
