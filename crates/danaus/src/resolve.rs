@@ -40,8 +40,11 @@ pub fn integrator_for(options: &IntegratorOptions, wingbeats: f64) -> Integrator
     o
 }
 
-/// A scenario with its files loaded.
+/// A scenario with its files loaded. Built by [`Scenario::resolve`] or
+/// [`Scenario::resolve_with`] only (`non_exhaustive`: no struct literal outside the
+/// crate), so that every `Resolved` has passed their checks.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct Resolved {
     /// The scenario as read.
     pub scenario: Scenario,
@@ -89,12 +92,47 @@ impl Scenario {
             Some(mode) => k.with_abdomen(mode),
             None => k,
         };
-        let mut resolved = Resolved {
+        Self::checked(Resolved {
             scenario,
             insect,
             kinematics,
             measured,
+        })
+    }
+
+    /// [`Self::resolve`] on an insect and kinematics already at hand instead of the ones
+    /// the scenario names (a trial fitted once and flown under several scenarios, as the
+    /// validation does): the same checks of the integrator's span, the output size and
+    /// the wing mass-centre offset; the scenario's abdomen override is applied.
+    ///
+    /// ```
+    /// use danaus::Scenario;
+    /// use danaus::kinematics::FlightKinematics;
+    /// use danaus::morphology::Insect;
+    /// let s = Scenario::monarch_default();
+    /// let r = s.resolve_with(Insect::monarch(), FlightKinematics::monarch_paper_as_run())?;
+    /// assert_eq!(r.kinematics.frequency(), FlightKinematics::monarch_paper_as_run().frequency());
+    /// # Ok::<(), danaus::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Self::resolve`] after the loading.
+    pub fn resolve_with(&self, insect: Insect, kinematics: FlightKinematics) -> Result<Resolved> {
+        let kinematics = match self.abdomen {
+            Some(mode) => kinematics.with_abdomen(mode),
+            None => kinematics,
         };
+        Self::checked(Resolved {
+            scenario: self.clone(),
+            insect,
+            kinematics,
+            measured: None,
+        })
+    }
+
+    /// The checks of a resolved scenario, its integrator's step limit set.
+    fn checked(mut resolved: Resolved) -> Result<Resolved> {
+        let origin = resolved.scenario.display_name().to_string();
         // The step limit follows the duration, and a step size that cannot reach the end
         // within it is refused now rather than after max_steps steps.
         let wingbeats = resolved.span() * resolved.frequency();
@@ -102,14 +140,14 @@ impl Scenario {
         integrator
             .check_span(resolved.span())
             .map_err(|e| Error::Scenario {
-                origin: self.display_name().to_string(),
+                origin: origin.clone(),
                 message: format!("integrator: {e}"),
             })?;
         resolved.scenario.integrator = integrator;
         let n = resolved.output_sample_count();
         if n > MAX_OUTPUT_SAMPLES as f64 {
             return Err(Error::Scenario {
-                origin: self.display_name().to_string(),
+                origin,
                 message: format!(
                     "duration x output.samples_per_wingbeat x f = {n:.0} samples is above \
                      the limit {MAX_OUTPUT_SAMPLES}"

@@ -5,7 +5,6 @@
 
 use std::path::PathBuf;
 
-use danaus::Resolved;
 use danaus::kinematics::AbdomenMode;
 use danaus::simulate::simulate_resolved;
 
@@ -17,12 +16,7 @@ fn simulate_with(
     insect: &danaus::morphology::Insect,
     k: danaus::kinematics::FlightKinematics,
 ) -> danaus::Trajectory {
-    let r = Resolved {
-        scenario: s.clone(),
-        insect: insect.clone(),
-        kinematics: k,
-        measured: None,
-    };
+    let r = s.resolve_with(insect.clone(), k).unwrap();
     simulate_resolved(&r, &mut |_| {}).unwrap()
 }
 

@@ -18,7 +18,7 @@ use danaus::kinematics::AbdomenMode;
 use danaus::mocap::MocapFit;
 use danaus::morphology::Insect;
 use danaus::simulate::{FlightSummary, Trajectory, simulate_resolved};
-use danaus::{Duration, ModelKind, Resolved, Scenario};
+use danaus::{Duration, ModelKind, Scenario};
 use serde_json::json;
 
 use crate::error::XtaskError;
@@ -168,13 +168,7 @@ fn simulate_with(
     k: danaus::kinematics::FlightKinematics,
     progress: danaus::simulate::Progress<'_>,
 ) -> danaus::Result<Trajectory> {
-    let resolved = Resolved {
-        scenario: scenario.clone(),
-        insect: insect.clone(),
-        kinematics: k,
-        measured: None,
-    };
-    simulate_resolved(&resolved, progress)
+    simulate_resolved(&scenario.resolve_with(insect.clone(), k)?, progress)
 }
 
 fn pick_trial(arg: Option<PathBuf>) -> Result<(PathBuf, bool), XtaskError> {
@@ -222,12 +216,7 @@ pub fn run(trial: Option<PathBuf>, out: Option<PathBuf>) -> Result<bool, XtaskEr
     let simulated = traj.summary();
 
     // The errata-impact table: the paper as its authors ran it, choice by choice.
-    let base = Resolved {
-        scenario: scenario.clone(),
-        insect: insect.clone(),
-        kinematics: fit.kinematics.clone(),
-        measured: None,
-    };
+    let base = scenario.resolve_with(insect.clone(), fit.kinematics.clone())?;
     let errata_impact = errata::errata_impact(&base, &measured)?;
     // What each term of the `extended` aerodynamics does to the same run.
     let profile_impact = profiles::profile_impact(&base, &measured)?;
