@@ -369,7 +369,7 @@ pub fn fly(
             let mut s: Scenario = scenario_arg(scenario)?;
             let options = OwnedTrimOptions::new(
                 TrimOptions {
-                    model,
+                    model: Some(model),
                     target,
                     velocity,
                     cost,
@@ -377,7 +377,9 @@ pub fn fly(
                 free,
             );
             // As `danaus fly`: the scenario's model is the one trimmed and flown.
-            s.model = options.request()?.model;
+            if let Some(m) = options.request()?.model {
+                s.model = m;
+            }
             let t = PyTrimResult::run(py, &s, options)?;
             crate::warn_all(py, &t.warnings)?;
             Py::new(py, t)?

@@ -33,8 +33,9 @@ pub const KINEMATICS_FILE: &str = "kinematics.toml";
 /// The trim options as Python passes them (strings, as the command line's flags).
 #[derive(Debug, Clone, Copy)]
 pub struct TrimOptions<'a> {
-    /// `--model`: `"thorax"` (62), `"position"` (63), `"full"` (57), any alias.
-    pub model: &'a str,
+    /// `--model`: `"thorax"` (62), `"position"` (63), `"full"` (57), any alias; `None`:
+    /// the scenario's model (the request's default, as `danaus trim`).
+    pub model: Option<&'a str>,
     /// `--target`: `"hover"` or `"forward"`.
     pub target: &'a str,
     /// `--velocity` (m/s, F_I NED).
@@ -50,7 +51,7 @@ pub struct TrimOptions<'a> {
 /// checks what a known name may do (an unsupported model or cost is its
 /// `InvalidInputError`, raised by the trim).
 pub fn request(options: TrimOptions<'_>, free: Option<Vec<String>>) -> PyResult<TrimRequest> {
-    let model: ModelKind = model_arg(options.model)?;
+    let model: Option<ModelKind> = options.model.map(model_arg).transpose()?;
     let target =
         parse_target(options.target).map_err(|e| PyValueError::new_err(format!("target: {e}")))?;
     let cost = parse_cost(options.cost).map_err(|e| PyValueError::new_err(format!("cost: {e}")))?;
@@ -104,7 +105,7 @@ pub fn trim_warnings(resolved: &Resolved, trimmed: &Trimmed) -> Vec<String> {
 #[derive(Debug, Clone)]
 pub struct OwnedTrimOptions {
     /// See [`TrimOptions::model`].
-    pub model: String,
+    pub model: Option<String>,
     /// See [`TrimOptions::target`].
     pub target: String,
     /// See [`TrimOptions::velocity`].
@@ -119,7 +120,7 @@ impl OwnedTrimOptions {
     /// The options of `options` and `free`.
     pub fn new(options: TrimOptions<'_>, free: Option<Vec<String>>) -> Self {
         Self {
-            model: options.model.into(),
+            model: options.model.map(str::to_owned),
             target: options.target.into(),
             velocity: options.velocity,
             free,
@@ -134,7 +135,7 @@ impl OwnedTrimOptions {
     pub fn request(&self) -> PyResult<TrimRequest> {
         request(
             TrimOptions {
-                model: &self.model,
+                model: self.model.as_deref(),
                 target: &self.target,
                 velocity: self.velocity,
                 cost: &self.cost,
@@ -183,7 +184,7 @@ impl PyTrimResult {
     fn _from_pickle(
         py: Python<'_>,
         scenario: PyScenario,
-        model: String,
+        model: Option<String>,
         target: String,
         velocity: Option<[f64; 3]>,
         free: Option<Vec<String>>,
@@ -384,8 +385,9 @@ impl PyTrimResult {
 /// from the scenario's kinematics (`p = 0`) and initial velocity.
 ///
 /// - `scenario`: a `Scenario`, a scenario file path, or None (the embedded Monarch).
-/// - `model`: `"thorax"` (`"prescribed-wings"`, 62, the default), `"position"`
-///   (`"prescribed-thorax"`, 63) or any model name the scenario accepts; the facade
+/// - `model`: `"thorax"` (`"prescribed-wings"`, 62), `"position"`
+///   (`"prescribed-thorax"`, 63) or any model name the scenario accepts; default None:
+///   the scenario's `model`, as `danaus trim` (the embedded Monarch's is 63); the facade
 ///   rejects the models it cannot trim (`InvalidInputError`).
 /// - `target`: `"forward"` (`velocity`, default the recorded 1.30 m/s forward, 0.38 m/s
 ///   climb) or `"hover"` (zero mean velocity).
@@ -403,13 +405,13 @@ impl PyTrimResult {
 /// the last residual), `ValueError` (an unknown name), and the scenario's errors.
 #[pyfunction]
 #[pyo3(signature = (
-    scenario = None, *, model = "thorax", target = "forward", velocity = None, free = None,
+    scenario = None, *, model = None, target = "forward", velocity = None, free = None,
     cost = "change"
 ))]
 pub fn trim(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
-    model: &str,
+    model: Option<&str>,
     target: &str,
     velocity: Option<[f64; 3]>,
     free: Option<Vec<String>>,

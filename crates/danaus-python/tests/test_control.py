@@ -118,6 +118,17 @@ def test_trim_options_are_passed_through():
             "--velocity" in str(e.value)
         )
         assert isinstance(e.value, danaus.DanausError)
+    # The velocity limit of the command line's --velocity holds here too.
+    for v in ((10.5, 0.0, 0.0), (0.0, float("nan"), 0.0)):
+        with pytest.raises(danaus.InvalidInputError, match="velocity component"):
+            danaus.control.trim(velocity=v)
+
+
+def test_trim_defaults_to_the_scenarios_model_as_the_cli():
+    # No model: the scenario's, as `danaus trim` (the embedded Monarch's is (63)).
+    # (The Rust suite checks the same default with a (62) scenario, which costs a trim of
+    # (62) here.)
+    assert danaus.control.trim().model == "prescribed-thorax"
 
 
 def test_fly_equals_the_cli(trimmed, lqr, cli, tmp_path):

@@ -17,7 +17,7 @@ WINGBEATS = 15
 
 @pytest.fixture(scope="module")
 def trimmed():
-    return danaus.control.trim()
+    return danaus.control.trim(model="thorax")
 
 
 @pytest.fixture(scope="module")

@@ -341,7 +341,7 @@ class TrimResult:
 def trim(
     scenario: Union[Scenario, _Path, None] = None,
     *,
-    model: str = "thorax",
+    model: Optional[str] = None,
     target: str = "forward",
     velocity: Optional[Tuple[float, float, float]] = None,
     free: Optional[Sequence[str]] = None,

@@ -1,7 +1,8 @@
 """Free flight (the facade's ``danaus::control``, crate danaus-control): trims, closed-loop
 flights and their Monte Carlo.
 
-:func:`trim` trims a scenario's free model, (62) by default, for hover or forward flight
+:func:`trim` trims a scenario's free model (by default the scenario's ``model``, as
+``danaus trim``: (63) for the embedded Monarch) for hover or forward flight
 (``danaus trim``) into a :class:`TrimResult`: the fields of ``trim.json``, the trimmed
 kinematics and a :class:`~danaus.Scenario` that flies the trim open loop.
 :func:`fly` flies the closed loop of (62) about a trim (``danaus fly``) into a
@@ -13,7 +14,7 @@ The trim's options are strings passed through to the facade (``model="thorax"``,
 :class:`~danaus.InvalidInputError`::
 
     import danaus
-    t = danaus.control.trim(target="forward")           # (62), recorded velocity
+    t = danaus.control.trim(model="thorax")             # (62), recorded velocity
     t.residual, t.parameters["mean_stroke"], t.mean_velocity
     f = danaus.control.fly(trim=t, wingbeats=40, perturb={"vx": 0.1, "pitch": 2})
     f.success, f["velocity_error_mps"], f.trajectory["x_m"], f.to_pandas()

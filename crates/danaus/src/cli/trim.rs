@@ -16,8 +16,11 @@ use crate::resolve::Resolved;
 /// Trims and says so (a spinner on stderr while the trim runs), with its warnings.
 pub(super) fn run_trim(ui: &Ui, resolved: &Resolved, args: &TrimArgs) -> Result<Trimmed> {
     ui.warn_all(start_time_warning(resolved))?;
-    let request = args.request(resolved.scenario.model);
-    let s = spinner(ui, &format!("trimming model {}", request.model));
+    let request = args.request();
+    let s = spinner(
+        ui,
+        &format!("trimming model {}", request.model_for(resolved)),
+    );
     let trimmed = trim_scenario(resolved, &request);
     s.finish_and_clear();
     let trimmed = trimmed?;

@@ -31,7 +31,7 @@ pub const STEADY_THRESHOLD_MPS: f64 = 1e-4;
 /// named by the abdomen mode ([`crate::Error::Control`]).
 pub fn closed_loop_abdomen(resolved: &Resolved, wingbeats: usize) -> Result<AbdomenStudy> {
     crate::resolve::require_one_pair(resolved, "the closed-loop abdomen study")?;
-    let spec = TrimRequest::forward(ModelKind::PrescribedWings).spec()?;
+    let spec = TrimRequest::default().spec(ModelKind::PrescribedWings)?;
     let perturbation: Perturbation = DEFAULT_PERTURBATION.parse()?;
     Ok(closed_loop_abdomen_study(
         &resolved.insect,

@@ -23,42 +23,75 @@ use crate::scenario::{Duration, KinematicsSource, MorphologySource, Scenario};
 pub const RECORDED_FORWARD_VELOCITY: [f64; 3] = [1.30, 0.0, -0.38];
 
 /// What the trim is for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Target {
     /// Zero mean velocity.
     Hover,
-    /// A commanded mean velocity (default [`RECORDED_FORWARD_VELOCITY`]).
+    /// A commanded mean velocity (default [`RECORDED_FORWARD_VELOCITY`]). The default.
+    #[default]
     Forward,
 }
 
-/// A trim as the command line asks for it.
-#[derive(Debug, Clone, PartialEq)]
+/// A trim as the command line and Python ask for it. [`Default`] holds every field's
+/// default, which `danaus trim` and `danaus.control.trim()` both read; [`Self::validate`]
+/// holds the limits both check.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct TrimRequest {
     /// `PrescribedThorax` (63), `PrescribedWings` (62) or `Full` (57, computed torques
-    /// tracking the kinematics: [`danaus_control::FullPlant`]).
-    pub model: ModelKind,
-    /// Hover or forward flight.
+    /// tracking the kinematics: [`danaus_control::FullPlant`]). Default `None`: the
+    /// scenario's `model` ([`Self::model_for`]).
+    pub model: Option<ModelKind>,
+    /// Hover or forward flight. Default [`Target::Forward`].
     pub target: Target,
-    /// The commanded mean velocity for [`Target::Forward`] (F_I, m/s, NED); `None`: the
-    /// recorded flight's.
+    /// The commanded mean velocity for [`Target::Forward`] (F_I, m/s, NED), each
+    /// component finite and within [`Self::MAX_SPEED_MPS`]. Default `None`: the recorded
+    /// flight's [`RECORDED_FORWARD_VELOCITY`].
     pub velocity: Option<[f64; 3]>,
-    /// The free parameters; `None`: the defaults of [`TrimRequest::free_parameters`].
+    /// The free parameters, each once. Default `None`: those of
+    /// [`TrimRequest::free_parameters`].
     pub free: Option<Vec<Parameter>>,
     /// What the underdetermined trim minimises: the change from the scenario's
-    /// kinematics or the mean aerodynamic power ([`Cost`]).
+    /// kinematics or the mean aerodynamic power ([`Cost`]). Default [`Cost::Change`].
     pub cost: Cost,
 }
 
 impl TrimRequest {
+    /// The largest commanded velocity component accepted (m/s): beyond it a typo, not a
+    /// flight (the Monarch flies at about 1.3 m/s).
+    pub const MAX_SPEED_MPS: f64 = 10.0;
+
     /// A forward-flight trim of `model` at the recorded velocity with the default free set.
     pub fn forward(model: ModelKind) -> Self {
         Self {
-            model,
-            target: Target::Forward,
-            velocity: None,
-            free: None,
-            cost: Cost::Change,
+            model: Some(model),
+            ..Self::default()
         }
+    }
+
+    /// The model trimmed in `resolved`: the one asked for, else the scenario's `model`.
+    pub fn model_for(&self, resolved: &Resolved) -> ModelKind {
+        self.model.unwrap_or(resolved.scenario.model)
+    }
+
+    /// Checks what the types do not hold: a velocity only for forward flight, each of its
+    /// components finite and within [`Self::MAX_SPEED_MPS`] (danaus-control's
+    /// `TrimSpec::validate`, which [`Self::spec`] calls, checks the free set).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming the field and the cause.
+    pub fn validate(&self) -> Result<()> {
+        self.commanded_velocity()?;
+        if let Some(v) = self.velocity
+            && let Some(x) = v
+                .iter()
+                .find(|x| !(x.is_finite() && x.abs() <= Self::MAX_SPEED_MPS))
+        {
+            return Err(Error::Invalid(format!(
+                "trim: velocity component {x} is not a number within +-{} m/s",
+                Self::MAX_SPEED_MPS
+            )));
+        }
+        Ok(())
     }
 
     /// The commanded mean velocity (F_I, m/s, NED).
@@ -93,7 +126,8 @@ impl TrimRequest {
         f
     }
 
-    /// The danaus-control spec: the free set, the velocity, and per model the integrator
+    /// The danaus-control spec of a trim of `model` ([`Self::model_for`]): the free set,
+    /// the velocity, and per model the integrator
     /// and tolerance of `docs/control.md` ((63): rtol 1e-10, residual 1e-8; (62) and (57):
     /// rtol 1e-9, residual 1e-7); for hover the bounds widened as there (mean stroke, pitch
     /// offset and stroke plane +-45 deg, stroke amplitude down to -0.6).
@@ -104,11 +138,12 @@ impl TrimRequest {
     /// give the one trim).
     ///
     /// # Errors
-    /// As [`Self::commanded_velocity`], and danaus-control's check of the spec.
-    pub fn spec(&self) -> Result<TrimSpec> {
+    /// As [`Self::validate`], and danaus-control's check of the spec.
+    pub fn spec(&self, model: ModelKind) -> Result<TrimSpec> {
+        self.validate()?;
         let mut spec = TrimSpec::new(self.free_parameters(), self.commanded_velocity()?);
         spec.cost = self.cost;
-        if matches!(self.model, ModelKind::PrescribedWings | ModelKind::Full) {
+        if matches!(model, ModelKind::PrescribedWings | ModelKind::Full) {
             spec.integrator = IntegratorOptions::adaptive(1e-9, 1e-11);
             spec.tolerance = 1e-7;
         }
@@ -272,7 +307,8 @@ fn thorax_initial(start: &danaus_dynamics::integrate::State<1, 9>) -> InitialCon
 /// As [`TrimRequest::spec`]; a body that cannot be built; danaus-control's errors (no
 /// convergence names the iterations and the last residual).
 pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimmed> {
-    let spec = request.spec()?;
+    let model = request.model_for(resolved);
+    let spec = request.spec(model)?;
     crate::resolve::require_one_pair(resolved, "the trim")?;
     let body = resolved.multibody()?;
     let k = &resolved.kinematics;
@@ -280,7 +316,7 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
         time: 0.0,
         ..resolved.scenario.initial.clone()
     };
-    let state = match request.model {
+    let state = match model {
         ModelKind::PrescribedThorax => {
             let plant = PrescribedThorax::new(&body, k);
             let y0 = initial.prescribed_thorax_state();
@@ -321,7 +357,7 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
     };
     let params = *state.params();
     Ok(Trimmed {
-        model: request.model,
+        model,
         kinematics: apply(k, &params)?,
         state,
         spec,
@@ -408,19 +444,20 @@ mod tests {
     #[test]
     fn power_cost_and_hover_velocity_are_rejected() {
         let mut r = TrimRequest::forward(ModelKind::Full);
-        assert_eq!(r.spec().unwrap().integrator.rtol, 1e-9);
-        r.model = ModelKind::PrescribedThorax;
+        assert_eq!(r.spec(ModelKind::Full).unwrap().integrator.rtol, 1e-9);
+        let m = ModelKind::PrescribedThorax;
+        r.model = Some(m);
         r.cost = Cost::Power;
-        assert_eq!(r.spec().unwrap().cost, Cost::Power);
+        assert_eq!(r.spec(m).unwrap().cost, Cost::Power);
         r.cost = Cost::Change;
         r.target = Target::Hover;
         r.velocity = Some([1.0, 0.0, 0.0]);
-        assert!(r.spec().unwrap_err().to_string().contains("--velocity"));
+        assert!(r.spec(m).unwrap_err().to_string().contains("--velocity"));
         r.velocity = None;
-        let spec = r.spec().unwrap();
+        let spec = r.spec(m).unwrap();
         assert_eq!(spec.velocity, Vec3::zeros());
         assert_eq!(spec.free.len(), 5);
         r.free = Some(vec![Parameter::MeanStroke, Parameter::MeanStroke]);
-        assert!(r.spec().unwrap_err().to_string().contains("twice"));
+        assert!(r.spec(m).unwrap_err().to_string().contains("twice"));
     }
 }
