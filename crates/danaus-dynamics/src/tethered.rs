@@ -77,6 +77,48 @@ pub struct Sampling {
     pub nondimensional: bool,
 }
 
+impl Sampling {
+    /// The default number of wingbeats: three, so that the last (the one averaged) starts
+    /// two wingbeats after any start transient of a wake or a held body.
+    pub const DEFAULT_WINGBEATS: usize = 3;
+    /// The default instants per wingbeat (the default of a scenario's `[output]
+    /// samples_per_wingbeat`).
+    pub const DEFAULT_SAMPLES_PER_WINGBEAT: usize = 200;
+
+    /// Checks the bounds of the fields: `wingbeats` in `1..=`[`MAX_LOAD_WINGBEATS`],
+    /// `samples_per_wingbeat` in `2..=`[`MAX_SAMPLES_PER_WINGBEAT`].
+    ///
+    /// # Errors
+    /// [`TetheredError::Sampling`] naming the field and its bounds.
+    pub fn validate(&self) -> Result<(), TetheredError> {
+        if !(1..=MAX_LOAD_WINGBEATS).contains(&self.wingbeats) {
+            return Err(TetheredError::Sampling(format!(
+                "--wingbeats {} is outside [1, {MAX_LOAD_WINGBEATS}]",
+                self.wingbeats
+            )));
+        }
+        let n = self.samples_per_wingbeat;
+        if !(2..=MAX_SAMPLES_PER_WINGBEAT).contains(&n) {
+            return Err(TetheredError::Sampling(format!(
+                "samples per wingbeat {n} is outside [2, {MAX_SAMPLES_PER_WINGBEAT}]"
+            )));
+        }
+        Ok(())
+    }
+}
+
+impl Default for Sampling {
+    /// [`Sampling::DEFAULT_WINGBEATS`] wingbeats of
+    /// [`Sampling::DEFAULT_SAMPLES_PER_WINGBEAT`] instants, dimensional.
+    fn default() -> Self {
+        Self {
+            wingbeats: Self::DEFAULT_WINGBEATS,
+            samples_per_wingbeat: Self::DEFAULT_SAMPLES_PER_WINGBEAT,
+            nondimensional: false,
+        }
+    }
+}
+
 /// What a tethered run of a whole insect holds fixed: the insect, each pair's kinematics,
 /// the aerodynamic options (with their `body` and `induced` parts), the held state and
 /// the air.

@@ -33,17 +33,24 @@ pub struct FitOrders {
     pub abdomen_pitch: usize,
 }
 
+impl FitOrders {
+    /// The paper's orders (section V.B): 5 harmonics for `phi` and `theta`, 1 for `psi`
+    /// at the wingbeat's second harmonic, 1 for the thorax and abdomen pitch. The default,
+    /// which `danaus mocap` and `danaus.mocap.process()` read.
+    pub const PAPER: Self = Self {
+        phi: 5,
+        theta: 5,
+        psi: 1,
+        psi_harmonic: 2,
+        thorax_pitch: 1,
+        abdomen_pitch: 1,
+    };
+}
+
 impl Default for FitOrders {
-    /// The paper's orders.
+    /// [`FitOrders::PAPER`].
     fn default() -> Self {
-        Self {
-            phi: 5,
-            theta: 5,
-            psi: 1,
-            psi_harmonic: 2,
-            thorax_pitch: 1,
-            abdomen_pitch: 1,
-        }
+        Self::PAPER
     }
 }
 

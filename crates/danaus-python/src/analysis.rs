@@ -3,9 +3,7 @@
 
 use std::path::PathBuf;
 
-use danaus::analysis::{
-    abdomen_csv, floquet_integrator, floquet_json, run_abdomen_study, run_floquet,
-};
+use danaus::analysis::{FloquetRequest, abdomen_csv, floquet_json, run_abdomen_study};
 use danaus::analysis_core::abdomen::{AbdomenStudyReport, DEFAULT_MODELS, mode_name};
 use danaus::analysis_core::floquet::FloquetReport;
 use numpy::{Complex64, PyArray1, PyArray2, PyArrayMethods};
@@ -158,8 +156,9 @@ impl PyFloquetResult {
 /// rtol / atol, an unknown model).
 #[pyfunction]
 #[pyo3(signature = (
-    scenario = None, *, model = "prescribed-thorax", rtol = None, atol = None,
-    convergence_wingbeats = 20, joint_frequency = None, joint_damping = None
+    scenario = None, *, model = FloquetRequest::DEFAULT_MODEL.name(), rtol = None, atol = None,
+    convergence_wingbeats = FloquetRequest::DEFAULT_CONVERGENCE_WINGBEATS,
+    joint_frequency = None, joint_damping = None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn floquet(
@@ -173,27 +172,21 @@ pub fn floquet(
     joint_damping: Option<f64>,
 ) -> PyResult<PyFloquetResult> {
     let scenario = scenario_arg(scenario)?;
-    let model = model_arg(model)?;
     let tolerances = match (rtol, atol) {
         (Some(r), Some(a)) => Some((r, a)),
         (None, None) => None,
         _ => return Err(PyValueError::new_err("give both rtol and atol, or neither")),
     };
-    let feedback =
-        danaus::analysis::floquet_joint_feedback(model, joint_frequency, joint_damping).py()?;
-    let report = py
-        .detach(|| {
-            let resolved = scenario.resolve()?;
-            let integrator = floquet_integrator(&resolved, tolerances);
-            run_floquet(
-                &resolved,
-                model,
-                convergence_wingbeats,
-                feedback,
-                integrator,
-            )
-        })
-        .py()?;
+    let request = FloquetRequest {
+        model: model_arg(model)?,
+        tolerances,
+        convergence_wingbeats,
+        joint_frequency_hz: joint_frequency,
+        joint_damping,
+    };
+    // The request's own limits, checked before the scenario is resolved.
+    request.validate().py()?;
+    let report = py.detach(|| request.run(&scenario.resolve()?)).py()?;
     Ok(PyFloquetResult { report })
 }
 

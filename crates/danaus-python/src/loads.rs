@@ -153,7 +153,10 @@ impl PyTetheredLoads {
 /// Raises `InvalidInputError` (options out of range, a scenario without aerodynamics,
 /// loads that are not finite), `AeroError`, and the scenario's errors.
 #[pyfunction]
-#[pyo3(signature = (scenario = None, *, wingbeats = 3, samples_per_wingbeat = None, nondimensional = false))]
+#[pyo3(signature = (
+    scenario = None, *, wingbeats = LoadsOptions::DEFAULT_WINGBEATS, samples_per_wingbeat = None,
+    nondimensional = false
+))]
 pub fn loads(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
@@ -171,6 +174,7 @@ pub fn loads(
         },
         None => LoadsOptions::for_scenario(&scenario, wingbeats, nondimensional).py()?,
     };
+    options.validate().py()?;
     let (run, warnings) = py
         .detach(|| -> danaus::Result<_> {
             let resolved = scenario.resolve()?;

@@ -240,8 +240,10 @@ impl PyMocapResult {
 #[pyfunction]
 #[pyo3(signature = (
     path, *, marker_set = None, thorax_frame = "orthonormal", frames = None,
-    phi_order = 5, theta_order = 5, psi_order = 1, psi_harmonic = 2,
-    thorax_pitch_order = 1, abdomen_pitch_order = 1, morphology = None, strict = false
+    phi_order = FitOrders::PAPER.phi, theta_order = FitOrders::PAPER.theta,
+    psi_order = FitOrders::PAPER.psi, psi_harmonic = FitOrders::PAPER.psi_harmonic,
+    thorax_pitch_order = FitOrders::PAPER.thorax_pitch,
+    abdomen_pitch_order = FitOrders::PAPER.abdomen_pitch, morphology = None, strict = false
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn process(

@@ -216,10 +216,13 @@ fn dispatch(cli: Cli) -> Result<()> {
         } => floquet(
             &ui.for_json(json),
             scenario.as_deref(),
-            model,
-            rtol.zip(atol),
-            convergence_wingbeats,
-            crate::analysis::floquet_joint_feedback(model, joint_frequency, joint_damping)?,
+            &crate::analysis::FloquetRequest {
+                model,
+                tolerances: rtol.zip(atol),
+                convergence_wingbeats,
+                joint_frequency_hz: joint_frequency,
+                joint_damping,
+            },
             &out,
             !no_figures,
             json,

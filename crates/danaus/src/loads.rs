@@ -35,19 +35,38 @@ pub use output::{LoadsTable, summary_json};
 const _: () =
     assert!(crate::scenario::MAX_SAMPLES_PER_WINGBEAT as usize == engine::MAX_SAMPLES_PER_WINGBEAT);
 
-/// How a tethered run is sampled and reported.
+/// How a tethered run is sampled and reported, as `danaus loads` and `danaus.loads()` ask
+/// for it. [`Default`] holds every field's default, which both read; [`Self::validate`]
+/// holds the limits both check (danaus-dynamics' [`Sampling`], which the run checks
+/// again).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoadsOptions {
     /// Wingbeats run (at least 1, at most [`MAX_LOAD_WINGBEATS`]); the means are over the
-    /// last.
+    /// last. Default [`Self::DEFAULT_WINGBEATS`].
     pub wingbeats: usize,
-    /// Instants per wingbeat (at least 2): the periodic trapezoid rule of the means.
+    /// Instants per wingbeat (at least 2, at most the scenario's bound): the periodic
+    /// trapezoid rule of the means. Default [`Sampling::DEFAULT_SAMPLES_PER_WINGBEAT`]
+    /// (the command line and Python take the scenario's `[output] samples_per_wingbeat`,
+    /// [`Self::for_scenario`]).
     pub samples_per_wingbeat: usize,
-    /// Report in the units `R = f = rho = 1`.
+    /// Report in the units `R = f = rho = 1`. Default `false`.
     pub nondimensional: bool,
 }
 
 impl LoadsOptions {
+    /// The default number of wingbeats run ([`Sampling::DEFAULT_WINGBEATS`]).
+    pub const DEFAULT_WINGBEATS: usize = Sampling::DEFAULT_WINGBEATS;
+
+    /// Checks the fields' bounds ([`Sampling::validate`]).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming the field and its bounds.
+    pub fn validate(&self) -> Result<()> {
+        self.sampling()
+            .validate()
+            .map_err(|e| Error::Invalid(format!("loads: {e}")))
+    }
+
     /// The options of a tethered run of `scenario`: its `[output] samples_per_wingbeat`
     /// instants per wingbeat (what `danaus loads` uses), `wingbeats` and the units.
     ///
@@ -63,7 +82,7 @@ impl LoadsOptions {
     ///
     /// # Errors
     /// [`Error::Scenario`] naming `[output] samples_per_wingbeat` when it is below 2 (the
-    /// periodic trapezoid rule needs two instants).
+    /// periodic trapezoid rule needs two instants); [`Self::validate`]'s errors.
     pub fn for_scenario(
         scenario: &crate::Scenario,
         wingbeats: usize,
@@ -79,11 +98,13 @@ impl LoadsOptions {
                 ),
             });
         }
-        Ok(Self {
+        let options = Self {
             wingbeats,
             samples_per_wingbeat: n as usize,
             nondimensional,
-        })
+        };
+        options.validate()?;
+        Ok(options)
     }
 
     /// The sampling of [`danaus_dynamics::tethered`] these options ask for.
@@ -98,10 +119,11 @@ impl LoadsOptions {
 
 impl Default for LoadsOptions {
     fn default() -> Self {
+        let d = Sampling::default();
         Self {
-            wingbeats: 3,
-            samples_per_wingbeat: 200,
-            nondimensional: false,
+            wingbeats: d.wingbeats,
+            samples_per_wingbeat: d.samples_per_wingbeat,
+            nondimensional: d.nondimensional,
         }
     }
 }

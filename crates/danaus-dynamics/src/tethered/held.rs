@@ -8,9 +8,9 @@ use danaus_lie::{Mat3, Vec3};
 
 use super::terms::term_instants;
 use super::{
-    BODY_NAMES, BodyMeans, HeldBodies, HeldBody, LoadInstant, MAX_LOAD_WINGBEATS,
-    MAX_SAMPLES_PER_WINGBEAT, PowerSource, Sampling, TermInstant, TermMeans, Terms, TetheredError,
-    TetheredLoads, TetheredRun, TetheredWing, WingInstant, WingMeans,
+    BODY_NAMES, BodyMeans, HeldBodies, HeldBody, LoadInstant, PowerSource, Sampling, TermInstant,
+    TermMeans, Terms, TetheredError, TetheredLoads, TetheredRun, TetheredWing, WingInstant,
+    WingMeans,
 };
 
 /// The run of [`super::tethered_loads_in_air`] with the bodies' own loads when `bodies`
@@ -29,18 +29,8 @@ pub(super) fn run_held(
         Some(a) => a.iter().map(|v| body.wind + v).collect(),
         None => vec![body.wind; wings.len()],
     };
-    if !(1..=MAX_LOAD_WINGBEATS).contains(&options.wingbeats) {
-        return Err(TetheredError::Sampling(format!(
-            "--wingbeats {} is outside [1, {MAX_LOAD_WINGBEATS}]",
-            options.wingbeats
-        )));
-    }
+    options.validate()?;
     let n = options.samples_per_wingbeat;
-    if !(2..=MAX_SAMPLES_PER_WINGBEAT).contains(&n) {
-        return Err(TetheredError::Sampling(format!(
-            "samples per wingbeat {n} is outside [2, {MAX_SAMPLES_PER_WINGBEAT}]"
-        )));
-    }
     if wings.is_empty() {
         return Err(TetheredError::NoWings);
     }

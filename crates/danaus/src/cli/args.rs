@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use crate::control::TrimRequest;
 use crate::{ModelKind, Result};
 use clap::{Parser, Subcommand};
 
@@ -64,8 +65,13 @@ fn parse_velocity(s: &str) -> std::result::Result<[f64; 3], String> {
     let mut v = [0.0; 3];
     for (k, p) in parts.iter().enumerate() {
         v[k] = match p.trim().parse::<f64>() {
-            Ok(x) if x.is_finite() && x.abs() <= 10.0 => x,
-            _ => return Err(format!("`{p}` is not a number within +-10 m/s")),
+            Ok(x) if x.is_finite() && x.abs() <= TrimRequest::MAX_SPEED_MPS => x,
+            _ => {
+                return Err(format!(
+                    "`{p}` is not a number within +-{} m/s",
+                    TrimRequest::MAX_SPEED_MPS
+                ));
+            }
         };
     }
     Ok(v)
@@ -119,10 +125,11 @@ pub struct TrimArgs {
 }
 
 impl TrimArgs {
-    /// The request for `model` (the `--model` given wins).
-    pub fn request(&self, model: ModelKind) -> crate::control::TrimRequest {
-        crate::control::TrimRequest {
-            model: self.model.unwrap_or(model),
+    /// The request of these flags (no `--model`: the scenario's model, as the request's
+    /// default).
+    pub fn request(&self) -> TrimRequest {
+        TrimRequest {
+            model: self.model,
             target: self.target,
             velocity: self.velocity,
             free: self.free.as_ref().map(|f| f.0.clone()),
@@ -257,22 +264,22 @@ pub enum Command {
         #[arg(long, value_name = "A..B", value_parser = parse_frames)]
         frames: Option<crate::mocap::FrameRange>,
         /// Fourier harmonics of the flapping angle phi (the paper: 5).
-        #[arg(long, default_value_t = 5)]
+        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.phi)]
         phi_order: usize,
         /// Fourier harmonics of the wing pitch theta (the paper: 5).
-        #[arg(long, default_value_t = 5)]
+        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.theta)]
         theta_order: usize,
         /// Fourier harmonics of the deviation psi (the paper: 1).
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.psi)]
         psi_order: usize,
         /// The wingbeat harmonic that psi's first harmonic is (the paper: 2).
-        #[arg(long, default_value_t = 2)]
+        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.psi_harmonic)]
         psi_harmonic: u32,
         /// Fourier harmonics of the thorax pitch theta_B (the paper: 1).
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.thorax_pitch)]
         thorax_pitch_order: usize,
         /// Fourier harmonics of the abdomen's relative pitch theta_A (the paper: 1).
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.abdomen_pitch)]
         abdomen_pitch_order: usize,
         /// Print the trial's summary as JSON on stdout (nothing else goes to stdout).
         #[arg(long)]
@@ -300,7 +307,7 @@ pub enum Command {
         /// `prescribed-wings` (`thorax`, `62`) = eq. (62) (9x9, a few seconds) or `full`
         /// (`57`) = eq. (57) driven by the (61) torques of the (62) orbit (27x27, about
         /// 1.5 minutes of CPU with the default joint feedback and convergence run).
-        #[arg(long, default_value = "prescribed-thorax", value_parser = parse_model)]
+        #[arg(long, default_value = crate::analysis::FloquetRequest::DEFAULT_MODEL.name(), value_parser = parse_model)]
         model: ModelKind,
         /// Relative tolerance of the integrator, overriding the scenario's `[integrator]`
         /// (default: the scenario's, tightened to at most 1e-10, which Newton needs).
@@ -310,7 +317,7 @@ pub enum Command {
         #[arg(long, requires = "rtol", allow_negative_numbers = true, value_parser = parse_positive)]
         atol: Option<f64>,
         /// Wingbeats of the forward simulation checking the convergence (0 skips it).
-        #[arg(long, default_value_t = 20)]
+        #[arg(long, default_value_t = crate::analysis::FloquetRequest::DEFAULT_CONVERGENCE_WINGBEATS)]
         convergence_wingbeats: usize,
         /// `--model full` only: the natural frequency (Hz) of a PD joint feedback about the
         /// prescribed kinematics, gains `K_i = w^2 J_i`, `C_i = 2 zeta w J_i` (default 120;
@@ -391,7 +398,7 @@ pub enum Command {
         #[arg(long)]
         json: bool,
         /// Wingbeats run; the means are over the last.
-        #[arg(long, default_value_t = 3)]
+        #[arg(long, default_value_t = crate::loads::LoadsOptions::DEFAULT_WINGBEATS)]
         wingbeats: usize,
         /// Report in the units R = f = rho = 1 (reference length, wingbeat frequency, air
         /// density).

@@ -5,46 +5,40 @@
 use std::path::Path;
 
 use super::{Ui, list_written, print_json, resolve, spinner};
-use crate::{Error, ModelKind, Result};
+use crate::analysis::FloquetRequest;
+use crate::{Error, Result};
 
-#[allow(clippy::too_many_arguments)]
 pub(super) fn floquet(
     ui: &Ui,
     scenario: Option<&Path>,
-    model: ModelKind,
-    tolerances: Option<(f64, f64)>,
-    convergence_wingbeats: usize,
-    joint_feedback: danaus_dynamics::JointGains,
+    request: &FloquetRequest,
     out: &Path,
     figures: bool,
     json: bool,
 ) -> Result<()> {
+    // The options are checked before the scenario is read or the target locked.
+    request.validate()?;
+    let model = request.model;
     let resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
     ui.warn_resolved(&resolved)?;
     // The target is checked and locked before the analysis runs.
     let mut run = crate::output::RunDir::create_with(out, "floquet", ui.force)?;
     run.note("scenario", resolved.scenario.display_name());
     run.note("model", &model.to_string());
-    let integrator = crate::analysis::floquet_integrator(&resolved, tolerances);
+    let integrator = request.integrator(&resolved);
     ui.say(&format!(
         "integrator: {:?}, rtol {:e}, atol {:e} ({})",
         integrator.method,
         integrator.rtol,
         integrator.atol,
-        if tolerances.is_some() {
+        if request.tolerances.is_some() {
             "--rtol/--atol"
         } else {
             "the scenario's [integrator], tightened to at most 1e-10 / 1e-12"
         }
     ));
     let s = spinner(ui, &format!("Floquet analysis, {model}"));
-    let report = crate::analysis::run_floquet(
-        &resolved,
-        model,
-        convergence_wingbeats,
-        joint_feedback,
-        integrator,
-    );
+    let report = request.run(&resolved);
     s.finish_and_clear();
     let report = report?;
     let mut warnings = Vec::new();

@@ -307,3 +307,250 @@ fn fly_defaults_and_limits_live_on_the_request() {
         );
     }
 }
+
+/// `danaus trim` without flags asks for `TrimRequest::default()` (the scenario's model,
+/// forward flight at the recorded velocity, the default free set, the minimum change),
+/// and the request's limits are its own: a velocity for hover, a component beyond the
+/// largest speed or not a number are one-line errors naming the velocity.
+#[test]
+fn trim_defaults_and_limits_live_on_the_request() {
+    use danaus::control::{Target, TrimRequest};
+    let t = match Cli::try_parse_from(["danaus", "trim"]).unwrap().command {
+        Sub::Trim { trim, .. } => trim,
+        c => panic!("{c:?}"),
+    };
+    let d = TrimRequest::default();
+    assert_eq!(t.request(), d);
+    d.validate().unwrap();
+    // No model asked for: the scenario's, whichever it is.
+    let mut scenario = danaus::Scenario::monarch_default();
+    for model in [
+        danaus::ModelKind::PrescribedThorax,
+        danaus::ModelKind::PrescribedWings,
+    ] {
+        scenario.model = model;
+        let resolved = scenario.resolve().unwrap();
+        assert_eq!(d.model_for(&resolved), model);
+        assert_eq!(
+            TrimRequest::forward(danaus::ModelKind::Full).model_for(&resolved),
+            danaus::ModelKind::Full
+        );
+    }
+    let over = TrimRequest::MAX_SPEED_MPS * (1.0 + 1e-9);
+    for (bad, needle) in [
+        (
+            TrimRequest {
+                target: Target::Hover,
+                velocity: Some([1.0, 0.0, 0.0]),
+                ..d.clone()
+            },
+            "--velocity",
+        ),
+        (
+            TrimRequest {
+                velocity: Some([over, 0.0, 0.0]),
+                ..d.clone()
+            },
+            "velocity component",
+        ),
+        (
+            TrimRequest {
+                velocity: Some([0.0, f64::NAN, 0.0]),
+                ..d.clone()
+            },
+            "velocity component",
+        ),
+    ] {
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains(needle) && !e.contains('\n'), "{e}");
+        // The spec a trim is built from refuses it too, before any work.
+        assert!(bad.spec(danaus::ModelKind::PrescribedThorax).is_err());
+    }
+    // The command line's parser holds the same limit.
+    for v in [format!("{over},0,0"), "0,nan,0".to_string()] {
+        assert!(
+            Cli::try_parse_from(["danaus", "trim", "--velocity", v.as_str()]).is_err(),
+            "{v}"
+        );
+    }
+    assert!(
+        Cli::try_parse_from([
+            "danaus",
+            "trim",
+            "--velocity",
+            &format!("{},0,0", TrimRequest::MAX_SPEED_MPS)
+        ])
+        .is_ok()
+    );
+}
+
+/// `danaus floquet` without flags asks for `FloquetRequest::default()`, and the request's
+/// limits are its own: tolerances that are not positive numbers, negative or non-finite
+/// joint options, joint options with a model without joints are one-line errors naming
+/// the flag, before any integration.
+#[test]
+fn floquet_defaults_and_limits_live_on_the_request() {
+    use danaus::analysis::FloquetRequest;
+    let Sub::Floquet {
+        model,
+        rtol,
+        atol,
+        convergence_wingbeats,
+        joint_frequency,
+        joint_damping,
+        ..
+    } = Cli::try_parse_from(["danaus", "floquet"]).unwrap().command
+    else {
+        panic!("not floquet")
+    };
+    let parsed = FloquetRequest {
+        model,
+        tolerances: rtol.zip(atol),
+        convergence_wingbeats,
+        joint_frequency_hz: joint_frequency,
+        joint_damping,
+    };
+    let d = FloquetRequest::default();
+    assert_eq!(parsed, d);
+    d.validate().unwrap();
+    let full = FloquetRequest {
+        model: danaus::ModelKind::Full,
+        ..d
+    };
+    full.validate().unwrap();
+    for (bad, needle) in [
+        (
+            FloquetRequest {
+                tolerances: Some((0.0, 1e-12)),
+                ..d
+            },
+            "--rtol",
+        ),
+        (
+            FloquetRequest {
+                tolerances: Some((1e-10, f64::NAN)),
+                ..d
+            },
+            "--atol",
+        ),
+        (
+            FloquetRequest {
+                joint_frequency_hz: Some(-1.0),
+                ..full
+            },
+            "--joint-frequency",
+        ),
+        (
+            FloquetRequest {
+                joint_damping: Some(f64::INFINITY),
+                ..full
+            },
+            "--joint-damping",
+        ),
+        (
+            FloquetRequest {
+                joint_damping: Some(0.5),
+                ..d
+            },
+            "--model full",
+        ),
+    ] {
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains(needle) && !e.contains('\n'), "{needle}: {e}");
+        // `run` checks before it integrates: the error is the same.
+        let resolved = danaus::Scenario::monarch_default().resolve().unwrap();
+        assert_eq!(bad.run(&resolved).unwrap_err().to_string(), e);
+    }
+}
+
+/// `danaus loads` without flags runs `LoadsOptions::default()`'s wingbeats, and the
+/// options' bounds are danaus-dynamics' `Sampling`'s, checked up front by
+/// `LoadsOptions::for_scenario` (what the command line and Python build the options
+/// with) as by `validate`.
+#[test]
+fn loads_defaults_and_limits_live_on_the_options() {
+    use danaus::dynamics::tethered::{MAX_LOAD_WINGBEATS, MAX_SAMPLES_PER_WINGBEAT, Sampling};
+    use danaus::loads::LoadsOptions;
+    let Sub::Loads { wingbeats, .. } = Cli::try_parse_from(["danaus", "loads"]).unwrap().command
+    else {
+        panic!("not loads")
+    };
+    let d = LoadsOptions::default();
+    assert_eq!(wingbeats, d.wingbeats);
+    assert_eq!(d.sampling(), Sampling::default());
+    d.validate().unwrap();
+    let scenario = danaus::Scenario::monarch_default();
+    for (bad, needle) in [
+        (0, "--wingbeats 0"),
+        (MAX_LOAD_WINGBEATS + 1, "--wingbeats"),
+    ] {
+        let e = LoadsOptions::for_scenario(&scenario, bad, false)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(needle) && !e.contains('\n'), "{e}");
+    }
+    for (n, ok) in [
+        (1, false),
+        (2, true),
+        (MAX_SAMPLES_PER_WINGBEAT, true),
+        (MAX_SAMPLES_PER_WINGBEAT + 1, false),
+    ] {
+        let o = LoadsOptions {
+            samples_per_wingbeat: n,
+            ..d
+        };
+        assert_eq!(o.validate().is_ok(), ok, "{n}");
+        if !ok {
+            assert!(
+                o.validate()
+                    .unwrap_err()
+                    .to_string()
+                    .contains("samples per wingbeat")
+            );
+        }
+    }
+}
+
+/// `danaus mocap TRIAL` without flags fits the orders and thorax frame of
+/// `MocapOptions::default()` (the paper's processing).
+#[test]
+fn mocap_defaults_live_on_the_options() {
+    let Sub::Mocap {
+        thorax_frame,
+        frames,
+        phi_order,
+        theta_order,
+        psi_order,
+        psi_harmonic,
+        thorax_pitch_order,
+        abdomen_pitch_order,
+        ..
+    } = Cli::try_parse_from(["danaus", "mocap", "trial.csv"])
+        .unwrap()
+        .command
+    else {
+        panic!("not mocap")
+    };
+    let d = danaus::mocap::MocapOptions::default();
+    assert_eq!(thorax_frame, d.thorax_frame);
+    assert_eq!(frames, d.frames);
+    let o = d.orders;
+    assert_eq!(
+        (
+            phi_order,
+            theta_order,
+            psi_order,
+            psi_harmonic,
+            thorax_pitch_order,
+            abdomen_pitch_order
+        ),
+        (
+            o.phi,
+            o.theta,
+            o.psi,
+            o.psi_harmonic,
+            o.thorax_pitch,
+            o.abdomen_pitch
+        )
+    );
+}
