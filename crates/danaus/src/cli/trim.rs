@@ -25,6 +25,14 @@ pub(super) fn run_trim(ui: &Ui, resolved: &Resolved, args: &TrimArgs) -> Result<
     s.finish_and_clear();
     let trimmed = trimmed?;
     ui.warn_all(bound_warnings(&trimmed))?;
+    let used = trimmed.report.integrator;
+    if used.source == "scenario" {
+        ui.say(&format!(
+            "integrator: the scenario's [integrator] is tighter than the trim's: rtol {:e}, \
+             atol {:e}",
+            used.rtol, used.atol
+        ));
+    }
     let r = &trimmed.report;
     ui.say(&format!(
         "trim of {} ({}, cost {}): residual {:.2e} after {} iterations, {:.1} s; mean power \

@@ -180,9 +180,48 @@ pub struct TrimmedReport {
     pub trim: TrimReport,
     /// The aerodynamic profile the trim ran (`paper`, `as-run`, `extended`).
     pub aero_profile: String,
+    /// The integrator tolerances the trim (and a flight about it) ran with, and whose
+    /// they are.
+    pub integrator: TrimIntegrator,
     /// (57) only: the joint torques and powers of eq. (61) over the trimmed wingbeat.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub joints: Option<JointMeans>,
+}
+
+/// The tolerances of a trim's integrator (`trim.json`'s `integrator`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TrimIntegrator {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// `"trim"`: the per-model tolerances of [`TrimRequest::spec`], which Newton needs;
+    /// `"scenario"`: the scenario's `[integrator]`, tighter in `rtol` or `atol` (each
+    /// tolerance is the smaller of the two).
+    pub source: &'static str,
+}
+
+/// The trim's integrator `spec_integrator` with the scenario's tolerances where they are
+/// tighter: a scenario that asks for more accuracy than the trim needs gets it, in the
+/// trim and in a flight about it (which integrates with the trim's integrator); a looser
+/// one does not loosen the trim.
+pub fn honour_scenario_tolerances(
+    spec_integrator: &IntegratorOptions,
+    scenario: &IntegratorOptions,
+) -> (IntegratorOptions, TrimIntegrator) {
+    let mut o = *spec_integrator;
+    let tighter = scenario.rtol < o.rtol || scenario.atol < o.atol;
+    o.rtol = o.rtol.min(scenario.rtol);
+    o.atol = o.atol.min(scenario.atol);
+    let source = if tighter { "scenario" } else { "trim" };
+    (
+        o,
+        TrimIntegrator {
+            rtol: o.rtol,
+            atol: o.atol,
+            source,
+        },
+    )
 }
 
 impl std::ops::Deref for TrimmedReport {
@@ -308,7 +347,9 @@ fn thorax_initial(start: &danaus_dynamics::integrate::State<1, 9>) -> InitialCon
 /// convergence names the iterations and the last residual).
 pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimmed> {
     let model = request.model_for(resolved);
-    let spec = request.spec(model)?;
+    let mut spec = request.spec(model)?;
+    let (integrator, used) = honour_scenario_tolerances(&spec.integrator, resolved.integrator());
+    spec.integrator = integrator;
     crate::resolve::require_one_pair(resolved, "the trim")?;
     let body = resolved.multibody()?;
     let k = &resolved.kinematics;
@@ -364,6 +405,7 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
         report: TrimmedReport {
             trim: report,
             aero_profile: resolved.scenario.dynamics.aero.profile.name().to_string(),
+            integrator: used,
             joints,
         },
     })
