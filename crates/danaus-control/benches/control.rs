@@ -1,6 +1,7 @@
 //! Criterion benches: a (63) forward-flight trim, the (62) forward and hover trims, one
 //! and 200 closed-loop (62) wingbeats, and the Monte Carlo throughput (4 runs x 10
-//! wingbeats), and the wingbeat map of the full model (57) against (62). The targets (docs/control.md): (62) hover and forward trims under 10 s,
+//! wingbeats), one wingbeat step of the learning environment for 1 and 64 flights, and
+//! the wingbeat map of the full model (57) against (62). The targets (docs/control.md): (62) hover and forward trims under 10 s,
 //! 200 closed-loop wingbeats under 1 s, on one core.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -130,6 +131,28 @@ fn benches(c: &mut Criterion) {
             )
         })
     });
+    // The learning environment: one wingbeat step of a batch of 1 and of 64 flights.
+    for n in [1usize, 64] {
+        let mut envs = danaus_control::WingbeatEnvironments::new(
+            body.clone(),
+            k.clone(),
+            &t,
+            &Bounds::default(),
+            spec.integrator,
+            danaus_control::EnvironmentOptions::default(),
+            n,
+        )
+        .unwrap();
+        let actions = vec![0.0; 6 * n];
+        group.bench_function(format!("environment_step_{n}"), |b| {
+            b.iter(|| {
+                for i in 0..n {
+                    envs.reset(i, i as u64).unwrap();
+                }
+                envs.step(&actions).unwrap()
+            })
+        });
+    }
     group.finish();
 }
 

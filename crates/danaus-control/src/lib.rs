@@ -32,6 +32,9 @@
 //!   and [`abdomen_feedback_comparison`] against the LQR.
 //! - [`study`]: [`closed_loop_abdomen_study`] (the paper's Fig. 13 cases for (62) under the
 //!   LQR) and [`wingbeat_mean`] (mean aerodynamic force and power of an orbit).
+//! - [`environment`]: [`WingbeatEnvironments`], a batch of (62) flights about a trim
+//!   stepped a wingbeat per action (the LQR's stage cost as the reward, the sensors as the
+//!   observation), for learning; [`EnvironmentOptions`].
 //! - [`steady`]: [`hover`] trims of each species and the Monarch's [`power_curve`] P(U)
 //!   with model (63).
 //! - [`error`](mod@error): the error type [`ControlError`].
@@ -63,6 +66,7 @@
 #![warn(missing_docs)]
 
 pub mod abdomen;
+pub mod environment;
 pub mod error;
 pub mod estimation;
 pub mod flight;
@@ -79,6 +83,7 @@ pub use abdomen::{
     AbdomenFeedback, AbdomenFeedbackReport, AbdomenFeedbackWings, abdomen_feedback_comparison,
 };
 pub use danaus_dynamics::{ComputedTorque, JointGains};
+pub use environment::{EnvironmentOptions, Step, WingbeatEnvironments};
 pub use error::{ControlError, Result};
 pub use estimation::{
     BlendedPlantOn, EstimationOptions, EstimatorDesign, Feedback, FilterOptions, PlantSource,
@@ -88,7 +93,7 @@ pub use flight::{
     ClosedLoopReport, Controller, MonteCarlo, WindSensing, WingbeatLog, fly, monte_carlo,
 };
 pub use flight::{FlightObserver, FlightSample, Flown, PlantOn, fly_plant};
-pub use lqr::{Linearisation, Lqr, linearise, lqr};
+pub use lqr::{FLY_CONTROLS, Linearisation, Lqr, linearise, lqr};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FullPlant, JointMeans};
 pub use plant::{Plant, PrescribedThorax, PrescribedWings};

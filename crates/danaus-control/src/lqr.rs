@@ -26,6 +26,19 @@ use crate::error::{ControlError, Result};
 use crate::params::Parameter;
 use crate::sensitivity::Sensitivity;
 
+/// The control parameters of the per-wingbeat LQR of the (62) Monarch (`danaus fly`, the
+/// learning environment's actions): the symmetric stroke amplitude, mean stroke and pitch
+/// offset and their three left-right differences (controllable, rank 9 of 9, at the (62)
+/// forward-flight trim: `docs/control.md`).
+pub const FLY_CONTROLS: [Parameter; 6] = [
+    Parameter::StrokeAmplitude,
+    Parameter::MeanStroke,
+    Parameter::PitchOffset,
+    Parameter::StrokeAmplitudeDifference,
+    Parameter::MeanStrokeDifference,
+    Parameter::PitchOffsetDifference,
+];
+
 /// The linearised wingbeat map at a trim.
 #[derive(Debug, Clone)]
 pub struct Linearisation {

@@ -3,6 +3,7 @@
 mod suite {
     mod abdomen;
     mod closed_loop;
+    mod environment;
     mod estimation;
     mod fixture;
     mod full;

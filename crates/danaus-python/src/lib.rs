@@ -18,6 +18,8 @@
 //!   and scenario, `write` as `danaus trim`).
 //! - [`fly`]: `danaus.control.fly` (`Flight`: the per-wingbeat log of `wingbeats.csv`,
 //!   the trajectory, `closed_loop.json`).
+//! - [`gym`]: `danaus.gym`'s engine (`WingbeatBatch`: (62) flights about a trim stepped a
+//!   wingbeat per action without the GIL).
 //! - [`monte_carlo`]: the pieces of `danaus.control.monte_carlo` (`MonteCarloRun`,
 //!   `MonteCarloResult`: `monte_carlo.csv`).
 //! - [`loads`]: `danaus.loads` (`TetheredLoads`: `loads.json`, the series of `loads.csv`).
@@ -34,6 +36,7 @@ pub mod arrays;
 pub mod bench;
 pub mod errors;
 pub mod fly;
+pub mod gym;
 pub mod identify;
 pub mod json;
 pub mod loads;
@@ -81,6 +84,7 @@ fn _danaus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<fly::PyFlight>()?;
     m.add_function(wrap_pyfunction!(trim::trim, m)?)?;
     m.add_function(wrap_pyfunction!(fly::fly, m)?)?;
+    m.add_class::<gym::PyWingbeatBatch>()?;
     m.add_class::<monte_carlo::PyMonteCarloRun>()?;
     m.add_class::<monte_carlo::PyMonteCarloResult>()?;
     m.add_class::<loads::PyTetheredLoads>()?;

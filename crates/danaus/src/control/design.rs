@@ -3,23 +3,13 @@
 //! the flight ([`crate::control::fly`]) and the smooth design
 //! ([`crate::control::smooth`]) both use.
 
-use danaus_control::{Controller as Law, Parameter, Trim, WindSensing, linearise, lqr};
+use danaus_control::{Controller as Law, Trim, WindSensing, linearise, lqr};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
 
-/// The control parameters of the LQR: the symmetric stroke amplitude, mean stroke and
-/// pitch offset and their three left-right differences (`docs/control.md`: controllable,
-/// rank 9 of 9, at the (62) forward-flight trim).
-pub const FLY_CONTROLS: [Parameter; 6] = [
-    Parameter::StrokeAmplitude,
-    Parameter::MeanStroke,
-    Parameter::PitchOffset,
-    Parameter::StrokeAmplitudeDifference,
-    Parameter::MeanStrokeDifference,
-    Parameter::PitchOffsetDifference,
-];
+pub use danaus_control::lqr::FLY_CONTROLS;
 
 /// The feedback of `--controller`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
