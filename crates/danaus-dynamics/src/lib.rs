@@ -18,7 +18,9 @@
 //!   [`PrescribedThoraxModel`] and their inputs ([`JointMotion`],
 //!   [`ThoraxAttitude`], [`RecordedAttitude`]).
 //! - [`run`](mod@run): [`run()`], one run of a [`ModelKind`] from an [`InitialCondition`]
-//!   streaming samples to an observer, and [`WingbeatMeans`], the wingbeat averages.
+//!   streaming samples to an observer, and [`WingbeatMeans`], the wingbeat averages;
+//!   [`run_linked`], the same for the linked body of every wing pair ((62)/(63)) in the
+//!   free flight's wake, streaming [`LinkedSample`]s.
 //! - [`simulate`](mod@simulate): the driver [`simulate()`] returning sampled [`Trajectory`]s.
 //! - [`options`]: [`DynamicsOptions`] (serde, for scenario files) and
 //!   [`AccelerationCoupling`].
@@ -33,6 +35,9 @@
 //! - [`tethered`] (not in the paper): the loads of the prescribed wingbeat on a held body
 //!   (a force balance), term by term, per body, with the momentum induced flow as a fixed
 //!   point: [`tethered::tethered_loads`].
+//! - [`wake`] (not in the paper): a free flight's wake, [`wake::Wake`]: each pair's
+//!   induced velocity started at the tethered momentum fixed point (Glauert) and advanced
+//!   at every wingbeat end by the Pitt-Peters dynamic inflow, or frozen.
 //!
 //! ```
 //! use danaus_dynamics::{Multibody, DynamicsOptions, PrescribedThoraxModel, simulate};
@@ -71,6 +76,7 @@ pub mod run;
 pub mod simulate;
 pub mod tethered;
 pub mod variational;
+pub mod wake;
 
 pub use config::{Configuration, Link, Mat15, Vec15, Velocity};
 pub use error::DynamicsError;
@@ -88,5 +94,7 @@ pub use prescribed_links::{
     LinkedBody, LinkedEvaluation, LinkedOutputs, LinkedThoraxModel, LinkedWingsModel,
     PrescribedLink, ThoraxMotion, pair_models, pair_models_at, pair_reynolds_numbers,
 };
-pub use run::{Run, WingbeatAverager, WingbeatMeans, run, wingbeat_times};
+pub use run::{
+    LinkedRun, LinkedSample, Run, WingbeatAverager, WingbeatMeans, run, run_linked, wingbeat_times,
+};
 pub use simulate::{Sample, Trajectory, simulate};

@@ -1,6 +1,9 @@
 //! [`run`]: one run of a [`ModelKind`] from an [`InitialCondition`], streaming every
 //! output sample to an observer as the integrator reaches it, and [`WingbeatMeans`], the
 //! one definition of the wingbeat-averaged flight quantities.
+//!
+//! [`run_linked`] ([`linked`]) is the same for the linked body of every wing pair, (62) or
+//! (63), in the free flight's wake ([`crate::wake::Wake`]).
 
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
@@ -14,6 +17,10 @@ use crate::kind::ModelKind;
 use crate::models::{FullModel, Model, PrescribedThoraxModel, PrescribedWingsModel};
 use crate::multibody::Multibody;
 use crate::simulate::{Sample, sample};
+
+pub mod linked;
+
+pub use linked::{LinkedRun, LinkedSample, run_linked};
 
 /// What one run integrates: the model kind, the body, the prescribed kinematics (joints
 /// and, for (63) and the default start attitude, the thorax law), the initial condition

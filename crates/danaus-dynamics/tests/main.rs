@@ -22,6 +22,7 @@ mod suite {
     mod step_limits;
     mod tethered;
     mod variational;
+    mod wake;
     mod wing_pairs;
     mod wing_pairs_physics;
 }

@@ -109,7 +109,7 @@ impl Default for LoadsOptions {
 /// The facade's error of a tethered run of the scenario `origin`: a fixed point that does
 /// not converge is a scenario error (it names the scenario's `[dynamics.aero.induced]`
 /// keys), the aerodynamics' and the wing models' errors are theirs, the rest invalid input.
-fn error(origin: &str, e: TetheredError) -> Error {
+pub(crate) fn error(origin: &str, e: TetheredError) -> Error {
     match e {
         TetheredError::Aero(e) => Error::Aero(e),
         TetheredError::Dynamics(e) => Error::Dynamics(e),

@@ -1,7 +1,10 @@
 //! Simulating an insect with several wing pairs: models (62) and (63) on every wing
 //! ([`danaus_dynamics::LinkedBody`]: the thorax carrying each pair's two wings and the
 //! abdomen as prescribed links), each pair on its own kinematics
-//! ([`Resolved::pair_kinematics`]).
+//! ([`Resolved::pair_kinematics`]). The run and the free flight's wake are danaus-dynamics'
+//! ([`danaus_dynamics::run::run_linked`], [`danaus_dynamics::wake::Wake`]); this module is
+//! their adapter from a [`Resolved`] scenario and the one conversion of the dynamics'
+//! [`LinkedSample`] to the output row [`Sample`].
 //!
 //! [`crate::simulate::simulate_streaming`] hands a scenario whose insect has more than one
 //! pair to [`simulate_pairs_streaming`]. Model (57) is an error for such an insect
@@ -20,21 +23,16 @@
 
 use std::time::Instant;
 
-use danaus_dynamics::integrate::{LieOde, State, Stats, integrate_observed};
-use danaus_dynamics::{
-    DynamicsError, LinkedBody, LinkedEvaluation, LinkedOutputs, LinkedThoraxModel,
-    LinkedWingsModel, ModelKind, StartState,
-};
+use danaus_dynamics::run::{LinkedRun, LinkedSample, run_linked};
+use danaus_dynamics::tethered::HeldInsect;
+use danaus_dynamics::wake::Wake;
+use danaus_dynamics::{DynamicsError, LinkedBody, LinkedOutputs, ModelKind};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Mat3, Vec3, WingSide};
 
 use crate::error::{Error, Result};
 use crate::resolve::Resolved;
 use crate::trajectory::{Progress, RunStats, Sample};
-
-mod wake;
-
-pub use wake::{INFLOW_STEPS_PER_WINGBEAT, WAKE_AVERAGING_INSTANTS, Wake};
 
 pub use crate::resolve::{full_model_error, require_one_pair};
 
@@ -64,34 +62,73 @@ fn body_without_wake(resolved: &Resolved) -> Result<LinkedBody> {
     )?)
 }
 
-/// The wake a free flight starts in ([`Wake::start`]) when the scenario's aerodynamics
-/// have the induced flow on; `None` otherwise.
+/// The wake a free flight starts in ([`wake_of`]) when the scenario's aerodynamics have
+/// the induced flow on; `None` otherwise.
 ///
 /// # Errors
-/// As [`Wake::start`].
+/// As [`wake_of`].
 pub fn start_wake(resolved: &Resolved) -> Result<Option<Wake>> {
     let d = &resolved.scenario.dynamics;
     if !(d.aerodynamics && d.aero.induced.enabled) {
         return Ok(None);
     }
-    Ok(Some(Wake::start(resolved)?))
+    Ok(Some(wake_of(resolved)?))
+}
+
+/// The wake of the tethered start of `resolved` ([`Wake::start`]): the insect held at the
+/// scenario's `[initial]` velocity and attitude in its wind, sampled as
+/// [`crate::loads::tethered_loads`] samples (one wingbeat at `[output]
+/// samples_per_wingbeat`).
+///
+/// # Errors
+/// As [`crate::loads::tethered_loads`]: [`Error::Scenario`] naming `[output]
+/// samples_per_wingbeat` below 2 or `[dynamics.aero.induced]` for a fixed point that does
+/// not converge, [`Error::Invalid`] without aerodynamics, the errors of the aerodynamics
+/// and of the thorax kinematics at `t0`.
+fn wake_of(resolved: &Resolved) -> Result<Wake> {
+    let scenario = &resolved.scenario;
+    let d = &scenario.dynamics;
+    let (attitude, _) = scenario.initial.thorax_start(&resolved.kinematics)?;
+    let options = crate::loads::LoadsOptions::for_scenario(scenario, 1, false)?;
+    if !d.aerodynamics {
+        // Its error: a held body without air has no loads, so no wake.
+        crate::loads::tethered_loads(resolved, &options)?;
+    }
+    let pair_kinematics = resolved.pair_kinematics()?;
+    let held = HeldInsect {
+        name: scenario.display_name(),
+        insect: &resolved.insect,
+        pair_kinematics: &pair_kinematics,
+        aero: &d.aero,
+        attitude,
+        velocity: Vec3::from(scenario.initial.velocity),
+        wind: Vec3::from(d.wind),
+        t0: scenario.initial.time,
+    };
+    Wake::start(&held, options.samples_per_wingbeat).map_err(|e| match e {
+        // The tethered run's errors as `danaus loads` reports them.
+        DynamicsError::WakeStart(e) => crate::loads::error(scenario.display_name(), *e),
+        DynamicsError::Aero(e) => Error::Aero(e),
+        e => e.into(),
+    })
 }
 
 /// The induced flow a free flight starts in (`docs/aerodynamics.md`, "The wake in free
 /// flight"): per wing pair, the momentum solution of the tethered wingbeat at the
 /// scenario's start ([`crate::loads::tethered_loads`] at the `[initial]` velocity and
 /// attitude, the fore wake included for a hind pair), turned into `F_B` with the start
-/// attitude `R_0`, `v_b = R_0^T (v_i + v_wake)` ([`Wake::induced`] of [`Wake::start`]).
+/// attitude `R_0`, `v_b = R_0^T (v_i + v_wake)` ([`Wake::induced`] of [`wake_of`]).
 ///
 /// # Errors
-/// As [`crate::loads::tethered_loads`].
+/// As [`wake_of`].
 pub fn frozen_inflow(resolved: &Resolved) -> Result<Vec<Vec3>> {
-    Ok(Wake::start(resolved)?.induced())
+    Ok(wake_of(resolved)?.induced())
 }
 
-/// Integrates a resolved scenario on every wing pair with model (62) or (63) and hands each
-/// output time's [`Sample`] and the [`LinkedOutputs`] of every link to `on_sample`, in
-/// order, as the integrator reaches it.
+/// Integrates a resolved scenario on every wing pair with model (62) or (63)
+/// ([`run_linked`], in the start's wake with the induced flow on) and hands each output
+/// time's [`Sample`] and the [`LinkedOutputs`] of every link to `on_sample`, in order, as
+/// the integrator reaches it.
 ///
 /// ```
 /// use danaus::{Duration, ModelKind, Scenario};
@@ -120,216 +157,29 @@ pub fn simulate_linked(
     let body = body_without_wake(resolved)?;
     let wake = start_wake(resolved)?;
     let initial = &resolved.scenario.initial;
-    initial.validate()?;
     let k = &resolved.kinematics;
     let times = resolved.output_times();
     let t0 = initial.time;
     let t_end = *times.last().unwrap_or(&t0);
     let start = Instant::now();
-    let mut failed: Option<Error> = None;
-    let mut emit = |body: &LinkedBody, e: LinkedEvaluation| {
-        let o = body.outputs(&e);
-        on_sample(&sample(&e, &o, k, body), &o);
+    let run = LinkedRun {
+        kind,
+        body: &body,
+        kinematics: k,
+        wake: wake.as_ref(),
+        initial,
+        integrator: resolved.integrator(),
+    };
+    let stats = run_linked(&run, &times, &mut |s| {
+        on_sample(&sample(s, k), s.outputs);
         if t_end > t0 {
-            progress((e.t - t0) / (t_end - t0));
+            progress((s.evaluation.t - t0) / (t_end - t0));
         }
-    };
-    let flight = Flight {
-        body,
-        wake,
-        wind: Vec3::from(resolved.scenario.dynamics.wind),
-        period: k.period(),
-        t0,
-        times: &times,
-        options: resolved.integrator(),
-    };
-    let stats = match initial.start_state(kind, k)? {
-        StartState::PrescribedThorax(y0) => flight.fly(
-            &|b| LinkedThoraxModel::new(b, k),
-            &y0,
-            &mut emit,
-            &mut failed,
-        ),
-        StartState::PrescribedWings(y0) => {
-            flight.fly(&LinkedWingsModel::new, &y0, &mut emit, &mut failed)
-        }
-        StartState::Full(_) => return Err(full_model_error(resolved)),
-    }?;
-    if let Some(e) = failed {
-        return Err(e);
-    }
+    })?;
     Ok(RunStats {
         stats,
         wall_time: start.elapsed().as_secs_f64(),
     })
-}
-
-/// A linked right-hand side (62) or (63) and its evaluation at a state.
-trait LinkedRhs<const K: usize, const M: usize>: LieOde<K, M> {
-    fn evaluate_at(
-        &self,
-        t: f64,
-        y: &State<K, M>,
-    ) -> std::result::Result<LinkedEvaluation, DynamicsError>;
-}
-
-impl LinkedRhs<0, 6> for LinkedThoraxModel<&FlightKinematics> {
-    fn evaluate_at(
-        &self,
-        t: f64,
-        y: &State<0, 6>,
-    ) -> std::result::Result<LinkedEvaluation, DynamicsError> {
-        self.evaluate(t, y)
-    }
-}
-
-impl LinkedRhs<1, 9> for LinkedWingsModel {
-    fn evaluate_at(
-        &self,
-        t: f64,
-        y: &State<1, 9>,
-    ) -> std::result::Result<LinkedEvaluation, DynamicsError> {
-        self.evaluate(t, y)
-    }
-}
-
-/// The evaluation at `(t, y)`, or `None` with the first error kept in `failed` (the
-/// integration's observer cannot return one).
-fn evaluated<const K: usize, const M: usize, O: LinkedRhs<K, M>>(
-    model: &O,
-    t: f64,
-    y: &State<K, M>,
-    failed: &mut Option<Error>,
-) -> Option<LinkedEvaluation> {
-    if failed.is_some() {
-        return None;
-    }
-    match model.evaluate_at(t, y) {
-        Ok(e) => Some(e),
-        Err(err) => {
-            *failed = Some(err.into());
-            None
-        }
-    }
-}
-
-/// What is emitted or gathered at an instant of a wingbeat segment.
-#[derive(Clone, Copy, PartialEq)]
-enum Gathered {
-    Output,
-    Average,
-    End,
-}
-
-/// A free flight of the linked body, in one integration, or wingbeat by wingbeat when the
-/// wake follows the flight ([`Wake::updates`]).
-struct Flight<'a> {
-    body: LinkedBody,
-    wake: Option<Wake>,
-    wind: Vec3,
-    period: f64,
-    t0: f64,
-    times: &'a [f64],
-    options: &'a danaus_dynamics::integrate::IntegratorOptions,
-}
-
-impl Flight<'_> {
-    fn fly<const K: usize, const M: usize, O: LinkedRhs<K, M>>(
-        mut self,
-        model_of: &dyn Fn(LinkedBody) -> O,
-        y0: &State<K, M>,
-        emit: &mut dyn FnMut(&LinkedBody, LinkedEvaluation),
-        failed: &mut Option<Error>,
-    ) -> Result<Stats> {
-        let Some(mut wake) = self.wake.take_if(|w| w.updates()) else {
-            let body = match &self.wake {
-                Some(w) => self.body.clone().with_induced_flow(w.induced())?,
-                None => self.body.clone(),
-            };
-            let model = model_of(body.clone());
-            let stats = integrate_observed(
-                &model,
-                self.t0,
-                y0,
-                self.times,
-                self.options,
-                &mut |t, y: &State<K, M>| {
-                    if let Some(e) = evaluated(&model, t, y, failed) {
-                        emit(&body, e);
-                    }
-                },
-            )
-            .map_err(DynamicsError::from)?;
-            return Ok(stats);
-        };
-        let t_end = *self.times.last().unwrap_or(&self.t0);
-        let pairs = wake.own().len();
-        let mut stats = Stats::default();
-        let (mut t_k, mut y, mut next) = (self.t0, *y0, 0);
-        while next < self.times.len() {
-            let body = self.body.clone().with_induced_flow(wake.induced())?;
-            let model = model_of(body.clone());
-            let t_next = (t_k + self.period).min(t_end);
-            let whole = t_k + self.period <= t_end;
-            let mut instants: Vec<(f64, Gathered)> = Vec::new();
-            while next < self.times.len() && self.times[next] <= t_next {
-                instants.push((self.times[next], Gathered::Output));
-                next += 1;
-            }
-            if whole {
-                let n = WAKE_AVERAGING_INSTANTS;
-                instants.extend(
-                    (1..=n).map(|j| (t_k + self.period * j as f64 / n as f64, Gathered::Average)),
-                );
-            }
-            instants.push((t_next, Gathered::End));
-            instants.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let at: Vec<f64> = instants.iter().map(|i| i.0).collect();
-            let (mut force, mut free_stream) = (vec![Vec3::zeros(); pairs], Vec3::zeros());
-            let mut y_end = y;
-            let mut i = 0;
-            let s = integrate_observed(&model, t_k, &y, &at, self.options, &mut |t,
-                                                                                 state: &State<
-                K,
-                M,
-            >| {
-                let what = instants[i].1;
-                i += 1;
-                if what == Gathered::End {
-                    y_end = *state;
-                    return;
-                }
-                let Some(e) = evaluated(&model, t, state, failed) else {
-                    return;
-                };
-                match what {
-                    Gathered::Output => emit(&body, e),
-                    _ => {
-                        let o = body.outputs(&e);
-                        for (p, f) in force.iter_mut().enumerate() {
-                            *f += o.link_force_body[2 * p] + o.link_force_body[2 * p + 1];
-                        }
-                        free_stream += e.thorax.r.tr_mul(&(self.wind - e.thorax.x_dot));
-                    }
-                }
-            })
-            .map_err(DynamicsError::from)?;
-            stats.accepted_steps += s.accepted_steps;
-            stats.rejected_steps += s.rejected_steps;
-            stats.rhs_evaluations += s.rhs_evaluations;
-            if failed.is_some() {
-                break;
-            }
-            if whole {
-                let n = WAKE_AVERAGING_INSTANTS as f64;
-                let mean: Vec<Vec3> = force.iter().map(|f| f / n).collect();
-                wake.end_wingbeat(&mean, &(free_stream / n));
-            }
-            t_k = t_next;
-            y = y_end;
-        }
-        Ok(stats)
-    }
 }
 
 /// [`simulate_linked`] streaming the [`Sample`]s alone: what
@@ -345,14 +195,10 @@ pub fn simulate_pairs_streaming(
     simulate_linked(resolved, progress, &mut |s, _| on_sample(s))
 }
 
-/// The [`Sample`] of a linked evaluation (the subset of the module documentation): links
-/// 0 and 1 are the first pair's right and left wing, the last the abdomen.
-fn sample(
-    e: &LinkedEvaluation,
-    o: &LinkedOutputs,
-    k: &FlightKinematics,
-    body: &LinkedBody,
-) -> Sample {
+/// The [`Sample`] of a linked sample (the subset of the module documentation): links 0
+/// and 1 are the first pair's right and left wing, the last the abdomen.
+fn sample(x: &LinkedSample<'_>, k: &FlightKinematics) -> Sample {
+    let (e, o, body) = (x.evaluation, x.outputs, x.body);
     let t = e.t;
     let s = &e.thorax;
     let abdomen = body.links().len() - 1;

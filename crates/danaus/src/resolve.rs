@@ -263,8 +263,8 @@ impl Resolved {
     /// thorax and abdomen carry their own loads ([`Multibody::with_body_aerodynamics`]), in
     /// (57) and in every analysis built on this model. The induced flow of the `extended`
     /// profile is carried by the linked (62)/(63) of [`crate::pairs`] only (its wake is a
-    /// state of the flight, [`crate::pairs::Wake`]): with it on this is [`Error::Scenario`]
-    /// naming the key.
+    /// state of the flight, [`danaus_dynamics::wake::Wake`]): with it on this is
+    /// [`Error::Scenario`] naming the key.
     pub fn multibody(&self) -> Result<Multibody> {
         require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
         let dynamics = &self.scenario.dynamics;

@@ -108,57 +108,6 @@ fn the_multibody_analyses_carry_the_bodies_and_refuse_the_wake() {
     assert!(flight.samples.len() > 1);
 }
 
-/// The wake of a free flight is the dynamic inflow state advanced wingbeat by wingbeat:
-/// held at one wingbeat's mean force and free stream it relaxes to their momentum
-/// solution (Glauert's balance), each wingbeat shrinking the gap by about
-/// `exp(-T / tau)`.
-#[test]
-fn the_wingbeat_wake_relaxes_to_the_momentum_solution_of_its_wingbeat() {
-    use danaus::aero::induced::{ActuatorDisc, InducedFlowOptions, momentum_inflow};
-    let s = extended(ModelKind::PrescribedThorax, 1.0);
-    let resolved = s.resolve().unwrap();
-    let mut wake = danaus::pairs::Wake::start(&resolved).unwrap();
-    assert!(wake.updates());
-    let start = wake.own()[0];
-    // A wingbeat at a higher speed and a larger force than the start's (F_B).
-    let force = Vec3::new(0.004, 0.0, -0.006);
-    let free_stream = Vec3::new(-1.5, 0.0, 0.4);
-    let o = LoadsOptions::for_scenario(&s, 1, false).unwrap();
-    let report = tethered_loads(&resolved, &o)
-        .unwrap()
-        .summary
-        .induced
-        .unwrap();
-    let k = &resolved.kinematics;
-    let normal =
-        danaus::lie::so3::exp_axis(danaus::lie::so3::Axis::Y, k.stroke_plane_angle()) * Vec3::x();
-    let disc = ActuatorDisc::new(report.pairs[0].disc_area_m2, normal).unwrap();
-    let rho = resolved.insect.air_density;
-    let target = momentum_inflow(
-        &disc,
-        &force,
-        &free_stream,
-        rho,
-        &InducedFlowOptions::default(),
-    )
-    .unwrap()
-    .velocity;
-    let mut gaps = vec![(start - target).norm()];
-    for _ in 0..12 {
-        wake.end_wingbeat(&[force], &free_stream);
-        gaps.push((wake.own()[0] - target).norm());
-    }
-    assert!(gaps[0] > 0.05 * target.norm(), "{gaps:?}");
-    // Twelve wingbeats of about five time constants each: at the solution to round-off.
-    assert!(gaps[12] <= 1e-12 * target.norm(), "{gaps:?}");
-    // Linear convergence: every late step shrinks the gap by the same factor, below 1.
-    let ratio = gaps[3] / gaps[2];
-    assert!(
-        ratio < 0.1 && (gaps[4] / gaps[3] - ratio).abs() < 0.1 * ratio,
-        "{gaps:?}"
-    );
-}
-
 /// Splitting the flight into wingbeats changes nothing but the wake: over the first
 /// wingbeat the per-wingbeat and the frozen wake fly the same path (to the integrator's
 /// tolerance), after it the updated wake flies another.
