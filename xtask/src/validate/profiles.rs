@@ -2,8 +2,8 @@
 //! trial run, alone over the paper's model and removed from the whole profile
 //! (`docs/aerodynamics.md`, "Effect on the recorded flight").
 //!
-//! The terms: the momentum induced flow (`danaus::pairs::Wake`, updated every wingbeat;
-//! one more row holds it frozen at the start),
+//! The terms: the momentum induced flow (`danaus_dynamics::wake::Wake`, updated every
+//! wingbeat; one more row holds it frozen at the start),
 //! the thorax's and abdomen's own loads, and the first-principles (lifting-line and
 //! leading-edge suction) coefficients in place of the Sane-Dickinson fit, and the chordwise
 //! physics (the impulse-form added mass with its Munk moment, each station's own pitching
