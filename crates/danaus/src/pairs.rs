@@ -62,11 +62,15 @@ fn body_without_wake(resolved: &Resolved) -> Result<LinkedBody> {
     )?)
 }
 
-/// The wake a free flight starts in ([`wake_of`]) when the scenario's aerodynamics have
-/// the induced flow on; `None` otherwise.
+/// The wake a free flight starts in when the scenario's aerodynamics have the induced
+/// flow on, `None` otherwise: [`Wake::start`] of the insect held at the scenario's
+/// `[initial]` velocity and attitude in its wind, one tethered wingbeat at `[output]
+/// samples_per_wingbeat` instants (as [`crate::loads::tethered_loads`] samples it).
 ///
 /// # Errors
-/// As [`wake_of`].
+/// As [`crate::loads::tethered_loads`]: [`Error::Scenario`] naming `[output]
+/// samples_per_wingbeat` below 2 or `[dynamics.aero.induced]` for a fixed point that does
+/// not converge, the errors of the aerodynamics and of the thorax kinematics at `t0`.
 pub fn start_wake(resolved: &Resolved) -> Result<Option<Wake>> {
     let d = &resolved.scenario.dynamics;
     if !(d.aerodynamics && d.aero.induced.enabled) {
@@ -75,16 +79,8 @@ pub fn start_wake(resolved: &Resolved) -> Result<Option<Wake>> {
     Ok(Some(wake_of(resolved)?))
 }
 
-/// The wake of the tethered start of `resolved` ([`Wake::start`]): the insect held at the
-/// scenario's `[initial]` velocity and attitude in its wind, sampled as
-/// [`crate::loads::tethered_loads`] samples (one wingbeat at `[output]
-/// samples_per_wingbeat`).
-///
-/// # Errors
-/// As [`crate::loads::tethered_loads`]: [`Error::Scenario`] naming `[output]
-/// samples_per_wingbeat` below 2 or `[dynamics.aero.induced]` for a fixed point that does
-/// not converge, [`Error::Invalid`] without aerodynamics, the errors of the aerodynamics
-/// and of the thorax kinematics at `t0`.
+/// The wake of the tethered start of `resolved` (as [`start_wake`], whatever the
+/// scenario's induced flow key).
 fn wake_of(resolved: &Resolved) -> Result<Wake> {
     let scenario = &resolved.scenario;
     let d = &scenario.dynamics;
@@ -117,10 +113,11 @@ fn wake_of(resolved: &Resolved) -> Result<Wake> {
 /// flight"): per wing pair, the momentum solution of the tethered wingbeat at the
 /// scenario's start ([`crate::loads::tethered_loads`] at the `[initial]` velocity and
 /// attitude, the fore wake included for a hind pair), turned into `F_B` with the start
-/// attitude `R_0`, `v_b = R_0^T (v_i + v_wake)` ([`Wake::induced`] of [`wake_of`]).
+/// attitude `R_0`, `v_b = R_0^T (v_i + v_wake)` ([`Wake::induced`] of the start's wake,
+/// [`start_wake`]).
 ///
 /// # Errors
-/// As [`wake_of`].
+/// As [`start_wake`]; [`Error::Invalid`] for a scenario without aerodynamics.
 pub fn frozen_inflow(resolved: &Resolved) -> Result<Vec<Vec3>> {
     Ok(wake_of(resolved)?.induced())
 }
