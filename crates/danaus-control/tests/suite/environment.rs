@@ -45,14 +45,14 @@ fn exact_sensors_observe_the_error_and_the_reward_is_the_lqr_stage_cost() {
     let mut env = batch(exact(), 1);
     let o0 = env.reset(0, 7).unwrap();
     let e0 = env.error(0);
-    for k in 0..9 {
-        assert!((o0[k] - e0[k]).abs() < 1e-12, "{k}: {} vs {}", o0[k], e0[k]);
+    for (k, (o, e)) in o0.iter().zip(&e0).enumerate() {
+        assert!((o - e).abs() < 1e-12, "{k}: {o} vs {e}");
     }
     let u = [0.01, -0.02, 0.005, 0.0, 0.003, -0.001];
     let step = env.step(&u).unwrap();
     let e1 = env.error(0);
-    for k in 0..9 {
-        assert!((step.observations[k] - e1[k]).abs() < 1e-12);
+    for (o, e) in step.observations.iter().zip(&e1) {
+        assert!((o - e).abs() < 1e-12);
     }
     let cost: f64 = e1.iter().map(|x| x * x).sum::<f64>() + u.iter().map(|x| x * x).sum::<f64>();
     assert!(
