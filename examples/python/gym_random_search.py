@@ -4,15 +4,15 @@ nothing heavy.
 The policy is ``u = -K o`` (``K`` 6 x 9, ``o`` the observation) on a batch of (62)
 Monarch flights about the forward trim, each from a seeded perturbed start. Basic random
 search (Mania, Guy & Recht 2018, "Simple random search provides a competitive approach
-to reinforcement learning", its version V1): at each iteration draw a direction
-``delta``, fly the batch with ``K + nu delta`` and ``K - nu delta`` on the same starts, and
-step ``K`` along ``delta`` in proportion to the difference of the two mean returns
-(normalised by their spread). It starts from ``K = 0``, no control, whose open-loop orbit
-is unstable; the mean return of the learnt ``K`` and of ``K = 0`` on the same starts are
-printed.
+to reinforcement learning", its version V1): at each iteration draw ``--directions``
+directions ``delta``, fly the batch with ``K + nu delta`` and ``K - nu delta`` on the same
+starts, and step ``K`` along each ``delta`` in proportion to the difference of its two
+mean returns (normalised by the spread of all of them). It starts from ``K = 0``, no
+control, whose open-loop orbit is unstable; the mean return of the learnt ``K`` and of
+``K = 0`` on the same starts are printed.
 
-    python examples/python/gym_random_search.py [--iterations 20] [--envs 16] \\
-        [--wingbeats 20] [--seed 0]
+    python examples/python/gym_random_search.py [--iterations 8] [--envs 8] \\
+        [--wingbeats 15] [--directions 4] [--seed 0]
 
 Needs ``gymnasium`` (``pip install 'danaus[gym]'``).
 """
@@ -46,12 +46,13 @@ def mean_return(env: danaus.gym.WingbeatVectorEnv, gain: np.ndarray, seeds: List
 
 def main(argv: Optional[List[str]] = None) -> Dict[str, float]:
     parser = argparse.ArgumentParser(description="random search of a linear policy")
-    parser.add_argument("--iterations", type=int, default=20)
-    parser.add_argument("--envs", type=int, default=16)
-    parser.add_argument("--wingbeats", type=int, default=20)
+    parser.add_argument("--iterations", type=int, default=8)
+    parser.add_argument("--envs", type=int, default=8)
+    parser.add_argument("--wingbeats", type=int, default=15)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--step", type=float, default=0.02, help="step size alpha")
-    parser.add_argument("--noise", type=float, default=0.05, help="exploration nu")
+    parser.add_argument("--directions", type=int, default=4, help="directions per iteration")
+    parser.add_argument("--step", type=float, default=0.002, help="step size alpha")
+    parser.add_argument("--noise", type=float, default=0.01, help="exploration nu")
     args = parser.parse_args(argv)
 
     trim = danaus.control.trim(model="thorax")
@@ -65,12 +66,14 @@ def main(argv: Optional[List[str]] = None) -> Dict[str, float]:
     gain = np.zeros((n_act, n_obs))
     none = mean_return(env, gain, seeds, args.wingbeats)
     for k in range(args.iterations):
-        delta = rng.standard_normal((n_act, n_obs))
-        plus = mean_return(env, gain + args.noise * delta, seeds, args.wingbeats)
-        minus = mean_return(env, gain - args.noise * delta, seeds, args.wingbeats)
-        spread = np.std([plus, minus]) or 1.0
-        gain += args.step / spread * (plus - minus) / 2.0 * delta
-        print(f"iteration {k + 1}: returns {plus:.4g} / {minus:.4g}")
+        deltas = rng.standard_normal((args.directions, n_act, n_obs))
+        plus = np.array([mean_return(env, gain + args.noise * d, seeds, args.wingbeats)
+                         for d in deltas])
+        minus = np.array([mean_return(env, gain - args.noise * d, seeds, args.wingbeats)
+                          for d in deltas])
+        spread = np.concatenate([plus, minus]).std() or 1.0
+        gain += args.step / (args.directions * spread) * np.tensordot(plus - minus, deltas, 1)
+        print(f"iteration {k + 1}: best direction {max(plus.max(), minus.max()):.4g}")
     learnt = mean_return(env, gain, seeds, args.wingbeats)
     print(f"mean return over {args.wingbeats} wingbeats: no control {none:.4g}, "
           f"random search {learnt:.4g}")
