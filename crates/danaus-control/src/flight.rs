@@ -24,6 +24,10 @@ use crate::plant::{Plant, PrescribedWings};
 use crate::sensitivity::{difference, flow};
 use crate::update::{Blended, BlendedPlant, Schedule, SmoothController, UpdateOptions};
 
+mod report;
+
+pub use report::{ClosedLoopReport, SuccessTolerances};
+
 /// What the controller measures of the air.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -400,46 +404,6 @@ pub fn fly(
         &mut (),
     )?;
     Ok(flown.log)
-}
-
-/// The summary the facade writes as `closed_loop.json`.
-#[derive(Debug, Clone, Serialize)]
-pub struct ClosedLoopReport {
-    /// Moduli of the eigenvalues of `A - B K`, decreasing.
-    pub closed_loop_multipliers: Vec<f64>,
-    /// The largest of them.
-    pub max_closed_loop_modulus: f64,
-    /// RMS velocity error over the last ten wingbeats (m/s).
-    pub velocity_error_rms_last10_mps: f64,
-    /// The largest attitude error over the flight (deg).
-    pub max_attitude_error_deg: f64,
-    /// Whether any command was clipped by the bounds.
-    pub parameters_saturated: bool,
-    /// Closed loop stable and the last ten wingbeats within `success_velocity_mps`.
-    pub success: bool,
-}
-
-impl ClosedLoopReport {
-    /// The summary of a flight `log` with the closed-loop multiplier moduli; success
-    /// means a stable closed loop and a final RMS velocity error below
-    /// `success_velocity_mps`.
-    pub fn new(moduli: Vec<f64>, log: &[WingbeatLog], success_velocity_mps: f64) -> Self {
-        let last = &log[log.len().saturating_sub(10)..];
-        let rms = if last.is_empty() {
-            0.0
-        } else {
-            (last.iter().map(|l| l.velocity_error.powi(2)).sum::<f64>() / last.len() as f64).sqrt()
-        };
-        let max_mod = moduli.iter().copied().fold(0.0, f64::max);
-        Self {
-            max_closed_loop_modulus: max_mod,
-            closed_loop_multipliers: moduli,
-            velocity_error_rms_last10_mps: rms,
-            max_attitude_error_deg: log.iter().map(|l| l.attitude_error_deg).fold(0.0, f64::max),
-            parameters_saturated: log.iter().any(|l| l.saturated),
-            success: max_mod < 1.0 && rms.is_finite() && rms < success_velocity_mps,
-        }
-    }
 }
 
 /// The outcome of a Monte Carlo over perturbed starts.

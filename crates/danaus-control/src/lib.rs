@@ -85,7 +85,8 @@ pub use estimation::{
     SensorOptions, SmoothFlight, delayed_closed_loop, fly_loop, fly_smooth,
 };
 pub use flight::{
-    ClosedLoopReport, Controller, MonteCarlo, WindSensing, WingbeatLog, fly, monte_carlo,
+    ClosedLoopReport, Controller, MonteCarlo, SuccessTolerances, WindSensing, WingbeatLog, fly,
+    monte_carlo,
 };
 pub use flight::{FlightObserver, FlightSample, Flown, PlantOn, fly_plant};
 pub use lqr::{Linearisation, Lqr, linearise, lqr};
