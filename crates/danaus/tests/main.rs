@@ -22,5 +22,6 @@ mod suite {
     mod loads_fixes;
     mod mocap_cli;
     mod power_trim;
+    mod robustness;
     mod wing_pairs_sim;
 }

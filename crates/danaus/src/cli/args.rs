@@ -83,6 +83,18 @@ fn parse_free(s: &str) -> std::result::Result<FreeList, danaus_control::ControlE
         .map(FreeList)
 }
 
+/// The factors of `--region-of-attraction` (one value on the command line, so clap does
+/// not take the list for repeated occurrences).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scales(pub Vec<f64>);
+
+/// `--region-of-attraction`: [`crate::control::robustness::parse_scales`].
+fn parse_scales(s: &str) -> std::result::Result<Scales, String> {
+    crate::control::robustness::parse_scales(s)
+        .map(Scales)
+        .map_err(|e| e.to_string())
+}
+
 /// Parses a count in `[1, 100000]` (wingbeats, Monte Carlo runs).
 fn parse_count(s: &str) -> std::result::Result<usize, String> {
     match s.parse::<usize>() {
@@ -161,6 +173,18 @@ pub struct FlyArgs {
     /// Success: RMS velocity error over the last ten wingbeats below this (m/s).
     #[arg(long, default_value_t = crate::control::FlyRequest::DEFAULT_SUCCESS_VELOCITY_MPS, value_parser = parse_positive)]
     pub success_velocity: f64,
+    /// Success also needs the RMS attitude error over the last ten wingbeats below this
+    /// (deg).
+    #[arg(long, default_value_t = crate::control::FlyRequest::DEFAULT_SUCCESS_ATTITUDE_DEG, value_parser = parse_positive)]
+    pub success_attitude: f64,
+    /// And the RMS body-rate error over the last ten wingbeats below this (rad/s).
+    #[arg(long, default_value_t = crate::control::FlyRequest::DEFAULT_SUCCESS_RATE_RADPS, value_parser = parse_positive)]
+    pub success_rate: f64,
+    /// Fly a perturbed insect, the law designed on the nominal one, KEY=VALUE,...: mass,
+    /// wing_area, aero (factors in [0.25, 4]), wind_x, wind_y, wind_z (m/s, F_I NED, met
+    /// in flight only); `none`. Default: the scenario's [control.robustness] (nominal).
+    #[arg(long, allow_hyphen_values = true)]
+    pub mismatch: Option<crate::control::Mismatch>,
     /// How the parameters change at each wingbeat start: `jump` (at once, the default)
     /// or `blend` (a quintic blend over the scenario's [control.update] fraction of the
     /// wingbeat, default 0.25: wing angles and rates continuous; the LQR is designed on
@@ -182,6 +206,11 @@ pub struct FlyArgs {
     /// With --monte-carlo: only the runs r with r mod N == I (merge with fly-merge).
     #[arg(long, value_name = "I/N", requires = "monte_carlo")]
     pub shard: Option<String>,
+    /// With --monte-carlo N: the region of attraction, N runs at each of these factors on
+    /// the --perturb amplitudes (e.g. 0.25,0.5,1,2,4); writes region_of_attraction.csv /
+    /// .json (success rate with a 95 % Wilson interval per factor) and its figure.
+    #[arg(long, value_name = "SCALES", requires = "monte_carlo", conflicts_with = "shard", value_parser = parse_scales)]
+    pub region_of_attraction: Option<Scales>,
     /// Output directory (created if missing).
     #[arg(short, long, default_value = "out/fly")]
     pub out: PathBuf,

@@ -9,6 +9,7 @@ use danaus_dynamics::ModelKind;
 use super::trim::{add_trim_files, run_trim};
 use super::{TrimArgs, Ui, list_written, progress_bar, resolve};
 use crate::control::monte_carlo::{file_stem, monte_carlo_shard};
+use crate::control::region_of_attraction;
 use crate::control::wingbeats::wingbeats_csv;
 use crate::control::{FlyControl, FlyRequest, MonteCarloTable, estimation_csv, merge_monte_carlo};
 use crate::error::{Error, Result};
@@ -19,15 +20,19 @@ use danaus_control::UpdateMode;
 /// The flags `--update`, `--delay`, `--estimate` of `danaus fly`.
 pub(super) type ControlFlags = (Option<UpdateMode>, Option<f64>, bool);
 
-/// `danaus fly`: one flight, or with `monte_carlo = Some((runs, shard))` a Monte Carlo;
-/// the update and the feedback from the scenario's `[control]` and `flags`.
+/// `danaus fly`: one flight, or with `monte_carlo = Some((runs, shard))` a Monte Carlo,
+/// or with `region` too the region of attraction at those scales; the update and the
+/// feedback from the scenario's `[control]` and `flags`, the mismatch from the scenario's
+/// `[control.robustness]` unless `mismatch_given` (`--mismatch`).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn fly(
     ui: &Ui,
     scenario: Option<&Path>,
     trim: &TrimArgs,
     request: &FlyRequest,
+    mismatch_given: bool,
     monte_carlo: Option<(usize, Option<String>)>,
+    region: Option<Vec<f64>>,
     (update, delay, estimate): ControlFlags,
     out: &Path,
     figures: bool,
@@ -56,6 +61,42 @@ pub(super) fn fly(
     }
     resolved.scenario.model = model;
     let trimmed = run_trim(ui, &resolved, trim)?;
+    let mut request = request.clone();
+    if !mismatch_given {
+        request.mismatch = resolved.scenario.control.robustness;
+    }
+    request.validate()?;
+    let request = &request;
+    if let (Some(scales), Some((runs, _))) = (region, &monte_carlo) {
+        let bar = progress_bar(ui, "region of attraction");
+        bar.set_length((runs * scales.len()) as u64);
+        let mut run = RunDir::create_with(out, "fly", ui.force)?;
+        let roa =
+            region_of_attraction(&resolved, &trimmed, request, *runs, &scales, &|| bar.inc(1));
+        bar.finish_and_clear();
+        let roa = roa?;
+        run.note("scenario", resolved.scenario.display_name());
+        add_trim_files(&mut run, &trimmed)?;
+        run.write_bytes("region_of_attraction.csv", roa.to_csv()?.as_bytes())?;
+        run.write_bytes("region_of_attraction.json", roa.to_json()?.as_bytes())?;
+        let mut warnings = Vec::new();
+        if figures {
+            let fig = crate::figures::robustness::region_figure(&roa);
+            add_figures(&mut run, &[("region_of_attraction", fig)], &mut |w| {
+                warnings.push(w)
+            })?;
+        }
+        let written = run.commit()?;
+        ui.warn_all(&warnings)?;
+        for r in &roa.rows {
+            ui.say(&format!(
+                "scale {}: {} of {} runs succeeded, rate {:.3} (95 % Wilson [{:.3}, {:.3}])",
+                r.scale, r.successes, r.runs, r.success_rate, r.wilson_lower, r.wilson_upper
+            ));
+        }
+        list_written(ui, out, &written);
+        return Ok(());
+    }
     if let Some((runs, shard)) = monte_carlo {
         let shard = match shard {
             Some(s) => Shard::parse(&s)?,
@@ -165,10 +206,15 @@ pub(super) fn fly(
         let t = flight.records.last().map_or(0.0, |w| w.t);
         let why = r.diverged.clone().unwrap_or_else(|| {
             format!(
-                "RMS velocity error {:.3e} m/s over the last 10 wingbeats is not below {:.1e} \
-                 m/s or the closed loop is unstable (max |mu| {:.4})",
+                "RMS errors over the last 10 wingbeats (velocity {:.3e} m/s, attitude {:.3e} \
+                 deg, rates {:.3e} rad/s) are not all below {:.1e} m/s, {:.1e} deg, {:.1e} \
+                 rad/s or the closed loop is unstable (max |mu| {:.4})",
                 r.closed_loop.velocity_error_rms_last10_mps,
+                r.closed_loop.attitude_error_rms_last10_deg,
+                r.closed_loop.angular_velocity_error_rms_last10_radps,
                 r.success_velocity_mps,
+                r.success_attitude_deg,
+                r.success_rate_radps,
                 r.closed_loop.max_closed_loop_modulus
             )
         });

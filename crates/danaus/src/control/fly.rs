@@ -25,6 +25,7 @@ use serde::Serialize;
 
 use crate::control::design::{Controller, design_at};
 use crate::control::perturb::{Gust, Perturbation};
+use crate::control::robustness::{Mismatch, tolerances};
 use crate::control::smooth::{
     EstimationRecord, EstimationReport, FlyControl, MA57, MA62, N57, N62, estimation_report,
 };
@@ -41,20 +42,7 @@ pub const DIVERGED_VELOCITY_MPS: f64 = 5.0;
 /// See [`DIVERGED_VELOCITY_MPS`] (deg).
 pub const DIVERGED_ATTITUDE_DEG: f64 = 90.0;
 
-/// `ground` or `airspeed` as a [`WindSensing`] (`danaus fly --wind-sensing`, the Python
-/// `wind_sensing=`).
-///
-/// # Errors
-/// [`Error::Invalid`] naming the value.
-pub fn parse_wind_sensing(s: &str) -> Result<WindSensing> {
-    match s {
-        "ground" => Ok(WindSensing::Ground),
-        "airspeed" => Ok(WindSensing::Airspeed),
-        other => Err(Error::Invalid(format!(
-            "`{other}` is not ground or airspeed"
-        ))),
-    }
-}
+pub use crate::control::perturb::parse_wind_sensing;
 
 /// A closed-loop flight as the command line and Python ask for it. [`Default`] holds
 /// every field's default, which `danaus fly` and `danaus.fly()` read; [`Self::validate`]
@@ -76,6 +64,14 @@ pub struct FlyRequest {
     /// Success: the RMS velocity error over the last ten wingbeats below this (m/s),
     /// finite and positive. Default [`Self::DEFAULT_SUCCESS_VELOCITY_MPS`].
     pub success_velocity_mps: f64,
+    /// Success also needs the RMS attitude error over the last ten wingbeats below this
+    /// (deg), finite and positive. Default [`Self::DEFAULT_SUCCESS_ATTITUDE_DEG`].
+    pub success_attitude_deg: f64,
+    /// And the RMS body-rate error below this (rad/s), finite and positive. Default
+    /// [`Self::DEFAULT_SUCCESS_RATE_RADPS`].
+    pub success_rate_radps: f64,
+    /// The insect flown differs from the one designed on by this. Default nominal.
+    pub mismatch: Mismatch,
     /// Samples per wingbeat handed to the sample callback (0: none). Default 0 (the
     /// command line and Python take the scenario's `[output] samples_per_wingbeat`).
     pub samples_per_wingbeat: usize,
@@ -90,12 +86,21 @@ impl FlyRequest {
     pub const MAX_WINGBEATS: usize = 100_000;
     /// The default success threshold on the RMS velocity error (m/s).
     pub const DEFAULT_SUCCESS_VELOCITY_MPS: f64 = 1e-4;
+    /// The default success threshold on the RMS attitude error (deg). A default flight
+    /// decays with about 29 deg and 14 rad/s per m/s of velocity error, so at the velocity
+    /// threshold its attitude and rate errors are about 3e-3 deg and 1.4e-3 rad/s: these
+    /// two thresholds bind when the attitude or the rates lag the velocity.
+    pub const DEFAULT_SUCCESS_ATTITUDE_DEG: f64 = 1e-2;
+    /// The default success threshold on the RMS body-rate error (rad/s); see
+    /// [`Self::DEFAULT_SUCCESS_ATTITUDE_DEG`].
+    pub const DEFAULT_SUCCESS_RATE_RADPS: f64 = 1e-2;
 
     /// Checks the limits of the fields the types do not hold.
     ///
     /// # Errors
     /// [`Error::Invalid`] naming the field: `wingbeats` outside `1..=MAX_WINGBEATS`, a
-    /// `success_velocity_mps` that is not a finite number above zero.
+    /// `success_velocity_mps`, `success_attitude_deg` or `success_rate_radps` that is not
+    /// a finite number above zero, a mismatch out of its range.
     pub fn validate(&self) -> Result<()> {
         if !(1..=Self::MAX_WINGBEATS).contains(&self.wingbeats) {
             return Err(Error::Invalid(format!(
@@ -110,7 +115,10 @@ impl FlyRequest {
                 self.success_velocity_mps
             )));
         }
-        Ok(())
+        crate::control::robustness::validate_tolerances(self)?;
+        self.mismatch
+            .validate()
+            .map_err(|m| Error::Invalid(format!("fly: mismatch: {m}")))
     }
 }
 
@@ -125,6 +133,9 @@ impl Default for FlyRequest {
             gust: None,
             sensing: WindSensing::Ground,
             success_velocity_mps: Self::DEFAULT_SUCCESS_VELOCITY_MPS,
+            success_attitude_deg: Self::DEFAULT_SUCCESS_ATTITUDE_DEG,
+            success_rate_radps: Self::DEFAULT_SUCCESS_RATE_RADPS,
+            mismatch: Mismatch::default(),
             samples_per_wingbeat: 0,
         }
     }
@@ -187,6 +198,12 @@ pub struct FlightReport {
     pub final_velocity_error_mps: f64,
     /// The success threshold (m/s).
     pub success_velocity_mps: f64,
+    /// The success thresholds on the attitude (deg) and the rates (rad/s).
+    pub success_attitude_deg: f64,
+    /// See [`Self::success_attitude_deg`] (rad/s).
+    pub success_rate_radps: f64,
+    /// The mismatch flown (nominal: the insect designed on).
+    pub mismatch: Mismatch,
     /// The target: the trimmed wingbeat start's velocity (m/s, F_I NED).
     pub target_velocity_mps: [f64; 3],
     /// The target's 3-2-1 Euler angles `(roll, pitch, yaw)` (deg).
@@ -428,16 +445,14 @@ fn fly_at<const K: usize, const M: usize, const N: usize, const MA: usize>(
         None => Feedback::State,
     };
     let integrator = trimmed.spec.integrator;
-    let base_wind = Vec3::from(resolved.dynamics().wind);
-    let y0 = retract(
-        &t.start,
-        &perturbation_tangent::<K, M>(&request.perturbation),
-    );
+    let insect = request.mismatch.flown_insect(&resolved.insect)?;
+    let base_wind = Vec3::from(resolved.dynamics().wind) + Vec3::from(request.mismatch.wind);
+    let y0 = retract(&t.start, &request.perturbation.tangent_of::<K, M>());
     let mut recorder = Recorder {
         model: trimmed.model,
         wingbeats: request.wingbeats,
         samples_per_wingbeat: request.samples_per_wingbeat,
-        mass: resolved.insect.mass_model(),
+        mass: insect.mass_model(),
         records: Vec::with_capacity(request.wingbeats),
         estimating: design.filter.is_some(),
         pending_estimate: None,
@@ -449,7 +464,7 @@ fn fly_at<const K: usize, const M: usize, const N: usize, const MA: usize>(
     };
     let gust = request.gust;
     let flown = fly_loop(
-        &resolved.insect,
+        &insect,
         resolved.dynamics(),
         &resolved.kinematics,
         PlantSource::Blended(plant),
@@ -518,7 +533,7 @@ fn fly_at<const K: usize, const M: usize, const N: usize, const MA: usize>(
             ..r.log.clone()
         })
         .collect();
-    let mut closed_loop = ClosedLoopReport::new(moduli, &logs, request.success_velocity_mps);
+    let mut closed_loop = ClosedLoopReport::with_tolerances(moduli, &logs, &tolerances(request));
     closed_loop.success &= diverged.is_none() && final_velocity_error.is_finite();
     let target_velocity = Vec3::new(t.start.vector[3], t.start.vector[4], t.start.vector[5]);
     let target_euler = euler_321(&t.start.rotations[0]);
@@ -532,6 +547,9 @@ fn fly_at<const K: usize, const M: usize, const N: usize, const MA: usize>(
             diverged,
             final_velocity_error_mps: final_velocity_error,
             success_velocity_mps: request.success_velocity_mps,
+            success_attitude_deg: request.success_attitude_deg,
+            success_rate_radps: request.success_rate_radps,
+            mismatch: request.mismatch,
             target_velocity_mps: [target_velocity.x, target_velocity.y, target_velocity.z],
             target_attitude_deg: target_euler.map(f64::to_degrees),
             update: smooth.update,
@@ -547,17 +565,6 @@ fn fly_at<const K: usize, const M: usize, const N: usize, const MA: usize>(
         target_euler,
         trim_params: t.params.as_slice().to_vec(),
     })
-}
-
-/// The perturbation as a tangent of `State<K, M>`: the thorax velocity and angular
-/// velocity (vector components 3..9) and attitude (the first attitude block at `M`); the
-/// joints of (57) start on the trimmed reference.
-fn perturbation_tangent<const K: usize, const M: usize>(p: &Perturbation) -> Vec<f64> {
-    let d = p.tangent();
-    let mut out = vec![0.0; M + 3 * K];
-    out[3..9].copy_from_slice(&d[3..9]);
-    out[M..M + 3].copy_from_slice(&d[9..12]);
-    out
 }
 
 /// The facade's [`Sample`] of a closed-loop sample (the same quantities as

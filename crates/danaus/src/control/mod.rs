@@ -17,12 +17,16 @@
 //! - [`monte_carlo`](mod@monte_carlo): [`monte_carlo_shard`] over perturbed starts, one
 //!   shard `I/N` at a time, [`MonteCarloTable`] as CSV, its summary, and the merge of
 //!   shards byte for byte into the unsharded result.
+//! - [`robustness`]: [`Mismatch`] (`--mismatch`, `[control.robustness]`: the insect flown
+//!   against the one designed on), the success tolerances, and
+//!   [`region_of_attraction`] (success rate against perturbation size, Wilson intervals).
 
 pub mod abdomen;
 pub mod design;
 pub mod fly;
 pub mod monte_carlo;
 pub mod perturb;
+pub mod robustness;
 pub mod smooth;
 pub mod trim;
 pub mod wingbeats;
@@ -34,6 +38,7 @@ pub use monte_carlo::{
     MonteCarloRow, MonteCarloSummary, MonteCarloTable, merge_monte_carlo, monte_carlo_shard,
 };
 pub use perturb::{Gust, Perturbation};
+pub use robustness::{Mismatch, RegionOfAttraction, region_of_attraction};
 pub use smooth::{EstimationRecord, EstimationReport, FlyControl, estimation_csv};
 pub use trim::{Cost, RECORDED_FORWARD_VELOCITY, Target, TrimRequest, Trimmed, trim_scenario};
 pub use trim::{JOINT_MEAN_SAMPLES, TrimmedReport};

@@ -8,6 +8,7 @@ use danaus_control::flight::monte_carlo_runs;
 use serde::{Deserialize, Serialize};
 
 use crate::control::fly::{FlyRequest, fly_trimmed};
+use crate::control::robustness::Mismatch;
 use crate::control::trim::Trimmed;
 use crate::error::{Error, Result};
 use crate::output::csv::{Cell, CsvTable};
@@ -50,8 +51,10 @@ pub struct MonteCarloRow {
     pub max_attitude_error_deg: f64,
     /// Wingbeats flown.
     pub wingbeats_flown: usize,
-    /// Not diverged and the final velocity error below the success threshold (as
-    /// danaus-control's `monte_carlo` counts a success).
+    /// The flight's closed-loop success (not diverged, a stable loop, the RMS velocity,
+    /// attitude and rate errors over the last ten wingbeats within their tolerances) and
+    /// its final velocity error below the velocity tolerance (as danaus-control's
+    /// `monte_carlo` counts a success).
     pub success: bool,
 }
 
@@ -64,6 +67,12 @@ pub struct MonteCarloSettings {
     pub wingbeats: usize,
     /// The success threshold (m/s).
     pub success_velocity_mps: f64,
+    /// The success threshold on the RMS attitude error (deg).
+    pub success_attitude_deg: f64,
+    /// The success threshold on the RMS body-rate error (rad/s).
+    pub success_rate_radps: f64,
+    /// The insect flown against the one designed on.
+    pub mismatch: Mismatch,
     /// The perturbation amplitudes, the `--perturb` keys in their units (m/s, deg/s, deg).
     pub perturbation_amplitudes: [f64; 9],
     /// `lqr` or `none`.
@@ -136,7 +145,7 @@ pub fn monte_carlo_shard(
             final_velocity_error: flight.report.final_velocity_error_mps,
             max_attitude_error_deg: flight.report.closed_loop.max_attitude_error_deg,
             wingbeats_flown: flight.report.wingbeats_flown,
-            success: flight.report.diverged.is_none()
+            success: flight.report.closed_loop.success
                 && flight.report.final_velocity_error_mps < request.success_velocity_mps,
         })
     })?;
@@ -152,6 +161,9 @@ pub fn settings(request: &FlyRequest, runs: usize) -> MonteCarloSettings {
         runs,
         wingbeats: request.wingbeats,
         success_velocity_mps: request.success_velocity_mps,
+        success_attitude_deg: request.success_attitude_deg,
+        success_rate_radps: request.success_rate_radps,
+        mismatch: request.mismatch,
         perturbation_amplitudes: request.perturbation.in_key_units(),
         controller: request.controller.name().into(),
     }
@@ -412,6 +424,9 @@ mod tests {
                 runs: 2,
                 wingbeats: 20,
                 success_velocity_mps: 1e-4,
+                success_attitude_deg: 1e-2,
+                success_rate_radps: 1e-2,
+                mismatch: Mismatch::default(),
                 perturbation_amplitudes: [0.1; 9],
                 controller: "lqr".into(),
             },

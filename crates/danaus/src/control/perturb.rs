@@ -3,6 +3,8 @@
 
 use danaus_lie::Vec3;
 
+use danaus_control::WindSensing;
+
 use crate::error::{Error, Result};
 
 /// The keys of `--perturb`, their units and the largest magnitude accepted (beyond it a
@@ -45,6 +47,17 @@ impl Perturbation {
         d[6..9].copy_from_slice(&self.angular_velocity);
         d[9..12].copy_from_slice(&self.attitude);
         d
+    }
+
+    /// The perturbation as a tangent of `State<K, M>`: the thorax velocity and angular
+    /// velocity (vector components 3..9) and attitude (the first attitude block at `M`);
+    /// the joints of (57) start on the trimmed reference.
+    pub fn tangent_of<const K: usize, const M: usize>(&self) -> Vec<f64> {
+        let d = self.tangent();
+        let mut out = vec![0.0; M + 3 * K];
+        out[3..9].copy_from_slice(&d[3..9]);
+        out[M..M + 3].copy_from_slice(&d[9..12]);
+        out
     }
 
     /// Each entry multiplied by the matching entry of `u` (the Monte Carlo's samples in
@@ -112,6 +125,21 @@ impl std::str::FromStr for Perturbation {
             angular_velocity: [v[3].to_radians(), v[4].to_radians(), v[5].to_radians()],
             attitude: [v[6].to_radians(), v[7].to_radians(), v[8].to_radians()],
         })
+    }
+}
+
+/// `ground` or `airspeed` as a [`WindSensing`] (`danaus fly --wind-sensing`, the Python
+/// `wind_sensing=`).
+///
+/// # Errors
+/// [`Error::Invalid`] naming the value.
+pub fn parse_wind_sensing(s: &str) -> Result<WindSensing> {
+    match s {
+        "ground" => Ok(WindSensing::Ground),
+        "airspeed" => Ok(WindSensing::Airspeed),
+        other => Err(Error::Invalid(format!(
+            "`{other}` is not ground or airspeed"
+        ))),
     }
 }
 

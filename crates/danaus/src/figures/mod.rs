@@ -20,6 +20,7 @@ pub mod heat_map;
 pub mod identify;
 pub mod loads;
 pub mod mocap;
+pub mod robustness;
 pub mod trajectory;
 
 pub use abdomen::{

@@ -23,7 +23,14 @@
 //! [control.estimation.filter]
 //! process_std = [1e-4, 1e-2, 1e-4]
 //! initial_std = [0.01, 0.5, 0.01]
+//!
+//! [control.robustness]           # fly a perturbed insect, design on the nominal one
+//! mass = 1.1                     # every mass x 1.1 (default 1); also wing_area, aero
+//! wind = [0.2, 0.0, 0.0]         # m/s, F_I NED, met in flight only (default zero)
 //! ```
+//!
+//! `[control.robustness]` is a [`Mismatch`] (what each factor scales:
+//! [`crate::control::robustness`]); `--mismatch` replaces it.
 //!
 //! The sensor and filter tables are danaus-control's [`SensorOptions`] and
 //! [`FilterOptions`] (their defaults: `docs/control-estimation.md`).
@@ -33,6 +40,7 @@ use danaus_control::{
 };
 use serde::{Deserialize, Serialize};
 
+use crate::control::robustness::Mismatch;
 use crate::error::Result;
 
 /// `[control]`: the update and the estimation of `danaus fly`.
@@ -43,6 +51,9 @@ pub struct ControlOptions {
     pub update: UpdateTable,
     /// `[control.estimation]`.
     pub estimation: EstimationTable,
+    /// `[control.robustness]`: the insect flown against the one designed on (default
+    /// nominal).
+    pub robustness: Mismatch,
 }
 
 /// `[control.update]`: danaus-control's [`UpdateOptions`] with the jump as the default
@@ -140,7 +151,9 @@ impl ControlOptions {
                 self.estimation.delay_wingbeats
             ));
         }
-        Ok(())
+        self.robustness
+            .validate()
+            .map_err(|m| format!("control.robustness.{m}"))
     }
 }
 

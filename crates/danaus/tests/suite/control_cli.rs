@@ -139,6 +139,7 @@ fn lqr_converges_and_no_control_diverges_on_model_62() {
         sensing: Default::default(),
         success_velocity_mps: 1e-4,
         samples_per_wingbeat: 0,
+        ..Default::default()
     };
     let lqr = fly_trimmed(resolved, trimmed, &request, &mut |_| {}, &mut |_| {}).unwrap();
     let r = &lqr.report;
@@ -224,6 +225,7 @@ fn monte_carlo_shards_merge_into_the_unsharded_result() {
         sensing: Default::default(),
         success_velocity_mps: 1e-2,
         samples_per_wingbeat: 0,
+        ..Default::default()
     };
     let shard = |s: &str| danaus::analysis_core::sweep::Shard::parse(s).unwrap();
     let all = monte_carlo_shard(resolved, trimmed, &request, 5, shard("0/1"), &|| {}).unwrap();

@@ -26,6 +26,7 @@ fn request(wingbeats: usize, samples: usize) -> FlyRequest {
         sensing: danaus_control::WindSensing::Ground,
         success_velocity_mps: 1e-4,
         samples_per_wingbeat: samples,
+        ..Default::default()
     }
 }
 

@@ -1,0 +1,499 @@
+//! Robustness that a paper can quote: the law is designed on the nominal insect and flown
+//! on a perturbed one ([`Mismatch`]: `--mismatch`, the scenario's `[control.robustness]`),
+//! success is judged on the velocity, the attitude and the rates together
+//! ([`SuccessTolerances`]), and the region of attraction is the success rate of Monte
+//! Carlo batches at growing perturbation sizes with a Wilson interval
+//! ([`region_of_attraction`], `danaus fly --region-of-attraction`).
+//!
+//! What a mismatch perturbs, each a factor on the nominal value (1 = nominal):
+//!
+//! - `mass`: every mass of the insect (thorax, abdomen, each wing), the geometry kept, so
+//!   every inertia scales with it (a denser insect of the same shape);
+//! - `wing_area`: the chord of the first wing pair at every span station (the span kept),
+//!   so the wing area, the translational loads and the wing's own inertia about its span
+//!   change with it;
+//! - `aero`: every aerodynamic load (translational, rotational, added mass), applied as
+//!   the air density, which the quasi-steady loads are proportional to;
+//! - `wind_x, wind_y, wind_z`: a constant wind (m/s, F_I NED) that the flight meets and
+//!   the design did not (added to the scenario's `[dynamics] wind` and any gust).
+//!
+//! The nominal mismatch flies the nominal insect itself: the flight is bit for bit the one
+//! without a mismatch.
+
+use std::borrow::Cow;
+
+use danaus_analysis::sweep::Shard;
+use danaus_morphology::{Insect, PlanformSpec};
+use serde::{Deserialize, Serialize};
+
+use crate::control::fly::FlyRequest;
+use crate::control::monte_carlo::{MonteCarloSettings, monte_carlo_shard, settings};
+use crate::control::trim::Trimmed;
+use crate::error::{Error, Result};
+use crate::output::csv::{Cell, CsvTable};
+use crate::resolve::Resolved;
+
+/// The range every scale factor of a [`Mismatch`] must lie in: a factor of four either
+/// way (beyond it the insect is another species, not a mismatch).
+pub const SCALE_RANGE: (f64, f64) = (0.25, 4.0);
+
+/// The largest mismatch wind component accepted (m/s): about fifteen times the Monarch's
+/// flight speed.
+pub const MAX_MISMATCH_WIND: f64 = 20.0;
+
+/// The insect flown differs from the insect designed on: scale factors on its masses,
+/// wing chord and aerodynamic loads, and a wind the design did not see. [`Default`] is
+/// nominal (every factor 1, no wind). TOML (`[control.robustness]`) and `--mismatch`
+/// use the same keys.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Mismatch {
+    /// Every mass (and so every inertia) times this, in [`SCALE_RANGE`]. Default 1.
+    pub mass: f64,
+    /// The first wing pair's chord (and so its area) times this, the span kept, in
+    /// [`SCALE_RANGE`]. Default 1.
+    pub wing_area: f64,
+    /// Every aerodynamic load times this (as the air density), in [`SCALE_RANGE`].
+    /// Default 1.
+    pub aero: f64,
+    /// A constant wind met in flight (m/s, F_I NED), each component within
+    /// `+-`[`MAX_MISMATCH_WIND`]. Default zero.
+    pub wind: [f64; 3],
+}
+
+impl Default for Mismatch {
+    fn default() -> Self {
+        Self {
+            mass: 1.0,
+            wing_area: 1.0,
+            aero: 1.0,
+            wind: [0.0; 3],
+        }
+    }
+}
+
+/// The keys of `--mismatch` in the order of [`Mismatch::values`].
+const KEYS: [&str; 6] = ["mass", "wing_area", "aero", "wind_x", "wind_y", "wind_z"];
+
+impl Mismatch {
+    /// Whether every factor is 1 and the wind zero (the flight is then the nominal one).
+    pub fn is_nominal(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// The six values in the order of the `--mismatch` keys.
+    pub fn values(&self) -> [f64; 6] {
+        [
+            self.mass,
+            self.wing_area,
+            self.aero,
+            self.wind[0],
+            self.wind[1],
+            self.wind[2],
+        ]
+    }
+
+    /// Checks every value against its range.
+    ///
+    /// # Errors
+    /// One line naming the key (`mass`, `wind_x`, ...) and the cause.
+    pub fn validate(&self) -> std::result::Result<(), String> {
+        let (lo, hi) = SCALE_RANGE;
+        for (key, v) in KEYS.iter().zip(self.values()) {
+            let wind = key.starts_with("wind");
+            let ok = v.is_finite()
+                && if wind {
+                    v.abs() <= MAX_MISMATCH_WIND
+                } else {
+                    (lo..=hi).contains(&v)
+                };
+            if !ok {
+                let range = if wind {
+                    format!("within +-{MAX_MISMATCH_WIND} m/s")
+                } else {
+                    format!("a factor in [{lo}, {hi}]")
+                };
+                return Err(format!("{key} = {v} is not {range}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The insect flown: `nominal` itself when nominal, otherwise its description with
+    /// the masses, the first pair's chord and the air density scaled, rebuilt.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming `--mismatch` when the values fail [`Self::validate`] or
+    /// the scaled insect is not valid.
+    pub fn flown_insect<'a>(&self, nominal: &'a Insect) -> Result<Cow<'a, Insect>> {
+        if self.is_nominal() {
+            return Ok(Cow::Borrowed(nominal));
+        }
+        self.validate()
+            .map_err(|m| Error::Invalid(format!("mismatch: {m}")))?;
+        let mut spec = nominal.to_spec();
+        spec.thorax.mass *= self.mass;
+        spec.abdomen.mass *= self.mass;
+        spec.wing.mass *= self.mass;
+        for pair in &mut spec.wing_pairs {
+            pair.mass *= self.mass;
+        }
+        spec.air_density *= self.aero;
+        scale_chord(&mut spec.wing.planform, self.wing_area);
+        Insect::from_spec(&spec)
+            .map(Cow::Owned)
+            .map_err(|e| Error::Invalid(format!("mismatch: the perturbed insect: {e}")))
+    }
+}
+
+/// Every chordwise coordinate of the planform times `s` (the span kept): the area times
+/// `s`.
+fn scale_chord(planform: &mut PlanformSpec, s: f64) {
+    match planform {
+        PlanformSpec::Samples(p) => {
+            p.leading_edge.iter_mut().for_each(|v| *v *= s);
+            p.trailing_edge.iter_mut().for_each(|v| *v *= s);
+        }
+        PlanformSpec::Measured(p) => {
+            p.leading_edge.iter_mut().for_each(|v| *v *= s);
+            p.trailing_edge.iter_mut().for_each(|v| *v *= s);
+        }
+        PlanformSpec::Beta(p) => p.area *= s,
+        PlanformSpec::Contour(p) => p.points.iter_mut().for_each(|[_, x]| *x *= s),
+    }
+}
+
+impl std::str::FromStr for Mismatch {
+    type Err = Error;
+
+    /// `KEY=VALUE,...` with the keys `mass`, `wing_area`, `aero` (factors) and `wind_x`,
+    /// `wind_y`, `wind_z` (m/s); `none` is nominal. Unlisted keys are nominal.
+    fn from_str(s: &str) -> Result<Self> {
+        let bad = |m: String| Error::Invalid(format!("--mismatch `{s}`: {m}"));
+        let mut m = Self::default();
+        if s.trim() == "none" {
+            return Ok(m);
+        }
+        let mut seen = [false; 6];
+        for item in s.split(',') {
+            let (key, value) = item
+                .split_once('=')
+                .ok_or_else(|| bad(format!("`{item}` is not KEY=VALUE")))?;
+            let key = key.trim();
+            let i = KEYS.iter().position(|k| *k == key).ok_or_else(|| {
+                bad(format!(
+                    "unknown key `{key}` (known: mass, wing_area, aero as factors; wind_x, \
+                     wind_y, wind_z in m/s)"
+                ))
+            })?;
+            let v: f64 = value
+                .trim()
+                .parse()
+                .map_err(|_| bad(format!("{key} = `{value}` is not a number")))?;
+            if std::mem::replace(&mut seen[i], true) {
+                return Err(bad(format!("{key} is given twice")));
+            }
+            match i {
+                0 => m.mass = v,
+                1 => m.wing_area = v,
+                2 => m.aero = v,
+                a => m.wind[a - 3] = v,
+            }
+        }
+        m.validate().map_err(bad)?;
+        Ok(m)
+    }
+}
+
+/// What a successful flight must reach over its last ten wingbeats, besides a stable
+/// closed loop and no divergence: RMS errors of the velocity, the attitude and the body
+/// rates below these (danaus-control's [`danaus_control::SuccessTolerances`]; the
+/// velocity's is [`FlyRequest::success_velocity_mps`]).
+pub fn tolerances(request: &FlyRequest) -> danaus_control::SuccessTolerances {
+    danaus_control::SuccessTolerances {
+        velocity_mps: request.success_velocity_mps,
+        attitude_deg: request.success_attitude_deg,
+        rate_radps: request.success_rate_radps,
+    }
+}
+
+/// Checks the attitude and rate tolerances of a request (finite, above zero).
+///
+/// # Errors
+/// [`Error::Invalid`] naming `success_attitude` or `success_rate`.
+pub fn validate_tolerances(request: &FlyRequest) -> Result<()> {
+    for (key, v) in [
+        ("success_attitude", request.success_attitude_deg),
+        ("success_rate", request.success_rate_radps),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Error::Invalid(format!(
+                "fly: {key} {v} is not a finite number > 0"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The Wilson score interval of `successes` in `runs` at the normal quantile `z` (1.96
+/// for 95 %): `(p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n)`, `p` the
+/// observed rate. It stays in `[0, 1]` and is not empty at 0 or `n` successes, unlike the
+/// normal interval. `(0, 1)` for zero runs.
+pub fn wilson_interval(successes: usize, runs: usize, z: f64) -> (f64, f64) {
+    if runs == 0 {
+        return (0.0, 1.0);
+    }
+    let n = runs as f64;
+    let p = successes as f64 / n;
+    let z2 = z * z;
+    let centre = p + z2 / (2.0 * n);
+    let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
+    let d = 1.0 + z2 / n;
+    (
+        ((centre - half) / d).max(0.0),
+        ((centre + half) / d).min(1.0),
+    )
+}
+
+/// The normal quantile of the region of attraction's two-sided 95 % Wilson intervals.
+pub const WILSON_Z95: f64 = 1.959_963_984_540_054;
+
+/// The largest number of scales of a region of attraction.
+pub const MAX_SCALES: usize = 32;
+
+/// `--region-of-attraction SCALES`: comma-separated factors on the `--perturb`
+/// amplitudes, each finite in `(0, 16]`, increasing.
+///
+/// # Errors
+/// [`Error::Invalid`] naming `--region-of-attraction` and the bad entry.
+pub fn parse_scales(s: &str) -> Result<Vec<f64>> {
+    let bad = |m: String| Error::Invalid(format!("--region-of-attraction `{s}`: {m}"));
+    let mut out: Vec<f64> = Vec::new();
+    for item in s.split(',') {
+        let v: f64 = item
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("`{item}` is not a number")))?;
+        if !(v.is_finite() && v > 0.0 && v <= 16.0) {
+            return Err(bad(format!("scale {v} is not in (0, 16]")));
+        }
+        if out.last().is_some_and(|l| *l >= v) {
+            return Err(bad(format!("scale {v} does not increase")));
+        }
+        out.push(v);
+    }
+    if out.len() > MAX_SCALES {
+        return Err(bad(format!("more than {MAX_SCALES} scales")));
+    }
+    Ok(out)
+}
+
+/// One perturbation scale of a region of attraction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RegionRow {
+    /// The factor on the `--perturb` amplitudes.
+    pub scale: f64,
+    /// Runs flown at it.
+    pub runs: usize,
+    /// Successful runs.
+    pub successes: usize,
+    /// `successes / runs`.
+    pub success_rate: f64,
+    /// The 95 % Wilson interval's lower end.
+    pub wilson_lower: f64,
+    /// Its upper end.
+    pub wilson_upper: f64,
+}
+
+/// `region_of_attraction.json`: the Monte Carlo settings (at scale 1) and one row per
+/// scale.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RegionOfAttraction {
+    /// The settings of each batch, at scale 1 (the `--perturb` amplitudes).
+    pub settings: MonteCarloSettings,
+    /// The mismatch flown.
+    pub mismatch: Mismatch,
+    /// One row per scale, increasing.
+    pub rows: Vec<RegionRow>,
+}
+
+/// The columns of `region_of_attraction.csv`.
+pub const REGION_COLUMNS: [&str; 6] = [
+    "scale_nd",
+    "runs_count",
+    "successes_count",
+    "success_rate_nd",
+    "wilson_lower_nd",
+    "wilson_upper_nd",
+];
+
+/// The region of attraction of the law about `trimmed`: at each scale `s`, a Monte Carlo
+/// of `runs` runs ([`monte_carlo_shard`]) from the starts perturbed by `s` times the
+/// `request.perturbation` amplitudes, the same draws at every scale (run `r` at scale `s`
+/// starts at `s` times run `r`'s perturbation at scale 1), so the rates differ by the size
+/// of the perturbation alone. `progress` is called after each run.
+///
+/// # Errors
+/// Scales that [`parse_scales`] would refuse; the errors of [`monte_carlo_shard`].
+pub fn region_of_attraction(
+    resolved: &Resolved,
+    trimmed: &Trimmed,
+    request: &FlyRequest,
+    runs: usize,
+    scales: &[f64],
+    progress: &(dyn Fn() + Sync),
+) -> Result<RegionOfAttraction> {
+    if scales.is_empty() || scales.windows(2).any(|w| w[0] >= w[1]) {
+        return Err(Error::Invalid(
+            "--region-of-attraction: the scales must be given, increasing".into(),
+        ));
+    }
+    let mut rows = Vec::with_capacity(scales.len());
+    for &scale in scales {
+        let scaled = FlyRequest {
+            perturbation: request.perturbation.scaled(&[scale; 9]),
+            ..request.clone()
+        };
+        let table = monte_carlo_shard(resolved, trimmed, &scaled, runs, Shard::ALL, progress)?;
+        let s = table.summary();
+        let (wilson_lower, wilson_upper) = wilson_interval(s.successes, s.rows, WILSON_Z95);
+        rows.push(RegionRow {
+            scale,
+            runs: s.rows,
+            successes: s.successes,
+            success_rate: s.success_rate,
+            wilson_lower,
+            wilson_upper,
+        });
+    }
+    Ok(RegionOfAttraction {
+        settings: settings(request, runs),
+        mismatch: request.mismatch,
+        rows,
+    })
+}
+
+impl RegionOfAttraction {
+    /// The CSV text ([`REGION_COLUMNS`]).
+    ///
+    /// # Errors
+    /// A non-finite value (named by line and column).
+    pub fn to_csv(&self) -> Result<String> {
+        let name = "region_of_attraction.csv";
+        let mut t = CsvTable::new(Vec::new(), name.as_ref(), &REGION_COLUMNS)?;
+        for r in &self.rows {
+            t.write_row(&[
+                Cell::Real(r.scale),
+                Cell::Int(r.runs as i64),
+                Cell::Int(r.successes as i64),
+                Cell::Real(r.success_rate),
+                Cell::Real(r.wilson_lower),
+                Cell::Real(r.wilson_upper),
+            ])?;
+        }
+        let bytes = t.finish()?;
+        String::from_utf8(bytes).map_err(|e| Error::Invalid(format!("{name}: {e}")))
+    }
+
+    /// The pretty JSON text.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] if it cannot be serialised (a non-finite number).
+    pub fn to_json(&self) -> Result<String> {
+        serde_json::to_string_pretty(self)
+            .map(|s| s + "\n")
+            .map_err(|e| Error::Invalid(format!("region_of_attraction.json: {e}")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Keys land in their fields; bad input names the key and the cause on one line.
+    #[test]
+    fn mismatches_parse_or_name_the_key() {
+        let m: Mismatch = "mass=1.1, wind_x=0.2,aero=0.9".parse().unwrap();
+        assert_eq!((m.mass, m.aero, m.wing_area), (1.1, 0.9, 1.0));
+        assert_eq!(m.wind, [0.2, 0.0, 0.0]);
+        assert!("none".parse::<Mismatch>().unwrap().is_nominal());
+        for (text, named) in [
+            ("mas=1", "`mas`"),
+            ("mass=heavy", "mass"),
+            ("mass=1,mass=2", "twice"),
+            ("mass=0", "mass"),
+            ("wing_area=5", "wing_area"),
+            ("aero=NaN", "aero"),
+            ("wind_z=30", "wind_z"),
+            ("mass", "KEY=VALUE"),
+        ] {
+            let e = text.parse::<Mismatch>().unwrap_err().to_string();
+            assert!(
+                e.contains(named) && e.contains("--mismatch") && !e.contains('\n'),
+                "{text}: {e}"
+            );
+        }
+    }
+
+    /// A mass factor scales every mass and keeps the geometry; a chord factor scales the
+    /// wing area; the aero factor the air density; nominal is the insect itself.
+    #[test]
+    fn the_flown_insect_is_the_nominal_one_scaled() {
+        let nominal = Insect::monarch();
+        assert!(matches!(
+            Mismatch::default().flown_insect(&nominal).unwrap(),
+            Cow::Borrowed(_)
+        ));
+        let m = Mismatch {
+            mass: 1.2,
+            wing_area: 0.8,
+            aero: 1.5,
+            ..Mismatch::default()
+        };
+        let flown = m.flown_insect(&nominal).unwrap();
+        let (a, b) = (nominal.mass_model(), flown.mass_model());
+        assert!((b.total_mass() / a.total_mass() - 1.2).abs() < 1e-12);
+        assert!((flown.air_density / nominal.air_density - 1.5).abs() < 1e-15);
+        assert_eq!(flown.thorax_length(), nominal.thorax_length());
+        let area = |i: &Insect| i.wing().area();
+        assert!((area(&flown) / area(&nominal) - 0.8).abs() < 1e-9);
+    }
+
+    /// The Wilson interval at known counts (closed form worked by hand): 0 of 10 is
+    /// `[0, z^2/(n+z^2)]`, n of n its mirror, 5 of 10 symmetric about 1/2.
+    #[test]
+    fn wilson_interval_closed_form() {
+        let z = WILSON_Z95;
+        let (lo, hi) = wilson_interval(0, 10, z);
+        assert_eq!(lo, 0.0);
+        assert!((hi - z * z / (10.0 + z * z)).abs() < 1e-15, "{hi}");
+        let (lo, hi) = wilson_interval(10, 10, z);
+        assert!((lo - 10.0 / (10.0 + z * z)).abs() < 1e-15 && (hi - 1.0).abs() < 1e-15);
+        let (lo, hi) = wilson_interval(5, 10, z);
+        assert!((lo + hi - 1.0).abs() < 1e-15);
+        // Half-width z sqrt(1/40 + z^2/400) / (1 + z^2/10) at p = 1/2.
+        let half = z * (0.025 + z * z / 400.0).sqrt() / (1.0 + z * z / 10.0);
+        assert!((hi - lo - 2.0 * half).abs() < 1e-15);
+        assert_eq!(wilson_interval(0, 0, z), (0.0, 1.0));
+        // The textbook value of 5 of 10 at 95 %: [0.2366, 0.7634].
+        assert!((lo - 0.2366).abs() < 1e-4 && (hi - 0.7634).abs() < 1e-4);
+    }
+
+    /// Scales parse increasing or name the bad entry.
+    #[test]
+    fn scales_parse_or_name_the_entry() {
+        assert_eq!(parse_scales("0.5, 1,2").unwrap(), vec![0.5, 1.0, 2.0]);
+        for (text, named) in [
+            ("1,x", "`x`"),
+            ("0", "0"),
+            ("2,1", "increase"),
+            ("20", "20"),
+        ] {
+            let e = parse_scales(text).unwrap_err().to_string();
+            assert!(
+                e.contains(named) && e.contains("--region-of-attraction"),
+                "{e}"
+            );
+        }
+    }
+}

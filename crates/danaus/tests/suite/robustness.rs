@@ -1,0 +1,129 @@
+//! Robustness: the law designed on the nominal Monarch and flown on a perturbed one
+//! (`--mismatch`, `[control.robustness]`), and the region of attraction.
+
+use danaus::Scenario;
+use danaus::control::robustness::{Mismatch, region_of_attraction};
+use danaus::control::{Flight, FlyRequest, fly_trimmed};
+
+use super::control_cli::trim_62;
+
+/// A short flight of the (62) trim under `mismatch`.
+fn fly(mismatch: Mismatch, wingbeats: usize) -> Flight {
+    let (resolved, trimmed) = trim_62();
+    let request = FlyRequest {
+        wingbeats,
+        mismatch,
+        ..FlyRequest::default()
+    };
+    fly_trimmed(resolved, trimmed, &request, &mut |_| {}, &mut |_| {}).unwrap()
+}
+
+/// The wingbeat starts as bits (velocity, attitude, rates, parameters).
+fn bits(f: &Flight) -> Vec<u64> {
+    f.records
+        .iter()
+        .flat_map(|r| {
+            let mut v: Vec<f64> = r.velocity.iter().copied().collect();
+            v.extend(r.euler);
+            v.extend(r.angular_velocity.iter().copied());
+            v.extend(r.log.params.iter().copied());
+            v
+        })
+        .map(f64::to_bits)
+        .collect()
+}
+
+/// A nominal mismatch, given key by key, flies the nominal insect: the same flight bit for
+/// bit as no mismatch at all.
+#[test]
+fn a_nominal_mismatch_is_the_nominal_flight_bit_for_bit() {
+    let given: Mismatch = "mass=1,wing_area=1,aero=1,wind_x=0,wind_y=0,wind_z=0"
+        .parse()
+        .unwrap();
+    let (a, b) = (fly(Mismatch::default(), 3), fly(given, 3));
+    assert_eq!(bits(&a), bits(&b));
+    assert_eq!(
+        a.report.final_velocity_error_mps.to_bits(),
+        b.report.final_velocity_error_mps.to_bits()
+    );
+}
+
+/// A heavier insect is flown by the law of the nominal one: the design (its closed-loop
+/// multipliers) is the same, the first wingbeat starts the same and commands the same
+/// parameters, and with the same lift and more weight it ends that wingbeat sinking
+/// faster (NED: a larger `v_z`) than the nominal one.
+#[test]
+fn a_mass_mismatch_changes_the_flight_not_the_design() {
+    let nominal = fly(Mismatch::default(), 2);
+    let heavy = fly(
+        Mismatch {
+            mass: 1.1,
+            ..Mismatch::default()
+        },
+        2,
+    );
+    assert_eq!(
+        nominal.report.closed_loop.closed_loop_multipliers,
+        heavy.report.closed_loop.closed_loop_multipliers
+    );
+    assert_eq!(nominal.records[0].log.params, heavy.records[0].log.params);
+    assert_eq!(nominal.records[0].velocity, heavy.records[0].velocity);
+    let (vz_n, vz_h) = (nominal.records[1].velocity.z, heavy.records[1].velocity.z);
+    assert!(vz_h > vz_n + 1e-3, "nominal {vz_n} heavy {vz_h}");
+    assert_eq!(heavy.report.mismatch.mass, 1.1);
+}
+
+/// The region of attraction at a fixed seed: the same draws at every scale, so a larger
+/// scale of the same starts succeeds no more often here (the smallest scale's starts are
+/// within the basin, the largest's tumble); each rate lies in its Wilson interval.
+#[test]
+fn the_region_of_attraction_shrinks_with_the_perturbation() {
+    let (resolved, trimmed) = trim_62();
+    let request = FlyRequest {
+        wingbeats: 12,
+        success_velocity_mps: 5e-2,
+        success_attitude_deg: 5.0,
+        success_rate_radps: 1.0,
+        ..FlyRequest::default()
+    };
+    let roa = region_of_attraction(resolved, trimmed, &request, 4, &[0.5, 8.0], &|| {}).unwrap();
+    let rates: Vec<f64> = roa.rows.iter().map(|r| r.success_rate).collect();
+    assert!(rates.windows(2).all(|w| w[1] <= w[0]), "{rates:?}");
+    assert!(rates[0] > rates[1], "{rates:?}");
+    for r in &roa.rows {
+        assert!(r.wilson_lower <= r.success_rate && r.success_rate <= r.wilson_upper);
+    }
+    let csv = roa.to_csv().unwrap();
+    assert!(csv.starts_with("scale_nd,runs_count,successes_count,success_rate_nd,"));
+}
+
+/// Bad `--mismatch` text and a bad `[control.robustness]` table are one-line errors
+/// naming the key.
+#[test]
+fn bad_mismatches_name_the_key() {
+    use clap::Parser;
+    for (arg, key) in [
+        ("--mismatch=mass=0", "mass"),
+        ("--mismatch=inertia=2", "inertia"),
+        ("--mismatch=wind_y=fast", "wind_y"),
+    ] {
+        let e = danaus::cli::Cli::try_parse_from(["danaus", "fly", arg])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(key) && e.contains("--mismatch"), "{arg}: {e}");
+    }
+    for (table, key) in [
+        ("mass = 0.1", "control.robustness.mass"),
+        ("aero = 5.0", "control.robustness.aero"),
+        ("wind = [0.0, 0.0, 50.0]", "wind_z"),
+        ("masss = 1.0", "masss"),
+    ] {
+        let text = format!("[control.robustness]\n{table}\n");
+        let e = Scenario::from_toml_str(&text, "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(key) && !e.contains('\n'), "{table}: {e}");
+    }
+    let ok = Scenario::from_toml_str("[control.robustness]\nmass = 1.2\n", "s.toml").unwrap();
+    assert_eq!(ok.control.robustness.mass, 1.2);
+}
