@@ -5,7 +5,7 @@
 
 use danaus::control::design::parse_controller;
 use danaus::control::fly::{FlightReport, parse_wind_sensing};
-use danaus::control::{Flight, FlyRequest, Gust, Perturbation};
+use danaus::control::{Flight, FlyRequest, Gust, Mismatch, Perturbation};
 use danaus::output::csv::Cell;
 use danaus::simulate::{Sample, Trajectory};
 use danaus::{ModelKind, Scenario};
@@ -93,6 +93,7 @@ pub fn fly_request(options: &FlyOptions<'_>, samples: usize) -> PyResult<FlyRequ
         sensing,
         success_velocity_mps: options.success_velocity,
         samples_per_wingbeat: samples,
+        ..FlyRequest::default()
     };
     // The command line's limits, from the request itself.
     request
@@ -254,8 +255,9 @@ impl PyFlight {
         crate::json::pretty(self.report(), "closed_loop.json")
     }
 
-    /// Closed loop stable, not diverged, and the RMS velocity error of the last ten
-    /// wingbeats below `success_velocity`.
+    /// Closed loop stable, not diverged, and the RMS velocity, attitude and rate errors of
+    /// the last ten wingbeats below `success_velocity`, `success_attitude` and
+    /// `success_rate`.
     #[getter]
     fn success(&self) -> bool {
         self.report().closed_loop.success
@@ -317,6 +319,12 @@ impl PyFlight {
 /// - `wind_sensing`: `"ground"` or `"airspeed"`.
 /// - `success_velocity`: the success threshold (m/s).
 /// - `samples_per_wingbeat`: trajectory samples per wingbeat (default the scenario's).
+/// - `mismatch`: fly a perturbed insect, the law designed on the nominal one: a
+///   `--mismatch` string (`"mass=1.1,aero=0.9,wind_x=0.2"`: `mass`, `wing_area`, `aero`
+///   factors in [0.25, 4], `wind_x`, `wind_y`, `wind_z` m/s), or None for the scenario's
+///   `[control.robustness]` (nominal by default).
+/// - `success_attitude`, `success_rate`: success also needs the RMS attitude (deg) and
+///   body-rate (rad/s) errors of the last ten wingbeats below these.
 ///
 /// Raises `InvalidInputError` (a perturbation or gust the facade rejects, a trim of
 /// model (63), an unsupported trim option), `AnalysisError` (the trim or the LQR design
@@ -328,7 +336,9 @@ impl PyFlight {
     wingbeats = FlyRequest::DEFAULT_WINGBEATS, perturb = None, gust = None,
     wind_sensing = "ground", success_velocity = FlyRequest::DEFAULT_SUCCESS_VELOCITY_MPS,
     samples_per_wingbeat = None, model = "thorax", target = "forward", velocity = None,
-    free = None, cost = "change"
+    free = None, cost = "change", mismatch = None,
+    success_attitude = FlyRequest::DEFAULT_SUCCESS_ATTITUDE_DEG,
+    success_rate = FlyRequest::DEFAULT_SUCCESS_RATE_RADPS
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn fly(
@@ -347,6 +357,9 @@ pub fn fly(
     velocity: Option<[f64; 3]>,
     free: Option<Vec<String>>,
     cost: &str,
+    mismatch: Option<&str>,
+    success_attitude: f64,
+    success_rate: f64,
 ) -> PyResult<PyFlight> {
     let options = FlyOptions {
         controller,
@@ -392,7 +405,16 @@ pub fn fly(
             danaus::scenario::MAX_SAMPLES_PER_WINGBEAT
         )));
     }
-    let request = fly_request(&options, samples)?;
+    let mut request = fly_request(&options, samples)?;
+    request.mismatch = match mismatch {
+        Some(m) => m.parse::<Mismatch>().py()?,
+        None => t.resolved.scenario.control.robustness,
+    };
+    request.success_attitude_deg = success_attitude;
+    request.success_rate_radps = success_rate;
+    request
+        .validate()
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let (flight, collected) = py
         .detach(|| -> danaus::Result<_> {
             let mut collected = Vec::new();

@@ -393,6 +393,9 @@ def fly(
     velocity: Optional[Tuple[float, float, float]] = None,
     free: Optional[Sequence[str]] = None,
     cost: str = "change",
+    mismatch: Optional[str] = None,
+    success_attitude: float = 1e-2,
+    success_rate: float = 1e-2,
 ) -> Flight: ...
 
 _MonteCarloRow = Tuple[int, List[float], float, float, int, bool]
