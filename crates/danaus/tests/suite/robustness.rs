@@ -127,3 +127,36 @@ fn bad_mismatches_name_the_key() {
     let ok = Scenario::from_toml_str("[control.robustness]\nmass = 1.2\n", "s.toml").unwrap();
     assert_eq!(ok.control.robustness.mass, 1.2);
 }
+
+/// The command line's new defaults are the request's: the attitude and rate tolerances,
+/// no `--mismatch` (the scenario's `[control.robustness]`, nominal by default), and no
+/// region of attraction; `--region-of-attraction` needs `--monte-carlo`.
+#[test]
+fn the_command_line_defaults_are_the_requests() {
+    use clap::Parser;
+    use danaus::cli::{Cli, Command};
+    let f = match Cli::try_parse_from(["danaus", "fly"]).unwrap().command {
+        Command::Fly(f) => f,
+        c => panic!("{c:?}"),
+    };
+    let d = FlyRequest::default();
+    assert_eq!(f.success_attitude, d.success_attitude_deg);
+    assert_eq!(f.success_rate, d.success_rate_radps);
+    assert!(f.mismatch.is_none() && d.mismatch.is_nominal());
+    assert!(f.region_of_attraction.is_none());
+    assert!(Cli::try_parse_from(["danaus", "fly", "--region-of-attraction", "1,2"]).is_err());
+    let e = Cli::try_parse_from([
+        "danaus",
+        "fly",
+        "--monte-carlo",
+        "4",
+        "--region-of-attraction",
+        "2,1",
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("--region-of-attraction") && e.contains("increase"),
+        "{e}"
+    );
+}
