@@ -249,10 +249,18 @@ pub fn wilson_interval(successes: usize, runs: usize, z: f64) -> (f64, f64) {
     let centre = p + z2 / (2.0 * n);
     let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
     let d = 1.0 + z2 / n;
-    (
-        ((centre - half) / d).max(0.0),
-        ((centre + half) / d).min(1.0),
-    )
+    // At 0 or n successes one end is 0 or 1 exactly (round-off would leave 1 - 2e-16).
+    let lower = if successes == 0 {
+        0.0
+    } else {
+        ((centre - half) / d).max(0.0)
+    };
+    let upper = if successes >= runs {
+        1.0
+    } else {
+        ((centre + half) / d).min(1.0)
+    };
+    (lower, upper)
 }
 
 /// The normal quantile of the region of attraction's two-sided 95 % Wilson intervals.
@@ -468,7 +476,7 @@ mod tests {
         assert_eq!(lo, 0.0);
         assert!((hi - z * z / (10.0 + z * z)).abs() < 1e-15, "{hi}");
         let (lo, hi) = wilson_interval(10, 10, z);
-        assert!((lo - 10.0 / (10.0 + z * z)).abs() < 1e-15 && (hi - 1.0).abs() < 1e-15);
+        assert!((lo - 10.0 / (10.0 + z * z)).abs() < 1e-15 && hi == 1.0);
         let (lo, hi) = wilson_interval(5, 10, z);
         assert!((lo + hi - 1.0).abs() < 1e-15);
         // Half-width z sqrt(1/40 + z^2/400) / (1 + z^2/10) at p = 1/2.
