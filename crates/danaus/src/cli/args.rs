@@ -208,8 +208,9 @@ pub struct FlyArgs {
     pub shard: Option<String>,
     /// With --monte-carlo N: the region of attraction, N runs at each of these factors on
     /// the --perturb amplitudes (e.g. 0.25,0.5,1,2,4); writes region_of_attraction.csv /
-    /// .json (success rate with a 95 % Wilson interval per factor) and its figure.
-    #[arg(long, value_name = "SCALES", requires = "monte_carlo", conflicts_with = "shard", value_parser = parse_scales)]
+    /// .json (success rate with a 95 % Wilson interval per factor) and its figure; with
+    /// --shard I/N only that shard's runs (merge with fly-merge).
+    #[arg(long, value_name = "SCALES", requires = "monte_carlo", value_parser = parse_scales)]
     pub region_of_attraction: Option<Scales>,
     /// Output directory (created if missing).
     #[arg(short, long, default_value = "out/fly")]

@@ -9,9 +9,10 @@ use danaus_dynamics::ModelKind;
 use super::trim::{add_trim_files, run_trim};
 use super::{TrimArgs, Ui, list_written, progress_bar, resolve};
 use crate::control::monte_carlo::{file_stem, monte_carlo_shard};
-use crate::control::region_of_attraction;
+use crate::control::robustness::merge::{merge_regions, region_stem};
 use crate::control::wingbeats::wingbeats_csv;
 use crate::control::{FlyControl, FlyRequest, MonteCarloTable, estimation_csv, merge_monte_carlo};
+use crate::control::{RegionOfAttraction, region_of_attraction};
 use crate::error::{Error, Result};
 use crate::output::{RunDir, TrajectoryWriter, add_figures};
 use crate::scenario::control::with_flags;
@@ -67,33 +68,24 @@ pub(super) fn fly(
     }
     request.validate()?;
     let request = &request;
-    if let (Some(scales), Some((runs, _))) = (region, &monte_carlo) {
+    if let (Some(scales), Some((runs, shard))) = (region, &monte_carlo) {
+        let shard = match shard {
+            Some(s) => Shard::parse(s)?,
+            None => Shard::ALL,
+        };
+        let mine = (0..*runs).filter(|r| shard.contains(*r)).count();
         let bar = progress_bar(ui, "region of attraction");
-        bar.set_length((runs * scales.len()) as u64);
+        bar.set_length((mine * scales.len()) as u64);
         let mut run = RunDir::create_with(out, "fly", ui.force)?;
         let roa =
-            region_of_attraction(&resolved, &trimmed, request, *runs, &scales, &|| bar.inc(1));
+            region_of_attraction(&resolved, &trimmed, request, *runs, &scales, shard, &|| {
+                bar.inc(1)
+            });
         bar.finish_and_clear();
         let roa = roa?;
         run.note("scenario", resolved.scenario.display_name());
         add_trim_files(&mut run, &trimmed)?;
-        run.write_bytes("region_of_attraction.csv", roa.to_csv()?.as_bytes())?;
-        run.write_bytes("region_of_attraction.json", roa.to_json()?.as_bytes())?;
-        let mut warnings = Vec::new();
-        if figures {
-            let fig = crate::figures::robustness::region_figure(&roa);
-            add_figures(&mut run, &[("region_of_attraction", fig)], &mut |w| {
-                warnings.push(w)
-            })?;
-        }
-        let written = run.commit()?;
-        ui.warn_all(&warnings)?;
-        for r in &roa.rows {
-            ui.say(&format!(
-                "scale {}: {} of {} runs succeeded, rate {:.3} (95 % Wilson [{:.3}, {:.3}])",
-                r.scale, r.successes, r.runs, r.success_rate, r.wilson_lower, r.wilson_upper
-            ));
-        }
+        let written = write_region(ui, run, &region_stem(shard), &roa, figures)?;
         list_written(ui, out, &written);
         return Ok(());
     }
@@ -229,6 +221,52 @@ pub(super) fn fly(
     Ok(())
 }
 
+/// Writes `<stem>.csv`, `<stem>.json` and the figure `<stem>` of a region of attraction
+/// into `run`, commits it and prints the table.
+fn write_region(
+    ui: &Ui,
+    mut run: RunDir,
+    stem: &str,
+    roa: &RegionOfAttraction,
+    figures: bool,
+) -> Result<Vec<PathBuf>> {
+    run.write_bytes(&format!("{stem}.csv"), roa.to_csv()?.as_bytes())?;
+    run.write_bytes(&format!("{stem}.json"), roa.to_json()?.as_bytes())?;
+    let mut warnings = Vec::new();
+    if figures {
+        let fig = crate::figures::robustness::region_figure(roa);
+        add_figures(&mut run, &[(stem, fig)], &mut |w| warnings.push(w))?;
+    }
+    let written = run.commit()?;
+    ui.warn_all(&warnings)?;
+    for r in &roa.rows {
+        ui.say(&format!(
+            "scale {}: {} of {} runs succeeded, rate {:.3} (95 % Wilson [{:.3}, {:.3}])",
+            r.scale, r.successes, r.runs, r.success_rate, r.wilson_lower, r.wilson_upper
+        ));
+    }
+    Ok(written)
+}
+
+/// The region-of-attraction JSON of a shard's output directory, if it holds exactly one.
+fn region_file(dir: &Path) -> Option<PathBuf> {
+    let found: Vec<PathBuf> = std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name().is_some_and(|n| {
+                let n = n.to_string_lossy();
+                n.starts_with("region_of_attraction") && n.ends_with(".json")
+            })
+        })
+        .collect();
+    match found.as_slice() {
+        [one] => Some(one.clone()),
+        _ => None,
+    }
+}
+
 /// Writes `<stem>.csv`, `<stem>.json` and the figure `<stem>` of a Monte Carlo into `run`
 /// and commits it.
 fn write_monte_carlo(
@@ -289,6 +327,21 @@ fn shard_files(dir: &Path) -> Result<(PathBuf, PathBuf)> {
 
 /// `danaus fly-merge`.
 pub(super) fn fly_merge(ui: &Ui, dirs: &[PathBuf], out: &Path, figures: bool) -> Result<()> {
+    let regions: Vec<Option<PathBuf>> = dirs.iter().map(|d| region_file(d)).collect();
+    if regions.iter().all(Option::is_some) {
+        let mut parts = Vec::new();
+        for json in regions.into_iter().flatten() {
+            let text = crate::files::read_text(&json, crate::files::MAX_SHARD_BYTES)?;
+            let name = json.display().to_string();
+            parts.push((name.clone(), RegionOfAttraction::parse(&name, &text)?));
+        }
+        let merged = merge_regions(&parts)?;
+        let mut run = RunDir::create_with(out, "fly-merge", ui.force)?;
+        run.note("shards", &dirs.len().to_string());
+        let written = write_region(ui, run, &region_stem(Shard::ALL), &merged, figures)?;
+        list_written(ui, out, &written);
+        return Ok(());
+    }
     let mut tables = Vec::new();
     for dir in dirs {
         let (csv, json) = shard_files(dir)?;

@@ -33,6 +33,8 @@ use crate::error::{Error, Result};
 use crate::output::csv::{Cell, CsvTable};
 use crate::resolve::Resolved;
 
+pub mod merge;
+
 /// The range every scale factor of a [`Mismatch`] must lie in: a factor of four either
 /// way (beyond it the insect is another species, not a mismatch).
 pub const SCALE_RANGE: (f64, f64) = (0.25, 4.0);
@@ -313,6 +315,25 @@ pub struct RegionRow {
     pub wilson_upper: f64,
 }
 
+impl RegionRow {
+    /// The row of `successes` in `runs` at `scale`, its rate and 95 % Wilson interval.
+    pub fn of(scale: f64, runs: usize, successes: usize) -> Self {
+        let (wilson_lower, wilson_upper) = wilson_interval(successes, runs, WILSON_Z95);
+        Self {
+            scale,
+            runs,
+            successes,
+            success_rate: if runs == 0 {
+                0.0
+            } else {
+                successes as f64 / runs as f64
+            },
+            wilson_lower,
+            wilson_upper,
+        }
+    }
+}
+
 /// `region_of_attraction.json`: the Monte Carlo settings (at scale 1) and one row per
 /// scale.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -321,6 +342,10 @@ pub struct RegionOfAttraction {
     pub settings: MonteCarloSettings,
     /// The mismatch flown.
     pub mismatch: Mismatch,
+    /// The shard `I` of `I/N` these rows count (0 unsharded).
+    pub shard_index: usize,
+    /// The `N` of `I/N` (1 unsharded).
+    pub shard_count: usize,
     /// One row per scale, increasing.
     pub rows: Vec<RegionRow>,
 }
@@ -339,7 +364,8 @@ pub const REGION_COLUMNS: [&str; 6] = [
 /// of `runs` runs ([`monte_carlo_shard`]) from the starts perturbed by `s` times the
 /// `request.perturbation` amplitudes, the same draws at every scale (run `r` at scale `s`
 /// starts at `s` times run `r`'s perturbation at scale 1), so the rates differ by the size
-/// of the perturbation alone. `progress` is called after each run.
+/// of the perturbation alone. Only the runs of `shard` are flown and counted
+/// ([`merge::merge_regions`] adds the shards up). `progress` is called after each run.
 ///
 /// # Errors
 /// Scales that [`parse_scales`] would refuse; the errors of [`monte_carlo_shard`].
@@ -349,6 +375,7 @@ pub fn region_of_attraction(
     request: &FlyRequest,
     runs: usize,
     scales: &[f64],
+    shard: Shard,
     progress: &(dyn Fn() + Sync),
 ) -> Result<RegionOfAttraction> {
     if scales.is_empty() || scales.windows(2).any(|w| w[0] >= w[1]) {
@@ -362,21 +389,15 @@ pub fn region_of_attraction(
             perturbation: request.perturbation.scaled(&[scale; 9]),
             ..request.clone()
         };
-        let table = monte_carlo_shard(resolved, trimmed, &scaled, runs, Shard::ALL, progress)?;
+        let table = monte_carlo_shard(resolved, trimmed, &scaled, runs, shard, progress)?;
         let s = table.summary();
-        let (wilson_lower, wilson_upper) = wilson_interval(s.successes, s.rows, WILSON_Z95);
-        rows.push(RegionRow {
-            scale,
-            runs: s.rows,
-            successes: s.successes,
-            success_rate: s.success_rate,
-            wilson_lower,
-            wilson_upper,
-        });
+        rows.push(RegionRow::of(scale, s.rows, s.successes));
     }
     Ok(RegionOfAttraction {
         settings: settings(request, runs),
         mismatch: request.mismatch,
+        shard_index: shard.index,
+        shard_count: shard.count,
         rows,
     })
 }

@@ -2,7 +2,9 @@
 //! (`--mismatch`, `[control.robustness]`), and the region of attraction.
 
 use danaus::Scenario;
-use danaus::control::robustness::{Mismatch, region_of_attraction};
+use danaus::analysis_core::sweep::Shard;
+use danaus::control::robustness::merge::merge_regions;
+use danaus::control::robustness::{Mismatch, RegionOfAttraction, region_of_attraction};
 use danaus::control::{Flight, FlyRequest, fly_trimmed};
 
 use super::control_cli::trim_62;
@@ -86,7 +88,16 @@ fn the_region_of_attraction_shrinks_with_the_perturbation() {
         success_rate_radps: 1.0,
         ..FlyRequest::default()
     };
-    let roa = region_of_attraction(resolved, trimmed, &request, 4, &[0.5, 8.0], &|| {}).unwrap();
+    let roa = region_of_attraction(
+        resolved,
+        trimmed,
+        &request,
+        4,
+        &[0.5, 8.0],
+        Shard::ALL,
+        &|| {},
+    )
+    .unwrap();
     let rates: Vec<f64> = roa.rows.iter().map(|r| r.success_rate).collect();
     assert!(rates.windows(2).all(|w| w[1] <= w[0]), "{rates:?}");
     assert!(rates[0] > rates[1], "{rates:?}");
@@ -95,6 +106,41 @@ fn the_region_of_attraction_shrinks_with_the_perturbation() {
     }
     let csv = roa.to_csv().unwrap();
     assert!(csv.starts_with("scale_nd,runs_count,successes_count,success_rate_nd,"));
+    // Two shards read back from their JSON and merged are the unsharded result, byte
+    // for byte; a shard given twice or missing is refused naming it.
+    let shard = |i| Shard { index: i, count: 2 };
+    let parts: Vec<(String, RegionOfAttraction)> = (0..2)
+        .map(|i| {
+            let r = region_of_attraction(
+                resolved,
+                trimmed,
+                &request,
+                4,
+                &[0.5, 8.0],
+                shard(i),
+                &|| {},
+            )
+            .unwrap();
+            let name = format!("shard{i}.json");
+            let back = RegionOfAttraction::parse(&name, &r.to_json().unwrap()).unwrap();
+            (name, back)
+        })
+        .collect();
+    let merged = merge_regions(&parts).unwrap();
+    assert_eq!(merged.to_json().unwrap(), roa.to_json().unwrap());
+    let twice = [parts[0].clone(), parts[0].clone()];
+    let e = merge_regions(&twice).unwrap_err().to_string();
+    assert!(e.contains("shard0.json") && e.contains("twice"), "{e}");
+    let e = merge_regions(&parts[..1]).unwrap_err().to_string();
+    assert!(e.contains("shard 1/2") && e.contains("missing"), "{e}");
+    // A rate edited by hand is refused.
+    let json = roa.to_json().unwrap();
+    let edited = json.replacen("\"successes\": ", "\"successes\": 1", 1);
+    assert_ne!(edited, json);
+    let e = RegionOfAttraction::parse("r.json", &edited)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("r.json") && e.contains("row 1"), "{e}");
 }
 
 /// Bad `--mismatch` text and a bad `[control.robustness]` table are one-line errors
