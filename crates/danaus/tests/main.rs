@@ -22,6 +22,7 @@ mod suite {
     mod loads_fixes;
     mod mocap_cli;
     mod power_trim;
+    mod robustness;
     mod trim_integrator;
     mod wing_pairs_sim;
 }

@@ -9,8 +9,10 @@ use danaus_dynamics::ModelKind;
 use super::trim::{add_trim_files, run_trim};
 use super::{TrimArgs, Ui, list_written, progress_bar, resolve};
 use crate::control::monte_carlo::{file_stem, monte_carlo_shard};
+use crate::control::robustness::merge::{merge_regions, region_stem};
 use crate::control::wingbeats::wingbeats_csv;
 use crate::control::{FlyControl, FlyRequest, MonteCarloTable, estimation_csv, merge_monte_carlo};
+use crate::control::{RegionOfAttraction, region_of_attraction};
 use crate::error::{Error, Result};
 use crate::output::{RunDir, TrajectoryWriter, add_figures};
 use crate::scenario::control::with_flags;
@@ -19,15 +21,19 @@ use danaus_control::UpdateMode;
 /// The flags `--update`, `--delay`, `--estimate` of `danaus fly`.
 pub(super) type ControlFlags = (Option<UpdateMode>, Option<f64>, bool);
 
-/// `danaus fly`: one flight, or with `monte_carlo = Some((runs, shard))` a Monte Carlo;
-/// the update and the feedback from the scenario's `[control]` and `flags`.
+/// `danaus fly`: one flight, or with `monte_carlo = Some((runs, shard))` a Monte Carlo,
+/// or with `region` too the region of attraction at those scales; the update and the
+/// feedback from the scenario's `[control]` and `flags`, the mismatch from the scenario's
+/// `[control.robustness]` unless `mismatch_given` (`--mismatch`).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn fly(
     ui: &Ui,
     scenario: Option<&Path>,
     trim: &TrimArgs,
     request: &FlyRequest,
+    mismatch_given: bool,
     monte_carlo: Option<(usize, Option<String>)>,
+    region: Option<Vec<f64>>,
     (update, delay, estimate): ControlFlags,
     out: &Path,
     figures: bool,
@@ -56,6 +62,33 @@ pub(super) fn fly(
     }
     resolved.scenario.model = model;
     let trimmed = run_trim(ui, &resolved, trim)?;
+    let mut request = request.clone();
+    if !mismatch_given {
+        request.mismatch = resolved.scenario.control.robustness;
+    }
+    request.validate()?;
+    let request = &request;
+    if let (Some(scales), Some((runs, shard))) = (region, &monte_carlo) {
+        let shard = match shard {
+            Some(s) => Shard::parse(s)?,
+            None => Shard::ALL,
+        };
+        let mine = (0..*runs).filter(|r| shard.contains(*r)).count();
+        let bar = progress_bar(ui, "region of attraction");
+        bar.set_length((mine * scales.len()) as u64);
+        let mut run = RunDir::create_with(out, "fly", ui.force)?;
+        let roa =
+            region_of_attraction(&resolved, &trimmed, request, *runs, &scales, shard, &|| {
+                bar.inc(1)
+            });
+        bar.finish_and_clear();
+        let roa = roa?;
+        run.note("scenario", resolved.scenario.display_name());
+        add_trim_files(&mut run, &trimmed)?;
+        let written = write_region(ui, run, &region_stem(shard), &roa, figures)?;
+        list_written(ui, out, &written);
+        return Ok(());
+    }
     if let Some((runs, shard)) = monte_carlo {
         let shard = match shard {
             Some(s) => Shard::parse(&s)?,
@@ -165,10 +198,15 @@ pub(super) fn fly(
         let t = flight.records.last().map_or(0.0, |w| w.t);
         let why = r.diverged.clone().unwrap_or_else(|| {
             format!(
-                "RMS velocity error {:.3e} m/s over the last 10 wingbeats is not below {:.1e} \
-                 m/s or the closed loop is unstable (max |mu| {:.4})",
+                "RMS errors over the last 10 wingbeats (velocity {:.3e} m/s, attitude {:.3e} \
+                 deg, rates {:.3e} rad/s) are not all below {:.1e} m/s, {:.1e} deg, {:.1e} \
+                 rad/s or the closed loop is unstable (max |mu| {:.4})",
                 r.closed_loop.velocity_error_rms_last10_mps,
+                r.closed_loop.attitude_error_rms_last10_deg,
+                r.closed_loop.angular_velocity_error_rms_last10_radps,
                 r.success_velocity_mps,
+                r.success_attitude_deg,
+                r.success_rate_radps,
                 r.closed_loop.max_closed_loop_modulus
             )
         });
@@ -181,6 +219,52 @@ pub(super) fn fly(
         });
     }
     Ok(())
+}
+
+/// Writes `<stem>.csv`, `<stem>.json` and the figure `<stem>` of a region of attraction
+/// into `run`, commits it and prints the table.
+fn write_region(
+    ui: &Ui,
+    mut run: RunDir,
+    stem: &str,
+    roa: &RegionOfAttraction,
+    figures: bool,
+) -> Result<Vec<PathBuf>> {
+    run.write_bytes(&format!("{stem}.csv"), roa.to_csv()?.as_bytes())?;
+    run.write_bytes(&format!("{stem}.json"), roa.to_json()?.as_bytes())?;
+    let mut warnings = Vec::new();
+    if figures {
+        let fig = crate::figures::robustness::region_figure(roa);
+        add_figures(&mut run, &[(stem, fig)], &mut |w| warnings.push(w))?;
+    }
+    let written = run.commit()?;
+    ui.warn_all(&warnings)?;
+    for r in &roa.rows {
+        ui.say(&format!(
+            "scale {}: {} of {} runs succeeded, rate {:.3} (95 % Wilson [{:.3}, {:.3}])",
+            r.scale, r.successes, r.runs, r.success_rate, r.wilson_lower, r.wilson_upper
+        ));
+    }
+    Ok(written)
+}
+
+/// The region-of-attraction JSON of a shard's output directory, if it holds exactly one.
+fn region_file(dir: &Path) -> Option<PathBuf> {
+    let found: Vec<PathBuf> = std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name().is_some_and(|n| {
+                let n = n.to_string_lossy();
+                n.starts_with("region_of_attraction") && n.ends_with(".json")
+            })
+        })
+        .collect();
+    match found.as_slice() {
+        [one] => Some(one.clone()),
+        _ => None,
+    }
 }
 
 /// Writes `<stem>.csv`, `<stem>.json` and the figure `<stem>` of a Monte Carlo into `run`
@@ -243,6 +327,21 @@ fn shard_files(dir: &Path) -> Result<(PathBuf, PathBuf)> {
 
 /// `danaus fly-merge`.
 pub(super) fn fly_merge(ui: &Ui, dirs: &[PathBuf], out: &Path, figures: bool) -> Result<()> {
+    let regions: Vec<Option<PathBuf>> = dirs.iter().map(|d| region_file(d)).collect();
+    if regions.iter().all(Option::is_some) {
+        let mut parts = Vec::new();
+        for json in regions.into_iter().flatten() {
+            let text = crate::files::read_text(&json, crate::files::MAX_SHARD_BYTES)?;
+            let name = json.display().to_string();
+            parts.push((name.clone(), RegionOfAttraction::parse(&name, &text)?));
+        }
+        let merged = merge_regions(&parts)?;
+        let mut run = RunDir::create_with(out, "fly-merge", ui.force)?;
+        run.note("shards", &dirs.len().to_string());
+        let written = write_region(ui, run, &region_stem(Shard::ALL), &merged, figures)?;
+        list_written(ui, out, &written);
+        return Ok(());
+    }
     let mut tables = Vec::new();
     for dir in dirs {
         let (csv, json) = shard_files(dir)?;
