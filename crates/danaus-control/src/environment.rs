@@ -37,10 +37,9 @@ use crate::plant::PrescribedWings;
 use crate::sensitivity::{difference, flow, retract};
 use crate::trim::Trim;
 
-/// A flight whose velocity error exceeds this (m/s) has diverged: it terminates.
-pub const DIVERGED_VELOCITY_MPS: f64 = 5.0;
-/// A flight whose attitude error exceeds this (rad, 90 deg) has diverged.
-pub const DIVERGED_ATTITUDE_RAD: f64 = std::f64::consts::FRAC_PI_2;
+pub use crate::flight::{DIVERGED_ATTITUDE_DEG, DIVERGED_VELOCITY_MPS};
+/// [`DIVERGED_ATTITUDE_DEG`] in radians.
+pub const DIVERGED_ATTITUDE_RAD: f64 = DIVERGED_ATTITUDE_DEG.to_radians();
 /// The cost of a wingbeat whose integration fails or leaves a non-finite state (so the
 /// reward stays a finite number): that of an error at both divergence limits,
 /// `DIVERGED_VELOCITY_MPS^2 + DIVERGED_ATTITUDE_RAD^2`.
@@ -387,7 +386,8 @@ impl Shared {
                 f.y = y;
                 let v = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
                 let eta = so3::log(&(self.start.rotations[0].transpose() * y.rotations[0]));
-                terminated = !(v <= DIVERGED_VELOCITY_MPS && eta.norm() <= DIVERGED_ATTITUDE_RAD);
+                terminated = !(v <= DIVERGED_VELOCITY_MPS
+                    && eta.norm().to_degrees() <= DIVERGED_ATTITUDE_DEG);
                 reward = -(e.iter().map(|x| x * x).sum::<f64>() + applied);
             }
         }

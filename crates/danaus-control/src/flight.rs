@@ -26,7 +26,9 @@ use crate::update::{Blended, BlendedPlant, Schedule, SmoothController, UpdateOpt
 
 mod report;
 
-pub use report::{ClosedLoopReport, SuccessTolerances};
+pub use report::{
+    ClosedLoopReport, DIVERGED_ATTITUDE_DEG, DIVERGED_VELOCITY_MPS, SuccessTolerances,
+};
 
 /// What the controller measures of the air.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]

@@ -5,6 +5,14 @@ use serde::Serialize;
 
 use super::WingbeatLog;
 
+/// A flight whose wingbeat-start velocity error exceeds this (m/s, several times the
+/// Monarch's flight speed) or whose attitude error exceeds [`DIVERGED_ATTITUDE_DEG`] has
+/// diverged (tumbled): `danaus fly` stops it there, the learning environment terminates
+/// it.
+pub const DIVERGED_VELOCITY_MPS: f64 = 5.0;
+/// See [`DIVERGED_VELOCITY_MPS`] (deg).
+pub const DIVERGED_ATTITUDE_DEG: f64 = 90.0;
+
 /// What a successful flight reaches over its last ten wingbeats: RMS errors at the
 /// wingbeat starts below these, the velocity, the attitude and the body rates together.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -35,12 +35,9 @@ use crate::resolve::Resolved;
 use crate::simulate::{Sample, euler_321, sample_of, wing_angles};
 use danaus_control::AnyTrim;
 
-/// A flight whose wingbeat-start velocity error exceeds this (m/s, several times the
-/// flight speed) or whose attitude error exceeds [`DIVERGED_ATTITUDE_DEG`] has diverged
-/// (tumbled): it is stopped there.
-pub const DIVERGED_VELOCITY_MPS: f64 = 5.0;
-/// See [`DIVERGED_VELOCITY_MPS`] (deg).
-pub const DIVERGED_ATTITUDE_DEG: f64 = 90.0;
+/// The divergence limits of a flight (danaus-control's, shared with its learning
+/// environment): a flight beyond them is stopped there.
+pub use danaus_control::flight::{DIVERGED_ATTITUDE_DEG, DIVERGED_VELOCITY_MPS};
 
 pub use crate::control::perturb::parse_wind_sensing;
 
