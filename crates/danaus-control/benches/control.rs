@@ -68,14 +68,7 @@ fn benches(c: &mut Criterion) {
                 .unwrap()
         })
     });
-    let controls = [
-        Parameter::StrokeAmplitude,
-        Parameter::MeanStroke,
-        Parameter::PitchOffset,
-        Parameter::StrokeAmplitudeDifference,
-        Parameter::MeanStrokeDifference,
-        Parameter::PitchOffsetDifference,
-    ];
+    let controls = danaus_control::FLY_CONTROLS;
     let lin = linearise(&t.sensitivity, &controls).unwrap();
     let design = lqr(&lin, &DMatrix::identity(9, 9), &DMatrix::identity(6, 6)).unwrap();
     let ctrl = Controller {

@@ -37,14 +37,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     spec.integrator = IntegratorOptions::adaptive(1e-9, 1e-11);
     spec.tolerance = 1e-7;
-    let controls = [
-        Parameter::StrokeAmplitude,
-        Parameter::MeanStroke,
-        Parameter::PitchOffset,
-        Parameter::StrokeAmplitudeDifference,
-        Parameter::MeanStrokeDifference,
-        Parameter::PitchOffsetDifference,
-    ];
+    let controls = danaus_control::FLY_CONTROLS;
     for [k_theta, k_omega] in gains {
         let feedback = AbdomenFeedback {
             k_theta,

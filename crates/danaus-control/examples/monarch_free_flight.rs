@@ -42,14 +42,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &th.angular_velocity,
     );
     let t = trim::<_, 1, 9, 12, { 9 + 144 + 12 * NP }>(&plant, &y0, &Params::zeros(), &spec)?;
-    let controls = [
-        Parameter::StrokeAmplitude,
-        Parameter::MeanStroke,
-        Parameter::PitchOffset,
-        Parameter::StrokeAmplitudeDifference,
-        Parameter::MeanStrokeDifference,
-        Parameter::PitchOffsetDifference,
-    ];
+    let controls = danaus_control::FLY_CONTROLS;
     let lin = linearise(&t.sensitivity, &controls)?;
     let design = lqr(&lin, &DMatrix::identity(9, 9), &DMatrix::identity(6, 6))?;
     let trim_report = t.report(

@@ -39,7 +39,9 @@ use abdomen::abdomen_study;
 use floquet::floquet;
 use sweep::sweep;
 
-pub use args::{Cli, Command, DEFAULT_JOINT_FREQUENCY_HZ, FlyArgs, FreeList, TrimArgs};
+pub use args::{
+    Cli, Command, DEFAULT_JOINT_FREQUENCY_HZ, FloquetArgs, FlyArgs, FreeList, TrimArgs,
+};
 pub use entry::{CliFailure, Parsed, main_entry, one_line, parse_args, run_args};
 
 /// What every command needs to know about the terminal.
@@ -204,25 +206,14 @@ fn dispatch(cli: Cli) -> Result<()> {
         }
         Command::Floquet {
             scenario,
-            model,
-            rtol,
-            atol,
-            convergence_wingbeats,
-            joint_frequency,
-            joint_damping,
+            request,
             out,
             no_figures,
             json,
         } => floquet(
             &ui.for_json(json),
             scenario.as_deref(),
-            &crate::analysis::FloquetRequest {
-                model,
-                tolerances: rtol.zip(atol),
-                convergence_wingbeats,
-                joint_frequency_hz: joint_frequency,
-                joint_damping,
-            },
+            &request.request(),
             &out,
             !no_figures,
             json,
@@ -510,14 +501,10 @@ mod tests {
             "90",
         ]);
         match full {
-            Ok(Command::Floquet {
-                model: ModelKind::Full,
-                joint_frequency: Some(f),
-                joint_damping,
-                ..
-            }) => {
-                assert_eq!(f, 90.0);
-                assert_eq!(joint_damping, None);
+            Ok(Command::Floquet { request, .. }) => {
+                assert_eq!(request.model, ModelKind::Full);
+                assert_eq!(request.joint_frequency, Some(90.0));
+                assert_eq!(request.joint_damping, None);
             }
             other => panic!("{other:?}"),
         }
@@ -531,7 +518,7 @@ mod tests {
             ("57", ModelKind::Full),
         ] {
             match parse(&["danaus", "floquet", "--model", alias]) {
-                Ok(Command::Floquet { model: m, .. }) => assert_eq!(m, model),
+                Ok(Command::Floquet { request, .. }) => assert_eq!(request.model, model),
                 other => panic!("{alias}: {other:?}"),
             }
         }

@@ -185,14 +185,7 @@ fn feedback_multipliers_agree_with_the_floquet_analysis() {
 fn the_comparison_reports_four_cases() {
     let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default()).unwrap();
     let k = FlightKinematics::monarch_paper();
-    let controls = [
-        Parameter::StrokeAmplitude,
-        Parameter::MeanStroke,
-        Parameter::PitchOffset,
-        Parameter::StrokeAmplitudeDifference,
-        Parameter::MeanStrokeDifference,
-        Parameter::PitchOffsetDifference,
-    ];
+    let controls = danaus_control::FLY_CONTROLS;
     let r = abdomen_feedback_comparison(&body, &k, &spec(), &feedback(-0.3, 0.0075), &controls)
         .unwrap();
     eprintln!("{}", serde_json::to_string(&r).unwrap());

@@ -17,14 +17,7 @@ use danaus_morphology::Insect;
 use nalgebra::DMatrix;
 
 /// The six controls of the (62) LQR (shared with `update` and `estimation`).
-pub const CONTROLS: [Parameter; 6] = [
-    Parameter::StrokeAmplitude,
-    Parameter::MeanStroke,
-    Parameter::PitchOffset,
-    Parameter::StrokeAmplitudeDifference,
-    Parameter::MeanStrokeDifference,
-    Parameter::PitchOffsetDifference,
-];
+pub const CONTROLS: [Parameter; 6] = danaus_control::FLY_CONTROLS;
 
 /// The (62) Monarch trimmed for the recorded flight, its linearisation and LQR (built
 /// once per test binary; shared with `update` and `estimation`).

@@ -14,8 +14,11 @@ fn integrator() -> IntegratorOptions {
     IntegratorOptions::adaptive(1e-9, 1e-11)
 }
 
-/// A batch of `n` flights about the shared (62) trim with `options`.
-fn batch(options: EnvironmentOptions, n: usize) -> WingbeatEnvironments {
+/// A batch of `n` flights about the shared (62) trim with `options`, or its error.
+fn try_batch(
+    options: EnvironmentOptions,
+    n: usize,
+) -> danaus_control::Result<WingbeatEnvironments> {
     let s = setup();
     WingbeatEnvironments::new(
         s.body.clone(),
@@ -26,7 +29,11 @@ fn batch(options: EnvironmentOptions, n: usize) -> WingbeatEnvironments {
         options,
         n,
     )
-    .unwrap()
+}
+
+/// [`try_batch`] of options that are valid.
+fn batch(options: EnvironmentOptions, n: usize) -> WingbeatEnvironments {
+    try_batch(options, n).unwrap()
 }
 
 fn exact() -> EnvironmentOptions {
@@ -168,20 +175,7 @@ fn the_lqr_law_beats_no_control_and_no_control_diverges() {
 /// Bad input is a one-line error naming what is wrong.
 #[test]
 fn bad_options_and_actions_are_named() {
-    let s = setup();
-    let make = |o: EnvironmentOptions, n: usize| {
-        WingbeatEnvironments::new(
-            s.body.clone(),
-            s.k.clone(),
-            &s.trim,
-            &Bounds::default(),
-            integrator(),
-            o,
-            n,
-        )
-        .err()
-        .map(|e| e.to_string())
-    };
+    let make = |o: EnvironmentOptions, n: usize| try_batch(o, n).err().map(|e| e.to_string());
     let d = EnvironmentOptions::default();
     let mut negative = d.clone();
     negative.perturbation[4] = -1.0;

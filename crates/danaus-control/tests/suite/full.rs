@@ -449,14 +449,7 @@ fn lqr_flies_the_full_model_back_to_the_trim() {
         Bounds, ClosedLoopReport, Controller, WindSensing, fly_plant, linearise, lqr,
     };
     use nalgebra::DMatrix;
-    const CONTROLS: [Parameter; 6] = [
-        Parameter::StrokeAmplitude,
-        Parameter::MeanStroke,
-        Parameter::PitchOffset,
-        Parameter::StrokeAmplitudeDifference,
-        Parameter::MeanStrokeDifference,
-        Parameter::PitchOffsetDifference,
-    ];
+    const CONTROLS: [Parameter; 6] = danaus_control::FLY_CONTROLS;
     const WINGBEATS: usize = 60;
     let t = trims();
     let full = warm_full_trim();

@@ -23,14 +23,7 @@ fn every_abdomen_mode_is_held_on_its_trim_and_balances_the_weight() {
     );
     spec.integrator = IntegratorOptions::adaptive(1e-9, 1e-11);
     spec.tolerance = 1e-7;
-    let controls = [
-        Parameter::StrokeAmplitude,
-        Parameter::MeanStroke,
-        Parameter::PitchOffset,
-        Parameter::StrokeAmplitudeDifference,
-        Parameter::MeanStrokeDifference,
-        Parameter::PitchOffsetDifference,
-    ];
+    let controls = danaus_control::FLY_CONTROLS;
     // 0.05 m/s forward, 1 deg pitch off the trim.
     let mut d = [0.0; 12];
     d[3] = 0.05;

@@ -51,12 +51,22 @@ __all__ = ["WingbeatBatch", "WingbeatEnv", "WingbeatVectorEnv"]
 _SEED_RANGE = 2**63
 
 
-def _trim_or_default(trim: Optional[TrimResult]) -> TrimResult:
-    if trim is not None:
-        return trim
-    from .control import trim as _trim
+def _batch(
+    trim: Optional[TrimResult], num_envs: int, max_wingbeats: int, perturb: Any, sensors: str
+) -> WingbeatBatch:
+    """The engine of ``num_envs`` flights about ``trim`` (default: the embedded Monarch's
+    forward trim of (62))."""
+    if trim is None:
+        from .control import trim as _trim
 
-    return _trim(model="thorax")
+        trim = _trim(model="thorax")
+    return WingbeatBatch(
+        trim,
+        num_envs=num_envs,
+        max_wingbeats=max_wingbeats,
+        perturb=perturb,
+        sensors=sensors,
+    )
 
 
 def _spaces(batch: WingbeatBatch) -> Tuple[spaces.Box, spaces.Box]:
@@ -83,13 +93,7 @@ class WingbeatEnv(gymnasium.Env):
         perturb: Any = None,
         sensors: str = "default",
     ) -> None:
-        self.batch = WingbeatBatch(
-            _trim_or_default(trim),
-            num_envs=1,
-            max_wingbeats=max_wingbeats,
-            perturb=perturb,
-            sensors=sensors,
-        )
+        self.batch = _batch(trim, 1, max_wingbeats, perturb, sensors)
         self.action_space, self.observation_space = _spaces(self.batch)
         self.controls = self.batch.controls
 
@@ -127,13 +131,7 @@ class WingbeatVectorEnv(gymnasium.vector.VectorEnv):
         perturb: Any = None,
         sensors: str = "default",
     ) -> None:
-        self.batch = WingbeatBatch(
-            _trim_or_default(trim),
-            num_envs=num_envs,
-            max_wingbeats=max_wingbeats,
-            perturb=perturb,
-            sensors=sensors,
-        )
+        self.batch = _batch(trim, num_envs, max_wingbeats, perturb, sensors)
         mode = getattr(gymnasium.vector, "AutoresetMode", None)
         self.metadata = dict(self.metadata)
         self.metadata["autoreset_mode"] = mode.NEXT_STEP if mode is not None else None

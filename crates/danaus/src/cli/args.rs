@@ -150,6 +150,50 @@ impl TrimArgs {
     }
 }
 
+/// The options of `danaus floquet` ([`crate::analysis::FloquetRequest`] as flags; its
+/// defaults are the request's).
+#[derive(Debug, Clone, clap::Args)]
+pub struct FloquetArgs {
+    /// The model: `prescribed-thorax` (alias `position`, `63`) = eq. (63) (3x3, fast),
+    /// `prescribed-wings` (`thorax`, `62`) = eq. (62) (9x9, a few seconds) or `full`
+    /// (`57`) = eq. (57) driven by the (61) torques of the (62) orbit (27x27, about
+    /// 1.5 minutes of CPU with the default joint feedback and convergence run).
+    #[arg(long, default_value = crate::analysis::FloquetRequest::DEFAULT_MODEL.name(), value_parser = parse_model)]
+    pub model: ModelKind,
+    /// Relative tolerance of the integrator, overriding the scenario's `[integrator]`
+    /// (default: the scenario's, tightened to at most 1e-10, which Newton needs).
+    #[arg(long, requires = "atol", allow_negative_numbers = true, value_parser = parse_positive)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance, with `--rtol` (default: the scenario's, at most 1e-12).
+    #[arg(long, requires = "rtol", allow_negative_numbers = true, value_parser = parse_positive)]
+    pub atol: Option<f64>,
+    /// Wingbeats of the forward simulation checking the convergence (0 skips it).
+    #[arg(long, default_value_t = crate::analysis::FloquetRequest::DEFAULT_CONVERGENCE_WINGBEATS)]
+    pub convergence_wingbeats: usize,
+    /// `--model full` only: the natural frequency (Hz) of a PD joint feedback about the
+    /// prescribed kinematics, gains `K_i = w^2 J_i`, `C_i = 2 zeta w J_i` (default 120;
+    /// 0: open-loop torques, whose orbit is violently unstable, |mu| ~ 2e5, and on which
+    /// Newton may not converge).
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_non_negative)]
+    pub joint_frequency: Option<f64>,
+    /// `--model full` only: the damping ratio `zeta` of the joint feedback (default 0.7).
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_non_negative)]
+    pub joint_damping: Option<f64>,
+}
+
+impl FloquetArgs {
+    /// The request of these flags.
+    pub fn request(&self) -> crate::analysis::FloquetRequest {
+        crate::analysis::FloquetRequest {
+            model: self.model,
+            tolerances: self.rtol.zip(self.atol),
+            convergence_wingbeats: self.convergence_wingbeats,
+            joint_frequency_hz: self.joint_frequency,
+            joint_damping: self.joint_damping,
+        }
+    }
+}
+
 /// The options of `danaus fly` (boxed in [`Command::Fly`]: the largest command).
 #[derive(Debug, Clone, clap::Args)]
 pub struct FlyArgs {
@@ -333,31 +377,9 @@ pub enum Command {
         /// A scenario TOML file (default: the embedded Monarch); its insect, kinematics,
         /// `[dynamics]`, `[integrator]` and `[initial]` are used.
         scenario: Option<PathBuf>,
-        /// The model: `prescribed-thorax` (alias `position`, `63`) = eq. (63) (3x3, fast),
-        /// `prescribed-wings` (`thorax`, `62`) = eq. (62) (9x9, a few seconds) or `full`
-        /// (`57`) = eq. (57) driven by the (61) torques of the (62) orbit (27x27, about
-        /// 1.5 minutes of CPU with the default joint feedback and convergence run).
-        #[arg(long, default_value = crate::analysis::FloquetRequest::DEFAULT_MODEL.name(), value_parser = parse_model)]
-        model: ModelKind,
-        /// Relative tolerance of the integrator, overriding the scenario's `[integrator]`
-        /// (default: the scenario's, tightened to at most 1e-10, which Newton needs).
-        #[arg(long, requires = "atol", allow_negative_numbers = true, value_parser = parse_positive)]
-        rtol: Option<f64>,
-        /// Absolute tolerance, with `--rtol` (default: the scenario's, at most 1e-12).
-        #[arg(long, requires = "rtol", allow_negative_numbers = true, value_parser = parse_positive)]
-        atol: Option<f64>,
-        /// Wingbeats of the forward simulation checking the convergence (0 skips it).
-        #[arg(long, default_value_t = crate::analysis::FloquetRequest::DEFAULT_CONVERGENCE_WINGBEATS)]
-        convergence_wingbeats: usize,
-        /// `--model full` only: the natural frequency (Hz) of a PD joint feedback about the
-        /// prescribed kinematics, gains `K_i = w^2 J_i`, `C_i = 2 zeta w J_i` (default 120;
-        /// 0: open-loop torques, whose orbit is violently unstable, |mu| ~ 2e5, and on which
-        /// Newton may not converge).
-        #[arg(long, allow_negative_numbers = true, value_parser = parse_non_negative)]
-        joint_frequency: Option<f64>,
-        /// `--model full` only: the damping ratio `zeta` of the joint feedback (default 0.7).
-        #[arg(long, allow_negative_numbers = true, value_parser = parse_non_negative)]
-        joint_damping: Option<f64>,
+        /// The analysis.
+        #[command(flatten)]
+        request: FloquetArgs,
         /// Output directory (created if missing).
         #[arg(short, long, default_value = "out/floquet")]
         out: PathBuf,

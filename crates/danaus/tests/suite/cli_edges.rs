@@ -391,25 +391,11 @@ fn trim_defaults_and_limits_live_on_the_request() {
 #[test]
 fn floquet_defaults_and_limits_live_on_the_request() {
     use danaus::analysis::FloquetRequest;
-    let Sub::Floquet {
-        model,
-        rtol,
-        atol,
-        convergence_wingbeats,
-        joint_frequency,
-        joint_damping,
-        ..
-    } = Cli::try_parse_from(["danaus", "floquet"]).unwrap().command
+    let Sub::Floquet { request, .. } = Cli::try_parse_from(["danaus", "floquet"]).unwrap().command
     else {
         panic!("not floquet")
     };
-    let parsed = FloquetRequest {
-        model,
-        tolerances: rtol.zip(atol),
-        convergence_wingbeats,
-        joint_frequency_hz: joint_frequency,
-        joint_damping,
-    };
+    let parsed = request.request();
     let d = FloquetRequest::default();
     assert_eq!(parsed, d);
     d.validate().unwrap();
