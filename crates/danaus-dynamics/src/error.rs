@@ -56,10 +56,6 @@ pub enum DynamicsError {
     /// The integration stopped (the time and cause are in the inner error).
     #[error("integration failed: {0}")]
     Integration(#[from] IntegrationError),
-    /// The start of a free flight's wake failed: its tethered wingbeat at the start
-    /// ([`crate::wake::Wake::start`]; the inner error names the cause and the key).
-    #[error("the wake's start (the tethered wingbeat at the start): {0}")]
-    WakeStart(Box<crate::tethered::TetheredError>),
 }
 
 impl From<DynamicsError> for RhsError {

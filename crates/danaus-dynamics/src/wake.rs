@@ -21,8 +21,7 @@ use danaus_aero::induced::{ActuatorDisc, DynamicInflow, FreeFlightWake};
 use danaus_lie::Vec3;
 use danaus_lie::so3::{self, Axis};
 
-use crate::error::DynamicsError;
-use crate::tethered::{HeldInsect, Sampling, tethered_loads};
+use crate::tethered::{HeldInsect, Sampling, TetheredError, tethered_loads};
 
 /// Runge-Kutta steps of [`DynamicInflow::advance`] per wingbeat: the Monarch's inflow
 /// time constant is about a fifth of its wingbeat, so a step is a twelfth of it.
@@ -74,24 +73,23 @@ impl Wake {
     /// };
     /// let wake = Wake::start(&held, 40)?;
     /// assert!(wake.updates() && wake.own()[0].norm() > 0.0);
-    /// # Ok::<(), danaus_dynamics::DynamicsError>(())
+    /// # Ok::<(), danaus_dynamics::tethered::TetheredError>(())
     /// ```
     ///
     /// # Errors
-    /// [`DynamicsError::WakeStart`] with the tethered run's error (a fixed point that does
-    /// not converge, options the aerodynamics refuse), [`DynamicsError::Aero`] for a disc
-    /// the aerodynamics refuse.
+    /// The tethered run's [`TetheredError`] (a fixed point that does not converge, options
+    /// the aerodynamics refuse), [`TetheredError::Aero`] for a disc the aerodynamics
+    /// refuse.
     pub fn start(
         held: &HeldInsect<'_>,
         samples_per_wingbeat: usize,
-    ) -> Result<Self, DynamicsError> {
+    ) -> Result<Self, TetheredError> {
         let sampling = Sampling {
             wingbeats: 1,
             samples_per_wingbeat,
             nondimensional: false,
         };
-        let run =
-            tethered_loads(held, &sampling).map_err(|e| DynamicsError::WakeStart(Box::new(e)))?;
+        let run = tethered_loads(held, &sampling)?;
         let reports = run.summary.induced.map(|i| i.pairs).unwrap_or_default();
         let to_body = |v: [f64; 3]| held.attitude.tr_mul(&Vec3::from(v));
         let own: Vec<Vec3> = reports

@@ -26,11 +26,11 @@ use std::time::Instant;
 use danaus_dynamics::run::{LinkedRun, LinkedSample, run_linked};
 use danaus_dynamics::tethered::HeldInsect;
 use danaus_dynamics::wake::Wake;
-use danaus_dynamics::{DynamicsError, LinkedBody, LinkedOutputs, ModelKind};
+use danaus_dynamics::{LinkedBody, LinkedOutputs, ModelKind};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Mat3, Vec3, WingSide};
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::resolve::Resolved;
 use crate::trajectory::{Progress, RunStats, Sample};
 
@@ -101,12 +101,9 @@ fn wake_of(resolved: &Resolved) -> Result<Wake> {
         wind: Vec3::from(d.wind),
         t0: scenario.initial.time,
     };
-    Wake::start(&held, options.samples_per_wingbeat).map_err(|e| match e {
-        // The tethered run's errors as `danaus loads` reports them.
-        DynamicsError::WakeStart(e) => crate::loads::error(scenario.display_name(), *e),
-        DynamicsError::Aero(e) => Error::Aero(e),
-        e => e.into(),
-    })
+    // The tethered run's errors as `danaus loads` reports them.
+    Wake::start(&held, options.samples_per_wingbeat)
+        .map_err(|e| crate::loads::error(scenario.display_name(), e))
 }
 
 /// The induced flow a free flight starts in (`docs/aerodynamics.md`, "The wake in free

@@ -223,6 +223,35 @@ pub fn is_rotation(r: &Mat3, tol: f64) -> bool {
     so3::check_rotation(r, tol).is_ok()
 }
 
+/// The facade's [`Sample`] of a closed-loop sample of danaus-control's flight loop (the
+/// same quantities as [`simulate`], one conversion [`sample_of`]): the wing angles of the modulated
+/// kinematics, for (57) those of the integrated wing attitudes.
+pub(crate) fn closed_loop_sample<const K: usize, const M: usize>(
+    model: ModelKind,
+    mass: &danaus_morphology::MassModel,
+    s: &danaus_control::FlightSample<'_, K, M>,
+) -> Result<Sample> {
+    let tl = s.local_time;
+    let e = s.evaluate()?;
+    let o = s.plant.multibody().outputs(&e);
+    let ([ra, rr, _], beta) = s.wing_angles(danaus_lie::WingSide::Right);
+    let ([la, _, _], _) = s.wing_angles(danaus_lie::WingSide::Left);
+    let g = &e.configuration;
+    let t = s.t0 + tl;
+    let wings = wing_angles(model, t, beta, g, [ra, la])?;
+    Ok(sample_of(
+        t,
+        g,
+        &e.velocity,
+        &e.acceleration,
+        &o,
+        wings,
+        rr.phi,
+        mass,
+        &s.x0,
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,7 +7,7 @@ use danaus_aero::induced::{ActuatorDisc, FreeFlightWake, InducedFlowOptions, mom
 use danaus_aero::{AeroOptions, AeroProfile};
 use danaus_dynamics::tethered::{HeldInsect, Sampling, TetheredError, tethered_loads};
 use danaus_dynamics::wake::Wake;
-use danaus_dynamics::{DynamicsError, InitialCondition};
+use danaus_dynamics::InitialCondition;
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 use danaus_lie::so3::{self, Axis};
@@ -127,10 +127,7 @@ fn a_start_that_does_not_converge_is_a_wake_start_error() {
         ..held(&insect, &kinematics, &aero)
     };
     let e = Wake::start(&at_rest, SAMPLES).unwrap_err();
-    assert!(
-        matches!(&e, DynamicsError::WakeStart(t) if matches!(**t, TetheredError::InducedFlow { .. })),
-        "{e}"
-    );
+    assert!(matches!(&e, TetheredError::InducedFlow { .. }), "{e}");
     let text = e.to_string();
     assert!(
         text.contains("[dynamics.aero.induced] max_iterations = 1") && !text.contains('\n'),

@@ -19,20 +19,20 @@ use danaus_control::{
 };
 use danaus_dynamics::ModelKind;
 use danaus_dynamics::integrate::State;
-use danaus_lie::{Vec3, WingSide};
+use danaus_lie::Vec3;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use crate::control::design::{Controller, design_at};
+use crate::control::mismatch::Mismatch;
 use crate::control::perturb::{Gust, Perturbation};
-use crate::control::robustness::{Mismatch, tolerances};
 use crate::control::smooth::{
     EstimationRecord, EstimationReport, FlyControl, MA57, MA62, N57, N62, estimation_report,
 };
 use crate::control::trim::Trimmed;
 use crate::error::{Error, Result};
 use crate::resolve::Resolved;
-use crate::simulate::{Sample, euler_321, sample_of, wing_angles};
+use crate::simulate::{Sample, euler_321};
 use danaus_control::AnyTrim;
 
 /// The divergence limits of a flight (danaus-control's, shared with its learning
@@ -106,16 +106,31 @@ impl FlyRequest {
                 Self::MAX_WINGBEATS
             )));
         }
-        if !(self.success_velocity_mps.is_finite() && self.success_velocity_mps > 0.0) {
-            return Err(Error::Invalid(format!(
-                "fly: success_velocity {} is not a finite number > 0",
-                self.success_velocity_mps
-            )));
+        let t = self.tolerances();
+        for (key, v) in [
+            ("success_velocity", t.velocity_mps),
+            ("success_attitude", t.attitude_deg),
+            ("success_rate", t.rate_radps),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::Invalid(format!(
+                    "fly: {key} {v} is not a finite number > 0"
+                )));
+            }
         }
-        crate::control::robustness::validate_tolerances(self)?;
         self.mismatch
             .validate()
             .map_err(|m| Error::Invalid(format!("fly: mismatch: {m}")))
+    }
+
+    /// What a successful flight reaches over its last ten wingbeats besides a stable loop
+    /// and no divergence (danaus-control's [`danaus_control::SuccessTolerances`]).
+    pub fn tolerances(&self) -> danaus_control::SuccessTolerances {
+        danaus_control::SuccessTolerances {
+            velocity_mps: self.success_velocity_mps,
+            attitude_deg: self.success_attitude_deg,
+            rate_radps: self.success_rate_radps,
+        }
     }
 }
 
@@ -399,7 +414,7 @@ impl<const K: usize, const M: usize> FlightObserver<K, M> for Recorder<'_> {
     }
 
     fn sample(&mut self, s: &FlightSample<'_, K, M>) -> ControlFlow<()> {
-        match sample_at(self.model, &self.mass, s) {
+        match crate::simulate::closed_loop_sample(self.model, &self.mass, s) {
             Ok(sample) => {
                 (self.on_sample)(&sample);
                 ControlFlow::Continue(())
@@ -530,7 +545,7 @@ fn fly_at<const K: usize, const M: usize, const N: usize, const MA: usize>(
             ..r.log.clone()
         })
         .collect();
-    let mut closed_loop = ClosedLoopReport::with_tolerances(moduli, &logs, &tolerances(request));
+    let mut closed_loop = ClosedLoopReport::with_tolerances(moduli, &logs, &request.tolerances());
     closed_loop.success &= diverged.is_none() && final_velocity_error.is_finite();
     let target_velocity = Vec3::new(t.start.vector[3], t.start.vector[4], t.start.vector[5]);
     let target_euler = euler_321(&t.start.rotations[0]);
@@ -562,33 +577,4 @@ fn fly_at<const K: usize, const M: usize, const N: usize, const MA: usize>(
         target_euler,
         trim_params: t.params.as_slice().to_vec(),
     })
-}
-
-/// The facade's [`Sample`] of a closed-loop sample (the same quantities as
-/// `danaus::simulate`, one conversion [`sample_of`]): the wing angles of the modulated
-/// kinematics, for (57) those of the integrated wing attitudes.
-fn sample_at<const K: usize, const M: usize>(
-    model: ModelKind,
-    mass: &danaus_morphology::MassModel,
-    s: &FlightSample<'_, K, M>,
-) -> Result<Sample> {
-    let tl = s.local_time;
-    let e = s.evaluate()?;
-    let o = s.plant.multibody().outputs(&e);
-    let ([ra, rr, _], beta) = s.wing_angles(WingSide::Right);
-    let ([la, _, _], _) = s.wing_angles(WingSide::Left);
-    let g = &e.configuration;
-    let t = s.t0 + tl;
-    let wings = wing_angles(model, t, beta, g, [ra, la])?;
-    Ok(sample_of(
-        t,
-        g,
-        &e.velocity,
-        &e.acceleration,
-        &o,
-        wings,
-        rr.phi,
-        mass,
-        &s.x0,
-    ))
 }

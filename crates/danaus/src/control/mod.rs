@@ -24,6 +24,7 @@
 pub mod abdomen;
 pub mod design;
 pub mod fly;
+pub mod mismatch;
 pub mod monte_carlo;
 pub mod perturb;
 pub mod robustness;

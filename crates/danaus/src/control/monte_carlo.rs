@@ -8,7 +8,7 @@ use danaus_control::flight::monte_carlo_runs;
 use serde::{Deserialize, Serialize};
 
 use crate::control::fly::{FlyRequest, fly_trimmed};
-use crate::control::robustness::Mismatch;
+use crate::control::mismatch::Mismatch;
 use crate::control::trim::Trimmed;
 use crate::error::{Error, Result};
 use crate::output::csv::{Cell, CsvTable};

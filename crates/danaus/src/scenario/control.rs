@@ -40,7 +40,7 @@ use danaus_control::{
 };
 use serde::{Deserialize, Serialize};
 
-use crate::control::robustness::Mismatch;
+use crate::control::mismatch::Mismatch;
 use crate::error::Result;
 
 /// `[control]`: the update and the estimation of `danaus fly`.
