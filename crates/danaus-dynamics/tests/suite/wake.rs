@@ -5,9 +5,9 @@
 
 use danaus_aero::induced::{ActuatorDisc, FreeFlightWake, InducedFlowOptions, momentum_inflow};
 use danaus_aero::{AeroOptions, AeroProfile};
+use danaus_dynamics::InitialCondition;
 use danaus_dynamics::tethered::{HeldInsect, Sampling, TetheredError, tethered_loads};
 use danaus_dynamics::wake::Wake;
-use danaus_dynamics::InitialCondition;
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 use danaus_lie::so3::{self, Axis};
