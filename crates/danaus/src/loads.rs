@@ -193,20 +193,36 @@ pub fn tethered_loads(resolved: &Resolved, options: &LoadsOptions) -> Result<Tet
             scenario.display_name()
         )));
     }
-    let (attitude, _) = scenario.initial.thorax_start(&resolved.kinematics)?;
     let pair_kinematics = resolved.pair_kinematics()?;
-    let held = HeldInsect {
+    let held = held_insect(resolved, &pair_kinematics)?;
+    engine::tethered_loads(&held, &options.sampling())
+        .map_err(|e| error(scenario.display_name(), e))
+}
+
+/// The insect of `resolved` held at its scenario's start: the `[initial]` velocity, the
+/// thorax attitude at `t0` (`thorax_pitch_deg`, else the thorax law), the `[dynamics]`
+/// wind and aerodynamic options, each pair on `pair_kinematics`
+/// ([`Resolved::pair_kinematics`]). The one construction of the tethered loads and the
+/// start of a free flight's wake ([`crate::pairs::start_wake`]).
+///
+/// # Errors
+/// The thorax kinematics' errors at `t0`.
+pub(crate) fn held_insect<'a>(
+    resolved: &'a Resolved,
+    pair_kinematics: &'a [danaus_kinematics::FlightKinematics],
+) -> Result<HeldInsect<'a>> {
+    let scenario = &resolved.scenario;
+    let (attitude, _) = scenario.initial.thorax_start(&resolved.kinematics)?;
+    Ok(HeldInsect {
         name: scenario.display_name(),
         insect: &resolved.insect,
-        pair_kinematics: &pair_kinematics,
+        pair_kinematics,
         aero: &scenario.dynamics.aero,
         attitude,
         velocity: Vec3::from(scenario.initial.velocity),
         wind: Vec3::from(scenario.dynamics.wind),
         t0: scenario.initial.time,
-    };
-    engine::tethered_loads(&held, &options.sampling())
-        .map_err(|e| error(scenario.display_name(), e))
+    })
 }
 
 /// The tethered loads of any set of wings on a held body

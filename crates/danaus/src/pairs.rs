@@ -24,7 +24,6 @@
 use std::time::Instant;
 
 use danaus_dynamics::run::{LinkedRun, LinkedSample, run_linked};
-use danaus_dynamics::tethered::HeldInsect;
 use danaus_dynamics::wake::Wake;
 use danaus_dynamics::{LinkedBody, LinkedOutputs, ModelKind};
 use danaus_kinematics::FlightKinematics;
@@ -83,24 +82,13 @@ pub fn start_wake(resolved: &Resolved) -> Result<Option<Wake>> {
 /// scenario's induced flow key).
 fn wake_of(resolved: &Resolved) -> Result<Wake> {
     let scenario = &resolved.scenario;
-    let d = &scenario.dynamics;
-    let (attitude, _) = scenario.initial.thorax_start(&resolved.kinematics)?;
     let options = crate::loads::LoadsOptions::for_scenario(scenario, 1, false)?;
-    if !d.aerodynamics {
+    if !scenario.dynamics.aerodynamics {
         // Its error: a held body without air has no loads, so no wake.
         crate::loads::tethered_loads(resolved, &options)?;
     }
     let pair_kinematics = resolved.pair_kinematics()?;
-    let held = HeldInsect {
-        name: scenario.display_name(),
-        insect: &resolved.insect,
-        pair_kinematics: &pair_kinematics,
-        aero: &d.aero,
-        attitude,
-        velocity: Vec3::from(scenario.initial.velocity),
-        wind: Vec3::from(d.wind),
-        t0: scenario.initial.time,
-    };
+    let held = crate::loads::held_insect(resolved, &pair_kinematics)?;
     // The tethered run's errors as `danaus loads` reports them.
     Wake::start(&held, options.samples_per_wingbeat)
         .map_err(|e| crate::loads::error(scenario.display_name(), e))
