@@ -26,7 +26,7 @@
 use danaus_dynamics::Multibody;
 use danaus_dynamics::integrate::{IntegratorOptions, State};
 use danaus_kinematics::FlightKinematics;
-use danaus_lie::{Vec3, so3};
+use danaus_lie::Vec3;
 use rayon::prelude::*;
 
 use crate::error::{ControlError, Result};
@@ -384,10 +384,11 @@ impl Shared {
             let finite = e.iter().all(|x| x.is_finite());
             if finite {
                 f.y = y;
-                let v = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
-                let eta = so3::log(&(self.start.rotations[0].transpose() * y.rotations[0]));
-                terminated = !(v <= DIVERGED_VELOCITY_MPS
-                    && eta.norm().to_degrees() <= DIVERGED_ATTITUDE_DEG);
+                // `e` is (velocity, rates, attitude `log(R*^T R)`): the divergence test
+                // reads its first and last three entries.
+                let norm = |a: &[f64]| a.iter().map(|x| x * x).sum::<f64>().sqrt();
+                terminated = !(norm(&e[..3]) <= DIVERGED_VELOCITY_MPS
+                    && norm(&e[6..]).to_degrees() <= DIVERGED_ATTITUDE_DEG);
                 reward = -(e.iter().map(|x| x * x).sum::<f64>() + applied);
             }
         }
