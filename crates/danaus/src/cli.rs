@@ -40,7 +40,7 @@ use floquet::floquet;
 use sweep::sweep;
 
 pub use args::{
-    Cli, Command, DEFAULT_JOINT_FREQUENCY_HZ, FloquetArgs, FlyArgs, FreeList, TrimArgs,
+    Cli, Command, DEFAULT_JOINT_FREQUENCY_HZ, FloquetArgs, FlyArgs, FreeList, MocapArgs, TrimArgs,
 };
 pub use entry::{CliFailure, Parsed, main_entry, one_line, parse_args, run_args};
 
@@ -152,34 +152,10 @@ fn dispatch(cli: Cli) -> Result<()> {
             trial,
             out,
             no_figures,
-            marker_set,
-            thorax_frame,
-            frames,
-            phi_order,
-            theta_order,
-            psi_order,
-            psi_harmonic,
-            thorax_pitch_order,
-            abdomen_pitch_order,
+            fit,
             json,
         } => {
-            let options = crate::mocap::MocapOptions {
-                marker_set: match marker_set {
-                    Some(p) => crate::mocap::load_marker_set(&p)?,
-                    None => danaus_mocap::MarkerSet::monarch(),
-                },
-                thorax_frame,
-                orders: danaus_mocap::FitOrders {
-                    phi: phi_order,
-                    theta: theta_order,
-                    psi: psi_order,
-                    psi_harmonic,
-                    thorax_pitch: thorax_pitch_order,
-                    abdomen_pitch: abdomen_pitch_order,
-                },
-                frames,
-                strict: ui.strict,
-            };
+            let options = fit.options(ui.strict)?;
             mocap(
                 &ui.for_json(json),
                 &trial,

@@ -194,6 +194,69 @@ impl FloquetArgs {
     }
 }
 
+/// The fitting options of `danaus mocap` ([`crate::mocap::MocapOptions`] as flags; its
+/// defaults are the options').
+#[derive(Debug, Clone, clap::Args)]
+pub struct MocapArgs {
+    /// A marker-set TOML (danaus-mocap's format: which marker is which; default: the
+    /// Monarch's T1, T2, wing and abdomen markers).
+    #[arg(long, value_name = "FILE")]
+    pub marker_set: Option<PathBuf>,
+    /// The thorax frame: `orthonormal` (default; every per-frame attitude a rotation)
+    /// or `authors` (the paper's construction, which reproduces its printed stroke
+    /// plane; its per-frame thorax matrices are NOT rotations: neither orthogonal nor
+    /// of unit columns).
+    #[arg(long, default_value = "orthonormal", value_parser = parse_thorax_frame)]
+    pub thorax_frame: danaus_mocap::ThoraxFrame,
+    /// Only VICON frames A..B (B excluded) or A..=B, in the file's frame numbers.
+    #[arg(long, value_name = "A..B", value_parser = parse_frames)]
+    pub frames: Option<crate::mocap::FrameRange>,
+    /// Fourier harmonics of the flapping angle phi (the paper: 5).
+    #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.phi)]
+    pub phi_order: usize,
+    /// Fourier harmonics of the wing pitch theta (the paper: 5).
+    #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.theta)]
+    pub theta_order: usize,
+    /// Fourier harmonics of the deviation psi (the paper: 1).
+    #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.psi)]
+    pub psi_order: usize,
+    /// The wingbeat harmonic that psi's first harmonic is (the paper: 2).
+    #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.psi_harmonic)]
+    pub psi_harmonic: u32,
+    /// Fourier harmonics of the thorax pitch theta_B (the paper: 1).
+    #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.thorax_pitch)]
+    pub thorax_pitch_order: usize,
+    /// Fourier harmonics of the abdomen's relative pitch theta_A (the paper: 1).
+    #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.abdomen_pitch)]
+    pub abdomen_pitch_order: usize,
+}
+
+impl MocapArgs {
+    /// The options of these flags, `strict` the global `--strict`.
+    ///
+    /// # Errors
+    /// A marker-set file that cannot be read or parsed, naming the file.
+    pub fn options(&self, strict: bool) -> crate::Result<crate::mocap::MocapOptions> {
+        Ok(crate::mocap::MocapOptions {
+            marker_set: match &self.marker_set {
+                Some(p) => crate::mocap::load_marker_set(p)?,
+                None => danaus_mocap::MarkerSet::monarch(),
+            },
+            thorax_frame: self.thorax_frame,
+            orders: danaus_mocap::FitOrders {
+                phi: self.phi_order,
+                theta: self.theta_order,
+                psi: self.psi_order,
+                psi_harmonic: self.psi_harmonic,
+                thorax_pitch: self.thorax_pitch_order,
+                abdomen_pitch: self.abdomen_pitch_order,
+            },
+            frames: self.frames,
+            strict,
+        })
+    }
+}
+
 /// The options of `danaus fly` (boxed in [`Command::Fly`]: the largest command).
 #[derive(Debug, Clone, clap::Args)]
 pub struct FlyArgs {
@@ -324,37 +387,9 @@ pub enum Command {
         /// Skip the figures.
         #[arg(long)]
         no_figures: bool,
-        /// A marker-set TOML (danaus-mocap's format: which marker is which; default: the
-        /// Monarch's T1, T2, wing and abdomen markers).
-        #[arg(long, value_name = "FILE")]
-        marker_set: Option<PathBuf>,
-        /// The thorax frame: `orthonormal` (default; every per-frame attitude a rotation)
-        /// or `authors` (the paper's construction, which reproduces its printed stroke
-        /// plane; its per-frame thorax matrices are NOT rotations: neither orthogonal nor
-        /// of unit columns).
-        #[arg(long, default_value = "orthonormal", value_parser = parse_thorax_frame)]
-        thorax_frame: danaus_mocap::ThoraxFrame,
-        /// Only VICON frames A..B (B excluded) or A..=B, in the file's frame numbers.
-        #[arg(long, value_name = "A..B", value_parser = parse_frames)]
-        frames: Option<crate::mocap::FrameRange>,
-        /// Fourier harmonics of the flapping angle phi (the paper: 5).
-        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.phi)]
-        phi_order: usize,
-        /// Fourier harmonics of the wing pitch theta (the paper: 5).
-        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.theta)]
-        theta_order: usize,
-        /// Fourier harmonics of the deviation psi (the paper: 1).
-        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.psi)]
-        psi_order: usize,
-        /// The wingbeat harmonic that psi's first harmonic is (the paper: 2).
-        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.psi_harmonic)]
-        psi_harmonic: u32,
-        /// Fourier harmonics of the thorax pitch theta_B (the paper: 1).
-        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.thorax_pitch)]
-        thorax_pitch_order: usize,
-        /// Fourier harmonics of the abdomen's relative pitch theta_A (the paper: 1).
-        #[arg(long, default_value_t = danaus_mocap::FitOrders::PAPER.abdomen_pitch)]
-        abdomen_pitch_order: usize,
+        #[command(flatten)]
+        /// The fitting options.
+        fit: MocapArgs,
         /// Print the trial's summary as JSON on stdout (nothing else goes to stdout).
         #[arg(long)]
         json: bool,

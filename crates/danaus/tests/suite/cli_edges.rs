@@ -501,42 +501,14 @@ fn loads_defaults_and_limits_live_on_the_options() {
 /// `MocapOptions::default()` (the paper's processing).
 #[test]
 fn mocap_defaults_live_on_the_options() {
-    let Sub::Mocap {
-        thorax_frame,
-        frames,
-        phi_order,
-        theta_order,
-        psi_order,
-        psi_harmonic,
-        thorax_pitch_order,
-        abdomen_pitch_order,
-        ..
-    } = Cli::try_parse_from(["danaus", "mocap", "trial.csv"])
+    let Sub::Mocap { fit, .. } = Cli::try_parse_from(["danaus", "mocap", "trial.csv"])
         .unwrap()
         .command
     else {
         panic!("not mocap")
     };
-    let d = danaus::mocap::MocapOptions::default();
-    assert_eq!(thorax_frame, d.thorax_frame);
-    assert_eq!(frames, d.frames);
-    let o = d.orders;
     assert_eq!(
-        (
-            phi_order,
-            theta_order,
-            psi_order,
-            psi_harmonic,
-            thorax_pitch_order,
-            abdomen_pitch_order
-        ),
-        (
-            o.phi,
-            o.theta,
-            o.psi,
-            o.psi_harmonic,
-            o.thorax_pitch,
-            o.abdomen_pitch
-        )
+        fit.options(false).unwrap(),
+        danaus::mocap::MocapOptions::default()
     );
 }
