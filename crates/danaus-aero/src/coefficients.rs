@@ -14,7 +14,8 @@ use crate::AeroError;
 pub mod lifting_line;
 
 pub use lifting_line::{
-    FittedRange, LiftingLineSuction, helmbold_lift_slope, mean_tip_speed, wing_reynolds_number,
+    FittedRange, LiftingLineSuction, ProfileDrag, helmbold_lift_slope, mean_tip_speed,
+    wing_reynolds_number,
 };
 
 /// A lift/drag coefficient model: `C_L(alpha)` and `C_D(alpha)`, alpha in radians.

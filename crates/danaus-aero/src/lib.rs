@@ -94,7 +94,7 @@ mod error;
 pub use body::{BodyAeroOptions, BodyLoad, SlenderBody, body_load};
 pub use coefficient_table::CoefficientTable;
 pub use coefficients::{
-    BermanWang, CoefficientModel, FittedRange, ForceCoefficients, LiftingLineSuction,
+    BermanWang, CoefficientModel, FittedRange, ForceCoefficients, LiftingLineSuction, ProfileDrag,
     SaneDickinson, SignedTabulated, Tabulated,
 };
 pub use error::AeroError;

@@ -23,8 +23,10 @@ use crate::AeroError;
 ///   `C_D = C_N sin a + C_D0`, with the vortex-lift constant `K_v` (about `pi` for thin
 ///   low-aspect-ratio plates, Polhamus 1966; the value Taha, Hajj & Beran 2014, Aerosp.
 ///   Sci. Technol. 34, use for insect wings);
-/// - the friction drag `C_D0 = 2 x 1.328 / sqrt(Re)` of a laminar (Blasius) boundary layer
-///   on both faces, at the wing's Reynolds number ([`wing_reynolds_number`]).
+/// - the zero-lift (profile) drag `C_D0 = k / sqrt(Re)` at the wing's Reynolds number
+///   ([`wing_reynolds_number`]), [`ProfileDrag`]: by default Ellington's (1984, part VI)
+///   `k = 7` for insect wings, or the laminar (Blasius) skin friction of an infinitely
+///   thin plate on both faces, `k = 2 x 1.328`, its lower bound.
 ///
 /// The aspect ratio is that of **one wing**, `AR = l^2 / S` (eq. 11,
 /// [`WingPlanform::aspect_ratio`]): a revolving or flapping wing sheds a root vortex as
@@ -33,7 +35,8 @@ use crate::AeroError;
 /// model replaces were made on a single wing. Validity: attached-plus-LEV flow of a thin
 /// plate, `AR` of order 1 to 10 (Helmbold's formula holds to a few per cent for unswept
 /// wings there), `Re` from about 100 (Blasius' friction is a high-`Re` asymptote and
-/// underestimates below) to the laminar limit `~ 5e5`.
+/// underestimates below; Ellington's correlation was drawn from insect wings at `Re` 10 to
+/// 1e4) to the laminar limit `~ 5e5`.
 ///
 /// `aspect_ratio` and `reynolds` may be left unset (`None`) in a scenario and resolved
 /// against the wing ([`crate::AeroOptions::resolved_for_wing`]); a model is only built from
@@ -48,7 +51,7 @@ use crate::AeroError;
 /// // Broadside: no lift, the drag is K_v + C_D0.
 /// let broadside = std::f64::consts::FRAC_PI_2;
 /// assert!(m.lift(broadside).abs() < 1e-15);
-/// assert!((m.drag(broadside) - (std::f64::consts::PI + m.friction_drag())).abs() < 1e-14);
+/// assert!((m.drag(broadside) - (std::f64::consts::PI + m.zero_lift_drag())).abs() < 1e-14);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -66,6 +69,47 @@ pub struct LiftingLineSuction {
     pub section_lift_slope: f64,
     /// The vortex-lift constant `K_v`, default `pi` (Polhamus 1966).
     pub vortex_lift: f64,
+    /// The zero-lift drag `C_D0 = k / sqrt(Re)`, default [`ProfileDrag::InsectWings`].
+    pub profile_drag: ProfileDrag,
+}
+
+/// The zero-lift (profile) drag coefficient `C_D0 = k / sqrt(Re)` of
+/// [`LiftingLineSuction`], `Re` the wing's Reynolds number.
+///
+/// ```
+/// use danaus_aero::ProfileDrag;
+/// assert_eq!(ProfileDrag::InsectWings.coefficient(100.0), 0.7);
+/// assert_eq!(ProfileDrag::LaminarPlate.coefficient(100.0), 0.2656);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProfileDrag {
+    /// `k = 7`: Ellington's (1984, Phil. Trans. R. Soc. Lond. B 305, part VI) profile drag
+    /// coefficient of insect wings, drawn from drag measured on wings near zero incidence
+    /// over `Re` 10 to 1e4 (thickness, veins, the leading edge and the low-`Re` boundary
+    /// layer included). Used there as the whole profile drag, it leaves out the pressure
+    /// drag at a stroke's large angles of attack, which the normal force `C_N sin a`
+    /// supplies here.
+    #[default]
+    InsectWings,
+    /// `k = 2 x 1.328`: Blasius' laminar skin friction on both faces of an infinitely thin
+    /// flat plate aligned with the flow, the lower bound of the profile drag.
+    LaminarPlate,
+}
+
+impl ProfileDrag {
+    /// The constant `k` of `C_D0 = k / sqrt(Re)`.
+    pub fn constant(self) -> f64 {
+        match self {
+            Self::InsectWings => 7.0,
+            Self::LaminarPlate => 2.0 * 1.328,
+        }
+    }
+
+    /// `C_D0 = k / sqrt(Re)` at the Reynolds number `re`.
+    pub fn coefficient(self, re: f64) -> f64 {
+        self.constant() / re.sqrt()
+    }
 }
 
 impl Default for LiftingLineSuction {
@@ -75,6 +119,7 @@ impl Default for LiftingLineSuction {
             reynolds: None,
             section_lift_slope: 2.0 * std::f64::consts::PI,
             vortex_lift: std::f64::consts::PI,
+            profile_drag: ProfileDrag::default(),
         }
     }
 }
@@ -109,9 +154,11 @@ impl LiftingLineSuction {
         })
     }
 
-    /// The friction drag `C_D0 = 2.656 / sqrt(Re)`; NaN while the Reynolds number is unset.
-    pub fn friction_drag(&self) -> f64 {
-        self.reynolds.map_or(f64::NAN, |re| 2.0 * 1.328 / re.sqrt())
+    /// The zero-lift drag `C_D0 = k / sqrt(Re)` ([`ProfileDrag`]); NaN while the Reynolds
+    /// number is unset.
+    pub fn zero_lift_drag(&self) -> f64 {
+        self.reynolds
+            .map_or(f64::NAN, |re| self.profile_drag.coefficient(re))
     }
 
     /// The same model with `aspect_ratio` and `reynolds` set where they are unset.
@@ -175,7 +222,7 @@ impl ForceCoefficients for LiftingLineSuction {
     }
     #[inline]
     fn drag(&self, alpha: f64) -> f64 {
-        self.normal(alpha) * alpha.sin() + self.friction_drag()
+        self.normal(alpha) * alpha.sin() + self.zero_lift_drag()
     }
     fn is_analytic(&self) -> bool {
         true

@@ -6,7 +6,7 @@
 use danaus_aero::coefficients::{helmbold_lift_slope, mean_tip_speed, wing_reynolds_number};
 use danaus_aero::{
     AeroError, AeroOptions, CoefficientModel, FittedRange, ForceCoefficients, LiftingLineSuction,
-    QuasiSteadyModel, SaneDickinson,
+    ProfileDrag, QuasiSteadyModel, SaneDickinson,
 };
 use danaus_morphology::{Insect, WingPlanform};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -59,12 +59,12 @@ fn no_lift_broadside_and_flat_plate_symmetry() {
     for ar in [1.0, 3.0, 8.0] {
         let m = model(ar);
         assert!(m.lift(FRAC_PI_2).abs() <= 1e-15 * m.vortex_lift);
-        assert!((m.drag(FRAC_PI_2) - (m.vortex_lift + m.friction_drag())).abs() < 1e-14);
-        assert_eq!(m.drag(0.0), m.friction_drag());
+        assert!((m.drag(FRAC_PI_2) - (m.vortex_lift + m.zero_lift_drag())).abs() < 1e-14);
+        assert_eq!(m.drag(0.0), m.zero_lift_drag());
         // The resultant pressure force is normal to the plate: (C_D - C_D0) / C_L = tan a.
         for k in 1..18 {
             let a = (5.0 * k as f64).to_radians();
-            assert!(((m.drag(a) - m.friction_drag()) / m.lift(a) - a.tan()).abs() < 1e-12);
+            assert!(((m.drag(a) - m.zero_lift_drag()) / m.lift(a) - a.tan()).abs() < 1e-12);
         }
         // Through the folded angle: lift odd in each velocity component, drag even.
         for (u1, u3) in [(1.0, 0.3), (0.4, 2.0), (2.0, 0.01)] {
@@ -74,8 +74,16 @@ fn no_lift_broadside_and_flat_plate_symmetry() {
             assert_eq!(m.signed(-u1, -u3), (l, d));
         }
     }
-    // Laminar friction on both faces.
-    assert!((model(3.0).friction_drag() - 2.0 * 1.328 / 1000f64.sqrt()).abs() < 1e-15);
+    // The zero-lift drag: Ellington's insect-wing correlation by default, Blasius' laminar
+    // friction on both faces of a thin plate on request, both `k / sqrt(Re)`.
+    let m = model(3.0);
+    assert!((m.zero_lift_drag() - 7.0 / 1000f64.sqrt()).abs() < 1e-15);
+    let plate = LiftingLineSuction {
+        profile_drag: ProfileDrag::LaminarPlate,
+        ..m
+    };
+    assert!((plate.zero_lift_drag() - 2.0 * 1.328 / 1000f64.sqrt()).abs() < 1e-15);
+    assert_eq!(plate.lift(0.7), m.lift(0.7));
 }
 
 fn fruit_fly() -> Insect {

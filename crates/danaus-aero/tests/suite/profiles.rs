@@ -5,7 +5,7 @@
 use super::common::*;
 use danaus_aero::{
     AeroError, AeroOptions, AeroProfile, BermanWang, CoefficientModel, LiftingLineSuction,
-    QuasiSteadyModel,
+    ProfileDrag, QuasiSteadyModel,
 };
 use danaus_lie::{Vec3, WingSide};
 
@@ -110,6 +110,21 @@ fn bad_profiles_and_new_fields_are_one_line_typed_errors() {
     assert!(toml::from_str::<AeroOptions>("[induced]\nenable = true\n").is_err());
     assert!(toml::from_str::<AeroOptions>("[body]\nviscosity = 1e-5\n").is_err());
     assert!(toml::from_str::<AeroOptions>("nodez = 3").is_err());
+    // The zero-lift drag of the lifting-line model by name; a misspelt one is refused.
+    let plate: AeroOptions = toml::from_str(
+        "[coefficients]\nmodel = \"lifting-line\"\nprofile_drag = \"laminar-plate\"\n",
+    )
+    .unwrap();
+    match plate.coefficients {
+        CoefficientModel::LiftingLine(c) => assert_eq!(c.profile_drag, ProfileDrag::LaminarPlate),
+        other => panic!("{other:?}"),
+    }
+    assert!(
+        toml::from_str::<AeroOptions>(
+            "[coefficients]\nmodel = \"lifting-line\"\nprofile_drag = \"blasius\"\n"
+        )
+        .is_err()
+    );
     assert_eq!(
         AeroProfile::from_name("Paper"),
         Err(AeroError::UnknownProfile {
