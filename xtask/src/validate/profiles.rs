@@ -11,7 +11,7 @@
 
 use danaus::Resolved;
 use danaus::aero::induced::FreeFlightWake;
-use danaus::aero::{AeroOptions, AeroProfile, CoefficientModel};
+use danaus::aero::{AeroOptions, AeroProfile, CoefficientModel, ProfileDrag};
 use danaus::simulate::FlightSummary;
 
 use super::errata::{ErrataRow, relative_rows};
@@ -102,6 +102,14 @@ pub fn profile_impact(
     cases.push((
         "extended, the wake frozen at the start".into(),
         with(frozen),
+    ));
+    let mut plate = extended.clone();
+    if let CoefficientModel::LiftingLine(c) = &mut plate.coefficients {
+        c.profile_drag = ProfileDrag::LaminarPlate;
+    }
+    cases.push((
+        "extended, the thin plate's laminar zero-lift drag".into(),
+        with(plate),
     ));
     debug_assert!(matches!(
         extended.coefficients,
