@@ -101,7 +101,10 @@ impl BodyAeroOptions {
 /// `re` keeps the force `~ U^(4/3)` finite). Infinite at `re = 0` (the force is zero there;
 /// [`SlenderBody::load`] skips it).
 pub fn cylinder_cross_flow_drag(re: f64) -> f64 {
-    1.0 + 10.0 * re.powf(-2.0 / 3.0)
+    // `re^(-2/3)` through the cube root: one `cbrt` costs a fraction of a general `powf`,
+    // and this runs at every slice of both bodies in every right-hand side.
+    let c = re.cbrt();
+    1.0 + 10.0 / (c * c)
 }
 
 /// Wieselsberger's (1922) ratio of the drag of a circular cylinder of finite length to that
