@@ -3,7 +3,7 @@
 //! - `cargo xtask validate [--trial PATH]`: the paper's validation end to end (section V),
 //!   see [`validate`].
 //! - `cargo xtask bench`: runs `cargo bench --workspace` and collects criterion's estimates
-//!   into `target/bench/summary.md` and `.json`, see [`bench`].
+//!   into `target/bench/summary.md` and `.json`, see [`bench`](mod@bench).
 //! - `cargo xtask synthetic-trial`: regenerates `data/trials/monarch_synthetic.csv`.
 
 mod bench;
@@ -32,7 +32,7 @@ enum Command {
         /// synthetic trial in data/trials/).
         #[arg(long)]
         trial: Option<PathBuf>,
-        /// Output directory (default: <workspace>/target/validate).
+        /// Output directory (default: `<workspace>/target/validate`).
         #[arg(long)]
         out: Option<PathBuf>,
     },

@@ -120,8 +120,9 @@ const FINITE_LENGTH: [(f64, f64); 6] = [
     (40.0, 0.98),
 ];
 
-/// The finite-length factor `eta(L / d)` of the cross-flow drag: [`FINITE_LENGTH`]
-/// interpolated linearly in `ln(L / d)`, held at its end values outside `[1, 40]`.
+/// The finite-length factor `eta(L / d)` of the cross-flow drag: Wieselsberger's ratios
+/// (`L/d` = 1, 2, 5, 10, 20, 40 give 0.63, 0.68, 0.74, 0.82, 0.90, 0.98) interpolated
+/// linearly in `ln(L / d)`, held at its end values outside `[1, 40]`.
 pub fn finite_length_factor(slenderness: f64) -> f64 {
     let t = &FINITE_LENGTH;
     if slenderness <= t[0].0 {

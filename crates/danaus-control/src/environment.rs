@@ -92,7 +92,7 @@ impl EnvironmentOptions {
     /// wingbeat, finite non-negative amplitudes, the sensors' own checks.
     ///
     /// # Errors
-    /// [`ControlError::InvalidArgument`] naming the field.
+    /// [`ControlError::InvalidInput`] naming the field.
     pub fn validate(&self) -> Result<()> {
         if self.controls.is_empty() {
             return Err(ControlError::invalid("controls", "no control parameter"));

@@ -13,7 +13,7 @@
 //!   [`AttitudeMotion`]s (attitude, angular velocity, angular acceleration) via
 //!   [`danaus_lie::wing`], and the study modifiers (`with_abdomen`, `scale_amplitude`,
 //!   `shift_phase`).
-//! - [`file`]: bounded reading of kinematics files (regular files of at most
+//! - [`file`](mod@file): bounded reading of kinematics files (regular files of at most
 //!   [`file::MAX_FILE_BYTES`]).
 //! - [`KinematicsError`]: typed errors naming the bad field.
 //!

@@ -7,7 +7,7 @@
 //! fits (a `danaus-kinematics` TOML) and the measured force of Fig. 12 come out.
 //!
 //! Readers and data:
-//! - [`format`]: [`read_trial`], any of the three formats, told apart by their content.
+//! - [`format`](mod@format): [`read_trial`], any of the three formats, told apart by their content.
 //! - [`input`]: the bounded file read every reader uses (regular files only, at most
 //!   [`input::MAX_FILE_BYTES`]).
 //! - [`trial`]: the trial model (labels, rate, frames, positions in metres with gaps as

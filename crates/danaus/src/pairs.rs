@@ -67,7 +67,7 @@ fn body_without_wake(resolved: &Resolved) -> Result<LinkedBody> {
 /// samples_per_wingbeat` instants (as [`crate::loads::tethered_loads`] samples it).
 ///
 /// # Errors
-/// As [`crate::loads::tethered_loads`]: [`Error::Scenario`] naming `[output]
+/// As [`crate::loads::tethered_loads`]: [`Error::Scenario`](crate::Error::Scenario) naming `[output]
 /// samples_per_wingbeat` below 2 or `[dynamics.aero.induced]` for a fixed point that does
 /// not converge, the errors of the aerodynamics and of the thorax kinematics at `t0`.
 pub fn start_wake(resolved: &Resolved) -> Result<Option<Wake>> {
@@ -102,7 +102,7 @@ fn wake_of(resolved: &Resolved) -> Result<Wake> {
 /// [`start_wake`]).
 ///
 /// # Errors
-/// As [`start_wake`]; [`Error::Invalid`] for a scenario without aerodynamics.
+/// As [`start_wake`]; [`Error::Invalid`](crate::Error::Invalid) for a scenario without aerodynamics.
 pub fn frozen_inflow(resolved: &Resolved) -> Result<Vec<Vec3>> {
     Ok(wake_of(resolved)?.induced())
 }

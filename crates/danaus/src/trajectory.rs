@@ -1,6 +1,6 @@
 //! What a run records: the [`Sample`] of every output time, the [`Trajectory`] they make,
 //! its [`FlightSummary`], and what a streamed run reports ([`RunStats`], [`Progress`]).
-//! Below the runs ([`crate::simulate`], [`crate::pairs`]) and the writers
+//! Below the runs ([`crate::simulate`](mod@crate::simulate), [`crate::pairs`]) and the writers
 //! ([`crate::output`]), which all take these plain types.
 
 use danaus_aero::WingLoad;

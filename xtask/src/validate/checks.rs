@@ -26,7 +26,7 @@ pub struct Metrics {
     pub measured_forward_speed_mps: f64,
     /// Measured mean climb rate (m/s).
     pub measured_climb_rate_mps: f64,
-    /// Uncertainty of the measured forward speed (m/s), [`measured_uncertainty`].
+    /// Uncertainty of the measured forward speed (m/s), [`measured_uncertainty`](super::measured_uncertainty).
     pub measured_forward_speed_uncertainty_mps: f64,
     /// Uncertainty of the measured climb rate (m/s).
     pub measured_climb_rate_uncertainty_mps: f64,
@@ -90,7 +90,7 @@ pub(super) fn check(metric: &str, value: f64, lo: f64, hi: f64, rationale: &str)
 /// quasi-steady model "generates greater lift and thrust, and consequently causing higher
 /// climb rate and forward velocity" while agreeing qualitatively. The ratio bands follow:
 /// the lower bound is `1 - 2 u / v`, the simulation at least as fast as the measurement
-/// within twice its uncertainty `u` ([`measured_uncertainty`]); the upper bound reads
+/// within twice its uncertainty `u` ([`measured_uncertainty`](super::measured_uncertainty)); the upper bound reads
 /// "qualitatively consistent" as within a factor two (the same order) for the forward
 /// speed, and, since the climb rate is the small difference of lift and weight (a lift
 /// excess `e` raises it by `e L / (L - W)`), within a factor three for the climb.

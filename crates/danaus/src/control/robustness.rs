@@ -1,7 +1,7 @@
 //! Robustness that a paper can quote: the law is designed on the nominal insect and flown
 //! on a perturbed one ([`Mismatch`]: `--mismatch`, the scenario's `[control.robustness]`),
 //! success is judged on the velocity, the attitude and the rates together
-//! ([`SuccessTolerances`]), and the region of attraction is the success rate of Monte
+//! ([`danaus_control::SuccessTolerances`]), and the region of attraction is the success rate of Monte
 //! Carlo batches at growing perturbation sizes with a Wilson interval
 //! ([`region_of_attraction`], `danaus fly --region-of-attraction`).
 //!

@@ -16,7 +16,7 @@ pub struct ManifestFile {
     pub name: String,
     /// Size in bytes.
     pub bytes: u64,
-    /// The slice of the run that wrote it ([`RunDir::slice`], e.g. a sweep's shard `1/4`),
+    /// The slice of the run that wrote it ([`RunDir::slice`](super::RunDir::slice), e.g. a sweep's shard `1/4`),
     /// absent for a run that is not sliced.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub slice: Option<String>,

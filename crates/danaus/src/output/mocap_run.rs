@@ -8,7 +8,7 @@ use crate::mocap::{MocapFit, synthetic_trial_csv, trial_name};
 use crate::output::RunDir;
 use crate::output::atomic::{create_dir, write_bytes_atomic};
 
-/// Writes [`synthetic_trial_csv`](crate::mocap::synthetic_trial_csv) to `path` atomically.
+/// Writes [`crate::mocap::synthetic_trial_csv`] to `path` atomically.
 pub fn write_synthetic_trial(path: &Path) -> Result<PathBuf> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         create_dir(dir)?;

@@ -85,7 +85,7 @@ impl RunDir {
     /// into it one by one, keeping every entry a Danaus manifest there does not list.
     ///
     /// # Errors
-    /// [`Error::Write`](crate::Error::Write) naming `target` when it is a file or a
+    /// [`Error::Write`](crate::Error::Write)(crate::Error::Write) naming `target` when it is a file or a
     /// symbolic link, when it holds anything but exactly the files of a Danaus run of
     /// `command` (without `force`), when another run holds its lock, or when the parent
     /// or the temporary directory cannot be created.
@@ -171,7 +171,7 @@ impl RunDir {
     /// [`RunFile::finish`] before [`commit`](Self::commit).
     ///
     /// # Errors
-    /// [`Error::Write`] naming the final path when `name` is not a plain file name (a path,
+    /// [`Error::Write`](crate::Error::Write) naming the final path when `name` is not a plain file name (a path,
     /// hidden, `manifest.json`), was already created in this run, or cannot be created.
     pub fn create_file(&mut self, name: &str) -> Result<RunFile> {
         self.checked_name(name)?;
@@ -196,7 +196,7 @@ impl RunDir {
     /// Writes the whole file `name` of the run.
     ///
     /// # Errors
-    /// As [`create_file`](Self::create_file), and [`Error::Write`] when writing fails.
+    /// As [`create_file`](Self::create_file), and [`Error::Write`](crate::Error::Write) when writing fails.
     pub fn write_bytes(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
         let mut f = self.create_file(name)?;
         f.write_all(bytes)
@@ -208,7 +208,7 @@ impl RunDir {
     /// run there. Returns the published paths, the manifest last.
     ///
     /// # Errors
-    /// [`Error::Write`] naming the file or directory when a created file was not finished,
+    /// [`Error::Write`](crate::Error::Write) naming the file or directory when a created file was not finished,
     /// the manifest cannot be written, the target became irreplaceable, or a rename fails
     /// (the previous run is then put back).
     pub fn commit(self) -> Result<Vec<PathBuf>> {
@@ -430,7 +430,7 @@ impl RunFile {
     /// Flushes and syncs the file and records its size for the manifest.
     ///
     /// # Errors
-    /// [`Error::Write`] naming the file when flushing or syncing fails.
+    /// [`Error::Write`](crate::Error::Write) naming the file when flushing or syncing fails.
     pub fn finish(self) -> Result<()> {
         let path = self.final_path.clone();
         let file = self

@@ -26,7 +26,7 @@ pub const AMPLITUDE_SAMPLES: usize = 256;
 /// The Reynolds number of each wing pair of `insect` on its kinematics, `Re = 2 Phi f R
 /// c_bar / nu` (Ellington 1984: the mean wingtip speed over the mean chord), `Phi` the
 /// peak-to-peak flapping angle of the pair's right wing over one wingbeat from `t = 0`
-/// ([`AMPLITUDE_SAMPLES`] instants) and `nu` the kinematic viscosity: what
+/// (`AMPLITUDE_SAMPLES` instants) and `nu` the kinematic viscosity: what
 /// [`danaus_aero::AeroOptions::resolved_for_wing`] takes for the first-principles
 /// coefficients.
 pub fn pair_reynolds_numbers(
