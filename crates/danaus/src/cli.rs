@@ -263,7 +263,7 @@ fn dispatch(cli: Cli) -> Result<()> {
                 success_attitude_deg: f.success_attitude,
                 success_rate_radps: f.success_rate,
                 mismatch: f.mismatch.unwrap_or_default(),
-                samples_per_wingbeat: 0,
+                ..crate::control::FlyRequest::default()
             },
             f.mismatch.is_some(),
             f.monte_carlo.map(|n| (n, f.shard.clone())),

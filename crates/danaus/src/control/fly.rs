@@ -72,6 +72,10 @@ pub struct FlyRequest {
     /// Samples per wingbeat handed to the sample callback (0: none). Default 0 (the
     /// command line and Python take the scenario's `[output] samples_per_wingbeat`).
     pub samples_per_wingbeat: usize,
+    /// The `(rtol, atol)` of the flight's integrator, each finite and above zero; `None`
+    /// (default): the trim's, which the design uses either way. A Monte Carlo flies with
+    /// [`crate::control::monte_carlo::MONTE_CARLO_TOLERANCES`].
+    pub flight_tolerances: Option<(f64, f64)>,
 }
 
 impl FlyRequest {
@@ -97,7 +101,8 @@ impl FlyRequest {
     /// # Errors
     /// [`Error::Invalid`] naming the field: `wingbeats` outside `1..=MAX_WINGBEATS`, a
     /// `success_velocity_mps`, `success_attitude_deg` or `success_rate_radps` that is not
-    /// a finite number above zero, a mismatch out of its range.
+    /// a finite number above zero, `flight_tolerances` that are not, a mismatch out of its
+    /// range.
     pub fn validate(&self) -> Result<()> {
         if !(1..=Self::MAX_WINGBEATS).contains(&self.wingbeats) {
             return Err(Error::Invalid(format!(
@@ -117,6 +122,13 @@ impl FlyRequest {
                     "fly: {key} {v} is not a finite number > 0"
                 )));
             }
+        }
+        if let Some((rtol, atol)) = self.flight_tolerances
+            && !(rtol.is_finite() && rtol > 0.0 && atol.is_finite() && atol > 0.0)
+        {
+            return Err(Error::Invalid(format!(
+                "fly: flight_tolerances ({rtol}, {atol}) are not finite numbers > 0"
+            )));
         }
         self.mismatch
             .validate()
@@ -149,6 +161,7 @@ impl Default for FlyRequest {
             success_rate_radps: Self::DEFAULT_SUCCESS_RATE_RADPS,
             mismatch: Mismatch::default(),
             samples_per_wingbeat: 0,
+            flight_tolerances: None,
         }
     }
 }
@@ -456,7 +469,11 @@ fn fly_at<const K: usize, const M: usize, const N: usize, const MA: usize>(
         Some(f) => Feedback::Estimate(f),
         None => Feedback::State,
     };
-    let integrator = trimmed.spec.integrator;
+    let mut integrator = trimmed.spec.integrator;
+    if let Some((rtol, atol)) = request.flight_tolerances {
+        integrator.rtol = rtol;
+        integrator.atol = atol;
+    }
     let insect = request.mismatch.flown_insect(&resolved.insect)?;
     let base_wind = Vec3::from(resolved.dynamics().wind) + Vec3::from(request.mismatch.wind);
     let y0 = retract(&t.start, &request.perturbation.tangent_of::<K, M>());

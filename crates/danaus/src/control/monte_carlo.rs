@@ -33,6 +33,14 @@ pub const COLUMNS: [&str; 14] = [
     "success_flag",
 ];
 
+/// The `(rtol, atol)` a Monte Carlo's flights integrate with (unless its request names
+/// its own [`FlyRequest::flight_tolerances`]): a hundred times looser than the trim's
+/// (57)/(62) integrator, which Newton's convergence needs and the flight does not. The
+/// error they add to a flight's final velocity error stays below a hundredth of the
+/// success tolerance (test `monte_carlo_tolerances_keep_the_outcome`), and they halve the
+/// work of a flight.
+pub const MONTE_CARLO_TOLERANCES: (f64, f64) = (1e-7, 1e-9);
+
 /// The largest Monte Carlo (runs), as `--monte-carlo` accepts it.
 pub const MAX_RUNS: usize = 100_000;
 
@@ -77,6 +85,10 @@ pub struct MonteCarloSettings {
     pub perturbation_amplitudes: [f64; 9],
     /// `lqr` or `none`.
     pub controller: String,
+    /// The relative tolerance of the flights' integrator ([`flight_tolerances`]).
+    pub flight_rtol: f64,
+    /// Its absolute tolerance.
+    pub flight_atol: f64,
 }
 
 /// `monte_carlo.json`.
@@ -131,6 +143,7 @@ pub fn monte_carlo_shard(
         let one = FlyRequest {
             perturbation,
             samples_per_wingbeat: 0,
+            flight_tolerances: Some(flight_tolerances(request)),
             ..request.clone()
         };
         let flight = fly_trimmed(resolved, trimmed, &one, &mut |_| {}, &mut |_| {})?;
@@ -155,8 +168,15 @@ pub fn monte_carlo_shard(
     })
 }
 
+/// The `(rtol, atol)` of a Monte Carlo's flights: the request's, else
+/// [`MONTE_CARLO_TOLERANCES`].
+pub fn flight_tolerances(request: &FlyRequest) -> (f64, f64) {
+    request.flight_tolerances.unwrap_or(MONTE_CARLO_TOLERANCES)
+}
+
 /// The settings of a Monte Carlo of `runs` runs of `request`.
 pub fn settings(request: &FlyRequest, runs: usize) -> MonteCarloSettings {
+    let (flight_rtol, flight_atol) = flight_tolerances(request);
     MonteCarloSettings {
         runs,
         wingbeats: request.wingbeats,
@@ -166,6 +186,8 @@ pub fn settings(request: &FlyRequest, runs: usize) -> MonteCarloSettings {
         mismatch: request.mismatch,
         perturbation_amplitudes: request.perturbation.in_key_units(),
         controller: request.controller.name().into(),
+        flight_rtol,
+        flight_atol,
     }
 }
 
@@ -429,6 +451,8 @@ mod tests {
                 mismatch: Mismatch::default(),
                 perturbation_amplitudes: [0.1; 9],
                 controller: "lqr".into(),
+                flight_rtol: MONTE_CARLO_TOLERANCES.0,
+                flight_atol: MONTE_CARLO_TOLERANCES.1,
             },
             rows: vec![row(0, 1e-6, true), row(1, 0.3, false)],
         }

@@ -206,3 +206,73 @@ fn the_command_line_defaults_are_the_requests() {
         "{e}"
     );
 }
+
+/// A Monte Carlo's flights integrate at `MONTE_CARLO_TOLERANCES`, a hundred times looser
+/// than the trim's: from three perturbed starts (the default amplitudes at +-1), what a
+/// success is decided on (the final velocity error, the RMS velocity, attitude and rate
+/// errors over the last ten wingbeats) differs from the flight at the trim's tolerances by
+/// less than a hundredth of each default success tolerance, so the looser integrator
+/// cannot move a flight across a threshold by more than that margin.
+#[test]
+fn monte_carlo_tolerances_keep_the_outcome() {
+    use danaus::control::monte_carlo::MONTE_CARLO_TOLERANCES;
+    let (resolved, trimmed) = trim_62();
+    let base = FlyRequest {
+        wingbeats: 30,
+        ..FlyRequest::default()
+    };
+    for u in [
+        [1.0; 9],
+        [-1.0; 9],
+        [1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0],
+    ] {
+        let at = |tolerances| {
+            let request = FlyRequest {
+                perturbation: base.perturbation.scaled(&u),
+                flight_tolerances: tolerances,
+                ..base.clone()
+            };
+            fly_trimmed(resolved, trimmed, &request, &mut |_| {}, &mut |_| {}).unwrap()
+        };
+        let (tight, loose) = (at(None), at(Some(MONTE_CARLO_TOLERANCES)));
+        assert_eq!(tight.records.len(), loose.records.len());
+        let (a, b) = (&tight.report, &loose.report);
+        let (ca, cb) = (&a.closed_loop, &b.closed_loop);
+        for (what, x, y, tolerance) in [
+            (
+                "final velocity error",
+                a.final_velocity_error_mps,
+                b.final_velocity_error_mps,
+                FlyRequest::DEFAULT_SUCCESS_VELOCITY_MPS,
+            ),
+            (
+                "velocity RMS",
+                ca.velocity_error_rms_last10_mps,
+                cb.velocity_error_rms_last10_mps,
+                FlyRequest::DEFAULT_SUCCESS_VELOCITY_MPS,
+            ),
+            (
+                "attitude RMS",
+                ca.attitude_error_rms_last10_deg,
+                cb.attitude_error_rms_last10_deg,
+                FlyRequest::DEFAULT_SUCCESS_ATTITUDE_DEG,
+            ),
+            (
+                "rate RMS",
+                ca.angular_velocity_error_rms_last10_radps,
+                cb.angular_velocity_error_rms_last10_radps,
+                FlyRequest::DEFAULT_SUCCESS_RATE_RADPS,
+            ),
+        ] {
+            let d = (x - y).abs();
+            assert!(d < 1e-2 * tolerance, "{u:?}: the {what} moved by {d:e}");
+        }
+        assert_eq!(ca.success, cb.success, "{u:?}");
+    }
+    let bad = FlyRequest {
+        flight_tolerances: Some((0.0, 1e-9)),
+        ..FlyRequest::default()
+    };
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.contains("flight_tolerances") && !e.contains('\n'), "{e}");
+}
