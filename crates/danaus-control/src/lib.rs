@@ -28,6 +28,10 @@
 //! - [`estimation`]: sensors ([`SensorOptions`]), delay and the per-wingbeat Kalman
 //!   filter ([`EstimationOptions`], [`EstimatorDesign`]), [`fly_smooth`] (the loop with
 //!   smooth updates on the true state or on estimates), [`delayed_closed_loop`].
+//! - [`manoeuvre`]: manoeuvres and tracking: a [`TrimFamily`] over forward speed and
+//!   climb rate on a [`TrimGrid`] with the LQR gains scheduled over it
+//!   ([`TrimFamily::schedule`]), the [`OuterLoop`] (position and heading to a commanded
+//!   velocity), [`fly_profile`] (a command profile of [`Leg`]s, its [`Tracked`] errors).
 //! - [`abdomen`]: [`AbdomenFeedbackWings`] ((62) with abdomen-on-thorax pitch feedback)
 //!   and [`abdomen_feedback_comparison`] against the LQR.
 //! - [`study`]: [`closed_loop_abdomen_study`] (the paper's Fig. 13 cases for (62) under the
@@ -71,6 +75,7 @@ pub mod error;
 pub mod estimation;
 pub mod flight;
 pub mod lqr;
+pub mod manoeuvre;
 pub mod params;
 pub mod plant;
 pub mod sensitivity;
@@ -95,6 +100,9 @@ pub use flight::{
 };
 pub use flight::{FlightObserver, FlightSample, Flown, PlantOn, fly_plant};
 pub use lqr::{FLY_CONTROLS, Linearisation, Lqr, linearise, lqr};
+pub use manoeuvre::{
+    Leg, LegSummary, OuterLoop, Scheduled, TrackRecord, Tracked, TrimFamily, TrimGrid, fly_profile,
+};
 pub use params::{Bounds, Modulated, NP, Parameter, Params, apply};
 pub use plant::{FullPlant, JointMeans};
 pub use plant::{Plant, PrescribedThorax, PrescribedWings};

@@ -7,6 +7,7 @@ mod suite {
     mod estimation;
     mod fixture;
     mod full;
+    mod manoeuvre;
     mod one_loop;
     mod params;
     mod power;
