@@ -273,6 +273,13 @@ fn dispatch(cli: Cli) -> Result<()> {
             out,
         } => trim::trim(&ui, scenario.as_deref(), &t, &out),
         Command::Identify(args) => identify::identify(&ui, &args),
+        Command::Fly(f) if f.command.is_some() => fly::fly_command(
+            &ui,
+            f.scenario.as_deref(),
+            &f.trim,
+            f.command.as_deref().expect("matched"),
+            &f.out,
+        ),
         Command::Fly(f) => fly::fly(
             &ui,
             f.scenario.as_deref(),

@@ -6,6 +6,7 @@ mod suite {
     mod cli_binary;
     mod cli_edges;
     mod cli_rundir;
+    mod command_cli;
     mod control_cli;
     mod embedded_data;
     mod extended_flight;

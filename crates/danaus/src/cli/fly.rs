@@ -357,3 +357,103 @@ pub(super) fn fly_merge(ui: &Ui, dirs: &[PathBuf], out: &Path, figures: bool) ->
     list_written(ui, out, &written);
     Ok(())
 }
+
+/// `danaus fly --command FILE`: the trim family of the command file on (62), the legs
+/// flown under the scheduled LQR and the outer loop, `command.json` (the tracking error
+/// per leg, the family) and `command.csv` (per wingbeat) in the run directory.
+pub(super) fn fly_command(
+    ui: &Ui,
+    scenario: Option<&Path>,
+    trim: &TrimArgs,
+    command: &Path,
+    out: &Path,
+) -> Result<()> {
+    let profile = crate::control::CommandProfile::load(command)?;
+    let model = trim.model.unwrap_or(ModelKind::PrescribedWings);
+    if model != ModelKind::PrescribedWings {
+        return Err(Error::Invalid(format!(
+            "fly --command --model {model}: the trim family and its schedule fly the free \
+             thorax (62) only (--model thorax)"
+        )));
+    }
+    let mut resolved = resolve(&crate::analysis::load_scenario(scenario)?)?;
+    ui.warn_resolved(&resolved)?;
+    resolved.scenario.model = model;
+    let s = super::spinner(
+        ui,
+        &format!(
+            "trimming a family of {} (62) trims and flying {}",
+            profile.forward_speeds.len() * profile.climb_rates.len(),
+            command.display()
+        ),
+    );
+    let flight = crate::control::fly_command(&resolved, &trim.request(), &profile);
+    s.finish_and_clear();
+    let flight = flight?;
+    let mut run = RunDir::create_with(out, "fly", ui.force)?;
+    run.note("scenario", resolved.scenario.display_name());
+    run.note("command", &command.display().to_string());
+    let json = serde_json::to_string_pretty(&flight.report)
+        .map_err(|e| Error::Invalid(format!("command.json: {e}")))?;
+    run.write_bytes("command.json", (json + "\n").as_bytes())?;
+    run.write_bytes(
+        "command.csv",
+        crate::control::command_csv(&flight.tracked)?.as_bytes(),
+    )?;
+    let written = run.commit()?;
+    let r = &flight.report;
+    let mut warnings = Vec::new();
+    if r.clamped_wingbeats > 0 {
+        warnings.push(format!(
+            "fly --command: {} wingbeats commanded outside the family's grid were clamped to it",
+            r.clamped_wingbeats
+        ));
+    }
+    if r.saturated_wingbeats > 0 {
+        warnings.push(format!(
+            "fly --command: the bounds clipped the parameters in {} wingbeats",
+            r.saturated_wingbeats
+        ));
+    }
+    for l in &r.legs {
+        if l.reached == Some(false) {
+            warnings.push(format!(
+                "fly --command: waypoint leg {} not reached ({:.3} m away after {} wingbeats)",
+                l.leg, l.final_position_error, l.wingbeats
+            ));
+        }
+    }
+    ui.warn_all(&warnings)?;
+    ui.say(&format!(
+        "family of {} trims in {:.1} s; {} wingbeats flown in {:.1} s",
+        r.family.len(),
+        r.family_wall_time_s,
+        r.wingbeats_flown,
+        r.flight_wall_time_s
+    ));
+    for l in &r.legs {
+        ui.say(&format!(
+            "leg {}: {} wingbeats, velocity error RMS {:.3e} max {:.3e} final {:.3e} m/s, \
+             position error at the end {:.3e} m{}",
+            l.leg,
+            l.wingbeats,
+            l.rms_velocity_error,
+            l.max_velocity_error,
+            l.final_velocity_error,
+            l.final_position_error,
+            match l.reached {
+                Some(true) => ", reached",
+                Some(false) => ", not reached",
+                None => "",
+            }
+        ));
+    }
+    list_written(ui, out, &written);
+    match &r.diverged {
+        Some(why) => Err(Error::Invalid(format!(
+            "fly --command {}: the flight diverged: {why}",
+            command.display()
+        ))),
+        None => Ok(()),
+    }
+}

@@ -12,6 +12,9 @@
 //!   [`fly_trimmed_with`] with a smooth update and a Kalman filter's estimates.
 //! - [`smooth`]: [`FlyControl`] (the scenario's `[control]`, `--update`, `--delay`,
 //!   `--estimate`), the blended design chain and `estimation.csv`.
+//! - [`command`]: [`CommandProfile`] (`danaus fly --command FILE`: the trim family's
+//!   grid, the outer loop, segments and waypoints), [`fly_command`] -> [`CommandFlight`]
+//!   (the tracking per leg for `command.json`, per wingbeat for `command.csv`).
 //! - [`abdomen`]: [`closed_loop_abdomen`], Fig. 13 for the free thorax (62) in closed
 //!   loop, the default of `danaus abdomen-study` for (62).
 //! - [`monte_carlo`](mod@monte_carlo): [`monte_carlo_shard`] over perturbed starts, one
@@ -22,6 +25,7 @@
 //!   [`region_of_attraction`] (success rate against perturbation size, Wilson intervals).
 
 pub mod abdomen;
+pub mod command;
 pub mod design;
 pub mod fly;
 pub mod mismatch;
@@ -33,6 +37,7 @@ pub mod trim;
 pub mod wingbeats;
 
 pub use abdomen::closed_loop_abdomen;
+pub use command::{CommandFlight, CommandProfile, CommandReport, command_csv, fly_command};
 pub use design::{Controller as ControllerKind, FLY_CONTROLS};
 pub use fly::{Flight, FlyRequest, WingbeatRecord, fly_trimmed, fly_trimmed_with};
 pub use monte_carlo::{
