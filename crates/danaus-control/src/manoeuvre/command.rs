@@ -1,8 +1,12 @@
 //! The outer loop: per wingbeat, the position error (and the path) becomes a commanded
 //! mean velocity for the schedule ([`crate::manoeuvre::family`]).
 //!
-//! A command profile is a list of [`Leg`]s. On a velocity leg the reference position
-//! `x_r` advances with the leg's velocity `v_r` (`x_r += v_r T` per wingbeat of period
+//! A command profile is a list of [`Leg`]s. On a velocity leg the reference velocity
+//! `v_r` is the leg's, reached from the last one at the heading rate limit
+//! [`OuterLoop::max_heading_step`] and the acceleration limit
+//! [`OuterLoop::max_velocity_step`] (a feasible reference: the LQR's linear region is
+//! about 0.1 m/s, and a step of the scheduled trim is an error of its size), the
+//! reference position `x_r` advances with it (`x_r += v_r T` per wingbeat of period
 //! `T`) and the commanded velocity is
 //!
 //! ```text
@@ -36,6 +40,9 @@ pub struct OuterLoop {
     pub max_correction: f64,
     /// The largest heading change per wingbeat (rad).
     pub max_heading_step: f64,
+    /// The largest change of the reference speed and vertical velocity per wingbeat
+    /// (m/s).
+    pub max_velocity_step: f64,
     /// Below this horizontal commanded speed (m/s) the heading is held.
     pub min_heading_speed: f64,
 }
@@ -44,11 +51,16 @@ impl OuterLoop {
     /// `k_x = 0.5 /s` (about 0.05 per Monarch wingbeat of 0.098 s: the position loop is
     /// ten times slower than the inner loop's slowest closed-loop multiplier, 0.876 per
     /// wingbeat at the recorded trim, i.e. 0.13 per wingbeat), `dv_max = 0.2 m/s`,
-    /// 2 deg of heading per wingbeat, heading held below 0.2 m/s.
+    /// 0.5 deg of heading per wingbeat (a turned trim is a new lateral velocity error of
+    /// `u sin(step)` each wingbeat, 0.014 m/s at 1.6 m/s; at 2 deg per wingbeat the (62)
+    /// Monarch tumbles), 0.01 m/s of reference speed per wingbeat (0.1 m/s^2; a step of
+    /// 0.3 m/s in the commanded forward speed makes it tumble), heading held below
+    /// 0.2 m/s.
     pub const DEFAULT: OuterLoop = OuterLoop {
         position_gain: 0.5,
         max_correction: 0.2,
         max_heading_step: 0.5 * std::f64::consts::PI / 180.0,
+        max_velocity_step: 0.01,
         min_heading_speed: 0.2,
     };
 
@@ -62,6 +74,7 @@ impl OuterLoop {
             ("position_gain", self.position_gain, false),
             ("max_correction", self.max_correction, true),
             ("max_heading_step", self.max_heading_step, false),
+            ("max_velocity_step", self.max_velocity_step, false),
             ("min_heading_speed", self.min_heading_speed, true),
         ] {
             if !(v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0))) {

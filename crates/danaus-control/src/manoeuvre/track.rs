@@ -11,7 +11,7 @@ use serde::Serialize;
 use crate::error::Result;
 use crate::flight::{DIVERGED_ATTITUDE_DEG, DIVERGED_VELOCITY_MPS};
 use crate::manoeuvre::command::{Leg, OuterLoop};
-use crate::manoeuvre::family::{TrimFamily, TrimGrid};
+use crate::manoeuvre::family::{TrimFamily, TrimGrid, yaw};
 use crate::plant::Plant;
 use crate::sensitivity::flow;
 
@@ -28,8 +28,11 @@ pub struct TrackRecord {
     pub position: [f64; 3],
     /// The reference: the velocity leg's reference position, or the waypoint (F_I, m).
     pub reference_position: [f64; 3],
-    /// The leg's velocity (a velocity leg) or the outer loop's command (a waypoint leg)
-    /// (F_I, m/s): what the mean velocity is compared with.
+    /// The reference velocity of a velocity leg (the leg's, reached from the last
+    /// leg's with the heading moving by at most [`OuterLoop::max_heading_step`] and the
+    /// speed and vertical velocity by at most [`OuterLoop::max_velocity_step`] per
+    /// wingbeat) or the outer loop's command (a
+    /// waypoint leg) (F_I, m/s): what the mean velocity is compared with.
     pub reference_velocity: [f64; 3],
     /// The outer loop's commanded mean velocity (F_I, m/s).
     pub commanded_velocity: [f64; 3],
@@ -119,7 +122,7 @@ fn summarise(leg: usize, command: Leg, records: &[TrackRecord], end_error: f64) 
 }
 
 /// Flies the `legs` of a command profile with the plant from `y0` (position carried on,
-/// the heading starting at 0, the family's), the outer loop `outer` feeding the
+/// the heading starting at 0, the family's; `y0` on the first leg's scheduled trim), the outer loop `outer` feeding the
 /// family's schedule, each wingbeat at `integrator`. Each leg's legs are checked against
 /// [`TrimGrid::MAX_SPEED_MPS`]. A flight whose error to the scheduled trim passes
 /// [`DIVERGED_VELOCITY_MPS`] or [`DIVERGED_ATTITUDE_DEG`], or whose integration fails,
@@ -142,8 +145,14 @@ pub fn fly_profile<P: Plant<K, M> + ?Sized, const K: usize, const M: usize>(
     for (i, l) in legs.iter().enumerate() {
         l.validate(i, TrimGrid::MAX_SPEED_MPS)?;
     }
-    let (mut y, mut t, mut psi, mut k) = (*y0, 0.0, 0.0, 0usize);
+    let (mut y, mut t, mut psi, mut psi_ref, mut k) = (*y0, 0.0, 0.0, 0.0, 0usize);
     let mut x_ref = position(y0);
+    // The reference speed and vertical velocity start at the start state's mean
+    // (the caller starts on the first leg's scheduled trim).
+    let (mut u_ref, mut vz_ref) = match legs[0] {
+        Leg::Velocity { velocity, .. } => (velocity[0].hypot(velocity[1]), velocity[2]),
+        Leg::Waypoint { speed, .. } => (speed, 0.0),
+    };
     let mut records = Vec::new();
     let mut summaries = Vec::new();
     let mut diverged = None;
@@ -152,7 +161,14 @@ pub fn fly_profile<P: Plant<K, M> + ?Sized, const K: usize, const M: usize>(
             let x = position(&y);
             let (v_c, reference, v_ref) = match *leg {
                 Leg::Velocity { velocity, .. } => {
-                    let v_r = Vec3::from(velocity);
+                    // The reference turns to the leg's heading at the heading rate limit
+                    // and reaches its speed and climb at the acceleration limit.
+                    let v = Vec3::from(velocity);
+                    psi_ref = outer.heading(&v, psi_ref);
+                    let a = outer.max_velocity_step;
+                    u_ref += (v.x.hypot(v.y) - u_ref).clamp(-a, a);
+                    vz_ref += (v.z - vz_ref).clamp(-a, a);
+                    let v_r = yaw(psi_ref) * Vec3::new(u_ref, 0.0, vz_ref);
                     (outer.velocity_leg(&v_r, &x_ref, &x), x_ref, v_r)
                 }
                 Leg::Waypoint {
@@ -165,7 +181,9 @@ pub fn fly_profile<P: Plant<K, M> + ?Sized, const K: usize, const M: usize>(
                     if (w - x).norm() <= reach_radius {
                         break;
                     }
-                    let v = outer.waypoint_leg(&w, speed, &x);
+                    let a = outer.max_velocity_step;
+                    u_ref += (speed - u_ref).clamp(-a, a);
+                    let v = outer.waypoint_leg(&w, u_ref, &x);
                     (v, w, v)
                 }
             };

@@ -215,11 +215,12 @@ fn the_interpolated_schedule_converges_between_grid_trims() {
 }
 
 /// A level leg at 1.5 m/s then a climb at 1.7 m/s forward and 0.38 m/s up: each leg's
-/// last wingbeat flies its velocity within 0.01 m/s. The tolerance: the command steps by
-/// 0.43 m/s; after 50 wingbeats the inner loop's slowest
-/// mode (|mu| <= 0.9 over the family) leaves 0.9^50 = 5e-3 of it, 2.5e-3 m/s, and the
-/// position loop's correction decays as (1 - k_x T)^n = 0.95^n from its limit 0.2 m/s;
-/// 0.01 m/s is 2 % of the step.
+/// last wingbeat flies its velocity within 0.01 m/s. The tolerance: the reference ramps
+/// by 0.01 m/s per wingbeat (`OuterLoop::max_velocity_step`) and the scheduled trim
+/// moves with it, so the inner loop trails a ramp of 0.01 m/s per wingbeat; a loop with
+/// the slowest multiplier 0.876 lags it by at most 0.01 x 0.876 / (1 - 0.876) = 0.07 m/s,
+/// and after the ramp ends (38 wingbeats for the climb) 22 wingbeats of decay leave
+/// 0.876^22 = 5 % of that, 0.0035 m/s: 0.01 m/s is that bound with a margin of three.
 #[test]
 fn a_command_profile_reaches_its_segment_velocities() {
     let s = setup();

@@ -15,7 +15,8 @@
 //! [outer]                        # the outer loop (optional; these are the defaults)
 //! position_gain = 0.5            # 1/s: commanded m/s per m of position error
 //! max_correction = 0.2           # m/s: the largest velocity correction on a segment
-//! max_heading_step_deg = 2.0     # deg per wingbeat
+//! max_heading_step_deg = 0.5     # deg per wingbeat
+//! max_velocity_step = 0.01       # m/s per wingbeat: the reference's acceleration
 //! min_heading_speed = 0.2        # m/s: the heading is held below this speed
 //!
 //! [[segment]]                    # flown first, in order
@@ -69,6 +70,7 @@ struct RawOuter {
     position_gain: Option<f64>,
     max_correction: Option<f64>,
     max_heading_step_deg: Option<f64>,
+    max_velocity_step: Option<f64>,
     min_heading_speed: Option<f64>,
 }
 
@@ -157,6 +159,7 @@ impl CommandProfile {
             position_gain: None,
             max_correction: None,
             max_heading_step_deg: None,
+            max_velocity_step: None,
             min_heading_speed: None,
         });
         let outer = OuterLoop {
@@ -165,6 +168,7 @@ impl CommandProfile {
             max_heading_step: o
                 .max_heading_step_deg
                 .map_or(d.max_heading_step, f64::to_radians),
+            max_velocity_step: o.max_velocity_step.unwrap_or(d.max_velocity_step),
             min_heading_speed: o.min_heading_speed.unwrap_or(d.min_heading_speed),
         };
         outer
