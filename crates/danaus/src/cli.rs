@@ -279,6 +279,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             &f.trim,
             f.command.as_deref().expect("matched"),
             &f.out,
+            !f.no_figures,
         ),
         Command::Fly(f) => fly::fly(
             &ui,

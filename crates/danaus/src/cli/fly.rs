@@ -367,6 +367,7 @@ pub(super) fn fly_command(
     trim: &TrimArgs,
     command: &Path,
     out: &Path,
+    figures: bool,
 ) -> Result<()> {
     let profile = crate::control::CommandProfile::load(command)?;
     let model = trim.model.unwrap_or(ModelKind::PrescribedWings);
@@ -400,9 +401,18 @@ pub(super) fn fly_command(
         "command.csv",
         crate::control::command_csv(&flight.tracked)?.as_bytes(),
     )?;
+    let mut warnings = Vec::new();
+    if figures {
+        let title = format!(
+            "{} flown by {} (62) under the scheduled LQR",
+            command.display(),
+            resolved.scenario.display_name()
+        );
+        let fig = crate::control::command_figure::command_figure(&flight.tracked, &title);
+        add_figures(&mut run, &[("command", fig)], &mut |w| warnings.push(w))?;
+    }
     let written = run.commit()?;
     let r = &flight.report;
-    let mut warnings = Vec::new();
     if r.clamped_wingbeats > 0 {
         warnings.push(format!(
             "fly --command: {} wingbeats commanded outside the family's grid were clamped to it",

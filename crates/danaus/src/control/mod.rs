@@ -26,6 +26,8 @@
 
 pub mod abdomen;
 pub mod command;
+#[cfg(feature = "figures")]
+pub mod command_figure;
 pub mod design;
 pub mod fly;
 pub mod mismatch;
