@@ -13,7 +13,8 @@ pub fn command_figure(tracked: &Tracked, title: &str) -> Figure {
     let k: Vec<f64> = r.iter().map(|w| w.wingbeat as f64).collect();
     let col =
         |f: &dyn Fn(&danaus_control::TrackRecord) -> f64| r.iter().map(f).collect::<Vec<f64>>();
-    let log = |v: f64| v.max(1e-300).log10();
+    // Floored at 1e-12 (the start is on the reference: a zero error).
+    let log = |v: f64| v.max(1e-12).log10();
     let plan = vec![
         Curve::line("flown", col(&|w| w.position[0]), col(&|w| w.position[1]), 0),
         Curve::dashed(
