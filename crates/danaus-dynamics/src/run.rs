@@ -3,7 +3,9 @@
 //! one definition of the wingbeat-averaged flight quantities.
 //!
 //! [`run_linked`] ([`linked`]) is the same for the linked body of every wing pair, (62) or
-//! (63), in the free flight's wake ([`crate::wake::Wake`]).
+//! (63), in the free flight's wake ([`crate::wake::Wake`]); [`run_in_wake`] flies the
+//! one-pair [`Multibody`] ((57), (62), (63)) in that wake, wingbeat by wingbeat as the
+//! linked runner does (one flight for both, `wingbeats`).
 
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
@@ -11,14 +13,19 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::DynamicsError;
 use crate::initial::{InitialCondition, StartState};
-use crate::integrate::{IntegratorOptions, State, Stats, integrate_observed};
+use crate::integrate::{
+    IntegratorOptions, LieOde, RhsError, State, Stats, Tangent, integrate_observed,
+};
 use crate::joints::ComputedTorque;
 use crate::kind::ModelKind;
 use crate::models::{FullModel, Model, PrescribedThoraxModel, PrescribedWingsModel};
 use crate::multibody::Multibody;
 use crate::simulate::{Sample, sample};
+use crate::wake::Wake;
+use wingbeats::{InWake, Wingbeats, fly_wingbeats};
 
 pub mod linked;
+mod wingbeats;
 
 pub use linked::{LinkedRun, LinkedSample, run_linked};
 
@@ -90,6 +97,120 @@ pub fn run(
             let model = FullModel::new(body.clone(), ComputedTorque::new(body, k));
             observed(&model, t0, &y0, output_times, run.integrator, observer)
         }
+    }
+}
+
+/// [`run`] in the free flight's wake `wake` ([`Wake::start`] of the insect's one pair):
+/// with a wake that updates ([`Wake::updates`]) the flight goes wingbeat by wingbeat, each
+/// wingbeat with the pair's induced velocity of its start held (`F_B`,
+/// [`Multibody::with_induced_flow`] on `run.body`), its mean pair force and free stream
+/// gathered and the wake advanced at its end ([`Wake::end_wingbeat`]) exactly as the linked
+/// runner ([`run_linked`]) does for (62)/(63): the one way (57) flies the wake. A frozen
+/// wake is [`run`] with the start's induced velocity held; `None` is [`run`].
+///
+/// # Errors
+/// As [`run`]; an induced flow the body refuses; [`DynamicsError::InvalidOption`] naming
+/// `induced_flow` for a wake of another number of pairs than one.
+pub fn run_in_wake(
+    run: &Run<'_>,
+    wake: Option<&Wake>,
+    output_times: &[f64],
+    observer: &mut dyn FnMut(&Sample),
+) -> Result<Stats, DynamicsError> {
+    let Some(wake) = wake else {
+        return self::run(run, output_times, observer);
+    };
+    let one = |induced: Vec<Vec3>| match induced.as_slice() {
+        [v] => Ok(*v),
+        _ => Err(DynamicsError::InvalidOption {
+            field: "induced_flow".into(),
+            reason: format!(
+                "the one-pair model flies one pair's wake, not {}",
+                induced.len()
+            ),
+        }),
+    };
+    let held = run.body.clone().with_induced_flow(one(wake.induced())?)?;
+    if !wake.updates() {
+        return self::run(
+            &Run {
+                body: &held,
+                ..*run
+            },
+            output_times,
+            observer,
+        );
+    }
+    run.initial.validate()?;
+    let k = run.kinematics;
+    let mut wake = wake.clone();
+    let flight = Wingbeats {
+        period: k.period(),
+        t0: run.initial.time,
+        times: output_times,
+        options: run.integrator,
+        wind: Vec3::from(run.body.options().wind),
+    };
+    let mut failed = None;
+    let body_in = |induced: Vec<Vec3>| run.body.clone().with_induced_flow(one(induced)?);
+    let stats = match run.initial.start_state(run.kind, k)? {
+        StartState::PrescribedThorax(y0) => fly_wingbeats(
+            &flight,
+            &mut wake,
+            &y0,
+            &|v| Ok(OnePair(PrescribedThoraxModel::new(body_in(v)?, k, k))),
+            &mut |_, s: Sample| observer(&s),
+            &mut failed,
+        ),
+        StartState::PrescribedWings(y0) => fly_wingbeats(
+            &flight,
+            &mut wake,
+            &y0,
+            &|v| Ok(OnePair(PrescribedWingsModel::new(body_in(v)?, k))),
+            &mut |_, s: Sample| observer(&s),
+            &mut failed,
+        ),
+        StartState::Full(y0) => fly_wingbeats(
+            &flight,
+            &mut wake,
+            &y0,
+            &|v| {
+                let body = body_in(v)?;
+                Ok(OnePair(FullModel::new(
+                    body.clone(),
+                    ComputedTorque::new(body, k),
+                )))
+            },
+            &mut |_, s: Sample| observer(&s),
+            &mut failed,
+        ),
+    }?;
+    match failed {
+        Some(e) => Err(e),
+        None => Ok(stats),
+    }
+}
+
+/// A one-pair model flown in a wake ([`run_in_wake`]).
+struct OnePair<O>(O);
+
+impl<const K: usize, const M: usize, O: Model<K, M>> LieOde<K, M> for OnePair<O> {
+    fn eval(&self, t: f64, y: &State<K, M>) -> Result<Tangent<K, M>, RhsError> {
+        self.0.eval(t, y)
+    }
+}
+
+impl<const K: usize, const M: usize, O: Model<K, M>> InWake<K, M> for OnePair<O> {
+    type Evaluation = Sample;
+
+    fn evaluate_at(&self, t: f64, y: &State<K, M>) -> Result<Sample, DynamicsError> {
+        sample(&self.0, t, y)
+    }
+
+    fn add_air(&self, s: &Sample, wind: &Vec3, force: &mut [Vec3], free_stream: &mut Vec3) {
+        let f = s.outputs.wing_force_body;
+        force[0] += f[0] + f[1];
+        *free_stream += s.configuration.r.tr_mul(&(wind - s.velocity.x_dot));
     }
 }
 

@@ -23,6 +23,7 @@ mod suite {
     mod tethered;
     mod variational;
     mod wake;
+    mod wake_models;
     mod wing_pairs;
     mod wing_pairs_physics;
 }

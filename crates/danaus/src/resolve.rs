@@ -254,33 +254,56 @@ impl Resolved {
 
     /// The multibody model of the insect with the scenario's dynamics options.
     ///
-    /// # Errors
-    /// Options or a morphology the dynamics reject; an insect with several wing pairs
-    /// ([`crate::resolve::require_one_pair`]: [`crate::pairs`] runs those).
-    ///
     /// [`Multibody::for_flight`]: the wing model's options are resolved against the wing
     /// ([`danaus_dynamics::pair_models`]), and with `[dynamics.aero.body] enabled` the
     /// thorax and abdomen carry their own loads ([`Multibody::with_body_aerodynamics`]), in
-    /// (57) and in every analysis built on this model. The induced flow of the `extended`
-    /// profile is carried by the linked (62)/(63) of [`crate::pairs`] only (its wake is a
-    /// state of the flight, [`danaus_dynamics::wake::Wake`]): with it on this is
-    /// [`Error::Scenario`] naming the key.
+    /// (57) and in every analysis built on this model.
+    ///
+    /// With `[dynamics.aero.induced] enabled` (the `extended` profile) the wing pair's
+    /// induced velocity is **held** at the start of the free flight's wake
+    /// ([`crate::pairs::start_wake`], [`danaus_dynamics::wake::Wake::start`]: the momentum
+    /// fixed point of the tethered wingbeat at the `[initial]` velocity and attitude,
+    /// fixed in `F_B`). What updates it: `simulate` of (57) advances it at every wingbeat
+    /// end as the linked runner does ([`danaus_dynamics::run::run_in_wake`]); the trim
+    /// replaces it by its own fixed point ([`Self::multibody_in_wake`],
+    /// [`crate::control::trim_scenario`]). The other analyses built on this model fly it
+    /// held.
+    ///
+    /// # Errors
+    /// Options or a morphology the dynamics reject; an insect with several wing pairs
+    /// ([`crate::resolve::require_one_pair`]: [`crate::pairs`] runs those); the start
+    /// wake's errors ([`crate::pairs::start_wake`]: a fixed point that does not converge
+    /// names `[dynamics.aero.induced]`).
     pub fn multibody(&self) -> Result<Multibody> {
         require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
+        let induced = match crate::pairs::start_wake(self)? {
+            Some(wake) => wake.induced().first().copied(),
+            None => None,
+        };
+        self.build_multibody(induced)
+    }
+
+    /// [`Self::multibody`] with the wing pair's induced velocity held at `induced` (`F_B`,
+    /// m/s) instead of the start wake's ([`Multibody::for_flight_in_wake`]): what the trim
+    /// with the wake flies at each of its outer iterations. With the induced flow off the
+    /// velocity is still held as given (zero is [`Self::multibody`] bit for bit).
+    ///
+    /// # Errors
+    /// As [`Self::multibody`] but the start wake's.
+    pub fn multibody_in_wake(&self, induced: danaus_lie::Vec3) -> Result<Multibody> {
+        require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
+        self.build_multibody(Some(induced))
+    }
+
+    /// The multibody model, its induced velocity held at `induced` when given.
+    fn build_multibody(&self, induced: Option<danaus_lie::Vec3>) -> Result<Multibody> {
         let dynamics = &self.scenario.dynamics;
-        if dynamics.aerodynamics && dynamics.aero.induced.enabled {
-            return Err(Error::Scenario {
-                origin: self.scenario.display_name().to_string(),
-                message: "[dynamics.aero.induced] enabled (the `extended` profile's) is \
-                          carried by `simulate` with models prescribed-wings (62) and \
-                          prescribed-thorax (63), and by `loads`; the full model (57) and the \
-                          analyses built on it (trim, floquet, fly, sweeps, the abdomen \
-                          study, identify) do not have the wake yet: set it to false to run \
-                          those with the rest of the profile"
-                    .to_string(),
-            });
-        }
-        let body = Multibody::for_flight(&self.insect, &self.kinematics, dynamics.clone())?;
+        let body = match induced {
+            Some(v) => {
+                Multibody::for_flight_in_wake(&self.insect, &self.kinematics, dynamics.clone(), v)?
+            }
+            None => Multibody::for_flight(&self.insect, &self.kinematics, dynamics.clone())?,
+        };
         Ok(match self.scenario.wing_mass_centre_offset_m {
             Some(delta) if delta != 0.0 => {
                 let moved =

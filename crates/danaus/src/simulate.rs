@@ -11,8 +11,9 @@
 
 use std::time::Instant;
 
+use danaus_dynamics::run::run_in_wake;
 use danaus_dynamics::simulate::Sample as DynSample;
-use danaus_dynamics::{Configuration, DerivedOutputs, ModelKind, Vec15, Velocity, run};
+use danaus_dynamics::{Configuration, DerivedOutputs, ModelKind, Vec15, Velocity};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::euler::pitch_about_e2;
 use danaus_lie::{Mat3, Vec3, WingAngles, WingSide, so3};
@@ -90,7 +91,14 @@ pub fn simulate_streaming(
         return crate::pairs::simulate_pairs_streaming(resolved, progress, on_sample);
     }
     let times = resolved.output_times();
-    let body = resolved.multibody()?;
+    // With the induced flow on (the full model (57) here: (62)/(63) fly the linked body),
+    // the wake starts at the tethered momentum solution and is advanced at every wingbeat
+    // end as the linked runner does (danaus_dynamics::run::run_in_wake).
+    let wake = crate::pairs::start_wake(resolved)?;
+    let body = match &wake {
+        Some(w) => resolved.multibody_in_wake(w.induced().first().copied().unwrap_or_default())?,
+        None => resolved.multibody()?,
+    };
     let mass = resolved.insect.mass_model();
     let k = &resolved.kinematics;
     let kind = resolved.scenario.model;
@@ -98,7 +106,7 @@ pub fn simulate_streaming(
     let t_end = *times.last().unwrap_or(&t0);
     let start = Instant::now();
     let mut failed = None;
-    let stats = run(&resolved.run(&body), &times, &mut |d| {
+    let stats = run_in_wake(&resolved.run(&body), wake.as_ref(), &times, &mut |d| {
         if failed.is_some() {
             return;
         }

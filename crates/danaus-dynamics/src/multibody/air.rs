@@ -62,6 +62,31 @@ impl Multibody {
         Ok(body.with_body_aerodynamics(bodies))
     }
 
+    /// [`Self::for_flight`] with the induced flow on (`aero.induced.enabled`, the
+    /// `extended` profile), its wing pair's induced velocity held at `induced` (`F_B`,
+    /// m/s; [`Self::with_induced_flow`]): the wake is a state of the flight that this
+    /// model does not integrate, so the caller chooses what it holds (the start's momentum
+    /// solution, [`crate::wake::Wake::start`], or a trim's fixed point) and updates it
+    /// between wingbeats when it flies one ([`crate::run::run`] with a [`crate::wake::Wake`]).
+    /// With `aero.induced.enabled` false or aerodynamics off this is [`Self::for_flight`]
+    /// with `induced` held (zero reproduces it bit for bit). Models (57), (62), (63).
+    ///
+    /// # Errors
+    /// As [`Self::for_flight`]; [`DynamicsError::InvalidOption`] naming `induced_flow` for
+    /// a non-finite velocity.
+    pub fn for_flight_in_wake(
+        insect: &Insect,
+        kinematics: &FlightKinematics,
+        options: DynamicsOptions,
+        induced: Vec3,
+    ) -> Result<Self, DynamicsError> {
+        let mut without = options.clone();
+        without.aero.induced.enabled = false;
+        let mut body = Self::for_flight(insect, kinematics, without)?;
+        body.options.aero.induced.enabled = options.aero.induced.enabled;
+        body.with_induced_flow(induced)
+    }
+
     /// The model with the thorax's and abdomen's own aerodynamic loads (module
     /// documentation); no effect with aerodynamics off.
     pub fn with_body_aerodynamics(mut self, bodies: InsectBodies) -> Self {

@@ -4,8 +4,10 @@
 //! ([`Wake`]) when there is one: the multi-pair counterpart of [`super::run()`].
 //!
 //! With a wake that updates ([`Wake::updates`]) the flight is integrated wingbeat by
-//! wingbeat: each wingbeat flies in the wake of its start, gathers every pair's mean force
-//! and the mean free stream (`F_B`) at [`WAKE_AVERAGING_INSTANTS`] instants and ends with
+//! wingbeat ([`super::wingbeats`], the same flight as the one-pair
+//! [`super::run_in_wake`]): each wingbeat flies in the wake of its start, gathers every
+//! pair's mean force and the mean free stream (`F_B`) at
+//! [`crate::wake::WAKE_AVERAGING_INSTANTS`] instants and ends with
 //! [`Wake::end_wingbeat`] (Pitt-Peters over the wingbeat). A frozen wake, or none, is one
 //! integration.
 
@@ -14,12 +16,15 @@ use danaus_lie::Vec3;
 
 use crate::error::DynamicsError;
 use crate::initial::{InitialCondition, StartState};
-use crate::integrate::{IntegratorOptions, LieOde, State, Stats, integrate_observed};
+use crate::integrate::{
+    IntegratorOptions, LieOde, RhsError, State, Stats, Tangent, integrate_observed,
+};
 use crate::kind::ModelKind;
 use crate::prescribed_links::{
     LinkedBody, LinkedEvaluation, LinkedOutputs, LinkedThoraxModel, LinkedWingsModel,
 };
-use crate::wake::{WAKE_AVERAGING_INSTANTS, Wake};
+use crate::run::wingbeats::{InWake, Wingbeats, fly_wingbeats};
+use crate::wake::Wake;
 
 /// What one linked run integrates: the model kind ((62) or (63)), the linked body without
 /// its induced flow (the wake sets it), the first pair's kinematics (the thorax law of
@@ -174,16 +179,43 @@ fn evaluated<const K: usize, const M: usize, O: LinkedRhs<K, M>>(
     }
 }
 
-/// What is emitted or gathered at an instant of a wingbeat segment.
-#[derive(Clone, Copy, PartialEq)]
-enum Gathered {
-    Output,
-    Average,
-    End,
+/// A linked right-hand side with the body it was built on: what the wingbeat flight
+/// ([`fly_wingbeats`]) flies and gathers the pairs' forces from.
+struct Linked<R> {
+    body: LinkedBody,
+    model: R,
+}
+
+impl<const K: usize, const M: usize, R: LinkedRhs<K, M>> LieOde<K, M> for Linked<R> {
+    fn eval(&self, t: f64, y: &State<K, M>) -> Result<Tangent<K, M>, RhsError> {
+        self.model.eval(t, y)
+    }
+}
+
+impl<const K: usize, const M: usize, R: LinkedRhs<K, M>> InWake<K, M> for Linked<R> {
+    type Evaluation = LinkedEvaluation;
+
+    fn evaluate_at(&self, t: f64, y: &State<K, M>) -> Result<LinkedEvaluation, DynamicsError> {
+        self.model.evaluate_at(t, y)
+    }
+
+    fn add_air(
+        &self,
+        e: &LinkedEvaluation,
+        wind: &Vec3,
+        force: &mut [Vec3],
+        free_stream: &mut Vec3,
+    ) {
+        let o = self.body.outputs(e);
+        for (p, f) in force.iter_mut().enumerate() {
+            *f += o.link_force_body[2 * p] + o.link_force_body[2 * p + 1];
+        }
+        *free_stream += e.thorax.r.tr_mul(&(wind - e.thorax.x_dot));
+    }
 }
 
 /// A free flight of the linked body, in one integration, or wingbeat by wingbeat when the
-/// wake follows the flight ([`Wake::updates`]).
+/// wake follows the flight ([`Wake::updates`], [`fly_wingbeats`]).
 struct Flight<'a> {
     body: &'a LinkedBody,
     wake: Option<Wake>,
@@ -222,68 +254,26 @@ impl Flight<'_> {
             )?;
             return Ok(stats);
         };
-        let t_end = *self.times.last().unwrap_or(&self.t0);
-        let pairs = wake.own().len();
-        let mut stats = Stats::default();
-        let (mut t_k, mut y, mut next) = (self.t0, *y0, 0);
-        while next < self.times.len() {
-            let body = self.body.clone().with_induced_flow(wake.induced())?;
-            let model = model_of(body.clone());
-            let t_next = (t_k + self.period).min(t_end);
-            let whole = t_k + self.period <= t_end;
-            let mut instants: Vec<(f64, Gathered)> = Vec::new();
-            while next < self.times.len() && self.times[next] <= t_next {
-                instants.push((self.times[next], Gathered::Output));
-                next += 1;
-            }
-            if whole {
-                let n = WAKE_AVERAGING_INSTANTS;
-                instants.extend(
-                    (1..=n).map(|j| (t_k + self.period * j as f64 / n as f64, Gathered::Average)),
-                );
-            }
-            instants.push((t_next, Gathered::End));
-            instants.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let at: Vec<f64> = instants.iter().map(|i| i.0).collect();
-            let (mut force, mut free_stream) = (vec![Vec3::zeros(); pairs], Vec3::zeros());
-            let mut y_end = y;
-            let mut i = 0;
-            let mut observe = |t: f64, state: &State<K, M>| {
-                let what = instants[i].1;
-                i += 1;
-                if what == Gathered::End {
-                    y_end = *state;
-                    return;
-                }
-                let Some(e) = evaluated(&model, t, state, failed) else {
-                    return;
-                };
-                match what {
-                    Gathered::Output => emit(&body, e),
-                    _ => {
-                        let o = body.outputs(&e);
-                        for (p, f) in force.iter_mut().enumerate() {
-                            *f += o.link_force_body[2 * p] + o.link_force_body[2 * p + 1];
-                        }
-                        free_stream += e.thorax.r.tr_mul(&(self.wind - e.thorax.x_dot));
-                    }
-                }
-            };
-            let s = integrate_observed(&model, t_k, &y, &at, self.options, &mut observe)?;
-            stats.accepted_steps += s.accepted_steps;
-            stats.rejected_steps += s.rejected_steps;
-            stats.rhs_evaluations += s.rhs_evaluations;
-            if failed.is_some() {
-                break;
-            }
-            if whole {
-                let n = WAKE_AVERAGING_INSTANTS as f64;
-                let mean: Vec<Vec3> = force.iter().map(|f| f / n).collect();
-                wake.end_wingbeat(&mean, &(free_stream / n));
-            }
-            t_k = t_next;
-            y = y_end;
-        }
-        Ok(stats)
+        let flight = Wingbeats {
+            period: self.period,
+            t0: self.t0,
+            times: self.times,
+            options: self.options,
+            wind: self.wind,
+        };
+        fly_wingbeats(
+            &flight,
+            &mut wake,
+            y0,
+            &|induced| {
+                let body = self.body.clone().with_induced_flow(induced)?;
+                Ok(Linked {
+                    model: model_of(body.clone()),
+                    body,
+                })
+            },
+            &mut |l: &Linked<O>, e| emit(&l.body, e),
+            failed,
+        )
     }
 }

@@ -1,7 +1,6 @@
 //! Free flight with the `extended` aerodynamics (issue 20): the bodies' loads and the
-//! frozen induced flow ride on the linked (62)/(63); the coefficients alone fly the same
-//! on both implementations of (62)/(63); the analyses on the one-pair multibody refuse
-//! the terms they do not carry, naming the keys.
+//! wake ride on the linked (62)/(63) and on the one-pair (57); the coefficients alone fly
+//! the same on both implementations of (62)/(63).
 
 use danaus::lie::Vec3;
 use danaus::loads::{LoadsOptions, tethered_loads};
@@ -88,24 +87,33 @@ fn the_coefficients_alone_fly_the_same_on_both_implementations() {
     }
 }
 
-/// The one-pair multibody model (57) and the analyses on it carry the bodies' own loads
-/// (the same loads as the linked body's: `danaus-dynamics`' cross-check) and refuse the
-/// wake, whose state they do not integrate, in one line naming its key.
+/// The one-pair multibody model (57) carries the bodies' own loads and the wake: it
+/// starts at the tethered momentum solution ([`danaus::pairs::frozen_inflow`], what the
+/// analyses on the model hold) and is advanced at every wingbeat end as on the linked
+/// body, so (57) flies the thorax path of the linked (62) to the integrators' tolerance,
+/// across a wake update.
 #[test]
-fn the_multibody_analyses_carry_the_bodies_and_refuse_the_wake() {
-    let s = extended(ModelKind::Full, 0.25);
-    let e = danaus::simulate::simulate(&s).unwrap_err().to_string();
-    assert!(
-        e.contains("[dynamics.aero.induced] enabled") && !e.contains("aero.body"),
-        "{e}"
-    );
-    assert!(!e.contains('\n'), "one line: {e}");
-    let mut no_wake = extended(ModelKind::Full, 0.25);
-    no_wake.dynamics.aero.induced.enabled = false;
-    let body = no_wake.resolve().unwrap().multibody().unwrap();
+fn the_full_model_flies_the_wake_as_the_linked_body() {
+    let full = extended(ModelKind::Full, 1.5);
+    let resolved = full.resolve().unwrap();
+    let body = resolved.multibody().unwrap();
     assert!(body.has_body_aerodynamics());
-    let flight = danaus::simulate::simulate(&no_wake).unwrap();
-    assert!(flight.samples.len() > 1);
+    let start = danaus::pairs::frozen_inflow(&resolved).unwrap()[0];
+    assert_eq!(body.induced_flow(), Some(start));
+    let a = danaus::simulate::simulate(&full).unwrap();
+    let b = danaus::simulate::simulate(&extended(ModelKind::PrescribedWings, 1.5)).unwrap();
+    assert_eq!(a.samples.len(), b.samples.len());
+    let gap = a
+        .samples
+        .iter()
+        .zip(&b.samples)
+        .map(|(x, y)| (x.position - y.position).norm() + (x.velocity - y.velocity).norm())
+        .fold(0.0f64, f64::max);
+    eprintln!("(57) vs linked (62) in the wake, 1.5 wingbeats: {gap:.2e}");
+    // (57) integrates the wings' attitudes too (30 coordinates against 12) and takes other
+    // steps: measured 3.2e-7 at the scenario's rtol 1e-8 on the unit scales of position
+    // and velocity.
+    assert!(gap < 100.0 * full.integrator.rtol, "{gap:e}");
 }
 
 /// Splitting the flight into wingbeats changes nothing but the wake: over the first
