@@ -16,4 +16,5 @@ mod suite {
     mod study;
     mod trim;
     mod update;
+    mod wake_trim;
 }

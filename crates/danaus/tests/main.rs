@@ -24,5 +24,6 @@ mod suite {
     mod power_trim;
     mod robustness;
     mod trim_integrator;
+    mod wake_trim;
     mod wing_pairs_sim;
 }

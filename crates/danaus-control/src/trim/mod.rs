@@ -27,6 +27,7 @@
 mod change;
 mod models;
 mod power;
+pub mod wake;
 
 use std::time::Instant;
 

@@ -4,12 +4,16 @@
 //! `trim.json`, the trimmed kinematics and a scenario that flies the trim open loop.
 
 pub use danaus_control::Cost;
+use danaus_control::trim::wake::{
+    WakeReport, WakeSpec, trim_full_in_wake, trim_prescribed_thorax_in_wake,
+    trim_prescribed_wings_in_wake,
+};
 use danaus_control::{
     AnyTrim, Bounds, FullPlant, JointMeans, Parameter, Params, PrescribedThorax, PrescribedWings,
     TrimReport, TrimSpec, apply, trim_full, trim_prescribed_thorax, trim_prescribed_wings,
 };
 use danaus_dynamics::integrate::IntegratorOptions;
-use danaus_dynamics::{InitialCondition, ModelKind};
+use danaus_dynamics::{InitialCondition, ModelKind, Multibody};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::Vec3;
 
@@ -186,6 +190,11 @@ pub struct TrimmedReport {
     /// (57) only: the joint torques and powers of eq. (61) over the trimmed wingbeat.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub joints: Option<JointMeans>,
+    /// With `[dynamics.aero.induced] enabled`: the wake's fixed point the trim flies in
+    /// (its induced velocity in `F_B`, `|G(v) - v|`, the outer iterations;
+    /// [`danaus_control::trim::wake`]); absent with the induced flow off.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wake: Option<WakeReport>,
 }
 
 /// The tolerances of a trim's integrator (`trim.json`'s `integrator`).
@@ -255,6 +264,16 @@ impl Trimmed {
     /// The trimmed parameters `p*`.
     pub fn params(&self) -> &Params {
         self.state.params()
+    }
+
+    /// The wing pair's induced velocity the trim flies in (`F_B`, m/s): the wake's fixed
+    /// point with `[dynamics.aero.induced] enabled` ([`TrimmedReport::wake`]), `None`
+    /// without the induced flow. A plant about the trim holds it
+    /// ([`Resolved::multibody_in_wake`]).
+    pub fn induced_flow(&self) -> Option<Vec3> {
+        self.report
+            .wake
+            .map(|w| Vec3::from(w.induced_velocity_body_mps))
     }
 
     /// The scenario that flies the trim open loop for one wingbeat from the trimmed start
@@ -342,9 +361,15 @@ fn thorax_initial(start: &danaus_dynamics::integrate::State<1, 9>) -> InitialCon
 /// # Ok::<(), danaus::Error>(())
 /// ```
 ///
+/// With `[dynamics.aero.induced] enabled` (the `extended` profile) the trim carries the
+/// wake: an outer fixed point of the wing pair's induced velocity, held in `F_B` during
+/// each trim and set to the momentum solution of the trimmed wingbeat's mean pair force
+/// until the two agree ([`danaus_control::trim::wake`]); `trim.json`'s `wake` reports it.
+///
 /// # Errors
 /// As [`TrimRequest::spec`]; a body that cannot be built; danaus-control's errors (no
-/// convergence names the iterations and the last residual).
+/// convergence names the iterations and the last residual; a wake fixed point that does
+/// not converge names `[dynamics.aero.induced] max_iterations`).
 pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimmed> {
     let model = request.model_for(resolved);
     let mut spec = request.spec(model)?;
@@ -357,34 +382,11 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
         time: 0.0,
         ..resolved.scenario.initial.clone()
     };
-    let state = match model {
-        ModelKind::PrescribedThorax => {
-            let plant = PrescribedThorax::new(&body, k);
-            let y0 = initial.prescribed_thorax_state();
-            AnyTrim::Position(Box::new(trim_prescribed_thorax(
-                &plant,
-                &y0,
-                &Params::zeros(),
-                &spec,
-            )?))
-        }
-        ModelKind::Full => {
-            // (62) first, then (57) from its lift, the joints on the kinematics at the
-            // trimmed p (danaus_control::trim_full).
-            let plant = FullPlant::new(&body, k);
-            let y0 = initial.prescribed_wings_state(k)?;
-            AnyTrim::Full(Box::new(trim_full(&plant, &y0, &Params::zeros(), &spec)?))
-        }
-        _ => {
-            let plant = PrescribedWings::new(&body, k);
-            let y0 = initial.prescribed_wings_state(k)?;
-            AnyTrim::Thorax(Box::new(trim_prescribed_wings(
-                &plant,
-                &y0,
-                &Params::zeros(),
-                &spec,
-            )?))
-        }
+    let d = resolved.dynamics();
+    let (state, body, wake) = if d.aerodynamics && d.aero.induced.enabled {
+        trim_in_wake(resolved, &body, model, &initial, &spec)?
+    } else {
+        (plain_trim(&body, k, model, &initial, &spec)?, body, None)
     };
     let report = state.report()?;
     let joints = match &state {
@@ -407,8 +409,84 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
             aero_profile: resolved.scenario.dynamics.aero.profile.name().to_string(),
             integrator: used,
             joints,
+            wake,
         },
     })
+}
+
+/// The trim of `model` on `body` (no wake loop) from `initial` and `p = 0`.
+fn plain_trim(
+    body: &Multibody,
+    k: &FlightKinematics,
+    model: ModelKind,
+    initial: &InitialCondition,
+    spec: &TrimSpec,
+) -> Result<AnyTrim> {
+    let p0 = Params::zeros();
+    Ok(match model {
+        ModelKind::PrescribedThorax => {
+            let plant = PrescribedThorax::new(body, k);
+            let y0 = initial.prescribed_thorax_state();
+            AnyTrim::Position(Box::new(trim_prescribed_thorax(&plant, &y0, &p0, spec)?))
+        }
+        ModelKind::Full => {
+            // (62) first, then (57) from its lift, the joints on the kinematics at the
+            // trimmed p (danaus_control::trim_full).
+            let plant = FullPlant::new(body, k);
+            let y0 = initial.prescribed_wings_state(k)?;
+            AnyTrim::Full(Box::new(trim_full(&plant, &y0, &p0, spec)?))
+        }
+        _ => {
+            let plant = PrescribedWings::new(body, k);
+            let y0 = initial.prescribed_wings_state(k)?;
+            AnyTrim::Thorax(Box::new(trim_prescribed_wings(&plant, &y0, &p0, spec)?))
+        }
+    })
+}
+
+/// The trim of `model` with the wake at its fixed point (`docs/control.md`, "Trim with
+/// the wake"; [`danaus_control::trim::wake`]): from the start wake `body` holds
+/// ([`Resolved::multibody`]), the outer iterations and tolerance of
+/// `[dynamics.aero.induced]` ([`WakeSpec::new`]). Returns the trim, the body at the fixed
+/// point and the wake's report.
+fn trim_in_wake(
+    resolved: &Resolved,
+    body: &Multibody,
+    model: ModelKind,
+    initial: &InitialCondition,
+    spec: &TrimSpec,
+) -> Result<(AnyTrim, Multibody, Option<WakeReport>)> {
+    let k = &resolved.kinematics;
+    let insect = &resolved.insect;
+    let wake = WakeSpec::new(
+        &resolved.dynamics().aero.induced,
+        insect.wing().span(),
+        insect.air_density,
+    );
+    let v0 = body.induced_flow().unwrap_or_default();
+    let p0 = Params::zeros();
+    let (state, v, report) = match model {
+        ModelKind::PrescribedThorax => {
+            let y0 = initial.prescribed_thorax_state();
+            let w = trim_prescribed_thorax_in_wake(body, k, &y0, &p0, spec, &wake, v0)?;
+            let r = w.report();
+            (AnyTrim::Position(Box::new(w.trim)), w.induced, r)
+        }
+        ModelKind::Full => {
+            let y0 = initial.prescribed_wings_state(k)?;
+            let w = trim_full_in_wake(body, k, &y0, &p0, spec, &wake, v0)?;
+            let r = w.report();
+            (AnyTrim::Full(Box::new(w.trim)), w.induced, r)
+        }
+        _ => {
+            let y0 = initial.prescribed_wings_state(k)?;
+            let w = trim_prescribed_wings_in_wake(body, k, &y0, &p0, spec, &wake, v0)?;
+            let r = w.report();
+            (AnyTrim::Thorax(Box::new(w.trim)), w.induced, r)
+        }
+    };
+    let at = resolved.multibody_in_wake(v)?;
+    Ok((state, at, Some(report)))
 }
 
 /// `hover` or `forward` as a [`Target`] (`danaus trim --target`, the Python `target=`).
