@@ -361,7 +361,8 @@ fn held<T>(
 /// [`trim_prescribed_thorax`] of (63) with the wake at its fixed point from `v0`
 /// ([`trim_in_wake`]): each outer iteration trims `body` holding `v` (warm-started from
 /// the previous trim; for a free set with more unknowns than conditions the
-/// minimum-change trim is the one nearest the previous iteration's).
+/// minimum-change trim is the one nearest the previous iteration's). The result's
+/// `iterations` and `wall_time_s` are the sums over the outer iterations' trims.
 ///
 /// # Errors
 /// As [`trim_in_wake`] and [`trim_prescribed_thorax`].
@@ -374,7 +375,8 @@ pub fn trim_prescribed_thorax_in_wake(
     wake: &WakeSpec,
     v0: Vec3,
 ) -> Result<WakeTrim<Trim<0, 6>>> {
-    trim_in_wake(v0, wake, &mut |v, previous: Option<&Trim<0, 6>>| {
+    let mut total = (0, 0.0);
+    let mut w = trim_in_wake(v0, wake, &mut |v, previous: Option<&Trim<0, 6>>| {
         let (y, p) = previous.map_or((*y_guess, *p_guess), |t| (t.start, t.params));
         held(body, v, &|b| {
             let plant = PrescribedThorax::new(b, kinematics);
@@ -382,7 +384,13 @@ pub fn trim_prescribed_thorax_in_wake(
             let inflow = wingbeat_inflow(&plant, &t.start, &t.params, &spec.integrator, wake)?;
             Ok((t, inflow))
         })
-    })
+        .inspect(|(t, _)| {
+            total.0 += t.iterations;
+            total.1 += t.wall_time_s;
+        })
+    })?;
+    (w.trim.iterations, w.trim.wall_time_s) = total;
+    Ok(w)
 }
 
 /// [`trim_prescribed_wings`] of (62) with the wake at its fixed point from `v0`, as
@@ -399,7 +407,8 @@ pub fn trim_prescribed_wings_in_wake(
     wake: &WakeSpec,
     v0: Vec3,
 ) -> Result<WakeTrim<Trim<1, 9>>> {
-    trim_in_wake(v0, wake, &mut |v, previous: Option<&Trim<1, 9>>| {
+    let mut total = (0, 0.0);
+    let mut w = trim_in_wake(v0, wake, &mut |v, previous: Option<&Trim<1, 9>>| {
         let (y, p) = previous.map_or((*y_guess, *p_guess), |t| (t.start, t.params));
         held(body, v, &|b| {
             let plant = PrescribedWings::new(b, kinematics);
@@ -407,7 +416,13 @@ pub fn trim_prescribed_wings_in_wake(
             let inflow = wingbeat_inflow(&plant, &t.start, &t.params, &spec.integrator, wake)?;
             Ok((t, inflow))
         })
-    })
+        .inspect(|(t, _)| {
+            total.0 += t.iterations;
+            total.1 += t.wall_time_s;
+        })
+    })?;
+    (w.trim.iterations, w.trim.wall_time_s) = total;
+    Ok(w)
 }
 
 /// [`trim_full`] of (57) with the wake at its fixed point from `v0`, as
@@ -425,7 +440,8 @@ pub fn trim_full_in_wake(
     wake: &WakeSpec,
     v0: Vec3,
 ) -> Result<WakeTrim<Trim<4, 18>>> {
-    trim_in_wake(v0, wake, &mut |v, previous: Option<&Trim<4, 18>>| {
+    let mut total = (0, 0.0);
+    let mut w = trim_in_wake(v0, wake, &mut |v, previous: Option<&Trim<4, 18>>| {
         let (y, p) = previous.map_or((*y_guess, *p_guess), |t| {
             (FullPlant::thorax(&t.start), t.params)
         });
@@ -435,5 +451,11 @@ pub fn trim_full_in_wake(
             let inflow = wingbeat_inflow(&plant, &t.start, &t.params, &spec.integrator, wake)?;
             Ok((t, inflow))
         })
-    })
+        .inspect(|(t, _)| {
+            total.0 += t.iterations;
+            total.1 += t.wall_time_s;
+        })
+    })?;
+    (w.trim.iterations, w.trim.wall_time_s) = total;
+    Ok(w)
 }

@@ -53,7 +53,8 @@ pub(super) fn run_trim(ui: &Ui, resolved: &Resolved, args: &TrimArgs) -> Result<
     if let Some(w) = &r.wake {
         let v = w.induced_velocity_body_mps;
         ui.say(&format!(
-            "wake: induced velocity [{:.6}, {:.6}, {:.6}] m/s (F_B) at its fixed point after              {} outer iterations, |G(v) - v| = {:.2e} m/s (relative tolerance {:.0e})",
+            "wake: induced velocity [{:.6}, {:.6}, {:.6}] m/s (F_B) at its fixed point after {} \
+             outer iterations, |G(v) - v| = {:.2e} m/s (relative tolerance {:.0e})",
             v[0], v[1], v[2], w.iterations, w.residual_mps, w.tolerance
         ));
     }
