@@ -147,6 +147,23 @@ fn bad_names_and_windows_are_one_line_errors() {
     );
     assert_eq!(e.trim_end().lines().count(), 1, "{e}");
     assert!(!dir.path().join("b/identify.json").exists());
+    // A scenario in its own wake (the extended profile): refused naming the key.
+    let scenario = dir.path().join("extended.toml");
+    std::fs::write(
+        &scenario,
+        "name = \"extended\"\nmodel = \"prescribed-thorax\"\n[dynamics.aero]\nprofile = \"extended\"\n",
+    )
+    .unwrap();
+    let o = identify(
+        &synthetic_trial(),
+        &dir.path().join("c"),
+        &["--scenario", scenario.to_str().unwrap()],
+    );
+    assert_ne!(o.status.code(), Some(0));
+    let e = stderr(&o);
+    assert!(e.contains("[dynamics.aero.induced] enabled"), "{e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    assert!(!dir.path().join("c/identify.json").exists());
 }
 
 /// `--fit both` with the kinematic offsets free on the synthetic trial: converged, the
