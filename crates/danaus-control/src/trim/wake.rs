@@ -345,17 +345,33 @@ pub fn trim_in_wake<T>(
     })
 }
 
-/// `trim` run on a clone of `body` holding the induced velocity `v` (`F_B`).
-fn held<T>(
+/// One outer iteration's trim on the body holding the iterate's induced velocity, from the
+/// previous iteration's trim (`None` at the first).
+type HeldTrim<'a, const K: usize, const M: usize> =
+    dyn Fn(&Multibody, Option<&Trim<K, M>>) -> Result<(Trim<K, M>, WingbeatInflow)> + 'a;
+
+/// [`trim_in_wake`] with each outer iteration's trim `trim_at(b, previous)` run on a clone
+/// `b` of `body` holding the iterate's induced velocity (`F_B`); the result's `iterations`
+/// and `wall_time_s` are the sums over the outer iterations' trims.
+fn in_wake<const K: usize, const M: usize>(
     body: &Multibody,
-    v: &Vec3,
-    trim: &dyn Fn(&Multibody) -> Result<(T, WingbeatInflow)>,
-) -> Result<(T, WingbeatInflow)> {
-    let b = body
-        .clone()
-        .with_induced_flow(*v)
-        .map_err(|e| ControlError::dynamics("the held induced flow", e))?;
-    trim(&b)
+    wake: &WakeSpec,
+    v0: Vec3,
+    trim_at: &HeldTrim<'_, K, M>,
+) -> Result<WakeTrim<Trim<K, M>>> {
+    let mut total = (0, 0.0);
+    let mut w = trim_in_wake(v0, wake, &mut |v, previous: Option<&Trim<K, M>>| {
+        let b = body
+            .clone()
+            .with_induced_flow(*v)
+            .map_err(|e| ControlError::dynamics("the held induced flow", e))?;
+        let (t, inflow) = trim_at(&b, previous)?;
+        total.0 += t.iterations;
+        total.1 += t.wall_time_s;
+        Ok((t, inflow))
+    })?;
+    (w.trim.iterations, w.trim.wall_time_s) = total;
+    Ok(w)
 }
 
 /// [`trim_prescribed_thorax`] of (63) with the wake at its fixed point from `v0`
@@ -375,22 +391,13 @@ pub fn trim_prescribed_thorax_in_wake(
     wake: &WakeSpec,
     v0: Vec3,
 ) -> Result<WakeTrim<Trim<0, 6>>> {
-    let mut total = (0, 0.0);
-    let mut w = trim_in_wake(v0, wake, &mut |v, previous: Option<&Trim<0, 6>>| {
+    in_wake(body, wake, v0, &|b, previous| {
         let (y, p) = previous.map_or((*y_guess, *p_guess), |t| (t.start, t.params));
-        held(body, v, &|b| {
-            let plant = PrescribedThorax::new(b, kinematics);
-            let t = trim_prescribed_thorax(&plant, &y, &p, spec)?;
-            let inflow = wingbeat_inflow(&plant, &t.start, &t.params, &spec.integrator, wake)?;
-            Ok((t, inflow))
-        })
-        .inspect(|(t, _)| {
-            total.0 += t.iterations;
-            total.1 += t.wall_time_s;
-        })
-    })?;
-    (w.trim.iterations, w.trim.wall_time_s) = total;
-    Ok(w)
+        let plant = PrescribedThorax::new(b, kinematics);
+        let t = trim_prescribed_thorax(&plant, &y, &p, spec)?;
+        let inflow = wingbeat_inflow(&plant, &t.start, &t.params, &spec.integrator, wake)?;
+        Ok((t, inflow))
+    })
 }
 
 /// [`trim_prescribed_wings`] of (62) with the wake at its fixed point from `v0`, as
@@ -407,22 +414,13 @@ pub fn trim_prescribed_wings_in_wake(
     wake: &WakeSpec,
     v0: Vec3,
 ) -> Result<WakeTrim<Trim<1, 9>>> {
-    let mut total = (0, 0.0);
-    let mut w = trim_in_wake(v0, wake, &mut |v, previous: Option<&Trim<1, 9>>| {
+    in_wake(body, wake, v0, &|b, previous| {
         let (y, p) = previous.map_or((*y_guess, *p_guess), |t| (t.start, t.params));
-        held(body, v, &|b| {
-            let plant = PrescribedWings::new(b, kinematics);
-            let t = trim_prescribed_wings(&plant, &y, &p, spec)?;
-            let inflow = wingbeat_inflow(&plant, &t.start, &t.params, &spec.integrator, wake)?;
-            Ok((t, inflow))
-        })
-        .inspect(|(t, _)| {
-            total.0 += t.iterations;
-            total.1 += t.wall_time_s;
-        })
-    })?;
-    (w.trim.iterations, w.trim.wall_time_s) = total;
-    Ok(w)
+        let plant = PrescribedWings::new(b, kinematics);
+        let t = trim_prescribed_wings(&plant, &y, &p, spec)?;
+        let inflow = wingbeat_inflow(&plant, &t.start, &t.params, &spec.integrator, wake)?;
+        Ok((t, inflow))
+    })
 }
 
 /// [`trim_full`] of (57) with the wake at its fixed point from `v0`, as
@@ -440,22 +438,13 @@ pub fn trim_full_in_wake(
     wake: &WakeSpec,
     v0: Vec3,
 ) -> Result<WakeTrim<Trim<4, 18>>> {
-    let mut total = (0, 0.0);
-    let mut w = trim_in_wake(v0, wake, &mut |v, previous: Option<&Trim<4, 18>>| {
+    in_wake(body, wake, v0, &|b, previous| {
         let (y, p) = previous.map_or((*y_guess, *p_guess), |t| {
             (FullPlant::thorax(&t.start), t.params)
         });
-        held(body, v, &|b| {
-            let plant = FullPlant::new(b, kinematics);
-            let t = trim_full(&plant, &y, &p, spec)?;
-            let inflow = wingbeat_inflow(&plant, &t.start, &t.params, &spec.integrator, wake)?;
-            Ok((t, inflow))
-        })
-        .inspect(|(t, _)| {
-            total.0 += t.iterations;
-            total.1 += t.wall_time_s;
-        })
-    })?;
-    (w.trim.iterations, w.trim.wall_time_s) = total;
-    Ok(w)
+        let plant = FullPlant::new(b, kinematics);
+        let t = trim_full(&plant, &y, &p, spec)?;
+        let inflow = wingbeat_inflow(&plant, &t.start, &t.params, &spec.integrator, wake)?;
+        Ok((t, inflow))
+    })
 }
