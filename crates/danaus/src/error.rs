@@ -129,3 +129,22 @@ impl Error {
 
 /// The facade's result type.
 pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// A tethered run's error ([`danaus_dynamics::tethered::TetheredError`]) of the scenario
+    /// or body `origin`: the aerodynamics' and the dynamics' as theirs, an induced flow that
+    /// does not converge as [`Error::Scenario`] naming its key, the rest as
+    /// [`Error::Invalid`].
+    pub(crate) fn tethered(origin: &str, e: danaus_dynamics::tethered::TetheredError) -> Error {
+        use danaus_dynamics::tethered::TetheredError;
+        match e {
+            TetheredError::Aero(e) => Error::Aero(e),
+            TetheredError::Dynamics(e) => Error::Dynamics(e),
+            e @ TetheredError::InducedFlow { .. } => Error::Scenario {
+                origin: origin.to_string(),
+                message: e.to_string(),
+            },
+            e => Error::Invalid(e.to_string()),
+        }
+    }
+}

@@ -16,7 +16,7 @@
 //! last one (see [`danaus_dynamics::tethered`] for the frames, the power and the
 //! non-dimensional units).
 
-use danaus_dynamics::tethered::{self as engine, HeldInsect, Sampling, TetheredError};
+use danaus_dynamics::tethered::{self as engine, Sampling};
 use danaus_lie::Vec3;
 
 use crate::error::{Error, Result};
@@ -88,19 +88,9 @@ impl LoadsOptions {
         wingbeats: usize,
         nondimensional: bool,
     ) -> Result<Self> {
-        let n = scenario.output.samples_per_wingbeat;
-        if n < 2 {
-            return Err(Error::Scenario {
-                origin: scenario.display_name().to_string(),
-                message: format!(
-                    "[output] samples_per_wingbeat = {n}: tethered loads need at least 2 \
-                     instants per wingbeat"
-                ),
-            });
-        }
         let options = Self {
             wingbeats,
-            samples_per_wingbeat: n as usize,
+            samples_per_wingbeat: crate::resolve::tethered_samples(scenario)?,
             nondimensional,
         };
         options.validate()?;
@@ -128,21 +118,6 @@ impl Default for LoadsOptions {
     }
 }
 
-/// The facade's error of a tethered run of the scenario `origin`: a fixed point that does
-/// not converge is a scenario error (it names the scenario's `[dynamics.aero.induced]`
-/// keys), the aerodynamics' and the wing models' errors are theirs, the rest invalid input.
-pub(crate) fn error(origin: &str, e: TetheredError) -> Error {
-    match e {
-        TetheredError::Aero(e) => Error::Aero(e),
-        TetheredError::Dynamics(e) => Error::Dynamics(e),
-        e @ TetheredError::InducedFlow { .. } => Error::Scenario {
-            origin: origin.to_string(),
-            message: e.to_string(),
-        },
-        e => Error::Invalid(e.to_string()),
-    }
-}
-
 /// The two wings of one mirror pair on the prescribed kinematics
 /// ([`danaus_dynamics::tethered::wing_pair`]).
 ///
@@ -164,7 +139,7 @@ pub fn wing_pair<'a>(
         options,
         kinematics,
     )
-    .map_err(|e| error(prefix, e))
+    .map_err(|e| Error::tethered(prefix, e))
 }
 
 /// The tethered loads of a resolved scenario (see the [module documentation](self)).
@@ -194,35 +169,9 @@ pub fn tethered_loads(resolved: &Resolved, options: &LoadsOptions) -> Result<Tet
         )));
     }
     let pair_kinematics = resolved.pair_kinematics()?;
-    let held = held_insect(resolved, &pair_kinematics)?;
+    let held = resolved.held_insect(&pair_kinematics)?;
     engine::tethered_loads(&held, &options.sampling())
-        .map_err(|e| error(scenario.display_name(), e))
-}
-
-/// The insect of `resolved` held at its scenario's start: the `[initial]` velocity, the
-/// thorax attitude at `t0` (`thorax_pitch_deg`, else the thorax law), the `[dynamics]`
-/// wind and aerodynamic options, each pair on `pair_kinematics`
-/// ([`Resolved::pair_kinematics`]). The one construction of the tethered loads and the
-/// start of a free flight's wake ([`crate::pairs::start_wake`]).
-///
-/// # Errors
-/// The thorax kinematics' errors at `t0`.
-pub(crate) fn held_insect<'a>(
-    resolved: &'a Resolved,
-    pair_kinematics: &'a [danaus_kinematics::FlightKinematics],
-) -> Result<HeldInsect<'a>> {
-    let scenario = &resolved.scenario;
-    let (attitude, _) = scenario.initial.thorax_start(&resolved.kinematics)?;
-    Ok(HeldInsect {
-        name: scenario.display_name(),
-        insect: &resolved.insect,
-        pair_kinematics,
-        aero: &scenario.dynamics.aero,
-        attitude,
-        velocity: Vec3::from(scenario.initial.velocity),
-        wind: Vec3::from(scenario.dynamics.wind),
-        t0: scenario.initial.time,
-    })
+        .map_err(|e| Error::tethered(scenario.display_name(), e))
 }
 
 /// The tethered loads of any set of wings on a held body
@@ -251,5 +200,5 @@ pub fn tethered_loads_in_air(
     air: Option<&[Vec3]>,
 ) -> Result<TetheredRun> {
     engine::tethered_loads_in_air(wings, body, &options.sampling(), air)
-        .map_err(|e| error(&body.name, e))
+        .map_err(|e| Error::tethered(&body.name, e))
 }

@@ -24,7 +24,6 @@
 use std::time::Instant;
 
 use danaus_dynamics::run::{LinkedRun, LinkedSample, run_linked};
-use danaus_dynamics::wake::Wake;
 use danaus_dynamics::{LinkedBody, LinkedOutputs, ModelKind};
 use danaus_kinematics::FlightKinematics;
 use danaus_lie::{Mat3, Vec3, WingSide};
@@ -45,7 +44,7 @@ pub use crate::resolve::{full_model_error, require_one_pair};
 /// induced flow that does not converge.
 pub fn linked_body(resolved: &Resolved) -> Result<LinkedBody> {
     let body = body_without_wake(resolved)?;
-    match start_wake(resolved)? {
+    match resolved.start_wake()? {
         Some(wake) => Ok(body.with_induced_flow(wake.induced())?),
         None => Ok(body),
     }
@@ -61,50 +60,22 @@ fn body_without_wake(resolved: &Resolved) -> Result<LinkedBody> {
     )?)
 }
 
-/// The wake a free flight starts in when the scenario's aerodynamics have the induced
-/// flow on, `None` otherwise: [`Wake::start`] of the insect held at the scenario's
-/// `[initial]` velocity and attitude in its wind, one tethered wingbeat at `[output]
-/// samples_per_wingbeat` instants (as [`crate::loads::tethered_loads`] samples it).
-///
-/// # Errors
-/// As [`crate::loads::tethered_loads`]: [`Error::Scenario`](crate::Error::Scenario) naming `[output]
-/// samples_per_wingbeat` below 2 or `[dynamics.aero.induced]` for a fixed point that does
-/// not converge, the errors of the aerodynamics and of the thorax kinematics at `t0`.
-pub fn start_wake(resolved: &Resolved) -> Result<Option<Wake>> {
-    let d = &resolved.scenario.dynamics;
-    if !(d.aerodynamics && d.aero.induced.enabled) {
-        return Ok(None);
-    }
-    Ok(Some(wake_of(resolved)?))
-}
-
-/// The wake of the tethered start of `resolved` (as [`start_wake`], whatever the
-/// scenario's induced flow key).
-fn wake_of(resolved: &Resolved) -> Result<Wake> {
-    let scenario = &resolved.scenario;
-    let options = crate::loads::LoadsOptions::for_scenario(scenario, 1, false)?;
-    if !scenario.dynamics.aerodynamics {
-        // Its error: a held body without air has no loads, so no wake.
-        crate::loads::tethered_loads(resolved, &options)?;
-    }
-    let pair_kinematics = resolved.pair_kinematics()?;
-    let held = crate::loads::held_insect(resolved, &pair_kinematics)?;
-    // The tethered run's errors as `danaus loads` reports them.
-    Wake::start(&held, options.samples_per_wingbeat)
-        .map_err(|e| crate::loads::error(scenario.display_name(), e))
-}
-
 /// The induced flow a free flight starts in (`docs/aerodynamics.md`, "The wake in free
 /// flight"): per wing pair, the momentum solution of the tethered wingbeat at the
 /// scenario's start ([`crate::loads::tethered_loads`] at the `[initial]` velocity and
 /// attitude, the fore wake included for a hind pair), turned into `F_B` with the start
-/// attitude `R_0`, `v_b = R_0^T (v_i + v_wake)` ([`Wake::induced`] of the start's wake,
-/// [`start_wake`]).
+/// attitude `R_0`, `v_b = R_0^T (v_i + v_wake)` ([`danaus_dynamics::wake::Wake::induced`] of the start's wake,
+/// [`Resolved::start_wake`]).
 ///
 /// # Errors
-/// As [`start_wake`]; [`Error::Invalid`](crate::Error::Invalid) for a scenario without aerodynamics.
+/// As [`Resolved::start_wake`]; [`Error::Invalid`](crate::Error::Invalid) for a scenario without aerodynamics.
 pub fn frozen_inflow(resolved: &Resolved) -> Result<Vec<Vec3>> {
-    Ok(wake_of(resolved)?.induced())
+    if !resolved.scenario.dynamics.aerodynamics {
+        // Its error: a held body without air has no loads, so no wake.
+        let options = crate::loads::LoadsOptions::for_scenario(&resolved.scenario, 1, false)?;
+        crate::loads::tethered_loads(resolved, &options)?;
+    }
+    Ok(resolved.tethered_wake()?.induced())
 }
 
 /// Integrates a resolved scenario on every wing pair with model (62) or (63)
@@ -137,7 +108,7 @@ pub fn simulate_linked(
         return Err(full_model_error(resolved));
     }
     let body = body_without_wake(resolved)?;
-    let wake = start_wake(resolved)?;
+    let wake = resolved.start_wake()?;
     let initial = &resolved.scenario.initial;
     let k = &resolved.kinematics;
     let times = resolved.output_times();

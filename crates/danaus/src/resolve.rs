@@ -7,6 +7,10 @@ use danaus_dynamics::{DynamicsOptions, Multibody, Run};
 use danaus_kinematics::FlightKinematics;
 use danaus_morphology::Insect;
 
+use danaus_dynamics::tethered::HeldInsect;
+use danaus_dynamics::wake::Wake;
+use danaus_lie::Vec3;
+
 use crate::error::{Error, Result};
 use crate::mocap::MocapFit;
 use crate::scenario::{KinematicsSource, MAX_OUTPUT_SAMPLES, MorphologySource, Scenario};
@@ -252,6 +256,61 @@ impl Resolved {
         &self.scenario.integrator
     }
 
+    /// The insect held at its scenario's start: the `[initial]` velocity, the thorax
+    /// attitude at `t0` (`thorax_pitch_deg`, else the thorax law), the `[dynamics]` wind
+    /// and aerodynamic options, each pair on `pair_kinematics` ([`Self::pair_kinematics`]).
+    /// The one construction of the tethered loads ([`crate::loads::tethered_loads`]) and
+    /// of the start of a free flight's wake ([`Self::start_wake`]).
+    ///
+    /// # Errors
+    /// The thorax kinematics' errors at `t0`.
+    pub(crate) fn held_insect<'a>(
+        &'a self,
+        pair_kinematics: &'a [FlightKinematics],
+    ) -> Result<HeldInsect<'a>> {
+        let scenario = &self.scenario;
+        let (attitude, _) = scenario.initial.thorax_start(&self.kinematics)?;
+        Ok(HeldInsect {
+            name: scenario.display_name(),
+            insect: &self.insect,
+            pair_kinematics,
+            aero: &scenario.dynamics.aero,
+            attitude,
+            velocity: Vec3::from(scenario.initial.velocity),
+            wind: Vec3::from(scenario.dynamics.wind),
+            t0: scenario.initial.time,
+        })
+    }
+
+    /// The wake a free flight starts in when the scenario's aerodynamics have the induced
+    /// flow on, `None` otherwise ([`Self::tethered_wake`]).
+    ///
+    /// # Errors
+    /// As [`Self::tethered_wake`].
+    pub fn start_wake(&self) -> Result<Option<Wake>> {
+        let d = &self.scenario.dynamics;
+        if !(d.aerodynamics && d.aero.induced.enabled) {
+            return Ok(None);
+        }
+        Ok(Some(self.tethered_wake()?))
+    }
+
+    /// The wake of the insect held at the scenario's start, whatever its induced-flow key:
+    /// [`Wake::start`] of the insect held at the start in its wind, one tethered wingbeat at
+    /// `[output] samples_per_wingbeat` instants (as [`crate::loads::tethered_loads`]
+    /// samples it).
+    ///
+    /// # Errors
+    /// [`Error::Scenario`] naming `[output] samples_per_wingbeat` below 2 or
+    /// `[dynamics.aero.induced]` for a fixed point that does not converge; the errors of
+    /// the aerodynamics and of the thorax kinematics at `t0`.
+    pub fn tethered_wake(&self) -> Result<Wake> {
+        let samples = tethered_samples(&self.scenario)?;
+        let pair_kinematics = self.pair_kinematics()?;
+        let held = self.held_insect(&pair_kinematics)?;
+        Wake::start(&held, samples).map_err(|e| Error::tethered(self.scenario.display_name(), e))
+    }
+
     /// The multibody model of the insect with the scenario's dynamics options.
     ///
     /// [`Multibody::for_flight`]: the wing model's options are resolved against the wing
@@ -261,7 +320,7 @@ impl Resolved {
     ///
     /// With `[dynamics.aero.induced] enabled` (the `extended` profile) the wing pair's
     /// induced velocity is **held** at the start of the free flight's wake
-    /// ([`crate::pairs::start_wake`], [`danaus_dynamics::wake::Wake::start`]: the momentum
+    /// ([`Self::start_wake`], [`danaus_dynamics::wake::Wake::start`]: the momentum
     /// fixed point of the tethered wingbeat at the `[initial]` velocity and attitude,
     /// fixed in `F_B`). What updates it: `simulate` of (57) advances it at every wingbeat
     /// end as the linked runner does ([`danaus_dynamics::run::run_in_wake`]); the trim
@@ -272,11 +331,11 @@ impl Resolved {
     /// # Errors
     /// Options or a morphology the dynamics reject; an insect with several wing pairs
     /// ([`crate::resolve::require_one_pair`]: [`crate::pairs`] runs those); the start
-    /// wake's errors ([`crate::pairs::start_wake`]: a fixed point that does not converge
+    /// wake's errors ([`Self::start_wake`]: a fixed point that does not converge
     /// names `[dynamics.aero.induced]`).
     pub fn multibody(&self) -> Result<Multibody> {
         require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
-        let induced = match crate::pairs::start_wake(self)? {
+        let induced = match self.start_wake()? {
             Some(wake) => wake.induced().first().copied(),
             None => None,
         };
@@ -429,4 +488,23 @@ pub fn require_one_pair(resolved: &Resolved, what: &str) -> Result<()> {
             pair_names(resolved)
         ),
     })
+}
+
+/// The instants per wingbeat of a scenario's tethered runs (its loads, the start of its
+/// wake): `[output] samples_per_wingbeat`.
+///
+/// # Errors
+/// [`Error::Scenario`] naming the key when it is below 2.
+pub(crate) fn tethered_samples(scenario: &Scenario) -> Result<usize> {
+    let n = scenario.output.samples_per_wingbeat;
+    if n < 2 {
+        return Err(Error::Scenario {
+            origin: scenario.display_name().to_string(),
+            message: format!(
+                "[output] samples_per_wingbeat = {n}: tethered loads need at least 2 \
+                 instants per wingbeat"
+            ),
+        });
+    }
+    Ok(n as usize)
 }

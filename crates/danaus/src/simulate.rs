@@ -94,7 +94,7 @@ pub fn simulate_streaming(
     // With the induced flow on (the full model (57) here: (62)/(63) fly the linked body),
     // the wake starts at the tethered momentum solution and is advanced at every wingbeat
     // end as the linked runner does (danaus_dynamics::run::run_in_wake).
-    let wake = crate::pairs::start_wake(resolved)?;
+    let wake = resolved.start_wake()?;
     let body = match &wake {
         Some(w) => resolved.multibody_in_wake(w.induced().first().copied().unwrap_or_default())?,
         None => resolved.multibody()?,

@@ -4,7 +4,7 @@
 //! Each member is a trim of the free model ((62) or (57)) for the commanded mean velocity
 //! `(u, 0, -c)` (F_I, NED: `u` the forward speed, `c` the climb rate), warm-started from
 //! its neighbour on the grid, and the discrete LQR of its wingbeat map
-//! `e_{k+1} = A e_k + B u_k` ([`crate::lqr`]). The schedule interpolates bilinearly in
+//! `e_{k+1} = A e_k + B u_k` ([`crate::lqr()`]). The schedule interpolates bilinearly in
 //! `(u, c)` the trimmed parameters `p*`, the trimmed start `z*` (in the tangent space of
 //! the nearest-corner member: `z* = z_0 (+) sum w_i (z_i (-) z_0)`) and the gain `K`,
 //! then turns the result to a heading `psi` about the inertial vertical.

@@ -22,7 +22,7 @@
 //!
 //! That is the cost [`Cost::Change`]. With [`Cost::Power`], [`trim_with_cost`] goes on
 //! from the minimum-change trim to the feasible point of least mean aerodynamic power
-//! ([`power`](mod@power)).
+//! (the `power` module).
 
 mod change;
 mod models;
@@ -248,7 +248,7 @@ pub fn trim<
 
 /// Trims `plant` for `spec` with its cost: [`Cost::Change`] as [`trim()`]; [`Cost::Power`]
 /// from that trim on to a local minimum of the mean aerodynamic power over the trims of
-/// the spec ([`power`](mod@power)). Either way the result carries the mean power and its
+/// the spec (the `power` module). Either way the result carries the mean power and its
 /// projected gradient ([`Trim::optimality`]). `MA` as for [`trim()`], `MQ` =
 /// [`crate::sensitivity::power_augmented_len`]`(M, N)`.
 ///

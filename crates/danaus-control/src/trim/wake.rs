@@ -1,6 +1,7 @@
 //! Trim with the wake (`docs/control.md`, "Trim with the wake"; not in the paper): the
 //! trim of (57), (62) or (63) whose wing pair flies in its own momentum wake, as an outer
-//! fixed point around the trims of [`super::models`].
+//! fixed point around the trims of each model ([`crate::trim_prescribed_thorax`],
+//! [`crate::trim_prescribed_wings`], [`crate::trim_full`]).
 //!
 //! The one-pair model holds the pair's induced velocity `v` fixed in `F_B`
 //! (`Multibody::with_induced_flow`). For a given `v` the ordinary trim gives a periodic

@@ -4,7 +4,7 @@
 //! ([`Wake`]) when there is one: the multi-pair counterpart of [`super::run()`].
 //!
 //! With a wake that updates ([`Wake::updates`]) the flight is integrated wingbeat by
-//! wingbeat ([`super::wingbeats`], the same flight as the one-pair
+//! wingbeat (`run::wingbeats`, the same flight as the one-pair
 //! [`super::run_in_wake`]): each wingbeat flies in the wake of its start, gathers every
 //! pair's mean force and the mean free stream (`F_B`) at
 //! [`crate::wake::WAKE_AVERAGING_INSTANTS`] instants and ends with

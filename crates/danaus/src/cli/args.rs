@@ -326,8 +326,8 @@ pub struct FlyArgs {
     /// --shard I/N only that shard's runs (merge with fly-merge).
     #[arg(long, value_name = "SCALES", requires = "monte_carlo", value_parser = parse_scales)]
     pub region_of_attraction: Option<Scales>,
-    /// Fly a command profile (TOML: the trim family's grid, the outer loop, [[segment]]s
-    /// of commanded velocity and [[waypoint]]s) on (62) with the scheduled LQR; writes
+    /// Fly a command profile (TOML: the trim family's grid, the outer loop, `[[segment]]`s
+    /// of commanded velocity and `[[waypoint]]`s) on (62) with the scheduled LQR; writes
     /// command.json (the tracking error per leg) and command.csv (per wingbeat).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["monte_carlo", "gust", "estimate", "delay", "update", "mismatch"])]
     pub command: Option<PathBuf>,
