@@ -44,12 +44,16 @@ pub struct TrimGrid {
 impl TrimGrid {
     /// The largest speed a grid value may have (m/s), the facade's trim limit.
     pub const MAX_SPEED_MPS: f64 = 10.0;
+    /// The most trims a grid may ask for (each a few seconds): 64, e.g. 8 speeds by 8
+    /// climb rates.
+    pub const MAX_TRIMS: usize = 64;
 
     /// Checks the grid.
     ///
     /// # Errors
     /// [`ControlError::InvalidInput`] naming `forward_speeds` or `climb_rates`: empty,
-    /// not finite, beyond [`Self::MAX_SPEED_MPS`] or not strictly increasing.
+    /// not finite, beyond [`Self::MAX_SPEED_MPS`] or not strictly increasing; more than
+    /// [`Self::MAX_TRIMS`] points.
     pub fn validate(&self) -> Result<()> {
         for (name, axis) in [
             ("forward_speeds", &self.forward_speeds),
@@ -72,6 +76,17 @@ impl TrimGrid {
                     ));
                 }
             }
+        }
+        let trims = self.forward_speeds.len() * self.climb_rates.len();
+        if trims > Self::MAX_TRIMS {
+            return Err(ControlError::invalid(
+                "forward_speeds",
+                format!(
+                    "{trims} grid points (speeds times climb rates) are more than the {} trims \
+                     a family holds",
+                    Self::MAX_TRIMS
+                ),
+            ));
         }
         Ok(())
     }

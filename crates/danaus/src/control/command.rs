@@ -117,10 +117,7 @@ impl CommandProfile {
     /// # Errors
     /// [`Error::Read`]; as [`Self::parse`] with the file named.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::files::read_text(path, crate::files::MAX_TOML_BYTES)?;
         Self::parse(&text, &path.display().to_string())
     }
 
@@ -132,7 +129,9 @@ impl CommandProfile {
     /// non-finite number, a duration that is not a whole number in
     /// `1..=`[`MAX_LEG_WINGBEATS`], a speed beyond [`TrimRequest::MAX_SPEED_MPS`], a
     /// segment with both `velocity` and `speed`/`climb`/`heading_deg` or with neither, a
-    /// gain that is not positive, a grid that does not increase.
+    /// gain that is not positive, a grid that does not increase or has more than
+    /// [`danaus_control::manoeuvre::TrimGrid::MAX_TRIMS`] points, legs of more wingbeats
+    /// together than [`MAX_LEG_WINGBEATS`].
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
         let bad =
             |key: &str, why: String| Error::Invalid(format!("command {origin}: {key}: {why}"));
@@ -243,6 +242,22 @@ impl CommandProfile {
                 reach_radius: w.reach_radius,
                 max_wingbeats,
             });
+        }
+        let total: usize = legs
+            .iter()
+            .map(|l| match l {
+                Leg::Velocity { wingbeats, .. } => *wingbeats,
+                Leg::Waypoint { max_wingbeats, .. } => *max_wingbeats,
+            })
+            .sum();
+        if total as f64 > MAX_LEG_WINGBEATS {
+            return Err(bad(
+                "segment",
+                format!(
+                    "the legs add up to {total} wingbeats, more than the {MAX_LEG_WINGBEATS} \
+                     of one flight"
+                ),
+            ));
         }
         Ok(Self {
             origin: origin.to_string(),

@@ -79,6 +79,22 @@ fn bad_command_files_are_one_line_errors_naming_the_file_and_key() {
             GOOD.replace("[family]", "[outer]\nposition_gain = 0.0\n[family]"),
             "position_gain",
         ),
+        // More trims than a family holds (9 x 9 > 64), and legs longer than one flight.
+        (
+            GOOD.replace(
+                "[1.5, 1.8]",
+                "[1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8]",
+            )
+            .replace(
+                "climb_rates = [0.0]",
+                "climb_rates = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]",
+            ),
+            "81 grid points",
+        ),
+        (
+            format!("{GOOD}\n[[segment]]\nvelocity = [1.6, 0.0, 0.0]\nwingbeats = 100000\n"),
+            "the legs add up to 100003 wingbeats",
+        ),
     ];
     for (text, key) in cases {
         let e = error_of(&text);
