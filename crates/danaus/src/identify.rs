@@ -207,19 +207,6 @@ pub fn identify_resolved(
         .map_err(analysis)?;
     let fit_target = FitTarget::parse(&request.fit).map_err(analysis)?;
     let (recording, noise) = recording_of(fit, &request.trial)?;
-    let dynamics = resolved.dynamics();
-    if dynamics.aerodynamics && dynamics.aero.induced.enabled {
-        // The multibody model would hold the start's wake, which depends on the start
-        // velocity (a free parameter here), while the scenario's wake is updated every
-        // wingbeat: the fit would calibrate another model than `identified.toml` flies.
-        return Err(Error::Scenario {
-            origin: resolved.scenario.display_name().to_string(),
-            message: "[dynamics.aero.induced] enabled: identify does not fit a flight in its \
-                      own wake yet (docs/identification.md); set it to false to identify with \
-                      the rest of the profile"
-                .into(),
-        });
-    }
     let body = resolved.multibody()?;
     let k = &resolved.kinematics;
     let variants = ModelVariants::new(&body).with_source(&resolved.insect, k);

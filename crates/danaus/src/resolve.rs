@@ -318,22 +318,45 @@ impl Resolved {
     /// thorax and abdomen carry their own loads ([`Multibody::with_body_aerodynamics`]), in
     /// (57) and in every analysis built on this model.
     ///
-    /// With `[dynamics.aero.induced] enabled` (the `extended` profile) the wing pair's
-    /// induced velocity is **held** at the start of the free flight's wake
-    /// ([`Self::start_wake`], [`danaus_dynamics::wake::Wake::start`]: the momentum
-    /// fixed point of the tethered wingbeat at the `[initial]` velocity and attitude,
-    /// fixed in `F_B`). What updates it: `simulate` of (57) advances it at every wingbeat
-    /// end as the linked runner does ([`danaus_dynamics::run::run_in_wake`]); the trim
-    /// replaces it by its own fixed point ([`Self::multibody_in_wake`],
-    /// [`crate::control::trim_scenario`]). The other analyses built on this model fly it
-    /// held.
+    /// With `[dynamics.aero.induced] enabled` (the `extended` profile) this is an error
+    /// naming the key: the analyses built on this model (the closed loop, the command
+    /// profiles, identify, the learning environment) do not fly the wake, and a wake held
+    /// at its start would calibrate, trim or control another model than the one `simulate`
+    /// and `trim` fly. Those two carry it ([`Self::multibody_in_start_wake`],
+    /// [`Self::multibody_in_wake`]).
     ///
     /// # Errors
     /// Options or a morphology the dynamics reject; an insect with several wing pairs
-    /// ([`crate::resolve::require_one_pair`]: [`crate::pairs`] runs those); the start
-    /// wake's errors ([`Self::start_wake`]: a fixed point that does not converge
-    /// names `[dynamics.aero.induced]`).
+    /// ([`crate::resolve::require_one_pair`]: [`crate::pairs`] runs those);
+    /// [`Error::Scenario`] naming `[dynamics.aero.induced] enabled`.
     pub fn multibody(&self) -> Result<Multibody> {
+        require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
+        let d = &self.scenario.dynamics;
+        if d.aerodynamics && d.aero.induced.enabled {
+            return Err(Error::Scenario {
+                origin: self.scenario.display_name().to_string(),
+                message: "[dynamics.aero.induced] enabled (the `extended` profile's wake): \
+                          `simulate` and `trim` fly the wake, this analysis does not yet; set \
+                          it to false to run it with the rest of the profile"
+                    .into(),
+            });
+        }
+        self.build_multibody(None)
+    }
+
+    /// The multibody model with the wing pair's induced velocity **held** at the start of
+    /// the free flight's wake ([`Self::start_wake`], [`danaus_dynamics::wake::Wake::start`]:
+    /// the momentum fixed point of the tethered wingbeat at the `[initial]` velocity and
+    /// attitude, fixed in `F_B`); [`Self::multibody`] without the induced flow. What
+    /// starts from it: `simulate` of (57), which advances the wake at every wingbeat end as
+    /// the linked runner does ([`danaus_dynamics::run::run_in_wake`]), and the trim, which
+    /// replaces it by its own fixed point ([`crate::control::trim_scenario`]).
+    ///
+    /// # Errors
+    /// As [`Self::multibody`] but the induced flow; the start wake's errors
+    /// ([`Self::start_wake`]: a fixed point that does not converge names
+    /// `[dynamics.aero.induced]`).
+    pub fn multibody_in_start_wake(&self) -> Result<Multibody> {
         require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
         let induced = match self.start_wake()? {
             Some(wake) => wake.induced().first().copied(),
@@ -348,7 +371,7 @@ impl Resolved {
     /// velocity is still held as given (zero is [`Self::multibody`] bit for bit).
     ///
     /// # Errors
-    /// As [`Self::multibody`] but the start wake's.
+    /// As [`Self::multibody`] but the induced flow.
     pub fn multibody_in_wake(&self, induced: danaus_lie::Vec3) -> Result<Multibody> {
         require_one_pair(self, "the multibody model (57)/(62)/(63)")?;
         self.build_multibody(Some(induced))

@@ -376,7 +376,7 @@ pub fn trim_scenario(resolved: &Resolved, request: &TrimRequest) -> Result<Trimm
     let (integrator, used) = honour_scenario_tolerances(&spec.integrator, resolved.integrator());
     spec.integrator = integrator;
     crate::resolve::require_one_pair(resolved, "the trim")?;
-    let body = resolved.multibody()?;
+    let body = resolved.multibody_in_start_wake()?;
     let k = &resolved.kinematics;
     let initial = InitialCondition {
         time: 0.0,
@@ -446,7 +446,7 @@ fn plain_trim(
 
 /// The trim of `model` with the wake at its fixed point (`docs/control.md`, "Trim with
 /// the wake"; [`danaus_control::trim::wake`]): from the start wake `body` holds
-/// ([`Resolved::multibody`]), the outer iterations and tolerance of
+/// ([`Resolved::multibody_in_start_wake`]), the outer iterations and tolerance of
 /// `[dynamics.aero.induced]` ([`WakeSpec::new`]). Returns the trim, the body at the fixed
 /// point and the wake's report.
 fn trim_in_wake(

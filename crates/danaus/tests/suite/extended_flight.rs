@@ -96,7 +96,7 @@ fn the_coefficients_alone_fly_the_same_on_both_implementations() {
 fn the_full_model_flies_the_wake_as_the_linked_body() {
     let full = extended(ModelKind::Full, 1.5);
     let resolved = full.resolve().unwrap();
-    let body = resolved.multibody().unwrap();
+    let body = resolved.multibody_in_start_wake().unwrap();
     assert!(body.has_body_aerodynamics());
     let start = danaus::pairs::frozen_inflow(&resolved).unwrap()[0];
     assert_eq!(body.induced_flow(), Some(start));
