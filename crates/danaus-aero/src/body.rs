@@ -101,10 +101,52 @@ impl BodyAeroOptions {
 /// `re` keeps the force `~ U^(4/3)` finite). Infinite at `re = 0` (the force is zero there;
 /// [`SlenderBody::load`] skips it).
 pub fn cylinder_cross_flow_drag(re: f64) -> f64 {
-    // `re^(-2/3)` through the cube root: one `cbrt` costs a fraction of a general `powf`,
-    // and this runs at every slice of both bodies in every right-hand side.
-    let c = re.cbrt();
-    1.0 + 10.0 / (c * c)
+    // This runs at every slice of both bodies in every right-hand side: `re^(-2/3)` as the
+    // square of `re^(-1/3)` from `inverse_cube_root` (a third of the library `cbrt`'s
+    // instructions and no division), outside its range through `cbrt`.
+    if (1e-200..=1e200).contains(&re) {
+        let y = inverse_cube_root(re);
+        1.0 + 10.0 * y * y
+    } else {
+        let c = re.cbrt();
+        1.0 + 10.0 / (c * c)
+    }
+}
+
+/// `x^(-1/3)` for `1e-200 <= x <= 1e200`: a first guess from the exponent bits
+/// (`bits(y) = C - bits(x) / 3`, relative error below 4 %) and four Newton steps on
+/// `y^-3 = x`, `y <- y (4 - x y^3) / 3`, each squaring the relative error (times 2), to
+/// within 1e-15 of the exact value (tested against `cbrt` over the range).
+#[inline(always)]
+fn inverse_cube_root(x: f64) -> f64 {
+    const GUESS: u64 = 0x553f_0400_0000_0000;
+    let mut y = f64::from_bits(GUESS - x.to_bits() / 3);
+    for _ in 0..4 {
+        y *= (4.0 - x * y * y * y) * (1.0 / 3.0);
+    }
+    y
+}
+
+#[cfg(test)]
+mod tests {
+    use super::inverse_cube_root;
+
+    #[test]
+    fn the_inverse_cube_root_is_cbrts_to_a_few_ulp() {
+        // Every binade from 1e-200 to 1e200, 64 points in each: the first guess's error
+        // is periodic in the binade, so this covers it.
+        let mut worst = 0.0f64;
+        let mut x = 1e-200f64;
+        while x <= 1e200 {
+            for k in 0..64 {
+                let v = x * (1.0 + k as f64 / 64.0);
+                let exact = 1.0 / v.cbrt();
+                worst = worst.max((inverse_cube_root(v) - exact).abs() / exact);
+            }
+            x *= 2.0;
+        }
+        assert!(worst < 1e-15, "worst relative error {worst:e}");
+    }
 }
 
 /// Wieselsberger's (1922) ratio of the drag of a circular cylinder of finite length to that

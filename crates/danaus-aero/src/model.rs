@@ -10,6 +10,7 @@
 //! - `span`: the span's pieces (planform breakpoints, root offset) and the node loop.
 
 mod accumulate;
+mod added_mass;
 mod chord;
 mod chordwise;
 mod element;
@@ -76,6 +77,9 @@ pub struct QuasiSteadyModel<C: ForceCoefficients = CoefficientModel> {
     leading: Vec<f64>,
     /// The leading edge at the state-dependent nodes of a split span (`None`: `x0 c`).
     edge: Option<Chord>,
+    /// The planform moments of the impulse-form added mass over `elements` with
+    /// `leading` (kept with them: `set_leading_edge` renews both).
+    added_mass_moments: added_mass::AddedMassMoments,
     /// Whether a term needs the chordwise geometry (the chordwise points, the planform's
     /// pitching axis, the impulse-form added mass): the hot path's extended variant.
     extended: bool,
@@ -216,7 +220,8 @@ impl QuasiSteadyModel<CoefficientModel> {
             });
         }
         let x0 = options.pitch_axis;
-        let leading = elements.elements().iter().map(|e| x0 * e.chord).collect();
+        let leading: Vec<f64> = elements.elements().iter().map(|e| x0 * e.chord).collect();
+        let added_mass_moments = added_mass::AddedMassMoments::new(elements.elements(), &leading);
         let extended = options.chordwise.is_some()
             || options.pitch_axis_source == PitchAxisSource::Planform
             || (options.added_mass && options.added_mass_form == AddedMassForm::Impulse);
@@ -227,6 +232,7 @@ impl QuasiSteadyModel<CoefficientModel> {
             pieces: Vec::new(),
             leading,
             edge: None,
+            added_mass_moments,
             extended,
             air_density,
             c_rot: options.rotational_coefficient(),
@@ -303,6 +309,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
             pieces: self.pieces,
             leading: self.leading,
             edge: self.edge,
+            added_mass_moments: self.added_mass_moments,
             extended: self.extended,
             air_density: self.air_density,
             options: self.options,

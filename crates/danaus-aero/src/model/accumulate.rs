@@ -4,6 +4,7 @@
 
 use std::f64::consts::PI;
 
+use super::added_mass::AddedMassField;
 use super::{CoefficientScales, QuasiSteadyModel};
 use crate::velocity::{ChordVelocity, sgn};
 use crate::{AddedMassForm, ForceCoefficients, PitchAxisSource, WingLoad};
@@ -60,6 +61,8 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
         let rot_on = self.options.rotational_force;
         let am_on = self.options.added_mass;
         let am_impulse = self.options.added_mass_form == AddedMassForm::Impulse;
+        // Untwisted, the impulse form's span sums are planform moments (`added_mass`).
+        let am_closed = EXT && am_on && am_impulse && !TWIST;
         let rd_on = self.options.rotational_drag;
         let chordwise = self.options.chordwise;
         let station_axis = self.options.pitch_axis_source == PitchAxisSource::Planform;
@@ -223,7 +226,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                     }
                 }
             }
-            if am_on {
+            if am_on && !am_closed {
                 // Virtual mass of a plate section, rho pi c^2 / 4 (= -g), times the normal rate.
                 let g = k_am * c * c;
                 if EXT && am_impulse {
@@ -292,6 +295,35 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                 add(10, 6, 0.0, k);
             }
         });
+        if am_closed {
+            let field = AddedMassField {
+                u0: field.u0,
+                u1: field.u1,
+                u0_dot: field.u0_dot,
+                u1_dot: field.u1_dot,
+                w,
+                w_dot_y,
+                span_velocity: field.span_velocity,
+            };
+            let sums = self.added_mass_moments.sums(&field, k_am);
+            for k in 0..2 {
+                f[7][k] += sums.x[k];
+                f[5][k] += sums.z[k];
+                am_y[k] += sums.y[k];
+            }
+            am_moment += sums.moment;
+            if SENS {
+                let d = self.added_mass_moments.sensitivity(k_am, s);
+                mz[1] += d.mz[0];
+                mz[3] += d.mz[1];
+                mz[5] += d.mz[2];
+                my[1] += d.my[0];
+                my[3] += d.my[1];
+                force_pitch.z += d.force_pitch_z;
+                moment_pitch.x += d.moment_pitch_x;
+                moment_pitch.y += d.moment_pitch_y;
+            }
+        }
         let lift = Vec3::new(f[0][0], 0.0, f[1][0]);
         let drag = Vec3::new(f[2][0], 0.0, f[3][0]);
         let xz = |kx: usize, kz: usize| Vec3::new(f[kx][0], 0.0, f[kz][0]);

@@ -106,6 +106,8 @@ impl QuasiSteadyModel<CoefficientModel> {
             .iter()
             .map(|e| edge.at(e.r))
             .collect();
+        self.added_mass_moments =
+            super::added_mass::AddedMassMoments::new(self.elements.elements(), &self.leading);
         self.edge = Some(edge);
     }
 }

@@ -27,7 +27,9 @@ fn options() -> AeroOptions {
 fn the_wing_load_carries_the_chordwise_moment_of_hinge_load() {
     // Two independent sums of the same moments: the hot path (per node scalars, lever arms
     // as e2 moments -x f3') and the per-element vectors (y + x e1) x f of hinge_load.
-    // Round-off of a few dozen terms of the parts' size: 1e-13 of the largest part.
+    // Round-off of a few dozen terms of the parts' size: 1e-13 of the largest part. The
+    // untwisted impulse form is summed in closed form over the span's static nodes, so it
+    // is compared here unsplit (same nodes); the split span has its own test below.
     for (form, twist_deg, split_span, source) in [
         (
             AddedMassForm::SaneDickinson,
@@ -41,7 +43,12 @@ fn the_wing_load_carries_the_chordwise_moment_of_hinge_load() {
             false,
             PitchAxisSource::Planform,
         ),
-        (AddedMassForm::Impulse, 0.0, true, PitchAxisSource::Planform),
+        (
+            AddedMassForm::Impulse,
+            0.0,
+            false,
+            PitchAxisSource::Planform,
+        ),
         (AddedMassForm::Impulse, 25.0, false, PitchAxisSource::Scalar),
     ] {
         let o = AeroOptions {
@@ -96,6 +103,59 @@ fn the_wing_load_carries_the_chordwise_moment_of_hinge_load() {
             assert!(close(&m, &want.moment, tol), "affine moment k {k}");
         }
     }
+}
+
+#[test]
+fn the_closed_form_added_mass_is_the_split_spans_integral() {
+    // With the span split at the sign changes of U1, U3, the other terms are sampled at
+    // the split nodes while the untwisted impulse-form added mass is summed in closed form
+    // over the static nodes (planform moments). Its integrand is smooth, so both are
+    // Gauss quadratures of one integral: they differ by the rules' error, which the static
+    // rule's own change from n to 4n nodes bounds (4 times it, for the split rule's part).
+    // Everything else agrees to round-off.
+    let with = |added_mass: bool, nodes: usize| {
+        let o = AeroOptions {
+            added_mass,
+            added_mass_form: AddedMassForm::Impulse,
+            split_span: true,
+            pitch_axis_source: PitchAxisSource::Planform,
+            nodes,
+            ..options()
+        };
+        QuasiSteadyModel::new(&monarch_wing(), RHO, o).unwrap()
+    };
+    let n0 = AeroOptions::default().nodes;
+    let (on, off, fine) = (with(true, n0), with(false, n0), with(true, 4 * n0));
+    let mut split_states = 0;
+    for k in 0..12 {
+        let side = if k % 2 == 0 {
+            WingSide::Right
+        } else {
+            WingSide::Left
+        };
+        let (thorax, wing) = trajectory(side, 0.0023 * k as f64);
+        let wind = Vec3::new(0.2, 0.0, -0.1);
+        let load = on.wing_load(&thorax, &wing, &wind);
+        // The per-element sum on the split nodes, added mass alone.
+        let h_am = on.hinge_load(&thorax, &wing, &wind).moment
+            - off.hinge_load(&thorax, &wing, &wind).moment;
+        let rest = load.moment - load.added_mass_moment;
+        let h_rest = off.hinge_load(&thorax, &wing, &wind).moment;
+        assert!(close(&rest, &h_rest, 1e-13 * rest.norm()), "k {k}");
+        let rule_error = (load.added_mass_moment
+            - fine.wing_load(&thorax, &wing, &wind).added_mass_moment)
+            .norm();
+        let diff = (load.added_mass_moment - h_am).norm();
+        assert!(
+            diff <= 4.0 * rule_error + 1e-13 * load.moment.norm(),
+            "k {k}: {diff:e} against the rule's error {rule_error:e}"
+        );
+        if diff > 1e-13 * load.moment.norm() {
+            split_states += 1;
+        }
+    }
+    // The states do split the span (else the test proves nothing new).
+    assert!(split_states > 0);
 }
 
 #[test]
