@@ -18,6 +18,11 @@ use crate::models::{
 /// advance at all. 1e6 s (eleven days) keeps a resolution of 2e-10 s.
 pub const MAX_INITIAL_TIME: f64 = 1e6;
 
+/// The largest magnitude of a pair's start induced velocity accepted (m/s): a tenth of the
+/// speed of sound, beyond which the incompressible momentum balance of the wake does not
+/// hold (an insect's is of the order of 1 m/s).
+pub const MAX_INDUCED_VELOCITY: f64 = 34.0;
+
 /// The initial condition of a run (paper section V.C: `x(0) = 0`,
 /// `x_dot(0) = [1.0, 0, -0.3]` m/s NED). The thorax attitude and angular velocity matter
 /// only for the models (62) and (57); by default they follow the prescribed thorax pitch
@@ -55,6 +60,13 @@ pub struct InitialCondition {
     /// `theta_B_dot(t0) e2` (models 62, 57).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub angular_velocity: Option<[f64; 3]>,
+    /// Each wing pair's own induced velocity at `t0` in F_B (m/s), fore pair first: the
+    /// start of the free flight's wake, overriding the momentum fixed point of the insect
+    /// held at the start (`crate::wake::Wake::start`, [`crate::wake::Wake::with_own`]).
+    /// Only with the induced flow on; `danaus trim` writes its wake's fixed point here, so
+    /// that its `trimmed.toml` flies the trim's own orbit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub induced_velocity: Option<Vec<[f64; 3]>>,
 }
 
 impl Default for InitialCondition {
@@ -65,6 +77,7 @@ impl Default for InitialCondition {
             velocity: [1.0, 0.0, -0.3],
             thorax_pitch: None,
             angular_velocity: None,
+            induced_velocity: None,
         }
     }
 }
@@ -139,6 +152,18 @@ impl InitialCondition {
                 "thorax_pitch_deg",
                 format!("{} is not finite", p.to_degrees()),
             );
+        }
+        for (k, v) in self.induced_velocity.iter().flatten().enumerate() {
+            let norm = Vec3::from(*v).norm();
+            if !norm.is_finite() || norm > MAX_INDUCED_VELOCITY {
+                return bad(
+                    "induced_velocity",
+                    format!(
+                        "pair {}: {v:?} is not finite or over {MAX_INDUCED_VELOCITY} m/s",
+                        k + 1
+                    ),
+                );
+            }
         }
         Ok(())
     }
@@ -297,6 +322,16 @@ mod tests {
             ..InitialCondition::default()
         });
         assert!(e.contains("initial.velocity"), "{e}");
+        for v in [[f64::INFINITY, 0.0, 0.0], [0.0, 0.0, 40.0]] {
+            let e = bad(InitialCondition {
+                induced_velocity: Some(vec![[0.0, 0.0, 1.0], v]),
+                ..InitialCondition::default()
+            });
+            assert!(
+                e.contains("initial.induced_velocity") && e.contains("pair 2"),
+                "{e}"
+            );
+        }
         assert!(InitialCondition::default().validate().is_ok());
     }
 }

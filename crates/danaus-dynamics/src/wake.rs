@@ -21,6 +21,7 @@ use danaus_aero::induced::{ActuatorDisc, DynamicInflow, FreeFlightWake};
 use danaus_lie::Vec3;
 use danaus_lie::so3::{self, Axis};
 
+use crate::error::DynamicsError;
 use crate::tethered::{HeldInsect, Sampling, TetheredError, tethered_loads};
 
 /// Runge-Kutta steps of [`DynamicInflow::advance`] per wingbeat: the Monarch's inflow
@@ -129,6 +130,29 @@ impl Wake {
             // The tethered run checked that there is a kinematics per pair.
             period: held.pair_kinematics[0].period(),
         })
+    }
+
+    /// The same wake with each pair's own induced velocity `own` (`F_B`, fore pair first)
+    /// at the start instead of the tethered fixed point: the scenario key
+    /// `[initial] induced_velocity` ([`crate::InitialCondition::induced_velocity`]), e.g.
+    /// a trim's wake. The discs and the fore wake's factor stay those of the start.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidInitial`] naming `initial.induced_velocity` when `own` has
+    /// not one velocity per pair.
+    pub fn with_own(mut self, own: &[Vec3]) -> Result<Self, DynamicsError> {
+        if own.len() != self.own.len() {
+            return Err(DynamicsError::InvalidInitial {
+                field: "initial.induced_velocity".into(),
+                reason: format!(
+                    "gives {} pairs' velocities, the insect has {} pairs",
+                    own.len(),
+                    self.own.len()
+                ),
+            });
+        }
+        self.own = own.to_vec();
+        Ok(self)
     }
 
     /// `true` when the wake changes during the flight ([`FreeFlightWake::Wingbeat`]).

@@ -283,7 +283,8 @@ impl Resolved {
     }
 
     /// The wake a free flight starts in when the scenario's aerodynamics have the induced
-    /// flow on, `None` otherwise ([`Self::tethered_wake`]).
+    /// flow on, `None` otherwise: [`Self::tethered_wake`], each pair's own velocity replaced
+    /// by `[initial] induced_velocity` when the scenario gives it.
     ///
     /// # Errors
     /// As [`Self::tethered_wake`].
@@ -292,7 +293,17 @@ impl Resolved {
         if !(d.aerodynamics && d.aero.induced.enabled) {
             return Ok(None);
         }
-        Ok(Some(self.tethered_wake()?))
+        let wake = self.tethered_wake()?;
+        Ok(Some(match &self.scenario.initial.induced_velocity {
+            Some(own) => {
+                let own: Vec<Vec3> = own.iter().copied().map(Vec3::from).collect();
+                wake.with_own(&own).map_err(|e| Error::Scenario {
+                    origin: self.scenario.display_name().to_string(),
+                    message: e.to_string(),
+                })?
+            }
+            None => wake,
+        }))
     }
 
     /// The wake of the insect held at the scenario's start, whatever its induced-flow key:

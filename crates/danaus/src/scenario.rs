@@ -15,6 +15,7 @@
 //! position = [0.0, 0.0, 0.0]             # m, NED
 //! velocity = [1.0, 0.0, -0.3]            # m/s, NED
 //! # thorax_pitch_deg = 30.0              # models (62), (57); default: the thorax law at t0
+//! # induced_velocity = [[-0.02, 0.0, 0.13]]  # the wake's start per pair (F_B), induced flow on
 //!
 //! [dynamics]                             # danaus-dynamics' DynamicsOptions; each key optional
 //! gravity = true
@@ -474,6 +475,15 @@ impl Scenario {
             ));
         }
         self.initial.validate().map_err(|e| bad(e.to_string()))?;
+        if self.initial.induced_velocity.is_some()
+            && !(self.dynamics.aerodynamics && self.dynamics.aero.induced.enabled)
+        {
+            return Err(bad(
+                "initial.induced_velocity is the start of the wake: it needs the induced flow \
+                 on ([dynamics.aero.induced] enabled = true, or profile = \"extended\")"
+                    .to_string(),
+            ));
+        }
         if let Some(x) = self
             .initial
             .position

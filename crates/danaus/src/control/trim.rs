@@ -280,7 +280,9 @@ impl Trimmed {
     /// (`x(0) = 0`, the trimmed velocity and, for (62), the trimmed thorax pitch and
     /// angular velocity; the trim of (62) starts level, roll and yaw zero), with the
     /// kinematics in `kinematics_file` (relative to the scenario file) and the trim's
-    /// integrator. A morphology file of `resolved` is named by its absolute path.
+    /// integrator. With the wake, its fixed point is the start (`[initial]
+    /// induced_velocity`); coefficients that depend on the wing's Reynolds number are
+    /// pinned at the one the trim flew (of the kinematics before the trimmed `p*`). A morphology file of `resolved` is named by its absolute path.
     ///
     /// # Errors
     /// [`Error::Write`] when the current directory is needed for an absolute path and
@@ -318,10 +320,28 @@ impl Trimmed {
                 velocity: [t.start.vector[3], t.start.vector[4], t.start.vector[5]],
                 thorax_pitch: None,
                 angular_velocity: None,
+                induced_velocity: None,
             },
             AnyTrim::Full(t) => thorax_initial(&FullPlant::thorax(&t.start)),
             AnyTrim::Thorax(t) => thorax_initial(&t.start),
         };
+        // What the trim's model took from the scenario's own kinematics and the flight,
+        // pinned, so that the scenario flies the trim's own orbit: the wake's fixed point
+        // (the tethered start's wake is another one), and the wing's coefficients resolved
+        // at the Reynolds number of the kinematics before `p*` (a lifting-line model's
+        // `reynolds` and `aspect_ratio`; the trimmed stroke would resolve another).
+        s.initial.induced_velocity = self.induced_flow().map(|v| vec![[v.x, v.y, v.z]]);
+        let insect = &resolved.insect;
+        let nu = base.dynamics.aero.body.kinematic_viscosity_for(insect);
+        let reynolds = danaus_dynamics::pair_reynolds_numbers(
+            insect,
+            std::slice::from_ref(&resolved.kinematics),
+            nu,
+        );
+        s.dynamics.aero = base
+            .dynamics
+            .aero
+            .resolved_for_wing(insect.wing(), reynolds[0]);
         s.duration = Duration::Wingbeats(1.0);
         s.integrator = self.spec.integrator;
         s.base_dir = None;
@@ -340,6 +360,7 @@ fn thorax_initial(start: &danaus_dynamics::integrate::State<1, 9>) -> InitialCon
         velocity: [start.vector[3], start.vector[4], start.vector[5]],
         thorax_pitch: Some(danaus_lie::euler::pitch_about_e2(&r)),
         angular_velocity: Some([start.vector[6], start.vector[7], start.vector[8]]),
+        induced_velocity: None,
     }
 }
 

@@ -1,7 +1,8 @@
 //! `danaus trim` with the `extended` profile's wake (issue 20): the trim of (63) carries
 //! the wake's fixed point, reports it in `trim.json`, and differs from the trim without
 //! the induced flow (the fixed point that cannot converge: danaus-control's
-//! `wake_trim_that_does_not_converge_names_the_key`).
+//! `wake_trim_that_does_not_converge_names_the_key`); its `trimmed.toml` starts in the
+//! trim's wake (`[initial] induced_velocity`) and so flies the trim's own orbit.
 
 use danaus::control::{TrimRequest, trim_scenario};
 use danaus::species::with_profile;
@@ -53,4 +54,57 @@ fn the_extended_trim_carries_the_wake_fixed_point() {
         plain.params().as_slice()
     );
     assert!(dp > 1e-3, "{dp}");
+
+    // The open-loop scenario of the trim, flown by `simulate`: with the trim's wake written
+    // as its start (`[initial] induced_velocity`) one wingbeat returns to the trimmed
+    // velocity within the trim's residual (the same equations, state and integrator);
+    // from the tethered start wake instead (the key removed) it does not.
+    let dir = tempfile::tempdir().unwrap();
+    let kinematics = dir.path().join("kinematics.toml");
+    std::fs::write(&kinematics, t.kinematics.to_toml_string()).unwrap();
+    let trimmed = t.scenario(&resolved, kinematics.to_str().unwrap()).unwrap();
+    let written = trimmed
+        .initial
+        .induced_velocity
+        .clone()
+        .expect("the wake's start");
+    assert_eq!(written, vec![[v.x, v.y, v.z]]);
+    let text = trimmed.to_toml_string().unwrap();
+    let back = Scenario::from_toml_str(&text, "trimmed.toml").unwrap();
+    assert_eq!(back.initial.induced_velocity, Some(written));
+    let periodicity = |s: &Scenario| {
+        let run = danaus::simulate::simulate(s).unwrap();
+        let (first, last) = (&run.samples[0], run.samples.last().unwrap());
+        (last.velocity - first.velocity).norm()
+    };
+    let own = periodicity(&back);
+    let mut tethered = back.clone();
+    tethered.initial.induced_velocity = None;
+    let other = periodicity(&tethered);
+    eprintln!(
+        "trimmed.toml: |v(T) - v(0)| = {own:.2e} m/s in the trim's wake, {other:.2e} in the tethered start's"
+    );
+    assert!(own <= t.report.residual.max(t.spec.tolerance), "{own:e}");
+    assert!(other > 1e3 * own, "{other:e} vs {own:e}");
+}
+
+#[test]
+fn a_start_wake_without_the_induced_flow_or_per_pair_is_named() {
+    // The key without the induced flow would be silently ignored: it is refused, naming it.
+    let text = "[initial]\ninduced_velocity = [[0.0, 0.0, 0.1]]\n";
+    let e = Scenario::from_toml_str(text, "wake.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("initial.induced_velocity") && e.contains("[dynamics.aero.induced]"),
+        "{e}"
+    );
+    // Two pairs' velocities for the one-pair Monarch.
+    let mut s = extended();
+    s.initial.induced_velocity = Some(vec![[0.0, 0.0, 0.1]; 2]);
+    let e = s.resolve().unwrap().start_wake().unwrap_err().to_string();
+    assert!(
+        e.contains("initial.induced_velocity") && e.contains("1 pairs"),
+        "{e}"
+    );
 }
