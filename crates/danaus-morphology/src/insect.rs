@@ -105,7 +105,18 @@ pub struct InsectSpec {
     /// depend on the aerodynamics); [`Insect::aero_section`] hands it to whoever does.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub aero: Option<toml::Table>,
+    /// Every segment's inertia about its own mass centre times this (the thorax, the
+    /// abdomen, each wing), the masses and mass centres kept: for an insect whose measured
+    /// inertias differ from the cylinders' and thin plates' of section V.A, or a
+    /// robustness study. TOML key `inertia_scale`, default (omitted) 1, within
+    /// [`INERTIA_SCALE_RANGE`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia_scale: Option<f64>,
 }
+
+/// The range of [`InsectSpec::inertia_scale`]: a factor of four either way (beyond it the
+/// segments are not the cylinders and plates their shapes describe).
+pub const INERTIA_SCALE_RANGE: (f64, f64) = (0.25, 4.0);
 
 /// A flapping-wing insect: thorax, abdomen and a pair of mirror-image wings (and any
 /// further pairs, [`Insect::wing_pairs`]), the air it flies in and gravity. Build it with [`Insect::monarch`], from TOML, or from an
@@ -140,6 +151,7 @@ pub struct Insect {
     wing: WingPlanform,
     wing_root: Option<Vec3>,
     pairs: Vec<ExtraPair>,
+    inertia_scale: f64,
 }
 
 impl TryFrom<InsectSpec> for Insect {
@@ -207,6 +219,15 @@ impl Insect {
             .map(|r| check_root("wing.root", r))
             .transpose()?;
         let pairs = pairs::extra_pairs(&spec.wing_pairs)?;
+        let inertia_scale = spec.inertia_scale.unwrap_or(1.0);
+        let (lo, hi) = INERTIA_SCALE_RANGE;
+        if !(lo..=hi).contains(&inertia_scale) {
+            return Err(MorphologyError::OutOfRange {
+                field: "inertia_scale".into(),
+                value: inertia_scale,
+                reason: format!("must be a factor in [{lo}, {hi}]"),
+            });
+        }
         Ok(Insect {
             name: spec.name.clone(),
             air_density: spec.air_density,
@@ -221,6 +242,7 @@ impl Insect {
             wing,
             wing_root,
             pairs,
+            inertia_scale,
         })
     }
 
@@ -242,6 +264,7 @@ impl Insect {
             },
             wing_pairs: self.pairs.iter().map(ExtraPair::to_spec).collect(),
             aero: self.aero.clone(),
+            inertia_scale: (self.inertia_scale != 1.0).then_some(self.inertia_scale),
         }
     }
 
@@ -471,6 +494,13 @@ impl Insect {
             self.right_wing_root(),
             self.wing_mass_centre,
         )
+        .with_centroidal_inertia_scaled(self.inertia_scale)
+    }
+
+    /// The factor on every segment's inertia about its own mass centre
+    /// ([`InsectSpec::inertia_scale`]; 1 unless the file gives one).
+    pub fn inertia_scale(&self) -> f64 {
+        self.inertia_scale
     }
 
     /// The wing mass-centre choice.
@@ -501,6 +531,7 @@ impl Insect {
             centre_of_mass: Vec3::new(-0.5 * a.length, 0.0, 0.0),
             inertia: cylinder_inertia_about_end(a.mass, a.length, a.width),
         }
+        .with_centroidal_inertia_scaled(self.inertia_scale)
     }
 
     /// The whole mass model for the equations of motion.
@@ -508,7 +539,8 @@ impl Insect {
         let t = &self.thorax;
         MassModel {
             thorax_mass: t.mass,
-            thorax_inertia: cylinder_inertia_about_centre(t.mass, t.length, t.width),
+            thorax_inertia: self.inertia_scale
+                * cylinder_inertia_about_centre(t.mass, t.length, t.width),
             right_wing: self.right_wing(),
             left_wing: self.left_wing(),
             abdomen: self.abdomen(),

@@ -50,7 +50,10 @@ mod error;
 pub use contour::ContourPlanform;
 pub use danaus_lie::{Mat3, Vec3};
 pub use error::MorphologyError;
-pub use insect::{Insect, InsectSpec, Segment, WingMassCentre, WingPair, WingPairSpec, WingSpec};
+pub use insect::{
+    INERTIA_SCALE_RANGE, Insect, InsectSpec, Segment, WingMassCentre, WingPair, WingPairSpec,
+    WingSpec,
+};
 pub use mass::{MassModel, RigidLink};
 pub use measured::MeasuredPlanform;
 pub use planform::{

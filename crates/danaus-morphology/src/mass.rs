@@ -23,6 +23,20 @@ impl RigidLink {
         self.inertia - parallel_axis(self.mass, &self.centre_of_mass)
     }
 
+    /// The same link with its inertia about its own mass centre times `scale`, the mass
+    /// and mass centre kept: `J_i' = scale J_c + m (|nu|^2 I - nu nu^T)`. `scale = 1` is
+    /// the link itself, bit for bit.
+    pub fn with_centroidal_inertia_scaled(self, scale: f64) -> RigidLink {
+        if scale == 1.0 {
+            return self;
+        }
+        let point = parallel_axis(self.mass, &self.centre_of_mass);
+        RigidLink {
+            inertia: scale * (self.inertia - point) + point,
+            ..self
+        }
+    }
+
     /// The mirror image of the link in the b_x-b_z plane of F_B (and of its own frame):
     /// the right wing becomes the left wing (`y -> -y` in both `mu` and `nu`, and the
     /// products of inertia with one y index change sign).

@@ -158,7 +158,8 @@ impl Insect {
             aero: None,
         }];
         for p in &self.pairs {
-            let right = plate_link(&p.planform, p.mass, p.root, p.mass_centre);
+            let right = plate_link(&p.planform, p.mass, p.root, p.mass_centre)
+                .with_centroidal_inertia_scaled(self.inertia_scale);
             out.push(WingPair {
                 name: p.name.clone(),
                 planform: p.planform.clone(),

@@ -12,6 +12,18 @@ use danaus_morphology::{Insect, Mat3, Vec3, WingPlanform};
 /// an `n x n` grid of mass elements (midpoints in y, and in x between the edges), each at
 /// `(x, sign * y, 0)`.
 fn sampled_plate(w: &WingPlanform, mass: f64, n: usize, sign: f64) -> (f64, Vec3, Mat3) {
+    sampled_plate_stretched(w, mass, n, sign, 1.0, &Vec3::zeros())
+}
+
+/// [`sampled_plate`] with every element moved `stretch` times as far from `centre`.
+fn sampled_plate_stretched(
+    w: &WingPlanform,
+    mass: f64,
+    n: usize,
+    sign: f64,
+    stretch: f64,
+    centre: &Vec3,
+) -> (f64, Vec3, Mat3) {
     let l = w.span();
     let density = mass / w.area();
     let dy = l / n as f64;
@@ -23,7 +35,7 @@ fn sampled_plate(w: &WingPlanform, mass: f64, n: usize, sign: f64) -> (f64, Vec3
         for ix in 0..n {
             let x = te + (ix as f64 + 0.5) * dx;
             let dm = density * dx * dy;
-            let nu = Vec3::new(x, sign * y, 0.0);
+            let nu = centre + stretch * (Vec3::new(x, sign * y, 0.0) - centre);
             let h = hat(&nu);
             m += dm;
             first += dm * nu;
@@ -196,4 +208,48 @@ fn cylinder_inertia_from_mass_elements() {
         "{j} vs {}",
         abdomen.inertia
     );
+}
+
+#[test]
+fn the_inertia_scale_is_every_mass_element_moved_further_from_its_centre() {
+    // `inertia_scale = f` keeps each segment's mass and mass centre and multiplies its
+    // inertia about the mass centre by f: the same body with every mass element sqrt(f)
+    // times as far from that centre. Summed over the wing's mass elements so moved (about
+    // the sampled plate's own centre), the inertia about the root converges to the scaled
+    // link's as the unscaled one does (second order, 1e-5 at n = 400).
+    let f = 1.7;
+    let text = format!("inertia_scale = {f}\n{}", Insect::monarch_toml());
+    let scaled = Insect::from_toml_str(&text).unwrap();
+    let nominal = Insect::monarch();
+    assert_eq!(scaled.inertia_scale(), f);
+    let (w, link) = (nominal.wing(), scaled.right_wing());
+    let (m, first, _) = sampled_plate(w, link.mass, 400, 1.0);
+    let (_, _, j) = sampled_plate_stretched(w, link.mass, 400, 1.0, f.sqrt(), &(first / m));
+    assert!(
+        mat_rel(&j, &link.inertia) < 1e-5,
+        "{}",
+        mat_rel(&j, &link.inertia)
+    );
+    assert_eq!(link.mass, nominal.right_wing().mass);
+    assert_eq!(link.centre_of_mass, nominal.right_wing().centre_of_mass);
+    // The left wing stays the mirror, and the thorax and abdomen (cylinders) scale about
+    // their centres: the abdomen's inertia about its joint less the point mass at its
+    // centre is f times the nominal one's.
+    assert_eq!(scaled.left_wing(), scaled.right_wing().mirrored());
+    let (a, a0) = (scaled.abdomen(), nominal.abdomen());
+    let centroidal =
+        |l: &danaus_morphology::RigidLink| l.inertia - parallel_axis(l.mass, &l.centre_of_mass);
+    assert!(mat_rel(&centroidal(&a), &(f * centroidal(&a0))) < 1e-14);
+    let (t, t0) = (scaled.mass_model(), nominal.mass_model());
+    assert!(mat_rel(&t.thorax_inertia, &(f * t0.thorax_inertia)) < 1e-15);
+    assert_eq!(t.total_mass(), t0.total_mass());
+    // The key survives a round trip, is omitted at 1, and is checked.
+    let back = Insect::from_toml_str(&scaled.to_toml_string()).unwrap();
+    assert_eq!(back, scaled);
+    assert!(!nominal.to_toml_string().contains("inertia_scale"));
+    for bad in ["0.1", "5.0", "nan"] {
+        let text = format!("inertia_scale = {bad}\n{}", Insect::monarch_toml());
+        let e = Insect::from_toml_str(&text).unwrap_err().to_string();
+        assert!(e.contains("inertia_scale"), "{e}");
+    }
 }

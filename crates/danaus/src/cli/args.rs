@@ -295,7 +295,7 @@ pub struct FlyArgs {
     #[arg(long, default_value_t = crate::control::FlyRequest::DEFAULT_SUCCESS_RATE_RADPS, value_parser = parse_positive)]
     pub success_rate: f64,
     /// Fly a perturbed insect, the law designed on the nominal one, KEY=VALUE,...: mass,
-    /// wing_area, aero (factors in [0.25, 4]), wind_x, wind_y, wind_z (m/s, F_I NED, met
+    /// inertia, wing_area, aero (factors in [0.25, 4]), wind_x, wind_y, wind_z (m/s, F_I NED, met
     /// in flight only); `none`. Default: the scenario's [control.robustness] (nominal).
     #[arg(long, allow_hyphen_values = true)]
     pub mismatch: Option<crate::control::Mismatch>,

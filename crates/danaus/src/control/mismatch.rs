@@ -26,6 +26,9 @@ pub const MAX_MISMATCH_WIND: f64 = 20.0;
 pub struct Mismatch {
     /// Every mass (and so every inertia) times this, in [`SCALE_RANGE`]. Default 1.
     pub mass: f64,
+    /// Every segment's inertia about its own mass centre times this, the masses kept
+    /// (the species file's `inertia_scale` times it), in [`SCALE_RANGE`]. Default 1.
+    pub inertia: f64,
     /// The first wing pair's chord (and so its area) times this, the span kept, in
     /// [`SCALE_RANGE`]. Default 1.
     pub wing_area: f64,
@@ -41,6 +44,7 @@ impl Default for Mismatch {
     fn default() -> Self {
         Self {
             mass: 1.0,
+            inertia: 1.0,
             wing_area: 1.0,
             aero: 1.0,
             wind: [0.0; 3],
@@ -49,7 +53,15 @@ impl Default for Mismatch {
 }
 
 /// The keys of `--mismatch` in the order of [`Mismatch::values`].
-const KEYS: [&str; 6] = ["mass", "wing_area", "aero", "wind_x", "wind_y", "wind_z"];
+const KEYS: [&str; 7] = [
+    "mass",
+    "inertia",
+    "wing_area",
+    "aero",
+    "wind_x",
+    "wind_y",
+    "wind_z",
+];
 
 impl Mismatch {
     /// Whether every factor is 1 and the wind zero (the flight is then the nominal one).
@@ -57,10 +69,11 @@ impl Mismatch {
         *self == Self::default()
     }
 
-    /// The six values in the order of the `--mismatch` keys.
-    pub fn values(&self) -> [f64; 6] {
+    /// The seven values in the order of the `--mismatch` keys.
+    pub fn values(&self) -> [f64; 7] {
         [
             self.mass,
+            self.inertia,
             self.wing_area,
             self.aero,
             self.wind[0],
@@ -96,7 +109,8 @@ impl Mismatch {
     }
 
     /// The insect flown: `nominal` itself when nominal, otherwise its description with
-    /// the masses, the first pair's chord and the air density scaled, rebuilt.
+    /// the masses, the segments' inertias about their centres, the first pair's chord and
+    /// the air density scaled, rebuilt.
     ///
     /// # Errors
     /// [`Error::Invalid`] naming `--mismatch` when the values fail [`Self::validate`] or
@@ -114,6 +128,7 @@ impl Mismatch {
         for pair in &mut spec.wing_pairs {
             pair.mass *= self.mass;
         }
+        spec.inertia_scale = Some(spec.inertia_scale.unwrap_or(1.0) * self.inertia);
         spec.air_density *= self.aero;
         scale_chord(&mut spec.wing.planform, self.wing_area);
         Insect::from_spec(&spec)
@@ -142,7 +157,7 @@ fn scale_chord(planform: &mut PlanformSpec, s: f64) {
 impl std::str::FromStr for Mismatch {
     type Err = Error;
 
-    /// `KEY=VALUE,...` with the keys `mass`, `wing_area`, `aero` (factors) and `wind_x`,
+    /// `KEY=VALUE,...` with the keys `mass`, `inertia`, `wing_area`, `aero` (factors) and `wind_x`,
     /// `wind_y`, `wind_z` (m/s); `none` is nominal. Unlisted keys are nominal.
     fn from_str(s: &str) -> Result<Self> {
         let bad = |m: String| Error::Invalid(format!("--mismatch `{s}`: {m}"));
@@ -150,7 +165,7 @@ impl std::str::FromStr for Mismatch {
         if s.trim() == "none" {
             return Ok(m);
         }
-        let mut seen = [false; 6];
+        let mut seen = [false; KEYS.len()];
         for item in s.split(',') {
             let (key, value) = item
                 .split_once('=')
@@ -158,8 +173,8 @@ impl std::str::FromStr for Mismatch {
             let key = key.trim();
             let i = KEYS.iter().position(|k| *k == key).ok_or_else(|| {
                 bad(format!(
-                    "unknown key `{key}` (known: mass, wing_area, aero as factors; wind_x, \
-                     wind_y, wind_z in m/s)"
+                    "unknown key `{key}` (known: mass, inertia, wing_area, aero as factors; \
+                     wind_x, wind_y, wind_z in m/s)"
                 ))
             })?;
             let v: f64 = value
@@ -171,9 +186,10 @@ impl std::str::FromStr for Mismatch {
             }
             match i {
                 0 => m.mass = v,
-                1 => m.wing_area = v,
-                2 => m.aero = v,
-                a => m.wind[a - 3] = v,
+                1 => m.inertia = v,
+                2 => m.wing_area = v,
+                3 => m.aero = v,
+                a => m.wind[a - 4] = v,
             }
         }
         m.validate().map_err(bad)?;

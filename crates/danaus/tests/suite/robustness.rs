@@ -39,7 +39,7 @@ fn bits(f: &Flight) -> Vec<u64> {
 /// bit as no mismatch at all.
 #[test]
 fn a_nominal_mismatch_is_the_nominal_flight_bit_for_bit() {
-    let given: Mismatch = "mass=1,wing_area=1,aero=1,wind_x=0,wind_y=0,wind_z=0"
+    let given: Mismatch = "mass=1,inertia=1,wing_area=1,aero=1,wind_x=0,wind_y=0,wind_z=0"
         .parse()
         .unwrap();
     let (a, b) = (fly(Mismatch::default(), 3), fly(given, 3));
@@ -73,6 +73,32 @@ fn a_mass_mismatch_changes_the_flight_not_the_design() {
     let (vz_n, vz_h) = (nominal.records[1].velocity.z, heavy.records[1].velocity.z);
     assert!(vz_h > vz_n + 1e-3, "nominal {vz_n} heavy {vz_h}");
     assert_eq!(heavy.report.mismatch.mass, 1.1);
+}
+
+/// Larger inertias about the segments' centres (the masses kept) are flown by the nominal
+/// law: the same design and first wingbeat start; the same wing stroke then turns the
+/// thorax less, so the body rates at the next start differ, while the mass and so the
+/// weight are the nominal ones.
+#[test]
+fn an_inertia_mismatch_changes_the_rotation_not_the_design() {
+    let nominal = fly(Mismatch::default(), 2);
+    let stiff = fly(
+        Mismatch {
+            inertia: 2.0,
+            ..Mismatch::default()
+        },
+        2,
+    );
+    assert_eq!(
+        nominal.report.closed_loop.closed_loop_multipliers,
+        stiff.report.closed_loop.closed_loop_multipliers
+    );
+    assert_eq!(nominal.records[0].log.params, stiff.records[0].log.params);
+    let dw = (nominal.records[1].angular_velocity - stiff.records[1].angular_velocity).norm();
+    assert!(dw > 1e-3, "{dw}");
+    assert_eq!(stiff.report.mismatch.inertia, 2.0);
+    let e = "inertia=9".parse::<Mismatch>().unwrap_err().to_string();
+    assert!(e.contains("inertia = 9"), "{e}");
 }
 
 /// The region of attraction at a fixed seed: the same draws at every scale, so a larger
