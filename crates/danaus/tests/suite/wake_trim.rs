@@ -88,6 +88,68 @@ fn the_extended_trim_carries_the_wake_fixed_point() {
     assert!(other > 1e3 * own, "{other:e} vs {own:e}");
 }
 
+/// Model (62) with the `extended` profile: with the forward free set it finds no trim
+/// (the lifting-line coefficients give more force than the stroke's three parameters can
+/// take off within their bounds); with the pitch amplitude, stroke plane, pitch phase and
+/// frequency free too it trims in the wake, at a lower frequency, and its `trimmed.toml`
+/// flies the orbit (the wake's start and the Reynolds number pinned).
+#[test]
+fn the_extended_thorax_trim_needs_the_pitch_and_frequency_free() {
+    let mut s = extended();
+    s.model = ModelKind::PrescribedWings;
+    let resolved = s.resolve().unwrap();
+    let free: Vec<danaus_control::Parameter> = [
+        "stroke_amplitude",
+        "mean_stroke",
+        "pitch_offset",
+        "stroke_plane",
+        "pitch_phase",
+        "pitch_amplitude",
+        "frequency",
+    ]
+    .iter()
+    .map(|n| n.parse().unwrap())
+    .collect();
+    let request = TrimRequest {
+        free: Some(free),
+        ..TrimRequest::forward(ModelKind::PrescribedWings)
+    };
+    let t = trim_scenario(&resolved, &request).unwrap();
+    let w = t.report.wake.expect("the wake's report");
+    let p = t.params();
+    eprintln!(
+        "extended (62) trim: residual {:.2e}, {} iterations; wake {} outer iterations, \
+         |G(v) - v| = {:.2e} m/s, v = {:?}; p = {:?}; open-loop multipliers {:?}; {:.1} s",
+        t.report.residual,
+        t.report.iterations,
+        w.iterations,
+        w.residual_mps,
+        t.induced_flow().unwrap().as_slice(),
+        p.as_slice(),
+        &t.report.open_loop_multipliers[..3],
+        t.report.wall_time_s
+    );
+    // Less force is needed than the recorded kinematics make: the frequency goes down.
+    assert!(p[danaus_control::Parameter::Frequency.index()] < -0.05);
+    let dir = tempfile::tempdir().unwrap();
+    let kinematics = dir.path().join("kinematics.toml");
+    std::fs::write(&kinematics, t.kinematics.to_toml_string()).unwrap();
+    let trimmed = t.scenario(&resolved, kinematics.to_str().unwrap()).unwrap();
+    let run = danaus::simulate::simulate(&trimmed).unwrap();
+    let (first, last) = (&run.samples[0], run.samples.last().unwrap());
+    let dv = (last.velocity - first.velocity).norm();
+    let dw = (last.angular_velocity - first.angular_velocity).norm();
+    eprintln!(
+        "its trimmed.toml: |v(T) - v(0)| = {dv:.2e} m/s, |Omega(T) - Omega(0)| = {dw:.2e} rad/s"
+    );
+    // The residual (below the tolerance) bounds the trim's own periodicity; the flight
+    // integrates the same equations from the same state at the trim's rtol.
+    assert!(
+        dv <= t.spec.tolerance && dw <= t.spec.tolerance,
+        "{dv:e} {dw:e}"
+    );
+}
+
 #[test]
 fn a_start_wake_without_the_induced_flow_or_per_pair_is_named() {
     // The key without the induced flow would be silently ignored: it is refused, naming it.
