@@ -56,12 +56,7 @@ fn affine_load_predicts_the_load_at_other_accelerations() {
             };
             let model = QuasiSteadyModel::new(&monarch_wing(), RHO, options).unwrap();
             for k in 0..24 {
-                let side = if k % 2 == 0 {
-                    WingSide::Right
-                } else {
-                    WingSide::Left
-                };
-                let (thorax, wing) = trajectory(side, 0.0021 * k as f64);
+                let (thorax, wing) = alternating(k, 0.0021);
                 let wind = Vec3::new(0.3, -0.1, 0.05);
                 let affine = model.wing_load_affine(&thorax, &wing, &wind);
                 let plain = model.wing_load(&thorax, &wing, &wind);
@@ -119,12 +114,7 @@ fn rate_sensitivity_matches_the_chord_velocity_rates() {
         VelocityModel::FullAsPrinted,
     ] {
         for k in 0..10 {
-            let side = if k % 2 == 0 {
-                WingSide::Right
-            } else {
-                WingSide::Left
-            };
-            let (thorax, wing) = trajectory(side, 0.003 * k as f64);
+            let (thorax, wing) = alternating(k, 0.003);
             let wind = Vec3::new(0.2, 0.0, 0.1);
             let map = danaus_aero::ChordVelocity::rate_sensitivity(&thorax, &wing, velocity);
             let base = danaus_aero::ChordVelocity::new(&thorax, &wing, &wind, velocity);

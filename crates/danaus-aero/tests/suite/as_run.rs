@@ -25,12 +25,7 @@ fn rotational_force_off_removes_exactly_that_term() {
     let off = QuasiSteadyModel::new(&monarch_wing(), RHO, off_options).unwrap();
     let mut seen = 0;
     for k in 0..30 {
-        let side = if k % 2 == 0 {
-            WingSide::Right
-        } else {
-            WingSide::Left
-        };
-        let (thorax, wing) = trajectory(side, 0.0023 * k as f64);
+        let (thorax, wing) = alternating(k, 0.0023);
         let wind = Vec3::new(0.2, 0.0, -0.1);
         let a = on.wing_load_affine(&thorax, &wing, &wind);
         let b = off.wing_load_affine(&thorax, &wing, &wind);

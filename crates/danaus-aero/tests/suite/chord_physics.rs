@@ -60,12 +60,7 @@ fn the_wing_load_carries_the_chordwise_moment_of_hinge_load() {
         };
         let model = QuasiSteadyModel::new(&monarch_wing(), RHO, o).unwrap();
         for k in 0..12 {
-            let side = if k % 2 == 0 {
-                WingSide::Right
-            } else {
-                WingSide::Left
-            };
-            let (thorax, wing) = trajectory(side, 0.0023 * k as f64);
+            let (thorax, wing) = alternating(k, 0.0023);
             let wind = Vec3::new(0.2, 0.0, -0.1);
             let load = model.wing_load(&thorax, &wing, &wind);
             let h = model.hinge_load(&thorax, &wing, &wind);
@@ -128,12 +123,7 @@ fn the_closed_form_added_mass_is_the_split_spans_integral() {
     let (on, off, fine) = (with(true, n0), with(false, n0), with(true, 4 * n0));
     let mut split_states = 0;
     for k in 0..12 {
-        let side = if k % 2 == 0 {
-            WingSide::Right
-        } else {
-            WingSide::Left
-        };
-        let (thorax, wing) = trajectory(side, 0.0023 * k as f64);
+        let (thorax, wing) = alternating(k, 0.0023);
         let wind = Vec3::new(0.2, 0.0, -0.1);
         let load = on.wing_load(&thorax, &wing, &wind);
         // The per-element sum on the split nodes, added mass alone.

@@ -36,6 +36,17 @@ pub fn angle_law(t: f64, amp: [f64; 3], freq: [f64; 3], phase: [f64; 3]) -> [Win
     a.map(|v| WingAngles::new(v[0], v[1], v[2]))
 }
 
+/// The `k`-th state of a sweep along [`trajectory`] at steps of `dt` seconds, the right
+/// wing at even `k` and the left at odd.
+pub fn alternating(k: usize, dt: f64) -> (ThoraxState, WingState) {
+    let side = if k % 2 == 0 {
+        WingSide::Right
+    } else {
+        WingSide::Left
+    };
+    trajectory(side, dt * k as f64)
+}
+
 /// A smooth thorax + wing trajectory with exact rates: the thorax attitude follows the
 /// 1-3-2 angle map of eq. (3) with beta = 0 (whose eq. (5) gives its body angular
 /// velocity), the wing eqs. (3)/(6) with eqs. (5)/(8).

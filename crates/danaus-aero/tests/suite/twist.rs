@@ -28,12 +28,7 @@ fn a_twisted_element_is_an_untwisted_one_turned_by_its_twist() {
         let twisted = model(35.0, velocity);
         let flat = model(0.0, velocity);
         for k in 0..8 {
-            let side = if k % 2 == 0 {
-                WingSide::Right
-            } else {
-                WingSide::Left
-            };
-            let (thorax, wing) = trajectory(side, 0.0029 * k as f64);
+            let (thorax, wing) = alternating(k, 0.0029);
             let wind = Vec3::new(0.2, 0.1, -0.1);
             let d = twisted.spanwise(&thorax, &wing, &wind);
             assert!(!d.elements.is_empty());
