@@ -39,7 +39,7 @@ pub fn angle_law(t: f64, amp: [f64; 3], freq: [f64; 3], phase: [f64; 3]) -> [Win
 /// The `k`-th state of a sweep along [`trajectory`] at steps of `dt` seconds, the right
 /// wing at even `k` and the left at odd.
 pub fn alternating(k: usize, dt: f64) -> (ThoraxState, WingState) {
-    let side = if k % 2 == 0 {
+    let side = if k.is_multiple_of(2) {
         WingSide::Right
     } else {
         WingSide::Left
