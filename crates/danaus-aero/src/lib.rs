@@ -105,8 +105,8 @@ pub use induced::{
 pub use model::QuasiSteadyModel;
 pub use options::PitchAxisSource;
 pub use options::{
-    AddedMassForm, AeroOptions, AeroProfile, ChordwiseOptions, DEFAULT_NODES, SpanQuadrature,
-    VelocityModel,
+    AddedMassForm, AeroOptions, AeroProfile, COEFFICIENT_SCALE_RANGE, ChordwiseOptions,
+    DEFAULT_NODES, SpanQuadrature, VelocityModel,
 };
 pub use quadrature::{BladeElement, BladeElements, gauss_legendre};
 pub use state::{

@@ -386,6 +386,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     ) -> WingLoad {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
         let s = side_sign(wing.side);
+        let scales = &self.options.scales.then(scales);
         match (self.twist == 0.0, self.extended) {
             (true, false) => self.accumulate::<false, false, false>(&field, s, scales).0,
             (false, false) => self.accumulate::<false, true, false>(&field, s, scales).0,
@@ -421,6 +422,7 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
     ) -> AffineWingLoad {
         let field = ChordVelocity::new(thorax, wing, wind, self.options.velocity);
         let s = side_sign(wing.side);
+        let scales = &self.options.scales.then(scales);
         let (load, sens) = match (self.twist == 0.0, self.extended) {
             (true, false) => self.accumulate::<true, false, false>(&field, s, scales),
             (false, false) => self.accumulate::<true, true, false>(&field, s, scales),

@@ -10,7 +10,8 @@ mod profile;
 pub use profile::AeroProfile;
 
 use crate::{
-    AeroError, BodyAeroOptions, CoefficientModel, InducedFlowOptions, quadrature::MAX_NODES,
+    AeroError, BodyAeroOptions, CoefficientModel, InducedFlowOptions, model::CoefficientScales,
+    quadrature::MAX_NODES,
 };
 
 /// Default number of spanwise Gauss-Legendre nodes; see `docs/equations/danaus-aero.md`
@@ -178,7 +179,19 @@ pub struct AeroOptions {
     /// The thorax's and abdomen's own aerodynamics (TOML table `[aero.body]`; off by
     /// default).
     pub body: BodyAeroOptions,
+    /// Multipliers of the translational lift and drag coefficients and of the rotational
+    /// coefficient, whatever the coefficient model (TOML table `[aero.scales]`, keys
+    /// `lift`, `drag`, `rotational`, each in [`COEFFICIENT_SCALE_RANGE`]; default 1, omitted): a
+    /// calibrated model, such as the scenario `danaus identify` writes. Applied with any
+    /// scales a caller passes ([`CoefficientScales::then`]); every scale 1 is the model
+    /// bit for bit.
+    #[serde(skip_serializing_if = "CoefficientScales::is_unit")]
+    pub scales: CoefficientScales,
 }
+
+/// The range of each of [`AeroOptions::scales`]: zero (the force off) to ten times the
+/// model's coefficient.
+pub const COEFFICIENT_SCALE_RANGE: (f64, f64) = (0.0, 10.0);
 
 impl Serialize for AeroOptions {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -311,6 +324,7 @@ impl Default for AeroOptions {
             chordwise: None,
             induced: InducedFlowOptions::default(),
             body: BodyAeroOptions::default(),
+            scales: CoefficientScales::UNIT,
         }
     }
 }
@@ -439,6 +453,20 @@ impl AeroOptions {
             // x_cp / c over alpha in [0, pi/2] runs from cp_offset to cp_offset + cp_slope / 2.
             fraction("chordwise.cp_slope", c.cp_offset + 0.5 * c.cp_slope)?;
             fraction("chordwise.rotational_point", c.rotational_point)?;
+        }
+        let (lo, hi) = COEFFICIENT_SCALE_RANGE;
+        for (field, v) in [
+            ("scales.lift", self.scales.lift),
+            ("scales.drag", self.scales.drag),
+            ("scales.rotational", self.scales.rotational),
+        ] {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(AeroError::InvalidOption {
+                    field,
+                    value: v,
+                    reason: "must be a factor in [0, 10]",
+                });
+            }
         }
         self.induced.validate()?;
         self.body.validate()?;

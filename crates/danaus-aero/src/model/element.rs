@@ -61,9 +61,11 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                     self.coefficients.drag(alpha),
                 )
             };
-            let lift = (q * c_l) * e2_u;
+            // The options' coefficient scales (1: the product is exact, bit for bit).
+            let sc = &self.options.scales;
+            let lift = (q * c_l * sc.lift) * e2_u;
             // eq. (25)
-            let drag = (-q * c_d) * u;
+            let drag = (-q * c_d * sc.drag) * u;
             let nad = norm_u_alpha_dot(u, u_dot);
             let rotational = if self.options.rotational_force {
                 // eqs. (33), (35)-(37)
@@ -71,9 +73,13 @@ impl<C: ForceCoefficients> QuasiSteadyModel<C> {
                 if station_axis {
                     // C_rot(r) c^2 = pi (0.75 - c_LE / c) c^2.
                     let kc = std::f64::consts::PI * (0.75 * c - le) * c;
-                    Vec3::new(0.0, 0.0, rho * kc * nad.abs() * sig)
+                    Vec3::new(0.0, 0.0, rho * kc * nad.abs() * sig * sc.rotational)
                 } else {
-                    Vec3::new(0.0, 0.0, rho * self.c_rot * nad.abs() * sig * c * c)
+                    Vec3::new(
+                        0.0,
+                        0.0,
+                        rho * self.c_rot * nad.abs() * sig * c * c * sc.rotational,
+                    )
                 }
             } else {
                 zero

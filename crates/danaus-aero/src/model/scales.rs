@@ -17,7 +17,8 @@
 /// assert_eq!((s.lift, s.drag, s.rotational), (0.8, 1.0, 1.0));
 /// assert!(CoefficientScales::UNIT.is_unit());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct CoefficientScales {
     /// Multiplier of the translational lift coefficient `C_L(alpha)`.
     pub lift: f64,
@@ -38,6 +39,17 @@ impl CoefficientScales {
     /// `true` when every scale is exactly 1.
     pub fn is_unit(&self) -> bool {
         *self == Self::UNIT
+    }
+
+    /// These scales applied after `other`: the products, scale by scale (`UNIT.then(s)`
+    /// is `s` bit for bit). The options' scales ([`crate::AeroOptions::scales`]) then a
+    /// caller's.
+    pub fn then(&self, other: &Self) -> Self {
+        Self {
+            lift: self.lift * other.lift,
+            drag: self.drag * other.drag,
+            rotational: self.rotational * other.rotational,
+        }
     }
 
     /// `true` when every scale is finite.
@@ -155,5 +167,43 @@ mod tests {
             (s - expect).norm()
         );
         assert!((s1 - s0).norm() > 1e-6 * s1.norm());
+    }
+
+    /// The options' scales (`[aero.scales]`) are the caller's scales applied inside the
+    /// model: the same load bit for bit on the hot path, and the per-element hinge load
+    /// (another sum of the same terms) scaled alike; the keys read from TOML and bad
+    /// values are named.
+    #[test]
+    fn the_options_scales_are_the_callers_applied_in_the_model() {
+        let s = CoefficientScales {
+            lift: 0.7,
+            drag: 1.3,
+            rotational: 0.4,
+        };
+        let options: AeroOptions = toml::from_str(
+            "added_mass = true\n[scales]\nlift = 0.7\ndrag = 1.3\nrotational = 0.4\n",
+        )
+        .unwrap();
+        assert_eq!(options.scales, s);
+        let scaled = QuasiSteadyModel::new(Insect::monarch().wing(), 1.225, options).unwrap();
+        let m = model();
+        let (th, w) = state();
+        let wind = Vec3::new(0.1, 0.0, 0.2);
+        let a = scaled.wing_load(&th, &w, &wind);
+        let b = m.wing_load_scaled(&th, &w, &wind, &s);
+        assert_eq!((a.force, a.moment), (b.force, b.moment));
+        let h = scaled.hinge_load(&th, &w, &wind);
+        assert!((h.force - a.force).norm() < 1e-13 * a.force.norm());
+        let back: AeroOptions =
+            toml::from_str(&toml::to_string(&scaled.options().clone()).unwrap()).unwrap();
+        assert_eq!(back.scales, s);
+        for bad in ["lift = -0.1", "drag = 11.0", "rotational = nan"] {
+            let text = format!("[scales]\n{bad}\n");
+            let e = toml::from_str::<AeroOptions>(&text)
+                .map_err(|e| e.to_string())
+                .and_then(|o| o.validate().map_err(|e| e.to_string()))
+                .unwrap_err();
+            assert!(e.contains("scales."), "{e}");
+        }
     }
 }
