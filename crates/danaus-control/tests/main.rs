@@ -16,6 +16,7 @@ mod suite {
     mod steady;
     mod study;
     mod trim;
+    mod turn;
     mod update;
     mod wake_trim;
 }

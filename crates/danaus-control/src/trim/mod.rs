@@ -23,10 +23,17 @@
 //! That is the cost [`Cost::Change`]. With [`Cost::Power`], [`trim_with_cost`] goes on
 //! from the minimum-change trim to the feasible point of least mean aerodynamic power
 //! (the `power` module).
+//!
+//! With a nonzero [`TrimSpec::turn_rate`] `r` the trim is a coordinated turn of (62) or
+//! (57): a periodic orbit in the frame rotating about the vertical at `r`, the residual
+//! of the [`turn`] module (the end state turned back by `r T`, the chord of the arc for
+//! the mean velocity, the yaw of the start as the only level condition: the bank is
+//! free).
 
 mod change;
 mod models;
 mod power;
+pub mod turn;
 pub mod wake;
 
 use std::time::Instant;
@@ -78,7 +85,15 @@ pub struct TrimSpec {
     /// The parameters the trim may change (the others stay at the starting values).
     pub free: Vec<Parameter>,
     /// The commanded mean velocity over a wingbeat, F_I (m/s, NED: `z` down). Hover: zero.
+    /// In a turn ([`Self::turn_rate`] nonzero) the velocity at the wingbeat start along
+    /// the circle: the mean over the wingbeat is its chord ([`turn::chord_velocity`]).
     pub velocity: Vec3,
+    /// The turn rate `r` about the inertial vertical (rad/s, positive to the right: `x`
+    /// towards `y` in F_I NED), within [`turn::MAX_TURN_RATE`]. Zero (the default): the
+    /// straight trim, bit for bit as without the field. Nonzero: the coordinated turn
+    /// of the [`turn`] module (a periodic orbit in the frame rotating at `r`; models
+    /// with a free thorax attitude only, (62) and (57)).
+    pub turn_rate: f64,
     /// Bounds of the parameters.
     pub bounds: Bounds,
     /// Convergence when the residual norm is below this.
@@ -103,6 +118,7 @@ impl TrimSpec {
         Self {
             free,
             velocity,
+            turn_rate: 0.0,
             bounds: Bounds::default(),
             tolerance: 1e-8,
             max_iterations: 40,
@@ -130,6 +146,7 @@ impl TrimSpec {
         if !self.velocity.iter().all(|v| v.is_finite()) {
             return Err(ControlError::invalid("velocity", "must be finite"));
         }
+        turn::validate_turn_rate(self.turn_rate)?;
         if !(self.kkt_tolerance > 0.0 && self.kkt_tolerance.is_finite()) {
             return Err(ControlError::invalid(
                 "kkt_tolerance",
@@ -161,7 +178,8 @@ pub struct Trim<const K: usize, const M: usize> {
     pub iterations: usize,
     /// Wall time (s).
     pub wall_time_s: f64,
-    /// The mean velocity over the trimmed wingbeat, F_I (m/s).
+    /// The mean velocity over the trimmed wingbeat, F_I (m/s); in a turn the chord of
+    /// the arc over the period.
     pub mean_velocity: Vec3,
     /// The sensitivities at the trim (for the linearisation).
     pub sensitivity: Sensitivity<K, M>,
@@ -221,6 +239,7 @@ pub fn trim<
     spec: &TrimSpec,
 ) -> Result<Trim<K, M>> {
     spec.validate()?;
+    refuse_turn_without_attitude::<K>(spec)?;
     if spec.cost != Cost::Change {
         return Err(ControlError::invalid(
             "cost",
@@ -307,6 +326,7 @@ pub fn trim_with_cost<
     spec: &TrimSpec,
 ) -> Result<Trim<K, M>> {
     spec.validate()?;
+    refuse_turn_without_attitude::<K>(spec)?;
     let clock = Instant::now();
     let (y, p) = start(y_guess, p_guess, spec);
     let (mut y, mut p, mut norm, mut iterations) = restore::<P, K, M, N, MA>(plant, &y, &p, spec)?;
@@ -344,6 +364,21 @@ pub fn trim_with_cost<
         cost: spec.cost,
         optimality: Some(optimality),
     })
+}
+
+/// A turn needs a free thorax attitude: (63) (`K = 0`) holds the prescribed one.
+fn refuse_turn_without_attitude<const K: usize>(spec: &TrimSpec) -> Result<()> {
+    if K == 0 && spec.turn_rate != 0.0 {
+        return Err(ControlError::invalid(
+            "turn_rate",
+            format!(
+                "{} rad/s: a coordinated turn needs the free thorax attitude of (62) or (57); \
+                 (63) prescribes it",
+                spec.turn_rate
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The start of a trim: the guess with its position zero and its parameters clamped.
