@@ -26,6 +26,17 @@
 //! With `x_r` the integral of `v_r`, a steady velocity offset `d` of the inner loop
 //! (e.g. the interpolation error of the schedule) leaves the position lagging by
 //! `d / k_x` and the mean velocity at `v_r` exactly.
+//!
+//! A turn leg ([`Leg::Turn`]) flies a coordinated turn at the rate `r` (reached from the
+//! last leg's at [`OuterLoop::max_turn_rate_step`] per wingbeat) from the reference
+//! heading it starts on: the reference heading `psi_r` advances by `r T` per wingbeat
+//! and the reference velocity is the chord of the arc,
+//! `v_r = R_z(psi_r) chord((u_r, 0, v_zr), r T)` ([`crate::trim::turn::chord_velocity`]),
+//! so `x_r` steps along the circle of radius `u_r / r`. The scheduled trim is the turn
+//! trim at `r`, its start heading `psi` advancing by `r T` per wingbeat plus the
+//! correction towards `atan2(v_cy, v_cx) - r T / 2` (the chord is half the turn angle
+//! ahead of the start heading), limited to [`OuterLoop::max_heading_step`]; the
+//! forward speed scheduled is the command's along the chord over `sinc(r T / 2)`.
 
 use danaus_lie::Vec3;
 
@@ -45,6 +56,8 @@ pub struct OuterLoop {
     pub max_velocity_step: f64,
     /// Below this horizontal commanded speed (m/s) the heading is held.
     pub min_heading_speed: f64,
+    /// The largest change of the reference turn rate per wingbeat (rad/s).
+    pub max_turn_rate_step: f64,
 }
 
 impl OuterLoop {
@@ -55,13 +68,15 @@ impl OuterLoop {
     /// `u sin(step)` each wingbeat, 0.014 m/s at 1.6 m/s; at 2 deg per wingbeat the (62)
     /// Monarch tumbles), 0.01 m/s of reference speed per wingbeat (0.1 m/s^2; a step of
     /// 0.3 m/s in the commanded forward speed makes it tumble), heading held below
-    /// 0.2 m/s.
+    /// 0.2 m/s, the turn rate moving by 2 deg/s per wingbeat (a 20 deg/s turn entered
+    /// in 10 wingbeats, the bank moving by about 0.3 deg per wingbeat).
     pub const DEFAULT: OuterLoop = OuterLoop {
         position_gain: 0.5,
         max_correction: 0.2,
         max_heading_step: 0.5 * std::f64::consts::PI / 180.0,
         max_velocity_step: 0.01,
         min_heading_speed: 0.2,
+        max_turn_rate_step: 2.0 * std::f64::consts::PI / 180.0,
     };
 
     /// Checks the gains.
@@ -76,6 +91,7 @@ impl OuterLoop {
             ("max_heading_step", self.max_heading_step, false),
             ("max_velocity_step", self.max_velocity_step, false),
             ("min_heading_speed", self.min_heading_speed, true),
+            ("max_turn_rate_step", self.max_turn_rate_step, false),
         ] {
             if !(v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0))) {
                 return Err(ControlError::invalid(name, format!("{v} must be positive")));
@@ -142,6 +158,20 @@ pub enum Leg {
         /// Wingbeats, at least one.
         wingbeats: usize,
     },
+    /// A coordinated turn at `turn_rate` (rad/s about the vertical, positive to the
+    /// right) from the reference heading the leg starts on, at the forward speed `speed`
+    /// (m/s, along the circle) and the climb rate `climb` (m/s, up), for `wingbeats`
+    /// wingbeats (module documentation).
+    Turn {
+        /// The forward speed along the circle (m/s).
+        speed: f64,
+        /// The climb rate (m/s, up positive).
+        climb: f64,
+        /// The turn rate (rad/s, positive to the right).
+        turn_rate: f64,
+        /// Wingbeats, at least one.
+        wingbeats: usize,
+    },
     /// Fly to `position` (F_I, NED, m) at `speed` (m/s) until within `reach_radius` (m),
     /// for at most `max_wingbeats`.
     Waypoint {
@@ -160,7 +190,7 @@ impl Leg {
     /// The most wingbeats the leg flies.
     pub fn max_wingbeats(&self) -> usize {
         match self {
-            Leg::Velocity { wingbeats, .. } => *wingbeats,
+            Leg::Velocity { wingbeats, .. } | Leg::Turn { wingbeats, .. } => *wingbeats,
             Leg::Waypoint { max_wingbeats, .. } => *max_wingbeats,
         }
     }
@@ -169,7 +199,8 @@ impl Leg {
     ///
     /// # Errors
     /// [`ControlError::InvalidInput`] naming `legs[i].field`: a non-finite number, zero
-    /// wingbeats, a speed component beyond `max_speed`, a non-positive speed or radius.
+    /// wingbeats, a speed component beyond `max_speed`, a non-positive speed or radius,
+    /// a turn rate beyond [`crate::trim::turn::MAX_TURN_RATE`].
     pub fn validate(&self, i: usize, max_speed: f64) -> Result<()> {
         let field = |f: &str| format!("legs[{i}].{f}");
         let finite = |f: &str, v: &[f64]| -> Result<()> {
@@ -197,6 +228,29 @@ impl Leg {
                         format!("component {v} is beyond +-{max_speed} m/s"),
                     ));
                 }
+            }
+            Leg::Turn {
+                speed,
+                climb,
+                turn_rate,
+                ..
+            } => {
+                finite("speed", &[*speed, *climb])?;
+                if let Some(v) = [speed, climb].iter().find(|v| v.abs() > max_speed) {
+                    return Err(ControlError::invalid(
+                        field("speed"),
+                        format!("{v} is beyond +-{max_speed} m/s"),
+                    ));
+                }
+                crate::trim::turn::validate_turn_rate(*turn_rate).map_err(|_| {
+                    ControlError::invalid(
+                        field("turn_rate"),
+                        format!(
+                            "{turn_rate} rad/s is not a number within +-{} rad/s",
+                            crate::trim::turn::MAX_TURN_RATE
+                        ),
+                    )
+                })?;
             }
             Leg::Waypoint {
                 position,

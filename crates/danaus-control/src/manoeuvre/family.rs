@@ -1,13 +1,15 @@
-//! A trim family over forward speed and climb rate, with the per-wingbeat LQR gains
-//! scheduled over it.
+//! A trim family over forward speed, climb rate and turn rate, with the per-wingbeat LQR
+//! gains scheduled over it.
 //!
-//! Each member is a trim of the free model ((62) or (57)) for the commanded mean velocity
-//! `(u, 0, -c)` (F_I, NED: `u` the forward speed, `c` the climb rate), warm-started from
-//! its neighbour on the grid, and the discrete LQR of its wingbeat map
-//! `e_{k+1} = A e_k + B u_k` ([`crate::lqr()`]). The schedule interpolates bilinearly in
-//! `(u, c)` the trimmed parameters `p*`, the trimmed start `z*` (in the tangent space of
-//! the nearest-corner member: `z* = z_0 (+) sum w_i (z_i (-) z_0)`) and the gain `K`,
-//! then turns the result to a heading `psi` about the inertial vertical.
+//! Each member is a trim of the free model ((62) or (57)) for the commanded velocity
+//! `(u, 0, -c)` (F_I, NED: `u` the forward speed, `c` the climb rate) at the turn rate
+//! `r` (a coordinated turn, [`crate::trim::turn`], when `r` is not zero), warm-started
+//! from its neighbour on the grid, and the discrete LQR of its wingbeat map
+//! `e_{k+1} = A e_k + B u_k` in the rotating frame ([`crate::trim::turn::linearise_turn`],
+//! [`crate::lqr()`]). The schedule interpolates trilinearly in `(u, c, r)` the trimmed
+//! parameters `p*`, the trimmed start `z*` (in the tangent space of the nearest-corner
+//! member: `z* = z_0 (+) sum w_i (z_i (-) z_0)`) and the gain `K`, then turns the result
+//! to a heading `psi` about the inertial vertical.
 //!
 //! The turn is exact: the models' dynamics do not depend on the position or on the
 //! heading (gravity is vertical, the air is still or uniform), so the trimmed orbit
@@ -25,48 +27,70 @@ use nalgebra::DMatrix;
 
 use crate::error::{ControlError, Result};
 use crate::flight::{Controller, WindSensing};
-use crate::lqr::{linearise, lqr};
+use crate::lqr::lqr;
 use crate::params::{Bounds, Parameter, Params};
 use crate::sensitivity::{difference, retract};
+use crate::trim::turn::{MAX_TURN_RATE, TURN_FREE, linearise_turn};
 use crate::trim::{Trim, TrimSpec};
 
-/// The grid of a trim family: forward speeds `u` (m/s) and climb rates `c` (m/s, up
-/// positive), each strictly increasing; the members are the trims for the mean velocity
-/// `(u, 0, -c)` (F_I, NED).
+/// The grid of a trim family: forward speeds `u` (m/s), climb rates `c` (m/s, up
+/// positive) and turn rates `r` (rad/s, positive to the right), each strictly
+/// increasing; the members are the trims for the velocity `(u, 0, -c)` (F_I, NED) at
+/// the turn rate `r` (straight for `r = 0`, a coordinated turn otherwise).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrimGrid {
     /// Forward speeds (m/s), strictly increasing, at least one.
     pub forward_speeds: Vec<f64>,
     /// Climb rates (m/s, up positive), strictly increasing, at least one.
     pub climb_rates: Vec<f64>,
+    /// Turn rates (rad/s about the inertial vertical, positive to the right), strictly
+    /// increasing, at least one, each within [`MAX_TURN_RATE`]; `[0.0]` (straight trims
+    /// only) by [`TrimGrid::new`].
+    pub turn_rates: Vec<f64>,
 }
 
 impl TrimGrid {
+    /// The straight grid of `forward_speeds` by `climb_rates` (turn rates `[0.0]`).
+    pub fn new(forward_speeds: Vec<f64>, climb_rates: Vec<f64>) -> Self {
+        Self {
+            forward_speeds,
+            climb_rates,
+            turn_rates: vec![0.0],
+        }
+    }
+
     /// The largest speed a grid value may have (m/s), the facade's trim limit.
     pub const MAX_SPEED_MPS: f64 = 10.0;
     /// The most trims a grid may ask for (each a few seconds): 64, e.g. 8 speeds by 8
-    /// climb rates.
+    /// climb rates, or 4 by 4 by 4 turn rates.
     pub const MAX_TRIMS: usize = 64;
 
     /// Checks the grid.
     ///
     /// # Errors
-    /// [`ControlError::InvalidInput`] naming `forward_speeds` or `climb_rates`: empty,
-    /// not finite, beyond [`Self::MAX_SPEED_MPS`] or not strictly increasing; more than
-    /// [`Self::MAX_TRIMS`] points.
+    /// [`ControlError::InvalidInput`] naming `forward_speeds`, `climb_rates` or
+    /// `turn_rates`: empty, not finite, beyond [`Self::MAX_SPEED_MPS`] (the rates beyond
+    /// [`MAX_TURN_RATE`]) or not strictly increasing; more than [`Self::MAX_TRIMS`]
+    /// points.
     pub fn validate(&self) -> Result<()> {
-        for (name, axis) in [
-            ("forward_speeds", &self.forward_speeds),
-            ("climb_rates", &self.climb_rates),
+        for (name, axis, limit, unit) in [
+            (
+                "forward_speeds",
+                &self.forward_speeds,
+                Self::MAX_SPEED_MPS,
+                "m/s",
+            ),
+            ("climb_rates", &self.climb_rates, Self::MAX_SPEED_MPS, "m/s"),
+            ("turn_rates", &self.turn_rates, MAX_TURN_RATE, "rad/s"),
         ] {
             if axis.is_empty() {
                 return Err(ControlError::invalid(name, "needs at least one value"));
             }
             for (i, v) in axis.iter().enumerate() {
-                if !(v.is_finite() && v.abs() <= Self::MAX_SPEED_MPS) {
+                if !(v.is_finite() && v.abs() <= limit) {
                     return Err(ControlError::invalid(
                         format!("{name}[{i}]"),
-                        format!("{v} is not a number within +-{} m/s", Self::MAX_SPEED_MPS),
+                        format!("{v} is not a number within +-{limit} {unit}"),
                     ));
                 }
                 if i > 0 && *v <= axis[i - 1] {
@@ -77,13 +101,17 @@ impl TrimGrid {
                 }
             }
         }
-        let trims = self.forward_speeds.len() * self.climb_rates.len();
+        // Each axis is at most MAX_TRIMS long here or the product check below fails; the
+        // product of three such lengths cannot overflow.
+        let trims = self.forward_speeds.len().min(Self::MAX_TRIMS + 1)
+            * self.climb_rates.len().min(Self::MAX_TRIMS + 1)
+            * self.turn_rates.len().min(Self::MAX_TRIMS + 1);
         if trims > Self::MAX_TRIMS {
             return Err(ControlError::invalid(
                 "forward_speeds",
                 format!(
-                    "{trims} grid points (speeds times climb rates) are more than the {} trims \
-                     a family holds",
+                    "{trims} grid points (speeds times climb rates times turn rates) are more \
+                     than the {} trims a family holds",
                     Self::MAX_TRIMS
                 ),
             ));
@@ -96,17 +124,32 @@ impl TrimGrid {
         Vec3::new(forward_speed, 0.0, -climb_rate)
     }
 
-    /// The member index of the grid point `(i, j)` (speed `i`, climb `j`).
-    pub fn index(&self, i: usize, j: usize) -> usize {
-        j * self.forward_speeds.len() + i
+    /// The number of grid points (members).
+    pub fn len(&self) -> usize {
+        self.forward_speeds.len() * self.climb_rates.len() * self.turn_rates.len()
+    }
+
+    /// Whether the grid has no point (an invalid grid).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The member index of the grid point `(i, j, l)` (speed `i`, climb `j`, turn rate
+    /// `l`): speeds fastest, so a straight grid (`l = 0` only) keeps its order.
+    pub fn index(&self, (i, j, l): GridPoint) -> usize {
+        (l * self.climb_rates.len() + j) * self.forward_speeds.len() + i
     }
 
     /// The members in the order they are trimmed, each with the member it is
     /// warm-started from: a breadth-first walk of the grid from the point nearest
-    /// `from` (F_I, NED, m/s; warm-started from the caller's guess, `None`), each next
-    /// point from its grid neighbour already trimmed.
-    pub fn walk(&self, from: &Vec3) -> Vec<(GridPoint, Option<GridPoint>)> {
-        let (nu, nc) = (self.forward_speeds.len(), self.climb_rates.len());
+    /// `from` (F_I, NED, m/s) and the turn rate `rate` (rad/s) (warm-started from the
+    /// caller's guess, `None`), each next point from its grid neighbour already trimmed.
+    pub fn walk(&self, from: &Vec3, rate: f64) -> Vec<(GridPoint, Option<GridPoint>)> {
+        let dims = [
+            self.forward_speeds.len(),
+            self.climb_rates.len(),
+            self.turn_rates.len(),
+        ];
         let nearest = |axis: &[f64], v: f64| {
             (0..axis.len())
                 .min_by(|a, b| (axis[*a] - v).abs().total_cmp(&(axis[*b] - v).abs()))
@@ -115,24 +158,28 @@ impl TrimGrid {
         let start = (
             nearest(&self.forward_speeds, from.x.hypot(from.y)),
             nearest(&self.climb_rates, -from.z),
+            nearest(&self.turn_rates, rate),
         );
-        let mut seen = vec![false; nu * nc];
-        seen[self.index(start.0, start.1)] = true;
+        let mut seen = vec![false; self.len()];
+        seen[self.index(start)] = true;
         let mut order = vec![(start, None)];
         let mut next = 0;
         while next < order.len() {
-            let ((i, j), _) = order[next];
+            let (point, _) = order[next];
+            let (i, j, l) = point;
             next += 1;
             let neighbours = [
-                (i.wrapping_sub(1), j),
-                (i + 1, j),
-                (i, j.wrapping_sub(1)),
-                (i, j + 1),
+                (i.wrapping_sub(1), j, l),
+                (i + 1, j, l),
+                (i, j.wrapping_sub(1), l),
+                (i, j + 1, l),
+                (i, j, l.wrapping_sub(1)),
+                (i, j, l + 1),
             ];
-            for (a, b) in neighbours {
-                if a < nu && b < nc && !seen[self.index(a, b)] {
-                    seen[self.index(a, b)] = true;
-                    order.push(((a, b), Some((i, j))));
+            for n in neighbours {
+                if n.0 < dims[0] && n.1 < dims[1] && n.2 < dims[2] && !seen[self.index(n)] {
+                    seen[self.index(n)] = true;
+                    order.push((n, Some(point)));
                 }
             }
         }
@@ -140,8 +187,8 @@ impl TrimGrid {
     }
 }
 
-/// A grid point `(i, j)`: forward speed `i`, climb rate `j`.
-pub type GridPoint = (usize, usize);
+/// A grid point `(i, j, l)`: forward speed `i`, climb rate `j`, turn rate `l`.
+pub type GridPoint = (usize, usize, usize);
 
 /// One trim of the family with its LQR.
 #[derive(Debug, Clone)]
@@ -150,9 +197,12 @@ pub struct FamilyMember<const K: usize, const M: usize> {
     pub forward_speed: f64,
     /// The climb rate (m/s, up positive).
     pub climb_rate: f64,
-    /// The trim for `(u, 0, -c)`.
+    /// The turn rate (rad/s, positive to the right; 0 straight).
+    pub turn_rate: f64,
+    /// The trim for `(u, 0, -c)` at the turn rate.
     pub trim: Trim<K, M>,
-    /// The LQR gain at the trim (`m x (N - 3)`).
+    /// The LQR gain at the trim (`m x (N - 3)`), designed on the map in the rotating
+    /// frame of the turn.
     pub gain: DMatrix<f64>,
     /// The moduli of the closed-loop multipliers `eig(A - B K)`, decreasing.
     pub closed_loop_moduli: Vec<f64>,
@@ -180,8 +230,12 @@ pub struct Scheduled<const K: usize, const M: usize> {
     pub controller: Controller<K, M>,
     /// The interpolated trims' mean velocity, turned (F_I, m/s).
     pub mean_velocity: Vec3,
-    /// Whether the forward speed or the climb rate was clamped to the grid.
+    /// Whether the forward speed, the climb rate or the turn rate was clamped to the
+    /// grid.
     pub clamped: bool,
+    /// The interpolated turn rate (rad/s; the command's clamped to the grid): the
+    /// scheduled trim's heading advances by it times the period each wingbeat.
+    pub turn_rate: f64,
 }
 
 /// The trim of one grid point: `trim_at(y_guess, p_guess, spec)` with the spec's velocity
@@ -213,37 +267,58 @@ pub fn turn_state<const K: usize, const M: usize>(y: &State<K, M>, psi: f64) -> 
     out
 }
 
+/// A point of the continuation: the commanded velocity and the turn rate.
+type Target = (Vec3, f64);
+
+/// The spec of a family member at `(velocity, rate)`: `spec` with them, and for a turn
+/// the left-right differences ([`TURN_FREE`]) added to its free set (a straight member
+/// keeps the spec's free set, so a straight family is the one without turn rates).
+fn member_spec(spec: &TrimSpec, (velocity, rate): Target) -> TrimSpec {
+    let mut s = spec.clone();
+    s.velocity = velocity;
+    s.turn_rate = rate;
+    if rate != 0.0 {
+        for f in TURN_FREE {
+            if !s.free.contains(&f) {
+                s.free.push(f);
+            }
+        }
+    }
+    s
+}
+
 /// The trim for `target` from `(y, p)`, a trim for `from`: directly, and if that fails by
-/// way of the midpoint velocity (a continuation step halved, up to three times).
+/// way of the midpoint velocity and turn rate (a continuation step halved, up to three
+/// times).
 fn trim_continued<const K: usize, const M: usize>(
     y: &State<K, M>,
     p: &Params,
-    from: &Vec3,
-    target: &Vec3,
+    from: Target,
+    target: Target,
     spec: &TrimSpec,
     trim_at: &mut TrimAt<'_, K, M>,
 ) -> Result<Trim<K, M>> {
     fn go<const K: usize, const M: usize>(
         y: &State<K, M>,
         p: &Params,
-        from: &Vec3,
-        target: &Vec3,
+        from: Target,
+        target: Target,
         spec: &TrimSpec,
         trim_at: &mut TrimAt<'_, K, M>,
         halvings: usize,
     ) -> Result<Trim<K, M>> {
-        let mut s = spec.clone();
-        s.velocity = *target;
+        // The free set of the target's kind throughout (a turn's from a straight trim).
+        let s = member_spec(spec, target);
         match trim_at(y, p, &s) {
             Ok(t) => Ok(t),
             Err(e) if halvings == 0 => Err(e),
             Err(_) => {
-                let mid = (from + target) / 2.0;
-                let m = go(y, p, from, &mid, spec, trim_at, halvings - 1)?;
+                let mid = ((from.0 + target.0) / 2.0, (from.1 + target.1) / 2.0);
+                let m = go(y, p, from, mid, spec, trim_at, halvings - 1)?;
                 go(
                     &m.start,
                     &m.params,
-                    &mid,
+                    mid,
                     target,
                     spec,
                     trim_at,
@@ -270,11 +345,13 @@ fn weights(axis: &[f64], v: f64) -> ([(usize, f64); 2], bool) {
 }
 
 impl<const K: usize, const M: usize> TrimFamily<K, M> {
-    /// Trims every grid point ([`TrimGrid::walk`] from the point nearest `spec.velocity`,
-    /// that one from `y_guess`, `p_guess` (a start for `spec.velocity`), each next from
-    /// its neighbour's trim, by halved continuation steps where a direct one fails) with
-    /// `spec` (its velocity replaced by the point's) and designs the LQR on `controls` with the
-    /// weights `q` (`(N - 3)` square) and `r` (`m` square) at each.
+    /// Trims every grid point ([`TrimGrid::walk`] from the point nearest `spec.velocity`
+    /// and `spec.turn_rate`, that one from `y_guess`, `p_guess` (a start for the spec),
+    /// each next from its neighbour's trim, by halved continuation steps where a direct
+    /// one fails) with `spec` (its velocity and turn rate replaced by the point's; a
+    /// turn's free set also gets the left-right differences of [`TURN_FREE`]) and designs
+    /// the LQR on `controls` with the weights `q` (`(N - 3)` square) and `r` (`m`
+    /// square) at each, on the map in the rotating frame of its turn.
     ///
     /// # Errors
     /// A bad grid; the trim's or the design's error naming the grid point.
@@ -291,29 +368,47 @@ impl<const K: usize, const M: usize> TrimFamily<K, M> {
     ) -> Result<Self> {
         grid.validate()?;
         let clock = Instant::now();
-        let mut slots: Vec<Option<FamilyMember<K, M>>> =
-            vec![None; grid.forward_speeds.len() * grid.climb_rates.len()];
-        for ((i, j), from) in grid.walk(&spec.velocity) {
-            let (u, c) = (grid.forward_speeds[i], grid.climb_rates[j]);
-            let at = format!("trim family at forward speed {u} m/s, climb rate {c} m/s");
+        let mut slots: Vec<Option<FamilyMember<K, M>>> = vec![None; grid.len()];
+        for (point, from) in grid.walk(&spec.velocity, spec.turn_rate) {
+            let (i, j, l) = point;
+            let (u, c, rate) = (
+                grid.forward_speeds[i],
+                grid.climb_rates[j],
+                grid.turn_rates[l],
+            );
+            let at = if rate == 0.0 {
+                format!("trim family at forward speed {u} m/s, climb rate {c} m/s")
+            } else {
+                format!(
+                    "trim family at forward speed {u} m/s, climb rate {c} m/s, turn rate \
+                     {rate} rad/s"
+                )
+            };
             let (y, p, v_from) = match from {
-                None => (*y_guess, *p_guess, spec.velocity),
-                Some((a, b)) => {
-                    let t = &slots[grid.index(a, b)]
-                        .as_ref()
-                        .expect("walked before")
-                        .trim;
-                    (t.start, t.params, t.mean_velocity)
+                None => (*y_guess, *p_guess, (spec.velocity, spec.turn_rate)),
+                Some(n) => {
+                    let m = slots[grid.index(n)].as_ref().expect("walked before");
+                    (
+                        m.trim.start,
+                        m.trim.params,
+                        (
+                            TrimGrid::velocity(m.forward_speed, m.climb_rate),
+                            m.turn_rate,
+                        ),
+                    )
                 }
             };
-            let target = TrimGrid::velocity(u, c);
-            let t = trim_continued(&y, &p, &v_from, &target, spec, trim_at)
+            let target = (TrimGrid::velocity(u, c), rate);
+            let t = trim_continued(&y, &p, v_from, target, spec, trim_at)
                 .map_err(|e| e.within(at.clone()))?;
-            let lin = linearise(&t.sensitivity, controls).map_err(|e| e.within(at.clone()))?;
+            let psi = rate * t.sensitivity.period;
+            let lin =
+                linearise_turn(&t.sensitivity, controls, psi).map_err(|e| e.within(at.clone()))?;
             let d = lqr(&lin, q, r).map_err(|e| e.within(at.clone()))?;
-            slots[grid.index(i, j)] = Some(FamilyMember {
+            slots[grid.index(point)] = Some(FamilyMember {
                 forward_speed: u,
                 climb_rate: c,
+                turn_rate: rate,
                 trim: t,
                 gain: d.gain,
                 closed_loop_moduli: d
@@ -335,9 +430,9 @@ impl<const K: usize, const M: usize> TrimFamily<K, M> {
         })
     }
 
-    /// The member at the grid point `(i, j)`.
-    pub fn member(&self, i: usize, j: usize) -> &FamilyMember<K, M> {
-        &self.members[self.grid.index(i, j)]
+    /// The member at the grid point `(i, j, l)`.
+    pub fn member(&self, point: GridPoint) -> &FamilyMember<K, M> {
+        &self.members[self.grid.index(point)]
     }
 
     /// The largest closed-loop multiplier modulus over the members.
@@ -348,17 +443,35 @@ impl<const K: usize, const M: usize> TrimFamily<K, M> {
             .fold(0.0, f64::max)
     }
 
-    /// The law scheduled at the forward speed `u` (m/s, along the heading), the climb
-    /// rate `c` (m/s, up) and the heading `psi` (rad, about the inertial vertical; 0
-    /// along `x`): bilinear in `(u, c)` (clamped to the grid, flagged), turned by `psi`.
+    /// The straight law ([`Self::schedule_turn`] at the turn rate 0) at the forward speed
+    /// `u` (m/s, along the heading), the climb rate `c` (m/s, up) and the heading `psi`
+    /// (rad, about the inertial vertical; 0 along `x`).
     pub fn schedule(&self, forward_speed: f64, climb_rate: f64, psi: f64) -> Scheduled<K, M> {
+        self.schedule_turn(forward_speed, climb_rate, 0.0, psi)
+    }
+
+    /// The law scheduled at the forward speed `u` (m/s, along the heading at the
+    /// wingbeat start), the climb rate `c` (m/s, up), the turn rate `r` (rad/s) and the
+    /// heading `psi` (rad, about the inertial vertical; 0 along `x`): trilinear in
+    /// `(u, c, r)` (clamped to the grid, flagged), turned by `psi`. On a straight grid
+    /// (turn rates `[0.0]`) at `r = 0` it is the bilinear schedule in `(u, c)`.
+    pub fn schedule_turn(
+        &self,
+        forward_speed: f64,
+        climb_rate: f64,
+        turn_rate: f64,
+        psi: f64,
+    ) -> Scheduled<K, M> {
         let (wu, cu) = weights(&self.grid.forward_speeds, forward_speed);
         let (wc, cc) = weights(&self.grid.climb_rates, climb_rate);
-        let mut corners: Vec<(usize, f64)> = Vec::with_capacity(4);
-        for (j, b) in wc {
-            for (i, a) in wu {
-                if a * b > 0.0 {
-                    corners.push((self.grid.index(i, j), a * b));
+        let (wr, cr) = weights(&self.grid.turn_rates, turn_rate);
+        let mut corners: Vec<(usize, f64)> = Vec::with_capacity(8);
+        for (l, g) in wr {
+            for (j, b) in wc {
+                for (i, a) in wu {
+                    if a * b * g > 0.0 {
+                        corners.push((self.grid.index((i, j, l)), a * b * g));
+                    }
                 }
             }
         }
@@ -368,6 +481,7 @@ impl<const K: usize, const M: usize> TrimFamily<K, M> {
         let mut gain = DMatrix::zeros(base.gain.nrows(), base.gain.ncols());
         let mut tangent = difference(&base.trim.start, &base.trim.start) * 0.0;
         let mut mean = Vec3::zeros();
+        let mut rate = 0.0;
         for &(m, w) in &corners {
             let member = &self.members[m];
             for (a, b) in params.iter_mut().zip(member.trim.params.iter()) {
@@ -376,6 +490,7 @@ impl<const K: usize, const M: usize> TrimFamily<K, M> {
             gain += &member.gain * w;
             tangent += difference(&base.trim.start, &member.trim.start) * w;
             mean += member.trim.mean_velocity * w;
+            rate += member.turn_rate * w;
         }
         let start = turn_state(&retract(&base.trim.start, tangent.as_slice()), psi);
         let q = yaw(psi);
@@ -392,7 +507,8 @@ impl<const K: usize, const M: usize> TrimFamily<K, M> {
                 sensing: WindSensing::Ground,
             },
             mean_velocity: q * mean,
-            clamped: cu || cc,
+            clamped: cu || cc || cr,
+            turn_rate: rate,
         }
     }
 }

@@ -14,6 +14,7 @@ use crate::manoeuvre::command::{Leg, OuterLoop};
 use crate::manoeuvre::family::{TrimFamily, TrimGrid, yaw};
 use crate::plant::Plant;
 use crate::sensitivity::flow;
+use crate::trim::turn::{chord_velocity, sinc};
 
 /// One wingbeat of a tracking flight.
 #[derive(Debug, Clone, Serialize)]
@@ -103,7 +104,7 @@ fn summarise(leg: usize, command: Leg, records: &[TrackRecord], end_error: f64) 
     let n = mine.len();
     let reached = match command {
         Leg::Waypoint { reach_radius, .. } => Some(end_error <= reach_radius),
-        Leg::Velocity { .. } => None,
+        Leg::Velocity { .. } | Leg::Turn { .. } => None,
     };
     LegSummary {
         leg,
@@ -151,15 +152,41 @@ pub fn fly_profile<P: Plant<K, M> + ?Sized, const K: usize, const M: usize>(
     // (the caller starts on the first leg's scheduled trim).
     let (mut u_ref, mut vz_ref) = match legs[0] {
         Leg::Velocity { velocity, .. } => (velocity[0].hypot(velocity[1]), velocity[2]),
+        Leg::Turn { speed, climb, .. } => (speed, -climb),
         Leg::Waypoint { speed, .. } => (speed, 0.0),
     };
+    // The reference turn rate (rad/s) starts straight; `advance` is the heading the
+    // last wingbeat's scheduled trim turned by (rad), `period` the last wingbeat's.
+    let (mut r_ref, mut advance) = (0.0, 0.0);
+    let mut period = family
+        .members
+        .first()
+        .map_or(1.0, |m| plant.period(&m.trim.params));
     let mut records = Vec::new();
     let mut summaries = Vec::new();
     let mut diverged = None;
     'legs: for (li, leg) in legs.iter().enumerate() {
         for _ in 0..leg.max_wingbeats() {
             let x = position(&y);
+            let b = outer.max_turn_rate_step;
+            let leg_rate = match *leg {
+                Leg::Turn { turn_rate, .. } => turn_rate,
+                _ => 0.0,
+            };
+            r_ref += (leg_rate - r_ref).clamp(-b, b);
+            // The reference heading's turn over this wingbeat (zero on the other legs,
+            // whose reference heading is slewed instead).
+            let mut ref_turn = 0.0;
             let (v_c, reference, v_ref) = match *leg {
+                Leg::Turn { speed, climb, .. } => {
+                    let a = outer.max_velocity_step;
+                    u_ref += (speed - u_ref).clamp(-a, a);
+                    vz_ref += (-climb - vz_ref).clamp(-a, a);
+                    ref_turn = r_ref * period;
+                    let v_r =
+                        yaw(psi_ref) * chord_velocity(&Vec3::new(u_ref, 0.0, vz_ref), ref_turn);
+                    (outer.velocity_leg(&v_r, &x_ref, &x), x_ref, v_r)
+                }
                 Leg::Velocity { velocity, .. } => {
                     // The reference turns to the leg's heading at the heading rate limit
                     // and reaches its speed and climb at the acceleration limit.
@@ -187,10 +214,22 @@ pub fn fly_profile<P: Plant<K, M> + ?Sized, const K: usize, const M: usize>(
                     (v, w, v)
                 }
             };
-            psi = outer.heading(&v_c, psi);
-            // The speed along the scheduled heading (the trims fly along it).
-            let u = v_c.x * psi.cos() + v_c.y * psi.sin();
-            let s = family.schedule(u, -v_c.z, psi);
+            // The scheduled start heading: the last one advanced by the last wingbeat's
+            // turn, corrected towards the command (whose chord a turn flies half its
+            // angle ahead of the start heading).
+            let half = r_ref * period / 2.0;
+            let s = if r_ref == 0.0 {
+                psi = outer.heading(&v_c, psi + advance);
+                // The speed along the scheduled heading (the trims fly along it).
+                let u = v_c.x * psi.cos() + v_c.y * psi.sin();
+                family.schedule(u, -v_c.z, psi)
+            } else {
+                psi = outer.heading(&(yaw(-half) * v_c), psi + advance);
+                // The speed along the circle: the command's along the chord over the
+                // chord's sinc.
+                let along = v_c.x * (psi + half).cos() + v_c.y * (psi + half).sin();
+                family.schedule_turn(along / sinc(half), -v_c.z, r_ref, psi)
+            };
             let e = s.controller.error(&y);
             let attitude = if K > 0 {
                 e.rows(M - 3, 3).norm().to_degrees()
@@ -213,11 +252,13 @@ pub fn fly_profile<P: Plant<K, M> + ?Sized, const K: usize, const M: usize>(
                     break 'legs;
                 }
             };
-            let period = plant.period(&p);
+            period = plant.period(&p);
+            advance = s.turn_rate * period;
             let mean = (position(&y1) - x) / period;
-            if let Leg::Velocity { .. } = leg {
+            if let Leg::Velocity { .. } | Leg::Turn { .. } = leg {
                 x_ref += v_ref * period;
             }
+            psi_ref += ref_turn;
             records.push(TrackRecord {
                 wingbeat: k,
                 leg: li,
@@ -240,7 +281,7 @@ pub fn fly_profile<P: Plant<K, M> + ?Sized, const K: usize, const M: usize>(
         }
         let x = position(&y);
         let end_error = match *leg {
-            Leg::Velocity { .. } => (x_ref - x).norm(),
+            Leg::Velocity { .. } | Leg::Turn { .. } => (x_ref - x).norm(),
             Leg::Waypoint { position: w, .. } => {
                 // The next leg's reference starts where this one ended.
                 x_ref = x;

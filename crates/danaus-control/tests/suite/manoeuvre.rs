@@ -36,10 +36,7 @@ fn setup() -> &'static Setup {
     S.get_or_init(|| {
         let (body, k) = monarch();
         let spec = for_wings(TrimSpec::new(forward_free(), RECORDED));
-        let grid = TrimGrid {
-            forward_speeds: vec![1.5, 1.8],
-            climb_rates: vec![0.0, 0.4],
-        };
+        let grid = TrimGrid::new(vec![1.5, 1.8], vec![0.0, 0.4]);
         let family = {
             let plant = PrescribedWings::new(&body, &k);
             TrimFamily::build(
@@ -101,7 +98,7 @@ fn each_trim_of_the_family_is_periodic() {
 fn a_turned_trim_is_periodic() {
     let s = setup();
     let plant = PrescribedWings::new(&s.body, &s.k);
-    let m = s.family.member(1, 1);
+    let m = s.family.member((1, 1, 0));
     let psi = 40f64.to_radians();
     let sched = s.family.schedule(m.forward_speed, m.climb_rate, psi);
     let tight = IntegratorOptions::adaptive(1e-11, 1e-13);
@@ -133,7 +130,7 @@ fn the_scheduled_controller_holds_each_trim() {
         .members
         .iter()
         .map(|m| (m, 0.0))
-        .chain([(s.family.member(0, 1), 30f64.to_radians())])
+        .chain([(s.family.member((0, 1, 0)), 30f64.to_radians())])
     {
         let law = s
             .family
@@ -225,7 +222,7 @@ fn the_interpolated_schedule_converges_between_grid_trims() {
 fn a_command_profile_reaches_its_segment_velocities() {
     let s = setup();
     let plant = PrescribedWings::new(&s.body, &s.k);
-    let y0 = s.family.member(0, 0).trim.start;
+    let y0 = s.family.member((0, 0, 0)).trim.start;
     let (v1, v2) = (Vec3::new(1.5, 0.0, 0.0), Vec3::new(1.7, 0.0, -0.38));
     let legs = [
         Leg::Velocity {

@@ -8,8 +8,9 @@ use danaus_control::manoeuvre::{turn_state, yaw};
 use danaus_control::sensitivity::{difference, retract, sensitivities};
 use danaus_control::trim::turn::{TURN_FREE, chord_velocity, linearise_turn, residual};
 use danaus_control::{
-    Controller, FLY_CONTROLS, NP, Parameter, Params, Plant, PrescribedWings, Sensitivity, Trim,
-    TrimSpec, WindSensing, flow, lqr, trim_prescribed_wings,
+    Controller, FLY_CONTROLS, Leg, NP, OuterLoop, Parameter, Params, Plant, PrescribedWings,
+    Sensitivity, Trim, TrimFamily, TrimGrid, TrimSpec, WindSensing, flow, fly_profile, lqr,
+    trim_prescribed_wings,
 };
 use danaus_dynamics::integrate::{IntegratorOptions, State};
 use danaus_lie::Vec3;
@@ -400,4 +401,134 @@ fn a_vanishing_turn_rate_gives_the_straight_residual() {
     );
     assert!(rows_equal < 1e-15 && yaw_equal == 0.0);
     assert!(jac < 1e-6 && yaw_row < 1e-8, "{jac:.3e} {yaw_row:.3e}");
+}
+
+/// The family over the turn rate: 1.6 m/s level at 0 and 10 deg/s (the straight member
+/// with the forward free set, the turn with the left-right differences added), built
+/// from the straight trim's start.
+fn turn_family() -> &'static TrimFamily<1, 9> {
+    static F: OnceLock<TrimFamily<1, 9>> = OnceLock::new();
+    F.get_or_init(|| {
+        let s = setup();
+        let plant = PrescribedWings::new(&s.body, &s.k);
+        let grid = TrimGrid {
+            forward_speeds: vec![SPEED],
+            climb_rates: vec![0.0],
+            turn_rates: vec![0.0, RATE],
+        };
+        let spec = for_wings(TrimSpec::new(forward_free(), Vec3::new(SPEED, 0.0, 0.0)));
+        TrimFamily::build(
+            &grid,
+            &spec,
+            &s.straight.start,
+            &s.straight.params,
+            &FLY_CONTROLS,
+            &DMatrix::identity(9, 9),
+            &DMatrix::identity(6, 6),
+            &mut |y, p, sp| trim_prescribed_wings(&plant, y, p, sp),
+        )
+        .unwrap()
+    })
+}
+
+/// The family's turn member is the turn trim of the same spec (its free set the forward
+/// one plus the differences, [`TURN_FREE`]): periodic in its rotating frame when flown
+/// again (bound as the straight trims'), and its scheduled law at the grid point is the
+/// member's (the trilinear weights are one on it).
+#[test]
+fn the_family_over_the_turn_rate_holds_turn_trims() {
+    let s = setup();
+    let f = turn_family();
+    let plant = PrescribedWings::new(&s.body, &s.k);
+    let m = f.member((0, 0, 1));
+    assert_eq!(m.turn_rate, RATE);
+    let tight = IntegratorOptions::adaptive(1e-11, 1e-13);
+    let end = flow(&plant, &m.trim.start, &m.trim.params, &tight).unwrap();
+    let psi = RATE * plant.period(&m.trim.params);
+    let periodic = difference(&turn_state(&m.trim.start, psi), &end)
+        .rows(3, 9)
+        .norm();
+    let bound = s.spec.tolerance + 1e3 * s.spec.integrator.rtol;
+    let bank = danaus_lie::euler::euler_321(&m.trim.start.rotations[0])[0].to_degrees();
+    eprintln!(
+        "family turn member: residual {:.2e}, {} iterations, bank {bank:.4} deg, closed loop \
+         {:.4}; reflown periodicity {periodic:.2e}",
+        m.trim.residual, m.trim.iterations, m.closed_loop_moduli[0]
+    );
+    assert!(periodic < bound, "{periodic:.3e}");
+    assert!(m.closed_loop_moduli[0] < 1.0);
+    let law = f.schedule_turn(SPEED, 0.0, RATE, 0.0);
+    assert!(!law.clamped && law.turn_rate == RATE);
+    assert_eq!(law.controller.params, m.trim.params);
+    assert_eq!(law.controller.gain, m.gain);
+}
+
+/// A level segment at 1.6 m/s, then a coordinated turn at 10 deg/s for 60 wingbeats
+/// (the reference turn rate reaching it at 2 deg/s per wingbeat), flown by the schedule
+/// alone (no position correction, `max_correction = 0`, as the straight family's
+/// interpolation test): the commanded velocity is then the reference chord, so the
+/// scheduled heading is the reference's, the integral of its turn rate (to rounding),
+/// and once the rate has reached the grid's 10 deg/s (wingbeat 15) the scheduled law is
+/// the grid's turn trim turned to it. From then on the velocity error decays with the
+/// closed loop of the turn trim: after the 55 wingbeats left it is below
+/// `5 |mu|^55` of its largest (the non-normal transient's margin of five as the
+/// straight family's test), `mu` the slowest closed-loop multiplier in the rotating
+/// frame. A law designed on the unturned map, or a turn flown as straight trims, leaves
+/// the error at the ramp's size.
+#[test]
+fn a_turn_leg_flies_the_coordinated_turn() {
+    let s = setup();
+    let f = turn_family();
+    let plant = PrescribedWings::new(&s.body, &s.k);
+    let legs = [
+        Leg::Velocity {
+            velocity: [SPEED, 0.0, 0.0],
+            wingbeats: 10,
+        },
+        Leg::Turn {
+            speed: SPEED,
+            climb: 0.0,
+            turn_rate: RATE,
+            wingbeats: 60,
+        },
+    ];
+    let outer = OuterLoop {
+        max_correction: 0.0,
+        ..OuterLoop::DEFAULT
+    };
+    let y0 = f.schedule(SPEED, 0.0, 0.0).controller.start;
+    let t = fly_profile(f, &plant, &legs, &outer, &y0, &s.spec.integrator).unwrap();
+    assert!(t.diverged.is_none(), "{:?}", t.diverged);
+    let turn = f.member((0, 0, 1));
+    let period = plant.period(&turn.trim.params);
+    let last = t.records.last().unwrap();
+    // The reference rate: 2, 4, 6, 8 deg/s, then 10 for the remaining 56 wingbeats;
+    // the last record's heading is before its own wingbeat's turn.
+    let turned = (2.0 + 4.0 + 6.0 + 8.0 + 55.0 * 10.0) * period;
+    let saturated = t.records.iter().filter(|r| r.saturated).count();
+    let worst_attitude = t
+        .records
+        .iter()
+        .map(|r| r.attitude_error_deg)
+        .fold(0.0, f64::max);
+    let l = &t.legs[1];
+    let mu = turn.closed_loop_moduli[0];
+    let bound = 5.0 * mu.powi(55) * l.max_velocity_error;
+    eprintln!(
+        "turn leg (schedule alone): rms {:.3e} max {:.3e} final {:.3e} m/s (bound \
+         {bound:.2e}), position error {:.3e} m; heading {:.4} deg vs {turned:.4} deg; worst \
+         attitude error {worst_attitude:.3} deg, {saturated} saturated",
+        l.rms_velocity_error,
+        l.max_velocity_error,
+        l.final_velocity_error,
+        l.final_position_error,
+        last.heading_deg
+    );
+    assert!(
+        (last.heading_deg - turned).abs() < 1e-9,
+        "{}",
+        last.heading_deg
+    );
+    assert!(l.final_velocity_error < bound, "{l:?}");
+    assert_eq!(saturated, 0);
 }
