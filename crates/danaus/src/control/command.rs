@@ -11,6 +11,7 @@
 //! [family]                       # the trim grid (required)
 //! forward_speeds = [1.0, 1.5]    # m/s, increasing, within +-10
 //! climb_rates = [0.0, 0.4]       # m/s up, increasing, within +-10
+//! turn_rates_deg_s = [0.0, 20.0] # deg/s, right positive, increasing (optional: [0.0])
 //!
 //! [outer]                        # the outer loop (optional; these are the defaults)
 //! position_gain = 0.5            # 1/s: commanded m/s per m of position error
@@ -18,10 +19,17 @@
 //! max_heading_step_deg = 0.5     # deg per wingbeat
 //! max_velocity_step = 0.01       # m/s per wingbeat: the reference's acceleration
 //! min_heading_speed = 0.2        # m/s: the heading is held below this speed
+//! max_turn_rate_step_deg = 2.0   # deg/s per wingbeat: the reference's turn-rate change
 //!
 //! [[segment]]                    # flown first, in order
 //! wingbeats = 40                 # the duration in wingbeats (a whole number >= 1)
 //! velocity = [1.0, 0.0, 0.0]     # F_I NED m/s; or speed, climb and heading_deg
+//!
+//! [[segment]]                    # a coordinated turn from the heading reached
+//! wingbeats = 100
+//! speed = 1.6                    # m/s along the circle
+//! climb = 0.38                   # m/s up
+//! turn_rate_deg_s = 20.0         # deg/s, right positive (not with heading_deg)
 //!
 //! [[waypoint]]                   # flown after the segments, in order
 //! position = [8.0, 0.0, -1.0]    # F_I NED m, from the start position (0, 0, 0)
@@ -34,6 +42,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use danaus_control::manoeuvre::{Leg, OuterLoop, Tracked, TrimGrid};
+use danaus_control::trim::turn::MAX_TURN_RATE;
 use danaus_control::{PrescribedWings, TrimFamily, fly_profile, trim_prescribed_wings};
 use danaus_dynamics::{InitialCondition, ModelKind};
 use danaus_lie::Vec3;
@@ -62,6 +71,7 @@ struct RawFile {
 struct RawFamily {
     forward_speeds: Vec<f64>,
     climb_rates: Vec<f64>,
+    turn_rates_deg_s: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -72,6 +82,7 @@ struct RawOuter {
     max_heading_step_deg: Option<f64>,
     max_velocity_step: Option<f64>,
     min_heading_speed: Option<f64>,
+    max_turn_rate_step_deg: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -82,6 +93,7 @@ struct RawSegment {
     speed: Option<f64>,
     climb: Option<f64>,
     heading_deg: Option<f64>,
+    turn_rate_deg_s: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -102,6 +114,9 @@ pub struct CommandProfile {
     pub forward_speeds: Vec<f64>,
     /// The trim family's climb rates (m/s, up).
     pub climb_rates: Vec<f64>,
+    /// The trim family's turn rates (rad/s, right positive; the file's
+    /// `turn_rates_deg_s`, default `[0]`).
+    pub turn_rates: Vec<f64>,
     /// The outer loop's gains and limits.
     pub outer: OuterLoop,
     /// The legs: the segments, then the waypoints.
@@ -147,12 +162,39 @@ impl CommandProfile {
                 "missing: the trim grid (forward_speeds, climb_rates)".into(),
             )
         })?;
+        let turn_rates_deg = family.turn_rates_deg_s.unwrap_or_else(|| vec![0.0]);
         let grid = TrimGrid {
             forward_speeds: family.forward_speeds,
             climb_rates: family.climb_rates,
+            turn_rates: turn_rates_deg.iter().map(|r| r.to_radians()).collect(),
         };
-        grid.validate()
-            .map_err(|e| bad("family", e.to_string().replace("invalid ", "")))?;
+        grid.validate().map_err(|e| {
+            let why = e.to_string().replace("invalid ", "");
+            // The grid names the rates in rad/s; the file gives them in deg/s.
+            match why.strip_prefix("turn_rates") {
+                Some(rest) => {
+                    let i = rest
+                        .strip_prefix('[')
+                        .and_then(|r| r.split(']').next())
+                        .and_then(|i| i.parse::<usize>().ok());
+                    match i.and_then(|i| turn_rates_deg.get(i).map(|v| (i, v))) {
+                        Some((i, v)) => bad(
+                            &format!("family.turn_rates_deg_s[{i}]"),
+                            format!(
+                                "{v} deg/s: each must be a number within +-{:.0} deg/s and \
+                                 increase on the one before",
+                                MAX_TURN_RATE.to_degrees()
+                            ),
+                        ),
+                        None => bad(
+                            "family.turn_rates_deg_s",
+                            rest.trim_start_matches(": ").into(),
+                        ),
+                    }
+                }
+                None => bad("family", why),
+            }
+        })?;
         let d = OuterLoop::DEFAULT;
         let o = raw.outer.unwrap_or(RawOuter {
             position_gain: None,
@@ -160,6 +202,7 @@ impl CommandProfile {
             max_heading_step_deg: None,
             max_velocity_step: None,
             min_heading_speed: None,
+            max_turn_rate_step_deg: None,
         });
         let outer = OuterLoop {
             position_gain: o.position_gain.unwrap_or(d.position_gain),
@@ -169,6 +212,9 @@ impl CommandProfile {
                 .map_or(d.max_heading_step, f64::to_radians),
             max_velocity_step: o.max_velocity_step.unwrap_or(d.max_velocity_step),
             min_heading_speed: o.min_heading_speed.unwrap_or(d.min_heading_speed),
+            max_turn_rate_step: o
+                .max_turn_rate_step_deg
+                .map_or(d.max_turn_rate_step, f64::to_radians),
         };
         outer
             .validate()
@@ -193,6 +239,40 @@ impl CommandProfile {
         for (i, s) in raw.segment.iter().enumerate() {
             let key = |k: &str| format!("segment[{i}].{k}");
             let wingbeats = count(&key("wingbeats"), s.wingbeats)?;
+            if let Some(r) = s.turn_rate_deg_s {
+                let k = key("turn_rate_deg_s");
+                if !(r.is_finite() && r.abs() <= MAX_TURN_RATE.to_degrees()) {
+                    return Err(bad(
+                        &k,
+                        format!(
+                            "{r} is not a number within +-{:.0} deg/s",
+                            MAX_TURN_RATE.to_degrees()
+                        ),
+                    ));
+                }
+                let (Some(u), None, None) = (s.speed, s.velocity, s.heading_deg) else {
+                    return Err(bad(
+                        &k,
+                        "a turn starts on the heading reached: give speed (and climb), not \
+                         velocity or heading_deg"
+                            .into(),
+                    ));
+                };
+                let c = s.climb.unwrap_or(0.0);
+                for (name, x) in [("speed", u), ("climb", c)] {
+                    if !x.is_finite() {
+                        return Err(bad(&key(name), format!("{x} is not finite")));
+                    }
+                }
+                check_speeds(&key("speed"), &[u, c], &bad)?;
+                legs.push(Leg::Turn {
+                    speed: u,
+                    climb: c,
+                    turn_rate: r.to_radians(),
+                    wingbeats,
+                });
+                continue;
+            }
             let velocity = match (s.velocity, s.speed, s.climb, s.heading_deg) {
                 (Some(v), None, None, None) => v,
                 (None, Some(u), c, h) => {
@@ -243,13 +323,7 @@ impl CommandProfile {
                 max_wingbeats,
             });
         }
-        let total: usize = legs
-            .iter()
-            .map(|l| match l {
-                Leg::Velocity { wingbeats, .. } => *wingbeats,
-                Leg::Waypoint { max_wingbeats, .. } => *max_wingbeats,
-            })
-            .sum();
+        let total: usize = legs.iter().map(Leg::max_wingbeats).sum();
         if total as f64 > MAX_LEG_WINGBEATS {
             return Err(bad(
                 "segment",
@@ -263,6 +337,7 @@ impl CommandProfile {
             origin: origin.to_string(),
             forward_speeds: grid.forward_speeds,
             climb_rates: grid.climb_rates,
+            turn_rates: grid.turn_rates,
             outer,
             legs,
         })
@@ -273,6 +348,7 @@ impl CommandProfile {
         TrimGrid {
             forward_speeds: self.forward_speeds.clone(),
             climb_rates: self.climb_rates.clone(),
+            turn_rates: self.turn_rates.clone(),
         }
     }
 }
@@ -301,6 +377,13 @@ pub struct MemberReport {
     pub forward_speed_mps: f64,
     /// Climb rate (m/s, up).
     pub climb_rate_mps: f64,
+    /// Turn rate (deg/s, right positive; 0 straight).
+    pub turn_rate_deg_s: f64,
+    /// The bank (roll) of the trim's start attitude (deg, right wing down positive).
+    pub bank_deg: f64,
+    /// The mean aerodynamic power over the trimmed wingbeat (W).
+    #[serde(rename = "mean_power_W")]
+    pub mean_power_w: Option<f64>,
     /// The trim's residual.
     pub residual: f64,
     /// Its iterations (warm-started from the neighbour).
@@ -378,8 +461,10 @@ pub fn fly_command(
         &DMatrix::identity(FLY_CONTROLS.len(), FLY_CONTROLS.len()),
         &mut |y, p, s| trim_prescribed_wings(&plant, y, p, s),
     )?;
+    // A first turn leg starts straight: the reference turn rate ramps from zero.
     let first = match profile.legs.first() {
         Some(Leg::Velocity { velocity, .. }) => Vec3::from(*velocity),
+        Some(Leg::Turn { speed, climb, .. }) => Vec3::new(*speed, 0.0, -*climb),
         Some(Leg::Waypoint {
             position, speed, ..
         }) => danaus_control::manoeuvre::saturate(&(Vec3::from(*position) * 1e3), *speed),
@@ -403,6 +488,9 @@ pub fn fly_command(
             .map(|m| MemberReport {
                 forward_speed_mps: m.forward_speed,
                 climb_rate_mps: m.climb_rate,
+                turn_rate_deg_s: m.turn_rate.to_degrees(),
+                bank_deg: danaus_lie::euler::euler_321(&m.trim.start.rotations[0])[0].to_degrees(),
+                mean_power_w: m.trim.optimality.map(|o| o.mean_power),
                 residual: m.trim.residual,
                 iterations: m.trim.iterations,
                 max_closed_loop_modulus: m.closed_loop_moduli.first().copied().unwrap_or(0.0),

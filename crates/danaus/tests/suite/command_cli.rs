@@ -95,6 +95,36 @@ fn bad_command_files_are_one_line_errors_naming_the_file_and_key() {
             format!("{GOOD}\n[[segment]]\nvelocity = [1.6, 0.0, 0.0]\nwingbeats = 100000\n"),
             "the legs add up to 100003 wingbeats",
         ),
+        // A turn: its rate finite and within +-573 deg/s, with speed (and climb) only,
+        // named by its segment; the family's turn rates in deg/s, increasing.
+        (
+            format!("{GOOD}\n[[segment]]\nwingbeats = 5\nspeed = 1.6\nturn_rate_deg_s = nan\n"),
+            "segment[1].turn_rate_deg_s: NaN is not a number",
+        ),
+        (
+            format!("{GOOD}\n[[segment]]\nwingbeats = 5\nspeed = 1.6\nturn_rate_deg_s = 1000.0\n"),
+            "segment[1].turn_rate_deg_s: 1000 is not a number within +-573 deg/s",
+        ),
+        (
+            format!(
+                "{GOOD}\n[[segment]]\nwingbeats = 5\nspeed = 1.6\nheading_deg = 30.0\nturn_rate_deg_s = 20.0\n"
+            ),
+            "segment[1].turn_rate_deg_s: a turn starts on the heading reached",
+        ),
+        (
+            GOOD.replace(
+                "[[segment]]\nwingbeats = 3\nvelocity = [1.6, 0.0, 0.0]",
+                "[[segment]]\nwingbeats = 3\nvelocity = [1.6, 0.0, 0.0]\nturn_rate_deg_s = 20.0",
+            ),
+            "segment[0].turn_rate_deg_s",
+        ),
+        (
+            GOOD.replace(
+                "climb_rates = [0.0]",
+                "climb_rates = [0.0]\nturn_rates_deg_s = [20.0, 0.0]",
+            ),
+            "family.turn_rates_deg_s[1]: 0 deg/s",
+        ),
     ];
     for (text, key) in cases {
         let e = error_of(&text);
@@ -105,18 +135,24 @@ fn bad_command_files_are_one_line_errors_naming_the_file_and_key() {
     }
 }
 
-/// The shipped profiles parse; the climb turns to 30 deg and the transition's segments
-/// lie inside its family's grid.
+/// The shipped profiles parse; the climb ends in a coordinated turn at 10 deg/s on the
+/// family's turn-rate grid, and the transition's segments lie inside its family's grid.
 #[test]
 fn the_shipped_monarch_profiles_parse() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/commands");
     let climb = CommandProfile::load(&dir.join("monarch_climb.toml")).unwrap();
     assert_eq!(climb.legs.len(), 3);
-    let Leg::Velocity { velocity, .. } = climb.legs[2] else {
+    let Leg::Turn {
+        turn_rate,
+        climb: c,
+        ..
+    } = climb.legs[2]
+    else {
         panic!()
     };
-    assert!((velocity[1].atan2(velocity[0]).to_degrees() - 30.0).abs() < 1e-12);
-    assert!((velocity[2] + 0.38).abs() < 1e-15);
+    assert!((turn_rate.to_degrees() - 10.0).abs() < 1e-12);
+    assert!((c - 0.38).abs() < 1e-15);
+    assert_eq!(climb.turn_rates, vec![0.0, 10f64.to_radians()]);
     let t = CommandProfile::load(&dir.join("monarch_accelerate.toml")).unwrap();
     for l in &t.legs {
         if let Leg::Velocity { velocity, .. } = l {
