@@ -63,7 +63,7 @@ fn setup() -> &'static Setup {
             let [roll, pitch, yaw] = danaus_lie::euler::euler_321(&t.start.rotations[0]);
             eprintln!(
                 "{name}: residual {:.2e}, {} iterations, {:.2} s; roll {:.4} deg, pitch {:.3} \
-                 deg, yaw {:.1e} deg; differences {:.4e} {:.4e} {:.4e}",
+                 deg, yaw {:.1e} deg; differences {:.4e} {:.4e} {:.4e}; mean power {:.5e} W",
                 t.residual,
                 t.iterations,
                 t.wall_time_s,
@@ -73,6 +73,7 @@ fn setup() -> &'static Setup {
                 t.params[Parameter::StrokeAmplitudeDifference.index()],
                 t.params[Parameter::MeanStrokeDifference.index()],
                 t.params[Parameter::PitchOffsetDifference.index()],
+                t.optimality.map_or(f64::NAN, |o| o.mean_power),
             );
         }
         Setup {
