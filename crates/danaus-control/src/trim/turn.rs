@@ -185,9 +185,9 @@ pub(super) fn assemble_turn<const K: usize, const M: usize, const N: usize>(
     let mut gphi = s.phi.clone();
     let mut gpsi = s.psi.clone();
     for block in [0, 3] {
-        let rows_phi = &qt * s.phi.fixed_rows::<3>(block);
+        let rows_phi = qt * s.phi.fixed_rows::<3>(block);
         gphi.fixed_rows_mut::<3>(block).copy_from(&rows_phi);
-        let rows_psi = &qt * s.psi.fixed_rows::<3>(block);
+        let rows_psi = qt * s.psi.fixed_rows::<3>(block);
         gpsi.fixed_rows_mut::<3>(block).copy_from(&rows_psi);
     }
     // Velocity: Q^T x_dot(T) - x_dot(0).
