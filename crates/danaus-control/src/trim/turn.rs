@@ -342,7 +342,13 @@ mod tests {
             let d = chord_velocity_derivative(&v, psi);
             assert!((fd - d).norm() < 1e-8, "{psi}: {fd:?} vs {d:?}");
         }
-        assert!((sinc(0.99e-4) - 0.99e-4f64.sin() / 0.99e-4).abs() < 1e-16);
+        // The series' truncation h^4 / 120 = 8e-19; the quotient rounds to 1 ulp.
+        let h = 0.99e-4f64;
+        assert!(
+            (sinc(h) - h.sin() / h).abs() < 4e-16,
+            "{}",
+            sinc(h) - h.sin() / h
+        );
     }
 
     /// The yaw gradient against central differences of `yaw(R exp(e))`.
