@@ -40,6 +40,38 @@
 //! `B = (G Psi)` on the coordinates without the position: the LQR of a turn trim is
 //! designed on the turned map, and a law scheduled at heading `h` turns its velocity
 //! columns by `R_z(h)^T` as the straight trims' do.
+//!
+//! ```
+//! use danaus_control::manoeuvre::turn_state;
+//! use danaus_control::sensitivity::difference;
+//! use danaus_control::trim::turn::TURN_FREE;
+//! use danaus_control::{Params, Plant, PrescribedWings, TrimSpec, flow, trim_prescribed_wings};
+//! use danaus_dynamics::integrate::IntegratorOptions;
+//! use danaus_dynamics::{DynamicsOptions, Multibody};
+//! use danaus_kinematics::FlightKinematics;
+//! use danaus_lie::Vec3;
+//! use danaus_morphology::Insect;
+//!
+//! let body = Multibody::new(&Insect::monarch(), DynamicsOptions::default())?;
+//! let k = FlightKinematics::monarch_paper();
+//! let plant = PrescribedWings::new(&body, &k);
+//! // The (62) Monarch level at 1.6 m/s turning right at 10 deg/s (a quick spec for the
+//! // example; the tests use rtol 1e-9 and the residual 1e-7).
+//! let mut spec = TrimSpec::new(TURN_FREE.to_vec(), Vec3::new(1.6, 0.0, 0.0));
+//! spec.turn_rate = 10f64.to_radians();
+//! spec.integrator = IntegratorOptions::adaptive(1e-8, 1e-10);
+//! spec.tolerance = 1e-6;
+//! let th = k.thorax(0.0);
+//! let y0 = PrescribedWings::state(&Vec3::zeros(), &th.attitude, &spec.velocity, &th.angular_velocity);
+//! let t = trim_prescribed_wings(&plant, &y0, &Params::zeros(), &spec)?;
+//! // Flown again, the wingbeat ends on its start turned by r T about the vertical ...
+//! let end = flow(&plant, &t.start, &t.params, &IntegratorOptions::adaptive(1e-10, 1e-12))?;
+//! let psi = spec.turn_rate * plant.period(&t.params);
+//! assert!(difference(&turn_state(&t.start, psi), &end).rows(3, 9).norm() < 1e-4);
+//! // ... and banks to the right (NED: a positive roll).
+//! assert!(danaus_lie::euler::euler_321(&t.start.rotations[0])[0] > 0.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 // Coordinates are addressed by index arithmetic (vector part, then attitude blocks).
 #![allow(clippy::needless_range_loop)]
