@@ -5,6 +5,7 @@ mod suite {
     mod full;
     mod identify;
     mod identify_fit;
+    mod identify_thorax;
     mod linear;
     mod monarch;
     mod orbits;

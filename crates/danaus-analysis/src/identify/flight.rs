@@ -9,7 +9,9 @@ use danaus_dynamics::integrate::{
 };
 use danaus_dynamics::variational::{Augmented, ParametricOde, Spec, augmented_options};
 
-use danaus_dynamics::{Configuration, Multibody, PrescribedThoraxState, ThoraxAttitude, Velocity};
+use danaus_dynamics::{
+    Configuration, DynamicsError, Multibody, PrescribedThoraxState, ThoraxAttitude, Velocity,
+};
 
 use super::bodies::ModelVariants;
 use danaus_kinematics::{AttitudeMotion, FlightKinematics};
@@ -137,49 +139,63 @@ impl<P: WingKinematics, A: ThoraxAttitude> ScaledThorax<'_, P, A> {
             omega: th.angular_velocity,
             omega_links: m.map(|a| a.angular_velocity),
         };
-        let (delta, added_mass, body_drag) = (p[6], p[7], p[8]);
-        // The lift, drag and rotational scales over the added-mass scale: the wing model
-        // at the density `added_mass rho` ([`ModelVariants`]); exact at 1.
-        let scales = CoefficientScales {
-            lift: p[0] / added_mass,
-            drag: p[1] / added_mass,
-            rotational: p[2] / added_mass,
-        };
-        let solve = |b: &Multibody| {
+        let acceleration = scaled_solve(self.body, self.variants, p, |b, scales| {
             b.position_acceleration_scaled(
                 t,
                 &g,
                 &xi,
                 &th.angular_acceleration,
                 &m.map(|a| a.angular_acceleration),
-                &scales,
+                scales,
             )
             .map(|e| e.acceleration.fixed_rows::<3>(0).into_owned())
-        };
-        let bodies = self.body.has_body_aerodynamics();
-        let acceleration = match self.variants {
-            Some(v) if delta != 0.0 || added_mass != 1.0 || (bodies && body_drag != 1.0) => {
-                let with = solve(&*v.body(delta, added_mass, true)?)?;
-                if bodies && body_drag != 1.0 {
-                    // Affine in the bodies' loads (they join the known side of the solve).
-                    let without = solve(&*v.body(delta, added_mass, false)?)?;
-                    without + (with - without) * body_drag
-                } else {
-                    with
-                }
-            }
-            None if added_mass != 1.0 || (bodies && body_drag != 1.0) => {
-                return Err(RhsError::msg(
-                    "the added-mass and body drag scales need ScaledThorax::variants",
-                ));
-            }
-            _ => solve(self.body)?,
-        };
+        })?;
         let mut d = SVector::<f64, M>::zeros();
         d.fixed_rows_mut::<3>(0).copy_from(&x_dot);
         d.fixed_rows_mut::<3>(3).copy_from(&acceleration);
         Ok(Tangent::new([], d))
     }
+}
+
+/// The accelerations `solve` returns for the body at the parameters `p` (the lift, drag
+/// and rotational scales, the wing mass-centre offset, the added-mass and body drag
+/// scales; [`ModelVariants`]), shared by (63) ([`ScaledThorax`]) and (62)
+/// ([`super::ScaledFree`]): the coefficient scales over the added-mass scale (the wing
+/// model at the density `added_mass rho`; exact at 1), the body of the mass-centre offset
+/// and added-mass scale, and the bodies' loads scaled by `body_drag` (the acceleration is
+/// affine in them: they join the known side of the solve of (62) and (63) alike). Without
+/// `variants`, an added-mass or body drag scale other than 1 is an error.
+pub(super) fn scaled_solve<const R: usize>(
+    body: &Multibody,
+    variants: Option<&ModelVariants>,
+    p: &SVector<f64, ODE_PARAMETERS>,
+    solve: impl Fn(&Multibody, &CoefficientScales) -> Result<SVector<f64, R>, DynamicsError>,
+) -> Result<SVector<f64, R>, RhsError> {
+    let (delta, added_mass, body_drag) = (p[6], p[7], p[8]);
+    let scales = CoefficientScales {
+        lift: p[0] / added_mass,
+        drag: p[1] / added_mass,
+        rotational: p[2] / added_mass,
+    };
+    let bodies = body.has_body_aerodynamics();
+    Ok(match variants {
+        Some(v) if delta != 0.0 || added_mass != 1.0 || (bodies && body_drag != 1.0) => {
+            let with = solve(&*v.body(delta, added_mass, true)?, &scales)?;
+            if bodies && body_drag != 1.0 {
+                let without = solve(&*v.body(delta, added_mass, false)?, &scales)?;
+                without + (with - without) * body_drag
+            } else {
+                with
+            }
+        }
+        None if added_mass != 1.0 || (bodies && body_drag != 1.0) => {
+            return Err(RhsError::msg(
+                "the added-mass and body drag scales need the flight's variants \
+                 (ModelVariants::with_source)",
+            ));
+        }
+        _ => solve(body, &scales)?,
+    })
 }
 
 impl<P: WingKinematics, A: ThoraxAttitude> ParametricOde<0, M, ODE_PARAMETERS>

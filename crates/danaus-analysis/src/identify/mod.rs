@@ -34,11 +34,14 @@
 mod bodies;
 mod error;
 mod flight;
+mod free;
 mod noise;
 mod parameters;
 mod problem;
 mod report;
 mod run;
+mod run_free;
+mod shooting;
 mod solver;
 
 pub use bodies::{ADDED_MASS_LOWER_BOUND, ModelVariants, moved_wing_mass_centres};
@@ -47,6 +50,7 @@ pub use flight::{
     AccelerationSample, ODE_NEUTRAL, ODE_PARAMETERS, ScaledThorax, SensitiveSample, WingKinematics,
     offset_joint_motion,
 };
+pub use free::{FREE_COORDINATES, FreeSample, ScaledFree};
 pub use noise::{DIFFERENCE_ORDER, NoiseModel, difference_sigma};
 pub use parameters::{
     FULL_PARAMETERS, FitTarget, IdentifyModel, MASS_CENTRE_BOUND, OFFSET_BOUND, Parameter,
@@ -54,6 +58,11 @@ pub use parameters::{
 };
 pub use report::{Agreement, BeforeAfter, WingbeatError};
 pub use run::identify;
+pub use run_free::identify_thorax;
+pub use shooting::{
+    ANGULAR_VELOCITY_BOUND, ATTITUDE_OFFSET_BOUND, MIN_SEGMENT_SAMPLES, NODE_NAMES, NodeEstimate,
+    ThoraxFit, ThoraxRecording,
+};
 
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_lie::Vec3;
@@ -220,9 +229,11 @@ pub struct Estimate {
     pub bounds: [f64; 2],
 }
 
-/// The result of [`identify`].
+/// The result of [`identify`] (model (63)) or [`identify_thorax`] (model (62)).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Identification {
+    /// The equations of motion flown.
+    pub model: IdentifyModel,
     /// Whether Levenberg-Marquardt met its tolerance (the outputs are complete either way).
     pub converged: bool,
     /// Why it stopped.
@@ -265,7 +276,12 @@ pub struct Identification {
     /// parameters not freed or not identifiable at their initial values: what flies the
     /// calibrated model.
     pub final_values: [f64; FULL_PARAMETERS],
-    /// The simulated `(x, v)` at every recorded sample, before and after.
+    /// The free thorax's multiple shooting (model (62) only): the attitude noise, the
+    /// segments' node states.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub thorax: Option<ThoraxFit>,
+    /// The simulated `(x, v)` at every recorded sample, before and after (model (62): each
+    /// wingbeat flown from its own node).
     #[serde(skip)]
     pub simulated: [Vec<SVector<f64, 6>>; 2],
     /// The simulated thorax acceleration at every recorded sample, before and after.

@@ -356,40 +356,37 @@ impl FitTarget {
 #[serde(rename_all = "snake_case")]
 pub enum IdentifyModel {
     /// The prescribed thorax, model (63): the thorax attitude from the fitted kinematics,
-    /// its position free.
+    /// its position free; single shooting from the first frame ([`super::identify`]).
     #[default]
     Position,
+    /// The free thorax, model (62): the thorax position and attitude free, the wings and
+    /// abdomen prescribed; multiple shooting, one segment per training wingbeat
+    /// ([`super::identify_thorax`]).
+    Thorax,
 }
-
-/// Why the free thorax (62) is not identified (see `docs/identification.md`).
-const THORAX_REASON: &str = "the free thorax (62) flies open loop and tumbles within a few \
-    wingbeats, so a fit needs a residual restarted every wingbeat from the recorded attitude \
-    and an attitude residual on SO(3), which identify does not have yet; use `position` \
-    (model (63))";
 
 impl IdentifyModel {
     /// Every model's name, as [`Self::parse`] accepts them.
     pub const NAMES: &'static str = "position, thorax";
 
-    /// `position`; `thorax` (the free thorax (62)) is refused naming why.
+    /// `position` (model (63)) or `thorax` (model (62)).
     ///
     /// ```
     /// use danaus_analysis::identify::IdentifyModel;
     /// assert_eq!(IdentifyModel::parse("position")?, IdentifyModel::Position);
-    /// assert!(IdentifyModel::parse("thorax").unwrap_err().to_string().contains("(62)"));
-    /// assert!(IdentifyModel::parse("wings").is_err());
+    /// assert_eq!(IdentifyModel::parse("thorax")?, IdentifyModel::Thorax);
+    /// assert_eq!(IdentifyModel::Thorax.equation(), "(62)");
+    /// let e = IdentifyModel::parse("wings").unwrap_err().to_string();
+    /// assert_eq!(e, "model `wings`: does not exist (known: position, thorax)");
     /// # Ok::<(), danaus_analysis::identify::IdentifyError>(())
     /// ```
     ///
     /// # Errors
-    /// [`IdentifyError::Model`] naming the text and the cause.
+    /// [`IdentifyError::Model`] naming the text and the known names.
     pub fn parse(text: &str) -> Result<Self, IdentifyError> {
         match text.trim() {
             "position" => Ok(Self::Position),
-            "thorax" => Err(IdentifyError::Model {
-                name: "thorax".into(),
-                reason: THORAX_REASON.into(),
-            }),
+            "thorax" => Ok(Self::Thorax),
             other => Err(IdentifyError::Model {
                 name: other.to_string(),
                 reason: format!("does not exist (known: {})", Self::NAMES),
@@ -397,10 +394,19 @@ impl IdentifyModel {
         }
     }
 
-    /// The model's name (`position`).
+    /// The model's name (`position`, `thorax`).
     pub fn name(self) -> &'static str {
         match self {
             Self::Position => "position",
+            Self::Thorax => "thorax",
+        }
+    }
+
+    /// The paper's equation: `(63)` or `(62)`.
+    pub fn equation(self) -> &'static str {
+        match self {
+            Self::Position => "(63)",
+            Self::Thorax => "(62)",
         }
     }
 }

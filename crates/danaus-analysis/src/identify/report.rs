@@ -25,6 +25,9 @@ pub struct Agreement {
     /// RMS of the error of the measured force `|F_rec - F_sim|`,
     /// `F = m x_ddot - m g e3` (N), when the recording has the acceleration.
     pub force_rms: Option<f64>,
+    /// RMS of the attitude error `|log(R_rec^T R_sim)|` (rad), for the free thorax (62).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub attitude_rms: Option<f64>,
 }
 
 impl Agreement {
@@ -78,6 +81,7 @@ impl Agreement {
             forward_speed_ratio: sim_fwd / rec_fwd,
             climb_speed_ratio: sim_climb / rec_climb,
             force_rms,
+            attitude_rms: None,
         })
     }
 }

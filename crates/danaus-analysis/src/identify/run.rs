@@ -83,7 +83,7 @@ pub fn identify<P: WingKinematics, A: ThoraxAttitude>(
             reason: format!("no free parameter (known: {})", Parameter::known_names()),
         });
     }
-    check_available(flight, &options.free)?;
+    check_available(flight.body, flight.variants, &options.free)?;
     let available = recording.wingbeats(period);
     if available == 0 {
         return Err(IdentifyError::TrainingWindow {
@@ -99,25 +99,7 @@ pub fn identify<P: WingKinematics, A: ThoraxAttitude>(
         last: available,
     });
     train.check(available)?;
-    let noise = match options.noise {
-        Some(n) => n,
-        None => NoiseModel::from_differences(
-            &recording.position,
-            &recording.velocity,
-            recording.acceleration.as_deref(),
-        )
-        .ok_or(IdentifyError::Recording {
-            field: "times",
-            index: recording.times.len(),
-            reason: "too few samples to estimate the noise from differences".into(),
-        })?,
-    };
-    if !noise.is_usable() {
-        return Err(IdentifyError::Option {
-            field: "noise",
-            reason: format!("the noise sigmas {noise:?} must be positive and finite"),
-        });
-    }
+    let noise = checked_noise(recording, options)?;
     let sigmas = noise.sigmas();
     let mass = flight.body.mass_model().total_mass();
     let force_sigmas = noise.force_sigmas(mass);
@@ -146,29 +128,7 @@ pub fn identify<P: WingKinematics, A: ThoraxAttitude>(
         base[3 + a] = recording.velocity[0][a];
     }
     base[6..].copy_from_slice(&options.initial);
-    let bounds: Vec<(f64, f64)> = options
-        .free
-        .iter()
-        .map(|p| {
-            options
-                .bounds
-                .iter()
-                .find(|(q, _, _)| q == p)
-                .map_or(p.default_bounds(), |(_, lo, hi)| (*lo, *hi))
-        })
-        .collect();
-    for (p, (lo, hi)) in options.free.iter().zip(&bounds) {
-        if lo.is_nan() || hi.is_nan() || lo > hi || !(*lo..=*hi).contains(&base[p.index()]) {
-            return Err(IdentifyError::Option {
-                field: "bounds",
-                reason: format!(
-                    "{}: [{lo}, {hi}] must hold the start value {}",
-                    p.name(),
-                    base[p.index()]
-                ),
-            });
-        }
-    }
+    let bounds = bounds_of(&options.free, options, &base)?;
     let mut problem = Problem {
         flight,
         recording,
@@ -260,39 +220,13 @@ pub fn identify<P: WingKinematics, A: ThoraxAttitude>(
             })
         })
         .collect();
-    let q = options.free.len();
-    let parameters = options
-        .free
-        .iter()
-        .enumerate()
-        .map(|(k, p)| {
-            let ok = stats.identifiable[k];
-            let v = fit.theta[k];
-            let se = stats.covariance[(k, k)].sqrt();
-            Estimate {
-                name: p.name(),
-                initial: base[p.index()],
-                value: ok.then_some(v),
-                standard_error: (ok && se.is_finite()).then_some(se),
-                identifiable: ok,
-                at_bound: ok && (v <= bounds[k].0 || v >= bounds[k].1),
-                bounds: [bounds[k].0, bounds[k].1],
-            }
-        })
-        .collect();
-    let correlation = (0..q)
-        .map(|a| {
-            (0..q)
-                .map(|b| {
-                    let c = stats.covariance[(a, b)]
-                        / (stats.covariance[(a, a)] * stats.covariance[(b, b)]).sqrt();
-                    c.is_finite().then_some(c)
-                })
-                .collect()
-        })
-        .collect();
+    let columns: Vec<usize> = (0..options.free.len()).collect();
+    let (parameters, correlation) =
+        estimates(&options.free, &columns, &fit.theta, &stats, &base, &bounds);
     let finite = |x: f64| x.is_finite().then_some(x);
     Ok(Identification {
+        model: super::IdentifyModel::Position,
+        thorax: None,
         converged: fit.converged,
         stop_reason: fit.reason,
         iterations: fit.iterations,
@@ -322,15 +256,120 @@ pub fn identify<P: WingKinematics, A: ThoraxAttitude>(
     })
 }
 
-/// Refuses a free parameter that `flight` does not model: the added-mass scale without
+/// The noise model of `options`, or the recording's own sixth differences, checked.
+pub(super) fn checked_noise(
+    recording: &Recording,
+    options: &IdentifyOptions,
+) -> Result<NoiseModel, IdentifyError> {
+    let noise = match options.noise {
+        Some(n) => n,
+        None => NoiseModel::from_differences(
+            &recording.position,
+            &recording.velocity,
+            recording.acceleration.as_deref(),
+        )
+        .ok_or(IdentifyError::Recording {
+            field: "times",
+            index: recording.times.len(),
+            reason: "too few samples to estimate the noise from differences".into(),
+        })?,
+    };
+    if !noise.is_usable() {
+        return Err(IdentifyError::Option {
+            field: "noise",
+            reason: format!("the noise sigmas {noise:?} must be positive and finite"),
+        });
+    }
+    Ok(noise)
+}
+
+/// The bounds of the free parameters (`options.bounds` over [`Parameter::default_bounds`]),
+/// each checked to hold its start value in `base`.
+pub(super) fn bounds_of(
+    free: &[Parameter],
+    options: &IdentifyOptions,
+    base: &[f64; FULL_PARAMETERS],
+) -> Result<Vec<(f64, f64)>, IdentifyError> {
+    let bounds: Vec<(f64, f64)> = free
+        .iter()
+        .map(|p| {
+            options
+                .bounds
+                .iter()
+                .find(|(q, _, _)| q == p)
+                .map_or(p.default_bounds(), |(_, lo, hi)| (*lo, *hi))
+        })
+        .collect();
+    for (p, (lo, hi)) in free.iter().zip(&bounds) {
+        if lo.is_nan() || hi.is_nan() || lo > hi || !(*lo..=*hi).contains(&base[p.index()]) {
+            return Err(IdentifyError::Option {
+                field: "bounds",
+                reason: format!(
+                    "{}: [{lo}, {hi}] must hold the start value {}",
+                    p.name(),
+                    base[p.index()]
+                ),
+            });
+        }
+    }
+    Ok(bounds)
+}
+
+/// The estimates of the named parameters `free`, whose columns of the fit are `columns`,
+/// and their correlation matrix (the marginal one of the whole covariance).
+pub(super) fn estimates(
+    free: &[Parameter],
+    columns: &[usize],
+    theta: &DVector<f64>,
+    stats: &super::solver::Statistics,
+    base: &[f64; FULL_PARAMETERS],
+    bounds: &[(f64, f64)],
+) -> (Vec<Estimate>, Vec<Vec<Option<f64>>>) {
+    let parameters = free
+        .iter()
+        .zip(columns)
+        .enumerate()
+        .map(|(k, (p, &c))| {
+            let ok = stats.identifiable[c];
+            let v = theta[c];
+            let se = stats.covariance[(c, c)].sqrt();
+            Estimate {
+                name: p.name(),
+                initial: base[p.index()],
+                value: ok.then_some(v),
+                standard_error: (ok && se.is_finite()).then_some(se),
+                identifiable: ok,
+                at_bound: ok && (v <= bounds[k].0 || v >= bounds[k].1),
+                bounds: [bounds[k].0, bounds[k].1],
+            }
+        })
+        .collect();
+    let cov = &stats.covariance;
+    let correlation = columns
+        .iter()
+        .map(|&a| {
+            columns
+                .iter()
+                .map(|&b| {
+                    let c = cov[(a, b)] / (cov[(a, a)] * cov[(b, b)]).sqrt();
+                    c.is_finite().then_some(c)
+                })
+                .collect()
+        })
+        .collect();
+    (parameters, correlation)
+}
+
+/// Refuses a free parameter that the flight of `body` does not model: the added-mass scale without
 /// the added mass in the aerodynamics, the body drag scale without the bodies' own loads
 /// (each naming the key that turns it on), either without the insect to rebuild the body
 /// from ([`super::ModelVariants::with_source`]).
-fn check_available<P: WingKinematics, A: ThoraxAttitude>(
-    flight: &ScaledThorax<'_, P, A>,
+pub(super) fn check_available(
+    body: &danaus_dynamics::Multibody,
+    variants: Option<&super::ModelVariants>,
     free: &[Parameter],
 ) -> Result<(), IdentifyError> {
-    let options = flight.body.options();
+    let options = body.options();
     let aero = options.aerodynamics;
     for p in free {
         let missing = match p {
@@ -338,15 +377,15 @@ fn check_available<P: WingKinematics, A: ThoraxAttitude>(
                 "the aerodynamics has no added-mass force; `[dynamics.aero] added_mass = true` \
                  turns it on",
             ),
-            Parameter::BodyDrag if !flight.body.has_body_aerodynamics() => Some(
+            Parameter::BodyDrag if !body.has_body_aerodynamics() => Some(
                 "the aerodynamics has no body drag; `[dynamics.aero.body] enabled = true` \
                  turns it on",
             ),
             Parameter::AddedMass | Parameter::BodyDrag
-                if !flight.variants.is_some_and(|v| v.has_source()) =>
+                if !variants.is_some_and(|v| v.has_source()) =>
             {
                 Some(
-                    "the flight cannot rebuild its body (ScaledThorax::variants needs \
+                    "the flight cannot rebuild its body (the flight's variants need \
                      ModelVariants::with_source)",
                 )
             }
