@@ -16,6 +16,7 @@ mod suite {
     mod full_fly;
     mod fuzz_corpus;
     mod identify_cli;
+    mod identify_thorax_cli;
     mod limits_files;
     mod limits_inputs;
     mod loads;

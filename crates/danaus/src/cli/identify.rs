@@ -1,6 +1,7 @@
 //! `danaus identify`: fit the coefficient scales, kinematic offsets, wing mass centre and
-//! start state of model (63) to a recorded trial and write `identify.json`, `identified.toml` and the
-//! figures as one run directory.
+//! start state of model (63), or of the free thorax (62) by multiple shooting, to a
+//! recorded trial and write `identify.json`, `identified.toml` and the figures as one run
+//! directory.
 //! A fit that does not converge still writes its outputs (`converged: false`) and then
 //! fails with a one-line error.
 
@@ -9,7 +10,8 @@ use std::path::PathBuf;
 use super::{Ui, list_written, spinner};
 use crate::error::{Error, Result};
 use crate::identify::{
-    IdentifyRequest, add_identify_figures, add_identify_files, identify_resolved, identify_scenario,
+    IdentifyRequest, add_identify_figures, add_identify_files, identify_resolved,
+    identify_scenario_for,
 };
 use crate::output::RunDir;
 
@@ -42,8 +44,10 @@ pub struct IdentifyArgs {
     /// measured force m a - m g e3 from the trial's smoothed acceleration) or both.
     #[arg(long, value_name = "TARGET", default_value = "trajectory")]
     pub fit: String,
-    /// The equations of motion: position (the prescribed thorax, model (63)); thorax (the
-    /// free thorax (62)) is refused with the reason.
+    /// The equations of motion: position (the prescribed thorax, model (63), flown from the
+    /// first frame) or thorax (the free thorax (62), each training wingbeat flown from its
+    /// own fitted node and compared with the recorded attitude too). A `--scenario` must
+    /// have the matching model (`prescribed-thorax` or `prescribed-wings`).
     #[arg(long, value_name = "MODEL", default_value = "position")]
     pub model: String,
     /// Levenberg-Marquardt iterations at most (default 40); a fit that stops there writes
@@ -57,14 +61,14 @@ pub struct IdentifyArgs {
 
 /// `danaus identify`.
 pub(super) fn identify(ui: &Ui, args: &IdentifyArgs) -> Result<()> {
-    danaus_analysis::identify::IdentifyModel::parse(&args.model)
+    let model = danaus_analysis::identify::IdentifyModel::parse(&args.model)
         .map_err(|e| Error::Analysis(e.into()))?;
     let base = args
         .scenario
         .as_deref()
         .map(crate::scenario::Scenario::load)
         .transpose()?;
-    let resolved = identify_scenario(base, &args.trial)?.resolve()?;
+    let resolved = identify_scenario_for(base, &args.trial, model)?.resolve()?;
     ui.warn_resolved(&resolved)?;
     let mut run = RunDir::create_with(&args.out, "identify", ui.force)?;
     let request = IdentifyRequest {
@@ -75,7 +79,7 @@ pub(super) fn identify(ui: &Ui, args: &IdentifyArgs) -> Result<()> {
         model: args.model.clone(),
         max_iterations: args.max_iterations,
     };
-    let s = spinner(ui, "identifying model (63)");
+    let s = spinner(ui, &format!("identifying model {}", model.equation()));
     let id = identify_resolved(&resolved, &request);
     s.finish_and_clear();
     let id = id?;

@@ -2,8 +2,12 @@
 //! fitted kinematics from the trial's first recorded state, its coefficient scales,
 //! kinematic offsets, wing mass centre, added-mass and body drag scales and start state
 //! fitted to the recorded thorax position and velocity
-//! and/or the measured force ([`danaus_analysis::identify`]), and the run directory of
-//! `danaus identify` (`identify.json`, `identified.toml`, the figures).
+//! and/or the measured force ([`danaus_analysis::identify`]); or the free thorax (62),
+//! each wingbeat flown from its own node and fitted to the recorded position, velocity and
+//! thorax attitude ([`thorax`]); and the run directory of `danaus identify`
+//! (`identify.json`, `identified.toml`, the figures).
+
+pub mod thorax;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -35,8 +39,8 @@ pub struct IdentifyRequest {
     pub train: Option<String>,
     /// What the residual compares: `trajectory`, `force` or `both` ([`FitTarget::parse`]).
     pub fit: String,
-    /// The equations of motion: `position` (model (63)); `thorax` is refused naming why
-    /// ([`IdentifyModel::parse`]).
+    /// The equations of motion: `position` (model (63)) or `thorax` (model (62))
+    /// ([`IdentifyModel::parse`]); the scenario's model must be the same.
     pub model: String,
     /// Levenberg-Marquardt iterations at most (`None`: the library's default).
     pub max_iterations: Option<usize>,
@@ -75,18 +79,64 @@ pub struct TrialIdentification {
     pub recording: Recording,
 }
 
-/// The scenario of an identification: `base` (the embedded Fig. 12 scenario when `None`)
-/// with its kinematics fitted to `trial` and model (63).
+/// The scenario of an identification of model (63): [`identify_scenario_for`] with
+/// [`IdentifyModel::Position`], except that a `base` of model (62) is kept as it is.
 ///
 /// # Errors
-/// A scenario whose model is not (63): identification flies the prescribed thorax.
+/// A scenario of the full model (57).
 pub fn identify_scenario(base: Option<Scenario>, trial: &Path) -> Result<Scenario> {
-    let mut s = base.unwrap_or_else(Scenario::monarch_default);
-    if s.model != ModelKind::PrescribedThorax {
+    let model = match &base {
+        Some(s) if s.model == ModelKind::PrescribedWings => IdentifyModel::Thorax,
+        _ => IdentifyModel::Position,
+    };
+    identify_scenario_for(base, trial, model)
+}
+
+/// The scenario kind each identification model flies: (63) `prescribed-thorax`, (62)
+/// `prescribed-wings`.
+pub fn model_kind(model: IdentifyModel) -> ModelKind {
+    match model {
+        IdentifyModel::Position => ModelKind::PrescribedThorax,
+        IdentifyModel::Thorax => ModelKind::PrescribedWings,
+    }
+}
+
+/// The scenario of an identification: `base` (the embedded Fig. 12 scenario, its model
+/// set to `model`'s, when `None`) with its kinematics fitted to `trial`.
+///
+/// ```
+/// use danaus::identify::identify_scenario_for;
+/// use danaus_analysis::identify::IdentifyModel;
+/// let trial = std::path::Path::new("../../data/trials/monarch_synthetic.csv");
+/// let s = identify_scenario_for(None, trial, IdentifyModel::Thorax)?;
+/// assert_eq!(s.model, danaus::dynamics::ModelKind::PrescribedWings);
+/// let e = identify_scenario_for(Some(s), trial, IdentifyModel::Position).unwrap_err();
+/// assert!(e.to_string().contains("prescribed-wings (62)"));
+/// # Ok::<(), danaus::Error>(())
+/// ```
+///
+/// # Errors
+/// A `base` whose model is not `model`'s (naming both).
+pub fn identify_scenario_for(
+    base: Option<Scenario>,
+    trial: &Path,
+    model: IdentifyModel,
+) -> Result<Scenario> {
+    let want = model_kind(model);
+    let mut s = match base {
+        Some(s) => s,
+        None => {
+            let mut s = Scenario::monarch_default();
+            s.model = want;
+            s
+        }
+    };
+    if s.model != want {
         return Err(Error::Scenario {
             origin: s.display_name().to_string(),
             message: format!(
-                "model: identify flies the prescribed-thorax model (63), not {}",
+                "model: identify --model {} flies {want}, the scenario's model is {}",
+                model.name(),
                 s.model
             ),
         });
@@ -193,7 +243,19 @@ pub fn identify_resolved(
     resolved: &Resolved,
     request: &IdentifyRequest,
 ) -> Result<TrialIdentification> {
-    IdentifyModel::parse(&request.model).map_err(analysis)?;
+    let model = IdentifyModel::parse(&request.model).map_err(analysis)?;
+    if resolved.scenario.model != model_kind(model) {
+        return Err(analysis(IdentifyError::Model {
+            name: model.name().into(),
+            reason: format!(
+                "flies {}, but the scenario's model is {} (`model = \"{}\"` in the \
+                 scenario, or identify_scenario_for)",
+                model_kind(model),
+                resolved.scenario.model,
+                model_kind(model).name()
+            ),
+        }));
+    }
     let fit = resolved.measured.as_ref().ok_or_else(|| Error::Scenario {
         origin: resolved.scenario.display_name().to_string(),
         message: "kinematics: identify needs a trial (`kinematics = { trial = .. }`)".into(),
@@ -207,15 +269,6 @@ pub fn identify_resolved(
         .map_err(analysis)?;
     let fit_target = FitTarget::parse(&request.fit).map_err(analysis)?;
     let (recording, noise) = recording_of(fit, &request.trial)?;
-    let body = resolved.multibody()?;
-    let k = &resolved.kinematics;
-    let variants = ModelVariants::new(&body).with_source(&resolved.insect, k);
-    let flight = ScaledThorax {
-        body: &body,
-        joints: k,
-        attitude: k,
-        variants: Some(&variants),
-    };
     let defaults = IdentifyOptions::default();
     let options = IdentifyOptions {
         free,
@@ -225,8 +278,24 @@ pub fn identify_resolved(
         max_iterations: request.max_iterations.unwrap_or(defaults.max_iterations),
         ..defaults
     };
+    let body = resolved.multibody()?;
+    let k = &resolved.kinematics;
+    let variants = ModelVariants::new(&body).with_source(&resolved.insect, k);
     let clock = Instant::now();
-    let result = identify(&flight, k.period(), &recording, &options).map_err(analysis)?;
+    let result = match model {
+        IdentifyModel::Position => {
+            let flight = ScaledThorax {
+                body: &body,
+                joints: k,
+                attitude: k,
+                variants: Some(&variants),
+            };
+            identify(&flight, k.period(), &recording, &options).map_err(analysis)?
+        }
+        IdentifyModel::Thorax => {
+            thorax::fit_thorax(&body, &variants, k, fit, &recording, &options)?
+        }
+    };
     Ok(TrialIdentification {
         trial: request.trial.display().to_string(),
         scenario: resolved.scenario.display_name().to_string(),
@@ -237,7 +306,7 @@ pub fn identify_resolved(
     })
 }
 
-fn analysis(e: IdentifyError) -> Error {
+pub(crate) fn analysis(e: IdentifyError) -> Error {
     Error::Analysis(e.into())
 }
 
@@ -251,7 +320,9 @@ fn analysis(e: IdentifyError) -> Error {
 /// added to `wing_mass_centre_offset_m`. What no scenario key carries is named in the
 /// description as not carried: an added-mass or body drag scale other than 1, and the
 /// mass-centre offset of a scenario that `simulate` flies on the linked body (bodies'
-/// loads or induced flow on), which does not carry it.
+/// loads or induced flow on), which does not carry it. For the free thorax (62) the
+/// scenario starts instead at the first training wingbeat's fitted node (its time,
+/// position, velocity, body rate and thorax pitch) and flies one wingbeat.
 ///
 /// # Errors
 /// A coefficient model other than Sane-Dickinson with a lift or drag scale other than 1
@@ -259,6 +330,7 @@ fn analysis(e: IdentifyError) -> Error {
 pub fn identified_scenario(resolved: &Resolved, id: &Identification) -> Result<Scenario> {
     let v = &id.final_values;
     let mut s = resolved.scenario.clone();
+    let equation = id.model.equation();
     s.initial.time = resolved
         .measured
         .as_ref()
@@ -295,7 +367,7 @@ pub fn identified_scenario(resolved: &Resolved, id: &Identification) -> Result<S
     s.duration = Duration::Seconds(span);
     s.name = Some(format!("{}_identified", s.display_name()));
     let mut description = format!(
-        "Model (63) calibrated by danaus identify (lift x{lift:.6}, drag x{drag:.6}, \
+        "Model {equation} calibrated by danaus identify (lift x{lift:.6}, drag x{drag:.6}, \
          rotational x{rotational:.6}; offsets stroke {:+.4}, pitch {:+.4}, stroke plane \
          {:+.4} deg",
         offsets[0].to_degrees(),
@@ -323,6 +395,9 @@ pub fn identified_scenario(resolved: &Resolved, id: &Identification) -> Result<S
         not_carried.push(format!("the body drag scale x{:.6}", v[14]));
     }
     description.push(')');
+    if let Some(start) = thorax::start_at_node(&mut s, id) {
+        description += &format!("; {start}");
+    }
     if !not_carried.is_empty() {
         description += &format!(
             "; NOT carried (no scenario key holds it, so this scenario flies the model \

@@ -395,20 +395,3 @@ fn the_wing_mass_centre_offset_key_is_checked() {
         );
     }
 }
-
-/// `--model thorax` (the free thorax (62)) is refused with a one-line error giving the
-/// reason, before any output; `--model position` is the default.
-#[test]
-fn model_thorax_is_a_one_line_error_naming_why() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("out");
-    let o = identify(&synthetic_trial(), &out, &["--model", "thorax"]);
-    assert_ne!(o.status.code(), Some(0));
-    let e = stderr(&o);
-    assert!(
-        e.contains("model `thorax`") && e.contains("(62)") && e.contains("tumbles"),
-        "{e}"
-    );
-    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
-    assert!(!out.join("identify.json").exists());
-}
