@@ -1,5 +1,11 @@
-//! Identification: the model parameters that make a simulation of model (63) match a
-//! recorded flight, with their uncertainties.
+//! Identification: the model parameters that make a simulation of model (63), or of the
+//! free thorax (62), match a recorded flight, with their uncertainties.
+//!
+//! The free thorax (62) ([`identify_thorax`], [`ScaledFree`]) is fitted by multiple
+//! shooting: each training wingbeat is flown from its own node (position, velocity, body
+//! rate, attitude offset; nuisance parameters fitted with the rest), its residual adding
+//! the attitude error `log(R_rec^T R_sim)` on SO(3), its Jacobian from the variational
+//! equations of (62) per segment (`shooting`, `run_free`). What follows describes (63).
 //!
 //! The simulation starts from the recording's first sample and flies the prescribed
 //! kinematics (a fit of the trial's own) under [`ScaledThorax`]: model (63) with the
@@ -27,7 +33,9 @@
 //!   identifiable and gets no number.
 //!
 //! The files: `parameters` (names, training window, fit target), `flight` (the ODE and
-//! its sensitivities), `bodies` (the bodies at other parameter values), `noise` (the weights), `problem` (the residual and its Jacobian),
+//! its sensitivities), `free` (the (62) ODE), `bodies` (the bodies at other parameter
+//! values), `noise` (the weights), `problem` (the residual and its Jacobian),
+//! `shooting` and `run_free` (the multiple shooting of (62)),
 //! `solver` (Levenberg-Marquardt, statistics), `report` (agreement per sample set and
 //! wingbeat), `error`.
 

@@ -145,6 +145,13 @@ fn free_thorax_sensitivities_match_richardson_central_differences() {
                         + var_steps * EPS_VAR * analytic.norm().max(1.0)
                         + 1e-8 * largest);
             let err = (analytic - richardson).norm();
+            eprintln!(
+                "column {column}, t = {:.4}: error {:.2e} of |S| = {:.3e}, bound {:.2e} of it, growth {growth:.1}",
+                times[s],
+                err / analytic.norm(),
+                analytic.norm(),
+                bound / analytic.norm()
+            );
             assert!(
                 err < bound,
                 "column {column}, t = {}: |variational - Richardson| = {err:.3e} > {bound:.3e}",
