@@ -46,8 +46,10 @@ pub struct IdentifyArgs {
     pub fit: String,
     /// The equations of motion: position (the prescribed thorax, model (63), flown from the
     /// first frame) or thorax (the free thorax (62), each training wingbeat flown from its
-    /// own fitted node and compared with the recorded attitude too). A `--scenario` must
-    /// have the matching model (`prescribed-thorax` or `prescribed-wings`).
+    /// own fitted node and compared with the recorded attitude too; there x0 and v0 free
+    /// every node's position and velocity, its body rate and attitude always being free).
+    /// A `--scenario` must have the matching model (`prescribed-thorax` or
+    /// `prescribed-wings`).
     #[arg(long, value_name = "MODEL", default_value = "position")]
     pub model: String,
     /// Levenberg-Marquardt iterations at most (default 40); a fit that stops there writes
