@@ -90,7 +90,7 @@ use super::{
 /// As [`super::identify`], and a fit target other than the trajectory, a recorded
 /// attitude of the wrong length or not a rotation, a training wingbeat with fewer than
 /// [`MIN_SEGMENT_SAMPLES`] samples ([`IdentifyError`], each naming the item).
-pub fn identify_thorax<P: WingKinematics>(
+pub fn identify_thorax<P: WingKinematics + Sync>(
     flight: &ScaledFree<'_, P>,
     period: f64,
     recording: &Recording,

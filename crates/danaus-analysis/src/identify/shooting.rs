@@ -14,6 +14,7 @@ use danaus_dynamics::PrescribedWingsState;
 use danaus_dynamics::integrate::State;
 use danaus_lie::{Mat3, Vec3, so3};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::flight::{ODE_PARAMETERS, WingKinematics};
@@ -255,27 +256,100 @@ impl<P: WingKinematics> Shooting<'_, '_, P> {
     }
 }
 
-impl<P: WingKinematics> LeastSquares for Shooting<'_, '_, P> {
-    type Error = IdentifyError;
-
-    fn residual(&mut self, theta: &DVector<f64>) -> Result<DVector<f64>, IdentifyError> {
-        let (p, nodes) = self.unpack(theta);
-        let mut r = DVector::zeros(self.rows());
-        let mut o = 0;
-        for (s, segment) in self.segments.iter().enumerate() {
-            let times = self.times(segment);
-            let y0 = node_state(&self.thorax.attitude[segment.node], &nodes[s]);
-            let states = self
-                .flight
-                .states(times[0], &y0, &p, &times, &self.options.integrator)
-                .map_err(self.fail(&p, segment))?;
-            for (&i, y) in segment.samples.iter().zip(&states) {
-                let (ri, _) = self.sample_residual(i, y);
-                r.rows_mut(o, ROWS).copy_from_slice(&ri);
-                o += ROWS;
+impl<P: WingKinematics + Sync> Shooting<'_, '_, P> {
+    /// Segment `s`'s weighted residual and its Jacobian in the local columns (the shared
+    /// parameters, then the node's free components).
+    fn segment_jacobian(
+        &self,
+        s: usize,
+        p: &SVector<f64, ODE_PARAMETERS>,
+        node: &[f64; FREE_COORDINATES],
+        flags: [bool; ODE_PARAMETERS],
+    ) -> Result<(DVector<f64>, DMatrix<f64>), IdentifyError> {
+        let segment = &self.segments[s];
+        let times = self.times(segment);
+        let y0 = node_state(&self.thorax.attitude[segment.node], node);
+        let samples = self
+            .flight
+            .sensitivities(
+                times[0],
+                &y0,
+                p,
+                flags,
+                self.options.step,
+                &times,
+                &self.options.integrator,
+            )
+            .map_err(self.fail(p, segment))?;
+        // d(zeta_0)/d(eta): R_rec exp(eta + d) = R_rec exp(eta) exp(J_r(eta) d).
+        let jr = so3::right_jacobian(&Vec3::new(node[9], node[10], node[11]));
+        let (qs, qn) = (self.shared.len(), self.node_free.len());
+        let mut r = DVector::zeros(ROWS * samples.len());
+        let mut j = DMatrix::zeros(ROWS * samples.len(), qs + qn);
+        for (k, (&i, sample)) in segment.samples.iter().zip(&samples).enumerate() {
+            let o = ROWS * k;
+            let (ri, e) = self.sample_residual(i, &sample.state);
+            r.rows_mut(o, ROWS).copy_from_slice(&ri);
+            // Rows of d(residual)/d(coordinates at t): -I / sigma on x, v; the attitude
+            // error's J_r(e)^-1 / sigma on eta.
+            let mut d = SMatrix::<f64, ROWS, FREE_COORDINATES>::zeros();
+            for a in 0..6 {
+                d[(a, a)] = -1.0 / self.sigmas[a];
+            }
+            let jinv = so3::right_jacobian_inverse(&e);
+            for a in 0..3 {
+                for b in 0..3 {
+                    d[(6 + a, 9 + b)] = jinv[(a, b)] / self.sigmas[6 + a];
+                }
+            }
+            let d_phi = d * sample.phi;
+            let d_psi = d * sample.psi;
+            for (c, par) in self.shared.iter().enumerate() {
+                j.view_mut((o, c), (ROWS, 1))
+                    .copy_from(&d_psi.column(par.index() - 6));
+            }
+            let mut d_node = d_phi;
+            let eta_columns = d_phi.fixed_columns::<3>(9) * jr;
+            d_node.fixed_columns_mut::<3>(9).copy_from(&eta_columns);
+            for (m, &c) in self.node_free.iter().enumerate() {
+                j.view_mut((o, qs + m), (ROWS, 1))
+                    .copy_from(&d_node.column(c));
             }
         }
-        Ok(r)
+        Ok((r, j))
+    }
+}
+
+impl<P: WingKinematics + Sync> LeastSquares for Shooting<'_, '_, P> {
+    type Error = IdentifyError;
+
+    /// The segments are independent: flown in parallel (rayon), assembled in order, so
+    /// the result does not depend on the threads.
+    fn residual(&mut self, theta: &DVector<f64>) -> Result<DVector<f64>, IdentifyError> {
+        let (p, nodes) = self.unpack(theta);
+        let this = &*self;
+        let parts = (0..this.segments.len())
+            .into_par_iter()
+            .map(|s| {
+                let segment = &this.segments[s];
+                let times = this.times(segment);
+                let y0 = node_state(&this.thorax.attitude[segment.node], &nodes[s]);
+                let states = this
+                    .flight
+                    .states(times[0], &y0, &p, &times, &this.options.integrator)
+                    .map_err(this.fail(&p, segment))?;
+                Ok(segment
+                    .samples
+                    .iter()
+                    .zip(&states)
+                    .flat_map(|(&i, y)| this.sample_residual(i, y).0)
+                    .collect::<Vec<f64>>())
+            })
+            .collect::<Result<Vec<_>, IdentifyError>>()?;
+        Ok(DVector::from_iterator(
+            this.rows(),
+            parts.into_iter().flatten(),
+        ))
     }
 
     fn jacobian(
@@ -287,59 +361,23 @@ impl<P: WingKinematics> LeastSquares for Shooting<'_, '_, P> {
         for q in &self.shared {
             flags[q.index() - 6] = true;
         }
-        let (n, q) = (self.rows(), theta.len());
+        let this = &*self;
+        let parts = (0..this.segments.len())
+            .into_par_iter()
+            .map(|s| this.segment_jacobian(s, &p, &nodes[s], flags))
+            .collect::<Result<Vec<_>, IdentifyError>>()?;
+        let (n, q) = (this.rows(), theta.len());
+        let (qs, qn) = (this.shared.len(), this.node_free.len());
         let mut r = DVector::zeros(n);
         let mut j = DMatrix::zeros(n, q);
         let mut o = 0;
-        for (s, segment) in self.segments.iter().enumerate() {
-            let times = self.times(segment);
-            let node = &nodes[s];
-            let y0 = node_state(&self.thorax.attitude[segment.node], node);
-            let samples = self
-                .flight
-                .sensitivities(
-                    times[0],
-                    &y0,
-                    &p,
-                    flags,
-                    self.options.step,
-                    &times,
-                    &self.options.integrator,
-                )
-                .map_err(self.fail(&p, segment))?;
-            // d(zeta_0)/d(eta): R_rec exp(eta + d) = R_rec exp(eta) exp(J_r(eta) d).
-            let jr = so3::right_jacobian(&Vec3::new(node[9], node[10], node[11]));
-            let column = self.node_column(s);
-            for (&i, sample) in segment.samples.iter().zip(&samples) {
-                let (ri, e) = self.sample_residual(i, &sample.state);
-                r.rows_mut(o, ROWS).copy_from_slice(&ri);
-                // Rows of d(residual)/d(coordinates at t): -I / sigma on x, v; the
-                // attitude error's J_r(e)^-1 / sigma on eta.
-                let mut d = SMatrix::<f64, ROWS, FREE_COORDINATES>::zeros();
-                for a in 0..6 {
-                    d[(a, a)] = -1.0 / self.sigmas[a];
-                }
-                let jinv = so3::right_jacobian_inverse(&e);
-                for a in 0..3 {
-                    for b in 0..3 {
-                        d[(6 + a, 9 + b)] = jinv[(a, b)] / self.sigmas[6 + a];
-                    }
-                }
-                let d_phi = d * sample.phi;
-                let d_psi = d * sample.psi;
-                for (k, par) in self.shared.iter().enumerate() {
-                    j.view_mut((o, k), (ROWS, 1))
-                        .copy_from(&d_psi.column(par.index() - 6));
-                }
-                let mut d_node = d_phi;
-                let eta_columns = d_phi.fixed_columns::<3>(9) * jr;
-                d_node.fixed_columns_mut::<3>(9).copy_from(&eta_columns);
-                for (m, &c) in self.node_free.iter().enumerate() {
-                    j.view_mut((o, column + m), (ROWS, 1))
-                        .copy_from(&d_node.column(c));
-                }
-                o += ROWS;
-            }
+        for (s, (rs, js)) in parts.iter().enumerate() {
+            let len = rs.len();
+            r.rows_mut(o, len).copy_from(rs);
+            j.view_mut((o, 0), (len, qs)).copy_from(&js.columns(0, qs));
+            j.view_mut((o, this.node_column(s)), (len, qn))
+                .copy_from(&js.columns(qs, qn));
+            o += len;
         }
         Ok((r, j))
     }
