@@ -1,5 +1,11 @@
-//! Identification: the model parameters that make a simulation of model (63) match a
-//! recorded flight, with their uncertainties.
+//! Identification: the model parameters that make a simulation of model (63), or of the
+//! free thorax (62), match a recorded flight, with their uncertainties.
+//!
+//! The free thorax (62) ([`identify_thorax`], [`ScaledFree`]) is fitted by multiple
+//! shooting: each training wingbeat is flown from its own node (position, velocity, body
+//! rate, attitude offset; nuisance parameters fitted with the rest), its residual adding
+//! the attitude error `log(R_rec^T R_sim)` on SO(3), its Jacobian from the variational
+//! equations of (62) per segment (`shooting`, `run_free`). What follows describes (63).
 //!
 //! The simulation starts from the recording's first sample and flies the prescribed
 //! kinematics (a fit of the trial's own) under [`ScaledThorax`]: model (63) with the
@@ -27,18 +33,23 @@
 //!   identifiable and gets no number.
 //!
 //! The files: `parameters` (names, training window, fit target), `flight` (the ODE and
-//! its sensitivities), `bodies` (the bodies at other parameter values), `noise` (the weights), `problem` (the residual and its Jacobian),
+//! its sensitivities), `free` (the (62) ODE), `bodies` (the bodies at other parameter
+//! values), `noise` (the weights), `problem` (the residual and its Jacobian),
+//! `shooting` and `run_free` (the multiple shooting of (62)),
 //! `solver` (Levenberg-Marquardt, statistics), `report` (agreement per sample set and
 //! wingbeat), `error`.
 
 mod bodies;
 mod error;
 mod flight;
+mod free;
 mod noise;
 mod parameters;
 mod problem;
 mod report;
 mod run;
+mod run_free;
+mod shooting;
 mod solver;
 
 pub use bodies::{ADDED_MASS_LOWER_BOUND, ModelVariants, moved_wing_mass_centres};
@@ -47,6 +58,7 @@ pub use flight::{
     AccelerationSample, ODE_NEUTRAL, ODE_PARAMETERS, ScaledThorax, SensitiveSample, WingKinematics,
     offset_joint_motion,
 };
+pub use free::{FREE_COORDINATES, FreeSample, ScaledFree};
 pub use noise::{DIFFERENCE_ORDER, NoiseModel, difference_sigma};
 pub use parameters::{
     FULL_PARAMETERS, FitTarget, IdentifyModel, MASS_CENTRE_BOUND, OFFSET_BOUND, Parameter,
@@ -54,6 +66,11 @@ pub use parameters::{
 };
 pub use report::{Agreement, BeforeAfter, WingbeatError};
 pub use run::identify;
+pub use run_free::identify_thorax;
+pub use shooting::{
+    ANGULAR_VELOCITY_BOUND, ATTITUDE_OFFSET_BOUND, MIN_SEGMENT_SAMPLES, NODE_NAMES, NodeEstimate,
+    ThoraxFit, ThoraxRecording,
+};
 
 use danaus_dynamics::integrate::IntegratorOptions;
 use danaus_lie::Vec3;
@@ -220,9 +237,11 @@ pub struct Estimate {
     pub bounds: [f64; 2],
 }
 
-/// The result of [`identify`].
+/// The result of [`identify`] (model (63)) or [`identify_thorax`] (model (62)).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Identification {
+    /// The equations of motion flown.
+    pub model: IdentifyModel,
     /// Whether Levenberg-Marquardt met its tolerance (the outputs are complete either way).
     pub converged: bool,
     /// Why it stopped.
@@ -265,7 +284,12 @@ pub struct Identification {
     /// parameters not freed or not identifiable at their initial values: what flies the
     /// calibrated model.
     pub final_values: [f64; FULL_PARAMETERS],
-    /// The simulated `(x, v)` at every recorded sample, before and after.
+    /// The free thorax's multiple shooting (model (62) only): the attitude noise, the
+    /// segments' node states.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub thorax: Option<ThoraxFit>,
+    /// The simulated `(x, v)` at every recorded sample, before and after (model (62): each
+    /// wingbeat flown from its own node).
     #[serde(skip)]
     pub simulated: [Vec<SVector<f64, 6>>; 2],
     /// The simulated thorax acceleration at every recorded sample, before and after.
