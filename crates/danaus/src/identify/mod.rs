@@ -313,9 +313,10 @@ pub(crate) fn analysis(e: IdentifyError) -> Error {
 /// The scenario that flies the calibrated model over the whole trial: the resolved
 /// scenario from the fitted start state at the first frame, the lift and drag scales
 /// folded into the Sane-Dickinson coefficients (`lift_mean`, `lift_amplitude`,
-/// `drag_mean`, `drag_amplitude` multiplied: `C_L`, `C_D` scale exactly), the
-/// rotational scale into the pitch axis (`C_rot = pi (0.75 - x0)`, so
-/// `x0' = 0.75 - s (0.75 - x0)`), kinematic offsets other than 0 into the fitted
+/// `drag_mean`, `drag_amplitude` multiplied: `C_L`, `C_D` scale exactly) or, for any other
+/// coefficient model, into `[dynamics.aero.scales]`, the rotational scale into the scalar
+/// pitch axis (`C_rot = pi (0.75 - x0)`, so `x0' = 0.75 - s (0.75 - x0)`) or, with the
+/// planform's own axis, into the scales, kinematic offsets other than 0 into the fitted
 /// kinematics written inline ([`offset_kinematics`]), and the wing mass-centre offset
 /// added to `wing_mass_centre_offset_m`. What no scenario key carries is named in the
 /// description as not carried: an added-mass or body drag scale other than 1, and the
@@ -325,8 +326,8 @@ pub(crate) fn analysis(e: IdentifyError) -> Error {
 /// position, velocity, body rate and thorax pitch) and flies one wingbeat.
 ///
 /// # Errors
-/// A coefficient model other than Sane-Dickinson with a lift or drag scale other than 1
-/// (no scenario key carries the scale), naming the key.
+/// None at present: the signature keeps the outputs' writers ready for a scenario key
+/// that can fail to carry a value.
 pub fn identified_scenario(resolved: &Resolved, id: &Identification) -> Result<Scenario> {
     let v = &id.final_values;
     let mut s = resolved.scenario.clone();
@@ -340,6 +341,10 @@ pub fn identified_scenario(resolved: &Resolved, id: &Identification) -> Result<S
     s.initial.velocity = [v[3], v[4], v[5]];
     let aero = &mut s.dynamics.aero;
     let (lift, drag, rotational) = (v[6], v[7], v[8]);
+    // The Sane-Dickinson constants carry the lift and drag scales exactly (each
+    // coefficient is linear in its mean and amplitude); any other model takes them as
+    // `[dynamics.aero.scales]`. The scalar pitch axis carries the rotational scale
+    // (`C_rot = pi (0.75 - x0)`); the planform's own axis takes it as a scale.
     match &mut aero.coefficients {
         CoefficientModel::SaneDickinson(c) => {
             c.lift_mean *= lift;
@@ -347,17 +352,16 @@ pub fn identified_scenario(resolved: &Resolved, id: &Identification) -> Result<S
             c.drag_mean *= drag;
             c.drag_amplitude *= drag;
         }
-        _ if lift != 1.0 || drag != 1.0 => {
-            return Err(Error::Scenario {
-                origin: s.display_name().to_string(),
-                message: "dynamics.aero.coefficients: only the Sane-Dickinson model can carry \
-                          the identified lift and drag scales"
-                    .into(),
-            });
+        _ => {
+            aero.scales.lift *= lift;
+            aero.scales.drag *= drag;
         }
-        _ => {}
     }
-    aero.pitch_axis = 0.75 - rotational * (0.75 - aero.pitch_axis);
+    if aero.pitch_axis_source == danaus_aero::PitchAxisSource::Planform {
+        aero.scales.rotational *= rotational;
+    } else {
+        aero.pitch_axis = 0.75 - rotational * (0.75 - aero.pitch_axis);
+    }
     let offsets = [v[9], v[10], v[11]];
     if offsets != [0.0; 3] {
         let spec = offset_kinematics(resolved.kinematics.spec(), offsets);

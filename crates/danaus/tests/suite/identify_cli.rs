@@ -359,6 +359,78 @@ fn identified_toml_flies_the_wing_mass_centre_offset() {
     assert!(without > 100.0 * 1e-6, "without the key: {without:.3e} m");
 }
 
+/// A lifting-line scenario's calibration goes to `[dynamics.aero.scales]` (the
+/// Sane-Dickinson constants cannot hold it): read back from its text, `identified.toml`
+/// flies identify's own simulated trajectory after the fit; with the scales reset to 1 it
+/// flies elsewhere.
+#[test]
+fn identified_toml_carries_the_lifting_line_scales() {
+    use danaus::analysis_core::identify::{IdentifyOptions, ODE_NEUTRAL, ScaledThorax};
+    use danaus::identify::{IdentifyRequest, identified_scenario, identify_resolved};
+    let trial = synthetic_trial();
+    let mut base = Scenario::monarch_default();
+    base.dynamics.aero.coefficients =
+        danaus_aero::CoefficientModel::LiftingLine(danaus_aero::LiftingLineSuction::default());
+    let resolved = danaus::identify::identify_scenario(Some(base), &trial)
+        .unwrap()
+        .resolve()
+        .unwrap();
+    let request = IdentifyRequest {
+        free: "v0,lift,drag".into(),
+        train: Some("1-2".into()),
+        ..IdentifyRequest::new(&trial)
+    };
+    let id = identify_resolved(&resolved, &request).unwrap().result;
+    assert!(id.converged, "{}", id.stop_reason);
+    let (lift, drag) = (id.final_values[6], id.final_values[7]);
+    let text = identified_scenario(&resolved, &id)
+        .unwrap()
+        .to_toml_string()
+        .unwrap();
+    let scenario = Scenario::from_toml_str(&text, "identified.toml").unwrap();
+    let scales = scenario.dynamics.aero.scales;
+    assert_eq!(
+        (scales.lift, scales.drag, scales.rotational),
+        (lift, drag, 1.0)
+    );
+    let times = &id_times(&resolved);
+    let y0 = nalgebra::SVector::<f64, 6>::from_column_slice(&id.final_values[..6]);
+    let integrator = IdentifyOptions::default().integrator;
+    let fly = |s: &Scenario| {
+        let r = s.resolve().unwrap();
+        let body = r.multibody().unwrap();
+        let flight = ScaledThorax {
+            body: &body,
+            joints: &r.kinematics,
+            attitude: &r.kinematics,
+            variants: None,
+        };
+        let p = nalgebra::SVector::from(ODE_NEUTRAL);
+        flight
+            .states(times[0], &y0, &p, times, &integrator)
+            .unwrap()
+    };
+    let gap = |a: &[nalgebra::SVector<f64, 6>]| {
+        a.iter()
+            .zip(&id.simulated[1])
+            .map(|(a, b)| (a.fixed_rows::<3>(0) - b.fixed_rows::<3>(0)).norm())
+            .fold(0.0, f64::max)
+    };
+    let with = gap(&fly(&scenario));
+    let mut unscaled = scenario.clone();
+    unscaled.dynamics.aero.scales = danaus_aero::model::CoefficientScales::UNIT;
+    let without = gap(&fly(&unscaled));
+    eprintln!(
+        "lift x{lift:.4}, drag x{drag:.4}: gap {with:.3e} m with the scales, {without:.3e} m without"
+    );
+    // rtol 1e-8 over the trial's metre-scale positions, as above.
+    assert!(with < 1e-6, "with the scales: {with:.3e} m");
+    assert!(
+        without > 100.0 * 1e-6,
+        "without the scales: {without:.3e} m"
+    );
+}
+
 /// The recorded frame times of a resolved trial.
 fn id_times(resolved: &danaus::Resolved) -> Vec<f64> {
     let fit = resolved.measured.as_ref().unwrap();
