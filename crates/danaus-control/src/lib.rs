@@ -28,8 +28,9 @@
 //! - [`estimation`]: sensors ([`SensorOptions`]), delay and the per-wingbeat Kalman
 //!   filter ([`EstimationOptions`], [`EstimatorDesign`]), [`fly_smooth`] (the loop with
 //!   smooth updates on the true state or on estimates), [`delayed_closed_loop`].
-//! - [`manoeuvre`]: manoeuvres and tracking: a [`TrimFamily`] over forward speed and
-//!   climb rate on a [`TrimGrid`] with the LQR gains scheduled over it
+//! - [`manoeuvre`]: manoeuvres and tracking: a [`TrimFamily`] over forward speed, climb
+//!   rate and turn rate (coordinated turns, `trim::turn`) on a [`TrimGrid`] with the LQR
+//!   gains scheduled over it
 //!   ([`TrimFamily::schedule`]), the [`OuterLoop`] (position and heading to a commanded
 //!   velocity), [`fly_profile`] (a command profile of [`Leg`]s, its [`Tracked`] errors).
 //! - [`abdomen`]: [`AbdomenFeedbackWings`] ((62) with abdomen-on-thorax pitch feedback)

@@ -320,8 +320,8 @@ impl PyFlight {
 /// - `success_velocity`: the success threshold (m/s).
 /// - `samples_per_wingbeat`: trajectory samples per wingbeat (default the scenario's).
 /// - `mismatch`: fly a perturbed insect, the law designed on the nominal one: a
-///   `--mismatch` string (`"mass=1.1,aero=0.9,wind_x=0.2"`: `mass`, `wing_area`, `aero`
-///   factors in [0.25, 4], `wind_x`, `wind_y`, `wind_z` m/s), or None for the scenario's
+///   `--mismatch` string (`"mass=1.1,aero=0.9,wind_x=0.2"`: `mass`, `inertia`, `wing_area`,
+///   `aero` factors in [0.25, 4], `wind_x`, `wind_y`, `wind_z` m/s), or None for the scenario's
 ///   `[control.robustness]` (nominal by default).
 /// - `success_attitude`, `success_rate`: success also needs the RMS attitude (deg) and
 ///   body-rate (rad/s) errors of the last ten wingbeats below these.

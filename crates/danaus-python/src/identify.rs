@@ -1,10 +1,12 @@
 //! `danaus.identify`: the coefficient scales, kinematic offsets and start state of model
-//! (63) fitted to a recorded trial (the facade's [`danaus::identify`], `danaus identify`).
+//! (63), or of the free thorax (62), fitted to a recorded trial (the facade's [`danaus::identify`], `danaus identify`).
 
 use std::path::PathBuf;
 
+use danaus::analysis_core::identify::IdentifyModel;
 use danaus::identify::{
-    IdentifyRequest, add_identify_figures, add_identify_files, identify_resolved, identify_scenario,
+    IdentifyRequest, add_identify_figures, add_identify_files, identify_resolved,
+    identify_scenario_for,
 };
 use danaus::output::RunDir;
 use pyo3::prelude::*;
@@ -27,8 +29,8 @@ use crate::scenario::scenario_arg;
 /// - `free`: comma-separated parameter names (default `"x0,v0,lift,drag,rotational"`).
 /// - `train`: fit on these wingbeats only (`"1-3"`) and predict the others.
 /// - `fit`: `"trajectory"` (default), `"force"` or `"both"`.
-/// - `model`: `"position"` (default, model (63)); `"thorax"` (the free thorax (62)) raises
-///   `InvalidInputError` naming why it is not identified.
+/// - `model`: `"position"` (default, model (63)) or `"thorax"` (the free thorax (62), by
+///   multiple shooting; without `scenario` the embedded one flown as (62)).
 /// - `max_iterations`: the iteration cap (default the library's).
 /// - `out`: a directory to write `identify.json`, `identified.toml` and the figures
 ///   into, as `danaus identify` does (also when the fit does not converge).
@@ -68,7 +70,9 @@ pub fn identify<'py>(
     request.max_iterations = max_iterations;
     let id = py
         .detach(|| -> danaus::Result<_> {
-            let resolved = identify_scenario(base, &trial)?.resolve()?;
+            let model = IdentifyModel::parse(&request.model)
+                .map_err(|e| danaus::Error::Analysis(e.into()))?;
+            let resolved = identify_scenario_for(base, &trial, model)?.resolve()?;
             let id = identify_resolved(&resolved, &request)?;
             if let Some(dir) = &out {
                 let mut run = RunDir::create(dir, "identify")?;

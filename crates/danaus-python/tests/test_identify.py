@@ -53,9 +53,12 @@ def test_identify_fit_target_and_offsets_equal_the_cli(cli, tmp_path):
     assert "\n" not in str(e.value)
 
 
-def test_identify_model_thorax_and_the_induced_power_factor_are_refused_naming_why():
-    with pytest.raises(danaus.DanausError, match=r"model `thorax`.*\(62\)") as e:
-        danaus.identify(TRIAL, model="thorax")
+def test_identify_model_thorax_flies_the_free_thorax_and_bad_items_are_named():
+    r = danaus.identify(TRIAL, model="thorax", free="lift,drag", train="1-2")
+    assert r["model"] == "thorax"
+    assert r["thorax"] is not None
+    with pytest.raises(danaus.DanausError, match="force") as e:
+        danaus.identify(TRIAL, model="thorax", fit="force")
     assert "\n" not in str(e.value)
     with pytest.raises(danaus.DanausError, match="induced_power_factor") as e:
         danaus.identify(TRIAL, free="lift,induced_power_factor")
