@@ -24,7 +24,7 @@ use super::{
 /// abdomen kinematics (`flight`) with wingbeat period `period`, by multiple shooting: each
 /// training wingbeat is a segment flown from its own node `(x, x_dot, Omega, eta)` at its
 /// first sample (`R = R_rec exp(eta)`), the nodes estimated with the model parameters
-/// (see [`super::shooting`] and `docs/identification.md`). The residual stacks, at every
+/// (see the `shooting` module and `docs/identification.md`). The residual stacks, at every
 /// training sample, `(x_rec - x_sim) / sigma_x`, `(v_rec - v_sim) / sigma_v` and
 /// `log(R_rec^T R_sim) / sigma_R`; its Jacobian comes from the variational equations of
 /// (62) per segment ([`ScaledFree::sensitivities`]).
