@@ -208,18 +208,7 @@ pub fn identify<P: WingKinematics, A: ThoraxAttitude>(
         window: train.to_string(),
         reason: "no recorded sample falls in it".into(),
     })?;
-    let per_wingbeat = (1..=available)
-        .filter_map(|k| {
-            let idx: Vec<usize> = (0..n).filter(|&i| wingbeat[i] == Some(k)).collect();
-            Some(WingbeatError {
-                wingbeat: k,
-                training: train.contains(k),
-                t_start: t0 + (k - 1) as f64 * period,
-                t_end: t0 + k as f64 * period,
-                fit: agreement(&idx)?,
-            })
-        })
-        .collect();
+    let per_wingbeat = wingbeat_errors(&wingbeat, available, &train, t0, period, &agreement);
     let columns: Vec<usize> = (0..options.free.len()).collect();
     let (parameters, correlation) =
         estimates(&options.free, &columns, &fit.theta, &stats, &base, &bounds);
@@ -358,6 +347,33 @@ pub(super) fn estimates(
         })
         .collect();
     (parameters, correlation)
+}
+
+/// The agreement of each complete wingbeat `1..=available` (the samples `i` with
+/// `wingbeat[i] == Some(k)`, a wingbeat of `period` from `t0`), and whether it trained
+/// the fit; a wingbeat without samples is left out.
+pub(super) fn wingbeat_errors(
+    wingbeat: &[Option<usize>],
+    available: usize,
+    train: &WingbeatRange,
+    t0: f64,
+    period: f64,
+    agreement: &dyn Fn(&[usize]) -> Option<BeforeAfter>,
+) -> Vec<WingbeatError> {
+    (1..=available)
+        .filter_map(|k| {
+            let idx: Vec<usize> = (0..wingbeat.len())
+                .filter(|&i| wingbeat[i] == Some(k))
+                .collect();
+            Some(WingbeatError {
+                wingbeat: k,
+                training: train.contains(k),
+                t_start: t0 + (k - 1) as f64 * period,
+                t_end: t0 + k as f64 * period,
+                fit: agreement(&idx)?,
+            })
+        })
+        .collect()
 }
 
 /// Refuses a free parameter that the flight of `body` does not model: the added-mass scale without

@@ -7,8 +7,8 @@ use nalgebra::{DVector, SVector};
 use super::flight::{ODE_PARAMETERS, WingKinematics};
 use super::free::{FREE_COORDINATES, ScaledFree};
 use super::parameters::FULL_PARAMETERS;
-use super::report::{Agreement, BeforeAfter, WingbeatError};
-use super::run::{bounds_of, check_available, checked_noise, estimates};
+use super::report::{Agreement, BeforeAfter};
+use super::run::{bounds_of, check_available, checked_noise, estimates, wingbeat_errors};
 use super::shooting::{
     ANGULAR_VELOCITY_BOUND, ATTITUDE_OFFSET_BOUND, MIN_SEGMENT_SAMPLES, NODE_NAMES, NodeEstimate,
     Segment, Shooting, ThoraxFit, ThoraxRecording, node_state,
@@ -355,18 +355,7 @@ pub fn identify_thorax<P: WingKinematics + Sync>(
         reason: "no recorded sample falls in it".into(),
     })?;
     let t0 = recording.times[0];
-    let per_wingbeat = (1..=available)
-        .filter_map(|k| {
-            let idx: Vec<usize> = (0..n).filter(|&i| wingbeat[i] == Some(k)).collect();
-            Some(WingbeatError {
-                wingbeat: k,
-                training: train.contains(k),
-                t_start: t0 + (k - 1) as f64 * period,
-                t_end: t0 + k as f64 * period,
-                fit: agreement(&idx)?,
-            })
-        })
-        .collect();
+    let per_wingbeat = wingbeat_errors(&wingbeat, available, &train, t0, period, &agreement);
     let columns: Vec<usize> = (0..shared.len()).collect();
     let (parameters, correlation) =
         estimates(&shared, &columns, &fit.theta, &stats, &base, &shared_bounds);

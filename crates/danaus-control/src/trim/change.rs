@@ -40,21 +40,17 @@ fn evaluate<
     how: &Variational,
 ) -> Result<Evaluated> {
     let s = sensitivities_with::<P, K, M, N, MA>(plant, y0, p, integrator, spec.rhs_step, how)?;
-    Ok(assemble::<K, M, N>(&s, y0, p, spec))
+    Ok(super::assemble::<K, M, N>(&s, y0, p, spec))
 }
 
-/// The residual and its Jacobian in `u = (z, p_free)` from one wingbeat's sensitivities:
-/// the straight trim's with a zero turn rate, the rotating frame's of
-/// [`super::turn`] otherwise.
-pub(super) fn assemble<const K: usize, const M: usize, const N: usize>(
+/// The straight trim's residual and its Jacobian in `u = (z, p_free)` from one
+/// wingbeat's sensitivities ([`super::assemble`] chooses it at a zero turn rate).
+pub(super) fn assemble_straight<const K: usize, const M: usize, const N: usize>(
     s: &Sensitivity<K, M>,
     y0: &State<K, M>,
     p: &Params,
     spec: &TrimSpec,
 ) -> Evaluated {
-    if spec.turn_rate != 0.0 && K > 0 {
-        return super::turn::assemble_turn::<K, M, N>(s, y0, p, spec);
-    }
     let nz = N - 3;
     let nf = spec.free.len();
     let rows = nz + 3 + 2 * K.min(1);

@@ -50,7 +50,7 @@ pub use change::{LOOSEST_STAGE_RTOL, MAX_STEP_FRACTION};
 pub use models::{AnyTrim, trim_full, trim_prescribed_thorax, trim_prescribed_wings};
 pub use power::{AT_BOUND, Optimality, Projection, project_gradient};
 
-use change::{assemble, restore};
+use change::{Evaluated, assemble_straight, restore};
 
 /// What the underdetermined trim minimises among the trims of a spec.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -443,5 +443,21 @@ impl<const K: usize, const M: usize> Trim<K, M> {
             projected_power_gradient: self.optimality.map(|o| o.projected_gradient),
             power_iterations: self.optimality.map(|o| o.outer_iterations),
         }
+    }
+}
+
+/// The trim's residual and its Jacobian in `u = (z, p_free)` from one wingbeat's
+/// sensitivities: the straight trim's ([`change`]) with a zero turn rate, the rotating
+/// frame's ([`turn`]) otherwise.
+fn assemble<const K: usize, const M: usize, const N: usize>(
+    s: &crate::sensitivity::Sensitivity<K, M>,
+    y0: &State<K, M>,
+    p: &Params,
+    spec: &TrimSpec,
+) -> Evaluated {
+    if spec.turn_rate != 0.0 && K > 0 {
+        turn::assemble_turn::<K, M, N>(s, y0, p, spec)
+    } else {
+        assemble_straight::<K, M, N>(s, y0, p, spec)
     }
 }

@@ -26,7 +26,8 @@ use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use super::TrimSpec;
-use super::change::{assemble, restore, step};
+use super::assemble;
+use super::change::{restore, step};
 use crate::error::{ControlError, Result};
 use crate::params::Params;
 use crate::plant::Plant;

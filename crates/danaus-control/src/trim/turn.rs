@@ -326,7 +326,7 @@ pub fn residual<const K: usize, const M: usize, const N: usize>(
     p: &Params,
     spec: &TrimSpec,
 ) -> (DVector<f64>, DMatrix<f64>) {
-    let e = super::change::assemble::<K, M, N>(s, y0, p, spec);
+    let e = super::assemble::<K, M, N>(s, y0, p, spec);
     (e.residual, e.jacobian)
 }
 

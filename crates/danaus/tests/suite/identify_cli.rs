@@ -14,11 +14,13 @@ fn danaus() -> Command {
     Command::new(env!("CARGO_BIN_EXE_danaus"))
 }
 
-fn synthetic_trial() -> PathBuf {
+/// The repository's synthetic trial.
+pub fn synthetic_trial() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/trials/monarch_synthetic.csv")
 }
 
-fn identify(trial: &Path, out: &Path, extra: &[&str]) -> Output {
+/// `danaus identify TRIAL --out OUT EXTRA...`.
+pub fn identify(trial: &Path, out: &Path, extra: &[&str]) -> Output {
     danaus()
         .arg("identify")
         .arg(trial)
@@ -29,11 +31,13 @@ fn identify(trial: &Path, out: &Path, extra: &[&str]) -> Output {
         .unwrap()
 }
 
-fn stderr(o: &Output) -> String {
+/// A run's standard error as text.
+pub fn stderr(o: &Output) -> String {
     String::from_utf8(o.stderr.clone()).unwrap()
 }
 
-fn json(dir: &Path) -> serde_json::Value {
+/// `DIR/identify.json`.
+pub fn json(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("identify.json")).unwrap()).unwrap()
 }
 
@@ -301,7 +305,6 @@ fn recorded_trial_is_identified_and_cross_validated() {
 /// pitch axis). The same scenario without the key flies measurably elsewhere.
 #[test]
 fn identified_toml_flies_the_wing_mass_centre_offset() {
-    use danaus::analysis_core::identify::{IdentifyOptions, ODE_NEUTRAL, ScaledThorax};
     use danaus::identify::{IdentifyRequest, identified_scenario, identify_resolved};
     let trial = synthetic_trial();
     let resolved = danaus::identify::identify_scenario(None, &trial)
@@ -322,34 +325,15 @@ fn identified_toml_flies_the_wing_mass_centre_offset() {
         .unwrap();
     let scenario = Scenario::from_toml_str(&text, "identified.toml").unwrap();
     assert_eq!(scenario.wing_mass_centre_offset_m, Some(delta));
-    let times = &id_times(&resolved);
-    let y0 = nalgebra::SVector::<f64, 6>::from_column_slice(&id.final_values[..6]);
-    let integrator = IdentifyOptions::default().integrator;
-    let fly = |s: &Scenario| {
-        let r = s.resolve().unwrap();
-        let body = r.multibody().unwrap();
-        let flight = ScaledThorax {
-            body: &body,
-            joints: &r.kinematics,
-            attitude: &r.kinematics,
-            variants: None,
-        };
-        let p = nalgebra::SVector::from(ODE_NEUTRAL);
-        flight
-            .states(times[0], &y0, &p, times, &integrator)
-            .unwrap()
-    };
-    let gap = |a: &[nalgebra::SVector<f64, 6>]| {
-        a.iter()
-            .zip(&id.simulated[1])
-            .map(|(a, b)| (a.fixed_rows::<3>(0) - b.fixed_rows::<3>(0)).norm())
-            .fold(0.0, f64::max)
-    };
-    let with = gap(&fly(&scenario));
-    let without = gap(&fly(&Scenario {
-        wing_mass_centre_offset_m: None,
-        ..scenario.clone()
-    }));
+    let with = gap_to_fit(&scenario, &resolved, &id);
+    let without = gap_to_fit(
+        &Scenario {
+            wing_mass_centre_offset_m: None,
+            ..scenario.clone()
+        },
+        &resolved,
+        &id,
+    );
     eprintln!("delta = {delta:.3e} m: gap {with:.3e} m with the key, {without:.3e} m without");
     // rtol 1e-8 over the trial's metre-scale positions.
     assert!(
@@ -365,12 +349,11 @@ fn identified_toml_flies_the_wing_mass_centre_offset() {
 /// flies elsewhere.
 #[test]
 fn identified_toml_carries_the_lifting_line_scales() {
-    use danaus::analysis_core::identify::{IdentifyOptions, ODE_NEUTRAL, ScaledThorax};
     use danaus::identify::{IdentifyRequest, identified_scenario, identify_resolved};
     let trial = synthetic_trial();
     let mut base = Scenario::monarch_default();
     base.dynamics.aero.coefficients =
-        danaus_aero::CoefficientModel::LiftingLine(danaus_aero::LiftingLineSuction::default());
+        danaus::aero::CoefficientModel::LiftingLine(danaus::aero::LiftingLineSuction::default());
     let resolved = danaus::identify::identify_scenario(Some(base), &trial)
         .unwrap()
         .resolve()
@@ -393,33 +376,10 @@ fn identified_toml_carries_the_lifting_line_scales() {
         (scales.lift, scales.drag, scales.rotational),
         (lift, drag, 1.0)
     );
-    let times = &id_times(&resolved);
-    let y0 = nalgebra::SVector::<f64, 6>::from_column_slice(&id.final_values[..6]);
-    let integrator = IdentifyOptions::default().integrator;
-    let fly = |s: &Scenario| {
-        let r = s.resolve().unwrap();
-        let body = r.multibody().unwrap();
-        let flight = ScaledThorax {
-            body: &body,
-            joints: &r.kinematics,
-            attitude: &r.kinematics,
-            variants: None,
-        };
-        let p = nalgebra::SVector::from(ODE_NEUTRAL);
-        flight
-            .states(times[0], &y0, &p, times, &integrator)
-            .unwrap()
-    };
-    let gap = |a: &[nalgebra::SVector<f64, 6>]| {
-        a.iter()
-            .zip(&id.simulated[1])
-            .map(|(a, b)| (a.fixed_rows::<3>(0) - b.fixed_rows::<3>(0)).norm())
-            .fold(0.0, f64::max)
-    };
-    let with = gap(&fly(&scenario));
+    let with = gap_to_fit(&scenario, &resolved, &id);
     let mut unscaled = scenario.clone();
-    unscaled.dynamics.aero.scales = danaus_aero::model::CoefficientScales::UNIT;
-    let without = gap(&fly(&unscaled));
+    unscaled.dynamics.aero.scales = CoefficientScales::UNIT;
+    let without = gap_to_fit(&unscaled, &resolved, &id);
     eprintln!(
         "lift x{lift:.4}, drag x{drag:.4}: gap {with:.3e} m with the scales, {without:.3e} m without"
     );
@@ -429,6 +389,42 @@ fn identified_toml_carries_the_lifting_line_scales() {
         without > 100.0 * 1e-6,
         "without the scales: {without:.3e} m"
     );
+}
+
+/// The largest distance between the positions `s` flies as model (63) from the fitted
+/// start state of `id` (at the trial's frame times, identify's integrator, the neutral
+/// scales) and identify's own simulated positions after the fit.
+fn gap_to_fit(
+    s: &Scenario,
+    resolved: &danaus::Resolved,
+    id: &danaus::analysis_core::identify::Identification,
+) -> f64 {
+    use danaus::analysis_core::identify::{IdentifyOptions, ODE_NEUTRAL, ScaledThorax};
+    let times = &id_times(resolved);
+    let y0 = nalgebra::SVector::<f64, 6>::from_column_slice(&id.final_values[..6]);
+    let r = s.resolve().unwrap();
+    let body = r.multibody().unwrap();
+    let flight = ScaledThorax {
+        body: &body,
+        joints: &r.kinematics,
+        attitude: &r.kinematics,
+        variants: None,
+    };
+    let p = nalgebra::SVector::from(ODE_NEUTRAL);
+    let flown = flight
+        .states(
+            times[0],
+            &y0,
+            &p,
+            times,
+            &IdentifyOptions::default().integrator,
+        )
+        .unwrap();
+    flown
+        .iter()
+        .zip(&id.simulated[1])
+        .map(|(a, b)| (a.fixed_rows::<3>(0) - b.fixed_rows::<3>(0)).norm())
+        .fold(0.0, f64::max)
 }
 
 /// The recorded frame times of a resolved trial.

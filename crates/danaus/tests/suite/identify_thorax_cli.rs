@@ -3,33 +3,11 @@
 //! trial (when it is beside the workspace), and the one-line errors of bad input.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use danaus::Scenario;
 use danaus::dynamics::ModelKind;
 
-fn identify(trial: &Path, out: &Path, extra: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_danaus"))
-        .arg("identify")
-        .arg(trial)
-        .arg("--out")
-        .arg(out)
-        .args(extra)
-        .output()
-        .unwrap()
-}
-
-fn synthetic_trial() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/trials/monarch_synthetic.csv")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).unwrap()
-}
-
-fn json(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("identify.json")).unwrap()).unwrap()
-}
+use super::identify_cli::{identify, json, stderr, synthetic_trial};
 
 /// On the synthetic trial, one training wingbeat: `identify.json` names the model and
 /// holds the node of the wingbeat, the attitude noise and the attitude agreement;
