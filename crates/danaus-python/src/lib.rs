@@ -16,6 +16,7 @@
 //! - [`sweep`]: the pieces of `danaus.sweep` (`SweepSpec`, `SweepPoint`, `SweepResult`).
 //! - [`trim`]: `danaus.control.trim` (`TrimResult`: `trim.json`, the trimmed kinematics
 //!   and scenario, `write` as `danaus trim`).
+//! - [`command`]: `danaus.control.fly_command` (a command profile on (62), `command.json`).
 //! - [`fly`]: `danaus.control.fly` (`Flight`: the per-wingbeat log of `wingbeats.csv`,
 //!   the trajectory, `closed_loop.json`).
 //! - [`gym`]: `danaus.gym`'s engine (`WingbeatBatch`: (62) flights about a trim stepped a
@@ -34,6 +35,7 @@ pub mod aero;
 pub mod analysis;
 pub mod arrays;
 pub mod bench;
+pub mod command;
 pub mod errors;
 pub mod fly;
 pub mod gym;
@@ -84,6 +86,7 @@ fn _danaus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<fly::PyFlight>()?;
     m.add_function(wrap_pyfunction!(trim::trim, m)?)?;
     m.add_function(wrap_pyfunction!(fly::fly, m)?)?;
+    m.add_function(wrap_pyfunction!(command::fly_command, m)?)?;
     m.add_class::<gym::PyWingbeatBatch>()?;
     m.add_class::<monte_carlo::PyMonteCarloRun>()?;
     m.add_class::<monte_carlo::PyMonteCarloResult>()?;

@@ -424,6 +424,14 @@ def fly(
     success_rate: float = 1e-2,
 ) -> Flight: ...
 
+def fly_command(
+    command: _Path,
+    scenario: Union[Scenario, _Path, None] = None,
+    *,
+    free: Optional[Sequence[str]] = None,
+    out: Optional[_Path] = None,
+) -> Dict[str, Any]: ...
+
 _MonteCarloRow = Tuple[int, List[float], float, float, int, bool]
 
 class MonteCarloRun:

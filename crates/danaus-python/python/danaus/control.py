@@ -19,6 +19,8 @@ The trim's options are strings passed through to the facade (``model="thorax"``,
     f = danaus.control.fly(trim=t, wingbeats=40, perturb={"vx": 0.1, "pitch": 2})
     f.success, f["velocity_error_mps"], f.trajectory["x_m"], f.to_pandas()
 
+:func:`fly_command` flies a command profile (``danaus fly --command``: segments,
+turns and waypoints under the scheduled LQR) and returns ``command.json``'s fields.
 :func:`monte_carlo` flies perturbed starts about a trim with any ``map`` (Dask, pools);
 the result is the same value for value whichever ``map`` ran it, and its
 :meth:`MonteCarloResult.to_csv` is the command line's ``monte_carlo.csv``.
@@ -31,6 +33,7 @@ from typing import Any, Callable, Dict, Iterable, Optional, Union
 
 from ._danaus import Flight, MonteCarloResult, MonteCarloRun, TrimResult
 from ._danaus import fly as fly
+from ._danaus import fly_command as fly_command
 from ._danaus import trim as trim
 
 __all__ = [
@@ -39,6 +42,7 @@ __all__ = [
     "MonteCarloRun",
     "TrimResult",
     "fly",
+    "fly_command",
     "monte_carlo",
     "trim",
 ]

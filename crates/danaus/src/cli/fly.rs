@@ -394,13 +394,7 @@ pub(super) fn fly_command(
     let mut run = RunDir::create_with(out, "fly", ui.force)?;
     run.note("scenario", resolved.scenario.display_name());
     run.note("command", &command.display().to_string());
-    let json = serde_json::to_string_pretty(&flight.report)
-        .map_err(|e| Error::Invalid(format!("command.json: {e}")))?;
-    run.write_bytes("command.json", (json + "\n").as_bytes())?;
-    run.write_bytes(
-        "command.csv",
-        crate::control::command_csv(&flight.tracked)?.as_bytes(),
-    )?;
+    crate::control::add_command_files(&mut run, &flight)?;
     let mut warnings = Vec::new();
     if figures {
         let title = format!(
@@ -413,26 +407,7 @@ pub(super) fn fly_command(
     }
     let written = run.commit()?;
     let r = &flight.report;
-    if r.clamped_wingbeats > 0 {
-        warnings.push(format!(
-            "fly --command: {} wingbeats commanded outside the family's grid were clamped to it",
-            r.clamped_wingbeats
-        ));
-    }
-    if r.saturated_wingbeats > 0 {
-        warnings.push(format!(
-            "fly --command: the bounds clipped the parameters in {} wingbeats",
-            r.saturated_wingbeats
-        ));
-    }
-    for l in &r.legs {
-        if l.reached == Some(false) {
-            warnings.push(format!(
-                "fly --command: waypoint leg {} not reached ({:.3} m away after {} wingbeats)",
-                l.leg, l.final_position_error, l.wingbeats
-            ));
-        }
-    }
+    warnings.extend(crate::control::command_warnings(r));
     ui.warn_all(&warnings)?;
     ui.say(&format!(
         "family of {} trims in {:.1} s; {} wingbeats flown in {:.1} s",

@@ -14,7 +14,8 @@
 //!   `--estimate`), the blended design chain and `estimation.csv`.
 //! - [`command`]: [`CommandProfile`] (`danaus fly --command FILE`: the trim family's
 //!   grid, the outer loop, segments and waypoints), [`fly_command`] -> [`CommandFlight`]
-//!   (the tracking per leg for `command.json`, per wingbeat for `command.csv`).
+//!   (the tracking per leg for `command.json`, per wingbeat for `command.csv`);
+//!   [`command_files`]: those files and the profile's warnings.
 //! - [`abdomen`]: [`closed_loop_abdomen`], Fig. 13 for the free thorax (62) in closed
 //!   loop, the default of `danaus abdomen-study` for (62).
 //! - [`monte_carlo`](mod@monte_carlo): [`monte_carlo_shard`] over perturbed starts, one
@@ -28,6 +29,7 @@ pub mod abdomen;
 pub mod command;
 #[cfg(feature = "figures")]
 pub mod command_figure;
+pub mod command_files;
 pub mod design;
 pub mod fly;
 pub mod mismatch;
@@ -40,6 +42,7 @@ pub mod wingbeats;
 
 pub use abdomen::closed_loop_abdomen;
 pub use command::{CommandFlight, CommandProfile, CommandReport, command_csv, fly_command};
+pub use command_files::{add_command_files, command_warnings};
 pub use design::{Controller as ControllerKind, FLY_CONTROLS};
 pub use fly::{Flight, FlyRequest, WingbeatRecord, fly_trimmed, fly_trimmed_with};
 pub use monte_carlo::{

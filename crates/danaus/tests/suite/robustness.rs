@@ -176,7 +176,7 @@ fn bad_mismatches_name_the_key() {
     use clap::Parser;
     for (arg, key) in [
         ("--mismatch=mass=0", "mass"),
-        ("--mismatch=inertia=2", "inertia"),
+        ("--mismatch=inertia=5", "inertia"),
         ("--mismatch=wind_y=fast", "wind_y"),
     ] {
         let e = danaus::cli::Cli::try_parse_from(["danaus", "fly", arg])
